@@ -1,0 +1,299 @@
+"""The crossing loop: from a start to an outcome, one segment traversal at a time.
+
+The robot's state is ``(i, part, u, w, sigma, tau)``: segment ``i`` (0-based), the part
+of it (``CORRIDOR`` = the straight part ``u in [0, c]``, ``END`` = the last unit square
+``[c, Li]``, which is the junction Ji or the exit square), local coordinates, and the
+signs of the along and across velocity.  The relative slope in Ri is ``r = s`` for
+horizontal segments and ``1/s`` for vertical ones (the paper's angle alternation).
+
+A corridor is crossed in O(1) by :func:`~solver.engine.unfold.fold`; an END square holds
+at most two reflections (after the far wall ``sigma`` stays negative, after the side
+wall ``tau`` stays pointed at the open side), handled in :mod:`solver.engine.junction`.
+
+Termination.  Every junction crossing is a state ``(portal, w, sigma, tau)``.  The
+billiard map is invertible, and the entrance state has no preimage inside the pipe, so
+a trajectory from the entrance never repeats a crossing state.  For a rational slope
+``s = p/q`` all crossing positions lie on the lattice ``(1 / (max(p, q) * G)) Z`` with
+``G = lcm(denominators of the lengths, of y0)``, so there are at most
+``N = max(p, q) * G + 1`` positions per portal and
+
+    crossings <= 4 * (k - 1) * N            (:func:`crossing_bound`)
+
+For free starts the same lattice holds with the point's denominators in ``G``; the
+loop detects the first repeated crossing state, which makes the orbit ``trapped``.
+An irrational slope has no such bound: the loop stops at a crossing budget and answers
+``undecided``, naming the budget.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+
+from gmpy2 import mpq
+
+from solver.engine import junction
+from solver.engine.unfold import bounce_points, fold
+from solver.geometry import Chain, side_of
+from solver.numbers.exact import Algebraic, Number, as_number
+
+__all__ = [
+    "DEFAULT_BUDGET",
+    "MAX_BUDGET",
+    "Decision",
+    "EntranceStart",
+    "FreeStart",
+    "Outcome",
+    "crossing_bound",
+    "run",
+]
+
+DEFAULT_BUDGET = 100_000
+MAX_BUDGET = 10_000_000
+CORRIDOR, END = 0, 1
+
+
+class Outcome(str, Enum):
+    """What becomes of the robot (SPEC.md, "Outcomes of a trajectory")."""
+
+    EXIT = "exit"
+    RETURNED = "returned"
+    CORNER = "corner"
+    TRAPPED = "trapped"
+    UNDECIDED = "undecided"
+
+
+@dataclass(frozen=True)
+class EntranceStart:
+    """A start on the entrance at height ``y0``, moving east with slope ``s``."""
+
+    y0: Number
+    slope: Number
+    heading: str = "up"
+
+
+@dataclass(frozen=True)
+class FreeStart:
+    """A start strictly inside the pipe with a velocity whose components are nonzero."""
+
+    point: tuple[Number, Number]
+    velocity: tuple[Number, Number]
+
+    @property
+    def slope(self) -> Number:
+        vx, vy = self.velocity
+        return abs(vx) / abs(vy)  # type: ignore[no-any-return]
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The exact answer for one start. ``at`` is in global coordinates."""
+
+    outcome: Outcome
+    bounces: int
+    at: tuple[Number, Number] | None
+    crossings: int
+    itinerary: tuple[tuple[int, str], ...]
+    period: int | None = None
+    budget: dict[str, int] | None = None
+    trace: tuple[tuple[Number, Number], ...] | None = None
+
+
+def crossing_bound(chain: Chain, slope: mpq, *denominators: int) -> int:
+    """The documented bound on junction crossings for a rational slope (module docstring)."""
+    g = 1
+    for length in chain.lengths:
+        g = math.lcm(g, int(mpq(length).denominator))
+    for d in denominators:
+        g = math.lcm(g, int(d))
+    q = mpq(slope)
+    n = max(int(q.numerator), int(q.denominator)) * g + 1
+    return 4 * (chain.k - 1) * n
+
+
+@dataclass
+class _Walk:
+    """Mutable bookkeeping of one run."""
+
+    chain: Chain
+    lengths: tuple[Number, ...]        # the chain's lengths, in the slope's number field
+    vertices: tuple[frozenset[tuple[Number, int]], ...]
+    slopes: tuple[Number, Number]      # relative slope r in horizontal / vertical segments
+    inverses: tuple[Number, Number]    # 1 / r
+    trace_cap: int | None
+    bounces: int = 0
+    crossings: int = 0
+    itinerary: list[tuple[int, str]] = field(default_factory=list)
+    points: list[tuple[int, Number, Number]] = field(default_factory=list)
+    first_bounce: tuple[int, Number, Number] | None = None
+
+    def visit(self, i: int, sigma: int) -> None:
+        step = (i + 1, "forward" if sigma > 0 else "backward")
+        if not self.itinerary or self.itinerary[-1] != step:
+            self.itinerary.append(step)
+
+    def bounce(self, i: int, u: Number, w: Number) -> None:
+        self.bounces += 1
+        if self.first_bounce is None:
+            self.first_bounce = (i, u, w)
+        if self.trace_cap is not None and len(self.points) < self.trace_cap:
+            self.points.append((i, u, w))
+
+    def corridor_bounces(self, i: int, u: Number, w: Number, sigma: int, tau: int,
+                         n: int) -> None:
+        if n <= 0:
+            return
+        if self.first_bounce is None or self.trace_cap is not None:
+            room = 1 if self.trace_cap is None else max(1, self.trace_cap - len(self.points))
+            r = self.slopes[i % 2]
+            for bu, bw in bounce_points(u, w, sigma, tau, r, min(n, room)):
+                if self.first_bounce is None:
+                    self.first_bounce = (i, bu, bw)
+                if self.trace_cap is not None and len(self.points) < self.trace_cap:
+                    self.points.append((i, bu, bw))
+        self.bounces += n
+
+
+def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT_BUDGET,
+        trace_cap: int | None = None) -> Decision:
+    """Decide the outcome of ``start`` in ``chain`` exactly (SPEC.md).
+
+    ``budget`` caps junction crossings for irrational slopes only; rational slopes are
+    always decided.  With ``trace_cap``, up to that many bounce points are recorded.
+    """
+    slope = start.slope
+    rational = not isinstance(slope, Algebraic)
+    field_ = None if rational else slope.field  # type: ignore[union-attr]
+    one = as_number(1, field_)
+    if rational:
+        lengths, vertex_sets = chain.lengths, chain.local_vertices
+    else:
+        lengths = tuple(as_number(x, field_) for x in chain.lengths)
+        vertex_sets = tuple(frozenset((as_number(u, field_), w) for u, w in vs)
+                            for vs in chain.local_vertices)
+    walk = _Walk(chain, lengths, vertex_sets, (slope, one / slope), (one / slope, slope),
+                 trace_cap)
+    i, part, u, w, sigma, tau = _initial_state(chain, start, one)
+    seen: dict[tuple[object, ...], int] | None = None
+    if isinstance(start, FreeStart):
+        seen = {}
+        limit = MAX_BUDGET if not rational else None
+    else:
+        limit = None if rational else budget
+    k = chain.k
+    walk.visit(i, sigma)
+    while True:
+        length = lengths[i]
+        c = length if (i == k - 1 and chain.exit == "end") else length - 1
+        vertices = vertex_sets[i]
+        if part == CORRIDOR:
+            target = c if sigma > 0 else 0 * one
+            dist = target - u if sigma > 0 else u - target
+            w0, tau0, u0 = w, tau, u
+            w, tau, n = fold(w, tau, dist * walk.inverses[i % 2])
+            walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
+            u = target
+            if dist and (w == 0 or w == 1):
+                if (u, 0 if w == 0 else 1) in vertices:
+                    return _finish(walk, Outcome.CORNER, i, u, w)
+                walk.bounce(i, u, w)
+                tau = -tau
+            if sigma > 0:
+                if i == k - 1 and chain.exit == "end":
+                    return _finish(walk, Outcome.EXIT, i, u, w)
+                part = END
+                continue
+            if i == 0:
+                return _finish(walk, Outcome.RETURNED, i, u, w)
+            i, u, w, sigma, tau = _back(walk, i, w, tau)
+            part = END
+        else:
+            r = walk.slopes[i % 2]
+            event, u, w, sigma, tau = junction.traverse(
+                walk, i, u, w, sigma, tau, c, length, r, walk.inverses[i % 2], vertices,
+                side_of(chain.turns[i]) if i < k - 1 else side_of(chain.exit))
+            if event == junction.CORNER:
+                return _finish(walk, Outcome.CORNER, i, u, w)
+            if event == junction.BACK:
+                part = CORRIDOR
+                continue
+            if i == k - 1:
+                return _finish(walk, Outcome.EXIT, i, u, w)
+            i, u, w, sigma, tau = _forward(walk, i, u, sigma, tau)
+            part = CORRIDOR
+        walk.crossings += 1
+        walk.visit(i, sigma)
+        if seen is not None:
+            key = (i, u, w, sigma, tau)
+            if key in seen:
+                return _trapped(walk, walk.bounces - seen[key])
+            seen[key] = walk.bounces
+        if limit is not None and walk.crossings >= limit:
+            return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
+                            tuple(walk.itinerary), budget={"crossings": limit},
+                            trace=_trace(walk))
+
+
+def _forward(walk: _Walk, i: int, u: Number, sigma: int, tau: int
+             ) -> tuple[int, Number, Number, int, int]:
+    """Cross from Ji (local ``u`` on the open side) into R(i+1) at its ``u' = 0``."""
+    length = walk.lengths[i]
+    if walk.chain.turns[i] == "left":
+        return i + 1, 0 * u, length - u, tau, -sigma
+    return i + 1, 0 * u, u - (length - 1), -tau, sigma
+
+
+def _back(walk: _Walk, i: int, w: Number, tau: int) -> tuple[int, Number, Number, int, int]:
+    """Cross from R(i) at ``u = 0`` (moving backward) into the junction J(i-1)."""
+    length = walk.lengths[i - 1]
+    if walk.chain.turns[i - 1] == "left":
+        return i - 1, length - w, 0 * w + 1, -tau, -1
+    return i - 1, w + (length - 1), 0 * w, tau, 1
+
+
+def _initial_state(chain: Chain, start: EntranceStart | FreeStart, one: Number
+                   ) -> tuple[int, int, Number, Number, int, int]:
+    if isinstance(start, EntranceStart):
+        tau = 1 if start.heading == "up" else -1
+        return 0, CORRIDOR, 0 * one, start.y0 * one, 1, tau
+    x, y = (c * one for c in start.point)
+    vx, vy = start.velocity
+    for i in range(chain.k):
+        f = chain.frames[i]
+        u, w = f.to_local(x, y)
+        length = chain.lengths[i]
+        if not (0 <= u <= length and 0 <= w <= 1):  # type: ignore[operator]
+            continue
+        sigma = 1 if (vx * f.e_u[0] + vy * f.e_u[1]) > 0 else -1
+        tau = 1 if (vx * f.e_w[0] + vy * f.e_w[1]) > 0 else -1
+        c = length if (i == chain.k - 1 and chain.exit == "end") else length - 1
+        part = END if (u > c or (u == c and sigma > 0 and c < length)) else CORRIDOR  # type: ignore[operator]
+        return i, part, u, w, sigma, tau  # type: ignore[return-value]
+    raise AssertionError("free start outside the chain; validate before calling run()")
+
+
+def _global(walk: _Walk, i: int, u: Number, w: Number) -> tuple[Number, Number]:
+    f = walk.chain.frames[i]
+    x = u * f.e_u[0] + w * f.e_w[0] + f.origin[0]
+    y = u * f.e_u[1] + w * f.e_w[1] + f.origin[1]
+    return x, y
+
+
+def _trace(walk: _Walk) -> tuple[tuple[Number, Number], ...] | None:
+    if walk.trace_cap is None:
+        return None
+    return tuple(_global(walk, i, u, w) for i, u, w in walk.points)
+
+
+def _finish(walk: _Walk, outcome: Outcome, i: int, u: Number, w: Number) -> Decision:
+    return Decision(outcome, walk.bounces, _global(walk, i, u, w), walk.crossings,
+                    tuple(walk.itinerary), trace=_trace(walk))
+
+
+def _trapped(walk: _Walk, period: int) -> Decision:
+    assert walk.first_bounce is not None, "a periodic orbit bounces"
+    at = _global(walk, *walk.first_bounce)
+    # the final event is reaching the first bounce point again: ``period`` reflections
+    return Decision(Outcome.TRAPPED, period, at, walk.crossings, tuple(walk.itinerary),
+                    period=period, trace=_trace(walk))

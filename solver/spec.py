@@ -1,0 +1,161 @@
+"""The canonical JSON spec of SPEC.md: validation at the edge, naming the field.
+
+``parse_spec(obj)`` turns a JSON object into a :class:`Spec` (a validated chain, a
+start, and the number field of the slope); ``Spec.canonical()`` gives the normalized
+JSON back (exact number strings, sorted keys), which also keys the service's store.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import sympy
+from gmpy2 import mpq
+
+from solver.engine import EntranceStart, FreeStart
+from solver.errors import InvalidChain, InvalidInput, InvalidStart
+from solver.geometry import Chain
+from solver.numbers.exact import Number, NumberField, as_number, from_sympy, to_text
+from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
+
+__all__ = ["MAX_LENGTH_TEXT", "Spec", "parse_chain", "parse_slope", "parse_spec"]
+
+MAX_LENGTH_TEXT = 256
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A validated spec. ``start`` is None when ``y0`` was left out (for a partition)."""
+
+    chain: Chain
+    slope: Number
+    field: NumberField | None
+    start: EntranceStart | FreeStart | None
+    heading: str = "up"
+    start_json: tuple[tuple[str, Any], ...] = ()
+
+    def canonical(self) -> dict[str, Any]:
+        """Normalized JSON: exact number strings; keys sort when dumped with sort_keys."""
+        start = dict(self.start_json)
+        if isinstance(self.start, EntranceStart):
+            start["y0"] = to_text(self.start.y0)
+        return {"chain": self.chain.as_json(), "start": start}
+
+    def with_y0(self, y0: mpq) -> Spec:
+        """The same spec started on the entrance at height ``y0``."""
+        start = EntranceStart(as_number(y0, self.field), self.slope, self.heading)
+        return Spec(self.chain, self.slope, self.field, start, self.heading, self.start_json)
+
+
+def _mapping(obj: object, field: str, allowed: set[str]) -> Mapping[str, Any]:
+    if not isinstance(obj, Mapping):
+        raise InvalidInput(f"must be a JSON object (got {type(obj).__name__})", field=field)
+    unknown = sorted(set(obj) - allowed)
+    if unknown:
+        where = f"{field}.{unknown[0]}" if field else unknown[0]
+        raise InvalidInput(f"unknown key (allowed: {', '.join(sorted(allowed))})", field=where)
+    return obj
+
+
+def parse_chain(obj: object) -> Chain:
+    """Validate ``{"lengths": [...], "turns": [...], "exit": ...}`` into a :class:`Chain`."""
+    m = _mapping(obj, "chain", {"lengths", "turns", "exit"})
+    lengths_obj = m.get("lengths")
+    if not isinstance(lengths_obj, list):
+        raise InvalidChain("must be a list of exact lengths", field="chain.lengths")
+    lengths = [mpq(parse_rational(x, field=f"chain.lengths[{i}]"))
+               for i, x in enumerate(lengths_obj)]
+    turns = m.get("turns", [])
+    if not isinstance(turns, list):
+        raise InvalidChain("must be a list of 'left' / 'right'", field="chain.turns")
+    exit_ = m.get("exit", "end")
+    return Chain.build(lengths, [str(t) if isinstance(t, str) else t for t in turns], exit_)
+
+
+def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr, str]:
+    """The slope of an entrance start, from ``slope`` or ``angle`` (exactly one)."""
+    if ("slope" in start) == ("angle" in start):
+        raise InvalidStart("give exactly one of 'slope' and 'angle'", field="start.slope")
+    if "slope" in start:
+        expr = parse_algebraic(start["slope"], field="start.slope")
+        where = "start.slope"
+    else:
+        expr = parse_angle(start["angle"], field="start.angle")
+        where = "start.angle"
+    if not _positive(expr):
+        raise InvalidStart(f"must be > 0 (got {expr})", field=where)
+    return expr, where
+
+
+def _positive(expr: sympy.Expr) -> bool:
+    if expr.is_positive is not None:
+        return bool(expr.is_positive)
+    return bool(sympy.N(expr, 60) > 0)
+
+
+def parse_spec(obj: object, *, need_y0: bool = True) -> Spec:
+    """Validate a canonical spec (SPEC.md). Raises an :class:`InvalidInput` naming the field."""
+    m = _mapping(obj, "", {"chain", "start"})
+    if "chain" not in m:
+        raise InvalidChain("is required", field="chain")
+    if "start" not in m:
+        raise InvalidStart("is required", field="start")
+    chain = parse_chain(m["chain"])
+    start = m["start"]
+    if isinstance(start, Mapping) and ("point" in start or "velocity" in start):
+        return _free_spec(chain, start)
+    s = _mapping(start, "start", {"y0", "slope", "angle", "heading"})
+    expr, _ = parse_slope(s)
+    try:
+        slope, field = from_sympy(expr)
+    except (NotImplementedError, ValueError) as exc:  # sympy could not find a minimal polynomial
+        raise InvalidStart(f"cannot compute an exact minimal polynomial for {expr}",
+                           field="start.slope") from exc
+    heading = s.get("heading", "up")
+    if heading not in ("up", "down"):
+        raise InvalidStart(f"must be 'up' or 'down' (got {heading!r})", field="start.heading")
+    entrance: EntranceStart | None = None
+    if "y0" in s:
+        y0 = mpq(parse_rational(s["y0"], field="start.y0"))
+        if not 0 < y0 < 1:
+            raise InvalidStart(f"must satisfy 0 < y0 < 1 (got {to_text(y0)})", field="start.y0")
+        entrance = EntranceStart(as_number(y0, field), slope, heading)
+    elif need_y0:
+        raise InvalidStart("is required", field="start.y0")
+    start_json = (("heading", heading), ("slope", str(expr)))
+    return Spec(chain, slope, field, entrance, heading, start_json)
+
+
+def _free_spec(chain: Chain, start: Mapping[str, Any]) -> Spec:
+    s = _mapping(start, "start", {"point", "velocity"})
+    point, velocity = s.get("point"), s.get("velocity")
+    if not (isinstance(point, list) and len(point) == 2):
+        raise InvalidStart("must be [x, y]", field="start.point")
+    if not (isinstance(velocity, list) and len(velocity) == 2):
+        raise InvalidStart("must be [vx, vy]", field="start.velocity")
+    x, y = (mpq(parse_rational(c, field=f"start.point[{j}]")) for j, c in enumerate(point))
+    v = [parse_algebraic(c, field=f"start.velocity[{j}]") for j, c in enumerate(velocity)]
+    for j, c in enumerate(v):
+        if c == 0:
+            raise InvalidStart("must be nonzero", field=f"start.velocity[{j}]")
+    slope_expr = sympy.radsimp(abs(v[0]) / abs(v[1]))
+    slope, field = from_sympy(slope_expr)
+    signs = [1 if _positive(c) else -1 for c in v]
+    if not _inside(chain, x, y):
+        raise InvalidStart("must lie strictly inside the pipe", field="start.point")
+    one = as_number(1, field)
+    vel = (signs[0] * slope, signs[1] * one)
+    free = FreeStart((as_number(x, field), as_number(y, field)), vel)
+    start_json = (("point", [to_text(x), to_text(y)]), ("velocity", [str(c) for c in v]))
+    return Spec(chain, slope, field, free, "up", start_json)
+
+
+def _inside(chain: Chain, x: mpq, y: mpq) -> bool:
+    for i in range(chain.k):
+        u, w = chain.frames[i].to_local(x, y)
+        if 0 < w < 1 and (0 < u < chain.lengths[i] or (i > 0 and u == 0)):  # type: ignore[operator]
+            return True
+    return False
+
