@@ -28,15 +28,18 @@ An irrational slope has no such bound: the loop stops at a crossing budget and a
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
+from functools import lru_cache
+from typing import Any
 
 from gmpy2 import mpq
 
 from solver.engine import junction
 from solver.engine.unfold import bounce_points, fold
 from solver.geometry import Chain, side_of
-from solver.numbers.exact import Algebraic, Number, as_number
+from solver.numbers.exact import Algebraic, Number, NumberField, as_number
 
 __all__ = [
     "DEFAULT_BUDGET",
@@ -117,8 +120,8 @@ class _Walk:
     """Mutable bookkeeping of one run."""
 
     chain: Chain
-    lengths: tuple[Number, ...]        # the chain's lengths, in the slope's number field
-    vertices: tuple[frozenset[tuple[Number, int]], ...]
+    lengths: Sequence[Number]          # the chain's lengths, in the slope's number field
+    vertices: Sequence[frozenset[tuple[Number, int]]]
     slopes: tuple[Number, Number]      # relative slope r in horizontal / vertical segments
     inverses: tuple[Number, Number]    # 1 / r
     trace_cap: int | None
@@ -169,9 +172,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     if rational:
         lengths, vertex_sets = chain.lengths, chain.local_vertices
     else:
-        lengths = tuple(as_number(x, field_) for x in chain.lengths)
-        vertex_sets = tuple(frozenset((as_number(u, field_), w) for u, w in vs)
-                            for vs in chain.local_vertices)
+        lengths, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment]
     walk = _Walk(chain, lengths, vertex_sets, (slope, one / slope), (one / slope, slope),
                  trace_cap)
     i, part, u, w, sigma, tau = _initial_state(chain, start, one)
@@ -233,6 +234,32 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                             tuple(walk.itinerary), budget={"crossings": limit},
                             trace=_trace(walk))
+
+
+class _LazyField(Sequence[Any]):
+    """A chain's per-segment data embedded into a number field, converted on first use."""
+
+    def __init__(self, items: Sequence[Any], convert: Callable[[Any], Any]) -> None:
+        self._items, self._convert = items, convert
+        self._done: dict[int, Any] = {}
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def __getitem__(self, i: Any) -> Any:
+        try:
+            return self._done[i]
+        except KeyError:
+            value = self._done[i] = self._convert(self._items[i])
+            return value
+
+
+@lru_cache(maxsize=32)
+def _in_field(chain: Chain, field_: NumberField) -> tuple[_LazyField, _LazyField]:
+    lengths = _LazyField(chain.lengths, lambda x: as_number(x, field_))
+    vertices = _LazyField(chain.local_vertices,
+                          lambda vs: frozenset((as_number(u, field_), w) for u, w in vs))
+    return lengths, vertices
 
 
 def _forward(walk: _Walk, i: int, u: Number, sigma: int, tau: int

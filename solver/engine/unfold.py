@@ -34,11 +34,11 @@ def fold(w: Number, tau: int, dz: Number) -> tuple[Number, int, int]:
         return w, tau, 0
     z = w + dz if tau > 0 else w - dz
     if tau > 0:
-        last = -math.floor(-z) - 1  # the open unit interval (last, last + 1) holds z just before
-        touched = last - math.floor(w)
+        last = -int(math.floor(-z)) - 1  # the open interval (last, last + 1) holds z just before
+        touched = last - int(math.floor(w))
     else:
-        last = math.floor(z)
-        touched = -math.floor(-w) - 1 - last
+        last = int(math.floor(z))
+        touched = -int(math.floor(-w)) - 1 - last
     if last % 2 == 0:
         return z - last, tau, touched
     return last + 1 - z, -tau, touched

@@ -1,0 +1,1 @@
+"""Benchmarks: each module measures and reports (JSON under bench/results/, and a table)."""

@@ -1,0 +1,14 @@
+"""``make bench``: run every benchmark in turn; each writes bench/results/*.json."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+MODULES = ["bench.engine"]
+
+if __name__ == "__main__":
+    only = sys.argv[1:]
+    for name in MODULES:
+        if not only or any(o in name for o in only):
+            importlib.import_module(name).main()

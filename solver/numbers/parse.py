@@ -1,0 +1,560 @@
+"""Parse number text from user input into exact values, without ever evaluating code.
+
+Contract
+--------
+``parse_rational(value, field=...) -> Fraction``
+    An ``int`` (not ``bool``) or a string: an integer (``"-3"``), ``"p/q"``, an exact
+    decimal (``"0.1"`` is 1/10, ``"1e-3"`` is 1/1000), or ``+ - * /``, integer powers
+    ``**`` and parentheses over those (``"1/3+1/4"``, ``"2**-3"``).
+``parse_algebraic(value, field=...) -> sympy.Expr``
+    A real algebraic number: the above, plus rational powers (``"2**(1/3)"``),
+    ``sqrt(x)``, ``cbrt(x)``, ``root(x, n)``, and ``tan``, ``sin``, ``cos`` at rational
+    multiples of pi (``"tan(pi/8)"``).  ``pi`` may appear only inside those calls.
+    Roots of negative numbers are rejected, even odd ones.
+``parse_angle(value, field=...) -> sympy.Expr``
+    An angle ``c*pi`` with ``c`` rational and ``0 < c < 1/2``; the result is the exact
+    slope ``tan(c*pi)``.
+
+A string is checked by a small lexer, parsed with ``ast.parse(mode="eval")`` and walked
+with an explicit whitelist; literals are converted from their source text, so
+``"0.1"`` is exactly 1/10.  Nothing is passed to ``eval``, ``sympify`` or the like.
+Every rejection raises ``InvalidNumber(message, field=field)``, quickly, because
+the caps below are checked before any work they bound:
+
+- ``MAX_TEXT_LENGTH``  characters of text (checked before parsing),
+- ``MAX_LITERAL_DIGITS`` digits in one literal (and the size of its decimal exponent),
+- ``MAX_NODES`` and ``MAX_DEPTH``  size and nesting of the syntax tree,
+- ``MAX_POWER`` and ``MAX_ROOT``  an exponent ``p/q`` needs ``|p| <= 64``, ``q <= 12``,
+- ``MAX_BITS``  bits of any numerator or denominator met in rational arithmetic,
+- ``MAX_ALGEBRAIC_BITS``  total bits of the rationals inside one algebraic value.
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+from collections.abc import Callable
+from fractions import Fraction
+from typing import NoReturn
+
+import sympy
+
+from solver.errors import InvalidNumber
+
+__all__ = ["parse_algebraic", "parse_angle", "parse_rational"]
+
+MAX_TEXT_LENGTH = 256  # characters of input text; checked before anything is parsed
+MAX_LITERAL_DIGITS = 60  # digits in one numeric literal, and |e| of its exponent in "1e-3"
+MAX_NODES = 64  # expression nodes in the syntax tree
+MAX_DEPTH = 16  # nesting depth of the syntax tree
+MAX_POWER = 64  # |n| of an integer exponent; |p| of a rational exponent p/q
+MAX_ROOT = 12  # q of a rational exponent p/q; n of root(x, n)
+MAX_BITS = 4096  # bits of a numerator or denominator in rational arithmetic
+MAX_ALGEBRAIC_BITS = 1000  # total bits of the rationals in one sympy value (sympy factors them)
+
+_NEED_RATIONAL = "a rational number is required (an integer, p/q or an exact decimal)"
+_NEED_ALGEBRAIC = "a slope must be a real algebraic number"
+_NEED_ANGLE = "an angle must be a rational multiple of pi, such as pi/4 or 3*pi/8"
+_NEED_EXPONENT = "an exponent must be a rational number such as 1/3"
+_NEED_DEGREE = f"the degree of root(x, n) must be an integer n with 1 <= n <= {MAX_ROOT}"
+_NEED_TRIG = "trig functions are allowed only at rational multiples of pi"
+
+_ARITY = {"sqrt": 1, "cbrt": 1, "root": 2, "tan": 1, "sin": 1, "cos": 1}
+_EXAMPLE = {"sqrt": "sqrt(2)", "cbrt": "cbrt(2)", "root": "root(5, 4)", "tan": "tan(pi/8)",
+            "sin": "sin(pi/8)", "cos": "cos(pi/8)"}
+_TRIG: dict[str, Callable[[sympy.Expr], sympy.Expr]] = {
+    "tan": sympy.tan, "sin": sympy.sin, "cos": sympy.cos,
+}
+_TRANSCENDENTAL = frozenset({
+    "exp", "log", "ln", "log2", "log10", "sinh", "cosh", "tanh", "asin", "acos", "atan",
+    "atan2", "arcsin", "arccos", "arctan", "gamma", "zeta", "erf",
+})
+_EULER = frozenset({"e", "E"})
+_BINOPS = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow)
+_UNARY = (ast.UAdd, ast.USub)
+_ZERO, _ONE = Fraction(0), Fraction(1)
+
+# The whole lexical grammar.  Anything else (quotes, brackets, '.', ':', '=', '\\', non-ASCII)
+# is rejected before ast.parse, which therefore never sees a string literal or emits a warning.
+_TOKEN = re.compile(
+    r"(?P<number>(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?[jJ]?)"
+    r"|[A-Za-z_][A-Za-z0-9_]*|\*\*|[-+*/(),]|[ \t]+"
+)
+_DECIMAL = re.compile(r"([0-9]*)(?:\.([0-9]*))?(?:[eE]([+-]?[0-9]+))?")
+_RUNS_ON = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.")
+
+_Linear = tuple[Fraction, Fraction]  # a*pi + b
+
+
+class _NotPiMultiple(Exception):
+    """Internal: a subexpression is not of the form a*pi + b with a, b rational."""
+
+
+def parse_rational(value: object, *, field: str) -> Fraction:
+    """Return the exact rational that ``value`` (an int or a number string) denotes."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        return Fraction(_small_int(value, field))
+    walker = _Walker(_text(value, field), field, _NEED_RATIONAL)
+    return walker.rational(walker.body, _NEED_RATIONAL)
+
+
+def parse_algebraic(value: object, *, field: str) -> sympy.Expr:
+    """Return the exact real algebraic number that ``value`` denotes, as a sympy expression."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        return sympy.Integer(_small_int(value, field))
+    walker = _Walker(_text(value, field), field, _NEED_ALGEBRAIC)
+    walker.check_algebraic(walker.body)  # static checks first, with cheap Fraction arithmetic
+    result = walker.build(walker.body)
+    if result.has(sympy.zoo, sympy.oo, -sympy.oo, sympy.nan, sympy.I):
+        walker.fail(f"{walker.text!r} is not a finite real number")
+    return result
+
+
+def parse_angle(value: object, *, field: str) -> sympy.Expr:
+    """Return the exact slope tan(alpha) for an angle alpha = c*pi, 0 < c < 1/2."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        value = str(_small_int(value, field))
+    walker = _Walker(_text(value, field), field, _NEED_ANGLE)
+    text = walker.text
+    try:
+        coefficient, rest = walker.pi_linear(walker.body)
+    except _NotPiMultiple:
+        walker.fail(f"{text!r} is not an allowed angle; {_NEED_ANGLE}")
+    if rest != 0:
+        walker.fail(
+            f"the angle {text!r} is not a rational multiple of pi, and by Lindemann's theorem"
+            " its tangent is transcendental, so it cannot give an exact slope"
+        )
+    if not _ZERO < coefficient < Fraction(1, 2):
+        walker.fail(f"the angle {text!r} is out of range: it must be strictly between 0 and pi/2")
+    walker.check_algebraic_size(coefficient, walker.body)
+    return sympy.tan(sympy.pi * _to_sympy(coefficient))
+
+
+def _small_int(value: int, field: str) -> int:
+    if abs(value) >= 10**MAX_LITERAL_DIGITS:
+        raise InvalidNumber(
+            f"the integer has more than {MAX_LITERAL_DIGITS} digits (MAX_LITERAL_DIGITS)",
+            field=field,
+        )
+    return value
+
+
+def _text(value: object, field: str) -> str:
+    """Check the type and length of ``value`` and return it stripped."""
+    if isinstance(value, bool):
+        raise InvalidNumber(f"expected a number, got the boolean {value!r}", field=field)
+    if isinstance(value, float):
+        raise InvalidNumber(
+            f"the float {value!r} is not exact; give an exact string such as \"0.1\"",
+            field=field,
+        )
+    if not isinstance(value, str):
+        raise InvalidNumber(
+            f"expected a number string or an integer, got {type(value).__name__}", field=field
+        )
+    if len(value) > MAX_TEXT_LENGTH:
+        raise InvalidNumber(
+            f"the number text has {len(value)} characters; the limit is {MAX_TEXT_LENGTH}"
+            " (MAX_TEXT_LENGTH)",
+            field=field,
+        )
+    text = value.strip()
+    if not text:
+        raise InvalidNumber("the number text is empty", field=field)
+    return text
+
+
+def _to_sympy(value: Fraction) -> sympy.Rational:
+    return sympy.Rational(value.numerator, value.denominator)
+
+
+def _callee(node: ast.Call) -> str:
+    """The function name of a call (the shape check allows only plain names)."""
+    return node.func.id if isinstance(node.func, ast.Name) else ""
+
+
+def _fraction_bits(value: Fraction) -> int:
+    return max(value.numerator.bit_length(), value.denominator.bit_length())
+
+
+def _sympy_bits(expr: sympy.Expr) -> int:
+    """Total bits of the distinct rationals inside ``expr``: a bound on what sympy factors."""
+    atoms = expr.atoms(sympy.Rational)
+    return sum(int(r.p).bit_length() + int(r.q).bit_length() for r in atoms)
+
+
+class _Walker:
+    """One parse: the lexed and parsed text, and the evaluators over its tree."""
+
+    def __init__(self, text: str, field: str, need: str) -> None:
+        self.text = text
+        self.field = field
+        self.need = need
+        self.literals: dict[int, Fraction] = {}
+        self.callees: set[int] = set()
+        self._lex()
+        try:
+            tree = ast.parse(text, mode="eval")
+        except SyntaxError as exc:
+            self.fail(f"{text!r} is not a valid number expression ({exc.msg})")
+        except (ValueError, RecursionError, MemoryError):
+            self.fail(f"{text!r} is not a valid number expression")
+        self.body = tree.body
+        self._check_shape()
+
+    # -- helpers -------------------------------------------------------------------------
+
+    def fail(self, message: str) -> NoReturn:
+        raise InvalidNumber(message, field=self.field)
+
+    def src(self, node: ast.AST) -> str:
+        return ast.get_source_segment(self.text, node) or self.text
+
+    # -- lexing and shape ----------------------------------------------------------------
+
+    def _lex(self) -> None:
+        text, pos = self.text, 0
+        while pos < len(text):
+            match = _TOKEN.match(text, pos)
+            if match is None:
+                char = text[pos]
+                if char in "'\"":
+                    self.fail("quotes are not allowed: a number is not a string")
+                self.fail(f"the character {char!r} is not allowed in a number")
+            pos = match.end()
+            if match.group("number") and pos < len(text) and text[pos] in _RUNS_ON:
+                self.fail(
+                    f"the number {match.group()!r} runs into {text[pos]!r}: write decimal"
+                    " digits followed by an operator, as in 2*pi rather than 2pi"
+                )
+
+    def _check_shape(self) -> None:
+        nodes = [node for node in ast.walk(self.body) if isinstance(node, ast.expr)]
+        if len(nodes) > MAX_NODES:
+            self.fail(
+                f"the expression has {len(nodes)} parts; the limit is {MAX_NODES} (MAX_NODES)"
+            )
+        stack = [(self.body, 1)]
+        while stack:
+            node, depth = stack.pop()
+            if depth > MAX_DEPTH:
+                self.fail(f"the expression is nested more than {MAX_DEPTH} deep (MAX_DEPTH)")
+            children = ast.iter_child_nodes(node)
+            stack.extend((child, depth + 1) for child in children if isinstance(child, ast.expr))
+        for node in nodes:  # breadth first: a call is checked before its function name
+            self._check_node(node)
+
+    def _check_node(self, node: ast.expr) -> None:
+        if isinstance(node, ast.Constant):
+            self._check_constant(node)
+        elif isinstance(node, ast.BinOp):
+            if not isinstance(node.op, _BINOPS):
+                self.fail(f"the operator in {self.src(node)!r} is not allowed; use + - * / **")
+        elif isinstance(node, ast.UnaryOp):
+            if not isinstance(node.op, _UNARY):
+                self.fail(f"the operator in {self.src(node)!r} is not allowed; use + - * / **")
+        elif isinstance(node, ast.Name):
+            if id(node) not in self.callees:
+                self._check_name(node.id)
+        elif isinstance(node, ast.Call):
+            self._check_call(node)
+        elif isinstance(node, ast.Tuple):
+            self.fail(f"{self.src(node)!r} is a list of values, not a number")
+        else:
+            self.fail(f"{self.src(node)!r} is not allowed in a number; {self.need}")
+
+    def _check_constant(self, node: ast.Constant) -> None:
+        value = node.value
+        if isinstance(value, bool):
+            self.fail(f"{value!r} is a boolean, not a number")
+        if isinstance(value, complex):
+            self.fail(f"{self.src(node)!r} is imaginary; the number must be real")
+        if not isinstance(value, int | float):
+            self.fail(f"{self.src(node)!r} is not a number")
+        self.literals[id(node)] = self._literal(node)
+
+    def _literal(self, node: ast.Constant) -> Fraction:
+        """Convert a numeric literal exactly from its source text."""
+        text = self.src(node)
+        match = _DECIMAL.fullmatch(text)
+        if match is None:
+            self.fail(f"{text!r} is not a decimal number")
+        whole, decimals, exponent = match.group(1), match.group(2) or "", match.group(3)
+        if len(whole) + len(decimals) > MAX_LITERAL_DIGITS:
+            self.fail(
+                f"the number {text[:12]}... has more than {MAX_LITERAL_DIGITS} digits"
+                " (MAX_LITERAL_DIGITS)"
+            )
+        power = int(exponent) if exponent else 0
+        if abs(power) > MAX_LITERAL_DIGITS:
+            self.fail(
+                f"the decimal exponent of {text!r} is too large; the limit is"
+                f" |e| <= {MAX_LITERAL_DIGITS} (MAX_LITERAL_DIGITS)"
+            )
+        return Fraction(int(whole + decimals or "0"), 10 ** len(decimals)) * Fraction(10) ** power
+
+    def _check_name(self, name: str) -> None:
+        if name == "pi":
+            return
+        if name in _ARITY:
+            self.fail(f"{name} is a function and must be called, as in {_EXAMPLE[name]}")
+        if name in _EULER:
+            self.fail(f"unknown name {name!r}: Euler's number e is transcendental; {self.need}")
+        if name in _TRANSCENDENTAL:
+            self.fail(f"{name} is not allowed: it gives transcendental numbers; {self.need}")
+        self.fail(f"unknown name {name!r}; {self.need}")
+
+    def _check_call(self, node: ast.Call) -> None:
+        func = node.func
+        if not isinstance(func, ast.Name):
+            self.fail(
+                f"{self.src(func)!r} is not an allowed function;"
+                " only sqrt, cbrt, root, tan, sin and cos may be called"
+            )
+        self.callees.add(id(func))
+        name = func.id
+        if name in _TRANSCENDENTAL:
+            self.fail(f"{name} is not allowed: it gives transcendental numbers; {self.need}")
+        if name not in _ARITY:
+            self.fail(
+                f"unknown function {name!r}; only sqrt, cbrt, root, tan, sin and cos may be called"
+            )
+        if node.keywords or len(node.args) != _ARITY[name]:
+            count = _ARITY[name]
+            self.fail(
+                f"{name} takes exactly {count} positional argument{'s' * (count > 1)},"
+                f" as in {_EXAMPLE[name]}"
+            )
+
+    # -- rational arithmetic -------------------------------------------------------------
+
+    def rational(self, node: ast.expr, need: str) -> Fraction:
+        """Evaluate a tree of literals, + - * / and integer powers with Fractions."""
+        if isinstance(node, ast.Constant):
+            return self.literals[id(node)]
+        if isinstance(node, ast.UnaryOp):
+            value = self.rational(node.operand, need)
+            return -value if isinstance(node.op, ast.USub) else value
+        if isinstance(node, ast.BinOp):
+            left = self.rational(node.left, need)
+            right = self.rational(node.right, need)
+            if isinstance(node.op, ast.Pow):
+                if right.denominator != 1:
+                    self.fail(
+                        f"the exponent in {self.src(node)!r} is not an integer,"
+                        f" so the power may be irrational; {need}"
+                    )
+                return self.power(node, left, right.numerator)
+            return self.arith(node, left, right)
+        if isinstance(node, ast.Name):
+            self.fail(f"pi is transcendental; {need}")
+        self.fail(f"{self.src(node)} is not allowed here; {need}")
+
+    def arith(self, node: ast.BinOp, left: Fraction, right: Fraction) -> Fraction:
+        """Apply + - * / to two Fractions, within MAX_BITS."""
+        if isinstance(node.op, ast.Add):
+            value = left + right
+        elif isinstance(node.op, ast.Sub):
+            value = left - right
+        elif isinstance(node.op, ast.Mult):
+            value = left * right
+        else:
+            if right == 0:
+                self.fail(f"division by zero in {self.src(node)!r}")
+            value = left / right
+        self.check_bits(value, node)
+        return value
+
+    def power(self, node: ast.AST, base: Fraction, exponent: int) -> Fraction:
+        """Return base**exponent, checking the caps before computing anything."""
+        if abs(exponent) > MAX_POWER:
+            self.fail(
+                f"the exponent in {self.src(node)!r} is too large; integer powers need"
+                f" |n| <= {MAX_POWER} (MAX_POWER)"
+            )
+        if base == 0 and exponent < 0:
+            self.fail(f"division by zero in {self.src(node)!r}")
+        if _fraction_bits(base) * abs(exponent) > MAX_BITS:
+            self.fail(f"{self.src(node)!r} is too large; exact values are limited to {MAX_BITS}"
+                      " bits (MAX_BITS)")
+        return base**exponent
+
+    def check_bits(self, value: Fraction, node: ast.AST) -> None:
+        if _fraction_bits(value) > MAX_BITS:
+            self.fail(f"{self.src(node)!r} is too large; exact values are limited to {MAX_BITS}"
+                      " bits (MAX_BITS)")
+
+    def pi_linear(self, node: ast.expr) -> _Linear:
+        """Evaluate ``node`` as a*pi + b with a, b rational, or raise _NotPiMultiple."""
+        if isinstance(node, ast.Constant):
+            return _ZERO, self.literals[id(node)]
+        if isinstance(node, ast.Name):  # the shape check lets only pi through
+            return _ONE, _ZERO
+        if isinstance(node, ast.UnaryOp):
+            a, b = self.pi_linear(node.operand)
+            return (-a, -b) if isinstance(node.op, ast.USub) else (a, b)
+        if not isinstance(node, ast.BinOp):
+            raise _NotPiMultiple
+        (la, lb), (ra, rb) = self.pi_linear(node.left), self.pi_linear(node.right)
+        op = node.op
+        if isinstance(op, ast.Add | ast.Sub):
+            return self.arith(node, la, ra), self.arith(node, lb, rb)
+        if isinstance(op, ast.Mult):
+            if la != 0 and ra != 0:
+                raise _NotPiMultiple
+            if la == 0:
+                return self.arith(node, lb, ra), self.arith(node, lb, rb)
+            return self.arith(node, la, rb), self.arith(node, lb, rb)
+        if isinstance(op, ast.Div):
+            if ra != 0:
+                raise _NotPiMultiple
+            return self.arith(node, la, rb), self.arith(node, lb, rb)
+        if la != 0 or ra != 0 or rb.denominator != 1:
+            raise _NotPiMultiple
+        return _ZERO, self.power(node, lb, rb.numerator)
+
+    # -- algebraic numbers ---------------------------------------------------------------
+
+    def check_algebraic(self, node: ast.expr) -> None:
+        """Static checks of an algebraic tree: pi, trig arguments, exponents, root degrees."""
+        if isinstance(node, ast.Name):
+            self.fail("pi is transcendental; a slope must be a real algebraic number")
+        if isinstance(node, ast.UnaryOp):
+            self.check_algebraic(node.operand)
+        elif isinstance(node, ast.BinOp):
+            self.check_algebraic(node.left)
+            if isinstance(node.op, ast.Pow):
+                self.exponent(node)
+            else:
+                self.check_algebraic(node.right)
+        elif isinstance(node, ast.Call):
+            if _callee(node) in _TRIG:
+                self.trig_coefficient(node)
+            else:
+                self.check_algebraic(node.args[0])
+                if _callee(node) == "root":
+                    self.degree(node)
+
+    def exponent(self, node: ast.BinOp) -> Fraction:
+        """The rational exponent p/q of a power, with |p| <= MAX_POWER and q <= MAX_ROOT."""
+        value = self.rational(node.right, _NEED_EXPONENT)
+        if abs(value.numerator) > MAX_POWER or value.denominator > MAX_ROOT:
+            self.fail(
+                f"the exponent in {self.src(node)!r} is too large; a power p/q needs"
+                f" |p| <= {MAX_POWER} (MAX_POWER) and q <= {MAX_ROOT} (MAX_ROOT)"
+            )
+        return value
+
+    def degree(self, node: ast.Call) -> int:
+        value = self.rational(node.args[1], _NEED_DEGREE)
+        if value.denominator != 1 or not 1 <= value <= MAX_ROOT:
+            self.fail(f"{self.src(node)!r} is not allowed; {_NEED_DEGREE} (MAX_ROOT)")
+        return value.numerator
+
+    def trig_coefficient(self, node: ast.Call) -> Fraction:
+        """The c of tan/sin/cos(c*pi), reduced by the period; reject anything else."""
+        name, text = _callee(node), self.src(node)
+        try:
+            a, b = self.pi_linear(node.args[0])
+        except _NotPiMultiple:
+            self.fail(f"{text} is not allowed: {_NEED_TRIG}, such as {name}(pi/8)")
+        if b != 0:
+            self.fail(f"{text} is transcendental: {_NEED_TRIG}")
+        coefficient = a % (1 if name == "tan" else 2)
+        if name == "tan" and coefficient == Fraction(1, 2):
+            self.fail(f"{text} is undefined: tan is infinite at odd multiples of pi/2")
+        self.check_algebraic_size(coefficient, node)
+        return coefficient
+
+    def check_algebraic_size(self, value: Fraction, node: ast.AST) -> None:
+        if value.numerator.bit_length() + value.denominator.bit_length() > MAX_ALGEBRAIC_BITS:
+            self._too_large(node)
+
+    def _too_large(self, node: ast.AST) -> NoReturn:
+        self.fail(
+            f"{self.src(node)!r} is too large; an algebraic value may hold rationals of at most"
+            f" {MAX_ALGEBRAIC_BITS} bits in all (MAX_ALGEBRAIC_BITS)"
+        )
+
+    def build(self, node: ast.expr) -> sympy.Expr:
+        """Build the sympy value of a tree that passed check_algebraic."""
+        if isinstance(node, ast.Constant):
+            value = self.literals[id(node)]
+            self.check_algebraic_size(value, node)
+            return _to_sympy(value)
+        if isinstance(node, ast.UnaryOp):
+            operand = self.build(node.operand)
+            return -operand if isinstance(node.op, ast.USub) else operand
+        if isinstance(node, ast.BinOp):
+            left = self.build(node.left)
+            if isinstance(node.op, ast.Pow):
+                return self.root_power(node, left, self.exponent(node))
+            right = self.build(node.right)
+            if _sympy_bits(left) + _sympy_bits(right) > MAX_ALGEBRAIC_BITS:
+                self._too_large(node)
+            if isinstance(node.op, ast.Div):
+                self.nonzero(right, node)
+            return self._sympy_op(node, left, right)
+        if not isinstance(node, ast.Call):  # unreachable after the shape check
+            self.fail(f"{self.src(node)!r} is not allowed in a number; {self.need}")
+        name = _callee(node)
+        if name in _TRIG:
+            return _TRIG[name](sympy.pi * _to_sympy(self.trig_coefficient(node)))
+        degree = {"sqrt": 2, "cbrt": 3}.get(name) or self.degree(node)
+        return self.root_power(node, self.build(node.args[0]), Fraction(1, degree))
+
+    def _sympy_op(self, node: ast.BinOp, left: sympy.Expr, right: sympy.Expr) -> sympy.Expr:
+        try:
+            if isinstance(node.op, ast.Add):
+                return left + right
+            if isinstance(node.op, ast.Sub):
+                return left - right
+            if isinstance(node.op, ast.Mult):
+                return left * right
+            return left / right
+        except (ArithmeticError, ValueError):  # sympy gave up on a huge number
+            self._too_large(node)
+
+    def root_power(self, node: ast.AST, base: sympy.Expr, exponent: Fraction) -> sympy.Expr:
+        """Return base**exponent for a real base, rejecting roots of negative numbers."""
+        p, q = exponent.numerator, exponent.denominator
+        if isinstance(base, sympy.Rational) and q == 1:
+            value = self.power(node, Fraction(int(base.p), int(base.q)), p)
+            self.check_algebraic_size(value, node)
+            return _to_sympy(value)
+        if _sympy_bits(base) * (abs(p) // q + 1) > MAX_ALGEBRAIC_BITS:
+            self._too_large(node)
+        if q > 1 or p < 0:
+            sign = self.sign(base, node)
+            if sign < 0 and q % 2 == 0:
+                self.fail(f"{self.src(node)} is not real: it is an even root of a negative number")
+            if sign < 0:
+                self.fail(
+                    f"{self.src(node)} is a root of a negative number, which is not allowed;"
+                    " put the minus sign outside, as in -cbrt(8)"
+                )
+            if sign == 0 and p < 0:
+                self.fail(f"division by zero in {self.src(node)!r}")
+        try:
+            return sympy.Pow(base, sympy.Rational(p, q))
+        except (ArithmeticError, ValueError):  # sympy gave up on a huge number
+            self._too_large(node)
+
+    def sign(self, expr: sympy.Expr, node: ast.AST) -> int:
+        if isinstance(expr, sympy.Rational):
+            return (expr.p > 0) - (expr.p < 0)
+        if expr.is_positive:
+            return 1
+        if expr.is_negative:
+            return -1
+        if expr.is_zero:
+            return 0
+        self.fail(f"cannot decide the sign of {self.src(node)!r} exactly; simplify it")
+
+    def nonzero(self, divisor: sympy.Expr, node: ast.BinOp) -> None:
+        zero = divisor == 0 if isinstance(divisor, sympy.Rational) else divisor.is_zero
+        if zero:
+            self.fail(f"division by zero in {self.src(node)!r}")
+        if zero is None:
+            self.fail(f"cannot decide whether the divisor in {self.src(node)!r} is zero")

@@ -1,0 +1,77 @@
+"""The engine on SPEC.md's worked cases and on the 300 independent reference answers."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import sympy
+from gmpy2 import mpq
+
+from solver.decide import decide
+from solver.engine import EntranceStart, Outcome, crossing_bound, run
+from solver.geometry import Chain
+from solver.numbers.exact import to_text
+from tests.chains import WORKED
+
+CASES = [json.loads(line) for line in
+         (Path(__file__).parent.parent / "data" / "decide.jsonl").read_text().splitlines()]
+
+
+def _spec(lengths, turns, exit_, y0, slope, heading="up"):
+    return {"chain": {"lengths": lengths, "turns": turns, "exit": exit_},
+            "start": {"y0": y0, "slope": slope, "heading": heading}}
+
+
+@pytest.mark.parametrize("case", WORKED, ids=lambda c: f"{c[0]}-{c[3]}-{c[4]}")
+def test_worked_cases(case):
+    lengths, turns, exit_, y0, slope, heading, outcome, bounces, at = case
+    d = decide(_spec(lengths, turns, exit_, y0, slope, heading))
+    assert (d.outcome.value, d.bounces, tuple(to_text(c) for c in d.at)) == (outcome, bounces, at)
+
+
+def _same(text, expected):
+    return sympy.simplify(sympy.sympify(text) - sympy.sympify(expected)) == 0
+
+
+@pytest.mark.parametrize("n", range(len(CASES)))
+def test_reference_cases(n):
+    case = CASES[n]
+    d = decide(case["spec"])
+    want = case["expect"]
+    assert d.outcome.value == want["outcome"]
+    assert d.bounces == want["bounces"]
+    got = [to_text(c) for c in d.at]
+    assert all(_same(g, w) for g, w in zip(got, want["at"])), (got, want["at"])
+
+
+def test_itinerary_and_crossings_on_a_bend():
+    d = decide(_spec(["5", "3"], ["right"], "end", "1/3", "1/2"))
+    assert d.outcome is Outcome.EXIT
+    assert d.crossings == 1
+    assert d.itinerary == ((1, "forward"), (2, "forward"))
+    assert d.at == (mpq(13, 3), -3)
+
+
+def test_cost_does_not_depend_on_length():
+    """A straight pipe of length 10**30 is decided with one fold."""
+    chain = Chain.build([mpq(10) ** 30 + mpq(1, 3)], [], "end")
+    d = run(chain, EntranceStart(mpq(1, 3), mpq(3, 7), "up"))
+    assert d.outcome is Outcome.EXIT
+    assert d.bounces == (10**30 + mpq(1, 3) + mpq(3, 7) / 3) // mpq(3, 7)
+
+
+def test_irrational_budget_is_named():
+    spec = _spec(["3", "2", "3"], ["left", "left"], "end", "1/2", "sqrt(2)")
+    d = decide(spec, budget=1)
+    assert d.outcome in (Outcome.UNDECIDED, Outcome.EXIT, Outcome.RETURNED, Outcome.CORNER)
+    if d.outcome is Outcome.UNDECIDED:
+        assert d.budget == {"crossings": 1}
+
+
+def test_rational_runs_stay_within_the_crossing_bound():
+    chain = Chain.build([mpq(400), mpq(300), mpq(500)], ["right", "left"], "end")
+    d = run(chain, EntranceStart(mpq(1, 3), mpq(1, 25), "up"))
+    assert d.bounces == 22800
+    assert d.crossings <= crossing_bound(chain, mpq(1, 25), 3)

@@ -1,0 +1,391 @@
+"""Tests for solver.numbers.parse: exact values for good input, fast rejection of bad input."""
+
+from __future__ import annotations
+
+import ast
+import os
+import time
+from collections.abc import Callable
+from decimal import Decimal
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+import sympy
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from solver.errors import InvalidNumber
+from solver.numbers import parse
+from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
+
+FIELD = "start.y0"
+SQRT2 = sympy.sqrt(2)
+Parser = Callable[..., object]
+
+
+def same(got: sympy.Expr, expected: sympy.Expr) -> bool:
+    """Exact equality of two sympy numbers."""
+    return bool(sympy.simplify(got - expected) == 0)
+
+
+def rejected(parser: Parser, value: object) -> InvalidNumber:
+    """Call ``parser`` and return the InvalidNumber it raised, checking field and speed."""
+    start = time.perf_counter()
+    with pytest.raises(InvalidNumber) as info:
+        parser(value, field=FIELD)
+    elapsed = time.perf_counter() - start
+    assert elapsed < 1.0, f"rejecting {value!r:.40} took {elapsed:.3f} s"
+    error = info.value
+    assert error.field == FIELD
+    assert error.message
+    assert "\n" not in error.message
+    return error
+
+
+# -- good input ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("value", "expected"),
+    [
+        ("0.1", Fraction(1, 10)),
+        ("3/7", Fraction(3, 7)),
+        (7, Fraction(7)),
+        (-12, Fraction(-12)),
+        ("-3", Fraction(-3)),
+        ("  -2.50\t", Fraction(-5, 2)),
+        ("+5", Fraction(5)),
+        ("0", Fraction(0)),
+        (".5", Fraction(1, 2)),
+        ("1.", Fraction(1)),
+        ("1e-3", Fraction(1, 1000)),
+        ("2.5E2", Fraction(250)),
+        ("1/3+1/4", Fraction(7, 12)),
+        ("2**-3", Fraction(1, 8)),
+        ("(1 + 2) * 3 / 4", Fraction(9, 4)),
+        ("-(1/2)**2", Fraction(-1, 4)),
+        ("(-2)**3", Fraction(-8)),
+        ("10**10**1", Fraction(10**10)),
+        ("0**0", Fraction(1)),
+        ("9" * 60, Fraction(int("9" * 60))),
+    ],
+)
+def test_rational_good(value: object, expected: Fraction) -> None:
+    got = parse_rational(value, field=FIELD)
+    assert isinstance(got, Fraction)
+    assert got == expected
+
+
+@pytest.mark.parametrize(
+    ("value", "expected"),
+    [
+        ("tan(pi/8)", SQRT2 - 1),
+        ("tan(3*pi/8)", SQRT2 + 1),
+        ("tan(pi*3/8)", SQRT2 + 1),
+        ("tan(9*pi/8)", SQRT2 - 1),
+        ("tan(pi/2 - pi/8)", SQRT2 + 1),
+        ("tan(0)", sympy.Integer(0)),
+        ("1+sqrt(3)/2", 1 + sympy.sqrt(3) / 2),
+        ("2**(1/3)", sympy.cbrt(2)),
+        ("root(5, 4)", sympy.root(5, 4)),
+        ("root(7, 1)", sympy.Integer(7)),
+        ("sqrt(2)", SQRT2),
+        ("-sqrt(2)", -SQRT2),
+        ("cbrt(27)", sympy.Integer(3)),
+        ("2**(-1/2)", SQRT2 / 2),
+        ("4**(3/2)", sympy.Integer(8)),
+        ("sqrt(0)", sympy.Integer(0)),
+        ("sin(pi/6)", sympy.Rational(1, 2)),
+        ("cos(pi/4)", SQRT2 / 2),
+        ("cos(-pi/3)", sympy.Rational(1, 2)),
+        ("tan(2*pi/7)", sympy.tan(2 * sympy.pi / 7)),
+        ("sqrt(2)*sqrt(8)", sympy.Integer(4)),
+        ("1/(sqrt(3)-sqrt(2))", sympy.sqrt(3) + SQRT2),
+        ("(1+sqrt(2))**2", 3 + 2 * SQRT2),
+        ("0.1", sympy.Rational(1, 10)),
+        ("3/7", sympy.Rational(3, 7)),
+        (7, sympy.Integer(7)),
+    ],
+)
+def test_algebraic_good(value: object, expected: sympy.Expr) -> None:
+    got = parse_algebraic(value, field=FIELD)
+    assert isinstance(got, sympy.Expr)
+    assert got.is_real
+    assert same(got, expected)
+
+
+def test_algebraic_rationals_stay_rational() -> None:
+    assert parse_algebraic("0.1", field=FIELD) == sympy.Rational(1, 10)
+    assert parse_algebraic("1/3+1/4", field=FIELD) == sympy.Rational(7, 12)
+    assert parse_algebraic("tan(pi/8)", field=FIELD) == SQRT2 - 1  # sympy simplifies this one
+
+
+@pytest.mark.parametrize(
+    ("value", "expected"),
+    [
+        ("pi/4", sympy.Integer(1)),
+        ("3*pi/8", SQRT2 + 1),
+        ("pi*0.125", SQRT2 - 1),
+        ("pi/8", SQRT2 - 1),
+        ("pi/3", sympy.sqrt(3)),
+        ("pi/6", sympy.sqrt(3) / 3),
+        (" pi / 5 ", sympy.tan(sympy.pi / 5)),
+        ("pi/2 - pi/8", SQRT2 + 1),
+        ("2*pi/7", sympy.tan(2 * sympy.pi / 7)),
+    ],
+)
+def test_angle_good(value: str, expected: sympy.Expr) -> None:
+    got = parse_angle(value, field=FIELD)
+    assert got.is_positive
+    assert same(got, expected)
+
+
+# -- bad input ----------------------------------------------------------------------------
+
+BAD: list[tuple[Parser, object]] = [
+    (parse_algebraic, "__import__('os')"),
+    (parse_algebraic, "__import__('os').system('ls')"),
+    (parse_algebraic, "__import__(1)"),
+    (parse_algebraic, "pi.real"),
+    (parse_algebraic, "pi"),
+    (parse_algebraic, "2*pi"),
+    (parse_algebraic, "sqrt(pi)"),
+    (parse_algebraic, "tan(1)"),
+    (parse_algebraic, "tan(pi/4 + 1)"),
+    (parse_algebraic, "tan(sqrt(2))"),
+    (parse_algebraic, "tan(pi*pi)"),
+    (parse_algebraic, "E"),
+    (parse_algebraic, "e"),
+    (parse_algebraic, "x"),
+    (parse_algebraic, "sqrt"),
+    (parse_algebraic, "exp(1)"),
+    (parse_algebraic, "log(2)"),
+    (parse_algebraic, "foo(2)"),
+    (parse_algebraic, "sqrt(2, 3)"),
+    (parse_algebraic, "root(2)"),
+    (parse_algebraic, "root(2, 0)"),
+    (parse_algebraic, "root(2, 1/2)"),
+    (parse_algebraic, "2**sqrt(2)"),
+    (parse_algebraic, "2**pi"),
+    (parse_algebraic, "1/0"),
+    (parse_algebraic, "sqrt(2)/(sqrt(8)-2*sqrt(2))"),
+    (parse_algebraic, "0**(-1/2)"),
+    (parse_algebraic, "10**10**10"),
+    (parse_algebraic, "9" * 100_000),
+    (parse_algebraic, "(" * 200 + "1" + ")" * 200),
+    (parse_algebraic, ""),
+    (parse_algebraic, "   "),
+    (parse_algebraic, "1j"),
+    (parse_algebraic, "'a'"),
+    (parse_algebraic, "[1]"),
+    (parse_algebraic, "{1: 2}"),
+    (parse_algebraic, "lambda: 1"),
+    (parse_algebraic, "(x for x in y)"),
+    (parse_algebraic, "1 if 1 else 2"),
+    (parse_algebraic, "1 is 1"),
+    (parse_algebraic, "1 or 2"),
+    (parse_algebraic, "not 1"),
+    (parse_algebraic, "1, 2"),
+    (parse_algebraic, "True"),
+    (parse_algebraic, "None"),
+    (parse_algebraic, "sqrt(*x)"),
+    (parse_algebraic, "2pi"),
+    (parse_algebraic, "0x10"),
+    (parse_algebraic, "1_000"),
+    (parse_algebraic, "1if 1else 2"),
+    (parse_algebraic, "1.5.2"),
+    (parse_algebraic, "1 +"),
+    (parse_algebraic, "1\n+2"),
+    (parse_algebraic, "\x00"),
+    (parse_algebraic, "２"),
+    (parse_algebraic, "sqrt(-1)"),
+    (parse_algebraic, "root(-16, 4)"),
+    (parse_algebraic, "cbrt(-8)"),
+    (parse_algebraic, "(-8)**(1/3)"),
+    (parse_algebraic, "tan(pi/2)"),
+    (parse_algebraic, "tan(-3*pi/2)"),
+    (parse_algebraic, 0.5),
+    (parse_algebraic, True),
+    (parse_algebraic, None),
+    (parse_algebraic, [1]),
+    (parse_algebraic, 10**100),
+    (parse_rational, "sqrt(2)"),
+    (parse_rational, "pi"),
+    (parse_rational, "tan(pi/4)"),
+    (parse_rational, "2**(1/2)"),
+    (parse_rational, "E"),
+    (parse_rational, "1/0"),
+    (parse_rational, "0**-1"),
+    (parse_rational, "10**10**10"),
+    (parse_rational, "2**65"),
+    (parse_rational, "(10**60)**64"),
+    (parse_rational, "9" * 100_000),
+    (parse_rational, "9" * 61),
+    (parse_rational, "0." + "0" * 60 + "1"),
+    (parse_rational, "1e99999999"),
+    (parse_rational, "-" * 20 + "1"),
+    (parse_rational, "+".join(["1"] * 40)),
+    (parse_rational, ""),
+    (parse_rational, "1j"),
+    (parse_rational, "__import__('os')"),
+    (parse_rational, 0.5),
+    (parse_rational, True),
+    (parse_rational, False),
+    (parse_rational, None),
+    (parse_rational, Fraction(1, 2)),
+    (parse_rational, b"1"),
+    (parse_rational, 10**60),
+    (parse_angle, "1"),
+    (parse_angle, "0.5"),
+    (parse_angle, 1),
+    (parse_angle, "pi/4 + 1"),
+    (parse_angle, "pi/2"),
+    (parse_angle, "0"),
+    (parse_angle, "-pi/4"),
+    (parse_angle, "3*pi/4"),
+    (parse_angle, "sqrt(2)*pi"),
+    (parse_angle, "pi*pi"),
+    (parse_angle, "tan(pi/4)"),
+    (parse_angle, "pi/0"),
+    (parse_angle, "x"),
+    (parse_angle, 0.7853981633974483),
+]
+
+
+@pytest.mark.parametrize(("parser", "value"), BAD, ids=[f"{p.__name__}-{v!r:.30}" for p, v in BAD])
+def test_bad_input_is_rejected_fast_with_field(parser: Parser, value: object) -> None:
+    rejected(parser, value)
+
+
+@pytest.mark.parametrize(
+    ("parser", "value", "fragment"),
+    [
+        (parse_algebraic, "pi", "pi is transcendental; a slope must be a real algebraic number"),
+        (
+            parse_algebraic,
+            "tan(1)",
+            "tan(1) is transcendental: trig functions are allowed only at rational multiples of pi",
+        ),
+        (parse_algebraic, "E", "Euler's number e is transcendental"),
+        (parse_algebraic, "x", "unknown name 'x'"),
+        (parse_algebraic, "exp(1)", "transcendental"),
+        (parse_algebraic, "__import__(1)", "unknown function '__import__'"),
+        (parse_algebraic, "1/0", "division by zero"),
+        (parse_algebraic, "sqrt(-1)", "not real"),
+        (parse_algebraic, "cbrt(-8)", "negative"),
+        (parse_algebraic, "tan(pi/2)", "undefined"),
+        (parse_algebraic, "1j", "imaginary"),
+        (parse_algebraic, "", "empty"),
+        (parse_algebraic, "   ", "empty"),
+        (parse_algebraic, "1 +", "not a valid number expression"),
+        (parse_rational, "sqrt(2)", "a rational number is required"),
+        (parse_rational, "pi", "a rational number is required"),
+        (parse_rational, 0.5, 'give an exact string such as "0.1"'),
+        (parse_rational, True, "boolean"),
+        (parse_angle, "1", "Lindemann"),
+        (parse_angle, "pi/2", "strictly between 0 and pi/2"),
+        (parse_angle, "0", "strictly between 0 and pi/2"),
+        (parse_angle, "sqrt(2)*pi", "rational multiple of pi"),
+    ],
+)
+def test_rejection_messages_say_why(parser: Parser, value: object, fragment: str) -> None:
+    assert fragment in rejected(parser, value).message
+
+
+@pytest.mark.parametrize(
+    ("parser", "value", "cap"),
+    [
+        (parse_rational, "9" * 100_000, "MAX_TEXT_LENGTH"),
+        (parse_rational, "(" * 200 + "1" + ")" * 200, "MAX_TEXT_LENGTH"),
+        (parse_rational, "9" * 61, "MAX_LITERAL_DIGITS"),
+        (parse_rational, 10**60, "MAX_LITERAL_DIGITS"),
+        (parse_rational, "1e61", "MAX_LITERAL_DIGITS"),
+        (parse_rational, "+".join(["1"] * 40), "MAX_NODES"),
+        (parse_rational, "-" * 20 + "1", "MAX_DEPTH"),
+        (parse_algebraic, "sqrt(" * 17 + "2" + ")" * 17, "MAX_DEPTH"),
+        (parse_rational, "10**10**10", "MAX_POWER"),
+        (parse_algebraic, "10**10**10", "MAX_POWER"),
+        (parse_algebraic, "2**(65/2)", "MAX_POWER"),
+        (parse_algebraic, "2**(1/13)", "MAX_ROOT"),
+        (parse_algebraic, "root(2, 13)", "MAX_ROOT"),
+        (parse_rational, "(10**60)**64", "MAX_BITS"),
+        (parse_rational, "((10**60)**60)**60", "MAX_BITS"),
+        (parse_algebraic, "(10**60-7)**20", "MAX_ALGEBRAIC_BITS"),
+        (parse_algebraic, "sqrt((10**60-7)**17)*sqrt((10**60-7)**17+1)", "MAX_ALGEBRAIC_BITS"),
+        (parse_algebraic, "tan(pi/(10**60)**10)", "MAX_ALGEBRAIC_BITS"),
+    ],
+)
+def test_caps_are_named(parser: Parser, value: object, cap: str) -> None:
+    assert cap in rejected(parser, value).message
+
+
+def test_static_errors_come_before_slow_sympy_work() -> None:
+    heavy = "+".join(["sqrt((10**59-7)**5+1)"] * 4)
+    assert "tan(1) is transcendental" in rejected(parse_algebraic, f"{heavy}+tan(1)").message
+    assert "pi is transcendental" in rejected(parse_algebraic, f"{heavy}+pi").message
+
+
+def test_code_is_never_run(monkeypatch: pytest.MonkeyPatch) -> None:
+    def forbidden(*args: object, **kwargs: object) -> None:
+        raise AssertionError("user text reached os.system")
+
+    monkeypatch.setattr(os, "system", forbidden)
+    for value in ["__import__('os').system('ls')", "__import__(1).system(2)", "(__import__)(1)"]:
+        for parser in (parse_rational, parse_algebraic, parse_angle):
+            rejected(parser, value)
+
+
+def test_module_uses_no_evaluating_function() -> None:
+    banned = {"eval", "exec", "compile", "sympify", "parse_expr", "S", "__import__"}
+    used = set()
+    for node in ast.walk(ast.parse(Path(parse.__file__).read_text())):
+        if isinstance(node, ast.Name):
+            used.add(node.id)
+        elif isinstance(node, ast.Attribute) and ast.unparse(node) != "re.compile":
+            used.add(node.attr)
+    assert not used & banned
+
+
+# -- properties ---------------------------------------------------------------------------
+
+big = 10**25  # numerators stay within MAX_LITERAL_DIGITS
+
+
+@given(st.fractions(min_value=-big, max_value=big, max_denominator=big))
+def test_fraction_round_trip(value: Fraction) -> None:
+    assert parse_rational(str(value), field=FIELD) == value
+    assert parse_algebraic(str(value), field=FIELD) == sympy.Rational(
+        value.numerator, value.denominator
+    )
+
+
+@given(st.decimals(min_value=-(10**20), max_value=10**20, places=12))
+def test_decimal_round_trip(value: Decimal) -> None:
+    assert parse_rational(str(value), field=FIELD) == Fraction(value)
+
+
+@given(st.integers(min_value=-(10**59), max_value=10**59))
+def test_int_round_trip(value: int) -> None:
+    assert parse_rational(value, field=FIELD) == value
+    assert parse_rational(str(value), field=FIELD) == value
+
+
+def only_invalid_number(text: str) -> None:
+    for parser in (parse_rational, parse_algebraic, parse_angle):
+        try:
+            parser(text, field=FIELD)
+        except InvalidNumber as error:
+            assert error.field == FIELD
+
+
+@settings(max_examples=300, deadline=1000)
+@given(st.text(max_size=300))
+def test_random_text_raises_only_invalid_number(text: str) -> None:
+    only_invalid_number(text)
+
+
+@settings(max_examples=500, deadline=1000)
+@given(st.text(alphabet="0123456789.+-*/() ,eEjpisqrtancobx_", max_size=40))
+def test_random_expressions_raise_only_invalid_number(text: str) -> None:
+    only_invalid_number(text)
