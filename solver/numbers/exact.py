@@ -215,26 +215,30 @@ class Algebraic:
             a, b = min(products) + c, max(products) + c
         return a, b
 
-    def _cmp(self, other: object) -> int:
+    def _cmp(self, other: object) -> int | None:
         o = self._coerce(other)
-        if o is None:
-            raise TypeError(f"cannot compare Algebraic with {type(other).__name__}")
-        return (self - o).sign()
+        return None if o is None else (self - o).sign()
 
     def __lt__(self, other: object) -> bool:
-        return self._cmp(other) < 0
+        c = self._cmp(other)
+        return NotImplemented if c is None else c < 0
 
     def __le__(self, other: object) -> bool:
-        return self._cmp(other) <= 0
+        c = self._cmp(other)
+        return NotImplemented if c is None else c <= 0
 
     def __gt__(self, other: object) -> bool:
-        return self._cmp(other) > 0
+        c = self._cmp(other)
+        return NotImplemented if c is None else c > 0
 
     def __ge__(self, other: object) -> bool:
-        return self._cmp(other) >= 0
+        c = self._cmp(other)
+        return NotImplemented if c is None else c >= 0
 
     def __eq__(self, other: object) -> bool:
-        o = self._coerce(other) if isinstance(other, (Algebraic, int, type(mpq(0)))) else None
+        if not isinstance(other, (Algebraic, int, type(mpq(0)))):
+            return NotImplemented
+        o = self._coerce(other)
         return o is not None and o.coeffs == self.coeffs
 
     def __hash__(self) -> int:

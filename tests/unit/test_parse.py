@@ -371,21 +371,56 @@ def test_int_round_trip(value: int) -> None:
     assert parse_rational(str(value), field=FIELD) == value
 
 
-def only_invalid_number(text: str) -> None:
+def outcomes(text: str) -> list[object]:
+    """Parse ``text`` three ways; every failure must be an InvalidNumber naming FIELD."""
+    results: list[object] = []
     for parser in (parse_rational, parse_algebraic, parse_angle):
         try:
-            parser(text, field=FIELD)
+            results.append(parser(text, field=FIELD))
         except InvalidNumber as error:
-            assert error.field == FIELD
+            results.append(error)
+    errors = [r for r in results if isinstance(r, InvalidNumber)]
+    assert all(error.field == FIELD for error in errors)
+    return results
 
 
 @settings(max_examples=300, deadline=1000)
 @given(st.text(max_size=300))
 def test_random_text_raises_only_invalid_number(text: str) -> None:
-    only_invalid_number(text)
+    outcomes(text)
 
 
 @settings(max_examples=500, deadline=1000)
 @given(st.text(alphabet="0123456789.+-*/() ,eEjpisqrtancobx_", max_size=40))
-def test_random_expressions_raise_only_invalid_number(text: str) -> None:
-    only_invalid_number(text)
+def test_random_characters_raise_only_invalid_number(text: str) -> None:
+    outcomes(text)
+
+
+ATOMS = st.sampled_from(["0", "1", "2", "3", "-1", "0.5", "1/3", "7", "10**20", "pi", "x"])
+
+
+def calls(inner: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
+    unary = st.tuples(st.sampled_from(["sqrt", "cbrt", "tan", "sin", "cos", "exp"]), inner)
+    binary = st.tuples(st.sampled_from(["+", "-", "*", "/", "**"]), inner, inner)
+    return st.one_of(
+        unary.map(lambda t: f"{t[0]}({t[1]})"),
+        st.tuples(inner, st.integers(-1, 14)).map(lambda t: f"root({t[0]}, {t[1]})"),
+        binary.map(lambda t: f"({t[1]}){t[0]}({t[2]})"),
+        inner.map(lambda t: f"-({t})"),
+    )
+
+
+@settings(max_examples=300, deadline=2000)
+@given(st.recursive(ATOMS, calls, max_leaves=8))
+def test_random_expressions_give_real_values_or_invalid_number(text: str) -> None:
+    rational, algebraic, angle = outcomes(text)
+    assert isinstance(rational, Fraction | InvalidNumber)
+    if isinstance(algebraic, sympy.Expr):
+        assert algebraic.is_real is not False
+        assert algebraic.is_finite is not False
+        if isinstance(rational, Fraction):
+            assert algebraic == sympy.Rational(rational.numerator, rational.denominator)
+    else:
+        assert isinstance(algebraic, InvalidNumber)
+    if isinstance(angle, sympy.Expr):
+        assert angle.is_positive is not False

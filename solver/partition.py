@@ -1,0 +1,148 @@
+"""The exact partition of entry heights ``y0 in (0, 1)`` by outcome.
+
+Method (no sampling of outcomes): an open gap of unknown heights is handed to the
+engine as one symbolic height (:mod:`solver.symbolic`).  The run returns the outcome
+together with the largest open interval around the representative on which the
+engine takes the same branches, so the whole interval has that outcome, bounce
+count and itinerary.  Its end points are where a corner or a fold boundary cuts it;
+each is decided on its own by the concrete engine, and the gaps left on either side
+are treated the same way.  Adjacent pieces with the same outcome, and a point
+between them with that outcome too, merge into one maximal interval.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
+from solver.geometry import Chain
+from solver.numbers.exact import Number, as_number, to_text
+from solver.symbolic import Affine, Degenerate, Validity
+
+__all__ = ["MAX_PIECES", "Interval", "Partition", "Point", "partition"]
+
+MAX_PIECES = 200_000
+
+
+@dataclass(frozen=True)
+class Interval:
+    """An open interval of heights with one outcome; bounces range over ``[low, high]``."""
+
+    lo: Number
+    hi: Number
+    outcome: Outcome
+    bounces: tuple[int, int]
+    itineraries: tuple[tuple[tuple[int, str], ...], ...]
+
+
+@dataclass(frozen=True)
+class Point:
+    """A single height between intervals: a corner hit or a change of outcome."""
+
+    y0: Number
+    decision: Decision
+
+
+@dataclass(frozen=True)
+class Partition:
+    intervals: tuple[Interval, ...]
+    points: tuple[Point, ...]
+    measure: dict[str, Number]
+    pieces: int          # pieces before merging, a measure of the work done
+    budget: dict[str, int] | None = None
+
+
+@dataclass
+class _Piece:
+    lo: Number
+    hi: Number
+    decision: Decision
+
+
+def partition(chain: Chain, slope: Number, heading: str = "up", *,
+              budget: int = DEFAULT_BUDGET) -> Partition:
+    """Split ``(0, 1)`` into maximal open intervals of constant outcome and the points between.
+
+    Exact for rational slopes. For an irrational slope each piece's run stops after
+    ``budget`` junction crossings, and a piece still running is ``undecided``.
+    """
+    field = getattr(slope, "field", None)
+    zero, one = as_number(0, field), as_number(1, field)
+    pieces: list[_Piece] = []
+    points: dict[Any, Decision] = {}
+    gaps = [(zero, one)]
+    while gaps:
+        lo, hi = gaps.pop()
+        if len(pieces) + len(points) > MAX_PIECES:
+            raise RuntimeError(f"partition needs more than {MAX_PIECES} pieces")
+        sample = (lo + hi) / 2
+        validity = Validity(sample, lo, hi)
+        try:
+            d = run(chain, EntranceStart(Affine(zero, one, validity), slope, heading),
+                    budget=budget)
+        except Degenerate:
+            points[sample] = run(chain, EntranceStart(sample, slope, heading), budget=budget)
+            gaps += [(lo, sample), (sample, hi)]
+            continue
+        pieces.append(_Piece(validity.lo, validity.hi, _concrete(d, sample)))
+        for end, gap in ((validity.lo, (lo, validity.lo)), (validity.hi, (validity.hi, hi))):
+            if gap[0] < gap[1]:
+                points[end] = run(chain, EntranceStart(end, slope, heading), budget=budget)
+                gaps.append(gap)
+    return _merge(pieces, points, zero, budget if field is not None else None)
+
+
+def _concrete(d: Decision, t: Number) -> Decision:
+    """The decision of a symbolic run, with its point evaluated at height ``t``."""
+    at = None if d.at is None else tuple(c.at(t) if isinstance(c, Affine) else c for c in d.at)
+    return Decision(d.outcome, d.bounces, at, d.crossings, d.itinerary,  # type: ignore[arg-type]
+                    d.period, d.budget)
+
+
+def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,
+           budget: int | None) -> Partition:
+    pieces.sort(key=lambda p: p.lo)
+    intervals: list[Interval] = []
+    kept: list[Point] = []
+    for piece in pieces:
+        d = piece.decision
+        cur = Interval(piece.lo, piece.hi, d.outcome, (d.bounces, d.bounces), (d.itinerary,))
+        if intervals:
+            last = intervals[-1]
+            between = Point(last.hi, points[last.hi])
+            if last.outcome is cur.outcome is between.decision.outcome:
+                b = between.decision.bounces
+                intervals[-1] = Interval(
+                    last.lo, cur.hi, cur.outcome,
+                    (min(last.bounces[0], b, d.bounces), max(last.bounces[1], b, d.bounces)),
+                    last.itineraries + tuple(i for i in (between.decision.itinerary, d.itinerary)
+                                             if i not in last.itineraries))
+                continue
+            kept.append(between)
+        intervals.append(cur)
+    measure: dict[str, Number] = {}
+    for iv in intervals:
+        measure[iv.outcome.value] = measure.get(iv.outcome.value, zero) + (iv.hi - iv.lo)
+    return Partition(tuple(intervals), tuple(kept), measure, len(pieces),
+                     {"crossings": budget} if budget is not None else None)
+
+
+def partition_json(p: Partition) -> dict[str, Any]:
+    """``{"intervals": [...], "points": [...], "measure": {...}}`` with exact strings."""
+    from solver.answer import decision_json
+
+    return {
+        "intervals": [{"from": to_text(iv.lo), "to": to_text(iv.hi), "outcome": iv.outcome.value,
+                       "from_float": float(iv.lo), "to_float": float(iv.hi),
+                       "bounces": list(iv.bounces),
+                       "itinerary": [[list(s) for s in it] for it in iv.itineraries][0],
+                       "itineraries": len(iv.itineraries)}
+                      for iv in p.intervals],
+        "points": [{"y0": to_text(pt.y0), "y0_float": float(pt.y0),
+                    **decision_json(pt.decision)} for pt in p.points],
+        "measure": {k: to_text(v) for k, v in sorted(p.measure.items())},
+        "measure_float": {k: float(v) for k, v in sorted(p.measure.items())},
+        "pieces": p.pieces,
+        **({"budget": p.budget} if p.budget else {}),
+    }
