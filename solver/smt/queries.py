@@ -1,0 +1,290 @@
+"""Questions Z3 decides about a chain, each answered with a verdict and its evidence.
+
+* :func:`prove` -- ``for all y0 in (0,1): outcome in S`` or ``exists y0: outcome in S``,
+  for a fixed rational slope, or for every / some slope in ``[a, b]``.
+* :func:`find_orbits` -- a trapped periodic orbit of a robot started inside, of period
+  at most P bounces, or a proof that there is none.
+* :func:`entrance_never_trapped` -- no trajectory from the entrance repeats a state.
+
+Fixed rational slope.  The unrolling must cover every trajectory to its end.  Rather
+than unroll to the worst-case crossing bound of :func:`~solver.engine.crossing_bound`
+(for every height, with ``y0``'s denominator replaced by ``2 p M``, the lattice on
+which every critical height lies), we double the number of steps N until Z3 proves
+``no y0 is still running after N steps`` (UNSAT), never going past that bound.  Then
+the N-step unrolling is exact for all heights and ``proved`` means for all heights.
+
+Every counterexample is turned into a canonical spec and replayed by the engine; a
+model that does not replay raises :class:`~solver.errors.ReplayMismatch`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Any
+
+import z3
+from gmpy2 import mpq
+
+from solver.engine import EntranceStart, FreeStart, Outcome, crossing_bound, run
+from solver.errors import InvalidInput, ReplayMismatch
+from solver.geometry import Chain, side_of
+from solver.numbers.exact import to_text
+from solver.smt.check import DEFAULT_LIMITS, Limits, SolverAnswer, smtlib, solve
+from solver.smt.encode import (
+    CORNER,
+    CORRIDOR,
+    EXIT,
+    RETURNED,
+    RUN,
+    Encoding,
+    model_fraction,
+    real,
+)
+
+__all__ = ["ProofResult", "Verdict", "entrance_never_trapped", "find_orbits", "prove"]
+
+STATUS_OF = {"exit": EXIT, "returned": RETURNED, "corner": CORNER}
+STEPS_PER_CROSSING = 5
+
+
+class Verdict(str, Enum):
+    PROVED = "proved"
+    REFUTED = "refuted"
+    UNKNOWN = "unknown"
+    FOUND = "found"
+    NONE = "none"
+
+
+@dataclass(frozen=True)
+class ProofResult:
+    """A verdict with its evidence: the counterexample (replayed), the query, the solver."""
+
+    verdict: Verdict
+    reason: str = ""
+    counterexample: dict[str, Any] | None = None
+    smtlib: str = ""
+    solver: dict[str, Any] = field(default_factory=dict)
+    steps: int = 0
+    bound: dict[str, Any] = field(default_factory=dict)
+
+    def as_json(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"verdict": self.verdict.value, "reason": self.reason,
+                               "smtlib": self.smtlib, "solver": self.solver,
+                               "steps": self.steps, "bound": self.bound}
+        if self.counterexample is not None:
+            key = {Verdict.FOUND: "orbit", Verdict.PROVED: "witness"}.get(self.verdict,
+                                                                          "counterexample")
+            out[key] = self.counterexample
+        return out
+
+
+def _outcomes(names: list[str]) -> list[int]:
+    bad = [n for n in names if n not in STATUS_OF]
+    if bad or not names:
+        raise InvalidInput(f"outcomes must be a non-empty list of exit, returned, corner "
+                           f"(got {', '.join(bad) or 'nothing'})", field="outcomes")
+    return [STATUS_OF[n] for n in names]
+
+
+def _step_cap(chain: Chain, slope: mpq) -> int:
+    """Steps that cover every height: the crossing bound with y0's lattice ``1/(2pM)``."""
+    m = 1
+    for length in chain.lengths:
+        m = math.lcm(m, int(mpq(length).denominator))
+    p = int(mpq(slope).numerator)
+    return STEPS_PER_CROSSING * (crossing_bound(chain, slope, 2 * p * m) + 1) + 2
+
+
+def _entrance_query(chain: Chain, slope: Any, heading: str, steps: int
+                    ) -> tuple[z3.Solver, Encoding, z3.ArithRef]:
+    enc = Encoding(chain, slope, steps)
+    y0 = z3.Real("y0")
+    s = z3.Solver()
+    s.add(enc.constraints)
+    s.add(y0 > 0, y0 < 1, enc.entrance(y0, heading))
+    return s, enc, y0
+
+
+def _running_after(chain: Chain, slope: mpq, heading: str, steps: int, limits: Limits
+                   ) -> SolverAnswer:
+    s, enc, _ = _entrance_query(chain, slope, heading, steps)
+    s.add(enc.final().st == RUN)
+    return solve(s, limits)
+
+
+def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quantifier: str,
+          slope_range: tuple[mpq, mpq] | None = None, steps: int | None = None,
+          limits: Limits = DEFAULT_LIMITS) -> ProofResult:
+    """Decide ``for all`` / ``exists`` y0 in (0,1) (and slope in ``slope_range``): outcome in S.
+
+    For a fixed rational slope the unrolling depth is found (and proved sufficient) by
+    :func:`_sufficient_steps`.  For a slope range the depth is ``steps`` crossings' worth,
+    stated in the answer: ``proved`` then means "within that many steps".
+    """
+    wanted = _outcomes(outcomes)
+    if quantifier not in ("for-all", "exists"):
+        raise InvalidInput("must be 'for-all' or 'exists'", field="quantifier")
+    bound: dict[str, Any]
+    if slope_range is None:
+        if hasattr(slope, "field"):
+            raise InvalidInput("Z3 queries at a fixed slope need a rational slope; "
+                               "give an irrational one as a slope range", field="start.slope")
+        found = _sufficient_steps(chain, mpq(slope), heading, limits)
+        if isinstance(found, ProofResult):
+            return found
+        n, bound = found
+        slope_term: Any = mpq(slope)
+    else:
+        n = steps if steps is not None else STEPS_PER_CROSSING * 4 * chain.k
+        bound = {"steps": n, "complete": False,
+                 "note": "bounded unrolling: trajectories still running after it count as "
+                         "outside S"}
+        slope_term = z3.Real("slope")
+    s, enc, y0 = _entrance_query(chain, slope_term, heading, n)
+    if slope_range is not None:
+        lo, hi = slope_range
+        s.add(slope_term >= real(lo), slope_term <= real(hi))
+    in_s = z3.Or([enc.final().st == v for v in wanted])
+    s.add(z3.Not(in_s) if quantifier == "for-all" else in_s)
+    logic = "QF_LIRA" if slope_range is None else "QF_NIRA"
+    text = smtlib(s, logic, limits)
+    ans = solve(s, limits)
+    info = ans.info(limits)
+    if ans.status == "unknown":
+        return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, n, bound)
+    if ans.status == "unsat":
+        verdict = Verdict.PROVED if quantifier == "for-all" else Verdict.REFUTED
+        reason = ("no height violates it" if quantifier == "for-all"
+                  else "no height has such an outcome")
+        return ProofResult(verdict, reason, None, text, info, n, bound)
+    assert ans.model is not None
+    y = model_fraction(ans.model, y0)
+    sl = mpq(slope) if slope_range is None else model_fraction(ans.model, slope_term)
+    if y is None or sl is None:
+        return ProofResult(Verdict.UNKNOWN, "the model is irrational and cannot be replayed "
+                           "exactly", None, text, info, n, bound)
+    st = ans.model.eval(enc.final().st).as_long()
+    cex = _replay(chain, mpq(y), mpq(sl), heading, st)
+    verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
+    return ProofResult(verdict, "witness height found", cex, text, info, n, bound)
+
+
+def _sufficient_steps(chain: Chain, slope: mpq, heading: str, limits: Limits
+                      ) -> tuple[int, dict[str, Any]] | ProofResult:
+    cap = _step_cap(chain, slope)
+    n = max(8, 4 * chain.k)
+    while True:
+        n = min(n, cap)
+        ans = _running_after(chain, slope, heading, n, limits)
+        if ans.status == "unsat":
+            return n, {"steps": n, "complete": True, "cap_steps": cap,
+                       "note": "Z3 proved that no height is still running after this many "
+                               "steps, so the unrolling covers every trajectory"}
+        if ans.status == "unknown":
+            return ProofResult(Verdict.UNKNOWN, f"termination check at {n} steps: {ans.reason}",
+                               None, "", ans.info(limits), n, {"cap_steps": cap})
+        if n >= cap:  # pragma: no cover - contradicts the documented crossing bound
+            raise ReplayMismatch(f"trajectory still running after the proven bound {cap}")
+        n *= 2
+
+
+def _replay(chain: Chain, y0: mpq, slope: mpq, heading: str, status: int) -> dict[str, Any]:
+    d = run(chain, EntranceStart(y0, slope, heading))
+    names = {EXIT: "exit", RETURNED: "returned", CORNER: "corner", RUN: "running"}
+    claimed = names[status]
+    if claimed != "running" and d.outcome.value != claimed:
+        raise ReplayMismatch(f"Z3 model y0={to_text(y0)} claims {claimed}, "
+                             f"the engine says {d.outcome.value}")
+    spec = {"chain": chain.as_json(),
+            "start": {"y0": to_text(y0), "slope": to_text(slope), "heading": heading}}
+    return {"y0": to_text(y0), "slope": to_text(slope), "outcome": d.outcome.value,
+            "claimed": claimed, "bounces": d.bounces, "spec": spec, "replayed": True}
+
+
+def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Limits = DEFAULT_LIMITS
+                ) -> ProofResult:
+    """Search a trapped periodic orbit of period <= ``period`` bounces; ``none`` proves absence.
+
+    Every periodic orbit crosses some junction portal forward (the chain is a path of
+    segments, so a closed orbit that leaves a segment must come back), so the orbit is
+    sought through a state just inside R(i+1) at ``u = 0``, for some i.
+    """
+    if hasattr(slope, "field"):
+        raise InvalidInput("orbit search needs a rational slope", field="start.slope")
+    if not isinstance(period, int) or not 1 <= period <= 64:
+        raise InvalidInput("must be an integer in [1, 64]", field="period")
+    if chain.k < 2:
+        return ProofResult(Verdict.NONE, "a single segment has no junction, and every orbit "
+                           "in it reaches an opening", None, "", {}, 0, {})
+    steps = (2 * chain.k + 2) * (period + 1)
+    enc = Encoding(chain, mpq(slope), steps, prefix="o")
+    s0 = enc.states[0]
+    s = z3.Solver()
+    s.add(enc.constraints)
+    starts = []
+    for i in range(1, chain.k):
+        reflex = side_of(chain.turns[i - 1])
+        on_wall = [z3.And(s0.w == 1 - reflex, s0.ta == (1 if reflex == 1 else -1))]
+        starts.append(z3.And(s0.seg == i, z3.Or(z3.And(s0.w > 0, s0.w < 1), *on_wall)))
+    s.add(s0.part == CORRIDOR, s0.u == 0, s0.sg == 1, z3.Or(s0.ta == 1, s0.ta == -1),
+          s0.st == RUN, s0.b == 0, z3.Or(starts))
+    back = [z3.And(enc.states[j].same(s0, bounces=False), enc.states[j].b >= 1,
+                   enc.states[j].b <= period) for j in range(1, steps + 1)]
+    s.add(z3.Or(back))
+    text = smtlib(s, "QF_LIRA", limits)
+    ans = solve(s, limits)
+    info = ans.info(limits)
+    bound = {"steps": steps, "period": period}
+    if ans.status == "unknown":
+        return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, steps, bound)
+    if ans.status == "unsat":
+        return ProofResult(Verdict.NONE, f"no trapped orbit of period <= {period}", None, text,
+                           info, steps, bound)
+    assert ans.model is not None
+    mdl = ans.model
+    i = mdl.eval(s0.seg).as_long()
+    w = model_fraction(mdl, s0.w)
+    ta = mdl.eval(s0.ta).as_long()
+    assert w is not None
+    f = chain.frames[i]
+    x, y = f.to_global(mpq(0), mpq(w))
+    # velocity: sg = +1 along e_u, ta across e_w, relative slope r in this segment
+    r = mpq(slope) if i % 2 == 0 else 1 / mpq(slope)
+    vu, vw = r, mpq(ta)
+    vx = vu * f.e_u[0] + vw * f.e_w[0]
+    vy = vu * f.e_u[1] + vw * f.e_w[1]
+    d = run(chain, FreeStart((x, y), (vx, vy)))
+    if d.outcome is not Outcome.TRAPPED:
+        raise ReplayMismatch(f"Z3 orbit through ({to_text(x)}, {to_text(y)}) replays as "
+                             f"{d.outcome.value}, not trapped")
+    spec = {"chain": chain.as_json(),
+            "start": {"point": [to_text(x), to_text(y)], "velocity": [to_text(vx), to_text(vy)]}}
+    orbit = {"point": [to_text(x), to_text(y)], "velocity": [to_text(vx), to_text(vy)],
+             "period": d.period, "spec": spec, "replayed": True}
+    return ProofResult(Verdict.FOUND, "trapped orbit found and replayed", orbit, text, info,
+                       steps, bound)
+
+
+def entrance_never_trapped(chain: Chain, slope: mpq, heading: str, steps: int, *,
+                           limits: Limits = DEFAULT_LIMITS) -> ProofResult:
+    """Z3 checks that no trajectory from the entrance repeats a state within ``steps``.
+
+    (The reversibility argument says it never does: the entrance state has no preimage.)
+    """
+    s, enc, _ = _entrance_query(chain, mpq(slope), heading, steps)
+    repeats = [z3.And(enc.states[a].st == RUN, enc.states[a].same(enc.states[b], bounces=False))
+               for a in range(steps) for b in range(a + 1, steps + 1)]
+    s.add(z3.Or(repeats))
+    text = smtlib(s, "QF_LIRA", limits)
+    ans = solve(s, limits)
+    info = ans.info(limits)
+    bound = {"steps": steps}
+    if ans.status == "unsat":
+        return ProofResult(Verdict.PROVED, f"no state repeats within {steps} steps", None, text,
+                           info, steps, bound)
+    if ans.status == "unknown":
+        return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, steps, bound)
+    return ProofResult(Verdict.REFUTED, "a state repeats", None, text, info, steps, bound)
+

@@ -1,0 +1,93 @@
+"""Z3 against the partition and the engine: both kinds of answer can be read off a partition."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from gmpy2 import mpq
+
+from solver.engine import EntranceStart, FreeStart, Outcome, run
+from solver.errors import SelfIntersection
+from solver.geometry import Chain
+from solver.partition import partition
+from solver.smt import Limits, Verdict, entrance_never_trapped, find_orbits, prove
+
+LIMITS = Limits(timeout_ms=60_000, rlimit=200_000_000)
+
+
+def _random_chains(n, seed):
+    rng = random.Random(seed)
+    out = []
+    while len(out) < n:
+        k = rng.randint(1, 3)
+        lengths = [mpq(rng.randint(2, 12), rng.choice([1, 2, 3])) for _ in range(k)]
+        lengths = [max(x, mpq(1)) for x in lengths]
+        turns = [rng.choice(["left", "right"]) for _ in range(k - 1)]
+        try:
+            chain = Chain.build(lengths, turns, rng.choice(["end", "left", "right"]))
+        except SelfIntersection:
+            continue
+        slope = mpq(rng.randint(1, 7), rng.randint(1, 5))
+        out.append((chain, slope, rng.choice(["up", "down"]),
+                    rng.choice([["exit"], ["returned"], ["exit", "corner"]])))
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("chain", "slope", "heading", "outcomes"), _random_chains(12, 5))
+def test_z3_agrees_with_partition(chain, slope, heading, outcomes):
+    p = partition(chain, slope, heading)
+    wanted = {Outcome(o) for o in outcomes}
+    seen = {iv.outcome for iv in p.intervals} | {pt.decision.outcome for pt in p.points}
+    for quantifier, expected in (("for-all", seen <= wanted), ("exists", bool(seen & wanted))):
+        r = prove(chain, slope, heading, outcomes, quantifier=quantifier, limits=LIMITS)
+        assert r.verdict is not Verdict.UNKNOWN, r.reason
+        holds = r.verdict is Verdict.PROVED
+        assert holds == expected, (quantifier, r.verdict, r.counterexample)
+        if r.counterexample is not None:
+            assert r.counterexample["replayed"]
+            assert r.bound["complete"]
+
+
+def test_single_pipe_corner_counterexample_replays():
+    chain = Chain.build([mpq(5)], [], "right")
+    r = prove(chain, mpq(5, 2), "up", ["exit"], quantifier="for-all", limits=LIMITS)
+    assert r.verdict is Verdict.REFUTED
+    cex = r.counterexample
+    d = run(chain, EntranceStart(mpq(cex["y0"]), mpq(5, 2), "up"))
+    assert d.outcome.value == cex["outcome"] != "exit"
+    assert "(set-logic QF_LIRA)" in r.smtlib
+    assert r.solver["timeout_ms"] == LIMITS.timeout_ms and r.solver["rlimit"] == LIMITS.rlimit
+
+
+def test_pi_over_4_single_pipe_is_proved():
+    chain = Chain.build([mpq(5)], [], "right")
+    r = prove(chain, mpq(1), "up", ["exit"], quantifier="for-all", limits=LIMITS)
+    assert r.verdict is Verdict.PROVED
+
+
+@pytest.mark.slow
+def test_orbit_found_replays_and_matches_an_engine_orbit():
+    chain = Chain.build([mpq(1), mpq(3), mpq(1)], ["right", "left"], "right")
+    # an engine-found trapped orbit exists here with period 4
+    d = run(chain, FreeStart((mpq(5, 4), mpq(-21, 8)), (mpq(2), mpq(1))))
+    assert d.outcome is Outcome.TRAPPED and d.period == 4
+    r = find_orbits(chain, mpq(2), 4, limits=LIMITS)
+    assert r.verdict is Verdict.FOUND
+    spec = r.counterexample["spec"]["start"]
+    again = run(chain, FreeStart(tuple(mpq(c) for c in spec["point"]),
+                                 tuple(mpq(c) for c in spec["velocity"])))
+    assert again.outcome is Outcome.TRAPPED
+
+
+def test_no_orbit_of_small_period_in_a_single_pipe():
+    chain = Chain.build([mpq(5)], [], "right")
+    assert find_orbits(chain, mpq(1), 4, limits=LIMITS).verdict is Verdict.NONE
+
+
+@pytest.mark.slow
+def test_entrance_is_never_trapped():
+    chain = Chain.build([mpq(5), mpq(3), mpq(4)], ["left", "right"], "end")
+    r = entrance_never_trapped(chain, mpq(2, 7), "up", 10, limits=LIMITS)
+    assert r.verdict is Verdict.PROVED
