@@ -49,6 +49,7 @@ class NumberField:
         self.degree = len(self.minpoly) - 1
         self.lo, self.hi = lo, hi
         self.approx = float(sympy.N(generator, 30))
+        self.inverses: dict[tuple[mpq, ...], Algebraic] = {}
         self.one = Algebraic(self, (mpq(1),) + (mpq(0),) * (self.degree - 1))
         self.theta = Algebraic(self, (mpq(0), mpq(1)) + (mpq(0),) * (self.degree - 2))
 
@@ -88,7 +89,7 @@ class Algebraic:
     def __init__(self, field: NumberField, coeffs: tuple[mpq, ...]) -> None:
         self.field = field
         self.coeffs = coeffs
-        self._hash = hash(coeffs)
+        self._hash: int | None = None
 
     # -- coercion -------------------------------------------------------------------
     def _coerce(self, other: object) -> Algebraic | None:
@@ -148,6 +149,13 @@ class Algebraic:
     __rmul__ = __mul__
 
     def inverse(self) -> Algebraic:
+        cache = self.field.inverses
+        hit = cache.get(self.coeffs)
+        if hit is None:
+            hit = cache[self.coeffs] = self._inverse()
+        return hit
+
+    def _inverse(self) -> Algebraic:
         if not any(self.coeffs):
             raise ZeroDivisionError("division by zero in a number field")
         poly = sympy.Poly(list(reversed([sympy.Rational(int(c.numerator), int(c.denominator))
@@ -242,6 +250,8 @@ class Algebraic:
         return o is not None and o.coeffs == self.coeffs
 
     def __hash__(self) -> int:
+        if self._hash is None:
+            self._hash = hash(self.coeffs)
         return self._hash
 
     def __floor__(self) -> int:

@@ -26,7 +26,12 @@ the caps below are checked before any work they bound:
 - ``MAX_NODES`` and ``MAX_DEPTH``  size and nesting of the syntax tree,
 - ``MAX_POWER`` and ``MAX_ROOT``  an exponent ``p/q`` needs ``|p| <= 64``, ``q <= 12``,
 - ``MAX_BITS``  bits of any numerator or denominator met in rational arithmetic,
-- ``MAX_ALGEBRAIC_BITS``  total bits of the rationals inside one algebraic value.
+- ``MAX_ALGEBRAIC_BITS``  total bits of the rationals inside one algebraic value,
+- ``MAX_ALGEBRAIC_NODES``  nodes of the sympy tree of one algebraic value.
+
+Signs (of a radicand) and zeros (of a divisor, or of any sum inside a value) are decided
+exactly for rationals and otherwise by a numeric test of bounded precision; a value it
+cannot decide, such as a sum that is exactly zero without looking it, is rejected.
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ from fractions import Fraction
 from typing import NoReturn
 
 import sympy
+from sympy.core.evalf import PrecisionExhausted
 
 from solver.errors import InvalidNumber
 
@@ -51,6 +57,10 @@ MAX_POWER = 64  # |n| of an integer exponent; |p| of a rational exponent p/q
 MAX_ROOT = 12  # q of a rational exponent p/q; n of root(x, n)
 MAX_BITS = 4096  # bits of a numerator or denominator in rational arithmetic
 MAX_ALGEBRAIC_BITS = 1000  # total bits of the rationals in one sympy value (sympy factors them)
+MAX_ALGEBRAIC_NODES = 512  # nodes of the sympy tree of one value
+
+_CLOSED_FORM_NODES = 64  # a bigger closed form of tan/sin/cos(c*pi) is kept as tan(c*pi) etc.
+_EVALF_DIGITS = 400  # working precision of the numeric tests that decide signs and zeros
 
 _NEED_RATIONAL = "a rational number is required (an integer, p/q or an exact decimal)"
 _NEED_ALGEBRAIC = "a slope must be a real algebraic number"
@@ -60,9 +70,11 @@ _NEED_DEGREE = f"the degree of root(x, n) must be an integer n with 1 <= n <= {M
 _NEED_TRIG = "trig functions are allowed only at rational multiples of pi"
 
 _ARITY = {"sqrt": 1, "cbrt": 1, "root": 2, "tan": 1, "sin": 1, "cos": 1}
-_EXAMPLE = {"sqrt": "sqrt(2)", "cbrt": "cbrt(2)", "root": "root(5, 4)", "tan": "tan(pi/8)",
-            "sin": "sin(pi/8)", "cos": "cos(pi/8)"}
-_TRIG: dict[str, Callable[[sympy.Expr], sympy.Expr]] = {
+_EXAMPLE = {
+    "sqrt": "sqrt(2)", "cbrt": "cbrt(2)", "root": "root(5, 4)",
+    "tan": "tan(pi/8)", "sin": "sin(pi/8)", "cos": "cos(pi/8)",
+}
+_TRIG: dict[str, Callable[..., sympy.Expr]] = {
     "tan": sympy.tan, "sin": sympy.sin, "cos": sympy.cos,
 }
 _TRANSCENDENTAL = frozenset({
@@ -178,6 +190,21 @@ def _fraction_bits(value: Fraction) -> int:
     return max(value.numerator.bit_length(), value.denominator.bit_length())
 
 
+def _tree_size(expr: sympy.Expr) -> int:
+    return sum(1 for _ in sympy.preorder_traversal(expr))
+
+
+def _numeric_sign(expr: sympy.Expr) -> int | None:
+    """The sign of a real sympy number by bounded-precision evaluation; None if undecided."""
+    try:
+        value = expr.evalf(15, strict=True, maxn=_EVALF_DIGITS)
+    except (PrecisionExhausted, ArithmeticError, ValueError):
+        return None
+    if not isinstance(value, sympy.Float) or value == 0:
+        return None
+    return 1 if value > 0 else -1
+
+
 def _sympy_bits(expr: sympy.Expr) -> int:
     """Total bits of the distinct rationals inside ``expr``: a bound on what sympy factors."""
     atoms = expr.atoms(sympy.Rational)
@@ -193,6 +220,7 @@ class _Walker:
         self.need = need
         self.literals: dict[int, Fraction] = {}
         self.callees: set[int] = set()
+        self.settled: set[sympy.Expr] = set()  # sums already shown to be nonzero
         self._lex()
         try:
             tree = ast.parse(text, mode="eval")
@@ -375,15 +403,19 @@ class _Walker:
             )
         if base == 0 and exponent < 0:
             self.fail(f"division by zero in {self.src(node)!r}")
-        if _fraction_bits(base) * abs(exponent) > MAX_BITS:
-            self.fail(f"{self.src(node)!r} is too large; exact values are limited to {MAX_BITS}"
-                      " bits (MAX_BITS)")
+        if _fraction_bits(base) * abs(exponent) > MAX_BITS:  # checked before computing it
+            self._too_many_bits(node)
         return base**exponent
 
     def check_bits(self, value: Fraction, node: ast.AST) -> None:
         if _fraction_bits(value) > MAX_BITS:
-            self.fail(f"{self.src(node)!r} is too large; exact values are limited to {MAX_BITS}"
-                      " bits (MAX_BITS)")
+            self._too_many_bits(node)
+
+    def _too_many_bits(self, node: ast.AST) -> NoReturn:
+        self.fail(
+            f"{self.src(node)!r} is too large; exact rationals are limited to {MAX_BITS}"
+            " bits (MAX_BITS)"
+        )
 
     def pi_linear(self, node: ast.expr) -> _Linear:
         """Evaluate ``node`` as a*pi + b with a, b rational, or raise _NotPiMultiple."""
@@ -485,7 +517,7 @@ class _Walker:
             return _to_sympy(value)
         if isinstance(node, ast.UnaryOp):
             operand = self.build(node.operand)
-            return -operand if isinstance(node.op, ast.USub) else operand
+            return self.settle(-operand if isinstance(node.op, ast.USub) else operand, node)
         if isinstance(node, ast.BinOp):
             left = self.build(node.left)
             if isinstance(node.op, ast.Pow):
@@ -493,14 +525,18 @@ class _Walker:
             right = self.build(node.right)
             if _sympy_bits(left) + _sympy_bits(right) > MAX_ALGEBRAIC_BITS:
                 self._too_large(node)
-            if isinstance(node.op, ast.Div):
-                self.nonzero(right, node)
-            return self._sympy_op(node, left, right)
+            if isinstance(node.op, ast.Div) and self.sign(right, node) == 0:
+                self.fail(f"division by zero in {self.src(node)!r}")
+            return self.settle(self._sympy_op(node, left, right), node)
         if not isinstance(node, ast.Call):  # unreachable after the shape check
             self.fail(f"{self.src(node)!r} is not allowed in a number; {self.need}")
         name = _callee(node)
         if name in _TRIG:
-            return _TRIG[name](sympy.pi * _to_sympy(self.trig_coefficient(node)))
+            function, angle = _TRIG[name], sympy.pi * _to_sympy(self.trig_coefficient(node))
+            value = function(angle)
+            if _tree_size(value) > _CLOSED_FORM_NODES:
+                value = function(angle, evaluate=False)
+            return self.settle(value, node)
         degree = {"sqrt": 2, "cbrt": 3}.get(name) or self.degree(node)
         return self.root_power(node, self.build(node.args[0]), Fraction(1, degree))
 
@@ -537,24 +573,42 @@ class _Walker:
             if sign == 0 and p < 0:
                 self.fail(f"division by zero in {self.src(node)!r}")
         try:
-            return sympy.Pow(base, sympy.Rational(p, q))
+            return self.settle(sympy.Pow(base, sympy.Rational(p, q)), node)
         except (ArithmeticError, ValueError):  # sympy gave up on a huge number
             self._too_large(node)
 
+    def settle(self, value: sympy.Expr, node: ast.AST) -> sympy.Expr:
+        """Check a value just built: its size, and that each sum in it is clearly nonzero.
+
+        sympy's own zero and sign tests can take minutes on a sum that is exactly zero
+        without looking it (tan(pi/15)*tan(2*pi/15)*tan(4*pi/15)*tan(7*pi/15) - 1), so
+        such sums are rejected here, by a numeric test of bounded precision, before any
+        further sympy operation can meet them.
+        """
+        if isinstance(value, sympy.Rational):
+            return value
+        if _sympy_bits(value) > MAX_ALGEBRAIC_BITS:
+            self._too_large(node)
+        for size, part in enumerate(sympy.preorder_traversal(value), start=1):
+            if size > MAX_ALGEBRAIC_NODES:
+                self.fail(
+                    f"{self.src(node)!r} is too large; an algebraic value may have at most"
+                    f" {MAX_ALGEBRAIC_NODES} parts (MAX_ALGEBRAIC_NODES)"
+                )
+            if isinstance(part, sympy.Add) and part not in self.settled:
+                if _numeric_sign(part) is None:
+                    self.fail(
+                        f"cannot decide exactly whether {self.src(node)!r} or a sum in it is"
+                        " zero; simplify the expression"
+                    )
+                self.settled.add(part)
+        return value
+
     def sign(self, expr: sympy.Expr, node: ast.AST) -> int:
+        """The sign of a built value, decided exactly for rationals and numerically otherwise."""
         if isinstance(expr, sympy.Rational):
             return (expr.p > 0) - (expr.p < 0)
-        if expr.is_positive:
-            return 1
-        if expr.is_negative:
-            return -1
-        if expr.is_zero:
-            return 0
-        self.fail(f"cannot decide the sign of {self.src(node)!r} exactly; simplify it")
-
-    def nonzero(self, divisor: sympy.Expr, node: ast.BinOp) -> None:
-        zero = divisor == 0 if isinstance(divisor, sympy.Rational) else divisor.is_zero
-        if zero:
-            self.fail(f"division by zero in {self.src(node)!r}")
-        if zero is None:
-            self.fail(f"cannot decide whether the divisor in {self.src(node)!r} is zero")
+        sign = _numeric_sign(expr)
+        if sign is None:
+            self.fail(f"cannot decide the sign of a part of {self.src(node)!r}; simplify it")
+        return sign

@@ -320,6 +320,46 @@ def test_caps_are_named(parser: Parser, value: object, cap: str) -> None:
     assert cap in rejected(parser, value).message
 
 
+# Sums that are exactly zero without looking it; sympy's own zero tests can take minutes on
+# the first one, so the parser must reject them by its bounded numeric test instead.
+HIDDEN_ZEROS = [
+    "(tan(pi/15)*tan(2*pi/15)*tan(4*pi/15)*tan(7*pi/15)-1)",
+    "(cbrt(cbrt(2)-1)-cbrt(1/9)+cbrt(2/9)-cbrt(4/9))",
+    "(sqrt(2)+sqrt(3)-sqrt(5+2*sqrt(6)))",
+    "(cos(pi/120)**2+sin(pi/120)**2-1)",
+    "(tan(pi/7)*tan(2*pi/7)*tan(3*pi/7)-sqrt(7))",
+]
+HIDDEN_ZERO_USES = [
+    "{}", "1/{}", "sqrt({})", "cbrt({}*sqrt(2)+1)", "1/({}*sqrt(2)+1)", "(({})**2)**(1/2)",
+    "(sqrt({}**2+1)+1)**(1/3)", "({}*sqrt(2))**(1/2)", "({}+1)**(1/3)", "2*{}+sqrt(3)",
+]
+
+
+@pytest.mark.parametrize("zero", HIDDEN_ZEROS)
+@pytest.mark.parametrize("use", HIDDEN_ZERO_USES)
+def test_hidden_zeros_are_rejected_fast(zero: str, use: str) -> None:
+    assert "cannot decide" in rejected(parse_algebraic, use.format(zero)).message
+
+
+def test_visible_zeros_are_exact() -> None:
+    assert parse_algebraic("sqrt(2)*sqrt(2)-2", field=FIELD) == 0
+    assert parse_algebraic("sqrt(tan(pi/8)-sqrt(2)+1)", field=FIELD) == 0
+    assert "division by zero" in rejected(parse_algebraic, "1/(tan(pi/8)-sqrt(2)+1)").message
+    assert "division by zero" in rejected(parse_algebraic, "(cbrt(2)-2**(1/3))**-1").message
+
+
+def test_big_closed_forms_stay_unevaluated() -> None:
+    got = parse_algebraic("tan(pi/240)", field=FIELD)
+    assert sum(1 for _ in sympy.preorder_traversal(got)) <= 64
+    assert abs(got.evalf(50) - sympy.tan(sympy.pi / 240).evalf(50)) < sympy.Float("1e-45")
+
+
+def test_algebraic_node_cap(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(parse, "MAX_ALGEBRAIC_NODES", 20)
+    assert "MAX_ALGEBRAIC_NODES" in rejected(parse_algebraic, "tan(pi/15)").message
+    assert parse_algebraic("tan(pi/8)", field=FIELD) == SQRT2 - 1
+
+
 def test_static_errors_come_before_slow_sympy_work() -> None:
     heavy = "+".join(["sqrt((10**59-7)**5+1)"] * 4)
     assert "tan(1) is transcendental" in rejected(parse_algebraic, f"{heavy}+tan(1)").message
@@ -396,7 +436,10 @@ def test_random_characters_raise_only_invalid_number(text: str) -> None:
     outcomes(text)
 
 
-ATOMS = st.sampled_from(["0", "1", "2", "3", "-1", "0.5", "1/3", "7", "10**20", "pi", "x"])
+ATOMS = st.sampled_from(
+    ["0", "1", "2", "3", "-1", "0.5", "1/3", "7", "10**20", "pi", "x", "pi/8", "2*pi/15",
+     "tan(pi/15)", "sqrt(2)", HIDDEN_ZEROS[2]]
+)
 
 
 def calls(inner: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
