@@ -280,6 +280,10 @@ STATEMENTS: tuple[Statement, ...] = (
                 "SPEC corner rule: 'guaranteed exit' means outcome == exit"
             ),
             (
+                "'exits' = not returned (exit or corner both count): then true, since at s = 1 "
+                "no EB case is a miss"
+            ),
+            (
                 "'exits' = leaves through some opening (exit or entrance)"
             ),
             (
@@ -298,7 +302,8 @@ STATEMENTS: tuple[Statement, ...] = (
             "is hit). Repaired: 'alpha = pi/4 exits any single pipe or chain whose lengths are "
             "integers' (every trajectory line is x +- y = c with c = +-y0 mod 1 while all "
             "corners are integer points, so no corner is touched; 2450 random integer chains "
-            "with k <= 5 all exited in a single pass)."
+            "with k <= 5 all exited in a single pass). Under the 'not returned' reading the "
+            "remark is true."
         ),
     ),
     Statement(
@@ -374,7 +379,7 @@ STATEMENTS: tuple[Statement, ...] = (
         ),
         statement=(
             "1 & Bot$\\to$Top & \\checkmark & $t \\le (1{+}\\epsilon_B)/2$, \\, $\\alpha < "
-            "\\pi/4$ \\\\"
+            "\\pi/4$ [columns: Case & Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
             "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
@@ -406,6 +411,9 @@ STATEMENTS: tuple[Statement, ...] = (
             (
                 "corners ignored (paper's model never says which points are corners)"
             ),
+            (
+                "'checkmark' = not returned (a corner counts as success) instead of outcome exit"
+            ),
         ),
         method=(
             "endblock-z3: prove (0<eps_B<s and 2s<1+eps_B) => Case 1, and obtain models for 2s = "
@@ -432,7 +440,9 @@ STATEMENTS: tuple[Statement, ...] = (
         ),
         statement=(
             "2 & Bot$\\to$Top$\\to$Side & \\checkmark & $(1{+}\\epsilon_B)/2 < t \\le "
-            "1{+}\\epsilon_B$ \\textsuperscript{$\\dagger$} \\\\"
+            "1{+}\\epsilon_B$ \\textsuperscript{$\\dagger$} [columns: Case & Sequence & Exit? & "
+            "Condition ($t = \\tan\\alpha$)] [footnote: {\\scriptsize $\\dagger$\\,Cases 2 \\& 3 "
+            "share the same $\\alpha$-range; exit depends on starting point.}]"
         ),
         formalization=(
             "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
@@ -486,7 +496,9 @@ STATEMENTS: tuple[Statement, ...] = (
         ),
         statement=(
             "3 & Bot$\\to$Top$\\to$Side & $\\times$ & $(1{+}\\epsilon_B)/2 < t \\le "
-            "1{+}\\epsilon_B$ \\textsuperscript{$\\dagger$} \\\\"
+            "1{+}\\epsilon_B$ \\textsuperscript{$\\dagger$} [columns: Case & Sequence & Exit? & "
+            "Condition ($t = \\tan\\alpha$)] [footnote: {\\scriptsize $\\dagger$\\,Cases 2 \\& 3 "
+            "share the same $\\alpha$-range; exit depends on starting point.}]"
         ),
         formalization=(
             "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
@@ -536,7 +548,8 @@ STATEMENTS: tuple[Statement, ...] = (
             "Case 4: Bot->Side->Top->Exit impossible"
         ),
         statement=(
-            "4 & Bot$\\to$Side$\\to$Top & --- & \\textbf{Impossible} \\\\"
+            "4 & Bot$\\to$Side$\\to$Top & --- & \\textbf{Impossible} [columns: Case & Sequence & "
+            "Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
             "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
@@ -580,7 +593,7 @@ STATEMENTS: tuple[Statement, ...] = (
         ),
         statement=(
             "5 & Bot$\\to$Side$\\to$Top & $\\times$ & $1{+}\\epsilon_B < t \\le 2{+}\\epsilon_B$ "
-            "\\\\"
+            "[columns: Case & Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
             "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
@@ -628,7 +641,8 @@ STATEMENTS: tuple[Statement, ...] = (
             "Case 6: Bot->Side, miss"
         ),
         statement=(
-            "6 & Bot$\\to$Side & $\\times$ & $t > 2{+}\\epsilon_B$ \\\\"
+            "6 & Bot$\\to$Side & $\\times$ & $t > 2{+}\\epsilon_B$ [columns: Case & Sequence & "
+            "Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
             "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
@@ -674,7 +688,8 @@ STATEMENTS: tuple[Statement, ...] = (
             "Case 7: Top->Side, miss"
         ),
         statement=(
-            "7 & Top$\\to$Side & $\\times$ & $t \\le (1{+}\\epsilon_T)/2$ \\\\"
+            "7 & Top$\\to$Side & $\\times$ & $t \\le (1{+}\\epsilon_T)/2$ [columns: Case & "
+            "Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
             "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
@@ -707,6 +722,9 @@ STATEMENTS: tuple[Statement, ...] = (
                 "(1+eps_T)/2 (i.e. 0 < eps_T <= 1); Top->Side->Miss iff eps_T > (1+eps_T)/2 "
                 "(i.e. eps_T > 1)"
             ),
+            (
+                "'checkmark' = not returned (a corner counts as success) instead of outcome exit"
+            ),
         ),
         method=(
             "endblock-z3: for each eps_T reading find models of (condition and not Case 7) and "
@@ -732,7 +750,8 @@ STATEMENTS: tuple[Statement, ...] = (
             "Case 8: Top->Side, exit"
         ),
         statement=(
-            "8 & Top$\\to$Side & \\checkmark & $t > (1{+}\\epsilon_T)/2$ \\\\"
+            "8 & Top$\\to$Side & \\checkmark & $t > (1{+}\\epsilon_T)/2$ [columns: Case & "
+            "Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
             "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
@@ -764,6 +783,9 @@ STATEMENTS: tuple[Statement, ...] = (
                 "(1+eps_T)/2 (i.e. 0 < eps_T <= 1); Top->Side->Miss iff eps_T > (1+eps_T)/2 "
                 "(i.e. eps_T > 1)"
             ),
+            (
+                "'checkmark' = not returned (a corner counts as success) instead of outcome exit"
+            ),
         ),
         method=(
             "endblock-z3: for each eps_T reading find models of (condition and not Case 8); "
@@ -788,7 +810,8 @@ STATEMENTS: tuple[Statement, ...] = (
             "Case 9: Top->(direct), exit"
         ),
         statement=(
-            "9 & Top$\\to$(direct) & \\checkmark & Depends on $x$-position and exit \\\\"
+            "9 & Top$\\to$(direct) & \\checkmark & Depends on $x$-position and exit [columns: "
+            "Case & Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
             "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
@@ -1043,6 +1066,9 @@ STATEMENTS: tuple[Statement, ...] = (
                 "pipe/chain with an open entrance (SPEC): 'eventually reached' = outcome exit"
             ),
             (
+                "'reached' = not returned: still false (the counterexample returns)"
+            ),
+            (
                 "closed rectangle with one hole of positive length: true (Kronecker/Weyl)"
             ),
             (
@@ -1083,6 +1109,10 @@ STATEMENTS: tuple[Statement, ...] = (
                 "SPEC corner rule (outcome must be exit)"
             ),
             (
+                "'exits' = not returned (corner also counts): then true, for s <= 1 no EB case "
+                "is a miss"
+            ),
+            (
                 "corners ignored (paper's model)"
             ),
             (
@@ -1104,8 +1134,9 @@ STATEMENTS: tuple[Statement, ...] = (
             "is Case 2, exit at (29/6,0) after 8 bounces), and '2 tan alpha < 2 <= 1+eps_B+1' "
             "does not give 2 tan alpha <= 1+eps_B. It cites [Kundu2022Rectilinear] where "
             "rmk:special_case cites [Kundu2024Escape]. Repaired: for s <= 1 the robot exits "
-            "unless eps_B = 0 (corner (l0,0)) or eps_B = 2s-1 (corner (L,0)); in particular it "
-            "exits for all y0 outside a finite set."
+            "unless eps_B = 0 (corner (l0,0)) or eps_B = 2s-1 (corner (L,0)) (brute force: zero "
+            "mismatches for s <= 1); in particular it never returns, so the lemma is true under "
+            "the 'not returned' reading."
         ),
     ),
     Statement(
@@ -1175,6 +1206,9 @@ STATEMENTS: tuple[Statement, ...] = (
         readings=(
             (
                 "SPEC corner rule"
+            ),
+            (
+                "'exit' = not returned (corner counts): then true"
             ),
             (
                 "corners ignored"
@@ -1441,6 +1475,9 @@ STATEMENTS: tuple[Statement, ...] = (
                 "SPEC corner rule"
             ),
             (
+                "'exits' = not returned (corner counts): then true (no miss at s = 1)"
+            ),
+            (
                 "corners ignored"
             ),
             (
@@ -1491,6 +1528,9 @@ STATEMENTS: tuple[Statement, ...] = (
                 "SPEC corner rule"
             ),
             (
+                "'exits' = not returned (corner counts): (i) then true"
+            ),
+            (
                 "'conditional' only a label (no existence claim)"
             ),
             (
@@ -1536,6 +1576,9 @@ STATEMENTS: tuple[Statement, ...] = (
                 "'exit' = any opening of R_i, including the way back"
             ),
             (
+                "'exit' = not returned: still false (the counterexample returns)"
+            ),
+            (
                 "closed-rectangle reading (ignores that R_i is open at its start)"
             ),
         ),
@@ -1571,6 +1614,9 @@ STATEMENTS: tuple[Statement, ...] = (
         readings=(
             (
                 "'exit' = terminal exit (SPEC outcome exit)"
+            ),
+            (
+                "'exit' = not returned: still false (the counterexamples return)"
             ),
             (
                 "'exit' = leaves the chain through either opening (trivially true)"
@@ -1839,6 +1885,9 @@ STATEMENTS: tuple[Statement, ...] = (
                 "'exits through the terminal exit' = SPEC outcome exit"
             ),
             (
+                "'exits' = not returned: still false (the counterexamples return)"
+            ),
+            (
                 "'exits' = leaves through some opening"
             ),
             (
@@ -1865,7 +1914,8 @@ STATEMENTS: tuple[Statement, ...] = (
             "alpha = pi/4: always exits (single pass)"
         ),
         statement=(
-            "$\\alpha = \\pi/4$ & Always exits (single pass) & Thm~\\ref{thm:pi4_chain} \\\\"
+            "$\\alpha = \\pi/4$ & Always exits (single pass) & Thm~\\ref{thm:pi4_chain} "
+            "[columns: Condition on $\\alpha$ & Guarantee & Ref.]"
         ),
         formalization=(
             "s = 1 => forall valid chains, forall y0: outcome exit with only forward junction "
@@ -1874,6 +1924,9 @@ STATEMENTS: tuple[Statement, ...] = (
         readings=(
             (
                 "SPEC corner rule, 'exits' = outcome exit"
+            ),
+            (
+                "'exits' = not returned (corner counts as success)"
             ),
             (
                 "'exits' = leaves through some opening"
@@ -1888,7 +1941,7 @@ STATEMENTS: tuple[Statement, ...] = (
         suspicion=(
             "False under SPEC: [11/2], exit right, y0 1/2, slope 1 -> corner (11/2,0) after 5 "
             "bounces; [5, 5/2], right, end, y0 1/2, slope 1 -> corner (4,-5/2) after 8 bounces. "
-            "True for integer lengths (see thm:pi4_chain)."
+            "True for integer lengths (see thm:pi4_chain) and under the 'not returned' reading."
         ),
     ),
     Statement(
@@ -1899,7 +1952,7 @@ STATEMENTS: tuple[Statement, ...] = (
         ),
         statement=(
             "$\\alpha < \\pi/4$ & Odd guaranteed; even conditional & Lem~\\ref{lem:dichotomy} "
-            "\\\\"
+            "[columns: Condition on $\\alpha$ & Guarantee & Ref.]"
         ),
         formalization=(
             "s < 1 => odd segments (s_i = s < 1) always left forward on each forward entry; even "
@@ -1908,6 +1961,9 @@ STATEMENTS: tuple[Statement, ...] = (
         readings=(
             (
                 "SPEC corner rule, 'exits' = outcome exit"
+            ),
+            (
+                "'exits' = not returned (corner counts as success)"
             ),
             (
                 "'exits' = leaves through some opening"
@@ -1921,7 +1977,8 @@ STATEMENTS: tuple[Statement, ...] = (
         ),
         suspicion=(
             "Parity part true; 'guaranteed' false under SPEC corners: [5], exit right, y0 1/2, "
-            "slope 2/3 -> corner (5,0) after 7 bounces; [5], y0 1/2, slope 8/19 -> corner (4,0)."
+            "slope 2/3 -> corner (5,0) after 7 bounces; [5], y0 1/2, slope 8/19 -> corner (4,0). "
+            "True under the 'not returned' reading."
         ),
     ),
     Statement(
@@ -1932,7 +1989,7 @@ STATEMENTS: tuple[Statement, ...] = (
         ),
         statement=(
             "$\\alpha > \\pi/4$ & Even guaranteed; odd conditional & Lem~\\ref{lem:dichotomy} "
-            "\\\\"
+            "[columns: Condition on $\\alpha$ & Guarantee & Ref.]"
         ),
         formalization=(
             "s > 1 => even segments (s_i = 1/s < 1) always left forward on each forward entry; "
@@ -1941,6 +1998,9 @@ STATEMENTS: tuple[Statement, ...] = (
         readings=(
             (
                 "SPEC corner rule, 'exits' = outcome exit"
+            ),
+            (
+                "'exits' = not returned (corner counts as success)"
             ),
             (
                 "'exits' = leaves through some opening"
@@ -1956,7 +2016,7 @@ STATEMENTS: tuple[Statement, ...] = (
         suspicion=(
             "Parity part true; 'guaranteed' false under SPEC corners: [5, 5/2], turns [right], "
             "exit end, y0 1/2, slope 3 -> corner (4,-5/2) after 8 bounces (in R2, on the first "
-            "pass)."
+            "pass). True under the 'not returned' reading."
         ),
     ),
     Statement(
@@ -1967,7 +2027,7 @@ STATEMENTS: tuple[Statement, ...] = (
         ),
         statement=(
             "Irrational slope, $L_i \\in \\mathbb{Q}$ & Always exits (multi-pass) & "
-            "Thm~\\ref{thm:irrational_chain} \\\\"
+            "Thm~\\ref{thm:irrational_chain} [columns: Condition on $\\alpha$ & Guarantee & Ref.]"
         ),
         formalization=(
             "s irrational, L_i rational => forall y0: outcome exit (= thm:eventual / "
@@ -1976,6 +2036,9 @@ STATEMENTS: tuple[Statement, ...] = (
         readings=(
             (
                 "SPEC corner rule, 'exits' = outcome exit"
+            ),
+            (
+                "'exits' = not returned (corner counts as success)"
             ),
             (
                 "'exits' = leaves through some opening"
@@ -2000,7 +2063,8 @@ STATEMENTS: tuple[Statement, ...] = (
             "Rational slope: decidable in finite time"
         ),
         statement=(
-            "Rational slope & Decidable in finite time & Cor~\\ref{cor:rational_chain} \\\\"
+            "Rational slope & Decidable in finite time & Cor~\\ref{cor:rational_chain} [columns: "
+            "Condition on $\\alpha$ & Guarantee & Ref.]"
         ),
         formalization=(
             "s rational (all data rational) => outcome computable in finite time (= "
@@ -2009,6 +2073,9 @@ STATEMENTS: tuple[Statement, ...] = (
         readings=(
             (
                 "SPEC corner rule, 'exits' = outcome exit"
+            ),
+            (
+                "'exits' = not returned (corner counts as success)"
             ),
             (
                 "'exits' = leaves through some opening"
@@ -2075,19 +2142,24 @@ STATEMENTS: tuple[Statement, ...] = (
             "Unfolding of an L-shaped pipe at pi/4"
         ),
         statement=(
-            "A specular bounce off a wall is geometrically identical to letting the trajectory "
-            "continue \\emph{straight} while reflecting the pipe across that wall. Since the "
-            "robot moves at $\\pi/4$, every unit of travel advances it equally along the pipe "
-            "and across it, so traversing a pipe of length $L$ also accumulates $L$ of "
-            "cross-travel, spread over $L/d$ bounces (Fig.~\\ref{fig:unfold}). Unfolding those "
-            "bounces turns the zig-zag into a single diagonal, and the $L/d$ reflected copies "
-            "tile an $L\\times L$ square whose main diagonal is the unfolded path. For an "
-            "L-shaped chain we unfold each arm in turn (Fig.~\\ref{fig:tiling}): the horizontal "
-            "arm reflects across its top/bottom walls into an $L_1\\times L_1$ square, the "
-            "corner contributes a $d\\times d$ square, and the vertical arm reflects across its "
-            "left/right walls into an $L_2\\times L_2$ square. The three squares meet "
-            "corner-to-corner along the diagonal of an $(L_1+d+L_2)$-square, so escape reduces "
-            "to asking whether that straight diagonal reaches the unfolded exit."
+            "Figure~\\ref{fig:tiling} illustrates the unfolding: a single traversal from "
+            "entrance to exit corresponds to a straight line across one unfolded square of side "
+            "length $L_1 + 2d + L_2$, and each additional pass corresponds to entering an "
+            "adjacent copy, so after $n$ passes the trajectory is a line across $n$ stacked "
+            "squares. [Appendix B:] A specular bounce off a wall is geometrically identical to "
+            "letting the trajectory continue \\emph{straight} while reflecting the pipe across "
+            "that wall. Since the robot moves at $\\pi/4$, every unit of travel advances it "
+            "equally along the pipe and across it, so traversing a pipe of length $L$ also "
+            "accumulates $L$ of cross-travel, spread over $L/d$ bounces "
+            "(Fig.~\\ref{fig:unfold}). Unfolding those bounces turns the zig-zag into a single "
+            "diagonal, and the $L/d$ reflected copies tile an $L\\times L$ square whose main "
+            "diagonal is the unfolded path. For an L-shaped chain we unfold each arm in turn "
+            "(Fig.~\\ref{fig:tiling}): the horizontal arm reflects across its top/bottom walls "
+            "into an $L_1\\times L_1$ square, the corner contributes a $d\\times d$ square, and "
+            "the vertical arm reflects across its left/right walls into an $L_2\\times L_2$ "
+            "square. The three squares meet corner-to-corner along the diagonal of an "
+            "$(L_1+d+L_2)$-square, so escape reduces to asking whether that straight diagonal "
+            "reaches the unfolded exit."
         ),
         formalization=(
             "At slope 1 in a chain [L1, L2] the unfolded trajectory is the main diagonal of an "
@@ -2098,6 +2170,9 @@ STATEMENTS: tuple[Statement, ...] = (
         readings=(
             (
                 "SPEC corner rule (diagonal through an unfolded corner = corner)"
+            ),
+            (
+                "square side L1 + d + L2 (Appendix B) vs L1 + 2d + L2 (Sec. 4 text)"
             ),
             (
                 "corners ignored"
@@ -2112,7 +2187,9 @@ STATEMENTS: tuple[Statement, ...] = (
             "1/2, slope 1 -> corner (4,-5/2) after 8 bounces. The figure starts the path at the "
             "corner (0,0) (y0 = 0), a corner start under SPEC; and the d x d 'corner square' "
             "ignores the end-wall bounce inside J_1 (Case 2), where the along-pipe direction "
-            "reverses."
+            "reverses. Self-contradiction: Sec. 4 says the square has side L1 + 2d + L2, "
+            "Appendix B says L1 + d + L2; 'each additional pass enters an adjacent copy' is "
+            "unsupported."
         ),
     ),
 )

@@ -122,9 +122,10 @@ def _parser() -> argparse.ArgumentParser:
 
 def _add_more(sub: Any) -> None:
     """Subcommands that live next to their solver module."""
-    from solver import cli_more
+    from solver import cli_more, cli_render
 
     cli_more.register(sub, _each)
+    cli_render.register(sub)
 
 
 def main(argv: list[str] | None = None) -> int:
