@@ -1,0 +1,1 @@
+"""proofs_check: every claim of the paper, formalized and decided at run time."""
