@@ -32,7 +32,7 @@ from solver.numbers.exact import to_text
 from solver.smt.check import Limits, smtlib, solve
 from solver.smt.encode import model_fraction
 
-__all__ = ["EB", "Path", "check_implies", "concrete", "paths"]
+__all__ = ["EB", "Implication", "Path", "check_implies", "concrete", "observed_path", "paths"]
 
 LIMITS = Limits(timeout_ms=20_000, rlimit=20_000_000)
 MAX_LEGS = 4
@@ -158,6 +158,52 @@ def _search(eb: EB, formula: Any, what: str) -> tuple[str, Any, dict[str, Any]]:
     ans = solve(solver, LIMITS)
     info = {"smtlib": text, "solver": ans.info(LIMITS), "query": what}
     return ans.status, ans.model, info
+
+
+@dataclass(frozen=True)
+class Implication:
+    """``premise(s, eps_B) => the End Block path matches`` (and the converse, if asked).
+
+    :meth:`check` decides it with Z3; :meth:`holds` evaluates it at one concrete point, so
+    a proof can be re-checked by an exact sampling sweep over the engine.
+    """
+
+    premise: Callable[[EB], Any]
+    matches: Callable[[Path], bool]
+    converse: bool = False
+    entries: Sequence[str] = ("bottom", "top", "corner")
+
+    def check(self) -> Check:
+        return check_implies(self.premise, self.matches, converse=self.converse,
+                             entries=self.entries)
+
+    def holds(self, s: Fraction, e: Fraction, path: Path) -> bool:
+        if path.entry not in self.entries:
+            return True
+        eb = EB()
+        inv = Fraction(1) / s
+        subs = [(eb.s, z3.RealVal(str(s))), (eb.e, z3.RealVal(str(e))),
+                (eb.inv, z3.RealVal(str(inv))), (eb.h, z3.RealVal(str(e * inv)))]
+        premise = z3.is_true(z3.simplify(z3.substitute(self.premise(eb), *subs)))
+        if premise and not self.matches(path):
+            return False
+        return not (self.converse and self.matches(path) and not premise)
+
+
+def observed_path(spec: dict[str, Any], s: Fraction, e: Fraction) -> Path:
+    """The End Block path the engine shows for a single-pipe spec (condition left out)."""
+    got = replay(spec, trace=1000)
+    seq = eb_events(spec, got["trace"])
+    entry = "corner" if e == 0 else ("bottom" if e < s else "top")
+    end = {"exit": "exit", "returned": "miss"}.get(got["outcome"], "corner")
+    if end == "corner":
+        length = Fraction(spec["chain"]["lengths"][0])
+        x, y = (Fraction(c) for c in got["at"])
+        if x < length - 1:  # an entrance corner after leaving the End Block: a miss
+            end = "miss"
+        else:
+            return Path(entry, z3.BoolVal(True), seq, "corner", (int(x - length + 1), int(y)))
+    return Path(entry, z3.BoolVal(True), seq, end)
 
 
 def check_implies(premise: Callable[[EB], Any], matches: Callable[[Path], bool], *,

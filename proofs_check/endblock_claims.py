@@ -4,11 +4,38 @@ from __future__ import annotations
 
 import z3
 
-from proofs_check.endblock import EB, Path, check_implies
+from proofs_check.endblock import EB, Implication, Path
 from proofs_check.registry import Found, checks
-from proofs_check.verdicts import Reading, Repair
+from proofs_check.verdicts import Check, Reading, Repair
 
 T = "tab:robot_cases_final#case"
+
+# every implication decided here, keyed by (claim id, order of decision), with its check:
+# the tests re-check each proved one by an exact sampling sweep over the engine
+IMPLICATIONS: dict[tuple[str, int], tuple[Implication, Check]] = {}
+_claim: list[str] = [""]
+
+
+def checks_eb(claim_id: str):
+    """``@checks`` that also records the implications the claim decides."""
+    def register(fn):
+        def run() -> Found:
+            _claim[0] = claim_id
+            for key in [k for k in IMPLICATIONS if k[0] == claim_id]:
+                del IMPLICATIONS[key]
+            return fn()
+        run.__name__ = fn.__name__
+        return checks(claim_id)(run)
+    return register
+
+
+def check_implies(premise, matches, *, converse=False, entries=("bottom", "top", "corner")
+                  ) -> Check:
+    imp = Implication(premise, matches, converse, tuple(entries))
+    result = imp.check()
+    n = sum(1 for k in IMPLICATIONS if k[0] == _claim[0])
+    IMPLICATIONS[(_claim[0], n)] = (imp, result)
+    return result
 
 
 def _is(seq: tuple[str, ...], end: str, entry: str) -> object:
@@ -46,14 +73,14 @@ def _entry(entry):
     return _bottom if entry == "bottom" else _top
 
 
-@checks(T + "1")
+@checks_eb(T + "1")
 def case1() -> Found:
     return _row(lambda eb: z3.And(2 * eb.s <= 1 + eb.e, eb.s < 1), ("T",), "exit", "bottom",
                 "Case 1 (Bot->Top->Exit) <=> 0 < eps_B < s and 2s < 1 + eps_B (strict)",
                 lambda eb: 2 * eb.s < 1 + eb.e)
 
 
-@checks(T + "2")
+@checks_eb(T + "2")
 def case2() -> Found:
     return _row(lambda eb: z3.And(1 + eb.e < 2 * eb.s, eb.s <= 1 + eb.e), ("T", "S"), "exit",
                 "bottom", "Case 2 (Bot->Top->Side->Exit) <=> 0 < eps_B < s and "
@@ -61,7 +88,7 @@ def case2() -> Found:
                 lambda eb: z3.And(1 + eb.e < 2 * eb.s, 2 * eb.s < 2 + eb.e))
 
 
-@checks(T + "3")
+@checks_eb(T + "3")
 def case3() -> Found:
     return _row(lambda eb: z3.And(1 + eb.e < 2 * eb.s, eb.s <= 1 + eb.e), ("T", "S"), "miss",
                 "bottom", "Case 3 (Bot->Top->Side->Miss) <=> 0 < eps_B < s and "
@@ -69,7 +96,7 @@ def case3() -> Found:
                 lambda eb: z3.And(2 + eb.e < 2 * eb.s, eb.s < 1 + eb.e))
 
 
-@checks(T + "4")
+@checks_eb(T + "4")
 def case4() -> Found:
     # the claim: no bottom entry goes Side -> Top -> Exit
     main = check_implies(lambda eb: _bottom(eb),
@@ -78,7 +105,7 @@ def case4() -> Found:
     return Found(main)
 
 
-@checks(T + "5")
+@checks_eb(T + "5")
 def case5() -> Found:
     return _row(lambda eb: z3.And(1 + eb.e < eb.s, eb.s <= 2 + eb.e), ("S", "T"), "miss",
                 "bottom", "Case 5 (Bot->Side->Top->Miss) <=> 0 < eps_B < s and "
@@ -86,7 +113,7 @@ def case5() -> Found:
                 lambda eb: z3.And(1 + eb.e < eb.s, eb.s <= 2 + eb.e))
 
 
-@checks(T + "6")
+@checks_eb(T + "6")
 def case6() -> Found:
     return _row(lambda eb: 2 + eb.e < eb.s, ("S",), "miss", "bottom",
                 "Case 6 (Bot->Side->Miss) <=> 0 < eps_B < s and s > 2 + eps_B "
@@ -107,21 +134,21 @@ def _top_rows(cond, seq, end, repair_text, repair_premise) -> Found:
     return Found(main, Repair(repair_text, rep), readings)
 
 
-@checks(T + "7")
+@checks_eb(T + "7")
 def case7() -> Found:
     return _top_rows(lambda eb, t: 2 * eb.s <= 1 + t, ("S",), "miss",
                      "Case 7 (Top->Side->Miss) <=> top entry and s > 2 + eps_T (eps_T = eps_B - s)",
                      lambda eb, t: eb.s > 2 + t)
 
 
-@checks(T + "8")
+@checks_eb(T + "8")
 def case8() -> Found:
     return _top_rows(lambda eb, t: 2 * eb.s > 1 + t, ("S",), "exit",
                      "Case 8 (Top->Side->Exit) <=> top entry and 1 + eps_T < s < 2 + eps_T",
                      lambda eb, t: z3.And(1 + t < eb.s, eb.s < 2 + t))
 
 
-@checks(T + "9")
+@checks_eb(T + "9")
 def case9() -> Found:
     # Top -> (direct): no End Block bounce; the paper says it exits
     main = check_implies(_top, lambda p: not (p.seq == () and p.end != "exit"), entries=("top",))
@@ -141,7 +168,7 @@ def _named(p: Path) -> bool:
     return (p.entry, p.seq, p.end) in NINE
 
 
-@checks("thm:classification")
+@checks_eb("thm:classification")
 def classification() -> Found:
     main = check_implies(lambda eb: z3.BoolVal(True), _named)
     rep = check_implies(lambda eb: z3.BoolVal(True),
@@ -152,7 +179,7 @@ def classification() -> Found:
                               "2s = 1 + eps_B or s = 1 + eps_T; (L,1) when s = 1 + eps_B", rep))
 
 
-@checks("lemma:first_collision")
+@checks_eb("lemma:first_collision")
 def first_collision() -> Found:
     def first_top(p: Path) -> bool:
         return p.seq[:1] == ("T",)
@@ -166,7 +193,7 @@ def first_collision() -> Found:
                               "s = 1 + eps_B", rep))
 
 
-@checks("lemma:top_sequences")
+@checks_eb("lemma:top_sequences")
 def top_sequences() -> Found:
     def exits_now(p: Path) -> bool:
         return p.seq == ("T",) and p.end == "exit"
@@ -180,6 +207,6 @@ def top_sequences() -> Found:
                               "2s > 1 + eps_B; the corner (L,0) iff 2s = 1 + eps_B", rep))
 
 
-@checks("sec:terminology/remark")
+@checks_eb("sec:terminology/remark")
 def two_reflections() -> Found:
     return Found(check_implies(lambda eb: z3.BoolVal(True), lambda p: len(p.seq) <= 2))

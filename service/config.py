@@ -1,0 +1,117 @@
+"""Server configuration: embedded defaults, overlaid by ``PIPECHAIN_*`` environment variables.
+
+Budgets are layered (STYLE.md): these defaults, then the server's environment, then the
+request, which may lower a budget or raise it up to the server's maximum.
+
+=============================  ==================================  ===================
+variable                       meaning                             default
+=============================  ==================================  ===================
+``PIPECHAIN_DATA``             directory of the SQLite job store   ``./data`` (CWD)
+``PIPECHAIN_MAX_BODY_BYTES``   largest request body (413 above)    1 MiB
+``PIPECHAIN_WORKERS``          spawned worker processes            2
+``PIPECHAIN_JOB_CONCURRENCY``  jobs run at once (<= workers)       1
+``PIPECHAIN_WORKER_TASKS``     tasks before a worker is recycled   100
+``PIPECHAIN_WORKER_MEMORY_MB`` address-space limit of a worker     2048
+``PIPECHAIN_SYNC_WALL_S``      wall clock of a synchronous call    30
+``PIPECHAIN_JOB_WALL_S``       wall clock of a job                 600
+``PIPECHAIN_TIMEOUT_MS``       Z3 timeout per check, default       10000
+``PIPECHAIN_MAX_TIMEOUT_MS``   Z3 timeout per check, maximum       600000
+``PIPECHAIN_RLIMIT``           Z3 rlimit per check, default        50000000
+``PIPECHAIN_MAX_RLIMIT``       Z3 rlimit per check, maximum        2000000000
+``PIPECHAIN_JOB_ATTEMPTS``     starts of a job before it fails     3
+=============================  ==================================  ===================
+
+Nothing here changes the OpenAPI document: the limits that the schema states are
+constants in :mod:`service.models`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = ["Settings", "load_settings"]
+
+_ENV: dict[str, str] = {
+    "data_dir": "PIPECHAIN_DATA",
+    "max_body_bytes": "PIPECHAIN_MAX_BODY_BYTES",
+    "workers": "PIPECHAIN_WORKERS",
+    "job_concurrency": "PIPECHAIN_JOB_CONCURRENCY",
+    "worker_tasks": "PIPECHAIN_WORKER_TASKS",
+    "worker_memory_mb": "PIPECHAIN_WORKER_MEMORY_MB",
+    "sync_wall_s": "PIPECHAIN_SYNC_WALL_S",
+    "job_wall_s": "PIPECHAIN_JOB_WALL_S",
+    "timeout_ms": "PIPECHAIN_TIMEOUT_MS",
+    "max_timeout_ms": "PIPECHAIN_MAX_TIMEOUT_MS",
+    "rlimit": "PIPECHAIN_RLIMIT",
+    "max_rlimit": "PIPECHAIN_MAX_RLIMIT",
+    "job_attempts": "PIPECHAIN_JOB_ATTEMPTS",
+}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The server's configuration; every field has an embedded default.
+
+    ``task_runner`` (``"module:function"``) is what a worker process calls for each task;
+    it is not read from the environment and exists so that tests can run workers that
+    sleep or crash on purpose.
+    """
+
+    data_dir: Path = Path("data")
+    max_body_bytes: int = 1 << 20
+    workers: int = 2
+    job_concurrency: int = 1
+    worker_tasks: int = 100
+    worker_memory_mb: int = 2048
+    sync_wall_s: float = 30.0
+    job_wall_s: float = 600.0
+    timeout_ms: int = 10_000
+    max_timeout_ms: int = 600_000
+    rlimit: int = 50_000_000
+    max_rlimit: int = 2_000_000_000
+    job_attempts: int = 3
+    task_runner: str = "service.tasks:run_task"
+
+    def __post_init__(self) -> None:
+        for name in ("max_body_bytes", "workers", "job_concurrency", "worker_tasks",
+                     "worker_memory_mb", "timeout_ms", "max_timeout_ms", "rlimit",
+                     "max_rlimit", "job_attempts"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"setting {name} must be >= 1 (got {getattr(self, name)})")
+        for name in ("sync_wall_s", "job_wall_s"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"setting {name} must be > 0 (got {getattr(self, name)})")
+        if self.job_concurrency > self.workers:
+            raise ValueError("setting job_concurrency must be <= workers")
+        if self.timeout_ms > self.max_timeout_ms or self.rlimit > self.max_rlimit:
+            raise ValueError("a default Z3 budget is above its maximum")
+
+    def replace(self, **changes: object) -> Settings:
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)  # type: ignore[arg-type]
+
+
+def load_settings(env: Mapping[str, str] | None = None, **overrides: object) -> Settings:
+    """The embedded defaults, overlaid by ``env`` (default ``os.environ``), then ``overrides``.
+
+    >>> load_settings({"PIPECHAIN_WORKERS": "3"}).workers
+    3
+    """
+    env = os.environ if env is None else env
+    values: dict[str, object] = {}
+    defaults = Settings()
+    for name, var in _ENV.items():
+        text = env.get(var)
+        if text is None or text == "":
+            continue
+        kind = type(getattr(defaults, name))
+        try:
+            values[name] = Path(text) if name == "data_dir" else kind(text)
+        except ValueError as exc:
+            raise ValueError(f"{var} must be a {kind.__name__} (got {text!r})") from exc
+    values.update(overrides)
+    return Settings(**values)  # type: ignore[arg-type]

@@ -1,0 +1,76 @@
+"""End Block claims: every counterexample replays, every proof survives an exact sweep."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import pytest
+
+from proofs_check import endblock_claims
+from proofs_check.catalogue import run_claim
+from proofs_check.endblock import concrete, observed_path
+from proofs_check.verdicts import Verdict
+from solver.decide import decide
+
+IDS = [f"tab:robot_cases_final#case{n}" for n in range(1, 10)] + [
+    "thm:classification", "lemma:first_collision", "lemma:top_sequences",
+    "sec:terminology/remark"]
+
+# the sampling grid: slopes p/q and eps_B = Rem(l0 + y0 s, 2s) for y0 = 1/2, many l0
+SLOPES = sorted({Fraction(p, q) for p in range(1, 13) for q in range(1, 5)})
+
+
+def _grid():
+    for s in SLOPES:
+        for j in range(0, 16):
+            e = 2 * s * Fraction(j, 16)
+            yield s, e
+
+
+GRID = list(_grid())
+
+
+@pytest.fixture(scope="module")
+def results():
+    return {i: run_claim(i) for i in IDS}
+
+
+@pytest.mark.parametrize("claim_id", IDS)
+def test_counterexamples_replay(results, claim_id):
+    r = results[claim_id]
+    assert r.verdict in (Verdict.PROVED, Verdict.REFUTED, Verdict.UNKNOWN)
+    checks = [r.check] + [rd.check for rd in r.readings] + ([r.repair.check] if r.repair else [])
+    for c in checks:
+        if c.verdict is Verdict.REFUTED:
+            cex = c.counterexample
+            assert cex["replayed"]
+            assert decide(cex["spec"]).outcome.value == cex["outcome"]
+
+
+def test_proved_implications_survive_an_exact_sweep(results):
+    """Each implication Z3 proved holds at every grid point, as the engine observes it."""
+    proved = [(k, imp) for k, (imp, chk) in endblock_claims.IMPLICATIONS.items()
+              if chk.verdict is Verdict.PROVED]
+    assert len(proved) >= 12
+    observed = [(s, e, observed_path(concrete(s, e), s, e)) for s, e in GRID]
+    for key, imp in proved:
+        for s, e, path in observed:
+            assert imp.holds(s, e, path), (key, s, e, path.name)
+
+
+def test_refuted_rows_have_repairs_that_are_proved(results):
+    for claim_id in IDS:
+        r = results[claim_id]
+        if r.verdict is Verdict.REFUTED:
+            assert r.repair is not None, claim_id
+            assert r.repair.check.verdict is Verdict.PROVED, claim_id
+
+
+def test_refuted_implications_are_violated_on_the_grid(results):
+    """The second route agrees the other way too: Z3's refutations show up in the sweep."""
+    refuted = [(k, imp) for k, (imp, chk) in endblock_claims.IMPLICATIONS.items()
+               if chk.verdict is Verdict.REFUTED]
+    assert refuted
+    observed = [(s, e, observed_path(concrete(s, e), s, e)) for s, e in GRID]
+    for key, imp in refuted:
+        assert any(not imp.holds(s, e, p) for s, e, p in observed), key
