@@ -22,25 +22,10 @@ def _first_spec(path: str) -> object:
     raise InvalidInput("no spec in the input", field="")
 
 
-def render_spec_svg(obj: object, *, trace_cap: int = 5000) -> str:
-    """SVG of a spec: with ``start.y0`` its trajectory, without it the partition strip too."""
-    from solver.engine import EntranceStart, run
-    from solver.partition import partition
-    from solver.render import partition_svg, trajectory_svg
-    from solver.spec import parse_spec
-
-    spec = parse_spec(obj, need_y0=False)
-    if spec.start is None:
-        p = partition(spec.chain, spec.slope, spec.heading)
-        return partition_svg(p, title=f"slope {spec.canonical()['start']['slope']}")
-    d = run(spec.chain, spec.start, trace_cap=trace_cap)
-    first = ((0, spec.start.y0) if isinstance(spec.start, EntranceStart)
-             else spec.start.point)
-    return trajectory_svg(spec.chain, d, start=first)
-
-
 def _render(args: argparse.Namespace) -> int:
-    svg = render_spec_svg(_first_spec(args.file))
+    from solver.render import spec_svg
+
+    svg = spec_svg(_first_spec(args.file))
     Path(args.output).write_text(svg, encoding="utf-8")
     print(json.dumps({"written": args.output, "bytes": len(svg)}))
     return 0

@@ -14,7 +14,7 @@ from solver.engine import Decision
 from solver.geometry import Chain
 from solver.partition import Partition
 
-__all__ = ["COLOURS", "escape_map_svg", "partition_svg", "trajectory_svg"]
+__all__ = ["COLOURS", "escape_map_svg", "partition_svg", "spec_svg", "trajectory_svg"]
 
 COLOURS = {"exit": "#2e7d32", "returned": "#c62828", "corner": "#f9a825",
            "trapped": "#6a1b9a", "undecided": "#9e9e9e"}
@@ -132,3 +132,19 @@ def escape_map_svg(columns: Sequence[tuple[Any, Partition]], *, width: int = 640
         parts.append(f'<text x="{margin}" y="16">{escape(title)}</text>')
     parts.append("</svg>")
     return "\n".join(parts)
+
+
+def spec_svg(obj: object, *, trace_cap: int = 5000) -> str:
+    """SVG of a spec: with ``start.y0`` its trajectory, without it the partition strip too."""
+    from solver.engine import EntranceStart, run
+    from solver.partition import partition
+    from solver.spec import parse_spec
+
+    spec = parse_spec(obj, need_y0=False)
+    if spec.start is None:
+        p = partition(spec.chain, spec.slope, spec.heading)
+        return partition_svg(p, title=f"slope {spec.canonical()['start']['slope']}")
+    d = run(spec.chain, spec.start, trace_cap=trace_cap)
+    first = ((0, spec.start.y0) if isinstance(spec.start, EntranceStart)
+             else spec.start.point)
+    return trajectory_svg(spec.chain, d, start=first)

@@ -1,0 +1,90 @@
+"""A small ASGI middleware that answers 413 to a request body over the size limit.
+
+It checks the ``Content-Length`` header first (no byte is read), then counts the bytes
+actually streamed, so a chunked or lying client is stopped too.  An accepted body is
+buffered (it is at most the limit) and replayed to the app unchanged.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Awaitable, Callable, MutableMapping
+from typing import Any
+
+from service.errors import BodyTooLarge, error_body, status_of
+
+__all__ = ["BodyLimit"]
+
+Scope = MutableMapping[str, Any]
+Message = MutableMapping[str, Any]
+Receive = Callable[[], Awaitable[Message]]
+Send = Callable[[Message], Awaitable[None]]
+ASGIApp = Callable[[Scope, Receive, Send], Awaitable[None]]
+
+
+class BodyLimit:
+    """Wrap ``app``; HTTP request bodies over ``max_bytes`` get the 413 error body."""
+
+    def __init__(self, app: ASGIApp, *, max_bytes: int) -> None:
+        self.app = app
+        self.max_bytes = max_bytes
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        declared = _content_length(scope)
+        if declared is not None and declared > self.max_bytes:
+            await self._reject(send, f"the body has {declared} bytes (Content-Length)")
+            return
+        chunks: list[bytes] = []
+        size = 0
+        more = True
+        while more:
+            message = await receive()
+            if message["type"] != "http.request":  # the client went away
+                await self.app(scope, _replay([], message, receive), send)
+                return
+            chunk = message.get("body", b"")
+            size += len(chunk)
+            if size > self.max_bytes:
+                await self._reject(send, f"the body has more than {self.max_bytes} bytes")
+                return
+            chunks.append(chunk)
+            more = bool(message.get("more_body", False))
+        await self.app(scope, _replay(chunks, None, receive), send)
+
+    async def _reject(self, send: Send, what: str) -> None:
+        exc = BodyTooLarge(f"{what}; the limit is {self.max_bytes} bytes")
+        payload = json.dumps(error_body(exc)).encode()
+        await send({"type": "http.response.start", "status": status_of(exc),
+                    "headers": [(b"content-type", b"application/json"),
+                                (b"content-length", str(len(payload)).encode()),
+                                (b"connection", b"close")]})
+        await send({"type": "http.response.body", "body": payload})
+
+
+def _content_length(scope: Scope) -> int | None:
+    for name, value in scope.get("headers", ()):
+        if name.lower() == b"content-length":
+            try:
+                return int(value)
+            except ValueError:
+                return None
+    return None
+
+
+def _replay(chunks: list[bytes], pending: Message | None, receive: Receive) -> Receive:
+    """A ``receive`` that hands out the buffered body once, then defers to the real one."""
+    first: list[Message] = []
+    if chunks or pending is None:
+        first.append({"type": "http.request", "body": b"".join(chunks), "more_body": False})
+    if pending is not None:
+        first.append(pending)
+
+    async def replay() -> Message:
+        if first:
+            return first.pop(0)
+        return await receive()
+
+    return replay

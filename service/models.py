@@ -1,0 +1,205 @@
+"""Request bodies: pydantic v2 models of the canonical spec (SPEC.md) and the query options.
+
+These models check the *shape* of a request: keys, types, lengths, and the characters a
+number text may use (its ``pattern`` and ``max_length`` are in the schema).  What the
+numbers mean (``0 < y0 < 1``, a real algebraic slope, a chain that is a simple polygon)
+is decided by the solver's own validation (:func:`solver.spec.parse_spec`), which
+names the field the same way.  Nothing here evaluates text.
+
+Exact numbers are JSON integers or strings: ``"19/4"``, ``"0.1"`` (exactly 1/10), and for
+a slope or velocity an algebraic expression such as ``"sqrt(2)"`` or ``"tan(pi/8)"``.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, StrictInt
+
+from solver.engine import DEFAULT_BUDGET, MAX_BUDGET
+from solver.numbers.parse import MAX_TEXT_LENGTH
+
+__all__ = [
+    "JOB_KINDS",
+    "MAX_BATCH",
+    "MAX_PERIOD",
+    "MAX_RLIMIT",
+    "MAX_SEGMENTS",
+    "MAX_STEPS",
+    "MAX_TIMEOUT_MS",
+    "MAX_TRACE",
+    "Chain",
+    "JobRequest",
+    "Limits",
+    "OrbitsJob",
+    "OrbitsRequest",
+    "PartitionJob",
+    "ProveJob",
+    "ProveRequest",
+    "Spec",
+    "Start",
+]
+
+MAX_BATCH = 256          # specs in one POST /v1/decide:batch
+MAX_SEGMENTS = 1000      # segments of a chain over HTTP (the solver allows more)
+MAX_TRACE = 100_000      # bounce points in a trace
+MAX_PERIOD = 64          # period bound of an orbit search
+MAX_STEPS = 1000         # unrolling depth of a slope-range proof
+MAX_TIMEOUT_MS = 600_000  # Z3 timeout per check that a request may ask for (the server may cap lower)
+MAX_RLIMIT = 10**10      # Z3 rlimit per check that a request may ask for (idem)
+
+RATIONAL_PATTERN = r"^[0-9eE+\-*/(). ]+$"
+ALGEBRAIC_PATTERN = r"^[0-9A-Za-z_+\-*/(). ,]+$"
+
+RationalText = Annotated[str, Field(
+    min_length=1, max_length=MAX_TEXT_LENGTH, pattern=RATIONAL_PATTERN,
+    description="an exact rational: an integer, p/q, an exact decimal, or + - * / ** over them",
+    examples=["19/4"])]
+AlgebraicText = Annotated[str, Field(
+    min_length=1, max_length=MAX_TEXT_LENGTH, pattern=ALGEBRAIC_PATTERN,
+    description="an exact real algebraic number: a rational, sqrt, cbrt, root(x, n), "
+                "rational powers, tan/sin/cos at rational multiples of pi",
+    examples=["sqrt(2)"])]
+Rational = StrictInt | RationalText
+Algebraic = StrictInt | AlgebraicText
+
+_FORBID = ConfigDict(extra="forbid")
+
+SPEC_EXAMPLE: dict[str, Any] = {
+    "chain": {"lengths": ["5", "3"], "turns": ["right"], "exit": "end"},
+    "start": {"y0": "1/3", "slope": "3/2", "heading": "up"},
+}
+FIVE_SEGMENTS: dict[str, Any] = {
+    "chain": {"lengths": ["35/11", "23/5", "73/10", "59/9", "7/5"],
+              "turns": ["right", "left", "right", "right"], "exit": "end"},
+    "start": {"y0": "2/3", "slope": "3", "heading": "down"},
+}
+PARTITION_EXAMPLE: dict[str, Any] = {
+    "chain": {"lengths": ["5"], "turns": [], "exit": "right"},
+    "start": {"slope": "1", "heading": "up"},
+}
+
+
+class Chain(BaseModel):
+    """Segments R1..Rk of width 1: ``k`` exact lengths, ``k-1`` turns, and the exit."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [SPEC_EXAMPLE["chain"]]})
+
+    lengths: list[Rational] = Field(min_length=1, max_length=MAX_SEGMENTS,
+                                    description="L1..Lk; Li >= 1 for i < k")
+    turns: list[Literal["left", "right"]] = Field(
+        default_factory=list, max_length=MAX_SEGMENTS - 1,
+        description="k-1 turns, in the direction of travel")
+    exit: Literal["end", "left", "right"] = Field(
+        default="end", description="the far end face of Rk, or a window in a side wall")
+
+
+class Start(BaseModel):
+    """Where the robot starts: on the entrance, or inside the pipe (a free start).
+
+    On the entrance: ``y0`` (``0 < y0 < 1``), exactly one of ``slope`` and ``angle``, and
+    ``heading``.  A partition or a proof leaves ``y0`` out (every height at once); a proof
+    over a slope range gives only ``heading``.  A free start gives ``point`` and
+    ``velocity`` and nothing else.
+    """
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [SPEC_EXAMPLE["start"], {"point": ["5/2", "1/3"], "velocity": ["3/2", "-1"]}]})
+
+    y0: Rational | None = Field(default=None, description="entry height, 0 < y0 < 1")
+    slope: Algebraic | None = Field(default=None, description="s = tan(alpha) > 0")
+    angle: AlgebraicText | None = Field(default=None, description="alpha in radians, c*pi with "
+                                        "0 < c < 1/2", examples=["pi/4"])
+    heading: Literal["up", "down"] | None = Field(default=None, description="default up")
+    point: list[Rational] | None = Field(default=None, min_length=2, max_length=2,
+                                         description="a free start's [x, y], strictly inside")
+    velocity: list[Algebraic] | None = Field(default=None, min_length=2, max_length=2,
+                                             description="a free start's [vx, vy], both nonzero")
+
+
+class Spec(BaseModel):
+    """A canonical spec (SPEC.md): a chain and a start."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [SPEC_EXAMPLE, FIVE_SEGMENTS]})
+
+    chain: Chain
+    start: Start
+
+    def as_obj(self) -> dict[str, Any]:
+        """The JSON object that :func:`solver.spec.parse_spec` reads (absent keys left out)."""
+        return self.model_dump(mode="json", exclude_none=True)
+
+
+class Limits(BaseModel):
+    """Z3 budgets for each check; an absent one takes the server's default."""
+
+    model_config = _FORBID
+
+    timeout_ms: int | None = Field(default=None, ge=1, le=MAX_TIMEOUT_MS,
+                                   description="wall-clock timeout of one Z3 check")
+    rlimit: int | None = Field(default=None, ge=1, le=MAX_RLIMIT,
+                               description="Z3's deterministic resource limit of one check")
+
+
+class ProveRequest(BaseModel):
+    """``for all`` / ``exists`` entry heights (and slopes in a range): the outcome is in S."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"slope": "3/2"}},
+         "quantifier": "for-all", "outcomes": ["exit", "returned"]},
+        {"spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"heading": "up"}},
+         "quantifier": "exists", "outcomes": ["corner"], "slope_range": ["1", "2"],
+         "steps": 20},
+    ]})
+
+    spec: Spec = Field(description="no start.y0; with slope_range, start has only heading")
+    quantifier: Literal["for-all", "exists"]
+    outcomes: list[Literal["exit", "returned", "corner"]] = Field(min_length=1, max_length=3)
+    slope_range: list[Rational] | None = Field(
+        default=None, min_length=2, max_length=2,
+        description="[A, B] with 0 < A < B: every / some slope in it (bounded unrolling)")
+    steps: int | None = Field(default=None, ge=1, le=MAX_STEPS,
+                              description="unrolling depth, with slope_range only")
+    limits: Limits | None = None
+
+
+class OrbitsRequest(BaseModel):
+    """A trapped periodic orbit of period <= ``period`` bounces, or a proof there is none."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"slope": "3/2"}}, "period": 4}]})
+
+    spec: Spec = Field(description="a rational start.slope and no start.y0")
+    period: int = Field(ge=1, le=MAX_PERIOD)
+    limits: Limits | None = None
+
+
+class ProveJob(ProveRequest):
+    """A proof, run as a job."""
+
+    kind: Literal["prove"]
+
+
+class OrbitsJob(OrbitsRequest):
+    """An orbit search, run as a job."""
+
+    kind: Literal["orbits"]
+
+
+class PartitionJob(BaseModel):
+    """A partition of entry heights, run as a job."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"kind": "partition", "spec": PARTITION_EXAMPLE}]})
+
+    kind: Literal["partition"]
+    spec: Spec = Field(description="no start.y0")
+    budget: int = Field(default=DEFAULT_BUDGET, ge=1, le=MAX_BUDGET,
+                        description="junction crossings per piece, for an irrational slope")
+
+
+JOB_KINDS = frozenset({"prove", "orbits", "partition"})
+
+JobRequest = Annotated[ProveJob | OrbitsJob | PartitionJob, Field(discriminator="kind")]

@@ -1,0 +1,274 @@
+"""What a sweep looks for, and the exact test of one task against it.
+
+Target text (``--target``):
+
+* ``some-y0:OUTCOME``: some entry height ``y0`` in (0, 1) has that outcome;
+* ``all-y0:OUTCOME``: every ``y0`` has it (the single heights between intervals too);
+* ``not-all-y0:OUTCOME``: some ``y0`` has a decided outcome other than it;
+* ``y0:Y:OUTCOME``: the start at ``y0 = Y`` has that outcome;
+  ``corner-at:Y`` is ``y0:Y:corner``;
+* ``claim:ID``: the callable ``proofs_check.api.search_target(ID)`` decides, given
+  ``(chain, slope, heading)``; it returns ``None`` or a hit dict, whose optional
+  ``"y0"`` (exact text) is the witness height and optional ``"outcome"`` what the
+  engine must give there.
+
+The conditions over all heights are decided on the exact partition
+(:func:`solver.partition.partition`), never by sampling.  A hit carries a rational
+witness height: the simplest rational inside a matching interval, or a matching single
+height.  For an irrational slope the single heights (corners, mostly) are irrational, and
+no spec can start there; such a task is ``NO_RATIONAL_WITNESS``, not a hit.  Undecided
+pieces (an irrational slope whose crossing budget ran out) decide nothing: a task that
+would need them is ``UNDECIDED``, which means "not found", not "does not exist".
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from enum import Enum
+from functools import lru_cache
+from typing import Any
+
+from gmpy2 import mpq
+
+from solver.engine import DEFAULT_BUDGET, EntranceStart, Outcome, run
+from solver.errors import InvalidInput, PipeError
+from solver.geometry import Chain
+from solver.numbers.exact import Algebraic, Number, as_number, to_text
+from solver.numbers.parse import parse_rational
+from solver.partition import partition
+
+__all__ = [
+    "Finding",
+    "Status",
+    "Target",
+    "TargetKind",
+    "evaluate",
+    "parse_target",
+    "simplest_between",
+]
+
+ClaimFunction = Callable[[Chain, Number, str], "dict[str, Any] | None"]
+
+
+class TargetKind(str, Enum):
+    SOME_Y0 = "some-y0"
+    ALL_Y0 = "all-y0"
+    NOT_ALL_Y0 = "not-all-y0"
+    AT_Y0 = "y0"
+    CLAIM = "claim"
+
+
+class Status(str, Enum):
+    """The verdict on one task."""
+
+    HIT = "hit"                                  # found, with a replayable witness
+    MISS = "miss"                                # decided: the target does not hold here
+    UNDECIDED = "undecided"                      # a budget ran out before it was decided
+    NO_RATIONAL_WITNESS = "no-rational-witness"  # holds, but only at irrational heights
+    INVALID = "invalid"                          # the task's chain touches itself
+
+
+@dataclass(frozen=True)
+class Target:
+    """A parsed ``--target``. Build it with :func:`parse_target`."""
+
+    kind: TargetKind
+    outcome: Outcome | None = None
+    y0: mpq | None = None
+    claim: str | None = None
+
+    @property
+    def text(self) -> str:
+        """The canonical target text (``corner-at:1/2`` reads ``y0:1/2:corner``)."""
+        if self.kind is TargetKind.CLAIM:
+            return f"claim:{self.claim}"
+        assert self.outcome is not None
+        if self.kind is TargetKind.AT_Y0:
+            assert self.y0 is not None
+            return f"y0:{to_text(self.y0)}:{self.outcome.value}"
+        return f"{self.kind.value}:{self.outcome.value}"
+
+
+@dataclass(frozen=True)
+class Finding:
+    """The verdict on one task; a hit names its witness ``y0`` and the outcome there."""
+
+    status: Status
+    y0: mpq | None = None
+    outcome: Outcome | None = None
+    found: dict[str, Any] = field(default_factory=dict)
+    reason: str | None = None
+
+
+def parse_target(text: str) -> Target:
+    """Parse ``--target`` text (module docstring). Raises ``InvalidInput(field="target")``.
+
+    >>> parse_target("corner-at:1/2").text
+    'y0:1/2:corner'
+    """
+    if not isinstance(text, str):
+        raise InvalidInput("must be a string", field="target")
+    kind, _, rest = text.strip().partition(":")
+    if kind == "claim":
+        if not rest:
+            raise InvalidInput("claim:ID needs a claim id", field="target")
+        claim_function(rest)
+        return Target(TargetKind.CLAIM, claim=rest)
+    if kind == "corner-at":
+        return Target(TargetKind.AT_Y0, Outcome.CORNER, _height(rest))
+    if kind == "y0":
+        y, sep, out = rest.rpartition(":")
+        if not sep:
+            raise InvalidInput("must be y0:Y:OUTCOME, such as y0:1/3:returned", field="target")
+        return Target(TargetKind.AT_Y0, _outcome(out), _height(y))
+    for k in (TargetKind.SOME_Y0, TargetKind.ALL_Y0, TargetKind.NOT_ALL_Y0):
+        if kind == k.value:
+            return Target(k, _outcome(rest))
+    raise InvalidInput(
+        f"unknown target {text!r}; use some-y0:OUTCOME, all-y0:OUTCOME, not-all-y0:OUTCOME, "
+        "y0:Y:OUTCOME, corner-at:Y or claim:ID", field="target")
+
+
+def _outcome(text: str) -> Outcome:
+    try:
+        return Outcome(text)
+    except ValueError:
+        names = ", ".join(o.value for o in Outcome)
+        raise InvalidInput(f"unknown outcome {text!r} (one of {names})", field="target") from None
+
+
+def _height(text: str) -> mpq:
+    y0 = mpq(parse_rational(text, field="target"))
+    if not 0 < y0 < 1:
+        raise InvalidInput(f"the height must satisfy 0 < y0 < 1 (got {to_text(y0)})",
+                           field="target")
+    return y0
+
+
+@lru_cache(maxsize=64)
+def claim_function(claim_id: str) -> ClaimFunction:
+    """``proofs_check.api.search_target(claim_id)``, checked; a clear error when absent."""
+    try:
+        from proofs_check import api  # type: ignore[attr-defined]
+    except ImportError as exc:
+        raise InvalidInput("claim targets need proofs_check.api.search_target, and this "
+                           "installation has no proofs_check.api", field="target") from exc
+    lookup = getattr(api, "search_target", None)
+    if not callable(lookup):
+        raise InvalidInput("claim targets need proofs_check.api.search_target, which this "
+                           "installation does not define", field="target")
+    try:
+        fn = lookup(claim_id)
+    except PipeError:
+        raise
+    except (LookupError, ValueError) as exc:
+        raise InvalidInput(f"unknown claim {claim_id!r}: {exc}", field="target") from exc
+    if not callable(fn):
+        raise InvalidInput(f"proofs_check.api.search_target({claim_id!r}) is not a callable",
+                           field="target")
+    return fn  # type: ignore[no-any-return]
+
+
+def evaluate(target: Target, chain: Chain, slope: Number, heading: str, *,
+             budget: int = DEFAULT_BUDGET) -> Finding:
+    """Decide ``target`` for one chain, slope and heading, exactly (module docstring)."""
+    if target.kind is TargetKind.CLAIM:
+        return _claim(target, chain, slope, heading)
+    assert target.outcome is not None
+    if target.kind is TargetKind.AT_Y0:
+        assert target.y0 is not None
+        y0 = as_number(target.y0, getattr(slope, "field", None))
+        d = run(chain, EntranceStart(y0, slope, heading), budget=budget)
+        if d.outcome is target.outcome:
+            return Finding(Status.HIT, target.y0, d.outcome)
+        if d.outcome is Outcome.UNDECIDED:
+            return Finding(Status.UNDECIDED, reason=f"budget {d.budget}")
+        return Finding(Status.MISS)
+    try:
+        p = partition(chain, slope, heading, budget=budget)
+    except RuntimeError as exc:  # the partition's own cap on pieces
+        return Finding(Status.UNDECIDED, reason=str(exc))
+    parts = [(iv.outcome, iv.lo, iv.hi) for iv in p.intervals]
+    parts += [(pt.decision.outcome, pt.y0, None) for pt in p.points]
+    parts.sort(key=lambda part: (part[1], part[2] is not None))
+    finding = _over_heights(target.kind, target.outcome, parts)
+    if finding.status is Status.HIT:  # exact text of irrational measures costs; hits only
+        measure = {k: to_text(v) for k, v in sorted(p.measure.items())}
+        return Finding(finding.status, finding.y0, finding.outcome,
+                       {**finding.found, "measure": measure})
+    return finding
+
+
+def _over_heights(kind: TargetKind, want: Outcome,
+                  parts: list[tuple[Outcome, Number, Number | None]]) -> Finding:
+    """The verdict from the partition's parts ``(outcome, lo, hi)`` (``hi`` None: a point)."""
+    undecided = want is not Outcome.UNDECIDED and any(o is Outcome.UNDECIDED for o, _, _ in parts)
+    if kind is TargetKind.ALL_Y0:
+        if any(o is not want and o is not Outcome.UNDECIDED for o, _, _ in parts):
+            return Finding(Status.MISS)
+        if undecided:
+            return Finding(Status.UNDECIDED, reason="undecided heights")
+        return Finding(Status.HIT, mpq(1, 2), want)
+    if kind is TargetKind.SOME_Y0:
+        matching = [p for p in parts if p[0] is want]
+    else:
+        matching = [p for p in parts if p[0] is not want and p[0] is not Outcome.UNDECIDED]
+    for outcome, lo, hi in matching:
+        if hi is not None:
+            y0 = simplest_between(lo, hi)
+            return Finding(Status.HIT, y0, outcome, {"interval": [to_text(lo), to_text(hi)]})
+        rational = _rational(lo)
+        if rational is not None:
+            return Finding(Status.HIT, rational, outcome, {"point": to_text(rational)})
+    if matching:
+        return Finding(Status.NO_RATIONAL_WITNESS,
+                       found={"heights": [to_text(lo) for _, lo, _ in matching[:10]]},
+                       reason="it holds only at irrational heights")
+    if undecided:
+        return Finding(Status.UNDECIDED, reason="undecided heights")
+    return Finding(Status.MISS)
+
+
+def _rational(x: Number) -> mpq | None:
+    if isinstance(x, Algebraic):
+        return mpq(x.coeffs[0]) if all(c == 0 for c in x.coeffs[1:]) else None
+    return mpq(x)
+
+
+def simplest_between(lo: Number, hi: Number) -> mpq:
+    """The rational of least denominator in the open interval ``(lo, hi)``, ``0 <= lo < hi``.
+
+    Exact for rational and algebraic ends (continued fractions).
+
+    >>> str(simplest_between(mpq(2, 3), mpq(1)))
+    '3/4'
+    """
+    terms: list[int] = []
+    low: Any = lo
+    high: Any = hi
+    while True:
+        n = math.floor(low) + 1
+        if high is None or n < high:
+            terms.append(n)
+            break
+        terms.append(n - 1)
+        low, high = 1 / (high - (n - 1)), (None if low == n - 1 else 1 / (low - (n - 1)))
+    value = mpq(terms[-1])
+    for t in reversed(terms[:-1]):
+        value = t + 1 / value
+    return value
+
+
+def _claim(target: Target, chain: Chain, slope: Number, heading: str) -> Finding:
+    assert target.claim is not None
+    hit = claim_function(target.claim)(chain, slope, heading)
+    if hit is None:
+        return Finding(Status.MISS)
+    if not isinstance(hit, dict):
+        raise TypeError(f"claim {target.claim!r} returned {type(hit).__name__}, not a dict")
+    found = {k: v for k, v in hit.items() if k not in ("y0", "outcome")}
+    y0 = None if hit.get("y0") is None else _height(str(hit["y0"]))
+    outcome = None if hit.get("outcome") is None else _outcome(str(hit["outcome"]))
+    return Finding(Status.HIT, y0, outcome, found)
