@@ -177,11 +177,15 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
                  trace_cap)
     i, part, u, w, sigma, tau = _initial_state(chain, start, one)
     seen: dict[tuple[object, ...], int] | None = None
+    guard = None
     if isinstance(start, FreeStart):
         seen = {}
         limit = MAX_BUDGET if not rational else None
     else:
         limit = None if rational else budget
+        if rational and not isinstance(start.y0, (Algebraic,)) and hasattr(start.y0, "denominator"):
+            # never reached (the module docstring proves it); a safety net against bugs
+            guard = crossing_bound(chain, slope, int(start.y0.denominator))  # type: ignore[arg-type]
     k = chain.k
     walk.visit(i, sigma)
     while True:
@@ -230,6 +234,8 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             if key in seen:
                 return _trapped(walk, walk.bounces - seen[key])
             seen[key] = walk.bounces
+        if guard is not None and walk.crossings > guard:
+            raise RuntimeError(f"crossing bound {guard} exceeded: an engine bug")
         if limit is not None and walk.crossings >= limit:
             return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                             tuple(walk.itinerary), budget={"crossings": limit},

@@ -1,0 +1,153 @@
+"""Response bodies, for the schema: the same JSON as the ``pipechain`` CLI prints.
+
+The routes return the solver's JSON (:func:`solver.answer.decision_json`,
+:func:`solver.partition.partition_json`, ``ProofResult.as_json()``) as it is; these
+models document it, and the schemathesis test checks that the two agree.  Extra keys
+are allowed so that a new field in an answer is not a breaking change.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from service.errors import ErrorBody
+
+__all__ = [
+    "BatchAnswer",
+    "ClaimList",
+    "DecisionAnswer",
+    "Health",
+    "Interval",
+    "Job",
+    "PartitionAnswer",
+    "PartitionPoint",
+    "ProofAnswer",
+]
+
+_OPEN = ConfigDict(extra="allow")
+
+Outcome = Literal["exit", "returned", "corner", "trapped", "undecided"]
+Leg = tuple[int, Literal["forward", "backward"]]
+
+
+class DecisionAnswer(BaseModel):
+    """The fate of one start, exactly (SPEC.md, "Outcomes of a trajectory")."""
+
+    model_config = ConfigDict(extra="allow", json_schema_extra={"examples": [
+        {"outcome": "exit", "bounces": 6, "at": ["9/2", "0"], "at_float": [4.5, 0.0],
+         "crossings": 0, "itinerary": [[1, "forward"], [1, "backward"]]}]})
+
+    outcome: Outcome
+    bounces: int = Field(description="wall reflections before the final event")
+    at: list[str] | None = Field(description="exact point of the final event [x, y]")
+    at_float: list[float] | None
+    crossings: int = Field(description="junction crossings")
+    itinerary: list[Leg] = Field(description="(segment, direction) legs, 1-based segments")
+    period: int | None = Field(default=None, description="bounces in one period (trapped)")
+    budget: dict[str, int] | None = Field(default=None, description="the budget that ran out "
+                                          "(undecided)")
+    trace: list[list[str]] | None = Field(default=None, description="bounce points, with trace")
+
+
+class BatchAnswer(BaseModel):
+    """One entry per spec, in order: a decision, or ``{"error": ...}`` in its place."""
+
+    model_config = _OPEN
+
+    results: list[DecisionAnswer | ErrorBody]
+
+
+class Interval(BaseModel):
+    """An open interval of heights with one outcome."""
+
+    model_config = ConfigDict(extra="allow", populate_by_name=True)
+
+    from_: str = Field(alias="from")
+    to: str
+    outcome: Outcome
+    from_float: float
+    to_float: float
+    bounces: list[int] = Field(description="[least, most] bounces over the interval")
+    itinerary: list[Leg]
+    itineraries: int
+
+
+class PartitionPoint(DecisionAnswer):
+    """A single height between intervals, with its decision."""
+
+    y0: str
+    y0_float: float
+
+
+class PartitionAnswer(BaseModel):
+    """The exact partition of ``(0, 1)`` into intervals of one outcome and points between."""
+
+    model_config = _OPEN
+
+    intervals: list[Interval]
+    points: list[PartitionPoint]
+    measure: dict[str, str] = Field(description="exact total length of each outcome")
+    measure_float: dict[str, float]
+    pieces: int
+    budget: dict[str, int] | None = None
+
+
+class ProofAnswer(BaseModel):
+    """A verdict with its evidence; ``unknown`` always carries the reason."""
+
+    model_config = ConfigDict(extra="allow", json_schema_extra={"examples": [
+        {"verdict": "unknown", "reason": "wall-clock limit of 30 s exceeded; the worker was "
+                                         "killed", "smtlib": "", "solver": {}, "steps": 0,
+         "bound": {}}]})
+
+    verdict: Literal["proved", "refuted", "unknown", "found", "none"]
+    reason: str
+    smtlib: str = Field(default="", description="the last query, SMT-LIB2 (absent in a job's "
+                                                "result: see query.smt2)")
+    solver: dict[str, Any]
+    steps: int
+    bound: dict[str, Any]
+    counterexample: dict[str, Any] | None = None
+    witness: dict[str, Any] | None = None
+    orbit: dict[str, Any] | None = None
+
+
+class Job(BaseModel):
+    """A stored job: its request, status, and result or error."""
+
+    model_config = _OPEN
+
+    id: str = Field(description="sha256 of the canonical request, solver version and "
+                                "parameters")
+    kind: Literal["prove", "orbits", "partition"]
+    status: Literal["queued", "running", "done", "failed", "cancelled"]
+    attempts: int = Field(description="times a worker started it")
+    created: str
+    started: str | None
+    finished: str | None
+    request: dict[str, Any]
+    result: dict[str, Any] | None = Field(description="the answer, when done (without smtlib)")
+    error: ErrorBody | None = Field(description="why it failed, when failed")
+    links: dict[str, str]
+
+
+class Health(BaseModel):
+    """Liveness, versions, workers and job counts."""
+
+    model_config = _OPEN
+
+    status: Literal["ok"]
+    version: str
+    z3: str
+    workers: dict[str, int]
+    jobs: dict[str, int]
+
+
+class ClaimList(BaseModel):
+    """The proofs_check catalogue: the paper's claims with their cached results."""
+
+    model_config = _OPEN
+
+    claims: list[dict[str, Any]]
