@@ -31,10 +31,10 @@ def _staircase_rows() -> list[dict[str, object]]:
             slope, field = from_sympy(expr)
             starts = [EntranceStart(as_number(y0, field), slope, "up") for y0 in Y0S]
 
-            def batch(starts=starts, chain=chain):  # noqa: ANN001, ANN202
+            def batch(starts=starts, chain=chain):
                 return [run(chain, s) for s in starts]
 
-            seconds, runs, last = timed(batch, min_seconds=1.0, max_runs=50)
+            seconds, _runs, last = timed(batch, min_seconds=1.0, max_runs=50)
             crossings = sum(d.crossings for d in last)
             bounces = sum(d.bounces for d in last)
             rows.append({
@@ -59,7 +59,8 @@ def _speedup_row() -> dict[str, object]:
     t0 = time.perf_counter()
     ref = simulate(ring, ent, ex, (Fraction(0), Fraction(1, 3)), (Fraction(1, 25), Fraction(1)))
     ref_s = time.perf_counter() - t0
-    assert ref.bounces == d.bounces and ref.outcome == d.outcome.value
+    assert ref.bounces == d.bounces
+    assert ref.outcome == d.outcome.value
     return {"case": "[400,300,500] right,left slope 1/25 y0 1/3", "bounces": d.bounces,
             "outcome": d.outcome.value, "engine_s": engine_s, "reference_s": ref_s,
             "speedup": ref_s / engine_s}

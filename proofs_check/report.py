@@ -27,8 +27,8 @@ def text(results: list[ClaimResult], *, missing: list[str] = ()) -> str:  # type
         counts[r.verdict.value] = counts.get(r.verdict.value, 0) + 1
     total = sum(r.seconds for r in results)
     lines.append("")
-    lines.append(f"{len(results)} claims: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
-                 + f"; {total:.1f}s")
+    summary = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+    lines.append(f"{len(results)} claims: {summary}; {total:.1f}s")
     lines.append("")
     for r in results:
         lines.append(f"== {r.id} ({r.kind}: {r.title})")

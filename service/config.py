@@ -87,8 +87,10 @@ class Settings:
                 raise ValueError(f"setting {name} must be > 0 (got {getattr(self, name)})")
         if self.job_concurrency > self.workers:
             raise ValueError("setting job_concurrency must be <= workers")
-        if self.timeout_ms > self.max_timeout_ms or self.rlimit > self.max_rlimit:
-            raise ValueError("a default Z3 budget is above its maximum")
+        for name in ("timeout_ms", "rlimit"):
+            if getattr(self, name) > getattr(self, f"max_{name}"):
+                raise ValueError(f"setting {name} ({getattr(self, name)}) is above max_{name} "
+                                 f"({getattr(self, f'max_{name}')})")
 
     def replace(self, **changes: object) -> Settings:
         """A copy with some fields changed (validated again)."""
@@ -112,6 +114,7 @@ def load_settings(env: Mapping[str, str] | None = None, **overrides: object) -> 
         try:
             values[name] = Path(text) if name == "data_dir" else kind(text)
         except ValueError as exc:
-            raise ValueError(f"{var} must be a {kind.__name__} (got {text!r})") from exc
+            what = {int: "an integer", float: "a number"}.get(kind, kind.__name__)
+            raise ValueError(f"{var} must be {what} (got {text!r})") from exc
     values.update(overrides)
     return Settings(**values)  # type: ignore[arg-type]

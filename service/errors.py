@@ -210,6 +210,9 @@ def from_validation(errors: Sequence[Any], tags: frozenset[str] = frozenset()) -
         pos = where[1] if len(where) > 1 else 0
         return InvalidJSON(f"the body is not valid JSON: {reason} (at character {pos})")
     field = field_path(first.get("loc", ()), tags)
+    if first.get("type") in ("union_tag_invalid", "union_tag_not_found"):
+        tag = str((first.get("ctx") or {}).get("discriminator", "")).strip("'")
+        field = f"{field}.{tag}" if field else tag
     message = str(first.get("msg", "is invalid"))
     if first.get("type") == "missing":
         message = "is required" if field else "a JSON body is required"
@@ -223,7 +226,8 @@ def from_validation(errors: Sequence[Any], tags: frozenset[str] = frozenset()) -
     return InvalidInput(message, field=field)
 
 
-_HTTP_TYPES = {404: ("NotFound", "no such route"), 405: ("MethodNotAllowed", "")}
+_HTTP_TYPES = {400: ("InvalidJSON", "the body could not be parsed"),
+               404: ("NotFound", "no such route"), 405: ("MethodNotAllowed", "")}
 
 
 def install_handlers(app: FastAPI, *, union_tags: frozenset[str] = frozenset()) -> None:

@@ -12,9 +12,11 @@ a slope or velocity an algebraic expression such as ``"sqrt(2)"`` or ``"tan(pi/8
 
 from __future__ import annotations
 
+import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictInt
+from pydantic import BaseModel, ConfigDict, Field, PlainValidator, WithJsonSchema
+from pydantic_core import PydanticCustomError
 
 from solver.engine import DEFAULT_BUDGET, MAX_BUDGET
 from solver.numbers.parse import MAX_TEXT_LENGTH
@@ -45,23 +47,59 @@ MAX_SEGMENTS = 1000      # segments of a chain over HTTP (the solver allows more
 MAX_TRACE = 100_000      # bounce points in a trace
 MAX_PERIOD = 64          # period bound of an orbit search
 MAX_STEPS = 1000         # unrolling depth of a slope-range proof
-MAX_TIMEOUT_MS = 600_000  # Z3 timeout per check that a request may ask for (the server may cap lower)
-MAX_RLIMIT = 10**10      # Z3 rlimit per check that a request may ask for (idem)
+MAX_TIMEOUT_MS = 600_000  # Z3 timeout per check a request may ask for (a server may cap lower)
+MAX_RLIMIT = 10**10      # Z3 rlimit per check a request may ask for (idem)
 
 RATIONAL_PATTERN = r"^[0-9eE+\-*/(). ]+$"
 ALGEBRAIC_PATTERN = r"^[0-9A-Za-z_+\-*/(). ,]+$"
 
-RationalText = Annotated[str, Field(
-    min_length=1, max_length=MAX_TEXT_LENGTH, pattern=RATIONAL_PATTERN,
-    description="an exact rational: an integer, p/q, an exact decimal, or + - * / ** over them",
-    examples=["19/4"])]
-AlgebraicText = Annotated[str, Field(
-    min_length=1, max_length=MAX_TEXT_LENGTH, pattern=ALGEBRAIC_PATTERN,
-    description="an exact real algebraic number: a rational, sqrt, cbrt, root(x, n), "
-                "rational powers, tan/sin/cos at rational multiples of pi",
-    examples=["sqrt(2)"])]
-Rational = StrictInt | RationalText
-Algebraic = StrictInt | AlgebraicText
+
+def _checker(kind: str, pattern: str) -> Any:
+    """The one check of an exact number field: a JSON integer, or a string of at most
+    ``MAX_TEXT_LENGTH`` characters from a whitelist.  One check gives one error, which
+    names the field itself rather than a branch of a union."""
+    allowed = re.compile(pattern)
+
+    def check(value: object) -> int | str:
+        if isinstance(value, bool) or not isinstance(value, int | str):
+            raise PydanticCustomError("number_type",
+                                      f"must be {kind}: a JSON integer or a number string")
+        if isinstance(value, str):
+            if not value:
+                raise PydanticCustomError("number_empty", "must not be empty")
+            if len(value) > MAX_TEXT_LENGTH:
+                raise PydanticCustomError(
+                    "number_too_long", f"the number text has more than {MAX_TEXT_LENGTH} "
+                                       "characters")
+            if not allowed.fullmatch(value):
+                raise PydanticCustomError(
+                    "number_characters", f"contains a character that {kind} never uses "
+                                         f"(allowed: {pattern})")
+        return value
+
+    return check
+
+
+def _schema(pattern: str, description: str, example: str) -> dict[str, Any]:
+    return {"anyOf": [{"type": "integer"},
+                      {"type": "string", "minLength": 1, "maxLength": MAX_TEXT_LENGTH,
+                       "pattern": pattern}],
+            "description": description, "examples": [example]}
+
+
+Rational = Annotated[int | str, PlainValidator(_checker("an exact rational", RATIONAL_PATTERN)),
+                     WithJsonSchema(_schema(
+                         RATIONAL_PATTERN, "an exact rational: an integer, p/q, an exact decimal "
+                         "(0.1 is 1/10), or + - * / ** over those", "19/4"))]
+Algebraic = Annotated[int | str, PlainValidator(_checker("an exact real algebraic number",
+                                                         ALGEBRAIC_PATTERN)),
+                      WithJsonSchema(_schema(
+                          ALGEBRAIC_PATTERN, "an exact real algebraic number: a rational, sqrt, "
+                          "cbrt, root(x, n), rational powers, tan/sin/cos at rational multiples "
+                          "of pi", "sqrt(2)"))]
+Angle = Annotated[int | str, PlainValidator(_checker("an angle", ALGEBRAIC_PATTERN)),
+                  WithJsonSchema(_schema(ALGEBRAIC_PATTERN, "an angle c*pi in radians, "
+                                         "0 < c < 1/2", "pi/4"))]
 
 _FORBID = ConfigDict(extra="forbid")
 
@@ -109,8 +147,7 @@ class Start(BaseModel):
 
     y0: Rational | None = Field(default=None, description="entry height, 0 < y0 < 1")
     slope: Algebraic | None = Field(default=None, description="s = tan(alpha) > 0")
-    angle: AlgebraicText | None = Field(default=None, description="alpha in radians, c*pi with "
-                                        "0 < c < 1/2", examples=["pi/4"])
+    angle: Angle | None = Field(default=None, description="alpha, instead of slope")
     heading: Literal["up", "down"] | None = Field(default=None, description="default up")
     point: list[Rational] | None = Field(default=None, min_length=2, max_length=2,
                                          description="a free start's [x, y], strictly inside")

@@ -112,3 +112,15 @@ def register(sub: Any, each: Callable[..., int]) -> None:
     orb.add_argument("--period", type=int, required=True)
     _solver_options(orb)
     orb.set_defaults(run=lambda a: _orbits(a, each))
+
+    from solver.search.command import add_arguments as _search_arguments
+
+    se = sub.add_parser("search", help="sweep chains x slopes for a target (counterexamples)")
+    _search_arguments(se)
+    se.set_defaults(run=_search)
+
+
+def _search(args: argparse.Namespace) -> int:
+    from solver.search.command import run
+
+    return run(args)

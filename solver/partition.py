@@ -136,7 +136,7 @@ def partition_json(p: Partition) -> dict[str, Any]:
         "intervals": [{"from": to_text(iv.lo), "to": to_text(iv.hi), "outcome": iv.outcome.value,
                        "from_float": float(iv.lo), "to_float": float(iv.hi),
                        "bounces": list(iv.bounces),
-                       "itinerary": [[list(s) for s in it] for it in iv.itineraries][0],
+                       "itinerary": next([list(s) for s in it] for it in iv.itineraries),
                        "itineraries": len(iv.itineraries)}
                       for iv in p.intervals],
         "points": [{"y0": to_text(pt.y0), "y0_float": float(pt.y0),

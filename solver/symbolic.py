@@ -129,7 +129,7 @@ class Affine:
 
     def __floor__(self) -> int:
         value = self.a + self.b * self.v.sample
-        n = int(math.floor(value))
+        n = math.floor(value)
         if self.b != 0:
             # strict on both sides: at an integer the engine takes another branch
             self.v.keep_sign(self.a - n, self.b)

@@ -33,12 +33,13 @@ def fold(w: Number, tau: int, dz: Number) -> tuple[Number, int, int]:
     if not dz:
         return w, tau, 0
     z = w + dz if tau > 0 else w - dz
+    # int(): math.floor of a gmpy2 mpq is an mpz, and counts must be plain ints
     if tau > 0:
-        last = -int(math.floor(-z)) - 1  # the open interval (last, last + 1) holds z just before
-        touched = last - int(math.floor(w))
+        last = -int(math.floor(-z)) - 1  # noqa: RUF046  (last, last + 1) holds z just before
+        touched = last - int(math.floor(w))  # noqa: RUF046
     else:
-        last = int(math.floor(z))
-        touched = -int(math.floor(-w)) - 1 - last
+        last = int(math.floor(z))  # noqa: RUF046
+        touched = -int(math.floor(-w)) - 1 - last  # noqa: RUF046
     if last % 2 == 0:
         return z - last, tau, touched
     return last + 1 - z, -tau, touched

@@ -1,7 +1,8 @@
 """Where batches run: in this process, or in a pool of local processes (``spawn``).
 
-A backend has ``parallelism`` (how many batches it runs at once), ``submit(plan, lo, hi,
-deadline)`` returning a future with ``result(timeout=...)``, and ``close(abort=...)``.
+A backend has ``window`` (how many batches to keep in flight: a few per worker, so no
+worker waits while results are read in order), ``submit(plan, lo, hi, deadline)``
+returning a future with ``result(timeout=...)``, and ``close(abort=...)``.
 :func:`make_backend` picks one; the Dask backend lives in
 :mod:`solver.search.dask_backend` and is imported only when asked for.
 """
@@ -25,7 +26,7 @@ class Handle(Protocol):
 
 
 class Backend(Protocol):
-    parallelism: int
+    window: int
 
     def submit(self, plan: Plan, lo: int, hi: int, deadline: float | None) -> Handle: ...
 
@@ -35,7 +36,7 @@ class Backend(Protocol):
 class SerialBackend:
     """Runs each batch at once, in this process (``workers=0``)."""
 
-    parallelism = 1
+    window = 1
 
     def submit(self, plan: Plan, lo: int, hi: int, deadline: float | None) -> Handle:
         future: Future[list[TaskResult]] = Future()
@@ -53,7 +54,7 @@ class LocalBackend:
     """A ``ProcessPoolExecutor`` of ``workers`` processes started with ``spawn``."""
 
     def __init__(self, workers: int) -> None:
-        self.parallelism = workers
+        self.window = 2 * workers + 1
         self._pool = ProcessPoolExecutor(max_workers=workers,
                                          mp_context=multiprocessing.get_context("spawn"))
 

@@ -32,13 +32,13 @@ class DaskBackend:
         except (OSError, TimeoutError, ValueError) as exc:
             raise InvalidInput(f"cannot connect to the Dask scheduler at {address!r}: {exc}",
                                field="scheduler") from exc
-        self.parallelism = max(1, sum(self._client.nthreads().values()))
+        self.window = 2 * max(1, sum(self._client.nthreads().values())) + 1
         self._futures: list[Any] = []
 
     def submit(self, plan: Plan, lo: int, hi: int, deadline: float | None) -> Any:
         future = self._client.submit(run_batch, plan, lo, hi, deadline, pure=False)
         self._futures.append(future)
-        if len(self._futures) > 4 * self.parallelism + 16:
+        if len(self._futures) > 2 * self.window:
             self._futures = [f for f in self._futures if not f.done()]
         return _Result(future)
 

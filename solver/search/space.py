@@ -74,7 +74,7 @@ class Slope:
 
 @dataclass(frozen=True)
 class Task:
-    """Task ``index``: a chain (``None`` if it touches itself; see ``rejected``), a slope, a heading."""
+    """Task ``index``: a chain (``None`` if it touches itself: see ``rejected``), slope, heading."""
 
     index: int
     chain: Chain | None
@@ -157,7 +157,7 @@ class SearchSpace:
                     length = _random_length(rng, bounds, self.denominator)
                     try:
                         # a prefix has the same rectangles as the whole chain will have
-                        chain = Chain.build(lengths + [length], turns + turn,
+                        chain = Chain.build([*lengths, length], turns + turn,
                                             exit_ if j == k - 1 else "end")
                     except SelfIntersection as exc:
                         why = exc.message
@@ -188,14 +188,17 @@ class SearchSpace:
                 out.append((k, exit_, 2 ** (k - 1) * unit ** (k - 1) * last * per_chain))
         return out
 
-    def _enumerated_task(self, index: int) -> Task:
+    def _block_of(self, index: int) -> tuple[int, str, int]:
+        """The block ``(k, exit)`` that holds task ``index``, and the index within it."""
         rest = index
         for k, exit_, n in self._blocks():
             if rest < n:
-                break
+                return k, exit_, rest
             rest -= n
-        else:
-            raise IndexError(index)
+        raise IndexError(index)
+
+    def _enumerated_task(self, index: int) -> Task:
+        k, exit_, rest = self._block_of(index)
         rest, h = divmod(rest, len(self.headings))
         rest, s = divmod(rest, len(self.slopes))
         unit = _grid(*self._range(unit=True), self.denominator)

@@ -86,7 +86,7 @@ class Store:
         tmp.write_text(json.dumps({
             "format": FORMAT, "header": self.header, "next_task": next_task,
             "hits": self.hits, "counts": dict(sorted(counts.items())), "stop": stop,
-            "seconds": round(self.seconds + seconds, 3)}, indent=1) + "\n", encoding="utf-8")
+            "seconds": round(self.seconds + seconds, 3)}) + "\n", encoding="utf-8")
         os.replace(tmp, path)
 
     def close(self) -> None:

@@ -14,11 +14,12 @@ Target text (``--target``):
 
 The conditions over all heights are decided on the exact partition
 (:func:`solver.partition.partition`), never by sampling.  A hit carries a rational
-witness height: the simplest rational inside a matching interval, or a matching single
-height.  For an irrational slope the single heights (corners, mostly) are irrational, and
-no spec can start there; such a task is ``NO_RATIONAL_WITNESS``, not a hit.  Undecided
-pieces (an irrational slope whose crossing budget ran out) decide nothing: a task that
-would need them is ``UNDECIDED``, which means "not found", not "does not exist".
+witness height: the simplest rational inside the lowest matching interval, else a
+matching single height.  For an irrational slope the single heights (corners, mostly)
+are irrational, and no spec can start there; such a task is ``NO_RATIONAL_WITNESS``, not
+a hit.  Undecided pieces (an irrational slope whose crossing budget ran out) decide
+nothing: a task that would need them is ``UNDECIDED``, which means "not found", not "does
+not exist".
 """
 
 from __future__ import annotations
@@ -215,6 +216,8 @@ def _over_heights(kind: TargetKind, want: Outcome,
         matching = [p for p in parts if p[0] is want]
     else:
         matching = [p for p in parts if p[0] is not want and p[0] is not Outcome.UNDECIDED]
+    # an interval (a set of heights of positive measure) is the better witness
+    matching.sort(key=lambda part: part[2] is None)
     for outcome, lo, hi in matching:
         if hi is not None:
             y0 = simplest_between(lo, hi)

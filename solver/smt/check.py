@@ -66,7 +66,7 @@ def solve(solver: z3.Solver, limits: Limits) -> SolverAnswer:
         raise SolverFailure(f"z3 failed: {exc}") from exc
     seconds = time.perf_counter() - start
     stats = solver.statistics()
-    statistics = {k: stats.get_key_value(k) for k in stats.keys()}
+    statistics = {k: stats.get_key_value(k) for k in stats}
     if result == z3.sat:
         return SolverAnswer("sat", solver.model(), "", seconds, statistics)
     if result == z3.unsat:

@@ -22,7 +22,7 @@ SLOPES = sorted({Fraction(p, q) for p in range(1, 13) for q in range(1, 5)})
 
 def _grid():
     for s in SLOPES:
-        for j in range(0, 16):
+        for j in range(16):
             e = 2 * s * Fraction(j, 16)
             yield s, e
 

@@ -58,7 +58,8 @@ def test_single_pipe_corner_counterexample_replays():
     d = run(chain, EntranceStart(mpq(cex["y0"]), mpq(5, 2), "up"))
     assert d.outcome.value == cex["outcome"] != "exit"
     assert "(set-logic QF_LIRA)" in r.smtlib
-    assert r.solver["timeout_ms"] == LIMITS.timeout_ms and r.solver["rlimit"] == LIMITS.rlimit
+    assert r.solver["timeout_ms"] == LIMITS.timeout_ms
+    assert r.solver["rlimit"] == LIMITS.rlimit
 
 
 def test_pi_over_4_single_pipe_is_proved():
@@ -72,7 +73,8 @@ def test_orbit_found_replays_and_matches_an_engine_orbit():
     chain = Chain.build([mpq(1), mpq(3), mpq(1)], ["right", "left"], "right")
     # an engine-found trapped orbit exists here with period 4
     d = run(chain, FreeStart((mpq(5, 4), mpq(-21, 8)), (mpq(2), mpq(1))))
-    assert d.outcome is Outcome.TRAPPED and d.period == 4
+    assert d.outcome is Outcome.TRAPPED
+    assert d.period == 4
     r = find_orbits(chain, mpq(2), 4, limits=LIMITS)
     assert r.verdict is Verdict.FOUND
     spec = r.counterexample["spec"]["start"]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -18,9 +20,10 @@ def check_partition(chain, slope_expr, heading):
     zero, one = as_number(0, field), as_number(1, field)
     ivs = p.intervals
     # coverage: intervals are contiguous from 0 to 1, with exactly one point between each two
-    assert ivs[0].lo == zero and ivs[-1].hi == one
+    assert ivs[0].lo == zero
+    assert ivs[-1].hi == one
     assert [pt.y0 for pt in p.points] == [iv.hi for iv in ivs[:-1]]
-    assert all(a.hi == b.lo for a, b in zip(ivs, ivs[1:]))
+    assert all(a.hi == b.lo for a, b in itertools.pairwise(ivs))
     assert sum(p.measure.values(), zero) == one
     for iv, nxt, pt in zip(ivs, ivs[1:], p.points):
         # a point is kept only where it differs from a neighbour: a corner or an outcome change

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from fractions import Fraction
-
 from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st

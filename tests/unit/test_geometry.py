@@ -50,7 +50,8 @@ def test_self_intersection_names_the_segments():
     with pytest.raises(SelfIntersection) as info:
         Chain.build(q(3, 3, 3, 3), ["left", "left", "left"], "end")
     assert info.value.segments == (1, 4)
-    assert "R1" in info.value.message and "R4" in info.value.message
+    assert "R1" in info.value.message
+    assert "R4" in info.value.message
 
 
 def test_u_turn_through_a_unit_segment_touches_itself():

@@ -1,0 +1,72 @@
+"""Sweep throughput of ``pipechain search``, in tasks (chain x slope pairs) per second.
+
+Two workloads over the same random chains (k 1..4, lengths 1..8 with denominators <= 2,
+every exit kind, heading up) with the target ``not-all-y0:exit``, so every task is one
+exact partition: eight rational slopes, and the six surds.  Each runs in this process,
+on 1 and 2 local worker processes, and on a Dask ``LocalCluster`` of 2 worker processes.
+Wall-clock time includes spawning the local pool (about a second per worker) and
+connecting to the cluster, not starting the cluster; every backend must write the same
+hits.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from gmpy2 import mpq
+
+from bench.common import report
+from solver.search import make_space, parse_slopes, parse_target, sweep
+
+TARGET = parse_target("not-all-y0:exit")
+WORKLOADS = [("rational grid:1/2:4:8", ["grid:1/2:4:8"], 2400),
+             ("surds", ["surds"], 120)]
+BUDGET = 10_000
+
+
+def _space(slopes: list[str]) -> Any:
+    return make_space(k=(1, 4), lengths=(mpq(1), mpq(8)), denominator=2,
+                      exits=("end", "left", "right"), slopes=parse_slopes(slopes),
+                      headings=("up",), mode="random", seed=1)
+
+
+def _row(name: str, backend: str, workers: int, tasks: int, run: Any) -> dict[str, Any]:
+    t0 = time.perf_counter()
+    result = run()
+    seconds = time.perf_counter() - t0
+    return {"workload": name, "backend": backend, "workers": workers, "tasks": tasks,
+            "hits": result.hits, "seconds": seconds, "tasks_per_s": tasks / seconds,
+            "_hits": result.new_hits}
+
+
+def main() -> None:
+    from dask.distributed import LocalCluster
+
+    rows: list[dict[str, Any]] = []
+    with LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                      dashboard_address=None) as cluster:
+        for name, slopes, tasks in WORKLOADS:
+            space = _space(slopes)
+
+            def go(space: Any = space, tasks: int = tasks, **kw: Any) -> Any:
+                return sweep(space, TARGET, tasks=tasks, budget=BUDGET, **kw)
+
+            group = [_row(name, "this process", 0, tasks, lambda go=go: go(workers=0))]
+            for n in (1, 2):
+                group.append(_row(name, "local processes", n, tasks,
+                                  lambda go=go, n=n: go(workers=n)))
+            group.append(_row(name, "dask LocalCluster", 2, tasks,
+                              lambda go=go: go(scheduler=cluster.scheduler_address)))
+            same = group[0]["_hits"]
+            base = group[1]["tasks_per_s"]
+            for r in group:
+                if r.pop("_hits") != same:
+                    raise AssertionError(f"{r['backend']} x{r['workers']} wrote other hits")
+                r["speedup_vs_1_worker"] = r["tasks_per_s"] / base
+            rows += group
+    report("search_throughput", rows)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,148 @@
+"""``POST /v1/decide`` over a real loopback connection: requests per second and latency.
+
+A uvicorn server (``service.app:app``, default settings, a temporary data directory) is
+started on a free port of 127.0.0.1.  A small asyncio load generator with raw HTTP/1.1
+keep-alive connections (cheaper than an HTTP library, so the 2-core machine spends its
+time in the server) sends a 5-segment chain at 1, 8 and 32 concurrent connections.
+Each level is bounded: ``REQUESTS`` requests or ``SECONDS`` seconds, whichever is first,
+after ``WARMUP`` requests.  Only loopback is ever contacted.
+
+The heights ``y0`` cycle through 16 values, so no answer is a repeat of the last one.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+from pathlib import Path
+from typing import Any
+
+from bench.common import report
+
+HOST = "127.0.0.1"
+LEVELS = (1, 8, 32)
+REQUESTS = 4000
+SECONDS = 15.0
+WARMUP = 200
+ROOT = Path(__file__).resolve().parent.parent
+
+CHAIN = {"lengths": ["35/11", "23/5", "73/10", "59/9", "7/5"],
+         "turns": ["right", "left", "right", "right"], "exit": "end"}
+
+
+def _bodies() -> list[bytes]:
+    out = []
+    for j in range(1, 17):
+        spec = {"chain": CHAIN, "start": {"y0": f"{j}/17", "slope": "3/7", "heading": "up"}}
+        body = json.dumps(spec).encode()
+        out.append(b"POST /v1/decide HTTP/1.1\r\nHost: bench\r\n"
+                   b"Content-Type: application/json\r\n"
+                   + f"Content-Length: {len(body)}\r\n\r\n".encode() + body)
+    return out
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind((HOST, 0))
+        return int(s.getsockname()[1])
+
+
+def start_server(port: int, data_dir: str) -> subprocess.Popen[bytes]:
+    env = {**os.environ, "PIPECHAIN_DATA": data_dir, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "uvicorn", "service.app:app", "--host", HOST, "--port",
+         str(port), "--log-level", "warning", "--no-access-log"],
+        cwd=ROOT, env=env)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        try:
+            with urllib.request.urlopen(f"http://{HOST}:{port}/healthz", timeout=1) as r:
+                if r.status == 200:
+                    return proc
+        except OSError:
+            time.sleep(0.2)
+    proc.kill()
+    raise RuntimeError("the server did not start within 60 s")
+
+
+async def _read_response(reader: asyncio.StreamReader) -> int:
+    head = await reader.readuntil(b"\r\n\r\n")
+    status = int(head.split(b" ", 2)[1])
+    length = 0
+    for line in head.split(b"\r\n"):
+        if line.lower().startswith(b"content-length:"):
+            length = int(line.split(b":", 1)[1])
+    await reader.readexactly(length)
+    return status
+
+
+async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str, Any]:
+    bodies = _bodies()
+    latencies: list[float] = []
+    errors = 0
+    sent = 0
+    stop_at = time.perf_counter() + seconds
+
+    async def client(n: int) -> None:
+        nonlocal sent, errors
+        reader, writer = await asyncio.open_connection(HOST, port)
+        try:
+            while sent < total and time.perf_counter() < stop_at:
+                req = bodies[(sent + n) % len(bodies)]
+                sent += 1
+                t0 = time.perf_counter()
+                writer.write(req)
+                status = await _read_response(reader)
+                latencies.append(time.perf_counter() - t0)
+                if status != 200:
+                    errors += 1
+        finally:
+            writer.close()
+
+    start = time.perf_counter()
+    await asyncio.gather(*(client(n) for n in range(conns)))
+    elapsed = time.perf_counter() - start
+    latencies.sort()
+
+    def pct(p: float) -> float:
+        return 1000 * latencies[min(len(latencies) - 1, int(p * len(latencies)))]
+
+    return {"connections": conns, "requests": len(latencies), "errors": errors,
+            "seconds": elapsed, "req_per_s": len(latencies) / elapsed,
+            "p50_ms": pct(0.50), "p99_ms": pct(0.99), "max_ms": 1000 * latencies[-1]}
+
+
+def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
+        seconds: float = SECONDS) -> list[dict[str, Any]]:
+    """Start a server, measure each concurrency level, stop the server."""
+    port = free_port()
+    with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
+        proc = start_server(port, data)
+        try:
+            asyncio.run(_level(port, 4, WARMUP, seconds))
+            return [asyncio.run(_level(port, c, total, seconds)) for c in levels]
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+
+
+def main() -> None:
+    rows = run()
+    for r in rows:
+        r["chain"] = "5 segments, slope 3/7"
+    report("service_decide", rows)
+
+
+if __name__ == "__main__":
+    main()

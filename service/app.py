@@ -1,0 +1,73 @@
+"""The FastAPI application: ``app`` for uvicorn (``service.app:app``), and :func:`create_app`.
+
+``pipechain serve`` and ``make serve`` run ``app`` with the settings of the environment
+(:mod:`service.config`).  Starting it opens the job store, starts the worker pool and
+resumes the jobs that a previous server left; stopping it puts running jobs back in the
+queue.  The path ``/`` is left free for the viewer page.
+"""
+
+from __future__ import annotations
+
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI
+
+from service.bodylimit import BodyLimit
+from service.config import Settings, load_settings
+from service.errors import install_handlers
+from service.models import JOB_KINDS, MAX_BATCH
+from service.routes import router
+from service.state import Service
+from service.tasks import versions
+
+__all__ = ["app", "create_app"]
+
+DESCRIPTION = f"""\
+Exact decisions for a billiard robot in a chain of width-1 pipes (SPEC.md).
+
+Numbers are exact: JSON integers, or strings such as `"19/4"`, `"0.1"` (exactly 1/10)
+or, for a slope, `"sqrt(2)"`. Text is parsed by a whitelist and never evaluated.
+
+Every error has the body `{{"error": {{"type", "field", "message"}}}}`: 400 for a body
+that is not JSON, 404 for no such job or claim, 413 for a body over the server's limit
+(1 MiB by default, `PIPECHAIN_MAX_BODY_BYTES`), 422 for invalid input (`field` says
+where), 500 for a solver or worker failure, 504 when a synchronous call runs out of wall
+clock (POST it to `/v1/jobs` instead).
+
+Z3 queries and partitions run in spawned worker processes with a wall clock, an rlimit
+and a memory limit. `/v1/decide:batch` takes at most {MAX_BATCH} specs.
+"""
+
+TAGS = [
+    {"name": "decide", "description": "the fate of one start, exactly"},
+    {"name": "queries", "description": "partitions and Z3 queries, in a worker"},
+    {"name": "jobs", "description": "long queries, stored in SQLite"},
+    {"name": "claims", "description": "the paper's claims (proofs_check)"},
+    {"name": "service", "description": "operations"},
+]
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """A new application; ``settings`` default to :func:`load_settings` (the environment)."""
+    chosen = settings if settings is not None else load_settings()
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        service = await Service.start(chosen)
+        app.state.service = service
+        try:
+            yield
+        finally:
+            await service.stop()
+
+    application = FastAPI(title="pipechain", version=versions()["pipechain"],
+                          description=DESCRIPTION, openapi_tags=TAGS, lifespan=lifespan)
+    application.state.settings = chosen
+    install_handlers(application, union_tags=JOB_KINDS)
+    application.include_router(router)
+    application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes)
+    return application
+
+
+app = create_app()

@@ -1,0 +1,302 @@
+"""The HTTP routes: each translates a request to solver calls (:mod:`service.tasks`) and back.
+
+Where each call runs:
+
+* ``/v1/decide`` and ``/v1/decide:batch``: a rational slope is decided in a thread of the
+  server (it is quick, and always terminates); an irrational slope, whose run is bounded
+  only by its crossing budget, goes to a worker process like the Z3 queries.
+* ``/v1/partition``, ``/v1/prove``, ``/v1/orbits``: a worker, within the synchronous wall
+  clock (504 past it); the answer is stored, and a repeated query is served from the store.
+* ``/v1/jobs``: the same queries, run by the job runner with the jobs' wall clock.
+"""
+
+from __future__ import annotations
+
+import asyncio
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Body, Path, Query, Request
+from fastapi.responses import JSONResponse, PlainTextResponse, Response
+from pydantic import TypeAdapter, ValidationError
+from starlette.concurrency import run_in_threadpool
+
+from service.answers import (
+    BatchAnswer,
+    ClaimList,
+    DecisionAnswer,
+    Health,
+    Job,
+    PartitionAnswer,
+    ProofAnswer,
+)
+from service.errors import ERROR_RESPONSES, ErrorBody, NotFound, error_body, from_validation
+from service.models import (
+    FIVE_SEGMENTS,
+    MAX_BATCH,
+    MAX_TRACE,
+    PARTITION_EXAMPLE,
+    SPEC_EXAMPLE,
+    JobRequest,
+    OrbitsJob,
+    OrbitsRequest,
+    PartitionJob,
+    ProveRequest,
+    Spec,
+)
+from service.state import Service
+from service.tasks import (
+    Task,
+    claim_task,
+    decide_task,
+    orbits_task,
+    partition_task,
+    prove_task,
+    render_task,
+    versions,
+)
+from solver.engine import DEFAULT_BUDGET, MAX_BUDGET
+from solver.errors import PipeError
+
+__all__ = ["router"]
+
+router = APIRouter()
+
+_Responses = dict[int | str, dict[str, Any]]
+_E404: _Responses = {404: {"model": ErrorBody,
+                           "description": "no such job or claim (the message says which)"}}
+_E504: _Responses = {504: {"model": ErrorBody,
+                           "description": "the synchronous wall clock ran out; the worker was "
+                                          "killed"}}
+_E422: _Responses = {422: ERROR_RESPONSES[422]}
+
+Budget = Annotated[int, Query(ge=1, le=MAX_BUDGET, description="junction crossings allowed "
+                                                               "for an irrational slope")]
+Trace = Annotated[int | None, Query(ge=0, le=MAX_TRACE, description="record up to this many "
+                                                                    "bounce points")]
+JobId = Annotated[str, Path(pattern=r"^[0-9a-f]{64}$", description="the job's sha256 key",
+                            examples=["0" * 64])]
+
+_SPEC = TypeAdapter(Spec)
+
+
+def _service(request: Request) -> Service:
+    service: Service = request.app.state.service
+    return service
+
+
+def _quick_decide(spec: Spec, budget: int, trace: int | None) -> tuple[Task, dict[str, Any] | None]:
+    """Validate; decide at once if the slope is rational (runs in a thread)."""
+    from solver.answer import decision_json
+    from solver.decide import decide
+
+    task, parsed = decide_task(spec, budget=budget, trace=trace)
+    if parsed.field is None:
+        return task, decision_json(decide(parsed, budget=budget, trace=trace))
+    return task, None
+
+
+@router.post("/v1/decide", tags=["decide"], summary="Decide one spec",
+             responses={200: {"model": DecisionAnswer}, **ERROR_RESPONSES, **_E504})
+async def decide_one(spec: Annotated[Spec, Body(examples=[FIVE_SEGMENTS])], request: Request,
+                     budget: Budget = DEFAULT_BUDGET, trace: Trace = None) -> JSONResponse:
+    """The same JSON as ``pipechain decide``: outcome, bounces, the exact point ``at``."""
+    task, answer = await run_in_threadpool(_quick_decide, spec, budget, trace)
+    if answer is None:
+        answer = await _service(request).compute(task)
+    return JSONResponse(answer)
+
+
+def _decide_items(items: list[dict[str, Any]], budget: int, trace: int | None
+                  ) -> list[tuple[Task | None, dict[str, Any] | None]]:
+    out: list[tuple[Task | None, dict[str, Any] | None]] = []
+    for item in items:
+        try:
+            out.append(_quick_decide(_SPEC.validate_python(item), budget, trace))
+        except ValidationError as exc:
+            out.append((None, error_body(from_validation(exc.errors()))))
+        except PipeError as exc:
+            out.append((None, error_body(exc)))
+    return out
+
+
+@router.post("/v1/decide:batch", tags=["decide"], summary=f"Decide up to {MAX_BATCH} specs",
+             responses={200: {"model": BatchAnswer}, **ERROR_RESPONSES})
+async def decide_batch(
+    specs: Annotated[list[dict[str, Any]], Body(
+        max_length=MAX_BATCH, description=f"a JSON array of at most {MAX_BATCH} specs (see "
+        "Spec); each invalid one gets its error in its place", examples=[[FIVE_SEGMENTS]])],
+    request: Request, budget: Budget = DEFAULT_BUDGET, trace: Trace = None,
+) -> JSONResponse:
+    """One result per spec, in order: a decision, or ``{"error": {...}}`` in its place."""
+    done = await run_in_threadpool(_decide_items, specs, budget, trace)
+    service = _service(request)
+
+    async def finish(task: Task | None, answer: dict[str, Any] | None) -> dict[str, Any]:
+        if answer is not None:
+            return answer
+        assert task is not None
+        try:
+            return await service.compute(task)
+        except PipeError as exc:
+            return error_body(exc)
+
+    results = await asyncio.gather(*(finish(t, a) for t, a in done))
+    return JSONResponse({"results": list(results)})
+
+
+async def _answer(request: Request, task: Task) -> JSONResponse:
+    result, cached = await _service(request).answer(task)
+    return JSONResponse(result, headers={"X-Pipechain-Cache": "hit" if cached else "miss"})
+
+
+@router.post("/v1/partition", tags=["queries"], summary="Partition all entry heights by outcome",
+             responses={200: {"model": PartitionAnswer}, **ERROR_RESPONSES, **_E504})
+async def partition_heights(
+    spec: Annotated[Spec, Body(examples=[PARTITION_EXAMPLE])],
+    request: Request, budget: Budget = DEFAULT_BUDGET,
+) -> JSONResponse:
+    """Maximal open intervals of ``y0`` with one outcome, and the points between (no y0)."""
+    task = await run_in_threadpool(partition_task, spec, budget=budget)
+    return await _answer(request, task)
+
+
+@router.post("/v1/prove", tags=["queries"], summary="Z3: for all / there exists an entry height",
+             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
+async def prove_claim(req: ProveRequest, request: Request) -> JSONResponse:
+    """``proved`` / ``refuted`` with a replayed witness, or ``unknown`` with the reason."""
+    task = await run_in_threadpool(prove_task, req, _service(request).settings)
+    return await _answer(request, task)
+
+
+@router.post("/v1/orbits", tags=["queries"], summary="Z3: trapped periodic orbits",
+             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
+async def find_orbits(req: OrbitsRequest, request: Request) -> JSONResponse:
+    """``found`` (a replayed orbit), ``none`` (no orbit of period <= P), or ``unknown``."""
+    task = await run_in_threadpool(orbits_task, req, _service(request).settings)
+    return await _answer(request, task)
+
+
+@router.post("/v1/render", tags=["decide"], summary="An SVG picture of a spec",
+             response_class=Response,
+             responses={200: {"content": {"image/svg+xml": {"schema": {"type": "string"}}},
+                              "description": "the pipe and the trajectory (with y0), or the "
+                                             "partition strip of all heights (without)"},
+                        **ERROR_RESPONSES, **_E504})
+async def render(spec: Annotated[Spec, Body(examples=[SPEC_EXAMPLE, PARTITION_EXAMPLE])],
+                 request: Request) -> Response:
+    """Drawn by the solver's renderer (:func:`solver.render.spec_svg`), in a worker."""
+    task = await run_in_threadpool(render_task, spec)
+    result = await _service(request).compute(task)
+    return Response(result["svg"], media_type="image/svg+xml")
+
+
+def _job_task(job: Any, service: Service) -> Task:
+    if isinstance(job, PartitionJob):
+        return partition_task(job.spec, budget=job.budget, prefix="spec")
+    if isinstance(job, OrbitsJob):
+        return orbits_task(job, service.settings)
+    return prove_task(job, service.settings)
+
+
+_LOCATION = {"Location": {"description": "the job's URL", "schema": {"type": "string"}}}
+
+
+@router.post("/v1/jobs", tags=["jobs"], summary="Run a query as a job", status_code=202,
+             responses={202: {"model": Job, "description": "queued (or already running)",
+                              "headers": _LOCATION},
+                        200: {"model": Job, "description": "already done: served from the "
+                                                           "store", "headers": _LOCATION},
+                        **ERROR_RESPONSES})
+async def submit_job(job: Annotated[JobRequest, Body()], request: Request) -> JSONResponse:
+    """Store and queue a prove, orbits or partition query; the same query is the same job."""
+    service = _service(request)
+    task = await run_in_threadpool(_job_task, job, service)
+    record, _ = await service.runner.submit(task)
+    status = 200 if record.status == "done" else 202
+    return JSONResponse(record.as_json(), status_code=status,
+                        headers={"Location": f"/v1/jobs/{record.id}"})
+
+
+async def _job(request: Request, job_id: str) -> Any:
+    record = await asyncio.to_thread(_service(request).store.get, job_id)
+    if record is None:
+        raise NotFound(f"no job {job_id} in this server's store", field="job_id")
+    return record
+
+
+@router.get("/v1/jobs/{job_id}", tags=["jobs"], summary="A job's status and result",
+            responses={200: {"model": Job}, **_E404, **_E422})
+async def get_job(job_id: JobId, request: Request) -> JSONResponse:
+    """Status (queued, running, done, failed, cancelled), and the result or the error."""
+    return JSONResponse((await _job(request, job_id)).as_json())
+
+
+@router.get("/v1/jobs/{job_id}/query.smt2", tags=["jobs"], summary="A job's SMT-LIB2 query",
+            response_class=PlainTextResponse,
+            responses={200: {"content": {"text/plain": {"schema": {"type": "string"}}},
+                             "description": "the last query Z3 was given, as SMT-LIB2"},
+                       **_E404, **_E422})
+async def get_job_query(job_id: JobId, request: Request) -> PlainTextResponse:
+    """The query text; 404 for a partition (no Z3) or before Z3 has been given the query."""
+    record = await _job(request, job_id)
+    if record.kind == "partition":
+        raise NotFound("a partition job has no SMT query", field="job_id")
+    if not record.smtlib:
+        raise NotFound(f"the job is {record.status} and has no query text (the text exists "
+                       "once the solver built its final query)", field="job_id")
+    return PlainTextResponse(record.smtlib)
+
+
+@router.delete("/v1/jobs/{job_id}", tags=["jobs"], summary="Cancel a job",
+               responses={200: {"model": Job}, **_E404, **_E422})
+async def cancel_job(job_id: JobId, request: Request) -> JSONResponse:
+    """Cancel a queued or running job (its worker is killed); an ended job is left as it is."""
+    await _job(request, job_id)
+    record = await _service(request).runner.cancel(job_id)
+    assert record is not None
+    return JSONResponse(record.as_json())
+
+
+def _catalogue() -> list[dict[str, Any]]:
+    from proofs_check import api
+
+    return api.list_claims()
+
+
+@router.get("/v1/claims", tags=["claims"], summary="The paper's claims",
+            responses={200: {"model": ClaimList}, 500: ERROR_RESPONSES[500]})
+async def list_claims(request: Request) -> JSONResponse:
+    """The proofs_check catalogue; ``verdict`` is the stored result's, once it was computed."""
+    service = _service(request)
+    claims = await run_in_threadpool(_catalogue)
+    for claim in claims:
+        record = await asyncio.to_thread(service.store.cached,
+                                         claim_task(str(claim.get("id"))).key())
+        if record is not None and record.result is not None and "verdict" in record.result:
+            claim["verdict"] = record.result["verdict"]
+    return JSONResponse({"claims": claims})
+
+
+@router.get("/v1/claims/{claim_id}", tags=["claims"], summary="One claim and its result",
+            responses={200: {"content": {"application/json": {"schema": {"type": "object"}}},
+                             "description": "the claim and its result (computed once, in a "
+                                            "worker, then served from the store)"},
+                       **_E404, **_E422, 500: ERROR_RESPONSES[500], **_E504})
+async def get_claim(claim_id: Annotated[str, Path(min_length=1, max_length=200)],
+                    request: Request) -> JSONResponse:
+    """One claim of the catalogue; 404 if the catalogue has no such id."""
+    claims = await run_in_threadpool(_catalogue)
+    if not any(c.get("id") == claim_id for c in claims):
+        raise NotFound(f"no claim {claim_id!r} in the proofs_check catalogue",
+                       field="claim_id")
+    return await _answer(request, claim_task(claim_id))
+
+
+@router.get("/healthz", tags=["service"], summary="Liveness", responses={200: {"model": Health}})
+async def healthz(request: Request) -> JSONResponse:
+    """``ok``, the versions, the worker pool and the job counts."""
+    service = _service(request)
+    counts = await asyncio.to_thread(service.store.counts)
+    v = versions()
+    return JSONResponse({"status": "ok", "version": v["pipechain"], "z3": v["z3"],
+                         "workers": service.pool.stats(), "jobs": counts})

@@ -1,0 +1,141 @@
+"""The job runner: takes queued jobs from the store, runs them in the worker pool, records them.
+
+At most ``settings.job_concurrency`` jobs run at once, so that (with the default of one
+less than the pool's size) a worker is left for synchronous calls.  How a task's ending
+becomes a job's state:
+
+=====================  ==================================================================
+worker ending          job
+=====================  ==================================================================
+ok                     done, with the answer
+error                  failed, with the error (e.g. InvalidInput from the solver)
+timeout                prove / orbits: done with verdict ``unknown`` and the reason,
+                       marked retryable; partition: failed with DeadlineExceeded
+crashed                failed with WorkerCrashed -- never a verdict
+cancelled (DELETE)     cancelled; the worker is killed
+server stopping        queued again, and resumed at the next start
+=====================  ==================================================================
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+from typing import Any
+
+from service.config import Settings
+from service.errors import DeadlineExceeded, WorkerCrashed, error_body, error_from_dict
+from service.jobs import JobRecord, JobStore
+from service.tasks import Task
+from service.workers import Ending, TaskOutcome, WorkerPool
+from solver.errors import PipeError
+
+__all__ = ["JobRunner", "outcome_error", "unknown_answer"]
+
+log = logging.getLogger("service.runner")
+
+
+def unknown_answer(reason: str) -> dict[str, Any]:
+    """A proof answer ``unknown`` for a query that the server stopped (the reason says why)."""
+    return {"verdict": "unknown", "reason": reason, "smtlib": "", "solver": {}, "steps": 0,
+            "bound": {}}
+
+
+def outcome_error(kind: str, outcome: TaskOutcome) -> PipeError:
+    """The error for a task that did not end ``ok``, with fields as paths into the request.
+
+    The worker parses the spec itself, so its fields start at ``chain`` / ``start``; in a
+    request other than a decision the spec sits under ``spec``.
+    """
+    if outcome.ending is Ending.ERROR:
+        exc = error_from_dict(outcome.error or {})
+        if kind != "decide" and exc.field.split(".")[0].split("[")[0] in ("chain", "start"):
+            exc.at("spec")
+        return exc
+    if outcome.ending is Ending.TIMEOUT:
+        return DeadlineExceeded(outcome.reason)
+    return WorkerCrashed(outcome.reason or "the worker died")
+
+
+class JobRunner:
+    """Consumes the job queue; :meth:`submit` and :meth:`cancel` are the routes' entry points."""
+
+    def __init__(self, store: JobStore, pool: WorkerPool, settings: Settings) -> None:
+        self.store = store
+        self.pool = pool
+        self.settings = settings
+        self._queue: asyncio.Queue[str] = asyncio.Queue()
+        self._running: dict[str, asyncio.Task[TaskOutcome]] = {}
+        self._consumers: list[asyncio.Task[None]] = []
+
+    async def start(self) -> None:
+        """Resume the jobs that a previous server left queued or running."""
+        for job_id in await asyncio.to_thread(self.store.recover, self.settings.job_attempts):
+            self._queue.put_nowait(job_id)
+        self._consumers = [asyncio.create_task(self._consume(), name=f"pipechain-jobs-{n}")
+                           for n in range(self.settings.job_concurrency)]
+
+    async def stop(self) -> None:
+        """Stop consuming; jobs that were running go back to the queue for the next start."""
+        running = list(self._running)
+        for task in self._consumers:
+            task.cancel()
+        for task in self._consumers:
+            with contextlib.suppress(asyncio.CancelledError):
+                await task
+        for job_id in running:
+            await asyncio.to_thread(self.store.requeue, job_id)
+
+    def stats(self) -> dict[str, int]:
+        return {"queued_in_memory": self._queue.qsize(), "running": len(self._running)}
+
+    async def submit(self, task: Task) -> tuple[JobRecord, bool]:
+        """Store and queue a job; an existing one is returned (see :meth:`JobStore.submit`)."""
+        record, queued = await asyncio.to_thread(self.store.submit, task)
+        if queued:
+            self._queue.put_nowait(record.id)
+        return record, queued
+
+    async def cancel(self, job_id: str) -> JobRecord | None:
+        """Cancel a job (killing its worker if it runs); None if there is no such job."""
+        await asyncio.to_thread(self.store.cancel, job_id)
+        running = self._running.get(job_id)
+        if running is not None:
+            running.cancel()
+        return await asyncio.to_thread(self.store.get, job_id)
+
+    async def _consume(self) -> None:
+        while True:
+            job_id = await self._queue.get()
+            if not await asyncio.to_thread(self.store.start, job_id):
+                continue  # cancelled, or already taken
+            record = await asyncio.to_thread(self.store.get, job_id)
+            if record is None:  # pragma: no cover - rows are never deleted
+                continue
+            run = asyncio.create_task(self.pool.run(record.task.as_json(),
+                                                    wall_s=self.settings.job_wall_s))
+            self._running[job_id] = run
+            try:
+                outcome = await run
+            except asyncio.CancelledError:
+                current = asyncio.current_task()
+                if current is not None and current.cancelling():
+                    raise  # the server is stopping: stop() requeues the job
+                continue  # DELETE: the store already says cancelled
+            finally:
+                self._running.pop(job_id, None)
+            try:
+                await asyncio.to_thread(self._record, record, outcome)
+            except Exception:  # pragma: no cover - a broken store is logged, the runner goes on
+                log.exception("could not record job %s", job_id)
+
+    def _record(self, record: JobRecord, outcome: TaskOutcome) -> None:
+        job_id = record.id
+        if outcome.ending is Ending.OK:
+            assert outcome.result is not None
+            self.store.finish(job_id, outcome.result)
+        elif outcome.ending is Ending.TIMEOUT and record.kind in ("prove", "orbits"):
+            self.store.finish(job_id, unknown_answer(outcome.reason), retryable=True)
+        else:
+            self.store.fail(job_id, error_body(outcome_error(record.kind, outcome)))

@@ -1,0 +1,114 @@
+"""Request models, error paths, the error map and configuration: fast, no server."""
+
+from __future__ import annotations
+
+import pytest
+from pydantic import TypeAdapter, ValidationError
+
+import service
+from service.config import Settings, load_settings
+from service.errors import (
+    BodyTooLarge,
+    DeadlineExceeded,
+    InvalidJSON,
+    NotFound,
+    WorkerCrashed,
+    error_from_dict,
+    field_path,
+    from_validation,
+    status_of,
+)
+from service.models import ALGEBRAIC_PATTERN, RATIONAL_PATTERN, Spec
+from solver.errors import InvalidChain, ReplayMismatch, SelfIntersection, SolverFailure
+
+SPEC = {"chain": {"lengths": ["5", "3"], "turns": ["right"], "exit": "end"},
+        "start": {"y0": "1/3", "slope": "3/2", "heading": "up"}}
+
+
+def _error(obj):
+    with pytest.raises(ValidationError) as info:
+        TypeAdapter(Spec).validate_python(obj)
+    return from_validation(info.value.errors())
+
+
+def test_the_exported_names_are_pinned_and_sorted():
+    assert service.__all__ == sorted(service.__all__)
+    assert service.__all__ == ["JobStore", "Settings", "WorkerPool", "app", "create_app",
+                               "load_settings"]
+    assert service.Settings is Settings
+
+
+@pytest.mark.parametrize("value", ["1/3", "0.1", "-3", "1e-3", "(1/3+1/4)", "2**-3", 7])
+def test_rationals_that_pass_the_shape_check(value):
+    obj = {"chain": SPEC["chain"], "start": {**SPEC["start"], "y0": value}}
+    assert Spec.model_validate(obj).start.y0 == value
+
+
+@pytest.mark.parametrize(("value", "what"), [
+    ("__import__('os')", "character"), ("", "empty"), ("1" * 257, "more than 256"),
+    (0.5, "JSON integer or a number string"), (True, "JSON integer"), ([1], "JSON integer"),
+    ("1/3; rm -rf /", "character"), ("sqrt(2)", "character"),
+])
+def test_a_bad_number_names_its_field(value, what):
+    exc = _error({"chain": SPEC["chain"], "start": {**SPEC["start"], "y0": value}})
+    assert exc.field == "start.y0"
+    assert what in exc.message
+    assert status_of(exc) == 422
+
+
+def test_list_items_and_unknown_keys_are_named():
+    assert _error({**SPEC, "chain": {"lengths": ["5", "x"]}}).field == "chain.lengths[1]"
+    assert _error({**SPEC, "chain": {**SPEC["chain"], "turns": ["up"]}}).field == \
+        "chain.turns[0]"
+    assert _error({**SPEC, "extra": 1}).field == "extra"
+    assert _error({"chain": SPEC["chain"]}).field == "start"
+
+
+def test_patterns_are_whitelists():
+    import re
+
+    for text in ("__import__('os')", "lambda: 0", "x[0]", "a.b", "'1'", "1;2", "{1}"):
+        assert not re.fullmatch(RATIONAL_PATTERN, text)
+    for text in ("'1'", "x[0]", "1;2", "{1}", "a=1", "\\n"):
+        assert not re.fullmatch(ALGEBRAIC_PATTERN, text)
+
+
+def test_field_path():
+    assert field_path(("body", "chain", "lengths", 2)) == "chain.lengths[2]"
+    assert field_path(("query", "budget")) == "budget"
+    assert field_path(("body", "prove", "spec", "start"), frozenset({"prove"})) == \
+        "spec.start"
+
+
+def test_one_map_from_error_to_status():
+    assert status_of(InvalidJSON("x")) == 400
+    assert status_of(NotFound("x")) == 404
+    assert status_of(BodyTooLarge("x")) == 413
+    assert status_of(SelfIntersection(1, 4)) == 422
+    assert status_of(SolverFailure("x")) == 500
+    assert status_of(ReplayMismatch("x")) == 500
+    assert status_of(WorkerCrashed("x")) == 500
+    assert status_of(DeadlineExceeded("x")) == 504
+
+
+def test_errors_rebuilt_from_a_worker_keep_type_field_and_segments():
+    exc = error_from_dict(SelfIntersection(2, 5).as_dict())
+    assert isinstance(exc, SelfIntersection)
+    assert isinstance(exc, InvalidChain)
+    assert exc.segments == (2, 5)
+    assert exc.as_dict()["segments"] == [2, 5]
+    unknown = error_from_dict({"type": "Weird", "field": "", "message": "m"})
+    assert status_of(unknown) == 500
+
+
+def test_settings_defaults_env_overlay_and_validation(tmp_path):
+    assert load_settings({}) == Settings()
+    s = load_settings({"PIPECHAIN_DATA": str(tmp_path), "PIPECHAIN_WORKERS": "3",
+                       "PIPECHAIN_SYNC_WALL_S": "2.5", "PIPECHAIN_MAX_BODY_BYTES": "10"})
+    assert (s.data_dir, s.workers, s.sync_wall_s, s.max_body_bytes) == (tmp_path, 3, 2.5, 10)
+    with pytest.raises(ValueError, match="PIPECHAIN_WORKERS must be an integer"):
+        load_settings({"PIPECHAIN_WORKERS": "two"})
+    with pytest.raises(ValueError, match="job_concurrency must be <= workers"):
+        Settings(workers=1, job_concurrency=2)
+    with pytest.raises(ValueError, match=r"rlimit \(10\) is above max_rlimit \(5\)"):
+        load_settings({"PIPECHAIN_RLIMIT": "10", "PIPECHAIN_MAX_RLIMIT": "5"})

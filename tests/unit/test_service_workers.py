@@ -1,0 +1,155 @@
+"""The worker pool: spawned processes, wall clock, crash, memory limit, recycling, cancel."""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import time
+
+from service.workers import Ending, WorkerPool
+
+R = "tests.service_runners:"
+
+
+def _pool(runner: str, **kw) -> WorkerPool:
+    opts = {"size": 1, "max_tasks": 50, "memory_mb": 1024} | kw
+    return WorkerPool(runner=R + runner, **opts)
+
+
+def _run(pool: WorkerPool, coro_fn):
+    async def main():
+        await pool.start()
+        try:
+            return await coro_fn()
+        finally:
+            await pool.close()
+
+    return asyncio.run(main())
+
+
+def test_a_task_runs_in_another_process():
+    import os
+
+    pool = _pool("echo")
+    out = _run(pool, lambda: pool.run({"x": 1}, wall_s=60))
+    assert out.ending is Ending.OK
+    assert out.result["echo"] == {"x": 1}
+    assert out.result["pid"] != os.getpid()
+
+
+def test_overrun_kills_the_worker_and_says_why():
+    pool = _pool("sleepy")
+
+    async def go():
+        t0 = time.monotonic()
+        first = await pool.run({"seconds": 3600}, wall_s=1.0)
+        elapsed = time.monotonic() - t0
+        return first, elapsed, pool.stats()
+
+    out, elapsed, stats = _run(pool, go)
+    assert out.ending is Ending.TIMEOUT
+    assert "wall-clock limit of 1 s exceeded" in out.reason
+    assert elapsed < 10
+    assert stats["killed"] == 1
+
+
+def test_a_pool_recovers_after_a_kill():
+    pool = _pool("sleepy")
+
+    async def go():
+        await pool.run({"seconds": 3600}, wall_s=0.5)
+        return await pool.run({"seconds": 0}, wall_s=60)
+
+    assert _run(pool, go).ending is Ending.OK
+
+
+def test_a_crash_is_an_error_answer_with_the_signal():
+    pool = _pool("segfault")
+    out = _run(pool, lambda: pool.run({}, wall_s=60))
+    assert out.ending is Ending.CRASHED
+    assert out.result is None
+    assert "SIGSEGV" in out.reason
+
+
+def test_the_address_space_limit_stops_a_hog():
+    pool = _pool("hog", memory_mb=400)
+    out = _run(pool, lambda: pool.run({}, wall_s=60))
+    assert out.ending is Ending.CRASHED
+    assert out.result is None
+    assert "address-space limit of 400 MiB" in out.reason
+
+
+def test_errors_come_back_as_their_dict():
+    pool = _pool("invalid")
+    out = _run(pool, lambda: pool.run({}, wall_s=60))
+    assert out.ending is Ending.ERROR
+    assert out.error == {"type": "InvalidStart", "field": "start.y0",
+                         "message": "must satisfy 0 < y0 < 1 (got 2)"}
+
+
+def test_an_unexpected_exception_is_a_task_failure():
+    pool = _pool("buggy")
+    out = _run(pool, lambda: pool.run({}, wall_s=60))
+    assert out.ending is Ending.ERROR
+    assert out.error["type"] == "TaskFailed"
+    assert "ZeroDivisionError" in out.error["message"]
+
+
+def test_workers_are_recycled_after_n_tasks():
+    pool = _pool("echo", max_tasks=2)
+
+    async def go():
+        pids = [(await pool.run({}, wall_s=60)).result["pid"] for _ in range(5)]
+        return pids, pool.stats()
+
+    pids, stats = _run(pool, go)
+    assert pids[0] == pids[1] != pids[2] == pids[3] != pids[4]
+    assert stats["recycled"] == 2
+
+
+def test_cancelling_the_caller_kills_the_worker():
+    pool = _pool("sleepy")
+
+    async def go():
+        task = asyncio.create_task(pool.run({"seconds": 3600}, wall_s=600))
+        await asyncio.sleep(1.0)
+        task.cancel()
+        with contextlib.suppress(asyncio.CancelledError):
+            await task
+        after = await pool.run({"seconds": 0}, wall_s=60)
+        return after, pool.stats()
+
+    after, stats = _run(pool, go)
+    assert after.ending is Ending.OK
+    assert stats["killed"] == 1
+
+
+def test_waiting_for_a_busy_pool_counts_against_the_wall_clock():
+    pool = _pool("sleepy")
+
+    async def go():
+        busy = asyncio.create_task(pool.run({"seconds": 3600}, wall_s=1.5))
+        await asyncio.sleep(0.1)
+        waiting = await pool.run({"seconds": 0}, wall_s=0.5)
+        await busy
+        return waiting
+
+    out = _run(pool, go)
+    assert out.ending is Ending.TIMEOUT
+    assert "no worker became free" in out.reason
+
+
+def test_the_event_loop_keeps_running_while_a_task_runs():
+    pool = _pool("sleepy")
+
+    async def go():
+        task = asyncio.create_task(pool.run({"seconds": 1.5}, wall_s=60))
+        ticks = 0
+        while not task.done():
+            await asyncio.sleep(0.01)
+            ticks += 1
+        return ticks, task.result()
+
+    ticks, out = _run(pool, go)
+    assert out.ending is Ending.OK
+    assert ticks > 50
