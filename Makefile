@@ -3,7 +3,7 @@ PY      := .venv/bin/python
 VENV_OK := .venv/.installed
 export PYTHONHASHSEED := 0
 
-.PHONY: setup serve test check lint types bench openapi docs clean
+.PHONY: setup serve test check lint types bench openapi docs clean browser
 
 $(VENV_OK): pyproject.toml constraints.txt
 	python3 -m venv .venv
@@ -16,7 +16,12 @@ setup: $(VENV_OK)
 serve: $(VENV_OK)
 	$(PY) -m solver.cli serve --host 127.0.0.1 --port $${PORT:-8000}
 
-test: $(VENV_OK)
+# the viewer test drives Debian's chromium; install it when it is missing (root, as in CI)
+browser:
+	@command -v chromium >/dev/null 2>&1 || { apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; }
+
+test: $(VENV_OK) browser
 	$(PY) -m pytest
 
 lint: $(VENV_OK)

@@ -4,9 +4,10 @@ Two workloads over the same random chains (k 1..4, lengths 1..8 with denominator
 every exit kind, heading up) with the target ``not-all-y0:exit``, so every task is one
 exact partition: eight rational slopes, and the six surds.  Each runs in this process,
 on 1 and 2 local worker processes, and on a Dask ``LocalCluster`` of 2 worker processes.
-Wall-clock time includes spawning the local pool (about a second per worker) and
-connecting to the cluster, not starting the cluster; every backend must write the same
-hits.
+``tasks_per_s`` is over the wall-clock time, which includes spawning the local pool
+(about a second: each worker imports sympy) and connecting to the cluster, but not
+starting the cluster; ``steady_tasks_per_s`` starts when the first batch is back.
+Speed-ups are against one local worker.  Every backend must write the same hits.
 """
 
 from __future__ import annotations
@@ -32,12 +33,20 @@ def _space(slopes: list[str]) -> Any:
 
 
 def _row(name: str, backend: str, workers: int, tasks: int, run: Any) -> dict[str, Any]:
+    marks: list[tuple[float, int]] = []
+
+    def progress(next_task: int, hits: int) -> None:
+        marks.append((time.perf_counter(), next_task))
+
     t0 = time.perf_counter()
-    result = run()
+    result = run(progress)
     seconds = time.perf_counter() - t0
+    # steady state: from the first batch back (the pool is up) to the end
+    first = next(m for m in marks if m[1] > 0)
+    steady = (tasks - first[1]) / (marks[-1][0] - first[0]) if marks[-1][0] > first[0] else None
     return {"workload": name, "backend": backend, "workers": workers, "tasks": tasks,
             "hits": result.hits, "seconds": seconds, "tasks_per_s": tasks / seconds,
-            "_hits": result.new_hits}
+            "steady_tasks_per_s": steady, "_hits": result.new_hits}
 
 
 def main() -> None:
@@ -52,18 +61,21 @@ def main() -> None:
             def go(space: Any = space, tasks: int = tasks, **kw: Any) -> Any:
                 return sweep(space, TARGET, tasks=tasks, budget=BUDGET, **kw)
 
-            group = [_row(name, "this process", 0, tasks, lambda go=go: go(workers=0))]
+            group = [_row(name, "this process", 0, tasks,
+                          lambda p, go=go: go(workers=0, on_progress=p))]
             for n in (1, 2):
                 group.append(_row(name, "local processes", n, tasks,
-                                  lambda go=go, n=n: go(workers=n)))
+                                  lambda p, go=go, n=n: go(workers=n, on_progress=p)))
             group.append(_row(name, "dask LocalCluster", 2, tasks,
-                              lambda go=go: go(scheduler=cluster.scheduler_address)))
+                              lambda p, go=go: go(scheduler=cluster.scheduler_address,
+                                                  on_progress=p)))
             same = group[0]["_hits"]
-            base = group[1]["tasks_per_s"]
+            base = group[1]
             for r in group:
                 if r.pop("_hits") != same:
                     raise AssertionError(f"{r['backend']} x{r['workers']} wrote other hits")
-                r["speedup_vs_1_worker"] = r["tasks_per_s"] / base
+                r["speedup"] = r["tasks_per_s"] / base["tasks_per_s"]
+                r["steady_speedup"] = r["steady_tasks_per_s"] / base["steady_tasks_per_s"]
             rows += group
     report("search_throughput", rows)
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -54,6 +54,7 @@ __all__ = [
     "path",
     "pieces",
     "rel_slope",
+    "rem",
     "segments",
     "simplest_between",
     "single_pass",
@@ -93,10 +94,6 @@ def _chains(ks: tuple[int, ...], values: tuple[mpq, ...], exits: tuple[str, ...]
                     except SelfIntersection:
                         continue
     return tuple(out)
-
-
-def describe(chain: Chain) -> dict[str, Any]:
-    return chain.as_json()
 
 
 # -- slopes ------------------------------------------------------------------------------

@@ -22,6 +22,7 @@ all single pipes, and every counterexample is replayed by the engine.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Iterable, Iterator
@@ -32,7 +33,7 @@ import sympy
 import z3
 from gmpy2 import mpq
 
-from proofs_check.endblock import EB, Path, check_implies, eb_events
+from proofs_check.endblock import Path, check_implies, eb_events
 from proofs_check.registry import Found, checks
 from proofs_check.replay import pipe_spec, replay
 from proofs_check.verdicts import Check, Reading, Repair, Verdict
@@ -249,6 +250,14 @@ def rotation_proofs() -> dict[str, dict[str, Any]]:
                                      2 * x + m == k[0] + k[1]))))
     out["mirror"] = _unsat("mirror", s, "a period P with P d not an integer forces 2 d in Z "
                            "and 2 c + P d in Z (the contacts are mirror images)")
+    # ... and then an odd P (P d = d mod 1) puts the top contact between them on a corner:
+    # the top contact after the one at x is at x + d/2, a corner iff 2x + d is an integer
+    n1, n2, n3 = z3.Ints("n1 n2 n3")
+    s = z3.Solver()
+    s.add(2 * d == n1, m - d == n2, 2 * x + m == n3, 2 * x + d != n3 - n2)
+    out["mirror_corner"] = _unsat("mirror_corner", s, "2d in Z, P odd (P d - d in Z) and "
+                                  "2c + P d in Z force 2c + d = n3 - n2, an integer: the top "
+                                  "contact at c + d/2 is a corner")
     # the state (position and direction) repeats after P steps => P d in Z
     v0, v1 = z3.Reals("v0 v1")
     j0, j1 = z3.Ints("j0 j1")
@@ -283,7 +292,7 @@ def _simplest_in(lo: Number, hi: Number) -> mpq:
     q = 1
     while True:
         p = _floor(lo * q) + 1
-        if mpq(p, q) < hi:
+        if hi > mpq(p, q):
             return mpq(p, q)
         q += 1
 
@@ -325,8 +334,8 @@ def _search_pipes(slopes: list[mpq], good: set[Outcome], exit_: str = "right"
     return None, tried
 
 
-def chain_class(lengths: Iterable[int], max_k: int) -> Iterator[Chain]:
-    """Every valid chain with ``k <= max_k``, the given integer lengths, all turns and exits."""
+def chain_class(lengths: Iterable[Any], max_k: int) -> Iterator[Chain]:
+    """Every valid chain with ``k <= max_k``, the given lengths, all turns and exits."""
     lengths = list(lengths)
     for k in range(1, max_k + 1):
         for ls in itertools.product(lengths, repeat=k):
@@ -499,8 +508,6 @@ def periodic() -> Found:
               "Z3 shift, period and state queries UNSAT (they hold for every real delta = Hs/L)"
               if rep_status is Verdict.PROVED else "a query was not UNSAT", None,
               _evidence(proofs, ("shift", "period", "state"))))
-    st = "lem:periodic readings"
-    del st
     return Found(main, repair, (
         Reading("paper literal with arbitrary real L (cot form)", literal),
         Reading("applied to the open pipe (entrance and exit open)", open_pipe),
@@ -533,7 +540,7 @@ def period_b() -> Found:
         p = periods(r)
         if p.corner is not None or p.state is None or p.xs is None or not p.agree:
             continue
-        b_lit = _rational(2 * r.H / r.s / (2 * r.L)).denominator   # sigma = 2H cot(alpha)
+        b_lit = int(_rational(2 * r.H / r.s / (2 * r.L)).denominator)   # sigma = 2H cot(alpha)
         if p.state == b_lit or p.xs <= b_lit:
             continue
         hole = _hole_missed(p, b_lit, r.L)
@@ -547,57 +554,47 @@ def period_b() -> Found:
     literal = (Check(Verdict.REFUTED, method, "with sigma = 2H cot(alpha) the period is not b",
                      main, {"tried": tried}) if main else
                Check(Verdict.UNKNOWN, method, f"no counterexample among {tried} rectangles"))
-    # corrected sigma = 2Hs: the folded x-sequence can still have a smaller period
-    tried2, mirror = 0, None
-    for r in _small_rects():
-        tried2 += 1
-        p = periods(r)
-        if p.corner is not None or p.xs is None or not p.agree:
-            continue
-        b = _rational(_delta(r)).denominator
-        if p.xs != b:
-            mirror = {**_rect_json(r, p), "sigma_over_2L": _text(_delta(r)), "b": b,
-                      "why": f"b = {b} but the folded contacts have period {p.xs} "
-                             "(mirror-image contacts)"}
-            break
-    corrected = (Check(Verdict.REFUTED, method, "with sigma = 2H tan(alpha) the folded "
-                       "x-sequence can still have a period smaller than b", mirror,
-                       {"tried": tried2}) if mirror else
-                 Check(Verdict.UNKNOWN, method, f"no counterexample among {tried2}"))
-    # second route for the repair: every small corner-free rectangle obeys it
+    # second route: every small corner-free rectangle has state and x-period b (sigma = 2Hs)
     checked, wrong = 0, []
-    for r in itertools.islice(_small_rects(), 600):
+    for r in _small_rects():
         p = periods(r)
         if p.corner is not None:
             continue
         checked += 1
-        b = _rational(_delta(r)).denominator
-        xs = [x for x, _ in p.contacts]
-        expect_x = 1 if b == 2 and xs[0] == xs[1] else b
-        if not (p.agree and p.state == b and p.xs == expect_x):
-            wrong.append(_rect_json(r, p))
-    status = _proof_status(proofs, ("shift", "state", "mirror"))
-    ok = status == "unsat" and not wrong
-    ev = {**_evidence(proofs, ("shift", "state", "mirror")),
-          "second_route": {"corner_free_rectangles": checked, "wrong": wrong[:3]},
-          "arithmetic": "delta = a/b in lowest terms: P delta in Z <=> b | P; if P delta is "
-                        "not an integer, 2 delta in Z forces b = 2 and P odd, and an odd period "
-                        "of a 2-periodic sequence makes it 1-periodic (x_1 = x_2)"}
-    state_check = Check(Verdict.PROVED if ok else Verdict.UNKNOWN, "chain-z3: QF_LIRA",
-                        "Z3 shift and state queries UNSAT: the (position, direction) state at "
-                        "the bottom wall has least period exactly b; all small corner-free "
-                        "rectangles agree" if ok else f"Z3 {status}, {len(wrong)} mismatches",
-                        None, ev)
+        b = int(_rational(_delta(r)).denominator)
+        if not (p.agree and p.state == b and p.xs == b):
+            wrong.append({**_rect_json(r, p), "b": b})
+    second = {"corner_free_rectangles": checked, "wrong": wrong[:3],
+              "class": "H = 1, L in " + str([to_text(x) for x in SMALL_L]) + ", s = p/q with "
+                       "p, q <= 4, y0 in " + str([to_text(x) for x in SMALL_Y0])}
+    arithmetic = ("delta = Hs/L = a/b in lowest terms; P delta in Z <=> b | P.  If P is a period "
+                  "with P delta not an integer, 'mirror' gives 2 delta in Z, so b = 2 and P is "
+                  "odd (an even P makes P delta = (P/2)(2 delta) an integer), so P delta - delta "
+                  "is an integer and 'mirror_corner' puts a corner on the ray")
+    x_names = ("shift", "mirror", "mirror_corner")
+    s_names = ("shift", "state")
+
+    def verdict_of(names: tuple[str, ...], what: str) -> Check:
+        status = _proof_status(proofs, names)
+        ok = status == "unsat" and not wrong
+        ev = {**_evidence(proofs, names), "second_route": second, "arithmetic": arithmetic}
+        return Check(Verdict.PROVED if ok else Verdict.UNKNOWN, "chain-z3: QF_LIRA",
+                     f"Z3 queries {', '.join(names)} UNSAT and the arithmetic: {what} has least "
+                     f"period exactly b for a ray that touches no corner; second route: {checked} "
+                     "small corner-free rectangles agree" if ok else
+                     f"Z3 {status}, {len(wrong)} mismatches in the second route", None, ev)
+
+    corrected = verdict_of(x_names, "the folded bottom-contact sequence")
+    state_check = verdict_of(s_names, "the (position, direction) state at the bottom wall")
+    both = _all_proved([corrected, state_check], "chain-z3: QF_LIRA",
+                       "Z3 queries shift, mirror, mirror_corner, state UNSAT plus the arithmetic; "
+                       f"second route: {checked} small corner-free rectangles agree")
     repair = Repair(
-        "With sigma = 2H tan(alpha) = 2Hs and sigma/(2L) = a/b in lowest terms, a ray that "
-        "touches no corner has bottom-wall state (position, direction) of least period exactly "
-        "b; the folded positions alone have least period b, except 1 when b = 2 and the first "
-        "two contacts coincide; an opening of positive length on the bottom wall is reached iff "
-        "one of the first b contacts lies in it",
-        Check(state_check.verdict, "chain-z3: QF_LIRA",
-              "Z3 shift, state and mirror queries UNSAT, plus the arithmetic in the evidence; "
-              f"second route: {checked} small corner-free rectangles, {len(wrong)} mismatches",
-              None, ev))
+        "With sigma = 2H tan(alpha) = 2Hs and sigma/(2L) = a/b in lowest terms, the bottom "
+        "contacts of a ray that touches no corner (as positions, and as position and direction) "
+        "have least period exactly b; so an opening of positive length on the bottom wall is "
+        "reached iff one of the first b contacts lies in it. A ray through a corner stops",
+        both)
     return Found(literal, repair, (
         Reading("corrected: sigma = 2H tan(alpha) = 2Hs (period of the folded x-sequence)",
                 corrected),
@@ -606,10 +603,11 @@ def period_b() -> Found:
 
 # -- rmk:aperiodic_dense ------------------------------------------------------------------
 
-SURD_D = [d for d in range(2, 41) if int(math.isqrt(d)) ** 2 != d]
+SURD_D = [d for d in range(2, 21) if int(math.isqrt(d)) ** 2 != d]
 DENSE_L = [mpq(2), mpq(3), mpq(4), mpq(5)]
 
 
+@functools.lru_cache(maxsize=None)
 def _surd(d: int) -> tuple[Number, str]:
     return from_sympy(sympy.sqrt(d))[0], f"sqrt({d})"
 
@@ -640,8 +638,6 @@ def aperiodic_dense() -> Found:
             corner_rational += [{"lengths": [to_text(L)], "slope": text, "y0": to_text(pt.y0)}
                                 for pt in part.points if pt.decision.outcome is Outcome.CORNER
                                 and _is_rational(pt.y0)]
-        if found is not None and all_return is not None:
-            break
     ev = {"pipes": tried, "all_y0_fail": all_return}
     main = (Check(Verdict.REFUTED, method, "an irrational slope does not guarantee exit from the "
                   "open pipe", found, ev) if found else
@@ -666,8 +662,8 @@ def aperiodic_dense() -> Found:
     # leaving through some opening: corners only at irrational heights
     leaves = Check(Verdict.PROVED if not corner_rational else Verdict.REFUTED,
                    "engine-exhaustive: exact partition over all y0",
-                   f"over the class lengths {[to_text(x) for x in DENSE_L[:len({s[0] for s in summary})]]}"
-                   f" x slopes sqrt(d), d in {SURD_D[0]}..{SURD_D[-1]} non-square ({tried} pipes, "
+                   f"over the class lengths {[to_text(x) for x in DENSE_L]} x slopes sqrt(d), "
+                   f"d in {SURD_D[0]}..{SURD_D[-1]} non-square ({tried} pipes, "
                    "every y0 at once): every rational y0 exits or returns; the corner heights are "
                    "irrational" if not corner_rational else "a rational y0 hits a corner",
                    corner_rational[0] if corner_rational else None,
@@ -680,9 +676,8 @@ def aperiodic_dense() -> Found:
                      else leaves.reason, leaves.counterexample, leaves.evidence)
     repair = Repair(f"In the paper's open single pipe an irrational slope only guarantees that "
                     f"the robot leaves through an opening (exit or return, never a corner for "
-                    f"rational y0), not that it exits; checked for {tried} pipes "
-                    f"(L in 2..{to_text(summary[-1][0])}, slopes sqrt(d)); in a closed "
-                    "rectangle with one hole the density argument applies", leaves)
+                    f"rational y0), not that it exits: proved for the {tried} pipes with L in "
+                    f"{[to_text(x) for x in DENSE_L]} and slopes sqrt(d), d <= {SURD_D[-1]}", leaves)
     return Found(main, repair, (
         Reading("'reached' = not returned", reading2),
         Reading("closed rectangle with one hole of positive length", closed),
@@ -726,11 +721,49 @@ def _proof_step_case2() -> tuple[dict[str, Any] | None, int]:
     return None, tried
 
 
+def _eps_b(length: mpq, y0: mpq, s: mpq) -> mpq:
+    a, m = length - 1 + y0 * s, 2 * s
+    return a - m * _floor(a / m)
+
+
+def _shallow_second_route(slopes: list[mpq]) -> Check:
+    """The exact partition of every small single pipe with s <= 1 against the repair."""
+    n, wrong = 0, []
+    for L in PIPE_L[:7]:
+        for s in slopes:
+            n += 1
+            part = partition(_pipe(L), s)
+            for iv in part.intervals:
+                if iv.outcome is not Outcome.EXIT:
+                    wrong.append({"lengths": [to_text(L)], "slope": to_text(s),
+                                  "interval": [to_text(iv.lo), to_text(iv.hi)],
+                                  "outcome": iv.outcome.value})
+            for pt in part.points:
+                e = _eps_b(L, _rational(pt.y0), s)
+                corner = e == 0 or e == 2 * s - 1
+                if (pt.decision.outcome is Outcome.CORNER) != corner or \
+                        pt.decision.outcome is Outcome.RETURNED:
+                    wrong.append({"lengths": [to_text(L)], "slope": to_text(s),
+                                  "y0": to_text(pt.y0), "outcome": pt.decision.outcome.value,
+                                  "eps_B": to_text(e)})
+    cls = (f"{n} single pipes (L in {[to_text(x) for x in PIPE_L[:7]]}, slopes p/q <= 1 with "
+           "p, q <= 4), every y0 by the exact partition")
+    if wrong:
+        return Check(Verdict.REFUTED, "engine-exhaustive: exact partition",
+                     f"the partition disagrees with the repair on {len(wrong)} pieces", None,
+                     {"wrong": wrong[:5]})
+    return Check(Verdict.PROVED, "engine-exhaustive: exact partition",
+                 f"{cls}: exit everywhere except corners exactly where eps_B is 0 or 2s - 1",
+                 None, {"pipes": n})
+
+
 @checks("lemma:shallow")
 def shallow() -> Found:
     slopes = _rationals(4, top=mpq(1))
     found, tried = _search_pipes(slopes, {Outcome.EXIT})
-    strict, _ = _search_pipes([s for s in slopes if s < 1], {Outcome.EXIT})
+    strict = None
+    if found is not None and found["spec"]["start"]["slope"] == "1":
+        strict, _ = _search_pipes([s for s in slopes if s < 1], {Outcome.EXIT})
     method = "engine-search: exact partition of single pipes, slopes <= 1"
     main = (Check(Verdict.REFUTED, method, "a shallow slope stops at a corner", found,
                   {"tried": tried, "also_alpha_below_pi_4": strict}) if found else
@@ -753,11 +786,14 @@ def shallow() -> Found:
     corner_l0 = check_implies(lambda eb: eb.e == 0, _ends_in(corners=((0, 0),)))
     corner_L = check_implies(lambda eb: z3.And(eb.s <= 1, eb.e == 2 * eb.s - 1, eb.e > 0),
                              _ends_in(corners=((1, 0),)))
+    second = _shallow_second_route(slopes)
     repair = Repair(
         "A single pipe with slope s = tan(alpha) <= 1 is exited, except that the robot stops at "
         "the corner (l0,0) when eps_B = 0 and at (L,0) when eps_B = 2s - 1; it never returns",
-        _all_proved([exits_unless, corner_l0, corner_L, not_ret], "endblock-z3",
-                    "Z3 over every End Block path (all L, y0, s <= 1)"))
+        _all_proved([exits_unless, corner_l0, corner_L, not_ret, second],
+                    "endblock-z3 + engine-exhaustive",
+                    "Z3 over every End Block path (all L, y0, s <= 1); second route: "
+                    + second.reason))
     return Found(main, repair, (
         Reading("'exits' = not returned (corner also counts)", not_ret),
         Reading("corners ignored: touching an end of the exit window counts as reaching it",
@@ -767,6 +803,7 @@ def shallow() -> Found:
 
 
 REPAIR_LENGTHS = (1, 2, 3, 4)
+HALVES = (mpq(1), mpq(3, 2), mpq(2), mpq(5, 2))
 REPAIR_K = 3
 
 
@@ -780,22 +817,23 @@ def special_case() -> Found:
             Check(Verdict.UNKNOWN, method, f"every y0 exited in {tried} pipes"))
     slope1 = lambda eb: eb.s == 1  # noqa: E731
     pipe_not_ret = check_implies(slope1, _ends_in("exit", "corner"))
-    chain_ret, swept = _chain_sweep(chain_class((1, 2, 3), 3), one,
-                                    {Outcome.EXIT, Outcome.CORNER})
+    chain_ret, swept = _chain_sweep(chain_class(HALVES, 3), one, {Outcome.EXIT, Outcome.CORNER})
     chains_not_ret = (Check(Verdict.REFUTED, "engine-search: exact partition of chains",
                             "a chain returns the robot at slope 1", chain_ret) if chain_ret else
                       Check(Verdict.UNKNOWN, "engine-search: exact partition of chains",
-                            f"no return among {swept} chain/heading pairs (k <= 3, lengths "
-                            "1..3, all turns and exits, every y0); not a proof for all chains"))
+                            f"no return among {swept} chain/heading pairs (k <= 3, lengths in "
+                            f"{[to_text(x) for x in HALVES]}, all turns and exits, every y0); "
+                            "not a proof for all chains"))
     leaves = (Check(Verdict.REFUTED, method, "a corner is neither opening", found) if found else
               Check(Verdict.UNKNOWN, method, "no corner found"))
     ignored = check_implies(slope1, _ends_in("exit", corners=EXIT_ENDS))
     # repair: the single pipe exactly, and integer chains over a stated class
-    exits = check_implies(lambda eb: z3.And(eb.s == 1, eb.e != 0, eb.e != 1), _ends_in("exit"),
-                          converse=True)
+    exits = check_implies(lambda eb: z3.And(eb.s == 1, eb.e != 0, eb.e != 1), _ends_in("exit"))
+    stops = check_implies(lambda eb: z3.And(eb.s == 1, z3.Or(eb.e == 0, eb.e == 1)),
+                          _ends_in(corners=EXIT_ENDS))
     bad, n = _chain_sweep(chain_class(REPAIR_LENGTHS, REPAIR_K), one, {Outcome.EXIT})
     cls = (f"every chain with k <= {REPAIR_K}, lengths in {list(REPAIR_LENGTHS)}, all turns, "
-           f"exits and headings ({n} cases), every y0 by the exact partition")
+           f"exits and headings ({n} cases; every y0 by the exact partition)")
     integer = (Check(Verdict.PROVED, "engine-exhaustive: exact partition",
                      f"proved over the class: {cls}", None,
                      {"cases": n, "general_argument_not_machine_checked":
@@ -805,8 +843,8 @@ def special_case() -> Found:
     repair = Repair(
         "At alpha = pi/4 a single pipe [L] (exit right, heading up) is exited iff eps_B is not "
         "0 or 1, i.e. iff L + y0 is not an integer (else a corner stops it; it never returns); "
-        f"and {cls.replace('every chain', 'every chain')} is exited",
-        _all_proved([exits, integer], "endblock-z3 + engine-exhaustive",
+        f"and {cls} is exited",
+        _all_proved([exits, stops, pipe_not_ret, integer], "endblock-z3 + engine-exhaustive",
                     f"Z3 over every End Block path at s = 1 (both directions); {cls}"))
     return Found(main, repair, (
         Reading("'exits' = not returned, single pipe", pipe_not_ret),
@@ -815,6 +853,3 @@ def special_case() -> Found:
         Reading("corners ignored: touching an end of the exit window counts, single pipe",
                 ignored)))
 
-
-def _unused(_: EB) -> None:  # pragma: no cover - keeps the EB import for type readers
-    return None

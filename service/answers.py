@@ -8,7 +8,7 @@ are allowed so that a new field in an answer is not a breaking change.
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -29,7 +29,8 @@ __all__ = [
 _OPEN = ConfigDict(extra="allow")
 
 Outcome = Literal["exit", "returned", "corner", "trapped", "undecided"]
-Leg = tuple[int, Literal["forward", "backward"]]
+# (segment, direction); a list, not a tuple: OpenAPI 3.1 tools read prefixItems unevenly
+Leg = Annotated[list[int | Literal["forward", "backward"]], Field(min_length=2, max_length=2)]
 
 
 class DecisionAnswer(BaseModel):

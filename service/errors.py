@@ -33,6 +33,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException
+from starlette.routing import Match
 
 from solver import errors as solver_errors
 from solver.errors import InvalidInput, PipeError, SelfIntersection
@@ -226,6 +227,15 @@ def from_validation(errors: Sequence[Any], tags: frozenset[str] = frozenset()) -
     return InvalidInput(message, field=field)
 
 
+def _allowed(request: Request) -> list[str]:
+    methods: set[str] = set()
+    for route in request.app.router.routes:
+        match, _ = route.matches(request.scope)
+        if match is not Match.NONE:
+            methods |= set(getattr(route, "methods", None) or ())
+    return sorted(methods)
+
+
 _HTTP_TYPES = {400: ("InvalidJSON", "the body could not be parsed"),
                404: ("NotFound", "no such route"), 405: ("MethodNotAllowed", "")}
 
@@ -246,8 +256,10 @@ def install_handlers(app: FastAPI, *, union_tags: frozenset[str] = frozenset()) 
         name, default = _HTTP_TYPES.get(exc.status_code, ("HTTPError", ""))
         message = exc.detail if isinstance(exc.detail, str) else default
         body = {"error": {"type": name, "field": "", "message": message or default}}
-        return JSONResponse(body, status_code=exc.status_code,
-                            headers=dict(exc.headers) if exc.headers else None)
+        headers = dict(exc.headers) if exc.headers else {}
+        if exc.status_code == 405:  # every method of the path, not only the first route's
+            headers["Allow"] = ", ".join(_allowed(request))
+        return JSONResponse(body, status_code=exc.status_code, headers=headers or None)
 
     async def on_unexpected(request: Request, exc: Exception) -> JSONResponse:
         log.exception("unexpected error in %s %s", request.method, request.url.path)

@@ -232,7 +232,7 @@ async def get_job(job_id: JobId, request: Request) -> JSONResponse:
 
 
 @router.get("/v1/jobs/{job_id}/query.smt2", tags=["jobs"], summary="A job's SMT-LIB2 query",
-            response_class=PlainTextResponse,
+            response_class=Response,
             responses={200: {"content": {"text/plain": {"schema": {"type": "string"}}},
                              "description": "the last query Z3 was given, as SMT-LIB2"},
                        **_E404, **_E422})

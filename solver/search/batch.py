@@ -64,6 +64,7 @@ def run_batch(plan: Plan, lo: int, hi: int, deadline: float | None = None
 
 
 def run_task(plan: Plan, task: Task) -> TaskResult:
+    """The verdict on one task; a chain that touches itself is ``INVALID``, never run."""
     if task.chain is None:
         return TaskResult(task.index, Status.INVALID, reason=task.rejected)
     finding = evaluate(plan.target, task.chain, slope_value(task.slope), task.heading,

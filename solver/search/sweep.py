@@ -34,7 +34,7 @@ from solver.search.targets import Status, Target
 
 __all__ = ["DEFAULT_BATCH", "StopReason", "SweepReport", "sweep"]
 
-DEFAULT_BATCH = 16
+DEFAULT_BATCH = 8
 GRACE_SECONDS = 1.0  # how long past the deadline a running batch is still waited for
 SAVE_EVERY = 1.0  # seconds between progress records
 
@@ -72,8 +72,11 @@ def sweep(space: SearchSpace, target: Target, *, out: Path | None = None, resume
     """Sweep ``space`` for ``target`` (module docstring) and report how it ended.
 
     ``workers`` local processes (``None``: one per core, ``0``: this process), or the Dask
-    cluster at ``scheduler``.  ``on_progress(next_task, hits)`` is called once before any
-    work and after each batch, and ``on_hit(record)`` after each hit written.
+    cluster at ``scheduler``.  Local workers are started with ``spawn``, so a script that
+    calls this needs the ``if __name__ == "__main__":`` guard.
+    ``on_progress(next_task, hits)`` is called once before any work and after each
+    batch, and ``on_hit(record)`` after each hit written.  The progress record's
+    ``stop`` is ``"interrupted"`` when an exception (or Ctrl-C) ended the sweep.
     """
     _check(space, hits=hits, seconds=seconds, tasks=tasks, budget=budget, batch=batch)
     plan = Plan(space, target, budget)

@@ -66,7 +66,7 @@ def solve(solver: z3.Solver, limits: Limits) -> SolverAnswer:
         raise SolverFailure(f"z3 failed: {exc}") from exc
     seconds = time.perf_counter() - start
     stats = solver.statistics()
-    statistics = {k: stats.get_key_value(k) for k in stats}
+    statistics = {k: v for k, v in stats}  # z3 iterates Statistics as (key, value) pairs
     if result == z3.sat:
         return SolverAnswer("sat", solver.model(), "", seconds, statistics)
     if result == z3.unsat:

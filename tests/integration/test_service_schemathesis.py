@@ -1,0 +1,67 @@
+"""schemathesis against the golden ``openapi.json``, in-process (ASGI), with bounded examples.
+
+Budgets are low (a small rlimit, short Z3 and wall-clock limits) so that every query ends
+quickly.  Two expectations are widened, each for a stated reason:
+
+* ``positive_data_acceptance`` also accepts 422: a schema can say what a number looks like,
+  not what it means (``0 < y0 < 1``, a simple polygon, an algebraic slope), so data that
+  fits the schema can still be invalid, and then it is a 422 that names the field;
+* ``positive_data_acceptance`` and ``not_a_server_error`` also accept 504: a synchronous
+  call that runs out of its wall clock answers 504 on purpose (documented on those
+  routes).  It is never a 500.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from pathlib import Path
+
+import pytest
+import schemathesis
+from hypothesis import HealthCheck, settings
+from schemathesis.python import asgi
+
+from service.app import create_app
+from service.config import Settings
+
+STATS = {}
+OPENAPI = Path(__file__).resolve().parents[2] / "openapi.json"
+DATA = Path(tempfile.mkdtemp(prefix="pipechain-schemathesis-"))
+
+CONFIG = schemathesis.Config.from_dict({
+    "checks": {
+        "positive_data_acceptance": {"expected-statuses": ["2xx", "404", "422", "504"]},
+        "not_a_server_error": {"expected-statuses": ["2xx", "3xx", "4xx", "504"]},
+    },
+    "generation": {"max-examples": 30, "deterministic": True, "database": "none"},
+    # a Z3 query or a long partition may run into the 1 s wall clock (then the worker is
+    # killed and started again): fewer examples there keep the run short
+    "operations": [{"include-path-regex": "^/v1/(prove|orbits|jobs|partition)$",
+                    "generation": {"max-examples": 12}}],
+})
+
+APP = create_app(Settings(data_dir=DATA, workers=2, job_concurrency=1, sync_wall_s=1.0,
+                          job_wall_s=1.0, timeout_ms=1000, rlimit=200_000,
+                          max_timeout_ms=2000, max_rlimit=1_000_000))
+SCHEMA = schemathesis.openapi.from_path(OPENAPI, config=CONFIG)
+SCHEMA.app = APP
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _server():
+    yield
+    for k, v in STATS.items():
+        print(k, len(v), round(sum(x for x, _ in v), 1), sorted({c for _, c in v}))
+    asgi.shutdown_lifespans()
+    shutil.rmtree(DATA, ignore_errors=True)
+
+
+@SCHEMA.parametrize()
+@settings(deadline=None, derandomize=True, database=None,
+          suppress_health_check=list(HealthCheck))
+def test_the_api_keeps_its_schema(case):
+    import time as _t
+    t0 = _t.perf_counter()
+    r = case.call_and_validate()
+    STATS.setdefault(case.operation.label, []).append((round(_t.perf_counter() - t0, 2), r.status_code))

@@ -1,0 +1,80 @@
+"""The viewer page in headless Chromium (Debian's, via Playwright's executable_path)."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import httpx
+import pytest
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    port = _free_port()
+    env = {**os.environ, "PIPECHAIN_DATA": str(tmp_path_factory.mktemp("data"))}
+    proc = subprocess.Popen([sys.executable, "-m", "solver.cli", "serve", "--port", str(port)],
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        for _ in range(200):
+            try:
+                if httpx.get(f"{base}/healthz", timeout=1).status_code == 200:
+                    break
+            except httpx.HTTPError:
+                time.sleep(0.1)
+        else:
+            raise RuntimeError("the service did not start")
+        yield base
+    finally:
+        proc.terminate()
+        proc.wait(timeout=20)
+
+
+def test_page_updates_when_the_slope_changes(server, tmp_path):
+    assert Path(CHROMIUM).exists(), "make test installs Debian's chromium; it is missing"
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS, headless=True)
+        page = browser.new_page(viewport={"width": 1000, "height": 1100})
+        page.goto(server + "/")
+        outcome = page.get_by_test_id("outcome")
+        page.wait_for_function("document.querySelector('#picture svg') !== null")
+        first_text = outcome.inner_text()
+        first_svg = page.inner_html("#picture")
+        assert first_text.split()[0] in {"exit", "returned", "corner"}
+        page.fill("#slope", "5/2")
+        page.wait_for_function(
+            "(old) => document.querySelector('#outcome').innerText !== old", arg=first_text)
+        page.wait_for_function(
+            "(old) => document.querySelector('#picture').innerHTML !== old", arg=first_svg)
+        assert outcome.inner_text() != first_text
+        # an invalid slope shows the API's error beside the slope field
+        page.fill("#slope", "tan(1)")
+        page.wait_for_function(
+            "document.querySelector('.error[data-for=slope]').innerText.length > 0")
+        assert "transcendental" in page.inner_text(".error[data-for=slope]")
+        page.fill("#slope", "5/2")
+        page.wait_for_function("document.querySelector('#outcome').innerText !== 'invalid input'")
+        shot = tmp_path / "viewer.png"
+        page.screenshot(path=str(shot), full_page=True)
+        assert shot.stat().st_size > 10_000
+        if os.environ.get("PIPECHAIN_SCREENSHOT"):
+            shutil.copy(shot, os.environ["PIPECHAIN_SCREENSHOT"])
+        browser.close()
