@@ -16,6 +16,7 @@ finds where it crosses each junction window, in which direction and with which h
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -23,7 +24,7 @@ from typing import Any
 import z3
 from gmpy2 import mpq
 
-from proofs_check.rect_claims import _floor, chain_class
+from proofs_check.rect_claims import chain_class
 from proofs_check.registry import Found, checks
 from proofs_check.replay import pipe_spec, replay
 from proofs_check.verdicts import Check, Reading, Repair, Verdict
@@ -40,6 +41,10 @@ __all__ = ["Crossing", "crossings", "path"]
 LIMITS = Limits(timeout_ms=10_000, rlimit=20_000_000)
 TRACE = 20_000
 Point = tuple[mpq, mpq]
+
+
+def _floor(x: mpq) -> int:
+    return int(math.floor(x))  # noqa: RUF046 - gmpy2 floors to mpz, not int
 
 
 def _t(x: Any) -> str:
@@ -157,15 +162,8 @@ def crossings(run: Run) -> list[Crossing]:
 
 def _chains(lengths: list[mpq], ks: tuple[int, ...], exits: tuple[str, ...] = ("end",)
             ) -> list[Chain]:
-    out = []
-    for k in ks:
-        for ls in itertools.product(lengths, repeat=k):
-            for turns in itertools.product(("left", "right"), repeat=k - 1):
-                for exit_ in exits:
-                    try:
-                        out.append(Chain.build(list(ls), list(turns), exit_))
-                    except InvalidInput:
-                        continue
+    """The valid chains with ``k in ks``, smallest first."""
+    out = list(chain_class(lengths, 0, ks=ks, exits=exits))
     out.sort(key=lambda c: (c.k, sum(_size(x) for x in c.lengths), c.lengths, c.turns))
     return out
 
@@ -227,15 +225,23 @@ def _corner_alternatives() -> dict[str, Any] | None:
             if d.outcome is Outcome.CORNER and d.at == (l0, 0):
                 y0 = mpq(pt.y0)
                 got = replay(pipe_spec([length], [], "right", y0, s), expect={"corner"})
-                t = min(mpq(1, 2), 1 / (2 * s))
+                run = path(chain, y0, s)
+                if run is None or l0 == 0:
+                    continue
+                # reflected off the bottom wall at (l0, 0): the robot would head up, with
+                # the same horizontal direction; start it a little way along that ray
+                vx = s if run.points[-1][0] > run.points[-2][0] else -s
+                t = min(mpq(1, 2), l0 / (2 * s), 1 / (2 * s))
                 bounce = replay({"chain": chain.as_json(),
-                                 "start": {"point": _pt((l0 + s * t, t)),
-                                           "velocity": [_t(s), "1"]}})
+                                 "start": {"point": _pt((l0 + vx * t, t)),
+                                           "velocity": [_t(vx), "1"]}})
                 return {**got, "vertex": _pt((l0, 0)),
                         "alternatives": {
                             "SPEC: (l0,0) is a corner": got["outcome"],
                             "(l0,0) a point of the bottom wall: bounce, then":
                                 bounce["outcome"],
+                            "bounce_continuation": {k: bounce[k] for k in
+                                                    ("spec", "outcome", "bounces", "at")},
                             "(l0,0) part of the exit window": "exit"},
                         "why": "the paper never says which points are corners; here the "
                                "three choices give three different fates"}
@@ -758,7 +764,8 @@ def single_pass() -> Found:
                 geometric = run.outcome == "exit" and [(c.junction, c.forward) for c in cs] \
                     == [(i, True) for i in range(1, k)]
                 segments = [seg for seg, _ in run.itinerary]
-                visited = [seg for j, seg in enumerate(segments) if j == 0 or seg != segments[j - 1]]
+                visited = [seg for j, seg in enumerate(segments)
+                           if j == 0 or seg != segments[j - 1]]
                 itinerary = run.outcome == "exit" and visited == list(range(1, k + 1))
                 counted = run.outcome == "exit" and run.crossings == k - 1
                 if len({geometric, itinerary, counted}) != 1 and bad is None:
@@ -819,17 +826,6 @@ def _return_pair() -> dict[str, Any] | None:
     return None
 
 
-def _returns(ev: Event) -> Any:
-    if not ev.cross.forward or not ev.after:
-        return None
-    nxt = ev.after[0]
-    return nxt.y if (not nxt.forward and nxt.junction == ev.cross.junction) else None
-
-
-def _outcome_future(ev: Event) -> Any:
-    return ev.run.outcome
-
-
 def _replays_from_state(chains: list[Chain], limit: int = 60
                         ) -> tuple[int, dict[str, Any] | None]:
     """Rebuild the robot from (i, y, d, h) and the slope alone and run it again.
@@ -881,26 +877,31 @@ def return_map() -> Found:
     n, intervals = 0, []
     for length in (mpq(2), mpq(5, 2), mpq(3), mpq(7, 2), mpq(5)):
         for s in _rats(4):
-            n += 1
-            part = partition(Chain.build([length], [], "right"), s)
-            intervals += [(length, s) for iv in part.intervals if iv.outcome is Outcome.CORNER]
-    rep = Check(Verdict.PROVED if not intervals else Verdict.REFUTED,
+            for heading in ("up", "down"):
+                n += 1
+                part = partition(Chain.build([length], [], "right"), s, heading)
+                intervals += [(length, s) for iv in part.intervals
+                              if iv.outcome is Outcome.CORNER]
+    ok = not intervals and pair is not None
+    rep = Check(Verdict.PROVED if ok else Verdict.UNKNOWN,
                 "engine-exhaustive: exact partition",
-                f"proved over {n} single pipes (L in 2, 5/2, 3, 7/2, 5; slopes p/q, p, q <= 4), "
-                "every y0: a miss ends in a return except at finitely many heights (corner "
-                "outcomes occur only at partition points, never on an interval)"
-                if not intervals else "a whole interval of heights stops at a corner",
-                None, {"pipes": n})
+                f"proved over {n} single pipes with a heading (L in 2, 5/2, 3, 7/2, 5; slopes "
+                "p/q, p, q <= 4; up and down), every y0: a miss ends in a return except at "
+                "finitely many heights (corner outcomes occur only at partition points, never on "
+                "an interval); the heading dependence is the replayed pair of the reading"
+                if ok else "a whole interval stops at a corner, or no heading pair was found",
+                None, {"pipes": n, "heading_pair": pair})
     return Found(main, Repair(
         "If the robot misses the End Block of R_i it returns through J_(i-1), except at "
-        "finitely many entry heights where it stops at a corner; the return position is a "
-        "function of the entry position and the heading (y_i, tau_i), not of y_i alone", rep),
+        "finitely many entry heights (for a given slope and heading) where it stops at a "
+        "corner; the return position depends on the heading as well as on y_i, so the return "
+        "map is Tbar_i(y_i, tau_i)", rep),
         (Reading("function of y_i alone (as written)", alone),))
 
 
 @checks("def:global_state")
 def global_state() -> Found:
-    pair = _heading_pair(TWO_CHAINS, PAIR_SLOPES, _outcome_future)
+    pair = _heading_pair(TWO_CHAINS, PAIR_SLOPES, lambda ev: ev.run.outcome)
     method = "engine-search: junction crossings of entrance runs"
     main = (Check(Verdict.REFUTED, method, "two robots at the same (i, y, d) have different "
                   "futures: the heading along the window is missing from the state", pair)

@@ -122,7 +122,7 @@ def eb_events(spec: dict[str, Any], trace: list[list[str]]) -> tuple[str, ...]:
     """The End Block bounces of a replayed trace: T on y = 1, S on x = L, for x >= l0."""
     length = Fraction(spec["chain"]["lengths"][0])
     l0 = length - 1
-    seq = []
+    seq: list[str] = []
     for xs, ys in trace:
         x, y = Fraction(xs), Fraction(ys)
         if x < l0 or (x == l0 and not seq):  # a top contact at x = l0 is the entry itself

@@ -66,7 +66,7 @@ def _is_integer(x: Number) -> bool:
 
 
 def _floor(x: Number) -> int:
-    return int(math.floor(x))
+    return int(math.floor(x))  # noqa: RUF046 - gmpy2 floors to mpz, not int
 
 
 def _size(q: mpq) -> int:
@@ -259,7 +259,7 @@ def rotation_proofs() -> dict[str, dict[str, Any]]:
                                   "2c + P d in Z force 2c + d = n3 - n2, an integer: the top "
                                   "contact at c + d/2 is a corner")
     # the state (position and direction) repeats after P steps => P d in Z
-    v0, v1 = z3.Reals("v0 v1")
+    v0 = z3.Real("v0")
     j0, j1 = z3.Ints("j0 j1")
     s = z3.Solver()
     s.add(v0 > 0, v0 < HALF, z3.Or(z3.And(x == j0 + v0, x + m == j1 + v0),
@@ -279,6 +279,15 @@ def _proof_status(proofs: dict[str, dict[str, Any]], names: Iterable[str]) -> st
 
 def _evidence(proofs: dict[str, dict[str, Any]], names: Iterable[str]) -> dict[str, Any]:
     return {"z3": [{k: v for k, v in proofs[n].items()} for n in names]}
+
+
+def _all_proved(checks_: list[Check], method: str, reason: str) -> Check:
+    verdicts = {c.verdict for c in checks_}
+    ev = {"parts": [c.as_json() for c in checks_]}
+    if verdicts == {Verdict.PROVED}:
+        return Check(Verdict.PROVED, method, reason, None, ev)
+    bad = next(c for c in checks_ if c.verdict is not Verdict.PROVED)
+    return Check(bad.verdict, method, bad.reason, bad.counterexample, ev)
 
 
 # -- the open pipe ------------------------------------------------------------------------
@@ -309,8 +318,8 @@ def first_bad(part: Partition, good: set[Outcome]) -> tuple[mpq, str] | None:
     return None
 
 
-def _single_pipes(slopes: list[Any], lengths: list[mpq], exit_: str = "right"
-                  ) -> Iterator[tuple[mpq, Any]]:
+def _single_pipes(slopes: list[Any], lengths: list[mpq]) -> Iterator[tuple[mpq, Any]]:
+    """(L, s) pairs, smallest first."""
     cands = [(L, s) for L in lengths for s in slopes]
     cands.sort(key=lambda c: (_size(c[0]) + _size(c[1]), c[0], c[1]))
     yield from cands
@@ -323,7 +332,7 @@ def _search_pipes(slopes: list[mpq], good: set[Outcome], exit_: str = "right"
                   ) -> tuple[dict[str, Any] | None, int]:
     """The smallest single pipe and rational y0 with an outcome outside ``good``, replayed."""
     tried = 0
-    for L, s in _single_pipes(slopes, PIPE_L, exit_):
+    for L, s in _single_pipes(slopes, PIPE_L):
         tried += 1
         part = partition(_pipe(L, exit_), s)
         bad = first_bad(part, good)
@@ -334,13 +343,15 @@ def _search_pipes(slopes: list[mpq], good: set[Outcome], exit_: str = "right"
     return None, tried
 
 
-def chain_class(lengths: Iterable[Any], max_k: int) -> Iterator[Chain]:
-    """Every valid chain with ``k <= max_k``, the given lengths, all turns and exits."""
+def chain_class(lengths: Iterable[Any], max_k: int, *, ks: Iterable[int] | None = None,
+                exits: tuple[str, ...] = ("end", "left", "right")) -> Iterator[Chain]:
+    """Every valid chain with ``k <= max_k`` (or ``k in ks``), the given lengths, all turns,
+    the given exits."""
     lengths = list(lengths)
-    for k in range(1, max_k + 1):
+    for k in (range(1, max_k + 1) if ks is None else ks):
         for ls in itertools.product(lengths, repeat=k):
             for turns in itertools.product(("left", "right"), repeat=k - 1):
-                for exit_ in ("end", "left", "right"):
+                for exit_ in exits:
                     try:
                         yield Chain.build([mpq(x) for x in ls], list(turns), exit_)
                     except InvalidChain:
@@ -424,8 +435,8 @@ def _open_pipe_finite() -> tuple[dict[str, Any] | None, int]:
     for L, s in _single_pipes(_rationals(3), PIPE_L):
         tried += 1
         got = replay(pipe_spec([L], [], "right", mpq(1, 2), s), trace=1000)
-        if got["outcome"] in ("exit", "returned", "corner"):
-            bottoms = [p for p in got.pop("trace") if p[1] == "0"]
+        bottoms = [p for p in got.pop("trace") if p[1] == "0"]
+        if got["outcome"] in ("exit", "returned", "corner") and len(bottoms) >= 2:
             return {**got, "bottom_contacts": bottoms,
                     "why": f"slope {to_text(s)} is rational, yet the sequence of bottom contacts "
                            f"has {len(bottoms)} terms and ends ({got['outcome']})"}, tried
@@ -438,7 +449,7 @@ def _corner_rect() -> tuple[dict[str, Any] | None, int]:
     for r in _small_rects():
         tried += 1
         p = periods(r)
-        if p.corner is None or not p.agree:
+        if p.corner is None or not p.agree or len(p.contacts) < 2:
             continue
         out = {**_rect_json(r, p),
                "why": "s is rational but the ray stops at a corner, so the contact sequence "
@@ -451,11 +462,14 @@ def _corner_rect() -> tuple[dict[str, Any] | None, int]:
                 got = replay(spec, trace=200)
             except InvalidChain:
                 continue
-            if got["outcome"] == "corner" and got["at"] == [_text(c) for c in p.corner]:
+            bottoms = [x for x, y in got.pop("trace") if y == "0"]
+            if got["outcome"] == "corner" and got["at"] == [_text(c) for c in p.corner] and \
+                    bottoms == [_text(x) for x, _ in p.contacts]:
                 out.update({"spec": spec, "outcome": got["outcome"],
                             "bounces": got["bounces"], "at": got["at"],
                             "engine_proxy": f"the same start in the open pipe with exit "
-                                            f"{exit_!r} reaches the same corner first"})
+                                            f"{exit_!r} makes the same bottom contacts and "
+                                            "reaches the same corner first"})
                 break
         return out, tried
     return None, tried
@@ -507,7 +521,11 @@ def periodic() -> Found:
         Check(rep_status, "chain-z3: QF_LIRA",
               "Z3 shift, period and state queries UNSAT (they hold for every real delta = Hs/L)"
               if rep_status is Verdict.PROVED else "a query was not UNSAT", None,
-              _evidence(proofs, ("shift", "period", "state"))))
+              {**_evidence(proofs, ("shift", "period", "state")),
+               "arithmetic": "both criteria hold => their product (H/L)^2 is rational; if "
+                             "(H/L)^2 = r is rational, H cot/L = r / (H tan/L), so the forms "
+                             "agree for every alpha iff (L/H)^2 is rational",
+               "separating_example": cex}))
     return Found(main, repair, (
         Reading("paper literal with arbitrary real L (cot form)", literal),
         Reading("applied to the open pipe (entrance and exit open)", open_pipe),
@@ -603,7 +621,7 @@ def period_b() -> Found:
 
 # -- rmk:aperiodic_dense ------------------------------------------------------------------
 
-SURD_D = [d for d in range(2, 21) if int(math.isqrt(d)) ** 2 != d]
+SURD_D = [d for d in range(2, 21) if math.isqrt(d) ** 2 != d]
 DENSE_L = [mpq(2), mpq(3), mpq(4), mpq(5)]
 
 
@@ -677,7 +695,8 @@ def aperiodic_dense() -> Found:
     repair = Repair(f"In the paper's open single pipe an irrational slope only guarantees that "
                     f"the robot leaves through an opening (exit or return, never a corner for "
                     f"rational y0), not that it exits: proved for the {tried} pipes with L in "
-                    f"{[to_text(x) for x in DENSE_L]} and slopes sqrt(d), d <= {SURD_D[-1]}", leaves)
+                    f"{[to_text(x) for x in DENSE_L]} and slopes sqrt(d), d <= {SURD_D[-1]}",
+                    leaves)
     return Found(main, repair, (
         Reading("'reached' = not returned", reading2),
         Reading("closed rectangle with one hole of positive length", closed),
@@ -695,15 +714,6 @@ def _ends_in(*ends: str, corners: tuple[tuple[int, int], ...] = ()) -> Any:
 EXIT_ENDS = ((0, 0), (1, 0))   # the exit window's end points (l0,0) and (L,0), EB coordinates
 
 
-def _all_proved(checks_: list[Check], method: str, reason: str) -> Check:
-    verdicts = {c.verdict for c in checks_}
-    ev = {"parts": [c.as_json() for c in checks_]}
-    if verdicts == {Verdict.PROVED}:
-        return Check(Verdict.PROVED, method, reason, None, ev)
-    bad = next(c for c in checks_ if c.verdict is not Verdict.PROVED)
-    return Check(bad.verdict, method, bad.reason, bad.counterexample, ev)
-
-
 def _proof_step_case2() -> tuple[dict[str, Any] | None, int]:
     """A slope s < 1 whose End Block visit is Case 2 (Bot->Top->Side->Exit), not 1 or 9."""
     tried = 0
@@ -716,8 +726,8 @@ def _proof_step_case2() -> tuple[dict[str, Any] | None, int]:
             got = replay(spec, trace=200)
             seq = eb_events(spec, got.pop("trace"))
             if got["outcome"] == "exit" and seq == ("T", "S"):
-                return {**got, "eb_bounces": list(seq), "case": 2,
-                        "why": "alpha < pi/4 but the End Block visit is Top then Side (Case 2)"}, tried
+                why = "alpha < pi/4 but the End Block visit is Top then Side (Case 2)"
+                return {**got, "eb_bounces": list(seq), "case": 2, "why": why}, tried
     return None, tried
 
 

@@ -25,6 +25,7 @@ Every error response, whatever its status, has the body ``{"error": {"type", "fi
 from __future__ import annotations
 
 import logging
+import re
 from collections.abc import Sequence
 from typing import Any
 
@@ -33,7 +34,6 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException
-from starlette.routing import Match
 
 from solver import errors as solver_errors
 from solver.errors import InvalidInput, PipeError, SelfIntersection
@@ -228,11 +228,12 @@ def from_validation(errors: Sequence[Any], tags: frozenset[str] = frozenset()) -
 
 
 def _allowed(request: Request) -> list[str]:
+    """The documented methods of the request's path (for ``Allow`` on a 405)."""
     methods: set[str] = set()
-    for route in request.app.router.routes:
-        match, _ = route.matches(request.scope)
-        if match is not Match.NONE:
-            methods |= set(getattr(route, "methods", None) or ())
+    for template, item in request.app.openapi().get("paths", {}).items():
+        parts = re.split(r"\{[^}]+\}", template)
+        if re.fullmatch("[^/]+".join(re.escape(p) for p in parts), request.url.path):
+            methods |= {m.upper() for m in item}
     return sorted(methods)
 
 

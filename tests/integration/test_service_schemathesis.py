@@ -25,7 +25,6 @@ from schemathesis.python import asgi
 from service.app import create_app
 from service.config import Settings
 
-STATS = {}
 OPENAPI = Path(__file__).resolve().parents[2] / "openapi.json"
 DATA = Path(tempfile.mkdtemp(prefix="pipechain-schemathesis-"))
 
@@ -35,9 +34,10 @@ CONFIG = schemathesis.Config.from_dict({
         "not_a_server_error": {"expected-statuses": ["2xx", "3xx", "4xx", "504"]},
     },
     "generation": {"max-examples": 30, "deterministic": True, "database": "none"},
-    # a Z3 query or a long partition may run into the 1 s wall clock (then the worker is
-    # killed and started again): fewer examples there keep the run short
-    "operations": [{"include-path-regex": "^/v1/(prove|orbits|jobs|partition)$",
+    # a Z3 query may run into the 1 s wall clock (then its worker is killed and started
+    # again); the coverage phase aims at the largest steps and periods, which always do
+    "operations": [{"include-path-regex": "^/v1/(prove|orbits)$",
+                    "phases": {"coverage": {"enabled": False}},
                     "generation": {"max-examples": 12}}],
 })
 
@@ -51,17 +51,12 @@ SCHEMA.app = APP
 @pytest.fixture(scope="module", autouse=True)
 def _server():
     yield
-    for k, v in STATS.items():
-        print(k, len(v), round(sum(x for x, _ in v), 1), sorted({c for _, c in v}))
     asgi.shutdown_lifespans()
     shutil.rmtree(DATA, ignore_errors=True)
 
 
 @SCHEMA.parametrize()
-@settings(deadline=None, derandomize=True, database=None,
+@settings(max_examples=30, deadline=None, derandomize=True, database=None,
           suppress_health_check=list(HealthCheck))
 def test_the_api_keeps_its_schema(case):
-    import time as _t
-    t0 = _t.perf_counter()
-    r = case.call_and_validate()
-    STATS.setdefault(case.operation.label, []).append((round(_t.perf_counter() - t0, 2), r.status_code))
+    case.call_and_validate()
