@@ -137,11 +137,46 @@ def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
                 proc.wait()
 
 
+def breakdown(p50_ms: float) -> list[dict[str, Any]]:
+    """Where one request's time goes: the solver's share, measured in-process, and the rest."""
+    from bench.common import timed
+    from service.models import Spec
+    from solver.answer import decision_json
+    from solver.decide import decide
+    from solver.spec import parse_spec
+
+    specs = [json.loads(b.split(b"\r\n\r\n", 1)[1]) for b in _bodies()]
+    n = [0]
+
+    def one(stage: str) -> Any:
+        n[0] += 1
+        spec = specs[n[0] % len(specs)]
+        if stage == "validate":
+            return Spec.model_validate(spec).as_obj()
+        if stage == "parse":
+            return parse_spec(spec)
+        return decision_json(decide(parse_spec(spec)))
+
+    v, _, _ = timed(lambda: one("validate"), min_seconds=0.5)
+    p, _, _ = timed(lambda: one("parse"), min_seconds=0.5)
+    whole, _, _ = timed(lambda: one("all"), min_seconds=0.5)
+    solver_ms = 1000 * whole
+    return [
+        {"stage": "pydantic validation of the body", "ms": 1000 * v},
+        {"stage": "solver: parse_spec (number parsing, chain checks)", "ms": 1000 * p},
+        {"stage": "solver: decide + decision_json (incl. chain set-up)", "ms": 1000 * (whole - p)},
+        {"stage": "HTTP, FastAPI, thread hop, client (p50 at 1 conn - solver)",
+         "ms": p50_ms - solver_ms - 1000 * v},
+        {"stage": "p50 at 1 connection", "ms": p50_ms},
+    ]
+
+
 def main() -> None:
     rows = run()
     for r in rows:
         r["chain"] = "5 segments, slope 3/7"
     report("service_decide", rows)
+    report("service_decide_breakdown", breakdown(rows[0]["p50_ms"]))
 
 
 if __name__ == "__main__":

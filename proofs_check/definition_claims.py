@@ -141,13 +141,19 @@ def crossings(run: Run) -> list[Crossing]:
         for i, (a, b) in enumerate(wins):
             axis = 1 if a[1] == b[1] else 0          # the coordinate constant on the window
             c = a[axis]
-            if (p[axis] - c) * (q[axis] - c) >= 0:
-                continue
-            t = (c - p[axis]) / (q[axis] - p[axis])
             other = 1 - axis
-            z = p[other] + t * (q[other] - p[other])
             lo, hi = sorted((a[other], b[other]))
-            if not lo < z < hi:
+            before, after = p[axis] - c, q[axis] - c
+            if before * after < 0:
+                t = (c - p[axis]) / (q[axis] - p[axis])
+                z = p[other] + t * (q[other] - p[other])
+                if not lo < z < hi:
+                    continue
+            elif before == 0 and after != 0 and lo <= p[other] <= hi:
+                # a bounce exactly at the window's end (the far wall meets R_{i+1}'s wall):
+                # the leg that leaves it crosses the window there
+                t, z = mpq(0), p[other]
+            else:
                 continue
             point = (z, c) if axis == 1 else (c, z)
             g = chain.frames[i + 1]

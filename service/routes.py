@@ -7,7 +7,10 @@ Where each call runs:
   only by its crossing budget, goes to a worker process like the Z3 queries.
 * ``/v1/partition``, ``/v1/prove``, ``/v1/orbits``: a worker, within the synchronous wall
   clock (504 past it); the answer is stored, and a repeated query is served from the store.
-* ``/v1/jobs``: the same queries, run by the job runner with the jobs' wall clock.
+* ``/v1/render``: a worker (the picture may need a partition), not stored.
+* ``/v1/claims/{id}``: the claim's check runs once in a worker; its result is stored.
+* ``/v1/jobs``: prove, orbits and partition, run by the job runner with the jobs' wall
+  clock.
 """
 
 from __future__ import annotations

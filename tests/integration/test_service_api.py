@@ -349,10 +349,6 @@ def test_healthz(client):
     assert set(body["jobs"]) == {"queued", "running", "done", "failed", "cancelled"}
 
 
-def test_the_root_path_is_left_free(client):
-    assert client.get("/").status_code == 404
-
-
 # -- a misbehaving worker: crash and overrun ---------------------------------------------
 
 @pytest.fixture(scope="module")

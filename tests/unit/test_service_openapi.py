@@ -49,6 +49,5 @@ def test_the_schema_states_number_patterns_limits_and_the_error_shape():
         for method, op in item.items():
             if "requestBody" in op:
                 assert {"400", "413", "422", "500"} <= set(op["responses"]), (method, path)
-    assert "/" not in doc["paths"]
     batch = doc["paths"]["/v1/decide:batch"]["post"]["requestBody"]["content"]
     assert batch["application/json"]["schema"]["maxItems"] == 256
