@@ -23,6 +23,19 @@ KINDS = ("theorem", "lemma", "corollary", "observation", "remark", "definition",
 METHODS = ("endblock-z3", "chain-z3", "engine-search", "engine-exhaustive", "definition")
 
 
+# the End Block notation shared by every End Block claim
+EB_NOTATION = (
+    "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
+    "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
+    "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
+    "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
+    "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
+    "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
+    "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = 0: "
+    "corner (l0,0). "
+)
+
+
 @dataclass(frozen=True)
 class Statement:
     id: str
@@ -104,14 +117,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "whose bottom edge is the exit."
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Formula: pipe = [0,l0+1]x[0,1]; EB = [l0,l0+1]x[0,1]; exit = "
+            EB_NOTATION + "Formula: pipe = [0,l0+1]x[0,1]; EB = [l0,l0+1]x[0,1]; exit = "
             "{(x,0): l0<x<l0+1}; start (0,y0) with velocity (s,1); horizontal travel between "
             "bounces on opposite walls = s = tan(alpha)."
         ),
@@ -319,14 +325,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "is impossible."
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Claim: for every (L, y0, s) (s != 1 per the text, though nothing "
+            EB_NOTATION + "Claim: for every (L, y0, s) (s != 1 per the text, though nothing "
             "changes at s = 1) the EB visit realises exactly one of the nine sequences of Table "
             "tab:robot_cases_final, Case 4 never, and (reading 2) the realised row is the one "
             "whose Condition holds. Formula: forall L,y0,s: seq(L,y0,s) in {C1,...,C9} \\ {C4} "
@@ -382,14 +381,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "\\pi/4$ [columns: Case & Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Bottom entry and s <= (1+eps_B)/2 and s < 1 ==> EB sequence "
+            EB_NOTATION + "Bottom entry and s <= (1+eps_B)/2 and s < 1 ==> EB sequence "
             "Bot->Top->Exit: top bounce at u = s - eps_B in (0,1), then the robot crosses the "
             "exit at u = 2s - eps_B in (0,1); single-pipe outcome exit. Formula: 0<eps_B<s and "
             "2s <= 1+eps_B and s<1 => seq = Bot>Top>Exit; converse: seq = Bot>Top>Exit => "
@@ -445,14 +437,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "share the same $\\alpha$-range; exit depends on starting point.}]"
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Bottom entry and (1+eps_B)/2 < s <= 1+eps_B ==> EB sequence "
+            EB_NOTATION + "Bottom entry and (1+eps_B)/2 < s <= 1+eps_B ==> EB sequence "
             "Bot->Top->Side, then (Case 2) the robot crosses the exit at u = 2 + eps_B - 2s in "
             "(0,1). Formula: 0<eps_B<s and (1+eps_B)/2 < s <= 1+eps_B => seq = Bot>Top>Side>Exit "
             "(reading 1) or seq in {Bot>Top>Side>Exit, Bot>Top>Side>Miss} (reading 2)."
@@ -501,14 +486,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "share the same $\\alpha$-range; exit depends on starting point.}]"
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Bottom entry and (1+eps_B)/2 < s <= 1+eps_B ==> EB sequence "
+            EB_NOTATION + "Bottom entry and (1+eps_B)/2 < s <= 1+eps_B ==> EB sequence "
             "Bot->Top->Side, then (Case 3) the robot leaves the EB leftwards (landing abscissa 2 "
             "+ eps_B - 2s < 0) and does not exit on this visit. Formula: 0<eps_B<s and "
             "(1+eps_B)/2 < s <= 1+eps_B => seq = Bot>Top>Side>Miss (reading 1)."
@@ -552,14 +530,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). No (L,y0,s) realises Bot->Side->Top->Exit. Formula: forall "
+            EB_NOTATION + "No (L,y0,s) realises Bot->Side->Top->Exit. Formula: forall "
             "L,y0,s: 0<eps_B<s and s > 1+eps_B => landing abscissa after side and top bounces 2 "
             "+ eps_B - 2s <= 0 (indeed < -eps_B), so the robot cannot reach the exit."
         ),
@@ -596,14 +567,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "[columns: Case & Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Bottom entry and 1+eps_B < s <= 2+eps_B ==> side bounce at height "
+            EB_NOTATION + "Bottom entry and 1+eps_B < s <= 2+eps_B ==> side bounce at height "
             "(1+eps_B)/s, top bounce at u = 2+eps_B-s in [0,1), then the robot leaves the EB "
             "leftwards (miss). Formula: 0<eps_B<s and 1+eps_B < s <= 2+eps_B <=> seq = "
             "Bot>Side>Top>Miss."
@@ -645,14 +609,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Bottom entry and s > 2+eps_B ==> a single side bounce, then the "
+            EB_NOTATION + "Bottom entry and s > 2+eps_B ==> a single side bounce, then the "
             "robot leaves the EB leftwards before reaching the top (miss). Formula: 0<eps_B<s "
             "and s > 2+eps_B <=> seq = Bot>Side>Miss."
         ),
@@ -692,14 +649,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Top entry (eps_T in [0,s)) and s <= (1+eps_T)/2 ==> "
+            EB_NOTATION + "Top entry (eps_T in [0,s)) and s <= (1+eps_T)/2 ==> "
             "Top->Side->Miss (one side bounce, then leaves the EB leftwards). Formula: s <= "
             "eps_B < 2s and s <= (1+eps_T)/2 => seq = Top>Side>Miss; converse seq = "
             "Top>Side>Miss => condition."
@@ -754,14 +704,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Top entry and s > (1+eps_T)/2 ==> Top->Side->Exit: side bounce at "
+            EB_NOTATION + "Top entry and s > (1+eps_T)/2 ==> Top->Side->Exit: side bounce at "
             "height 1 - (1+eps_T)/s, then the robot crosses the exit at u = 2+eps_T-s. Formula: "
             "s <= eps_B < 2s and s > (1+eps_T)/2 => seq = Top>Side>Exit (and outcome exit)."
         ),
@@ -814,14 +757,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "Case & Sequence & Exit? & Condition ($t = \\tan\\alpha$)]"
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Top entry and no side bounce: the robot crosses the exit directly "
+            EB_NOTATION + "Top entry and no side bounce: the robot crosses the exit directly "
             "at u = s - eps_T in (0,1); true condition s < 1+eps_T. Appendix: with the last top "
             "bounce P = (P_x,1), P_x = l0 - eps_T, alpha_min = arctan(-1/(L-E-P_x)) and "
             "alpha_max = arctan(-1/(L-P_x)). Formula (SPEC): Case 9 <=> s <= eps_B < 2s and "
@@ -869,14 +805,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "right side wall iff $\\tan\\alpha > 1 + \\epsilon_B$."
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Claim (bottom entry, as in the proof 'starting from x = -eps_B'): "
+            EB_NOTATION + "Claim (bottom entry, as in the proof 'starting from x = -eps_B'): "
             "the first EB wall contact is the top wall (at u = s - eps_B) iff s <= 1+eps_B, and "
             "the side wall u = 1 (at height (1+eps_B)/s) iff s > 1+eps_B. Formula: 0<eps_B<s => "
             "(first = top <=> s <= 1+eps_B) and (first = side <=> s > 1+eps_B)."
@@ -917,14 +846,7 @@ STATEMENTS: tuple[Statement, ...] = (
             "iff $2\\tan\\alpha > 1 + \\epsilon_B$."
         ),
         formalization=(
-            "EB notation (SPEC): single pipe = {lengths:[L], turns:[], exit:'right'}, L = l0+1, "
-            "pipe [0,L]x[0,1], exit window (l0,L)x{0}, end face x=L a wall, corners "
-            "(0,0),(0,1),(l0,0),(L,0),(L,1) ((l0,1) is NOT a corner). Start (0,y0), 0<y0<1, "
-            "direction (s,+1), s = tan(alpha). u = x - l0. eps_B = Rem(l0 + y0*s, 2s) in [0,2s). "
-            "Bottom entry: 0 < eps_B < s (ascending across x=l0 at height eps_B/s). Top entry: s "
-            "<= eps_B < 2s, eps_T = eps_B - s = Rem(l0-(1-y0)s, 2s) in [0,s) (descending across "
-            "x=l0 at height 1 - eps_T/s; eps_T = 0 is a top bounce exactly at (l0,1)). eps_B = "
-            "0: corner (l0,0). Claim: bottom entry with first EB bounce on the top wall (s < "
+            EB_NOTATION + "Claim: bottom entry with first EB bounce on the top wall (s < "
             "1+eps_B): the robot crosses the exit right after (Case 1, at u = 2s - eps_B) iff 2s "
             "<= 1+eps_B, and hits the side wall (Cases 2/3) iff 2s > 1+eps_B. Formula: "
             "0<eps_B<s<1+eps_B => (Case 1 <=> 2s <= 1+eps_B) and (next = side <=> 2s > 1+eps_B)."
