@@ -3,15 +3,17 @@
 ``pipechain serve`` and ``make serve`` run ``app`` with the settings of the environment
 (:mod:`service.config`).  Starting it opens the job store, starts the worker pool and
 resumes the jobs that a previous server left; stopping it puts running jobs back in the
-queue.  The path ``/`` is left free for the viewer page.
+queue.  ``/`` serves the viewer page (static HTML and JS, no build step).
 """
 
 from __future__ import annotations
 
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
+from pathlib import Path
 
 from fastapi import FastAPI
+from fastapi.responses import FileResponse
 
 from service.bodylimit import BodyLimit
 from service.config import Settings, load_settings
@@ -67,7 +69,16 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_handlers(application, union_tags=JOB_KINDS)
     application.include_router(router)
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes)
+
+    @application.get("/", include_in_schema=False)
+    async def viewer() -> FileResponse:
+        """The viewer page: edit a chain and a start, see the trajectory and the partition."""
+        return FileResponse(VIEWER, media_type="text/html")
+
     return application
+
+
+VIEWER = Path(__file__).parent / "static" / "index.html"
 
 
 app = create_app()

@@ -13,6 +13,7 @@ quickly.  Two expectations are widened, each for a stated reason:
 
 from __future__ import annotations
 
+import os
 import shutil
 import tempfile
 from pathlib import Path
@@ -26,7 +27,8 @@ from service.app import create_app
 from service.config import Settings
 
 OPENAPI = Path(__file__).resolve().parents[2] / "openapi.json"
-DATA = Path(tempfile.mkdtemp(prefix="pipechain-schemathesis-"))
+# created by the server at its start, removed after the module's tests
+DATA = Path(tempfile.gettempdir()) / f"pipechain-schemathesis-{os.getpid()}"
 
 CONFIG = schemathesis.Config.from_dict({
     "checks": {
