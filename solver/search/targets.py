@@ -24,6 +24,7 @@ not exist".
 
 from __future__ import annotations
 
+import importlib
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -152,7 +153,7 @@ def _height(text: str) -> mpq:
 def claim_function(claim_id: str) -> ClaimFunction:
     """``proofs_check.api.search_target(claim_id)``, checked; a clear error when absent."""
     try:
-        from proofs_check import api  # type: ignore[attr-defined]
+        api = importlib.import_module("proofs_check.api")
     except ImportError as exc:
         raise InvalidInput("claim targets need proofs_check.api.search_target, and this "
                            "installation has no proofs_check.api", field="target") from exc
