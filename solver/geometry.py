@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Literal
 
 from gmpy2 import mpq
@@ -68,6 +68,16 @@ class Chain:
 
     @classmethod
     def build(cls, lengths: Sequence[mpq], turns: Sequence[str], exit: str = "end") -> Chain:
+        """Validate and build; a chain seen recently is served from a small cache."""
+        try:
+            key = (tuple(mpq(x) for x in lengths), tuple(turns), exit)
+            hash(key)
+        except (TypeError, ValueError):
+            return cls._build(lengths, turns, exit)
+        return _cached_build(*key)
+
+    @classmethod
+    def _build(cls, lengths: Sequence[mpq], turns: Sequence[str], exit: str = "end") -> Chain:
         k = len(lengths)
         if k < 1:
             raise InvalidChain("a chain needs at least one segment", field="chain.lengths")
@@ -224,6 +234,11 @@ class Chain:
     def as_json(self) -> dict[str, object]:
         return {"lengths": [_text(x) for x in self.lengths], "turns": list(self.turns),
                 "exit": self.exit}
+
+
+@lru_cache(maxsize=256)
+def _cached_build(lengths: tuple[mpq, ...], turns: tuple[str, ...], exit: str) -> Chain:
+    return Chain._build(lengths, turns, exit)
 
 
 def _meet_at_a_point(a: tuple[mpq, ...], b: tuple[mpq, ...]) -> bool:

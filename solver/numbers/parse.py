@@ -97,6 +97,9 @@ _RUNS_ON = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ012345
 
 _Linear = tuple[Fraction, Fraction]  # a*pi + b
 
+# The common case, "p", "p/q" or "-0.25", skips the syntax tree: same caps, same answers.
+_PLAIN = re.compile(r"\s*(-?)(0|[1-9][0-9]{0,59})(?:/([1-9][0-9]{0,59})|\.([0-9]{1,60}))?\s*")
+
 
 class _NotPiMultiple(Exception):
     """Internal: a subexpression is not of the form a*pi + b with a, b rational."""
@@ -106,8 +109,30 @@ def parse_rational(value: object, *, field: str) -> Fraction:
     """Return the exact rational that ``value`` (an int or a number string) denotes."""
     if isinstance(value, int) and not isinstance(value, bool):
         return Fraction(_small_int(value, field))
+    plain = _plain(value)
+    if plain is not None:
+        return plain
     walker = _Walker(_text(value, field), field, _NEED_RATIONAL)
     return walker.rational(walker.body, _NEED_RATIONAL)
+
+
+def _plain(value: object) -> Fraction | None:
+    """``value`` as a rational when it is a plain literal with a nonzero denominator."""
+    if not isinstance(value, str) or len(value) > MAX_TEXT_LENGTH:
+        return None
+    m = _PLAIN.fullmatch(value)
+    if m is None:
+        return None
+    sign, whole, den, frac = m.groups()
+    if den is not None:
+        if int(den) == 0:
+            return None  # the full parser explains the division by zero
+        q = Fraction(int(whole), int(den))
+    elif frac is not None:
+        q = Fraction(int(whole + frac), 10 ** len(frac))
+    else:
+        q = Fraction(int(whole))
+    return -q if sign else q
 
 
 def parse_algebraic(value: object, *, field: str) -> sympy.Expr:
