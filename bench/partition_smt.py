@@ -2,7 +2,8 @@
 
 * partition of staircases with k = 10, 50, 100, 500 segments at slopes 3/7 and 5/3
   (lengths 2..20, so trajectories go deep);
-* Z3 ``--for-all exit`` on staircases with k = 1..8 at slope 3/7.
+* Z3 ``--for-all exit`` on staircases with k = 1..8 at slope 3/7, and a for-all that holds
+  (exit or corner at slope 1) on the same chains.
 """
 
 from __future__ import annotations
@@ -36,15 +37,20 @@ def _smt_rows() -> list[dict[str, object]]:
     rows = []
     for k in range(1, 9):
         chain = staircase(k, low=2, high=6, seed=3)
-        if k > 6:  # measured once: k = 6..8 time out (see the closing note); keep bench short
-            rows.append({"k": k, "slope": "3/7", "verdict": "skipped", "seconds": None,
-                         "steps": None, "reason": "k > 6 exceeds the 120 s budget"})
-            continue
         t0 = time.perf_counter()
         r = prove(chain, mpq(3, 7), "up", ["exit"], quantifier="for-all", limits=LIMITS)
         dt = time.perf_counter() - t0
         rows.append({"k": k, "slope": "3/7", "verdict": r.verdict.value, "seconds": dt,
-                     "steps": r.steps, "reason": r.reason[:60]})
+                     "checks": r.solver.get("checks"), "paths": r.solver.get("paths"),
+                     "depth": r.steps, "reason": r.reason[:50]})
+        # the same chain at slope 1, where every non-corner height exits: a proof, not a hunt
+        t0 = time.perf_counter()
+        r = prove(chain, mpq(1), "up", ["exit", "corner"], quantifier="for-all", limits=LIMITS)
+        dt = time.perf_counter() - t0
+        rows.append({"k": k, "slope": "1 (exit or corner)", "verdict": r.verdict.value,
+                     "seconds": dt, "checks": r.solver.get("checks"),
+                     "paths": r.solver.get("paths"), "depth": r.steps,
+                     "reason": r.reason[:50]})
     return rows
 
 

@@ -6,12 +6,12 @@
   at most P bounces, or a proof that there is none.
 * :func:`entrance_never_trapped` -- no trajectory from the entrance repeats a state.
 
-Fixed rational slope.  The unrolling must cover every trajectory to its end.  Rather
-than unroll to the worst-case crossing bound of :func:`~solver.engine.crossing_bound`
-(for every height, with ``y0``'s denominator replaced by ``2 p M``, the lattice on
-which every critical height lies), we double the number of steps N until Z3 proves
-``no y0 is still running after N steps`` (UNSAT), never going past that bound.  Then
-the N-step unrolling is exact for all heights and ``proved`` means for all heights.
+Fixed rational slope.  Every trajectory must be covered to its end.  The search of
+:mod:`solver.smt.paths` follows each feasible path (a conjunction of the step formulas
+at concrete locations) until its status leaves RUN, never deeper than the worst-case
+crossing bound of :func:`~solver.engine.crossing_bound` in steps (for every height, with
+``y0``'s denominator replaced by ``2 p M``, the lattice on which every critical height
+lies).  So ``proved`` means for all heights.
 
 Every counterexample is turned into a canonical spec and replayed by the engine; a
 model that does not replay raises :class:`~solver.errors.ReplayMismatch`.
@@ -31,7 +31,7 @@ from solver.engine import EntranceStart, FreeStart, Outcome, crossing_bound, run
 from solver.errors import InvalidInput, ReplayMismatch
 from solver.geometry import Chain, side_of
 from solver.numbers.exact import to_text
-from solver.smt.check import DEFAULT_LIMITS, Limits, SolverAnswer, smtlib, solve
+from solver.smt.check import DEFAULT_LIMITS, Limits, smtlib, solve
 from solver.smt.encode import (
     CORNER,
     CORRIDOR,
@@ -42,6 +42,7 @@ from solver.smt.encode import (
     model_fraction,
     real,
 )
+from solver.smt.paths import MAX_LOG_LINES, explore
 
 __all__ = ["ProofResult", "Verdict", "entrance_never_trapped", "find_orbits", "prove"]
 
@@ -107,21 +108,15 @@ def _entrance_query(chain: Chain, slope: Any, heading: str, steps: int
     return s, enc, y0
 
 
-def _running_after(chain: Chain, slope: mpq, heading: str, steps: int, limits: Limits
-                   ) -> SolverAnswer:
-    s, enc, _ = _entrance_query(chain, slope, heading, steps)
-    s.add(enc.final().st == RUN)
-    return solve(s, limits)
-
-
 def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quantifier: str,
           slope_range: tuple[mpq, mpq] | None = None, steps: int | None = None,
           limits: Limits = DEFAULT_LIMITS) -> ProofResult:
     """Decide ``for all`` / ``exists`` y0 in (0,1) (and slope in ``slope_range``): outcome in S.
 
-    For a fixed rational slope the unrolling depth is found (and proved sufficient) by
-    :func:`_sufficient_steps`.  For a slope range the depth is ``steps`` crossings' worth,
-    stated in the answer: ``proved`` then means "within that many steps".
+    For a fixed rational slope every feasible path is followed to its end
+    (:mod:`solver.smt.paths`), so ``proved`` means for all heights.  For a slope range the
+    unrolling depth is ``steps``, stated in the answer: ``proved`` then means "within that
+    many steps".
     """
     wanted = _outcomes(outcomes)
     if quantifier not in ("for-all", "exists"):
@@ -131,25 +126,18 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
         if hasattr(slope, "field"):
             raise InvalidInput("Z3 queries at a fixed slope need a rational slope; "
                                "give an irrational one as a slope range", field="start.slope")
-        found = _sufficient_steps(chain, mpq(slope), heading, limits)
-        if isinstance(found, ProofResult):
-            return found
-        n, bound = found
-        slope_term: Any = mpq(slope)
-    else:
-        n = steps if steps is not None else STEPS_PER_CROSSING * 4 * chain.k
-        bound = {"steps": n, "complete": False,
-                 "note": "bounded unrolling: trajectories still running after it count as "
-                         "outside S"}
-        slope_term = z3.Real("slope")
+        return _prove_by_paths(chain, mpq(slope), heading, wanted, quantifier, limits)
+    n = steps if steps is not None else STEPS_PER_CROSSING * 4 * chain.k
+    bound = {"steps": n, "complete": False,
+             "note": "bounded unrolling: trajectories still running after it count as "
+                     "outside S"}
+    slope_term: Any = z3.Real("slope")
     s, enc, y0 = _entrance_query(chain, slope_term, heading, n)
-    if slope_range is not None:
-        lo, hi = slope_range
-        s.add(slope_term >= real(lo), slope_term <= real(hi))
+    lo, hi = slope_range
+    s.add(slope_term >= real(lo), slope_term <= real(hi))
     in_s = z3.Or([enc.final().st == v for v in wanted])
     s.add(z3.Not(in_s) if quantifier == "for-all" else in_s)
-    logic = "QF_LIRA" if slope_range is None else "QF_NIRA"
-    text = smtlib(s, logic, limits)
+    text = smtlib(s, "QF_NIRA", limits)
     ans = solve(s, limits)
     info = ans.info(limits)
     if ans.status == "unknown":
@@ -161,7 +149,7 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
         return ProofResult(verdict, reason, None, text, info, n, bound)
     assert ans.model is not None
     y = model_fraction(ans.model, y0)
-    sl = mpq(slope) if slope_range is None else model_fraction(ans.model, slope_term)
+    sl = model_fraction(ans.model, slope_term)
     if y is None or sl is None:
         return ProofResult(Verdict.UNKNOWN, "the model is irrational and cannot be replayed "
                            "exactly", None, text, info, n, bound)
@@ -171,23 +159,47 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
     return ProofResult(verdict, "witness height found", cex, text, info, n, bound)
 
 
-def _sufficient_steps(chain: Chain, slope: mpq, heading: str, limits: Limits
-                      ) -> tuple[int, dict[str, Any]] | ProofResult:
+def _prove_by_paths(chain: Chain, slope: mpq, heading: str, wanted: list[int],
+                    quantifier: str, limits: Limits) -> ProofResult:
+    """A fixed rational slope: every feasible path followed to its end (solver.smt.paths)."""
     cap = _step_cap(chain, slope)
-    n = max(8, 4 * chain.k)
-    while True:
-        n = min(n, cap)
-        ans = _running_after(chain, slope, heading, n, limits)
-        if ans.status == "unsat":
-            return n, {"steps": n, "complete": True, "cap_steps": cap,
-                       "note": "Z3 proved that no height is still running after this many "
-                               "steps, so the unrolling covers every trajectory"}
-        if ans.status == "unknown":
-            return ProofResult(Verdict.UNKNOWN, f"termination check at {n} steps: {ans.reason}",
-                               None, "", ans.info(limits), n, {"cap_steps": cap})
-        if n >= cap:  # pragma: no cover - contradicts the documented crossing bound
-            raise ReplayMismatch(f"trajectory still running after the proven bound {cap}")
-        n *= 2
+    every = {EXIT, RETURNED, CORNER}
+    stop = every - set(wanted) if quantifier == "for-all" else set(wanted)
+    search = explore(chain, slope, heading, stop, cap=cap, limits=limits)
+    text = _script(search.script, limits)
+    info = {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
+            "method": "path exploration", "checks": search.checks, "paths": search.paths,
+            "max_depth": search.max_depth, "seconds": round(search.seconds, 4),
+            "statistics": search.last.statistics if search.last else {}}
+    bound = {"steps": search.max_depth, "cap_steps": cap, "complete": search.complete,
+             "note": "every feasible path was followed until its status left RUN; the cap "
+                     "is the documented crossing bound in steps"}
+    if search.found is None:
+        if not search.complete:
+            return ProofResult(Verdict.UNKNOWN, search.reason, None, text, info,
+                               search.max_depth, bound)
+        if quantifier == "for-all":
+            return ProofResult(Verdict.PROVED, f"no height violates it ({search.paths} "
+                               "terminal paths)", None, text, info, search.max_depth, bound)
+        return ProofResult(Verdict.REFUTED, f"no height has such an outcome ({search.paths} "
+                           "terminal paths)", None, text, info, search.max_depth, bound)
+    y = search.found["y0"]
+    if y is None:
+        return ProofResult(Verdict.UNKNOWN, "the model is irrational", None, text, info,
+                           search.max_depth, bound)
+    cex = _replay(chain, mpq(y), slope, heading, search.found["status"])
+    verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
+    return ProofResult(verdict, "witness height found", cex, text, info, search.max_depth,
+                       bound)
+
+
+def _script(lines: list[str], limits: Limits) -> str:
+    head = (f"; pipechain path exploration for z3 {z3.get_version_string()}\n"
+            f"; timeout {limits.timeout_ms} ms (whole search), rlimit {limits.rlimit} per check\n"
+            "(set-logic QF_LIRA)\n"
+            f"(set-option :rlimit {limits.rlimit})\n")
+    tail = "" if len(lines) < MAX_LOG_LINES else "; (script truncated)\n"
+    return head + "\n".join(lines) + "\n" + tail
 
 
 def _replay(chain: Chain, y0: mpq, slope: mpq, heading: str, status: int) -> dict[str, Any]:

@@ -20,7 +20,7 @@ def _random_chains(n, seed):
     rng = random.Random(seed)
     out = []
     while len(out) < n:
-        k = rng.randint(1, 3)
+        k = rng.randint(1, 5)
         lengths = [mpq(rng.randint(2, 12), rng.choice([1, 2, 3])) for _ in range(k)]
         lengths = [max(x, mpq(1)) for x in lengths]
         turns = [rng.choice(["left", "right"]) for _ in range(k - 1)]
@@ -35,7 +35,7 @@ def _random_chains(n, seed):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("chain", "slope", "heading", "outcomes"), _random_chains(12, 5))
+@pytest.mark.parametrize(("chain", "slope", "heading", "outcomes"), _random_chains(30, 5))
 def test_z3_agrees_with_partition(chain, slope, heading, outcomes):
     p = partition(chain, slope, heading)
     wanted = {Outcome(o) for o in outcomes}

@@ -1,0 +1,205 @@
+"""For all / there exists a height, by exploring every feasible path with Z3 (fixed slope).
+
+The monolithic unrolling of :mod:`solver.smt.encode` leaves the segment of each step
+symbolic, and Z3 slows down sharply beyond four or five segments.  Here the same step
+formulas are asserted one location at a time: a *location* is (segment, part, signs);
+at each step Z3 enumerates the next locations that some height in the current path
+condition reaches (ALL-SAT over the location, with blocking), and the search goes down
+each one with push/pop.  A path ends when its status leaves RUN.  Since every feasible
+path is followed to its end, the exploration covers every height in (0, 1): a for-all
+query is proved when no terminal path has an outcome outside S, and refuted by the first
+one that does (its model is the counterexample height).
+
+Depth is capped by the documented crossing bound (in steps); a path still running there
+would contradict it and makes the answer ``unknown``.  The SMT-LIB2 text records the
+whole search as one incremental script (push, assert, check-sat, pop), so another solver
+can replay it.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+import z3
+from gmpy2 import mpq
+
+from solver.geometry import Chain
+from solver.smt.check import Limits, SolverAnswer, solve
+from solver.smt.encode import CORRIDOR, RUN, Encoding, State, model_fraction
+
+__all__ = ["Exploration", "explore"]
+
+MAX_LOG_LINES = 20_000
+
+
+@dataclass
+class Exploration:
+    """The result of a search: the terminal path found (if any) and what it cost."""
+
+    found: dict[str, Any] | None = None      # {"y0", "status"} of the path that decided it
+    complete: bool = True                    # every feasible path was followed to its end
+    reason: str = ""
+    checks: int = 0
+    paths: int = 0
+    max_depth: int = 0
+    seconds: float = 0.0
+    script: list[str] = field(default_factory=list)
+    last: SolverAnswer | None = None
+
+
+class _Search:
+    def __init__(self, chain: Chain, slope: mpq, heading: str, cap: int, limits: Limits,
+                 deadline: float) -> None:
+        self.enc = Encoding(chain, slope, 0, prefix="p")
+        self.chain, self.cap, self.limits, self.deadline = chain, cap, limits, deadline
+        self.solver = z3.Solver()
+        self.ta0 = 1 if heading == "up" else -1
+        self.y0 = z3.Real("y0")
+        self.states: list[State] = [self.enc.states[0]]
+        self.out = Exploration()
+        self._declared: set[str] = set()
+        self._assert(z3.And(self.y0 > 0, self.y0 < 1, self.enc.entrance(self.y0, heading)))
+
+    # -- the incremental script ------------------------------------------------------------
+    def _log(self, line: str) -> None:
+        if len(self.out.script) < MAX_LOG_LINES:
+            self.out.script.append(line)
+
+    def _declare(self, expr: z3.ExprRef) -> None:
+        for const in _constants(expr):
+            name = const.decl().name()
+            if name not in self._declared:
+                self._declared.add(name)
+                self._log(f"(declare-fun {name} () {const.sort().sexpr()})")
+
+    def _assert(self, expr: z3.BoolRef) -> None:
+        self._declare(expr)
+        self._log(f"(assert {expr.sexpr()})")
+        self.solver.add(expr)
+
+    def _push(self) -> None:
+        self._log("(push 1)")
+        self.solver.push()
+
+    def _pop(self) -> None:
+        self._log("(pop 1)")
+        self.solver.pop()
+
+    def _check(self) -> SolverAnswer:
+        remaining = int((self.deadline - time.monotonic()) * 1000)
+        if remaining <= 0:
+            return SolverAnswer("unknown", None, "timeout", 0.0)
+        self._log("(check-sat)")
+        self.out.checks += 1
+        ans = solve(self.solver, Limits(min(remaining, self.limits.timeout_ms),
+                                        self.limits.rlimit))
+        self.out.last = ans
+        return ans
+
+    # -- the search --------------------------------------------------------------------------
+    def _state(self, j: int) -> State:
+        while len(self.states) <= j:
+            self.states.append(State.fresh(f"p{len(self.states)}"))
+        return self.states[j]
+
+    def _transition(self, j: int, loc: tuple[int, int, int, int]) -> z3.BoolRef:
+        cur, nxt = self._state(j), self._state(j + 1)
+        i, part, sg, ta = loc
+        if part == CORRIDOR:
+            last, m, p = z3.Int(f"last{j}"), z3.Int(f"m{j}"), z3.Int(f"p{j}")
+            return self.enc._corridor(cur, nxt, i, sg, ta, last, m, p)
+        return self.enc._end(cur, nxt, i, sg, ta)
+
+    def _next_locations(self, j: int) -> Iterator[tuple[tuple[int, int, int, int], int, Any]]:
+        nxt = self._state(j + 1)
+        blocked: list[z3.BoolRef] = []
+        while True:
+            self._push()
+            if blocked:
+                self._assert(z3.And(blocked))
+            ans = self._check()
+            self._pop()
+            if ans.status == "unknown":
+                self.out.complete = False
+                self.out.reason = f"z3 unknown at depth {j + 1}: {ans.reason}"
+                return
+            if ans.status == "unsat":
+                return
+            assert ans.model is not None
+            mdl = ans.model
+            loc = tuple(mdl.eval(v, model_completion=True).as_long()
+                        for v in (nxt.seg, nxt.part, nxt.sg, nxt.ta))
+            status = mdl.eval(nxt.st, model_completion=True).as_long()
+            here = z3.And(nxt.seg == loc[0], nxt.part == loc[1], nxt.sg == loc[2],
+                          nxt.ta == loc[3], nxt.st == status)
+            blocked.append(z3.Not(here))
+            yield loc, status, here  # type: ignore[misc]
+
+    def run(self, stop: set[int]) -> None:
+        """Depth-first over feasible paths; stop at the first terminal status in ``stop``."""
+        self._dfs(0, (0, CORRIDOR, 1, self.ta0), stop)
+
+    def _dfs(self, j: int, loc: tuple[int, int, int, int], stop: set[int]) -> bool:
+        self.out.max_depth = max(self.out.max_depth, j)
+        if j >= self.cap:
+            self.out.complete = False
+            self.out.reason = f"a path is still running after {self.cap} steps"
+            return True
+        self._push()
+        self._assert(self._transition(j, loc))
+        try:
+            for nloc, status, here in list(self._next_locations(j)):
+                if not self.out.complete:
+                    return True
+                self._push()
+                self._assert(here)
+                try:
+                    if status != RUN:
+                        self.out.paths += 1
+                        if status in stop:
+                            ans = self._check()
+                            if ans.status != "sat" or ans.model is None:
+                                self.out.complete = False
+                                self.out.reason = "z3 could not give the model of a path"
+                                return True
+                            y = model_fraction(ans.model, self.y0)
+                            self.out.found = {"y0": y, "status": status}
+                            return True
+                    elif self._dfs(j + 1, nloc, stop):
+                        return True
+                finally:
+                    self._pop()
+            return not self.out.complete
+        finally:
+            self._pop()
+
+
+def _constants(expr: z3.ExprRef) -> Iterator[z3.ExprRef]:
+    seen: set[int] = set()
+    todo = [expr]
+    while todo:
+        e = todo.pop()
+        if e.get_id() in seen:
+            continue
+        seen.add(e.get_id())
+        if z3.is_const(e) and e.decl().kind() == z3.Z3_OP_UNINTERPRETED:
+            yield e
+        todo.extend(e.children())
+
+
+def explore(chain: Chain, slope: mpq, heading: str, stop: set[int], *, cap: int,
+            limits: Limits) -> Exploration:
+    """Search the feasible paths for a terminal status in ``stop`` (see module docstring).
+
+    ``limits.timeout_ms`` bounds the whole search; each check gets what is left.
+    """
+    start = time.monotonic()
+    search = _Search(chain, mpq(slope), heading, cap, limits,
+                     start + limits.timeout_ms / 1000)
+    search.run(stop)
+    search.out.seconds = time.monotonic() - start
+    return search.out
+
