@@ -230,7 +230,8 @@ def test_prove_for_all_refuted_with_a_replayed_counterexample(client):
     assert body["verdict"] == "refuted"
     assert body["counterexample"]["replayed"] is True
     assert body["counterexample"]["outcome"] == "corner"
-    assert body["smtlib"].startswith("; pipechain query for z3")
+    assert body["smtlib"].startswith("; pipechain ")
+    assert "(set-logic QF_LIRA)" in body["smtlib"]
     assert body["solver"]["rlimit"] == 50_000_000
 
 
