@@ -171,11 +171,60 @@ def breakdown(p50_ms: float) -> list[dict[str, Any]]:
     ]
 
 
+def with_wrk(levels: tuple[int, ...] = LEVELS, seconds: int = 5) -> list[dict[str, Any]]:
+    """The same load from wrk (C, one thread), when Debian's wrk is installed.
+
+    The Python client above spends a core of its own; wrk leaves more of the machine's
+    two cores to the server, so its figure is closer to the server's capacity.
+    """
+    import re
+    import shutil
+
+    if shutil.which("wrk") is None:
+        return []
+    body = _bodies()[4].split(b"\r\n\r\n", 1)[1].decode()
+    rows = []
+    port = free_port()
+    with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
+        script = Path(data) / "post.lua"
+        script.write_text('wrk.method = "POST"\n'
+                          'wrk.headers["Content-Type"] = "application/json"\n'
+                          f"wrk.body = {json.dumps(body)}\n")
+        proc = start_server(port, data)
+        try:
+            for c in levels:
+                out = subprocess.run(
+                    ["wrk", "-t1", f"-c{c}", f"-d{seconds}s", "--latency", "-s", str(script),
+                     f"http://{HOST}:{port}/v1/decide"],
+                    capture_output=True, text=True, timeout=seconds + 30, check=True).stdout
+                rps = float(re.search(r"Requests/sec:\s+([0-9.]+)", out).group(1))  # type: ignore[union-attr]
+                p50 = re.search(r"50%\s+([0-9.]+)(us|ms|s)", out)
+                p99 = re.search(r"99%\s+([0-9.]+)(us|ms|s)", out)
+                rows.append({"generator": "wrk", "connections": c, "req_per_s": rps,
+                             "p50_ms": _ms(p50), "p99_ms": _ms(p99), "seconds": seconds})
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+    return rows
+
+
+def _ms(match: Any) -> float | None:
+    if match is None:
+        return None
+    scale = {"us": 0.001, "ms": 1.0, "s": 1000.0}[match.group(2)]
+    return float(match.group(1)) * scale
+
+
 def main() -> None:
     rows = run()
     for r in rows:
         r["chain"] = "5 segments, slope 3/7"
     report("service_decide", rows)
+    report("service_decide_wrk", with_wrk())
     report("service_decide_breakdown", breakdown(rows[0]["p50_ms"]))
 
 

@@ -93,7 +93,10 @@ def _serve(args: argparse.Namespace) -> int:
     import uvicorn
 
     port = args.port if args.port is not None else int(os.environ.get("PORT", "8000"))
-    uvicorn.run("service.app:app", host=args.host, port=port, log_level="info")
+    # a line per request costs about a third of a quick decision's time; opt in
+    access_log = args.access_log or os.environ.get("PIPECHAIN_ACCESS_LOG", "") == "1"
+    uvicorn.run("service.app:app", host=args.host, port=port, log_level="info",
+                access_log=access_log)
     return 0
 
 
@@ -114,6 +117,8 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("serve", help="start the HTTP service")
     s.add_argument("--host", default="127.0.0.1")
     s.add_argument("--port", type=int, default=None, help="default: $PORT or 8000")
+    s.add_argument("--access-log", action="store_true",
+                   help="log every request (also PIPECHAIN_ACCESS_LOG=1)")
     s.set_defaults(run=_serve)
 
     _add_more(sub)
