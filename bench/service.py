@@ -13,6 +13,7 @@ The heights ``y0`` cycle through 16 values, so no answer is a repeat of the last
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import os
 import socket
@@ -21,6 +22,7 @@ import sys
 import tempfile
 import time
 import urllib.request
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -122,12 +124,19 @@ async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str,
 def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
         seconds: float = SECONDS) -> list[dict[str, Any]]:
     """Start a server, measure each concurrency level, stop the server."""
+    with serving() as (port, _data):
+        asyncio.run(_level(port, 4, WARMUP, seconds))
+        return [asyncio.run(_level(port, c, total, seconds)) for c in levels]
+
+
+@contextlib.contextmanager
+def serving() -> Iterator[tuple[int, str]]:
+    """A server on a free loopback port with a temporary data directory, stopped after."""
     port = free_port()
     with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
         proc = start_server(port, data)
         try:
-            asyncio.run(_level(port, 4, WARMUP, seconds))
-            return [asyncio.run(_level(port, c, total, seconds)) for c in levels]
+            yield port, data
         finally:
             proc.terminate()
             try:
@@ -184,31 +193,21 @@ def with_wrk(levels: tuple[int, ...] = LEVELS, seconds: int = 5) -> list[dict[st
         return []
     body = _bodies()[4].split(b"\r\n\r\n", 1)[1].decode()
     rows = []
-    port = free_port()
-    with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
+    with serving() as (port, data):
         script = Path(data) / "post.lua"
         script.write_text('wrk.method = "POST"\n'
                           'wrk.headers["Content-Type"] = "application/json"\n'
                           f"wrk.body = {json.dumps(body)}\n")
-        proc = start_server(port, data)
-        try:
-            for c in levels:
-                out = subprocess.run(
-                    ["wrk", "-t1", f"-c{c}", f"-d{seconds}s", "--latency", "-s", str(script),
-                     f"http://{HOST}:{port}/v1/decide"],
-                    capture_output=True, text=True, timeout=seconds + 30, check=True).stdout
-                rps = float(re.search(r"Requests/sec:\s+([0-9.]+)", out).group(1))  # type: ignore[union-attr]
-                p50 = re.search(r"50%\s+([0-9.]+)(us|ms|s)", out)
-                p99 = re.search(r"99%\s+([0-9.]+)(us|ms|s)", out)
-                rows.append({"generator": "wrk", "connections": c, "req_per_s": rps,
-                             "p50_ms": _ms(p50), "p99_ms": _ms(p99), "seconds": seconds})
-        finally:
-            proc.terminate()
-            try:
-                proc.wait(20)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait()
+        for c in levels:
+            out = subprocess.run(
+                ["wrk", "-t1", f"-c{c}", f"-d{seconds}s", "--latency", "-s", str(script),
+                 f"http://{HOST}:{port}/v1/decide"],
+                capture_output=True, text=True, timeout=seconds + 30, check=True).stdout
+            rps = float(re.search(r"Requests/sec:\s+([0-9.]+)", out).group(1))  # type: ignore[union-attr]
+            p50 = re.search(r"50%\s+([0-9.]+)(us|ms|s)", out)
+            p99 = re.search(r"99%\s+([0-9.]+)(us|ms|s)", out)
+            rows.append({"generator": "wrk", "connections": c, "req_per_s": rps,
+                         "p50_ms": _ms(p50), "p99_ms": _ms(p99), "seconds": seconds})
     return rows
 
 
