@@ -27,7 +27,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
-import sympy
 from gmpy2 import mpq
 
 from proofs_check.replay import pipe_spec, replay
@@ -35,6 +34,7 @@ from solver.engine import Decision, EntranceStart, run
 from solver.errors import ReplayMismatch, SelfIntersection
 from solver.geometry import EXITS, TURNS, Chain, side_of
 from solver.numbers.exact import Number, from_sympy, to_text
+from solver.numbers.parse import parse_algebraic
 from solver.partition import partition
 
 __all__ = [
@@ -114,7 +114,7 @@ class Slope:
 @lru_cache(maxsize=64)
 def slope(text: str) -> Slope:
     """``slope("3/2")``, ``slope("sqrt(6)")``: one number field per text, shared."""
-    expr = sympy.sympify(text, rational=True)
+    expr = parse_algebraic(text, field="slope")  # the whitelist parser, even for our own text
     value, _ = from_sympy(expr)
     return Slope(text, value)
 
