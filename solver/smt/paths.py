@@ -30,7 +30,7 @@ from solver.geometry import Chain
 from solver.smt.check import Limits, SolverAnswer, solve
 from solver.smt.encode import CORRIDOR, RUN, Encoding, State, model_fraction
 
-__all__ = ["Exploration", "explore"]
+__all__ = ["Exploration", "explore", "explore_orbits"]
 
 MAX_LOG_LINES = 20_000
 
@@ -51,17 +51,24 @@ class Exploration:
 
 
 class _Search:
-    def __init__(self, chain: Chain, slope: mpq, heading: str, cap: int, limits: Limits,
-                 deadline: float) -> None:
-        self.enc = Encoding(chain, slope, 0, prefix="p")
+    """Depth-first search over feasible paths from ``initial`` at one of ``starts``.
+
+    ``goal(state)``, when given, is checked at every running state (a trapped orbit's
+    return); ``prune(state)`` is asserted at every state (e.g. a bounce budget).
+    """
+
+    def __init__(self, chain: Chain, slope: mpq, cap: int, limits: Limits, deadline: float,
+                 *, prefix: str = "p") -> None:
+        self.enc = Encoding(chain, slope, 0, prefix=prefix)
+        self.prefix = prefix
         self.chain, self.cap, self.limits, self.deadline = chain, cap, limits, deadline
         self.solver = z3.Solver()
-        self.ta0 = 1 if heading == "up" else -1
         self.y0 = z3.Real("y0")
         self.states: list[State] = [self.enc.states[0]]
         self.out = Exploration()
         self._declared: set[str] = set()
-        self._assert(z3.And(self.y0 > 0, self.y0 < 1, self.enc.entrance(self.y0, heading)))
+        self.goal: Any = None
+        self.prune: Any = None
 
     # -- the incremental script ------------------------------------------------------------
     def _log(self, line: str) -> None:
@@ -102,14 +109,15 @@ class _Search:
     # -- the search --------------------------------------------------------------------------
     def _state(self, j: int) -> State:
         while len(self.states) <= j:
-            self.states.append(State.fresh(f"p{len(self.states)}"))
+            self.states.append(State.fresh(f"{self.prefix}{len(self.states)}"))
         return self.states[j]
 
     def _transition(self, j: int, loc: tuple[int, int, int, int]) -> z3.BoolRef:
         cur, nxt = self._state(j), self._state(j + 1)
         i, part, sg, ta = loc
         if part == CORRIDOR:
-            last, m, p = z3.Int(f"last{j}"), z3.Int(f"m{j}"), z3.Int(f"p{j}")
+            last, m, p = (z3.Int(f"{self.prefix}last{j}"), z3.Int(f"{self.prefix}m{j}"),
+                          z3.Int(f"{self.prefix}par{j}"))
             return self.enc._corridor(cur, nxt, i, sg, ta, last, m, p)
         return self.enc._end(cur, nxt, i, sg, ta)
 
@@ -138,9 +146,31 @@ class _Search:
             blocked.append(z3.Not(here))
             yield loc, status, here  # type: ignore[misc]
 
-    def run(self, stop: set[int]) -> None:
+    def run(self, initial: z3.BoolRef, start: tuple[int, int, int, int], stop: set[int]
+            ) -> None:
         """Depth-first over feasible paths; stop at the first terminal status in ``stop``."""
-        self._dfs(0, (0, CORRIDOR, 1, self.ta0), stop)
+        self._push()
+        self._assert(initial)
+        try:
+            self._dfs(0, start, stop)
+        finally:
+            self._pop()
+
+    def _reaches_goal(self, state: State) -> bool:
+        self._push()
+        self._assert(self.goal(state))
+        try:
+            ans = self._check()
+            if ans.status == "sat" and ans.model is not None:
+                self.out.found = {"model": ans.model}
+                return True
+            if ans.status == "unknown":
+                self.out.complete = False
+                self.out.reason = f"z3 unknown on an orbit check: {ans.reason}"
+                return True
+            return False
+        finally:
+            self._pop()
 
     def _dfs(self, j: int, loc: tuple[int, int, int, int], stop: set[int]) -> bool:
         self.out.max_depth = max(self.out.max_depth, j)
@@ -155,8 +185,11 @@ class _Search:
                 if not self.out.complete:
                     return True
                 self._push()
-                self._assert(here)
+                nxt = self._state(j + 1)
+                self._assert(here if self.prune is None else z3.And(here, self.prune(nxt)))
                 try:
+                    if status == RUN and self.goal is not None and self._reaches_goal(nxt):
+                        return True
                     if status != RUN:
                         self.out.paths += 1
                         if status in stop:
@@ -197,9 +230,28 @@ def explore(chain: Chain, slope: mpq, heading: str, stop: set[int], *, cap: int,
     ``limits.timeout_ms`` bounds the whole search; each check gets what is left.
     """
     start = time.monotonic()
-    search = _Search(chain, mpq(slope), heading, cap, limits,
-                     start + limits.timeout_ms / 1000)
-    search.run(stop)
+    search = _Search(chain, mpq(slope), cap, limits, start + limits.timeout_ms / 1000)
+    entrance = z3.And(search.y0 > 0, search.y0 < 1, search.enc.entrance(search.y0, heading))
+    search.run(entrance, (0, CORRIDOR, 1, 1 if heading == "up" else -1), stop)
     search.out.seconds = time.monotonic() - start
     return search.out
+
+
+def explore_orbits(chain: Chain, slope: mpq, period: int, starts: list[Any], *, cap: int,
+                   limits: Limits) -> tuple[Exploration, State]:
+    """Search a path from one of ``starts`` back to its own first state within ``period``
+    bounces.  Each start is ``(location, state0 -> constraint)``; ``found["model"]`` is
+    Z3's model, and a complete search without one proves there is no such orbit."""
+    start = time.monotonic()
+    search = _Search(chain, mpq(slope), cap, limits, start + limits.timeout_ms / 1000,
+                     prefix="o")
+    s0 = search.states[0]
+    search.goal = lambda st: z3.And(st.same(s0, bounces=False), st.b >= 1)
+    search.prune = lambda st: st.b <= period
+    for loc, constraint in starts:
+        search.run(constraint(s0), loc, set())
+        if search.out.found is not None or not search.out.complete:
+            break
+    search.out.seconds = time.monotonic() - start
+    return search.out, s0
 

@@ -42,7 +42,7 @@ from solver.smt.encode import (
     model_fraction,
     real,
 )
-from solver.smt.paths import MAX_LOG_LINES, explore
+from solver.smt.paths import MAX_LOG_LINES, explore, explore_orbits
 
 __all__ = ["ProofResult", "Verdict", "entrance_never_trapped", "find_orbits", "prove"]
 
@@ -231,31 +231,31 @@ def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Limits = DEFAU
         return ProofResult(Verdict.NONE, "a single segment has no junction, and every orbit "
                            "in it reaches an opening", None, "", {}, 0, {})
     steps = (2 * chain.k + 2) * (period + 1)
-    enc = Encoding(chain, mpq(slope), steps, prefix="o")
-    s0 = enc.states[0]
-    s = z3.Solver()
-    s.add(enc.constraints)
     starts = []
-    for i in range(1, chain.k):
-        reflex = side_of(chain.turns[i - 1])
-        on_wall = [z3.And(s0.w == 1 - reflex, s0.ta == (1 if reflex == 1 else -1))]
-        starts.append(z3.And(s0.seg == i, z3.Or(z3.And(s0.w > 0, s0.w < 1), *on_wall)))
-    s.add(s0.part == CORRIDOR, s0.u == 0, s0.sg == 1, z3.Or(s0.ta == 1, s0.ta == -1),
-          s0.st == RUN, s0.b == 0, z3.Or(starts))
-    back = [z3.And(enc.states[j].same(s0, bounces=False), enc.states[j].b >= 1,
-                   enc.states[j].b <= period) for j in range(1, steps + 1)]
-    s.add(z3.Or(back))
-    text = smtlib(s, "QF_LIRA", limits)
-    ans = solve(s, limits)
-    info = ans.info(limits)
-    bound = {"steps": steps, "period": period}
-    if ans.status == "unknown":
-        return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, steps, bound)
-    if ans.status == "unsat":
+    for seg in range(1, chain.k):
+        reflex = side_of(chain.turns[seg - 1])
+        for ta in (1, -1):
+            def first(s0: Any, seg: int = seg, ta: int = ta, reflex: int = reflex) -> Any:
+                inside = z3.And(s0.w > 0, s0.w < 1)
+                wall = (z3.And(s0.w == 1 - reflex) if ta == (1 if reflex == 1 else -1)
+                        else z3.BoolVal(False))
+                return z3.And(s0.seg == seg, s0.part == CORRIDOR, s0.u == 0, s0.sg == 1,
+                              s0.ta == ta, s0.st == RUN, s0.b == 0, z3.Or(inside, wall))
+            starts.append(((seg, CORRIDOR, 1, ta), first))
+    search, s0 = explore_orbits(chain, mpq(slope), period, starts, cap=steps, limits=limits)
+    text = _script(search.script, limits)
+    info = {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
+            "method": "path exploration", "checks": search.checks, "paths": search.paths,
+            "max_depth": search.max_depth, "seconds": round(search.seconds, 4)}
+    bound = {"steps": steps, "period": period, "complete": search.complete}
+    if search.found is None:
+        if not search.complete:
+            return ProofResult(Verdict.UNKNOWN, search.reason, None, text, info, steps, bound)
         return ProofResult(Verdict.NONE, f"no trapped orbit of period <= {period}", None, text,
                            info, steps, bound)
-    assert ans.model is not None
-    mdl = ans.model
+    if "model" not in search.found:
+        return ProofResult(Verdict.UNKNOWN, search.reason, None, text, info, steps, bound)
+    mdl = search.found["model"]
     i = mdl.eval(s0.seg).as_long()
     w = model_fraction(mdl, s0.w)
     ta = mdl.eval(s0.ta).as_long()

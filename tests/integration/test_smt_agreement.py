@@ -93,3 +93,38 @@ def test_entrance_is_never_trapped():
     chain = Chain.build([mpq(5), mpq(3), mpq(4)], ["left", "right"], "end")
     r = entrance_never_trapped(chain, mpq(2, 7), "up", 10, limits=LIMITS)
     assert r.verdict is Verdict.PROVED
+
+
+def _engine_orbits(seed, n):
+    """Trapped free starts found by the engine on small integer chains: (chain, slope, period)."""
+    rng = random.Random(seed)
+    out = []
+    while len(out) < n:
+        k = rng.randint(2, 4)
+        try:
+            chain = Chain.build([mpq(rng.randint(1, 4)) for _ in range(k)],
+                                [rng.choice(["left", "right"]) for _ in range(k - 1)],
+                                rng.choice(["end", "left", "right"]))
+        except SelfIntersection:
+            continue
+        i = rng.randrange(k)
+        u = mpq(rng.randint(1, 7), 8) * chain.lengths[i]
+        w = mpq(rng.randint(1, 7), 8)
+        s = mpq(rng.choice([1, 2]), rng.choice([1, 2]))
+        v = (rng.choice([-1, 1]) * s, mpq(rng.choice([-1, 1])))
+        d = run(chain, FreeStart(chain.frames[i].to_global(u, w), v))
+        if d.outcome is Outcome.TRAPPED and d.period <= 8:
+            out.append((chain, s, d.period))
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("chain", "slope", "period"), _engine_orbits(11, 6))
+def test_z3_finds_an_orbit_wherever_the_engine_found_one(chain, slope, period):
+    r = find_orbits(chain, slope, period, limits=LIMITS)
+    assert r.verdict is Verdict.FOUND, r.reason
+    start = r.counterexample["spec"]["start"]
+    d = run(chain, FreeStart(tuple(mpq(c) for c in start["point"]),
+                             tuple(mpq(c) for c in start["velocity"])))
+    assert d.outcome is Outcome.TRAPPED
+    assert d.period <= period
