@@ -63,11 +63,13 @@ def test_cost_does_not_depend_on_length():
 
 
 def test_irrational_budget_is_named():
-    spec = _spec(["3", "2", "3"], ["left", "left"], "end", "1/2", "sqrt(2)")
-    d = decide(spec, budget=1)
-    assert d.outcome in (Outcome.UNDECIDED, Outcome.EXIT, Outcome.RETURNED, Outcome.CORNER)
-    if d.outcome is Outcome.UNDECIDED:
-        assert d.budget == {"crossings": 1}
+    """The README example needs one junction crossing: a budget of 1 stops it there."""
+    spec = _spec(["5", "3"], ["right"], "end", "1/3", "sqrt(2)")
+    stopped = decide(spec, budget=1)
+    assert stopped.outcome is Outcome.UNDECIDED
+    assert stopped.budget == {"crossings": 1}
+    assert stopped.at is None
+    assert decide(spec, budget=2).outcome is Outcome.EXIT
 
 
 def test_rational_runs_stay_within_the_crossing_bound():
