@@ -17,7 +17,14 @@ from gmpy2 import mpq
 from solver.engine import EntranceStart, FreeStart
 from solver.errors import InvalidChain, InvalidInput, InvalidStart
 from solver.geometry import Chain
-from solver.numbers.exact import Number, NumberField, as_number, from_sympy, to_text
+from solver.numbers.exact import (
+    Number,
+    NumberField,
+    as_number,
+    from_sympy,
+    is_positive,
+    to_text,
+)
 from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
 
 __all__ = ["MAX_LENGTH_TEXT", "Spec", "parse_chain", "parse_slope", "parse_spec"]
@@ -84,15 +91,9 @@ def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr, str]:
     else:
         expr = parse_angle(start["angle"], field="start.angle")
         where = "start.angle"
-    if not _positive(expr):
+    if not is_positive(expr):
         raise InvalidStart(f"must be > 0 (got {expr})", field=where)
     return expr, where
-
-
-def _positive(expr: sympy.Expr) -> bool:
-    if expr.is_positive is not None:
-        return bool(expr.is_positive)
-    return bool(sympy.N(expr, 60) > 0)
 
 
 def parse_spec(obj: object, *, need_y0: bool = True) -> Spec:
@@ -107,12 +108,8 @@ def parse_spec(obj: object, *, need_y0: bool = True) -> Spec:
     if isinstance(start, Mapping) and ("point" in start or "velocity" in start):
         return _free_spec(chain, start)
     s = _mapping(start, "start", {"y0", "slope", "angle", "heading"})
-    expr, _ = parse_slope(s)
-    try:
-        slope, field = from_sympy(expr)
-    except (NotImplementedError, ValueError) as exc:  # sympy could not find a minimal polynomial
-        raise InvalidStart(f"cannot compute an exact minimal polynomial for {expr}",
-                           field="start.slope") from exc
+    expr, where = parse_slope(s)
+    slope, field = from_sympy(expr, where=where)
     heading = s.get("heading", "up")
     if heading not in ("up", "down"):
         raise InvalidStart(f"must be 'up' or 'down' (got {heading!r})", field="start.heading")
@@ -141,8 +138,8 @@ def _free_spec(chain: Chain, start: Mapping[str, Any]) -> Spec:
         if c == 0:
             raise InvalidStart("must be nonzero", field=f"start.velocity[{j}]")
     slope_expr = sympy.radsimp(abs(v[0]) / abs(v[1]))
-    slope, field = from_sympy(slope_expr)
-    signs = [1 if _positive(c) else -1 for c in v]
+    slope, field = from_sympy(slope_expr, where="start.velocity")
+    signs = [1 if is_positive(c) else -1 for c in v]
     if not _inside(chain, x, y):
         raise InvalidStart("must lie strictly inside the pipe", field="start.point")
     one = as_number(1, field)

@@ -23,12 +23,15 @@ import gmpy2
 import sympy
 from gmpy2 import mpq
 
+from solver.errors import InvalidNumber
+
 __all__ = [
     "Algebraic",
     "Number",
     "NumberField",
     "as_number",
     "from_sympy",
+    "is_positive",
     "to_float",
     "to_text",
 ]
@@ -285,11 +288,22 @@ def _sympy_rational(q: mpq) -> sympy.Rational:
     return sympy.Rational(int(q.numerator), int(q.denominator))
 
 
-def from_sympy(expr: sympy.Expr) -> tuple[Number, NumberField | None]:
+def is_positive(expr: sympy.Expr) -> bool:
+    """Whether a real algebraic ``expr`` is > 0: sympy's exact answer, else 60 digits.
+
+    (The whitelist parser already rejects expressions it cannot tell from zero.)
+    """
+    if expr.is_positive is not None:
+        return bool(expr.is_positive)
+    return bool(sympy.N(expr, 60) > 0)
+
+
+def from_sympy(expr: sympy.Expr, *, where: str = "") -> tuple[Number, NumberField | None]:
     """Turn an exact real algebraic sympy expression into a :data:`Number`.
 
     Returns the number and the field it lives in (``None`` for a rational).
-    The field's generator is ``expr`` itself.
+    The field's generator is ``expr`` itself.  When sympy cannot find a minimal
+    polynomial, :class:`~solver.errors.InvalidNumber` names the input field ``where``.
 
     >>> from_sympy(sympy.Rational(3, 7))
     (mpq(3,7), None)
@@ -297,7 +311,11 @@ def from_sympy(expr: sympy.Expr) -> tuple[Number, NumberField | None]:
     expr = sympy.nsimplify(expr) if expr.is_Float else expr
     if expr.is_Rational:
         return mpq(int(expr.p), int(expr.q)), None
-    poly = sympy.Poly(sympy.minimal_polynomial(expr, _X), _X, domain="QQ")
+    try:
+        poly = sympy.Poly(sympy.minimal_polynomial(expr, _X), _X, domain="QQ")
+    except (NotImplementedError, ValueError) as exc:
+        raise InvalidNumber(f"cannot compute an exact minimal polynomial for {expr}",
+                            field=where) from exc
     if poly.degree() == 1:
         root = -poly.all_coeffs()[1] / poly.all_coeffs()[0]
         return mpq(int(root.p), int(root.q)), None

@@ -23,7 +23,7 @@ import sympy
 from gmpy2 import mpq
 
 from solver.errors import InvalidInput
-from solver.numbers.exact import Number, from_sympy, to_text
+from solver.numbers.exact import Number, from_sympy, is_positive, to_text
 from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
 from solver.search.space import Slope
 
@@ -111,16 +111,9 @@ def _split(text: str, field: str) -> list[str]:
 
 def _check(slope: Slope, field: str) -> None:
     expr = _expr(slope, field)
-    positive = expr.is_positive
-    if positive is None:
-        positive = bool(sympy.N(expr, 60) > 0)
-    if not positive:
+    if not is_positive(expr):
         raise InvalidInput(f"a slope must be > 0 (got {slope.text})", field=field)
-    try:
-        from_sympy(expr)
-    except (NotImplementedError, ValueError) as exc:
-        raise InvalidInput(f"cannot compute an exact minimal polynomial for {slope.text}",
-                           field=field) from exc
+    from_sympy(expr, where=field)
 
 
 def _expr(slope: Slope, field: str) -> sympy.Expr:
