@@ -30,7 +30,9 @@ __all__ = [
     "Number",
     "NumberField",
     "as_number",
+    "as_rational",
     "from_sympy",
+    "is_rational",
     "is_positive",
     "to_float",
     "to_text",
@@ -329,6 +331,18 @@ def from_sympy(expr: sympy.Expr, *, where: str = "") -> tuple[Number, NumberFiel
         raise ArithmeticError(f"no isolating interval found for {expr}")
     field = NumberField(expr, coeffs, mpq(int(lo.p), int(lo.q)), mpq(int(hi.p), int(hi.q)))
     return field.theta, field
+
+
+def as_rational(x: Number) -> mpq | None:
+    """``x`` as an ``mpq`` when it is rational (also inside a number field), else None."""
+    if isinstance(x, Algebraic):
+        return mpq(x.coeffs[0]) if not any(x.coeffs[1:]) else None
+    return mpq(x)
+
+
+def is_rational(x: Number) -> bool:
+    """Whether ``x`` is a rational number (an ``mpq``, or a rational element of a field)."""
+    return as_rational(x) is not None
 
 
 def as_number(value: Union[int, mpq], field: NumberField | None) -> Number:
