@@ -115,48 +115,78 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
 
     For a fixed rational slope every feasible path is followed to its end
     (:mod:`solver.smt.paths`), so ``proved`` means for all heights.  For a slope range the
-    unrolling depth is ``steps``, stated in the answer: ``proved`` then means "within that
-    many steps".
+    unrolling depth is ``steps``, stated in the answer; when some trajectory of the range is
+    still running at that depth the answer is ``unknown`` ("bound too small").
     """
     wanted = _outcomes(outcomes)
     if quantifier not in ("for-all", "exists"):
         raise InvalidInput("must be 'for-all' or 'exists'", field="quantifier")
-    bound: dict[str, Any]
     if slope_range is None:
         if hasattr(slope, "field"):
             raise InvalidInput("Z3 queries at a fixed slope need a rational slope; "
                                "give an irrational one as a slope range", field="start.slope")
         return _prove_by_paths(chain, mpq(slope), heading, wanted, quantifier, limits)
     n = steps if steps is not None else STEPS_PER_CROSSING * 4 * chain.k
-    bound = {"steps": n, "complete": False,
-             "note": "bounded unrolling: trajectories still running after it count as "
-                     "outside S"}
+    return _prove_over_range(chain, slope_range, heading, wanted, quantifier, n, limits)
+
+
+def _prove_over_range(chain: Chain, slope_range: tuple[mpq, mpq], heading: str,
+                      wanted: list[int], quantifier: str, n: int, limits: Limits
+                      ) -> ProofResult:
+    """A slope range by bounded unrolling of ``n`` steps, in two queries.
+
+    The first asks for a height and slope whose trajectory ends *within the bound* with an
+    outcome that decides the question (outside S for ``for-all``, inside S for ``exists``);
+    a model is replayed.  Only when there is none does the second ask whether some
+    trajectory is still running at the bound: then the bound was too small and the answer
+    is ``unknown``, never a refutation or a proof.
+    """
+    bound: dict[str, Any] = {"steps": n, "complete": False,
+                             "note": "bounded unrolling: a trajectory still running at the "
+                                     "bound makes the answer unknown"}
+    deciding = (sorted({EXIT, RETURNED, CORNER} - set(wanted)) if quantifier == "for-all"
+                else sorted(wanted))
+    lo, hi = slope_range
     slope_term: Any = z3.Real("slope")
     s, enc, y0 = _entrance_query(chain, slope_term, heading, n)
-    lo, hi = slope_range
     s.add(slope_term >= real(lo), slope_term <= real(hi))
-    in_s = z3.Or([enc.final().st == v for v in wanted])
-    s.add(z3.Not(in_s) if quantifier == "for-all" else in_s)
+    final = enc.final().st
+    s.push()
+    s.add(z3.Or([final == v for v in deciding]) if deciding else z3.BoolVal(False))
     text = smtlib(s, "QF_NIRA", limits)
     ans = solve(s, limits)
     info = ans.info(limits)
     if ans.status == "unknown":
         return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, n, bound)
-    if ans.status == "unsat":
-        verdict = Verdict.PROVED if quantifier == "for-all" else Verdict.REFUTED
-        reason = ("no height violates it" if quantifier == "for-all"
-                  else "no height has such an outcome")
-        return ProofResult(verdict, reason, None, text, info, n, bound)
-    assert ans.model is not None
-    y = model_fraction(ans.model, y0)
-    sl = model_fraction(ans.model, slope_term)
-    if y is None or sl is None:
-        return ProofResult(Verdict.UNKNOWN, "the model is irrational and cannot be replayed "
-                           "exactly", None, text, info, n, bound)
-    st = ans.model.eval(enc.final().st).as_long()
-    cex = _replay(chain, mpq(y), mpq(sl), heading, st)
-    verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
-    return ProofResult(verdict, "witness height found", cex, text, info, n, bound)
+    if ans.status == "sat":
+        assert ans.model is not None
+        y = model_fraction(ans.model, y0)
+        sl = model_fraction(ans.model, slope_term)
+        if y is None or sl is None:
+            return ProofResult(Verdict.UNKNOWN, "the model is irrational and cannot be "
+                               "replayed exactly", None, text, info, n, bound)
+        st = ans.model.eval(final).as_long()
+        cex = _replay(chain, mpq(y), mpq(sl), heading, st)
+        verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
+        return ProofResult(verdict, "witness height found", cex, text, info, n, bound)
+    s.pop()
+    s.add(final == RUN)
+    running_text = smtlib(s, "QF_NIRA", limits)
+    running = solve(s, limits)
+    info = {**info, "running_check": running.info(limits)}
+    text = text + "\n; second query: is some trajectory still running at the bound?\n" + \
+        running_text
+    if running.status == "unknown":
+        return ProofResult(Verdict.UNKNOWN, running.reason, None, text, info, n, bound)
+    if running.status == "sat":
+        return ProofResult(Verdict.UNKNOWN, f"bound too small: some trajectory is still "
+                           f"running after {n} steps", None, text, info, n, bound)
+    bound = {**bound, "complete": True,
+             "note": "every trajectory in the range ends within the bound"}
+    if quantifier == "for-all":
+        return ProofResult(Verdict.PROVED, "no height violates it", None, text, info, n, bound)
+    return ProofResult(Verdict.REFUTED, "no height has such an outcome", None, text, info, n,
+                       bound)
 
 
 def _prove_by_paths(chain: Chain, slope: mpq, heading: str, wanted: list[int],

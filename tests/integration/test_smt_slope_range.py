@@ -1,0 +1,55 @@
+"""Slope-range questions by bounded unrolling: a bound that is too small is ``unknown``.
+
+Regression: the old single query counted a trajectory still running at the bound as
+"outside S", so a short bound refuted a true ``exists`` and even the tautology
+``for-all exit, returned, corner`` (with a "counterexample" that was really a corner).
+"""
+
+from __future__ import annotations
+
+import pytest
+from gmpy2 import mpq
+
+from solver.engine import EntranceStart, run
+from solver.smt import Verdict
+from solver.smt.queries import prove
+from solver.spec import parse_chain
+
+ALL = ["exit", "returned", "corner"]
+SIDE_EXIT = {"lengths": ["3", "3"], "turns": ["left"], "exit": "left"}
+STRAIGHT = {"lengths": ["2"], "turns": [], "exit": "end"}
+
+
+@pytest.mark.parametrize(("outcomes", "quantifier", "steps"),
+                         [(["exit"], "exists", 2), (ALL, "for-all", 4)])
+def test_a_short_bound_is_unknown_not_refuted(outcomes, quantifier, steps):
+    r = prove(parse_chain(SIDE_EXIT), None, "up", outcomes, quantifier=quantifier,
+              slope_range=(mpq(1, 3), mpq(3)), steps=steps)
+    assert r.verdict is Verdict.UNKNOWN
+    assert r.reason.startswith("bound too small")
+    assert r.counterexample is None
+
+
+def test_the_tautology_is_proved_when_the_bound_covers_the_range():
+    r = prove(parse_chain(STRAIGHT), None, "up", ALL, quantifier="for-all",
+              slope_range=(mpq(1, 2), mpq(1)))
+    assert r.verdict is Verdict.PROVED
+    assert r.bound["complete"] is True
+
+
+def test_a_refutation_replays_outside_the_claim():
+    chain = parse_chain(STRAIGHT)
+    r = prove(chain, None, "up", ["exit"], quantifier="for-all",
+              slope_range=(mpq(1, 2), mpq(1)))
+    assert r.verdict is Verdict.REFUTED
+    cex = r.counterexample
+    assert cex is not None and cex["replayed"] and cex["outcome"] != "exit"
+    d = run(chain, EntranceStart(mpq(cex["y0"]), mpq(cex["slope"]), "up"))
+    assert d.outcome.value == cex["outcome"]
+
+
+def test_no_height_returns_through_a_straight_pipe():
+    r = prove(parse_chain(STRAIGHT), None, "up", ["returned"], quantifier="exists",
+              slope_range=(mpq(1, 2), mpq(1)))
+    assert r.verdict is Verdict.REFUTED
+    assert r.bound["complete"] is True
