@@ -43,7 +43,9 @@ def test_a_refutation_replays_outside_the_claim():
               slope_range=(mpq(1, 2), mpq(1)))
     assert r.verdict is Verdict.REFUTED
     cex = r.counterexample
-    assert cex is not None and cex["replayed"] and cex["outcome"] != "exit"
+    assert cex is not None
+    assert cex["replayed"]
+    assert cex["outcome"] != "exit"
     d = run(chain, EntranceStart(mpq(cex["y0"]), mpq(cex["slope"]), "up"))
     assert d.outcome.value == cex["outcome"]
 
