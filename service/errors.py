@@ -6,7 +6,9 @@ The service's own errors join the solver's tree (:mod:`solver.errors`) under
     PipeError                                   status
     ├── InvalidInput (ValueError)               422   bad spec, options or query
     │   └── ...  (InvalidNumber, InvalidChain, SelfIntersection, InvalidStart)
+    ├── LimitReached (RuntimeError)             422   the query needs more than a stated cap
     ├── SolverFailure (RuntimeError)            500   Z3 failed (not an honest unknown)
+    ├── EngineInvariant (AssertionError)        500   a proven invariant failed: a bug
     ├── ReplayMismatch (AssertionError)         500   a model did not replay: a bug
     └── ServiceError
         ├── InvalidJSON (ValueError)            400   the body is not JSON
@@ -92,6 +94,7 @@ _STATUS: tuple[tuple[type[PipeError], int], ...] = (
     (NotFound, 404),
     (BodyTooLarge, 413),
     (InvalidInput, 422),
+    (solver_errors.LimitReached, 422),
     (DeadlineExceeded, 504),
     (PipeError, 500),
 )

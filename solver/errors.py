@@ -8,7 +8,9 @@
     │   ├── InvalidChain                  lengths, turns or exit kind
     │   │   └── SelfIntersection          two segments overlap or touch
     │   └── InvalidStart                  y0, slope, heading, point, velocity
+    ├── LimitReached (RuntimeError)       a stated cap was reached; ``limit`` names it
     ├── SolverFailure (RuntimeError)      Z3 crashed or answered nonsense
+    ├── EngineInvariant (AssertionError)  a proven invariant failed: a bug, never a verdict
     └── ReplayMismatch (AssertionError)   a counterexample did not replay: a bug
 
 Every error carries ``field`` (a dotted path such as ``chain.lengths[2]``, or
@@ -21,10 +23,12 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = [
+    "EngineInvariant",
     "InvalidChain",
     "InvalidInput",
     "InvalidNumber",
     "InvalidStart",
+    "LimitReached",
     "PipeError",
     "ReplayMismatch",
     "SelfIntersection",
@@ -79,6 +83,27 @@ class SelfIntersection(InvalidChain):
 
 class InvalidStart(InvalidInput):
     """The start (y0, slope, heading, or a free start's point and velocity) is invalid."""
+
+
+class LimitReached(PipeError, RuntimeError):
+    """A stated cap (pieces of a partition, cells of an atlas, ...) was reached.
+
+    ``limit`` names the cap and its value, so that the answer can say which one it was.
+    """
+
+    def __init__(self, message: str, *, limit: dict[str, int]) -> None:
+        super().__init__(message)
+        self.limit = limit
+
+    def as_dict(self) -> dict[str, Any]:
+        return {**super().as_dict(), "limit": dict(self.limit)}
+
+
+class EngineInvariant(PipeError, AssertionError):
+    """An invariant that the code proves (such as the crossing bound) failed: a bug.
+
+    It is never caught as a limit or turned into a verdict.
+    """
 
 
 class SolverFailure(PipeError, RuntimeError):

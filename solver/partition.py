@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
+from solver.errors import LimitReached
 from solver.geometry import Chain
 from solver.numbers.exact import Number, as_number, to_text
 from solver.symbolic import Affine, Degenerate, Validity
@@ -75,7 +76,8 @@ def partition(chain: Chain, slope: Number, heading: str = "up", *,
     while gaps:
         lo, hi = gaps.pop()
         if len(pieces) + len(points) > MAX_PIECES:
-            raise RuntimeError(f"partition needs more than {MAX_PIECES} pieces")
+            raise LimitReached(f"partition needs more than {MAX_PIECES} pieces",
+                               limit={"pieces": MAX_PIECES})
         sample = (lo + hi) / 2
         validity = Validity(sample, lo, hi)
         try:

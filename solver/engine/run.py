@@ -38,6 +38,7 @@ from gmpy2 import mpq
 
 from solver.engine import junction
 from solver.engine.unfold import bounce_points, fold
+from solver.errors import EngineInvariant
 from solver.geometry import Chain, side_of
 from solver.numbers.exact import Algebraic, Number, NumberField, as_number
 
@@ -235,7 +236,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
                 return _trapped(walk, walk.bounces - seen[key])
             seen[key] = walk.bounces
         if guard is not None and walk.crossings > guard:
-            raise RuntimeError(f"crossing bound {guard} exceeded: an engine bug")
+            raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
         if limit is not None and walk.crossings >= limit:
             return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                             tuple(walk.itinerary), budget={"crossings": limit},

@@ -35,7 +35,7 @@ from typing import Any
 from gmpy2 import mpq
 
 from solver.engine import DEFAULT_BUDGET, EntranceStart, Outcome, run
-from solver.errors import InvalidInput, PipeError
+from solver.errors import InvalidInput, LimitReached, PipeError
 from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, Number, as_number, to_text
 from solver.numbers.parse import parse_rational
@@ -190,7 +190,7 @@ def evaluate(target: Target, chain: Chain, slope: Number, heading: str, *,
         return Finding(Status.MISS)
     try:
         p = partition(chain, slope, heading, budget=budget)
-    except RuntimeError as exc:  # the partition's own cap on pieces
+    except LimitReached as exc:  # the partition's own cap on pieces; never an engine bug
         return Finding(Status.UNDECIDED, reason=str(exc))
     parts = [(iv.outcome, iv.lo, iv.hi) for iv in p.intervals]
     parts += [(pt.decision.outcome, pt.y0, None) for pt in p.points]

@@ -77,3 +77,18 @@ def test_rational_runs_stay_within_the_crossing_bound():
     d = run(chain, EntranceStart(mpq(1, 3), mpq(1, 25), "up"))
     assert d.bounces == 22800
     assert d.crossings <= crossing_bound(chain, mpq(1, 25), 3)
+
+
+def test_a_broken_crossing_bound_is_an_engine_bug_not_a_limit(monkeypatch):
+    """The bound is proved, so exceeding it raises EngineInvariant, which no sweep catches."""
+    import sys
+
+    from solver.errors import EngineInvariant, LimitReached
+    from solver.spec import parse_chain
+
+    run_module = sys.modules["solver.engine.run"]
+    chain = parse_chain({"lengths": ["5", "3", "4"], "turns": ["right", "left"]})
+    monkeypatch.setattr(run_module, "crossing_bound", lambda *args: 0)
+    with pytest.raises(EngineInvariant) as info:
+        run(chain, EntranceStart(mpq(1, 3), mpq(1, 7), "up"))
+    assert not isinstance(info.value, LimitReached)
