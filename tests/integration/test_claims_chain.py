@@ -16,24 +16,15 @@ import pytest
 import sympy
 from gmpy2 import mpq
 
-from proofs_check import chain_claims, chain_lemmas
 from proofs_check.catalogue import run_claim
-from proofs_check.chain import (
-    HALVES,
-    INTEGERS,
-    chains,
-    crossings,
-    first_pass,
-    forward_failures,
-    path,
-    pieces,
-    rel_slope,
-    rem,
-    single_pass,
-    slope,
-)
-from proofs_check.chain_map_claims import _extent
-from proofs_check.registry import CHECKERS
+from proofs_check.claims import checkers
+from proofs_check.claims.angle_propagation import frame_algebra
+from proofs_check.claims.appendix_figures import extent
+from proofs_check.claims.exit_guarantees import ABOVE, BELOW
+from proofs_check.toolkit.classes import HALVES, INTEGERS, chains, rel_slope, slope
+from proofs_check.toolkit.passes import eb_never_misses, first_pass, rem
+from proofs_check.toolkit.pieces import pieces
+from proofs_check.toolkit.trajectory import crossings, forward_failures, full_path, single_pass
 from proofs_check.verdicts import Verdict
 from solver.decide import decide
 from solver.engine import EntranceStart, Outcome, crossing_bound, run
@@ -107,7 +98,7 @@ def _reference(chain, y0, slope_text, heading="up"):
 
 def test_every_claim_is_registered_and_has_a_verdict(results):
     for claim_id in IDS:
-        assert claim_id in CHECKERS
+        assert claim_id in checkers()
         r = results[claim_id]
         for c in _checks(r):
             assert c.verdict in (Verdict.PROVED, Verdict.REFUTED, Verdict.UNKNOWN)
@@ -204,7 +195,7 @@ def test_pi4_repair_survives_fresh_heights():
 
 
 def test_guaranteed_segments_are_never_left_backward_at_fresh_heights():
-    for text in chain_claims.BELOW + chain_claims.ABOVE:
+    for text in BELOW + ABOVE:
         s = mpq(sympy.Rational(text).p, sympy.Rational(text).q)
         for chain in chains((1, 2), HALVES)[::3]:
             for y0 in SAMPLE_Y0:
@@ -239,26 +230,26 @@ def test_unfolding_extent_formula_at_fresh_heights():
     for chain in chains((2,), HALVES, exits=("end",)):
         a, b = chain.lengths
         for y0 in SAMPLE_Y0:
-            d, pts = path(chain, y0, s)
+            r = full_path(chain, y0, s.value)
+            d, pts = r.decision, list(r.points)
             if d.outcome is not Outcome.EXIT:
                 continue
             eps_b = rem(y0 + a - (1 if chain.turns[0] == "right" else 2), mpq(2))
-            assert _extent(pts) == a + b + 1 - eps_b
+            assert extent(pts) == a + b + 1 - eps_b
 
 
 def test_composite_counterexample_shares_the_state_and_parts_ways(results):
+    assert results["thm:composite"].verdict is Verdict.REFUTED
     cex = results["thm:composite"].check.counterexample
-    if cex is None:
-        pytest.skip("no conflict found")
     state = cex["state"]
     seen = []
     for t in (cex["first"], cex["second"]):
         spec = parse_spec(t["spec"])
-        d, pts = path(spec.chain, mpq(t["spec"]["start"]["y0"]),
-                      slope(t["spec"]["start"]["slope"]))
-        cr = crossings(spec.chain, pts, d)
+        r = full_path(spec.chain, mpq(t["spec"]["start"]["y0"]),
+                      slope(t["spec"]["start"]["slope"]).value)
+        d, cr = r.decision, crossings(r)
         hit = [j for j, x in enumerate(cr)
-               if (x.portal, to_text(x.w), "+" if x.forward else "-")
+               if (x.junction, to_text(x.y), "+" if x.forward else "-")
                == (state["junction"], state["y"], state["d"])]
         assert hit
         j = hit[0]
@@ -284,8 +275,7 @@ def test_t_orbit_in_q_sqrt2_by_sympy(results):
 
 def test_t_dynamics_on_a_rational_grid(results):
     """The Z3 lemma of rem:structure's repair, sampled: T(T(y)) = y or T drifts."""
-    if results["rem:structure"].repair.check.verdict is not Verdict.PROVED:
-        pytest.skip("repair not proved")
+    assert results["rem:structure"].repair.check.verdict is Verdict.PROVED
     for p, q, n in itertools.product(range(8), (3, 4, 7), range(8)):
         delta, y = Fraction(p, q) % 2, Fraction(n, 7)
         if y > 1:
@@ -314,5 +304,5 @@ def test_z3_agrees_with_the_partition_at_slope_one():
 def test_eb_lemma_and_frame_algebra_are_proved():
     """Certain mathematics: the End Block never misses at relative slope <= 1 (Lemma 2 of
     the End Block analysis), and turns alternate horizontal and vertical segments."""
-    assert chain_lemmas.eb_never_misses("<=1").verdict is Verdict.PROVED
-    assert chain_lemmas.frame_algebra().verdict is Verdict.PROVED
+    assert eb_never_misses("<=1").verdict is Verdict.PROVED
+    assert frame_algebra().verdict is Verdict.PROVED

@@ -6,9 +6,9 @@ from fractions import Fraction
 
 import pytest
 
-from proofs_check import endblock_claims
 from proofs_check.catalogue import run_claim
-from proofs_check.endblock import concrete, observed_path
+from proofs_check.claims import checkers
+from proofs_check.toolkit.endblock import concrete, observed_path
 from proofs_check.verdicts import Verdict
 from solver.decide import decide
 
@@ -35,6 +35,13 @@ def results():
     return {i: run_claim(i) for i in IDS}
 
 
+@pytest.fixture(scope="module")
+def implications():
+    """Every End Block implication the checks decided: ``(claim id, order) -> (imp, check)``."""
+    table = checkers()
+    return {(i, n): pair for i in IDS for n, pair in enumerate(table[i]().implications)}
+
+
 @pytest.mark.parametrize("claim_id", IDS)
 def test_counterexamples_replay(results, claim_id):
     r = results[claim_id]
@@ -47,9 +54,9 @@ def test_counterexamples_replay(results, claim_id):
             assert decide(cex["spec"]).outcome.value == cex["outcome"]
 
 
-def test_proved_implications_survive_an_exact_sweep(results):
+def test_proved_implications_survive_an_exact_sweep(implications):
     """Each implication Z3 proved holds at every grid point, as the engine observes it."""
-    proved = [(k, imp) for k, (imp, chk) in endblock_claims.IMPLICATIONS.items()
+    proved = [(k, imp) for k, (imp, chk) in implications.items()
               if chk.verdict is Verdict.PROVED]
     assert len(proved) >= 12
     observed = [(s, e, observed_path(concrete(s, e), s, e)) for s, e in GRID]
@@ -66,9 +73,9 @@ def test_refuted_rows_have_repairs_that_are_proved(results):
             assert r.repair.check.verdict is Verdict.PROVED, claim_id
 
 
-def test_refuted_implications_are_violated_on_the_grid(results):
+def test_refuted_implications_are_violated_on_the_grid(implications):
     """The second route agrees the other way too: Z3's refutations show up in the sweep."""
-    refuted = [(k, imp) for k, (imp, chk) in endblock_claims.IMPLICATIONS.items()
+    refuted = [(k, imp) for k, (imp, chk) in implications.items()
                if chk.verdict is Verdict.REFUTED]
     assert refuted
     observed = [(s, e, observed_path(concrete(s, e), s, e)) for s, e in GRID]

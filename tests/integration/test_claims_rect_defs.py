@@ -17,8 +17,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from proofs_check.catalogue import run_claim
-from proofs_check.definition_claims import crossings, path
-from proofs_check.rect_claims import Rect, bounced, unfolded
+from proofs_check.toolkit.rectangle import Rect, bounced, unfolded
+from proofs_check.toolkit.trajectory import crossings, path
 from proofs_check.verdicts import ClaimResult, Verdict
 from solver.decide import decide
 from solver.engine import Outcome

@@ -1,19 +1,4 @@
-"""The End Block from first principles: a ray in the unit square, symbolically, in Z3.
-
-The paper's single pipe is ``lengths [L], exit "right"`` with ``L = l0 + 1`` (SPEC.md).
-In End Block coordinates ``u = x - l0`` the square is ``[0,1] x [0,1]``: the top wall
-``y = 1``, the side wall ``u = 1``, the exit window ``0 < u < 1`` on ``y = 0``, the back
-``u = 0`` open to the pipe.  Corners: ``(0,0) = (l0,0)``, ``(1,0) = (L,0)``, ``(1,1) =
-(L,1)``; ``(0,1)`` lies on the straight top wall.
-
-With ``e = eps_B = Rem(y0 s + l0, 2s)`` the robot enters ascending at height ``e/s``
-when ``0 < e < s`` (bottom entry), descending at height ``1 - (e - s)/s`` when
-``s <= e < 2s`` (top entry, ``eps_T = e - s``), and hits ``(l0, 0)`` when ``e = 0``.
-:func:`paths` executes the ray symbolically: at each leg the next wall is decided by
-comparing distances, and every branch becomes a path with its condition over (s, e),
-its sequence of End Block bounces and its end (exit, miss = back into the pipe, or a
-corner).  Claims are then formulas over these paths, decided by Z3 (QF_NRA).
-"""
+"""The End Block as Z3 paths: every bounce sequence of one visit, symbolic in (s, eps)."""
 
 from __future__ import annotations
 
@@ -25,16 +10,18 @@ from typing import Any
 import z3
 from gmpy2 import mpq
 
-from proofs_check.replay import pipe_spec, replay
+from proofs_check.toolkit.replay import pipe_spec, replay
+from proofs_check.toolkit.z3query import LONG, ask
 from proofs_check.verdicts import Check, Verdict
 from solver.errors import ReplayMismatch
 from solver.numbers.exact import to_text
-from solver.smt.check import Limits, smtlib, solve
 from solver.smt.encode import model_fraction
 
 __all__ = ["EB", "Implication", "Path", "check_implies", "concrete", "observed_path", "paths"]
 
-LIMITS = Limits(timeout_ms=20_000, rlimit=20_000_000)
+
+
+
 MAX_LEGS = 4
 
 
@@ -154,10 +141,8 @@ def _replay_path(path: Path, s: Fraction, e: Fraction) -> dict[str, Any]:
 def _search(eb: EB, formula: Any, what: str) -> tuple[str, Any, dict[str, Any]]:
     solver = z3.Solver()
     solver.add(eb.domain, formula)
-    text = smtlib(solver, "QF_NRA", LIMITS)
-    ans = solve(solver, LIMITS)
-    info = {"smtlib": text, "solver": ans.info(LIMITS), "query": what}
-    return ans.status, ans.model, info
+    q = ask(solver, "QF_NRA", what, limits=LONG)
+    return q.status, q.model, {"smtlib": q.smtlib, "solver": q.solver, "query": what}
 
 
 @dataclass(frozen=True)
