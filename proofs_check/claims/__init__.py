@@ -28,8 +28,16 @@ from proofs_check.registry import Found
 __all__ = ["MODULES", "checkers"]
 
 MODULES: tuple[ModuleType, ...] = (
-    background, terminology, endblock_classification, periodicity, chains,
-    angle_propagation, transition_maps, exit_guarantees, backtracking, circular,
+    background,
+    terminology,
+    endblock_classification,
+    periodicity,
+    chains,
+    angle_propagation,
+    transition_maps,
+    exit_guarantees,
+    backtracking,
+    circular,
     appendix_figures,
 )
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable
 from functools import lru_cache
+from typing import Any
 
 import sympy
 from gmpy2 import mpq
@@ -20,9 +21,11 @@ from solver.geometry import Chain
 @lru_cache(maxsize=None)
 def frame_algebra() -> Check:
     """The frames of solver.geometry: every turn swaps horizontal and vertical (8 cases)."""
-    spirals = [Chain.build([mpq(n) for n in (2, 3, 4, 5, 6)], [t] * 4, "end")
-               for t in ("left", "right")]
-    cases, bad = [], []
+    spirals = [
+        Chain.build([mpq(n) for n in (2, 3, 4, 5, 6)], [t] * 4, "end") for t in ("left", "right")
+    ]
+    cases: list[dict[str, Any]] = []
+    bad: list[dict[str, Any]] = []
     for ch in spirals:
         f = ch.frames
         for i in range(4):
@@ -30,8 +33,13 @@ def frame_algebra() -> Check:
             (vx, vy), (zx, zy) = f[i + 1].e_u, f[i + 1].e_w
             handed = (wx, wy) == (-uy, ux) and (zx, zy) == (-vy, vx)
             swaps = (uy == 0) != (vy == 0)
-            case = {"turn": ch.turns[i], "e_u": [ux, uy], "next_e_u": [vx, vy],
-                    "swaps": swaps, "right_handed": handed}
+            case: dict[str, Any] = {
+                "turn": ch.turns[i],
+                "e_u": [ux, uy],
+                "next_e_u": [vx, vy],
+                "swaps": swaps,
+                "right_handed": handed,
+            }
             cases.append(case)
             if not (swaps and handed):
                 bad.append(case)
@@ -49,14 +57,18 @@ def frame_algebra() -> Check:
                 n_across = sympy.Abs(vx * -ne[1] + vy * ne[0])
                 sym.append(sympy.simplify((along / across) * (n_along / n_across) - 1) == 0)
     ok = not bad and len(covered) == 8 and all(sym)
-    return Check(Verdict.PROVED if ok else Verdict.REFUTED, "symbolic",
-                 "exact over all 8 (orientation, turn) cases of Chain.frames: each turn maps "
-                 "a horizontal e_u to a vertical one and back, keeping e_w = rot90(e_u); with "
-                 "velocity (+-a, +-b) the relative slope |v.e_u|/|v.e_w| becomes its inverse "
-                 "(sympy, 32 sign cases). By induction R_i is horizontal iff i is odd"
-                 if ok else "a frame case breaks the alternation",
-                 {"bad": bad[0]} if bad else None,
-                 {"cases": cases, "sign_cases": len(sym), "orientations_x_turns": len(covered)})
+    return Check(
+        Verdict.PROVED if ok else Verdict.REFUTED,
+        "symbolic",
+        "exact over all 8 (orientation, turn) cases of Chain.frames: each turn maps "
+        "a horizontal e_u to a vertical one and back, keeping e_w = rot90(e_u); with "
+        "velocity (+-a, +-b) the relative slope |v.e_u|/|v.e_w| becomes its inverse "
+        "(sympy, 32 sign cases). By induction R_i is horizontal iff i is odd"
+        if ok
+        else "a frame case breaks the alternation",
+        {"bad": bad[0]} if bad else None,
+        {"cases": cases, "sign_cases": len(sym), "orientations_x_turns": len(covered)},
+    )
 
 
 # == Observation angle, Lemma angle_chain =============================================
@@ -76,25 +88,40 @@ def _trace_slopes() -> Check:
                 for a, b in itertools.pairwise(pts):
                     if a == b:
                         continue
-                    mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+                    mid: tuple[Any, Any] = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
                     for i in range(c.k):
+                        u: Any
+                        w: Any
                         u, w = c.frames[i].to_local(*mid)
                         if 0 <= u <= c.lengths[i] and 0 <= w <= 1:
+                            ua: Any
+                            wa: Any
+                            ub: Any
+                            wb: Any
                             ua, wa = c.frames[i].to_local(*a)
                             ub, wb = c.frames[i].to_local(*b)
                             legs += 1
                             r = abs(ub - ua) / abs(wb - wa)
-                            if r != rel_slope(s.value, i + 1) or \
-                                    abs(b[0] - a[0]) / abs(b[1] - a[1]) != s.value:
+                            if (
+                                r != rel_slope(s.value, i + 1)
+                                or abs(b[0] - a[0]) / abs(b[1] - a[1]) != s.value
+                            ):
                                 bad.append(replayed(c, s, y0, segment=i + 1))
                             break
     ev = {"runs": runs, "legs": legs}
     if bad:
-        return Check(Verdict.REFUTED, "engine-exhaustive", "a leg breaks the alternation", bad[0], ev)
-    return Check(Verdict.PROVED, "engine-exhaustive",
-                 f"engine traces: all {legs} legs of {runs} runs (chains k = 3, 4 with lengths "
-                 "{2, 3}, slopes {2/3, 3/2, 1/2}) have global |dx|/|dy| = s and relative "
-                 "slope s in odd, 1/s in even segments", None, ev)
+        return Check(
+            Verdict.REFUTED, "engine-exhaustive", "a leg breaks the alternation", bad[0], ev
+        )
+    return Check(
+        Verdict.PROVED,
+        "engine-exhaustive",
+        f"engine traces: all {legs} legs of {runs} runs (chains k = 3, 4 with lengths "
+        "{2, 3}, slopes {2/3, 3/2, 1/2}) have global |dx|/|dy| = s and relative "
+        "slope s in odd, 1/s in even segments",
+        None,
+        ev,
+    )
 
 
 @lru_cache(maxsize=None)
@@ -107,31 +134,48 @@ def angle() -> Found:
     frames, traces = frame_algebra(), _trace_slopes()
     ident = _angle_identity()
     ok = frames.verdict is Verdict.PROVED and traces.verdict is Verdict.PROVED and ident
-    main = Check(Verdict.PROVED if ok else Verdict.UNKNOWN, "symbolic",
-                 f"{frames.reason}; with r = tan(alpha) and r' = 1/r, tan(pi/2 - alpha) = "
-                 f"cot(alpha) (sympy: {ident}) and tan is one-to-one on (0, pi/2), so "
-                 f"alpha' = pi/2 - alpha. Second route: {traces.reason}", None,
-                 {"frames": frames.evidence, "traces": traces.evidence})
-    beta = Check(main.verdict, "symbolic", "with beta = pi/2 - alpha measured from the walls, "
-                 "beta' = pi/2 - alpha' = alpha = pi/2 - beta: the same complement relation",
-                 None, {})
-    return Found(main, None, (
-        Reading("alpha measured from the horizontal walls (the observation's wording)",
-                beta),))
+    main = Check(
+        Verdict.PROVED if ok else Verdict.UNKNOWN,
+        "symbolic",
+        f"{frames.reason}; with r = tan(alpha) and r' = 1/r, tan(pi/2 - alpha) = "
+        f"cot(alpha) (sympy: {ident}) and tan is one-to-one on (0, pi/2), so "
+        f"alpha' = pi/2 - alpha. Second route: {traces.reason}",
+        None,
+        {"frames": frames.evidence, "traces": traces.evidence},
+    )
+    beta = Check(
+        main.verdict,
+        "symbolic",
+        "with beta = pi/2 - alpha measured from the walls, "
+        "beta' = pi/2 - alpha' = alpha = pi/2 - beta: the same complement relation",
+        None,
+        {},
+    )
+    return Found(
+        main,
+        None,
+        (Reading("alpha measured from the horizontal walls (the observation's wording)", beta),),
+    )
 
 
 def angle_chain() -> Found:
     frames, traces = frame_algebra(), _trace_slopes()
     ok = frames.verdict is Verdict.PROVED and traces.verdict is Verdict.PROVED
-    return Found(Check(
-        Verdict.PROVED if ok else Verdict.UNKNOWN, "symbolic",
-        f"{frames.reason}; R_1 runs east, so R_i is horizontal for odd i and vertical for "
-        "even i in every chain, and the reflection law keeps the velocity (+-s, +-1): "
-        "s_i = s (odd), 1/s (even), hence s = 1 gives s_i = 1. Second route: "
-        f"{traces.reason}", None, {"frames": frames.evidence, "traces": traces.evidence}))
+    return Found(
+        Check(
+            Verdict.PROVED if ok else Verdict.UNKNOWN,
+            "symbolic",
+            f"{frames.reason}; R_1 runs east, so R_i is horizontal for odd i and vertical for "
+            "even i in every chain, and the reflection law keeps the velocity (+-s, +-1): "
+            "s_i = s (odd), 1/s (even), hence s = 1 gives s_i = 1. Second route: "
+            f"{traces.reason}",
+            None,
+            {"frames": frames.evidence, "traces": traces.evidence},
+        )
+    )
 
 
 CHECKS: dict[str, Callable[[], Found]] = {
-    'obs:angle': angle,
-    'lem:angle_chain': angle_chain,
+    "obs:angle": angle,
+    "lem:angle_chain": angle_chain,
 }

@@ -8,7 +8,7 @@ from typing import Any
 from gmpy2 import mpq
 
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import height, rats, sorted_chains
+from proofs_check.toolkit.classes import ChainClass, height, rats
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import Point, Run, path, point_text, text_of
 from proofs_check.verdicts import Check, Reading, Verdict
@@ -17,6 +17,7 @@ from solver.geometry import Chain
 from solver.partition import partition
 
 # -- def:symmetric_bounce -----------------------------------------------------------------
+
 
 def _edges(chain: Chain) -> list[tuple[Point, Point]]:
     ring = list(chain.polygon)
@@ -45,14 +46,17 @@ def _bounce_ok(run: Run) -> str | None:
         on = [e for e in walls if _on(p, *e)]
         if len(on) != 1:
             return f"bounce {j} at {point_text(p)} lies on {len(on)} walls"
-        (e0, e1), = on
+        ((e0, e1),) = on
         d1, d2 = (p[0] - a[0], p[1] - a[1]), (b[0] - p[0], b[1] - p[1])
-        normal = 1 if e0[1] == e1[1] else 0            # horizontal wall: the y-component
+        normal = 1 if e0[1] == e1[1] else 0  # horizontal wall: the y-component
         tangent = 1 - normal
         # specular: the normal component flips, the tangential keeps its sign, and the
         # angles with the normal agree (|d_t / d_n| equal)
-        if not (d1[normal] * d2[normal] < 0 and d1[tangent] * d2[tangent] > 0
-                and d1[tangent] * d2[normal] == -d2[tangent] * d1[normal]):
+        if not (
+            d1[normal] * d2[normal] < 0
+            and d1[tangent] * d2[tangent] > 0
+            and d1[tangent] * d2[normal] == -d2[tangent] * d1[normal]
+        ):
             return f"bounce {j} at {point_text(p)}: in {point_text(d1)}, out {point_text(d2)}"
     if run.outcome == "corner" and run.points[-1] not in vertices:
         return f"corner outcome at {point_text(run.points[-1])}, not a vertex"
@@ -61,8 +65,10 @@ def _bounce_ok(run: Run) -> str | None:
 
 def _corner_alternatives() -> dict[str, Any] | None:
     """The smallest single pipe whose robot reaches (l0, 0), the exit's left end point."""
-    for length, s in sorted(((L, s) for L in (mpq(2), mpq(5, 2), mpq(3)) for s in rats(3)),
-                            key=lambda c: (height(c[0]) + height(c[1]), c)):
+    for length, s in sorted(
+        ((L, s) for L in (mpq(2), mpq(5, 2), mpq(3)) for s in rats(3)),
+        key=lambda c: (height(c[0]) + height(c[1]), c),
+    ):
         chain = Chain.build([length], [], "right")
         l0 = length - 1
         for pt in partition(chain, s).points:
@@ -77,24 +83,36 @@ def _corner_alternatives() -> dict[str, Any] | None:
                 # the same horizontal direction; start it a little way along that ray
                 vx = s if run.points[-1][0] > run.points[-2][0] else -s
                 t = min(mpq(1, 2), l0 / (2 * s), 1 / (2 * s))
-                bounce = replay({"chain": chain.as_json(),
-                                 "start": {"point": point_text((l0 + vx * t, t)),
-                                           "velocity": [text_of(vx), "1"]}})
-                return {**got, "vertex": point_text((l0, 0)),
-                        "alternatives": {
-                            "SPEC: (l0,0) is a corner": got["outcome"],
-                            "(l0,0) a point of the bottom wall: bounce, then":
-                                bounce["outcome"],
-                            "bounce_continuation": {k: bounce[k] for k in
-                                                    ("spec", "outcome", "bounces", "at")},
-                            "(l0,0) part of the exit window": "exit"},
-                        "why": "the paper never says which points are corners; here the "
-                               "three choices give three different fates"}
+                bounce = replay(
+                    {
+                        "chain": chain.as_json(),
+                        "start": {
+                            "point": point_text((l0 + vx * t, t)),
+                            "velocity": [text_of(vx), "1"],
+                        },
+                    }
+                )
+                return {
+                    **got,
+                    "vertex": point_text((l0, 0)),
+                    "alternatives": {
+                        "SPEC: (l0,0) is a corner": got["outcome"],
+                        "(l0,0) a point of the bottom wall: bounce, then": bounce["outcome"],
+                        "bounce_continuation": {
+                            k: bounce[k] for k in ("spec", "outcome", "bounces", "at")
+                        },
+                        "(l0,0) part of the exit window": "exit",
+                    },
+                    "why": "the paper never says which points are corners; here the "
+                    "three choices give three different fates",
+                }
     return None
 
 
 def symmetric_bounce() -> Found:
-    chains = sorted_chains([mpq(2), mpq(5, 2), mpq(3)], (1, 2), ("end", "left", "right"))
+    chains = list(
+        ChainClass((1, 2), (mpq(2), mpq(5, 2), mpq(3)), ("end", "left", "right")).chains()
+    )
     n, bounces, bad = 0, 0, None
     for chain in chains:
         for s in (mpq(1, 2), mpq(1), mpq(3, 2), mpq(5, 2)):
@@ -106,26 +124,55 @@ def symmetric_bounce() -> Found:
                 bounces += run.bounces
                 why = _bounce_ok(run)
                 if why is not None and bad is None:
-                    bad = {"spec": run.spec, "outcome": run.outcome, "bounces": run.bounces,
-                           "at": point_text(run.points[-1]), "why": why}
-    cls = (f"{len(chains)} chains (k <= 2, lengths 2, 5/2, 3, all turns and exits) x slopes "
-           f"1/2, 1, 3/2, 5/2 x y0 1/3, 1/2: {n} runs, {bounces} bounces")
+                    bad = {
+                        "spec": run.spec,
+                        "outcome": run.outcome,
+                        "bounces": run.bounces,
+                        "at": point_text(run.points[-1]),
+                        "why": why,
+                    }
+    cls = (
+        f"{len(chains)} chains (k <= 2, lengths 2, 5/2, 3, all turns and exits) x slopes "
+        f"1/2, 1, 3/2, 5/2 x y0 1/3, 1/2: {n} runs, {bounces} bounces"
+    )
     method = "engine-exhaustive: every bounce of the engine's traces"
-    main = (Check(Verdict.PROVED, method, f"proved over the class {cls}: every bounce is at a "
-                  "non-vertex wall point, flips the normal component only, with equal angles "
-                  "to the normal; every corner outcome is at a polygon vertex", None,
-                  {"runs": n, "bounces": bounces}) if bad is None else
-            Check(Verdict.REFUTED, method, "a bounce is not symmetric", bad, {"runs": n}))
+    main = (
+        Check(
+            Verdict.PROVED,
+            method,
+            f"proved over the class {cls}: every bounce is at a "
+            "non-vertex wall point, flips the normal component only, with equal angles "
+            "to the normal; every corner outcome is at a polygon vertex",
+            None,
+            {"runs": n, "bounces": bounces},
+        )
+        if bad is None
+        else Check(Verdict.REFUTED, method, "a bounce is not symmetric", bad, {"runs": n})
+    )
     alt = _corner_alternatives()
-    reading = (Check(Verdict.REFUTED, "engine-search: partition corner points",
-                     "the paper's corner rule does not determine this trajectory", alt)
-               if alt else Check(Verdict.UNKNOWN, "engine-search",
-                                 "no trajectory reaching (l0, 0) found"))
-    return Found(main, None, (
-        Reading("paper's robot model: 'if it hits a corner, it stops', corners unlisted, "
-                "determines every trajectory", reading),))
+    reading = (
+        Check(
+            Verdict.REFUTED,
+            "engine-search: partition corner points",
+            "the paper's corner rule does not determine this trajectory",
+            alt,
+        )
+        if alt
+        else Check(Verdict.UNKNOWN, "engine-search", "no trajectory reaching (l0, 0) found")
+    )
+    return Found(
+        main,
+        None,
+        (
+            Reading(
+                "paper's robot model: 'if it hits a corner, it stops', corners unlisted, "
+                "determines every trajectory",
+                reading,
+            ),
+        ),
+    )
 
 
 CHECKS: dict[str, Callable[[], Found]] = {
-    'def:symmetric_bounce': symmetric_bounce,
+    "def:symmetric_bounce": symmetric_bounce,
 }

@@ -9,7 +9,7 @@ from gmpy2 import mpq
 from proofs_check.claims.backtracking import never_back
 from proofs_check.claims.exit_guarantees import even_checks
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import chain_class, rats
+from proofs_check.toolkit.classes import ChainClass, rats
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import text_of
 from proofs_check.verdicts import Check, Reading, Repair, Verdict
@@ -18,15 +18,22 @@ from solver.geometry import Chain, side_of
 
 def l_shaped() -> Found:
     even = even_checks()
-    return Found(even["main"], Repair(
-        "In an L-shaped pipe with alpha > pi/4, a robot that crosses J_1 never comes back: "
-        "it exits, except at finitely many entry heights where it stops at a corner",
-        never_back(even, parity=False)), (
-        Reading("'exit' = not returned (corner counts)", even["corner_ok"]),
-        Reading("corners ignored", even["no_corners"])))
+    return Found(
+        even["main"],
+        Repair(
+            "In an L-shaped pipe with alpha > pi/4, a robot that crosses J_1 never comes back: "
+            "it exits, except at finitely many entry heights where it stops at a corner",
+            never_back(even, parity=False),
+        ),
+        (
+            Reading("'exit' = not returned (corner counts)", even["corner_ok"]),
+            Reading("corners ignored", even["no_corners"]),
+        ),
+    )
 
 
 # -- def:chain ------------------------------------------------------------------------------
+
 
 def _meet(a: tuple[mpq, ...], b: tuple[mpq, ...]) -> tuple[mpq, mpq, mpq, mpq] | None:
     x0, y0, x1, y1 = max(a[0], b[0]), max(a[1], b[1]), min(a[2], b[2]), min(a[3], b[3])
@@ -59,8 +66,9 @@ def _chain_shape(chain: Chain) -> str | None:
     f, length = chain.frames[-1], chain.lengths[-1]
     if sorted(entrance) != [(0, 0), (0, 1)]:
         return "the entrance is not R1's free end"
-    if chain.exit == "end" and sorted(exit_) != sorted((f.to_global(length, 0),
-                                                        f.to_global(length, 1))):
+    if chain.exit == "end" and sorted(exit_) != sorted(
+        (f.to_global(length, 0), f.to_global(length, 1))
+    ):
         return "the exit is not R_k's free end"
     return None
 
@@ -74,29 +82,40 @@ def chain_definition() -> Found:
         for turn in ("left", "right"):
             new = e_w if turn == "left" else (-e_w[0], -e_w[1])
             algebra.append(e_u[0] * new[0] + e_u[1] * new[1] == 0 and new in axes)
-    chains = list(chain_class((1, 2, 3), 4))
+    chains = list(ChainClass((1, 2, 3, 4), (mpq(1), mpq(2), mpq(3))).chains())
     bad = next(((c, why) for c in chains if (why := _chain_shape(c)) is not None), None)
     method = "definition: solver geometry, exhaustive"
     ok = all(algebra) and bad is None
-    main = Check(Verdict.PROVED if ok else Verdict.REFUTED, method,
-                 f"the frame algebra (8 cases: each turn turns e_u by 90 degrees) makes odd "
-                 f"segments horizontal and even ones vertical for every k; over the class of "
-                 f"{len(chains)} chains (k <= 4, lengths 1..3, all turns and exits): width-1 "
-                 "rectangles, R_i and R_{i+1} meeting exactly in the unit side of J_i, others "
-                 "disjoint (S-bend point excepted), entrance and end exit at the free ends"
-                 if ok else f"not a linear pipe chain: {bad[1] if bad else 'frame algebra'}",
-                 None if bad is None else {"chain": bad[0].as_json(), "why": bad[1]},
-                 {"chains": len(chains), "frame_cases": len(algebra)})
+    main = Check(
+        Verdict.PROVED if ok else Verdict.REFUTED,
+        method,
+        f"the frame algebra (8 cases: each turn turns e_u by 90 degrees) makes odd "
+        f"segments horizontal and even ones vertical for every k; over the class of "
+        f"{len(chains)} chains (k <= 4, lengths 1..3, all turns and exits): width-1 "
+        "rectangles, R_i and R_{i+1} meeting exactly in the unit side of J_i, others "
+        "disjoint (S-bend point excepted), entrance and end exit at the free ends"
+        if ok
+        else f"not a linear pipe chain: {bad[1] if bad else 'frame algebra'}",
+        None if bad is None else {"chain": bad[0].as_json(), "why": bad[1]},
+        {"chains": len(chains), "frame_cases": len(algebra)},
+    )
     two = Chain.build([mpq(2), mpq(2)], ["right"], "end")
     m = _meet(two.box(0), two.box(1))
     overlap = m is not None and m[0] < m[2] and m[1] < m[3]
-    shared = Check(Verdict.REFUTED if not overlap else Verdict.PROVED,
-                   "definition: solver geometry",
-                   "in SPEC J_i belongs to R_i alone; R_i and R_{i+1} share only J_i's unit "
-                   "side, not the square" if not overlap else "the segments overlap",
-                   {"chain": two.as_json(), "R1": list(map(text_of, two.box(0))),
-                    "R2": list(map(text_of, two.box(1))),
-                    "intersection": None if m is None else list(map(text_of, m))})
+    shared = Check(
+        Verdict.REFUTED if not overlap else Verdict.PROVED,
+        "definition: solver geometry",
+        "in SPEC J_i belongs to R_i alone; R_i and R_{i+1} share only J_i's unit "
+        "side, not the square"
+        if not overlap
+        else "the segments overlap",
+        {
+            "chain": two.as_json(),
+            "R1": list(map(text_of, two.box(0))),
+            "R2": list(map(text_of, two.box(1))),
+            "intersection": None if m is None else list(map(text_of, m)),
+        },
+    )
     differ = None
     for length in (mpq(2), mpq(5, 2), mpq(3)):
         for s in rats(3):
@@ -104,25 +123,35 @@ def chain_definition() -> Found:
                 a = replay(pipe_spec([length], [], "end", y0, s))
                 b = replay(pipe_spec([length], [], "right", y0, s))
                 if a["outcome"] != b["outcome"]:
-                    differ = {**a, "side_window": {k: b[k] for k in ("spec", "outcome",
-                                                                      "bounces", "at")},
-                              "why": "the same start exits through the free end but not "
-                                     "through the side window of the last unit"}
+                    differ = {
+                        **a,
+                        "side_window": {k: b[k] for k in ("spec", "outcome", "bounces", "at")},
+                        "why": "the same start exits through the free end but not "
+                        "through the side window of the last unit",
+                    }
                     break
             if differ:
                 break
         if differ:
             break
-    exits = (Check(Verdict.REFUTED, "engine-search", "the two exits give different fates",
-                   differ) if differ else
-             Check(Verdict.UNKNOWN, "engine-search", "no start separates the two exits"))
-    return Found(main, None, (
-        Reading("paper: J_i 'shared' by R_i and R_{i+1} (overlapping rectangles)", shared),
-        Reading("terminal exit at the free end vs a side window: the choice does not matter",
-                exits)))
+    exits = (
+        Check(Verdict.REFUTED, "engine-search", "the two exits give different fates", differ)
+        if differ
+        else Check(Verdict.UNKNOWN, "engine-search", "no start separates the two exits")
+    )
+    return Found(
+        main,
+        None,
+        (
+            Reading("paper: J_i 'shared' by R_i and R_{i+1} (overlapping rectangles)", shared),
+            Reading(
+                "terminal exit at the free end vs a side window: the choice does not matter", exits
+            ),
+        ),
+    )
 
 
 CHECKS: dict[str, Callable[[], Found]] = {
-    'sec:chains/remark': l_shaped,
-    'def:chain': chain_definition,
+    "sec:chains/remark": l_shaped,
+    "def:chain": chain_definition,
 }

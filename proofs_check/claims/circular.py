@@ -16,6 +16,7 @@ from proofs_check.verdicts import Check, Reading, Repair, Verdict
 
 # -- sec:circular/theorem ---------------------------------------------------------------------
 
+
 def _circle_queries() -> list[dict[str, Any]]:
     px, py, vx, vy = z3.Reals("px py vx vy")
     pp = px * px + py * py
@@ -25,21 +26,33 @@ def _circle_queries() -> list[dict[str, Any]]:
     out = []
     sol = z3.Solver()
     sol.add(pp > 0, px * wy - py * wx != (px * vy - py * vx) * pp)
-    out.append(query_json("angular momentum", sol, "QF_NRA",
-                   "reflection off a circle centred at the origin keeps p x v"))
+    out.append(
+        query_json(
+            "angular momentum",
+            sol,
+            "QF_NRA",
+            "reflection off a circle centred at the origin keeps p x v",
+        )
+    )
     sol = z3.Solver()
     tx, ty = -py, px
     sol.add(pp > 0, wx * tx + wy * ty != (vx * tx + vy * ty) * pp)
-    out.append(query_json("tangential component", sol, "QF_NRA",
-                   "reflection keeps the velocity's component along the tangent, so the angle "
-                   "with the tangent is unchanged"))
+    out.append(
+        query_json(
+            "tangential component",
+            sol,
+            "QF_NRA",
+            "reflection keeps the velocity's component along the tangent, so the angle "
+            "with the tangent is unchanged",
+        )
+    )
     return out
 
 
 def _circle_instance() -> dict[str, Any]:
     """The proof's 'strictly larger angle with the tangent', at a rational point of a circle."""
     p = (mpq(3, 5), mpq(4, 5))
-    v = (mpq(-1), mpq(-1, 2))          # incoming, towards the inner wall
+    v = (mpq(-1), mpq(-1, 2))  # incoming, towards the inner wall
     k = 2 * (v[0] * p[0] + v[1] * p[1]) / (p[0] ** 2 + p[1] ** 2)
     w = (v[0] - k * p[0], v[1] - k * p[1])
     t = (-p[1], p[0])
@@ -48,49 +61,79 @@ def _circle_instance() -> dict[str, Any]:
         dot = a[0] * t[0] + a[1] * t[1]
         return dot * dot / ((a[0] ** 2 + a[1] ** 2) * (t[0] ** 2 + t[1] ** 2))
 
-    return {"point": point_text(p), "incoming": point_text(v), "reflected": point_text(w),
-            "cos2_angle_with_tangent": [text_of(cos2(v)), text_of(cos2(w))],
-            "equal": cos2(v) == cos2(w),
-            "why": "the reflected ray makes the same angle with the tangent as the incident ray, "
-                   "not a strictly larger one"}
+    return {
+        "point": point_text(p),
+        "incoming": point_text(v),
+        "reflected": point_text(w),
+        "cos2_angle_with_tangent": [text_of(cos2(v)), text_of(cos2(w))],
+        "equal": cos2(v) == cos2(w),
+        "why": "the reflected ray makes the same angle with the tangent as the incident ray, "
+        "not a strictly larger one",
+    }
 
 
 def circular() -> Found:
     queries = _circle_queries()
     inst = _circle_instance()
-    main = Check(Verdict.UNKNOWN, "definition: outside SPEC's model",
-                 "SPEC has no circular joints (only orthogonal junction squares) and the engine "
-                 "cannot run a circular annulus exactly (its chords meet circles at irrational "
-                 "points), so the theorem's conclusion is not computed; its proof step is "
-                 "checked below", None, {"proof_step": inst})
-    step = (Check(Verdict.REFUTED, "definition: exact rational reflection",
-                  "the proof's 'strictly larger angle with the tangent' fails: the angles are "
-                  "equal (Z3 proves it for every reflection)", inst,
-                  {"z3": [q for q in queries if q["query"] == "tangential component"]})
-            if inst["equal"] else
-            Check(Verdict.UNKNOWN, "definition", "the instance's angles differ"))
+    main = Check(
+        Verdict.UNKNOWN,
+        "definition: outside SPEC's model",
+        "SPEC has no circular joints (only orthogonal junction squares) and the engine "
+        "cannot run a circular annulus exactly (its chords meet circles at irrational "
+        "points), so the theorem's conclusion is not computed; its proof step is "
+        "checked below",
+        None,
+        {"proof_step": inst},
+    )
+    step = (
+        Check(
+            Verdict.REFUTED,
+            "definition: exact rational reflection",
+            "the proof's 'strictly larger angle with the tangent' fails: the angles are "
+            "equal (Z3 proves it for every reflection)",
+            inst,
+            {"z3": [q for q in queries if q["query"] == "tangential component"]},
+        )
+        if inst["equal"]
+        else Check(Verdict.UNKNOWN, "definition", "the instance's angles differ")
+    )
     case7 = replay(pipe_spec([mpq(5)], [], "right", mpq(1, 2), mpq(9, 2)))
-    window = Check(Verdict.UNKNOWN, "definition: outside SPEC's model",
-                   "with a side-window exit the last straight pipe is an End Block that can "
-                   f"send the robot back (SPEC run: {case7['outcome']}); whether some circular "
-                   "joint feeds such a start is not computable here", None,
-                   {"last_pipe_alone": {k: case7[k] for k in ("spec", "outcome", "bounces",
-                                                              "at")}})
-    rep = proved_if_unsat(queries, "definition: Z3 QF_NRA",
-                           "Z3: reflection off either circle of a concentric annulus keeps the "
-                           "angular momentum about the centre and the tangential component of "
-                           "the velocity")
-    return Found(main, Repair(
-        "In a concentric annular joint, specular reflection off either wall keeps the angular "
-        "momentum about the joint's centre (and the velocity's tangential component), so a "
-        "robot that enters with nonzero angular momentum advances monotonically through the "
-        "joint and never reverses inside it", rep),
-        (Reading("proof step: after every reflection the ray makes a strictly larger angle "
-                 "with the tangent", step),
-         Reading("terminal exit = side window of the last unit with a closed end face",
-                 window)))
+    window = Check(
+        Verdict.UNKNOWN,
+        "definition: outside SPEC's model",
+        "with a side-window exit the last straight pipe is an End Block that can "
+        f"send the robot back (SPEC run: {case7['outcome']}); whether some circular "
+        "joint feeds such a start is not computable here",
+        None,
+        {"last_pipe_alone": {k: case7[k] for k in ("spec", "outcome", "bounces", "at")}},
+    )
+    rep = proved_if_unsat(
+        queries,
+        "definition: Z3 QF_NRA",
+        "Z3: reflection off either circle of a concentric annulus keeps the "
+        "angular momentum about the centre and the tangential component of "
+        "the velocity",
+    )
+    return Found(
+        main,
+        Repair(
+            "In a concentric annular joint, specular reflection off either wall keeps the angular "
+            "momentum about the joint's centre (and the velocity's tangential component), so a "
+            "robot that enters with nonzero angular momentum advances monotonically through the "
+            "joint and never reverses inside it",
+            rep,
+        ),
+        (
+            Reading(
+                "proof step: after every reflection the ray makes a strictly larger angle "
+                "with the tangent",
+                step,
+            ),
+            Reading("terminal exit = side window of the last unit with a closed end face", window),
+        ),
+    )
 
 
 CHECKS: dict[str, Callable[[], Found]] = {
-    'sec:circular/theorem': circular,
+    "sec:circular/theorem": circular,
 }

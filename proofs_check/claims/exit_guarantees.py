@@ -1,4 +1,6 @@
-"""Section 4.3 (Exit Guarantees): thm:pi4_chain, lem:dichotomy, the irrational and rational results and the single pass."""
+"""Section 4.3 (Exit Guarantees): thm:pi4_chain, lem:dichotomy, the irrational and rational
+results and the single pass.
+"""
 
 from __future__ import annotations
 
@@ -16,12 +18,12 @@ from proofs_check.toolkit.classes import (
     HALVES,
     INTEGERS,
     Y0S,
+    ChainClass,
     Slope,
     chains,
     klass,
     rel_slope,
     slope,
-    sorted_chains,
     texts,
 )
 from proofs_check.toolkit.passes import eb_never_misses, fp_check, rem
@@ -40,10 +42,10 @@ from solver.errors import ReplayMismatch
 from solver.geometry import Chain
 from solver.numbers.exact import Number, to_text
 
-BELOW = ("1/2", "1/3", "2/3", "3/4")    # slopes alpha < pi/4
+BELOW = ("1/2", "1/3", "2/3", "3/4")  # slopes alpha < pi/4
 
 
-ABOVE = ("2", "3", "3/2", "4/3")        # slopes alpha > pi/4
+ABOVE = ("2", "3", "3/2", "4/3")  # slopes alpha > pi/4
 
 
 # == slope 1: Theorem pi4_chain, Table 2 row 1 ==========================================
@@ -60,10 +62,10 @@ def _slope_one(ks: tuple[int, ...], values: tuple[mpq, ...]) -> dict[str, Any]:
             if all(single_pass(p.outcome, it, c.k) for it in p.itineraries):
                 continue
             back = p.outcome == "returned" or any(
-                segments(it) != tuple(range(1, len(segments(it)) + 1)) for it in p.itineraries)
+                segments(it) != tuple(range(1, len(segments(it)) + 1)) for it in p.itineraries
+            )
             fails.append((c, p, back))
-    return {"chains": len(cls), "pieces": n, "fails": fails,
-            "class": klass(ks, values, ["1"])}
+    return {"chains": len(cls), "pieces": n, "fails": fails, "class": klass(ks, values, ["1"])}
 
 
 def _single_pass_bad(k: int) -> Callable[[Any], bool]:
@@ -77,9 +79,12 @@ def _pi4_witness(c: Chain, p: Piece) -> dict[str, Any]:
     if y is None:
         raise ReplayMismatch(f"no height of {p.as_json()} replays the failure")
     d = run(c, EntranceStart(y, s.value))
-    why = ("slope 1, but the robot stops at a corner: no exit" if d.outcome.value == "corner"
-           else f"slope 1, outcome {d.outcome.value} with the itinerary {list(d.itinerary)}: "
-                "not a single pass")
+    why = (
+        "slope 1, but the robot stops at a corner: no exit"
+        if d.outcome.value == "corner"
+        else f"slope 1, outcome {d.outcome.value} with the itinerary {list(d.itinerary)}: "
+        "not a single pass"
+    )
     return replayed(c, s, y, why=why)
 
 
@@ -91,9 +96,13 @@ def pi4_checks() -> dict[str, Check]:
     eb = eb_never_misses("=1")
     out: dict[str, Check] = {}
     fails = half["fails"]
-    ev = {"class": half["class"], "chains": half["chains"], "pieces": half["pieces"],
-          "failing_pieces": len(fails),
-          "failing_examples": [fail_json(c, s, p) for c, p, _ in fails[:6]]}
+    ev = {
+        "class": half["class"],
+        "chains": half["chains"],
+        "pieces": half["pieces"],
+        "failing_pieces": len(fails),
+        "failing_examples": [fail_json(c, s, p) for c, p, _ in fails[:6]],
+    }
     if fails:
         c, p, _ = fails[0]
         cex = _pi4_witness(c, p)
@@ -101,76 +110,135 @@ def pi4_checks() -> dict[str, Check]:
         if two is not None:
             ev["with_a_junction"] = _pi4_witness(*two)
         corners = sum(1 for _, p, _ in fails if p.bounds is None and p.outcome == "corner")
-        kinds = ("all are single corner heights" if corners == len(fails) else
-                 f"{corners} are single corner heights")
-        out["main"] = Check(Verdict.REFUTED, "engine-search",
-                            f"{len(fails)} of {half['pieces']} partition pieces of the class "
-                            f"are not a single-pass exit; {kinds}", cex, ev)
+        kinds = (
+            "all are single corner heights"
+            if corners == len(fails)
+            else f"{corners} are single corner heights"
+        )
+        out["main"] = Check(
+            Verdict.REFUTED,
+            "engine-search",
+            f"{len(fails)} of {half['pieces']} partition pieces of the class "
+            f"are not a single-pass exit; {kinds}",
+            cex,
+            ev,
+        )
         corner_cex = cex
     else:
-        out["main"] = Check(Verdict.UNKNOWN, "engine-search", f"no counterexample among "
-                            f"{half['chains']} chains ({half['class']})", None, ev)
+        out["main"] = Check(
+            Verdict.UNKNOWN,
+            "engine-search",
+            f"no counterexample among {half['chains']} chains ({half['class']})",
+            None,
+            ev,
+        )
         corner_cex = None
     backs = [(c, p) for c, p, back in fails if back]
     ev_nr = {"class": half["class"], "endblock_z3": eb.as_json()}
     if backs:
         c, p = backs[0]
-        out["not_returned"] = Check(Verdict.REFUTED, "engine-exhaustive", "a backward crossing or "
-                                    "a return at slope 1", _pi4_witness(c, p), ev_nr)
+        out["not_returned"] = Check(
+            Verdict.REFUTED,
+            "engine-exhaustive",
+            "a backward crossing or a return at slope 1",
+            _pi4_witness(c, p),
+            ev_nr,
+        )
     else:
         out["not_returned"] = Check(
-            Verdict.PROVED if eb.verdict is Verdict.PROVED else Verdict.UNKNOWN, "engine-exhaustive",
+            Verdict.PROVED if eb.verdict is Verdict.PROVED else Verdict.UNKNOWN,
+            "engine-exhaustive",
             f"proved over the class ({half['class']}): no height returns or crosses a "
             "junction backward; corners are the only failures. Beyond the class, Z3 over "
             f"the End Block paths: at relative slope 1 no visit misses ({eb.verdict.value})",
-            None, ev_nr)
+            None,
+            ev_nr,
+        )
     interval_fails = [(c, p) for c, p, _ in fails if p.bounds is not None]
     if interval_fails:
         c, p = interval_fails[0]
-        out["no_corners"] = Check(Verdict.REFUTED, "engine-exhaustive", "an interval of heights "
-                                  "fails", _pi4_witness(c, p), {"class": half["class"]})
+        out["no_corners"] = Check(
+            Verdict.REFUTED,
+            "engine-exhaustive",
+            "an interval of heights fails",
+            _pi4_witness(c, p),
+            {"class": half["class"]},
+        )
     else:
         out["no_corners"] = Check(
-            Verdict.PROVED, "engine-exhaustive", f"proved over the class ({half['class']}): every "
+            Verdict.PROVED,
+            "engine-exhaustive",
+            f"proved over the class ({half['class']}): every "
             "open interval of the partition is a single-pass exit; the failures are "
-            f"{len(fails)} single heights", None, {"class": half["class"]})
+            f"{len(fails)} single heights",
+            None,
+            {"class": half["class"]},
+        )
     if corner_cex is not None:
-        out["opening"] = Check(Verdict.REFUTED, "engine-search", "a corner stops the robot: it "
-                               "leaves through neither opening", corner_cex,
-                               {"class": half["class"]})
+        out["opening"] = Check(
+            Verdict.REFUTED,
+            "engine-search",
+            "a corner stops the robot: it leaves through neither opening",
+            corner_cex,
+            {"class": half["class"]},
+        )
     else:
         out["opening"] = out["main"]
     rep_ok = not ints["fails"]
-    rep_ev = {"class": ints["class"], "chains": ints["chains"], "pieces": ints["pieces"],
-              "endblock_z3": eb.as_json()}
+    rep_ev = {
+        "class": ints["class"],
+        "chains": ints["chains"],
+        "pieces": ints["pieces"],
+        "endblock_z3": eb.as_json(),
+    }
     if rep_ok:
         out["repair"] = Check(
-            Verdict.PROVED, "engine-exhaustive",
+            Verdict.PROVED,
+            "engine-exhaustive",
             f"proved over the class ({ints['class']}): {ints['pieces']} partition pieces, all "
             "single-pass exits. Beyond the class, Z3 proves that no End Block visit at "
             f"relative slope 1 misses ({eb.verdict.value}); that no corner is met for integer "
             "lengths is the lattice argument (corners are integer points, every trajectory "
-            "line is x -+ y = -y0 mod 1), not computed here", None, rep_ev)
+            "line is x -+ y = -y0 mod 1), not computed here",
+            None,
+            rep_ev,
+        )
     else:
         c, p, _ = ints["fails"][0]
-        out["repair"] = Check(Verdict.REFUTED, "engine-exhaustive", "an integer chain fails",
-                              _pi4_witness(c, p), rep_ev)
+        out["repair"] = Check(
+            Verdict.REFUTED,
+            "engine-exhaustive",
+            "an integer chain fails",
+            _pi4_witness(c, p),
+            rep_ev,
+        )
     return out
 
 
-PI4_REPAIR = ("If every L_i is an integer (more generally: if no corner lies on the "
-              "trajectory), then at alpha = pi/4 the robot traverses the chain in a single "
-              "pass for every y0 in (0,1): R_1, ..., R_k in order, never back, to the exit")
+PI4_REPAIR = (
+    "If every L_i is an integer (more generally: if no corner lies on the "
+    "trajectory), then at alpha = pi/4 the robot traverses the chain in a single "
+    "pass for every y0 in (0,1): R_1, ..., R_k in order, never back, to the exit"
+)
 
 
 def pi4_chain() -> Found:
     c = pi4_checks()
-    return Found(c["main"], Repair(PI4_REPAIR, c["repair"]), (
-        Reading("'exits' = not returned (corner counts)", c["not_returned"]),
-        Reading("corners ignored (all heights but the finitely many corner heights)",
-                c["no_corners"]),
-        Reading("'first pass' = no backward junction crossing before the exit (SPEC corners)",
-                c["main"])))
+    return Found(
+        c["main"],
+        Repair(PI4_REPAIR, c["repair"]),
+        (
+            Reading("'exits' = not returned (corner counts)", c["not_returned"]),
+            Reading(
+                "corners ignored (all heights but the finitely many corner heights)",
+                c["no_corners"],
+            ),
+            Reading(
+                "'first pass' = no backward junction crossing before the exit (SPEC corners)",
+                c["main"],
+            ),
+        ),
+    )
 
 
 # == guaranteed and conditional segments: Lemma dichotomy, rows 2 and 3 =================
@@ -189,15 +257,19 @@ def _guaranteed(slopes: tuple[str, ...], ks: tuple[int, ...]) -> dict[str, Any]:
             s = slope(text)
             for p in pieces(c, s):
                 n += 1
-                bad = sorted({f for it in p.itineraries
-                              for f in forward_failures(p.outcome, it, c.k, _guaranteed_of(s))})
+                bad = sorted(
+                    {
+                        f
+                        for it in p.itineraries
+                        for f in forward_failures(p.outcome, it, c.k, _guaranteed_of(s))
+                    }
+                )
                 if bad:
                     fails.append((c, s, p, bad))
     return {"pieces": n, "fails": fails, "class": klass(ks, HALVES, slopes)}
 
 
-def _guaranteed_witness(c: Chain, s: Slope, p: Piece, bad: list[tuple[int, str]]
-                        ) -> dict[str, Any]:
+def _guaranteed_witness(c: Chain, s: Slope, p: Piece, bad: list[tuple[int, str]]) -> dict[str, Any]:
     def fails(d: Any) -> bool:
         return bool(forward_failures(d.outcome.value, d.itinerary, c.k, _guaranteed_of(s)))
 
@@ -206,50 +278,95 @@ def _guaranteed_witness(c: Chain, s: Slope, p: Piece, bad: list[tuple[int, str]]
         raise ReplayMismatch(f"no height of {p.as_json()} replays the failure")
     seg, how = bad[0]
     what = "stops at a corner in it" if how == "corner" else "leaves it backward"
-    return replayed(c, s, y, segment=seg, relative_slope=to_text(rel_slope(s.value, seg)),
-                    why=f"R_{seg} has relative slope <= 1 (a guaranteed segment) and is "
-                        f"entered forward, but the robot {what}")
+    return replayed(
+        c,
+        s,
+        y,
+        segment=seg,
+        relative_slope=to_text(rel_slope(s.value, seg)),
+        why=f"R_{seg} has relative slope <= 1 (a guaranteed segment) and is "
+        f"entered forward, but the robot {what}",
+    )
 
 
-def _guaranteed_checks(slopes: tuple[str, ...], ks: tuple[int, ...], parity: str
-                       ) -> dict[str, Check]:
+def _guaranteed_checks(
+    slopes: tuple[str, ...], ks: tuple[int, ...], parity: str
+) -> dict[str, Check]:
     g = _guaranteed(slopes, ks)
     eb = eb_never_misses("<=1")
     out: dict[str, Check] = {}
     fails = g["fails"]
-    ev = {"class": g["class"], "pieces": g["pieces"], "failing_pieces": len(fails),
-          "failing_examples": [fail_json(c, s, p, failures=bad) for c, s, p, bad in fails[:6]]}
+    ev = {
+        "class": g["class"],
+        "pieces": g["pieces"],
+        "failing_pieces": len(fails),
+        "failing_examples": [fail_json(c, s, p, failures=bad) for c, s, p, bad in fails[:6]],
+    }
     if fails:
-        out["main"] = Check(Verdict.REFUTED, "engine-search",
-                            f"{len(fails)} pieces of the class enter a guaranteed ({parity}) "
-                            "segment forward and do not leave it forward",
-                            _guaranteed_witness(*fails[0]), ev)
+        out["main"] = Check(
+            Verdict.REFUTED,
+            "engine-search",
+            f"{len(fails)} pieces of the class enter a guaranteed ({parity}) "
+            "segment forward and do not leave it forward",
+            _guaranteed_witness(*fails[0]),
+            ev,
+        )
     else:
-        out["main"] = Check(Verdict.UNKNOWN, "engine-search", f"no counterexample in {g['class']}",
-                            None, ev)
+        out["main"] = Check(
+            Verdict.UNKNOWN, "engine-search", f"no counterexample in {g['class']}", None, ev
+        )
     backs = [(c, s, p, bad) for c, s, p, bad in fails if any(h == "back" for _, h in bad)]
     if backs:
-        out["corner_ok"] = Check(Verdict.REFUTED, "engine-exhaustive", "a guaranteed segment is "
-                                 "left backward", _guaranteed_witness(*backs[0]), ev)
+        out["corner_ok"] = Check(
+            Verdict.REFUTED,
+            "engine-exhaustive",
+            "a guaranteed segment is left backward",
+            _guaranteed_witness(*backs[0]),
+            ev,
+        )
     else:
         out["corner_ok"] = Check(
-            Verdict.PROVED if eb.verdict is Verdict.PROVED else Verdict.UNKNOWN, "engine-exhaustive + endblock-z3",
+            Verdict.PROVED if eb.verdict is Verdict.PROVED else Verdict.UNKNOWN,
+            "engine-exhaustive + endblock-z3",
             f"Z3 over every End Block path: with relative slope <= 1 no visit misses "
             f"({eb.verdict.value}); and over the class ({g['class']}) no forward entry into "
             f"a guaranteed segment is followed by leaving it backward ({g['pieces']} pieces)",
-            None, {"class": g["class"], "endblock_z3": eb.as_json()})
+            None,
+            {"class": g["class"], "endblock_z3": eb.as_json()},
+        )
     intervals = [f for f in fails if f[2].bounds is not None]
-    out["no_corners"] = (Check(Verdict.REFUTED, "engine-exhaustive", "an interval of heights fails",
-                               _guaranteed_witness(*intervals[0]), ev) if intervals else
-                         Check(Verdict.PROVED, "engine-exhaustive", f"proved over the class "
-                               f"({g['class']}): all {len(fails)} failures are single "
-                               "heights, every open interval leaves its guaranteed segments "
-                               "forward", None, {"class": g["class"]}))
+    out["no_corners"] = (
+        Check(
+            Verdict.REFUTED,
+            "engine-exhaustive",
+            "an interval of heights fails",
+            _guaranteed_witness(*intervals[0]),
+            ev,
+        )
+        if intervals
+        else Check(
+            Verdict.PROVED,
+            "engine-exhaustive",
+            f"proved over the class "
+            f"({g['class']}): all {len(fails)} failures are single "
+            "heights, every open interval leaves its guaranteed segments "
+            "forward",
+            None,
+            {"class": g["class"]},
+        )
+    )
     corners = [f for f in fails if any(h == "corner" for _, h in f[3])]
-    out["opening"] = (Check(Verdict.REFUTED, "engine-search", "a corner stops the robot inside a "
-                            "guaranteed segment: it leaves through no opening",
-                            _guaranteed_witness(*corners[0]), ev) if corners else
-                      out["corner_ok"])
+    out["opening"] = (
+        Check(
+            Verdict.REFUTED,
+            "engine-search",
+            "a corner stops the robot inside a guaranteed segment: it leaves through no opening",
+            _guaranteed_witness(*corners[0]),
+            ev,
+        )
+        if corners
+        else out["corner_ok"]
+    )
     return out
 
 
@@ -278,21 +395,35 @@ def _no_dependence() -> Check:
                 for p in ps:
                     if p.bounds is not None:
                         measure[p.outcome] = measure.get(p.outcome, 0) + p.bounds[1] - p.bounds[0]
-                cex = witness(c, s, first, partition=[p.as_json() for p in ps],
-                              measure={k: to_text(v) for k, v in measure.items()},
-                              why="relative slope > 1 (conditional) but no entry height "
-                                  "exits: the outcome does not depend on y_1")
+                cex = witness(
+                    c,
+                    s,
+                    first,
+                    partition=[p.as_json() for p in ps],
+                    measure={k: to_text(v) for k, v in measure.items()},
+                    why="relative slope > 1 (conditional) but no entry height "
+                    "exits: the outcome does not depend on y_1",
+                )
                 end = next(c2 for c2 in chains((1,), HALVES, exits=("end",)))
                 always = pieces(end, slope("2"))
-                return Check(Verdict.REFUTED, "engine-search",
-                             "a conditional segment that no entry height exits (exact "
-                             "partition): whether it is exited does not depend on y_1", cex,
-                             {"searched": n, "last_segment_end_exit": {
-                                 "chain": end.as_json(), "slope": "2",
-                                 "partition": [p.as_json() for p in always],
-                                 "every_interval_exits": all(
-                                     p.outcome == "exit" for p in always
-                                     if p.bounds is not None)}})
+                return Check(
+                    Verdict.REFUTED,
+                    "engine-search",
+                    "a conditional segment that no entry height exits (exact "
+                    "partition): whether it is exited does not depend on y_1",
+                    cex,
+                    {
+                        "searched": n,
+                        "last_segment_end_exit": {
+                            "chain": end.as_json(),
+                            "slope": "2",
+                            "partition": [p.as_json() for p in always],
+                            "every_interval_exits": all(
+                                p.outcome == "exit" for p in always if p.bounds is not None
+                            ),
+                        },
+                    },
+                )
     return Check(Verdict.UNKNOWN, "engine-search", f"no counterexample among {n} chains", None)
 
 
@@ -301,7 +432,8 @@ DICHOTOMY_REPAIR = (
     "after a forward entry: the robot leaves it forward or stops at a corner, which happens "
     "only at finitely many entry heights; (ii') a segment with r_i > 1 gives no guarantee "
     "either way (some are missed from every entry height, a last segment with an end exit "
-    "is left forward from every one); (iii) as stated: r_i = s for odd i, 1/s for even i")
+    "is left forward from every one); (iii) as stated: r_i = s for odd i, 1/s for even i"
+)
 
 
 def dichotomy() -> Found:
@@ -312,42 +444,80 @@ def dichotomy() -> Found:
     ev["part_ii"] = two.verdict.value
     ev["part_iii"] = parity.verdict.value
     parts = (odd["main"], even["main"], two, parity)
-    verdict = (Verdict.REFUTED if any(c.verdict is Verdict.REFUTED for c in parts) else
-               Verdict.PROVED if all(c.verdict is Verdict.PROVED for c in parts) else Verdict.UNKNOWN)
-    main = Check(verdict, odd["main"].method,
-                 f"part (i) under SPEC corners: {odd['main'].reason} (and for even segments "
-                 f"with s > 1: {even['main'].verdict.value}); part (ii) as an existence claim: "
-                 f"{two.verdict.value}; part (iii): {parity.verdict.value}",
-                 next((c.counterexample for c in parts if c.verdict is Verdict.REFUTED), None), ev)
+    verdict = (
+        Verdict.REFUTED
+        if any(c.verdict is Verdict.REFUTED for c in parts)
+        else Verdict.PROVED
+        if all(c.verdict is Verdict.PROVED for c in parts)
+        else Verdict.UNKNOWN
+    )
+    main = Check(
+        verdict,
+        odd["main"].method,
+        f"part (i) under SPEC corners: {odd['main'].reason} (and for even segments "
+        f"with s > 1: {even['main'].verdict.value}); part (ii) as an existence claim: "
+        f"{two.verdict.value}; part (iii): {parity.verdict.value}",
+        next((c.counterexample for c in parts if c.verdict is Verdict.REFUTED), None),
+        ev,
+    )
     both = (odd["corner_ok"], even["corner_ok"])
     corner_ok = Check(
-        Verdict.PROVED if all(c.verdict is Verdict.PROVED for c in both) else
-        (Verdict.REFUTED if any(c.verdict is Verdict.REFUTED for c in both) else Verdict.UNKNOWN),
+        Verdict.PROVED
+        if all(c.verdict is Verdict.PROVED for c in both)
+        else (
+            Verdict.REFUTED if any(c.verdict is Verdict.REFUTED for c in both) else Verdict.UNKNOWN
+        ),
         odd["corner_ok"].method,
         f"odd segments with s < 1: {odd['corner_ok'].reason}; even segments with s > 1: "
         f"{even['corner_ok'].verdict.value} over {even['corner_ok'].evidence['class']}",
         next((c.counterexample for c in both if c.counterexample), None),
-        {"odd": odd["corner_ok"].evidence, "even": even["corner_ok"].evidence})
-    label = Check(Verdict.REFUTED if Verdict.REFUTED in (odd["main"].verdict, parity.verdict) else
-                  (Verdict.PROVED if parity.verdict is Verdict.PROVED and odd["main"].verdict is Verdict.PROVED
-                   else Verdict.UNKNOWN), odd["main"].method,
-                  "parts (i) and (iii) only: " + odd["main"].reason,
-                  odd["main"].counterexample, {"part_iii": parity.verdict.value})
+        {"odd": odd["corner_ok"].evidence, "even": even["corner_ok"].evidence},
+    )
+    label = Check(
+        Verdict.REFUTED
+        if Verdict.REFUTED in (odd["main"].verdict, parity.verdict)
+        else (
+            Verdict.PROVED
+            if parity.verdict is Verdict.PROVED and odd["main"].verdict is Verdict.PROVED
+            else Verdict.UNKNOWN
+        ),
+        odd["main"].method,
+        "parts (i) and (iii) only: " + odd["main"].reason,
+        odd["main"].counterexample,
+        {"part_iii": parity.verdict.value},
+    )
     always = two.evidence.get("last_segment_end_exit", {}).get("every_interval_exits", False)
-    rep_ok = (corner_ok.verdict is Verdict.PROVED and odd["no_corners"].verdict is Verdict.PROVED
-              and even["no_corners"].verdict is Verdict.PROVED and two.verdict is Verdict.REFUTED and always
-              and parity.verdict is Verdict.PROVED)
-    rep = Check(Verdict.PROVED if rep_ok else Verdict.UNKNOWN, "engine-exhaustive + endblock-z3 + symbolic",
-                f"(i'): {odd['corner_ok'].reason} (odd segments, s < 1) and the same for even "
-                f"segments with s > 1 ({even['corner_ok'].verdict.value}); (ii'): witnessed "
-                f"by the exact partitions of the part (ii) check; (iii): {parity.reason}",
-                None, {"odd": odd["corner_ok"].evidence, "even": even["corner_ok"].evidence,
-                       "ii_witness": two.counterexample})
-    return Found(main, Repair(DICHOTOMY_REPAIR, rep), (
-        Reading("'exits' = not returned (corner counts): part (i)", corner_ok),
-        Reading("'conditional' only a label: parts (i) and (iii) under SPEC corners", label),
-        Reading("'depends on y_i' as an existence claim: part (ii)", two),
-        Reading("part (iii), the parity of guaranteed segments", parity)))
+    rep_ok = (
+        corner_ok.verdict is Verdict.PROVED
+        and odd["no_corners"].verdict is Verdict.PROVED
+        and even["no_corners"].verdict is Verdict.PROVED
+        and two.verdict is Verdict.REFUTED
+        and always
+        and parity.verdict is Verdict.PROVED
+    )
+    rep = Check(
+        Verdict.PROVED if rep_ok else Verdict.UNKNOWN,
+        "engine-exhaustive + endblock-z3 + symbolic",
+        f"(i'): {odd['corner_ok'].reason} (odd segments, s < 1) and the same for even "
+        f"segments with s > 1 ({even['corner_ok'].verdict.value}); (ii'): witnessed "
+        f"by the exact partitions of the part (ii) check; (iii): {parity.reason}",
+        None,
+        {
+            "odd": odd["corner_ok"].evidence,
+            "even": even["corner_ok"].evidence,
+            "ii_witness": two.counterexample,
+        },
+    )
+    return Found(
+        main,
+        Repair(DICHOTOMY_REPAIR, rep),
+        (
+            Reading("'exits' = not returned (corner counts): part (i)", corner_ok),
+            Reading("'conditional' only a label: parts (i) and (iii) under SPEC corners", label),
+            Reading("'depends on y_i' as an existence claim: part (ii)", two),
+            Reading("part (iii), the parity of guaranteed segments", parity),
+        ),
+    )
 
 
 # == Theorem single_pass ===============================================================
@@ -382,7 +552,8 @@ def _single_pass_table() -> Check:
     Preference: a plain miss under Case 8 (its condition is not shared with a miss case),
     then a miss under Case 2 (whose condition Table 1 shares with Case 3), then a corner.
     """
-    n, found = 0, {}
+    n = 0
+    found: dict[Any, Any] = {}
     described = klass((1,), HALVES, SP_SLOPES, exits="right", heights=f"y0 in {texts(Y0S)}")
     for c in chains((1,), HALVES, exits=("right",)):
         for text in SP_SLOPES:
@@ -395,8 +566,7 @@ def _single_pass_table() -> Check:
                 d = run(c, EntranceStart(y0, s.value))
                 if single_pass(d.outcome.value, d.itinerary, 1):
                     continue
-                kind = ("8" if "8" in cases else "2") if d.outcome.value == "returned" \
-                    else "corner"
+                kind = ("8" if "8" in cases else "2") if d.outcome.value == "returned" else "corner"
                 found.setdefault(kind, (c, s, y0, cases, info))
     ev: dict[str, Any] = {"searched": n, "class": described, "failing_kinds": sorted(found)}
     for kind in ("8", "2", "corner"):
@@ -405,18 +575,31 @@ def _single_pass_table() -> Check:
         c, s, y0, cases, info = found[kind]
         case = "/".join(cases)
         fate = "returns" if kind != "corner" else "stops at a corner"
-        cex = replayed(c, s, y0, premise={"cases": cases, **info},
-                       why=f"alpha_1 > pi/4 and Table 1's condition of Case {case} holds"
-                           + (" (under each eps_T reading)" if "8" in cases else
-                              " (Table 1 gives Case 3, a miss, the same condition)")
-                           + f", yet the robot {fate}")
+        cex = replayed(
+            c,
+            s,
+            y0,
+            premise={"cases": cases, **info},
+            why=f"alpha_1 > pi/4 and Table 1's condition of Case {case} holds"
+            + (
+                " (under each eps_T reading)"
+                if "8" in cases
+                else " (Table 1 gives Case 3, a miss, the same condition)"
+            )
+            + f", yet the robot {fate}",
+        )
         for other in ("2", "corner"):
             if other != kind and other in found:
                 ev[f"also_case_{other}"] = replayed(*found[other][:3])
-        return Check(Verdict.REFUTED, "engine-search", "a conditional segment meets a Table 1 exit "
-                     f"condition as stated (Case {case}) but the robot "
-                     f"{'misses the exit and returns' if kind != 'corner' else 'hits a corner'}",
-                     cex, ev)
+        return Check(
+            Verdict.REFUTED,
+            "engine-search",
+            "a conditional segment meets a Table 1 exit "
+            f"condition as stated (Case {case}) but the robot "
+            f"{'misses the exit and returns' if kind != 'corner' else 'hits a corner'}",
+            cex,
+            ev,
+        )
     return Check(Verdict.UNKNOWN, "engine-search", f"no counterexample among {n} cases", None, ev)
 
 
@@ -424,24 +607,36 @@ def single_pass_claim() -> Found:
     main = _single_pass_table()
     pattern = odd_checks()["main"]
     item1 = pi4_checks()["main"]
-    rep = fp_check("the robot traverses in a single pass exactly when the corrected End "
-                    "Block pass (Table 1's exit patterns with strict inequalities, evaluated "
-                    "at the true entry state) holds in every segment",
-                    "single_pass_mismatches")
-    return Found(main, Repair(
-        "The robot traverses the chain in a single pass iff in every segment R_i the corrected "
-        "Table 1 exit condition holds at the true entry state (y_i, h_i): bottom entry "
-        "0 < eps_B < s_i with 2 s_i < 1 + eps_B (Case 1) or (1 + eps_B)/2 < s_i < 1 + eps_B/2 "
-        "(Case 2), top entry with s_i < 1 + eps_T (Case 9) or 1 + eps_T < s_i < 2 + eps_T "
-        "(Case 8), where a junction's boundary 2 s_i - eps_B = 1 (or s_i - eps_T = 1) also "
-        "passes; the last segment with an end exit needs only to miss its two corners; "
-        "(y_i, h_i) come from the corrected propagation map, not from T_i", rep), (
-        Reading("condition = the actual End Block pattern in R_i is 1, 2, 8 or 9 "
-                "(guaranteed segments unconditioned)", pattern),
-        Reading("item 1 literally: alpha_i <= pi/4 for all i, i.e. alpha = pi/4", item1)))
+    rep = fp_check(
+        "the robot traverses in a single pass exactly when the corrected End "
+        "Block pass (Table 1's exit patterns with strict inequalities, evaluated "
+        "at the true entry state) holds in every segment",
+        "single_pass_mismatches",
+    )
+    return Found(
+        main,
+        Repair(
+            "The robot traverses the chain in a single pass iff in every segment R_i the corrected "
+            "Table 1 exit condition holds at the true entry state (y_i, h_i): bottom entry "
+            "0 < eps_B < s_i with 2 s_i < 1 + eps_B (Case 1) or (1 + eps_B)/2 < s_i < 1 + eps_B/2 "
+            "(Case 2), top entry with s_i < 1 + eps_T (Case 9) or 1 + eps_T < s_i < 2 + eps_T "
+            "(Case 8), where a junction's boundary 2 s_i - eps_B = 1 (or s_i - eps_T = 1) also "
+            "passes; the last segment with an end exit needs only to miss its two corners; "
+            "(y_i, h_i) come from the corrected propagation map, not from T_i",
+            rep,
+        ),
+        (
+            Reading(
+                "condition = the actual End Block pattern in R_i is 1, 2, 8 or 9 "
+                "(guaranteed segments unconditioned)",
+                pattern,
+            ),
+            Reading("item 1 literally: alpha_i <= pi/4 for all i, i.e. alpha = pi/4", item1),
+        ),
+    )
 
 
-SURDS = ("sqrt(6)", "sqrt(37)")     # the catalogue's irrational slopes
+SURDS = ("sqrt(6)", "sqrt(37)")  # the catalogue's irrational slopes
 
 
 # == irrational slopes: Theorems irrational_chain and eventual, Corollary, row 4 =========
@@ -461,11 +656,11 @@ def _irrational() -> dict[str, Any]:
             s = slope(text)
             rows.append((c, s, pieces(c, s, budget=BUDGET)))
     every = [(c, s, p) for c, s, ps in rows for p in ps]
-    nonexit = [(c, s, p) for c, s, p in every
-               if p.rational and p.outcome in ("returned", "corner")]
+    nonexit = [(c, s, p) for c, s, p in every if p.rational and p.outcome in ("returned", "corner")]
     return {
         "class": klass((1, 2), IRR_VALUES, SURDS) + f", crossing budget {BUDGET}",
-        "partitions": len(rows), "pieces": len(every),
+        "partitions": len(rows),
+        "pieces": len(every),
         "nonexit": nonexit,
         "returned": [x for x in nonexit if x[2].outcome == "returned"],
         "end_exit": [x for x in nonexit if x[0].k == 2 and x[0].exit == "end"],
@@ -473,8 +668,9 @@ def _irrational() -> dict[str, Any]:
         "undecided": [x for x in every if x[2].outcome == "undecided"],
         "exits": [x for x in every if x[2].outcome == "exit"],
         "no_exit": [(c, s) for c, s, ps in rows if not any(p.outcome == "exit" for p in ps)],
-        "outcomes": dict(Counter(f"{p.outcome} {'interval' if p.bounds else 'point'}"
-                                 for _, _, p in every)),
+        "outcomes": dict(
+            Counter(f"{p.outcome} {'interval' if p.bounds else 'point'}" for _, _, p in every)
+        ),
     }
 
 
@@ -482,106 +678,178 @@ def _irr_witness(c: Chain, s: Slope, p: Piece, why: str) -> dict[str, Any]:
     hyp = [to_text(1 / (s.value * length)) for length in c.lengths]
     if not all(_is_irrational(1 / (s.value * length)) for length in c.lengths):
         raise AssertionError("the hypothesis cot(alpha_i)/L_i not in Q must hold")
-    return witness(c, s, p, why=why,
-                   hypothesis={"cot(alpha_i)/L_i = 1/(s_i L_i)": hyp, "irrational": True})
+    return witness(
+        c, s, p, why=why, hypothesis={"cot(alpha_i)/L_i = 1/(s_i L_i)": hyp, "irrational": True}
+    )
 
 
 @lru_cache(maxsize=None)
 def irr_checks() -> dict[str, Check]:
     d = _irrational()
-    ev = {"class": d["class"], "partitions": d["partitions"], "pieces": d["pieces"],
-          "outcomes": d["outcomes"], "undecided": len(d["undecided"])}
+    ev = {
+        "class": d["class"],
+        "partitions": d["partitions"],
+        "pieces": d["pieces"],
+        "outcomes": d["outcomes"],
+        "undecided": len(d["undecided"]),
+    }
     out: dict[str, Check] = {}
     if d["nonexit"]:
         c, s, p = d["nonexit"][0]
-        cex = _irr_witness(c, s, p, f"the robot {p.outcome} after finitely many bounces: its "
-                           "bounce points in R_1 are finite, not dense, and it never reaches "
-                           "the exit")
+        cex = _irr_witness(
+            c,
+            s,
+            p,
+            f"the robot {p.outcome} after finitely many bounces: its "
+            "bounce points in R_1 are finite, not dense, and it never reaches "
+            "the exit",
+        )
         if d["end_exit"]:
             c2, s2, p2 = d["end_exit"][0]
             ev["with_the_default_end_exit"] = _irr_witness(
-                c2, s2, p2, "R_1 misses its junction window")
-        out["main"] = Check(Verdict.REFUTED, "engine-search",
-                            f"exact runs in Q(sqrt d): {len(d['nonexit'])} pieces of rational "
-                            "heights in the class do not exit (decided, not undecided)", cex, ev)
+                c2, s2, p2, "R_1 misses its junction window"
+            )
+        out["main"] = Check(
+            Verdict.REFUTED,
+            "engine-search",
+            f"exact runs in Q(sqrt d): {len(d['nonexit'])} pieces of rational "
+            "heights in the class do not exit (decided, not undecided)",
+            cex,
+            ev,
+        )
     else:
-        out["main"] = Check(Verdict.UNKNOWN, "engine-search", f"no counterexample in {d['class']}",
-                            None, ev)
+        out["main"] = Check(
+            Verdict.UNKNOWN, "engine-search", f"no counterexample in {d['class']}", None, ev
+        )
     if d["returned"]:
         c, s, p = d["returned"][0]
-        out["not_returned"] = Check(Verdict.REFUTED, "engine-search", "the counterexample returns "
-                                    "through the entrance", _irr_witness(
-                                        c, s, p, "returned: not even the weak reading holds"),
-                                    ev)
+        out["not_returned"] = Check(
+            Verdict.REFUTED,
+            "engine-search",
+            "the counterexample returns through the entrance",
+            _irr_witness(c, s, p, "returned: not even the weak reading holds"),
+            ev,
+        )
     else:
-        out["not_returned"] = Check(Verdict.UNKNOWN, "engine-search", "no returned height found",
-                                    None, ev)
+        out["not_returned"] = Check(
+            Verdict.UNKNOWN, "engine-search", "no returned height found", None, ev
+        )
     if d["rational_corners"]:
         c, s, p = d["rational_corners"][0]
-        out["opening"] = Check(Verdict.REFUTED, "engine-exhaustive", "a rational height stops at a "
-                               "corner", _irr_witness(c, s, p, "corner"), ev)
+        out["opening"] = Check(
+            Verdict.REFUTED,
+            "engine-exhaustive",
+            "a rational height stops at a corner",
+            _irr_witness(c, s, p, "corner"),
+            ev,
+        )
     elif d["undecided"]:
-        out["opening"] = Check(Verdict.UNKNOWN, "engine-exhaustive", f"{len(d['undecided'])} pieces "
-                               f"still running after {BUDGET} crossings", None, ev)
+        out["opening"] = Check(
+            Verdict.UNKNOWN,
+            "engine-exhaustive",
+            f"{len(d['undecided'])} pieces still running after {BUDGET} crossings",
+            None,
+            ev,
+        )
     else:
         out["opening"] = Check(
-            Verdict.PROVED, "engine-exhaustive",
+            Verdict.PROVED,
+            "engine-exhaustive",
             f"proved over the class ({d['class']}): every y0 in (0,1) is decided; every open "
             "interval exits or returns, and the corner heights are irrational (no SPEC start "
             "touches a corner, as the unfolding argument says: corner images are rational "
-            "points, and the line (s t, y0 + t) meets none for t > 0)", None, ev)
+            "points, and the line (s t, y0 + t) meets none for t > 0)",
+            None,
+            ev,
+        )
     if d["no_exit"]:
         c, s = d["no_exit"][0]
         ps = pieces(c, s, budget=BUDGET)
         first = next(p for p in ps if p.bounds is not None)
-        out["interval"] = Check(Verdict.REFUTED, "engine-search",
-                                "a conditional segment with an irrational slope that no entry "
-                                "height exits: the set of exiting heights is empty", _irr_witness(
-                                    c, s, first, "no height exits",
-                                ) | {"partition": [p.as_json() for p in ps]}, ev)
+        out["interval"] = Check(
+            Verdict.REFUTED,
+            "engine-search",
+            "a conditional segment with an irrational slope that no entry "
+            "height exits: the set of exiting heights is empty",
+            _irr_witness(
+                c,
+                s,
+                first,
+                "no height exits",
+            )
+            | {"partition": [p.as_json() for p in ps]},
+            ev,
+        )
     else:
-        out["interval"] = Check(Verdict.UNKNOWN, "engine-search", "every chain of the class has an "
-                                "exiting height", None, ev)
+        out["interval"] = Check(
+            Verdict.UNKNOWN,
+            "engine-search",
+            "every chain of the class has an exiting height",
+            None,
+            ev,
+        )
     both = bool(d["exits"]) and bool(d["returned"])
     out["repair"] = Check(
-        Verdict.PROVED if out["opening"].verdict is Verdict.PROVED and both else Verdict.UNKNOWN, "engine-exhaustive",
+        Verdict.PROVED if out["opening"].verdict is Verdict.PROVED and both else Verdict.UNKNOWN,
+        "engine-exhaustive",
         out["opening"].reason + f"; both outcomes occur ({len(d['exits'])} exiting and "
-        f"{len(d['returned'])} returning pieces)", None, ev)
+        f"{len(d['returned'])} returning pieces)",
+        None,
+        ev,
+    )
     lengths = sorted({c.lengths[0] for c, _, _ in d["nonexit"][:1]}) or [mpq(2)]
     s6 = slope(SURDS[0])
     rot = s6.value / lengths[0]
     out["closed"] = Check(
-        Verdict.UNKNOWN, "definition",
+        Verdict.UNKNOWN,
+        "definition",
         f"the closed rectangle is not SPEC's open segment, so the engine cannot run it; the "
         f"rotation number cot(alpha)/L = 1/(sL) = {to_text(1 / (s6.value * lengths[0]))} is "
         f"irrational (exact), and density then is Kronecker's theorem, not a computation",
-        None, {"s/L": to_text(rot)})
+        None,
+        {"s/L": to_text(rot)},
+    )
     return out
 
 
-IRR_REPAIR = ("With an irrational slope and rational lengths, a robot started at a rational "
-              "y0 never touches a corner and leaves the chain through the exit or back through "
-              "the entrance; which one depends on y0 and the chain, and both occur: "
-              "irrationality gives no exit guarantee (density plays no role: each visit of a "
-              "segment is one pass)")
+IRR_REPAIR = (
+    "With an irrational slope and rational lengths, a robot started at a rational "
+    "y0 never touches a corner and leaves the chain through the exit or back through "
+    "the entrance; which one depends on y0 and the chain, and both occur: "
+    "irrationality gives no exit guarantee (density plays no role: each visit of a "
+    "segment is one pass)"
+)
 
 
 def irrational_chain() -> Found:
     c = irr_checks()
-    return Found(c["main"], Repair(IRR_REPAIR, c["repair"]), (
-        Reading("'exit' = any opening of R_i, including the way back", c["opening"]),
-        Reading("'exit' = not returned: still false (the counterexample returns)",
-                c["not_returned"]),
-        Reading("closed-rectangle reading (ignores that R_i is open at its start)",
-                c["closed"])))
+    return Found(
+        c["main"],
+        Repair(IRR_REPAIR, c["repair"]),
+        (
+            Reading("'exit' = any opening of R_i, including the way back", c["opening"]),
+            Reading(
+                "'exit' = not returned: still false (the counterexample returns)", c["not_returned"]
+            ),
+            Reading(
+                "closed-rectangle reading (ignores that R_i is open at its start)", c["closed"]
+            ),
+        ),
+    )
 
 
 def irrational_corollary() -> Found:
     c = irr_checks()
-    return Found(c["main"], Repair(IRR_REPAIR, c["repair"]), (
-        Reading("'exit' = not returned: still false (the counterexamples return)",
-                c["not_returned"]),
-        Reading("'exit' = leaves the chain through either opening", c["opening"])))
+    return Found(
+        c["main"],
+        Repair(IRR_REPAIR, c["repair"]),
+        (
+            Reading(
+                "'exit' = not returned: still false (the counterexamples return)", c["not_returned"]
+            ),
+            Reading("'exit' = leaves the chain through either opening", c["opening"]),
+        ),
+    )
 
 
 # == rational slopes: Corollary rational_chain, row 5 ====================================
@@ -598,7 +866,9 @@ DEC_Y0 = (mpq(1, 3), mpq(1, 2), mpq(3, 4))
 @lru_cache(maxsize=None)
 def decidable() -> dict[str, Check]:
     cls = chains((1, 2, 3), DEC_VALUES)
-    runs, n_pieces, worst, bad = 0, 0, (0.0, None), []
+    runs, n_pieces = 0, 0
+    worst: tuple[float, Any] = (0.0, None)
+    bad: list[Any] = []
     outcomes: Counter[str] = Counter()
     first_exit = None
     for c in cls:
@@ -616,23 +886,51 @@ def decidable() -> dict[str, Check]:
                 if d.outcome.value not in ("exit", "returned", "corner") or d.crossings > bound:
                     bad.append(replayed(c, s, y0, bound=bound, crossings=d.crossings))
                 if bound and d.crossings / bound > worst[0]:
-                    worst = (d.crossings / bound, {"chain": c.as_json(), "slope": text,
-                                                   "y0": to_text(y0), "crossings": d.crossings,
-                                                   "bound": bound})
-                if first_exit is None and c.k >= 2 and d.outcome.value == "exit" and \
-                        segments(d.itinerary) == tuple(range(1, c.k + 1)):
+                    worst = (
+                        d.crossings / bound,
+                        {
+                            "chain": c.as_json(),
+                            "slope": text,
+                            "y0": to_text(y0),
+                            "crossings": d.crossings,
+                            "bound": bound,
+                        },
+                    )
+                if (
+                    first_exit is None
+                    and c.k >= 2
+                    and d.outcome.value == "exit"
+                    and segments(d.itinerary) == tuple(range(1, c.k + 1))
+                ):
                     first_exit = (c, s, y0)
-    described = klass((1, 2, 3), DEC_VALUES, DEC_SLOPES, heights="every y0 in (0,1) by the "
-                   f"exact partition, and the grid y0 in {texts(DEC_Y0)} for the bound")
-    ev = {"class": described, "chains": len(cls), "pieces": n_pieces, "runs": runs,
-          "outcomes": dict(outcomes), "largest_crossings_over_bound": worst[1]}
+    described = klass(
+        (1, 2, 3),
+        DEC_VALUES,
+        DEC_SLOPES,
+        heights="every y0 in (0,1) by the "
+        f"exact partition, and the grid y0 in {texts(DEC_Y0)} for the bound",
+    )
+    ev = {
+        "class": described,
+        "chains": len(cls),
+        "pieces": n_pieces,
+        "runs": runs,
+        "outcomes": dict(outcomes),
+        "largest_crossings_over_bound": worst[1],
+    }
     out: dict[str, Check] = {}
     if bad:
-        out["main"] = Check(Verdict.REFUTED, "engine-exhaustive", "a rational run was not decided "
-                            "within the documented bound", bad[0], ev)
+        out["main"] = Check(
+            Verdict.REFUTED,
+            "engine-exhaustive",
+            "a rational run was not decided within the documented bound",
+            bad[0],
+            ev,
+        )
     else:
         out["main"] = Check(
-            Verdict.PROVED, "engine-exhaustive",
+            Verdict.PROVED,
+            "engine-exhaustive",
             f"proved over the finite class ({described}): every height ends exit, returned or "
             f"corner, never undecided or trapped ({n_pieces} partition pieces), and every "
             f"grid run stays within crossing_bound = 4(k-1)N (largest ratio "
@@ -640,20 +938,29 @@ def decidable() -> dict[str, Check]:
             "solver/engine/run.py's docstring (crossing positions on a finite lattice, an "
             "invertible map, the entrance state has no preimage); this computation checks "
             "the engine and the bound on the class, it does not replace that argument",
-            None, ev)
+            None,
+            ev,
+        )
     if first_exit is not None:
         c, s, y0 = first_exit
         out["periodic"] = Check(
-            Verdict.REFUTED, "engine-search",
+            Verdict.REFUTED,
+            "engine-search",
             "the paper's argument: 'in each segment the trajectory is periodic' is false for "
             "open segments: this trajectory passes R_1 once and never comes back, so its "
             "bounce sequence in R_1 is finite; finiteness of the entry points comes from the "
-            "lattice bound instead", replayed(
-                c, s, y0, why="one pass through each segment, then the exit: not periodic"),
-            {"class": described})
+            "lattice bound instead",
+            replayed(c, s, y0, why="one pass through each segment, then the exit: not periodic"),
+            {"class": described},
+        )
     else:
-        out["periodic"] = Check(Verdict.UNKNOWN, "engine-search", "no single-pass run in the class",
-                                None, {"class": described})
+        out["periodic"] = Check(
+            Verdict.UNKNOWN,
+            "engine-search",
+            "no single-pass run in the class",
+            None,
+            {"class": described},
+        )
     return out
 
 
@@ -663,20 +970,30 @@ RATIONAL_REPAIR = (
     "billiard map is invertible and the entrance state has no preimage, so a run from the "
     "entrance ends after at most 4(k-1)N crossings, N = max(p, q) G + 1 (s = p/q, G the "
     "lcm of the denominators of the lengths and y0); not because the trajectory is periodic "
-    "in each segment, which it never is from the entrance")
+    "in each segment, which it never is from the entrance"
+)
 
 
 def rational_chain() -> Found:
     c = decidable()
-    return Found(c["main"], Repair(RATIONAL_REPAIR, c["main"]), (
-        Reading("the paper's argument (periodic trajectory in each segment, finitely many "
-                "entry points)", c["periodic"]),))
+    return Found(
+        c["main"],
+        Repair(RATIONAL_REPAIR, c["main"]),
+        (
+            Reading(
+                "the paper's argument (periodic trajectory in each segment, finitely many "
+                "entry points)",
+                c["periodic"],
+            ),
+        ),
+    )
 
 
 # -- def:single_pass ---------------------------------------------------------------------
 
+
 def single_pass_definition() -> Found:
-    chains = sorted_chains([mpq(2), mpq(3)], (1, 2, 3), ("end", "right"))
+    chains = list(ChainClass((1, 2, 3), (mpq(2), mpq(3)), ("end", "right")).chains())
     n = both = back = 0
     bad = None
     for chain in chains:
@@ -688,40 +1005,58 @@ def single_pass_definition() -> Found:
                 n += 1
                 cs = crossings(run)
                 k = chain.k
-                geometric = run.outcome == "exit" and [(c.junction, c.forward) for c in cs] \
-                    == [(i, True) for i in range(1, k)]
+                geometric = run.outcome == "exit" and [(c.junction, c.forward) for c in cs] == [
+                    (i, True) for i in range(1, k)
+                ]
                 segments = [seg for seg, _ in run.itinerary]
-                visited = [seg for j, seg in enumerate(segments)
-                           if j == 0 or seg != segments[j - 1]]
+                visited = [
+                    seg for j, seg in enumerate(segments) if j == 0 or seg != segments[j - 1]
+                ]
                 itinerary = run.outcome == "exit" and visited == list(range(1, k + 1))
                 counted = run.outcome == "exit" and run.crossings == k - 1
                 if len({geometric, itinerary, counted}) != 1 and bad is None:
-                    bad = {"spec": run.spec, "outcome": run.outcome, "bounces": run.bounces,
-                           "at": point_text(run.points[-1]), "geometric": geometric,
-                           "itinerary": itinerary, "crossings": counted}
+                    bad = {
+                        "spec": run.spec,
+                        "outcome": run.outcome,
+                        "bounces": run.bounces,
+                        "at": point_text(run.points[-1]),
+                        "geometric": geometric,
+                        "itinerary": itinerary,
+                        "crossings": counted,
+                    }
                 both += geometric
                 back += run.outcome == "exit" and not geometric
     method = "engine-exhaustive: path geometry vs itinerary vs crossing count"
-    main = (Check(Verdict.PROVED, method,
-                  f"proved over the class {len(chains)} chains (k <= 3, lengths 2, 3, exits end "
-                  f"and right) x 4 slopes x 3 heights ({n} runs): 'crosses J_1, ..., J_(k-1) "
-                  "forward once each, in order, and exits' (path geometry) <=> the itinerary "
-                  "visits R_1, ..., R_k in order, none twice (turning back inside R_i's last "
-                  "unit is not a re-entry) <=> k-1 crossings and exit; both kinds occur "
-                  f"({both} single-pass exits, {back} exits after backtracking)", None,
-                  {"runs": n, "single_pass": both, "backtracking_exits": back})
-            if bad is None and both and back else
-            Check(Verdict.REFUTED if bad else Verdict.UNKNOWN, method,
-                  "the formulations disagree" if bad else "one kind of run never occurs", bad))
+    main = (
+        Check(
+            Verdict.PROVED,
+            method,
+            f"proved over the class {len(chains)} chains (k <= 3, lengths 2, 3, exits end "
+            f"and right) x 4 slopes x 3 heights ({n} runs): 'crosses J_1, ..., J_(k-1) "
+            "forward once each, in order, and exits' (path geometry) <=> the itinerary "
+            "visits R_1, ..., R_k in order, none twice (turning back inside R_i's last "
+            "unit is not a re-entry) <=> k-1 crossings and exit; both kinds occur "
+            f"({both} single-pass exits, {back} exits after backtracking)",
+            None,
+            {"runs": n, "single_pass": both, "backtracking_exits": back},
+        )
+        if bad is None and both and back
+        else Check(
+            Verdict.REFUTED if bad else Verdict.UNKNOWN,
+            method,
+            "the formulations disagree" if bad else "one kind of run never occurs",
+            bad,
+        )
+    )
     return Found(main)
 
 
 CHECKS: dict[str, Callable[[], Found]] = {
-    'thm:pi4_chain': pi4_chain,
-    'lem:dichotomy': dichotomy,
-    'thm:single_pass': single_pass_claim,
-    'thm:irrational_chain': irrational_chain,
-    'cor:irrational_chain': irrational_corollary,
-    'cor:rational_chain': rational_chain,
-    'def:single_pass': single_pass_definition,
+    "thm:pi4_chain": pi4_chain,
+    "lem:dichotomy": dichotomy,
+    "thm:single_pass": single_pass_claim,
+    "thm:irrational_chain": irrational_chain,
+    "cor:irrational_chain": irrational_corollary,
+    "cor:rational_chain": rational_chain,
+    "def:single_pass": single_pass_definition,
 }

@@ -1,4 +1,6 @@
-"""Section 3.2 (Periodicity and Density): lem:periodic, the period-b remark, rmk:aperiodic_dense and lemma:shallow."""
+"""Section 3.2 (Periodicity and Density): lem:periodic, the period-b remark,
+rmk:aperiodic_dense and lemma:shallow.
+"""
 
 from __future__ import annotations
 
@@ -43,6 +45,7 @@ from solver.partition import partition
 
 # -- lem:periodic -------------------------------------------------------------------------
 
+
 def _routes_agree() -> tuple[bool, dict[str, Any]]:
     """Both closed-rectangle routes on small rational and irrational data; the period is
     ``denominator(H s / L)`` whenever no corner is met, and no state repeats otherwise."""
@@ -51,9 +54,12 @@ def _routes_agree() -> tuple[bool, dict[str, Any]]:
     for L in SMALL_L[:4]:
         for y0 in SMALL_Y0[:3]:
             for s in [*rationals(3), *irr]:
-                r = Rect(as_number(L, getattr(s, "field", None)),
-                         as_number(1, getattr(s, "field", None)),
-                         as_number(y0, getattr(s, "field", None)), s)
+                r = Rect(
+                    as_number(L, getattr(s, "field", None)),
+                    as_number(1, getattr(s, "field", None)),
+                    as_number(y0, getattr(s, "field", None)),
+                    s,
+                )
                 p = periods(r)
                 rows += 1
                 d = delta(r)
@@ -75,8 +81,8 @@ def _irrational_length_cex() -> dict[str, Any] | None:
             L, field = from_sympy(sympy.Integer(a) + b * sympy.sqrt(d))
             one = as_number(1, field)
             for s in (L, 2 * L, L / 2, one / L):
-                tan_form = s / L              # H tan(alpha) / L
-                cot_form = one / (s * L)      # H cot(alpha) / L, the lemma's criterion
+                tan_form = s / L  # H tan(alpha) / L
+                cot_form = one / (s * L)  # H cot(alpha) / L, the lemma's criterion
                 if is_rational(tan_form) == is_rational(cot_form):
                     continue
                 r = Rect(L, one, one / 2, s)
@@ -86,13 +92,19 @@ def _irrational_length_cex() -> dict[str, Any] | None:
                 periodic = p.state is not None
                 if periodic == is_rational(cot_form):
                     continue
-                return {**rect_json(r, p), "H_cot_over_L": number_text(cot_form),
-                        "H_tan_over_L": number_text(tan_form),
-                        "cot_criterion_rational": is_rational(cot_form),
-                        "contacts_periodic": periodic,
-                        "why": ("the contacts are periodic but H cot(alpha)/L is irrational"
-                                if periodic else "H cot(alpha)/L is rational but no contact "
-                                "state repeats (and the Z3 'period' query excludes any period)")}
+                return {
+                    **rect_json(r, p),
+                    "H_cot_over_L": number_text(cot_form),
+                    "H_tan_over_L": number_text(tan_form),
+                    "cot_criterion_rational": is_rational(cot_form),
+                    "contacts_periodic": periodic,
+                    "why": (
+                        "the contacts are periodic but H cot(alpha)/L is irrational"
+                        if periodic
+                        else "H cot(alpha)/L is rational but no contact "
+                        "state repeats (and the Z3 'period' query excludes any period)"
+                    ),
+                }
     return None
 
 
@@ -104,9 +116,12 @@ def _open_pipe_finite() -> tuple[dict[str, Any] | None, int]:
         got = replay(pipe_spec([L], [], "right", mpq(1, 2), s), trace=1000)
         bottoms = [p for p in got.pop("trace") if p[1] == "0"]
         if got["outcome"] in ("exit", "returned", "corner") and len(bottoms) >= 2:
-            return {**got, "bottom_contacts": bottoms,
-                    "why": f"slope {to_text(s)} is rational, yet the sequence of bottom contacts "
-                           f"has {len(bottoms)} terms and ends ({got['outcome']})"}, tried
+            return {
+                **got,
+                "bottom_contacts": bottoms,
+                "why": f"slope {to_text(s)} is rational, yet the sequence of bottom contacts "
+                f"has {len(bottoms)} terms and ends ({got['outcome']})",
+            }, tried
     return None, tried
 
 
@@ -118,9 +133,11 @@ def _corner_rect() -> tuple[dict[str, Any] | None, int]:
         p = periods(r)
         if p.corner is None or not p.agree or len(p.contacts) < 2:
             continue
-        out = {**rect_json(r, p),
-               "why": "s is rational but the ray stops at a corner, so the contact sequence "
-                      "is finite, not periodic"}
+        out = {
+            **rect_json(r, p),
+            "why": "s is rational but the ray stops at a corner, so the contact sequence "
+            "is finite, not periodic",
+        }
         # the engine agrees up to the corner: the paper's pipe with an opening the ray
         # does not reach before it (its trace must be the rectangle's)
         for exit_ in ("right", "left", "end"):
@@ -130,13 +147,22 @@ def _corner_rect() -> tuple[dict[str, Any] | None, int]:
             except InvalidChain:
                 continue
             bottoms = [x for x, y in got.pop("trace") if y == "0"]
-            if got["outcome"] == "corner" and got["at"] == [number_text(c) for c in p.corner] and \
-                    bottoms == [number_text(x) for x, _ in p.contacts]:
-                out.update({"spec": spec, "outcome": got["outcome"],
-                            "bounces": got["bounces"], "at": got["at"],
-                            "engine_proxy": f"the same start in the open pipe with exit "
-                                            f"{exit_!r} makes the same bottom contacts and "
-                                            "reaches the same corner first"})
+            if (
+                got["outcome"] == "corner"
+                and got["at"] == [number_text(c) for c in p.corner]
+                and bottoms == [number_text(x) for x, _ in p.contacts]
+            ):
+                out.update(
+                    {
+                        "spec": spec,
+                        "outcome": got["outcome"],
+                        "bounces": got["bounces"],
+                        "at": got["at"],
+                        "engine_proxy": f"the same start in the open pipe with exit "
+                        f"{exit_!r} makes the same bottom contacts and "
+                        "reaches the same corner first",
+                    }
+                )
                 break
         return out, tried
     return None, tried
@@ -146,37 +172,66 @@ def periodic() -> Found:
     proofs = rotation_proofs()
     status = proof_status(proofs, ("shift", "period"))
     agree, brute = _routes_agree()
-    evidence = {**proof_evidence(proofs, ("shift", "period")), "second_route": brute,
-                "spec_reduction": "H = 1 and L rational: H s/L in Q <=> s in Q <=> 1/s = "
-                                  "cot(alpha) in Q <=> H cot(alpha)/L in Q <=> tan(alpha) = "
-                                  "(H/L)(q/p), p, q > 0 coprime (Q is a field)"}
+    evidence = {
+        **proof_evidence(proofs, ("shift", "period")),
+        "second_route": brute,
+        "spec_reduction": "H = 1 and L rational: H s/L in Q <=> s in Q <=> 1/s = "
+        "cot(alpha) in Q <=> H cot(alpha)/L in Q <=> tan(alpha) = "
+        "(H/L)(q/p), p, q > 0 coprime (Q is a field)",
+    }
     method = "chain-z3: closed rectangle unfolded, QF_LIRA"
     if status == "unsat" and agree:
-        main = Check(Verdict.PROVED, method,
-                     "Z3: the bottom contacts dist(x0/2L + n Hs/L, Z) repeat iff Hs/L is "
-                     "rational (shift and period queries UNSAT); with H = 1 and rational L "
-                     "that is s rational, i.e. the lemma's cot and tan forms (trajectories "
-                     "that touch no corner); bounce-by-bounce simulation agrees", None,
-                     evidence)
+        main = Check(
+            Verdict.PROVED,
+            method,
+            "Z3: the bottom contacts dist(x0/2L + n Hs/L, Z) repeat iff Hs/L is "
+            "rational (shift and period queries UNSAT); with H = 1 and rational L "
+            "that is s rational, i.e. the lemma's cot and tan forms (trajectories "
+            "that touch no corner); bounce-by-bounce simulation agrees",
+            None,
+            evidence,
+        )
     else:
-        main = Check(Verdict.UNKNOWN, method,
-                     f"Z3 status {status}, routes agree: {agree}", None, evidence)
+        main = Check(
+            Verdict.UNKNOWN, method, f"Z3 status {status}, routes agree: {agree}", None, evidence
+        )
     cex = _irrational_length_cex()
-    literal = (Check(Verdict.REFUTED, "chain-z3: exact closed rectangle in Q(sqrt d)",
-                     "with an irrational L the cot criterion is not the periodicity criterion",
-                     cex) if cex else
-               Check(Verdict.UNKNOWN, "chain-z3", "no algebraic L among those tried separates "
-                     "the criteria"))
+    literal = (
+        Check(
+            Verdict.REFUTED,
+            "chain-z3: exact closed rectangle in Q(sqrt d)",
+            "with an irrational L the cot criterion is not the periodicity criterion",
+            cex,
+        )
+        if cex
+        else Check(
+            Verdict.UNKNOWN, "chain-z3", "no algebraic L among those tried separates the criteria"
+        )
+    )
     pipe, tried = _open_pipe_finite()
-    open_pipe = (Check(Verdict.REFUTED, "engine-search: open single pipe",
-                       "in the open pipe every run ends, so the contact sequence is finite",
-                       pipe, {"tried": tried}) if pipe else
-                 Check(Verdict.UNKNOWN, "engine-search", f"no run ended among {tried}"))
+    open_pipe = (
+        Check(
+            Verdict.REFUTED,
+            "engine-search: open single pipe",
+            "in the open pipe every run ends, so the contact sequence is finite",
+            pipe,
+            {"tried": tried},
+        )
+        if pipe
+        else Check(Verdict.UNKNOWN, "engine-search", f"no run ended among {tried}")
+    )
     corner, tried = _corner_rect()
-    corners = (Check(Verdict.REFUTED, "chain-z3: exact closed rectangle",
-                     "a rational slope whose ray meets a corner has a finite contact sequence",
-                     corner, {"tried": tried}) if corner else
-               Check(Verdict.UNKNOWN, "chain-z3", f"no corner ray among {tried} rectangles"))
+    corners = (
+        Check(
+            Verdict.REFUTED,
+            "chain-z3: exact closed rectangle",
+            "a rational slope whose ray meets a corner has a finite contact sequence",
+            corner,
+            {"tried": tried},
+        )
+        if corner
+        else Check(Verdict.UNKNOWN, "chain-z3", f"no corner ray among {tried} rectangles")
+    )
     rep_status = Verdict.PROVED if status == "unsat" and agree else Verdict.UNKNOWN
     repair = Repair(
         "Closed rectangle [0,L]x[0,H], any L, H > 0, s = tan(alpha): the bottom-contact sequence "
@@ -184,21 +239,35 @@ def periodic() -> Found:
         "state period denominator(H s/L); the lemma's H cot(alpha)/L form is equivalent only "
         "when (L/H)^2 is rational (e.g. SPEC's H = 1, L rational); a ray through a corner has a "
         "finite sequence",
-        Check(rep_status, "chain-z3: QF_LIRA",
-              "Z3 shift, period and state queries UNSAT (they hold for every real delta = Hs/L)"
-              if rep_status is Verdict.PROVED else "a query was not UNSAT", None,
-              {**proof_evidence(proofs, ("shift", "period", "state")),
-               "arithmetic": "both criteria hold => their product (H/L)^2 is rational; if "
-                             "(H/L)^2 = r is rational, H cot/L = r / (H tan/L), so the forms "
-                             "agree for every alpha iff (L/H)^2 is rational",
-               "separating_example": cex}))
-    return Found(main, repair, (
-        Reading("paper literal with arbitrary real L (cot form)", literal),
-        Reading("applied to the open pipe (entrance and exit open)", open_pipe),
-        Reading("trajectories through a corner terminate", corners)))
+        Check(
+            rep_status,
+            "chain-z3: QF_LIRA",
+            "Z3 shift, period and state queries UNSAT (they hold for every real delta = Hs/L)"
+            if rep_status is Verdict.PROVED
+            else "a query was not UNSAT",
+            None,
+            {
+                **proof_evidence(proofs, ("shift", "period", "state")),
+                "arithmetic": "both criteria hold => their product (H/L)^2 is rational; if "
+                "(H/L)^2 = r is rational, H cot/L = r / (H tan/L), so the forms "
+                "agree for every alpha iff (L/H)^2 is rational",
+                "separating_example": cex,
+            },
+        ),
+    )
+    return Found(
+        main,
+        repair,
+        (
+            Reading("paper literal with arbitrary real L (cot form)", literal),
+            Reading("applied to the open pipe (entrance and exit open)", open_pipe),
+            Reading("trajectories through a corner terminate", corners),
+        ),
+    )
 
 
 # -- sec:rect/remark ----------------------------------------------------------------------
+
 
 def _hole_missed(p: Periods, b: int, length: Number) -> dict[str, Any] | None:
     """A bottom opening that holds a contact but none of the first ``b`` contacts."""
@@ -210,8 +279,12 @@ def _hole_missed(p: Periods, b: int, length: Number) -> dict[str, Any] | None:
         others = [abs(x - y) for y in set(xs) if y != x] + [x, length - x]
         r = min(others) / 2
         lo, hi = x - r, x + r
-        return {"opening": [number_text(lo), number_text(hi)], "first_b_contacts": [number_text(y) for y in xs[:b]],
-                "reached_at_contact": j + 1, "contact": number_text(x)}
+        return {
+            "opening": [number_text(lo), number_text(hi)],
+            "first_b_contacts": [number_text(y) for y in xs[:b]],
+            "reached_at_contact": j + 1,
+            "contact": number_text(x),
+        }
     return None
 
 
@@ -223,20 +296,32 @@ def period_b() -> Found:
         p = periods(r)
         if p.corner is not None or p.state is None or p.xs is None or not p.agree:
             continue
-        b_lit = int(rational(2 * r.H / r.s / (2 * r.L)).denominator)   # sigma = 2H cot(alpha)
+        b_lit = int(rational(2 * r.H / r.s / (2 * r.L)).denominator)  # sigma = 2H cot(alpha)
         if p.state == b_lit or p.xs <= b_lit:
             continue
         hole = _hole_missed(p, b_lit, r.L)
-        main = {**rect_json(r, p), "sigma": number_text(2 * r.H / r.s),
-                "sigma_over_2L": number_text(2 * r.H / r.s / (2 * r.L)), "b": b_lit,
-                "decision_procedure": hole,
-                "why": f"b = {b_lit} but the trajectory's period is {p.state} (x-period "
-                       f"{p.xs}); checking the first b contacts misses an opening"}
+        main = {
+            **rect_json(r, p),
+            "sigma": number_text(2 * r.H / r.s),
+            "sigma_over_2L": number_text(2 * r.H / r.s / (2 * r.L)),
+            "b": b_lit,
+            "decision_procedure": hole,
+            "why": f"b = {b_lit} but the trajectory's period is {p.state} (x-period "
+            f"{p.xs}); checking the first b contacts misses an opening",
+        }
         break
     method = "chain-z3: exact closed rectangle, two routes"
-    literal = (Check(Verdict.REFUTED, method, "with sigma = 2H cot(alpha) the period is not b",
-                     main, {"tried": tried}) if main else
-               Check(Verdict.UNKNOWN, method, f"no counterexample among {tried} rectangles"))
+    literal = (
+        Check(
+            Verdict.REFUTED,
+            method,
+            "with sigma = 2H cot(alpha) the period is not b",
+            main,
+            {"tried": tried},
+        )
+        if main
+        else Check(Verdict.UNKNOWN, method, f"no counterexample among {tried} rectangles")
+    )
     # second route: every small corner-free rectangle has state and x-period b (sigma = 2Hs)
     checked, wrong = 0, []
     for r in small_rects():
@@ -247,13 +332,18 @@ def period_b() -> Found:
         b = int(rational(delta(r)).denominator)
         if not (p.agree and p.state == b and p.xs == b):
             wrong.append({**rect_json(r, p), "b": b})
-    second = {"corner_free_rectangles": checked, "wrong": wrong[:3],
-              "class": "H = 1, L in " + str([to_text(x) for x in SMALL_L]) + ", s = p/q with "
-                       "p, q <= 4, y0 in " + str([to_text(x) for x in SMALL_Y0])}
-    arithmetic = ("delta = Hs/L = a/b in lowest terms; P delta in Z <=> b | P.  If P is a period "
-                  "with P delta not an integer, 'mirror' gives 2 delta in Z, so b = 2 and P is "
-                  "odd (an even P makes P delta = (P/2)(2 delta) an integer), so P delta - delta "
-                  "is an integer and 'mirror_corner' puts a corner on the ray")
+    second = {
+        "corner_free_rectangles": checked,
+        "wrong": wrong[:3],
+        "class": "H = 1, L in " + str([to_text(x) for x in SMALL_L]) + ", s = p/q with "
+        "p, q <= 4, y0 in " + str([to_text(x) for x in SMALL_Y0]),
+    }
+    arithmetic = (
+        "delta = Hs/L = a/b in lowest terms; P delta in Z <=> b | P.  If P is a period "
+        "with P delta not an integer, 'mirror' gives 2 delta in Z, so b = 2 and P is "
+        "odd (an even P makes P delta = (P/2)(2 delta) an integer), so P delta - delta "
+        "is an integer and 'mirror_corner' puts a corner on the ray"
+    )
     x_names = ("shift", "mirror", "mirror_corner")
     s_names = ("shift", "state")
 
@@ -261,27 +351,44 @@ def period_b() -> Found:
         status = proof_status(proofs, names)
         ok = status == "unsat" and not wrong
         ev = {**proof_evidence(proofs, names), "second_route": second, "arithmetic": arithmetic}
-        return Check(Verdict.PROVED if ok else Verdict.UNKNOWN, "chain-z3: QF_LIRA",
-                     f"Z3 queries {', '.join(names)} UNSAT and the arithmetic: {what} has least "
-                     f"period exactly b for a ray that touches no corner; second route: {checked} "
-                     "small corner-free rectangles agree" if ok else
-                     f"Z3 {status}, {len(wrong)} mismatches in the second route", None, ev)
+        return Check(
+            Verdict.PROVED if ok else Verdict.UNKNOWN,
+            "chain-z3: QF_LIRA",
+            f"Z3 queries {', '.join(names)} UNSAT and the arithmetic: {what} has least "
+            f"period exactly b for a ray that touches no corner; second route: {checked} "
+            "small corner-free rectangles agree"
+            if ok
+            else f"Z3 {status}, {len(wrong)} mismatches in the second route",
+            None,
+            ev,
+        )
 
     corrected = verdict_of(x_names, "the folded bottom-contact sequence")
     state_check = verdict_of(s_names, "the (position, direction) state at the bottom wall")
-    both = all_proved([corrected, state_check], "chain-z3: QF_LIRA",
-                       "Z3 queries shift, mirror, mirror_corner, state UNSAT plus the arithmetic; "
-                       f"second route: {checked} small corner-free rectangles agree")
+    both = all_proved(
+        [corrected, state_check],
+        "chain-z3: QF_LIRA",
+        "Z3 queries shift, mirror, mirror_corner, state UNSAT plus the arithmetic; "
+        f"second route: {checked} small corner-free rectangles agree",
+    )
     repair = Repair(
         "With sigma = 2H tan(alpha) = 2Hs and sigma/(2L) = a/b in lowest terms, the bottom "
         "contacts of a ray that touches no corner (as positions, and as position and direction) "
         "have least period exactly b; so an opening of positive length on the bottom wall is "
         "reached iff one of the first b contacts lies in it. A ray through a corner stops",
-        both)
-    return Found(literal, repair, (
-        Reading("corrected: sigma = 2H tan(alpha) = 2Hs (period of the folded x-sequence)",
-                corrected),
-        Reading("corrected sigma, period of the full state (position, direction)", state_check)))
+        both,
+    )
+    return Found(
+        literal,
+        repair,
+        (
+            Reading(
+                "corrected: sigma = 2H tan(alpha) = 2Hs (period of the folded x-sequence)",
+                corrected,
+            ),
+            Reading("corrected sigma, period of the full state (position, direction)", state_check),
+        ),
+    )
 
 
 # -- rmk:aperiodic_dense ------------------------------------------------------------------
@@ -312,72 +419,115 @@ def aperiodic_dense() -> Found:
             if bad is not None and found is None:
                 y0, outcome = bad
                 found = replay(pipe_spec([L], [], "right", y0, text), expect={outcome})
-                found["why"] = (f"slope {text} is irrational, yet y0 = {to_text(y0)} "
-                                f"{outcome} instead of exiting")
+                found["why"] = (
+                    f"slope {text} is irrational, yet y0 = {to_text(y0)} "
+                    f"{outcome} instead of exiting"
+                )
             exit_measure = part.measure.get("exit")
             if all_return is None and (exit_measure is None or exit_measure == 0):
-                all_return = {"lengths": [to_text(L)], "slope": text,
-                              "measure": {k: to_text(v) for k, v in part.measure.items()},
-                              "meaning": "no y0 in (0,1) exits"}
-            corner_rational += [{"lengths": [to_text(L)], "slope": text, "y0": to_text(pt.y0)}
-                                for pt in part.points if pt.decision.outcome is Outcome.CORNER
-                                and is_rational(pt.y0)]
+                all_return = {
+                    "lengths": [to_text(L)],
+                    "slope": text,
+                    "measure": {k: to_text(v) for k, v in part.measure.items()},
+                    "meaning": "no y0 in (0,1) exits",
+                }
+            corner_rational += [
+                {"lengths": [to_text(L)], "slope": text, "y0": to_text(pt.y0)}
+                for pt in part.points
+                if pt.decision.outcome is Outcome.CORNER and is_rational(pt.y0)
+            ]
     ev = {"pipes": tried, "all_y0_fail": all_return}
-    main = (Check(Verdict.REFUTED, method, "an irrational slope does not guarantee exit from the "
-                  "open pipe", found, ev) if found else
-            Check(Verdict.UNKNOWN, method, f"every y0 exited in all {tried} pipes", None, ev))
+    main = (
+        Check(
+            Verdict.REFUTED,
+            method,
+            "an irrational slope does not guarantee exit from the open pipe",
+            found,
+            ev,
+        )
+        if found
+        else Check(Verdict.UNKNOWN, method, f"every y0 exited in all {tried} pipes", None, ev)
+    )
     not_returned = None
     for L, d, part in summary:
         bad = first_bad(part, {Outcome.EXIT, Outcome.CORNER})
         if bad is not None:
-            not_returned = replay(pipe_spec([L], [], "right", bad[0], f"sqrt({d})"),
-                                  expect={"returned"})
+            not_returned = replay(
+                pipe_spec([L], [], "right", bad[0], f"sqrt({d})"), expect={"returned"}
+            )
             break
-    reading2 = (Check(Verdict.REFUTED, method, "the robot returns through the entrance",
-                      not_returned) if not_returned else
-                Check(Verdict.UNKNOWN, method, f"no return among {tried} pipes"))
+    reading2 = (
+        Check(Verdict.REFUTED, method, "the robot returns through the entrance", not_returned)
+        if not_returned
+        else Check(Verdict.UNKNOWN, method, f"no return among {tried} pipes")
+    )
     # closed rectangle with a hole: density is Kronecker's theorem, not computed here
     proofs = rotation_proofs()
-    closed = Check(Verdict.UNKNOWN, "definition: Kronecker's theorem",
-                   "aperiodicity is proved (Z3 'period' query: a period forces H s/L rational), "
-                   "but density of an irrational rotation is Kronecker's theorem, which no "
-                   "finite exact computation here decides", None,
-                   proof_evidence(proofs, ("period",)))
+    closed = Check(
+        Verdict.UNKNOWN,
+        "definition: Kronecker's theorem",
+        "aperiodicity is proved (Z3 'period' query: a period forces H s/L rational), "
+        "but density of an irrational rotation is Kronecker's theorem, which no "
+        "finite exact computation here decides",
+        None,
+        proof_evidence(proofs, ("period",)),
+    )
     # leaving through some opening: corners only at irrational heights
-    leaves = Check(Verdict.PROVED if not corner_rational else Verdict.REFUTED,
-                   "engine-exhaustive: exact partition over all y0",
-                   f"over the class lengths {[to_text(x) for x in DENSE_L]} x slopes sqrt(d), "
-                   f"d in {SURD_D[0]}..{SURD_D[-1]} non-square ({tried} pipes, "
-                   "every y0 at once): every rational y0 exits or returns; the corner heights are "
-                   "irrational" if not corner_rational else "a rational y0 hits a corner",
-                   corner_rational[0] if corner_rational else None,
-                   {"pipes": tried, "general_argument_not_machine_checked":
-                    "all corners are rational points and the unfolded ray through (0, y0) with "
-                    "irrational slope meets no rational point other than on x = 0"})
-    reading4 = Check(Verdict.UNKNOWN if leaves.verdict is Verdict.PROVED else Verdict.REFUTED,
-                     leaves.method, f"no counterexample among {tried} pipes (all y0 each); "
-                     "the claim is for all pipes" if leaves.verdict is Verdict.PROVED
-                     else leaves.reason, leaves.counterexample, leaves.evidence)
-    repair = Repair(f"In the paper's open single pipe an irrational slope only guarantees that "
-                    f"the robot leaves through an opening (exit or return, never a corner for "
-                    f"rational y0), not that it exits: proved for the {tried} pipes with L in "
-                    f"{[to_text(x) for x in DENSE_L]} and slopes sqrt(d), d <= {SURD_D[-1]}",
-                    leaves)
-    return Found(main, repair, (
-        Reading("'reached' = not returned", reading2),
-        Reading("closed rectangle with one hole of positive length", closed),
-        Reading("'reached' = leaves through some opening (exit or entrance)", reading4)))
+    leaves = Check(
+        Verdict.PROVED if not corner_rational else Verdict.REFUTED,
+        "engine-exhaustive: exact partition over all y0",
+        f"over the class lengths {[to_text(x) for x in DENSE_L]} x slopes sqrt(d), "
+        f"d in {SURD_D[0]}..{SURD_D[-1]} non-square ({tried} pipes, "
+        "every y0 at once): every rational y0 exits or returns; the corner heights are "
+        "irrational"
+        if not corner_rational
+        else "a rational y0 hits a corner",
+        corner_rational[0] if corner_rational else None,
+        {
+            "pipes": tried,
+            "general_argument_not_machine_checked": "all corners are rational points and the "
+            "unfolded ray through (0, y0) with "
+            "irrational slope meets no rational point other than on x = 0",
+        },
+    )
+    reading4 = Check(
+        Verdict.UNKNOWN if leaves.verdict is Verdict.PROVED else Verdict.REFUTED,
+        leaves.method,
+        f"no counterexample among {tried} pipes (all y0 each); the claim is for all pipes"
+        if leaves.verdict is Verdict.PROVED
+        else leaves.reason,
+        leaves.counterexample,
+        leaves.evidence,
+    )
+    repair = Repair(
+        f"In the paper's open single pipe an irrational slope only guarantees that "
+        f"the robot leaves through an opening (exit or return, never a corner for "
+        f"rational y0), not that it exits: proved for the {tried} pipes with L in "
+        f"{[to_text(x) for x in DENSE_L]} and slopes sqrt(d), d <= {SURD_D[-1]}",
+        leaves,
+    )
+    return Found(
+        main,
+        repair,
+        (
+            Reading("'reached' = not returned", reading2),
+            Reading("closed rectangle with one hole of positive length", closed),
+            Reading("'reached' = leaves through some opening (exit or entrance)", reading4),
+        ),
+    )
 
 
 # -- lemma:shallow and rmk:special_case ---------------------------------------------------
 
+
 def ends_in(*ends: str, corners: tuple[tuple[int, int], ...] = ()) -> Any:
     def match(p: Path) -> bool:
         return p.end in ends or (p.end == "corner" and p.corner in corners)
+
     return match
 
 
-EXIT_ENDS = ((0, 0), (1, 0))   # the exit window's end points (l0,0) and (L,0), EB coordinates
+EXIT_ENDS = ((0, 0), (1, 0))  # the exit window's end points (l0,0) and (L,0), EB coordinates
 
 
 def _proof_step_case2() -> tuple[dict[str, Any] | None, int]:
@@ -411,26 +561,48 @@ def _shallow_second_route(slopes: list[mpq]) -> Check:
             part = partition(pipe(L), s)
             for iv in part.intervals:
                 if iv.outcome is not Outcome.EXIT:
-                    wrong.append({"lengths": [to_text(L)], "slope": to_text(s),
-                                  "interval": [to_text(iv.lo), to_text(iv.hi)],
-                                  "outcome": iv.outcome.value})
+                    wrong.append(
+                        {
+                            "lengths": [to_text(L)],
+                            "slope": to_text(s),
+                            "interval": [to_text(iv.lo), to_text(iv.hi)],
+                            "outcome": iv.outcome.value,
+                        }
+                    )
             for pt in part.points:
                 e = eps_b_of(L, rational(pt.y0), s)
                 corner = e == 0 or e == 2 * s - 1
-                if (pt.decision.outcome is Outcome.CORNER) != corner or \
-                        pt.decision.outcome is Outcome.RETURNED:
-                    wrong.append({"lengths": [to_text(L)], "slope": to_text(s),
-                                  "y0": to_text(pt.y0), "outcome": pt.decision.outcome.value,
-                                  "eps_B": to_text(e)})
-    cls = (f"{n} single pipes (L in {[to_text(x) for x in PIPE_L[:7]]}, slopes p/q <= 1 with "
-           "p, q <= 4), every y0 by the exact partition")
+                if (
+                    pt.decision.outcome is Outcome.CORNER
+                ) != corner or pt.decision.outcome is Outcome.RETURNED:
+                    wrong.append(
+                        {
+                            "lengths": [to_text(L)],
+                            "slope": to_text(s),
+                            "y0": to_text(pt.y0),
+                            "outcome": pt.decision.outcome.value,
+                            "eps_B": to_text(e),
+                        }
+                    )
+    cls = (
+        f"{n} single pipes (L in {[to_text(x) for x in PIPE_L[:7]]}, slopes p/q <= 1 with "
+        "p, q <= 4), every y0 by the exact partition"
+    )
     if wrong:
-        return Check(Verdict.REFUTED, "engine-exhaustive: exact partition",
-                     f"the partition disagrees with the repair on {len(wrong)} pieces", None,
-                     {"wrong": wrong[:5]})
-    return Check(Verdict.PROVED, "engine-exhaustive: exact partition",
-                 f"{cls}: exit everywhere except corners exactly where eps_B is 0 or 2s - 1",
-                 None, {"pipes": n})
+        return Check(
+            Verdict.REFUTED,
+            "engine-exhaustive: exact partition",
+            f"the partition disagrees with the repair on {len(wrong)} pieces",
+            None,
+            {"wrong": wrong[:5]},
+        )
+    return Check(
+        Verdict.PROVED,
+        "engine-exhaustive: exact partition",
+        f"{cls}: exit everywhere except corners exactly where eps_B is 0 or 2s - 1",
+        None,
+        {"pipes": n},
+    )
 
 
 def shallow() -> Found:
@@ -440,46 +612,78 @@ def shallow() -> Found:
     if found is not None and found["spec"]["start"]["slope"] == "1":
         strict, _ = search_pipes([s for s in slopes if s < 1], {Outcome.EXIT})
     method = "engine-search: exact partition of single pipes, slopes <= 1"
-    main = (Check(Verdict.REFUTED, method, "a shallow slope stops at a corner", found,
-                  {"tried": tried, "also_alpha_below_pi_4": strict}) if found else
-            Check(Verdict.UNKNOWN, method, f"every y0 exited in {tried} pipes"))
+    main = (
+        Check(
+            Verdict.REFUTED,
+            method,
+            "a shallow slope stops at a corner",
+            found,
+            {"tried": tried, "also_alpha_below_pi_4": strict},
+        )
+        if found
+        else Check(Verdict.UNKNOWN, method, f"every y0 exited in {tried} pipes")
+    )
     shallow_s = lambda eb: eb.s <= 1  # noqa: E731
     not_ret = check_implies(shallow_s, ends_in("exit", "corner"))
     ignored = check_implies(shallow_s, ends_in("exit", corners=EXIT_ENDS))
     end_cex, end_tried = search_pipes(slopes, {Outcome.EXIT}, exit_="end")
-    end_face = (Check(Verdict.REFUTED, method.replace("single pipes", "end-face pipes"),
-                      "with an end-face exit a corner still stops the robot", end_cex,
-                      {"tried": end_tried}) if end_cex else
-                Check(Verdict.UNKNOWN, method, f"every y0 exited in {end_tried} pipes"))
+    end_face = (
+        Check(
+            Verdict.REFUTED,
+            method.replace("single pipes", "end-face pipes"),
+            "with an end-face exit a corner still stops the robot",
+            end_cex,
+            {"tried": end_tried},
+        )
+        if end_cex
+        else Check(Verdict.UNKNOWN, method, f"every y0 exited in {end_tried} pipes")
+    )
     step, step_tried = _proof_step_case2()
-    proof = (Check(Verdict.REFUTED, "engine-search: End Block bounces of replayed traces",
-                   "the proof's 'Case 1 or Case 9' fails for alpha < pi/4", step,
-                   {"tried": step_tried}) if step else
-             Check(Verdict.UNKNOWN, "engine-search", f"no Case 2 among {step_tried} runs"))
+    proof = (
+        Check(
+            Verdict.REFUTED,
+            "engine-search: End Block bounces of replayed traces",
+            "the proof's 'Case 1 or Case 9' fails for alpha < pi/4",
+            step,
+            {"tried": step_tried},
+        )
+        if step
+        else Check(Verdict.UNKNOWN, "engine-search", f"no Case 2 among {step_tried} runs")
+    )
     exits_unless = check_implies(
-        lambda eb: z3.And(eb.s <= 1, eb.e != 0, eb.e != 2 * eb.s - 1), ends_in("exit"))
+        lambda eb: z3.And(eb.s <= 1, eb.e != 0, eb.e != 2 * eb.s - 1), ends_in("exit")
+    )
     corner_l0 = check_implies(lambda eb: eb.e == 0, ends_in(corners=((0, 0),)))
-    corner_L = check_implies(lambda eb: z3.And(eb.s <= 1, eb.e == 2 * eb.s - 1, eb.e > 0),
-                             ends_in(corners=((1, 0),)))
+    corner_L = check_implies(
+        lambda eb: z3.And(eb.s <= 1, eb.e == 2 * eb.s - 1, eb.e > 0), ends_in(corners=((1, 0),))
+    )
     second = _shallow_second_route(slopes)
     repair = Repair(
         "A single pipe with slope s = tan(alpha) <= 1 is exited, except that the robot stops at "
         "the corner (l0,0) when eps_B = 0 and at (L,0) when eps_B = 2s - 1; it never returns",
-        all_proved([exits_unless, corner_l0, corner_L, not_ret, second],
-                    "endblock-z3 + engine-exhaustive",
-                    "Z3 over every End Block path (all L, y0, s <= 1); second route: "
-                    + second.reason))
-    return Found(main, repair, (
-        Reading("'exits' = not returned (corner also counts)", not_ret),
-        Reading("corners ignored: touching an end of the exit window counts as reaching it",
-                ignored),
-        Reading("segment with an end-face exit", end_face),
-        Reading("proof step: alpha < pi/4 puts the robot in Case 1 or Case 9", proof)))
+        all_proved(
+            [exits_unless, corner_l0, corner_L, not_ret, second],
+            "endblock-z3 + engine-exhaustive",
+            "Z3 over every End Block path (all L, y0, s <= 1); second route: " + second.reason,
+        ),
+    )
+    return Found(
+        main,
+        repair,
+        (
+            Reading("'exits' = not returned (corner also counts)", not_ret),
+            Reading(
+                "corners ignored: touching an end of the exit window counts as reaching it", ignored
+            ),
+            Reading("segment with an end-face exit", end_face),
+            Reading("proof step: alpha < pi/4 puts the robot in Case 1 or Case 9", proof),
+        ),
+    )
 
 
 CHECKS: dict[str, Callable[[], Found]] = {
-    'lem:periodic': periodic,
-    'sec:rect/remark': period_b,
-    'rmk:aperiodic_dense': aperiodic_dense,
-    'lemma:shallow': shallow,
+    "lem:periodic": periodic,
+    "sec:rect/remark": period_b,
+    "rmk:aperiodic_dense": aperiodic_dense,
+    "lemma:shallow": shallow,
 }

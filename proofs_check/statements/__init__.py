@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from importlib import resources
 from typing import Any
 
-__all__ = ["BY_ID", "KINDS", "SECTIONS", "STATEMENTS", "NOTATION", "Section", "Statement",
-           "StatementError", "load"]
+__all__ = ["BY_ID", "KINDS", "NOTATION", "SECTIONS", "SECTION_FILES", "STATEMENTS", "Section",
+           "Statement", "StatementError", "load"]
 
 KINDS = ("theorem", "lemma", "corollary", "observation", "remark", "definition", "table-row")
 
@@ -66,9 +66,10 @@ class Statement:
 
 
 def _field(where: str, table: dict[str, Any], name: str, kind: type) -> Any:
-    value = table.get(name)
-    if not isinstance(value, kind):
-        raise StatementError(f"{where}: {name} must be a {kind.__name__} (got {value!r})")
+    got = table.get(name)
+    if not isinstance(got, kind):
+        raise StatementError(f"{where}: {name} must be a {kind.__name__} (got {got!r})")
+    value: Any = got
     if kind is list and not all(isinstance(x, str) and x for x in value):
         raise StatementError(f"{where}: {name} must be a list of non-empty strings")
     if kind is str and not value.strip():
@@ -81,6 +82,27 @@ def _load_notation() -> dict[str, str]:
                          .read_text(encoding="utf-8"))
     return {name: _field(f"notation.toml [{name}]", table, "text", str)
             for name, table in data.items()}
+
+
+def _claim_of(where: str, table: dict[str, Any], notation: dict[str, str],
+              section: Section) -> Statement:
+    """One ``[[claim]]`` table, validated."""
+    extra = set(table) - set(_CLAIM_FIELDS)
+    if extra or not set(table) >= _REQUIRED:
+        raise StatementError(f"{where}: unknown fields {sorted(extra)} or missing "
+                             f"{sorted(_REQUIRED - set(table))}")
+    values = {k: _field(where, table, k, t) for k, t in _CLAIM_FIELDS.items() if k in table}
+    if values["kind"] not in KINDS:
+        raise StatementError(f"{where}: kind must be one of {KINDS} (got {values['kind']!r})")
+    names = tuple(values.get("notation", ()))
+    unknown = [x for x in names if x not in notation]
+    if unknown:
+        raise StatementError(f"{where}: unknown notation {unknown}")
+    if not values["readings"]:
+        raise StatementError(f"{where}: readings must not be empty")
+    return Statement(values["label"], values["kind"], values["title"], section,
+                     values["statement"], values["formalization"], tuple(values["readings"]),
+                     names, " ".join(notation[x] for x in names))
 
 
 def load() -> tuple[tuple[Section, ...], tuple[Statement, ...]]:
@@ -102,30 +124,11 @@ def load() -> tuple[tuple[Section, ...], tuple[Statement, ...]]:
                           head.get("label", ""))
         sections.append(section)
         for n, table in enumerate(data["claim"]):
-            where = f"{file} claim[{n}]"
-            extra = set(table) - set(_CLAIM_FIELDS)
-            if extra or not _REQUIRED <= set(table):
-                raise StatementError(f"{where}: unknown fields {sorted(extra)} or missing "
-                                     f"{sorted(_REQUIRED - set(table))}")
-            values = {k: _field(where, table, k, t) for k, t in _CLAIM_FIELDS.items()
-                      if k in table}
-            label = values["label"]
-            if label in seen:
-                raise StatementError(f"{where}: label {label!r} appears twice")
-            seen.add(label)
-            if values["kind"] not in KINDS:
-                raise StatementError(f"{where}: kind must be one of {KINDS} "
-                                     f"(got {values['kind']!r})")
-            names = tuple(values.get("notation", ()))
-            unknown = [x for x in names if x not in notation]
-            if unknown:
-                raise StatementError(f"{where}: unknown notation {unknown}")
-            if not values["readings"]:
-                raise StatementError(f"{where}: readings must not be empty")
-            statements.append(Statement(
-                label, values["kind"], values["title"], section, values["statement"],
-                values["formalization"], tuple(values["readings"]), names,
-                " ".join(notation[x] for x in names)))
+            st = _claim_of(f"{file} claim[{n}]", table, notation, section)
+            if st.id in seen:
+                raise StatementError(f"{file} claim[{n}]: label {st.id!r} appears twice")
+            seen.add(st.id)
+            statements.append(st)
     return tuple(sections), tuple(statements)
 
 

@@ -20,17 +20,15 @@ from solver.smt.encode import model_fraction
 __all__ = ["EB", "Implication", "Path", "check_implies", "concrete", "observed_path", "paths"]
 
 
-
-
 MAX_LEGS = 4
 
 
 @dataclass(frozen=True)
 class Path:
-    entry: str                 # "bottom", "top" or "corner" (eps_B = 0)
+    entry: str  # "bottom", "top" or "corner" (eps_B = 0)
     condition: z3.BoolRef
-    seq: tuple[str, ...]       # End Block bounces: "T" top, "S" side
-    end: str                   # "exit", "miss" or "corner"
+    seq: tuple[str, ...]  # End Block bounces: "T" top, "S" side
+    end: str  # "exit", "miss" or "corner"
     corner: tuple[int, int] | None = None
 
     @property
@@ -47,8 +45,13 @@ class EB:
         self.s, self.e = z3.Real("s"), z3.Real("eps_B")
         self.inv, self.h = z3.Real("inv_s"), z3.Real("h")
         self.eps_t = self.e - self.s  # reading (a): distance from the last top contact
-        self.domain = z3.And(self.s > 0, self.s * self.inv == 1, self.h == self.e * self.inv,
-                             self.e >= 0, self.e < 2 * self.s)
+        self.domain = z3.And(
+            self.s > 0,
+            self.s * self.inv == 1,
+            self.h == self.e * self.inv,
+            self.e >= 0,
+            self.e < 2 * self.s,
+        )
 
 
 def paths(eb: EB) -> list[Path]:
@@ -62,14 +65,23 @@ def paths(eb: EB) -> list[Path]:
     return out
 
 
-def _legs(eb: EB, out: list[Path], entry: str, cond: list[Any], u: Any, y: Any, dx: int,
-          dy: int, seq: tuple[str, ...]) -> None:
+def _legs(
+    eb: EB,
+    out: list[Path],
+    entry: str,
+    cond: list[Any],
+    u: Any,
+    y: Any,
+    dx: int,
+    dy: int,
+    seq: tuple[str, ...],
+) -> None:
     if len(seq) >= MAX_LEGS:
         out.append(Path(entry, z3.And(cond), seq, "more"))
         return
     along = 1 - u if dx > 0 else u
     target = 1 if dy > 0 else 0
-    across = (1 - y if dy > 0 else y) * eb.s     # horizontal distance to the y-line
+    across = (1 - y if dy > 0 else y) * eb.s  # horizontal distance to the y-line
     # A: the y-line first
     ua = u + across if dx > 0 else u - across
     ca = [*cond, across < along]
@@ -131,11 +143,18 @@ def _replay_path(path: Path, s: Fraction, e: Fraction) -> dict[str, Any]:
     seq = eb_events(spec, got.pop("trace"))
     if path.end != "miss" and seq != path.seq:
         raise ReplayMismatch(f"End Block sequence {seq} replayed, Z3 path says {path.seq}")
-    if path.end == "miss" and seq[:len(path.seq)] != path.seq:
+    if path.end == "miss" and seq[: len(path.seq)] != path.seq:
         raise ReplayMismatch(f"End Block sequence {seq} replayed, Z3 path says {path.seq}")
-    return {"s": to_text(mpq(s)), "eps_B": to_text(mpq(e)), "path": path.name,
-            "spec": spec, "outcome": got["outcome"], "bounces": got["bounces"],
-            "at": got["at"], "replayed": True}
+    return {
+        "s": to_text(mpq(s)),
+        "eps_B": to_text(mpq(e)),
+        "path": path.name,
+        "spec": spec,
+        "outcome": got["outcome"],
+        "bounces": got["bounces"],
+        "at": got["at"],
+        "replayed": True,
+    }
 
 
 def _search(eb: EB, formula: Any, what: str) -> tuple[str, Any, dict[str, Any]]:
@@ -159,16 +178,21 @@ class Implication:
     entries: Sequence[str] = ("bottom", "top", "corner")
 
     def check(self) -> Check:
-        return check_implies(self.premise, self.matches, converse=self.converse,
-                             entries=self.entries)
+        return check_implies(
+            self.premise, self.matches, converse=self.converse, entries=self.entries
+        )
 
     def holds(self, s: Fraction, e: Fraction, path: Path) -> bool:
         if path.entry not in self.entries:
             return True
         eb = EB()
         inv = Fraction(1) / s
-        subs = [(eb.s, z3.RealVal(str(s))), (eb.e, z3.RealVal(str(e))),
-                (eb.inv, z3.RealVal(str(inv))), (eb.h, z3.RealVal(str(e * inv)))]
+        subs = [
+            (eb.s, z3.RealVal(str(s))),
+            (eb.e, z3.RealVal(str(e))),
+            (eb.inv, z3.RealVal(str(inv))),
+            (eb.h, z3.RealVal(str(e * inv))),
+        ]
         premise = z3.is_true(z3.simplify(z3.substitute(self.premise(eb), *subs)))
         if premise and not self.matches(path):
             return False
@@ -191,9 +215,14 @@ def observed_path(spec: dict[str, Any], s: Fraction, e: Fraction) -> Path:
     return Path(entry, z3.BoolVal(True), seq, end)
 
 
-def check_implies(premise: Callable[[EB], Any], matches: Callable[[Path], bool], *,
-                  method: str = "endblock-z3", converse: bool = False,
-                  entries: Sequence[str] = ("bottom", "top", "corner")) -> Check:
+def check_implies(
+    premise: Callable[[EB], Any],
+    matches: Callable[[Path], bool],
+    *,
+    method: str = "endblock-z3",
+    converse: bool = False,
+    entries: Sequence[str] = ("bottom", "top", "corner"),
+) -> Check:
     """Decide ``premise => the path matches`` (and with ``converse``, the reverse too).
 
     A satisfiable path that breaks it is a counterexample: its model (s, eps_B) becomes
@@ -223,12 +252,22 @@ def check_implies(premise: Callable[[EB], Any], matches: Callable[[Path], bool],
                 cex = _replay_path(path, s, e)
                 cex["direction"] = label
                 evidence["smtlib"] = info["smtlib"]
-                return Check(Verdict.REFUTED, method,
-                             f"{label} direction fails on the path {path.name}", cex, evidence)
+                return Check(
+                    Verdict.REFUTED,
+                    method,
+                    f"{label} direction fails on the path {path.name}",
+                    cex,
+                    evidence,
+                )
             if status == "unknown":
                 unknown.append(f"{label} {path.name}: {info['solver']['reason']}")
     evidence["paths"] = len(candidates)
     if unknown:
         return Check(Verdict.UNKNOWN, method, "; ".join(unknown), None, evidence)
-    return Check(Verdict.PROVED, method,
-                 "Z3: every End Block path that could break it is unsatisfiable", None, evidence)
+    return Check(
+        Verdict.PROVED,
+        method,
+        "Z3: every End Block path that could break it is unsatisfiable",
+        None,
+        evidence,
+    )

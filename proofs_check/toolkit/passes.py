@@ -44,8 +44,9 @@ class Pass:
     sigma: int
 
 
-def end_block(length: mpq, r: mpq, w: mpq, tau: int, open_side: int, *, junction: bool
-              ) -> Pass | None:
+def end_block(
+    length: mpq, r: mpq, w: mpq, tau: int, open_side: int, *, junction: bool
+) -> Pass | None:
     """The forward pass through the last unit square of a segment, entered at ``(0, w)``.
 
     Computed from SPEC's geometry (nothing from the paper's conditions): ``None`` when the
@@ -59,18 +60,18 @@ def end_block(length: mpq, r: mpq, w: mpq, tau: int, open_side: int, *, junction
     l0 = length - 1
     e = rem(l0 + y * r if up else l0 - y * r, 2 * r)
     if e == 0:
-        return None                                       # the reflex corner (l0, o)
-    if e < r:                                             # bottom entry
+        return None  # the reflex corner (l0, o)
+    if e < r:  # bottom entry
         if r >= 1 + e:
-            return None                                   # (L, 1) or the side first: miss
-        down = 2 * r - e                                  # top, then down to the window line
+            return None  # (L, 1) or the side first: miss
+        down = 2 * r - e  # top, then down to the window line
         if down < 1:
             return Pass("1", down, 1)
         if down == 1:
             return Pass("1/2", mpq(1), -1) if junction else None
         off = 2 + e - 2 * r
         return Pass("2", off, -1) if off > 0 else None
-    t = e - r                                             # top entry, eps_T = eps_B - s
+    t = e - r  # top entry, eps_T = eps_B - s
     down = r - t
     if down < 1:
         return Pass("9", down, 1)
@@ -96,13 +97,14 @@ class FirstPass:
 def first_pass(chain: Chain, y0: mpq, s: mpq, heading: str = "up") -> FirstPass:
     """Follow the repaired propagation map segment by segment (rational slope)."""
     w, tau = mpq(y0), 1 if heading == "up" else -1
-    entries, passes = [(w, tau)], []
+    entries: list[tuple[Any, int]] = [(w, tau)]
+    passes: list[Any] = []
     k = chain.k
     for i in range(1, k + 1):
         r, length = rel_slope(s, i), chain.lengths[i - 1]
         if i == k and chain.exit == "end":
             z = w + length / r if tau > 0 else w - length / r
-            ok = z != math.floor(z)                       # not an end of the exit face
+            ok = z != math.floor(z)  # not an end of the exit face
             return FirstPass(tuple(entries), tuple(passes), None if ok else i)
         side = side_of(chain.turns[i - 1]) if i < k else side_of(chain.exit)
         p = end_block(length, r, w, tau, side, junction=i < k)
@@ -132,17 +134,22 @@ def eb_never_misses(premise: str) -> Check:
 # == the End Block pass in a chain: first-pass verification ===========================
 
 FP_CLASSES = (
-    ((1, 2), (mpq(2), mpq(5, 2), mpq(3)), ("1/2", "2/3", "3/2", "2", "3"),
-     (mpq(1, 3), mpq(1, 2), mpq(3, 4)), ("up", "down")),
-    ((3,), (mpq(2), mpq(5, 2)), ("1/2", "3/2", "3"), (mpq(1, 3), mpq(1, 2), mpq(3, 4)),
-     ("up",)),
+    (
+        (1, 2),
+        (mpq(2), mpq(5, 2), mpq(3)),
+        ("1/2", "2/3", "3/2", "2", "3"),
+        (mpq(1, 3), mpq(1, 2), mpq(3, 4)),
+        ("up", "down"),
+    ),
+    ((3,), (mpq(2), mpq(5, 2)), ("1/2", "3/2", "3"), (mpq(1, 3), mpq(1, 2), mpq(3, 4)), ("up",)),
 )
 
 
 def fp_class_text() -> str:
     return "; ".join(
         klass(ks, vals, slopes, heights=f"y0 in {texts(ys)}, heading {'/'.join(hs)}")
-        for ks, vals, slopes, ys, hs in FP_CLASSES)
+        for ks, vals, slopes, ys, hs in FP_CLASSES
+    )
 
 
 @lru_cache(maxsize=None)
@@ -159,14 +166,17 @@ def first_pass_verification() -> dict[str, Any]:
                 for y0 in ys:
                     for h in hs:
                         run_ = full_path(c, y0, s.value, h)
-                        d, pts = run_.decision, list(run_.points)
+                        d = run_.decision
                         cr = crossings(run_)
                         fp = first_pass(c, y0, s.value, h)
                         runs += 1
                         cases.update(p.case for p in fp.passes)
                         forward = 0
-                        while (forward < len(cr) and cr[forward].forward
-                               and cr[forward].junction == forward + 1):
+                        while (
+                            forward < len(cr)
+                            and cr[forward].forward
+                            and cr[forward].junction == forward + 1
+                        ):
                             forward += 1
                         predicted = len(fp.entries) - 1
                         for j in range(1, predicted + 1):
@@ -174,25 +184,57 @@ def first_pass_verification() -> dict[str, Any]:
                             got = (cr[j - 1].y, cr[j - 1].heading) if j <= forward else None
                             if got != fp.entries[j]:
                                 w, tau = fp.entries[j]
-                                mism.append((c, s, y0, h, {
-                                    "junction": j, "predicted": [to_text(w), tau],
-                                    "engine": None if got is None else [to_text(got[0]), got[1]]}))
+                                mism.append(
+                                    (
+                                        c,
+                                        s,
+                                        y0,
+                                        h,
+                                        {
+                                            "junction": j,
+                                            "predicted": [to_text(w), tau],
+                                            "engine": None
+                                            if got is None
+                                            else [to_text(got[0]), got[1]],
+                                        },
+                                    )
+                                )
                         if fp.failed is not None and fp.failed < c.k and forward >= fp.failed:
                             mism.append((c, s, y0, h, {"predicted_no_pass_at": fp.failed}))
                         if single_pass(d.outcome.value, d.itinerary, c.k) != (fp.failed is None):
                             sp_mism.append((c, s, y0, h, {"predicted_failure_at": fp.failed}))
-    return {"class": fp_class_text(), "runs": runs, "compared": compared,
-            "mismatches": mism, "single_pass_mismatches": sp_mism, "cases": dict(cases)}
+    return {
+        "class": fp_class_text(),
+        "runs": runs,
+        "compared": compared,
+        "mismatches": mism,
+        "single_pass_mismatches": sp_mism,
+        "cases": dict(cases),
+    }
 
 
 def fp_check(what: str, key: str) -> Check:
     v = first_pass_verification()
-    ev = {"class": v["class"], "runs": v["runs"], "crossings_compared": v["compared"],
-          "end_block_cases_seen": v["cases"]}
+    ev = {
+        "class": v["class"],
+        "runs": v["runs"],
+        "crossings_compared": v["compared"],
+        "end_block_cases_seen": v["cases"],
+    }
     if v[key]:
         c, s, y0, h, detail = v[key][0]
-        return Check(Verdict.REFUTED, "engine-exhaustive", f"{len(v[key])} cases disagree",
-                     replayed(c, s, y0, h, **detail), ev)
-    return Check(Verdict.PROVED, "engine-exhaustive",
-                 f"proved over the finite class ({v['class']}): {what} in all {v['runs']} runs "
-                 f"({v['compared']} junction crossings compared exactly)", None, ev)
+        return Check(
+            Verdict.REFUTED,
+            "engine-exhaustive",
+            f"{len(v[key])} cases disagree",
+            replayed(c, s, y0, h, **detail),
+            ev,
+        )
+    return Check(
+        Verdict.PROVED,
+        "engine-exhaustive",
+        f"proved over the finite class ({v['class']}): {what} in all {v['runs']} runs "
+        f"({v['compared']} junction crossings compared exactly)",
+        None,
+        ev,
+    )

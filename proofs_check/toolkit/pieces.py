@@ -1,4 +1,6 @@
-"""Every height at once: the exact partition's pieces, their witnesses and replayed counterexamples."""
+"""Every height at once: the exact partition's pieces, their witnesses and replayed
+counterexamples.
+"""
 
 from __future__ import annotations
 
@@ -28,7 +30,7 @@ class Piece:
     outcome: str
     bounces: tuple[int, int]
     itineraries: tuple[tuple[tuple[int, str], ...], ...]
-    bounds: tuple[Number, Number] | None   # the interval; None for a single height
+    bounds: tuple[Number, Number] | None  # the interval; None for a single height
 
     @property
     def rational(self) -> bool:
@@ -41,8 +43,9 @@ class Piece:
         return out
 
 
-def pieces(chain: Chain, s: Slope, heading: str = "up", *, budget: int = 2_000
-           ) -> tuple[Piece, ...]:
+def pieces(
+    chain: Chain, s: Slope, heading: str = "up", *, budget: int = 2_000
+) -> tuple[Piece, ...]:
     """The exact partition of ``y0 in (0, 1)``, one :class:`Piece` per interval and point.
 
     Intervals stand at their simplest rational height; points at their own height
@@ -54,10 +57,26 @@ def pieces(chain: Chain, s: Slope, heading: str = "up", *, budget: int = 2_000
 @lru_cache(maxsize=4096)
 def _pieces(chain: Chain, s: Slope, heading: str, budget: int) -> tuple[Piece, ...]:
     p = partition(chain, s.value, heading, budget=budget)
-    out = [Piece(simplest_between(iv.lo, iv.hi), iv.outcome.value, iv.bounces, iv.itineraries,
-                 (iv.lo, iv.hi)) for iv in p.intervals]
-    out += [Piece(pt.y0, pt.decision.outcome.value, (pt.decision.bounces,) * 2,
-                  (pt.decision.itinerary,), None) for pt in p.points]
+    out = [
+        Piece(
+            simplest_between(iv.lo, iv.hi),
+            iv.outcome.value,
+            iv.bounces,
+            iv.itineraries,
+            (iv.lo, iv.hi),
+        )
+        for iv in p.intervals
+    ]
+    out += [
+        Piece(
+            pt.y0,
+            pt.decision.outcome.value,
+            (pt.decision.bounces,) * 2,
+            (pt.decision.itinerary,),
+            None,
+        )
+        for pt in p.points
+    ]
     return tuple(sorted(out, key=lambda q: q.y0))
 
 
@@ -65,8 +84,9 @@ def spec_of(chain: Chain, y0: mpq, s: Slope, heading: str = "up") -> dict[str, A
     return pipe_spec(list(chain.lengths), list(chain.turns), chain.exit, y0, s.text, heading)
 
 
-def witness(chain: Chain, s: Slope, piece: Piece, heading: str = "up", **extra: Any
-            ) -> dict[str, Any]:
+def witness(
+    chain: Chain, s: Slope, piece: Piece, heading: str = "up", **extra: Any
+) -> dict[str, Any]:
     """Replay ``piece``'s height with the engine (it must give the piece's outcome)."""
     got = replay(spec_of(chain, mpq(piece.y0), s, heading), expect={piece.outcome})
     out = {k: got[k] for k in ("spec", "outcome", "bounces", "at", "at_float", "itinerary")}
@@ -81,8 +101,9 @@ def fail_json(chain: Chain, s: Slope, p: Piece, **extra: Any) -> dict[str, Any]:
     return {"chain": chain.as_json(), "slope": s.text, **p.as_json(), **extra}
 
 
-def sample_height(chain: Chain, s: Slope, p: Piece, heading: str,
-            bad: Callable[[Any], bool]) -> mpq | None:
+def sample_height(
+    chain: Chain, s: Slope, p: Piece, heading: str, bad: Callable[[Any], bool]
+) -> mpq | None:
     """A rational height of ``p`` whose own run is bad (a merged interval holds several
     itineraries, so its simplest height need not show the failing one)."""
     if p.rational and bad(run(chain, EntranceStart(mpq(p.y0), s.value, heading))):
@@ -98,8 +119,7 @@ def sample_height(chain: Chain, s: Slope, p: Piece, heading: str,
     return None
 
 
-def replayed(chain: Chain, s: Slope, y0: mpq, heading: str = "up", **extra: Any
-             ) -> dict[str, Any]:
+def replayed(chain: Chain, s: Slope, y0: mpq, heading: str = "up", **extra: Any) -> dict[str, Any]:
     """A counterexample: the canonical spec, replayed through :func:`solver.decide.decide`.
 
     The replay must give the outcome of the in-memory run it was found with.

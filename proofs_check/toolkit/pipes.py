@@ -1,4 +1,6 @@
-"""Searches over single pipes and chains by the exact partition: the first height whose outcome is not good."""
+"""Searches over single pipes and chains by the exact partition: the first height whose outcome
+is not good.
+"""
 
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ from solver.numbers import simplest_between as _simplest_in
 from solver.partition import Partition, partition
 
 # -- the open pipe ------------------------------------------------------------------------
+
 
 def pipe(length: mpq, exit_: str = "right") -> Chain:
     return Chain.build([mpq(length)], [], exit_)
@@ -40,11 +43,12 @@ def single_pipes(slopes: list[Any], lengths: list[mpq]) -> Iterator[tuple[mpq, A
     yield from cands
 
 
-PIPE_L = [mpq(n, 2) for n in range(4, 17)]      # 2, 5/2, ..., 8 (the paper's L >= 2)
+PIPE_L = [mpq(n, 2) for n in range(4, 17)]  # 2, 5/2, ..., 8 (the paper's L >= 2)
 
 
-def search_pipes(slopes: list[mpq], good: set[Outcome], exit_: str = "right"
-                  ) -> tuple[dict[str, Any] | None, int]:
+def search_pipes(
+    slopes: list[mpq], good: set[Outcome], exit_: str = "right"
+) -> tuple[dict[str, Any] | None, int]:
     """The smallest single pipe and rational y0 with an outcome outside ``good``, replayed."""
     tried = 0
     for L, s in single_pipes(slopes, PIPE_L):
@@ -58,8 +62,9 @@ def search_pipes(slopes: list[mpq], good: set[Outcome], exit_: str = "right"
     return None, tried
 
 
-def chain_sweep(chains: Iterable[Chain], slope: mpq, good: set[Outcome]
-                 ) -> tuple[dict[str, Any] | None, int]:
+def chain_sweep(
+    chains: Iterable[Chain], slope: mpq, good: set[Outcome]
+) -> tuple[dict[str, Any] | None, int]:
     """Partition every chain (both headings); the first height outside ``good``, replayed."""
     n = 0
     for chain in chains:
@@ -68,7 +73,8 @@ def chain_sweep(chains: Iterable[Chain], slope: mpq, good: set[Outcome]
             bad = first_bad(partition(chain, slope, heading), good)
             if bad is not None:
                 y0, outcome = bad
-                spec = pipe_spec(list(chain.lengths), list(chain.turns), chain.exit, y0,
-                                 slope, heading)
+                spec = pipe_spec(
+                    list(chain.lengths), list(chain.turns), chain.exit, y0, slope, heading
+                )
                 return replay(spec, expect={outcome}), n
     return None, n

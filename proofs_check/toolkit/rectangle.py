@@ -1,4 +1,6 @@
-"""The closed rectangle of Section 3.2: contacts by unfolding and by bouncing, their periods, and the rotation read through the tent map."""
+"""The closed rectangle of Section 3.2: contacts by unfolding and by bouncing, their periods,
+and the rotation read through the tent map.
+"""
 
 from __future__ import annotations
 
@@ -15,7 +17,7 @@ from proofs_check.verdicts import Check, Verdict
 from solver.numbers import as_rational, is_rational
 from solver.numbers.exact import Number, to_text
 
-CONTACTS = 48           # contacts compared between the two closed-rectangle routes
+CONTACTS = 48  # contacts compared between the two closed-rectangle routes
 
 
 HALF = z3.RealVal(1) / 2
@@ -54,6 +56,7 @@ def number_text(x: Number) -> str:
 
 # -- the closed rectangle -----------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class Rect:
     """The closed rectangle ``[0,L] x [0,H]``; the ray starts at ``(0, y0)`` moving ``(s, 1)``."""
@@ -64,12 +67,16 @@ class Rect:
     s: Number
 
     def as_json(self) -> dict[str, str]:
-        return {"rectangle": f"[0,{number_text(self.L)}]x[0,{number_text(self.H)}] closed",
-                "L": number_text(self.L), "H": number_text(self.H), "y0": number_text(self.y0),
-                "slope": number_text(self.s)}
+        return {
+            "rectangle": f"[0,{number_text(self.L)}]x[0,{number_text(self.H)}] closed",
+            "L": number_text(self.L),
+            "H": number_text(self.H),
+            "y0": number_text(self.y0),
+            "slope": number_text(self.s),
+        }
 
 
-Contact = tuple[Number, bool]   # (x, moving right) at a bottom contact
+Contact = tuple[Number, bool]  # (x, moving right) at a bottom contact
 
 
 def unfolded(r: Rect, n: int) -> tuple[list[Contact], tuple[Number, Number] | None]:
@@ -129,9 +136,9 @@ class Periods:
 
     contacts: list[Contact]
     corner: tuple[Number, Number] | None
-    state: int | None        # least period of (x, direction) at the bottom wall
-    xs: int | None           # least period of the folded abscissae alone
-    agree: bool              # the two routes gave the same contacts and corner
+    state: int | None  # least period of (x, direction) at the bottom wall
+    xs: int | None  # least period of the folded abscissae alone
+    agree: bool  # the two routes gave the same contacts and corner
 
 
 def periods(r: Rect, n: int = CONTACTS) -> Periods:
@@ -144,13 +151,17 @@ def periods(r: Rect, n: int = CONTACTS) -> Periods:
 
 
 def rect_json(r: Rect, p: Periods, shown: int = 12) -> dict[str, Any]:
-    return {**r.as_json(),
-            "bottom_contacts": [number_text(x) for x, _ in p.contacts[:shown]],
-            "corner": None if p.corner is None else [number_text(c) for c in p.corner],
-            "state_period": p.state, "x_period": p.xs,
-            "replayed": "closed-rectangle bounce-by-bounce simulation (the engine models "
-                        "no closed rectangle); agrees with the unfolding" if p.agree else
-                        "ROUTES DISAGREE"}
+    return {
+        **r.as_json(),
+        "bottom_contacts": [number_text(x) for x, _ in p.contacts[:shown]],
+        "corner": None if p.corner is None else [number_text(c) for c in p.corner],
+        "state_period": p.state,
+        "x_period": p.xs,
+        "replayed": "closed-rectangle bounce-by-bounce simulation (the engine models "
+        "no closed rectangle); agrees with the unfolding"
+        if p.agree
+        else "ROUTES DISAGREE",
+    }
 
 
 def rationals(limit: int, *, top: mpq | None = None) -> list[mpq]:
@@ -175,6 +186,7 @@ def small_rects() -> Iterator[Rect]:
 
 # -- Z3: the rotation read through the tent map -------------------------------------------
 
+
 def tent_z3(v: Any, w: Any, k: Any) -> Any:
     """``w = dist(v, Z)``: ``v = k + w`` or ``v = k - w`` with ``0 <= w <= 1/2``."""
     return z3.And(w >= 0, w <= HALF, z3.Or(v == k + w, v == k - w))
@@ -191,45 +203,91 @@ def rotation_proofs() -> dict[str, dict[str, Any]]:
     u0, u1 = z3.Reals("u0 u1")
     n = z3.Int("n")
     s = z3.Solver()
-    s.add(u0 >= 0, u0 <= HALF, u1 >= 0, u1 <= HALF,
-          z3.Or(u0 - u1 == n, u0 + u1 == n, -u0 - u1 == n, u1 - u0 == n), u0 != u1)
-    out["shift"] = query_json("shift", s, "QF_LIRA", "dist(v + a, Z) = dist(v, Z) for every integer a "
-                          "(so d = a/b makes the contacts b-periodic)")
+    s.add(
+        u0 >= 0,
+        u0 <= HALF,
+        u1 >= 0,
+        u1 <= HALF,
+        z3.Or(u0 - u1 == n, u0 + u1 == n, -u0 - u1 == n, u1 - u0 == n),
+        u0 != u1,
+    )
+    out["shift"] = query_json(
+        "shift",
+        s,
+        "QF_LIRA",
+        "dist(v + a, Z) = dist(v, Z) for every integer a "
+        "(so d = a/b makes the contacts b-periodic)",
+    )
     # period: c_{n+P} = c_n for two consecutive n  =>  P d in Z or 2 d in Z
     x, d, m = z3.Reals("x d m")
     w = z3.Reals("w0 w1 w2 w3")
     k = z3.Ints("k0 k1 k2 k3")
-    base = [tent_z3(x, w[0], k[0]), tent_z3(x + m, w[1], k[1]), w[0] == w[1],
-            tent_z3(x + d, w[2], k[2]), tent_z3(x + d + m, w[3], k[3]), w[2] == w[3]]
+    base = [
+        tent_z3(x, w[0], k[0]),
+        tent_z3(x + m, w[1], k[1]),
+        w[0] == w[1],
+        tent_z3(x + d, w[2], k[2]),
+        tent_z3(x + d + m, w[3], k[3]),
+        w[2] == w[3],
+    ]
     s = z3.Solver()
-    s.add(*base, z3.Not(z3.Or(m == k[1] - k[0], m == k[3] - k[2],
-                              2 * d == k[2] + k[3] - k[0] - k[1])))
-    out["period"] = query_json("period", s, "QF_LIRA", "two consecutive contacts repeating after P steps "
-                           "force P d in Z or 2 d in Z")
+    s.add(
+        *base, z3.Not(z3.Or(m == k[1] - k[0], m == k[3] - k[2], 2 * d == k[2] + k[3] - k[0] - k[1]))
+    )
+    out["period"] = query_json(
+        "period",
+        s,
+        "QF_LIRA",
+        "two consecutive contacts repeating after P steps force P d in Z or 2 d in Z",
+    )
     # the remark: P d not an integer => 2 d in Z and the contacts are mirror images
     s = z3.Solver()
-    s.add(*base, z3.Not(z3.Or(m == k[1] - k[0], m == k[3] - k[2],
-                              z3.And(2 * d == k[2] + k[3] - k[0] - k[1],
-                                     2 * x + m == k[0] + k[1]))))
-    out["mirror"] = query_json("mirror", s, "QF_LIRA", "a period P with P d not an integer forces 2 d in Z "
-                           "and 2 c + P d in Z (the contacts are mirror images)")
+    s.add(
+        *base,
+        z3.Not(
+            z3.Or(
+                m == k[1] - k[0],
+                m == k[3] - k[2],
+                z3.And(2 * d == k[2] + k[3] - k[0] - k[1], 2 * x + m == k[0] + k[1]),
+            )
+        ),
+    )
+    out["mirror"] = query_json(
+        "mirror",
+        s,
+        "QF_LIRA",
+        "a period P with P d not an integer forces 2 d in Z "
+        "and 2 c + P d in Z (the contacts are mirror images)",
+    )
     # ... and then an odd P (P d = d mod 1) puts the top contact between them on a corner:
     # the top contact after the one at x is at x + d/2, a corner iff 2x + d is an integer
     n1, n2, n3 = z3.Ints("n1 n2 n3")
     s = z3.Solver()
     s.add(2 * d == n1, m - d == n2, 2 * x + m == n3, 2 * x + d != n3 - n2)
-    out["mirror_corner"] = query_json("mirror_corner", s, "QF_LIRA", "2d in Z, P odd (P d - d in Z) and "
-                                  "2c + P d in Z force 2c + d = n3 - n2, an integer: the top "
-                                  "contact at c + d/2 is a corner")
+    out["mirror_corner"] = query_json(
+        "mirror_corner",
+        s,
+        "QF_LIRA",
+        "2d in Z, P odd (P d - d in Z) and "
+        "2c + P d in Z force 2c + d = n3 - n2, an integer: the top "
+        "contact at c + d/2 is a corner",
+    )
     # the state (position and direction) repeats after P steps => P d in Z
     v0 = z3.Real("v0")
     j0, j1 = z3.Ints("j0 j1")
     s = z3.Solver()
-    s.add(v0 > 0, v0 < HALF, z3.Or(z3.And(x == j0 + v0, x + m == j1 + v0),
-                                   z3.And(x == j0 - v0, x + m == j1 - v0)),
-          m != j1 - j0)
-    out["state"] = query_json("state", s, "QF_LIRA", "a corner-free contact whose position and direction "
-                          "repeat after P steps forces P d in Z")
+    s.add(
+        v0 > 0,
+        v0 < HALF,
+        z3.Or(z3.And(x == j0 + v0, x + m == j1 + v0), z3.And(x == j0 - v0, x + m == j1 - v0)),
+        m != j1 - j0,
+    )
+    out["state"] = query_json(
+        "state",
+        s,
+        "QF_LIRA",
+        "a corner-free contact whose position and direction repeat after P steps forces P d in Z",
+    )
     return out
 
 

@@ -35,8 +35,9 @@ def single_pass(outcome: str, itinerary: Sequence[tuple[int, str]], k: int) -> b
     return outcome == "exit" and segments(itinerary) == tuple(range(1, k + 1))
 
 
-def forward_failures(outcome: str, itinerary: Sequence[tuple[int, str]], k: int,
-                     which: Callable[[int], bool]) -> list[tuple[int, str]]:
+def forward_failures(
+    outcome: str, itinerary: Sequence[tuple[int, str]], k: int, which: Callable[[int], bool]
+) -> list[tuple[int, str]]:
     """Forward entries into a segment ``j`` with ``which(j)`` that do not leave it forward.
 
     Returns ``(j, how)`` with ``how`` "back" (left through its start, or ``returned``
@@ -124,11 +125,15 @@ class Crossing:
         return self.junction, self.y, "+" if self.forward else "-"
 
     def as_json(self) -> dict[str, Any]:
-        return {"junction": self.junction, "y": to_text(self.y),
-                "d": "+" if self.forward else "-",
-                "heading": "away from the right-hand wall" if self.heading > 0
-                else "toward the right-hand wall",
-                "point": [to_text(self.point[0]), to_text(self.point[1])]}
+        return {
+            "junction": self.junction,
+            "y": to_text(self.y),
+            "d": "+" if self.forward else "-",
+            "heading": "away from the right-hand wall"
+            if self.heading > 0
+            else "toward the right-hand wall",
+            "point": [to_text(self.point[0]), to_text(self.point[1])],
+        }
 
 
 def crossings(run_: Run) -> tuple[Crossing, ...]:
@@ -142,7 +147,9 @@ def crossings(run_: Run) -> tuple[Crossing, ...]:
     chain, points = run_.chain, run_.points
     out: list[Crossing] = []
     frames = chain.frames
-    locs = [[frames[j].to_local(*p) for p in points] for j in range(1, chain.k)]
+    locs: list[list[tuple[Any, Any]]] = [
+        [frames[j].to_local(*p) for p in points] for j in range(1, chain.k)
+    ]
     for a in range(len(points) - 1):
         found: list[tuple[Number, Crossing]] = []
         for j in range(1, chain.k):
@@ -151,23 +158,23 @@ def crossings(run_: Run) -> tuple[Crossing, ...]:
                 t = ua / (ua - ub)
                 w = wa + t * (wb - wa)
                 if 0 < w < 1:
-                    pt = (points[a][0] + t * (points[a + 1][0] - points[a][0]),
-                          points[a][1] + t * (points[a + 1][1] - points[a][1]))
+                    pt = (
+                        points[a][0] + t * (points[a + 1][0] - points[a][0]),
+                        points[a][1] + t * (points[a + 1][1] - points[a][1]),
+                    )
                     found.append((t, Crossing(j, w, ub > 0, 1 if wb > wa else -1, pt, a)))
             elif ua == 0 and a > 0 and 0 <= wa <= 1:
                 before = locs[j - 1][a - 1][0]
                 if (before < 0 < ub) or (ub < 0 < before):
-                    found.append((0 * ua, Crossing(j, wa, ub > 0, 1 if wb > wa else -1,
-                                                   points[a], a)))
+                    found.append(
+                        (0 * ua, Crossing(j, wa, ub > 0, 1 if wb > wa else -1, points[a], a))
+                    )
         out += [c for _, c in sorted(found, key=lambda tc: tc[0])]
     if len(out) != run_.crossings:
-        raise ReplayMismatch(f"{len(out)} crossings read off the trace, the engine counted "
-                             f"{run_.crossings}")
+        raise ReplayMismatch(
+            f"{len(out)} crossings read off the trace, the engine counted {run_.crossings}"
+        )
     return tuple(out)
-
-
-
-
 
 
 def text_of(x: Any) -> str:
@@ -180,5 +187,3 @@ def point_text(p: Point) -> list[str]:
 
 def spec_at(chain: Chain, y0: mpq, slope: mpq, heading: str = "up") -> dict[str, Any]:
     return pipe_spec(list(chain.lengths), list(chain.turns), chain.exit, y0, slope, heading)
-
-

@@ -19,8 +19,8 @@ from solver.smt.check import Limits, smtlib, solve
 
 __all__ = ["LONG", "SHORT", "Query", "ask", "proved_if_unsat", "query_json", "z3_query"]
 
-SHORT = Limits(timeout_ms=10_000, rlimit=20_000_000)   # one-step identities
-LONG = Limits(timeout_ms=20_000, rlimit=20_000_000)    # End Block paths, chain lemmas
+SHORT = Limits(timeout_ms=10_000, rlimit=20_000_000)  # one-step identities
+LONG = Limits(timeout_ms=20_000, rlimit=20_000_000)  # End Block paths, chain lemmas
 
 
 @dataclass(frozen=True)
@@ -35,20 +35,27 @@ class Query:
     smtlib: str
 
 
-def ask(solver: z3.Solver, logic: str, name: str, *, meaning: str = "",
-        limits: Limits = SHORT) -> Query:
+def ask(
+    solver: z3.Solver, logic: str, name: str, *, meaning: str = "", limits: Limits = SHORT
+) -> Query:
     """Decide the assertions of ``solver`` under ``limits``, keeping the SMT-LIB."""
     text = smtlib(solver, logic, limits)
     ans = solve(solver, limits)
     return Query(name, meaning, ans.status, ans.model, ans.info(limits), text)
 
 
-def query_json(name: str, solver: z3.Solver, logic: str, meaning: str, *,
-               limits: Limits = SHORT) -> dict[str, Any]:
+def query_json(
+    name: str, solver: z3.Solver, logic: str, meaning: str, *, limits: Limits = SHORT
+) -> dict[str, Any]:
     """:func:`ask` as evidence: ``{"query", "meaning", "status", "solver", "smtlib"}``."""
     q = ask(solver, logic, name, meaning=meaning, limits=limits)
-    return {"query": q.name, "meaning": q.meaning, "status": q.status, "solver": q.solver,
-            "smtlib": q.smtlib}
+    return {
+        "query": q.name,
+        "meaning": q.meaning,
+        "status": q.status,
+        "solver": q.solver,
+        "smtlib": q.smtlib,
+    }
 
 
 def z3_query(formula: z3.BoolRef, logic: str, what: str) -> tuple[str, dict[str, Any]]:
@@ -59,13 +66,20 @@ def z3_query(formula: z3.BoolRef, logic: str, what: str) -> tuple[str, dict[str,
     return q.status, {"query": what, "smtlib": q.smtlib, "solver": q.solver}
 
 
-def proved_if_unsat(queries: list[dict[str, Any]], method: str, reason: str,
-                    extra: dict[str, Any] | None = None, *, agree: bool = True) -> Check:
+def proved_if_unsat(
+    queries: list[dict[str, Any]],
+    method: str,
+    reason: str,
+    extra: dict[str, Any] | None = None,
+    *,
+    agree: bool = True,
+) -> Check:
     """PROVED when every query is ``unsat`` and the second route agrees, else UNKNOWN."""
     statuses = {q["status"] for q in queries}
     ev = {"z3": queries, **(extra or {})}
     if statuses == {"unsat"} and agree:
         return Check(Verdict.PROVED, method, reason, None, ev)
     why = ", ".join(f"{q['query']}: {q['status']}" for q in queries)
-    return Check(Verdict.UNKNOWN, method, f"not proved ({why}; second route agrees: {agree})",
-                 None, ev)
+    return Check(
+        Verdict.UNKNOWN, method, f"not proved ({why}; second route agrees: {agree})", None, ev
+    )
