@@ -1,7 +1,8 @@
 """``python -m proofs_check [--only ID] [--json FILE] [--markdown FILE]``.
 
 Prints one line per claim with its computed verdict, then the details.  Exits 0 when
-every claim got a verdict (proved, refuted or unknown), 1 when a claim has no check.
+every claim got a verdict (proved, refuted, checked or unknown), 1 when a claim has no
+check.
 """
 
 from __future__ import annotations

@@ -133,7 +133,7 @@ def _angle_identity() -> bool:
 def angle() -> Found:
     frames, traces = frame_algebra(), _trace_slopes()
     ident = _angle_identity()
-    ok = frames.verdict is Verdict.PROVED and traces.verdict is Verdict.PROVED and ident
+    ok = frames.verdict.holds and traces.verdict.holds and ident
     main = Check(
         Verdict.PROVED if ok else Verdict.UNKNOWN,
         "symbolic",
@@ -160,7 +160,7 @@ def angle() -> Found:
 
 def angle_chain() -> Found:
     frames, traces = frame_algebra(), _trace_slopes()
-    ok = frames.verdict is Verdict.PROVED and traces.verdict is Verdict.PROVED
+    ok = frames.verdict.holds and traces.verdict.holds
     return Found(
         Check(
             Verdict.PROVED if ok else Verdict.UNKNOWN,

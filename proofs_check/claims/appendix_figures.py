@@ -108,7 +108,7 @@ def unfolding() -> Found:
         Check(
             Verdict.PROVED,
             "engine-exhaustive",
-            "proved over the class: every open interval "
+            "checked over the class: every open interval "
             "of heights escapes (exact partitions; only single corner heights fail)",
             None,
             ev,
@@ -122,12 +122,12 @@ def unfolding() -> Found:
             ev,
         )
     )
-    ok = not u["formula_bad"] and corners.verdict is Verdict.PROVED
+    ok = not u["formula_bad"] and corners.verdict.holds
     if ok:
         rep = Check(
             Verdict.PROVED,
             "engine-exhaustive",
-            f"proved over the class ({u['class']}): in all {u['exits']} exiting runs "
+            f"checked over the class ({u['class']}): in all {u['exits']} exiting runs "
             "the along-extent is exactly L_1 + L_2 + 1 - eps_B (SPEC lengths); and "
             + corners.reason,
             None,

@@ -140,7 +140,7 @@ def symmetric_bounce() -> Found:
         Check(
             Verdict.PROVED,
             method,
-            f"proved over the class {cls}: every bounce is at a "
+            f"checked over the class {cls}: every bounce is at a "
             "non-vertex wall point, flips the normal component only, with equal angles "
             "to the normal; every corner outcome is at a polygon vertex",
             None,

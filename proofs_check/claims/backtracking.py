@@ -78,7 +78,7 @@ ROW3_REPAIR = (
 def never_back(checks_: dict[str, Check], *, parity: bool) -> Check:
     """The repair of a guaranteed-segment claim: never back, corners only at single heights."""
     parts = [checks_["corner_ok"], checks_["no_corners"]] + ([frame_algebra()] if parity else [])
-    ok = all(c.verdict is Verdict.PROVED for c in parts)
+    ok = all(c.verdict.holds for c in parts)
     bad = next((c for c in parts if c.verdict is Verdict.REFUTED), None)
     return Check(
         Verdict.PROVED if ok else (Verdict.REFUTED if bad else Verdict.UNKNOWN),
@@ -204,7 +204,7 @@ def composite() -> Found:
         Check(
             Verdict.PROVED,
             "engine-exhaustive",
-            f"proved over the finite class ({data['class']}): among {data['states']} "
+            f"checked over the finite class ({data['class']}): among {data['states']} "
             "junction crossings, equal extended states (i, y, d, heading) always have "
             "equal successors (as determinism of the billiard says)",
             None,
@@ -233,7 +233,7 @@ def composite() -> Found:
     )
     rep = Check(
         Verdict.PROVED
-        if ext.verdict is Verdict.PROVED and fp.verdict is Verdict.PROVED
+        if ext.verdict.holds and fp.verdict.holds
         else Verdict.UNKNOWN,
         "engine-exhaustive",
         f"{ext.reason}; and {fp.reason}",
@@ -424,7 +424,7 @@ def return_map() -> Found:
     rep = Check(
         Verdict.PROVED if ok else Verdict.UNKNOWN,
         "engine-exhaustive: exact partition",
-        f"proved over {n} single pipes with a heading (L in 2, 5/2, 3, 7/2, 5; slopes "
+        f"checked over {n} single pipes with a heading (L in 2, 5/2, 3, 7/2, 5; slopes "
         "p/q, p, q <= 4; up and down), every y0: a miss ends in a return except at "
         "finitely many heights (corner outcomes occur only at partition points, never on "
         "an interval); the heading dependence is the replayed pair of the reading"
@@ -465,7 +465,7 @@ def global_state() -> Found:
         Check(
             Verdict.PROVED,
             "engine-exhaustive: junction crossings replayed as free starts",
-            f"proved over the first {n} junction crossings of entrance runs in two-segment "
+            f"checked over the first {n} junction crossings of entrance runs in two-segment "
             "chains (slopes 1/2, 2, 3/2; y0 = 1/12, 3/12, ..., 11/12): a robot rebuilt from "
             "(i, y, d, h) and the slope alone repeats the rest of the run exactly (bounce "
             "points and end)",

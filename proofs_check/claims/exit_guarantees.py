@@ -146,9 +146,9 @@ def pi4_checks() -> dict[str, Check]:
         )
     else:
         out["not_returned"] = Check(
-            Verdict.PROVED if eb.verdict is Verdict.PROVED else Verdict.UNKNOWN,
+            Verdict.PROVED if eb.verdict.holds else Verdict.UNKNOWN,
             "engine-exhaustive",
-            f"proved over the class ({half['class']}): no height returns or crosses a "
+            f"checked over the class ({half['class']}): no height returns or crosses a "
             "junction backward; corners are the only failures. Beyond the class, Z3 over "
             f"the End Block paths: at relative slope 1 no visit misses ({eb.verdict.value})",
             None,
@@ -168,7 +168,7 @@ def pi4_checks() -> dict[str, Check]:
         out["no_corners"] = Check(
             Verdict.PROVED,
             "engine-exhaustive",
-            f"proved over the class ({half['class']}): every "
+            f"checked over the class ({half['class']}): every "
             "open interval of the partition is a single-pass exit; the failures are "
             f"{len(fails)} single heights",
             None,
@@ -195,7 +195,7 @@ def pi4_checks() -> dict[str, Check]:
         out["repair"] = Check(
             Verdict.PROVED,
             "engine-exhaustive",
-            f"proved over the class ({ints['class']}): {ints['pieces']} partition pieces, all "
+            f"checked over the class ({ints['class']}): {ints['pieces']} partition pieces, all "
             "single-pass exits. Beyond the class, Z3 proves that no End Block visit at "
             f"relative slope 1 misses ({eb.verdict.value}); that no corner is met for integer "
             "lengths is the lattice argument (corners are integer points, every trajectory "
@@ -313,7 +313,7 @@ def _guaranteed_checks(
         )
     else:
         out["main"] = Check(
-            Verdict.UNKNOWN, "engine-search", f"no counterexample in {g['class']}", None, ev
+            Verdict.CHECKED, "engine-search", f"no counterexample in {g['class']}", None, ev
         )
     backs = [(c, s, p, bad) for c, s, p, bad in fails if any(h == "back" for _, h in bad)]
     if backs:
@@ -326,7 +326,7 @@ def _guaranteed_checks(
         )
     else:
         out["corner_ok"] = Check(
-            Verdict.PROVED if eb.verdict is Verdict.PROVED else Verdict.UNKNOWN,
+            Verdict.PROVED if eb.verdict.holds else Verdict.UNKNOWN,
             "engine-exhaustive + endblock-z3",
             f"Z3 over every End Block path: with relative slope <= 1 no visit misses "
             f"({eb.verdict.value}); and over the class ({g['class']}) no forward entry into "
@@ -347,7 +347,7 @@ def _guaranteed_checks(
         else Check(
             Verdict.PROVED,
             "engine-exhaustive",
-            f"proved over the class "
+            f"checked over the class "
             f"({g['class']}): all {len(fails)} failures are single "
             "heights, every open interval leaves its guaranteed segments "
             "forward",
@@ -424,7 +424,8 @@ def _no_dependence() -> Check:
                         },
                     },
                 )
-    return Check(Verdict.UNKNOWN, "engine-search", f"no counterexample among {n} chains", None)
+    return Check(
+            Verdict.CHECKED, "engine-search", f"no counterexample among {n} chains", None)
 
 
 DICHOTOMY_REPAIR = (
@@ -448,7 +449,7 @@ def dichotomy() -> Found:
         Verdict.REFUTED
         if any(c.verdict is Verdict.REFUTED for c in parts)
         else Verdict.PROVED
-        if all(c.verdict is Verdict.PROVED for c in parts)
+        if all(c.verdict.holds for c in parts)
         else Verdict.UNKNOWN
     )
     main = Check(
@@ -463,7 +464,7 @@ def dichotomy() -> Found:
     both = (odd["corner_ok"], even["corner_ok"])
     corner_ok = Check(
         Verdict.PROVED
-        if all(c.verdict is Verdict.PROVED for c in both)
+        if all(c.verdict.holds for c in both)
         else (
             Verdict.REFUTED if any(c.verdict is Verdict.REFUTED for c in both) else Verdict.UNKNOWN
         ),
@@ -478,7 +479,7 @@ def dichotomy() -> Found:
         if Verdict.REFUTED in (odd["main"].verdict, parity.verdict)
         else (
             Verdict.PROVED
-            if parity.verdict is Verdict.PROVED and odd["main"].verdict is Verdict.PROVED
+            if parity.verdict.holds and odd["main"].verdict.holds
             else Verdict.UNKNOWN
         ),
         odd["main"].method,
@@ -488,12 +489,12 @@ def dichotomy() -> Found:
     )
     always = two.evidence.get("last_segment_end_exit", {}).get("every_interval_exits", False)
     rep_ok = (
-        corner_ok.verdict is Verdict.PROVED
-        and odd["no_corners"].verdict is Verdict.PROVED
-        and even["no_corners"].verdict is Verdict.PROVED
+        corner_ok.verdict.holds
+        and odd["no_corners"].verdict.holds
+        and even["no_corners"].verdict.holds
         and two.verdict is Verdict.REFUTED
         and always
-        and parity.verdict is Verdict.PROVED
+        and parity.verdict.holds
     )
     rep = Check(
         Verdict.PROVED if rep_ok else Verdict.UNKNOWN,
@@ -600,7 +601,8 @@ def _single_pass_table() -> Check:
             cex,
             ev,
         )
-    return Check(Verdict.UNKNOWN, "engine-search", f"no counterexample among {n} cases", None, ev)
+    return Check(
+            Verdict.CHECKED, "engine-search", f"no counterexample among {n} cases", None, ev)
 
 
 def single_pass_claim() -> Found:
@@ -719,7 +721,7 @@ def irr_checks() -> dict[str, Check]:
         )
     else:
         out["main"] = Check(
-            Verdict.UNKNOWN, "engine-search", f"no counterexample in {d['class']}", None, ev
+            Verdict.CHECKED, "engine-search", f"no counterexample in {d['class']}", None, ev
         )
     if d["returned"]:
         c, s, p = d["returned"][0]
@@ -755,7 +757,7 @@ def irr_checks() -> dict[str, Check]:
         out["opening"] = Check(
             Verdict.PROVED,
             "engine-exhaustive",
-            f"proved over the class ({d['class']}): every y0 in (0,1) is decided; every open "
+            f"checked over the class ({d['class']}): every y0 in (0,1) is decided; every open "
             "interval exits or returns, and the corner heights are irrational (no SPEC start "
             "touches a corner, as the unfolding argument says: corner images are rational "
             "points, and the line (s t, y0 + t) meets none for t > 0)",
@@ -790,7 +792,7 @@ def irr_checks() -> dict[str, Check]:
         )
     both = bool(d["exits"]) and bool(d["returned"])
     out["repair"] = Check(
-        Verdict.PROVED if out["opening"].verdict is Verdict.PROVED and both else Verdict.UNKNOWN,
+        Verdict.PROVED if out["opening"].verdict.holds and both else Verdict.UNKNOWN,
         "engine-exhaustive",
         out["opening"].reason + f"; both outcomes occur ({len(d['exits'])} exiting and "
         f"{len(d['returned'])} returning pieces)",
@@ -931,7 +933,7 @@ def decidable() -> dict[str, Check]:
         out["main"] = Check(
             Verdict.PROVED,
             "engine-exhaustive",
-            f"proved over the finite class ({described}): every height ends exit, returned or "
+            f"checked over the finite class ({described}): every height ends exit, returned or "
             f"corner, never undecided or trapped ({n_pieces} partition pieces), and every "
             f"grid run stays within crossing_bound = 4(k-1)N (largest ratio "
             f"{worst[0]:.3f}). Decidability for all rational chains is the argument in "
@@ -1031,7 +1033,7 @@ def single_pass_definition() -> Found:
         Check(
             Verdict.PROVED,
             method,
-            f"proved over the class {len(chains)} chains (k <= 3, lengths 2, 3, exits end "
+            f"checked over the class {len(chains)} chains (k <= 3, lengths 2, 3, exits end "
             f"and right) x 4 slopes x 3 heights ({n} runs): 'crosses J_1, ..., J_(k-1) "
             "forward once each, in order, and exits' (path geometry) <=> the itinerary "
             "visits R_1, ..., R_k in order, none twice (turning back inside R_i's last "

@@ -36,6 +36,7 @@ from proofs_check.toolkit.rectangle import (
     small_rects,
 )
 from proofs_check.toolkit.replay import pipe_spec, replay
+from proofs_check.toolkit.z3query import proof_verdict
 from proofs_check.verdicts import Check, Reading, Repair, Verdict
 from solver.engine import Outcome
 from solver.errors import InvalidChain
@@ -180,7 +181,7 @@ def periodic() -> Found:
         "(H/L)(q/p), p, q > 0 coprime (Q is a field)",
     }
     method = "chain-z3: closed rectangle unfolded, QF_LIRA"
-    if status == "unsat" and agree:
+    if proof_verdict([status], agree=agree) is Verdict.PROVED:
         main = Check(
             Verdict.PROVED,
             method,
@@ -232,7 +233,7 @@ def periodic() -> Found:
         if corner
         else Check(Verdict.UNKNOWN, "chain-z3", f"no corner ray among {tried} rectangles")
     )
-    rep_status = Verdict.PROVED if status == "unsat" and agree else Verdict.UNKNOWN
+    rep_status = proof_verdict([status], agree=agree)
     repair = Repair(
         "Closed rectangle [0,L]x[0,H], any L, H > 0, s = tan(alpha): the bottom-contact sequence "
         "of a ray that touches no corner is periodic iff H tan(alpha)/L is rational, with least "
@@ -320,7 +321,8 @@ def period_b() -> Found:
             {"tried": tried},
         )
         if main
-        else Check(Verdict.UNKNOWN, method, f"no counterexample among {tried} rectangles")
+        else Check(
+            Verdict.CHECKED, method, f"no counterexample among {tried} rectangles")
     )
     # second route: every small corner-free rectangle has state and x-period b (sigma = 2Hs)
     checked, wrong = 0, []
@@ -349,7 +351,7 @@ def period_b() -> Found:
 
     def verdict_of(names: tuple[str, ...], what: str) -> Check:
         status = proof_status(proofs, names)
-        ok = status == "unsat" and not wrong
+        ok = proof_verdict([status], agree=not wrong) is Verdict.PROVED
         ev = {**proof_evidence(proofs, names), "second_route": second, "arithmetic": arithmetic}
         return Check(
             Verdict.PROVED if ok else Verdict.UNKNOWN,
@@ -459,7 +461,8 @@ def aperiodic_dense() -> Found:
     reading2 = (
         Check(Verdict.REFUTED, method, "the robot returns through the entrance", not_returned)
         if not_returned
-        else Check(Verdict.UNKNOWN, method, f"no return among {tried} pipes")
+        else Check(
+            Verdict.CHECKED, method, f"no return among {tried} pipes")
     )
     # closed rectangle with a hole: density is Kronecker's theorem, not computed here
     proofs = rotation_proofs()
@@ -491,10 +494,10 @@ def aperiodic_dense() -> Found:
         },
     )
     reading4 = Check(
-        Verdict.UNKNOWN if leaves.verdict is Verdict.PROVED else Verdict.REFUTED,
+        Verdict.CHECKED if leaves.verdict.holds else Verdict.REFUTED,
         leaves.method,
         f"no counterexample among {tried} pipes (all y0 each); the claim is for all pipes"
-        if leaves.verdict is Verdict.PROVED
+        if leaves.verdict.holds
         else leaves.reason,
         leaves.counterexample,
         leaves.evidence,

@@ -84,7 +84,7 @@ def endblock_setting() -> Found:
         Check(
             Verdict.PROVED,
             method,
-            f"proved over the class: {cls}",
+            f"checked over the class: {cls}",
             None,
             {"runs": runs, "steps": steps},
         )
@@ -457,7 +457,7 @@ def special_case() -> Found:
         )
         if chain_ret
         else Check(
-            Verdict.UNKNOWN,
+            Verdict.CHECKED,
             "engine-search: exact partition of chains",
             f"no return among {swept} chain/heading pairs (k <= 3, lengths in "
             f"{[to_text(x) for x in REPAIR_HALVES]}, all turns and exits, every y0); "
@@ -484,7 +484,7 @@ def special_case() -> Found:
         Check(
             Verdict.PROVED,
             "engine-exhaustive: exact partition",
-            f"proved over the class: {cls}",
+            f"checked over the class: {cls}",
             None,
             {
                 "cases": n,

@@ -41,7 +41,7 @@ from proofs_check.toolkit.trajectory import (
     point_text,
     text_of,
 )
-from proofs_check.toolkit.z3query import proved_if_unsat, query_json, z3_query
+from proofs_check.toolkit.z3query import proof_verdict, proved_if_unsat, query_json, z3_query
 from proofs_check.verdicts import Check, Reading, Repair, Verdict
 from solver.engine import EntranceStart, run
 from solver.geometry import Chain
@@ -211,7 +211,8 @@ def second_step(composed: bool) -> Check:
                     cex,
                     {"scanned": scanned},
                 )
-    return Check(Verdict.UNKNOWN, "engine-search", f"no counterexample among {scanned} runs", None)
+    return Check(
+            Verdict.CHECKED, "engine-search", f"no counterexample among {scanned} runs", None)
 
 
 def propagation() -> Found:
@@ -238,11 +239,11 @@ def _t_range() -> Check:
         z3.Or(t < 0, t > 1), "QF_LIRA", "exists y, delta with T(y) outside [0,1]"
     )
     return Check(
-        Verdict.PROVED if status == "unsat" else Verdict.UNKNOWN,
+        proof_verdict([status]),
         "chain-z3",
         "Z3: T_i maps R (so [0,1]) into [0,1], so Phi_j = T_j o ... o T_1 is a "
         "well-defined map [0,1] -> [0,1]"
-        if status == "unsat"
+        if proof_verdict([status]) is Verdict.PROVED
         else f"Z3 answered {status}",
         None,
         info,
@@ -317,7 +318,7 @@ def _t_dynamics() -> dict[str, Check]:
     )
     out = {}
     out["pl"] = Check(
-        Verdict.PROVED if pieces_q[0] == "unsat" else Verdict.UNKNOWN,
+        proof_verdict([pieces_q[0]]),
         "chain-z3",
         "Z3: for every delta in [0,2) and y in [0,1], T(y) is y + delta, "
         "2 - delta - y or y + delta - 2: piecewise linear with at most three "
@@ -326,7 +327,7 @@ def _t_dynamics() -> dict[str, Check]:
         pieces_q[1],
     )
     out["orbit"] = Check(
-        Verdict.PROVED if orbit_q[0] == "unsat" else Verdict.UNKNOWN,
+        proof_verdict([orbit_q[0]]),
         "chain-z3",
         "Z3: at every y either T(T(y)) = y or T drifts by delta (delta < 1) "
         "or by delta - 2 (delta > 1); a drift of fixed sign cannot go on in "
@@ -336,7 +337,7 @@ def _t_dynamics() -> dict[str, Check]:
         orbit_q[1],
     )
     out["periodic"] = Check(
-        Verdict.PROVED if period_q[0] == "unsat" else Verdict.UNKNOWN,
+        proof_verdict([period_q[0]]),
         "chain-z3",
         "Z3: a rational rotation delta = p/q has R^(2q) = id",
         None,
@@ -423,7 +424,7 @@ def _straight_translation() -> dict[str, Check]:
         Check(
             Verdict.PROVED,
             "engine-exhaustive",
-            f"proved over the class ({described}): in all {n} "
+            f"checked over the class ({described}): in all {n} "
             "exiting runs the exit height is fold(y0 + L/s): the translation of a straight "
             "pass is delta = L_i/s_i = L_i cot(alpha_i)",
             None,
@@ -484,7 +485,7 @@ def structure() -> Found:
             "straight_pass_with_tan": trans["tan"].counterexample,
         },
     )
-    rep_ok = dyn["pl"].verdict is Verdict.PROVED and dyn["orbit"].verdict is Verdict.PROVED
+    rep_ok = dyn["pl"].verdict.holds and dyn["orbit"].verdict.holds
     rep = Check(
         Verdict.PROVED if rep_ok else Verdict.UNKNOWN,
         "chain-z3",
@@ -596,7 +597,7 @@ def transition() -> Found:
         "QF_LIRA",
         "T(y) = 1 - |((y + D) mod 2) - 1| lies in [0,1] for every y in [0,1], D >= 0",
     )
-    main = proved_if_unsat(
+    maps_into = proved_if_unsat(
         [into],
         "definition: Z3 QF_LIRA",
         "Z3: T_i maps [0,1] into [0,1] (for any displacement L_i tan(alpha_i))",
@@ -635,7 +636,9 @@ def transition() -> Found:
                     cex,
                 )
                 if cex
-                else Check(Verdict.UNKNOWN, "engine-search", f"T agreed on all {n} crossings"),
+                else Check(
+                    Verdict.CHECKED, "engine-search", f"no counterexample among {n} crossings"
+                ),
             )
         )
 
@@ -660,7 +663,17 @@ def transition() -> Found:
             else Check(Verdict.UNKNOWN, "engine-search", "no such pair found"),
         )
     )
-    return Found(main, None, tuple(readings))
+    # the definition says what T_i is for: the entry position into the next segment.  Its
+    # primary reading (the literal formula) is the main check; the range property alone is
+    # only the repair, since every reading of what the map is meant to do is refuted.
+    main = readings[0].check
+    repair = Repair(
+        "T_i(y) = 1 - |((y + L_i tan(alpha_i)) mod 2) - 1| is a well-defined map of [0,1] "
+        "into [0,1] (a tent map); it is not the map from the entry position into R_i to "
+        "the entry position into R_(i+1)",
+        maps_into,
+    )
+    return Found(main, repair, tuple(readings[1:]))
 
 
 CHECKS: dict[str, Callable[[], Found]] = {

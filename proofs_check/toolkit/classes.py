@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -139,3 +140,31 @@ def rats(limit: int) -> list[mpq]:
 
 
 GRID_Y0 = [mpq(j, 12) for j in range(1, 12)]
+
+
+_KLASS = re.compile(
+    r"chains with k in \{(?P<k>[^}]*)\}, lengths in \{(?P<lengths>[^}]*)\}, every turn "
+    r"sequence, exit (?P<exits>[^;]*); slope in \{(?P<slopes>[^}]*)\}; "
+    r"(?P<heights>(?:\(0,1\)|[^)])*)")
+
+
+def class_text(text: str) -> str:
+    """The :func:`klass` description inside ``text`` (the first one), or ""."""
+    m = _KLASS.search(text)
+    return m.group(0) if m else ""
+
+
+def class_data(text: str) -> dict[str, Any]:
+    """The class a :func:`klass` description names, as data (``{}`` for other texts).
+
+    >>> class_data(klass((1, 2), (mpq(2),), ("1",), exits="end"))["exits"]
+    ['end']
+    """
+    m = _KLASS.search(text)
+    if m is None:
+        return {}
+    return {"k": [int(x) for x in m["k"].split(",")],
+            "lengths": [x.strip() for x in m["lengths"].split(",")],
+            "turns": list(TURNS), "exits": m["exits"].strip().split("/"),
+            "slopes": [x.strip() for x in m["slopes"].split(",")],
+            "heights": m["heights"].strip()}

@@ -233,7 +233,7 @@ def fp_check(what: str, key: str) -> Check:
     return Check(
         Verdict.PROVED,
         "engine-exhaustive",
-        f"proved over the finite class ({v['class']}): {what} in all {v['runs']} runs "
+        f"checked over the finite class ({v['class']}): {what} in all {v['runs']} runs "
         f"({v['compared']} junction crossings compared exactly)",
         None,
         ev,

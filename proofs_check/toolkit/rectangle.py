@@ -12,8 +12,8 @@ from typing import Any
 import z3
 from gmpy2 import mpq
 
-from proofs_check.toolkit.z3query import query_json
-from proofs_check.verdicts import Check, Verdict
+from proofs_check.toolkit.z3query import query_json, settled
+from proofs_check.verdicts import Check, weakest
 from solver.numbers import as_rational, is_rational
 from solver.numbers.exact import Number, to_text
 
@@ -292,10 +292,7 @@ def rotation_proofs() -> dict[str, dict[str, Any]]:
 
 
 def proof_status(proofs: dict[str, dict[str, Any]], names: Iterable[str]) -> str:
-    got = {proofs[n]["status"] for n in names}
-    if got == {"unsat"}:
-        return "unsat"
-    return "sat" if "sat" in got else "unknown"
+    return settled(proofs[n]["status"] for n in names)
 
 
 def proof_evidence(proofs: dict[str, dict[str, Any]], names: Iterable[str]) -> dict[str, Any]:
@@ -305,7 +302,7 @@ def proof_evidence(proofs: dict[str, dict[str, Any]], names: Iterable[str]) -> d
 def all_proved(checks_: list[Check], method: str, reason: str) -> Check:
     verdicts = {c.verdict for c in checks_}
     ev = {"parts": [c.as_json() for c in checks_]}
-    if verdicts == {Verdict.PROVED}:
-        return Check(Verdict.PROVED, method, reason, None, ev)
-    bad = next(c for c in checks_ if c.verdict is not Verdict.PROVED)
+    if all(v.holds for v in verdicts):
+        return Check(weakest(verdicts), method, reason, None, ev)
+    bad = next(c for c in checks_ if not c.verdict.holds)
     return Check(bad.verdict, method, bad.reason, bad.counterexample, ev)

@@ -9,6 +9,7 @@ an ``unknown`` answer is reported with its reason, never rounded up.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -17,7 +18,8 @@ import z3
 from proofs_check.verdicts import Check, Verdict
 from solver.smt.check import Limits, smtlib, solve
 
-__all__ = ["LONG", "SHORT", "Query", "ask", "proved_if_unsat", "query_json", "z3_query"]
+__all__ = ["LONG", "SHORT", "Query", "ask", "proof_verdict", "proved_if_unsat", "query_json",
+           "settled", "z3_query"]
 
 SHORT = Limits(timeout_ms=10_000, rlimit=20_000_000)  # one-step identities
 LONG = Limits(timeout_ms=20_000, rlimit=20_000_000)  # End Block paths, chain lemmas
@@ -66,6 +68,20 @@ def z3_query(formula: z3.BoolRef, logic: str, what: str) -> tuple[str, dict[str,
     return q.status, {"query": what, "smtlib": q.smtlib, "solver": q.solver}
 
 
+def settled(statuses: Iterable[str]) -> str:
+    """The status of a conjunction of queries: "unsat" when all are, "sat" when one is,
+    else "unknown" (a timeout or rlimit is never read as unsat)."""
+    got = set(statuses)
+    if got == {"unsat"}:
+        return "unsat"
+    return "sat" if "sat" in got else "unknown"
+
+
+def proof_verdict(statuses: Iterable[str], *, agree: bool = True) -> Verdict:
+    """PROVED when every query is ``unsat`` and the second route agrees, else UNKNOWN."""
+    return Verdict.PROVED if settled(statuses) == "unsat" and agree else Verdict.UNKNOWN
+
+
 def proved_if_unsat(
     queries: list[dict[str, Any]],
     method: str,
@@ -75,9 +91,8 @@ def proved_if_unsat(
     agree: bool = True,
 ) -> Check:
     """PROVED when every query is ``unsat`` and the second route agrees, else UNKNOWN."""
-    statuses = {q["status"] for q in queries}
     ev = {"z3": queries, **(extra or {})}
-    if statuses == {"unsat"} and agree:
+    if proof_verdict((q["status"] for q in queries), agree=agree) is Verdict.PROVED:
         return Check(Verdict.PROVED, method, reason, None, ev)
     why = ", ".join(f"{q['query']}: {q['status']}" for q in queries)
     return Check(
