@@ -149,7 +149,7 @@ def angle() -> Found:
         "with beta = pi/2 - alpha measured from the walls, "
         "beta' = pi/2 - alpha' = alpha = pi/2 - beta: the same complement relation",
         None,
-        {},
+        {"from": "the main check (alpha' = pi/2 - alpha)", "frames": frames.evidence},
     )
     return Found(
         main,

@@ -101,7 +101,7 @@ def test_every_claim_is_registered_and_has_a_verdict(results):
         assert claim_id in checkers()
         r = results[claim_id]
         for c in _checks(r):
-            assert c.verdict in (Verdict.PROVED, Verdict.REFUTED, Verdict.UNKNOWN)
+            assert c.verdict in tuple(Verdict)
             assert c.reason
     assert results["_seconds"] < 60
 

@@ -45,7 +45,7 @@ def implications():
 @pytest.mark.parametrize("claim_id", IDS)
 def test_counterexamples_replay(results, claim_id):
     r = results[claim_id]
-    assert r.verdict in (Verdict.PROVED, Verdict.REFUTED, Verdict.UNKNOWN)
+    assert r.verdict in tuple(Verdict)
     checks = [r.check] + [rd.check for rd in r.readings] + ([r.repair.check] if r.repair else [])
     for c in checks:
         if c.verdict is Verdict.REFUTED:
