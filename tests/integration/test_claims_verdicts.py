@@ -161,7 +161,9 @@ def test_every_checked_names_its_class(results):
             assert cls.description, where
             n_data += bool(cls.data)
             if cls.data:
-                assert cls.data["k"] and cls.data["lengths"] and cls.data["slopes"], where
+                assert cls.data["k"], where
+                assert cls.data["lengths"], where
+                assert cls.data["slopes"], where
     assert n_data >= 25
 
 
