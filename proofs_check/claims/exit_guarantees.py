@@ -40,6 +40,7 @@ from proofs_check.verdicts import Check, Reading, Repair, Verdict
 from solver.engine import EntranceStart, crossing_bound, run
 from solver.errors import ReplayMismatch
 from solver.geometry import Chain
+from solver.numbers import is_rational
 from solver.numbers.exact import Number, to_text
 
 BELOW = ("1/2", "1/3", "2/3", "3/4")  # slopes alpha < pi/4
@@ -647,7 +648,7 @@ IRR_VALUES = (mpq(2), mpq(5, 2), mpq(3))
 
 
 def _is_irrational(x: Number) -> bool:
-    return hasattr(x, "field") and any(c != 0 for c in x.coeffs[1:])  # type: ignore[union-attr]
+    return not is_rational(x)
 
 
 @lru_cache(maxsize=None)

@@ -13,6 +13,7 @@ from gmpy2 import mpq
 
 from solver.errors import InvalidChain
 from solver.geometry import EXITS, TURNS, Chain
+from solver.numbers import is_rational
 from solver.numbers.exact import Number, from_sympy, to_text
 from solver.numbers.parse import parse_algebraic
 
@@ -88,7 +89,7 @@ class Slope:
 
     @property
     def rational(self) -> bool:
-        return not hasattr(self.value, "field")
+        return is_rational(self.value)
 
 
 @lru_cache(maxsize=64)

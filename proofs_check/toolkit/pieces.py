@@ -15,7 +15,7 @@ from proofs_check.toolkit.classes import Slope
 from proofs_check.toolkit.replay import pipe_spec, replay
 from solver.engine import EntranceStart, run
 from solver.geometry import Chain
-from solver.numbers import simplest_between
+from solver.numbers import as_rational, is_rational, simplest_between
 from solver.numbers.exact import Number, to_text
 from solver.partition import partition
 
@@ -34,7 +34,7 @@ class Piece:
 
     @property
     def rational(self) -> bool:
-        return not hasattr(self.y0, "field")
+        return is_rational(self.y0)
 
     def as_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"y0": to_text(self.y0), "outcome": self.outcome}
@@ -106,8 +106,9 @@ def sample_height(
 ) -> mpq | None:
     """A rational height of ``p`` whose own run is bad (a merged interval holds several
     itineraries, so its simplest height need not show the failing one)."""
-    if p.rational and bad(run(chain, EntranceStart(mpq(p.y0), s.value, heading))):
-        return mpq(p.y0)
+    y = as_rational(p.y0)
+    if y is not None and bad(run(chain, EntranceStart(y, s.value, heading))):
+        return y
     if p.bounds is None:
         return None
     lo, hi = p.bounds
