@@ -11,7 +11,7 @@ import z3
 from gmpy2 import mpq
 
 from proofs_check.toolkit.replay import pipe_spec, replay
-from proofs_check.toolkit.z3query import LONG, ask
+from proofs_check.toolkit.z3query import LONG, answer, ask
 from proofs_check.verdicts import Check, Verdict
 from solver.errors import ReplayMismatch
 from solver.numbers.exact import to_text
@@ -243,7 +243,7 @@ def check_implies(
             status, model, info = _search(eb, formula, f"{label}: {path.name}")
             evidence["queries"].append({k: v for k, v in info.items() if k != "smtlib"})
             evidence.setdefault("smtlib", info["smtlib"])
-            if status == "sat":
+            if answer(status) == "found":
                 s = model_fraction(model, eb.s)
                 e = model_fraction(model, eb.e)
                 if s is None or e is None:
@@ -259,7 +259,7 @@ def check_implies(
                     cex,
                     evidence,
                 )
-            if status == "unknown":
+            if answer(status) == "unknown":
                 unknown.append(f"{label} {path.name}: {info['solver']['reason']}")
     evidence["paths"] = len(candidates)
     if unknown:

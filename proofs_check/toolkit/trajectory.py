@@ -183,7 +183,3 @@ def text_of(x: Any) -> str:
 
 def point_text(p: Point) -> list[str]:
     return [text_of(p[0]), text_of(p[1])]
-
-
-def spec_at(chain: Chain, y0: mpq, slope: mpq, heading: str = "up") -> dict[str, Any]:
-    return pipe_spec(list(chain.lengths), list(chain.turns), chain.exit, y0, slope, heading)

@@ -18,8 +18,8 @@ import z3
 from proofs_check.verdicts import Check, Verdict
 from solver.smt.check import Limits, smtlib, solve
 
-__all__ = ["LONG", "SHORT", "Query", "ask", "proof_verdict", "proved_if_unsat", "query_json",
-           "settled", "z3_query"]
+__all__ = ["LONG", "SHORT", "Query", "answer", "ask", "proof_verdict", "proved_if_unsat",
+           "query_json", "settled", "z3_query"]
 
 SHORT = Limits(timeout_ms=10_000, rlimit=20_000_000)  # one-step identities
 LONG = Limits(timeout_ms=20_000, rlimit=20_000_000)  # End Block paths, chain lemmas
@@ -66,6 +66,12 @@ def z3_query(formula: z3.BoolRef, logic: str, what: str) -> tuple[str, dict[str,
     solver.add(formula)
     q = ask(solver, logic, what, limits=LONG)
     return q.status, {"query": what, "smtlib": q.smtlib, "solver": q.solver}
+
+
+def answer(status: str) -> str:
+    """What one answer means for a search for a breaking case: "found" (sat: a model to
+    replay), "none" (unsat), or "unknown" (a timeout, rlimit or incomplete theory)."""
+    return {"sat": "found", "unsat": "none"}.get(status, "unknown")
 
 
 def settled(statuses: Iterable[str]) -> str:
