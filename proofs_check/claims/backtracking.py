@@ -4,7 +4,7 @@ thm:eventual and Table 2.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from functools import lru_cache
 from typing import Any
 
@@ -232,9 +232,7 @@ def composite() -> Found:
         "forward successors of forward states follow the corrected End Block maps", "mismatches"
     )
     rep = Check(
-        Verdict.PROVED
-        if ext.verdict.holds and fp.verdict.holds
-        else Verdict.UNKNOWN,
+        Verdict.PROVED if ext.verdict.holds and fp.verdict.holds else Verdict.UNKNOWN,
         "engine-exhaustive",
         f"{ext.reason}; and {fp.reason}",
         None,
@@ -346,7 +344,9 @@ def _return_pair() -> dict[str, Any] | None:
     return None
 
 
-def _replays_from_state(chains: list[Chain], limit: int = 60) -> tuple[int, dict[str, Any] | None]:
+def _replays_from_state(
+    chains: Sequence[Chain], limit: int = 60
+) -> tuple[int, dict[str, Any] | None]:
     """Rebuild the robot from (i, y, d, h) and the slope alone and run it again.
 
     At a window crossing the quadruple fixes the point (y along J_i's window) and the

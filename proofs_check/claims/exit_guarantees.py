@@ -425,8 +425,7 @@ def _no_dependence() -> Check:
                         },
                     },
                 )
-    return Check(
-            Verdict.CHECKED, "engine-search", f"no counterexample among {n} chains", None)
+    return Check(Verdict.CHECKED, "engine-search", f"no counterexample among {n} chains", None)
 
 
 DICHOTOMY_REPAIR = (
@@ -602,8 +601,7 @@ def _single_pass_table() -> Check:
             cex,
             ev,
         )
-    return Check(
-            Verdict.CHECKED, "engine-search", f"no counterexample among {n} cases", None, ev)
+    return Check(Verdict.CHECKED, "engine-search", f"no counterexample among {n} cases", None, ev)
 
 
 def single_pass_claim() -> Found:

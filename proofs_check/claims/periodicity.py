@@ -321,8 +321,7 @@ def period_b() -> Found:
             {"tried": tried},
         )
         if main
-        else Check(
-            Verdict.CHECKED, method, f"no counterexample among {tried} rectangles")
+        else Check(Verdict.CHECKED, method, f"no counterexample among {tried} rectangles")
     )
     # second route: every small corner-free rectangle has state and x-period b (sigma = 2Hs)
     checked, wrong = 0, []
@@ -395,10 +394,10 @@ def period_b() -> Found:
 
 # -- rmk:aperiodic_dense ------------------------------------------------------------------
 
-SURD_D = [d for d in range(2, 21) if math.isqrt(d) ** 2 != d]
+SURD_D = tuple(d for d in range(2, 21) if math.isqrt(d) ** 2 != d)
 
 
-DENSE_L = [mpq(2), mpq(3), mpq(4), mpq(5)]
+DENSE_L = (mpq(2), mpq(3), mpq(4), mpq(5))
 
 
 @functools.lru_cache(maxsize=None)
@@ -461,8 +460,7 @@ def aperiodic_dense() -> Found:
     reading2 = (
         Check(Verdict.REFUTED, method, "the robot returns through the entrance", not_returned)
         if not_returned
-        else Check(
-            Verdict.CHECKED, method, f"no return among {tried} pipes")
+        else Check(Verdict.CHECKED, method, f"no return among {tried} pipes")
     )
     # closed rectangle with a hole: density is Kronecker's theorem, not computed here
     proofs = rotation_proofs()

@@ -30,7 +30,7 @@ from solver.numbers.exact import to_text
 
 # -- sec:terminology/definition-endblock ----------------------------------------------------
 
-EB_L = [mpq(1), mpq(3, 2), mpq(2), mpq(5, 2), mpq(7, 3), mpq(5), mpq(11, 2)]
+EB_L = (mpq(1), mpq(3, 2), mpq(2), mpq(5, 2), mpq(7, 3), mpq(5), mpq(11, 2))
 
 
 def endblock_setting() -> Found:

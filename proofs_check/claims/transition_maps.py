@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -211,8 +211,7 @@ def second_step(composed: bool) -> Check:
                     cex,
                     {"scanned": scanned},
                 )
-    return Check(
-            Verdict.CHECKED, "engine-search", f"no counterexample among {scanned} runs", None)
+    return Check(Verdict.CHECKED, "engine-search", f"no counterexample among {scanned} runs", None)
 
 
 def propagation() -> Found:
@@ -529,7 +528,7 @@ class Event:
     after: tuple[Crossing, ...]
 
 
-def events(chains: list[Chain], slopes: list[mpq], y0s: list[mpq]) -> Iterator[Event]:
+def events(chains: Sequence[Chain], slopes: Sequence[mpq], y0s: Sequence[mpq]) -> Iterator[Event]:
     for chain in chains:
         for s in slopes:
             for y0 in y0s:
@@ -541,13 +540,17 @@ def events(chains: list[Chain], slopes: list[mpq], y0s: list[mpq]) -> Iterator[E
                     yield Event(run, j, c, tuple(cs[j + 1 :]))
 
 
-def _first_forward_j1(chains: list[Chain], slopes: list[mpq]) -> Iterator[tuple[Run, mpq, mpq]]:
+def _first_forward_j1(
+    chains: Sequence[Chain], slopes: Sequence[mpq]
+) -> Iterator[tuple[Run, mpq, mpq]]:
     for ev in events(chains, slopes, GRID_Y0):
         if ev.index == 0 and ev.cross.junction == 1 and ev.cross.forward:
             yield ev.run, ev.cross.y, mpq(ev.run.spec["start"]["slope"])
 
 
-def heading_pair(chains: list[Chain], slopes: list[mpq], future: Any) -> dict[str, Any] | None:
+def heading_pair(
+    chains: Sequence[Chain], slopes: Sequence[mpq], future: Any
+) -> dict[str, Any] | None:
     """Two runs crossing the same window point in the same direction with opposite headings
     whose futures (``future(event)``, not None) differ."""
     for chain in chains:
@@ -576,13 +579,13 @@ def heading_pair(chains: list[Chain], slopes: list[mpq], future: Any) -> dict[st
     return None
 
 
-TWO_CHAINS = list(ChainClass((2,), (mpq(2), mpq(3), mpq(5, 2)), ("end",)).chains())
+TWO_CHAINS = ChainClass((2,), (mpq(2), mpq(3), mpq(5, 2)), ("end",)).chains()
 
 
-THREE_CHAINS = list(ChainClass((3,), (mpq(2), mpq(3)), ("end",)).chains())
+THREE_CHAINS = ChainClass((3,), (mpq(2), mpq(3)), ("end",)).chains()
 
 
-PAIR_SLOPES = [mpq(1, 2), mpq(2), mpq(3, 2), mpq(2, 3), mpq(3), mpq(5, 2)]
+PAIR_SLOPES = (mpq(1, 2), mpq(2), mpq(3, 2), mpq(2, 3), mpq(3), mpq(5, 2))
 
 
 def transition() -> Found:

@@ -146,7 +146,8 @@ GRID_Y0 = [mpq(j, 12) for j in range(1, 12)]
 _KLASS = re.compile(
     r"chains with k in \{(?P<k>[^}]*)\}, lengths in \{(?P<lengths>[^}]*)\}, every turn "
     r"sequence, exit (?P<exits>[^;]*); slope in \{(?P<slopes>[^}]*)\}; "
-    r"(?P<heights>(?:\(0,1\)|[^)])*)")
+    r"(?P<heights>(?:\(0,1\)|[^)])*)"
+)
 
 
 def class_text(text: str) -> str:
@@ -164,8 +165,11 @@ def class_data(text: str) -> dict[str, Any]:
     m = _KLASS.search(text)
     if m is None:
         return {}
-    return {"k": [int(x) for x in m["k"].split(",")],
-            "lengths": [x.strip() for x in m["lengths"].split(",")],
-            "turns": list(TURNS), "exits": m["exits"].strip().split("/"),
-            "slopes": [x.strip() for x in m["slopes"].split(",")],
-            "heights": m["heights"].strip()}
+    return {
+        "k": [int(x) for x in m["k"].split(",")],
+        "lengths": [x.strip() for x in m["lengths"].split(",")],
+        "turns": list(TURNS),
+        "exits": m["exits"].strip().split("/"),
+        "slopes": [x.strip() for x in m["slopes"].split(",")],
+        "heights": m["heights"].strip(),
+    }

@@ -4,7 +4,7 @@ is not good.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sequence
 from typing import Any
 
 from gmpy2 import mpq
@@ -36,18 +36,18 @@ def first_bad(part: Partition, good: set[Outcome]) -> tuple[mpq, str] | None:
     return None
 
 
-def single_pipes(slopes: list[Any], lengths: list[mpq]) -> Iterator[tuple[mpq, Any]]:
+def single_pipes(slopes: Sequence[Any], lengths: Sequence[mpq]) -> Iterator[tuple[mpq, Any]]:
     """(L, s) pairs, smallest first."""
     cands = [(L, s) for L in lengths for s in slopes]
     cands.sort(key=lambda c: (size_of(c[0]) + size_of(c[1]), c[0], c[1]))
     yield from cands
 
 
-PIPE_L = [mpq(n, 2) for n in range(4, 17)]  # 2, 5/2, ..., 8 (the paper's L >= 2)
+PIPE_L = tuple(mpq(n, 2) for n in range(4, 17))  # 2, 5/2, ..., 8 (the paper's L >= 2)
 
 
 def search_pipes(
-    slopes: list[mpq], good: set[Outcome], exit_: str = "right"
+    slopes: Sequence[mpq], good: set[Outcome], exit_: str = "right"
 ) -> tuple[dict[str, Any] | None, int]:
     """The smallest single pipe and rational y0 with an outcome outside ``good``, replayed."""
     tried = 0

@@ -170,7 +170,7 @@ def rationals(limit: int, *, top: mpq | None = None) -> list[mpq]:
     return sorted((q for q in qs if top is None or q <= top), key=lambda q: (size_of(q), q))
 
 
-SMALL_L = [mpq(1), mpq(3, 2), mpq(2), mpq(5, 2), mpq(3), mpq(4)]
+SMALL_L = (mpq(1), mpq(3, 2), mpq(2), mpq(5, 2), mpq(3), mpq(4))
 
 
 SMALL_Y0 = [mpq(1, 2), mpq(1, 3), mpq(2, 3), mpq(1, 4), mpq(3, 4), mpq(2, 5)]

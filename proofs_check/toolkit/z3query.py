@@ -18,8 +18,18 @@ import z3
 from proofs_check.verdicts import Check, Verdict
 from solver.smt.check import Limits, smtlib, solve
 
-__all__ = ["LONG", "SHORT", "Query", "answer", "ask", "proof_verdict", "proved_if_unsat",
-           "query_json", "settled", "z3_query"]
+__all__ = [
+    "LONG",
+    "SHORT",
+    "Query",
+    "answer",
+    "ask",
+    "proof_verdict",
+    "proved_if_unsat",
+    "query_json",
+    "settled",
+    "z3_query",
+]
 
 SHORT = Limits(timeout_ms=10_000, rlimit=20_000_000)  # one-step identities
 LONG = Limits(timeout_ms=20_000, rlimit=20_000_000)  # End Block paths, chain lemmas
