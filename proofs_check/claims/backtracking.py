@@ -15,9 +15,7 @@ from proofs_check.claims.exit_guarantees import (
     IRR_REPAIR,
     PI4_REPAIR,
     RATIONAL_REPAIR,
-    decidable,
     even_checks,
-    irr_checks,
     odd_checks,
     pi4_checks,
 )
@@ -33,6 +31,7 @@ from proofs_check.toolkit.classes import GRID_Y0, Y0S, chains, height, klass, ra
 from proofs_check.toolkit.passes import fp_check
 from proofs_check.toolkit.pieces import replayed
 from proofs_check.toolkit.replay import pipe_spec, replay
+from proofs_check.toolkit.slope_sweeps import decidable, irr_checks
 from proofs_check.toolkit.trajectory import (
     TRACE_CAP,
     crossings,
