@@ -3,15 +3,19 @@
 The public surface is small; each name is documented where it is defined.
 """
 
+from solver.budgets import Bounds, Budgets, Limits
 from solver.decide import decide
 from solver.engine import Decision, EntranceStart, FreeStart, Outcome, run
 from solver.errors import InvalidInput, PipeError
 from solver.geometry import Chain
 from solver.partition import Partition, partition
-from solver.smt import Limits, ProofResult, Verdict, find_orbits, prove
+from solver.query import parse_query
+from solver.smt import ProofResult, Verdict, find_orbits, prove
 from solver.spec import Spec, parse_spec
 
 __all__ = [
+    "Bounds",
+    "Budgets",
     "Chain",
     "Decision",
     "EntranceStart",
@@ -26,6 +30,7 @@ __all__ = [
     "Verdict",
     "decide",
     "find_orbits",
+    "parse_query",
     "parse_spec",
     "partition",
     "prove",

@@ -27,9 +27,9 @@ from solver.numbers.exact import (
 )
 from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
 
-__all__ = ["MAX_LENGTH_TEXT", "Spec", "parse_chain", "parse_slope", "parse_spec"]
+__all__ = ["Spec", "json_object", "parse_chain", "parse_heading", "parse_slope", "parse_spec"]
 
-MAX_LENGTH_TEXT = 256
+HEADINGS = ("up", "down")
 
 
 @dataclass(frozen=True)
@@ -50,25 +50,34 @@ class Spec:
             start["y0"] = to_text(self.start.y0)
         return {"chain": self.chain.as_json(), "start": start}
 
-    def with_y0(self, y0: mpq) -> Spec:
-        """The same spec started on the entrance at height ``y0``."""
-        start = EntranceStart(as_number(y0, self.field), self.slope, self.heading)
-        return Spec(self.chain, self.slope, self.field, start, self.heading, self.start_json)
 
+def json_object(obj: object, where: str, allowed: set[str]) -> Mapping[str, Any]:
+    """``obj`` as a JSON object with no key outside ``allowed``; ``where`` is its path.
 
-def _mapping(obj: object, field: str, allowed: set[str]) -> Mapping[str, Any]:
+    >>> json_object({"turns": []}, "chain", {"lengths"})
+    Traceback (most recent call last):
+    solver.errors.InvalidInput: chain.turns: unknown key (allowed: lengths)
+    """
     if not isinstance(obj, Mapping):
-        raise InvalidInput(f"must be a JSON object (got {type(obj).__name__})", field=field)
+        raise InvalidInput(f"must be a JSON object (got {type(obj).__name__})", field=where)
     unknown = sorted(set(obj) - allowed)
     if unknown:
-        where = f"{field}.{unknown[0]}" if field else unknown[0]
-        raise InvalidInput(f"unknown key (allowed: {', '.join(sorted(allowed))})", field=where)
+        key = f"{where}.{unknown[0]}" if where else unknown[0]
+        raise InvalidInput(f"unknown key (allowed: {', '.join(sorted(allowed))})", field=key)
     return obj
+
+
+def parse_heading(value: object, *, where: str = "start.heading") -> str:
+    """The heading of an entrance start: ``"up"`` or ``"down"`` (SPEC.md, "The robot")."""
+    if value not in HEADINGS:
+        raise InvalidStart(f"must be 'up' or 'down' (got {value!r})", field=where)
+    assert isinstance(value, str)
+    return value
 
 
 def parse_chain(obj: object) -> Chain:
     """Validate ``{"lengths": [...], "turns": [...], "exit": ...}`` into a :class:`Chain`."""
-    m = _mapping(obj, "chain", {"lengths", "turns", "exit"})
+    m = json_object(obj, "chain", {"lengths", "turns", "exit"})
     lengths_obj = m.get("lengths")
     if not isinstance(lengths_obj, list):
         raise InvalidChain("must be a list of exact lengths", field="chain.lengths")
@@ -98,7 +107,7 @@ def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr, str]:
 
 def parse_spec(obj: object, *, need_y0: bool = True) -> Spec:
     """Validate a canonical spec (SPEC.md). Raises an :class:`InvalidInput` naming the field."""
-    m = _mapping(obj, "", {"chain", "start"})
+    m = json_object(obj, "", {"chain", "start"})
     if "chain" not in m:
         raise InvalidChain("is required", field="chain")
     if "start" not in m:
@@ -107,12 +116,10 @@ def parse_spec(obj: object, *, need_y0: bool = True) -> Spec:
     start = m["start"]
     if isinstance(start, Mapping) and ("point" in start or "velocity" in start):
         return _free_spec(chain, start)
-    s = _mapping(start, "start", {"y0", "slope", "angle", "heading"})
+    s = json_object(start, "start", {"y0", "slope", "angle", "heading"})
     expr, where = parse_slope(s)
     slope, field = from_sympy(expr, where=where)
-    heading = s.get("heading", "up")
-    if heading not in ("up", "down"):
-        raise InvalidStart(f"must be 'up' or 'down' (got {heading!r})", field="start.heading")
+    heading = parse_heading(s.get("heading", "up"))
     entrance: EntranceStart | None = None
     if "y0" in s:
         y0 = mpq(parse_rational(s["y0"], field="start.y0"))
@@ -126,7 +133,7 @@ def parse_spec(obj: object, *, need_y0: bool = True) -> Spec:
 
 
 def _free_spec(chain: Chain, start: Mapping[str, Any]) -> Spec:
-    s = _mapping(start, "start", {"point", "velocity"})
+    s = json_object(start, "start", {"point", "velocity"})
     point, velocity = s.get("point"), s.get("velocity")
     if not (isinstance(point, list) and len(point) == 2):
         raise InvalidStart("must be [x, y]", field="start.point")

@@ -12,23 +12,14 @@ from typing import Any
 
 import z3
 
+from solver.budgets import DEFAULT_BUDGETS, Budgets
 from solver.errors import SolverFailure
 
-__all__ = ["DEFAULT_LIMITS", "Limits", "SolverAnswer", "smtlib", "solve"]
+__all__ = ["DEFAULT_BUDGETS", "Budgets", "SolverAnswer", "smtlib", "solve"]
 
-
-@dataclass(frozen=True)
-class Limits:
-    """Budgets of one query: wall-clock timeout (ms) and Z3's deterministic rlimit."""
-
-    timeout_ms: int = 20_000
-    rlimit: int = 50_000_000
-
-    def as_dict(self) -> dict[str, int]:
-        return {"timeout_ms": self.timeout_ms, "rlimit": self.rlimit}
-
-
-DEFAULT_LIMITS = Limits()
+# The old name of :class:`solver.budgets.Budgets`, kept only until proofs_check (another
+# room's) imports the new one; it is not exported.
+Limits = Budgets
 
 
 @dataclass(frozen=True)
@@ -39,13 +30,13 @@ class SolverAnswer:
     seconds: float
     statistics: dict[str, Any] = field(default_factory=dict)
 
-    def info(self, limits: Limits) -> dict[str, Any]:
+    def info(self, limits: Budgets) -> dict[str, Any]:
         return {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
                 "status": self.status, "reason": self.reason,
                 "seconds": round(self.seconds, 4), "statistics": self.statistics}
 
 
-def smtlib(solver: z3.Solver, logic: str, limits: Limits) -> str:
+def smtlib(solver: z3.Solver, logic: str, limits: Budgets) -> str:
     """The query as SMT-LIB2 text, with its logic, Z3's version and the budgets."""
     head = (f"; pipechain query for z3 {z3.get_version_string()}\n"
             f"; timeout {limits.timeout_ms} ms, rlimit {limits.rlimit}\n"
@@ -55,7 +46,7 @@ def smtlib(solver: z3.Solver, logic: str, limits: Limits) -> str:
     return head + solver.sexpr() + "(check-sat)\n(get-model)\n"
 
 
-def solve(solver: z3.Solver, limits: Limits) -> SolverAnswer:
+def solve(solver: z3.Solver, limits: Budgets) -> SolverAnswer:
     """Check ``solver`` under ``limits``; interpret ``unknown`` with its reason."""
     solver.set("timeout", int(limits.timeout_ms))
     solver.set("rlimit", int(limits.rlimit))

@@ -27,7 +27,7 @@ import z3
 from gmpy2 import mpq
 
 from solver.geometry import Chain
-from solver.smt.check import Limits, SolverAnswer, solve
+from solver.smt.check import Budgets, SolverAnswer, solve
 from solver.smt.encode import CORRIDOR, RUN, Encoding, State, model_fraction
 
 __all__ = ["Exploration", "explore", "explore_orbits"]
@@ -57,7 +57,7 @@ class _Search:
     return); ``prune(state)`` is asserted at every state (e.g. a bounce budget).
     """
 
-    def __init__(self, chain: Chain, slope: mpq, cap: int, limits: Limits, deadline: float,
+    def __init__(self, chain: Chain, slope: mpq, cap: int, limits: Budgets, deadline: float,
                  *, prefix: str = "p") -> None:
         self.enc = Encoding(chain, slope, 0, prefix=prefix)
         self.prefix = prefix
@@ -101,8 +101,8 @@ class _Search:
             return SolverAnswer("unknown", None, "timeout", 0.0)
         self._log("(check-sat)")
         self.out.checks += 1
-        ans = solve(self.solver, Limits(min(remaining, self.limits.timeout_ms),
-                                        self.limits.rlimit))
+        ans = solve(self.solver, Budgets(min(remaining, self.limits.timeout_ms),
+                                         self.limits.rlimit))
         self.out.last = ans
         return ans
 
@@ -224,7 +224,7 @@ def _constants(expr: z3.ExprRef) -> Iterator[z3.ExprRef]:
 
 
 def explore(chain: Chain, slope: mpq, heading: str, stop: set[int], *, cap: int,
-            limits: Limits) -> Exploration:
+            limits: Budgets) -> Exploration:
     """Search the feasible paths for a terminal status in ``stop`` (see module docstring).
 
     ``limits.timeout_ms`` bounds the whole search; each check gets what is left.
@@ -238,7 +238,7 @@ def explore(chain: Chain, slope: mpq, heading: str, stop: set[int], *, cap: int,
 
 
 def explore_orbits(chain: Chain, slope: mpq, period: int, starts: list[Any], *, cap: int,
-                   limits: Limits) -> tuple[Exploration, State]:
+                   limits: Budgets) -> tuple[Exploration, State]:
     """Search a path from one of ``starts`` back to its own first state within ``period``
     bounces.  Each start is ``(location, state0 -> constraint)``; ``found["model"]`` is
     Z3's model, and a complete search without one proves there is no such orbit."""

@@ -31,7 +31,7 @@ from solver.engine import EntranceStart, FreeStart, Outcome, crossing_bound, run
 from solver.errors import InvalidInput, ReplayMismatch
 from solver.geometry import Chain, side_of
 from solver.numbers.exact import to_text
-from solver.smt.check import DEFAULT_LIMITS, Limits, smtlib, solve
+from solver.smt.check import DEFAULT_BUDGETS, Budgets, smtlib, solve
 from solver.smt.encode import (
     CORNER,
     CORRIDOR,
@@ -110,7 +110,7 @@ def _entrance_query(chain: Chain, slope: Any, heading: str, steps: int
 
 def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quantifier: str,
           slope_range: tuple[mpq, mpq] | None = None, steps: int | None = None,
-          limits: Limits = DEFAULT_LIMITS) -> ProofResult:
+          limits: Budgets = DEFAULT_BUDGETS) -> ProofResult:
     """Decide ``for all`` / ``exists`` y0 in (0,1) (and slope in ``slope_range``): outcome in S.
 
     For a fixed rational slope every feasible path is followed to its end
@@ -160,7 +160,7 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
 
 
 def _prove_by_paths(chain: Chain, slope: mpq, heading: str, wanted: list[int],
-                    quantifier: str, limits: Limits) -> ProofResult:
+                    quantifier: str, limits: Budgets) -> ProofResult:
     """A fixed rational slope: every feasible path followed to its end (solver.smt.paths)."""
     cap = _step_cap(chain, slope)
     every = {EXIT, RETURNED, CORNER}
@@ -193,7 +193,7 @@ def _prove_by_paths(chain: Chain, slope: mpq, heading: str, wanted: list[int],
                        bound)
 
 
-def _script(lines: list[str], limits: Limits) -> str:
+def _script(lines: list[str], limits: Budgets) -> str:
     head = (f"; pipechain path exploration for z3 {z3.get_version_string()}\n"
             f"; timeout {limits.timeout_ms} ms (whole search), rlimit {limits.rlimit} per check\n"
             "(set-logic QF_LIRA)\n"
@@ -215,7 +215,7 @@ def _replay(chain: Chain, y0: mpq, slope: mpq, heading: str, status: int) -> dic
             "claimed": claimed, "bounces": d.bounces, "spec": spec, "replayed": True}
 
 
-def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Limits = DEFAULT_LIMITS
+def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Budgets = DEFAULT_BUDGETS
                 ) -> ProofResult:
     """Search a trapped periodic orbit of period <= ``period`` bounces; ``none`` proves absence.
 
@@ -280,7 +280,7 @@ def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Limits = DEFAU
 
 
 def entrance_never_trapped(chain: Chain, slope: mpq, heading: str, steps: int, *,
-                           limits: Limits = DEFAULT_LIMITS) -> ProofResult:
+                           limits: Budgets = DEFAULT_BUDGETS) -> ProofResult:
     """Z3 checks that no trajectory from the entrance repeats a state within ``steps``.
 
     (The reversibility argument says it never does: the entrance state has no preimage.)

@@ -8,8 +8,8 @@ import solver
 def test_solver_exports():
     assert solver.__all__ == sorted(solver.__all__)
     assert set(solver.__all__) == {
-        "Chain", "Decision", "EntranceStart", "FreeStart", "InvalidInput", "Limits", "Outcome",
-        "Partition", "PipeError", "ProofResult", "Spec", "Verdict", "decide", "find_orbits",
-        "parse_spec", "partition", "prove", "run"}
+        "Bounds", "Budgets", "Chain", "Decision", "EntranceStart", "FreeStart", "InvalidInput",
+        "Limits", "Outcome", "Partition", "PipeError", "ProofResult", "Spec", "Verdict", "decide",
+        "find_orbits", "parse_query", "parse_spec", "partition", "prove", "run"}
     for name in solver.__all__:
         assert getattr(solver, name) is not None

@@ -1,0 +1,343 @@
+"""The one edge parser: a whole request of any kind, validated once, naming each field.
+
+``parse_query(obj, kind=..., options=..., bounds=...)`` validates a request and returns a
+frozen, typed query.  The CLI, the HTTP routes and the workers all call it, so one fault
+gets one field path and one message whatever the entry point.
+
+``obj`` is the request's JSON *body*, as ``POST /v1/<kind>`` takes it:
+
+=============  ==================================================  ===================
+kind           body                                                options
+=============  ==================================================  ===================
+``decide``     a spec with ``start.y0`` (or a free start)          ``budget``, ``trace``
+``partition``  a spec without ``y0``: ``start`` = slope, heading    ``budget``
+``render``     a spec, with or without ``y0``                      (none)
+``map``        a chain and ``start`` = ``{"heading"}`` only        ``slopes`` [A, B, N]
+``prove``      ``{"spec", "quantifier", "outcomes", "slope_range",  (none: in the body)
+               "steps", "limits"}``
+``orbits``     ``{"spec", "period", "limits"}``                    (none: in the body)
+``search``     ``{"heading": "up" | "down" | "both"}``             (none)
+=============  ==================================================  ===================
+
+``options`` are the request's parameters outside the body: the HTTP query string, or the
+CLI's flags (``pipechain decide --budget 5`` is ``options={"budget": 5}``).  A fault in an
+option is named by the option (``budget``); a fault in the body by its dotted path
+(``start.heading``, ``spec.chain.lengths[2]``), after ``where`` (the body's own place in
+a larger request, such as ``spec`` for a partition job).  ``bounds`` gives the defaults
+and maxima of the budgets (:class:`solver.budgets.Bounds`; the CLI passes
+``Bounds.from_env()``, the server its settings' bounds).
+
+>>> q = parse_query({"chain": {"lengths": ["5"], "exit": "right"},
+...                  "start": {"y0": "1/2", "slope": "1"}}, kind="decide")
+>>> type(q).__name__, q.spec.heading, q.crossings
+('DecideQuery', 'up', 100000)
+>>> parse_query({"chain": {"lengths": ["5"]}, "start": {"heading": "sideways"}}, kind="map",
+...             options={"slopes": ["1", "2", "3"]})
+Traceback (most recent call last):
+solver.errors.InvalidStart: start.heading: must be 'up' or 'down' (got 'sideways')
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from gmpy2 import mpq
+
+from solver.budgets import Bounds, Budgets, bounded_int
+from solver.engine import FreeStart
+from solver.errors import InvalidChain, InvalidInput, InvalidStart, PipeError
+from solver.geometry import Chain
+from solver.numbers.exact import to_text
+from solver.numbers.parse import parse_rational
+from solver.spec import Spec, json_object, parse_chain, parse_heading, parse_spec
+
+__all__ = [
+    "KINDS",
+    "MAX_MAP_COLUMNS",
+    "MAX_PERIOD",
+    "MAX_STEPS",
+    "OUTCOMES",
+    "DecideQuery",
+    "MapQuery",
+    "OrbitsQuery",
+    "PartitionQuery",
+    "ProveQuery",
+    "Query",
+    "RenderQuery",
+    "SearchQuery",
+    "parse_query",
+]
+
+MAX_PERIOD = 64          # period bound of an orbit search
+MAX_STEPS = 1000         # unrolling depth of a slope-range proof
+MAX_MAP_COLUMNS = 2000   # slopes of an escape map
+OUTCOMES = ("exit", "returned", "corner")   # what a proof may quantify over
+QUANTIFIERS = ("for-all", "exists")
+
+
+@dataclass(frozen=True)
+class DecideQuery:
+    """Decide one start: the spec, the crossing budget and the trace length (or None)."""
+
+    spec: Spec
+    crossings: int
+    trace: int | None
+
+
+@dataclass(frozen=True)
+class PartitionQuery:
+    """Partition all entry heights of a spec without ``y0``."""
+
+    spec: Spec
+    crossings: int
+
+
+@dataclass(frozen=True)
+class RenderQuery:
+    """Draw a spec: its trajectory (with ``y0``) or its partition strip (without)."""
+
+    spec: Spec
+
+
+@dataclass(frozen=True)
+class MapQuery:
+    """The escape map: a chain and a heading, partitioned at each slope of a grid."""
+
+    chain: Chain
+    heading: str
+    slopes: tuple[mpq, ...]
+
+
+@dataclass(frozen=True)
+class ProveQuery:
+    """Z3: for all / some entry heights (and slopes in ``slope_range``), outcome in S.
+
+    At a fixed slope ``slope`` is rational and ``slope_range`` is None; over a range
+    ``slope`` is None and ``steps`` is the unrolling depth (None: the solver's default).
+    ``canonical`` is the normalized request (exact strings), which keys the job store.
+    """
+
+    chain: Chain
+    heading: str
+    slope: mpq | None
+    quantifier: str
+    outcomes: tuple[str, ...]
+    slope_range: tuple[mpq, mpq] | None
+    steps: int | None
+    budgets: Budgets
+    canonical: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class OrbitsQuery:
+    """Z3: trapped periodic orbits of period <= ``period`` at a rational slope."""
+
+    spec: Spec
+    period: int
+    budgets: Budgets
+
+
+@dataclass(frozen=True)
+class SearchQuery:
+    """The headings a counterexample sweep runs over."""
+
+    headings: tuple[str, ...]
+
+
+Query = (DecideQuery | PartitionQuery | RenderQuery | MapQuery | ProveQuery | OrbitsQuery
+         | SearchQuery)
+
+KINDS = ("decide", "map", "orbits", "partition", "prove", "render", "search")
+
+_OPTIONS: dict[str, frozenset[str]] = {
+    "decide": frozenset({"budget", "trace"}), "partition": frozenset({"budget"}),
+    "render": frozenset(), "map": frozenset({"slopes"}), "prove": frozenset(),
+    "orbits": frozenset(), "search": frozenset(),
+}
+
+
+def parse_query(obj: object, *, kind: str, options: Mapping[str, object] | None = None,
+                bounds: Bounds | None = None, where: str = "") -> Query:
+    """Validate the request ``obj`` of ``kind`` (see the module docstring) into a query.
+
+    Raises an :class:`~solver.errors.InvalidInput` whose ``field`` names the fault.
+    """
+    if kind not in _OPTIONS:
+        raise InvalidInput(f"unknown kind {kind!r} (allowed: {', '.join(KINDS)})",
+                           field="kind")
+    given = {k: v for k, v in (options or {}).items() if v is not None}
+    unknown = sorted(set(given) - _OPTIONS[kind])
+    if unknown:
+        allowed = ", ".join(sorted(_OPTIONS[kind])) or "none"
+        raise InvalidInput(f"unknown option (allowed: {allowed})", field=unknown[0])
+    chosen = bounds if bounds is not None else Bounds()
+    try:
+        query: Query = _PARSERS[kind](obj, given, chosen)
+    except PipeError as exc:
+        if re.split(r"[.\[]", exc.field)[0] in _OPTIONS[kind]:
+            raise  # an option is named by itself, not under the body's place
+        raise exc.at(where) from None
+    return query
+
+
+def _decide(obj: object, options: Mapping[str, object], bounds: Bounds) -> DecideQuery:
+    crossings = bounds.crossings(options.get("budget"))
+    trace = bounds.trace(options.get("trace"))
+    return DecideQuery(parse_spec(obj), crossings, trace)
+
+
+def _over_heights(spec: Spec, what: str) -> Spec:
+    """``spec`` must be an entrance start without ``y0`` (a query over all heights)."""
+    if isinstance(spec.start, FreeStart):
+        raise InvalidStart(f"{what} is over entry heights: give slope and heading, not a free "
+                           "start", field="start.point")
+    if spec.start is not None:
+        raise InvalidStart(f"must be absent for {what}", field="start.y0")
+    return spec
+
+
+def _partition(obj: object, options: Mapping[str, object], bounds: Bounds) -> PartitionQuery:
+    crossings = bounds.crossings(options.get("budget"))
+    return PartitionQuery(_over_heights(parse_spec(obj, need_y0=False), "a partition"),
+                          crossings)
+
+
+def _render(obj: object, options: Mapping[str, object], bounds: Bounds) -> RenderQuery:
+    return RenderQuery(parse_spec(obj, need_y0=False))
+
+
+def chain_and_heading(obj: object, *, what: str) -> tuple[Chain, str]:
+    """A spec whose start gives only ``heading``: the chain and the heading.
+
+    ``what`` ends the message for a start member that must be absent.
+    """
+    m = json_object(obj, "", {"chain", "start"})
+    if "chain" not in m:
+        raise InvalidChain("is required", field="chain")
+    if "start" not in m:
+        raise InvalidStart("is required", field="start")
+    start = json_object(m["start"], "start", {"heading", "y0", "slope", "angle", "point",
+                                              "velocity"})
+    for name in ("y0", "slope", "angle", "point", "velocity"):
+        if name in start:
+            raise InvalidStart(f"must be absent {what}", field=f"start.{name}")
+    chain = parse_chain(m["chain"])
+    return chain, parse_heading(start.get("heading", "up"), where="start.heading")
+
+
+def _rational_pair(value: object, where: str, shape: str) -> tuple[mpq, mpq]:
+    if not (isinstance(value, list | tuple) and len(value) == 2):
+        raise InvalidInput(f"must be {shape}", field=where)
+    lo, hi = (mpq(parse_rational(x, field=f"{where}[{j}]")) for j, x in enumerate(value))
+    if not 0 < lo < hi:
+        raise InvalidInput(f"must satisfy 0 < A < B (got {to_text(lo)}, {to_text(hi)})",
+                           field=where)
+    return lo, hi
+
+
+def _slope_grid(value: object) -> tuple[mpq, ...]:
+    if isinstance(value, str):
+        value = value.split(":")
+    if not (isinstance(value, list | tuple) and len(value) == 3):
+        raise InvalidInput("must be [A, B, N] (on the command line A:B:N)", field="slopes")
+    lo, hi = _rational_pair(list(value[:2]), "slopes", "[A, B, N]")
+    n = value[2]
+    if isinstance(n, str) and n.isdigit():
+        n = int(n)
+    n = bounded_int(n, where="slopes[2]", lo=2, hi=MAX_MAP_COLUMNS)
+    return tuple(lo + (hi - lo) * mpq(j, n - 1) for j in range(n))
+
+
+def _map(obj: object, options: Mapping[str, object], bounds: Bounds) -> MapQuery:
+    if "slopes" not in options:
+        raise InvalidInput("is required: [A, B, N]", field="slopes")
+    slopes = _slope_grid(options["slopes"])
+    chain, heading = chain_and_heading(obj, what="for an escape map (it is over slopes)")
+    return MapQuery(chain, heading, slopes)
+
+
+def _choices(value: object, where: str, allowed: tuple[str, ...]) -> str:
+    if value not in allowed:
+        listed = " or ".join(repr(a) for a in allowed)
+        raise InvalidInput(f"must be {listed} (got {value!r})", field=where)
+    assert isinstance(value, str)
+    return value
+
+
+def _outcomes(value: object) -> tuple[str, ...]:
+    if not (isinstance(value, list) and 1 <= len(value) <= len(OUTCOMES)):
+        raise InvalidInput(f"must be a list of 1 to {len(OUTCOMES)} of {', '.join(OUTCOMES)}",
+                           field="outcomes")
+    return tuple(sorted({_choices(v, f"outcomes[{j}]", OUTCOMES) for j, v in enumerate(value)}))
+
+
+def _required(m: Mapping[str, Any], name: str) -> Any:
+    if name not in m:
+        raise InvalidInput("is required", field=name)
+    return m[name]
+
+
+def _rational_slope(spec: Spec, what: str) -> mpq:
+    if spec.field is not None:
+        raise InvalidStart(what, field="start.slope")
+    return mpq(spec.slope)
+
+
+def _prove(obj: object, options: Mapping[str, object], bounds: Bounds) -> ProveQuery:
+    m = json_object(obj, "", {"spec", "quantifier", "outcomes", "slope_range", "steps",
+                              "limits"})
+    spec_obj = _required(m, "spec")
+    quantifier = _choices(_required(m, "quantifier"), "quantifier", QUANTIFIERS)
+    outcomes = _outcomes(_required(m, "outcomes"))
+    budgets = bounds.budgets_for(m.get("limits"), where="limits")
+    steps = m.get("steps")
+    if m.get("slope_range") is not None:
+        rng = _rational_pair(m["slope_range"], "slope_range", "[A, B]")
+        if steps is not None:
+            steps = bounded_int(steps, where="steps", lo=1, hi=MAX_STEPS)
+        try:
+            chain, heading = chain_and_heading(spec_obj, what="when slope_range is given")
+        except PipeError as exc:
+            raise exc.at("spec") from None
+        canonical = {"chain": chain.as_json(), "start": {"heading": heading}}
+        return ProveQuery(chain, heading, None, quantifier, outcomes, rng, steps, budgets,
+                          canonical)
+    if steps is not None:
+        raise InvalidInput("applies only with slope_range (a fixed slope finds its own depth)",
+                           field="steps")
+    try:
+        spec = _over_heights(parse_spec(spec_obj, need_y0=False), "a proof")
+        slope = _rational_slope(spec, "Z3 queries at a fixed slope need a rational slope; "
+                                      "give an irrational one as a slope range")
+    except PipeError as exc:
+        raise exc.at("spec") from None
+    return ProveQuery(spec.chain, spec.heading, slope, quantifier, outcomes, None, None,
+                      budgets, spec.canonical())
+
+
+def _orbits(obj: object, options: Mapping[str, object], bounds: Bounds) -> OrbitsQuery:
+    m = json_object(obj, "", {"spec", "period", "limits"})
+    spec_obj = _required(m, "spec")
+    period = bounded_int(_required(m, "period"), where="period", lo=1, hi=MAX_PERIOD)
+    budgets = bounds.budgets_for(m.get("limits"), where="limits")
+    try:
+        spec = _over_heights(parse_spec(spec_obj, need_y0=False), "an orbit search")
+        _rational_slope(spec, "orbit search needs a rational slope")
+    except PipeError as exc:
+        raise exc.at("spec") from None
+    return OrbitsQuery(spec, period, budgets)
+
+
+def _search(obj: object, options: Mapping[str, object], bounds: Bounds) -> SearchQuery:
+    m = json_object(obj, "", {"heading"})
+    heading = _choices(m.get("heading", "up"), "heading", ("up", "down", "both"))
+    return SearchQuery(("up", "down") if heading == "both" else (heading,))
+
+
+_PARSERS: dict[str, Any] = {
+    "decide": _decide, "partition": _partition, "render": _render, "map": _map,
+    "prove": _prove, "orbits": _orbits, "search": _search,
+}
