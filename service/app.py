@@ -18,9 +18,9 @@ from fastapi.responses import FileResponse
 from service.bodylimit import BodyLimit
 from service.config import Settings, load_settings
 from service.errors import install_handlers
+from service.facade import Service
 from service.models import JOB_KINDS, MAX_BATCH
 from service.routes import router
-from service.state import Service
 from service.tasks import versions
 
 __all__ = ["app", "create_app"]

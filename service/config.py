@@ -1,7 +1,9 @@
 """Server configuration: embedded defaults, overlaid by ``PIPECHAIN_*`` environment variables.
 
-Budgets are layered (STYLE.md): these defaults, then the server's environment, then the
-request, which may lower a budget or raise it up to the server's maximum.
+Budgets are layered (STYLE.md): embedded defaults, then the server's environment, then the
+request, which may lower a budget or raise it up to the server's maximum.  The Z3 budgets
+and the engine limits are :mod:`solver.budgets`'s (the CLI reads the same variables there);
+:attr:`Settings.bounds` hands them to :func:`solver.query.parse_query`.
 
 =============================  ==================================  ===================
 variable                       meaning                             default
@@ -14,10 +16,7 @@ variable                       meaning                             default
 ``PIPECHAIN_WORKER_MEMORY_MB`` address-space limit of a worker     2048
 ``PIPECHAIN_SYNC_WALL_S``      wall clock of a synchronous call    30
 ``PIPECHAIN_JOB_WALL_S``       wall clock of a job                 600
-``PIPECHAIN_TIMEOUT_MS``       Z3 timeout per check, default       10000
-``PIPECHAIN_MAX_TIMEOUT_MS``   Z3 timeout per check, maximum       600000
-``PIPECHAIN_RLIMIT``           Z3 rlimit per check, default        50000000
-``PIPECHAIN_MAX_RLIMIT``       Z3 rlimit per check, maximum        2000000000
+``PIPECHAIN_TIMEOUT_MS`` ...   Z3 budgets and engine limits: see :mod:`solver.budgets`
 ``PIPECHAIN_JOB_ATTEMPTS``     starts of a job before it fails     3
 =============================  ==================================  ===================
 
@@ -33,6 +32,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+from solver.budgets import DEFAULT_BUDGETS, MAX_BUDGETS, Bounds, Budgets
+
 __all__ = ["Settings", "load_settings"]
 
 _ENV: dict[str, str] = {
@@ -44,10 +45,6 @@ _ENV: dict[str, str] = {
     "worker_memory_mb": "PIPECHAIN_WORKER_MEMORY_MB",
     "sync_wall_s": "PIPECHAIN_SYNC_WALL_S",
     "job_wall_s": "PIPECHAIN_JOB_WALL_S",
-    "timeout_ms": "PIPECHAIN_TIMEOUT_MS",
-    "max_timeout_ms": "PIPECHAIN_MAX_TIMEOUT_MS",
-    "rlimit": "PIPECHAIN_RLIMIT",
-    "max_rlimit": "PIPECHAIN_MAX_RLIMIT",
     "job_attempts": "PIPECHAIN_JOB_ATTEMPTS",
 }
 
@@ -69,10 +66,10 @@ class Settings:
     worker_memory_mb: int = 2048
     sync_wall_s: float = 30.0
     job_wall_s: float = 600.0
-    timeout_ms: int = 10_000
-    max_timeout_ms: int = 600_000
-    rlimit: int = 50_000_000
-    max_rlimit: int = 2_000_000_000
+    timeout_ms: int = DEFAULT_BUDGETS.timeout_ms
+    max_timeout_ms: int = MAX_BUDGETS.timeout_ms
+    rlimit: int = DEFAULT_BUDGETS.rlimit
+    max_rlimit: int = MAX_BUDGETS.rlimit
     job_attempts: int = 3
     task_runner: str = "service.tasks:run_task"
 
@@ -92,9 +89,18 @@ class Settings:
                 raise ValueError(f"setting {name} ({getattr(self, name)}) is above max_{name} "
                                  f"({getattr(self, f'max_{name}')})")
 
+    @property
+    def bounds(self) -> Bounds:
+        """The budgets' defaults and maxima on this server, for :func:`parse_query`."""
+        return _ENV_BOUNDS.with_budgets(default=Budgets(self.timeout_ms, self.rlimit),
+                                        maximum=Budgets(self.max_timeout_ms, self.max_rlimit))
+
     def replace(self, **changes: object) -> Settings:
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)  # type: ignore[arg-type]
+
+
+_ENV_BOUNDS = Bounds.from_env()  # the engine limits of this process's environment
 
 
 def load_settings(env: Mapping[str, str] | None = None, **overrides: object) -> Settings:
@@ -104,7 +110,10 @@ def load_settings(env: Mapping[str, str] | None = None, **overrides: object) -> 
     3
     """
     env = os.environ if env is None else env
-    values: dict[str, object] = {}
+    z3 = Bounds.from_env(env)
+    values: dict[str, object] = {
+        "timeout_ms": z3.budgets.timeout_ms, "rlimit": z3.budgets.rlimit,
+        "max_timeout_ms": z3.max_budgets.timeout_ms, "max_rlimit": z3.max_budgets.rlimit}
     defaults = Settings()
     for name, var in _ENV.items():
         text = env.get(var)

@@ -18,37 +18,28 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, PlainValidator, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
-from solver.engine import DEFAULT_BUDGET, MAX_BUDGET
+from solver.budgets import DEFAULT_LIMITS, MAX_BUDGETS, MAX_LIMITS
 from solver.numbers.parse import MAX_TEXT_LENGTH
+from solver.query import MAX_PERIOD, MAX_STEPS
 
 __all__ = [
     "JOB_KINDS",
     "MAX_BATCH",
-    "MAX_PERIOD",
-    "MAX_RLIMIT",
     "MAX_SEGMENTS",
-    "MAX_STEPS",
-    "MAX_TIMEOUT_MS",
-    "MAX_TRACE",
-    "Chain",
+    "BudgetsIn",
+    "ChainIn",
     "JobRequest",
-    "Limits",
     "OrbitsJob",
     "OrbitsRequest",
     "PartitionJob",
     "ProveJob",
     "ProveRequest",
-    "Spec",
-    "Start",
+    "SpecIn",
+    "StartIn",
 ]
 
 MAX_BATCH = 256          # specs in one POST /v1/decide:batch
 MAX_SEGMENTS = 1000      # segments of a chain over HTTP (the solver allows more)
-MAX_TRACE = 100_000      # bounce points in a trace
-MAX_PERIOD = 64          # period bound of an orbit search
-MAX_STEPS = 1000         # unrolling depth of a slope-range proof
-MAX_TIMEOUT_MS = 600_000  # Z3 timeout per check a request may ask for (a server may cap lower)
-MAX_RLIMIT = 10**10      # Z3 rlimit per check a request may ask for (idem)
 
 RATIONAL_PATTERN = r"^[0-9eE+\-*/(). ]+$"
 ALGEBRAIC_PATTERN = r"^[0-9A-Za-z_+\-*/(). ,]+$"
@@ -118,7 +109,7 @@ PARTITION_EXAMPLE: dict[str, Any] = {
 }
 
 
-class Chain(BaseModel):
+class ChainIn(BaseModel):
     """Segments R1..Rk of width 1: ``k`` exact lengths, ``k-1`` turns, and the exit."""
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={
@@ -133,7 +124,7 @@ class Chain(BaseModel):
         default="end", description="the far end face of Rk, or a window in a side wall")
 
 
-class Start(BaseModel):
+class StartIn(BaseModel):
     """Where the robot starts: on the entrance, or inside the pipe (a free start).
 
     On the entrance: ``y0`` (``0 < y0 < 1``), exactly one of ``slope`` and ``angle``, and
@@ -155,28 +146,29 @@ class Start(BaseModel):
                                              description="a free start's [vx, vy], both nonzero")
 
 
-class Spec(BaseModel):
+class SpecIn(BaseModel):
     """A canonical spec (SPEC.md): a chain and a start."""
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={
         "examples": [SPEC_EXAMPLE, FIVE_SEGMENTS]})
 
-    chain: Chain
-    start: Start
+    chain: ChainIn
+    start: StartIn
 
     def as_obj(self) -> dict[str, Any]:
         """The JSON object that :func:`solver.spec.parse_spec` reads (absent keys left out)."""
         return self.model_dump(mode="json", exclude_none=True)
 
 
-class Limits(BaseModel):
-    """Z3 budgets for each check; an absent one takes the server's default."""
+class BudgetsIn(BaseModel):
+    """Z3 budgets for each check (:class:`solver.budgets.Budgets`); an absent one takes the
+    server's default."""
 
     model_config = _FORBID
 
-    timeout_ms: int | None = Field(default=None, ge=1, le=MAX_TIMEOUT_MS,
+    timeout_ms: int | None = Field(default=None, ge=1, le=MAX_BUDGETS.timeout_ms,
                                    description="wall-clock timeout of one Z3 check")
-    rlimit: int | None = Field(default=None, ge=1, le=MAX_RLIMIT,
+    rlimit: int | None = Field(default=None, ge=1, le=MAX_BUDGETS.rlimit,
                                description="Z3's deterministic resource limit of one check")
 
 
@@ -191,7 +183,7 @@ class ProveRequest(BaseModel):
          "steps": 20},
     ]})
 
-    spec: Spec = Field(description="no start.y0; with slope_range, start has only heading")
+    spec: SpecIn = Field(description="no start.y0; with slope_range, start has only heading")
     quantifier: Literal["for-all", "exists"]
     outcomes: list[Literal["exit", "returned", "corner"]] = Field(min_length=1, max_length=3)
     slope_range: list[Rational] | None = Field(
@@ -199,7 +191,7 @@ class ProveRequest(BaseModel):
         description="[A, B] with 0 < A < B: every / some slope in it (bounded unrolling)")
     steps: int | None = Field(default=None, ge=1, le=MAX_STEPS,
                               description="unrolling depth, with slope_range only")
-    limits: Limits | None = None
+    limits: BudgetsIn | None = None
 
 
 class OrbitsRequest(BaseModel):
@@ -208,9 +200,9 @@ class OrbitsRequest(BaseModel):
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
         {"spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"slope": "3/2"}}, "period": 4}]})
 
-    spec: Spec = Field(description="a rational start.slope and no start.y0")
+    spec: SpecIn = Field(description="a rational start.slope and no start.y0")
     period: int = Field(ge=1, le=MAX_PERIOD)
-    limits: Limits | None = None
+    limits: BudgetsIn | None = None
 
 
 class ProveJob(ProveRequest):
@@ -232,8 +224,8 @@ class PartitionJob(BaseModel):
         {"kind": "partition", "spec": PARTITION_EXAMPLE}]})
 
     kind: Literal["partition"]
-    spec: Spec = Field(description="no start.y0")
-    budget: int = Field(default=DEFAULT_BUDGET, ge=1, le=MAX_BUDGET,
+    spec: SpecIn = Field(description="no start.y0")
+    budget: int = Field(default=DEFAULT_LIMITS.crossings, ge=1, le=MAX_LIMITS.crossings,
                         description="junction crossings per piece, for an irrational slope")
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import asyncio
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Path, Query, Request
+from fastapi import APIRouter, Body, Depends, Path, Query, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response
 from pydantic import TypeAdapter, ValidationError
 from starlette.concurrency import run_in_threadpool
@@ -32,21 +32,19 @@ from service.answers import (
     PartitionAnswer,
     ProofAnswer,
 )
-from service.errors import ERROR_RESPONSES, ErrorBody, NotFound, error_body, from_validation
+from service.errors import ERROR_RESPONSES, ErrorBody, NotFound, from_validation
+from service.facade import Service
 from service.models import (
     FIVE_SEGMENTS,
+    JOB_KINDS,
     MAX_BATCH,
-    MAX_TRACE,
     PARTITION_EXAMPLE,
     SPEC_EXAMPLE,
     JobRequest,
-    OrbitsJob,
     OrbitsRequest,
-    PartitionJob,
     ProveRequest,
-    Spec,
+    SpecIn,
 )
-from service.state import Service
 from service.tasks import (
     Task,
     claim_task,
@@ -57,8 +55,18 @@ from service.tasks import (
     render_task,
     versions,
 )
-from solver.engine import DEFAULT_BUDGET, MAX_BUDGET
-from solver.errors import PipeError
+from solver.answer import answer_json, error_json
+from solver.budgets import DEFAULT_LIMITS, MAX_LIMITS
+from solver.errors import InvalidInput, PipeError
+from solver.query import (
+    DecideQuery,
+    OrbitsQuery,
+    PartitionQuery,
+    ProveQuery,
+    parse_query,
+)
+from solver.query import Query as ParsedQuery
+from solver.spec import json_object
 
 __all__ = ["router"]
 
@@ -72,14 +80,15 @@ _E504: _Responses = {504: {"model": ErrorBody,
                                           "killed"}}
 _E422: _Responses = {422: ERROR_RESPONSES[422]}
 
-Budget = Annotated[int, Query(ge=1, le=MAX_BUDGET, description="junction crossings allowed "
-                                                               "for an irrational slope")]
-Trace = Annotated[int | None, Query(ge=0, le=MAX_TRACE, description="record up to this many "
-                                                                    "bounce points")]
+Budget = Annotated[int, Query(ge=1, le=MAX_LIMITS.crossings,
+                              description="junction crossings allowed for an irrational slope")]
+Trace = Annotated[int | None, Query(ge=0, le=MAX_LIMITS.trace,
+                                    description="record up to this many bounce points")]
+DEFAULT_BUDGET = DEFAULT_LIMITS.crossings
 JobId = Annotated[str, Path(pattern=r"^[0-9a-f]{64}$", description="the job's sha256 key",
                             examples=["0" * 64])]
 
-_SPEC = TypeAdapter(Spec)
+_SPEC = TypeAdapter(SpecIn)
 
 
 def _service(request: Request) -> Service:
@@ -87,38 +96,95 @@ def _service(request: Request) -> Service:
     return service
 
 
-def _quick_decide(spec: Spec, budget: int, trace: int | None) -> tuple[Task, dict[str, Any] | None]:
-    """Validate; decide at once if the slope is rational (runs in a thread)."""
-    from solver.answer import decision_json
-    from solver.decide import decide
+# -- the edge: every body goes through solver.query.parse_query first ----------------------
+#
+# The dependencies below run before FastAPI validates the body against the models, so a
+# fault gets parse_query's field and message, the same as on the CLI.  The models then only
+# add the HTTP caps that parse_query does not know (MAX_SEGMENTS, the number-text
+# patterns) and give the OpenAPI schema.
 
-    task, parsed = decide_task(spec, budget=budget, trace=trace)
-    if parsed.field is None:
-        return task, decision_json(decide(parsed, budget=budget, trace=trace))
+async def _body(request: Request) -> Any:
+    """The request's JSON body (FastAPI has already parsed it; a bad one never gets here)."""
+    try:
+        return await request.json()
+    except ValueError:
+        return None  # no body: the model reports it as required
+
+
+def _options(request: Request, names: tuple[str, ...]) -> dict[str, object]:
+    """The query-string options, as integers where they are digits (parse_query checks)."""
+    out: dict[str, object] = {}
+    for name in names:
+        text = request.query_params.get(name)
+        if text is not None:
+            out[name] = int(text) if text.lstrip("-").isdigit() else text
+    return out
+
+
+def _parsed(kind: str, options: tuple[str, ...] = ()) -> Any:
+    async def parse(request: Request) -> tuple[ParsedQuery, Any]:
+        body = await _body(request)
+        bounds = _service(request).settings.bounds
+        query = await run_in_threadpool(parse_query, body, kind=kind,
+                                        options=_options(request, options), bounds=bounds)
+        return query, body
+    return Depends(parse)
+
+
+def _job_query(body: Any, request: Request) -> tuple[ParsedQuery, Any] | None:
+    """A job body's query (its ``kind`` says which), or None for pydantic to report."""
+    if not isinstance(body, dict) or body.get("kind") not in JOB_KINDS:
+        return None
+    bounds = _service(request).settings.bounds
+    rest = {k: v for k, v in body.items() if k != "kind"}
+    if body["kind"] != "partition":
+        return parse_query(rest, kind=str(body["kind"]), bounds=bounds), rest
+    m = json_object(rest, "", {"spec", "budget"})
+    if "spec" not in m:
+        raise InvalidInput("is required", field="spec")
+    query = parse_query(m["spec"], kind="partition", options={"budget": m.get("budget")},
+                        bounds=bounds, where="spec")
+    return query, m["spec"]
+
+
+async def _parsed_job(request: Request) -> tuple[ParsedQuery, Any] | None:
+    return await run_in_threadpool(_job_query, await _body(request), request)
+
+
+def _quick_decide(query: DecideQuery, spec: object) -> tuple[Task, dict[str, Any] | None]:
+    """Decide at once if the slope is rational (runs in a thread)."""
+    task = decide_task(query, spec)
+    if query.spec.field is None:
+        return task, answer_json(query)
     return task, None
 
 
 @router.post("/v1/decide", tags=["decide"], summary="Decide one spec",
              responses={200: {"model": DecisionAnswer}, **ERROR_RESPONSES, **_E504})
-async def decide_one(spec: Annotated[Spec, Body(examples=[FIVE_SEGMENTS])], request: Request,
+async def decide_one(spec: Annotated[SpecIn, Body(examples=[FIVE_SEGMENTS])], request: Request,
+                     parsed: Annotated[tuple[Any, Any], _parsed("decide", ("budget", "trace"))],
                      budget: Budget = DEFAULT_BUDGET, trace: Trace = None) -> JSONResponse:
     """The same JSON as ``pipechain decide``: outcome, bounces, the exact point ``at``."""
-    task, answer = await run_in_threadpool(_quick_decide, spec, budget, trace)
+    task, answer = await run_in_threadpool(_quick_decide, *parsed)
     if answer is None:
         answer = await _service(request).compute(task)
     return JSONResponse(answer)
 
 
-def _decide_items(items: list[dict[str, Any]], budget: int, trace: int | None
+def _decide_items(items: list[Any], options: dict[str, object], request: Request
                   ) -> list[tuple[Task | None, dict[str, Any] | None]]:
+    bounds = _service(request).settings.bounds
     out: list[tuple[Task | None, dict[str, Any] | None]] = []
     for item in items:
         try:
-            out.append(_quick_decide(_SPEC.validate_python(item), budget, trace))
+            query = parse_query(item, kind="decide", options=options, bounds=bounds)
+            _SPEC.validate_python(item)
+            assert isinstance(query, DecideQuery)
+            out.append(_quick_decide(query, item))
         except ValidationError as exc:
-            out.append((None, error_body(from_validation(exc.errors()))))
+            out.append((None, error_json(from_validation(exc.errors()))))
         except PipeError as exc:
-            out.append((None, error_body(exc)))
+            out.append((None, error_json(exc)))
     return out
 
 
@@ -131,7 +197,8 @@ async def decide_batch(
     request: Request, budget: Budget = DEFAULT_BUDGET, trace: Trace = None,
 ) -> JSONResponse:
     """One result per spec, in order: a decision, or ``{"error": {...}}`` in its place."""
-    done = await run_in_threadpool(_decide_items, specs, budget, trace)
+    done = await run_in_threadpool(_decide_items, specs, {"budget": budget, "trace": trace},
+                                   request)
     service = _service(request)
 
     async def finish(task: Task | None, answer: dict[str, Any] | None) -> dict[str, Any]:
@@ -141,7 +208,7 @@ async def decide_batch(
         try:
             return await service.compute(task)
         except PipeError as exc:
-            return error_body(exc)
+            return error_json(exc)
 
     results = await asyncio.gather(*(finish(t, a) for t, a in done))
     return JSONResponse({"results": list(results)})
@@ -155,28 +222,28 @@ async def _answer(request: Request, task: Task) -> JSONResponse:
 @router.post("/v1/partition", tags=["queries"], summary="Partition all entry heights by outcome",
              responses={200: {"model": PartitionAnswer}, **ERROR_RESPONSES, **_E504})
 async def partition_heights(
-    spec: Annotated[Spec, Body(examples=[PARTITION_EXAMPLE])],
-    request: Request, budget: Budget = DEFAULT_BUDGET,
+    spec: Annotated[SpecIn, Body(examples=[PARTITION_EXAMPLE])],
+    request: Request, parsed: Annotated[tuple[Any, Any], _parsed("partition", ("budget",))],
+    budget: Budget = DEFAULT_BUDGET,
 ) -> JSONResponse:
     """Maximal open intervals of ``y0`` with one outcome, and the points between (no y0)."""
-    task = await run_in_threadpool(partition_task, spec, budget=budget)
-    return await _answer(request, task)
+    return await _answer(request, partition_task(*parsed))
 
 
 @router.post("/v1/prove", tags=["queries"], summary="Z3: for all / there exists an entry height",
              responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
-async def prove_claim(req: ProveRequest, request: Request) -> JSONResponse:
+async def prove_claim(req: ProveRequest, request: Request,
+                      parsed: Annotated[tuple[Any, Any], _parsed("prove")]) -> JSONResponse:
     """``proved`` / ``refuted`` with a replayed witness, or ``unknown`` with the reason."""
-    task = await run_in_threadpool(prove_task, req, _service(request).settings)
-    return await _answer(request, task)
+    return await _answer(request, prove_task(*parsed))
 
 
 @router.post("/v1/orbits", tags=["queries"], summary="Z3: trapped periodic orbits",
              responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
-async def find_orbits(req: OrbitsRequest, request: Request) -> JSONResponse:
+async def find_orbits(req: OrbitsRequest, request: Request,
+                      parsed: Annotated[tuple[Any, Any], _parsed("orbits")]) -> JSONResponse:
     """``found`` (a replayed orbit), ``none`` (no orbit of period <= P), or ``unknown``."""
-    task = await run_in_threadpool(orbits_task, req, _service(request).settings)
-    return await _answer(request, task)
+    return await _answer(request, orbits_task(*parsed))
 
 
 @router.post("/v1/render", tags=["decide"], summary="An SVG picture of a spec",
@@ -185,20 +252,22 @@ async def find_orbits(req: OrbitsRequest, request: Request) -> JSONResponse:
                               "description": "the pipe and the trajectory (with y0), or the "
                                              "partition strip of all heights (without)"},
                         **ERROR_RESPONSES, **_E504})
-async def render(spec: Annotated[Spec, Body(examples=[SPEC_EXAMPLE, PARTITION_EXAMPLE])],
-                 request: Request) -> Response:
+async def render(spec: Annotated[SpecIn, Body(examples=[SPEC_EXAMPLE, PARTITION_EXAMPLE])],
+                 request: Request,
+                 parsed: Annotated[tuple[Any, Any], _parsed("render")]) -> Response:
     """Drawn by the solver's renderer (:func:`solver.render.spec_svg`), in a worker."""
-    task = await run_in_threadpool(render_task, spec)
+    task = render_task(*parsed)
     result = await _service(request).compute(task)
     return Response(result["svg"], media_type="image/svg+xml")
 
 
-def _job_task(job: Any, service: Service) -> Task:
-    if isinstance(job, PartitionJob):
-        return partition_task(job.spec, budget=job.budget, prefix="spec")
-    if isinstance(job, OrbitsJob):
-        return orbits_task(job, service.settings)
-    return prove_task(job, service.settings)
+def _job_task(query: ParsedQuery, body: Any) -> Task:
+    if isinstance(query, PartitionQuery):
+        return partition_task(query, body)
+    if isinstance(query, OrbitsQuery):
+        return orbits_task(query, body)
+    assert isinstance(query, ProveQuery)
+    return prove_task(query, body)
 
 
 _LOCATION = {"Location": {"description": "the job's URL", "schema": {"type": "string"}}}
@@ -210,10 +279,13 @@ _LOCATION = {"Location": {"description": "the job's URL", "schema": {"type": "st
                         200: {"model": Job, "description": "already done: served from the "
                                                            "store", "headers": _LOCATION},
                         **ERROR_RESPONSES})
-async def submit_job(job: Annotated[JobRequest, Body()], request: Request) -> JSONResponse:
+async def submit_job(job: Annotated[JobRequest, Body()], request: Request,
+                     parsed: Annotated[tuple[Any, Any] | None, Depends(_parsed_job)]
+                     ) -> JSONResponse:
     """Store and queue a prove, orbits or partition query; the same query is the same job."""
     service = _service(request)
-    task = await run_in_threadpool(_job_task, job, service)
+    assert parsed is not None  # a body with an unknown kind fails the model first
+    task = _job_task(*parsed)
     record, _ = await service.runner.submit(task)
     status = 200 if record.status == "done" else 202
     return JSONResponse(record.as_json(), status_code=status,

@@ -87,9 +87,6 @@ class JobRunner:
         for job_id in running:
             await asyncio.to_thread(self.store.requeue, job_id)
 
-    def stats(self) -> dict[str, int]:
-        return {"queued_in_memory": self._queue.qsize(), "running": len(self._running)}
-
     async def submit(self, task: Task) -> tuple[JobRecord, bool]:
         """Store and queue a job; an existing one is returned (see :meth:`JobStore.submit`)."""
         record, queued = await asyncio.to_thread(self.store.submit, task)

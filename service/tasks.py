@@ -1,35 +1,42 @@
 """Tasks: the solver calls that the service makes, as plain JSON that a worker can run.
 
-A :class:`Task` is built in the server from a validated request (so invalid input is a
-422 before any worker is involved) and run by :func:`run_task`, in a worker process or,
-for a quick decision, in a thread of the server.  It holds
+A :class:`Task` is built in the server from a query that :func:`solver.query.parse_query`
+validated (so invalid input is a 422 before any worker is involved) and run by
+:func:`run_task`, in a worker process or, for a quick decision, in a thread of the server.
+It holds
 
-* ``request``: what the worker parses again (the spec as sent, and the options);
+* ``request``: what the worker parses again, with the same ``parse_query`` (the spec as
+  sent, and the resolved options);
 * ``canonical``: the normalized request (:meth:`solver.spec.Spec.canonical`, exact
   number strings) that, with the parameters and the solver's version, makes the
   job key (:meth:`Task.key`).
 
-Solver calls are shaped as in :mod:`solver.cli_more`; there is no solver logic here.
+The answer's JSON comes from :func:`solver.answer.answer_json`, the builder the CLI uses
+too; there is no solver logic here.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cache
 from typing import Any
 
-from gmpy2 import mpq
-
-from service.config import Settings
-from service.models import Limits, OrbitsRequest, ProveRequest, Spec
-from solver.engine import FreeStart
-from solver.errors import InvalidInput, InvalidStart, PipeError
+from solver.answer import answer_json
+from solver.budgets import Bounds, Budgets
+from solver.errors import InvalidInput
 from solver.numbers.exact import to_text
-from solver.numbers.parse import parse_rational
-from solver.spec import Spec as ParsedSpec
-from solver.spec import parse_chain, parse_spec
+from solver.query import (
+    DecideQuery,
+    OrbitsQuery,
+    PartitionQuery,
+    ProveQuery,
+    Query,
+    RenderQuery,
+    parse_query,
+)
 
 __all__ = ["Task", "claim_task", "decide_task", "orbits_task", "partition_task", "prove_task",
            "render_task", "run_task", "versions"]
@@ -83,102 +90,38 @@ class Task:
         return cls(obj["kind"], obj["request"], obj["canonical"], obj.get("params", {}))
 
 
-def _parsed(spec: Spec, prefix: str, *, need_y0: bool) -> ParsedSpec:
-    try:
-        return parse_spec(spec.as_obj(), need_y0=need_y0)
-    except PipeError as exc:
-        raise exc.at(prefix) from None
+def decide_task(query: DecideQuery, spec: object) -> Task:
+    """A decision of ``query`` (parsed from the body ``spec`` by :func:`parse_query`)."""
+    params: dict[str, Any] = {"budget": query.crossings, "trace": query.trace}
+    return Task("decide", {"spec": spec, **params}, query.spec.canonical(), params)
 
 
-def _no_y0(parsed: ParsedSpec, prefix: str, what: str) -> None:
-    where = f"{prefix}.start" if prefix else "start"
-    if isinstance(parsed.start, FreeStart):
-        raise InvalidStart(f"{what} is over entry heights: give slope and heading, not a free "
-                           "start", field=f"{where}.point")
-    if parsed.start is not None:
-        raise InvalidStart(f"must be absent for {what}", field=f"{where}.y0")
-
-
-def decide_task(spec: Spec, *, budget: int, trace: int | None) -> tuple[Task, ParsedSpec]:
-    """A decision; the parsed spec comes back too, so a rational one can run at once."""
-    parsed = _parsed(spec, "", need_y0=True)
-    params: dict[str, Any] = {"budget": budget, "trace": trace}
-    return Task("decide", {"spec": spec.as_obj(), **params}, parsed.canonical(), params), parsed
-
-
-def partition_task(spec: Spec, *, budget: int, prefix: str = "") -> Task:
+def partition_task(query: PartitionQuery, spec: object) -> Task:
     """A partition of all entry heights (the spec has no ``y0``)."""
-    parsed = _parsed(spec, prefix, need_y0=False)
-    _no_y0(parsed, prefix, "a partition")
-    params = {"budget": budget}
-    return Task("partition", {"spec": spec.as_obj(), **params}, parsed.canonical(), params)
+    params = {"budget": query.crossings}
+    return Task("partition", {"spec": spec, **params}, query.spec.canonical(), params)
 
 
-def limits_of(limits: Limits | None, settings: Settings) -> dict[str, int]:
-    """Z3 budgets: the server's defaults, overlaid by the request, within the server's caps."""
-    timeout_ms = settings.timeout_ms if limits is None or limits.timeout_ms is None \
-        else limits.timeout_ms
-    rlimit = settings.rlimit if limits is None or limits.rlimit is None else limits.rlimit
-    if timeout_ms > settings.max_timeout_ms:
-        raise InvalidInput(f"must be <= {settings.max_timeout_ms} on this server (got "
-                           f"{timeout_ms})", field="limits.timeout_ms")
-    if rlimit > settings.max_rlimit:
-        raise InvalidInput(f"must be <= {settings.max_rlimit} on this server (got {rlimit})",
-                           field="limits.rlimit")
-    return {"timeout_ms": timeout_ms, "rlimit": rlimit}
-
-
-def prove_task(req: ProveRequest, settings: Settings) -> Task:
+def prove_task(query: ProveQuery, body: Mapping[str, Any]) -> Task:
     """A for-all / exists proof, at a fixed rational slope or over a slope range."""
-    params: dict[str, Any] = {"quantifier": req.quantifier,
-                              "outcomes": sorted(set(req.outcomes)),
-                              "limits": limits_of(req.limits, settings)}
-    start = req.spec.start
-    if req.slope_range is not None:
-        lo, hi = (mpq(parse_rational(x, field=f"slope_range[{j}]"))
-                  for j, x in enumerate(req.slope_range))
-        if not 0 < lo < hi:
-            raise InvalidInput("must satisfy 0 < A < B", field="slope_range")
-        for name in ("y0", "slope", "angle", "point", "velocity"):
-            if getattr(start, name) is not None:
-                raise InvalidStart("must be absent when slope_range is given",
-                                   field=f"spec.start.{name}")
-        try:
-            chain = parse_chain(req.spec.chain.model_dump(mode="json"))
-        except PipeError as exc:
-            raise exc.at("spec") from None
-        heading = start.heading or "up"
-        params |= {"slope_range": [to_text(lo), to_text(hi)], "steps": req.steps}
-        canonical = {"chain": chain.as_json(), "start": {"heading": heading}}
-    else:
-        if req.steps is not None:
-            raise InvalidInput("applies only with slope_range (a fixed slope finds its own "
-                               "depth)", field="steps")
-        parsed = _parsed(req.spec, "spec", need_y0=False)
-        _no_y0(parsed, "spec", "a proof")
-        if parsed.field is not None:
-            raise InvalidStart("Z3 queries at a fixed slope need a rational slope; give an "
-                               "irrational one as a slope range", field="spec.start.slope")
-        params |= {"slope_range": None, "steps": None}
-        canonical = parsed.canonical()
-    request = {"spec": req.spec.as_obj(), **params}
-    return Task("prove", request, canonical, params)
+    rng = query.slope_range
+    params: dict[str, Any] = {
+        "quantifier": query.quantifier, "outcomes": list(query.outcomes),
+        "limits": query.budgets.as_dict(),
+        "slope_range": None if rng is None else [to_text(rng[0]), to_text(rng[1])],
+        "steps": query.steps}
+    return Task("prove", {"spec": body["spec"], **params}, query.canonical, params)
 
 
-def orbits_task(req: OrbitsRequest, settings: Settings) -> Task:
-    """A search for trapped periodic orbits of period <= ``req.period``."""
-    parsed = _parsed(req.spec, "spec", need_y0=False)
-    _no_y0(parsed, "spec", "an orbit search")
-    if parsed.field is not None:
-        raise InvalidStart("orbit search needs a rational slope", field="spec.start.slope")
-    params = {"period": req.period, "limits": limits_of(req.limits, settings)}
-    return Task("orbits", {"spec": req.spec.as_obj(), **params}, parsed.canonical(), params)
+def orbits_task(query: OrbitsQuery, body: Mapping[str, Any]) -> Task:
+    """A search for trapped periodic orbits of period <= ``query.period``."""
+    params = {"period": query.period, "limits": query.budgets.as_dict()}
+    return Task("orbits", {"spec": body["spec"], **params}, query.spec.canonical(), params)
 
 
-def render_task(spec: Spec) -> Task:
+def render_task(query: RenderQuery, spec: object) -> Task:
     """An SVG picture of a spec: its trajectory, or without ``y0`` the partition strip."""
-    parsed = _parsed(spec, "", need_y0=False)
-    return Task("render", {"spec": spec.as_obj()}, parsed.canonical(), {})
+    return Task("render", {"spec": spec}, query.spec.canonical(), {})
 
 
 def claim_task(claim_id: str) -> Task:
@@ -198,45 +141,37 @@ def _claim(claim_id: str) -> dict[str, Any]:
                        field="claim_id") from None
 
 
+def _query(task: Task) -> Query:
+    """Parse a task's request again, in the worker, through the same edge parser.
+
+    The Z3 budgets were resolved in the server (its maxima applied); here they are taken as
+    they are.
+    """
+    req = task.request
+    if task.kind in ("decide", "partition"):
+        options: dict[str, object] = {k: req[k] for k in ("budget", "trace") if k in req}
+        return parse_query(req["spec"], kind=task.kind, options=options, bounds=_bounds())
+    if task.kind == "render":
+        return parse_query(req["spec"], kind="render")
+    budgets = Budgets(**req["limits"])
+    body = {k: v for k, v in req.items() if k != "limits"}
+    return parse_query(body, kind=task.kind,
+                       bounds=_bounds().with_budgets(default=budgets, maximum=budgets))
+
+
+@cache
+def _bounds() -> Bounds:
+    return Bounds.from_env()
+
+
 def run_task(message: dict[str, Any]) -> dict[str, Any]:
     """Run a task (``Task.as_json()``) and return the solver's JSON answer.
 
     This is what a worker process calls; it raises :class:`PipeError` for bad input.
     """
     task = Task.from_json(message)
-    req = task.request
-    if task.kind == "decide":
-        from solver.answer import decision_json
-        from solver.decide import decide
-
-        return decision_json(decide(req["spec"], budget=req["budget"], trace=req["trace"]))
     if task.kind == "claim":
-        return _claim(req["claim_id"])
-    if task.kind == "render":
-        from solver.render import spec_svg
-
-        return {"svg": spec_svg(req["spec"])}
-    if task.kind == "partition":
-        from solver.partition import partition, partition_json
-
-        spec = parse_spec(req["spec"], need_y0=False)
-        return partition_json(partition(spec.chain, spec.slope, spec.heading,
-                                        budget=req["budget"]))
-    from solver.smt import Limits as Z3Limits
-    from solver.smt import find_orbits, prove
-
-    limits = Z3Limits(**req["limits"])
-    if task.kind == "orbits":
-        spec = parse_spec(req["spec"], need_y0=False)
-        return find_orbits(spec.chain, spec.slope, req["period"], limits=limits).as_json()
-    if task.kind == "prove":
-        if req["slope_range"] is not None:
-            chain = parse_chain(req["spec"]["chain"])
-            heading = req["spec"]["start"].get("heading", "up")
-            rng = (mpq(req["slope_range"][0]), mpq(req["slope_range"][1]))
-            return prove(chain, None, heading, req["outcomes"], quantifier=req["quantifier"],
-                         slope_range=rng, steps=req["steps"], limits=limits).as_json()
-        spec = parse_spec(req["spec"], need_y0=False)
-        return prove(spec.chain, spec.slope, spec.heading, req["outcomes"],
-                     quantifier=req["quantifier"], limits=limits).as_json()
-    raise InvalidInput(f"unknown task kind {task.kind!r}", field="kind")
+        return _claim(task.request["claim_id"])
+    if task.kind not in ("decide", "partition", "render", "prove", "orbits"):
+        raise InvalidInput(f"unknown task kind {task.kind!r}", field="kind")
+    return answer_json(_query(task))

@@ -1,13 +1,36 @@
-"""JSON shapes of answers, shared by the CLI and the service."""
+"""Every answer's JSON, in one place: the builders the CLI and the service both call.
+
+This is the pure builder (it knows nothing of HTTP); :mod:`service.answers` only documents
+the same JSON for the OpenAPI schema and adds no member.  So ``pipechain decide`` and
+``POST /v1/decide`` print the same bytes for the same spec.
+
+* :func:`answer_json`: the JSON answer to a parsed query (:func:`solver.query.parse_query`)
+  of kind decide, partition, render, prove or orbits: it runs the solver and builds the JSON;
+* :func:`decision_json`, :func:`partition_json`, :func:`proof_json`: one result each;
+* :func:`escape_map` and :func:`map_json`: the columns of an escape map and its summary;
+* :func:`error_json`: ``{"error": {"type", "field", "message"}}`` of a :class:`PipeError`.
+
+``partition_json`` is still defined in :mod:`solver.partition` (another room is adding
+certificates there); it is re-exported here, and callers use this module.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from solver.engine import Decision
+from solver.errors import PipeError
 from solver.numbers.exact import Number, to_text
+from solver.partition import Partition, partition, partition_json
 
-__all__ = ["decision_json", "point_json"]
+if TYPE_CHECKING:
+    from gmpy2 import mpq
+
+    from solver.query import MapQuery, Query
+    from solver.smt.queries import ProofResult
+
+__all__ = ["answer_json", "decision_json", "error_json", "escape_map", "map_json",
+           "partition_json", "point_json", "proof_json"]
 
 
 def point_json(p: tuple[Number, Number]) -> list[str]:
@@ -31,3 +54,66 @@ def decision_json(d: Decision) -> dict[str, Any]:
     if d.trace is not None:
         out["trace"] = [point_json(p) for p in d.trace]
     return out
+
+
+def proof_json(r: ProofResult) -> dict[str, Any]:
+    """``{"verdict", "reason", "smtlib", "solver", "steps", "bound"}`` and the evidence:
+    ``counterexample`` (refuted), ``witness`` (proved) or ``orbit`` (found)."""
+    from solver.smt.queries import Verdict
+
+    out: dict[str, Any] = {"verdict": r.verdict.value, "reason": r.reason,
+                           "smtlib": r.smtlib, "solver": r.solver,
+                           "steps": r.steps, "bound": r.bound}
+    if r.counterexample is not None:
+        key = {Verdict.FOUND: "orbit", Verdict.PROVED: "witness"}.get(r.verdict,
+                                                                      "counterexample")
+        out[key] = r.counterexample
+    return out
+
+
+def error_json(exc: PipeError) -> dict[str, Any]:
+    """``{"error": exc.as_dict()}``, the one shape of an error, on a CLI line or over HTTP."""
+    return {"error": exc.as_dict()}
+
+
+def escape_map(query: MapQuery) -> list[tuple[mpq, Partition]]:
+    """One exact partition per slope of the grid: the columns of the escape map."""
+    return [(s, partition(query.chain, s, query.heading)) for s in query.slopes]
+
+
+def map_json(written: str, columns: list[tuple[mpq, Partition]]) -> dict[str, Any]:
+    """``{"written", "columns", "mean_exit_share"}``: what ``pipechain map`` prints."""
+    share = [float(p.measure.get("exit", 0)) for _, p in columns]
+    return {"written": written, "columns": len(columns),
+            "mean_exit_share": sum(share) / len(share)}
+
+
+def answer_json(query: Query) -> dict[str, Any]:
+    """Run a parsed query and return its JSON answer (a render is ``{"svg": text}``)."""
+    from solver import query as q
+
+    if isinstance(query, q.DecideQuery):
+        from solver.engine import run
+
+        assert query.spec.start is not None
+        return decision_json(run(query.spec.chain, query.spec.start, budget=query.crossings,
+                                 trace_cap=query.trace))
+    if isinstance(query, q.PartitionQuery):
+        spec = query.spec
+        return partition_json(partition(spec.chain, spec.slope, spec.heading,
+                                        budget=query.crossings))
+    if isinstance(query, q.RenderQuery):
+        from solver.render import spec_svg
+
+        return {"svg": spec_svg(query.spec)}
+    from solver.smt import find_orbits, prove
+
+    if isinstance(query, q.ProveQuery):
+        return proof_json(prove(query.chain, query.slope, query.heading, list(query.outcomes),
+                                quantifier=query.quantifier, slope_range=query.slope_range,
+                                steps=query.steps, limits=query.budgets))
+    if isinstance(query, q.OrbitsQuery):
+        return proof_json(find_orbits(query.spec.chain, query.spec.slope, query.period,
+                                      limits=query.budgets))
+    raise TypeError(f"{type(query).__name__} has no JSON answer (it draws a picture or "
+                    "sweeps: see escape_map)")

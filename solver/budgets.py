@@ -134,8 +134,10 @@ class Bounds:
             default, maximum = getattr(self, kind), getattr(self, f"max_{kind}")
             for name, value in dataclasses.asdict(default).items():
                 top = getattr(maximum, name)
-                if not 1 <= value <= top:
-                    raise ValueError(f"{kind}.{name} must be in [1, {top}] (got {value})")
+                if value < 1:
+                    raise ValueError(f"setting {name} must be >= 1 (got {value})")
+                if value > top:
+                    raise ValueError(f"setting {name} ({value}) is above max_{name} ({top})")
 
     @classmethod
     def from_env(cls, env: Mapping[str, str] | None = None) -> Bounds:

@@ -2,23 +2,29 @@
 
 from __future__ import annotations
 
-from solver.engine import DEFAULT_BUDGET, MAX_BUDGET, Decision, run
-from solver.errors import InvalidInput
-from solver.spec import Spec, parse_spec
+from solver.budgets import DEFAULT_LIMITS, Bounds
+from solver.engine import Decision, run
+from solver.query import DecideQuery, parse_query
+from solver.spec import Spec
 
 __all__ = ["decide"]
 
 
-def decide(spec: object, *, budget: int = DEFAULT_BUDGET, trace: int | None = None) -> Decision:
+def decide(spec: object, *, budget: int = DEFAULT_LIMITS.crossings, trace: int | None = None
+           ) -> Decision:
     """Decide a canonical spec (a JSON object or a parsed :class:`Spec`).
 
     ``budget`` (junction crossings) applies to irrational slopes only, at most
-    ``MAX_BUDGET``.  ``trace`` records up to that many bounce points.
+    ``MAX_LIMITS.crossings``.  ``trace`` records up to that many bounce points.
+    Validation is :func:`solver.query.parse_query`'s (kind ``decide``).
     """
-    if not isinstance(budget, int) or not 1 <= budget <= MAX_BUDGET:
-        raise InvalidInput(f"must be an integer in [1, {MAX_BUDGET}]", field="budget")
-    if trace is not None and (not isinstance(trace, int) or not 0 <= trace <= 100_000):
-        raise InvalidInput("must be an integer in [0, 100000]", field="trace")
-    parsed = spec if isinstance(spec, Spec) else parse_spec(spec)
-    assert parsed.start is not None
-    return run(parsed.chain, parsed.start, budget=budget, trace_cap=trace)
+    options = {"budget": budget, "trace": trace}
+    if isinstance(spec, Spec):
+        bounds = Bounds()
+        query = DecideQuery(spec, bounds.crossings(budget), bounds.trace(trace))
+    else:
+        parsed = parse_query(spec, kind="decide", options=options)
+        assert isinstance(parsed, DecideQuery)
+        query = parsed
+    assert query.spec.start is not None
+    return run(query.spec.chain, query.spec.start, budget=query.crossings, trace_cap=query.trace)

@@ -135,12 +135,13 @@ def escape_map_svg(columns: Sequence[tuple[Any, Partition]], *, width: int = 640
 
 
 def spec_svg(obj: object, *, trace_cap: int = 5000) -> str:
-    """SVG of a spec: with ``start.y0`` its trajectory, without it the partition strip too."""
+    """SVG of a spec (JSON, or a parsed :class:`~solver.spec.Spec`): with ``start.y0`` its
+    trajectory, without it the partition strip too."""
     from solver.engine import EntranceStart, run
     from solver.partition import partition
-    from solver.spec import parse_spec
+    from solver.spec import Spec, parse_spec
 
-    spec = parse_spec(obj, need_y0=False)
+    spec = obj if isinstance(obj, Spec) else parse_spec(obj, need_y0=False)
     if spec.start is None:
         p = partition(spec.chain, spec.slope, spec.heading)
         return partition_svg(p, title=f"slope {spec.canonical()['start']['slope']}")

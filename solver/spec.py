@@ -54,6 +54,8 @@ class Spec:
 def json_object(obj: object, where: str, allowed: set[str]) -> Mapping[str, Any]:
     """``obj`` as a JSON object with no key outside ``allowed``; ``where`` is its path.
 
+    A member whose value is ``null`` counts as absent (as in the OpenAPI schema).
+
     >>> json_object({"turns": []}, "chain", {"lengths"})
     Traceback (most recent call last):
     solver.errors.InvalidInput: chain.turns: unknown key (allowed: lengths)
@@ -64,7 +66,7 @@ def json_object(obj: object, where: str, allowed: set[str]) -> Mapping[str, Any]
     if unknown:
         key = f"{where}.{unknown[0]}" if where else unknown[0]
         raise InvalidInput(f"unknown key (allowed: {', '.join(sorted(allowed))})", field=key)
-    return obj
+    return {k: v for k, v in obj.items() if v is not None}
 
 
 def parse_heading(value: object, *, where: str = "start.heading") -> str:

@@ -71,14 +71,10 @@ class ProofResult:
     bound: dict[str, Any] = field(default_factory=dict)
 
     def as_json(self) -> dict[str, Any]:
-        out: dict[str, Any] = {"verdict": self.verdict.value, "reason": self.reason,
-                               "smtlib": self.smtlib, "solver": self.solver,
-                               "steps": self.steps, "bound": self.bound}
-        if self.counterexample is not None:
-            key = {Verdict.FOUND: "orbit", Verdict.PROVED: "witness"}.get(self.verdict,
-                                                                          "counterexample")
-            out[key] = self.counterexample
-        return out
+        """The answer's JSON, built by :func:`solver.answer.proof_json` (the one builder)."""
+        from solver.answer import proof_json
+
+        return proof_json(self)
 
 
 def _outcomes(names: list[str]) -> list[int]:

@@ -5,15 +5,18 @@ from __future__ import annotations
 import pytest
 
 from service.jobs import JobStore, StoreLocked
-from service.models import Spec
 from service.tasks import Task, partition_task
+from solver.query import parse_query
 
-SPEC = Spec.model_validate({"chain": {"lengths": ["5"], "turns": [], "exit": "right"},
-                            "start": {"slope": "1"}})
+SPEC = {"chain": {"lengths": ["5"], "turns": [], "exit": "right"}, "start": {"slope": "1"}}
+
+
+def _partition(spec: dict, budget: int) -> Task:
+    return partition_task(parse_query(spec, kind="partition", options={"budget": budget}), spec)
 
 
 def _task(budget: int = 10) -> Task:
-    return partition_task(SPEC, budget=budget)
+    return _partition(SPEC, budget)
 
 
 @pytest.fixture
@@ -25,11 +28,9 @@ def store(tmp_path):
 
 
 def test_the_key_is_the_canonical_request_not_its_spelling():
-    a = partition_task(Spec.model_validate({"chain": {"lengths": ["10/2"]},
-                                            "start": {"slope": "2/2"}}), budget=10)
-    b = partition_task(Spec.model_validate({"chain": {"lengths": [5], "exit": "end"},
-                                            "start": {"slope": "1", "heading": "up"}}),
-                       budget=10)
+    a = _partition({"chain": {"lengths": ["10/2"]}, "start": {"slope": "2/2"}}, 10)
+    b = _partition({"chain": {"lengths": [5], "exit": "end"},
+                    "start": {"slope": "1", "heading": "up"}}, 10)
     assert a.key() == b.key()
     assert len(a.key()) == 64
     assert a.key() != _task(budget=11).key()  # the parameters are part of the key

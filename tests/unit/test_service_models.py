@@ -18,7 +18,8 @@ from service.errors import (
     from_validation,
     status_of,
 )
-from service.models import ALGEBRAIC_PATTERN, RATIONAL_PATTERN, Spec
+from service.models import ALGEBRAIC_PATTERN, RATIONAL_PATTERN
+from service.models import SpecIn as Spec
 from solver.errors import InvalidChain, ReplayMismatch, SelfIntersection, SolverFailure
 
 SPEC = {"chain": {"lengths": ["5", "3"], "turns": ["right"], "exit": "end"},

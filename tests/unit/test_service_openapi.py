@@ -40,10 +40,10 @@ def test_the_schema_states_number_patterns_limits_and_the_error_shape():
             for v in node:
                 yield from strings(v)
 
-    text = next(strings(schemas["Start"]["properties"]["y0"]))
+    text = next(strings(schemas["StartIn"]["properties"]["y0"]))
     assert text["maxLength"] == 256
     assert text["pattern"].startswith("^")
-    assert schemas["Spec"]["examples"]
+    assert schemas["SpecIn"]["examples"]
     assert set(schemas["ErrorDetail"]["required"]) == {"type", "field", "message"}
     for path, item in doc["paths"].items():
         for method, op in item.items():
