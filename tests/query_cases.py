@@ -1,0 +1,187 @@
+"""One table of good and bad queries per kind, shared by the parse_query and HTTP tests.
+
+A :class:`Case` is a request (``body``, and ``options`` outside the body: the query string
+or the CLI's flags) and what ``parse_query`` must make of it: for a bad one the exact
+``field`` and ``message`` of the error, for a good one a check of the query.  The HTTP test
+(``tests/integration/test_edge_agreement.py``) sends the same requests to the routes and
+expects the same error, field for field and word for word.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from gmpy2 import mpq
+
+CHAIN = {"lengths": ["5", "3"], "turns": ["right"], "exit": "end"}
+ONE = {"lengths": ["5"], "turns": [], "exit": "right"}
+SPEC = {"chain": CHAIN, "start": {"y0": "1/3", "slope": "3/2", "heading": "up"}}
+NO_Y0 = {"chain": ONE, "start": {"slope": "1", "heading": "up"}}
+FREE = {"chain": CHAIN, "start": {"point": ["5/2", "1/3"], "velocity": ["1", "1"]}}
+SIDEWAYS = {"heading": "sideways"}
+MAX_CROSSINGS = 10_000_000
+
+
+@dataclass(frozen=True)
+class Case:
+    """A request of ``kind`` and the expected outcome of parsing it."""
+
+    name: str
+    kind: str
+    body: Any
+    options: dict[str, Any] = field(default_factory=dict)
+    error: tuple[str, str] | None = None          # (field, message) of a bad request
+    check: Callable[[Any], bool] | None = None    # a property of a good request's query
+
+    @property
+    def id(self) -> str:
+        return f"{self.kind}-{self.name}"
+
+
+def _prove(**members: Any) -> dict[str, Any]:
+    return {"spec": NO_Y0, "quantifier": "exists", "outcomes": ["exit"], **members}
+
+
+def _range(start: dict[str, Any], rng: list[str] | None = None, **members: Any
+           ) -> dict[str, Any]:
+    return _prove(spec={"chain": ONE, "start": start}, slope_range=rng or ["1", "2"],
+                  **members)
+
+
+HEADING = "must be 'up' or 'down' (got 'sideways')"
+SPEC_KEYS = "unknown key (allowed: chain, start)"
+ONE_SLOPE = "give exactly one of 'slope' and 'angle'"
+
+CASES: tuple[Case, ...] = (
+    # -- decide ------------------------------------------------------------------------------
+    Case("good", "decide", SPEC, check=lambda q: q.spec.heading == "up" and q.trace is None),
+    Case("good-options", "decide", SPEC, {"budget": 5, "trace": 3},
+         check=lambda q: (q.crossings, q.trace) == (5, 3)),
+    Case("nulls-are-absent", "decide",
+         {"chain": CHAIN, "start": {"y0": "1/3", "slope": "3/2", "angle": None}},
+         check=lambda q: q.spec.heading == "up"),
+    Case("bad-heading", "decide", {"chain": CHAIN, "start": {**SPEC["start"], **SIDEWAYS}},
+         error=("start.heading", HEADING)),
+    Case("unknown-key", "decide", {**SPEC, "extra": 1}, error=("extra", SPEC_KEYS)),
+    Case("unknown-start-key", "decide",
+         {"chain": CHAIN, "start": {**SPEC["start"], "speed": 1}},
+         error=("start.speed", "unknown key (allowed: angle, heading, slope, y0)")),
+    Case("missing-slope", "decide", {"chain": CHAIN, "start": {"y0": "1/3"}},
+         error=("start.slope", ONE_SLOPE)),
+    Case("missing-start", "decide", {"chain": CHAIN}, error=("start", "is required")),
+    Case("y0-out-of-range", "decide", {"chain": CHAIN, "start": {"y0": "3/2", "slope": "1"}},
+         error=("start.y0", "must satisfy 0 < y0 < 1 (got 3/2)")),
+    Case("not-an-object", "decide", [1, 2], error=("", "must be a JSON object (got list)")),
+    Case("budget-zero", "decide", SPEC, {"budget": 0},
+         error=("budget", f"must be an integer in [1, {MAX_CROSSINGS}] (got 0)")),
+    Case("budget-text", "decide", SPEC, {"budget": "lots"},
+         error=("budget", f"must be an integer in [1, {MAX_CROSSINGS}] (got 'lots')")),
+    Case("negative-trace", "decide", SPEC, {"trace": -1},
+         error=("trace", "must be an integer in [0, 100000] (got -1)")),
+    # -- partition ---------------------------------------------------------------------------
+    Case("good", "partition", NO_Y0, {"budget": 7}, check=lambda q: q.crossings == 7),
+    Case("y0-given", "partition", SPEC, error=("start.y0", "must be absent for a partition")),
+    Case("free-start", "partition", FREE,
+         error=("start.point", "a partition is over entry heights: give slope and heading, "
+                               "not a free start")),
+    Case("bad-heading", "partition", {"chain": ONE, "start": {"slope": "1", **SIDEWAYS}},
+         error=("start.heading", HEADING)),
+    Case("unknown-key", "partition", {**NO_Y0, "y0": "1/2"}, error=("y0", SPEC_KEYS)),
+    # -- render ------------------------------------------------------------------------------
+    Case("good", "render", SPEC, check=lambda q: q.spec.start is not None),
+    Case("good-strip", "render", NO_Y0, check=lambda q: q.spec.start is None),
+    Case("bad-heading", "render", {"chain": ONE, "start": {"slope": "1", **SIDEWAYS}},
+         error=("start.heading", HEADING)),
+    Case("unknown-chain-key", "render", {**NO_Y0, "chain": {**ONE, "width": 2}},
+         error=("chain.width", "unknown key (allowed: exit, lengths, turns)")),
+    # -- prove, a fixed slope ----------------------------------------------------------------
+    Case("good", "prove", _prove(outcomes=["exit", "corner", "exit"]),
+         check=lambda q: q.slope == 1 and q.outcomes == ("corner", "exit")
+         and q.budgets.timeout_ms == 10_000),
+    Case("good-limits", "prove", _prove(limits={"timeout_ms": 2000}),
+         check=lambda q: (q.budgets.timeout_ms, q.budgets.rlimit) == (2000, 50_000_000)),
+    Case("missing-slope", "prove", _prove(spec={"chain": ONE, "start": {"heading": "up"}}),
+         error=("spec.start.slope", ONE_SLOPE)),
+    Case("irrational-slope", "prove", _prove(spec={"chain": ONE, "start": {"slope": "sqrt(2)"}}),
+         error=("spec.start.slope", "Z3 queries at a fixed slope need a rational slope; give "
+                                    "an irrational one as a slope range")),
+    Case("y0-given", "prove", _prove(spec=SPEC),
+         error=("spec.start.y0", "must be absent for a proof")),
+    Case("steps-without-range", "prove", _prove(steps=10),
+         error=("steps", "applies only with slope_range (a fixed slope finds its own depth)")),
+    Case("bad-quantifier", "prove", _prove(quantifier="forall"),
+         error=("quantifier", "must be 'for-all' or 'exists' (got 'forall')")),
+    Case("bad-outcome", "prove", _prove(outcomes=["trapped"]),
+         error=("outcomes[0]", "must be 'exit' or 'returned' or 'corner' (got 'trapped')")),
+    Case("missing-quantifier", "prove", {"spec": NO_Y0, "outcomes": ["exit"]},
+         error=("quantifier", "is required")),
+    Case("unknown-key", "prove", _prove(depth=3),
+         error=("depth", "unknown key (allowed: limits, outcomes, quantifier, slope_range, "
+                         "spec, steps)")),
+    Case("rlimit-above-max", "prove", _prove(limits={"rlimit": 3_000_000_000}),
+         error=("limits.rlimit",
+                "must be an integer in [1, 2000000000] on this server (got 3000000000)")),
+    Case("unknown-limit", "prove", _prove(limits={"memory": 1}),
+         error=("limits.memory", "unknown key (allowed: timeout_ms, rlimit)")),
+    # -- prove, a slope range (chain + heading, no slope) ------------------------------------
+    Case("good-range", "prove", _range({"heading": "down"}, ["1/2", "3"], steps=4),
+         check=lambda q: q.slope is None and q.slope_range == (mpq(1, 2), mpq(3))
+         and q.heading == "down" and q.steps == 4),
+    Case("range-empty-start", "prove", _range({}, steps=3), check=lambda q: q.heading == "up"),
+    Case("range-bad-heading", "prove", _range(SIDEWAYS), error=("spec.start.heading", HEADING)),
+    Case("range-unknown-key", "prove", _range({}) | {"spec": {"chain": ONE, "start": {},
+                                                              "angle": 1}},
+         error=("spec.angle", SPEC_KEYS)),
+    Case("range-with-slope", "prove", _range({"slope": "3/2"}),
+         error=("spec.start.slope", "must be absent when slope_range is given")),
+    Case("range-lo-above-hi", "prove", _range({}, ["2", "1"]),
+         error=("slope_range", "must satisfy 0 < A < B (got 2, 1)")),
+    Case("range-lo-equals-hi", "prove", _range({}, ["1", "1"]),
+         error=("slope_range", "must satisfy 0 < A < B (got 1, 1)")),
+    Case("range-not-a-pair", "prove", _prove(slope_range=["1"]),
+         error=("slope_range", "must be [A, B]")),
+    Case("range-steps-zero", "prove", _range({}, steps=0),
+         error=("steps", "must be an integer in [1, 1000] (got 0)")),
+    # -- orbits ------------------------------------------------------------------------------
+    Case("good", "orbits", {"spec": NO_Y0, "period": 2}, check=lambda q: q.period == 2),
+    Case("period-zero", "orbits", {"spec": NO_Y0, "period": 0},
+         error=("period", "must be an integer in [1, 64] (got 0)")),
+    Case("y0-given", "orbits", {"spec": SPEC, "period": 2},
+         error=("spec.start.y0", "must be absent for an orbit search")),
+    Case("irrational", "orbits",
+         {"spec": {"chain": ONE, "start": {"slope": "sqrt(2)"}}, "period": 2},
+         error=("spec.start.slope", "orbit search needs a rational slope")),
+    Case("unknown-key", "orbits", {"spec": NO_Y0, "periods": 2},
+         error=("periods", "unknown key (allowed: limits, period, spec)")),
+    Case("bad-heading", "orbits",
+         {"spec": {"chain": ONE, "start": {"slope": "1", **SIDEWAYS}}, "period": 2},
+         error=("spec.start.heading", HEADING)),
+    # -- map (CLI only) ----------------------------------------------------------------------
+    Case("good", "map", {"chain": CHAIN, "start": {"heading": "down"}}, {"slopes": "1:2:3"},
+         check=lambda q: q.slopes == (mpq(1), mpq(3, 2), mpq(2)) and q.heading == "down"),
+    Case("good-list", "map", {"chain": CHAIN, "start": {}}, {"slopes": ["1", "2", 2]},
+         check=lambda q: q.slopes == (mpq(1), mpq(2))),
+    Case("bad-heading", "map", {"chain": CHAIN, "start": SIDEWAYS}, {"slopes": "1:2:3"},
+         error=("start.heading", HEADING)),
+    Case("unknown-key", "map", {"chain": CHAIN, "start": {}, "slope": 1}, {"slopes": "1:2:3"},
+         error=("slope", SPEC_KEYS)),
+    Case("slope-given", "map", {"chain": CHAIN, "start": {"slope": "1"}}, {"slopes": "1:2:3"},
+         error=("start.slope", "must be absent for an escape map (it is over slopes)")),
+    Case("missing-slopes", "map", {"chain": CHAIN, "start": {}},
+         error=("slopes", "is required: [A, B, N]")),
+    Case("lo-above-hi", "map", {"chain": CHAIN, "start": {}}, {"slopes": "2:1:3"},
+         error=("slopes", "must satisfy 0 < A < B (got 2, 1)")),
+    Case("one-column", "map", {"chain": CHAIN, "start": {}}, {"slopes": "1:2:1"},
+         error=("slopes[2]", "must be an integer in [2, 2000] (got 1)")),
+    Case("unknown-option", "map", {"chain": CHAIN, "start": {}},
+         {"slopes": "1:2:3", "budget": 4}, error=("budget", "unknown option (allowed: slopes)")),
+    # -- search (CLI only) -------------------------------------------------------------------
+    Case("good", "search", {"heading": "both"}, check=lambda q: q.headings == ("up", "down")),
+    Case("default", "search", {}, check=lambda q: q.headings == ("up",)),
+    Case("bad-heading", "search", SIDEWAYS,
+         error=("heading", "must be 'up' or 'down' or 'both' (got 'sideways')")),
+    Case("unknown-key", "search", {"headings": ["up"]},
+         error=("headings", "unknown key (allowed: heading)")),
+)
