@@ -1,9 +1,12 @@
-"""Response bodies, for the schema: the same JSON as the ``pipechain`` CLI prints.
+"""Response bodies, for the schema only: the same JSON as the ``pipechain`` CLI prints.
 
-The routes return the solver's JSON (:func:`solver.answer.decision_json`,
-:func:`solver.partition.partition_json`, ``ProofResult.as_json()``) as it is; these
-models document it, and the schemathesis test checks that the two agree.  Extra keys
-are allowed so that a new field in an answer is not a breaking change.
+Every answer's JSON is built in one place, :mod:`solver.answer` (:func:`answer_json`,
+``decision_json``, ``partition_json``, ``proof_json``, ``error_json``), which the CLI and
+the workers call; it lives in the solver so that the CLI need not import the service.
+This module only *describes* that JSON for the OpenAPI document (the HTTP envelope); it
+builds nothing, and the routes return the solver's JSON as it is.  The schemathesis test
+checks that the two agree.  Extra keys are allowed so that a new field in an answer is
+not a breaking change.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ __all__ = [
     "ClaimList",
     "DecisionAnswer",
     "Health",
-    "Interval",
+    "IntervalOut",
     "Job",
     "PartitionAnswer",
     "PartitionPoint",
@@ -28,7 +31,7 @@ __all__ = [
 
 _OPEN = ConfigDict(extra="allow")
 
-Outcome = Literal["exit", "returned", "corner", "trapped", "undecided"]
+OutcomeName = Literal["exit", "returned", "corner", "trapped", "undecided"]
 # (segment, direction); a list, not a tuple: OpenAPI 3.1 tools read prefixItems unevenly
 Leg = Annotated[list[int | Literal["forward", "backward"]], Field(min_length=2, max_length=2)]
 
@@ -40,7 +43,7 @@ class DecisionAnswer(BaseModel):
         {"outcome": "exit", "bounces": 6, "at": ["9/2", "0"], "at_float": [4.5, 0.0],
          "crossings": 0, "itinerary": [[1, "forward"], [1, "backward"]]}]})
 
-    outcome: Outcome
+    outcome: OutcomeName
     bounces: int = Field(description="wall reflections before the final event")
     at: list[str] | None = Field(description="exact point of the final event [x, y]")
     at_float: list[float] | None
@@ -60,14 +63,14 @@ class BatchAnswer(BaseModel):
     results: list[DecisionAnswer | ErrorBody]
 
 
-class Interval(BaseModel):
+class IntervalOut(BaseModel):
     """An open interval of heights with one outcome."""
 
     model_config = ConfigDict(extra="allow", populate_by_name=True)
 
     from_: str = Field(alias="from")
     to: str
-    outcome: Outcome
+    outcome: OutcomeName
     from_float: float
     to_float: float
     bounces: list[int] = Field(description="[least, most] bounces over the interval")
@@ -87,7 +90,7 @@ class PartitionAnswer(BaseModel):
 
     model_config = _OPEN
 
-    intervals: list[Interval]
+    intervals: list[IntervalOut]
     points: list[PartitionPoint]
     measure: dict[str, str] = Field(description="exact total length of each outcome")
     measure_float: dict[str, float]

@@ -71,7 +71,7 @@ class Settings:
     rlimit: int = DEFAULT_BUDGETS.rlimit
     max_rlimit: int = MAX_BUDGETS.rlimit
     job_attempts: int = 3
-    task_runner: str = "service.tasks:run_task"
+    task_runner: str = "service.tasks:run_worker_task"
 
     def __post_init__(self) -> None:
         for name in ("max_body_bytes", "workers", "job_concurrency", "worker_tasks",

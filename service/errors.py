@@ -36,6 +36,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException
 
 from solver import errors as solver_errors
+from solver.answer import error_json
 from solver.errors import InvalidInput, PipeError, SelfIntersection
 
 __all__ = [
@@ -152,8 +153,8 @@ ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
 
 
 def error_body(exc: PipeError) -> dict[str, Any]:
-    """``{"error": exc.as_dict()}``."""
-    return {"error": exc.as_dict()}
+    """``{"error": exc.as_dict()}``, built by :func:`solver.answer.error_json`."""
+    return error_json(exc)
 
 
 def error_response(exc: PipeError, headers: dict[str, str] | None = None) -> JSONResponse:

@@ -15,7 +15,7 @@ from service.config import Settings
 from service.errors import DeadlineExceeded
 from service.jobs import JobStore
 from service.runner import JobRunner, outcome_error
-from service.tasks import Task
+from service.tasks import WorkerTask
 from service.workers import Ending, WorkerPool
 
 __all__ = ["Service"]
@@ -44,7 +44,7 @@ class Service:
         await self.pool.close()
         await asyncio.to_thread(self.store.close)
 
-    async def compute(self, task: Task) -> dict[str, Any]:
+    async def compute(self, task: WorkerTask) -> dict[str, Any]:
         """Run a task in a worker now; raise the mapped error if it does not end ``ok``."""
         outcome = await self.pool.run(task.as_json(), wall_s=self.settings.sync_wall_s)
         if outcome.ending is Ending.OK:
@@ -55,7 +55,7 @@ class Service:
                                    "longer limit")
         raise outcome_error(task.kind, outcome)
 
-    async def answer(self, task: Task) -> tuple[dict[str, Any], bool]:
+    async def answer(self, task: WorkerTask) -> tuple[dict[str, Any], bool]:
         """The answer to a task, and whether it came from the store."""
         record = await asyncio.to_thread(self.store.cached, task.key())
         if record is not None and record.result is not None:

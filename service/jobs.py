@@ -1,6 +1,6 @@
 """The job store: SQLite under the data directory, so that a restart loses nothing.
 
-A job's id is its key, :meth:`service.tasks.Task.key`: the sha256 of the canonical
+A job's id is its key, :meth:`service.tasks.WorkerTask.key`: the sha256 of the canonical
 request, the parameters and the solver's versions.  So the same query is one job,
 and a repeated query is answered from the store.  States::
 
@@ -29,7 +29,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from service.tasks import Task
+from service.tasks import WorkerTask
 
 __all__ = ["STATUSES", "JobRecord", "JobStore", "StoreLocked"]
 
@@ -67,7 +67,7 @@ class JobRecord:
 
     id: str
     kind: str
-    task: Task
+    task: WorkerTask
     status: str
     result: dict[str, Any] | None
     error: dict[str, Any] | None
@@ -82,7 +82,7 @@ class JobRecord:
     def from_row(cls, row: tuple[Any, ...]) -> JobRecord:
         (id_, kind, task, status, result, error, smtlib, retryable, attempts, created, started,
          finished) = row
-        return cls(id_, kind, Task.from_json(json.loads(task)), status,
+        return cls(id_, kind, WorkerTask.from_json(json.loads(task)), status,
                    json.loads(result) if result else None, json.loads(error) if error else None,
                    smtlib, bool(retryable), attempts, created, started, finished)
 
@@ -154,7 +154,7 @@ class JobStore:
                                        (job_id,)).fetchone()
         return JobRecord.from_row(row) if row else None
 
-    def submit(self, task: Task) -> tuple[JobRecord, bool]:
+    def submit(self, task: WorkerTask) -> tuple[JobRecord, bool]:
         """Queue ``task`` unless the store already has it; True when it is (re)queued.
 
         A job that is queued, running, or done (and not retryable) is returned as it is.
@@ -249,7 +249,7 @@ class JobStore:
             return None
         return record
 
-    def put_answer(self, task: Task, result: dict[str, Any]) -> None:
+    def put_answer(self, task: WorkerTask, result: dict[str, Any]) -> None:
         """Store the answer of a synchronous call as a done job (so it is served next time)."""
         answer = dict(result)
         smtlib = answer.pop("smtlib", None)

@@ -1,10 +1,15 @@
 """Request bodies: pydantic v2 models of the canonical spec (SPEC.md) and the query options.
 
-These models check the *shape* of a request: keys, types, lengths, and the characters a
-number text may use (its ``pattern`` and ``max_length`` are in the schema).  What the
-numbers mean (``0 < y0 < 1``, a real algebraic slope, a chain that is a simple polygon)
-is decided by the solver's own validation (:func:`solver.spec.parse_spec`), which
-names the field the same way.  Nothing here evaluates text.
+The names end in ``In`` (``SpecIn``, ``ChainIn``, ``StartIn``, ``BudgetsIn``) so that they
+are not confused with the solver's types (:class:`solver.spec.Spec`,
+:class:`solver.geometry.Chain`, :class:`solver.budgets.Budgets`).
+
+Every body is validated first by the one edge parser, :func:`solver.query.parse_query`
+(a dependency of each route, :mod:`service.routes`), so that a fault has the same field
+and message as on the CLI.  These models then give the OpenAPI schema and the caps that
+only HTTP has (``MAX_SEGMENTS``, ``MAX_BATCH``, the characters a number text may use:
+its ``pattern`` and ``max_length`` are in the schema).  Their bounds are the solver's
+constants (:mod:`solver.budgets`, :mod:`solver.query`).  Nothing here evaluates text.
 
 Exact numbers are JSON integers or strings: ``"19/4"``, ``"0.1"`` (exactly 1/10), and for
 a slope or velocity an algebraic expression such as ``"sqrt(2)"`` or ``"tan(pi/8)"``.

@@ -46,7 +46,7 @@ from service.models import (
     SpecIn,
 )
 from service.tasks import (
-    Task,
+    WorkerTask,
     claim_task,
     decide_task,
     orbits_task,
@@ -151,7 +151,7 @@ async def _parsed_job(request: Request) -> tuple[ParsedQuery, Any] | None:
     return await run_in_threadpool(_job_query, await _body(request), request)
 
 
-def _quick_decide(query: DecideQuery, spec: object) -> tuple[Task, dict[str, Any] | None]:
+def _quick_decide(query: DecideQuery, spec: object) -> tuple[WorkerTask, dict[str, Any] | None]:
     """Decide at once if the slope is rational (runs in a thread)."""
     task = decide_task(query, spec)
     if query.spec.field is None:
@@ -172,9 +172,9 @@ async def decide_one(spec: Annotated[SpecIn, Body(examples=[FIVE_SEGMENTS])], re
 
 
 def _decide_items(items: list[Any], options: dict[str, object], request: Request
-                  ) -> list[tuple[Task | None, dict[str, Any] | None]]:
+                  ) -> list[tuple[WorkerTask | None, dict[str, Any] | None]]:
     bounds = _service(request).settings.bounds
-    out: list[tuple[Task | None, dict[str, Any] | None]] = []
+    out: list[tuple[WorkerTask | None, dict[str, Any] | None]] = []
     for item in items:
         try:
             query = parse_query(item, kind="decide", options=options, bounds=bounds)
@@ -191,7 +191,7 @@ def _decide_items(items: list[Any], options: dict[str, object], request: Request
 @router.post("/v1/decide:batch", tags=["decide"], summary=f"Decide up to {MAX_BATCH} specs",
              responses={200: {"model": BatchAnswer}, **ERROR_RESPONSES})
 async def decide_batch(
-    specs: Annotated[list[Any], Body(
+    specs: Annotated[list[dict[str, Any]], Body(
         max_length=MAX_BATCH, description=f"a JSON array of at most {MAX_BATCH} specs (see "
         "Spec); each invalid one gets its error in its place", examples=[[FIVE_SEGMENTS]])],
     request: Request, budget: Budget = DEFAULT_BUDGET, trace: Trace = None,
@@ -201,7 +201,7 @@ async def decide_batch(
                                    request)
     service = _service(request)
 
-    async def finish(task: Task | None, answer: dict[str, Any] | None) -> dict[str, Any]:
+    async def finish(task: WorkerTask | None, answer: dict[str, Any] | None) -> dict[str, Any]:
         if answer is not None:
             return answer
         assert task is not None
@@ -214,7 +214,7 @@ async def decide_batch(
     return JSONResponse({"results": list(results)})
 
 
-async def _answer(request: Request, task: Task) -> JSONResponse:
+async def _answer(request: Request, task: WorkerTask) -> JSONResponse:
     result, cached = await _service(request).answer(task)
     return JSONResponse(result, headers={"X-Pipechain-Cache": "hit" if cached else "miss"})
 
@@ -261,7 +261,7 @@ async def render(spec: Annotated[SpecIn, Body(examples=[SPEC_EXAMPLE, PARTITION_
     return Response(result["svg"], media_type="image/svg+xml")
 
 
-def _job_task(query: ParsedQuery, body: Any) -> Task:
+def _job_task(query: ParsedQuery, body: Any) -> WorkerTask:
     if isinstance(query, PartitionQuery):
         return partition_task(query, body)
     if isinstance(query, OrbitsQuery):

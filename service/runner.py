@@ -27,7 +27,7 @@ from typing import Any
 from service.config import Settings
 from service.errors import DeadlineExceeded, WorkerCrashed, error_body, error_from_dict
 from service.jobs import JobRecord, JobStore
-from service.tasks import Task
+from service.tasks import WorkerTask
 from service.workers import Ending, TaskOutcome, WorkerPool
 from solver.errors import PipeError
 
@@ -87,7 +87,7 @@ class JobRunner:
         for job_id in running:
             await asyncio.to_thread(self.store.requeue, job_id)
 
-    async def submit(self, task: Task) -> tuple[JobRecord, bool]:
+    async def submit(self, task: WorkerTask) -> tuple[JobRecord, bool]:
         """Store and queue a job; an existing one is returned (see :meth:`JobStore.submit`)."""
         record, queued = await asyncio.to_thread(self.store.submit, task)
         if queued:

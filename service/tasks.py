@@ -1,15 +1,15 @@
 """Tasks: the solver calls that the service makes, as plain JSON that a worker can run.
 
-A :class:`Task` is built in the server from a query that :func:`solver.query.parse_query`
+A :class:`WorkerTask` is built in the server from a query that :func:`solver.query.parse_query`
 validated (so invalid input is a 422 before any worker is involved) and run by
-:func:`run_task`, in a worker process or, for a quick decision, in a thread of the server.
+:func:`run_worker_task`, in a worker process or, for a quick decision, in a thread of the server.
 It holds
 
 * ``request``: what the worker parses again, with the same ``parse_query`` (the spec as
   sent, and the resolved options);
 * ``canonical``: the normalized request (:meth:`solver.spec.Spec.canonical`, exact
   number strings) that, with the parameters and the solver's version, makes the
-  job key (:meth:`Task.key`).
+  job key (:meth:`WorkerTask.key`).
 
 The answer's JSON comes from :func:`solver.answer.answer_json`, the builder the CLI uses
 too; there is no solver logic here.
@@ -38,8 +38,8 @@ from solver.query import (
     parse_query,
 )
 
-__all__ = ["Task", "claim_task", "decide_task", "orbits_task", "partition_task", "prove_task",
-           "render_task", "run_task", "versions"]
+__all__ = ["WorkerTask", "claim_task", "decide_task", "orbits_task", "partition_task", "prove_task",
+           "render_task", "run_worker_task", "versions"]
 
 
 @cache
@@ -67,7 +67,7 @@ def _package_version() -> str:
 
 
 @dataclass(frozen=True)
-class Task:
+class WorkerTask:
     """One solver call as JSON: ``kind`` is decide, partition, prove or orbits."""
 
     kind: str
@@ -86,23 +86,23 @@ class Task:
                 "params": self.params}
 
     @classmethod
-    def from_json(cls, obj: dict[str, Any]) -> Task:
+    def from_json(cls, obj: dict[str, Any]) -> WorkerTask:
         return cls(obj["kind"], obj["request"], obj["canonical"], obj.get("params", {}))
 
 
-def decide_task(query: DecideQuery, spec: object) -> Task:
+def decide_task(query: DecideQuery, spec: object) -> WorkerTask:
     """A decision of ``query`` (parsed from the body ``spec`` by :func:`parse_query`)."""
     params: dict[str, Any] = {"budget": query.crossings, "trace": query.trace}
-    return Task("decide", {"spec": spec, **params}, query.spec.canonical(), params)
+    return WorkerTask("decide", {"spec": spec, **params}, query.spec.canonical(), params)
 
 
-def partition_task(query: PartitionQuery, spec: object) -> Task:
+def partition_task(query: PartitionQuery, spec: object) -> WorkerTask:
     """A partition of all entry heights (the spec has no ``y0``)."""
     params = {"budget": query.crossings}
-    return Task("partition", {"spec": spec, **params}, query.spec.canonical(), params)
+    return WorkerTask("partition", {"spec": spec, **params}, query.spec.canonical(), params)
 
 
-def prove_task(query: ProveQuery, body: Mapping[str, Any]) -> Task:
+def prove_task(query: ProveQuery, body: Mapping[str, Any]) -> WorkerTask:
     """A for-all / exists proof, at a fixed rational slope or over a slope range."""
     rng = query.slope_range
     params: dict[str, Any] = {
@@ -110,24 +110,24 @@ def prove_task(query: ProveQuery, body: Mapping[str, Any]) -> Task:
         "limits": query.budgets.as_dict(),
         "slope_range": None if rng is None else [to_text(rng[0]), to_text(rng[1])],
         "steps": query.steps}
-    return Task("prove", {"spec": body["spec"], **params}, query.canonical, params)
+    return WorkerTask("prove", {"spec": body["spec"], **params}, query.canonical, params)
 
 
-def orbits_task(query: OrbitsQuery, body: Mapping[str, Any]) -> Task:
+def orbits_task(query: OrbitsQuery, body: Mapping[str, Any]) -> WorkerTask:
     """A search for trapped periodic orbits of period <= ``query.period``."""
     params = {"period": query.period, "limits": query.budgets.as_dict()}
-    return Task("orbits", {"spec": body["spec"], **params}, query.spec.canonical(), params)
+    return WorkerTask("orbits", {"spec": body["spec"], **params}, query.spec.canonical(), params)
 
 
-def render_task(query: RenderQuery, spec: object) -> Task:
+def render_task(query: RenderQuery, spec: object) -> WorkerTask:
     """An SVG picture of a spec: its trajectory, or without ``y0`` the partition strip."""
-    return Task("render", {"spec": spec}, query.spec.canonical(), {})
+    return WorkerTask("render", {"spec": spec}, query.spec.canonical(), {})
 
 
-def claim_task(claim_id: str) -> Task:
+def claim_task(claim_id: str) -> WorkerTask:
     """The result of one claim of the proofs_check catalogue (its check runs in a worker)."""
     request = {"claim_id": claim_id}
-    return Task("claim", request, request, {})
+    return WorkerTask("claim", request, request, {})
 
 
 def _claim(claim_id: str) -> dict[str, Any]:
@@ -141,7 +141,7 @@ def _claim(claim_id: str) -> dict[str, Any]:
                        field="claim_id") from None
 
 
-def _query(task: Task) -> Query:
+def _query(task: WorkerTask) -> Query:
     """Parse a task's request again, in the worker, through the same edge parser.
 
     The Z3 budgets were resolved in the server (its maxima applied); here they are taken as
@@ -164,12 +164,12 @@ def _bounds() -> Bounds:
     return Bounds.from_env()
 
 
-def run_task(message: dict[str, Any]) -> dict[str, Any]:
-    """Run a task (``Task.as_json()``) and return the solver's JSON answer.
+def run_worker_task(message: dict[str, Any]) -> dict[str, Any]:
+    """Run a task (``WorkerTask.as_json()``) and return the solver's JSON answer.
 
     This is what a worker process calls; it raises :class:`PipeError` for bad input.
     """
-    task = Task.from_json(message)
+    task = WorkerTask.from_json(message)
     if task.kind == "claim":
         return _claim(task.request["claim_id"])
     if task.kind not in ("decide", "partition", "render", "prove", "orbits"):

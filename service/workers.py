@@ -236,7 +236,7 @@ class WorkerPool:
     """At most ``size`` spawned workers, each running one task at a time."""
 
     def __init__(self, *, size: int, max_tasks: int, memory_mb: int,
-                 runner: str = "service.tasks:run_task") -> None:
+                 runner: str = "service.tasks:run_worker_task") -> None:
         self.size = size
         self.max_tasks = max_tasks
         self.memory_bytes = memory_mb << 20

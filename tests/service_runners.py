@@ -1,4 +1,4 @@
-"""Task runners for worker-pool tests: each misbehaves on purpose, in a worker process.
+"""Worker-task runners for worker-pool tests: each misbehaves on purpose, in a worker process.
 
 A runner is named ``"tests.service_runners:NAME"`` in :class:`service.config.Settings`
 or :class:`service.workers.WorkerPool`; the worker imports it after its memory limit is set.
@@ -51,6 +51,6 @@ def misbehave(message: dict[str, Any]) -> dict[str, Any]:
         os._exit(3)
     if message.get("kind") == "orbits":
         time.sleep(3600)
-    from service.tasks import run_task
+    from service.tasks import run_worker_task
 
-    return run_task(message)
+    return run_worker_task(message)

@@ -52,8 +52,8 @@ def test_a_bad_request_is_the_same_error_over_http(client, case: Case):
     assert r.json()["error"] == expected
 
 
-@pytest.mark.parametrize("case", [c for c in BAD if c.kind == "decide" and not c.options],
-                         ids=lambda c: c.id)
+@pytest.mark.parametrize("case", [c for c in BAD if c.kind == "decide" and not c.options
+                                  and isinstance(c.body, dict)], ids=lambda c: c.id)
 def test_a_bad_spec_in_a_batch_is_the_same_error_in_its_place(client, case: Case):
     r = client.post("/v1/decide:batch", json=[case.body, case.body])
     assert r.status_code == 200, r.text

@@ -14,7 +14,8 @@ from tests.query_cases import CASES, NO_Y0, Case
 def test_each_case_parses_or_names_its_field(case: Case):
     if case.error is None:
         query = parse_query(case.body, kind=case.kind, options=case.options)
-        assert case.check is not None and case.check(query)
+        assert case.check is not None
+        assert case.check(query)
         return
     with pytest.raises(InvalidInput) as info:
         parse_query(case.body, kind=case.kind, options=case.options)
@@ -56,6 +57,18 @@ def test_budgets_are_layered_defaults_env_request_and_capped():
         parse_query({**body, "limits": {"rlimit": 100}}, kind="prove", bounds=bounds)
     assert info.value.field == "limits.rlimit"
     assert parse_query(body, kind="prove").budgets == Budgets()
+
+
+def test_the_cli_and_the_server_start_from_the_same_z3_budgets():
+    from service.config import Settings, load_settings
+    from solver.budgets import DEFAULT_BUDGETS
+    from solver.cli import _parser
+
+    args = _parser().parse_args(["prove", "-", "--exists", "exit"])
+    assert Budgets(args.timeout_ms, args.rlimit) == DEFAULT_BUDGETS
+    assert Settings().bounds.budgets == DEFAULT_BUDGETS == load_settings({}).bounds.budgets
+    env = {"PIPECHAIN_TIMEOUT_MS": "777"}
+    assert load_settings(env).bounds.budgets == Bounds.from_env(env).budgets
 
 
 def test_an_env_default_above_its_maximum_is_refused():

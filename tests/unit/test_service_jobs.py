@@ -5,17 +5,17 @@ from __future__ import annotations
 import pytest
 
 from service.jobs import JobStore, StoreLocked
-from service.tasks import Task, partition_task
+from service.tasks import WorkerTask, partition_task
 from solver.query import parse_query
 
 SPEC = {"chain": {"lengths": ["5"], "turns": [], "exit": "right"}, "start": {"slope": "1"}}
 
 
-def _partition(spec: dict, budget: int) -> Task:
+def _partition(spec: dict, budget: int) -> WorkerTask:
     return partition_task(parse_query(spec, kind="partition", options={"budget": budget}), spec)
 
 
-def _task(budget: int = 10) -> Task:
+def _task(budget: int = 10) -> WorkerTask:
     return _partition(SPEC, budget)
 
 
