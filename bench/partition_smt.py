@@ -13,10 +13,11 @@ import time
 from gmpy2 import mpq
 
 from bench.common import report, staircase
+from solver.budgets import Budgets
 from solver.partition import partition
-from solver.smt import Limits, prove
+from solver.smt import prove
 
-LIMITS = Limits(timeout_ms=120_000, rlimit=2_000_000_000)
+LIMITS = Budgets(timeout_ms=120_000, rlimit=2_000_000_000)
 
 
 def _partition_rows() -> list[dict[str, object]]:

@@ -149,7 +149,7 @@ def serving() -> Iterator[tuple[int, str]]:
 def breakdown(p50_ms: float) -> list[dict[str, Any]]:
     """Where one request's time goes: the solver's share, measured in-process, and the rest."""
     from bench.common import timed
-    from service.models import Spec
+    from service.models import SpecIn
     from solver.answer import decision_json
     from solver.decide import decide
     from solver.spec import parse_spec
@@ -161,7 +161,7 @@ def breakdown(p50_ms: float) -> list[dict[str, Any]]:
         n[0] += 1
         spec = specs[n[0] % len(specs)]
         if stage == "validate":
-            return Spec.model_validate(spec).as_obj()
+            return SpecIn.model_validate(spec).as_obj()
         if stage == "parse":
             return parse_spec(spec)
         return decision_json(decide(parse_spec(spec)))

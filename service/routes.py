@@ -108,7 +108,7 @@ async def _body(request: Request) -> Any:
     try:
         return await request.json()
     except ValueError:
-        return None  # no body: the model reports it as required
+        return None
 
 
 def _options(request: Request, names: tuple[str, ...]) -> dict[str, object]:
@@ -122,8 +122,10 @@ def _options(request: Request, names: tuple[str, ...]) -> dict[str, object]:
 
 
 def _parsed(kind: str, options: tuple[str, ...] = ()) -> Any:
-    async def parse(request: Request) -> tuple[ParsedQuery, Any]:
+    async def parse(request: Request) -> tuple[ParsedQuery, Any] | None:
         body = await _body(request)
+        if body is None:
+            return None  # no body: the model reports "a JSON body is required"
         bounds = _service(request).settings.bounds
         query = await run_in_threadpool(parse_query, body, kind=kind,
                                         options=_options(request, options), bounds=bounds)
@@ -162,7 +164,7 @@ def _quick_decide(query: DecideQuery, spec: object) -> tuple[WorkerTask, dict[st
 @router.post("/v1/decide", tags=["decide"], summary="Decide one spec",
              responses={200: {"model": DecisionAnswer}, **ERROR_RESPONSES, **_E504})
 async def decide_one(spec: Annotated[SpecIn, Body(examples=[FIVE_SEGMENTS])], request: Request,
-                     parsed: Annotated[tuple[Any, Any], _parsed("decide", ("budget", "trace"))],
+                     parsed: Annotated[Any, _parsed("decide", ("budget", "trace"))],
                      budget: Budget = DEFAULT_BUDGET, trace: Trace = None) -> JSONResponse:
     """The same JSON as ``pipechain decide``: outcome, bounces, the exact point ``at``."""
     task, answer = await run_in_threadpool(_quick_decide, *parsed)
@@ -223,7 +225,7 @@ async def _answer(request: Request, task: WorkerTask) -> JSONResponse:
              responses={200: {"model": PartitionAnswer}, **ERROR_RESPONSES, **_E504})
 async def partition_heights(
     spec: Annotated[SpecIn, Body(examples=[PARTITION_EXAMPLE])],
-    request: Request, parsed: Annotated[tuple[Any, Any], _parsed("partition", ("budget",))],
+    request: Request, parsed: Annotated[Any, _parsed("partition", ("budget",))],
     budget: Budget = DEFAULT_BUDGET,
 ) -> JSONResponse:
     """Maximal open intervals of ``y0`` with one outcome, and the points between (no y0)."""
@@ -233,7 +235,7 @@ async def partition_heights(
 @router.post("/v1/prove", tags=["queries"], summary="Z3: for all / there exists an entry height",
              responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
 async def prove_claim(req: ProveRequest, request: Request,
-                      parsed: Annotated[tuple[Any, Any], _parsed("prove")]) -> JSONResponse:
+                      parsed: Annotated[Any, _parsed("prove")]) -> JSONResponse:
     """``proved`` / ``refuted`` with a replayed witness, or ``unknown`` with the reason."""
     return await _answer(request, prove_task(*parsed))
 
@@ -241,7 +243,7 @@ async def prove_claim(req: ProveRequest, request: Request,
 @router.post("/v1/orbits", tags=["queries"], summary="Z3: trapped periodic orbits",
              responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
 async def find_orbits(req: OrbitsRequest, request: Request,
-                      parsed: Annotated[tuple[Any, Any], _parsed("orbits")]) -> JSONResponse:
+                      parsed: Annotated[Any, _parsed("orbits")]) -> JSONResponse:
     """``found`` (a replayed orbit), ``none`` (no orbit of period <= P), or ``unknown``."""
     return await _answer(request, orbits_task(*parsed))
 
@@ -254,7 +256,7 @@ async def find_orbits(req: OrbitsRequest, request: Request,
                         **ERROR_RESPONSES, **_E504})
 async def render(spec: Annotated[SpecIn, Body(examples=[SPEC_EXAMPLE, PARTITION_EXAMPLE])],
                  request: Request,
-                 parsed: Annotated[tuple[Any, Any], _parsed("render")]) -> Response:
+                 parsed: Annotated[Any, _parsed("render")]) -> Response:
     """Drawn by the solver's renderer (:func:`solver.render.spec_svg`), in a worker."""
     task = render_task(*parsed)
     result = await _service(request).compute(task)

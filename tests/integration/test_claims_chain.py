@@ -35,13 +35,14 @@ from proofs_check.chain import (
 from proofs_check.chain_map_claims import _extent
 from proofs_check.registry import CHECKERS
 from proofs_check.verdicts import Verdict
+from solver.budgets import Budgets
 from solver.decide import decide
 from solver.engine import EntranceStart, Outcome, crossing_bound, run
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.numbers.exact import to_text
-from solver.smt import Limits, prove
 from solver.smt import Verdict as SmtVerdict
+from solver.smt import prove
 from solver.spec import parse_spec
 from tests.reference import Surd, simulate
 
@@ -302,7 +303,7 @@ def _t(y, delta):
 
 def test_z3_agrees_with_the_partition_at_slope_one():
     """Z3's for-all over a half-integer chain (a corner height) and an integer chain."""
-    limits = Limits(timeout_ms=60_000, rlimit=200_000_000)
+    limits = Budgets(timeout_ms=60_000, rlimit=200_000_000)
     for lengths, turns in ((["5/2"], []), (["2", "2"], ["right"])):
         chain = Chain.build([mpq(x) for x in lengths], turns, "end")
         exits_everywhere = all(p.outcome == "exit" for p in pieces(chain, slope("1")))

@@ -20,13 +20,14 @@ from proofs_check.catalogue import run_claim
 from proofs_check.definition_claims import crossings, path
 from proofs_check.rect_claims import Rect, bounced, unfolded
 from proofs_check.verdicts import ClaimResult, Verdict
+from solver.budgets import Budgets
 from solver.decide import decide
 from solver.engine import Outcome
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
-from solver.smt import Limits, prove
 from solver.smt import Verdict as SmtVerdict
+from solver.smt import prove
 from solver.spec import parse_spec
 from tests.reference import simulate
 
@@ -214,7 +215,7 @@ def test_special_case_repair_by_sampling():
 def test_special_case_z3_agrees_with_the_partition(results):
     """Z3 over the counterexample's chain refutes 'every y0 exits'; on [3] it proves it."""
     cex = results["rmk:special_case"].check.counterexample
-    limits = Limits(timeout_ms=60_000, rlimit=200_000_000)
+    limits = Budgets(timeout_ms=60_000, rlimit=200_000_000)
     lengths = [mpq(x) for x in cex["spec"]["chain"]["lengths"]]
     bad = prove(Chain.build(lengths, [], "right"), mpq(1), "up", ["exit"],
                 quantifier="for-all", limits=limits)

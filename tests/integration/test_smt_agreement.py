@@ -7,13 +7,14 @@ import random
 import pytest
 from gmpy2 import mpq
 
+from solver.budgets import Budgets
 from solver.engine import EntranceStart, FreeStart, Outcome, run
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.partition import partition
-from solver.smt import Limits, Verdict, entrance_never_trapped, find_orbits, prove
+from solver.smt import Verdict, entrance_never_trapped, find_orbits, prove
 
-LIMITS = Limits(timeout_ms=60_000, rlimit=200_000_000)
+LIMITS = Budgets(timeout_ms=60_000, rlimit=200_000_000)
 
 
 def _random_chains(n, seed):
