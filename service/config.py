@@ -16,12 +16,17 @@ variable                       meaning                             default
 ``PIPECHAIN_WORKER_MEMORY_MB`` address-space limit of a worker     2048
 ``PIPECHAIN_SYNC_WALL_S``      wall clock of a synchronous call    30
 ``PIPECHAIN_JOB_WALL_S``       wall clock of a job                 600
-``PIPECHAIN_TIMEOUT_MS`` ...   Z3 budgets and engine limits: see :mod:`solver.budgets`
+``PIPECHAIN_TIMEOUT_MS``       Z3 timeout per check, default       (solver.budgets)
+``PIPECHAIN_MAX_TIMEOUT_MS``   Z3 timeout per check, maximum       (solver.budgets)
+``PIPECHAIN_RLIMIT``           Z3 rlimit per check, default        (solver.budgets)
+``PIPECHAIN_MAX_RLIMIT``       Z3 rlimit per check, maximum        (solver.budgets)
 ``PIPECHAIN_JOB_ATTEMPTS``     starts of a job before it fails     3
 =============================  ==================================  ===================
 
-Nothing here changes the OpenAPI document: the limits that the schema states are
-constants in :mod:`service.models`.
+Nothing here changes the OpenAPI document: the limits that the schema states are the
+embedded maxima of :mod:`solver.budgets` and :mod:`solver.query`, and the HTTP caps of
+:mod:`service.models`.  The engine limits (``PIPECHAIN_CROSSINGS`` and the others of
+:mod:`solver.budgets`) are read from the process's environment.
 """
 
 from __future__ import annotations

@@ -27,6 +27,28 @@ a larger request, such as ``spec`` for a partition job).  ``bounds`` gives the d
 and maxima of the budgets (:class:`solver.budgets.Bounds`; the CLI passes
 ``Bounds.from_env()``, the server its settings' bounds).
 
+The CLI builds the same bodies from a spec file and its flags, with
+``bounds=Bounds.from_env()``, and prints :func:`solver.answer.answer_json` of the query
+(``pipechain map`` draws :func:`solver.answer.escape_map` and prints
+:func:`solver.answer.map_json`; an error prints :func:`solver.answer.error_json`)::
+
+    decide FILE --budget B [--trace --trace-cap T]
+        parse_query(spec, kind="decide", options={"budget": B, "trace": T or None})
+    partition FILE --budget B
+        parse_query(spec, kind="partition", options={"budget": B})
+    prove FILE --for-all S | --exists S [--slope-range A:B --steps N] [--timeout-ms --rlimit]
+        parse_query({"spec": spec, "quantifier": "for-all" | "exists",
+                     "outcomes": S.split(","), "slope_range": "A:B".split(":") or None,
+                     "steps": N, "limits": {"timeout_ms": t, "rlimit": r}}, kind="prove")
+    orbits FILE --period P [--timeout-ms --rlimit]
+        parse_query({"spec": spec, "period": P, "limits": {...}}, kind="orbits")
+    render FILE                 parse_query(spec, kind="render")
+    map FILE --slopes A:B:N     parse_query(spec, kind="map", options={"slopes": "A:B:N"})
+    search --heading H          parse_query({"heading": H}, kind="search")
+
+(``None`` options and members count as absent, so a flag left out takes the layered
+default of :mod:`solver.budgets`.)
+
 >>> q = parse_query({"chain": {"lengths": ["5"], "exit": "right"},
 ...                  "start": {"y0": "1/2", "slope": "1"}}, kind="decide")
 >>> type(q).__name__, q.spec.heading, q.crossings
