@@ -1,5 +1,9 @@
 """The HTTP routes: each translates a request to solver calls (:mod:`service.tasks`) and back.
 
+Every body is validated once, by :func:`solver.query.parse_query` (the CLI's parser too),
+in a dependency that runs before FastAPI checks the body against its model; so a fault has
+the same field and message over HTTP as on the command line.
+
 Where each call runs:
 
 * ``/v1/decide`` and ``/v1/decide:batch``: a rational slope is decided in a thread of the
@@ -135,12 +139,13 @@ def _parsed(kind: str, options: tuple[str, ...] = ()) -> Any:
 
 def _job_query(body: Any, request: Request) -> tuple[ParsedQuery, Any] | None:
     """A job body's query (its ``kind`` says which), or None for pydantic to report."""
-    if not isinstance(body, dict) or body.get("kind") not in JOB_KINDS:
+    kind = body.get("kind") if isinstance(body, dict) else None
+    if not isinstance(kind, str) or kind not in JOB_KINDS:
         return None
     bounds = _service(request).settings.bounds
     rest = {k: v for k, v in body.items() if k != "kind"}
-    if body["kind"] != "partition":
-        return parse_query(rest, kind=str(body["kind"]), bounds=bounds), rest
+    if kind != "partition":
+        return parse_query(rest, kind=kind, bounds=bounds), rest
     m = json_object(rest, "", {"spec", "budget"})
     if "spec" not in m:
         raise InvalidInput("is required", field="spec")

@@ -94,3 +94,10 @@ def test_a_good_request_is_the_same_answer_over_http(client, case: Case):
                    for a in (ours, theirs)]
         assert budgets[0] == budgets[1]
         assert budgets[0] or case.kind == "orbits"  # an orbit search may need no query
+
+
+@pytest.mark.parametrize("kind", [["prove"], {"a": 1}, 3, "sing"])
+def test_a_job_of_no_known_kind_names_the_kind(client, kind):
+    r = client.post("/v1/jobs", json={"kind": kind, "spec": {}})
+    assert r.status_code == 422, r.text
+    assert r.json()["error"]["field"] == "kind"
