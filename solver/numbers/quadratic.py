@@ -1,0 +1,185 @@
+"""Quadratic fields: ``a + b*sqrt(d)`` with rationals ``a, b`` and a non-square integer ``d > 1``.
+
+Exact and float-free.  The sign of ``a + b*sqrt(d)`` is the common sign of ``a`` and
+``b``, or, when they differ, the sign of the larger of ``a**2`` and ``d*b**2``.  The
+floor takes one integer square root: with ``C`` the common denominator, ``A = a*C`` and
+``B = b*C``, the irrational ``B*sqrt(d)`` lies strictly between ``isqrt(B*B*d)`` and the
+next integer, so
+
+    floor(x) = (A + isqrt(B*B*d)) // C          for B > 0
+    floor(x) = (A - isqrt(B*B*d) - 1) // C      for B < 0
+
+which costs the same for 1 and for 10**40.
+
+>>> from solver.numbers.exact import from_sympy
+>>> import sympy, math
+>>> r2, _ = from_sympy(sympy.sqrt(2))
+>>> math.floor(r2 * 10**30)
+1414213562373095048801688724209
+>>> (r2 * r2 == 2, (r2 - 1).sign(), (1 - r2).inverse() == -1 - r2)
+(True, 1, True)
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import gmpy2
+from gmpy2 import isqrt, mpq
+
+from solver.numbers.algebraic import MPQ, Algebraic
+
+if TYPE_CHECKING:
+    from solver.numbers.exact import NumberField
+
+__all__ = ["Quadratic", "sign_of"]
+
+_MPZ = type(gmpy2.mpz(0))
+_RATIONALS = (int, MPQ, _MPZ)
+
+
+def sign_of(a: Any, b: Any, d: Any) -> int:
+    """The sign of ``a + b*sqrt(d)`` for rationals ``a, b`` and a non-square ``d > 0``."""
+    if b > 0:
+        if a >= 0:
+            return 1
+        return -1 if a * a > b * b * d else 1
+    if b < 0:
+        if a <= 0:
+            return -1
+        return 1 if a * a > b * b * d else -1
+    return 1 if a > 0 else (-1 if a < 0 else 0)
+
+
+class Quadratic(Algebraic):
+    """``a + b*sqrt(field.d)``; see the module docstring."""
+
+    __slots__ = ("a", "b", "field")
+
+    def __init__(self, field: NumberField, a: Any, b: Any) -> None:
+        self.field = field
+        self.a = a
+        self.b = b
+
+    # -- arithmetic ------------------------------------------------------------------------
+    def __add__(self, o: Any) -> Any:
+        if type(o) is Quadratic:
+            if o.field is not self.field:
+                raise TypeError("numbers from different number fields")
+            return Quadratic(self.field, self.a + o.a, self.b + o.b)
+        if isinstance(o, _RATIONALS):
+            return Quadratic(self.field, self.a + o, self.b)
+        return NotImplemented
+
+    __radd__ = __add__
+
+    def __sub__(self, o: Any) -> Any:
+        if type(o) is Quadratic:
+            if o.field is not self.field:
+                raise TypeError("numbers from different number fields")
+            return Quadratic(self.field, self.a - o.a, self.b - o.b)
+        if isinstance(o, _RATIONALS):
+            return Quadratic(self.field, self.a - o, self.b)
+        return NotImplemented
+
+    def __rsub__(self, o: Any) -> Any:
+        if isinstance(o, _RATIONALS):
+            return Quadratic(self.field, o - self.a, -self.b)
+        return NotImplemented
+
+    def __neg__(self) -> Quadratic:
+        return Quadratic(self.field, -self.a, -self.b)
+
+    def __mul__(self, o: Any) -> Any:
+        if type(o) is Quadratic:
+            if o.field is not self.field:
+                raise TypeError("numbers from different number fields")
+            a, b, c, e = self.a, self.b, o.a, o.b
+            return Quadratic(self.field, a * c + b * e * self.field.d, a * e + b * c)
+        if isinstance(o, _RATIONALS):
+            return Quadratic(self.field, self.a * o, self.b * o)
+        return NotImplemented
+
+    __rmul__ = __mul__
+
+    def inverse(self) -> Quadratic:
+        a, b = self.a, self.b
+        norm = a * a - b * b * self.field.d
+        if norm == 0:  # only for a = b = 0: d is not a square
+            raise ZeroDivisionError("division by zero in a number field")
+        return Quadratic(self.field, a / norm, -b / norm)
+
+    def __truediv__(self, o: Any) -> Any:
+        if type(o) is Quadratic:
+            if o.field is not self.field:
+                raise TypeError("numbers from different number fields")
+            return self * o.inverse()
+        if isinstance(o, _RATIONALS):
+            if o == 0:
+                raise ZeroDivisionError("division by zero")
+            return Quadratic(self.field, self.a / o, self.b / o)
+        return NotImplemented
+
+    def __rtruediv__(self, o: Any) -> Any:
+        if isinstance(o, _RATIONALS):
+            return self.inverse() * o
+        return NotImplemented
+
+    # -- order and equality ----------------------------------------------------------------
+    def sign(self) -> int:
+        """Return -1, 0 or 1, exactly."""
+        return sign_of(self.a, self.b, self.field.d)
+
+    def _sign_minus(self, o: object) -> int | None:
+        if type(o) is Quadratic:
+            if o.field is not self.field:
+                raise TypeError("numbers from different number fields")
+            return sign_of(self.a - o.a, self.b - o.b, self.field.d)
+        if isinstance(o, _RATIONALS):
+            return sign_of(self.a - o, self.b, self.field.d)
+        return None
+
+    def __bool__(self) -> bool:
+        return bool(self.a) or bool(self.b)
+
+    def __eq__(self, o: object) -> bool:
+        if type(o) is Quadratic:
+            return o.field is self.field and self.a == o.a and self.b == o.b
+        if isinstance(o, _RATIONALS):
+            return not self.b and self.a == o
+        return NotImplemented
+
+    def __ne__(self, o: object) -> bool:
+        eq = self.__eq__(o)
+        return eq if eq is NotImplemented else not eq
+
+    def __hash__(self) -> int:
+        # a rational element hashes like the rational, which it equals
+        return hash(self.a) if not self.b else hash((self.a, self.b))
+
+    def __floor__(self) -> int:
+        a, b = self.a, self.b
+        if not b:
+            return int(math.floor(a))  # noqa: RUF046 (math.floor of an mpq is an mpz)
+        a, b = mpq(a), mpq(b)
+        den = gmpy2.lcm(a.denominator, b.denominator)
+        big_a = a.numerator * (den // a.denominator)
+        big_b = b.numerator * (den // b.denominator)
+        root = isqrt(big_b * big_b * self.field.d)
+        if big_b > 0:
+            return int((big_a + root) // den)
+        return int((big_a - root - 1) // den)
+
+    def __float__(self) -> float:
+        from solver.numbers.exact import ball_to_float  # display only; decides nothing
+
+        return ball_to_float(self)
+
+    # -- views -------------------------------------------------------------------------------
+    @property
+    def coeffs(self) -> tuple[mpq, ...]:
+        """Coordinates over ``1, theta`` where ``theta = t0 + t1*sqrt(d)`` is the generator."""
+        f = self.field
+        c1 = mpq(self.b) / f.t1
+        return (mpq(self.a) - c1 * f.t0, c1)
