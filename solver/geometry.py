@@ -14,6 +14,7 @@ The frame change at a turn (derived once, used by the engine and by drawing):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -111,6 +112,14 @@ class Chain:
     @property
     def k(self) -> int:
         return len(self.lengths)
+
+    @cached_property
+    def denominator_lcm(self) -> int:
+        """The lcm of the lengths' denominators (the engine's crossing bound uses it)."""
+        g = 1
+        for length in self.lengths:
+            g = math.lcm(g, int(length.denominator))
+        return g
 
     @cached_property
     def frames(self) -> tuple[Frame, ...]:

@@ -105,9 +105,7 @@ class Decision:
 
 def crossing_bound(chain: Chain, slope: mpq, *denominators: int) -> int:
     """The documented bound on junction crossings for a rational slope (module docstring)."""
-    g = 1
-    for length in chain.lengths:
-        g = math.lcm(g, int(mpq(length).denominator))
+    g = chain.denominator_lcm  # once per chain: Chain.build caches the chain
     for d in denominators:
         g = math.lcm(g, int(d))
     q = mpq(slope)
