@@ -22,7 +22,7 @@ from typing import Union
 
 import gmpy2
 import sympy
-from flint import arb, fmpq_poly
+from flint import arb, ctx, fmpq_poly
 from gmpy2 import mpq
 
 from solver.errors import InvalidNumber
@@ -124,17 +124,22 @@ class NumberField:
             self._balls[prec] = ball
         return ball
 
-    def evaluate(self, p: fmpq_poly, prec: int) -> arb:
-        """A certified enclosure of ``p(theta)`` at ``prec`` bits."""
-        theta = self.theta_ball(prec)
-        with precision(prec):
-            return p.numer()(theta) / arb(p.denom())
+    def evaluate(self, p: fmpq_poly, prec: int, *, exact_scale: bool = True) -> arb:
+        """A certified enclosure of ``p(theta)`` at ``prec`` bits.
 
-    def magnitude_bits(self, p: fmpq_poly) -> int:
-        """An estimate (not a bound) of log2 |p(theta)|: where floor's precision starts."""
-        top = max((abs(int(c.p)).bit_length() - int(c.q).bit_length() for c in p.coeffs()),
-                  default=0)
-        return max(0, top + self.degree * max(1, abs(int(self.hi)).bit_length()))
+        With ``exact_scale=False`` it encloses ``p(theta)`` times the (positive) common
+        denominator of ``p``: same sign, one division less.
+        """
+        theta = self._balls.get(prec)
+        if theta is None:
+            theta = self.theta_ball(prec)
+        old = ctx.prec
+        ctx.prec = prec
+        try:
+            value = p.numer()(theta)
+            return value / p.denom() if exact_scale else value
+        finally:
+            ctx.prec = old
 
     def element(self, value: Union[int, mpq]) -> Algebraic:
         if self.degree == 2:

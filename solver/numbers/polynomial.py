@@ -43,6 +43,16 @@ def _scalar(o: Any) -> Any:
     return None
 
 
+def _start_precision(p: fmpq_poly) -> int:
+    """64 bits plus the numerator's height bits, rounded up to a power of two (so that the
+    enclosures of theta, cached per precision, are shared)."""
+    need = 64 + p.numer().height_bits()
+    prec = 64
+    while prec < need:
+        prec *= 2
+    return prec
+
+
 class Polynomial(Algebraic):
     """``p(theta)`` for an ``fmpq_poly`` ``p`` of degree < the field's degree."""
 
@@ -122,9 +132,9 @@ class Polynomial(Algebraic):
         if p.degree() <= 0:
             c = p[0]
             return 1 if c > 0 else (-1 if c < 0 else 0)
-        prec = 64
+        prec = _start_precision(p)  # cancellation between big coefficients needs their bits
         while prec <= MAX_PRECISION:
-            v = self.field.evaluate(p, prec)
+            v = self.field.evaluate(p, prec, exact_scale=False)
             if v > 0:
                 return 1
             if v < 0:
@@ -166,8 +176,10 @@ class Polynomial(Algebraic):
         if p.degree() <= 0:
             c = p[0]
             return int(c.p) // int(c.q)
-        # enough bits for the integer part, then doubling: the cost follows log|x|
-        prec = 64 + self.field.magnitude_bits(p)
+        # start with room for the integer part (the coefficients' height bounds it, up
+        # to the field's size), in powers of two so the enclosures of theta are reused;
+        # when the ball is still too wide, cover the magnitude it shows, then double
+        prec = _start_precision(p)
         while prec <= MAX_PRECISION:
             v = self.field.evaluate(p, prec)
             if not v.contains_integer():
@@ -175,7 +187,12 @@ class Polynomial(Algebraic):
                     n = v.floor().unique_fmpz()
                 if n is not None:
                     return int(n)
+            with precision(64):
+                top = v.abs_upper().ceil().unique_fmpz() if v.is_finite() else None
+            bits = int(top).bit_length() if top is not None else prec
             prec *= 2
+            while prec < 64 + bits:
+                prec *= 2
         raise ArithmeticError("floor undecided at the maximal precision")  # pragma: no cover
 
     def __float__(self) -> float:
