@@ -2,18 +2,19 @@
 
 Contract
 --------
-``parse_rational(value, field=...) -> Fraction``
+``parse_rational(value, field=...) -> mpq``
     An ``int`` (not ``bool``) or a string: an integer (``"-3"``), ``"p/q"``, an exact
     decimal (``"0.1"`` is 1/10, ``"1e-3"`` is 1/1000), or ``+ - * /``, integer powers
     ``**`` and parentheses over those (``"1/3+1/4"``, ``"2**-3"``).
 ``parse_algebraic(value, field=...) -> sympy.Expr``
     A real algebraic number: the above, plus rational powers (``"2**(1/3)"``),
     ``sqrt(x)``, ``cbrt(x)``, ``root(x, n)``, and ``tan``, ``sin``, ``cos`` at rational
-    multiples of pi (``"tan(pi/8)"``).  ``pi`` may appear only inside those calls.
+    multiples of pi (``"tan(pi/8)"``).  ``pi`` may appear only inside those calls, or
+    where it cancels (``"pi/pi"``, ``"(2*pi)/(4*pi)"``).
     Roots of negative numbers are rejected, even odd ones.
 ``parse_angle(value, field=...) -> sympy.Expr``
     An angle ``c*pi`` with ``c`` rational and ``0 < c < 1/2``; the result is the exact
-    slope ``tan(c*pi)``.
+    slope ``tan(c*pi)``.  Or ``atan(x)`` for a real algebraic ``x``: the slope is ``x``.
 
 A string is checked by a small lexer, parsed with ``ast.parse(mode="eval")`` and walked
 with an explicit whitelist; literals are converted from their source text, so
@@ -30,8 +31,9 @@ the caps below are checked before any work they bound:
 - ``MAX_ALGEBRAIC_NODES``  nodes of the sympy tree of one algebraic value.
 
 Signs (of a radicand) and zeros (of a divisor, or of any sum inside a value) are decided
-exactly for rationals and otherwise by a numeric test of bounded precision; a value it
-cannot decide, such as a sum that is exactly zero without looking it, is rejected.
+exactly for rationals and otherwise by certified ``arb`` ball arithmetic of bounded
+precision (:mod:`solver.numbers.certified`); a value it cannot decide, such as a sum that
+is exactly zero without looking it, is rejected.  Rationals are gmpy2 ``mpq``.
 """
 
 from __future__ import annotations
@@ -39,13 +41,14 @@ from __future__ import annotations
 import ast
 import re
 from collections.abc import Callable
-from fractions import Fraction
+from functools import lru_cache
 from typing import NoReturn
 
 import sympy
-from sympy.core.evalf import PrecisionExhausted
+from gmpy2 import mpq
 
 from solver.errors import InvalidNumber
+from solver.numbers.certified import certified_sign
 
 __all__ = ["parse_algebraic", "parse_angle", "parse_rational"]
 
@@ -60,11 +63,11 @@ MAX_ALGEBRAIC_BITS = 1000  # total bits of the rationals in one sympy value (sym
 MAX_ALGEBRAIC_NODES = 512  # nodes of the sympy tree of one value
 
 _CLOSED_FORM_NODES = 64  # a bigger closed form of tan/sin/cos(c*pi) is kept as tan(c*pi) etc.
-_EVALF_DIGITS = 400  # working precision of the numeric tests that decide signs and zeros
+_SIGN_BITS = 4096  # the highest precision of the ball tests that decide signs and zeros
 
 _NEED_RATIONAL = "a rational number is required (an integer, p/q or an exact decimal)"
 _NEED_ALGEBRAIC = "a slope must be a real algebraic number"
-_NEED_ANGLE = "an angle must be a rational multiple of pi, such as pi/4 or 3*pi/8"
+_NEED_ANGLE = "an angle must be a rational multiple of pi, such as pi/4 or 3*pi/8, or atan(x)"
 _NEED_EXPONENT = "an exponent must be a rational number such as 1/3"
 _NEED_DEGREE = f"the degree of root(x, n) must be an integer n with 1 <= n <= {MAX_ROOT}"
 _NEED_TRIG = "trig functions are allowed only at rational multiples of pi"
@@ -84,7 +87,7 @@ _TRANSCENDENTAL = frozenset({
 _EULER = frozenset({"e", "E"})
 _BINOPS = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow)
 _UNARY = (ast.UAdd, ast.USub)
-_ZERO, _ONE = Fraction(0), Fraction(1)
+_ZERO, _ONE = mpq(0), mpq(1)
 
 # The whole lexical grammar.  Anything else (quotes, brackets, '.', ':', '=', '\\', non-ASCII)
 # is rejected before ast.parse, which therefore never sees a string literal or emits a warning.
@@ -95,7 +98,7 @@ _TOKEN = re.compile(
 _DECIMAL = re.compile(r"([0-9]*)(?:\.([0-9]*))?(?:[eE]([+-]?[0-9]+))?")
 _RUNS_ON = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.")
 
-_Linear = tuple[Fraction, Fraction]  # a*pi + b
+_Linear = tuple[mpq, mpq]  # a*pi + b
 
 # The common case, "p", "p/q" or "-0.25", skips the syntax tree: same caps, same answers.
 _PLAIN = re.compile(r"\s*(-?)(0|[1-9][0-9]{0,59})(?:/([1-9][0-9]{0,59})|\.([0-9]{1,60}))?\s*")
@@ -105,10 +108,10 @@ class _NotPiMultiple(Exception):
     """Internal: a subexpression is not of the form a*pi + b with a, b rational."""
 
 
-def parse_rational(value: object, *, field: str) -> Fraction:
+def parse_rational(value: object, *, field: str) -> mpq:
     """Return the exact rational that ``value`` (an int or a number string) denotes."""
     if isinstance(value, int) and not isinstance(value, bool):
-        return Fraction(_small_int(value, field))
+        return mpq(_small_int(value, field))
     plain = _plain(value)
     if plain is not None:
         return plain
@@ -116,7 +119,7 @@ def parse_rational(value: object, *, field: str) -> Fraction:
     return walker.rational(walker.body, _NEED_RATIONAL)
 
 
-def _plain(value: object) -> Fraction | None:
+def _plain(value: object) -> mpq | None:
     """``value`` as a rational when it is a plain literal with a nonzero denominator."""
     if not isinstance(value, str) or len(value) > MAX_TEXT_LENGTH:
         return None
@@ -127,32 +130,60 @@ def _plain(value: object) -> Fraction | None:
     if den is not None:
         if int(den) == 0:
             return None  # the full parser explains the division by zero
-        q = Fraction(int(whole), int(den))
+        q = mpq(int(whole), int(den))
     elif frac is not None:
-        q = Fraction(int(whole + frac), 10 ** len(frac))
+        q = mpq(int(whole + frac), 10 ** len(frac))
     else:
-        q = Fraction(int(whole))
+        q = mpq(int(whole))
     return -q if sign else q
 
 
 def parse_algebraic(value: object, *, field: str) -> sympy.Expr:
-    """Return the exact real algebraic number that ``value`` denotes, as a sympy expression."""
+    """Return the exact real algebraic number that ``value`` denotes, as a sympy expression.
+
+    A text parsed once is served from a cache (the expression is immutable).
+    """
     if isinstance(value, int) and not isinstance(value, bool):
         return sympy.Integer(_small_int(value, field))
+    if isinstance(value, str) and len(value) <= MAX_TEXT_LENGTH:
+        return _parse_algebraic_text(value, field)
+    return _parse_algebraic(value, field)
+
+
+@lru_cache(maxsize=1024)
+def _parse_algebraic_text(value: str, field: str) -> sympy.Expr:
+    return _parse_algebraic(value, field)
+
+
+def _parse_algebraic(value: object, field: str) -> sympy.Expr:
     walker = _Walker(_text(value, field), field, _NEED_ALGEBRAIC)
-    walker.check_algebraic(walker.body)  # static checks first, with cheap Fraction arithmetic
-    result = walker.build(walker.body)
-    if result.has(sympy.zoo, sympy.oo, -sympy.oo, sympy.nan, sympy.I):
-        walker.fail(f"{walker.text!r} is not a finite real number")
-    return result
+    return walker.algebraic(walker.body)
 
 
 def parse_angle(value: object, *, field: str) -> sympy.Expr:
-    """Return the exact slope tan(alpha) for an angle alpha = c*pi, 0 < c < 1/2."""
+    """Return the exact slope tan(alpha) for an angle alpha, 0 < alpha < pi/2.
+
+    The angle is ``c*pi`` with ``c`` rational, or ``atan(x)`` for a real algebraic
+    ``x`` (whose tangent is ``x`` itself; the caller checks ``x > 0``).
+    """
     if isinstance(value, int) and not isinstance(value, bool):
         value = str(_small_int(value, field))
+    if isinstance(value, str) and len(value) <= MAX_TEXT_LENGTH:
+        return _parse_angle_text(value, field)
+    return _parse_angle(value, field)
+
+
+@lru_cache(maxsize=1024)
+def _parse_angle_text(value: str, field: str) -> sympy.Expr:
+    return _parse_angle(value, field)
+
+
+def _parse_angle(value: object, field: str) -> sympy.Expr:
     walker = _Walker(_text(value, field), field, _NEED_ANGLE)
     text = walker.text
+    body = walker.body
+    if isinstance(body, ast.Call) and _callee(body) == "atan":
+        return walker.algebraic(body.args[0])  # tan(atan(x)) = x, exactly
     try:
         coefficient, rest = walker.pi_linear(walker.body)
     except _NotPiMultiple:
@@ -162,7 +193,7 @@ def parse_angle(value: object, *, field: str) -> sympy.Expr:
             f"the angle {text!r} is not a rational multiple of pi, and by Lindemann's theorem"
             " its tangent is transcendental, so it cannot give an exact slope"
         )
-    if not _ZERO < coefficient < Fraction(1, 2):
+    if not _ZERO < coefficient < mpq(1, 2):
         walker.fail(f"the angle {text!r} is out of range: it must be strictly between 0 and pi/2")
     walker.check_algebraic_size(coefficient, walker.body)
     return sympy.tan(sympy.pi * _to_sympy(coefficient))
@@ -202,8 +233,8 @@ def _text(value: object, field: str) -> str:
     return text
 
 
-def _to_sympy(value: Fraction) -> sympy.Rational:
-    return sympy.Rational(value.numerator, value.denominator)
+def _to_sympy(value: mpq) -> sympy.Rational:
+    return sympy.Rational(int(value.numerator), int(value.denominator))
 
 
 def _callee(node: ast.Call) -> str:
@@ -211,7 +242,7 @@ def _callee(node: ast.Call) -> str:
     return node.func.id if isinstance(node.func, ast.Name) else ""
 
 
-def _fraction_bits(value: Fraction) -> int:
+def _fraction_bits(value: mpq) -> int:
     return max(value.numerator.bit_length(), value.denominator.bit_length())
 
 
@@ -220,14 +251,11 @@ def _tree_size(expr: sympy.Expr) -> int:
 
 
 def _numeric_sign(expr: sympy.Expr) -> int | None:
-    """The sign of a real sympy number by bounded-precision evaluation; None if undecided."""
-    try:
-        value = expr.evalf(15, strict=True, maxn=_EVALF_DIGITS)
-    except (PrecisionExhausted, ArithmeticError, ValueError):
-        return None
-    if not isinstance(value, sympy.Float) or value == 0:
-        return None
-    return 1 if value > 0 else -1
+    """The sign of a real sympy number when ``arb`` balls prove it; None if undecided.
+
+    The precision is raised up to ``_SIGN_BITS``; an exact zero never gets a sign here.
+    """
+    return certified_sign(expr, max_prec=_SIGN_BITS)
 
 
 def _sympy_bits(expr: sympy.Expr) -> int:
@@ -243,7 +271,7 @@ class _Walker:
         self.text = text
         self.field = field
         self.need = need
-        self.literals: dict[int, Fraction] = {}
+        self.literals: dict[int, mpq] = {}
         self.callees: set[int] = set()
         self.settled: set[sympy.Expr] = set()  # sums already shown to be nonzero
         self._lex()
@@ -327,7 +355,7 @@ class _Walker:
             self.fail(f"{self.src(node)!r} is not a number")
         self.literals[id(node)] = self._literal(node)
 
-    def _literal(self, node: ast.Constant) -> Fraction:
+    def _literal(self, node: ast.Constant) -> mpq:
         """Convert a numeric literal exactly from its source text."""
         text = self.src(node)
         match = _DECIMAL.fullmatch(text)
@@ -345,7 +373,7 @@ class _Walker:
                 f"the decimal exponent of {text!r} is too large; the limit is"
                 f" |e| <= {MAX_LITERAL_DIGITS} (MAX_LITERAL_DIGITS)"
             )
-        return Fraction(int(whole + decimals or "0"), 10 ** len(decimals)) * Fraction(10) ** power
+        return mpq(int(whole + decimals or "0"), 10 ** len(decimals)) * mpq(10) ** power
 
     def _check_name(self, name: str) -> None:
         if name == "pi":
@@ -367,6 +395,10 @@ class _Walker:
             )
         self.callees.add(id(func))
         name = func.id
+        if name == "atan" and self.need == _NEED_ANGLE and node is self.body:
+            if node.keywords or len(node.args) != 1:
+                self.fail("atan takes exactly 1 positional argument, as in atan(2)")
+            return
         if name in _TRANSCENDENTAL:
             self.fail(f"{name} is not allowed: it gives transcendental numbers; {self.need}")
         if name not in _ARITY:
@@ -382,8 +414,8 @@ class _Walker:
 
     # -- rational arithmetic -------------------------------------------------------------
 
-    def rational(self, node: ast.expr, need: str) -> Fraction:
-        """Evaluate a tree of literals, + - * / and integer powers with Fractions."""
+    def rational(self, node: ast.expr, need: str) -> mpq:
+        """Evaluate a tree of literals, + - * / and integer powers with mpqs."""
         if isinstance(node, ast.Constant):
             return self.literals[id(node)]
         if isinstance(node, ast.UnaryOp):
@@ -398,14 +430,14 @@ class _Walker:
                         f"the exponent in {self.src(node)!r} is not an integer,"
                         f" so the power may be irrational; {need}"
                     )
-                return self.power(node, left, right.numerator)
+                return self.power(node, left, int(right.numerator))
             return self.arith(node, left, right)
         if isinstance(node, ast.Name):
             self.fail(f"pi is transcendental; {need}")
         self.fail(f"{self.src(node)} is not allowed here; {need}")
 
-    def arith(self, node: ast.BinOp, left: Fraction, right: Fraction) -> Fraction:
-        """Apply + - * / to two Fractions, within MAX_BITS."""
+    def arith(self, node: ast.BinOp, left: mpq, right: mpq) -> mpq:
+        """Apply + - * / to two mpqs, within MAX_BITS."""
         if isinstance(node.op, ast.Add):
             value = left + right
         elif isinstance(node.op, ast.Sub):
@@ -419,7 +451,7 @@ class _Walker:
         self.check_bits(value, node)
         return value
 
-    def power(self, node: ast.AST, base: Fraction, exponent: int) -> Fraction:
+    def power(self, node: ast.AST, base: mpq, exponent: int) -> mpq:
         """Return base**exponent, checking the caps before computing anything."""
         if abs(exponent) > MAX_POWER:
             self.fail(
@@ -432,7 +464,7 @@ class _Walker:
             self._too_many_bits(node)
         return base**exponent
 
-    def check_bits(self, value: Fraction, node: ast.AST) -> None:
+    def check_bits(self, value: mpq, node: ast.AST) -> None:
         if _fraction_bits(value) > MAX_BITS:
             self._too_many_bits(node)
 
@@ -465,16 +497,41 @@ class _Walker:
             return self.arith(node, la, rb), self.arith(node, lb, rb)
         if isinstance(op, ast.Div):
             if ra != 0:
-                raise _NotPiMultiple
+                if lb != 0 or rb != 0:
+                    raise _NotPiMultiple
+                return _ZERO, self.arith(node, la, ra)  # (la*pi) / (ra*pi)
             return self.arith(node, la, rb), self.arith(node, lb, rb)
         if la != 0 or ra != 0 or rb.denominator != 1:
             raise _NotPiMultiple
-        return _ZERO, self.power(node, lb, rb.numerator)
+        return _ZERO, self.power(node, lb, int(rb.numerator))
 
     # -- algebraic numbers ---------------------------------------------------------------
 
+    def algebraic(self, node: ast.expr) -> sympy.Expr:
+        """The checked and built value of an algebraic subtree (the whole text, or atan's x)."""
+        self.check_algebraic(node)  # static checks first, with cheap mpq arithmetic
+        result = self.build(node)
+        if result.has(sympy.zoo, sympy.oo, -sympy.oo, sympy.nan, sympy.I):
+            self.fail(f"{self.text!r} is not a finite real number")
+        return result
+
+    def pi_constant(self, node: ast.expr) -> mpq | None:
+        """The rational value of a subtree in which pi cancels (``pi/pi``, ``(2*pi)/(4*pi)``)."""
+        if not isinstance(node, ast.BinOp | ast.UnaryOp):
+            return None
+        bare = [n for n in ast.walk(node) if isinstance(n, ast.Name) and id(n) not in self.callees]
+        if not bare:
+            return None
+        try:
+            a, b = self.pi_linear(node)
+        except _NotPiMultiple:
+            return None
+        return b if a == 0 else None
+
     def check_algebraic(self, node: ast.expr) -> None:
         """Static checks of an algebraic tree: pi, trig arguments, exponents, root degrees."""
+        if self.pi_constant(node) is not None:
+            return
         if isinstance(node, ast.Name):
             self.fail("pi is transcendental; a slope must be a real algebraic number")
         if isinstance(node, ast.UnaryOp):
@@ -493,7 +550,7 @@ class _Walker:
                 if _callee(node) == "root":
                     self.degree(node)
 
-    def exponent(self, node: ast.BinOp) -> Fraction:
+    def exponent(self, node: ast.BinOp) -> mpq:
         """The rational exponent p/q of a power, with |p| <= MAX_POWER and q <= MAX_ROOT."""
         value = self.rational(node.right, _NEED_EXPONENT)
         if abs(value.numerator) > MAX_POWER or value.denominator > MAX_ROOT:
@@ -507,9 +564,9 @@ class _Walker:
         value = self.rational(node.args[1], _NEED_DEGREE)
         if value.denominator != 1 or not 1 <= value <= MAX_ROOT:
             self.fail(f"{self.src(node)!r} is not allowed; {_NEED_DEGREE} (MAX_ROOT)")
-        return value.numerator
+        return int(value.numerator)
 
-    def trig_coefficient(self, node: ast.Call) -> Fraction:
+    def trig_coefficient(self, node: ast.Call) -> mpq:
         """The c of tan/sin/cos(c*pi), reduced by the period; reject anything else."""
         name, text = _callee(node), self.src(node)
         try:
@@ -519,12 +576,12 @@ class _Walker:
         if b != 0:
             self.fail(f"{text} is transcendental: {_NEED_TRIG}")
         coefficient = a % (1 if name == "tan" else 2)
-        if name == "tan" and coefficient == Fraction(1, 2):
+        if name == "tan" and coefficient == mpq(1, 2):
             self.fail(f"{text} is undefined: tan is infinite at odd multiples of pi/2")
         self.check_algebraic_size(coefficient, node)
         return coefficient
 
-    def check_algebraic_size(self, value: Fraction, node: ast.AST) -> None:
+    def check_algebraic_size(self, value: mpq, node: ast.AST) -> None:
         if value.numerator.bit_length() + value.denominator.bit_length() > MAX_ALGEBRAIC_BITS:
             self._too_large(node)
 
@@ -536,6 +593,10 @@ class _Walker:
 
     def build(self, node: ast.expr) -> sympy.Expr:
         """Build the sympy value of a tree that passed check_algebraic."""
+        constant = self.pi_constant(node)
+        if constant is not None:
+            self.check_algebraic_size(constant, node)
+            return _to_sympy(constant)
         if isinstance(node, ast.Constant):
             value = self.literals[id(node)]
             self.check_algebraic_size(value, node)
@@ -563,7 +624,7 @@ class _Walker:
                 value = function(angle, evaluate=False)
             return self.settle(value, node)
         degree = {"sqrt": 2, "cbrt": 3}.get(name) or self.degree(node)
-        return self.root_power(node, self.build(node.args[0]), Fraction(1, degree))
+        return self.root_power(node, self.build(node.args[0]), mpq(1, degree))
 
     def _sympy_op(self, node: ast.BinOp, left: sympy.Expr, right: sympy.Expr) -> sympy.Expr:
         try:
@@ -577,11 +638,11 @@ class _Walker:
         except (ArithmeticError, ValueError):  # sympy gave up on a huge number
             self._too_large(node)
 
-    def root_power(self, node: ast.AST, base: sympy.Expr, exponent: Fraction) -> sympy.Expr:
+    def root_power(self, node: ast.AST, base: sympy.Expr, exponent: mpq) -> sympy.Expr:
         """Return base**exponent for a real base, rejecting roots of negative numbers."""
-        p, q = exponent.numerator, exponent.denominator
+        p, q = int(exponent.numerator), int(exponent.denominator)
         if isinstance(base, sympy.Rational) and q == 1:
-            value = self.power(node, Fraction(int(base.p), int(base.q)), p)
+            value = self.power(node, mpq(int(base.p), int(base.q)), p)
             self.check_algebraic_size(value, node)
             return _to_sympy(value)
         if _sympy_bits(base) * (abs(p) // q + 1) > MAX_ALGEBRAIC_BITS:

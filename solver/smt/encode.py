@@ -15,7 +15,6 @@ variable it is nonlinear (QF_NIRA): products of distances and 1/s.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
 from typing import Any
 
 import z3
@@ -212,11 +211,11 @@ class Encoding:
         return self.states[-1]
 
 
-def model_fraction(model: z3.ModelRef, x: z3.ArithRef) -> Fraction | None:
+def model_fraction(model: z3.ModelRef, x: z3.ArithRef) -> mpq | None:
     """An exact rational model value, or None when Z3 gave an irrational algebraic one."""
     v = model.eval(x, model_completion=True)
     if isinstance(v, z3.RatNumRef):
-        return Fraction(v.as_fraction())
+        return mpq(v.as_fraction())
     if isinstance(v, z3.IntNumRef):
-        return Fraction(v.as_long())
+        return mpq(v.as_long())
     return None

@@ -7,7 +7,7 @@ import os
 import time
 from collections.abc import Callable
 from decimal import Decimal
-from fractions import Fraction
+from gmpy2 import mpq
 from pathlib import Path
 
 import pytest
@@ -49,31 +49,31 @@ def rejected(parser: Parser, value: object) -> InvalidNumber:
 @pytest.mark.parametrize(
     ("value", "expected"),
     [
-        ("0.1", Fraction(1, 10)),
-        ("3/7", Fraction(3, 7)),
-        (7, Fraction(7)),
-        (-12, Fraction(-12)),
-        ("-3", Fraction(-3)),
-        ("  -2.50\t", Fraction(-5, 2)),
-        ("+5", Fraction(5)),
-        ("0", Fraction(0)),
-        (".5", Fraction(1, 2)),
-        ("1.", Fraction(1)),
-        ("1e-3", Fraction(1, 1000)),
-        ("2.5E2", Fraction(250)),
-        ("1/3+1/4", Fraction(7, 12)),
-        ("2**-3", Fraction(1, 8)),
-        ("(1 + 2) * 3 / 4", Fraction(9, 4)),
-        ("-(1/2)**2", Fraction(-1, 4)),
-        ("(-2)**3", Fraction(-8)),
-        ("10**10**1", Fraction(10**10)),
-        ("0**0", Fraction(1)),
-        ("9" * 60, Fraction(int("9" * 60))),
+        ("0.1", mpq(1, 10)),
+        ("3/7", mpq(3, 7)),
+        (7, mpq(7)),
+        (-12, mpq(-12)),
+        ("-3", mpq(-3)),
+        ("  -2.50\t", mpq(-5, 2)),
+        ("+5", mpq(5)),
+        ("0", mpq(0)),
+        (".5", mpq(1, 2)),
+        ("1.", mpq(1)),
+        ("1e-3", mpq(1, 1000)),
+        ("2.5E2", mpq(250)),
+        ("1/3+1/4", mpq(7, 12)),
+        ("2**-3", mpq(1, 8)),
+        ("(1 + 2) * 3 / 4", mpq(9, 4)),
+        ("-(1/2)**2", mpq(-1, 4)),
+        ("(-2)**3", mpq(-8)),
+        ("10**10**1", mpq(10**10)),
+        ("0**0", mpq(1)),
+        ("9" * 60, mpq(int("9" * 60))),
     ],
 )
-def test_rational_good(value: object, expected: Fraction) -> None:
+def test_rational_good(value: object, expected: mpq) -> None:
     got = parse_rational(value, field=FIELD)
-    assert isinstance(got, Fraction)
+    assert isinstance(got, mpq)
     assert got == expected
 
 
@@ -233,7 +233,7 @@ BAD: list[tuple[Parser, object]] = [
     (parse_rational, True),
     (parse_rational, False),
     (parse_rational, None),
-    (parse_rational, Fraction(1, 2)),
+    (parse_rational, mpq(1, 2)),
     (parse_rational, b"1"),
     (parse_rational, 10**60),
     (parse_angle, "1"),
@@ -393,7 +393,7 @@ big = 10**25  # numerators stay within MAX_LITERAL_DIGITS
 
 
 @given(st.fractions(min_value=-big, max_value=big, max_denominator=big))
-def test_fraction_round_trip(value: Fraction) -> None:
+def test_fraction_round_trip(value: mpq) -> None:
     assert parse_rational(str(value), field=FIELD) == value
     assert parse_algebraic(str(value), field=FIELD) == sympy.Rational(
         value.numerator, value.denominator
@@ -402,7 +402,7 @@ def test_fraction_round_trip(value: Fraction) -> None:
 
 @given(st.decimals(min_value=-(10**20), max_value=10**20, places=12))
 def test_decimal_round_trip(value: Decimal) -> None:
-    assert parse_rational(str(value), field=FIELD) == Fraction(value)
+    assert parse_rational(str(value), field=FIELD) == mpq(value)
 
 
 @given(st.integers(min_value=-(10**59), max_value=10**59))
@@ -457,12 +457,12 @@ def calls(inner: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
 @given(st.recursive(ATOMS, calls, max_leaves=8))
 def test_random_expressions_give_real_values_or_invalid_number(text: str) -> None:
     rational, algebraic, angle = outcomes(text)
-    assert isinstance(rational, Fraction | InvalidNumber)
+    assert isinstance(rational, mpq | InvalidNumber)
     if isinstance(algebraic, sympy.Expr):
         assert algebraic.is_real is not False
         assert algebraic.is_finite is not False
-        if isinstance(rational, Fraction):
-            assert algebraic == sympy.Rational(rational.numerator, rational.denominator)
+        if isinstance(rational, mpq):
+            assert algebraic == sympy.Rational(int(rational.numerator), int(rational.denominator))
     else:
         assert isinstance(algebraic, InvalidNumber)
     if isinstance(angle, sympy.Expr):
