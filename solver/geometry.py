@@ -122,6 +122,14 @@ class Chain:
         return g
 
     @cached_property
+    def corridor_ends(self) -> tuple[mpq, ...]:
+        """For each segment, the far end ``c`` of its straight part: ``Li - 1``, or ``Lk``
+        for the last segment when the exit is its end face (no End square)."""
+        k = self.k
+        return tuple(length if (i == k - 1 and self.exit == "end") else length - 1
+                     for i, length in enumerate(self.lengths))
+
+    @cached_property
     def frames(self) -> tuple[Frame, ...]:
         frames = [Frame((mpq(0), mpq(0)), (1, 0), (0, 1))]
         for i, turn in enumerate(self.turns):

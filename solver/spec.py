@@ -121,7 +121,7 @@ def parse_spec(obj: object, *, need_y0: bool = True) -> Spec:
         entrance = EntranceStart(as_number(y0, field), slope, heading)
     elif need_y0:
         raise InvalidStart("is required", field="start.y0")
-    start_json = (("heading", heading), ("slope", str(expr)))
+    start_json = (("heading", heading), ("slope", to_text(expr)))
     return Spec(chain, slope, field, entrance, heading, start_json)
 
 

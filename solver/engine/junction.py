@@ -31,12 +31,13 @@ class _Counter(Protocol):
 
 def traverse(walk: _Counter, i: int, u: Number, w: Number, sigma: int, tau: int, c: Number,
              length: Number, r: Number, rinv: Number, vertices: Set[tuple[Number, int]],
-             open_side: int) -> tuple[str, Number, Number, int, int]:
+             open_side: int, level: tuple[Number, Number]) -> tuple[str, Number, Number, int, int]:
     """Move through the square from ``(u, w)`` until the robot leaves it or hits a corner.
 
     Returns ``(event, u, w, sigma, tau)`` where ``event`` is ``CORNER`` (stopped at the
     vertex ``(u, w)``), ``BACK`` (at ``u = c`` moving back into the corridor) or ``SIDE``
-    (on the open side ``w = open_side``, moving out through it).
+    (on the open side ``w = open_side``, moving out through it).  ``level`` holds 0 and 1
+    in the number type of the coordinates (one lookup instead of ``w * 0 + 1``).
     """
     while True:
         along = length - u if sigma > 0 else u - c
@@ -44,7 +45,7 @@ def traverse(walk: _Counter, i: int, u: Number, w: Number, sigma: int, tau: int,
         across = (w_target - w if tau > 0 else w) * r
         if across < along:
             u = u + across if sigma > 0 else u - across
-            w = w * 0 + w_target
+            w = level[w_target]
             if w_target == open_side:
                 return SIDE, u, w, sigma, tau
             walk.bounce(i, u, w)
@@ -53,14 +54,14 @@ def traverse(walk: _Counter, i: int, u: Number, w: Number, sigma: int, tau: int,
         u_end = length if sigma > 0 else c
         if along < across:
             w = w + along * rinv if tau > 0 else w - along * rinv
-            u = u * 0 + u_end
+            u = u_end
             if sigma < 0:
                 return BACK, u, w, sigma, tau
             walk.bounce(i, u, w)
             sigma = -sigma
             walk.visit(i, sigma)
             continue
-        u, w = u * 0 + u_end, w * 0 + w_target
+        u, w = u_end, level[w_target]
         if (u, w_target) in vertices:
             return CORNER, u, w, sigma, tau
         walk.bounce(i, u, w)

@@ -123,6 +123,7 @@ class _Walk:
     slopes: tuple[Number, Number]      # relative slope r in horizontal / vertical segments
     inverses: tuple[Number, Number]    # 1 / r
     trace_cap: int | None
+    level: tuple[Number, Number]       # 0 and 1 in the slope's number type
     bounces: int = 0
     crossings: int = 0
     itinerary: list[tuple[int, str]] = field(default_factory=list)
@@ -168,11 +169,12 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     field_ = None if rational else slope.field  # type: ignore[union-attr]
     one = as_number(1, field_)
     if rational:
-        lengths, vertex_sets = chain.lengths, chain.local_vertices
+        lengths, ends, vertex_sets = chain.lengths, chain.corridor_ends, chain.local_vertices
     else:
-        lengths, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment]
+        lengths, ends, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment]
+    level = (0 * one, one)
     walk = _Walk(chain, lengths, vertex_sets, (slope, one / slope), (one / slope, slope),
-                 trace_cap)
+                 trace_cap, level)
     i, part, u, w, sigma, tau = _initial_state(chain, start, one)
     seen: dict[tuple[object, ...], int] | None = None
     guard = None
@@ -188,10 +190,10 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     walk.visit(i, sigma)
     while True:
         length = lengths[i]
-        c = length if (i == k - 1 and chain.exit == "end") else length - 1
+        c = ends[i]
         vertices = vertex_sets[i]
         if part == CORRIDOR:
-            target = c if sigma > 0 else 0 * one
+            target = c if sigma > 0 else level[0]
             dist = target - u if sigma > 0 else u - target
             w0, tau0, u0 = w, tau, u
             w, tau, n = fold(w, tau, dist * walk.inverses[i % 2])
@@ -215,7 +217,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             r = walk.slopes[i % 2]
             event, u, w, sigma, tau = junction.traverse(
                 walk, i, u, w, sigma, tau, c, length, r, walk.inverses[i % 2], vertices,
-                side_of(chain.turns[i]) if i < k - 1 else side_of(chain.exit))
+                side_of(chain.turns[i]) if i < k - 1 else side_of(chain.exit), level)
             if event == junction.CORNER:
                 return _finish(walk, Outcome.CORNER, i, u, w)
             if event == junction.BACK:
@@ -259,28 +261,31 @@ class _LazyField(Sequence[Any]):
 
 
 @lru_cache(maxsize=32)
-def _in_field(chain: Chain, field_: NumberField) -> tuple[_LazyField, _LazyField]:
+def _in_field(chain: Chain, field_: NumberField) -> tuple[_LazyField, _LazyField, _LazyField]:
     lengths = _LazyField(chain.lengths, lambda x: as_number(x, field_))
+    ends = _LazyField(chain.corridor_ends, lambda x: as_number(x, field_))
     vertices = _LazyField(chain.local_vertices,
                           lambda vs: frozenset((as_number(u, field_), w) for u, w in vs))
-    return lengths, vertices
+    return lengths, ends, vertices
 
 
 def _forward(walk: _Walk, i: int, u: Number, sigma: int, tau: int
              ) -> tuple[int, Number, Number, int, int]:
     """Cross from Ji (local ``u`` on the open side) into R(i+1) at its ``u' = 0``."""
     length = walk.lengths[i]
+    zero = walk.level[0]
     if walk.chain.turns[i] == "left":
-        return i + 1, 0 * u, length - u, tau, -sigma
-    return i + 1, 0 * u, u - (length - 1), -tau, sigma
+        return i + 1, zero, length - u, tau, -sigma
+    return i + 1, zero, u - (length - 1), -tau, sigma
 
 
 def _back(walk: _Walk, i: int, w: Number, tau: int) -> tuple[int, Number, Number, int, int]:
     """Cross from R(i) at ``u = 0`` (moving backward) into the junction J(i-1)."""
     length = walk.lengths[i - 1]
+    zero, one = walk.level
     if walk.chain.turns[i - 1] == "left":
-        return i - 1, length - w, 0 * w + 1, -tau, -1
-    return i - 1, w + (length - 1), 0 * w, tau, 1
+        return i - 1, length - w, one, -tau, -1
+    return i - 1, w + (length - 1), zero, tau, 1
 
 
 def _initial_state(chain: Chain, start: EntranceStart | FreeStart, one: Number

@@ -169,6 +169,11 @@ def is_positive(expr: sympy.Expr) -> bool:
     A ball enclosure decides when it excludes 0; otherwise the expression's minimal
     polynomial and isolating interval do (exact, see :func:`from_sympy`).
     """
+    return _is_positive(expr)
+
+
+@lru_cache(maxsize=1024)
+def _is_positive(expr: sympy.Expr) -> bool:
     if isinstance(expr, sympy.Rational):
         return bool(expr > 0)
     sign = certified_sign(expr, max_prec=1024)
@@ -263,8 +268,14 @@ def as_number(value: Union[int, mpq], field: NumberField | None) -> Number:
     return mpq(value) if field is None else field.element(value)
 
 
-def to_text(x: Number) -> str:
-    """Exact text: ``"19/4"`` for a rational, a sympy-parseable expression otherwise."""
+def to_text(x: Number | sympy.Expr) -> str:
+    """Exact text: ``"19/4"`` for a rational, a sympy-parseable expression otherwise.
+
+    A sympy expression (a parsed slope) prints as sympy prints it, cached: printing a sum
+    costs more than deciding a short trajectory.
+    """
+    if isinstance(x, sympy.Basic):
+        return _sympy_text(x)
     if isinstance(x, Algebraic):
         q = as_rational(x)
         if q is not None:
@@ -274,6 +285,11 @@ def to_text(x: Number) -> str:
         return str(x.to_sympy())
     q = mpq(x)
     return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
+
+
+@lru_cache(maxsize=1024)
+def _sympy_text(expr: sympy.Basic) -> str:
+    return str(expr)
 
 
 def to_float(x: Number) -> float:
