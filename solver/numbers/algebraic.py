@@ -106,6 +106,20 @@ class Algebraic:
         c = self._sign_minus(other)
         return NotImplemented if c is None else c >= 0
 
+    def __pow__(self, n: int) -> Any:
+        """An integer power, by repeated squaring (a negative one through the inverse)."""
+        if not isinstance(n, int):
+            return NotImplemented
+        base: Any = self if n >= 0 else self.inverse()
+        out: Any = self.field.one
+        n = abs(n)
+        while n:
+            if n & 1:
+                out = out * base
+            base = base * base
+            n >>= 1
+        return out
+
     def __abs__(self) -> Any:
         return -self if self.sign() < 0 else self
 
