@@ -48,17 +48,17 @@ def _ball(expr: Any) -> arb | None:
         return arb.pi()
     if isinstance(expr, sympy.Add | sympy.Mul):
         parts = [_ball(a) for a in expr.args]
-        if any(p is None for p in parts):
-            return None
-        acc = parts[0]
-        for p in parts[1:]:
-            acc = acc + p if isinstance(expr, sympy.Add) else acc * p
-        return acc
+        acc: Any = parts[0]
+        for part in parts[1:]:
+            if acc is None or part is None:
+                return None
+            acc = acc + part if isinstance(expr, sympy.Add) else acc * part
+        return acc  # type: ignore[no-any-return]
     if isinstance(expr, sympy.Pow):
         base, exp = expr.args
         if not isinstance(exp, sympy.Rational):
             return None
-        b = _ball(base)
+        b: Any = _ball(base)
         if b is None:
             return None
         p, q = int(exp.p), int(exp.q)
@@ -70,7 +70,7 @@ def _ball(expr: Any) -> arb | None:
             if b.contains(0):
                 return None
             b, p = 1 / b, -p
-        return b**p
+        return b**p  # type: ignore[no-any-return]
     for function, method in _TRIG.items():
         if isinstance(expr, function):
             c = expr.args[0] / sympy.pi

@@ -122,13 +122,14 @@ def test_floor_and_sign_of_huge_and_tiny_multiples(expr):
         for x, exact in ((theta * 10**e, value * 10**e), (theta / 10**e, value / 10**e)):
             n = math.floor(x)
             assert n == int(sympy.floor(exact))
-            assert (x - n).sign() == 1 and (x - n - 1).sign() == -1
+            assert (x - n).sign() == 1
+            assert (x - n - 1).sign() == -1
 
 
 # -- the new representations against the old generic one -----------------------------------
 
 def _old_field(expr):
-    value, field = old_exact.from_sympy(expr)
+    _value, field = old_exact.from_sympy(expr)
     return field
 
 
@@ -191,7 +192,7 @@ def test_flint_fields_agree_with_generic(expr):
 @pytest.mark.parametrize("expr", QUADRATIC + HIGHER, ids=str)
 def test_near_cancellation_signs(expr):
     """Elements a + b*theta with a ~ -b*theta: the hard case for a sign, checked by floors."""
-    theta, field = from_sympy(expr)
+    theta, _field = from_sympy(expr)
     rng = random.Random(7)
     for _ in range(300):
         b = mpq(rng.randint(1, 10**12), rng.randint(1, 10**3))

@@ -7,11 +7,11 @@ import os
 import time
 from collections.abc import Callable
 from decimal import Decimal
-from gmpy2 import mpq
 from pathlib import Path
 
 import pytest
 import sympy
+from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
