@@ -130,6 +130,13 @@ class Chain:
                      for i, length in enumerate(self.lengths))
 
     @cached_property
+    def open_sides(self) -> tuple[int, ...]:
+        """For each segment, the ``w`` of the open side of its last unit square: the side
+        of the next turn, or of a side exit (for an end exit the value is not used)."""
+        sides = [side_of(t) for t in self.turns]
+        return (*sides, side_of(self.exit))
+
+    @cached_property
     def frames(self) -> tuple[Frame, ...]:
         frames = [Frame((mpq(0), mpq(0)), (1, 0), (0, 1))]
         for i, turn in enumerate(self.turns):

@@ -38,7 +38,7 @@ from gmpy2 import mpq
 
 from solver.engine import junction
 from solver.engine.unfold import bounce_points, fold
-from solver.geometry import Chain, side_of
+from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, Number, NumberField, as_number
 
 __all__ = [
@@ -187,7 +187,9 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             # never reached (the module docstring proves it); a safety net against bugs
             guard = crossing_bound(chain, slope, int(start.y0.denominator))  # type: ignore[arg-type]
     k = chain.k
+    open_sides = chain.open_sides
     walk.visit(i, sigma)
+    itinerary = walk.itinerary
     while True:
         length = lengths[i]
         c = ends[i]
@@ -197,7 +199,11 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             dist = target - u if sigma > 0 else u - target
             w0, tau0, u0 = w, tau, u
             w, tau, n = fold(w, tau, dist * walk.inverses[i % 2])
-            walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
+            if n > 0:
+                if walk.first_bounce is None or trace_cap is not None:
+                    walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
+                else:  # the common case, inline: only the count changes
+                    walk.bounces += n
             u = target
             if dist and (w == 0 or w == 1):
                 if (u, 0 if w == 0 else 1) in vertices:
@@ -217,7 +223,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             r = walk.slopes[i % 2]
             event, u, w, sigma, tau = junction.traverse(
                 walk, i, u, w, sigma, tau, c, length, r, walk.inverses[i % 2], vertices,
-                side_of(chain.turns[i]) if i < k - 1 else side_of(chain.exit), level)
+                open_sides[i], level)
             if event == junction.CORNER:
                 return _finish(walk, Outcome.CORNER, i, u, w)
             if event == junction.BACK:
@@ -228,7 +234,9 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             i, u, w, sigma, tau = _forward(walk, i, u, sigma, tau)
             part = CORRIDOR
         walk.crossings += 1
-        walk.visit(i, sigma)
+        step = (i + 1, "forward" if sigma > 0 else "backward")  # walk.visit, inline
+        if itinerary[-1] != step:
+            itinerary.append(step)
         if seen is not None:
             key = (i, u, w, sigma, tau)
             if key in seen:
