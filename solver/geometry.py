@@ -137,6 +137,15 @@ class Chain:
         return (*sides, side_of(self.exit))
 
     @cached_property
+    def field_tables(self) -> dict[object, object]:
+        """Per-chain tables of the engine in a slope's number field, keyed by the field.
+
+        Kept on the chain rather than in a cache keyed by it: hashing a chain hashes all
+        its k lengths, which a decision should not pay.
+        """
+        return {}
+
+    @cached_property
     def frames(self) -> tuple[Frame, ...]:
         frames = [Frame((mpq(0), mpq(0)), (1, 0), (0, 1))]
         for i, turn in enumerate(self.turns):

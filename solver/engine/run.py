@@ -31,7 +31,6 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
-from functools import lru_cache
 from typing import Any
 
 from gmpy2 import mpq
@@ -171,7 +170,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     if rational:
         lengths, ends, vertex_sets = chain.lengths, chain.corridor_ends, chain.local_vertices
     else:
-        lengths, ends, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment]
+        lengths, ends, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment,arg-type]
     level = (0 * one, one)
     walk = _Walk(chain, lengths, vertex_sets, (slope, one / slope), (one / slope, slope),
                  trace_cap, level)
@@ -268,8 +267,16 @@ class _LazyField(Sequence[Any]):
             return value
 
 
-@lru_cache(maxsize=32)
 def _in_field(chain: Chain, field_: NumberField) -> tuple[_LazyField, _LazyField, _LazyField]:
+    tables = chain.field_tables
+    hit = tables.get(field_)
+    if hit is None:
+        hit = tables[field_] = _field_tables(chain, field_)
+    return hit  # type: ignore[return-value]
+
+
+def _field_tables(chain: Chain, field_: NumberField
+                  ) -> tuple[_LazyField, _LazyField, _LazyField]:
     lengths = _LazyField(chain.lengths, lambda x: as_number(x, field_))
     ends = _LazyField(chain.corridor_ends, lambda x: as_number(x, field_))
     vertices = _LazyField(chain.local_vertices,
