@@ -150,13 +150,16 @@ def _chain_with_prefix(k: int) -> Chain:
 
 def _per_chain_rows() -> list[dict[str, object]]:
     rows = []
-    start = EntranceStart(mpq(1, 3), mpq(2, 3), "up")  # returned after 2 crossings
+    root, field = from_sympy(sympy.sqrt(2) / 2)
+    starts = {"2/3": EntranceStart(mpq(1, 3), mpq(2, 3), "up"),  # returned after 2 crossings
+              "sqrt(2)/2": EntranceStart(as_number(mpq(1, 2), field), root, "up")}
     for k in (10, 100, 1000, 10000):
         chain = _chain_with_prefix(k)
-        d = run(chain, start)
-        seconds = _median_time(lambda chain=chain: run(chain, start), inner=50)
-        rows.append({"k": k, "outcome": d.outcome.value, "crossings": d.crossings,
-                     "us_per_decision": 1e6 * seconds})
+        for text, start in starts.items():
+            d = run(chain, start)
+            seconds = _median_time(lambda chain=chain, start=start: run(chain, start), inner=50)
+            rows.append({"k": k, "slope": text, "outcome": d.outcome.value,
+                         "crossings": d.crossings, "us_per_decision": 1e6 * seconds})
     return rows
 
 

@@ -172,8 +172,9 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     else:
         lengths, ends, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment,arg-type]
     level = (0 * one, one)
-    walk = _Walk(chain, lengths, vertex_sets, (slope, one / slope), (one / slope, slope),
-                 trace_cap, level)
+    inverse = one / slope
+    walk = _Walk(chain, lengths, vertex_sets, (slope, inverse), (inverse, slope), trace_cap,
+                 level)
     i, part, u, w, sigma, tau = _initial_state(chain, start, one)
     seen: dict[tuple[object, ...], int] | None = None
     guard = None
