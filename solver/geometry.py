@@ -141,9 +141,15 @@ class Chain:
         """Per-chain tables of the engine in a slope's number field, keyed by the field.
 
         Kept on the chain rather than in a cache keyed by it: hashing a chain hashes all
-        its k lengths, which a decision should not pay.
+        its k lengths, which a decision should not pay.  Not pickled (see __getstate__).
         """
         return {}
+
+    def __getstate__(self) -> dict[str, object]:
+        # the engine's per-field tables hold closures; a worker process rebuilds them
+        state = dict(self.__dict__)
+        state.pop("field_tables", None)
+        return state
 
     @cached_property
     def frames(self) -> tuple[Frame, ...]:

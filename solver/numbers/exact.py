@@ -74,6 +74,10 @@ class NumberField:
     def __repr__(self) -> str:
         return f"NumberField({self.generator})"
 
+    def __reduce__(self) -> tuple[object, tuple[sympy.Expr]]:
+        # a field pickles as its generator and unpickles as that process's interned field
+        return _field_of, (self.generator,)
+
     def _init_quadratic(self) -> None:
         m0, m1 = self.minpoly[0], self.minpoly[1]
         disc = m1 * m1 - 4 * m0
@@ -152,6 +156,12 @@ class NumberField:
 
 
 Number = Union[mpq, Algebraic]
+
+
+def _field_of(generator: sympy.Expr) -> NumberField:
+    field = from_sympy(generator)[1]
+    assert field is not None
+    return field
 
 
 def ball_to_float(x: Algebraic) -> float:

@@ -43,6 +43,10 @@ def _scalar(o: Any) -> Any:
     return None
 
 
+def _rebuild(field: NumberField, pairs: tuple[tuple[int, int], ...]) -> Polynomial:
+    return Polynomial(field, fmpq_poly([fmpq(p, q) for p, q in pairs]))
+
+
 def _start_precision(p: fmpq_poly) -> int:
     """64 bits plus the numerator's height bits, rounded up to a power of two (so that the
     enclosures of theta, cached per precision, are shared)."""
@@ -62,6 +66,10 @@ class Polynomial(Algebraic):
         self.field = field
         self.p = p
         self._key: tuple[fmpq, ...] | None = None
+
+    def __reduce__(self) -> tuple[object, tuple[object, ...]]:
+        pairs = tuple((int(c.p), int(c.q)) for c in self.p.coeffs())
+        return _rebuild, (self.field, pairs)
 
     def _same(self, o: Polynomial) -> fmpq_poly:
         if o.field is not self.field:

@@ -215,3 +215,30 @@ def test_rational_elements_hash_like_rationals():
     assert hash(field.element(mpq(3, 4))) == hash(mpq(3, 4))
     assert not field.element(0)
     assert theta * theta == 2
+
+
+@pytest.mark.parametrize("expr", [sympy.sqrt(2), 2 ** sympy.Rational(1, 3)], ids=str)
+def test_elements_pickle_into_the_interned_field(expr):
+    import pickle
+
+    theta, field = from_sympy(expr)
+    x = theta * 3 + mpq(1, 7)
+    y = pickle.loads(pickle.dumps(x))
+    assert y == x
+    assert y.field is field
+    assert hash(y) == hash(x)
+
+
+def test_chain_pickles_without_its_field_tables():
+    import pickle
+
+    from solver.engine import EntranceStart, run
+    from solver.geometry import Chain
+
+    chain = Chain.build([mpq(5), mpq(3)], ["right"])
+    theta, field = from_sympy(sympy.sqrt(2))
+    run(chain, EntranceStart(field.element(mpq(1, 3)), theta))
+    assert field in chain.field_tables
+    again = pickle.loads(pickle.dumps(chain))
+    assert again == chain
+    assert "field_tables" not in again.__dict__
