@@ -13,6 +13,8 @@
 * ``numbers_decide``: a whole in-process ``decide`` (parse, field, run) for an irrational
   and a rational slope on the README chain.
 
+Times are CPU time of this process (``time.process_time``), so that other work on a
+shared machine slows the numbers less; the subprocess decides report wall time.
 ``PIPECHAIN_BENCH_MAX_E`` caps the magnitudes (for timing an old tree whose floor walks).
 """
 
@@ -36,6 +38,7 @@ from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
 
 ROUNDS = 5
+_clock = time.process_time
 SLOPES: list[tuple[str, sympy.Expr]] = [
     ("7/5", sympy.Rational(7, 5)),
     ("sqrt(2)", sympy.sqrt(2)),
@@ -48,10 +51,10 @@ SLOPES: list[tuple[str, sympy.Expr]] = [
 def _median_time(fn: Callable[[], Any], *, repeat: int = ROUNDS, inner: int = 200) -> float:
     samples = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = _clock()
         for _ in range(inner):
             fn()
-        samples.append((time.perf_counter() - t0) / inner)
+        samples.append((_clock() - t0) / inner)
     return statistics.median(samples)
 
 
@@ -130,9 +133,9 @@ def _crossing_rows() -> list[dict[str, object]]:
     crossings: dict[str, int] = {}
     for _ in range(ROUNDS):  # interleaved: each round times every slope once
         for text, starts in batches.items():
-            t0 = time.perf_counter()
+            t0 = _clock()
             decisions = [run(chain, s, budget=100_000) for s in starts]
-            dt = time.perf_counter() - t0
+            dt = _clock() - t0
             crossings[text] = sum(d.crossings for d in decisions)
             samples[text].append(1e6 * dt / max(1, crossings[text]))
     base = statistics.median(samples[SLOPES[0][0]])

@@ -116,16 +116,20 @@ class NumberField:
         """A certified enclosure of theta at ``prec`` bits (cached per precision)."""
         ball = self._balls.get(prec)
         if ball is None:
-            ball = enclose(self.generator, prec)
-            lo, hi = to_fmpq(self.lo), to_fmpq(self.hi)
-            if ball is None or not (ball > arb(lo) - 1 and ball < arb(hi) + 1):
-                # no closed form FLINT evaluates: bisect the isolating interval
-                while (self.hi - self.lo) * (mpq(2) ** prec) > 1:
-                    self.refine()
-                with precision(prec):
-                    lo, hi = to_fmpq(self.lo), to_fmpq(self.hi)
-                    ball = arb((lo + hi) / 2, (hi - lo) / 2)
-            self._balls[prec] = ball
+            ball = self._theta_ball(prec)
+        return ball
+
+    def _theta_ball(self, prec: int) -> arb:
+        # the generator's own enclosure is rigorous (it is theta by definition)
+        ball = enclose(self.generator, prec)
+        if ball is None or not ball.is_finite():
+            # no closed form FLINT evaluates: bisect the isolating interval
+            while (self.hi - self.lo) * (mpq(2) ** prec) > 1:
+                self.refine()
+            with precision(prec):
+                lo, hi = to_fmpq(self.lo), to_fmpq(self.hi)
+                ball = arb((lo + hi) / 2, (hi - lo) / 2)
+        self._balls[prec] = ball
         return ball
 
     def evaluate(self, p: fmpq_poly, prec: int, *, exact_scale: bool = True) -> arb:
@@ -134,9 +138,7 @@ class NumberField:
         With ``exact_scale=False`` it encloses ``p(theta)`` times the (positive) common
         denominator of ``p``: same sign, one division less.
         """
-        theta = self._balls.get(prec)
-        if theta is None:
-            theta = self.theta_ball(prec)
+        theta = self.theta_ball(prec)
         old = ctx.prec
         ctx.prec = prec
         try:

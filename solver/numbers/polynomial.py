@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 import gmpy2
-from flint import arb, fmpq, fmpq_poly
+from flint import arb, ctx, fmpq, fmpq_poly, fmpz_poly
 from gmpy2 import mpq
 
 from solver.numbers.algebraic import MPQ, Algebraic
@@ -47,10 +47,11 @@ def _rebuild(field: NumberField, pairs: tuple[tuple[int, int], ...]) -> Polynomi
     return Polynomial(field, fmpq_poly([fmpq(p, q) for p, q in pairs]))
 
 
-def _start_precision(p: fmpq_poly) -> int:
-    """64 bits plus the numerator's height bits, rounded up to a power of two (so that the
-    enclosures of theta, cached per precision, are shared)."""
-    need = 64 + p.numer().height_bits()
+def _start_precision(num: fmpz_poly) -> int:
+    """32 bits plus the height bits of a numerator, at least 64, rounded up to a power of
+    two (so that the enclosures of theta, cached per precision, are shared).  Only the
+    number of retries depends on it, never the answer."""
+    need = 32 + num.height_bits()
     prec = 64
     while prec < need:
         prec *= 2
@@ -140,9 +141,17 @@ class Polynomial(Algebraic):
         if p.degree() <= 0:
             c = p[0]
             return 1 if c > 0 else (-1 if c < 0 else 0)
-        prec = _start_precision(p)  # cancellation between big coefficients needs their bits
+        num = p.numer()  # same sign as p: the common denominator is positive
+        prec = _start_precision(num)  # cancellation between big coefficients needs their bits
+        field = self.field
         while prec <= MAX_PRECISION:
-            v = self.field.evaluate(p, prec, exact_scale=False)
+            theta = field.theta_ball(prec)
+            old = ctx.prec
+            ctx.prec = prec
+            try:
+                v = num(theta)
+            finally:
+                ctx.prec = old
             if v > 0:
                 return 1
             if v < 0:
@@ -187,7 +196,7 @@ class Polynomial(Algebraic):
         # start with room for the integer part (the coefficients' height bounds it, up
         # to the field's size), in powers of two so the enclosures of theta are reused;
         # when the ball is still too wide, cover the magnitude it shows, then double
-        prec = _start_precision(p)
+        prec = _start_precision(p.numer())
         while prec <= MAX_PRECISION:
             v = self.field.evaluate(p, prec)
             if not v.contains_integer():
