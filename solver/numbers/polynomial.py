@@ -58,6 +58,29 @@ def _start_precision(num: fmpz_poly) -> int:
     return prec
 
 
+def _sign(field: NumberField, p: fmpq_poly) -> int:
+    """The sign of ``p(theta)``: exact for a constant, else the first ball that decides."""
+    if p.degree() <= 0:
+        c = p[0]
+        return 1 if c > 0 else (-1 if c < 0 else 0)
+    num = p.numer()  # same sign as p: the common denominator is positive
+    prec = _start_precision(num)  # cancellation between big coefficients needs their bits
+    while prec <= MAX_PRECISION:
+        theta = field.theta_ball(prec)
+        old = ctx.prec
+        ctx.prec = prec
+        try:
+            v = num(theta)
+        finally:
+            ctx.prec = old
+        if v > 0:
+            return 1
+        if v < 0:
+            return -1
+        prec *= 2
+    raise ArithmeticError("sign undecided at the maximal precision")  # pragma: no cover
+
+
 class Polynomial(Algebraic):
     """``p(theta)`` for an ``fmpq_poly`` ``p`` of degree < the field's degree."""
 
@@ -137,33 +160,13 @@ class Polynomial(Algebraic):
 
     def sign(self) -> int:
         """Return -1, 0 or 1, exactly."""
-        p = self.p
-        if p.degree() <= 0:
-            c = p[0]
-            return 1 if c > 0 else (-1 if c < 0 else 0)
-        num = p.numer()  # same sign as p: the common denominator is positive
-        prec = _start_precision(num)  # cancellation between big coefficients needs their bits
-        field = self.field
-        while prec <= MAX_PRECISION:
-            theta = field.theta_ball(prec)
-            old = ctx.prec
-            ctx.prec = prec
-            try:
-                v = num(theta)
-            finally:
-                ctx.prec = old
-            if v > 0:
-                return 1
-            if v < 0:
-                return -1
-            prec *= 2
-        raise ArithmeticError("sign undecided at the maximal precision")  # pragma: no cover
+        return _sign(self.field, self.p)
 
     def _sign_minus(self, o: object) -> int | None:
         if type(o) is Polynomial:
-            return Polynomial(self.field, self.p - self._same(o)).sign()
+            return _sign(self.field, self.p - self._same(o))
         s = _scalar(o)
-        return None if s is None else Polynomial(self.field, self.p - s).sign()
+        return None if s is None else _sign(self.field, self.p - s)
 
     def __bool__(self) -> bool:
         return not self.p.is_zero()
@@ -196,16 +199,21 @@ class Polynomial(Algebraic):
         # start with room for the integer part (the coefficients' height bounds it, up
         # to the field's size), in powers of two so the enclosures of theta are reused;
         # when the ball is still too wide, cover the magnitude it shows, then double
-        prec = _start_precision(p.numer())
+        num, den = p.numer(), p.denom()
+        prec = _start_precision(num)
+        field = self.field
         while prec <= MAX_PRECISION:
-            v = self.field.evaluate(p, prec)
-            if not v.contains_integer():
-                with precision(prec):
-                    n = v.floor().unique_fmpz()
+            theta = field.theta_ball(prec)
+            old = ctx.prec
+            ctx.prec = prec
+            try:
+                v = num(theta) / den
+                n = v.floor().unique_fmpz() if not v.contains_integer() else None
                 if n is not None:
                     return int(n)
-            with precision(64):
                 top = v.abs_upper().ceil().unique_fmpz() if v.is_finite() else None
+            finally:
+                ctx.prec = old
             bits = int(top).bit_length() if top is not None else prec
             prec *= 2
             while prec < 64 + bits:
