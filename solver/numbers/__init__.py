@@ -1,4 +1,4 @@
-"""Exact numbers: the whitelist parser and arithmetic in Q or Q(s)."""
+"""Exact numbers: the whitelist parser and arithmetic in Q or Q(s), with certified signs."""
 
 from solver.numbers.exact import (
     Algebraic,
@@ -7,6 +7,7 @@ from solver.numbers.exact import (
     as_number,
     as_rational,
     from_sympy,
+    is_positive,
     is_rational,
     to_text,
 )
@@ -20,6 +21,7 @@ __all__ = [
     "as_number",
     "as_rational",
     "from_sympy",
+    "is_positive",
     "is_rational",
     "parse_algebraic",
     "parse_angle",

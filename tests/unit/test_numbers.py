@@ -242,3 +242,13 @@ def test_chain_pickles_without_its_field_tables():
     again = pickle.loads(pickle.dumps(chain))
     assert again == chain
     assert "field_tables" not in again.__dict__
+
+
+def test_public_names_of_solver_numbers():
+    import solver.numbers
+
+    assert solver.numbers.__all__ == [
+        "Algebraic", "Number", "NumberField", "as_number", "as_rational", "from_sympy",
+        "is_positive", "is_rational", "parse_algebraic", "parse_angle", "parse_rational",
+        "simplest_between", "to_text",
+    ]
