@@ -14,6 +14,7 @@ The frame change at a turn (derived once, used by the engine and by drawing):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -111,6 +112,44 @@ class Chain:
     @property
     def k(self) -> int:
         return len(self.lengths)
+
+    @cached_property
+    def denominator_lcm(self) -> int:
+        """The lcm of the lengths' denominators (the engine's crossing bound uses it)."""
+        g = 1
+        for length in self.lengths:
+            g = math.lcm(g, int(length.denominator))
+        return g
+
+    @cached_property
+    def corridor_ends(self) -> tuple[mpq, ...]:
+        """For each segment, the far end ``c`` of its straight part: ``Li - 1``, or ``Lk``
+        for the last segment when the exit is its end face (no End square)."""
+        k = self.k
+        return tuple(length if (i == k - 1 and self.exit == "end") else length - 1
+                     for i, length in enumerate(self.lengths))
+
+    @cached_property
+    def open_sides(self) -> tuple[int, ...]:
+        """For each segment, the ``w`` of the open side of its last unit square: the side
+        of the next turn, or of a side exit (for an end exit the value is not used)."""
+        sides = [side_of(t) for t in self.turns]
+        return (*sides, side_of(self.exit))
+
+    @cached_property
+    def field_tables(self) -> dict[object, object]:
+        """Per-chain tables of the engine in a slope's number field, keyed by the field.
+
+        Kept on the chain rather than in a cache keyed by it: hashing a chain hashes all
+        its k lengths, which a decision should not pay.  Not pickled (see __getstate__).
+        """
+        return {}
+
+    def __getstate__(self) -> dict[str, object]:
+        # the engine's per-field tables hold closures; a worker process rebuilds them
+        state = dict(self.__dict__)
+        state.pop("field_tables", None)
+        return state
 
     @cached_property
     def frames(self) -> tuple[Frame, ...]:

@@ -31,7 +31,6 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
-from functools import lru_cache
 from typing import Any
 
 from gmpy2 import mpq
@@ -39,7 +38,7 @@ from gmpy2 import mpq
 from solver.engine import junction
 from solver.engine.unfold import bounce_points, fold
 from solver.errors import EngineInvariant
-from solver.geometry import Chain, side_of
+from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, Number, NumberField, as_number
 
 __all__ = [
@@ -106,9 +105,7 @@ class Decision:
 
 def crossing_bound(chain: Chain, slope: mpq, *denominators: int) -> int:
     """The documented bound on junction crossings for a rational slope (module docstring)."""
-    g = 1
-    for length in chain.lengths:
-        g = math.lcm(g, int(mpq(length).denominator))
+    g = chain.denominator_lcm  # once per chain: Chain.build caches the chain
     for d in denominators:
         g = math.lcm(g, int(d))
     q = mpq(slope)
@@ -126,6 +123,7 @@ class _Walk:
     slopes: tuple[Number, Number]      # relative slope r in horizontal / vertical segments
     inverses: tuple[Number, Number]    # 1 / r
     trace_cap: int | None
+    level: tuple[Number, Number]       # 0 and 1 in the slope's number type
     bounces: int = 0
     crossings: int = 0
     itinerary: list[tuple[int, str]] = field(default_factory=list)
@@ -171,11 +169,13 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     field_ = None if rational else slope.field  # type: ignore[union-attr]
     one = as_number(1, field_)
     if rational:
-        lengths, vertex_sets = chain.lengths, chain.local_vertices
+        lengths, ends, vertex_sets = chain.lengths, chain.corridor_ends, chain.local_vertices
     else:
-        lengths, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment]
-    walk = _Walk(chain, lengths, vertex_sets, (slope, one / slope), (one / slope, slope),
-                 trace_cap)
+        lengths, ends, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment,arg-type]
+    level = (0 * one, one)
+    inverse = one / slope
+    walk = _Walk(chain, lengths, vertex_sets, (slope, inverse), (inverse, slope), trace_cap,
+                 level)
     i, part, u, w, sigma, tau = _initial_state(chain, start, one)
     seen: dict[tuple[object, ...], int] | None = None
     guard = None
@@ -188,17 +188,23 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             # never reached (the module docstring proves it); a safety net against bugs
             guard = crossing_bound(chain, slope, int(start.y0.denominator))  # type: ignore[arg-type]
     k = chain.k
+    open_sides = chain.open_sides
     walk.visit(i, sigma)
+    itinerary = walk.itinerary
     while True:
         length = lengths[i]
-        c = length if (i == k - 1 and chain.exit == "end") else length - 1
+        c = ends[i]
         vertices = vertex_sets[i]
         if part == CORRIDOR:
-            target = c if sigma > 0 else 0 * one
+            target = c if sigma > 0 else level[0]
             dist = target - u if sigma > 0 else u - target
             w0, tau0, u0 = w, tau, u
             w, tau, n = fold(w, tau, dist * walk.inverses[i % 2])
-            walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
+            if n > 0:
+                if walk.first_bounce is None or trace_cap is not None:
+                    walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
+                else:  # the common case, inline: only the count changes
+                    walk.bounces += n
             u = target
             if dist and (w == 0 or w == 1):
                 if (u, 0 if w == 0 else 1) in vertices:
@@ -218,7 +224,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             r = walk.slopes[i % 2]
             event, u, w, sigma, tau = junction.traverse(
                 walk, i, u, w, sigma, tau, c, length, r, walk.inverses[i % 2], vertices,
-                side_of(chain.turns[i]) if i < k - 1 else side_of(chain.exit))
+                open_sides[i], level)
             if event == junction.CORNER:
                 return _finish(walk, Outcome.CORNER, i, u, w)
             if event == junction.BACK:
@@ -229,7 +235,9 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             i, u, w, sigma, tau = _forward(walk, i, u, sigma, tau)
             part = CORRIDOR
         walk.crossings += 1
-        walk.visit(i, sigma)
+        step = (i + 1, "forward" if sigma > 0 else "backward")  # walk.visit, inline
+        if itinerary[-1] != step:
+            itinerary.append(step)
         if seen is not None:
             key = (i, u, w, sigma, tau)
             if key in seen:
@@ -261,29 +269,40 @@ class _LazyField(Sequence[Any]):
             return value
 
 
-@lru_cache(maxsize=32)
-def _in_field(chain: Chain, field_: NumberField) -> tuple[_LazyField, _LazyField]:
+def _in_field(chain: Chain, field_: NumberField) -> tuple[_LazyField, _LazyField, _LazyField]:
+    tables = chain.field_tables
+    hit = tables.get(field_)
+    if hit is None:
+        hit = tables[field_] = _field_tables(chain, field_)
+    return hit  # type: ignore[return-value]
+
+
+def _field_tables(chain: Chain, field_: NumberField
+                  ) -> tuple[_LazyField, _LazyField, _LazyField]:
     lengths = _LazyField(chain.lengths, lambda x: as_number(x, field_))
+    ends = _LazyField(chain.corridor_ends, lambda x: as_number(x, field_))
     vertices = _LazyField(chain.local_vertices,
                           lambda vs: frozenset((as_number(u, field_), w) for u, w in vs))
-    return lengths, vertices
+    return lengths, ends, vertices
 
 
 def _forward(walk: _Walk, i: int, u: Number, sigma: int, tau: int
              ) -> tuple[int, Number, Number, int, int]:
     """Cross from Ji (local ``u`` on the open side) into R(i+1) at its ``u' = 0``."""
     length = walk.lengths[i]
+    zero = walk.level[0]
     if walk.chain.turns[i] == "left":
-        return i + 1, 0 * u, length - u, tau, -sigma
-    return i + 1, 0 * u, u - (length - 1), -tau, sigma
+        return i + 1, zero, length - u, tau, -sigma
+    return i + 1, zero, u - (length - 1), -tau, sigma
 
 
 def _back(walk: _Walk, i: int, w: Number, tau: int) -> tuple[int, Number, Number, int, int]:
     """Cross from R(i) at ``u = 0`` (moving backward) into the junction J(i-1)."""
     length = walk.lengths[i - 1]
+    zero, one = walk.level
     if walk.chain.turns[i - 1] == "left":
-        return i - 1, length - w, 0 * w + 1, -tau, -1
-    return i - 1, w + (length - 1), 0 * w, tau, 1
+        return i - 1, length - w, one, -tau, -1
+    return i - 1, w + (length - 1), zero, tau, 1
 
 
 def _initial_state(chain: Chain, start: EntranceStart | FreeStart, one: Number
