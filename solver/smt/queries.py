@@ -127,7 +127,7 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
 
 
 def _prove_over_range(chain: Chain, slope_range: tuple[mpq, mpq], heading: str,
-                      wanted: list[int], quantifier: str, n: int, limits: Limits
+                      wanted: list[int], quantifier: str, n: int, limits: Budgets
                       ) -> ProofResult:
     """A slope range by bounded unrolling of ``n`` steps, in two queries.
 
