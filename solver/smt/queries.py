@@ -30,7 +30,7 @@ from gmpy2 import mpq
 from solver.engine import EntranceStart, FreeStart, Outcome, crossing_bound, run
 from solver.errors import InvalidInput, ReplayMismatch
 from solver.geometry import Chain, side_of
-from solver.numbers.exact import to_text
+from solver.numbers.exact import is_rational, to_text
 from solver.smt.check import DEFAULT_BUDGETS, Budgets, smtlib, solve
 from solver.smt.encode import (
     CORNER,
@@ -118,7 +118,7 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
     if quantifier not in ("for-all", "exists"):
         raise InvalidInput("must be 'for-all' or 'exists'", field="quantifier")
     if slope_range is None:
-        if hasattr(slope, "field"):
+        if not is_rational(slope):
             raise InvalidInput("Z3 queries at a fixed slope need a rational slope; "
                                "give an irrational one as a slope range", field="start.slope")
         return _prove_by_paths(chain, mpq(slope), heading, wanted, quantifier, limits)
@@ -249,7 +249,7 @@ def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Budgets = DEFA
     segments, so a closed orbit that leaves a segment must come back), so the orbit is
     sought through a state just inside R(i+1) at ``u = 0``, for some i.
     """
-    if hasattr(slope, "field"):
+    if not is_rational(slope):
         raise InvalidInput("orbit search needs a rational slope", field="start.slope")
     if not isinstance(period, int) or not 1 <= period <= 64:
         raise InvalidInput("must be an integer in [1, 64]", field="period")
