@@ -1,15 +1,25 @@
 """pipechain's solver: exact numbers, the chain polygon, the engine, partition, Z3, pictures.
 
-The public surface is small; each name is documented where it is defined.
+The public surface is small; each name is documented where it is defined.  The names
+are loaded on first use (PEP 562), so ``import solver.numbers.parse`` or
+``import solver.engine`` does not load Z3 or the partition: only ``solver.smt`` does.
 """
 
-from solver.decide import decide
-from solver.engine import Decision, EntranceStart, FreeStart, Outcome, run
-from solver.errors import InvalidInput, PipeError
-from solver.geometry import Chain
-from solver.partition import Partition, partition
-from solver.smt import Limits, ProofResult, Verdict, find_orbits, prove
-from solver.spec import Spec, parse_spec
+from __future__ import annotations
+
+import importlib
+import sys
+import types
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from solver.decide import decide
+    from solver.engine import Decision, EntranceStart, FreeStart, Outcome, run
+    from solver.errors import InvalidInput, PipeError
+    from solver.geometry import Chain
+    from solver.partition import Partition, partition
+    from solver.smt import Limits, ProofResult, Verdict, find_orbits, prove
+    from solver.spec import Spec, parse_spec
 
 __all__ = [
     "Chain",
@@ -31,3 +41,56 @@ __all__ = [
     "prove",
     "run",
 ]
+
+# public name -> the module that defines it
+_HOME = {
+    "Chain": "solver.geometry",
+    "Decision": "solver.engine",
+    "EntranceStart": "solver.engine",
+    "FreeStart": "solver.engine",
+    "InvalidInput": "solver.errors",
+    "Limits": "solver.smt",
+    "Outcome": "solver.engine",
+    "Partition": "solver.partition",
+    "PipeError": "solver.errors",
+    "ProofResult": "solver.smt",
+    "Spec": "solver.spec",
+    "Verdict": "solver.smt",
+    "decide": "solver.decide",
+    "find_orbits": "solver.smt",
+    "parse_spec": "solver.spec",
+    "partition": "solver.partition",
+    "prove": "solver.smt",
+    "run": "solver.engine",
+}
+
+
+def __getattr__(name: str) -> Any:
+    """Load a public name from its module on first use (PEP 562)."""
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module 'solver' has no attribute {name!r}")
+    value = getattr(importlib.import_module(home), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
+
+class _Facade(types.ModuleType):
+    """The package, where a public function wins over its module of the same name.
+
+    ``solver.decide`` and ``solver.partition`` are both a module and the function it
+    defines; importing the module binds it on the package, which would hide the function.
+    """
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if (isinstance(value, types.ModuleType) and value.__name__ == f"{__name__}.{name}"
+                and _HOME.get(name) == value.__name__):
+            value = getattr(value, name)
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Facade
