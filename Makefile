@@ -1,20 +1,20 @@
-# pipechain: make serve | make test | make check | make bench | make openapi
+# pipechain: make serve | make test | make test-fast | make check | make bench | make openapi
 PY      := .venv/bin/python
 VENV_OK := .venv/.installed
 export PYTHONHASHSEED := 0
 
-.PHONY: setup serve test check lint types bench openapi docs clean browser
+.PHONY: setup serve test test-fast check lint types imports bench openapi docs clean browser
 
 $(VENV_OK): pyproject.toml constraints.txt
 	python3 -m venv .venv
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[test]'
+	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,dev,plot,dask]'
 	touch $(VENV_OK)
 
 setup: $(VENV_OK)
 
 serve: $(VENV_OK)
-	$(PY) -m solver.cli serve --host 127.0.0.1 --port $${PORT:-8000}
+	$(PY) -m cli serve --host 127.0.0.1 --port $${PORT:-8000}
 
 # the viewer test drives Debian's chromium; install it when it is missing (root, as in CI)
 browser:
@@ -24,13 +24,23 @@ browser:
 test: $(VENV_OK) browser
 	$(PY) -m pytest
 
+# no processes spawned (service workers, CLI subprocesses, schemathesis, the viewer, Dask)
+# and nothing slow: the tests marked `processes` or `slow` are left to `make test`
+test-fast: $(VENV_OK)
+	$(PY) -m pytest -m "not processes and not slow"
+
 lint: $(VENV_OK)
-	$(PY) -m ruff check solver service proofs_check tests bench
+	$(PY) -m ruff check cli solver sweeps service proofs_check tests bench
 
+# TODO(rooms merge): add proofs_check once its reorganisation is type-clean
 types: $(VENV_OK)
-	$(PY) -m mypy solver service
+	$(PY) -m mypy solver sweeps service cli
 
-check: lint types test
+# the layer contract of pyproject.toml ([tool.importlinter])
+imports: $(VENV_OK)
+	.venv/bin/lint-imports
+
+check: lint types imports test
 
 bench: $(VENV_OK)
 	$(PY) -m bench

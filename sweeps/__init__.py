@@ -1,22 +1,27 @@
 """Counterexample sweeps: chains x slopes against a target, on local processes or Dask.
 
 ``make_space`` + ``parse_slopes`` give the reproducible tasks, ``parse_target`` what to
-look for, and ``sweep`` runs it, writing each hit as a replayable JSON line.
+look for, and ``sweep`` runs it, writing each hit as a replayable JSON line.  Claim
+targets (``claim:ID``) are handed in with ``register``.  This package imports only
+``solver`` (an import-linter contract says so); Dask is imported only for a cluster.
 """
 
-from solver.search.batch import Plan, TaskResult, run_batch
-from solver.search.slopes import SURDS, parse_slopes
-from solver.search.space import SearchSpace, Slope, Task, make_space
-from solver.search.store import progress_path
-from solver.search.sweep import StopReason, SweepReport, sweep
-from solver.search.targets import (
+from sweeps.batch import Plan, TaskResult, run_batch
+from sweeps.slopes import SURDS, parse_slopes
+from sweeps.space import SearchSpace, Slope, Task, make_space
+from sweeps.store import progress_path
+from sweeps.sweep import StopReason, SweepReport, sweep
+from sweeps.targets import (
     Finding,
     Status,
     Target,
     TargetKind,
     evaluate,
     parse_target,
+    register,
+    registered,
     simplest_between,
+    unregister,
 )
 
 __all__ = [
@@ -37,7 +42,10 @@ __all__ = [
     "parse_slopes",
     "parse_target",
     "progress_path",
+    "register",
+    "registered",
     "run_batch",
     "simplest_between",
     "sweep",
+    "unregister",
 ]

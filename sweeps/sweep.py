@@ -26,11 +26,11 @@ from typing import Any
 
 from solver.engine import DEFAULT_BUDGET, MAX_BUDGET
 from solver.errors import InvalidInput
-from solver.search.backends import Backend, Handle, make_backend
-from solver.search.batch import Plan, TaskResult
-from solver.search.space import SearchSpace
-from solver.search.store import Store
-from solver.search.targets import Status, Target
+from sweeps.backends import Backend, Handle, make_backend
+from sweeps.batch import Plan, TaskResult
+from sweeps.space import SearchSpace
+from sweeps.store import Store
+from sweeps.targets import Status, Target
 
 __all__ = ["DEFAULT_BATCH", "StopReason", "SweepReport", "sweep"]
 

@@ -1,4 +1,4 @@
-"""The slopes of a sweep: ``--slopes`` text to exact :class:`~solver.search.space.Slope` values.
+"""The slopes of a sweep: ``--slopes`` text to exact :class:`~sweeps.space.Slope` values.
 
 A slope spec is one of
 
@@ -20,12 +20,11 @@ from collections.abc import Iterable
 from functools import lru_cache
 
 import sympy
-from gmpy2 import mpq
-
 from solver.errors import InvalidInput
 from solver.numbers.exact import Number, from_sympy, is_positive, to_text
-from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
-from solver.search.space import Slope
+from solver.numbers.parse import parse_algebraic, parse_angle
+from solver.numbers.ranges import parse_range
+from sweeps.space import Slope
 
 __all__ = ["MAX_SLOPES", "SURDS", "parse_slopes", "slope_value"]
 
@@ -70,23 +69,16 @@ def _one_spec(spec: str, field: str) -> list[Slope]:
 
 
 def _grid(rest: str, field: str) -> list[Slope]:
-    parts = rest.split(":")
-    if len(parts) != 3:
-        raise InvalidInput(f"a grid is grid:A:B:N (got grid:{rest})", field=field)
-    a, b = (mpq(parse_rational(p, field=field)) for p in parts[:2])
-    try:
-        n = int(parts[2])
-    except ValueError:
-        raise InvalidInput(f"N of grid:A:B:N must be an integer (got {parts[2]!r})",
-                           field=field) from None
+    grid = parse_range(rest, field=field, count=True)
+    a, b, n = grid.lo, grid.hi, grid.n
+    assert n is not None
     if not 0 < a <= b:
         raise InvalidInput(f"grid:A:B:N needs 0 < A <= B (got {to_text(a)}, {to_text(b)})",
                            field=field)
     if not 1 <= n <= MAX_SLOPES:
         raise InvalidInput(f"N of grid:A:B:N must be in [1, {MAX_SLOPES}] (got {n})",
                            field=field)
-    values = [a] if n == 1 else [a + (b - a) * j / (n - 1) for j in range(n)]
-    return [Slope("slope", to_text(v)) for v in dict.fromkeys(values)]
+    return [Slope("slope", to_text(v)) for v in dict.fromkeys(grid.grid())]
 
 
 def _split(text: str, field: str) -> list[str]:

@@ -7,10 +7,13 @@ Target text (``--target``):
 * ``not-all-y0:OUTCOME``: some ``y0`` has a decided outcome other than it;
 * ``y0:Y:OUTCOME``: the start at ``y0 = Y`` has that outcome;
   ``corner-at:Y`` is ``y0:Y:corner``;
-* ``claim:ID``: the callable ``proofs_check.api.search_target(ID)`` decides, given
+* ``claim:ID``: the check registered under ``ID`` (:func:`register`) decides, given
   ``(chain, slope, heading)``; it returns ``None`` or a hit dict, whose optional
   ``"y0"`` (exact text) is the witness height and optional ``"outcome"`` what the
-  engine must give there.
+  engine must give there.  Sweeps know no claims: the layer that does (the ``pipechain
+  search`` command registers those of ``proofs_check``) hands them in.  A parsed target
+  carries its check, so a worker process needs no registry (a check must be a
+  module-level function, to travel by pickle).
 
 The conditions over all heights are decided on the exact partition
 (:func:`solver.partition.partition`), never by sampling.  A hit carries a rational
@@ -24,18 +27,16 @@ not exist".
 
 from __future__ import annotations
 
-import importlib
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
-from functools import lru_cache
 from typing import Any
 
 from gmpy2 import mpq
 
 from solver.engine import DEFAULT_BUDGET, EntranceStart, Outcome, run
-from solver.errors import InvalidInput, PipeError
+from solver.errors import InvalidInput
 from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, Number, as_number, to_text
 from solver.numbers.parse import parse_rational
@@ -48,10 +49,15 @@ __all__ = [
     "TargetKind",
     "evaluate",
     "parse_target",
+    "register",
+    "registered",
     "simplest_between",
+    "unregister",
 ]
 
 ClaimFunction = Callable[[Chain, Number, str], "dict[str, Any] | None"]
+
+_CLAIMS: dict[str, ClaimFunction] = {}
 
 
 class TargetKind(str, Enum):
@@ -80,6 +86,7 @@ class Target:
     outcome: Outcome | None = None
     y0: mpq | None = None
     claim: str | None = None
+    check: ClaimFunction | None = field(default=None, compare=False, repr=False)
 
     @property
     def text(self) -> str:
@@ -116,8 +123,7 @@ def parse_target(text: str) -> Target:
     if kind == "claim":
         if not rest:
             raise InvalidInput("claim:ID needs a claim id", field="target")
-        claim_function(rest)
-        return Target(TargetKind.CLAIM, claim=rest)
+        return Target(TargetKind.CLAIM, claim=rest, check=claim_function(rest))
     if kind == "corner-at":
         return Target(TargetKind.AT_Y0, Outcome.CORNER, _height(rest))
     if kind == "y0":
@@ -149,28 +155,37 @@ def _height(text: str) -> mpq:
     return y0
 
 
-@lru_cache(maxsize=64)
+def register(claim_id: str, check: ClaimFunction) -> None:
+    """Make ``claim:<claim_id>`` a target decided by ``check(chain, slope, heading)``.
+
+    Registering an id again replaces its check.
+    """
+    if not isinstance(claim_id, str) or not claim_id or not callable(check):
+        raise TypeError("register(claim_id, check) needs a non-empty id and a callable")
+    _CLAIMS[claim_id] = check
+
+
+def unregister(claim_id: str) -> None:
+    """Forget the check of ``claim_id`` (nothing happens if there is none)."""
+    _CLAIMS.pop(claim_id, None)
+
+
+def registered() -> tuple[str, ...]:
+    """The claim ids that ``claim:ID`` targets may name, sorted."""
+    return tuple(sorted(_CLAIMS))
+
+
 def claim_function(claim_id: str) -> ClaimFunction:
-    """``proofs_check.api.search_target(claim_id)``, checked; a clear error when absent."""
-    try:
-        api = importlib.import_module("proofs_check.api")
-    except ImportError as exc:
-        raise InvalidInput("claim targets need proofs_check.api.search_target, and this "
-                           "installation has no proofs_check.api", field="target") from exc
-    lookup = getattr(api, "search_target", None)
-    if not callable(lookup):
-        raise InvalidInput("claim targets need proofs_check.api.search_target, which this "
-                           "installation does not define", field="target")
-    try:
-        fn = lookup(claim_id)
-    except PipeError:
-        raise
-    except (LookupError, ValueError) as exc:
-        raise InvalidInput(f"unknown claim {claim_id!r}: {exc}", field="target") from exc
-    if not callable(fn):
-        raise InvalidInput(f"proofs_check.api.search_target({claim_id!r}) is not a callable",
-                           field="target")
-    return fn  # type: ignore[no-any-return]
+    """The registered check of ``claim_id``; ``InvalidInput(field="target")`` if none."""
+    check = _CLAIMS.get(claim_id)
+    if check is not None:
+        return check
+    if not _CLAIMS:
+        raise InvalidInput("claim targets must be registered first (sweeps.targets.register; "
+                           "`pipechain search` registers the claims of proofs_check), and "
+                           "none are", field="target")
+    raise InvalidInput(f"unknown claim {claim_id!r} (one of {', '.join(registered())})",
+                       field="target")
 
 
 def evaluate(target: Target, chain: Chain, slope: Number, heading: str, *,
@@ -267,7 +282,8 @@ def simplest_between(lo: Number, hi: Number) -> mpq:
 
 def _claim(target: Target, chain: Chain, slope: Number, heading: str) -> Finding:
     assert target.claim is not None
-    hit = claim_function(target.claim)(chain, slope, heading)
+    check = target.check if target.check is not None else claim_function(target.claim)
+    hit = check(chain, slope, heading)
     if hit is None:
         return Finding(Status.MISS)
     if not isinstance(hit, dict):

@@ -226,7 +226,7 @@ def make_space(*, k: tuple[int, int], lengths: tuple[mpq, mpq], denominator: int
     """Validate the ranges of a sweep, naming the bad option, and return the space.
 
     ``k`` and ``lengths`` are inclusive ranges; ``slopes`` should come from
-    :func:`solver.search.slopes.parse_slopes`, which checks each one.
+    :func:`sweeps.slopes.parse_slopes`, which checks each one.
     """
     kmin, kmax = k
     if not 1 <= kmin <= kmax <= MAX_K:

@@ -4,7 +4,7 @@ A backend has ``window`` (how many batches to keep in flight: a few per worker, 
 worker waits while results are read in order), ``submit(plan, lo, hi, deadline)``
 returning a future with ``result(timeout=...)``, and ``close(abort=...)``.
 :func:`make_backend` picks one; the Dask backend lives in
-:mod:`solver.search.dask_backend` and is imported only when asked for.
+:mod:`sweeps.dask_backend` and is imported only when asked for.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from concurrent.futures import Future, ProcessPoolExecutor
 from typing import Any, Protocol
 
 from solver.errors import InvalidInput
-from solver.search.batch import Plan, TaskResult, run_batch
+from sweeps.batch import Plan, TaskResult, run_batch
 
 __all__ = ["Backend", "LocalBackend", "SerialBackend", "make_backend"]
 
@@ -79,7 +79,7 @@ class LocalBackend:
 def make_backend(*, workers: int, scheduler: str | None) -> Backend:
     """``scheduler`` set: a Dask cluster; else ``workers`` local processes (0: this one)."""
     if scheduler is not None:
-        from solver.search.dask_backend import DaskBackend
+        from sweeps.dask_backend import DaskBackend
 
         return DaskBackend(scheduler)
     if not isinstance(workers, int) or workers < 0:

@@ -1,9 +1,9 @@
 """The same sweep on a Dask distributed cluster: ``dask.distributed.Client(address)``.
 
-The batches are the ones the local backends run (:func:`solver.search.batch.run_batch`),
+The batches are the ones the local backends run (:func:`sweeps.batch.run_batch`),
 submitted with ``pure=False`` and read back in task order, so the output is identical.
-The cluster's workers must be able to import ``solver`` (pipechain installed in their
-environment); the client only ships the plan and two task indices per batch.
+The cluster's workers must be able to import ``solver`` and ``sweeps`` (pipechain
+installed in their environment, with the ``dask`` extra); the client only ships the plan and two task indices per batch.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 from solver.errors import InvalidInput
-from solver.search.batch import Plan, TaskResult, run_batch
+from sweeps.batch import Plan, TaskResult, run_batch
 
 __all__ = ["CONNECT_TIMEOUT", "DaskBackend"]
 
@@ -24,8 +24,9 @@ class DaskBackend:
     def __init__(self, address: str) -> None:
         try:
             from dask.distributed import Client
-        except ImportError as exc:  # pragma: no cover - a dependency of pipechain
-            raise InvalidInput("--scheduler needs dask[distributed] installed",
+        except ImportError as exc:
+            raise InvalidInput("a Dask scheduler needs dask[distributed], an optional "
+                               "dependency: pip install 'pipechain[dask]'",
                                field="scheduler") from exc
         try:
             self._client = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)

@@ -20,9 +20,9 @@ from solver.decide import decide
 from solver.engine import DEFAULT_BUDGET
 from solver.errors import ReplayMismatch
 from solver.numbers.exact import to_text
-from solver.search.slopes import slope_value
-from solver.search.space import SearchSpace, Task
-from solver.search.targets import Finding, Status, Target, evaluate
+from sweeps.slopes import slope_value
+from sweeps.space import SearchSpace, Task
+from sweeps.targets import Finding, Status, Target, evaluate
 
 __all__ = ["Plan", "TaskResult", "hit_record", "run_batch"]
 

@@ -1,0 +1,116 @@
+"""Reading specs and writing answers: JSON, a JSON array, or JSON Lines; ``-`` is stdio.
+
+``pipechain decide FILE`` and its siblings read one spec (a JSON object), a JSON array
+of specs, or JSON Lines, from a path or ``-`` for stdin, and print one JSON answer per
+line in input order.  An invalid spec prints ``{"error": {...}}`` on its line, and the
+command exits 2 (:data:`cli.exits.EXIT_INVALID`) if any line was invalid.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+from cli.exits import EXIT_INVALID, EXIT_OK
+from solver.errors import InvalidInput, PipeError
+
+__all__ = ["STDIO", "BadJSON", "each", "first_spec", "print_json", "read_specs", "read_text",
+           "write_output"]
+
+STDIO = "-"
+
+Answer = Callable[[object], dict[str, Any]]
+
+
+class BadJSON:
+    """A line of input that is not JSON: reported on its line, never fatal."""
+
+    def __init__(self, message: str) -> None:
+        self.message = message
+
+
+def read_specs(text: str) -> Iterator[object]:
+    """Yield the specs of a JSON object, a JSON array, or JSON Lines (bad lines as errors).
+
+    >>> list(read_specs('{"a": 1}\\n{"b": 2}'))
+    [{'a': 1}, {'b': 2}]
+    """
+    stripped = text.strip()
+    if not stripped:
+        return
+    try:
+        whole = json.loads(stripped)
+    except json.JSONDecodeError:
+        whole = None
+    else:
+        if isinstance(whole, list):
+            yield from whole
+        else:
+            yield whole
+        return
+    for n, line in enumerate(stripped.splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            yield json.loads(line)
+        except json.JSONDecodeError as exc:
+            yield BadJSON(f"line {n} is not JSON: {exc.msg} (column {exc.colno})")
+
+
+def read_text(path: str) -> str:
+    """The whole text of ``path``, or of stdin for ``-``."""
+    if path == STDIO:
+        return sys.stdin.read()
+    return Path(path).read_text(encoding="utf-8")
+
+
+def print_json(obj: object, *, err: bool = False) -> None:
+    """One JSON line on stdout (``err``: stderr), flushed at once."""
+    print(json.dumps(obj), file=sys.stderr if err else sys.stdout, flush=True)
+
+
+def each(path: str, answer: Answer) -> int:
+    """Print ``answer(spec)`` for every spec of ``path``, errors on their line; the status."""
+    status = EXIT_OK
+    for spec in read_specs(read_text(path)):
+        if isinstance(spec, BadJSON):
+            out: dict[str, Any] = {"error": {"type": "InvalidJSON", "field": "",
+                                             "message": spec.message}}
+            status = EXIT_INVALID
+        else:
+            try:
+                out = answer(spec)
+            except PipeError as exc:
+                out = {"error": exc.as_dict()}
+                status = EXIT_INVALID
+        print_json(out)
+    return status
+
+
+def first_spec(path: str) -> object:
+    """The first spec of ``path`` (``-``: stdin); ``InvalidInput`` when there is none."""
+    for spec in read_specs(read_text(path)):
+        if isinstance(spec, BadJSON):
+            raise InvalidInput(spec.message, field="")
+        return spec
+    raise InvalidInput("no spec in the input", field="")
+
+
+def write_output(path: str, data: str | bytes) -> None:
+    """Write ``data`` to ``path``, or to stdout for ``-``."""
+    if path != STDIO:
+        if isinstance(data, bytes):
+            Path(path).write_bytes(data)
+        else:
+            Path(path).write_text(data, encoding="utf-8")
+        return
+    if isinstance(data, bytes):
+        sys.stdout.flush()
+        sys.stdout.buffer.write(data)
+        sys.stdout.buffer.flush()
+    else:
+        sys.stdout.write(data)
+        sys.stdout.flush()
