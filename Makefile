@@ -27,7 +27,7 @@ test: $(VENV_OK) browser
 # no processes spawned (service workers, CLI subprocesses, schemathesis, the viewer, Dask)
 # and nothing slow: the tests marked `processes` or `slow` are left to `make test`
 test-fast: $(VENV_OK)
-	$(PY) -m pytest -m "not processes and not slow"
+	PIPECHAIN_FORBID_PROCESSES=1 $(PY) -m pytest -m "not processes and not slow"
 
 lint: $(VENV_OK)
 	$(PY) -m ruff check cli solver sweeps service proofs_check tests bench

@@ -15,6 +15,8 @@ from solver.answer import decision_json
 from solver.decide import decide
 from tests.chains import WORKED
 
+pytestmark = pytest.mark.processes  # service workers / servers / subprocesses
+
 DATA = Path(__file__).resolve().parent.parent / "data" / "decide.jsonl"
 SPEC = {"chain": {"lengths": ["5", "3"], "turns": ["right"], "exit": "end"},
         "start": {"y0": "1/3", "slope": "3/2", "heading": "up"}}

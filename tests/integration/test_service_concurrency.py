@@ -6,9 +6,12 @@ import statistics
 import time
 
 import httpx
+import pytest
 
 from tests.integration.test_service_api import NO_Y0, SLOW
 from tests.service_server import Server
+
+pytestmark = pytest.mark.processes  # service workers / servers / subprocesses
 
 FIVE = {"chain": {"lengths": ["35/11", "23/5", "73/10", "59/9", "7/5"],
                   "turns": ["right", "left", "right", "right"], "exit": "end"},

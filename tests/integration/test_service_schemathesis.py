@@ -26,6 +26,8 @@ from schemathesis.python import asgi
 from service.app import create_app
 from service.config import Settings
 
+pytestmark = pytest.mark.processes  # service workers / servers / subprocesses
+
 OPENAPI = Path(__file__).resolve().parents[2] / "openapi.json"
 # created by the server at its start, removed after the module's tests
 DATA = Path(tempfile.gettempdir()) / f"pipechain-schemathesis-{os.getpid()}"

@@ -6,9 +6,12 @@ import time
 from pathlib import Path
 
 import httpx
+import pytest
 
 from tests.integration.test_service_api import NO_Y0, SLOW, SPEC
 from tests.service_server import Server
+
+pytestmark = pytest.mark.processes  # service workers / servers / subprocesses
 
 QUICK = {"kind": "orbits", "spec": NO_Y0, "period": 2}
 

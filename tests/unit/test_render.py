@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 
 from gmpy2 import mpq
 
+from cli.main import main
 from solver.engine import EntranceStart, run
 from solver.geometry import Chain
 from solver.partition import partition
@@ -44,6 +43,5 @@ def test_escape_map_svg_and_png(tmp_path):
     spec = tmp_path / "c.json"
     spec.write_text(json.dumps({"chain": chain.as_json()}))
     out = tmp_path / "map.png"
-    subprocess.run([sys.executable, "-m", "solver.cli", "map", str(spec), "--slopes", "1:3:5",
-                    "-o", str(out)], check=True, capture_output=True, timeout=120)
+    assert main(["map", str(spec), "--slopes", "1:3:5", "-o", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from service.app import app
 from service.openapi import document, render
 
@@ -20,6 +22,7 @@ def test_openapi_json_is_the_apps_schema():
     assert GOLDEN.read_text() == render(document())
 
 
+@pytest.mark.processes
 def test_python_m_service_openapi_prints_it():
     out = subprocess.run([sys.executable, "-m", "service.openapi"], cwd=ROOT, check=True,
                          capture_output=True, text=True, timeout=120).stdout

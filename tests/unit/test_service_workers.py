@@ -6,7 +6,11 @@ import asyncio
 import contextlib
 import time
 
+import pytest
+
 from service.workers import Ending, WorkerPool
+
+pytestmark = pytest.mark.processes  # service workers / servers / subprocesses
 
 R = "tests.service_runners:"
 

@@ -7,9 +7,9 @@ import math
 import pytest
 from gmpy2 import mpq
 
-import solver.search
+import sweeps
 from solver.errors import InvalidInput, InvalidNumber
-from solver.search import SURDS, Slope, make_space, parse_slopes
+from sweeps import SURDS, Slope, make_space, parse_slopes
 
 
 def _space(**overrides):
@@ -21,11 +21,11 @@ def _space(**overrides):
 
 
 def test_public_names_are_pinned():
-    assert solver.search.__all__ == [
+    assert sweeps.__all__ == [
         "SURDS", "Finding", "Plan", "SearchSpace", "Slope", "Status", "StopReason",
         "SweepReport", "Target", "TargetKind", "Task", "TaskResult", "evaluate", "make_space",
-        "parse_slopes", "parse_target", "progress_path", "run_batch", "simplest_between",
-        "sweep"]
+        "parse_slopes", "parse_target", "progress_path", "register", "registered", "run_batch",
+        "simplest_between", "sweep", "unregister"]
 
 
 def test_same_seed_same_tasks_in_any_order():

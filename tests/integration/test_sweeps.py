@@ -1,4 +1,4 @@
-"""``pipechain search`` end to end: reproducible, stops, resumes, replays, same on every backend.
+"""``pipechain search`` (:mod:`sweeps`) end to end: reproducible, stops, resumes, replays, same on every backend.
 
 One small random space is swept in this process once (``REFERENCE``); every other run,
 on local processes, on a Dask ``LocalCluster``, resumed or cut short, must write a prefix
@@ -19,7 +19,7 @@ from solver.decide import decide
 from solver.errors import InvalidInput
 from solver.numbers.exact import to_text
 from solver.partition import partition
-from solver.search import (
+from sweeps import (
     Status,
     StopReason,
     make_space,
@@ -108,6 +108,7 @@ def test_stops_after_t_seconds(reference):
     assert list(report.new_hits) == list(_sweep(tasks=report.next_task).new_hits)
 
 
+@pytest.mark.processes
 def test_stops_after_t_seconds_on_local_processes(reference):
     start = time.monotonic()
     report = _sweep(seconds=1.5, workers=2, batch=4)
@@ -154,6 +155,7 @@ def test_resume_refuses_a_different_sweep(tmp_path):
         _sweep(out=out, resume=True, hits=2, budget=BUDGET + 1)
 
 
+@pytest.mark.processes
 def test_local_processes_write_the_same_file(reference, tmp_path):
     out = tmp_path / "hits.jsonl"
     report = _sweep(out=out, tasks=TASKS, workers=2, batch=4)
@@ -161,6 +163,7 @@ def test_local_processes_write_the_same_file(reference, tmp_path):
     assert report.next_task == TASKS
 
 
+@pytest.mark.processes
 def test_dask_local_cluster_writes_the_same_file(reference, tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     out = tmp_path / "hits.jsonl"
@@ -188,13 +191,14 @@ def test_enumeration_ends_by_itself():
 
 
 def _cli(*args, check=True):
-    proc = subprocess.run([sys.executable, "-m", "solver.cli", "search", *args],
+    proc = subprocess.run([sys.executable, "-m", "cli", "search", *args],
                           capture_output=True, text=True, timeout=120, check=False)
     if check:
         assert proc.returncode == 0, proc.stderr
     return proc
 
 
+@pytest.mark.processes
 def test_cli_sweeps_and_resumes(reference, tmp_path):
     out = tmp_path / "hits.jsonl"
     first = _cli(*CLI_ARGS, "--tasks", "60", "-o", str(out), "--workers", "0")
@@ -206,12 +210,14 @@ def test_cli_sweeps_and_resumes(reference, tmp_path):
     assert _lines(out) == reference
 
 
+@pytest.mark.processes
 def test_cli_without_output_prints_hits(reference):
     proc = _cli(*CLI_ARGS, "--hits", "2", "--workers", "0")
     assert [json.loads(line) for line in proc.stdout.splitlines()] == reference[:2]
     assert json.loads(proc.stderr.strip().splitlines()[-1])["stop"] == "hits"
 
 
+@pytest.mark.processes
 def test_cli_errors_name_the_option():
     proc = _cli("--target", "claim:no-such-claim", "--tasks", "1", check=False)
     assert proc.returncode == 2
@@ -224,3 +230,22 @@ def test_cli_errors_name_the_option():
     proc = _cli("--target", "some-y0:exit", check=False)  # random, and nothing would stop it
     assert proc.returncode == 2
     assert json.loads(proc.stdout)["error"]["field"] == "hits"
+
+
+@pytest.mark.processes
+def test_cli_claim_targets_reach_spawned_workers(tmp_path):
+    # thm:pi4_chain at slope 1: the paper says every height exits, so no task is a hit;
+    # a worker without the check would fail the task instead
+    proc = _cli("--target", "claim:thm:pi4_chain", "--slopes", "1", "--tasks", "6",
+                "--workers", "2", "--batch", "2")
+    summary = json.loads(proc.stderr.strip().splitlines()[-1])
+    assert summary["next_task"] == 6
+    assert summary["counts"].get("miss", 0) + summary["counts"].get("invalid", 0) == 6
+
+
+def test_dask_missing_names_the_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)  # as if not installed
+    monkeypatch.setitem(sys.modules, "dask", None)
+    with pytest.raises(InvalidInput, match=r"pipechain\[dask\]") as info:
+        _sweep(tasks=1, scheduler="tcp://127.0.0.1:1")
+    assert info.value.field == "scheduler"

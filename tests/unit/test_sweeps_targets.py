@@ -1,9 +1,8 @@
-"""Targets: parsing, the verdict on one task, witnesses, and claim look-up."""
+"""Targets: parsing, the verdict on one task, witnesses, and the claim-target registry."""
 
 from __future__ import annotations
 
-import sys
-import types
+import pickle
 from fractions import Fraction
 
 import pytest
@@ -16,8 +15,17 @@ from solver.engine import Outcome
 from solver.errors import InvalidInput
 from solver.geometry import Chain
 from solver.numbers.exact import from_sympy
-from solver.search import Status, TargetKind, evaluate, parse_target, simplest_between
-from solver.search import targets as targets_module
+from sweeps import (
+    Status,
+    TargetKind,
+    evaluate,
+    parse_target,
+    register,
+    registered,
+    simplest_between,
+    unregister,
+)
+from sweeps import targets as targets_module
 
 PIPE5 = Chain.build([mpq(5)], [], "right")  # the paper's single pipe, SPEC.md worked cases
 
@@ -99,36 +107,57 @@ def test_simplest_between_algebraic_ends():
     assert simplest_between(lo * 0, lo) == mpq(1, 3)
 
 
-def test_claim_targets_error_clearly_without_proofs_check_api(monkeypatch):
-    monkeypatch.setitem(sys.modules, "proofs_check.api", None)  # import fails
-    targets_module.claim_function.cache_clear()
-    with pytest.raises(InvalidInput, match="search_target") as info:
-        parse_target("claim:endblock-escape")
+def _fake_check(chain, slope, heading):
+    """A module-level claim check (it travels to worker processes by pickle)."""
+    if slope == 5 / mpq(2):
+        return {"y0": "1/2", "outcome": "returned", "note": "from the fake claim"}
+    return None
+
+
+@pytest.fixture
+def empty_registry(monkeypatch):
+    monkeypatch.setattr(targets_module, "_CLAIMS", {})
+
+
+def test_claim_targets_need_a_registered_check(empty_registry):
+    with pytest.raises(InvalidInput, match="registered") as info:
+        parse_target("claim:returns")
     assert info.value.field == "target"
-    targets_module.claim_function.cache_clear()
 
 
-def test_claim_targets_use_search_target(monkeypatch):
-    def search_target(claim_id):
-        if claim_id != "returns":
-            raise KeyError(claim_id)
+def test_claim_targets_use_the_registered_check(empty_registry):
+    register("returns", _fake_check)
+    assert registered() == ("returns",)
+    target = parse_target("claim:returns")
+    with pytest.raises(InvalidInput, match="unknown claim 'nope' \\(one of returns\\)"):
+        parse_target("claim:nope")
+    hit = evaluate(target, PIPE5, _slope("5/2"), "up")
+    assert (hit.status, hit.y0, hit.outcome, hit.found) == (
+        Status.HIT, mpq(1, 2), Outcome.RETURNED, {"note": "from the fake claim"})
+    assert evaluate(target, PIPE5, _slope("1"), "up").status is Status.MISS
+    unregister("returns")
+    assert registered() == ()
 
-        def check(chain, slope, heading):
-            if slope == 5 / mpq(2):
-                return {"y0": "1/2", "outcome": "returned", "note": "from the fake claim"}
-            return None
-        return check
 
-    monkeypatch.setitem(sys.modules, "proofs_check.api",
-                        types.SimpleNamespace(search_target=search_target))
-    targets_module.claim_function.cache_clear()
-    try:
-        target = parse_target("claim:returns")
-        with pytest.raises(InvalidInput, match="unknown claim"):
-            parse_target("claim:nope")
-        hit = evaluate(target, PIPE5, _slope("5/2"), "up")
-        assert (hit.status, hit.y0, hit.outcome, hit.found) == (
-            Status.HIT, mpq(1, 2), Outcome.RETURNED, {"note": "from the fake claim"})
-        assert evaluate(target, PIPE5, _slope("1"), "up").status is Status.MISS
-    finally:
-        targets_module.claim_function.cache_clear()
+def test_a_parsed_claim_target_carries_its_check_to_a_worker(empty_registry):
+    register("returns", _fake_check)
+    target = pickle.loads(pickle.dumps(parse_target("claim:returns")))
+    unregister("returns")  # a spawned worker has an empty registry too
+    assert target.check is _fake_check
+    assert evaluate(target, PIPE5, _slope("5/2"), "up").status is Status.HIT
+
+
+def test_register_refuses_what_is_not_a_check(empty_registry):
+    with pytest.raises(TypeError):
+        register("", _fake_check)
+    with pytest.raises(TypeError):
+        register("returns", "not callable")
+
+
+def test_the_cli_registers_the_claims_of_proofs_check(empty_registry):
+    from cli.commands.search import register_claim_targets
+    from proofs_check.api import search_target
+
+    register_claim_targets()
+    assert "thm:pi4_chain" in registered()
+    assert targets_module.claim_function("thm:pi4_chain") is search_target("thm:pi4_chain")
