@@ -18,7 +18,7 @@ from typing import Any
 from gmpy2 import mpq
 
 from bench.common import report
-from solver.search import make_space, parse_slopes, parse_target, sweep
+from sweeps import make_space, parse_slopes, parse_target, sweep
 
 TARGET = parse_target("not-all-y0:exit")
 WORKLOADS = [("rational grid:1/2:4:8", ["grid:1/2:4:8"], 2400),

@@ -9,7 +9,7 @@ for a quick decision, in a thread of the server.  It holds
   number strings) that, with the parameters and the solver's version, makes the
   job key (:meth:`Task.key`).
 
-Solver calls are shaped as in :mod:`solver.cli_more`; there is no solver logic here.
+Solver calls are shaped as in :mod:`cli.commands`; there is no solver logic here.
 """
 
 from __future__ import annotations

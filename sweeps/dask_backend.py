@@ -3,7 +3,8 @@
 The batches are the ones the local backends run (:func:`sweeps.batch.run_batch`),
 submitted with ``pure=False`` and read back in task order, so the output is identical.
 The cluster's workers must be able to import ``solver`` and ``sweeps`` (pipechain
-installed in their environment, with the ``dask`` extra); the client only ships the plan and two task indices per batch.
+installed in their environment, with the ``dask`` extra); the client only ships the
+plan and two task indices per batch.
 """
 
 from __future__ import annotations

@@ -20,6 +20,7 @@ from collections.abc import Iterable
 from functools import lru_cache
 
 import sympy
+
 from solver.errors import InvalidInput
 from solver.numbers.exact import Number, from_sympy, is_positive, to_text
 from solver.numbers.parse import parse_algebraic, parse_angle

@@ -40,7 +40,8 @@ def test_a_closed_pipe_ends_quietly(tmp_path):
     big.write_text((json.dumps(SPEC) + "\n") * 3000)  # far more than a pipe buffer
     proc = subprocess.Popen([sys.executable, "-m", "cli", "decide", str(big)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    assert proc.stdout is not None and proc.stderr is not None
+    assert proc.stdout is not None
+    assert proc.stderr is not None
     first = proc.stdout.readline()
     proc.stdout.close()  # as `| head -1` does
     with proc.stderr:

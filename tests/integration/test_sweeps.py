@@ -1,4 +1,5 @@
-"""``pipechain search`` (:mod:`sweeps`) end to end: reproducible, stops, resumes, replays, same on every backend.
+"""Sweeps (``pipechain search``) end to end: reproducible, stops, resumes, replays, same on
+every backend.
 
 One small random space is swept in this process once (``REFERENCE``); every other run,
 on local processes, on a Dask ``LocalCluster``, resumed or cut short, must write a prefix
@@ -19,6 +20,7 @@ from solver.decide import decide
 from solver.errors import InvalidInput
 from solver.numbers.exact import to_text
 from solver.partition import partition
+from solver.spec import parse_spec
 from sweeps import (
     Status,
     StopReason,
@@ -28,7 +30,6 @@ from sweeps import (
     progress_path,
     sweep,
 )
-from solver.spec import parse_spec
 
 SPACE = make_space(k=(1, 3), lengths=(mpq(1), mpq(6)), denominator=2, exits=("end", "right"),
                    slopes=parse_slopes(["grid:1/2:3:6", "sqrt(2)"]), headings=("up", "down"),
