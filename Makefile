@@ -3,7 +3,7 @@ PY      := .venv/bin/python
 VENV_OK := .venv/.installed
 export PYTHONHASHSEED := 0
 
-.PHONY: setup serve test test-fast check lint types imports bench openapi docs clean browser
+.PHONY: setup serve test test-fast check lint types imports bench openapi docs lock clean browser
 
 $(VENV_OK): pyproject.toml constraints.txt
 	python3 -m venv .venv
@@ -50,6 +50,15 @@ openapi: $(VENV_OK)
 
 docs: $(VENV_OK)
 	$(PY) -m proofs_check --markdown docs/claims.md
+
+# constraints.txt: every package of a fresh venv with every extra, pinned
+lock:
+	rm -rf .venv-lock && python3 -m venv .venv-lock
+	.venv-lock/bin/python -m pip install --quiet --upgrade pip
+	.venv-lock/bin/python -m pip install --quiet -e '.[test,dev,plot,dask]'
+	{ echo "# The full lock: pip freeze of a fresh venv with every extra (make lock regenerates it)."; \
+	  .venv-lock/bin/python -m pip freeze --exclude-editable; } > constraints.txt
+	rm -rf .venv-lock
 
 clean:
 	rm -rf .venv .pytest_cache .mypy_cache .ruff_cache .hypothesis
