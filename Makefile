@@ -25,9 +25,10 @@ test: $(VENV_OK) browser
 	$(PY) -m pytest
 
 # no processes spawned (service workers, CLI subprocesses, schemathesis, the viewer, Dask)
-# and nothing slow: the tests marked `processes` or `slow` are left to `make test`
+# and nothing slow: the tests marked `processes` or `slow` are left to `make test`, and the
+# property tests draw a tenth of their examples (tests/budget.py)
 test-fast: $(VENV_OK)
-	PIPECHAIN_FORBID_PROCESSES=1 $(PY) -m pytest -m "not processes and not slow"
+	PIPECHAIN_TEST_FAST=1 $(PY) -m pytest -m "not processes and not slow"
 
 lint: $(VENV_OK)
 	$(PY) -m ruff check cli solver sweeps service proofs_check tests bench

@@ -16,7 +16,7 @@ settings.register_profile("dev", deadline=None, suppress_health_check=[HealthChe
 settings.load_profile("ci" if os.environ.get("CI") else os.environ.get("HYPOTHESIS_PROFILE", "dev"))
 
 
-FORBID_PROCESSES = os.environ.get("PIPECHAIN_FORBID_PROCESSES") == "1"
+FORBID_PROCESSES = os.environ.get("PIPECHAIN_TEST_FAST") == "1"
 
 
 class SpawnedAProcess(AssertionError):
@@ -29,7 +29,7 @@ def _refuse(*args: object, **kwargs: object) -> None:
 
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_protocol(item, nextitem):
-    """Under ``PIPECHAIN_FORBID_PROCESSES=1`` (``make test-fast``), a test not marked
+    """Under ``PIPECHAIN_TEST_FAST=1`` (``make test-fast``), a test not marked
     ``processes`` fails when it (or a fixture it sets up) starts a process."""
     if not FORBID_PROCESSES or item.get_closest_marker("processes") is not None:
         return (yield)

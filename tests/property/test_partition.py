@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from solver.engine import EntranceStart, Outcome, run
 from solver.numbers.exact import as_number, from_sympy
 from solver.partition import partition
+from tests.budget import examples
 from tests.chains import chains, slopes
 
 
@@ -41,13 +42,13 @@ def check_partition(chain, slope_expr, heading):
     return p
 
 
-@settings(max_examples=250, deadline=None)
+@settings(max_examples=examples(250), deadline=None)
 @given(chains(max_k=4), slopes(), st.sampled_from(["up", "down"]))
 def test_partition_agrees_with_engine(chain, slope, heading):
     check_partition(chain, slope[0], heading)
 
 
-@settings(max_examples=250, deadline=None)
+@settings(max_examples=examples(250), deadline=None)
 @given(chains(max_k=4, coarse=True), slopes(coarse=True), st.sampled_from(["up", "down"]))
 def test_partition_agrees_with_engine_corner_rich(chain, slope, heading):
     check_partition(chain, slope[0], heading)
