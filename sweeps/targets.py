@@ -27,7 +27,6 @@ not exist".
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
@@ -38,8 +37,9 @@ from gmpy2 import mpq
 from solver.engine import DEFAULT_BUDGET, EntranceStart, Outcome, run
 from solver.errors import InvalidInput
 from solver.geometry import Chain
-from solver.numbers.exact import Algebraic, Number, as_number, to_text
+from solver.numbers.exact import Number, as_number, as_rational, to_text
 from solver.numbers.parse import parse_rational
+from solver.numbers.simplest import simplest_between
 from solver.partition import partition
 
 __all__ = [
@@ -238,7 +238,7 @@ def _over_heights(kind: TargetKind, want: Outcome,
         if hi is not None:
             y0 = simplest_between(lo, hi)
             return Finding(Status.HIT, y0, outcome, {"interval": [to_text(lo), to_text(hi)]})
-        rational = _rational(lo)
+        rational = as_rational(lo)
         if rational is not None:
             return Finding(Status.HIT, rational, outcome, {"point": to_text(rational)})
     if matching:
@@ -248,36 +248,6 @@ def _over_heights(kind: TargetKind, want: Outcome,
     if undecided:
         return Finding(Status.UNDECIDED, reason="undecided heights")
     return Finding(Status.MISS)
-
-
-def _rational(x: Number) -> mpq | None:
-    if isinstance(x, Algebraic):
-        return mpq(x.coeffs[0]) if all(c == 0 for c in x.coeffs[1:]) else None
-    return mpq(x)
-
-
-def simplest_between(lo: Number, hi: Number) -> mpq:
-    """The rational of least denominator in the open interval ``(lo, hi)``, ``0 <= lo < hi``.
-
-    Exact for rational and algebraic ends (continued fractions).
-
-    >>> str(simplest_between(mpq(2, 3), mpq(1)))
-    '3/4'
-    """
-    terms: list[int] = []
-    low: Any = lo
-    high: Any = hi
-    while True:
-        n = math.floor(low) + 1
-        if high is None or n < high:
-            terms.append(n)
-            break
-        terms.append(n - 1)
-        low, high = 1 / (high - (n - 1)), (None if low == n - 1 else 1 / (low - (n - 1)))
-    value = mpq(terms[-1])
-    for t in reversed(terms[:-1]):
-        value = t + 1 / value
-    return value
 
 
 def _claim(target: Target, chain: Chain, slope: Number, heading: str) -> Finding:
