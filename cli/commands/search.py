@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -19,9 +19,9 @@ from cli.io import STDIO, print_json
 from cli.params import RangeType, output_option
 from solver.engine import DEFAULT_BUDGET
 from solver.numbers.ranges import Range
-from sweeps import targets
-from sweeps.space import SearchSpace
-from sweeps.sweep import DEFAULT_BATCH
+
+if TYPE_CHECKING:
+    from sweeps.space import SearchSpace
 
 __all__ = ["register_claim_targets", "search", "space_of"]
 
@@ -32,12 +32,19 @@ Example:
 """
 
 
+def _default_batch() -> int:
+    from sweeps.sweep import DEFAULT_BATCH  # sweeps are loaded by this command alone
+
+    return DEFAULT_BATCH
+
+
 def register_claim_targets() -> None:
     """Hand the claim targets of :mod:`proofs_check` to the sweeps (``claim:ID``)."""
     from proofs_check.targets import TARGETS
+    from sweeps.targets import register
 
     for claim_id, check in TARGETS.items():
-        targets.register(claim_id, check)
+        register(claim_id, check)
 
 
 def space_of(*, k: Range, lengths: Range, denominator: int, exits: str,
@@ -90,8 +97,8 @@ def space_of(*, k: Range, lengths: Range, denominator: int, exits: str,
                    "pip install 'pipechain[dask]'")
 @click.option("--budget", type=int, default=DEFAULT_BUDGET, show_default=True,
               help="junction crossings per run (or partition piece) for an irrational slope")
-@click.option("--batch", type=int, default=DEFAULT_BATCH, show_default=True,
-              help="tasks per unit of work")
+@click.option("--batch", type=int, default=_default_batch,
+              help="tasks per unit of work (default: sweeps.sweep.DEFAULT_BATCH)")
 @click.option("--progress", type=click.Choice(["auto", "always", "never"]), default="auto",
               show_default=True,
               help="the progress bar on stderr (auto: when stderr is a terminal)")
@@ -106,11 +113,12 @@ def search(target: str, k: Range, lengths: Range, denominator: int, exits: str,
     the hits go to stdout and the summary to stderr.
     """
     from sweeps.sweep import sweep
+    from sweeps.targets import parse_target
 
     register_claim_targets()
     space = space_of(k=k, lengths=lengths, denominator=denominator, exits=exits,
                      slopes=slopes, heading=heading, mode=mode, seed=seed)
-    goal = targets.parse_target(target)
+    goal = parse_target(target)
     out = None if output in (None, STDIO) else Path(output)
     bar = _Bar(progress, space, tasks)
     echo = None if out is not None else print_json
