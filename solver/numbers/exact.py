@@ -32,8 +32,8 @@ __all__ = [
     "as_number",
     "as_rational",
     "from_sympy",
-    "is_rational",
     "is_positive",
+    "is_rational",
     "to_float",
     "to_text",
 ]
