@@ -25,11 +25,11 @@ from gmpy2 import mpq
 
 from solver.atlas.forms import Degenerate, Form, RunBudget, text
 from solver.atlas.polygon import Poly, area, bbox, centroid, subtract
-from solver.atlas.region import PolygonRegion
+from solver.atlas.region import PolygonRegion, SegmentRegion
 from solver.engine import EntranceStart, Outcome, run
 from solver.geometry import Chain
 
-__all__ = ["Cell", "Discovery", "discover"]
+__all__ = ["Cell", "Discovery", "discover", "symbolic_start"]
 
 _GRID = 32
 
@@ -125,6 +125,12 @@ class _Gaps:
                 self.add(p, queue=not was_given_up)
 
 
+def symbolic_start(region: PolygonRegion | SegmentRegion, heading: str) -> EntranceStart:
+    """An entrance start whose ``y0`` and slope are the region's symbolic forms."""
+    y0, s = region.forms()
+    return EntranceStart(y0, s, heading)  # type: ignore[arg-type]
+
+
 def _candidates(poly: Poly) -> list[tuple[Any, Any]]:
     """Exact points strictly inside ``poly``: its centroid, then points toward each vertex."""
     c = centroid(poly)
@@ -155,10 +161,9 @@ def discover(chain: Chain, heading: str, u_lo: Any, u_hi: Any, *, max_cells: int
         found = None
         for y0, u in _candidates(gap):
             region = PolygonRegion(rect, y0, u, run_budget)
-            y0f, sf = region.forms()
             runs += 1
             try:
-                d = run(chain, EntranceStart(y0f, sf, heading))  # type: ignore[arg-type]
+                d = run(chain, symbolic_start(region, heading))
             except Degenerate:
                 degenerate += 1
                 continue
