@@ -108,3 +108,29 @@ def _covers(chords: list[Chord], points: list[SlicePoint]) -> bool:
     if len(points) != len(chords) - 1:
         return False
     return all(a.hi == p.y0 == b.lo for a, p, b in zip(chords, points, chords[1:]))
+
+
+@dataclass(frozen=True)
+class Merged:
+    """A slice in the shape of :class:`solver.partition.Partition`: maximal intervals."""
+
+    intervals: tuple[tuple[Any, Any, Outcome, tuple[int, int]], ...]
+    points: tuple[tuple[Any, Outcome, int], ...]
+
+
+def merged(sl: Slice) -> Merged:
+    """Merge neighbouring chords of one outcome through a point of that outcome, as
+    :func:`solver.partition.partition` merges its pieces."""
+    ivs: list[tuple[Any, Any, Outcome, tuple[int, int]]] = []
+    kept: list[tuple[Any, Outcome, int]] = []
+    for j, c in enumerate(sl.chords):
+        if ivs:
+            pt = sl.points[j - 1]
+            lo, _hi, out, (b0, b1) = ivs[-1]
+            if out is c.outcome is pt.outcome:
+                ivs[-1] = (lo, c.hi, out, (min(b0, pt.bounces, c.bounces),
+                                           max(b1, pt.bounces, c.bounces)))
+                continue
+            kept.append((pt.y0, pt.outcome, pt.bounces))
+        ivs.append((c.lo, c.hi, c.outcome, (c.bounces, c.bounces)))
+    return Merged(tuple(ivs), tuple(kept))
