@@ -23,8 +23,8 @@ from typing import Any
 from gmpy2 import mpq
 
 from solver.atlas.cells import Cell, symbolic_start
-from solver.atlas.polygon import line_through
 from solver.atlas.forms import Degenerate, RunBudget
+from solver.atlas.polygon import line_through
 from solver.atlas.region import SegmentRegion
 from solver.engine import Decision, EntranceStart, Outcome, run
 from solver.geometry import Chain

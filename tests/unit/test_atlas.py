@@ -49,7 +49,8 @@ def test_wide_range_is_exact_and_agrees_with_partition():
 
 def test_budget_leaves_exact_undecided_area():
     at = atlas(CHAIN, "up", slopes=("1/2", "1"), budget=40)
-    assert not at.complete and at.reason == "cells"
+    assert not at.complete
+    assert at.reason == "cells"
     assert len(at.cells) == 40
     assert 0 < at.areas["undecided"] < at.total_area
     check_atlas(at)
@@ -68,7 +69,8 @@ def test_guarantee_single_pipe():
     # and a slope outside the set does not
     p = partition(pipe, mpq(5, 2))
     assert "returned" in {i.outcome.value for i in p.intervals}
-    assert g.max_exit_measure == 1 and g.max_attained
+    assert g.max_exit_measure == 1
+    assert g.max_attained
 
 
 def test_guarantee_maximum_is_a_real_maximum():
