@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from solver.atlas.atlas import Atlas
+from solver.atlas.forms import text
 from solver.atlas.guarantee import Guarantee, SlopeInterval
 from solver.numbers.exact import to_text
 
@@ -21,7 +22,12 @@ def _pt(p: Any) -> list[str]:
 
 def _line(a: Any, c: Any) -> str:
     """``a + b*y0 + c*u = 0`` with ``b = 1`` as ``y0 = alpha + beta*u`` text."""
-    return f"y0 = {_q(-a)} + ({_q(-c)})*u"
+    return "y0 = " + text({(0, 0): -a, (0, -1): -c}).replace("/s", "*u")
+
+
+def _curve(alpha: Any, beta: Any) -> str:
+    """``alpha + beta/s``, exactly."""
+    return text({(0, 0): alpha, (0, -1): beta})
 
 
 def atlas_json(at: Atlas) -> dict[str, Any]:
@@ -36,7 +42,7 @@ def atlas_json(at: Atlas) -> dict[str, Any]:
                 continue
             beta = (q[0] - p[0]) / (q[1] - p[1])
             alpha = p[0] - beta * p[1]
-            curves.append({"y0": f"{_q(alpha)} + ({_q(beta)})/s",
+            curves.append({"y0": _curve(alpha, beta),
                            "s_from": _q(1 / p[1]), "s_to": _q(1 / q[1])})
         cells.append({"id": c.id, "outcome": c.outcome.value, "bounces": c.bounces,
                       "itinerary": [list(s) for s in c.itinerary], "at": list(c.at),
@@ -94,6 +100,6 @@ def guarantee_json(g: Guarantee) -> dict[str, Any]:
         "argmax": [_iv(iv) for iv in g.argmax],
         "pieces": [{"s_from": _q(1 / a.hi), "s_to": _q(1 / a.lo),
                     "exit_measure": None if a.exit_measure is None else
-                    f"{_q(a.exit_measure[0])} + ({_q(a.exit_measure[1])})/s"}
+                    _curve(*a.exit_measure)}
                    for a in g.atoms],
     }

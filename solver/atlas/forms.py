@@ -212,21 +212,33 @@ class Form:
 
 
 def text(terms: dict[tuple[int, int], Any]) -> str:
-    """Exact text of a form in ``y0`` and ``s``, e.g. ``"7/2 - 2*y0*s"``."""
-    if not terms:
-        return "0"
-    out = []
+    """Exact text of a form in ``y0`` and ``s``.
+
+    >>> from gmpy2 import mpq
+    >>> text({(0, 0): mpq(6), (0, -1): mpq(-10), (1, 0): mpq(-1)})
+    '6 - 10/s - y0'
+    """
+    out: list[tuple[int, str]] = []
     for (j, e), v in sorted(terms.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
         q = mpq(v)
-        mono = "*".join(p for p in (("y0" if j else ""),
-                                    ("" if e == 0 else "s" if e == 1 else f"s**{e}")) if p)
+        if not q:
+            continue
+        sign, q = (-1 if q < 0 else 1), abs(q)
         num = str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
-        if not mono:
-            out.append(num)
-        elif q == 1:
-            out.append(mono)
-        elif q == -1:
-            out.append("-" + mono)
+        y = "y0" if j else ""
+        if e == 0:
+            body = y or num
+            if y and q != 1:
+                body = f"{num}*{y}"
+        elif e > 0:
+            mono = "*".join(p for p in (y, "s" if e == 1 else f"s**{e}") if p)
+            body = mono if q == 1 else f"{num}*{mono}"
         else:
-            out.append(f"({num})*{mono}")
-    return " + ".join(out).replace("+ -", "- ")
+            den = "s" if e == -1 else f"s**{-e}"
+            top = (num if not y else (y if q == 1 else f"{num}*{y}"))
+            body = f"{top}/{den}"
+        out.append((sign, body))
+    if not out:
+        return "0"
+    first = ("-" if out[0][0] < 0 else "") + out[0][1]
+    return first + "".join((" - " if sg < 0 else " + ") + b for sg, b in out[1:])
