@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import random
 
 from gmpy2 import mpq
@@ -68,7 +69,38 @@ def check_atlas(at: Atlas, *, points_per_cell: int = 3, seed: int = 0) -> int:
                 compared += 1
     for v in at.vertices:
         assert 0 < v.point[0] < 1
+        d = decide(spec(at, *v.point))
+        assert (d.outcome, d.bounces) == (v.decision.outcome, v.decision.bounces)
+    _check_edges_cover_boundaries(at)
     return compared
+
+
+def _check_edges_cover_boundaries(at: Atlas) -> None:
+    """Elementary edges on one line never overlap, and they cover every cell side in the
+    domain (the sides on y0 = 0 and y0 = 1 are outside it)."""
+    by_line: dict = {}
+    for e in at.edges:
+        by_line.setdefault(e.line, []).append(e)
+    key = {}
+    for line, es in by_line.items():
+        t = 1 if line[1] != 0 else 0
+        spans = sorted(tuple(sorted((e.p[t], e.q[t]))) for e in es)
+        assert all(a[1] <= b[0] for a, b in itertools.pairwise(spans))
+        key[line] = (t, spans)
+    for c in at.cells:
+        n = len(c.polygon)
+        for i in range(n):
+            p, q = c.polygon[i], c.polygon[(i + 1) % n]
+            if p[0] == q[0] and p[0] in (0, 1):
+                continue
+            b, cc = -(q[1] - p[1]), q[0] - p[0]
+            k = b if b != 0 else cc
+            a = -(b * p[0] + cc * p[1])
+            line = (a / k, b / k, cc / k)
+            t, spans = key[line]
+            lo, hi = sorted((p[t], q[t]))
+            covered = sum(min(hi, s1) - max(lo, s0) for s0, s1 in spans if s0 < hi and lo < s1)
+            assert covered == hi - lo
 
 
 def check_slice(at: Atlas, s) -> bool:
