@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+import pytest
 from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -22,6 +23,7 @@ def ranges(draw):
     return mpq(a), mpq(a + w)
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None)
 @given(chains(max_k=6), ranges(), st.sampled_from(["up", "down"]), st.randoms())
 def test_atlas_agrees_with_engine_and_partition(chain, rng_range, heading, rnd):
@@ -33,6 +35,7 @@ def test_atlas_agrees_with_engine_and_partition(chain, rng_range, heading, rnd):
         COMPARED["slices"] += check_slice(at, s)
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None)
 @given(chains(max_k=6, coarse=True), ranges(), st.sampled_from(["up", "down"]), st.randoms())
 def test_atlas_corner_rich(chain, rng_range, heading, rnd):
