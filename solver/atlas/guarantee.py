@@ -66,10 +66,10 @@ class Guarantee:
 
 
 def _holds(sl: Slice) -> dict[str, bool | None]:
-    if not sl.complete:
-        return dict.fromkeys(PROPERTIES)
     outs = {c.outcome for c in sl.chords}
     pts = {p.outcome for p in sl.points}
+    if not sl.complete or Outcome.UNDECIDED in outs | pts:
+        return dict.fromkeys(PROPERTIES)
     return {"exit": outs <= {Outcome.EXIT} and pts <= {Outcome.EXIT, Outcome.CORNER},
             "never_returns": Outcome.RETURNED not in outs | pts,
             "never_corner": Outcome.CORNER not in outs | pts}
@@ -93,13 +93,13 @@ def guarantee_of(at: Atlas) -> Guarantee:
     atoms: list[Atom] = []
     for j, u in enumerate(us):
         sl = slice_at(at, u)
-        m = sl.measure(Outcome.EXIT) if sl.complete else None
+        m = sl.measure(Outcome.EXIT) if _holds(sl)["exit"] is not None else None
         atoms.append(Atom(u, u, sl, _holds(sl), None if m is None else (m, mpq(0))))
         if j + 1 < len(us):
             u2 = us[j + 1]
             s1, s2 = slice_at(at, u + (u2 - u) / 3), slice_at(at, u + 2 * (u2 - u) / 3)
             lin = None
-            if s1.complete and s2.complete:
+            if _holds(s1)["exit"] is not None and _holds(s2)["exit"] is not None:
                 m1, m2 = s1.measure(Outcome.EXIT), s2.measure(Outcome.EXIT)
                 beta = (m2 - m1) / ((u2 - u) / 3)
                 lin = (m1 - beta * s1.u, beta)
