@@ -110,3 +110,14 @@ def test_validation_names_the_field(kw, field):
 def test_heading_is_validated():
     with pytest.raises(InvalidInput):
         atlas(CHAIN, "sideways", slopes=("1", "2"))
+
+
+def test_guarantee_with_a_budget_names_undecided_slopes():
+    g = guarantee(CHAIN, "up", slopes=("1/2", "1"), budget=40)
+    assert g.undecided
+    for iv in g.sets["exit"]:
+        for s in {iv.lo, iv.hi}:
+            p = partition(CHAIN, s)
+            assert {i.outcome.value for i in p.intervals} == {"exit"}
+    undecided = {(iv.lo, iv.hi) for iv in g.undecided}
+    assert not undecided & {(iv.lo, iv.hi) for iv in g.sets["exit"]}
