@@ -60,12 +60,15 @@ def test_budgets_are_layered_defaults_env_request_and_capped():
 
 
 def test_the_cli_and_the_server_start_from_the_same_z3_budgets():
+    import click
+
+    from cli.commands.queries import prove
     from service.config import Settings, load_settings
     from solver.budgets import DEFAULT_BUDGETS
-    from solver.cli import _parser
 
-    args = _parser().parse_args(["prove", "-", "--exists", "exit"])
-    assert Budgets(args.timeout_ms, args.rlimit) == DEFAULT_BUDGETS
+    ctx = click.Context(prove)
+    flags = {p.name: p.get_default(ctx) for p in prove.params}
+    assert Budgets(flags["timeout_ms"], flags["rlimit"]) == DEFAULT_BUDGETS
     assert Settings().bounds.budgets == DEFAULT_BUDGETS == load_settings({}).bounds.budgets
     env = {"PIPECHAIN_TIMEOUT_MS": "777"}
     assert load_settings(env).bounds.budgets == Bounds.from_env(env).budgets
