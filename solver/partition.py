@@ -12,7 +12,7 @@ between them with that outcome too, merge into one maximal interval.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
@@ -51,6 +51,10 @@ class Partition:
     measure: dict[str, Number]
     pieces: int          # pieces before merging, a measure of the work done
     budget: dict[str, int] | None = None
+    # the unmerged cover, for certificates: sorted (lo, hi, decision) pieces and every
+    # point between them (solver.certificate)
+    fine: tuple[tuple[tuple[Number, Number, Decision], ...], dict[Any, Decision]] = field(
+        default=((), {}), compare=False, repr=False)
 
 
 @dataclass
@@ -124,12 +128,18 @@ def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,
     measure: dict[str, Number] = {}
     for iv in intervals:
         measure[iv.outcome.value] = measure.get(iv.outcome.value, zero) + (iv.hi - iv.lo)
+    fine = (tuple((p.lo, p.hi, p.decision) for p in pieces), points)
     return Partition(tuple(intervals), tuple(kept), measure, len(pieces),
-                     {"crossings": budget} if budget is not None else None)
+                     {"crossings": budget} if budget is not None else None, fine)
 
 
-def partition_json(p: Partition) -> dict[str, Any]:
-    """``{"intervals": [...], "points": [...], "measure": {...}}`` with exact strings."""
+def partition_json(p: Partition, *, certificate: dict[str, Any] | None = None
+                   ) -> dict[str, Any]:
+    """``{"intervals": [...], "points": [...], "measure": {...}}`` with exact strings.
+
+    With ``certificate`` (from :func:`solver.certificate.certificate`) it is the answer's
+    ``certificate`` member.
+    """
     from solver.answer import decision_json
 
     return {
@@ -145,4 +155,5 @@ def partition_json(p: Partition) -> dict[str, Any]:
         "measure_float": {k: float(v) for k, v in sorted(p.measure.items())},
         "pieces": p.pieces,
         **({"budget": p.budget} if p.budget else {}),
+        **({"certificate": certificate} if certificate is not None else {}),
     }

@@ -1,0 +1,251 @@
+"""An independent checker for pipechain certificates (format ``pipechain-cert/1``).
+
+``check(answer)`` reads an answer (a ``partition`` or fixed-slope ``prove`` answer) that
+holds the spec (``chain`` and ``start``, at the top level or under ``"spec"``) and a
+``certificate``, and returns ``Result(accepted, reason)``.  It imports nothing from
+``solver``: it rebuilds the chain from ``lengths``/``turns``/``exit`` (certcheck.replay),
+reads exact numbers itself (certcheck.numbers, plain ``fractions.Fraction``) and parses
+the spec's slope with a small grammar of rationals, ``sqrt``, ``+ - * /`` and brackets.
+
+What is checked, and why it suffices:
+
+1. The certificate's slope equals the spec's slope, and its field is Q or a real
+   quadratic field given by an irreducible minimal polynomial and an isolating interval.
+2. ``cover`` alternates open pieces and points, ``(0, x1), x1, (x1, x2), ..., (xn, 1)``,
+   with ``0 < x1 < ... < xn < 1``: every height in (0, 1) lies in exactly one entry.
+3. Each entry's steps are replayed from the entrance with ``y0`` symbolic (points: ``y0``
+   fixed).  Every branch of the motion (which line is reached first, how many walls a
+   corridor crossing touches) is a sign condition on an affine form in ``y0``; it is
+   checked at the piece's two ends (an affine form that is >= 0 at both closed ends and
+   not 0 at both is > 0 on the open interval).  So every height of the piece follows the
+   same walls to the same final event, and the outcome and bounce count the replay
+   derives -- from the geometry, not from the certificate -- are the entry's claims.
+4. If the answer carries a summary (``intervals``/``points``), it is the cover with
+   neighbours of one outcome merged, maximal, with matching endpoints and outcomes.
+5. A ``claim`` (a fixed-slope prove: for-all / exists over outcomes) has the verdict
+   that the checked outcomes imply.
+
+Not supported (``accepted: false``, reason ``unsupported: ...``): slopes of degree >= 3,
+slope expressions outside the grammar, free starts, undecided pieces.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+from certcheck.numbers import Field, Num, parse_rational
+from certcheck.replay import Chain, Domain, Reject, replay
+
+__all__ = ["FORMAT", "Result", "check"]
+
+FORMAT = "pipechain-cert/1"
+OUTCOMES = ("exit", "returned", "corner")
+
+
+@dataclass(frozen=True)
+class Result:
+    accepted: bool
+    reason: str
+
+    def as_json(self) -> dict[str, Any]:
+        return {"accepted": self.accepted, "reason": self.reason}
+
+
+class Unsupported(Exception):
+    pass
+
+
+def check(answer: dict[str, Any]) -> Result:
+    """Accept the answer's certificate, or say why not (module docstring)."""
+    try:
+        return Result(True, _check(answer))
+    except Unsupported as exc:
+        return Result(False, f"unsupported: {exc}")
+    except NotImplementedError as exc:
+        return Result(False, str(exc))
+    except Reject as exc:
+        return Result(False, f"rejected: {exc}")
+    except (KeyError, TypeError, ValueError, ZeroDivisionError, AttributeError) as exc:
+        return Result(False, f"rejected: malformed ({type(exc).__name__}: {exc})")
+
+
+def _check(answer: dict[str, Any]) -> str:
+    spec = answer.get("spec", answer)
+    cert = answer["certificate"]
+    if not isinstance(cert, dict) or cert.get("format") != FORMAT:
+        raise Reject(f"format must be {FORMAT!r}")
+    chain = spec["chain"]
+    ch = Chain([parse_rational(x) for x in chain["lengths"]], list(chain.get("turns", [])),
+               chain.get("exit", "end"))
+    start = spec["start"]
+    if "point" in start or "velocity" in start:
+        raise Unsupported("free starts")
+    heading = start.get("heading", "up")
+    if heading not in ("up", "down") or cert["heading"] != heading:
+        raise Reject("heading differs from the spec")
+    field = Field(cert["field"])
+    slope = field.num(cert["slope"])
+    if slope.sign() <= 0 or _expression(str(start["slope"]), field) != slope:
+        raise Reject("slope differs from the spec")
+    cover = cert["cover"]
+    if not isinstance(cover, list) or len(cover) % 2 != 1:
+        raise Reject("cover must alternate pieces and points, starting and ending with a piece")
+    prev = Num(Fraction(0), Fraction(0), field.d)
+    outcomes = []
+    for j, entry in enumerate(cover):
+        if j % 2 == 0:
+            lo, hi = field.num(entry["from"]), field.num(entry["to"])
+            if lo != prev or not lo < hi:
+                raise Reject(f"cover[{j}]: piece ({lo}, {hi}) does not continue at {prev}")
+            dom, prev = Domain(lo, hi, point=False), hi
+        else:
+            y = field.num(entry["y0"])
+            if y != prev:
+                raise Reject(f"cover[{j}]: point {y} is not the end {prev} of the piece before")
+            dom = Domain(y, y, point=True)
+        if entry["outcome"] not in OUTCOMES:
+            raise Unsupported(f"cover[{j}] has outcome {entry['outcome']!r}")
+        try:
+            got = replay(ch, slope, heading, dom, list(entry["steps"]))
+        except Reject as exc:
+            raise Reject(f"cover[{j}]: {exc}") from None
+        if got != (entry["outcome"], entry["bounces"]):
+            raise Reject(f"cover[{j}]: replay gives {got}, claimed "
+                         f"{(entry['outcome'], entry['bounces'])}")
+        outcomes.append(entry["outcome"])
+    if prev != 1:
+        raise Reject("the last piece does not end at 1")
+    if "intervals" in answer:
+        _summary(answer, cover, field)
+    if "claim" in cert:
+        _claim(cert["claim"], outcomes)
+    return f"{len(cover) // 2 + 1} pieces and {len(cover) // 2} points checked"
+
+
+def _summary(answer: dict[str, Any], cover: list[dict[str, Any]], field: Field) -> None:
+    """The answer's maximal intervals and points are the cover, merged."""
+    merged: list[list[Any]] = []   # [from, to, outcome]
+    points: list[list[Any]] = []   # [y0, outcome]
+    for j in range(0, len(cover), 2):
+        piece = cover[j]
+        if j and merged[-1][2] == piece["outcome"] == cover[j - 1]["outcome"]:
+            merged[-1][1] = piece["to"]
+            continue
+        if j:
+            points.append([cover[j - 1]["y0"], cover[j - 1]["outcome"]])
+        merged.append([piece["from"], piece["to"], piece["outcome"]])
+    claimed = [(iv["from"], iv["to"], iv["outcome"]) for iv in answer["intervals"]]
+    if len(claimed) != len(merged) or len(answer.get("points", [])) != len(points):
+        raise Reject("the summary's intervals or points differ from the cover")
+    for (a, b, out), (ca, cb, cout) in zip(merged, claimed):
+        if out != cout or _expression(ca, field) != field.num(a) or \
+                _expression(cb, field) != field.num(b):
+            raise Reject(f"summary interval ({ca}, {cb}) {cout} differs from the cover")
+    for (y, out), pt in zip(points, answer.get("points", [])):
+        if pt["outcome"] != out or _expression(pt["y0"], field) != field.num(y):
+            raise Reject(f"summary point {pt['y0']} differs from the cover")
+
+
+def _claim(claim: dict[str, Any], outcomes: list[str]) -> None:
+    wanted = set(claim["outcomes"])
+    if not wanted <= set(OUTCOMES) or not wanted:
+        raise Reject("claim outcomes must be among exit, returned, corner")
+    inside = [o in wanted for o in outcomes]
+    if claim["quantifier"] == "for-all":
+        holds = all(inside)
+    elif claim["quantifier"] == "exists":
+        holds = any(inside)
+    else:
+        raise Reject("claim quantifier must be for-all or exists")
+    if claim["verdict"] != ("proved" if holds else "refuted"):
+        raise Reject(f"claim verdict {claim['verdict']!r}, the cover shows "
+                     f"{'proved' if holds else 'refuted'}")
+
+
+_TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d+)?)|(sqrt)|(.))")
+
+
+def _expression(text: str, field: Field) -> Num:
+    """Rationals, ``sqrt(q)``, ``+ - * /`` and brackets, evaluated in ``field``."""
+    if not isinstance(text, str) or len(text) > 2000:
+        raise Unsupported("slope expression")
+    tokens = [m.groups() for m in _TOKEN.finditer(text) if m.group(0).strip()]
+    pos = 0
+
+    def peek() -> str:
+        return "" if pos >= len(tokens) else (tokens[pos][0] or tokens[pos][1] or tokens[pos][2])
+
+    def eat(t: str) -> None:
+        nonlocal pos
+        if peek() != t:
+            raise Unsupported(f"expression {text!r}")
+        pos += 1
+
+    def expr() -> Num:
+        v = term()
+        while peek() in ("+", "-"):
+            op = peek()
+            eat(op)
+            v = v + term() if op == "+" else v - term()
+        return v
+
+    def term() -> Num:
+        v = factor()
+        while peek() in ("*", "/") and not (peek() == "*" and pos + 1 < len(tokens)
+                                             and tokens[pos + 1][2] == "*"):
+            op = peek()
+            eat(op)
+            v = v * factor() if op == "*" else v / factor()
+        return v
+
+    def factor() -> Num:
+        nonlocal pos
+        t = peek()
+        if t in ("-", "+"):
+            eat(t)
+            return -factor() if t == "-" else factor()
+        if t == "(":
+            eat("(")
+            v = expr()
+            eat(")")
+            return v
+        if t == "sqrt":
+            eat("sqrt")
+            eat("(")
+            v = expr()
+            eat(")")
+            return _sqrt(v, field)
+        if pos < len(tokens) and tokens[pos][0]:
+            pos += 1
+            return Num(Fraction(t), Fraction(0), field.d)
+        raise Unsupported(f"expression {text!r}")
+
+    value = expr()
+    if pos != len(tokens):
+        raise Unsupported(f"expression {text!r}")
+    return value
+
+
+def _sqrt(v: Num, field: Field) -> Num:
+    if v.b or v.a < 0:
+        raise Unsupported("sqrt of an irrational or negative number")
+    q = v.a
+    for d, scale in ((Fraction(1), False), (field.d, True)):
+        if d == 0:
+            continue
+        ratio = q / d
+        n, m = ratio.numerator, ratio.denominator
+        rn, rm = _isqrt(n), _isqrt(m)
+        if rn is not None and rm is not None:
+            root = Fraction(rn, rm)
+            return Num(Fraction(0), root, field.d) if scale else Num(root, Fraction(0), field.d)
+    raise Unsupported(f"sqrt({q}) outside the field")
+
+
+def _isqrt(n: int) -> int | None:
+    from math import isqrt
+    r = isqrt(n)
+    return r if r * r == n else None

@@ -1,0 +1,149 @@
+"""Exact numbers for the checker: rationals and one quadratic field Q(sqrt D).
+
+Plain :class:`fractions.Fraction` only.  An element is ``a + b*sqrt(D)`` with rational
+``a, b`` and a fixed non-square ``D > 0`` (``D = 0`` for rational data, where ``b`` stays
+0).  Its sign is decided exactly: when ``a`` and ``b`` differ in sign, compare ``a*a``
+with ``b*b*D``.  Nothing here uses floats.
+
+Certificates write a rational as text ``"p/q"`` and a field element as the list of its
+coefficients over the basis ``(1, theta)``; the field is given by theta's monic minimal
+polynomial ``[c0, c1, 1]`` and a rational interval ``[lo, hi]`` isolating theta.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from math import isqrt
+
+__all__ = ["Field", "Num", "parse_rational"]
+
+
+def parse_rational(text: object) -> Fraction:
+    """``"3"``, ``"-7/2"``, ``"0.25"`` or an int; anything else raises ValueError."""
+    if isinstance(text, bool) or not isinstance(text, (int, str)):
+        raise ValueError(f"not an exact rational: {text!r}")
+    return Fraction(text)
+
+
+class Num:
+    """``a + b*sqrt(d)``; ``d`` is shared by all operands (checked)."""
+
+    __slots__ = ("a", "b", "d")
+
+    def __init__(self, a: Fraction, b: Fraction = Fraction(0), d: Fraction = Fraction(0)) -> None:
+        self.a, self.b, self.d = Fraction(a), Fraction(b), d
+
+    def _o(self, o: object) -> Num:
+        if isinstance(o, Num):
+            if o.b and self.b and o.d != self.d:
+                raise ValueError("numbers from two different fields")
+            return o
+        return Num(Fraction(o), Fraction(0), self.d)  # type: ignore[arg-type]
+
+    def _d(self, o: Num) -> Fraction:
+        return self.d if self.b else o.d
+
+    def __add__(self, o: object) -> Num:
+        o = self._o(o)
+        return Num(self.a + o.a, self.b + o.b, self._d(o))
+
+    __radd__ = __add__
+
+    def __neg__(self) -> Num:
+        return Num(-self.a, -self.b, self.d)
+
+    def __sub__(self, o: object) -> Num:
+        return self + (-self._o(o))
+
+    def __rsub__(self, o: object) -> Num:
+        return self._o(o) - self
+
+    def __mul__(self, o: object) -> Num:
+        o = self._o(o)
+        d = self._d(o)
+        return Num(self.a * o.a + self.b * o.b * d, self.a * o.b + self.b * o.a, d)
+
+    __rmul__ = __mul__
+
+    def inverse(self) -> Num:
+        n = self.a * self.a - self.b * self.b * self.d
+        if n == 0:
+            raise ZeroDivisionError("division by zero")
+        return Num(self.a / n, -self.b / n, self.d)
+
+    def __truediv__(self, o: object) -> Num:
+        return self * self._o(o).inverse()
+
+    def sign(self) -> int:
+        sa = (self.a > 0) - (self.a < 0)
+        sb = (self.b > 0) - (self.b < 0)
+        if sb == 0 or sa == sb:
+            return sa if sa else sb
+        if sa == 0:
+            return sb
+        return sa if self.a * self.a > self.b * self.b * self.d else sb
+
+    def __eq__(self, o: object) -> bool:
+        return (self - o).sign() == 0
+
+    def __hash__(self) -> int:
+        return hash((self.a, self.b))
+
+    def __lt__(self, o: object) -> bool:
+        return (self - o).sign() < 0
+
+    def __le__(self, o: object) -> bool:
+        return (self - o).sign() <= 0
+
+    def __gt__(self, o: object) -> bool:
+        return (self - o).sign() > 0
+
+    def __ge__(self, o: object) -> bool:
+        return (self - o).sign() >= 0
+
+    def __repr__(self) -> str:
+        return f"{self.a}" if not self.b else f"{self.a} + {self.b}*sqrt({self.d})"
+
+
+def _is_square(q: Fraction) -> bool:
+    n, m = q.numerator, q.denominator
+    return n >= 0 and isqrt(n) ** 2 == n and isqrt(m) ** 2 == m
+
+
+class Field:
+    """Q, or Q(theta) for a quadratic theta; reads the certificate's numbers into :class:`Num`."""
+
+    def __init__(self, spec: object) -> None:
+        self.d = Fraction(0)
+        self.theta = Num(Fraction(0))
+        if spec is None:
+            self.degree = 1
+            return
+        if not isinstance(spec, dict):
+            raise ValueError("field must be null or an object")
+        poly = [parse_rational(c) for c in spec["minpoly"]]
+        lo, hi = (parse_rational(c) for c in spec["interval"])
+        self.degree = len(poly) - 1
+        if self.degree != 2:
+            raise NotImplementedError(f"unsupported: slope of degree {self.degree}")
+        c0, c1, c2 = poly
+        if c2 != 1:
+            raise ValueError("minpoly must be monic")
+        disc = c1 * c1 - 4 * c0
+        if disc <= 0 or _is_square(disc):
+            raise ValueError("minpoly is not irreducible with real roots")
+        self.d = disc
+        roots = [Num(-c1 / 2, Fraction(e, 2), disc) for e in (1, -1)]
+        inside = [t for t in roots if lo <= t <= hi]
+        if len(inside) != 1:
+            raise ValueError("interval does not isolate one root")
+        self.theta = inside[0]
+
+    def num(self, text: object) -> Num:
+        """A rational text, or (in a quadratic field) a coefficient list ``[c0, c1]``."""
+        if isinstance(text, list):
+            if self.degree != 2 or len(text) != 2:
+                raise ValueError(f"bad coefficient list {text!r}")
+            c0, c1 = (parse_rational(c) for c in text)
+            return Num(c0, Fraction(0), self.d) + self.theta * c1
+        return Num(parse_rational(text), Fraction(0), self.d)

@@ -1,0 +1,317 @@
+"""The chain rebuilt from its walls, and one certified trajectory replayed on a piece.
+
+Geometry (SPEC.md, rebuilt here without the solver).  Segment ``R(i+1)`` has a frame
+``global = O + u*e_u + w*e_w``: ``R1`` has ``O = (0,0)``, ``e_u = (1,0)``, ``e_w = (0,1)``;
+a left turn gives ``e_u' = e_w``, ``e_w' = -e_u``, ``O' = O + L*e_u + e_w``; a right turn
+``e_u' = -e_w``, ``e_w' = e_u``, ``O' = O + (L-1)*e_u``.  So ``R`` is ``[0,L] x [0,1]`` in
+its frame, its last unit square ``[c, L]`` (``c = L-1``) is the junction (or the side
+exit's square) and its open side is ``w = o`` (1 for left, 0 for right).  The corners
+are the SPEC's: the two ends of the entrance, at each junction the outer corner
+``(L, 1-o)`` and the reflex corner ``(c, o)``, and the exit's end points (plus ``(L, 1-o)``
+for a side exit).  Non-neighbouring segments must not touch.
+
+A trajectory is replayed with ``y0`` as a variable: every coordinate is an affine form
+``m + n*y0`` (``Aff``), and every branch is a sign condition on one such form, which
+:class:`Domain` checks on the whole piece.  Steps (the certificate's hints):
+
+* ``"f<n>"`` / ``"f<n>w"``: cross the corridor ``[0, c]`` to its other end, touching the
+  long walls ``n`` times on the way; ``w``: arrive exactly on a wall line.
+  Unfold the walls: with ``a`` the distance from the wall behind, ``Z = a + c/r``, and
+  the claim is ``n < Z < n+1`` (or ``Z = n+1`` with ``w``).
+* ``"s"``, ``"e"``, ``"b"``: in the last unit square, the robot reaches first the line
+  ``w = 0|1`` it heads to (``s``), the line ``u = L|c`` it heads to (``e``), or both at
+  once (``b``, a corner of the square): ``across - along`` is < 0, > 0 or = 0.
+
+What happens at each contact (reflect, pass a portal, stop at a corner, exit, return)
+is decided here from the geometry, never read from the certificate.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+from certcheck.numbers import Num
+
+__all__ = ["Aff", "Chain", "Domain", "Reject", "replay"]
+
+
+class Reject(Exception):
+    """The certificate does not hold; the message says where."""
+
+
+class Aff:
+    """``m + n*y0`` with ``m, n`` in the slope's field."""
+
+    __slots__ = ("m", "n")
+
+    def __init__(self, m: Any, n: Any = 0) -> None:
+        self.m = m if isinstance(m, Num) else Num(Fraction(m))
+        self.n = n if isinstance(n, Num) else Num(Fraction(n))
+
+    def __add__(self, o: Any) -> Aff:
+        return Aff(self.m + o.m, self.n + o.n) if isinstance(o, Aff) else Aff(self.m + o, self.n)
+
+    __radd__ = __add__
+
+    def __neg__(self) -> Aff:
+        return Aff(-self.m, -self.n)
+
+    def __sub__(self, o: Any) -> Aff:
+        return self + (-o)
+
+    def __rsub__(self, o: Any) -> Aff:
+        return (-self) + o
+
+    def scale(self, k: Any) -> Aff:
+        return Aff(self.m * k, self.n * k)
+
+    __mul__ = __rmul__ = scale
+
+    def at(self, t: Num) -> Num:
+        return self.m + self.n * t
+
+    def const(self) -> Num | None:
+        return self.m if self.n.sign() == 0 else None
+
+
+class Domain:
+    """A piece: the open interval ``(lo, hi)``, or the single point ``lo == hi``."""
+
+    def __init__(self, lo: Num, hi: Num, *, point: bool) -> None:
+        self.lo, self.hi, self.point = lo, hi, point
+
+    def y0(self) -> Aff:
+        return Aff(self.lo) if self.point else Aff(0, 1)
+
+    def sign(self, f: Aff, want: str, what: str) -> None:
+        """``f > 0``, ``f >= 0`` or ``f == 0`` on the whole piece, else :class:`Reject`.
+
+        An affine form is > 0 on the open interval iff it is >= 0 at both ends and not
+        0 at both; it is >= 0 there iff it is >= 0 at both ends (closed ends suffice).
+        """
+        a, b = f.at(self.lo).sign(), f.at(self.hi).sign()
+        if want == "=":
+            ok = a == 0 and b == 0
+        elif want == ">=":
+            ok = a >= 0 and b >= 0
+        else:
+            ok = a >= 0 and b >= 0 and (a > 0 or b > 0)
+        if not ok:
+            raise Reject(f"{what}: need {want} 0")
+
+
+def _add(p: tuple[Any, Any], q: tuple[Any, Any], k: Any = 1) -> tuple[Any, Any]:
+    return p[0] + q[0] * k, p[1] + q[1] * k
+
+
+class Chain:
+    """Frames, openings and corners rebuilt from ``lengths``/``turns``/``exit``."""
+
+    def __init__(self, lengths: list[Fraction], turns: list[str], exit: str) -> None:
+        k = len(lengths)
+        if k < 1 or len(turns) != k - 1 or exit not in ("end", "left", "right") or any(
+                t not in ("left", "right") for t in turns):
+            raise Reject("chain: bad shape")
+        for i, length in enumerate(lengths):
+            if length <= 0 or ((i < k - 1 or exit != "end") and length < 1):
+                raise Reject(f"chain: lengths[{i}] too short")
+        self.k, self.lengths, self.exit = k, lengths, exit
+        self.sides = [1 if t == "left" else 0 for t in turns] + [1 if exit == "left" else 0]
+        self.frames: list[tuple[tuple[Any, Any], tuple[int, int], tuple[int, int]]] = []
+        o, eu, ew = (Fraction(0), Fraction(0)), (1, 0), (0, 1)
+        for i, length in enumerate(lengths):
+            self.frames.append((o, eu, ew))
+            if i < k - 1:
+                if turns[i] == "left":
+                    o, eu, ew = _add(_add(o, eu, length), ew), ew, (-eu[0], -eu[1])
+                else:
+                    o, eu, ew = _add(o, eu, length - 1), (-ew[0], -ew[1]), eu
+        boxes = []
+        for i in range(k):
+            pts = [self.point(i, u, w) for u in (0, lengths[i]) for w in (0, 1)]
+            boxes.append((min(p[0] for p in pts), max(p[0] for p in pts),
+                          min(p[1] for p in pts), max(p[1] for p in pts)))
+        for i in range(k):
+            for j in range(i + 2, k):
+                a, b = boxes[i], boxes[j]
+                if a[0] <= b[1] and b[0] <= a[1] and a[2] <= b[3] and b[2] <= a[3]:
+                    raise Reject(f"chain: segments {i + 1} and {j + 1} touch")
+        corners = [self.point(0, 0, 0), self.point(0, 0, 1)]
+        for i in range(k - 1):
+            s = self.sides[i]
+            corners += [self.point(i, lengths[i], 1 - s), self.point(i, lengths[i] - 1, s)]
+        last, s = lengths[-1], self.sides[-1]
+        if exit == "end":
+            corners += [self.point(k - 1, last, 0), self.point(k - 1, last, 1)]
+        else:
+            corners += [self.point(k - 1, last - 1, s), self.point(k - 1, last, s),
+                        self.point(k - 1, last, 1 - s)]
+        self.corners = set(corners)
+
+    def point(self, i: int, u: Any, w: Any) -> tuple[Any, Any]:
+        o, eu, ew = self.frames[i]
+        return _add(_add(o, eu, u), ew, w)
+
+    def local(self, i: int, p: tuple[Any, Any]) -> tuple[Any, Any]:
+        o, eu, ew = self.frames[i]
+        d = (p[0] - o[0], p[1] - o[1])
+        return d[0] * eu[0] + d[1] * eu[1], d[0] * ew[0] + d[1] * ew[1]
+
+    def velocity(self, i: int, sigma: int, tau: int) -> tuple[int, int]:
+        _, eu, ew = self.frames[i]
+        return sigma * eu[0] + tau * ew[0], sigma * eu[1] + tau * ew[1]
+
+    def is_corner(self, i: int, u: Num, w: Num) -> bool:
+        x, y = self.point(i, u, w)
+        return (_rational(x), _rational(y)) in self.corners
+
+
+def _rational(x: Num) -> Fraction:
+    if x.b.numerator:
+        raise Reject("a corner test met an irrational coordinate")
+    return x.a
+
+
+def _const(x: Aff, what: str) -> Num:
+    c = x.const()
+    if c is None:
+        raise Reject(f"{what} is not constant on the piece")
+    return c
+
+
+def _transfer(ch: Chain, i: int, j: int, u: Aff, w: Aff, sigma: int, tau: int):  # type: ignore[no-untyped-def]
+    """Carry a point and direction from segment ``i``'s frame into segment ``j``'s."""
+    p = ch.point(i, u, w)
+    u2, w2 = ch.local(j, p)
+    vx, vy = ch.velocity(i, sigma, tau)
+    _, eu, ew = ch.frames[j]
+    return u2, w2, vx * eu[0] + vy * eu[1], vx * ew[0] + vy * ew[1]
+
+
+def replay(ch: Chain, slope: Num, heading: str, dom: Domain, steps: list[str]
+           ) -> tuple[str, int]:
+    """Follow ``steps`` from the entrance; return the outcome and the bounce count."""
+    one = Num(Fraction(1), Fraction(0), slope.d)
+    rs = [slope if ch.frames[i][1][1] == 0 else one / slope for i in range(ch.k)]
+    i, u, w, sigma, tau = 0, Aff(0), dom.y0(), 1, (1 if heading == "up" else -1)
+    corridor, bounces, todo = True, 0, list(reversed(steps))
+
+    def take(kind: str) -> str:
+        if not todo:
+            raise Reject("steps end before the outcome")
+        step = todo.pop()
+        if not isinstance(step, str) or not step.startswith(kind):
+            raise Reject(f"step {len(steps) - len(todo)} {step!r}: expected {kind!r}")
+        return step
+
+    def done(outcome: str) -> tuple[str, int]:
+        if todo:
+            raise Reject(f"{len(todo)} steps after the outcome {outcome}")
+        return outcome, bounces
+
+    while True:
+        length, r = ch.lengths[i], rs[i]
+        last = i == ch.k - 1
+        c = length if last and ch.exit == "end" else length - 1
+        o = ch.sides[i]
+        if corridor:
+            arg = take("f")[1:]
+            wall = arg.endswith("w")
+            digits = arg[:-1] if wall else arg
+            if not digits.isdigit():
+                raise Reject(f"bad fold step f{arg}")
+            n = int(digits)
+            start = 0 if sigma > 0 else c
+            if _const(u, "corridor start") != start:
+                raise Reject("a corridor crossing must start at its end")
+            a = w if tau > 0 else 1 - w
+            dom.sign(a, ">=", "across position")
+            dom.sign(1 - a, ">", "across position")
+            if c == 0:
+                if n or wall:
+                    raise Reject("an empty corridor has no walls to touch")
+                z = a
+            else:
+                z = a + Aff(one / r).scale(c)
+                dom.sign(z - n, ">", f"fold count {n} too large")
+                if wall:
+                    dom.sign(z - (n + 1), "=", f"fold count {n}: arrival on a wall")
+                else:
+                    dom.sign((n + 1) - z, ">", f"fold count {n} too small")
+            bounces += n
+            a2 = z - n if n % 2 == 0 else (n + 1) - z
+            w = a2 if tau > 0 else 1 - a2      # in the frame of the direction before
+            tau = tau if n % 2 == 0 else -tau
+            u = Aff(c if sigma > 0 else 0)
+            if wall:
+                wc = _const(w, "wall arrival")
+                if ch.is_corner(i, u.m, wc):
+                    return done("corner")
+                bounces += 1
+                tau = -tau
+            if sigma > 0:
+                if last and ch.exit == "end":
+                    return done("exit")
+                corridor = False
+                continue
+            if i == 0:
+                return done("returned")
+            u, w, s2, t2 = _transfer(ch, i, i - 1, u, w, sigma, tau)
+            i -= 1
+            if _const(w, "portal") != ch.sides[i] or t2 != (-1 if ch.sides[i] else 1):
+                raise Reject("backward portal inconsistent with the geometry")
+            dom.sign(u - (ch.lengths[i] - 1), ">=", "portal")
+            dom.sign(ch.lengths[i] - u, ">=", "portal")
+            sigma, tau, corridor = s2, t2, False
+            continue
+        kind = take("")
+        along = (length - u) if sigma > 0 else (u - c)
+        wt = 1 if tau > 0 else 0
+        across = (wt - w if tau > 0 else w).scale(r)
+        gap = across - along
+        if kind == "s":
+            dom.sign(-gap, ">", "square: the side line first")
+            u, w = (u + across if sigma > 0 else u - across), Aff(wt)
+        elif kind == "e":
+            dom.sign(gap, ">", "square: the end line first")
+            step = along.scale(one / r)
+            u, w = Aff(length if sigma > 0 else c), (w + step if tau > 0 else w - step)
+        elif kind == "b":
+            dom.sign(gap, "=", "square: both lines at once")
+            u, w = Aff(length if sigma > 0 else c), Aff(wt)
+            if ch.is_corner(i, u.m, w.m):
+                return done("corner")
+            bounces += 1
+            if sigma > 0:
+                if wt != o:
+                    raise Reject("the far corner of the square is no corner")
+                sigma = -1
+            else:
+                if wt == o:
+                    raise Reject("the reflex corner is no corner")
+                tau = -tau
+                corridor = True
+                continue
+        else:
+            raise Reject(f"bad square step {kind!r}")
+        if kind == "e":
+            if sigma > 0:
+                bounces += 1
+                sigma = -1
+            else:
+                corridor = True
+            continue
+        if wt != o:
+            bounces += 1
+            tau = -tau
+            continue
+        if last:
+            return done("exit")
+        u, w, s2, t2 = _transfer(ch, i, i + 1, u, w, sigma, tau)
+        i += 1
+        if _const(u, "portal") != 0 or s2 != 1:
+            raise Reject("forward portal inconsistent with the geometry")
+        dom.sign(w, ">=", "portal")
+        dom.sign(1 - w, ">=", "portal")
+        sigma, tau, corridor = s2, t2, True
