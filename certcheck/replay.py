@@ -8,7 +8,8 @@ its frame, its last unit square ``[c, L]`` (``c = L-1``) is the junction (or the
 exit's square) and its open side is ``w = o`` (1 for left, 0 for right).  The corners
 are the SPEC's: the two ends of the entrance, at each junction the outer corner
 ``(L, 1-o)`` and the reflex corner ``(c, o)``, and the exit's end points (plus ``(L, 1-o)``
-for a side exit).  Non-neighbouring segments must not touch.
+for a side exit).  Non-neighbouring segments must not touch, except ``R(i)`` and
+``R(i+2)`` in one point (a staircase around a unit ``R(i+1)``).
 
 A trajectory is replayed with ``y0`` as a variable: every coordinate is an affine form
 ``m + n*y0`` (``Aff``), and every branch is a sign condition on one such form, which
@@ -135,7 +136,10 @@ class Chain:
         for i in range(k):
             for j in range(i + 2, k):
                 a, b = boxes[i], boxes[j]
-                if a[0] <= b[1] and b[0] <= a[1] and a[2] <= b[3] and b[2] <= a[3]:
+                dx, dy = min(a[1], b[1]) - max(a[0], b[0]), min(a[3], b[3]) - max(a[2], b[2])
+                # closed boxes meeting in a point are allowed only around a unit square
+                # between them (a staircase: the point is that square's reflex corner)
+                if dx >= 0 and dy >= 0 and (dx > 0 or dy > 0 or j > i + 2):
                     raise Reject(f"chain: segments {i + 1} and {j + 1} touch")
         corners = [self.point(0, 0, 0), self.point(0, 0, 1)]
         for i in range(k - 1):

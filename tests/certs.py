@@ -1,0 +1,119 @@
+"""Random partition answers with certificates, and the corruptions the checker must catch.
+
+Shared by tests/property/test_certificates.py and bench/certificates.py.  Seeded
+``random`` (not hypothesis) so that a run of N certificates is cheap to repeat.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import random
+from fractions import Fraction
+from typing import Any
+
+import sympy
+from gmpy2 import mpq
+
+from solver.certificate import certificate
+from solver.errors import SelfIntersection
+from solver.geometry import Chain
+from solver.numbers.exact import Number, from_sympy
+from solver.partition import partition, partition_json
+
+SURD_SLOPES = ["sqrt(2)", "-1 + sqrt(2)", "1 + sqrt(3)/2", "sqrt(5)", "2 - sqrt(3)",
+               "2*sqrt(7)", "sqrt(2)/3", "(1 + sqrt(5))/2"]
+MUTATIONS = ["outcome", "endpoint", "drop", "step", "reorder", "folds", "bounces"]
+
+
+def slope_of(text: str) -> Number:
+    if "sqrt" in text:
+        return from_sympy(sympy.sympify(text))[0]
+    return mpq(text)
+
+
+def random_spec(rng: random.Random, *, max_k: int = 6, max_len: int = 5, max_den: int = 3,
+                max_pq: int = 5, surd_rate: float = 0.2) -> dict[str, Any]:
+    """A random valid chain with rational lengths and a random slope and heading."""
+    while True:
+        k = rng.randint(1, max_k)
+        lengths = [Fraction(rng.randint(max_den, max_len * max_den), rng.randint(1, max_den))
+                   for _ in range(k)]
+        lengths = [max(x, Fraction(1)) for x in lengths]
+        exit_ = rng.choice(["end", "left", "right"])
+        if exit_ == "end" and rng.random() < 0.3:
+            lengths[-1] = Fraction(rng.randint(1, 4 * max_den), 2 * max_den)
+        turns = [rng.choice(["left", "right"]) for _ in range(k - 1)]
+        try:
+            Chain.build([mpq(x) for x in lengths], turns, exit_)
+        except SelfIntersection:
+            continue
+        if rng.random() < surd_rate:
+            slope = rng.choice(SURD_SLOPES)
+        else:
+            slope = str(Fraction(rng.randint(1, max_pq), rng.randint(1, max_pq)))
+        return {"chain": {"lengths": [str(x) for x in lengths], "turns": turns, "exit": exit_},
+                "start": {"slope": slope, "heading": rng.choice(["up", "down"])}}
+
+
+def answer_for(spec: dict[str, Any]) -> dict[str, Any]:
+    """The partition answer (JSON round-tripped) with its certificate and spec."""
+    c = spec["chain"]
+    chain = Chain.build([mpq(x) for x in c["lengths"]], c["turns"], c["exit"])
+    slope, heading = slope_of(spec["start"]["slope"]), spec["start"]["heading"]
+    p = partition(chain, slope, heading)
+    answer = partition_json(p, certificate=certificate(chain, slope, heading, p))
+    answer["spec"] = spec
+    return json.loads(json.dumps(answer))
+
+
+def mutate(answer: dict[str, Any], kind: str, rng: random.Random) -> dict[str, Any] | None:
+    """A corrupted copy of ``answer`` (``None`` when ``kind`` does not apply to it)."""
+    a = copy.deepcopy(answer)
+    cover = a["certificate"]["cover"]
+    decided = [e for e in cover if e["steps"]]
+    if kind == "outcome":
+        e = rng.choice(cover)
+        e["outcome"] = rng.choice([o for o in ("exit", "returned", "corner") if o != e["outcome"]])
+    elif kind == "bounces":
+        rng.choice(cover)["bounces"] += rng.choice([-1, 1, 2])
+    elif kind == "endpoint":
+        j = rng.randrange(len(cover))
+        e = cover[j]
+        key = rng.choice(["from", "to"]) if j % 2 == 0 else "y0"
+        old = e[key]
+        if isinstance(old, list):
+            e[key] = [str(Fraction(old[0]) + Fraction(1, rng.randint(3, 10**6))), old[1]]
+        else:
+            e[key] = str(Fraction(old) + Fraction(rng.choice([-1, 1]), rng.randint(3, 10**6)))
+    elif kind == "drop":
+        if len(cover) < 3:
+            return None
+        j = 2 * rng.randrange(len(cover) // 2 + 1)
+        if j + 2 <= len(cover):
+            del cover[j: j + 2]
+        else:
+            del cover[j - 1: j + 1]
+    elif kind == "reorder":
+        if len(cover) < 3:
+            return None
+        j = 2 * rng.randrange(len(cover) // 2)
+        cover[j], cover[j + 2] = cover[j + 2], cover[j]
+    elif kind in ("step", "folds"):
+        pool = [e for e in decided if kind == "step" or any(s[0] == "f" for s in e["steps"])]
+        e = rng.choice(pool)
+        idx = [i for i, s in enumerate(e["steps"]) if kind == "step" or s[0] == "f"]
+        i = rng.choice(idx)
+        s = e["steps"][i]
+        if s[0] == "f":
+            n, wall = int(s[1:].rstrip("w")), s.endswith("w")
+            if kind == "folds" or rng.random() < 0.5:
+                n = max(0, n + rng.choice([-2, -1, 1, 2])) if n else rng.choice([1, 2])
+            else:
+                wall = not wall
+            e["steps"][i] = f"f{n}{'w' if wall else ''}"
+        else:
+            e["steps"][i] = rng.choice([t for t in "seb" if t != s])
+    else:
+        raise ValueError(kind)
+    return a
