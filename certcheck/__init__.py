@@ -36,7 +36,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from certcheck.numbers import Field, Num, parse_rational
+from certcheck.numbers import Field, Num, parse_rational, sign
 from certcheck.replay import Chain, Domain, Reject, replay
 
 __all__ = ["FORMAT", "Result", "check"]
@@ -88,12 +88,12 @@ def _check(answer: dict[str, Any]) -> str:
         raise Reject("heading differs from the spec")
     field = Field(cert["field"])
     slope = field.num(cert["slope"])
-    if slope.sign() <= 0 or _expression(str(start["slope"]), field) != slope:
+    if sign(slope) <= 0 or _expression(str(start["slope"]), field) != slope:
         raise Reject("slope differs from the spec")
     cover = cert["cover"]
     if not isinstance(cover, list) or len(cover) % 2 != 1:
         raise Reject("cover must alternate pieces and points, starting and ending with a piece")
-    prev = Num(Fraction(0), Fraction(0), field.d)
+    prev: Fraction | Num = Fraction(0)
     outcomes = []
     for j, entry in enumerate(cover):
         if j % 2 == 0:

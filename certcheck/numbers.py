@@ -15,7 +15,7 @@ from __future__ import annotations
 from fractions import Fraction
 from math import isqrt
 
-__all__ = ["Field", "Num", "parse_rational"]
+__all__ = ["Field", "Num", "parse_rational", "sign"]
 
 
 def parse_rational(text: object) -> Fraction:
@@ -25,13 +25,20 @@ def parse_rational(text: object) -> Fraction:
     return Fraction(text)
 
 
+def sign(x: Fraction | Num) -> int:
+    """-1, 0 or 1, exactly."""
+    if isinstance(x, Num):
+        return x.sign()
+    return (x > 0) - (x < 0)
+
+
 class Num:
     """``a + b*sqrt(d)``; ``d`` is shared by all operands (checked)."""
 
     __slots__ = ("a", "b", "d")
 
     def __init__(self, a: Fraction, b: Fraction = Fraction(0), d: Fraction = Fraction(0)) -> None:
-        self.a, self.b, self.d = Fraction(a), Fraction(b), d
+        self.a, self.b, self.d = a, b, d
 
     def _o(self, o: object) -> Num:
         if isinstance(o, Num):
@@ -44,6 +51,8 @@ class Num:
         return self.d if self.b else o.d
 
     def __add__(self, o: object) -> Num:
+        if isinstance(o, (int, Fraction)):
+            return Num(self.a + o, self.b, self.d)
         o = self._o(o)
         return Num(self.a + o.a, self.b + o.b, self._d(o))
 
@@ -53,12 +62,16 @@ class Num:
         return Num(-self.a, -self.b, self.d)
 
     def __sub__(self, o: object) -> Num:
+        if isinstance(o, (int, Fraction)):
+            return Num(self.a - o, self.b, self.d)
         return self + (-self._o(o))
 
     def __rsub__(self, o: object) -> Num:
         return self._o(o) - self
 
     def __mul__(self, o: object) -> Num:
+        if isinstance(o, (int, Fraction)):
+            return Num(self.a * o, self.b * o, self.d)
         o = self._o(o)
         d = self._d(o)
         return Num(self.a * o.a + self.b * o.b * d, self.a * o.b + self.b * o.a, d)
@@ -139,11 +152,16 @@ class Field:
             raise ValueError("interval does not isolate one root")
         self.theta = inside[0]
 
-    def num(self, text: object) -> Num:
-        """A rational text, or (in a quadratic field) a coefficient list ``[c0, c1]``."""
+    def num(self, text: object) -> Fraction | Num:
+        """A rational text, or (in a quadratic field) a coefficient list ``[c0, c1]``.
+
+        Rational data stays a plain Fraction; only a quadratic field uses :class:`Num`.
+        """
         if isinstance(text, list):
             if self.degree != 2 or len(text) != 2:
                 raise ValueError(f"bad coefficient list {text!r}")
             c0, c1 = (parse_rational(c) for c in text)
             return Num(c0, Fraction(0), self.d) + self.theta * c1
+        if self.degree == 1:
+            return parse_rational(text)
         return Num(parse_rational(text), Fraction(0), self.d)

@@ -32,7 +32,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from certcheck.numbers import Num
+from certcheck.numbers import Num, sign
 
 __all__ = ["Aff", "Chain", "Domain", "Reject", "replay"]
 
@@ -47,8 +47,7 @@ class Aff:
     __slots__ = ("m", "n")
 
     def __init__(self, m: Any, n: Any = 0) -> None:
-        self.m = m if isinstance(m, Num) else Num(Fraction(m))
-        self.n = n if isinstance(n, Num) else Num(Fraction(n))
+        self.m, self.n = m, n
 
     def __add__(self, o: Any) -> Aff:
         return Aff(self.m + o.m, self.n + o.n) if isinstance(o, Aff) else Aff(self.m + o, self.n)
@@ -69,11 +68,11 @@ class Aff:
 
     __mul__ = __rmul__ = scale
 
-    def at(self, t: Num) -> Num:
+    def at(self, t: Any) -> Any:
         return self.m + self.n * t
 
-    def const(self) -> Num | None:
-        return self.m if self.n.sign() == 0 else None
+    def const(self) -> Any:
+        return self.m if sign(self.n) == 0 else None
 
 
 class Domain:
@@ -91,7 +90,7 @@ class Domain:
         An affine form is > 0 on the open interval iff it is >= 0 at both ends and not
         0 at both; it is >= 0 there iff it is >= 0 at both ends (closed ends suffice).
         """
-        a, b = f.at(self.lo).sign(), f.at(self.hi).sign()
+        a, b = sign(f.at(self.lo)), sign(f.at(self.hi))
         if want == "=":
             ok = a == 0 and b == 0
         elif want == ">=":
@@ -171,8 +170,10 @@ class Chain:
         return (_rational(x), _rational(y)) in self.corners
 
 
-def _rational(x: Num) -> Fraction:
-    if x.b.numerator:
+def _rational(x: Any) -> Fraction:
+    if not isinstance(x, Num):
+        return Fraction(x)
+    if x.b:
         raise Reject("a corner test met an irrational coordinate")
     return x.a
 
@@ -196,7 +197,7 @@ def _transfer(ch: Chain, i: int, j: int, u: Aff, w: Aff, sigma: int, tau: int): 
 def replay(ch: Chain, slope: Num, heading: str, dom: Domain, steps: list[str]
            ) -> tuple[str, int]:
     """Follow ``steps`` from the entrance; return the outcome and the bounce count."""
-    one = Num(Fraction(1), Fraction(0), slope.d)
+    one = Num(Fraction(1), Fraction(0), slope.d) if isinstance(slope, Num) else Fraction(1)
     rs = [slope if ch.frames[i][1][1] == 0 else one / slope for i in range(ch.k)]
     i, u, w, sigma, tau = 0, Aff(0), dom.y0(), 1, (1 if heading == "up" else -1)
     corridor, bounces, todo = True, 0, list(reversed(steps))

@@ -1,0 +1,151 @@
+"""Certificates: the independent checker accepts what the project emits, rejects corruptions.
+
+(1) every certificate of many random partitions is accepted; (2) each kind of
+corruption is rejected, every time; (3) the engine and the checker agree at random
+heights.  Seeded ``random`` keeps the run fixed; bench/certificates.py runs more.
+"""
+
+from __future__ import annotations
+
+import ast
+import pathlib
+import random
+from fractions import Fraction
+
+import pytest
+from gmpy2 import mpq
+
+import certcheck
+from certcheck.numbers import Field
+from certcheck.replay import Chain as CheckChain
+from certcheck.replay import Domain, replay
+from solver.engine import EntranceStart, run
+from solver.geometry import Chain
+from tests.certs import MUTATIONS, answer_for, mutate, random_spec, slope_of
+
+SMALL = {"max_len": 4, "max_den": 2, "max_pq": 4}
+
+
+def known_engine_bug(answer: dict, result: certcheck.Result) -> bool:
+    """Algebraic(0) is truthy, so run() counts a phantom bounce entering a unit segment on a
+    wall line at an irrational slope (see test_engine_phantom_bounce); outcome unaffected."""
+    if result.accepted or "sqrt" not in answer["spec"]["start"]["slope"]:
+        return False
+    if "replay gives" not in result.reason:
+        return False
+    j = int(result.reason.split("cover[")[1].split("]")[0])
+    entry = answer["certificate"]["cover"][j]
+    return j % 2 == 1 and f"('{entry['outcome']}', {entry['bounces'] - 1})" in result.reason
+
+
+def _answers(seed: int, n: int, surd_rate: float) -> list[dict]:
+    rng = random.Random(seed)
+    return [answer_for(random_spec(rng, surd_rate=surd_rate, **SMALL)) for _ in range(n)]
+
+
+@pytest.fixture(scope="module")
+def rational_answers() -> list[dict]:
+    return _answers(1, 1200, 0.0)
+
+
+@pytest.fixture(scope="module")
+def surd_answers() -> list[dict]:
+    return _answers(2, 40, 1.0)
+
+
+def test_accepts_every_emitted_certificate(rational_answers, surd_answers):
+    bugs = 0
+    for a in rational_answers + surd_answers:
+        r = certcheck.check(a)
+        if known_engine_bug(a, r):
+            bugs += 1
+            continue
+        assert r.accepted, (a["spec"], r.reason)
+    assert bugs <= len(surd_answers) // 4
+
+
+@pytest.mark.parametrize("kind", MUTATIONS)
+def test_rejects_every_corruption(kind, rational_answers, surd_answers):
+    rng = random.Random(kind)
+    pool = [a for a in rational_answers[:300] + surd_answers[:20] if certcheck.check(a).accepted]
+    tried = 0
+    for a in pool:
+        bad = mutate(a, kind, rng)
+        if bad is None:
+            continue
+        tried += 1
+        r = certcheck.check(bad)
+        assert not r.accepted, (kind, a["spec"])
+    assert tried >= 100
+
+
+def test_engine_and_checker_agree_at_random_heights(rational_answers, surd_answers):
+    rng = random.Random(3)
+    for a in rational_answers[:400] + surd_answers[:20]:
+        spec, cert = a["spec"], a["certificate"]
+        c = spec["chain"]
+        chain = Chain.build([mpq(x) for x in c["lengths"]], c["turns"], c["exit"])
+        mine = CheckChain([Fraction(x) for x in c["lengths"]], c["turns"], c["exit"])
+        field = Field(cert["field"])
+        slope, heading = slope_of(spec["start"]["slope"]), spec["start"]["heading"]
+        for _ in range(3):
+            y = Fraction(rng.randint(1, 999), 1000)
+            entry = next(e for j, e in enumerate(cert["cover"]) if (
+                field.num(e["from"]) < y < field.num(e["to"]) if j % 2 == 0
+                else field.num(e["y0"]) == y))
+            d = run(chain, EntranceStart(mpq(y) if field.degree == 1 else
+                                         slope.field.element(mpq(y)), slope, heading))
+            assert (d.outcome.value, d.bounces) == (entry["outcome"], entry["bounces"])
+            dom = Domain(field.num(str(y)), field.num(str(y)), point=True)
+            assert replay(mine, field.num(cert["slope"]), heading, dom, entry["steps"]) == \
+                (entry["outcome"], entry["bounces"])
+
+
+def test_worked_cases_and_unsupported():
+    a = answer_for({"chain": {"lengths": ["5"], "turns": [], "exit": "right"},
+                    "start": {"slope": "5/2", "heading": "up"}})
+    assert certcheck.check(a).accepted
+    cube = {"spec": {"chain": a["spec"]["chain"], "start": {"slope": "2**(1/3)"}},
+            "certificate": {**a["certificate"], "field": {"minpoly": ["-2", "0", "0", "1"],
+                                                          "interval": ["1", "2"]}}}
+    r = certcheck.check(cube)
+    assert not r.accepted and r.reason.startswith("unsupported: slope of degree 3")
+    free = {"spec": {"chain": a["spec"]["chain"],
+                     "start": {"point": ["1", "1/2"], "velocity": ["1", "1"]}},
+            "certificate": a["certificate"]}
+    assert certcheck.check(free).reason == "unsupported: free starts"
+    other = {**a, "spec": {**a["spec"], "start": {"slope": "2", "heading": "up"}}}
+    assert certcheck.check(other).reason == "rejected: slope differs from the spec"
+
+
+@pytest.mark.xfail(strict=True, reason="engine: an Algebraic zero is truthy (run.py `if dist`)")
+def test_engine_phantom_bounce():
+    s = slope_of("2*sqrt(7)")
+    y = s.field.element(mpq(6)) - s * mpq(29, 56)
+    chain = Chain.build([mpq(2), mpq(3), mpq(2), mpq(1)], ["left", "left", "right"], "right")
+    d = run(chain, EntranceStart(y, s, "up"))
+    assert (d.outcome.value, d.bounces) == ("exit", 20)   # one reflection at (-1, 4)
+
+
+def test_checker_imports_nothing_from_solver():
+    for path in pathlib.Path(certcheck.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+            assert not any(n.split(".")[0] in ("solver", "service", "proofs_check")
+                           for n in names), path
+
+
+def test_jsonl_loop(rational_answers, tmp_path):
+    import io
+    import json
+
+    from certcheck.__main__ import main, run_lines
+    good = json.dumps(rational_answers[0])
+    bad = json.dumps(mutate(rational_answers[0], "outcome", random.Random(0)))
+    out = io.StringIO()
+    assert run_lines(io.StringIO(good + "\n\n" + good + "\n"), out) == 0
+    assert [json.loads(x)["accepted"] for x in out.getvalue().splitlines()] == [True, True]
+    f = tmp_path / "answers.jsonl"
+    f.write_text(good + "\n" + bad + "\nnot json\n")
+    assert main([str(f)]) == 1
