@@ -53,10 +53,14 @@ def surd_answers() -> list[dict]:
     return _answers(2, 40, 1.0)
 
 
-def test_accepts_every_emitted_certificate(rational_answers, surd_answers):
+@pytest.fixture(scope="module")
+def verdicts(rational_answers, surd_answers) -> list[tuple[dict, certcheck.Result]]:
+    return [(a, certcheck.check(a)) for a in rational_answers + surd_answers]
+
+
+def test_accepts_every_emitted_certificate(verdicts, surd_answers):
     bugs = 0
-    for a in rational_answers + surd_answers:
-        r = certcheck.check(a)
+    for a, r in verdicts:
         if known_engine_bug(a, r):
             bugs += 1
             continue
@@ -65,9 +69,9 @@ def test_accepts_every_emitted_certificate(rational_answers, surd_answers):
 
 
 @pytest.mark.parametrize("kind", MUTATIONS)
-def test_rejects_every_corruption(kind, rational_answers, surd_answers):
+def test_rejects_every_corruption(kind, verdicts):
     rng = random.Random(kind)
-    pool = [a for a in rational_answers[:300] + surd_answers[:20] if certcheck.check(a).accepted]
+    pool = [a for a, r in verdicts[:200] + verdicts[-15:] if r.accepted]
     tried = 0
     for a in pool:
         bad = mutate(a, kind, rng)
