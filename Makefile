@@ -25,10 +25,10 @@ test: $(VENV_OK) browser
 	$(PY) -m pytest
 
 lint: $(VENV_OK)
-	$(PY) -m ruff check solver service proofs_check tests bench
+	$(PY) -m ruff check solver service proofs_check certcheck tests bench
 
 types: $(VENV_OK)
-	$(PY) -m mypy solver service
+	$(PY) -m mypy solver service certcheck
 
 check: lint types test
 

@@ -14,8 +14,9 @@ from __future__ import annotations
 
 from fractions import Fraction
 from math import isqrt
+from typing import Union
 
-__all__ = ["Field", "Num", "parse_rational", "sign"]
+__all__ = ["Field", "Num", "Number", "parse_rational", "sign"]
 
 
 def parse_rational(text: object) -> Fraction:
@@ -45,7 +46,7 @@ class Num:
             if o.b and self.b and o.d != self.d:
                 raise ValueError("numbers from two different fields")
             return o
-        return Num(Fraction(o), Fraction(0), self.d)  # type: ignore[arg-type]
+        return Num(Fraction(o), Fraction(0), self.d)  # type: ignore[call-overload]
 
     def _d(self, o: Num) -> Fraction:
         return self.d if self.b else o.d
@@ -87,6 +88,9 @@ class Num:
     def __truediv__(self, o: object) -> Num:
         return self * self._o(o).inverse()
 
+    def __rtruediv__(self, o: object) -> Num:
+        return self._o(o) * self.inverse()
+
     def sign(self) -> int:
         sa = (self.a > 0) - (self.a < 0)
         sb = (self.b > 0) - (self.b < 0)
@@ -123,6 +127,9 @@ def _is_square(q: Fraction) -> bool:
     return n >= 0 and isqrt(n) ** 2 == n and isqrt(m) ** 2 == m
 
 
+Number = Union[Fraction, Num]
+
+
 class Field:
     """Q, or Q(theta) for a quadratic theta; reads the certificate's numbers into :class:`Num`."""
 
@@ -152,7 +159,7 @@ class Field:
             raise ValueError("interval does not isolate one root")
         self.theta = inside[0]
 
-    def num(self, text: object) -> Fraction | Num:
+    def num(self, text: object) -> Number:
         """A rational text, or (in a quadratic field) a coefficient list ``[c0, c1]``.
 
         Rational data stays a plain Fraction; only a quadratic field uses :class:`Num`.

@@ -32,7 +32,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from certcheck.numbers import Num, sign
+from certcheck.numbers import Num, Number, sign
 
 __all__ = ["Aff", "Chain", "Domain", "Reject", "replay"]
 
@@ -78,7 +78,7 @@ class Aff:
 class Domain:
     """A piece: the open interval ``(lo, hi)``, or the single point ``lo == hi``."""
 
-    def __init__(self, lo: Num, hi: Num, *, point: bool) -> None:
+    def __init__(self, lo: Number, hi: Number, *, point: bool) -> None:
         self.lo, self.hi, self.point = lo, hi, point
 
     def y0(self) -> Aff:
@@ -165,7 +165,7 @@ class Chain:
         _, eu, ew = self.frames[i]
         return sigma * eu[0] + tau * ew[0], sigma * eu[1] + tau * ew[1]
 
-    def is_corner(self, i: int, u: Num, w: Num) -> bool:
+    def is_corner(self, i: int, u: Number, w: Number) -> bool:
         x, y = self.point(i, u, w)
         return (_rational(x), _rational(y)) in self.corners
 
@@ -178,7 +178,7 @@ def _rational(x: Any) -> Fraction:
     return x.a
 
 
-def _const(x: Aff, what: str) -> Num:
+def _const(x: Aff, what: str) -> Number:
     c = x.const()
     if c is None:
         raise Reject(f"{what} is not constant on the piece")
@@ -194,11 +194,11 @@ def _transfer(ch: Chain, i: int, j: int, u: Aff, w: Aff, sigma: int, tau: int): 
     return u2, w2, vx * eu[0] + vy * eu[1], vx * ew[0] + vy * ew[1]
 
 
-def replay(ch: Chain, slope: Num, heading: str, dom: Domain, steps: list[str]
+def replay(ch: Chain, slope: Number, heading: str, dom: Domain, steps: list[str]
            ) -> tuple[str, int]:
     """Follow ``steps`` from the entrance; return the outcome and the bounce count."""
-    one = Num(Fraction(1), Fraction(0), slope.d) if isinstance(slope, Num) else Fraction(1)
-    rs = [slope if ch.frames[i][1][1] == 0 else one / slope for i in range(ch.k)]
+    one: Any = Num(Fraction(1), Fraction(0), slope.d) if isinstance(slope, Num) else Fraction(1)
+    rs: list[Any] = [slope if ch.frames[i][1][1] == 0 else one / slope for i in range(ch.k)]
     i, u, w, sigma, tau = 0, Aff(0), dom.y0(), 1, (1 if heading == "up" else -1)
     corridor, bounces, todo = True, 0, list(reversed(steps))
 

@@ -113,7 +113,8 @@ def test_worked_cases_and_unsupported():
             "certificate": {**a["certificate"], "field": {"minpoly": ["-2", "0", "0", "1"],
                                                           "interval": ["1", "2"]}}}
     r = certcheck.check(cube)
-    assert not r.accepted and r.reason.startswith("unsupported: slope of degree 3")
+    assert not r.accepted
+    assert r.reason.startswith("unsupported: slope of degree 3")
     free = {"spec": {"chain": a["spec"]["chain"],
                      "start": {"point": ["1", "1/2"], "velocity": ["1", "1"]}},
             "certificate": a["certificate"]}
