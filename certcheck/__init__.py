@@ -122,6 +122,10 @@ def _check(answer: dict[str, Any]) -> str:
         _summary(answer, cover, field)
     if "claim" in cert:
         _claim(cert["claim"], outcomes)
+        if answer.get("verdict", cert["claim"]["verdict"]) != cert["claim"]["verdict"]:
+            raise Reject("the answer's verdict is not the certificate's claim")
+    elif "verdict" in answer:
+        raise Reject("a verdict without a claim in the certificate")
     return f"{len(cover) // 2 + 1} pieces and {len(cover) // 2} points checked"
 
 
