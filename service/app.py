@@ -16,6 +16,7 @@ from fastapi import FastAPI
 from fastapi.responses import FileResponse
 
 from service.bodylimit import BodyLimit
+from service.certify import router as certify_router
 from service.config import Settings, load_settings
 from service.errors import install_handlers
 from service.models import JOB_KINDS, MAX_BATCH
@@ -68,6 +69,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.state.settings = chosen
     install_handlers(application, union_tags=JOB_KINDS)
     application.include_router(router)
+    application.include_router(certify_router)
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes)
 
     @application.get("/", include_in_schema=False)
