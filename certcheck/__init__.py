@@ -68,7 +68,8 @@ def check(answer: dict[str, Any]) -> Result:
         return Result(False, str(exc))
     except Reject as exc:
         return Result(False, f"rejected: {exc}")
-    except (KeyError, TypeError, ValueError, ZeroDivisionError, AttributeError) as exc:
+    except (KeyError, IndexError, TypeError, ValueError, ZeroDivisionError, AttributeError,
+            RecursionError) as exc:
         return Result(False, f"rejected: malformed ({type(exc).__name__}: {exc})")
 
 

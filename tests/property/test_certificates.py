@@ -132,6 +132,16 @@ def test_engine_phantom_bounce():
     assert (d.outcome.value, d.bounces) == ("exit", 20)   # one reflection at (-1, 4)
 
 
+def test_checker_surface_and_malformed_input():
+    assert certcheck.__all__ == ["FORMAT", "Result", "check"]
+    assert not certcheck.check({}).accepted
+    deep = {"chain": {"lengths": ["1"], "turns": [], "exit": "end"},
+            "start": {"slope": "(" * 900 + "1" + ")" * 900},
+            "certificate": {"format": "pipechain-cert/1", "heading": "up", "field": None,
+                            "slope": "1", "cover": []}}
+    assert not certcheck.check(deep).accepted
+
+
 def test_checker_imports_nothing_from_solver():
     for path in pathlib.Path(certcheck.__file__).parent.glob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
