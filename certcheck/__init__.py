@@ -178,6 +178,11 @@ def _expression(text: str, field: Field) -> Num:
     if not isinstance(text, str) or len(text) > 2000:
         raise Unsupported("slope expression")
     tokens = [m.groups() for m in _TOKEN.finditer(text) if m.group(0).strip()]
+    depth = 0
+    for t in tokens:
+        depth += (t[2] == "(") - (t[2] == ")")
+        if depth > 50:
+            raise Unsupported("slope expression nested too deeply")
     pos = 0
 
     def peek() -> str:
