@@ -31,10 +31,10 @@ test-fast: $(VENV_OK)
 	PIPECHAIN_TEST_FAST=1 $(PY) -m pytest -m "not processes and not slow"
 
 lint: $(VENV_OK)
-	$(PY) -m ruff check cli solver sweeps service proofs_check tests bench
+	$(PY) -m ruff check cli solver sweeps service proofs_check certcheck tests bench
 
 types: $(VENV_OK)
-	$(PY) -m mypy solver sweeps proofs_check service cli
+	$(PY) -m mypy solver sweeps proofs_check service cli certcheck
 
 # the layer contract of pyproject.toml ([tool.importlinter])
 imports: $(VENV_OK)

@@ -6,7 +6,7 @@ import importlib
 import sys
 
 MODULES = ["bench.engine", "bench.numbers", "bench.partition_smt", "bench.service", "bench.search",
-           "bench.atlas"]
+           "bench.atlas", "bench.certificates"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]
