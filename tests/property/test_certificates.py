@@ -26,18 +26,6 @@ from tests.certs import MUTATIONS, answer_for, mutate, random_spec, slope_of
 SMALL = {"max_len": 4, "max_den": 2, "max_pq": 4}
 
 
-def known_engine_bug(answer: dict, result: certcheck.Result) -> bool:
-    """Algebraic(0) is truthy, so run() counts a phantom bounce entering a unit segment on a
-    wall line at an irrational slope (see test_engine_phantom_bounce); outcome unaffected."""
-    if result.accepted or "sqrt" not in answer["spec"]["start"]["slope"]:
-        return False
-    if "replay gives" not in result.reason:
-        return False
-    j = int(result.reason.split("cover[")[1].split("]")[0])
-    entry = answer["certificate"]["cover"][j]
-    return j % 2 == 1 and f"('{entry['outcome']}', {entry['bounces'] - 1})" in result.reason
-
-
 def _answers(seed: int, n: int, surd_rate: float) -> list[dict]:
     rng = random.Random(seed)
     return [answer_for(random_spec(rng, surd_rate=surd_rate, **SMALL)) for _ in range(n)]
@@ -58,14 +46,9 @@ def verdicts(rational_answers, surd_answers) -> list[tuple[dict, certcheck.Resul
     return [(a, certcheck.check(a)) for a in rational_answers + surd_answers]
 
 
-def test_accepts_every_emitted_certificate(verdicts, surd_answers):
-    bugs = 0
+def test_accepts_every_emitted_certificate(verdicts):
     for a, r in verdicts:
-        if known_engine_bug(a, r):
-            bugs += 1
-            continue
         assert r.accepted, (a["spec"], r.reason)
-    assert bugs <= len(surd_answers) // 4
 
 
 @pytest.mark.parametrize("kind", MUTATIONS)
@@ -123,13 +106,18 @@ def test_worked_cases_and_unsupported():
     assert certcheck.check(other).reason == "rejected: slope differs from the spec"
 
 
-@pytest.mark.xfail(strict=True, reason="engine: an Algebraic zero is truthy (run.py `if dist`)")
-def test_engine_phantom_bounce():
+def test_no_phantom_bounce_on_a_wall_line_at_an_irrational_slope():
+    """Regression: an algebraic zero was truthy, so the engine counted one reflection twice
+    when it entered a unit segment exactly on a wall line (the checker found it)."""
     s = slope_of("2*sqrt(7)")
-    y = s.field.element(mpq(6)) - s * mpq(29, 56)
+    theta = s.field.theta
+    y = 6 - theta * mpq(29, 28)          # 6 - 29*sqrt(7)/14, a point of the partition
+    assert 0 < y < 1
     chain = Chain.build([mpq(2), mpq(3), mpq(2), mpq(1)], ["left", "left", "right"], "right")
     d = run(chain, EntranceStart(y, s, "up"))
     assert (d.outcome.value, d.bounces) == ("exit", 20)   # one reflection at (-1, 4)
+    a = answer_for({"chain": chain.as_json(), "start": {"slope": "2*sqrt(7)", "heading": "up"}})
+    assert certcheck.check(a).accepted
 
 
 def test_checker_surface_and_malformed_input():
