@@ -8,7 +8,7 @@ export PYTHONHASHSEED := 0
 $(VENV_OK): pyproject.toml constraints.txt
 	python3 -m venv .venv
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[test]'
+	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,cvc5]'
 	touch $(VENV_OK)
 
 setup: $(VENV_OK)
