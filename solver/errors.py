@@ -9,6 +9,7 @@
     │   │   └── SelfIntersection          two segments overlap or touch
     │   └── InvalidStart                  y0, slope, heading, point, velocity
     ├── SolverFailure (RuntimeError)      Z3 crashed or answered nonsense
+    │   └── NotPortable                   a formula has no standard SMT-LIB2 text
     └── ReplayMismatch (AssertionError)   a counterexample did not replay: a bug
 
 Every error carries ``field`` (a dotted path such as ``chain.lengths[2]``, or
@@ -25,6 +26,7 @@ __all__ = [
     "InvalidInput",
     "InvalidNumber",
     "InvalidStart",
+    "NotPortable",
     "PipeError",
     "ReplayMismatch",
     "SelfIntersection",
@@ -83,6 +85,10 @@ class InvalidStart(InvalidInput):
 
 class SolverFailure(PipeError, RuntimeError):
     """The SMT solver failed in a way that is not an honest ``unknown``."""
+
+
+class NotPortable(SolverFailure):
+    """A Z3 formula uses a symbol outside standard SMT-LIB2, so a second solver cannot read it."""
 
 
 class ReplayMismatch(PipeError, AssertionError):

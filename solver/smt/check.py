@@ -1,7 +1,11 @@
 """The only place that calls Z3's ``check()``, always with a timeout and an rlimit.
 
 :func:`solve` returns a :class:`SolverAnswer`: ``sat`` (with the model), ``unsat``
-or ``unknown`` (with Z3's reason).  Z3 exceptions become :class:`SolverFailure`.
+or ``unknown`` (with Z3's reason, typed as an :class:`~solver.smt.unknown.Unknown` in
+``kind``).  Z3 exceptions become :class:`SolverFailure`.  With ``solvers=`` (a
+:class:`~solver.smt.solvers.Solvers`, default :func:`~solver.smt.solvers.current_solvers`)
+other solvers decide the same query too (:mod:`solver.smt.quorum`); ``answers`` then holds
+each solver's own answer.
 """
 
 from __future__ import annotations
@@ -13,8 +17,10 @@ from typing import Any
 import z3
 
 from solver.errors import SolverFailure
+from solver.smt.solvers import Solvers, current_solvers
+from solver.smt.unknown import classify_z3
 
-__all__ = ["DEFAULT_LIMITS", "Limits", "SolverAnswer", "smtlib", "solve"]
+__all__ = ["DEFAULT_LIMITS", "Limits", "SolverAnswer", "smtlib", "solve", "z3_check"]
 
 
 @dataclass(frozen=True)
@@ -34,15 +40,24 @@ DEFAULT_LIMITS = Limits()
 @dataclass(frozen=True)
 class SolverAnswer:
     status: str                      # "sat", "unsat" or "unknown"
-    model: z3.ModelRef | None
+    model: Any                       # z3.ModelRef, or any object with a z3-like eval()
     reason: str
     seconds: float
     statistics: dict[str, Any] = field(default_factory=dict)
+    kind: str = ""                   # unknown: an Unknown value (timeout, rlimit, ...)
+    answers: tuple[dict[str, Any], ...] = ()  # each solver's answer when several decided
 
     def info(self, limits: Limits) -> dict[str, Any]:
-        return {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
-                "status": self.status, "reason": self.reason,
-                "seconds": round(self.seconds, 4), "statistics": self.statistics}
+        out = {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
+               "status": self.status, "reason": self.reason,
+               "seconds": round(self.seconds, 4), "statistics": self.statistics}
+        if self.kind:
+            out["kind"] = self.kind
+        if self.answers:
+            out["name"] = "+".join(a["name"] for a in self.answers)
+            out["version"] = "+".join(a["version"] for a in self.answers)
+            out["solvers"] = list(self.answers)
+        return out
 
 
 def smtlib(solver: z3.Solver, logic: str, limits: Limits) -> str:
@@ -55,8 +70,22 @@ def smtlib(solver: z3.Solver, logic: str, limits: Limits) -> str:
     return head + solver.sexpr() + "(check-sat)\n(get-model)\n"
 
 
-def solve(solver: z3.Solver, limits: Limits) -> SolverAnswer:
-    """Check ``solver`` under ``limits``; interpret ``unknown`` with its reason."""
+def solve(solver: z3.Solver, limits: Limits, *, solvers: Solvers | None = None
+          ) -> SolverAnswer:
+    """Check ``solver`` under ``limits``; interpret ``unknown`` with its reason.
+
+    ``solvers`` other than Z3 alone hand the query to :func:`solver.smt.quorum.decide`.
+    """
+    chosen = solvers if solvers is not None else current_solvers()
+    if not chosen.z3_only:
+        from solver.smt.quorum import decide  # quorum builds on this module
+
+        return decide(solver, limits, chosen)
+    return z3_check(solver, limits)
+
+
+def z3_check(solver: z3.Solver, limits: Limits) -> SolverAnswer:
+    """Z3 alone: the one call of ``check()``."""
     solver.set("timeout", int(limits.timeout_ms))
     solver.set("rlimit", int(limits.rlimit))
     start = time.perf_counter()
@@ -71,4 +100,6 @@ def solve(solver: z3.Solver, limits: Limits) -> SolverAnswer:
         return SolverAnswer("sat", solver.model(), "", seconds, statistics)
     if result == z3.unsat:
         return SolverAnswer("unsat", None, "", seconds, statistics)
-    return SolverAnswer("unknown", None, solver.reason_unknown(), seconds, statistics)
+    reason = solver.reason_unknown()
+    kind = classify_z3(reason, rlimit_used=statistics.get("rlimit count"), rlimit=limits.rlimit)
+    return SolverAnswer("unknown", None, reason, seconds, statistics, kind.value)

@@ -29,6 +29,7 @@ from gmpy2 import mpq
 from solver.geometry import Chain
 from solver.smt.check import Limits, SolverAnswer, solve
 from solver.smt.encode import CORRIDOR, RUN, Encoding, State, model_fraction
+from solver.smt.solvers import Solvers
 
 __all__ = ["Exploration", "explore", "explore_orbits"]
 
@@ -48,6 +49,16 @@ class Exploration:
     seconds: float = 0.0
     script: list[str] = field(default_factory=list)
     last: SolverAnswer | None = None
+    solvers: dict[str, dict[str, Any]] = field(default_factory=dict)  # per solver: checks, s
+
+    def tally(self, ans: SolverAnswer) -> None:
+        """Add one check's per-solver answers (a quorum's) to :attr:`solvers`."""
+        for a in ans.answers:
+            t = self.solvers.setdefault(a["name"], {"version": a["version"], "checks": 0,
+                                                    "seconds": 0.0, "unknown": 0})
+            t["checks"] += 1
+            t["seconds"] = round(t["seconds"] + a["seconds"], 4)
+            t["unknown"] += a["status"] == "unknown"
 
 
 class _Search:
@@ -58,7 +69,8 @@ class _Search:
     """
 
     def __init__(self, chain: Chain, slope: mpq, cap: int, limits: Limits, deadline: float,
-                 *, prefix: str = "p") -> None:
+                 *, prefix: str = "p", solvers: Solvers | None = None) -> None:
+        self.solvers = solvers
         self.enc = Encoding(chain, slope, 0, prefix=prefix)
         self.prefix = prefix
         self.chain, self.cap, self.limits, self.deadline = chain, cap, limits, deadline
@@ -102,9 +114,14 @@ class _Search:
         self._log("(check-sat)")
         self.out.checks += 1
         ans = solve(self.solver, Limits(min(remaining, self.limits.timeout_ms),
-                                        self.limits.rlimit))
+                                        self.limits.rlimit), solvers=self.solvers)
         self.out.last = ans
+        self.out.tally(ans)
         return ans
+
+    @staticmethod
+    def _who(ans: SolverAnswer) -> str:
+        return "+".join(a["name"] for a in ans.answers) if ans.answers else "z3"
 
     # -- the search --------------------------------------------------------------------------
     def _state(self, j: int) -> State:
@@ -132,7 +149,7 @@ class _Search:
             self._pop()
             if ans.status == "unknown":
                 self.out.complete = False
-                self.out.reason = f"z3 unknown at depth {j + 1}: {ans.reason}"
+                self.out.reason = f"{self._who(ans)} unknown at depth {j + 1}: {ans.reason}"
                 return
             if ans.status == "unsat":
                 return
@@ -166,7 +183,7 @@ class _Search:
                 return True
             if ans.status == "unknown":
                 self.out.complete = False
-                self.out.reason = f"z3 unknown on an orbit check: {ans.reason}"
+                self.out.reason = f"{self._who(ans)} unknown on an orbit check: {ans.reason}"
                 return True
             return False
         finally:
@@ -224,13 +241,14 @@ def _constants(expr: z3.ExprRef) -> Iterator[z3.ExprRef]:
 
 
 def explore(chain: Chain, slope: mpq, heading: str, stop: set[int], *, cap: int,
-            limits: Limits) -> Exploration:
+            limits: Limits, solvers: Solvers | None = None) -> Exploration:
     """Search the feasible paths for a terminal status in ``stop`` (see module docstring).
 
     ``limits.timeout_ms`` bounds the whole search; each check gets what is left.
     """
     start = time.monotonic()
-    search = _Search(chain, mpq(slope), cap, limits, start + limits.timeout_ms / 1000)
+    search = _Search(chain, mpq(slope), cap, limits, start + limits.timeout_ms / 1000,
+                     solvers=solvers)
     entrance = z3.And(search.y0 > 0, search.y0 < 1, search.enc.entrance(search.y0, heading))
     search.run(entrance, (0, CORRIDOR, 1, 1 if heading == "up" else -1), stop)
     search.out.seconds = time.monotonic() - start
@@ -238,13 +256,14 @@ def explore(chain: Chain, slope: mpq, heading: str, stop: set[int], *, cap: int,
 
 
 def explore_orbits(chain: Chain, slope: mpq, period: int, starts: list[Any], *, cap: int,
-                   limits: Limits) -> tuple[Exploration, State]:
+                   limits: Limits, solvers: Solvers | None = None
+                   ) -> tuple[Exploration, State]:
     """Search a path from one of ``starts`` back to its own first state within ``period``
     bounces.  Each start is ``(location, state0 -> constraint)``; ``found["model"]`` is
     Z3's model, and a complete search without one proves there is no such orbit."""
     start = time.monotonic()
     search = _Search(chain, mpq(slope), cap, limits, start + limits.timeout_ms / 1000,
-                     prefix="o")
+                     prefix="o", solvers=solvers)
     s0 = search.states[0]
     search.goal = lambda st: z3.And(st.same(s0, bounces=False), st.b >= 1)
     search.prune = lambda st: st.b <= period

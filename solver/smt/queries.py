@@ -42,7 +42,8 @@ from solver.smt.encode import (
     model_fraction,
     real,
 )
-from solver.smt.paths import MAX_LOG_LINES, explore, explore_orbits
+from solver.smt.paths import MAX_LOG_LINES, Exploration, explore, explore_orbits
+from solver.smt.solvers import Solvers
 
 __all__ = ["ProofResult", "Verdict", "entrance_never_trapped", "find_orbits", "prove"]
 
@@ -110,13 +111,14 @@ def _entrance_query(chain: Chain, slope: Any, heading: str, steps: int
 
 def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quantifier: str,
           slope_range: tuple[mpq, mpq] | None = None, steps: int | None = None,
-          limits: Limits = DEFAULT_LIMITS) -> ProofResult:
+          limits: Limits = DEFAULT_LIMITS, solvers: Solvers | None = None) -> ProofResult:
     """Decide ``for all`` / ``exists`` y0 in (0,1) (and slope in ``slope_range``): outcome in S.
 
     For a fixed rational slope every feasible path is followed to its end
     (:mod:`solver.smt.paths`), so ``proved`` means for all heights.  For a slope range the
     unrolling depth is ``steps``, stated in the answer: ``proved`` then means "within that
-    many steps".
+    many steps".  ``solvers`` (default: Z3 alone, or what :func:`~solver.smt.solvers.using`
+    set) decide each query; a quorum's disagreement is ``unknown``.
     """
     wanted = _outcomes(outcomes)
     if quantifier not in ("for-all", "exists"):
@@ -126,7 +128,7 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
         if hasattr(slope, "field"):
             raise InvalidInput("Z3 queries at a fixed slope need a rational slope; "
                                "give an irrational one as a slope range", field="start.slope")
-        return _prove_by_paths(chain, mpq(slope), heading, wanted, quantifier, limits)
+        return _prove_by_paths(chain, mpq(slope), heading, wanted, quantifier, limits, solvers)
     n = steps if steps is not None else STEPS_PER_CROSSING * 4 * chain.k
     bound = {"steps": n, "complete": False,
              "note": "bounded unrolling: trajectories still running after it count as "
@@ -138,7 +140,7 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
     in_s = z3.Or([enc.final().st == v for v in wanted])
     s.add(z3.Not(in_s) if quantifier == "for-all" else in_s)
     text = smtlib(s, "QF_NIRA", limits)
-    ans = solve(s, limits)
+    ans = solve(s, limits, solvers=solvers)
     info = ans.info(limits)
     if ans.status == "unknown":
         return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, n, bound)
@@ -160,17 +162,17 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
 
 
 def _prove_by_paths(chain: Chain, slope: mpq, heading: str, wanted: list[int],
-                    quantifier: str, limits: Limits) -> ProofResult:
+                    quantifier: str, limits: Limits, solvers: Solvers | None) -> ProofResult:
     """A fixed rational slope: every feasible path followed to its end (solver.smt.paths)."""
     cap = _step_cap(chain, slope)
     every = {EXIT, RETURNED, CORNER}
     stop = every - set(wanted) if quantifier == "for-all" else set(wanted)
-    search = explore(chain, slope, heading, stop, cap=cap, limits=limits)
+    search = explore(chain, slope, heading, stop, cap=cap, limits=limits, solvers=solvers)
     text = _script(search.script, limits)
     info = {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
             "method": "path exploration", "checks": search.checks, "paths": search.paths,
             "max_depth": search.max_depth, "seconds": round(search.seconds, 4),
-            "statistics": search.last.statistics if search.last else {}}
+            "statistics": search.last.statistics if search.last else {}, **_quorum(search)}
     bound = {"steps": search.max_depth, "cap_steps": cap, "complete": search.complete,
              "note": "every feasible path was followed until its status left RUN; the cap "
                      "is the documented crossing bound in steps"}
@@ -191,6 +193,13 @@ def _prove_by_paths(chain: Chain, slope: mpq, heading: str, wanted: list[int],
     verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
     return ProofResult(verdict, "witness height found", cex, text, info, search.max_depth,
                        bound)
+
+
+def _quorum(search: Exploration) -> dict[str, Any]:
+    """Which solvers decided the checks of a search, and their totals (empty: Z3 alone)."""
+    if not search.solvers:
+        return {}
+    return {"name": "+".join(search.solvers), "solvers": search.solvers}
 
 
 def _script(lines: list[str], limits: Limits) -> str:
@@ -215,8 +224,8 @@ def _replay(chain: Chain, y0: mpq, slope: mpq, heading: str, status: int) -> dic
             "claimed": claimed, "bounces": d.bounces, "spec": spec, "replayed": True}
 
 
-def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Limits = DEFAULT_LIMITS
-                ) -> ProofResult:
+def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Limits = DEFAULT_LIMITS,
+                solvers: Solvers | None = None) -> ProofResult:
     """Search a trapped periodic orbit of period <= ``period`` bounces; ``none`` proves absence.
 
     Every periodic orbit crosses some junction portal forward (the chain is a path of
@@ -242,11 +251,13 @@ def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Limits = DEFAU
                 return z3.And(s0.seg == seg, s0.part == CORRIDOR, s0.u == 0, s0.sg == 1,
                               s0.ta == ta, s0.st == RUN, s0.b == 0, z3.Or(inside, wall))
             starts.append(((seg, CORRIDOR, 1, ta), first))
-    search, s0 = explore_orbits(chain, mpq(slope), period, starts, cap=steps, limits=limits)
+    search, s0 = explore_orbits(chain, mpq(slope), period, starts, cap=steps, limits=limits,
+                                solvers=solvers)
     text = _script(search.script, limits)
     info = {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
             "method": "path exploration", "checks": search.checks, "paths": search.paths,
-            "max_depth": search.max_depth, "seconds": round(search.seconds, 4)}
+            "max_depth": search.max_depth, "seconds": round(search.seconds, 4),
+            **_quorum(search)}
     bound = {"steps": steps, "period": period, "complete": search.complete}
     if search.found is None:
         if not search.complete:
@@ -280,7 +291,8 @@ def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Limits = DEFAU
 
 
 def entrance_never_trapped(chain: Chain, slope: mpq, heading: str, steps: int, *,
-                           limits: Limits = DEFAULT_LIMITS) -> ProofResult:
+                           limits: Limits = DEFAULT_LIMITS, solvers: Solvers | None = None
+                           ) -> ProofResult:
     """Z3 checks that no trajectory from the entrance repeats a state within ``steps``.
 
     (The reversibility argument says it never does: the entrance state has no preimage.)
@@ -290,7 +302,7 @@ def entrance_never_trapped(chain: Chain, slope: mpq, heading: str, steps: int, *
                for a in range(steps) for b in range(a + 1, steps + 1)]
     s.add(z3.Or(repeats))
     text = smtlib(s, "QF_LIRA", limits)
-    ans = solve(s, limits)
+    ans = solve(s, limits, solvers=solvers)
     info = ans.info(limits)
     bound = {"steps": steps}
     if ans.status == "unsat":
