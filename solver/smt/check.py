@@ -101,5 +101,6 @@ def z3_check(solver: z3.Solver, limits: Limits) -> SolverAnswer:
     if result == z3.unsat:
         return SolverAnswer("unsat", None, "", seconds, statistics)
     reason = solver.reason_unknown()
-    kind = classify_z3(reason, rlimit_used=statistics.get("rlimit count"), rlimit=limits.rlimit)
+    kind = classify_z3(reason, rlimit_used=statistics.get("rlimit count"), rlimit=limits.rlimit,
+                       seconds=seconds, timeout_ms=limits.timeout_ms)
     return SolverAnswer("unknown", None, reason, seconds, statistics, kind.value)

@@ -30,7 +30,7 @@ import z3
 
 from solver.errors import NotPortable, SolverFailure
 from solver.smt.check import Limits, SolverAnswer
-from solver.smt.portable import Features, constants, declaration, features
+from solver.smt.portable import Features, constants, declaration, text_features
 from solver.smt.unknown import Unknown
 
 __all__ = ["Cvc5", "Cvc5Model", "ScriptCheck", "available", "run_script", "version"]
@@ -133,7 +133,8 @@ class _Session:
                 return
             cmd.invoke(self.solver, self.sm)
 
-    def sync(self, assertions: list[z3.ExprRef]) -> None:
+    def sync(self, assertions: list[z3.ExprRef]) -> Features | None:
+        """Make cvc5's assertions Z3's; the features needed when the logic is too narrow."""
         n, top = 0, min(len(assertions), len(self.asserted))
         while n < top and assertions[n].get_id() == self.asserted[n].get_id():
             n += 1
@@ -142,7 +143,11 @@ class _Session:
             del self.asserted[len(self.asserted) - self.levels.pop():]
         new = assertions[len(self.asserted):]
         if not new:
-            return
+            return None
+        bodies = [a.sexpr() for a in new]
+        need = text_features("\n".join(bodies))
+        if not self.logic.covers(need):
+            return self.logic | need
         text = []
         for c in constants(new):
             name = c.decl().name()
@@ -152,8 +157,9 @@ class _Session:
         self.solver.push()
         self.levels.append(len(new))
         self.asserted += new
-        text += [f"(assert {a.sexpr()})" for a in new]
+        text += [f"(assert {b})" for b in bodies]
         self._feed("\n".join(text) + "\n")
+        return None
 
     def model(self) -> Cvc5Model:
         names = list(self.declared)
@@ -184,12 +190,16 @@ class Cvc5:
         return version()
 
     def _session(self, solver: z3.Solver, assertions: list[z3.ExprRef]) -> _Session:
-        need = features(assertions)
+        """The solver's session, synchronised; rebuilt when a new formula needs more logic."""
         s = _SESSIONS.get(solver)
-        if s is None or s.rlimit != self.rlimit or not s.logic.covers(need):
-            wider = need if s is None else s.logic | need
+        if s is None or s.rlimit != self.rlimit:
+            s = _Session(Features(True, True, True, False), self.rlimit)
+            _SESSIONS[solver] = s
+        wider = s.sync(assertions)
+        if wider is not None:
             s = _Session(wider, self.rlimit)
             _SESSIONS[solver] = s
+            s.sync(assertions)
         return s
 
     def check(self, solver: z3.Solver, limits: Limits, *, model: bool = True) -> SolverAnswer:
@@ -198,7 +208,6 @@ class Cvc5:
         assertions = list(solver.assertions())
         try:
             session = self._session(solver, assertions)
-            session.sync(assertions)
             session.solver.setOption("tlimit-per", str(max(1, int(limits.timeout_ms))))
             result = session.solver.checkSat()
         except NotPortable as exc:

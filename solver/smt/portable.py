@@ -15,6 +15,7 @@ comments.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
@@ -22,7 +23,7 @@ import z3
 
 from solver.errors import NotPortable
 
-__all__ = ["Features", "constants", "declaration", "features", "script"]
+__all__ = ["Features", "constants", "declaration", "features", "script", "text_features"]
 
 
 _STANDARD = {
@@ -105,6 +106,28 @@ def features(formulas: Iterable[z3.ExprRef]) -> Features:
             raise NotPortable("an irrational algebraic literal has no SMT-LIB2 syntax")
         todo.extend(e.children())
     return Features(ints, reals, nonlinear, quantifiers)
+
+
+_NAMES = {"true", "false", "=", "distinct", "ite", "and", "or", "not", "=>", "xor", "<=", ">=",
+          "<", ">", "+", "-", "*", "/", "div", "mod", "abs", "to_real", "to_int", "is_int",
+          "let", "forall", "exists", "Int", "Real", "Bool"}
+_HEAD = re.compile(r"\(\s*([^\s()]+)")
+_LET_NAME = re.compile(r"a!\d+")
+
+
+def text_features(text: str) -> Features:
+    """:func:`features` from the rendered text: cheaper, and nonlinear is assumed.
+
+    Only the symbols in head position are checked; Z3's ``let`` names (``a!1``) pass.
+
+    >>> text_features("(and (> x 1) (< (to_real n) x))").logic
+    'QF_NIRA'
+    """
+    for head in set(_HEAD.findall(text)):
+        if head not in _NAMES and not _LET_NAME.fullmatch(head):
+            raise NotPortable(f"z3 symbol {head!r} is not standard SMT-LIB2")
+    quantified = "(forall" in text or "(exists" in text
+    return Features(ints=True, reals=True, nonlinear=True, quantifiers=quantified)
 
 
 def constants(formulas: Iterable[z3.ExprRef]) -> Iterator[z3.ExprRef]:

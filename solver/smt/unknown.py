@@ -23,9 +23,12 @@ class Unknown(str, Enum):
     OTHER = "other"
 
 
-def classify_z3(reason: str, *, rlimit_used: int | None = None, rlimit: int | None = None
-                ) -> Unknown:
+def classify_z3(reason: str, *, rlimit_used: int | None = None, rlimit: int | None = None,
+                seconds: float | None = None, timeout_ms: int | None = None) -> Unknown:
     """Z3's ``reason_unknown()`` as an :class:`Unknown`.
+
+    ``canceled`` is an exhausted rlimit when the counter reached it, a timeout when the
+    wall clock did (Z3 says either ``timeout`` or ``canceled`` then), else an interrupt.
 
     >>> classify_z3("timeout").value, classify_z3("canceled", rlimit_used=10, rlimit=10).value
     ('timeout', 'rlimit')
@@ -42,5 +45,7 @@ def classify_z3(reason: str, *, rlimit_used: int | None = None, rlimit: int | No
     if "incomplete" in text or "failed" in text or "gave up" in text:
         return Unknown.INCOMPLETE
     if "cancel" in text or "interrupt" in text:
+        if seconds is not None and timeout_ms and seconds * 1000 >= 0.9 * timeout_ms:
+            return Unknown.TIMEOUT
         return Unknown.INTERRUPTED
     return Unknown.OTHER
