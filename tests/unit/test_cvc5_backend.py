@@ -7,12 +7,12 @@ import z3
 
 pytest.importorskip("cvc5")
 
-from solver.errors import NotPortable  # noqa: E402
-from solver.smt import Limits, Unknown  # noqa: E402
-from solver.smt.check import smtlib, z3_check  # noqa: E402
-from solver.smt.cvc5_backend import Cvc5, run_script  # noqa: E402
-from solver.smt.portable import features, script, text_features  # noqa: E402
-from solver.smt.unknown import classify_z3  # noqa: E402
+from solver.errors import NotPortable
+from solver.smt import Limits, Unknown
+from solver.smt.check import smtlib, z3_check
+from solver.smt.cvc5_backend import Cvc5, run_script
+from solver.smt.portable import features, script, text_features
+from solver.smt.unknown import classify_z3
 
 QUICK = Limits(timeout_ms=10_000, rlimit=50_000_000)
 
@@ -84,7 +84,8 @@ def test_portable_script_and_logic():
     assert features([x * y > 1, z3.ToReal(n) < x]).logic == "QF_NIRA"
     text = script([x * y > 1, x < 0, y < 0])
     assert "(set-logic QF_NRA)" in text
-    assert ":rlimit" not in text and ":timeout" not in text
+    assert ":rlimit" not in text
+    assert ":timeout" not in text
     assert [c.status for c in run_script(text, timeout_ms=5_000)] == ["sat"]
 
 

@@ -54,7 +54,8 @@ def test_disagreement_is_unknown_with_both_answers():
     a = solve(_unsat(), LIMITS, solvers=Solvers(("z3", Contrarian())))
     assert a.status == "unknown"
     assert a.kind == Unknown.DISAGREEMENT.value
-    assert "z3 says unsat" in a.reason and "contrarian says sat" in a.reason
+    assert "z3 says unsat" in a.reason
+    assert "contrarian says sat" in a.reason
     assert [(r["name"], r["status"]) for r in a.answers] == [("z3", "unsat"),
                                                               ("contrarian", "sat")]
     assert all({"version", "seconds", "kind", "reason"} <= set(r) for r in a.answers)
