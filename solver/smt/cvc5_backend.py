@@ -145,11 +145,12 @@ class _Session:
         if not new:
             return None
         bodies = [a.sexpr() for a in new]
-        need = text_features("\n".join(bodies))
+        consts = list(constants(new))
+        need = text_features("\n".join(bodies), {c.sort().sexpr() for c in consts})
         if not self.logic.covers(need):
             return self.logic | need
         text = []
-        for c in constants(new):
+        for c in consts:
             name = c.decl().name()
             if name not in self.declared:
                 self.declared[name] = c
@@ -193,7 +194,7 @@ class Cvc5:
         """The solver's session, synchronised; rebuilt when a new formula needs more logic."""
         s = _SESSIONS.get(solver)
         if s is None or s.rlimit != self.rlimit:
-            s = _Session(Features(True, True, True, False), self.rlimit)
+            s = _Session(Features(nonlinear=True), self.rlimit)
             _SESSIONS[solver] = s
         wider = s.sync(assertions)
         if wider is not None:

@@ -115,19 +115,24 @@ _HEAD = re.compile(r"\(\s*([^\s()]+)")
 _LET_NAME = re.compile(r"a!\d+")
 
 
-def text_features(text: str) -> Features:
-    """:func:`features` from the rendered text: cheaper, and nonlinear is assumed.
+def text_features(text: str, sorts: Iterable[str] = ("Int", "Real")) -> Features:
+    """:func:`features` from the rendered text and the constants' sorts: cheaper, and
+    nonlinear is assumed (cvc5 then uses its complete procedure for QF_NRA).
 
     Only the symbols in head position are checked; Z3's ``let`` names (``a!1``) pass.
 
-    >>> text_features("(and (> x 1) (< (to_real n) x))").logic
+    >>> text_features("(and (> x 1) (< (to_real n) x))", ["Real", "Int"]).logic
     'QF_NIRA'
+    >>> text_features("(= (* s inv) 1.0)", ["Real"]).logic
+    'QF_NRA'
     """
     for head in set(_HEAD.findall(text)):
         if head not in _NAMES and not _LET_NAME.fullmatch(head):
             raise NotPortable(f"z3 symbol {head!r} is not standard SMT-LIB2")
+    kinds = set(sorts)
     quantified = "(forall" in text or "(exists" in text
-    return Features(ints=True, reals=True, nonlinear=True, quantifiers=quantified)
+    ints = "Int" in kinds or "to_real" in text or "to_int" in text or "is_int" in text
+    return Features(ints=ints, reals="Real" in kinds, nonlinear=True, quantifiers=quantified)
 
 
 def constants(formulas: Iterable[z3.ExprRef]) -> Iterator[z3.ExprRef]:
