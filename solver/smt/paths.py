@@ -121,7 +121,10 @@ class _Search:
 
     @staticmethod
     def _who(ans: SolverAnswer) -> str:
-        return "+".join(a["name"] for a in ans.answers) if ans.answers else "z3"
+        """Who said unknown, with the type when Z3 alone did (a quorum's reason has it)."""
+        if ans.answers:
+            return "+".join(a["name"] for a in ans.answers)
+        return f"z3 ({ans.kind})" if ans.kind else "z3"
 
     # -- the search --------------------------------------------------------------------------
     def _state(self, j: int) -> State:
