@@ -10,6 +10,7 @@
     │   └── InvalidStart                  y0, slope, heading, point, velocity
     ├── LimitReached (RuntimeError)       a stated cap was reached; ``limit`` names it
     ├── SolverFailure (RuntimeError)      Z3 crashed or answered nonsense
+    │   └── NotPortable                   a formula has no standard SMT-LIB2 text
     ├── EngineInvariant (AssertionError)  a proven invariant failed: a bug, never a verdict
     └── ReplayMismatch (AssertionError)   a counterexample did not replay: a bug
 
@@ -29,6 +30,7 @@ __all__ = [
     "InvalidNumber",
     "InvalidStart",
     "LimitReached",
+    "NotPortable",
     "PipeError",
     "ReplayMismatch",
     "SelfIntersection",
@@ -108,6 +110,10 @@ class EngineInvariant(PipeError, AssertionError):
 
 class SolverFailure(PipeError, RuntimeError):
     """The SMT solver failed in a way that is not an honest ``unknown``."""
+
+
+class NotPortable(SolverFailure):
+    """A Z3 formula uses a symbol outside standard SMT-LIB2, so a second solver cannot read it."""
 
 
 class ReplayMismatch(PipeError, AssertionError):
