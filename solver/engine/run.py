@@ -28,6 +28,7 @@ An irrational slope has no such bound: the loop stops at a crossing budget and a
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
@@ -97,7 +98,7 @@ class Decision:
     bounces: int
     at: tuple[Number, Number] | None
     crossings: int
-    itinerary: tuple[tuple[int, str], ...]
+    itinerary: Sequence[tuple[int, str]]   # a tuple, or a run-length Itinerary when long
     period: int | None = None
     budget: dict[str, int] | None = None
     trace: tuple[tuple[Number, Number], ...] | None = None
@@ -159,12 +160,23 @@ class _Walk:
 
 
 def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT_BUDGET,
-        trace_cap: int | None = None) -> Decision:
+        trace_cap: int | None = None, accelerate: bool | None = None) -> Decision:
     """Decide the outcome of ``start`` in ``chain`` exactly (SPEC.md).
 
     ``budget`` caps junction crossings for irrational slopes only; rational slopes are
     always decided.  With ``trace_cap``, up to that many bounce points are recorded.
+    ``accelerate`` (default: on, unless ``PIPECHAIN_ENGINE=reference``) jumps over
+    repeated patterns of crossings (:mod:`solver.engine.accelerate`), with the same answer;
+    ``accelerate=False`` is the step-by-step reference engine below.
     """
+    # [accelerate] the one hook into solver/engine/accelerate.py
+    if accelerate is None:
+        accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
+    if accelerate:
+        from solver.engine import accelerate as _accel
+        if _accel.accelerable(start):
+            return _accel.run_accelerated(chain, start, budget=budget, trace_cap=trace_cap)
+    # [/accelerate]
     slope = start.slope
     rational = not isinstance(slope, Algebraic)
     field_ = None if rational else slope.field  # type: ignore[union-attr]

@@ -1,0 +1,427 @@
+"""Jumping over repeated patterns of junction crossings, exactly.
+
+The step-by-step engine (:func:`solver.engine.run.run` with ``accelerate=False``) pays
+one loop iteration per junction crossing.  For a small slope the robot repeats the
+same few crossings thousands or millions of times, each time a little further along a
+junction portal.  This module finds such repetitions and jumps over them in
+O(log m) exact steps; it returns the same :class:`~solver.engine.run.Decision` as
+the step-by-step engine (outcome, bounces, ``at``, crossings, itinerary, period).
+
+The crossing map.  A crossing state (what the engine holds just after a junction
+crossing) is a discrete part ``d = (segment, part, sigma, tau, fixed coordinate)``
+and one free coordinate ``x`` (``w`` just after crossing forward, where ``u = 0``;
+``u`` just after crossing back into a junction, where ``w`` is 0 or 1).  One *step*
+runs the engine from a crossing state to the next one.  Every decision it makes (how
+many walls a fold touches, which boundary line of a junction square comes first,
+whether a point lands exactly on a wall or a corner) is a comparison between numbers
+that, once the earlier decisions are fixed, are affine functions of ``x`` with slope
+``+-1`` or ``+-r``: the step is a piecewise isometry, and so is a run of ``P`` steps.
+
+The *record* of a step lists those decisions (the tokens of :func:`_step`: the fold
+count and the sides reached, every reflection and where on the square's boundary it
+happened, every change of direction).  Two starts with the same discrete part and the
+same record took the same branch at every comparison, so they are mapped by the same
+affine map.  The set ``I`` of ``x`` whose ``P``-step record equals a given record is
+an intersection of preimages of intervals (and of points, for the equality branches)
+under affine maps, hence *convex*: an interval, possibly a single point.
+
+The jump.  Suppose the last ``2P`` steps were two copies of one record ``R`` with
+the same discrete part at crossings ``n - 2P``, ``n - P``, ``n`` and the free
+coordinate advanced by the same ``delta != 0`` twice.  Then the ``P``-step map ``F``
+on the piece of ``R`` satisfies ``F(x - delta) = x`` and ``F(x) = x + delta`` for
+two distinct points, so ``F`` is the translation by ``delta`` there.  Let
+``T`` be the largest ``t`` such that the step-by-step engine, started at
+``x + t * delta``, produces the record ``R`` again (found by exponential and binary
+search; each probe is ``P`` real engine steps in exact arithmetic).  By convexity
+every ``t`` in ``0..T`` produces ``R``, so the engine goes through
+``x, x + delta, ..., x + (T + 1) * delta`` with ``P`` crossings, the same bounces
+and the same legs between consecutive ones, and no outcome on the way (an outcome
+would change the record).  We add ``(T + 1)`` times the pattern's crossings, bounces
+and legs and continue step by step from ``x + (T + 1) * delta``, which is exactly
+where the step-by-step engine would be after the same number of crossings.
+
+What is capped so that the answer stays that of the step-by-step engine:
+
+* the crossing budget (irrational slopes): the jump never passes it, and the last
+  crossings before it are stepped, so ``undecided`` answers agree too;
+* free starts: the step-by-step engine stops at the first repeated crossing state,
+  which (the billiard map being invertible) is the state after the first crossing.
+  Within a jump every intermediate crossing state moves on an arithmetic progression;
+  the jump stops before the one that would meet the first state;
+* drawing (``trace_cap``) and the first bounce point: no jump before they are known.
+
+Only ``mpq`` and :class:`~solver.numbers.exact.Algebraic` coordinates are accelerated:
+the symbolic coordinates of :mod:`solver.symbolic` (which record the comparisons they
+meet) go to the step-by-step engine.  No float decides anything here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from gmpy2 import mpq
+
+from solver.engine import junction
+from solver.engine.itinerary import Itinerary, ItineraryBuilder
+from solver.engine.run import (
+    CORRIDOR,
+    END,
+    MAX_BUDGET,
+    Decision,
+    EntranceStart,
+    FreeStart,
+    Outcome,
+    _back,
+    _forward,
+    _global,
+    _in_field,
+    _initial_state,
+    _trace,
+    _Walk,
+    crossing_bound,
+)
+from solver.engine.unfold import fold
+from solver.geometry import Chain, side_of
+from solver.numbers.exact import Algebraic, Number, as_number
+
+__all__ = ["FLAT_ITINERARY_MAX", "accelerable", "run_accelerated"]
+
+FLAT_ITINERARY_MAX = 10_000     # longer itineraries stay in run-length form
+_WINDOW = 4096                  # the longest pattern (in crossings) looked for
+_CANDIDATES = 6                 # earlier occurrences of a discrete part tried as periods
+_CROSS, _STOP = "cross", "stop"
+_MPQ = type(mpq(0))
+
+State = tuple[int, int, Any, Any, int, int]       # (i, part, u, w, sigma, tau)
+
+
+def accelerable(start: EntranceStart | FreeStart) -> bool:
+    """Whether the start's coordinates are plain exact numbers (not symbolic)."""
+    if isinstance(start, EntranceStart):
+        values: Sequence[object] = (start.y0, start.slope)
+    else:
+        values = (*start.point, *start.velocity)
+    return all(isinstance(v, (_MPQ, Algebraic, int)) for v in values)
+
+
+class _Recorder:
+    """The walk interface of :func:`junction.traverse`, writing a step's record."""
+
+    def __init__(self, lengths: Sequence[Number]) -> None:
+        self.lengths = lengths
+        self.rec: list[tuple[object, ...]] = []
+        self.legs: list[tuple[int, str]] = []
+        self.bounces = 0
+
+    def bounce(self, i: int, u: Number, w: Number) -> None:
+        length = self.lengths[i]
+        self.bounces += 1
+        self.rec.append(("b", u == length, u == length - 1, u == 0, w == 0, w == 1))
+
+    def visit(self, i: int, sigma: int) -> None:
+        self.rec.append(("v", i, sigma))
+        self.legs.append((i + 1, "forward" if sigma > 0 else "backward"))
+
+    def corridor(self, n: int) -> None:
+        self.bounces += n
+
+
+class _LiveRecorder(_Recorder):
+    """A recorder that also updates the real walk (bounces, first bounce, trace)."""
+
+    def __init__(self, walk: _Walk) -> None:
+        super().__init__(walk.lengths)
+        self.walk = walk
+
+    def bounce(self, i: int, u: Number, w: Number) -> None:
+        super().bounce(i, u, w)
+        self.walk.bounce(i, u, w)
+
+
+def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
+          ) -> tuple[str, Any, State]:
+    """The step-by-step engine's loop body, from one crossing state to the next.
+
+    Returns ``(_CROSS, None, state)`` or ``(_STOP, (outcome, i, u, w), state)``.
+    It follows :func:`solver.engine.run.run` branch for branch; ``rec`` gets the record.
+    """
+    chain, lengths = walk.chain, walk.lengths
+    k = chain.k
+    i, part, u, w, sigma, tau = st
+    while True:
+        length = lengths[i]
+        last_end = i == k - 1 and chain.exit == "end"
+        c = length if last_end else length - 1
+        vertices = walk.vertices[i]
+        if part == CORRIDOR:
+            target = c if sigma > 0 else length * 0
+            dist = target - u if sigma > 0 else u - target
+            w0, tau0, u0 = w, tau, u
+            w, tau, n = fold(w, tau, dist * walk.inverses[i % 2])
+            if live:
+                walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
+            rec.corridor(n)
+            rec.rec.append(("c", i, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0, w == 1,
+                            not dist))
+            u = target
+            if dist and (w == 0 or w == 1):
+                if (u, 0 if w == 0 else 1) in vertices:
+                    return _STOP, (Outcome.CORNER, i, u, w), st
+                rec.bounce(i, u, w)
+                tau = -tau
+            if sigma > 0:
+                if last_end:
+                    return _STOP, (Outcome.EXIT, i, u, w), st
+                part = END
+                continue
+            if i == 0:
+                return _STOP, (Outcome.RETURNED, i, u, w), st
+            i, u, w, sigma, tau = _back(walk, i, w, tau)
+            part = END
+        else:
+            r = walk.slopes[i % 2]
+            event, u, w, sigma, tau = junction.traverse(
+                rec, i, u, w, sigma, tau, c, length, r, walk.inverses[i % 2], vertices,
+                side_of(chain.turns[i]) if i < k - 1 else side_of(chain.exit))
+            rec.rec.append(("j", event, sigma, tau))
+            if event == junction.CORNER:
+                return _STOP, (Outcome.CORNER, i, u, w), st
+            if event == junction.BACK:
+                part = CORRIDOR
+                continue
+            if i == k - 1:
+                return _STOP, (Outcome.EXIT, i, u, w), st
+            i, u, w, sigma, tau = _forward(walk, i, u, sigma, tau)
+            part = CORRIDOR
+        rec.visit(i, sigma)
+        return _CROSS, None, (i, part, u, w, sigma, tau)
+
+
+def _split(st: State) -> tuple[tuple[object, ...], Any]:
+    """(discrete part, free coordinate) of a crossing state."""
+    i, part, u, w, sigma, tau = st
+    if part == CORRIDOR:
+        return (i, part, sigma, tau, u), w
+    return (i, part, sigma, tau, w), u
+
+
+def _join(disc: tuple[Any, ...], x: Any) -> State:
+    i, part, sigma, tau, fixed = disc
+    if part == CORRIDOR:
+        return (i, part, fixed, x, sigma, tau)
+    return (i, part, x, fixed, sigma, tau)
+
+
+class _Pattern:
+    """P steps with one record, repeating with the free coordinate moved by ``delta``."""
+
+    def __init__(self, records: list[tuple[tuple[object, ...], ...]], legs: list[tuple[int, str]],
+                 bounces: int, disc: tuple[object, ...], delta: Any) -> None:
+        self.records, self.legs, self.bounces = records, legs, bounces
+        self.disc, self.delta = disc, delta
+
+    def matches(self, walk: _Walk, x: Any) -> list[State] | None:
+        """The crossing states of the P steps from ``x``, if their records are this one's."""
+        st = _join(self.disc, x)
+        states = []
+        for want in self.records:
+            rec = _Recorder(walk.lengths)
+            kind, _, st = _step(walk, rec, st, False)
+            if kind != _CROSS or tuple(rec.rec) != want:
+                return None
+            states.append(st)
+        return states
+
+
+def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: int,
+                    trace_cap: int | None) -> Decision:
+    """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over."""
+    slope = start.slope
+    rational = not isinstance(slope, Algebraic)
+    field_ = None if rational else slope.field  # type: ignore[union-attr]
+    one = as_number(1, field_)
+    if rational:
+        lengths, vertex_sets = chain.lengths, chain.local_vertices
+    else:
+        lengths, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment]
+    walk = _Walk(chain, lengths, vertex_sets, (slope, one / slope), (one / slope, slope),
+                 trace_cap)
+    legs = ItineraryBuilder()
+    st: State = _initial_state(chain, start, one)  # type: ignore[assignment]
+    free = isinstance(start, FreeStart)
+    first_key: tuple[object, ...] | None = None
+    first_bounces = 0
+    guard = None
+    if free:
+        limit = MAX_BUDGET if not rational else None
+    else:
+        limit = None if rational else budget
+        if rational:
+            guard = crossing_bound(chain, slope, int(start.y0.denominator))  # type: ignore[union-attr]
+    legs.visit((st[0] + 1, "forward" if st[4] > 0 else "backward"))
+    # history since the last jump: per crossing its state, record, legs and bounces
+    states: list[State] = []
+    records: list[tuple[tuple[object, ...], ...]] = []
+    step_legs: list[list[tuple[int, str]]] = []
+    step_bounces: list[int] = []
+    seen: dict[tuple[object, ...], list[int]] = {}
+    while True:
+        rec = _LiveRecorder(walk)
+        kind, stop, st = _step(walk, rec, st, True)
+        for leg in rec.legs:
+            legs.visit(leg)
+        if kind == _STOP:
+            outcome, i, u, w = stop
+            return _decision(walk, legs, outcome, _global(walk, i, u, w))
+        walk.crossings += 1
+        i, part, u, w, sigma, tau = st
+        if free:
+            key = (i, u, w, sigma, tau)
+            if first_key is None:
+                first_key, first_bounces = key, walk.bounces
+            elif key == first_key:
+                return _trapped(walk, legs, walk.bounces - first_bounces)
+        if guard is not None and walk.crossings > guard:
+            raise RuntimeError(f"crossing bound {guard} exceeded: an engine bug")
+        if limit is not None and walk.crossings >= limit:
+            return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
+                            _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
+        n = len(states)
+        states.append(st)
+        records.append(tuple(rec.rec))
+        step_legs.append(rec.legs)
+        step_bounces.append(rec.bounces)
+        disc, x = _split(st)
+        earlier = seen.setdefault(disc, [])
+        jumped = False
+        if (walk.first_bounce is not None
+                and (trace_cap is None or len(walk.points) >= trace_cap)):
+            for m in reversed(earlier):
+                p = n - m
+                if p > _WINDOW or 2 * p > n + 1:
+                    break
+                pattern = _pattern_at(states, records, step_legs, step_bounces, n, p)
+                if pattern is None:
+                    continue
+                cap = None if limit is None else (limit - walk.crossings) // p
+                if free:
+                    cap = _cap_first(pattern, states, n, p, first_key, cap)
+                reps = _repetitions(walk, pattern, x, cap)
+                if reps > 0:
+                    st = _join(disc, x + reps * pattern.delta)
+                    walk.crossings += reps * p
+                    walk.bounces += reps * pattern.bounces
+                    legs.repeat(pattern.legs, reps)
+                    jumped = True
+                break
+        if jumped:
+            states, records, step_legs, step_bounces, seen = [], [], [], [], {}
+            if limit is not None and walk.crossings >= limit:
+                return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
+                                _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
+            continue
+        earlier.append(n)
+        if len(earlier) > _CANDIDATES:
+            del earlier[0]
+        if n >= 4 * _WINDOW:
+            keep = 2 * _WINDOW + 2
+            states, records = states[-keep:], records[-keep:]
+            step_legs, step_bounces = step_legs[-keep:], step_bounces[-keep:]
+            shift = n + 1 - len(states)
+            seen = {d: [j - shift for j in js if j - shift >= 0] for d, js in seen.items()}
+
+
+def _pattern_at(states: list[State], records: list[Any], step_legs: list[Any],
+                step_bounces: list[int], n: int, p: int) -> _Pattern | None:
+    """The pattern of the last ``p`` steps, if the ``p`` steps before were the same."""
+    a, b = n - 2 * p, n - p
+    if a < 0:
+        return None
+    d0, x0 = _split(states[a])
+    d1, x1 = _split(states[b])
+    d2, x2 = _split(states[n])
+    if not (d0 == d1 == d2):
+        return None
+    delta = x2 - x1
+    if delta != x1 - x0 or not delta:
+        return None
+    if records[a + 1:b + 1] != records[b + 1:n + 1]:
+        return None
+    legs_: list[tuple[int, str]] = []
+    for j in range(b + 1, n + 1):
+        legs_.extend(step_legs[j])
+    return _Pattern(records[b + 1:n + 1], legs_, sum(step_bounces[b + 1:n + 1]), d2, delta)
+
+
+def _repetitions(walk: _Walk, pattern: _Pattern, x: Any, cap: int | None) -> int:
+    """How many times the pattern applies from ``x`` (at most ``cap``): ``T + 1``."""
+    if cap is not None and cap <= 0:
+        return 0
+    delta = pattern.delta
+    if pattern.matches(walk, x) is None:
+        return 0
+    good, t = 0, 1                       # t = 0 is good: the pattern applies at x
+    top = None if cap is None else cap - 1
+    while (top is None or t <= top) and pattern.matches(walk, x + t * delta) is not None:
+        good, t = t, 2 * t
+    bad = t if top is None else min(t, top + 1)
+    while bad - good > 1:
+        mid = (good + bad) // 2
+        if pattern.matches(walk, x + mid * delta) is not None:
+            good = mid
+        else:
+            bad = mid
+    return good + 1
+
+
+def _cap_first(pattern: _Pattern, states: list[State], n: int, p: int,
+               first_key: tuple[object, ...] | None, cap: int | None) -> int | None:
+    """Stop a free start's jump before the crossing state that meets the first one."""
+    if first_key is None:
+        return cap
+    fi, fu, fw, fsigma, ftau = first_key
+    for part in (CORRIDOR, END):
+        d, first_x = _split((fi, part, fu, fw, fsigma, ftau))
+        for r in range(1, p + 1):
+            # offset r of repetition t (t = 0 is the jump's first) is xr + (t + 1) * step
+            dr, xr = _split(states[n - p + r])
+            dq, xq = _split(states[n - 2 * p + r])
+            if dr != d or dq != d:
+                continue
+            step = xr - xq
+            if not step:
+                continue
+            t1 = _as_int((first_x - xr) / step)
+            if t1 is None or t1 < 1:
+                continue
+            # jump t1 - 1 repetitions at most, so that stepping meets the first state
+            cap = t1 - 1 if cap is None else min(cap, t1 - 1)
+    return cap
+
+
+def _as_int(t: Any) -> int | None:
+    if isinstance(t, Algebraic):
+        if any(t.coeffs[1:]):
+            return None
+        t = t.coeffs[0]
+    q = mpq(t)
+    return int(q.numerator) if q.denominator == 1 else None
+
+
+def _flat(legs: ItineraryBuilder) -> tuple[tuple[int, str], ...] | Itinerary:
+    it = legs.build()
+    return tuple(it) if len(it) <= FLAT_ITINERARY_MAX else it
+
+
+def _decision(walk: _Walk, legs: ItineraryBuilder, outcome: Outcome,
+              at: tuple[Number, Number]) -> Decision:
+    return Decision(outcome, walk.bounces, at, walk.crossings, _flat(legs),  # type: ignore[arg-type]
+                    trace=_trace(walk))
+
+
+def _trapped(walk: _Walk, legs: ItineraryBuilder, period: int) -> Decision:
+    assert walk.first_bounce is not None, "a periodic orbit bounces"
+    at = _global(walk, *walk.first_bounce)
+    return Decision(Outcome.TRAPPED, period, at, walk.crossings, _flat(legs),  # type: ignore[arg-type]
+                    period=period, trace=_trace(walk))

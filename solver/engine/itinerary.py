@@ -1,0 +1,136 @@
+"""The itinerary in run-length form: blocks of legs, each repeated a number of times.
+
+A *leg* is ``(segment, direction)`` with a 1-based segment, as in :class:`Decision`.
+The plain itinerary never holds the same leg twice in a row.  An accelerated run
+(:mod:`solver.engine.accelerate`) jumps over ``m`` repetitions of a pattern of
+crossings at once; its legs are the pattern's legs ``m`` times, which this class
+stores as one run ``(block, m)`` instead of ``m * len(block)`` legs.
+
+:class:`Itinerary` is a read-only sequence of legs: ``len``, iteration, indexing and
+equality with a tuple of legs behave as for the plain tuple, so small answers can be
+produced in the old form (``tuple(itinerary)``) and large ones stay small.
+
+>>> b = ItineraryBuilder()
+>>> b.visit((1, "forward"))
+>>> b.repeat([(2, "forward"), (2, "backward"), (1, "forward")], 3)
+>>> it = b.build()
+>>> len(it), it.runs[-1]
+(10, (((2, 'forward'), (2, 'backward'), (1, 'forward')), 2))
+>>> it == ((1, "forward"),) + ((2, "forward"), (2, "backward"), (1, "forward")) * 3
+True
+"""
+
+from __future__ import annotations
+
+import bisect
+from collections.abc import Iterable, Iterator, Sequence
+from typing import Any, overload
+
+__all__ = ["Itinerary", "ItineraryBuilder", "Leg"]
+
+Leg = tuple[int, str]
+
+
+class Itinerary(Sequence[Leg]):
+    """Legs as runs ``(block, repetitions)``; the plain list is their concatenation."""
+
+    __slots__ = ("_ends", "runs")
+
+    def __init__(self, runs: Iterable[tuple[tuple[Leg, ...], int]]) -> None:
+        self.runs: tuple[tuple[tuple[Leg, ...], int], ...] = tuple(
+            (tuple(b), int(m)) for b, m in runs if b and m > 0)
+        ends, total = [], 0
+        for block, m in self.runs:
+            total += len(block) * m
+            ends.append(total)
+        self._ends = ends
+
+    def __len__(self) -> int:
+        return self._ends[-1] if self._ends else 0
+
+    def __iter__(self) -> Iterator[Leg]:
+        for block, m in self.runs:
+            for _ in range(m):
+                yield from block
+
+    @overload
+    def __getitem__(self, index: int) -> Leg: ...
+    @overload
+    def __getitem__(self, index: slice) -> tuple[Leg, ...]: ...
+
+    def __getitem__(self, index: int | slice) -> Leg | tuple[Leg, ...]:
+        n = len(self)
+        if isinstance(index, slice):
+            return tuple(self[j] for j in range(*index.indices(n)))
+        if index < 0:
+            index += n
+        if not 0 <= index < n:
+            raise IndexError("itinerary index out of range")
+        r = bisect.bisect_right(self._ends, index)
+        start = self._ends[r - 1] if r else 0
+        block = self.runs[r][0]
+        return block[(index - start) % len(block)]
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Sequence) or isinstance(other, str):
+            return NotImplemented
+        if len(other) != len(self):
+            return False
+        return all(a == b for a, b in zip(self, other))
+
+    def __hash__(self) -> int:
+        return hash(tuple(self))
+
+    def __repr__(self) -> str:
+        return f"Itinerary(length={len(self)}, runs={len(self.runs)})"
+
+    def runs_json(self) -> list[list[Any]]:
+        """``[[[[segment, direction], ...], repetitions], ...]``."""
+        return [[[list(leg) for leg in block], m] for block, m in self.runs]
+
+
+class ItineraryBuilder:
+    """Collects legs one by one (merging a repeated leg) or a whole block ``m`` times."""
+
+    __slots__ = ("_runs", "_tail", "last")
+
+    def __init__(self) -> None:
+        self._runs: list[tuple[tuple[Leg, ...], int]] = []
+        self._tail: list[Leg] = []
+        self.last: Leg | None = None
+
+    def visit(self, leg: Leg) -> None:
+        if leg != self.last:
+            self._tail.append(leg)
+            self.last = leg
+
+    def repeat(self, raw: Sequence[Leg], m: int) -> None:
+        """Visit the legs ``raw`` (as the engine would, one by one), ``m`` times over."""
+        if m <= 0 or not raw:
+            return
+        for leg in raw:
+            self.visit(leg)
+        if m == 1:
+            return
+        block: list[Leg] = []
+        for leg in raw:
+            if not block or block[-1] != leg:
+                block.append(leg)
+        if block[0] == block[-1]:
+            block = block[1:]          # after one repetition the last leg is raw[-1]
+        if not block:
+            return
+        self._flush()
+        self._runs.append((tuple(block), m - 1))
+
+    def _flush(self) -> None:
+        if self._tail:
+            self._runs.append((tuple(self._tail), 1))
+            self._tail = []
+
+    def __len__(self) -> int:
+        return sum(len(b) * m for b, m in self._runs) + len(self._tail)
+
+    def build(self) -> Itinerary:
+        self._flush()
+        return Itinerary(self._runs)
