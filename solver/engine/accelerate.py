@@ -57,6 +57,7 @@ meet) go to the step-by-step engine.  No float decides anything here.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -113,11 +114,15 @@ class _Recorder:
         self.rec: list[tuple[object, ...]] = []
         self.legs: list[tuple[int, str]] = []
         self.bounces = 0
+        # the event coordinates, each with the open interval it must stay in
+        self.vals: list[tuple[Any, Any, Any]] = []
 
     def bounce(self, i: int, u: Number, w: Number) -> None:
         length = self.lengths[i]
         self.bounces += 1
         self.rec.append(("b", u == length, u == length - 1, u == 0, w == 0, w == 1))
+        self.vals.append((u, length - 1, length))
+        self.vals.append((w, 0, 1))
 
     def visit(self, i: int, sigma: int) -> None:
         self.rec.append(("v", i, sigma))
@@ -162,6 +167,8 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
             if live:
                 walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
             rec.corridor(n)
+            rec.vals.append((w0, 0, 1))
+            rec.vals.append((w, 0, 1))
             rec.rec.append(("c", i, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0, w == 1,
                             not dist))
             u = target
@@ -195,6 +202,10 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
             i, u, w, sigma, tau = _forward(walk, i, u, sigma, tau)
             part = CORRIDOR
         rec.visit(i, sigma)
+        if part == CORRIDOR:
+            rec.vals.append((w, 0, 1))
+        else:
+            rec.vals.append((u, lengths[i] - 1, lengths[i]))
         return _CROSS, None, (i, part, u, w, sigma, tau)
 
 
@@ -217,26 +228,50 @@ class _Pattern:
     """P steps with one record, repeating with the free coordinate moved by ``delta``."""
 
     def __init__(self, records: list[tuple[tuple[object, ...], ...]], legs: list[tuple[int, str]],
-                 bounces: int, disc: tuple[object, ...], delta: Any) -> None:
+                 bounces: int, disc: tuple[object, ...], delta: Any,
+                 vals: list[tuple[Any, Any, Any]]) -> None:
         self.records, self.legs, self.bounces = records, legs, bounces
-        self.disc, self.delta = disc, delta
+        self.disc, self.delta, self.vals = disc, delta, vals
 
-    def matches(self, walk: _Walk, x: Any) -> list[State] | None:
-        """The crossing states of the P steps from ``x``, if their records are this one's."""
+    def matches(self, walk: _Walk, x: Any, stats: dict[str, int] | None) -> bool:
+        """Whether the P steps from ``x`` have this pattern's records."""
         st = _join(self.disc, x)
-        states = []
+        if stats is not None:
+            stats["probes"] = stats.get("probes", 0) + 1
+            stats["steps"] = stats.get("steps", 0) + len(self.records)
         for want in self.records:
             rec = _Recorder(walk.lengths)
             kind, _, st = _step(walk, rec, st, False)
             if kind != _CROSS or tuple(rec.rec) != want:
-                return None
-            states.append(st)
-        return states
+                return False
+        return True
+
+    def predict(self, previous: list[tuple[Any, Any, Any]]) -> int | None:
+        """The last repetition ``t`` before an event coordinate would leave its interval.
+
+        ``previous`` holds the same coordinates one repetition earlier; each coordinate
+        moves by a constant step per repetition (the P-step map is a translation), so
+        ``v + t * step`` stays in ``(lo, hi)`` for ``t`` up to a floor division.  This is
+        only a guess that :meth:`matches` then checks, so it may err either way.
+        """
+        best = None
+        for (v, lo, hi), (v_prev, _, _) in zip(self.vals, previous):
+            step = v - v_prev
+            if not step:
+                continue
+            room = (hi - v) / step if step > 0 else (v - lo) / (-step)
+            t = -math.floor(-room) - 1
+            best = t if best is None else min(best, t)
+        return best
 
 
 def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: int,
-                    trace_cap: int | None) -> Decision:
-    """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over."""
+                    trace_cap: int | None, stats: dict[str, int] | None = None) -> Decision:
+    """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over.
+
+    ``stats``, when given, receives counts of exact engine steps (``steps``, with the
+    ``probes`` among them) and of ``jumps``.
+    """
     slope = start.slope
     rational = not isinstance(slope, Algebraic)
     field_ = None if rational else slope.field  # type: ignore[union-attr]
@@ -265,10 +300,13 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     records: list[tuple[tuple[object, ...], ...]] = []
     step_legs: list[list[tuple[int, str]]] = []
     step_bounces: list[int] = []
+    step_vals: list[list[Any]] = []
     seen: dict[tuple[object, ...], list[int]] = {}
     while True:
         rec = _LiveRecorder(walk)
         kind, stop, st = _step(walk, rec, st, True)
+        if stats is not None:
+            stats["steps"] = stats.get("steps", 0) + 1
         for leg in rec.legs:
             legs.visit(leg)
         if kind == _STOP:
@@ -292,6 +330,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         records.append(tuple(rec.rec))
         step_legs.append(rec.legs)
         step_bounces.append(rec.bounces)
+        step_vals.append(rec.vals)
         disc, x = _split(st)
         earlier = seen.setdefault(disc, [])
         jumped = False
@@ -301,13 +340,16 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                 p = n - m
                 if p > _WINDOW or 2 * p > n + 1:
                     break
-                pattern = _pattern_at(states, records, step_legs, step_bounces, n, p)
-                if pattern is None:
+                found = _pattern_at(states, records, step_legs, step_bounces, step_vals, n, p)
+                if found is None:
                     continue
+                pattern, before = found
                 cap = None if limit is None else (limit - walk.crossings) // p
                 if free:
                     cap = _cap_first(pattern, states, n, p, first_key, cap)
-                reps = _repetitions(walk, pattern, x, cap)
+                reps = _repetitions(walk, pattern, before, x, cap, stats)
+                if stats is not None:
+                    stats["jumps"] = stats.get("jumps", 0) + (reps > 0)
                 if reps > 0:
                     st = _join(disc, x + reps * pattern.delta)
                     walk.crossings += reps * p
@@ -316,7 +358,8 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                     jumped = True
                 break
         if jumped:
-            states, records, step_legs, step_bounces, seen = [], [], [], [], {}
+            states, records, step_legs, step_bounces, step_vals = [], [], [], [], []
+            seen = {}
             if limit is not None and walk.crossings >= limit:
                 return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                                 _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
@@ -328,13 +371,18 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             keep = 2 * _WINDOW + 2
             states, records = states[-keep:], records[-keep:]
             step_legs, step_bounces = step_legs[-keep:], step_bounces[-keep:]
+            step_vals = step_vals[-keep:]
             shift = n + 1 - len(states)
             seen = {d: [j - shift for j in js if j - shift >= 0] for d, js in seen.items()}
 
 
 def _pattern_at(states: list[State], records: list[Any], step_legs: list[Any],
-                step_bounces: list[int], n: int, p: int) -> _Pattern | None:
-    """The pattern of the last ``p`` steps, if the ``p`` steps before were the same."""
+                step_bounces: list[int], step_vals: list[Any], n: int, p: int
+                ) -> tuple[_Pattern, list[Any]] | None:
+    """The pattern of the last ``p`` steps, if the ``p`` steps before were the same.
+
+    Returns it with the event coordinates of the repetition before the last one.
+    """
     a, b = n - 2 * p, n - p
     if a < 0:
         return None
@@ -349,26 +397,47 @@ def _pattern_at(states: list[State], records: list[Any], step_legs: list[Any],
     if records[a + 1:b + 1] != records[b + 1:n + 1]:
         return None
     legs_: list[tuple[int, str]] = []
+    vals: list[Any] = []
+    before: list[Any] = []
     for j in range(b + 1, n + 1):
         legs_.extend(step_legs[j])
-    return _Pattern(records[b + 1:n + 1], legs_, sum(step_bounces[b + 1:n + 1]), d2, delta)
+        vals.extend(step_vals[j])
+        before.extend(step_vals[j - p])
+    pattern = _Pattern(records[b + 1:n + 1], legs_, sum(step_bounces[b + 1:n + 1]), d2, delta,
+                       vals)
+    return pattern, before
 
 
-def _repetitions(walk: _Walk, pattern: _Pattern, x: Any, cap: int | None) -> int:
-    """How many times the pattern applies from ``x`` (at most ``cap``): ``T + 1``."""
+def _repetitions(walk: _Walk, pattern: _Pattern, before: list[Any], x: Any, cap: int | None,
+                 stats: dict[str, int] | None) -> int:
+    """How many repetitions of the pattern from ``x`` to jump (at most ``cap``).
+
+    Repetitions ``t = -2, -1`` (the history) have the pattern's records; by convexity
+    of the set of starts with one record, so has every ``t`` in ``-1..T`` once ``T``
+    has.  ``T`` is the floor-division guess of :meth:`_Pattern.predict`, checked by one
+    probe; when the check fails, a binary search between ``-1`` and the guess finds
+    the last good ``t``.  The answer is ``T + 1`` (the repetitions ``0..T``).
+    """
     if cap is not None and cap <= 0:
         return 0
+    guess = pattern.predict(before)
+    top = (guess - 1) if guess is not None else 2 ** 62
+    if cap is not None:
+        top = min(top, cap - 1)
     delta = pattern.delta
-    if pattern.matches(walk, x) is None:
+    if top < 0:
         return 0
-    good, t = 0, 1                       # t = 0 is good: the pattern applies at x
-    top = None if cap is None else cap - 1
-    while (top is None or t <= top) and pattern.matches(walk, x + t * delta) is not None:
-        good, t = t, 2 * t
-    bad = t if top is None else min(t, top + 1)
+    if pattern.matches(walk, x + top * delta, stats):
+        return top + 1
+    good, bad = -1, top
+    # gallop up from -1 first: the guess is usually right or a little too far
+    t = 0
+    while t < bad and pattern.matches(walk, x + t * delta, stats):
+        good, t = t, 2 * t + 1
+    bad = min(bad, t)
     while bad - good > 1:
         mid = (good + bad) // 2
-        if pattern.matches(walk, x + mid * delta) is not None:
+        if pattern.matches(walk, x + mid * delta, stats):
             good = mid
         else:
             bad = mid
