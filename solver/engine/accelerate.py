@@ -257,7 +257,7 @@ class _Pattern:
         best = None
         for (v, lo, hi), (v_prev, _, _) in zip(self.vals, previous):
             step = v - v_prev
-            if not step:
+            if step == 0:
                 continue
             room = (hi - v) / step if step > 0 else (v - lo) / (-step)
             t = -math.floor(-room) - 1
@@ -392,7 +392,7 @@ def _pattern_at(states: list[State], records: list[Any], step_legs: list[Any],
     if not (d0 == d1 == d2):
         return None
     delta = x2 - x1
-    if delta != x1 - x0 or not delta:
+    if delta != x1 - x0 or delta == 0:
         return None
     if records[a + 1:b + 1] != records[b + 1:n + 1]:
         return None
@@ -459,7 +459,7 @@ def _cap_first(pattern: _Pattern, states: list[State], n: int, p: int,
             if dr != d or dq != d:
                 continue
             step = xr - xq
-            if not step:
+            if step == 0:
                 continue
             t1 = _as_int((first_x - xr) / step)
             if t1 is None or t1 < 1:

@@ -1,0 +1,134 @@
+"""The accelerated engine against the step-by-step engine: the same answer, field by field.
+
+Small slopes (and their inverses) make the robot repeat crossings, so most draws
+here take jumps; :func:`test_jumps_are_taken` makes sure that stays so.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import sympy
+from gmpy2 import mpq
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from solver.engine import EntranceStart, FreeStart, Outcome, run
+from solver.engine.accelerate import run_accelerated
+from solver.engine.itinerary import Itinerary, ItineraryBuilder
+from solver.geometry import Chain
+from solver.numbers.exact import as_number, from_sympy
+from tests.chains import SURDS, chains, surd_expr
+
+JUMPS = {"specs": 0, "jumps": 0}
+
+
+def assert_same(chain, start, budget=100_000):
+    ref = run(chain, start, budget=budget, accelerate=False)
+    stats: dict[str, int] = {}
+    got = run_accelerated(chain, start, budget=budget, trace_cap=None, stats=stats)
+    JUMPS["specs"] += 1
+    JUMPS["jumps"] += stats.get("jumps", 0)
+    assert got.outcome == ref.outcome
+    assert got.bounces == ref.bounces
+    assert got.at == ref.at
+    assert got.crossings == ref.crossings
+    assert got.period == ref.period
+    assert got.budget == ref.budget
+    assert len(got.itinerary) == len(ref.itinerary)
+    assert tuple(got.itinerary) == ref.itinerary
+    return got, stats
+
+
+@st.composite
+def repeating_slopes(draw):
+    """A slope that makes long repetitions: 1/q or q/1 (rational), or a small surd."""
+    kind = draw(st.integers(0, 3))
+    if kind == 3:
+        a, b, d = draw(st.sampled_from(SURDS))
+        scale = draw(st.sampled_from([1, 10, 100]))
+        expr = surd_expr(a, b, d) / scale
+        if draw(st.booleans()):
+            expr = 1 / expr
+        return sympy.nsimplify(expr) if expr.is_Rational else expr
+    q = draw(st.integers(1, 300))
+    p = draw(st.integers(1, 3))
+    r = sympy.Rational(p, q)
+    return r if kind else 1 / r
+
+
+@settings(max_examples=1500, deadline=None)
+@given(chains(), repeating_slopes(), st.fractions(0, 1, max_denominator=40),
+       st.sampled_from(["up", "down"]), st.sampled_from([100_000, 50, 7]))
+def test_entrance_starts_agree(chain, slope_expr, y0, heading, budget):
+    if not 0 < y0 < 1:
+        return
+    slope, field = from_sympy(slope_expr)
+    assert_same(chain, EntranceStart(as_number(mpq(y0), field), slope, heading), budget)
+
+
+@settings(max_examples=1000, deadline=None)
+@given(chains(coarse=True), st.sampled_from([1, 2, 3, 5]), st.integers(1, 120),
+       st.sampled_from([Fraction(1, 2), Fraction(1, 3), Fraction(2, 3), Fraction(1, 4),
+                        Fraction(3, 4), Fraction(1, 6)]),
+       st.sampled_from(["up", "down"]), st.booleans())
+def test_corner_rich_chains_agree(chain, p, q, y0, heading, invert):
+    """Integer lengths and simple heights: corner hits and exact wall landings abound."""
+    slope = mpq(q, p) if invert else mpq(p, q)
+    assert_same(chain, EntranceStart(mpq(y0), slope, heading))
+
+
+@settings(max_examples=1000, deadline=None)
+@given(chains(), st.integers(1, 200), st.integers(1, 3), st.booleans(),
+       st.fractions(0, 1, max_denominator=13), st.fractions(0, 1, max_denominator=13),
+       st.sampled_from([(1, 1), (1, -1), (-1, 1), (-1, -1)]))
+def test_free_starts_agree(chain, q, p, invert, fu, fw, signs):
+    """Free starts anywhere in the chain, trapped orbits included."""
+    if not (0 < fw < 1 and 0 < fu < 1):
+        return
+    i = min(chain.k - 1, int(fu * chain.k))
+    x, y = chain.frames[i].to_global(mpq(fu) * chain.lengths[i], mpq(fw))
+    s = mpq(q, p) if invert else mpq(p, q)
+    assert_same(chain, FreeStart((x, y), (signs[0] * s, mpq(signs[1]))))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(2, 12), st.sampled_from([(2,), (3, 2), (5, 2), (3, 4), (2, 5, 3)]),
+       st.integers(20, 400), st.integers(1, 39), st.sampled_from(["up", "down"]))
+def test_staircases_agree(k, pattern, q, y40, heading):
+    lengths = [mpq(pattern[j % len(pattern)]) for j in range(k)]
+    turns = ["left" if j % 2 == 0 else "right" for j in range(k - 1)]
+    chain = Chain.build(lengths, turns, "end")
+    assert_same(chain, EntranceStart(mpq(y40, 40), mpq(1, q), heading))
+
+
+def test_jumps_are_taken():
+    """The comparisons above are worth something only if the jumps happen."""
+    chain = Chain.build([mpq(2)] * 10, ["left" if j % 2 == 0 else "right" for j in range(9)],
+                        "end")
+    got, stats = assert_same(chain, EntranceStart(mpq(1, 3), mpq(1, 500), "up"))
+    assert stats["jumps"] >= 3
+    assert stats["steps"] < got.crossings / 10
+
+
+def test_long_itinerary_is_run_length():
+    chain = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right" for j in range(99)],
+                        "end")
+    got = run(chain, EntranceStart(mpq(1, 3), mpq(1, 10**6), "up"))
+    assert isinstance(got.itinerary, Itinerary)
+    assert len(got.itinerary.runs) < 2000 < len(got.itinerary)
+    assert got.itinerary[0] == (1, "forward")
+    assert got.itinerary[-1] == (100, "forward")
+
+
+def test_builder_merges_like_the_engine():
+    raw = [(1, "forward"), (2, "forward"), (2, "backward"), (2, "backward"), (1, "forward")]
+    b = ItineraryBuilder()
+    b.visit((1, "forward"))
+    b.repeat(raw, 4)
+    flat: list[tuple[int, str]] = [(1, "forward")]
+    for leg in raw * 4:
+        if flat[-1] != leg:
+            flat.append(leg)
+    assert tuple(b.build()) == tuple(flat)
+    assert b.build()[3:6] == tuple(flat[3:6])
