@@ -45,7 +45,12 @@ class DecisionAnswer(BaseModel):
     at: list[str] | None = Field(description="exact point of the final event [x, y]")
     at_float: list[float] | None
     crossings: int = Field(description="junction crossings")
-    itinerary: list[Leg] = Field(description="(segment, direction) legs, 1-based segments")
+    itinerary: list[Leg] | None = Field(description="(segment, direction) legs, 1-based "
+                                        "segments; null when long, see itinerary_runs")
+    itinerary_length: int | None = Field(default=None, description="legs in the itinerary "
+                                         "(only when it is long)")
+    itinerary_runs: list[tuple[list[Leg], int]] | None = Field(
+        default=None, description="the long itinerary as [[legs...], repetitions] runs")
     period: int | None = Field(default=None, description="bounces in one period (trapped)")
     budget: dict[str, int] | None = Field(default=None, description="the budget that ran out "
                                           "(undecided)")

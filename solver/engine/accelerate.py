@@ -260,7 +260,7 @@ class _Pattern:
             if step == 0:
                 continue
             room = (hi - v) / step if step > 0 else (v - lo) / (-step)
-            t = -math.floor(-room) - 1
+            t = -int(math.floor(-room)) - 1  # noqa: RUF046  (an mpz otherwise)
             best = t if best is None else min(best, t)
         return best
 

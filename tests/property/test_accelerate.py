@@ -6,6 +6,7 @@ here take jumps; :func:`test_jumps_are_taken` makes sure that stays so.
 
 from __future__ import annotations
 
+import json
 from fractions import Fraction
 
 import sympy
@@ -13,6 +14,7 @@ from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from solver.answer import decision_json
 from solver.engine import EntranceStart, FreeStart, Outcome, run
 from solver.engine.accelerate import run_accelerated
 from solver.engine.itinerary import Itinerary, ItineraryBuilder
@@ -30,6 +32,7 @@ def assert_same(chain, start, budget=100_000):
     JUMPS["specs"] += 1
     JUMPS["jumps"] += stats.get("jumps", 0)
     assert got.outcome == ref.outcome
+    assert type(got.bounces) is int and type(got.crossings) is int   # JSON needs plain ints
     assert got.bounces == ref.bounces
     assert got.at == ref.at
     assert got.crossings == ref.crossings
@@ -119,6 +122,19 @@ def test_long_itinerary_is_run_length():
     assert len(got.itinerary.runs) < 2000 < len(got.itinerary)
     assert got.itinerary[0] == (1, "forward")
     assert got.itinerary[-1] == (100, "forward")
+    answer = decision_json(got)
+    assert answer["itinerary"] is None
+    assert answer["itinerary_length"] == len(got.itinerary)
+    assert len(json.dumps(answer)) < 200_000
+    flat = [leg for block, m in answer["itinerary_runs"] for _ in range(m) for leg in block]
+    assert flat[:50] == [list(leg) for leg in got.itinerary[:50]]
+
+
+def test_short_itinerary_json_is_unchanged():
+    chain = Chain.build([mpq(5), mpq(3)], ["right"], "end")
+    answer = decision_json(run(chain, EntranceStart(mpq(1, 3), mpq(1, 2), "up")))
+    assert answer["itinerary"] == [[1, "forward"], [2, "forward"]]
+    assert "itinerary_runs" not in answer
 
 
 def test_builder_merges_like_the_engine():
