@@ -57,6 +57,7 @@ meet) go to the step-by-step engine.  No float decides anything here.
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -114,6 +115,7 @@ class _Recorder:
         self.rec: list[tuple[object, ...]] = []
         self.legs: list[tuple[int, str]] = []
         self.bounces = 0
+        self.i0 = 0                     # the step's first segment: records are relative
         # the event coordinates, each with the open interval it must stay in
         self.vals: list[tuple[Any, Any, Any]] = []
 
@@ -125,7 +127,7 @@ class _Recorder:
         self.vals.append((w, 0, 1))
 
     def visit(self, i: int, sigma: int) -> None:
-        self.rec.append(("v", i, sigma))
+        self.rec.append(("v", i - self.i0, sigma))
         self.legs.append((i + 1, "forward" if sigma > 0 else "backward"))
 
     def corridor(self, n: int) -> None:
@@ -154,6 +156,7 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
     chain, lengths = walk.chain, walk.lengths
     k = chain.k
     i, part, u, w, sigma, tau = st
+    i0 = rec.i0 = i
     while True:
         length = lengths[i]
         last_end = i == k - 1 and chain.exit == "end"
@@ -169,7 +172,7 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
             rec.corridor(n)
             rec.vals.append((w0, 0, 1))
             rec.vals.append((w, 0, 1))
-            rec.rec.append(("c", i, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0, w == 1,
+            rec.rec.append(("c", i - i0, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0, w == 1,
                             not dist))
             u = target
             if dist and (w == 0 or w == 1):
@@ -228,14 +231,21 @@ class _Pattern:
     """P steps with one record, repeating with the free coordinate moved by ``delta``."""
 
     def __init__(self, records: list[tuple[tuple[object, ...], ...]], legs: list[tuple[int, str]],
-                 bounces: int, disc: tuple[object, ...], delta: Any,
+                 bounces: int, disc: tuple[object, ...], delta: Any, shift: int,
                  vals: list[tuple[Any, Any, Any]]) -> None:
         self.records, self.legs, self.bounces = records, legs, bounces
-        self.disc, self.delta, self.vals = disc, delta, vals
+        self.disc, self.delta, self.shift, self.vals = disc, delta, shift, vals
 
-    def matches(self, walk: _Walk, x: Any, stats: dict[str, int] | None) -> bool:
-        """Whether the P steps from ``x`` have this pattern's records."""
-        st = _join(self.disc, x)
+    def at(self, x: Any, t: int) -> State:
+        """The crossing state ``t`` repetitions after ``(disc, x)``."""
+        i, part, sigma, tau, fixed = self.disc
+        return _join((i + t * self.shift, part, sigma, tau, fixed), x + t * self.delta)
+
+    def matches(self, walk: _Walk, x: Any, t: int, stats: dict[str, int] | None) -> bool:
+        """Whether the P steps from repetition ``t`` have this pattern's records."""
+        st = self.at(x, t)
+        if not 0 <= st[0] < walk.chain.k:
+            return False
         if stats is not None:
             stats["probes"] = stats.get("probes", 0) + 1
             stats["steps"] = stats.get("steps", 0) + len(self.records)
@@ -302,6 +312,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     step_bounces: list[int] = []
     step_vals: list[list[Any]] = []
     seen: dict[tuple[object, ...], list[int]] = {}
+    breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     while True:
         rec = _LiveRecorder(walk)
         kind, stop, st = _step(walk, rec, st, True)
@@ -332,7 +343,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         step_bounces.append(rec.bounces)
         step_vals.append(rec.vals)
         disc, x = _split(st)
-        earlier = seen.setdefault(disc, [])
+        earlier = seen.setdefault((disc[0] % 2, *disc[1:]), [])
         jumped = False
         if (walk.first_bounce is not None
                 and (trace_cap is None or len(walk.points) >= trace_cap)):
@@ -340,21 +351,25 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                 p = n - m
                 if p > _WINDOW or 2 * p > n + 1:
                     break
-                found = _pattern_at(states, records, step_legs, step_bounces, step_vals, n, p)
+                found = _pattern_at(chain, states, records, step_legs, step_bounces, step_vals,
+                                    n, p, not free, breaks)
                 if found is None:
                     continue
-                pattern, before = found
+                pattern, before, room = found
                 cap = None if limit is None else (limit - walk.crossings) // p
+                if room is not None:
+                    cap = room if cap is None else min(cap, room)
                 if free:
                     cap = _cap_first(pattern, states, n, p, first_key, cap)
                 reps = _repetitions(walk, pattern, before, x, cap, stats)
                 if stats is not None:
                     stats["jumps"] = stats.get("jumps", 0) + (reps > 0)
                 if reps > 0:
-                    st = _join(disc, x + reps * pattern.delta)
+                    st = pattern.at(x, reps)
                     walk.crossings += reps * p
                     walk.bounces += reps * pattern.bounces
-                    legs.repeat(pattern.legs, reps)
+                    shift = pattern.shift
+                    legs.repeat([(g + shift, way) for g, way in pattern.legs], reps, shift)
                     jumped = True
                 break
         if jumped:
@@ -376,12 +391,15 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             seen = {d: [j - shift for j in js if j - shift >= 0] for d, js in seen.items()}
 
 
-def _pattern_at(states: list[State], records: list[Any], step_legs: list[Any],
-                step_bounces: list[int], step_vals: list[Any], n: int, p: int
-                ) -> tuple[_Pattern, list[Any]] | None:
+def _pattern_at(chain: Chain, states: list[State], records: list[Any], step_legs: list[Any],
+                step_bounces: list[int], step_vals: list[Any], n: int, p: int, shifts: bool,
+                cache: dict[int, tuple[int, ...]]) -> tuple[_Pattern, list[Any], int | None] | None:
     """The pattern of the last ``p`` steps, if the ``p`` steps before were the same.
 
-    Returns it with the event coordinates of the repetition before the last one.
+    The segments may move by a constant (even) ``shift`` per repetition where the chain
+    repeats itself (``shifts``).  Returns the pattern, the event coordinates of the
+    repetition before the last one, and (for a shift) how many more repetitions the
+    chain's periodicity allows.
     """
     a, b = n - 2 * p, n - p
     if a < 0:
@@ -389,13 +407,22 @@ def _pattern_at(states: list[State], records: list[Any], step_legs: list[Any],
     d0, x0 = _split(states[a])
     d1, x1 = _split(states[b])
     d2, x2 = _split(states[n])
-    if not (d0 == d1 == d2):
+    if not (d0[1:] == d1[1:] == d2[1:]):
+        return None
+    shift = d2[0] - d1[0]
+    if shift != d1[0] - d0[0] or (shift and not shifts):
         return None
     delta = x2 - x1
     if delta != x1 - x0 or delta == 0:
         return None
     if records[a + 1:b + 1] != records[b + 1:n + 1]:
         return None
+    room = None
+    if shift:
+        segs = [st[0] for st in states[a:n + 1]]
+        room = _periodic_room(chain, shift, min(segs[p:]) - 1, max(segs[p:]) + 1, cache)
+        if room < 1:
+            return None
     legs_: list[tuple[int, str]] = []
     vals: list[Any] = []
     before: list[Any] = []
@@ -404,8 +431,8 @@ def _pattern_at(states: list[State], records: list[Any], step_legs: list[Any],
         vals.extend(step_vals[j])
         before.extend(step_vals[j - p])
     pattern = _Pattern(records[b + 1:n + 1], legs_, sum(step_bounces[b + 1:n + 1]), d2, delta,
-                       vals)
-    return pattern, before
+                       shift, vals)
+    return pattern, before, room
 
 
 def _repetitions(walk: _Walk, pattern: _Pattern, before: list[Any], x: Any, cap: int | None,
@@ -424,24 +451,57 @@ def _repetitions(walk: _Walk, pattern: _Pattern, before: list[Any], x: Any, cap:
     top = (guess - 1) if guess is not None else 2 ** 62
     if cap is not None:
         top = min(top, cap - 1)
-    delta = pattern.delta
     if top < 0:
         return 0
-    if pattern.matches(walk, x + top * delta, stats):
+    if pattern.matches(walk, x, top, stats):
         return top + 1
     good, bad = -1, top
     # gallop up from -1 first: the guess is usually right or a little too far
     t = 0
-    while t < bad and pattern.matches(walk, x + t * delta, stats):
+    while t < bad and pattern.matches(walk, x, t, stats):
         good, t = t, 2 * t + 1
     bad = min(bad, t)
     while bad - good > 1:
         mid = (good + bad) // 2
-        if pattern.matches(walk, x + mid * delta, stats):
+        if pattern.matches(walk, x, mid, stats):
             good = mid
         else:
             bad = mid
     return good + 1
+
+
+def _geometry(chain: Chain, j: int) -> object:
+    """What the engine reads of segment ``j`` (out of range: a value equal to no other)."""
+    k = chain.k
+    if not 0 <= j < k:
+        return ("outside", j)
+    turn = chain.turns[j] if j < k - 1 else ("exit", chain.exit)
+    return (chain.lengths[j], turn, j == 0, chain.local_vertices[j])
+
+
+def _breaks(chain: Chain, shift: int) -> tuple[int, ...]:
+    """The ``j`` in ``-3 .. k + 2`` where segment ``j`` differs from segment ``j - shift``."""
+    return tuple(j for j in range(-3, chain.k + 3)
+                 if _geometry(chain, j) != _geometry(chain, j - shift))
+
+
+def _periodic_room(chain: Chain, shift: int, lo: int, hi: int,
+                   cache: dict[int, tuple[int, ...]]) -> int:
+    """How many repetitions ``R`` keep the segments ``lo..hi`` (moved by ``shift`` each) alike.
+
+    The repetitions before (``lo..hi`` and ``lo - shift..hi - shift``) must be alike too:
+    no break may lie in ``[lo, hi + R * shift]`` (or ``[lo + R * shift, hi]`` backward).
+    """
+    breaks = cache.get(shift)
+    if breaks is None:
+        breaks = cache[shift] = _breaks(chain, shift)
+    if shift > 0:
+        at = bisect.bisect_left(breaks, lo)
+        first = breaks[at] if at < len(breaks) else chain.k + 3
+        return (first - 1 - hi) // shift
+    at = bisect.bisect_right(breaks, hi)
+    last = breaks[at - 1] if at else -4
+    return (lo - last - 1) // (-shift)
 
 
 def _cap_first(pattern: _Pattern, states: list[State], n: int, p: int,

@@ -15,7 +15,7 @@ produced in the old form (``tuple(itinerary)``) and large ones stay small.
 >>> b.repeat([(2, "forward"), (2, "backward"), (1, "forward")], 3)
 >>> it = b.build()
 >>> len(it), it.runs[-1]
-(10, (((2, 'forward'), (2, 'backward'), (1, 'forward')), 2))
+(10, (((2, 'forward'), (2, 'backward'), (1, 'forward')), 2, 0))
 >>> it == ((1, "forward"),) + ((2, "forward"), (2, "backward"), (1, "forward")) * 3
 True
 """
@@ -36,11 +36,11 @@ class Itinerary(Sequence[Leg]):
 
     __slots__ = ("_ends", "runs")
 
-    def __init__(self, runs: Iterable[tuple[tuple[Leg, ...], int]]) -> None:
-        self.runs: tuple[tuple[tuple[Leg, ...], int], ...] = tuple(
-            (tuple(b), int(m)) for b, m in runs if b and m > 0)
+    def __init__(self, runs: Iterable[tuple[tuple[Leg, ...], int, int]]) -> None:
+        self.runs: tuple[tuple[tuple[Leg, ...], int, int], ...] = tuple(
+            (tuple(b), int(m), int(shift)) for b, m, shift in runs if b and m > 0)
         ends, total = [], 0
-        for block, m in self.runs:
+        for block, m, _shift in self.runs:
             total += len(block) * m
             ends.append(total)
         self._ends = ends
@@ -49,9 +49,14 @@ class Itinerary(Sequence[Leg]):
         return self._ends[-1] if self._ends else 0
 
     def __iter__(self) -> Iterator[Leg]:
-        for block, m in self.runs:
-            for _ in range(m):
-                yield from block
+        for block, m, shift in self.runs:
+            if not shift:
+                for _ in range(m):
+                    yield from block
+                continue
+            for j in range(m):
+                for seg, way in block:
+                    yield seg + j * shift, way
 
     @overload
     def __getitem__(self, index: int) -> Leg: ...
@@ -68,8 +73,10 @@ class Itinerary(Sequence[Leg]):
             raise IndexError("itinerary index out of range")
         r = bisect.bisect_right(self._ends, index)
         start = self._ends[r - 1] if r else 0
-        block = self.runs[r][0]
-        return block[(index - start) % len(block)]
+        block, _m, shift = self.runs[r]
+        j, at = divmod(index - start, len(block))
+        seg, way = block[at]
+        return seg + j * shift, way
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Sequence) or isinstance(other, str):
@@ -85,8 +92,12 @@ class Itinerary(Sequence[Leg]):
         return f"Itinerary(length={len(self)}, runs={len(self.runs)})"
 
     def runs_json(self) -> list[list[Any]]:
-        """``[[[[segment, direction], ...], repetitions], ...]``."""
-        return [[[list(leg) for leg in block], m] for block, m in self.runs]
+        """``[[[[segment, direction], ...], repetitions, shift], ...]``.
+
+        Repetition ``j`` (from 0) of a run is its block with ``j * shift`` added to
+        every segment number.
+        """
+        return [[[list(leg) for leg in block], m, shift] for block, m, shift in self.runs]
 
 
 class ItineraryBuilder:
@@ -95,7 +106,7 @@ class ItineraryBuilder:
     __slots__ = ("_runs", "_tail", "last")
 
     def __init__(self) -> None:
-        self._runs: list[tuple[tuple[Leg, ...], int]] = []
+        self._runs: list[tuple[tuple[Leg, ...], int, int]] = []
         self._tail: list[Leg] = []
         self.last: Leg | None = None
 
@@ -104,8 +115,11 @@ class ItineraryBuilder:
             self._tail.append(leg)
             self.last = leg
 
-    def repeat(self, raw: Sequence[Leg], m: int) -> None:
-        """Visit the legs ``raw`` (as the engine would, one by one), ``m`` times over."""
+    def repeat(self, raw: Sequence[Leg], m: int, shift: int = 0) -> None:
+        """Visit the legs ``raw`` (as the engine would, one by one), ``m`` times over.
+
+        Repetition ``j`` (from 0) has ``j * shift`` added to its segment numbers.
+        """
         if m <= 0 or not raw:
             return
         for leg in raw:
@@ -116,20 +130,22 @@ class ItineraryBuilder:
         for leg in raw:
             if not block or block[-1] != leg:
                 block.append(leg)
-        if block[0] == block[-1]:
-            block = block[1:]          # after one repetition the last leg is raw[-1]
+        block = [(seg + shift, way) for seg, way in block]
+        if block[0] == (raw[-1][0], raw[-1][1]):
+            block = block[1:]          # after a repetition the last leg is raw[-1], shifted
         if not block:
             return
         self._flush()
-        self._runs.append((tuple(block), m - 1))
+        self._runs.append((tuple(block), m - 1, shift))
+        self.last = (raw[-1][0] + (m - 1) * shift, raw[-1][1])
 
     def _flush(self) -> None:
         if self._tail:
-            self._runs.append((tuple(self._tail), 1))
+            self._runs.append((tuple(self._tail), 1, 0))
             self._tail = []
 
     def __len__(self) -> int:
-        return sum(len(b) * m for b, m in self._runs) + len(self._tail)
+        return sum(len(b) * m for b, m, _s in self._runs) + len(self._tail)
 
     def build(self) -> Itinerary:
         self._flush()

@@ -126,7 +126,8 @@ def test_long_itinerary_is_run_length():
     assert answer["itinerary"] is None
     assert answer["itinerary_length"] == len(got.itinerary)
     assert len(json.dumps(answer)) < 200_000
-    flat = [leg for block, m in answer["itinerary_runs"] for _ in range(m) for leg in block]
+    flat = [[seg + j * shift, way] for block, m, shift in answer["itinerary_runs"]
+            for j in range(m) for seg, way in block]
     assert flat[:50] == [list(leg) for leg in got.itinerary[:50]]
 
 
@@ -148,3 +149,28 @@ def test_builder_merges_like_the_engine():
             flat.append(leg)
     assert tuple(b.build()) == tuple(flat)
     assert b.build()[3:6] == tuple(flat[3:6])
+
+
+def test_builder_shifts_segments():
+    raw = [(3, "forward"), (3, "backward"), (4, "forward"), (5, "forward")]
+    b = ItineraryBuilder()
+    b.visit((2, "forward"))
+    b.repeat(raw, 5, 2)
+    flat: list[tuple[int, str]] = [(2, "forward")]
+    for j in range(5):
+        for seg, way in raw:
+            if flat[-1] != (seg + 2 * j, way):
+                flat.append((seg + 2 * j, way))
+    it = b.build()
+    assert tuple(it) == tuple(flat)
+    assert [it[j] for j in range(len(it))] == flat
+    assert b.last == flat[-1]
+
+
+def test_shifted_jumps_on_an_irrational_staircase():
+    """A sqrt-free cubic slope marches up a periodic staircase: jumps move the segment."""
+    s, field = from_sympy(sympy.sympify("2**(1/3)"))
+    chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(120)],
+                        ["left" if j % 2 == 0 else "right" for j in range(119)], "end")
+    got, stats = assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"))
+    assert stats["jumps"] >= 5

@@ -1,0 +1,111 @@
+"""Jumping over repeated crossings: the step-by-step engine against the accelerated one.
+
+* ``accelerate_cases``: the seven cases of the acceleration issue (time, exact engine
+  steps, jumps, answer size in bytes of JSON); the reference is skipped where it would
+  take minutes (the row says "not run, > N s", N from an earlier measurement);
+* ``accelerate_growth``: chain A with slope ``1/q``, ``q = 10 .. 10**12``.
+
+``python -m bench accelerate`` runs it; ``--reference`` also runs the slow references.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from typing import Any
+
+import sympy
+from gmpy2 import mpq
+
+from bench.common import report, timed
+from solver.answer import decision_json
+from solver.engine import EntranceStart, run
+from solver.engine.accelerate import run_accelerated
+from solver.geometry import Chain
+from solver.numbers.exact import as_number, from_sympy
+
+CHAIN_A = ([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)], ["right", "right", "left", "right"])
+
+
+def _staircase(k: int, lengths: tuple[Any, ...]) -> Chain:
+    turns = ["left" if j % 2 == 0 else "right" for j in range(k - 1)]
+    return Chain.build([mpq(lengths[j % len(lengths)]) for j in range(k)], turns, "end")
+
+
+def _start(y0: mpq, slope: str) -> EntranceStart:
+    s, field = from_sympy(sympy.sympify(slope))
+    return EntranceStart(as_number(y0, field), s, "up")
+
+
+def _cases() -> list[tuple[str, Chain, EntranceStart, float | None]]:
+    """(name, chain, start, skip_reference_seconds or None to run the reference)."""
+    chain_a = Chain.build(*CHAIN_A, "end")
+    stair = _staircase(100, (2,))
+    return [
+        ("staircase k=100 L=2, 1/1000", stair, _start(mpq(1, 3), "1/1000"), None),
+        ("staircase k=100 L=2, 1/10000", stair, _start(mpq(1, 3), "1/10000"), None),
+        ("chain A, 1/612028", chain_a, _start(mpq(63, 1000), "1/612028"), 30.0),
+        ("chain A, 1/6120280", chain_a, _start(mpq(63, 1000), "1/6120280"), 120.0),
+        ("zigzag k=1000 L=2, 1/10^6", _staircase(1000, (2,)), _start(mpq(1, 3), "1/1000000"),
+         600.0),
+        ("sqrt(2) staircase k=8000 (3/2, 3), y0 1/2", _staircase(8000, (mpq(3, 2), 3)),
+         _start(mpq(1, 2), "sqrt(2)"), None),
+        ("2**(1/3) staircase k=8000 (5/2, 3/2), y0 1/2", _staircase(8000, (mpq(5, 2), mpq(3, 2))),
+         _start(mpq(1, 2), "2**(1/3)"), 20.0),
+    ]
+
+
+def _size(d: Any) -> int:
+    return len(json.dumps(decision_json(d)))
+
+
+def _row(name: str, chain: Chain, start: EntranceStart, skip: float | None,
+         full: bool) -> dict[str, Any]:
+    chain.local_vertices  # noqa: B018  (geometry set-up, cached, not the engine's cost)
+    stats: dict[str, int] = {}
+    acc_s, _runs, d = timed(lambda: run(chain, start), min_seconds=0.3, max_runs=50)
+    run_accelerated(chain, start, budget=100_000, trace_cap=None, stats=stats)
+    row: dict[str, Any] = {
+        "case": name, "outcome": d.outcome.value, "crossings": d.crossings,
+        "bounces": d.bounces, "accelerated_s": acc_s,
+        "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
+        "answer_bytes": _size(d),
+    }
+    if skip is not None and not full:
+        row.update(reference_s=f"not run, > {skip:g} s", reference_bytes=None, speedup=None,
+                   same=None)
+        return row
+    t0 = time.perf_counter()
+    ref = run(chain, start, accelerate=False)
+    ref_s = time.perf_counter() - t0
+    same = (ref.outcome, ref.bounces, ref.at, ref.crossings, ref.period) == \
+        (d.outcome, d.bounces, d.at, d.crossings, d.period) and tuple(d.itinerary) == ref.itinerary
+    row.update(reference_s=ref_s, reference_bytes=_size(ref), speedup=ref_s / acc_s, same=same)
+    return row
+
+
+def _growth_rows() -> list[dict[str, Any]]:
+    chain = Chain.build(*CHAIN_A, "end")
+    rows = []
+    for e in range(1, 13):
+        start = EntranceStart(mpq(63, 1000), mpq(1, 10**e), "up")
+        stats: dict[str, int] = {}
+        seconds, _runs, d = timed(lambda start=start: run(chain, start), min_seconds=0.2,
+                                  max_runs=20)
+        run_accelerated(chain, start, budget=100_000, trace_cap=None, stats=stats)
+        rows.append({"max(p,q)": f"10^{e}", "outcome": d.outcome.value,
+                     "crossings": d.crossings, "accelerated_s": seconds,
+                     "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
+                     "answer_bytes": _size(d)})
+    return rows
+
+
+def main(full: bool = False) -> None:
+    full = full or "--reference" in sys.argv
+    report("accelerate_cases", [_row(*c, full) for c in _cases()])
+    report("accelerate_growth", _growth_rows())
+
+
+if __name__ == "__main__":
+    main()
