@@ -5,7 +5,8 @@ from __future__ import annotations
 import importlib
 import sys
 
-MODULES = ["bench.engine", "bench.accelerate", "bench.partition_smt", "bench.service", "bench.search"]
+MODULES = ["bench.engine", "bench.accelerate", "bench.partition_smt", "bench.service",
+           "bench.search"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]

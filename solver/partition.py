@@ -107,7 +107,8 @@ def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,
     kept: list[Point] = []
     for piece in pieces:
         d = piece.decision
-        cur = Interval(piece.lo, piece.hi, d.outcome, (d.bounces, d.bounces), (d.itinerary,))
+        cur = Interval(piece.lo, piece.hi, d.outcome, (d.bounces, d.bounces),
+                       (tuple(d.itinerary),))
         if intervals:
             last = intervals[-1]
             between = Point(last.hi, points[last.hi])
@@ -116,8 +117,9 @@ def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,
                 intervals[-1] = Interval(
                     last.lo, cur.hi, cur.outcome,
                     (min(last.bounces[0], b, d.bounces), max(last.bounces[1], b, d.bounces)),
-                    last.itineraries + tuple(i for i in (between.decision.itinerary, d.itinerary)
-                                             if i not in last.itineraries))
+                    last.itineraries + tuple(
+                        tuple(i) for i in (between.decision.itinerary, d.itinerary)
+                        if tuple(i) not in last.itineraries))
                 continue
             kept.append(between)
         intervals.append(cur)

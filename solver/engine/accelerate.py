@@ -212,7 +212,7 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
         return _CROSS, None, (i, part, u, w, sigma, tau)
 
 
-def _split(st: State) -> tuple[tuple[object, ...], Any]:
+def _split(st: State) -> tuple[tuple[Any, ...], Any]:
     """(discrete part, free coordinate) of a crossing state."""
     i, part, u, w, sigma, tau = st
     if part == CORRIDOR:
@@ -231,7 +231,7 @@ class _Pattern:
     """P steps with one record, repeating with the free coordinate moved by ``delta``."""
 
     def __init__(self, records: list[tuple[tuple[object, ...], ...]], legs: list[tuple[int, str]],
-                 bounces: int, disc: tuple[object, ...], delta: Any, shift: int,
+                 bounces: int, disc: tuple[Any, ...], delta: Any, shift: int,
                  vals: list[tuple[Any, Any, Any]]) -> None:
         self.records, self.legs, self.bounces = records, legs, bounces
         self.disc, self.delta, self.shift, self.vals = disc, delta, shift, vals
@@ -295,7 +295,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     legs = ItineraryBuilder()
     st: State = _initial_state(chain, start, one)  # type: ignore[assignment]
     free = isinstance(start, FreeStart)
-    first_key: tuple[object, ...] | None = None
+    first_key: tuple[Any, ...] | None = None
     first_bounces = 0
     guard = None
     if free:
@@ -324,7 +324,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             outcome, i, u, w = stop
             return _decision(walk, legs, outcome, _global(walk, i, u, w))
         walk.crossings += 1
-        i, part, u, w, sigma, tau = st
+        i, _part, u, w, sigma, tau = st
         if free:
             key = (i, u, w, sigma, tau)
             if first_key is None:
@@ -505,7 +505,7 @@ def _periodic_room(chain: Chain, shift: int, lo: int, hi: int,
 
 
 def _cap_first(pattern: _Pattern, states: list[State], n: int, p: int,
-               first_key: tuple[object, ...] | None, cap: int | None) -> int | None:
+               first_key: tuple[Any, ...] | None, cap: int | None) -> int | None:
     """Stop a free start's jump before the crossing state that meets the first one."""
     if first_key is None:
         return cap

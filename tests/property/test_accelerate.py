@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solver.answer import decision_json
-from solver.engine import EntranceStart, FreeStart, Outcome, run
+from solver.engine import EntranceStart, FreeStart, run
 from solver.engine.accelerate import run_accelerated
 from solver.engine.itinerary import Itinerary, ItineraryBuilder
 from solver.geometry import Chain
@@ -32,7 +32,8 @@ def assert_same(chain, start, budget=100_000):
     JUMPS["specs"] += 1
     JUMPS["jumps"] += stats.get("jumps", 0)
     assert got.outcome == ref.outcome
-    assert type(got.bounces) is int and type(got.crossings) is int   # JSON needs plain ints
+    assert type(got.bounces) is int
+    assert type(got.crossings) is int
     assert got.bounces == ref.bounces
     assert got.at == ref.at
     assert got.crossings == ref.crossings
@@ -172,5 +173,5 @@ def test_shifted_jumps_on_an_irrational_staircase():
     s, field = from_sympy(sympy.sympify("2**(1/3)"))
     chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(120)],
                         ["left" if j % 2 == 0 else "right" for j in range(119)], "end")
-    got, stats = assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"))
+    _got, stats = assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"))
     assert stats["jumps"] >= 5
