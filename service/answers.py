@@ -49,7 +49,7 @@ class DecisionAnswer(BaseModel):
                                         "segments; null when long, see itinerary_runs")
     itinerary_length: int | None = Field(default=None, description="legs in the itinerary "
                                          "(only when it is long)")
-    itinerary_runs: list[tuple[list[Leg], int, int]] | None = Field(
+    itinerary_runs: list[list[Any]] | None = Field(
         default=None, description="the long itinerary as [[legs...], repetitions, shift] "
         "runs; repetition j adds j * shift to the segments")
     period: int | None = Field(default=None, description="bounces in one period (trapped)")

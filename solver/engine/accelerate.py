@@ -116,15 +116,15 @@ class _Recorder:
         self.legs: list[tuple[int, str]] = []
         self.bounces = 0
         self.i0 = 0                     # the step's first segment: records are relative
-        # the event coordinates, each with the open interval it must stay in
-        self.vals: list[tuple[Any, Any, Any]] = []
+        # the event coordinates: (w, None) lies in (0, 1), (u, L) in (L - 1, L)
+        self.vals: list[tuple[Any, Any]] = []
 
     def bounce(self, i: int, u: Number, w: Number) -> None:
         length = self.lengths[i]
         self.bounces += 1
         self.rec.append(("b", u == length, u == length - 1, u == 0, w == 0, w == 1))
-        self.vals.append((u, length - 1, length))
-        self.vals.append((w, 0, 1))
+        self.vals.append((u, length))
+        self.vals.append((w, None))
 
     def visit(self, i: int, sigma: int) -> None:
         self.rec.append(("v", i - self.i0, sigma))
@@ -170,8 +170,8 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
             if live:
                 walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
             rec.corridor(n)
-            rec.vals.append((w0, 0, 1))
-            rec.vals.append((w, 0, 1))
+            rec.vals.append((w0, None))
+            rec.vals.append((w, None))
             rec.rec.append(("c", i - i0, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0, w == 1,
                             not dist))
             u = target
@@ -206,9 +206,9 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
             part = CORRIDOR
         rec.visit(i, sigma)
         if part == CORRIDOR:
-            rec.vals.append((w, 0, 1))
+            rec.vals.append((w, None))
         else:
-            rec.vals.append((u, lengths[i] - 1, lengths[i]))
+            rec.vals.append((u, lengths[i]))
         return _CROSS, None, (i, part, u, w, sigma, tau)
 
 
@@ -232,7 +232,7 @@ class _Pattern:
 
     def __init__(self, records: list[tuple[tuple[object, ...], ...]], legs: list[tuple[int, str]],
                  bounces: int, disc: tuple[Any, ...], delta: Any, shift: int,
-                 vals: list[tuple[Any, Any, Any]]) -> None:
+                 vals: list[tuple[Any, Any]]) -> None:
         self.records, self.legs, self.bounces = records, legs, bounces
         self.disc, self.delta, self.shift, self.vals = disc, delta, shift, vals
 
@@ -256,7 +256,7 @@ class _Pattern:
                 return False
         return True
 
-    def predict(self, previous: list[tuple[Any, Any, Any]]) -> int | None:
+    def predict(self, previous: list[tuple[Any, Any]]) -> int | None:
         """The last repetition ``t`` before an event coordinate would leave its interval.
 
         ``previous`` holds the same coordinates one repetition earlier; each coordinate
@@ -265,10 +265,11 @@ class _Pattern:
         only a guess that :meth:`matches` then checks, so it may err either way.
         """
         best = None
-        for (v, lo, hi), (v_prev, _, _) in zip(self.vals, previous):
+        for (v, length), (v_prev, _) in zip(self.vals, previous):
             step = v - v_prev
             if step == 0:
                 continue
+            lo, hi = (0, 1) if length is None else (length - 1, length)
             room = (hi - v) / step if step > 0 else (v - lo) / (-step)
             t = -int(math.floor(-room)) - 1  # noqa: RUF046  (an mpz otherwise)
             best = t if best is None else min(best, t)
@@ -404,6 +405,8 @@ def _pattern_at(chain: Chain, states: list[State], records: list[Any], step_legs
     a, b = n - 2 * p, n - p
     if a < 0:
         return None
+    if records[n] != records[b]:
+        return None                  # a cheap necessary condition first
     d0, x0 = _split(states[a])
     d1, x1 = _split(states[b])
     d2, x2 = _split(states[n])
