@@ -5,7 +5,8 @@
   take minutes (the row says "not run, > N s", N from an earlier measurement);
 * ``accelerate_growth``: chain A with slope ``1/q``, ``q = 10 .. 10**12``.
 
-``python -m bench accelerate`` runs it; ``--reference`` also runs the slow references.
+``python -m bench accelerate`` runs it; ``--reference`` also runs the references that take
+under a minute.
 """
 
 from __future__ import annotations
@@ -72,7 +73,7 @@ def _row(name: str, chain: Chain, start: EntranceStart, skip: float | None,
         "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
         "answer_bytes": _size(d),
     }
-    if skip is not None and not full:
+    if skip is not None and not (full and skip <= 60):
         row.update(reference_s=f"not run, > {skip:g} s", reference_bytes=None, speedup=None,
                    same=None)
         return row

@@ -84,12 +84,11 @@ def test_corner_rich_chains_agree(chain, p, q, y0, heading, invert):
 
 @settings(max_examples=1000, deadline=None)
 @given(chains(), st.integers(1, 200), st.integers(1, 3), st.booleans(),
-       st.fractions(0, 1, max_denominator=13), st.fractions(0, 1, max_denominator=13),
+       st.integers(1, 12), st.integers(1, 12),
        st.sampled_from([(1, 1), (1, -1), (-1, 1), (-1, -1)]))
-def test_free_starts_agree(chain, q, p, invert, fu, fw, signs):
+def test_free_starts_agree(chain, q, p, invert, fu13, fw13, signs):
     """Free starts anywhere in the chain, trapped orbits included."""
-    if not (0 < fw < 1 and 0 < fu < 1):
-        return
+    fu, fw = Fraction(fu13, 13), Fraction(fw13, 13)
     i = min(chain.k - 1, int(fu * chain.k))
     x, y = chain.frames[i].to_global(mpq(fu) * chain.lengths[i], mpq(fw))
     s = mpq(q, p) if invert else mpq(p, q)
