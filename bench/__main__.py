@@ -5,8 +5,8 @@ from __future__ import annotations
 import importlib
 import sys
 
-MODULES = ["bench.engine", "bench.numbers", "bench.partition_smt", "bench.quorum", "bench.service",
-           "bench.search", "bench.atlas", "bench.certificates"]
+MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.partition_smt",
+           "bench.quorum", "bench.service", "bench.search", "bench.atlas", "bench.certificates"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]

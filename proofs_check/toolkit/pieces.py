@@ -72,7 +72,7 @@ def _pieces(chain: Chain, s: Slope, heading: str, budget: int) -> tuple[Piece, .
             pt.y0,
             pt.decision.outcome.value,
             (pt.decision.bounces,) * 2,
-            (pt.decision.itinerary,),
+            (tuple(pt.decision.itinerary),),
             None,
         )
         for pt in p.points

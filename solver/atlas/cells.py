@@ -172,7 +172,7 @@ def discover(chain: Chain, heading: str, u_lo: Any, u_hi: Any, *, max_cells: int
                 break
             at = ("", "") if d.at is None else tuple(
                 text(c.t) if isinstance(c, Form) else text({(0, 0): mpq(c)}) for c in d.at)
-            found = Cell(len(cells), region.poly, d.outcome, d.bounces, d.itinerary,
+            found = Cell(len(cells), region.poly, d.outcome, d.bounces, tuple(d.itinerary),
                          d.crossings, at, (y0, u), region.comparisons)  # type: ignore[arg-type]
             break
         if found is None:

@@ -160,7 +160,7 @@ def _along(chain: Chain, heading: str, p: Point, q: Point, run_budget: int
             pieces.append((lo, EdgePiece(at(lo), at(hi), Outcome.UNDECIDED, 0, ())))
             continue
         pieces.append((region.lo, EdgePiece(at(region.lo), at(region.hi), d.outcome,
-                                            d.bounces, d.itinerary)))
+                                            d.bounces, tuple(d.itinerary))))
         for end, gap in ((region.lo, (lo, region.lo)), (region.hi, (region.hi, hi))):
             if gap[0] < gap[1]:
                 inner.add(at(end))

@@ -94,7 +94,7 @@ def slice_at(at: Atlas, u: Any) -> Slice:
     for v in at.vertices:
         if v.point[1] == u:
             d = v.decision
-            points.append(SlicePoint(v.point[0], d.outcome, d.bounces, d.itinerary, None))
+            points.append(SlicePoint(v.point[0], d.outcome, d.bounces, tuple(d.itinerary), None))
     chords.sort(key=lambda c: c.lo)
     points.sort(key=lambda p: p.y0)
     complete = _covers(chords, points)

@@ -86,9 +86,10 @@ def test_a_broken_crossing_bound_is_an_engine_bug_not_a_limit(monkeypatch):
     from solver.errors import EngineInvariant, LimitReached
     from solver.spec import parse_chain
 
-    run_module = sys.modules["solver.engine.run"]
     chain = parse_chain({"lengths": ["5", "3", "4"], "turns": ["right", "left"]})
-    monkeypatch.setattr(run_module, "crossing_bound", lambda *args: 0)
-    with pytest.raises(EngineInvariant) as info:
-        run(chain, EntranceStart(mpq(1, 3), mpq(1, 7), "up"))
-    assert not isinstance(info.value, LimitReached)
+    for engine in ("solver.engine.run", "solver.engine.accelerate"):
+        monkeypatch.setattr(sys.modules[engine], "crossing_bound", lambda *args: 0)
+    for accelerate in (False, True):
+        with pytest.raises(EngineInvariant) as info:
+            run(chain, EntranceStart(mpq(1, 3), mpq(1, 7), "up"), accelerate=accelerate)
+        assert not isinstance(info.value, LimitReached)
