@@ -4,21 +4,28 @@
 of specs, or JSON Lines, from a path or ``-`` for stdin, and print one JSON answer per
 line in input order.  An invalid spec prints ``{"error": {...}}`` on its line, and the
 command exits 2 (:data:`cli.exits.EXIT_INVALID`) if any line was invalid.
+
+:func:`answer_each` is how every spec-reading command answers: it builds the request body
+of each spec with the command's flags, validates it with
+:func:`solver.query.parse_query` (the HTTP routes' parser, with ``Bounds.from_env()``) and
+prints :func:`solver.answer.answer_json`.  A fault in a flag (its field is one of the
+flags' names, such as ``budget`` or ``slope_range``) is the same for every spec, so it is
+raised once, as the one ``{"error"}`` line of a bad option, instead of on every line.
 """
 
 from __future__ import annotations
 
 import json
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
 from cli.exits import EXIT_INVALID, EXIT_OK
 from solver.errors import InvalidInput, PipeError
 
-__all__ = ["STDIO", "BadJSON", "each", "first_spec", "print_json", "read_specs", "read_text",
-           "write_output"]
+__all__ = ["STDIO", "BadJSON", "answer_each", "each", "first_spec", "print_json", "read_specs",
+           "read_text", "write_output"]
 
 STDIO = "-"
 
@@ -72,8 +79,12 @@ def print_json(obj: object, *, err: bool = False) -> None:
     print(json.dumps(obj), file=sys.stderr if err else sys.stdout, flush=True)
 
 
-def each(path: str, answer: Answer) -> int:
-    """Print ``answer(spec)`` for every spec of ``path``, errors on their line; the status."""
+def each(path: str, answer: Answer, *, flags: Iterable[str] = ()) -> int:
+    """Print ``answer(spec)`` for every spec of ``path``, errors on their line; the status.
+
+    An error whose field starts with one of ``flags`` is a bad option: it is raised.
+    """
+    fatal = frozenset(flags)
     status = EXIT_OK
     for spec in read_specs(read_text(path)):
         if isinstance(spec, BadJSON):
@@ -84,10 +95,33 @@ def each(path: str, answer: Answer) -> int:
             try:
                 out = answer(spec)
             except PipeError as exc:
+                if exc.root in fatal:
+                    raise
                 out = {"error": exc.as_dict()}
                 status = EXIT_INVALID
         print_json(out)
     return status
+
+
+def answer_each(path: str, kind: str, *, options: Mapping[str, object] | None = None,
+                flags: Mapping[str, object] | None = None) -> int:
+    """Answer every spec of ``path`` as a query of ``kind``; the status.
+
+    ``options`` are the flags outside the body (``budget``, ``trace``); ``flags`` are the
+    members a flag puts in the body beside the spec (``{"spec": spec, **flags}``, for
+    prove and orbits), or None when the body is the spec itself.
+    """
+    from solver.answer import answer_json
+    from solver.budgets import Bounds
+    from solver.query import parse_query
+
+    bounds = Bounds.from_env()
+
+    def answer(spec: object) -> dict[str, Any]:
+        body = spec if flags is None else {"spec": spec, **flags}
+        return answer_json(parse_query(body, kind=kind, options=options, bounds=bounds))
+
+    return each(path, answer, flags=[*(options or {}), *(flags or {})])
 
 
 def first_spec(path: str) -> object:

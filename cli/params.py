@@ -15,6 +15,7 @@ from typing import Any, TypeVar
 
 import click
 
+from solver.budgets import DEFAULT_BUDGETS
 from solver.numbers.ranges import Range, parse_range
 
 __all__ = ["FILE_HELP", "RangeType", "file_argument", "output_option", "solver_limits"]
@@ -60,20 +61,13 @@ def output_option(*, required: bool, help: str) -> Callable[[F], F]:
                         help=f"{help}; - writes to stdout")
 
 
-def _default_limit(name: str) -> Callable[[], int]:
-    def default() -> int:
-        from solver.budgets import Bounds
-
-        return int(getattr(Bounds.from_env().budgets, name))
-
-    return default
-
-
 def solver_limits(f: F) -> F:
-    """``--timeout-ms`` and ``--rlimit`` of a Z3 query (defaults: ``solver.smt.DEFAULT_LIMITS``)."""
-    f = click.option("--rlimit", type=int, default=_default_limit("rlimit"),
-                     help="Z3's deterministic resource limit per check "
-                          "(default: solver.smt.DEFAULT_LIMITS)")(f)
-    return click.option("--timeout-ms", type=int, default=_default_limit("timeout_ms"),
-                        help="Z3's wall clock per check, in milliseconds "
-                             "(default: solver.smt.DEFAULT_LIMITS)")(f)
+    """``--timeout-ms`` and ``--rlimit`` of a Z3 query; left out, they take the layered
+    defaults of :mod:`solver.budgets` (``PIPECHAIN_TIMEOUT_MS``, ``PIPECHAIN_RLIMIT``), as a
+    request to the server does."""
+    f = click.option("--rlimit", type=int, default=None,
+                     help="Z3's deterministic resource limit per check (default: "
+                          f"$PIPECHAIN_RLIMIT, else {DEFAULT_BUDGETS.rlimit})")(f)
+    return click.option("--timeout-ms", type=int, default=None,
+                        help="Z3's wall clock per check, in milliseconds (default: "
+                             f"$PIPECHAIN_TIMEOUT_MS, else {DEFAULT_BUDGETS.timeout_ms})")(f)

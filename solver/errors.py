@@ -20,6 +20,7 @@ the service.
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 __all__ = [
@@ -46,6 +47,15 @@ class PipeError(Exception):
 
     def as_dict(self) -> dict[str, Any]:
         return {"type": type(self).__name__, "field": self.field, "message": self.message}
+
+    @property
+    def root(self) -> str:
+        """The first name of ``field``: the member or option at fault.
+
+        >>> InvalidInput("bad", field="limits.rlimit").root, InvalidInput("x", field="y[2]").root
+        ('limits', 'y')
+        """
+        return re.split(r"[.\[]", self.field, maxsplit=1)[0]
 
     def at(self, prefix: str) -> PipeError:
         """Return this error with ``prefix`` put in front of its field path."""

@@ -61,7 +61,6 @@ solver.errors.InvalidStart: start.heading: must be 'up' or 'down' (got 'sideways
 
 from __future__ import annotations
 
-import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -199,7 +198,7 @@ def parse_query(obj: object, *, kind: str, options: Mapping[str, object] | None 
     try:
         query: Query = _PARSERS[kind](obj, given, chosen)
     except PipeError as exc:
-        if re.split(r"[.\[]", exc.field)[0] in _OPTIONS[kind]:
+        if exc.root in _OPTIONS[kind]:
             raise  # an option is named by itself, not under the body's place
         raise exc.at(where) from None
     return query

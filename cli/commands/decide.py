@@ -1,58 +1,45 @@
-"""``pipechain decide`` and ``pipechain partition``: the engine on each spec of a file."""
+"""``pipechain decide`` and ``pipechain partition``: the engine on each spec of a file.
+
+Each spec is the body of ``POST /v1/decide`` (``/v1/partition``) and the flags are its
+query string, validated by :func:`solver.query.parse_query`; a flag left out takes the
+layered default of :mod:`solver.budgets` (``PIPECHAIN_CROSSINGS``, ...), as on the server.
+"""
 
 from __future__ import annotations
 
-from typing import Any
-
 import click
 
-from cli.io import each
+from cli.io import answer_each
 from cli.params import file_argument
-from solver.engine import DEFAULT_BUDGET
+from solver.budgets import DEFAULT_LIMITS
 
 __all__ = ["decide", "partition"]
+
+_BUDGET = (f"(default: $PIPECHAIN_CROSSINGS, else {DEFAULT_LIMITS.crossings})")
 
 
 @click.command()
 @file_argument()
 @click.option("--trace", is_flag=True, help="add the bounce points to each answer")
-@click.option("--trace-cap", type=int, default=10_000, show_default=True,
-              help="at most this many bounce points with --trace")
-@click.option("--budget", type=int, default=DEFAULT_BUDGET, show_default=True,
-              help="junction crossings allowed for an irrational slope")
-def decide(file: str, trace: bool, trace_cap: int, budget: int) -> int:
+@click.option("--trace-cap", type=int, default=None,
+              help="at most this many bounce points with --trace "
+                   f"(default: {DEFAULT_LIMITS.trace})")
+@click.option("--budget", type=int, default=None,
+              help=f"junction crossings allowed for an irrational slope {_BUDGET}")
+def decide(file: str, trace: bool, trace_cap: int | None, budget: int | None) -> int:
     """Decide the outcome of each spec: exit, returned, corner or trapped.
 
     One JSON answer per line, in input order; an invalid spec gets its error on its line.
     """
-    from solver.answer import decision_json
-    from solver.decide import decide as decide_spec
-
-    def answer(spec: object) -> dict[str, Any]:
-        return decision_json(decide_spec(spec, budget=budget,
-                                         trace=trace_cap if trace else None))
-
-    return each(file, answer)
+    cap = (DEFAULT_LIMITS.trace if trace_cap is None else trace_cap) if trace else None
+    return answer_each(file, "decide", options={"budget": budget, "trace": cap})
 
 
 @click.command()
 @file_argument(what="specs without start.y0")
-@click.option("--budget", type=int, default=DEFAULT_BUDGET, show_default=True,
-              help="junction crossings per piece, for an irrational slope")
-def partition(file: str, budget: int) -> int:
+@click.option("--budget", type=int, default=None,
+              help=f"junction crossings per piece, for an irrational slope {_BUDGET}")
+def partition(file: str, budget: int | None) -> int:
     """Split all entry heights y0 by outcome, exactly: maximal open intervals of one
     outcome and the points between them, with exact ends and measures."""
-    from solver.errors import InvalidStart
-    from solver.partition import partition as partition_of
-    from solver.partition import partition_json
-    from solver.spec import parse_spec
-
-    def answer(obj: object) -> dict[str, Any]:
-        spec = parse_spec(obj, need_y0=False)
-        if spec.start is not None:
-            raise InvalidStart("must be absent for a partition", field="start.y0")
-        return partition_json(partition_of(spec.chain, spec.slope, spec.heading,
-                                           budget=budget))
-
-    return each(file, answer)
-
+    return answer_each(file, "partition", options={"budget": budget})

@@ -1,14 +1,18 @@
-"""``pipechain prove`` and ``pipechain orbits``: Z3 queries on each spec of a file."""
+"""``pipechain prove`` and ``pipechain orbits``: Z3 queries on each spec of a file.
+
+Each spec and the flags make the body of ``POST /v1/prove`` (``/v1/orbits``):
+``{"spec": spec, "quantifier", "outcomes", "slope_range", "steps", "limits"}``, validated
+by :func:`solver.query.parse_query`.  ``--timeout-ms`` and ``--rlimit`` left out take the
+layered defaults of :mod:`solver.budgets`, so the CLI and the server spend the same budgets.
+"""
 
 from __future__ import annotations
 
-from typing import Any
-
 import click
 
-from cli.io import each
+from cli.io import answer_each
 from cli.params import RangeType, file_argument, solver_limits
-from solver.errors import InvalidInput
+from solver.numbers.exact import to_text
 from solver.numbers.ranges import Range
 
 __all__ = ["orbits", "prove"]
@@ -16,18 +20,8 @@ __all__ = ["orbits", "prove"]
 OUTCOMES = "a comma list of exit, returned, corner"
 
 
-def _limits(timeout_ms: int, rlimit: int) -> Any:
-    from solver.smt import Limits
-
-    return Limits(timeout_ms=timeout_ms, rlimit=rlimit)
-
-
-def _slope_range(rng: Range | None) -> tuple[Any, Any] | None:
-    if rng is None:
-        return None
-    if not 0 < rng.lo < rng.hi:
-        raise InvalidInput("must satisfy 0 < A < B", field="slope_range")
-    return rng.lo, rng.hi
+def _limits(timeout_ms: int | None, rlimit: int | None) -> dict[str, int | None]:
+    return {"timeout_ms": timeout_ms, "rlimit": rlimit}
 
 
 @click.command()
@@ -43,32 +37,18 @@ def _slope_range(rng: Range | None) -> tuple[Any, Any] | None:
               help="unrolling depth, with --slope-range only")
 @solver_limits
 def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range | None,
-          steps: int | None, timeout_ms: int, rlimit: int) -> int:
+          steps: int | None, timeout_ms: int | None, rlimit: int | None) -> int:
     """Z3 decides for all / there exists an entry height (one of --for-all, --exists).
 
     A counterexample or witness is replayed in the engine before it is printed.
     """
     if (for_all is None) == (exists is None):
         raise click.UsageError("give exactly one of --for-all and --exists")
-    from solver.smt import prove as prove_spec
-    from solver.spec import parse_chain, parse_spec
-
-    quantifier = "for-all" if for_all else "exists"
-    outcomes = str(for_all or exists).split(",")
-    rng = _slope_range(slope_range)
-    limits = _limits(timeout_ms, rlimit)
-
-    def answer(obj: object) -> dict[str, Any]:
-        if rng is not None:
-            chain = parse_chain(obj.get("chain") if isinstance(obj, dict) else obj)
-            heading = obj.get("start", {}).get("heading", "up") if isinstance(obj, dict) else "up"
-            return prove_spec(chain, None, heading, outcomes, quantifier=quantifier,
-                              slope_range=rng, steps=steps, limits=limits).as_json()
-        spec = parse_spec(obj, need_y0=False)
-        return prove_spec(spec.chain, spec.slope, spec.heading, outcomes,
-                          quantifier=quantifier, limits=limits).as_json()
-
-    return each(file, answer)
+    rng = None if slope_range is None else [to_text(slope_range.lo), to_text(slope_range.hi)]
+    return answer_each(file, "prove", flags={
+        "quantifier": "for-all" if for_all is not None else "exists",
+        "outcomes": str(for_all if for_all is not None else exists).split(","),
+        "slope_range": rng, "steps": steps, "limits": _limits(timeout_ms, rlimit)})
 
 
 @click.command()
@@ -76,16 +56,8 @@ def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range
 @click.option("--period", type=int, required=True,
               help="search trapped periodic orbits up to this period")
 @solver_limits
-def orbits(file: str, period: int, timeout_ms: int, rlimit: int) -> int:
-    """Z3 searches trapped periodic orbits of a robot started inside, or proves there are
-    none up to the period."""
-    from solver.smt import find_orbits
-    from solver.spec import parse_spec
-
-    limits = _limits(timeout_ms, rlimit)
-
-    def answer(obj: object) -> dict[str, Any]:
-        spec = parse_spec(obj, need_y0=False)
-        return find_orbits(spec.chain, spec.slope, period, limits=limits).as_json()
-
-    return each(file, answer)
+def orbits(file: str, period: int, timeout_ms: int | None, rlimit: int | None) -> int:
+    """Z3 decides "no trapped periodic orbit of period <= P" for a robot started inside:
+    proved (the search was complete), refuted (an orbit, replayed), or unknown."""
+    return answer_each(file, "orbits",
+                       flags={"period": period, "limits": _limits(timeout_ms, rlimit)})

@@ -1,5 +1,8 @@
 """``pipechain search``: the options, their parsing (at the edge, naming the option), the bar.
 
+``--heading`` is validated by :func:`solver.query.parse_query` (kind ``search``) and
+``--budget`` by the layered bounds of :mod:`solver.budgets`, like every other command.
+
 With ``-o OUT`` the hits go to ``OUT`` (JSON Lines, progress beside it in
 ``OUT.progress.json``) and stdout gets one summary line; without it (or with ``-o -``)
 the hits go to stdout and the summary to stderr.  The progress bar is tqdm's, on stderr.
@@ -17,7 +20,7 @@ import click
 
 from cli.io import STDIO, print_json
 from cli.params import RangeType, output_option
-from solver.engine import DEFAULT_BUDGET
+from solver.budgets import DEFAULT_LIMITS, Bounds
 from solver.numbers.ranges import Range
 
 if TYPE_CHECKING:
@@ -48,7 +51,8 @@ def register_claim_targets() -> None:
 
 
 def space_of(*, k: Range, lengths: Range, denominator: int, exits: str,
-             slopes: tuple[str, ...], heading: str, mode: str, seed: int) -> SearchSpace:
+             slopes: tuple[str, ...], headings: tuple[str, ...], mode: str, seed: int
+             ) -> SearchSpace:
     """The :class:`SearchSpace` of the ``pipechain search`` options."""
     from sweeps.slopes import parse_slopes
     from sweeps.space import make_space
@@ -57,7 +61,7 @@ def space_of(*, k: Range, lengths: Range, denominator: int, exits: str,
                       denominator=denominator,
                       exits=tuple(e.strip() for e in exits.split(",") if e.strip()),
                       slopes=parse_slopes(slopes or ("grid:1/4:4:16",)),
-                      headings=("up", "down") if heading == "both" else (heading,),
+                      headings=headings,
                       mode=mode, seed=seed)
 
 
@@ -76,8 +80,8 @@ def space_of(*, k: Range, lengths: Range, denominator: int, exits: str,
 @click.option("--slopes", multiple=True, metavar="SPEC",
               help="grid:A:B:N, surds, angles:pi/8,pi/5, or a comma list of exact slopes; "
                    "repeat to combine (default grid:1/4:4:16)")
-@click.option("--heading", type=click.Choice(["up", "down", "both"]), default="up",
-              show_default=True, help="the heading of each start")
+@click.option("--heading", default="up", metavar="up|down|both", show_default=True,
+              help="the heading of each start")
 @click.option("--mode", type=click.Choice(["random", "enumerate"]), default="random",
               show_default=True, help="draw chains at random, or enumerate them all in order")
 @click.option("--seed", type=int, default=0, show_default=True,
@@ -95,8 +99,9 @@ def space_of(*, k: Range, lengths: Range, denominator: int, exits: str,
 @click.option("--scheduler", default=None, metavar="ADDRESS",
               help="run on the Dask cluster at ADDRESS instead (tcp://host:8786); needs "
                    "pip install 'pipechain[dask]'")
-@click.option("--budget", type=int, default=DEFAULT_BUDGET, show_default=True,
-              help="junction crossings per run (or partition piece) for an irrational slope")
+@click.option("--budget", type=int, default=None,
+              help="junction crossings per run (or partition piece) for an irrational slope "
+                   f"(default: $PIPECHAIN_CROSSINGS, else {DEFAULT_LIMITS.crossings})")
 @click.option("--batch", type=int, default=_default_batch,
               help="tasks per unit of work (default: sweeps.sweep.DEFAULT_BATCH)")
 @click.option("--progress", type=click.Choice(["auto", "always", "never"]), default="auto",
@@ -105,26 +110,31 @@ def space_of(*, k: Range, lengths: Range, denominator: int, exits: str,
 def search(target: str, k: Range, lengths: Range, denominator: int, exits: str,
            slopes: tuple[str, ...], heading: str, mode: str, seed: int, hits: int | None,
            seconds: float | None, tasks: int | None, output: str | None, resume: bool,
-           workers: int | None, scheduler: str | None, budget: int, batch: int,
+           workers: int | None, scheduler: str | None, budget: int | None, batch: int,
            progress: str) -> int:
     """Sweep chains x slopes for a target: counterexamples, each a replayable spec.
 
     Hits go to -o (JSON Lines) and a summary line to stdout; without -o (or with -o -)
     the hits go to stdout and the summary to stderr.
     """
+    from solver.query import SearchQuery, parse_query
     from sweeps.sweep import sweep
     from sweeps.targets import parse_target
 
+    bounds = Bounds.from_env()
+    query = parse_query({"heading": heading}, kind="search", bounds=bounds)
+    assert isinstance(query, SearchQuery)
+    crossings = bounds.crossings(budget)
     register_claim_targets()
     space = space_of(k=k, lengths=lengths, denominator=denominator, exits=exits,
-                     slopes=slopes, heading=heading, mode=mode, seed=seed)
+                     slopes=slopes, headings=query.headings, mode=mode, seed=seed)
     goal = parse_target(target)
     out = None if output in (None, STDIO) else Path(output)
     bar = _Bar(progress, space, tasks)
     echo = None if out is not None else print_json
     try:
         report = sweep(space, goal, out=out, resume=resume, hits=hits, seconds=seconds,
-                       tasks=tasks, workers=workers, scheduler=scheduler, budget=budget,
+                       tasks=tasks, workers=workers, scheduler=scheduler, budget=crossings,
                        batch=batch, on_progress=bar.update, on_hit=echo)
     finally:
         bar.close()

@@ -101,7 +101,7 @@ def test_version(run):
     (["prove", "-", "--exists", "corner", "--slope-range", "2:1"], "slope_range"),
     (["prove", "-", "--exists", "corner", "--slope-range", "1:2:3"], "slope_range"),
     (["map", "-", "--slopes", "1:2", "-o", "-"], "slopes"),
-    (["map", "-", "--slopes", "1:2:1", "-o", "-"], "slopes"),
+    (["map", "-", "--slopes", "1:2:1", "-o", "-"], "slopes[2]"),
     (["search", "--target", "all-y0:exit", "--k", "1:2.5", "--tasks", "1"], "k"),
     (["search", "--target", "all-y0:exit", "--lengths", "1:", "--tasks", "1"], "lengths"),
     (["search", "--target", "all-y0:exit", "--slopes", "grid:1:2:0", "--tasks", "1"], "slopes"),
@@ -129,7 +129,8 @@ def test_render_to_a_file_reports_on_stdout(run, tmp_path):
 
 
 def test_map_to_stdout(run):
-    rc, out, err = run(json.dumps(CHAIN), "map", "-", "--slopes", "1:3:3", "-o", "-")
+    rc, out, err = run(json.dumps({**CHAIN, "start": {}}), "map", "-", "--slopes", "1:3:3",
+                       "-o", "-")
     assert rc == 0
     ET.fromstring("\n".join(out))
     assert json.loads(err)["columns"] == 3

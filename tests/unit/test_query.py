@@ -59,16 +59,32 @@ def test_budgets_are_layered_defaults_env_request_and_capped():
     assert parse_query(body, kind="prove").budgets == Budgets()
 
 
-def test_the_cli_and_the_server_start_from_the_same_z3_budgets():
+def _cli_budget_line(monkeypatch, capsys, env: dict[str, str]) -> str:
+    """The ``; timeout`` line of the query text ``pipechain prove`` prints under ``env``."""
+    import io
+    import json
+
+    from cli.main import main
+
+    for name, value in env.items():
+        monkeypatch.setenv(name, value)
+    monkeypatch.setattr("sys.stdin", io.StringIO(json.dumps(NO_Y0)))
+    assert main(["prove", "-", "--exists", "exit"]) == 0
+    smtlib = json.loads(capsys.readouterr().out)["smtlib"]
+    return next(line for line in smtlib.splitlines() if line.startswith("; timeout"))
+
+
+@pytest.mark.parametrize("env", [{}, {"PIPECHAIN_TIMEOUT_MS": "777", "PIPECHAIN_RLIMIT": "999"}])
+def test_the_cli_and_the_server_start_from_the_same_z3_budgets(monkeypatch, capsys, env):
     from service.config import Settings, load_settings
     from solver.budgets import DEFAULT_BUDGETS
-    from solver.cli import _parser
 
-    args = _parser().parse_args(["prove", "-", "--exists", "exit"])
-    assert Budgets(args.timeout_ms, args.rlimit) == DEFAULT_BUDGETS
     assert Settings().bounds.budgets == DEFAULT_BUDGETS == load_settings({}).bounds.budgets
-    env = {"PIPECHAIN_TIMEOUT_MS": "777"}
-    assert load_settings(env).bounds.budgets == Bounds.from_env(env).budgets
+    server = load_settings(env).bounds.budgets
+    assert server == Bounds.from_env(env).budgets
+    line = _cli_budget_line(monkeypatch, capsys, env)
+    assert line.startswith(f"; timeout {server.timeout_ms} ms"), line
+    assert line.endswith(f"rlimit {server.rlimit} per check"), line
 
 
 def test_an_env_default_above_its_maximum_is_refused():

@@ -41,7 +41,7 @@ def test_escape_map_svg_and_png(tmp_path):
     cols = [(s, partition(chain, s)) for s in (mpq(1), mpq(2), mpq(3))]
     ET.fromstring(escape_map_svg(cols))
     spec = tmp_path / "c.json"
-    spec.write_text(json.dumps({"chain": chain.as_json()}))
+    spec.write_text(json.dumps({"chain": chain.as_json(), "start": {"heading": "up"}}))
     out = tmp_path / "map.png"
     assert main(["map", str(spec), "--slopes", "1:3:5", "-o", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
