@@ -15,7 +15,7 @@ from solver.budgets import DEFAULT_LIMITS
 
 __all__ = ["decide", "partition"]
 
-_BUDGET = (f"(default: $PIPECHAIN_CROSSINGS, else {DEFAULT_LIMITS.crossings})")
+_BUDGET = f"(default: $PIPECHAIN_CROSSINGS, else {DEFAULT_LIMITS.crossings})"
 
 
 @click.command()

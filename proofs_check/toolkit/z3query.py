@@ -16,7 +16,8 @@ from typing import Any
 import z3
 
 from proofs_check.verdicts import Check, Verdict
-from solver.smt.check import Limits, smtlib, solve
+from solver.budgets import Budgets
+from solver.smt.check import smtlib, solve
 
 __all__ = [
     "LONG",
@@ -31,8 +32,8 @@ __all__ = [
     "z3_query",
 ]
 
-SHORT = Limits(timeout_ms=10_000, rlimit=20_000_000)  # one-step identities
-LONG = Limits(timeout_ms=20_000, rlimit=20_000_000)  # End Block paths, chain lemmas
+SHORT = Budgets(timeout_ms=10_000, rlimit=20_000_000)  # one-step identities
+LONG = Budgets(timeout_ms=20_000, rlimit=20_000_000)  # End Block paths, chain lemmas
 
 
 @dataclass(frozen=True)
@@ -48,7 +49,7 @@ class Query:
 
 
 def ask(
-    solver: z3.Solver, logic: str, name: str, *, meaning: str = "", limits: Limits = SHORT
+    solver: z3.Solver, logic: str, name: str, *, meaning: str = "", limits: Budgets = SHORT
 ) -> Query:
     """Decide the assertions of ``solver`` under ``limits``, keeping the SMT-LIB."""
     text = smtlib(solver, logic, limits)
@@ -57,7 +58,7 @@ def ask(
 
 
 def query_json(
-    name: str, solver: z3.Solver, logic: str, meaning: str, *, limits: Limits = SHORT
+    name: str, solver: z3.Solver, logic: str, meaning: str, *, limits: Budgets = SHORT
 ) -> dict[str, Any]:
     """:func:`ask` as evidence: ``{"query", "meaning", "status", "solver", "smtlib"}``."""
     q = ask(solver, logic, name, meaning=meaning, limits=limits)

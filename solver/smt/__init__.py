@@ -15,7 +15,3 @@ __all__ = [
     "solve",
 ]
 
-# Old names of solver.budgets.Budgets and DEFAULT_BUDGETS, kept (not exported) only until
-# the CLI and proofs_check, which other rooms are moving, import the new ones.
-Limits = Budgets
-DEFAULT_LIMITS = DEFAULT_BUDGETS

@@ -17,11 +17,6 @@ from solver.errors import SolverFailure
 
 __all__ = ["DEFAULT_BUDGETS", "Budgets", "SolverAnswer", "smtlib", "solve"]
 
-# The old name of :class:`solver.budgets.Budgets`, kept only until proofs_check (another
-# room's) imports the new one; it is not exported.
-Limits = Budgets
-
-
 @dataclass(frozen=True)
 class SolverAnswer:
     status: str                      # "sat", "unsat" or "unknown"
