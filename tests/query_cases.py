@@ -2,9 +2,10 @@
 
 A :class:`Case` is a request (``body``, and ``options`` outside the body: the query string
 or the CLI's flags) and what ``parse_query`` must make of it: for a bad one the exact
-``field`` and ``message`` of the error, for a good one a check of the query.  The HTTP test
-(``tests/integration/test_edge_agreement.py``) sends the same requests to the routes and
-expects the same error, field for field and word for word.
+``field`` and ``message`` of the error, for a good one a check of the query.  The HTTP and
+CLI test (``tests/integration/test_edge_agreement.py``) sends the same requests to the
+routes and to the ``pipechain`` commands and expects the same error, field for field and
+word for word, and the same answer.
 """
 
 from __future__ import annotations
@@ -51,6 +52,7 @@ def _range(start: dict[str, Any], rng: list[str] | None = None, **members: Any
 
 
 HEADING = "must be 'up' or 'down' (got 'sideways')"
+START_KEYS = "unknown key (allowed: angle, heading, point, slope, velocity, y0)"
 SPEC_KEYS = "unknown key (allowed: chain, start)"
 ONE_SLOPE = "give exactly one of 'slope' and 'angle'"
 
@@ -134,6 +136,8 @@ CASES: tuple[Case, ...] = (
     Case("range-unknown-key", "prove", _range({}) | {"spec": {"chain": ONE, "start": {},
                                                               "angle": 1}},
          error=("spec.angle", SPEC_KEYS)),
+    Case("range-unknown-start-key", "prove", _range({"heading": "up", "speed": 1}),
+         error=("spec.start.speed", START_KEYS)),
     Case("range-with-slope", "prove", _range({"slope": "3/2"}),
          error=("spec.start.slope", "must be absent when slope_range is given")),
     Case("range-lo-above-hi", "prove", _range({}, ["2", "1"]),
@@ -167,6 +171,8 @@ CASES: tuple[Case, ...] = (
          error=("start.heading", HEADING)),
     Case("unknown-key", "map", {"chain": CHAIN, "start": {}, "slope": 1}, {"slopes": "1:2:3"},
          error=("slope", SPEC_KEYS)),
+    Case("unknown-start-key", "map", {"chain": CHAIN, "start": {"heading": "up", "speed": 1}},
+         {"slopes": "1:2:3"}, error=("start.speed", START_KEYS)),
     Case("slope-given", "map", {"chain": CHAIN, "start": {"slope": "1"}}, {"slopes": "1:2:3"},
          error=("start.slope", "must be absent for an escape map (it is over slopes)")),
     Case("missing-slopes", "map", {"chain": CHAIN, "start": {}},

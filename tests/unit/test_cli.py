@@ -113,6 +113,21 @@ def test_bad_ranges_are_json_errors_naming_the_option(run, argv, field):
     assert error["error"]["field"] == field
 
 
+@pytest.mark.parametrize(("argv", "field"), [
+    (["decide", "-", "--budget", "0"], "budget"),
+    (["decide", "-", "--trace", "--trace-cap", "-1"], "trace"),
+    (["prove", "-", "--exists", "exit", "--timeout-ms", "0"], "limits.timeout_ms"),
+    (["prove", "-", "--exists", "exit", "--steps", "3"], "steps"),
+    (["orbits", "-", "--period", "0"], "period"),
+])
+def test_a_bad_flag_is_one_error_line_whatever_the_number_of_specs(run, argv, field):
+    spec = {**CHAIN, "start": {"slope": "1"}} if argv[0] != "decide" else SPEC
+    rc, out, _ = run(json.dumps([spec, BAD, spec]), *argv)
+    assert rc == 2
+    [error] = _json(out)
+    assert error["error"]["field"] == field
+
+
 def test_render_to_stdout(run):
     rc, out, err = run(json.dumps(SPEC), "render", "-", "-o", "-")
     assert rc == 0
