@@ -8,8 +8,9 @@ from pathlib import Path
 from typing import Any
 
 from proofs_check.statements import BY_ID, NOTATION, Statement
-from proofs_check.verdicts import METHODS, Check, ClaimResult, Verdict, compact
+from proofs_check.verdicts import METHODS, Check, ClaimResult, compact
 from proofs_check.verdicts import _plain as _plain
+from solver.verdicts import Verdict
 
 __all__ = ["as_json", "counts", "markdown", "text"]
 

@@ -1,6 +1,7 @@
-"""Results as data: one verdict vocabulary, its typed evidence, a repair and a claim's result.
+"""Results as data: a claim's checks, their typed evidence, a repair and a claim's result.
 
-The vocabulary (STYLE.md, "Results are data"):
+The verdict is the one :class:`solver.verdicts.Verdict`; here is what each value needs as
+evidence in a claim's check:
 
 ``proved``
     holds for every case, by an argument the code checks: Z3 ``unsat`` over symbolic
@@ -30,24 +31,13 @@ import json
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from enum import Enum
 from typing import Any
 
+from solver.verdicts import Verdict
+
 __all__ = ["METHODS", "Check", "ClaimResult", "Counterexample", "FiniteClass", "Proof",
-           "Reading", "Repair", "Unresolved", "Verdict", "compact", "families",
-           "is_universal", "weakest"]
-
-
-class Verdict(str, Enum):
-    PROVED = "proved"
-    REFUTED = "refuted"
-    CHECKED = "checked"
-    UNKNOWN = "unknown"
-
-    @property
-    def holds(self) -> bool:
-        """No counterexample is known: proved for every case, or checked on a class."""
-        return self in (Verdict.PROVED, Verdict.CHECKED)
+           "Reading", "Repair", "Unresolved", "compact", "families", "is_universal",
+           "weakest"]
 
 
 # method family -> (what it does, universal?)

@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from service.errors import ErrorBody
+from solver.verdicts import Verdict
 
 __all__ = [
     "BatchAnswer",
@@ -99,23 +100,37 @@ class PartitionAnswer(BaseModel):
 
 
 class ProofAnswer(BaseModel):
-    """A verdict with its evidence; ``unknown`` always carries the reason."""
+    """A verdict with its evidence; ``unknown`` always carries the reason.
+
+    ``/v1/prove`` decides its quantified statement; ``/v1/orbits`` decides "no trapped
+    orbit of period <= P": ``proved`` (a complete search found none) or ``refuted`` (the
+    replayed orbit under ``orbit``).  ``scope`` states the cases the verdict covers (over a
+    slope range: complete only within the unrolling bound).
+    """
 
     model_config = ConfigDict(extra="allow", json_schema_extra={"examples": [
         {"verdict": "unknown", "reason": "wall-clock limit of 30 s exceeded; the worker was "
-                                         "killed", "smtlib": "", "solver": {}, "steps": 0,
+                                         "killed", "scope": "unsettled: the server stopped "
+                                         "the query", "smtlib": "", "solver": {}, "steps": 0,
          "bound": {}}]})
 
-    verdict: Literal["proved", "refuted", "unknown", "found", "none"]
+    verdict: Verdict = Field(description="proved (every case the scope names), refuted (a "
+                                         "replayed counterexample, witness or orbit), checked "
+                                         "(a finite class; claims only) or unknown (with the "
+                                         "reason)")
     reason: str
+    scope: str = Field(default="", description="the cases the verdict speaks of")
     smtlib: str = Field(default="", description="the last query, SMT-LIB2 (absent in a job's "
                                                 "result: see query.smt2)")
     solver: dict[str, Any]
     steps: int
     bound: dict[str, Any]
-    counterexample: dict[str, Any] | None = None
-    witness: dict[str, Any] | None = None
-    orbit: dict[str, Any] | None = None
+    counterexample: dict[str, Any] | None = Field(default=None, description="refuted: the "
+                                                  "replayed case outside the outcomes")
+    witness: dict[str, Any] | None = Field(default=None, description="an exists proved: the "
+                                           "replayed height")
+    orbit: dict[str, Any] | None = Field(default=None, description="orbits refuted: the "
+                                         "replayed trapped orbit")
 
 
 class Job(BaseModel):

@@ -249,7 +249,8 @@ async def prove_claim(req: ProveRequest, request: Request,
              responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
 async def find_orbits(req: OrbitsRequest, request: Request,
                       parsed: Annotated[Any, _parsed("orbits")]) -> JSONResponse:
-    """``found`` (a replayed orbit), ``none`` (no orbit of period <= P), or ``unknown``."""
+    """Decides "no trapped orbit of period <= P": ``proved`` (none, by a complete search),
+    ``refuted`` (a replayed orbit, under ``orbit``), or ``unknown``."""
     return await _answer(request, orbits_task(*parsed))
 
 

@@ -30,6 +30,7 @@ from service.jobs import JobRecord, JobStore
 from service.tasks import WorkerTask
 from service.workers import Ending, TaskOutcome, WorkerPool
 from solver.errors import PipeError
+from solver.verdicts import Verdict
 
 __all__ = ["JobRunner", "outcome_error", "unknown_answer"]
 
@@ -38,8 +39,9 @@ log = logging.getLogger("service.runner")
 
 def unknown_answer(reason: str) -> dict[str, Any]:
     """A proof answer ``unknown`` for a query that the server stopped (the reason says why)."""
-    return {"verdict": "unknown", "reason": reason, "smtlib": "", "solver": {}, "steps": 0,
-            "bound": {}}
+    return {"verdict": Verdict.UNKNOWN.value, "reason": reason,
+            "scope": "unsettled: the server stopped the query", "smtlib": "", "solver": {},
+            "steps": 0, "bound": {}}
 
 
 def outcome_error(kind: str, outcome: TaskOutcome) -> PipeError:

@@ -20,8 +20,9 @@ if TYPE_CHECKING:
     from solver.geometry import Chain
     from solver.partition import Partition, partition
     from solver.query import parse_query
-    from solver.smt import ProofResult, Verdict, find_orbits, prove
+    from solver.smt import ProofResult, find_orbits, prove
     from solver.spec import Spec, parse_spec
+    from solver.verdicts import Verdict
 
 __all__ = [
     "Bounds",
@@ -62,7 +63,7 @@ _HOME = {
     "PipeError": "solver.errors",
     "ProofResult": "solver.smt",
     "Spec": "solver.spec",
-    "Verdict": "solver.smt",
+    "Verdict": "solver.verdicts",
     "decide": "solver.decide",
     "find_orbits": "solver.smt",
     "parse_query": "solver.query",

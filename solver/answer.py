@@ -57,17 +57,14 @@ def decision_json(d: Decision) -> dict[str, Any]:
 
 
 def proof_json(r: ProofResult) -> dict[str, Any]:
-    """``{"verdict", "reason", "smtlib", "solver", "steps", "bound"}`` and the evidence:
-    ``counterexample`` (refuted), ``witness`` (proved) or ``orbit`` (found)."""
-    from solver.smt.queries import Verdict
-
-    out: dict[str, Any] = {"verdict": r.verdict.value, "reason": r.reason,
+    """``{"verdict", "reason", "scope", "smtlib", "solver", "steps", "bound"}`` and the
+    replayed evidence under its name (``r.evidence``): ``counterexample`` (refuted),
+    ``witness`` (an ``exists`` proved) or ``orbit`` (refutes "no trapped orbit")."""
+    out: dict[str, Any] = {"verdict": r.verdict.value, "reason": r.reason, "scope": r.scope,
                            "smtlib": r.smtlib, "solver": r.solver,
                            "steps": r.steps, "bound": r.bound}
     if r.counterexample is not None:
-        key = {Verdict.FOUND: "orbit", Verdict.PROVED: "witness"}.get(r.verdict,
-                                                                      "counterexample")
-        out[key] = r.counterexample
+        out[r.evidence] = r.counterexample
     return out
 
 

@@ -14,8 +14,9 @@ from proofs_check.registry import Found
 from proofs_check.toolkit.classes import chains, rel_slope, slope
 from proofs_check.toolkit.pieces import replayed
 from proofs_check.toolkit.trajectory import full_path
-from proofs_check.verdicts import Check, Reading, Verdict
+from proofs_check.verdicts import Check, Reading
 from solver.geometry import Chain
+from solver.verdicts import Verdict
 
 
 @lru_cache(maxsize=None)

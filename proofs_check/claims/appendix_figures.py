@@ -14,8 +14,9 @@ from proofs_check.toolkit.classes import HALVES, chains, klass, slope, texts
 from proofs_check.toolkit.passes import rem
 from proofs_check.toolkit.pieces import pieces, replayed, witness
 from proofs_check.toolkit.trajectory import full_path
-from proofs_check.verdicts import Check, Reading, Repair, Verdict
+from proofs_check.verdicts import Check, Reading, Repair
 from solver.numbers.exact import Number, to_text
+from solver.verdicts import Verdict
 
 # == Appendix B: the unfolding of an L-shaped pipe at pi/4 ============================
 

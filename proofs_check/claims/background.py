@@ -11,10 +11,11 @@ from proofs_check.registry import Found
 from proofs_check.toolkit.classes import ChainClass, height, rats
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import Point, Run, path, point_text, text_of
-from proofs_check.verdicts import Check, Reading, Verdict
+from proofs_check.verdicts import Check, Reading
 from solver.engine import Outcome
 from solver.geometry import Chain
 from solver.partition import partition
+from solver.verdicts import Verdict
 
 # -- def:symmetric_bounce -----------------------------------------------------------------
 

@@ -39,12 +39,13 @@ from proofs_check.toolkit.trajectory import (
     point_text,
     text_of,
 )
-from proofs_check.verdicts import Check, Reading, Repair, Verdict
+from proofs_check.verdicts import Check, Reading, Repair
 from solver.decide import decide
 from solver.engine import Outcome
 from solver.geometry import Chain
 from solver.numbers.exact import to_text
 from solver.partition import partition
+from solver.verdicts import Verdict
 
 
 def row1() -> Found:

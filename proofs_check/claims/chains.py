@@ -12,8 +12,9 @@ from proofs_check.registry import Found
 from proofs_check.toolkit.classes import ChainClass, rats
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import text_of
-from proofs_check.verdicts import Check, Reading, Repair, Verdict
+from proofs_check.verdicts import Check, Reading, Repair
 from solver.geometry import Chain, side_of
+from solver.verdicts import Verdict
 
 
 def l_shaped() -> Found:

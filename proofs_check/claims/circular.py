@@ -12,7 +12,8 @@ from proofs_check.registry import Found
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import point_text, text_of
 from proofs_check.toolkit.z3query import proved_if_unsat, query_json
-from proofs_check.verdicts import Check, Reading, Repair, Verdict
+from proofs_check.verdicts import Check, Reading, Repair
+from solver.verdicts import Verdict
 
 # -- sec:circular/theorem ---------------------------------------------------------------------
 

@@ -35,11 +35,12 @@ from proofs_check.toolkit.trajectory import (
     segments,
     single_pass,
 )
-from proofs_check.verdicts import Check, Reading, Repair, Verdict
+from proofs_check.verdicts import Check, Reading, Repair
 from solver.engine import EntranceStart, run
 from solver.errors import ReplayMismatch
 from solver.geometry import Chain
 from solver.numbers.exact import Number, to_text
+from solver.verdicts import Verdict
 
 BELOW = ("1/2", "1/3", "2/3", "3/4")  # slopes alpha < pi/4
 

@@ -37,12 +37,13 @@ from proofs_check.toolkit.rectangle import (
 )
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.z3query import proof_verdict
-from proofs_check.verdicts import Check, Reading, Repair, Verdict
+from proofs_check.verdicts import Check, Reading, Repair
 from solver.engine import Outcome
 from solver.errors import InvalidChain
 from solver.numbers import is_rational
 from solver.numbers.exact import Number, as_number, from_sympy, to_text
 from solver.partition import partition
+from solver.verdicts import Verdict
 
 # -- lem:periodic -------------------------------------------------------------------------
 

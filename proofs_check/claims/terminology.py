@@ -21,12 +21,13 @@ from proofs_check.toolkit.rectangle import all_proved, floor_of
 from proofs_check.toolkit.replay import pipe_spec
 from proofs_check.toolkit.trajectory import Run, path, point_text, text_of
 from proofs_check.toolkit.z3query import proved_if_unsat, query_json
-from proofs_check.verdicts import Check, Reading, Repair, Verdict
+from proofs_check.verdicts import Check, Reading, Repair
 from solver.decide import decide
 from solver.engine import Outcome
 from solver.errors import InvalidInput
 from solver.geometry import Chain
 from solver.numbers.exact import to_text
+from solver.verdicts import Verdict
 
 # -- sec:terminology/definition-endblock ----------------------------------------------------
 

@@ -42,10 +42,11 @@ from proofs_check.toolkit.trajectory import (
     text_of,
 )
 from proofs_check.toolkit.z3query import proof_verdict, proved_if_unsat, query_json, z3_query
-from proofs_check.verdicts import Check, Reading, Repair, Verdict
+from proofs_check.verdicts import Check, Reading, Repair
 from solver.engine import EntranceStart, run
 from solver.geometry import Chain
 from solver.numbers.exact import from_sympy, to_text
+from solver.verdicts import Verdict
 
 PROPAGATION_REPAIR = (
     "If the robot leaves R_i forward through J_i on its first pass, entering R_i at distance "

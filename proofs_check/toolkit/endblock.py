@@ -12,10 +12,11 @@ from gmpy2 import mpq
 
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.z3query import LONG, answer, ask
-from proofs_check.verdicts import Check, Verdict
+from proofs_check.verdicts import Check
 from solver.errors import ReplayMismatch
 from solver.numbers.exact import to_text
 from solver.smt.encode import model_fraction
+from solver.verdicts import Verdict
 
 __all__ = ["EB", "Implication", "Path", "check_implies", "concrete", "observed_path", "paths"]
 

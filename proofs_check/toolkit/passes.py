@@ -14,9 +14,10 @@ from proofs_check.toolkit.classes import chains, klass, rel_slope, slope, texts
 from proofs_check.toolkit.endblock import check_implies
 from proofs_check.toolkit.pieces import replayed
 from proofs_check.toolkit.trajectory import crossings, full_path, single_pass
-from proofs_check.verdicts import Check, Verdict
+from proofs_check.verdicts import Check
 from solver.geometry import Chain, side_of
 from solver.numbers.exact import to_text
+from solver.verdicts import Verdict
 
 # -- one forward pass through an End Block -----------------------------------------------
 

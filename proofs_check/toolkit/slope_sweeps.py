@@ -23,11 +23,12 @@ from proofs_check.toolkit.pieces import Piece, pieces, replayed, witness
 from proofs_check.toolkit.trajectory import (
     segments,
 )
-from proofs_check.verdicts import Check, Verdict
+from proofs_check.verdicts import Check
 from solver.engine import EntranceStart, crossing_bound, run
 from solver.geometry import Chain
 from solver.numbers import is_rational
 from solver.numbers.exact import Number, to_text
+from solver.verdicts import Verdict
 
 SURDS = ("sqrt(6)", "sqrt(37)")  # the catalogue's irrational slopes
 

@@ -15,9 +15,10 @@ from typing import Any
 
 import z3
 
-from proofs_check.verdicts import Check, Verdict
+from proofs_check.verdicts import Check
 from solver.budgets import Budgets
 from solver.smt.check import smtlib, solve
+from solver.verdicts import Verdict
 
 __all__ = [
     "LONG",

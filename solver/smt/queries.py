@@ -2,8 +2,9 @@
 
 * :func:`prove` -- ``for all y0 in (0,1): outcome in S`` or ``exists y0: outcome in S``,
   for a fixed rational slope, or for every / some slope in ``[a, b]``.
-* :func:`find_orbits` -- a trapped periodic orbit of a robot started inside, of period
-  at most P bounces, or a proof that there is none.
+* :func:`find_orbits` -- decides "no trapped periodic orbit of a robot started inside has
+  period at most P bounces": ``proved`` (a complete search found none) or ``refuted``
+  (an orbit, replayed, under ``orbit``).
 * :func:`entrance_never_trapped` -- no trajectory from the entrance repeats a state.
 
 Fixed rational slope.  Every trajectory must be covered to its end.  The search of
@@ -15,13 +16,16 @@ lies).  So ``proved`` means for all heights.
 
 Every counterexample is turned into a canonical spec and replayed by the engine; a
 model that does not replay raises :class:`~solver.errors.ReplayMismatch`.
+
+The verdict is the one :class:`solver.verdicts.Verdict`; ``scope`` says which cases it
+speaks of (a slope range is complete only within its unrolling bound, and says so).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
-from enum import Enum
 from typing import Any
 
 import z3
@@ -43,24 +47,23 @@ from solver.smt.encode import (
     real,
 )
 from solver.smt.paths import MAX_LOG_LINES, explore, explore_orbits
+from solver.verdicts import Verdict
 
-__all__ = ["ProofResult", "Verdict", "entrance_never_trapped", "find_orbits", "prove"]
+__all__ = ["ProofResult", "entrance_never_trapped", "find_orbits", "prove"]
 
 STATUS_OF = {"exit": EXIT, "returned": RETURNED, "corner": CORNER}
 STEPS_PER_CROSSING = 5
 
 
-class Verdict(str, Enum):
-    PROVED = "proved"
-    REFUTED = "refuted"
-    UNKNOWN = "unknown"
-    FOUND = "found"
-    NONE = "none"
-
-
 @dataclass(frozen=True)
 class ProofResult:
-    """A verdict with its evidence: the counterexample (replayed), the query, the solver."""
+    """A verdict with its evidence: the replayed case, the query, the solver, the scope.
+
+    ``counterexample`` is the replayed case, if any; ``evidence`` names it in the JSON:
+    ``counterexample`` (refuted), ``witness`` (an ``exists`` proved) or ``orbit`` (the
+    orbit that refutes "no trapped orbit").  ``scope`` states the cases the verdict
+    speaks of.
+    """
 
     verdict: Verdict
     reason: str = ""
@@ -69,6 +72,24 @@ class ProofResult:
     solver: dict[str, Any] = field(default_factory=dict)
     steps: int = 0
     bound: dict[str, Any] = field(default_factory=dict)
+    scope: str = ""
+    evidence: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.evidence:
+            name = "witness" if self.verdict is Verdict.PROVED else "counterexample"
+            object.__setattr__(self, "evidence", name)
+
+    def over(self, cases: str) -> ProofResult:
+        """This result with its scope: ``cases`` for a verdict over all of them, the one
+        replayed case for a verdict by example, and ``cases`` marked unsettled for unknown."""
+        if self.counterexample is not None:
+            scope = f"one replayed {self.evidence}"
+        elif self.verdict is Verdict.UNKNOWN:
+            scope = f"unsettled: {cases}"
+        else:
+            scope = cases
+        return dataclasses.replace(self, scope=scope)
 
     def as_json(self) -> dict[str, Any]:
         """The answer's JSON, built by :func:`solver.answer.proof_json` (the one builder)."""
@@ -121,9 +142,17 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
         if not is_rational(slope):
             raise InvalidInput("Z3 queries at a fixed slope need a rational slope; "
                                "give an irrational one as a slope range", field="start.slope")
-        return _prove_by_paths(chain, mpq(slope), heading, wanted, quantifier, limits)
+        cases = (f"every y0 in (0, 1) at slope {to_text(mpq(slope))}, heading {heading} "
+                 "(every feasible path followed to its end)")
+        return _prove_by_paths(chain, mpq(slope), heading, wanted, quantifier,
+                               limits).over(cases)
     n = steps if steps is not None else STEPS_PER_CROSSING * 4 * chain.k
-    return _prove_over_range(chain, slope_range, heading, wanted, quantifier, n, limits)
+    lo, hi = slope_range
+    cases = (f"every y0 in (0, 1) and slope in [{to_text(lo)}, {to_text(hi)}], heading "
+             f"{heading}: complete only within the unrolling bound of {n} steps (no "
+             "trajectory is still running at the bound)")
+    return _prove_over_range(chain, slope_range, heading, wanted, quantifier, n,
+                             limits).over(cases)
 
 
 def _prove_over_range(chain: Chain, slope_range: tuple[mpq, mpq], heading: str,
@@ -243,19 +272,31 @@ def _replay(chain: Chain, y0: mpq, slope: mpq, heading: str, status: int) -> dic
 
 def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Budgets = DEFAULT_BUDGETS
                 ) -> ProofResult:
-    """Search a trapped periodic orbit of period <= ``period`` bounces; ``none`` proves absence.
+    """Decide "no trapped periodic orbit of period <= ``period`` bounces" at ``slope``.
 
-    Every periodic orbit crosses some junction portal forward (the chain is a path of
-    segments, so a closed orbit that leaves a segment must come back), so the orbit is
-    sought through a state just inside R(i+1) at ``u = 0``, for some i.
+    ``proved``: the search was complete and found none; ``refuted``: an orbit, replayed
+    by the engine, under ``orbit``; ``unknown``: the search ran out of a budget.
     """
     if not is_rational(slope):
         raise InvalidInput("orbit search needs a rational slope", field="start.slope")
     if not isinstance(period, int) or not 1 <= period <= 64:
         raise InvalidInput("must be an integer in [1, 64]", field="period")
     if chain.k < 2:
-        return ProofResult(Verdict.NONE, "a single segment has no junction, and every orbit "
-                           "in it reaches an opening", None, "", {}, 0, {})
+        return ProofResult(Verdict.PROVED, "a single segment has no junction, and every orbit "
+                           "in it reaches an opening", None, "", {}, 0, {},
+                           scope="every orbit of a single segment", evidence="orbit")
+    cases = (f"every trapped periodic orbit of period <= {period} at slope "
+             f"{to_text(mpq(slope))} (a complete search through every junction portal)")
+    return _search_orbits(chain, mpq(slope), period, limits).over(cases)
+
+
+def _search_orbits(chain: Chain, slope: mpq, period: int, limits: Budgets) -> ProofResult:
+    """The orbit search of :func:`find_orbits`.
+
+    Every periodic orbit crosses some junction portal forward (the chain is a path of
+    segments, so a closed orbit that leaves a segment must come back), so the orbit is
+    sought through a state just inside R(i+1) at ``u = 0``, for some i.
+    """
     steps = (2 * chain.k + 2) * (period + 1)
     starts = []
     for seg in range(1, chain.k):
@@ -276,11 +317,13 @@ def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Budgets = DEFA
     bound = {"steps": steps, "period": period, "complete": search.complete}
     if search.found is None:
         if not search.complete:
-            return ProofResult(Verdict.UNKNOWN, search.reason, None, text, info, steps, bound)
-        return ProofResult(Verdict.NONE, f"no trapped orbit of period <= {period}", None, text,
-                           info, steps, bound)
+            return ProofResult(Verdict.UNKNOWN, search.reason, None, text, info, steps, bound,
+                               evidence="orbit")
+        return ProofResult(Verdict.PROVED, f"no trapped orbit of period <= {period}", None,
+                           text, info, steps, bound, evidence="orbit")
     if "model" not in search.found:
-        return ProofResult(Verdict.UNKNOWN, search.reason, None, text, info, steps, bound)
+        return ProofResult(Verdict.UNKNOWN, search.reason, None, text, info, steps, bound,
+                           evidence="orbit")
     mdl = search.found["model"]
     i = mdl.eval(s0.seg).as_long()
     w = model_fraction(mdl, s0.w)
@@ -301,8 +344,8 @@ def find_orbits(chain: Chain, slope: mpq, period: int, *, limits: Budgets = DEFA
             "start": {"point": [to_text(x), to_text(y)], "velocity": [to_text(vx), to_text(vy)]}}
     orbit = {"point": [to_text(x), to_text(y)], "velocity": [to_text(vx), to_text(vy)],
              "period": d.period, "spec": spec, "replayed": True}
-    return ProofResult(Verdict.FOUND, "trapped orbit found and replayed", orbit, text, info,
-                       steps, bound)
+    return ProofResult(Verdict.REFUTED, f"a trapped orbit of period <= {period}, found and "
+                       "replayed", orbit, text, info, steps, bound, evidence="orbit")
 
 
 def entrance_never_trapped(chain: Chain, slope: mpq, heading: str, steps: int, *,
@@ -319,10 +362,14 @@ def entrance_never_trapped(chain: Chain, slope: mpq, heading: str, steps: int, *
     ans = solve(s, limits)
     info = ans.info(limits)
     bound = {"steps": steps}
+    cases = (f"every trajectory from the entrance at slope {to_text(mpq(slope))}, heading "
+             f"{heading}: complete only within {steps} steps")
     if ans.status == "unsat":
-        return ProofResult(Verdict.PROVED, f"no state repeats within {steps} steps", None, text,
-                           info, steps, bound)
-    if ans.status == "unknown":
-        return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, steps, bound)
-    return ProofResult(Verdict.REFUTED, "a state repeats", None, text, info, steps, bound)
+        result = ProofResult(Verdict.PROVED, f"no state repeats within {steps} steps", None,
+                             text, info, steps, bound)
+    elif ans.status == "unknown":
+        result = ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, steps, bound)
+    else:
+        result = ProofResult(Verdict.REFUTED, "a state repeats", None, text, info, steps, bound)
+    return result.over(cases)
 

@@ -25,16 +25,15 @@ from proofs_check.toolkit.classes import HALVES, INTEGERS, chains, rel_slope, sl
 from proofs_check.toolkit.passes import eb_never_misses, first_pass, rem
 from proofs_check.toolkit.pieces import pieces
 from proofs_check.toolkit.trajectory import crossings, forward_failures, full_path, single_pass
-from proofs_check.verdicts import Verdict
 from solver.budgets import Budgets
 from solver.decide import decide
 from solver.engine import EntranceStart, Outcome, crossing_bound, run
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.numbers.exact import to_text
-from solver.smt import Verdict as SmtVerdict
 from solver.smt import prove
 from solver.spec import parse_spec
+from solver.verdicts import Verdict
 from tests.reference import Surd, simulate
 
 IDS = ["thm:pi4_chain", "lem:dichotomy", "thm:irrational_chain", "cor:irrational_chain",
@@ -298,8 +297,8 @@ def test_z3_agrees_with_the_partition_at_slope_one():
         chain = Chain.build([mpq(x) for x in lengths], turns, "end")
         exits_everywhere = all(p.outcome == "exit" for p in pieces(chain, slope("1")))
         r = prove(chain, mpq(1), "up", ["exit"], quantifier="for-all", limits=limits)
-        assert r.verdict is not SmtVerdict.UNKNOWN, r.reason
-        assert (r.verdict is SmtVerdict.PROVED) == exits_everywhere
+        assert r.verdict is not Verdict.UNKNOWN, r.reason
+        assert (r.verdict is Verdict.PROVED) == exits_everywhere
 
 
 def test_eb_lemma_and_frame_algebra_are_proved():

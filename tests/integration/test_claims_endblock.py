@@ -9,8 +9,8 @@ import pytest
 from proofs_check.catalogue import run_claim
 from proofs_check.claims import checkers
 from proofs_check.toolkit.endblock import concrete, observed_path
-from proofs_check.verdicts import Verdict
 from solver.decide import decide
+from solver.verdicts import Verdict
 
 IDS = [f"tab:robot_cases_final#case{n}" for n in range(1, 10)] + [
     "thm:classification", "lemma:first_collision", "lemma:top_sequences",

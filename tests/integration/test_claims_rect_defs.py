@@ -19,16 +19,16 @@ from hypothesis import strategies as st
 from proofs_check.catalogue import run_claim
 from proofs_check.toolkit.rectangle import Rect, bounced, unfolded
 from proofs_check.toolkit.trajectory import crossings, path
-from proofs_check.verdicts import ClaimResult, Verdict
+from proofs_check.verdicts import ClaimResult
 from solver.budgets import Budgets
 from solver.decide import decide
 from solver.engine import Outcome
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
-from solver.smt import Verdict as SmtVerdict
 from solver.smt import prove
 from solver.spec import parse_spec
+from solver.verdicts import Verdict
 from tests.reference import simulate
 
 RECT_IDS = ["lem:periodic", "sec:rect/remark", "rmk:aperiodic_dense", "lemma:shallow",
@@ -219,10 +219,10 @@ def test_special_case_z3_agrees_with_the_partition(results):
     lengths = [mpq(x) for x in cex["spec"]["chain"]["lengths"]]
     bad = prove(Chain.build(lengths, [], "right"), mpq(1), "up", ["exit"],
                 quantifier="for-all", limits=limits)
-    assert bad.verdict is SmtVerdict.REFUTED
+    assert bad.verdict is Verdict.REFUTED
     good = prove(Chain.build([mpq(3)], [], "right"), mpq(1), "up", ["exit"],
                  quantifier="for-all", limits=limits)
-    assert good.verdict is SmtVerdict.PROVED
+    assert good.verdict is Verdict.PROVED
 
 
 def test_aperiodic_witness_by_sampling(results):

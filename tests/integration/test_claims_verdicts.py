@@ -22,11 +22,11 @@ from proofs_check.verdicts import (
     FiniteClass,
     Proof,
     Unresolved,
-    Verdict,
     families,
     is_universal,
 )
 from solver.decide import decide
+from solver.verdicts import Verdict
 
 # claim id: (main verdict, readings' verdicts, repair's verdict)
 EXPECTED: dict[str, tuple[str, tuple[str, ...], str | None]] = {

@@ -257,10 +257,12 @@ def test_prove_validation_names_fields(client):
         assert _error(client.post("/v1/prove", json=body), 422)["field"] == field, body
 
 
-def test_orbits_none_for_a_short_period(client):
+def test_no_orbit_of_a_short_period_is_proved(client):
     r = client.post("/v1/orbits", json={"spec": NO_Y0, "period": 3})
     assert r.status_code == 200
-    assert r.json()["verdict"] == "none"
+    assert r.json()["verdict"] == "proved"
+    assert r.json()["scope"]
+    assert "orbit" not in r.json()
     assert _error(client.post("/v1/orbits", json={"spec": NO_Y0, "period": 65}), 422)[
         "field"] == "period"
 
@@ -275,7 +277,7 @@ def test_a_job_runs_is_stored_and_is_served_again(client):
     assert location == f"/v1/jobs/{r.json()['id']}"
     job = _wait(client, location)
     assert job["status"] == "done"
-    assert job["result"]["verdict"] == "none"
+    assert job["result"]["verdict"] == "proved"
     assert "smtlib" not in job["result"]
     query = client.get(f"{location}/query.smt2")
     assert query.status_code == 200

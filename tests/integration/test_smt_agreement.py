@@ -12,7 +12,8 @@ from solver.engine import EntranceStart, FreeStart, Outcome, run
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.partition import partition
-from solver.smt import Verdict, entrance_never_trapped, find_orbits, prove
+from solver.smt import entrance_never_trapped, find_orbits, prove
+from solver.verdicts import Verdict
 
 LIMITS = Budgets(timeout_ms=60_000, rlimit=200_000_000)
 
@@ -77,7 +78,9 @@ def test_orbit_found_replays_and_matches_an_engine_orbit():
     assert d.outcome is Outcome.TRAPPED
     assert d.period == 4
     r = find_orbits(chain, mpq(2), 4, limits=LIMITS)
-    assert r.verdict is Verdict.FOUND
+    assert r.verdict is Verdict.REFUTED  # "no trapped orbit of period <= 4" is false
+    assert r.as_json()["orbit"] == r.counterexample
+    assert r.scope == "one replayed orbit"
     spec = r.counterexample["spec"]["start"]
     again = run(chain, FreeStart(tuple(mpq(c) for c in spec["point"]),
                                  tuple(mpq(c) for c in spec["velocity"])))
@@ -86,7 +89,10 @@ def test_orbit_found_replays_and_matches_an_engine_orbit():
 
 def test_no_orbit_of_small_period_in_a_single_pipe():
     chain = Chain.build([mpq(5)], [], "right")
-    assert find_orbits(chain, mpq(1), 4, limits=LIMITS).verdict is Verdict.NONE
+    r = find_orbits(chain, mpq(1), 4, limits=LIMITS)
+    assert r.verdict is Verdict.PROVED  # "no trapped orbit of period <= 4" holds
+    assert "orbit" not in r.as_json()
+    assert r.scope == "every orbit of a single segment"
 
 
 @pytest.mark.slow
@@ -123,7 +129,7 @@ def _engine_orbits(seed, n):
 @pytest.mark.parametrize(("chain", "slope", "period"), _engine_orbits(11, 6))
 def test_z3_finds_an_orbit_wherever_the_engine_found_one(chain, slope, period):
     r = find_orbits(chain, slope, period, limits=LIMITS)
-    assert r.verdict is Verdict.FOUND, r.reason
+    assert r.verdict is Verdict.REFUTED, r.reason
     start = r.counterexample["spec"]["start"]
     d = run(chain, FreeStart(tuple(mpq(c) for c in start["point"]),
                              tuple(mpq(c) for c in start["velocity"])))

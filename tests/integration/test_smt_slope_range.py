@@ -11,9 +11,9 @@ import pytest
 from gmpy2 import mpq
 
 from solver.engine import EntranceStart, run
-from solver.smt import Verdict
 from solver.smt.queries import prove
 from solver.spec import parse_chain
+from solver.verdicts import Verdict
 
 ALL = ["exit", "returned", "corner"]
 SIDE_EXIT = {"lengths": ["3", "3"], "turns": ["left"], "exit": "left"}
@@ -28,6 +28,7 @@ def test_a_short_bound_is_unknown_not_refuted(outcomes, quantifier, steps):
     assert r.verdict is Verdict.UNKNOWN
     assert r.reason.startswith("bound too small")
     assert r.counterexample is None
+    assert r.scope.startswith("unsettled: ")
 
 
 def test_the_tautology_is_proved_when_the_bound_covers_the_range():
@@ -35,6 +36,11 @@ def test_the_tautology_is_proved_when_the_bound_covers_the_range():
               slope_range=(mpq(1, 2), mpq(1)))
     assert r.verdict is Verdict.PROVED
     assert r.bound["complete"] is True
+    steps = r.bound["steps"]
+    assert r.scope == ("every y0 in (0, 1) and slope in [1/2, 1], heading up: complete only "
+                       f"within the unrolling bound of {steps} steps (no trajectory is still "
+                       "running at the bound)")
+    assert r.as_json()["scope"] == r.scope
 
 
 def test_a_refutation_replays_outside_the_claim():
@@ -42,6 +48,7 @@ def test_a_refutation_replays_outside_the_claim():
     r = prove(chain, None, "up", ["exit"], quantifier="for-all",
               slope_range=(mpq(1, 2), mpq(1)))
     assert r.verdict is Verdict.REFUTED
+    assert r.scope == "one replayed counterexample"
     cex = r.counterexample
     assert cex is not None
     assert cex["replayed"]
@@ -55,3 +62,4 @@ def test_no_height_returns_through_a_straight_pipe():
               slope_range=(mpq(1, 2), mpq(1)))
     assert r.verdict is Verdict.REFUTED
     assert r.bound["complete"] is True
+    assert "within the unrolling bound" in r.scope

@@ -13,3 +13,17 @@ def test_solver_exports():
         "find_orbits", "parse_query", "parse_spec", "partition", "prove", "run"}
     for name in solver.__all__:
         assert getattr(solver, name) is not None
+
+
+def test_one_verdict_everywhere():
+    """The Z3 queries, proofs_check, the service schema and the facade share one enum."""
+    from proofs_check import verdicts as claim_verdicts
+    from service.answers import ProofAnswer
+    from solver.smt import queries
+    from solver.verdicts import Verdict
+
+    assert [v.value for v in Verdict] == ["proved", "refuted", "checked", "unknown"]
+    assert solver.Verdict is Verdict
+    assert queries.Verdict is Verdict
+    assert claim_verdicts.Verdict is Verdict
+    assert ProofAnswer.model_fields["verdict"].annotation is Verdict

@@ -49,10 +49,10 @@ def test_states_and_the_query_text(store):
     rec, _ = store.submit(_task())
     assert store.start(rec.id)
     assert not store.start(rec.id)  # already running
-    store.finish(rec.id, {"verdict": "none", "smtlib": "(check-sat)"})
+    store.finish(rec.id, {"verdict": "proved", "smtlib": "(check-sat)"})
     done = store.get(rec.id)
     assert done.status == "done"
-    assert done.result == {"verdict": "none"}
+    assert done.result == {"verdict": "proved"}
     assert done.smtlib == "(check-sat)"
     assert done.attempts == 1
     assert store.cached(rec.id) is not None
