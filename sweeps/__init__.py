@@ -8,7 +8,7 @@ targets (``claim:ID``) are handed in with ``register``.  This package imports on
 
 from sweeps.batch import Plan, TaskResult, run_batch
 from sweeps.slopes import SURDS, parse_slopes
-from sweeps.space import SearchSpace, Slope, Task, make_space
+from sweeps.space import SearchSpace, StartSlope, Task, make_space
 from sweeps.store import progress_path
 from sweeps.sweep import StopReason, SweepReport, sweep
 from sweeps.targets import (
@@ -29,7 +29,7 @@ __all__ = [
     "Finding",
     "Plan",
     "SearchSpace",
-    "Slope",
+    "StartSlope",
     "Status",
     "StopReason",
     "SweepReport",

@@ -1,4 +1,4 @@
-"""The slopes of a sweep: ``--slopes`` text to exact :class:`~sweeps.space.Slope` values.
+"""The slopes of a sweep: ``--slopes`` text to :class:`~sweeps.space.StartSlope` members.
 
 A slope spec is one of
 
@@ -25,7 +25,7 @@ from solver.errors import InvalidInput
 from solver.numbers.exact import Number, from_sympy, is_positive, to_text
 from solver.numbers.parse import parse_algebraic, parse_angle
 from solver.numbers.ranges import parse_range
-from sweeps.space import Slope
+from sweeps.space import StartSlope
 
 __all__ = ["MAX_SLOPES", "SURDS", "parse_slopes", "slope_value"]
 
@@ -33,13 +33,13 @@ MAX_SLOPES = 10_000
 SURDS = ("sqrt(2)", "sqrt(3)", "sqrt(5)", "sqrt(2) - 1", "(1 + sqrt(5))/2", "2 - sqrt(3)")
 
 
-def parse_slopes(specs: Iterable[str], *, field: str = "slopes") -> tuple[Slope, ...]:
+def parse_slopes(specs: Iterable[str], *, field: str = "slopes") -> tuple[StartSlope, ...]:
     """Parse and check slope specs; every slope is exact, real algebraic and positive.
 
     >>> [s.text for s in parse_slopes(["grid:1/2:3/2:3", "sqrt(2)"])]
     ['1/2', '1', '3/2', 'sqrt(2)']
     """
-    out: list[Slope] = []
+    out: list[StartSlope] = []
     for spec in specs:
         if not isinstance(spec, str) or not spec.strip():
             raise InvalidInput("a slope spec must be a non-empty string", field=field)
@@ -55,21 +55,21 @@ def parse_slopes(specs: Iterable[str], *, field: str = "slopes") -> tuple[Slope,
     return tuple(out)
 
 
-def _one_spec(spec: str, field: str) -> list[Slope]:
+def _one_spec(spec: str, field: str) -> list[StartSlope]:
     kind, _, rest = spec.partition(":")
     if kind == "grid":
         return _grid(rest, field)
     if kind == "surds" and not rest:
-        return [Slope("slope", str(parse_algebraic(s, field=field))) for s in SURDS]
+        return [StartSlope("slope", str(parse_algebraic(s, field=field))) for s in SURDS]
     if kind == "angles":
         texts = _split(rest, field)
         for t in texts:
             parse_angle(t, field=field)
-        return [Slope("angle", t) for t in texts]
-    return [Slope("slope", str(parse_algebraic(t, field=field))) for t in _split(spec, field)]
+        return [StartSlope("angle", t) for t in texts]
+    return [StartSlope("slope", str(parse_algebraic(t, field=field))) for t in _split(spec, field)]
 
 
-def _grid(rest: str, field: str) -> list[Slope]:
+def _grid(rest: str, field: str) -> list[StartSlope]:
     grid = parse_range(rest, field=field, count=True)
     a, b, n = grid.lo, grid.hi, grid.n
     assert n is not None
@@ -79,7 +79,7 @@ def _grid(rest: str, field: str) -> list[Slope]:
     if not 1 <= n <= MAX_SLOPES:
         raise InvalidInput(f"N of grid:A:B:N must be in [1, {MAX_SLOPES}] (got {n})",
                            field=field)
-    return [Slope("slope", to_text(v)) for v in dict.fromkeys(grid.grid())]
+    return [StartSlope("slope", to_text(v)) for v in dict.fromkeys(grid.grid())]
 
 
 def _split(text: str, field: str) -> list[str]:
@@ -102,21 +102,21 @@ def _split(text: str, field: str) -> list[str]:
     return items
 
 
-def _check(slope: Slope, field: str) -> None:
+def _check(slope: StartSlope, field: str) -> None:
     expr = _expr(slope, field)
     if not is_positive(expr):
         raise InvalidInput(f"a slope must be > 0 (got {slope.text})", field=field)
     from_sympy(expr, where=field)
 
 
-def _expr(slope: Slope, field: str) -> sympy.Expr:
+def _expr(slope: StartSlope, field: str) -> sympy.Expr:
     if slope.key == "angle":
         return parse_angle(slope.text, field=field)
     return parse_algebraic(slope.text, field=field)
 
 
 @lru_cache(maxsize=4096)
-def slope_value(slope: Slope) -> Number:
+def slope_value(slope: StartSlope) -> Number:
     """The exact slope ``s`` as the engine takes it (an ``mpq``, or an element of Q(s)).
 
     Cached per process: each worker builds a slope's number field once.

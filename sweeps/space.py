@@ -43,7 +43,7 @@ __all__ = [
     "HEADINGS",
     "MODES",
     "SearchSpace",
-    "Slope",
+    "StartSlope",
     "Task",
     "make_space",
 ]
@@ -58,10 +58,12 @@ MAX_RESTARTS = 16
 
 
 @dataclass(frozen=True)
-class Slope:
-    """One slope of the sweep, as exact text under its spec key, ``slope`` or ``angle``.
+class StartSlope:
+    """One slope of the sweep as the start member of its specs: exact text under the key
+    ``slope`` or ``angle``.  (:class:`proofs_check.toolkit.classes.Slope` is another thing:
+    a slope's text with its exact number.)
 
-    >>> Slope("angle", "pi/8").as_json()
+    >>> StartSlope("angle", "pi/8").as_json()
     {'angle': 'pi/8'}
     """
 
@@ -78,7 +80,7 @@ class Task:
 
     index: int
     chain: Chain | None
-    slope: Slope
+    slope: StartSlope
     heading: str
     rejected: str | None = None
 
@@ -99,7 +101,7 @@ class SearchSpace:
     lengths: tuple[mpq, mpq]
     denominator: int
     exits: tuple[str, ...]
-    slopes: tuple[Slope, ...]
+    slopes: tuple[StartSlope, ...]
     headings: tuple[str, ...]
     mode: str
     seed: int
@@ -220,7 +222,7 @@ class SearchSpace:
 
 
 def make_space(*, k: tuple[int, int], lengths: tuple[mpq, mpq], denominator: int,
-               exits: tuple[str, ...], slopes: tuple[Slope, ...],
+               exits: tuple[str, ...], slopes: tuple[StartSlope, ...],
                headings: tuple[str, ...] = ("up",), mode: str = "random",
                seed: int = 0) -> SearchSpace:
     """Validate the ranges of a sweep, naming the bad option, and return the space.

@@ -9,7 +9,7 @@ from gmpy2 import mpq
 
 import sweeps
 from solver.errors import InvalidInput, InvalidNumber
-from sweeps import SURDS, Slope, make_space, parse_slopes
+from sweeps import SURDS, StartSlope, make_space, parse_slopes
 
 
 def _space(**overrides):
@@ -22,7 +22,7 @@ def _space(**overrides):
 
 def test_public_names_are_pinned():
     assert sweeps.__all__ == [
-        "SURDS", "Finding", "Plan", "SearchSpace", "Slope", "Status", "StopReason",
+        "SURDS", "Finding", "Plan", "SearchSpace", "StartSlope", "Status", "StopReason",
         "SweepReport", "Target", "TargetKind", "Task", "TaskResult", "evaluate", "make_space",
         "parse_slopes", "parse_target", "progress_path", "register", "registered", "run_batch",
         "simplest_between", "sweep", "unregister"]
@@ -102,7 +102,8 @@ def test_slope_specs():
     assert len(surds) == len(SURDS)
     assert all(s.key == "slope" for s in surds)
     assert "1/2 + sqrt(5)/2" in [s.text for s in surds]
-    assert parse_slopes(["angles:pi/8,pi/5"]) == (Slope("angle", "pi/8"), Slope("angle", "pi/5"))
+    assert parse_slopes(["angles:pi/8,pi/5"]) == (StartSlope("angle", "pi/8"),
+                                                  StartSlope("angle", "pi/5"))
     listed = parse_slopes(["1/2, root(5, 4), 2**(1/3)", "1/2"])
     assert [s.text for s in listed] == ["1/2", "5**(1/4)", "2**(1/3)"]
 
