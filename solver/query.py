@@ -32,22 +32,23 @@ The CLI builds the same bodies from a spec file and its flags, with
 (``pipechain map`` draws :func:`solver.answer.escape_map` and prints
 :func:`solver.answer.map_json`; an error prints :func:`solver.answer.error_json`)::
 
-    decide FILE --budget B [--trace --trace-cap T]
-        parse_query(spec, kind="decide", options={"budget": B, "trace": T or None})
+    decide FILE --budget B [--trace [--trace-cap T]]
+        parse_query(spec, kind="decide", options={"budget": B, "trace": T (10000) or None})
     partition FILE --budget B
         parse_query(spec, kind="partition", options={"budget": B})
     prove FILE --for-all S | --exists S [--slope-range A:B --steps N] [--timeout-ms --rlimit]
         parse_query({"spec": spec, "quantifier": "for-all" | "exists",
-                     "outcomes": S.split(","), "slope_range": "A:B".split(":") or None,
+                     "outcomes": S.split(","), "slope_range": [A, B] or None,
                      "steps": N, "limits": {"timeout_ms": t, "rlimit": r}}, kind="prove")
     orbits FILE --period P [--timeout-ms --rlimit]
         parse_query({"spec": spec, "period": P, "limits": {...}}, kind="orbits")
     render FILE                 parse_query(spec, kind="render")
-    map FILE --slopes A:B:N     parse_query(spec, kind="map", options={"slopes": "A:B:N"})
+    map FILE --slopes A:B:N     parse_query(spec, kind="map", options={"slopes": [A, B, N]})
     search --heading H          parse_query({"heading": H}, kind="search")
 
-(``None`` options and members count as absent, so a flag left out takes the layered
-default of :mod:`solver.budgets`.)
+(``A:B`` and ``A:B:N`` are read by the CLI's range type, exact ends as text; ``None``
+options and members count as absent, so a flag left out takes the layered default of
+:mod:`solver.budgets`.  :func:`cli.io.answer_each` does this for every spec of a file.)
 
 >>> q = parse_query({"chain": {"lengths": ["5"], "exit": "right"},
 ...                  "start": {"y0": "1/2", "slope": "1"}}, kind="decide")
