@@ -23,8 +23,10 @@ from gmpy2 import mpq
 
 from bench.common import report
 from solver.geometry import Chain
-from solver.smt import Limits, Solvers, Verdict, prove
+from solver.smt import Budgets as Limits
+from solver.smt import Solvers, prove
 from solver.smt.cvc5_backend import run_script
+from solver.verdicts import Verdict
 from tests.integration.test_quorum_agreement import random_queries
 
 N = int(os.environ.get("PIPECHAIN_BENCH_QUERIES", "300"))

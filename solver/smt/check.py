@@ -23,11 +23,6 @@ from solver.smt.unknown import classify_z3
 
 __all__ = ["DEFAULT_BUDGETS", "Budgets", "SolverAnswer", "smtlib", "solve", "z3_check"]
 
-# The old name of :class:`solver.budgets.Budgets`, kept only until proofs_check (another
-# room's) imports the new one; it is not exported.
-Limits = Budgets
-
-
 @dataclass(frozen=True)
 class SolverAnswer:
     status: str                      # "sat", "unsat" or "unknown"

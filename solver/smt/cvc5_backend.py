@@ -28,8 +28,9 @@ from typing import Any
 
 import z3
 
+from solver.budgets import Budgets
 from solver.errors import NotPortable, SolverFailure
-from solver.smt.check import Limits, SolverAnswer
+from solver.smt.check import SolverAnswer
 from solver.smt.portable import Features, constants, declaration, text_features
 from solver.smt.unknown import Unknown
 
@@ -203,7 +204,7 @@ class Cvc5:
             s.sync(assertions)
         return s
 
-    def check(self, solver: z3.Solver, limits: Limits, *, model: bool = True) -> SolverAnswer:
+    def check(self, solver: z3.Solver, limits: Budgets, *, model: bool = True) -> SolverAnswer:
         """Decide ``solver``'s current assertions; ``unknown`` is typed (:class:`Unknown`)."""
         start = time.perf_counter()
         assertions = list(solver.assertions())

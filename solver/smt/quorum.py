@@ -22,7 +22,8 @@ from typing import Any, Protocol
 
 import z3
 
-from solver.smt.check import Limits, SolverAnswer, z3_check
+from solver.budgets import Budgets
+from solver.smt.check import SolverAnswer, z3_check
 from solver.smt.solvers import Solvers
 from solver.smt.unknown import Unknown
 
@@ -34,7 +35,7 @@ class Backend(Protocol):
 
     def version(self) -> str: ...
 
-    def check(self, solver: z3.Solver, limits: Limits, *, model: bool = True
+    def check(self, solver: z3.Solver, limits: Budgets, *, model: bool = True
               ) -> SolverAnswer: ...
 
 
@@ -46,7 +47,7 @@ class Z3:
     def version(self) -> str:
         return str(z3.get_version_string())
 
-    def check(self, solver: z3.Solver, limits: Limits, *, model: bool = True) -> SolverAnswer:
+    def check(self, solver: z3.Solver, limits: Budgets, *, model: bool = True) -> SolverAnswer:
         return z3_check(solver, limits)
 
 
@@ -83,7 +84,7 @@ def _record(b: Backend, a: SolverAnswer) -> dict[str, Any]:
             "reason": a.reason, "seconds": round(a.seconds, 4)}
 
 
-def decide(solver: z3.Solver, limits: Limits, solvers: Solvers) -> SolverAnswer:
+def decide(solver: z3.Solver, limits: Budgets, solvers: Solvers) -> SolverAnswer:
     """Every member decides ``solver``'s assertions under ``limits``; see the module doc."""
     answers: list[tuple[Backend, SolverAnswer]] = []
     for i, b in enumerate(backends(solvers)):

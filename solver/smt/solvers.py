@@ -30,7 +30,7 @@ class Solvers:
     """The solvers that must all agree, in order, and cvc5's own resource budget.
 
     ``cvc5_rlimit`` is cvc5's ``rlimit-per`` (its resource units per check, not Z3's); the
-    wall clock of each check is the query's ``Limits.timeout_ms`` for every solver.
+    wall clock of each check is the query's ``Budgets.timeout_ms`` for every solver.
     """
 
     members: tuple[Any, ...] = ("z3",)

@@ -14,7 +14,9 @@ from gmpy2 import mpq
 
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
-from solver.smt import Limits, Solvers, Verdict, find_orbits, prove
+from solver.smt import Budgets as Limits
+from solver.smt import Solvers, find_orbits, prove
+from solver.verdicts import Verdict
 from tests.integration.test_smt_agreement import _engine_orbits
 
 pytest.importorskip("cvc5")
@@ -73,9 +75,9 @@ def test_z3_and_cvc5_agree_on_200_random_prove_queries():
 @pytest.mark.slow
 def test_z3_and_cvc5_agree_on_the_orbit_queries():
     cases = [(Chain.build([mpq(1), mpq(3), mpq(1)], ["right", "left"], "right"), mpq(2), 4,
-              Verdict.FOUND),
-             (Chain.build([mpq(5)], [], "right"), mpq(1), 4, Verdict.NONE)]
-    cases += [(c, s, p, Verdict.FOUND) for c, s, p in _engine_orbits(11, 6)]
+              Verdict.REFUTED),
+             (Chain.build([mpq(5)], [], "right"), mpq(1), 4, Verdict.PROVED)]
+    cases += [(c, s, p, Verdict.REFUTED) for c, s, p in _engine_orbits(11, 6)]
     totals = {"queries": 0, "checks": 0, "z3": 0.0, "cvc5": 0.0}
     for chain, slope, period, expected in cases:
         r = find_orbits(chain, slope, period, limits=LIMITS, solvers=QUORUM)

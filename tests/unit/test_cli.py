@@ -101,13 +101,28 @@ def test_version(run):
     (["prove", "-", "--exists", "corner", "--slope-range", "2:1"], "slope_range"),
     (["prove", "-", "--exists", "corner", "--slope-range", "1:2:3"], "slope_range"),
     (["map", "-", "--slopes", "1:2", "-o", "-"], "slopes"),
-    (["map", "-", "--slopes", "1:2:1", "-o", "-"], "slopes"),
+    (["map", "-", "--slopes", "1:2:1", "-o", "-"], "slopes[2]"),
     (["search", "--target", "all-y0:exit", "--k", "1:2.5", "--tasks", "1"], "k"),
     (["search", "--target", "all-y0:exit", "--lengths", "1:", "--tasks", "1"], "lengths"),
     (["search", "--target", "all-y0:exit", "--slopes", "grid:1:2:0", "--tasks", "1"], "slopes"),
 ])
 def test_bad_ranges_are_json_errors_naming_the_option(run, argv, field):
     rc, out, _ = run(json.dumps(CHAIN), *argv)
+    assert rc == 2
+    [error] = _json(out)
+    assert error["error"]["field"] == field
+
+
+@pytest.mark.parametrize(("argv", "field"), [
+    (["decide", "-", "--budget", "0"], "budget"),
+    (["decide", "-", "--trace", "--trace-cap", "-1"], "trace"),
+    (["prove", "-", "--exists", "exit", "--timeout-ms", "0"], "limits.timeout_ms"),
+    (["prove", "-", "--exists", "exit", "--steps", "3"], "steps"),
+    (["orbits", "-", "--period", "0"], "period"),
+])
+def test_a_bad_flag_is_one_error_line_whatever_the_number_of_specs(run, argv, field):
+    spec = {**CHAIN, "start": {"slope": "1"}} if argv[0] != "decide" else SPEC
+    rc, out, _ = run(json.dumps([spec, BAD, spec]), *argv)
     assert rc == 2
     [error] = _json(out)
     assert error["error"]["field"] == field
@@ -129,7 +144,8 @@ def test_render_to_a_file_reports_on_stdout(run, tmp_path):
 
 
 def test_map_to_stdout(run):
-    rc, out, err = run(json.dumps(CHAIN), "map", "-", "--slopes", "1:3:3", "-o", "-")
+    rc, out, err = run(json.dumps({**CHAIN, "start": {}}), "map", "-", "--slopes", "1:3:3",
+                       "-o", "-")
     assert rc == 0
     ET.fromstring("\n".join(out))
     assert json.loads(err)["columns"] == 3
