@@ -23,15 +23,14 @@ from gmpy2 import mpq
 
 from bench.common import report
 from solver.geometry import Chain
-from solver.smt import Budgets as Limits
-from solver.smt import Solvers, prove
+from solver.smt import Budgets, Solvers, prove
 from solver.smt.cvc5_backend import run_script
 from solver.verdicts import Verdict
 from tests.integration.test_quorum_agreement import random_queries
 
 N = int(os.environ.get("PIPECHAIN_BENCH_QUERIES", "300"))
 TIMEOUT_MS = int(os.environ.get("PIPECHAIN_BENCH_TIMEOUT_MS", "30000"))
-LIMITS = Limits(timeout_ms=TIMEOUT_MS, rlimit=2_000_000_000)
+LIMITS = Budgets(timeout_ms=TIMEOUT_MS, rlimit=2_000_000_000)
 DEEP = [("[2,2,2] left,right", [2, 2, 2], ["left", "right"], mpq(1, 10)),
         ("[6,2,6,2,6,2]", [6, 2, 6, 2, 6, 2], ["left", "right", "left", "right", "left"],
          mpq(1, 7))]

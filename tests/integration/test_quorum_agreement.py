@@ -14,14 +14,13 @@ from gmpy2 import mpq
 
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
-from solver.smt import Budgets as Limits
-from solver.smt import Solvers, find_orbits, prove
+from solver.smt import Budgets, Solvers, find_orbits, prove
 from solver.verdicts import Verdict
 from tests.integration.test_smt_agreement import _engine_orbits
 
 pytest.importorskip("cvc5")
 
-LIMITS = Limits(timeout_ms=60_000, rlimit=200_000_000)
+LIMITS = Budgets(timeout_ms=60_000, rlimit=200_000_000)
 QUORUM = Solvers.quorum()
 
 

@@ -8,13 +8,13 @@ import z3
 pytest.importorskip("cvc5")
 
 from solver.errors import NotPortable
-from solver.smt import Limits, Unknown
+from solver.smt import Budgets, Unknown
 from solver.smt.check import smtlib, z3_check
 from solver.smt.cvc5_backend import Cvc5, run_script
 from solver.smt.portable import features, script, text_features
 from solver.smt.unknown import classify_z3
 
-QUICK = Limits(timeout_ms=10_000, rlimit=50_000_000)
+QUICK = Budgets(timeout_ms=10_000, rlimit=50_000_000)
 
 
 def _fermat3() -> z3.Solver:
@@ -43,7 +43,7 @@ def test_unsat():
 
 
 def test_unknown_by_timeout_is_typed():
-    a = Cvc5().check(_fermat3(), Limits(timeout_ms=300, rlimit=QUICK.rlimit))
+    a = Cvc5().check(_fermat3(), Budgets(timeout_ms=300, rlimit=QUICK.rlimit))
     assert a.status == "unknown"
     assert a.kind == Unknown.TIMEOUT.value
     assert a.seconds < 5
@@ -71,9 +71,9 @@ def test_the_session_follows_push_and_pop():
 
 
 def test_z3_unknown_is_typed_where_check_is_called():
-    a = z3_check(_fermat3(), Limits(timeout_ms=200, rlimit=10**9))
+    a = z3_check(_fermat3(), Budgets(timeout_ms=200, rlimit=10**9))
     assert (a.status, a.kind) == ("unknown", "timeout")
-    a = z3_check(_fermat3(), Limits(timeout_ms=10_000, rlimit=50_000))
+    a = z3_check(_fermat3(), Budgets(timeout_ms=10_000, rlimit=50_000))
     assert (a.status, a.kind) == ("unknown", "rlimit")
     assert classify_z3("smt tactic failed to show goal to be sat/unsat") is Unknown.INCOMPLETE
 
@@ -106,6 +106,6 @@ def test_z3s_own_options_do_not_reach_cvc5():
     x = z3.Int("x")
     s = z3.Solver()
     s.add(x > 2, x < 4)
-    text = smtlib(s, "QF_LIA", Limits(timeout_ms=5_000, rlimit=1))
+    text = smtlib(s, "QF_LIA", Budgets(timeout_ms=5_000, rlimit=1))
     assert "(set-option :rlimit 1)" in text
     assert [c.status for c in run_script(text, timeout_ms=5_000)] == ["sat"]

@@ -7,12 +7,11 @@ import z3
 from gmpy2 import mpq
 
 from solver.geometry import Chain
-from solver.smt import Budgets as Limits
-from solver.smt import Solvers, Unknown, current_solvers, prove, solve, using
+from solver.smt import Budgets, Solvers, Unknown, current_solvers, prove, solve, using
 from solver.smt.check import SolverAnswer, z3_check
 from solver.verdicts import Verdict
 
-LIMITS = Limits(timeout_ms=20_000, rlimit=100_000_000)
+LIMITS = Budgets(timeout_ms=20_000, rlimit=100_000_000)
 
 
 class Contrarian:
