@@ -152,6 +152,32 @@ def test_every_proved_z3_certificate_is_rederived_by_a_fresh_solver(results):
         assert solver.check() == z3.unsat, where
 
 
+def _proof_texts(results: dict[str, ClaimResult]) -> list[tuple[str, str]]:
+    seen: dict[str, str] = {}
+    for where, c in _checks(results):
+        if c.verdict is Verdict.PROVED:
+            for text in _smtlib(c.evidence):
+                seen.setdefault(text, where)
+    return [(where, text) for text, where in seen.items()]
+
+
+def test_cvc5_never_contradicts_a_z3_proof_of_the_catalogue(results):
+    """The second solver re-decides every SMT-LIB text that a proof of the catalogue keeps.
+
+    A ``sat`` from cvc5 where Z3 said ``unsat`` would be a disagreement (the claim could not
+    stay proved); cvc5 running out of time is an honest unknown, counted but allowed.
+    """
+    from solver.smt.cvc5_backend import run_script
+
+    answers: dict[str, int] = {}
+    for where, text in _proof_texts(results):
+        for check in run_script(text, timeout_ms=10_000):
+            assert check.status != "sat", f"{where}: cvc5 says sat where Z3 said unsat"
+            answers[check.status] = answers.get(check.status, 0) + 1
+    print(f"cvc5 on the catalogue's proofs: {answers}")
+    assert answers.get("unsat", 0) >= 2 * answers.get("unknown", 0)
+
+
 def test_every_checked_names_its_class(results):
     n_data = 0
     for where, c in _checks(results):
