@@ -16,6 +16,7 @@ from collections.abc import Sequence
 
 import click
 
+from cli.commands.certify import certify
 from cli.commands.decide import decide, partition
 from cli.commands.queries import orbits, prove
 from cli.commands.render import map_, render
@@ -44,7 +45,7 @@ def pipechain() -> None:
     """Exact decisions for a billiard robot in a chain of orthogonal width-1 pipes."""
 
 
-for command in (decide, partition, prove, orbits, render, map_, search, serve):
+for command in (decide, partition, prove, orbits, render, map_, search, serve, certify):
     pipechain.add_command(command)
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from solver.engine import Decision
+from solver.engine import DEFAULT_BUDGET, Decision
 from solver.engine.itinerary import Itinerary
 from solver.errors import PipeError
 from solver.numbers.exact import Number, to_text
@@ -111,15 +111,25 @@ def answer_json(query: Query) -> dict[str, Any]:
         return decision_json(run(query.spec.chain, query.spec.start, budget=query.crossings,
                                  trace_cap=query.trace))
     if isinstance(query, q.PartitionQuery):
+        from solver.certified import partition_answer
+
         spec = query.spec
-        return partition_json(partition(spec.chain, spec.slope, spec.heading,
-                                        budget=query.crossings))
+        return partition_answer(spec.chain, spec.slope, spec.heading,
+                                partition(spec.chain, spec.slope, spec.heading,
+                                          budget=query.crossings))
     if isinstance(query, q.RenderQuery):
         from solver.render import spec_svg
 
         return {"svg": spec_svg(query.spec)}
     from solver.smt import find_orbits, prove
 
+    if isinstance(query, q.ProveQuery) and query.slope_range is None:
+        from solver.certified import fixed_slope_prove_answer
+
+        assert query.slope is not None
+        return fixed_slope_prove_answer(query.chain, query.slope, query.heading,
+                                        list(query.outcomes), quantifier=query.quantifier,
+                                        budgets=query.budgets, crossings=DEFAULT_BUDGET)
     if isinstance(query, q.ProveQuery):
         return proof_json(prove(query.chain, query.slope, query.heading, list(query.outcomes),
                                 quantifier=query.quantifier, slope_range=query.slope_range,

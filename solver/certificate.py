@@ -43,6 +43,7 @@ import math
 from typing import Any
 
 from solver.engine import Decision, Outcome
+from solver.errors import LimitReached
 from solver.geometry import Chain, side_of
 from solver.numbers.exact import Algebraic, Number, as_number, to_text
 from solver.partition import Partition
@@ -179,7 +180,9 @@ def steps_at(chain: Chain, slope: Number, heading: str, y0: Number, *,
             return steps
         i, u, w, sigma, tau = _move(chain, i, i + 1, u, w, sigma, tau)
         corridor = True
-    raise RuntimeError(f"a certificate needs more than {MAX_STEPS} steps")
+    # the cap keeps an answer's size bounded; the answer then says which cap it was
+    raise LimitReached(f"a certificate needs more than {MAX_STEPS} steps",
+                       limit={"certificate_steps": MAX_STEPS})
 
 
 def _move(chain: Chain, i: int, j: int, u: Number, w: Number, sigma: int, tau: int

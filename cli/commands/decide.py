@@ -44,15 +44,16 @@ def partition(file: str, budget: int) -> int:
     outcome and the points between them, with exact ends and measures."""
     from solver.errors import InvalidStart
     from solver.partition import partition as partition_of
-    from solver.partition import partition_json
+    from solver.certified import partition_answer
     from solver.spec import parse_spec
 
     def answer(obj: object) -> dict[str, Any]:
         spec = parse_spec(obj, need_y0=False)
         if spec.start is not None:
             raise InvalidStart("must be absent for a partition", field="start.y0")
-        return partition_json(partition_of(spec.chain, spec.slope, spec.heading,
-                                           budget=budget))
+        return partition_answer(spec.chain, spec.slope, spec.heading,
+                                partition_of(spec.chain, spec.slope, spec.heading,
+                                             budget=budget))
 
     return each(file, answer)
 

@@ -50,6 +50,9 @@ def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range
     """
     if (for_all is None) == (exists is None):
         raise click.UsageError("give exactly one of --for-all and --exists")
+    from solver.certified import fixed_slope_prove_answer
+    from solver.engine import DEFAULT_BUDGET
+    from solver.numbers.exact import is_rational
     from solver.smt import prove as prove_spec
     from solver.spec import parse_chain, parse_spec
 
@@ -65,8 +68,12 @@ def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range
             return prove_spec(chain, None, heading, outcomes, quantifier=quantifier,
                               slope_range=rng, steps=steps, limits=limits).as_json()
         spec = parse_spec(obj, need_y0=False)
-        return prove_spec(spec.chain, spec.slope, spec.heading, outcomes,
-                          quantifier=quantifier, limits=limits).as_json()
+        if not is_rational(spec.slope):
+            raise InvalidInput("Z3 queries at a fixed slope need a rational slope; give an "
+                               "irrational one as a slope range", field="start.slope")
+        return fixed_slope_prove_answer(spec.chain, spec.slope, spec.heading, outcomes,
+                                        quantifier=quantifier, budgets=limits,
+                                        crossings=DEFAULT_BUDGET)
 
     return each(file, answer)
 
