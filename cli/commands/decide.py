@@ -42,9 +42,9 @@ def decide(file: str, trace: bool, trace_cap: int, budget: int) -> int:
 def partition(file: str, budget: int) -> int:
     """Split all entry heights y0 by outcome, exactly: maximal open intervals of one
     outcome and the points between them, with exact ends and measures."""
+    from solver.certified import partition_answer
     from solver.errors import InvalidStart
     from solver.partition import partition as partition_of
-    from solver.certified import partition_answer
     from solver.spec import parse_spec
 
     def answer(obj: object) -> dict[str, Any]:
