@@ -6,7 +6,8 @@ import importlib
 import sys
 
 MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.partition_smt",
-           "bench.quorum", "bench.service", "bench.search", "bench.atlas", "bench.certificates"]
+           "bench.quorum", "bench.service", "bench.search", "bench.atlas", "bench.certificates",
+           "bench.prove_fixed_slope"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]
