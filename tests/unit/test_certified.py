@@ -45,7 +45,7 @@ def _rational_specs(seed, n, **kw):
 
 def _chain(spec):
     c = spec["chain"]
-    return Chain.build([mpq(x) for x in c["lengths"]], c["turns"], c["exit"])
+    return Chain.build([mpq(x) for x in c["lengths"]], c["turns"], c.get("exit", "end"))
 
 
 def test_cli_partition_answers_carry_accepted_certificates(run):
@@ -136,3 +136,21 @@ def test_partition_route_and_z3_agree_on_random_fixed_slope_queries():
         counts["agree" if a["agree"] else "z3 unknown"] += 1
     print(counts)
     assert counts["agree"] >= len(specs) // 2
+
+
+def test_a_certificate_over_its_cap_is_left_out_and_z3_decides_alone(monkeypatch, run):
+    import solver.certificate
+
+    monkeypatch.setattr(solver.certificate, "MAX_STEPS", 3)
+    spec = {"chain": {"lengths": ["5", "3"], "turns": ["right"]}, "start": {"slope": "3/2"}}
+    rc, out = run(json.dumps(spec), "partition", "-")
+    assert rc == 0
+    a = json.loads(out[0])
+    assert a["certificate"] is None
+    assert a["certificate_limit"]["certificate_steps"] == 3
+    assert a["intervals"]
+    p = fixed_slope_prove_answer(_chain(spec), mpq(3, 2), "up", ["exit"],
+                                 quantifier="for-all", budgets=Z3_QUICK, crossings=100_000)
+    assert p["routes"]["partition+certificate"]["verdict"] == "unknown"
+    assert "certificate" not in p
+    assert (p["verdict"], p["method"], p["agree"]) == ("refuted", "z3 path exploration", None)
