@@ -5,7 +5,8 @@ lengths up to 5 with thirds) at each of the slopes 1/7, 1/10 and 7/3, plus the t
 where Z3 used to reach its timeout at path depth ~45, each asked ``for-all exit`` and
 ``exists corner``.  Every query goes through :func:`solver.certified.fixed_slope_prove_answer`
 (what the CLI and the service answer); Z3 gets a reduced budget here (``Z3_MS``) so that the
-run stays short on a shared machine -- it is the cross-check, not the deciding route.
+run stays short on a shared machine -- it is the cross-check, not the deciding route --
+except for the two hard chains, run again with Z3's default budget.
 
 Writes bench/results/prove_fixed_slope.json (one row per slope: queries, verdicts that are
 unknown, partition route seconds (median, max, with the checker), Z3 finished / agreed).
@@ -22,7 +23,7 @@ from gmpy2 import mpq
 
 import certcheck
 from bench.common import report
-from solver.budgets import Budgets
+from solver.budgets import DEFAULT_BUDGETS, Budgets
 from solver.certified import fixed_slope_prove_answer, spec_json
 from solver.geometry import Chain
 from solver.smt.by_partition import prove_by_partition
@@ -56,7 +57,7 @@ def _partition_route(chain: Chain, slope: mpq, quantifier: str, outcomes: list[s
     return time.perf_counter() - t0, by_p.result.verdict.value, ok
 
 
-def _row(label: str, cases: list[tuple[Chain, mpq]]) -> dict[str, object]:
+def _row(label: str, cases: list[tuple[Chain, mpq]], z3_ms: int = Z3_MS) -> dict[str, object]:
     times, unknown, accepted, z3_done, agree, disagree, total, kmax = [], 0, 0, 0, 0, 0, [], 0
     for chain, slope in cases:
         kmax = max(kmax, chain.k)
@@ -66,7 +67,7 @@ def _row(label: str, cases: list[tuple[Chain, mpq]]) -> dict[str, object]:
             accepted += ok
             t0 = time.perf_counter()
             a = fixed_slope_prove_answer(chain, slope, "up", outcomes, quantifier=quantifier,
-                                         budgets=Budgets(timeout_ms=Z3_MS), crossings=100_000)
+                                         budgets=Budgets(timeout_ms=z3_ms), crossings=100_000)
             total.append(time.perf_counter() - t0)
             unknown += a["verdict"] == "unknown"
             z3_done += a["routes"]["z3 path exploration"]["verdict"] in ("proved", "refuted")
@@ -74,7 +75,7 @@ def _row(label: str, cases: list[tuple[Chain, mpq]]) -> dict[str, object]:
             disagree += a["agree"] is False
     return {"slope": label, "queries": len(times), "k_max": kmax, "unknown": unknown,
             "certified": accepted, "partition_s_median": statistics.median(times),
-            "partition_s_max": max(times), "z3_ms": Z3_MS, "z3_finished": z3_done,
+            "partition_s_max": max(times), "z3_ms": z3_ms, "z3_finished": z3_done,
             "agree": agree, "disagree": disagree, "answer_s_max": max(total)}
 
 
@@ -86,6 +87,9 @@ def main() -> None:
     for lengths, turns, text in HARD:
         chain = Chain.build([mpq(x) for x in lengths], turns, "end")
         rows.append(_row(f"{text} on {lengths}", [(chain, mpq(text))]))
+        # and with Z3's default budget: Z3 still runs out, the certified verdict stands
+        rows.append(_row(f"{text} on {lengths}", [(chain, mpq(text))],
+                         DEFAULT_BUDGETS.timeout_ms))
     report("prove_fixed_slope", rows)
 
 
