@@ -56,13 +56,19 @@ def test_fixed_slope_prove_answers_carry_accepted_certificates(client):
         _accepted(client, a)
 
 
-def test_a_partition_job_result_carries_an_accepted_certificate(client):
+@pytest.mark.parametrize("body", [
+    {"kind": "partition"},
+    {"kind": "prove", "quantifier": "for-all", "outcomes": ["exit"]}])
+def test_a_job_result_carries_an_accepted_certificate(client, body):
     spec = {"chain": {"lengths": ["5", "3"], "turns": ["right"]}, "start": {"slope": "3/2"}}
-    r = client.post("/v1/jobs", json={"kind": "partition", "spec": spec})
+    r = client.post("/v1/jobs", json={**body, "spec": spec})
     assert r.status_code in (200, 202)
     deadline = time.monotonic() + 60
     while (job := client.get(r.headers["location"]).json())["status"] not in ("done", "failed"):
         assert time.monotonic() < deadline
         time.sleep(0.1)
     assert job["status"] == "done"
+    if body["kind"] == "prove":
+        assert (job["result"]["verdict"], job["result"]["method"]) == \
+            ("refuted", "partition+certificate")
     _accepted(client, job["result"])
