@@ -1,0 +1,119 @@
+"""Crossing one quarter annulus in O(1), by conservation of angular momentum.
+
+Canonical coordinates: the centre is the origin, the entry mouth is the segment
+``r <= x <= R, y = 0`` (``R = r + 1``), the far mouth ``x = 0, r <= y <= R``, and the
+robot enters at ``(rho0, 0)`` moving with ``vy > 0`` (counter-clockwise).
+
+A reflection off a circle centred at the origin keeps ``|x * vy - y * vx|``, so the
+robot's line always stays at the distance ``h = rho0 * vy / |v|`` from the centre and
+its polar angle only increases (the paper's theorem of the last section).  Between two
+bounces the polar angle advances by a constant:
+
+* ``h >= r`` (outer wall only):   ``Delta = 2 acos(h / R)``;
+* ``h <  r`` (walls alternate):   ``delta = acos(h / R) - acos(h / r)``.
+
+With ``psi0 = atan2(-ux, uy)`` the polar angle of the foot of the perpendicular from the
+centre onto the entry line, the first bounce is at ``phi1``, the bounces are at
+``phi1 + j * step``, and ``n = #{j >= 0 : phi1 + j * step < pi/2}``.  After the last one
+the line's foot is at ``psi`` and the exit is ``(0, h / sin psi)`` with the unit
+velocity ``(-sin psi, cos psi)``.  A tangential touch of the inner wall (``h = r``)
+changes nothing and is not a bounce.
+
+When no wall is met (``n = 0``) the exit is exact: ``(0, rho0 * vy / -vx)`` with the
+entry velocity; this is decided exactly for exact entries.  Otherwise the exit point and
+velocity are certified ``arb`` balls; ``n`` is exact (certified).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from flint import arb
+
+from solver.joints.balls import Uncertain, ball, floor, is_ball, sign
+
+__all__ = ["Crossing", "cross"]
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """The result of crossing: bounces, exit height on the far mouth, exit velocity."""
+
+    bounces: int
+    y: Any
+    vx: Any
+    vy: Any
+    exact: bool
+
+
+def cross(r: Any, rho0: Any, vx: Any, vy: Any, prec: int) -> Crossing:
+    """Cross the quarter annulus of inner radius ``r`` from ``(rho0, 0)`` with ``(vx, vy)``."""
+    big_r = r + 1
+    exact = not any(is_ball(x) for x in (rho0, vx, vy))
+    if exact:
+        out = _exact_straight(r, big_r, rho0, vx, vy)
+        if out is not None:
+            return out
+    r_b, rr = ball(r, prec), ball(big_r, prec)
+    x0, bx, by = ball(rho0, prec), ball(vx, prec), ball(vy, prec)
+    speed = (bx * bx + by * by).sqrt()
+    ux, uy = bx / speed, by / speed
+    h = x0 * uy
+    psi0 = arb.atan2(-ux, uy)
+    if exact:
+        # h >= r and h < r decided exactly: h^2 - r^2 = (rho0^2 vy^2 - r^2 |v|^2) / |v|^2
+        inner = sign(rho0 * rho0 * vy * vy - r * r * (vx * vx + vy * vy)) < 0
+    else:
+        inner = sign(h - r_b) < 0
+    acos_outer = _acos(h / rr)
+    if not inner:
+        step = 2 * acos_outer
+        phi1 = psi0 + acos_outer
+        walls = None
+    else:
+        acos_inner = _acos(h / r_b)
+        step = acos_outer - acos_inner
+        heading_in = sign(vx) < 0
+        if heading_in:
+            phi1, walls = psi0 - acos_inner, ("inner", "outer")
+        else:
+            phi1, walls = psi0 + acos_outer, ("outer", "inner")
+    half_pi = arb.pi() / 2
+    if sign(half_pi - phi1) <= 0:
+        n = 0
+    else:
+        n = floor((half_pi - phi1) / step) + 1
+    if n == 0:
+        psi = psi0
+    else:
+        last = phi1 + (n - 1) * step
+        if walls is None or walls[(n - 1) % 2] == "outer":
+            psi = last + acos_outer
+        else:
+            psi = last - _acos(h / r_b)
+    s = psi.sin()
+    sign(s)
+    return Crossing(n, h / s, -s, psi.cos(), False)
+
+
+def _exact_straight(r: Any, big_r: Any, rho0: Any, vx: Any, vy: Any) -> Crossing | None:
+    """The exact exit when the robot meets no wall (or only the far mouth's outer end)."""
+    if sign(vx) >= 0:
+        return None
+    if r > 0 and sign(rho0 * rho0 * vy * vy - r * r * (vx * vx + vy * vy)) < 0:
+        return None
+    y = rho0 * vy / (-vx)
+    c = sign(y - big_r)
+    if c > 0:
+        return None
+    if c == 0:
+        return Crossing(1, y, vx, -vy, True)
+    return Crossing(0, y, vx, vy, True)
+
+
+def _acos(x: arb) -> arb:
+    out = x.acos()
+    if not out.is_finite():
+        raise Uncertain
+    return out

@@ -1,0 +1,38 @@
+"""The JSON answer of a decision in a chain with joints.
+
+The members of a square chain's answer (``outcome``, ``bounces``, ``at``, ``at_float``,
+``crossings``, ``itinerary``), and: ``at_exact`` (true: ``at`` holds exact numbers;
+false: ``at`` holds the midpoints of certified balls, whose radii are in ``at_radius``),
+and ``precision`` (the bits of ball arithmetic that decided every comparison).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from solver.joints.balls import ball
+from solver.joints.engine import JointDecision
+from solver.numbers.exact import to_text
+
+__all__ = ["joint_decision_json"]
+
+
+def joint_decision_json(d: JointDecision) -> dict[str, Any]:
+    out: dict[str, Any] = {"outcome": d.outcome.value, "bounces": d.bounces}
+    if d.at is None:
+        out["at"] = out["at_float"] = None
+    elif d.at_exact:
+        out["at"] = [to_text(d.at[0]), to_text(d.at[1])]
+        out["at_float"] = [float(d.at[0]), float(d.at[1])]
+    else:
+        balls = [ball(c, d.precision) for c in d.at]
+        out["at"] = [b.mid().str(30, radius=False) for b in balls]
+        out["at_radius"] = [b.rad().str(3, radius=False) for b in balls]
+        out["at_float"] = [float(b.mid()) for b in balls]
+    out["at_exact"] = d.at_exact
+    out["crossings"] = d.crossings
+    out["itinerary"] = [[seg, way] for seg, way in d.itinerary]
+    out["precision"] = d.precision
+    if d.budget is not None:
+        out["budget"] = d.budget
+    return out

@@ -1,0 +1,317 @@
+"""The engine for chains with circular joints: straight parts, square ends, annuli.
+
+The state is ``(i, part, u, w, sigma, tau, r)`` in the frame of segment ``i`` (the frames
+of the square chain, :mod:`solver.geometry`), with ``r = |du| / |dw|`` the along-distance
+per unit across.  ``part`` is ``STRAIGHT`` (``u`` in ``[a_i, b_i]``), ``END`` (the junction
+square of a square turn, or the End Block of a side exit) or ``JOINT`` (a quarter annulus).
+
+* A straight part is folded in O(1) (one floor), as in :mod:`solver.engine.unfold`.
+* An END square holds at most two reflections (:mod:`solver.engine.junction`'s argument).
+* A joint is crossed in O(1) by :func:`solver.joints.annulus.cross`.
+
+Numbers are exact until the first bounce on a circular wall, then ``arb`` balls.  Every
+comparison is certified (:func:`solver.joints.balls.sign`); an undecided one raises
+``Uncertain`` and :func:`run_joints` reruns the whole walk at twice the precision, up to
+``MAX_PREC`` bits, after which the answer is ``undecided`` and names the precision.
+Equalities (a corner hit, a landing exactly on a wall) are decided exactly while the
+numbers are exact; between balls an equality is never certain, so it ends ``undecided``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from solver.engine import EntranceStart, Outcome
+from solver.joints import annulus
+from solver.joints.balls import Uncertain, ball, floor, is_ball, sign
+from solver.joints.chain import JointChain
+from solver.numbers.exact import Algebraic, as_number
+
+__all__ = ["MAX_PREC", "START_PREC", "JointDecision", "run_joints"]
+
+STRAIGHT, END, JOINT = 0, 1, 2
+START_PREC = 64
+MAX_PREC = 4096
+
+
+@dataclass(frozen=True)
+class JointDecision:
+    """The answer for one start in a chain with joints.
+
+    ``at_exact`` says whether ``at`` is an exact point (else it is an ``arb`` ball pair);
+    ``precision`` is the working precision (bits) that decided every comparison, or the
+    highest one tried for ``undecided``.
+    """
+
+    outcome: Outcome
+    bounces: int
+    at: tuple[Any, Any] | None
+    at_exact: bool
+    crossings: int
+    itinerary: tuple[tuple[int, str], ...]
+    precision: int
+    budget: dict[str, int] | None = None
+
+
+def run_joints(jc: JointChain, start: EntranceStart, *, budget: int = 100_000,
+               max_prec: int = MAX_PREC) -> JointDecision:
+    """Decide ``start`` in ``jc``: outcome and bounces certified, ``at`` exact or a ball."""
+    if not isinstance(start, EntranceStart):
+        raise TypeError("circular joints take entrance starts only")
+    prec = START_PREC
+    while True:
+        try:
+            from solver.numbers.certified import precision
+            with precision(prec):
+                return _walk(jc, start, prec, budget)
+        except Uncertain:
+            if prec >= max_prec:
+                return JointDecision(Outcome.UNDECIDED, 0, None, False, 0, (), prec,
+                                     budget={"precision": prec})
+            prec *= 2
+
+
+class _Walk:
+    def __init__(self) -> None:
+        self.bounces = 0
+        self.crossings = 0
+        self.itinerary: list[tuple[int, str]] = []
+
+    def visit(self, i: int, sigma: int) -> None:
+        leg = (i + 1, "forward" if sigma > 0 else "backward")
+        if not self.itinerary or self.itinerary[-1] != leg:
+            self.itinerary.append(leg)
+
+
+def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> JointDecision:
+    chain = jc.chain
+    k = chain.k
+    slope = start.slope
+    field_ = slope.field if isinstance(slope, Algebraic) else None
+    one = as_number(1, field_)
+    lengths = [as_number(x, field_) for x in chain.lengths]
+    verts = [frozenset((as_number(u, field_), w) for u, w in vs) for vs in jc.local_vertices]
+    zero = 0 * one
+    i, part = 0, STRAIGHT
+    u, w = zero, start.y0 * one
+    sigma, tau = 1, (1 if start.heading == "up" else -1)
+    r: Any = slope
+    walk = _Walk()
+    walk.visit(0, 1)
+    balls = False
+
+    def lift(x: Any) -> Any:
+        return ball(x, prec) if balls else x
+
+    def done(outcome: Outcome, i: int, u: Any, w: Any) -> JointDecision:
+        f = chain.frames[i]
+        at = tuple(lift(o) + u * eu + w * ew for o, eu, ew in zip(f.origin, f.e_u, f.e_w))
+        exact = not balls
+        return JointDecision(outcome, walk.bounces, at, exact, walk.crossings,
+                             tuple(walk.itinerary), prec)
+
+    while True:
+        length = lift(lengths[i])
+        if part == STRAIGHT:
+            a, b = jc.straight(i)
+            target = lift(as_number(b, field_) if sigma > 0 else as_number(a, field_))
+            dist = target - u if sigma > 0 else u - target
+            w, tau, n = _fold(w, tau, dist / r)
+            walk.bounces += n
+            u = target
+            if sign(dist) > 0 and _on_wall(w):
+                side = 0 if sign(w) == 0 else 1
+                if (u, side) in verts[i]:
+                    return done(Outcome.CORNER, i, u, w)
+                walk.bounces += 1
+                tau = -tau
+            if sigma > 0:
+                if i == k - 1:
+                    if chain.exit == "end":
+                        return done(Outcome.EXIT, i, u, w)
+                    part = END
+                elif jc.radii[i] is None:
+                    part = END
+                else:
+                    part = JOINT
+                continue
+            if i == 0:
+                return done(Outcome.RETURNED, i, u, w)
+            if jc.radii[i - 1] is None:
+                i, u, w, sigma, tau = _back(chain, lift(lengths[i - 1]), i, w, tau,
+                                            lift(one))
+                r = one / r
+                part = END
+            else:
+                i, u, w, sigma, tau, r, n = _joint_back(jc, i, w, tau, r, prec)
+                walk.bounces += n
+                balls = balls or is_ball(w)
+                part = STRAIGHT
+        elif part == END:
+            c = length - 1
+            event, u, w, sigma, tau = _square(walk, i, u, w, sigma, tau, c, length, r,
+                                              verts[i], chain.open_sides[i], lift(zero),
+                                              lift(one))
+            if event == "corner":
+                return done(Outcome.CORNER, i, u, w)
+            if event == "back":
+                part = STRAIGHT
+                continue
+            if i == k - 1:
+                return done(Outcome.EXIT, i, u, w)
+            i, u, w, sigma, tau = _forward(chain, length, i, u, sigma, tau, lift(zero))
+            r = one / r
+            part = STRAIGHT
+        else:
+            i, u, w, sigma, tau, r, n = _joint_forward(jc, i, w, tau, r, prec)
+            walk.bounces += n
+            balls = balls or is_ball(w)
+            part = STRAIGHT
+        walk.crossings += 1
+        walk.visit(i, sigma)
+        if walk.crossings >= budget:
+            return JointDecision(Outcome.UNDECIDED, walk.bounces, None, False,
+                                 walk.crossings, tuple(walk.itinerary), prec,
+                                 budget={"crossings": budget})
+
+
+def _on_wall(w: Any) -> bool:
+    if is_ball(w):
+        # a ball is never certainly on a wall; near one, the fold raised Uncertain
+        return False
+    return bool(w == 0 or w == 1)
+
+
+def _fold(w: Any, tau: int, dz: Any) -> tuple[Any, int, int]:
+    """:func:`solver.engine.unfold.fold` with certified floors (balls allowed)."""
+    if not is_ball(dz) and not dz:
+        return w, tau, 0
+    if is_ball(dz) and dz.is_zero():
+        return w, tau, 0
+    z = w + dz if tau > 0 else w - dz
+    if tau > 0:
+        last = -floor(-z) - 1
+        touched = last - floor(w)
+    else:
+        last = floor(z)
+        touched = -floor(-w) - 1 - last
+    if last % 2 == 0:
+        return z - last, tau, touched
+    return last + 1 - z, -tau, touched
+
+
+def _square(walk: _Walk, i: int, u: Any, w: Any, sigma: int, tau: int, c: Any, length: Any,
+            r: Any, vertices: Any, open_side: int, zero: Any, one: Any
+            ) -> tuple[str, Any, Any, int, int]:
+    """:func:`solver.engine.junction.traverse`, with certified comparisons."""
+    level = (zero, one)
+    while True:
+        along = length - u if sigma > 0 else u - c
+        w_target = 1 if tau > 0 else 0
+        across = (w_target - w if tau > 0 else w) * r
+        d = sign(across - along)
+        if d < 0:
+            u = u + across if sigma > 0 else u - across
+            w = level[w_target]
+            if w_target == open_side:
+                return "side", u, w, sigma, tau
+            walk.bounces += 1
+            tau = -tau
+            continue
+        u_end = length if sigma > 0 else c
+        if d > 0:
+            w = w + along / r if tau > 0 else w - along / r
+            u = u_end
+            if sigma < 0:
+                return "back", u, w, sigma, tau
+            walk.bounces += 1
+            sigma = -sigma
+            walk.visit(i, sigma)
+            continue
+        u, w = u_end, level[w_target]
+        if (u, w_target) in vertices:
+            return "corner", u, w, sigma, tau
+        walk.bounces += 1
+        if sigma > 0:
+            # (L, o) of a junction: the far wall reflects, and the robot is on the open side
+            sigma = -sigma
+            walk.visit(i, sigma)
+            return "side", u, w, sigma, tau
+        # (c, 1 - o): the side wall reflects, and the robot is at the straight part's mouth
+        tau = -tau
+        return "back", u, w, sigma, tau
+
+
+def _forward(chain: Any, length: Any, i: int, u: Any, sigma: int, tau: int, zero: Any
+             ) -> tuple[int, Any, Any, int, int]:
+    if chain.turns[i] == "left":
+        return i + 1, zero, length - u, tau, -sigma
+    return i + 1, zero, u - (length - 1), -tau, sigma
+
+
+def _back(chain: Any, length: Any, i: int, w: Any, tau: int, one: Any
+          ) -> tuple[int, Any, Any, int, int]:
+    if chain.turns[i - 1] == "left":
+        return i - 1, length - w, one, -tau, -1
+    return i - 1, w + (length - 1), 0 * one, tau, 1
+
+
+def _velocity(sigma: int, tau: int, r: Any) -> tuple[Any, Any]:
+    return (r if sigma > 0 else -r), (1 if tau > 0 else -1)
+
+
+def _directions(du: Any, dw: Any) -> tuple[int, int, Any]:
+    s, t = sign(du), sign(dw)
+    return s, t, abs(du) / abs(dw)
+
+
+def _joint_forward(jc: JointChain, i: int, w: Any, tau: int, r: Any, prec: int
+                   ) -> tuple[int, Any, Any, int, int, Any, int]:
+    """From the mouth ``u = b_i`` of segment ``i`` through joint ``i`` into ``R(i+1)``."""
+    rad = _like(jc.radii[i], w, prec)
+    left = jc.chain.turns[i] == "left"
+    du, dw = _velocity(1, tau, r)
+    if left:
+        rho0, vx, vy = 1 + rad - w, -dw, du
+    else:
+        rho0, vx, vy = w + rad, dw, du
+    out = annulus.cross(rad, rho0, vx, vy, prec)
+    rad = _like(rad, out.y, prec)
+    if left:
+        w2, du2, dw2 = 1 + rad - out.y, -out.vx, -out.vy
+    else:
+        w2, du2, dw2 = out.y - rad, -out.vx, out.vy
+    s, t, r2 = _directions(du2, dw2)
+    return i + 1, _like(jc.radii[i], w2, prec), w2, s, t, r2, out.bounces
+
+
+def _joint_back(jc: JointChain, i: int, w: Any, tau: int, r: Any, prec: int
+                ) -> tuple[int, Any, Any, int, int, Any, int]:
+    """From the mouth ``u = a_i`` of segment ``i`` back through joint ``i - 1``."""
+    j = i - 1
+    rad = _like(jc.radii[j], w, prec)
+    left = jc.chain.turns[j] == "left"
+    du, dw = _velocity(-1, tau, r)
+    # canonical coordinates of joint j, then swapped (x <-> y) to enter at its x-axis mouth
+    if left:
+        y0, vx, vy = 1 + rad - w, -du, -dw
+    else:
+        y0, vx, vy = w + rad, -du, dw
+    out = annulus.cross(rad, y0, vy, vx, prec)
+    rad = _like(rad, out.y, prec)
+    x_e, vx_e, vy_e = out.y, out.vy, out.vx        # unswap: the exit is (x_e, 0)
+    if left:
+        w2, du2, dw2 = 1 + rad - x_e, vy_e, -vx_e
+    else:
+        w2, du2, dw2 = x_e - rad, vy_e, vx_e
+    s, t, r2 = _directions(du2, dw2)
+    _a, b = jc.straight(j)
+    return j, _like(b, w2, prec), w2, s, t, r2, out.bounces
+
+
+def _like(value: Any, like: Any, prec: int) -> Any:
+    """``value`` (exact) as a ball when ``like`` is one, else in ``like``'s number type."""
+    if is_ball(like):
+        return ball(value, prec)
+    return value + 0 * like
