@@ -151,7 +151,7 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
         exact = _exact(px, py, dx, dy)
         B = (lambda x: x) if exact else _b  # noqa: E731
         for e in bd.lines:
-            if e is last:
+            if e is last or _collinear(e, last):
                 continue
             (ax, ay), (bx, by), _label = e
             if ax == bx:
@@ -232,6 +232,11 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
         else:
             hx, hy = _b(px) + _b(t) * _b(dx), _b(py) + _b(t) * _b(dy)
         if kind == "line":
+            (ax, ay), (bx, by), _label = piece
+            if ax == bx:
+                hx = ax if _exact(hx) else _b(ax)
+            else:
+                hy = ay if _exact(hy) else _b(ay)
             if _exact(hx, hy):
                 if (hx, hy) in bd.vertices:
                     return "corner", bounces
@@ -256,6 +261,19 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
         last = piece
         bounces += 1
     raise RuntimeError("reference ran out of bounces")
+
+
+def _collinear(e: Any, last: Any) -> bool:
+    """Two wall segments on one line (the robot cannot meet a line it just left)."""
+    if last is None or len(last) != 3:
+        return False
+    (ax, ay), (bx, by), _ = e
+    (cx, cy), (dx, dy), _ = last
+    if ax == bx and cx == dx:
+        return ax == cx
+    if ay == by and cy == dy:
+        return ay == cy
+    return False
 
 
 def _range(v: Any, lo: Fraction, hi: Fraction) -> bool | None:

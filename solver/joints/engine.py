@@ -120,7 +120,7 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
             w, tau, n = _fold(w, tau, dist / r)
             walk.bounces += n
             u = target
-            if sign(dist) > 0 and _on_wall(w):
+            if _on_wall(w) and sign(dist) > 0:
                 side = 0 if sign(w) == 0 else 1
                 if (u, side) in verts[i]:
                     return done(Outcome.CORNER, i, u, w)
@@ -141,7 +141,7 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
             if jc.radii[i - 1] is None:
                 i, u, w, sigma, tau = _back(chain, lift(lengths[i - 1]), i, w, tau,
                                             lift(one))
-                r = one / r
+                r = lift(one) / r
                 part = END
             else:
                 i, u, w, sigma, tau, r, n = _joint_back(jc, i, w, tau, r, prec)
@@ -161,7 +161,7 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
             if i == k - 1:
                 return done(Outcome.EXIT, i, u, w)
             i, u, w, sigma, tau = _forward(chain, length, i, u, sigma, tau, lift(zero))
-            r = one / r
+            r = lift(one) / r
             part = STRAIGHT
         else:
             i, u, w, sigma, tau, r, n = _joint_forward(jc, i, w, tau, r, prec)
