@@ -46,7 +46,12 @@ def decision_json(d: Decision) -> dict[str, Any]:
     accelerated engine), ``itinerary`` is null and ``itinerary_runs``
     (``[[[[segment, direction], ...], repetitions], ...]``, concatenated in order)
     with ``itinerary_length`` (the plain list's length) take its place.
+    A decision in a chain with circular joints has its own members (docs/joints.md).
     """
+    from solver.joints import JointDecision, joint_decision_json
+
+    if isinstance(d, JointDecision):
+        return joint_decision_json(d)
     out: dict[str, Any] = {
         "outcome": d.outcome.value,
         "bounces": d.bounces,
@@ -108,6 +113,10 @@ def answer_json(query: Query) -> dict[str, Any]:
         from solver.engine import run
 
         assert query.spec.start is not None
+        if query.spec.joints is not None:
+            from solver.decide import decide
+
+            return decision_json(decide(query.spec, budget=query.crossings))
         return decision_json(run(query.spec.chain, query.spec.start, budget=query.crossings,
                                  trace_cap=query.trace))
     if isinstance(query, q.PartitionQuery):

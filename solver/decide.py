@@ -27,4 +27,10 @@ def decide(spec: object, *, budget: int = DEFAULT_LIMITS.crossings, trace: int |
         assert isinstance(parsed, DecideQuery)
         query = parsed
     assert query.spec.start is not None
+    if query.spec.joints is not None:
+        # circular joints (docs/joints.md): their own engine, certified ball arithmetic
+        from solver.joints import run_joints
+
+        return run_joints(query.spec.joints, query.spec.start,  # type: ignore[return-value,arg-type]
+                          budget=query.crossings)
     return run(query.spec.chain, query.spec.start, budget=query.crossings, trace_cap=query.trace)

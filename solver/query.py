@@ -208,7 +208,7 @@ def parse_query(obj: object, *, kind: str, options: Mapping[str, object] | None 
 def _decide(obj: object, options: Mapping[str, object], bounds: Bounds) -> DecideQuery:
     crossings = bounds.crossings(options.get("budget"))
     trace = bounds.trace(options.get("trace"))
-    return DecideQuery(parse_spec(obj), crossings, trace)
+    return DecideQuery(parse_spec(obj, joints=True), crossings, trace)
 
 
 def _over_heights(spec: Spec, what: str) -> Spec:

@@ -42,13 +42,17 @@ class Spec:
     start: EntranceStart | FreeStart | None
     heading: str = "up"
     start_json: tuple[tuple[str, Any], ...] = ()
+    joints: Any = None      # a solver.joints.JointChain when some joint is circular
 
     def canonical(self) -> dict[str, Any]:
         """Normalized JSON: exact number strings; keys sort when dumped with sort_keys."""
         start = dict(self.start_json)
         if isinstance(self.start, EntranceStart):
             start["y0"] = to_text(self.start.y0)
-        return {"chain": self.chain.as_json(), "start": start}
+        chain = self.chain.as_json()
+        if self.joints is not None:
+            chain["joints"] = self.joints.joints_json()
+        return {"chain": chain, "start": start}
 
 
 def json_object(obj: object, where: str, allowed: set[str]) -> Mapping[str, Any]:
@@ -107,16 +111,39 @@ def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr, str]:
     return expr, where
 
 
-def parse_spec(obj: object, *, need_y0: bool = True) -> Spec:
-    """Validate a canonical spec (SPEC.md). Raises an :class:`InvalidInput` naming the field."""
+def parse_spec(obj: object, *, need_y0: bool = True, joints: bool = False) -> Spec:
+    """Validate a canonical spec (SPEC.md). Raises an :class:`InvalidInput` naming the field.
+
+    ``chain.joints`` (docs/joints.md) may list ``"square"`` joints anywhere; circular ones
+    only where the caller takes them (``joints=True``: a decision), else it is an error.
+    """
     m = json_object(obj, "", {"chain", "start"})
     if "chain" not in m:
         raise InvalidChain("is required", field="chain")
     if "start" not in m:
         raise InvalidStart("is required", field="start")
-    chain = parse_chain(m["chain"])
+    chain_obj, joint_chain = m["chain"], None
+    if isinstance(chain_obj, Mapping) and chain_obj.get("joints") is not None:
+        from solver.joints import JointChain, parse_joints
+
+        radii = parse_joints(chain_obj["joints"])
+        chain_obj = {key: v for key, v in chain_obj.items() if key != "joints"}
+        chain = parse_chain(chain_obj)
+        if any(r is not None for r in radii):
+            if not joints:
+                raise InvalidChain("circular joints are decided by 'decide' only (not yet "
+                                   "by partitions, proofs, orbits or pictures)",
+                                   field="chain.joints")
+            joint_chain = JointChain.build(chain, radii)
+        elif len(radii) != chain.k - 1:
+            JointChain.build(chain, radii)      # names the wrong count
+    else:
+        chain = parse_chain(chain_obj)
     start = m["start"]
     if isinstance(start, Mapping) and ("point" in start or "velocity" in start):
+        if joint_chain is not None:
+            raise InvalidStart("a free start is not supported with circular joints yet",
+                               field="start.point")
         return _free_spec(chain, start)
     s = json_object(start, "start", {"y0", "slope", "angle", "heading"})
     expr, where = parse_slope(s)
@@ -131,7 +158,7 @@ def parse_spec(obj: object, *, need_y0: bool = True) -> Spec:
     elif need_y0:
         raise InvalidStart("is required", field="start.y0")
     start_json = (("heading", heading), ("slope", to_text(expr)))
-    return Spec(chain, slope, field, entrance, heading, start_json)
+    return Spec(chain, slope, field, entrance, heading, start_json, joint_chain)
 
 
 def _free_spec(chain: Chain, start: Mapping[str, Any]) -> Spec:

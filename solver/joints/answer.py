@@ -26,7 +26,8 @@ def joint_decision_json(d: JointDecision) -> dict[str, Any]:
         out["at_float"] = [float(d.at[0]), float(d.at[1])]
     else:
         balls = [ball(c, d.precision) for c in d.at]
-        out["at"] = [b.mid().str(30, radius=False) for b in balls]
+        digits = max(17, d.precision * 30103 // 100000)
+        out["at"] = [b.mid().str(digits, radius=False) for b in balls]
         out["at_radius"] = [b.rad().str(3, radius=False) for b in balls]
         out["at_float"] = [float(b.mid()) for b in balls]
     out["at_exact"] = d.at_exact
