@@ -10,12 +10,15 @@ at turn ``i`` is the quarter annulus centred, in the frame of ``Ri``, at
 with radii ``r`` and ``r + 1``.  Its walls are tangent to the walls of ``Ri`` at
 ``u = Li - 1 - r`` and to those of ``R(i+1)`` at ``u' = r``; so the joint replaces the
 junction square and the last ``r`` of ``Ri``'s straight part and the first ``r`` of
-``R(i+1)``'s.  The joint lies inside the square chain's pipe, so a chain that is valid
-with square joints stays simple; it is valid when every straight part is nonnegative:
+``R(i+1)``'s.  The annulus lies in the square chain's pipe except for the part, around
+the reflex corner, of the ``r x r`` *corner square* between the reflex corner and the
+centre.  A chain is valid when the square chain is, every straight part is nonnegative,
 
     a_i = r(i-1) (0 after a square turn or for R1),
     b_i = Li - 1 - r(i)  (Li - 1 before a square turn; Lk or Lk - 1 for the last segment),
-    b_i >= a_i.
+    b_i >= a_i,
+
+and no corner square overlaps (in its interior) another segment or corner square.
 """
 
 from __future__ import annotations
@@ -57,7 +60,40 @@ class JointChain:
                     f"must be >= {_text(need)} to carry its joints (the straight part "
                     f"between them would be {_text(b - a)}; got {_text(chain.lengths[i])})",
                     field=f"chain.lengths[{i}]")
+        jc._check_simple()
         return jc
+
+    def corner_square(self, i: int) -> tuple[mpq, mpq, mpq, mpq]:
+        """The closed box (xmin, ymin, xmax, ymax) of the ``r x r`` square between joint
+        ``i``'s reflex corner and its centre: the annulus leaves the square pipe only there
+        (the part of that square outside the inner disk, around the reflex corner)."""
+        r = self.radii[i]
+        assert r is not None
+        f, length = self.chain.frames[i], self.chain.lengths[i]
+        w0, w1 = (mpq(1), 1 + r) if self.chain.turns[i] == "left" else (-r, mpq(0))
+        pts = [f.to_global(u, w) for u in (length - 1 - r, length - 1) for w in (w0, w1)]
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        return min(xs), min(ys), max(xs), max(ys)  # type: ignore[return-value,type-var]
+
+    def _check_simple(self) -> None:
+        """The square chain is simple (Chain.build); a joint's corner square must not
+        overlap (in its interior) another segment or another joint's corner square."""
+        chain = self.chain
+        squares = [(i, self.corner_square(i)) for i, r in enumerate(self.radii)
+                   if r is not None and r > 0]
+        for i, q in squares:
+            for j in range(chain.k):
+                if j in (i, i + 1):
+                    continue
+                if _overlap(q, chain.box(j)):
+                    raise InvalidChain(
+                        f"the joint between R{i + 1} and R{i + 2} reaches into R{j + 1}; "
+                        "the pipe must be a simple polygon", field=f"chain.joints[{i}]")
+            for j, q2 in squares:
+                if j > i and _overlap(q, q2):
+                    raise InvalidChain(
+                        f"the joints after R{i + 1} and after R{j + 1} overlap; the pipe "
+                        "must be a simple polygon", field=f"chain.joints[{i}]")
 
     @property
     def k(self) -> int:
@@ -115,6 +151,11 @@ class JointChain:
 
     def joints_json(self) -> list[object]:
         return ["square" if r is None else {"inner_radius": _text(r)} for r in self.radii]
+
+
+def _overlap(a: tuple[mpq, ...], b: tuple[mpq, ...]) -> bool:
+    """The open box of ``a`` meets the closed box ``b``."""
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
 def _text(q: mpq) -> str:
