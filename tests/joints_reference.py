@@ -18,6 +18,10 @@ from typing import Any
 from flint import arb, ctx, fmpq
 
 
+import os
+_DEBUG = os.environ.get("REFDEBUG")
+
+
 class _Unsure(Exception):
     pass
 
@@ -192,8 +196,12 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
                 sd = _sign(disc)
                 if sd <= 0:
                     continue        # no meeting, or a tangential touch (not a bounce)
-                root = _b(disc).sqrt()
-                t1, t2 = (-_b(bb) - root) / _b(aa), (-_b(bb) + root) / _b(aa)
+                exact_root = _rational_sqrt(disc) if exact else None
+                if exact_root is not None:
+                    t1, t2 = (-bb - exact_root) / aa, (-bb + exact_root) / aa
+                else:
+                    root = _b(disc).sqrt()
+                    t1, t2 = (-_b(bb) - root) / _b(aa), (-_b(bb) + root) / _b(aa)
                 if _sign(t1) > 0:
                     t = t1
                 elif _sign(t2) > 0:
@@ -251,6 +259,11 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
                 dx = -dx
             else:
                 dy = -dy
+        elif _exact(hx, hy):
+            (cx, cy), _rho, _pa, _pb = piece
+            nx, ny = hx - cx, hy - cy
+            k = 2 * (dx * nx + dy * ny) / (nx * nx + ny * ny)
+            dx, dy = dx - k * nx, dy - k * ny
         else:
             (cx, cy), _rho, _pa, _pb = piece
             nx, ny = _b(hx) - _b(cx), _b(hy) - _b(cy)
@@ -258,9 +271,24 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
             dx, dy = _b(dx) - k * nx, _b(dy) - k * ny
             hx, hy = _b(hx), _b(hy)
         px, py = hx, hy
+        if _DEBUG:
+            print("bounce", kind, float(_b(px).mid()), float(_b(py).mid()), float(_b(dx).mid()), float(_b(dy).mid()))
         last = piece
         bounces += 1
     raise RuntimeError("reference ran out of bounces")
+
+
+def _rational_sqrt(x: Fraction) -> Fraction | None:
+    """The rational square root of ``x``, when there is one."""
+    import math
+
+    x = Fraction(x)
+    if x < 0:
+        return None
+    p, q = math.isqrt(x.numerator), math.isqrt(x.denominator)
+    if p * p == x.numerator and q * q == x.denominator:
+        return Fraction(p, q)
+    return None
 
 
 def _collinear(e: Any, last: Any) -> bool:
@@ -290,6 +318,9 @@ def _range(v: Any, lo: Fraction, hi: Fraction) -> bool | None:
 
 def _arc_range(a: Any, px: Any, py: Any, dx: Any, dy: Any, t: Any) -> bool | None:
     (cx, cy), _rho, (ax, ay), (bx, by) = a
+    if _exact(px, py, dx, dy, t):
+        hx, hy = px + t * dx - cx, py + t * dy - cy
+        return (hx * (ax - cx) + hy * (ay - cy) >= 0) and (hx * (bx - cx) + hy * (by - cy) >= 0)
     hx, hy = _b(px) + _b(t) * _b(dx) - _b(cx), _b(py) + _b(t) * _b(dy) - _b(cy)
     d1 = hx * _b(ax - cx) + hy * _b(ay - cy)
     d2 = hx * _b(bx - cx) + hy * _b(by - cy)

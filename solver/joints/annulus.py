@@ -20,8 +20,10 @@ velocity ``(-sin psi, cos psi)``.  A tangential touch of the inner wall (``h = r
 changes nothing and is not a bounce.
 
 When no wall is met (``n = 0``) the exit is exact: ``(0, rho0 * vy / -vx)`` with the
-entry velocity; this is decided exactly for exact entries.  Otherwise the exit point and
-velocity are certified ``arb`` balls; ``n`` is exact (certified).
+entry velocity; this is decided exactly for exact entries.  After outer bounces only,
+from a rational entry, the exit is exact when ``R^2 |v|^2 - rho0^2 vy^2`` is a rational
+square (:func:`_exact_outer`).  Otherwise the exit point and velocity are certified
+``arb`` balls; ``n`` is exact (certified) in every case.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from typing import Any
 
 from flint import arb
 
+from solver.numbers.exact import Algebraic
 from solver.joints.balls import Uncertain, ball, floor, is_ball, sign
 
 __all__ = ["Crossing", "cross"]
@@ -84,6 +87,10 @@ def cross(r: Any, rho0: Any, vx: Any, vy: Any, prec: int) -> Crossing:
         n = 0
     else:
         n = floor((half_pi - phi1) / step) + 1
+    if exact and not inner and n > 0:
+        closed = _exact_outer(big_r, rho0, vx, vy, n)
+        if closed is not None:
+            return closed
     if n == 0:
         psi = psi0
     else:
@@ -98,7 +105,8 @@ def cross(r: Any, rho0: Any, vx: Any, vy: Any, prec: int) -> Crossing:
 
 
 def _exact_straight(r: Any, big_r: Any, rho0: Any, vx: Any, vy: Any) -> Crossing | None:
-    """The exact exit when the robot meets no wall (or only the far mouth's outer end)."""
+    """The exact exit when the robot meets no wall before the far mouth (it may arrive
+    on the outer wall exactly there)."""
     if sign(vx) >= 0:
         return None
     if r > 0 and sign(rho0 * rho0 * vy * vy - r * r * (vx * vx + vy * vy)) < 0:
@@ -107,9 +115,53 @@ def _exact_straight(r: Any, big_r: Any, rho0: Any, vx: Any, vy: Any) -> Crossing
     c = sign(y - big_r)
     if c > 0:
         return None
-    if c == 0:
-        return Crossing(1, y, vx, -vy, True)
+    # c == 0: it arrives on the outer wall at the far mouth, moving into it; the next
+    # part decides whether that point is a corner (an opening's end) or a bounce
     return Crossing(0, y, vx, vy, True)
+
+
+def _exact_outer(big_r: Any, rho0: Any, vx: Any, vy: Any, n: int) -> Crossing | None:
+    """The exact exit after ``n`` outer bounces, when it lies in the entry's field.
+
+    Every quantity lies in ``K(sqrt(D))``, ``D = R^2 |v|^2 - rho0^2 vy^2`` (the first
+    bounce solves a quadratic; ``sin(Delta) = 2 rho0 vy sqrt(D) / (R^2 |v|^2)``).  When
+    ``D`` is the square of a rational the exit point and velocity are exact rationals.
+    """
+    from gmpy2 import is_square, mpq
+
+    if any(isinstance(x, Algebraic) for x in (big_r, rho0, vx, vy)):
+        return None                   # an algebraic entry: left to the balls
+    d = mpq(big_r * big_r * (vx * vx + vy * vy) - rho0 * rho0 * vy * vy)
+    if d < 0 or not (is_square(d.numerator) and is_square(d.denominator)):
+        return None
+    from gmpy2 import isqrt
+
+    root = mpq(isqrt(d.numerator), isqrt(d.denominator))
+    s2 = vx * vx + vy * vy
+    t1 = (-rho0 * vx + root) / s2
+    px, py = rho0 + t1 * vx, t1 * vy
+    k = 2 * (vx * px + vy * py) / (big_r * big_r)
+    dx, dy = vx - k * px, vy - k * py
+    cos_d = (2 * rho0 * rho0 * vy * vy - big_r * big_r * s2) / (big_r * big_r * s2)
+    sin_d = 2 * rho0 * vy * root / (big_r * big_r * s2)
+    c, s = _rotation_power(cos_d, sin_d, n - 1)
+    px, py = c * px - s * py, s * px + c * py
+    dx, dy = c * dx - s * dy, s * dx + c * dy
+    if sign(dx) >= 0:
+        return None
+    y = py + (-px / dx) * dy
+    return Crossing(n, y, dx, dy, True)
+
+
+def _rotation_power(c: Any, s: Any, m: int) -> tuple[Any, Any]:
+    """``(cos(m a), sin(m a))`` from ``(cos a, sin a)``, by repeated squaring."""
+    rc, rs = c * 0 + 1, s * 0
+    while m:
+        if m & 1:
+            rc, rs = rc * c - rs * s, rs * c + rc * s
+        c, s = c * c - s * s, 2 * s * c
+        m >>= 1
+    return rc, rs
 
 
 def _acos(x: arb) -> arb:

@@ -147,6 +147,13 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
                 i, u, w, sigma, tau, r, n = _joint_back(jc, i, w, tau, r, prec)
                 walk.bounces += n
                 balls = balls or is_ball(w)
+                if _on_wall(w):
+                    if (u, 0 if w == 0 else 1) in verts[i]:
+                        walk.crossings += 1
+                        walk.visit(i, sigma)
+                        return done(Outcome.CORNER, i, u, w)
+                    walk.bounces += 1
+                    tau = -tau
                 part = STRAIGHT
         elif part == END:
             c = length - 1
@@ -167,6 +174,14 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
             i, u, w, sigma, tau, r, n = _joint_forward(jc, i, w, tau, r, prec)
             walk.bounces += n
             balls = balls or is_ball(w)
+            if _on_wall(w):
+                # it arrives on a wall exactly at the mouth, moving into it
+                if (u, 0 if w == 0 else 1) in verts[i]:
+                    walk.crossings += 1
+                    walk.visit(i, sigma)
+                    return done(Outcome.CORNER, i, u, w)
+                walk.bounces += 1
+                tau = -tau
             part = STRAIGHT
         walk.crossings += 1
         walk.visit(i, sigma)
