@@ -17,9 +17,7 @@ from typing import Any
 
 from flint import arb, ctx, fmpq
 
-
-import os
-_DEBUG = os.environ.get("REFDEBUG")
+from tests.reference import Surd
 
 
 class _Unsure(Exception):
@@ -29,6 +27,8 @@ class _Unsure(Exception):
 def _b(x: Any) -> arb:
     if isinstance(x, arb):
         return x
+    if isinstance(x, Surd):
+        return _b(x.a) + _b(x.b) * arb(x.d).sqrt()
     x = _F(x)
     return arb(fmpq(x.numerator, x.denominator))
 
@@ -42,6 +42,8 @@ def _exact(*xs: Any) -> bool:
 
 
 def _sign(x: Any) -> int:
+    if isinstance(x, Surd):
+        return x.sign()
     if isinstance(x, arb):
         if x > 0:
             return 1
@@ -139,7 +141,9 @@ def simulate(chain: Any, radii: list[Fraction | None], y0: Fraction, slope: Any,
 def _lt(a: Any, b: Any) -> bool:
     """Certainly a < b (False when a ball comparison is not certain)."""
     try:
-        return _sign(b - a) > 0 if _exact(a, b) else _sign(_b(b) - _b(a)) > 0
+        if _exact(a, b) and not (isinstance(a, Surd) and isinstance(b, Surd) and a.d != b.d):
+            return _sign(b - a) > 0
+        return _sign(_b(b) - _b(a)) > 0
     except _Unsure:
         return False
 
@@ -197,6 +201,9 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
                 if sd <= 0:
                     continue        # no meeting, or a tangential touch (not a bounce)
                 exact_root = _rational_sqrt(disc) if exact else None
+                if isinstance(exact_root, Surd) and any(
+                        isinstance(v, Surd) for v in (px, py, dx, dy)):
+                    exact_root = None
                 if exact_root is not None:
                     t1, t2 = (-bb - exact_root) / aa, (-bb + exact_root) / aa
                 else:
@@ -271,24 +278,23 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
             dx, dy = _b(dx) - k * nx, _b(dy) - k * ny
             hx, hy = _b(hx), _b(hy)
         px, py = hx, hy
-        if _DEBUG:
-            print("bounce", kind, float(_b(px).mid()), float(_b(py).mid()), float(_b(dx).mid()), float(_b(dy).mid()))
         last = piece
         bounces += 1
     raise RuntimeError("reference ran out of bounces")
 
 
-def _rational_sqrt(x: Fraction) -> Fraction | None:
-    """The rational square root of ``x``, when there is one."""
+def _rational_sqrt(x: Any) -> Any:
+    """The exact square root of a rational ``x > 0``: a Fraction, or a Surd ``b sqrt(d)``
+    (None for a Surd ``x``: one quadratic extension is all the reference keeps exact)."""
     import math
 
-    x = Fraction(x)
-    if x < 0:
+    if isinstance(x, Surd):
         return None
+    x = Fraction(x)
     p, q = math.isqrt(x.numerator), math.isqrt(x.denominator)
     if p * p == x.numerator and q * q == x.denominator:
         return Fraction(p, q)
-    return None
+    return Surd(Fraction(0), Fraction(1, x.denominator), x.numerator * x.denominator)
 
 
 def _collinear(e: Any, last: Any) -> bool:

@@ -21,8 +21,9 @@ changes nothing and is not a bounce.
 
 When no wall is met (``n = 0``) the exit is exact: ``(0, rho0 * vy / -vx)`` with the
 entry velocity; this is decided exactly for exact entries.  After outer bounces only,
-from a rational entry, the exit is exact when ``R^2 |v|^2 - rho0^2 vy^2`` is a rational
-square (:func:`_exact_outer`).  Otherwise the exit point and velocity are certified
+from a rational entry, the exit is exact in ``Q(sqrt(D))`` with
+``D = R^2 |v|^2 - rho0^2 vy^2`` (:func:`_exact_outer`), so ties after the first such
+joint are still decided exactly.  Otherwise the exit point and velocity are certified
 ``arb`` balls; ``n`` is exact (certified) in every case.
 """
 
@@ -125,18 +126,28 @@ def _exact_outer(big_r: Any, rho0: Any, vx: Any, vy: Any, n: int) -> Crossing | 
 
     Every quantity lies in ``K(sqrt(D))``, ``D = R^2 |v|^2 - rho0^2 vy^2`` (the first
     bounce solves a quadratic; ``sin(Delta) = 2 rho0 vy sqrt(D) / (R^2 |v|^2)``).  When
-    ``D`` is the square of a rational the exit point and velocity are exact rationals.
+    ``D`` is the square of a rational the exit point and velocity are exact rationals;
+    otherwise they are exact elements of the quadratic field ``Q(sqrt(D))``.
     """
     from gmpy2 import is_square, mpq
 
     if any(isinstance(x, Algebraic) for x in (big_r, rho0, vx, vy)):
         return None                   # an algebraic entry: left to the balls
     d = mpq(big_r * big_r * (vx * vx + vy * vy) - rho0 * rho0 * vy * vy)
-    if d < 0 or not (is_square(d.numerator) and is_square(d.denominator)):
+    if d <= 0:
         return None
-    from gmpy2 import isqrt
+    if is_square(d.numerator) and is_square(d.denominator):
+        from gmpy2 import isqrt
 
-    root = mpq(isqrt(d.numerator), isqrt(d.denominator))
+        root: Any = mpq(isqrt(d.numerator), isqrt(d.denominator))
+    else:
+        import sympy
+
+        from solver.numbers.exact import from_sympy
+
+        # Q(sqrt(D)): the existing exact quadratic fields carry the rest of the walk
+        root, _field = from_sympy(sympy.sqrt(sympy.Rational(int(d.numerator),
+                                                            int(d.denominator))))
     s2 = vx * vx + vy * vy
     t1 = (-rho0 * vx + root) / s2
     px, py = rho0 + t1 * vx, t1 * vy
