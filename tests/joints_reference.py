@@ -152,11 +152,13 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
          ) -> tuple[str, int]:
     px, py = Fraction(0), Fraction(y0)
     dx, dy = slope, (1 if heading == "up" else -1)
-    last: Any = None
+    last: Any = next(e for e in bd.lines if e[2] == "returned")   # it starts on it
     bounces = 0
     while bounces <= max_bounces:
         cands = []   # (t, kind, piece, certain)
         exact = _exact(px, py, dx, dy)
+        if not exact:
+            px, py, dx, dy = _b(px), _b(py), _b(dx), _b(dy)
         B = (lambda x: x) if exact else _b  # noqa: E731
         for e in bd.lines:
             if e is last or _collinear(e, last):
