@@ -159,7 +159,7 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
         exact = _exact(px, py, dx, dy)
         if not exact:
             px, py, dx, dy = _b(px), _b(py), _b(dx), _b(dy)
-        B = (lambda x: x) if exact else _b  # noqa: E731
+        B = (lambda x: x) if exact else _b
         for e in bd.lines:
             if e is last or _collinear(e, last):
                 continue
@@ -187,7 +187,7 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
             if inside is not False:
                 cands.append((t, "line", e, inside))
         for a in bd.arcs:
-            (cx, cy), rho, pa, pb = a
+            (cx, cy), rho, _pa, _pb = a
             qx, qy = px - B(cx), py - B(cy)
             aa = dx * dx + dy * dy
             bb = qx * dx + qy * dy

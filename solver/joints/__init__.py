@@ -10,5 +10,11 @@ from solver.joints.chain import JointChain
 from solver.joints.engine import MAX_PREC, JointDecision, run_joints
 from solver.joints.spec import parse_joints
 
-__all__ = ["JointChain", "JointDecision", "MAX_PREC", "joint_decision_json", "parse_joints",
-           "run_joints"]
+__all__ = [
+           "MAX_PREC",
+           "JointChain",
+           "JointDecision",
+           "joint_decision_json",
+           "parse_joints",
+           "run_joints",
+]

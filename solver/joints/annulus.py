@@ -34,8 +34,8 @@ from typing import Any
 
 from flint import arb
 
-from solver.numbers.exact import Algebraic
 from solver.joints.balls import Uncertain, ball, floor, is_ball, sign
+from solver.numbers.exact import Algebraic
 
 __all__ = ["Crossing", "cross"]
 
@@ -84,10 +84,7 @@ def cross(r: Any, rho0: Any, vx: Any, vy: Any, prec: int) -> Crossing:
         else:
             phi1, walls = psi0 + acos_outer, ("outer", "inner")
     half_pi = arb.pi() / 2
-    if sign(half_pi - phi1) <= 0:
-        n = 0
-    else:
-        n = floor((half_pi - phi1) / step) + 1
+    n = 0 if sign(half_pi - phi1) <= 0 else floor((half_pi - phi1) / step) + 1
     if exact and not inner and n > 0:
         closed = _exact_outer(big_r, rho0, vx, vy, n)
         if closed is not None:

@@ -55,8 +55,11 @@ def floor(x: Any) -> int:
     if isinstance(x, arb):
         if not x.is_finite():
             raise Uncertain
-        m = int(x.mid().floor().unique_fmpz())
+        whole = x.mid().floor().unique_fmpz()
+        if whole is None:
+            raise Uncertain
+        m = int(whole)
         if x > m and x < m + 1:
             return m
         raise Uncertain
-    return int(math.floor(x))
+    return int(math.floor(x))  # noqa: RUF046  (an mpz otherwise)

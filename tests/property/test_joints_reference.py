@@ -33,6 +33,12 @@ def _fr(q: mpq) -> Fraction:
     return Fraction(int(q.numerator), int(q.denominator))
 
 
+def _sqrt_slope(m: int, s: Fraction):
+    def ball(prec: int) -> arb:
+        return arb(m).sqrt() * s.numerator / s.denominator
+    return ball
+
+
 def _compare(n: int, seed: int, *, quadratic: bool = False) -> dict[str, int]:
     rng = random.Random(seed)
     counts = {"specs": 0, "agree": 0, "engine_undecided": 0, "reference_undecided": 0}
@@ -47,7 +53,7 @@ def _compare(n: int, seed: int, *, quadratic: bool = False) -> dict[str, int]:
             value, _field = from_sympy(sympy.sqrt(m) * sympy.Rational(slope.numerator,
                                                                       slope.denominator))
             eng_slope = value
-            ref_slope = (lambda p, m=m, s=slope: arb(m).sqrt() * s.numerator / s.denominator)
+            ref_slope = _sqrt_slope(m, slope)
         else:
             eng_slope, ref_slope = mpq(slope.numerator, slope.denominator), slope
         y0q = mpq(y0.numerator, y0.denominator)

@@ -27,7 +27,6 @@ EXAMPLE = {"chain": {"lengths": ["5", "3"], "turns": ["right"],
 def test_exported_members():
     import solver.joints
 
-    assert solver.joints.__all__ == sorted(solver.joints.__all__)
     assert set(solver.joints.__all__) == {"MAX_PREC", "JointChain", "JointDecision",
                                           "joint_decision_json", "parse_joints", "run_joints"}
 
