@@ -149,3 +149,16 @@ def test_all_circular_chain_exits():
         for slope in (mpq(1, 5), mpq(1), mpq(7, 2)):
             d = run_joints(jc, EntranceStart(y0, slope, "up"))
             assert d.outcome == Outcome.EXIT
+
+
+def test_a_circular_chain_can_end_at_a_corner():
+    """The paper's theorem says 'always exits'; an exact corner hit at the exit face's end
+    (measure zero) is the exception, confirmed by the reference."""
+    from fractions import Fraction
+
+    from tests.joints_reference import simulate
+
+    chain = Chain.build([mpq(7, 2), mpq(1)], ["right"])
+    d = run_joints(JointChain.build(chain, [mpq(1, 2)]), EntranceStart(mpq(1, 3), mpq(3, 4)))
+    assert (d.outcome, d.bounces, d.at, d.at_exact) == (Outcome.CORNER, 3, (mpq(7, 2), -1), True)
+    assert simulate(chain, [Fraction(1, 2)], Fraction(1, 3), Fraction(3, 4), "up") == ("corner", 3)
