@@ -27,7 +27,7 @@ def joint_decision_json(d: JointDecision) -> dict[str, Any]:
     else:
         balls = [ball(c, d.precision) for c in d.at]
         digits = max(17, d.precision * 30103 // 100000)
-        out["at"] = [b.mid().str(digits, radius=False) for b in balls]
+        out["at"] = [_exact_text(b) or b.mid().str(digits, radius=False) for b in balls]
         out["at_radius"] = [b.rad().str(3, radius=False) for b in balls]
         out["at_float"] = [float(b.mid()) for b in balls]
     out["at_exact"] = d.at_exact
@@ -37,3 +37,15 @@ def joint_decision_json(d: JointDecision) -> dict[str, Any]:
     if d.budget is not None:
         out["budget"] = d.budget
     return out
+
+
+def _exact_text(b: Any) -> str | None:
+    """The exact text of a ball of radius 0 (a coordinate fixed by a wall or an opening)."""
+    if not b.rad().is_zero():
+        return None
+    from gmpy2 import mpq
+
+    man, exp = b.mid().man_exp()
+    value = mpq(int(man)) * (mpq(2) ** int(exp)) if int(exp) >= 0 else \
+        mpq(int(man), 2 ** (-int(exp)))
+    return to_text(value)

@@ -59,7 +59,7 @@ def test_worked_example_is_pinned():
     assert isinstance(d, JointDecision)
     assert (d.outcome, d.bounces, d.crossings, d.at_exact) == (Outcome.EXIT, 5, 1, False)
     out = decision_json(d)
-    assert out["at"][1].startswith("-3.0")
+    assert out["at"][1] == "-3"          # a ball of radius 0: exact
     assert float(out["at_radius"][0]) < 1e-15
 
 
