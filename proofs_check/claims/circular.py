@@ -1,4 +1,4 @@
-"""Section 4.5 (Bouncing within a Circular Pipe): sec:circular/theorem, outside SPEC's model."""
+"""Section 4.5 (Bouncing within a Circular Pipe): sec:circular/theorem, on the joints engine."""
 
 from __future__ import annotations
 
@@ -72,17 +72,59 @@ def _circle_instance() -> dict[str, Any]:
     }
 
 
+def _all_circular_class() -> Check:
+    """The joints engine over a finite class of all-circular chains: exit or corner only."""
+    import itertools
+
+    from solver.engine import EntranceStart, Outcome
+    from solver.geometry import Chain
+    from solver.joints import JointChain, run_joints
+
+    radii = (mpq(0), mpq(1, 2), mpq(1))
+    slopes = (mpq(1, 3), mpq(1), mpq(5, 2))
+    heights = (mpq(1, 5), mpq(3, 4))
+    runs, outcomes, bad = 0, {"exit": 0, "corner": 0}, None
+    for k in (2, 3):
+        for turns in itertools.product(("left", "right"), repeat=k - 1):
+            for rs in itertools.product(radii, repeat=k - 1):
+                lengths = [(rs[i - 1] if i else 0) + (rs[i] + 1 if i < k - 1 else 0)
+                           + mpq(3, 2) for i in range(k)]
+                jc = JointChain.build(Chain.build(lengths, list(turns)), list(rs))
+                for s, y0, heading in itertools.product(slopes, heights, ("up", "down")):
+                    d = run_joints(jc, EntranceStart(y0, s, heading))
+                    runs += 1
+                    if d.outcome in (Outcome.EXIT, Outcome.CORNER):
+                        outcomes[d.outcome.value] += 1
+                    elif bad is None:
+                        bad = {"lengths": [text_of(x) for x in lengths], "turns": list(turns),
+                               "radii": [text_of(r) for r in rs], "y0": text_of(y0),
+                               "slope": text_of(s), "outcome": d.outcome.value}
+    what = ("all-circular chains (k <= 3, radii 0, 1/2, 1, straight parts 3/2, exit end) "
+            "x slopes 1/3, 1, 5/2 x y0 1/5, 3/4 x both headings")
+    if bad is not None:
+        return Check(Verdict.REFUTED, "engine-search: the circular-joint engine", "a start "
+                     "neither exits nor stops at a corner", bad)
+    return Check(Verdict.CHECKED, "engine-exhaustive: the circular-joint engine (certified)",
+                 f"checked over the class {what}: {runs} runs, every one exits or stops at a "
+                 f"corner ({outcomes['exit']} exit, {outcomes['corner']} corner)",
+                 None, {"runs": runs, "outcomes": outcomes})
+
+
 def circular() -> Found:
     queries = _circle_queries()
     inst = _circle_instance()
+    # circular joints are in the model now (docs/joints.md): the joints engine decides
+    # with certified ball arithmetic, and finds a start that stops at the exit face's end
+    spec = pipe_spec([mpq(7, 2), mpq(1)], ["right"], "end", mpq(1, 3), mpq(3, 4))
+    spec["chain"]["joints"] = [{"inner_radius": "1/2"}]
+    corner = replay(spec, expect={"corner"})
     main = Check(
-        Verdict.UNKNOWN,
-        "definition: outside SPEC's model",
-        "SPEC has no circular joints (only orthogonal junction squares) and the engine "
-        "cannot run a circular annulus exactly (its chords meet circles at irrational "
-        "points), so the theorem's conclusion is not computed; its proof step is "
-        "checked below",
-        None,
+        Verdict.REFUTED,
+        "engine-search: the circular-joint engine (solver/joints)",
+        "with one circular joint of inner radius 1/2 the robot meets the end (7/2, -1) of "
+        "the exit face exactly and stops there (corner), so it does not 'definitely exit'; "
+        "the joint itself never sends it back (the repair), and such starts are isolated",
+        {k: corner[k] for k in ("spec", "outcome", "bounces", "at")},
         {"proof_step": inst},
     )
     step = (
@@ -130,6 +172,8 @@ def circular() -> Found:
                 step,
             ),
             Reading("terminal exit = side window of the last unit with a closed end face", window),
+            Reading("corners ignored: every start from the entrance exits or stops at a corner",
+                    _all_circular_class()),
         ),
     )
 

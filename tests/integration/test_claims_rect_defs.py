@@ -96,10 +96,27 @@ def _ref(x: Any) -> Fraction:
     return Fraction(int(q.numerator), int(q.denominator))
 
 
+def _check_with_joints_reference(record: dict[str, Any]) -> None:
+    """A spec with circular joints: the joints' ball reference (tests/joints_reference.py)."""
+    from solver.query import parse_query
+    from tests.joints_reference import simulate as simulate_joints
+
+    spec = parse_query(record["spec"], kind="decide").spec
+    start = spec.start
+    radii = [None if r is None else _ref(r) for r in spec.joints.radii]
+    want = simulate_joints(spec.chain, radii, _ref(start.y0), _ref(start.slope), start.heading)
+    assert want[0] == record["outcome"], record["spec"]
+    if "bounces" in record:
+        assert want[1] == record["bounces"], record["spec"]
+
+
 @pytest.mark.parametrize("cid", IDS)
 def test_counterexamples_agree_with_the_reference(results, cid):
     """The brute-force reference simulator (tests/reference.py) on every rational spec."""
     for record in _specs(results[cid].as_json()):
+        if record["spec"]["chain"].get("joints"):
+            _check_with_joints_reference(record)
+            continue
         spec = parse_spec(record["spec"])
         start = spec.start
         if spec.field is not None or not hasattr(start, "y0"):
@@ -287,9 +304,11 @@ def test_single_pass_formulations_agree(seed):
 
 
 def test_circular_is_outside_the_model(results):
-    """No circular joints in SPEC: the theorem itself stays unknown, by construction."""
+    """Circular joints are in the model (docs/joints.md): the theorem's 'definitely exit'
+    is refuted by a replayed corner at the exit face's end; the Z3 lemma is the repair."""
     r = results["sec:circular/theorem"]
-    assert r.verdict is Verdict.UNKNOWN
+    assert r.verdict is Verdict.REFUTED
+    assert r.check.counterexample["outcome"] == "corner"
     for q in r.repair.check.evidence["z3"]:
         assert q["status"] == "unsat" or r.repair.check.verdict is not Verdict.PROVED
 

@@ -76,7 +76,7 @@ EXPECTED: dict[str, tuple[str, tuple[str, ...], str | None]] = {
     "tab:chain_summary#row3": ("refuted", ('checked', 'refuted', 'checked'), 'checked'),
     "tab:chain_summary#row4": ("refuted", ('refuted', 'checked', 'refuted'), 'checked'),
     "tab:chain_summary#row5": ("checked", (), 'checked'),
-    "sec:circular/theorem": ("unknown", ('refuted', 'unknown'), 'proved'),
+    "sec:circular/theorem": ("refuted", ('refuted', 'unknown', 'checked'), 'proved'),
     "apx:B/remark": ("refuted", ('refuted', 'checked'), 'checked'),
 }
 
@@ -104,8 +104,8 @@ def test_every_verdict_is_pinned(results):
 
 def test_the_counts(results):
     assert counts(list(results.values())) == {
-        "claims": {"proved": 9, "refuted": 31, "checked": 6, "unknown": 2},
-        "readings": {"proved": 9, "refuted": 46, "checked": 20, "unknown": 3},
+        "claims": {"proved": 9, "refuted": 32, "checked": 6, "unknown": 1},
+        "readings": {"proved": 9, "refuted": 46, "checked": 21, "unknown": 3},
         "repairs": {"proved": 17, "refuted": 0, "checked": 22, "unknown": 0},
     }
 
