@@ -1,0 +1,90 @@
+"""The symbolic partition against the concrete engine, per junction crossing.
+
+For each piece of the partition of a few deep staircases, the symbolic run of the
+partition (``y0`` an :class:`~solver.symbolic.Affine` height on the piece) is timed
+against the step-by-step concrete engine (``accelerate=False``) at the piece's
+midpoint: the same trajectory, so the same crossings.  Interleaved rounds, medians of
+``ROUNDS``, CPU time (``time.process_time``).  The issue's goal: a ratio within 2.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import sympy
+from gmpy2 import mpq
+
+from bench.common import report, staircase
+from solver.engine import EntranceStart, run
+from solver.numbers.exact import as_number, from_sympy
+from solver.partition import partition
+from solver.symbolic import Affine, Validity
+
+ROUNDS = 5
+_clock = time.process_time
+
+CASES = [
+    ("staircase(100, 2..6) 7/5", staircase(100, low=2, high=6, seed=3), sympy.Rational(7, 5)),
+    ("staircase(100, 2..6) 5/3", staircase(100, low=2, high=6, seed=3), sympy.Rational(5, 3)),
+    ("staircase(200, 2..6) 3/7", staircase(200, low=2, high=6, seed=5), sympy.Rational(3, 7)),
+    ("staircase(50, 2..6) sqrt(2)", staircase(50, low=2, high=6, seed=3), sympy.sqrt(2)),
+]
+
+
+def _pieces(chain, slope):  # type: ignore[no-untyped-def]
+    p = partition(chain, slope, "up", budget=20_000)
+    return [(lo, hi) for lo, hi, _d in p.fine[0]]
+
+
+def _symbolic(chain, slope, field, pieces) -> int:  # type: ignore[no-untyped-def]
+    zero, one = as_number(0, field), as_number(1, field)
+    crossings = 0
+    for lo, hi in pieces:
+        t = Affine(zero, one, Validity((lo + hi) / 2, lo, hi))
+        crossings += run(chain, EntranceStart(t, slope, "up"), budget=20_000).crossings
+    return crossings
+
+
+def _concrete(chain, slope, pieces) -> int:  # type: ignore[no-untyped-def]
+    crossings = 0
+    for lo, hi in pieces:
+        start = EntranceStart((lo + hi) / 2, slope, "up")
+        crossings += run(chain, start, budget=20_000, accelerate=False).crossings
+    return crossings
+
+
+def _rows() -> list[dict[str, object]]:
+    rows = []
+    for name, chain, expr in CASES:
+        slope, field = from_sympy(expr)
+        pieces = _pieces(chain, slope)
+        sym: list[float] = []
+        con: list[float] = []
+        whole: list[float] = []
+        for _ in range(ROUNDS):  # interleaved: symbolic, concrete, whole partition
+            t0 = _clock()
+            n_sym = _symbolic(chain, slope, field, pieces)
+            t1 = _clock()
+            n_con = _concrete(chain, slope, pieces)
+            t2 = _clock()
+            partition(chain, slope, "up", budget=20_000)
+            t3 = _clock()
+            assert n_sym == n_con, (name, n_sym, n_con)
+            sym.append(1e6 * (t1 - t0) / max(1, n_sym))
+            con.append(1e6 * (t2 - t1) / max(1, n_con))
+            whole.append(t3 - t2)
+        rows.append({"case": name, "pieces": len(pieces), "crossings": n_sym,
+                     "symbolic_us_per_crossing": statistics.median(sym),
+                     "concrete_us_per_crossing": statistics.median(con),
+                     "ratio": statistics.median(s / c for s, c in zip(sym, con)),
+                     "partition_seconds": statistics.median(whole)})
+    return rows
+
+
+def main() -> None:
+    report("symbolic_partition", _rows())
+
+
+if __name__ == "__main__":
+    main()
