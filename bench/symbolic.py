@@ -13,7 +13,6 @@ import statistics
 import time
 
 import sympy
-from gmpy2 import mpq
 
 from bench.common import report, staircase
 from solver.engine import EntranceStart, run

@@ -50,7 +50,7 @@ class Validity:
         return self.sample + self.dhi  # type: ignore[no-any-return]
 
     def keep_sign(self, v: Any, b: Any) -> int:
-        """Sign of ``v + b*(t - t*)`` at ``t*``; shrink ``(lo, hi)`` so the sign holds throughout."""
+        """Sign of ``v + b*(t - t*)`` at ``t*``; shrink ``(lo, hi)`` so it holds throughout."""
         if not b:
             return (v > 0) - (v < 0)
         if v > 0:
