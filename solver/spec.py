@@ -9,9 +9,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import sympy
 from gmpy2 import mpq
 
 from solver.engine import EntranceStart, FreeStart
@@ -25,7 +24,10 @@ from solver.numbers.exact import (
     is_positive,
     to_text,
 )
-from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
+from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational, plain_rational
+
+if TYPE_CHECKING:
+    import sympy
 
 __all__ = ["Spec", "json_object", "parse_chain", "parse_heading", "parse_slope", "parse_spec"]
 
@@ -92,12 +94,17 @@ def parse_chain(obj: object) -> Chain:
     return Chain.build(lengths, [str(t) if isinstance(t, str) else t for t in turns], exit_)
 
 
-def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr, str]:
-    """The slope of an entrance start, from ``slope`` or ``angle`` (exactly one)."""
+def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr | mpq, str]:
+    """The slope of an entrance start, from ``slope`` or ``angle`` (exactly one).
+
+    A plain rational slope (``"3/2"``) comes back as an ``mpq``, read without sympy.
+    """
     if ("slope" in start) == ("angle" in start):
         raise InvalidStart("give exactly one of 'slope' and 'angle'", field="start.slope")
     if "slope" in start:
-        expr = parse_algebraic(start["slope"], field="start.slope")
+        expr: sympy.Expr | mpq | None = plain_rational(start["slope"])
+        if expr is None:
+            expr = parse_algebraic(start["slope"], field="start.slope")
         where = "start.slope"
     else:
         expr = parse_angle(start["angle"], field="start.angle")
@@ -146,6 +153,8 @@ def _free_spec(chain: Chain, start: Mapping[str, Any]) -> Spec:
     for j, c in enumerate(v):
         if c == 0:
             raise InvalidStart("must be nonzero", field=f"start.velocity[{j}]")
+    import sympy
+
     slope_expr = sympy.radsimp(abs(v[0]) / abs(v[1]))
     slope, field = from_sympy(slope_expr, where="start.velocity")
     signs = [1 if is_positive(c) else -1 for c in v]

@@ -1,18 +1,28 @@
-"""Exact numbers: the whitelist parser and arithmetic in Q or Q(s), with certified signs."""
+"""Exact numbers: the whitelist parser and arithmetic in Q or Q(s), with certified signs.
 
-from solver.numbers.exact import (
-    Algebraic,
-    Number,
-    NumberField,
-    as_number,
-    as_rational,
-    from_sympy,
-    is_positive,
-    is_rational,
-    to_text,
-)
-from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
-from solver.numbers.simplest import simplest_between
+The names are loaded on first use (PEP 562), so ``import solver.numbers.ranges`` loads
+neither the parser of algebraic numbers nor sympy.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from solver.numbers.exact import (
+        Algebraic,
+        Number,
+        NumberField,
+        as_number,
+        as_rational,
+        from_sympy,
+        is_positive,
+        is_rational,
+        to_text,
+    )
+    from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
+    from solver.numbers.simplest import simplest_between
 
 __all__ = [
     "Algebraic",
@@ -29,3 +39,26 @@ __all__ = [
     "simplest_between",
     "to_text",
 ]
+
+_HOME = {
+    **dict.fromkeys(["Algebraic", "Number", "NumberField", "as_number", "as_rational",
+                     "from_sympy", "is_positive", "is_rational", "to_text"],
+                    "solver.numbers.exact"),
+    **dict.fromkeys(["parse_algebraic", "parse_angle", "parse_rational"],
+                    "solver.numbers.parse"),
+    "simplest_between": "solver.numbers.simplest",
+}
+
+
+def __getattr__(name: str) -> Any:
+    """Load a public name from its module on first use (PEP 562)."""
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module 'solver.numbers' has no attribute {name!r}")
+    value = getattr(importlib.import_module(home), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

@@ -20,10 +20,11 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-import sympy
 from gmpy2 import mpq
 
 if TYPE_CHECKING:
+    import sympy
+
     from solver.numbers.exact import NumberField
 
 __all__ = ["MPQ", "Algebraic", "sympy_rational"]
@@ -32,6 +33,8 @@ MPQ = type(mpq(0))
 
 
 def sympy_rational(q: Any) -> sympy.Rational:
+    import sympy  # loaded on first use: a rational spec never needs it
+
     return sympy.Rational(int(q.numerator), int(q.denominator))
 
 
@@ -128,6 +131,8 @@ class Algebraic:
 
     # -- output ------------------------------------------------------------------------------
     def to_sympy(self) -> sympy.Expr:
+        import sympy
+
         powers = self.field.powers
         total = sum((sympy_rational(c) * p for c, p in zip(self.coeffs, powers)),
                     sympy.Integer(0))

@@ -12,24 +12,27 @@ come from ``arb`` balls whose precision is raised until they decide, and an elem
 zero exactly when its coefficients are.  A slope's field (minimal polynomial, isolating
 interval, enclosures of the generator) is built once per expression and shared by every
 spec of the process (:func:`from_sympy` interns it).
+
+sympy and FLINT are loaded on first use (a field, a sympy expression): a process that
+meets only rationals, such as ``pipechain decide`` on a rational spec, never imports them.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import cached_property, lru_cache
-from typing import Union
+from typing import TYPE_CHECKING, Any, Union
 
 import gmpy2
-import sympy
-from flint import arb, ctx, fmpq_poly
 from gmpy2 import mpq
 
 from solver.errors import InvalidNumber
-from solver.numbers.algebraic import Algebraic, sympy_rational
-from solver.numbers.certified import certified_sign, enclose, precision
-from solver.numbers.polynomial import Polynomial, to_fmpq
+from solver.numbers.algebraic import MPQ, Algebraic, sympy_rational
 from solver.numbers.quadratic import Quadratic
+
+if TYPE_CHECKING:
+    import sympy
+    from flint import arb, fmpq_poly
 
 __all__ = [
     "Algebraic",
@@ -44,7 +47,6 @@ __all__ = [
     "to_text",
 ]
 
-_X = sympy.Symbol("x")
 _SMALL_PRIMES = [p for p in range(2, 1000) if all(p % q for q in range(2, int(p**0.5) + 1))]
 
 
@@ -57,6 +59,10 @@ class NumberField:
     """
 
     def __init__(self, generator: sympy.Expr, minpoly: Sequence[mpq], lo: mpq, hi: mpq) -> None:
+        from flint import fmpq_poly
+
+        from solver.numbers.polynomial import Polynomial, to_fmpq
+
         self.generator = generator
         self.minpoly = tuple(mpq(c) for c in minpoly)
         self.degree = len(self.minpoly) - 1
@@ -120,6 +126,11 @@ class NumberField:
         return ball
 
     def _theta_ball(self, prec: int) -> arb:
+        from flint import arb
+
+        from solver.numbers.certified import enclose, precision
+        from solver.numbers.polynomial import to_fmpq
+
         # the generator's own enclosure is rigorous (it is theta by definition)
         ball = enclose(self.generator, prec)
         if ball is None or not ball.is_finite():
@@ -138,6 +149,8 @@ class NumberField:
         With ``exact_scale=False`` it encloses ``p(theta)`` times the (positive) common
         denominator of ``p``: same sign, one division less.
         """
+        from flint import ctx
+
         theta = self.theta_ball(prec)
         old = ctx.prec
         ctx.prec = prec
@@ -150,6 +163,10 @@ class NumberField:
     def element(self, value: Union[int, mpq]) -> Algebraic:
         if self.degree == 2:
             return Quadratic(self, mpq(value), mpq(0))
+        from flint import fmpq_poly
+
+        from solver.numbers.polynomial import Polynomial, to_fmpq
+
         return Polynomial(self, fmpq_poly([to_fmpq(mpq(value))]))
 
     @cached_property
@@ -169,6 +186,11 @@ def _field_of(generator: sympy.Expr) -> NumberField:
 def ball_to_float(x: Algebraic) -> float:
     """A float near ``x`` for reading (128-bit ball midpoint); it decides nothing."""
     if isinstance(x, Quadratic):
+        from flint import arb
+
+        from solver.numbers.certified import precision
+        from solver.numbers.polynomial import to_fmpq
+
         with precision(128):
             ball = arb(to_fmpq(x.a)) + arb(to_fmpq(x.b)) * arb(int(x.field.d)).sqrt()
         return float(ball.mid())
@@ -184,8 +206,18 @@ def is_positive(expr: sympy.Expr) -> bool:
     return _is_positive(expr)
 
 
+def _is_positive(expr: Any) -> bool:
+    if isinstance(expr, MPQ | int):  # a plain rational slope (solver.spec): no sympy
+        return bool(expr > 0)
+    return _is_positive_expr(expr)
+
+
 @lru_cache(maxsize=1024)
-def _is_positive(expr: sympy.Expr) -> bool:
+def _is_positive_expr(expr: sympy.Expr) -> bool:
+    import sympy
+
+    from solver.numbers.certified import certified_sign
+
     if isinstance(expr, sympy.Rational):
         return bool(expr > 0)
     sign = certified_sign(expr, max_prec=1024)
@@ -195,7 +227,7 @@ def _is_positive(expr: sympy.Expr) -> bool:
     return (value.sign() if isinstance(value, Algebraic) else (value > 0) - (value < 0)) > 0
 
 
-def from_sympy(expr: sympy.Expr, *, where: str = "") -> tuple[Number, NumberField | None]:
+def from_sympy(expr: sympy.Expr | mpq, *, where: str = "") -> tuple[Number, NumberField | None]:
     """Turn an exact real algebraic sympy expression into a :data:`Number`.
 
     Returns the number and the field it lives in (``None`` for a rational).
@@ -203,11 +235,18 @@ def from_sympy(expr: sympy.Expr, *, where: str = "") -> tuple[Number, NumberFiel
     gives the same field, built once per process.  When sympy cannot find a minimal
     polynomial, :class:`~solver.errors.InvalidNumber` names the input field ``where``.
 
+    >>> import sympy
     >>> from_sympy(sympy.Rational(3, 7))
     (mpq(3,7), None)
     >>> from_sympy(sympy.sqrt(2))[1] is from_sympy(sympy.sqrt(2))[1]
     True
+
+    An ``mpq`` (a plain rational the parser read without sympy) is itself.
     """
+    if isinstance(expr, MPQ):
+        return expr, None
+    import sympy
+
     expr = sympy.nsimplify(expr) if expr.is_Float else expr
     if expr.is_Rational:
         return mpq(int(expr.p), int(expr.q)), None
@@ -224,8 +263,11 @@ class _NoMinimalPolynomial(Exception):
 
 @lru_cache(maxsize=512)
 def _interned(expr: sympy.Expr) -> tuple[Number, NumberField | None]:
+    import sympy
+
+    x = sympy.Symbol("x")
     try:
-        poly = sympy.Poly(sympy.minimal_polynomial(expr, _X), _X, domain="QQ")
+        poly = sympy.Poly(sympy.minimal_polynomial(expr, x), x, domain="QQ")
     except (NotImplementedError, ValueError) as exc:
         raise _NoMinimalPolynomial from exc
     if poly.degree() == 1:
@@ -240,6 +282,12 @@ def _interned(expr: sympy.Expr) -> tuple[Number, NumberField | None]:
 
 def _isolating_interval(expr: sympy.Expr, monic: sympy.Poly) -> tuple[mpq, mpq]:
     """The isolating interval of ``monic`` (exact, from sympy) that holds ``expr`` (by balls)."""
+    import sympy
+    from flint import arb
+
+    from solver.numbers.certified import enclose
+    from solver.numbers.polynomial import to_fmpq
+
     intervals = [(mpq(int(lo.p), int(lo.q)), mpq(int(hi.p), int(hi.q)))
                  for (lo, hi), _mult in monic.intervals()]
     prec = 64
@@ -286,17 +334,30 @@ def to_text(x: Number | sympy.Expr) -> str:
     A sympy expression (a parsed slope) prints as sympy prints it, cached: printing a sum
     costs more than deciding a short trajectory.
     """
-    if isinstance(x, sympy.Basic):
-        return _sympy_text(x)
-    if isinstance(x, Algebraic):
+    if isinstance(x, MPQ):
+        q = x
+    elif isinstance(x, Algebraic):
         q = as_rational(x)
         if q is not None:
             return to_text(q)
+        import sympy
+
         if isinstance(x, Quadratic):
             return str(sympy_rational(x.a) + sympy_rational(x.b) * sympy.sqrt(int(x.field.d)))
         return str(x.to_sympy())
-    q = mpq(x)
+    elif _is_sympy(x):
+        return _sympy_text(x)
+    else:
+        q = mpq(x)
     return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
+
+
+def _is_sympy(x: object) -> bool:
+    """Whether ``x`` is a sympy object (sympy is imported only if one can exist)."""
+    import sys
+
+    sympy = sys.modules.get("sympy")
+    return sympy is not None and isinstance(x, sympy.Basic)
 
 
 @lru_cache(maxsize=1024)

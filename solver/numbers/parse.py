@@ -34,23 +34,28 @@ Signs (of a radicand) and zeros (of a divisor, or of any sum inside a value) are
 exactly for rationals and otherwise by certified ``arb`` ball arithmetic of bounded
 precision (:mod:`solver.numbers.certified`); a value it cannot decide, such as a sum that
 is exactly zero without looking it, is rejected.  Rationals are gmpy2 ``mpq``.
+
+``plain_rational(value)`` is the common case alone: a plain literal (``"3"``, ``"-2/7"``,
+``"0.25"``) as an ``mpq``, or None for anything else.  It reads what the full parser
+reads, with the same value, and it needs no sympy: sympy (and FLINT) are imported only
+when an algebraic value is built, so a process that sees only rationals never loads them.
 """
 
 from __future__ import annotations
 
 import ast
 import re
-from collections.abc import Callable
 from functools import lru_cache
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
-import sympy
 from gmpy2 import mpq
 
 from solver.errors import InvalidNumber
-from solver.numbers.certified import certified_sign
 
-__all__ = ["parse_algebraic", "parse_angle", "parse_rational"]
+if TYPE_CHECKING:
+    import sympy
+
+__all__ = ["parse_algebraic", "parse_angle", "parse_rational", "plain_rational"]
 
 MAX_TEXT_LENGTH = 256  # characters of input text; checked before anything is parsed
 MAX_LITERAL_DIGITS = 60  # digits in one numeric literal, and |e| of its exponent in "1e-3"
@@ -77,9 +82,7 @@ _EXAMPLE = {
     "sqrt": "sqrt(2)", "cbrt": "cbrt(2)", "root": "root(5, 4)",
     "tan": "tan(pi/8)", "sin": "sin(pi/8)", "cos": "cos(pi/8)",
 }
-_TRIG: dict[str, Callable[..., sympy.Expr]] = {
-    "tan": sympy.tan, "sin": sympy.sin, "cos": sympy.cos,
-}
+_TRIG = frozenset({"tan", "sin", "cos"})
 _TRANSCENDENTAL = frozenset({
     "exp", "log", "ln", "log2", "log10", "sinh", "cosh", "tanh", "asin", "acos", "atan",
     "atan2", "arcsin", "arccos", "arctan", "gamma", "zeta", "erf",
@@ -119,6 +122,26 @@ def parse_rational(value: object, *, field: str) -> mpq:
     return walker.rational(walker.body, _NEED_RATIONAL)
 
 
+def plain_rational(value: object) -> mpq | None:
+    """``value`` as an ``mpq`` when it is a plain literal string, else None.
+
+    A plain literal is ``p``, ``p/q`` or a decimal ``p.d`` (optional ``-``, digits within
+    MAX_LITERAL_DIGITS, a nonzero ``q``); every other text is the full parser's, which
+    gives the same value for these.
+
+    >>> plain_rational("6/4"), plain_rational(" -0.25 "), plain_rational("sqrt(2)")
+    (mpq(3,2), mpq(-1,4), None)
+    """
+    if not isinstance(value, str) or len(value) > MAX_TEXT_LENGTH:
+        return None
+    m = _PLAIN.fullmatch(value)
+    if m is not None and len(m.group(2) + (m.group(4) or "")) > MAX_LITERAL_DIGITS:
+        # the full parser counts a decimal's digits together (parse_rational's _plain
+        # does not, and keeps its answers): leave such a literal to the full parser
+        return None
+    return _plain(value)
+
+
 def _plain(value: object) -> mpq | None:
     """``value`` as a rational when it is a plain literal with a nonzero denominator."""
     if not isinstance(value, str) or len(value) > MAX_TEXT_LENGTH:
@@ -143,6 +166,8 @@ def parse_algebraic(value: object, *, field: str) -> sympy.Expr:
 
     A text parsed once is served from a cache (the expression is immutable).
     """
+    import sympy
+
     if isinstance(value, int) and not isinstance(value, bool):
         return sympy.Integer(_small_int(value, field))
     if isinstance(value, str) and len(value) <= MAX_TEXT_LENGTH:
@@ -196,6 +221,8 @@ def _parse_angle(value: object, field: str) -> sympy.Expr:
     if not _ZERO < coefficient < mpq(1, 2):
         walker.fail(f"the angle {text!r} is out of range: it must be strictly between 0 and pi/2")
     walker.check_algebraic_size(coefficient, walker.body)
+    import sympy
+
     return sympy.tan(sympy.pi * _to_sympy(coefficient))
 
 
@@ -234,6 +261,8 @@ def _text(value: object, field: str) -> str:
 
 
 def _to_sympy(value: mpq) -> sympy.Rational:
+    import sympy
+
     return sympy.Rational(int(value.numerator), int(value.denominator))
 
 
@@ -247,6 +276,8 @@ def _fraction_bits(value: mpq) -> int:
 
 
 def _tree_size(expr: sympy.Expr) -> int:
+    import sympy
+
     return sum(1 for _ in sympy.preorder_traversal(expr))
 
 
@@ -255,11 +286,15 @@ def _numeric_sign(expr: sympy.Expr) -> int | None:
 
     The precision is raised up to ``_SIGN_BITS``; an exact zero never gets a sign here.
     """
+    from solver.numbers.certified import certified_sign
+
     return certified_sign(expr, max_prec=_SIGN_BITS)
 
 
 def _sympy_bits(expr: sympy.Expr) -> int:
     """Total bits of the distinct rationals inside ``expr``: a bound on what sympy factors."""
+    import sympy
+
     atoms = expr.atoms(sympy.Rational)
     return sum(int(r.p).bit_length() + int(r.q).bit_length() for r in atoms)
 
@@ -509,6 +544,8 @@ class _Walker:
 
     def algebraic(self, node: ast.expr) -> sympy.Expr:
         """The checked and built value of an algebraic subtree (the whole text, or atan's x)."""
+        import sympy
+
         self.check_algebraic(node)  # static checks first, with cheap mpq arithmetic
         result = self.build(node)
         if result.has(sympy.zoo, sympy.oo, -sympy.oo, sympy.nan, sympy.I):
@@ -593,6 +630,8 @@ class _Walker:
 
     def build(self, node: ast.expr) -> sympy.Expr:
         """Build the sympy value of a tree that passed check_algebraic."""
+        import sympy
+
         constant = self.pi_constant(node)
         if constant is not None:
             self.check_algebraic_size(constant, node)
@@ -618,7 +657,8 @@ class _Walker:
             self.fail(f"{self.src(node)!r} is not allowed in a number; {self.need}")
         name = _callee(node)
         if name in _TRIG:
-            function, angle = _TRIG[name], sympy.pi * _to_sympy(self.trig_coefficient(node))
+            function = getattr(sympy, name)
+            angle = sympy.pi * _to_sympy(self.trig_coefficient(node))
             value = function(angle)
             if _tree_size(value) > _CLOSED_FORM_NODES:
                 value = function(angle, evaluate=False)
@@ -640,6 +680,8 @@ class _Walker:
 
     def root_power(self, node: ast.AST, base: sympy.Expr, exponent: mpq) -> sympy.Expr:
         """Return base**exponent for a real base, rejecting roots of negative numbers."""
+        import sympy
+
         p, q = int(exponent.numerator), int(exponent.denominator)
         if isinstance(base, sympy.Rational) and q == 1:
             value = self.power(node, mpq(int(base.p), int(base.q)), p)
@@ -671,6 +713,8 @@ class _Walker:
         such sums are rejected here, by a numeric test of bounded precision, before any
         further sympy operation can meet them.
         """
+        import sympy
+
         if isinstance(value, sympy.Rational):
             return value
         if _sympy_bits(value) > MAX_ALGEBRAIC_BITS:
@@ -692,6 +736,8 @@ class _Walker:
 
     def sign(self, expr: sympy.Expr, node: ast.AST) -> int:
         """The sign of a built value, decided exactly for rationals and numerically otherwise."""
+        import sympy
+
         if isinstance(expr, sympy.Rational):
             return (expr.p > 0) - (expr.p < 0)
         sign = _numeric_sign(expr)
