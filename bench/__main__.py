@@ -5,7 +5,8 @@ from __future__ import annotations
 import importlib
 import sys
 
-MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic", "bench.partition_smt",
+MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic", "bench.startup",
+           "bench.partition_smt",
            "bench.quorum", "bench.service", "bench.search", "bench.atlas", "bench.certificates"]
 
 if __name__ == "__main__":
