@@ -48,7 +48,7 @@ def _once(path: Path, *, probe: bool = False) -> tuple[float, float, str]:
 
 def _rows() -> list[dict[str, object]]:
     with tempfile.TemporaryDirectory() as tmp:
-        paths = {}
+        paths: dict[str, Path] = {}
         for t, spec in SPECS.items():
             paths[t] = Path(tmp) / f"{len(paths)}.json"
             paths[t].write_text(json.dumps(spec))
