@@ -5,9 +5,9 @@ from __future__ import annotations
 import importlib
 import sys
 
-MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic", "bench.startup",
-           "bench.partition_smt",
-           "bench.quorum", "bench.service", "bench.search", "bench.atlas", "bench.certificates"]
+MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic",
+           "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
+           "bench.service", "bench.search", "bench.atlas", "bench.certificates"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]
