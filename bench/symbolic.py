@@ -1,9 +1,11 @@
 """The symbolic partition against the concrete engine, per junction crossing.
 
 For each piece of the partition of a few deep staircases, the symbolic run of the
-partition (``y0`` an :class:`~solver.symbolic.Affine` height on the piece) is timed
-against the step-by-step concrete engine (``accelerate=False``) at the piece's
-midpoint: the same trajectory, so the same crossings.  Interleaved rounds, medians of
+partition (:func:`~solver.symbolic.run_symbolic` on the piece) is timed against the
+step-by-step concrete engine (``accelerate=False``) at the piece's midpoint: the same
+trajectory, so the same crossings.  ``affine_us_per_crossing`` is the generic path, the
+engine itself run on :class:`~solver.symbolic.Affine` heights (what the partition did
+before ``run_symbolic``).  Interleaved rounds, medians of
 ``ROUNDS``, CPU time (``time.process_time``).  The issue's goal: a ratio within 2.
 """
 
@@ -18,7 +20,7 @@ from bench.common import report, staircase
 from solver.engine import EntranceStart, run
 from solver.numbers.exact import as_number, from_sympy
 from solver.partition import partition
-from solver.symbolic import Affine, Validity
+from solver.symbolic import Affine, Validity, run_symbolic
 
 ROUNDS = 5
 _clock = time.process_time
@@ -36,12 +38,20 @@ def _pieces(chain, slope):  # type: ignore[no-untyped-def]
     return [(lo, hi) for lo, hi, _d in p.fine[0]]
 
 
-def _symbolic(chain, slope, field, pieces) -> int:  # type: ignore[no-untyped-def]
+def _affine(chain, slope, field, pieces) -> int:  # type: ignore[no-untyped-def]
     zero, one = as_number(0, field), as_number(1, field)
     crossings = 0
     for lo, hi in pieces:
         t = Affine(zero, one, Validity((lo + hi) / 2, lo, hi))
         crossings += run(chain, EntranceStart(t, slope, "up"), budget=20_000).crossings
+    return crossings
+
+
+def _symbolic(chain, slope, field, pieces) -> int:  # type: ignore[no-untyped-def]
+    crossings = 0
+    for lo, hi in pieces:
+        validity = Validity((lo + hi) / 2, lo, hi)
+        crossings += run_symbolic(chain, validity, slope, "up", budget=20_000).crossings
     return crossings
 
 
@@ -59,6 +69,7 @@ def _rows() -> list[dict[str, object]]:
         slope, field = from_sympy(expr)
         pieces = _pieces(chain, slope)
         sym: list[float] = []
+        aff: list[float] = []
         con: list[float] = []
         whole: list[float] = []
         for _ in range(ROUNDS):  # interleaved: symbolic, concrete, whole partition
@@ -69,13 +80,17 @@ def _rows() -> list[dict[str, object]]:
             t2 = _clock()
             partition(chain, slope, "up", budget=20_000)
             t3 = _clock()
-            assert n_sym == n_con, (name, n_sym, n_con)
+            n_aff = _affine(chain, slope, field, pieces)
+            t4 = _clock()
+            assert n_sym == n_con == n_aff, (name, n_sym, n_con, n_aff)
+            aff.append(1e6 * (t4 - t3) / max(1, n_aff))
             sym.append(1e6 * (t1 - t0) / max(1, n_sym))
             con.append(1e6 * (t2 - t1) / max(1, n_con))
             whole.append(t3 - t2)
         rows.append({"case": name, "pieces": len(pieces), "crossings": n_sym,
                      "symbolic_us_per_crossing": statistics.median(sym),
                      "concrete_us_per_crossing": statistics.median(con),
+                     "affine_us_per_crossing": statistics.median(aff),
                      "ratio": statistics.median(s / c for s, c in zip(sym, con)),
                      "partition_seconds": statistics.median(whole)})
     return rows

@@ -19,7 +19,7 @@ from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
 from solver.errors import LimitReached
 from solver.geometry import Chain
 from solver.numbers.exact import Number, as_number, to_text
-from solver.symbolic import Affine, Degenerate, Validity
+from solver.symbolic import Affine, Degenerate, Validity, run_symbolic
 
 __all__ = ["MAX_PIECES", "Interval", "Partition", "Point", "partition"]
 
@@ -85,8 +85,7 @@ def partition(chain: Chain, slope: Number, heading: str = "up", *,
         sample = (lo + hi) / 2
         validity = Validity(sample, lo, hi)
         try:
-            d = run(chain, EntranceStart(Affine(zero, one, validity), slope, heading),
-                    budget=budget)
+            d = run_symbolic(chain, validity, slope, heading, budget=budget)
         except Degenerate:
             points[sample] = run(chain, EntranceStart(sample, slope, heading), budget=budget)
             gaps += [(lo, sample), (sample, hi)]

@@ -23,9 +23,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from solver.numbers.exact import Number
+from solver.engine import junction
+from solver.engine.run import Decision, Outcome
+from solver.geometry import Chain
+from solver.numbers.exact import Algebraic, Number, as_number
 
-__all__ = ["Affine", "Degenerate", "Validity"]
+__all__ = ["Affine", "Degenerate", "Validity", "run_symbolic"]
 
 
 class Degenerate(Exception):
@@ -183,3 +186,171 @@ class Affine:
 
     def at(self, t: Number) -> Number:
         return self.v + self.b * (t - self.val.sample)  # type: ignore[no-any-return]
+
+
+def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, *,
+                 budget: int) -> Decision:
+    """The engine's step-by-step run from the entrance at the symbolic height, inlined.
+
+    The same walk as ``run(chain, EntranceStart(Affine(0, 1, validity), slope, heading),
+    accelerate=False)``, comparison for comparison (so the same Degenerate, the same
+    ``(lo, hi)`` and the same decision, its point taken at ``t*``), with each coordinate
+    kept as the pair ``(v, b)`` of local numbers instead of an :class:`Affine` object: the
+    partition's inner loop pays no object per operation.  ``b == 0`` is a constant (the
+    engine's plain numbers), whose comparisons record nothing and never raise.  A property
+    test holds the two to the same answers (``tests/property/test_symbolic_run.py``).
+    """
+    from solver.engine.run import _in_field
+
+    rational = not isinstance(slope, Algebraic)
+    field_ = None if rational else slope.field  # type: ignore[union-attr]
+    one = as_number(1, field_)
+    if rational:
+        lengths, ends, vertex_sets = chain.lengths, chain.corridor_ends, chain.local_vertices
+    else:
+        lengths, ends, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment,arg-type]
+    zero = 0 * one
+    inverse = one / slope
+    slopes, inverses = (slope, inverse), (inverse, slope)
+    limit = None if rational else budget
+    keep = validity.keep_sign
+    floor = math.floor
+    k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
+    i, corridor, sigma, tau = 0, True, 1, 1 if heading == "up" else -1
+    uv: Any = zero
+    ub: Any = 0
+    wv: Any = validity.sample * one
+    wb: Any = one
+    bounces = crossings = 0
+    itinerary = [(1, "forward")]
+
+    def floor_of(v: Any, b: Any) -> int:
+        n = floor(v)
+        if b:  # Affine.__floor__
+            keep(v - n, b)
+            keep(v - (n + 1), b)
+        return int(n)
+
+    def finish(outcome: Outcome) -> Decision:
+        f = chain.frames[i]
+        at = (uv * f.e_u[0] + wv * f.e_w[0] + f.origin[0],
+              uv * f.e_u[1] + wv * f.e_w[1] + f.origin[1])
+        return Decision(outcome, bounces, at, crossings, tuple(itinerary))
+
+    while True:
+        length, c = lengths[i], ends[i]
+        if corridor:
+            # dist = target - u (forward) or u - target (backward); then fold(w, tau, dist/r)
+            if sigma > 0:
+                tv, dv, db = c, c - uv, -ub
+            else:
+                tv, dv, db = zero, uv, ub
+            inv = inverses[i % 2]
+            zv, zb = dv * inv, db * inv                      # dz
+            if keep(zv, zb) if zb else zv:                   # fold's `if not dz`
+                if tau < 0:
+                    zv, zb = wv - zv, wb - zb
+                    last = floor_of(zv, zb)
+                    touched = -floor_of(-wv, -wb) - 1 - last
+                else:
+                    zv, zb = wv + zv, wb + zb
+                    last = -floor_of(-zv, -zb) - 1
+                    touched = last - floor_of(wv, wb)
+                if last % 2 == 0:
+                    wv, wb = zv - last, zb
+                else:
+                    wv, wb, tau = last + 1 - zv, -zb, -tau
+                if touched > 0:
+                    bounces += touched
+            uv, ub = tv, 0
+            if (keep(dv, db) if db else dv) and (
+                    (keep(wv, wb) == 0 if wb else wv == 0)
+                    or (keep(wv - 1, wb) == 0 if wb else wv == 1)):
+                if (uv, 0 if wv == 0 else 1) in vertex_sets[i]:
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                tau = -tau
+            if sigma > 0:
+                if i == k - 1 and exit_end:
+                    return finish(Outcome.EXIT)
+                corridor = False
+                continue
+            if i == 0:
+                return finish(Outcome.RETURNED)
+            back = lengths[i - 1]                           # _back
+            if turns[i - 1] == "left":
+                i, uv, ub, wv, wb, sigma, tau = i - 1, back - wv, -wb, one, 0, -tau, -1
+            else:
+                i, uv, ub, wv, wb, sigma, tau = i - 1, wv + (back - 1), wb, zero, 0, tau, 1
+            corridor = False
+        else:
+            r, rinv = slopes[i % 2], inverses[i % 2]        # junction.traverse
+            while True:
+                if sigma > 0:
+                    av, ab = length - uv, -ub
+                else:
+                    av, ab = uv - c, ub
+                w_target = 1 if tau > 0 else 0
+                if tau > 0:
+                    xv, xb = (1 - wv) * r, -wb * r
+                else:
+                    xv, xb = wv * r, wb * r
+                ev, eb = xv - av, xb - ab                    # across - along
+                s = keep(ev, eb) if eb else (ev > 0) - (ev < 0)
+                if s < 0:
+                    if sigma > 0:
+                        uv, ub = uv + xv, ub + xb
+                    else:
+                        uv, ub = uv - xv, ub - xb
+                    wv, wb = (one if w_target else zero), 0
+                    if w_target == open_sides[i]:
+                        event = junction.SIDE
+                        break
+                    bounces += 1
+                    tau = -tau
+                    continue
+                u_end = length if sigma > 0 else c
+                if s > 0:
+                    if tau > 0:
+                        wv, wb = wv + av * rinv, wb + ab * rinv
+                    else:
+                        wv, wb = wv - av * rinv, wb - ab * rinv
+                    uv, ub = u_end, 0
+                    if sigma < 0:
+                        event = junction.BACK
+                        break
+                    bounces += 1
+                    sigma = -sigma
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    continue
+                uv, ub, wv, wb = u_end, 0, (one if w_target else zero), 0
+                if (uv, w_target) in vertex_sets[i]:
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                if sigma > 0:
+                    sigma = -sigma
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    event = junction.SIDE
+                else:
+                    tau = -tau
+                    event = junction.BACK
+                break
+            if event == junction.BACK:
+                corridor = True
+                continue
+            if i == k - 1:
+                return finish(Outcome.EXIT)
+            if turns[i] == "left":                         # _forward
+                i, uv, ub, wv, wb, sigma, tau = i + 1, zero, 0, length - uv, -ub, tau, -sigma
+            else:
+                i, uv, ub, wv, wb, sigma, tau = i + 1, zero, 0, uv - (length - 1), ub, -tau, sigma
+            corridor = True
+        crossings += 1
+        step = (i + 1, "forward" if sigma > 0 else "backward")
+        if itinerary[-1] != step:
+            itinerary.append(step)
+        if limit is not None and crossings >= limit:
+            return Decision(Outcome.UNDECIDED, bounces, None, crossings, tuple(itinerary),
+                            budget={"crossings": limit})
