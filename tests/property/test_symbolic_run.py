@@ -1,0 +1,57 @@
+"""run_symbolic is the engine on Affine heights: the same decision, interval and Degenerate."""
+
+from __future__ import annotations
+
+from gmpy2 import mpq
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from solver.engine import EntranceStart, run
+from solver.numbers.exact import as_number, from_sympy
+from solver.partition import _concrete
+from solver.symbolic import Affine, Degenerate, Validity, run_symbolic
+from tests.budget import examples
+from tests.chains import chains, slopes
+
+
+def _both(chain, slope, field, heading, lo, hi, sample):
+    results = []
+    for symbolic in (False, True):
+        validity = Validity(sample, lo, hi)
+        try:
+            if symbolic:
+                d = run_symbolic(chain, validity, slope, heading, budget=300)
+            else:
+                zero, one = as_number(0, field), as_number(1, field)
+                start = EntranceStart(Affine(zero, one, validity), slope, heading)
+                d = _concrete(run(chain, start, budget=300, accelerate=False), sample)
+        except Degenerate:
+            results.append("degenerate")
+            continue
+        results.append((validity.lo, validity.hi, d))
+    return results
+
+
+@settings(max_examples=examples(300), deadline=None)
+@given(chains(max_k=4), slopes(), st.sampled_from(["up", "down"]),
+       st.integers(1, 63), st.integers(1, 63), st.data())
+def test_run_symbolic_is_the_engine_on_affine_heights(chain, slope, heading, a, b, data):
+    s, field = from_sympy(slope[0])
+    lo, hi = sorted((mpq(min(a, b) - 1, 64), mpq(max(a, b) + 1, 64)))
+    j = data.draw(st.integers(1, 15))
+    sample = lo + (hi - lo) * mpq(j, 16)
+    lo, hi, sample = (as_number(x, field) for x in (lo, hi, sample))
+    engine, inlined = _both(chain, s, field, heading, lo, hi, sample)
+    assert engine == inlined
+
+
+@settings(max_examples=examples(200), deadline=None)
+@given(chains(max_k=4, coarse=True), slopes(coarse=True), st.sampled_from(["up", "down"]),
+       st.integers(1, 7))
+def test_run_symbolic_on_corner_rich_chains(chain, slope, heading, j):
+    # coarse chains and slopes put corners and fold boundaries on simple heights: Degenerate
+    s, field = from_sympy(slope[0])
+    zero, one = as_number(0, field), as_number(1, field)
+    sample = as_number(mpq(j, 8), field)
+    engine, inlined = _both(chain, s, field, heading, zero, one, sample)
+    assert engine == inlined
