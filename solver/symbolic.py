@@ -213,8 +213,8 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
     inverse = one / slope
     slopes, inverses = (slope, inverse), (inverse, slope)
     limit = None if rational else budget
-    keep = validity.keep_sign
     floor = math.floor
+    dlo, dhi = validity.dlo, validity.dhi
     k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
     i, corridor, sigma, tau = 0, True, 1, 1 if heading == "up" else -1
     uv: Any = zero
@@ -224,14 +224,48 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
     bounces = crossings = 0
     itinerary = [(1, "forward")]
 
+    def keep(v: Any, b: Any) -> int:
+        # Validity.keep_sign on local offsets (written back when the run ends)
+        nonlocal dlo, dhi
+        if v > 0:
+            if b > 0:
+                if v + b * dlo < 0:
+                    dlo = -v / b
+            elif v + b * dhi < 0:
+                dhi = -v / b
+            return 1
+        if v < 0:
+            if b < 0:
+                if v + b * dlo > 0:
+                    dlo = -v / b
+            elif v + b * dhi > 0:
+                dhi = -v / b
+            return -1
+        raise Degenerate
+
     def floor_of(v: Any, b: Any) -> int:
+        # Affine.__floor__: keep(v - n, b) and keep(v - n - 1, b), each at its one end
+        nonlocal dlo, dhi
         n = floor(v)
-        if b:  # Affine.__floor__
-            keep(v - n, b)
-            keep(v - (n + 1), b)
+        if b:
+            f = v - n
+            if not f:
+                raise Degenerate
+            g = f - 1
+            if b > 0:
+                if f + b * dlo < 0:
+                    dlo = -f / b
+                if g + b * dhi > 0:
+                    dhi = -g / b
+            else:
+                if f + b * dhi < 0:
+                    dhi = -f / b
+                if g + b * dlo > 0:
+                    dlo = -g / b
         return int(n)
 
     def finish(outcome: Outcome) -> Decision:
+        validity.dlo, validity.dhi = dlo, dhi
         f = chain.frames[i]
         at = (uv * f.e_u[0] + wv * f.e_w[0] + f.origin[0],
               uv * f.e_u[1] + wv * f.e_w[1] + f.origin[1])
@@ -247,6 +281,7 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
                 tv, dv, db = zero, uv, ub
             inv = inverses[i % 2]
             zv, zb = dv * inv, db * inv                      # dz
+            wall = False
             if keep(zv, zb) if zb else zv:                   # fold's `if not dz`
                 if tau < 0:
                     zv, zb = wv - zv, wb - zb
@@ -262,10 +297,12 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
                     wv, wb, tau = last + 1 - zv, -zb, -tau
                 if touched > 0:
                     bounces += touched
+                # the engine's `dist and (w == 0 or w == 1)`: dist has dz's root, and a
+                # varying w has just been held inside (0, 1) by the floors above, so
+                # those comparisons would record nothing new; a constant w is compared
+                wall = not wb and (wv == 0 or wv == 1)
             uv, ub = tv, 0
-            if (keep(dv, db) if db else dv) and (
-                    (keep(wv, wb) == 0 if wb else wv == 0)
-                    or (keep(wv - 1, wb) == 0 if wb else wv == 1)):
+            if wall:
                 if (uv, 0 if wv == 0 else 1) in vertex_sets[i]:
                     return finish(Outcome.CORNER)
                 bounces += 1
@@ -352,5 +389,6 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
         if itinerary[-1] != step:
             itinerary.append(step)
         if limit is not None and crossings >= limit:
+            validity.dlo, validity.dhi = dlo, dhi
             return Decision(Outcome.UNDECIDED, bounces, None, crossings, tuple(itinerary),
                             budget={"crossings": limit})
