@@ -1,7 +1,8 @@
 """The exact partition of entry heights ``y0 in (0, 1)`` by outcome.
 
 Method (no sampling of outcomes): an open gap of unknown heights is handed to the
-engine as one symbolic height (:mod:`solver.symbolic`).  The run returns the outcome
+engine as one symbolic height (:mod:`solver.symbolic`; :func:`~solver.symbolic.run_symbolic`
+is the engine's step-by-step walk on it, inlined).  The run returns the outcome
 together with the largest open interval around the representative on which the
 engine takes the same branches, so the whole interval has that outcome, bounce
 count and itinerary.  Its end points are where a corner or a fold boundary cuts it;
