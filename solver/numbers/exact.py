@@ -59,10 +59,11 @@ class NumberField:
     """
 
     def __init__(self, generator: sympy.Expr, minpoly: Sequence[mpq], lo: mpq, hi: mpq) -> None:
-        from flint import fmpq_poly
+        from flint import ctx, fmpq_poly
 
         from solver.numbers.polynomial import Polynomial, to_fmpq
 
+        self._ctx = ctx  # FLINT's context, for evaluate() on the sign path
         self.generator = generator
         self.minpoly = tuple(mpq(c) for c in minpoly)
         self.degree = len(self.minpoly) - 1
@@ -149,8 +150,7 @@ class NumberField:
         With ``exact_scale=False`` it encloses ``p(theta)`` times the (positive) common
         denominator of ``p``: same sign, one division less.
         """
-        from flint import ctx
-
+        ctx = self._ctx
         theta = self.theta_ball(prec)
         old = ctx.prec
         ctx.prec = prec
