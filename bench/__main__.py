@@ -5,8 +5,9 @@ from __future__ import annotations
 import importlib
 import sys
 
-MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.partition_smt",
-           "bench.quorum", "bench.service", "bench.search", "bench.atlas", "bench.certificates",
+MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic",
+           "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
+           "bench.service", "bench.search", "bench.atlas", "bench.certificates",
            "bench.prove_fixed_slope"]
 
 if __name__ == "__main__":

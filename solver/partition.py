@@ -1,7 +1,8 @@
 """The exact partition of entry heights ``y0 in (0, 1)`` by outcome.
 
 Method (no sampling of outcomes): an open gap of unknown heights is handed to the
-engine as one symbolic height (:mod:`solver.symbolic`).  The run returns the outcome
+engine as one symbolic height (:mod:`solver.symbolic`; :func:`~solver.symbolic.run_symbolic`
+is the engine's step-by-step walk on it, inlined).  The run returns the outcome
 together with the largest open interval around the representative on which the
 engine takes the same branches, so the whole interval has that outcome, bounce
 count and itinerary.  Its end points are where a corner or a fold boundary cuts it;
@@ -19,7 +20,7 @@ from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
 from solver.errors import LimitReached
 from solver.geometry import Chain
 from solver.numbers.exact import Number, as_number, to_text
-from solver.symbolic import Affine, Degenerate, Validity
+from solver.symbolic import Affine, Degenerate, Validity, run_symbolic
 
 __all__ = ["MAX_PIECES", "Interval", "Partition", "Point", "partition"]
 
@@ -85,8 +86,7 @@ def partition(chain: Chain, slope: Number, heading: str = "up", *,
         sample = (lo + hi) / 2
         validity = Validity(sample, lo, hi)
         try:
-            d = run(chain, EntranceStart(Affine(zero, one, validity), slope, heading),
-                    budget=budget)
+            d = run_symbolic(chain, validity, slope, heading, budget=budget)
         except Degenerate:
             points[sample] = run(chain, EntranceStart(sample, slope, heading), budget=budget)
             gaps += [(lo, sample), (sample, hi)]

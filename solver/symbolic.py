@@ -10,6 +10,12 @@ takes exactly the same branches: same outcome, same bounces, same itinerary.
 When ``t*`` itself lies on a constraint boundary (a corner or a fold boundary passes
 exactly through it), the comparison raises :class:`Degenerate` and the caller treats
 ``t*`` as a single point.
+
+A form is stored centred on the representative, as ``v + b * (t - t*)``: ``v`` is the
+value the concrete engine would compute at ``t*``, so a branch is decided by the sign
+of ``v`` alone, and the interval is kept as offsets ``(lo - t*, hi - t*)``, against which
+a constraint is checked at the one end its root can lie on (one product and one sum).
+The interval that results is exactly the one of the uncentred forms.
 """
 
 from __future__ import annotations
@@ -17,9 +23,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from solver.numbers.exact import Number
+from solver.engine import junction
+from solver.engine.run import Decision, Outcome
+from solver.geometry import Chain
+from solver.numbers.exact import Algebraic, Number, as_number
 
-__all__ = ["Affine", "Degenerate", "Validity"]
+__all__ = ["Affine", "Degenerate", "Validity", "run_symbolic"]
 
 
 class Degenerate(Exception):
@@ -29,80 +38,118 @@ class Degenerate(Exception):
 class Validity:
     """The representative ``t*`` and the open interval around it where all branches agree."""
 
-    def __init__(self, sample: Number, lo: Number, hi: Number) -> None:
-        self.sample, self.lo, self.hi = sample, lo, hi
+    __slots__ = ("dhi", "dlo", "sample")
 
-    def keep_sign(self, a: Number, b: Number) -> int:
-        """Sign of ``a + b*t`` at ``t*``; shrink ``(lo, hi)`` so the sign holds throughout."""
-        v = a + b * self.sample
-        if b == 0:
+    def __init__(self, sample: Number, lo: Number, hi: Number) -> None:
+        self.sample = sample
+        self.dlo, self.dhi = lo - sample, hi - sample
+
+    @property
+    def lo(self) -> Number:
+        return self.sample + self.dlo  # type: ignore[no-any-return]
+
+    @property
+    def hi(self) -> Number:
+        return self.sample + self.dhi  # type: ignore[no-any-return]
+
+    def keep_sign(self, v: Any, b: Any) -> int:
+        """Sign of ``v + b*(t - t*)`` at ``t*``; shrink ``(lo, hi)`` so it holds throughout."""
+        if not b:
             return (v > 0) - (v < 0)
-        if v == 0:
-            raise Degenerate
-        s = 1 if v > 0 else -1
-        at_lo, at_hi = a + b * self.lo, a + b * self.hi
-        if (at_lo > 0 if s > 0 else at_lo < 0) and (at_hi > 0 if s > 0 else at_hi < 0):
-            return s
-        root = -a / b
-        if root < self.sample:
-            self.lo = max(self.lo, root)
-        else:
-            self.hi = min(self.hi, root)
-        return s
+        if v > 0:
+            # the root -v/b lies below t* when b > 0: check the low end, else the high end
+            if b > 0:
+                if v + b * self.dlo < 0:
+                    self.dlo = -v / b
+            elif v + b * self.dhi < 0:
+                self.dhi = -v / b
+            return 1
+        if v < 0:
+            if b < 0:
+                if v + b * self.dlo > 0:
+                    self.dlo = -v / b
+            elif v + b * self.dhi > 0:
+                self.dhi = -v / b
+            return -1
+        raise Degenerate
+
+
+_new = object.__new__
 
 
 class Affine:
-    """``a + b * t``; arithmetic with numbers and other forms, comparisons via Validity."""
+    """``a + b * t``; arithmetic with numbers and other forms, comparisons via Validity.
 
-    __slots__ = ("a", "b", "v")
+    Stored as ``v + b * (t - t*)`` (the module docstring); ``a`` is derived.
+    """
+
+    __slots__ = ("b", "v", "val")
 
     def __init__(self, a: Any, b: Any, v: Validity) -> None:
-        self.a, self.b, self.v = a, b, v
+        self.v, self.b, self.val = a + b * v.sample, b, v
 
-    def _parts(self, o: object) -> tuple[Any, Any]:
-        if isinstance(o, Affine):
-            return o.a, o.b
-        return o, 0
+    @property
+    def a(self) -> Any:
+        return self.v - self.b * self.val.sample
 
+    # the arithmetic builds results without __init__: it is the partition's inner loop
     def __add__(self, o: object) -> Affine:
-        a, b = self._parts(o)
-        return Affine(self.a + a, self.b + b, self.v)
+        n = _new(Affine)
+        if type(o) is Affine:
+            n.v, n.b = self.v + o.v, self.b + o.b
+        else:
+            n.v, n.b = self.v + o, self.b
+        n.val = self.val
+        return n
 
     __radd__ = __add__
 
     def __sub__(self, o: object) -> Affine:
-        a, b = self._parts(o)
-        return Affine(self.a - a, self.b - b, self.v)
+        n = _new(Affine)
+        if type(o) is Affine:
+            n.v, n.b = self.v - o.v, self.b - o.b
+        else:
+            n.v, n.b = self.v - o, self.b
+        n.val = self.val
+        return n
 
     def __rsub__(self, o: object) -> Affine:
-        a, b = self._parts(o)
-        return Affine(a - self.a, b - self.b, self.v)
+        n = _new(Affine)
+        n.v, n.b, n.val = o - self.v, -self.b, self.val
+        return n
 
     def __neg__(self) -> Affine:
-        return Affine(-self.a, -self.b, self.v)
+        n = _new(Affine)
+        n.v, n.b, n.val = -self.v, -self.b, self.val
+        return n
 
     def __mul__(self, o: object) -> Affine:
-        if isinstance(o, Affine):
+        if type(o) is Affine:
             if o.b != 0 and self.b != 0:
                 raise TypeError("the product of two symbolic heights is not affine")
             if o.b == 0:
-                o = o.a
+                o = o.v
             else:
-                return o * self.a
-        return Affine(self.a * o, self.b * o, self.v)  # type: ignore[operator]
+                return o * self.v
+        n = _new(Affine)
+        n.v, n.b, n.val = self.v * o, self.b * o, self.val
+        return n
 
     __rmul__ = __mul__
 
     def __truediv__(self, o: object) -> Affine:
-        if isinstance(o, Affine):
+        if type(o) is Affine:
             if o.b != 0:
                 raise TypeError("division by a symbolic height")
-            o = o.a
-        return Affine(self.a / o, self.b / o, self.v)  # type: ignore[operator]
+            o = o.v
+        n = _new(Affine)
+        n.v, n.b, n.val = self.v / o, self.b / o, self.val
+        return n
 
     def _sign(self, o: object) -> int:
-        a, b = self._parts(o)
-        return self.v.keep_sign(self.a - a, self.b - b)
+        if type(o) is Affine:
+            return self.val.keep_sign(self.v - o.v, self.b - o.b)
+        return self.val.keep_sign(self.v - o, self.b)
 
     def __lt__(self, o: object) -> bool:
         return self._sign(o) < 0
@@ -120,21 +167,228 @@ class Affine:
         return self._sign(o) == 0
 
     def __bool__(self) -> bool:
-        return self._sign(0) != 0
+        return self.val.keep_sign(self.v, self.b) != 0
 
     def __hash__(self) -> int:
         if self.b != 0:
             raise TypeError("a varying symbolic height is not hashable")
-        return hash(self.a)
+        return hash(self.v)
 
     def __floor__(self) -> int:
-        value = self.a + self.b * self.v.sample
-        n = math.floor(value)
-        if self.b != 0:
+        v, b = self.v, self.b
+        n = math.floor(v)
+        if b:
             # strict on both sides: at an integer the engine takes another branch
-            self.v.keep_sign(self.a - n, self.b)
-            self.v.keep_sign(self.a - (n + 1), self.b)
+            keep = self.val.keep_sign
+            keep(v - n, b)
+            keep(v - (n + 1), b)
         return n
 
     def at(self, t: Number) -> Number:
-        return self.a + self.b * t  # type: ignore[no-any-return]
+        return self.v + self.b * (t - self.val.sample)  # type: ignore[no-any-return]
+
+
+def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, *,
+                 budget: int) -> Decision:
+    """The engine's step-by-step run from the entrance at the symbolic height, inlined.
+
+    The same walk as ``run(chain, EntranceStart(Affine(0, 1, validity), slope, heading),
+    accelerate=False)``, comparison for comparison (so the same Degenerate, the same
+    ``(lo, hi)`` and the same decision, its point taken at ``t*``), with each coordinate
+    kept as the pair ``(v, b)`` of local numbers instead of an :class:`Affine` object: the
+    partition's inner loop pays no object per operation.  ``b == 0`` is a constant (the
+    engine's plain numbers), whose comparisons record nothing and never raise.  A property
+    test holds the two to the same answers (``tests/property/test_symbolic_run.py``).
+    """
+    from solver.engine.run import _in_field
+
+    rational = not isinstance(slope, Algebraic)
+    field_ = None if rational else slope.field  # type: ignore[union-attr]
+    one = as_number(1, field_)
+    if rational:
+        lengths, ends, vertex_sets = chain.lengths, chain.corridor_ends, chain.local_vertices
+    else:
+        lengths, ends, vertex_sets = _in_field(chain, field_)  # type: ignore[assignment,arg-type]
+    zero = 0 * one
+    inverse = one / slope
+    slopes, inverses = (slope, inverse), (inverse, slope)
+    limit = None if rational else budget
+    floor = math.floor
+    dlo, dhi = validity.dlo, validity.dhi
+    k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
+    i, corridor, sigma, tau = 0, True, 1, 1 if heading == "up" else -1
+    uv: Any = zero
+    ub: Any = 0
+    wv: Any = validity.sample * one
+    wb: Any = one
+    bounces = crossings = 0
+    itinerary = [(1, "forward")]
+
+    def keep(v: Any, b: Any) -> int:
+        # Validity.keep_sign on local offsets (written back when the run ends)
+        nonlocal dlo, dhi
+        if v > 0:
+            if b > 0:
+                if v + b * dlo < 0:
+                    dlo = -v / b
+            elif v + b * dhi < 0:
+                dhi = -v / b
+            return 1
+        if v < 0:
+            if b < 0:
+                if v + b * dlo > 0:
+                    dlo = -v / b
+            elif v + b * dhi > 0:
+                dhi = -v / b
+            return -1
+        raise Degenerate
+
+    def floor_of(v: Any, b: Any) -> int:
+        # Affine.__floor__: keep(v - n, b) and keep(v - n - 1, b), each at its one end
+        nonlocal dlo, dhi
+        n = floor(v)
+        if b:
+            f = v - n
+            if not f:
+                raise Degenerate
+            g = f - 1
+            if b > 0:
+                if f + b * dlo < 0:
+                    dlo = -f / b
+                if g + b * dhi > 0:
+                    dhi = -g / b
+            else:
+                if f + b * dhi < 0:
+                    dhi = -f / b
+                if g + b * dlo > 0:
+                    dlo = -g / b
+        return int(n)
+
+    def finish(outcome: Outcome) -> Decision:
+        validity.dlo, validity.dhi = dlo, dhi
+        f = chain.frames[i]
+        at = (uv * f.e_u[0] + wv * f.e_w[0] + f.origin[0],
+              uv * f.e_u[1] + wv * f.e_w[1] + f.origin[1])
+        return Decision(outcome, bounces, at, crossings, tuple(itinerary))
+
+    while True:
+        length, c = lengths[i], ends[i]
+        if corridor:
+            # dist = target - u (forward) or u - target (backward); then fold(w, tau, dist/r)
+            if sigma > 0:
+                tv, dv, db = c, c - uv, -ub
+            else:
+                tv, dv, db = zero, uv, ub
+            inv = inverses[i % 2]
+            zv, zb = dv * inv, db * inv                      # dz
+            wall = False
+            if keep(zv, zb) if zb else zv:                   # fold's `if not dz`
+                if tau < 0:
+                    zv, zb = wv - zv, wb - zb
+                    last = floor_of(zv, zb)
+                    touched = -floor_of(-wv, -wb) - 1 - last
+                else:
+                    zv, zb = wv + zv, wb + zb
+                    last = -floor_of(-zv, -zb) - 1
+                    touched = last - floor_of(wv, wb)
+                if last % 2 == 0:
+                    wv, wb = zv - last, zb
+                else:
+                    wv, wb, tau = last + 1 - zv, -zb, -tau
+                if touched > 0:
+                    bounces += touched
+                # the engine's `dist and (w == 0 or w == 1)`: dist has dz's root, and a
+                # varying w has just been held inside (0, 1) by the floors above, so
+                # those comparisons would record nothing new; a constant w is compared
+                wall = not wb and (wv == 0 or wv == 1)
+            uv, ub = tv, 0
+            if wall:
+                if (uv, 0 if wv == 0 else 1) in vertex_sets[i]:
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                tau = -tau
+            if sigma > 0:
+                if i == k - 1 and exit_end:
+                    return finish(Outcome.EXIT)
+                corridor = False
+                continue
+            if i == 0:
+                return finish(Outcome.RETURNED)
+            back = lengths[i - 1]                           # _back
+            if turns[i - 1] == "left":
+                i, uv, ub, wv, wb, sigma, tau = i - 1, back - wv, -wb, one, 0, -tau, -1
+            else:
+                i, uv, ub, wv, wb, sigma, tau = i - 1, wv + (back - 1), wb, zero, 0, tau, 1
+            corridor = False
+        else:
+            r, rinv = slopes[i % 2], inverses[i % 2]        # junction.traverse
+            while True:
+                if sigma > 0:
+                    av, ab = length - uv, -ub
+                else:
+                    av, ab = uv - c, ub
+                w_target = 1 if tau > 0 else 0
+                if tau > 0:
+                    xv, xb = (1 - wv) * r, -wb * r
+                else:
+                    xv, xb = wv * r, wb * r
+                ev, eb = xv - av, xb - ab                    # across - along
+                s = keep(ev, eb) if eb else (ev > 0) - (ev < 0)
+                if s < 0:
+                    if sigma > 0:
+                        uv, ub = uv + xv, ub + xb
+                    else:
+                        uv, ub = uv - xv, ub - xb
+                    wv, wb = (one if w_target else zero), 0
+                    if w_target == open_sides[i]:
+                        event = junction.SIDE
+                        break
+                    bounces += 1
+                    tau = -tau
+                    continue
+                u_end = length if sigma > 0 else c
+                if s > 0:
+                    if tau > 0:
+                        wv, wb = wv + av * rinv, wb + ab * rinv
+                    else:
+                        wv, wb = wv - av * rinv, wb - ab * rinv
+                    uv, ub = u_end, 0
+                    if sigma < 0:
+                        event = junction.BACK
+                        break
+                    bounces += 1
+                    sigma = -sigma
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    continue
+                uv, ub, wv, wb = u_end, 0, (one if w_target else zero), 0
+                if (uv, w_target) in vertex_sets[i]:
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                if sigma > 0:
+                    sigma = -sigma
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    event = junction.SIDE
+                else:
+                    tau = -tau
+                    event = junction.BACK
+                break
+            if event == junction.BACK:
+                corridor = True
+                continue
+            if i == k - 1:
+                return finish(Outcome.EXIT)
+            if turns[i] == "left":                         # _forward
+                i, uv, ub, wv, wb, sigma, tau = i + 1, zero, 0, length - uv, -ub, tau, -sigma
+            else:
+                i, uv, ub, wv, wb, sigma, tau = i + 1, zero, 0, uv - (length - 1), ub, -tau, sigma
+            corridor = True
+        crossings += 1
+        step = (i + 1, "forward" if sigma > 0 else "backward")
+        if itinerary[-1] != step:
+            itinerary.append(step)
+        if limit is not None and crossings >= limit:
+            validity.dlo, validity.dhi = dlo, dhi
+            return Decision(Outcome.UNDECIDED, bounces, None, crossings, tuple(itinerary),
+                            budget={"crossings": limit})
