@@ -8,6 +8,7 @@ queue.  ``/`` serves the viewer page (static HTML and JS, no build step).
 
 from __future__ import annotations
 
+import sys
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
@@ -50,12 +51,19 @@ TAGS = [
 ]
 
 
+SWITCH_INTERVAL_S = 0.001
+"""The interpreter's thread switch interval in a server: the in-process lane's threads hold
+the GIL while they compute, and the event loop must get it back within a millisecond or
+two, not Python's default five."""
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """A new application; ``settings`` default to :func:`load_settings` (the environment)."""
     chosen = settings if settings is not None else load_settings()
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        sys.setswitchinterval(SWITCH_INTERVAL_S)
         service = await Service.start(chosen)
         app.state.service = service
         try:

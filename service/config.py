@@ -21,7 +21,22 @@ variable                       meaning                             default
 ``PIPECHAIN_RLIMIT``           Z3 rlimit per check, default        (solver.budgets)
 ``PIPECHAIN_MAX_RLIMIT``       Z3 rlimit per check, maximum        (solver.budgets)
 ``PIPECHAIN_JOB_ATTEMPTS``     starts of a job before it fails     3
+``PIPECHAIN_DECIDE_WORKERS``   worker processes for decisions      1
+``PIPECHAIN_INLINE_THREADS``   server threads for quick calls      2
+``PIPECHAIN_INLINE_DECIDE_S``  in-process clock of a decision      0.05
+``PIPECHAIN_PARSE_WALL_S``     in-process clock of a parse         2
+``PIPECHAIN_DECIDE_WALL_S``    a decision's (a batch's) wall clock 10
+``PIPECHAIN_MAX_ITINERARY``    itinerary legs in an HTTP answer    10000
+``PIPECHAIN_MAX_ANSWER_BYTES`` bytes of one decision (trace cut)   1 MiB
+``PIPECHAIN_MAX_BATCH_BYTES``  bytes of one batch answer           8 MiB
+``PIPECHAIN_HTTP_MAX_TRACE``   trace points over HTTP              10000
 =============================  ==================================  ===================
+
+Where a decision runs (:mod:`service.decisions`): parsed in a server thread within
+``parse_wall_s`` (422 past it, naming the limit), then decided in a server thread within
+``inline_decide_s``; past that it moves to a decision worker (its own pool, so that Z3
+and partitions never delay it) within ``decide_wall_s`` (504 past it).  An irrational
+slope goes to the decision worker at once.
 
 Nothing here changes the OpenAPI document: the limits that the schema states are the
 embedded maxima of :mod:`solver.budgets` and :mod:`solver.query`, and the HTTP caps of
@@ -51,6 +66,15 @@ _ENV: dict[str, str] = {
     "sync_wall_s": "PIPECHAIN_SYNC_WALL_S",
     "job_wall_s": "PIPECHAIN_JOB_WALL_S",
     "job_attempts": "PIPECHAIN_JOB_ATTEMPTS",
+    "decide_workers": "PIPECHAIN_DECIDE_WORKERS",
+    "inline_threads": "PIPECHAIN_INLINE_THREADS",
+    "inline_decide_s": "PIPECHAIN_INLINE_DECIDE_S",
+    "parse_wall_s": "PIPECHAIN_PARSE_WALL_S",
+    "decide_wall_s": "PIPECHAIN_DECIDE_WALL_S",
+    "max_itinerary": "PIPECHAIN_MAX_ITINERARY",
+    "max_answer_bytes": "PIPECHAIN_MAX_ANSWER_BYTES",
+    "max_batch_bytes": "PIPECHAIN_MAX_BATCH_BYTES",
+    "http_max_trace": "PIPECHAIN_HTTP_MAX_TRACE",
 }
 
 
@@ -76,15 +100,26 @@ class Settings:
     rlimit: int = DEFAULT_BUDGETS.rlimit
     max_rlimit: int = MAX_BUDGETS.rlimit
     job_attempts: int = 3
-    task_runner: str = "service.tasks:run_worker_task"
+    decide_workers: int = 1
+    inline_threads: int = 2
+    inline_decide_s: float = 0.05
+    parse_wall_s: float = 2.0
+    decide_wall_s: float = 10.0
+    max_itinerary: int = 10_000
+    max_answer_bytes: int = 1 << 20
+    max_batch_bytes: int = 8 << 20
+    http_max_trace: int = 10_000
+    task_runner: str = "service.caps:run_capped_task"
 
     def __post_init__(self) -> None:
         for name in ("max_body_bytes", "workers", "job_concurrency", "worker_tasks",
                      "worker_memory_mb", "timeout_ms", "max_timeout_ms", "rlimit",
-                     "max_rlimit", "job_attempts"):
+                     "max_rlimit", "job_attempts", "decide_workers", "inline_threads",
+                     "max_itinerary", "max_answer_bytes", "max_batch_bytes", "http_max_trace"):
             if getattr(self, name) < 1:
                 raise ValueError(f"setting {name} must be >= 1 (got {getattr(self, name)})")
-        for name in ("sync_wall_s", "job_wall_s"):
+        for name in ("sync_wall_s", "job_wall_s", "inline_decide_s", "parse_wall_s",
+                     "decide_wall_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"setting {name} must be > 0 (got {getattr(self, name)})")
         if self.job_concurrency > self.workers:

@@ -1,4 +1,9 @@
-"""What a running server holds: settings, the job store, the worker pool and the job runner.
+"""What a running server holds: settings, the job store, the worker pools and the job runner.
+
+Two pools, so that heavy work never delays a decision: ``pool`` runs Z3 queries,
+partitions, pictures, claims and jobs; ``decide_pool`` runs only the decisions that left
+the in-process lane (an irrational slope, or a rational one that overran
+``inline_decide_s``).  ``inline`` is the in-process lane itself (:mod:`service.inline`).
 
 :meth:`Service.answer` is the path of every synchronous pool-backed call: the store first
 (a repeated query is served from it), then a worker within the synchronous wall clock
@@ -11,8 +16,10 @@ import asyncio
 from dataclasses import dataclass
 from typing import Any
 
+from service.caps import AnswerCaps
 from service.config import Settings
 from service.errors import DeadlineExceeded
+from service.inline import InlineLane
 from service.jobs import JobStore
 from service.runner import JobRunner, outcome_error
 from service.tasks import WorkerTask
@@ -27,6 +34,13 @@ class Service:
     store: JobStore
     pool: WorkerPool
     runner: JobRunner
+    decide_pool: WorkerPool
+    inline: InlineLane
+
+    @property
+    def caps(self) -> AnswerCaps:
+        return AnswerCaps(max_itinerary=self.settings.max_itinerary,
+                          max_answer_bytes=self.settings.max_answer_bytes)
 
     @classmethod
     async def start(cls, settings: Settings) -> Service:
@@ -35,18 +49,34 @@ class Service:
         pool = WorkerPool(size=settings.workers, max_tasks=settings.worker_tasks,
                           memory_mb=settings.worker_memory_mb, runner=settings.task_runner)
         await pool.start()
+        decide_pool = WorkerPool(size=settings.decide_workers, max_tasks=settings.worker_tasks,
+                                 memory_mb=settings.worker_memory_mb, runner=settings.task_runner)
+        await decide_pool.start()
         runner = JobRunner(store, pool, settings)
         await runner.start()
-        return cls(settings, store, pool, runner)
+        return cls(settings, store, pool, runner, decide_pool,
+                   InlineLane(threads=settings.inline_threads))
 
     async def stop(self) -> None:
         await self.runner.stop()
         await self.pool.close()
+        await self.decide_pool.close()
+        self.inline.close()
         await asyncio.to_thread(self.store.close)
 
-    async def compute(self, task: WorkerTask) -> dict[str, Any]:
-        """Run a task in a worker now; raise the mapped error if it does not end ``ok``."""
-        outcome = await self.pool.run(task.as_json(), wall_s=self.settings.sync_wall_s)
+    async def compute(self, task: WorkerTask, *, wall_s: float | None = None) -> dict[str, Any]:
+        """Run a task in a worker now; raise the mapped error if it does not end ``ok``.
+
+        A decision runs in ``decide_pool`` within ``wall_s`` (default ``decide_wall_s``),
+        capped in the worker; anything else in ``pool`` within ``sync_wall_s``.
+        """
+        message = task.as_json()
+        if task.kind == "decide":
+            message["caps"] = self.caps.as_json()
+            wall = self.settings.decide_wall_s if wall_s is None else wall_s
+            outcome = await self.decide_pool.run(message, wall_s=wall)
+        else:
+            outcome = await self.pool.run(message, wall_s=self.settings.sync_wall_s)
         if outcome.ending is Ending.OK:
             assert outcome.result is not None
             return outcome.result

@@ -6,9 +6,12 @@ the same field and message over HTTP as on the command line.
 
 Where each call runs:
 
-* ``/v1/decide`` and ``/v1/decide:batch``: a rational slope is decided in a thread of the
-  server (it is quick, and always terminates); an irrational slope, whose run is bounded
-  only by its crossing budget, goes to a worker process like the Z3 queries.
+* every body is parsed in the server's in-process lane within ``parse_wall_s``
+  (:func:`service.decisions.parse_bounded`; a 422 naming the limit past it);
+* ``/v1/decide`` and ``/v1/decide:batch``: a rational slope is decided in the in-process
+  lane within ``inline_decide_s``, then, if it needs longer, in a decision worker (its own
+  pool) within ``decide_wall_s``; an irrational slope goes to the decision worker at once.
+  Answers are capped (:mod:`service.caps`), and the work stops when the client goes away.
 * ``/v1/partition``, ``/v1/prove``, ``/v1/orbits``: a worker, within the synchronous wall
   clock (504 past it); the answer is stored, and a repeated query is served from the store.
 * ``/v1/render``: a worker (the picture may need a partition), not stored.
@@ -36,7 +39,15 @@ from service.answers import (
     PartitionAnswer,
     ProofAnswer,
 )
-from service.errors import ERROR_RESPONSES, ErrorBody, NotFound, from_validation
+from service.caps import batch_overflow, json_size
+from service.decisions import clamp_trace, decide_bounded, parse_bounded, until_disconnected
+from service.errors import (
+    ERROR_RESPONSES,
+    DeadlineExceeded,
+    ErrorBody,
+    NotFound,
+    from_validation,
+)
 from service.facade import Service
 from service.models import (
     FIVE_SEGMENTS,
@@ -52,14 +63,13 @@ from service.models import (
 from service.tasks import (
     WorkerTask,
     claim_task,
-    decide_task,
     orbits_task,
     partition_task,
     prove_task,
     render_task,
     versions,
 )
-from solver.answer import answer_json, error_json
+from solver.answer import error_json
 from solver.budgets import DEFAULT_LIMITS, MAX_LIMITS
 from solver.errors import InvalidInput, PipeError
 from solver.query import (
@@ -67,7 +77,6 @@ from solver.query import (
     OrbitsQuery,
     PartitionQuery,
     ProveQuery,
-    parse_query,
 )
 from solver.query import Query as ParsedQuery
 from solver.spec import json_object
@@ -126,44 +135,34 @@ def _options(request: Request, names: tuple[str, ...]) -> dict[str, object]:
 
 
 def _parsed(kind: str, options: tuple[str, ...] = ()) -> Any:
-    async def parse(request: Request) -> tuple[ParsedQuery, Any] | None:
+    async def parse(request: Request) -> tuple[ParsedQuery, Any, int | None] | None:
         body = await _body(request)
         if body is None:
             return None  # no body: the model reports "a JSON body is required"
-        bounds = _service(request).settings.bounds
-        query = await run_in_threadpool(parse_query, body, kind=kind,
-                                        options=_options(request, options), bounds=bounds)
-        return query, body
+        service = _service(request)
+        given = _options(request, options)
+        asked = clamp_trace(service, given) if "trace" in options else None
+        query = await parse_bounded(service, body, kind=kind, options=given)
+        return query, body, asked
     return Depends(parse)
 
 
-def _job_query(body: Any, request: Request) -> tuple[ParsedQuery, Any] | None:
+async def _parsed_job(request: Request) -> tuple[ParsedQuery, Any] | None:
     """A job body's query (its ``kind`` says which), or None for pydantic to report."""
+    body = await _body(request)
     kind = body.get("kind") if isinstance(body, dict) else None
     if not isinstance(kind, str) or kind not in JOB_KINDS:
         return None
-    bounds = _service(request).settings.bounds
+    service = _service(request)
     rest = {k: v for k, v in body.items() if k != "kind"}
     if kind != "partition":
-        return parse_query(rest, kind=kind, bounds=bounds), rest
+        return await parse_bounded(service, rest, kind=kind), rest
     m = json_object(rest, "", {"spec", "budget"})
     if "spec" not in m:
         raise InvalidInput("is required", field="spec")
-    query = parse_query(m["spec"], kind="partition", options={"budget": m.get("budget")},
-                        bounds=bounds, where="spec")
+    query = await parse_bounded(service, m["spec"], kind="partition",
+                                options={"budget": m.get("budget")}, where="spec")
     return query, m["spec"]
-
-
-async def _parsed_job(request: Request) -> tuple[ParsedQuery, Any] | None:
-    return await run_in_threadpool(_job_query, await _body(request), request)
-
-
-def _quick_decide(query: DecideQuery, spec: object) -> tuple[WorkerTask, dict[str, Any] | None]:
-    """Decide at once if the slope is rational (runs in a thread)."""
-    task = decide_task(query, spec)
-    if query.spec.field is None:
-        return task, answer_json(query)
-    return task, None
 
 
 @router.post("/v1/decide", tags=["decide"], summary="Decide one spec",
@@ -172,27 +171,34 @@ async def decide_one(spec: Annotated[SpecIn, Body(examples=[FIVE_SEGMENTS])], re
                      parsed: Annotated[Any, _parsed("decide", ("budget", "trace"))],
                      budget: Budget = DEFAULT_BUDGET, trace: Trace = None) -> JSONResponse:
     """The same JSON as ``pipechain decide``: outcome, bounces, the exact point ``at``."""
-    task, answer = await run_in_threadpool(_quick_decide, *parsed)
-    if answer is None:
-        answer = await _service(request).compute(task)
+    query, body, asked = parsed
+    answer = await until_disconnected(
+        request, decide_bounded(_service(request), query, body, trace_asked=asked))
     return JSONResponse(answer)
 
 
-def _decide_items(items: list[Any], options: dict[str, object], request: Request
-                  ) -> list[tuple[WorkerTask | None, dict[str, Any] | None]]:
-    bounds = _service(request).settings.bounds
-    out: list[tuple[WorkerTask | None, dict[str, Any] | None]] = []
-    for item in items:
-        try:
-            query = parse_query(item, kind="decide", options=options, bounds=bounds)
-            _SPEC.validate_python(item)
-            assert isinstance(query, DecideQuery)
-            out.append(_quick_decide(query, item))
-        except ValidationError as exc:
-            out.append((None, error_json(from_validation(exc.errors()))))
-        except PipeError as exc:
-            out.append((None, error_json(exc)))
-    return out
+async def _decide_item(service: Service, item: Any, index: int, options: dict[str, object],
+                       asked: int | None, deadline: float) -> dict[str, Any]:
+    """One spec of a batch: its capped decision, or its error in its place."""
+    loop = asyncio.get_running_loop()
+    try:
+        query = await parse_bounded(service, item, kind="decide", options=dict(options))
+        _SPEC.validate_python(item)
+        assert isinstance(query, DecideQuery)
+        left = deadline - loop.time()
+        if left <= 0:
+            raise DeadlineExceeded(f"the batch's wall clock of {service.settings.decide_wall_s:g}"
+                                   " s (PIPECHAIN_DECIDE_WALL_S) ran out before this spec")
+        return await asyncio.wait_for(
+            decide_bounded(service, query, item, wall_s=left, trace_asked=asked), left + 1.0)
+    except ValidationError as exc:
+        return error_json(from_validation(exc.errors()))
+    except PipeError as exc:
+        return error_json(exc)
+    except TimeoutError:
+        return error_json(DeadlineExceeded(
+            f"the batch's wall clock of {service.settings.decide_wall_s:g} s "
+            "(PIPECHAIN_DECIDE_WALL_S) ran out"))
 
 
 @router.post("/v1/decide:batch", tags=["decide"], summary=f"Decide up to {MAX_BATCH} specs",
@@ -203,22 +209,26 @@ async def decide_batch(
         "Spec); each invalid one gets its error in its place", examples=[[FIVE_SEGMENTS]])],
     request: Request, budget: Budget = DEFAULT_BUDGET, trace: Trace = None,
 ) -> JSONResponse:
-    """One result per spec, in order: a decision, or ``{"error": {...}}`` in its place."""
-    done = await run_in_threadpool(_decide_items, specs, {"budget": budget, "trace": trace},
-                                   request)
+    """One result per spec, in order: a decision, or ``{"error": {...}}`` in its place.
+
+    The whole batch has one wall clock (``decide_wall_s``) and one size cap
+    (``max_batch_bytes``): a spec past either gets an error in its place naming it.
+    """
     service = _service(request)
-
-    async def finish(task: WorkerTask | None, answer: dict[str, Any] | None) -> dict[str, Any]:
-        if answer is not None:
-            return answer
-        assert task is not None
-        try:
-            return await service.compute(task)
-        except PipeError as exc:
-            return error_json(exc)
-
-    results = await asyncio.gather(*(finish(t, a) for t, a in done))
-    return JSONResponse({"results": list(results)})
+    options: dict[str, object] = {"budget": budget, "trace": trace}
+    asked = clamp_trace(service, options)
+    deadline = asyncio.get_running_loop().time() + service.settings.decide_wall_s
+    work = asyncio.gather(*(_decide_item(service, item, n, options, asked, deadline)
+                            for n, item in enumerate(specs)))
+    results = await until_disconnected(request, work)
+    limit = service.settings.max_batch_bytes
+    size = 0
+    out: list[dict[str, Any]] = []
+    for n, result in enumerate(results):
+        item = result if size + json_size(result) + 1 <= limit else batch_overflow(n, limit)
+        size += json_size(item) + 1
+        out.append(item)
+    return JSONResponse({"results": out})
 
 
 async def _answer(request: Request, task: WorkerTask) -> JSONResponse:
@@ -234,7 +244,7 @@ async def partition_heights(
     budget: Budget = DEFAULT_BUDGET,
 ) -> JSONResponse:
     """Maximal open intervals of ``y0`` with one outcome, and the points between (no y0)."""
-    return await _answer(request, partition_task(*parsed))
+    return await _answer(request, partition_task(*parsed[:2]))
 
 
 @router.post("/v1/prove", tags=["queries"], summary="Z3: for all / there exists an entry height",
@@ -242,7 +252,7 @@ async def partition_heights(
 async def prove_claim(req: ProveRequest, request: Request,
                       parsed: Annotated[Any, _parsed("prove")]) -> JSONResponse:
     """``proved`` / ``refuted`` with a replayed witness, or ``unknown`` with the reason."""
-    return await _answer(request, prove_task(*parsed))
+    return await _answer(request, prove_task(*parsed[:2]))
 
 
 @router.post("/v1/orbits", tags=["queries"], summary="Z3: trapped periodic orbits",
@@ -250,7 +260,7 @@ async def prove_claim(req: ProveRequest, request: Request,
 async def find_orbits(req: OrbitsRequest, request: Request,
                       parsed: Annotated[Any, _parsed("orbits")]) -> JSONResponse:
     """``found`` (a replayed orbit), ``none`` (no orbit of period <= P), or ``unknown``."""
-    return await _answer(request, orbits_task(*parsed))
+    return await _answer(request, orbits_task(*parsed[:2]))
 
 
 @router.post("/v1/render", tags=["decide"], summary="An SVG picture of a spec",
@@ -263,7 +273,7 @@ async def render(spec: Annotated[SpecIn, Body(examples=[SPEC_EXAMPLE, PARTITION_
                  request: Request,
                  parsed: Annotated[Any, _parsed("render")]) -> Response:
     """Drawn by the solver's renderer (:func:`solver.render.spec_svg`), in a worker."""
-    task = render_task(*parsed)
+    task = render_task(*parsed[:2])
     result = await _service(request).compute(task)
     return Response(result["svg"], media_type="image/svg+xml")
 
@@ -378,7 +388,7 @@ async def get_claim(claim_id: Annotated[str, Path(min_length=1, max_length=200)]
 async def healthz(request: Request) -> JSONResponse:
     """``ok``, the versions, the worker pool and the job counts."""
     service = _service(request)
-    counts = await asyncio.to_thread(service.store.counts)
+    counts = service.store.counts()  # one indexed query: no thread hop, which waits for the GIL
     v = versions()
     return JSONResponse({"status": "ok", "version": v["pipechain"], "z3": v["z3"],
                          "workers": service.pool.stats(), "jobs": counts})

@@ -1,0 +1,110 @@
+"""Bounded parsing and deciding for the routes: every step has a clock, a lane and a cap.
+
+* :func:`parse_bounded`: :func:`solver.query.parse_query` in the in-process lane within
+  ``parse_wall_s``.  The parser's caps bound the text, but not what sympy does with a
+  short one (``tan(pi/1000)``, twelve characters, takes minutes); past the clock the
+  answer is a 422 :class:`~solver.errors.LimitReached` that names the limit.
+* :func:`decide_bounded`: a rational slope is decided in the in-process lane within
+  ``inline_decide_s``; past it, and at once for an irrational slope, in a decision
+  worker within ``decide_wall_s`` (504 past it).  The answer is capped
+  (:mod:`service.caps`), the caps named in it.
+* :func:`until_disconnected`: the work of a request is cancelled when its client goes
+  away (the worker is killed, the inline thread interrupted).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import functools
+from collections.abc import Awaitable
+from typing import Any, TypeVar
+
+from starlette.requests import Request
+
+from service.caps import cap_decision
+from service.facade import Service
+from service.inline import InlineOverrun
+from service.tasks import decide_task
+from solver.answer import answer_json
+from solver.errors import LimitReached
+from solver.query import DecideQuery, Query, parse_query
+
+__all__ = ["clamp_trace", "decide_bounded", "parse_bounded", "until_disconnected"]
+
+T = TypeVar("T")
+
+_POLL_S = 0.25  # how often a request's connection is checked while its work runs
+_COSTLY = ("slope", "angle", "velocity")
+
+
+def _costly_field(body: object, where: str) -> str:
+    """The field that most likely made a parse slow: the first non-integer slope text."""
+    spec = body.get(where) if where and isinstance(body, dict) else body
+    start = spec.get("start") if isinstance(spec, dict) else None
+    if isinstance(start, dict):
+        for name in _COSTLY:
+            if isinstance(start.get(name), str | list):
+                return f"{where}.start.{name}" if where else f"start.{name}"
+    return where
+
+
+async def parse_bounded(service: Service, body: object, *, kind: str,
+                        options: dict[str, object] | None = None, where: str = "") -> Query:
+    """``parse_query(body, ...)`` in the in-process lane within ``parse_wall_s``."""
+    seconds = service.settings.parse_wall_s
+    call = functools.partial(parse_query, body, kind=kind, options=options or {},
+                             bounds=service.settings.bounds, where=where)
+    try:
+        return await service.inline.run(call, seconds=seconds)
+    except InlineOverrun:
+        exc = LimitReached(
+            f"parsing the request took more than {seconds:g} s (PIPECHAIN_PARSE_WALL_S): a "
+            "number such as tan(pi/1000) is too costly to represent exactly on this server",
+            limit={"parse_wall_ms": round(seconds * 1000)})
+        exc.field = _costly_field(body, where)
+        exc.args = (f"{exc.field}: {exc.message}" if exc.field else exc.message,)
+        raise exc from None
+
+
+def clamp_trace(service: Service, options: dict[str, object]) -> int | None:
+    """Lower ``options["trace"]`` to ``http_max_trace``; the asked length if it was more."""
+    asked = options.get("trace")
+    cap = service.settings.http_max_trace
+    if isinstance(asked, int) and not isinstance(asked, bool) and asked > cap:
+        options["trace"] = cap
+        return asked
+    return None
+
+
+async def decide_bounded(service: Service, query: DecideQuery, spec: object, *,
+                         wall_s: float | None = None, trace_asked: int | None = None
+                         ) -> dict[str, Any]:
+    """The capped decision of ``query``: in-process if quick, else in a decision worker."""
+    answer: dict[str, Any] | None = None
+    if query.spec.field is None:  # a rational slope: it always terminates, maybe late
+        with contextlib.suppress(InlineOverrun):
+            answer = await service.inline.run(answer_json, query,
+                                              seconds=service.settings.inline_decide_s)
+    if answer is None:
+        answer = await service.compute(decide_task(query, spec), wall_s=wall_s)
+    return cap_decision(answer, service.caps, trace_asked=trace_asked,
+                        trace_cap=service.settings.http_max_trace)
+
+
+async def until_disconnected(request: Request, work: Awaitable[T]) -> T:
+    """Await ``work``; cancel it (and raise CancelledError) if the client disconnects."""
+    task = asyncio.ensure_future(work)
+    try:
+        while True:
+            done, _ = await asyncio.wait({task}, timeout=_POLL_S)
+            if done:
+                return task.result()
+            if await request.is_disconnected():
+                task.cancel()
+                with contextlib.suppress(asyncio.CancelledError, Exception):
+                    await task
+                raise asyncio.CancelledError("the client disconnected")
+    finally:
+        if not task.done():
+            task.cancel()

@@ -1,0 +1,137 @@
+"""Bounded in-process calls: a solver call in a server thread, stopped when it overruns.
+
+A quick decision or the parse of a number text is cheaper in a thread of the server than
+a round trip to a worker process, but it must not run unbounded there: a rational slope
+such as ``1/612028`` decides in seconds to minutes, and ``tan(pi/1000)`` takes sympy
+minutes.  :class:`InlineLane` runs such a call in one of a few threads of its own and
+gives it a wall clock that counts from the moment the call *starts* (waiting for a free
+thread is bounded by the other calls' clocks).  Past it, or when the awaiting coroutine is
+cancelled (the client went away, the server is stopping), the thread is interrupted with
+:class:`Overrun`, an asynchronous exception (``PyThreadState_SetAsyncExc``): the solver is
+plain Python, so the exception lands at the next bytecode, the call unwinds and the
+thread is free again.  The caller sees :class:`InlineOverrun` and decides what follows
+(the worker pool, or an error naming the limit).
+
+The lane has few threads on purpose: each holds the GIL while it computes, and the event
+loop (``/healthz`` and every quick request) must still get it every few milliseconds.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import ctypes
+import threading
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any, TypeVar
+
+__all__ = ["InlineLane", "InlineOverrun", "Overrun"]
+
+T = TypeVar("T")
+
+_INTERRUPT_WAIT_S = 5.0  # how long a stop waits for the interrupted thread to unwind
+_REPEAT_S = 0.05  # how often the interrupt is raised again until the thread unwinds
+
+
+class Overrun(BaseException):
+    """Raised asynchronously into a thread whose call ran past its clock."""
+
+
+class InlineOverrun(Exception):
+    """An in-process call was stopped: ``seconds`` is the clock it had."""
+
+    def __init__(self, seconds: float) -> None:
+        super().__init__(f"stopped after {seconds:g} s")
+        self.seconds = seconds
+
+
+class _Call:
+    """One call's state, shared by its thread and the coroutine that watches it."""
+
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.ident: int | None = None
+        self.started: float | None = None
+        self.running = False
+        self.interrupted = False
+
+    def interrupt(self) -> bool:
+        """Raise :class:`Overrun` in the thread if the call still runs; True if raised.
+
+        It may be raised again: an exception that lands in a ``__del__`` run by the
+        garbage collector is printed and dropped by the interpreter.
+        """
+        with self.lock:
+            if not self.running or self.ident is None:
+                return False
+            self.interrupted = True
+            ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(self.ident),
+                                                       ctypes.py_object(Overrun))
+            return True
+
+
+def _body(call: _Call, fn: Callable[..., T], args: tuple[Any, ...]) -> tuple[bool, Any]:
+    """Run ``fn`` in a lane thread: (True, result), or (False, None) when interrupted."""
+    try:
+        with call.lock:
+            call.ident = threading.get_ident()
+            call.started = time.monotonic()
+            call.running = True
+        try:
+            result = fn(*args)
+        finally:
+            with call.lock:
+                call.running = False
+        return True, result
+    except Overrun:
+        return False, None
+
+
+class InlineLane:
+    """``threads`` threads for bounded in-process calls (:meth:`run`)."""
+
+    def __init__(self, *, threads: int, name: str = "pipechain-inline") -> None:
+        self.threads = threads
+        self._executor = ThreadPoolExecutor(max_workers=threads, thread_name_prefix=name)
+        self.counts = {"calls": 0, "overruns": 0}
+
+    async def run(self, fn: Callable[..., T], *args: Any, seconds: float) -> T:
+        """``fn(*args)`` in a lane thread within ``seconds`` of its start, or InlineOverrun.
+
+        Exceptions of ``fn`` propagate.  Cancelling the awaiting coroutine interrupts the
+        call too (and waits, briefly, for the thread to unwind).
+        """
+        loop = asyncio.get_running_loop()
+        call = _Call()
+        self.counts["calls"] += 1
+        fut = loop.run_in_executor(self._executor, _body, call, fn, args)
+        given_up = 0.0
+        try:
+            while True:
+                if call.started is None:
+                    wait = seconds
+                else:
+                    wait = call.started + seconds - time.monotonic()
+                if wait <= 0:
+                    first = not call.interrupted
+                    if call.interrupt() and first:
+                        self.counts["overruns"] += 1
+                        given_up = time.monotonic() + _INTERRUPT_WAIT_S
+                    if call.interrupted and time.monotonic() > given_up:
+                        raise InlineOverrun(seconds)  # the thread did not unwind: leave it
+                    wait = _REPEAT_S
+                done, _ = await asyncio.wait({fut}, timeout=wait)
+                if done:
+                    break
+        except asyncio.CancelledError:
+            if not call.interrupt():
+                fut.cancel()  # not started yet: it never will
+            raise
+        ok, result = fut.result()
+        if not ok:
+            raise InlineOverrun(seconds)
+        return result  # type: ignore[no-any-return]
+
+    def close(self) -> None:
+        self._executor.shutdown(wait=False, cancel_futures=True)

@@ -1,0 +1,116 @@
+"""Every request bounded (issue 11): heavy rational decides, costly slope texts, amplification.
+
+A real uvicorn server with short clocks, so that each cut-off shows within seconds.
+"""
+
+from __future__ import annotations
+
+import statistics
+import threading
+import time
+
+import httpx
+import pytest
+
+from tests.service_server import Server
+
+pytestmark = pytest.mark.processes
+
+CHAIN_A = {"lengths": ["4", "20/1", "22/7", "30/6", "6"],
+           "turns": ["right", "right", "left", "right"]}
+HEAVY = {"chain": CHAIN_A, "start": {"y0": "63/1000", "slope": "1/612028"}}
+QUICK = {"chain": {"lengths": ["5", "3"], "turns": ["right"]},
+         "start": {"y0": "1/3", "slope": "3/2"}}
+DECIDE_WALL_S = 3.0
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    s = Server(tmp_path_factory.mktemp("bounds"), PIPECHAIN_DECIDE_WALL_S=str(DECIDE_WALL_S),
+               PIPECHAIN_PARSE_WALL_S="1", PIPECHAIN_INLINE_DECIDE_S="0.05",
+               PIPECHAIN_MAX_BATCH_BYTES=str(4 << 20)).start()
+    yield s
+    s.stop()
+
+
+def test_a_heavy_rational_decide_is_cut_off_within_its_limit(server):
+    t0 = time.monotonic()
+    r = httpx.post(f"{server.url}/v1/decide", json=HEAVY, timeout=60)
+    elapsed = time.monotonic() - t0
+    assert elapsed < DECIDE_WALL_S + 3
+    if r.status_code == 200:  # a fast machine: answered, the itinerary capped
+        assert len(r.content) <= 1 << 20
+    else:
+        assert r.status_code == 504, r.text
+        assert "wall-clock limit of 3 s" in r.json()["error"]["message"]
+
+
+def test_healthz_stays_quick_while_ten_heavy_decides_run(server):
+    results: list[tuple[int, float]] = []
+
+    def heavy():
+        t0 = time.monotonic()
+        r = httpx.post(f"{server.url}/v1/decide", json=HEAVY, timeout=60)
+        results.append((r.status_code, time.monotonic() - t0))
+
+    threads = [threading.Thread(target=heavy) for _ in range(10)]
+    for t in threads:
+        t.start()
+    time.sleep(0.5)
+    latencies = []
+    quick = []
+    with httpx.Client(base_url=server.url, timeout=10) as http:
+        for n in range(60):
+            t0 = time.monotonic()
+            assert http.get("/healthz").status_code == 200
+            latencies.append(time.monotonic() - t0)
+            if n % 6 == 0:
+                t0 = time.monotonic()
+                assert http.post("/v1/decide", json=QUICK).status_code == 200
+                quick.append(time.monotonic() - t0)
+            time.sleep(0.02)
+    for t in threads:
+        t.join(60)
+    p99 = statistics.quantiles(latencies, n=100)[98]
+    assert p99 < 0.050, f"/healthz p99 {p99 * 1000:.1f} ms while ten heavy decides ran"
+    assert max(quick) < 1.0, quick
+    assert len(results) == 10
+    assert all(status in (200, 504) for status, _ in results), results
+    assert all(seconds < DECIDE_WALL_S + 5 for _, seconds in results), results
+
+
+def test_a_costly_twelve_character_slope_is_rejected_within_the_parse_limit(server):
+    t0 = time.monotonic()
+    spec = {"chain": {"lengths": ["5"]}, "start": {"y0": "1/2", "slope": "tan(pi/1000)"}}
+    r = httpx.post(f"{server.url}/v1/decide", json=spec, timeout=60)
+    assert time.monotonic() - t0 < 5
+    assert r.status_code == 422, r.text
+    error = r.json()["error"]
+    assert error["type"] == "LimitReached"
+    assert error["field"] == "start.slope"
+    assert "PIPECHAIN_PARSE_WALL_S" in error["message"]
+    # the server is still responsive, and the same text in a partition is bounded too
+    spec = {"chain": {"lengths": ["5"]}, "start": {"slope": "tan(pi/1000)"}}
+    r = httpx.post(f"{server.url}/v1/partition", json=spec, timeout=60)
+    assert r.status_code == 422
+    assert r.json()["error"]["field"] == "start.slope"
+
+
+def test_the_amplification_batch_is_answered_under_the_cap(server):
+    spec = {"chain": {"lengths": ["1e59"], "turns": []},
+            "start": {"y0": "1/2", "slope": "7/" + "9" * 58}}
+    t0 = time.monotonic()
+    r = httpx.post(f"{server.url}/v1/decide:batch?trace=100000", json=[spec] * 32, timeout=120)
+    elapsed = time.monotonic() - t0
+    assert r.status_code == 200, r.text[:300]
+    assert len(r.content) <= 4 << 20
+    assert elapsed < DECIDE_WALL_S + 10
+    results = r.json()["results"]
+    assert len(results) == 32
+    for item in results:
+        if "error" in item:
+            assert any(word in item["error"]["message"] for word in
+                       ("PIPECHAIN_MAX_BATCH_BYTES", "PIPECHAIN_DECIDE_WALL_S", "wall-clock",
+                        "no worker became free")), item
+        else:
+            assert "trace" in item["truncated"]
