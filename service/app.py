@@ -76,7 +76,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.state.settings = chosen
     install_handlers(application, union_tags=JOB_KINDS)
     application.include_router(router)
-    application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes)
+    application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,
+                               timeout_s=chosen.body_timeout_s)
 
     @application.get("/", include_in_schema=False)
     async def viewer() -> FileResponse:

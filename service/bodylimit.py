@@ -1,12 +1,14 @@
 """A small ASGI middleware that answers 413 to a request body over the size limit.
 
 It checks the ``Content-Length`` header first (no byte is read), then counts the bytes
-actually streamed, so a chunked or lying client is stopped too.  An accepted body is
-buffered (it is at most the limit) and replayed to the app unchanged.
+actually streamed, so a chunked or lying client is stopped too.  Each chunk must arrive
+within ``timeout_s`` (a half-sent body gets a 408 and the connection is closed).  An
+accepted body is buffered (it is at most the limit) and replayed to the app unchanged.
 """
 
 from __future__ import annotations
 
+import asyncio
 import json
 from collections.abc import Awaitable, Callable, MutableMapping
 from typing import Any
@@ -25,9 +27,10 @@ ASGIApp = Callable[[Scope, Receive, Send], Awaitable[None]]
 class BodyLimit:
     """Wrap ``app``; HTTP request bodies over ``max_bytes`` get the 413 error body."""
 
-    def __init__(self, app: ASGIApp, *, max_bytes: int) -> None:
+    def __init__(self, app: ASGIApp, *, max_bytes: int, timeout_s: float = 10.0) -> None:
         self.app = app
         self.max_bytes = max_bytes
+        self.timeout_s = timeout_s
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -41,7 +44,14 @@ class BodyLimit:
         size = 0
         more = True
         while more:
-            message = await receive()
+            try:
+                message = await asyncio.wait_for(receive(), self.timeout_s)
+            except TimeoutError:
+                await _send_error(send, 408, {"error": {
+                    "type": "RequestTimeout", "field": "",
+                    "message": f"no part of the body arrived within {self.timeout_s:g} s "
+                               "(PIPECHAIN_BODY_TIMEOUT_S)"}})
+                return
             if message["type"] != "http.request":  # the client went away
                 await self.app(scope, _replay([], message, receive), send)
                 return
@@ -56,12 +66,16 @@ class BodyLimit:
 
     async def _reject(self, send: Send, what: str) -> None:
         exc = BodyTooLarge(f"{what}; the limit is {self.max_bytes} bytes")
-        payload = json.dumps(error_body(exc)).encode()
-        await send({"type": "http.response.start", "status": status_of(exc),
-                    "headers": [(b"content-type", b"application/json"),
-                                (b"content-length", str(len(payload)).encode()),
-                                (b"connection", b"close")]})
-        await send({"type": "http.response.body", "body": payload})
+        await _send_error(send, status_of(exc), error_body(exc))
+
+
+async def _send_error(send: Send, status: int, body: dict[str, Any]) -> None:
+    payload = json.dumps(body).encode()
+    await send({"type": "http.response.start", "status": status,
+                "headers": [(b"content-type", b"application/json"),
+                            (b"content-length", str(len(payload)).encode()),
+                            (b"connection", b"close")]})
+    await send({"type": "http.response.body", "body": payload})
 
 
 def _content_length(scope: Scope) -> int | None:

@@ -30,7 +30,14 @@ variable                       meaning                             default
 ``PIPECHAIN_MAX_ANSWER_BYTES`` bytes of one decision (trace cut)   1 MiB
 ``PIPECHAIN_MAX_BATCH_BYTES``  bytes of one batch answer           8 MiB
 ``PIPECHAIN_HTTP_MAX_TRACE``   trace points over HTTP              10000
+``PIPECHAIN_MAX_CONNECTIONS``  open connections (503 beyond)       1000
+``PIPECHAIN_KEEP_ALIVE_S``     idle keep-alive closed after        5
+``PIPECHAIN_HEAD_TIMEOUT_S``   a request head must arrive within   10
+``PIPECHAIN_BODY_TIMEOUT_S``   a body chunk must arrive within     10
+``PIPECHAIN_GRACE_S``          SIGTERM: in-flight requests' grace  10
 =============================  ==================================  ===================
+
+The connection settings are uvicorn's (:mod:`service.server`, ``pipechain serve``).
 
 Where a decision runs (:mod:`service.decisions`): parsed in a server thread within
 ``parse_wall_s`` (422 past it, naming the limit), then decided in a server thread within
@@ -75,6 +82,11 @@ _ENV: dict[str, str] = {
     "max_answer_bytes": "PIPECHAIN_MAX_ANSWER_BYTES",
     "max_batch_bytes": "PIPECHAIN_MAX_BATCH_BYTES",
     "http_max_trace": "PIPECHAIN_HTTP_MAX_TRACE",
+    "max_connections": "PIPECHAIN_MAX_CONNECTIONS",
+    "keep_alive_s": "PIPECHAIN_KEEP_ALIVE_S",
+    "head_timeout_s": "PIPECHAIN_HEAD_TIMEOUT_S",
+    "body_timeout_s": "PIPECHAIN_BODY_TIMEOUT_S",
+    "grace_s": "PIPECHAIN_GRACE_S",
 }
 
 
@@ -109,17 +121,23 @@ class Settings:
     max_answer_bytes: int = 1 << 20
     max_batch_bytes: int = 8 << 20
     http_max_trace: int = 10_000
+    max_connections: int = 1000
+    keep_alive_s: int = 5
+    head_timeout_s: float = 10.0
+    body_timeout_s: float = 10.0
+    grace_s: int = 10
     task_runner: str = "service.caps:run_capped_task"
 
     def __post_init__(self) -> None:
         for name in ("max_body_bytes", "workers", "job_concurrency", "worker_tasks",
                      "worker_memory_mb", "timeout_ms", "max_timeout_ms", "rlimit",
                      "max_rlimit", "job_attempts", "decide_workers", "inline_threads",
-                     "max_itinerary", "max_answer_bytes", "max_batch_bytes", "http_max_trace"):
+                     "max_itinerary", "max_answer_bytes", "max_batch_bytes", "http_max_trace",
+                     "max_connections", "keep_alive_s", "grace_s"):
             if getattr(self, name) < 1:
                 raise ValueError(f"setting {name} must be >= 1 (got {getattr(self, name)})")
         for name in ("sync_wall_s", "job_wall_s", "inline_decide_s", "parse_wall_s",
-                     "decide_wall_s"):
+                     "decide_wall_s", "head_timeout_s", "body_timeout_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"setting {name} must be > 0 (got {getattr(self, name)})")
         if self.job_concurrency > self.workers:

@@ -12,6 +12,8 @@ Where each call runs:
   lane within ``inline_decide_s``, then, if it needs longer, in a decision worker (its own
   pool) within ``decide_wall_s``; an irrational slope goes to the decision worker at once.
   Answers are capped (:mod:`service.caps`), and the work stops when the client goes away.
+  A batch has one wall clock (``decide_wall_s``) and one size cap (``max_batch_bytes``):
+  a spec past either gets an error in its place that names it.
 * ``/v1/partition``, ``/v1/prove``, ``/v1/orbits``: a worker, within the synchronous wall
   clock (504 past it); the answer is stored, and a repeated query is served from the store.
 * ``/v1/render``: a worker (the picture may need a partition), not stored.
@@ -209,11 +211,7 @@ async def decide_batch(
         "Spec); each invalid one gets its error in its place", examples=[[FIVE_SEGMENTS]])],
     request: Request, budget: Budget = DEFAULT_BUDGET, trace: Trace = None,
 ) -> JSONResponse:
-    """One result per spec, in order: a decision, or ``{"error": {...}}`` in its place.
-
-    The whole batch has one wall clock (``decide_wall_s``) and one size cap
-    (``max_batch_bytes``): a spec past either gets an error in its place naming it.
-    """
+    """One result per spec, in order: a decision, or ``{"error": {...}}`` in its place."""
     service = _service(request)
     options: dict[str, object] = {"budget": budget, "trace": trace}
     asked = clamp_trace(service, options)

@@ -1,0 +1,114 @@
+"""Serving the app under uvicorn with every connection bounded (what ``pipechain serve`` runs).
+
+=============================  ===========================================  =========
+variable                       meaning                                      default
+=============================  ===========================================  =========
+``PIPECHAIN_MAX_CONNECTIONS``  open connections; a request beyond: 503      1000
+``PIPECHAIN_KEEP_ALIVE_S``     idle keep-alive connection closed after      5
+``PIPECHAIN_HEAD_TIMEOUT_S``   a request head (line and headers) must be    10
+                               complete within this of the connection or
+                               of the last response, else it is closed
+``PIPECHAIN_BODY_TIMEOUT_S``   a body chunk must arrive within (408 else)   10
+``PIPECHAIN_GRACE_S``          SIGTERM: in-flight requests get this long,   10
+                               then they are cancelled and the server exits
+=============================  ===========================================  =========
+
+uvicorn closes idle keep-alive connections but not one that never completes its request
+head (a half-sent request is held forever); :class:`HeadTimeoutProtocol` adds that
+clock.  The body clock is :class:`service.bodylimit.BodyLimit`'s.  A request head is at
+most 16 KiB (h11's incomplete-event limit).  Repeated error lines (a flood of failed
+accepts when file descriptors run out) are logged once per ``LOG_INTERVAL_S``.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import time
+from typing import Any
+
+from uvicorn.protocols.http.h11_impl import H11Protocol
+
+from service.config import Settings
+
+__all__ = ["HeadTimeoutProtocol", "OncePerInterval", "config", "run"]
+
+LOG_INTERVAL_S = 10.0
+MAX_HEAD_BYTES = 16 << 10
+
+
+class HeadTimeoutProtocol(H11Protocol):
+    """uvicorn's h11 protocol, closing a connection whose request head is late."""
+
+    head_timeout_s: float = 10.0
+
+    def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
+        super().connection_made(transport)
+        self._arm_head_timer()
+
+    def on_response_complete(self) -> None:
+        super().on_response_complete()
+        self._arm_head_timer()
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        timer = getattr(self, "_head_timer", None)
+        if timer is not None:
+            timer.cancel()
+        super().connection_lost(exc)
+
+    def _arm_head_timer(self) -> None:
+        timer = getattr(self, "_head_timer", None)
+        if timer is not None:
+            timer.cancel()
+        self._armed_cycle = self.cycle
+        self._head_timer = self.loop.call_later(self.head_timeout_s, self._head_late)
+
+    def _head_late(self) -> None:
+        if self.cycle is self._armed_cycle and not self.transport.is_closing():
+            self.transport.close()  # no new request head since the timer was armed
+
+
+class OncePerInterval(logging.Filter):
+    """Let a given (logger, message) through at most once per ``interval`` seconds."""
+
+    def __init__(self, interval: float = LOG_INTERVAL_S) -> None:
+        super().__init__()
+        self.interval = interval
+        self._last: dict[tuple[str, str], float] = {}
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        if record.levelno < logging.WARNING:
+            return True
+        key = (record.name, str(record.msg))
+        now = time.monotonic()
+        if now - self._last.get(key, -self.interval) < self.interval:
+            return False
+        self._last[key] = now
+        if len(self._last) > 1000:
+            self._last.clear()
+        return True
+
+
+def config(settings: Settings, *, host: str, port: int, access_log: bool = False,
+           **extra: Any) -> Any:
+    """The uvicorn configuration of a bounded server for ``service.app:app``."""
+    import uvicorn
+
+    protocol = type("BoundedH11", (HeadTimeoutProtocol,),
+                    {"head_timeout_s": settings.head_timeout_s})
+    return uvicorn.Config(
+        "service.app:app", host=host, port=port, log_level="info", access_log=access_log,
+        http=protocol, limit_concurrency=settings.max_connections,
+        timeout_keep_alive=settings.keep_alive_s,
+        timeout_graceful_shutdown=settings.grace_s,
+        h11_max_incomplete_event_size=MAX_HEAD_BYTES, **extra)
+
+
+def run(settings: Settings, *, host: str, port: int, access_log: bool = False) -> None:
+    """Serve until SIGTERM / SIGINT, then stop within the grace period."""
+    import uvicorn
+
+    once = OncePerInterval()
+    for name in ("asyncio", "uvicorn.error"):
+        logging.getLogger(name).addFilter(once)
+    uvicorn.Server(config(settings, host=host, port=port, access_log=access_log)).run()
