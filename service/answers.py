@@ -123,8 +123,8 @@ class Job(BaseModel):
 
     model_config = _OPEN
 
-    id: str = Field(description="sha256 of the canonical request, solver version and "
-                                "parameters")
+    id: str = Field(description="random and unguessable; the dedupe key is the sha256 of "
+                                "the canonical request, solver version and parameters")
     kind: Literal["prove", "orbits", "partition"]
     status: Literal["queued", "running", "done", "failed", "cancelled"]
     attempts: int = Field(description="times a worker started it")

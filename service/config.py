@@ -11,7 +11,7 @@ variable                       meaning                             default
 ``PIPECHAIN_DATA``             directory of the SQLite job store   ``./data`` (CWD)
 ``PIPECHAIN_MAX_BODY_BYTES``   largest request body (413 above)    1 MiB
 ``PIPECHAIN_WORKERS``          spawned worker processes            2
-``PIPECHAIN_JOB_CONCURRENCY``  jobs run at once (<= workers)       1
+``PIPECHAIN_JOB_CONCURRENCY``  jobs run at once (<= workers)       workers
 ``PIPECHAIN_WORKER_TASKS``     tasks before a worker is recycled   100
 ``PIPECHAIN_WORKER_MEMORY_MB`` address-space limit of a worker     2048
 ``PIPECHAIN_SYNC_WALL_S``      wall clock of a synchronous call    30
@@ -35,6 +35,9 @@ variable                       meaning                             default
 ``PIPECHAIN_HEAD_TIMEOUT_S``   a request head must arrive within   10
 ``PIPECHAIN_BODY_TIMEOUT_S``   a body chunk must arrive within     10
 ``PIPECHAIN_GRACE_S``          SIGTERM: in-flight requests' grace  10
+``PIPECHAIN_RETENTION_DAYS``   ended jobs expire after             7
+``PIPECHAIN_CLIENT_JOBS``      queued/running jobs per client      8
+``PIPECHAIN_STORE_MAX_BYTES``  job store size (507 beyond)         1 GiB
 =============================  ==================================  ===================
 
 The connection settings are uvicorn's (:mod:`service.server`, ``pipechain serve``).
@@ -87,6 +90,9 @@ _ENV: dict[str, str] = {
     "head_timeout_s": "PIPECHAIN_HEAD_TIMEOUT_S",
     "body_timeout_s": "PIPECHAIN_BODY_TIMEOUT_S",
     "grace_s": "PIPECHAIN_GRACE_S",
+    "retention_days": "PIPECHAIN_RETENTION_DAYS",
+    "client_jobs": "PIPECHAIN_CLIENT_JOBS",
+    "store_max_bytes": "PIPECHAIN_STORE_MAX_BYTES",
 }
 
 
@@ -102,7 +108,7 @@ class Settings:
     data_dir: Path = Path("data")
     max_body_bytes: int = 1 << 20
     workers: int = 2
-    job_concurrency: int = 1
+    job_concurrency: int | None = None  # None: as many as workers
     worker_tasks: int = 100
     worker_memory_mb: int = 2048
     sync_wall_s: float = 30.0
@@ -126,21 +132,27 @@ class Settings:
     head_timeout_s: float = 10.0
     body_timeout_s: float = 10.0
     grace_s: int = 10
+    retention_days: float = 7.0
+    client_jobs: int = 8
+    store_max_bytes: int = 1 << 30
     task_runner: str = "service.caps:run_capped_task"
 
     def __post_init__(self) -> None:
+        if self.job_concurrency is None:
+            object.__setattr__(self, "job_concurrency", self.workers)
         for name in ("max_body_bytes", "workers", "job_concurrency", "worker_tasks",
                      "worker_memory_mb", "timeout_ms", "max_timeout_ms", "rlimit",
                      "max_rlimit", "job_attempts", "decide_workers", "inline_threads",
                      "max_itinerary", "max_answer_bytes", "max_batch_bytes", "http_max_trace",
-                     "max_connections", "keep_alive_s", "grace_s"):
+                     "max_connections", "keep_alive_s", "grace_s", "client_jobs",
+                     "store_max_bytes"):
             if getattr(self, name) < 1:
                 raise ValueError(f"setting {name} must be >= 1 (got {getattr(self, name)})")
         for name in ("sync_wall_s", "job_wall_s", "inline_decide_s", "parse_wall_s",
-                     "decide_wall_s", "head_timeout_s", "body_timeout_s"):
+                     "decide_wall_s", "head_timeout_s", "body_timeout_s", "retention_days"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"setting {name} must be > 0 (got {getattr(self, name)})")
-        if self.job_concurrency > self.workers:
+        if self.job_concurrency > self.workers:  # type: ignore[operator]
             raise ValueError("setting job_concurrency must be <= workers")
         for name in ("timeout_ms", "rlimit"):
             if getattr(self, name) > getattr(self, f"max_{name}"):

@@ -12,9 +12,13 @@ The service's own errors join the solver's tree (:mod:`solver.errors`) under
     ├── ReplayMismatch (AssertionError)         500   a model did not replay: a bug
     └── ServiceError
         ├── InvalidJSON (ValueError)            400   the body is not JSON
+        ├── Forbidden (PermissionError)         403   DELETE of a job without its token
         ├── NotFound (LookupError)              404   no such job, claim or query text
         ├── BodyTooLarge                        413   the body is over the size limit
+        ├── QuotaExceeded                       429   too many queued jobs of one client
+        ├── StoreUnavailable                    503   the job store fails its check
         ├── DeadlineExceeded (TimeoutError)     504   a synchronous call ran out of time
+        ├── StoreFull                           507   the job store is at its byte cap
         ├── WorkerCrashed (RuntimeError)        500   the worker process died
         └── TaskFailed (RuntimeError)           500   an unexpected exception in a worker
 
@@ -47,9 +51,13 @@ __all__ = [
     "DeadlineExceeded",
     "ErrorBody",
     "ErrorDetail",
+    "Forbidden",
     "InvalidJSON",
     "NotFound",
+    "QuotaExceeded",
     "ServiceError",
+    "StoreFull",
+    "StoreUnavailable",
     "TaskFailed",
     "WorkerCrashed",
     "error_body",
@@ -74,6 +82,22 @@ class NotFound(ServiceError, LookupError):
     """No such job, claim or query text; the message says which and why."""
 
 
+class Forbidden(ServiceError, PermissionError):
+    """The request lacks the credential an action needs (a job's token)."""
+
+
+class QuotaExceeded(ServiceError):
+    """A client has as many queued or running jobs as it may."""
+
+
+class StoreFull(ServiceError):
+    """The job store is at its byte cap."""
+
+
+class StoreUnavailable(ServiceError):
+    """The job store fails its integrity check."""
+
+
 class BodyTooLarge(ServiceError):
     """The request body is larger than the configured limit."""
 
@@ -92,11 +116,15 @@ class TaskFailed(ServiceError, RuntimeError):
 
 _STATUS: tuple[tuple[type[PipeError], int], ...] = (
     (InvalidJSON, 400),
+    (Forbidden, 403),
     (NotFound, 404),
     (BodyTooLarge, 413),
     (InvalidInput, 422),
     (solver_errors.LimitReached, 422),
+    (QuotaExceeded, 429),
+    (StoreUnavailable, 503),
     (DeadlineExceeded, 504),
+    (StoreFull, 507),
     (PipeError, 500),
 )
 
@@ -104,7 +132,8 @@ _BY_NAME: dict[str, type[PipeError]] = {
     cls.__name__: cls
     for cls in (*(getattr(solver_errors, n) for n in solver_errors.__all__),
                 ServiceError, InvalidJSON, NotFound, BodyTooLarge, DeadlineExceeded,
-                WorkerCrashed, TaskFailed)
+                WorkerCrashed, TaskFailed, Forbidden, QuotaExceeded, StoreFull,
+                StoreUnavailable)
 }
 
 

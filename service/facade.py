@@ -94,5 +94,6 @@ class Service:
                 result["smtlib"] = record.smtlib or ""
             return result, True
         result = await self.compute(task)
-        await asyncio.to_thread(self.store.put_answer, task, result)
+        await asyncio.to_thread(self.store.put_answer, task, result,
+                                max_bytes=self.settings.store_max_bytes)
         return result, False

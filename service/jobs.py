@@ -1,26 +1,42 @@
 """The job store: SQLite under the data directory, so that a restart loses nothing.
 
-A job's id is its key, :meth:`service.tasks.WorkerTask.key`: the sha256 of the canonical
-request, the parameters and the solver's versions.  So the same query is one job,
-and a repeated query is answered from the store.  States::
+A job's id is random (``secrets``, 256 bits: unguessable); its dedupe *key* is
+:meth:`service.tasks.WorkerTask.key`, the sha256 of the canonical request (exact number
+texts), the parameters and the solver's versions.  So the same query is one job, and a
+repeated query is answered from the store.  Submitting a job returns a *token*, stored
+only as its sha256; cancelling needs it.  States::
 
     queued ──> running ──> done        (result; a proof that ran out of wall clock is
        │          │                     done with verdict unknown, and is retryable)
        │          ├──────> failed      (error: invalid input, a crash, a solver failure)
-       └──────────┴──────> cancelled   (DELETE)
+       └──────────┴──────> cancelled   (DELETE, with the token)
 
 A job left ``running`` by a server that died is queued again by :meth:`JobStore.recover`
-at the next start, or failed once it has been started ``max_attempts`` times.  The
-store takes an exclusive lock on its directory: one server per data directory.
+at the next start, or failed once it has been started ``max_attempts`` times (a graceful
+stop gives the attempt back).  The store takes an exclusive lock on its directory: one
+server per data directory.
+
+Bounded: at most ``max_client_jobs`` queued or running jobs per client (429 beyond), a
+database of at most ``max_bytes`` (507 beyond; synchronous answers are then not stored),
+and ended jobs expire ``retention_s`` after they end (:meth:`JobStore.expire`).
+
+Never silently replaced: :meth:`JobStore.open` runs ``PRAGMA quick_check`` and refuses a
+corrupt file, and a marker file (``store.json``) written once the store holds data makes
+a missing or empty database at the next start an error (:class:`StoreCorrupt`), not a
+fresh empty store.  :meth:`JobStore.check` is ``/healthz?deep=1``'s check.
 
 The methods block (briefly); async code calls them through ``asyncio.to_thread``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import fcntl
+import hashlib
+import hmac
 import json
 import os
+import secrets
 import sqlite3
 import threading
 import time
@@ -31,7 +47,7 @@ from typing import Any
 
 from service.tasks import WorkerTask
 
-__all__ = ["STATUSES", "JobRecord", "JobStore", "StoreLocked"]
+__all__ = ["STATUSES", "JobRecord", "JobStore", "StoreCorrupt", "StoreLocked"]
 
 STATUSES = ("queued", "running", "done", "failed", "cancelled")
 
@@ -53,12 +69,29 @@ CREATE TABLE IF NOT EXISTS jobs (
 CREATE INDEX IF NOT EXISTS jobs_status ON jobs (status, created);
 """
 
+# columns added after the first release; an older store gets them at open (ALTER TABLE)
+_ADDED = (("key", "TEXT"), ("token", "TEXT"), ("client", "TEXT NOT NULL DEFAULT ''"))
+_INDEXES = """
+CREATE UNIQUE INDEX IF NOT EXISTS jobs_key ON jobs (key);
+CREATE INDEX IF NOT EXISTS jobs_client ON jobs (client, status);
+CREATE INDEX IF NOT EXISTS jobs_finished ON jobs (finished);
+"""
+_ENDED = "('done', 'failed', 'cancelled')"
+
 _COLUMNS = "id, kind, task, status, result, error, smtlib, retryable, attempts, created, " \
            "started, finished"
 
 
 class StoreLocked(RuntimeError):
     """Another server holds the data directory."""
+
+
+class StoreCorrupt(RuntimeError):
+    """The database fails its check, or is missing or empty where there was data."""
+
+
+def _token_hash(token: str) -> str:
+    return hashlib.sha256(token.encode()).hexdigest()
 
 
 @dataclass(frozen=True)
@@ -77,6 +110,7 @@ class JobRecord:
     created: float
     started: float | None
     finished: float | None
+    token: str | None = None  # only on the record that :meth:`JobStore.submit` issued it to
 
     @classmethod
     def from_row(cls, row: tuple[Any, ...]) -> JobRecord:
@@ -128,11 +162,71 @@ class JobStore:
         os.ftruncate(fd, 0)
         os.write(fd, f"{os.getpid()}\n".encode())
         self._lockfile = fd
-        db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None)
-        db.execute("PRAGMA journal_mode=WAL")
-        db.execute("PRAGMA synchronous=NORMAL")
-        db.executescript(_SCHEMA)
-        self._db = db
+        try:
+            self._db = self._connect()
+        except BaseException:
+            self._lockfile = None
+            os.close(fd)
+            raise
+
+    @property
+    def marker(self) -> Path:
+        return self.data_dir / "store.json"
+
+    def _connect(self) -> sqlite3.Connection:
+        had_data = self.marker.exists()
+        empty = self.path.exists() and self.path.stat().st_size == 0  # sqlite never leaves one
+        if empty or (had_data and not self.path.exists()):
+            raise StoreCorrupt(
+                f"{self.path} is {'missing' if not self.path.exists() else 'empty'}, but "
+                "where a job store was; refusing to start with an empty one: restore the "
+                "file, or move the directory aside")
+        try:
+            db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None)
+            problems = self._quick_check(db)
+            if problems:
+                db.close()
+                raise StoreCorrupt(f"{self.path} fails PRAGMA quick_check: {problems}; "
+                                   "refusing to use it (restore it from a backup, or move "
+                                   "it aside)")
+            db.execute("PRAGMA journal_mode=WAL")
+            db.execute("PRAGMA synchronous=NORMAL")
+            db.executescript(_SCHEMA)
+            have = {row[1] for row in db.execute("PRAGMA table_info(jobs)")}
+            for name, kind in _ADDED:
+                if name not in have:
+                    db.execute(f"ALTER TABLE jobs ADD COLUMN {name} {kind}")
+            db.execute("UPDATE jobs SET key = id WHERE key IS NULL")  # rows of an older store
+            db.executescript(_INDEXES)
+        except sqlite3.DatabaseError as exc:
+            raise StoreCorrupt(f"{self.path} is not a usable SQLite database ({exc}); "
+                               "refusing to replace it") from exc
+        if not had_data:
+            self.marker.write_text(json.dumps({"created": time.time(),
+                                               "database": self.path.name}) + "\n")
+        return db
+
+    @staticmethod
+    def _quick_check(db: sqlite3.Connection) -> str:
+        rows = [str(r[0]) for r in db.execute("PRAGMA quick_check").fetchall()]
+        return "" if rows == ["ok"] else "; ".join(rows[:5])
+
+    def check(self) -> str:
+        """``PRAGMA quick_check``: ``""`` when the database is sound, else the problems."""
+        try:
+            with self._lock:
+                return self._quick_check(self._conn())
+        except sqlite3.DatabaseError as exc:
+            return str(exc)
+
+    def size(self) -> int:
+        """Bytes in use by the database (pages in use times the page size)."""
+        with self._lock:
+            db = self._conn()
+            pages = db.execute("PRAGMA page_count").fetchone()[0]
+            free = db.execute("PRAGMA freelist_count").fetchone()[0]
+            page = db.execute("PRAGMA page_size").fetchone()[0]
+        return int((pages - free) * page)
 
     def close(self) -> None:
         with self._lock:
@@ -154,36 +248,68 @@ class JobStore:
                                        (job_id,)).fetchone()
         return JobRecord.from_row(row) if row else None
 
-    def submit(self, task: WorkerTask) -> tuple[JobRecord, bool]:
+    def submit(self, task: WorkerTask, *, client: str = "", max_client_jobs: int | None = None,
+               max_bytes: int | None = None) -> tuple[JobRecord, bool]:
         """Queue ``task`` unless the store already has it; True when it is (re)queued.
 
-        A job that is queued, running, or done (and not retryable) is returned as it is.
+        A job that is queued, running, or done (and not retryable) is returned as it is,
+        without a token.  A (re)queued job's record carries the new token.  Raises
+        :class:`service.errors.QuotaExceeded` past ``max_client_jobs`` queued or running
+        jobs of ``client``, and :class:`service.errors.StoreFull` past ``max_bytes``.
         """
+        from service.errors import QuotaExceeded, StoreFull
+
         key = task.key()
         now = time.time()
+        token = secrets.token_urlsafe(32)
+        if max_bytes is not None and self.size() >= max_bytes:
+            existing = self._by_key(key)
+            if existing is None or existing.status not in ("queued", "running", "done"):
+                raise StoreFull(f"the job store holds {self.size()} bytes, its cap is "
+                                f"{max_bytes} (PIPECHAIN_STORE_MAX_BYTES); try again once "
+                                "old jobs have expired")
         with self._lock:
             db = self._conn()
             db.execute("BEGIN IMMEDIATE")
             try:
-                row = db.execute("SELECT status, retryable FROM jobs WHERE id = ?",
+                row = db.execute("SELECT id, status, retryable FROM jobs WHERE key = ?",
                                  (key,)).fetchone()
-                queued = row is None or row[0] in ("failed", "cancelled") or (
-                    row[0] == "done" and row[1])
+                queued = row is None or row[1] in ("failed", "cancelled") or (
+                    row[1] == "done" and row[2])
+                if queued and max_client_jobs is not None:
+                    mine = db.execute("SELECT COUNT(*) FROM jobs WHERE client = ? AND status "
+                                      "IN ('queued', 'running')", (client,)).fetchone()[0]
+                    if mine >= max_client_jobs:
+                        raise QuotaExceeded(
+                            f"this client has {mine} queued or running jobs, the most it may "
+                            f"have (PIPECHAIN_CLIENT_JOBS={max_client_jobs}); wait for one "
+                            "to end")
+                job_id = row[0] if row is not None else secrets.token_hex(32)
                 if row is None:
-                    db.execute("INSERT INTO jobs (id, kind, task, status, created) "
-                               "VALUES (?, ?, ?, 'queued', ?)",
-                               (key, task.kind, json.dumps(task.as_json()), now))
+                    db.execute("INSERT INTO jobs (id, key, token, client, kind, task, status, "
+                               "created) VALUES (?, ?, ?, ?, ?, ?, 'queued', ?)",
+                               (job_id, key, _token_hash(token), client, task.kind,
+                                json.dumps(task.as_json()), now))
                 elif queued:
                     db.execute("UPDATE jobs SET status = 'queued', result = NULL, error = NULL, "
                                "smtlib = NULL, retryable = 0, attempts = 0, created = ?, "
-                               "started = NULL, finished = NULL WHERE id = ?", (now, key))
+                               "started = NULL, finished = NULL, token = ?, client = ? "
+                               "WHERE id = ?", (now, _token_hash(token), client, job_id))
                 db.execute("COMMIT")
             except BaseException:
                 db.execute("ROLLBACK")
                 raise
-        record = self.get(key)
+        record = self.get(job_id)
         assert record is not None
+        if queued:
+            record = dataclasses.replace(record, token=token)
         return record, queued
+
+    def _by_key(self, key: str) -> JobRecord | None:
+        with self._lock:
+            row = self._conn().execute(f"SELECT {_COLUMNS} FROM jobs WHERE key = ?",
+                                       (key,)).fetchone()
+        return JobRecord.from_row(row) if row else None
 
     def start(self, job_id: str) -> bool:
         """Mark a queued job running (one more attempt); False if it is not queued."""
@@ -211,18 +337,38 @@ class JobStore:
                 "WHERE id = ? AND status IN ('queued', 'running')",
                 (json.dumps(error), time.time(), job_id))
 
-    def cancel(self, job_id: str) -> bool:
-        """Cancel a queued or running job; False if it had already ended."""
+    def cancel(self, job_id: str, token: str | None) -> bool:
+        """Cancel a queued or running job; False if it had already ended.
+
+        Raises :class:`service.errors.Forbidden` unless ``token`` is the job's.
+        """
+        from service.errors import Forbidden
+
         with self._lock:
-            cur = self._conn().execute(
+            db = self._conn()
+            row = db.execute("SELECT token FROM jobs WHERE id = ?", (job_id,)).fetchone()
+            stored = row[0] if row else None
+            if not token or not stored or not hmac.compare_digest(stored, _token_hash(token)):
+                raise Forbidden("cancelling a job needs the token returned when it was "
+                                "submitted (header X-Pipechain-Token)", field="token")
+            cur = db.execute(
                 "UPDATE jobs SET status = 'cancelled', finished = ? "
                 "WHERE id = ? AND status IN ('queued', 'running')", (time.time(), job_id))
         return cur.rowcount == 1
 
-    def requeue(self, job_id: str) -> None:
-        """Put a running job back in the queue (the server is stopping)."""
+    def expire(self, retention_s: float) -> int:
+        """Delete the jobs that ended more than ``retention_s`` ago; how many went."""
         with self._lock:
-            self._conn().execute("UPDATE jobs SET status = 'queued', started = NULL "
+            cur = self._conn().execute(f"DELETE FROM jobs WHERE status IN {_ENDED} AND "
+                                       "finished < ?", (time.time() - retention_s,))
+        return int(cur.rowcount)
+
+    def requeue(self, job_id: str) -> None:
+        """Put a running job back in the queue (the server is stopping): the attempt that
+        a graceful stop interrupted is not counted."""
+        with self._lock:
+            self._conn().execute("UPDATE jobs SET status = 'queued', started = NULL, "
+                                 "attempts = MAX(attempts - 1, 0) "
                                  "WHERE id = ? AND status = 'running'", (job_id,))
 
     def recover(self, max_attempts: int) -> list[str]:
@@ -244,25 +390,30 @@ class JobStore:
 
     def cached(self, key: str) -> JobRecord | None:
         """The stored answer for ``key``, if there is one that need not be recomputed."""
-        record = self.get(key)
+        record = self._by_key(key)
         if record is None or record.status != "done" or record.retryable:
             return None
         return record
 
-    def put_answer(self, task: WorkerTask, result: dict[str, Any]) -> None:
-        """Store the answer of a synchronous call as a done job (so it is served next time)."""
+    def put_answer(self, task: WorkerTask, result: dict[str, Any], *,
+                   max_bytes: int | None = None) -> bool:
+        """Store the answer of a synchronous call as a done job (so it is served next time);
+        False, storing nothing, when the store is at ``max_bytes``."""
+        if max_bytes is not None and self.size() >= max_bytes:
+            return False
         answer = dict(result)
         smtlib = answer.pop("smtlib", None)
         now = time.time()
         with self._lock:
             self._conn().execute(
-                "INSERT INTO jobs (id, kind, task, status, result, smtlib, attempts, created, "
-                "started, finished) VALUES (?, ?, ?, 'done', ?, ?, 1, ?, ?, ?) "
-                "ON CONFLICT (id) DO UPDATE SET status = 'done', result = excluded.result, "
+                "INSERT INTO jobs (id, key, kind, task, status, result, smtlib, attempts, "
+                "created, started, finished) VALUES (?, ?, ?, ?, 'done', ?, ?, 1, ?, ?, ?) "
+                "ON CONFLICT (key) DO UPDATE SET status = 'done', result = excluded.result, "
                 "smtlib = excluded.smtlib, retryable = 0, error = NULL, "
                 "finished = excluded.finished WHERE jobs.status != 'running'",
-                (task.key(), task.kind, json.dumps(task.as_json()), json.dumps(answer),
-                 smtlib or None, now, now, now))
+                (secrets.token_hex(32), task.key(), task.kind, json.dumps(task.as_json()),
+                 json.dumps(answer), smtlib or None, now, now, now))
+        return True
 
     def counts(self) -> dict[str, int]:
         with self._lock:

@@ -27,7 +27,7 @@ from __future__ import annotations
 import asyncio
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends, Path, Query, Request
+from fastapi import APIRouter, Body, Depends, Header, Path, Query, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response
 from pydantic import TypeAdapter, ValidationError
 from starlette.concurrency import run_in_threadpool
@@ -48,6 +48,7 @@ from service.errors import (
     DeadlineExceeded,
     ErrorBody,
     NotFound,
+    StoreUnavailable,
     from_validation,
 )
 from service.facade import Service
@@ -94,13 +95,15 @@ _E504: _Responses = {504: {"model": ErrorBody,
                            "description": "the synchronous wall clock ran out; the worker was "
                                           "killed"}}
 _E422: _Responses = {422: ERROR_RESPONSES[422]}
+_E403: _Responses = {403: {"model": ErrorBody,
+                           "description": "no token, or not the job's (X-Pipechain-Token)"}}
 
 Budget = Annotated[int, Query(ge=1, le=MAX_LIMITS.crossings,
                               description="junction crossings allowed for an irrational slope")]
 Trace = Annotated[int | None, Query(ge=0, le=MAX_LIMITS.trace,
                                     description="record up to this many bounce points")]
 DEFAULT_BUDGET = DEFAULT_LIMITS.crossings
-JobId = Annotated[str, Path(pattern=r"^[0-9a-f]{64}$", description="the job's sha256 key",
+JobId = Annotated[str, Path(pattern=r"^[0-9a-f]{64}$", description="the job's random id",
                             examples=["0" * 64])]
 
 _SPEC = TypeAdapter(SpecIn)
@@ -293,7 +296,11 @@ _LOCATION = {"Location": {"description": "the job's URL", "schema": {"type": "st
                               "headers": _LOCATION},
                         200: {"model": Job, "description": "already done: served from the "
                                                            "store", "headers": _LOCATION},
-                        **ERROR_RESPONSES})
+                        **ERROR_RESPONSES,
+                        429: {"model": ErrorBody, "description": "this client has as many "
+                              "queued or running jobs as it may (PIPECHAIN_CLIENT_JOBS)"},
+                        507: {"model": ErrorBody, "description": "the job store is at its "
+                              "byte cap (PIPECHAIN_STORE_MAX_BYTES)"}})
 async def submit_job(job: Annotated[JobRequest, Body()], request: Request,
                      parsed: Annotated[tuple[Any, Any] | None, Depends(_parsed_job)]
                      ) -> JSONResponse:
@@ -301,9 +308,13 @@ async def submit_job(job: Annotated[JobRequest, Body()], request: Request,
     service = _service(request)
     assert parsed is not None  # a body with an unknown kind fails the model first
     task = _job_task(*parsed)
-    record, _ = await service.runner.submit(task)
+    client = request.client.host if request.client is not None else ""
+    record, _ = await service.runner.submit(task, client=client)
     status = 200 if record.status == "done" else 202
-    return JSONResponse(record.as_json(), status_code=status,
+    body = record.as_json()
+    if record.token is not None:  # only to the submitter that (re)queued it
+        body["token"] = record.token
+    return JSONResponse(body, status_code=status,
                         headers={"Location": f"/v1/jobs/{record.id}"})
 
 
@@ -338,11 +349,15 @@ async def get_job_query(job_id: JobId, request: Request) -> PlainTextResponse:
 
 
 @router.delete("/v1/jobs/{job_id}", tags=["jobs"], summary="Cancel a job",
-               responses={200: {"model": Job}, **_E404, **_E422})
-async def cancel_job(job_id: JobId, request: Request) -> JSONResponse:
+               responses={200: {"model": Job}, **_E403, **_E404, **_E422})
+async def cancel_job(job_id: JobId, request: Request,
+                     token: Annotated[str | None, Header(
+                         alias="X-Pipechain-Token", max_length=200,
+                         description="the token returned when the job was submitted")] = None
+                     ) -> JSONResponse:
     """Cancel a queued or running job (its worker is killed); an ended job is left as it is."""
     await _job(request, job_id)
-    record = await _service(request).runner.cancel(job_id)
+    record = await _service(request).runner.cancel(job_id, token)
     assert record is not None
     return JSONResponse(record.as_json())
 
@@ -382,10 +397,19 @@ async def get_claim(claim_id: Annotated[str, Path(min_length=1, max_length=200)]
     return await _answer(request, claim_task(claim_id))
 
 
-@router.get("/healthz", tags=["service"], summary="Liveness", responses={200: {"model": Health}})
-async def healthz(request: Request) -> JSONResponse:
+@router.get("/healthz", tags=["service"], summary="Liveness",
+            responses={200: {"model": Health},
+                       503: {"model": ErrorBody, "description": "the job store fails its "
+                                                                "check (deep=1)"}})
+async def healthz(request: Request, deep: Annotated[int, Query(
+        ge=0, le=1, description="1: also run PRAGMA quick_check on the job store")] = 0
+                  ) -> JSONResponse:
     """``ok``, the versions, the worker pool and the job counts."""
     service = _service(request)
+    if deep:
+        problems = await asyncio.to_thread(service.store.check)
+        if problems:
+            raise StoreUnavailable(f"the job store fails PRAGMA quick_check: {problems}")
     counts = service.store.counts()  # one indexed query: no thread hop, which waits for the GIL
     v = versions()
     return JSONResponse({"status": "ok", "version": v["pipechain"], "z3": v["z3"],

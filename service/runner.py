@@ -1,8 +1,9 @@
 """The job runner: takes queued jobs from the store, runs them in the worker pool, records them.
 
-At most ``settings.job_concurrency`` jobs run at once, so that (with the default of one
-less than the pool's size) a worker is left for synchronous calls.  How a task's ending
-becomes a job's state:
+At most ``settings.job_concurrency`` jobs run at once (by default as many as the heavy
+pool has workers: decisions have a pool of their own).  Ended jobs expire after
+``retention_days``, checked at start and every ``EXPIRY_S``.  How a task's ending becomes
+a job's state:
 
 =====================  ==================================================================
 worker ending          job
@@ -34,6 +35,8 @@ from solver.errors import PipeError
 __all__ = ["JobRunner", "outcome_error", "unknown_answer"]
 
 log = logging.getLogger("service.runner")
+
+EXPIRY_S = 3600.0
 
 
 def unknown_answer(reason: str) -> dict[str, Any]:
@@ -74,7 +77,20 @@ class JobRunner:
         for job_id in await asyncio.to_thread(self.store.recover, self.settings.job_attempts):
             self._queue.put_nowait(job_id)
         self._consumers = [asyncio.create_task(self._consume(), name=f"pipechain-jobs-{n}")
-                           for n in range(self.settings.job_concurrency)]
+                           for n in range(self.settings.job_concurrency or 1)]
+        self._consumers.append(asyncio.create_task(self._expire(), name="pipechain-expiry"))
+
+    async def _expire(self) -> None:
+        while True:
+            try:
+                gone = await asyncio.to_thread(self.store.expire,
+                                               self.settings.retention_days * 86400)
+                if gone:
+                    log.info("%d ended jobs expired (PIPECHAIN_RETENTION_DAYS=%g)", gone,
+                             self.settings.retention_days)
+            except Exception:  # pragma: no cover - logged; the next round tries again
+                log.exception("could not expire old jobs")
+            await asyncio.sleep(EXPIRY_S)
 
     async def stop(self) -> None:
         """Stop consuming; jobs that were running go back to the queue for the next start."""
@@ -87,16 +103,19 @@ class JobRunner:
         for job_id in running:
             await asyncio.to_thread(self.store.requeue, job_id)
 
-    async def submit(self, task: WorkerTask) -> tuple[JobRecord, bool]:
-        """Store and queue a job; an existing one is returned (see :meth:`JobStore.submit`)."""
-        record, queued = await asyncio.to_thread(self.store.submit, task)
+    async def submit(self, task: WorkerTask, *, client: str = "") -> tuple[JobRecord, bool]:
+        """Store and queue a job; an existing one is returned (see :meth:`JobStore.submit`),
+        within the client's quota and the store's byte cap."""
+        record, queued = await asyncio.to_thread(
+            self.store.submit, task, client=client, max_client_jobs=self.settings.client_jobs,
+            max_bytes=self.settings.store_max_bytes)
         if queued:
             self._queue.put_nowait(record.id)
         return record, queued
 
-    async def cancel(self, job_id: str) -> JobRecord | None:
-        """Cancel a job (killing its worker if it runs); None if there is no such job."""
-        await asyncio.to_thread(self.store.cancel, job_id)
+    async def cancel(self, job_id: str, token: str | None) -> JobRecord | None:
+        """Cancel a job (killing its worker if it runs) with its token."""
+        await asyncio.to_thread(self.store.cancel, job_id, token)
         running = self._running.get(job_id)
         if running is not None:
             running.cancel()

@@ -284,7 +284,8 @@ def test_a_job_runs_is_stored_and_is_served_again(client):
     again = client.post("/v1/jobs", json=body)
     assert again.status_code == 200
     assert again.json()["id"] == job["id"]
-    done = client.delete(location)
+    assert "token" not in again.json()  # only the submitter may cancel
+    done = client.delete(location, headers={"X-Pipechain-Token": r.json()["token"]})
     assert done.status_code == 200
     assert done.json()["status"] == "done"
 
@@ -317,7 +318,10 @@ def test_cancel_a_running_job_kills_its_worker(client):
     location = r.headers["location"]
     _wait(client, location, statuses=("running",))
     killed = client.get("/healthz").json()["workers"]["killed"]
-    cancelled = client.delete(location)
+    assert _error(client.delete(location), 403)["field"] == "token"
+    assert _error(client.delete(location, headers={"X-Pipechain-Token": "guess"}),
+                  403)["type"] == "Forbidden"
+    cancelled = client.delete(location, headers={"X-Pipechain-Token": r.json()["token"]})
     assert cancelled.status_code == 200
     assert cancelled.json()["status"] == "cancelled"
     deadline = time.monotonic() + 10
@@ -343,6 +347,13 @@ def test_claims_list_and_an_unknown_claim(client):
     assert isinstance(r.json()["claims"], list)
     err = _error(client.get("/v1/claims/no-such-claim"), 404)
     assert err["field"] == "claim_id"
+
+
+def test_healthz_deep_runs_the_store_check(client):
+    r = client.get("/healthz?deep=1")
+    assert r.status_code == 200
+    assert r.json()["status"] == "ok"
+    assert _error(client.get("/healthz?deep=2"), 422)["field"] == "deep"
 
 
 def test_healthz(client):

@@ -37,6 +37,7 @@ def test_decide_latency_is_unchanged_while_a_slow_job_runs(tmp_path):
             before = _latencies(http, 60)
             job = http.post("/v1/jobs", json=SLOW)
             location = job.headers["location"]
+            token = job.json()["token"]
             deadline = time.monotonic() + 60
             while http.get(location).json()["status"] != "running":
                 assert time.monotonic() < deadline
@@ -47,7 +48,7 @@ def test_decide_latency_is_unchanged_while_a_slow_job_runs(tmp_path):
             sync = http.post("/v1/orbits", json={"spec": NO_Y0, "period": 1})
             sync_s = time.perf_counter() - t0
             assert http.get(location).json()["status"] == "running"  # it overlapped
-            http.delete(location)
+            http.delete(location, headers={"X-Pipechain-Token": token})
     finally:
         server.stop()
     base, busy = statistics.median(before), statistics.median(during)

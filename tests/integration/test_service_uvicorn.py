@@ -61,7 +61,7 @@ def test_jobs_survive_a_kill_and_a_restart(tmp_path):
             slow_url = slow.headers["location"]
             _wait(http, slow_url, ("running",))
             workers = _children(first.proc.pid)
-            assert len(workers) == 2
+            assert len(workers) == 3  # two for queries and jobs, one for decisions
     finally:
         first.kill()
     deadline = time.monotonic() + 15
@@ -82,7 +82,8 @@ def test_jobs_survive_a_kill_and_a_restart(tmp_path):
             assert served.json()["finished"] == done["finished"]
             resumed = _wait(http, slow_url, ("running",))
             assert resumed["attempts"] == 2
-            assert http.delete(slow_url).json()["status"] == "cancelled"
+            token = {"X-Pipechain-Token": slow.json()["token"]}
+            assert http.delete(slow_url, headers=token).json()["status"] == "cancelled"
             assert http.get("/healthz").json()["jobs"]["done"] >= 1
             workers = _children(second.proc.pid)
     finally:

@@ -55,14 +55,14 @@ def test_states_and_the_query_text(store):
     assert done.result == {"verdict": "none"}
     assert done.smtlib == "(check-sat)"
     assert done.attempts == 1
-    assert store.cached(rec.id) is not None
+    assert store.cached(_task().key()) is not None
 
 
 def test_retryable_and_failed_jobs_are_queued_again(store):
     rec, _ = store.submit(_task())
     store.start(rec.id)
     store.finish(rec.id, {"verdict": "unknown"}, retryable=True)
-    assert store.cached(rec.id) is None
+    assert store.cached(_task().key()) is None
     assert store.submit(_task())[1]
     store.start(rec.id)
     store.fail(rec.id, {"error": {"type": "WorkerCrashed", "field": "", "message": "x"}})
@@ -72,9 +72,9 @@ def test_retryable_and_failed_jobs_are_queued_again(store):
 
 def test_cancel_only_what_has_not_ended(store):
     rec, _ = store.submit(_task())
-    assert store.cancel(rec.id)
+    assert store.cancel(rec.id, rec.token)
     assert store.get(rec.id).status == "cancelled"
-    assert not store.cancel(rec.id)
+    assert not store.cancel(rec.id, rec.token)
 
 
 def test_a_restart_requeues_running_jobs_and_fails_them_after_n_attempts(tmp_path):
@@ -112,4 +112,89 @@ def test_a_synchronous_answer_is_stored_as_a_done_job(store):
     rec = store.cached(task.key())
     assert rec is not None
     assert rec.result == {"intervals": []}
-    assert rec.as_json()["links"]["self"] == f"/v1/jobs/{task.key()}"
+    assert rec.as_json()["links"]["self"] == f"/v1/jobs/{rec.id}"
+
+
+# -- issue 11: ids, tokens, quotas, retention, corruption ---------------------------------
+
+def test_ids_are_random_and_the_query_hash_is_the_dedupe_key(store):
+    rec, _ = store.submit(_task())
+    assert rec.id != _task().key()
+    assert len(rec.id) == 64
+    assert rec.token and len(rec.token) >= 32
+    again, queued = store.submit(_task())
+    assert (again.id, queued, again.token) == (rec.id, False, None)
+
+
+def test_cancel_needs_the_token(store):
+    from service.errors import Forbidden
+
+    rec, _ = store.submit(_task())
+    for wrong in (None, "", "x" * 43):
+        with pytest.raises(Forbidden):
+            store.cancel(rec.id, wrong)
+    assert store.get(rec.id).status == "queued"
+    assert store.cancel(rec.id, rec.token)
+
+
+def test_a_client_quota_and_the_byte_cap(store):
+    from service.errors import QuotaExceeded, StoreFull
+
+    store.submit(_task(1), client="a", max_client_jobs=2)
+    store.submit(_task(2), client="a", max_client_jobs=2)
+    with pytest.raises(QuotaExceeded, match="PIPECHAIN_CLIENT_JOBS"):
+        store.submit(_task(3), client="a", max_client_jobs=2)
+    store.submit(_task(3), client="b", max_client_jobs=2)  # another client is not affected
+    with pytest.raises(StoreFull, match="PIPECHAIN_STORE_MAX_BYTES"):
+        store.submit(_task(4), client="c", max_bytes=1)
+    assert not store.put_answer(_task(5), {"intervals": []}, max_bytes=1)
+
+
+def test_ended_jobs_expire(store):
+    rec, _ = store.submit(_task())
+    store.start(rec.id)
+    store.finish(rec.id, {"verdict": "none"})
+    assert store.expire(3600) == 0
+    assert store.expire(0) == 1
+    assert store.get(rec.id) is None
+
+
+def test_a_graceful_stop_does_not_count_an_attempt(store):
+    rec, _ = store.submit(_task())
+    store.start(rec.id)
+    store.requeue(rec.id)
+    assert store.get(rec.id).attempts == 0
+
+
+def test_a_corrupt_store_is_refused_loudly(tmp_path):
+    from service.jobs import StoreCorrupt
+
+    s = JobStore(tmp_path)
+    s.open()
+    for n in range(200):
+        s.submit(_task(n + 1))
+    s.close()
+    for extra in ("jobs.sqlite3-wal", "jobs.sqlite3-shm"):
+        (tmp_path / extra).unlink(missing_ok=True)
+    data = bytearray((tmp_path / "jobs.sqlite3").read_bytes())
+    middle = len(data) // 2
+    data[middle:middle + 4096] = bytes(range(256)) * 16
+    (tmp_path / "jobs.sqlite3").write_bytes(bytes(data))
+    with pytest.raises(StoreCorrupt, match="quick_check|not a usable"):
+        JobStore(tmp_path).open()
+
+
+def test_an_empty_or_missing_store_where_there_was_data_is_refused(tmp_path):
+    from service.jobs import StoreCorrupt
+
+    s = JobStore(tmp_path)
+    s.open()
+    s.submit(_task())
+    s.close()
+    (tmp_path / "jobs.sqlite3").write_bytes(b"")
+    with pytest.raises(StoreCorrupt, match="empty"):
+        JobStore(tmp_path).open()
+    (tmp_path / "jobs.sqlite3").unlink()
+    with pytest.raises(StoreCorrupt, match="missing"):
+        JobStore(tmp_path).open()
+    assert not (tmp_path / "jobs.sqlite3").exists()  # never replaced by an empty one
