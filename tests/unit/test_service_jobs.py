@@ -121,7 +121,8 @@ def test_ids_are_random_and_the_query_hash_is_the_dedupe_key(store):
     rec, _ = store.submit(_task())
     assert rec.id != _task().key()
     assert len(rec.id) == 64
-    assert rec.token and len(rec.token) >= 32
+    assert rec.token
+    assert len(rec.token) >= 32
     again, queued = store.submit(_task())
     assert (again.id, queued, again.token) == (rec.id, False, None)
 
@@ -180,7 +181,7 @@ def test_a_corrupt_store_is_refused_loudly(tmp_path):
     middle = len(data) // 2
     data[middle:middle + 4096] = bytes(range(256)) * 16
     (tmp_path / "jobs.sqlite3").write_bytes(bytes(data))
-    with pytest.raises(StoreCorrupt, match="quick_check|not a usable"):
+    with pytest.raises(StoreCorrupt, match=r"quick_check|not a usable"):
         JobStore(tmp_path).open()
 
 
