@@ -38,6 +38,9 @@ variable                       meaning                             default
 ``PIPECHAIN_RETENTION_DAYS``   ended jobs expire after             7
 ``PIPECHAIN_CLIENT_JOBS``      queued/running jobs per client      8
 ``PIPECHAIN_STORE_MAX_BYTES``  job store size (507 beyond)         1 GiB
+``PIPECHAIN_PROCESSES``        server processes (one store)        1
+``PIPECHAIN_HTTP``             h11 or httptools                    h11
+``PIPECHAIN_LOOP``             asyncio or uvloop                   asyncio
 =============================  ==================================  ===================
 
 The connection settings are uvicorn's (:mod:`service.server`, ``pipechain serve``).
@@ -93,6 +96,9 @@ _ENV: dict[str, str] = {
     "retention_days": "PIPECHAIN_RETENTION_DAYS",
     "client_jobs": "PIPECHAIN_CLIENT_JOBS",
     "store_max_bytes": "PIPECHAIN_STORE_MAX_BYTES",
+    "processes": "PIPECHAIN_PROCESSES",
+    "http": "PIPECHAIN_HTTP",
+    "loop": "PIPECHAIN_LOOP",
 }
 
 
@@ -135,6 +141,9 @@ class Settings:
     retention_days: float = 7.0
     client_jobs: int = 8
     store_max_bytes: int = 1 << 30
+    processes: int = 1
+    http: str = "h11"
+    loop: str = "asyncio"
     task_runner: str = "service.caps:run_capped_task"
 
     def __post_init__(self) -> None:
@@ -145,13 +154,17 @@ class Settings:
                      "max_rlimit", "job_attempts", "decide_workers", "inline_threads",
                      "max_itinerary", "max_answer_bytes", "max_batch_bytes", "http_max_trace",
                      "max_connections", "keep_alive_s", "grace_s", "client_jobs",
-                     "store_max_bytes"):
+                     "store_max_bytes", "processes"):
             if getattr(self, name) < 1:
                 raise ValueError(f"setting {name} must be >= 1 (got {getattr(self, name)})")
         for name in ("sync_wall_s", "job_wall_s", "inline_decide_s", "parse_wall_s",
                      "decide_wall_s", "head_timeout_s", "body_timeout_s", "retention_days"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"setting {name} must be > 0 (got {getattr(self, name)})")
+        if self.http not in ("h11", "httptools"):
+            raise ValueError(f"setting http must be h11 or httptools (got {self.http!r})")
+        if self.loop not in ("asyncio", "uvloop"):
+            raise ValueError(f"setting loop must be asyncio or uvloop (got {self.loop!r})")
         if self.job_concurrency > self.workers:  # type: ignore[operator]
             raise ValueError("setting job_concurrency must be <= workers")
         for name in ("timeout_ms", "rlimit"):

@@ -44,7 +44,7 @@ class Service:
 
     @classmethod
     async def start(cls, settings: Settings) -> Service:
-        store = JobStore(settings.data_dir)
+        store = JobStore(settings.data_dir, shared=settings.processes > 1)
         await asyncio.to_thread(store.open)
         pool = WorkerPool(size=settings.workers, max_tasks=settings.worker_tasks,
                           memory_mb=settings.worker_memory_mb, runner=settings.task_runner)

@@ -142,32 +142,61 @@ def _iso(t: float | None) -> str | None:
 class JobStore:
     """Jobs and their results in ``DATA_DIR/jobs.sqlite3``."""
 
-    def __init__(self, data_dir: Path) -> None:
+    def __init__(self, data_dir: Path, *, shared: bool = False) -> None:
         self.data_dir = Path(data_dir)
         self.path = self.data_dir / "jobs.sqlite3"
+        self.shared = shared
         self._lock = threading.Lock()
         self._db: sqlite3.Connection | None = None
         self._lockfile: int | None = None
 
+    @property
+    def owner(self) -> bool:
+        """Whether this process holds the directory's lock (and so runs the jobs)."""
+        return self._lockfile is not None
+
     def open(self) -> None:
-        """Create the directory and the schema, and lock the directory for this process."""
+        """Create the directory and the schema, and lock the directory for this process.
+
+        With ``shared`` (several server processes on one directory) a second process opens
+        the store too, without the lock: it stores and reads jobs, the lock's holder runs
+        them (:meth:`try_own` takes the lock over when its holder is gone).  Without, a
+        second server is :class:`StoreLocked`.
+        """
         self.data_dir.mkdir(parents=True, exist_ok=True)
+        opening = os.open(self.data_dir / "open.lock", os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(opening, fcntl.LOCK_EX)  # one process checks and migrates at a time
+            if not self.try_own() and not self.shared:
+                raise StoreLocked(f"{self.data_dir} is in use by another pipechain server; "
+                                  "give each server its own PIPECHAIN_DATA")
+            try:
+                self._db = self._connect()
+            except BaseException:
+                self._release()
+                raise
+        finally:
+            os.close(opening)
+
+    def try_own(self) -> bool:
+        """Take the directory's lock if no process holds it; True if this one holds it."""
+        if self._lockfile is not None:
+            return True
         fd = os.open(self.data_dir / "server.lock", os.O_RDWR | os.O_CREAT, 0o644)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             os.close(fd)
-            raise StoreLocked(f"{self.data_dir} is in use by another pipechain server; "
-                              "give each server its own PIPECHAIN_DATA") from None
+            return False
         os.ftruncate(fd, 0)
         os.write(fd, f"{os.getpid()}\n".encode())
         self._lockfile = fd
-        try:
-            self._db = self._connect()
-        except BaseException:
+        return True
+
+    def _release(self) -> None:
+        if self._lockfile is not None:
+            os.close(self._lockfile)  # releases the flock
             self._lockfile = None
-            os.close(fd)
-            raise
 
     @property
     def marker(self) -> Path:
@@ -182,7 +211,8 @@ class JobStore:
                 "where a job store was; refusing to start with an empty one: restore the "
                 "file, or move the directory aside")
         try:
-            db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None)
+            db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None,
+                                 timeout=10.0)  # another process may hold the write lock
             problems = self._quick_check(db)
             if problems:
                 db.close()
@@ -233,9 +263,7 @@ class JobStore:
             if self._db is not None:
                 self._db.close()
                 self._db = None
-            if self._lockfile is not None:
-                os.close(self._lockfile)  # releases the flock
-                self._lockfile = None
+            self._release()
 
     def _conn(self) -> sqlite3.Connection:
         if self._db is None:
@@ -355,6 +383,23 @@ class JobStore:
                 "UPDATE jobs SET status = 'cancelled', finished = ? "
                 "WHERE id = ? AND status IN ('queued', 'running')", (time.time(), job_id))
         return cur.rowcount == 1
+
+    def queued(self) -> list[str]:
+        """The queued jobs' ids, oldest first (another process may have queued them)."""
+        with self._lock:
+            rows = self._conn().execute("SELECT id FROM jobs WHERE status = 'queued' "
+                                        "ORDER BY created").fetchall()
+        return [r[0] for r in rows]
+
+    def statuses(self, job_ids: list[str]) -> dict[str, str]:
+        """The status of each job of ``job_ids`` that exists."""
+        if not job_ids:
+            return {}
+        marks = ", ".join("?" * len(job_ids))
+        with self._lock:
+            rows = self._conn().execute(f"SELECT id, status FROM jobs WHERE id IN ({marks})",
+                                        job_ids).fetchall()
+        return {r[0]: r[1] for r in rows}
 
     def expire(self, retention_s: float) -> int:
         """Delete the jobs that ended more than ``retention_s`` ago; how many went."""

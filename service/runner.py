@@ -37,6 +37,8 @@ __all__ = ["JobRunner", "outcome_error", "unknown_answer"]
 log = logging.getLogger("service.runner")
 
 EXPIRY_S = 3600.0
+POLL_S = 0.5    # a shared store: how often the owner looks for others' submits and cancels
+OWNER_S = 2.0   # a shared store: how often a non-owner tries to take over
 
 
 def unknown_answer(reason: str) -> dict[str, Any]:
@@ -71,14 +73,56 @@ class JobRunner:
         self._queue: asyncio.Queue[str] = asyncio.Queue()
         self._running: dict[str, asyncio.Task[TaskOutcome]] = {}
         self._consumers: list[asyncio.Task[None]] = []
+        self._known: set[str] = set()  # queued in ``_queue`` and not yet taken
 
     async def start(self) -> None:
-        """Resume the jobs that a previous server left queued or running."""
+        """Resume the jobs that a previous server left queued or running.
+
+        In a shared store (several server processes) only the process that holds the
+        directory's lock runs jobs; the others store them, and take over when it is gone.
+        """
+        if self.store.owner:
+            await self._own()
+        else:
+            self._consumers.append(asyncio.create_task(self._await_ownership(),
+                                                       name="pipechain-jobs-standby"))
+
+    async def _own(self) -> None:
         for job_id in await asyncio.to_thread(self.store.recover, self.settings.job_attempts):
-            self._queue.put_nowait(job_id)
-        self._consumers = [asyncio.create_task(self._consume(), name=f"pipechain-jobs-{n}")
-                           for n in range(self.settings.job_concurrency or 1)]
+            self._enqueue(job_id)
+        self._consumers += [asyncio.create_task(self._consume(), name=f"pipechain-jobs-{n}")
+                            for n in range(self.settings.job_concurrency or 1)]
         self._consumers.append(asyncio.create_task(self._expire(), name="pipechain-expiry"))
+        if self.store.shared:
+            self._consumers.append(asyncio.create_task(self._poll(), name="pipechain-poll"))
+
+    def _enqueue(self, job_id: str) -> None:
+        if job_id not in self._known:
+            self._known.add(job_id)
+            self._queue.put_nowait(job_id)
+
+    async def _await_ownership(self) -> None:
+        while not await asyncio.to_thread(self.store.try_own):
+            await asyncio.sleep(OWNER_S)
+        log.info("this process now runs the jobs of %s", self.store.data_dir)
+        await self._own()
+
+    async def _poll(self) -> None:
+        """The owner of a shared store: queue what other processes submitted, and stop
+        what they cancelled."""
+        while True:
+            await asyncio.sleep(POLL_S)
+            try:
+                for job_id in await asyncio.to_thread(self.store.queued):
+                    self._enqueue(job_id)
+                running = list(self._running)
+                statuses = await asyncio.to_thread(self.store.statuses, running)
+                for job_id in running:
+                    task = self._running.get(job_id)
+                    if task is not None and statuses.get(job_id, "cancelled") == "cancelled":
+                        task.cancel()
+            except Exception:  # pragma: no cover - logged; the next round tries again
+                log.exception("could not poll the shared job store")
 
     async def _expire(self) -> None:
         while True:
@@ -109,8 +153,8 @@ class JobRunner:
         record, queued = await asyncio.to_thread(
             self.store.submit, task, client=client, max_client_jobs=self.settings.client_jobs,
             max_bytes=self.settings.store_max_bytes)
-        if queued:
-            self._queue.put_nowait(record.id)
+        if queued and self.store.owner:
+            self._enqueue(record.id)
         return record, queued
 
     async def cancel(self, job_id: str, token: str | None) -> JobRecord | None:
@@ -124,6 +168,7 @@ class JobRunner:
     async def _consume(self) -> None:
         while True:
             job_id = await self._queue.get()
+            self._known.discard(job_id)
             if not await asyncio.to_thread(self.store.start, job_id):
                 continue  # cancelled, or already taken
             record = await asyncio.to_thread(self.store.get, job_id)

@@ -11,6 +11,10 @@ variable                       meaning                                      defa
 ``PIPECHAIN_BODY_TIMEOUT_S``   a body chunk must arrive within (408 else)   10
 ``PIPECHAIN_GRACE_S``          SIGTERM: in-flight requests get this long,   10
                                then they are cancelled and the server exits
+``PIPECHAIN_PROCESSES``        server processes on one socket and store     1
+``PIPECHAIN_HTTP``             ``h11`` or ``httptools`` (needs the extra     h11
+                               ``pipechain[fast]``)
+``PIPECHAIN_LOOP``             ``asyncio`` or ``uvloop`` (``[fast]``)       asyncio
 =============================  ===========================================  =========
 
 uvicorn closes idle keep-alive connections but not one that never completes its request
@@ -23,24 +27,53 @@ accepts when file descriptors run out) are logged once per ``LOG_INTERVAL_S``.
 from __future__ import annotations
 
 import asyncio
+import functools
 import logging
 import time
 from typing import Any
 
 from uvicorn.protocols.http.h11_impl import H11Protocol
 
-from service.config import Settings
+from service.config import Settings, load_settings
 
-__all__ = ["HeadTimeoutProtocol", "OncePerInterval", "config", "run"]
+__all__ = ["HeadTimeoutHttpTools", "HeadTimeoutProtocol", "OncePerInterval", "config", "run"]
 
 LOG_INTERVAL_S = 10.0
 MAX_HEAD_BYTES = 16 << 10
 
 
-class HeadTimeoutProtocol(H11Protocol):
-    """uvicorn's h11 protocol, closing a connection whose request head is late."""
+@functools.cache
+def _head_timeout_s() -> float:
+    """The head clock of this process (a worker process reads its own environment)."""
+    return load_settings().head_timeout_s
 
-    head_timeout_s: float = 10.0
+
+class _HeadClock:
+    """The head clock, mixed into uvicorn's h11 and httptools protocols."""
+
+    cycle: Any
+    loop: asyncio.AbstractEventLoop
+    transport: asyncio.Transport
+
+    def _arm_head_timer(self) -> None:
+        timer = getattr(self, "_head_timer", None)
+        if timer is not None:
+            timer.cancel()
+        self._armed_cycle = self.cycle
+        self._head_timer = self.loop.call_later(_head_timeout_s(), self._head_late)
+
+    def _disarm_head_timer(self) -> None:
+        timer = getattr(self, "_head_timer", None)
+        if timer is not None:
+            timer.cancel()
+
+    def _head_late(self) -> None:
+        if self.cycle is self._armed_cycle and not self.transport.is_closing():
+            self.transport.close()  # no new request head since the timer was armed
+
+
+class HeadTimeoutProtocol(_HeadClock, H11Protocol):
+    """uvicorn's h11 protocol, closing a connection whose request head is late."""
 
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         super().connection_made(transport)
@@ -51,21 +84,30 @@ class HeadTimeoutProtocol(H11Protocol):
         self._arm_head_timer()
 
     def connection_lost(self, exc: Exception | None) -> None:
-        timer = getattr(self, "_head_timer", None)
-        if timer is not None:
-            timer.cancel()
+        self._disarm_head_timer()
         super().connection_lost(exc)
 
-    def _arm_head_timer(self) -> None:
-        timer = getattr(self, "_head_timer", None)
-        if timer is not None:
-            timer.cancel()
-        self._armed_cycle = self.cycle
-        self._head_timer = self.loop.call_later(self.head_timeout_s, self._head_late)
 
-    def _head_late(self) -> None:
-        if self.cycle is self._armed_cycle and not self.transport.is_closing():
-            self.transport.close()  # no new request head since the timer was armed
+try:  # the extra pipechain[fast]
+    from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
+except ImportError:  # pragma: no cover - without the extra, PIPECHAIN_HTTP=h11 only
+    HttpToolsProtocol = None  # type: ignore[misc,assignment]
+
+if HttpToolsProtocol is not None:
+    class HeadTimeoutHttpTools(_HeadClock, HttpToolsProtocol):  # type: ignore[misc,valid-type]
+        """uvicorn's httptools protocol (``PIPECHAIN_HTTP=httptools``), with the head clock."""
+
+        def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
+            super().connection_made(transport)
+            self._arm_head_timer()
+
+        def on_response_complete(self) -> None:
+            super().on_response_complete()
+            self._arm_head_timer()
+
+        def connection_lost(self, exc: Exception | None) -> None:
+            self._disarm_head_timer()
+            super().connection_lost(exc)
 
 
 class OncePerInterval(logging.Filter):
@@ -94,21 +136,35 @@ def config(settings: Settings, *, host: str, port: int, access_log: bool = False
     """The uvicorn configuration of a bounded server for ``service.app:app``."""
     import uvicorn
 
-    protocol = type("BoundedH11", (HeadTimeoutProtocol,),
-                    {"head_timeout_s": settings.head_timeout_s})
+    protocol: type = HeadTimeoutProtocol
+    if settings.http == "httptools":
+        if HttpToolsProtocol is None:
+            raise RuntimeError("PIPECHAIN_HTTP=httptools needs httptools: pip install "
+                               "'pipechain[fast]'")
+        protocol = HeadTimeoutHttpTools
     return uvicorn.Config(
         "service.app:app", host=host, port=port, log_level="info", access_log=access_log,
-        http=protocol, limit_concurrency=settings.max_connections,
+        http=protocol, loop=settings.loop, workers=settings.processes,
+        limit_concurrency=settings.max_connections,
         timeout_keep_alive=settings.keep_alive_s,
         timeout_graceful_shutdown=settings.grace_s,
         h11_max_incomplete_event_size=MAX_HEAD_BYTES, **extra)
 
 
 def run(settings: Settings, *, host: str, port: int, access_log: bool = False) -> None:
-    """Serve until SIGTERM / SIGINT, then stop within the grace period."""
+    """Serve until SIGTERM / SIGINT, then stop within the grace period.
+
+    With ``processes > 1`` uvicorn's supervisor runs that many server processes on one
+    socket; they share the job store (:class:`service.jobs.JobStore` ``shared``).
+    """
     import uvicorn
+    from uvicorn.supervisors import Multiprocess
 
     once = OncePerInterval()
     for name in ("asyncio", "uvicorn.error"):
         logging.getLogger(name).addFilter(once)
-    uvicorn.Server(config(settings, host=host, port=port, access_log=access_log)).run()
+    chosen = config(settings, host=host, port=port, access_log=access_log)
+    if settings.processes > 1:
+        Multiprocess(chosen, sockets=[chosen.bind_socket()]).run()
+    else:
+        uvicorn.Server(chosen).run()

@@ -103,3 +103,27 @@ def test_connections_beyond_the_cap_get_a_clean_503(serve):
             s.close()
     time.sleep(0.3)
     assert httpx.get(f"{url}/healthz", timeout=5).status_code == 200
+
+
+def test_two_server_processes_share_one_job_store(serve):
+    proc, _, url = serve(PIPECHAIN_PROCESSES="2", PIPECHAIN_WORKERS="1",
+                         PIPECHAIN_DECIDE_WORKERS="1", PIPECHAIN_GRACE_S="2")
+    spec = {"chain": {"lengths": ["5", "3"], "turns": ["right"]},
+            "start": {"slope": "3/2"}}
+    with httpx.Client(base_url=url, timeout=60) as http:
+        ids = set()
+        for n in range(6):  # new connections: both processes take some of them
+            with httpx.Client(base_url=url, timeout=60) as one:
+                r = one.post("/v1/jobs", json={"kind": "orbits", "spec": spec, "period": n + 1})
+                assert r.status_code in (200, 202), r.text
+                ids.add((r.json()["id"], r.json().get("token")))
+        deadline = time.monotonic() + 120
+        for job_id, _ in ids:
+            while (job := http.get(f"/v1/jobs/{job_id}").json())["status"] != "done":
+                assert job["status"] in ("queued", "running"), job
+                assert time.monotonic() < deadline, job
+                time.sleep(0.2)
+        again = http.post("/v1/jobs", json={"kind": "orbits", "spec": spec, "period": 1})
+        assert again.status_code == 200  # the dedupe key is shared
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(30)
