@@ -8,7 +8,7 @@ export PYTHONHASHSEED := 0
 $(VENV_OK): pyproject.toml constraints.txt
 	python3 -m venv .venv
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,dev,plot,dask]'
+	$(PY) -m pip install --quiet -c constraints.txt -e '.[test,dev,plot,dask,fast]'
 	touch $(VENV_OK)
 
 setup: $(VENV_OK)
@@ -55,7 +55,7 @@ docs: $(VENV_OK)
 lock:
 	rm -rf .venv-lock && python3 -m venv .venv-lock
 	.venv-lock/bin/python -m pip install --quiet --upgrade pip
-	.venv-lock/bin/python -m pip install --quiet -e '.[test,dev,plot,dask]'
+	.venv-lock/bin/python -m pip install --quiet -e '.[test,dev,plot,dask,fast]'
 	{ echo "# The full lock: pip freeze of a fresh venv with every extra (make lock regenerates it)."; \
 	  .venv-lock/bin/python -m pip freeze --exclude-editable; } > constraints.txt
 	rm -rf .venv-lock

@@ -56,11 +56,21 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def start_server(port: int, data_dir: str) -> subprocess.Popen[bytes]:
-    env = {**os.environ, "PIPECHAIN_DATA": data_dir, "PYTHONPATH": str(ROOT)}
+SERVED = (  # (name, uvicorn --http, --loop, --workers)
+    ("h11/asyncio, 1 process", "h11", "asyncio", 1),
+    ("httptools/uvloop, 1 process", "httptools", "uvloop", 1),
+    ("httptools/uvloop, 2 processes", "httptools", "uvloop", 2),
+)
+
+
+def start_server(port: int, data_dir: str, *, app: str = "service.app:app", http: str = "h11",
+                 loop: str = "asyncio", processes: int = 1) -> subprocess.Popen[bytes]:
+    env = {**os.environ, "PIPECHAIN_DATA": data_dir, "PYTHONPATH": str(ROOT),
+           "PIPECHAIN_PROCESSES": str(processes)}
     proc = subprocess.Popen(
-        [sys.executable, "-m", "uvicorn", "service.app:app", "--host", HOST, "--port",
-         str(port), "--log-level", "warning", "--no-access-log"],
+        [sys.executable, "-m", "uvicorn", app, "--host", HOST, "--port",
+         str(port), "--log-level", "warning", "--no-access-log", "--http", http,
+         "--loop", loop, "--workers", str(processes)],
         cwd=ROOT, env=env)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
@@ -122,19 +132,44 @@ async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str,
 
 
 def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
-        seconds: float = SECONDS) -> list[dict[str, Any]]:
+        seconds: float = SECONDS, **served: Any) -> list[dict[str, Any]]:
     """Start a server, measure each concurrency level, stop the server."""
-    with serving() as (port, _data):
+    with serving(**served) as (port, _data):
         asyncio.run(_level(port, 4, WARMUP, seconds))
         return [asyncio.run(_level(port, c, total, seconds)) for c in levels]
 
 
+def compare(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
+            seconds: float = SECONDS) -> list[dict[str, Any]]:
+    """Decide beside the bare endpoint, for each way of serving (:data:`SERVED`) that the
+    installed packages allow (httptools and uvloop are the ``[fast]`` extra)."""
+    import importlib.util
+
+    rows: list[dict[str, Any]] = []
+    for name, http, loop, processes in SERVED:
+        if http == "httptools" and importlib.util.find_spec("httptools") is None:
+            continue
+        if loop == "uvloop" and importlib.util.find_spec("uvloop") is None:
+            continue
+        for app in ("service.app:app", "bench.bare:app"):
+            for r in run(levels, total, seconds, app=app, http=http, loop=loop,
+                         processes=processes):
+                rows.append({"served": name, "app": "decide" if app.startswith("service")
+                             else "bare", **r})
+    by = {(r["served"], r["app"], r["connections"]): r for r in rows}
+    for r in rows:
+        bare = by.get((r["served"], "bare", r["connections"]))
+        if r["app"] == "decide" and bare:
+            r["of_bare"] = r["req_per_s"] / bare["req_per_s"]
+    return rows
+
+
 @contextlib.contextmanager
-def serving() -> Iterator[tuple[int, str]]:
+def serving(**served: Any) -> Iterator[tuple[int, str]]:
     """A server on a free loopback port with a temporary data directory, stopped after."""
     port = free_port()
     with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
-        proc = start_server(port, data)
+        proc = start_server(port, data, **served)
         try:
             yield port, data
         finally:
@@ -223,6 +258,7 @@ def main() -> None:
     for r in rows:
         r["chain"] = "5 segments, slope 3/7"
     report("service_decide", rows)
+    report("service_decide_vs_bare", compare())
     report("service_decide_wrk", with_wrk())
     report("service_decide_breakdown", breakdown(rows[0]["p50_ms"]))
 
