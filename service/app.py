@@ -20,6 +20,7 @@ from service.bodylimit import BodyLimit
 from service.config import Settings, load_settings
 from service.errors import install_handlers
 from service.facade import Service
+from service.hygiene import Hygiene, allowed_methods
 from service.models import JOB_KINDS, MAX_BATCH
 from service.routes import router
 from service.tasks import versions
@@ -76,6 +77,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.state.settings = chosen
     install_handlers(application, union_tags=JOB_KINDS)
     application.include_router(router)
+    application.add_middleware(Hygiene, allowed=allowed_methods(application))
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,
                                timeout_s=chosen.body_timeout_s)
 

@@ -15,7 +15,7 @@ from typing import Any
 
 from service.errors import BodyTooLarge, error_body, status_of
 
-__all__ = ["BodyLimit"]
+__all__ = ["ASGIApp", "BodyLimit", "Message", "Receive", "Scope", "Send", "send_error"]
 
 Scope = MutableMapping[str, Any]
 Message = MutableMapping[str, Any]
@@ -47,7 +47,7 @@ class BodyLimit:
             try:
                 message = await asyncio.wait_for(receive(), self.timeout_s)
             except TimeoutError:
-                await _send_error(send, 408, {"error": {
+                await send_error(send, 408, {"error": {
                     "type": "RequestTimeout", "field": "",
                     "message": f"no part of the body arrived within {self.timeout_s:g} s "
                                "(PIPECHAIN_BODY_TIMEOUT_S)"}})
@@ -66,10 +66,11 @@ class BodyLimit:
 
     async def _reject(self, send: Send, what: str) -> None:
         exc = BodyTooLarge(f"{what}; the limit is {self.max_bytes} bytes")
-        await _send_error(send, status_of(exc), error_body(exc))
+        await send_error(send, status_of(exc), error_body(exc))
 
 
-async def _send_error(send: Send, status: int, body: dict[str, Any]) -> None:
+async def send_error(send: Send, status: int, body: dict[str, Any]) -> None:
+    """Answer ``status`` with the JSON ``body`` and close the connection."""
     payload = json.dumps(body).encode()
     await send({"type": "http.response.start", "status": status,
                 "headers": [(b"content-type", b"application/json"),

@@ -177,8 +177,11 @@ class ErrorBody(BaseModel):
 
 
 ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
-    400: {"model": ErrorBody, "description": "the body is not valid JSON"},
+    400: {"model": ErrorBody, "description": "the body is not strict JSON (UTF-8, no NaN, no "
+                                            "duplicate keys, bounded depth); the message "
+                                            "says why"},
     413: {"model": ErrorBody, "description": "the body is larger than the server's limit"},
+    415: {"model": ErrorBody, "description": "the body is not Content-Type: application/json"},
     422: {"model": ErrorBody, "description": "invalid input; `field` says where"},
     500: {"model": ErrorBody, "description": "a solver or worker failure (never a verdict)"},
 }

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import asyncio
 import ctypes
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -88,10 +89,26 @@ def _body(call: _Call, fn: Callable[..., T], args: tuple[Any, ...]) -> tuple[boo
         return False, None
 
 
+def _quiet_overruns() -> None:
+    """Drop the interpreter's report of an :class:`Overrun` that landed where exceptions
+    cannot propagate (a ``__del__``, a ``gc`` callback): the lane raises it again."""
+    previous = sys.unraisablehook
+    if getattr(previous, "pipechain_quiet", False):
+        return
+
+    def hook(unraisable: Any) -> None:
+        if unraisable.exc_type is not Overrun:
+            previous(unraisable)
+
+    hook.pipechain_quiet = True  # type: ignore[attr-defined]
+    sys.unraisablehook = hook
+
+
 class InlineLane:
     """``threads`` threads for bounded in-process calls (:meth:`run`)."""
 
     def __init__(self, *, threads: int, name: str = "pipechain-inline") -> None:
+        _quiet_overruns()
         self.threads = threads
         self._executor = ThreadPoolExecutor(max_workers=threads, thread_name_prefix=name)
         self.counts = {"calls": 0, "overruns": 0}

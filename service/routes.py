@@ -209,7 +209,7 @@ async def _decide_item(service: Service, item: Any, index: int, options: dict[st
 @router.post("/v1/decide:batch", tags=["decide"], summary=f"Decide up to {MAX_BATCH} specs",
              responses={200: {"model": BatchAnswer}, **ERROR_RESPONSES})
 async def decide_batch(
-    specs: Annotated[list[dict[str, Any]], Body(
+    specs: Annotated[list[Any], Body(
         max_length=MAX_BATCH, description=f"a JSON array of at most {MAX_BATCH} specs (see "
         "Spec); each invalid one gets its error in its place", examples=[[FIVE_SEGMENTS]])],
     request: Request, budget: Budget = DEFAULT_BUDGET, trace: Trace = None,

@@ -279,7 +279,7 @@ class WorkerPool:
             if f.cancelled() or f.exception() is not None:
                 return
             worker = f.result()
-            if self._closed or len(self._idle) + len(self._busy) >= self.size:
+            if self._closed or len(self._idle) + len(self._busy) + self._warming >= self.size:
                 self._discard(worker, kill=True)
             else:
                 self._idle.append(worker)
@@ -311,8 +311,14 @@ class WorkerPool:
                                reason=f"no worker became free within {wall_s:g} s")
         worker: _Worker | None = None
         try:
-            worker = self._idle.pop() if self._idle else \
-                await loop.run_in_executor(self._threads, self._spawn)
+            if self._idle:
+                worker = self._idle.pop()
+            else:  # counted while it starts, so that a prewarm does not overfill the pool
+                self._warming += 1
+                try:
+                    worker = await loop.run_in_executor(self._threads, self._spawn)
+                finally:
+                    self._warming -= 1
             self._busy.add(worker)
             fut = loop.run_in_executor(self._threads, worker.call, message,
                                        deadline - loop.time(), wall_s)

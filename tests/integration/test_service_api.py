@@ -198,7 +198,9 @@ def test_batch_has_a_documented_maximum(client):
     assert client.post("/v1/decide:batch", json=[SPEC] * 256).status_code == 200
     err = _error(client.post("/v1/decide:batch", json=[SPEC] * 257), 422)
     assert "256" in err["message"]
-    assert _error(client.post("/v1/decide:batch", json=[SPEC, 7]), 422)["field"] == "[1]"
+    mixed = client.post("/v1/decide:batch", json=[SPEC, 7])  # answered item by item
+    assert mixed.status_code == 200
+    assert mixed.json()["results"][1]["error"]["type"] == "InvalidInput"
 
 
 # -- partition, prove, orbits -------------------------------------------------------------

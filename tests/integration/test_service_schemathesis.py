@@ -47,7 +47,8 @@ CONFIG = schemathesis.Config.from_dict({
 
 APP = create_app(Settings(data_dir=DATA, workers=2, job_concurrency=1, sync_wall_s=1.0,
                           job_wall_s=1.0, timeout_ms=1000, rlimit=200_000,
-                          max_timeout_ms=2000, max_rlimit=1_000_000))
+                          max_timeout_ms=2000, max_rlimit=1_000_000,
+                          client_jobs=1_000_000))  # one client sends every request here
 SCHEMA = schemathesis.openapi.from_path(OPENAPI, config=CONFIG)
 SCHEMA.app = APP
 

@@ -157,3 +157,20 @@ def test_the_event_loop_keeps_running_while_a_task_runs():
     ticks, out = _run(pool, go)
     assert out.ending is Ending.OK
     assert ticks > 50
+
+
+def test_the_pool_never_holds_more_workers_than_its_size():
+    pool = _pool("echo", size=2)
+
+    async def go():
+        # tasks arrive while the prewarmed workers are still starting
+        await asyncio.gather(*(pool.run({"n": n}, wall_s=120) for n in range(4)))
+        for _ in range(100):  # let the prewarms settle
+            if pool._warming == 0:
+                break
+            await asyncio.sleep(0.1)
+        await asyncio.sleep(0.5)
+        return pool.stats()
+
+    stats = _run(pool, go)
+    assert stats["idle"] + stats["busy"] <= stats["size"] == 2, stats
