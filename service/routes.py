@@ -233,7 +233,7 @@ async def decide_batch(
 
 
 async def _answer(request: Request, task: WorkerTask) -> JSONResponse:
-    result, cached = await _service(request).answer(task)
+    result, cached = await until_disconnected(request, _service(request).answer(task))
     return JSONResponse(result, headers={"X-Pipechain-Cache": "hit" if cached else "miss"})
 
 
@@ -275,7 +275,7 @@ async def render(spec: Annotated[SpecIn, Body(examples=[SPEC_EXAMPLE, PARTITION_
                  parsed: Annotated[Any, _parsed("render")]) -> Response:
     """Drawn by the solver's renderer (:func:`solver.render.spec_svg`), in a worker."""
     task = render_task(*parsed[:2])
-    result = await _service(request).compute(task)
+    result = await until_disconnected(request, _service(request).compute(task))
     return Response(result["svg"], media_type="image/svg+xml")
 
 

@@ -5,6 +5,7 @@ A real uvicorn server with short clocks, so that each cut-off shows within secon
 
 from __future__ import annotations
 
+import contextlib
 import statistics
 import threading
 import time
@@ -114,3 +115,36 @@ def test_the_amplification_batch_is_answered_under_the_cap(server):
                         "no worker became free")), item
         else:
             assert "trace" in item["truncated"]
+
+
+# a slope-range proof whose encoding alone takes seconds (as in test_service_api)
+SLOW_PROVE = {"quantifier": "for-all", "outcomes": ["exit"], "steps": 80,
+              "slope_range": ["1/3", "3"], "limits": {"timeout_ms": 600000},
+              "spec": {"chain": {"lengths": ["7/3", "5/2", "11/4", "3"],
+                                 "turns": ["left", "right", "left"]},
+                       "start": {"heading": "up"}}}
+
+
+def test_heavy_z3_work_does_not_delay_decisions(server):
+    def prove():
+        with contextlib.suppress(httpx.HTTPError):  # the client gives up; the server stops
+            httpx.post(f"{server.url}/v1/prove", json=SLOW_PROVE, timeout=8)
+
+    threads = [threading.Thread(target=prove) for _ in range(2)]
+    for t in threads:
+        t.start()
+    time.sleep(2.0)  # both heavy workers are busy now
+    irrational = {"chain": QUICK["chain"], "start": {"y0": "1/3", "slope": "sqrt(2)"}}
+    with httpx.Client(base_url=server.url, timeout=30) as http:
+        t0 = time.monotonic()
+        assert http.post("/v1/decide", json=irrational).status_code == 200
+        irrational_s = time.monotonic() - t0
+        quick = []
+        for _ in range(10):
+            t0 = time.monotonic()
+            assert http.post("/v1/decide", json=QUICK).status_code == 200
+            quick.append(time.monotonic() - t0)
+    for t in threads:
+        t.join(30)
+    assert irrational_s < 3.0, irrational_s  # its own pool, not behind the proofs
+    assert statistics.median(quick) < 0.1, quick
