@@ -39,14 +39,17 @@ _COSTLY = ("slope", "angle", "velocity")
 
 
 def _costly_field(body: object, where: str) -> str:
-    """The field that most likely made a parse slow: the first non-integer slope text."""
+    """The field that most likely made a parse slow: the first slope, angle or velocity
+    written with a function (``tan``, ``sqrt``, ...)."""
     spec = body.get(where) if where and isinstance(body, dict) else body
     start = spec.get("start") if isinstance(spec, dict) else None
     if isinstance(start, dict):
         for name in _COSTLY:
-            if isinstance(start.get(name), str | list):
+            value = start.get(name)
+            texts = value if isinstance(value, list) else [value]
+            if any(isinstance(t, str) and any(c.isalpha() for c in t) for t in texts):
                 return f"{where}.start.{name}" if where else f"start.{name}"
-    return where
+    return where  # plain numbers: the chain as a whole was too costly
 
 
 async def parse_bounded(service: Service, body: object, *, kind: str,
