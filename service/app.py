@@ -13,11 +13,12 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
 
-from fastapi import FastAPI
-from fastapi.responses import FileResponse
+from fastapi import FastAPI, Request
+from fastapi.responses import FileResponse, Response
 
 from service.bodylimit import BodyLimit
 from service.config import Settings, load_settings
+from service.decisions import ClientGone
 from service.errors import install_handlers
 from service.facade import Service
 from service.hygiene import Hygiene, allowed_methods
@@ -76,6 +77,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                           description=DESCRIPTION, openapi_tags=TAGS, lifespan=lifespan)
     application.state.settings = chosen
     install_handlers(application, union_tags=JOB_KINDS)
+
+    async def on_client_gone(request: Request, exc: Exception) -> Response:
+        return Response(status_code=499)  # nobody reads it; no log line per disconnect
+
+    application.add_exception_handler(ClientGone, on_client_gone)
     application.include_router(router)
     application.add_middleware(Hygiene, allowed=allowed_methods(application))
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,

@@ -23,6 +23,8 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
+from service.tasks import run_worker_task
+
 __all__ = ["AnswerCaps", "batch_overflow", "cap_decision", "json_size", "run_capped_task"]
 
 
@@ -94,9 +96,11 @@ def batch_overflow(index: int, limit: int) -> dict[str, Any]:
 
 
 def run_capped_task(message: dict[str, Any]) -> dict[str, Any]:
-    """A worker's task runner: :func:`service.tasks.run_worker_task`, a decision capped."""
-    from service.tasks import run_worker_task
+    """A worker's task runner: :func:`service.tasks.run_worker_task`, a decision capped.
 
+    A worker imports this module before it says it is ready, and with it the solver
+    (:mod:`service.tasks`): the first task does not pay for the imports.
+    """
     result = run_worker_task(message)
     caps = message.get("caps")
     if message.get("kind") == "decide" and isinstance(caps, dict):

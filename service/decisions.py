@@ -30,7 +30,8 @@ from solver.answer import answer_json
 from solver.errors import LimitReached
 from solver.query import DecideQuery, Query, parse_query
 
-__all__ = ["clamp_trace", "decide_bounded", "parse_bounded", "until_disconnected"]
+__all__ = ["ClientGone", "clamp_trace", "decide_bounded", "parse_bounded",
+           "until_disconnected"]
 
 T = TypeVar("T")
 
@@ -95,8 +96,12 @@ async def decide_bounded(service: Service, query: DecideQuery, spec: object, *,
                         trace_cap=service.settings.http_max_trace)
 
 
+class ClientGone(Exception):
+    """The client disconnected before its answer was ready; the work was cancelled."""
+
+
 async def until_disconnected(request: Request, work: Awaitable[T]) -> T:
-    """Await ``work``; cancel it (and raise CancelledError) if the client disconnects."""
+    """Await ``work``; cancel it (and raise :class:`ClientGone`) if the client disconnects."""
     task = asyncio.ensure_future(work)
     try:
         while True:
@@ -107,7 +112,7 @@ async def until_disconnected(request: Request, work: Awaitable[T]) -> T:
                 task.cancel()
                 with contextlib.suppress(asyncio.CancelledError, Exception):
                     await task
-                raise asyncio.CancelledError("the client disconnected")
+                raise ClientGone("the client disconnected")
     finally:
         if not task.done():
             task.cancel()

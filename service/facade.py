@@ -25,7 +25,13 @@ from service.runner import JobRunner, outcome_error
 from service.tasks import WorkerTask
 from service.workers import Ending, WorkerPool
 
-__all__ = ["Service"]
+__all__ = ["DECIDE_NICE", "HEAVY_NICE", "Service"]
+
+HEAVY_NICE = 10
+"""The CPU priority step of the heavy pool's workers: Z3 and partitions yield the cores to
+the server's event loop and to the decision workers."""
+DECIDE_NICE = 5
+"""The decision workers' step: below the server's event loop, above Z3."""
 
 
 @dataclass
@@ -47,10 +53,12 @@ class Service:
         store = JobStore(settings.data_dir, shared=settings.processes > 1)
         await asyncio.to_thread(store.open)
         pool = WorkerPool(size=settings.workers, max_tasks=settings.worker_tasks,
-                          memory_mb=settings.worker_memory_mb, runner=settings.task_runner)
+                          memory_mb=settings.worker_memory_mb, runner=settings.task_runner,
+                          nice=HEAVY_NICE)
         await pool.start()
         decide_pool = WorkerPool(size=settings.decide_workers, max_tasks=settings.worker_tasks,
-                                 memory_mb=settings.worker_memory_mb, runner=settings.task_runner)
+                                 memory_mb=settings.worker_memory_mb, runner=settings.task_runner,
+                                 nice=DECIDE_NICE)
         await decide_pool.start()
         runner = JobRunner(store, pool, settings)
         await runner.start()

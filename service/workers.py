@@ -12,7 +12,9 @@ Isolation, per task:
   passed in the task and give an honest ``unknown`` first, when Z3 honours them;
 * a worker that dies (a signal, the memory limit) gives :attr:`Ending.CRASHED`, which the
   callers turn into an error, never into a verdict;
-* a worker is recycled after ``max_tasks`` tasks, and a replacement is started at once.
+* a worker is recycled after ``max_tasks`` tasks, and a replacement is started at once;
+* a pool of heavy work runs its workers at a lower CPU priority (``nice``), so that on a
+  small machine they yield the cores to the server and to quick work.
 
 The event loop never waits on a pipe: each task's blocking wait runs in a thread of the
 pool's own executor and is awaited as an asyncio future.  Cancelling the awaiting
@@ -81,10 +83,12 @@ def _die_with_parent(parent: int) -> None:
 
 
 def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int,
-                parent: int) -> None:
+                parent: int, nice: int = 0) -> None:
     """A worker process: run up to ``max_tasks`` tasks from ``conn``, then exit."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _die_with_parent(parent)
+    if nice:
+        os.nice(nice)  # heavy work yields the CPU to the server and to decisions
     if memory_bytes:
         resource.setrlimit(resource.RLIMIT_AS, (memory_bytes, memory_bytes))
     module, _, name = runner.partition(":")
@@ -148,10 +152,12 @@ async def _acquire(sem: asyncio.Semaphore, timeout: float) -> bool:
 class _Worker:
     """One spawned process and the server's end of its pipe."""
 
-    def __init__(self, ctx: Any, runner: str, memory_bytes: int, max_tasks: int) -> None:
+    def __init__(self, ctx: Any, runner: str, memory_bytes: int, max_tasks: int,
+                 nice: int = 0) -> None:
         parent, child = ctx.Pipe(duplex=True)
         self.process = ctx.Process(target=_child_main, name="pipechain-worker", daemon=True,
-                                   args=(child, runner, memory_bytes, max_tasks, os.getpid()))
+                                   args=(child, runner, memory_bytes, max_tasks, os.getpid(),
+                                         nice))
         self.process.start()
         child.close()
         self.conn: Connection = parent
@@ -236,8 +242,9 @@ class WorkerPool:
     """At most ``size`` spawned workers, each running one task at a time."""
 
     def __init__(self, *, size: int, max_tasks: int, memory_mb: int,
-                 runner: str = "service.tasks:run_worker_task") -> None:
+                 runner: str = "service.tasks:run_worker_task", nice: int = 0) -> None:
         self.size = size
+        self.nice = nice
         self.max_tasks = max_tasks
         self.memory_bytes = memory_mb << 20
         self.runner = runner
@@ -264,7 +271,7 @@ class WorkerPool:
 
     def _spawn(self) -> _Worker:
         self.counts["spawned"] += 1
-        return _Worker(self._ctx, self.runner, self.memory_bytes, self.max_tasks)
+        return _Worker(self._ctx, self.runner, self.memory_bytes, self.max_tasks, self.nice)
 
     def _prewarm(self) -> None:
         if self._closed or len(self._idle) + len(self._busy) + self._warming >= self.size:
