@@ -413,4 +413,5 @@ async def healthz(request: Request, deep: Annotated[int, Query(
     counts = service.store.counts()  # one indexed query: no thread hop, which waits for the GIL
     v = versions()
     return JSONResponse({"status": "ok", "version": v["pipechain"], "z3": v["z3"],
-                         "workers": service.pool.stats(), "jobs": counts})
+                         "workers": service.pool.stats(),
+                         "decide_workers": service.decide_pool.stats(), "jobs": counts})

@@ -36,11 +36,21 @@ def server(tmp_path_factory):
     s.stop()
 
 
+def _decide_worker_ready(server, seconds: float = 120) -> None:
+    """Wait until the decision worker has started: its start-up (imports, on a loaded
+    machine many seconds) is the server's cost, outside a request's clock."""
+    deadline = time.monotonic() + seconds
+    while httpx.get(f"{server.url}/healthz", timeout=10).json()["decide_workers"]["idle"] < 1:
+        assert time.monotonic() < deadline, "the decision worker did not start"
+        time.sleep(0.2)
+
+
 def test_a_heavy_rational_decide_is_cut_off_within_its_limit(server):
+    _decide_worker_ready(server)
     t0 = time.monotonic()
     r = httpx.post(f"{server.url}/v1/decide", json=HEAVY, timeout=60)
     elapsed = time.monotonic() - t0
-    assert elapsed < DECIDE_WALL_S + 10  # the clock, plus a fresh worker's start-up
+    assert elapsed < DECIDE_WALL_S + 3
     if r.status_code == 200:  # a fast machine: answered, the itinerary capped
         assert len(r.content) <= 1 << 20
     else:
@@ -59,6 +69,7 @@ def _p99(http: httpx.Client, n: int) -> list[float]:
 
 
 def test_healthz_stays_quick_while_ten_heavy_decides_run(server):
+    _decide_worker_ready(server)
     results: list[tuple[int, float]] = []
     with httpx.Client(base_url=server.url, timeout=10) as http:
         idle = statistics.quantiles(_p99(http, 60), n=100)[98]
@@ -142,6 +153,7 @@ SLOW_PROVE = {"quantifier": "for-all", "outcomes": ["exit"], "steps": 80,
 
 
 def test_heavy_z3_work_does_not_delay_decisions(server):
+    _decide_worker_ready(server)
     def prove():
         with contextlib.suppress(httpx.HTTPError):  # the client gives up; the server stops
             httpx.post(f"{server.url}/v1/prove", json=SLOW_PROVE, timeout=8)
