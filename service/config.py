@@ -22,7 +22,7 @@ variable                       meaning                             default
 ``PIPECHAIN_MAX_RLIMIT``       Z3 rlimit per check, maximum        (solver.budgets)
 ``PIPECHAIN_JOB_ATTEMPTS``     starts of a job before it fails     3
 ``PIPECHAIN_DECIDE_WORKERS``   worker processes for decisions      1
-``PIPECHAIN_INLINE_THREADS``   server threads for quick calls      2
+``PIPECHAIN_INLINE_THREADS``   server threads for quick calls      1
 ``PIPECHAIN_INLINE_DECIDE_S``  in-process clock of a decision      0.05
 ``PIPECHAIN_PARSE_WALL_S``     in-process clock of a parse         2
 ``PIPECHAIN_DECIDE_WALL_S``    a decision's (a batch's) wall clock 10
@@ -125,7 +125,7 @@ class Settings:
     max_rlimit: int = MAX_BUDGETS.rlimit
     job_attempts: int = 3
     decide_workers: int = 1
-    inline_threads: int = 2
+    inline_threads: int = 1
     inline_decide_s: float = 0.05
     parse_wall_s: float = 2.0
     decide_wall_s: float = 10.0

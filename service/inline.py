@@ -12,8 +12,10 @@ plain Python, so the exception lands at the next bytecode, the call unwinds and 
 thread is free again.  The caller sees :class:`InlineOverrun` and decides what follows
 (the worker pool, or an error naming the limit).
 
-The lane has few threads on purpose: each holds the GIL while it computes, and the event
-loop (``/healthz`` and every quick request) must still get it every few milliseconds.
+The lane has few threads on purpose (one by default): each holds the GIL while it
+computes, and the event loop (``/healthz`` and every quick request) must still get it
+every few milliseconds.  Measured with ten heavy decides at once on the shared 2-core
+machine: ``/healthz`` p99 was 159 ms with two lane threads and 13-33 ms with one.
 """
 
 from __future__ import annotations
