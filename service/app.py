@@ -8,18 +8,21 @@ queue.  ``/`` serves the viewer page (static HTML and JS, no build step).
 
 from __future__ import annotations
 
+import sys
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
 
-from fastapi import FastAPI
-from fastapi.responses import FileResponse
+from fastapi import FastAPI, Request
+from fastapi.responses import FileResponse, Response
 
 from service.bodylimit import BodyLimit
 from service.certify import router as certify_router
 from service.config import Settings, load_settings
+from service.decisions import ClientGone
 from service.errors import install_handlers
 from service.facade import Service
+from service.hygiene import Hygiene, allowed_methods
 from service.models import JOB_KINDS, MAX_BATCH
 from service.routes import router
 from service.tasks import versions
@@ -51,12 +54,19 @@ TAGS = [
 ]
 
 
+SWITCH_INTERVAL_S = 0.001
+"""The interpreter's thread switch interval in a server: the in-process lane's threads hold
+the GIL while they compute, and the event loop must get it back within a millisecond or
+two, not Python's default five."""
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """A new application; ``settings`` default to :func:`load_settings` (the environment)."""
     chosen = settings if settings is not None else load_settings()
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        sys.setswitchinterval(SWITCH_INTERVAL_S)
         service = await Service.start(chosen)
         app.state.service = service
         try:
@@ -68,9 +78,16 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                           description=DESCRIPTION, openapi_tags=TAGS, lifespan=lifespan)
     application.state.settings = chosen
     install_handlers(application, union_tags=JOB_KINDS)
+
+    async def on_client_gone(request: Request, exc: Exception) -> Response:
+        return Response(status_code=499)  # nobody reads it; no log line per disconnect
+
+    application.add_exception_handler(ClientGone, on_client_gone)
     application.include_router(router)
     application.include_router(certify_router)
-    application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes)
+    application.add_middleware(Hygiene, allowed=allowed_methods(application))
+    application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,
+                               timeout_s=chosen.body_timeout_s)
 
     @application.get("/", include_in_schema=False)
     async def viewer() -> FileResponse:

@@ -11,7 +11,7 @@ variable                       meaning                             default
 ``PIPECHAIN_DATA``             directory of the SQLite job store   ``./data`` (CWD)
 ``PIPECHAIN_MAX_BODY_BYTES``   largest request body (413 above)    1 MiB
 ``PIPECHAIN_WORKERS``          spawned worker processes            2
-``PIPECHAIN_JOB_CONCURRENCY``  jobs run at once (<= workers)       1
+``PIPECHAIN_JOB_CONCURRENCY``  jobs run at once (<= workers)       workers
 ``PIPECHAIN_WORKER_TASKS``     tasks before a worker is recycled   100
 ``PIPECHAIN_WORKER_MEMORY_MB`` address-space limit of a worker     2048
 ``PIPECHAIN_SYNC_WALL_S``      wall clock of a synchronous call    30
@@ -21,7 +21,35 @@ variable                       meaning                             default
 ``PIPECHAIN_RLIMIT``           Z3 rlimit per check, default        (solver.budgets)
 ``PIPECHAIN_MAX_RLIMIT``       Z3 rlimit per check, maximum        (solver.budgets)
 ``PIPECHAIN_JOB_ATTEMPTS``     starts of a job before it fails     3
+``PIPECHAIN_DECIDE_WORKERS``   worker processes for decisions      1
+``PIPECHAIN_INLINE_THREADS``   server threads for quick calls      1
+``PIPECHAIN_INLINE_DECIDE_S``  in-process clock of a decision      0.05
+``PIPECHAIN_PARSE_WALL_S``     in-process clock of a parse         2
+``PIPECHAIN_DECIDE_WALL_S``    a decision's (a batch's) wall clock 10
+``PIPECHAIN_MAX_ITINERARY``    itinerary legs in an HTTP answer    10000
+``PIPECHAIN_MAX_ANSWER_BYTES`` bytes of one decision (trace cut)   1 MiB
+``PIPECHAIN_MAX_BATCH_BYTES``  bytes of one batch answer           8 MiB
+``PIPECHAIN_HTTP_MAX_TRACE``   trace points over HTTP              10000
+``PIPECHAIN_MAX_CONNECTIONS``  open connections (503 beyond)       1000
+``PIPECHAIN_KEEP_ALIVE_S``     idle keep-alive closed after        5
+``PIPECHAIN_HEAD_TIMEOUT_S``   a request head must arrive within   10
+``PIPECHAIN_BODY_TIMEOUT_S``   a body chunk must arrive within     10
+``PIPECHAIN_GRACE_S``          SIGTERM: in-flight requests' grace  10
+``PIPECHAIN_RETENTION_DAYS``   ended jobs expire after             7
+``PIPECHAIN_CLIENT_JOBS``      queued/running jobs per client      8
+``PIPECHAIN_STORE_MAX_BYTES``  job store size (507 beyond)         1 GiB
+``PIPECHAIN_PROCESSES``        server processes (one store)        1
+``PIPECHAIN_HTTP``             h11 or httptools                    h11
+``PIPECHAIN_LOOP``             asyncio or uvloop                   asyncio
 =============================  ==================================  ===================
+
+The connection settings are uvicorn's (:mod:`service.server`, ``pipechain serve``).
+
+Where a decision runs (:mod:`service.decisions`): parsed in a server thread within
+``parse_wall_s`` (422 past it, naming the limit), then decided in a server thread within
+``inline_decide_s``; past that it moves to a decision worker (its own pool, so that Z3
+and partitions never delay it) within ``decide_wall_s`` (504 past it).  An irrational
+slope goes to the decision worker at once.
 
 Nothing here changes the OpenAPI document: the limits that the schema states are the
 embedded maxima of :mod:`solver.budgets` and :mod:`solver.query`, and the HTTP caps of
@@ -51,6 +79,26 @@ _ENV: dict[str, str] = {
     "sync_wall_s": "PIPECHAIN_SYNC_WALL_S",
     "job_wall_s": "PIPECHAIN_JOB_WALL_S",
     "job_attempts": "PIPECHAIN_JOB_ATTEMPTS",
+    "decide_workers": "PIPECHAIN_DECIDE_WORKERS",
+    "inline_threads": "PIPECHAIN_INLINE_THREADS",
+    "inline_decide_s": "PIPECHAIN_INLINE_DECIDE_S",
+    "parse_wall_s": "PIPECHAIN_PARSE_WALL_S",
+    "decide_wall_s": "PIPECHAIN_DECIDE_WALL_S",
+    "max_itinerary": "PIPECHAIN_MAX_ITINERARY",
+    "max_answer_bytes": "PIPECHAIN_MAX_ANSWER_BYTES",
+    "max_batch_bytes": "PIPECHAIN_MAX_BATCH_BYTES",
+    "http_max_trace": "PIPECHAIN_HTTP_MAX_TRACE",
+    "max_connections": "PIPECHAIN_MAX_CONNECTIONS",
+    "keep_alive_s": "PIPECHAIN_KEEP_ALIVE_S",
+    "head_timeout_s": "PIPECHAIN_HEAD_TIMEOUT_S",
+    "body_timeout_s": "PIPECHAIN_BODY_TIMEOUT_S",
+    "grace_s": "PIPECHAIN_GRACE_S",
+    "retention_days": "PIPECHAIN_RETENTION_DAYS",
+    "client_jobs": "PIPECHAIN_CLIENT_JOBS",
+    "store_max_bytes": "PIPECHAIN_STORE_MAX_BYTES",
+    "processes": "PIPECHAIN_PROCESSES",
+    "http": "PIPECHAIN_HTTP",
+    "loop": "PIPECHAIN_LOOP",
 }
 
 
@@ -66,7 +114,7 @@ class Settings:
     data_dir: Path = Path("data")
     max_body_bytes: int = 1 << 20
     workers: int = 2
-    job_concurrency: int = 1
+    job_concurrency: int | None = None  # None: as many as workers
     worker_tasks: int = 100
     worker_memory_mb: int = 2048
     sync_wall_s: float = 30.0
@@ -76,18 +124,48 @@ class Settings:
     rlimit: int = DEFAULT_BUDGETS.rlimit
     max_rlimit: int = MAX_BUDGETS.rlimit
     job_attempts: int = 3
-    task_runner: str = "service.tasks:run_worker_task"
+    decide_workers: int = 1
+    inline_threads: int = 1
+    inline_decide_s: float = 0.05
+    parse_wall_s: float = 2.0
+    decide_wall_s: float = 10.0
+    max_itinerary: int = 10_000
+    max_answer_bytes: int = 1 << 20
+    max_batch_bytes: int = 8 << 20
+    http_max_trace: int = 10_000
+    max_connections: int = 1000
+    keep_alive_s: int = 5
+    head_timeout_s: float = 10.0
+    body_timeout_s: float = 10.0
+    grace_s: int = 10
+    retention_days: float = 7.0
+    client_jobs: int = 8
+    store_max_bytes: int = 1 << 30
+    processes: int = 1
+    http: str = "h11"
+    loop: str = "asyncio"
+    task_runner: str = "service.caps:run_capped_task"
 
     def __post_init__(self) -> None:
+        if self.job_concurrency is None:
+            object.__setattr__(self, "job_concurrency", self.workers)
         for name in ("max_body_bytes", "workers", "job_concurrency", "worker_tasks",
                      "worker_memory_mb", "timeout_ms", "max_timeout_ms", "rlimit",
-                     "max_rlimit", "job_attempts"):
+                     "max_rlimit", "job_attempts", "decide_workers", "inline_threads",
+                     "max_itinerary", "max_answer_bytes", "max_batch_bytes", "http_max_trace",
+                     "max_connections", "keep_alive_s", "grace_s", "client_jobs",
+                     "store_max_bytes", "processes"):
             if getattr(self, name) < 1:
                 raise ValueError(f"setting {name} must be >= 1 (got {getattr(self, name)})")
-        for name in ("sync_wall_s", "job_wall_s"):
+        for name in ("sync_wall_s", "job_wall_s", "inline_decide_s", "parse_wall_s",
+                     "decide_wall_s", "head_timeout_s", "body_timeout_s", "retention_days"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"setting {name} must be > 0 (got {getattr(self, name)})")
-        if self.job_concurrency > self.workers:
+        if self.http not in ("h11", "httptools"):
+            raise ValueError(f"setting http must be h11 or httptools (got {self.http!r})")
+        if self.loop not in ("asyncio", "uvloop"):
+            raise ValueError(f"setting loop must be asyncio or uvloop (got {self.loop!r})")
+        if self.job_concurrency > self.workers:  # type: ignore[operator]
             raise ValueError("setting job_concurrency must be <= workers")
         for name in ("timeout_ms", "rlimit"):
             if getattr(self, name) > getattr(self, f"max_{name}"):

@@ -1,8 +1,9 @@
 """The job runner: takes queued jobs from the store, runs them in the worker pool, records them.
 
-At most ``settings.job_concurrency`` jobs run at once, so that (with the default of one
-less than the pool's size) a worker is left for synchronous calls.  How a task's ending
-becomes a job's state:
+At most ``settings.job_concurrency`` jobs run at once (by default as many as the heavy
+pool has workers: decisions have a pool of their own).  Ended jobs expire after
+``retention_days``, checked at start and every ``EXPIRY_S``.  How a task's ending becomes
+a job's state:
 
 =====================  ==================================================================
 worker ending          job
@@ -35,6 +36,10 @@ from solver.verdicts import Verdict
 __all__ = ["JobRunner", "outcome_error", "unknown_answer"]
 
 log = logging.getLogger("service.runner")
+
+EXPIRY_S = 3600.0
+POLL_S = 0.5    # a shared store: how often the owner looks for others' submits and cancels
+OWNER_S = 2.0   # a shared store: how often a non-owner tries to take over
 
 
 def unknown_answer(reason: str) -> dict[str, Any]:
@@ -70,13 +75,68 @@ class JobRunner:
         self._queue: asyncio.Queue[str] = asyncio.Queue()
         self._running: dict[str, asyncio.Task[TaskOutcome]] = {}
         self._consumers: list[asyncio.Task[None]] = []
+        self._known: set[str] = set()  # queued in ``_queue`` and not yet taken
 
     async def start(self) -> None:
-        """Resume the jobs that a previous server left queued or running."""
+        """Resume the jobs that a previous server left queued or running.
+
+        In a shared store (several server processes) only the process that holds the
+        directory's lock runs jobs; the others store them, and take over when it is gone.
+        """
+        if self.store.owner:
+            await self._own()
+        else:
+            self._consumers.append(asyncio.create_task(self._await_ownership(),
+                                                       name="pipechain-jobs-standby"))
+
+    async def _own(self) -> None:
         for job_id in await asyncio.to_thread(self.store.recover, self.settings.job_attempts):
+            self._enqueue(job_id)
+        self._consumers += [asyncio.create_task(self._consume(), name=f"pipechain-jobs-{n}")
+                            for n in range(self.settings.job_concurrency or 1)]
+        self._consumers.append(asyncio.create_task(self._expire(), name="pipechain-expiry"))
+        if self.store.shared:
+            self._consumers.append(asyncio.create_task(self._poll(), name="pipechain-poll"))
+
+    def _enqueue(self, job_id: str) -> None:
+        if job_id not in self._known:
+            self._known.add(job_id)
             self._queue.put_nowait(job_id)
-        self._consumers = [asyncio.create_task(self._consume(), name=f"pipechain-jobs-{n}")
-                           for n in range(self.settings.job_concurrency)]
+
+    async def _await_ownership(self) -> None:
+        while not await asyncio.to_thread(self.store.try_own):
+            await asyncio.sleep(OWNER_S)
+        log.info("this process now runs the jobs of %s", self.store.data_dir)
+        await self._own()
+
+    async def _poll(self) -> None:
+        """The owner of a shared store: queue what other processes submitted, and stop
+        what they cancelled."""
+        while True:
+            await asyncio.sleep(POLL_S)
+            try:
+                for job_id in await asyncio.to_thread(self.store.queued):
+                    self._enqueue(job_id)
+                running = list(self._running)
+                statuses = await asyncio.to_thread(self.store.statuses, running)
+                for job_id in running:
+                    task = self._running.get(job_id)
+                    if task is not None and statuses.get(job_id, "cancelled") == "cancelled":
+                        task.cancel()
+            except Exception:  # pragma: no cover - logged; the next round tries again
+                log.exception("could not poll the shared job store")
+
+    async def _expire(self) -> None:
+        while True:
+            try:
+                gone = await asyncio.to_thread(self.store.expire,
+                                               self.settings.retention_days * 86400)
+                if gone:
+                    log.info("%d ended jobs expired (PIPECHAIN_RETENTION_DAYS=%g)", gone,
+                             self.settings.retention_days)
+            except Exception:  # pragma: no cover - logged; the next round tries again
+                log.exception("could not expire old jobs")
+            await asyncio.sleep(EXPIRY_S)
 
     async def stop(self) -> None:
         """Stop consuming; jobs that were running go back to the queue for the next start."""
@@ -89,16 +149,19 @@ class JobRunner:
         for job_id in running:
             await asyncio.to_thread(self.store.requeue, job_id)
 
-    async def submit(self, task: WorkerTask) -> tuple[JobRecord, bool]:
-        """Store and queue a job; an existing one is returned (see :meth:`JobStore.submit`)."""
-        record, queued = await asyncio.to_thread(self.store.submit, task)
-        if queued:
-            self._queue.put_nowait(record.id)
+    async def submit(self, task: WorkerTask, *, client: str = "") -> tuple[JobRecord, bool]:
+        """Store and queue a job; an existing one is returned (see :meth:`JobStore.submit`),
+        within the client's quota and the store's byte cap."""
+        record, queued = await asyncio.to_thread(
+            self.store.submit, task, client=client, max_client_jobs=self.settings.client_jobs,
+            max_bytes=self.settings.store_max_bytes)
+        if queued and self.store.owner:
+            self._enqueue(record.id)
         return record, queued
 
-    async def cancel(self, job_id: str) -> JobRecord | None:
-        """Cancel a job (killing its worker if it runs); None if there is no such job."""
-        await asyncio.to_thread(self.store.cancel, job_id)
+    async def cancel(self, job_id: str, token: str | None) -> JobRecord | None:
+        """Cancel a job (killing its worker if it runs) with its token."""
+        await asyncio.to_thread(self.store.cancel, job_id, token)
         running = self._running.get(job_id)
         if running is not None:
             running.cancel()
@@ -107,6 +170,7 @@ class JobRunner:
     async def _consume(self) -> None:
         while True:
             job_id = await self._queue.get()
+            self._known.discard(job_id)
             if not await asyncio.to_thread(self.store.start, job_id):
                 continue  # cancelled, or already taken
             record = await asyncio.to_thread(self.store.get, job_id)

@@ -1,0 +1,178 @@
+"""Every request bounded (issue 11): heavy rational decides, costly slope texts, amplification.
+
+A real uvicorn server with short clocks, so that each cut-off shows within seconds.  The
+machine is shared: the margins allow for a fresh worker's start-up under load, and the
+/healthz bound is the issue's 50 ms over the same server's unloaded p99.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import statistics
+import threading
+import time
+
+import httpx
+import pytest
+
+from tests.service_server import Server
+
+pytestmark = pytest.mark.processes
+
+CHAIN_A = {"lengths": ["4", "20/1", "22/7", "30/6", "6"],
+           "turns": ["right", "right", "left", "right"]}
+HEAVY = {"chain": CHAIN_A, "start": {"y0": "63/1000", "slope": "1/612028"}}
+QUICK = {"chain": {"lengths": ["5", "3"], "turns": ["right"]},
+         "start": {"y0": "1/3", "slope": "3/2"}}
+DECIDE_WALL_S = 3.0
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    s = Server(tmp_path_factory.mktemp("bounds"), PIPECHAIN_DECIDE_WALL_S=str(DECIDE_WALL_S),
+               PIPECHAIN_PARSE_WALL_S="1", PIPECHAIN_INLINE_DECIDE_S="0.05",
+               PIPECHAIN_MAX_BATCH_BYTES=str(4 << 20)).start()
+    yield s
+    s.stop()
+
+
+def _decide_worker_ready(server, seconds: float = 120) -> None:
+    """Wait until the decision worker has started: its start-up (imports, on a loaded
+    machine many seconds) is the server's cost, outside a request's clock."""
+    deadline = time.monotonic() + seconds
+    while httpx.get(f"{server.url}/healthz", timeout=10).json()["decide_workers"]["idle"] < 1:
+        assert time.monotonic() < deadline, "the decision worker did not start"
+        time.sleep(0.2)
+
+
+def test_a_heavy_rational_decide_is_cut_off_within_its_limit(server):
+    _decide_worker_ready(server)
+    t0 = time.monotonic()
+    r = httpx.post(f"{server.url}/v1/decide", json=HEAVY, timeout=60)
+    elapsed = time.monotonic() - t0
+    assert elapsed < DECIDE_WALL_S + 3
+    if r.status_code == 200:  # a fast machine: answered, the itinerary capped
+        assert len(r.content) <= 1 << 20
+    else:
+        assert r.status_code == 504, r.text
+        assert "wall-clock limit of 3 s" in r.json()["error"]["message"]
+
+
+def _p99(http: httpx.Client, n: int) -> list[float]:
+    out = []
+    for _ in range(n):
+        t0 = time.monotonic()
+        assert http.get("/healthz").status_code == 200
+        out.append(time.monotonic() - t0)
+        time.sleep(0.02)
+    return out
+
+
+def test_healthz_stays_quick_while_ten_heavy_decides_run(server):
+    _decide_worker_ready(server)
+    results: list[tuple[int, float]] = []
+    with httpx.Client(base_url=server.url, timeout=10) as http:
+        idle = statistics.quantiles(_p99(http, 60), n=100)[98]
+
+    def heavy():
+        t0 = time.monotonic()
+        r = httpx.post(f"{server.url}/v1/decide", json=HEAVY, timeout=60)
+        results.append((r.status_code, time.monotonic() - t0))
+
+    threads = [threading.Thread(target=heavy) for _ in range(10)]
+    for t in threads:
+        t.start()
+    time.sleep(0.5)
+    latencies = []
+    quick = []
+    with httpx.Client(base_url=server.url, timeout=10) as http:
+        for n in range(60):
+            t0 = time.monotonic()
+            assert http.get("/healthz").status_code == 200
+            latencies.append(time.monotonic() - t0)
+            if n % 6 == 0:
+                t0 = time.monotonic()
+                assert http.post("/v1/decide", json=QUICK).status_code == 200
+                quick.append(time.monotonic() - t0)
+            time.sleep(0.02)
+    for t in threads:
+        t.join(60)
+    p99 = statistics.quantiles(latencies, n=100)[98]
+    print(f"/healthz p99 {1000 * idle:.1f} ms idle, {1000 * p99:.1f} ms with ten heavy decides")
+    assert p99 < 0.050 + idle, f"/healthz p99 {p99 * 1000:.1f} ms while ten heavy decides " \
+                               f"ran ({idle * 1000:.1f} ms without)"
+    assert max(quick) < 1.0, quick
+    assert len(results) == 10
+    assert all(status in (200, 504) for status, _ in results), results
+    assert all(seconds < DECIDE_WALL_S + 10 for _, seconds in results), results
+
+
+def test_a_costly_twelve_character_slope_is_rejected_within_the_parse_limit(server):
+    t0 = time.monotonic()
+    spec = {"chain": {"lengths": ["5"]}, "start": {"y0": "1/2", "slope": "tan(pi/1000)"}}
+    r = httpx.post(f"{server.url}/v1/decide", json=spec, timeout=60)
+    assert time.monotonic() - t0 < 5
+    assert r.status_code == 422, r.text
+    error = r.json()["error"]
+    assert error["type"] == "LimitReached"
+    assert error["field"] == "start.slope"
+    assert "PIPECHAIN_PARSE_WALL_S" in error["message"]
+    # the server is still responsive, and the same text in a partition is bounded too
+    spec = {"chain": {"lengths": ["5"]}, "start": {"slope": "tan(pi/1000)"}}
+    r = httpx.post(f"{server.url}/v1/partition", json=spec, timeout=60)
+    assert r.status_code == 422
+    assert r.json()["error"]["field"] == "start.slope"
+
+
+def test_the_amplification_batch_is_answered_under_the_cap(server):
+    spec = {"chain": {"lengths": ["1e59"], "turns": []},
+            "start": {"y0": "1/2", "slope": "7/" + "9" * 58}}
+    t0 = time.monotonic()
+    r = httpx.post(f"{server.url}/v1/decide:batch?trace=100000", json=[spec] * 32, timeout=120)
+    elapsed = time.monotonic() - t0
+    assert r.status_code == 200, r.text[:300]
+    assert len(r.content) <= 4 << 20
+    assert elapsed < DECIDE_WALL_S + 10
+    results = r.json()["results"]
+    assert len(results) == 32
+    for item in results:
+        if "error" in item:
+            assert any(word in item["error"]["message"] for word in
+                       ("PIPECHAIN_MAX_BATCH_BYTES", "PIPECHAIN_DECIDE_WALL_S", "wall-clock",
+                        "no worker became free")), item
+        else:
+            assert "trace" in item["truncated"]
+
+
+# a slope-range proof whose encoding alone takes seconds (as in test_service_api)
+SLOW_PROVE = {"quantifier": "for-all", "outcomes": ["exit"], "steps": 80,
+              "slope_range": ["1/3", "3"], "limits": {"timeout_ms": 600000},
+              "spec": {"chain": {"lengths": ["7/3", "5/2", "11/4", "3"],
+                                 "turns": ["left", "right", "left"]},
+                       "start": {"heading": "up"}}}
+
+
+def test_heavy_z3_work_does_not_delay_decisions(server):
+    _decide_worker_ready(server)
+    def prove():
+        with contextlib.suppress(httpx.HTTPError):  # the client gives up; the server stops
+            httpx.post(f"{server.url}/v1/prove", json=SLOW_PROVE, timeout=8)
+
+    threads = [threading.Thread(target=prove) for _ in range(2)]
+    for t in threads:
+        t.start()
+    time.sleep(2.0)  # both heavy workers are busy now
+    irrational = {"chain": QUICK["chain"], "start": {"y0": "1/3", "slope": "sqrt(2)"}}
+    with httpx.Client(base_url=server.url, timeout=30) as http:
+        t0 = time.monotonic()
+        assert http.post("/v1/decide", json=irrational).status_code == 200
+        irrational_s = time.monotonic() - t0
+        quick = []
+        for _ in range(10):
+            t0 = time.monotonic()
+            assert http.post("/v1/decide", json=QUICK).status_code == 200
+            quick.append(time.monotonic() - t0)
+    for t in threads:
+        t.join(30)
+    assert irrational_s < DECIDE_WALL_S + 2, irrational_s  # its own pool, not behind them
+    assert statistics.median(quick) < 0.1, quick
