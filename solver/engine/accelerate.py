@@ -229,33 +229,45 @@ def _join(disc: tuple[Any, ...], x: Any) -> State:
 
 
 class _Pattern:
-    """P steps with one record, repeating with the free coordinate moved by ``delta``."""
+    """P events with one record, repeating with the free coordinate moved by ``delta``.
 
-    def __init__(self, records: list[tuple[tuple[object, ...], ...]], legs: list[tuple[int, str]],
-                 bounces: int, disc: tuple[Any, ...], delta: Any, shift: int,
-                 vals: list[tuple[Any, Any]]) -> None:
-        self.records, self.legs, self.bounces = records, legs, bounces
+    An event is a step (its record, a tuple of tokens) or a jump over an inner pattern
+    (``("J", m, inner)``: ``m`` repetitions of ``inner``), so patterns nest.
+    """
+
+    def __init__(self, records: list[Any], ops: list[Any], bounces: int, crossings: int,
+                 disc: tuple[Any, ...], delta: Any, shift: int, vals: list[tuple[Any, Any]],
+                 extent: tuple[int, int]) -> None:
+        self.records, self.ops, self.bounces = records, ops, bounces
+        self.crossings = crossings
         self.disc, self.delta, self.shift, self.vals = disc, delta, shift, vals
+        self.extent = extent            # segments visited, relative to the start segment
+        self.nested = any(_is_jump(r) for r in records)
+        self.flat = None if any(op[0] != "v" for op in ops) else \
+            [leg for op in ops for leg in op[1]]
+        self.key = (tuple(records), shift, disc[1:])
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _Pattern) and self.key == other.key and \
+            self.delta == other.delta
+
+    def __hash__(self) -> int:
+        return hash((len(self.records), self.shift))
 
     def at(self, x: Any, t: int) -> State:
         """The crossing state ``t`` repetitions after ``(disc, x)``."""
         i, part, sigma, tau, fixed = self.disc
         return _join((i + t * self.shift, part, sigma, tau, fixed), x + t * self.delta)
 
-    def matches(self, walk: _Walk, x: Any, t: int, stats: dict[str, int] | None) -> bool:
-        """Whether the P steps from repetition ``t`` have this pattern's records."""
-        st = self.at(x, t)
-        if not 0 <= st[0] < walk.chain.k:
-            return False
-        if stats is not None:
-            stats["probes"] = stats.get("probes", 0) + 1
-            stats["steps"] = stats.get("steps", 0) + len(self.records)
-        for want in self.records:
-            rec = _Recorder(walk.lengths)
-            kind, _, st = _step(walk, rec, st, False)
-            if kind != _CROSS or tuple(rec.rec) != want:
-                return False
-        return True
+    def advance(self, st: State, t: int) -> State:
+        """The crossing state ``t`` repetitions after ``st`` (which has this discrete part)."""
+        d, x = _split(st)
+        return _join((d[0] + t * self.shift, *d[1:]), x + t * self.delta)
+
+    def matches(self, walk: _Walk, x: Any, t: int, stats: dict[str, int] | None,
+                cache: dict[int, tuple[int, ...]]) -> bool:
+        """Whether the P events from repetition ``t`` have this pattern's records."""
+        return _replay(walk, self, self.at(x, t), stats, cache) is not None
 
     def predict(self, previous: list[tuple[Any, Any]]) -> int | None:
         """The last repetition ``t`` before an event coordinate would leave its interval.
@@ -271,10 +283,91 @@ class _Pattern:
             if step == 0:
                 continue
             lo, hi = (0, 1) if length is None else (length - 1, length)
-            room = (hi - v) / step if step > 0 else (v - lo) / (-step)
-            t = -int(math.floor(-room)) - 1  # noqa: RUF046  (an mpz otherwise)
+            if isinstance(step, Algebraic):
+                # a guess only: floats filter here, the probe decides
+                fstep = float(step)
+                froom = float(hi - v) / fstep if fstep > 0 else float(v - lo) / -fstep
+                if not math.isfinite(froom) or froom > 2.0 ** 62:
+                    continue
+                t = math.ceil(froom) - 1
+            else:
+                room = (hi - v) / step if step > 0 else (v - lo) / (-step)
+                t = -int(math.floor(-room)) - 1  # noqa: RUF046  (an mpz otherwise)
             best = t if best is None else min(best, t)
         return best
+
+
+def _is_jump(record: Any) -> bool:
+    return type(record) is tuple and len(record) == 3 and record[0] == "J"
+
+
+def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | None,
+            cache: dict[int, tuple[int, ...]]) -> State | None:
+    """Run the pattern's events from ``st`` exactly; the end state, or None on a mismatch.
+
+    A step is one real engine step whose record must be the stored one.  A jump
+    ``(m, inner)`` is checked at its first and its last repetition (``inner`` replayed
+    from there); by convexity of the set of starts with the inner record (and, for a
+    segment shift, the chain alike over the segments all repetitions visit) every
+    repetition between has it too.
+    """
+    k = walk.chain.k
+    d, _x = _split(st)
+    if d[1:] != pattern.disc[1:] or not 0 <= st[0] < k:
+        return None
+    if stats is not None:
+        stats["probes"] = stats.get("probes", 0) + 1
+    for want in pattern.records:
+        if _is_jump(want):
+            _, m, inner = want
+            d, _x = _split(st)
+            if d[1:] != inner.disc[1:]:
+                return None
+            if inner.shift:
+                lo, hi = inner.extent
+                i = st[0]
+                if _periodic_room(walk.chain, inner.shift, i + lo - 1, i + hi + 1,
+                                  cache) < m - 1:
+                    return None
+            if _replay(walk, inner, st, stats, cache) is None:
+                return None
+            if m > 1 and _replay(walk, inner, inner.advance(st, m - 1), stats, cache) is None:
+                return None
+            st = inner.advance(st, m)
+            continue
+        if stats is not None:
+            stats["steps"] = stats.get("steps", 0) + 1
+        rec = _Recorder(walk.lengths)
+        kind, _, st = _step(walk, rec, st, False)
+        if kind != _CROSS or tuple(rec.rec) != want:
+            return None
+    d, _x = _split(st)
+    if d[1:] != pattern.disc[1:]:
+        return None
+    return st
+
+
+def _apply_legs(legs: ItineraryBuilder, ops: Sequence[Any], off: int) -> None:
+    """Visit the legs of a pattern's events, segments moved by ``off``."""
+    for op in ops:
+        if op[0] == "v":
+            for g, way in op[1]:
+                legs.visit((g + off, way))
+        elif op[0] == "r":
+            _, raw, m, shift = op
+            legs.repeat([(g + off, way) for g, way in raw], m, shift)
+        else:
+            _, sub, m, shift = op
+            for j in range(m):
+                _apply_legs(legs, sub, off + (j + 1) * shift)
+
+
+def _jump_op(pattern: _Pattern, reps: int) -> tuple[Any, ...]:
+    """The legs of ``reps`` repetitions of the pattern after its last seen one."""
+    shift = pattern.shift
+    if pattern.flat is not None:
+        return ("r", [(g + shift, way) for g, way in pattern.flat], reps, shift)
+    return ("n", pattern.ops, reps, shift)
 
 
 def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: int,
@@ -282,7 +375,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over.
 
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
-    ``probes`` among them) and of ``jumps``.
+    ``probes`` among them) and of ``jumps`` (``nested`` of them over patterns of jumps).
     """
     slope = start.slope
     rational = not isinstance(slope, Algebraic)
@@ -308,15 +401,10 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         if rational:
             guard = crossing_bound(chain, slope, int(start.y0.denominator))  # type: ignore[union-attr]
     legs.visit((st[0] + 1, "forward" if st[4] > 0 else "backward"))
-    # history since the last jump: per crossing its state, record, legs and bounces
-    states: list[State] = []
-    records: list[tuple[tuple[object, ...], ...]] = []
-    step_legs: list[list[tuple[int, str]]] = []
-    step_bounces: list[int] = []
-    step_vals: list[list[Any]] = []
-    seen: dict[tuple[object, ...], list[int]] = {}
+    hist = _History()
     breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     while True:
+        i_before = st[0]
         rec = _LiveRecorder(walk)
         kind, stop, st = _step(walk, rec, st, True)
         if stats is not None:
@@ -339,65 +427,118 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         if limit is not None and walk.crossings >= limit:
             return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                             _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
-        n = len(states)
-        states.append(st)
-        records.append(tuple(rec.rec))
-        step_legs.append(rec.legs)
-        step_bounces.append(rec.bounces)
-        step_vals.append(rec.vals)
-        disc, x = _split(st)
-        earlier = seen.setdefault((disc[0] % 2, *disc[1:]), [])
-        jumped = False
-        if (walk.first_bounce is not None
-                and (trace_cap is None or len(walk.points) >= trace_cap)):
-            for m in reversed(earlier):
-                p = n - m
-                if p > _WINDOW or 2 * p > n + 1:
-                    break
-                found = _pattern_at(chain, states, records, step_legs, step_bounces, step_vals,
-                                    n, p, not free, breaks)
-                if found is None:
-                    continue
-                pattern, before, room = found
-                cap = None if limit is None else (limit - walk.crossings) // p
-                if room is not None:
-                    cap = room if cap is None else min(cap, room)
-                if free:
-                    cap = _cap_first(pattern, states, n, p, first_key, cap)
-                reps = _repetitions(walk, pattern, before, x, cap, stats)
-                if stats is not None:
-                    stats["jumps"] = stats.get("jumps", 0) + (reps > 0)
-                if reps > 0:
-                    st = pattern.at(x, reps)
-                    walk.crossings += reps * p
-                    walk.bounces += reps * pattern.bounces
-                    shift = pattern.shift
-                    legs.repeat([(g + shift, way) for g, way in pattern.legs], reps, shift)
-                    jumped = True
+        hist.add(st, tuple(rec.rec), [("v", rec.legs)], rec.bounces, 1,
+                 (min(i_before, i), max(i_before, i)), rec.vals)
+        if (walk.first_bounce is None
+                or (trace_cap is not None and len(walk.points) < trace_cap)):
+            hist.remember()
+            continue
+        # jump while a pattern ends here (a jump is an event too: patterns of jumps nest)
+        while True:
+            found = _find_jump(walk, hist, free, limit, first_key, breaks, stats)
+            if found is None:
+                hist.remember()
                 break
-        if jumped:
-            states, records, step_legs, step_bounces, step_vals = [], [], [], [], []
-            seen = {}
+            pattern, reps, x = found
+            if stats is not None:
+                stats["jumps"] = stats.get("jumps", 0) + 1
+                stats["nested"] = stats.get("nested", 0) + pattern.nested
+            i_before = hist.states[-1][0]
+            st = pattern.at(x, reps)
+            walk.crossings += reps * pattern.crossings
+            walk.bounces += reps * pattern.bounces
+            op = _jump_op(pattern, reps)
+            _apply_legs(legs, [op], 0)
             if limit is not None and walk.crossings >= limit:
                 return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                                 _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
-            continue
+            if free:
+                hist.clear()    # free starts: single-level jumps (see _cap_first)
+                break
+            lo, hi = pattern.extent
+            base = i_before
+            span = (reps - 1) * pattern.shift
+            ext = (base + lo + pattern.shift + min(0, span), base + hi + pattern.shift
+                   + max(0, span))
+            hist.add(st, ("J", reps, pattern), [op], reps * pattern.bounces,
+                     reps * pattern.crossings, ext, [])
+
+
+class _History:
+    """The events since the start (or the last trim): per event its end state, record,
+    legs, bounces, crossings, visited segments and event coordinates."""
+
+    def __init__(self) -> None:
+        self.clear()
+
+    def clear(self) -> None:
+        self.states: list[State] = []
+        self.records: list[Any] = []
+        self.ops: list[list[Any]] = []
+        self.bounces: list[int] = []
+        self.crossings: list[int] = []
+        self.extents: list[tuple[int, int]] = []
+        self.vals: list[list[Any]] = []
+        self.seen: dict[tuple[object, ...], list[int]] = {}
+
+    def add(self, st: State, record: Any, ops: list[Any], bounces: int, crossings: int,
+            extent: tuple[int, int], vals: list[Any]) -> None:
+        self.states.append(st)
+        self.records.append(record)
+        self.ops.append(ops)
+        self.bounces.append(bounces)
+        self.crossings.append(crossings)
+        self.extents.append(extent)
+        self.vals.append(vals)
+
+    def candidates(self) -> list[int]:
+        disc, _x = _split(self.states[-1])
+        return self.seen.get((disc[0] % 2, *disc[1:]), [])
+
+    def remember(self) -> None:
+        """Register the last event as a candidate start of later periods; trim."""
+        n = len(self.states) - 1
+        disc, _x = _split(self.states[-1])
+        earlier = self.seen.setdefault((disc[0] % 2, *disc[1:]), [])
         earlier.append(n)
         if len(earlier) > _CANDIDATES:
             del earlier[0]
         if n >= 4 * _WINDOW:
             keep = 2 * _WINDOW + 2
-            states, records = states[-keep:], records[-keep:]
-            step_legs, step_bounces = step_legs[-keep:], step_bounces[-keep:]
-            step_vals = step_vals[-keep:]
-            shift = n + 1 - len(states)
-            seen = {d: [j - shift for j in js if j - shift >= 0] for d, js in seen.items()}
+            for name in ("states", "records", "ops", "bounces", "crossings", "extents", "vals"):
+                setattr(self, name, getattr(self, name)[-keep:])
+            drop = n + 1 - len(self.states)
+            self.seen = {d: [j - drop for j in js if j - drop >= 0]
+                         for d, js in self.seen.items()}
 
 
-def _pattern_at(chain: Chain, states: list[State], records: list[Any], step_legs: list[Any],
-                step_bounces: list[int], step_vals: list[Any], n: int, p: int, shifts: bool,
+def _find_jump(walk: _Walk, hist: _History, free: bool, limit: int | None,
+               first_key: tuple[Any, ...] | None, breaks: dict[int, tuple[int, ...]],
+               stats: dict[str, int] | None) -> tuple[_Pattern, int, Any] | None:
+    """A pattern ending at the last event and how many repetitions of it to jump."""
+    n = len(hist.states) - 1
+    _disc, x = _split(hist.states[-1])
+    for m in reversed(hist.candidates()):
+        p = n - m
+        if p > _WINDOW or 2 * p > n + 1:
+            break
+        found = _pattern_at(walk.chain, hist, n, p, not free, breaks)
+        if found is None:
+            continue
+        pattern, before, room = found
+        cap = None if limit is None else (limit - walk.crossings) // pattern.crossings
+        if room is not None:
+            cap = room if cap is None else min(cap, room)
+        if free:
+            cap = _cap_first(pattern, hist.states, n, p, first_key, cap)
+        reps = _repetitions(walk, pattern, before, x, cap, stats, breaks)
+        return (pattern, reps, x) if reps > 0 else None
+    return None
+
+
+def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
                 cache: dict[int, tuple[int, ...]]) -> tuple[_Pattern, list[Any], int | None] | None:
-    """The pattern of the last ``p`` steps, if the ``p`` steps before were the same.
+    """The pattern of the last ``p`` events, if the ``p`` events before were the same.
 
     The segments may move by a constant (even) ``shift`` per repetition where the chain
     repeats itself (``shifts``).  Returns the pattern, the event coordinates of the
@@ -407,6 +548,7 @@ def _pattern_at(chain: Chain, states: list[State], records: list[Any], step_legs
     a, b = n - 2 * p, n - p
     if a < 0:
         return None
+    records, states = hist.records, hist.states
     if records[n] != records[b]:
         return None                  # a cheap necessary condition first
     d0, x0 = _split(states[a])
@@ -418,30 +560,33 @@ def _pattern_at(chain: Chain, states: list[State], records: list[Any], step_legs
     if shift != d1[0] - d0[0] or (shift and not shifts):
         return None
     delta = x2 - x1
-    if delta != x1 - x0 or delta == 0:
-        return None
+    if delta != x1 - x0 or (delta == 0 and not shift):
+        return None                  # delta 0 with a shift: the same motion, moved along
     if records[a + 1:b + 1] != records[b + 1:n + 1]:
         return None
+    ib = d1[0]
+    lo = min(ib, *(e[0] for e in hist.extents[b + 1:n + 1]))
+    hi = max(ib, *(e[1] for e in hist.extents[b + 1:n + 1]))
     room = None
     if shift:
-        segs = [st[0] for st in states[a:n + 1]]
-        room = _periodic_room(chain, shift, min(segs[p:]) - 1, max(segs[p:]) + 1, cache)
+        room = _periodic_room(chain, shift, lo - 1, hi + 1, cache)
         if room < 1:
             return None
-    legs_: list[tuple[int, str]] = []
+    ops: list[Any] = []
     vals: list[Any] = []
     before: list[Any] = []
     for j in range(b + 1, n + 1):
-        legs_.extend(step_legs[j])
-        vals.extend(step_vals[j])
-        before.extend(step_vals[j - p])
-    pattern = _Pattern(records[b + 1:n + 1], legs_, sum(step_bounces[b + 1:n + 1]), d2, delta,
-                       shift, vals)
+        ops.extend(hist.ops[j])
+        vals.extend(hist.vals[j])
+        before.extend(hist.vals[j - p])
+    pattern = _Pattern(records[b + 1:n + 1], ops, sum(hist.bounces[b + 1:n + 1]),
+                       sum(hist.crossings[b + 1:n + 1]), d2, delta, shift, vals,
+                       (lo - ib, hi - ib))
     return pattern, before, room
 
 
 def _repetitions(walk: _Walk, pattern: _Pattern, before: list[Any], x: Any, cap: int | None,
-                 stats: dict[str, int] | None) -> int:
+                 stats: dict[str, int] | None, cache: dict[int, tuple[int, ...]]) -> int:
     """How many repetitions of the pattern from ``x`` to jump (at most ``cap``).
 
     Repetitions ``t = -2, -1`` (the history) have the pattern's records; by convexity
@@ -458,17 +603,17 @@ def _repetitions(walk: _Walk, pattern: _Pattern, before: list[Any], x: Any, cap:
         top = min(top, cap - 1)
     if top < 0:
         return 0
-    if pattern.matches(walk, x, top, stats):
+    if pattern.matches(walk, x, top, stats, cache):
         return top + 1
     good, bad = -1, top
     # gallop up from -1 first: the guess is usually right or a little too far
     t = 0
-    while t < bad and pattern.matches(walk, x, t, stats):
+    while t < bad and pattern.matches(walk, x, t, stats, cache):
         good, t = t, 2 * t + 1
     bad = min(bad, t)
     while bad - good > 1:
         mid = (good + bad) // 2
-        if pattern.matches(walk, x, mid, stats):
+        if pattern.matches(walk, x, mid, stats, cache):
             good = mid
         else:
             bad = mid
