@@ -93,6 +93,9 @@ __all__ = ["FLAT_ITINERARY_MAX", "accelerable", "run_accelerated"]
 FLAT_ITINERARY_MAX = 10_000     # longer itineraries stay in run-length form
 _WINDOW = 4096                  # the longest pattern (in crossings) looked for
 _CANDIDATES = 6                 # earlier occurrences of a discrete part tried as periods
+_WINDOW_STEPS = 256             # recorded steps between checks that the jumps pay
+_PAYS = 3                       # crossings per exact step below which recording stops
+_BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _CROSS, _STOP = "cross", "stop"
 _MPQ = type(mpq(0))
 
@@ -110,6 +113,8 @@ def accelerable(start: EntranceStart | FreeStart) -> bool:
 
 class _Recorder:
     """The walk interface of :func:`junction.traverse`, writing a step's record."""
+
+    recording = True
 
     def __init__(self, lengths: Sequence[Number]) -> None:
         self.lengths = lengths
@@ -135,6 +140,27 @@ class _Recorder:
         self.bounces += n
 
 
+class _QuietRecorder:
+    """The walk interface for a step that records nothing (the engine between patterns)."""
+
+    recording = False
+
+    def __init__(self, walk: _Walk) -> None:
+        self.walk = walk
+        self.legs: list[tuple[int, str]] = []
+        self.bounces = 0
+
+    def bounce(self, i: int, u: Number, w: Number) -> None:
+        self.bounces += 1
+        self.walk.bounce(i, u, w)
+
+    def visit(self, i: int, sigma: int) -> None:
+        self.legs.append((i + 1, "forward" if sigma > 0 else "backward"))
+
+    def corridor(self, n: int) -> None:
+        self.bounces += n
+
+
 class _LiveRecorder(_Recorder):
     """A recorder that also updates the real walk (bounces, first bounce, trace)."""
 
@@ -147,7 +173,7 @@ class _LiveRecorder(_Recorder):
         self.walk.bounce(i, u, w)
 
 
-def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
+def _step(walk: _Walk, rec: Any, st: State, live: bool
           ) -> tuple[str, Any, State]:
     """The step-by-step engine's loop body, from one crossing state to the next.
 
@@ -158,6 +184,7 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
     k = chain.k
     i, part, u, w, sigma, tau = st
     i0 = rec.i0 = i
+    recording = rec.recording
     while True:
         length = lengths[i]
         last_end = i == k - 1 and chain.exit == "end"
@@ -171,10 +198,11 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
             if live:
                 walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
             rec.corridor(n)
-            rec.vals.append((w0, None))
-            rec.vals.append((w, None))
-            rec.rec.append(("c", i - i0, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0, w == 1,
-                            not dist))
+            if recording:
+                rec.vals.append((w0, None))
+                rec.vals.append((w, None))
+                rec.rec.append(("c", i - i0, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0,
+                                w == 1, not dist))
             u = target
             if dist and (w == 0 or w == 1):
                 if (u, 0 if w == 0 else 1) in vertices:
@@ -195,7 +223,8 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
             event, u, w, sigma, tau = junction.traverse(
                 rec, i, u, w, sigma, tau, c, length, r, walk.inverses[i % 2], vertices,
                 chain.open_sides[i], walk.level)
-            rec.rec.append(("j", event, sigma, tau))
+            if recording:
+                rec.rec.append(("j", event, sigma, tau))
             if event == junction.CORNER:
                 return _STOP, (Outcome.CORNER, i, u, w), st
             if event == junction.BACK:
@@ -206,7 +235,9 @@ def _step(walk: _Walk, rec: _Recorder, st: State, live: bool
             i, u, w, sigma, tau = _forward(walk, i, u, sigma, tau)
             part = CORRIDOR
         rec.visit(i, sigma)
-        if part == CORRIDOR:
+        if not recording:
+            pass
+        elif part == CORRIDOR:
             rec.vals.append((w, None))
         else:
             rec.vals.append((u, lengths[i]))
@@ -403,14 +434,24 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     legs.visit((st[0] + 1, "forward" if st[4] > 0 else "backward"))
     hist = _History()
     breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
+    counts: dict[str, int] = stats if stats is not None else {}
+    counts.setdefault("steps", 0)
+    # the back-off: while jumps do not pay (fewer than _PAYS crossings per exact step),
+    # step without records for ``backoff`` steps, doubling; records cost ~2x a step
+    quiet, backoff, window = 0, _BACKOFF, (0, walk.crossings, 0)
+    still = _QuietRecorder(walk)
     while True:
         i_before = st[0]
-        rec = _LiveRecorder(walk)
+        if quiet:
+            rec: Any = still
+            still.legs, still.bounces = [], 0
+        else:
+            rec = _LiveRecorder(walk)
         kind, stop, st = _step(walk, rec, st, True)
-        if stats is not None:
-            stats["steps"] = stats.get("steps", 0) + 1
+        counts["steps"] += 1
         for leg in rec.legs:
-            legs.visit(leg)
+            if leg != legs.last:
+                legs.visit(leg)
         if kind == _STOP:
             outcome, i, u, w = stop
             return _decision(walk, legs, outcome, _global(walk, i, u, w))
@@ -427,6 +468,12 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         if limit is not None and walk.crossings >= limit:
             return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                             _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
+        if quiet:
+            quiet -= 1
+            if not quiet:
+                hist.clear()
+                window = (0, walk.crossings, counts["steps"])
+            continue
         hist.add(st, tuple(rec.rec), [("v", rec.legs)], rec.bounces, 1,
                  (min(i_before, i), max(i_before, i)), rec.vals)
         if (walk.first_bounce is None
@@ -435,14 +482,13 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             continue
         # jump while a pattern ends here (a jump is an event too: patterns of jumps nest)
         while True:
-            found = _find_jump(walk, hist, free, limit, first_key, breaks, stats)
+            found = _find_jump(walk, hist, free, limit, first_key, breaks, counts)
             if found is None:
                 hist.remember()
                 break
             pattern, reps, x = found
-            if stats is not None:
-                stats["jumps"] = stats.get("jumps", 0) + 1
-                stats["nested"] = stats.get("nested", 0) + pattern.nested
+            counts["jumps"] = counts.get("jumps", 0) + 1
+            counts["nested"] = counts.get("nested", 0) + pattern.nested
             i_before = hist.states[-1][0]
             st = pattern.at(x, reps)
             walk.crossings += reps * pattern.crossings
@@ -462,6 +508,15 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                    + max(0, span))
             hist.add(st, ("J", reps, pattern), [op], reps * pattern.bounces,
                      reps * pattern.crossings, ext, [])
+        recorded, at_crossings, at_steps = window
+        recorded += 1
+        window = (recorded, at_crossings, at_steps)
+        if recorded >= _WINDOW_STEPS:
+            if walk.crossings - at_crossings < _PAYS * (counts["steps"] - at_steps):
+                quiet, backoff = backoff, min(2 * backoff, _BACKOFF_MAX)
+            else:
+                backoff = _BACKOFF
+            window = (0, walk.crossings, counts["steps"])
 
 
 class _History:
