@@ -174,3 +174,37 @@ def test_shifted_jumps_on_an_irrational_staircase():
                         ["left" if j % 2 == 0 else "right" for j in range(119)], "end")
     _got, stats = assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"))
     assert stats["jumps"] >= 5
+
+
+def test_nested_jumps_on_staircases():
+    """Patterns of jumps repeat along a periodic chain: nested jumps, the same answer."""
+    for k, q, y0 in [(100, 1000, mpq(1, 3)), (60, 700, mpq(1, 3))]:
+        chain = Chain.build([mpq(2)] * k, ["left" if j % 2 == 0 else "right"
+                                            for j in range(k - 1)], "end")
+        got, stats = assert_same(chain, EntranceStart(y0, mpq(1, q), "up"))
+        assert stats.get("nested", 0) >= 1, (k, q, stats)
+        assert stats["steps"] < got.crossings / 100
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(6, 40), st.sampled_from([(2,), (3, 2), (2, 2, 3, 3), (5, 2)]),
+       st.integers(50, 600), st.integers(1, 39), st.sampled_from(["up", "down"]),
+       st.booleans())
+def test_long_staircases_agree(k, pattern, q, y40, heading, zigzag):
+    """Long periodic chains where nested jumps happen (and the chain's ends break them)."""
+    lengths = [mpq(pattern[j % len(pattern)]) for j in range(k)]
+    turns = ["left" if (j % 2 == 0) != (zigzag and j % 4 >= 2) else "right"
+             for j in range(k - 1)]
+    try:
+        chain = Chain.build(lengths, turns, "end")
+    except ValueError:
+        return
+    assert_same(chain, EntranceStart(mpq(y40, 40), mpq(1, q), heading))
+
+
+def test_back_off_keeps_the_answer():
+    """An irrational staircase where jumps rarely pay: quiet stretches, the same answer."""
+    s, field = from_sympy(sympy.sympify("2**(1/3)"))
+    chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(400)],
+                        ["left" if j % 2 == 0 else "right" for j in range(399)], "end")
+    assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"), budget=20_000)
