@@ -3,7 +3,11 @@
 * ``accelerate_cases``: the seven cases of the acceleration issue (time, exact engine
   steps, jumps, answer size in bytes of JSON); the reference is skipped where it would
   take minutes (the row says "not run, > N s", N from an earlier measurement);
-* ``accelerate_growth``: chain A with slope ``1/q``, ``q = 10 .. 10**12``.
+* ``accelerate_growth``: chain A with slope ``1/q``, ``q = 10 .. 10**12`` (``ratio``: the
+  time over the time at ``q / 1000``; the target is at most 3).
+
+Times are CPU seconds (``time.process_time``): the machine is shared.  ``nested`` counts
+the jumps over patterns that themselves hold jumps.
 
 ``python -m bench accelerate`` runs it; ``--reference`` also runs the references that take
 under a minute.
@@ -14,12 +18,13 @@ from __future__ import annotations
 import json
 import sys
 import time
+from collections.abc import Callable
 from typing import Any
 
 import sympy
 from gmpy2 import mpq
 
-from bench.common import report, timed
+from bench.common import report
 from solver.answer import decision_json
 from solver.engine import EntranceStart, run
 from solver.engine.accelerate import run_accelerated
@@ -46,15 +51,27 @@ def _cases() -> list[tuple[str, Chain, EntranceStart, float | None]]:
     return [
         ("staircase k=100 L=2, 1/1000", stair, _start(mpq(1, 3), "1/1000"), None),
         ("staircase k=100 L=2, 1/10000", stair, _start(mpq(1, 3), "1/10000"), None),
-        ("chain A, 1/612028", chain_a, _start(mpq(63, 1000), "1/612028"), 30.0),
+        ("chain A, 1/612028", chain_a, _start(mpq(63, 1000), "1/612028"), None),
         ("chain A, 1/6120280", chain_a, _start(mpq(63, 1000), "1/6120280"), 120.0),
         ("zigzag k=1000 L=2, 1/10^6", _staircase(1000, (2,)), _start(mpq(1, 3), "1/1000000"),
          600.0),
         ("sqrt(2) staircase k=8000 (3/2, 3), y0 1/2", _staircase(8000, (mpq(3, 2), 3)),
          _start(mpq(1, 2), "sqrt(2)"), None),
         ("2**(1/3) staircase k=8000 (5/2, 3/2), y0 1/2", _staircase(8000, (mpq(5, 2), mpq(3, 2))),
-         _start(mpq(1, 2), "2**(1/3)"), 20.0),
+         _start(mpq(1, 2), "2**(1/3)"), None),
     ]
+
+
+def timed(fn: Callable[[], Any], *, min_seconds: float = 0.5, max_runs: int = 10_000
+          ) -> tuple[float, int, Any]:
+    """CPU seconds per run of ``fn`` (repeated for at least ``min_seconds`` of CPU)."""
+    runs, start, last = 0, time.process_time(), None
+    while True:
+        last = fn()
+        runs += 1
+        elapsed = time.process_time() - start
+        if elapsed >= min_seconds or runs >= max_runs:
+            return elapsed / runs, runs, last
 
 
 def _size(d: Any) -> int:
@@ -71,15 +88,15 @@ def _row(name: str, chain: Chain, start: EntranceStart, skip: float | None,
         "case": name, "outcome": d.outcome.value, "crossings": d.crossings,
         "bounces": d.bounces, "accelerated_s": acc_s,
         "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
-        "answer_bytes": _size(d),
+        "nested": stats.get("nested", 0), "answer_bytes": _size(d),
     }
     if skip is not None and not (full and skip <= 60):
         row.update(reference_s=f"not run, > {skip:g} s", reference_bytes=None, speedup=None,
                    same=None)
         return row
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     ref = run(chain, start, accelerate=False)
-    ref_s = time.perf_counter() - t0
+    ref_s = time.process_time() - t0
     same = (ref.outcome, ref.bounces, ref.at, ref.crossings, ref.period) == \
         (d.outcome, d.bounces, d.at, d.crossings, d.period) and tuple(d.itinerary) == ref.itinerary
     row.update(reference_s=ref_s, reference_bytes=_size(ref), speedup=ref_s / acc_s, same=same)
@@ -88,7 +105,7 @@ def _row(name: str, chain: Chain, start: EntranceStart, skip: float | None,
 
 def _growth_rows() -> list[dict[str, Any]]:
     chain = Chain.build(*CHAIN_A, "end")
-    rows = []
+    rows: list[dict[str, Any]] = []
     for e in range(1, 13):
         start = EntranceStart(mpq(63, 1000), mpq(1, 10**e), "up")
         stats: dict[str, int] = {}
@@ -98,7 +115,8 @@ def _growth_rows() -> list[dict[str, Any]]:
         rows.append({"max(p,q)": f"10^{e}", "outcome": d.outcome.value,
                      "crossings": d.crossings, "accelerated_s": seconds,
                      "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
-                     "answer_bytes": _size(d)})
+                     "nested": stats.get("nested", 0), "answer_bytes": _size(d),
+                     "ratio": seconds / rows[e - 4]["accelerated_s"] if e > 3 else None})
     return rows
 
 

@@ -504,8 +504,8 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             lo, hi = pattern.extent
             base = i_before
             span = (reps - 1) * pattern.shift
-            ext = (base + lo + pattern.shift + min(0, span), base + hi + pattern.shift
-                   + max(0, span))
+            # repetition j (from 0) starts at segment base + j * shift
+            ext = (base + lo + min(0, span), base + hi + max(0, span))
             hist.add(st, ("J", reps, pattern), [op], reps * pattern.bounces,
                      reps * pattern.crossings, ext, [])
         recorded, at_crossings, at_steps = window

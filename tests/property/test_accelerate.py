@@ -189,10 +189,13 @@ def test_nested_jumps_on_staircases():
 @settings(max_examples=150, deadline=None)
 @given(st.integers(6, 40), st.sampled_from([(2,), (3, 2), (2, 2, 3, 3), (5, 2)]),
        st.integers(50, 600), st.integers(1, 39), st.sampled_from(["up", "down"]),
-       st.booleans())
-def test_long_staircases_agree(k, pattern, q, y40, heading, zigzag):
-    """Long periodic chains where nested jumps happen (and the chain's ends break them)."""
+       st.booleans(), st.integers(0, 60), st.sampled_from([3, 5, 7]))
+def test_long_staircases_agree(k, pattern, q, y40, heading, zigzag, defect, defect_len):
+    """Long periodic chains where nested jumps happen (the chain's ends and one segment of
+    another length break the periodicity)."""
     lengths = [mpq(pattern[j % len(pattern)]) for j in range(k)]
+    if defect < k:
+        lengths[defect] = mpq(defect_len)
     turns = ["left" if (j % 2 == 0) != (zigzag and j % 4 >= 2) else "right"
              for j in range(k - 1)]
     try:
