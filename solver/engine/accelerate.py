@@ -40,11 +40,41 @@ would change the record).  We add ``(T + 1)`` times the pattern's crossings, bou
 and legs and continue step by step from ``x + (T + 1) * delta``, which is exactly
 where the step-by-step engine would be after the same number of crossings.
 
+Nesting.  The run is kept as a history of *events*: a step (its record), or a jump
+``("J", m, Q)`` over ``m`` repetitions of a pattern ``Q``.  Patterns are looked for
+among events, so a pattern may hold jumps, and the jumps over it are nested (along a
+periodic staircase the same few jumps recur two segments further on; the jumps over
+them are one exact step for the whole climb).  The argument is the one above, applied
+to the *expanded* record: the sequence of step records that the events stand for.
+The history events are ones the run went through, each verified, so repetitions
+``t = -2, -1`` have the expanded record; the set of ``x`` with one expanded record is
+convex (the same intersection of preimages, only longer); the pattern's map is the
+translation by ``delta`` (two points, slope ``+-1``).  A probe at repetition ``T``
+*replays* the events (:func:`_replay`): a step is one real engine step whose record
+must be the stored one; an inner jump ``(m, Q)`` is checked by replaying ``Q`` at
+its first and its last repetition, which by the same convexity (and, when ``Q``
+moves along the chain, the chain being alike over every segment its repetitions
+visit, checked by :func:`_periodic_room`) covers every repetition between.  So a
+successful replay means the step-by-step engine produces exactly the expanded record,
+and the nested jump is exact.  A replay that fails only makes the jump shorter.
+
+A segment shift with ``delta = 0`` (the same free coordinate two segments further on)
+is allowed: each repetition is the same motion over alike segments, so the chain's
+periodicity alone bounds it.  Without a shift ``delta = 0`` would be a cycle.
+
+Back-off.  Recording a step costs about twice a plain step.  Where jumps do not pay
+(fewer than ``_PAYS`` crossings per exact step over ``_WINDOW_STEPS`` recorded steps:
+irrational slopes whose patterns last a handful of repetitions), the loop takes
+plain steps for a stretch that doubles each time (up to ``_BACKOFF_MAX``), then
+records again from an empty history.  Plain steps are the engine's own steps, so this
+changes the cost only.
+
 What is capped so that the answer stays that of the step-by-step engine:
 
 * the crossing budget (irrational slopes): the jump never passes it, and the last
   crossings before it are stepped, so ``undecided`` answers agree too;
-* free starts: the step-by-step engine stops at the first repeated crossing state,
+* free starts jump over single-level patterns only (the history is cleared after a
+  jump), and the step-by-step engine stops at the first repeated crossing state,
   which (the billiard map being invertible) is the state after the first crossing.
   Within a jump every intermediate crossing state moves on an arithmetic progression;
   the jump stops before the one that would meet the first state;
