@@ -126,6 +126,7 @@ _CANDIDATES = 6                 # earlier occurrences of a discrete part tried a
 _WINDOW_STEPS = 256             # recorded steps between checks that the jumps pay
 _PAYS = 3                       # crossings per exact step below which recording stops
 _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
+_BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
 _CROSS, _STOP = "cross", "stop"
 _MPQ = type(mpq(0))
 
@@ -346,8 +347,10 @@ class _Pattern:
             lo, hi = (0, 1) if length is None else (length - 1, length)
             if isinstance(step, Algebraic):
                 # a guess only: floats filter here, the probe decides
-                fstep = float(step)
-                froom = float(hi - v) / fstep if fstep > 0 else float(v - lo) / -fstep
+                fstep = _rough(step)
+                if fstep == 0:
+                    continue
+                froom = _rough(hi - v) / fstep if step > 0 else _rough(v - lo) / -fstep
                 if not math.isfinite(froom) or froom > 2.0 ** 62:
                     continue
                 t = math.ceil(froom) - 1
@@ -356,6 +359,15 @@ class _Pattern:
                 t = -int(math.floor(-room)) - 1  # noqa: RUF046  (an mpz otherwise)
             best = t if best is None else min(best, t)
         return best
+
+
+def _rough(x: Any) -> float:
+    """A float near ``x``, for guesses only (a ``a + b*sqrt(d)`` without a certified ball)."""
+    a = getattr(x, "a", None)
+    if a is not None and hasattr(x, "b"):
+        d = x.field.d
+        return float(a) + float(x.b) * math.sqrt(float(d))
+    return float(x)
 
 
 def _is_jump(record: Any) -> bool:
@@ -729,7 +741,12 @@ def _periodic_room(chain: Chain, shift: int, lo: int, hi: int,
     """
     breaks = cache.get(shift)
     if breaks is None:
-        breaks = cache[shift] = _breaks(chain, shift)
+        # O(k) once per chain and shift: kept with the chain's other engine tables
+        tables: Any = chain.field_tables.setdefault(_BREAKS_KEY, {})
+        breaks = tables.get(shift)
+        if breaks is None:
+            breaks = tables[shift] = _breaks(chain, shift)
+        cache[shift] = breaks
     if shift > 0:
         at = bisect.bisect_left(breaks, lo)
         first = breaks[at] if at < len(breaks) else chain.k + 3
