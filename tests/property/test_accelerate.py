@@ -6,6 +6,7 @@ here take jumps; :func:`test_jumps_are_taken` makes sure that stays so.
 
 from __future__ import annotations
 
+import itertools
 import json
 from fractions import Fraction
 
@@ -126,9 +127,9 @@ def test_long_itinerary_is_run_length():
     assert answer["itinerary"] is None
     assert answer["itinerary_length"] == len(got.itinerary)
     assert len(json.dumps(answer)) < 200_000
-    flat = [[seg + j * shift, way] for block, m, shift in answer["itinerary_runs"]
-            for j in range(m) for seg, way in block]
-    assert flat[:50] == [list(leg) for leg in got.itinerary[:50]]
+    flat = ([seg + j * shift, way] for block, m, shift in answer["itinerary_runs"]
+            for j in range(m) for seg, way in block)   # lazily: it has 10**8 legs
+    assert list(itertools.islice(flat, 50)) == [list(leg) for leg in got.itinerary[:50]]
 
 
 def test_short_itinerary_json_is_unchanged():
