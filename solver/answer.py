@@ -48,9 +48,9 @@ def decision_json(d: Decision) -> dict[str, Any]:
     with ``itinerary_length`` (the plain list's length) take its place.
     A decision in a chain with circular joints has its own members (docs/joints.md).
     """
-    from solver.joints import JointDecision, joint_decision_json
+    if not isinstance(d, Decision):  # only then load the joints engine (balls, FLINT)
+        from solver.joints import joint_decision_json
 
-    if isinstance(d, JointDecision):
         return joint_decision_json(d)
     out: dict[str, Any] = {
         "outcome": d.outcome.value,
