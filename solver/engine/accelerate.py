@@ -99,7 +99,6 @@ from solver.engine.itinerary import Itinerary, ItineraryBuilder
 from solver.engine.run import (
     CORRIDOR,
     END,
-    MAX_BUDGET,
     Decision,
     EntranceStart,
     FreeStart,
@@ -468,7 +467,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     first_bounces = 0
     guard = None
     if free:
-        limit = MAX_BUDGET if not rational else None
+        limit = budget if not rational else None
     else:
         limit = None if rational else budget
         if rational:

@@ -193,7 +193,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     guard = None
     if isinstance(start, FreeStart):
         seen = {}
-        limit = MAX_BUDGET if not rational else None
+        limit = budget if not rational else None  # the --budget, as for an entrance start
     else:
         limit = None if rational else budget
         if rational and not isinstance(start.y0, (Algebraic,)) and hasattr(start.y0, "denominator"):

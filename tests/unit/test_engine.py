@@ -93,3 +93,19 @@ def test_a_broken_crossing_bound_is_an_engine_bug_not_a_limit(monkeypatch):
         with pytest.raises(EngineInvariant) as info:
             run(chain, EntranceStart(mpq(1, 3), mpq(1, 7), "up"), accelerate=accelerate)
         assert not isinstance(info.value, LimitReached)
+
+
+def test_the_budget_binds_a_free_start_with_an_irrational_velocity():
+    """Regression: a free start's irrational run ignored ``budget`` (it ran to MAX_BUDGET)."""
+    spec = {"chain": {"lengths": ["5", "3", "4"], "turns": ["right", "left"]},
+            "start": {"point": ["5/2", "1/3"], "velocity": ["sqrt(2)", "-1"]}}
+    for accelerate in (False, True):
+        from solver.spec import parse_spec
+
+        parsed = parse_spec(spec)
+        assert parsed.start is not None
+        cut = run(parsed.chain, parsed.start, budget=1, accelerate=accelerate)
+        assert cut.outcome is Outcome.UNDECIDED
+        assert cut.budget == {"crossings": 1}
+        assert run(parsed.chain, parsed.start, budget=100, accelerate=accelerate).outcome \
+            is Outcome.EXIT
