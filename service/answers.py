@@ -20,6 +20,7 @@ from service.errors import ErrorBody
 __all__ = [
     "BatchAnswer",
     "ClaimList",
+    "ClaimOut",
     "DecisionAnswer",
     "Health",
     "IntervalOut",
@@ -149,9 +150,22 @@ class Health(BaseModel):
     jobs: dict[str, int]
 
 
+class ClaimOut(BaseModel):
+    """One claim of the catalogue, named by its id and by its path-safe slug."""
+
+    model_config = _OPEN
+
+    id: str = Field(description="the paper's label, e.g. sec:terminology/remark")
+    slug: str = Field(description="the id usable in a URL path, for GET /v1/claims/{claim_id}",
+                      examples=["sec-terminology-remark"])
+    kind: str
+    title: str
+    verdict: str = Field(description="the stored result's verdict, or pending / no-check")
+
+
 class ClaimList(BaseModel):
     """The proofs_check catalogue: the paper's claims with their cached results."""
 
     model_config = _OPEN
 
-    claims: list[dict[str, Any]]
+    claims: list[ClaimOut]

@@ -1,6 +1,6 @@
 """Request bodies: pydantic v2 models of the canonical spec (SPEC.md) and the query options.
 
-The names end in ``In`` (``SpecIn``, ``ChainIn``, ``StartIn``, ``BudgetsIn``) so that they
+The names end in ``In`` (``SpecIn``, ``ChainIn``, ``BudgetsIn``) so that they
 are not confused with the solver's types (:class:`solver.spec.Spec`,
 :class:`solver.geometry.Chain`, :class:`solver.budgets.Budgets`).
 
@@ -18,9 +18,18 @@ a slope or velocity an algebraic expression such as ``"sqrt(2)"`` or ``"tan(pi/8
 from __future__ import annotations
 
 import re
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, PlainValidator, WithJsonSchema
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    PlainValidator,
+    Tag,
+    WithJsonSchema,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from solver.budgets import DEFAULT_LIMITS, MAX_BUDGETS, MAX_LIMITS
@@ -33,69 +42,146 @@ __all__ = [
     "MAX_SEGMENTS",
     "BudgetsIn",
     "ChainIn",
+    "HeightsSpecIn",
     "JobRequest",
     "OrbitsJob",
     "OrbitsRequest",
     "PartitionJob",
     "ProveJob",
     "ProveRequest",
+    "RangeSpecIn",
+    "RationalSpecIn",
+    "RenderSpecIn",
     "SpecIn",
-    "StartIn",
 ]
 
 MAX_BATCH = 256          # specs in one POST /v1/decide:batch
 MAX_SEGMENTS = 1000      # segments of a chain over HTTP (the solver allows more)
 
-RATIONAL_PATTERN = r"^[0-9eE+\-*/(). ]+$"
-ALGEBRAIC_PATTERN = r"^[0-9A-Za-z_+\-*/(). ,]+$"
+# -- number patterns: the whitelist parser's lexical grammar (solver.numbers.parse) ---------
+#
+# Each pattern accepts every text that the parser accepts for its field, and rejects what a
+# regular expression can see the parser reject: a character or a name outside the whitelist,
+# a literal with a leading zero ("01"), two operands without an operator ("1 2", "2pi"),
+# an operator without an operand ("1+", "*2").  The parser strips the whitespace that
+# Python's str.strip() strips; inside, only spaces and tabs.  What a pattern cannot say
+# (balanced parentheses, the caps on digits and nodes, a value's range or sign, a division
+# by zero) is in each field's description, and answered with a 422 that names the field.
+
+_END = r"[\t\n\v\f\r \x1c-\x1f\x85\xa0\u1680\u2000-\u200a\u2028\u2029\u202f\u205f\u3000]*"
+_S = r"[ \t]*"
+_EXP = r"[eE][+-]?[0-9]+"
+_NUM = rf"(?:(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:{_EXP})?|[0-9]+{_EXP}|0+|[1-9][0-9]*)"
 
 
-def _checker(kind: str, pattern: str) -> Any:
-    """The one check of an exact number field: a JSON integer, or a string of at most
-    ``MAX_TEXT_LENGTH`` characters from a whitelist.  One check gives one error, which
-    names the field itself rather than a branch of a union."""
+def _expression(atom: str, calls: str | None, operators: str) -> str:
+    """Operands separated by binary operators; an operand is prefixed by signs, ``(`` or
+    ``f(``, and followed by ``)``."""
+    prefix = r"[-+(]" if calls is None else rf"(?:[-+(]|(?:{calls}){_S}\()"
+    term = rf"(?:{prefix}{_S})*{atom}(?:{_S}\))*"
+    return rf"^{_END}{term}(?:{_S}(?:{operators}){_S}{term})*{_END}$"
+
+
+_BINARY = r"\*\*|[-+*/]"
+_FUNCTIONS = "sqrt|cbrt|root|tan|sin|cos"
+RATIONAL_PATTERN = _expression(_NUM, None, _BINARY)
+ALGEBRAIC_PATTERN = _expression(rf"(?:{_NUM}|pi)", _FUNCTIONS, rf"{_BINARY}|,")
+ANGLE_PATTERN = _expression(rf"(?:{_NUM}|pi)", f"atan|{_FUNCTIONS}", rf"{_BINARY}|,")
+# y0 is in (0, 1): a lone integer never is, nor a lone decimal without a nonzero fraction
+# digit before any exponent.  (A JSON integer never is either: y0 is a string.)
+HEIGHT_PATTERN = (rf"^(?!{_END}(?:0+|[1-9][0-9]*|[1-9][0-9]*\.[0-9]*|0*\.0*){_END}$)"
+                  + RATIONAL_PATTERN[1:])
+
+
+def _integer_ok(value: int, bounds: dict[str, Any]) -> bool:
+    """Whether a JSON integer meets its schema (``minimum``, the exclusive bounds, nonzero)."""
+    return (value >= bounds.get("minimum", value)
+            and value > bounds.get("exclusiveMinimum", value - 1)
+            and value < bounds.get("exclusiveMaximum", value + 1)
+            and not ("not" in bounds and value == 0))
+
+
+def _checker(kind: str, pattern: str, integer: dict[str, Any] | None) -> Any:
+    """The one check of an exact number field: a JSON integer (where one can be valid, within
+    ``integer``'s bounds), or a string of at most ``MAX_TEXT_LENGTH`` characters that
+    ``pattern`` matches.  One check gives one error, which names the field itself rather
+    than a branch of a union."""
     allowed = re.compile(pattern)
+    what = "a JSON integer or a number string" if integer is not None else "a number string"
 
     def check(value: object) -> int | str:
         if isinstance(value, bool) or not isinstance(value, int | str):
-            raise PydanticCustomError("number_type",
-                                      f"must be {kind}: a JSON integer or a number string")
-        if isinstance(value, str):
+            raise PydanticCustomError("number_type", f"must be {kind}: {what}")
+        if isinstance(value, int):
+            if integer is None:
+                raise PydanticCustomError("number_type", f"must be {kind}: {what}")
+            if not _integer_ok(value, integer):
+                raise PydanticCustomError("number_range", f"the integer is out of range "
+                                                          f"({integer})")
+        else:
             if not value:
                 raise PydanticCustomError("number_empty", "must not be empty")
             if len(value) > MAX_TEXT_LENGTH:
                 raise PydanticCustomError(
                     "number_too_long", f"the number text has more than {MAX_TEXT_LENGTH} "
                                        "characters")
-            if not allowed.fullmatch(value):
+            if not allowed.search(value):
                 raise PydanticCustomError(
-                    "number_characters", f"contains a character that {kind} never uses "
-                                         f"(allowed: {pattern})")
+                    "number_characters", f"is not the text of {kind}: it contains a character "
+                                         "or a name it never uses, or an operator without an "
+                                         "operand")
         return value
 
     return check
 
 
-def _schema(pattern: str, description: str, example: str) -> dict[str, Any]:
-    return {"anyOf": [{"type": "integer"},
-                      {"type": "string", "minLength": 1, "maxLength": MAX_TEXT_LENGTH,
-                       "pattern": pattern}],
-            "description": description, "examples": [example]}
+def _number(kind: str, pattern: str, description: str, example: str,
+            integer: dict[str, Any] | None) -> Any:
+    """An exact number field: its check and its schema (``integer``: the JSON integers
+    it may be, or None when none is valid)."""
+    text = {"type": "string", "minLength": 1, "maxLength": MAX_TEXT_LENGTH, "pattern": pattern}
+    schema: dict[str, Any] = ({"anyOf": [{"type": "integer", **integer}, text]}
+                              if integer is not None else dict(text))
+    schema.update(description=description, examples=[example])
+    return Annotated[int | str, PlainValidator(_checker(kind, pattern, integer)),
+                     WithJsonSchema(schema)]
 
 
-Rational = Annotated[int | str, PlainValidator(_checker("an exact rational", RATIONAL_PATTERN)),
-                     WithJsonSchema(_schema(
-                         RATIONAL_PATTERN, "an exact rational: an integer, p/q, an exact decimal "
-                         "(0.1 is 1/10), or + - * / ** over those", "19/4"))]
-Algebraic = Annotated[int | str, PlainValidator(_checker("an exact real algebraic number",
-                                                         ALGEBRAIC_PATTERN)),
-                      WithJsonSchema(_schema(
-                          ALGEBRAIC_PATTERN, "an exact real algebraic number: a rational, sqrt, "
-                          "cbrt, root(x, n), rational powers, tan/sin/cos at rational multiples "
-                          "of pi", "sqrt(2)"))]
-Angle = Annotated[int | str, PlainValidator(_checker("an angle", ALGEBRAIC_PATTERN)),
-                  WithJsonSchema(_schema(ALGEBRAIC_PATTERN, "an angle c*pi in radians, "
-                                         "0 < c < 1/2", "pi/4"))]
+_RATIONAL_TEXT = ("an integer, p/q, an exact decimal (0.1 is 1/10, 1e-3 is 1/1000), or "
+                  "+ - * / and integer powers ** over those, with parentheses; at most 60 "
+                  "digits in a literal, 64 parts, 16 levels")
+_ALGEBRAIC_TEXT = ("a real algebraic number: a rational, sqrt(x), cbrt(x), root(x, n), "
+                   "rational powers such as 2**(1/3), tan/sin/cos at rational multiples of pi "
+                   "(pi elsewhere only where it cancels); roots of negative numbers are "
+                   "rejected")
+# (the parser's cap of 60 digits is left to the description: a JSON Schema bound of 10**60
+# would be written as an inexact float)
+_INT_RANGE: dict[str, Any] = {}
+_POSITIVE: dict[str, Any] = {"minimum": 1}
+_NONZERO: dict[str, Any] = {"not": {"const": 0}}
+
+Length = _number("an exact rational", RATIONAL_PATTERN,
+                 f"a segment length > 0, and >= 1 except for the last segment: "
+                 f"{_RATIONAL_TEXT}", "5", _POSITIVE)
+Height = _number("an exact rational", HEIGHT_PATTERN,
+                 f"the entry height y0, 0 < y0 < 1 (checked exactly): {_RATIONAL_TEXT}",
+                 "1/3", None)
+Coordinate = _number("an exact rational", RATIONAL_PATTERN,
+                     f"a coordinate, the point strictly inside the pipe: {_RATIONAL_TEXT}",
+                     "5/2", _INT_RANGE)
+Bound = _number("an exact rational", RATIONAL_PATTERN,
+                f"a slope bound, 0 < A < B: {_RATIONAL_TEXT}", "1", _POSITIVE)
+Slope = _number("an exact real algebraic number", ALGEBRAIC_PATTERN,
+                f"the slope s = tan(alpha) > 0 (checked exactly): {_ALGEBRAIC_TEXT}",
+                "3/2", _POSITIVE)
+RationalSlope = _number("an exact real algebraic number", ALGEBRAIC_PATTERN,
+                        "the slope s = tan(alpha) > 0, and rational (Z3 queries at a fixed "
+                        f"slope): {_ALGEBRAIC_TEXT}", "3/2", _POSITIVE)
+Velocity = _number("an exact real algebraic number", ALGEBRAIC_PATTERN,
+                   f"a velocity component, nonzero: {_ALGEBRAIC_TEXT}", "3/2", _NONZERO)
+Angle = _number("an angle", ANGLE_PATTERN,
+                "the angle alpha in radians, c*pi with c rational and 0 < c < 1/2 "
+                "(\"pi/4\", \"3*pi/8\"), or atan(x) for a real algebraic x > 0", "pi/4", None)
 
 _FORBID = ConfigDict(extra="forbid")
 
@@ -112,57 +198,197 @@ PARTITION_EXAMPLE: dict[str, Any] = {
     "chain": {"lengths": ["5"], "turns": [], "exit": "right"},
     "start": {"slope": "1", "heading": "up"},
 }
+FREE_EXAMPLE: dict[str, Any] = {"point": ["5/2", "1/3"], "velocity": ["3/2", "-1"]}
 
 
 class ChainIn(BaseModel):
-    """Segments R1..Rk of width 1: ``k`` exact lengths, ``k-1`` turns, and the exit."""
+    """Segments R1..Rk of width 1: ``k`` exact lengths, ``k-1`` turns, and the exit.
+
+    The pipe must be a simple polygon: a chain that overlaps or touches itself other than
+    where neighbouring segments meet is rejected (422, naming the two segments)."""
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={
         "examples": [SPEC_EXAMPLE["chain"]]})
 
-    lengths: list[Rational] = Field(min_length=1, max_length=MAX_SEGMENTS,
-                                    description="L1..Lk; Li >= 1 for i < k")
+    lengths: list[Length] = Field(
+        min_length=1, max_length=MAX_SEGMENTS,
+        description="L1..Lk, exact; Li >= 1 for i < k, and Lk >= 1 when the exit is a side "
+                    "window")
     turns: list[Literal["left", "right"]] = Field(
         default_factory=list, max_length=MAX_SEGMENTS - 1,
-        description="k-1 turns, in the direction of travel")
+        description="exactly k-1 turns (one fewer than lengths), in the direction of travel; "
+                    "the pipe they make must not overlap or touch itself")
     exit: Literal["end", "left", "right"] = Field(
         default="end", description="the far end face of Rk, or a window in a side wall")
 
 
-class StartIn(BaseModel):
-    """Where the robot starts: on the entrance, or inside the pipe (a free start).
+_HEADING = Field(default="up", description="up (the default) or down; not null")
 
-    On the entrance: ``y0`` (``0 < y0 < 1``), exactly one of ``slope`` and ``angle``, and
-    ``heading``.  A partition or a proof leaves ``y0`` out (every height at once); a proof
-    over a slope range gives only ``heading``.  A free start gives ``point`` and
-    ``velocity`` and nothing else.
-    """
+
+class EntranceSlope(BaseModel):
+    """An entrance start at height ``y0`` with a slope."""
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={
-        "examples": [SPEC_EXAMPLE["start"], {"point": ["5/2", "1/3"], "velocity": ["3/2", "-1"]}]})
+        "examples": [SPEC_EXAMPLE["start"]]})
 
-    y0: Rational | None = Field(default=None, description="entry height, 0 < y0 < 1")
-    slope: Algebraic | None = Field(default=None, description="s = tan(alpha) > 0")
-    angle: Angle | None = Field(default=None, description="alpha, instead of slope")
-    heading: Literal["up", "down"] | None = Field(default=None, description="default up")
-    point: list[Rational] | None = Field(default=None, min_length=2, max_length=2,
-                                         description="a free start's [x, y], strictly inside")
-    velocity: list[Algebraic] | None = Field(default=None, min_length=2, max_length=2,
-                                             description="a free start's [vx, vy], both nonzero")
+    y0: Height
+    slope: Slope
+    heading: Literal["up", "down"] = _HEADING
 
 
-class SpecIn(BaseModel):
-    """A canonical spec (SPEC.md): a chain and a start."""
+class EntranceAngle(BaseModel):
+    """An entrance start at height ``y0`` with an angle instead of a slope."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [{"y0": "1/3", "angle": "pi/4", "heading": "up"}]})
+
+    y0: Height
+    angle: Angle
+    heading: Literal["up", "down"] = _HEADING
+
+
+class FreeStartIn(BaseModel):
+    """A free start: a point strictly inside the pipe and a velocity with both components
+    nonzero."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [FREE_EXAMPLE]})
+
+    point: list[Coordinate] = Field(min_length=2, max_length=2,
+                                    description="[x, y], strictly inside the pipe")
+    velocity: list[Velocity] = Field(min_length=2, max_length=2,
+                                     description="[vx, vy], both nonzero")
+
+
+class HeightsSlope(BaseModel):
+    """Every entry height at once (no ``y0``), with a slope."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [PARTITION_EXAMPLE["start"]]})
+
+    slope: Slope
+    heading: Literal["up", "down"] = _HEADING
+
+
+class HeightsAngle(BaseModel):
+    """Every entry height at once (no ``y0``), with an angle."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [{"angle": "pi/4", "heading": "up"}]})
+
+    angle: Angle
+    heading: Literal["up", "down"] = _HEADING
+
+
+class RationalHeightsSlope(BaseModel):
+    """Every entry height at once (no ``y0``), at a rational slope (a Z3 query)."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [PARTITION_EXAMPLE["start"]]})
+
+    slope: RationalSlope
+    heading: Literal["up", "down"] = _HEADING
+
+
+class HeadingOnly(BaseModel):
+    """Only the heading: the heights and the slopes are quantified over."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [{"heading": "up"}]})
+
+    heading: Literal["up", "down"] = _HEADING
+
+
+def _start_tag(value: Any) -> str:
+    """Which start a JSON object is, by its keys (the parser's order of questions)."""
+    if isinstance(value, BaseModel):
+        value = value.model_dump(exclude_unset=True)
+    if not isinstance(value, dict):
+        return "entrance-slope"
+    if "point" in value or "velocity" in value:
+        return "free"
+    base = "entrance" if "y0" in value else "heights"
+    if "angle" in value and "slope" not in value:
+        return f"{base}-angle"
+    if "slope" in value or "angle" in value:
+        return f"{base}-slope"
+    return "heading-only"
+
+
+def _start(*variants: tuple[str, type[BaseModel]]) -> Any:
+    """A start as a ``oneOf`` of disjoint objects (each has ``additionalProperties: false``
+    and its own required keys), chosen by :func:`_start_tag`."""
+    members = tuple(Annotated[model, Tag(tag)] for tag, model in variants)
+    return Annotated[Union[members], Discriminator(_start_tag)]  # noqa: UP007
+
+
+DecideStart = _start(("entrance-slope", EntranceSlope), ("entrance-angle", EntranceAngle),
+                     ("free", FreeStartIn))
+HeightsStart = _start(("heights-slope", HeightsSlope), ("heights-angle", HeightsAngle))
+RationalStart = _start(("heights-slope", RationalHeightsSlope), ("heights-angle", HeightsAngle))
+RenderStart = _start(("entrance-slope", EntranceSlope), ("entrance-angle", EntranceAngle),
+                     ("heights-slope", HeightsSlope), ("heights-angle", HeightsAngle),
+                     ("free", FreeStartIn))
+RangeStart = _start(("heading-only", HeadingOnly))
+
+
+class _Spec(BaseModel):
+    def as_obj(self) -> dict[str, Any]:
+        """The JSON object that :func:`solver.spec.parse_spec` reads (absent keys left out)."""
+        return self.model_dump(mode="json", exclude_unset=True)
+
+
+class SpecIn(_Spec):
+    """A canonical spec (SPEC.md) to decide: a chain and a start, on the entrance (``y0``,
+    exactly one of ``slope`` and ``angle``, optional ``heading``) or free (``point`` and
+    ``velocity``)."""
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={
         "examples": [SPEC_EXAMPLE, FIVE_SEGMENTS]})
 
     chain: ChainIn
-    start: StartIn
+    start: DecideStart
 
-    def as_obj(self) -> dict[str, Any]:
-        """The JSON object that :func:`solver.spec.parse_spec` reads (absent keys left out)."""
-        return self.model_dump(mode="json", exclude_none=True)
+
+class HeightsSpecIn(_Spec):
+    """A spec over every entry height (a partition): no ``y0``, exactly one of ``slope``
+    and ``angle``, optional ``heading``."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [PARTITION_EXAMPLE]})
+
+    chain: ChainIn
+    start: HeightsStart
+
+
+class RationalSpecIn(_Spec):
+    """A spec for a Z3 query at a fixed slope: no ``y0``, a rational ``slope`` (or an angle
+    whose tangent is rational, such as pi/4), optional ``heading``."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [{"chain": SPEC_EXAMPLE["chain"], "start": {"slope": "3/2"}}]})
+
+    chain: ChainIn
+    start: RationalStart
+
+
+class RenderSpecIn(_Spec):
+    """A spec to draw: any start; with ``y0`` (or a free start) the trajectory, without it
+    the partition strip."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [SPEC_EXAMPLE, PARTITION_EXAMPLE]})
+
+    chain: ChainIn
+    start: RenderStart
+
+
+class RangeSpecIn(_Spec):
+    """A spec over a slope range: the chain and only the heading."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [{"chain": SPEC_EXAMPLE["chain"], "start": {"heading": "up"}}]})
+
+    chain: ChainIn
+    start: RangeStart
 
 
 class BudgetsIn(BaseModel):
@@ -177,26 +403,59 @@ class BudgetsIn(BaseModel):
                                description="Z3's deterministic resource limit of one check")
 
 
-class ProveRequest(BaseModel):
-    """``for all`` / ``exists`` entry heights (and slopes in a range): the outcome is in S."""
-
-    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
-        {"spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"slope": "3/2"}},
+def _prove_schema(schema: dict[str, Any]) -> None:
+    """At a fixed slope (no ``slope_range``, no ``steps``) or over a slope range: a
+    ``oneOf`` on ``slope_range``, each with its own form of ``spec``."""
+    props = schema["properties"]
+    at_slope, over_range = props["spec"].pop("anyOf")
+    props["spec"]["oneOf"] = [at_slope, over_range]
+    schema["oneOf"] = [
+        {"title": "at a fixed slope",
+         "properties": {"spec": at_slope, "slope_range": {"type": "null"},
+                        "steps": {"type": "null"}}},
+        {"title": "over a slope range", "required": ["slope_range"],
+         "properties": {"spec": over_range, "slope_range": {"type": "array"}}},
+    ]
+    kind = {"kind": "prove"} if "kind" in props else {}
+    schema["examples"] = [
+        {**kind, "spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"slope": "3/2"}},
          "quantifier": "for-all", "outcomes": ["exit", "returned"]},
-        {"spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"heading": "up"}},
+        {**kind, "spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"heading": "up"}},
          "quantifier": "exists", "outcomes": ["corner"], "slope_range": ["1", "2"],
          "steps": 20},
-    ]})
+    ]
 
-    spec: SpecIn = Field(description="no start.y0; with slope_range, start has only heading")
+
+class ProveRequest(BaseModel):
+    """``for all`` / ``exists`` entry heights (and slopes in a range): the outcome is in S.
+
+    At a fixed slope, ``spec.start`` has a rational slope (or angle) and no ``y0``, and there
+    is no ``steps``; with ``slope_range``, ``spec.start`` has only ``heading``."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra=_prove_schema)
+
+    spec: RationalSpecIn | RangeSpecIn = Field(
+        description="at a fixed slope: no start.y0 and a rational slope; with slope_range: "
+                    "start has only heading")
     quantifier: Literal["for-all", "exists"]
     outcomes: list[Literal["exit", "returned", "corner"]] = Field(min_length=1, max_length=3)
-    slope_range: list[Rational] | None = Field(
+    slope_range: list[Bound] | None = Field(
         default=None, min_length=2, max_length=2,
         description="[A, B] with 0 < A < B: every / some slope in it (bounded unrolling)")
     steps: int | None = Field(default=None, ge=1, le=MAX_STEPS,
                               description="unrolling depth, with slope_range only")
     limits: BudgetsIn | None = None
+
+    @model_validator(mode="after")
+    def _one_form(self) -> ProveRequest:
+        if self.slope_range is None:
+            if not isinstance(self.spec, RationalSpecIn):
+                raise ValueError("spec.start needs a slope when slope_range is not given")
+            if self.steps is not None:
+                raise ValueError("steps applies only with slope_range")
+        elif not isinstance(self.spec, RangeSpecIn):
+            raise ValueError("spec.start has only heading when slope_range is given")
+        return self
 
 
 class OrbitsRequest(BaseModel):
@@ -205,7 +464,7 @@ class OrbitsRequest(BaseModel):
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
         {"spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"slope": "3/2"}}, "period": 4}]})
 
-    spec: SpecIn = Field(description="a rational start.slope and no start.y0")
+    spec: RationalSpecIn = Field(description="a rational start.slope and no start.y0")
     period: int = Field(ge=1, le=MAX_PERIOD)
     limits: BudgetsIn | None = None
 
@@ -229,7 +488,7 @@ class PartitionJob(BaseModel):
         {"kind": "partition", "spec": PARTITION_EXAMPLE}]})
 
     kind: Literal["partition"]
-    spec: SpecIn = Field(description="no start.y0")
+    spec: HeightsSpecIn = Field(description="no start.y0")
     budget: int = Field(default=DEFAULT_LIMITS.crossings, ge=1, le=MAX_LIMITS.crossings,
                         description="junction crossings per piece, for an irrational slope")
 

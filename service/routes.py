@@ -36,6 +36,7 @@ from service.answers import (
     PartitionAnswer,
     ProofAnswer,
 )
+from service.claims import EXAMPLE_SLUGS, resolve, slug
 from service.errors import ERROR_RESPONSES, ErrorBody, NotFound, from_validation
 from service.facade import Service
 from service.models import (
@@ -46,7 +47,9 @@ from service.models import (
     SPEC_EXAMPLE,
     JobRequest,
     OrbitsRequest,
+    HeightsSpecIn,
     ProveRequest,
+    RenderSpecIn,
     SpecIn,
 )
 from service.tasks import (
@@ -83,6 +86,20 @@ _E504: _Responses = {504: {"model": ErrorBody,
                            "description": "the synchronous wall clock ran out; the worker was "
                                           "killed"}}
 _E422: _Responses = {422: ERROR_RESPONSES[422]}
+
+# OpenAPI links: a client (and schemathesis's stateful phase) follows a job from its POST,
+# and a claim from the catalogue
+_JOB = {"job_id": "$response.body#/id"}
+_JOB_LINKS = {"GetJob": {"operationId": "get_job", "parameters": _JOB,
+                         "description": "the job's status and result"},
+              "CancelJob": {"operationId": "cancel_job", "parameters": _JOB,
+                            "description": "cancel the job"},
+              "GetJobQuery": {"operationId": "get_job_query", "parameters": _JOB,
+                              "description": "the job's SMT-LIB2 query (404 for a partition, "
+                                             "or before Z3 was given it)"}}
+_CLAIM_LINKS = {"GetClaim": {"operationId": "get_claim",
+                             "parameters": {"claim_id": "$response.body#/claims/0/slug"},
+                             "description": "a claim of the list, by its slug"}}
 
 Budget = Annotated[int, Query(ge=1, le=MAX_LIMITS.crossings,
                               description="junction crossings allowed for an irrational slope")]
@@ -229,7 +246,7 @@ async def _answer(request: Request, task: WorkerTask) -> JSONResponse:
 @router.post("/v1/partition", tags=["queries"], summary="Partition all entry heights by outcome",
              responses={200: {"model": PartitionAnswer}, **ERROR_RESPONSES, **_E504})
 async def partition_heights(
-    spec: Annotated[SpecIn, Body(examples=[PARTITION_EXAMPLE])],
+    spec: Annotated[HeightsSpecIn, Body(examples=[PARTITION_EXAMPLE])],
     request: Request, parsed: Annotated[Any, _parsed("partition", ("budget",))],
     budget: Budget = DEFAULT_BUDGET,
 ) -> JSONResponse:
@@ -259,7 +276,7 @@ async def find_orbits(req: OrbitsRequest, request: Request,
                               "description": "the pipe and the trajectory (with y0), or the "
                                              "partition strip of all heights (without)"},
                         **ERROR_RESPONSES, **_E504})
-async def render(spec: Annotated[SpecIn, Body(examples=[SPEC_EXAMPLE, PARTITION_EXAMPLE])],
+async def render(spec: Annotated[RenderSpecIn, Body(examples=[SPEC_EXAMPLE, PARTITION_EXAMPLE])],
                  request: Request,
                  parsed: Annotated[Any, _parsed("render")]) -> Response:
     """Drawn by the solver's renderer (:func:`solver.render.spec_svg`), in a worker."""
@@ -282,9 +299,10 @@ _LOCATION = {"Location": {"description": "the job's URL", "schema": {"type": "st
 
 @router.post("/v1/jobs", tags=["jobs"], summary="Run a query as a job", status_code=202,
              responses={202: {"model": Job, "description": "queued (or already running)",
-                              "headers": _LOCATION},
+                              "headers": _LOCATION, "links": _JOB_LINKS},
                         200: {"model": Job, "description": "already done: served from the "
-                                                           "store", "headers": _LOCATION},
+                                                           "store", "headers": _LOCATION,
+                              "links": _JOB_LINKS},
                         **ERROR_RESPONSES})
 async def submit_job(job: Annotated[JobRequest, Body()], request: Request,
                      parsed: Annotated[tuple[Any, Any] | None, Depends(_parsed_job)]
@@ -307,6 +325,7 @@ async def _job(request: Request, job_id: str) -> Any:
 
 
 @router.get("/v1/jobs/{job_id}", tags=["jobs"], summary="A job's status and result",
+            operation_id="get_job",
             responses={200: {"model": Job}, **_E404, **_E422})
 async def get_job(job_id: JobId, request: Request) -> JSONResponse:
     """Status (queued, running, done, failed, cancelled), and the result or the error."""
@@ -314,6 +333,7 @@ async def get_job(job_id: JobId, request: Request) -> JSONResponse:
 
 
 @router.get("/v1/jobs/{job_id}/query.smt2", tags=["jobs"], summary="A job's SMT-LIB2 query",
+            operation_id="get_job_query",
             response_class=Response,
             responses={200: {"content": {"text/plain": {"schema": {"type": "string"}}},
                              "description": "the last query Z3 was given, as SMT-LIB2"},
@@ -330,6 +350,7 @@ async def get_job_query(job_id: JobId, request: Request) -> PlainTextResponse:
 
 
 @router.delete("/v1/jobs/{job_id}", tags=["jobs"], summary="Cancel a job",
+               operation_id="cancel_job",
                responses={200: {"model": Job}, **_E404, **_E422})
 async def cancel_job(job_id: JobId, request: Request) -> JSONResponse:
     """Cancel a queued or running job (its worker is killed); an ended job is left as it is."""
@@ -346,12 +367,14 @@ def _catalogue() -> list[dict[str, Any]]:
 
 
 @router.get("/v1/claims", tags=["claims"], summary="The paper's claims",
-            responses={200: {"model": ClaimList}, 500: ERROR_RESPONSES[500]})
+            responses={200: {"model": ClaimList, "links": _CLAIM_LINKS}, **_E422,
+                       500: ERROR_RESPONSES[500]})
 async def list_claims(request: Request) -> JSONResponse:
     """The proofs_check catalogue; ``verdict`` is the stored result's, once it was computed."""
     service = _service(request)
     claims = await run_in_threadpool(_catalogue)
     for claim in claims:
+        claim["slug"] = slug(str(claim.get("id")))
         record = await asyncio.to_thread(service.store.cached,
                                          claim_task(str(claim.get("id"))).key())
         if record is not None and record.result is not None and "verdict" in record.result:
@@ -360,21 +383,26 @@ async def list_claims(request: Request) -> JSONResponse:
 
 
 @router.get("/v1/claims/{claim_id}", tags=["claims"], summary="One claim and its result",
+            operation_id="get_claim",
             responses={200: {"content": {"application/json": {"schema": {"type": "object"}}},
                              "description": "the claim and its result (computed once, in a "
                                             "worker, then served from the store)"},
                        **_E404, **_E422, 500: ERROR_RESPONSES[500], **_E504})
-async def get_claim(claim_id: Annotated[str, Path(min_length=1, max_length=200)],
+async def get_claim(claim_id: Annotated[str, Path(
+        min_length=1, max_length=200, examples=EXAMPLE_SLUGS,
+        description="the claim's slug (as GET /v1/claims lists it), or its id")],
                     request: Request) -> JSONResponse:
-    """One claim of the catalogue; 404 if the catalogue has no such id."""
+    """One claim of the catalogue; 404 if the catalogue has no such slug or id."""
     claims = await run_in_threadpool(_catalogue)
-    if not any(c.get("id") == claim_id for c in claims):
+    found = resolve(claim_id, (str(c.get("id")) for c in claims))
+    if found is None:
         raise NotFound(f"no claim {claim_id!r} in the proofs_check catalogue",
                        field="claim_id")
-    return await _answer(request, claim_task(claim_id))
+    return await _answer(request, claim_task(found))
 
 
-@router.get("/healthz", tags=["service"], summary="Liveness", responses={200: {"model": Health}})
+@router.get("/healthz", tags=["service"], summary="Liveness",
+            responses={200: {"model": Health}, **_E422})
 async def healthz(request: Request) -> JSONResponse:
     """``ok``, the versions, the worker pool and the job counts."""
     service = _service(request)

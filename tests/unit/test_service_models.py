@@ -39,20 +39,23 @@ def test_the_exported_names_are_pinned_and_sorted():
     assert service.Settings is Settings
 
 
-@pytest.mark.parametrize("value", ["1/3", "0.1", "-3", "1e-3", "(1/3+1/4)", "2**-3", 7])
+@pytest.mark.parametrize("value", ["1/3", "0.1", "-3", "1e-3", "(1/3+1/4)", "2**-3"])
 def test_rationals_that_pass_the_shape_check(value):
     obj = {"chain": SPEC["chain"], "start": {**SPEC["start"], "y0": value}}
     assert Spec.model_validate(obj).start.y0 == value
 
 
 @pytest.mark.parametrize(("value", "what"), [
-    ("__import__('os')", "character"), ("", "empty"), ("1" * 257, "more than 256"),
-    (0.5, "JSON integer or a number string"), (True, "JSON integer"), ([1], "JSON integer"),
-    ("1/3; rm -rf /", "character"), ("sqrt(2)", "character"),
+    ("__import__('os')", "not the text"), ("", "empty"), ("1" * 257, "more than 256"),
+    (0.5, "a number string"), (True, "a number string"), ([1], "a number string"),
+    ("1/3; rm -rf /", "not the text"), ("sqrt(2)", "not the text"), (7, "a number string"),
+    ("1", "not the text"),
 ])
 def test_a_bad_number_names_its_field(value, what):
     exc = _error({"chain": SPEC["chain"], "start": {**SPEC["start"], "y0": value}})
-    assert exc.field == "start.y0"
+    # the model names the branch of the start's union (the edge parser, which runs first
+    # on every route, names start.y0)
+    assert exc.field == "start.entrance-slope.y0"
     assert what in exc.message
     assert status_of(exc) == 422
 
