@@ -60,36 +60,26 @@ MAX_SEGMENTS = 1000      # segments of a chain over HTTP (the solver allows more
 
 # -- number patterns: the whitelist parser's lexical grammar (solver.numbers.parse) ---------
 #
-# Each pattern accepts every text that the parser accepts for its field, and rejects what a
-# regular expression can see the parser reject: a character or a name outside the whitelist,
-# a literal with a leading zero ("01"), two operands without an operator ("1 2", "2pi"),
-# an operator without an operand ("1+", "*2").  The parser strips the whitespace that
-# Python's str.strip() strips; inside, only spaces and tabs.  What a pattern cannot say
-# (balanced parentheses, the caps on digits and nodes, a value's range or sign, a division
-# by zero) is in each field's description, and answered with a 422 that names the field.
+# Each pattern accepts every text that the parser accepts for its field (a property test
+# checks it), and rejects what a simple regular expression can see the parser reject: a
+# character or a name outside the whitelist and, for a rational, two operands without an
+# operator ("1 2") or an operator without an operand ("1+", "*2").  The parser strips the
+# whitespace that Python's str.strip() strips; inside, only spaces and tabs.  What a pattern
+# does not say (balanced parentheses, the caps on digits and nodes, a value's range or sign,
+# a division by zero, a transcendental value) is in each field's description, and answered
+# with a 422 that names the field.  The patterns have no nested or alternative repetitions:
+# a generator such as schemathesis's coverage phase must be able to build the longest text.
 
 _END = r"[\t\n\v\f\r \x1c-\x1f\x85\xa0\u1680\u2000-\u200a\u2028\u2029\u202f\u205f\u3000]*"
-_S = r"[ \t]*"
-_EXP = r"[eE][+-]?[0-9]+"
-_NUM = rf"(?:(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:{_EXP})?|[0-9]+{_EXP}|0+|[1-9][0-9]*)"
-
-
-def _expression(atom: str, calls: str | None, operators: str) -> str:
-    """Operands separated by binary operators; an operand is prefixed by signs, ``(`` or
-    ``f(``, and followed by ``)``."""
-    prefix = r"[-+(]" if calls is None else rf"(?:[-+(]|(?:{calls}){_S}\()"
-    term = rf"(?:{prefix}{_S})*{atom}(?:{_S}\))*"
-    return rf"^{_END}{term}(?:{_S}(?:{operators}){_S}{term})*{_END}$"
-
-
-_BINARY = r"\*\*|[-+*/]"
+_NUM = r"\.?[0-9]+\.?[0-9]*(?:[eE][+-]?[0-9]+)?"
+_TERM = rf"[-+( \t]*{_NUM}[) \t]*"
+RATIONAL_PATTERN = rf"^{_END}{_TERM}(?:(?:\*\*|[-+*/]){_TERM})*{_END}$"
 _FUNCTIONS = "sqrt|cbrt|root|tan|sin|cos"
-RATIONAL_PATTERN = _expression(_NUM, None, _BINARY)
-ALGEBRAIC_PATTERN = _expression(rf"(?:{_NUM}|pi)", _FUNCTIONS, rf"{_BINARY}|,")
-ANGLE_PATTERN = _expression(rf"(?:{_NUM}|pi)", f"atan|{_FUNCTIONS}", rf"{_BINARY}|,")
+ALGEBRAIC_PATTERN = rf"^{_END}(?:[0-9.eE+\-*/(), \t]|pi|{_FUNCTIONS})+{_END}$"
+ANGLE_PATTERN = rf"^{_END}(?:[0-9.eE+\-*/(), \t]|pi|atan|{_FUNCTIONS})+{_END}$"
 # y0 is in (0, 1): a lone integer never is, nor a lone decimal without a nonzero fraction
 # digit before any exponent.  (A JSON integer never is either: y0 is a string.)
-HEIGHT_PATTERN = (rf"^(?!{_END}(?:0+|[1-9][0-9]*|[1-9][0-9]*\.[0-9]*|0*\.0*){_END}$)"
+HEIGHT_PATTERN = (rf"^(?!{_END}(?:[0-9]+|[1-9][0-9]*\.[0-9]*|[0-9]*\.0*){_END}$)"
                   + RATIONAL_PATTERN[1:])
 
 
