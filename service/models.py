@@ -76,7 +76,9 @@ _TERM = rf"[-+( \t]*{_NUM}[) \t]*"
 RATIONAL_PATTERN = rf"^{_END}{_TERM}(?:(?:\*\*|[-+*/]){_TERM})*{_END}$"
 _FUNCTIONS = "sqrt|cbrt|root|tan|sin|cos"
 ALGEBRAIC_PATTERN = rf"^{_END}(?:[0-9.eE+\-*/(), \t]|pi|{_FUNCTIONS})+{_END}$"
-ANGLE_PATTERN = rf"^{_END}(?:[0-9.eE+\-*/(), \t]|pi|atan|{_FUNCTIONS})+{_END}$"
+# an angle is c*pi or atan(x): it names pi or atan, and is not pi alone
+ANGLE_PATTERN = (rf"^(?!{_END}pi{_END}$)(?=[\s\S]*(?:pi|atan))"
+                 rf"{_END}(?:[0-9.eE+\-*/(), \t]|pi|atan|{_FUNCTIONS})+{_END}$")
 # y0 is in (0, 1): a lone integer never is, nor a lone decimal without a nonzero fraction
 # digit before any exponent.  (A JSON integer never is either: y0 is a string.)
 HEIGHT_PATTERN = (rf"^(?!{_END}(?:[0-9]+|[1-9][0-9]*\.[0-9]*|[0-9]*\.0*){_END}$)"
@@ -125,14 +127,18 @@ def _checker(kind: str, pattern: str, integer: dict[str, Any] | None) -> Any:
     return check
 
 
-def _number(kind: str, pattern: str, description: str, example: str,
+def _number(kind: str, pattern: str, description: str, example: str | None,
             integer: dict[str, Any] | None) -> Any:
     """An exact number field: its check and its schema (``integer``: the JSON integers
-    it may be, or None when none is valid)."""
+    it may be, or None when none is valid).  A member of a pair has no example of its own:
+    a generator would repeat it (a point [5/2, 5/2], a slope range [1, 1]); the objects'
+    examples hold valid pairs."""
     text = {"type": "string", "minLength": 1, "maxLength": MAX_TEXT_LENGTH, "pattern": pattern}
     schema: dict[str, Any] = ({"anyOf": [{"type": "integer", **integer}, text]}
                               if integer is not None else dict(text))
-    schema.update(description=description, examples=[example])
+    schema["description"] = description
+    if example is not None:
+        schema["examples"] = [example]
     return Annotated[int | str, PlainValidator(_checker(kind, pattern, integer)),
                      WithJsonSchema(schema)]
 
@@ -158,9 +164,9 @@ Height = _number("an exact rational", HEIGHT_PATTERN,
                  "1/3", None)
 Coordinate = _number("an exact rational", RATIONAL_PATTERN,
                      f"a coordinate, the point strictly inside the pipe: {_RATIONAL_TEXT}",
-                     "5/2", _INT_RANGE)
+                     None, _INT_RANGE)
 Bound = _number("an exact rational", RATIONAL_PATTERN,
-                f"a slope bound, 0 < A < B: {_RATIONAL_TEXT}", "1", _POSITIVE)
+                f"a slope bound, 0 < A < B: {_RATIONAL_TEXT}", None, _POSITIVE)
 Slope = _number("an exact real algebraic number", ALGEBRAIC_PATTERN,
                 f"the slope s = tan(alpha) > 0 (checked exactly): {_ALGEBRAIC_TEXT}",
                 "3/2", _POSITIVE)
@@ -168,7 +174,7 @@ RationalSlope = _number("an exact real algebraic number", ALGEBRAIC_PATTERN,
                         "the slope s = tan(alpha) > 0, and rational (Z3 queries at a fixed "
                         f"slope): {_ALGEBRAIC_TEXT}", "3/2", _POSITIVE)
 Velocity = _number("an exact real algebraic number", ALGEBRAIC_PATTERN,
-                   f"a velocity component, nonzero: {_ALGEBRAIC_TEXT}", "3/2", _NONZERO)
+                   f"a velocity component, nonzero: {_ALGEBRAIC_TEXT}", None, _NONZERO)
 Angle = _number("an angle", ANGLE_PATTERN,
                 "the angle alpha in radians, c*pi with c rational and 0 < c < 1/2 "
                 "(\"pi/4\", \"3*pi/8\"), or atan(x) for a real algebraic x > 0", "pi/4", None)
