@@ -83,6 +83,13 @@ ANGLE_PATTERN = (rf"^(?!{_END}pi{_END}$)(?=[\s\S]*(?:pi|atan))"
 # digit before any exponent.  (A JSON integer never is either: y0 is a string.)
 HEIGHT_PATTERN = (rf"^(?!{_END}(?:[0-9]+|[1-9][0-9]*\.[0-9]*|[0-9]*\.0*){_END}$)"
                   + RATIONAL_PATTERN[1:])
+# a length and a slope are > 0, a velocity component is nonzero: a lone zero literal never
+# is, nor (for the positive ones) a lone literal with a minus sign
+_ZERO = r"[+ \t]*(?:0+\.?0*|\.0+)(?:[eE][+-]?[0-9]+)?[ \t]*"
+_NEGATIVE = rf"[ \t]*-[ \t]*{_NUM}[ \t]*"
+LENGTH_PATTERN = rf"^(?!{_END}(?:{_ZERO}|{_NEGATIVE}){_END}$)" + RATIONAL_PATTERN[1:]
+SLOPE_PATTERN = rf"^(?!{_END}(?:{_ZERO}|{_NEGATIVE}){_END}$)" + ALGEBRAIC_PATTERN[1:]
+NONZERO_PATTERN = rf"^(?!{_END}(?:{_ZERO}){_END}$)" + ALGEBRAIC_PATTERN[1:]
 
 
 def _integer_ok(value: int, bounds: dict[str, Any]) -> bool:
@@ -128,19 +135,18 @@ def _checker(kind: str, pattern: str, integer: dict[str, Any] | None) -> Any:
 
 
 def _number(kind: str, pattern: str, description: str, example: str | None,
-            integer: dict[str, Any] | None) -> Any:
-    """An exact number field: its check and its schema (``integer``: the JSON integers
-    it may be, or None when none is valid).  A member of a pair has no example of its own:
-    a generator would repeat it (a point [5/2, 5/2], a slope range [1, 1]); the objects'
-    examples hold valid pairs."""
+            integer: dict[str, Any] | None) -> tuple[PlainValidator, WithJsonSchema]:
+    """An exact number field's check and schema, the metadata of its ``Annotated`` type
+    (``integer``: the JSON integers it may be, or None when none is valid).  A member of a
+    pair has no example of its own: a generator would repeat it (a point [5/2, 5/2], a
+    slope range [1, 1]); the objects' examples hold valid pairs."""
     text = {"type": "string", "minLength": 1, "maxLength": MAX_TEXT_LENGTH, "pattern": pattern}
     schema: dict[str, Any] = ({"anyOf": [{"type": "integer", **integer}, text]}
                               if integer is not None else dict(text))
     schema["description"] = description
     if example is not None:
         schema["examples"] = [example]
-    return Annotated[int | str, PlainValidator(_checker(kind, pattern, integer)),
-                     WithJsonSchema(schema)]
+    return PlainValidator(_checker(kind, pattern, integer)), WithJsonSchema(schema)
 
 
 _RATIONAL_TEXT = ("an integer, p/q, an exact decimal (0.1 is 1/10, 1e-3 is 1/1000), or "
@@ -156,28 +162,37 @@ _INT_RANGE: dict[str, Any] = {}
 _POSITIVE: dict[str, Any] = {"minimum": 1}
 _NONZERO: dict[str, Any] = {"not": {"const": 0}}
 
-Length = _number("an exact rational", RATIONAL_PATTERN,
+_LENGTH = _number("an exact rational", LENGTH_PATTERN,
                  f"a segment length > 0, and >= 1 except for the last segment: "
                  f"{_RATIONAL_TEXT}", "5", _POSITIVE)
-Height = _number("an exact rational", HEIGHT_PATTERN,
+_HEIGHT = _number("an exact rational", HEIGHT_PATTERN,
                  f"the entry height y0, 0 < y0 < 1 (checked exactly): {_RATIONAL_TEXT}",
                  "1/3", None)
-Coordinate = _number("an exact rational", RATIONAL_PATTERN,
+_COORDINATE = _number("an exact rational", RATIONAL_PATTERN,
                      f"a coordinate, the point strictly inside the pipe: {_RATIONAL_TEXT}",
                      None, _INT_RANGE)
-Bound = _number("an exact rational", RATIONAL_PATTERN,
+_BOUND = _number("an exact rational", RATIONAL_PATTERN,
                 f"a slope bound, 0 < A < B: {_RATIONAL_TEXT}", None, _POSITIVE)
-Slope = _number("an exact real algebraic number", ALGEBRAIC_PATTERN,
+_SLOPE = _number("an exact real algebraic number", SLOPE_PATTERN,
                 f"the slope s = tan(alpha) > 0 (checked exactly): {_ALGEBRAIC_TEXT}",
                 "3/2", _POSITIVE)
-RationalSlope = _number("an exact real algebraic number", ALGEBRAIC_PATTERN,
+_RATIONALSLOPE = _number("an exact real algebraic number", SLOPE_PATTERN,
                         "the slope s = tan(alpha) > 0, and rational (Z3 queries at a fixed "
                         f"slope): {_ALGEBRAIC_TEXT}", "3/2", _POSITIVE)
-Velocity = _number("an exact real algebraic number", ALGEBRAIC_PATTERN,
+_VELOCITY = _number("an exact real algebraic number", NONZERO_PATTERN,
                    f"a velocity component, nonzero: {_ALGEBRAIC_TEXT}", None, _NONZERO)
-Angle = _number("an angle", ANGLE_PATTERN,
+_ANGLE = _number("an angle", ANGLE_PATTERN,
                 "the angle alpha in radians, c*pi with c rational and 0 < c < 1/2 "
                 "(\"pi/4\", \"3*pi/8\"), or atan(x) for a real algebraic x > 0", "pi/4", None)
+
+Length = Annotated[int | str, _LENGTH[0], _LENGTH[1]]
+Height = Annotated[int | str, _HEIGHT[0], _HEIGHT[1]]
+Coordinate = Annotated[int | str, _COORDINATE[0], _COORDINATE[1]]
+Bound = Annotated[int | str, _BOUND[0], _BOUND[1]]
+Slope = Annotated[int | str, _SLOPE[0], _SLOPE[1]]
+RationalSlope = Annotated[int | str, _RATIONALSLOPE[0], _RATIONALSLOPE[1]]
+Velocity = Annotated[int | str, _VELOCITY[0], _VELOCITY[1]]
+Angle = Annotated[int | str, _ANGLE[0], _ANGLE[1]]
 
 _FORBID = ConfigDict(extra="forbid")
 
@@ -218,7 +233,8 @@ class ChainIn(BaseModel):
         default="end", description="the far end face of Rk, or a window in a side wall")
 
 
-_HEADING = Field(default="up", description="up (the default) or down; not null")
+Heading = Annotated[Literal["up", "down"], Field(description="up (the default) or down; "
+                                                                 "not null")]
 
 
 class EntranceSlope(BaseModel):
@@ -229,7 +245,7 @@ class EntranceSlope(BaseModel):
 
     y0: Height
     slope: Slope
-    heading: Literal["up", "down"] = _HEADING
+    heading: Heading = "up"
 
 
 class EntranceAngle(BaseModel):
@@ -240,7 +256,7 @@ class EntranceAngle(BaseModel):
 
     y0: Height
     angle: Angle
-    heading: Literal["up", "down"] = _HEADING
+    heading: Heading = "up"
 
 
 class FreeStartIn(BaseModel):
@@ -262,7 +278,7 @@ class HeightsSlope(BaseModel):
         "examples": [PARTITION_EXAMPLE["start"]]})
 
     slope: Slope
-    heading: Literal["up", "down"] = _HEADING
+    heading: Heading = "up"
 
 
 class HeightsAngle(BaseModel):
@@ -272,7 +288,7 @@ class HeightsAngle(BaseModel):
         "examples": [{"angle": "pi/4", "heading": "up"}]})
 
     angle: Angle
-    heading: Literal["up", "down"] = _HEADING
+    heading: Heading = "up"
 
 
 class RationalHeightsSlope(BaseModel):
@@ -282,7 +298,7 @@ class RationalHeightsSlope(BaseModel):
         "examples": [PARTITION_EXAMPLE["start"]]})
 
     slope: RationalSlope
-    heading: Literal["up", "down"] = _HEADING
+    heading: Heading = "up"
 
 
 class HeadingOnly(BaseModel):
@@ -290,7 +306,7 @@ class HeadingOnly(BaseModel):
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [{"heading": "up"}]})
 
-    heading: Literal["up", "down"] = _HEADING
+    heading: Heading = "up"
 
 
 def _start_tag(value: Any) -> str:
@@ -309,21 +325,26 @@ def _start_tag(value: Any) -> str:
     return "heading-only"
 
 
-def _start(*variants: tuple[str, type[BaseModel]]) -> Any:
-    """A start as a ``oneOf`` of disjoint objects (each has ``additionalProperties: false``
-    and its own required keys), chosen by :func:`_start_tag`."""
-    members = tuple(Annotated[model, Tag(tag)] for tag, model in variants)
-    return Annotated[Union[members], Discriminator(_start_tag)]  # noqa: UP007
-
-
-DecideStart = _start(("entrance-slope", EntranceSlope), ("entrance-angle", EntranceAngle),
-                     ("free", FreeStartIn))
-HeightsStart = _start(("heights-slope", HeightsSlope), ("heights-angle", HeightsAngle))
-RationalStart = _start(("heights-slope", RationalHeightsSlope), ("heights-angle", HeightsAngle))
-RenderStart = _start(("entrance-slope", EntranceSlope), ("entrance-angle", EntranceAngle),
-                     ("heights-slope", HeightsSlope), ("heights-angle", HeightsAngle),
-                     ("free", FreeStartIn))
-RangeStart = _start(("heading-only", HeadingOnly))
+DecideStart = Annotated[Union[Annotated[EntranceSlope, Tag("entrance-slope")],
+                              Annotated[EntranceAngle, Tag("entrance-angle")],
+                              Annotated[FreeStartIn, Tag("free")]],
+                        Discriminator(_start_tag)]
+"""A start is a ``oneOf`` of disjoint objects (each has ``additionalProperties: false`` and
+its own required keys), chosen by :func:`_start_tag`."""
+HeightsStart = Annotated[Union[Annotated[HeightsSlope, Tag("heights-slope")],
+                               Annotated[HeightsAngle, Tag("heights-angle")]],
+                         Discriminator(_start_tag)]
+RationalStart = Annotated[Union[Annotated[RationalHeightsSlope, Tag("heights-slope")],
+                                Annotated[HeightsAngle, Tag("heights-angle")]],
+                          Discriminator(_start_tag)]
+RenderStart = Annotated[Union[Annotated[EntranceSlope, Tag("entrance-slope")],
+                              Annotated[EntranceAngle, Tag("entrance-angle")],
+                              Annotated[HeightsSlope, Tag("heights-slope")],
+                              Annotated[HeightsAngle, Tag("heights-angle")],
+                              Annotated[FreeStartIn, Tag("free")]],
+                        Discriminator(_start_tag)]
+RangeStart = Annotated[Union[Annotated[HeadingOnly, Tag("heading-only")]],
+                       Discriminator(_start_tag)]
 
 
 class _Spec(BaseModel):
@@ -418,7 +439,7 @@ def _prove_schema(schema: dict[str, Any]) -> None:
          "quantifier": "for-all", "outcomes": ["exit", "returned"]},
         {**kind, "spec": {"chain": SPEC_EXAMPLE["chain"], "start": {"heading": "up"}},
          "quantifier": "exists", "outcomes": ["corner"], "slope_range": ["1", "2"],
-         "steps": 20},
+         "steps": 4},
     ]
 
 

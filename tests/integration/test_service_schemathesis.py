@@ -1,66 +1,49 @@
-"""schemathesis against the golden ``openapi.json``, in-process (ASGI), with bounded examples.
+"""schemathesis, as an API user runs it, against a real server: every check, every phase.
 
-Budgets are low (a small rlimit, short Z3 and wall-clock limits) so that every query ends
-quickly.  Two expectations are widened, each for a stated reason:
+``schemathesis run URL/openapi.json --checks all --phases examples,coverage,fuzzing,stateful``
+on a fixed seed, in deterministic mode, against ``uvicorn service.app:app`` on a free
+loopback port.  No expectation is widened: a schema-valid request must be accepted, a
+schema-violating one rejected, every answer must match its documented schema, and the run
+must end without a warning (links lead from ``POST /v1/jobs`` and ``GET /v1/claims`` to the
+operations that read what they return, so the stateful phase has its test data).
 
-* ``positive_data_acceptance`` also accepts 422: a schema can say what a number looks like,
-  not what it means (``0 < y0 < 1``, a simple polygon, an algebraic slope), so data that
-  fits the schema can still be invalid, and then it is a 422 that names the field;
-* ``positive_data_acceptance`` and ``not_a_server_error`` also accept 504: a synchronous
-  call that runs out of its wall clock answers 504 on purpose (documented on those
-  routes).  It is never a 500.
+The server keeps its default maxima (the schema states them), so a request may still ask
+for a long Z3 query; the examples per operation are few so that the run stays near a
+minute on a busy machine.
 """
 
 from __future__ import annotations
 
-import os
-import shutil
-import tempfile
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
-import schemathesis
-from hypothesis import HealthCheck, settings
-from schemathesis.python import asgi
 
-from service.app import create_app
-from service.config import Settings
+from tests.service_server import Server
 
-pytestmark = pytest.mark.processes  # service workers / servers / subprocesses
+pytestmark = pytest.mark.processes  # a server and the schemathesis command
 
-OPENAPI = Path(__file__).resolve().parents[2] / "openapi.json"
-# created by the server at its start, removed after the module's tests
-DATA = Path(tempfile.gettempdir()) / f"pipechain-schemathesis-{os.getpid()}"
-
-CONFIG = schemathesis.Config.from_dict({
-    "checks": {
-        "positive_data_acceptance": {"expected-statuses": ["2xx", "404", "422", "504"]},
-        "not_a_server_error": {"expected-statuses": ["2xx", "3xx", "4xx", "504"]},
-    },
-    "generation": {"max-examples": 30, "deterministic": True, "database": "none"},
-    # a Z3 query may run into the 1 s wall clock (then its worker is killed and started
-    # again); the coverage phase aims at the largest steps and periods, which always do
-    "operations": [{"include-path-regex": "^/v1/(prove|orbits)$",
-                    "phases": {"coverage": {"enabled": False}},
-                    "generation": {"max-examples": 12}}],
-})
-
-APP = create_app(Settings(data_dir=DATA, workers=2, job_concurrency=1, sync_wall_s=1.0,
-                          job_wall_s=1.0, timeout_ms=1000, rlimit=200_000,
-                          max_timeout_ms=2000, max_rlimit=1_000_000))
-SCHEMA = schemathesis.openapi.from_path(OPENAPI, config=CONFIG)
-SCHEMA.app = APP
+SEED = 20261216
+EXAMPLES = 6
+SCHEMATHESIS = Path(sys.executable).with_name("schemathesis")
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _server():
-    yield
-    asgi.shutdown_lifespans()
-    shutil.rmtree(DATA, ignore_errors=True)
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    srv = Server(tmp_path_factory.mktemp("schemathesis-data")).start()
+    yield srv
+    srv.stop()
 
 
-@SCHEMA.parametrize()
-@settings(max_examples=30, deadline=None, derandomize=True, database=None,
-          suppress_health_check=list(HealthCheck))
-def test_the_api_keeps_its_schema(case):
-    case.call_and_validate()
+def test_the_api_keeps_its_schema(server, tmp_path):
+    command = [str(SCHEMATHESIS), "--no-color", "run", f"{server.url}/openapi.json",
+               "--checks", "all",
+               "--phases", "examples,coverage,fuzzing,stateful",
+               "--max-examples", str(EXAMPLES), "--seed", str(SEED),
+               "--generation-deterministic", "--request-timeout", "60"]
+    run = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=600,
+                         check=False)
+    report = run.stdout + run.stderr
+    assert run.returncode == 0, report
+    assert "WARNINGS" not in report, report

@@ -60,9 +60,10 @@ def test_budgets_are_layered_defaults_env_request_and_capped():
 
 
 def test_the_cli_and_the_server_start_from_the_same_z3_budgets():
+    from solver.cli import _parser
+
     from service.config import Settings, load_settings
     from solver.budgets import DEFAULT_BUDGETS
-    from solver.cli import _parser
 
     args = _parser().parse_args(["prove", "-", "--exists", "exit"])
     assert Budgets(args.timeout_ms, args.rlimit) == DEFAULT_BUDGETS

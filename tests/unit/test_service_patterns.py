@@ -9,7 +9,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from service.models import ALGEBRAIC_PATTERN, ANGLE_PATTERN, HEIGHT_PATTERN, RATIONAL_PATTERN
+from service.models import (
+    ALGEBRAIC_PATTERN,
+    ANGLE_PATTERN,
+    HEIGHT_PATTERN,
+    LENGTH_PATTERN,
+    NONZERO_PATTERN,
+    RATIONAL_PATTERN,
+    SLOPE_PATTERN,
+)
 from solver.errors import InvalidNumber
 from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
 from tests.budget import examples
@@ -33,9 +41,25 @@ def _height(text: str, field: str):
     return value if 0 < value < 1 else None
 
 
+def _length(text: str, field: str):
+    value = parse_rational(text, field=field)
+    return value if value > 0 else None
+
+
+def _slope(text: str, field: str):
+    value = parse_algebraic(text, field=field)
+    return value if value > 0 else None
+
+
+def _nonzero(text: str, field: str):
+    value = parse_algebraic(text, field=field)
+    return value if value != 0 else None
+
+
 @pytest.mark.parametrize(("parse", "pattern"), [
     (parse_rational, RATIONAL_PATTERN), (parse_algebraic, ALGEBRAIC_PATTERN),
-    (parse_angle, ANGLE_PATTERN), (_height, HEIGHT_PATTERN)])
+    (parse_angle, ANGLE_PATTERN), (_height, HEIGHT_PATTERN), (_length, LENGTH_PATTERN),
+    (_slope, SLOPE_PATTERN), (_nonzero, NONZERO_PATTERN)])
 @settings(max_examples=examples(3000), deadline=None)
 @given(text=texts)
 def test_a_pattern_never_rejects_what_the_parser_accepts(parse, pattern, text):
@@ -49,6 +73,9 @@ def test_a_pattern_never_rejects_what_the_parser_accepts(parse, pattern, text):
     (HEIGHT_PATTERN, ["1/3", "0.5", "1/3+1/4", "5e-1"], ["1", "0", "3.", "0.0", " 2 "]),
     (ALGEBRAIC_PATTERN, ["sqrt(2)", "1+sqrt(3)/2", "2**(1/3)", "tan(pi/8)", "root(5, 4)"],
      ["exp(1)", "x", "__import__('os')", "1;2", "a=1", "1j"]),
+    (LENGTH_PATTERN, ["5", "1/2", "--1"], ["0", "-3", " 0.0 ", "0e5"]),
+    (SLOPE_PATTERN, ["sqrt(2)", "3/2", "-(-1)"], ["0", "-1", "00.0", " - 2"]),
+    (NONZERO_PATTERN, ["-1", "sqrt(2)"], ["0", "+0", ".0"]),
     (ANGLE_PATTERN, ["pi/4", "3*pi/8", "atan(2)", "atan(sqrt(2))"], ["log(2)", "x", "1j"]),
 ])
 def test_patterns_accept_and_reject(pattern, good, bad):
