@@ -54,3 +54,36 @@ def test_the_schema_states_number_patterns_limits_and_the_error_shape():
                 assert {"400", "413", "422", "500"} <= set(op["responses"]), (method, path)
     batch = doc["paths"]["/v1/decide:batch"]["post"]["requestBody"]["content"]
     assert batch["application/json"]["schema"]["maxItems"] == 256
+
+
+def test_links_lead_from_a_job_and_the_claim_list_to_their_readers():
+    doc = app.openapi()
+    ids = {op.get("operationId") for item in doc["paths"].values() for op in item.values()}
+    post = doc["paths"]["/v1/jobs"]["post"]["responses"]
+    for status in ("200", "202"):
+        links = post[status]["links"]
+        assert {link["operationId"] for link in links.values()} == \
+            {"get_job", "cancel_job", "get_job_query"}
+        assert all(link["parameters"] == {"job_id": "$response.body#/id"}
+                   for link in links.values())
+    claims = doc["paths"]["/v1/claims"]["get"]["responses"]["200"]["links"]
+    assert claims["GetClaim"]["parameters"] == {"claim_id": "$response.body#/claims/0/slug"}
+    assert {"get_job", "cancel_job", "get_job_query", "get_claim"} <= ids
+    for item in doc["paths"].values():
+        for op in item.values():
+            assert "422" in op["responses"], op["operationId"]
+
+
+def test_the_start_is_a_one_of_of_disjoint_objects():
+    schemas = app.openapi()["components"]["schemas"]
+    start = schemas["SpecIn"]["properties"]["start"]["oneOf"]
+    names = [ref["$ref"].rsplit("/", 1)[1] for ref in start]
+    assert names == ["EntranceSlope", "EntranceAngle", "FreeStartIn"]
+    for name in names:
+        assert schemas[name]["additionalProperties"] is False
+    assert set(schemas["EntranceSlope"]["required"]) == {"y0", "slope"}
+    assert schemas["EntranceSlope"]["properties"]["heading"]["enum"] == ["up", "down"]
+    assert [r["$ref"].rsplit("/", 1)[1] for r in
+            schemas["HeightsSpecIn"]["properties"]["start"]["oneOf"]] == \
+        ["HeightsSlope", "HeightsAngle"]
+    assert len(schemas["ProveRequest"]["oneOf"]) == 2
