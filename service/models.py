@@ -71,14 +71,16 @@ MAX_SEGMENTS = 1000      # segments of a chain over HTTP (the solver allows more
 # a generator such as schemathesis's coverage phase must be able to build the longest text.
 
 _END = r"[\t\n\v\f\r \x1c-\x1f\x85\xa0\u1680\u2000-\u200a\u2028\u2029\u202f\u205f\u3000]*"
-_NUM = r"\.?[0-9]+\.?[0-9]*(?:[eE][+-]?[0-9]+)?"
+_NUM = r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
 _TERM = rf"[-+( \t]*{_NUM}[) \t]*"
 RATIONAL_PATTERN = rf"^{_END}{_TERM}(?:(?:\*\*|[-+*/]){_TERM})*{_END}$"
 _FUNCTIONS = "sqrt|cbrt|root|tan|sin|cos"
-ALGEBRAIC_PATTERN = rf"^{_END}(?:[0-9.eE+\-*/(), \t]|pi|{_FUNCTIONS})+{_END}$"
+# a literal does not run into a digit, a dot or a letter ("1.5.5", "2pi")
+_LITERAL = rf"{_NUM}(?![0-9.A-Za-z_])"
+ALGEBRAIC_PATTERN = rf"^{_END}(?:{_LITERAL}|[-+*/(), \t]|pi|{_FUNCTIONS})+{_END}$"
 # an angle is c*pi or atan(x): it names pi or atan, and is not pi alone
 ANGLE_PATTERN = (rf"^(?!{_END}pi{_END}$)(?=[\s\S]*(?:pi|atan))"
-                 rf"{_END}(?:[0-9.eE+\-*/(), \t]|pi|atan|{_FUNCTIONS})+{_END}$")
+                 rf"{_END}(?:{_LITERAL}|[-+*/(), \t]|pi|atan|{_FUNCTIONS})+{_END}$")
 # y0 is in (0, 1): a lone integer never is, nor a lone decimal without a nonzero fraction
 # digit before any exponent.  (A JSON integer never is either: y0 is a string.)
 HEIGHT_PATTERN = (rf"^(?!{_END}(?:[0-9]+|[1-9][0-9]*\.[0-9]*|[0-9]*\.0*){_END}$)"
