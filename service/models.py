@@ -77,7 +77,9 @@ RATIONAL_PATTERN = rf"^{_END}{_TERM}(?:(?:\*\*|[-+*/]){_TERM})*{_END}$"
 _FUNCTIONS = "sqrt|cbrt|root|tan|sin|cos"
 # a literal does not run into a digit, a dot or a letter ("1.5.5", "2pi")
 _LITERAL = rf"{_NUM}(?![0-9.A-Za-z_])"
-ALGEBRAIC_PATTERN = rf"^{_END}(?:{_LITERAL}|[-+*/(), \t]|pi|{_FUNCTIONS})+{_END}$"
+# and it holds a literal or pi (operators and spaces alone are an empty number)
+ALGEBRAIC_PATTERN = (rf"^(?=[\s\S]*(?:[0-9]|pi))"
+                     rf"{_END}(?:{_LITERAL}|[-+*/(), \t]|pi|{_FUNCTIONS})+{_END}$")
 # an angle is c*pi or atan(x): it names pi or atan, and is not pi alone
 ANGLE_PATTERN = (rf"^(?!{_END}pi{_END}$)(?=[\s\S]*(?:pi|atan))"
                  rf"{_END}(?:{_LITERAL}|[-+*/(), \t]|pi|atan|{_FUNCTIONS})+{_END}$")
