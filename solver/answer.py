@@ -5,7 +5,9 @@ the same JSON for the OpenAPI schema and adds no member.  So ``pipechain decide`
 ``POST /v1/decide`` print the same bytes for the same spec.
 
 * :func:`answer_json`: the JSON answer to a parsed query (:func:`solver.query.parse_query`)
-  of kind decide, partition, render, prove or orbits: it runs the solver and builds the JSON;
+  of kind decide, partition, render, prove, orbits, atlas or guarantee: it runs the solver
+  and builds the JSON (an atlas is :func:`solver.atlas.atlas_json`, a guarantee
+  :func:`solver.atlas.guarantee_json`);
 * :func:`decision_json`, :func:`partition_json`, :func:`proof_json`: one result each;
 * :func:`escape_map` and :func:`map_json`: the columns of an escape map and its summary;
 * :func:`error_json`: ``{"error": {"type", "field", "message"}}`` of a :class:`PipeError`.
@@ -64,6 +66,8 @@ def proof_json(r: ProofResult) -> dict[str, Any]:
     out: dict[str, Any] = {"verdict": r.verdict.value, "reason": r.reason,
                            "smtlib": r.smtlib, "solver": r.solver,
                            "steps": r.steps, "bound": r.bound}
+    if "method" in r.solver:
+        out["method"] = r.solver["method"]
     if r.counterexample is not None:
         key = {Verdict.FOUND: "orbit", Verdict.PROVED: "witness"}.get(r.verdict,
                                                                       "counterexample")
@@ -106,12 +110,21 @@ def answer_json(query: Query) -> dict[str, Any]:
         from solver.render import spec_svg
 
         return {"svg": spec_svg(query.spec)}
+    if isinstance(query, q.AtlasQuery):
+        from solver.atlas import atlas, atlas_json, guarantee_json
+        from solver.atlas.guarantee import guarantee_of
+
+        at = atlas(query.chain, query.heading, slopes=query.slopes, budget=query.budget)
+        if isinstance(query, q.GuaranteeQuery):
+            return guarantee_json(guarantee_of(at))
+        return atlas_json(at)
     from solver.smt import find_orbits, prove
 
     if isinstance(query, q.ProveQuery):
         return proof_json(prove(query.chain, query.slope, query.heading, list(query.outcomes),
                                 quantifier=query.quantifier, slope_range=query.slope_range,
-                                steps=query.steps, limits=query.budgets))
+                                steps=query.steps, limits=query.budgets, method=query.method,
+                                cells=query.cells))
     if isinstance(query, q.OrbitsQuery):
         return proof_json(find_orbits(query.spec.chain, query.spec.slope, query.period,
                                       limits=query.budgets))

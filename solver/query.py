@@ -17,7 +17,14 @@ kind           body                                                options
                "steps", "limits"}``
 ``orbits``     ``{"spec", "period", "limits"}``                    (none: in the body)
 ``search``     ``{"heading": "up" | "down" | "both"}``             (none)
+``atlas``      ``{"spec", "slopes", "budget"}``: ``spec`` = chain   (none: in the body)
+               and ``start`` = ``{"heading"}``, ``slopes`` [A, B]
+``guarantee``  the same body as ``atlas``                          (none: in the body)
 =============  ==================================================  ===================
+
+A ``prove`` body over a ``slope_range`` may name its ``method``: ``"atlas"`` (the default:
+complete, :mod:`solver.atlas.prove`, with ``budget`` its cell budget) or ``"z3"`` (the
+bounded unrolling, with ``steps`` its depth; giving ``steps`` alone chooses it).
 
 ``options`` are the request's parameters outside the body: the HTTP query string, or the
 CLI's flags (``pipechain decide --budget 5`` is ``options={"budget": 5}``).  A fault in an
@@ -45,6 +52,10 @@ The CLI builds the same bodies from a spec file and its flags, with
     render FILE                 parse_query(spec, kind="render")
     map FILE --slopes A:B:N     parse_query(spec, kind="map", options={"slopes": "A:B:N"})
     search --heading H          parse_query({"heading": H}, kind="search")
+    atlas FILE --slopes A:B [--budget N]
+        parse_query({"spec": spec, "slopes": "A:B", "budget": N}, kind="atlas")
+    guarantee FILE --slopes A:B [--budget N]
+        parse_query({"spec": spec, "slopes": "A:B", "budget": N}, kind="guarantee")
 
 (``None`` options and members count as absent, so a flag left out takes the layered
 default of :mod:`solver.budgets`.)
@@ -68,6 +79,7 @@ from typing import Any
 
 from gmpy2 import mpq
 
+from solver.atlas.atlas import DEFAULT_CELLS
 from solver.budgets import Bounds, Budgets, bounded_int
 from solver.engine import FreeStart
 from solver.errors import InvalidChain, InvalidInput, InvalidStart, PipeError
@@ -78,11 +90,15 @@ from solver.spec import Spec, json_object, parse_chain, parse_heading, parse_spe
 
 __all__ = [
     "KINDS",
+    "MAX_ATLAS_CELLS",
     "MAX_MAP_COLUMNS",
     "MAX_PERIOD",
     "MAX_STEPS",
+    "METHODS",
     "OUTCOMES",
+    "AtlasQuery",
     "DecideQuery",
+    "GuaranteeQuery",
     "MapQuery",
     "OrbitsQuery",
     "PartitionQuery",
@@ -98,6 +114,8 @@ MAX_STEPS = 1000         # unrolling depth of a slope-range proof
 MAX_MAP_COLUMNS = 2000   # slopes of an escape map
 OUTCOMES = ("exit", "returned", "corner")   # what a proof may quantify over
 QUANTIFIERS = ("for-all", "exists")
+METHODS = ("atlas", "z3")   # how a slope range is proved: complete atlas, bounded Z3
+MAX_ATLAS_CELLS = 100_000   # cells of one atlas (a request; the solver allows more)
 
 
 @dataclass(frozen=True)
@@ -151,6 +169,25 @@ class ProveQuery:
     steps: int | None
     budgets: Budgets
     canonical: dict[str, Any]
+    method: str | None = None     # over a range: "atlas" or "z3"; None at a fixed slope
+    cells: int | None = None      # the atlas's cell budget (method "atlas")
+
+
+@dataclass(frozen=True)
+class AtlasQuery:
+    """The exact atlas of ``(0, 1) x [A, B]`` in ``(y0, slope)``: a chain, a heading, the
+    slope range and the cell budget; ``canonical`` is the normalized spec."""
+
+    chain: Chain
+    heading: str
+    slopes: tuple[mpq, mpq]
+    budget: int
+    canonical: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class GuaranteeQuery(AtlasQuery):
+    """The slopes of ``[A, B]`` that guarantee escape, read off the atlas of the range."""
 
 
 @dataclass(frozen=True)
@@ -170,14 +207,16 @@ class SearchQuery:
 
 
 Query = (DecideQuery | PartitionQuery | RenderQuery | MapQuery | ProveQuery | OrbitsQuery
-         | SearchQuery)
+         | SearchQuery | AtlasQuery | GuaranteeQuery)
 
-KINDS = ("decide", "map", "orbits", "partition", "prove", "render", "search")
+KINDS = ("atlas", "decide", "guarantee", "map", "orbits", "partition", "prove", "render",
+         "search")
 
 _OPTIONS: dict[str, frozenset[str]] = {
     "decide": frozenset({"budget", "trace"}), "partition": frozenset({"budget"}),
     "render": frozenset(), "map": frozenset({"slopes"}), "prove": frozenset(),
-    "orbits": frozenset(), "search": frozenset(),
+    "orbits": frozenset(), "search": frozenset(), "atlas": frozenset(),
+    "guarantee": frozenset(),
 }
 
 
@@ -310,7 +349,7 @@ def _rational_slope(spec: Spec, what: str) -> mpq:
 
 def _prove(obj: object, options: Mapping[str, object], bounds: Bounds) -> ProveQuery:
     m = json_object(obj, "", {"spec", "quantifier", "outcomes", "slope_range", "steps",
-                              "limits"})
+                              "limits", "method", "budget"})
     spec_obj = _required(m, "spec")
     quantifier = _choices(_required(m, "quantifier"), "quantifier", QUANTIFIERS)
     outcomes = _outcomes(_required(m, "outcomes"))
@@ -318,6 +357,7 @@ def _prove(obj: object, options: Mapping[str, object], bounds: Bounds) -> ProveQ
     steps = m.get("steps")
     if m.get("slope_range") is not None:
         rng = _rational_pair(m["slope_range"], "slope_range", "[A, B]")
+        method, cells = _method(m)
         if steps is not None:
             steps = bounded_int(steps, where="steps", lo=1, hi=MAX_STEPS)
         try:
@@ -326,10 +366,11 @@ def _prove(obj: object, options: Mapping[str, object], bounds: Bounds) -> ProveQ
             raise exc.at("spec") from None
         canonical = {"chain": chain.as_json(), "start": {"heading": heading}}
         return ProveQuery(chain, heading, None, quantifier, outcomes, rng, steps, budgets,
-                          canonical)
-    if steps is not None:
-        raise InvalidInput("applies only with slope_range (a fixed slope finds its own depth)",
-                           field="steps")
+                          canonical, method, cells)
+    for name in ("steps", "method", "budget"):
+        if m.get(name) is not None:
+            raise InvalidInput("applies only with slope_range (a fixed slope finds its own "
+                               "depth)", field=name)
     try:
         spec = _over_heights(parse_spec(spec_obj, need_y0=False), "a proof")
         slope = _rational_slope(spec, "Z3 queries at a fixed slope need a rational slope; "
@@ -338,6 +379,52 @@ def _prove(obj: object, options: Mapping[str, object], bounds: Bounds) -> ProveQ
         raise exc.at("spec") from None
     return ProveQuery(spec.chain, spec.heading, slope, quantifier, outcomes, None, None,
                       budgets, spec.canonical())
+
+
+def _method(m: Mapping[str, Any]) -> tuple[str, int | None]:
+    """The route of a slope-range proof and the atlas's cell budget (module docstring)."""
+    given = m.get("method")
+    method = _choices(given, "method", METHODS) if given is not None else (
+        "z3" if m.get("steps") is not None else "atlas")
+    if method == "atlas":
+        if m.get("steps") is not None:
+            raise InvalidInput("applies only with method 'z3' (the atlas needs no depth)",
+                               field="steps")
+        return method, _cells(m.get("budget"))
+    if m.get("budget") is not None:
+        raise InvalidInput("applies only with method 'atlas' (Z3 is bounded by steps)",
+                           field="budget")
+    return method, None
+
+
+def _cells(value: object) -> int:
+    return DEFAULT_CELLS if value is None else bounded_int(value, where="budget", lo=1,
+                                                           hi=MAX_ATLAS_CELLS)
+
+
+def _slope_pair(value: object) -> tuple[mpq, mpq]:
+    if isinstance(value, str):
+        value = value.split(":")
+    return _rational_pair(value, "slopes", "[A, B] (on the command line A:B)")
+
+
+def _atlas(obj: object, options: Mapping[str, object], bounds: Bounds) -> AtlasQuery:
+    m = json_object(obj, "", {"spec", "slopes", "budget"})
+    spec_obj = _required(m, "spec")
+    slopes = _slope_pair(_required(m, "slopes"))
+    budget = _cells(m.get("budget"))
+    try:
+        chain, heading = chain_and_heading(spec_obj, what="for an atlas (it is over slopes "
+                                                          "and heights)")
+    except PipeError as exc:
+        raise exc.at("spec") from None
+    canonical = {"chain": chain.as_json(), "start": {"heading": heading}}
+    return AtlasQuery(chain, heading, slopes, budget, canonical)
+
+
+def _guarantee(obj: object, options: Mapping[str, object], bounds: Bounds) -> GuaranteeQuery:
+    q = _atlas(obj, options, bounds)
+    return GuaranteeQuery(q.chain, q.heading, q.slopes, q.budget, q.canonical)
 
 
 def _orbits(obj: object, options: Mapping[str, object], bounds: Bounds) -> OrbitsQuery:
@@ -361,5 +448,6 @@ def _search(obj: object, options: Mapping[str, object], bounds: Bounds) -> Searc
 
 _PARSERS: dict[str, Any] = {
     "decide": _decide, "partition": _partition, "render": _render, "map": _map,
-    "prove": _prove, "orbits": _orbits, "search": _search,
+    "prove": _prove, "orbits": _orbits, "search": _search, "atlas": _atlas,
+    "guarantee": _guarantee,
 }

@@ -9,7 +9,7 @@ from solver.atlas.forms import text
 from solver.atlas.guarantee import Guarantee, SlopeInterval
 from solver.numbers.exact import to_text
 
-__all__ = ["atlas_json", "guarantee_json"]
+__all__ = ["atlas_json", "guarantee_json", "slope_interval_json"]
 
 
 def _q(x: Any) -> str:
@@ -85,7 +85,8 @@ def _area(g: Any) -> Any:
     return area(g)
 
 
-def _iv(iv: SlopeInterval) -> dict[str, Any]:
+def slope_interval_json(iv: SlopeInterval) -> dict[str, Any]:
+    """``{"from", "to", "from_included", "to_included", "exceptions"}``, exact strings."""
     return {"from": _q(iv.lo), "to": _q(iv.hi), "from_included": iv.lo_closed,
             "to_included": iv.hi_closed,
             "exceptions": [{"line": _line(-a, -b), "outcome": o} for a, b, o in iv.exceptions]}
@@ -93,11 +94,11 @@ def _iv(iv: SlopeInterval) -> dict[str, Any]:
 
 def guarantee_json(g: Guarantee) -> dict[str, Any]:
     return {
-        "slopes": {k: [_iv(iv) for iv in v] for k, v in g.sets.items()},
-        "undecided": [_iv(iv) for iv in g.undecided],
+        "slopes": {k: [slope_interval_json(iv) for iv in v] for k, v in g.sets.items()},
+        "undecided": [slope_interval_json(iv) for iv in g.undecided],
         "max_exit_measure": None if g.max_exit_measure is None else _q(g.max_exit_measure),
         "max_attained": g.max_attained,
-        "argmax": [_iv(iv) for iv in g.argmax],
+        "argmax": [slope_interval_json(iv) for iv in g.argmax],
         "pieces": [{"s_from": _q(1 / a.hi), "s_to": _q(1 / a.lo),
                     "exit_measure": None if a.exit_measure is None else
                     _curve(*a.exit_measure)}

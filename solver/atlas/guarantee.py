@@ -28,7 +28,7 @@ from solver.atlas.atlas import Atlas
 from solver.atlas.slices import Slice, slice_at
 from solver.engine import Outcome
 
-__all__ = ["PROPERTIES", "Guarantee", "SlopeInterval", "guarantee_of"]
+__all__ = ["PROPERTIES", "Guarantee", "SlopeInterval", "decided_slopes", "guarantee_of"]
 
 PROPERTIES = ("exit", "never_returns", "never_corner")
 
@@ -109,6 +109,12 @@ def guarantee_of(at: Atlas) -> Guarantee:
     undecided = _intervals(atoms, lambda a: a.holds["exit"] is None)
     best, argmax, attained = _maximum(atoms)
     return Guarantee(sets, undecided, best, argmax, attained, tuple(atoms))
+
+
+def decided_slopes(at: Atlas, g: Guarantee | None = None) -> tuple[SlopeInterval, ...]:
+    """The maximal slope intervals on which every height is decided (complete slices)."""
+    chosen = g if g is not None else guarantee_of(at)
+    return _intervals(list(chosen.atoms), lambda a: a.holds["exit"] is not None)
 
 
 def _exceptions(atom: Atom) -> set[tuple[Any, Any, str]]:

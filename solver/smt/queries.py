@@ -106,13 +106,17 @@ def _entrance_query(chain: Chain, slope: Any, heading: str, steps: int
 
 def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quantifier: str,
           slope_range: tuple[mpq, mpq] | None = None, steps: int | None = None,
-          limits: Budgets = DEFAULT_BUDGETS) -> ProofResult:
+          limits: Budgets = DEFAULT_BUDGETS, method: str | None = None,
+          cells: int | None = None) -> ProofResult:
     """Decide ``for all`` / ``exists`` y0 in (0,1) (and slope in ``slope_range``): outcome in S.
 
     For a fixed rational slope every feasible path is followed to its end
-    (:mod:`solver.smt.paths`), so ``proved`` means for all heights.  For a slope range the
-    unrolling depth is ``steps``, stated in the answer; when some trajectory of the range is
-    still running at that depth the answer is ``unknown`` ("bound too small").
+    (:mod:`solver.smt.paths`), so ``proved`` means for all heights.  A slope range is
+    decided by ``method``: ``"atlas"`` (the default, and complete: the exact cells of
+    :mod:`solver.atlas.prove`, ``cells`` its cell budget) or ``"z3"`` (the default when
+    ``steps`` is given): a bounded unrolling of ``steps`` steps, stated in the answer,
+    ``unknown`` ("bound too small") when some trajectory of the range is still running at
+    that depth.  The answer's ``solver.method`` says which route gave the verdict.
     """
     wanted = _outcomes(outcomes)
     if quantifier not in ("for-all", "exists"):
@@ -122,6 +126,19 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
             raise InvalidInput("Z3 queries at a fixed slope need a rational slope; "
                                "give an irrational one as a slope range", field="start.slope")
         return _prove_by_paths(chain, mpq(slope), heading, wanted, quantifier, limits)
+    route = method if method is not None else ("z3" if steps is not None else "atlas")
+    if route not in ("atlas", "z3"):
+        raise InvalidInput(f"must be 'atlas' or 'z3' (got {route!r})", field="method")
+    if route == "atlas":
+        if steps is not None:
+            raise InvalidInput("applies only with method 'z3' (the atlas needs no depth)",
+                               field="steps")
+        from solver.atlas.atlas import DEFAULT_CELLS
+        from solver.atlas.prove import prove_over_range
+
+        return prove_over_range(chain, heading, outcomes, quantifier=quantifier,
+                                slope_range=slope_range,
+                                cells=cells if cells is not None else DEFAULT_CELLS)
     n = steps if steps is not None else STEPS_PER_CROSSING * 4 * chain.k
     return _prove_over_range(chain, slope_range, heading, wanted, quantifier, n, limits)
 
@@ -151,7 +168,7 @@ def _prove_over_range(chain: Chain, slope_range: tuple[mpq, mpq], heading: str,
     s.add(z3.Or([final == v for v in deciding]) if deciding else z3.BoolVal(False))
     text = smtlib(s, "QF_NIRA", limits)
     ans = solve(s, limits)
-    info = ans.info(limits)
+    info = {**ans.info(limits), "method": "z3"}
     if ans.status == "unknown":
         return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, n, bound)
     if ans.status == "sat":

@@ -1,0 +1,174 @@
+"""``prove`` over a slope range, completely: read the verdict off the atlas.
+
+``for all y0 in (0, 1), s in [A, B]: outcome in S`` (or ``exists``) is decided by the
+atlas of ``(0, 1) x [A, B]`` (:func:`solver.atlas.atlas`): every point of the domain is
+in exactly one cell, elementary edge piece or vertex, each with one outcome.  So
+
+* ``for-all``: an element whose outcome is outside S refutes it, with a rational point of
+  that element (a cell's representative point, strictly inside it; the midpoint of an edge
+  piece; a vertex); an atlas with no such element and nothing undecided proves it;
+* ``exists``: an element whose outcome is in S proves it, with its point as the witness;
+  a complete atlas with none refutes it.
+
+Every counterexample and witness is replayed by the concrete engine at its exact
+``(y0, s)``, and must give the element's outcome and bounce count
+(:class:`~solver.errors.ReplayMismatch` otherwise).  No model is involved, so a point is
+never irrational, and no depth is chosen: the cells are branch classes of the engine,
+which runs every rational start to its end.
+
+When the atlas is incomplete (cells accumulate near a slope where escape takes
+unboundedly long, and the cell budget ran out) and decides nothing against the claim,
+the verdict is ``unknown``, with the reason and the slope intervals on which every height
+is decided (there the claim holds, for ``for-all``, or fails, for ``exists``), largest
+first.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from gmpy2 import mpq
+
+from solver.atlas.answers import slope_interval_json
+from solver.atlas.atlas import DEFAULT_CELLS, DEFAULT_COMPARISONS, Atlas, atlas
+from solver.atlas.guarantee import SlopeInterval, decided_slopes
+from solver.engine import EntranceStart, Outcome, run
+from solver.errors import InvalidInput, ReplayMismatch
+from solver.geometry import Chain
+from solver.numbers.exact import to_text
+
+__all__ = ["Element", "elements", "prove_over_range"]
+
+OUTCOMES = ("exit", "returned", "corner")
+
+
+@dataclass(frozen=True)
+class Element:
+    """One cell, edge piece or vertex of an atlas, with an exact point of it."""
+
+    kind: str            # "cell", "edge" or "vertex"
+    id: int              # the cell's or edge's id; a vertex's index
+    outcome: Outcome
+    bounces: int
+    point: tuple[Any, Any]   # (y0, u), u = 1/s
+
+
+def _inside(poly: Sequence[tuple[Any, Any]], pt: tuple[Any, Any]) -> bool:
+    """``pt`` strictly inside the counter-clockwise convex polygon ``poly``."""
+    n = len(poly)
+    for i in range(n):
+        (y1, u1), (y2, u2) = poly[i], poly[(i + 1) % n]
+        if (y2 - y1) * (pt[1] - u1) - (u2 - u1) * (pt[0] - y1) <= 0:
+            return False
+    return True
+
+
+def elements(at: Atlas) -> Iterator[Element]:
+    """Every element of the atlas: cells (largest first), edge pieces, vertices."""
+    for c in sorted(at.cells, key=lambda c: (-c.area, c.id)):
+        pt = c.sample
+        if not _inside(c.polygon, pt):  # pragma: no cover - the sample starts the cell's run
+            n = len(c.polygon)
+            pt = (sum((v[0] for v in c.polygon), mpq(0)) / n,
+                  sum((v[1] for v in c.polygon), mpq(0)) / n)
+        yield Element("cell", c.id, c.outcome, c.bounces, pt)
+    for e in at.edges:
+        for pc in e.pieces:
+            mid = ((pc.p[0] + pc.q[0]) / 2, (pc.p[1] + pc.q[1]) / 2)
+            if 0 < mid[0] < 1:
+                yield Element("edge", e.id, pc.outcome, pc.bounces, mid)
+    for j, v in enumerate(at.vertices):
+        yield Element("vertex", j, v.decision.outcome, v.decision.bounces, v.point)
+
+
+def replay(at: Atlas, el: Element) -> dict[str, Any]:
+    """Run the engine at the element's exact point; it must agree with the atlas."""
+    y0, s = mpq(el.point[0]), 1 / mpq(el.point[1])
+    d = run(at.chain, EntranceStart(y0, s, at.heading))
+    if (d.outcome, d.bounces) != (el.outcome, el.bounces):
+        raise ReplayMismatch(f"the atlas's {el.kind} {el.id} claims {el.outcome.value} after "
+                             f"{el.bounces} bounces at y0={to_text(y0)}, s={to_text(s)}; the "
+                             f"engine says {d.outcome.value} after {d.bounces}")
+    spec = {"chain": at.chain.as_json(),
+            "start": {"y0": to_text(y0), "slope": to_text(s), "heading": at.heading}}
+    return {"y0": to_text(y0), "slope": to_text(s), "outcome": d.outcome.value,
+            "claimed": el.outcome.value, "bounces": d.bounces, "spec": spec,
+            "replayed": True, "element": {"kind": el.kind, "id": el.id}}
+
+
+def prove_over_range(chain: Chain, heading: str, outcomes: Sequence[str], *, quantifier: str,
+                     slope_range: tuple[Any, Any], cells: int = DEFAULT_CELLS,
+                     comparisons: int = DEFAULT_COMPARISONS, atlas_: Atlas | None = None
+                     ) -> Any:
+    """The :class:`~solver.smt.queries.ProofResult` of the claim, read off the atlas
+    (module docstring); ``atlas_`` reuses an atlas of the same chain, heading and range."""
+    from solver.smt.queries import ProofResult, Verdict
+
+    wanted = set(outcomes)
+    if not wanted or not wanted <= set(OUTCOMES):
+        raise InvalidInput(f"must be a non-empty list of {', '.join(OUTCOMES)}",
+                           field="outcomes")
+    if quantifier not in ("for-all", "exists"):
+        raise InvalidInput("must be 'for-all' or 'exists'", field="quantifier")
+    t0 = time.perf_counter()
+    at = atlas_ if atlas_ is not None else atlas(chain, heading, slopes=slope_range,
+                                                 budget=cells, comparisons=comparisons)
+    seconds = time.perf_counter() - t0
+    undecided_pieces = 0
+    found: Element | None = None
+    for el in elements(at):
+        if el.outcome is Outcome.UNDECIDED:
+            undecided_pieces += 1
+            continue
+        if (el.outcome.value in wanted) == (quantifier == "exists"):
+            found = found or el
+    complete = at.complete and undecided_pieces == 0
+    info = {"name": "pipechain atlas", "method": "atlas", "cells": len(at.cells),
+            "edges": len(at.edges), "vertices": len(at.vertices), "runs": at.runs,
+            "budget": at.budget, "seconds": round(seconds, 4),
+            "area": {k: to_text(v) for k, v in sorted(at.areas.items())},
+            "area_total": to_text(at.total_area)}
+    bound: dict[str, Any] = {
+        "complete": complete, "slopes": [to_text(at.slopes[0]), to_text(at.slopes[1])],
+        "note": "the atlas decides every cell, edge and vertex of (0,1) x [A, B] exactly; "
+                "no unrolling depth is chosen"}
+    if found is not None:
+        evidence = replay(at, found)
+        verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
+        what = "counterexample" if verdict is Verdict.REFUTED else "witness"
+        return ProofResult(verdict, f"{what} in atlas {found.kind} {found.id}, replayed",
+                           evidence, "", info, 0, bound)
+    if complete:
+        if quantifier == "for-all":
+            return ProofResult(Verdict.PROVED, f"every cell, edge and vertex of the atlas has "
+                               f"an outcome in S ({len(at.cells)} cells)", None, "", info, 0,
+                               bound)
+        return ProofResult(Verdict.REFUTED, f"no cell, edge or vertex of the atlas has an "
+                           f"outcome in S ({len(at.cells)} cells)", None, "", info, 0, bound)
+    decided = sorted(decided_slopes(at), key=lambda iv: (-(iv.hi - iv.lo), iv.lo))
+    holds = "holds" if quantifier == "for-all" else "fails"
+    bound = {**bound, "decided": [slope_interval_json(iv) for iv in decided],
+             "largest_decided": slope_interval_json(decided[0]) if decided else None,
+             "decided_means": f"on these slopes every height is decided and the claim {holds}"}
+    why = {"cells": f"the cell budget ({at.budget['cells']}) ran out",
+           "comparisons": f"a run exceeded its comparison budget "
+                          f"({at.budget['comparisons']})",
+           "degenerate": "some gap had no point off every branch line"}.get(
+        at.reason or "", "some edge pieces are undecided")
+    area = at.areas.get("undecided", mpq(0))
+    return ProofResult(Verdict.UNKNOWN, f"the atlas is incomplete: {why}; undecided area "
+                       f"{to_text(area)} of {to_text(at.total_area)} (cells accumulate near "
+                       f"some slope); decided on {_describe(decided)}", None, "", info, 0,
+                       bound)
+
+
+def _describe(ivs: Sequence[SlopeInterval]) -> str:
+    if not ivs:
+        return "no slope"
+    parts = [f"{'[' if iv.lo_closed else '('}{to_text(iv.lo)}, {to_text(iv.hi)}"
+             f"{']' if iv.hi_closed else ')'}" for iv in ivs[:3]]
+    more = f" and {len(ivs) - 3} more" if len(ivs) > 3 else ""
+    return ", ".join(parts) + more
