@@ -16,6 +16,7 @@ from collections.abc import Sequence
 
 import click
 
+from cli.commands.atlas import atlas, guarantee
 from cli.commands.decide import decide, partition
 from cli.commands.queries import orbits, prove
 from cli.commands.render import map_, render
@@ -46,6 +47,7 @@ def pipechain() -> None:
 
 for command in (decide, partition, prove, orbits, render, map_, search, serve):
     pipechain.add_command(command)
+pipechain.add_command(atlas), pipechain.add_command(guarantee)
 
 
 def _quiet_stdout() -> None:

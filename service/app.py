@@ -21,6 +21,7 @@ from service.errors import install_handlers
 from service.facade import Service
 from service.models import JOB_KINDS, MAX_BATCH
 from service.routes import router
+from service.routes_atlas import router as atlas_router
 from service.tasks import versions
 
 __all__ = ["app", "create_app"]
@@ -68,6 +69,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.state.settings = chosen
     install_handlers(application, union_tags=JOB_KINDS)
     application.include_router(router)
+    application.include_router(atlas_router)
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes)
 
     @application.get("/", include_in_schema=False)

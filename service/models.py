@@ -25,7 +25,7 @@ from pydantic_core import PydanticCustomError
 
 from solver.budgets import DEFAULT_LIMITS, MAX_BUDGETS, MAX_LIMITS
 from solver.numbers.parse import MAX_TEXT_LENGTH
-from solver.query import MAX_PERIOD, MAX_STEPS
+from solver.query import MAX_ATLAS_CELLS, MAX_PERIOD, MAX_STEPS
 
 __all__ = [
     "JOB_KINDS",
@@ -193,10 +193,15 @@ class ProveRequest(BaseModel):
     outcomes: list[Literal["exit", "returned", "corner"]] = Field(min_length=1, max_length=3)
     slope_range: list[Rational] | None = Field(
         default=None, min_length=2, max_length=2,
-        description="[A, B] with 0 < A < B: every / some slope in it (bounded unrolling)")
+        description="[A, B] with 0 < A < B: every / some slope in it")
     steps: int | None = Field(default=None, ge=1, le=MAX_STEPS,
-                              description="unrolling depth, with slope_range only")
+                              description="unrolling depth, with slope_range and method z3")
     limits: BudgetsIn | None = None
+    method: Literal["atlas", "z3"] | None = Field(
+        default=None, description="with slope_range: the complete atlas (default) or Z3's "
+                                  "bounded unrolling (the default when steps is given)")
+    budget: int | None = Field(default=None, ge=1, le=MAX_ATLAS_CELLS,
+                               description="the atlas's cell budget, with method atlas")
 
 
 class OrbitsRequest(BaseModel):

@@ -29,7 +29,9 @@ from solver.budgets import Bounds, Budgets
 from solver.errors import InvalidInput
 from solver.numbers.exact import to_text
 from solver.query import (
+    AtlasQuery,
     DecideQuery,
+    GuaranteeQuery,
     OrbitsQuery,
     PartitionQuery,
     ProveQuery,
@@ -38,8 +40,8 @@ from solver.query import (
     parse_query,
 )
 
-__all__ = ["WorkerTask", "claim_task", "decide_task", "orbits_task", "partition_task", "prove_task",
-           "render_task", "run_worker_task", "versions"]
+__all__ = ["WorkerTask", "atlas_task", "claim_task", "decide_task", "orbits_task",
+           "partition_task", "prove_task", "render_task", "run_worker_task", "versions"]
 
 
 @cache
@@ -110,6 +112,8 @@ def prove_task(query: ProveQuery, body: Mapping[str, Any]) -> WorkerTask:
         "limits": query.budgets.as_dict(),
         "slope_range": None if rng is None else [to_text(rng[0]), to_text(rng[1])],
         "steps": query.steps}
+    if query.method is not None:  # absent at a fixed slope, so those keys are unchanged
+        params |= {"method": query.method, "budget": query.cells}
     return WorkerTask("prove", {"spec": body["spec"], **params}, query.canonical, params)
 
 
@@ -117,6 +121,14 @@ def orbits_task(query: OrbitsQuery, body: Mapping[str, Any]) -> WorkerTask:
     """A search for trapped periodic orbits of period <= ``query.period``."""
     params = {"period": query.period, "limits": query.budgets.as_dict()}
     return WorkerTask("orbits", {"spec": body["spec"], **params}, query.spec.canonical(), params)
+
+
+def atlas_task(query: AtlasQuery) -> WorkerTask:
+    """An atlas of a slope range, or (a :class:`GuaranteeQuery`) its guarantee."""
+    kind = "guarantee" if isinstance(query, GuaranteeQuery) else "atlas"
+    params = {"slopes": [to_text(query.slopes[0]), to_text(query.slopes[1])],
+              "budget": query.budget}
+    return WorkerTask(kind, {"spec": query.canonical, **params}, query.canonical, params)
 
 
 def render_task(query: RenderQuery, spec: object) -> WorkerTask:
@@ -153,6 +165,8 @@ def _query(task: WorkerTask) -> Query:
         return parse_query(req["spec"], kind=task.kind, options=options, bounds=_bounds())
     if task.kind == "render":
         return parse_query(req["spec"], kind="render")
+    if task.kind in ("atlas", "guarantee"):
+        return parse_query(req, kind=task.kind)
     budgets = Budgets(**req["limits"])
     body = {k: v for k, v in req.items() if k != "limits"}
     return parse_query(body, kind=task.kind,
@@ -172,6 +186,7 @@ def run_worker_task(message: dict[str, Any]) -> dict[str, Any]:
     task = WorkerTask.from_json(message)
     if task.kind == "claim":
         return _claim(task.request["claim_id"])
-    if task.kind not in ("decide", "partition", "render", "prove", "orbits"):
+    if task.kind not in ("decide", "partition", "render", "prove", "orbits", "atlas",
+                         "guarantee"):
         raise InvalidInput(f"unknown task kind {task.kind!r}", field="kind")
     return answer_json(_query(task))

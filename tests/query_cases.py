@@ -50,6 +50,13 @@ def _range(start: dict[str, Any], rng: list[str] | None = None, **members: Any
                   **members)
 
 
+ATLAS_SPEC = {"chain": ONE, "start": {"heading": "up"}}
+
+
+def _atlas(**members: Any) -> dict[str, Any]:
+    return {"spec": ATLAS_SPEC, "slopes": ["1", "2"], **members}
+
+
 HEADING = "must be 'up' or 'down' (got 'sideways')"
 SPEC_KEYS = "unknown key (allowed: chain, start)"
 ONE_SLOPE = "give exactly one of 'slope' and 'angle'"
@@ -118,8 +125,8 @@ CASES: tuple[Case, ...] = (
     Case("missing-quantifier", "prove", {"spec": NO_Y0, "outcomes": ["exit"]},
          error=("quantifier", "is required")),
     Case("unknown-key", "prove", _prove(depth=3),
-         error=("depth", "unknown key (allowed: limits, outcomes, quantifier, slope_range, "
-                         "spec, steps)")),
+         error=("depth", "unknown key (allowed: budget, limits, method, outcomes, quantifier, "
+                         "slope_range, spec, steps)")),
     Case("rlimit-above-max", "prove", _prove(limits={"rlimit": 3_000_000_000}),
          error=("limits.rlimit",
                 "must be an integer in [1, 2000000000] on this server (got 3000000000)")),
@@ -144,6 +151,22 @@ CASES: tuple[Case, ...] = (
          error=("slope_range", "must be [A, B]")),
     Case("range-steps-zero", "prove", _range({}, steps=0),
          error=("steps", "must be an integer in [1, 1000] (got 0)")),
+    Case("range-default-atlas", "prove", _range({}),
+         check=lambda q: (q.method, q.cells, q.steps) == ("atlas", 20_000, None)),
+    Case("range-atlas-budget", "prove", _range({}, method="atlas", budget=7),
+         check=lambda q: (q.method, q.cells) == ("atlas", 7)),
+    Case("range-z3-default-steps", "prove", _range({}, method="z3"),
+         check=lambda q: (q.method, q.cells, q.steps) == ("z3", None, None)),
+    Case("range-bad-method", "prove", _range({}, method="guess"),
+         error=("method", "must be 'atlas' or 'z3' (got 'guess')")),
+    Case("range-atlas-with-steps", "prove", _range({}, method="atlas", steps=3),
+         error=("steps", "applies only with method 'z3' (the atlas needs no depth)")),
+    Case("range-z3-with-budget", "prove", _range({}, steps=3, budget=5),
+         error=("budget", "applies only with method 'atlas' (Z3 is bounded by steps)")),
+    Case("range-budget-zero", "prove", _range({}, budget=0),
+         error=("budget", "must be an integer in [1, 100000] (got 0)")),
+    Case("method-without-range", "prove", _prove(method="atlas"),
+         error=("method", "applies only with slope_range (a fixed slope finds its own depth)")),
     # -- orbits ------------------------------------------------------------------------------
     Case("good", "orbits", {"spec": NO_Y0, "period": 2}, check=lambda q: q.period == 2),
     Case("period-zero", "orbits", {"spec": NO_Y0, "period": 0},
@@ -158,6 +181,34 @@ CASES: tuple[Case, ...] = (
     Case("bad-heading", "orbits",
          {"spec": {"chain": ONE, "start": {"slope": "1", **SIDEWAYS}}, "period": 2},
          error=("spec.start.heading", HEADING)),
+    # -- atlas and guarantee (a chain and a heading, and a slope range) --------------------
+    *(c for kind in ("atlas", "guarantee") for c in (
+        Case("good", kind, _atlas(slopes=["1/2", "2"], budget=40),
+             check=lambda q: q.slopes == (mpq(1, 2), mpq(2)) and q.budget == 40
+             and q.heading == "up" and q.chain.k == 1),
+        Case("good-text-range", kind, _atlas(slopes="1:3"),
+             check=lambda q: q.slopes == (mpq(1), mpq(3)) and q.budget == 20_000),
+        Case("missing-slopes", kind, {"spec": ATLAS_SPEC}, error=("slopes", "is required")),
+        Case("missing-spec", kind, {"slopes": ["1", "2"]}, error=("spec", "is required")),
+        Case("lo-above-hi", kind, _atlas(slopes=["2", "1"]),
+             error=("slopes", "must satisfy 0 < A < B (got 2, 1)")),
+        Case("not-a-pair", kind, _atlas(slopes=["1"]),
+             error=("slopes", "must be [A, B] (on the command line A:B)")),
+        Case("bad-end", kind, _atlas(slopes=["1", "x"]),
+             error=("slopes[1]", "unknown name 'x'; a rational number is required (an integer, "
+                                "p/q or an exact decimal)")),
+        Case("budget-zero", kind, _atlas(budget=0),
+             error=("budget", "must be an integer in [1, 100000] (got 0)")),
+        Case("slope-given", kind, _atlas(spec={"chain": ONE, "start": {"slope": "1"}}),
+             error=("spec.start.slope", "must be absent for an atlas (it is over slopes and "
+                                        "heights)")),
+        Case("bad-heading", kind, _atlas(spec={"chain": ONE, "start": SIDEWAYS}),
+             error=("spec.start.heading", HEADING)),
+        Case("bad-length", kind, _atlas(spec={"chain": {"lengths": ["0"]}, "start": {}}),
+             error=("spec.chain.lengths[0]", "must be > 0 (got 0)")),
+        Case("unknown-key", kind, _atlas(steps=3),
+             error=("steps", "unknown key (allowed: budget, slopes, spec)")),
+    )),
     # -- map (CLI only) ----------------------------------------------------------------------
     Case("good", "map", {"chain": CHAIN, "start": {"heading": "down"}}, {"slopes": "1:2:3"},
          check=lambda q: q.slopes == (mpq(1), mpq(3, 2), mpq(2)) and q.heading == "down"),

@@ -150,8 +150,9 @@ def prove_over_range(chain: Chain, heading: str, outcomes: Sequence[str], *, qua
                            f"outcome in S ({len(at.cells)} cells)", None, "", info, 0, bound)
     decided = sorted(decided_slopes(at), key=lambda iv: (-(iv.hi - iv.lo), iv.lo))
     holds = "holds" if quantifier == "for-all" else "fails"
-    bound = {**bound, "decided": [slope_interval_json(iv) for iv in decided],
-             "largest_decided": slope_interval_json(decided[0]) if decided else None,
+    ivs = [{k: v for k, v in slope_interval_json(iv).items() if k != "exceptions"}
+           for iv in decided]
+    bound = {**bound, "decided": ivs, "largest_decided": ivs[0] if ivs else None,
              "decided_means": f"on these slopes every height is decided and the claim {holds}"}
     why = {"cells": f"the cell budget ({at.budget['cells']}) ran out",
            "comparisons": f"a run exceeded its comparison budget "
@@ -160,8 +161,7 @@ def prove_over_range(chain: Chain, heading: str, outcomes: Sequence[str], *, qua
         at.reason or "", "some edge pieces are undecided")
     area = at.areas.get("undecided", mpq(0))
     return ProofResult(Verdict.UNKNOWN, f"the atlas is incomplete: {why}; undecided area "
-                       f"{to_text(area)} of {to_text(at.total_area)} (cells accumulate near "
-                       f"some slope); decided on {_describe(decided)}", None, "", info, 0,
+                       f"{to_text(area)} of {to_text(at.total_area)} in (y0, 1/s); decided on {_describe(decided)}", None, "", info, 0,
                        bound)
 
 

@@ -14,7 +14,8 @@ from solver.query import parse_query
 from tests.query_cases import CASES, Case
 
 ROUTES = {"decide": "/v1/decide", "partition": "/v1/partition", "render": "/v1/render",
-          "prove": "/v1/prove", "orbits": "/v1/orbits"}
+          "prove": "/v1/prove", "orbits": "/v1/orbits", "atlas": "/v1/atlas",
+          "guarantee": "/v1/guarantee"}
 HTTP = [c for c in CASES if c.kind in ROUTES]
 BAD = [c for c in HTTP if c.error is not None]
 GOOD = [c for c in HTTP if c.error is None]

@@ -1,0 +1,83 @@
+"""Request and answer bodies of ``/v1/atlas`` and ``/v1/guarantee``, for the schema.
+
+As for every route, the body is validated first by :func:`solver.query.parse_query`
+(kind ``atlas`` or ``guarantee``), so a fault has the field and message of
+``pipechain atlas``; these models add the HTTP caps (the number-text patterns) and give
+the OpenAPI document.  The answers are :func:`solver.atlas.atlas_json` and
+:func:`solver.atlas.guarantee_json`, described here loosely (extra keys allowed).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from service.models import SPEC_EXAMPLE, Rational, SpecIn
+from solver.atlas.atlas import DEFAULT_CELLS
+from solver.query import MAX_ATLAS_CELLS
+
+__all__ = ["ATLAS_EXAMPLE", "AtlasAnswer", "AtlasJob", "AtlasRequest", "GuaranteeAnswer",
+           "GuaranteeJob"]
+
+ATLAS_EXAMPLE: dict[str, Any] = {
+    "spec": {"chain": {"lengths": ["5", "3", "4"], "turns": ["right", "left"], "exit": "end"},
+             "start": {"heading": "up"}},
+    "slopes": ["1", "4"],
+}
+
+
+class AtlasRequest(BaseModel):
+    """A chain and a heading (``start`` has only ``heading``), and a rational slope range."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        ATLAS_EXAMPLE, {"spec": {"chain": SPEC_EXAMPLE["chain"], "start": {}},
+                        "slopes": ["1/2", "2"], "budget": 500}]})
+
+    spec: SpecIn = Field(description="no start.y0, slope or angle: start has only heading")
+    slopes: list[Rational] = Field(min_length=2, max_length=2,
+                                   description="[A, B] with 0 < A < B, exact rationals")
+    budget: int = Field(default=DEFAULT_CELLS, ge=1, le=MAX_ATLAS_CELLS,
+                        description="the most cells; what is left is reported undecided")
+
+
+class AtlasJob(AtlasRequest):
+    """An atlas, run as a job."""
+
+    kind: Literal["atlas"]
+
+
+class GuaranteeJob(AtlasRequest):
+    """A guarantee, run as a job."""
+
+    kind: Literal["guarantee"]
+
+
+_OPEN = ConfigDict(extra="allow")
+
+
+class AtlasAnswer(BaseModel):
+    """The exact cells, edges and vertices of ``(0,1) x [A,B]`` in ``(y0, u)``, ``u = 1/s``."""
+
+    model_config = _OPEN
+
+    slopes: list[str]
+    coordinates: str
+    area: dict[str, str] = Field(description="exact area of each outcome in dy0 du, and total")
+    complete: bool = Field(description="false when the budget left undecided regions")
+    cells: list[dict[str, Any]]
+    edges: list[dict[str, Any]]
+    vertices: list[dict[str, Any]]
+    undecided: list[dict[str, Any]]
+
+
+class GuaranteeAnswer(BaseModel):
+    """Slope intervals where every height exits / never returns / never hits a corner."""
+
+    model_config = _OPEN
+
+    slopes: dict[str, list[dict[str, Any]]] = Field(
+        description="exit, never_returns, never_corner: exact slope intervals")
+    undecided: list[dict[str, Any]]
+    max_exit_measure: str | None
+    argmax: list[dict[str, Any]]

@@ -1,0 +1,49 @@
+"""``POST /v1/atlas`` and ``POST /v1/guarantee``: the exact atlas of a slope range.
+
+Like ``/v1/partition``: the body is validated by :func:`solver.query.parse_query` (kind
+``atlas`` or ``guarantee``) before the model, then the query runs in a worker process
+within the synchronous wall clock (504 past it), and the answer is stored, so a repeated
+query is served from the store (``X-Pipechain-Cache: hit``).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Body, Request
+from fastapi.responses import JSONResponse
+
+from service.errors import ERROR_RESPONSES, ErrorBody
+from service.models_atlas import ATLAS_EXAMPLE, AtlasAnswer, AtlasRequest, GuaranteeAnswer
+from service.routes import _answer, _parsed
+from service.tasks import atlas_task
+
+__all__ = ["router"]
+
+router = APIRouter()
+
+_E504: dict[int | str, dict[str, Any]] = {
+    504: {"model": ErrorBody, "description": "the synchronous wall clock ran out; the worker "
+                                             "was killed (lower the budget)"}}
+
+
+@router.post("/v1/atlas", tags=["queries"],
+             summary="The exact cells of (0,1) x [A,B] in (height, slope)",
+             responses={200: {"model": AtlasAnswer}, **ERROR_RESPONSES, **_E504})
+async def atlas_of_range(req: Annotated[AtlasRequest, Body(examples=[ATLAS_EXAMPLE])],
+                         request: Request,
+                         parsed: Annotated[Any, _parsed("atlas")]) -> JSONResponse:
+    """Convex cells (vertices in ``(y0, u)``, ``u = 1/s``, and curves in ``(y0, s)``), edges
+    and vertices, each with its outcome; exact areas; ``undecided`` regions past the budget."""
+    return await _answer(request, atlas_task(parsed[0]))
+
+
+@router.post("/v1/guarantee", tags=["queries"],
+             summary="The slopes of [A,B] that guarantee escape",
+             responses={200: {"model": GuaranteeAnswer}, **ERROR_RESPONSES, **_E504})
+async def guarantee_of_range(req: Annotated[AtlasRequest, Body(examples=[ATLAS_EXAMPLE])],
+                             request: Request,
+                             parsed: Annotated[Any, _parsed("guarantee")]) -> JSONResponse:
+    """Exact slope intervals where every height exits (apart from named corner heights),
+    never returns, never hits a corner; the slopes maximising the exiting measure."""
+    return await _answer(request, atlas_task(parsed[0]))
