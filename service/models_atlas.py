@@ -9,12 +9,13 @@ the OpenAPI document.  The answers are :func:`solver.atlas.atlas_json` and
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from service.models import SPEC_EXAMPLE, Rational, SpecIn
+from service.models import RATIONAL_PATTERN, SPEC_EXAMPLE, Rational, SpecIn
 from solver.atlas.atlas import DEFAULT_CELLS
+from solver.numbers.parse import MAX_TEXT_LENGTH
 from solver.query import MAX_ATLAS_CELLS
 
 __all__ = ["ATLAS_EXAMPLE", "AtlasAnswer", "AtlasJob", "AtlasRequest", "GuaranteeAnswer",
@@ -27,6 +28,12 @@ ATLAS_EXAMPLE: dict[str, Any] = {
 }
 
 
+_END = RATIONAL_PATTERN[1:-1]   # the characters of one rational end, unanchored
+SlopePair = Annotated[list[Rational], Field(min_length=2, max_length=2)]
+SlopeText = Annotated[str, Field(max_length=2 * MAX_TEXT_LENGTH + 1,
+                                 pattern=f"^{_END}:{_END}$")]
+
+
 class AtlasRequest(BaseModel):
     """A chain and a heading (``start`` has only ``heading``), and a rational slope range."""
 
@@ -35,8 +42,8 @@ class AtlasRequest(BaseModel):
                         "slopes": ["1/2", "2"], "budget": 500}]})
 
     spec: SpecIn = Field(description="no start.y0, slope or angle: start has only heading")
-    slopes: list[Rational] = Field(min_length=2, max_length=2,
-                                   description="[A, B] with 0 < A < B, exact rationals")
+    slopes: SlopePair | SlopeText = Field(
+        description="[A, B] with 0 < A < B, exact rationals (or the text 'A:B')")
     budget: int = Field(default=DEFAULT_CELLS, ge=1, le=MAX_ATLAS_CELLS,
                         description="the most cells; what is left is reported undecided")
 

@@ -94,7 +94,8 @@ def test_a_good_request_is_the_same_answer_over_http(client, case: Case):
         budgets = [[line for line in a["smtlib"].splitlines() if line.startswith("; timeout")]
                    for a in (ours, theirs)]
         assert budgets[0] == budgets[1]
-        assert budgets[0] or case.kind == "orbits"  # an orbit search may need no query
+        # an orbit search may need no query, and the atlas route of a range uses no Z3
+        assert budgets[0] or case.kind == "orbits" or ours.get("method") == "atlas"
 
 
 @pytest.mark.parametrize("kind", [["prove"], {"a": 1}, 3, "sing"])
