@@ -1,0 +1,53 @@
+"""The two routes of prove --slope-range against each other: the complete atlas and Z3's
+bounded unrolling.  Where Z3 is decisive (a replayed witness, or an unsat query whose bound
+covered every trajectory) and the atlas is complete, the verdicts agree; every refutation
+and witness of either route replays in the engine.  (bench/atlas_vs_z3.py runs many more.)"""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from gmpy2 import mpq
+
+from bench.atlas_vs_z3 import compare, random_case
+from solver.smt.check import Budgets
+from solver.spec import parse_chain
+
+LIMITS = Budgets(timeout_ms=4000, rlimit=50_000_000)
+STRAIGHT = {"lengths": ["2"], "turns": [], "exit": "end"}
+SIDE = {"lengths": ["3"], "turns": [], "exit": "right"}
+
+FIXED = [(chain, heading, rng, q, s)
+         for chain in (STRAIGHT, SIDE) for heading in ("up", "down")
+         for rng in (("1/2", "1"), ("1", "3/2"))
+         for q, s in (("for-all", ["exit"]), ("exists", ["returned"]),
+                      ("for-all", ["exit", "returned", "corner"]), ("exists", ["corner"]))]
+
+
+def _case(chain, heading, rng, quantifier, outcomes):
+    return {"chain": parse_chain(chain), "heading": heading,
+            "range": (mpq(rng[0]), mpq(rng[1])), "quantifier": quantifier,
+            "outcomes": outcomes}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("args", FIXED, ids=lambda a: f"{a[0]['exit']}-{a[1]}-{a[2][0]}-{a[3]}-"
+                                                      f"{'+'.join(a[4])}")
+def test_the_routes_agree_on_one_segment(args):
+    row = compare(_case(*args), LIMITS)
+    assert row["atlas_replays"] and row["z3_replays"]
+    assert row["atlas"] != "unknown"
+    if row["z3_decisive"]:
+        assert row["agree"], row
+
+
+@pytest.mark.slow
+def test_the_routes_agree_on_random_chains_up_to_k8():
+    rng = random.Random(2026)
+    rows = [compare(random_case(rng, 8), LIMITS, 300) for _ in range(4)]
+    for row in rows:
+        assert row["atlas_replays"] and row["z3_replays"], row
+        if row["z3_decisive"] and row["atlas"] != "unknown":
+            assert row["agree"], row
+    assert any(row["k"] > 1 for row in rows)
