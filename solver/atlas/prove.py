@@ -160,9 +160,9 @@ def prove_over_range(chain: Chain, heading: str, outcomes: Sequence[str], *, qua
            "degenerate": "some gap had no point off every branch line"}.get(
         at.reason or "", "some edge pieces are undecided")
     area = at.areas.get("undecided", mpq(0))
-    return ProofResult(Verdict.UNKNOWN, f"the atlas is incomplete: {why}; undecided area "
-                       f"{to_text(area)} of {to_text(at.total_area)} in (y0, 1/s); decided on {_describe(decided)}", None, "", info, 0,
-                       bound)
+    reason = (f"the atlas is incomplete: {why}; undecided area {to_text(area)} of "
+              f"{to_text(at.total_area)} in (y0, 1/s); decided on {_describe(decided)}")
+    return ProofResult(Verdict.UNKNOWN, reason, None, "", info, 0, bound)
 
 
 def _describe(ivs: Sequence[SlopeInterval]) -> str:

@@ -36,7 +36,8 @@ def _case(chain, heading, rng, quantifier, outcomes):
                                                       f"{'+'.join(a[4])}")
 def test_the_routes_agree_on_one_segment(args):
     row = compare(_case(*args), LIMITS)
-    assert row["atlas_replays"] and row["z3_replays"]
+    assert row["atlas_replays"]
+    assert row["z3_replays"]
     assert row["atlas"] != "unknown"
     if row["z3_decisive"]:
         assert row["agree"], row
@@ -47,7 +48,8 @@ def test_the_routes_agree_on_random_chains_up_to_k8():
     rng = random.Random(2026)
     rows = [compare(random_case(rng, 8), LIMITS, 300) for _ in range(4)]
     for row in rows:
-        assert row["atlas_replays"] and row["z3_replays"], row
+        assert row["atlas_replays"], row
+        assert row["z3_replays"], row
         if row["z3_decisive"] and row["atlas"] != "unknown":
             assert row["agree"], row
     assert any(row["k"] > 1 for row in rows)

@@ -80,7 +80,8 @@ def test_an_incomplete_atlas_is_unknown_with_the_decided_slopes():
     assert "cell budget (30) ran out" in r.reason
     assert r.bound["complete"] is False
     decided = r.bound["decided"]
-    assert decided and r.bound["largest_decided"] == decided[0]
+    assert decided
+    assert r.bound["largest_decided"] == decided[0]
     widths = [mpq(iv["to"]) - mpq(iv["from"]) for iv in decided]
     assert widths == sorted(widths, reverse=True)
     # a decided subrange is decided: the full atlas agrees on it, and it lies in the range
@@ -124,7 +125,8 @@ def test_cli_atlas_prints_the_atlas_json(capsys, tmp_path):
     status, out = _cli(capsys, tmp_path, "atlas", "--slopes", "1:4")
     assert status == 0
     assert out[0]["area"] == {"total": "3/4", "exit": "23/48", "returned": "13/48"}
-    assert out[0]["complete"] is True and len(out[0]["cells"]) == 50
+    assert out[0]["complete"] is True
+    assert len(out[0]["cells"]) == 50
 
 
 def test_cli_guarantee_prints_the_exit_intervals(capsys, tmp_path):
@@ -155,5 +157,6 @@ def test_cli_a_spec_with_a_slope_is_refused_under_spec(capsys, tmp_path):
 def test_cli_a_small_budget_leaves_undecided_area(capsys, tmp_path):
     status, out = _cli(capsys, tmp_path, "atlas", "--slopes", "1:4", "--budget", "5")
     assert status == 0
-    assert out[0]["complete"] is False and out[0]["budget_hit"] == "cells"
+    assert out[0]["complete"] is False
+    assert out[0]["budget_hit"] == "cells"
     assert mpq(out[0]["area"]["undecided"]) > 0
