@@ -16,6 +16,7 @@ from collections.abc import Sequence
 
 import click
 
+from cli.commands.atlas import atlas, guarantee
 from cli.commands.certify import certify
 from cli.commands.decide import decide, partition
 from cli.commands.queries import orbits, prove
@@ -47,6 +48,8 @@ def pipechain() -> None:
 
 for command in (decide, partition, prove, orbits, render, map_, search, serve, certify):
     pipechain.add_command(command)
+pipechain.add_command(atlas)
+pipechain.add_command(guarantee)
 
 
 def _quiet_stdout() -> None:

@@ -25,6 +25,7 @@ from service.facade import Service
 from service.hygiene import Hygiene, allowed_methods
 from service.models import JOB_KINDS, MAX_BATCH
 from service.routes import router
+from service.routes_atlas import router as atlas_router
 from service.tasks import versions
 
 __all__ = ["app", "create_app"]
@@ -85,6 +86,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.add_exception_handler(ClientGone, on_client_gone)
     application.include_router(router)
     application.include_router(certify_router)
+    application.include_router(atlas_router)
     application.add_middleware(Hygiene, allowed=allowed_methods(application))
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,
                                timeout_s=chosen.body_timeout_s)

@@ -26,7 +26,8 @@ from solver.query import SearchQuery, parse_query
 from tests.query_cases import CASES, Case
 
 ROUTES = {"decide": "/v1/decide", "partition": "/v1/partition", "render": "/v1/render",
-          "prove": "/v1/prove", "orbits": "/v1/orbits"}
+          "prove": "/v1/prove", "orbits": "/v1/orbits", "atlas": "/v1/atlas",
+          "guarantee": "/v1/guarantee"}
 HTTP = [c for c in CASES if c.kind in ROUTES]
 BAD = [c for c in HTTP if c.error is not None]
 GOOD = [c for c in HTTP if c.error is None]
@@ -108,7 +109,8 @@ def test_a_good_request_is_the_same_answer_over_http(client, case: Case):
     assert _same(case.kind, ours, theirs)
     if case.kind in ("prove", "orbits"):  # the same Z3 budgets, stated in the query text
         assert _budget_lines(ours) == _budget_lines(theirs)
-        assert _budget_lines(ours) or case.kind == "orbits"  # an orbit search may need none
+        # an orbit search may need no query, and the atlas route of a range uses no Z3
+        assert _budget_lines(ours) or case.kind == "orbits" or ours.get("method") == "atlas"
 
 
 def _budget_lines(answer: dict[str, Any]) -> list[str]:
