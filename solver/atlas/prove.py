@@ -105,7 +105,8 @@ def prove_over_range(chain: Chain, heading: str, outcomes: Sequence[str], *, qua
                      ) -> Any:
     """The :class:`~solver.smt.queries.ProofResult` of the claim, read off the atlas
     (module docstring); ``atlas_`` reuses an atlas of the same chain, heading and range."""
-    from solver.smt.queries import ProofResult, Verdict
+    from solver.smt.queries import ProofResult
+    from solver.verdicts import Verdict
 
     wanted = set(outcomes)
     if not wanted or not wanted <= set(OUTCOMES):

@@ -25,7 +25,8 @@ from solver.errors import LimitReached
 from solver.geometry import Chain
 from solver.numbers import simplest_between
 from solver.partition import partition
-from solver.smt.queries import STATUS_OF, ProofResult, Verdict, _replay
+from solver.smt.queries import STATUS_OF, ProofResult, _replay
+from solver.verdicts import Verdict
 
 __all__ = ["METHOD", "PartitionProof", "prove_by_partition"]
 

@@ -10,9 +10,9 @@ from gmpy2 import mpq
 from cli.main import main
 from solver.atlas.prove import elements
 from solver.engine import EntranceStart, run
-from solver.smt import Verdict
 from solver.smt.queries import prove
 from solver.spec import parse_chain
+from solver.verdicts import Verdict
 
 ALL = ["exit", "returned", "corner"]
 STRAIGHT = {"lengths": ["2"], "turns": [], "exit": "end"}
