@@ -58,8 +58,9 @@ The CLI builds the same bodies from a spec file and its flags, with
         parse_query({"spec": spec, "slopes": "A:B", "budget": N}, kind="guarantee")
 
 (``A:B`` and ``A:B:N`` are read by the CLI's range type, exact ends as text; ``None``
-options and members count as absent, so a flag left out takes the layered default of
-:mod:`solver.budgets`.  :func:`cli.io.answer_each` does this for every spec of a file.)
+options and request members count as absent, so a flag left out takes the layered default
+of :mod:`solver.budgets`; inside a chain or a start a ``null`` is an error, as the schema
+says.  :func:`cli.io.answer_each` does this for every spec of a file.)
 
 >>> q = parse_query({"chain": {"lengths": ["5"], "exit": "right"},
 ...                  "start": {"y0": "1/2", "slope": "1"}}, kind="decide")
@@ -281,7 +282,7 @@ def chain_and_heading(obj: object, *, what: str) -> tuple[Chain, str]:
     if "start" not in m:
         raise InvalidStart("is required", field="start")
     start = json_object(m["start"], "start", {"heading", "y0", "slope", "angle", "point",
-                                              "velocity"})
+                                              "velocity"}, null_is_absent=False)
     for name in ("y0", "slope", "angle", "point", "velocity"):
         if name in start:
             raise InvalidStart(f"must be absent {what}", field=f"start.{name}")

@@ -57,10 +57,13 @@ class Spec:
         return {"chain": chain, "start": start}
 
 
-def json_object(obj: object, where: str, allowed: set[str]) -> Mapping[str, Any]:
+def json_object(obj: object, where: str, allowed: set[str], *, null_is_absent: bool = True
+                ) -> Mapping[str, Any]:
     """``obj`` as a JSON object with no key outside ``allowed``; ``where`` is its path.
 
-    A member whose value is ``null`` counts as absent (as in the OpenAPI schema).
+    A member whose value is ``null`` counts as absent, as the OpenAPI schema says of a
+    request's options; inside a chain or a start (``null_is_absent=False``) the schema
+    allows no ``null``, and neither does this.
 
     >>> json_object({"turns": []}, "chain", {"lengths"})
     Traceback (most recent call last):
@@ -72,6 +75,11 @@ def json_object(obj: object, where: str, allowed: set[str]) -> Mapping[str, Any]
     if unknown:
         key = f"{where}.{unknown[0]}" if where else unknown[0]
         raise InvalidInput(f"unknown key (allowed: {', '.join(sorted(allowed))})", field=key)
+    if not null_is_absent:
+        for k, v in obj.items():
+            if v is None:
+                key = f"{where}.{k}" if where else k
+                raise InvalidInput("must not be null (leave the member out)", field=key)
     return {k: v for k, v in obj.items() if v is not None}
 
 
@@ -85,7 +93,7 @@ def parse_heading(value: object, *, where: str = "start.heading") -> str:
 
 def parse_chain(obj: object) -> Chain:
     """Validate ``{"lengths": [...], "turns": [...], "exit": ...}`` into a :class:`Chain`."""
-    m = json_object(obj, "chain", {"lengths", "turns", "exit"})
+    m = json_object(obj, "chain", {"lengths", "turns", "exit"}, null_is_absent=False)
     lengths_obj = m.get("lengths")
     if not isinstance(lengths_obj, list):
         raise InvalidChain("must be a list of exact lengths", field="chain.lengths")
@@ -152,7 +160,7 @@ def parse_spec(obj: object, *, need_y0: bool = True, joints: bool = False) -> Sp
             raise InvalidStart("a free start is not supported with circular joints yet",
                                field="start.point")
         return _free_spec(chain, start)
-    s = json_object(start, "start", {"y0", "slope", "angle", "heading"})
+    s = json_object(start, "start", {"y0", "slope", "angle", "heading"}, null_is_absent=False)
     expr, where = parse_slope(s)
     slope, field = from_sympy(expr, where=where)
     heading = parse_heading(s.get("heading", "up"))
@@ -169,7 +177,7 @@ def parse_spec(obj: object, *, need_y0: bool = True, joints: bool = False) -> Sp
 
 
 def _free_spec(chain: Chain, start: Mapping[str, Any]) -> Spec:
-    s = json_object(start, "start", {"point", "velocity"})
+    s = json_object(start, "start", {"point", "velocity"}, null_is_absent=False)
     point, velocity = s.get("point"), s.get("velocity")
     if not (isinstance(point, list) and len(point) == 2):
         raise InvalidStart("must be [x, y]", field="start.point")
