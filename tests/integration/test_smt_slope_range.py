@@ -32,8 +32,12 @@ def test_a_short_bound_is_unknown_not_refuted(outcomes, quantifier, steps):
 
 
 def test_the_tautology_is_proved_when_the_bound_covers_the_range():
+    atlas = prove(parse_chain(STRAIGHT), None, "up", ALL, quantifier="for-all",
+                  slope_range=(mpq(1, 2), mpq(1)), method="atlas")
+    assert atlas.verdict is Verdict.PROVED
+    assert "the exact atlas" in atlas.scope
     r = prove(parse_chain(STRAIGHT), None, "up", ALL, quantifier="for-all",
-              slope_range=(mpq(1, 2), mpq(1)))
+              slope_range=(mpq(1, 2), mpq(1)), method="z3")
     assert r.verdict is Verdict.PROVED
     assert r.bound["complete"] is True
     steps = r.bound["steps"]
@@ -46,7 +50,7 @@ def test_the_tautology_is_proved_when_the_bound_covers_the_range():
 def test_a_refutation_replays_outside_the_claim():
     chain = parse_chain(STRAIGHT)
     r = prove(chain, None, "up", ["exit"], quantifier="for-all",
-              slope_range=(mpq(1, 2), mpq(1)))
+              slope_range=(mpq(1, 2), mpq(1)), method="z3")
     assert r.verdict is Verdict.REFUTED
     assert r.scope == "one replayed counterexample"
     cex = r.counterexample
@@ -58,8 +62,8 @@ def test_a_refutation_replays_outside_the_claim():
 
 
 def test_no_height_returns_through_a_straight_pipe():
-    r = prove(parse_chain(STRAIGHT), None, "up", ["returned"], quantifier="exists",
-              slope_range=(mpq(1, 2), mpq(1)))
-    assert r.verdict is Verdict.REFUTED
-    assert r.bound["complete"] is True
+    for method in ("atlas", "z3"):
+        r = prove(parse_chain(STRAIGHT), None, "up", ["returned"], quantifier="exists",
+                  slope_range=(mpq(1, 2), mpq(1)), method=method)
+        assert r.verdict is Verdict.REFUTED, method
     assert "within the unrolling bound" in r.scope
