@@ -26,9 +26,11 @@ test: $(VENV_OK) browser
 
 # no processes spawned (service workers, CLI subprocesses, schemathesis, the viewer, Dask)
 # and nothing slow: the tests marked `processes` or `slow` are left to `make test`, and the
-# property tests draw a tenth of their examples (tests/budget.py)
+# property tests draw a tenth of their examples (tests/budget.py); the schemathesis module
+# is left out whole, because collecting it (the schema's strategies) alone takes minutes
 test-fast: $(VENV_OK)
-	PIPECHAIN_TEST_FAST=1 $(PY) -m pytest -m "not processes and not slow"
+	PIPECHAIN_TEST_FAST=1 $(PY) -m pytest -m "not processes and not slow" \
+	  --ignore=tests/integration/test_service_schemathesis.py
 
 lint: $(VENV_OK)
 	$(PY) -m ruff check cli solver sweeps service proofs_check certcheck tests bench

@@ -161,6 +161,7 @@ def _proof_texts(results: dict[str, ClaimResult]) -> list[tuple[str, str]]:
     return [(where, text) for text, where in seen.items()]
 
 
+@pytest.mark.slow
 def test_cvc5_never_contradicts_a_z3_proof_of_the_catalogue(results):
     """The second solver re-decides every SMT-LIB text that a proof of the catalogue keeps.
 
