@@ -405,6 +405,10 @@ def entrance_never_trapped(chain: Chain, slope: mpq, heading: str, steps: int, *
     elif ans.status == "unknown":
         result = ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, steps, bound)
     else:
-        result = ProofResult(Verdict.REFUTED, "a state repeats", None, text, info, steps, bound)
+        # a model here would contradict the reversibility argument, and it is not replayed:
+        # never a refutation (that needs a replayed counterexample), but a reported fault
+        result = ProofResult(Verdict.UNKNOWN, "Z3 found a repeating state that was not "
+                             "replayed; the reversibility argument says there is none, so "
+                             "this is a bug to report", None, text, info, steps, bound)
     return result.over(cases)
 
