@@ -36,7 +36,7 @@ from typing import Any
 
 from gmpy2 import mpq
 
-from solver.engine import junction
+from solver.engine import junction, scaled
 from solver.engine.unfold import bounce_points, fold
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
@@ -51,9 +51,13 @@ __all__ = [
     "Outcome",
     "crossing_bound",
     "run",
+    "step_by_step",
 ]
 
 DEFAULT_BUDGET = 100_000
+# a rational entrance start walks this many crossings in scaled integers before the
+# accelerated engine (which pays per-decision set-up and records per step) takes over
+SCALED_FIRST = 1024
 MAX_BUDGET = 10_000_000
 CORRIDOR, END = 0, 1
 
@@ -166,16 +170,37 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     always decided.  With ``trace_cap``, up to that many bounce points are recorded.
     ``accelerate`` (default: on, unless ``PIPECHAIN_ENGINE=reference``) jumps over
     repeated patterns of crossings (:mod:`solver.engine.accelerate`), with the same answer;
-    ``accelerate=False`` is the step-by-step reference engine below.
+    ``accelerate=False`` is the step-by-step reference engine: :func:`step_by_step`, or
+    for a rational entrance start without drawing its transcription to scaled integers
+    (:func:`~solver.engine.scaled.walk_scaled`, the same answer), which also takes the
+    first ``SCALED_FIRST`` crossings of an accelerated run: a run decided by then is
+    answered without the accelerated engine's set-up.
     """
-    # [accelerate] the one hook into solver/engine/accelerate.py
     if accelerate is None:
         accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
+    if (trace_cap is None and isinstance(start, EntranceStart)
+            and scaled.scalable(start.y0, start.slope)):
+        # a rational entrance start: the same walk in scaled integers (solver/engine/scaled.py),
+        # whole for the step-by-step engine, for its first crossings before acceleration
+        guard = crossing_bound(chain, start.slope, int(start.y0.denominator))  # type: ignore[union-attr]
+        done = scaled.walk_scaled(chain, start.y0, start.slope, start.heading,
+                                  limit=SCALED_FIRST if accelerate else None, guard=guard)
+        if done is not None:
+            return done  # type: ignore[no-any-return]
+    # [accelerate] the one hook into solver/engine/accelerate.py
     if accelerate:
         from solver.engine import accelerate as _accel
         if _accel.accelerable(start):
             return _accel.run_accelerated(chain, start, budget=budget, trace_cap=trace_cap)
     # [/accelerate]
+    return step_by_step(chain, start, budget=budget, trace_cap=trace_cap)
+
+
+def step_by_step(chain: Chain, start: EntranceStart | FreeStart, *,
+                 budget: int = DEFAULT_BUDGET, trace_cap: int | None = None) -> Decision:
+    """The step-by-step engine on the start's own numbers (``mpq``, field elements, or the
+    symbolic heights of :mod:`solver.symbolic`): :func:`run`'s answer, one crossing at a time.
+    """
     slope = start.slope
     rational = not isinstance(slope, Algebraic)
     field_ = None if rational else slope.field  # type: ignore[union-attr]

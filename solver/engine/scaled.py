@@ -1,0 +1,220 @@
+"""The step-by-step walk for a rational entrance start, in integers scaled by a common unit.
+
+For a rational slope the engine's positions lie on a lattice (the argument of
+:mod:`solver.engine.run`'s docstring, carried to every point the walk computes): unfold
+the reflections, and the trajectory is a straight line from ``(0, y0)`` of direction
+``(q, p)`` (slope ``p/q``, lowest terms) in a plane whose walls and portals lie on the
+lines ``x = m/G`` and ``y = m/G`` (``G`` the lcm of the lengths' and ``y0``'s
+denominators), which reflections about such lines preserve.  Every number the walk
+computes is a coordinate of a point where that line meets such a line (a bounce point,
+a portal crossing, or the hit point that a comparison of ``across`` and ``along`` is
+about): at ``x = m/G`` the other coordinate is ``y0 + p*m/(G*q)``, at ``y = m/G`` it is
+``q*(m/G - y0)/p``, both in ``(1/(G*p*q)) Z``.  So with the unit ``N = G*p*q`` every
+coordinate is an integer, the products ``x * p/q`` and ``x * q/p`` of the walk are exact
+integer divisions, a floor is a floor division by ``N``, and a comparison is one of
+machine-sized (or Python) integers.  A remainder would contradict the argument: it
+raises :class:`~solver.errors.EngineInvariant`, never a rounded answer.
+
+:func:`walk_scaled` is the loop of ``run(..., accelerate=False)`` (:mod:`solver.engine.run`,
+:func:`solver.engine.junction.traverse`, :func:`solver.engine.unfold.fold`) transcribed
+branch for branch to such integers; its :class:`~solver.engine.run.Decision` is the same,
+field by field (``tests/property/test_scaled.py``), with ``at`` converted back to
+``mpq``.  ``bench/scaled.py`` measures it against the ``mpq`` walk (about 2x faster
+per crossing).  No drawing (``trace_cap``) and no free start: those take the ``mpq`` walk.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from gmpy2 import mpq
+
+from solver.errors import EngineInvariant
+from solver.geometry import Chain
+
+__all__ = ["scalable", "walk_scaled"]
+
+_MPQ = type(mpq(0))
+_TABLES_KEY = "scaled.tables"   # in Chain.field_tables: the chain in units of 1/G
+
+
+def scalable(y0: object, slope: object) -> bool:
+    """Whether an entrance start is a plain rational one (``mpq`` or ``int`` numbers)."""
+    return type(y0) in (_MPQ, int) and type(slope) in (_MPQ, int) and slope > 0  # type: ignore[operator]
+
+
+def _chain_tables(chain: Chain) -> tuple[list[int], list[int], list[frozenset[tuple[int, int]]]]:
+    """Lengths, corridor ends and vertices in units of ``1/G``: once per chain (O(k))."""
+    tables: Any = chain.field_tables
+    hit = tables.get(_TABLES_KEY)
+    if hit is None:
+        g = chain.denominator_lcm
+
+        def units(x: Any) -> int:
+            scaled = mpq(x) * g
+            if scaled.denominator != 1:
+                raise _inexact()
+            return int(scaled.numerator)
+
+        hit = tables[_TABLES_KEY] = (
+            [units(x) for x in chain.lengths], [units(x) for x in chain.corridor_ends],
+            [frozenset((units(u), w) for u, w in vs) for vs in chain.local_vertices])
+    return hit  # type: ignore[no-any-return]
+
+
+def _inexact() -> EngineInvariant:
+    return EngineInvariant("a scaled coordinate left the lattice: an engine bug")
+
+
+def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int | None,
+                guard: int | None) -> Any:
+    """The step-by-step engine's Decision for an entrance start, in scaled integers.
+
+    ``limit`` stops the walk after that many junction crossings and returns ``None``
+    (the caller goes on another way); ``guard`` is the documented crossing bound
+    (:func:`~solver.engine.run.crossing_bound`), whose excess is an engine bug.
+    """
+    from solver.engine.run import Decision, Outcome
+
+    p, q = int(slope.numerator), int(slope.denominator)
+    g_chain = chain.denominator_lcm
+    g = math.lcm(g_chain, int(mpq(y0).denominator))
+    n_ = g * p * q
+    f_ = n_ // g_chain                  # chain units (1/G_chain) to walk units (1/N)
+    lengths_g, ends_g, verts_g = _chain_tables(chain)
+    # along per unit across: p/q in horizontal segments, q/p in vertical ones
+    ratios = ((p, q), (q, p))
+    k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
+    i, u, w, sigma, tau = 0, 0, int(y0 * n_), 1, (1 if heading == "up" else -1)
+    corridor = True
+    bounces = crossings = 0
+    itinerary = [(1, "forward")]
+
+    def corner_at(i: int, u: int, side: int) -> bool:
+        uu, r = divmod(u, f_)
+        return not r and (uu, side) in verts_g[i]
+
+    def finish(outcome: Outcome) -> Decision:
+        f = chain.frames[i]
+        uu, ww = mpq(u, n_), mpq(w, n_)
+        at = (uu * f.e_u[0] + ww * f.e_w[0] + f.origin[0],
+              uu * f.e_u[1] + ww * f.e_w[1] + f.origin[1])
+        return Decision(outcome, bounces, at, crossings, tuple(itinerary))
+
+    while True:
+        length, c = lengths_g[i] * f_, ends_g[i] * f_
+        rp, rq = ratios[i & 1]
+        if corridor:
+            target = c if sigma > 0 else 0
+            dist = target - u if sigma > 0 else u - target
+            if dist:                    # fold(w, tau, dist / r)
+                dz, rem = divmod(dist * rq, rp)
+                if rem:
+                    raise _inexact()
+                if tau > 0:
+                    z = w + dz
+                    last = -(-z // n_) - 1
+                    touched = last - w // n_
+                else:
+                    z = w - dz
+                    last = z // n_
+                    touched = -(-w // n_) - 1 - last
+                if last & 1:
+                    w, tau = (last + 1) * n_ - z, -tau
+                else:
+                    w = z - last * n_
+                if touched > 0:
+                    bounces += touched
+                u = target
+                if w == 0 or w == n_:
+                    if corner_at(i, u, 0 if w == 0 else 1):
+                        return finish(Outcome.CORNER)
+                    bounces += 1
+                    tau = -tau
+            else:
+                u = target
+            if sigma > 0:
+                if i == k - 1 and exit_end:
+                    return finish(Outcome.EXIT)
+                corridor = False
+                continue
+            if i == 0:
+                return finish(Outcome.RETURNED)
+            back = lengths_g[i - 1] * f_    # _back
+            if turns[i - 1] == "left":
+                i, u, w, sigma, tau = i - 1, back - w, n_, -tau, -1
+            else:
+                i, u, w, sigma, tau = i - 1, w + back - n_, 0, tau, 1
+            corridor = False
+        else:
+            side = open_sides[i]        # junction.traverse, at most three times round
+            while True:
+                along = length - u if sigma > 0 else u - c
+                across, rem = divmod((n_ - w if tau > 0 else w) * rp, rq)
+                if rem:
+                    raise _inexact()
+                if across < along:
+                    u = u + across if sigma > 0 else u - across
+                    if tau > 0:
+                        w = n_
+                        if side:
+                            back_ = False
+                            break
+                    else:
+                        w = 0
+                        if not side:
+                            back_ = False
+                            break
+                    bounces += 1
+                    tau = -tau
+                    continue
+                if along < across:
+                    step, rem = divmod(along * rq, rp)
+                    if rem:
+                        raise _inexact()
+                    w = w + step if tau > 0 else w - step
+                    if sigma < 0:
+                        u = c
+                        back_ = True
+                        break
+                    u = length
+                    bounces += 1
+                    sigma = -1
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    continue
+                u = length if sigma > 0 else c
+                w = n_ if tau > 0 else 0
+                if corner_at(i, u, 1 if tau > 0 else 0):
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                if sigma > 0:
+                    # (L, o) of a junction: the far wall reflects, onto the open side
+                    sigma = -1
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    back_ = False
+                else:
+                    # (c, 1 - o): the side wall reflects, at the corridor's mouth
+                    tau = -tau
+                    back_ = True
+                break
+            if back_:
+                corridor = True
+                continue
+            if i == k - 1:
+                return finish(Outcome.EXIT)
+            if turns[i] == "left":     # _forward
+                i, u, w, sigma, tau = i + 1, 0, length - u, tau, -sigma
+            else:
+                i, u, w, sigma, tau = i + 1, 0, u - (length - n_), -tau, sigma
+            corridor = True
+        crossings += 1
+        step_ = (i + 1, "forward" if sigma > 0 else "backward")
+        if itinerary[-1] != step_:
+            itinerary.append(step_)
+        if guard is not None and crossings > guard:
+            raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
+        if limit is not None and crossings >= limit:
+            return None

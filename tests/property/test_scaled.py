@@ -1,0 +1,99 @@
+"""The scaled-integer walk against the step-by-step engine on ``mpq``: the same answer.
+
+``run(..., accelerate=False)`` takes :func:`~solver.engine.scaled.walk_scaled` for a
+rational entrance start; :func:`~solver.engine.run.step_by_step` is the ``mpq`` walk it
+transcribes.  Thousands of random rational specs (fine and corner-rich chains, long
+chains, large lengths and denominators, slopes near 0 and large) must agree field by
+field, and so must the default (accelerated) ``run``, which starts with the scaled walk.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from gmpy2 import mpq
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from solver.engine import EntranceStart, run
+from solver.engine.run import SCALED_FIRST, step_by_step
+from solver.errors import SelfIntersection
+from solver.geometry import Chain
+from tests.budget import examples
+from tests.chains import chains
+
+HEADINGS = st.sampled_from(["up", "down"])
+
+
+def fields(d):
+    return (d.outcome, type(d.bounces), d.bounces, d.at, type(d.crossings), d.crossings,
+            tuple(d.itinerary), d.period, d.budget, d.trace)
+
+
+def assert_same(chain, start):
+    want = step_by_step(chain, start)
+    got = run(chain, start, accelerate=False)
+    assert fields(got) == fields(want)
+    assert all(type(c) is type(mpq(0)) for c in got.at)
+    assert fields(run(chain, start)) == fields(want)
+    return got
+
+
+@st.composite
+def rationals(draw, lo, hi, den):
+    q = draw(st.fractions(lo, hi, max_denominator=den))
+    return mpq(q.numerator, q.denominator)
+
+
+@settings(max_examples=examples(1500), deadline=None)
+@given(chains(), rationals(Fraction(1, 9), 9, 9), st.fractions(0, 1, max_denominator=30),
+       HEADINGS)
+def test_random_rational_specs(chain, slope, y0, heading):
+    if not 0 < y0 < 1:
+        return
+    assert_same(chain, EntranceStart(mpq(y0.numerator, y0.denominator), slope, heading))
+
+
+@settings(max_examples=examples(1000), deadline=None)
+@given(chains(coarse=True), st.sampled_from([mpq(1), mpq(2), mpq(1, 2), mpq(3, 2), mpq(2, 3),
+                                             mpq(1, 3), mpq(3)]),
+       st.sampled_from([mpq(1, 2), mpq(1, 3), mpq(2, 3), mpq(1, 4), mpq(3, 4)]), HEADINGS)
+def test_corner_rich_specs(chain, slope, y0, heading):
+    assert_same(chain, EntranceStart(y0, slope, heading))
+
+
+@st.composite
+def long_chains(draw):
+    """Staircases and random walks of up to 40 segments, lengths up to 10**6 with odd
+    denominators: runs longer than SCALED_FIRST, where the accelerated engine takes over."""
+    k = draw(st.integers(2, 40))
+    big = draw(st.booleans())
+    den = draw(st.sampled_from([1, 3, 7]))
+    lengths = [mpq(draw(st.integers(2 * den, (10**6 if big else 30) * den)), den)
+               for _ in range(k)]
+    zigzag = draw(st.booleans())
+    turns = [("left" if j % 2 == 0 else "right") if zigzag else
+             draw(st.sampled_from(["left", "right"])) for j in range(k - 1)]
+    try:
+        return Chain.build(lengths, turns, draw(st.sampled_from(["end", "left", "right"])))
+    except SelfIntersection:
+        return Chain.build(lengths, ["left" if j % 2 == 0 else "right" for j in range(k - 1)],
+                           "end")
+
+
+@settings(max_examples=examples(400), deadline=None)
+@given(long_chains(), st.one_of(rationals(Fraction(1, 60), Fraction(1, 2), 60),
+                                rationals(2, 60, 5), rationals(Fraction(1, 2), 2, 13)),
+       rationals(Fraction(1, 1000), Fraction(999, 1000), 1000), HEADINGS)
+def test_long_and_large_specs(chain, slope, y0, heading):
+    if not 0 < y0 < 1:
+        return
+    assert_same(chain, EntranceStart(y0, slope, heading))
+
+
+def test_long_runs_hand_over_to_the_accelerated_engine():
+    """A run longer than SCALED_FIRST crossings: the walk stops there, acceleration answers."""
+    chain = Chain.build([mpq(400), mpq(300), mpq(500)], ["right", "left"], "end")
+    start = EntranceStart(mpq(1, 3), mpq(1, 2500), "up")
+    d = assert_same(chain, start)
+    assert d.crossings > SCALED_FIRST
