@@ -195,10 +195,25 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
     The same walk as ``run(chain, EntranceStart(Affine(0, 1, validity), slope, heading),
     accelerate=False)``, comparison for comparison (so the same Degenerate, the same
     ``(lo, hi)`` and the same decision, its point taken at ``t*``), with each coordinate
-    kept as the pair ``(v, b)`` of local numbers instead of an :class:`Affine` object: the
-    partition's inner loop pays no object per operation.  ``b == 0`` is a constant (the
-    engine's plain numbers), whose comparisons record nothing and never raise.  A property
-    test holds the two to the same answers (``tests/property/test_symbolic_run.py``).
+    kept as its value ``v`` at ``t*`` and a small integer ``e`` instead of an
+    :class:`Affine` object: the partition's inner loop pays no object per operation.
+
+    Why an integer.  Moving ``t`` moves the trajectory parallel to itself, so every
+    coordinate's ``b`` (its derivative in ``t``) is ``0`` or ``+-m`` with a magnitude ``m``
+    fixed by the coordinate and the segment's parity: ``w`` in even (horizontal) segments
+    and ``u`` in odd ones have ``m = 1``, ``u`` in even and ``w`` in odd ones ``m = s``.
+    (At the start ``b_w = 1``; a junction turns ``b_w`` into ``b_u = b_w * r`` and back
+    with ``1/r``; a crossing moves ``b_u`` of one segment to ``b_w`` of the next, whose
+    ``r`` is the inverse; in a corridor ``b_u = 0``; at most one of ``b_u, b_w`` is
+    nonzero.)  So ``b = e * m`` with ``e`` in ``{-1, 0, 1}``, and the constraint
+    ``v + b*(t - t*)`` of :meth:`Validity.keep_sign`, checked against an end offset ``d``,
+    is ``v + e * (m*d)``: the interval is kept twice, as offsets ``(dlo, dhi)`` and as
+    ``(s*dlo, s*dhi)``, with their negatives, and a constraint is one comparison of ``v``
+    with one of them; only a constraint that cuts the interval pays a product, to
+    update the other pair.  Every value is the one :meth:`Validity.keep_sign` computes
+    (``-v/b`` is ``-e*v`` or ``-e*v/s``), exactly.  ``e == 0`` is a constant (the engine's
+    plain numbers), whose comparisons record nothing and never raise.  A property test
+    holds the two to the same answers (``tests/property/test_symbolic_run.py``).
     """
     from solver.engine.run import _in_field
 
@@ -214,94 +229,122 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
     slopes, inverses = (slope, inverse), (inverse, slope)
     limit = None if rational else budget
     floor = math.floor
-    dlo, dhi = validity.dlo, validity.dhi
-    k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
-    i, corridor, sigma, tau = 0, True, 1, 1 if heading == "up" else -1
-    uv: Any = zero
-    ub: Any = 0
-    wv: Any = validity.sample * one
-    wb: Any = one
-    bounces = crossings = 0
-    itinerary = [(1, "forward")]
+    # the interval's end offsets in units of m = 1 (lo1, hi1) and m = s (los, his), and
+    # their negatives
+    lo1, hi1 = validity.dlo, validity.dhi
+    los, his = lo1 * slope, hi1 * slope
+    nlo1, nhi1, nlos, nhis = -lo1, -hi1, -los, -his
 
-    def keep(v: Any, b: Any) -> int:
-        # Validity.keep_sign on local offsets (written back when the run ends)
-        nonlocal dlo, dhi
+    def cut_lo(a: Any, unit_s: bool) -> None:
+        # the low end moves to offset a (in units of m); the other pair follows
+        nonlocal lo1, nlo1, los, nlos
+        if unit_s:
+            los, nlos = a, -a
+            lo1 = a * inverse
+            nlo1 = -lo1
+        else:
+            lo1, nlo1 = a, -a
+            los = a * slope
+            nlos = -los
+
+    def cut_hi(a: Any, unit_s: bool) -> None:
+        nonlocal hi1, nhi1, his, nhis
+        if unit_s:
+            his, nhis = a, -a
+            hi1 = a * inverse
+            nhi1 = -hi1
+        else:
+            hi1, nhi1 = a, -a
+            his = a * slope
+            nhis = -his
+
+    def keep(v: Any, e: int, unit_s: bool) -> int:
+        # Validity.keep_sign(v, e * m): the sign at t*, and the interval cut to keep it
         if v > 0:
-            if b > 0:
-                if v + b * dlo < 0:
-                    dlo = -v / b
-            elif v + b * dhi < 0:
-                dhi = -v / b
+            if e > 0:
+                if v < (nlos if unit_s else nlo1):   # v + b*dlo < 0
+                    cut_lo(-v, unit_s)
+            elif v < (his if unit_s else hi1):       # v + b*dhi < 0
+                cut_hi(v, unit_s)
             return 1
         if v < 0:
-            if b < 0:
-                if v + b * dlo > 0:
-                    dlo = -v / b
-            elif v + b * dhi > 0:
-                dhi = -v / b
+            if e < 0:
+                if v > (los if unit_s else lo1):     # v + b*dlo > 0
+                    cut_lo(v, unit_s)
+            elif v > (nhis if unit_s else nhi1):     # v + b*dhi > 0
+                cut_hi(-v, unit_s)
             return -1
         raise Degenerate
 
-    def floor_of(v: Any, b: Any) -> int:
+    def floor_of(v: Any, e: int, unit_s: bool) -> int:
         # Affine.__floor__: keep(v - n, b) and keep(v - n - 1, b), each at its one end
-        nonlocal dlo, dhi
         n = floor(v)
-        if b:
-            f = v - n
+        if e:
+            f = v - n if n else v
             if not f:
                 raise Degenerate
             g = f - 1
-            if b > 0:
-                if f + b * dlo < 0:
-                    dlo = -f / b
-                if g + b * dhi > 0:
-                    dhi = -g / b
+            if e > 0:
+                if f < (nlos if unit_s else nlo1):   # f + b*dlo < 0
+                    cut_lo(-f, unit_s)
+                if g > (nhis if unit_s else nhi1):   # g + b*dhi > 0
+                    cut_hi(-g, unit_s)
             else:
-                if f + b * dhi < 0:
-                    dhi = -f / b
-                if g + b * dlo > 0:
-                    dlo = -g / b
+                if f < (his if unit_s else hi1):     # f + b*dhi < 0
+                    cut_hi(f, unit_s)
+                if g > (los if unit_s else lo1):     # g + b*dlo > 0
+                    cut_lo(g, unit_s)
         return int(n)
 
     def finish(outcome: Outcome) -> Decision:
-        validity.dlo, validity.dhi = dlo, dhi
+        validity.dlo, validity.dhi = lo1, hi1
         f = chain.frames[i]
         at = (uv * f.e_u[0] + wv * f.e_w[0] + f.origin[0],
               uv * f.e_u[1] + wv * f.e_w[1] + f.origin[1])
         return Decision(outcome, bounces, at, crossings, tuple(itinerary))
 
+    k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
+    i, corridor, sigma, tau = 0, True, 1, 1 if heading == "up" else -1
+    uv: Any = zero
+    ue = 0
+    wv: Any = validity.sample * one
+    we = 1
+    bounces = crossings = 0
+    itinerary = [(1, "forward")]
+
     while True:
         length, c = lengths[i], ends[i]
+        odd = bool(i & 1)               # w's unit is s in odd segments, u's in even ones
         if corridor:
             # dist = target - u (forward) or u - target (backward); then fold(w, tau, dist/r)
+            # (u is constant in a corridor: ue == 0, so dist is too, and `not dz` records
+            # nothing)
             if sigma > 0:
-                tv, dv, db = c, c - uv, -ub
+                tv, dv = c, c - uv
             else:
-                tv, dv, db = zero, uv, ub
-            inv = inverses[i % 2]
-            zv, zb = dv * inv, db * inv                      # dz
+                tv, dv = zero, uv
             wall = False
-            if keep(zv, zb) if zb else zv:                   # fold's `if not dz`
+            if dv:
+                zv = dv * inverses[i & 1]                    # dz
                 if tau < 0:
-                    zv, zb = wv - zv, wb - zb
-                    last = floor_of(zv, zb)
-                    touched = -floor_of(-wv, -wb) - 1 - last
+                    zv = wv - zv
+                    last = floor_of(zv, we, odd)
+                    touched = -floor_of(-wv, -we, odd) - 1 - last
                 else:
-                    zv, zb = wv + zv, wb + zb
-                    last = -floor_of(-zv, -zb) - 1
-                    touched = last - floor_of(wv, wb)
+                    zv = wv + zv
+                    last = -floor_of(-zv, -we, odd) - 1
+                    touched = last - floor_of(wv, we, odd)
                 if last % 2 == 0:
-                    wv, wb = zv - last, zb
+                    wv = zv - last
                 else:
-                    wv, wb, tau = last + 1 - zv, -zb, -tau
+                    wv, we, tau = last + 1 - zv, -we, -tau
                 if touched > 0:
                     bounces += touched
                 # the engine's `dist and (w == 0 or w == 1)`: dist has dz's root, and a
                 # varying w has just been held inside (0, 1) by the floors above, so
                 # those comparisons would record nothing new; a constant w is compared
-                wall = not wb and (wv == 0 or wv == 1)
-            uv, ub = tv, 0
+                wall = not we and (wv == 0 or wv == 1)
+            uv = tv
             if wall:
                 if (uv, 0 if wv == 0 else 1) in vertex_sets[i]:
                     return finish(Outcome.CORNER)
@@ -316,30 +359,31 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
                 return finish(Outcome.RETURNED)
             back = lengths[i - 1]                           # _back
             if turns[i - 1] == "left":
-                i, uv, ub, wv, wb, sigma, tau = i - 1, back - wv, -wb, one, 0, -tau, -1
+                i, uv, ue, wv, we, sigma, tau = i - 1, back - wv, -we, one, 0, -tau, -1
             else:
-                i, uv, ub, wv, wb, sigma, tau = i - 1, wv + (back - 1), wb, zero, 0, tau, 1
+                i, uv, ue, wv, we, sigma, tau = i - 1, wv + (back - 1), we, zero, 0, tau, 1
             corridor = False
         else:
-            r, rinv = slopes[i % 2], inverses[i % 2]        # junction.traverse
+            r, rinv = slopes[i & 1], inverses[i & 1]        # junction.traverse
+            unit_u = not odd
             while True:
                 if sigma > 0:
-                    av, ab = length - uv, -ub
+                    av, ae = length - uv, -ue
                 else:
-                    av, ab = uv - c, ub
+                    av, ae = uv - c, ue
                 w_target = 1 if tau > 0 else 0
                 if tau > 0:
-                    xv, xb = (1 - wv) * r, -wb * r
+                    xv, xe = (1 - wv) * r, -we
                 else:
-                    xv, xb = wv * r, wb * r
-                ev, eb = xv - av, xb - ab                    # across - along
-                s = keep(ev, eb) if eb else (ev > 0) - (ev < 0)
+                    xv, xe = wv * r, we
+                ev, ee = xv - av, xe - ae                    # across - along, unit of u
+                s = keep(ev, ee, unit_u) if ee else (ev > 0) - (ev < 0)
                 if s < 0:
                     if sigma > 0:
-                        uv, ub = uv + xv, ub + xb
+                        uv, ue = uv + xv, ue + xe
                     else:
-                        uv, ub = uv - xv, ub - xb
-                    wv, wb = (one if w_target else zero), 0
+                        uv, ue = uv - xv, ue - xe
+                    wv, we = (one if w_target else zero), 0
                     if w_target == open_sides[i]:
                         event = junction.SIDE
                         break
@@ -349,10 +393,10 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
                 u_end = length if sigma > 0 else c
                 if s > 0:
                     if tau > 0:
-                        wv, wb = wv + av * rinv, wb + ab * rinv
+                        wv, we = wv + av * rinv, we + ae
                     else:
-                        wv, wb = wv - av * rinv, wb - ab * rinv
-                    uv, ub = u_end, 0
+                        wv, we = wv - av * rinv, we - ae
+                    uv, ue = u_end, 0
                     if sigma < 0:
                         event = junction.BACK
                         break
@@ -361,7 +405,7 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
                     if itinerary[-1] != (i + 1, "backward"):
                         itinerary.append((i + 1, "backward"))
                     continue
-                uv, ub, wv, wb = u_end, 0, (one if w_target else zero), 0
+                uv, ue, wv, we = u_end, 0, (one if w_target else zero), 0
                 if (uv, w_target) in vertex_sets[i]:
                     return finish(Outcome.CORNER)
                 bounces += 1
@@ -380,15 +424,15 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
             if i == k - 1:
                 return finish(Outcome.EXIT)
             if turns[i] == "left":                         # _forward
-                i, uv, ub, wv, wb, sigma, tau = i + 1, zero, 0, length - uv, -ub, tau, -sigma
+                i, uv, ue, wv, we, sigma, tau = i + 1, zero, 0, length - uv, -ue, tau, -sigma
             else:
-                i, uv, ub, wv, wb, sigma, tau = i + 1, zero, 0, uv - (length - 1), ub, -tau, sigma
+                i, uv, ue, wv, we, sigma, tau = i + 1, zero, 0, uv - (length - 1), ue, -tau, sigma
             corridor = True
         crossings += 1
         step = (i + 1, "forward" if sigma > 0 else "backward")
         if itinerary[-1] != step:
             itinerary.append(step)
         if limit is not None and crossings >= limit:
-            validity.dlo, validity.dhi = dlo, dhi
+            validity.dlo, validity.dhi = lo1, hi1
             return Decision(Outcome.UNDECIDED, bounces, None, crossings, tuple(itinerary),
                             budget={"crossings": limit})
