@@ -23,6 +23,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from gmpy2 import mpq
+
 from solver.engine import junction
 from solver.engine.run import Decision, Outcome
 from solver.geometry import Chain
@@ -75,6 +77,7 @@ class Validity:
 
 
 _new = object.__new__
+_MPQ = type(mpq(0))
 
 
 class Affine:
@@ -218,6 +221,9 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
     from solver.engine.run import _in_field
 
     rational = not isinstance(slope, Algebraic)
+    if rational and all(type(x) is _MPQ for x in (slope, validity.sample, validity.dlo,
+                                                  validity.dhi)):
+        return _run_scaled(chain, validity, slope, heading)
     field_ = None if rational else slope.field  # type: ignore[union-attr]
     one = as_number(1, field_)
     if rational:
@@ -436,3 +442,229 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
             validity.dlo, validity.dhi = lo1, hi1
             return Decision(Outcome.UNDECIDED, bounces, None, crossings, tuple(itinerary),
                             budget={"crossings": limit})
+
+
+def _run_scaled(chain: Chain, validity: Validity, slope: Any, heading: str) -> Decision:
+    """:func:`run_symbolic` for a rational slope and heights, in scaled integers.
+
+    The same walk, branch for branch, with every value times ``M = G * p**2 * q**2``
+    (``G`` the lcm of the lengths' denominators and of ``t*``'s and the offsets'): the
+    values ``v`` are the concrete walk's at ``t*``, on the lattice ``(1/(G*p*q)) Z`` of
+    :mod:`solver.engine.scaled`, and so are the offsets a cut sets (``-v``, or a floor's
+    ``v - n`` and ``v - n - 1``); the extra factor ``p*q`` makes their images in the
+    other unit (times ``s`` or ``1/s``) integers too.  A remainder would contradict that
+    and raises :class:`~solver.errors.EngineInvariant`.
+    """
+    from solver.engine.scaled import chain_units, inexact
+
+    p, q = int(slope.numerator), int(slope.denominator)
+    sample: Any = validity.sample
+    g_chain = chain.denominator_lcm
+    g = math.lcm(g_chain, int(sample.denominator), int(validity.dlo.denominator),
+                 int(validity.dhi.denominator))
+    m_ = g * p * p * q * q
+    f_ = m_ // g_chain
+    lengths_g, ends_g, verts_g = chain_units(chain)
+    ratios = ((p, q), (q, p))       # along per unit across (r), as (numerator, denominator)
+
+    def times(x: int, num: int, den: int) -> int:
+        y, rem = divmod(x * num, den)
+        if rem:
+            raise inexact()
+        return y
+
+    lo1, hi1 = int(validity.dlo * m_), int(validity.dhi * m_)
+    los, his = times(lo1, p, q), times(hi1, p, q)
+    nlo1, nhi1, nlos, nhis = -lo1, -hi1, -los, -his
+
+    def cut_lo(a: int, unit_s: bool) -> None:
+        nonlocal lo1, nlo1, los, nlos
+        if unit_s:
+            los, nlos = a, -a
+            lo1 = times(a, q, p)
+            nlo1 = -lo1
+        else:
+            lo1, nlo1 = a, -a
+            los = times(a, p, q)
+            nlos = -los
+
+    def cut_hi(a: int, unit_s: bool) -> None:
+        nonlocal hi1, nhi1, his, nhis
+        if unit_s:
+            his, nhis = a, -a
+            hi1 = times(a, q, p)
+            nhi1 = -hi1
+        else:
+            hi1, nhi1 = a, -a
+            his = times(a, p, q)
+            nhis = -his
+
+    def keep(v: int, e: int, unit_s: bool) -> int:
+        if v > 0:
+            if e > 0:
+                if v < (nlos if unit_s else nlo1):
+                    cut_lo(-v, unit_s)
+            elif v < (his if unit_s else hi1):
+                cut_hi(v, unit_s)
+            return 1
+        if v < 0:
+            if e < 0:
+                if v > (los if unit_s else lo1):
+                    cut_lo(v, unit_s)
+            elif v > (nhis if unit_s else nhi1):
+                cut_hi(-v, unit_s)
+            return -1
+        raise Degenerate
+
+    def floor_of(v: int, e: int, unit_s: bool) -> int:
+        n = v // m_
+        if e:
+            f = v - n * m_
+            if not f:
+                raise Degenerate
+            g = f - m_
+            if e > 0:
+                if f < (nlos if unit_s else nlo1):
+                    cut_lo(-f, unit_s)
+                if g > (nhis if unit_s else nhi1):
+                    cut_hi(-g, unit_s)
+            else:
+                if f < (his if unit_s else hi1):
+                    cut_hi(f, unit_s)
+                if g > (los if unit_s else lo1):
+                    cut_lo(g, unit_s)
+        return n
+
+    def corner_at(i: int, u: int, side: int) -> bool:
+        uu, rem = divmod(u, f_)
+        return not rem and (uu, side) in verts_g[i]
+
+    def finish(outcome: Outcome) -> Decision:
+        validity.dlo, validity.dhi = mpq(lo1, m_), mpq(hi1, m_)
+        f = chain.frames[i]
+        uu, ww = mpq(uv, m_), mpq(wv, m_)
+        at = (uu * f.e_u[0] + ww * f.e_w[0] + f.origin[0],
+              uu * f.e_u[1] + ww * f.e_w[1] + f.origin[1])
+        return Decision(outcome, bounces, at, crossings, tuple(itinerary))
+
+    k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
+    i, corridor, sigma, tau = 0, True, 1, 1 if heading == "up" else -1
+    uv, ue, wv, we = 0, 0, int(sample * m_), 1
+    bounces = crossings = 0
+    itinerary = [(1, "forward")]
+
+    while True:
+        length, c = lengths_g[i] * f_, ends_g[i] * f_
+        odd = bool(i & 1)
+        rp, rq = ratios[i & 1]
+        if corridor:
+            if sigma > 0:
+                tv, dv = c, c - uv
+            else:
+                tv, dv = 0, uv
+            wall = False
+            if dv:
+                zv = times(dv, rq, rp)                       # dz = dist / r
+                if tau < 0:
+                    zv = wv - zv
+                    last = floor_of(zv, we, odd)
+                    touched = -floor_of(-wv, -we, odd) - 1 - last
+                else:
+                    zv = wv + zv
+                    last = -floor_of(-zv, -we, odd) - 1
+                    touched = last - floor_of(wv, we, odd)
+                if last & 1:
+                    wv, we, tau = (last + 1) * m_ - zv, -we, -tau
+                else:
+                    wv = zv - last * m_
+                if touched > 0:
+                    bounces += touched
+                wall = not we and (wv == 0 or wv == m_)
+            uv = tv
+            if wall:
+                if corner_at(i, uv, 0 if wv == 0 else 1):
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                tau = -tau
+            if sigma > 0:
+                if i == k - 1 and exit_end:
+                    return finish(Outcome.EXIT)
+                corridor = False
+                continue
+            if i == 0:
+                return finish(Outcome.RETURNED)
+            back = lengths_g[i - 1] * f_
+            if turns[i - 1] == "left":
+                i, uv, ue, wv, we, sigma, tau = i - 1, back - wv, -we, m_, 0, -tau, -1
+            else:
+                i, uv, ue, wv, we, sigma, tau = i - 1, wv + (back - m_), we, 0, 0, tau, 1
+            corridor = False
+        else:
+            unit_u = not odd
+            while True:
+                if sigma > 0:
+                    av, ae = length - uv, -ue
+                else:
+                    av, ae = uv - c, ue
+                w_target = 1 if tau > 0 else 0
+                if tau > 0:
+                    xv, xe = times(m_ - wv, rp, rq), -we
+                else:
+                    xv, xe = times(wv, rp, rq), we
+                ev, ee = xv - av, xe - ae
+                s = keep(ev, ee, unit_u) if ee else (ev > 0) - (ev < 0)
+                if s < 0:
+                    if sigma > 0:
+                        uv, ue = uv + xv, ue + xe
+                    else:
+                        uv, ue = uv - xv, ue - xe
+                    wv, we = (m_ if w_target else 0), 0
+                    if w_target == open_sides[i]:
+                        event = junction.SIDE
+                        break
+                    bounces += 1
+                    tau = -tau
+                    continue
+                u_end = length if sigma > 0 else c
+                if s > 0:
+                    step = times(av, rq, rp)
+                    if tau > 0:
+                        wv, we = wv + step, we + ae
+                    else:
+                        wv, we = wv - step, we - ae
+                    uv, ue = u_end, 0
+                    if sigma < 0:
+                        event = junction.BACK
+                        break
+                    bounces += 1
+                    sigma = -sigma
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    continue
+                uv, ue, wv, we = u_end, 0, (m_ if w_target else 0), 0
+                if corner_at(i, uv, w_target):
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                if sigma > 0:
+                    sigma = -sigma
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    event = junction.SIDE
+                else:
+                    tau = -tau
+                    event = junction.BACK
+                break
+            if event == junction.BACK:
+                corridor = True
+                continue
+            if i == k - 1:
+                return finish(Outcome.EXIT)
+            if turns[i] == "left":
+                i, uv, ue, wv, we, sigma, tau = i + 1, 0, 0, length - uv, -ue, tau, -sigma
+            else:
+                i, uv, ue, wv, we, sigma, tau = i + 1, 0, 0, uv - (length - m_), ue, -tau, sigma
+            corridor = True
+        crossings += 1
+        step_ = (i + 1, "forward" if sigma > 0 else "backward")
+        if itinerary[-1] != step_:
+            itinerary.append(step_)

@@ -33,7 +33,7 @@ from gmpy2 import mpq
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
 
-__all__ = ["scalable", "walk_scaled"]
+__all__ = ["chain_units", "inexact", "scalable", "walk_scaled"]
 
 _MPQ = type(mpq(0))
 _TABLES_KEY = "scaled.tables"   # in Chain.field_tables: the chain in units of 1/G
@@ -44,7 +44,7 @@ def scalable(y0: object, slope: object) -> bool:
     return type(y0) in (_MPQ, int) and type(slope) in (_MPQ, int) and slope > 0  # type: ignore[operator]
 
 
-def _chain_tables(chain: Chain) -> tuple[list[int], list[int], list[frozenset[tuple[int, int]]]]:
+def chain_units(chain: Chain) -> tuple[list[int], list[int], list[frozenset[tuple[int, int]]]]:
     """Lengths, corridor ends and vertices in units of ``1/G``: once per chain (O(k))."""
     tables: Any = chain.field_tables
     hit = tables.get(_TABLES_KEY)
@@ -54,7 +54,7 @@ def _chain_tables(chain: Chain) -> tuple[list[int], list[int], list[frozenset[tu
         def units(x: Any) -> int:
             scaled = mpq(x) * g
             if scaled.denominator != 1:
-                raise _inexact()
+                raise inexact()
             return int(scaled.numerator)
 
         hit = tables[_TABLES_KEY] = (
@@ -63,7 +63,7 @@ def _chain_tables(chain: Chain) -> tuple[list[int], list[int], list[frozenset[tu
     return hit  # type: ignore[no-any-return]
 
 
-def _inexact() -> EngineInvariant:
+def inexact() -> EngineInvariant:
     return EngineInvariant("a scaled coordinate left the lattice: an engine bug")
 
 
@@ -82,7 +82,7 @@ def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int |
     g = math.lcm(g_chain, int(mpq(y0).denominator))
     n_ = g * p * q
     f_ = n_ // g_chain                  # chain units (1/G_chain) to walk units (1/N)
-    lengths_g, ends_g, verts_g = _chain_tables(chain)
+    lengths_g, ends_g, verts_g = chain_units(chain)
     # along per unit across: p/q in horizontal segments, q/p in vertical ones
     ratios = ((p, q), (q, p))
     k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
@@ -111,7 +111,7 @@ def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int |
             if dist:                    # fold(w, tau, dist / r)
                 dz, rem = divmod(dist * rq, rp)
                 if rem:
-                    raise _inexact()
+                    raise inexact()
                 if tau > 0:
                     z = w + dz
                     last = -(-z // n_) - 1
@@ -153,7 +153,7 @@ def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int |
                 along = length - u if sigma > 0 else u - c
                 across, rem = divmod((n_ - w if tau > 0 else w) * rp, rq)
                 if rem:
-                    raise _inexact()
+                    raise inexact()
                 if across < along:
                     u = u + across if sigma > 0 else u - across
                     if tau > 0:
@@ -172,7 +172,7 @@ def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int |
                 if along < across:
                     step, rem = divmod(along * rq, rp)
                     if rem:
-                        raise _inexact()
+                        raise inexact()
                     w = w + step if tau > 0 else w - step
                     if sigma < 0:
                         u = c
