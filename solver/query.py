@@ -80,7 +80,6 @@ from typing import Any
 
 from gmpy2 import mpq
 
-from solver.atlas.atlas import DEFAULT_CELLS
 from solver.budgets import Bounds, Budgets, bounded_int
 from solver.engine import FreeStart
 from solver.errors import InvalidChain, InvalidInput, InvalidStart, PipeError
@@ -399,8 +398,12 @@ def _method(m: Mapping[str, Any]) -> tuple[str, int | None]:
 
 
 def _cells(value: object) -> int:
-    return DEFAULT_CELLS if value is None else bounded_int(value, where="budget", lo=1,
-                                                           hi=MAX_ATLAS_CELLS)
+    if value is None:
+        # here, not at the top: a decide need not import the atlas package (CLI start)
+        from solver.atlas.atlas import DEFAULT_CELLS
+
+        return DEFAULT_CELLS
+    return bounded_int(value, where="budget", lo=1, hi=MAX_ATLAS_CELLS)
 
 
 def _slope_pair(value: object) -> tuple[mpq, mpq]:
