@@ -2,7 +2,8 @@
 
 For each piece of the partition of a few deep staircases, the symbolic run of the
 partition (:func:`~solver.symbolic.run_symbolic` on the piece) is timed against the
-step-by-step concrete engine (``accelerate=False``) at the piece's midpoint: the same
+step-by-step concrete engine (``accelerate=False``: for a rational slope the walk in
+scaled integers of :mod:`solver.engine.scaled`) at the piece's midpoint: the same
 trajectory, so the same crossings.  ``affine_us_per_crossing`` is the generic path, the
 engine itself run on :class:`~solver.symbolic.Affine` heights (what the partition did
 before ``run_symbolic``).  Interleaved rounds, medians of
