@@ -58,8 +58,10 @@ DEFAULT_BUDGET = 100_000
 # a rational entrance start walks this many crossings in scaled integers before the
 # accelerated engine (which pays per-decision set-up and records per step) takes over
 SCALED_FIRST = 1024
+IRRATIONAL_FIRST = 256          # and an irrational one this many, on its field's numbers
 MAX_BUDGET = 10_000_000
 CORRIDOR, END = 0, 1
+_PLAIN = (Algebraic, type(mpq(0)), int)    # not the symbolic heights of solver.symbolic
 
 
 class Outcome(str, Enum):
@@ -174,7 +176,8 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     for a rational entrance start without drawing its transcription to scaled integers
     (:func:`~solver.engine.scaled.walk_scaled`, the same answer), which also takes the
     first ``SCALED_FIRST`` crossings of an accelerated run: a run decided by then is
-    answered without the accelerated engine's set-up.
+    answered without the accelerated engine's set-up (an irrational start likewise takes
+    its first ``IRRATIONAL_FIRST`` crossings by :func:`step_by_step`).
     """
     if accelerate is None:
         accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
@@ -187,6 +190,13 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
                                   limit=SCALED_FIRST if accelerate else None, guard=guard)
         if done is not None:
             return done  # type: ignore[no-any-return]
+    elif (accelerate and trace_cap is None and isinstance(start, EntranceStart)
+          and isinstance(start.slope, Algebraic) and isinstance(start.y0, _PLAIN)):
+        # an irrational slope: the first crossings step by step (the accelerated engine
+        # records each step, which only pays on long runs), the same answer
+        first = step_by_step(chain, start, budget=min(budget, IRRATIONAL_FIRST))
+        if first.outcome is not Outcome.UNDECIDED or budget <= IRRATIONAL_FIRST:
+            return first
     # [accelerate] the one hook into solver/engine/accelerate.py
     if accelerate:
         from solver.engine import accelerate as _accel

@@ -4,7 +4,8 @@
 rational entrance start; :func:`~solver.engine.run.step_by_step` is the ``mpq`` walk it
 transcribes.  Thousands of random rational specs (fine and corner-rich chains, long
 chains, large lengths and denominators, slopes near 0 and large) must agree field by
-field, and so must the default (accelerated) ``run``, which starts with the scaled walk.
+field, and so must the default (accelerated) ``run``, which starts with the scaled walk
+(and, for an irrational slope, with the step-by-step walk).
 """
 
 from __future__ import annotations
@@ -16,11 +17,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solver.engine import EntranceStart, run
-from solver.engine.run import SCALED_FIRST, step_by_step
+from solver.engine.run import IRRATIONAL_FIRST, SCALED_FIRST, step_by_step
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
+from solver.numbers.exact import as_number, from_sympy
 from tests.budget import examples
-from tests.chains import chains
+from tests.chains import SURDS, chains, surd_expr
 
 HEADINGS = st.sampled_from(["up", "down"])
 
@@ -97,3 +99,16 @@ def test_long_runs_hand_over_to_the_accelerated_engine():
     start = EntranceStart(mpq(1, 3), mpq(1, 2500), "up")
     d = assert_same(chain, start)
     assert d.crossings > SCALED_FIRST
+
+
+@settings(max_examples=examples(300), deadline=None)
+@given(long_chains(), st.sampled_from(SURDS), st.sampled_from([1, 10, 100]),
+       st.sampled_from([mpq(1, 3), mpq(1, 2), mpq(5, 7)]), HEADINGS,
+       st.sampled_from([1, 40, IRRATIONAL_FIRST, IRRATIONAL_FIRST + 1, 2000]))
+def test_irrational_first_crossings(chain, surd, scale, y0, heading, budget):
+    """An irrational start's first crossings step by step, then acceleration: the same
+    answer as the step-by-step engine, undecided ones (and their budget) included."""
+    slope, field = from_sympy(surd_expr(*surd) / scale)
+    start = EntranceStart(as_number(y0, field), slope, heading)
+    want = step_by_step(chain, start, budget=budget)
+    assert fields(run(chain, start, budget=budget)) == fields(want)
