@@ -176,8 +176,9 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     for a rational entrance start without drawing its transcription to scaled integers
     (:func:`~solver.engine.scaled.walk_scaled`, the same answer), which also takes the
     first ``SCALED_FIRST`` crossings of an accelerated run: a run decided by then is
-    answered without the accelerated engine's set-up (an irrational start likewise takes
-    its first ``IRRATIONAL_FIRST`` crossings by :func:`step_by_step`).
+    answered without the accelerated engine's set-up (an irrational start likewise: a
+    quadratic slope by :func:`~solver.engine.scaled.walk_quadratic` on pairs of scaled
+    integers, another by :func:`step_by_step` for ``IRRATIONAL_FIRST`` crossings).
     """
     if accelerate is None:
         accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
@@ -193,10 +194,17 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     elif (accelerate and trace_cap is None and isinstance(start, EntranceStart)
           and isinstance(start.slope, Algebraic) and isinstance(start.y0, _PLAIN)):
         # an irrational slope: the first crossings step by step (the accelerated engine
-        # records each step, which only pays on long runs), the same answer
-        first = step_by_step(chain, start, budget=min(budget, IRRATIONAL_FIRST))
-        if first.outcome is not Outcome.UNDECIDED or budget <= IRRATIONAL_FIRST:
-            return first
+        # records each step, which only pays on long runs), the same answer; a quadratic
+        # one in pairs of scaled integers
+        if scaled.quadratic_walkable(start.y0, start.slope):
+            quick = scaled.walk_quadratic(chain, start.y0, start.slope, start.heading,
+                                          budget=budget, limit=SCALED_FIRST)
+            if quick is not None:
+                return quick  # type: ignore[no-any-return]
+        else:
+            first = step_by_step(chain, start, budget=min(budget, IRRATIONAL_FIRST))
+            if first.outcome is not Outcome.UNDECIDED or budget <= IRRATIONAL_FIRST:
+                return first
     # [accelerate] the one hook into solver/engine/accelerate.py
     if accelerate:
         from solver.engine import accelerate as _accel

@@ -218,3 +218,202 @@ def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int |
             raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
         if limit is not None and crossings >= limit:
             return None
+
+
+def quadratic_walkable(y0: Any, slope: Any) -> bool:
+    """Whether an entrance start has a quadratic slope and a rational height."""
+    from solver.numbers.quadratic import Quadratic
+
+    return type(slope) is Quadratic and (
+        type(y0) in (_MPQ, int) or (type(y0) is Quadratic and not y0.b))
+
+
+def _over(x: Any) -> tuple[int, int, int]:
+    """``x = a + b*sqrt(d)`` as integers ``(A, B, D)`` with ``x = (A + B*sqrt(d)) / D``."""
+    a, b = mpq(x.a), mpq(x.b)
+    den = math.lcm(int(a.denominator), int(b.denominator))
+    return int(a * den), int(b * den), den
+
+
+def walk_quadratic(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: int,
+                   limit: int | None) -> Any:
+    """:func:`walk_scaled` for a quadratic slope ``s`` in ``Q(sqrt(d))``: pairs of integers.
+
+    The same lattice argument with ``s`` irrational: a point where the unfolded line
+    meets ``x = m/G`` or ``y = m/G`` has coordinates in ``(1/G)(Z + Z*s + Z/s)``, inside
+    ``(1/M) Z[sqrt(d)]`` for ``M = G * D_s * D_1/s`` (the denominators of ``s`` and
+    ``1/s`` written over ``1, sqrt(d)``).  So each coordinate is a pair ``(X, Y)`` of
+    integers, worth ``(X + Y*sqrt(d)) / M``; a product by ``s`` or ``1/s`` is exact
+    integer arithmetic and one exact division, a comparison is the sign of
+    ``A + B*sqrt(d)`` by comparing ``A**2`` with ``d*B**2``
+    (:func:`~solver.numbers.quadratic.sign_of`), a floor one integer square root.
+    The walk is :func:`~solver.engine.run.step_by_step`'s, branch for branch; it stops
+    undecided at ``budget`` crossings like it, or returns ``None`` at ``limit``.
+    """
+    from solver.engine.run import Decision, Outcome
+    from solver.numbers.quadratic import Quadratic, sign_of
+
+    field = slope.field
+    d = int(field.d)
+    s_a, s_b, s_d = _over(slope)
+    t_a, t_b, t_d = _over(slope.inverse())
+    g_chain = chain.denominator_lcm
+    y0q = mpq(y0.a) if type(y0) is Quadratic else mpq(y0)
+    g = math.lcm(g_chain, int(y0q.denominator))
+    m_ = g * s_d * t_d
+    f_ = m_ // g_chain
+    lengths_g, ends_g, verts_g = chain_units(chain)
+    # r (along per unit across) and 1/r per parity: s and 1/s in horizontal segments
+    times_r = ((s_a, s_b * d, s_b, s_d), (t_a, t_b * d, t_b, t_d))
+    times_rinv = (times_r[1], times_r[0])
+    k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
+
+    def mul(x: int, y: int, by: tuple[int, int, int, int]) -> tuple[int, int]:
+        a, bd, b, den = by
+        p, rp = divmod(x * a + y * bd, den)
+        q, rq = divmod(x * b + y * a, den)
+        if rp or rq:
+            raise inexact()
+        return p, q
+
+    def floor(x: int, y: int) -> int:
+        if not y:
+            return x // m_
+        root = math.isqrt(y * y * d)
+        return (x + root) // m_ if y > 0 else (x - root - 1) // m_
+
+    def corner_at(i: int, ux: int, uy: int, side: int) -> bool:
+        uu, rem = divmod(ux, f_)
+        return not uy and not rem and (uu, side) in verts_g[i]
+
+    def finish(outcome: Any) -> Any:
+        f = chain.frames[i]
+        uu = Quadratic(field, mpq(ux, m_), mpq(uy, m_))
+        ww = Quadratic(field, mpq(wx, m_), mpq(wy, m_))
+        at = (uu * f.e_u[0] + ww * f.e_w[0] + f.origin[0],
+              uu * f.e_u[1] + ww * f.e_w[1] + f.origin[1])
+        return Decision(outcome, bounces, at, crossings, tuple(itinerary))
+
+    i, sigma, tau = 0, 1, (1 if heading == "up" else -1)
+    ux, uy, wx, wy = 0, 0, int(y0q * m_), 0
+    corridor = True
+    bounces = crossings = 0
+    itinerary = [(1, "forward")]
+    while True:
+        length, c = lengths_g[i] * f_, ends_g[i] * f_
+        if corridor:
+            if sigma > 0:
+                tx, ty, dx, dy = c, 0, c - ux, -uy
+            else:
+                tx, ty, dx, dy = 0, 0, ux, uy
+            if dx or dy:                 # fold(w, tau, dist / r)
+                zx, zy = mul(dx, dy, times_rinv[i & 1])
+                if tau > 0:
+                    zx, zy = wx + zx, wy + zy
+                    last = -floor(-zx, -zy) - 1
+                    touched = last - floor(wx, wy)
+                else:
+                    zx, zy = wx - zx, wy - zy
+                    last = floor(zx, zy)
+                    touched = -floor(-wx, -wy) - 1 - last
+                if last & 1:
+                    wx, wy, tau = (last + 1) * m_ - zx, -zy, -tau
+                else:
+                    wx, wy = zx - last * m_, zy
+                if touched > 0:
+                    bounces += touched
+                ux, uy = tx, ty
+                if not wy and (wx == 0 or wx == m_):
+                    if corner_at(i, ux, uy, 0 if wx == 0 else 1):
+                        return finish(Outcome.CORNER)
+                    bounces += 1
+                    tau = -tau
+            else:
+                ux, uy = tx, ty
+            if sigma > 0:
+                if i == k - 1 and exit_end:
+                    return finish(Outcome.EXIT)
+                corridor = False
+                continue
+            if i == 0:
+                return finish(Outcome.RETURNED)
+            back = lengths_g[i - 1] * f_    # _back
+            if turns[i - 1] == "left":
+                i, ux, uy, wx, wy, sigma, tau = i - 1, back - wx, -wy, m_, 0, -tau, -1
+            else:
+                i, ux, uy, wx, wy, sigma, tau = i - 1, wx + back - m_, wy, 0, 0, tau, 1
+            corridor = False
+        else:
+            side = open_sides[i]        # junction.traverse
+            by_r, by_rinv = times_r[i & 1], times_rinv[i & 1]
+            while True:
+                if sigma > 0:
+                    lx, ly = length - ux, -uy
+                else:
+                    lx, ly = ux - c, uy
+                if tau > 0:
+                    ax, ay = mul(m_ - wx, -wy, by_r)
+                else:
+                    ax, ay = mul(wx, wy, by_r)
+                order = sign_of(ax - lx, ay - ly, d)     # across against along
+                if order < 0:
+                    if sigma > 0:
+                        ux, uy = ux + ax, uy + ay
+                    else:
+                        ux, uy = ux - ax, uy - ay
+                    wx, wy = (m_ if tau > 0 else 0), 0
+                    if (tau > 0) == bool(side):
+                        back_ = False
+                        break
+                    bounces += 1
+                    tau = -tau
+                    continue
+                if order > 0:
+                    sx, sy = mul(lx, ly, by_rinv)
+                    if tau > 0:
+                        wx, wy = wx + sx, wy + sy
+                    else:
+                        wx, wy = wx - sx, wy - sy
+                    if sigma < 0:
+                        ux, uy = c, 0
+                        back_ = True
+                        break
+                    ux, uy = length, 0
+                    bounces += 1
+                    sigma = -1
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    continue
+                ux, uy = (length if sigma > 0 else c), 0
+                wx, wy = (m_ if tau > 0 else 0), 0
+                if corner_at(i, ux, uy, 1 if tau > 0 else 0):
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                if sigma > 0:
+                    sigma = -1
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    back_ = False
+                else:
+                    tau = -tau
+                    back_ = True
+                break
+            if back_:
+                corridor = True
+                continue
+            if i == k - 1:
+                return finish(Outcome.EXIT)
+            if turns[i] == "left":     # _forward
+                i, ux, uy, wx, wy, sigma, tau = i + 1, 0, 0, length - ux, -uy, tau, -sigma
+            else:
+                i, ux, uy, wx, wy, sigma, tau = i + 1, 0, 0, ux - (length - m_), uy, -tau, sigma
+            corridor = True
+        crossings += 1
+        step_ = (i + 1, "forward" if sigma > 0 else "backward")
+        if itinerary[-1] != step_:
+            itinerary.append(step_)
+        if crossings >= budget:
+            return Decision(Outcome.UNDECIDED, bounces, None, crossings, tuple(itinerary),
+                            budget={"crossings": budget})
+        if limit is not None and crossings >= limit:
+            return None

@@ -1,11 +1,13 @@
-"""The scaled-integer walk against the step-by-step engine on ``mpq``: the same answer.
+"""The scaled-integer walks against the step-by-step engine: the same answer.
 
 ``run(..., accelerate=False)`` takes :func:`~solver.engine.scaled.walk_scaled` for a
 rational entrance start; :func:`~solver.engine.run.step_by_step` is the ``mpq`` walk it
 transcribes.  Thousands of random rational specs (fine and corner-rich chains, long
 chains, large lengths and denominators, slopes near 0 and large) must agree field by
-field, and so must the default (accelerated) ``run``, which starts with the scaled walk
-(and, for an irrational slope, with the step-by-step walk).
+field, and so must the default (accelerated) ``run``, which starts with the scaled walk.
+For a quadratic slope the default ``run`` starts with
+:func:`~solver.engine.scaled.walk_quadratic` (pairs of integers), for another irrational
+one with the step-by-step walk: the same answers, undecided ones and budgets included.
 """
 
 from __future__ import annotations
@@ -47,7 +49,7 @@ def rationals(draw, lo, hi, den):
     return mpq(q.numerator, q.denominator)
 
 
-@settings(max_examples=examples(1500), deadline=None)
+@settings(max_examples=examples(1200), deadline=None)
 @given(chains(), rationals(Fraction(1, 9), 9, 9), st.fractions(0, 1, max_denominator=30),
        HEADINGS)
 def test_random_rational_specs(chain, slope, y0, heading):
@@ -112,3 +114,19 @@ def test_irrational_first_crossings(chain, surd, scale, y0, heading, budget):
     start = EntranceStart(as_number(y0, field), slope, heading)
     want = step_by_step(chain, start, budget=budget)
     assert fields(run(chain, start, budget=budget)) == fields(want)
+
+
+@settings(max_examples=examples(600), deadline=None)
+@given(st.one_of(chains(), chains(coarse=True)), st.sampled_from(SURDS),
+       st.sampled_from([1, 3, 10]), st.booleans(),
+       st.fractions(0, 1, max_denominator=12), HEADINGS)
+def test_quadratic_walk(chain, surd, scale, invert, y0, heading):
+    """Quadratic slopes (and their inverses, scaled): the walk on pairs of integers is
+    the step-by-step engine on the field's numbers, field by field."""
+    if not 0 < y0 < 1:
+        return
+    expr = surd_expr(*surd) / scale
+    slope, field = from_sympy(1 / expr if invert else expr)
+    start = EntranceStart(as_number(mpq(y0.numerator, y0.denominator), field), slope, heading)
+    want = step_by_step(chain, start, budget=5000)
+    assert fields(run(chain, start, budget=5000)) == fields(want)

@@ -237,8 +237,12 @@ def test_chain_pickles_without_its_field_tables():
 
     chain = Chain.build([mpq(5), mpq(3)], ["right"])
     theta, field = from_sympy(sympy.sqrt(2))
-    run(chain, EntranceStart(field.element(mpq(1, 3)), theta))
+    # the step-by-step walk embeds the chain in the field; the scaled walks keep it in
+    # units of 1/G (solver.engine.scaled): both tables live in field_tables
+    run(chain, EntranceStart(field.element(mpq(1, 3)), theta), accelerate=False)
+    run(chain, EntranceStart(mpq(1, 3), mpq(3, 2)))
     assert field in chain.field_tables
+    assert len(chain.field_tables) == 2
     again = pickle.loads(pickle.dumps(chain))
     assert again == chain
     assert "field_tables" not in again.__dict__
