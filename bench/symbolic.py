@@ -8,6 +8,9 @@ trajectory, so the same crossings.  ``affine_us_per_crossing`` is the generic pa
 engine itself run on :class:`~solver.symbolic.Affine` heights (what the partition did
 before ``run_symbolic``).  Interleaved rounds, medians of
 ``ROUNDS``, CPU time (``time.process_time``).  The issue's goal: a ratio within 2.
+``default_us_per_crossing`` is ``run`` as served (for a quadratic slope the walk on
+pairs of integers, :func:`~solver.engine.scaled.walk_quadratic`), and
+``ratio_to_default`` the symbolic run against it.
 """
 
 from __future__ import annotations
@@ -56,11 +59,11 @@ def _symbolic(chain, slope, field, pieces) -> int:  # type: ignore[no-untyped-de
     return crossings
 
 
-def _concrete(chain, slope, pieces) -> int:  # type: ignore[no-untyped-def]
+def _concrete(chain, slope, pieces, accelerate=False) -> int:  # type: ignore[no-untyped-def]
     crossings = 0
     for lo, hi in pieces:
         start = EntranceStart((lo + hi) / 2, slope, "up")
-        crossings += run(chain, start, budget=20_000, accelerate=False).crossings
+        crossings += run(chain, start, budget=20_000, accelerate=accelerate).crossings
     return crossings
 
 
@@ -73,7 +76,8 @@ def _rows() -> list[dict[str, object]]:
         aff: list[float] = []
         con: list[float] = []
         whole: list[float] = []
-        for _ in range(ROUNDS):  # interleaved: symbolic, concrete, whole partition
+        default: list[float] = []
+        for _ in range(ROUNDS):  # interleaved: symbolic, concrete, whole partition, ...
             t0 = _clock()
             n_sym = _symbolic(chain, slope, field, pieces)
             t1 = _clock()
@@ -83,7 +87,10 @@ def _rows() -> list[dict[str, object]]:
             t3 = _clock()
             n_aff = _affine(chain, slope, field, pieces)
             t4 = _clock()
-            assert n_sym == n_con == n_aff, (name, n_sym, n_con, n_aff)
+            n_def = _concrete(chain, slope, pieces, accelerate=None)
+            t5 = _clock()
+            assert n_sym == n_con == n_aff == n_def, (name, n_sym, n_con, n_aff, n_def)
+            default.append(1e6 * (t5 - t4) / max(1, n_def))
             aff.append(1e6 * (t4 - t3) / max(1, n_aff))
             sym.append(1e6 * (t1 - t0) / max(1, n_sym))
             con.append(1e6 * (t2 - t1) / max(1, n_con))
@@ -93,6 +100,9 @@ def _rows() -> list[dict[str, object]]:
                      "concrete_us_per_crossing": statistics.median(con),
                      "affine_us_per_crossing": statistics.median(aff),
                      "ratio": statistics.median(s / c for s, c in zip(sym, con)),
+                     "default_us_per_crossing": statistics.median(default),
+                     "ratio_to_default": statistics.median(
+                         s / c for s, c in zip(sym, default)),
                      "partition_seconds": statistics.median(whole)})
     return rows
 

@@ -221,11 +221,11 @@ def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int |
 
 
 def quadratic_walkable(y0: Any, slope: Any) -> bool:
-    """Whether an entrance start has a quadratic slope and a rational height."""
+    """Whether an entrance start has a quadratic slope and a height in its field."""
     from solver.numbers.quadratic import Quadratic
 
     return type(slope) is Quadratic and (
-        type(y0) in (_MPQ, int) or (type(y0) is Quadratic and not y0.b))
+        type(y0) in (_MPQ, int) or (type(y0) is Quadratic and y0.field is slope.field))
 
 
 def _over(x: Any) -> tuple[int, int, int]:
@@ -239,12 +239,14 @@ def walk_quadratic(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: i
                    limit: int | None) -> Any:
     """:func:`walk_scaled` for a quadratic slope ``s`` in ``Q(sqrt(d))``: pairs of integers.
 
-    The same lattice argument with ``s`` irrational: a point where the unfolded line
-    meets ``x = m/G`` or ``y = m/G`` has coordinates in ``(1/G)(Z + Z*s + Z/s)``, inside
-    ``(1/M) Z[sqrt(d)]`` for ``M = G * D_s * D_1/s`` (the denominators of ``s`` and
-    ``1/s`` written over ``1, sqrt(d)``).  So each coordinate is a pair ``(X, Y)`` of
-    integers, worth ``(X + Y*sqrt(d)) / M``; a product by ``s`` or ``1/s`` is exact
-    integer arithmetic and one exact division, a comparison is the sign of
+    The same lattice argument with ``s`` irrational and ``y0`` in ``Q(sqrt(d))`` (``G``
+    now the lcm of the lengths' denominators and of ``y0``'s over ``1, sqrt(d)``): a
+    point where the unfolded line meets ``x = m/G`` or ``y = m/G`` has coordinates in
+    ``(1/G) Z[sqrt(d)] * (1, s, 1/s)``, inside ``(1/M) Z[sqrt(d)]`` for
+    ``M = G * D_s * D_1/s`` (the denominators of ``s`` and ``1/s`` over ``1, sqrt(d)``).
+    So each coordinate is a pair ``(X, Y)`` of integers, worth ``(X + Y*sqrt(d)) / M``;
+    a product by ``s`` or ``1/s`` is exact integer arithmetic and one exact division
+    (a remainder raises :class:`~solver.errors.EngineInvariant`), a comparison is the sign of
     ``A + B*sqrt(d)`` by comparing ``A**2`` with ``d*B**2``
     (:func:`~solver.numbers.quadratic.sign_of`), a floor one integer square root.
     The walk is :func:`~solver.engine.run.step_by_step`'s, branch for branch; it stops
@@ -258,8 +260,8 @@ def walk_quadratic(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: i
     s_a, s_b, s_d = _over(slope)
     t_a, t_b, t_d = _over(slope.inverse())
     g_chain = chain.denominator_lcm
-    y0q = mpq(y0.a) if type(y0) is Quadratic else mpq(y0)
-    g = math.lcm(g_chain, int(y0q.denominator))
+    y0a, y0b = (mpq(y0.a), mpq(y0.b)) if type(y0) is Quadratic else (mpq(y0), mpq(0))
+    g = math.lcm(g_chain, int(y0a.denominator), int(y0b.denominator))
     m_ = g * s_d * t_d
     f_ = m_ // g_chain
     lengths_g, ends_g, verts_g = chain_units(chain)
@@ -295,7 +297,7 @@ def walk_quadratic(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: i
         return Decision(outcome, bounces, at, crossings, tuple(itinerary))
 
     i, sigma, tau = 0, 1, (1 if heading == "up" else -1)
-    ux, uy, wx, wy = 0, 0, int(y0q * m_), 0
+    ux, uy, wx, wy = 0, 0, int(y0a * m_), int(y0b * m_)
     corridor = True
     bounces = crossings = 0
     itinerary = [(1, "forward")]

@@ -12,6 +12,7 @@ one with the step-by-step walk: the same answers, undecided ones and budgets inc
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 from gmpy2 import mpq
@@ -119,14 +120,18 @@ def test_irrational_first_crossings(chain, surd, scale, y0, heading, budget):
 @settings(max_examples=examples(600), deadline=None)
 @given(st.one_of(chains(), chains(coarse=True)), st.sampled_from(SURDS),
        st.sampled_from([1, 3, 10]), st.booleans(),
-       st.fractions(0, 1, max_denominator=12), HEADINGS)
-def test_quadratic_walk(chain, surd, scale, invert, y0, heading):
-    """Quadratic slopes (and their inverses, scaled): the walk on pairs of integers is
-    the step-by-step engine on the field's numbers, field by field."""
+       st.fractions(0, 1, max_denominator=12), st.booleans(), HEADINGS)
+def test_quadratic_walk(chain, surd, scale, invert, y0, surd_height, heading):
+    """Quadratic slopes (and their inverses, scaled), rational heights and heights in the
+    field (as the partition's samples): the walk on pairs of integers is the step-by-step
+    engine on the field's numbers, field by field."""
     if not 0 < y0 < 1:
         return
     expr = surd_expr(*surd) / scale
     slope, field = from_sympy(1 / expr if invert else expr)
-    start = EntranceStart(as_number(mpq(y0.numerator, y0.denominator), field), slope, heading)
+    height = as_number(mpq(y0.numerator, y0.denominator), field)
+    if surd_height:     # halfway to the slope's fractional part: irrational, in (0, 1)
+        height = (height + slope - math.floor(slope)) / 2
+    start = EntranceStart(height, slope, heading)
     want = step_by_step(chain, start, budget=5000)
     assert fields(run(chain, start, budget=5000)) == fields(want)
