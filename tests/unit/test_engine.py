@@ -83,6 +83,7 @@ def test_a_broken_crossing_bound_is_an_engine_bug_not_a_limit(monkeypatch):
     """The bound is proved, so exceeding it raises EngineInvariant, which no sweep catches."""
     import sys
 
+    import solver.engine.accelerate  # noqa: F401  (loaded lazily by run; patched below)
     from solver.errors import EngineInvariant, LimitReached
     from solver.spec import parse_chain
 
