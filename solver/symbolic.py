@@ -224,6 +224,8 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
     if rational and all(type(x) is _MPQ for x in (slope, validity.sample, validity.dlo,
                                                   validity.dhi)):
         return _run_scaled(chain, validity, slope, heading)
+    if _quadratic_heights(slope, validity):
+        return _run_quadratic(chain, validity, slope, heading, budget=budget)
     field_ = None if rational else slope.field  # type: ignore[union-attr]
     one = as_number(1, field_)
     if rational:
@@ -442,6 +444,15 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
             validity.dlo, validity.dhi = lo1, hi1
             return Decision(Outcome.UNDECIDED, bounces, None, crossings, tuple(itinerary),
                             budget={"crossings": limit})
+
+
+def _quadratic_heights(slope: Any, validity: Validity) -> bool:
+    """A quadratic slope, and the representative and offsets in its field (or rational)."""
+    from solver.numbers.quadratic import Quadratic
+
+    return type(slope) is Quadratic and all(
+        type(x) is _MPQ or (type(x) is Quadratic and x.field is slope.field)
+        for x in (validity.sample, validity.dlo, validity.dhi))
 
 
 def _run_scaled(chain: Chain, validity: Validity, slope: Any, heading: str) -> Decision:
@@ -668,3 +679,280 @@ def _run_scaled(chain: Chain, validity: Validity, slope: Any, heading: str) -> D
         step_ = (i + 1, "forward" if sigma > 0 else "backward")
         if itinerary[-1] != step_:
             itinerary.append(step_)
+
+
+def _run_quadratic(chain: Chain, validity: Validity, slope: Any, heading: str, *,
+                   budget: int) -> Decision:
+    """:func:`run_symbolic` for a quadratic slope ``s`` in ``Q(sqrt(d))``: pairs of integers.
+
+    Each value is ``(X, Y)``, worth ``(X + Y*sqrt(d)) / M`` with ``M = G * D**2``, where
+    ``G`` holds the denominators of the lengths, of ``t*`` and of the offsets over
+    ``1, sqrt(d)``, and ``D = D_s * D_1/s`` those of ``s`` and ``1/s``: the values are the
+    concrete walk's at ``t*``, on the lattice ``(1/(G*D)) Z[sqrt(d)]`` of
+    :func:`~solver.engine.scaled.walk_quadratic`, and so are the offsets a cut sets; the
+    second factor ``D`` makes their images in the other unit pairs of integers too.  A
+    sign is :func:`~solver.numbers.quadratic.sign_of` on integers, a floor one integer
+    square root; a remainder raises :class:`~solver.errors.EngineInvariant`.
+    """
+    from solver.engine.scaled import chain_units, inexact
+    from solver.numbers.quadratic import Quadratic, sign_of
+
+    field = slope.field
+    d = int(field.d)
+
+    def over(x: Any) -> tuple[int, int, int]:
+        a, b = mpq(x.a), mpq(x.b)
+        den = math.lcm(int(a.denominator), int(b.denominator))
+        return int(a * den), int(b * den), den
+
+    def parts(x: Any) -> tuple[Any, Any]:
+        return (mpq(x.a), mpq(x.b)) if type(x) is Quadratic else (mpq(x), mpq(0))
+
+    s_a, s_b, s_d = over(slope)
+    t_a, t_b, t_d = over(slope.inverse())
+    by_s, by_t = (s_a, s_b * d, s_b, s_d), (t_a, t_b * d, t_b, t_d)
+    g = chain.denominator_lcm
+    for x in (validity.sample, validity.dlo, validity.dhi):
+        for c in parts(x):
+            g = math.lcm(g, int(c.denominator))
+    m_ = g * (s_d * t_d) ** 2
+    f_ = m_ // chain.denominator_lcm
+    lengths_g, ends_g, verts_g = chain_units(chain)
+    times_r = (by_s, by_t)          # r per parity: s in horizontal segments, 1/s in vertical
+    times_rinv = (by_t, by_s)
+    limit = budget
+
+    def mul(x: int, y: int, by: tuple[int, int, int, int]) -> tuple[int, int]:
+        a, bd, b, den = by
+        p, rp = divmod(x * a + y * bd, den)
+        q, rq = divmod(x * b + y * a, den)
+        if rp or rq:
+            raise inexact()
+        return p, q
+
+    def floor(x: int, y: int) -> int:
+        if not y:
+            return x // m_
+        root = math.isqrt(y * y * d)
+        return (x + root) // m_ if y > 0 else (x - root - 1) // m_
+
+    def scaled(x: Any) -> tuple[int, int]:
+        a, b = parts(x)
+        return int(a * m_), int(b * m_)
+
+    (lo1x, lo1y), (hi1x, hi1y) = scaled(validity.dlo), scaled(validity.dhi)
+    losx, losy = mul(lo1x, lo1y, by_s)
+    hisx, hisy = mul(hi1x, hi1y, by_s)
+
+    def cut_lo(ax: int, ay: int, unit_s: bool) -> None:
+        nonlocal lo1x, lo1y, losx, losy
+        if unit_s:
+            losx, losy = ax, ay
+            lo1x, lo1y = mul(ax, ay, by_t)
+        else:
+            lo1x, lo1y = ax, ay
+            losx, losy = mul(ax, ay, by_s)
+
+    def cut_hi(ax: int, ay: int, unit_s: bool) -> None:
+        nonlocal hi1x, hi1y, hisx, hisy
+        if unit_s:
+            hisx, hisy = ax, ay
+            hi1x, hi1y = mul(ax, ay, by_t)
+        else:
+            hi1x, hi1y = ax, ay
+            hisx, hisy = mul(ax, ay, by_s)
+
+    def keep(vx: int, vy: int, e: int, unit_s: bool) -> int:
+        # as run_symbolic's keep: v + A < 0 is sign_of(v + A) < 0, and so on
+        sign = sign_of(vx, vy, d)
+        if unit_s:
+            lx, ly, hx, hy = losx, losy, hisx, hisy
+        else:
+            lx, ly, hx, hy = lo1x, lo1y, hi1x, hi1y
+        if sign > 0:
+            if e > 0:
+                if sign_of(vx + lx, vy + ly, d) < 0:
+                    cut_lo(-vx, -vy, unit_s)
+            elif sign_of(vx - hx, vy - hy, d) < 0:
+                cut_hi(vx, vy, unit_s)
+            return 1
+        if sign < 0:
+            if e < 0:
+                if sign_of(vx - lx, vy - ly, d) > 0:
+                    cut_lo(vx, vy, unit_s)
+            elif sign_of(vx + hx, vy + hy, d) > 0:
+                cut_hi(-vx, -vy, unit_s)
+            return -1
+        raise Degenerate
+
+    def floor_of(vx: int, vy: int, e: int, unit_s: bool) -> int:
+        n = floor(vx, vy)
+        if e:
+            fx, fy = vx - n * m_, vy
+            if not fx and not fy:
+                raise Degenerate
+            gx = fx - m_
+            if unit_s:
+                lx, ly, hx, hy = losx, losy, hisx, hisy
+            else:
+                lx, ly, hx, hy = lo1x, lo1y, hi1x, hi1y
+            if e > 0:
+                if sign_of(fx + lx, fy + ly, d) < 0:
+                    cut_lo(-fx, -fy, unit_s)
+                if sign_of(gx + hx, fy + hy, d) > 0:
+                    cut_hi(-gx, -fy, unit_s)
+            else:
+                if sign_of(fx - hx, fy - hy, d) < 0:
+                    cut_hi(fx, fy, unit_s)
+                if sign_of(gx - lx, fy - ly, d) > 0:
+                    cut_lo(gx, fy, unit_s)
+        return n
+
+    def number(x: int, y: int) -> Quadratic:
+        return Quadratic(field, mpq(x, m_), mpq(y, m_))
+
+    def write_back() -> None:
+        validity.dlo, validity.dhi = number(lo1x, lo1y), number(hi1x, hi1y)
+
+    def corner_at(i: int, ux: int, uy: int, side: int) -> bool:
+        uu, rem = divmod(ux, f_)
+        return not uy and not rem and (uu, side) in verts_g[i]
+
+    def finish(outcome: Outcome) -> Decision:
+        write_back()
+        f = chain.frames[i]
+        uu, ww = number(ux, uy), number(wx, wy)
+        at = (uu * f.e_u[0] + ww * f.e_w[0] + f.origin[0],
+              uu * f.e_u[1] + ww * f.e_w[1] + f.origin[1])
+        return Decision(outcome, bounces, at, crossings, tuple(itinerary))
+
+    k, turns, open_sides, exit_end = chain.k, chain.turns, chain.open_sides, chain.exit == "end"
+    i, corridor, sigma, tau = 0, True, 1, 1 if heading == "up" else -1
+    ux, uy, ue = 0, 0, 0
+    (wx, wy), we = scaled(validity.sample), 1
+    bounces = crossings = 0
+    itinerary = [(1, "forward")]
+
+    while True:
+        length, c = lengths_g[i] * f_, ends_g[i] * f_
+        odd = bool(i & 1)
+        if corridor:
+            if sigma > 0:
+                tx, ty, dx, dy = c, 0, c - ux, -uy
+            else:
+                tx, ty, dx, dy = 0, 0, ux, uy
+            wall = False
+            if dx or dy:
+                zx, zy = mul(dx, dy, times_rinv[i & 1])       # dz = dist / r
+                if tau < 0:
+                    zx, zy = wx - zx, wy - zy
+                    last = floor_of(zx, zy, we, odd)
+                    touched = -floor_of(-wx, -wy, -we, odd) - 1 - last
+                else:
+                    zx, zy = wx + zx, wy + zy
+                    last = -floor_of(-zx, -zy, -we, odd) - 1
+                    touched = last - floor_of(wx, wy, we, odd)
+                if last & 1:
+                    wx, wy, we, tau = (last + 1) * m_ - zx, -zy, -we, -tau
+                else:
+                    wx, wy = zx - last * m_, zy
+                if touched > 0:
+                    bounces += touched
+                wall = not we and not wy and (wx == 0 or wx == m_)
+            ux, uy = tx, ty
+            if wall:
+                if corner_at(i, ux, uy, 0 if wx == 0 else 1):
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                tau = -tau
+            if sigma > 0:
+                if i == k - 1 and exit_end:
+                    return finish(Outcome.EXIT)
+                corridor = False
+                continue
+            if i == 0:
+                return finish(Outcome.RETURNED)
+            back = lengths_g[i - 1] * f_
+            if turns[i - 1] == "left":
+                i, ux, uy, ue, wx, wy, we, sigma, tau = (i - 1, back - wx, -wy, -we, m_, 0, 0,
+                                                         -tau, -1)
+            else:
+                i, ux, uy, ue, wx, wy, we, sigma, tau = (i - 1, wx + back - m_, wy, we, 0, 0, 0,
+                                                         tau, 1)
+            corridor = False
+        else:
+            unit_u = not odd
+            by_r, by_rinv = times_r[i & 1], times_rinv[i & 1]
+            while True:
+                if sigma > 0:
+                    avx, avy, ae = length - ux, -uy, -ue
+                else:
+                    avx, avy, ae = ux - c, uy, ue
+                w_target = 1 if tau > 0 else 0
+                if tau > 0:
+                    (xvx, xvy), xe = mul(m_ - wx, -wy, by_r), -we
+                else:
+                    (xvx, xvy), xe = mul(wx, wy, by_r), we
+                evx, evy, ee = xvx - avx, xvy - avy, xe - ae
+                s = keep(evx, evy, ee, unit_u) if ee else sign_of(evx, evy, d)
+                if s < 0:
+                    if sigma > 0:
+                        ux, uy, ue = ux + xvx, uy + xvy, ue + xe
+                    else:
+                        ux, uy, ue = ux - xvx, uy - xvy, ue - xe
+                    wx, wy, we = (m_ if w_target else 0), 0, 0
+                    if w_target == open_sides[i]:
+                        event = junction.SIDE
+                        break
+                    bounces += 1
+                    tau = -tau
+                    continue
+                u_end = length if sigma > 0 else c
+                if s > 0:
+                    sx, sy = mul(avx, avy, by_rinv)
+                    if tau > 0:
+                        wx, wy, we = wx + sx, wy + sy, we + ae
+                    else:
+                        wx, wy, we = wx - sx, wy - sy, we - ae
+                    ux, uy, ue = u_end, 0, 0
+                    if sigma < 0:
+                        event = junction.BACK
+                        break
+                    bounces += 1
+                    sigma = -sigma
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    continue
+                ux, uy, ue, wx, wy, we = u_end, 0, 0, (m_ if w_target else 0), 0, 0
+                if corner_at(i, ux, uy, w_target):
+                    return finish(Outcome.CORNER)
+                bounces += 1
+                if sigma > 0:
+                    sigma = -sigma
+                    if itinerary[-1] != (i + 1, "backward"):
+                        itinerary.append((i + 1, "backward"))
+                    event = junction.SIDE
+                else:
+                    tau = -tau
+                    event = junction.BACK
+                break
+            if event == junction.BACK:
+                corridor = True
+                continue
+            if i == k - 1:
+                return finish(Outcome.EXIT)
+            if turns[i] == "left":
+                i, ux, uy, ue, wx, wy, we, sigma, tau = (i + 1, 0, 0, 0, length - ux, -uy, -ue,
+                                                         tau, -sigma)
+            else:
+                i, ux, uy, ue, wx, wy, we, sigma, tau = (i + 1, 0, 0, 0, ux - (length - m_), uy,
+                                                         ue, -tau, sigma)
+            corridor = True
+        crossings += 1
+        step_ = (i + 1, "forward" if sigma > 0 else "backward")
+        if itinerary[-1] != step_:
+            itinerary.append(step_)
+        if crossings >= limit:
+            write_back()
+            return Decision(Outcome.UNDECIDED, bounces, None, crossings, tuple(itinerary),
+                            budget={"crossings": limit})

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -11,7 +13,7 @@ from solver.numbers.exact import as_number, from_sympy
 from solver.partition import _concrete
 from solver.symbolic import Affine, Degenerate, Validity, run_symbolic
 from tests.budget import examples
-from tests.chains import chains, slopes
+from tests.chains import SURDS, chains, slopes, surd_expr
 
 
 def _both(chain, slope, field, heading, lo, hi, sample):
@@ -54,4 +56,20 @@ def test_run_symbolic_on_corner_rich_chains(chain, slope, heading, j):
     zero, one = as_number(0, field), as_number(1, field)
     sample = as_number(mpq(j, 8), field)
     engine, inlined = _both(chain, s, field, heading, zero, one, sample)
+    assert engine == inlined
+
+
+@settings(max_examples=examples(300), deadline=None)
+@given(chains(max_k=4), st.sampled_from(SURDS), st.sampled_from([1, 3]), st.booleans(),
+       st.sampled_from(["up", "down"]), st.integers(0, 62), st.integers(1, 64 - 1))
+def test_run_symbolic_at_irrational_heights(chain, surd, scale, invert, heading, a, width):
+    """Quadratic slopes with a representative in the field (as the partition's, between
+    irrational piece ends): the walk on pairs of integers is the engine on Affine heights."""
+    expr = surd_expr(*surd) / scale
+    s, field = from_sympy(1 / expr if invert else expr)
+    lo = as_number(mpq(a, 64), field)
+    hi = as_number(mpq(min(64, a + width), 64), field)
+    frac = s - math.floor(s)                  # irrational, in (0, 1)
+    sample = lo + (hi - lo) * frac
+    engine, inlined = _both(chain, s, field, heading, lo, hi, sample)
     assert engine == inlined
