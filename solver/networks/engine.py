@@ -1,0 +1,287 @@
+"""The network engine: cell by cell, each crossed by folding, through portals.
+
+The robot's state is ``(cell, x, y, sx, sy)`` with the velocity's signs; the ratio
+``a = |vx| / |vy|`` (horizontal travel per unit of vertical travel) never changes, since a
+reflection only flips a sign.  It may be rational or real algebraic (a number field of
+:mod:`solver.numbers`), and nothing is rounded.
+
+**A pass.** In a cell ``[xa, xb] x [ya, yb]`` of height ``H``, with ``sx`` fixed, the
+robot runs a horizontal distance ``D`` to the side it moves towards.  Unfolding the two
+horizontal lines, it touches them after horizontal distances ``d0 + j * H * a``
+(``j = 0, 1, ...``), alternately on the edge it heads for and the other one.  The first
+touch that falls on a piece that is not a wall (a portal or an opening, or its end) is
+found per piece with one ceiling division: the touches of one edge form an arithmetic
+progression of step ``2 * H * a``.  All earlier touches are wall reflections, counted in
+one subtraction.  If no such touch comes before the side, the pass ends there: the
+vertical position on arrival is one fold (:func:`solver.engine.unfold.fold`), the side
+reflects (or is an opening), and the next pass starts.  So a cell costs
+``O(pieces)`` per pass, whatever its size and the number of bounces.
+
+**Events.** Each portal crossing and each side reflection is an *event*.  Their states
+``(cell, x, y, sx, sy)`` form the first-return map of the billiard flow to these
+sections, which is invertible.
+
+* For a rational ``a = p/q`` and rational data, scale by ``G``, the lcm of every
+  denominator (the network's and the start's): then every event position lies on the
+  lattice ``(1 / (max(p, q) * G)) Z`` (horizontal edges are met after vertical runs of
+  whole multiples of ``1/G``, which move ``x`` by multiples of ``p / (q G)``; sides
+  symmetrically), so there are finitely many event states (:func:`event_bound`).  A start
+  on an opening has no preimage inside ``P``, so no state repeats and the robot reaches
+  an opening or a corner within that bound, which the engine checks as an invariant.
+  A free start repeats its first state when its orbit is periodic: the first repeated
+  event state answers ``trapped``, with the bounces of one period.
+* An irrational ``a`` has no such bound; the loop stops at an event budget and answers
+  ``undecided``, naming the budget (docs/networks.md states why, from an opening, the
+  true answer is never ``trapped``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from gmpy2 import mpq
+
+from solver.engine import FreeStart, Outcome
+from solver.engine.unfold import fold
+from solver.errors import EngineInvariant, InvalidStart
+from solver.networks.cells import OPENING, TOP, Cell, decompose
+from solver.networks.model import Network
+from solver.numbers.exact import Algebraic, Number, as_rational
+
+__all__ = ["DEFAULT_BUDGET", "NetworkDecision", "OpeningStart", "event_bound", "run_network"]
+
+DEFAULT_BUDGET = 100_000
+
+
+@dataclass(frozen=True)
+class OpeningStart:
+    """A start on opening ``opening`` at ``offset`` from its right-hand end, moving in.
+
+    As for a chain's entrance (``y0``, ``slope``, ``heading``): ``slope`` is the travel
+    along the inward normal per unit travelled along the opening, and ``heading`` "up" is
+    towards the entering traveller's left.  On a chain's entrance this is its start.
+    """
+
+    opening: str
+    offset: Number
+    slope: Number
+    heading: str = "up"
+
+
+@dataclass(frozen=True)
+class NetworkDecision:
+    """The exact answer for one start in a network. ``opening`` names the one reached."""
+
+    outcome: Outcome
+    bounces: int
+    at: tuple[Number, Number] | None
+    opening: str | None
+    crossings: int
+    itinerary: tuple[int, ...]
+    period: int | None = None
+    budget: dict[str, int] | None = None
+
+
+def event_bound(net: Network, cells: Sequence[Cell], a: mpq, *denominators: int) -> int:
+    """The documented bound on events for a rational ratio ``a`` (module docstring).
+
+    A cell of width ``W`` and height ``H`` has at most ``2 (W + H) M + 4`` lattice points
+    on its boundary with ``M = max(p, q) G``, each with four pairs of signs.
+    """
+    g = net.denominator_lcm
+    for d in denominators:
+        g = math.lcm(g, int(d))
+    q = mpq(a)
+    m = max(int(q.numerator), int(q.denominator)) * g
+    total = 0
+    for c in cells:
+        total += 2 * (c.xb - c.xa + c.yb - c.ya) * m + 4
+    return 4 * int(total)
+
+
+@dataclass
+class _Walk:
+    bounces: int = 0
+    crossings: int = 0
+    events: int = 0
+    itinerary: list[int] = field(default_factory=list)
+    first_bounce: tuple[Number, Number] | None = None
+
+    def bounce_at(self, x: Number, y: Number) -> None:
+        if self.first_bounce is None:
+            self.first_bounce = (x, y)
+
+
+def cells_of(net: Network) -> tuple[Cell, ...]:
+    """The network's cells, computed once per network."""
+    hit = net.__dict__.get("_cells")
+    if hit is None:
+        hit = decompose(net)
+        object.__setattr__(net, "_cells", hit)
+    return hit  # type: ignore[no-any-return]
+
+
+def run_network(net: Network, start: OpeningStart | FreeStart, *,
+                budget: int = DEFAULT_BUDGET) -> NetworkDecision:
+    """Decide the outcome of ``start`` in ``net`` exactly (module docstring).
+
+    ``budget`` caps events for an irrational ratio only; rational data is always decided.
+    """
+    cells = cells_of(net)
+    c, x, y, sx, sy, a = _initial_state(net, cells, start)
+    rational = not isinstance(a, Algebraic)
+    corners = net.corners
+    walk = _Walk(itinerary=[c + 1])
+    seen: dict[tuple[object, ...], int] | None = None
+    guard: int | None = None
+    limit: int | None = None if rational else budget
+    came_in = start.opening if isinstance(start, OpeningStart) else None
+    if isinstance(start, FreeStart):
+        seen = {}
+    elif rational:
+        dens = [int(start.offset.denominator)]  # type: ignore[union-attr]
+        guard = event_bound(net, cells, a, *dens)  # type: ignore[arg-type]
+
+    def finish(outcome: Outcome, px: Number, py: Number, name: str | None = None
+               ) -> NetworkDecision:
+        if outcome is Outcome.EXIT and name == came_in:
+            outcome = Outcome.RETURNED
+        return NetworkDecision(outcome, walk.bounces, (px, py), name, walk.crossings,
+                               tuple(walk.itinerary))
+
+    while True:
+        cell = cells[c]
+        height = cell.yb - cell.ya
+        ha = height * a
+        side_x = cell.xb if sx > 0 else cell.xa
+        run = side_x - x if sx > 0 else x - side_x
+        d0 = (cell.yb - y) * a if sy > 0 else (y - cell.ya) * a
+        best = _first_open_touch(cell, x, sx, sy, d0, ha, run)
+        if best is not None:
+            d, j, edge, kind, target = best
+            walk.bounces += j
+            if j and walk.first_bounce is None:
+                walk.bounce_at(x + sx * d0 if sx > 0 else x - d0,
+                               cell.yb if sy > 0 else cell.ya)
+            px = x + d if sx > 0 else x - d
+            py = cell.yb if edge == TOP else cell.ya
+            if _is_corner(corners, px, py):
+                return finish(Outcome.CORNER, px, py)
+            if kind == OPENING:
+                return finish(Outcome.EXIT, px, py, target)  # type: ignore[arg-type]
+            sy = 1 if edge == TOP else -1
+            if d == run:
+                # a cell corner that is not a polygon corner: the side goes on past it
+                name = cell.right if sx > 0 else cell.left
+                if name is not None:
+                    return finish(Outcome.EXIT, px, py, name)
+                walk.bounces += 1
+                walk.bounce_at(px, py)
+                sx = -sx
+            c, x, y = target, px, py  # type: ignore[assignment]
+            walk.crossings += 1
+            walk.itinerary.append(c + 1)
+        else:
+            # no open touch before the side: fold vertically over the run
+            w, tau, n = fold((y - cell.ya) / height, sy, run / ha)
+            walk.bounces += n
+            if n and walk.first_bounce is None:
+                walk.bounce_at(x + sx * d0 if sx > 0 else x - d0,
+                               cell.yb if sy > 0 else cell.ya)
+            py = cell.ya + w * height
+            px = side_x
+            if w == 0 or w == 1:
+                if _is_corner(corners, px, py):
+                    return finish(Outcome.CORNER, px, py)
+                raise EngineInvariant("a cell corner that is no polygon corner sits on a wall")
+            name = cell.right if sx > 0 else cell.left
+            if name is not None:
+                return finish(Outcome.EXIT, px, py, name)
+            walk.bounces += 1
+            walk.bounce_at(px, py)
+            sx, sy = -sx, tau
+            x, y = px, py
+        walk.events += 1
+        if seen is not None:
+            key = (c, x, y, sx, sy)
+            if key in seen:
+                period = walk.bounces - seen[key]
+                assert walk.first_bounce is not None, "a periodic orbit bounces"
+                return NetworkDecision(Outcome.TRAPPED, period, walk.first_bounce, None,
+                                       walk.crossings, tuple(walk.itinerary), period=period)
+            seen[key] = walk.bounces
+        if guard is not None and walk.events > guard:
+            raise EngineInvariant(f"event bound {guard} exceeded: an engine bug")
+        if limit is not None and walk.events >= limit:
+            return NetworkDecision(Outcome.UNDECIDED, walk.bounces, None, None,
+                                   walk.crossings, tuple(walk.itinerary),
+                                   budget={"events": limit})
+
+
+def _first_open_touch(cell: Cell, x: Number, sx: int, sy: int, d0: Number, ha: Number,
+                      run: Number) -> tuple[Number, int, int, int, object] | None:
+    """The first touch of a non-wall piece within horizontal distance ``run``.
+
+    Returns ``(d, j, edge, kind, target)``: the distance, the number ``j`` of horizontal
+    touches before it (all walls), the edge, and the piece's kind and target.
+    """
+    best: tuple[Number, int, int, int, object] | None = None
+    step = 2 * ha
+    for edge in (0, 1):
+        ahead = (edge == TOP) == (sy > 0)
+        first = d0 if ahead else d0 + ha
+        if first > run:
+            continue
+        for p1, p2, kind, target in cell.edges[edge]:
+            lo, hi = (p1 - x, p2 - x) if sx > 0 else (x - p2, x - p1)
+            if hi < first or lo > run:
+                continue
+            m = 0 if lo <= first else -math.floor((first - lo) / step)
+            d = first + m * step
+            if d <= hi and d <= run and (best is None or d < best[0]):
+                best = (d, 2 * int(m) + (0 if ahead else 1), edge, kind, target)
+    return best
+
+
+def _is_corner(corners: frozenset[tuple[mpq, mpq]], x: Number, y: Number) -> bool:
+    if isinstance(x, Algebraic):
+        x = as_rational(x)  # type: ignore[assignment]
+        if x is None:
+            return False
+    if isinstance(y, Algebraic):
+        y = as_rational(y)  # type: ignore[assignment]
+        if y is None:
+            return False
+    return (x, y) in corners
+
+
+def _initial_state(net: Network, cells: Sequence[Cell], start: OpeningStart | FreeStart
+                   ) -> tuple[int, Number, Number, int, int, Number]:
+    if isinstance(start, OpeningStart):
+        try:
+            o = net.opening(start.opening)
+        except KeyError:
+            raise InvalidStart(f"no opening named {start.opening!r}",
+                               field="start.opening") from None
+        if not (0 < start.offset < o.size):  # type: ignore[operator]
+            raise InvalidStart(f"must be strictly between 0 and the opening's size "
+                               f"{o.size}", field="start.offset")
+        (rx, ry), (tx, ty), (nx, ny) = o.right_end, o.tangent, o.inward
+        x, y = rx + start.offset * tx, ry + start.offset * ty
+        h = 1 if start.heading == "up" else -1
+        vx, vy = start.slope * nx + h * tx, start.slope * ny + h * ty
+    else:
+        if not net.contains_interior(*start.point):
+            raise InvalidStart("must lie strictly inside the network", field="start.point")
+        x, y = start.point
+        vx, vy = start.velocity
+    sx, sy = (1 if vx > 0 else -1), (1 if vy > 0 else -1)  # type: ignore[operator]
+    a = abs(vx) / abs(vy)  # type: ignore[arg-type,operator]
+    for k, c in enumerate(cells):
+        inside_x = (c.xa <= x < c.xb) if sx > 0 else (c.xa < x <= c.xb)  # type: ignore[operator]
+        inside_y = (c.ya <= y < c.yb) if sy > 0 else (c.ya < y <= c.yb)  # type: ignore[operator]
+        if inside_x and inside_y:
+            return k, x, y, sx, sy, a
+    raise InvalidStart("must lie in the network, moving into it", field="start")
