@@ -55,7 +55,7 @@ def t_junction(bar: object, stem: object, *, width: object = 1, stem_width: obje
     w = _positive(width, "network.t_junction.width")
     sw = _positive(w if stem_width is None else stem_width, "network.t_junction.stem_width")
     x = (b - sw) / 2 if at is None else mpq(at)  # type: ignore[call-overload]
-    if not (0 <= x and x + sw <= b):
+    if not (x >= 0 and x + sw <= b):
         raise InvalidNetwork("the stem must hang from the bar: 0 <= at <= bar - stem_width",
                              field="network.t_junction.at")
     return Network.build([(0, 0, b, w), (x, -s, x + sw, 0)],
@@ -67,8 +67,8 @@ def cross(east: object, north: object, west: object, south: object, *, width: ob
           ) -> Network:
     """Four arms of the given lengths around the square ``[0, width]^2``, open at their ends."""
     w = _positive(width, "network.cross.width")
-    e, n, ww, s = (_positive(v, f"network.cross.{name}")
-                   for v, name in zip((east, north, west, south), ("east", "north", "west", "south")))
+    arms = zip((east, north, west, south), ("east", "north", "west", "south"))
+    e, n, ww, s = (_positive(v, f"network.cross.{name}") for v, name in arms)
     return Network.build(
         [(-ww, 0, w + e, w), (0, -s, w, 0), (0, w, w, w + n)],
         [("east", (w + e, 0), (w + e, w)), ("north", (0, w + n), (w, w + n)),
@@ -136,7 +136,8 @@ def variable_width_chain(lengths: Sequence[object], widths: Sequence[object],
                                      field=f"network.lengths[{i - 1}]")
             ox, oy = origin
             if t == "left":
-                origin = (ox + length * eu[0] + w_prev * ew[0], oy + length * eu[1] + w_prev * ew[1])
+                origin = (ox + length * eu[0] + w_prev * ew[0],
+                          oy + length * eu[1] + w_prev * ew[1])
                 eu, ew = ew, (-eu[0], -eu[1])
             elif t == "right":
                 origin = (ox + (length - w) * eu[0], oy + (length - w) * eu[1])
@@ -145,13 +146,12 @@ def variable_width_chain(lengths: Sequence[object], widths: Sequence[object],
                 raise InvalidNetwork("must be 'left' or 'right'", field=f"network.turns[{i - 1}]")
         rects.append(_box(origin, eu, ew, ls[i], ws[i]))
     _check_apart(rects)
-    first, last = rects[0], None
+    first = rects[0]
     ox, oy = origin
     a = (ox + ls[-1] * eu[0], oy + ls[-1] * eu[1])
     b = (a[0] + ws[-1] * ew[0], a[1] + ws[-1] * ew[1])
-    last = (a, b)
     return Network.build(rects, [("entrance", (first[0], first[1]), (first[0], first[3])),
-                                 ("exit", *last)])
+                                 ("exit", a, b)])
 
 
 def _box(origin: tuple[mpq, mpq], eu: tuple[int, int], ew: tuple[int, int], length: mpq,

@@ -1,0 +1,112 @@
+"""The network engine against the brute-force polygon billiard, on random networks.
+
+T-junctions, crosses, rings (with a hole, with and without ports), variable-width chains
+and random unions of rectangles (often with holes), each with an opening start or a free
+start: outcome, bounces, final point and opening must agree exactly.  3,000 networks in
+``make test``, 300 in ``make test-fast`` (tests/budget.py), in batches by seed.
+"""
+
+from __future__ import annotations
+
+import random
+from fractions import Fraction
+
+import pytest
+import sympy
+from gmpy2 import mpq
+
+from solver.engine import FreeStart, Outcome
+from solver.networks import OpeningStart, run_network
+from solver.numbers.exact import from_sympy
+from tests.budget import examples
+from tests.networks_random import KINDS, draw, reference_start
+from tests.networks_reference import Table, simulate
+from tests.reference import Surd
+
+BATCHES = 10
+PER_BATCH = examples(3000) // BATCHES
+
+
+def _answer(net, start):
+    got = run_network(net, start)
+    return got.outcome.value, got.bounces, got.at, got.opening
+
+
+def _reference(net, start):
+    table = Table(net.rectangles, [(o.name, o.a, o.b) for o in net.openings])
+    point, velocity = reference_start(net, start)
+    want = simulate(table, point, velocity, free=isinstance(start, FreeStart))
+    outcome = want.outcome
+    if outcome == "exit" and not isinstance(start, FreeStart) and want.opening == start.opening:
+        outcome = "returned"
+    at = tuple(mpq(c.numerator, c.denominator) for c in want.at)
+    return outcome, want.bounces, at, want.opening
+
+
+@pytest.mark.parametrize("batch", range(BATCHES))
+def test_engine_agrees_with_the_reference(batch):
+    rng = random.Random(1000 + batch)
+    seen = set()
+    for n in range(PER_BATCH):
+        kind, net, start = draw(rng)
+        seen.add(kind)
+        got, want = _answer(net, start), _reference(net, start)
+        assert got == want, (n, kind, net.as_json(), start)
+    assert seen == set(KINDS)
+
+
+def test_every_outcome_and_holes_are_drawn():
+    """The draws reach every outcome, and networks with holes (the rings at least)."""
+    rng = random.Random(7)
+    outcomes, holes = set(), 0
+    for _ in range(examples(400)):
+        kind, net, start = draw(rng)
+        outcomes.add(run_network(net, start).outcome.value)
+        holes += kind == "ring"
+    assert outcomes == {"exit", "returned", "corner", "trapped"}
+    assert holes > 0
+
+
+QUADRATIC = ("sqrt(2)", "1+sqrt(2)", "sqrt(3)/3", "sqrt(5)/2", "2-sqrt(3)")
+
+
+def _pair(x):
+    """An exact number as ``(a, b)`` of ``a + b sqrt(d)`` (a rational has ``b = 0``)."""
+    if isinstance(x, Surd):
+        return mpq(x.a.numerator, x.a.denominator), mpq(x.b.numerator, x.b.denominator)
+    if hasattr(x, "field"):
+        return mpq(x.a), mpq(x.b)
+    return mpq(x), mpq(0)
+
+
+def test_quadratic_slopes_agree_with_the_reference():
+    """Opening starts at a quadratic slope: the reference runs in surds ``a + b sqrt(d)``."""
+    rng = random.Random(99)
+    decided = 0
+    for n in range(examples(300)):
+        text = rng.choice(QUADRATIC)
+        slope, field = from_sympy(sympy.sympify(text))
+        while True:
+            kind, net, start = draw(rng)
+            if isinstance(start, OpeningStart):
+                break
+        start = OpeningStart(start.opening, start.offset, slope, start.heading)
+        got = run_network(net, start, budget=20_000)
+        if got.outcome is Outcome.UNDECIDED:
+            continue
+        decided += 1
+        o = net.opening(start.opening)
+        (nx, ny), (tx, ty), r = o.inward, o.tangent, o.right_end
+        point = tuple(Fraction(int(c.numerator), int(c.denominator))
+                      for c in (r[0] + start.offset * tx, r[1] + start.offset * ty))
+        s = Surd(Fraction(int(slope.a.numerator), int(slope.a.denominator)),
+                 Fraction(int(slope.b.numerator), int(slope.b.denominator)), int(field.d))
+        h = 1 if start.heading == "up" else -1
+        velocity = (s * nx + h * tx, s * ny + h * ty)
+        table = Table(net.rectangles, [(o.name, o.a, o.b) for o in net.openings])
+        want = simulate(table, point, velocity)
+        outcome = "returned" if want.opening == start.opening else want.outcome
+        assert got.outcome.value == outcome, (n, kind, net.as_json(), start)
+        assert (got.bounces, got.opening) == (want.bounces, want.opening)
+        assert tuple(map(_pair, got.at)) == tuple(map(_pair, want.at))
+    assert decided >= examples(300) * 9 // 10
