@@ -103,9 +103,13 @@ def each(path: str, answer: Answer, *, flags: Iterable[str] = ()) -> int:
     return status
 
 
-def answer_each(path: str, kind: str, *, options: Mapping[str, object] | None = None,
+def answer_each(path: str, kind: str | Callable[[object], str], *,
+                options: Mapping[str, object] | None = None,
                 flags: Mapping[str, object] | None = None) -> int:
     """Answer every spec of ``path`` as a query of ``kind``; the status.
+
+    ``kind`` may be a function of the spec (``pipechain decide`` reads a network spec
+    as kind ``network``, docs/networks.md).
 
     ``options`` are the flags outside the body (``budget``, ``trace``); ``flags`` are the
     members a flag puts in the body beside the spec (``{"spec": spec, **flags}``, for
@@ -119,7 +123,8 @@ def answer_each(path: str, kind: str, *, options: Mapping[str, object] | None = 
 
     def answer(spec: object) -> dict[str, Any]:
         body = spec if flags is None else {"spec": spec, **flags}
-        return answer_json(parse_query(body, kind=kind, options=options, bounds=bounds))
+        which = kind(spec) if callable(kind) else kind
+        return answer_json(parse_query(body, kind=which, options=options, bounds=bounds))
 
     return each(path, answer, flags=[*(options or {}), *(flags or {})])
 

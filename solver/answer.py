@@ -120,6 +120,12 @@ def answer_json(query: Query) -> dict[str, Any]:
             return decision_json(decide(query.spec, budget=query.crossings))
         return decision_json(run(query.spec.chain, query.spec.start, budget=query.crossings,
                                  trace_cap=query.trace))
+    if isinstance(query, q.NetworkDecideQuery):
+        from solver.networks import run_network
+        from solver.networks.answer import network_decision_json
+
+        return network_decision_json(run_network(query.spec.network, query.spec.start,
+                                                 budget=query.events))
     if isinstance(query, q.PartitionQuery):
         from solver.certified import partition_answer
 

@@ -17,6 +17,8 @@ kind           body                                                options
                "steps", "limits"}``
 ``orbits``     ``{"spec", "period", "limits"}``                    (none: in the body)
 ``search``     ``{"heading": "up" | "down" | "both"}``             (none)
+``network``    a network spec (docs/networks.md): ``network`` and  ``budget``
+               ``start`` (on an opening, or free)
 ``atlas``      ``{"spec", "slopes", "budget"}``: ``spec`` = chain   (none: in the body)
                and ``start`` = ``{"heading"}``, ``slopes`` [A, B]
 ``guarantee``  the same body as ``atlas``                          (none: in the body)
@@ -101,6 +103,7 @@ __all__ = [
     "DecideQuery",
     "GuaranteeQuery",
     "MapQuery",
+    "NetworkDecideQuery",
     "OrbitsQuery",
     "PartitionQuery",
     "ProveQuery",
@@ -126,6 +129,14 @@ class DecideQuery:
     spec: Spec
     crossings: int
     trace: int | None
+
+
+@dataclass(frozen=True)
+class NetworkDecideQuery:
+    """Decide one start in a network (docs/networks.md): the spec and the event budget."""
+
+    spec: Any            # a solver.networks.spec.NetworkSpec
+    events: int
 
 
 @dataclass(frozen=True)
@@ -207,17 +218,17 @@ class SearchQuery:
     headings: tuple[str, ...]
 
 
-Query = (DecideQuery | PartitionQuery | RenderQuery | MapQuery | ProveQuery | OrbitsQuery
-         | SearchQuery | AtlasQuery | GuaranteeQuery)
+Query = (DecideQuery | NetworkDecideQuery | PartitionQuery | RenderQuery | MapQuery
+         | ProveQuery | OrbitsQuery | SearchQuery | AtlasQuery | GuaranteeQuery)
 
-KINDS = ("atlas", "decide", "guarantee", "map", "orbits", "partition", "prove", "render",
-         "search")
+KINDS = ("atlas", "decide", "guarantee", "map", "network", "orbits", "partition", "prove",
+         "render", "search")
 
 _OPTIONS: dict[str, frozenset[str]] = {
     "decide": frozenset({"budget", "trace"}), "partition": frozenset({"budget"}),
     "render": frozenset(), "map": frozenset({"slopes"}), "prove": frozenset(),
     "orbits": frozenset(), "search": frozenset(), "atlas": frozenset(),
-    "guarantee": frozenset(),
+    "guarantee": frozenset(), "network": frozenset({"budget"}),
 }
 
 
@@ -249,6 +260,14 @@ def _decide(obj: object, options: Mapping[str, object], bounds: Bounds) -> Decid
     crossings = bounds.crossings(options.get("budget"))
     trace = bounds.trace(options.get("trace"))
     return DecideQuery(parse_spec(obj, joints=True), crossings, trace)
+
+
+def _network(obj: object, options: Mapping[str, object], bounds: Bounds
+             ) -> NetworkDecideQuery:
+    """A network decision (docs/networks.md); the budget counts events, as crossings."""
+    from solver.networks.spec import parse_network_spec
+
+    return NetworkDecideQuery(parse_network_spec(obj), bounds.crossings(options.get("budget")))
 
 
 def _over_heights(spec: Spec, what: str) -> Spec:
@@ -448,7 +467,7 @@ def _search(obj: object, options: Mapping[str, object], bounds: Bounds) -> Searc
 
 
 _PARSERS: dict[str, Any] = {
-    "decide": _decide, "partition": _partition, "render": _render, "map": _map,
-    "prove": _prove, "orbits": _orbits, "search": _search, "atlas": _atlas,
+    "decide": _decide, "network": _network, "partition": _partition, "render": _render,
+    "map": _map, "prove": _prove, "orbits": _orbits, "search": _search, "atlas": _atlas,
     "guarantee": _guarantee,
 }

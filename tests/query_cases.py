@@ -244,4 +244,14 @@ CASES: tuple[Case, ...] = (
          error=("heading", "must be 'up' or 'down' or 'both' (got 'sideways')")),
     Case("unknown-key", "search", {"headings": ["up"]},
          error=("headings", "unknown key (allowed: heading)")),
+    # -- network (CLI only: pipechain decide on a network spec, docs/networks.md) ----------
+    Case("good", "network", {"network": {"cross": {"east": 1, "north": 2, "west": 1,
+                                                   "south": 2}},
+                             "start": {"opening": "west", "offset": "1/2", "slope": "2"}},
+         {"budget": 5}, check=lambda q: q.events == 5 and q.spec.start.opening == "west"),
+    Case("no-start", "network", {"network": {"cross": {"east": 1, "north": 2, "west": 1,
+                                                       "south": 2}}},
+         error=("start", "is required")),
+    Case("unknown-option", "network", {"network": {}, "start": {}}, {"trace": 3},
+         error=("trace", "unknown option (allowed: budget)")),
 )

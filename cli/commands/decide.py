@@ -30,9 +30,15 @@ def decide(file: str, trace: bool, trace_cap: int | None, budget: int | None) ->
     """Decide the outcome of each spec: exit, returned, corner or trapped.
 
     One JSON answer per line, in input order; an invalid spec gets its error on its line.
+    A spec with a ``network`` member (docs/networks.md) is decided in that network.
     """
     cap = (DEFAULT_LIMITS.trace if trace_cap is None else trace_cap) if trace else None
-    return answer_each(file, "decide", options={"budget": budget, "trace": cap})
+    return answer_each(file, _kind, options={"budget": budget, "trace": cap})
+
+
+def _kind(spec: object) -> str:
+    """A spec with a ``network`` member is a network decision (docs/networks.md)."""
+    return "network" if isinstance(spec, dict) and "network" in spec else "decide"
 
 
 @click.command()
