@@ -14,7 +14,8 @@ A cell ``[xa, xb] x [ya, yb]`` has:
   inside the edge is a corner of the polygon.
 
 Only the pieces that are not walls are kept, as ``(p1, p2, kind, target)`` with kind
-``PORTAL`` (target: the other cell's index) or ``OPENING`` (target: the opening's name).
+``PORTAL`` (target: the other cell's index) or ``OPENING`` (target: the opening's name),
+sorted by ``x`` (``starts`` holds their ``p1``, for bisection).
 """
 
 from __future__ import annotations
@@ -44,6 +45,7 @@ class Cell:
     left: str | None = None      # the opening the left side belongs to, or None (a wall)
     right: str | None = None
     edges: tuple[list[Piece], list[Piece]] = field(default_factory=lambda: ([], []))
+    starts: tuple[list[mpq], list[mpq]] = field(default_factory=lambda: ([], []))
 
 
 def decompose(net: Network) -> tuple[Cell, ...]:
@@ -79,26 +81,35 @@ def _glue(net: Network, cells: list[Cell]) -> None:
         upper = bottoms.get(y, [])
         _portals(cells, sorted(lower, key=lambda k: cells[k].xa),
                  sorted(upper, key=lambda k: cells[k].xa))
+    lefts: dict[mpq, list[Cell]] = {}
+    rights: dict[mpq, list[Cell]] = {}
+    for c in cells:
+        lefts.setdefault(c.xa, []).append(c)
+        rights.setdefault(c.xb, []).append(c)
     for o in net.openings:
         if o.vertical:
             x = o.a[0]
             lo, hi = sorted((o.a[1], o.b[1]))
-            for c in cells:
-                if lo <= c.ya and c.yb <= hi:
-                    if c.xa == x and o.inward == (1, 0):
+            if o.inward == (1, 0):
+                for c in lefts.get(x, []):
+                    if lo <= c.ya and c.yb <= hi:
                         c.left = o.name
-                    elif c.xb == x and o.inward == (-1, 0):
+            else:
+                for c in rights.get(x, []):
+                    if lo <= c.ya and c.yb <= hi:
                         c.right = o.name
         else:
             y = o.a[1]
             lo, hi = sorted((o.a[0], o.b[0]))
             side = BOTTOM if o.inward == (0, 1) else TOP
-            for c in cells:
-                if (c.ya if side == BOTTOM else c.yb) == y and c.xa < hi and lo < c.xb:
+            for k in (bottoms if side == BOTTOM else tops).get(y, []):
+                c = cells[k]
+                if c.xa < hi and lo < c.xb:
                     c.edges[side].append((max(lo, c.xa), min(hi, c.xb), OPENING, o.name))
     for c in cells:
-        for pieces in c.edges:
+        for side, pieces in enumerate(c.edges):
             pieces.sort(key=lambda p: p[0])
+            c.starts[side][:] = [p[0] for p in pieces]
 
 
 def _portals(cells: list[Cell], lower: list[int], upper: list[int]) -> None:

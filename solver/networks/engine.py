@@ -17,7 +17,15 @@ vertical position on arrival is one fold (:func:`solver.engine.unfold.fold`), th
 reflects (or is an opening), and the next pass starts.  So a cell costs
 ``O(pieces)`` per pass, whatever its size and the number of bounces.
 
-**Events.** Each portal crossing and each side reflection is an *event*.  Their states
+**A tall cell** (both sides walls, and ``H * a`` greater than its width ``W``: more side
+reflections than horizontal touches) is crossed the other way round: one fold across
+the width carries the robot to the horizontal line ahead, where it meets a portal, an
+opening, a corner or a wall piece (found by bisection).  Which way a cell is crossed
+depends on the cell and ``a`` only, so the events below are a fixed set of sections:
+the first repeat of a state is one period exactly.
+
+**Events.** Each portal crossing, each side reflection of a flat cell and each
+horizontal wall reflection of a tall cell is an *event*.  Their states
 ``(cell, x, y, sx, sy)`` form the first-return map of the billiard flow to these
 sections, which is invertible.
 
@@ -38,6 +46,7 @@ sections, which is invertible.
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -95,10 +104,11 @@ def event_bound(net: Network, cells: Sequence[Cell], a: mpq, *denominators: int)
         g = math.lcm(g, int(d))
     q = mpq(a)
     m = max(int(q.numerator), int(q.denominator)) * g
-    total = 0
-    for c in cells:
-        total += 2 * (c.xb - c.xa + c.yb - c.ya) * m + 4
-    return 4 * int(total)
+    perimeter = net.__dict__.get("_perimeter")
+    if perimeter is None:
+        perimeter = sum(2 * (c.xb - c.xa + c.yb - c.ya) for c in cells)
+        object.__setattr__(net, "_perimeter", perimeter)
+    return 4 * int(perimeter * m + 4 * len(cells))
 
 
 @dataclass
@@ -151,6 +161,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
         return NetworkDecision(outcome, walk.bounces, (px, py), name, walk.crossings,
                                tuple(walk.itinerary))
 
+    tall: dict[int, bool] = {}
     while True:
         cell = cells[c]
         height = cell.yb - cell.ya
@@ -158,8 +169,43 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
         side_x = cell.xb if sx > 0 else cell.xa
         run = side_x - x if sx > 0 else x - side_x
         d0 = (cell.yb - y) * a if sy > 0 else (y - cell.ya) * a
-        best = _first_open_touch(cell, x, sx, sy, d0, ha, run)
-        if best is not None:
+        vertical = tall.get(c)
+        if vertical is None:
+            vertical = tall[c] = (cell.left is None and cell.right is None
+                                  and ha > cell.xb - cell.xa)
+        best = None if vertical else _first_open_touch(cell, x, sx, sy, d0, ha, run)
+        if vertical:
+            # a tall cell with two walls: fold across to the horizontal line ahead
+            width = cell.xb - cell.xa
+            w, tau, n = fold((x - cell.xa) / width, sx, d0 / width)
+            walk.bounces += n
+            if n and walk.first_bounce is None:
+                walk.bounce_at(side_x, y + run / a if sy > 0 else y - run / a)
+            px, py, sx = cell.xa + w * width, (cell.yb if sy > 0 else cell.ya), tau
+            if _is_corner(corners, px, py):
+                return finish(Outcome.CORNER, px, py)
+            edge = TOP if sy > 0 else 0
+            piece = _piece_at(cell, edge, px)
+            if w == 0 or w == 1:
+                # a cell corner that is no polygon corner: the side goes on past it
+                if piece is None or piece[2] == OPENING:
+                    raise EngineInvariant("a cell corner that is no polygon corner is "
+                                          "walled")
+                walk.bounces += 1
+                walk.bounce_at(px, py)
+                sx = -sx
+            if piece is None:
+                walk.bounces += 1
+                walk.bounce_at(px, py)
+                sy = -sy
+                x, y = px, py
+            elif piece[2] == OPENING:
+                return finish(Outcome.EXIT, px, py, piece[3])  # type: ignore[arg-type]
+            else:
+                c, x, y = piece[3], px, py  # type: ignore[assignment]
+                walk.crossings += 1
+                walk.itinerary.append(c + 1)
+        elif best is not None:
             d, j, edge, kind, target = best
             walk.bounces += j
             if j and walk.first_bounce is None:
@@ -225,7 +271,11 @@ def _first_open_touch(cell: Cell, x: Number, sx: int, sy: int, d0: Number, ha: N
     """The first touch of a non-wall piece within horizontal distance ``run``.
 
     Returns ``(d, j, edge, kind, target)``: the distance, the number ``j`` of horizontal
-    touches before it (all walls), the edge, and the piece's kind and target.
+    touches before it (all walls), the edge, and the piece's kind and target.  The pieces
+    of an edge are visited in the order the robot passes them, from the one at ``x``; the
+    first piece touched on an edge ends that edge's search, as does a piece beyond the
+    run or beyond the best touch so far.  So a long edge with many pieces costs only the
+    pieces the robot passes over without touching.
     """
     best: tuple[Number, int, int, int, object] | None = None
     step = 2 * ha
@@ -234,15 +284,38 @@ def _first_open_touch(cell: Cell, x: Number, sx: int, sy: int, d0: Number, ha: N
         first = d0 if ahead else d0 + ha
         if first > run:
             continue
-        for p1, p2, kind, target in cell.edges[edge]:
+        pieces = cell.edges[edge]
+        if not pieces:
+            continue
+        if sx > 0:
+            at = max(0, bisect_right(cell.starts[edge], x) - 1)
+            order = range(at, len(pieces))
+        else:
+            order = range(bisect_right(cell.starts[edge], x) - 1, -1, -1)
+        for n in order:
+            p1, p2, kind, target = pieces[n]
             lo, hi = (p1 - x, p2 - x) if sx > 0 else (x - p2, x - p1)
-            if hi < first or lo > run:
+            if lo > run or (best is not None and lo > best[0]):
+                break
+            if hi < first:
                 continue
             m = 0 if lo <= first else -math.floor((first - lo) / step)
             d = first + m * step
-            if d <= hi and d <= run and (best is None or d < best[0]):
-                best = (d, 2 * int(m) + (0 if ahead else 1), edge, kind, target)
+            if d <= hi:
+                if d <= run and (best is None or d < best[0]):
+                    best = (d, 2 * int(m) + (0 if ahead else 1), edge, kind, target)
+                break
     return best
+
+
+def _piece_at(cell: Cell, edge: int, x: Number) -> tuple[mpq, mpq, int, object] | None:
+    """The non-wall piece of ``edge`` holding ``x``, or None (a wall there)."""
+    k = bisect_right(cell.starts[edge], x) - 1
+    if k >= 0:
+        piece = cell.edges[edge][k]
+        if x <= piece[1]:
+            return piece
+    return None
 
 
 def _is_corner(corners: frozenset[tuple[mpq, mpq]], x: Number, y: Number) -> bool:
@@ -255,6 +328,19 @@ def _is_corner(corners: frozenset[tuple[mpq, mpq]], x: Number, y: Number) -> boo
         if y is None:
             return False
     return (x, y) in corners
+
+
+def _opening_cells(net: Network, cells: Sequence[Cell]) -> dict[str, list[int]]:
+    """For each opening, the cells it bounds (computed once per network)."""
+    hit = net.__dict__.get("_opening_cells")
+    if hit is None:
+        hit = {}
+        for k, c in enumerate(cells):
+            names = {c.left, c.right} | {p[3] for e in c.edges for p in e if p[2] == OPENING}
+            for name in names - {None}:
+                hit.setdefault(name, []).append(k)
+        object.__setattr__(net, "_opening_cells", hit)
+    return hit  # type: ignore[no-any-return]
 
 
 def _initial_state(net: Network, cells: Sequence[Cell], start: OpeningStart | FreeStart
@@ -279,7 +365,11 @@ def _initial_state(net: Network, cells: Sequence[Cell], start: OpeningStart | Fr
         vx, vy = start.velocity
     sx, sy = (1 if vx > 0 else -1), (1 if vy > 0 else -1)  # type: ignore[operator]
     a = abs(vx) / abs(vy)  # type: ignore[arg-type,operator]
-    for k, c in enumerate(cells):
+    candidates: Sequence[int] = range(len(cells))
+    if isinstance(start, OpeningStart):
+        candidates = _opening_cells(net, cells).get(start.opening, ())
+    for k in candidates:
+        c = cells[k]
         inside_x = (c.xa <= x < c.xb) if sx > 0 else (c.xa < x <= c.xb)  # type: ignore[operator]
         inside_y = (c.ya <= y < c.yb) if sy > 0 else (c.ya < y <= c.yb)  # type: ignore[operator]
         if inside_x and inside_y:

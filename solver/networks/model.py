@@ -308,21 +308,24 @@ def _untouched(slabs: Slabs, band: int, lo: mpq, hi: mpq) -> bool:
 
 
 def _check_disjoint(openings: Sequence[Opening]) -> None:
+    """Openings on one line must not overlap (sorted by their low end, neighbours only)."""
+    lines: dict[tuple[bool, mpq], list[tuple[mpq, mpq, int]]] = {}
     for j, o in enumerate(openings):
-        for p in openings[:j]:
-            if o.vertical != p.vertical:
-                continue
-            if o.vertical:
-                same_line = o.a[0] == p.a[0]
-                lo1, hi1 = sorted((o.a[1], o.b[1]))
-                lo2, hi2 = sorted((p.a[1], p.b[1]))
-            else:
-                same_line = o.a[1] == p.a[1]
-                lo1, hi1 = sorted((o.a[0], o.b[0]))
-                lo2, hi2 = sorted((p.a[0], p.b[0]))
-            if same_line and lo1 < hi2 and lo2 < hi1:
-                raise InvalidNetwork(f"overlaps opening {p.name!r}",
-                                     field=f"network.openings[{j}]")
+        if o.vertical:
+            key, (lo, hi) = (True, o.a[0]), sorted((o.a[1], o.b[1]))
+        else:
+            key, (lo, hi) = (False, o.a[1]), sorted((o.a[0], o.b[0]))
+        lines.setdefault(key, []).append((lo, hi, j))
+    for spans in lines.values():
+        spans.sort()
+        reach, last = None, -1
+        for lo, hi, j in spans:
+            if reach is not None and lo < reach:
+                first, second = sorted((j, last))
+                raise InvalidNetwork(f"overlaps opening {openings[first].name!r}",
+                                     field=f"network.openings[{second}]")
+            if reach is None or hi > reach:
+                reach, last = hi, j
 
 
 def _text(q: mpq) -> str:
