@@ -20,6 +20,7 @@ sorted by ``x`` (``starts`` holds their ``p1``, for bisection).
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass, field
 
 from gmpy2 import mpq
@@ -77,10 +78,13 @@ def _glue(net: Network, cells: list[Cell]) -> None:
     for k, c in enumerate(cells):
         tops.setdefault(c.yb, []).append(k)
         bottoms.setdefault(c.ya, []).append(k)
+    for rows in (tops, bottoms):
+        for row in rows.values():
+            row.sort(key=lambda k: cells[k].xa)
     for y, lower in tops.items():
-        upper = bottoms.get(y, [])
-        _portals(cells, sorted(lower, key=lambda k: cells[k].xa),
-                 sorted(upper, key=lambda k: cells[k].xa))
+        _portals(cells, lower, bottoms.get(y, []))
+    top_xs = {y: [cells[k].xa for k in row] for y, row in tops.items()}
+    bottom_xs = {y: [cells[k].xa for k in row] for y, row in bottoms.items()}
     lefts: dict[mpq, list[Cell]] = {}
     rights: dict[mpq, list[Cell]] = {}
     for c in cells:
@@ -102,9 +106,14 @@ def _glue(net: Network, cells: list[Cell]) -> None:
             y = o.a[1]
             lo, hi = sorted((o.a[0], o.b[0]))
             side = BOTTOM if o.inward == (0, 1) else TOP
-            for k in (bottoms if side == BOTTOM else tops).get(y, []):
+            row = (bottoms if side == BOTTOM else tops).get(y, [])
+            xs = (bottom_xs if side == BOTTOM else top_xs)[y]
+            # the cells on the line are disjoint and sorted by x: start at the one at lo
+            for k in row[max(0, bisect_right(xs, lo) - 1):]:
                 c = cells[k]
-                if c.xa < hi and lo < c.xb:
+                if c.xa >= hi:
+                    break
+                if lo < c.xb:
                     c.edges[side].append((max(lo, c.xa), min(hi, c.xb), OPENING, o.name))
     for c in cells:
         for side, pieces in enumerate(c.edges):

@@ -105,7 +105,7 @@ class Slabs:
                 else:
                     merged.append((a, b))
             self.intervals.append(merged)
-        self._starts = [[a for a, _ in iv] for iv in self.intervals]
+        self.starts = [[a for a, _ in iv] for iv in self.intervals]
 
     def band_below(self, y: mpq) -> int:
         """The band just below height ``y`` (-1 if none)."""
@@ -120,12 +120,12 @@ class Slabs:
         if band < 0 or band >= len(self.intervals):
             return False
         iv = self.intervals[band]
-        k = bisect_right(self._starts[band], x) - 1  # type: ignore[arg-type]
+        k = bisect_right(self.starts[band], x) - 1  # type: ignore[arg-type]
         if right:
             # a <= x < b for the interval starting at or before x
             return k >= 0 and x < iv[k][1]  # type: ignore[operator]
         # a < x <= b: the interval starting strictly before x
-        k2 = bisect_left(self._starts[band], x) - 1  # type: ignore[arg-type]
+        k2 = bisect_left(self.starts[band], x) - 1  # type: ignore[arg-type]
         return k2 >= 0 and x <= iv[k2][1]  # type: ignore[operator]
 
     def quadrants(self, x: object, y: object) -> tuple[bool, bool, bool, bool]:
@@ -294,17 +294,20 @@ class Network:
 
 
 def _covered(slabs: Slabs, band: int, lo: mpq, hi: mpq) -> bool:
-    """Whether band ``band`` covers all of ``[lo, hi]``."""
+    """Whether band ``band`` covers all of ``[lo, hi]`` (one interval holds both)."""
     if band < 0 or band >= len(slabs.intervals):
         return False
-    return any(a <= lo and hi <= b for a, b in slabs.intervals[band])
+    k = bisect_right(slabs.starts[band], lo) - 1
+    return k >= 0 and hi <= slabs.intervals[band][k][1]
 
 
 def _untouched(slabs: Slabs, band: int, lo: mpq, hi: mpq) -> bool:
-    """Whether band ``band`` meets ``(lo, hi)`` nowhere."""
+    """Whether band ``band`` meets ``(lo, hi)`` nowhere (the last interval starting
+    before ``hi`` ends by ``lo``)."""
     if band < 0 or band >= len(slabs.intervals):
         return True
-    return all(b <= lo or hi <= a for a, b in slabs.intervals[band])
+    k = bisect_left(slabs.starts[band], hi) - 1
+    return k < 0 or slabs.intervals[band][k][1] <= lo
 
 
 def _check_disjoint(openings: Sequence[Opening]) -> None:
