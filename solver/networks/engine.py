@@ -30,11 +30,14 @@ horizontal wall reflection of a tall cell is an *event*.  Their states
 sections, which is invertible.
 
 * For a rational ``a = p/q`` and rational data, scale by ``G``, the lcm of every
-  denominator (the network's and the start's): then every event position lies on the
-  lattice ``(1 / (max(p, q) * G)) Z`` (horizontal edges are met after vertical runs of
-  whole multiples of ``1/G``, which move ``x`` by multiples of ``p / (q G)``; sides
-  symmetrically), so there are finitely many event states (:func:`event_bound`).  A start
-  on an opening has no preimage inside ``P``, so no state repeats and the robot reaches
+  denominator (the network's and the start's), so that every corner and the start are
+  integral.  Unfolded, the path is the line ``x = x0 + a (y - y0)`` through the start
+  ``(x0, y0)`` of ``((1/G) Z)^2``, and reflections in lines of ``(1/G) Z`` keep the
+  lattices below: an event on a horizontal line (``y`` in ``(1/G) Z``) has ``x`` in
+  ``(1/(q G)) Z``, one on a side (``x`` in ``(1/G) Z``) has ``y`` in ``(1/(p G)) Z``.
+  A boundary segment of length ``l`` holds at most ``l * max(p, q) * G + 1`` of them,
+  so there are finitely many event states (:func:`event_bound`).  A start on an
+  opening has no preimage inside ``P``, so no state repeats and the robot reaches
   an opening or a corner within that bound, which the engine checks as an invariant.
   A free start repeats its first state when its orbit is periodic: the first repeated
   event state answers ``trapped``, with the bounces of one period.
