@@ -94,6 +94,7 @@ class NetworkDecision:
     itinerary: tuple[int, ...]
     period: int | None = None
     budget: dict[str, int] | None = None
+    signs: tuple[int, int] | None = None   # the velocity's signs on leaving by an opening
 
 
 def event_bound(net: Network, cells: Sequence[Cell], a: mpq, *denominators: int) -> int:
@@ -157,12 +158,12 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
         dens = [int(start.offset.denominator)]  # type: ignore[union-attr]
         guard = event_bound(net, cells, a, *dens)  # type: ignore[arg-type]
 
-    def finish(outcome: Outcome, px: Number, py: Number, name: str | None = None
-               ) -> NetworkDecision:
+    def finish(outcome: Outcome, px: Number, py: Number, name: str | None = None,
+               signs: tuple[int, int] | None = None) -> NetworkDecision:
         if outcome is Outcome.EXIT and name == came_in:
             outcome = Outcome.RETURNED
         return NetworkDecision(outcome, walk.bounces, (px, py), name, walk.crossings,
-                               tuple(walk.itinerary))
+                               tuple(walk.itinerary), signs=signs)
 
     tall: dict[int, bool] = {}
     while True:
@@ -203,7 +204,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 sy = -sy
                 x, y = px, py
             elif piece[2] == OPENING:
-                return finish(Outcome.EXIT, px, py, piece[3])  # type: ignore[arg-type]
+                return finish(Outcome.EXIT, px, py, piece[3], (sx, sy))  # type: ignore[arg-type]
             else:
                 c, x, y = piece[3], px, py  # type: ignore[assignment]
                 walk.crossings += 1
@@ -218,14 +219,14 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
             py = cell.yb if edge == TOP else cell.ya
             if _is_corner(corners, px, py):
                 return finish(Outcome.CORNER, px, py)
-            if kind == OPENING:
-                return finish(Outcome.EXIT, px, py, target)  # type: ignore[arg-type]
             sy = 1 if edge == TOP else -1
+            if kind == OPENING:
+                return finish(Outcome.EXIT, px, py, target, (sx, sy))  # type: ignore[arg-type]
             if d == run:
                 # a cell corner that is not a polygon corner: the side goes on past it
                 name = cell.right if sx > 0 else cell.left
                 if name is not None:
-                    return finish(Outcome.EXIT, px, py, name)
+                    return finish(Outcome.EXIT, px, py, name, (sx, sy))
                 walk.bounces += 1
                 walk.bounce_at(px, py)
                 sx = -sx
@@ -247,7 +248,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 raise EngineInvariant("a cell corner that is no polygon corner sits on a wall")
             name = cell.right if sx > 0 else cell.left
             if name is not None:
-                return finish(Outcome.EXIT, px, py, name)
+                return finish(Outcome.EXIT, px, py, name, (sx, tau))
             walk.bounces += 1
             walk.bounce_at(px, py)
             sx, sy = -sx, tau

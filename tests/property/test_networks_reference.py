@@ -3,7 +3,8 @@
 T-junctions, crosses, rings (with a hole, with and without ports), variable-width chains
 and random unions of rectangles (often with holes), each with an opening start or a free
 start: outcome, bounces, final point and opening must agree exactly.  3,000 networks in
-``make test``, 300 in ``make test-fast`` (tests/budget.py), in batches by seed.
+``make test``, 300 in ``make test-fast`` (tests/budget.py), in batches by seed; and 300
+opening starts at quadratic slopes, against the reference in surds (``make test`` only).
 """
 
 from __future__ import annotations
@@ -79,8 +80,13 @@ def _pair(x):
     return mpq(x), mpq(0)
 
 
+@pytest.mark.slow
 def test_quadratic_slopes_agree_with_the_reference():
-    """Opening starts at a quadratic slope: the reference runs in surds ``a + b sqrt(d)``."""
+    """Opening starts at a quadratic slope: the reference runs in surds ``a + b sqrt(d)``.
+
+    Slow (about 5 s of CPU): left to ``make test``; in ``make test-fast`` the 55 chains of
+    decide.jsonl with an irrational slope cover algebraic slopes (tests/unit/test_networks.py).
+    """
     rng = random.Random(99)
     decided = 0
     for n in range(examples(300)):
@@ -110,3 +116,42 @@ def test_quadratic_slopes_agree_with_the_reference():
         assert (got.bounces, got.opening) == (want.bounces, want.opening)
         assert tuple(map(_pair, got.at)) == tuple(map(_pair, want.at))
     assert decided >= examples(300) * 9 // 10
+
+
+def test_time_reversal_from_the_opening_reached():
+    """Reversibility, without the reference: shot back from where it left, at the reversed
+    velocity, the robot comes back to its start point through its start opening, with as
+    many bounces (the reason no opening start is ever trapped)."""
+    rng = random.Random(2024)
+    checked = 0
+    for _ in range(examples(1000)):
+        _kind, net, start = draw(rng)
+        if not isinstance(start, OpeningStart):
+            continue
+        got = run_network(net, start)
+        if got.outcome not in (Outcome.EXIT, Outcome.RETURNED):
+            continue
+        back = run_network(net, _reversed(net, got, start))
+        o = net.opening(start.opening)
+        rx, ry = o.right_end
+        tx, ty = o.tangent
+        assert back.opening == start.opening
+        assert back.bounces == got.bounces
+        assert back.at == (rx + start.offset * tx, ry + start.offset * ty)
+        checked += 1
+    assert checked >= examples(1000) // 3
+
+
+def _reversed(net, d, start):
+    """The opening start at ``d``'s final point with the velocity reversed.
+
+    ``|vx| / |vy|`` never changes, so the slope relative to the opening reached is the
+    start's slope when both openings lie the same way, and its inverse otherwise.
+    """
+    o = net.opening(d.opening)
+    (tx, ty), (rx, ry) = o.tangent, o.right_end
+    vx, vy = -d.signs[0], -d.signs[1]          # signs of the reversed velocity
+    offset = (d.at[0] - rx) * tx + (d.at[1] - ry) * ty
+    same_way = o.vertical == net.opening(start.opening).vertical
+    slope = start.slope if same_way else 1 / start.slope
+    return OpeningStart(d.opening, offset, slope, "up" if vx * tx + vy * ty > 0 else "down")
