@@ -14,8 +14,10 @@ def network_decision_json(d: NetworkDecision) -> dict[str, Any]:
     """``{"outcome", "opening", "bounces", "at", "at_float", "crossings", "itinerary"}``.
 
     ``opening`` names the opening reached (``exit``, ``returned``), else null;
-    ``itinerary`` lists the cells visited (1-based, docs/networks.md); ``period`` and
-    ``budget`` are added as for a chain.
+    ``itinerary`` lists the cells visited (1-based, docs/networks.md).  A longer one
+    than ``ITINERARY_CAP`` legs is null, with ``itinerary_length`` (``crossings + 1``)
+    and ``itinerary_head``, its first legs.  ``period`` and ``budget`` are added as for
+    a chain.
     """
     out: dict[str, Any] = {
         "outcome": d.outcome.value,
@@ -26,6 +28,10 @@ def network_decision_json(d: NetworkDecision) -> dict[str, Any]:
         "crossings": d.crossings,
         "itinerary": list(d.itinerary),
     }
+    if d.crossings + 1 > len(d.itinerary):
+        out["itinerary"] = None
+        out["itinerary_length"] = d.crossings + 1
+        out["itinerary_head"] = list(d.itinerary)
     if d.period is not None:
         out["period"] = d.period
     if d.budget is not None:

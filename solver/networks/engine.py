@@ -62,9 +62,11 @@ from solver.networks.cells import OPENING, TOP, Cell, decompose
 from solver.networks.model import Network
 from solver.numbers.exact import Algebraic, Number, as_rational
 
-__all__ = ["DEFAULT_BUDGET", "NetworkDecision", "OpeningStart", "event_bound", "run_network"]
+__all__ = ["DEFAULT_BUDGET", "ITINERARY_CAP", "NetworkDecision", "OpeningStart", "event_bound",
+           "run_network"]
 
 DEFAULT_BUDGET = 100_000
+ITINERARY_CAP = 10_000   # legs kept: the first cell and the cells entered after it
 
 
 @dataclass(frozen=True)
@@ -91,7 +93,8 @@ class NetworkDecision:
     at: tuple[Number, Number] | None
     opening: str | None
     crossings: int
-    itinerary: tuple[int, ...]
+    itinerary: tuple[int, ...]              # the cells visited (1-based), at most
+                                            # ITINERARY_CAP of them; crossings + 1 in all
     period: int | None = None
     budget: dict[str, int] | None = None
     signs: tuple[int, int] | None = None   # the velocity's signs on leaving by an opening
@@ -122,6 +125,12 @@ class _Walk:
     events: int = 0
     itinerary: list[int] = field(default_factory=list)
     first_bounce: tuple[Number, Number] | None = None
+
+    def enter(self, c: int) -> None:
+        """Count a portal crossing into cell ``c``; the itinerary keeps its first legs."""
+        self.crossings += 1
+        if len(self.itinerary) < ITINERARY_CAP:
+            self.itinerary.append(c + 1)
 
     def bounce_at(self, x: Number, y: Number) -> None:
         if self.first_bounce is None:
@@ -207,8 +216,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 return finish(Outcome.EXIT, px, py, piece[3], (sx, sy))  # type: ignore[arg-type]
             else:
                 c, x, y = piece[3], px, py  # type: ignore[assignment]
-                walk.crossings += 1
-                walk.itinerary.append(c + 1)
+                walk.enter(c)
         elif best is not None:
             d, j, edge, kind, target = best
             walk.bounces += j
@@ -231,8 +239,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 walk.bounce_at(px, py)
                 sx = -sx
             c, x, y = target, px, py  # type: ignore[assignment]
-            walk.crossings += 1
-            walk.itinerary.append(c + 1)
+            walk.enter(c)
         else:
             # no open touch before the side: fold vertically over the run
             w, tau, n = fold((y - cell.ya) / height, sy, run / ha)

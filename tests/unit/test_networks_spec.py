@@ -84,3 +84,16 @@ def test_pipechain_decide_reads_networks(monkeypatch, capsys):
     assert lines[0]["opening"] == "south"
     assert lines[1]["error"]["field"] == "start.opening"
     assert lines[2]["bounces"] == 8
+
+
+def test_a_long_itinerary_keeps_its_head(monkeypatch):
+    """An irrational free start round a closed ring, with the cap lowered to 10 legs."""
+    monkeypatch.setattr("solver.networks.engine.ITINERARY_CAP", 10)
+    spec = {"network": {"ring": {"width": 5, "height": 4}},
+            "start": {"point": ["1/2", "1/3"], "velocity": [1, "sqrt(2)"]}}
+    got = answer_json(parse_query(spec, kind="network", options={"budget": 200}))
+    assert got["outcome"] == "undecided"
+    assert got["budget"] == {"events": 200}
+    assert got["itinerary"] is None
+    assert got["itinerary_length"] == got["crossings"] + 1 > 10
+    assert got["itinerary_head"] == [1, 2, 4, 3, 1, 3, 4, 2, 1, 3]
