@@ -1,0 +1,110 @@
+"""A first sweep over networks (docs/networks.md, "A first sweep").
+
+* In a T-junction, which opening does a robot reach, by slope?  Starts on one opening at
+  15 offsets and both headings, at every slope ``p/q`` with ``1 <= p, q <= 6``.
+* In a ring with two ports, can a robot be trapped?  From a port, never: the engine's
+  invariant (docs/networks.md, "The rational bound") would stop it, and every start here
+  is decided.  Free starts on a grid of points and small velocities: how many are
+  trapped, and with which periods.
+
+``python -m sweeps.networks`` prints the tables of the doc.  Everything is exact; the
+sweep only counts the engine's answers.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from fractions import Fraction
+
+from gmpy2 import mpq
+
+from solver.engine import FreeStart
+from solver.networks import Network, OpeningStart, run_network
+from solver.networks.constructors import ring, t_junction
+
+__all__ = ["opening_by_slope", "ring_free_orbits", "slopes_up_to"]
+
+
+def slopes_up_to(n: int) -> list[mpq]:
+    """Every distinct ``p/q`` with ``1 <= p, q <= n``, in increasing order."""
+    return sorted({mpq(p, q) for p in range(1, n + 1) for q in range(1, n + 1)})
+
+
+def _label(d) -> str:  # type: ignore[no-untyped-def]
+    return d.opening if d.opening is not None else d.outcome.value
+
+
+def opening_by_slope(net: Network, opening: str, slopes: list[mpq], offsets: int = 15
+                     ) -> list[tuple[mpq, Counter[str]]]:
+    """For each slope, where the starts on ``opening`` end (an opening's name, or corner)."""
+    size = net.opening(opening).size
+    rows = []
+    for s in slopes:
+        ends: Counter[str] = Counter()
+        for j in range(1, offsets + 1):
+            for heading in ("up", "down"):
+                d = run_network(net, OpeningStart(opening, size * mpq(j, offsets + 1), s,
+                                                  heading))
+                ends[_label(d)] += 1
+        rows.append((s, ends))
+    return rows
+
+
+def ring_free_orbits(net: Network, grid: int = 4, speed: int = 3
+                     ) -> tuple[Counter[str], Counter[int], list[tuple[object, ...]]]:
+    """Free starts at the interior points of ``(1/grid) Z^2`` with velocities ``(±p, ±q)``,
+    ``1 <= p, q <= speed`` coprime: the outcomes, the periods of the trapped ones, and a
+    few trapped examples ``(point, velocity, period)``."""
+    x0, y0, x1, y1 = (min(r[0] for r in net.rectangles), min(r[1] for r in net.rectangles),
+                      max(r[2] for r in net.rectangles), max(r[3] for r in net.rectangles))
+    outcomes: Counter[str] = Counter()
+    periods: Counter[int] = Counter()
+    examples: list[tuple[object, ...]] = []
+    velocities = [(p * sx, q * sy) for p in range(1, speed + 1) for q in range(1, speed + 1)
+                  if Fraction(p, q).denominator == q for sx in (1, -1) for sy in (1, -1)]
+    for i in range(int(x0 * grid) + 1, int(x1 * grid)):
+        for j in range(int(y0 * grid) + 1, int(y1 * grid)):
+            point = (mpq(i, grid), mpq(j, grid))
+            if not net.contains_interior(*point):
+                continue
+            for vx, vy in velocities:
+                d = run_network(net, FreeStart(point, (mpq(vx), mpq(vy))))
+                outcomes[_label(d)] += 1
+                if d.period is not None:
+                    periods[d.period] += 1
+                    if len(examples) < 5 and all(e[2] != d.period for e in examples):
+                        examples.append((point, (vx, vy), d.period))
+    return outcomes, periods, examples
+
+
+def _text(q: mpq) -> str:
+    return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
+
+
+def _table(title: str, rows: list[tuple[mpq, Counter[str]]]) -> None:
+    names = sorted({k for _, c in rows for k in c})
+    print(f"\n{title}\n")
+    print("| slope | " + " | ".join(names) + " |")
+    print("|---|" + "---|" * len(names))
+    for s, c in rows:
+        print(f"| {_text(s)} | " + " | ".join(str(c.get(n, 0)) for n in names) + " |")
+
+
+def main() -> None:
+    t = t_junction(5, 2, at=2)
+    for opening in ("west", "south"):
+        _table(f"T-junction bar 5, stem 2 at x = 2, from {opening} (30 starts per slope)",
+               opening_by_slope(t, opening, slopes_up_to(6)))
+    r = ring(6, 5, ports=[("in", "south", 1, 1), ("out", "north", 4, 1)])
+    _table("ring 6 x 5, ports in (south, [1, 2]) and out (north, [4, 5]), from in",
+           opening_by_slope(r, "in", slopes_up_to(4)))
+    outcomes, periods, examples = ring_free_orbits(r)
+    print(f"\nfree starts in the ring: {dict(sorted(outcomes.items()))}")
+    print(f"periods of the trapped ones: {dict(sorted(periods.items()))}")
+    for point, v, period in examples:
+        print(f"  trapped: point ({_text(point[0])}, {_text(point[1])}) "  # type: ignore[index]
+              f"velocity {v} period {period}")
+
+
+if __name__ == "__main__":
+    main()
