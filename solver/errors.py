@@ -7,6 +7,7 @@
     │   ├── InvalidNumber                 a number text that is not allowed
     │   ├── InvalidChain                  lengths, turns or exit kind
     │   │   └── SelfIntersection          two segments overlap or touch
+    │   ├── InvalidNetwork                a network's rectangles or openings
     │   └── InvalidStart                  y0, slope, heading, point, velocity
     ├── LimitReached (RuntimeError)       a stated cap was reached; ``limit`` names it
     ├── SolverFailure (RuntimeError)      Z3 crashed or answered nonsense
@@ -28,6 +29,7 @@ __all__ = [
     "EngineInvariant",
     "InvalidChain",
     "InvalidInput",
+    "InvalidNetwork",
     "InvalidNumber",
     "InvalidStart",
     "LimitReached",
@@ -91,6 +93,11 @@ class SelfIntersection(InvalidChain):
 
     def as_dict(self) -> dict[str, Any]:
         return {**super().as_dict(), "segments": list(self.segments)}
+
+
+class InvalidNetwork(InvalidInput):
+    """A network's rectangles, openings or constructor numbers are invalid
+    (docs/networks.md); ``field`` names the rectangle or opening at fault."""
 
 
 class InvalidStart(InvalidInput):

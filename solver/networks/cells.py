@@ -27,7 +27,7 @@ from gmpy2 import mpq
 
 from solver.networks.model import Network
 
-__all__ = ["OPENING", "PORTAL", "Cell", "decompose"]
+__all__ = ["OPENING", "PORTAL", "Cell", "decompose", "opening_cells"]
 
 PORTAL, OPENING = 0, 1
 BOTTOM, TOP = 0, 1
@@ -134,3 +134,13 @@ def _portals(cells: list[Cell], lower: list[int], upper: list[int]) -> None:
             i += 1
         else:
             j += 1
+
+
+def opening_cells(cells: tuple[Cell, ...]) -> dict[str, list[int]]:
+    """For each opening, the indices of the cells it bounds (where a start on it begins)."""
+    out: dict[str, list[int]] = {}
+    for k, c in enumerate(cells):
+        names = {c.left, c.right} | {str(p[3]) for e in c.edges for p in e if p[2] == OPENING}
+        for name in sorted(n for n in names if n is not None):
+            out.setdefault(name, []).append(k)
+    return out

@@ -14,9 +14,10 @@ from collections.abc import Sequence
 from gmpy2 import mpq
 
 from solver.engine import EntranceStart
+from solver.errors import InvalidNetwork
 from solver.geometry import Chain
 from solver.networks.engine import OpeningStart
-from solver.networks.model import InvalidNetwork, Network, Rect
+from solver.networks.model import Network, Rect
 
 __all__ = ["SIDES", "chain_start", "cross", "from_chain", "ring", "t_junction",
            "variable_width_chain"]

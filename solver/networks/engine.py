@@ -58,7 +58,7 @@ from gmpy2 import mpq
 from solver.engine import FreeStart, Outcome
 from solver.engine.unfold import fold
 from solver.errors import EngineInvariant, InvalidStart
-from solver.networks.cells import OPENING, TOP, Cell, decompose
+from solver.networks.cells import OPENING, TOP, Cell
 from solver.networks.model import Network
 from solver.numbers.exact import Algebraic, Number, as_rational
 
@@ -111,11 +111,7 @@ def event_bound(net: Network, cells: Sequence[Cell], a: mpq, *denominators: int)
         g = math.lcm(g, int(d))
     q = mpq(a)
     m = max(int(q.numerator), int(q.denominator)) * g
-    perimeter = net.__dict__.get("_perimeter")
-    if perimeter is None:
-        perimeter = sum(2 * (c.xb - c.xa + c.yb - c.ya) for c in cells)
-        object.__setattr__(net, "_perimeter", perimeter)
-    return 4 * int(perimeter * m + 4 * len(cells))
+    return 4 * int(net.cell_perimeter * m + 4 * len(cells))
 
 
 @dataclass
@@ -138,12 +134,8 @@ class _Walk:
 
 
 def cells_of(net: Network) -> tuple[Cell, ...]:
-    """The network's cells, computed once per network."""
-    hit = net.__dict__.get("_cells")
-    if hit is None:
-        hit = decompose(net)
-        object.__setattr__(net, "_cells", hit)
-    return hit  # type: ignore[no-any-return]
+    """The network's cells, computed once per network (:attr:`Network.cells`)."""
+    return net.cells
 
 
 def run_network(net: Network, start: OpeningStart | FreeStart, *,
@@ -341,19 +333,6 @@ def _is_corner(corners: frozenset[tuple[mpq, mpq]], x: Number, y: Number) -> boo
     return (x, y) in corners
 
 
-def _opening_cells(net: Network, cells: Sequence[Cell]) -> dict[str, list[int]]:
-    """For each opening, the cells it bounds (computed once per network)."""
-    hit = net.__dict__.get("_opening_cells")
-    if hit is None:
-        hit = {}
-        for k, c in enumerate(cells):
-            names = {c.left, c.right} | {p[3] for e in c.edges for p in e if p[2] == OPENING}
-            for name in names - {None}:
-                hit.setdefault(name, []).append(k)
-        object.__setattr__(net, "_opening_cells", hit)
-    return hit  # type: ignore[no-any-return]
-
-
 def _initial_state(net: Network, cells: Sequence[Cell], start: OpeningStart | FreeStart
                    ) -> tuple[int, Number, Number, int, int, Number]:
     if isinstance(start, OpeningStart):
@@ -378,7 +357,7 @@ def _initial_state(net: Network, cells: Sequence[Cell], start: OpeningStart | Fr
     a = abs(vx) / abs(vy)  # type: ignore[arg-type,operator]
     candidates: Sequence[int] = range(len(cells))
     if isinstance(start, OpeningStart):
-        candidates = _opening_cells(net, cells).get(start.opening, ())
+        candidates = net.opening_cells.get(start.opening, ())
     for k in candidates:
         c = cells[k]
         inside_x = (c.xa <= x < c.xb) if sx > 0 else (c.xa < x <= c.xb)  # type: ignore[operator]

@@ -21,10 +21,11 @@ from bisect import bisect_left, bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 from gmpy2 import mpq
 
-from solver.errors import InvalidInput
+from solver.errors import InvalidNetwork
 
 __all__ = ["MAX_RECTANGLES", "Network", "Opening", "Rect", "Vec"]
 
@@ -32,10 +33,6 @@ MAX_RECTANGLES = 20_000
 
 Vec = tuple[mpq, mpq]
 Rect = tuple[mpq, mpq, mpq, mpq]       # (x0, y0, x1, y1)
-
-
-class InvalidNetwork(InvalidInput):
-    """The network is not valid; ``field`` names the rectangle or opening at fault."""
 
 
 @dataclass(frozen=True)
@@ -277,6 +274,25 @@ class Network:
             for c in (*o.a, *o.b):
                 g = math.lcm(g, int(c.denominator))
         return g
+
+    @cached_property
+    def cells(self) -> tuple[Any, ...]:
+        """The maximal horizontal slabs glued by portals (:mod:`solver.networks.cells`)."""
+        from solver.networks.cells import decompose
+
+        return decompose(self)
+
+    @cached_property
+    def opening_cells(self) -> dict[str, list[int]]:
+        """For each opening, the indices of the cells it bounds."""
+        from solver.networks.cells import opening_cells
+
+        return opening_cells(self.cells)
+
+    @cached_property
+    def cell_perimeter(self) -> mpq:
+        """The total perimeter of the cells (the engine's event bound uses it)."""
+        return sum((2 * (c.xb - c.xa + c.yb - c.ya) for c in self.cells), mpq(0))
 
     def opening(self, name: str) -> Opening:
         for o in self.openings:
