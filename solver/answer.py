@@ -125,7 +125,7 @@ def answer_json(query: Query) -> dict[str, Any]:
         from solver.networks.answer import network_decision_json
 
         return network_decision_json(run_network(query.spec.network, query.spec.start,
-                                                 budget=query.events))
+                                                 budget=query.events, trace_cap=query.trace))
     if isinstance(query, q.PartitionQuery):
         from solver.certified import partition_answer
 

@@ -17,7 +17,7 @@ kind           body                                                options
                "steps", "limits"}``
 ``orbits``     ``{"spec", "period", "limits"}``                    (none: in the body)
 ``search``     ``{"heading": "up" | "down" | "both"}``             (none)
-``network``    a network spec (docs/networks.md): ``network`` and  ``budget``
+``network``    a network spec (docs/networks.md): ``network`` and  ``budget``, ``trace``
                ``start`` (on an opening, or free)
 ``atlas``      ``{"spec", "slopes", "budget"}``: ``spec`` = chain   (none: in the body)
                and ``start`` = ``{"heading"}``, ``slopes`` [A, B]
@@ -133,10 +133,12 @@ class DecideQuery:
 
 @dataclass(frozen=True)
 class NetworkDecideQuery:
-    """Decide one start in a network (docs/networks.md): the spec and the event budget."""
+    """Decide one start in a network (docs/networks.md): the spec, the event budget and
+    the trace length (or None)."""
 
     spec: Any            # a solver.networks.spec.NetworkSpec
     events: int
+    trace: int | None = None
 
 
 @dataclass(frozen=True)
@@ -228,7 +230,7 @@ _OPTIONS: dict[str, frozenset[str]] = {
     "decide": frozenset({"budget", "trace"}), "partition": frozenset({"budget"}),
     "render": frozenset(), "map": frozenset({"slopes"}), "prove": frozenset(),
     "orbits": frozenset(), "search": frozenset(), "atlas": frozenset(),
-    "guarantee": frozenset(), "network": frozenset({"budget"}),
+    "guarantee": frozenset(), "network": frozenset({"budget", "trace"}),
 }
 
 
@@ -267,7 +269,8 @@ def _network(obj: object, options: Mapping[str, object], bounds: Bounds
     """A network decision (docs/networks.md); the budget counts events, as crossings."""
     from solver.networks.spec import parse_network_spec
 
-    return NetworkDecideQuery(parse_network_spec(obj), bounds.crossings(options.get("budget")))
+    return NetworkDecideQuery(parse_network_spec(obj), bounds.crossings(options.get("budget")),
+                              bounds.trace(options.get("trace")))
 
 
 def _over_heights(spec: Spec, what: str) -> Spec:

@@ -24,6 +24,7 @@ class Result:
     at: tuple[Fraction, Fraction]
     opening: str | None = None
     period: int | None = None
+    trace: tuple = ()
 
 
 class Table:
@@ -91,6 +92,7 @@ def simulate(table: Table, point, velocity, *, max_bounces=100_000, free=False) 
     bounces = 0
     seen: dict[tuple, int] = {}
     first = None
+    trace: list = []
     while bounces <= max_bounces:
         best_t, hits = None, []
         for x, y0, y1, label in table.vertical:
@@ -112,11 +114,11 @@ def simulate(table: Table, point, velocity, *, max_bounces=100_000, free=False) 
         assert best_t is not None, "the robot left the region: a bug in the reference"
         hx, hy = px + best_t * vx, py + best_t * vy
         if (hx, hy) in table.corners:
-            return Result("corner", bounces, (hx, hy))
+            return Result("corner", bounces, (hx, hy), trace=tuple(trace))
         labels = {label for _, label in hits}
         if len(labels - {None}) > 0:
             (name,) = labels - {None}
-            return Result("exit", bounces, (hx, hy), opening=name)
+            return Result("exit", bounces, (hx, hy), opening=name, trace=tuple(trace))
         kinds = {kind for kind, _ in hits}
         assert len(kinds) == 1, "two walls meet at a point that is no corner"
         if "v" in kinds:
@@ -125,12 +127,14 @@ def simulate(table: Table, point, velocity, *, max_bounces=100_000, free=False) 
             vy = -vy
         px, py = hx, hy
         bounces += 1
+        if len(trace) < 200:
+            trace.append((px, py))
         if first is None:
             first = (px, py)
         if free:
             state = (px, py, vx > 0, vy > 0)
             if state in seen:
                 period = bounces - seen[state]
-                return Result("trapped", period, first, period=period)
+                return Result("trapped", period, first, period=period, trace=tuple(trace))
             seen[state] = bounces
     raise RuntimeError("reference ran out of bounces")

@@ -252,6 +252,6 @@ CASES: tuple[Case, ...] = (
     Case("no-start", "network", {"network": {"cross": {"east": 1, "north": 2, "west": 1,
                                                        "south": 2}}},
          error=("start", "is required")),
-    Case("unknown-option", "network", {"network": {}, "start": {}}, {"trace": 3},
-         error=("trace", "unknown option (allowed: budget)")),
+    Case("unknown-option", "network", {"network": {}, "start": {}}, {"slopes": "1:2:3"},
+         error=("slopes", "unknown option (allowed: budget, trace)")),
 )

@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from gmpy2 import mpq
@@ -98,6 +98,7 @@ class NetworkDecision:
     period: int | None = None
     budget: dict[str, int] | None = None
     signs: tuple[int, int] | None = None   # the velocity's signs on leaving by an opening
+    trace: tuple[tuple[Number, Number], ...] | None = None   # bounce points, with trace_cap
 
 
 def event_bound(net: Network, cells: Sequence[Cell], a: mpq, *denominators: int) -> int:
@@ -128,9 +129,31 @@ class _Walk:
         if len(self.itinerary) < ITINERARY_CAP:
             self.itinerary.append(c + 1)
 
+    trace_cap: int | None = None
+    points: list[tuple[Number, Number]] = field(default_factory=list)
+
     def bounce_at(self, x: Number, y: Number) -> None:
+        """One reflection at ``(x, y)``."""
+        self.bounces += 1
         if self.first_bounce is None:
             self.first_bounce = (x, y)
+        if self.trace_cap is not None and len(self.points) < self.trace_cap:
+            self.points.append((x, y))
+
+    def trace(self) -> tuple[tuple[Number, Number], ...] | None:
+        return None if self.trace_cap is None else tuple(self.points)
+
+    def touches(self, n: int, point: Callable[[int], tuple[Number, Number]]) -> None:
+        """``n`` reflections at once; ``point(i)`` is the ``i``-th, computed only if needed
+        (the first one, and those the trace still has room for)."""
+        if n <= 0:
+            return
+        self.bounces += n
+        if self.first_bounce is None:
+            self.first_bounce = point(0)
+        if self.trace_cap is not None:
+            for i in range(min(n, self.trace_cap - len(self.points))):
+                self.points.append(point(i))
 
 
 def cells_of(net: Network) -> tuple[Cell, ...]:
@@ -139,16 +162,18 @@ def cells_of(net: Network) -> tuple[Cell, ...]:
 
 
 def run_network(net: Network, start: OpeningStart | FreeStart, *,
-                budget: int = DEFAULT_BUDGET) -> NetworkDecision:
+                budget: int = DEFAULT_BUDGET, trace_cap: int | None = None
+                ) -> NetworkDecision:
     """Decide the outcome of ``start`` in ``net`` exactly (module docstring).
 
     ``budget`` caps events for an irrational ratio only; rational data is always decided.
+    With ``trace_cap``, the first that many bounce points are kept (``trace``).
     """
     cells = cells_of(net)
     c, x, y, sx, sy, a = _initial_state(net, cells, start)
     rational = not isinstance(a, Algebraic)
     corners = net.corners
-    walk = _Walk(itinerary=[c + 1])
+    walk = _Walk(itinerary=[c + 1], trace_cap=trace_cap)
     seen: dict[tuple[object, ...], int] | None = None
     guard: int | None = None
     limit: int | None = None if rational else budget
@@ -164,7 +189,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
         if outcome is Outcome.EXIT and name == came_in:
             outcome = Outcome.RETURNED
         return NetworkDecision(outcome, walk.bounces, (px, py), name, walk.crossings,
-                               tuple(walk.itinerary), signs=signs)
+                               tuple(walk.itinerary), signs=signs, trace=walk.trace())
 
     tall: dict[int, bool] = {}
     while True:
@@ -183,9 +208,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
             # a tall cell with two walls: fold across to the horizontal line ahead
             width = cell.xb - cell.xa
             w, tau, n = fold((x - cell.xa) / width, sx, d0 / width)
-            walk.bounces += n
-            if n and walk.first_bounce is None:
-                walk.bounce_at(side_x, y + run / a if sy > 0 else y - run / a)
+            walk.touches(n, _side_touches(cell, x, y, sx, sy, a, run))
             px, py, sx = cell.xa + w * width, (cell.yb if sy > 0 else cell.ya), tau
             if _is_corner(corners, px, py):
                 return finish(Outcome.CORNER, px, py)
@@ -196,11 +219,9 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 if piece is None or piece[2] == OPENING:
                     raise EngineInvariant("a cell corner that is no polygon corner is "
                                           "walled")
-                walk.bounces += 1
                 walk.bounce_at(px, py)
                 sx = -sx
             if piece is None:
-                walk.bounces += 1
                 walk.bounce_at(px, py)
                 sy = -sy
                 x, y = px, py
@@ -211,10 +232,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 walk.enter(c)
         elif best is not None:
             d, j, edge, kind, target = best
-            walk.bounces += j
-            if j and walk.first_bounce is None:
-                walk.bounce_at(x + sx * d0 if sx > 0 else x - d0,
-                               cell.yb if sy > 0 else cell.ya)
+            walk.touches(j, _line_touches(cell, x, sx, sy, d0, ha))
             px = x + d if sx > 0 else x - d
             py = cell.yb if edge == TOP else cell.ya
             if _is_corner(corners, px, py):
@@ -227,7 +245,6 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 name = cell.right if sx > 0 else cell.left
                 if name is not None:
                     return finish(Outcome.EXIT, px, py, name, (sx, sy))
-                walk.bounces += 1
                 walk.bounce_at(px, py)
                 sx = -sx
             c, x, y = target, px, py  # type: ignore[assignment]
@@ -235,10 +252,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
         else:
             # no open touch before the side: fold vertically over the run
             w, tau, n = fold((y - cell.ya) / height, sy, run / ha)
-            walk.bounces += n
-            if n and walk.first_bounce is None:
-                walk.bounce_at(x + sx * d0 if sx > 0 else x - d0,
-                               cell.yb if sy > 0 else cell.ya)
+            walk.touches(n, _line_touches(cell, x, sx, sy, d0, ha))
             py = cell.ya + w * height
             px = side_x
             if w == 0 or w == 1:
@@ -248,7 +262,6 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
             name = cell.right if sx > 0 else cell.left
             if name is not None:
                 return finish(Outcome.EXIT, px, py, name, (sx, tau))
-            walk.bounces += 1
             walk.bounce_at(px, py)
             sx, sy = -sx, tau
             x, y = px, py
@@ -259,14 +272,39 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 period = walk.bounces - seen[key]
                 assert walk.first_bounce is not None, "a periodic orbit bounces"
                 return NetworkDecision(Outcome.TRAPPED, period, walk.first_bounce, None,
-                                       walk.crossings, tuple(walk.itinerary), period=period)
+                                       walk.crossings, tuple(walk.itinerary), period=period,
+                                       trace=walk.trace())
             seen[key] = walk.bounces
         if guard is not None and walk.events > guard:
             raise EngineInvariant(f"event bound {guard} exceeded: an engine bug")
         if limit is not None and walk.events >= limit:
             return NetworkDecision(Outcome.UNDECIDED, walk.bounces, None, None,
                                    walk.crossings, tuple(walk.itinerary),
-                                   budget={"events": limit})
+                                   budget={"events": limit}, trace=walk.trace())
+
+
+def _line_touches(cell: Cell, x: Number, sx: int, sy: int, d0: Number, ha: Number
+                  ) -> Callable[[int], tuple[Number, Number]]:
+    """The ``i``-th touch of the horizontal lines in a pass: after ``d0 + i H a``, on the
+    edge ahead for even ``i`` and the other one for odd ``i``."""
+    def point(i: int) -> tuple[Number, Number]:
+        d = d0 + i * ha
+        top = (sy > 0) == (i % 2 == 0)
+        return (x + d if sx > 0 else x - d), (cell.yb if top else cell.ya)
+    return point
+
+
+def _side_touches(cell: Cell, x: Number, y: Number, sx: int, sy: int, a: Number,
+                  run: Number) -> Callable[[int], tuple[Number, Number]]:
+    """The ``i``-th touch of the sides in a tall cell: after ``run + i W`` horizontally,
+    on the side ahead for even ``i``."""
+    width = cell.xb - cell.xa
+
+    def point(i: int) -> tuple[Number, Number]:
+        dy = (run + i * width) / a
+        ahead = (sx > 0) == (i % 2 == 0)
+        return (cell.xb if ahead else cell.xa), (y + dy if sy > 0 else y - dy)
+    return point
 
 
 def _first_open_touch(cell: Cell, x: Number, sx: int, sy: int, d0: Number, ha: Number,

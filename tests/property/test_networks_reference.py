@@ -2,7 +2,8 @@
 
 T-junctions, crosses, rings (with a hole, with and without ports), variable-width chains
 and random unions of rectangles (often with holes), each with an opening start or a free
-start: outcome, bounces, final point and opening must agree exactly.  3,000 networks in
+start: outcome, bounces, final point, opening and the first 200 bounce points must
+agree exactly.  3,000 networks in
 ``make test``, 300 in ``make test-fast`` (tests/budget.py), in batches by seed; and 300
 opening starts at quadratic slopes, against the reference in surds (``make test`` only).
 """
@@ -29,8 +30,8 @@ PER_BATCH = examples(3000) // BATCHES
 
 
 def _answer(net, start):
-    got = run_network(net, start)
-    return got.outcome.value, got.bounces, got.at, got.opening
+    got = run_network(net, start, trace_cap=200)
+    return got.outcome.value, got.bounces, got.at, got.opening, got.trace
 
 
 def _reference(net, start):
@@ -41,7 +42,8 @@ def _reference(net, start):
     if outcome == "exit" and not isinstance(start, FreeStart) and want.opening == start.opening:
         outcome = "returned"
     at = tuple(mpq(c.numerator, c.denominator) for c in want.at)
-    return outcome, want.bounces, at, want.opening
+    trace = tuple(tuple(mpq(c.numerator, c.denominator) for c in p) for p in want.trace)
+    return outcome, want.bounces, at, want.opening, trace
 
 
 @pytest.mark.parametrize("batch", range(BATCHES))
@@ -52,7 +54,11 @@ def test_engine_agrees_with_the_reference(batch):
         kind, net, start = draw(rng)
         seen.add(kind)
         got, want = _answer(net, start), _reference(net, start)
-        assert got == want, (n, kind, net.as_json(), start)
+        assert got[:4] == want[:4], (n, kind, net.as_json(), start)
+        # the bounce points: all of them (up to 200); a trapped orbit's until one stops
+        common = min(len(got[4]), len(want[4]))
+        assert got[4][:common] == want[4][:common], (n, kind, net.as_json(), start)
+        assert common == min(200, got[1]) or got[0] == "trapped"
     assert seen == set(KINDS)
 
 

@@ -65,10 +65,10 @@ def test_bad_network_specs_name_the_field(spec, field):
     assert err.value.field == field
 
 
-def test_no_trace_for_networks_yet_and_no_network_in_a_chain_decision():
-    with pytest.raises(InvalidInput) as err:
-        parse_query(T_DOWN, kind="network", options={"trace": 10})
-    assert err.value.field == "trace"
+def test_the_trace_and_no_network_in_a_chain_decision():
+    got = answer_json(parse_query(T_DOWN, kind="network", options={"trace": 3}))
+    # (1/2, 0), (3/2, 1), then in the stem (3, -1/2): the first three of four bounces
+    assert got["trace"] == [["1/2", "0"], ["3/2", "1"], ["3", "-1/2"]]
     with pytest.raises(InvalidInput) as err:   # the HTTP route's kind: not yet (no schema)
         parse_query(T_DOWN, kind="decide")
     assert err.value.field == "network"
