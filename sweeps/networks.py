@@ -7,8 +7,9 @@
   is decided.  Free starts on a grid of points and small velocities: how many are
   trapped, and with which periods.
 
-``python -m sweeps.networks`` prints the tables of the doc.  Everything is exact; the
-sweep only counts the engine's answers.
+``python -m sweeps.networks`` prints the tables of the doc; ``--pictures DIR`` writes
+its pictures (:func:`pictures`).  Everything is exact; the sweep only counts the
+engine's answers.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from solver.engine import FreeStart
 from solver.networks import Network, OpeningStart, run_network
 from solver.networks.constructors import ring, t_junction
 
-__all__ = ["opening_by_slope", "ring_free_orbits", "slopes_up_to"]
+__all__ = ["opening_by_slope", "pictures", "ring_free_orbits", "slopes_up_to"]
 
 
 def slopes_up_to(n: int) -> list[mpq]:
@@ -90,7 +91,38 @@ def _table(title: str, rows: list[tuple[mpq, Counter[str]]]) -> None:
         print(f"| {_text(s)} | " + " | ".join(str(c.get(n, 0)) for n in names) + " |")
 
 
+def pictures(directory: str) -> list[str]:
+    """The doc's pictures: a T-junction run, a ring from its port, a trapped ring orbit."""
+    from pathlib import Path
+
+    from solver.networks.render import network_svg
+
+    t = t_junction(5, 2, at=2)
+    r = ring(6, 5, ports=[("in", "south", 1, 1), ("out", "north", 4, 1)])
+    cases: list[tuple[str, Network, OpeningStart | FreeStart, str]] = [
+        ("networks-t.svg", t, OpeningStart("west", mpq(1, 3), mpq(3, 4), "up"),
+         "T-junction from west, offset 1/3, slope 3/4"),
+        ("networks-ring.svg", r, OpeningStart("in", mpq(1, 3), mpq(3, 4), "up"),
+         "ring from in, offset 1/3, slope 3/4"),
+        ("networks-ring-trapped.svg", r, FreeStart((mpq(1, 4), mpq(1, 4)), (mpq(3), mpq(2))),
+         "ring, free start (1/4, 1/4), velocity (3, 2)"),
+    ]
+    written = []
+    for name, net, start, title in cases:
+        d = run_network(net, start, trace_cap=200)
+        path = Path(directory) / name
+        path.write_text(network_svg(net, start, d, title=title), encoding="utf-8")
+        written.append(str(path))
+    return written
+
+
 def main() -> None:
+    import sys
+
+    if sys.argv[1:2] == ["--pictures"]:
+        for path in pictures(sys.argv[2] if len(sys.argv) > 2 else "docs"):
+            print(path)
+        return
     t = t_junction(5, 2, at=2)
     for opening in ("west", "south"):
         _table(f"T-junction bar 5, stem 2 at x = 2, from {opening} (30 starts per slope)",

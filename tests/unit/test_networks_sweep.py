@@ -3,6 +3,8 @@ by the brute-force reference."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from gmpy2 import mpq
 
 from solver.networks.constructors import ring, t_junction
@@ -33,3 +35,18 @@ def test_port_starts_are_never_trapped_and_free_orbits_replay():
     for point, velocity, period in examples:
         want = simulate(table, point, velocity, free=True)
         assert (want.outcome, want.period) == ("trapped", period)
+
+
+def test_pictures_are_svg_with_the_path(tmp_path):
+    from xml.etree import ElementTree as ET
+
+    from sweeps.networks import pictures
+
+    paths = pictures(str(tmp_path))
+    assert len(paths) == 3
+    for path in paths:
+        root = ET.parse(path).getroot()
+        texts = " ".join(t.text or "" for t in root.iter("{http://www.w3.org/2000/svg}text"))
+        assert root.find("{http://www.w3.org/2000/svg}polyline") is not None
+        assert "bounces" in texts
+    assert "trapped" in Path(paths[2]).read_text(encoding="utf-8")
