@@ -102,8 +102,8 @@ def pictures(directory: str) -> list[str]:
     cases: list[tuple[str, Network, OpeningStart | FreeStart, str]] = [
         ("networks-t.svg", t, OpeningStart("west", mpq(1, 3), mpq(3, 4), "up"),
          "T-junction from west, offset 1/3, slope 3/4"),
-        ("networks-ring.svg", r, OpeningStart("in", mpq(1, 3), mpq(3, 4), "up"),
-         "ring from in, offset 1/3, slope 3/4"),
+        ("networks-ring.svg", r, OpeningStart("in", mpq(1, 4), mpq(3, 2), "up"),
+         "ring from in, offset 1/4, slope 3/2"),
         ("networks-ring-trapped.svg", r, FreeStart((mpq(1, 4), mpq(1, 4)), (mpq(3), mpq(2))),
          "ring, free start (1/4, 1/4), velocity (3, 2)"),
     ]
