@@ -66,11 +66,19 @@ def _apart(ports):
 
 
 def _grid(rng: random.Random) -> Network:
-    """A union of random rectangles on a small grid (often with holes), 1-3 openings."""
+    """A union of random rectangles on a small grid, 0-3 openings; in 2 of 5 draws the
+    rectangles include a frame round a hole (which the others may fill in part)."""
     scale = mpq(1, rng.choice((1, 2, 3)))
     while True:
         rects = []
-        for _ in range(rng.randint(1, 6)):
+        if rng.random() < 0.4:
+            # a frame round a hole, which the random rectangles below may cut into
+            x0, y0 = rng.randint(0, 2), rng.randint(0, 2)
+            w, h, t = rng.randint(3, 6), rng.randint(3, 6), 1
+            frame = [(x0, y0, x0 + w, y0 + t), (x0, y0 + h - t, x0 + w, y0 + h),
+                     (x0, y0 + t, x0 + t, y0 + h - t), (x0 + w - t, y0 + t, x0 + w, y0 + h - t)]
+            rects += [tuple(c * scale for c in r) for r in frame]
+        for _ in range(rng.randint(0 if rects else 1, 4 if rects else 6)):
             x0, y0 = rng.randint(0, 5), rng.randint(0, 5)
             rects.append((x0 * scale, y0 * scale, (x0 + rng.randint(1, 4)) * scale,
                           (y0 + rng.randint(1, 4)) * scale))
@@ -127,3 +135,20 @@ def reference_start(net: Network, start):
     point = (Fraction(r[0] + start.offset * tx), Fraction(r[1] + start.offset * ty))
     h = 1 if start.heading == "up" else -1
     return point, (Fraction(start.slope * nx + h * tx), Fraction(start.slope * ny + h * ty))
+
+
+def has_hole(net: Network) -> bool:
+    """Whether the complement of the network has a bounded part (flood from the border)."""
+    t = Table(net.rectangles, [])
+    nx, ny = len(t.xs) - 1, len(t.ys) - 1
+    outside = {(i, j) for i in range(nx) for j in range(ny) if not t.inside[i][j]}
+    stack = [(i, j) for i, j in outside if i in (0, nx - 1) or j in (0, ny - 1)]
+    reached = set()
+    while stack:
+        cell = stack.pop()
+        if cell in reached:
+            continue
+        reached.add(cell)
+        i, j = cell
+        stack += [c for c in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)) if c in outside]
+    return len(reached) < len(outside)

@@ -21,7 +21,7 @@ from solver.engine import FreeStart, Outcome
 from solver.networks import OpeningStart, run_network
 from solver.numbers.exact import from_sympy
 from tests.budget import examples
-from tests.networks_random import KINDS, draw, reference_start
+from tests.networks_random import KINDS, draw, has_hole, reference_start
 from tests.networks_reference import Table, simulate
 from tests.reference import Surd
 
@@ -63,15 +63,20 @@ def test_engine_agrees_with_the_reference(batch):
 
 
 def test_every_outcome_and_holes_are_drawn():
-    """The draws reach every outcome, and networks with holes (the rings at least)."""
+    """The draws reach every outcome; every ring and about a third of the grid unions
+    have a hole, and so do some other grids' draws."""
     rng = random.Random(7)
-    outcomes, holes = set(), 0
+    outcomes, grids, holed = set(), 0, 0
     for _ in range(examples(400)):
         kind, net, start = draw(rng)
         outcomes.add(run_network(net, start).outcome.value)
-        holes += kind == "ring"
+        if kind == "ring":
+            assert has_hole(net)
+        if kind == "grid":
+            grids += 1
+            holed += has_hole(net)
     assert outcomes == {"exit", "returned", "corner", "trapped"}
-    assert holes > 0
+    assert grids > holed > grids // 5
 
 
 QUADRATIC = ("sqrt(2)", "1+sqrt(2)", "sqrt(3)/3", "sqrt(5)/2", "2-sqrt(3)")
