@@ -1,7 +1,7 @@
 """The network engine against the brute-force polygon billiard, on random networks.
 
 T-junctions, crosses, rings (with a hole, with and without ports), variable-width chains
-and random unions of rectangles (often with holes), each with an opening start or a free
+and random unions of rectangles (a third with holes), each with an opening start or a free
 start: outcome, bounces, final point, opening and the first 200 bounce points must
 agree exactly.  3,000 networks in
 ``make test``, 300 in ``make test-fast`` (tests/budget.py), in batches by seed; and 300
