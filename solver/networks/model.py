@@ -27,9 +27,10 @@ from gmpy2 import mpq
 
 from solver.errors import InvalidNetwork
 
-__all__ = ["MAX_RECTANGLES", "Network", "Opening", "Rect", "Vec"]
+__all__ = ["MAX_OPENINGS", "MAX_RECTANGLES", "Network", "Opening", "Rect", "Vec"]
 
-MAX_RECTANGLES = 20_000
+MAX_RECTANGLES = 5_000   # the build is O(bands x rectangles) at worst
+MAX_OPENINGS = 1_000
 
 Vec = tuple[mpq, mpq]
 Rect = tuple[mpq, mpq, mpq, mpq]       # (x0, y0, x1, y1)
@@ -170,6 +171,8 @@ class Network:
             if not (x0 < x1 and y0 < y1):
                 raise InvalidNetwork("needs x0 < x1 and y0 < y1", field=where)
             rects.append((x0, y0, x1, y1))
+        if len(openings) > MAX_OPENINGS:
+            raise InvalidNetwork(f"at most {MAX_OPENINGS} openings", field="network.openings")
         net = cls(tuple(rects), ())
         checked = tuple(net._check_opening(j, *o) for j, o in enumerate(openings))
         names = [o.name for o in checked]

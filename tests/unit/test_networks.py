@@ -133,6 +133,9 @@ def test_cross_and_variable_width_chain_build():
 
 @pytest.mark.parametrize(("build", "field"), [
     (lambda: Network.build([]), "network.rectangles"),
+    (lambda: Network.build([(0, 0, 1, 1)] * 5001), "network.rectangles"),
+    (lambda: Network.build([(0, 0, 1, 1)], [("a", (0, 0), (0, 1))] * 1001),
+     "network.openings"),
     (lambda: Network.build([(0, 0, 0, 1)]), "network.rectangles[0]"),
     (lambda: Network.build([(0, 0, 1, 1), (1, 0, 2)]), "network.rectangles[1]"),
     (lambda: Network.build([(0, 0, 2, 1)], [("a", (1, 0), (1, 1))]), "network.openings[0]"),
