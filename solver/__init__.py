@@ -7,10 +7,11 @@ are loaded on first use (PEP 562), so ``import solver.numbers.parse`` or
 
 from __future__ import annotations
 
-import importlib
 import sys
 import types
 from typing import TYPE_CHECKING, Any
+
+from solver.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from solver.budgets import Bounds, Budgets, Limits
@@ -74,18 +75,7 @@ _HOME = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    """Load a public name from its module on first use (PEP 562)."""
-    home = _HOME.get(name)
-    if home is None:
-        raise AttributeError(f"module 'solver' has no attribute {name!r}")
-    value = getattr(importlib.import_module(home), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
+__getattr__, __dir__ = lazy_exports(__name__, _HOME, __all__)
 
 
 class _Facade(types.ModuleType):
