@@ -42,6 +42,7 @@ __all__ = [
     "MAX_SEGMENTS",
     "BudgetsIn",
     "ChainIn",
+    "CircularJointIn",
     "HeightsSpecIn",
     "JobRequest",
     "OrbitsJob",
@@ -189,7 +190,12 @@ _ANGLE = _number("an angle", ANGLE_PATTERN,
                 "the angle alpha in radians, c*pi with c rational and 0 < c < 1/2 "
                 "(\"pi/4\", \"3*pi/8\"), or atan(x) for a real algebraic x > 0", "pi/4", None)
 
+_RADIUS = _number("an exact rational", RATIONAL_PATTERN,
+                 f"the inner radius r >= 0 of a circular joint (outer radius r + 1): "
+                 f"{_RATIONAL_TEXT}", "1/2", {"minimum": 0})
+
 Length = Annotated[int | str, _LENGTH[0], _LENGTH[1]]
+Radius = Annotated[int | str, _RADIUS[0], _RADIUS[1]]
 Height = Annotated[int | str, _HEIGHT[0], _HEIGHT[1]]
 Coordinate = Annotated[int | str, _COORDINATE[0], _COORDINATE[1]]
 Bound = Annotated[int | str, _BOUND[0], _BOUND[1]]
@@ -216,6 +222,20 @@ PARTITION_EXAMPLE: dict[str, Any] = {
 FREE_EXAMPLE: dict[str, Any] = {"point": ["5/2", "1/3"], "velocity": ["3/2", "-1"]}
 
 
+class CircularJointIn(BaseModel):
+    """A circular joint: the quarter annulus of inner radius ``r`` and outer radius
+    ``r + 1`` whose walls continue the two pipes tangentially (docs/joints.md)."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [{"inner_radius": "1/2"}]})
+
+    inner_radius: Radius
+
+
+Joint = Annotated[Union[Literal["square"], CircularJointIn],
+                  Field(description="'square' or {\"inner_radius\": r}")]
+
+
 class ChainIn(BaseModel):
     """Segments R1..Rk of width 1: ``k`` exact lengths, ``k-1`` turns, and the exit.
 
@@ -235,6 +255,14 @@ class ChainIn(BaseModel):
                     "the pipe they make must not overlap or touch itself")
     exit: Literal["end", "left", "right"] = Field(
         default="end", description="the far end face of Rk, or a window in a side wall")
+    joints: list[Joint] = Field(
+        default_factory=list, max_length=MAX_SEGMENTS - 1,
+        description="optional (docs/joints.md): exactly k-1 joints, one per turn, each "
+                    "'square' (the junction square, as when joints is left out) or a circular "
+                    "joint {\"inner_radius\": r}; each length must leave room for its joints "
+                    "(Li >= 1 + r(i-1) + r(i)).  Circular joints are decided (decide, batch) "
+                    "and drawn with a y0 (render); partitions, proofs, orbits, atlases and "
+                    "free starts refuse them with a 422 naming chain.joints")
 
 
 Heading = Annotated[Literal["up", "down"], Field(description="up (the default) or down; "

@@ -117,7 +117,8 @@ def answer_json(query: Query) -> dict[str, Any]:
         if query.spec.joints is not None:
             from solver.decide import decide
 
-            return decision_json(decide(query.spec, budget=query.crossings))
+            return decision_json(decide(query.spec, budget=query.crossings,
+                                        trace=query.trace))
         return decision_json(run(query.spec.chain, query.spec.start, budget=query.crossings,
                                  trace_cap=query.trace))
     if isinstance(query, q.PartitionQuery):

@@ -32,5 +32,5 @@ def decide(spec: object, *, budget: int = DEFAULT_LIMITS.crossings, trace: int |
         from solver.joints import run_joints
 
         return run_joints(query.spec.joints, query.spec.start,  # type: ignore[return-value,arg-type]
-                          budget=query.crossings)
+                          budget=query.crossings, trace_cap=query.trace)
     return run(query.spec.chain, query.spec.start, budget=query.crossings, trace_cap=query.trace)

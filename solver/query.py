@@ -268,7 +268,12 @@ def _partition(obj: object, options: Mapping[str, object], bounds: Bounds) -> Pa
 
 
 def _render(obj: object, options: Mapping[str, object], bounds: Bounds) -> RenderQuery:
-    return RenderQuery(parse_spec(obj, need_y0=False))
+    spec = parse_spec(obj, need_y0=False, joints=True)
+    if spec.joints is not None and spec.start is None:
+        raise InvalidChain("the partition strip (a render without start.y0) is not drawn with "
+                           "circular joints yet: give start.y0 to draw the trajectory",
+                           field="chain.joints")
+    return RenderQuery(spec)
 
 
 def chain_and_heading(obj: object, *, what: str) -> tuple[Chain, str]:

@@ -6,13 +6,16 @@ and converted only to place ink.  Outcome colours are fixed so that pictures com
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from html import escape
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from solver.engine import Decision
 from solver.geometry import Chain
 from solver.partition import Partition
+
+if TYPE_CHECKING:
+    from solver.joints import JointDecision
 
 __all__ = ["COLOURS", "escape_map_svg", "partition_svg", "spec_svg", "trajectory_svg"]
 
@@ -31,13 +34,18 @@ def _frame(points: Sequence[tuple[float, float]], width: int, margin: float
     return min(xs), max(ys), scale, height
 
 
-def trajectory_svg(chain: Chain, decision: Decision | None = None, *,
+def trajectory_svg(chain: Chain, decision: Decision | JointDecision | None = None, *,
                    start: tuple[Any, Any] | None = None, width: int = 640,
-                   title: str = "") -> str:
+                   title: str = "", rounded: Mapping[Any, tuple[Any, Any]] | None = None
+                   ) -> str:
     """The pipe (walls black, openings blue, corners dotted) and the robot's path.
 
-    ``decision`` should carry a trace (``run(..., trace_cap=N)``); ``start`` is its first
-    point.  The final event is marked in the outcome's colour.
+    ``decision`` (a :class:`~solver.engine.Decision`, or a joints decision whose points
+    may be certified balls, drawn at their midpoints) should carry a trace
+    (``run(..., trace_cap=N)``); ``start`` is its first point.  The final event is marked
+    in the outcome's colour.  ``rounded`` maps a vertex that a circular joint rounds off
+    to its arc's ``(radius, centre)`` (:attr:`solver.joints.JointChain.rounded`): the
+    outline then draws SVG arcs there, and the path's chords cross the annulus.
     """
     margin = 20.0
     ring = [(float(x), float(y)) for x, y in chain.polygon]
@@ -49,13 +57,21 @@ def trajectory_svg(chain: Chain, decision: Decision | None = None, *,
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
              f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">',
              '<rect width="100%" height="100%" fill="white"/>']
-    pts = " ".join(f"{a:.2f},{b:.2f}" for a, b in (px(p) for p in chain.polygon))
-    parts.append(f'<polygon points="{pts}" fill="#f5f5f5" stroke="{_WALL}" stroke-width="2"/>')
+    arcs = rounded or {}
+    if arcs:
+        outline = _rounded_outline(chain.polygon, arcs, px, scale)
+        parts.append(f'<path d="{outline}" fill="#f5f5f5" stroke="{_WALL}" stroke-width="2"/>')
+    else:
+        pts = " ".join(f"{a:.2f},{b:.2f}" for a, b in (px(p) for p in chain.polygon))
+        parts.append(f'<polygon points="{pts}" fill="#f5f5f5" stroke="{_WALL}" '
+                     'stroke-width="2"/>')
     for a, b in chain.openings:
         (ax, ay), (bx, by) = px(a), px(b)
         parts.append(f'<line x1="{ax:.2f}" y1="{ay:.2f}" x2="{bx:.2f}" y2="{by:.2f}" '
                      f'stroke="{_OPENING}" stroke-width="4" stroke-dasharray="6 3"/>')
     for v in chain.polygon:
+        if tuple(v) in arcs:
+            continue                # a rounded corner is no corner
         cx, cy = px(v)
         parts.append(f'<circle cx="{cx:.2f}" cy="{cy:.2f}" r="2.5" fill="{_WALL}"/>')
     if decision is not None:
@@ -79,6 +95,41 @@ def trajectory_svg(chain: Chain, decision: Decision | None = None, *,
                      f'{escape(title + (": " if title else "") + label)}</text>')
     parts.append("</svg>")
     return "\n".join(parts)
+
+
+def _rounded_outline(ring: Sequence[tuple[Any, Any]], arcs: Mapping[Any, tuple[Any, Any]],
+                     px: Any, scale: float) -> str:
+    """The SVG path of the pipe's outline, each rounded vertex replaced by its quarter arc.
+
+    The arc of radius ``rho`` meets the vertex's two (axis-parallel) edges at ``rho`` from
+    the vertex, so its ends are exact; the sweep flag is the sign of the turn from the
+    first end to the second about the centre, in screen coordinates (y down)."""
+    out: list[str] = []
+    n = len(ring)
+    for j, v in enumerate(ring):
+        v = tuple(v)
+        if v not in arcs:
+            out.append(f"{'L' if out else 'M'} {_xy(px(v))}")
+            continue
+        rho, centre = arcs[v]
+        ends = [_toward(v, tuple(ring[(j + d) % n]), rho) for d in (-1, 1)]
+        out.append(f"{'L' if out else 'M'} {_xy(px(ends[0]))}")
+        (ax, ay), (bx, by), (cx, cy) = px(ends[0]), px(ends[1]), px(centre)
+        sweep = 1 if (ax - cx) * (by - cy) - (ay - cy) * (bx - cx) > 0 else 0
+        radius = float(rho) * scale
+        out.append(f"A {radius:.2f} {radius:.2f} 0 0 {sweep} {_xy(px(ends[1]))}")
+    return " ".join(out) + " Z"
+
+
+def _toward(v: tuple[Any, Any], w: tuple[Any, Any], d: Any) -> tuple[Any, Any]:
+    """The point at distance ``d`` from ``v`` towards ``w`` on an axis-parallel edge."""
+    sx = (w[0] > v[0]) - (w[0] < v[0])
+    sy = (w[1] > v[1]) - (w[1] < v[1])
+    return v[0] + sx * d, v[1] + sy * d
+
+
+def _xy(p: tuple[float, float]) -> str:
+    return f"{p[0]:.2f},{p[1]:.2f}"
 
 
 def partition_svg(p: Partition, *, width: int = 640, title: str = "") -> str:
@@ -145,7 +196,14 @@ def spec_svg(obj: object, *, trace_cap: int = 5000) -> str:
     if spec.start is None:
         p = partition(spec.chain, spec.slope, spec.heading)
         return partition_svg(p, title=f"slope {spec.canonical()['start']['slope']}")
-    d = run(spec.chain, spec.start, trace_cap=trace_cap)
     first = ((0, spec.start.y0) if isinstance(spec.start, EntranceStart)
              else spec.start.point)
+    if spec.joints is not None:
+        # circular joints (docs/joints.md): the joints engine's certified trace, and arcs
+        from solver.joints import run_joints
+
+        assert isinstance(spec.start, EntranceStart)
+        jd = run_joints(spec.joints, spec.start, trace_cap=trace_cap)
+        return trajectory_svg(spec.chain, jd, start=first, rounded=spec.joints.rounded)
+    d = run(spec.chain, spec.start, trace_cap=trace_cap)
     return trajectory_svg(spec.chain, d, start=first)

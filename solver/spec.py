@@ -91,9 +91,27 @@ def parse_heading(value: object, *, where: str = "start.heading") -> str:
     return value
 
 
-def parse_chain(obj: object) -> Chain:
-    """Validate ``{"lengths": [...], "turns": [...], "exit": ...}`` into a :class:`Chain`."""
-    m = json_object(obj, "chain", {"lengths", "turns", "exit"}, null_is_absent=False)
+CIRCULAR_ONLY_IN = ("circular joints are decided by 'decide' and drawn by 'render' with a "
+                    "y0 only (not yet by partitions, proofs, orbits, atlases or maps)")
+
+
+def parse_chain(obj: object, *, what: str = CIRCULAR_ONLY_IN) -> Chain:
+    """Validate ``{"lengths": [...], "turns": [...], "exit": ...}`` into a :class:`Chain`.
+
+    ``joints`` may be given, but only square ones (the square chain itself): a query that
+    reads a chain this way cannot take a circular joint, and refuses one (``what`` says
+    where they are taken) rather than ignore it.  :func:`parse_spec` reads circular joints.
+    """
+    m = json_object(obj, "chain", {"lengths", "turns", "exit", "joints"}, null_is_absent=False)
+    if "joints" in m:
+        from solver.joints import JointChain, parse_joints
+
+        radii = parse_joints(m["joints"])
+        chain = parse_chain({key: v for key, v in m.items() if key != "joints"})
+        if any(r is not None for r in radii):
+            raise InvalidChain(what, field="chain.joints")
+        JointChain.build(chain, radii)          # names a wrong count
+        return chain
     lengths_obj = m.get("lengths")
     if not isinstance(lengths_obj, list):
         raise InvalidChain("must be a list of exact lengths", field="chain.lengths")
@@ -138,20 +156,13 @@ def parse_spec(obj: object, *, need_y0: bool = True, joints: bool = False) -> Sp
     if "start" not in m:
         raise InvalidStart("is required", field="start")
     chain_obj, joint_chain = m["chain"], None
-    if isinstance(chain_obj, Mapping) and chain_obj.get("joints") is not None:
+    if joints and isinstance(chain_obj, Mapping) and chain_obj.get("joints") is not None:
         from solver.joints import JointChain, parse_joints
 
         radii = parse_joints(chain_obj["joints"])
-        chain_obj = {key: v for key, v in chain_obj.items() if key != "joints"}
-        chain = parse_chain(chain_obj)
-        if any(r is not None for r in radii):
-            if not joints:
-                raise InvalidChain("circular joints are decided by 'decide' only (not yet "
-                                   "by partitions, proofs, orbits or pictures)",
-                                   field="chain.joints")
-            joint_chain = JointChain.build(chain, radii)
-        elif len(radii) != chain.k - 1:
-            JointChain.build(chain, radii)      # names the wrong count
+        chain = parse_chain({key: v for key, v in chain_obj.items() if key != "joints"})
+        jc = JointChain.build(chain, radii)     # names a wrong count, a short length
+        joint_chain = jc if jc.circular else None
     else:
         chain = parse_chain(chain_obj)
     start = m["start"]

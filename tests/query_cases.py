@@ -22,6 +22,12 @@ SPEC = {"chain": CHAIN, "start": {"y0": "1/3", "slope": "3/2", "heading": "up"}}
 NO_Y0 = {"chain": ONE, "start": {"slope": "1", "heading": "up"}}
 FREE = {"chain": CHAIN, "start": {"point": ["5/2", "1/3"], "velocity": ["1", "1"]}}
 SIDEWAYS = {"heading": "sideways"}
+# circular joints (docs/joints.md): decided and drawn with a y0; every other query refuses them
+JOINTED = {**CHAIN, "joints": [{"inner_radius": "1/2"}]}
+JOINT_SPEC = {"chain": JOINTED, "start": {"y0": "1/3", "slope": "sqrt(2)", "heading": "up"}}
+JOINT_NO_Y0 = {"chain": JOINTED, "start": {"slope": "1", "heading": "up"}}
+CIRCULAR_ONLY = ("circular joints are decided by 'decide' and drawn by 'render' with a y0 only "
+                 "(not yet by partitions, proofs, orbits, atlases or maps)")
 MAX_CROSSINGS = 10_000_000
 
 
@@ -92,7 +98,31 @@ CASES: tuple[Case, ...] = (
          error=("budget", f"must be an integer in [1, {MAX_CROSSINGS}] (got 'lots')")),
     Case("negative-trace", "decide", SPEC, {"trace": -1},
          error=("trace", "must be an integer in [0, 100000] (got -1)")),
+    Case("joints", "decide", JOINT_SPEC,
+         check=lambda q: q.spec.joints is not None and q.spec.joints.radii == (mpq(1, 2),)),
+    Case("joints-rational", "decide",
+         {"chain": JOINTED, "start": {"y0": "1/3", "slope": "3/4"}}, {"trace": 4},
+         check=lambda q: q.spec.joints is not None and q.trace == 4),
+    Case("joints-all-square", "decide", {**SPEC, "chain": {**CHAIN, "joints": ["square"]}},
+         check=lambda q: q.spec.joints is None),
+    Case("joints-negative-radius", "decide",
+         {**JOINT_SPEC, "chain": {**CHAIN, "joints": [{"inner_radius": "-1"}]}},
+         error=("chain.joints[0].inner_radius", "must be >= 0 (got -1)")),
+    Case("joints-wrong-count", "decide",
+         {**JOINT_SPEC, "chain": {**CHAIN, "joints": ["square", "square"]}},
+         error=("chain.joints", "a chain of 2 segments needs 1 joints (got 2)")),
+    Case("joints-bad-entry", "decide",
+         {**JOINT_SPEC, "chain": {**CHAIN, "joints": ["round"]}},
+         error=("chain.joints[0]", "must be 'square' or {\"inner_radius\": r}")),
+    Case("joints-too-short", "decide",
+         {**JOINT_SPEC, "chain": {**CHAIN, "joints": [{"inner_radius": "5"}]}},
+         error=("chain.lengths[0]", "must be >= 6 to carry its joints (the straight part "
+                                    "between them would be -1; got 5)")),
+    Case("joints-free-start", "decide",
+         {"chain": JOINTED, "start": {"point": ["5/2", "1/3"], "velocity": ["1", "1"]}},
+         error=("start.point", "a free start is not supported with circular joints yet")),
     # -- partition ---------------------------------------------------------------------------
+    Case("joints", "partition", JOINT_NO_Y0, error=("chain.joints", CIRCULAR_ONLY)),
     Case("good", "partition", NO_Y0, {"budget": 7}, check=lambda q: q.crossings == 7),
     Case("y0-given", "partition", SPEC, error=("start.y0", "must be absent for a partition")),
     Case("free-start", "partition", FREE,
@@ -107,8 +137,18 @@ CASES: tuple[Case, ...] = (
     Case("bad-heading", "render", {"chain": ONE, "start": {"slope": "1", **SIDEWAYS}},
          error=("start.heading", HEADING)),
     Case("unknown-chain-key", "render", {**NO_Y0, "chain": {**ONE, "width": 2}},
-         error=("chain.width", "unknown key (allowed: exit, lengths, turns)")),
+         error=("chain.width", "unknown key (allowed: exit, joints, lengths, turns)")),
+    Case("joints", "render", JOINT_SPEC, check=lambda q: q.spec.joints is not None),
+    Case("joints-strip", "render", JOINT_NO_Y0,
+         error=("chain.joints", "the partition strip (a render without start.y0) is not drawn "
+                                "with circular joints yet: give start.y0 to draw the "
+                                "trajectory")),
     # -- prove, a fixed slope ----------------------------------------------------------------
+    Case("joints", "prove", _prove(spec=JOINT_NO_Y0),
+         error=("spec.chain.joints", CIRCULAR_ONLY)),
+    Case("joints-range", "prove",
+         _prove(spec={"chain": JOINTED, "start": {}}, slope_range=["1", "2"]),
+         error=("spec.chain.joints", CIRCULAR_ONLY)),
     Case("good", "prove", _prove(outcomes=["exit", "corner", "exit"]),
          check=lambda q: q.slope == 1 and q.outcomes == ("corner", "exit")
          and q.budgets.timeout_ms == 10_000),
@@ -176,6 +216,8 @@ CASES: tuple[Case, ...] = (
          error=("method", "applies only with slope_range (a fixed slope finds its own depth)")),
     # -- orbits ------------------------------------------------------------------------------
     Case("good", "orbits", {"spec": NO_Y0, "period": 2}, check=lambda q: q.period == 2),
+    Case("joints", "orbits", {"spec": JOINT_NO_Y0, "period": 2},
+         error=("spec.chain.joints", CIRCULAR_ONLY)),
     Case("period-zero", "orbits", {"spec": NO_Y0, "period": 0},
          error=("period", "must be an integer in [1, 64] (got 0)")),
     Case("y0-given", "orbits", {"spec": SPEC, "period": 2},
@@ -213,6 +255,8 @@ CASES: tuple[Case, ...] = (
              error=("spec.start.heading", HEADING)),
         Case("bad-length", kind, _atlas(spec={"chain": {"lengths": ["0"]}, "start": {}}),
              error=("spec.chain.lengths[0]", "must be > 0 (got 0)")),
+        Case("joints", kind, _atlas(spec={"chain": JOINTED, "start": {}}),
+             error=("spec.chain.joints", CIRCULAR_ONLY)),
         Case("unknown-key", kind, _atlas(steps=3),
              error=("steps", "unknown key (allowed: budget, slopes, spec)")),
     )),
@@ -229,6 +273,8 @@ CASES: tuple[Case, ...] = (
          {"slopes": "1:2:3"}, error=("start.speed", START_KEYS)),
     Case("slope-given", "map", {"chain": CHAIN, "start": {"slope": "1"}}, {"slopes": "1:2:3"},
          error=("start.slope", "must be absent for an escape map (it is over slopes)")),
+    Case("joints", "map", {"chain": JOINTED, "start": {}}, {"slopes": "1:2:3"},
+         error=("chain.joints", CIRCULAR_ONLY)),
     Case("missing-slopes", "map", {"chain": CHAIN, "start": {}},
          error=("slopes", "is required: [A, B, N]")),
     Case("lo-above-hi", "map", {"chain": CHAIN, "start": {}}, {"slopes": "2:1:3"},

@@ -49,10 +49,15 @@ class Crossing:
     vx: Any
     vy: Any
     exact: bool
+    path: tuple[tuple[arb, arb], ...] = ()
 
 
-def cross(r: Any, rho0: Any, vx: Any, vy: Any, prec: int) -> Crossing:
-    """Cross the quarter annulus of inner radius ``r`` from ``(rho0, 0)`` with ``(vx, vy)``."""
+def cross(r: Any, rho0: Any, vx: Any, vy: Any, prec: int, *, points: int = 0) -> Crossing:
+    """Cross the quarter annulus of inner radius ``r`` from ``(rho0, 0)`` with ``(vx, vy)``.
+
+    ``points > 0`` also gives the first ``points`` bounce points (certified balls, for a
+    picture): the ``j``-th is at the polar angle ``phi1 + j * step`` on its wall.
+    """
     big_r = r + 1
     exact = not any(is_ball(x) for x in (rho0, vx, vy))
     if exact:
@@ -85,10 +90,16 @@ def cross(r: Any, rho0: Any, vx: Any, vy: Any, prec: int) -> Crossing:
             phi1, walls = psi0 + acos_outer, ("outer", "inner")
     half_pi = arb.pi() / 2
     n = 0 if sign(half_pi - phi1) <= 0 else floor((half_pi - phi1) / step) + 1
+    path: tuple[tuple[arb, arb], ...] = ()
+    if points > 0:
+        radius = [rr if walls is None or walls[j % 2] == "outer" else r_b for j in range(2)]
+        angles = [phi1 + j * step for j in range(min(n, points))]
+        path = tuple((radius[j % 2] * a.cos(), radius[j % 2] * a.sin())
+                     for j, a in enumerate(angles))
     if exact and not inner and n > 0:
         closed = _exact_outer(big_r, rho0, vx, vy, n)
         if closed is not None:
-            return closed
+            return Crossing(closed.bounces, closed.y, closed.vx, closed.vy, True, path)
     if n == 0:
         psi = psi0
     else:
@@ -99,7 +110,7 @@ def cross(r: Any, rho0: Any, vx: Any, vy: Any, prec: int) -> Crossing:
             psi = last - _acos(h / r_b)
     s = psi.sin()
     sign(s)
-    return Crossing(n, h / s, -s, psi.cos(), False)
+    return Crossing(n, h / s, -s, psi.cos(), False, path)
 
 
 def _exact_straight(r: Any, big_r: Any, rho0: Any, vx: Any, vy: Any) -> Crossing | None:

@@ -3,14 +3,16 @@
 The members of a square chain's answer (``outcome``, ``bounces``, ``at``, ``at_float``,
 ``crossings``, ``itinerary``), and: ``at_exact`` (true: ``at`` holds exact numbers;
 false: ``at`` holds the midpoints of certified balls, whose radii are in ``at_radius``),
-and ``precision`` (the bits of ball arithmetic that decided every comparison).
+and ``precision`` (the bits of ball arithmetic that decided every comparison); with a
+trace, ``trace`` lists the bounce points, each printed as ``at`` is (exact text, or a
+ball's midpoint).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from solver.joints.balls import ball
+from solver.joints.balls import ball, is_ball
 from solver.joints.engine import JointDecision
 from solver.numbers.exact import to_text
 
@@ -26,8 +28,7 @@ def joint_decision_json(d: JointDecision) -> dict[str, Any]:
         out["at_float"] = [float(d.at[0]), float(d.at[1])]
     else:
         balls = [ball(c, d.precision) for c in d.at]
-        digits = max(17, d.precision * 30103 // 100000)
-        out["at"] = [_exact_text(b) or b.mid().str(digits, radius=False) for b in balls]
+        out["at"] = _point_text(d.at, d.precision)
         out["at_radius"] = [b.rad().str(3, radius=False) for b in balls]
         out["at_float"] = [float(b.mid()) for b in balls]
     out["at_exact"] = d.at_exact
@@ -36,7 +37,18 @@ def joint_decision_json(d: JointDecision) -> dict[str, Any]:
     out["precision"] = d.precision
     if d.budget is not None:
         out["budget"] = d.budget
+    if d.trace is not None:
+        out["trace"] = [_point_text(p, d.precision) for p in d.trace]
     return out
+
+
+def _point_text(p: tuple[Any, Any], prec: int) -> list[str]:
+    """A point's exact text, or its balls' midpoints (a radius-0 ball exactly)."""
+    if not any(is_ball(c) for c in p):
+        return [to_text(p[0]), to_text(p[1])]
+    digits = max(17, prec * 30103 // 100000)
+    return [_exact_text(b) or b.mid().str(digits, radius=False)
+            for b in (ball(c, prec) for c in p)]
 
 
 def _exact_text(b: Any) -> str | None:

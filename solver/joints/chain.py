@@ -26,6 +26,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 from gmpy2 import mpq
 
@@ -137,6 +138,25 @@ class JointChain:
             if r > 0:
                 out.add(tuple(f.to_global(length - 1, s)))
         return frozenset(out)  # type: ignore[arg-type]
+
+    @cached_property
+    def rounded(self) -> dict[tuple[mpq, mpq], tuple[mpq, tuple[mpq, mpq]]]:
+        """Each square-chain vertex that a circular joint rounds off, with the arc that
+        replaces it: ``(radius, centre)`` (global).  The outer corner takes the outer arc
+        (radius ``r + 1``), the reflex corner the inner one (radius ``r``, when ``r > 0``);
+        each arc is tangent to the vertex's two edges at ``radius`` from the vertex."""
+        out: dict[tuple[mpq, mpq], tuple[mpq, tuple[mpq, mpq]]] = {}
+        chain = self.chain
+        for i, r in enumerate(self.radii):
+            if r is None:
+                continue
+            f, length = chain.frames[i], chain.lengths[i]
+            s = 1 if chain.turns[i] == "left" else 0
+            centre: Any = f.to_global(*self.centre(i))
+            out[f.to_global(length, 1 - s)] = (r + 1, centre)  # type: ignore[index]
+            if r > 0:
+                out[f.to_global(length - 1, s)] = (r, centre)  # type: ignore[index]
+        return out
 
     @cached_property
     def local_vertices(self) -> tuple[frozenset[tuple[mpq, int]], ...]:

@@ -52,11 +52,18 @@ class JointDecision:
     itinerary: tuple[tuple[int, str], ...]
     precision: int
     budget: dict[str, int] | None = None
+    trace: tuple[tuple[Any, Any], ...] | None = None
 
 
 def run_joints(jc: JointChain, start: EntranceStart, *, budget: int = 100_000,
-               max_prec: int = MAX_PREC) -> JointDecision:
-    """Decide ``start`` in ``jc``: outcome and bounces certified, ``at`` exact or a ball."""
+               max_prec: int = MAX_PREC, trace_cap: int | None = None) -> JointDecision:
+    """Decide ``start`` in ``jc``: outcome and bounces certified, ``at`` exact or a ball.
+
+    ``trace_cap`` records the first that many bounce points (global, exact or balls) in
+    ``trace``: in a straight part the ``j``-th bounce is ``(across0 + j) * r`` along from
+    its start (the fold's own count says how many), in a joint the annulus gives its
+    points, in a square end each step is one.  The path is straight between them.
+    """
     if not isinstance(start, EntranceStart):
         raise TypeError("circular joints take entrance starts only")
     prec = START_PREC
@@ -64,7 +71,7 @@ def run_joints(jc: JointChain, start: EntranceStart, *, budget: int = 100_000,
         try:
             from solver.numbers.certified import precision
             with precision(prec):
-                return _walk(jc, start, prec, budget)
+                return _walk(jc, start, prec, budget, trace_cap)
         except Uncertain:
             if prec >= max_prec:
                 return JointDecision(Outcome.UNDECIDED, 0, None, False, 0, (), prec,
@@ -73,10 +80,19 @@ def run_joints(jc: JointChain, start: EntranceStart, *, budget: int = 100_000,
 
 
 class _Walk:
-    def __init__(self) -> None:
+    def __init__(self, trace_cap: int | None = None) -> None:
         self.bounces = 0
         self.crossings = 0
         self.itinerary: list[tuple[int, str]] = []
+        self.cap = trace_cap or 0
+        self.trace: list[tuple[int, Any, Any]] = []    # (segment, u, w) of each bounce
+
+    def room(self) -> int:
+        return self.cap - len(self.trace)
+
+    def point(self, i: int, u: Any, w: Any) -> None:
+        if self.room() > 0:
+            self.trace.append((i, u, w))
 
     def visit(self, i: int, sigma: int) -> None:
         leg = (i + 1, "forward" if sigma > 0 else "backward")
@@ -84,7 +100,8 @@ class _Walk:
             self.itinerary.append(leg)
 
 
-def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> JointDecision:
+def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int,
+          trace_cap: int | None = None) -> JointDecision:
     chain = jc.chain
     k = chain.k
     slope = start.slope
@@ -97,7 +114,7 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
     u, w = zero, start.y0 * one
     sigma, tau = 1, (1 if start.heading == "up" else -1)
     r: Any = slope
-    walk = _Walk()
+    walk = _Walk(trace_cap)
     walk.visit(0, 1)
     balls = False
 
@@ -108,8 +125,10 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
         f = chain.frames[i]
         at = tuple(lift(o) + u * eu + w * ew for o, eu, ew in zip(f.origin, f.e_u, f.e_w))
         exact = not balls
+        trace = (tuple(_global(chain, j, pu, pw, prec) for j, pu, pw in walk.trace)
+                 if trace_cap is not None else None)
         return JointDecision(outcome, walk.bounces, at, exact, walk.crossings,
-                             tuple(walk.itinerary), prec)
+                             tuple(walk.itinerary), prec, trace=trace)
 
     while True:
         length = lift(lengths[i])
@@ -117,14 +136,17 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
             a, b = jc.straight(i)
             target = lift(as_number(b, field_) if sigma > 0 else as_number(a, field_))
             dist = target - u if sigma > 0 else u - target
+            w0, tau0 = w, tau
             w, tau, n = _fold(w, tau, dist / r)
             walk.bounces += n
+            _straight_points(walk, i, u, w0, sigma, tau0, r, n, lift(one))
             u = target
             if _on_wall(w) and sign(dist) > 0:
                 side = 0 if sign(w) == 0 else 1
                 if (u, side) in verts[i]:
                     return done(Outcome.CORNER, i, u, w)
                 walk.bounces += 1
+                walk.point(i, u, w)
                 tau = -tau
             if sigma > 0:
                 if i == k - 1:
@@ -144,7 +166,7 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
                 r = lift(one) / r
                 part = END
             else:
-                i, u, w, sigma, tau, r, n = _joint_back(jc, i, w, tau, r, prec)
+                i, u, w, sigma, tau, r, n = _joint_back(jc, i, w, tau, r, prec, walk)
                 walk.bounces += n
                 balls = balls or is_ball(w)
                 if _on_wall(w):
@@ -153,6 +175,7 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
                         walk.visit(i, sigma)
                         return done(Outcome.CORNER, i, u, w)
                     walk.bounces += 1
+                    walk.point(i, u, w)
                     tau = -tau
                 part = STRAIGHT
         elif part == END:
@@ -171,7 +194,7 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
             r = lift(one) / r
             part = STRAIGHT
         else:
-            i, u, w, sigma, tau, r, n = _joint_forward(jc, i, w, tau, r, prec)
+            i, u, w, sigma, tau, r, n = _joint_forward(jc, i, w, tau, r, prec, walk)
             walk.bounces += n
             balls = balls or is_ball(w)
             if _on_wall(w):
@@ -181,6 +204,7 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int) -> Joint
                     walk.visit(i, sigma)
                     return done(Outcome.CORNER, i, u, w)
                 walk.bounces += 1
+                walk.point(i, u, w)
                 tau = -tau
             part = STRAIGHT
         walk.crossings += 1
@@ -232,6 +256,7 @@ def _square(walk: _Walk, i: int, u: Any, w: Any, sigma: int, tau: int, c: Any, l
             if w_target == open_side:
                 return "side", u, w, sigma, tau
             walk.bounces += 1
+            walk.point(i, u, w)
             tau = -tau
             continue
         u_end = length if sigma > 0 else c
@@ -241,6 +266,7 @@ def _square(walk: _Walk, i: int, u: Any, w: Any, sigma: int, tau: int, c: Any, l
             if sigma < 0:
                 return "back", u, w, sigma, tau
             walk.bounces += 1
+            walk.point(i, u, w)
             sigma = -sigma
             walk.visit(i, sigma)
             continue
@@ -248,6 +274,7 @@ def _square(walk: _Walk, i: int, u: Any, w: Any, sigma: int, tau: int, c: Any, l
         if (u, w_target) in vertices:
             return "corner", u, w, sigma, tau
         walk.bounces += 1
+        walk.point(i, u, w)
         if sigma > 0:
             # (L, o) of a junction: the far wall reflects, and the robot is on the open side
             sigma = -sigma
@@ -281,8 +308,8 @@ def _directions(du: Any, dw: Any) -> tuple[int, int, Any]:
     return s, t, abs(du) / abs(dw)
 
 
-def _joint_forward(jc: JointChain, i: int, w: Any, tau: int, r: Any, prec: int
-                   ) -> tuple[int, Any, Any, int, int, Any, int]:
+def _joint_forward(jc: JointChain, i: int, w: Any, tau: int, r: Any, prec: int,
+                   walk: _Walk) -> tuple[int, Any, Any, int, int, Any, int]:
     """From the mouth ``u = b_i`` of segment ``i`` through joint ``i`` into ``R(i+1)``."""
     rad = _like(jc.radii[i], w, prec)
     left = jc.chain.turns[i] == "left"
@@ -291,7 +318,9 @@ def _joint_forward(jc: JointChain, i: int, w: Any, tau: int, r: Any, prec: int
         rho0, vx, vy = 1 + rad - w, -dw, du
     else:
         rho0, vx, vy = w + rad, dw, du
-    out = annulus.cross(rad, rho0, vx, vy, prec)
+    out = annulus.cross(rad, rho0, vx, vy, prec, points=walk.room())
+    for x, y in out.path:
+        walk.point(i, *_joint_local(jc, i, x, y, prec))
     rad = _like(rad, out.y, prec)
     if left:
         w2, du2, dw2 = 1 + rad - out.y, -out.vx, -out.vy
@@ -301,8 +330,8 @@ def _joint_forward(jc: JointChain, i: int, w: Any, tau: int, r: Any, prec: int
     return i + 1, _like(jc.radii[i], w2, prec), w2, s, t, r2, out.bounces
 
 
-def _joint_back(jc: JointChain, i: int, w: Any, tau: int, r: Any, prec: int
-                ) -> tuple[int, Any, Any, int, int, Any, int]:
+def _joint_back(jc: JointChain, i: int, w: Any, tau: int, r: Any, prec: int,
+               walk: _Walk) -> tuple[int, Any, Any, int, int, Any, int]:
     """From the mouth ``u = a_i`` of segment ``i`` back through joint ``i - 1``."""
     j = i - 1
     rad = _like(jc.radii[j], w, prec)
@@ -313,7 +342,9 @@ def _joint_back(jc: JointChain, i: int, w: Any, tau: int, r: Any, prec: int
         y0, vx, vy = 1 + rad - w, -du, -dw
     else:
         y0, vx, vy = w + rad, -du, dw
-    out = annulus.cross(rad, y0, vy, vx, prec)
+    out = annulus.cross(rad, y0, vy, vx, prec, points=walk.room())
+    for x, y in out.path:                           # unswapped: joint j's own coordinates
+        walk.point(j, *_joint_local(jc, j, y, x, prec))
     rad = _like(rad, out.y, prec)
     x_e, vx_e, vy_e = out.y, out.vy, out.vx        # unswap: the exit is (x_e, 0)
     if left:
@@ -330,3 +361,34 @@ def _like(value: Any, like: Any, prec: int) -> Any:
     if is_ball(like):
         return ball(value, prec)
     return value + 0 * like
+
+
+def _joint_local(jc: JointChain, i: int, x: Any, y: Any, prec: int) -> tuple[Any, Any]:
+    """Joint ``i``'s canonical point ``(x, y)`` (its centre the origin, the entry mouth on
+    ``y = 0``) in the frame of segment ``i``: a left turn maps ``(x, y)`` to
+    ``centre + (y, -x)``, a right turn to ``centre + (y, x)``."""
+    cu, cw = (ball(c, prec) for c in jc.centre(i))
+    if jc.chain.turns[i] == "left":
+        return cu + y, cw - x
+    return cu + y, cw + x
+
+
+def _straight_points(walk: _Walk, i: int, u: Any, w: Any, sigma: int, tau: int, r: Any,
+                     n: int, one: Any) -> None:
+    """The first bounces of a fold from ``(u, w)``: the ``j``-th is ``(across0 + j) * r``
+    along, on the wall ``w = 1`` or ``0`` (alternating from the one ``tau`` heads to)."""
+    across0 = one - w if tau > 0 else w
+    walls = (one, 0 * one) if tau > 0 else (0 * one, one)
+    for j in range(min(n, walk.room())):
+        along = (across0 + j) * r
+        walk.point(i, u + along if sigma > 0 else u - along, walls[j % 2])
+
+
+def _global(chain: Any, i: int, u: Any, w: Any, prec: int) -> tuple[Any, Any]:
+    """Local ``(u, w)`` of segment ``i`` as a global point (balls when either is one)."""
+    f = chain.frames[i]
+    if is_ball(u) or is_ball(w):
+        u, w = ball(u, prec), ball(w, prec)
+        return tuple(ball(o, prec) + u * eu + w * ew  # type: ignore[return-value]
+                     for o, eu, ew in zip(f.origin, f.e_u, f.e_w))
+    return f.to_global(u, w)
