@@ -83,9 +83,14 @@ def _picture(spec: dict[str, Any], path: Path) -> bool:
     from solver.spec import parse_spec
 
     try:
-        parsed = parse_spec(spec)
+        parsed = parse_spec(spec, joints=True)
     except PipeError:  # a spec that is not a trajectory (e.g. data only)
         return False
+    if parsed.joints is not None:  # circular joints: the joints engine's trace, with arcs
+        from solver.render import spec_svg
+
+        path.write_text(spec_svg(parsed, trace_cap=2000), encoding="utf-8")
+        return True
     d = decide(parsed, trace=2000)
     start = getattr(parsed.start, "point", None) or (0, parsed.start.y0)  # type: ignore[union-attr]
     path.write_text(trajectory_svg(parsed.chain, d, start=start), encoding="utf-8")
@@ -173,6 +178,10 @@ def markdown(results: list[ClaimResult], out: Path) -> str:
             lines += ["", f"**Repair.** {_plain(r.repair.statement)}", "",
                       f"Repair verdict: {_verdict_line(r.repair.check)}.  "
                       f"{_plain(r.repair.check.reason)}"]
+            for art in r.repair.check.evidence.get("artifacts", ()):
+                (pictures / art["name"]).write_text(art["text"], encoding="utf-8")
+                lines += ["", f"Evidence: [{art['name']}](claims/{art['name']}) "
+                              f"({_plain(art['what'])})."]
     page = "\n".join(lines) + "\n"
     out.write_text(page, encoding="utf-8")
     return page

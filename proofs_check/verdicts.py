@@ -176,6 +176,9 @@ def compact(cex: dict[str, Any]) -> str:
         return _plain(json.dumps(keep, separators=(", ", ": "))[:400])
     ch, st = spec["chain"], spec["start"]
     turns = f" turns {', '.join(ch['turns'])};" if ch.get("turns") else ""
+    if ch.get("joints"):  # circular joints (docs/joints.md): r for each circular turn
+        turns += " joints " + ", ".join(
+            j if isinstance(j, str) else f"r = {j['inner_radius']}" for j in ch["joints"]) + ";"
     if "point" in st:
         start = f"start at ({', '.join(st['point'])}) velocity ({', '.join(st['velocity'])})"
     else:

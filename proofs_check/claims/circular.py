@@ -50,6 +50,85 @@ def _circle_queries() -> list[dict[str, Any]]:
     return out
 
 
+def _lemma_queries() -> list[dict[str, Any]]:
+    """The joint lemma (the repair), for a quarter annulus of any inner radius ``r >= 0``.
+
+    Canonical coordinates of a joint (docs/joints.md, ``solver/joints/annulus.py``): the
+    centre is the origin, the annulus is ``r^2 <= x^2 + y^2 <= (r+1)^2`` with ``x, y >= 0``,
+    the entry mouth is ``y = 0, r <= x <= r+1`` and the far mouth ``x = 0, r <= y <= r+1``.
+    ``L = x vy - y vx`` is the angular momentum about the centre.  Each query asserts the
+    negation of one step, so ``unsat`` proves the step for every real ``r >= 0`` (hence for
+    every joint of every chain), every point and every velocity:
+
+    1. a reflection off the inner wall (``|p| = r > 0``) or the outer wall
+       (``|p| = r + 1``) keeps the sign of ``L`` (the reflected velocity, times ``|p|^2``
+       to stay polynomial, is ``v |p|^2 - 2 (v . p) p``);
+    2. free flight keeps ``L`` (``(p + t v) x v = p x v``);
+    3. ``L > 0`` at the entry mouth for a robot moving in (``vy > 0``, ``x > 0``: the point
+       ``x = 0`` exists only for ``r = 0`` and is the centre, a corner), and ``L < 0`` at
+       the far mouth for one moving in backwards (``vx > 0``, ``y > 0``);
+    4. a robot at the mouth it came in by, moving out through it, has the opposite sign;
+    5. with ``L != 0`` the line never meets the centre (the corner of a joint of radius 0).
+
+    With 1-2, ``L`` keeps the sign it had at the mouth (3) for the whole crossing, so by 4
+    the robot never leaves by the mouth it entered, and by 5 meets no corner inside.  Its
+    polar angle moves monotonically (``d theta / dt = L / |p|^2``, at least
+    ``|L| / (r+1)^2`` in size), so it leaves by the other mouth within
+    ``(pi/2) (r+1)^2 / |L|``: a circular joint never sends the robot back.
+    """
+    r, x, y, vx, vy, t = z3.Reals("r x y vx vy t")
+    mom = x * vy - y * vx
+    pp = x * x + y * y
+    k = 2 * (vx * x + vy * y)
+    wx, wy = vx * pp - k * x, vy * pp - k * y          # reflected velocity times |p|^2
+    reflected = x * wy - y * wx
+    out = []
+
+    def negation(name: str, meaning: str, *facts: Any) -> None:
+        """``facts``: the hypotheses, then the negated conclusion.  The hypotheses alone
+        must be satisfiable (the step is not vacuous), and are checked to be."""
+        sol = z3.Solver()
+        sol.add(*facts)
+        q = query_json(name, sol, "QF_NRA", meaning)
+        hyp = z3.Solver()
+        hyp.add(*facts[:-1])
+        q["hypotheses"] = query_json(f"{name}: hypotheses", hyp, "QF_NRA",
+                                     "the hypotheses alone (expected sat)")["status"]
+        out.append(q)
+
+    negation("inner wall keeps the sign",
+             "a reflection off the inner wall |p| = r > 0 keeps the sign of L = x vy - y vx",
+             r > 0, pp == r * r, mom != 0, mom * reflected <= 0)
+    negation("outer wall keeps the sign",
+             "a reflection off the outer wall |p| = r + 1 (r >= 0) keeps the sign of L",
+             r >= 0, pp == (r + 1) * (r + 1), mom != 0, mom * reflected <= 0)
+    negation("free flight keeps it", "between bounces L is constant: (p + t v) x v = p x v",
+             (x + t * vx) * vy - (y + t * vy) * vx != mom)
+    negation("nonzero at the entry mouth",
+             "entering by y = 0, r <= x <= r + 1, x > 0, with vy > 0: L > 0",
+             r >= 0, y == 0, x >= r, x <= r + 1, x > 0, vy > 0, mom <= 0)
+    negation("nonzero at the far mouth",
+             "entering backwards by x = 0, r <= y <= r + 1, y > 0, with vx > 0: L < 0",
+             r >= 0, x == 0, y >= r, y <= r + 1, y > 0, vx > 0, mom >= 0)
+    negation("not out by the entry mouth",
+             "with L > 0 a robot on the entry mouth (y = 0, x > 0) cannot move out (vy < 0)",
+             y == 0, x > 0, vy < 0, mom > 0)
+    negation("not out by the far mouth",
+             "with L < 0 a robot on the far mouth (x = 0, y > 0) cannot move out (vx < 0)",
+             x == 0, y > 0, vx < 0, mom < 0)
+    negation("the line avoids the centre",
+             "with L != 0 the robot's line never passes through the centre",
+             mom != 0, x + t * vx == 0, y + t * vy == 0)
+    return out
+
+
+def lemma_smtlib() -> str:
+    """The lemma's SMT-LIB, one query after another (``docs/claims/`` keeps a copy)."""
+    parts = [f"; --- {q['query']}: {q['meaning']} (expected: unsat)\n{q['smtlib']}"
+             for q in _lemma_queries()]
+    return "\n".join(parts)
+
+
 def _circle_instance() -> dict[str, Any]:
     """The proof's 'strictly larger angle with the tangent', at a rational point of a circle."""
     p = (mpq(3, 5), mpq(4, 5))
@@ -150,20 +229,36 @@ def circular() -> Found:
         None,
         {"last_pipe_alone": {k: case7[k] for k in ("spec", "outcome", "bounces", "at")}},
     )
+    engine = _all_circular_class()
+    lemma = _lemma_queries()
     rep = proved_if_unsat(
-        queries,
+        [*lemma, *queries],
         "definition: Z3 QF_NRA",
-        "Z3: reflection off either circle of a concentric annulus keeps the "
-        "angular momentum about the centre and the tangential component of "
-        "the velocity",
+        "Z3 proves the joint lemma for a symbolic inner radius r >= 0, so for every joint "
+        "of every chain: the angular momentum about the centre is nonzero at either mouth, "
+        "keeps its sign in free flight and through every reflection off either wall, and "
+        "would have the opposite sign for a robot leaving by the mouth it entered; its line "
+        "avoids the centre.  The polar angle then moves monotonically, so the robot leaves "
+        "by the other mouth in finite time (each step's hypotheses are satisfiable: none is "
+        "vacuous).  In the straight pipes a reflection flips only the across component, "
+        "so from the entrance the robot only moves forward and reaches the "
+        "exit face, where it exits or meets one of its ends.  Second route: the engine's "
+        "class check (no start there is returned or trapped)",
+        {"artifacts": [{"name": "sec-circular-theorem-lemma.smt2",
+                        "what": "the joint lemma's SMT-LIB (each query expected unsat)",
+                        "text": lemma_smtlib()}]},
+        agree=engine.verdict is Verdict.CHECKED and all(q["hypotheses"] == "sat"
+                                                         for q in lemma),
     )
     return Found(
         main,
         Repair(
-            "In a concentric annular joint, specular reflection off either wall keeps the angular "
-            "momentum about the joint's centre (and the velocity's tangential component), so a "
-            "robot that enters with nonzero angular momentum advances monotonically through the "
-            "joint and never reverses inside it",
+            "With every turn a circular joint (any inner radii r >= 0 that the lengths carry) "
+            "and the exit at the end face, every start from the entrance exits or stops at a "
+            "corner: an end of the exit face, or the centre of a joint of radius 0 (finitely "
+            "many heights per slope).  The reason is the joint lemma: a circular joint never "
+            "sends the robot back, since the angular momentum about its centre is nonzero at "
+            "the mouth and keeps its sign through every reflection off either wall",
             rep,
         ),
         (
@@ -174,7 +269,7 @@ def circular() -> Found:
             ),
             Reading("terminal exit = side window of the last unit with a closed end face", window),
             Reading("corners ignored: every start from the entrance exits or stops at a corner",
-                    _all_circular_class()),
+                    engine),
         ),
     )
 

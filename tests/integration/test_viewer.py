@@ -80,3 +80,26 @@ def test_page_updates_when_the_slope_changes(server, tmp_path):
         if os.environ.get("PIPECHAIN_SCREENSHOT"):
             shutil.copy(shot, os.environ["PIPECHAIN_SCREENSHOT"])
         browser.close()
+
+
+def test_page_draws_circular_joints_as_arcs(server):
+    """Circular joints (docs/joints.md): the picture's outline has SVG arcs, the strip says
+    it is not drawn, and a bad radius shows the API's error beside the joints field."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS, headless=True)
+        page = browser.new_page(viewport={"width": 1000, "height": 1100})
+        page.goto(server + "/")
+        page.wait_for_function("document.querySelector('#picture svg') !== null")
+        page.fill("#joints", "1/2, square")
+        page.wait_for_function(
+            "(document.querySelector('#picture path') || {getAttribute: () => ''})"
+            ".getAttribute('d').includes(' A ')")
+        assert "not drawn with circular joints" in page.inner_text("#strip")
+        assert page.inner_text("#outcome").split()[0] in {"exit", "returned", "corner"}
+        page.fill("#joints", "-1, square")
+        page.wait_for_function(
+            "document.querySelector('.error[data-for=joints]').innerText.length > 0")
+        assert "chain.joints[0].inner_radius" in page.inner_text(".error[data-for=joints]")
+        browser.close()

@@ -8,11 +8,9 @@ extension exact), and those cases are counted, not compared.
 
 from __future__ import annotations
 
-import os
 import random
 from fractions import Fraction
 
-import pytest
 import sympy
 from flint import arb
 from gmpy2 import mpq
@@ -23,10 +21,9 @@ from solver.engine import EntranceStart, Outcome
 from solver.geometry import Chain
 from solver.joints import JointChain, run_joints
 from solver.numbers.exact import from_sympy
+from tests.budget import examples
 from tests.joints_random import random_spec
 from tests.joints_reference import simulate
-
-FAST = os.environ.get("PIPECHAIN_TEST_FAST") == "1"
 
 
 def _fr(q: mpq) -> Fraction:
@@ -72,27 +69,23 @@ def _compare(n: int, seed: int, *, quadratic: bool = False) -> dict[str, int]:
     return counts
 
 
-def test_agrees_on_random_mixed_chains():
-    counts = _compare(150 if FAST else 400, 1)
-    assert counts["engine_undecided"] == 0, counts
-    assert counts["agree"] >= 0.97 * counts["specs"], counts
-
-
-@pytest.mark.slow
 def test_agrees_on_2000_random_mixed_chains():
-    counts = _compare(2000, 2026)
+    """2,000 random mixed chains under ``make test`` (200 under ``make test-fast``): every
+    one the reference decides agrees, the engine decides all, and the reference leaves
+    at most 2% undecided (docs/joints.md has the counts)."""
+    counts = _compare(examples(2000), 2026)
     print(counts)
     assert counts["engine_undecided"] == 0, counts
     assert counts["agree"] >= 0.98 * counts["specs"], counts
 
 
 def test_agrees_with_quadratic_slopes():
-    counts = _compare(40 if FAST else 120, 5, quadratic=True)
+    counts = _compare(examples(200), 5, quadratic=True)
     assert counts["engine_undecided"] == 0, counts
     assert counts["agree"] >= 0.95 * counts["specs"], counts
 
 
-@settings(max_examples=10 if FAST else 60)
+@settings(max_examples=examples(60))
 @given(st.lists(st.tuples(st.sampled_from(["left", "right"]),
                           st.fractions(min_value=0, max_value=3, max_denominator=4)),
                 min_size=1, max_size=4),
