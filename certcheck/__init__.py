@@ -79,6 +79,9 @@ def _check(answer: dict[str, Any]) -> str:
     if not isinstance(cert, dict) or cert.get("format") != FORMAT:
         raise Reject(f"format must be {FORMAT!r}")
     chain = spec["chain"]
+    if any(j != "square" for j in chain.get("joints") or []):
+        # a certificate covers the square chain only: never accept one for circular joints
+        raise Unsupported("circular joints (chain.joints)")
     ch = Chain([parse_rational(x) for x in chain["lengths"]], list(chain.get("turns", [])),
                chain.get("exit", "end"))
     start = spec["start"]

@@ -189,10 +189,20 @@ def spec_svg(obj: object, *, trace_cap: int = 5000) -> str:
     """SVG of a spec (JSON, or a parsed :class:`~solver.spec.Spec`): with ``start.y0`` its
     trajectory, without it the partition strip too."""
     from solver.engine import EntranceStart, run
+    from solver.errors import InvalidChain
     from solver.partition import partition
-    from solver.spec import Spec, parse_spec
+    from solver.query import RenderQuery, parse_query
+    from solver.spec import Spec
 
-    spec = obj if isinstance(obj, Spec) else parse_spec(obj, need_y0=False)
+    if isinstance(obj, Spec):
+        spec = obj
+        if spec.joints is not None and spec.start is None:
+            raise InvalidChain("the partition strip is not drawn with circular joints yet",
+                               field="chain.joints")
+    else:
+        query = parse_query(obj, kind="render")         # the one edge parser
+        assert isinstance(query, RenderQuery)
+        spec = query.spec
     if spec.start is None:
         p = partition(spec.chain, spec.slope, spec.heading)
         return partition_svg(p, title=f"slope {spec.canonical()['start']['slope']}")

@@ -1,15 +1,21 @@
-"""Random mixed chains with joints, shared by the joints property tests."""
+"""Random mixed chains with joints, and their comparison with the ball reference, shared by
+the joints property tests and ``bench/joints.py``."""
 
 from __future__ import annotations
 
 import random
 from fractions import Fraction
 
+import sympy
+from flint import arb
 from gmpy2 import mpq
 
+from solver.engine import EntranceStart, Outcome
 from solver.errors import InvalidChain
 from solver.geometry import Chain
-from solver.joints import JointChain
+from solver.joints import JointChain, run_joints
+from solver.numbers.exact import from_sympy
+from tests.joints_reference import simulate
 
 
 def random_spec(rng: random.Random) -> tuple[JointChain, Fraction, Fraction, str] | None:
@@ -37,3 +43,57 @@ def random_spec(rng: random.Random) -> tuple[JointChain, Fraction, Fraction, str
     y0 = Fraction(rng.randint(1, 11), 12)
     slope = Fraction(rng.randint(1, 12), rng.randint(1, 7))
     return jc, y0, slope, rng.choice(["up", "down"])
+
+
+def _fr(q: mpq) -> Fraction:
+    return Fraction(int(q.numerator), int(q.denominator))
+
+
+def _sqrt_slope(m: int, s: Fraction):
+    def ball(prec: int) -> arb:
+        return arb(m).sqrt() * s.numerator / s.denominator
+    return ball
+
+
+def compare(n: int, seed: int, *, quadratic: bool = False, strict: bool = True
+            ) -> dict[str, int]:
+    """``n`` random specs (``seed``) through the engine and the reference.
+
+    Outcome and bounce count must agree where both decide: ``strict`` asserts it, else
+    the disagreements are counted.  A spec either side leaves undecided is counted, not
+    compared (the engine first).  With ``quadratic`` the slope is ``sqrt(m) p/q``.
+    """
+    rng = random.Random(seed)
+    counts = {"specs": 0, "agree": 0, "disagree": 0, "engine_undecided": 0,
+              "reference_undecided": 0}
+    while counts["specs"] < n:
+        spec = random_spec(rng)
+        if spec is None:
+            continue
+        jc, y0, slope, heading = spec
+        counts["specs"] += 1
+        if quadratic:
+            m = rng.choice([2, 3, 5, 7])
+            value, _field = from_sympy(sympy.sqrt(m) * sympy.Rational(slope.numerator,
+                                                                      slope.denominator))
+            eng_slope: object = value
+            ref_slope: object = _sqrt_slope(m, slope)
+        else:
+            eng_slope, ref_slope = mpq(slope.numerator, slope.denominator), slope
+        y0q = mpq(y0.numerator, y0.denominator)
+        d = run_joints(jc, EntranceStart(y0q if not quadratic else y0q + 0 * eng_slope,
+                                         eng_slope, heading))
+        ref = simulate(jc.chain, [None if r is None else _fr(r) for r in jc.radii], y0,
+                       ref_slope, heading)
+        if d.outcome == Outcome.UNDECIDED:
+            counts["engine_undecided"] += 1
+            continue
+        if ref[0] == "undecided":
+            counts["reference_undecided"] += 1
+            continue
+        if (d.outcome.value, d.bounces) != ref:
+            assert not strict, (jc, y0, slope, heading, d.outcome, d.bounces, ref)
+            counts["disagree"] += 1
+            continue
+        counts["agree"] += 1
+    return counts

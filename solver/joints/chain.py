@@ -127,17 +127,7 @@ class JointChain:
     @cached_property
     def removed(self) -> frozenset[tuple[mpq, mpq]]:
         """Global square-chain vertices that circular joints round off."""
-        out = set()
-        chain = self.chain
-        for i, r in enumerate(self.radii):
-            if r is None:
-                continue
-            f, length = chain.frames[i], chain.lengths[i]
-            s = 1 if chain.turns[i] == "left" else 0
-            out.add(tuple(f.to_global(length, 1 - s)))
-            if r > 0:
-                out.add(tuple(f.to_global(length - 1, s)))
-        return frozenset(out)  # type: ignore[arg-type]
+        return frozenset(self.rounded)
 
     @cached_property
     def rounded(self) -> dict[tuple[mpq, mpq], tuple[mpq, tuple[mpq, mpq]]]:

@@ -32,7 +32,10 @@ __all__ = ["MAX_PREC", "START_PREC", "JointDecision", "run_joints"]
 
 STRAIGHT, END, JOINT = 0, 1, 2
 START_PREC = 64
-MAX_PREC = 4096
+# Each bouncing joint roughly multiplies the balls' radii by a constant (bench/joints.py:
+# about 8 bits a joint on staircases of radius 1/2), so a chain of 1,000 joints needs some
+# 8,000 bits; the cap leaves room for MAX_SEGMENTS = 1,000 segments over HTTP
+MAX_PREC = 32768
 
 
 @dataclass(frozen=True)

@@ -79,6 +79,22 @@ def test_certify_exits_non_zero_on_a_corrupted_certificate(run, tmp_path):
         assert [json.loads(x)["accepted"] for x in lines] == [True, False], kind
 
 
+def test_a_certificate_is_never_accepted_for_circular_joints(run):
+    """A square chain's certificate says nothing of a chain with circular joints: grafting
+    joints onto its spec makes it unsupported, while square joints change nothing."""
+    rc, out = run(json.dumps({"chain": {"lengths": ["5", "3"], "turns": ["right"]},
+                              "start": {"slope": "3/2"}}), "partition", "-")
+    assert rc == 0
+    good = json.loads(out[0])
+    assert certcheck.check(good).accepted
+    for joints, accepted in ((["square"], True), ([{"inner_radius": "1/2"}], False)):
+        grafted = json.loads(json.dumps(good))
+        grafted["spec"]["chain"]["joints"] = joints
+        got = certcheck.check(grafted)
+        assert got.accepted is accepted, got
+    assert "circular joints" in got.reason
+
+
 def test_cli_fixed_slope_prove_answers_carry_accepted_certificates(run):
     specs, rng = _rational_specs(7, 6, max_k=3, max_len=3, max_den=1, max_pq=3)
     for spec in specs:
