@@ -119,17 +119,21 @@ def boundary(chain: Any, radii: list[Fraction | None]) -> Boundary:
 
 
 def simulate(chain: Any, radii: list[Fraction | None], y0: Fraction, slope: Any, heading: str,
-             *, max_bounces: int = 20_000, max_prec: int = 4096) -> tuple[str, int]:
+             *, max_bounces: int = 20_000, max_prec: int = 4096,
+             points: list[tuple[Any, Any]] | None = None) -> tuple[str, int]:
     """(outcome, bounces); outcome ``undecided`` when no precision up to ``max_prec``
-    decides.  ``slope`` is a Fraction, or a function of the precision giving a ball."""
+    decides.  ``slope`` is a Fraction, or a function of the precision giving a ball.
+    ``points``, a list, receives the bounce points of the deciding run."""
     bd = boundary(chain, radii)
     prec = 64
     while True:
         old = ctx.prec
         ctx.prec = prec
         try:
+            if points is not None:
+                points.clear()
             return _run(bd, y0, slope if not callable(slope) else slope(prec), heading,
-                        max_bounces)
+                        max_bounces, points)
         except _Unsure:
             if prec >= max_prec:
                 return "undecided", -1
@@ -148,8 +152,8 @@ def _lt(a: Any, b: Any) -> bool:
         return False
 
 
-def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
-         ) -> tuple[str, int]:
+def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int,
+         points: list[tuple[Any, Any]] | None = None) -> tuple[str, int]:
     px, py = Fraction(0), Fraction(y0)
     dx, dy = slope, (1 if heading == "up" else -1)
     last: Any = next(e for e in bd.lines if e[2] == "returned")   # it starts on it
@@ -282,6 +286,8 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int
         px, py = hx, hy
         last = piece
         bounces += 1
+        if points is not None:
+            points.append((px, py))
     raise RuntimeError("reference ran out of bounces")
 
 

@@ -17,7 +17,8 @@ from solver.joints import run_joints
 from solver.query import parse_query
 from tests.budget import examples
 from tests.joints_random import random_spec
-from tests.joints_reference import boundary
+from tests.joints_reference import boundary, simulate
+from tests.reference import Surd
 
 SVG = "{http://www.w3.org/2000/svg}"
 SPEC = {"chain": {"lengths": ["6", "4", "5"], "turns": ["right", "left"],
@@ -90,3 +91,26 @@ def test_every_traced_bounce_lies_on_a_wall_of_the_reference():
         for p in d.trace:
             xy = (float(p[0]), float(p[1]))
             assert _on_wall(xy, bd), (jc, y0, slope, heading, xy)
+        # and they are the reference's own bounce points, in order
+        radii = [None if r is None else Fraction(int(r.numerator), int(r.denominator))
+                 for r in jc.radii]
+        seen: list = []
+        if simulate(jc.chain, radii, y0, slope, heading, points=seen)[0] == "undecided":
+            continue
+        assert len(seen) == len(d.trace)
+        for p, q in zip(d.trace, seen, strict=True):
+            for a, b in zip(p, q, strict=True):
+                assert _close(a, b), (jc, y0, slope, heading, p, q)
+
+
+def _close(a, b) -> bool:
+    """Two coordinates agree: their difference is within both balls' radii (exact numbers
+    have radius 0), and a hair for the float conversion."""
+    def mid_rad(x) -> tuple[float, float]:
+        if hasattr(x, "mid"):
+            return float(x.mid()), float(x.rad())
+        if isinstance(x, Surd):             # the reference's a + b sqrt(d)
+            return float(x.a) + float(x.b) * float(x.d) ** 0.5, 1e-12
+        return float(x), 0.0
+    (ma, ra), (mb, rb) = mid_rad(a), mid_rad(b)
+    return abs(ma - mb) <= ra + rb + 1e-9
