@@ -55,8 +55,9 @@ class DecisionAnswer(BaseModel):
     itinerary_length: int | None = Field(default=None, description="legs in the itinerary "
                                          "(only when it is long)")
     itinerary_runs: list[list[Any]] | None = Field(
-        default=None, description="the long itinerary as [[legs...], repetitions, shift] "
-        "runs; repetition j adds j * shift to the segments")
+        default=None, description="the long itinerary as [[items...], repetitions, shift] "
+        "runs, an item a [segment, direction] leg or a nested run; repetition j adds "
+        "j * shift to the segments")
     period: int | None = Field(default=None, description="bounces in one period (trapped)")
     budget: dict[str, int] | None = Field(default=None, description="the budget that ran out "
                                           "(undecided)")

@@ -46,7 +46,8 @@ def decision_json(d: Decision) -> dict[str, Any]:
     ``itinerary`` is the plain list of legs.  When it is long (more than
     ``solver.engine.accelerate.FLAT_ITINERARY_MAX`` legs, only answers of the
     accelerated engine), ``itinerary`` is null and ``itinerary_runs``
-    (``[[[[segment, direction], ...], repetitions], ...]``, concatenated in order)
+    (``[[items, repetitions, shift], ...]``, an item a leg ``[segment, direction]`` or a
+    nested run of the same shape; expanded and concatenated in order, docs/model.md)
     with ``itinerary_length`` (the plain list's length) take its place.
     A decision in a chain with circular joints has its own members (docs/joints.md).
     """

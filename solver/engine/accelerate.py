@@ -95,7 +95,7 @@ from typing import Any
 from gmpy2 import mpq
 
 from solver.engine import junction
-from solver.engine.itinerary import Itinerary, ItineraryBuilder
+from solver.engine.itinerary import Itinerary, ItineraryBuilder, shifted
 from solver.engine.run import (
     CORRIDOR,
     END,
@@ -304,8 +304,6 @@ class _Pattern:
         self.disc, self.delta, self.shift, self.vals = disc, delta, shift, vals
         self.extent = extent            # segments visited, relative to the start segment
         self.nested = any(_is_jump(r) for r in records)
-        self.flat = None if any(op[0] != "v" for op in ops) else \
-            [leg for op in ops for leg in op[1]]
         self.key = (tuple(records), shift, disc[1:])
 
     def __eq__(self, other: object) -> bool:
@@ -419,27 +417,27 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
     return st
 
 
-def _apply_legs(legs: ItineraryBuilder, ops: Sequence[Any], off: int) -> None:
-    """Visit the legs of a pattern's events, segments moved by ``off``."""
+def _apply_legs(legs: ItineraryBuilder, ops: Sequence[Any]) -> None:
+    """Visit the legs of a pattern's events: a step's legs, or a jump's repeated items."""
     for op in ops:
         if op[0] == "v":
-            for g, way in op[1]:
-                legs.visit((g + off, way))
-        elif op[0] == "r":
-            _, raw, m, shift = op
-            legs.repeat([(g + off, way) for g, way in raw], m, shift)
+            for leg in op[1]:
+                legs.visit(leg)
         else:
-            _, sub, m, shift = op
-            for j in range(m):
-                _apply_legs(legs, sub, off + (j + 1) * shift)
+            _, items, m, shift = op
+            legs.repeat_items(items, m, shift)
 
 
 def _jump_op(pattern: _Pattern, reps: int) -> tuple[Any, ...]:
-    """The legs of ``reps`` repetitions of the pattern after its last seen one."""
-    shift = pattern.shift
-    if pattern.flat is not None:
-        return ("r", [(g + shift, way) for g, way in pattern.flat], reps, shift)
-    return ("n", pattern.ops, reps, shift)
+    """The legs of ``reps`` repetitions of the pattern after its last seen one.
+
+    ``("t", items, reps, shift)``: the items (legs and runs, :mod:`~solver.engine.itinerary`)
+    of the jump's first repetition, built once from the pattern's events (so a nested jump
+    costs the size of its pattern, never its repetitions).
+    """
+    one = ItineraryBuilder()
+    _apply_legs(one, pattern.ops)
+    return ("t", shifted(one.items(), pattern.shift), reps, pattern.shift)
 
 
 def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: int,
@@ -535,7 +533,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             walk.crossings += reps * pattern.crossings
             walk.bounces += reps * pattern.bounces
             op = _jump_op(pattern, reps)
-            _apply_legs(legs, [op], 0)
+            _apply_legs(legs, [op])
             if limit is not None and walk.crossings >= limit:
                 return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                                 _flat(legs), budget={"crossings": limit}, trace=_trace(walk))

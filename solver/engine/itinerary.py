@@ -1,10 +1,19 @@
-"""The itinerary in run-length form: blocks of legs, each repeated a number of times.
+"""The itinerary in nested run-length form: runs of legs and of runs, each repeated.
 
 A *leg* is ``(segment, direction)`` with a 1-based segment, as in :class:`Decision`.
 The plain itinerary never holds the same leg twice in a row.  An accelerated run
 (:mod:`solver.engine.accelerate`) jumps over ``m`` repetitions of a pattern of
-crossings at once; its legs are the pattern's legs ``m`` times, which this class
-stores as one run ``(block, m)`` instead of ``m * len(block)`` legs.
+crossings at once; its legs are the pattern's legs ``m`` times, which this module
+stores as one :class:`Run` ``(items, m, shift)`` instead of ``m * len(items)`` legs.
+A pattern may itself hold jumps (nested jumps), so a run's items are legs or runs:
+a repeat of repeats, and no answer grows with the number of crossings.
+
+Expansion.  The plain list of a run is its items' plain lists concatenated, ``m``
+times over, repetition ``j`` (from 0) with ``j * shift`` added to every segment
+number (of the nested runs too); a run's items are expanded the same way, inside it.
+The expansion is a plain concatenation: the builder merges a repeated leg when it
+builds the runs (a repetition that would start with the leg the one before ends with
+starts one leg later), so the expansion never holds the same leg twice in a row.
 
 :class:`Itinerary` is a read-only sequence of legs: ``len``, iteration, indexing and
 equality with a tuple of legs behave as for the plain tuple, so small answers can be
@@ -14,34 +23,128 @@ produced in the old form (``tuple(itinerary)``) and large ones stay small.
 >>> b.visit((1, "forward"))
 >>> b.repeat([(2, "forward"), (2, "backward"), (1, "forward")], 3)
 >>> it = b.build()
->>> len(it), it.runs[-1]
-(10, (((2, 'forward'), (2, 'backward'), (1, 'forward')), 2, 0))
+>>> len(it), it.runs_json()[-1]
+(10, [[[2, 'forward'], [2, 'backward'], [1, 'forward']], 2, 0])
 >>> it == ((1, "forward"),) + ((2, "forward"), (2, "backward"), (1, "forward")) * 3
 True
+>>> inner = ItineraryBuilder()
+>>> inner.repeat([(1, "forward"), (2, "forward")], 3)
+>>> outer = ItineraryBuilder()
+>>> outer.repeat_items(inner.items(), 3, 2)
+>>> outer.build().runs_json()
+[[[[1, 'forward'], [2, 'forward']], 1, 0], [[[1, 'forward'], [2, 'forward']], 2, 0], \
+[[[3, 'forward'], [4, 'forward'], [[[3, 'forward'], [4, 'forward']], 2, 0]], 2, 2]]
 """
 
 from __future__ import annotations
 
 import bisect
 from collections.abc import Iterable, Iterator, Sequence
-from typing import Any, overload
+from typing import Any, Union, overload
 
-__all__ = ["Itinerary", "ItineraryBuilder", "Leg"]
+__all__ = ["Itinerary", "ItineraryBuilder", "Leg", "Run", "shifted"]
 
 Leg = tuple[int, str]
 
 
+class Run:
+    """``items`` (legs or runs) repeated ``m`` times, repetition ``j`` shifted by ``j * shift``."""
+
+    __slots__ = ("_ends", "first", "items", "last", "m", "shift", "size")
+
+    def __init__(self, items: Iterable[Item], m: int, shift: int) -> None:
+        self.items: tuple[Item, ...] = tuple(items)
+        self.m, self.shift = int(m), int(shift)
+        ends, total = [], 0
+        for item in self.items:
+            total += _size(item)
+            ends.append(total)
+        self._ends = ends
+        self.size = total               # legs in one repetition
+        self.first: Leg = _first(self.items[0])
+        lseg, lway = _last(self.items[-1])
+        self.last: Leg = (lseg + (self.m - 1) * self.shift, lway)
+
+    def __len__(self) -> int:
+        return self.size * self.m
+
+    def expand(self, off: int = 0) -> Iterator[Leg]:
+        for j in range(self.m):
+            at = off + j * self.shift
+            for item in self.items:
+                if type(item) is tuple:
+                    yield item[0] + at, item[1]
+                else:
+                    yield from item.expand(at)  # type: ignore[union-attr]
+
+    def leg(self, index: int, off: int = 0) -> Leg:
+        """The ``index``-th leg of the expansion (``0 <= index < len(self)``)."""
+        j, rest = divmod(index, self.size)
+        off += j * self.shift
+        r = bisect.bisect_right(self._ends, rest)
+        item = self.items[r]
+        if type(item) is tuple:
+            return item[0] + off, item[1]
+        return item.leg(rest - (self._ends[r - 1] if r else 0), off)  # type: ignore[union-attr]
+
+    def shifted(self, s: int) -> Run:
+        return Run((_shifted(item, s) for item in self.items), self.m, self.shift) if s else self
+
+    def json(self) -> list[Any]:
+        return [[list(item) if type(item) is tuple else item.json()  # type: ignore[union-attr]
+                 for item in self.items], self.m, self.shift]
+
+
+Item = Union[Leg, Run]
+
+
+def _size(item: Item) -> int:
+    return 1 if type(item) is tuple else len(item)  # type: ignore[arg-type]
+
+
+def _first(item: Item) -> Leg:
+    return item if type(item) is tuple else item.first  # type: ignore[return-value,union-attr]
+
+
+def _last(item: Item) -> Leg:
+    return item if type(item) is tuple else item.last  # type: ignore[return-value,union-attr]
+
+
+def _shifted(item: Item, s: int) -> Item:
+    if type(item) is tuple:
+        return (item[0] + s, item[1])  # type: ignore[index]
+    return item.shifted(s)  # type: ignore[union-attr]
+
+
+def shifted(items: Sequence[Item], s: int) -> list[Item]:
+    """``items`` with ``s`` added to every segment number."""
+    return [_shifted(item, s) for item in items] if s else list(items)
+
+
+def _drop_first(items: Sequence[Item]) -> list[Item]:
+    """The items whose expansion is that of ``items`` without its first leg."""
+    if not items:
+        return []
+    head, rest = items[0], list(items[1:])
+    if type(head) is tuple:
+        return rest
+    run: Run = head  # type: ignore[assignment]
+    out = _drop_first(run.items)     # repetition 0, then the others as a run
+    if run.m > 1:
+        out.append(Run(run.items, run.m - 1, run.shift).shifted(run.shift))
+    return out + rest
+
+
 class Itinerary(Sequence[Leg]):
-    """Legs as runs ``(block, repetitions)``; the plain list is their concatenation."""
+    """Legs as runs (:class:`Run`, possibly nested); the plain list is their expansion."""
 
     __slots__ = ("_ends", "runs")
 
-    def __init__(self, runs: Iterable[tuple[tuple[Leg, ...], int, int]]) -> None:
-        self.runs: tuple[tuple[tuple[Leg, ...], int, int], ...] = tuple(
-            (tuple(b), int(m), int(shift)) for b, m, shift in runs if b and m > 0)
+    def __init__(self, runs: Iterable[Run]) -> None:
+        self.runs: tuple[Run, ...] = tuple(r for r in runs if r.items and r.m > 0)
         ends, total = [], 0
-        for block, m, _shift in self.runs:
-            total += len(block) * m
+        for run in self.runs:
+            total += len(run)
             ends.append(total)
         self._ends = ends
 
@@ -49,14 +152,8 @@ class Itinerary(Sequence[Leg]):
         return self._ends[-1] if self._ends else 0
 
     def __iter__(self) -> Iterator[Leg]:
-        for block, m, shift in self.runs:
-            if not shift:
-                for _ in range(m):
-                    yield from block
-                continue
-            for j in range(m):
-                for seg, way in block:
-                    yield seg + j * shift, way
+        for run in self.runs:
+            yield from run.expand()
 
     @overload
     def __getitem__(self, index: int) -> Leg: ...
@@ -73,10 +170,7 @@ class Itinerary(Sequence[Leg]):
             raise IndexError("itinerary index out of range")
         r = bisect.bisect_right(self._ends, index)
         start = self._ends[r - 1] if r else 0
-        block, _m, shift = self.runs[r]
-        j, at = divmod(index - start, len(block))
-        seg, way = block[at]
-        return seg + j * shift, way
+        return self.runs[r].leg(index - start)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Sequence) or isinstance(other, str):
@@ -92,61 +186,90 @@ class Itinerary(Sequence[Leg]):
         return f"Itinerary(length={len(self)}, runs={len(self.runs)})"
 
     def runs_json(self) -> list[list[Any]]:
-        """``[[[[segment, direction], ...], repetitions, shift], ...]``.
+        """``[[items, repetitions, shift], ...]``, an item a leg ``[segment, direction]``
+        or a nested run ``[items, repetitions, shift]``.
 
-        Repetition ``j`` (from 0) of a run is its block with ``j * shift`` added to
-        every segment number.
+        Repetition ``j`` (from 0) of a run is its items with ``j * shift`` added to every
+        segment number; the plain list is the concatenation (module docstring).
         """
-        return [[[list(leg) for leg in block], m, shift] for block, m, shift in self.runs]
+        return [run.json() for run in self.runs]
 
 
 class ItineraryBuilder:
-    """Collects legs one by one (merging a repeated leg) or a whole block ``m`` times."""
+    """Collects legs one by one (merging a repeated leg) or whole blocks ``m`` times."""
 
-    __slots__ = ("_runs", "_tail", "last")
+    __slots__ = ("_items", "last")
 
     def __init__(self) -> None:
-        self._runs: list[tuple[tuple[Leg, ...], int, int]] = []
-        self._tail: list[Leg] = []
+        self._items: list[Item] = []
         self.last: Leg | None = None
 
     def visit(self, leg: Leg) -> None:
         if leg != self.last:
-            self._tail.append(leg)
+            self._items.append(leg)
             self.last = leg
+
+    def items(self) -> list[Item]:
+        """What was collected so far, as items (legs and runs) in order."""
+        return list(self._items)
+
+    def extend(self, items: Sequence[Item]) -> None:
+        """Visit the expansion of ``items`` (which holds no leg twice in a row)."""
+        if not items:
+            return
+        if _first(items[0]) == self.last:
+            items = _drop_first(items)
+            if not items:
+                return
+        self._items.extend(items)
+        self.last = _last(items[-1])
+
+    def repeat_items(self, items: Sequence[Item], m: int, shift: int = 0) -> None:
+        """Visit the expansion of ``items`` ``m`` times over, repetition ``j`` shifted by
+        ``j * shift`` (``items`` holds no leg twice in a row)."""
+        if m <= 0 or not items:
+            return
+        self.extend(items)
+        if m == 1:
+            return
+        fseg, fway = _first(items[0])
+        lseg, lway = _last(items[-1])
+        body = list(items)
+        if (fseg + shift, fway) == (lseg, lway):
+            body = _drop_first(body)   # after a repetition the last leg is the next first
+            if not body:
+                return
+        if m == 2:
+            self._items.extend(_shifted(item, shift) for item in body)
+        else:
+            self._items.append(Run(body, m - 1, shift).shifted(shift))
+        self.last = (lseg + (m - 1) * shift, lway)
 
     def repeat(self, raw: Sequence[Leg], m: int, shift: int = 0) -> None:
         """Visit the legs ``raw`` (as the engine would, one by one), ``m`` times over.
 
         Repetition ``j`` (from 0) has ``j * shift`` added to its segment numbers.
         """
-        if m <= 0 or not raw:
-            return
-        for leg in raw:
-            self.visit(leg)
-        if m == 1:
-            return
-        block: list[Leg] = []
+        block: list[Item] = []
         for leg in raw:
             if not block or block[-1] != leg:
                 block.append(leg)
-        block = [(seg + shift, way) for seg, way in block]
-        if block[0] == (raw[-1][0], raw[-1][1]):
-            block = block[1:]          # after a repetition the last leg is raw[-1], shifted
-        if not block:
-            return
-        self._flush()
-        self._runs.append((tuple(block), m - 1, shift))
-        self.last = (raw[-1][0] + (m - 1) * shift, raw[-1][1])
-
-    def _flush(self) -> None:
-        if self._tail:
-            self._runs.append((tuple(self._tail), 1, 0))
-            self._tail = []
+        self.repeat_items(block, m, shift)
 
     def __len__(self) -> int:
-        return sum(len(b) * m for b, m, _s in self._runs) + len(self._tail)
+        return sum(_size(item) for item in self._items)
 
     def build(self) -> Itinerary:
-        self._flush()
-        return Itinerary(self._runs)
+        runs: list[Run] = []
+        legs: list[Item] = []
+        for item in self._items:
+            if type(item) is tuple:
+                legs.append(item)
+                continue
+            if legs:
+                runs.append(Run(legs, 1, 0))
+                legs = []
+            runs.append(item)  # type: ignore[arg-type]
+        if legs:
+            runs.append(Run(legs, 1, 0))
+        return Itinerary(runs)

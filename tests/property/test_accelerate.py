@@ -127,9 +127,37 @@ def test_long_itinerary_is_run_length():
     assert answer["itinerary"] is None
     assert answer["itinerary_length"] == len(got.itinerary)
     assert len(json.dumps(answer)) < 200_000
-    flat = ([seg + j * shift, way] for block, m, shift in answer["itinerary_runs"]
-            for j in range(m) for seg, way in block)   # lazily: it has 10**8 legs
+    flat = expand_json(answer["itinerary_runs"])   # lazily: it has 10**8 legs
     assert list(itertools.islice(flat, 50)) == [list(leg) for leg in got.itinerary[:50]]
+
+
+def expand_json(runs, off=0):
+    """The plain legs of ``itinerary_runs`` as docs/model.md defines them (nested runs)."""
+    for items, m, shift in runs:
+        for j in range(m):
+            at = off + j * shift
+            for item in items:
+                if isinstance(item[0], int):
+                    yield [item[0] + at, item[1]]
+                else:
+                    yield from expand_json([item], at)
+
+
+def test_nested_itinerary_stays_small():
+    """A k=1000 zigzag at slope 1/10**6: 8 * 10**8 crossings, a nested answer of a few KB
+    whose JSON expansion is the itinerary (checked at both ends and by its length)."""
+    chain = Chain.build([mpq(2)] * 1000, ["left" if j % 2 == 0 else "right"
+                                          for j in range(999)], "end")
+    got = run(chain, EntranceStart(mpq(1, 3), mpq(1, 10**6), "up"))
+    answer = decision_json(got)
+    assert len(json.dumps(answer)) < 50_000
+    runs = answer["itinerary_runs"]
+    assert sum(1 for _ in itertools.islice(expand_json(runs), 10**5)) == 10**5
+    assert [list(leg) for leg in got.itinerary[:200]] == \
+        list(itertools.islice(expand_json(runs), 200))
+    assert [list(got.itinerary[j]) for j in (-3, -2, -1)] == [[998, "forward"],
+                                                              [999, "forward"],
+                                                              [1000, "forward"]]
 
 
 def test_short_itinerary_json_is_unchanged():
