@@ -354,7 +354,9 @@ class _Pattern:
             else:
                 room = (hi - v) / step if step > 0 else (v - lo) / (-step)
                 t = -int(math.floor(-room)) - 1  # noqa: RUF046  (an mpz otherwise)
-            best = t if best is None else min(best, t)
+            best = t if best is None or t < best else best
+            if best <= 0:
+                return best             # no room for a repetition: the rest cannot raise it
         return best
 
 
@@ -585,15 +587,20 @@ class _History:
         self.extents.append(extent)
         self.vals.append(vals)
 
-    def candidates(self) -> list[int]:
+    def _key(self) -> tuple[object, ...]:
+        # a period ends with the event it starts after: the same discrete part (up to the
+        # segment's parity) and the same record, so earlier events are looked up by both
+        # (a rare record, such as a jump's, finds periods of many events)
         disc, _x = _split(self.states[-1])
-        return self.seen.get((disc[0] % 2, *disc[1:]), [])
+        return (disc[0] % 2, *disc[1:], self.records[-1])
+
+    def candidates(self) -> list[int]:
+        return self.seen.get(self._key(), [])
 
     def remember(self) -> None:
         """Register the last event as a candidate start of later periods; trim."""
         n = len(self.states) - 1
-        disc, _x = _split(self.states[-1])
-        earlier = self.seen.setdefault((disc[0] % 2, *disc[1:]), [])
+        earlier = self.seen.setdefault(self._key(), [])
         earlier.append(n)
         if len(earlier) > _CANDIDATES:
             del earlier[0]
