@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from solver.answer import decision_json
 from solver.engine import EntranceStart, FreeStart, run
 from solver.engine.accelerate import run_accelerated
-from solver.engine.itinerary import Itinerary, ItineraryBuilder
+from solver.engine.itinerary import Itinerary, ItineraryBuilder, _drop_first
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
 from tests.chains import SURDS, chains, surd_expr
@@ -42,6 +42,10 @@ def assert_same(chain, start, budget=100_000):
     assert got.budget == ref.budget
     assert len(got.itinerary) == len(ref.itinerary)
     assert tuple(got.itinerary) == ref.itinerary
+    if isinstance(got.itinerary, Itinerary):
+        # the served form: the nested runs of the JSON answer expand to the same legs
+        runs = decision_json(got)["itinerary_runs"]
+        assert [tuple(leg) for leg in expand_json(runs)] == list(ref.itinerary)
     return got, stats
 
 
@@ -240,3 +244,77 @@ def test_back_off_keeps_the_answer():
     chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(400)],
                         ["left" if j % 2 == 0 else "right" for j in range(399)], "end")
     assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"), budget=20_000)
+
+
+legs_st = st.tuples(st.integers(1, 4), st.sampled_from(["forward", "backward"]))
+
+
+@st.composite
+def builder_ops(draw, depth=2):
+    """Random visits and (nested) repeats, as the accelerated engine issues them."""
+    ops = []
+    for _ in range(draw(st.integers(1, 5))):
+        kind = draw(st.integers(0, 3 if depth else 1))
+        if kind == 0:
+            ops.append(("v", draw(legs_st)))
+        elif kind == 1:
+            ops.append(("r", draw(st.lists(legs_st, min_size=1, max_size=4)),
+                        draw(st.integers(1, 4)), draw(st.integers(-2, 2))))
+        else:   # "d": the inner legs without their first (items that start with a run)
+            ops.append(("n" if kind == 2 else "d", draw(builder_ops(depth=depth - 1)),
+                        draw(st.integers(1, 4)), draw(st.integers(-2, 2))))
+    return ops
+
+
+def _naive(ops, out, off=0):
+    """The legs visited one by one, merging a repeated leg (the engine's rule)."""
+    for op in ops:
+        if op[0] == "v":
+            raws = [[op[1]]]
+        elif op[0] == "r":
+            raws = [[(g + j * op[3], w) for g, w in op[1]] for j in range(op[2])]
+        elif op[0] == "d":
+            inner = _naive(op[1], [])[1:]
+            raws = [[(g + j * op[3], w) for g, w in inner] for j in range(op[2])]
+        else:
+            for j in range(op[2]):
+                _naive(op[1], out, off + j * op[3])
+            continue
+        for raw in raws:
+            for g, w in raw:
+                if not out or out[-1] != (g + off, w):
+                    out.append((g + off, w))
+    return out
+
+
+def _build(ops, b):
+    for op in ops:
+        if op[0] == "v":
+            b.visit(op[1])
+        elif op[0] == "r":
+            b.repeat(op[1], op[2], op[3])
+        else:
+            sub = ItineraryBuilder()
+            _build(op[1], sub)
+            items = sub.items()
+            b.repeat_items(items if op[0] == "n" else _drop_first(items), op[2], op[3])
+    return b
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(legs_st, max_size=2), builder_ops(depth=3))
+def test_nested_itinerary_expands_like_the_engine(prefix, ops):
+    """Nested runs (repeats of repeats, shifted) expand, index and serialise to the legs
+    visited one by one with the engine's merging of a repeated leg."""
+    b = ItineraryBuilder()
+    for leg in prefix:
+        b.visit(leg)
+    _build(ops, b)
+    want = _naive([("v", leg) for leg in prefix] + ops, [])
+    it = b.build()
+    assert list(it) == want
+    assert len(it) == len(want) == len(b)
+    assert [it[j] for j in range(len(it))] == want
+    assert [tuple(leg) for leg in expand_json(it.runs_json())] == want
+    assert b.last == (want[-1] if want else None)
+    assert all(x != y for x, y in itertools.pairwise(want))
