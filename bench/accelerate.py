@@ -5,6 +5,13 @@
   take minutes (the row says "not run, > N s", N from an earlier measurement);
 * ``accelerate_growth``: chain A with slope ``1/q``, ``q = 10 .. 10**12`` (``ratio``: the
   time over the time at ``q / 1000``; the target is at most 3).
+* ``accelerate_algebraic``: the slopes ``sqrt(2)``, ``1+sqrt(2)``, ``2**(1/3)``,
+  ``tan(pi/7)`` and their inverses on two staircases (lengths 3/2, 3 and 5/2, 3/2) and a
+  zigzag (lengths 2, turns l, l, r, r) of k = 10 .. 8000 segments, from y0 = 1/2 and
+  1/3, at the default budget:
+  how many are ``undecided`` (the target is none) and the CPU time per decision.  The
+  budget counts crossings, so the reference engine leaves exactly the same ones
+  undecided (``--reference`` checks it).
 
 Times are CPU seconds (``time.process_time``): the machine is shared.  ``nested`` counts
 the jumps over patterns that themselves hold jumps.
@@ -120,10 +127,49 @@ def _growth_rows() -> list[dict[str, Any]]:
     return rows
 
 
+ALGEBRAIC = ["sqrt(2)", "1+sqrt(2)", "2**(1/3)", "tan(pi/7)"]
+
+
+def _zigzag(k: int) -> Chain:
+    turns = ["left" if j % 4 < 2 else "right" for j in range(k - 1)]
+    return Chain.build([mpq(2)] * k, turns, "end")
+
+
+def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
+    rows: list[dict[str, Any]] = []
+    families: list[tuple[str, Callable[[int], Chain]]] = [
+        ("staircase 3/2,3", lambda k: _staircase(k, (mpq(3, 2), mpq(3)))),
+        ("staircase 5/2,3/2", lambda k: _staircase(k, (mpq(5, 2), mpq(3, 2)))),
+        ("zigzag L=2 llrr", _zigzag)]
+    for text in [t for s in ALGEBRAIC for t in (s, f"1/({s})")]:
+        for family, build in families:
+            for k in (10, 100, 1000, 8000):
+                chain = build(k)
+                chain.local_vertices  # noqa: B018  (geometry set-up, not the engine's cost)
+                undecided, ref_undecided, seconds, crossings = 0, 0, [], 0
+                for y0 in (mpq(1, 2), mpq(1, 3)):
+                    start = _start(y0, text)
+                    t0 = time.process_time()
+                    d = run(chain, start)
+                    seconds.append(time.process_time() - t0)
+                    undecided += d.outcome.value == "undecided"
+                    crossings = max(crossings, d.crossings)
+                    if full:
+                        ref = run(chain, start, accelerate=False)
+                        ref_undecided += ref.outcome.value == "undecided"
+                rows.append({"slope": text, "chain": family, "k": k, "decisions": len(seconds),
+                             "undecided": undecided,
+                             "reference_undecided": ref_undecided if full else "not run",
+                             "max_crossings": crossings, "mean_s": sum(seconds) / len(seconds),
+                             "max_s": max(seconds)})
+    return rows
+
+
 def main(full: bool = False) -> None:
     full = full or "--reference" in sys.argv
     report("accelerate_cases", [_row(*c, full) for c in _cases()])
     report("accelerate_growth", _growth_rows())
+    report("accelerate_algebraic", _algebraic_rows(full))
 
 
 if __name__ == "__main__":

@@ -58,6 +58,24 @@ visit, checked by :func:`_periodic_room`) covers every repetition between.  So a
 successful replay means the step-by-step engine produces exactly the expanded record,
 and the nested jump is exact.  A replay that fails only makes the jump shorter.
 
+Finding periods.  A period of ``p`` events ends with the event it starts after, so the
+earlier events that may start one are looked up by the last event's discrete part (up
+to the segment's parity) *and* record: a jump's record is rare, so a pattern of many
+events between two jumps is found as soon as it has repeated twice.
+
+The legs.  A jump's legs are built once from its pattern's events, as nested runs of
+:mod:`~solver.engine.itinerary` (the legs of a nested jump are a run of runs), never
+expanded per repetition: the answer's size follows the events, not the crossings.
+
+Where nesting stops.  A pattern of jumps repeats only when the inner jumps have the
+same repetition counts; along a rotation-like motion they take two values ``m`` and
+``m + 1`` (and a corridor's fold count two values ``n``, ``n + 1``) in a Sturmian
+order, and a level whose counts follow each other in a fixed order repeats only as
+often as the next partial quotient of the motion's rotation number.  Slopes whose
+partial quotients are small (``2**(1/3)`` on the k=8000 staircase, chain A at some
+``1/q``) therefore compress little: that needs induction on the first-return map
+(Rauzy--Zorich), not observed repetitions.
+
 A segment shift with ``delta = 0`` (the same free coordinate two segments further on)
 is allowed: each repetition is the same motion over alike segments, so the chain's
 periodicity alone bounds it.  Without a shift ``delta = 0`` would be a cycle.
