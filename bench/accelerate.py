@@ -6,12 +6,13 @@
 * ``accelerate_growth``: chain A with slope ``1/q``, ``q = 10 .. 10**12`` (``ratio``: the
   time over the time at ``q / 1000``; the target is at most 3).
 * ``accelerate_algebraic``: the slopes ``sqrt(2)``, ``1+sqrt(2)``, ``2**(1/3)``,
-  ``tan(pi/7)`` and their inverses on two staircases (lengths 3/2, 3 and 5/2, 3/2) and a
-  zigzag (lengths 2, turns l, l, r, r) of k = 10 .. 8000 segments, from y0 = 1/2 and
-  1/3, at the default budget:
-  how many are ``undecided`` (the target is none) and the CPU time per decision.  The
-  budget counts crossings, so the reference engine leaves exactly the same ones
-  undecided (``--reference`` checks it).
+  ``tan(pi/7)``, their inverses and their hundredths on two staircases (lengths 3/2, 3
+  and 5/2, 3/2) and a zigzag (lengths 2, turns l, l, r, r) of k = 10 .. 8000 segments,
+  from y0 = 1/2 and 1/3, at the default budget: how many are ``undecided`` (the target
+  is none) and the CPU time per decision.  The budget counts crossings, so the
+  reference engine leaves exactly the same ones undecided (``--reference`` checks it).
+* ``growth`` rows also give ``steps_ratio``, the exact steps over those at ``q / 1000``
+  (what the time ratio measures, without the machine's noise).
 
 Times are CPU seconds (``time.process_time``): the machine is shared.  ``nested`` counts
 the jumps over patterns that themselves hold jumps.
@@ -123,7 +124,9 @@ def _growth_rows() -> list[dict[str, Any]]:
                      "crossings": d.crossings, "accelerated_s": seconds,
                      "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
                      "nested": stats.get("nested", 0), "answer_bytes": _size(d),
-                     "ratio": seconds / rows[e - 4]["accelerated_s"] if e > 3 else None})
+                     "ratio": seconds / rows[e - 4]["accelerated_s"] if e > 3 else None,
+                     "steps_ratio": stats.get("steps", 0) / rows[e - 4]["exact_steps"]
+                     if e > 3 else None})
     return rows
 
 
@@ -141,7 +144,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
         ("staircase 3/2,3", lambda k: _staircase(k, (mpq(3, 2), mpq(3)))),
         ("staircase 5/2,3/2", lambda k: _staircase(k, (mpq(5, 2), mpq(3, 2)))),
         ("zigzag L=2 llrr", _zigzag)]
-    for text in [t for s in ALGEBRAIC for t in (s, f"1/({s})")]:
+    for text in [t for s in ALGEBRAIC for t in (s, f"1/({s})", f"({s})/100")]:
         for family, build in families:
             for k in (10, 100, 1000, 8000):
                 chain = build(k)
