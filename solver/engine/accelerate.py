@@ -114,6 +114,7 @@ from gmpy2 import mpq
 
 from solver.engine import junction
 from solver.engine.itinerary import Itinerary, ItineraryBuilder, shifted
+from solver.engine.memo import Learner
 from solver.engine.run import (
     CORRIDOR,
     END,
@@ -144,6 +145,7 @@ _WINDOW_STEPS = 256             # recorded steps between checks that the jumps p
 _PAYS = 3                       # crossings per exact step below which recording stops
 _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
+_MEMO_SPANS = (4, 16)           # crossings per learnt map in quiet stretches (memo.py)
 _CROSS, _STOP = "cross", "stop"
 _MPQ = type(mpq(0))
 
@@ -499,9 +501,36 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     # step without records for ``backoff`` steps, doubling; records cost ~2x a step
     quiet, backoff, window = 0, _BACKOFF, (0, walk.crossings, 0)
     still = _QuietRecorder(walk)
+    # quiet stretches of entrance starts learn maps of a few crossings (memo.py)
+    learner = None if free else Learner(_MEMO_SPANS, lambda span: _window_ids(chain, span))
     while True:
         i_before = st[0]
-        if quiet:
+        if quiet and learner is not None:
+            d0, x0 = _split(st)
+            learnt = learner.lookup(d0, x0, None if limit is None else limit - walk.crossings - 1)
+            if learnt is not None:
+                piece, level = learnt
+                span = learner.memos[level].span
+                i0 = d0[0]
+                end = (i0 + piece.end[0], *piece.end[1:])
+                x1 = piece.image(x0)
+                st = _join(end, x1)
+                walk.crossings += span
+                walk.bounces += piece.bounces
+                for g, way in piece.legs:
+                    legs.visit((g + i0, way))
+                learner.feed(piece.record, piece.legs, i0, span, piece.bounces, end, x1, level)
+                counts["steps"] += 1
+                counts["memo"] = counts.get("memo", 0) + 1
+                if guard is not None and walk.crossings > guard:
+                    raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
+                quiet = max(0, quiet - span)
+                if not quiet:
+                    learner.drop()
+                    hist.clear()
+                    window = (0, walk.crossings, counts["steps"])
+                continue
+        if quiet and (learner is None or not learner.observing()):
             rec: Any = still
             still.legs, still.bounces = [], 0
         else:
@@ -528,8 +557,13 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                             _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
         if quiet:
+            if learner is not None and learner.observing():
+                d1, x1 = _split(st)
+                learner.feed((tuple(rec.rec),), rec.legs, 0, 1, rec.bounces, d1, x1)
             quiet -= 1
             if not quiet:
+                if learner is not None:
+                    learner.drop()
                 hist.clear()
                 window = (0, walk.crossings, counts["steps"])
             continue
@@ -746,6 +780,17 @@ def _geometry(chain: Chain, j: int) -> object:
         return ("outside", j)
     turn = chain.turns[j] if j < k - 1 else ("exit", chain.exit)
     return (chain.lengths[j], turn, j == 0, chain.local_vertices[j])
+
+
+def _window_ids(chain: Chain, span: int) -> Any:
+    """Segment ``i`` -> a value equal for equal geometry windows ``i - span - 1 ..
+    i + span + 1`` (:func:`_geometry`: a segment outside the chain is unlike any other)."""
+    ids: dict[object, int] = {}
+
+    def window(i: int) -> tuple[int, ...]:
+        return tuple(ids.setdefault(_geometry(chain, j), len(ids))
+                     for j in range(i - span - 1, i + span + 2))
+    return window
 
 
 def _breaks(chain: Chain, shift: int) -> tuple[int, ...]:

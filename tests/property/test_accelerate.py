@@ -10,6 +10,7 @@ import itertools
 import json
 from fractions import Fraction
 
+import pytest
 import sympy
 from gmpy2 import mpq
 from hypothesis import given, settings
@@ -318,3 +319,29 @@ def test_nested_itinerary_expands_like_the_engine(prefix, ops):
     assert [tuple(leg) for leg in expand_json(it.runs_json())] == want
     assert b.last == (want[-1] if want else None)
     assert all(x != y for x, y in itertools.pairwise(want))
+
+
+@pytest.mark.slow
+@settings(max_examples=12, deadline=None)
+@given(st.sampled_from(["2**(1/3)", "1+sqrt(2)", "1/(1+sqrt(2))", "tan(pi/7)",
+                        "sqrt(2)/100"]),
+       st.sampled_from([(mpq(5, 2), mpq(3, 2)), (mpq(3, 2), mpq(3)), (mpq(2),)]),
+       st.integers(300, 1500), st.sampled_from([mpq(1, 2), mpq(1, 3), mpq(2, 7)]),
+       st.booleans())
+def test_learnt_maps_agree(slope_text, pattern, k, y0, zigzag):
+    """Long irrational staircases and zigzags, where the back-off's quiet stretches use
+    learnt maps of a few crossings (solver/engine/memo.py): the same answer."""
+    s, field = from_sympy(sympy.sympify(slope_text))
+    turns = ["left" if (j % 2 == 0) != (zigzag and j % 4 >= 2) else "right"
+             for j in range(k - 1)]
+    chain = Chain.build([pattern[j % len(pattern)] for j in range(k)], turns, "end")
+    assert_same(chain, EntranceStart(as_number(y0, field), s, "up"), budget=30_000)
+
+
+def test_learnt_maps_are_used():
+    s, field = from_sympy(sympy.sympify("2**(1/3)"))
+    chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(300)],
+                        ["left" if j % 2 == 0 else "right" for j in range(299)], "end")
+    got, stats = assert_same(chain, EntranceStart(as_number(mpq(2, 7), field), s, "up"))
+    assert stats.get("memo", 0) > 100
+    assert stats["steps"] < got.crossings / 2

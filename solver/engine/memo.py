@@ -1,0 +1,181 @@
+"""Learnt maps of a few crossings: where repetitions are too short to jump over.
+
+Along an irrational slope the patterns of :mod:`solver.engine.accelerate` last a
+handful of repetitions (their counts follow the partial quotients of a rotation), so
+jumping pays little and the accelerated engine steps plainly (its back-off).  But the
+same short stretches of motion come back again and again at other places of the
+orbit.  This module learns them.
+
+The map of ``B`` crossings.  Fix the discrete part ``d`` of a crossing state (segment
+``i``, part, ``sigma``, ``tau``, fixed coordinate) and the *geometry window* around
+``i``: what the engine reads of the segments ``i - B - 1 .. i + B + 1`` (lengths, turns,
+vertices, whether a segment is the first or the last; a segment outside the chain is
+unlike every other).  ``B`` crossings from ``(d, x)`` stay within the window, so they
+depend on ``x``, on the window and on ``d`` only, and a window that looks the same
+elsewhere gives the same map.  Runs from ``x`` with one *record* (the tokens of
+:func:`solver.engine.accelerate._step`, relative to their segment) form a convex set,
+on which the map is affine (:mod:`solver.engine.accelerate`, "The crossing map").
+
+The bracket.  Every run of ``B`` crossings from a state with key ``(d[1:], window)``
+is an *observation*: its start ``x``, its record and its end state.  For one record
+the observations span a bracket ``[lo, hi]``; by convexity every ``x`` in it has that
+record, and its end coordinate is the affine interpolation of the two extreme
+observations (one point: the bracket is that point).  Brackets of different records
+are disjoint (their sets are), so a sorted list finds the one holding ``x`` by
+exact bisection.  A *hit* (``x`` in a bracket) replaces ``B`` engine steps by one
+exact affine map: the same crossings, bounces, legs and end state, so the answer is
+that of the step-by-step engine.  A miss runs the ``B`` steps and is observed.
+
+Only the caller's quiet stretches use it (no trace being drawn, the first bounce
+known, entrance starts: a free start checks every crossing against its first), and
+never across the crossing budget.  No float decides anything.
+"""
+
+from __future__ import annotations
+
+import bisect
+from collections.abc import Callable, Hashable
+from typing import Any
+
+__all__ = ["Learner", "StepMemo"]
+
+
+class _Piece:
+    """The ``B``-crossing map on one bracket: ``x -> ylo + (x - lo) * slope``."""
+
+    __slots__ = ("bounces", "end", "hi", "legs", "lo", "record", "slope", "yhi", "ylo")
+
+    def __init__(self, x: Any, y: Any, record: tuple[Any, ...], end: tuple[Any, ...],
+                 bounces: int, legs: tuple[tuple[int, str], ...]) -> None:
+        self.lo = self.hi = x
+        self.ylo = self.yhi = y
+        self.slope: Any = None
+        self.record, self.end, self.bounces, self.legs = record, end, bounces, legs
+
+    def image(self, x: Any) -> Any:
+        if self.slope is None:
+            return self.ylo               # a one-point bracket: x is lo
+        return self.ylo + (x - self.lo) * self.slope
+
+    def widen(self, x: Any, y: Any) -> bool:
+        """Take in an observation; whether ``lo`` moved."""
+        moved = False
+        if x < self.lo:
+            self.lo, self.ylo, moved = x, y, True
+        elif x > self.hi:
+            self.hi, self.yhi = x, y
+        else:
+            return False
+        self.slope = (self.yhi - self.ylo) / (self.hi - self.lo)
+        return moved
+
+
+class StepMemo:
+    """Observed ``B``-crossing maps by key, their brackets sorted for exact bisection."""
+
+    def __init__(self, span: int, window_id: Callable[[int], Hashable]) -> None:
+        self.span = span
+        self._window_id = window_id
+        self._windows: dict[int, Hashable] = {}
+        self._los: dict[Hashable, list[Any]] = {}
+        self._pieces: dict[Hashable, list[_Piece]] = {}
+        self._by_record: dict[Hashable, dict[Hashable, _Piece]] = {}
+
+    def key(self, disc: tuple[Any, ...]) -> Hashable:
+        i = disc[0]
+        w = self._windows.get(i)
+        if w is None:
+            w = self._windows[i] = self._window_id(i)
+        return (disc[1:], w)
+
+    def find(self, key: Hashable, x: Any) -> _Piece | None:
+        """The piece whose bracket holds ``x``, if any (two or three exact comparisons)."""
+        los = self._los.get(key)
+        if not los:
+            return None
+        j = bisect.bisect_right(los, x) - 1
+        if j < 0:
+            return None
+        piece = self._pieces[key][j]
+        return piece if not piece.hi < x else None
+
+    def observe(self, key: Hashable, x: Any, record: tuple[Any, ...], y: Any,
+                end: tuple[Any, ...], bounces: int, legs: tuple[tuple[int, str], ...]) -> None:
+        """Register the run of ``span`` crossings from ``x`` (record, end coordinate ``y``,
+        end discrete part relative to the start segment, bounces, legs relative too)."""
+        by_record = self._by_record.setdefault(key, {})
+        los = self._los.setdefault(key, [])
+        pieces = self._pieces.setdefault(key, [])
+        piece = by_record.get((record, end))
+        if piece is None:
+            piece = by_record[(record, end)] = _Piece(x, y, record, end, bounces, legs)
+            at = bisect.bisect_right(los, x)
+            los.insert(at, x)
+            pieces.insert(at, piece)
+            return
+        old = piece.lo
+        if piece.widen(x, y):
+            at = bisect.bisect_left(los, old)
+            while pieces[at] is not piece:
+                at += 1
+            del los[at], pieces[at]
+            at = bisect.bisect_right(los, piece.lo)
+            los.insert(at, piece.lo)
+            pieces.insert(at, piece)
+
+
+class Learner:
+    """Memos of several spans, the longest tried first; each observed as the run goes.
+
+    The spans divide one another, and a memo is looked up (and its observation begun)
+    only where the shortest one's observation is complete, so every observation adds up
+    whole units: engine steps, or hits of a shorter memo (whose records are the steps'
+    records, so the longer memo's record is the same whichever way it was run).
+    """
+
+    def __init__(self, spans: tuple[int, ...], window_ids: Callable[[int], Callable[[int],
+                                                                                 Hashable]]):
+        self.memos = [StepMemo(span, window_ids(span)) for span in sorted(spans, reverse=True)]
+        # per memo, an observation under way: [key, x, segment, crossings, bounces,
+        # records, legs]
+        self.open: list[list[Any] | None] = [None] * len(self.memos)
+
+    def observing(self) -> bool:
+        return any(o is not None for o in self.open)
+
+    def drop(self) -> None:
+        self.open = [None] * len(self.memos)
+
+    def lookup(self, disc: tuple[Any, ...], x: Any, room: int | None
+               ) -> tuple[_Piece, int] | None:
+        """A learnt map from ``(disc, x)`` of at most ``room`` crossings, with its span;
+        observations begin for the memos that miss."""
+        if self.open[-1] is not None:
+            return None                       # inside the shortest unit: step
+        for level, memo in enumerate(self.memos):
+            if self.open[level] is not None:
+                continue
+            key = memo.key(disc)
+            piece = memo.find(key, x)
+            if piece is not None and (room is None or memo.span <= room):
+                return piece, level
+            self.open[level] = [key, x, disc[0], 0, 0, [], []]
+        return None
+
+    def feed(self, records: tuple[Any, ...], legs: Any, at: int, crossings: int,
+             bounces: int, disc: tuple[Any, ...], x: Any, below: int | None = None) -> None:
+        """What the run just did (``crossings`` from segment ``at``, ending at ``(disc, x)``):
+        into the observations under way (of the memos longer than ``below``'s, if given)."""
+        for level, o in enumerate(self.open):
+            if o is None or (below is not None and level >= below):
+                continue
+            o[3] += crossings
+            o[4] += bounces
+            o[5].extend(records)
+            o[6].extend((g + at - o[2], way) for g, way in legs)
+            if o[3] >= self.memos[level].span:
+                key, x0, i0, _c, b, recs, raw = o
+                self.open[level] = None
+                if o[3] == self.memos[level].span:
+                    self.memos[level].observe(key, x0, tuple(recs), x, (disc[0] - i0, *disc[1:]),
+                                              b, tuple(raw))
