@@ -85,7 +85,10 @@ Back-off.  Recording a step costs about twice a plain step.  Where jumps do not 
 irrational slopes whose patterns last a handful of repetitions), the loop takes
 plain steps for a stretch that doubles each time (up to ``_BACKOFF_MAX``), then
 records again from an empty history.  Plain steps are the engine's own steps, so this
-changes the cost only.
+changes the cost only.  In those quiet stretches an entrance start also learns the maps
+of a few crossings (:mod:`solver.engine.memo`: observed runs with one record bracket an
+interval of starts on which the map is affine), and a start inside a bracket takes one
+exact affine step instead of the engine's steps.
 
 What is capped so that the answer stays that of the step-by-step engine:
 
