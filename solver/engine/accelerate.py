@@ -631,6 +631,7 @@ class _History:
         self.extents: list[tuple[int, int]] = []
         self.vals: list[list[Any]] = []
         self.seen: dict[tuple[object, ...], list[int]] = {}
+        self._last: tuple[int, tuple[object, ...]] = (-1, ())   # (events, the last's key)
 
     def add(self, st: State, record: Any, ops: list[Any], bounces: int, crossings: int,
             extent: tuple[int, int], vals: list[Any]) -> None:
@@ -646,8 +647,11 @@ class _History:
         # a period ends with the event it starts after: the same discrete part (up to the
         # segment's parity) and the same record, so earlier events are looked up by both
         # (a rare record, such as a jump's, finds periods of many events)
-        disc, _x = _split(self.states[-1])
-        return (disc[0] % 2, *disc[1:], self.records[-1])
+        n = len(self.states)
+        if self._last[0] != n:
+            disc, _x = _split(self.states[-1])
+            self._last = (n, (disc[0] % 2, *disc[1:], self.records[-1]))
+        return self._last[1]
 
     def candidates(self) -> list[int]:
         return self.seen.get(self._key(), [])

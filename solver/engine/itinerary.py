@@ -88,7 +88,14 @@ class Run:
         return item.leg(rest - (self._ends[r - 1] if r else 0), off)  # type: ignore[union-attr]
 
     def shifted(self, s: int) -> Run:
-        return Run((_shifted(item, s) for item in self.items), self.m, self.shift) if s else self
+        if not s:
+            return self
+        run = Run.__new__(Run)          # the same run, its segments moved: no recount
+        run.items = tuple(_shifted(item, s) for item in self.items)
+        run.m, run.shift, run._ends, run.size = self.m, self.shift, self._ends, self.size
+        run.first = (self.first[0] + s, self.first[1])
+        run.last = (self.last[0] + s, self.last[1])
+        return run
 
     def json(self) -> list[Any]:
         return [[list(item) if type(item) is tuple else item.json()  # type: ignore[union-attr]
@@ -242,7 +249,7 @@ class ItineraryBuilder:
         if m == 2:
             self._items.extend(_shifted(item, shift) for item in body)
         else:
-            self._items.append(Run(body, m - 1, shift).shifted(shift))
+            self._items.append(Run(shifted(body, shift), m - 1, shift))
         self.last = (lseg + (m - 1) * shift, lway)
 
     def repeat(self, raw: Sequence[Leg], m: int, shift: int = 0) -> None:
