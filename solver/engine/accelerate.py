@@ -58,6 +58,24 @@ visit, checked by :func:`_periodic_room`) covers every repetition between.  So a
 successful replay means the step-by-step engine produces exactly the expanded record,
 and the nested jump is exact.  A replay that fails only makes the jump shorter.
 
+Finding periods.  A period of ``p`` events ends with the event it starts after, so the
+earlier events that may start one are looked up by the last event's discrete part (up
+to the segment's parity) *and* record: a jump's record is rare, so a pattern of many
+events between two jumps is found as soon as it has repeated twice.
+
+The legs.  A jump's legs are built once from its pattern's events, as nested runs of
+:mod:`~solver.engine.itinerary` (the legs of a nested jump are a run of runs), never
+expanded per repetition: the answer's size follows the events, not the crossings.
+
+Where nesting stops.  A pattern of jumps repeats only when the inner jumps have the
+same repetition counts; along a rotation-like motion they take two values ``m`` and
+``m + 1`` (and a corridor's fold count two values ``n``, ``n + 1``) in a Sturmian
+order, and a level whose counts follow each other in a fixed order repeats only as
+often as the next partial quotient of the motion's rotation number.  Slopes whose
+partial quotients are small (``2**(1/3)`` on the k=8000 staircase, chain A at some
+``1/q``) therefore compress little: that needs induction on the first-return map
+(Rauzy--Zorich), not observed repetitions.
+
 A segment shift with ``delta = 0`` (the same free coordinate two segments further on)
 is allowed: each repetition is the same motion over alike segments, so the chain's
 periodicity alone bounds it.  Without a shift ``delta = 0`` would be a cycle.
@@ -67,7 +85,10 @@ Back-off.  Recording a step costs about twice a plain step.  Where jumps do not 
 irrational slopes whose patterns last a handful of repetitions), the loop takes
 plain steps for a stretch that doubles each time (up to ``_BACKOFF_MAX``), then
 records again from an empty history.  Plain steps are the engine's own steps, so this
-changes the cost only.
+changes the cost only.  In those quiet stretches an entrance start also learns the maps
+of a few crossings (:mod:`solver.engine.memo`: observed runs with one record bracket an
+interval of starts on which the map is affine), and a start inside a bracket takes one
+exact affine step instead of the engine's steps.
 
 What is capped so that the answer stays that of the step-by-step engine:
 
@@ -95,7 +116,8 @@ from typing import Any
 from gmpy2 import mpq
 
 from solver.engine import junction
-from solver.engine.itinerary import Itinerary, ItineraryBuilder
+from solver.engine.itinerary import Itinerary, ItineraryBuilder, shifted
+from solver.engine.memo import Learner
 from solver.engine.run import (
     CORRIDOR,
     END,
@@ -126,6 +148,7 @@ _WINDOW_STEPS = 256             # recorded steps between checks that the jumps p
 _PAYS = 3                       # crossings per exact step below which recording stops
 _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
+_MEMO_SPANS = (4, 16)           # crossings per learnt map in quiet stretches (memo.py)
 _CROSS, _STOP = "cross", "stop"
 _MPQ = type(mpq(0))
 
@@ -304,8 +327,6 @@ class _Pattern:
         self.disc, self.delta, self.shift, self.vals = disc, delta, shift, vals
         self.extent = extent            # segments visited, relative to the start segment
         self.nested = any(_is_jump(r) for r in records)
-        self.flat = None if any(op[0] != "v" for op in ops) else \
-            [leg for op in ops for leg in op[1]]
         self.key = (tuple(records), shift, disc[1:])
 
     def __eq__(self, other: object) -> bool:
@@ -356,7 +377,9 @@ class _Pattern:
             else:
                 room = (hi - v) / step if step > 0 else (v - lo) / (-step)
                 t = -int(math.floor(-room)) - 1  # noqa: RUF046  (an mpz otherwise)
-            best = t if best is None else min(best, t)
+            best = t if best is None or t < best else best
+            if best <= 0:
+                return best             # no room for a repetition: the rest cannot raise it
         return best
 
 
@@ -419,27 +442,27 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
     return st
 
 
-def _apply_legs(legs: ItineraryBuilder, ops: Sequence[Any], off: int) -> None:
-    """Visit the legs of a pattern's events, segments moved by ``off``."""
+def _apply_legs(legs: ItineraryBuilder, ops: Sequence[Any]) -> None:
+    """Visit the legs of a pattern's events: a step's legs, or a jump's repeated items."""
     for op in ops:
         if op[0] == "v":
-            for g, way in op[1]:
-                legs.visit((g + off, way))
-        elif op[0] == "r":
-            _, raw, m, shift = op
-            legs.repeat([(g + off, way) for g, way in raw], m, shift)
+            for leg in op[1]:
+                legs.visit(leg)
         else:
-            _, sub, m, shift = op
-            for j in range(m):
-                _apply_legs(legs, sub, off + (j + 1) * shift)
+            _, items, m, shift = op
+            legs.repeat_items(items, m, shift)
 
 
 def _jump_op(pattern: _Pattern, reps: int) -> tuple[Any, ...]:
-    """The legs of ``reps`` repetitions of the pattern after its last seen one."""
-    shift = pattern.shift
-    if pattern.flat is not None:
-        return ("r", [(g + shift, way) for g, way in pattern.flat], reps, shift)
-    return ("n", pattern.ops, reps, shift)
+    """The legs of ``reps`` repetitions of the pattern after its last seen one.
+
+    ``("t", items, reps, shift)``: the items (legs and runs, :mod:`~solver.engine.itinerary`)
+    of the jump's first repetition, built once from the pattern's events (so a nested jump
+    costs the size of its pattern, never its repetitions).
+    """
+    one = ItineraryBuilder()
+    _apply_legs(one, pattern.ops)
+    return ("t", shifted(one.items(), pattern.shift), reps, pattern.shift)
 
 
 def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: int,
@@ -481,9 +504,36 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     # step without records for ``backoff`` steps, doubling; records cost ~2x a step
     quiet, backoff, window = 0, _BACKOFF, (0, walk.crossings, 0)
     still = _QuietRecorder(walk)
+    # quiet stretches of entrance starts learn maps of a few crossings (memo.py)
+    learner = None if free else Learner(_MEMO_SPANS, lambda span: _window_ids(chain, span))
     while True:
         i_before = st[0]
-        if quiet:
+        if quiet and learner is not None:
+            d0, x0 = _split(st)
+            learnt = learner.lookup(d0, x0, None if limit is None else limit - walk.crossings - 1)
+            if learnt is not None:
+                piece, level = learnt
+                span = learner.memos[level].span
+                i0 = d0[0]
+                end = (i0 + piece.end[0], *piece.end[1:])
+                x1 = piece.image(x0)
+                st = _join(end, x1)
+                walk.crossings += span
+                walk.bounces += piece.bounces
+                for g, way in piece.legs:
+                    legs.visit((g + i0, way))
+                learner.feed(piece.record, piece.legs, i0, span, piece.bounces, end, x1, level)
+                counts["steps"] += 1
+                counts["memo"] = counts.get("memo", 0) + 1
+                if guard is not None and walk.crossings > guard:
+                    raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
+                quiet = max(0, quiet - span)
+                if not quiet:
+                    learner.drop()
+                    hist.clear()
+                    window = (0, walk.crossings, counts["steps"])
+                continue
+        if quiet and (learner is None or not learner.observing()):
             rec: Any = still
             still.legs, still.bounces = [], 0
         else:
@@ -510,8 +560,13 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                             _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
         if quiet:
+            if learner is not None and learner.observing():
+                d1, x1 = _split(st)
+                learner.feed((tuple(rec.rec),), rec.legs, 0, 1, rec.bounces, d1, x1)
             quiet -= 1
             if not quiet:
+                if learner is not None:
+                    learner.drop()
                 hist.clear()
                 window = (0, walk.crossings, counts["steps"])
             continue
@@ -535,7 +590,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             walk.crossings += reps * pattern.crossings
             walk.bounces += reps * pattern.bounces
             op = _jump_op(pattern, reps)
-            _apply_legs(legs, [op], 0)
+            _apply_legs(legs, [op])
             if limit is not None and walk.crossings >= limit:
                 return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
                                 _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
@@ -576,6 +631,7 @@ class _History:
         self.extents: list[tuple[int, int]] = []
         self.vals: list[list[Any]] = []
         self.seen: dict[tuple[object, ...], list[int]] = {}
+        self._last: tuple[int, tuple[object, ...]] = (-1, ())   # (events, the last's key)
 
     def add(self, st: State, record: Any, ops: list[Any], bounces: int, crossings: int,
             extent: tuple[int, int], vals: list[Any]) -> None:
@@ -587,15 +643,23 @@ class _History:
         self.extents.append(extent)
         self.vals.append(vals)
 
+    def _key(self) -> tuple[object, ...]:
+        # a period ends with the event it starts after: the same discrete part (up to the
+        # segment's parity) and the same record, so earlier events are looked up by both
+        # (a rare record, such as a jump's, finds periods of many events)
+        n = len(self.states)
+        if self._last[0] != n:
+            disc, _x = _split(self.states[-1])
+            self._last = (n, (disc[0] % 2, *disc[1:], self.records[-1]))
+        return self._last[1]
+
     def candidates(self) -> list[int]:
-        disc, _x = _split(self.states[-1])
-        return self.seen.get((disc[0] % 2, *disc[1:]), [])
+        return self.seen.get(self._key(), [])
 
     def remember(self) -> None:
         """Register the last event as a candidate start of later periods; trim."""
         n = len(self.states) - 1
-        disc, _x = _split(self.states[-1])
-        earlier = self.seen.setdefault((disc[0] % 2, *disc[1:]), [])
+        earlier = self.seen.setdefault(self._key(), [])
         earlier.append(n)
         if len(earlier) > _CANDIDATES:
             del earlier[0]
@@ -723,6 +787,17 @@ def _geometry(chain: Chain, j: int) -> object:
         return ("outside", j)
     turn = chain.turns[j] if j < k - 1 else ("exit", chain.exit)
     return (chain.lengths[j], turn, j == 0, chain.local_vertices[j])
+
+
+def _window_ids(chain: Chain, span: int) -> Any:
+    """Segment ``i`` -> a value equal for equal geometry windows ``i - span - 1 ..
+    i + span + 1`` (:func:`_geometry`: a segment outside the chain is unlike any other)."""
+    ids: dict[object, int] = {}
+
+    def window(i: int) -> tuple[int, ...]:
+        return tuple(ids.setdefault(_geometry(chain, j), len(ids))
+                     for j in range(i - span - 1, i + span + 2))
+    return window
 
 
 def _breaks(chain: Chain, shift: int) -> tuple[int, ...]:

@@ -10,6 +10,7 @@ import itertools
 import json
 from fractions import Fraction
 
+import pytest
 import sympy
 from gmpy2 import mpq
 from hypothesis import given, settings
@@ -18,7 +19,7 @@ from hypothesis import strategies as st
 from solver.answer import decision_json
 from solver.engine import EntranceStart, FreeStart, run
 from solver.engine.accelerate import run_accelerated
-from solver.engine.itinerary import Itinerary, ItineraryBuilder
+from solver.engine.itinerary import Itinerary, ItineraryBuilder, _drop_first
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
 from tests.chains import SURDS, chains, surd_expr
@@ -42,6 +43,10 @@ def assert_same(chain, start, budget=100_000):
     assert got.budget == ref.budget
     assert len(got.itinerary) == len(ref.itinerary)
     assert tuple(got.itinerary) == ref.itinerary
+    if isinstance(got.itinerary, Itinerary):
+        # the served form: the nested runs of the JSON answer expand to the same legs
+        runs = decision_json(got)["itinerary_runs"]
+        assert [tuple(leg) for leg in expand_json(runs)] == list(ref.itinerary)
     return got, stats
 
 
@@ -127,9 +132,37 @@ def test_long_itinerary_is_run_length():
     assert answer["itinerary"] is None
     assert answer["itinerary_length"] == len(got.itinerary)
     assert len(json.dumps(answer)) < 200_000
-    flat = ([seg + j * shift, way] for block, m, shift in answer["itinerary_runs"]
-            for j in range(m) for seg, way in block)   # lazily: it has 10**8 legs
+    flat = expand_json(answer["itinerary_runs"])   # lazily: it has 10**8 legs
     assert list(itertools.islice(flat, 50)) == [list(leg) for leg in got.itinerary[:50]]
+
+
+def expand_json(runs, off=0):
+    """The plain legs of ``itinerary_runs`` as docs/model.md defines them (nested runs)."""
+    for items, m, shift in runs:
+        for j in range(m):
+            at = off + j * shift
+            for item in items:
+                if isinstance(item[0], int):
+                    yield [item[0] + at, item[1]]
+                else:
+                    yield from expand_json([item], at)
+
+
+def test_nested_itinerary_stays_small():
+    """A k=1000 zigzag at slope 1/10**6: 8 * 10**8 crossings, a nested answer of a few KB
+    whose JSON expansion is the itinerary (checked at both ends and by its length)."""
+    chain = Chain.build([mpq(2)] * 1000, ["left" if j % 2 == 0 else "right"
+                                          for j in range(999)], "end")
+    got = run(chain, EntranceStart(mpq(1, 3), mpq(1, 10**6), "up"))
+    answer = decision_json(got)
+    assert len(json.dumps(answer)) < 50_000
+    runs = answer["itinerary_runs"]
+    assert sum(1 for _ in itertools.islice(expand_json(runs), 10**5)) == 10**5
+    assert [list(leg) for leg in got.itinerary[:200]] == \
+        list(itertools.islice(expand_json(runs), 200))
+    assert [list(got.itinerary[j]) for j in (-3, -2, -1)] == [[998, "forward"],
+                                                              [999, "forward"],
+                                                              [1000, "forward"]]
 
 
 def test_short_itinerary_json_is_unchanged():
@@ -212,3 +245,103 @@ def test_back_off_keeps_the_answer():
     chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(400)],
                         ["left" if j % 2 == 0 else "right" for j in range(399)], "end")
     assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"), budget=20_000)
+
+
+legs_st = st.tuples(st.integers(1, 4), st.sampled_from(["forward", "backward"]))
+
+
+@st.composite
+def builder_ops(draw, depth=2):
+    """Random visits and (nested) repeats, as the accelerated engine issues them."""
+    ops = []
+    for _ in range(draw(st.integers(1, 5))):
+        kind = draw(st.integers(0, 3 if depth else 1))
+        if kind == 0:
+            ops.append(("v", draw(legs_st)))
+        elif kind == 1:
+            ops.append(("r", draw(st.lists(legs_st, min_size=1, max_size=4)),
+                        draw(st.integers(1, 4)), draw(st.integers(-2, 2))))
+        else:   # "d": the inner legs without their first (items that start with a run)
+            ops.append(("n" if kind == 2 else "d", draw(builder_ops(depth=depth - 1)),
+                        draw(st.integers(1, 4)), draw(st.integers(-2, 2))))
+    return ops
+
+
+def _naive(ops, out, off=0):
+    """The legs visited one by one, merging a repeated leg (the engine's rule)."""
+    for op in ops:
+        if op[0] == "v":
+            raws = [[op[1]]]
+        elif op[0] == "r":
+            raws = [[(g + j * op[3], w) for g, w in op[1]] for j in range(op[2])]
+        elif op[0] == "d":
+            inner = _naive(op[1], [])[1:]
+            raws = [[(g + j * op[3], w) for g, w in inner] for j in range(op[2])]
+        else:
+            for j in range(op[2]):
+                _naive(op[1], out, off + j * op[3])
+            continue
+        for raw in raws:
+            for g, w in raw:
+                if not out or out[-1] != (g + off, w):
+                    out.append((g + off, w))
+    return out
+
+
+def _build(ops, b):
+    for op in ops:
+        if op[0] == "v":
+            b.visit(op[1])
+        elif op[0] == "r":
+            b.repeat(op[1], op[2], op[3])
+        else:
+            sub = ItineraryBuilder()
+            _build(op[1], sub)
+            items = sub.items()
+            b.repeat_items(items if op[0] == "n" else _drop_first(items), op[2], op[3])
+    return b
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(legs_st, max_size=2), builder_ops(depth=3))
+def test_nested_itinerary_expands_like_the_engine(prefix, ops):
+    """Nested runs (repeats of repeats, shifted) expand, index and serialise to the legs
+    visited one by one with the engine's merging of a repeated leg."""
+    b = ItineraryBuilder()
+    for leg in prefix:
+        b.visit(leg)
+    _build(ops, b)
+    want = _naive([("v", leg) for leg in prefix] + ops, [])
+    it = b.build()
+    assert list(it) == want
+    assert len(it) == len(want) == len(b)
+    assert [it[j] for j in range(len(it))] == want
+    assert [tuple(leg) for leg in expand_json(it.runs_json())] == want
+    assert b.last == (want[-1] if want else None)
+    assert all(x != y for x, y in itertools.pairwise(want))
+
+
+@pytest.mark.slow
+@settings(max_examples=12, deadline=None)
+@given(st.sampled_from(["2**(1/3)", "1+sqrt(2)", "1/(1+sqrt(2))", "tan(pi/7)",
+                        "sqrt(2)/100"]),
+       st.sampled_from([(mpq(5, 2), mpq(3, 2)), (mpq(3, 2), mpq(3)), (mpq(2),)]),
+       st.integers(300, 1500), st.sampled_from([mpq(1, 2), mpq(1, 3), mpq(2, 7)]),
+       st.booleans())
+def test_learnt_maps_agree(slope_text, pattern, k, y0, zigzag):
+    """Long irrational staircases and zigzags, where the back-off's quiet stretches use
+    learnt maps of a few crossings (solver/engine/memo.py): the same answer."""
+    s, field = from_sympy(sympy.sympify(slope_text))
+    turns = ["left" if (j % 2 == 0) != (zigzag and j % 4 >= 2) else "right"
+             for j in range(k - 1)]
+    chain = Chain.build([pattern[j % len(pattern)] for j in range(k)], turns, "end")
+    assert_same(chain, EntranceStart(as_number(y0, field), s, "up"), budget=30_000)
+
+
+def test_learnt_maps_are_used():
+    s, field = from_sympy(sympy.sympify("2**(1/3)"))
+    chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(300)],
+                        ["left" if j % 2 == 0 else "right" for j in range(299)], "end")
+    got, stats = assert_same(chain, EntranceStart(as_number(mpq(2, 7), field), s, "up"))
+    assert stats.get("memo", 0) > 100
+    assert stats["steps"] < got.crossings / 2
