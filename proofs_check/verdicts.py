@@ -37,7 +37,7 @@ from solver.verdicts import Verdict
 
 __all__ = ["METHODS", "Check", "ClaimResult", "Counterexample", "FiniteClass", "Proof",
            "Reading", "Repair", "Unresolved", "compact", "families", "is_universal",
-           "weakest"]
+           "refuted_or_unknown", "weakest"]
 
 
 # method family -> (what it does, universal?)
@@ -282,6 +282,20 @@ class Reading:
 
     reading: str
     check: Check
+
+
+def refuted_or_unknown(counterexample: dict[str, Any] | None, method: str, reason: str, *,
+                       unknown: str, unknown_method: str | None = None,
+                       evidence: dict[str, Any] | None = None) -> Check:
+    """A search's verdict: ``refuted`` by the counterexample it found, else ``unknown``.
+
+    A search that finds nothing shows nothing, so its failure is ``unknown`` with the
+    reason ``unknown`` (what was searched), under ``unknown_method`` when the search
+    names itself differently in that case.
+    """
+    if counterexample:
+        return Check(Verdict.REFUTED, method, reason, counterexample, evidence or {})
+    return Check(Verdict.UNKNOWN, unknown_method or method, unknown)
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ from proofs_check.registry import Found
 from proofs_check.toolkit.classes import ChainClass, height, rats
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import Point, Run, path, point_text, text_of
-from proofs_check.verdicts import Check, Reading
+from proofs_check.verdicts import Check, Reading, refuted_or_unknown
 from solver.engine import Outcome
 from solver.geometry import Chain
 from solver.partition import partition
@@ -151,15 +151,12 @@ def symmetric_bounce() -> Found:
         else Check(Verdict.REFUTED, method, "a bounce is not symmetric", bad, {"runs": n})
     )
     alt = _corner_alternatives()
-    reading = (
-        Check(
-            Verdict.REFUTED,
-            "engine-search: partition corner points",
-            "the paper's corner rule does not determine this trajectory",
-            alt,
-        )
-        if alt
-        else Check(Verdict.UNKNOWN, "engine-search", "no trajectory reaching (l0, 0) found")
+    reading = refuted_or_unknown(
+        alt,
+        "engine-search: partition corner points",
+        "the paper's corner rule does not determine this trajectory",
+        unknown="no trajectory reaching (l0, 0) found",
+        unknown_method="engine-search",
     )
     return Found(
         main,

@@ -39,7 +39,7 @@ from proofs_check.toolkit.trajectory import (
     point_text,
     text_of,
 )
-from proofs_check.verdicts import Check, Reading, Repair
+from proofs_check.verdicts import Check, Reading, Repair, refuted_or_unknown
 from solver.decide import decide
 from solver.engine import Outcome
 from solver.geometry import Chain
@@ -390,27 +390,20 @@ def _replays_from_state(
 def return_map() -> Found:
     corner, tried = _entrance_corner()
     method = "engine-search: exact partition of single pipes"
-    main = (
-        Check(
-            Verdict.REFUTED,
-            method,
-            "after a miss the robot can stop at a corner instead of returning through J_(i-1)",
-            corner,
-            {"tried": tried},
-        )
-        if corner
-        else Check(Verdict.UNKNOWN, method, f"every miss returned in {tried} pipes")
+    main = refuted_or_unknown(
+        corner,
+        method,
+        "after a miss the robot can stop at a corner instead of returning through J_(i-1)",
+        unknown=f"every miss returned in {tried} pipes",
+        evidence={"tried": tried},
     )
     pair = _return_pair()
-    alone = (
-        Check(
-            Verdict.REFUTED,
-            "engine-search: single pipes, both headings",
-            "the same entry position with opposite headings returns at different positions",
-            pair,
-        )
-        if pair
-        else Check(Verdict.UNKNOWN, "engine-search", "no such pair found")
+    alone = refuted_or_unknown(
+        pair,
+        "engine-search: single pipes, both headings",
+        "the same entry position with opposite headings returns at different positions",
+        unknown="no such pair found",
+        unknown_method="engine-search",
     )
     # repair: corner stops happen only at isolated heights (partition points)
     n, intervals = 0, []
@@ -449,16 +442,12 @@ def return_map() -> Found:
 def global_state() -> Found:
     pair = heading_pair(TWO_CHAINS, PAIR_SLOPES, lambda ev: ev.run.outcome)
     method = "engine-search: junction crossings of entrance runs"
-    main = (
-        Check(
-            Verdict.REFUTED,
-            method,
-            "two robots at the same (i, y, d) have different "
-            "futures: the heading along the window is missing from the state",
-            pair,
-        )
-        if pair
-        else Check(Verdict.UNKNOWN, method, "no such pair found")
+    main = refuted_or_unknown(
+        pair,
+        method,
+        "two robots at the same (i, y, d) have different "
+        "futures: the heading along the window is missing from the state",
+        unknown="no such pair found",
     )
     n, bad = _replays_from_state(TWO_CHAINS)
     rep = (

@@ -12,7 +12,7 @@ from proofs_check.registry import Found
 from proofs_check.toolkit.classes import ChainClass, rats
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import text_of
-from proofs_check.verdicts import Check, Reading, Repair
+from proofs_check.verdicts import Check, Reading, Repair, refuted_or_unknown
 from solver.geometry import Chain, side_of
 from solver.verdicts import Verdict
 
@@ -135,10 +135,11 @@ def chain_definition() -> Found:
                 break
         if differ:
             break
-    exits = (
-        Check(Verdict.REFUTED, "engine-search", "the two exits give different fates", differ)
-        if differ
-        else Check(Verdict.UNKNOWN, "engine-search", "no start separates the two exits")
+    exits = refuted_or_unknown(
+        differ,
+        "engine-search",
+        "the two exits give different fates",
+        unknown="no start separates the two exits",
     )
     return Found(
         main,

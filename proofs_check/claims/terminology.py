@@ -21,7 +21,7 @@ from proofs_check.toolkit.rectangle import all_proved, floor_of
 from proofs_check.toolkit.replay import pipe_spec
 from proofs_check.toolkit.trajectory import Run, path, point_text, text_of
 from proofs_check.toolkit.z3query import proved_if_unsat, query_json
-from proofs_check.verdicts import Check, Reading, Repair
+from proofs_check.verdicts import Check, Reading, Repair, refuted_or_unknown
 from solver.decide import decide
 from solver.engine import Outcome
 from solver.errors import InvalidInput
@@ -261,27 +261,19 @@ def eps_b() -> Found:
         {"second_route": second},
         agree=not wrong,
     )
-    literal = (
-        Check(
-            Verdict.REFUTED,
-            "engine-search: traces",
-            "the literal 'last bounce on the bottom wall' need not exist",
-            no_real,
-        )
-        if no_real
-        else Check(Verdict.UNKNOWN, "engine-search", "every run had a real bottom bounce before l0")
+    literal = refuted_or_unknown(
+        no_real,
+        "engine-search: traces",
+        "the literal 'last bounce on the bottom wall' need not exist",
+        unknown="every run had a real bottom bounce before l0",
+        unknown_method="engine-search",
     )
-    late = (
-        Check(
-            Verdict.REFUTED,
-            "engine-search: traces",
-            "(l0,0) is also reached on the way back, with eps_B > 0",
-            late_corner,
-        )
-        if late_corner
-        else Check(
-            Verdict.UNKNOWN, "engine-search", f"(l0,0) was only hit with eps_B = 0 in {runs} runs"
-        )
+    late = refuted_or_unknown(
+        late_corner,
+        "engine-search: traces",
+        "(l0,0) is also reached on the way back, with eps_B > 0",
+        unknown=f"(l0,0) was only hit with eps_B = 0 in {runs} runs",
+        unknown_method="engine-search",
     )
     return Found(
         main,
@@ -384,20 +376,19 @@ def eps_t() -> Found:
         {"second_route": {"runs": runs, "wrong": wrong[:3]}},
         agree=not wrong,
     )
-    rb = (
-        Check(Verdict.REFUTED, "engine-search: traces", "reading (b) is not the distance", frac_cex)
-        if frac_cex
-        else Check(Verdict.UNKNOWN, "engine-search", f"no mismatch among {runs} runs")
+    rb = refuted_or_unknown(
+        frac_cex,
+        "engine-search: traces",
+        "reading (b) is not the distance",
+        unknown=f"no mismatch among {runs} runs",
+        unknown_method="engine-search",
     )
-    rc = (
-        Check(
-            Verdict.REFUTED,
-            "engine-search: Case 9 exit points",
-            "the appendix's 'exactly Rem(...)' fails for the next bottom contact",
-            next_cex,
-        )
-        if next_cex
-        else Check(Verdict.UNKNOWN, "engine-search", "no Case 9 run found")
+    rc = refuted_or_unknown(
+        next_cex,
+        "engine-search: Case 9 exit points",
+        "the appendix's 'exactly Rem(...)' fails for the next bottom contact",
+        unknown="no Case 9 run found",
+        unknown_method="engine-search",
     )
     repair = Repair(
         "eps_T := Rem(l0 - (1-y0) tan(alpha), 2 tan(alpha)) (two arguments) is the distance "
@@ -439,10 +430,12 @@ def special_case() -> Found:
     one = mpq(1)
     found, tried = search_pipes([one], {Outcome.EXIT})
     method = "engine-search: exact partition of single pipes at slope 1"
-    main = (
-        Check(Verdict.REFUTED, method, "slope 1 stops at a corner", found, {"tried": tried})
-        if found
-        else Check(Verdict.UNKNOWN, method, f"every y0 exited in {tried} pipes")
+    main = refuted_or_unknown(
+        found,
+        method,
+        "slope 1 stops at a corner",
+        unknown=f"every y0 exited in {tried} pipes",
+        evidence={"tried": tried},
     )
     slope1 = lambda eb: eb.s == 1  # noqa: E731
     pipe_not_ret = check_implies(slope1, ends_in("exit", "corner"))
@@ -466,9 +459,7 @@ def special_case() -> Found:
         )
     )
     leaves = (
-        Check(Verdict.REFUTED, method, "a corner is neither opening", found)
-        if found
-        else Check(Verdict.UNKNOWN, method, "no corner found")
+        refuted_or_unknown(found, method, "a corner is neither opening", unknown="no corner found")
     )
     ignored = check_implies(slope1, ends_in("exit", corners=EXIT_ENDS))
     # repair: the single pipe exactly, and integer chains over a stated class

@@ -42,7 +42,7 @@ from proofs_check.toolkit.trajectory import (
     text_of,
 )
 from proofs_check.toolkit.z3query import proof_verdict, proved_if_unsat, query_json, z3_query
-from proofs_check.verdicts import Check, Reading, Repair
+from proofs_check.verdicts import Check, Reading, Repair, refuted_or_unknown
 from solver.engine import EntranceStart, run
 from solver.geometry import Chain
 from solver.numbers.exact import from_sympy, to_text
@@ -656,15 +656,14 @@ def transition() -> Found:
     readings.append(
         Reading(
             "the entry position into R_(i+2) is a function of y_(i+1) alone (T_i : [0,1] -> [0,1])",
-            Check(
-                Verdict.REFUTED,
+            refuted_or_unknown(
+                pair,
                 "engine-search: junction crossings",
                 "the same entry position into R2 with opposite headings leads to different entry "
                 "positions into R3",
-                pair,
-            )
-            if pair
-            else Check(Verdict.UNKNOWN, "engine-search", "no such pair found"),
+                unknown="no such pair found",
+                unknown_method="engine-search",
+            ),
         )
     )
     # the definition says what T_i is for: the entry position into the next segment.  Its
