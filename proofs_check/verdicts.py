@@ -37,7 +37,7 @@ from solver.verdicts import Verdict
 
 __all__ = ["METHODS", "Check", "ClaimResult", "Counterexample", "FiniteClass", "Proof",
            "Reading", "Repair", "Unresolved", "compact", "families", "is_universal",
-           "weakest"]
+           "refuted_or_unknown", "weakest"]
 
 
 # method family -> (what it does, universal?)
@@ -176,6 +176,9 @@ def compact(cex: dict[str, Any]) -> str:
         return _plain(json.dumps(keep, separators=(", ", ": "))[:400])
     ch, st = spec["chain"], spec["start"]
     turns = f" turns {', '.join(ch['turns'])};" if ch.get("turns") else ""
+    if ch.get("joints"):  # circular joints (docs/joints.md): r for each circular turn
+        turns += " joints " + ", ".join(
+            j if isinstance(j, str) else f"r = {j['inner_radius']}" for j in ch["joints"]) + ";"
     if "point" in st:
         start = f"start at ({', '.join(st['point'])}) velocity ({', '.join(st['velocity'])})"
     else:
@@ -279,6 +282,20 @@ class Reading:
 
     reading: str
     check: Check
+
+
+def refuted_or_unknown(counterexample: dict[str, Any] | None, method: str, reason: str, *,
+                       unknown: str, unknown_method: str | None = None,
+                       evidence: dict[str, Any] | None = None) -> Check:
+    """A search's verdict: ``refuted`` by the counterexample it found, else ``unknown``.
+
+    A search that finds nothing shows nothing, so its failure is ``unknown`` with the
+    reason ``unknown`` (what was searched), under ``unknown_method`` when the search
+    names itself differently in that case.
+    """
+    if counterexample:
+        return Check(Verdict.REFUTED, method, reason, counterexample, evidence or {})
+    return Check(Verdict.UNKNOWN, unknown_method or method, unknown)
 
 
 @dataclass(frozen=True)

@@ -46,7 +46,8 @@ def decision_json(d: Decision) -> dict[str, Any]:
     ``itinerary`` is the plain list of legs.  When it is long (more than
     ``solver.engine.accelerate.FLAT_ITINERARY_MAX`` legs, only answers of the
     accelerated engine), ``itinerary`` is null and ``itinerary_runs``
-    (``[[[[segment, direction], ...], repetitions], ...]``, concatenated in order)
+    (``[[items, repetitions, shift], ...]``, an item a leg ``[segment, direction]`` or a
+    nested run of the same shape; expanded and concatenated in order, docs/model.md)
     with ``itinerary_length`` (the plain list's length) take its place.
     A decision in a chain with circular joints has its own members (docs/joints.md).
     """
@@ -117,9 +118,16 @@ def answer_json(query: Query) -> dict[str, Any]:
         if query.spec.joints is not None:
             from solver.decide import decide
 
-            return decision_json(decide(query.spec, budget=query.crossings))
+            return decision_json(decide(query.spec, budget=query.crossings,
+                                        trace=query.trace))
         return decision_json(run(query.spec.chain, query.spec.start, budget=query.crossings,
                                  trace_cap=query.trace))
+    if isinstance(query, q.NetworkDecideQuery):
+        from solver.networks import run_network
+        from solver.networks.answer import network_decision_json
+
+        return network_decision_json(run_network(query.spec.network, query.spec.start,
+                                                 budget=query.events, trace_cap=query.trace))
     if isinstance(query, q.PartitionQuery):
         from solver.certified import partition_answer
 

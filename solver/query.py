@@ -17,6 +17,8 @@ kind           body                                                options
                "steps", "limits"}``
 ``orbits``     ``{"spec", "period", "limits"}``                    (none: in the body)
 ``search``     ``{"heading": "up" | "down" | "both"}``             (none)
+``network``    a network spec (docs/networks.md): ``network`` and  ``budget``, ``trace``
+               ``start`` (on an opening, or free)
 ``atlas``      ``{"spec", "slopes", "budget"}``: ``spec`` = chain   (none: in the body)
                and ``start`` = ``{"heading"}``, ``slopes`` [A, B]
 ``guarantee``  the same body as ``atlas``                          (none: in the body)
@@ -100,6 +102,7 @@ __all__ = [
     "DecideQuery",
     "GuaranteeQuery",
     "MapQuery",
+    "NetworkDecideQuery",
     "OrbitsQuery",
     "PartitionQuery",
     "ProveQuery",
@@ -125,6 +128,16 @@ class DecideQuery:
     spec: Spec
     crossings: int
     trace: int | None
+
+
+@dataclass(frozen=True)
+class NetworkDecideQuery:
+    """Decide one start in a network (docs/networks.md): the spec, the event budget and
+    the trace length (or None)."""
+
+    spec: Any            # a solver.networks.spec.NetworkSpec
+    events: int
+    trace: int | None = None
 
 
 @dataclass(frozen=True)
@@ -206,17 +219,17 @@ class SearchQuery:
     headings: tuple[str, ...]
 
 
-Query = (DecideQuery | PartitionQuery | RenderQuery | MapQuery | ProveQuery | OrbitsQuery
-         | SearchQuery | AtlasQuery | GuaranteeQuery)
+Query = (DecideQuery | NetworkDecideQuery | PartitionQuery | RenderQuery | MapQuery
+         | ProveQuery | OrbitsQuery | SearchQuery | AtlasQuery | GuaranteeQuery)
 
-KINDS = ("atlas", "decide", "guarantee", "map", "orbits", "partition", "prove", "render",
-         "search")
+KINDS = ("atlas", "decide", "guarantee", "map", "network", "orbits", "partition", "prove",
+         "render", "search")
 
 _OPTIONS: dict[str, frozenset[str]] = {
     "decide": frozenset({"budget", "trace"}), "partition": frozenset({"budget"}),
     "render": frozenset(), "map": frozenset({"slopes"}), "prove": frozenset(),
     "orbits": frozenset(), "search": frozenset(), "atlas": frozenset(),
-    "guarantee": frozenset(),
+    "guarantee": frozenset(), "network": frozenset({"budget", "trace"}),
 }
 
 
@@ -250,6 +263,15 @@ def _decide(obj: object, options: Mapping[str, object], bounds: Bounds) -> Decid
     return DecideQuery(parse_spec(obj, joints=True), crossings, trace)
 
 
+def _network(obj: object, options: Mapping[str, object], bounds: Bounds
+             ) -> NetworkDecideQuery:
+    """A network decision (docs/networks.md); the budget counts events, as crossings."""
+    from solver.networks.spec import parse_network_spec
+
+    return NetworkDecideQuery(parse_network_spec(obj), bounds.crossings(options.get("budget")),
+                              bounds.trace(options.get("trace")))
+
+
 def _over_heights(spec: Spec, what: str) -> Spec:
     """``spec`` must be an entrance start without ``y0`` (a query over all heights)."""
     if isinstance(spec.start, FreeStart):
@@ -267,7 +289,12 @@ def _partition(obj: object, options: Mapping[str, object], bounds: Bounds) -> Pa
 
 
 def _render(obj: object, options: Mapping[str, object], bounds: Bounds) -> RenderQuery:
-    return RenderQuery(parse_spec(obj, need_y0=False))
+    spec = parse_spec(obj, need_y0=False, joints=True)
+    if spec.joints is not None and spec.start is None:
+        raise InvalidChain("the partition strip (a render without start.y0) is not drawn with "
+                           "circular joints yet: give start.y0 to draw the trajectory",
+                           field="chain.joints")
+    return RenderQuery(spec)
 
 
 def chain_and_heading(obj: object, *, what: str) -> tuple[Chain, str]:
@@ -451,7 +478,7 @@ def _search(obj: object, options: Mapping[str, object], bounds: Bounds) -> Searc
 
 
 _PARSERS: dict[str, Any] = {
-    "decide": _decide, "partition": _partition, "render": _render, "map": _map,
-    "prove": _prove, "orbits": _orbits, "search": _search, "atlas": _atlas,
+    "decide": _decide, "network": _network, "partition": _partition, "render": _render,
+    "map": _map, "prove": _prove, "orbits": _orbits, "search": _search, "atlas": _atlas,
     "guarantee": _guarantee,
 }

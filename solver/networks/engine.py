@@ -1,0 +1,405 @@
+"""The network engine: cell by cell, each crossed by folding, through portals.
+
+The robot's state is ``(cell, x, y, sx, sy)`` with the velocity's signs; the ratio
+``a = |vx| / |vy|`` (horizontal travel per unit of vertical travel) never changes, since a
+reflection only flips a sign.  It may be rational or real algebraic (a number field of
+:mod:`solver.numbers`), and nothing is rounded.
+
+**A pass.** In a cell ``[xa, xb] x [ya, yb]`` of height ``H``, with ``sx`` fixed, the
+robot runs a horizontal distance ``D`` to the side it moves towards.  Unfolding the two
+horizontal lines, it touches them after horizontal distances ``d0 + j * H * a``
+(``j = 0, 1, ...``), alternately on the edge it heads for and the other one.  The first
+touch that falls on a piece that is not a wall (a portal or an opening, or its end) is
+found per piece with one ceiling division: the touches of one edge form an arithmetic
+progression of step ``2 * H * a``.  All earlier touches are wall reflections, counted in
+one subtraction.  If no such touch comes before the side, the pass ends there: the
+vertical position on arrival is one fold (:func:`solver.engine.unfold.fold`), the side
+reflects (or is an opening), and the next pass starts.  So a cell costs
+``O(pieces)`` per pass, whatever its size and the number of bounces.
+
+**A tall cell** (both sides walls, and ``H * a`` greater than its width ``W``: more side
+reflections than horizontal touches) is crossed the other way round: one fold across
+the width carries the robot to the horizontal line ahead, where it meets a portal, an
+opening, a corner or a wall piece (found by bisection).  Which way a cell is crossed
+depends on the cell and ``a`` only, so the events below are a fixed set of sections:
+the first repeat of a state is one period exactly.
+
+**Events.** Each portal crossing, each side reflection of a flat cell and each
+horizontal wall reflection of a tall cell is an *event*.  Their states
+``(cell, x, y, sx, sy)`` form the first-return map of the billiard flow to these
+sections, which is invertible.
+
+* For a rational ``a = p/q`` and rational data, scale by ``G``, the lcm of every
+  denominator (the network's and the start's), so that every corner and the start are
+  integral.  Unfolded, the path is the line ``x = x0 + a (y - y0)`` through the start
+  ``(x0, y0)`` of ``((1/G) Z)^2``, and reflections in lines of ``(1/G) Z`` keep the
+  lattices below: an event on a horizontal line (``y`` in ``(1/G) Z``) has ``x`` in
+  ``(1/(q G)) Z``, one on a side (``x`` in ``(1/G) Z``) has ``y`` in ``(1/(p G)) Z``.
+  A boundary segment of length ``l`` holds at most ``l * max(p, q) * G + 1`` of them,
+  so there are finitely many event states (:func:`event_bound`).  A start on an
+  opening has no preimage inside ``P``, so no state repeats and the robot reaches
+  an opening or a corner within that bound, which the engine checks as an invariant.
+  A free start repeats its first state when its orbit is periodic: the first repeated
+  event state answers ``trapped``, with the bounces of one period.
+* An irrational ``a`` has no such bound; the loop stops at an event budget and answers
+  ``undecided``, naming the budget (docs/networks.md states why, from an opening, the
+  true answer is never ``trapped``).
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+from gmpy2 import mpq
+
+from solver.engine import FreeStart, Outcome
+from solver.engine.unfold import fold
+from solver.errors import EngineInvariant, InvalidStart
+from solver.networks.cells import OPENING, TOP, Cell
+from solver.networks.model import Network
+from solver.numbers.exact import Algebraic, Number, as_rational
+
+__all__ = ["DEFAULT_BUDGET", "ITINERARY_CAP", "NetworkDecision", "OpeningStart", "event_bound",
+           "run_network"]
+
+DEFAULT_BUDGET = 100_000
+ITINERARY_CAP = 10_000   # legs kept: the first cell and the cells entered after it
+
+
+@dataclass(frozen=True)
+class OpeningStart:
+    """A start on opening ``opening`` at ``offset`` from its right-hand end, moving in.
+
+    As for a chain's entrance (``y0``, ``slope``, ``heading``): ``slope`` is the travel
+    along the inward normal per unit travelled along the opening, and ``heading`` "up" is
+    towards the entering traveller's left.  On a chain's entrance this is its start.
+    """
+
+    opening: str
+    offset: Number
+    slope: Number
+    heading: str = "up"
+
+
+@dataclass(frozen=True)
+class NetworkDecision:
+    """The exact answer for one start in a network. ``opening`` names the one reached."""
+
+    outcome: Outcome
+    bounces: int
+    at: tuple[Number, Number] | None
+    opening: str | None
+    crossings: int
+    itinerary: tuple[int, ...]              # the cells visited (1-based), at most
+                                            # ITINERARY_CAP of them; crossings + 1 in all
+    period: int | None = None
+    budget: dict[str, int] | None = None
+    signs: tuple[int, int] | None = None   # the velocity's signs on leaving by an opening
+    trace: tuple[tuple[Number, Number], ...] | None = None   # bounce points, with trace_cap
+
+
+def event_bound(net: Network, cells: Sequence[Cell], a: mpq, *denominators: int) -> int:
+    """The documented bound on events for a rational ratio ``a`` (module docstring).
+
+    A cell of width ``W`` and height ``H`` has at most ``2 (W + H) M + 4`` lattice points
+    on its boundary with ``M = max(p, q) G``, each with four pairs of signs.
+    """
+    g = net.denominator_lcm
+    for d in denominators:
+        g = math.lcm(g, int(d))
+    q = mpq(a)
+    m = max(int(q.numerator), int(q.denominator)) * g
+    return 4 * int(net.cell_perimeter * m + 4 * len(cells))
+
+
+@dataclass
+class _Walk:
+    bounces: int = 0
+    crossings: int = 0
+    events: int = 0
+    itinerary: list[int] = field(default_factory=list)
+    first_bounce: tuple[Number, Number] | None = None
+
+    def enter(self, c: int) -> None:
+        """Count a portal crossing into cell ``c``; the itinerary keeps its first legs."""
+        self.crossings += 1
+        if len(self.itinerary) < ITINERARY_CAP:
+            self.itinerary.append(c + 1)
+
+    trace_cap: int | None = None
+    points: list[tuple[Number, Number]] = field(default_factory=list)
+
+    def bounce_at(self, x: Number, y: Number) -> None:
+        """One reflection at ``(x, y)``."""
+        self.bounces += 1
+        if self.first_bounce is None:
+            self.first_bounce = (x, y)
+        if self.trace_cap is not None and len(self.points) < self.trace_cap:
+            self.points.append((x, y))
+
+    def trace(self) -> tuple[tuple[Number, Number], ...] | None:
+        return None if self.trace_cap is None else tuple(self.points)
+
+    def touches(self, n: int, point: Callable[[int], tuple[Number, Number]]) -> None:
+        """``n`` reflections at once; ``point(i)`` is the ``i``-th, computed only if needed
+        (the first one, and those the trace still has room for)."""
+        if n <= 0:
+            return
+        self.bounces += n
+        if self.first_bounce is None:
+            self.first_bounce = point(0)
+        if self.trace_cap is not None:
+            for i in range(min(n, self.trace_cap - len(self.points))):
+                self.points.append(point(i))
+
+
+def cells_of(net: Network) -> tuple[Cell, ...]:
+    """The network's cells, computed once per network (:attr:`Network.cells`)."""
+    return net.cells
+
+
+def run_network(net: Network, start: OpeningStart | FreeStart, *,
+                budget: int = DEFAULT_BUDGET, trace_cap: int | None = None
+                ) -> NetworkDecision:
+    """Decide the outcome of ``start`` in ``net`` exactly (module docstring).
+
+    ``budget`` caps events for an irrational ratio only; rational data is always decided.
+    With ``trace_cap``, the first that many bounce points are kept (``trace``).
+    """
+    cells = cells_of(net)
+    c, x, y, sx, sy, a = _initial_state(net, cells, start)
+    rational = not isinstance(a, Algebraic)
+    corners = net.corners
+    walk = _Walk(itinerary=[c + 1], trace_cap=trace_cap)
+    seen: dict[tuple[object, ...], int] | None = None
+    guard: int | None = None
+    limit: int | None = None if rational else budget
+    came_in = start.opening if isinstance(start, OpeningStart) else None
+    if isinstance(start, FreeStart):
+        seen = {}
+    elif rational:
+        dens = [int(start.offset.denominator)]  # type: ignore[union-attr]
+        guard = event_bound(net, cells, a, *dens)  # type: ignore[arg-type]
+
+    def finish(outcome: Outcome, px: Number, py: Number, name: str | None = None,
+               signs: tuple[int, int] | None = None) -> NetworkDecision:
+        if outcome is Outcome.EXIT and name == came_in:
+            outcome = Outcome.RETURNED
+        return NetworkDecision(outcome, walk.bounces, (px, py), name, walk.crossings,
+                               tuple(walk.itinerary), signs=signs, trace=walk.trace())
+
+    tall: dict[int, bool] = {}
+    while True:
+        cell = cells[c]
+        height = cell.yb - cell.ya
+        ha = height * a
+        side_x = cell.xb if sx > 0 else cell.xa
+        run = side_x - x if sx > 0 else x - side_x
+        d0 = (cell.yb - y) * a if sy > 0 else (y - cell.ya) * a
+        vertical = tall.get(c)
+        if vertical is None:
+            vertical = tall[c] = (cell.left is None and cell.right is None
+                                  and ha > cell.xb - cell.xa)
+        best = None if vertical else _first_open_touch(cell, x, sx, sy, d0, ha, run)
+        if vertical:
+            # a tall cell with two walls: fold across to the horizontal line ahead
+            width = cell.xb - cell.xa
+            w, tau, n = fold((x - cell.xa) / width, sx, d0 / width)
+            walk.touches(n, _side_touches(cell, x, y, sx, sy, a, run))
+            px, py, sx = cell.xa + w * width, (cell.yb if sy > 0 else cell.ya), tau
+            if _is_corner(corners, px, py):
+                return finish(Outcome.CORNER, px, py)
+            edge = TOP if sy > 0 else 0
+            piece = _piece_at(cell, edge, px)
+            if w == 0 or w == 1:
+                # a cell corner that is no polygon corner: the side goes on past it
+                if piece is None or piece[2] == OPENING:
+                    raise EngineInvariant("a cell corner that is no polygon corner is "
+                                          "walled")
+                walk.bounce_at(px, py)
+                sx = -sx
+            if piece is None:
+                walk.bounce_at(px, py)
+                sy = -sy
+                x, y = px, py
+            elif piece[2] == OPENING:
+                return finish(Outcome.EXIT, px, py, piece[3], (sx, sy))  # type: ignore[arg-type]
+            else:
+                c, x, y = piece[3], px, py  # type: ignore[assignment]
+                walk.enter(c)
+        elif best is not None:
+            d, j, edge, kind, target = best
+            walk.touches(j, _line_touches(cell, x, sx, sy, d0, ha))
+            px = x + d if sx > 0 else x - d
+            py = cell.yb if edge == TOP else cell.ya
+            if _is_corner(corners, px, py):
+                return finish(Outcome.CORNER, px, py)
+            sy = 1 if edge == TOP else -1
+            if kind == OPENING:
+                return finish(Outcome.EXIT, px, py, target, (sx, sy))  # type: ignore[arg-type]
+            if d == run:
+                # a cell corner that is not a polygon corner: the side goes on past it
+                name = cell.right if sx > 0 else cell.left
+                if name is not None:
+                    return finish(Outcome.EXIT, px, py, name, (sx, sy))
+                walk.bounce_at(px, py)
+                sx = -sx
+            c, x, y = target, px, py  # type: ignore[assignment]
+            walk.enter(c)
+        else:
+            # no open touch before the side: fold vertically over the run
+            w, tau, n = fold((y - cell.ya) / height, sy, run / ha)
+            walk.touches(n, _line_touches(cell, x, sx, sy, d0, ha))
+            py = cell.ya + w * height
+            px = side_x
+            if w == 0 or w == 1:
+                if _is_corner(corners, px, py):
+                    return finish(Outcome.CORNER, px, py)
+                raise EngineInvariant("a cell corner that is no polygon corner sits on a wall")
+            name = cell.right if sx > 0 else cell.left
+            if name is not None:
+                return finish(Outcome.EXIT, px, py, name, (sx, tau))
+            walk.bounce_at(px, py)
+            sx, sy = -sx, tau
+            x, y = px, py
+        walk.events += 1
+        if seen is not None:
+            key = (c, x, y, sx, sy)
+            if key in seen:
+                period = walk.bounces - seen[key]
+                assert walk.first_bounce is not None, "a periodic orbit bounces"
+                return NetworkDecision(Outcome.TRAPPED, period, walk.first_bounce, None,
+                                       walk.crossings, tuple(walk.itinerary), period=period,
+                                       trace=walk.trace())
+            seen[key] = walk.bounces
+        if guard is not None and walk.events > guard:
+            raise EngineInvariant(f"event bound {guard} exceeded: an engine bug")
+        if limit is not None and walk.events >= limit:
+            return NetworkDecision(Outcome.UNDECIDED, walk.bounces, None, None,
+                                   walk.crossings, tuple(walk.itinerary),
+                                   budget={"events": limit}, trace=walk.trace())
+
+
+def _line_touches(cell: Cell, x: Number, sx: int, sy: int, d0: Number, ha: Number
+                  ) -> Callable[[int], tuple[Number, Number]]:
+    """The ``i``-th touch of the horizontal lines in a pass: after ``d0 + i H a``, on the
+    edge ahead for even ``i`` and the other one for odd ``i``."""
+    def point(i: int) -> tuple[Number, Number]:
+        d = d0 + i * ha
+        top = (sy > 0) == (i % 2 == 0)
+        return (x + d if sx > 0 else x - d), (cell.yb if top else cell.ya)
+    return point
+
+
+def _side_touches(cell: Cell, x: Number, y: Number, sx: int, sy: int, a: Number,
+                  run: Number) -> Callable[[int], tuple[Number, Number]]:
+    """The ``i``-th touch of the sides in a tall cell: after ``run + i W`` horizontally,
+    on the side ahead for even ``i``."""
+    width = cell.xb - cell.xa
+
+    def point(i: int) -> tuple[Number, Number]:
+        dy = (run + i * width) / a
+        ahead = (sx > 0) == (i % 2 == 0)
+        return (cell.xb if ahead else cell.xa), (y + dy if sy > 0 else y - dy)
+    return point
+
+
+def _first_open_touch(cell: Cell, x: Number, sx: int, sy: int, d0: Number, ha: Number,
+                      run: Number) -> tuple[Number, int, int, int, object] | None:
+    """The first touch of a non-wall piece within horizontal distance ``run``.
+
+    Returns ``(d, j, edge, kind, target)``: the distance, the number ``j`` of horizontal
+    touches before it (all walls), the edge, and the piece's kind and target.  The pieces
+    of an edge are visited in the order the robot passes them, from the one at ``x``; the
+    first piece touched on an edge ends that edge's search, as does a piece beyond the
+    run or beyond the best touch so far.  So a long edge with many pieces costs only the
+    pieces the robot passes over without touching.
+    """
+    best: tuple[Number, int, int, int, object] | None = None
+    step = 2 * ha
+    for edge in (0, 1):
+        ahead = (edge == TOP) == (sy > 0)
+        first = d0 if ahead else d0 + ha
+        if first > run:
+            continue
+        pieces = cell.edges[edge]
+        if not pieces:
+            continue
+        if sx > 0:
+            at = max(0, bisect_right(cell.starts[edge], x) - 1)
+            order = range(at, len(pieces))
+        else:
+            order = range(bisect_right(cell.starts[edge], x) - 1, -1, -1)
+        for n in order:
+            p1, p2, kind, target = pieces[n]
+            lo, hi = (p1 - x, p2 - x) if sx > 0 else (x - p2, x - p1)
+            if lo > run or (best is not None and lo > best[0]):
+                break
+            if hi < first:
+                continue
+            m = 0 if lo <= first else -math.floor((first - lo) / step)
+            d = first + m * step
+            if d <= hi:
+                if d <= run and (best is None or d < best[0]):
+                    best = (d, 2 * int(m) + (0 if ahead else 1), edge, kind, target)
+                break
+    return best
+
+
+def _piece_at(cell: Cell, edge: int, x: Number) -> tuple[mpq, mpq, int, object] | None:
+    """The non-wall piece of ``edge`` holding ``x``, or None (a wall there)."""
+    k = bisect_right(cell.starts[edge], x) - 1
+    if k >= 0:
+        piece = cell.edges[edge][k]
+        if x <= piece[1]:
+            return piece
+    return None
+
+
+def _is_corner(corners: frozenset[tuple[mpq, mpq]], x: Number, y: Number) -> bool:
+    if isinstance(x, Algebraic):
+        x = as_rational(x)  # type: ignore[assignment]
+        if x is None:
+            return False
+    if isinstance(y, Algebraic):
+        y = as_rational(y)  # type: ignore[assignment]
+        if y is None:
+            return False
+    return (x, y) in corners
+
+
+def _initial_state(net: Network, cells: Sequence[Cell], start: OpeningStart | FreeStart
+                   ) -> tuple[int, Number, Number, int, int, Number]:
+    if isinstance(start, OpeningStart):
+        try:
+            o = net.opening(start.opening)
+        except KeyError:
+            raise InvalidStart(f"no opening named {start.opening!r}",
+                               field="start.opening") from None
+        if not (0 < start.offset < o.size):  # type: ignore[operator]
+            raise InvalidStart(f"must be strictly between 0 and the opening's size "
+                               f"{o.size}", field="start.offset")
+        (rx, ry), (tx, ty), (nx, ny) = o.right_end, o.tangent, o.inward
+        x, y = rx + start.offset * tx, ry + start.offset * ty
+        h = 1 if start.heading == "up" else -1
+        vx, vy = start.slope * nx + h * tx, start.slope * ny + h * ty
+    else:
+        if not net.contains_interior(*start.point):
+            raise InvalidStart("must lie strictly inside the network", field="start.point")
+        x, y = start.point
+        vx, vy = start.velocity
+    sx, sy = (1 if vx > 0 else -1), (1 if vy > 0 else -1)  # type: ignore[operator]
+    a = abs(vx) / abs(vy)  # type: ignore[arg-type,operator]
+    candidates: Sequence[int] = range(len(cells))
+    if isinstance(start, OpeningStart):
+        candidates = net.opening_cells.get(start.opening, ())
+    for k in candidates:
+        c = cells[k]
+        inside_x = (c.xa <= x < c.xb) if sx > 0 else (c.xa < x <= c.xb)  # type: ignore[operator]
+        inside_y = (c.ya <= y < c.yb) if sy > 0 else (c.ya < y <= c.yb)  # type: ignore[operator]
+        if inside_x and inside_y:
+            return k, x, y, sx, sy, a
+    raise InvalidStart("must lie in the network, moving into it", field="start")
