@@ -9,8 +9,10 @@
   ``tan(pi/7)``, their inverses and their hundredths on two staircases (lengths 3/2, 3
   and 5/2, 3/2) and a zigzag (lengths 2, turns l, l, r, r) of k = 10 .. 8000 segments,
   from y0 = 1/2 and 1/3, at the default budget: how many are ``undecided`` (the target
-  is none) and the CPU time per decision.  The budget counts crossings, so the
-  reference engine leaves exactly the same ones undecided (``--reference`` checks it).
+  is none), the most ``work`` (what the budget counts: docs/model.md, "The budget")
+  and the CPU time per decision.  ``work`` is at most the crossings, so
+  ``reference_undecided`` (``--reference``: the step-by-step engine at the same budget,
+  where a step is a crossing) is at least ``undecided``.
 * ``growth`` rows also give ``steps_ratio``, the exact steps over those at ``q / 1000``
   (what the time ratio measures, without the machine's noise).
 
@@ -34,7 +36,7 @@ from gmpy2 import mpq
 
 from bench.common import report
 from solver.answer import decision_json
-from solver.engine import EntranceStart, run
+from solver.engine import DEFAULT_BUDGET, EntranceStart, run
 from solver.engine.accelerate import run_accelerated
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
@@ -149,22 +151,25 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
             for k in (10, 100, 1000, 8000):
                 chain = build(k)
                 chain.local_vertices  # noqa: B018  (geometry set-up, not the engine's cost)
-                undecided, ref_undecided, seconds, crossings = 0, 0, [], 0
+                undecided, ref_undecided, seconds, crossings, work = 0, 0, [], 0, 0
                 for y0 in (mpq(1, 2), mpq(1, 3)):
                     start = _start(y0, text)
+                    stats: dict[str, int] = {}
                     t0 = time.process_time()
-                    d = run(chain, start)
+                    d = run_accelerated(chain, start, budget=DEFAULT_BUDGET, trace_cap=None,
+                                        stats=stats)
                     seconds.append(time.process_time() - t0)
                     undecided += d.outcome.value == "undecided"
                     crossings = max(crossings, d.crossings)
+                    work = max(work, stats["work"])
                     if full:
                         ref = run(chain, start, accelerate=False)
                         ref_undecided += ref.outcome.value == "undecided"
                 rows.append({"slope": text, "chain": family, "k": k, "decisions": len(seconds),
                              "undecided": undecided,
                              "reference_undecided": ref_undecided if full else "not run",
-                             "max_crossings": crossings, "mean_s": sum(seconds) / len(seconds),
-                             "max_s": max(seconds)})
+                             "max_crossings": crossings, "max_work": work,
+                             "mean_s": sum(seconds) / len(seconds), "max_s": max(seconds)})
     return rows
 
 

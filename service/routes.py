@@ -116,7 +116,8 @@ _CLAIM_LINKS = {"GetClaim": {"operationId": "get_claim",
                              "description": "a claim of the list, by its slug"}}
 
 Budget = Annotated[int, Query(ge=1, le=MAX_LIMITS.crossings,
-                              description="junction crossings allowed for an irrational slope")]
+                              description="exact engine steps allowed for an irrational slope "
+                                          "(docs/model.md, \"The budget\")")]
 Trace = Annotated[int | None, Query(ge=0, le=MAX_LIMITS.trace,
                                     description="record up to this many bounce points")]
 DEFAULT_BUDGET = DEFAULT_LIMITS.crossings

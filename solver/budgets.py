@@ -20,13 +20,23 @@ variable                       meaning                          default
 ``PIPECHAIN_MAX_TIMEOUT_MS``   Z3 timeout per check, maximum    600000
 ``PIPECHAIN_RLIMIT``           Z3 rlimit per check, default     50000000
 ``PIPECHAIN_MAX_RLIMIT``       Z3 rlimit per check, maximum     2000000000
-``PIPECHAIN_CROSSINGS``        junction crossings, default      100000
-``PIPECHAIN_MAX_CROSSINGS``    junction crossings, maximum      10000000
+``PIPECHAIN_CROSSINGS``        engine steps, default            100000
+``PIPECHAIN_MAX_CROSSINGS``    engine steps, maximum            10000000
 ``PIPECHAIN_MAX_PIECES``       pieces of one partition          200000
 ``PIPECHAIN_MAX_TRACE``        bounce points in a trace         100000
 =============================  ===============================  ===============
 
 The OpenAPI document states the embedded maxima (a server's environment may lower them).
+
+The engine budget (``crossings``, the ``budget`` option of a decision) counts the exact
+steps of the engine in use (docs/model.md, "The budget"): for the accelerated engine (the
+default) a live junction crossing, a jump over a repeated pattern or a learnt map, each
+covering at least one crossing; for ``PIPECHAIN_ENGINE=reference`` a junction crossing.
+The name stays ``crossings`` (the reference's step, and the served schema's word); the
+answer's ``crossings`` is always the true crossing count, and an ``undecided`` answer
+names the budget that ran out (``{"steps": N}`` or ``{"crossings": N}``).  Steps are what
+bound a request's time, so every irrational decision is bounded by its budget; a rational
+one by the crossing bound of :func:`solver.engine.crossing_bound`.
 """
 
 from __future__ import annotations
@@ -88,7 +98,8 @@ class Budgets:
 
 @dataclass(frozen=True)
 class Limits:
-    """The engine's limits: junction ``crossings`` (irrational slopes only), the ``pieces``
+    """The engine's limits: its exact steps, ``crossings`` (irrational slopes only; see the
+    module docstring for what a step is), the ``pieces``
     of one partition, and the bounce points of a ``trace``.
 
     ``trace`` is the length a trace gets when one is asked for without a length (the
@@ -177,7 +188,7 @@ class Bounds:
         return Limits(**self._overlay(request, where, self.limits, self.max_limits))
 
     def crossings(self, value: object | None, *, where: str = "budget") -> int:
-        """A request's junction-crossing budget (the ``budget`` option), checked."""
+        """A request's engine budget in exact steps (the ``budget`` option), checked."""
         if value is None:
             return self.limits.crossings
         return bounded_int(value, where=where, lo=1, hi=self.max_limits.crossings)

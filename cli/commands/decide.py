@@ -25,7 +25,8 @@ _BUDGET = f"(default: $PIPECHAIN_CROSSINGS, else {DEFAULT_LIMITS.crossings})"
               help="at most this many bounce points with --trace "
                    f"(default: {DEFAULT_LIMITS.trace})")
 @click.option("--budget", type=int, default=None,
-              help=f"junction crossings allowed for an irrational slope {_BUDGET}")
+              help="exact engine steps allowed for an irrational slope (docs/model.md, "
+                   f"The budget) {_BUDGET}")
 def decide(file: str, trace: bool, trace_cap: int | None, budget: int | None) -> int:
     """Decide the outcome of each spec: exit, returned, corner or trapped.
 

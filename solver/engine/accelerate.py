@@ -90,10 +90,24 @@ of a few crossings (:mod:`solver.engine.memo`: observed runs with one record bra
 interval of starts on which the map is affine), and a start inside a bracket takes one
 exact affine step instead of the engine's steps.
 
+The budget.  An irrational slope has no crossing bound, so the run stops at a budget
+and answers ``undecided`` (never the true answer from the entrance: docs/model.md).
+The budget counts this engine's own exact work, not junction crossings: one unit per
+live engine step, per jump and per learnt-map step.  Each unit is at least one crossing
+(a step is one, a jump at least one repetition of a pattern of at least one, a learnt
+map ``B >= 4``), so ``work <= crossings + 1`` (the last step may end without crossing)
+and the engine decides every start that the step-by-step engine decides at the same
+budget (there a unit is one crossing), and many more.  Jumps are not cut at the budget:
+every decision is the one the step-by-step engine would reach with an unbounded budget,
+and ``crossings`` reports the true crossing count.  The probes that size a jump are
+exact steps too, ``O(P log T)`` per jump and not counted as work; a safety net stops
+the run if all exact steps (probes with them) reach ``16 * budget + 10_000``, so time
+stays bounded by the budget.  The ``undecided`` answer names what ran out:
+``{"steps": budget}``, or ``{"probe_steps": 16 * budget + 10_000}`` for the safety net
+(never seen in the tests or the benchmarks).
+
 What is capped so that the answer stays that of the step-by-step engine:
 
-* the crossing budget (irrational slopes): the jump never passes it, and the last
-  crossings before it are stepped, so ``undecided`` answers agree too;
 * free starts jump over single-level patterns only (the history is cleared after a
   jump), and the step-by-step engine stops at the first repeated crossing state,
   which (the billiard map being invertible) is the state after the first crossing.
@@ -148,6 +162,7 @@ _WINDOW_STEPS = 256             # recorded steps between checks that the jumps p
 _PAYS = 3                       # crossings per exact step below which recording stops
 _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
+_PROBE_ALLOWANCE, _PROBE_FLOOR = 16, 10_000    # all exact steps (probes too): 16 x budget + 10^4
 _MEMO_SPANS = (4, 16)           # crossings per learnt map in quiet stretches (memo.py)
 _CROSS, _STOP = "cross", "stop"
 _MPQ = type(mpq(0))
@@ -470,7 +485,8 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over.
 
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
-    ``probes`` among them) and of ``jumps`` (``nested`` of them over patterns of jumps).
+    ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps) and
+    the ``work`` that the budget counts (live steps, jumps and learnt-map steps).
     """
     slope = start.slope
     rational = not isinstance(slope, Algebraic)
@@ -503,6 +519,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     # the back-off: while jumps do not pay (fewer than _PAYS crossings per exact step),
     # step without records for ``backoff`` steps, doubling; records cost ~2x a step
     quiet, backoff, window = 0, _BACKOFF, (0, walk.crossings, 0)
+    counts["work"] = 0      # what the budget counts: live steps, jumps, learnt-map steps
     still = _QuietRecorder(walk)
     # quiet stretches of entrance starts learn maps of a few crossings (memo.py)
     learner = None if free else Learner(_MEMO_SPANS, lambda span: _window_ids(chain, span))
@@ -510,7 +527,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         i_before = st[0]
         if quiet and learner is not None:
             d0, x0 = _split(st)
-            learnt = learner.lookup(d0, x0, None if limit is None else limit - walk.crossings - 1)
+            learnt = learner.lookup(d0, x0, None)
             if learnt is not None:
                 piece, level = learnt
                 span = learner.memos[level].span
@@ -525,8 +542,11 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                 learner.feed(piece.record, piece.legs, i0, span, piece.bounces, end, x1, level)
                 counts["steps"] += 1
                 counts["memo"] = counts.get("memo", 0) + 1
+                counts["work"] += 1
                 if guard is not None and walk.crossings > guard:
                     raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
+                if limit is not None and _spent(counts, limit):
+                    return _undecided(walk, legs, counts, limit)
                 quiet = max(0, quiet - span)
                 if not quiet:
                     learner.drop()
@@ -540,6 +560,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             rec = _LiveRecorder(walk)
         kind, stop, st = _step(walk, rec, st, True)
         counts["steps"] += 1
+        counts["work"] += 1
         for leg in rec.legs:
             if leg != legs.last:
                 legs.visit(leg)
@@ -556,9 +577,8 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                 return _trapped(walk, legs, walk.bounces - first_bounces)
         if guard is not None and walk.crossings > guard:
             raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
-        if limit is not None and walk.crossings >= limit:
-            return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
-                            _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
+        if limit is not None and _spent(counts, limit):
+            return _undecided(walk, legs, counts, limit)
         if quiet:
             if learner is not None and learner.observing():
                 d1, x1 = _split(st)
@@ -578,7 +598,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             continue
         # jump while a pattern ends here (a jump is an event too: patterns of jumps nest)
         while True:
-            found = _find_jump(walk, hist, free, limit, first_key, breaks, counts)
+            found = _find_jump(walk, hist, free, first_key, breaks, counts)
             if found is None:
                 hist.remember()
                 break
@@ -591,9 +611,9 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             walk.bounces += reps * pattern.bounces
             op = _jump_op(pattern, reps)
             _apply_legs(legs, [op])
-            if limit is not None and walk.crossings >= limit:
-                return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings,
-                                _flat(legs), budget={"crossings": limit}, trace=_trace(walk))
+            counts["work"] += 1
+            if limit is not None and _spent(counts, limit):
+                return _undecided(walk, legs, counts, limit)
             if free:
                 hist.clear()    # free starts: single-level jumps (see _cap_first)
                 break
@@ -672,7 +692,7 @@ class _History:
                          for d, js in self.seen.items()}
 
 
-def _find_jump(walk: _Walk, hist: _History, free: bool, limit: int | None,
+def _find_jump(walk: _Walk, hist: _History, free: bool,
                first_key: tuple[Any, ...] | None, breaks: dict[int, tuple[int, ...]],
                stats: dict[str, int] | None) -> tuple[_Pattern, int, Any] | None:
     """A pattern ending at the last event and how many repetitions of it to jump."""
@@ -686,9 +706,7 @@ def _find_jump(walk: _Walk, hist: _History, free: bool, limit: int | None,
         if found is None:
             continue
         pattern, before, room = found
-        cap = None if limit is None else (limit - walk.crossings) // pattern.crossings
-        if room is not None:
-            cap = room if cap is None else min(cap, room)
+        cap = room
         if free:
             cap = _cap_first(pattern, hist.states, n, p, first_key, cap)
         reps = _repetitions(walk, pattern, before, x, cap, stats, breaks)
@@ -862,6 +880,31 @@ def _as_int(t: Any) -> int | None:
         t = t.coeffs[0]
     q = mpq(t)
     return int(q.numerator) if q.denominator == 1 else None
+
+
+def _spent(counts: dict[str, int], limit: int) -> bool:
+    """Whether the budget of ``limit`` exact steps ran out (module docstring, "The budget").
+
+    ``counts["work"]`` counts live steps, jumps and learnt-map steps, each at least one crossing;
+    the probes that size the jumps (in ``counts["steps"]``, with the live and learnt-map
+    steps) have an allowance of ``16 * limit + 10_000`` exact steps, so that the time
+    stays bounded by the budget whatever the probes cost.
+    """
+    return counts["work"] >= limit or counts["steps"] >= _probe_allowance(limit)
+
+
+def _probe_allowance(limit: int) -> int:
+    return _PROBE_ALLOWANCE * limit + _PROBE_FLOOR
+
+
+def _undecided(walk: _Walk, legs: ItineraryBuilder, counts: dict[str, int], limit: int
+               ) -> Decision:
+    """``undecided``, naming the budget that ran out: the steps, or (the safety net, never
+    seen in the tests and benchmarks) the probes' allowance."""
+    spent = {"steps": limit} if counts["work"] >= limit else \
+        {"probe_steps": _probe_allowance(limit)}
+    return Decision(Outcome.UNDECIDED, walk.bounces, None, walk.crossings, _flat(legs),
+                    budget=spent, trace=_trace(walk))
 
 
 def _flat(legs: ItineraryBuilder) -> tuple[tuple[int, str], ...] | Itinerary:

@@ -27,8 +27,9 @@ exact affine map: the same crossings, bounces, legs and end state, so the answer
 that of the step-by-step engine.  A miss runs the ``B`` steps and is observed.
 
 Only the caller's quiet stretches use it (no trace being drawn, the first bounce
-known, entrance starts: a free start checks every crossing against its first), and
-never across the crossing budget.  No float decides anything.
+known, entrance starts: a free start checks every crossing against its first).  The
+budget counts a hit as one exact step (:mod:`solver.engine.accelerate`, "The budget").
+No float decides anything.
 """
 
 from __future__ import annotations

@@ -17,22 +17,43 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solver.answer import decision_json
-from solver.engine import EntranceStart, FreeStart, run
+from solver.engine import EntranceStart, FreeStart, Outcome, run
 from solver.engine.accelerate import run_accelerated
 from solver.engine.itinerary import Itinerary, ItineraryBuilder, _drop_first
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
 from tests.chains import SURDS, chains, surd_expr
 
-JUMPS = {"specs": 0, "jumps": 0}
+JUMPS = {"specs": 0, "jumps": 0, "rerun": 0, "both_undecided": 0}
 
 
 def assert_same(chain, start, budget=100_000):
+    """The accelerated answer is the reference's, field by field.
+
+    The budget counts each engine's own exact steps (docs/model.md, "The budget"): a
+    junction crossing for the reference, a live step, jump or learnt-map step (each at
+    least one crossing) for the accelerated engine.  So the accelerated engine decides
+    whatever the reference decides at the same budget; where only it decides, the
+    reference is run again with a budget just above the accelerated crossing count,
+    which then decides too, and the two answers must agree.
+    """
     ref = run(chain, start, budget=budget, accelerate=False)
     stats: dict[str, int] = {}
     got = run_accelerated(chain, start, budget=budget, trace_cap=None, stats=stats)
     JUMPS["specs"] += 1
     JUMPS["jumps"] += stats.get("jumps", 0)
+    assert stats["work"] <= got.crossings + 1     # the last step may end without a crossing
+    if got.outcome is Outcome.UNDECIDED:
+        assert ref.outcome is Outcome.UNDECIDED   # never undecided where the reference decides
+        assert got.budget == {"steps": budget}
+        assert got.at is None
+        assert got.crossings >= ref.crossings
+        JUMPS["both_undecided"] += 1
+        return got, stats
+    if ref.outcome is Outcome.UNDECIDED:
+        JUMPS["rerun"] += 1
+        ref = run(chain, start, budget=got.crossings + 1, accelerate=False)
+        assert ref.outcome is not Outcome.UNDECIDED
     assert got.outcome == ref.outcome
     assert type(got.bounces) is int
     assert type(got.crossings) is int
@@ -345,3 +366,50 @@ def test_learnt_maps_are_used():
     got, stats = assert_same(chain, EntranceStart(as_number(mpq(2, 7), field), s, "up"))
     assert stats.get("memo", 0) > 100
     assert stats["steps"] < got.crossings / 2
+
+
+def _staircase(k, pattern):
+    return Chain.build([mpq(pattern[j % len(pattern)]) for j in range(k)],
+                       ["left" if j % 2 == 0 else "right" for j in range(k - 1)], "end")
+
+
+def test_the_budget_counts_exact_steps():
+    """8,501 crossings in 200 exact steps: a budget of 1,000 decides with the accelerated
+    engine only, and the reference with a budget above 8,501 gives the same answer."""
+    s, field = from_sympy(sympy.sympify("sqrt(2)/1000"))
+    chain = _staircase(30, (mpq(5, 2), mpq(3, 2)))
+    start = EntranceStart(as_number(mpq(1, 3), field), s, "up")
+    assert run(chain, start, budget=1000, accelerate=False).outcome is Outcome.UNDECIDED
+    reruns = JUMPS["rerun"]
+    got, stats = assert_same(chain, start, budget=1000)
+    assert JUMPS["rerun"] == reruns + 1            # the comparison past the budget was made
+    assert got.outcome is Outcome.EXIT
+    assert got.crossings > 1000 > stats["work"]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(3, 40), st.sampled_from([(2,), (mpq(3, 2), 3), (mpq(5, 2), mpq(3, 2))]),
+       st.sampled_from(["sqrt(2)/1000", "sqrt(2)/100", "(1+sqrt(5))/200", "1/(100*sqrt(3))"]),
+       st.integers(1, 39), st.sampled_from(["up", "down"]), st.integers(5, 400))
+def test_decisions_past_the_reference_budget_agree(k, pattern, slope_text, y40, heading,
+                                                   budget):
+    """Small irrational slopes on staircases at small budgets: where the accelerated engine
+    decides and the reference at the same budget does not, the rerun reference agrees."""
+    s, field = from_sympy(sympy.sympify(slope_text))
+    assert_same(_staircase(k, pattern),
+                EntranceStart(as_number(mpq(y40, 40), field), s, heading), budget)
+
+
+@pytest.mark.slow
+def test_algebraic_slopes_formerly_undecided_are_decided():
+    """The default budget decided neither of these when it counted crossings (>100,000
+    of them); counting exact steps it does (docs/model.md, "The budget")."""
+    zigzag = Chain.build([mpq(2)] * 1000, ["left" if j % 4 < 2 else "right"
+                                           for j in range(999)], "end")
+    for text, y0 in [("tan(pi/7)/100", mpq(1, 2)), ("(1+sqrt(2))/100", mpq(1, 2))]:
+        s, field = from_sympy(sympy.sympify(text))
+        stats: dict[str, int] = {}
+        got = run_accelerated(zigzag, EntranceStart(as_number(y0, field), s, "up"),
+                              budget=100_000, trace_cap=None, stats=stats)
+        assert got.outcome is not Outcome.UNDECIDED, text
+        assert got.crossings > 100_000 > stats["work"], (text, got.crossings, stats)

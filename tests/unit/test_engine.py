@@ -67,7 +67,7 @@ def test_irrational_budget_is_named():
     spec = _spec(["5", "3"], ["right"], "end", "1/3", "sqrt(2)")
     stopped = decide(spec, budget=1)
     assert stopped.outcome is Outcome.UNDECIDED
-    assert stopped.budget == {"crossings": 1}
+    assert stopped.budget == {"steps": 1}   # the accelerated engine: its exact steps
     assert stopped.at is None
     assert decide(spec, budget=2).outcome is Outcome.EXIT
 
@@ -106,6 +106,6 @@ def test_the_budget_binds_a_free_start_with_an_irrational_velocity():
         assert parsed.start is not None
         cut = run(parsed.chain, parsed.start, budget=1, accelerate=accelerate)
         assert cut.outcome is Outcome.UNDECIDED
-        assert cut.budget == {"crossings": 1}
+        assert cut.budget == ({"steps": 1} if accelerate else {"crossings": 1})
         assert run(parsed.chain, parsed.start, budget=100, accelerate=accelerate).outcome \
             is Outcome.EXIT
