@@ -9,10 +9,10 @@
   ``tan(pi/7)``, their inverses and their hundredths on two staircases (lengths 3/2, 3
   and 5/2, 3/2) and a zigzag (lengths 2, turns l, l, r, r) of k = 10 .. 8000 segments,
   from y0 = 1/2 and 1/3, at the default budget: how many are ``undecided`` (the target
-  is none), the most ``work`` (what the budget counts: docs/model.md, "The budget")
-  and the CPU time per decision.  ``work`` is at most the crossings, so
-  ``reference_undecided`` (``--reference``: the step-by-step engine at the same budget,
-  where a step is a crossing) is at least ``undecided``.
+  is none), the most ``work`` (what the budget counts: docs/model.md, "The budget"),
+  the most exact ``steps`` (probes too) and the CPU time per decision.  ``work`` is at
+  most the crossings, so ``reference_undecided`` (``--reference``: the step-by-step
+  engine at the same budget, where a step is a crossing) is at least ``undecided``.
 * ``growth`` rows also give ``steps_ratio``, the exact steps over those at ``q / 1000``
   (what the time ratio measures, without the machine's noise).
 
@@ -151,7 +151,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
             for k in (10, 100, 1000, 8000):
                 chain = build(k)
                 chain.local_vertices  # noqa: B018  (geometry set-up, not the engine's cost)
-                undecided, ref_undecided, seconds, crossings, work = 0, 0, [], 0, 0
+                undecided, ref_undecided, seconds, crossings, work, steps = 0, 0, [], 0, 0, 0
                 for y0 in (mpq(1, 2), mpq(1, 3)):
                     start = _start(y0, text)
                     stats: dict[str, int] = {}
@@ -162,6 +162,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
                     undecided += d.outcome.value == "undecided"
                     crossings = max(crossings, d.crossings)
                     work = max(work, stats["work"])
+                    steps = max(steps, stats["steps"])
                     if full:
                         ref = run(chain, start, accelerate=False)
                         ref_undecided += ref.outcome.value == "undecided"
@@ -169,6 +170,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
                              "undecided": undecided,
                              "reference_undecided": ref_undecided if full else "not run",
                              "max_crossings": crossings, "max_work": work,
+                             "max_steps": steps,
                              "mean_s": sum(seconds) / len(seconds), "max_s": max(seconds)})
     return rows
 

@@ -101,9 +101,10 @@ budget (there a unit is one crossing), and many more.  Jumps are not cut at the 
 every decision is the one the step-by-step engine would reach with an unbounded budget,
 and ``crossings`` reports the true crossing count.  The probes that size a jump are
 exact steps too, ``O(P log T)`` per jump and not counted as work; a safety net stops
-the run if all exact steps (probes with them) reach ``16 * budget + 10_000``, so time
-stays bounded by the budget.  The ``undecided`` answer names what ran out:
-``{"steps": budget}``, or ``{"probe_steps": 16 * budget + 10_000}`` for the safety net
+the run if all exact steps (probes with them) reach ``4 * budget + 10_000``, so time
+stays bounded by the budget (on the benchmark's 288 algebraic decisions all exact steps
+are at most 2.15 times the work).  The ``undecided`` answer names what ran out:
+``{"steps": budget}``, or ``{"probe_steps": 4 * budget + 10_000}`` for the safety net
 (never seen in the tests or the benchmarks).
 
 What is capped so that the answer stays that of the step-by-step engine:
@@ -162,7 +163,7 @@ _WINDOW_STEPS = 256             # recorded steps between checks that the jumps p
 _PAYS = 3                       # crossings per exact step below which recording stops
 _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
-_PROBE_ALLOWANCE, _PROBE_FLOOR = 16, 10_000    # all exact steps (probes too): 16 x budget + 10^4
+_PROBE_ALLOWANCE, _PROBE_FLOOR = 4, 10_000     # all exact steps (probes too): 4 x budget + 10^4
 _MEMO_SPANS = (4, 16)           # crossings per learnt map in quiet stretches (memo.py)
 _CROSS, _STOP = "cross", "stop"
 _MPQ = type(mpq(0))
@@ -887,7 +888,7 @@ def _spent(counts: dict[str, int], limit: int) -> bool:
 
     ``counts["work"]`` counts live steps, jumps and learnt-map steps, each at least one crossing;
     the probes that size the jumps (in ``counts["steps"]``, with the live and learnt-map
-    steps) have an allowance of ``16 * limit + 10_000`` exact steps, so that the time
+    steps) have an allowance of ``4 * limit + 10_000`` exact steps, so that the time
     stays bounded by the budget whatever the probes cost.
     """
     return counts["work"] >= limit or counts["steps"] >= _probe_allowance(limit)

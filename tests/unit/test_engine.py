@@ -109,3 +109,18 @@ def test_the_budget_binds_a_free_start_with_an_irrational_velocity():
         assert cut.budget == ({"steps": 1} if accelerate else {"crossings": 1})
         assert run(parsed.chain, parsed.start, budget=100, accelerate=accelerate).outcome \
             is Outcome.EXIT
+
+
+def test_the_probe_allowance_is_a_named_safety_net(monkeypatch):
+    """All exact steps (the jumps' probes too) are capped; when that cap fires, the
+    undecided answer names it, not the step budget (docs/model.md, "The budget")."""
+    from solver.engine import accelerate
+
+    spec = _spec(["5", "3"], ["right"], "end", "1/3", "sqrt(2)")
+    monkeypatch.setattr(accelerate, "_PROBE_ALLOWANCE", 0)
+    monkeypatch.setattr(accelerate, "_PROBE_FLOOR", 1)
+    cut = decide(spec, budget=100)
+    assert cut.outcome is Outcome.UNDECIDED
+    assert cut.budget == {"probe_steps": 1}
+    monkeypatch.setattr(accelerate, "_PROBE_FLOOR", 2)
+    assert decide(spec, budget=100).outcome is Outcome.EXIT
