@@ -195,15 +195,17 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
           and isinstance(start.slope, Algebraic) and isinstance(start.y0, _PLAIN)):
         # an irrational slope: the first crossings step by step (the accelerated engine
         # records each step, which only pays on long runs), the same answer; a quadratic
-        # one in pairs of scaled integers
+        # one in pairs of scaled integers.  Only a decided answer is taken from them: the
+        # accelerated engine's budget counts its exact steps, not crossings, so a budget
+        # that a crossing-by-crossing walk exhausts may still decide below
         if scaled.quadratic_walkable(start.y0, start.slope):
             quick = scaled.walk_quadratic(chain, start.y0, start.slope, start.heading,
                                           budget=budget, limit=SCALED_FIRST)
-            if quick is not None:
+            if quick is not None and quick.outcome is not Outcome.UNDECIDED:
                 return quick  # type: ignore[no-any-return]
         else:
             first = step_by_step(chain, start, budget=min(budget, IRRATIONAL_FIRST))
-            if first.outcome is not Outcome.UNDECIDED or budget <= IRRATIONAL_FIRST:
+            if first.outcome is not Outcome.UNDECIDED:
                 return first
     # [accelerate] the one hook into solver/engine/accelerate.py
     if accelerate:

@@ -19,7 +19,7 @@ from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from solver.engine import EntranceStart, run
+from solver.engine import EntranceStart, Outcome, run
 from solver.engine.run import IRRATIONAL_FIRST, SCALED_FIRST, step_by_step
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
@@ -33,6 +33,21 @@ HEADINGS = st.sampled_from(["up", "down"])
 def fields(d):
     return (d.outcome, type(d.bounces), d.bounces, d.at, type(d.crossings), d.crossings,
             tuple(d.itinerary), d.period, d.budget, d.trace)
+
+
+def assert_decides_as_reference(chain, start, budget):
+    """run()'s irrational answer is the step-by-step engine's.  The budgets count different
+    steps (docs/model.md, "The budget": the accelerated engine counts its exact steps, each
+    at least one crossing), so where only run() decides, the reference is run again just
+    past run()'s crossing count; an undecided run() leaves the reference undecided."""
+    got = run(chain, start, budget=budget)
+    want = step_by_step(chain, start, budget=budget)
+    if got.outcome is Outcome.UNDECIDED:
+        assert want.outcome is Outcome.UNDECIDED
+        return
+    if want.outcome is Outcome.UNDECIDED:
+        want = step_by_step(chain, start, budget=got.crossings + 1)
+    assert fields(got) == fields(want)
 
 
 def assert_same(chain, start):
@@ -113,8 +128,7 @@ def test_irrational_first_crossings(chain, surd, scale, y0, heading, budget):
     answer as the step-by-step engine, undecided ones (and their budget) included."""
     slope, field = from_sympy(surd_expr(*surd) / scale)
     start = EntranceStart(as_number(y0, field), slope, heading)
-    want = step_by_step(chain, start, budget=budget)
-    assert fields(run(chain, start, budget=budget)) == fields(want)
+    assert_decides_as_reference(chain, start, budget)
 
 
 @settings(max_examples=examples(600), deadline=None)
@@ -133,5 +147,4 @@ def test_quadratic_walk(chain, surd, scale, invert, y0, surd_height, heading):
     if surd_height:     # halfway to the slope's fractional part: irrational, in (0, 1)
         height = (height + slope - math.floor(slope)) / 2
     start = EntranceStart(height, slope, heading)
-    want = step_by_step(chain, start, budget=5000)
-    assert fields(run(chain, start, budget=5000)) == fields(want)
+    assert_decides_as_reference(chain, start, 5000)

@@ -13,6 +13,7 @@ from solver.decide import decide
 from solver.engine import EntranceStart, Outcome, crossing_bound, run
 from solver.geometry import Chain
 from solver.numbers.exact import to_text
+from solver.spec import parse_spec
 from tests.chains import WORKED
 
 CASES = [json.loads(line) for line in
@@ -117,11 +118,15 @@ def test_the_probe_allowance_is_a_named_safety_net(monkeypatch):
     undecided answer names it, not the step budget (docs/model.md, "The budget")."""
     from solver.engine import accelerate
 
-    spec = _spec(["5", "3"], ["right"], "end", "1/3", "sqrt(2)")
+    # the accelerated engine itself: run() would answer this short run by its first,
+    # crossing-by-crossing walk on pairs of integers, before the accelerated engine starts
+    spec = parse_spec(_spec(["5", "3"], ["right"], "end", "1/3", "sqrt(2)"))
+    chain, start = spec.chain, spec.start
     monkeypatch.setattr(accelerate, "_PROBE_ALLOWANCE", 0)
     monkeypatch.setattr(accelerate, "_PROBE_FLOOR", 1)
-    cut = decide(spec, budget=100)
+    cut = accelerate.run_accelerated(chain, start, budget=100, trace_cap=None)
     assert cut.outcome is Outcome.UNDECIDED
     assert cut.budget == {"probe_steps": 1}
     monkeypatch.setattr(accelerate, "_PROBE_FLOOR", 2)
-    assert decide(spec, budget=100).outcome is Outcome.EXIT
+    assert accelerate.run_accelerated(chain, start, budget=100, trace_cap=None).outcome \
+        is Outcome.EXIT
