@@ -8,7 +8,7 @@ import sys
 MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic",
            "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
            "bench.service", "bench.search", "bench.atlas", "bench.certificates",
-           "bench.prove_fixed_slope", "bench.schemathesis_strict"]
+           "bench.prove_fixed_slope", "bench.schemathesis_strict", "bench.soak"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]

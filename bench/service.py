@@ -56,22 +56,38 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-SERVED = (  # (name, uvicorn --http, --loop, --workers)
-    ("h11/asyncio, 1 process", "h11", "asyncio", 1),
-    ("httptools/uvloop, 1 process", "httptools", "uvloop", 1),
-    ("httptools/uvloop, 2 processes", "httptools", "uvloop", 2),
+SERVED = (  # (name, server, --http, --loop, processes)
+    ("uvicorn h11/asyncio, 1 process", "uvicorn", "h11", "asyncio", 1),
+    ("uvicorn httptools/uvloop, 1 process", "uvicorn", "httptools", "uvloop", 1),
+    ("uvicorn httptools/uvloop, 2 processes", "uvicorn", "httptools", "uvloop", 2),
+    ("gunicorn + uvicorn workers, 2 processes", "gunicorn", "httptools", "uvloop", 2),
+    ("granian, 2 processes", "granian", "httptools", "uvloop", 2),
 )
+HEAVY_JOB = {"kind": "prove", "quantifier": "for-all", "outcomes": ["exit"], "steps": 400,
+             "slope_range": ["1/3", "3"], "limits": {"timeout_ms": 600000},
+             "spec": {"chain": {"lengths": ["7/3", "5/2", "11/4", "3"],
+                                "turns": ["left", "right", "left"]},
+                      "start": {"heading": "up"}}}
+"""The heavy job that runs while decide is measured: a slope-range proof of minutes, in a
+worker of the heavy pool (``nice`` 10).  Beside the bare endpoint, which has no jobs, a
+CPU-bound process at the same ``nice`` plays its part."""
 
 
 def start_server(port: int, data_dir: str, *, app: str = "service.app:app", http: str = "h11",
-                 loop: str = "asyncio", processes: int = 1) -> subprocess.Popen[bytes]:
+                 loop: str = "asyncio", processes: int = 1, server: str = "uvicorn",
+                 env: dict[str, str] | None = None) -> subprocess.Popen[bytes]:
     env = {**os.environ, "PIPECHAIN_DATA": data_dir, "PYTHONPATH": str(ROOT),
-           "PIPECHAIN_PROCESSES": str(processes)}
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "uvicorn", app, "--host", HOST, "--port",
-         str(port), "--log-level", "warning", "--no-access-log", "--http", http,
-         "--loop", loop, "--workers", str(processes)],
-        cwd=ROOT, env=env)
+           "PIPECHAIN_PROCESSES": str(processes), **(env or {})}
+    commands = {
+        "uvicorn": ["uvicorn", app, "--host", HOST, "--port", str(port), "--log-level",
+                    "warning", "--no-access-log", "--http", http, "--loop", loop,
+                    "--workers", str(processes)],
+        "gunicorn": ["gunicorn", app, "-k", "uvicorn.workers.UvicornWorker", "-w",
+                     str(processes), "-b", f"{HOST}:{port}", "--log-level", "warning"],
+        "granian": ["granian", "--interface", "asgi", "--host", HOST, "--port", str(port),
+                    "--workers", str(processes), "--loop", loop, "--log-level", "warning",
+                    app]}
+    proc = subprocess.Popen([sys.executable, "-m", *commands[server]], cwd=ROOT, env=env)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
         try:
@@ -111,7 +127,7 @@ async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str,
                 sent += 1
                 t0 = time.perf_counter()
                 writer.write(req)
-                status = await _read_response(reader)
+                status = await asyncio.wait_for(_read_response(reader), 60)
                 latencies.append(time.perf_counter() - t0)
                 if status != 200:
                     errors += 1
@@ -140,28 +156,61 @@ def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
 
 
 def compare(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
-            seconds: float = SECONDS) -> list[dict[str, Any]]:
+            seconds: float = SECONDS, *, heavy: bool = True) -> list[dict[str, Any]]:
     """Decide beside the bare endpoint, for each way of serving (:data:`SERVED`) that the
-    installed packages allow (httptools and uvloop are the ``[fast]`` extra)."""
+    installed packages allow (httptools and uvloop are the ``[fast]`` extra), with a heavy
+    job running (:data:`HEAVY_JOB`) unless ``heavy`` is False."""
     import importlib.util
 
     rows: list[dict[str, Any]] = []
-    for name, http, loop, processes in SERVED:
-        if http == "httptools" and importlib.util.find_spec("httptools") is None:
-            continue
-        if loop == "uvloop" and importlib.util.find_spec("uvloop") is None:
+    for name, server, http, loop, processes in SERVED:
+        needs = {server} | ({http} if http != "h11" else set()) | \
+            ({loop} if loop != "asyncio" else set())
+        if any(importlib.util.find_spec(n) is None for n in needs):
             continue
         for app in ("service.app:app", "bench.bare:app"):
-            for r in run(levels, total, seconds, app=app, http=http, loop=loop,
-                         processes=processes):
-                rows.append({"served": name, "app": "decide" if app.startswith("service")
-                             else "bare", **r})
+            with serving(app=app, http=http, loop=loop, processes=processes,
+                         server=server) as (port, _data), \
+                    _heavy_work(port, app if heavy else None):
+                asyncio.run(_level(port, 4, WARMUP, seconds))
+                for c in levels:
+                    r = asyncio.run(_level(port, c, total, seconds))
+                    rows.append({"served": name, "app": "decide" if app.startswith("service")
+                                 else "bare", "heavy_job": heavy, **r})
     by = {(r["served"], r["app"], r["connections"]): r for r in rows}
     for r in rows:
         bare = by.get((r["served"], "bare", r["connections"]))
         if r["app"] == "decide" and bare:
             r["of_bare"] = r["req_per_s"] / bare["req_per_s"]
     return rows
+
+
+@contextlib.contextmanager
+def _heavy_work(port: int, app: str | None) -> Iterator[None]:
+    """A heavy job in the service's heavy pool (``app`` is the service), a niced CPU-bound
+    process beside the bare endpoint, or nothing (``app`` None)."""
+    if app is None:
+        yield
+        return
+    if app.startswith("service"):
+        req = urllib.request.Request(f"http://{HOST}:{port}/v1/jobs",
+                                     data=json.dumps(HEAVY_JOB).encode(), method="POST",
+                                     headers={"Content-Type": "application/json"})
+        with urllib.request.urlopen(req, timeout=30) as r:
+            job = json.load(r)
+        deadline = time.monotonic() + 60
+        while job["status"] == "queued" and time.monotonic() < deadline:
+            time.sleep(0.2)
+            with urllib.request.urlopen(f"http://{HOST}:{port}/v1/jobs/{job['id']}") as r:
+                job = json.load(r)
+        yield  # the server's stop requeues it, and the data directory goes with the run
+        return
+    burner = subprocess.Popen(["nice", "-n", "10", sys.executable, "-c", "while True: pass"])
+    try:
+        yield
+    finally:
+        burner.kill()
+        burner.wait()
 
 
 @contextlib.contextmanager

@@ -23,7 +23,9 @@ from service.decisions import ClientGone
 from service.errors import install_handlers
 from service.facade import Service
 from service.hygiene import Hygiene, allowed_methods
+from service.limits import ClientLimits
 from service.models import JOB_KINDS, MAX_BATCH
+from service.quick import QuickDecide
 from service.routes import router
 from service.routes_atlas import router as atlas_router
 from service.tasks import versions
@@ -40,7 +42,9 @@ Every error has the body `{{"error": {{"type", "field", "message"}}}}`: 400 for 
 that is not JSON, 404 for no such job or claim, 413 for a body over the server's limit
 (1 MiB by default, `PIPECHAIN_MAX_BODY_BYTES`), 422 for invalid input (`field` says
 where), 500 for a solver or worker failure, 504 when a synchronous call runs out of wall
-clock (POST it to `/v1/jobs` instead).
+clock (POST it to `/v1/jobs` instead), 429 with `Retry-After` past a client's
+concurrent synchronous requests (`PIPECHAIN_CLIENT_DECIDES` decisions,
+`PIPECHAIN_CLIENT_QUERIES` worker calls).
 
 Z3 queries and partitions run in spawned worker processes with a wall clock, an rlimit
 and a memory limit. `/v1/decide:batch` takes at most {MAX_BATCH} specs.
@@ -87,6 +91,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.include_router(router)
     application.include_router(certify_router)
     application.include_router(atlas_router)
+    # outermost last: BodyLimit > Hygiene > ClientLimits > QuickDecide > the routes
+    application.add_middleware(QuickDecide)  # inside Hygiene: the body is checked first
+    application.add_middleware(ClientLimits, decides=chosen.client_decides,
+                               queries=chosen.client_queries)
     application.add_middleware(Hygiene, allowed=allowed_methods(application))
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,
                                timeout_s=chosen.body_timeout_s)

@@ -45,7 +45,8 @@ class BodyLimit:
         more = True
         while more:
             try:
-                message = await asyncio.wait_for(receive(), self.timeout_s)
+                async with asyncio.timeout(self.timeout_s):  # no task per chunk (wait_for's)
+                    message = await receive()
             except TimeoutError:
                 await send_error(send, 408, {"error": {
                     "type": "RequestTimeout", "field": "",

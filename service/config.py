@@ -23,6 +23,7 @@ variable                       meaning                             default
 ``PIPECHAIN_JOB_ATTEMPTS``     starts of a job before it fails     3
 ``PIPECHAIN_DECIDE_WORKERS``   worker processes for decisions      1
 ``PIPECHAIN_INLINE_THREADS``   server threads for quick calls      1
+``PIPECHAIN_LOOP_CALL_S``      clock of a call on the event loop   0.002
 ``PIPECHAIN_INLINE_DECIDE_S``  in-process clock of a decision      0.05
 ``PIPECHAIN_PARSE_WALL_S``     in-process clock of a parse         2
 ``PIPECHAIN_DECIDE_WALL_S``    a decision's (a batch's) wall clock 10
@@ -37,19 +38,29 @@ variable                       meaning                             default
 ``PIPECHAIN_GRACE_S``          SIGTERM: in-flight requests' grace  10
 ``PIPECHAIN_RETENTION_DAYS``   ended jobs expire after             7
 ``PIPECHAIN_CLIENT_JOBS``      queued/running jobs per client      8
+``PIPECHAIN_CLIENT_DECIDES``   a client's decides at once (429)    64
+``PIPECHAIN_CLIENT_QUERIES``   a client's worker calls at once     4
+``PIPECHAIN_RESULT_PAGE_BYTES`` bytes of a page of a job's result  1 MiB
+``PIPECHAIN_MAX_JOB_ANSWER_BYTES`` bytes of a decide job's answer  256 MiB
 ``PIPECHAIN_STORE_MAX_BYTES``  job store size (507 beyond)         1 GiB
 ``PIPECHAIN_PROCESSES``        server processes (one store)        1
-``PIPECHAIN_HTTP``             h11 or httptools                    h11
-``PIPECHAIN_LOOP``             asyncio or uvloop                   asyncio
+``PIPECHAIN_HTTP``             h11 or httptools                    httptools if
+                                                                   installed
+``PIPECHAIN_LOOP``             asyncio or uvloop                   uvloop if installed
 =============================  ==================================  ===================
 
 The connection settings are uvicorn's (:mod:`service.server`, ``pipechain serve``).
 
-Where a decision runs (:mod:`service.decisions`): parsed in a server thread within
-``parse_wall_s`` (422 past it, naming the limit), then decided in a server thread within
-``inline_decide_s``; past that it moves to a decision worker (its own pool, so that Z3
-and partitions never delay it) within ``decide_wall_s`` (504 past it).  An irrational
-slope goes to the decision worker at once.
+Where a decision runs (:mod:`service.decisions`): parsed on the event loop within
+``loop_call_s``, else in a server thread within ``parse_wall_s`` (422 past it, naming
+the limit); then decided on the event loop within ``loop_call_s``, else in a server
+thread within ``inline_decide_s``; past that it moves to a decision worker (its own
+pool, so that Z3 and partitions never delay it) within ``decide_wall_s`` (504 past it).
+An irrational slope goes to the decision worker at once.
+
+The per-client limits (:mod:`service.limits`) count a client's synchronous requests in
+flight in one server process: decisions (``client_decides``) and calls that take a
+worker (``client_queries``); past either the answer is 429 with ``Retry-After``.
 
 Nothing here changes the OpenAPI document: the limits that the schema states are the
 embedded maxima of :mod:`solver.budgets` and :mod:`solver.query`, and the HTTP caps of
@@ -60,6 +71,7 @@ embedded maxima of :mod:`solver.budgets` and :mod:`solver.query`, and the HTTP c
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -82,6 +94,7 @@ _ENV: dict[str, str] = {
     "decide_workers": "PIPECHAIN_DECIDE_WORKERS",
     "inline_threads": "PIPECHAIN_INLINE_THREADS",
     "inline_decide_s": "PIPECHAIN_INLINE_DECIDE_S",
+    "loop_call_s": "PIPECHAIN_LOOP_CALL_S",
     "parse_wall_s": "PIPECHAIN_PARSE_WALL_S",
     "decide_wall_s": "PIPECHAIN_DECIDE_WALL_S",
     "max_itinerary": "PIPECHAIN_MAX_ITINERARY",
@@ -95,6 +108,10 @@ _ENV: dict[str, str] = {
     "grace_s": "PIPECHAIN_GRACE_S",
     "retention_days": "PIPECHAIN_RETENTION_DAYS",
     "client_jobs": "PIPECHAIN_CLIENT_JOBS",
+    "client_decides": "PIPECHAIN_CLIENT_DECIDES",
+    "client_queries": "PIPECHAIN_CLIENT_QUERIES",
+    "result_page_bytes": "PIPECHAIN_RESULT_PAGE_BYTES",
+    "max_job_answer_bytes": "PIPECHAIN_MAX_JOB_ANSWER_BYTES",
     "store_max_bytes": "PIPECHAIN_STORE_MAX_BYTES",
     "processes": "PIPECHAIN_PROCESSES",
     "http": "PIPECHAIN_HTTP",
@@ -127,6 +144,7 @@ class Settings:
     decide_workers: int = 1
     inline_threads: int = 1
     inline_decide_s: float = 0.05
+    loop_call_s: float = 0.002
     parse_wall_s: float = 2.0
     decide_wall_s: float = 10.0
     max_itinerary: int = 10_000
@@ -140,10 +158,14 @@ class Settings:
     grace_s: int = 10
     retention_days: float = 7.0
     client_jobs: int = 8
+    client_decides: int = 64
+    client_queries: int = 4
+    result_page_bytes: int = 1 << 20
+    max_job_answer_bytes: int = 256 << 20
     store_max_bytes: int = 1 << 30
     processes: int = 1
-    http: str = "h11"
-    loop: str = "asyncio"
+    http: str = dataclasses.field(default_factory=lambda: _installed("httptools", "h11"))
+    loop: str = dataclasses.field(default_factory=lambda: _installed("uvloop", "asyncio"))
     task_runner: str = "service.caps:run_capped_task"
 
     def __post_init__(self) -> None:
@@ -154,10 +176,11 @@ class Settings:
                      "max_rlimit", "job_attempts", "decide_workers", "inline_threads",
                      "max_itinerary", "max_answer_bytes", "max_batch_bytes", "http_max_trace",
                      "max_connections", "keep_alive_s", "grace_s", "client_jobs",
-                     "store_max_bytes", "processes"):
+                     "client_decides", "client_queries", "result_page_bytes",
+                     "max_job_answer_bytes", "store_max_bytes", "processes"):
             if getattr(self, name) < 1:
                 raise ValueError(f"setting {name} must be >= 1 (got {getattr(self, name)})")
-        for name in ("sync_wall_s", "job_wall_s", "inline_decide_s", "parse_wall_s",
+        for name in ("sync_wall_s", "job_wall_s", "inline_decide_s", "loop_call_s", "parse_wall_s",
                      "decide_wall_s", "head_timeout_s", "body_timeout_s", "retention_days"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"setting {name} must be > 0 (got {getattr(self, name)})")
@@ -172,7 +195,7 @@ class Settings:
                 raise ValueError(f"setting {name} ({getattr(self, name)}) is above max_{name} "
                                  f"({getattr(self, f'max_{name}')})")
 
-    @property
+    @functools.cached_property
     def bounds(self) -> Bounds:
         """The budgets' defaults and maxima on this server, for :func:`parse_query`."""
         return _ENV_BOUNDS.with_budgets(default=Budgets(self.timeout_ms, self.rlimit),
@@ -181,6 +204,13 @@ class Settings:
     def replace(self, **changes: object) -> Settings:
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)  # type: ignore[arg-type]
+
+
+def _installed(fast: str, fallback: str) -> str:
+    """``fast`` if that package (the extra ``pipechain[fast]``) is installed, else ``fallback``."""
+    import importlib.util
+
+    return fast if importlib.util.find_spec(fast) is not None else fallback
 
 
 _ENV_BOUNDS = Bounds.from_env()  # the engine limits of this process's environment

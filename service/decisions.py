@@ -1,13 +1,15 @@
 """Bounded parsing and deciding for the routes: every step has a clock, a lane and a cap.
 
-* :func:`parse_bounded`: :func:`solver.query.parse_query` in the in-process lane within
+* :func:`parse_bounded`: :func:`solver.query.parse_query` on the event loop within
+  ``loop_call_s`` (:func:`service.inline.on_loop`), else in the in-process lane within
   ``parse_wall_s``.  The parser's caps bound the text, but not what sympy does with a
   short one (``tan(pi/1000)``, twelve characters, takes minutes); past the clock the
   answer is a 422 :class:`~solver.errors.LimitReached` that names the limit.
-* :func:`decide_bounded`: a rational slope is decided in the in-process lane within
-  ``inline_decide_s``; past it, and at once for an irrational slope, in a decision
-  worker within ``decide_wall_s`` (504 past it).  The answer is capped
-  (:mod:`service.caps`), the caps named in it.
+* :func:`decide_bounded`: a rational slope is decided on the event loop within
+  ``loop_call_s`` (:func:`decide_on_loop`, no thread hop: most decisions end there), else
+  in the in-process lane within ``inline_decide_s``; past it, and at once for an
+  irrational slope, in a decision worker within ``decide_wall_s`` (504 past it).  The
+  answer is capped (:mod:`service.caps`), the caps named in it.
 * :func:`until_disconnected`: the work of a request is cancelled when its client goes
   away (the worker is killed, the inline thread interrupted).
 """
@@ -24,13 +26,13 @@ from starlette.requests import Request
 
 from service.caps import cap_decision
 from service.facade import Service
-from service.inline import InlineOverrun
+from service.inline import NOT_ON_LOOP, InlineOverrun, on_loop
 from service.tasks import decide_task
 from solver.answer import answer_json
 from solver.errors import LimitReached
 from solver.query import DecideQuery, Query, parse_query
 
-__all__ = ["ClientGone", "clamp_trace", "decide_bounded", "parse_bounded",
+__all__ = ["ClientGone", "clamp_trace", "decide_bounded", "decide_on_loop", "parse_bounded",
            "until_disconnected"]
 
 T = TypeVar("T")
@@ -59,6 +61,10 @@ async def parse_bounded(service: Service, body: object, *, kind: str,
     seconds = service.settings.parse_wall_s
     call = functools.partial(parse_query, body, kind=kind, options=options or {},
                              bounds=service.settings.bounds, where=where)
+    with contextlib.suppress(InlineOverrun):
+        query = on_loop(call, seconds=service.settings.loop_call_s)
+        if query is not NOT_ON_LOOP:
+            return query  # type: ignore[no-any-return]
     try:
         return await service.inline.run(call, seconds=seconds)
     except InlineOverrun:
@@ -81,10 +87,30 @@ def clamp_trace(service: Service, options: dict[str, object]) -> int | None:
     return None
 
 
+def decide_on_loop(service: Service, query: DecideQuery, *, trace_asked: int | None = None
+                   ) -> dict[str, Any] | None:
+    """The capped decision of a rational ``query`` if it ends within ``loop_call_s`` on
+    the event loop's thread; else None (nothing is left running)."""
+    if query.spec.field is not None:
+        return None
+    try:
+        answer = on_loop(answer_json, query, seconds=service.settings.loop_call_s)
+    except InlineOverrun:
+        return None
+    if answer is NOT_ON_LOOP:
+        return None
+    return cap_decision(answer, service.caps, trace_asked=trace_asked,
+                        trace_cap=service.settings.http_max_trace)
+
+
 async def decide_bounded(service: Service, query: DecideQuery, spec: object, *,
-                         wall_s: float | None = None, trace_asked: int | None = None
-                         ) -> dict[str, Any]:
-    """The capped decision of ``query``: in-process if quick, else in a decision worker."""
+                         wall_s: float | None = None, trace_asked: int | None = None,
+                         loop_first: bool = True) -> dict[str, Any]:
+    """The capped decision of ``query``: in-process if quick, else in a decision worker
+    (``loop_first=False``: the caller has already tried :func:`decide_on_loop`)."""
+    quick = decide_on_loop(service, query, trace_asked=trace_asked) if loop_first else None
+    if quick is not None:
+        return quick
     answer: dict[str, Any] | None = None
     if query.spec.field is None:  # a rational slope: it always terminates, maybe late
         with contextlib.suppress(InlineOverrun):

@@ -37,10 +37,10 @@ from typing import Any
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException
 
+from service.responses import JSONResponse
 from solver import errors as solver_errors
 from solver.answer import error_json
 from solver.errors import InvalidInput, PipeError, SelfIntersection

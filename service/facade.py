@@ -25,11 +25,14 @@ from service.runner import JobRunner, outcome_error
 from service.tasks import WorkerTask
 from service.workers import Ending, WorkerPool
 
-__all__ = ["DECIDE_NICE", "HEAVY_NICE", "Service"]
+__all__ = ["DECIDE_NICE", "HEAVY_NICE", "HEAVY_PRELOAD", "Service"]
 
 HEAVY_NICE = 10
 """The CPU priority step of the heavy pool's workers: Z3 and partitions yield the cores to
 the server's event loop and to the decision workers."""
+HEAVY_PRELOAD = ("z3", "solver.smt", "solver.smt.queries", "solver.partition")
+"""What a heavy worker imports before it is ready: a task is cancelled in its worker, never
+inside an import (:mod:`service.workers`), and the first task does not pay for them."""
 DECIDE_NICE = 5
 """The decision workers' step: below the server's event loop, above Z3."""
 
@@ -54,7 +57,7 @@ class Service:
         await asyncio.to_thread(store.open)
         pool = WorkerPool(size=settings.workers, max_tasks=settings.worker_tasks,
                           memory_mb=settings.worker_memory_mb, runner=settings.task_runner,
-                          nice=HEAVY_NICE)
+                          nice=HEAVY_NICE, preload=HEAVY_PRELOAD)
         await pool.start()
         decide_pool = WorkerPool(size=settings.decide_workers, max_tasks=settings.worker_tasks,
                                  memory_mb=settings.worker_memory_mb, runner=settings.task_runner,
@@ -62,6 +65,7 @@ class Service:
         await decide_pool.start()
         runner = JobRunner(store, pool, settings)
         await runner.start()
+        _warm(settings)
         return cls(settings, store, pool, runner, decide_pool,
                    InlineLane(threads=settings.inline_threads))
 
@@ -105,3 +109,17 @@ class Service:
         await asyncio.to_thread(self.store.put_answer, task, result,
                                 max_bytes=self.settings.store_max_bytes)
         return result, False
+
+
+_WARM = {"chain": {"lengths": ["5", "3"], "turns": ["right"]},
+         "start": {"y0": "1/3", "slope": "3/2"}}
+
+
+def _warm(settings: Settings) -> None:
+    """Parse and decide a small spec once, with no clock, at start: the modules of the
+    quick path are imported before a request's millisecond clock runs (a first request
+    would otherwise pay for the imports, and overrun)."""
+    from solver.answer import answer_json
+    from solver.query import parse_query
+
+    answer_json(parse_query(_WARM, kind="decide", bounds=settings.bounds))

@@ -3,7 +3,8 @@
 * A request with a body must say ``Content-Type: application/json`` (415 otherwise), and
   the body must be strict JSON: UTF-8 (400 naming the byte), no ``NaN`` / ``Infinity``,
   no duplicate keys, nested at most :data:`MAX_DEPTH` deep, no integer of more than
-  Python's 4300 digits (400, each with its reason).  FastAPI then parses the same bytes.
+  Python's 4300 digits (400, each with its reason).  The parsed value is left in the
+  scope (:data:`PARSED_BODY`); FastAPI parses the same bytes again where it is reached.
 * ``OPTIONS`` answers 204 with ``Allow`` (the documented methods of the path), and ``HEAD``
   is a ``GET`` without its body.
 * Every response carries ``X-Content-Type-Options: nosniff``, ``X-Frame-Options: DENY``,
@@ -18,13 +19,15 @@ from typing import Any
 
 from service.bodylimit import ASGIApp, Message, Receive, Scope, Send, send_error
 
-__all__ = ["MAX_DEPTH", "Hygiene", "allowed_methods", "json_fault"]
+__all__ = ["MAX_DEPTH", "PARSED_BODY", "Hygiene", "allowed_methods", "json_fault", "strict_json"]
 
 MAX_DEPTH = 64
 SECURITY_HEADERS = [(b"x-content-type-options", b"nosniff"), (b"x-frame-options", b"DENY"),
                     (b"referrer-policy", b"no-referrer"),
                     (b"cross-origin-resource-policy", b"same-origin")]
 _BODY_METHODS = {"POST", "PUT", "PATCH"}
+PARSED_BODY = "pipechain.body"
+"""The scope key under which an accepted JSON body is left, parsed, for the app."""
 
 
 def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
@@ -70,25 +73,31 @@ def json_fault(body: bytes) -> str | None:
     >>> json_fault(b'[NaN]')
     'the body is not valid JSON: NaN is not JSON (exact numbers only)'
     """
+    return strict_json(body)[1]
+
+
+def strict_json(body: bytes) -> tuple[Any, str | None]:
+    """``(value, None)`` for a strict JSON ``body``, else ``(None, why not)``."""
     try:
         text = body.decode("utf-8")
     except UnicodeDecodeError as exc:
-        return f"the body is not UTF-8: byte {exc.start} (0x{body[exc.start]:02x}) is invalid"
-    if _depth(body) > MAX_DEPTH:
-        return f"the body is nested more than {MAX_DEPTH} deep"
+        return None, f"the body is not UTF-8: byte {exc.start} (0x{body[exc.start]:02x}) is " \
+                     "invalid"
+    if body.count(b"[") + body.count(b"{") > MAX_DEPTH and _depth(body) > MAX_DEPTH:
+        return None, f"the body is nested more than {MAX_DEPTH} deep"  # the count bounds it
     try:
-        json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_no_constant)
+        value = json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_no_constant)
     except RecursionError:  # pragma: no cover - the depth scan comes first
-        return f"the body is nested more than {MAX_DEPTH} deep"
+        return None, f"the body is nested more than {MAX_DEPTH} deep"
     except json.JSONDecodeError as exc:
-        return f"the body is not valid JSON: {exc.msg} (at character {exc.pos})"
+        return None, f"the body is not valid JSON: {exc.msg} (at character {exc.pos})"
     except ValueError as exc:  # duplicates, NaN, an integer over 4300 digits
         message = str(exc)
         if "digits" in message:
             message = "an integer has more digits than Python converts (4300); give " \
                       "big numbers as strings"
-        return f"the body is not valid JSON: {message}"
-    return None
+        return None, f"the body is not valid JSON: {message}"
+    return value, None
 
 
 def allowed_methods(app: Any) -> Any:
@@ -163,7 +172,9 @@ class Hygiene:
                 chunks.append(message.get("body", b""))
                 more = bool(message.get("more_body", False))
             body = b"".join(chunks)
-            fault = self._fault(scope, body)
+            fault, value = self._check(scope, body)
+            if fault is None and body:
+                scope[PARSED_BODY] = value  # for service.quick: no second parse
             if fault is not None:
                 status, kind, text = fault
                 await send_error(secured, status, {"error": {"type": kind, "field": "",
@@ -183,16 +194,17 @@ class Hygiene:
         await self.app(scope, receive, secured)
 
     @staticmethod
-    def _fault(scope: Scope, body: bytes) -> tuple[int, str, str] | None:
+    def _check(scope: Scope, body: bytes) -> tuple[tuple[int, str, str] | None, Any]:
+        """(the fault, None) or (None, the parsed body)."""
         if not body:
-            return None
+            return None, None
         kind = (_header(scope, b"content-type") or b"").split(b";")[0].strip().lower()
         if kind != b"application/json" and not kind.endswith(b"+json"):
             shown = kind.decode("latin-1") or "none"
             return (415, "UnsupportedMediaType",
-                    f"the body must be Content-Type: application/json (got {shown})")
-        fault = json_fault(body)
-        return None if fault is None else (400, "InvalidJSON", fault)
+                    f"the body must be Content-Type: application/json (got {shown})"), None
+        value, fault = strict_json(body)
+        return (None, value) if fault is None else ((400, "InvalidJSON", fault), None)
 
     async def _head(self, scope: Scope, receive: Receive, send: Send) -> None:
         async def no_body(message: Message) -> None:

@@ -16,12 +16,23 @@ The lane has few threads on purpose (one by default): each holds the GIL while i
 computes, and the event loop (``/healthz`` and every quick request) must still get it
 every few milliseconds.  Measured with ten heavy decides at once on the shared 2-core
 machine: ``/healthz`` p99 was 159 ms with two lane threads and 13-33 ms with one.
+
+Cheaper still is no hop at all: :func:`on_loop` runs a call on the event loop's own
+thread under a clock of a millisecond or two, checked by the interval timer
+(``SIGALRM``, ``setitimer``): past it the signal handler raises :class:`Overrun` into
+the call, which unwinds, and the caller moves it to the lane (or a worker) from the
+start.  A thread hop costs a wake-up of the lane thread and of the loop (about half of a
+quick decision's time on the 2-core machine); a call that needs longer than the clock
+loses at most the clock.  Signals reach only the main thread, so :func:`on_loop` works
+where the loop runs there (uvicorn, each of its server processes) and answers
+:data:`NOT_ON_LOOP` elsewhere (a test client's thread), where the lane is used.
 """
 
 from __future__ import annotations
 
 import asyncio
 import ctypes
+import signal
 import sys
 import threading
 import time
@@ -29,7 +40,7 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, TypeVar
 
-__all__ = ["InlineLane", "InlineOverrun", "Overrun"]
+__all__ = ["NOT_ON_LOOP", "InlineLane", "InlineOverrun", "Overrun", "on_loop"]
 
 T = TypeVar("T")
 
@@ -68,6 +79,8 @@ class _Call:
         with self.lock:
             if not self.running or self.ident is None:
                 return False
+            if in_import(sys._current_frames().get(self.ident)):
+                return False  # not inside an import: the caller tries again
             self.interrupted = True
             ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(self.ident),
                                                        ctypes.py_object(Overrun))
@@ -154,3 +167,65 @@ class InlineLane:
 
     def close(self) -> None:
         self._executor.shutdown(wait=False, cancel_futures=True)
+
+
+NOT_ON_LOOP: Any = object()
+"""What :func:`on_loop` answers where it cannot run the call (not the main thread)."""
+
+_REPEAT_ALARM_S = 0.001  # the timer fires again until the call has unwound
+_alarm = {"armed": False, "installed": False}
+LOOP_COUNTS = {"calls": 0, "overruns": 0}
+"""This process's :func:`on_loop` calls, and those that overran their clock (``/healthz``)."""
+
+
+def in_import(frame: Any) -> bool:
+    """Whether ``frame`` (or a caller) runs the import machinery.
+
+    An :class:`Overrun` must not land there: importlib's module locks would be left
+    taken, and the next thread importing that module would wait forever.  The alarm
+    fires again a millisecond later, and the lane raises again every ``_REPEAT_S``.
+    """
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
+
+
+def _on_alarm(signum: int, frame: Any) -> None:
+    if _alarm["armed"] and not in_import(frame):
+        raise Overrun
+
+
+def _disarm() -> None:
+    _alarm["armed"] = False
+    signal.setitimer(signal.ITIMER_REAL, 0)
+
+
+def on_loop(fn: Callable[..., T], *args: Any, seconds: float) -> T:
+    """``fn(*args)`` on this thread within ``seconds``, or :class:`InlineOverrun`.
+
+    Only in the main thread (else :data:`NOT_ON_LOOP`, nothing run).  The timer repeats
+    every millisecond past the clock, in case an :class:`Overrun` lands where the
+    interpreter drops it (a ``__del__``), and is stopped before this returns; the handler
+    raises only while a call is armed, so a late signal does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return NOT_ON_LOOP  # type: ignore[no-any-return]
+    if not _alarm["installed"]:
+        if signal.getsignal(signal.SIGALRM) not in (signal.SIG_DFL, None):
+            return NOT_ON_LOOP  # type: ignore[no-any-return]  # someone else's timer
+        signal.signal(signal.SIGALRM, _on_alarm)
+        _alarm["installed"] = True
+    LOOP_COUNTS["calls"] += 1
+    try:
+        try:
+            _alarm["armed"] = True
+            signal.setitimer(signal.ITIMER_REAL, seconds, _REPEAT_ALARM_S)
+            return fn(*args)
+        finally:
+            _disarm()
+    except Overrun:
+        _disarm()
+        LOOP_COUNTS["overruns"] += 1
+        raise InlineOverrun(seconds) from None

@@ -20,6 +20,9 @@ Bounded: at most ``max_client_jobs`` queued or running jobs per client (429 beyo
 database of at most ``max_bytes`` (507 beyond; synchronous answers are then not stored),
 and ended jobs expire ``retention_s`` after they end (:meth:`JobStore.expire`).
 
+Results are stored compact and zlib-compressed (:func:`pack_result`); ``GET
+/v1/jobs/{id}/result`` serves their bytes by range or by page (:meth:`result_json`).
+
 Never silently replaced: :meth:`JobStore.open` runs ``PRAGMA quick_check`` and refuses a
 corrupt file, and a marker file (``store.json``) written once the store holds data makes
 a missing or empty database at the next start an error (:class:`StoreCorrupt`), not a
@@ -40,6 +43,7 @@ import secrets
 import sqlite3
 import threading
 import time
+import zlib
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
@@ -117,7 +121,7 @@ class JobRecord:
         (id_, kind, task, status, result, error, smtlib, retryable, attempts, created, started,
          finished) = row
         return cls(id_, kind, WorkerTask.from_json(json.loads(task)), status,
-                   json.loads(result) if result else None, json.loads(error) if error else None,
+                   load_result(result), json.loads(error) if error else None,
                    smtlib, bool(retryable), attempts, created, started, finished)
 
     def as_json(self) -> dict[str, Any]:
@@ -128,8 +132,29 @@ class JobRecord:
             "finished": _iso(self.finished), "request": self.task.request,
             "result": self.result, "error": self.error,
             "links": {"self": f"/v1/jobs/{self.id}",
-                      "query": f"/v1/jobs/{self.id}/query.smt2"},
+                      "query": f"/v1/jobs/{self.id}/query.smt2",
+                      "result": f"/v1/jobs/{self.id}/result"},
         }
+
+
+def pack_result(answer: dict[str, Any]) -> bytes:
+    """A result as stored: compact JSON, zlib-compressed (exact numbers are digit strings,
+    which compress several times over)."""
+    return zlib.compress(json.dumps(answer, separators=(",", ":")).encode(), 6)
+
+
+def result_bytes(stored: bytes | str | None) -> bytes | None:
+    """A stored result's JSON bytes (a store of an older release kept it as text)."""
+    if stored is None or stored == "":
+        return None
+    if isinstance(stored, bytes):
+        return zlib.decompress(stored)
+    return stored.encode()
+
+
+def load_result(stored: bytes | str | None) -> dict[str, Any] | None:
+    text = result_bytes(stored)
+    return None if text is None else json.loads(text)  # type: ignore[no-any-return]
 
 
 def _iso(t: float | None) -> str | None:
@@ -339,6 +364,16 @@ class JobStore:
                                        (key,)).fetchone()
         return JobRecord.from_row(row) if row else None
 
+    def result_json(self, job_id: str) -> tuple[str, bytes | None] | None:
+        """A job's status and its result's JSON bytes (None before it is done); None if
+        there is no such job.  The bytes are those stored, decompressed: never re-encoded."""
+        with self._lock:
+            row = self._conn().execute("SELECT status, result FROM jobs WHERE id = ?",
+                                       (job_id,)).fetchone()
+        if row is None:
+            return None
+        return row[0], result_bytes(row[1])
+
     def start(self, job_id: str) -> bool:
         """Mark a queued job running (one more attempt); False if it is not queued."""
         with self._lock:
@@ -355,7 +390,7 @@ class JobStore:
             self._conn().execute(
                 "UPDATE jobs SET status = 'done', result = ?, smtlib = ?, retryable = ?, "
                 "error = NULL, finished = ? WHERE id = ? AND status = 'running'",
-                (json.dumps(answer), smtlib or None, int(retryable), time.time(), job_id))
+                (pack_result(answer), smtlib or None, int(retryable), time.time(), job_id))
 
     def fail(self, job_id: str, error: dict[str, Any]) -> None:
         """Store why a job failed (``error`` is the error body ``{"error": {...}}``)."""
@@ -457,7 +492,7 @@ class JobStore:
                 "smtlib = excluded.smtlib, retryable = 0, error = NULL, "
                 "finished = excluded.finished WHERE jobs.status != 'running'",
                 (secrets.token_hex(32), task.key(), task.kind, json.dumps(task.as_json()),
-                 json.dumps(answer), smtlib or None, now, now, now))
+                 pack_result(answer), smtlib or None, now, now, now))
         return True
 
     def counts(self) -> dict[str, int]:

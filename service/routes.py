@@ -25,10 +25,11 @@ Where each call runs:
 from __future__ import annotations
 
 import asyncio
+import re
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, Depends, Header, Path, Query, Request
-from fastapi.responses import JSONResponse, PlainTextResponse, Response
+from fastapi.responses import PlainTextResponse, Response
 from pydantic import TypeAdapter, ValidationError
 from starlette.concurrency import run_in_threadpool
 
@@ -43,7 +44,13 @@ from service.answers import (
 )
 from service.caps import batch_overflow, json_size
 from service.claims import EXAMPLE_SLUGS, resolve, slug
-from service.decisions import clamp_trace, decide_bounded, parse_bounded, until_disconnected
+from service.decisions import (
+    clamp_trace,
+    decide_bounded,
+    decide_on_loop,
+    parse_bounded,
+    until_disconnected,
+)
 from service.errors import (
     ERROR_RESPONSES,
     DeadlineExceeded,
@@ -53,6 +60,7 @@ from service.errors import (
     from_validation,
 )
 from service.facade import Service
+from service.inline import LOOP_COUNTS
 from service.models import (
     FIVE_SEGMENTS,
     JOB_KINDS,
@@ -66,6 +74,7 @@ from service.models import (
     RenderSpecIn,
     SpecIn,
 )
+from service.responses import JSONResponse
 from service.tasks import (
     WorkerTask,
     claim_task,
@@ -194,8 +203,11 @@ async def decide_one(spec: Annotated[SpecIn, Body(examples=[FIVE_SEGMENTS])], re
                      budget: Budget = DEFAULT_BUDGET, trace: Trace = None) -> JSONResponse:
     """The same JSON as ``pipechain decide``: outcome, bounces, the exact point ``at``."""
     query, body, asked = parsed
-    answer = await until_disconnected(
-        request, decide_bounded(_service(request), query, body, trace_asked=asked))
+    service = _service(request)
+    answer = decide_on_loop(service, query, trace_asked=asked)  # no task, no thread hop
+    if answer is None:
+        answer = await until_disconnected(
+            request, decide_bounded(service, query, body, trace_asked=asked, loop_first=False))
     return JSONResponse(answer)
 
 
@@ -369,6 +381,64 @@ async def get_job_query(job_id: JobId, request: Request) -> PlainTextResponse:
     return PlainTextResponse(record.smtlib)
 
 
+_RANGE = re.compile(r"bytes=(\d*)-(\d*)")
+
+
+def _byte_range(header: str, total: int) -> tuple[int, int] | None:
+    """The one range ``bytes=a-b`` / ``a-`` / ``-n`` of ``header`` as [start, end) within
+    ``total`` bytes; None if it is not satisfiable (several ranges are not served)."""
+    m = _RANGE.fullmatch(header.strip())
+    if m is None or m.group(1) == m.group(2) == "":
+        return None
+    if m.group(1) == "":
+        n = int(m.group(2))
+        return (max(total - n, 0), total) if n > 0 and total > 0 else None
+    start = int(m.group(1))
+    end = total if m.group(2) == "" else min(int(m.group(2)) + 1, total)
+    return (start, end) if start < end else None
+
+
+@router.get("/v1/jobs/{job_id}/result", tags=["jobs"], summary="A job's result, by range or page",
+            operation_id="get_job_result", response_class=Response,
+            responses={200: {"content": {"application/json": {"schema": {"type": "object"}}},
+                             "description": "the whole result's JSON, or one page of its bytes "
+                                            "(page=N: X-Pipechain-Page, X-Pipechain-Pages)"},
+                       206: {"description": "the bytes of the Range asked for (Content-Range)"},
+                       416: {"description": "the range or page is past the result's end"},
+                       **_E404, **_E422})
+async def get_job_result(job_id: JobId, request: Request, page: Annotated[int | None, Query(
+        ge=0, le=1 << 30, description="a page of PIPECHAIN_RESULT_PAGE_BYTES bytes of the "
+                                      "result's JSON, from 0")] = None) -> Response:
+    """The stored result's JSON bytes (stored compressed): whole, by a ``Range: bytes=a-b``
+    header (206), or by ``page``; the pages, concatenated, are the JSON."""
+    found = await asyncio.to_thread(_service(request).store.result_json, job_id)
+    if found is None:
+        raise NotFound(f"no job {job_id} in this server's store", field="job_id")
+    status, data = found
+    if data is None:
+        raise NotFound(f"the job is {status} and has no result", field="job_id")
+    total = len(data)
+    headers = {"Accept-Ranges": "bytes"}
+    if page is not None:
+        size = _service(request).settings.result_page_bytes
+        pages = max(1, -(-total // size))
+        headers |= {"X-Pipechain-Page": str(page), "X-Pipechain-Pages": str(pages)}
+        if page >= pages:
+            return Response(status_code=416, headers=headers)
+        return Response(data[page * size:(page + 1) * size], media_type="application/json",
+                        headers=headers)
+    asked = request.headers.get("range")
+    if asked is None:
+        return Response(data, media_type="application/json", headers=headers)
+    span = _byte_range(asked, total)
+    if span is None:
+        return Response(status_code=416, headers={**headers,
+                                                  "Content-Range": f"bytes */{total}"})
+    start, end = span
+    return Response(data[start:end], status_code=206, media_type="application/json",
+                    headers={**headers, "Content-Range": f"bytes {start}-{end - 1}/{total}"})
+
+
 @router.delete("/v1/jobs/{job_id}", tags=["jobs"], summary="Cancel a job",
                operation_id="cancel_job",
                responses={200: {"model": Job}, **_E403, **_E404, **_E422})
@@ -442,4 +512,6 @@ async def healthz(request: Request, deep: Annotated[int, Query(
     v = versions()
     return JSONResponse({"status": "ok", "version": v["pipechain"], "z3": v["z3"],
                          "workers": service.pool.stats(),
-                         "decide_workers": service.decide_pool.stats(), "jobs": counts})
+                         "decide_workers": service.decide_pool.stats(),
+                         "inline": {"loop": dict(LOOP_COUNTS), "lane": dict(service.inline.counts)},
+                         "jobs": counts})

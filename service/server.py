@@ -12,9 +12,10 @@ variable                       meaning                                      defa
 ``PIPECHAIN_GRACE_S``          SIGTERM: in-flight requests get this long,   10
                                then they are cancelled and the server exits
 ``PIPECHAIN_PROCESSES``        server processes on one socket and store     1
-``PIPECHAIN_HTTP``             ``h11`` or ``httptools`` (needs the extra     h11
-                               ``pipechain[fast]``)
-``PIPECHAIN_LOOP``             ``asyncio`` or ``uvloop`` (``[fast]``)       asyncio
+``PIPECHAIN_HTTP``             ``h11`` or ``httptools`` (needs the extra     httptools
+                               ``pipechain[fast]``)                         if installed
+``PIPECHAIN_LOOP``             ``asyncio`` or ``uvloop`` (``[fast]``)       uvloop if
+                                                                            installed
 =============================  ===========================================  =========
 
 uvicorn closes idle keep-alive connections but not one that never completes its request

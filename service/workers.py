@@ -17,20 +17,35 @@ Isolation, per task:
   small machine they yield the cores to the server and to quick work.
 
 The event loop never waits on a pipe: each task's blocking wait runs in a thread of the
-pool's own executor and is awaited as an asyncio future.  Cancelling the awaiting
-coroutine (``DELETE /v1/jobs/{id}``, shutdown) kills the worker.
+pool's own executor and is awaited as an asyncio future.
+
+Cancelling the awaiting coroutine (``DELETE /v1/jobs/{id}``) cancels the task *in* the
+worker, which then serves the next one: a respawn costs seconds of CPU (a fresh
+interpreter imports Z3 and the solver), and twenty submit+DELETE pairs must not cost
+twenty of them.  The server sends the task's number on a second pipe; a thread of the
+worker (:class:`_Canceller`) interrupts Z3 (``Z3_interrupt``, thread-safe) and raises
+:class:`TaskCancelled` in the worker's main thread (``PyThreadState_SetAsyncExc``: the
+solver is plain Python between Z3 calls), again every ``_CANCEL_REPEAT_S`` until the
+task has unwound; the worker answers ``cancelled``.  The slot stays taken until then.
+Only a worker that has not answered within ``CANCEL_GRACE_S`` is killed (once).  No
+cancel lands inside an import (importlib's locks would stay taken), so a pool imports
+its tasks' modules (``preload``: Z3 and the solver's queries for the heavy pool) before
+its workers say they are ready.
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
+import ctypes
 import importlib
 import logging
 import multiprocessing
 import os
 import resource
 import signal
+import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -38,6 +53,7 @@ from enum import Enum
 from multiprocessing.connection import Connection
 from typing import Any
 
+from service.inline import in_import
 from solver.errors import PipeError
 
 __all__ = ["Ending", "TaskOutcome", "WorkerPool"]
@@ -47,6 +63,8 @@ log = logging.getLogger("service.workers")
 _REAP_S = 5.0
 _STARTUP_S = 120.0  # a worker's imports, on a loaded machine
 _PR_SET_PDEATHSIG = 1
+CANCEL_GRACE_S = 3.0  # a cancelled task must unwind within this, or its worker is killed
+_CANCEL_REPEAT_S = 0.05
 
 
 class Ending(str, Enum):
@@ -56,6 +74,7 @@ class Ending(str, Enum):
     ERROR = "error"        # the runner raised; ``error`` is the error's ``as_dict()``
     TIMEOUT = "timeout"    # past the wall clock (or no worker free): the worker was killed
     CRASHED = "crashed"    # the worker died before it answered
+    CANCELLED = "cancelled"  # cancelled in the worker, which goes on serving
 
 
 @dataclass(frozen=True)
@@ -82,8 +101,123 @@ def _die_with_parent(parent: int) -> None:
         os._exit(1)
 
 
+class TaskCancelled(BaseException):
+    """Raised in a worker's main thread when the server cancels its task."""
+
+
+class _Canceller:
+    """A worker's thread that cancels the running task when the server asks (by number).
+
+    :meth:`begin` and :meth:`end` bracket a task in the main thread; between them a cancel
+    of that task's number interrupts Z3 and raises :class:`TaskCancelled` in the main
+    thread, again every ``_CANCEL_REPEAT_S`` until :meth:`end`.  :meth:`end` clears an
+    exception raised but not yet delivered, so none lands after it.
+    """
+
+    def __init__(self, conn: Connection) -> None:
+        self.conn = conn
+        self.main = threading.get_ident()
+        self.lock = threading.Lock()
+        self.seq: int | None = None
+        self.asked: int | None = None
+        self.interrupted = False
+        previous = sys.unraisablehook
+
+        def quiet(unraisable: Any) -> None:  # one landed in a __del__: raised again
+            if unraisable.exc_type is not TaskCancelled:
+                previous(unraisable)
+
+        sys.unraisablehook = quiet
+        threading.Thread(target=self._listen, name="pipechain-cancel", daemon=True).start()
+
+    def begin(self, seq: int) -> None:
+        with self.lock:
+            self.seq = seq
+            self.interrupted = False
+
+    def end(self) -> bool:
+        """The task is over; True if it was interrupted."""
+        with self.lock:
+            self.seq = None
+            was, self.interrupted = self.interrupted, False
+            if was:
+                ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(self.main), None)
+        return was
+
+    def _listen(self) -> None:
+        while True:
+            try:
+                asked = self.conn.recv()
+            except (EOFError, OSError):
+                return
+            while self._interrupt(asked):
+                time.sleep(_CANCEL_REPEAT_S)
+
+    def _interrupt(self, asked: int) -> bool:
+        """Interrupt task ``asked`` if it still runs; True if it does (and was interrupted)."""
+        with self.lock:
+            if self.seq != asked:
+                return False
+            if in_import(sys._current_frames().get(self.main)):
+                return True  # never inside an import (service.inline.in_import): next round
+            self.interrupted = True
+            z3 = sys.modules.get("z3")
+            if z3 is not None:
+                with contextlib.suppress(Exception):
+                    z3.main_ctx().interrupt()
+            ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(self.main),
+                                                       ctypes.py_object(TaskCancelled))
+            return True
+
+
+def _attempt(fn: Any, message: Any, memory_bytes: int) -> tuple[str, Any]:
+    """Run one task; the reply to send (a solver error is a reply, not a crash)."""
+    try:
+        return ("ok", fn(message))
+    except PipeError as exc:
+        return ("error", exc.as_dict())
+    except MemoryError:
+        return ("crashed", "MemoryError: the worker reached its address-space limit of "
+                           f"{memory_bytes >> 20} MiB")
+    except Exception as exc:
+        return ("error", {"type": "TaskFailed", "field": "",
+                          "message": f"{type(exc).__name__}: {exc}"})
+
+
+_CANCELLED = ("cancelled", "the task was cancelled")
+
+
+def _serve_one(fn: Any, seq: int, message: Any, canceller: _Canceller,
+               memory_bytes: int) -> tuple[str, Any]:
+    """One task under the canceller: wherever a :class:`TaskCancelled` lands, the reply is
+    ``cancelled`` and the worker is in its loop again."""
+    reply: tuple[str, Any] | None = None
+    while True:
+        try:
+            if reply is None:
+                canceller.begin(seq)
+                reply = _attempt(fn, message, memory_bytes)
+            if canceller.end():
+                reply = _CANCELLED
+            if reply is _CANCELLED:
+                _fresh_z3()
+            return reply
+        except TaskCancelled:
+            reply = _CANCELLED
+
+
+def _fresh_z3() -> None:
+    """After a cancel: Z3's main context keeps its interrupt (the next task's first call
+    would fail, "push canceled"), so the next task gets a new one.  The cancelled task's
+    terms went with its frames; nothing of the solver keeps a term between tasks."""
+    core = sys.modules.get("z3.z3")  # where main_ctx() keeps it
+    if core is not None:
+        core._main_ctx = None  # type: ignore[attr-defined]
+
+
 def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int,
-                parent: int, nice: int = 0) -> None:
+                parent: int, nice: int = 0, cancels: Connection | None = None,
+                preload: tuple[str, ...] = ()) -> None:
     """A worker process: run up to ``max_tasks`` tasks from ``conn``, then exit."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _die_with_parent(parent)
@@ -93,25 +227,22 @@ def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int
         resource.setrlimit(resource.RLIMIT_AS, (memory_bytes, memory_bytes))
     module, _, name = runner.partition(":")
     fn = getattr(importlib.import_module(module), name)
+    for extra in preload:  # before "ready": an import is never interrupted by a cancel
+        importlib.import_module(extra)
+    canceller = _Canceller(cancels) if cancels is not None else None
     conn.send(("ready", os.getpid()))
     for _ in range(max_tasks):
         try:
-            message = conn.recv()
+            sent = conn.recv()
         except (EOFError, OSError):
             return
-        if message is None:
+        if sent is None:
             return
-        reply: tuple[str, Any]
-        try:
-            reply = ("ok", fn(message))
-        except PipeError as exc:
-            reply = ("error", exc.as_dict())
-        except MemoryError:
-            reply = ("crashed", "MemoryError: the worker reached its address-space limit of "
-                                f"{memory_bytes >> 20} MiB")
-        except Exception as exc:
-            reply = ("error", {"type": "TaskFailed", "field": "",
-                               "message": f"{type(exc).__name__}: {exc}"})
+        seq, message = sent
+        if canceller is None:
+            reply = _attempt(fn, message, memory_bytes)
+        else:
+            reply = _serve_one(fn, seq, message, canceller, memory_bytes)
         try:
             conn.send(reply)
         except (OSError, ValueError):
@@ -153,14 +284,20 @@ class _Worker:
     """One spawned process and the server's end of its pipe."""
 
     def __init__(self, ctx: Any, runner: str, memory_bytes: int, max_tasks: int,
-                 nice: int = 0) -> None:
+                 nice: int = 0, preload: tuple[str, ...] = ()) -> None:
         parent, child = ctx.Pipe(duplex=True)
+        cancels, self._cancels = ctx.Pipe(duplex=False)
         self.process = ctx.Process(target=_child_main, name="pipechain-worker", daemon=True,
                                    args=(child, runner, memory_bytes, max_tasks, os.getpid(),
-                                         nice))
+                                         nice, cancels, preload))
         self.process.start()
         child.close()
+        cancels.close()
         self.conn: Connection = parent
+        self.seq = 0  # the number of the task last sent
+        self._lock = threading.Lock()  # a cancel and the send of a task, one at a time
+        self._in_flight = False  # a task was sent and its answer not yet read
+        self.cancel_pending = False  # cancelled before it was sent: it is not sent
         self.tasks = 0
         self.max_tasks = max_tasks
         self.ready = False
@@ -196,11 +333,25 @@ class _Worker:
             return TaskOutcome(Ending.CRASHED, reason=failed)
         start = time.monotonic()
         deadline = start + max(timeout, 0.0)
+        with self._lock:
+            if self.cancel_pending:
+                self.cancel_pending = False
+                return TaskOutcome(Ending.CANCELLED, reason="cancelled before it was sent")
+            self.seq += 1
+            try:
+                self.conn.send((self.seq, message))
+            except (OSError, ValueError):
+                self.reap()
+                return TaskOutcome(Ending.CRASHED, reason=_death(self.process.exitcode))
+            self._in_flight = True
         try:
-            self.conn.send(message)
-        except (OSError, ValueError):
-            self.reap()
-            return TaskOutcome(Ending.CRASHED, reason=_death(self.process.exitcode))
+            return self._answer(start, deadline, wall_s)
+        finally:
+            with self._lock:
+                self._in_flight = False
+
+    def _answer(self, start: float, deadline: float, wall_s: float) -> TaskOutcome:
+        """Wait for the answer of the task just sent (blocking)."""
         remaining = deadline - time.monotonic()
         if remaining <= 0 or not self.conn.poll(remaining):
             self.kill()
@@ -220,8 +371,20 @@ class _Worker:
             return TaskOutcome(Ending.OK, result=payload, seconds=seconds)
         if kind == "error":
             return TaskOutcome(Ending.ERROR, error=payload, seconds=seconds)
+        if kind == "cancelled":
+            return TaskOutcome(Ending.CANCELLED, reason=str(payload), seconds=seconds)
         self.reap()
         return TaskOutcome(Ending.CRASHED, reason=str(payload), seconds=seconds)
+
+    def cancel(self) -> None:
+        """Cancel the task: in the worker if it was sent (the worker answers ``cancelled``),
+        else before it is sent (the worker may still be starting)."""
+        with self._lock:
+            if not self._in_flight:
+                self.cancel_pending = True
+                return
+            with contextlib.suppress(OSError, ValueError):
+                self._cancels.send(self.seq)
 
     def kill(self) -> None:
         with contextlib.suppress(OSError, ValueError, AttributeError):
@@ -236,14 +399,18 @@ class _Worker:
             self.process.join(_REAP_S)
         with contextlib.suppress(OSError):
             self.conn.close()
+        with contextlib.suppress(OSError):
+            self._cancels.close()
 
 
 class WorkerPool:
     """At most ``size`` spawned workers, each running one task at a time."""
 
     def __init__(self, *, size: int, max_tasks: int, memory_mb: int,
-                 runner: str = "service.tasks:run_worker_task", nice: int = 0) -> None:
+                 runner: str = "service.tasks:run_worker_task", nice: int = 0,
+                 preload: tuple[str, ...] = ()) -> None:
         self.size = size
+        self.preload = preload
         self.nice = nice
         self.max_tasks = max_tasks
         self.memory_bytes = memory_mb << 20
@@ -258,7 +425,8 @@ class WorkerPool:
         self._background: set[asyncio.Future[Any]] = set()
         self._orphans: list[_Worker] = []
         self._closed = False
-        self.counts = {"spawned": 0, "recycled": 0, "killed": 0, "crashed": 0}
+        self.counts = {"spawned": 0, "recycled": 0, "killed": 0, "crashed": 0,
+                       "cancelled": 0}
 
     async def start(self) -> None:
         """Start every worker now, so that the first tasks find them warm."""
@@ -271,7 +439,8 @@ class WorkerPool:
 
     def _spawn(self) -> _Worker:
         self.counts["spawned"] += 1
-        return _Worker(self._ctx, self.runner, self.memory_bytes, self.max_tasks, self.nice)
+        return _Worker(self._ctx, self.runner, self.memory_bytes, self.max_tasks, self.nice,
+                       self.preload)
 
     def _prewarm(self) -> None:
         if self._closed or len(self._idle) + len(self._busy) + self._warming >= self.size:
@@ -317,6 +486,7 @@ class WorkerPool:
             return TaskOutcome(Ending.TIMEOUT, seconds=wall_s,
                                reason=f"no worker became free within {wall_s:g} s")
         worker: _Worker | None = None
+        handed_off = False  # a cancelled task: _settle releases the worker and the slot
         try:
             if self._idle:
                 worker = self._idle.pop()
@@ -330,10 +500,11 @@ class WorkerPool:
             fut = loop.run_in_executor(self._threads, worker.call, message,
                                        deadline - loop.time(), wall_s)
             try:
-                outcome = await fut
+                outcome = await asyncio.shield(fut)
             except asyncio.CancelledError:
-                self.counts["killed"] += 1
-                worker.kill()  # the waiting thread sees the pipe close and reaps it
+                self._settle(worker, fut)
+                handed_off = True
+                worker = None
                 raise
             if outcome.ending is Ending.TIMEOUT:
                 self.counts["killed"] += 1
@@ -351,7 +522,48 @@ class WorkerPool:
             if worker is not None:
                 self._busy.discard(worker)
                 self._prewarm()
+            if not handed_off:
+                self._slots.release()
+
+    def _settle(self, worker: _Worker, fut: asyncio.Future[TaskOutcome]) -> None:
+        """A task was cancelled: ask its worker to drop it, and take the worker back when it
+        answers (killing it past ``CANCEL_GRACE_S``); the pool's slot is released then."""
+        loop = asyncio.get_running_loop()
+        worker.cancel()
+        timers: list[asyncio.TimerHandle] = []
+        timers.append(loop.call_later(CANCEL_GRACE_S, self._kill_late, worker, fut, timers))
+
+        def settled(f: asyncio.Future[TaskOutcome]) -> None:
+            timers[-1].cancel()
+            outcome = None if f.cancelled() or f.exception() is not None else f.result()
+            self._busy.discard(worker)
+            worker.cancel_pending = False  # the call is over: the next task is not cancelled
+            if outcome is not None and outcome.ending in (Ending.CANCELLED, Ending.OK,
+                                                          Ending.ERROR):
+                self.counts["cancelled"] += 1
+                if self._closed or worker.spent:
+                    self._discard(worker, kill=self._closed)
+                    self._prewarm()
+                else:
+                    self._idle.append(worker)
+            else:
+                self._prewarm()
+            assert self._slots is not None
             self._slots.release()
+
+        fut.add_done_callback(settled)
+
+    def _kill_late(self, worker: _Worker, fut: asyncio.Future[TaskOutcome],
+                   timers: list[asyncio.TimerHandle]) -> None:
+        if fut.done():
+            return
+        if worker.cancel_pending:  # still starting: its task will not be sent; no kill
+            timers.append(asyncio.get_running_loop().call_later(
+                CANCEL_GRACE_S, self._kill_late, worker, fut, timers))
+            return
+        if not fut.done():
+            self.counts["killed"] += 1
+            worker.kill()  # the waiting thread sees the pipe close and reaps it
 
     async def close(self) -> None:
         """Kill every worker and wait for them to end."""

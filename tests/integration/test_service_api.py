@@ -316,20 +316,20 @@ def test_job_validation_names_fields_under_the_kind(client):
     assert _error(client.post("/v1/jobs", json={"kind": "sing"}), 422)["field"] == "kind"
 
 
-def test_cancel_a_running_job_kills_its_worker(client):
+def test_cancel_a_running_job_stops_it_in_its_worker(client):
     r = client.post("/v1/jobs", json=SLOW)
     assert r.status_code == 202
     location = r.headers["location"]
     _wait(client, location, statuses=("running",))
-    killed = client.get("/healthz").json()["workers"]["killed"]
+    cancelled = client.get("/healthz").json()["workers"]["cancelled"]
     assert _error(client.delete(location), 403)["field"] == "token"
     assert _error(client.delete(location, headers={"X-Pipechain-Token": "guess"}),
                   403)["type"] == "Forbidden"
-    cancelled = client.delete(location, headers={"X-Pipechain-Token": r.json()["token"]})
-    assert cancelled.status_code == 200
-    assert cancelled.json()["status"] == "cancelled"
-    deadline = time.monotonic() + 10
-    while client.get("/healthz").json()["workers"]["killed"] == killed:
+    gone = client.delete(location, headers={"X-Pipechain-Token": r.json()["token"]})
+    assert gone.status_code == 200
+    assert gone.json()["status"] == "cancelled"
+    deadline = time.monotonic() + 10  # the worker answers the cancel and is taken back
+    while client.get("/healthz").json()["workers"]["cancelled"] == cancelled:
         assert time.monotonic() < deadline
         time.sleep(0.05)
     assert client.get(location).json()["status"] == "cancelled"

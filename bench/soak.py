@@ -1,0 +1,242 @@
+"""A soak: minutes of mixed load on one server, its memory and file descriptors sampled.
+
+``python -m bench.soak --minutes 3`` (``make bench`` runs it for ``MINUTES``, or
+``PIPECHAIN_SOAK_MINUTES``).  A server as ``bench/service.py`` starts it (loopback only,
+a temporary data directory, ``PROCESSES`` server processes), under these loops at once:
+
+* quick decides: ``QUICK_CONNECTIONS`` keep-alive clients, the 5-segment chain at 16
+  heights;
+* heavy decides: one client, chain A of issue 11 at slope ``1/612028`` (seconds of work,
+  answered or cut off at the server's decide wall clock);
+* prove jobs: a slope-range proof of a few seconds, a different one each time; every
+  other job is cancelled (DELETE with its token) while it runs, the rest are polled to
+  their end;
+* bad input: a body that is not JSON, a wrong content type, a field out of range, a
+  costly slope text (``tan(pi/1000)``), an unknown job id.
+
+Every request has a client timeout (``TIMEOUT_S``): a request that times out or loses its
+connection counts as *unanswered*.  Every ``SAMPLE_S`` the resident memory (RSS) and the
+open file descriptors of all server processes (the server, its server processes and
+their workers, from ``/proc``) are summed.  The report gives the counts by kind and
+status, and the samples' first, last and extreme values after a warm-up
+(``WARMUP_S``); memory is *flat* when the last fifth of the samples is within
+``FLAT_RSS`` of the first fifth, file descriptors when within ``FLAT_FDS``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import collections
+import os
+import statistics
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import httpx
+
+from bench.common import report
+from bench.service import CHAIN, free_port, start_server
+
+MINUTES = 10.0
+PROCESSES = 2
+QUICK_CONNECTIONS = 4
+TIMEOUT_S = 60.0
+SAMPLE_S = 5.0
+WARMUP_S = 30.0
+FLAT_RSS = 0.10   # relative growth of memory, last fifth over first fifth
+FLAT_FDS = 8      # open descriptors more, last fifth over first fifth
+
+HEAVY = {"chain": {"lengths": ["4", "20/1", "22/7", "30/6", "6"],
+                   "turns": ["right", "right", "left", "right"]},
+         "start": {"y0": "63/1000", "slope": "1/612028"}}
+PROVE = {"kind": "prove", "quantifier": "for-all", "outcomes": ["exit"],
+         "slope_range": ["1/3", "3"], "limits": {"timeout_ms": 60000},
+         "spec": {"chain": {"lengths": ["7/3", "5/2", "11/4", "3"],
+                            "turns": ["left", "right", "left"]}, "start": {"heading": "up"}}}
+JSON = {"content-type": "application/json"}
+BAD = [  # (what, method, path, body bytes or None, headers)
+    ("not JSON", "POST", "/v1/decide", b"{\"chain\": ", JSON),
+    ("wrong content type", "POST", "/v1/decide", b"{}", {"content-type": "text/plain"}),
+    ("field out of range", "POST", "/v1/decide",
+     b'{"chain": {"lengths": ["-5"]}, "start": {"y0": "1/2", "slope": "1"}}', JSON),
+    ("costly slope text", "POST", "/v1/decide",
+     b'{"chain": {"lengths": ["5"]}, "start": {"y0": "1/2", "slope": "tan(pi/1000)"}}', JSON),
+    ("unknown job", "GET", "/v1/jobs/" + "0" * 64, None, {}),
+]
+
+
+def _tree(root: int) -> list[int]:
+    """``root`` and all its descendants (from /proc)."""
+    children: dict[int, list[int]] = collections.defaultdict(list)
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                stat = (entry / "stat").read_text()
+            except OSError:
+                continue
+            children[int(stat.rsplit(")", 1)[1].split()[1])].append(int(entry.name))
+    out, todo = [], [root]
+    while todo:
+        pid = todo.pop()
+        out.append(pid)
+        todo.extend(children.get(pid, []))
+    return out
+
+
+def _sample(root: int) -> dict[str, int]:
+    """Summed RSS (KiB) and open descriptors of ``root``'s process tree."""
+    rss = fds = procs = 0
+    page_kib = os.sysconf("SC_PAGE_SIZE") // 1024
+    for pid in _tree(root):
+        try:
+            rss += int(Path(f"/proc/{pid}/statm").read_text().split()[1]) * page_kib
+            fds += len(os.listdir(f"/proc/{pid}/fd"))
+            procs += 1
+        except OSError:
+            continue  # it ended meanwhile
+    return {"rss_kib": rss, "fds": fds, "processes": procs}
+
+
+class Tally:
+    """Requests by (kind, status); ``unanswered`` holds the ones that got no response."""
+
+    def __init__(self) -> None:
+        self.counts: collections.Counter[tuple[str, str]] = collections.Counter()
+        self.unanswered: collections.Counter[str] = collections.Counter()
+
+    async def call(self, http: httpx.AsyncClient, kind: str, method: str, path: str,
+                   **kw: Any) -> httpx.Response | None:
+        try:
+            r = await http.request(method, path, **kw)
+        except httpx.HTTPError as exc:
+            self.unanswered[f"{kind}: {type(exc).__name__}"] += 1
+            return None
+        self.counts[(kind, str(r.status_code))] += 1
+        return r
+
+
+async def _quick(url: str, tally: Tally, stop: float, n: int) -> None:
+    async with httpx.AsyncClient(base_url=url, timeout=TIMEOUT_S) as http:
+        j = n
+        while time.monotonic() < stop:
+            j += 1
+            spec = {"chain": CHAIN, "start": {"y0": f"{j % 16 + 1}/17", "slope": "3/7",
+                                              "heading": "up"}}
+            await tally.call(http, "quick decide", "POST", "/v1/decide", json=spec)
+
+
+async def _heavy(url: str, tally: Tally, stop: float) -> None:
+    async with httpx.AsyncClient(base_url=url, timeout=TIMEOUT_S) as http:
+        while time.monotonic() < stop:
+            await tally.call(http, "heavy decide", "POST", "/v1/decide", json=HEAVY)
+
+
+async def _jobs(url: str, tally: Tally, stop: float) -> None:
+    n = 0
+    async with httpx.AsyncClient(base_url=url, timeout=TIMEOUT_S) as http:
+        while time.monotonic() < stop:
+            n += 1
+            r = await tally.call(http, "prove job", "POST", "/v1/jobs",
+                                 json={**PROVE, "steps": 20 + n % 400})
+            if r is None or r.status_code not in (200, 202):
+                await asyncio.sleep(1.0)
+                continue
+            location, token = r.headers["location"], r.json().get("token")
+            while time.monotonic() < stop + TIMEOUT_S:
+                got = await tally.call(http, "job status", "GET", location)
+                status = got.json()["status"] if got is not None else "gone"
+                if status in ("done", "failed", "cancelled", "gone"):
+                    break
+                if n % 2 == 0 and status == "running" and token:
+                    await tally.call(http, "delete", "DELETE", location,
+                                     headers={"X-Pipechain-Token": token})
+                    token = None
+                await asyncio.sleep(0.25)
+
+
+async def _bad(url: str, tally: Tally, stop: float) -> None:
+    async with httpx.AsyncClient(base_url=url, timeout=TIMEOUT_S) as http:
+        n = 0
+        while time.monotonic() < stop:
+            what, method, path, body, headers = BAD[n % len(BAD)]
+            n += 1
+            await tally.call(http, f"bad: {what}", method, path, content=body,
+                             headers=headers)
+            await asyncio.sleep(0.05)
+
+
+async def _sampler(root: int, stop: float, samples: list[dict[str, Any]]) -> None:
+    start = time.monotonic()
+    while time.monotonic() < stop:
+        samples.append({"t_s": round(time.monotonic() - start, 1), **_sample(root)})
+        await asyncio.sleep(SAMPLE_S)
+    samples.append({"t_s": round(time.monotonic() - start, 1), **_sample(root)})
+
+
+async def _soak(url: str, root: int, seconds: float) -> tuple[Tally, list[dict[str, Any]]]:
+    tally = Tally()
+    samples: list[dict[str, Any]] = []
+    stop = time.monotonic() + seconds
+    await asyncio.gather(*(_quick(url, tally, stop, n) for n in range(QUICK_CONNECTIONS)),
+                         _heavy(url, tally, stop), _jobs(url, tally, stop),
+                         _bad(url, tally, stop), _sampler(root, stop, samples))
+    return tally, samples
+
+
+def _flatness(samples: list[dict[str, Any]]) -> dict[str, Any]:
+    steady = [s for s in samples if s["t_s"] >= WARMUP_S] or samples
+    fifth = max(1, len(steady) // 5)
+    first, last = steady[:fifth], steady[-fifth:]
+    rss0, rss1 = (statistics.mean(s["rss_kib"] for s in part) for part in (first, last))
+    fds0, fds1 = (statistics.mean(s["fds"] for s in part) for part in (first, last))
+    return {"samples": len(samples), "rss_first_mib": rss0 / 1024, "rss_last_mib": rss1 / 1024,
+            "rss_max_mib": max(s["rss_kib"] for s in steady) / 1024,
+            "rss_growth": rss1 / rss0 - 1, "rss_flat": rss1 <= rss0 * (1 + FLAT_RSS),
+            "fds_first": fds0, "fds_last": fds1, "fds_max": max(s["fds"] for s in steady),
+            "fds_flat": fds1 <= fds0 + FLAT_FDS,
+            "processes_last": steady[-1]["processes"]}
+
+
+def run(minutes: float = MINUTES) -> dict[str, Any]:
+    """The soak's figures (see the module docstring)."""
+    port = free_port()
+    with tempfile.TemporaryDirectory(prefix="pipechain-soak-") as data:
+        proc = start_server(port, data, http="httptools", loop="uvloop", processes=PROCESSES,
+                            env={"PIPECHAIN_DECIDE_WALL_S": "5"})
+        try:
+            tally, samples = asyncio.run(_soak(f"http://127.0.0.1:{port}", proc.pid,
+                                               60 * minutes))
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(30)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+    total = sum(tally.counts.values())
+    return {"minutes": minutes, "requests": total, "unanswered": sum(tally.unanswered.values()),
+            "unanswered_by_kind": dict(tally.unanswered),
+            "by_kind": {f"{k} {s}": n for (k, s), n in sorted(tally.counts.items())},
+            **_flatness(samples), "series": samples}
+
+
+def main(minutes: float | None = None) -> None:
+    if minutes is None:
+        minutes = float(os.environ.get("PIPECHAIN_SOAK_MINUTES", MINUTES))
+    figures = run(minutes)
+    series = figures.pop("series")
+    by_kind = figures.pop("by_kind")
+    report("soak", [figures])
+    report("soak_requests", [{"kind and status": k, "requests": n} for k, n in by_kind.items()])
+    report("soak_series", series)
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--minutes", type=float, default=None,
+                        help=f"how long (default {MINUTES:g}, or PIPECHAIN_SOAK_MINUTES)")
+    main(parser.parse_args().minutes)

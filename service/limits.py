@@ -1,0 +1,86 @@
+"""Per-client concurrency limits on the synchronous routes: a clean 429 with ``Retry-After``.
+
+A client (its address, as the connection shows it) may have at most
+
+* ``client_decides`` decisions in flight (``POST /v1/decide`` and ``/v1/decide:batch``),
+* ``client_queries`` calls in flight that take a worker (partition, prove, orbits, render,
+  atlas, guarantee, a claim),
+
+in one server process.  One request past either is answered at once, 429 with
+``Retry-After: 1`` and the error body naming the limit, and the connection is kept: the
+others of that client go on, and other clients never wait behind it.  Jobs have their own
+quota (``PIPECHAIN_CLIENT_JOBS``, :mod:`service.jobs`).
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from service.bodylimit import ASGIApp, Receive, Scope, Send
+from service.errors import QuotaExceeded, error_body
+from service.responses import dumps
+
+__all__ = ["RETRY_AFTER_S", "ClientLimits", "route_class"]
+
+RETRY_AFTER_S = 1
+
+_DECIDES = {("POST", "/v1/decide"), ("POST", "/v1/decide:batch")}
+_QUERIES = {("POST", p) for p in ("/v1/partition", "/v1/prove", "/v1/orbits", "/v1/render",
+                                  "/v1/atlas", "/v1/guarantee")}
+
+
+def route_class(method: str, path: str) -> str | None:
+    """``"decides"``, ``"queries"`` or None (not limited here) for a request.
+
+    >>> route_class("POST", "/v1/decide"), route_class("GET", "/v1/claims/x")
+    ('decides', 'queries')
+    >>> route_class("GET", "/healthz") is None
+    True
+    """
+    if (method, path) in _DECIDES:
+        return "decides"
+    if (method, path) in _QUERIES or (method == "GET" and path.startswith("/v1/claims/")):
+        return "queries"
+    return None
+
+
+class ClientLimits:
+    """Wrap ``app``: at most ``decides`` / ``queries`` requests of one client at once."""
+
+    def __init__(self, app: ASGIApp, *, decides: int, queries: int) -> None:
+        self.app = app
+        self.limits = {"decides": (decides, "PIPECHAIN_CLIENT_DECIDES"),
+                       "queries": (queries, "PIPECHAIN_CLIENT_QUERIES")}
+        self.in_flight: dict[str, Counter[str]] = {"decides": Counter(), "queries": Counter()}
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        kind = route_class(scope.get("method", ""), scope.get("path", "")) \
+            if scope["type"] == "http" else None
+        if kind is None:
+            await self.app(scope, receive, send)
+            return
+        client = scope.get("client")
+        who = str(client[0]) if client else ""
+        counts = self.in_flight[kind]
+        limit, name = self.limits[kind]
+        if counts[who] >= limit:
+            await _too_many(send, f"this client has {counts[who]} such requests in flight, "
+                                  f"the most it may have ({name}={limit}); retry after "
+                                  f"{RETRY_AFTER_S} s, or submit long queries to /v1/jobs")
+            return
+        counts[who] += 1
+        try:
+            await self.app(scope, receive, send)
+        finally:
+            counts[who] -= 1
+            if counts[who] <= 0:
+                del counts[who]  # no entry kept per client that has gone
+
+
+async def _too_many(send: Send, message: str) -> None:
+    payload = dumps(error_body(QuotaExceeded(message)))
+    await send({"type": "http.response.start", "status": 429,
+                "headers": [(b"content-type", b"application/json"),
+                            (b"content-length", str(len(payload)).encode()),
+                            (b"retry-after", str(RETRY_AFTER_S).encode())]})
+    await send({"type": "http.response.body", "body": payload})
