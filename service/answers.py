@@ -147,7 +147,7 @@ class Job(BaseModel):
 
     id: str = Field(description="random and unguessable; the dedupe key is the sha256 of "
                                 "the canonical request, solver version and parameters")
-    kind: Literal["prove", "orbits", "partition"]
+    kind: Literal["prove", "orbits", "partition", "decide"]
     status: Literal["queued", "running", "done", "failed", "cancelled"]
     attempts: int = Field(description="times a worker started it")
     created: str

@@ -44,13 +44,18 @@ def json_size(value: Any) -> int:
     return len(json.dumps(value, separators=(",", ":")))
 
 
+WHOLE = "POST /v1/jobs with kind decide: the whole answer, fetched by range or page"
+"""Where a synchronous decision that was cut says the whole answer is to be had."""
+
+
 def cap_decision(answer: dict[str, Any], caps: AnswerCaps, *,
-                 trace_asked: int | None = None, trace_cap: int | None = None
-                 ) -> dict[str, Any]:
+                 trace_asked: int | None = None, trace_cap: int | None = None,
+                 whole: str | None = None) -> dict[str, Any]:
     """``answer`` with its itinerary and trace cut to ``caps``, the cuts named in it.
 
     ``trace_asked`` and ``trace_cap``: the request asked for more trace points than the
     server's ``trace_cap`` (``PIPECHAIN_HTTP_MAX_TRACE``), and got that many at most.
+    ``whole``: where the uncut answer is to be had, written into each cut.
 
     >>> a = {"outcome": "exit", "itinerary": [[1, "forward"]] * 5}
     >>> cap_decision(a, AnswerCaps(max_itinerary=2))["truncated"]["itinerary"]
@@ -84,6 +89,9 @@ def cap_decision(answer: dict[str, Any], caps: AnswerCaps, *,
             cut["trace"] = {"kept": len(trace), "asked": trace_asked,
                             "limit": "PIPECHAIN_HTTP_MAX_TRACE"}
     if cut:
+        if whole is not None:
+            for entry in cut.values():
+                entry["whole"] = whole
         out["truncated"] = cut
     return out
 
@@ -104,5 +112,5 @@ def run_capped_task(message: dict[str, Any]) -> dict[str, Any]:
     result = run_worker_task(message)
     caps = message.get("caps")
     if message.get("kind") == "decide" and isinstance(caps, dict):
-        result = cap_decision(result, AnswerCaps(**caps))
+        result = cap_decision(result, AnswerCaps(**caps), whole=message.get("whole"))
     return result

@@ -24,7 +24,7 @@ from typing import Any, TypeVar
 
 from starlette.requests import Request
 
-from service.caps import cap_decision
+from service.caps import WHOLE, cap_decision
 from service.facade import Service
 from service.inline import NOT_ON_LOOP, InlineOverrun, on_loop
 from service.tasks import decide_task
@@ -100,7 +100,7 @@ def decide_on_loop(service: Service, query: DecideQuery, *, trace_asked: int | N
     if answer is NOT_ON_LOOP:
         return None
     return cap_decision(answer, service.caps, trace_asked=trace_asked,
-                        trace_cap=service.settings.http_max_trace)
+                        trace_cap=service.settings.http_max_trace, whole=WHOLE)
 
 
 async def decide_bounded(service: Service, query: DecideQuery, spec: object, *,
@@ -119,7 +119,7 @@ async def decide_bounded(service: Service, query: DecideQuery, spec: object, *,
     if answer is None:
         answer = await service.compute(decide_task(query, spec), wall_s=wall_s)
     return cap_decision(answer, service.caps, trace_asked=trace_asked,
-                        trace_cap=service.settings.http_max_trace)
+                        trace_cap=service.settings.http_max_trace, whole=WHOLE)
 
 
 class ClientGone(Exception):

@@ -16,7 +16,7 @@ import asyncio
 from dataclasses import dataclass
 from typing import Any
 
-from service.caps import AnswerCaps
+from service.caps import WHOLE, AnswerCaps
 from service.config import Settings
 from service.errors import DeadlineExceeded
 from service.inline import InlineLane
@@ -85,6 +85,7 @@ class Service:
         message = task.as_json()
         if task.kind == "decide":
             message["caps"] = self.caps.as_json()
+            message["whole"] = WHOLE
             wall = self.settings.decide_wall_s if wall_s is None else wall_s
             outcome = await self.decide_pool.run(message, wall_s=wall)
         else:

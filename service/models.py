@@ -42,6 +42,7 @@ __all__ = [
     "MAX_SEGMENTS",
     "BudgetsIn",
     "ChainIn",
+    "DecideJob",
     "HeightsSpecIn",
     "JobRequest",
     "OrbitsJob",
@@ -520,6 +521,22 @@ class PartitionJob(BaseModel):
                         description="junction crossings per piece, for an irrational slope")
 
 
-JOB_KINDS = frozenset({"prove", "orbits", "partition"})
+class DecideJob(BaseModel):
+    """A decision run as a job: its whole answer (the synchronous route caps the itinerary
+    and the trace), stored compressed and fetched by range or page."""
 
-JobRequest = Annotated[ProveJob | OrbitsJob | PartitionJob, Field(discriminator="kind")]
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"kind": "decide", "spec": SPEC_EXAMPLE, "trace": 1000}]})
+
+    kind: Literal["decide"]
+    spec: SpecIn
+    budget: int = Field(default=DEFAULT_LIMITS.crossings, ge=1, le=MAX_LIMITS.crossings,
+                        description="junction crossings allowed for an irrational slope")
+    trace: int | None = Field(default=None, ge=0, le=MAX_LIMITS.trace,
+                              description="record up to this many bounce points")
+
+
+JOB_KINDS = frozenset({"prove", "orbits", "partition", "decide"})
+
+JobRequest = Annotated[ProveJob | OrbitsJob | PartitionJob | DecideJob,
+                       Field(discriminator="kind")]

@@ -78,6 +78,7 @@ from service.responses import JSONResponse
 from service.tasks import (
     WorkerTask,
     claim_task,
+    decide_task,
     orbits_task,
     partition_task,
     prove_task,
@@ -186,13 +187,14 @@ async def _parsed_job(request: Request) -> tuple[ParsedQuery, Any] | None:
         return None
     service = _service(request)
     rest = {k: v for k, v in body.items() if k != "kind"}
-    if kind != "partition":
+    if kind not in ("partition", "decide"):
         return await parse_bounded(service, rest, kind=kind), rest
-    m = json_object(rest, "", {"spec", "budget"})
+    names = ("budget",) if kind == "partition" else ("budget", "trace")
+    m = json_object(rest, "", {"spec", *names})
     if "spec" not in m:
         raise InvalidInput("is required", field="spec")
-    query = await parse_bounded(service, m["spec"], kind="partition",
-                                options={"budget": m.get("budget")}, where="spec")
+    query = await parse_bounded(service, m["spec"], kind=kind,
+                                options={n: m.get(n) for n in names}, where="spec")
     return query, m["spec"]
 
 
@@ -310,6 +312,8 @@ async def render(spec: Annotated[RenderSpecIn, Body(examples=[SPEC_EXAMPLE, PART
 
 
 def _job_task(query: ParsedQuery, body: Any) -> WorkerTask:
+    if isinstance(query, DecideQuery):
+        return decide_task(query, body)
     if isinstance(query, PartitionQuery):
         return partition_task(query, body)
     if isinstance(query, OrbitsQuery):

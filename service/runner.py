@@ -25,6 +25,7 @@ import contextlib
 import logging
 from typing import Any
 
+from service.caps import AnswerCaps
 from service.config import Settings
 from service.errors import DeadlineExceeded, WorkerCrashed, error_body, error_from_dict
 from service.jobs import JobRecord, JobStore
@@ -33,13 +34,20 @@ from service.workers import Ending, TaskOutcome, WorkerPool
 from solver.errors import PipeError
 from solver.verdicts import Verdict
 
-__all__ = ["JobRunner", "outcome_error", "unknown_answer"]
+__all__ = ["JobRunner", "job_caps", "outcome_error", "unknown_answer"]
 
 log = logging.getLogger("service.runner")
 
 EXPIRY_S = 3600.0
 POLL_S = 0.5    # a shared store: how often the owner looks for others' submits and cancels
 OWNER_S = 2.0   # a shared store: how often a non-owner tries to take over
+
+
+def job_caps(settings: Settings) -> AnswerCaps:
+    """The caps of a decision run as a job: ``max_job_answer_bytes`` (256 MiB by default),
+    an itinerary leg being at least 16 bytes of JSON."""
+    return AnswerCaps(max_itinerary=max(1, settings.max_job_answer_bytes // 16),
+                      max_answer_bytes=settings.max_job_answer_bytes)
 
 
 def unknown_answer(reason: str) -> dict[str, Any]:
@@ -176,8 +184,10 @@ class JobRunner:
             record = await asyncio.to_thread(self.store.get, job_id)
             if record is None:  # pragma: no cover - rows are never deleted
                 continue
-            run = asyncio.create_task(self.pool.run(record.task.as_json(),
-                                                    wall_s=self.settings.job_wall_s))
+            message = record.task.as_json()
+            if record.kind == "decide":  # the whole answer, up to the jobs' own cap
+                message["caps"] = job_caps(self.settings).as_json()
+            run = asyncio.create_task(self.pool.run(message, wall_s=self.settings.job_wall_s))
             self._running[job_id] = run
             try:
                 outcome = await run
