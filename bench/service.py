@@ -264,6 +264,87 @@ def breakdown(p50_ms: float) -> list[dict[str, Any]]:
     ]
 
 
+def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
+    """Where a quick decision's time goes, in-process (no socket, no client): the ASGI app
+    called directly on this thread's event loop, the best of ``rounds`` runs of ``n``
+    requests, beside the same app with the decision replaced by a fixed answer, and the
+    bare endpoint; then the pieces of the quick path, timed alone."""
+    import service.decisions as decisions
+    from bench.bare import app as bare
+    from bench.common import timed
+    from service.app import create_app
+    from service.config import load_settings
+    from service.hygiene import strict_json
+    from service.models import SpecIn
+    from service.responses import dumps
+    from solver.answer import answer_json
+    from solver.query import parse_query
+
+    raw = [b.split(b"\r\n\r\n", 1)[1] for b in _bodies()]
+    specs = [json.loads(b) for b in raw]
+    bounds = load_settings().bounds
+    queries = [parse_query(s, kind="decide", bounds=bounds) for s in specs]
+    answers = [answer_json(q) for q in queries]
+
+    async def call(app: Any, body: bytes) -> None:
+        scope = {"type": "http", "asgi": {"version": "3.0"}, "http_version": "1.1",
+                 "method": "POST", "scheme": "http", "path": "/v1/decide",
+                 "raw_path": b"/v1/decide", "query_string": b"", "root_path": "",
+                 "headers": [(b"content-type", b"application/json"),
+                             (b"content-length", str(len(body)).encode())],
+                 "client": (HOST, 1), "server": (HOST, 80), "state": {}}
+        sent: list[Any] = []
+
+        async def receive() -> dict[str, Any]:
+            return {"type": "http.request", "body": body, "more_body": False}
+
+        async def send(message: Any) -> None:
+            sent.append(message)
+
+        await app(scope, receive, send)
+        assert sent[0]["status"] == 200, sent
+
+    async def measure() -> dict[str, float]:
+        with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
+            app = create_app(load_settings(data_dir=Path(data), workers=1))
+            best = {"service": 1e9, "fixed answer": 1e9, "bare": 1e9}
+            async with app.router.lifespan_context(app):
+                for _ in range(rounds):
+                    for name in best:
+                        decisions.answer_json = (lambda q: answers[0]) \
+                            if name == "fixed answer" else answer_json  # type: ignore[assignment]
+                        target = bare if name == "bare" else app
+                        t0 = time.perf_counter()
+                        for i in range(n):
+                            await call(target, raw[i % len(raw)])
+                        best[name] = min(best[name], (time.perf_counter() - t0) / n)
+            decisions.answer_json = answer_json  # type: ignore[assignment]
+            return best
+
+    best = asyncio.run(measure())
+    k = [0]
+
+    def each(fn: Any) -> float:
+        def one() -> Any:
+            k[0] += 1
+            return fn(k[0] % len(raw))
+        return 1e6 * timed(one, min_seconds=0.3)[0]
+
+    return [
+        {"layer": "whole request, in-process (ASGI)", "us": 1e6 * best["service"]},
+        {"layer": "the same, decision replaced by a fixed answer",
+         "us": 1e6 * best["fixed answer"]},
+        {"layer": "bare FastAPI endpoint, in-process", "us": 1e6 * best["bare"]},
+        {"layer": "strict JSON parse (Hygiene)", "us": each(lambda i: strict_json(raw[i]))},
+        {"layer": "parse_query", "us": each(lambda i: parse_query(specs[i], kind="decide",
+                                                                  bounds=bounds))},
+        {"layer": "SpecIn validation", "us": each(lambda i: SpecIn.model_validate(specs[i]))},
+        {"layer": "answer_json (the decision)", "us": each(lambda i: answer_json(queries[i]))},
+        {"layer": "orjson encoding", "us": each(lambda i: dumps(answers[i]))},
+        {"layer": "json.dumps encoding", "us": each(lambda i: json.dumps(answers[i]))},
+    ]
+
+
 def with_wrk(levels: tuple[int, ...] = LEVELS, seconds: int = 5) -> list[dict[str, Any]]:
     """The same load from wrk (C, one thread), when Debian's wrk is installed.
 
@@ -310,6 +391,7 @@ def main() -> None:
     report("service_decide_vs_bare", compare())
     report("service_decide_wrk", with_wrk())
     report("service_decide_breakdown", breakdown(rows[0]["p50_ms"]))
+    report("service_decide_layers", layers())
 
 
 if __name__ == "__main__":

@@ -35,7 +35,10 @@ from service.responses import dumps
 from solver.errors import PipeError
 from solver.query import DecideQuery, parse_query
 
-__all__ = ["QuickDecide", "quick_decision"]
+__all__ = ["QUICK_COUNTS", "QuickDecide", "quick_decision"]
+
+QUICK_COUNTS = {"answered": 0}
+"""Requests this process answered on the quick path (``/healthz``, under ``inline``)."""
 
 _SPEC: TypeAdapter[Any] = TypeAdapter(SpecIn)
 _PATH = "/v1/decide"
@@ -70,6 +73,7 @@ class QuickDecide:
             service = getattr(scope["app"].state, "service", None)
             answer = None if service is None else quick_decision(service, scope[PARSED_BODY])
             if answer is not None:
+                QUICK_COUNTS["answered"] += 1
                 payload = dumps(answer)
                 await send({"type": "http.response.start", "status": 200,
                             "headers": [(b"content-length", str(len(payload)).encode()),

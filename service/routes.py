@@ -74,6 +74,7 @@ from service.models import (
     RenderSpecIn,
     SpecIn,
 )
+from service.quick import QUICK_COUNTS
 from service.responses import JSONResponse
 from service.tasks import (
     WorkerTask,
@@ -517,5 +518,6 @@ async def healthz(request: Request, deep: Annotated[int, Query(
     return JSONResponse({"status": "ok", "version": v["pipechain"], "z3": v["z3"],
                          "workers": service.pool.stats(),
                          "decide_workers": service.decide_pool.stats(),
-                         "inline": {"loop": dict(LOOP_COUNTS), "lane": dict(service.inline.counts)},
+                         "inline": {"loop": dict(LOOP_COUNTS), "lane": dict(service.inline.counts),
+                                    "quick": dict(QUICK_COUNTS)},
                          "jobs": counts})

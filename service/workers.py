@@ -561,9 +561,8 @@ class WorkerPool:
             timers.append(asyncio.get_running_loop().call_later(
                 CANCEL_GRACE_S, self._kill_late, worker, fut, timers))
             return
-        if not fut.done():
-            self.counts["killed"] += 1
-            worker.kill()  # the waiting thread sees the pipe close and reaps it
+        self.counts["killed"] += 1
+        worker.kill()  # the waiting thread sees the pipe close and reaps it
 
     async def close(self) -> None:
         """Kill every worker and wait for them to end."""
