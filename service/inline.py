@@ -173,7 +173,12 @@ NOT_ON_LOOP: Any = object()
 """What :func:`on_loop` answers where it cannot run the call (not the main thread)."""
 
 _REPEAT_ALARM_S = 0.001  # the timer fires again until the call has unwound
-_alarm = {"armed": False, "installed": False}
+CALM_S = 0.05
+"""After an overrun, :func:`on_loop` runs nothing for this long (the lane is used): an
+overrun holds the loop for its clock and then until the interpreter gets back from C
+code (big-number arithmetic: measured up to 10 ms on the loaded 2-core machine), so a
+flood of heavy requests may cost the loop at most about a fifth of its time."""
+_alarm: dict[str, Any] = {"armed": False, "installed": False, "calm_until": 0.0}
 LOOP_COUNTS = {"calls": 0, "overruns": 0}
 """This process's :func:`on_loop` calls, and those that overran their clock (``/healthz``)."""
 
@@ -205,12 +210,14 @@ def _disarm() -> None:
 def on_loop(fn: Callable[..., T], *args: Any, seconds: float) -> T:
     """``fn(*args)`` on this thread within ``seconds``, or :class:`InlineOverrun`.
 
-    Only in the main thread (else :data:`NOT_ON_LOOP`, nothing run).  The timer repeats
+    Only in the main thread, and not within ``CALM_S`` of an overrun (else
+    :data:`NOT_ON_LOOP`, nothing run).  The timer repeats
     every millisecond past the clock, in case an :class:`Overrun` lands where the
     interpreter drops it (a ``__del__``), and is stopped before this returns; the handler
     raises only while a call is armed, so a late signal does nothing.
     """
-    if threading.current_thread() is not threading.main_thread():
+    if threading.current_thread() is not threading.main_thread() or \
+            time.monotonic() < _alarm["calm_until"]:
         return NOT_ON_LOOP  # type: ignore[no-any-return]
     if not _alarm["installed"]:
         if signal.getsignal(signal.SIGALRM) not in (signal.SIG_DFL, None):
@@ -228,4 +235,5 @@ def on_loop(fn: Callable[..., T], *args: Any, seconds: float) -> T:
     except Overrun:
         _disarm()
         LOOP_COUNTS["overruns"] += 1
+        _alarm["calm_until"] = time.monotonic() + CALM_S
         raise InlineOverrun(seconds) from None
