@@ -5,49 +5,49 @@ request, which may lower a budget or raise it up to the server's maximum.  The Z
 and the engine limits are :mod:`solver.budgets`'s (the CLI reads the same variables there);
 :attr:`Settings.bounds` hands them to :func:`solver.query.parse_query`.
 
-=============================  ==================================  ===================
-variable                       meaning                             default
-=============================  ==================================  ===================
-``PIPECHAIN_DATA``             directory of the SQLite job store   ``./data`` (CWD)
-``PIPECHAIN_MAX_BODY_BYTES``   largest request body (413 above)    1 MiB
-``PIPECHAIN_WORKERS``          spawned worker processes            2
-``PIPECHAIN_JOB_CONCURRENCY``  jobs run at once (<= workers)       workers
-``PIPECHAIN_WORKER_TASKS``     tasks before a worker is recycled   100
-``PIPECHAIN_WORKER_MEMORY_MB`` address-space limit of a worker     2048
-``PIPECHAIN_SYNC_WALL_S``      wall clock of a synchronous call    30
-``PIPECHAIN_JOB_WALL_S``       wall clock of a job                 600
-``PIPECHAIN_TIMEOUT_MS``       Z3 timeout per check, default       (solver.budgets)
-``PIPECHAIN_MAX_TIMEOUT_MS``   Z3 timeout per check, maximum       (solver.budgets)
-``PIPECHAIN_RLIMIT``           Z3 rlimit per check, default        (solver.budgets)
-``PIPECHAIN_MAX_RLIMIT``       Z3 rlimit per check, maximum        (solver.budgets)
-``PIPECHAIN_JOB_ATTEMPTS``     starts of a job before it fails     3
-``PIPECHAIN_DECIDE_WORKERS``   worker processes for decisions      1
-``PIPECHAIN_INLINE_THREADS``   server threads for quick calls      1
-``PIPECHAIN_LOOP_CALL_S``      clock of a call on the event loop   0.002
-``PIPECHAIN_INLINE_DECIDE_S``  in-process clock of a decision      0.05
-``PIPECHAIN_PARSE_WALL_S``     in-process clock of a parse         2
-``PIPECHAIN_DECIDE_WALL_S``    a decision's (a batch's) wall clock 10
-``PIPECHAIN_MAX_ITINERARY``    itinerary legs in an HTTP answer    10000
-``PIPECHAIN_MAX_ANSWER_BYTES`` bytes of one decision (trace cut)   1 MiB
-``PIPECHAIN_MAX_BATCH_BYTES``  bytes of one batch answer           8 MiB
-``PIPECHAIN_HTTP_MAX_TRACE``   trace points over HTTP              10000
-``PIPECHAIN_MAX_CONNECTIONS``  open connections (503 beyond)       1000
-``PIPECHAIN_KEEP_ALIVE_S``     idle keep-alive closed after        5
-``PIPECHAIN_HEAD_TIMEOUT_S``   a request head must arrive within   10
-``PIPECHAIN_BODY_TIMEOUT_S``   a body chunk must arrive within     10
-``PIPECHAIN_GRACE_S``          SIGTERM: in-flight requests' grace  10
-``PIPECHAIN_RETENTION_DAYS``   ended jobs expire after             7
-``PIPECHAIN_CLIENT_JOBS``      queued/running jobs per client      8
-``PIPECHAIN_CLIENT_DECIDES``   a client's decides at once (429)    64
-``PIPECHAIN_CLIENT_QUERIES``   a client's worker calls at once     4
-``PIPECHAIN_RESULT_PAGE_BYTES`` bytes of a page of a job's result  1 MiB
-``PIPECHAIN_MAX_JOB_ANSWER_BYTES`` bytes of a decide job's answer  256 MiB
-``PIPECHAIN_STORE_MAX_BYTES``  job store size (507 beyond)         1 GiB
-``PIPECHAIN_PROCESSES``        server processes (one store)        1
-``PIPECHAIN_HTTP``             h11 or httptools                    httptools if
-                                                                   installed
-``PIPECHAIN_LOOP``             asyncio or uvloop                   uvloop if installed
-=============================  ==================================  ===================
+====================================  ==================================  ===================
+variable                              meaning                             default
+====================================  ==================================  ===================
+``PIPECHAIN_DATA``                    directory of the SQLite job store   ``./data`` (CWD)
+``PIPECHAIN_MAX_BODY_BYTES``          largest request body (413 above)    1 MiB
+``PIPECHAIN_WORKERS``                 spawned worker processes            2
+``PIPECHAIN_JOB_CONCURRENCY``         jobs run at once (<= workers)       workers
+``PIPECHAIN_WORKER_TASKS``            tasks before a worker is recycled   100
+``PIPECHAIN_WORKER_MEMORY_MB``        address-space limit of a worker     2048
+``PIPECHAIN_SYNC_WALL_S``             wall clock of a synchronous call    30
+``PIPECHAIN_JOB_WALL_S``              wall clock of a job                 600
+``PIPECHAIN_TIMEOUT_MS``              Z3 timeout per check, default       (solver.budgets)
+``PIPECHAIN_MAX_TIMEOUT_MS``          Z3 timeout per check, maximum       (solver.budgets)
+``PIPECHAIN_RLIMIT``                  Z3 rlimit per check, default        (solver.budgets)
+``PIPECHAIN_MAX_RLIMIT``              Z3 rlimit per check, maximum        (solver.budgets)
+``PIPECHAIN_JOB_ATTEMPTS``            starts of a job before it fails     3
+``PIPECHAIN_DECIDE_WORKERS``          worker processes for decisions      1
+``PIPECHAIN_INLINE_THREADS``          server threads for quick calls      1
+``PIPECHAIN_LOOP_CALL_S``             clock of a call on the event loop   0.002
+``PIPECHAIN_INLINE_DECIDE_S``         in-process clock of a decision      0.05
+``PIPECHAIN_PARSE_WALL_S``            in-process clock of a parse         2
+``PIPECHAIN_DECIDE_WALL_S``           a decision's (a batch's) wall clock 10
+``PIPECHAIN_MAX_ITINERARY``           itinerary legs in an HTTP answer    10000
+``PIPECHAIN_MAX_ANSWER_BYTES``        bytes of one decision (trace cut)   1 MiB
+``PIPECHAIN_MAX_BATCH_BYTES``         bytes of one batch answer           8 MiB
+``PIPECHAIN_HTTP_MAX_TRACE``          trace points over HTTP              10000
+``PIPECHAIN_MAX_CONNECTIONS``         open connections (503 beyond)       1000
+``PIPECHAIN_KEEP_ALIVE_S``            idle keep-alive closed after        5
+``PIPECHAIN_HEAD_TIMEOUT_S``          a request head must arrive within   10
+``PIPECHAIN_BODY_TIMEOUT_S``          a body chunk must arrive within     10
+``PIPECHAIN_GRACE_S``                 SIGTERM: in-flight requests' grace  10
+``PIPECHAIN_RETENTION_DAYS``          ended jobs expire after             7
+``PIPECHAIN_CLIENT_JOBS``             queued/running jobs per client      8
+``PIPECHAIN_CLIENT_DECIDES``          a client's decides at once (429)    64
+``PIPECHAIN_CLIENT_QUERIES``          a client's worker calls at once     4
+``PIPECHAIN_RESULT_PAGE_BYTES``       bytes of a page of a job's result   1 MiB
+``PIPECHAIN_MAX_JOB_ANSWER_BYTES``    bytes of a decide job's answer      256 MiB
+``PIPECHAIN_STORE_MAX_BYTES``         job store size (507 beyond)         1 GiB
+``PIPECHAIN_PROCESSES``               server processes (one store)        1
+``PIPECHAIN_HTTP``                    h11 or httptools                    httptools if
+                                                                          installed
+``PIPECHAIN_LOOP``                    asyncio or uvloop                   uvloop if installed
+====================================  ==================================  ===================
 
 The connection settings are uvicorn's (:mod:`service.server`, ``pipechain serve``).
 
