@@ -56,22 +56,38 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-SERVED = (  # (name, uvicorn --http, --loop, --workers)
-    ("h11/asyncio, 1 process", "h11", "asyncio", 1),
-    ("httptools/uvloop, 1 process", "httptools", "uvloop", 1),
-    ("httptools/uvloop, 2 processes", "httptools", "uvloop", 2),
+SERVED = (  # (name, server, --http, --loop, processes)
+    ("uvicorn h11/asyncio, 1 process", "uvicorn", "h11", "asyncio", 1),
+    ("uvicorn httptools/uvloop, 1 process", "uvicorn", "httptools", "uvloop", 1),
+    ("uvicorn httptools/uvloop, 2 processes", "uvicorn", "httptools", "uvloop", 2),
+    ("gunicorn + uvicorn workers, 2 processes", "gunicorn", "httptools", "uvloop", 2),
+    ("granian, 2 processes", "granian", "httptools", "uvloop", 2),
 )
+HEAVY_JOB = {"kind": "prove", "quantifier": "for-all", "outcomes": ["exit"], "steps": 400,
+             "slope_range": ["1/3", "3"], "limits": {"timeout_ms": 600000},
+             "spec": {"chain": {"lengths": ["7/3", "5/2", "11/4", "3"],
+                                "turns": ["left", "right", "left"]},
+                      "start": {"heading": "up"}}}
+"""The heavy job that runs while decide is measured: a slope-range proof of minutes, in a
+worker of the heavy pool (``nice`` 10).  Beside the bare endpoint, which has no jobs, a
+CPU-bound process at the same ``nice`` plays its part."""
 
 
 def start_server(port: int, data_dir: str, *, app: str = "service.app:app", http: str = "h11",
-                 loop: str = "asyncio", processes: int = 1) -> subprocess.Popen[bytes]:
+                 loop: str = "asyncio", processes: int = 1, server: str = "uvicorn",
+                 env: dict[str, str] | None = None) -> subprocess.Popen[bytes]:
     env = {**os.environ, "PIPECHAIN_DATA": data_dir, "PYTHONPATH": str(ROOT),
-           "PIPECHAIN_PROCESSES": str(processes)}
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "uvicorn", app, "--host", HOST, "--port",
-         str(port), "--log-level", "warning", "--no-access-log", "--http", http,
-         "--loop", loop, "--workers", str(processes)],
-        cwd=ROOT, env=env)
+           "PIPECHAIN_PROCESSES": str(processes), **(env or {})}
+    commands = {
+        "uvicorn": ["uvicorn", app, "--host", HOST, "--port", str(port), "--log-level",
+                    "warning", "--no-access-log", "--http", http, "--loop", loop,
+                    "--workers", str(processes)],
+        "gunicorn": ["gunicorn", app, "-k", "uvicorn.workers.UvicornWorker", "-w",
+                     str(processes), "-b", f"{HOST}:{port}", "--log-level", "warning"],
+        "granian": ["granian", "--interface", "asgi", "--host", HOST, "--port", str(port),
+                    "--workers", str(processes), "--loop", loop, "--log-level", "warning",
+                    app]}
+    proc = subprocess.Popen([sys.executable, "-m", *commands[server]], cwd=ROOT, env=env)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
         try:
@@ -111,7 +127,7 @@ async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str,
                 sent += 1
                 t0 = time.perf_counter()
                 writer.write(req)
-                status = await _read_response(reader)
+                status = await asyncio.wait_for(_read_response(reader), 60)
                 latencies.append(time.perf_counter() - t0)
                 if status != 200:
                     errors += 1
@@ -140,28 +156,61 @@ def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
 
 
 def compare(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
-            seconds: float = SECONDS) -> list[dict[str, Any]]:
+            seconds: float = SECONDS, *, heavy: bool = True) -> list[dict[str, Any]]:
     """Decide beside the bare endpoint, for each way of serving (:data:`SERVED`) that the
-    installed packages allow (httptools and uvloop are the ``[fast]`` extra)."""
+    installed packages allow (httptools and uvloop are the ``[fast]`` extra), with a heavy
+    job running (:data:`HEAVY_JOB`) unless ``heavy`` is False."""
     import importlib.util
 
     rows: list[dict[str, Any]] = []
-    for name, http, loop, processes in SERVED:
-        if http == "httptools" and importlib.util.find_spec("httptools") is None:
-            continue
-        if loop == "uvloop" and importlib.util.find_spec("uvloop") is None:
+    for name, server, http, loop, processes in SERVED:
+        needs = {server} | ({http} if http != "h11" else set()) | \
+            ({loop} if loop != "asyncio" else set())
+        if any(importlib.util.find_spec(n) is None for n in needs):
             continue
         for app in ("service.app:app", "bench.bare:app"):
-            for r in run(levels, total, seconds, app=app, http=http, loop=loop,
-                         processes=processes):
-                rows.append({"served": name, "app": "decide" if app.startswith("service")
-                             else "bare", **r})
+            with serving(app=app, http=http, loop=loop, processes=processes,
+                         server=server) as (port, _data), \
+                    _heavy_work(port, app if heavy else None):
+                asyncio.run(_level(port, 4, WARMUP, seconds))
+                for c in levels:
+                    r = asyncio.run(_level(port, c, total, seconds))
+                    rows.append({"served": name, "app": "decide" if app.startswith("service")
+                                 else "bare", "heavy_job": heavy, **r})
     by = {(r["served"], r["app"], r["connections"]): r for r in rows}
     for r in rows:
         bare = by.get((r["served"], "bare", r["connections"]))
         if r["app"] == "decide" and bare:
             r["of_bare"] = r["req_per_s"] / bare["req_per_s"]
     return rows
+
+
+@contextlib.contextmanager
+def _heavy_work(port: int, app: str | None) -> Iterator[None]:
+    """A heavy job in the service's heavy pool (``app`` is the service), a niced CPU-bound
+    process beside the bare endpoint, or nothing (``app`` None)."""
+    if app is None:
+        yield
+        return
+    if app.startswith("service"):
+        req = urllib.request.Request(f"http://{HOST}:{port}/v1/jobs",
+                                     data=json.dumps(HEAVY_JOB).encode(), method="POST",
+                                     headers={"Content-Type": "application/json"})
+        with urllib.request.urlopen(req, timeout=30) as r:
+            job = json.load(r)
+        deadline = time.monotonic() + 60
+        while job["status"] == "queued" and time.monotonic() < deadline:
+            time.sleep(0.2)
+            with urllib.request.urlopen(f"http://{HOST}:{port}/v1/jobs/{job['id']}") as r:
+                job = json.load(r)
+        yield  # the server's stop requeues it, and the data directory goes with the run
+        return
+    burner = subprocess.Popen(["nice", "-n", "10", sys.executable, "-c", "while True: pass"])
+    try:
+        yield
+    finally:
+        burner.kill()
+        burner.wait()
 
 
 @contextlib.contextmanager
@@ -215,6 +264,87 @@ def breakdown(p50_ms: float) -> list[dict[str, Any]]:
     ]
 
 
+def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
+    """Where a quick decision's time goes, in-process (no socket, no client): the ASGI app
+    called directly on this thread's event loop, the best of ``rounds`` runs of ``n``
+    requests, beside the same app with the decision replaced by a fixed answer, and the
+    bare endpoint; then the pieces of the quick path, timed alone."""
+    import service.decisions as decisions
+    from bench.bare import app as bare
+    from bench.common import timed
+    from service.app import create_app
+    from service.config import load_settings
+    from service.hygiene import strict_json
+    from service.models import SpecIn
+    from service.responses import dumps
+    from solver.answer import answer_json
+    from solver.query import parse_query
+
+    raw = [b.split(b"\r\n\r\n", 1)[1] for b in _bodies()]
+    specs = [json.loads(b) for b in raw]
+    bounds = load_settings().bounds
+    queries = [parse_query(s, kind="decide", bounds=bounds) for s in specs]
+    answers = [answer_json(q) for q in queries]
+
+    async def call(app: Any, body: bytes) -> None:
+        scope = {"type": "http", "asgi": {"version": "3.0"}, "http_version": "1.1",
+                 "method": "POST", "scheme": "http", "path": "/v1/decide",
+                 "raw_path": b"/v1/decide", "query_string": b"", "root_path": "",
+                 "headers": [(b"content-type", b"application/json"),
+                             (b"content-length", str(len(body)).encode())],
+                 "client": (HOST, 1), "server": (HOST, 80), "state": {}}
+        sent: list[Any] = []
+
+        async def receive() -> dict[str, Any]:
+            return {"type": "http.request", "body": body, "more_body": False}
+
+        async def send(message: Any) -> None:
+            sent.append(message)
+
+        await app(scope, receive, send)
+        assert sent[0]["status"] == 200, sent
+
+    async def measure() -> dict[str, float]:
+        with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
+            app = create_app(load_settings(data_dir=Path(data), workers=1))
+            best = {"service": 1e9, "fixed answer": 1e9, "bare": 1e9}
+            async with app.router.lifespan_context(app):
+                for _ in range(rounds):
+                    for name in best:
+                        decisions.answer_json = (lambda q: answers[0]) \
+                            if name == "fixed answer" else answer_json  # type: ignore[assignment]
+                        target = bare if name == "bare" else app
+                        t0 = time.perf_counter()
+                        for i in range(n):
+                            await call(target, raw[i % len(raw)])
+                        best[name] = min(best[name], (time.perf_counter() - t0) / n)
+            decisions.answer_json = answer_json  # type: ignore[assignment]
+            return best
+
+    best = asyncio.run(measure())
+    k = [0]
+
+    def each(fn: Any) -> float:
+        def one() -> Any:
+            k[0] += 1
+            return fn(k[0] % len(raw))
+        return 1e6 * timed(one, min_seconds=0.3)[0]
+
+    return [
+        {"layer": "whole request, in-process (ASGI)", "us": 1e6 * best["service"]},
+        {"layer": "the same, decision replaced by a fixed answer",
+         "us": 1e6 * best["fixed answer"]},
+        {"layer": "bare FastAPI endpoint, in-process", "us": 1e6 * best["bare"]},
+        {"layer": "strict JSON parse (Hygiene)", "us": each(lambda i: strict_json(raw[i]))},
+        {"layer": "parse_query", "us": each(lambda i: parse_query(specs[i], kind="decide",
+                                                                  bounds=bounds))},
+        {"layer": "SpecIn validation", "us": each(lambda i: SpecIn.model_validate(specs[i]))},
+        {"layer": "answer_json (the decision)", "us": each(lambda i: answer_json(queries[i]))},
+        {"layer": "orjson encoding", "us": each(lambda i: dumps(answers[i]))},
+        {"layer": "json.dumps encoding", "us": each(lambda i: json.dumps(answers[i]))},
+    ]
+
+
 def with_wrk(levels: tuple[int, ...] = LEVELS, seconds: int = 5) -> list[dict[str, Any]]:
     """The same load from wrk (C, one thread), when Debian's wrk is installed.
 
@@ -261,6 +391,7 @@ def main() -> None:
     report("service_decide_vs_bare", compare())
     report("service_decide_wrk", with_wrk())
     report("service_decide_breakdown", breakdown(rows[0]["p50_ms"]))
+    report("service_decide_layers", layers())
 
 
 if __name__ == "__main__":
