@@ -43,7 +43,6 @@ __all__ = [
     "BudgetsIn",
     "ChainIn",
     "HeightsSpecIn",
-    "JobRequest",
     "OrbitsJob",
     "OrbitsRequest",
     "PartitionJob",
@@ -520,6 +519,5 @@ class PartitionJob(BaseModel):
                         description="junction crossings per piece, for an irrational slope")
 
 
-JOB_KINDS = frozenset({"prove", "orbits", "partition"})
-
-JobRequest = Annotated[ProveJob | OrbitsJob | PartitionJob, Field(discriminator="kind")]
+JOB_KINDS = frozenset({"prove", "orbits", "partition", "atlas", "guarantee"})
+# JobRequest, the union of the job bodies, is in service.models_atlas (it adds the atlas's).

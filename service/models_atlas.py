@@ -13,13 +13,21 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from service.models import RATIONAL_PATTERN, SPEC_EXAMPLE, Bound, RangeSpecIn
+from service.models import (
+    RATIONAL_PATTERN,
+    SPEC_EXAMPLE,
+    Bound,
+    OrbitsJob,
+    PartitionJob,
+    ProveJob,
+    RangeSpecIn,
+)
 from solver.atlas.atlas import DEFAULT_CELLS
 from solver.numbers.parse import MAX_TEXT_LENGTH
 from solver.query import MAX_ATLAS_CELLS
 
 __all__ = ["ATLAS_EXAMPLE", "AtlasAnswer", "AtlasJob", "AtlasRequest", "GuaranteeAnswer",
-           "GuaranteeJob"]
+           "GuaranteeJob", "JobRequest"]
 
 ATLAS_EXAMPLE: dict[str, Any] = {
     "spec": {"chain": {"lengths": ["5", "3", "4"], "turns": ["right", "left"], "exit": "end"},
@@ -59,6 +67,10 @@ class GuaranteeJob(AtlasRequest):
 
     kind: Literal["guarantee"]
 
+
+JobRequest = Annotated[ProveJob | OrbitsJob | PartitionJob | AtlasJob | GuaranteeJob,
+                       Field(discriminator="kind")]
+"""The body of ``POST /v1/jobs``: any query that runs as a job, told apart by ``kind``."""
 
 _OPEN = ConfigDict(extra="allow")
 

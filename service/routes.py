@@ -18,8 +18,8 @@ Where each call runs:
   clock (504 past it); the answer is stored, and a repeated query is served from the store.
 * ``/v1/render``: a worker (the picture may need a partition), not stored.
 * ``/v1/claims/{id}``: the claim's check runs once in a worker; its result is stored.
-* ``/v1/jobs``: prove, orbits and partition, run by the job runner with the jobs' wall
-  clock.
+* ``/v1/jobs``: prove, orbits, partition, atlas and guarantee, run by the job runner with
+  the jobs' wall clock.
 """
 
 from __future__ import annotations
@@ -60,14 +60,15 @@ from service.models import (
     PARTITION_EXAMPLE,
     SPEC_EXAMPLE,
     HeightsSpecIn,
-    JobRequest,
     OrbitsRequest,
     ProveRequest,
     RenderSpecIn,
     SpecIn,
 )
+from service.models_atlas import JobRequest
 from service.tasks import (
     WorkerTask,
+    atlas_task,
     claim_task,
     orbits_task,
     partition_task,
@@ -79,6 +80,7 @@ from solver.answer import error_json
 from solver.budgets import DEFAULT_LIMITS, MAX_LIMITS
 from solver.errors import InvalidInput, PipeError
 from solver.query import (
+    AtlasQuery,
     DecideQuery,
     OrbitsQuery,
     PartitionQuery,
@@ -298,6 +300,8 @@ async def render(spec: Annotated[RenderSpecIn, Body(examples=[SPEC_EXAMPLE, PART
 
 
 def _job_task(query: ParsedQuery, body: Any) -> WorkerTask:
+    if isinstance(query, AtlasQuery):  # a GuaranteeQuery too
+        return atlas_task(query)
     if isinstance(query, PartitionQuery):
         return partition_task(query, body)
     if isinstance(query, OrbitsQuery):
@@ -323,7 +327,8 @@ _LOCATION = {"Location": {"description": "the job's URL", "schema": {"type": "st
 async def submit_job(job: Annotated[JobRequest, Body()], request: Request,
                      parsed: Annotated[tuple[Any, Any] | None, Depends(_parsed_job)]
                      ) -> JSONResponse:
-    """Store and queue a prove, orbits or partition query; the same query is the same job."""
+    """Store and queue a prove, orbits, partition, atlas or guarantee query; the same query
+    is the same job."""
     service = _service(request)
     assert parsed is not None  # a body with an unknown kind fails the model first
     task = _job_task(*parsed)

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from functools import cache
 from typing import Any
 
-from solver.answer import answer_json
+from solver.answer import answer_json, atlas_map
 from solver.budgets import Bounds, Budgets
 from solver.errors import InvalidInput
 from solver.numbers.exact import to_text
@@ -123,9 +123,11 @@ def orbits_task(query: OrbitsQuery, body: Mapping[str, Any]) -> WorkerTask:
     return WorkerTask("orbits", {"spec": body["spec"], **params}, query.spec.canonical(), params)
 
 
-def atlas_task(query: AtlasQuery) -> WorkerTask:
-    """An atlas of a slope range, or (a :class:`GuaranteeQuery`) its guarantee."""
-    kind = "guarantee" if isinstance(query, GuaranteeQuery) else "atlas"
+def atlas_task(query: AtlasQuery, *, picture: bool = False) -> WorkerTask:
+    """An atlas of a slope range, or (a :class:`GuaranteeQuery`) its guarantee; with
+    ``picture``, the exact escape map drawn from the atlas (kind ``atlas_map``)."""
+    kind = "atlas_map" if picture else (
+        "guarantee" if isinstance(query, GuaranteeQuery) else "atlas")
     params = {"slopes": [to_text(query.slopes[0]), to_text(query.slopes[1])],
               "budget": query.budget}
     return WorkerTask(kind, {"spec": query.canonical, **params}, query.canonical, params)
@@ -165,8 +167,8 @@ def _query(task: WorkerTask) -> Query:
         return parse_query(req["spec"], kind=task.kind, options=options, bounds=_bounds())
     if task.kind == "render":
         return parse_query(req["spec"], kind="render")
-    if task.kind in ("atlas", "guarantee"):
-        return parse_query(req, kind=task.kind)
+    if task.kind in ("atlas", "guarantee", "atlas_map"):
+        return parse_query(req, kind="atlas" if task.kind == "atlas_map" else task.kind)
     budgets = Budgets(**req["limits"])
     body = {k: v for k, v in req.items() if k != "limits"}
     return parse_query(body, kind=task.kind,
@@ -187,6 +189,10 @@ def run_worker_task(message: dict[str, Any]) -> dict[str, Any]:
     if task.kind == "claim":
         return _claim(task.request["claim_id"])
     if task.kind not in ("decide", "partition", "render", "prove", "orbits", "atlas",
-                         "guarantee"):
+                         "guarantee", "atlas_map"):
         raise InvalidInput(f"unknown task kind {task.kind!r}", field="kind")
-    return answer_json(_query(task))
+    query = _query(task)
+    if task.kind == "atlas_map":
+        assert isinstance(query, AtlasQuery)
+        return atlas_map(query)
+    return answer_json(query)

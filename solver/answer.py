@@ -9,7 +9,9 @@ the same JSON for the OpenAPI schema and adds no member.  So ``pipechain decide`
   and builds the JSON (an atlas is :func:`solver.atlas.atlas_json`, a guarantee
   :func:`solver.atlas.guarantee_json`);
 * :func:`decision_json`, :func:`partition_json`, :func:`proof_json`: one result each;
-* :func:`escape_map` and :func:`map_json`: the columns of an escape map and its summary;
+* :func:`escape_map` and :func:`map_json`: the columns of a sampled escape map and its
+  summary; :func:`atlas_map`: the exact escape map of an atlas query, drawn from its cells
+  (:func:`solver.render_atlas.atlas_svg`), and its summary;
 * :func:`error_json`: ``{"error": {"type", "field", "message"}}`` of a :class:`PipeError`.
 
 ``partition_json`` is still defined in :mod:`solver.partition` (another room is adding
@@ -29,10 +31,10 @@ from solver.partition import Partition, partition, partition_json
 if TYPE_CHECKING:
     from gmpy2 import mpq
 
-    from solver.query import MapQuery, Query
+    from solver.query import AtlasQuery, MapQuery, Query
     from solver.smt.queries import ProofResult
 
-__all__ = ["answer_json", "decision_json", "error_json", "escape_map", "map_json",
+__all__ = ["answer_json", "atlas_map", "decision_json", "error_json", "escape_map", "map_json",
            "partition_json", "point_json", "proof_json"]
 
 
@@ -104,6 +106,27 @@ def map_json(written: str, columns: list[tuple[mpq, Partition]]) -> dict[str, An
     share = [float(p.measure.get("exit", 0)) for _, p in columns]
     return {"written": written, "columns": len(columns),
             "mean_exit_share": sum(share) / len(share)}
+
+
+def atlas_map(query: AtlasQuery) -> dict[str, Any]:
+    """The exact escape map: ``{"svg", "cells", "complete", "area", "exit_slopes"}``.
+
+    The SVG has one polygon per cell of the atlas and marks the slopes that guarantee
+    escape; the other members summarise it (what ``pipechain map --slopes A:B`` prints)."""
+    from solver.atlas import atlas
+    from solver.atlas.answers import slope_interval_json
+    from solver.atlas.guarantee import guarantee_of
+    from solver.render_atlas import atlas_svg
+
+    at = atlas(query.chain, query.heading, slopes=query.slopes, budget=query.budget)
+    g = guarantee_of(at)
+    title = (f"lengths {', '.join(to_text(x) for x in query.chain.lengths)}; heading "
+             f"{query.heading}; {len(at.cells)} cells")
+    return {"svg": atlas_svg(at, g, title=title), "cells": len(at.cells),
+            "complete": at.complete,
+            "area": {"total": to_text(at.total_area),
+                     **{k: to_text(v) for k, v in sorted(at.areas.items())}},
+            "exit_slopes": [slope_interval_json(iv) for iv in g.sets["exit"]]}
 
 
 def answer_json(query: Query) -> dict[str, Any]:

@@ -15,9 +15,10 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from cli.io import STDIO, first_spec, print_json, write_output
-from cli.params import RangeType, file_argument, output_option
+from cli.params import file_argument, output_option
+from solver.errors import InvalidInput
 from solver.numbers.exact import to_text
-from solver.numbers.ranges import Range
+from solver.numbers.ranges import parse_range
 from solver.query import MAX_MAP_COLUMNS
 
 if TYPE_CHECKING:
@@ -68,24 +69,36 @@ def _png(columns: list[tuple[mpq, Partition]], output: str) -> None:
 
 @click.command("map")
 @file_argument(what="the first spec's chain and heading are mapped")
-@click.option("--slopes", type=RangeType(count=True), required=True,
-              help="N slopes evenly spaced from A to B (0 < A < B, 2 <= N <= "
-                   f"{MAX_MAP_COLUMNS})")
-@output_option(required=True, help="the picture to write: .svg, or .png (matplotlib)")
+@click.option("--slopes", required=True, metavar="A:B | A:B:N",
+              help="A:B (0 < A < B): the exact map, drawn from the atlas's cells; A:B:N: "
+                   f"N slopes evenly spaced from A to B, sampled (2 <= N <= {MAX_MAP_COLUMNS})")
+@click.option("--budget", type=int, default=None,
+              help="with A:B, the atlas's most cells (what is left is drawn undecided)")
+@output_option(required=True, help="the picture to write: .svg, or .png (matplotlib, A:B:N)")
 @click.option("--format", "fmt", type=click.Choice(["svg", "png"]), default=None,
               help="the picture's format (default: from the suffix of -o; svg for -)")
-def map_(file: str, slopes: Range, output: str, fmt: str | None) -> int:
-    """The escape map: one exact partition of the entry heights per slope of a grid.
+def map_(file: str, slopes: str, budget: int | None, output: str, fmt: str | None) -> int:
+    """The escape map over slopes and entry heights.
 
-    The spec's start gives only the heading.  Prints {"written", "columns",
-    "mean_exit_share"} (on stderr when the picture goes to stdout).
+    With --slopes A:B it is exact: the atlas's cells (solver.atlas) as vector polygons,
+    slope across (the axis is linear in u = 1/slope, where the cells have straight sides),
+    y0 up, the slopes that guarantee escape marked under the axis; it prints {"written",
+    "cells", "complete", "area", "exit_slopes"}.  With --slopes A:B:N it samples: one
+    exact partition of the entry heights per slope of the grid; it prints {"written",
+    "columns", "mean_exit_share"}.  The spec's start gives only the heading.  (On stderr
+    when the picture goes to stdout.)
     """
-    from solver.answer import escape_map, map_json
-
-    grid = [to_text(slopes.lo), to_text(slopes.hi), slopes.n]
-    columns = escape_map(_query("map", first_spec(file), {"slopes": grid}))
     if fmt is None:
         fmt = "png" if output.endswith(".png") else "svg"
+    if slopes.count(":") == 1:
+        return _exact_map(file, slopes, budget, output, fmt)
+    if budget is not None:
+        raise InvalidInput("applies only with --slopes A:B (the exact map)", field="budget")
+    grid_range = parse_range(slopes, field="slopes", count=True)
+    from solver.answer import escape_map, map_json
+
+    grid = [to_text(grid_range.lo), to_text(grid_range.hi), grid_range.n]
+    columns = escape_map(_query("map", first_spec(file), {"slopes": grid}))
     if fmt == "png":
         _png(columns, output)
     else:
@@ -93,4 +106,18 @@ def map_(file: str, slopes: Range, output: str, fmt: str | None) -> int:
 
         write_output(output, escape_map_svg(columns))
     print_json(map_json(output, columns), err=output == STDIO)
+    return 0
+
+
+def _exact_map(file: str, slopes: str, budget: int | None, output: str, fmt: str) -> int:
+    """``map --slopes A:B``: the atlas of the first spec, drawn from its cells."""
+    if fmt != "svg":
+        raise InvalidInput("the exact map (--slopes A:B) is vector SVG only; give A:B:N for "
+                           "a sampled PNG", field="format")
+    from solver.answer import atlas_map
+
+    query = _query("atlas", {"spec": first_spec(file), "slopes": slopes, "budget": budget})
+    answer = atlas_map(query)
+    write_output(output, answer.pop("svg"))
+    print_json({"written": output, **answer}, err=output == STDIO)
     return 0

@@ -48,3 +48,47 @@ def test_prove_over_a_range_says_which_route_gave_the_verdict(client, extra, met
     assert r.json()["method"] == method
     if method == "atlas":
         assert r.json()["verdict"] == "proved"
+
+
+def _wait(client, location, seconds=60.0):
+    import time
+
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        job = client.get(location).json()
+        if job["status"] in ("done", "failed", "cancelled"):
+            return job
+        time.sleep(0.1)
+    raise AssertionError(f"job {location} did not end")
+
+
+@pytest.mark.parametrize("kind", ["atlas", "guarantee"])
+def test_an_atlas_or_a_guarantee_runs_as_a_job_with_the_synchronous_answer(client, kind):
+    body = {"spec": SPEC, "slopes": ["1", "2"], "budget": 5000}
+    r = client.post("/v1/jobs", json={"kind": kind, **body})
+    assert r.status_code in (200, 202), r.text
+    job = _wait(client, r.headers["location"])
+    assert (job["status"], job["kind"]) == ("done", kind)
+    direct = client.post(f"/v1/{kind}", json=body)
+    assert direct.headers["x-pipechain-cache"] == "hit"  # the job's answer, from the store
+    assert direct.json() == job["result"]
+
+
+def test_a_job_body_is_checked_like_the_route(client):
+    r = client.post("/v1/jobs", json={"kind": "atlas", "spec": SPEC, "slopes": ["2", "1"]})
+    assert r.status_code == 422
+    assert r.json()["error"]["field"] == "slopes"
+
+
+def test_the_exact_map_is_an_svg_of_the_cells(client):
+    import xml.etree.ElementTree as ET
+
+    r = client.post("/v1/render/map", json={"spec": SPEC, "slopes": "1:4"})
+    assert r.status_code == 200, r.text
+    assert r.headers["content-type"].startswith("image/svg+xml")
+    root = ET.fromstring(r.text)
+    cells = [p for p in root.iter("{http://www.w3.org/2000/svg}polygon")
+             if p.get("data-cell") is not None]
+    assert len(cells) == 50
+    assert client.post("/v1/render/map", json={"spec": SPEC, "slopes": "1:x"}
+                       ).json()["error"]["field"] == "slopes[1]"
