@@ -80,3 +80,36 @@ def test_page_updates_when_the_slope_changes(server, tmp_path):
         if os.environ.get("PIPECHAIN_SCREENSHOT"):
             shutil.copy(shot, os.environ["PIPECHAIN_SCREENSHOT"])
         browser.close()
+
+
+def test_the_exact_map_shows_a_clicked_cell_and_its_trajectory(server):
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS, headless=True)
+        page = browser.new_page(viewport={"width": 1000, "height": 1400})
+        page.goto(server + "/")
+        page.wait_for_function("document.querySelector('#picture svg') !== null")
+        page.fill("#lengths", "5, 3, 4")
+        page.fill("#turns", "right, left")
+        page.fill("#slopes", "1:4")
+        page.click("#drawmap")
+        page.wait_for_function("document.querySelectorAll('#map polygon.cell').length > 0")
+        assert page.locator("#map polygon.cell").count() == 50
+        assert "[4/3, 3/2]" in page.inner_text("#cell")  # the guaranteed-escape slopes
+        cell = page.locator("#map polygon.cell[data-outcome=returned]").first
+        want = cell.get_attribute("data-bounces")
+        cell.dispatch_event("click")
+        page.wait_for_function("document.querySelector('#cell').innerText.includes('itinerary')")
+        assert page.inner_text("#cell").startswith(f"cell {cell.get_attribute('data-cell')}: "
+                                                   "returned")
+        page.wait_for_function(
+            "(b) => document.querySelector('#outcome').innerText.startsWith("
+            "`returned after ${b} bounces`)", arg=want)
+        assert page.input_value("#slope") == cell.get_attribute("data-slope")
+        page.fill("#slopes", "2:1")
+        page.click("#drawmap")
+        page.wait_for_function(
+            "document.querySelector('.error[data-for=slopes]').innerText.length > 0")
+        assert page.inner_text(".error[data-for=slopes]").startswith("slopes")
+        browser.close()
