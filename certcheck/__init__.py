@@ -25,6 +25,9 @@ What is checked, and why it suffices:
 5. A ``claim`` (a fixed-slope prove: for-all / exists over outcomes) has the verdict
    that the checked outcomes imply.
 
+An atlas certificate (format ``pipechain-atlas-cert/1``, the cells of a slope range) is
+checked by :func:`certcheck.atlas.check_atlas`.
+
 Not supported (``accepted: false``, reason ``unsupported: ...``): slopes of degree >= 3,
 slope expressions outside the grammar, free starts, undecided pieces.
 """
@@ -36,6 +39,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from certcheck.atlas import ATLAS_FORMAT, check_atlas
 from certcheck.numbers import Field, Num, parse_rational, sign
 from certcheck.replay import Chain, Domain, Reject, replay
 
@@ -76,6 +80,11 @@ def check(answer: dict[str, Any]) -> Result:
 def _check(answer: dict[str, Any]) -> str:
     spec = answer.get("spec", answer)
     cert = answer["certificate"]
+    if isinstance(cert, dict) and cert.get("format") == ATLAS_FORMAT:
+        result = check_atlas(cert)   # an atlas's certificate holds its own chain
+        if not result.accepted:
+            raise Reject(result.reason.removeprefix("rejected: "))
+        return result.reason
     if not isinstance(cert, dict) or cert.get("format") != FORMAT:
         raise Reject(f"format must be {FORMAT!r}")
     chain = spec["chain"]

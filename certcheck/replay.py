@@ -72,7 +72,17 @@ class Aff:
         return self.m + self.n * t
 
     def const(self) -> Any:
-        return self.m if sign(self.n) == 0 else None
+        """The value, if the form depends on no variable of the piece (``y0``; in an
+        atlas's cell, whose coefficients are forms in the slope, the slope neither)."""
+        n = _constant(self.n)
+        return _constant(self.m) if n is not None and sign(n) == 0 else None
+
+
+def _constant(x: Any) -> Any:
+    """``x`` itself, or for a form with a ``constant()`` (:class:`certcheck.atlas.Laurent`)
+    its value, None when it varies."""
+    value = getattr(x, "constant", None)
+    return x if value is None else value()
 
 
 class Domain:
@@ -246,6 +256,8 @@ def replay(ch: Chain, slope: Number, heading: str, dom: Domain, steps: list[str]
                     dom.sign((n + 1) - z, ">", f"fold count {n} too small")
             bounces += n
             a2 = z - n if n % 2 == 0 else (n + 1) - z
+            if wall:   # z = n + 1 on the whole piece (checked above): a2 is 1 or 0 there
+                a2 = Aff(Fraction(1) if n % 2 == 0 else Fraction(0))
             w = a2 if tau > 0 else 1 - a2      # in the frame of the direction before
             tau = tau if n % 2 == 0 else -tau
             u = Aff(c if sigma > 0 else 0)

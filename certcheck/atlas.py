@@ -1,0 +1,328 @@
+"""An independent checker for atlas certificates (format ``pipechain-atlas-cert/1``).
+
+``check_atlas(cert)`` reads a certificate of the atlas of ``(0, 1) x [A, B]`` (heights
+``y0``, slopes ``s``; the plane is ``(y0, u)`` with ``u = 1/s``) and returns
+``Result(accepted, reason)``.  Like :mod:`certcheck`, it imports nothing of the project's
+solver: the chain is rebuilt from its walls (:class:`certcheck.replay.Chain`), numbers are
+``fractions.Fraction``, and each trajectory is replayed by :func:`certcheck.replay.replay`
+with *both* ``y0`` and ``s`` as variables.
+
+What is checked, and why it suffices for "every start of the domain has the claimed
+outcome":
+
+1. Tiling.  Every cell is a convex polygon, counter-clockwise, with rational vertices in
+   the closed rectangle ``[0, 1] x [1/B, 1/A]``; the cells (and the ``undecided``
+   polygons) have pairwise disjoint interiors (a separating side, exactly), and their
+   areas add up to the rectangle's, ``1/A - 1/B``.  So the closed cells cover the closed
+   rectangle, and a point of the domain not inside a cell is on a cell's side.
+2. Skeleton.  Every side of every cell, where it has ``0 < y0 < 1``, is covered by the
+   listed edge pieces (open segments on it) and listed vertices (points): sorted along
+   the side, they alternate piece, point, piece without a gap.  So every point of the
+   domain is in a cell, an edge piece or a vertex.
+3. Outcomes.  Each element's steps are replayed on the whole element.  Along the unfolded
+   line ``Y = y0 + u X`` every coordinate is ``m(s) + n(s)*y0`` with ``m, n`` Laurent
+   polynomials in ``s``; every branch is the sign of such a form, which, multiplied by a
+   power of ``s > 0``, is linear in ``(y0, u)`` (otherwise: rejected).  A linear form is
+   ``> 0`` on an open convex polygon (or an open segment, or at a point) iff it is
+   ``>= 0`` at every vertex (end) and not ``0`` at all of them; ``= 0`` iff it is ``0``
+   at all.  So every start of the element follows the same walls to the same final
+   event, and its outcome and bounce count, derived from the geometry, are the claims.
+4. A ``claim`` (for-all / exists over outcomes) has the verdict the checked outcomes
+   imply; ``proved`` for a for-all needs no undecided polygon.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+from certcheck.numbers import parse_rational
+from certcheck.replay import Aff, Chain, Reject, replay
+
+__all__ = ["ATLAS_FORMAT", "Laurent", "check_atlas"]
+
+ATLAS_FORMAT = "pipechain-atlas-cert/1"
+OUTCOMES = ("exit", "returned", "corner")
+Point = tuple[Fraction, Fraction]
+
+
+class Laurent:
+    """A Laurent polynomial in the slope ``s``: ``{exponent: coefficient}``."""
+
+    __slots__ = ("t",)
+
+    def __init__(self, t: dict[int, Fraction]) -> None:
+        self.t = {e: c for e, c in t.items() if c}
+
+    @staticmethod
+    def of(x: Any) -> Laurent:
+        return x if isinstance(x, Laurent) else Laurent({0: Fraction(x)})
+
+    def __add__(self, o: Any) -> Laurent:
+        o = Laurent.of(o)
+        t = dict(self.t)
+        for e, c in o.t.items():
+            t[e] = t.get(e, Fraction(0)) + c
+        return Laurent(t)
+
+    __radd__ = __add__
+
+    def __neg__(self) -> Laurent:
+        return Laurent({e: -c for e, c in self.t.items()})
+
+    def __sub__(self, o: Any) -> Laurent:
+        return self + (-Laurent.of(o))
+
+    def __rsub__(self, o: Any) -> Laurent:
+        return Laurent.of(o) - self
+
+    def __mul__(self, o: Any) -> Laurent:
+        o = Laurent.of(o)
+        t: dict[int, Fraction] = {}
+        for e1, c1 in self.t.items():
+            for e2, c2 in o.t.items():
+                t[e1 + e2] = t.get(e1 + e2, Fraction(0)) + c1 * c2
+        return Laurent(t)
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, o: Any) -> Laurent:
+        o = Laurent.of(o)
+        if len(o.t) != 1:
+            raise Reject("division by a sum of powers of the slope")
+        [(e, c)] = o.t.items()
+        return Laurent({e1 - e: c1 / c for e1, c1 in self.t.items()})
+
+    def __rtruediv__(self, o: Any) -> Laurent:
+        return Laurent.of(o) / self
+
+    def constant(self) -> Fraction | None:
+        """The value, if it does not depend on ``s``."""
+        if not self.t:
+            return Fraction(0)
+        return self.t[0] if set(self.t) == {0} else None
+
+    def sign(self) -> int:
+        """Only a constant has a sign here (the replay asks it of constants)."""
+        c = self.constant()
+        if c is None:
+            raise Reject("the sign of a form in the slope asked outside a domain")
+        return (c > 0) - (c < 0)
+
+    def __eq__(self, o: object) -> bool:
+        if isinstance(o, (int, Fraction, Laurent)):
+            return (self - o).t == {}
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(tuple(sorted(self.t.items())))
+
+
+class Hull:
+    """A cell, an edge piece or a vertex: the open convex hull of ``pts`` in ``(y0, u)``.
+
+    The replay's ``Domain``: ``y0`` is the variable form, and :meth:`sign` decides a
+    form on the whole element from its values at the vertices (module docstring, 3)."""
+
+    def __init__(self, pts: list[Point]) -> None:
+        self.pts = pts
+        self.point = False
+
+    def y0(self) -> Aff:
+        return Aff(Laurent({}), Laurent({0: Fraction(1)}))
+
+    def linear(self, f: Aff, what: str) -> tuple[Fraction, Fraction, Fraction]:
+        """``(a, b, c)`` with ``f * s**k = a + b*y0 + c*u`` for some ``k``."""
+        m, n = Laurent.of(f.m), Laurent.of(f.n)
+        es = set(m.t) | set(n.t)
+        if not es:
+            return Fraction(0), Fraction(0), Fraction(0)
+        top = max(es)   # multiply by s**-top: exponents become <= 0
+        if any(e != top for e in n.t) or any(e not in (top, top - 1) for e in m.t):
+            raise Reject(f"{what}: the form is not linear in (y0, 1/s)")
+        return m.t.get(top, Fraction(0)), n.t.get(top, Fraction(0)), m.t.get(top - 1,
+                                                                            Fraction(0))
+
+    def sign(self, f: Aff, want: str, what: str) -> None:
+        a, b, c = self.linear(f, what)
+        vals = [a + b * y + c * u for y, u in self.pts]
+        if want == "=":
+            ok = all(v == 0 for v in vals)
+        elif want == ">=":
+            ok = all(v >= 0 for v in vals)
+        else:
+            ok = all(v >= 0 for v in vals) and any(v > 0 for v in vals)
+        if not ok:
+            raise Reject(f"{what}: need {want} 0")
+
+
+def _const_of(x: Any) -> Any:
+    """What the replay's ``Aff.const`` sees: a constant form is its value."""
+    if isinstance(x, Laurent):
+        return x.constant()
+    return x
+
+
+def _point(p: Any) -> Point:
+    return parse_rational(p[0]), parse_rational(p[1])
+
+
+def _cross(o: Point, p: Point, q: Point) -> Fraction:
+    return (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0])
+
+
+def _area(poly: list[Point]) -> Fraction:
+    n = len(poly)
+    return sum((poly[i][0] * poly[(i + 1) % n][1] - poly[(i + 1) % n][0] * poly[i][1]
+                for i in range(n)), Fraction(0)) / 2
+
+
+def _convex(poly: list[Point], what: str) -> None:
+    n = len(poly)
+    if n < 3 or len(set(poly)) != n:
+        raise Reject(f"{what}: fewer than three distinct vertices")
+    for i in range(n):
+        if _cross(poly[i], poly[(i + 1) % n], poly[(i + 2) % n]) <= 0:
+            raise Reject(f"{what}: not a strictly convex counter-clockwise polygon")
+
+
+def _separated(p: list[Point], q: list[Point]) -> bool:
+    """Some side of ``p`` or ``q`` has the other polygon in its closed outer half-plane."""
+    for a, b in ((p, q), (q, p)):
+        n = len(a)
+        for i in range(n):
+            o, d = a[i], a[(i + 1) % n]
+            if all(_cross(o, d, v) <= 0 for v in b):
+                return True
+    return False
+
+
+def _tiling(polys: list[list[Point]], u_lo: Fraction, u_hi: Fraction) -> None:
+    for j, poly in enumerate(polys):
+        _convex(poly, f"polygon {j}")
+        if any(not (0 <= y <= 1 and u_lo <= u <= u_hi) for y, u in poly):
+            raise Reject(f"polygon {j} leaves the rectangle")
+    total = sum((_area(p) for p in polys), Fraction(0))
+    if total != u_hi - u_lo:
+        raise Reject(f"the areas add up to {total}, not {u_hi - u_lo}")
+    boxes = [(min(y for y, _ in p), min(u for _, u in p), max(y for y, _ in p),
+              max(u for _, u in p)) for p in polys]
+    order = sorted(range(len(polys)), key=lambda j: boxes[j][0])
+    for x, i in enumerate(order):   # sweep over y0: only overlapping boxes are tested
+        for j in order[x + 1:]:
+            if boxes[j][0] >= boxes[i][2]:
+                break
+            if boxes[j][1] >= boxes[i][3] or boxes[i][1] >= boxes[j][3]:
+                continue
+            if not _separated(polys[i], polys[j]):
+                raise Reject(f"polygons {i} and {j} overlap")
+
+
+def _skeleton(cells: list[list[Point]], pieces: list[tuple[Point, Point]],
+              points: set[Point]) -> None:
+    """Module docstring, 2: every cell side in ``0 < y0 < 1`` is pieces and points."""
+    for j, poly in enumerate(cells):
+        n = len(poly)
+        for i in range(n):
+            p, q = poly[i], poly[(i + 1) % n]
+            if p[0] == q[0] and p[0] in (0, 1):
+                continue   # a side on y0 = 0 or 1 is outside the domain
+
+            def t_of(v: Point, p: Point = p, q: Point = q) -> Fraction:
+                k = 0 if p[0] != q[0] else 1
+                return (v[k] - p[k]) / (q[k] - p[k])
+
+            on = []
+            for a, b in pieces:
+                if _cross(p, q, a) == 0 and _cross(p, q, b) == 0:
+                    ta, tb = sorted((t_of(a), t_of(b)))
+                    if ta < 1 and tb > 0:
+                        on.append((ta, tb))
+            on.sort()
+            at = Fraction(0)
+            for ta, tb in on:
+                if ta < at:
+                    raise Reject(f"cell {j}: edge pieces overlap on a side")
+                v = (p[0] + ta * (q[0] - p[0]), p[1] + ta * (q[1] - p[1]))
+                if ta > at or (ta > 0 and v not in points and 0 < v[0] < 1):
+                    raise Reject(f"cell {j}: a side has a gap at {v}")
+                at = tb
+            if at < 1:
+                raise Reject(f"cell {j}: a side is not covered by edge pieces")
+            for v in (p, q):
+                if 0 < v[0] < 1 and v not in points:
+                    raise Reject(f"cell {j}: its vertex {v} is not listed")
+
+
+def _replayed(ch: Chain, heading: str, entry: dict[str, Any], dom: Hull, what: str) -> str:
+    outcome = entry["outcome"]
+    if outcome not in OUTCOMES:
+        raise Reject(f"{what}: outcome {outcome!r} cannot be checked")
+    s = Laurent({1: Fraction(1)})
+    try:
+        got = replay(ch, s, heading, dom, list(entry["steps"]))  # type: ignore[arg-type]
+    except Reject as exc:
+        raise Reject(f"{what}: {exc}") from None
+    if got != (outcome, entry["bounces"]):
+        raise Reject(f"{what}: replay gives {got}, claimed {(outcome, entry['bounces'])}")
+    return str(outcome)
+
+
+def check_atlas(cert: dict[str, Any]) -> Any:
+    """Accept the atlas certificate, or say why not (module docstring)."""
+    from certcheck import Result
+
+    try:
+        return Result(True, _check(cert))
+    except Reject as exc:
+        return Result(False, f"rejected: {exc}")
+    except (KeyError, IndexError, TypeError, ValueError, ZeroDivisionError,
+            AttributeError) as exc:
+        return Result(False, f"rejected: malformed ({type(exc).__name__}: {exc})")
+
+
+def _check(cert: dict[str, Any]) -> str:
+    if cert.get("format") != ATLAS_FORMAT:
+        raise Reject(f"format must be {ATLAS_FORMAT!r}")
+    chain = cert["chain"]
+    ch = Chain([parse_rational(x) for x in chain["lengths"]], list(chain.get("turns", [])),
+               chain.get("exit", "end"))
+    heading = cert["heading"]
+    if heading not in ("up", "down"):
+        raise Reject("heading must be up or down")
+    a, b = (parse_rational(x) for x in cert["slopes"])
+    if not 0 < a < b:
+        raise Reject("slopes must be 0 < A < B")
+    u_lo, u_hi = 1 / b, 1 / a
+    cells = [[_point(v) for v in c["vertices"]] for c in cert["cells"]]
+    undecided = [[_point(v) for v in g] for g in cert.get("undecided", [])]
+    _tiling(cells + undecided, u_lo, u_hi)
+    pieces = [(_point(e["from"]), _point(e["to"])) for e in cert["edges"]]
+    points = {_point(v["point"]) for v in cert["vertices"]}
+    if not undecided:
+        _skeleton(cells, pieces, points)
+    seen: list[str] = []
+    for j, (c, poly) in enumerate(zip(cert["cells"], cells, strict=True)):
+        seen.append(_replayed(ch, heading, c, Hull(poly), f"cell {j}"))
+    for j, (e, seg) in enumerate(zip(cert["edges"], pieces, strict=True)):
+        seen.append(_replayed(ch, heading, e, Hull(list(seg)), f"edge piece {j}"))
+    for j, v in enumerate(cert["vertices"]):
+        p = _point(v["point"])
+        if not 0 < p[0] < 1 or not u_lo <= p[1] <= u_hi:
+            raise Reject(f"vertex {j} is outside the domain")
+        seen.append(_replayed(ch, heading, v, Hull([p]), f"vertex {j}"))
+    if "claim" in cert:
+        claim = cert["claim"]
+        inside = [o in claim["outcomes"] for o in seen]
+        if claim["quantifier"] == "for-all":
+            verdict = "refuted" if not all(inside) else (
+                "proved" if not undecided else "unknown")
+        elif claim["quantifier"] == "exists":
+            verdict = "proved" if any(inside) else ("refuted" if not undecided else "unknown")
+        else:
+            raise Reject("claim: quantifier must be for-all or exists")
+        if claim["verdict"] != verdict:
+            raise Reject(f"claim: the checked outcomes give {verdict}, not {claim['verdict']}")
+    return (f"{len(cells)} cells, {len(pieces)} edge pieces and {len(points)} vertices "
+            f"checked on (0,1) x [{a}, {b}]" + (f"; {len(undecided)} undecided polygons"
+                                                 if undecided else ""))
