@@ -14,6 +14,7 @@ import z3
 from gmpy2 import mpq
 
 from proofs_check.registry import Found
+from proofs_check.toolkit.atlases import certified_atlas, elements_with_points
 from proofs_check.toolkit.endblock import Path, check_implies, eb_events
 from proofs_check.toolkit.pipes import PIPE_L, first_bad, pipe, search_pipes, single_pipes
 from proofs_check.toolkit.rectangle import (
@@ -554,57 +555,92 @@ def eps_b_of(length: mpq, y0: mpq, s: mpq) -> mpq:
     return a - m * floor_of(a / m)
 
 
+SHALLOW_ATLAS = (mpq(1, 8), mpq(1))   # the slope range of the atlas route
+
+
+def _corner_lines(length: mpq) -> tuple[tuple[mpq, mpq, bool], ...]:
+    """The repair's corner lines in ``(y0, u)``, ``u = 1/s``, as ``(1, c, slope_gt_half)``:
+    eps_B = 0 is ``y0 + (L-1) u`` even, eps_B = 2s - 1 (with s > 1/2) is ``y0 + L u`` even
+    (eps_B = (L - 1 + y0 s) mod 2s)."""
+    return ((mpq(1), length - 1, False), (mpq(1), length, True))
+
+
+def _even_between(lo: mpq, hi: mpq) -> range:
+    return range(math.ceil(lo / 2), math.floor(hi / 2) + 1)
+
+
+def _corner_hits(length: mpq, kind: str, pts: tuple[Any, ...]) -> tuple[bool, bool]:
+    """Whether the element lies on a corner line (all of it), and whether a corner line
+    meets its relative interior without containing it."""
+    from solver.atlas.polygon import area, clip
+
+    on = crosses = False
+    for b, c, half in _corner_lines(length):
+        vals = [b * y + c * u for y, u in pts]
+        if kind == "cell":
+            poly = clip(pts, mpq(2), mpq(0), mpq(-1)) if half else pts  # u <= 2: s >= 1/2
+            if len(poly) < 3 or area(poly) == 0:
+                continue
+            vs = [b * y + c * u for y, u in poly]
+            crosses |= any(min(vs) < 2 * n < max(vs) for n in _even_between(min(vs), max(vs)))
+            continue
+        for n in _even_between(min(vals), max(vals)):
+            if all(v == 2 * n for v in vals):
+                mid = tuple(sum(x) / len(pts) for x in zip(*pts, strict=True))
+                on |= not half or mid[1] < 2
+            elif kind == "edge" and min(vals) < 2 * n < max(vals):
+                t = (2 * n - vals[0]) / (vals[1] - vals[0])
+                u = pts[0][1] + t * (pts[1][1] - pts[0][1])
+                crosses |= not half or u < 2
+    return on, crosses
+
+
 def _shallow_second_route(slopes: list[mpq]) -> Check:
-    """The exact partition of every small single pipe with s <= 1 against the repair."""
-    n, wrong = 0, []
+    """The atlas of every small single pipe over slopes [1/8, 1] against the repair.
+
+    Every start ``(y0, s)`` of ``(0, 1) x [1/8, 1]`` is in one cell, edge piece or vertex of
+    the atlas, whose certificate the independent checker accepts; the repair holds there
+    iff every cell exits, every element on a corner line is a corner, every other element
+    exits, and no corner line crosses an exiting element.  (``slopes``, the old finite
+    grid, is kept in the evidence as the slopes the atlas range contains.)
+    """
+    lo, hi = SHALLOW_ATLAS
+    n, cells, wrong, unchecked = 0, 0, [], []
     for L in PIPE_L[:7]:
-        for s in slopes:
-            n += 1
-            part = partition(pipe(L), s)
-            for iv in part.intervals:
-                if iv.outcome is not Outcome.EXIT:
-                    wrong.append(
-                        {
-                            "lengths": [to_text(L)],
-                            "slope": to_text(s),
-                            "interval": [to_text(iv.lo), to_text(iv.hi)],
-                            "outcome": iv.outcome.value,
-                        }
-                    )
-            for pt in part.points:
-                e = eps_b_of(L, rational(pt.y0), s)
-                corner = e == 0 or e == 2 * s - 1
-                if (
-                    pt.decision.outcome is Outcome.CORNER
-                ) != corner or pt.decision.outcome is Outcome.RETURNED:
-                    wrong.append(
-                        {
-                            "lengths": [to_text(L)],
-                            "slope": to_text(s),
-                            "y0": to_text(pt.y0),
-                            "outcome": pt.decision.outcome.value,
-                            "eps_B": to_text(e),
-                        }
-                    )
-    cls = (
-        f"{n} single pipes (L in {[to_text(x) for x in PIPE_L[:7]]}, slopes p/q <= 1 with "
-        "p, q <= 4), every y0 by the exact partition"
-    )
+        n += 1
+        cert = certified_atlas(pipe(L), "up", lo, hi)
+        cells += len(cert.atlas.cells)
+        if not cert.decided:
+            unchecked.append({"lengths": [to_text(L)], "why": cert.reason})
+            continue
+        for outcome, kind, pts in elements_with_points(cert.atlas):
+            on, crosses = _corner_hits(L, kind, pts)
+            want = "corner" if on else "exit"
+            if outcome != want or crosses:
+                wrong.append({"lengths": [to_text(L)], "element": kind, "outcome": outcome,
+                              "expected": want, "corner_line_crosses_it": crosses,
+                              "points_y0_u": [[to_text(a), to_text(b)] for a, b in pts]})
+    cls = (f"{n} single pipes (L in {[to_text(x) for x in PIPE_L[:7]]}), every start "
+           f"(y0, s) in (0,1) x [{to_text(lo)}, {to_text(hi)}] by the exact atlas "
+           f"({cells} cells, certificates checked by certcheck.atlas)")
+    method = "engine-exhaustive: the exact atlas of each pipe over a slope range"
+    ev = {"pipes": n, "cells": cells, "slopes": [to_text(lo), to_text(hi)],
+          "grid_slopes_inside": [to_text(s) for s in slopes if lo <= s <= hi]}
     if wrong:
-        return Check(
-            Verdict.REFUTED,
-            "engine-exhaustive: exact partition",
-            f"the partition disagrees with the repair on {len(wrong)} pieces",
-            None,
-            {"wrong": wrong[:5]},
-        )
-    return Check(
-        Verdict.PROVED,
-        "engine-exhaustive: exact partition",
-        f"{cls}: exit everywhere except corners exactly where eps_B is 0 or 2s - 1",
-        None,
-        {"pipes": n},
-    )
+        first = wrong[0]
+        corners = [[mpq(x) for x in p] for p in first["points_y0_u"]]
+        y0, u = (sum(c) / len(corners) for c in zip(*corners, strict=True))  # inside it
+        cex = {**first, "replayed": replay(pipe_spec([mpq(first["lengths"][0])], [], "right",
+                                                     y0, 1 / u))}
+        return Check(Verdict.REFUTED, method,
+                     f"the atlas disagrees with the repair on {len(wrong)} elements", cex,
+                     {**ev, "wrong": wrong[:5]})
+    if unchecked:
+        return Check(Verdict.UNKNOWN, method, f"{len(unchecked)} atlases not certified",
+                     None, {**ev, "unchecked": unchecked})
+    return Check(Verdict.PROVED, method,
+                 f"{cls}: exit everywhere except corners exactly where eps_B is 0 or 2s - 1",
+                 None, ev)
 
 
 def shallow() -> Found:
