@@ -77,6 +77,44 @@ def _irr_witness(c: Chain, s: Slope, p: Piece, why: str) -> dict[str, Any]:
     )
 
 
+def _bracket(s: Slope, den: int = 64) -> tuple[mpq, mpq] | None:
+    """Rationals ``lo < s < hi`` at most ``2/den`` apart; the float only proposes them, the
+    exact comparison decides."""
+    from fractions import Fraction
+
+    guess = mpq(Fraction(float(s.value)).limit_denominator(den))
+    lo, hi = guess - mpq(1, den), guess + mpq(1, den)
+    return (lo, hi) if 0 < lo < s.value < hi else None
+
+
+def _irr_atlas(c: Chain, s: Slope, y0: Number) -> dict[str, Any] | None:
+    """The atlas cell around a counterexample ``(y0, s)`` at an irrational slope, over a
+    rational bracket of ``s`` (certificate checked): every slope of the cell's range,
+    rational or not, has an open interval of heights with the cell's outcome."""
+    from proofs_check.toolkit.atlases import certified_atlas
+    from solver.atlas.prove import _inside
+
+    bracket = _bracket(s)
+    if bracket is None or not is_rational(y0):
+        return None
+    cert = certified_atlas(c, "up", *bracket)
+    if not cert.decided:
+        return None
+    pt = (y0, 1 / s.value)
+    for cell in cert.atlas.cells:
+        if _inside(cell.polygon, pt):
+            us = [v[1] for v in cell.polygon]
+            return {"chain": c.as_json(), "slopes": [to_text(x) for x in bracket],
+                    "cell_outcome": cell.outcome.value,
+                    "cell_vertices_y0_u": [[to_text(a), to_text(b)] for a, b in cell.polygon],
+                    "every_slope_in": [to_text(1 / max(us)), to_text(1 / min(us))],
+                    "certificate": cert.reason,
+                    "means": f"every slope in the open interval, irrational ones included, "
+                             f"has an open interval of heights that {cell.outcome.value}: the "
+                             f"counterexample is not one isolated slope ({s.text})"}
+    return None
+
+
 @lru_cache(maxsize=None)
 def irr_checks() -> dict[str, Check]:
     d = _irrational()
@@ -117,10 +155,18 @@ def irr_checks() -> dict[str, Check]:
         )
     if d["returned"]:
         c, s, p = d["returned"][0]
+        around = _irr_atlas(c, s, p.y0)
+        if around is not None:
+            ev["atlas_around_the_counterexample"] = around
         out["not_returned"] = Check(
             Verdict.REFUTED,
             "engine-search",
-            "the counterexample returns through the entrance",
+            "the counterexample returns through the entrance"
+            + ("" if around is None else
+               f"; the atlas over slopes [{around['slopes'][0]}, {around['slopes'][1]}] "
+               f"(certificate checked) shows that every slope in "
+               f"({around['every_slope_in'][0]}, {around['every_slope_in'][1]}) has "
+               f"returning heights"),
             _irr_witness(c, s, p, "returned: not even the weak reading holds"),
             ev,
         )

@@ -1,0 +1,41 @@
+"""Claims over slope ranges read the certified atlas, not a grid of slopes."""
+
+from __future__ import annotations
+
+from gmpy2 import mpq
+
+import proofs_check.claims.periodicity as periodicity
+from proofs_check.toolkit.atlases import certified_atlas
+from proofs_check.toolkit.pipes import pipe
+from proofs_check.toolkit.slope_sweeps import irr_checks
+from solver.verdicts import Verdict
+
+
+def test_the_shallow_repair_holds_on_every_slope_of_the_atlas_range():
+    check = periodicity._shallow_second_route([])
+    assert check.verdict is Verdict.CHECKED   # every slope of [1/8, 1], finitely many pipes
+    assert check.evidence["slopes"] == ["1/8", "1"]
+    assert "certcheck.atlas" in check.reason
+
+
+def test_a_wrong_corner_line_is_refuted_with_a_replayed_start(monkeypatch):
+    monkeypatch.setattr(periodicity, "_corner_lines", lambda L: ((mpq(1), L - 1, False),))
+    check = periodicity._shallow_second_route([])
+    assert check.verdict is Verdict.REFUTED
+    cex = check.counterexample
+    assert cex["outcome"] == cex["replayed"]["outcome"] == "corner"
+    assert cex["expected"] == "exit"
+
+
+def test_the_irrational_counterexample_holds_on_a_slope_interval():
+    around = irr_checks()["not_returned"].evidence["atlas_around_the_counterexample"]
+    assert around["cell_outcome"] == "returned"
+    lo, hi = (mpq(x) for x in around["every_slope_in"])
+    assert lo < hi and lo * lo < 6 < hi * hi   # sqrt(6) inside, with a continuum around it
+    assert around["certificate"].startswith("4 cells")
+
+
+def test_an_incomplete_atlas_is_not_certified():
+    cert = certified_atlas(pipe(mpq(3)), "up", mpq(1, 8), mpq(1), budget=2)
+    assert not cert.decided
+    assert "incomplete" in cert.reason
