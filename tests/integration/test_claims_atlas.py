@@ -31,7 +31,8 @@ def test_the_irrational_counterexample_holds_on_a_slope_interval():
     around = irr_checks()["not_returned"].evidence["atlas_around_the_counterexample"]
     assert around["cell_outcome"] == "returned"
     lo, hi = (mpq(x) for x in around["every_slope_in"])
-    assert lo < hi and lo * lo < 6 < hi * hi   # sqrt(6) inside, with a continuum around it
+    assert lo < hi
+    assert lo * lo < 6 < hi * hi
     assert around["certificate"].startswith("4 cells")
 
 
