@@ -6,7 +6,16 @@ witness, or an unsat query whose bound covered every trajectory) the two verdict
 agree; every refutation and witness of either route is replayed by the engine.  Writes
 ``bench/results/atlas_vs_z3.json``::
 
-    python -m bench.atlas_vs_z3 [--cases N] [--seed S] [--timeout-ms T]
+    python -m bench.atlas_vs_z3 [--cases N] [--seed S] [--timeout-ms T] [--min-k K]
+                                [--depth default|atlas]
+
+Z3's default unrolling depth (``5 * 4k`` steps) is too short for most chains with k >= 4:
+some trajectory is still running at the bound, so the answer is ``unknown`` and nothing is
+compared.  With ``--depth atlas`` Z3 is given the depth the atlas suggests (five steps per
+junction crossing of the longest itinerary of any cell, edge piece or vertex, plus
+slack); Z3 still checks for itself that no trajectory runs past it, so a wrong suggestion
+can only make its answer ``unknown``, never a verdict.  The summary counts agreement per
+k.
 """
 
 from __future__ import annotations
@@ -25,15 +34,16 @@ from solver.engine import EntranceStart, run
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.smt.check import Budgets
+from solver.query import MAX_STEPS
 from solver.smt.queries import prove
 
 OUTCOME_SETS = (["exit"], ["returned"], ["corner"], ["exit", "corner"], ["exit", "returned"],
                 ["returned", "corner"], ["exit", "returned", "corner"])
 
 
-def random_chain(rng: random.Random, max_k: int) -> Chain:
+def random_chain(rng: random.Random, max_k: int, min_k: int = 1) -> Chain:
     while True:
-        k = rng.randint(1, max_k)
+        k = rng.randint(min_k, max_k)
         lengths = [mpq(rng.randint(2, 8), rng.choice([1, 1, 2])) for _ in range(k)]
         turns = [rng.choice(["left", "right"]) for _ in range(k - 1)]
         try:
@@ -42,8 +52,8 @@ def random_chain(rng: random.Random, max_k: int) -> Chain:
             continue
 
 
-def random_case(rng: random.Random, max_k: int) -> dict[str, Any]:
-    chain = random_chain(rng, max_k)
+def random_case(rng: random.Random, max_k: int, min_k: int = 1) -> dict[str, Any]:
+    chain = random_chain(rng, max_k, min_k)
     a = mpq(rng.randint(2, 12), rng.randint(2, 4))
     b = a + mpq(rng.randint(1, 3), rng.randint(4, 12))
     return {"chain": chain, "heading": rng.choice(["up", "down"]), "range": (a, b),
@@ -69,15 +79,33 @@ def replays(case: dict[str, Any], r: Any) -> bool:
     return bool(inside and d.outcome.value == cex["outcome"] and ok_side)
 
 
-def compare(case: dict[str, Any], limits: Budgets, cells: int = 400) -> dict[str, Any]:
+def atlas_depth(case: dict[str, Any], cells: int) -> int | None:
+    """The unrolling depth the atlas suggests: five steps per leg of the longest itinerary
+    of any element (cell, edge piece, vertex), plus one leg and four steps of slack."""
+    from solver.atlas import atlas
+    from solver.smt.queries import STEPS_PER_CROSSING
+
+    at = atlas(case["chain"], case["heading"], slopes=case["range"], budget=cells)
+    if not at.complete:
+        return None
+    legs = [len(c.itinerary) for c in at.cells]
+    legs += [len(pc.itinerary) for e in at.edges for pc in e.pieces]
+    legs += [len(v.decision.itinerary) for v in at.vertices]
+    return min(MAX_STEPS, STEPS_PER_CROSSING * (max(legs) + 1) + 4)
+
+
+def compare(case: dict[str, Any], limits: Budgets, cells: int = 400,
+            depth: str = "default") -> dict[str, Any]:
     args = (case["chain"], None, case["heading"], list(case["outcomes"]))
     kw = {"quantifier": case["quantifier"], "slope_range": case["range"]}
     t0 = time.perf_counter()
     ours = prove(*args, **kw, method="atlas", cells=cells)
     t1 = time.perf_counter()
-    z3r = prove(*args, **kw, method="z3", limits=limits)
+    steps = atlas_depth(case, cells) if depth == "atlas" else None
+    z3r = prove(*args, **kw, method="z3", limits=limits, steps=steps)
     t2 = time.perf_counter()
     return {"k": case["chain"].k, "atlas": ours.verdict.value, "z3": z3r.verdict.value,
+            "z3_steps": z3r.bound.get("steps"),
             "z3_decisive": decisive(z3r), "z3_reason": z3r.reason,
             "agree": ours.verdict is z3r.verdict,
             "atlas_replays": replays(case, ours), "z3_replays": replays(case, z3r),
@@ -104,6 +132,9 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "z3_unknown_reasons": dict(Counter(r["z3_reason"].split(":")[0] for r in rows
                                                if r["z3"] == "unknown")),
             "by_k": {k: sum(r["k"] == k for r in rows) for k in range(1, 9)},
+            "by_k_both_decisive": {k: sum(r["k"] == k for r in both) for k in range(1, 9)},
+            "by_k_agree": {k: sum(r["k"] == k and r["agree"] for r in both)
+                           for k in range(1, 9)},
             "atlas_seconds": round(sum(r["atlas_s"] for r in rows), 2),
             "z3_seconds": round(sum(r["z3_s"] for r in rows), 2)}
 
@@ -114,14 +145,16 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=13)
     ap.add_argument("--max-k", type=int, default=8)
     ap.add_argument("--timeout-ms", type=int, default=5000)
+    ap.add_argument("--min-k", type=int, default=1)
     ap.add_argument("--cells", type=int, default=400)
+    ap.add_argument("--depth", choices=["default", "atlas"], default="default")
     ap.add_argument("--out", default="bench/results/atlas_vs_z3.json")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     limits = Budgets(timeout_ms=a.timeout_ms, rlimit=50_000_000)
     rows = []
     for j in range(a.cases):
-        rows.append(compare(random_case(rng, a.max_k), limits, a.cells))
+        rows.append(compare(random_case(rng, a.max_k, a.min_k), limits, a.cells, a.depth))
         r = rows[-1]
         print(j, r["k"], r["atlas"], r["z3"], r["z3_decisive"], r["atlas_s"], r["z3_s"],
               flush=True)
