@@ -33,8 +33,8 @@ from gmpy2 import mpq
 from solver.engine import EntranceStart, run
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
-from solver.smt.check import Budgets
 from solver.query import MAX_STEPS
+from solver.smt.check import Budgets
 from solver.smt.queries import prove
 
 OUTCOME_SETS = (["exit"], ["returned"], ["corner"], ["exit", "corner"], ["exit", "returned"],
