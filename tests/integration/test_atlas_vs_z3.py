@@ -53,3 +53,19 @@ def test_the_routes_agree_on_random_chains_up_to_k8():
         if row["z3_decisive"] and row["atlas"] != "unknown":
             assert row["agree"], row
     assert any(row["k"] > 1 for row in rows)
+
+
+K4_CASE = ({"lengths": ["2", "4", "2", "5/2"], "turns": ["left", "right", "right"],
+            "exit": "end"}, "down", ("3", "37/12"), "exists", ["corner"])
+
+
+@pytest.mark.slow
+def test_with_the_atlas_depth_z3_decides_a_k4_chain_and_agrees():
+    """Z3's default depth times out on k >= 4; given the depth the atlas suggests (Z3 checks
+    that no trajectory runs past it) it finds the witness, and the routes agree."""
+    case = _case(*K4_CASE)
+    row = compare(case, Budgets(timeout_ms=30_000, rlimit=500_000_000), 400, "atlas")
+    assert row["z3_decisive"], row
+    assert row["agree"], row
+    assert row["atlas_replays"]
+    assert row["z3_replays"]
