@@ -7,8 +7,8 @@ import sys
 
 MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic",
            "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
-           "bench.service", "bench.search", "bench.atlas", "bench.certificates",
-           "bench.prove_fixed_slope", "bench.schemathesis_strict"]
+           "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
+           "bench.certificates", "bench.prove_fixed_slope", "bench.schemathesis_strict"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]

@@ -10,6 +10,11 @@ in exactly one cell, elementary edge piece or vertex, each with one outcome.  So
 * ``exists``: an element whose outcome is in S proves it, with its point as the witness;
   a complete atlas with none refutes it.
 
+A verdict that rests on the atlas being complete (``proved`` for ``for-all``, ``refuted``
+for ``exists``) stands only if the independent checker accepts the atlas's certificate
+(:mod:`certcheck.atlas`: tiling, skeleton, every element replayed with the height and the
+slope both variables); ``bound.certificate`` says so, and a rejection is ``unknown``.
+
 Every counterexample and witness is replayed by the concrete engine at its exact
 ``(y0, s)``, and must give the element's outcome and bounce count
 (:class:`~solver.errors.ReplayMismatch` otherwise).  No model is involved, so a point is
@@ -143,6 +148,11 @@ def prove_over_range(chain: Chain, heading: str, outcomes: Sequence[str], *, qua
         return ProofResult(verdict, f"{what} in atlas {found.kind} {found.id}, replayed",
                            evidence, "", info, 0, bound)
     if complete:
+        checked = _certified(at, quantifier, wanted)
+        bound = {**bound, "certificate": checked}
+        if not checked["accepted"]:
+            return ProofResult(Verdict.UNKNOWN, f"the atlas's certificate was not accepted "
+                               f"({checked['reason']})", None, "", info, 0, bound)
         if quantifier == "for-all":
             return ProofResult(Verdict.PROVED, f"every cell, edge and vertex of the atlas has "
                                f"an outcome in S ({len(at.cells)} cells)", None, "", info, 0,
@@ -164,6 +174,19 @@ def prove_over_range(chain: Chain, heading: str, outcomes: Sequence[str], *, qua
     reason = (f"the atlas is incomplete: {why}; undecided area {to_text(area)} of "
               f"{to_text(at.total_area)} in (y0, 1/s); decided on {_describe(decided)}")
     return ProofResult(Verdict.UNKNOWN, reason, None, "", info, 0, bound)
+
+
+def _certified(at: Atlas, quantifier: str, wanted: set[str]) -> dict[str, Any]:
+    """The atlas's certificate with the claim, checked by :mod:`certcheck.atlas` (which
+    shares no code with the solver): a verdict that rests on the atlas being complete
+    stands only if it is accepted."""
+    from certcheck.atlas import check_atlas
+    from solver.atlas.certificate import ATLAS_FORMAT, atlas_certificate
+
+    cert = atlas_certificate(at, quantifier=quantifier, outcomes=sorted(wanted))
+    result = check_atlas(cert)
+    return {"format": ATLAS_FORMAT, "accepted": result.accepted, "reason": result.reason,
+            "claim": cert["claim"]}
 
 
 def _describe(ivs: Sequence[SlopeInterval]) -> str:

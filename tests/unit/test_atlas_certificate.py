@@ -87,3 +87,21 @@ def test_python_m_certcheck_takes_an_atlas_answer(cert):
     out = io.StringIO()
     assert run_lines(io.StringIO(json.dumps({"certificate": cert}) + "\n"), out) == 0
     assert json.loads(out.getvalue())["accepted"] is True
+
+
+def test_a_complete_atlas_verdict_stands_only_with_its_certificate(monkeypatch):
+    import certcheck.atlas
+    from certcheck import Result
+    from solver.atlas.prove import prove_over_range
+
+    chain = Chain.build([mpq(2)], [])
+    args = (chain, "up", ["exit", "returned", "corner"])
+    kw = {"quantifier": "for-all", "slope_range": (mpq(1, 2), mpq(2))}
+    ok = prove_over_range(*args, **kw)
+    assert ok.verdict.value == "proved"
+    assert ok.bound["certificate"]["accepted"] is True
+    monkeypatch.setattr(certcheck.atlas, "check_atlas",
+                        lambda cert: Result(False, "rejected: tampered"))
+    bad = prove_over_range(*args, **kw)
+    assert bad.verdict.value == "unknown"
+    assert "certificate was not accepted" in bad.reason
