@@ -83,7 +83,7 @@ from gmpy2 import mpq
 from solver.atlas.atlas import DEFAULT_CELLS
 from solver.budgets import Bounds, Budgets, bounded_int
 from solver.engine import FreeStart
-from solver.errors import InvalidChain, InvalidInput, InvalidStart, PipeError
+from solver.errors import InvalidChain, InvalidInput, InvalidNumber, InvalidStart, PipeError
 from solver.geometry import Chain
 from solver.numbers.exact import to_text
 from solver.numbers.parse import parse_rational
@@ -406,7 +406,27 @@ def _cells(value: object) -> int:
 def _slope_pair(value: object) -> tuple[mpq, mpq]:
     if isinstance(value, str):
         value = value.split(":")
-    return _rational_pair(value, "slopes", "[A, B] (on the command line A:B)")
+    try:
+        return _rational_pair(value, "slopes", "[A, B] (on the command line A:B)")
+    except InvalidNumber as exc:
+        _algebraic_end(value, exc)
+        raise
+
+
+def _algebraic_end(value: object, exc: InvalidNumber) -> None:
+    """An algebraic range end (``sqrt(2)``) gets its own message: the atlas's cells have
+    rational vertices only over a rational range, so it must be bracketed by rationals."""
+    from solver.numbers.parse import parse_algebraic
+
+    j = int(exc.field.rsplit("[", 1)[1].rstrip("]")) if exc.field.endswith("]") else 0
+    try:
+        parse_algebraic(value[j], field=exc.field)  # type: ignore[index]
+    except (PipeError, TypeError, IndexError, KeyError):
+        return
+    raise InvalidNumber(f"{value[j]} is algebraic, not rational: an atlas is over a range "  # type: ignore[index]
+                        "with rational ends (its cells' vertices are rational); give "
+                        "rationals that bracket it (the answer then speaks of that range)",
+                        field=exc.field) from None
 
 
 def _atlas(obj: object, options: Mapping[str, object], bounds: Bounds) -> AtlasQuery:

@@ -121,3 +121,15 @@ def test_guarantee_with_a_budget_names_undecided_slopes():
             assert {i.outcome.value for i in p.intervals} == {"exit"}
     undecided = {(iv.lo, iv.hi) for iv in g.undecided}
     assert not undecided & {(iv.lo, iv.hi) for iv in g.sets["exit"]}
+
+
+def test_an_algebraic_range_end_is_named_and_explained():
+    from solver.errors import InvalidNumber
+    from solver.query import parse_query
+
+    spec = {"chain": {"lengths": ["5"]}, "start": {"heading": "up"}}
+    with pytest.raises(InvalidNumber) as exc:
+        parse_query({"spec": spec, "slopes": "1:sqrt(2)"}, kind="guarantee")
+    assert exc.value.field == "slopes[1]"
+    assert "algebraic" in str(exc.value)
+    assert "bracket" in str(exc.value)
