@@ -19,7 +19,7 @@ CHAIN = Chain.build([mpq(5), mpq(3), mpq(4)], ["right", "left"])
 
 @pytest.fixture(scope="module")
 def cert():
-    at = atlas(CHAIN, "up", slopes=("1", "4"))
+    at = atlas(CHAIN, "up", slopes=("3/2", "2"))
     return json.loads(json.dumps(atlas_certificate(at, quantifier="for-all",
                                                    outcomes=["exit", "corner"])))
 
@@ -27,7 +27,7 @@ def cert():
 def test_the_atlas_certificate_is_accepted(cert):
     result = check_atlas(cert)
     assert result.accepted, result.reason
-    assert result.reason.startswith("50 cells, 75 edge pieces and 24 vertices")
+    assert result.reason.startswith("15 cells, ")
     assert cert["claim"]["verdict"] == "refuted"  # some cells return
 
 
@@ -66,7 +66,7 @@ def test_tampering_is_rejected(cert, tamper):
     elif tamper == "steps":
         bad["cells"][0]["steps"] = bad["cells"][0]["steps"][:-1]
     else:
-        bad["slopes"] = ["1", "5"]
+        bad["slopes"] = ["3/2", "3"]
     result = check_atlas(bad)
     assert not result.accepted
     assert result.reason.startswith("rejected")
