@@ -80,7 +80,9 @@ def _row(label: str, chain: Chain, lo: str, hi: str) -> dict[str, Any]:
 def main() -> None:
     rows = [_row("lengths 5,3,4", Chain.build([mpq(5), mpq(3), mpq(4)], ["right", "left"]),
                  "1", "4"),
-            _row("k=4 staircase", staircase(4, low=2, high=8), "1", "3/2")]
+            _row("k=4 staircase", staircase(4, low=2, high=8), "1", "3/2"),
+            _row("k=6 staircase", staircase(6, low=2, high=8), "1", "9/8"),
+            _row("k=8 staircase", staircase(8, low=2, high=8), "1", "17/16")]
     report("atlas_map", rows)
 
 
