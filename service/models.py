@@ -45,7 +45,6 @@ __all__ = [
     "CircularJointIn",
     "DecideJob",
     "HeightsSpecIn",
-    "JobRequest",
     "OrbitsJob",
     "OrbitsRequest",
     "PartitionJob",
@@ -564,7 +563,5 @@ class DecideJob(BaseModel):
                               description="record up to this many bounce points")
 
 
-JOB_KINDS = frozenset({"prove", "orbits", "partition", "decide"})
-
-JobRequest = Annotated[ProveJob | OrbitsJob | PartitionJob | DecideJob,
-                       Field(discriminator="kind")]
+JOB_KINDS = frozenset({"prove", "orbits", "partition", "decide", "atlas", "guarantee"})
+# JobRequest, the union of the job bodies, is in service.models_atlas (it adds the atlas's).
