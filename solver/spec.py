@@ -25,6 +25,7 @@ from solver.numbers.exact import (
     to_text,
 )
 from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational, plain_rational
+from solver.numbers.surds import parse_surd
 
 if TYPE_CHECKING:
     import sympy
@@ -124,15 +125,19 @@ def parse_chain(obj: object, *, what: str = CIRCULAR_ONLY_IN) -> Chain:
     return Chain.build(lengths, [str(t) if isinstance(t, str) else t for t in turns], exit_)
 
 
-def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr | mpq, str]:
+def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr | Number, str]:
     """The slope of an entrance start, from ``slope`` or ``angle`` (exactly one).
 
-    A plain rational slope (``"3/2"``) comes back as an ``mpq``, read without sympy.
+    A plain rational slope (``"3/2"``) comes back as an ``mpq``, and one in a quadratic
+    field (``"(1+sqrt(5))/2"``) as its :data:`Number`, both read without sympy
+    (:mod:`solver.numbers.surds`); any other slope as a sympy expression.
     """
     if ("slope" in start) == ("angle" in start):
         raise InvalidStart("give exactly one of 'slope' and 'angle'", field="start.slope")
     if "slope" in start:
-        expr: sympy.Expr | mpq | None = plain_rational(start["slope"])
+        expr: sympy.Expr | Number | None = plain_rational(start["slope"])
+        if expr is None:
+            expr = parse_surd(start["slope"], field="start.slope")
         if expr is None:
             expr = parse_algebraic(start["slope"], field="start.slope")
         where = "start.slope"
@@ -140,7 +145,7 @@ def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr | mpq, str]:
         expr = parse_angle(start["angle"], field="start.angle")
         where = "start.angle"
     if not is_positive(expr):
-        raise InvalidStart(f"must be > 0 (got {expr})", field=where)
+        raise InvalidStart(f"must be > 0 (got {to_text(expr)})", field=where)
     return expr, where
 
 

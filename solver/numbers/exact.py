@@ -28,7 +28,7 @@ from gmpy2 import mpq
 
 from solver.errors import InvalidNumber
 from solver.numbers.algebraic import MPQ, Algebraic, sympy_rational
-from solver.numbers.quadratic import Quadratic
+from solver.numbers.quadratic import Quadratic, surd_text
 
 if TYPE_CHECKING:
     import sympy
@@ -43,6 +43,7 @@ __all__ = [
     "from_sympy",
     "is_positive",
     "is_rational",
+    "quadratic_number",
     "to_float",
     "to_text",
 ]
@@ -55,28 +56,85 @@ class NumberField:
 
     ``minpoly`` holds rational coefficients, lowest degree first, monic.  ``(lo, hi)``
     is a rational interval containing theta and no other root; it only shrinks.
-    A quadratic field also holds ``theta = t0 + t1*sqrt(d)``.
+    A quadratic field also holds ``theta = t0 + t1*sqrt(d)``; one built without sympy
+    (:func:`quadratic_number`) gets ``root`` (+1 for the larger root, -1 for the smaller)
+    instead of an interval, and finds sympy's interval and its generator on first use.
     """
 
-    def __init__(self, generator: sympy.Expr, minpoly: Sequence[mpq], lo: mpq, hi: mpq) -> None:
-        from flint import ctx, fmpq_poly
-
-        from solver.numbers.polynomial import Polynomial, to_fmpq
-
-        self._ctx = ctx  # FLINT's context, for evaluate() on the sign path
-        self.generator = generator
+    def __init__(self, generator: sympy.Expr | None, minpoly: Sequence[mpq],
+                 lo: mpq | None, hi: mpq | None, *, root: int = 0) -> None:
+        self._generator = generator
         self.minpoly = tuple(mpq(c) for c in minpoly)
         self.degree = len(self.minpoly) - 1
-        self.lo, self.hi = mpq(lo), mpq(hi)
+        self._lo: mpq | None = None if lo is None else mpq(lo)
+        self._hi: mpq | None = None if hi is None else mpq(hi)
         self._balls: dict[int, arb] = {}
-        self.modulus = fmpq_poly([to_fmpq(c) for c in self.minpoly])
         if self.degree == 2:
-            self._init_quadratic()
+            self._init_quadratic(root)
             self.one: Algebraic = Quadratic(self, mpq(1), mpq(0))
             self.theta: Algebraic = Quadratic(self, self.t0, self.t1)
         else:
+            from flint import fmpq_poly
+
+            from solver.numbers.polynomial import Polynomial
+
             self.one = Polynomial(self, fmpq_poly([1]))
             self.theta = Polynomial(self, fmpq_poly([0, 1]))
+
+    @property
+    def generator(self) -> sympy.Expr:
+        """The sympy expression of theta; built on first use for a field made without sympy
+        (:func:`quadratic_number`), as ``t0 + t1*sqrt(d)``, which sympy puts in the
+        canonical form the parser's expression has."""
+        if self._generator is None:
+            import sympy
+
+            self._generator = sympy_rational(self.t0) + sympy_rational(self.t1) * sympy.sqrt(
+                int(self.d))
+        return self._generator
+
+    @property
+    def lo(self) -> mpq:
+        """The lower end of theta's isolating interval (sympy's, found on first use)."""
+        if self._lo is None:
+            self._isolate()
+        assert self._lo is not None
+        return self._lo
+
+    @lo.setter
+    def lo(self, value: mpq) -> None:
+        self._lo = value
+
+    @property
+    def hi(self) -> mpq:
+        if self._hi is None:
+            self._isolate()
+        assert self._hi is not None
+        return self._hi
+
+    @hi.setter
+    def hi(self, value: mpq) -> None:
+        self._hi = value
+
+    def _isolate(self) -> None:
+        """The interval from_sympy finds for a quadratic field: sympy's isolating interval
+        of the minimal polynomial, bisected until it leaves out t0 (see _init_quadratic)."""
+        import sympy
+
+        x = sympy.Symbol("x")
+        monic = sympy.Poly([sympy_rational(c) for c in reversed(self.minpoly)], x, domain="QQ")
+        self._lo, self._hi = _isolating_interval(self.generator, monic)
+        while self.lo <= self.t0 <= self.hi:
+            self.refine()
+
+    @cached_property
+    def modulus(self) -> fmpq_poly:
+        """The minimal polynomial as a FLINT polynomial (the reduction of Polynomial)."""
+        from flint import fmpq_poly
+
+        from solver.numbers.polynomial import to_fmpq
+
+        return fmpq_poly([to_fmpq(c) for c in self.minpoly])
 
     def __repr__(self) -> str:
         return f"NumberField({self.generator})"
@@ -85,7 +143,7 @@ class NumberField:
         # a field pickles as its generator and unpickles as that process's interned field
         return _field_of, (self.generator,)
 
-    def _init_quadratic(self) -> None:
+    def _init_quadratic(self, root: int) -> None:
         m0, m1 = self.minpoly[0], self.minpoly[1]
         disc = m1 * m1 - 4 * m0
         n = int(disc.numerator) * int(disc.denominator)  # sqrt(disc) = sqrt(n) / den
@@ -98,9 +156,11 @@ class NumberField:
             raise ArithmeticError("the minimal polynomial has rational roots")
         self.d = gmpy2.mpz(n)
         self.t0 = -m1 / 2
-        while self.lo <= self.t0 <= self.hi:  # the two roots lie either side of t0
-            self.refine()
-        self.t1 = mpq(s, 2 * int(disc.denominator)) * (1 if self.lo > self.t0 else -1)
+        if not root:  # given an interval: the two roots lie either side of t0
+            while self.lo <= self.t0 <= self.hi:
+                self.refine()
+            root = 1 if self.lo > self.t0 else -1
+        self.t1 = mpq(s, 2 * int(disc.denominator)) * root
 
     def _minpoly_at(self, t: mpq) -> mpq:
         acc = mpq(0)
@@ -150,7 +210,8 @@ class NumberField:
         With ``exact_scale=False`` it encloses ``p(theta)`` times the (positive) common
         denominator of ``p``: same sign, one division less.
         """
-        ctx = self._ctx
+        from flint import ctx
+
         theta = self.theta_ball(prec)
         old = ctx.prec
         ctx.prec = prec
@@ -186,13 +247,16 @@ def _field_of(generator: sympy.Expr) -> NumberField:
 def ball_to_float(x: Algebraic) -> float:
     """A float near ``x`` for reading (128-bit ball midpoint); it decides nothing."""
     if isinstance(x, Quadratic):
-        from flint import arb
+        from flint import arb, ctx, fmpq  # not certified.precision: that module loads sympy
 
-        from solver.numbers.certified import precision
-        from solver.numbers.polynomial import to_fmpq
-
-        with precision(128):
-            ball = arb(to_fmpq(x.a)) + arb(to_fmpq(x.b)) * arb(int(x.field.d)).sqrt()
+        a, b = mpq(x.a), mpq(x.b)
+        old = ctx.prec
+        ctx.prec = 128
+        try:
+            ball = (arb(fmpq(int(a.numerator), int(a.denominator)))
+                    + arb(fmpq(int(b.numerator), int(b.denominator))) * arb(int(x.field.d)).sqrt())
+        finally:
+            ctx.prec = old
         return float(ball.mid())
     return float(x)
 
@@ -209,6 +273,8 @@ def is_positive(expr: sympy.Expr) -> bool:
 def _is_positive(expr: Any) -> bool:
     if isinstance(expr, MPQ | int):  # a plain rational slope (solver.spec): no sympy
         return bool(expr > 0)
+    if isinstance(expr, Algebraic):  # a slope the parser's fast path built: no sympy
+        return expr.sign() > 0
     return _is_positive_expr(expr)
 
 
@@ -241,10 +307,13 @@ def from_sympy(expr: sympy.Expr | mpq, *, where: str = "") -> tuple[Number, Numb
     >>> from_sympy(sympy.sqrt(2))[1] is from_sympy(sympy.sqrt(2))[1]
     True
 
-    An ``mpq`` (a plain rational the parser read without sympy) is itself.
+    An ``mpq`` (a plain rational the parser read without sympy) is itself, and so is an
+    element of a field (a slope :func:`quadratic_number` built), with its field.
     """
     if isinstance(expr, MPQ):
         return expr, None
+    if isinstance(expr, Algebraic):
+        return expr, expr.field
     import sympy
 
     expr = sympy.nsimplify(expr) if expr.is_Float else expr
@@ -277,6 +346,36 @@ def _interned(expr: sympy.Expr) -> tuple[Number, NumberField | None]:
     coeffs = [mpq(int(c.p), int(c.q)) for c in reversed(monic.all_coeffs())]
     lo, hi = _isolating_interval(expr, monic)
     field = NumberField(expr, coeffs, lo, hi)
+    if field.degree == 2:
+        field = _QUADRATIC_FIELDS.setdefault(_quadratic_key(field.t0, field.t1, field.d), field)
+    return field.theta, field
+
+
+_QUADRATIC_FIELDS: dict[tuple[mpq, mpq, int], NumberField] = {}
+"""Quadratic fields by their generator's value, shared by from_sympy and quadratic_number."""
+
+
+def _quadratic_key(a: mpq, b: mpq, d: Any) -> tuple[mpq, mpq, int]:
+    """The key of ``a + b*sqrt(d)``: its monic minimal polynomial and which root it is."""
+    return a * a - b * b * d, -2 * a, 1 if b > 0 else -1
+
+
+def quadratic_number(a: mpq, b: mpq, d: int) -> tuple[Number, NumberField | None]:
+    """``a + b*sqrt(d)`` (``d`` not a square) as from_sympy gives it for that value.
+
+    The same number in the same field: its minimal polynomial is ``x**2 - 2*a*x +
+    a**2 - b**2*d``, of which it is the larger root when ``b > 0``, and a field is
+    interned by these (a field from_sympy built first is the one returned), so no sympy
+    is needed; the field finds sympy's isolating interval only if it is asked for.
+    """
+    a, b = mpq(a), mpq(b)
+    if not b:
+        return a, None
+    key = _quadratic_key(a, b, d)
+    field = _QUADRATIC_FIELDS.get(key)
+    if field is None:
+        field = NumberField(None, (key[0], key[1], mpq(1)), None, None, root=key[2])
+        field = _QUADRATIC_FIELDS.setdefault(key, field)
     return field.theta, field
 
 
@@ -340,6 +439,10 @@ def to_text(x: Number | sympy.Expr) -> str:
         q = as_rational(x)
         if q is not None:
             return to_text(q)
+        if isinstance(x, Quadratic):
+            text = surd_text(x.a, x.b, x.field.d)  # sympy's text, without sympy
+            if text is not None:
+                return text
         import sympy
 
         if isinstance(x, Quadratic):

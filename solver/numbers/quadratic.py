@@ -183,3 +183,75 @@ class Quadratic(Algebraic):
         f = self.field
         c1 = mpq(self.b) / f.t1
         return (mpq(self.a) - c1 * f.t0, c1)
+
+
+# -- text without sympy ----------------------------------------------------------------------
+MAX_EXACT_RADICAND = 1 << 30
+"""Below this, sympy extracts every square factor of a radicand (it trial-divides up to
+2**15, which leaves at most one prime), and so does :func:`square_part`."""
+
+
+def square_part(n: int) -> tuple[int, int] | None:
+    """``(c, e)`` with ``n = c*c*e`` and ``e`` squarefree, for ``0 < n < MAX_EXACT_RADICAND``.
+
+    None for a larger ``n`` (whose square part sympy may not find either).
+
+    >>> square_part(72), square_part(1009 * 1009 * 2)
+    ((6, 2), (1009, 2))
+    """
+    if not 0 < n < MAX_EXACT_RADICAND:
+        return None
+    c, p = 1, 2
+    while p * p <= n:
+        while n % (p * p) == 0:
+            n //= p * p
+            c *= p
+        if n % p == 0:
+            n //= p
+            rest = square_part(n)  # p divides n once: the rest is coprime to p
+            assert rest is not None
+            return c * rest[0], p * rest[1]
+        p += 1 if p == 2 else 2
+    return c, n
+
+
+def _rational_text(q: mpq) -> str:
+    return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
+
+
+def _surd_term(b: mpq, e: int) -> str:
+    """sympy's text of ``b*sqrt(e)`` for a nonzero rational ``b`` and a squarefree ``e > 1``."""
+    num, den = int(b.numerator), int(b.denominator)
+    head = {1: "", -1: "-"}.get(num, f"{num}*")
+    return f"{head}sqrt({e})" + (f"/{den}" if den != 1 else "")
+
+
+def surd_text(a: Any, b: Any, d: Any) -> str | None:
+    """The text sympy prints for ``a + b*sqrt(d)`` (``b != 0``, ``d`` not a square), or None.
+
+    None when sympy's choice cannot be read off exactly here: a radicand of
+    ``MAX_EXACT_RADICAND`` or more, or two terms of one sign whose sizes are within a
+    factor ``1 + 2**-30`` (sympy orders those by their floating-point values).  Otherwise
+    the rule sympy follows: the surd is ``c*sqrt(e)`` with ``d = c*c*e``; a sum of terms of
+    opposite signs prints the rational first, one of terms of the same sign prints the
+    smaller term first.
+
+    >>> surd_text(mpq(1, 2), mpq(1, 2), 5), surd_text(-1, -1, 2), surd_text(3, mpq(2, 3), 2)
+    ('1/2 + sqrt(5)/2', '-sqrt(2) - 1', '2*sqrt(2)/3 + 3')
+    """
+    split = square_part(int(d))
+    if split is None:
+        return None
+    a, b = mpq(a), mpq(b) * split[0]
+    surd = _surd_term(b, split[1])
+    if not a:
+        return surd
+    rational = _rational_text(a)
+    if (a > 0) != (b > 0):
+        return f"{rational} - {surd[1:]}" if b < 0 else f"{rational} + {surd}"
+    square_a, square_b = a * a, b * b * split[1]
+    if abs(square_a - square_b) * (1 << 30) <= square_a:
+        return None
+    if a > 0:
+        return f"{rational} + {surd}" if square_a < square_b else f"{surd} + {rational}"
+    return f"{rational} - {surd[1:]}" if square_a > square_b else f"{surd} - {rational[1:]}"
