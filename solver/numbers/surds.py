@@ -102,6 +102,8 @@ def _power(x: _Surd, n: int) -> _Surd:
         if a == 0 and n < 0:
             raise _Fallback  # the sympy path's division by zero
         return _checked(a**n, mpq(0), 1)
+    if n < 0 and b < 0:
+        raise _Fallback  # the sympy path's error: a negative power of a negative surd
     # (b*sqrt(d))**n = b**n * d**((n - 1)/2) * sqrt(d) for odd n, (b*b*d)**(n/2) for even
     if n % 2 == 0:
         return _checked((b * b * d) ** (n // 2), mpq(0), 1)
