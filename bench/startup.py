@@ -1,11 +1,12 @@
-"""``pipechain decide`` from process start to its first answer, rational and ``sqrt(2)``.
+"""``pipechain decide`` from process start to its first answer, rational and quadratic.
 
 Each run is a fresh ``python -m cli decide FILE`` (the ``pipechain`` entry point) on the
 README chain; the figure is the child's CPU time (user + system, from
 ``RUSAGE_CHILDREN``), which other work on a shared machine inflates less than the wall
 time (also reported).  Interleaved rounds, medians of ``ROUNDS``.  The issue's goal:
-under 0.2 s for a rational spec.  ``imports_sympy`` says whether the process loaded sympy
-(it should not for a plain rational spec).  ``PIPECHAIN_BENCH_TREE`` runs the command
+under 0.2 s.  ``imports_sympy`` says whether the process loaded sympy: it should not for
+a rational slope, nor for one in a quadratic field, which the parser's fast path reads
+(:mod:`solver.numbers.surds`).  ``PIPECHAIN_BENCH_TREE`` runs the command
 from another source tree (to time an older checkout the same way).
 """
 
@@ -26,7 +27,7 @@ from bench.common import report
 ROUNDS = 7
 CHAIN = {"lengths": ["5", "3"], "turns": ["right"], "exit": "end"}
 SPECS = {t: {"chain": CHAIN, "start": {"y0": "1/3", "slope": t, "heading": "up"}}
-         for t in ("3/2", "sqrt(2)")}
+         for t in ("3/2", "sqrt(2)", "1+sqrt(2)", "(1+sqrt(5))/2", "sqrt(8)/3")}
 _PROBE = ("import sys, runpy; sys.argv = ['pipechain', 'decide', sys.argv[1]];"
           " from cli.main import main; status = main(sys.argv[1:]);"
           " print('sympy' in sys.modules, file=sys.stderr); sys.exit(status)")
