@@ -15,6 +15,10 @@ spec of the process (:func:`from_sympy` interns it).
 
 sympy and FLINT are loaded on first use (a field, a sympy expression): a process that
 meets only rationals, such as ``pipechain decide`` on a rational spec, never imports them.
+A slope in a quadratic field that the parser's fast path reads (:mod:`solver.numbers.surds`)
+becomes a field through :func:`quadratic_number`, without sympy: the same field
+``from_sympy`` gives (fields of degree 2 are interned by their generator's value), which
+finds sympy's isolating interval and generator only when asked (a certificate, a pickle).
 """
 
 from __future__ import annotations
