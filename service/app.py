@@ -26,6 +26,7 @@ from service.hygiene import Hygiene, allowed_methods
 from service.models import JOB_KINDS, MAX_BATCH
 from service.routes import router
 from service.routes_atlas import router as atlas_router
+from service.routes_network import router as network_router
 from service.tasks import versions
 
 __all__ = ["app", "create_app"]
@@ -87,6 +88,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.include_router(router)
     application.include_router(certify_router)
     application.include_router(atlas_router)
+    application.include_router(network_router)
     application.add_middleware(Hygiene, allowed=allowed_methods(application))
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,
                                timeout_s=chosen.body_timeout_s)

@@ -27,11 +27,14 @@ from typing import Any
 from solver.answer import answer_json
 from solver.budgets import Bounds, Budgets
 from solver.errors import InvalidInput
+from solver.networks.render import network_spec_svg
+from solver.networks.spec import is_network_spec
 from solver.numbers.exact import to_text
 from solver.query import (
     AtlasQuery,
     DecideQuery,
     GuaranteeQuery,
+    NetworkDecideQuery,
     OrbitsQuery,
     PartitionQuery,
     ProveQuery,
@@ -160,6 +163,9 @@ def _query(task: WorkerTask) -> Query:
     they are.
     """
     req = task.request
+    if task.kind in ("decide", "render") and is_network_spec(req["spec"]):
+        given: dict[str, object] = {k: req[k] for k in ("budget", "trace") if k in req}
+        return parse_query(req["spec"], kind="network", options=given, bounds=_bounds())
     if task.kind in ("decide", "partition"):
         options: dict[str, object] = {k: req[k] for k in ("budget", "trace") if k in req}
         return parse_query(req["spec"], kind=task.kind, options=options, bounds=_bounds())
@@ -189,4 +195,7 @@ def run_worker_task(message: dict[str, Any]) -> dict[str, Any]:
     if task.kind not in ("decide", "partition", "render", "prove", "orbits", "atlas",
                          "guarantee"):
         raise InvalidInput(f"unknown task kind {task.kind!r}", field="kind")
-    return answer_json(_query(task))
+    query = _query(task)
+    if task.kind == "render" and isinstance(query, NetworkDecideQuery):
+        return {"svg": network_spec_svg(query.spec, budget=query.events, trace_cap=query.trace)}
+    return answer_json(query)

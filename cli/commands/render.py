@@ -39,16 +39,31 @@ def _query(kind: str, obj: object, options: dict[str, object] | None = None) -> 
 @file_argument(what="the first spec is drawn")
 @output_option(required=True, help="the SVG file to write")
 def render(file: str, output: str) -> int:
-    """SVG of a chain with its trajectory (without start.y0: its partition strip).
+    """SVG of a chain with its trajectory (without start.y0: its partition strip), or
+    of a network spec (a ``network`` member, docs/networks.md) with its path.
 
     Prints {"written": PATH, "bytes": N} (on stderr when the SVG goes to stdout).
     """
     from solver.answer import answer_json
+    from solver.networks.spec import is_network_spec
 
-    svg = answer_json(_query("render", first_spec(file)))["svg"]
+    spec = first_spec(file)
+    if is_network_spec(spec):
+        svg = _network_svg(spec)
+    else:
+        svg = answer_json(_query("render", spec))["svg"]
     write_output(output, svg)
     print_json({"written": output, "bytes": len(svg)}, err=output == STDIO)
     return 0
+
+
+def _network_svg(spec: object) -> str:
+    """A network spec's picture: parsed as ``pipechain decide`` reads it (kind ``network``),
+    decided with the picture's trace, and drawn (the SVG of ``POST /v1/network/render``)."""
+    from solver.networks.render import RENDER_TRACE, network_spec_svg
+
+    query = _query("network", spec, {"trace": RENDER_TRACE})
+    return network_spec_svg(query.spec, budget=query.events, trace_cap=query.trace)
 
 
 def _png(columns: list[tuple[mpq, Partition]], output: str) -> None:

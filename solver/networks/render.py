@@ -12,11 +12,15 @@ from typing import Any
 
 from solver.engine import FreeStart
 from solver.networks.cells import PORTAL
-from solver.networks.engine import NetworkDecision, OpeningStart
+from solver.networks.engine import NetworkDecision, OpeningStart, run_network
 from solver.networks.model import Network
+from solver.networks.spec import NetworkSpec
 from solver.render import COLOURS
 
-__all__ = ["network_svg", "start_point"]
+__all__ = ["RENDER_TRACE", "network_spec_svg", "network_svg", "start_point"]
+
+RENDER_TRACE = 2_000
+"""Bounce points drawn when no trace length is asked for (``pipechain render``)."""
 
 _WALL, _OPENING, _PATH = "#212121", "#1e88e5", "#455a64"
 
@@ -107,3 +111,15 @@ def network_svg(net: Network, start: OpeningStart | FreeStart | None = None,
                      f'{escape(title + (": " if title else "") + label)}</text>')
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
+
+
+def network_spec_svg(spec: NetworkSpec, *, budget: int, trace_cap: int | None = None) -> str:
+    """The picture of a network spec: its network, and the path decided from its start.
+
+    The decision is the engine's (:func:`~solver.networks.engine.run_network`, with
+    ``budget`` events for an irrational slope), run with ``trace_cap`` bounce points
+    (default :data:`RENDER_TRACE`); the path drawn is those points, exactly placed.
+    """
+    cap = RENDER_TRACE if trace_cap is None else trace_cap
+    decision = run_network(spec.network, spec.start, budget=budget, trace_cap=cap)
+    return network_svg(spec.network, spec.start, decision)

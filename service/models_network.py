@@ -1,0 +1,276 @@
+"""Request and answer bodies of the network routes (docs/networks.md), for the schema.
+
+As for every route, a body is validated first by :func:`solver.query.parse_query` (kind
+``network``), so that a fault has the field and message of ``pipechain decide``; these
+models then add the HTTP caps (the number-text patterns, the list lengths of
+:mod:`solver.networks.model`) and give the OpenAPI document.  A network is exactly one of
+six objects, told apart by their one key (:func:`_network_tag`), and a start is an
+opening start (with a slope or an angle) or a free start.  The answer is
+:func:`solver.networks.answer.network_decision_json`, capped as a chain's decision is
+(:mod:`service.caps`).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag
+
+from service.answers import OutcomeName
+from service.errors import ErrorBody
+from service.models import (
+    LENGTH_PATTERN,
+    MAX_SEGMENTS,
+    RATIONAL_PATTERN,
+    Angle,
+    ChainIn,
+    FreeStartIn,
+    Heading,
+    Slope,
+    _number,
+)
+from solver.networks.model import MAX_OPENINGS, MAX_RECTANGLES
+
+__all__ = [
+    "NETWORK_EXAMPLE",
+    "RING_EXAMPLE",
+    "NetworkAnswer",
+    "NetworkBatchAnswer",
+    "NetworkSpecIn",
+]
+
+NETWORK_EXAMPLE: dict[str, Any] = {
+    "network": {"t_junction": {"bar": "5", "stem": "2", "at": "2"}},
+    "start": {"opening": "west", "offset": "1/2", "slope": "1", "heading": "down"}}
+RING_EXAMPLE: dict[str, Any] = {
+    "network": {"ring": {"width": "6", "height": "5", "ports": [
+        {"name": "in", "side": "south", "offset": "1", "size": "1"},
+        {"name": "out", "side": "north", "offset": "4", "size": "1"}]}},
+    "start": {"opening": "in", "offset": "1/3", "slope": "3/2"}}
+
+_RATIONAL = ("an exact rational: an integer, p/q, an exact decimal, or + - * / and integer "
+             "powers ** over those")
+_SIZE = _number("an exact rational", LENGTH_PATTERN, f"a size > 0: {_RATIONAL}", "2",
+                {"minimum": 1})
+_PLACE = _number("an exact rational", RATIONAL_PATTERN, f"a coordinate: {_RATIONAL}", None, {})
+Size = Annotated[int | str, _SIZE[0], _SIZE[1]]
+Place = Annotated[int | str, _PLACE[0], _PLACE[1]]
+# absent means the constructor's default; null is refused, as by the parser
+OptionalSize = Annotated[int | str | None, _SIZE[0], _SIZE[1]]
+OptionalPlace = Annotated[int | str | None, _PLACE[0], _PLACE[1]]
+Name = Annotated[str, Field(min_length=1, max_length=64, description="the opening's name")]
+_FORBID = ConfigDict(extra="forbid")
+
+
+class OpeningIn(BaseModel):
+    """A named opening: an axis-parallel segment of the boundary, no corner inside it."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, json_schema_extra={
+        "examples": [{"name": "west", "from": ["0", "0"], "to": ["0", "1"]}]})
+
+    name: Name
+    from_: list[Place] = Field(alias="from", min_length=2, max_length=2, description="[x, y]")
+    to: list[Place] = Field(min_length=2, max_length=2, description="[x, y]")
+
+
+class PolygonIn(BaseModel):
+    """A union of axis-parallel rectangles ``[x0, y0, x1, y1]`` and its named openings."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"rectangles": [["0", "0", "5", "1"], ["2", "-2", "3", "0"]],
+         "openings": [{"name": "west", "from": ["0", "0"], "to": ["0", "1"]},
+                      {"name": "south", "from": ["2", "-2"], "to": ["3", "-2"]}]}]})
+
+    rectangles: list[Annotated[list[Place], Field(min_length=4, max_length=4)]] = Field(
+        min_length=1, max_length=MAX_RECTANGLES, description="[x0, y0, x1, y1], x0 < x1, y0 < y1")
+    openings: list[OpeningIn] = Field(default_factory=list, max_length=MAX_OPENINGS)
+
+
+class TJunctionIn(BaseModel):
+    """The bar ``[0, bar] x [0, width]`` and the stem ``[at, at + stem_width] x [-stem, 0]``;
+    openings ``west``, ``east``, ``south``."""
+
+    model_config = _FORBID
+
+    bar: Size
+    stem: Size
+    width: Size = 1
+    stem_width: OptionalSize = Field(default=None, description="default: width")
+    at: OptionalPlace = Field(default=None, description="0 <= at <= bar - stem_width; default: the "
+                                                "middle")
+
+
+class CrossIn(BaseModel):
+    """Four arms round the square ``[0, width]^2``; openings named as the arms."""
+
+    model_config = _FORBID
+
+    east: Size
+    north: Size
+    west: Size
+    south: Size
+    width: Size = 1
+
+
+class PortIn(BaseModel):
+    """An opening on the ring's outer wall; ``offset`` from the side's lower end."""
+
+    model_config = _FORBID
+
+    name: Name
+    side: Literal["south", "east", "north", "west"] = Field(description="the outer side")
+    offset: Place
+    size: Size
+
+
+class RingIn(BaseModel):
+    """A pipe ring of outer size ``width x height`` round a hole, with ports."""
+
+    model_config = _FORBID
+
+    width: Size
+    height: Size
+    thickness: Size = 1
+    ports: list[PortIn] = Field(default_factory=list, max_length=MAX_OPENINGS)
+
+
+class VariableWidthIn(BaseModel):
+    """A chain whose segment ``i`` is ``lengths[i] x widths[i]``; openings ``entrance``,
+    ``exit``."""
+
+    model_config = _FORBID
+
+    lengths: list[Size] = Field(min_length=1, max_length=MAX_SEGMENTS)
+    widths: list[Size] = Field(min_length=1, max_length=MAX_SEGMENTS)
+    turns: list[Literal["left", "right"]] = Field(default_factory=list,
+                                                  max_length=MAX_SEGMENTS - 1)
+
+
+class _ChainNet(BaseModel):
+    model_config = _FORBID
+    chain: ChainIn = Field(description="a chain (SPEC.md); openings entrance, exit")
+
+
+class _TNet(BaseModel):
+    model_config = _FORBID
+    t_junction: TJunctionIn
+
+
+class _CrossNet(BaseModel):
+    model_config = _FORBID
+    cross: CrossIn
+
+
+class _RingNet(BaseModel):
+    model_config = _FORBID
+    ring: RingIn
+
+
+class _WidthNet(BaseModel):
+    model_config = _FORBID
+    variable_width: VariableWidthIn
+
+
+_NET_KEYS = ("chain", "t_junction", "cross", "ring", "variable_width")
+
+
+def _network_tag(value: Any) -> str:
+    """Which network a JSON object is, by its one key (the parser's question)."""
+    if isinstance(value, BaseModel):
+        value = value.model_dump(exclude_unset=True)
+    if isinstance(value, dict):
+        for key in _NET_KEYS:
+            if key in value:
+                return key
+    return "rectangles"
+
+
+NetworkIn = Annotated[Union[Annotated[PolygonIn, Tag("rectangles")],
+                            Annotated[_ChainNet, Tag("chain")],
+                            Annotated[_TNet, Tag("t_junction")],
+                            Annotated[_CrossNet, Tag("cross")],
+                            Annotated[_RingNet, Tag("ring")],
+                            Annotated[_WidthNet, Tag("variable_width")]],
+                      Discriminator(_network_tag)]
+
+
+class OpeningSlopeIn(BaseModel):
+    """A start on an opening, ``offset`` from the end on the entering traveller's right."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [NETWORK_EXAMPLE["start"]]})
+
+    opening: Name
+    offset: Size = Field(description="0 < offset < the opening's size")
+    slope: Slope
+    heading: Heading = "up"
+
+
+class OpeningAngleIn(BaseModel):
+    """A start on an opening with an angle instead of a slope."""
+
+    model_config = _FORBID
+
+    opening: Name
+    offset: Size = Field(description="0 < offset < the opening's size")
+    angle: Angle
+    heading: Heading = "up"
+
+
+def _start_tag(value: Any) -> str:
+    if isinstance(value, BaseModel):
+        value = value.model_dump(exclude_unset=True)
+    if isinstance(value, dict):
+        if "point" in value or "velocity" in value:
+            return "free"
+        if "angle" in value and "slope" not in value:
+            return "opening-angle"
+    return "opening-slope"
+
+
+NetworkStart = Annotated[Union[Annotated[OpeningSlopeIn, Tag("opening-slope")],
+                               Annotated[OpeningAngleIn, Tag("opening-angle")],
+                               Annotated[FreeStartIn, Tag("free")]],
+                         Discriminator(_start_tag)]
+
+
+class NetworkSpecIn(BaseModel):
+    """A network (docs/networks.md) and a start: on an opening, or free inside."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [NETWORK_EXAMPLE, RING_EXAMPLE]})
+
+    network: NetworkIn
+    start: NetworkStart
+
+
+class NetworkAnswer(BaseModel):
+    """The fate of one start in a network; ``opening`` names the opening reached."""
+
+    model_config = ConfigDict(extra="allow", json_schema_extra={"examples": [
+        {"outcome": "exit", "opening": "south", "bounces": 4, "at": ["5/2", "-2"],
+         "at_float": [2.5, -2.0], "crossings": 1, "itinerary": [2, 1]}]})
+
+    outcome: OutcomeName
+    opening: str | None = Field(description="the opening reached (exit, returned), else null")
+    bounces: int = Field(description="wall reflections before the final event (trapped: "
+                                     "before the orbit repeats)")
+    at: list[str] | None = Field(description="exact point of the final event [x, y]")
+    at_float: list[float] | None
+    crossings: int = Field(description="portal crossings between cells")
+    itinerary: list[int] | None = Field(description="the cells visited, 1-based; null when "
+                                                    "long, see itinerary_head")
+    itinerary_length: int | None = Field(default=None, description="crossings + 1, when long")
+    itinerary_head: list[int] | None = Field(default=None, description="the first legs")
+    period: int | None = Field(default=None, description="bounces in one period (trapped)")
+    budget: dict[str, int] | None = Field(default=None, description="the budget that ran out "
+                                          "(undecided)")
+    trace: list[list[str]] | None = Field(default=None, description="bounce points, with trace")
+
+
+class NetworkBatchAnswer(BaseModel):
+    """One entry per spec, in order: a decision, or ``{"error": ...}`` in its place."""
+
+    model_config = ConfigDict(extra="allow")
+
+    results: list[NetworkAnswer | ErrorBody]

@@ -1,0 +1,180 @@
+"""``POST /v1/network/decide``, ``/v1/network/decide:batch`` and ``/v1/network/render``.
+
+A network spec (docs/networks.md) is what ``pipechain decide`` reads with a ``network``
+member: the body is validated by :func:`solver.query.parse_query` (kind ``network``)
+before the model, in the in-process lane within ``parse_wall_s``, so a fault is a 422
+with the CLI's field and message.  The limits are those of ``/v1/decide``:
+
+* a decision with a rational slope (always decided, docs/networks.md "The rational
+  bound") runs in the in-process lane within ``inline_decide_s``, then, if it needs
+  longer, in a decision worker within ``decide_wall_s`` (504 past it); an irrational
+  slope, bounded by ``budget`` events, goes to the decision worker at once.  The answer
+  is capped (:mod:`service.caps`) and the work stops when the client goes away;
+* a batch holds at most ``MAX_BATCH`` specs, has one wall clock (``decide_wall_s``) and
+  one size cap (``max_batch_bytes``); a spec past either gets its error in its place;
+* a picture is drawn in a worker within the synchronous wall clock (the decision with
+  its trace, then :func:`solver.networks.render.network_svg`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Body, Query, Request
+from fastapi.responses import JSONResponse, Response
+from pydantic import TypeAdapter, ValidationError
+
+from service.caps import batch_overflow, cap_decision, json_size
+from service.decisions import clamp_trace, parse_bounded, until_disconnected
+from service.errors import ERROR_RESPONSES, DeadlineExceeded, ErrorBody, from_validation
+from service.facade import Service
+from service.inline import InlineOverrun
+from service.models import MAX_BATCH
+from service.models_network import (
+    NETWORK_EXAMPLE,
+    RING_EXAMPLE,
+    NetworkAnswer,
+    NetworkBatchAnswer,
+    NetworkSpecIn,
+)
+from service.routes import DEFAULT_BUDGET, Budget, Trace, _parsed
+from service.tasks import WorkerTask
+from solver.answer import answer_json, error_json
+from solver.budgets import MAX_LIMITS
+from solver.errors import PipeError
+from solver.networks.engine import OpeningStart
+from solver.networks.render import RENDER_TRACE
+from solver.numbers.algebraic import Algebraic
+from solver.query import NetworkDecideQuery
+
+__all__ = ["router"]
+
+router = APIRouter()
+
+_E504: dict[int | str, dict[str, Any]] = {
+    504: {"model": ErrorBody, "description": "the wall clock ran out (PIPECHAIN_DECIDE_WALL_S "
+                                             "for a decision); lower the budget"}}
+_SPEC = TypeAdapter(NetworkSpecIn)
+
+
+def _rational(query: NetworkDecideQuery) -> bool:
+    """Whether the start's slope is rational: then the decision always terminates."""
+    start = query.spec.start
+    slope = start.slope if isinstance(start, OpeningStart) else start.velocity[0]
+    return not isinstance(slope, Algebraic)
+
+
+def _task(kind: str, query: NetworkDecideQuery, body: object) -> WorkerTask:
+    """A worker's task: the body as sent, parsed again there as kind ``network``."""
+    params: dict[str, Any] = {"budget": query.events, "trace": query.trace}
+    return WorkerTask(kind, {"spec": body, **params}, {"network_spec": body}, params)
+
+
+async def _decide(service: Service, query: NetworkDecideQuery, body: object, *,
+                  wall_s: float | None = None, trace_asked: int | None = None
+                  ) -> dict[str, Any]:
+    """The capped decision: in the in-process lane if rational and quick, else a worker."""
+    answer: dict[str, Any] | None = None
+    if _rational(query):
+        try:
+            answer = await service.inline.run(answer_json, query,
+                                              seconds=service.settings.inline_decide_s)
+        except InlineOverrun:
+            answer = None
+    if answer is None:
+        answer = await service.compute(_task("decide", query, body), wall_s=wall_s)
+    return cap_decision(answer, service.caps, trace_asked=trace_asked,
+                        trace_cap=service.settings.http_max_trace)
+
+
+@router.post("/v1/network/decide", tags=["decide"], summary="Decide one start in a network",
+             responses={200: {"model": NetworkAnswer}, **ERROR_RESPONSES, **_E504})
+async def network_decide(
+    spec: Annotated[NetworkSpecIn, Body(examples=[NETWORK_EXAMPLE, RING_EXAMPLE])],
+    request: Request, parsed: Annotated[Any, _parsed("network", ("budget", "trace"))],
+    budget: Budget = DEFAULT_BUDGET, trace: Trace = None,
+) -> JSONResponse:
+    """The same JSON as ``pipechain decide`` on a network spec: outcome, the opening
+    reached, bounces, the exact point ``at``, the cells visited."""
+    query, body, asked = parsed
+    answer = await until_disconnected(
+        request, _decide(request.app.state.service, query, body, trace_asked=asked))
+    return JSONResponse(answer)
+
+
+async def _decide_item(service: Service, item: Any, options: dict[str, object],
+                       asked: int | None, deadline: float) -> dict[str, Any]:
+    """One spec of a batch: its capped decision, or its error in its place."""
+    loop = asyncio.get_running_loop()
+    wall = service.settings.decide_wall_s
+    try:
+        query = await parse_bounded(service, item, kind="network", options=dict(options))
+        _SPEC.validate_python(item)
+        assert isinstance(query, NetworkDecideQuery)
+        left = deadline - loop.time()
+        if left <= 0:
+            raise DeadlineExceeded(f"the batch's wall clock of {wall:g} s "
+                                   "(PIPECHAIN_DECIDE_WALL_S) ran out before this spec")
+        return await asyncio.wait_for(
+            _decide(service, query, item, wall_s=left, trace_asked=asked), left + 1.0)
+    except ValidationError as exc:
+        return error_json(from_validation(exc.errors()))
+    except PipeError as exc:
+        return error_json(exc)
+    except TimeoutError:
+        return error_json(DeadlineExceeded(
+            f"the batch's wall clock of {wall:g} s (PIPECHAIN_DECIDE_WALL_S) ran out"))
+
+
+@router.post("/v1/network/decide:batch", tags=["decide"],
+             summary=f"Decide up to {MAX_BATCH} network specs",
+             responses={200: {"model": NetworkBatchAnswer}, **ERROR_RESPONSES})
+async def network_decide_batch(
+    specs: Annotated[list[Any], Body(
+        max_length=MAX_BATCH, description=f"a JSON array of at most {MAX_BATCH} network "
+        "specs (see NetworkSpecIn); each invalid one gets its error in its place",
+        examples=[[NETWORK_EXAMPLE, RING_EXAMPLE]])],
+    request: Request, budget: Budget = DEFAULT_BUDGET, trace: Trace = None,
+) -> JSONResponse:
+    """One result per spec, in order: a decision, or ``{"error": {...}}`` in its place."""
+    service: Service = request.app.state.service
+    options: dict[str, object] = {"budget": budget, "trace": trace}
+    asked = clamp_trace(service, options)
+    deadline = asyncio.get_running_loop().time() + service.settings.decide_wall_s
+    work = asyncio.gather(*(_decide_item(service, item, options, asked, deadline)
+                            for item in specs))
+    results = await until_disconnected(request, work)
+    limit = service.settings.max_batch_bytes
+    size = 0
+    out: list[dict[str, Any]] = []
+    for n, result in enumerate(results):
+        item = result if size + json_size(result) + 1 <= limit else batch_overflow(n, limit)
+        size += json_size(item) + 1
+        out.append(item)
+    return JSONResponse({"results": out})
+
+
+RenderTrace = Annotated[int, Query(ge=0, le=MAX_LIMITS.trace,
+                                   description="the bounce points drawn")]
+
+
+@router.post("/v1/network/render", tags=["decide"], summary="An SVG picture of a network spec",
+             response_class=Response,
+             responses={200: {"content": {"image/svg+xml": {"schema": {"type": "string"}}},
+                              "description": "the network, its openings and corners, and the "
+                                             "path from the start"},
+                        **ERROR_RESPONSES, **_E504})
+async def network_render(
+    spec: Annotated[NetworkSpecIn, Body(examples=[NETWORK_EXAMPLE, RING_EXAMPLE])],
+    request: Request, parsed: Annotated[Any, _parsed("network", ("budget", "trace"))],
+    budget: Budget = DEFAULT_BUDGET, trace: RenderTrace = RENDER_TRACE,
+) -> Response:
+    """Drawn by :func:`solver.networks.render.network_svg` from the exact decision, in a
+    worker."""
+    query, body, _ = parsed
+    if "trace" not in request.query_params:  # the picture's default, not the decision's
+        query = NetworkDecideQuery(query.spec, query.events, RENDER_TRACE)
+    service: Service = request.app.state.service
+    result = await until_disconnected(request, service.compute(_task("render", query, body)))
+    return Response(result["svg"], media_type="image/svg+xml")

@@ -1,0 +1,164 @@
+"""Networks over HTTP (``/v1/network/decide``, ``:batch``, ``/v1/network/render``) against
+``pipechain decide`` / ``pipechain render`` and :func:`solver.query.parse_query`: the same
+answer, the same error (type, field, message), the same picture."""
+
+from __future__ import annotations
+
+import io
+import json
+from typing import Any
+
+import pytest
+import sympy.polys  # noqa: F401  (imported before the server's parse clock runs)
+from fastapi.testclient import TestClient
+
+from cli.main import main
+from service.app import create_app
+from service.config import Settings
+from solver.errors import PipeError
+from solver.query import parse_query
+
+pytestmark = pytest.mark.processes  # the service's worker pools
+
+T = {"t_junction": {"bar": "5", "stem": "2", "at": "2"}}
+RING = {"ring": {"width": "6", "height": "5", "ports": [
+    {"name": "in", "side": "south", "offset": "1", "size": "1"},
+    {"name": "out", "side": "north", "offset": "4", "size": "1"}]}}
+CROSS = {"cross": {"east": "2", "north": "2", "west": "2", "south": "3/2"}}
+WIDTH = {"variable_width": {"lengths": ["3", "4", "2"], "widths": ["1", "2", "1/2"],
+                            "turns": ["left", "right"]}}
+POLYGON = {"rectangles": [["0", "0", "5", "1"], ["2", "-2", "3", "0"]],
+           "openings": [{"name": "west", "from": ["0", "0"], "to": ["0", "1"]},
+                        {"name": "south", "from": ["2", "-2"], "to": ["3", "-2"]}]}
+CHAIN = {"chain": {"lengths": ["5", "3"], "turns": ["right"], "exit": "end"}}
+
+GOOD: dict[str, Any] = {
+    "t-junction": {"network": T, "start": {"opening": "west", "offset": "1/2", "slope": "1",
+                                           "heading": "down"}},
+    "t-sqrt2": {"network": T, "start": {"opening": "west", "offset": "1/3",
+                                        "slope": "sqrt(2)"}},
+    "ring-port": {"network": RING, "start": {"opening": "in", "offset": "1/3",
+                                             "slope": "3/2"}},
+    "ring-trapped": {"network": {"ring": {"width": "6", "height": "5"}},
+                     "start": {"point": ["1/4", "1/4"], "velocity": [3, 2]}},
+    "cross": {"network": CROSS, "start": {"opening": "south", "offset": "1/5",
+                                          "angle": "pi/5"}},
+    "variable-width": {"network": WIDTH, "start": {"opening": "entrance", "offset": "1/2",
+                                                   "slope": "2/3"}},
+    "polygon": {"network": POLYGON, "start": {"opening": "south", "offset": "1/4",
+                                              "slope": "3"}},
+    "chain": {"network": CHAIN, "start": {"opening": "entrance", "offset": "1/3",
+                                          "slope": "3/2"}},
+}
+BAD: dict[str, Any] = {
+    "no-such-opening": {"network": T, "start": {"opening": "north", "offset": "1/2",
+                                                "slope": "1"}},
+    "offset-past-the-end": {"network": T, "start": {"opening": "west", "offset": "3/2",
+                                                    "slope": "1"}},
+    "ring-bad-side": {"network": {"ring": {"width": "6", "height": "5", "ports": [
+        {"name": "in", "side": "up", "offset": "1", "size": "1"}]}},
+        "start": {"opening": "in", "offset": "1/2", "slope": "1"}},
+    "rectangle-of-three": {"network": {"rectangles": [["0", "0", "1"]]},
+                           "start": {"point": ["1/2", "1/2"], "velocity": [1, 1]}},
+    "two-kinds": {"network": {**T, **CROSS}, "start": {"opening": "west", "offset": "1/2",
+                                                       "slope": "1"}},
+    "no-start": {"network": T},
+    "free-start-outside": {"network": T, "start": {"point": ["9", "9"], "velocity": [1, 1]}},
+    "chain-short-length": {"network": {"chain": {"lengths": ["5", "1/2", "3"],
+                                                 "turns": ["left", "left"]}},
+                           "start": {"opening": "entrance", "offset": "1/2", "slope": "1"}},
+}
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory):
+    settings = Settings(data_dir=tmp_path_factory.mktemp("networks"), workers=1,
+                        decide_workers=1, sync_wall_s=60.0)
+    with TestClient(create_app(settings)) as c:
+        yield c
+
+
+@pytest.fixture
+def cli(monkeypatch, capsys):
+    """``cli(argv, spec)`` -> (status, stdout) of ``pipechain`` with the spec on stdin."""
+
+    def go(argv: list[str], spec: object) -> tuple[int, str]:
+        monkeypatch.setattr("sys.stdin", io.StringIO(json.dumps([spec])))
+        status = main(argv)
+        return status, capsys.readouterr().out
+
+    return go
+
+
+def _solver_error(spec: object) -> dict[str, str]:
+    with pytest.raises(PipeError) as info:
+        parse_query(spec, kind="network")
+    return {"type": type(info.value).__name__, "field": info.value.field,
+            "message": info.value.message}
+
+
+@pytest.mark.parametrize("name", sorted(GOOD))
+def test_a_network_spec_is_the_same_answer_on_the_cli_and_over_http(client, cli, name):
+    status, out = cli(["decide", "-"], GOOD[name])
+    assert status == 0, out
+    r = client.post("/v1/network/decide", json=GOOD[name])
+    assert r.status_code == 200, r.text
+    assert r.json() == json.loads(out)
+    assert r.json()["outcome"] in ("exit", "returned", "trapped", "corner")
+
+
+def test_every_outcome_of_the_good_specs_is_exact_and_named(client):
+    answers = {n: client.post("/v1/network/decide", json=s).json() for n, s in GOOD.items()}
+    assert answers["t-junction"]["opening"] == "south"
+    assert answers["t-junction"]["at"] == ["5/2", "-2"]
+    assert answers["ring-trapped"]["outcome"] == "trapped"
+    assert answers["ring-trapped"]["period"] == 10
+    assert "sqrt(2)" in " ".join(answers["t-sqrt2"]["at"])
+
+
+@pytest.mark.parametrize("name", sorted(BAD))
+def test_a_bad_network_spec_is_the_same_error_everywhere(client, cli, name):
+    expected = _solver_error(BAD[name])
+    r = client.post("/v1/network/decide", json=BAD[name])
+    assert r.status_code == 422, r.text
+    assert r.json()["error"] == expected
+    status, out = cli(["decide", "-"], BAD[name])
+    assert status == 2
+    assert json.loads(out)["error"] == expected
+
+
+def test_a_batch_answers_each_spec_in_its_place(client):
+    specs = [GOOD["t-junction"], BAD["no-such-opening"], GOOD["ring-trapped"]]
+    r = client.post("/v1/network/decide:batch", json=specs)
+    assert r.status_code == 200, r.text
+    got = r.json()["results"]
+    assert got[0] == client.post("/v1/network/decide", json=specs[0]).json()
+    assert got[1]["error"] == _solver_error(specs[1])
+    assert got[2]["outcome"] == "trapped"
+
+
+def test_the_options_are_those_of_decide(client):
+    r = client.post("/v1/network/decide", json=GOOD["t-junction"], params={"trace": 2})
+    assert r.json()["trace"] == [["1/2", "0"], ["3/2", "1"]]  # from (0, 1/2), slope 1, down
+    r = client.post("/v1/network/decide", json=GOOD["t-sqrt2"], params={"budget": 0})
+    assert r.status_code == 422 and r.json()["error"]["field"] == "budget"
+
+
+def test_the_picture_is_the_same_on_the_cli_and_over_http(client, cli):
+    status, out = cli(["render", "-", "-o", "-"], GOOD["ring-port"])
+    assert status == 0
+    r = client.post("/v1/network/render", json=GOOD["ring-port"])
+    assert r.status_code == 200
+    assert r.headers["content-type"].startswith("image/svg+xml")
+    assert out == r.text
+    assert "<polyline" in r.text and ">in<" in r.text and ">out<" in r.text
+    r = client.post("/v1/network/render", json=BAD["no-such-opening"])
+    assert r.status_code == 422
+    assert r.json()["error"] == _solver_error(BAD["no-such-opening"])
+
+
+def test_the_chain_routes_refuse_a_network_naming_it(client):
+    for route in ("/v1/decide", "/v1/render"):
+        r = client.post(route, json=GOOD["t-junction"])
+        assert r.status_code == 422
+        assert r.json()["error"]["field"] == "network"
