@@ -141,7 +141,8 @@ def test_the_options_are_those_of_decide(client):
     r = client.post("/v1/network/decide", json=GOOD["t-junction"], params={"trace": 2})
     assert r.json()["trace"] == [["1/2", "0"], ["3/2", "1"]]  # from (0, 1/2), slope 1, down
     r = client.post("/v1/network/decide", json=GOOD["t-sqrt2"], params={"budget": 0})
-    assert r.status_code == 422 and r.json()["error"]["field"] == "budget"
+    assert r.status_code == 422
+    assert r.json()["error"]["field"] == "budget"
 
 
 def test_the_picture_is_the_same_on_the_cli_and_over_http(client, cli):
@@ -151,7 +152,9 @@ def test_the_picture_is_the_same_on_the_cli_and_over_http(client, cli):
     assert r.status_code == 200
     assert r.headers["content-type"].startswith("image/svg+xml")
     assert out == r.text
-    assert "<polyline" in r.text and ">in<" in r.text and ">out<" in r.text
+    assert "<polyline" in r.text
+    assert ">in<" in r.text
+    assert ">out<" in r.text
     r = client.post("/v1/network/render", json=BAD["no-such-opening"])
     assert r.status_code == 422
     assert r.json()["error"] == _solver_error(BAD["no-such-opening"])
