@@ -103,3 +103,27 @@ def test_page_draws_circular_joints_as_arcs(server):
             "document.querySelector('.error[data-for=joints]').innerText.length > 0")
         assert "chain.joints[0].inner_radius" in page.inner_text(".error[data-for=joints]")
         browser.close()
+
+
+def test_page_draws_a_network_preset_and_names_a_bad_field(server):
+    """The network presets (docs/networks.md): a T-junction is decided and drawn, the ring's
+    free start is trapped, and a bad opening shows the API's field."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS, headless=True)
+        page = browser.new_page(viewport={"width": 1000, "height": 1600})
+        page.goto(server + "/")
+        page.wait_for_function("document.querySelector('#net-picture svg') !== null")
+        assert page.inner_text("#net-outcome").startswith("exit by ")
+        assert page.locator("#net-picture polyline").count() == 1
+        page.select_option("#net-preset", "trapped")
+        page.wait_for_function(
+            "document.querySelector('#net-outcome').innerText.startsWith('trapped')")
+        assert "period 10" in page.inner_text("#net-outcome")
+        page.fill("#net-spec", '{"network": {"t_junction": {"bar": "5", "stem": "2"}}, '
+                               '"start": {"opening": "up", "offset": "1/2", "slope": "1"}}')
+        page.wait_for_function(
+            "document.querySelector('.error[data-for=network]').innerText.length > 0")
+        assert page.inner_text(".error[data-for=network]").startswith("start.opening: ")
+        browser.close()
