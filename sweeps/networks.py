@@ -10,20 +10,131 @@
 ``python -m sweeps.networks`` prints the tables of the doc; ``--pictures DIR`` writes
 its pictures (:func:`pictures`).  Everything is exact; the sweep only counts the
 engine's answers.
+
+``pipechain search --target network:SHAPE[:FROM]`` runs the same sweeps on a named shape
+of :data:`SHAPES` (:func:`parse_network_target`): with ``FROM`` an opening (default the
+shape's first), one row per slope of ``--slopes`` says where the starts end
+(:func:`opening_rows`); with ``FROM`` = ``free``, the free starts' trapped orbits are the
+hits (:func:`trapped_orbits`), each a network spec replayed through the edge parser
+before it is reported.
 """
 
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Iterator
+from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 from gmpy2 import mpq
 
 from solver.engine import FreeStart
+from solver.errors import InvalidInput
 from solver.networks import Network, OpeningStart, run_network
 from solver.networks.constructors import ring, t_junction
+from solver.networks.spec import parse_network, parse_network_start
+from solver.numbers.exact import to_text
 
-__all__ = ["opening_by_slope", "pictures", "ring_free_orbits", "slopes_up_to"]
+__all__ = ["SHAPES", "NetworkTarget", "opening_by_slope", "opening_rows",
+           "parse_network_target", "pictures", "ring_free_orbits", "slopes_up_to",
+           "trapped_orbits"]
+
+SHAPES: dict[str, dict[str, Any]] = {
+    "t-junction": {"t_junction": {"bar": "5", "stem": "2", "at": "2"}},
+    "cross": {"cross": {"east": "3", "north": "2", "west": "2", "south": "2"}},
+    "ring": {"ring": {"width": "6", "height": "5", "ports": [
+        {"name": "in", "side": "south", "offset": "1", "size": "1"},
+        {"name": "out", "side": "north", "offset": "4", "size": "1"}]}},
+    "variable-width": {"variable_width": {"lengths": ["3", "4", "2"],
+                                          "widths": ["1", "2", "1/2"],
+                                          "turns": ["left", "right"]}},
+}
+"""The named networks of ``--target network:SHAPE`` (the JSON of docs/networks.md)."""
+
+OFFSETS = 15  # starts j/16 of the opening, j = 1..15, as in the doc's tables
+
+
+@dataclass(frozen=True)
+class NetworkTarget:
+    """``network:SHAPE[:FROM]``: a shape of :data:`SHAPES` and an opening, or ``free``."""
+
+    shape: str
+    start: str              # an opening's name, or "free"
+    network: Any            # the validated Network
+
+    @property
+    def text(self) -> str:
+        return f"network:{self.shape}:{self.start}"
+
+
+def parse_network_target(text: str) -> NetworkTarget:
+    """Parse ``network:SHAPE[:FROM]``; an unknown shape or opening is an ``InvalidInput``
+    naming ``target``."""
+    _, _, rest = text.strip().partition(":")
+    shape, _, start = rest.partition(":")
+    if shape not in SHAPES:
+        raise InvalidInput(f"unknown network {shape!r} (one of: {', '.join(SHAPES)}); use "
+                           "network:SHAPE, network:SHAPE:OPENING or network:SHAPE:free",
+                           field="target")
+    net = parse_network(SHAPES[shape])
+    names = [o.name for o in net.openings]
+    start = start or names[0]
+    if start != "free" and start not in names:
+        raise InvalidInput(f"network {shape} has no opening {start!r} (one of: "
+                           f"{', '.join(names)}, or free)", field="target")
+    return NetworkTarget(shape, start, net)
+
+
+def opening_rows(target: NetworkTarget, slopes: list[dict[str, str]],
+                 headings: tuple[str, ...], *, budget: int) -> Iterator[dict[str, Any]]:
+    """One row per slope (``{"slope": text}`` or ``{"angle": text}``): where the
+    ``OFFSETS`` starts on ``target.start`` per heading end (an opening's name, ``corner``,
+    ``undecided``), exactly."""
+    net = target.network
+    size = net.opening(target.start).size
+    for slope in slopes:
+        ends: Counter[str] = Counter()
+        for j in range(1, OFFSETS + 1):
+            for heading in headings:
+                start = {"opening": target.start, "offset": to_text(size * mpq(j, OFFSETS + 1)),
+                         **slope, "heading": heading}
+                d = run_network(net, parse_network_start(net, start), budget=budget)
+                ends[_label(d)] += 1
+        yield {"network": target.shape, "from": target.start, **slope,
+               "starts": sum(ends.values()), "ends": dict(sorted(ends.items()))}
+
+
+def trapped_orbits(target: NetworkTarget, *, grid: int = 4, speed: int = 3
+                   ) -> Iterator[dict[str, Any]]:
+    """Every free start of :func:`ring_free_orbits`'s grid that is trapped, as a network
+    spec replayed through :func:`solver.query.parse_query` (the answer must be
+    ``trapped`` again, with the same period)."""
+    from solver.answer import answer_json
+    from solver.query import parse_query
+
+    net = target.network
+    x0, y0 = min(r[0] for r in net.rectangles), min(r[1] for r in net.rectangles)
+    x1, y1 = max(r[2] for r in net.rectangles), max(r[3] for r in net.rectangles)
+    velocities = [(p * sx, q * sy) for p in range(1, speed + 1) for q in range(1, speed + 1)
+                  if Fraction(p, q).denominator == q for sx in (1, -1) for sy in (1, -1)]
+    for i in range(int(x0 * grid) + 1, int(x1 * grid)):
+        for j in range(int(y0 * grid) + 1, int(y1 * grid)):
+            point = (mpq(i, grid), mpq(j, grid))
+            if not net.contains_interior(*point):
+                continue
+            for vx, vy in velocities:
+                d = run_network(net, FreeStart(point, (mpq(vx), mpq(vy))))
+                if d.period is None:
+                    continue
+                spec = {"network": SHAPES[target.shape],
+                        "start": {"point": [to_text(point[0]), to_text(point[1])],
+                                  "velocity": [vx, vy]}}
+                replay = answer_json(parse_query(spec, kind="network"))
+                if replay["outcome"] != "trapped" or replay["period"] != d.period:
+                    raise AssertionError(f"a trapped orbit did not replay: {spec}")
+                yield {"spec": spec, "outcome": "trapped", "period": d.period,
+                       "at": replay["at"]}
 
 
 def slopes_up_to(n: int) -> list[mpq]:

@@ -12,9 +12,12 @@ the command starts: sweeps know no claims of their own.
 
 from __future__ import annotations
 
+import contextlib
+import json
 import sys
+from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TextIO
 
 import click
 
@@ -68,7 +71,9 @@ def space_of(*, k: Range, lengths: Range, denominator: int, exits: str,
 @click.command(epilog=EXAMPLE)
 @click.option("--target", required=True,
               help="some-y0:O, all-y0:O, not-all-y0:O, y0:Y:O, corner-at:Y or claim:ID; O is "
-                   "an outcome (exit, returned, corner, trapped, undecided)")
+                   "an outcome (exit, returned, corner, trapped, undecided); or "
+                   "network:SHAPE[:OPENING|:free] (t-junction, cross, ring, variable-width: "
+                   "docs/networks.md)")
 @click.option("--k", type=RangeType(single=True, integer=True), default="1:3",
               show_default=True, help="number of segments, MIN:MAX (or one N)")
 @click.option("--lengths", type=RangeType(single=True), default="1:5", show_default=True,
@@ -125,6 +130,8 @@ def search(target: str, k: Range, lengths: Range, denominator: int, exits: str,
     query = parse_query({"heading": heading}, kind="search", bounds=bounds)
     assert isinstance(query, SearchQuery)
     crossings = bounds.crossings(budget)
+    if target.strip().startswith("network:"):
+        return _network_search(target, slopes, query.headings, hits, output, crossings)
     register_claim_targets()
     space = space_of(k=k, lengths=lengths, denominator=denominator, exits=exits,
                      slopes=slopes, headings=query.headings, mode=mode, seed=seed)
@@ -143,6 +150,58 @@ def search(target: str, k: Range, lengths: Range, denominator: int, exits: str,
         summary["output"] = str(out)
     print_json(summary, err=out is None)
     return 0
+
+
+_NETWORK_OPTIONS = ("slopes", "heading", "hits", "output", "budget", "target", "progress")
+
+
+def _network_search(target: str, slopes: tuple[str, ...], headings: tuple[str, ...],
+                    hits: int | None, output: str | None, budget: int) -> int:
+    """``--target network:...``: the network sweeps of :mod:`sweeps.networks`.
+
+    From an opening, one JSON line per slope (where its starts end); from ``free``, one
+    line per trapped free start (a replayed network spec), up to ``--hits``.  The chain
+    options (``--k``, ``--lengths``, ``--workers``...) do not apply, and are refused
+    when given.
+    """
+    from click.core import ParameterSource
+
+    from sweeps.networks import opening_rows, parse_network_target, trapped_orbits
+    from sweeps.slopes import parse_slopes
+
+    ctx = click.get_current_context()
+    for name in ctx.params:
+        if name not in _NETWORK_OPTIONS \
+                and ctx.get_parameter_source(name) is not ParameterSource.DEFAULT:
+            raise click.UsageError(f"--{name.replace('_', '-')} does not apply to a network "
+                                   "target (it sweeps a named network: --slopes, --heading, "
+                                   "--hits, --budget, -o)")
+    goal = parse_network_target(target)
+    if goal.start == "free":
+        lines = trapped_orbits(goal)
+    else:
+        chosen = [s.as_json() for s in parse_slopes(slopes or ("grid:1/4:4:16",))]
+        lines = opening_rows(goal, chosen, headings, budget=budget)
+    out = None if output in (None, STDIO) else Path(output)
+    written = 0
+    with (out.open("w", encoding="utf-8") if out is not None else _stdout()) as sink:
+        for line in lines:
+            if hits is not None and written >= hits:
+                break
+            sink.write(json.dumps(line) + "\n")
+            written += 1
+    summary: dict[str, Any] = {"target": goal.text, "lines": written,
+                               "kind": "trapped" if goal.start == "free" else "by-slope"}
+    if out is not None:
+        summary["output"] = str(out)
+    print_json(summary, err=out is None)
+    return 0
+
+
+@contextlib.contextmanager
+def _stdout() -> Iterator[TextIO]:
+    yield sys.stdout
+    sys.stdout.flush()
 
 
 class _Bar:
