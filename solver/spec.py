@@ -150,6 +150,10 @@ def parse_spec(obj: object, *, need_y0: bool = True, joints: bool = False) -> Sp
     ``chain.joints`` (docs/joints.md) may list ``"square"`` joints anywhere; circular ones
     only where the caller takes them (``joints=True``: a decision), else it is an error.
     """
+    if isinstance(obj, Mapping) and "network" in obj:
+        raise InvalidInput("a network spec (docs/networks.md) is decided by pipechain decide "
+                           "(POST /v1/network/decide) and drawn by pipechain render (POST "
+                           "/v1/network/render); this query takes a chain", field="network")
     m = json_object(obj, "", {"chain", "start"})
     if "chain" not in m:
         raise InvalidChain("is required", field="chain")

@@ -165,3 +165,4 @@ def test_the_chain_routes_refuse_a_network_naming_it(client):
         r = client.post(route, json=GOOD["t-junction"])
         assert r.status_code == 422
         assert r.json()["error"]["field"] == "network"
+        assert "POST /v1/network/decide" in r.json()["error"]["message"]
