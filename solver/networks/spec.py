@@ -55,6 +55,8 @@ def is_network_spec(obj: object) -> bool:
 
 def parse_network_spec(obj: object) -> NetworkSpec:
     m = json_object(obj, "", {"network", "start"})
+    if "network" not in m:
+        raise InvalidInput("is required", field="network")
     if "start" not in m:
         raise InvalidStart("is required", field="start")
     net = parse_network(m["network"])

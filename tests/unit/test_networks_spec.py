@@ -97,3 +97,10 @@ def test_a_long_itinerary_keeps_its_head(monkeypatch):
     assert got["itinerary"] is None
     assert got["itinerary_length"] == got["crossings"] + 1 > 10
     assert got["itinerary_head"] == [1, 2, 4, 3, 1, 3, 4, 2, 1, 3]
+
+
+def test_a_spec_without_its_network_names_it():
+    with pytest.raises(InvalidInput) as info:
+        parse_query({"start": {"opening": "west", "offset": "1/2", "slope": "1"}}, kind="network")
+    assert info.value.field == "network"
+    assert info.value.message == "is required"
