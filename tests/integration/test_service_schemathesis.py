@@ -42,7 +42,12 @@ CONFIG = schemathesis.Config.from_dict({
     # again); the coverage phase aims at the largest steps and periods, which always do
     "operations": [{"include-path-regex": "^/v1/(prove|orbits)$",
                     "phases": {"coverage": {"enabled": False}},
-                    "generation": {"max-examples": 12}}],
+                    "generation": {"max-examples": 12}},
+                   # a network body can hold 5,000 rectangles: the coverage phase builds the
+                   # largest, and each is a parse that runs into its clock (a 422)
+                   {"include-path-regex": "^/v1/network/",
+                    "phases": {"coverage": {"enabled": False}},
+                    "generation": {"max-examples": 15}}],
 })
 
 APP = create_app(Settings(data_dir=DATA, workers=2, job_concurrency=1, sync_wall_s=1.0,
