@@ -28,6 +28,7 @@ from service.models import JOB_KINDS, MAX_BATCH
 from service.quick import QuickDecide
 from service.routes import router
 from service.routes_atlas import router as atlas_router
+from service.routes_network import router as network_router
 from service.tasks import versions
 
 __all__ = ["app", "create_app"]
@@ -91,6 +92,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.include_router(router)
     application.include_router(certify_router)
     application.include_router(atlas_router)
+    application.include_router(network_router)
     # outermost last: BodyLimit > Hygiene > ClientLimits > QuickDecide > the routes
     application.add_middleware(QuickDecide)  # inside Hygiene: the body is checked first
     application.add_middleware(ClientLimits, decides=chosen.client_decides,

@@ -114,13 +114,18 @@ class Service:
 
 _WARM = {"chain": {"lengths": ["5", "3"], "turns": ["right"]},
          "start": {"y0": "1/3", "slope": "3/2"}}
+_WARM_ALGEBRAIC = {"chain": {"lengths": ["5", "3"], "turns": ["right"]},
+                   "start": {"y0": "1/3", "slope": "2**(1/3)"}}
 
 
 def _warm(settings: Settings) -> None:
-    """Parse and decide a small spec once, with no clock, at start: the modules of the
-    quick path are imported before a request's millisecond clock runs (a first request
-    would otherwise pay for the imports, and overrun)."""
+    """Parse and decide small specs once, with no clock, at start: the modules of the
+    quick path, and sympy and FLINT for an algebraic slope that is not quadratic, are
+    imported before a request's clock runs.  A first request would otherwise pay for the
+    imports and overrun; and an import cut by a clock can leave a package half-loaded
+    for the life of the process."""
     from solver.answer import answer_json
     from solver.query import parse_query
 
-    answer_json(parse_query(_WARM, kind="decide", bounds=settings.bounds))
+    for spec in (_WARM, _WARM_ALGEBRAIC):
+        answer_json(parse_query(spec, kind="decide", bounds=settings.bounds))
