@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from service.errors import ErrorBody
+from service.models import JobKind
 from solver.verdicts import Verdict
 
 __all__ = [
@@ -148,7 +149,7 @@ class Job(BaseModel):
 
     id: str = Field(description="random and unguessable; the dedupe key is the sha256 of "
                                 "the canonical request, solver version and parameters")
-    kind: Literal["prove", "orbits", "partition", "decide"]
+    kind: JobKind
     status: Literal["queued", "running", "done", "failed", "cancelled"]
     attempts: int = Field(description="times a worker started it")
     created: str

@@ -18,7 +18,7 @@ a slope or velocity an algebraic expression such as ``"sqrt(2)"`` or ``"tan(pi/8
 from __future__ import annotations
 
 import re
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal, Union, get_args
 
 from pydantic import (
     BaseModel,
@@ -45,6 +45,7 @@ __all__ = [
     "CircularJointIn",
     "DecideJob",
     "HeightsSpecIn",
+    "JobKind",
     "OrbitsJob",
     "OrbitsRequest",
     "PartitionJob",
@@ -563,5 +564,7 @@ class DecideJob(BaseModel):
                               description="record up to this many bounce points")
 
 
-JOB_KINDS = frozenset({"prove", "orbits", "partition", "decide", "atlas", "guarantee"})
+JobKind = Literal["prove", "orbits", "partition", "decide", "atlas", "guarantee"]
+"""What runs as a job: the ``kind`` of a job's body and of its record."""
+JOB_KINDS = frozenset(get_args(JobKind))
 # JobRequest, the union of the job bodies, is in service.models_atlas (it adds the atlas's).
