@@ -23,6 +23,7 @@ from typing import Any
 
 from cli.exits import EXIT_INVALID, EXIT_OK
 from solver.errors import InvalidInput, PipeError
+from solver.jsonexact import loads
 
 __all__ = ["STDIO", "BadJSON", "answer_each", "each", "first_spec", "print_json", "read_specs",
            "read_text", "write_output"]
@@ -49,7 +50,7 @@ def read_specs(text: str) -> Iterator[object]:
     if not stripped:
         return
     try:
-        whole = json.loads(stripped)
+        whole = loads(stripped)
     except json.JSONDecodeError:
         whole = None
     else:
@@ -62,7 +63,7 @@ def read_specs(text: str) -> Iterator[object]:
         if not line.strip():
             continue
         try:
-            yield json.loads(line)
+            yield loads(line)
         except json.JSONDecodeError as exc:
             yield BadJSON(f"line {n} is not JSON: {exc.msg} (column {exc.colno})")
 

@@ -33,6 +33,7 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 from solver.budgets import DEFAULT_LIMITS, MAX_BUDGETS, MAX_LIMITS
+from solver.jsonexact import json_integer
 from solver.numbers.parse import MAX_TEXT_LENGTH
 from solver.query import MAX_ATLAS_CELLS, MAX_PERIOD, MAX_STEPS
 
@@ -113,26 +114,27 @@ def _checker(kind: str, pattern: str, integer: dict[str, Any] | None) -> Any:
     what = "a JSON integer or a number string" if integer is not None else "a number string"
 
     def check(value: object) -> int | str:
-        if isinstance(value, bool) or not isinstance(value, int | str):
-            raise PydanticCustomError("number_type", f"must be {kind}: {what}")
-        if isinstance(value, int):
+        whole = json_integer(value)  # 1.0 is a JSON Schema integer
+        if whole is not None:
             if integer is None:
                 raise PydanticCustomError("number_type", f"must be {kind}: {what}")
-            if not _integer_ok(value, integer):
+            if not _integer_ok(whole, integer):
                 raise PydanticCustomError("number_range", f"the integer is out of range "
                                                           f"({integer})")
-        else:
-            if not value:
-                raise PydanticCustomError("number_empty", "must not be empty")
-            if len(value) > MAX_TEXT_LENGTH:
-                raise PydanticCustomError(
-                    "number_too_long", f"the number text has more than {MAX_TEXT_LENGTH} "
-                                       "characters")
-            if not allowed.search(value):
-                raise PydanticCustomError(
-                    "number_characters", f"is not the text of {kind}: it contains a character "
-                                         "or a name it never uses, or an operator without an "
-                                         "operand")
+            return whole
+        if not isinstance(value, str):
+            raise PydanticCustomError("number_type", f"must be {kind}: {what}")
+        if not value:
+            raise PydanticCustomError("number_empty", "must not be empty")
+        if len(value) > MAX_TEXT_LENGTH:
+            raise PydanticCustomError(
+                "number_too_long", f"the number text has more than {MAX_TEXT_LENGTH} "
+                                   "characters")
+        if not allowed.search(value):
+            raise PydanticCustomError(
+                "number_characters", f"is not the text of {kind}: it contains a character "
+                                     "or a name it never uses, or an operator without an "
+                                     "operand")
         return value
 
     return check

@@ -25,6 +25,7 @@ Where each call runs:
 from __future__ import annotations
 
 import asyncio
+import re
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, Depends, Header, Path, Query, Request
@@ -52,6 +53,7 @@ from service.errors import (
     StoreUnavailable,
     from_validation,
 )
+from service.exactjson import ExactRoute
 from service.facade import Service
 from service.models import (
     FIVE_SEGMENTS,
@@ -78,6 +80,7 @@ from service.tasks import (
 from solver.answer import error_json
 from solver.budgets import DEFAULT_LIMITS, MAX_LIMITS
 from solver.errors import InvalidInput, PipeError
+from solver.jsonexact import exact_number
 from solver.query import (
     DecideQuery,
     OrbitsQuery,
@@ -89,7 +92,7 @@ from solver.spec import json_object
 
 __all__ = ["router"]
 
-router = APIRouter()
+router = APIRouter(route_class=ExactRoute)
 
 _Responses = dict[int | str, dict[str, Any]]
 _E404: _Responses = {404: {"model": ErrorBody,
@@ -146,13 +149,17 @@ async def _body(request: Request) -> Any:
         return None
 
 
+_DECIMAL = re.compile(r"-?[0-9]+(?:\.[0-9]+)?")
+
+
 def _options(request: Request, names: tuple[str, ...]) -> dict[str, object]:
-    """The query-string options, as integers where they are digits (parse_query checks)."""
+    """The query-string options, as exact numbers where they are decimals (``5`` and ``5.0``
+    are the integer 5, as FastAPI reads them too; parse_query checks)."""
     out: dict[str, object] = {}
     for name in names:
         text = request.query_params.get(name)
         if text is not None:
-            out[name] = int(text) if text.lstrip("-").isdigit() else text
+            out[name] = exact_number(text) if _DECIMAL.fullmatch(text) else text
     return out
 
 

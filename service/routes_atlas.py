@@ -14,13 +14,14 @@ from fastapi import APIRouter, Body, Request
 from fastapi.responses import JSONResponse
 
 from service.errors import ERROR_RESPONSES, ErrorBody
+from service.exactjson import ExactRoute
 from service.models_atlas import ATLAS_EXAMPLE, AtlasAnswer, AtlasRequest, GuaranteeAnswer
 from service.routes import _answer, _parsed
 from service.tasks import atlas_task
 
 __all__ = ["router"]
 
-router = APIRouter()
+router = APIRouter(route_class=ExactRoute)
 
 _E504: dict[int | str, dict[str, Any]] = {
     504: {"model": ErrorBody, "description": "the synchronous wall clock ran out; the worker "

@@ -35,10 +35,12 @@ import dataclasses
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
+from decimal import Decimal
 from typing import Any
 
 from solver.engine import DEFAULT_BUDGET, MAX_BUDGET
 from solver.errors import InvalidInput
+from solver.jsonexact import json_integer, shown
 
 __all__ = [
     "DEFAULT_BUDGETS",
@@ -60,14 +62,18 @@ def bounded_int(value: object, *, where: str, lo: int, hi: int, scope: str = "")
     >>> bounded_int(0, where="period", lo=1, hi=64)
     Traceback (most recent call last):
     solver.errors.InvalidInput: period: must be an integer in [1, 64] (got 0)
+    >>> bounded_int(4.0, where="period", lo=1, hi=64)   # JSON Schema's integer 4.0
+    4
     """
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise InvalidInput(f"must be an integer in [{lo}, {hi}]{scope} (got {value!r})",
+    whole = json_integer(value)
+    if whole is None:
+        got = shown(value) if isinstance(value, float | Decimal) else repr(value)
+        raise InvalidInput(f"must be an integer in [{lo}, {hi}]{scope} (got {got})",
                            field=where)
-    if not lo <= value <= hi:
-        raise InvalidInput(f"must be an integer in [{lo}, {hi}]{scope} (got {value})",
+    if not lo <= whole <= hi:
+        raise InvalidInput(f"must be an integer in [{lo}, {hi}]{scope} (got {whole})",
                            field=where)
-    return value
+    return whole
 
 
 @dataclass(frozen=True)

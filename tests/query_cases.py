@@ -62,6 +62,7 @@ HEADING = "must be 'up' or 'down' (got 'sideways')"
 START_KEYS = "unknown key (allowed: angle, heading, point, slope, velocity, y0)"
 SPEC_KEYS = "unknown key (allowed: chain, start)"
 ONE_SLOPE = "give exactly one of 'slope' and 'angle'"
+FRACTIONAL = "the JSON number {} is not an integer; give an exact string such as \"0.1\""
 
 CASES: tuple[Case, ...] = (
     # -- decide ------------------------------------------------------------------------------
@@ -92,6 +93,16 @@ CASES: tuple[Case, ...] = (
          error=("budget", f"must be an integer in [1, {MAX_CROSSINGS}] (got 'lots')")),
     Case("negative-trace", "decide", SPEC, {"trace": -1},
          error=("trace", "must be an integer in [0, 100000] (got -1)")),
+    # a JSON number with a zero fractional part is an integer (JSON Schema's reading)
+    Case("integral-float-lengths", "decide",
+         {"chain": {**CHAIN, "lengths": [5.0, 3.0]}, "start": SPEC["start"]},
+         check=lambda q: q.spec.chain.lengths == (mpq(5), mpq(3))),
+    Case("fractional-float-length", "decide",
+         {"chain": {**CHAIN, "lengths": [5.5, "3"]}, "start": SPEC["start"]},
+         error=("chain.lengths[0]", FRACTIONAL.format("5.5"))),
+    Case("fractional-float-slope", "decide",
+         {"chain": CHAIN, "start": {"y0": "1/3", "slope": 1.5}},
+         error=("start.slope", FRACTIONAL.format("1.5"))),
     # -- partition ---------------------------------------------------------------------------
     Case("good", "partition", NO_Y0, {"budget": 7}, check=lambda q: q.crossings == 7),
     Case("y0-given", "partition", SPEC, error=("start.y0", "must be absent for a partition")),
@@ -176,6 +187,15 @@ CASES: tuple[Case, ...] = (
          error=("method", "applies only with slope_range (a fixed slope finds its own depth)")),
     # -- orbits ------------------------------------------------------------------------------
     Case("good", "orbits", {"spec": NO_Y0, "period": 2}, check=lambda q: q.period == 2),
+    Case("integral-float-period", "orbits",
+         {"spec": {"chain": {**ONE, "lengths": [5.0]}, "start": {"slope": 1.0}},
+          "period": 2.0, "limits": {"timeout_ms": 2000.0}},
+         check=lambda q: (q.period, q.budgets.timeout_ms, q.spec.slope) == (2, 2000, 1)),
+    Case("fractional-period", "orbits", {"spec": NO_Y0, "period": 2.5},
+         error=("period", "must be an integer in [1, 64] (got 2.5)")),
+    Case("fractional-limit", "orbits", {"spec": NO_Y0, "period": 2, "limits": {"rlimit": 1e-3}},
+         error=("limits.rlimit", "must be an integer in [1, 2000000000] on this server "
+                                 "(got 0.001)")),
     Case("period-zero", "orbits", {"spec": NO_Y0, "period": 0},
          error=("period", "must be an integer in [1, 64] (got 0)")),
     Case("y0-given", "orbits", {"spec": SPEC, "period": 2},

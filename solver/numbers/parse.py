@@ -3,9 +3,11 @@
 Contract
 --------
 ``parse_rational(value, field=...) -> mpq``
-    An ``int`` (not ``bool``) or a string: an integer (``"-3"``), ``"p/q"``, an exact
-    decimal (``"0.1"`` is 1/10, ``"1e-3"`` is 1/1000), or ``+ - * /``, integer powers
-    ``**`` and parentheses over those (``"1/3+1/4"``, ``"2**-3"``).
+    An ``int`` (not ``bool``; a float or Decimal with a zero fractional part is that
+    integer, as JSON Schema reads ``1.0``: :mod:`solver.jsonexact`) or a string: an
+    integer (``"-3"``), ``"p/q"``, an exact decimal (``"0.1"`` is 1/10, ``"1e-3"`` is
+    1/1000), or ``+ - * /``, integer powers ``**`` and parentheses over those
+    (``"1/3+1/4"``, ``"2**-3"``).
 ``parse_algebraic(value, field=...) -> sympy.Expr``
     A real algebraic number: the above, plus rational powers (``"2**(1/3)"``),
     ``sqrt(x)``, ``cbrt(x)``, ``root(x, n)``, and ``tan``, ``sin``, ``cos`` at rational
@@ -45,12 +47,14 @@ from __future__ import annotations
 
 import ast
 import re
+from decimal import Decimal
 from functools import lru_cache
 from typing import TYPE_CHECKING, NoReturn
 
 from gmpy2 import mpq
 
 from solver.errors import InvalidNumber
+from solver.jsonexact import json_integer, shown
 
 if TYPE_CHECKING:
     import sympy
@@ -113,8 +117,9 @@ class _NotPiMultiple(Exception):
 
 def parse_rational(value: object, *, field: str) -> mpq:
     """Return the exact rational that ``value`` (an int or a number string) denotes."""
-    if isinstance(value, int) and not isinstance(value, bool):
-        return mpq(_small_int(value, field))
+    whole = json_integer(value)
+    if whole is not None:
+        return mpq(_small_int(whole, field))
     plain = _plain(value)
     if plain is not None:
         return plain
@@ -168,8 +173,9 @@ def parse_algebraic(value: object, *, field: str) -> sympy.Expr:
     """
     import sympy
 
-    if isinstance(value, int) and not isinstance(value, bool):
-        return sympy.Integer(_small_int(value, field))
+    whole = json_integer(value)
+    if whole is not None:
+        return sympy.Integer(_small_int(whole, field))
     if isinstance(value, str) and len(value) <= MAX_TEXT_LENGTH:
         return _parse_algebraic_text(value, field)
     return _parse_algebraic(value, field)
@@ -191,8 +197,9 @@ def parse_angle(value: object, *, field: str) -> sympy.Expr:
     The angle is ``c*pi`` with ``c`` rational, or ``atan(x)`` for a real algebraic
     ``x`` (whose tangent is ``x`` itself; the caller checks ``x > 0``).
     """
-    if isinstance(value, int) and not isinstance(value, bool):
-        value = str(_small_int(value, field))
+    whole = json_integer(value)
+    if whole is not None:
+        value = str(_small_int(whole, field))
     if isinstance(value, str) and len(value) <= MAX_TEXT_LENGTH:
         return _parse_angle_text(value, field)
     return _parse_angle(value, field)
@@ -239,9 +246,10 @@ def _text(value: object, field: str) -> str:
     """Check the type and length of ``value`` and return it stripped."""
     if isinstance(value, bool):
         raise InvalidNumber(f"expected a number, got the boolean {value!r}", field=field)
-    if isinstance(value, float):
+    if isinstance(value, float | Decimal):
         raise InvalidNumber(
-            f"the float {value!r} is not exact; give an exact string such as \"0.1\"",
+            f"the JSON number {shown(value)} is not an integer; give an exact string such "
+            "as \"0.1\"",
             field=field,
         )
     if not isinstance(value, str):

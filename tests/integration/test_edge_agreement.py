@@ -314,3 +314,21 @@ def test_a_good_map_or_search_is_parse_querys_answer_on_the_cli(cli, case: Case)
     hits = [json.loads(line) for line in out.splitlines()]
     assert hits
     assert {h["spec"]["start"]["heading"] for h in hits} <= set(query.headings)
+
+
+# -- JSON numbers are read from their text: 1.0 is an integer, 4.0000000000000001 is not ------
+
+@pytest.mark.parametrize(("text", "error"), [
+    ('{"spec": {"chain": {"lengths": [5.0]}, "start": {"slope": 1.0}}, "period": 2.0}', None),
+    ('{"spec": {"chain": {"lengths": [5]}, "start": {"slope": 1}}, "period": 4.0000000000000001}',
+     ("period", "must be an integer in [1, 64] (got 4.0000000000000001)")),
+    ('{"spec": {"chain": {"lengths": [1e400]}, "start": {"slope": 1}}, "period": 2}',
+     ("spec.chain.lengths[0]", "the integer has more than 60 digits (MAX_LITERAL_DIGITS)")),
+])
+def test_a_json_number_is_an_integer_exactly_when_its_text_is(client, text, error):
+    r = client.post("/v1/orbits", content=text, headers={"Content-Type": "application/json"})
+    if error is None:
+        assert r.status_code == 200, r.text
+    else:
+        assert r.status_code == 422, r.text
+        assert (r.json()["error"]["field"], r.json()["error"]["message"]) == error
