@@ -3,9 +3,12 @@
 Budgets are low (a small rlimit, short Z3 and wall-clock limits) so that every query ends
 quickly.  Two expectations are widened, each for a stated reason:
 
-* ``positive_data_acceptance`` also accepts 422: a schema can say what a number looks like,
-  not what it means (``0 < y0 < 1``, a simple polygon, an algebraic slope), so data that
-  fits the schema can still be invalid, and then it is a 422 that names the field;
+* ``positive_data_acceptance`` also accepts 422: a schema says a number text's syntax
+  (service.patterns) but not its value (``0 < y0 < 1``, a length's sign, an exponent within
+  MAX_POWER, the depth of its syntax tree), nor rules between members (k - 1 turns for k
+  lengths, a simple polygon, a free start's point inside the pipe, ``0 < A < B``), so data
+  that fits the schema can still be invalid, and then it is a 422 that names the field
+  (bench/schemathesis_strict.py measures how often, with nothing widened);
 * ``positive_data_acceptance`` and ``not_a_server_error`` also accept 504: a synchronous
   call that runs out of its wall clock answers 504 on purpose (documented on those
   routes).  It is never a 500.
