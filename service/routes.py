@@ -59,6 +59,7 @@ from service.errors import (
     StoreUnavailable,
     from_validation,
 )
+from service.exactjson import ExactRoute
 from service.facade import Service
 from service.inline import LOOP_COUNTS
 from service.models import (
@@ -90,6 +91,7 @@ from service.tasks import (
 from solver.answer import error_json
 from solver.budgets import DEFAULT_LIMITS, MAX_LIMITS
 from solver.errors import InvalidInput, PipeError
+from solver.jsonexact import exact_number
 from solver.query import (
     AtlasQuery,
     DecideQuery,
@@ -102,7 +104,7 @@ from solver.spec import json_object
 
 __all__ = ["router"]
 
-router = APIRouter()
+router = APIRouter(route_class=ExactRoute)
 
 _Responses = dict[int | str, dict[str, Any]]
 _E404: _Responses = {404: {"model": ErrorBody,
@@ -119,8 +121,10 @@ _E403: _Responses = {403: {"model": ErrorBody,
 _JOB = {"job_id": "$response.body#/id"}
 _JOB_LINKS = {"GetJob": {"operationId": "get_job", "parameters": _JOB,
                          "description": "the job's status and result"},
-              "CancelJob": {"operationId": "cancel_job", "parameters": _JOB,
-                            "description": "cancel the job"},
+              "CancelJob": {"operationId": "cancel_job",
+                            "parameters": {**_JOB,
+                                           "header.X-Pipechain-Token": "$response.body#/token"},
+                            "description": "cancel the job, with the token of its POST"},
               "GetJobQuery": {"operationId": "get_job_query", "parameters": _JOB,
                               "description": "the job's SMT-LIB2 query (404 for a partition, "
                                              "or before Z3 was given it)"}}
@@ -160,13 +164,17 @@ async def _body(request: Request) -> Any:
         return None
 
 
+_DECIMAL = re.compile(r"-?[0-9]+(?:\.[0-9]+)?")
+
+
 def _options(request: Request, names: tuple[str, ...]) -> dict[str, object]:
-    """The query-string options, as integers where they are digits (parse_query checks)."""
+    """The query-string options, as exact numbers where they are decimals (``5`` and ``5.0``
+    are the integer 5, as FastAPI reads them too; parse_query checks)."""
     out: dict[str, object] = {}
     for name in names:
         text = request.query_params.get(name)
         if text is not None:
-            out[name] = int(text) if text.lstrip("-").isdigit() else text
+            out[name] = exact_number(text) if _DECIMAL.fullmatch(text) else text
     return out
 
 

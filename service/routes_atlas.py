@@ -19,13 +19,14 @@ from fastapi.responses import JSONResponse, Response
 
 from service.decisions import until_disconnected
 from service.errors import ERROR_RESPONSES, ErrorBody
+from service.exactjson import ExactRoute
 from service.models_atlas import ATLAS_EXAMPLE, AtlasAnswer, AtlasRequest, GuaranteeAnswer
 from service.routes import _answer, _parsed, _service
 from service.tasks import atlas_task
 
 __all__ = ["router"]
 
-router = APIRouter()
+router = APIRouter(route_class=ExactRoute)
 
 _E504: dict[int | str, dict[str, Any]] = {
     504: {"model": ErrorBody, "description": "the synchronous wall clock ran out; the worker "
