@@ -3,12 +3,9 @@ from exactly what the server accepts (the OpenAPI issue's measure).
 
 ``schemathesis run URL/openapi.json --checks all --phases examples,coverage,fuzzing,stateful``
 on a fixed seed against a real server.  It reports the failures and warnings it finds; it is
-a measurement, not a test.  schemathesis reports one failure per operation and check, so a
-count of 8 is a floor: the ST202 failures left are rules no JSON Schema states (the number
-of turns against the number of lengths, a free start's point inside the pipe, 0 < A < B,
-and a number text's value: its sign or range, an integer exponent within MAX_POWER, the
-depth of its syntax tree).  The syntax of a number text (balanced parentheses, Python's
-literals) and float-valued integers (1.0) are no longer among them.
+a measurement, not a test (the remaining ST202 failures are rules a JSON Schema cannot
+state: the number of turns against the number of lengths, a free start's point inside the
+pipe, balanced parentheses, float-valued integers).
 """
 
 from __future__ import annotations

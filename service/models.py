@@ -32,7 +32,6 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from service.patterns import END, pattern
 from solver.budgets import DEFAULT_LIMITS, MAX_BUDGETS, MAX_LIMITS
 from solver.jsonexact import json_integer
 from solver.numbers.parse import MAX_TEXT_LENGTH
@@ -62,35 +61,42 @@ __all__ = [
 MAX_BATCH = 256          # specs in one POST /v1/decide:batch
 MAX_SEGMENTS = 1000      # segments of a chain over HTTP (the solver allows more)
 
-# -- number patterns: the whitelist parser's grammar (solver.numbers.parse) ---------------
+# -- number patterns: the whitelist parser's lexical grammar (solver.numbers.parse) ---------
 #
-# Each pattern is the parser's syntax for its field, written out by service.patterns: exact
-# for parentheses nested up to EXACT_DEPTH deep, and a superset past it (a property test
-# checks that a pattern and the parser agree on the syntax of random texts, both ways).
-# A guard in front rejects what a regular expression can see of a value: a lone zero, a
-# lone negative literal, a lone integer as a height.  What a pattern does not say (the caps
-# on parts, tree depth, powers and bits, a value's range or sign, a division by zero, a
-# transcendental value) is in each field's description, and answered with a 422 that names
-# the field.
+# Each pattern accepts every text that the parser accepts for its field (a property test
+# checks it), and rejects what a simple regular expression can see the parser reject: a
+# character or a name outside the whitelist and, for a rational, two operands without an
+# operator ("1 2") or an operator without an operand ("1+", "*2").  The parser strips the
+# whitespace that Python's str.strip() strips; inside, only spaces and tabs.  What a pattern
+# does not say (balanced parentheses, the caps on digits and nodes, a value's range or sign,
+# a division by zero, a transcendental value) is in each field's description, and answered
+# with a 422 that names the field.  The patterns have no nested or alternative repetitions:
+# a generator such as schemathesis's coverage phase must be able to build the longest text.
 
-_END = END
-RATIONAL_PATTERN = pattern(algebraic=False)
-ALGEBRAIC_PATTERN = pattern(algebraic=True)
+_END = r"[\t\n\v\f\r \x1c-\x1f\x85\xa0\u1680\u2000-\u200a\u2028\u2029\u202f\u205f\u3000]*"
+_NUM = r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+_TERM = rf"[-+( \t]*{_NUM}[) \t]*"
+RATIONAL_PATTERN = rf"^{_END}{_TERM}(?:(?:\*\*|[-+*/]){_TERM})*{_END}$"
+_FUNCTIONS = "sqrt|cbrt|root|tan|sin|cos"
+# a literal does not run into a digit, a dot or a letter ("1.5.5", "2pi")
+_LITERAL = rf"{_NUM}(?![0-9.A-Za-z_])"
+# and it holds a literal or pi (operators and spaces alone are an empty number)
+ALGEBRAIC_PATTERN = (rf"^(?=[\s\S]*(?:[0-9]|pi))"
+                     rf"{_END}(?:{_LITERAL}|[-+*/(), \t]|pi|{_FUNCTIONS})+{_END}$")
 # an angle is c*pi or atan(x): it names pi or atan, and is not pi alone
-ANGLE_PATTERN = pattern(algebraic=True, angle=True,
-                        guard=rf"(?!{_END}pi{_END}$)(?=[\s\S]*(?:pi|atan))")
+ANGLE_PATTERN = (rf"^(?!{_END}pi{_END}$)(?=[\s\S]*(?:pi|atan))"
+                 rf"{_END}(?:{_LITERAL}|[-+*/(), \t]|pi|atan|{_FUNCTIONS})+{_END}$")
 # y0 is in (0, 1): a lone integer never is, nor a lone decimal without a nonzero fraction
 # digit before any exponent.  (A JSON integer never is either: y0 is a string.)
-HEIGHT_PATTERN = pattern(algebraic=False, guard=(
-    rf"(?!{_END}(?:[0-9]+|[1-9][0-9]*\.[0-9]*|[0-9]*\.0*){_END}$)"))
+HEIGHT_PATTERN = (rf"^(?!{_END}(?:[0-9]+|[1-9][0-9]*\.[0-9]*|[0-9]*\.0*){_END}$)"
+                  + RATIONAL_PATTERN[1:])
 # a length and a slope are > 0, a velocity component is nonzero: a lone zero literal never
 # is, nor (for the positive ones) a lone literal with a minus sign
-_NUM = r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
 _ZERO = r"[+ \t]*(?:0+\.?0*|\.0+)(?:[eE][+-]?[0-9]+)?[ \t]*"
 _NEGATIVE = rf"[ \t]*-[ \t]*{_NUM}[ \t]*"
-LENGTH_PATTERN = pattern(algebraic=False, guard=rf"(?!{_END}(?:{_ZERO}|{_NEGATIVE}){_END}$)")
-SLOPE_PATTERN = pattern(algebraic=True, guard=rf"(?!{_END}(?:{_ZERO}|{_NEGATIVE}){_END}$)")
-NONZERO_PATTERN = pattern(algebraic=True, guard=rf"(?!{_END}(?:{_ZERO}){_END}$)")
+LENGTH_PATTERN = rf"^(?!{_END}(?:{_ZERO}|{_NEGATIVE}){_END}$)" + RATIONAL_PATTERN[1:]
+SLOPE_PATTERN = rf"^(?!{_END}(?:{_ZERO}|{_NEGATIVE}){_END}$)" + ALGEBRAIC_PATTERN[1:]
+NONZERO_PATTERN = rf"^(?!{_END}(?:{_ZERO}){_END}$)" + ALGEBRAIC_PATTERN[1:]
 
 
 def _integer_ok(value: int, bounds: dict[str, Any]) -> bool:
@@ -153,7 +159,7 @@ def _number(kind: str, pattern: str, description: str, example: str | None,
 
 _RATIONAL_TEXT = ("an integer, p/q, an exact decimal (0.1 is 1/10, 1e-3 is 1/1000), or "
                   "+ - * / and integer powers ** over those, with parentheses; at most 60 "
-                  "digits in a literal, 64 parts, 16 levels of the syntax tree")
+                  "digits in a literal, 64 parts, 16 levels")
 _ALGEBRAIC_TEXT = ("a real algebraic number: a rational, sqrt(x), cbrt(x), root(x, n), "
                    "rational powers such as 2**(1/3), tan/sin/cos at rational multiples of pi "
                    "(pi elsewhere only where it cancels); roots of negative numbers are "

@@ -338,7 +338,7 @@ class _Walker:
     # -- lexing and shape ----------------------------------------------------------------
 
     def _lex(self) -> None:
-        text, pos, last = self.text, 0, ""
+        text, pos = self.text, 0
         while pos < len(text):
             match = _TOKEN.match(text, pos)
             if match is None:
@@ -347,11 +347,6 @@ class _Walker:
                     self.fail("quotes are not allowed: a number is not a string")
                 self.fail(f"the character {char!r} is not allowed in a number")
             pos = match.end()
-            token = match.group()
-            if token == ")" and last == ",":
-                self.fail("a call has no trailing comma, as in root(5, 4)")
-            if not token.isspace():
-                last = token
             if match.group("number") and pos < len(text) and text[pos] in _RUNS_ON:
                 self.fail(
                     f"the number {match.group()!r} runs into {text[pos]!r}: write decimal"

@@ -1,11 +1,13 @@
 """schemathesis against the golden ``openapi.json``, in-process (ASGI), with bounded examples.
 
-Budgets are low (a small rlimit, short Z3 and wall-clock limits) so that every query ends
-quickly.  Two expectations are widened, each for a stated reason:
+Budgets are low (a small rlimit, short Z3 and wall-clock limits, ten examples per
+operation) so that every query ends quickly and the module fits in ``make test``.  Two
+expectations are widened, each for a stated reason:
 
-* ``positive_data_acceptance`` also accepts 422: a schema says a number text's syntax
-  (service.patterns) but not its value (``0 < y0 < 1``, a length's sign, an exponent within
-  MAX_POWER, the depth of its syntax tree), nor rules between members (k - 1 turns for k
+* ``positive_data_acceptance`` also accepts 422: a number text's pattern is looser than
+  the parser's grammar (balanced parentheses, say), and a schema says nothing of a number's
+  value (``0 < y0 < 1``, a length's sign, an exponent within MAX_POWER, the depth of its
+  syntax tree), nor of rules between members (k - 1 turns for k
   lengths, a simple polygon, a free start's point inside the pipe, ``0 < A < B``), so data
   that fits the schema can still be invalid, and then it is a 422 that names the field
   (bench/schemathesis_strict.py measures how often, with nothing widened);
@@ -40,17 +42,17 @@ CONFIG = schemathesis.Config.from_dict({
         "positive_data_acceptance": {"expected-statuses": ["2xx", "404", "422", "504"]},
         "not_a_server_error": {"expected-statuses": ["2xx", "3xx", "4xx", "504"]},
     },
-    "generation": {"max-examples": 30, "deterministic": True, "database": "none"},
+    "generation": {"max-examples": 10, "deterministic": True, "database": "none"},
     # a Z3 query may run into the 1 s wall clock (then its worker is killed and started
     # again); the coverage phase aims at the largest steps and periods, which always do
     "operations": [{"include-path-regex": "^/v1/(prove|orbits)$",
                     "phases": {"coverage": {"enabled": False}},
-                    "generation": {"max-examples": 12}},
+                    "generation": {"max-examples": 6}},
                    # a network body can hold 5,000 rectangles: the coverage phase builds the
                    # largest, and each is a parse that runs into its clock (a 422)
                    {"include-path-regex": "^/v1/network/",
                     "phases": {"coverage": {"enabled": False}},
-                    "generation": {"max-examples": 15}}],
+                    "generation": {"max-examples": 6}}],
 })
 
 APP = create_app(Settings(data_dir=DATA, workers=2, job_concurrency=1, sync_wall_s=1.0,
@@ -69,7 +71,7 @@ def _server():
 
 
 @SCHEMA.parametrize()
-@settings(max_examples=30, deadline=None, derandomize=True, database=None,
+@settings(max_examples=10, deadline=None, derandomize=True, database=None,
           suppress_health_check=list(HealthCheck))
 def test_the_api_keeps_its_schema(case):
     case.call_and_validate()

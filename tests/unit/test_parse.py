@@ -303,7 +303,7 @@ def test_rejection_messages_say_why(parser: Parser, value: object, fragment: str
         (parse_rational, "1e61", "MAX_LITERAL_DIGITS"),
         (parse_rational, "+".join(["1"] * 40), "MAX_NODES"),
         (parse_rational, "-" * 20 + "1", "MAX_DEPTH"),
-        (parse_algebraic, "-" * 20 + "sqrt(2)", "MAX_DEPTH"),
+        (parse_algebraic, "sqrt(" * 17 + "2" + ")" * 17, "MAX_DEPTH"),
         (parse_rational, "10**10**10", "MAX_POWER"),
         (parse_algebraic, "10**10**10", "MAX_POWER"),
         (parse_algebraic, "2**(65/2)", "MAX_POWER"),

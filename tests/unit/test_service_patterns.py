@@ -3,9 +3,7 @@ text that the parser accepts for its field, and it rejects what a regex can see 
 
 from __future__ import annotations
 
-import ast
 import re
-from unittest import mock
 
 import pytest
 from hypothesis import given, settings
@@ -20,9 +18,7 @@ from service.models import (
     RATIONAL_PATTERN,
     SLOPE_PATTERN,
 )
-from service.patterns import EXACT_DEPTH, pattern
 from solver.errors import InvalidNumber
-from solver.numbers import parse as parse_mod
 from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
 from tests.budget import examples
 
@@ -87,80 +83,3 @@ def test_patterns_accept_and_reject(pattern, good, bad):
         assert re.search(pattern, text), text
     for text in bad:
         assert not re.search(pattern, text), text
-
-
-# -- the grammar's patterns and the parser agree on the syntax, both ways -----------------
-
-# (no token of 60 digits: a literal with a point whose two sides hold more than 60 digits
-# together is the one lexical rule the patterns leave to the description)
-SYNTAX_TOKENS = ["0", "1", "7", "00", "07", "0.5", ".5", "1.", "1e3", "2E-1", "1e61", "1e060",
-                 "1" * 61, "1j", "+", "-", "*", "/", "**", "(", ")", "(", ")", ",", " ", "\t",
-                 "pi", "sqrt", "cbrt", "root", "tan", "atan", "e", "x", ".", "\n", "="]
-syntax_texts = st.lists(st.sampled_from(SYNTAX_TOKENS), min_size=1, max_size=14).map("".join)
-NEED = {"rational": parse_mod._NEED_RATIONAL, "algebraic": parse_mod._NEED_ALGEBRAIC,
-        "angle": parse_mod._NEED_ANGLE}
-GRAMMAR = {"rational": pattern(algebraic=False), "algebraic": pattern(algebraic=True),
-           "angle": pattern(algebraic=True, angle=True)}
-
-
-def _syntax_ok(kind: str, text: str) -> bool:
-    """Whether the parser's syntax stage takes ``text`` for ``kind`` (lexing, Python's
-    parser, the whitelist of nodes, names and calls), leaving out the caps on parts and tree
-    depth, which no pattern states; a rational has no name and no call."""
-    stripped = text.strip()
-    if not stripped:
-        return False
-    try:
-        with mock.patch.multiple(parse_mod, MAX_NODES=10**6, MAX_DEPTH=10**6):
-            walker = parse_mod._Walker(stripped, "f", NEED[kind])
-    except InvalidNumber:
-        return False
-    if kind == "rational":
-        return not any(isinstance(n, ast.Name | ast.Call) for n in ast.walk(walker.body))
-    return True
-
-
-def _parens(text: str) -> int:
-    depth = deepest = 0
-    for char in text:
-        depth += {"(": 1, ")": -1}.get(char, 0)
-        deepest = max(deepest, depth)
-    return deepest
-
-
-@pytest.mark.parametrize("kind", sorted(GRAMMAR))
-@settings(max_examples=examples(1500), deadline=None)
-@given(text=syntax_texts)
-def test_a_grammar_pattern_is_the_parsers_syntax(kind, text):
-    """Exact to EXACT_DEPTH nested parentheses; deeper, the pattern takes at least what the
-    parser takes."""
-    matches, parses = bool(re.search(GRAMMAR[kind], text)), _syntax_ok(kind, text)
-    if _parens(text) <= EXACT_DEPTH:
-        assert matches == parses, text
-    else:
-        assert matches or not parses, text
-
-
-@pytest.mark.slow  # drawing from a pattern of thousands of characters takes ~0.2 s a text
-@pytest.mark.parametrize("kind", sorted(GRAMMAR))
-@settings(max_examples=examples(40), deadline=None)
-@given(data=st.data())
-def test_what_the_pattern_generates_the_parser_reads(kind, data):
-    """The other way round: texts drawn from the pattern itself (as a schema generator
-    draws them) pass the parser's syntax stage."""
-    text = data.draw(st.from_regex(GRAMMAR[kind]).filter(lambda t: len(t) <= 256))
-    assert _syntax_ok(kind, text), text
-
-
-def test_parentheses_past_the_exact_depth_are_read_loosely():
-    deep = "(" * 8 + "1" + ")" * 8
-    assert parse_rational(deep, field="f") == 1
-    assert re.search(RATIONAL_PATTERN, deep)
-    assert re.search(RATIONAL_PATTERN, "(" * EXACT_DEPTH + "(1))" + ")" * EXACT_DEPTH)
-    assert not re.search(RATIONAL_PATTERN, "(" * (EXACT_DEPTH - 1) + "(1))" + ")" * EXACT_DEPTH)
-
-
-def test_a_call_has_no_trailing_comma():
-    assert not re.search(ALGEBRAIC_PATTERN, "sqrt(2,)")
-    with pytest.raises(InvalidNumber, match="trailing comma"):
-        parse_algebraic("sqrt(2,)", field="f")
