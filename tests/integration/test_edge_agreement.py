@@ -319,7 +319,9 @@ def test_a_good_map_or_search_is_parse_querys_answer_on_the_cli(cli, case: Case)
 # -- JSON numbers are read from their text: 1.0 is an integer, 4.0000000000000001 is not ------
 
 @pytest.mark.parametrize(("text", "error"), [
-    ('{"spec": {"chain": {"lengths": [5.0]}, "start": {"slope": 1.0}}, "period": 2.0}', None),
+    # accepted: the orbit search runs in a Z3 worker process
+    pytest.param('{"spec": {"chain": {"lengths": [5.0]}, "start": {"slope": 1.0}}, '
+                 '"period": 2.0}', None, marks=pytest.mark.processes),
     ('{"spec": {"chain": {"lengths": [5]}, "start": {"slope": 1}}, "period": 4.0000000000000001}',
      ("period", "must be an integer in [1, 64] (got 4.0000000000000001)")),
     ('{"spec": {"chain": {"lengths": [1e400]}, "start": {"slope": 1}}, "period": 2}',
