@@ -223,28 +223,30 @@ async def decide_one(spec: Annotated[SpecIn, Body(examples=[FIVE_SEGMENTS])], re
     return JSONResponse(answer)
 
 
-async def _decide_item(service: Service, item: Any, index: int, options: dict[str, object],
-                       asked: int | None, deadline: float) -> dict[str, Any]:
-    """One spec of a batch: its capped decision, or its error in its place."""
+async def batch_item(service: Service, item: Any, *, kind: str, spec: TypeAdapter[Any],
+                     decide: Any, options: dict[str, object], asked: int | None,
+                     deadline: float) -> dict[str, Any]:
+    """One spec of a batch (chains here, networks in routes_network): its capped decision
+    by ``decide``, or its error in its place, within what is left of the batch's clock."""
     loop = asyncio.get_running_loop()
+    wall = service.settings.decide_wall_s
     try:
-        query = await parse_bounded(service, item, kind="decide", options=dict(options))
-        _SPEC.validate_python(item)
-        assert isinstance(query, DecideQuery)
+        query = await parse_bounded(service, item, kind=kind, options=dict(options))
+        spec.validate_python(item)
         left = deadline - loop.time()
         if left <= 0:
-            raise DeadlineExceeded(f"the batch's wall clock of {service.settings.decide_wall_s:g}"
-                                   " s (PIPECHAIN_DECIDE_WALL_S) ran out before this spec")
-        return await asyncio.wait_for(
-            decide_bounded(service, query, item, wall_s=left, trace_asked=asked), left + 1.0)
+            raise DeadlineExceeded(f"the batch's wall clock of {wall:g} s "
+                                   "(PIPECHAIN_DECIDE_WALL_S) ran out before this spec")
+        answer: dict[str, Any] = await asyncio.wait_for(
+            decide(service, query, item, wall_s=left, trace_asked=asked), left + 1.0)
+        return answer
     except ValidationError as exc:
         return error_json(from_validation(exc.errors()))
     except PipeError as exc:
         return error_json(exc)
     except TimeoutError:
         return error_json(DeadlineExceeded(
-            f"the batch's wall clock of {service.settings.decide_wall_s:g} s "
-            "(PIPECHAIN_DECIDE_WALL_S) ran out"))
+            f"the batch's wall clock of {wall:g} s (PIPECHAIN_DECIDE_WALL_S) ran out"))
 
 
 @router.post("/v1/decide:batch", tags=["decide"], summary=f"Decide up to {MAX_BATCH} specs",
@@ -260,8 +262,10 @@ async def decide_batch(
     options: dict[str, object] = {"budget": budget, "trace": trace}
     asked = clamp_trace(service, options)
     deadline = asyncio.get_running_loop().time() + service.settings.decide_wall_s
-    work = asyncio.gather(*(_decide_item(service, item, n, options, asked, deadline)
-                            for n, item in enumerate(specs)))
+    work = asyncio.gather(*(batch_item(service, item, kind="decide", spec=_SPEC,
+                                       decide=decide_bounded, options=options, asked=asked,
+                                       deadline=deadline)
+                            for item in specs))
     results = await until_disconnected(request, work)
     limit = service.settings.max_batch_bytes
     size = 0

@@ -23,11 +23,11 @@ from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, Query, Request
 from fastapi.responses import JSONResponse, Response
-from pydantic import TypeAdapter, ValidationError
+from pydantic import TypeAdapter
 
 from service.caps import batch_overflow, cap_decision, json_size
-from service.decisions import clamp_trace, parse_bounded, until_disconnected
-from service.errors import ERROR_RESPONSES, DeadlineExceeded, ErrorBody, from_validation
+from service.decisions import clamp_trace, until_disconnected
+from service.errors import ERROR_RESPONSES, ErrorBody
 from service.facade import Service
 from service.inline import InlineOverrun
 from service.models import MAX_BATCH
@@ -38,11 +38,10 @@ from service.models_network import (
     NetworkBatchAnswer,
     NetworkSpecIn,
 )
-from service.routes import DEFAULT_BUDGET, Budget, Trace, _parsed
+from service.routes import DEFAULT_BUDGET, Budget, Trace, _parsed, batch_item
 from service.tasks import WorkerTask
-from solver.answer import answer_json, error_json
+from solver.answer import answer_json
 from solver.budgets import MAX_LIMITS
-from solver.errors import PipeError
 from solver.networks.engine import OpeningStart
 from solver.networks.render import RENDER_TRACE
 from solver.numbers.algebraic import Algebraic
@@ -103,30 +102,6 @@ async def network_decide(
     return JSONResponse(answer)
 
 
-async def _decide_item(service: Service, item: Any, options: dict[str, object],
-                       asked: int | None, deadline: float) -> dict[str, Any]:
-    """One spec of a batch: its capped decision, or its error in its place."""
-    loop = asyncio.get_running_loop()
-    wall = service.settings.decide_wall_s
-    try:
-        query = await parse_bounded(service, item, kind="network", options=dict(options))
-        _SPEC.validate_python(item)
-        assert isinstance(query, NetworkDecideQuery)
-        left = deadline - loop.time()
-        if left <= 0:
-            raise DeadlineExceeded(f"the batch's wall clock of {wall:g} s "
-                                   "(PIPECHAIN_DECIDE_WALL_S) ran out before this spec")
-        return await asyncio.wait_for(
-            _decide(service, query, item, wall_s=left, trace_asked=asked), left + 1.0)
-    except ValidationError as exc:
-        return error_json(from_validation(exc.errors()))
-    except PipeError as exc:
-        return error_json(exc)
-    except TimeoutError:
-        return error_json(DeadlineExceeded(
-            f"the batch's wall clock of {wall:g} s (PIPECHAIN_DECIDE_WALL_S) ran out"))
-
-
 @router.post("/v1/network/decide:batch", tags=["decide"],
              summary=f"Decide up to {MAX_BATCH} network specs",
              responses={200: {"model": NetworkBatchAnswer}, **ERROR_RESPONSES})
@@ -142,7 +117,9 @@ async def network_decide_batch(
     options: dict[str, object] = {"budget": budget, "trace": trace}
     asked = clamp_trace(service, options)
     deadline = asyncio.get_running_loop().time() + service.settings.decide_wall_s
-    work = asyncio.gather(*(_decide_item(service, item, options, asked, deadline)
+    work = asyncio.gather(*(batch_item(service, item, kind="network", spec=_SPEC,
+                                       decide=_decide, options=options, asked=asked,
+                                       deadline=deadline)
                             for item in specs))
     results = await until_disconnected(request, work)
     limit = service.settings.max_batch_bytes
