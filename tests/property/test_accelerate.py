@@ -22,6 +22,7 @@ from solver.engine.accelerate import run_accelerated
 from solver.engine.itinerary import Itinerary, ItineraryBuilder, _drop_first
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
+from tests.budget import examples
 from tests.chains import SURDS, chains, surd_expr
 
 JUMPS = {"specs": 0, "jumps": 0, "rerun": 0, "both_undecided": 0}
@@ -88,7 +89,7 @@ def repeating_slopes(draw):
     return r if kind else 1 / r
 
 
-@settings(max_examples=1500, deadline=None)
+@settings(max_examples=examples(1500), deadline=None)
 @given(chains(), repeating_slopes(), st.fractions(0, 1, max_denominator=40),
        st.sampled_from(["up", "down"]), st.sampled_from([100_000, 50, 7]))
 def test_entrance_starts_agree(chain, slope_expr, y0, heading, budget):
@@ -98,7 +99,7 @@ def test_entrance_starts_agree(chain, slope_expr, y0, heading, budget):
     assert_same(chain, EntranceStart(as_number(mpq(y0), field), slope, heading), budget)
 
 
-@settings(max_examples=1000, deadline=None)
+@settings(max_examples=examples(1000), deadline=None)
 @given(chains(coarse=True), st.sampled_from([1, 2, 3, 5]), st.integers(1, 120),
        st.sampled_from([Fraction(1, 2), Fraction(1, 3), Fraction(2, 3), Fraction(1, 4),
                         Fraction(3, 4), Fraction(1, 6)]),
@@ -109,7 +110,7 @@ def test_corner_rich_chains_agree(chain, p, q, y0, heading, invert):
     assert_same(chain, EntranceStart(mpq(y0), slope, heading))
 
 
-@settings(max_examples=1000, deadline=None)
+@settings(max_examples=examples(1000), deadline=None)
 @given(chains(), st.integers(1, 200), st.integers(1, 3), st.booleans(),
        st.integers(1, 12), st.integers(1, 12),
        st.sampled_from([(1, 1), (1, -1), (-1, 1), (-1, -1)]))
@@ -122,7 +123,7 @@ def test_free_starts_agree(chain, q, p, invert, fu13, fw13, signs):
     assert_same(chain, FreeStart((x, y), (signs[0] * s, mpq(signs[1]))))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.integers(2, 12), st.sampled_from([(2,), (3, 2), (5, 2), (3, 4), (2, 5, 3)]),
        st.integers(20, 400), st.integers(1, 39), st.sampled_from(["up", "down"]))
 def test_staircases_agree(k, pattern, q, y40, heading):
@@ -241,7 +242,7 @@ def test_nested_jumps_on_staircases():
         assert stats["steps"] < got.crossings / 100
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(st.integers(6, 40), st.sampled_from([(2,), (3, 2), (2, 2, 3, 3), (5, 2)]),
        st.integers(50, 600), st.integers(1, 39), st.sampled_from(["up", "down"]),
        st.booleans(), st.integers(0, 60), st.sampled_from([3, 5, 7]))
@@ -323,7 +324,7 @@ def _build(ops, b):
     return b
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.lists(legs_st, max_size=2), builder_ops(depth=3))
 def test_nested_itinerary_expands_like_the_engine(prefix, ops):
     """Nested runs (repeats of repeats, shifted) expand, index and serialise to the legs
@@ -343,7 +344,7 @@ def test_nested_itinerary_expands_like_the_engine(prefix, ops):
 
 
 @pytest.mark.slow
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=examples(12), deadline=None)
 @given(st.sampled_from(["2**(1/3)", "1+sqrt(2)", "1/(1+sqrt(2))", "tan(pi/7)",
                         "sqrt(2)/100"]),
        st.sampled_from([(mpq(5, 2), mpq(3, 2)), (mpq(3, 2), mpq(3)), (mpq(2),)]),
@@ -387,7 +388,7 @@ def test_the_budget_counts_exact_steps():
     assert got.crossings > 1000 > stats["work"]
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(st.integers(3, 40), st.sampled_from([(2,), (mpq(3, 2), 3), (mpq(5, 2), mpq(3, 2))]),
        st.sampled_from(["sqrt(2)/1000", "sqrt(2)/100", "(1+sqrt(5))/200", "1/(100*sqrt(3))"]),
        st.integers(1, 39), st.sampled_from(["up", "down"]), st.integers(5, 400))
