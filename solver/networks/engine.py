@@ -52,6 +52,7 @@ import math
 from bisect import bisect_right
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import partial
 
 from gmpy2 import mpq
 
@@ -61,6 +62,7 @@ from solver.errors import EngineInvariant, InvalidStart
 from solver.networks.cells import OPENING, TOP, Cell
 from solver.networks.model import Network
 from solver.numbers.exact import Algebraic, Number, as_rational
+from solver.symbolic import Affine
 
 __all__ = ["DEFAULT_BUDGET", "ITINERARY_CAP", "NetworkDecision", "OpeningStart", "event_bound",
            "run_network"]
@@ -172,7 +174,9 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
     cells = cells_of(net)
     c, x, y, sx, sy, a = _initial_state(net, cells, start)
     rational = not isinstance(a, Algebraic)
-    corners = net.corners
+    symbolic = isinstance(start, OpeningStart) and type(start.offset) is Affine
+    is_corner = (partial(_symbolic_corner, net.corners, *net.corner_lines) if symbolic
+                 else partial(_is_corner, net.corners))
     walk = _Walk(itinerary=[c + 1], trace_cap=trace_cap)
     seen: dict[tuple[object, ...], int] | None = None
     guard: int | None = None
@@ -181,7 +185,10 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
     if isinstance(start, FreeStart):
         seen = {}
     elif rational:
-        dens = [int(start.offset.denominator)]  # type: ignore[union-attr]
+        # a symbolic offset (solver.networks.partition) takes the branches of its
+        # representative, so the representative's bound holds for its run
+        offset = start.offset.v if symbolic else start.offset  # type: ignore[union-attr]
+        dens = [int(offset.denominator)]  # type: ignore[union-attr]
         guard = event_bound(net, cells, a, *dens)  # type: ignore[arg-type]
 
     def finish(outcome: Outcome, px: Number, py: Number, name: str | None = None,
@@ -210,7 +217,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
             w, tau, n = fold((x - cell.xa) / width, sx, d0 / width)
             walk.touches(n, _side_touches(cell, x, y, sx, sy, a, run))
             px, py, sx = cell.xa + w * width, (cell.yb if sy > 0 else cell.ya), tau
-            if _is_corner(corners, px, py):
+            if is_corner(px, py):
                 return finish(Outcome.CORNER, px, py)
             edge = TOP if sy > 0 else 0
             piece = _piece_at(cell, edge, px)
@@ -235,7 +242,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
             walk.touches(j, _line_touches(cell, x, sx, sy, d0, ha))
             px = x + d if sx > 0 else x - d
             py = cell.yb if edge == TOP else cell.ya
-            if _is_corner(corners, px, py):
+            if is_corner(px, py):
                 return finish(Outcome.CORNER, px, py)
             sy = 1 if edge == TOP else -1
             if kind == OPENING:
@@ -256,7 +263,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
             py = cell.ya + w * height
             px = side_x
             if w == 0 or w == 1:
-                if _is_corner(corners, px, py):
+                if is_corner(px, py):
                     return finish(Outcome.CORNER, px, py)
                 raise EngineInvariant("a cell corner that is no polygon corner sits on a wall")
             name = cell.right if sx > 0 else cell.left
@@ -357,6 +364,43 @@ def _piece_at(cell: Cell, edge: int, x: Number) -> tuple[mpq, mpq, int, object] 
         if x <= piece[1]:
             return piece
     return None
+
+
+def _symbolic_corner(corners: frozenset[tuple[mpq, mpq]],
+                     rows: dict[mpq, list[mpq]], columns: dict[mpq, list[mpq]],
+                     x: Number | Affine, y: Number | Affine) -> bool:
+    """:func:`_is_corner` for a point that may move with a symbolic offset.
+
+    An event point lies on a horizontal line (``y`` fixed) or a vertical one (``x``
+    fixed).  A moving coordinate is placed among the corners of its line by bisection,
+    which compares it with its two neighbours: :class:`~solver.symbolic.Validity` keeps
+    each comparison strict on the whole interval (an equality at the representative
+    raises :class:`~solver.symbolic.Degenerate`), so no offset of the interval meets a
+    corner there.
+    """
+    fx, vx = _fixed(x)
+    fy, vy = _fixed(y)
+    if fx and fy:
+        return _is_corner(corners, vx, vy)
+    if not (fx or fy):
+        raise EngineInvariant("an event point moves in both coordinates")
+    if fy:
+        bisect_right(rows.get(vy, ()) if vy is not None else (), x)  # type: ignore[arg-type]
+    else:
+        bisect_right(columns.get(vx, ()) if vx is not None else (), y)  # type: ignore[arg-type]
+    return False
+
+
+def _fixed(c: Number | Affine) -> tuple[bool, Number | None]:
+    """Whether ``c`` is constant over the interval, and then its rational value (None
+    for an irrational one: no corner has it)."""
+    if type(c) is Affine:
+        if c.b:
+            return False, None
+        c = c.v
+    if isinstance(c, Algebraic):
+        return True, as_rational(c)
+    return True, c
 
 
 def _is_corner(corners: frozenset[tuple[mpq, mpq]], x: Number, y: Number) -> bool:

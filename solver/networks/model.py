@@ -267,6 +267,20 @@ class Network:
         return frozenset(out)
 
     @cached_property
+    def corner_lines(self) -> tuple[dict[mpq, list[mpq]], dict[mpq, list[mpq]]]:
+        """The corners by line: ``rows[y]`` the sorted ``x`` of the corners at height
+        ``y``, ``columns[x]`` the sorted ``y`` of those at ``x`` (the partition's corner
+        test, :mod:`solver.networks.partition`)."""
+        rows: dict[mpq, list[mpq]] = {}
+        columns: dict[mpq, list[mpq]] = {}
+        for x, y in self.corners:
+            rows.setdefault(y, []).append(x)
+            columns.setdefault(x, []).append(y)
+        for line in (*rows.values(), *columns.values()):
+            line.sort()
+        return rows, columns
+
+    @cached_property
     def denominator_lcm(self) -> int:
         """The lcm of every coordinate's denominator: scaling by it makes the data integral."""
         g = 1
