@@ -33,9 +33,12 @@ from solver.networks.model import MAX_OPENINGS, MAX_RECTANGLES
 
 __all__ = [
     "NETWORK_EXAMPLE",
+    "NETWORK_PARTITION_EXAMPLE",
     "RING_EXAMPLE",
     "NetworkAnswer",
     "NetworkBatchAnswer",
+    "NetworkHeightsSpecIn",
+    "NetworkPartitionAnswer",
     "NetworkSpecIn",
 ]
 
@@ -47,6 +50,9 @@ RING_EXAMPLE: dict[str, Any] = {
         {"name": "in", "side": "south", "offset": "1", "size": "1"},
         {"name": "out", "side": "north", "offset": "4", "size": "1"}]}},
     "start": {"opening": "in", "offset": "1/3", "slope": "3/2"}}
+NETWORK_PARTITION_EXAMPLE: dict[str, Any] = {
+    "network": {"t_junction": {"bar": "5", "stem": "2", "at": "2"}},
+    "start": {"opening": "west", "slope": "3/2", "heading": "up"}}
 
 _RATIONAL = ("an exact rational: an integer, p/q, an exact decimal, or + - * / and integer "
              "powers ** over those")
@@ -274,3 +280,90 @@ class NetworkBatchAnswer(BaseModel):
     model_config = ConfigDict(extra="allow")
 
     results: list[NetworkAnswer | ErrorBody]
+
+
+class OpeningDirectionIn(BaseModel):
+    """All the offsets of an opening: its name, a slope and a heading."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [NETWORK_PARTITION_EXAMPLE["start"]]})
+
+    opening: Name
+    slope: Slope
+    heading: Heading = "up"
+
+
+class OpeningAngleDirectionIn(BaseModel):
+    """All the offsets of an opening, with an angle instead of a slope."""
+
+    model_config = _FORBID
+
+    opening: Name
+    angle: Angle
+    heading: Heading = "up"
+
+
+def _direction_tag(value: Any) -> str:
+    if isinstance(value, BaseModel):
+        value = value.model_dump(exclude_unset=True)
+    return "angle" if isinstance(value, dict) and "angle" in value and "slope" not in value \
+        else "slope"
+
+
+OpeningDirection = Annotated[Union[Annotated[OpeningDirectionIn, Tag("slope")],
+                                   Annotated[OpeningAngleDirectionIn, Tag("angle")]],
+                             Discriminator(_direction_tag)]
+
+
+class NetworkHeightsSpecIn(BaseModel):
+    """A network and an opening start without ``offset``: a partition is over all of the
+    opening's offsets."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [NETWORK_PARTITION_EXAMPLE]})
+
+    network: NetworkIn
+    start: OpeningDirection
+
+
+class NetworkIntervalOut(BaseModel):
+    """An open interval of offsets with one outcome and one opening reached."""
+
+    model_config = ConfigDict(extra="allow", populate_by_name=True)
+
+    from_: str = Field(alias="from", description="exact low end")
+    to: str = Field(description="exact high end")
+    from_float: float
+    to_float: float
+    outcome: OutcomeName
+    opening: str | None = Field(description="the opening reached (exit, returned), else null")
+    bounces: list[int] = Field(description="[fewest, most] bounces over the interval")
+    itinerary: list[int] = Field(description="the cells visited from one offset of it")
+    itineraries: int = Field(description="distinct itineraries merged into the interval")
+
+
+class NetworkPartitionPoint(NetworkAnswer):
+    """A single offset between intervals (a corner, or a change of outcome or opening):
+    the network decision there."""
+
+    offset: str
+    offset_float: float
+
+
+class NetworkPartitionAnswer(BaseModel):
+    """The exact partition of an opening's offsets ``(0, size)``: maximal open intervals
+    of one outcome and opening reached, and the points between them."""
+
+    model_config = ConfigDict(extra="allow")
+
+    opening: str
+    size: str = Field(description="the opening's size: the offsets are (0, size)")
+    intervals: list[NetworkIntervalOut]
+    points: list[NetworkPartitionPoint]
+    measure: dict[str, str] = Field(description="exact total length of each outcome")
+    measure_float: dict[str, float]
+    measure_by_opening: dict[str, str] = Field(description="exact total length of the "
+                                                           "offsets reaching each opening")
+    pieces: int = Field(description="pieces before merging, a measure of the work")
+    budget: dict[str, int] | None = Field(default=None, description="the events allowed to "
+                                          "each piece (an irrational slope)")

@@ -14,6 +14,10 @@ with the CLI's field and message.  The limits are those of ``/v1/decide``:
   one size cap (``max_batch_bytes``); a spec past either gets its error in its place;
 * a picture is drawn in a worker within the synchronous wall clock (the decision with
   its trace, then :func:`solver.networks.render.network_svg`).
+
+``POST /v1/network/partition`` takes a network spec whose start has no ``offset`` (kind
+``network_partition``) and answers :func:`solver.networks.partition.network_partition_json`,
+computed in a worker within the synchronous wall clock and cached, as ``/v1/partition``.
 """
 
 from __future__ import annotations
@@ -33,12 +37,15 @@ from service.inline import InlineOverrun
 from service.models import MAX_BATCH
 from service.models_network import (
     NETWORK_EXAMPLE,
+    NETWORK_PARTITION_EXAMPLE,
     RING_EXAMPLE,
     NetworkAnswer,
     NetworkBatchAnswer,
+    NetworkHeightsSpecIn,
+    NetworkPartitionAnswer,
     NetworkSpecIn,
 )
-from service.routes import DEFAULT_BUDGET, Budget, Trace, _parsed, batch_item
+from service.routes import DEFAULT_BUDGET, Budget, Trace, _answer, _parsed, batch_item
 from service.tasks import WorkerTask
 from solver.answer import answer_json
 from solver.budgets import MAX_LIMITS
@@ -130,6 +137,23 @@ async def network_decide_batch(
         size += json_size(item) + 1
         out.append(item)
     return JSONResponse({"results": out})
+
+
+@router.post("/v1/network/partition", tags=["queries"],
+             summary="Partition the offsets of an opening by outcome and opening reached",
+             responses={200: {"model": NetworkPartitionAnswer}, **ERROR_RESPONSES, **_E504})
+async def network_partition(
+    spec: Annotated[NetworkHeightsSpecIn, Body(examples=[NETWORK_PARTITION_EXAMPLE])],
+    request: Request, parsed: Annotated[Any, _parsed("network_partition", ("budget",))],
+    budget: Budget = DEFAULT_BUDGET,
+) -> JSONResponse:
+    """The same JSON as ``pipechain partition`` on a network spec without ``offset``:
+    maximal open intervals of offsets with one outcome and opening, and the points
+    between."""
+    query, body, _ = parsed
+    params: dict[str, Any] = {"budget": query.events}
+    task = WorkerTask("partition", {"spec": body, **params}, {"network_spec": body}, params)
+    return await _answer(request, task)
 
 
 RenderTrace = Annotated[int, Query(ge=0, le=MAX_LIMITS.trace,

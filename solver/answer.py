@@ -151,6 +151,12 @@ def answer_json(query: Query) -> dict[str, Any]:
 
         return network_decision_json(run_network(query.spec.network, query.spec.start,
                                                  budget=query.events, trace_cap=query.trace))
+    if isinstance(query, q.NetworkPartitionQuery):
+        from solver.networks.partition import network_partition, network_partition_json
+
+        spec = query.spec
+        return network_partition_json(network_partition(
+            spec.network, spec.opening, spec.slope, spec.heading, budget=query.events))
     if isinstance(query, q.PartitionQuery):
         from solver.certified import partition_answer
 

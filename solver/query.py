@@ -24,6 +24,10 @@ kind           body                                                options
 ``guarantee``  the same body as ``atlas``                          (none: in the body)
 =============  ==================================================  ===================
 
+and ``network_partition``: a network spec whose start is ``{"opening", "slope" | "angle",
+"heading"}`` with no ``offset`` (the partition of that opening's offsets), option
+``budget``.
+
 A ``prove`` body over a ``slope_range`` may name its ``method``: ``"atlas"`` (the default:
 complete, :mod:`solver.atlas.prove`, with ``budget`` its cell budget) or ``"z3"`` (the
 bounded unrolling, with ``steps`` its depth; giving ``steps`` alone chooses it).
@@ -45,6 +49,7 @@ The CLI builds the same bodies from a spec file and its flags, with
         parse_query(spec, kind="decide", options={"budget": B, "trace": T (10000) or None})
     partition FILE --budget B
         parse_query(spec, kind="partition", options={"budget": B})
+        (a spec with a ``network`` member: kind="network_partition")
     prove FILE --for-all S | --exists S [--slope-range A:B --steps N] [--timeout-ms --rlimit]
         parse_query({"spec": spec, "quantifier": "for-all" | "exists",
                      "outcomes": S.split(","), "slope_range": [A, B] or None,
@@ -103,6 +108,7 @@ __all__ = [
     "GuaranteeQuery",
     "MapQuery",
     "NetworkDecideQuery",
+    "NetworkPartitionQuery",
     "OrbitsQuery",
     "PartitionQuery",
     "ProveQuery",
@@ -138,6 +144,15 @@ class NetworkDecideQuery:
     spec: Any            # a solver.networks.spec.NetworkSpec
     events: int
     trace: int | None = None
+
+
+@dataclass(frozen=True)
+class NetworkPartitionQuery:
+    """Partition the offsets of one opening of a network (docs/networks.md): the spec
+    and the event budget of each piece (irrational slopes)."""
+
+    spec: Any            # a solver.networks.spec.NetworkHeightsSpec
+    events: int
 
 
 @dataclass(frozen=True)
@@ -219,17 +234,18 @@ class SearchQuery:
     headings: tuple[str, ...]
 
 
-Query = (DecideQuery | NetworkDecideQuery | PartitionQuery | RenderQuery | MapQuery
-         | ProveQuery | OrbitsQuery | SearchQuery | AtlasQuery | GuaranteeQuery)
+Query = (DecideQuery | NetworkDecideQuery | NetworkPartitionQuery | PartitionQuery | RenderQuery
+         | MapQuery | ProveQuery | OrbitsQuery | SearchQuery | AtlasQuery | GuaranteeQuery)
 
-KINDS = ("atlas", "decide", "guarantee", "map", "network", "orbits", "partition", "prove",
-         "render", "search")
+KINDS = ("atlas", "decide", "guarantee", "map", "network", "network_partition", "orbits",
+         "partition", "prove", "render", "search")
 
 _OPTIONS: dict[str, frozenset[str]] = {
     "decide": frozenset({"budget", "trace"}), "partition": frozenset({"budget"}),
     "render": frozenset(), "map": frozenset({"slopes"}), "prove": frozenset(),
     "orbits": frozenset(), "search": frozenset(), "atlas": frozenset(),
     "guarantee": frozenset(), "network": frozenset({"budget", "trace"}),
+    "network_partition": frozenset({"budget"}),
 }
 
 
@@ -270,6 +286,15 @@ def _network(obj: object, options: Mapping[str, object], bounds: Bounds
 
     return NetworkDecideQuery(parse_network_spec(obj), bounds.crossings(options.get("budget")),
                               bounds.trace(options.get("trace")))
+
+
+def _network_partition(obj: object, options: Mapping[str, object], bounds: Bounds
+                       ) -> NetworkPartitionQuery:
+    """A partition of an opening's offsets; the budget counts each piece's events."""
+    from solver.networks.spec import parse_network_heights_spec
+
+    return NetworkPartitionQuery(parse_network_heights_spec(obj),
+                                 bounds.crossings(options.get("budget")))
 
 
 def _over_heights(spec: Spec, what: str) -> Spec:
@@ -498,7 +523,8 @@ def _search(obj: object, options: Mapping[str, object], bounds: Bounds) -> Searc
 
 
 _PARSERS: dict[str, Any] = {
-    "decide": _decide, "network": _network, "partition": _partition, "render": _render,
+    "decide": _decide, "network": _network, "network_partition": _network_partition,
+    "partition": _partition, "render": _render,
     "map": _map, "prove": _prove, "orbits": _orbits, "search": _search, "atlas": _atlas,
     "guarantee": _guarantee,
 }

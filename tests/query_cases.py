@@ -320,4 +320,26 @@ CASES: tuple[Case, ...] = (
          error=("start", "is required")),
     Case("unknown-option", "network", {"network": {}, "start": {}}, {"slopes": "1:2:3"},
          error=("slopes", "unknown option (allowed: budget, trace)")),
+    # -- network_partition (pipechain partition on a network spec, docs/networks.md) -------
+    Case("good", "network_partition", {"network": {"t_junction": {"bar": 5, "stem": 2}},
+                                       "start": {"opening": "south", "angle": "pi/4",
+                                                 "heading": "down"}},
+         {"budget": 7}, check=lambda q: q.events == 7 and q.spec.opening == "south"
+         and q.spec.heading == "down"),
+    Case("offset-given", "network_partition",
+         {"network": {"t_junction": {"bar": 5, "stem": 2}},
+          "start": {"opening": "south", "offset": "1/2", "slope": "1"}},
+         error=("start.offset", "must be absent for a partition (it is over all the offsets "
+                                "of start.opening)")),
+    Case("free-start", "network_partition",
+         {"network": {"t_junction": {"bar": 5, "stem": 2}},
+          "start": {"point": ["1", "1/2"], "velocity": [1, 1]}},
+         error=("start.point", "must be absent for a partition (it is over all the offsets "
+                               "of start.opening)")),
+    Case("no-such-opening", "network_partition",
+         {"network": {"t_junction": {"bar": 5, "stem": 2}},
+          "start": {"opening": "north", "slope": "1"}},
+         error=("start.opening", "must name an opening (one of: west, east, south)")),
+    Case("unknown-option", "network_partition", {"network": {}, "start": {}}, {"trace": 3},
+         error=("trace", "unknown option (allowed: budget)")),
 )

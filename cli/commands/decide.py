@@ -48,5 +48,13 @@ def _kind(spec: object) -> str:
               help=f"junction crossings per piece, for an irrational slope {_BUDGET}")
 def partition(file: str, budget: int | None) -> int:
     """Split all entry heights y0 by outcome, exactly: maximal open intervals of one
-    outcome and the points between them, with exact ends and measures."""
-    return answer_each(file, "partition", options={"budget": budget})
+    outcome and the points between them, with exact ends and measures.
+
+    A spec with a ``network`` member splits the offsets of its ``start.opening``, by
+    outcome and opening reached (docs/networks.md).
+    """
+    return answer_each(file, _partition_kind, options={"budget": budget})
+
+
+def _partition_kind(spec: object) -> str:
+    return "network_partition" if isinstance(spec, dict) and "network" in spec else "partition"

@@ -12,6 +12,9 @@
 and ``S`` is an opening start ``{"opening", "offset", "slope" | "angle", "heading"?}`` or a
 free start ``{"point": [x, y], "velocity": [vx, vy]}``.  Numbers are read by
 :mod:`solver.numbers.parse` (exact text, never evaluated).
+
+A partition of an opening's offsets (:mod:`solver.networks.partition`) reads the same
+spec with an opening start without ``offset``: :func:`parse_network_heights_spec`.
 """
 
 from __future__ import annotations
@@ -37,7 +40,8 @@ from solver.numbers.exact import as_number, from_sympy, is_positive, to_text
 from solver.numbers.parse import parse_algebraic, parse_rational
 from solver.spec import json_object, parse_chain, parse_heading, parse_slope
 
-__all__ = ["NetworkSpec", "is_network_spec", "parse_network_spec"]
+__all__ = ["NetworkHeightsSpec", "NetworkSpec", "is_network_spec", "parse_network_heights_spec",
+           "parse_network_spec"]
 
 
 @dataclass(frozen=True)
@@ -48,19 +52,48 @@ class NetworkSpec:
     start: OpeningStart | FreeStart
 
 
+@dataclass(frozen=True)
+class NetworkHeightsSpec:
+    """A validated network and an opening start without offset: all its offsets."""
+
+    network: Network
+    opening: str
+    slope: Any           # a Number: mpq, or an element of a real number field
+    heading: str
+
+
 def is_network_spec(obj: object) -> bool:
     """Whether a request body describes a network (it has a ``network`` member)."""
     return isinstance(obj, Mapping) and "network" in obj
 
 
 def parse_network_spec(obj: object) -> NetworkSpec:
+    net, start = _network_and_start(obj)
+    return NetworkSpec(net, parse_network_start(net, start))
+
+
+def parse_network_heights_spec(obj: object) -> NetworkHeightsSpec:
+    """A network spec whose start is an opening, a slope (or angle) and a heading, with no
+    ``offset``: a partition is over all of the opening's offsets."""
+    net, start = _network_and_start(obj)
+    s = json_object(start, "start", {"opening", "offset", "slope", "angle", "heading", "point",
+                                     "velocity"}, null_is_absent=False)
+    for name in ("offset", "point", "velocity"):
+        if name in s:
+            raise InvalidStart("must be absent for a partition (it is over all the offsets "
+                               "of start.opening)", field=f"start.{name}")
+    name = _opening_name(net, s.get("opening"))
+    slope, heading = _direction(s)
+    return NetworkHeightsSpec(net, name, slope, heading)
+
+
+def _network_and_start(obj: object) -> tuple[Network, object]:
     m = json_object(obj, "", {"network", "start"})
     if "network" not in m:
         raise InvalidInput("is required", field="network")
     if "start" not in m:
         raise InvalidStart("is required", field="start")
-    net = parse_network(m["network"])
-    return NetworkSpec(net, parse_network_start(net, m["start"]))
+    return parse_network(m["network"]), m["start"]
 
 
 def _q(value: object, where: str) -> mpq:
@@ -182,21 +215,31 @@ def parse_network_start(net: Network, obj: object) -> OpeningStart | FreeStart:
         return _free_start(net, obj)
     s = json_object(obj, "start", {"opening", "offset", "slope", "angle", "heading"},
                     null_is_absent=False)
-    name = s.get("opening")
-    names = [o.name for o in net.openings]
-    if name not in names:
-        raise InvalidStart(f"must name an opening (one of: {', '.join(names) or 'none'})",
-                           field="start.opening")
+    name = _opening_name(net, s.get("opening"))
     if "offset" not in s:
         raise InvalidStart("is required", field="start.offset")
     offset = _q(s["offset"], "start.offset")
     size = net.opening(name).size  # type: ignore[arg-type]
     if not 0 < offset < size:
         raise InvalidStart(f"must satisfy 0 < offset < {to_text(size)}", field="start.offset")
+    slope, heading = _direction(s)
+    return OpeningStart(name, as_number(offset, getattr(slope, "field", None)), slope, heading)
+
+
+def _opening_name(net: Network, name: object) -> str:
+    names = [o.name for o in net.openings]
+    if name not in names:
+        raise InvalidStart(f"must name an opening (one of: {', '.join(names) or 'none'})",
+                           field="start.opening")
+    assert isinstance(name, str)
+    return name
+
+
+def _direction(s: Mapping[str, Any]) -> tuple[Any, str]:
+    """The slope (a Number) and the heading of an opening start."""
     expr, where = parse_slope(s)
-    slope, field = from_sympy(expr, where=where)
-    heading = parse_heading(s.get("heading", "up"))
-    return OpeningStart(name, as_number(offset, field), slope, heading)  # type: ignore[arg-type]
+    slope, _ = from_sympy(expr, where=where)
+    return slope, parse_heading(s.get("heading", "up"))
 
 
 def _free_start(net: Network, start: Mapping[str, Any]) -> FreeStart:

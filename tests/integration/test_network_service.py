@@ -169,3 +169,49 @@ def test_the_chain_routes_refuse_a_network_naming_it(client):
         assert r.status_code == 422
         assert r.json()["error"]["field"] == "network"
         assert "POST /v1/network/decide" in r.json()["error"]["message"]
+
+
+PARTITIONS: dict[str, Any] = {
+    "t-junction": {"network": T, "start": {"opening": "west", "slope": "3/2"}},
+    "ring-angle": {"network": RING, "start": {"opening": "in", "angle": "pi/3",
+                                              "heading": "down"}},
+    "chain-sqrt2": {"network": CHAIN, "start": {"opening": "entrance", "slope": "sqrt(2)"}},
+}
+
+
+@pytest.mark.parametrize("name", sorted(PARTITIONS))
+def test_a_network_partition_is_the_same_on_the_cli_and_over_http(client, cli, name):
+    status, out = cli(["partition", "-"], PARTITIONS[name])
+    assert status == 0, out
+    r = client.post("/v1/network/partition", json=PARTITIONS[name])
+    assert r.status_code == 200, r.text
+    assert r.json() == json.loads(out)
+    assert r.json()["intervals"][-1]["to"] == r.json()["size"]
+
+
+def test_the_network_partition_splits_by_opening(client):
+    got = client.post("/v1/network/partition", json=PARTITIONS["t-junction"]).json()
+    assert [(i["from"], i["to"], i["opening"]) for i in got["intervals"]] \
+        == [("0", "2/3", "south"), ("2/3", "1", "east")]
+    assert got["measure_by_opening"] == {"east": "1/3", "south": "2/3"}
+    assert got["points"][0]["outcome"] == "corner"
+
+
+def test_a_bad_network_partition_is_the_same_error_everywhere(client, cli):
+    with_offset = {"network": T, "start": {"opening": "west", "offset": "1/2", "slope": "1"}}
+    for spec in (with_offset, BAD["no-such-opening"] | {"start": {"opening": "north",
+                                                                  "slope": "1"}}):
+        with pytest.raises(PipeError) as info:
+            parse_query(spec, kind="network_partition")
+        expected = {"type": type(info.value).__name__, "field": info.value.field,
+                    "message": info.value.message}
+        r = client.post("/v1/network/partition", json=spec)
+        assert r.status_code == 422, r.text
+        assert r.json()["error"] == expected
+        status, out = cli(["partition", "-"], spec)
+        assert status == 2
+        assert json.loads(out)["error"] == expected
+    r = client.post("/v1/partition", json=PARTITIONS["t-junction"])
+    assert r.status_code == 422
+    assert r.json()["error"]["field"] == "network"
+    assert "POST /v1/network/partition" in r.json()["error"]["message"]
