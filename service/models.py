@@ -264,8 +264,9 @@ class ChainIn(BaseModel):
                     "'square' (the junction square, as when joints is left out) or a circular "
                     "joint {\"inner_radius\": r}; each length must leave room for its joints "
                     "(Li >= 1 + r(i-1) + r(i)).  Circular joints are decided (decide, batch) "
-                    "and drawn with a y0 (render); partitions, proofs, orbits, atlases and "
-                    "free starts refuse them with a 422 naming chain.joints")
+                    "and drawn with a y0 (render), with free starts outside the circular "
+                    "joints; partitions, proofs, orbits and atlases refuse them with a 422 "
+                    "naming chain.joints")
 
 
 Heading = Annotated[Literal["up", "down"], Field(description="up (the default) or down; "

@@ -177,10 +177,15 @@ def parse_spec(obj: object, *, need_y0: bool = True, joints: bool = False) -> Sp
         chain = parse_chain(chain_obj)
     start = m["start"]
     if isinstance(start, Mapping) and ("point" in start or "velocity" in start):
-        if joint_chain is not None:
-            raise InvalidStart("a free start is not supported with circular joints yet",
-                               field="start.point")
-        return _free_spec(chain, start)
+        spec = _free_spec(chain, start)
+        if joint_chain is None:
+            return spec
+        from solver.joints.engine import free_state
+
+        assert isinstance(spec.start, FreeStart)
+        free_state(joint_chain, spec.start)     # names a point in or beside a joint
+        return Spec(chain, spec.slope, spec.field, spec.start, spec.heading, spec.start_json,
+                    joint_chain)
     s = json_object(start, "start", {"y0", "slope", "angle", "heading"}, null_is_absent=False)
     expr, where = parse_slope(s)
     slope, field = from_sympy(expr, where=where)

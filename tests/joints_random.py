@@ -10,7 +10,7 @@ import sympy
 from flint import arb
 from gmpy2 import mpq
 
-from solver.engine import EntranceStart, Outcome
+from solver.engine import EntranceStart, FreeStart, Outcome
 from solver.errors import InvalidChain
 from solver.geometry import Chain
 from solver.joints import JointChain, run_joints
@@ -95,5 +95,63 @@ def compare(n: int, seed: int, *, quadratic: bool = False, strict: bool = True
             assert not strict, (jc, y0, slope, heading, d.outcome, d.bounces, ref)
             counts["disagree"] += 1
             continue
+        counts["agree"] += 1
+    return counts
+
+
+def random_free_start(rng: random.Random, jc: JointChain) -> FreeStart:
+    """A rational point in a straight part or a square end, and a velocity ``(±p, ±q)``."""
+    chain = jc.chain
+    while True:
+        i = rng.randrange(chain.k)
+        a, b = jc.straight(i)
+        square_end = (i == chain.k - 1 and chain.exit != "end") or (
+            i < chain.k - 1 and jc.radii[i] is None)
+        if square_end and rng.random() < 0.3:
+            a, b = chain.lengths[i] - 1, chain.lengths[i]
+        if b > a:
+            break
+    u = a + (b - a) * mpq(rng.randint(1, 23), 24)
+    w = mpq(rng.randint(1, 11), 12)
+    x, y = chain.frames[i].to_global(u, w)
+    p, q = rng.randint(1, 5), rng.randint(1, 5)
+    return FreeStart((mpq(x), mpq(y)), (mpq(p * rng.choice((1, -1))), mpq(q * rng.choice((1, -1)))))
+
+
+def compare_free(n: int, seed: int, *, budget: int = 2_000, max_bounces: int = 4_000
+                 ) -> dict[str, int]:
+    """``n`` random free starts in random mixed chains, engine against reference.
+
+    Exit, returned and corner must agree in outcome and bounces; ``trapped`` (an exact
+    repeat) in outcome and period.  An engine ``undecided`` (the orbit met a circular
+    wall and reached no opening within ``budget`` crossings) is counted with what the
+    reference found there (still ``running``, or an outcome, which fails).
+    """
+    rng = random.Random(seed)
+    counts = {"specs": 0, "agree": 0, "trapped": 0, "engine_undecided": 0,
+              "reference_undecided": 0}
+    while counts["specs"] < n:
+        spec = random_spec(rng)
+        if spec is None:
+            continue
+        jc = spec[0]
+        start = random_free_start(rng, jc)
+        counts["specs"] += 1
+        d = run_joints(jc, start, budget=budget)
+        ref = simulate(jc.chain, [None if r is None else _fr(r) for r in jc.radii],
+                       Fraction(0), Fraction(1), "up", max_bounces=max_bounces,
+                       free=(tuple(map(_fr, start.point)), tuple(map(_fr, start.velocity))))
+        where = (jc, start, d.outcome, d.bounces, ref)
+        if ref[0] == "undecided":
+            counts["reference_undecided"] += 1
+            continue
+        if d.outcome == Outcome.UNDECIDED:
+            assert ref[0] == "running", where
+            counts["engine_undecided"] += 1
+            continue
+        assert (d.outcome.value, d.bounces) == ref, where
+        if d.outcome == Outcome.TRAPPED:
+            assert d.period == d.bounces, where
+            counts["trapped"] += 1
         counts["agree"] += 1
     return counts

@@ -7,6 +7,11 @@ on wall ends are decided exactly), then ``arb`` balls; every comparison of balls
 certain, else the whole run is repeated at twice the precision, up to ``max_prec`` bits,
 and the answer is ``undecided``.  It shares only the square chain's vertex ring and
 frames with the engine (no unfolding, no annulus formula, no angles).
+
+A free start (``free=(point, velocity)``, rationals) is run from its point; while the
+numbers are exact, each bounce's state is recorded and the first repeat answers
+``trapped`` with the bounces of one period.  A free start still running after
+``max_bounces`` answers ``running``.
 """
 
 from __future__ import annotations
@@ -120,7 +125,9 @@ def boundary(chain: Any, radii: list[Fraction | None]) -> Boundary:
 
 def simulate(chain: Any, radii: list[Fraction | None], y0: Fraction, slope: Any, heading: str,
              *, max_bounces: int = 20_000, max_prec: int = 4096,
-             points: list[tuple[Any, Any]] | None = None) -> tuple[str, int]:
+             points: list[tuple[Any, Any]] | None = None,
+             free: tuple[tuple[Fraction, Fraction], tuple[Fraction, Fraction]] | None = None
+             ) -> tuple[str, int]:
     """(outcome, bounces); outcome ``undecided`` when no precision up to ``max_prec``
     decides.  ``slope`` is a Fraction, or a function of the precision giving a ball.
     ``points``, a list, receives the bounce points of the deciding run."""
@@ -133,7 +140,7 @@ def simulate(chain: Any, radii: list[Fraction | None], y0: Fraction, slope: Any,
             if points is not None:
                 points.clear()
             return _run(bd, y0, slope if not callable(slope) else slope(prec), heading,
-                        max_bounces, points)
+                        max_bounces, points, free)
         except _Unsure:
             if prec >= max_prec:
                 return "undecided", -1
@@ -153,12 +160,25 @@ def _lt(a: Any, b: Any) -> bool:
 
 
 def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int,
-         points: list[tuple[Any, Any]] | None = None) -> tuple[str, int]:
-    px, py = Fraction(0), Fraction(y0)
-    dx, dy = slope, (1 if heading == "up" else -1)
-    last: Any = next(e for e in bd.lines if e[2] == "returned")   # it starts on it
+         points: list[tuple[Any, Any]] | None = None,
+         free: tuple[tuple[Fraction, Fraction], tuple[Fraction, Fraction]] | None = None
+         ) -> tuple[str, int]:
+    last: Any
+    if free is None:
+        px, py = Fraction(0), Fraction(y0)
+        dx, dy = slope, (1 if heading == "up" else -1)
+        last = next(e for e in bd.lines if e[2] == "returned")   # it starts on it
+    else:
+        (px, py), (dx, dy) = free
+        last = None
+    seen: dict[tuple[Any, ...], int] = {}
     bounces = 0
     while bounces <= max_bounces:
+        if free is not None and _exact(px, py, dx, dy):
+            state = (px, py, dx, dy)
+            if state in seen:
+                return "trapped", bounces - seen[state]
+            seen[state] = bounces
         cands = []   # (t, kind, piece, certain)
         exact = _exact(px, py, dx, dy)
         if not exact:
@@ -288,6 +308,8 @@ def _run(bd: Boundary, y0: Fraction, slope: Any, heading: str, max_bounces: int,
         bounces += 1
         if points is not None:
             points.append((px, py))
+    if free is not None:
+        return "running", bounces
     raise RuntimeError("reference ran out of bounces")
 
 

@@ -121,7 +121,13 @@ CASES: tuple[Case, ...] = (
                                     "between them would be -1; got 5)")),
     Case("joints-free-start", "decide",
          {"chain": JOINTED, "start": {"point": ["5/2", "1/3"], "velocity": ["1", "1"]}},
-         error=("start.point", "a free start is not supported with circular joints yet")),
+         check=lambda q: q.spec.joints is not None and q.spec.start.point == (mpq(5, 2),
+                                                                            mpq(1, 3))),
+    Case("joints-free-start-in-a-joint", "decide",
+         {"chain": JOINTED, "start": {"point": ["4", "1/2"], "velocity": ["1", "1"]}},
+         error=("start.point", "must lie in a straight part or a square junction of the pipe: "
+                               "a free start in or beside a circular joint is not supported "
+                               "yet")),
     # a JSON number with a zero fractional part is an integer (JSON Schema's reading)
     Case("integral-float-lengths", "decide",
          {"chain": {**CHAIN, "lengths": [5.0, 3.0]}, "start": SPEC["start"]},

@@ -35,6 +35,8 @@ def joint_decision_json(d: JointDecision) -> dict[str, Any]:
     out["crossings"] = d.crossings
     out["itinerary"] = [[seg, way] for seg, way in d.itinerary]
     out["precision"] = d.precision
+    if d.period is not None:
+        out["period"] = d.period
     if d.budget is not None:
         out["budget"] = d.budget
     if d.trace is not None:

@@ -15,6 +15,15 @@ comparison is certified (:func:`solver.joints.balls.sign`); an undecided one rai
 ``MAX_PREC`` bits, after which the answer is ``undecided`` and names the precision.
 Equalities (a corner hit, a landing exactly on a wall) are decided exactly while the
 numbers are exact; between balls an equality is never certain, so it ends ``undecided``.
+
+**Free starts.** A free start ``(point, velocity)`` in a straight part or a square end
+(not in or beside a circular joint: refused, naming ``start.point``) is walked the same
+way from its local state.  While the numbers are exact, the state at each part boundary
+is recorded: the first repeat is one period exactly (the walk is the invertible
+first-return map of the chain engine's argument), and the answer is ``trapped`` with the
+bounces of one period and ``at`` the first bounce point.  After a circular wall has
+turned the robot into balls, no repeat can be certain: an orbit that reaches no opening
+within ``budget`` crossings is ``undecided``, naming the budget.
 """
 
 from __future__ import annotations
@@ -22,7 +31,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from solver.engine import EntranceStart, Outcome
+from solver.engine import EntranceStart, FreeStart, Outcome
+from solver.errors import InvalidStart
 from solver.joints import annulus
 from solver.joints.balls import Uncertain, ball, floor, is_ball, sign
 from solver.joints.chain import JointChain
@@ -56,9 +66,10 @@ class JointDecision:
     precision: int
     budget: dict[str, int] | None = None
     trace: tuple[tuple[Any, Any], ...] | None = None
+    period: int | None = None
 
 
-def run_joints(jc: JointChain, start: EntranceStart, *, budget: int = 100_000,
+def run_joints(jc: JointChain, start: EntranceStart | FreeStart, *, budget: int = 100_000,
                max_prec: int = MAX_PREC, trace_cap: int | None = None) -> JointDecision:
     """Decide ``start`` in ``jc``: outcome and bounces certified, ``at`` exact or a ball.
 
@@ -67,8 +78,8 @@ def run_joints(jc: JointChain, start: EntranceStart, *, budget: int = 100_000,
     its start (the fold's own count says how many), in a joint the annulus gives its
     points, in a square end each step is one.  The path is straight between them.
     """
-    if not isinstance(start, EntranceStart):
-        raise TypeError("circular joints take entrance starts only")
+    if not isinstance(start, EntranceStart | FreeStart):
+        raise TypeError("circular joints take entrance starts and free starts")
     prec = START_PREC
     while True:
         try:
@@ -103,22 +114,62 @@ class _Walk:
             self.itinerary.append(leg)
 
 
-def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int,
+def free_state(jc: JointChain, start: FreeStart) -> tuple[int, int, Any, Any, int, int, Any]:
+    """``(i, part, u, w, sigma, tau, r)`` of a free start, or :class:`InvalidStart`.
+
+    The point must lie strictly inside a straight part ``a_i <= u <= b_i`` or a square
+    end ``u > b_i`` (a square turn's junction, the last segment's End Block): there the
+    pipe with joints is the square chain's pipe.  A point in or beside a circular joint
+    is refused (the annulus would need its own starting state).
+    """
+    chain = jc.chain
+    x, y = start.point
+    vx, vy = start.velocity
+    for i in range(chain.k):
+        f = chain.frames[i]
+        u, w = f.to_local(x, y)
+        length = chain.lengths[i]
+        if not (0 < w < 1 and (0 < u < length or (i > 0 and u == 0))):  # type: ignore[operator]
+            continue
+        a, b = jc.straight(i)
+        du = vx * f.e_u[0] + vy * f.e_u[1]
+        dw = vx * f.e_w[0] + vy * f.e_w[1]
+        sigma, tau = sign(du), sign(dw)
+        r = abs(du) / abs(dw)
+        if a <= u <= b:  # type: ignore[operator]
+            return i, STRAIGHT, u, w, sigma, tau, r
+        if u > b and (i == chain.k - 1 or jc.radii[i] is None):  # type: ignore[operator]
+            return i, END, u, w, sigma, tau, r
+        raise InvalidStart("must lie in a straight part or a square junction of the pipe: a "
+                           "free start in or beside a circular joint is not supported yet",
+                           field="start.point")
+    raise InvalidStart("must lie strictly inside the pipe", field="start.point")
+
+
+def _walk(jc: JointChain, start: EntranceStart | FreeStart, prec: int, budget: int,
           trace_cap: int | None = None) -> JointDecision:
     chain = jc.chain
     k = chain.k
-    slope = start.slope
-    field_ = slope.field if isinstance(slope, Algebraic) else None
+    free = isinstance(start, FreeStart)
+    field_ = next((c.field for c in (start.velocity if free else (start.slope,))  # type: ignore[union-attr]
+                   if isinstance(c, Algebraic)), None)
     one = as_number(1, field_)
     lengths = [as_number(x, field_) for x in chain.lengths]
     verts = [frozenset((as_number(u, field_), w) for u, w in vs) for vs in jc.local_vertices]
     zero = 0 * one
-    i, part = 0, STRAIGHT
-    u, w = zero, start.y0 * one
-    sigma, tau = 1, (1 if start.heading == "up" else -1)
-    r: Any = slope
-    walk = _Walk(trace_cap)
-    walk.visit(0, 1)
+    r: Any
+    if isinstance(start, FreeStart):
+        i, part, u, w, sigma, tau, r = free_state(jc, start)
+        u, w = u * one, w * one
+    else:
+        i, part = 0, STRAIGHT
+        u, w = zero, start.y0 * one
+        sigma, tau = 1, (1 if start.heading == "up" else -1)
+        r = start.slope
+    # a free start keeps its first bounce point (the ``at`` of a periodic orbit)
+    walk = _Walk(trace_cap if trace_cap is not None or not free else 1)
+    walk.visit(i, sigma)
+    seen: dict[tuple[Any, ...], int] | None = {} if free else None
     balls = False
 
     def lift(x: Any) -> Any:
@@ -212,10 +263,28 @@ def _walk(jc: JointChain, start: EntranceStart, prec: int, budget: int,
             part = STRAIGHT
         walk.crossings += 1
         walk.visit(i, sigma)
+        if seen is not None and not balls:
+            key = (i, part, u, w, sigma, tau, r)
+            if key in seen:
+                return _periodic(chain, walk, walk.bounces - seen[key], prec, trace_cap)
+            seen[key] = walk.bounces
         if walk.crossings >= budget:
             return JointDecision(Outcome.UNDECIDED, walk.bounces, None, False,
                                  walk.crossings, tuple(walk.itinerary), prec,
                                  budget={"crossings": budget})
+
+
+def _periodic(chain: Any, walk: _Walk, period: int, prec: int, trace_cap: int | None
+              ) -> JointDecision:
+    """``trapped``: the exact state repeated after ``period`` bounces; ``at`` is the
+    first bounce point, which lies on the orbit (the map is invertible)."""
+    assert walk.trace, "a periodic orbit bounces"
+    at = _global(chain, *walk.trace[0], prec)
+    exact = not any(is_ball(c) for c in at)
+    trace = (tuple(_global(chain, j, pu, pw, prec) for j, pu, pw in walk.trace)
+             if trace_cap is not None else None)
+    return JointDecision(Outcome.TRAPPED, period, at, exact, walk.crossings,
+                         tuple(walk.itinerary), prec, trace=trace, period=period)
 
 
 def _on_wall(w: Any) -> bool:

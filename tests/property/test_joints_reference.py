@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+import pytest
 from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -18,7 +19,7 @@ from solver.engine import EntranceStart, Outcome
 from solver.geometry import Chain
 from solver.joints import JointChain, run_joints
 from tests.budget import examples
-from tests.joints_random import compare
+from tests.joints_random import compare, compare_free
 
 
 def test_agrees_on_2000_random_mixed_chains():
@@ -61,3 +62,20 @@ def test_all_circular_chains_always_exit(joints, y0, slope, heading):
                                      mpq(slope.numerator, slope.denominator), heading))
     assert d.outcome in (Outcome.EXIT, Outcome.CORNER)
     assert d.itinerary == tuple((i + 1, "forward") for i in range(k))
+
+
+def test_free_starts_agree_with_the_reference():
+    """Free starts in straight parts and square ends of random mixed chains: outcome and
+    bounces agree (a trapped orbit's period too); the engine leaves none undecided."""
+    counts = compare_free(examples(400) // 10, 11)
+    assert counts["engine_undecided"] == 0, counts
+    assert counts["agree"] >= 0.95 * counts["specs"], counts
+
+
+@pytest.mark.slow
+def test_free_starts_agree_on_300_more():
+    counts = compare_free(examples(300), 2)
+    print(counts)
+    assert counts["engine_undecided"] == 0, counts
+    assert counts["agree"] >= 0.98 * counts["specs"], counts
+    assert counts["trapped"] >= 1, counts

@@ -97,10 +97,45 @@ def test_other_queries_refuse_circular_joints():
     assert e.value.field == "chain.joints"
 
 
-def test_free_start_is_refused():
-    spec = {**EXAMPLE, "start": {"point": ["1", "1/2"], "velocity": ["1", "1"]}}
-    with pytest.raises(InvalidStart):
-        parse_query(spec, kind="decide")
+def test_a_free_start_in_or_beside_a_joint_is_refused():
+    # segment 1's straight part ends at u = 5 - 1 - 1/2; beyond it is the joint
+    for point in (["4", "1/2"], ["9/2", "1/10"]):
+        spec = {**EXAMPLE, "start": {"point": point, "velocity": ["1", "1"]}}
+        with pytest.raises(InvalidStart) as e:
+            parse_query(spec, kind="decide")
+        assert e.value.field == "start.point"
+        assert "circular joint" in e.value.message
+
+
+def test_a_free_start_crosses_the_joint():
+    """From a straight part through the joint: the same answer as the reference's."""
+    from fractions import Fraction
+
+    from tests.joints_reference import simulate
+
+    spec = {**EXAMPLE, "start": {"point": ["1", "1/2"], "velocity": ["3", "-1"]}}
+    d = decide(spec)
+    assert isinstance(d, JointDecision)
+    jc = parse_query(spec, kind="decide").spec.joints  # type: ignore[union-attr]
+    ref = simulate(jc.chain, [Fraction(1, 2)], Fraction(0), Fraction(1), "up",
+                   free=((Fraction(1), Fraction(1, 2)), (Fraction(3), Fraction(-1))))
+    assert (d.outcome.value, d.bounces) == ref
+    assert d.outcome is Outcome.EXIT
+
+
+def test_a_periodic_free_orbit_beside_a_joint_is_trapped():
+    """Between two square turns, away from the circular joint after them: trapped with
+    the period and first bounce point the square chain's engine finds there."""
+    chain = {"lengths": ["2", "3", "19/6", "3"], "turns": ["right", "right", "left"],
+             "exit": "right"}
+    start = {"point": ["7/6", "-3/4"], "velocity": ["-2", "4"]}
+    joints = ["square", "square", {"inner_radius": "1/2"}]
+    got = decision_json(decide({"chain": {**chain, "joints": joints}, "start": start}))
+    square = decision_json(decide({"chain": chain, "start": start}))
+    assert got["outcome"] == square["outcome"] == "trapped"
+    assert got["period"] == square["period"] == got["bounces"] == 6
+    assert got["at"] == square["at"] == ["1", "-5/12"]
+    assert got["at_exact"] is True
 
 
 def test_lengths_carry_the_joint_footprint():
