@@ -74,7 +74,7 @@ def test_free_starts_agree_with_the_reference():
 
 @pytest.mark.slow
 def test_free_starts_agree_on_300_more():
-    counts = compare_free(examples(300), 2)
+    counts = compare_free(300, 2)  # slow: not in make test-fast, so never a tenth
     print(counts)
     assert counts["engine_undecided"] == 0, counts
     assert counts["agree"] >= 0.98 * counts["specs"], counts
