@@ -13,8 +13,9 @@ between them with that outcome too, merge into one maximal interval.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar
 
 from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
 from solver.errors import LimitReached
@@ -22,7 +23,7 @@ from solver.geometry import Chain
 from solver.numbers.exact import Number, as_number, to_text
 from solver.symbolic import Affine, Degenerate, Validity, run_symbolic
 
-__all__ = ["MAX_PIECES", "Interval", "Partition", "Point", "partition"]
+__all__ = ["MAX_PIECES", "Interval", "Partition", "Point", "cover", "partition"]
 
 MAX_PIECES = 200_000
 
@@ -75,9 +76,36 @@ def partition(chain: Chain, slope: Number, heading: str = "up", *,
     """
     field = getattr(slope, "field", None)
     zero, one = as_number(0, field), as_number(1, field)
-    pieces: list[_Piece] = []
-    points: dict[Any, Decision] = {}
-    gaps = [(zero, one)]
+
+    def symbolic(validity: Validity) -> Decision:
+        d = run_symbolic(chain, validity, slope, heading, budget=budget)
+        return _concrete(d, validity.sample)
+
+    def concrete(y0: Number) -> Decision:
+        return run(chain, EntranceStart(y0, slope, heading), budget=budget)
+
+    pieces, points = cover(zero, one, symbolic, concrete)
+    return _merge([_Piece(*p) for p in pieces], points, zero,
+                  budget if field is not None else None)
+
+
+D = TypeVar("D")
+
+
+def cover(lo: Number, hi: Number, symbolic: Callable[[Validity], D],
+          concrete: Callable[[Number], D]
+          ) -> tuple[list[tuple[Number, Number, D]], dict[Any, D]]:
+    """Cover ``(lo, hi)`` by pieces ``(lo, hi, decision)`` and the points between them.
+
+    ``symbolic(validity)`` runs an engine on the symbolic height of ``validity`` (its
+    decision taken at the representative), narrowing the validity's interval to where
+    every branch agrees, or raises :class:`Degenerate`; ``concrete(t)`` decides one
+    height.  The module docstring gives the method; the chain's partition and the
+    network's (:mod:`solver.networks.partition`) share it.
+    """
+    pieces: list[tuple[Number, Number, D]] = []
+    points: dict[Any, D] = {}
+    gaps = [(lo, hi)]
     while gaps:
         lo, hi = gaps.pop()
         if len(pieces) + len(points) > MAX_PIECES:
@@ -86,17 +114,17 @@ def partition(chain: Chain, slope: Number, heading: str = "up", *,
         sample = (lo + hi) / 2
         validity = Validity(sample, lo, hi)
         try:
-            d = run_symbolic(chain, validity, slope, heading, budget=budget)
+            d = symbolic(validity)
         except Degenerate:
-            points[sample] = run(chain, EntranceStart(sample, slope, heading), budget=budget)
+            points[sample] = concrete(sample)
             gaps += [(lo, sample), (sample, hi)]
             continue
-        pieces.append(_Piece(validity.lo, validity.hi, _concrete(d, sample)))
+        pieces.append((validity.lo, validity.hi, d))
         for end, gap in ((validity.lo, (lo, validity.lo)), (validity.hi, (validity.hi, hi))):
             if gap[0] < gap[1]:
-                points[end] = run(chain, EntranceStart(end, slope, heading), budget=budget)
+                points[end] = concrete(end)
                 gaps.append(gap)
-    return _merge(pieces, points, zero, budget if field is not None else None)
+    return pieces, points
 
 
 def _concrete(d: Decision, t: Number) -> Decision:

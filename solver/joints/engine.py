@@ -3,7 +3,8 @@
 The state is ``(i, part, u, w, sigma, tau, r)`` in the frame of segment ``i`` (the frames
 of the square chain, :mod:`solver.geometry`), with ``r = |du| / |dw|`` the along-distance
 per unit across.  ``part`` is ``STRAIGHT`` (``u`` in ``[a_i, b_i]``), ``END`` (the junction
-square of a square turn, or the End Block of a side exit) or ``JOINT`` (a quarter annulus).
+square of a square turn, or the End Block of a side exit), or ``JOINT`` / ``JOINT_BACK``
+(a quarter annulus crossed forward / back: the one crossing that lands on a mouth).
 
 * A straight part is folded in O(1) (one floor), as in :mod:`solver.engine.unfold`.
 * An END square holds at most two reflections (:mod:`solver.engine.junction`'s argument).
@@ -40,7 +41,7 @@ from solver.numbers.exact import Algebraic, as_number
 
 __all__ = ["MAX_PREC", "START_PREC", "JointDecision", "run_joints"]
 
-STRAIGHT, END, JOINT = 0, 1, 2
+STRAIGHT, END, JOINT, JOINT_BACK = 0, 1, 2, 3
 START_PREC = 64
 # Each bouncing joint roughly multiplies the balls' radii by a constant (bench/joints.py:
 # about 8 bits a joint on staircases of radius 1/2), so a chain of 1,000 joints needs some
@@ -220,18 +221,8 @@ def _walk(jc: JointChain, start: EntranceStart | FreeStart, prec: int, budget: i
                 r = lift(one) / r
                 part = END
             else:
-                i, u, w, sigma, tau, r, n = _joint_back(jc, i, w, tau, r, prec, walk)
-                walk.bounces += n
-                balls = balls or is_ball(w)
-                if _on_wall(w):
-                    if (u, 0 if w == 0 else 1) in verts[i]:
-                        walk.crossings += 1
-                        walk.visit(i, sigma)
-                        return done(Outcome.CORNER, i, u, w)
-                    walk.bounces += 1
-                    walk.point(i, u, w)
-                    tau = -tau
-                part = STRAIGHT
+                part = JOINT_BACK
+                continue
         elif part == END:
             c = length - 1
             event, u, w, sigma, tau = _square(walk, i, u, w, sigma, tau, c, length, r,
@@ -248,7 +239,9 @@ def _walk(jc: JointChain, start: EntranceStart | FreeStart, prec: int, budget: i
             r = lift(one) / r
             part = STRAIGHT
         else:
-            i, u, w, sigma, tau, r, n = _joint_forward(jc, i, w, tau, r, prec, walk)
+            # a joint, forward (JOINT) or back (JOINT_BACK), to the mouth of a straight part
+            crossing = _joint_forward if part == JOINT else _joint_back
+            i, u, w, sigma, tau, r, n = crossing(jc, i, w, tau, r, prec, walk)
             walk.bounces += n
             balls = balls or is_ball(w)
             if _on_wall(w):

@@ -29,13 +29,13 @@ from dataclasses import dataclass
 from typing import Any
 
 from solver.engine import Outcome
-from solver.errors import InvalidStart, LimitReached
+from solver.errors import InvalidStart
 from solver.networks.answer import network_decision_json
 from solver.networks.engine import DEFAULT_BUDGET, NetworkDecision, OpeningStart, run_network
 from solver.networks.model import Network
 from solver.numbers.exact import Number, as_number, to_text
-from solver.partition import MAX_PIECES
-from solver.symbolic import Affine, Degenerate, Validity
+from solver.partition import cover
+from solver.symbolic import Affine, Validity
 
 __all__ = ["NetworkInterval", "NetworkPartition", "network_partition",
            "network_partition_json"]
@@ -79,31 +79,14 @@ def network_partition(net: Network, opening: str, slope: Number, heading: str = 
     field = getattr(slope, "field", None)
     zero, top = as_number(0, field), as_number(size, field)
 
+    def symbolic(validity: Validity) -> NetworkDecision:
+        start = OpeningStart(opening, Affine(0, 1, validity), slope, heading)
+        return _at_sample(run_network(net, start, budget=budget), validity.sample)
+
     def concrete(t: Number) -> NetworkDecision:
         return run_network(net, OpeningStart(opening, t, slope, heading), budget=budget)
 
-    pieces: list[tuple[Number, Number, NetworkDecision]] = []
-    points: dict[Any, NetworkDecision] = {}
-    gaps = [(zero, top)]
-    while gaps:
-        lo, hi = gaps.pop()
-        if len(pieces) + len(points) > MAX_PIECES:
-            raise LimitReached(f"partition needs more than {MAX_PIECES} pieces",
-                               limit={"pieces": MAX_PIECES})
-        sample = (lo + hi) / 2
-        validity = Validity(sample, lo, hi)
-        try:
-            d = run_network(net, OpeningStart(opening, Affine(0, 1, validity), slope, heading),
-                            budget=budget)
-        except Degenerate:
-            points[sample] = concrete(sample)
-            gaps += [(lo, sample), (sample, hi)]
-            continue
-        pieces.append((validity.lo, validity.hi, _at_sample(d, sample)))
-        for end, gap in ((validity.lo, (lo, validity.lo)), (validity.hi, (validity.hi, hi))):
-            if gap[0] < gap[1]:
-                points[end] = concrete(end)
-                gaps.append(gap)
+    pieces, points = cover(zero, top, symbolic, concrete)
     return _maximal(opening, size, pieces, points, zero,
                     {"events": budget} if field is not None else None)
 
