@@ -121,7 +121,13 @@ CASES: tuple[Case, ...] = (
                                     "between them would be -1; got 5)")),
     Case("joints-free-start", "decide",
          {"chain": JOINTED, "start": {"point": ["5/2", "1/3"], "velocity": ["1", "1"]}},
-         error=("start.point", "a free start is not supported with circular joints yet")),
+         check=lambda q: q.spec.joints is not None and q.spec.start.point == (mpq(5, 2),
+                                                                            mpq(1, 3))),
+    Case("joints-free-start-in-a-joint", "decide",
+         {"chain": JOINTED, "start": {"point": ["4", "1/2"], "velocity": ["1", "1"]}},
+         error=("start.point", "must lie in a straight part or a square junction of the pipe: "
+                               "a free start in or beside a circular joint is not supported "
+                               "yet")),
     # a JSON number with a zero fractional part is an integer (JSON Schema's reading)
     Case("integral-float-lengths", "decide",
          {"chain": {**CHAIN, "lengths": [5.0, 3.0]}, "start": SPEC["start"]},
@@ -320,4 +326,26 @@ CASES: tuple[Case, ...] = (
          error=("start", "is required")),
     Case("unknown-option", "network", {"network": {}, "start": {}}, {"slopes": "1:2:3"},
          error=("slopes", "unknown option (allowed: budget, trace)")),
+    # -- network_partition (pipechain partition on a network spec, docs/networks.md) -------
+    Case("good", "network_partition", {"network": {"t_junction": {"bar": 5, "stem": 2}},
+                                       "start": {"opening": "south", "angle": "pi/4",
+                                                 "heading": "down"}},
+         {"budget": 7}, check=lambda q: q.events == 7 and q.spec.opening == "south"
+         and q.spec.heading == "down"),
+    Case("offset-given", "network_partition",
+         {"network": {"t_junction": {"bar": 5, "stem": 2}},
+          "start": {"opening": "south", "offset": "1/2", "slope": "1"}},
+         error=("start.offset", "must be absent for a partition (it is over all the offsets "
+                                "of start.opening)")),
+    Case("free-start", "network_partition",
+         {"network": {"t_junction": {"bar": 5, "stem": 2}},
+          "start": {"point": ["1", "1/2"], "velocity": [1, 1]}},
+         error=("start.point", "must be absent for a partition (it is over all the offsets "
+                               "of start.opening)")),
+    Case("no-such-opening", "network_partition",
+         {"network": {"t_junction": {"bar": 5, "stem": 2}},
+          "start": {"opening": "north", "slope": "1"}},
+         error=("start.opening", "must name an opening (one of: west, east, south)")),
+    Case("unknown-option", "network_partition", {"network": {}, "start": {}}, {"trace": 3},
+         error=("trace", "unknown option (allowed: budget)")),
 )
