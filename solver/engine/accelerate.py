@@ -250,14 +250,16 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
     It follows :func:`solver.engine.run.run` branch for branch; ``rec`` gets the record.
     """
     chain, lengths = walk.chain, walk.lengths
-    k = chain.k
+    k = len(lengths)
+    ends = _ends(walk)
+    exit_end = chain.exit == "end"
     i, part, u, w, sigma, tau = st
     i0 = rec.i0 = i
     recording = rec.recording
     while True:
         length = lengths[i]
-        last_end = i == k - 1 and chain.exit == "end"
-        c = length if last_end else length - 1
+        last_end = exit_end and i == k - 1
+        c = ends[i]
         vertices = walk.vertices[i]
         if part == CORRIDOR:
             target = c if sigma > 0 else walk.level[0]
@@ -313,6 +315,19 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
         return _CROSS, None, (i, part, u, w, sigma, tau)
 
 
+def _ends(walk: _Walk) -> Sequence[Number]:
+    """The corridor ends ``c`` of the walk's segments, in its number type (cached)."""
+    ends = walk.__dict__.get("_ends")
+    if ends is None:
+        chain = walk.chain
+        if walk.lengths is chain.lengths:
+            ends = chain.corridor_ends
+        else:
+            ends = _in_field(chain, walk.level[1].field)[1]  # type: ignore[union-attr]
+        walk.__dict__["_ends"] = ends
+    return ends  # type: ignore[no-any-return]
+
+
 def _split(st: State) -> tuple[tuple[Any, ...], Any]:
     """(discrete part, free coordinate) of a crossing state."""
     i, part, u, w, sigma, tau = st
@@ -337,20 +352,33 @@ class _Pattern:
 
     def __init__(self, records: list[Any], ops: list[Any], bounces: int, crossings: int,
                  disc: tuple[Any, ...], delta: Any, shift: int, vals: list[tuple[Any, Any]],
-                 extent: tuple[int, int]) -> None:
+                 extent: tuple[int, int], x: Any = None) -> None:
         self.records, self.ops, self.bounces = records, ops, bounces
         self.crossings = crossings
         self.disc, self.delta, self.shift, self.vals = disc, delta, shift, vals
         self.extent = extent            # segments visited, relative to the start segment
+        self.x = x
         self.nested = any(_is_jump(r) for r in records)
         self.key = (tuple(records), shift, disc[1:])
+        # records are compared often (the history's keys, nested records): the hash of
+        # the key is computed once, and an unequal hash answers without the deep compare
+        self._hash = hash(self.key)
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, _Pattern) and self.key == other.key and \
-            self.delta == other.delta
+        if self is other:
+            return True
+        return isinstance(other, _Pattern) and self._hash == other._hash and \
+            self.key == other.key and self.delta == other.delta
 
     def __hash__(self) -> int:
-        return hash((len(self.records), self.shift))
+        return self._hash
+
+    def moved(self, vals: list[tuple[Any, Any]]) -> _Pattern:
+        """The same pattern, its event coordinates those of another repetition."""
+        other = object.__new__(_Pattern)
+        other.__dict__.update(self.__dict__)
+        other.vals = vals
+        return other
 
     def at(self, x: Any, t: int) -> State:
         """The crossing state ``t`` repetitions after ``(disc, x)``."""
@@ -524,6 +552,8 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     still = _QuietRecorder(walk)
     # quiet stretches of entrance starts learn maps of a few crossings (memo.py)
     learner = None if free else Learner(_MEMO_SPANS, lambda span: _window_ids(chain, span))
+    # and jump again over the patterns they jumped over before (_Known)
+    known = None if free else _Known()
     while True:
         i_before = st[0]
         if quiet and learner is not None:
@@ -599,7 +629,9 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             continue
         # jump while a pattern ends here (a jump is an event too: patterns of jumps nest)
         while True:
-            found = _find_jump(walk, hist, free, first_key, breaks, counts)
+            found = _find_jump(walk, hist, free, first_key, breaks, counts, known)
+            if found is None and known is not None:
+                found = _known_jump(walk, hist, known, counts, breaks)
             if found is None:
                 hist.remember()
                 break
@@ -645,6 +677,8 @@ class _History:
 
     def clear(self) -> None:
         self.states: list[State] = []
+        self.discs: list[tuple[Any, ...]] = []      # the states split once (_split)
+        self.xs: list[Any] = []
         self.records: list[Any] = []
         self.ops: list[list[Any]] = []
         self.bounces: list[int] = []
@@ -657,6 +691,9 @@ class _History:
     def add(self, st: State, record: Any, ops: list[Any], bounces: int, crossings: int,
             extent: tuple[int, int], vals: list[Any]) -> None:
         self.states.append(st)
+        disc, x = _split(st)
+        self.discs.append(disc)
+        self.xs.append(x)
         self.records.append(record)
         self.ops.append(ops)
         self.bounces.append(bounces)
@@ -670,7 +707,7 @@ class _History:
         # (a rare record, such as a jump's, finds periods of many events)
         n = len(self.states)
         if self._last[0] != n:
-            disc, _x = _split(self.states[-1])
+            disc = self.discs[-1]
             self._last = (n, (disc[0] % 2, *disc[1:], self.records[-1]))
         return self._last[1]
 
@@ -686,7 +723,8 @@ class _History:
             del earlier[0]
         if n >= 4 * _WINDOW:
             keep = 2 * _WINDOW + 2
-            for name in ("states", "records", "ops", "bounces", "crossings", "extents", "vals"):
+            for name in ("states", "discs", "xs", "records", "ops", "bounces", "crossings",
+                         "extents", "vals"):
                 setattr(self, name, getattr(self, name)[-keep:])
             drop = n + 1 - len(self.states)
             self.seen = {d: [j - drop for j in js if j - drop >= 0]
@@ -695,14 +733,22 @@ class _History:
 
 def _find_jump(walk: _Walk, hist: _History, free: bool,
                first_key: tuple[Any, ...] | None, breaks: dict[int, tuple[int, ...]],
-               stats: dict[str, int] | None) -> tuple[_Pattern, int, Any] | None:
+               stats: dict[str, int] | None, known: _Known | None = None
+               ) -> tuple[_Pattern, int, Any] | None:
     """A pattern ending at the last event and how many repetitions of it to jump."""
     n = len(hist.states) - 1
-    _disc, x = _split(hist.states[-1])
+    discs, xs = hist.discs, hist.xs
+    x = xs[-1]
+    here = discs[n][1:]
     for m in reversed(hist.candidates()):
         p = n - m
         if p > _WINDOW or 2 * p > n + 1:
             break
+        # _pattern_at's first tests, inline (most candidates fail them): the state a
+        # period earlier has the same discrete part and the free coordinate the same step
+        a = m - p
+        if discs[a][1:] != here or x - xs[m] != xs[m] - xs[a]:
+            continue
         found = _pattern_at(walk.chain, hist, n, p, not free, breaks)
         if found is None:
             continue
@@ -711,8 +757,71 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
         if free:
             cap = _cap_first(pattern, hist.states, n, p, first_key, cap)
         reps = _repetitions(walk, pattern, before, x, cap, stats, breaks)
-        return (pattern, reps, x) if reps > 0 else None
+        if reps <= 0:
+            return None
+        if known is not None and not pattern.shift:
+            known.register(pattern, before, hist.records[a])
+        return pattern, reps, x
     return None
+
+
+class _Known:
+    """The patterns jumped over so far (without a segment shift), to jump over them again.
+
+    A pattern is filed under the discrete part it starts at (the segment included) and
+    the record of the event before its first observed repetition (what led into it).
+    When the run comes back to that discrete part after the same record, the pattern is
+    tried at once instead of being observed twice more (:func:`_known_jump`).  Each
+    entry keeps the step per repetition of every event coordinate, so that the guess of
+    :meth:`_Pattern.predict` can be made from the new start without a replay.
+    """
+
+    def __init__(self) -> None:
+        self.by: dict[tuple[Any, ...], tuple[_Pattern, list[Any]]] = {}
+
+    def register(self, pattern: _Pattern, before: list[Any], lead: Any) -> None:
+        key = (pattern.disc, lead)
+        if key not in self.by:
+            steps = [v - vb for (v, _), (vb, _) in zip(pattern.vals, before)]
+            self.by[key] = (pattern, steps)
+
+    def find(self, disc: tuple[Any, ...], lead: Any) -> tuple[_Pattern, list[Any]] | None:
+        return self.by.get((disc, lead))
+
+
+def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int] | None,
+                cache: dict[int, tuple[int, ...]]) -> tuple[_Pattern, int, Any] | None:
+    """A jump over a pattern jumped over before, from the last event's end state.
+
+    The argument.  The pattern ``Q`` (record ``R``, ``P`` events) was found from the
+    history at this very discrete part ``d`` (the segment included): there its map ``F``
+    on the set ``I`` of starts with record ``R`` is the translation by ``delta`` (module
+    docstring, "The jump").  ``I`` and ``F`` depend on ``d`` and ``R`` only, so at the
+    new start ``x`` the replay of repetition 0 (``x`` in ``I``) and the probe of
+    repetition ``T`` (``x + T * delta`` in ``I``) show by convexity that every
+    repetition ``0..T`` has the record ``R`` and is moved by ``delta``: the same jump
+    as from the history, with two replays instead of two observed repetitions.
+    """
+    n = len(hist.states) - 1
+    d, x = hist.discs[n], hist.xs[n]
+    hit = known.find(d, hist.records[n])
+    if hit is None:
+        return None
+    pattern, steps = hit
+    if not pattern.matches(walk, x, 0, stats, cache):
+        return None
+    # the event coordinates of the repetition before x, where the pattern's are those of the
+    # repetition that ended at its x2 (each moves by its step per delta of x: a guess only)
+    off = (x - pattern.x) / pattern.delta
+    vals = [(v + off * step, length) for (v, length), step in zip(pattern.vals, steps)]
+    before = [(v - step, length) for (v, length), step in zip(vals, steps)]
+    here = pattern.moved(vals)
+    reps = _repetitions(walk, here, before, x, None, stats, cache)
+    if reps <= 0:
+        return None
+    if stats is not None:
+        stats["known"] = stats.get("known", 0) + 1
+    return here, reps, x
 
 
 def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
@@ -727,14 +836,13 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
     a, b = n - 2 * p, n - p
     if a < 0:
         return None
-    records, states = hist.records, hist.states
+    records, discs, xs = hist.records, hist.discs, hist.xs
     if records[n] != records[b]:
         return None                  # a cheap necessary condition first
-    d0, x0 = _split(states[a])
-    d1, x1 = _split(states[b])
-    d2, x2 = _split(states[n])
+    d0, d1, d2 = discs[a], discs[b], discs[n]
     if not (d0[1:] == d1[1:] == d2[1:]):
         return None
+    x0, x1, x2 = xs[a], xs[b], xs[n]
     shift = d2[0] - d1[0]
     if shift != d1[0] - d0[0] or (shift and not shifts):
         return None
@@ -760,7 +868,7 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
         before.extend(hist.vals[j - p])
     pattern = _Pattern(records[b + 1:n + 1], ops, sum(hist.bounces[b + 1:n + 1]),
                        sum(hist.crossings[b + 1:n + 1]), d2, delta, shift, vals,
-                       (lo - ib, hi - ib))
+                       (lo - ib, hi - ib), x2)
     return pattern, before, room
 
 

@@ -20,6 +20,7 @@ from solver.answer import decision_json
 from solver.engine import EntranceStart, FreeStart, Outcome, run
 from solver.engine.accelerate import run_accelerated
 from solver.engine.itinerary import Itinerary, ItineraryBuilder, _drop_first
+from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
 from tests.chains import SURDS, chains, surd_expr
@@ -139,6 +140,34 @@ def test_jumps_are_taken():
     got, stats = assert_same(chain, EntranceStart(mpq(1, 3), mpq(1, 500), "up"))
     assert stats["jumps"] >= 3
     assert stats["steps"] < got.crossings / 10
+
+
+CHAIN_A = ([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)], ["right", "right", "left", "right"])
+
+
+def test_known_patterns_are_jumped_again():
+    """Chain A at 1/1000 comes back to the same two patterns at segment 0 after every
+    boundary: the later jumps over them are tried at once (accelerate._known_jump)."""
+    chain = Chain.build(*CHAIN_A, "end")
+    got, stats = assert_same(chain, EntranceStart(mpq(63, 1000), mpq(1, 1000), "up"))
+    assert stats.get("known", 0) >= 10
+    assert stats["steps"] < got.crossings / 5
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.permutations(CHAIN_A[0]), st.lists(st.sampled_from(["left", "right"]), min_size=4,
+                                            max_size=4),
+       st.integers(20, 2000), st.integers(1, 999), st.sampled_from(["up", "down"]),
+       st.booleans())
+def test_known_jumps_agree(lengths, turns, q, y1000, heading, invert):
+    """Short chains of long segments at slopes 1/q and q: the robot crosses back and forth,
+    coming back to patterns jumped over before, so the known jumps are taken often."""
+    try:
+        chain = Chain.build(list(lengths), turns, "end")
+    except SelfIntersection:      # the chain meets itself
+        return
+    slope = mpq(q) if invert else mpq(1, q)
+    assert_same(chain, EntranceStart(mpq(y1000, 1000), slope, heading))
 
 
 def test_long_itinerary_is_run_length():
