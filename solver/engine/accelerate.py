@@ -165,6 +165,7 @@ _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
 _PROBE_ALLOWANCE, _PROBE_FLOOR = 4, 10_000     # all exact steps (probes too): 4 x budget + 10^4
 _MEMO_SPANS = (4, 16)           # crossings per learnt map in quiet stretches (memo.py)
+_KNOWN_MIN = 16                 # repetitions guessed below which a known pattern is not tried
 _CROSS, _STOP = "cross", "stop"
 _MPQ = type(mpq(0))
 
@@ -237,8 +238,17 @@ class _LiveRecorder(_Recorder):
         super().__init__(walk.lengths)
         self.walk = walk
 
+    def reset(self) -> _LiveRecorder:
+        """Empty for the next step (one recorder per run, fresh lists per step)."""
+        self.rec, self.legs, self.vals, self.bounces = [], [], [], 0
+        return self
+
     def bounce(self, i: int, u: Number, w: Number) -> None:
-        super().bounce(i, u, w)
+        length = self.lengths[i]
+        self.bounces += 1
+        self.rec.append(("b", u == length, u == length - 1, u == 0, w == 0, w == 1))
+        self.vals.append((u, length))
+        self.vals.append((w, None))
         self.walk.bounce(i, u, w)
 
 
@@ -373,11 +383,14 @@ class _Pattern:
     def __hash__(self) -> int:
         return self._hash
 
-    def moved(self, vals: list[tuple[Any, Any]]) -> _Pattern:
-        """The same pattern, its event coordinates those of another repetition."""
+    def placed(self, i: int) -> _Pattern:
+        """The same pattern starting at segment ``i`` (its legs moved along; a copy)."""
         other = object.__new__(_Pattern)
         other.__dict__.update(self.__dict__)
-        other.vals = vals
+        s = i - self.disc[0]
+        if s:
+            other.disc = (i, *self.disc[1:])
+            other.ops = [_shifted_op(op, s) for op in self.ops]
         return other
 
     def at(self, x: Any, t: int) -> State:
@@ -486,6 +499,14 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
     return st
 
 
+def _shifted_op(op: tuple[Any, ...], s: int) -> tuple[Any, ...]:
+    """A pattern's legs op (:func:`_apply_legs`) with ``s`` added to its segment numbers."""
+    if op[0] == "v":
+        return ("v", [(g + s, way) for g, way in op[1]])
+    _, items, m, shift = op
+    return ("t", shifted(items, s), m, shift)
+
+
 def _apply_legs(legs: ItineraryBuilder, ops: Sequence[Any]) -> None:
     """Visit the legs of a pattern's events: a step's legs, or a jump's repeated items."""
     for op in ops:
@@ -550,10 +571,11 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     quiet, backoff, window = 0, _BACKOFF, (0, walk.crossings, 0)
     counts["work"] = 0      # what the budget counts: live steps, jumps, learnt-map steps
     still = _QuietRecorder(walk)
+    live_rec = _LiveRecorder(walk)
     # quiet stretches of entrance starts learn maps of a few crossings (memo.py)
     learner = None if free else Learner(_MEMO_SPANS, lambda span: _window_ids(chain, span))
     # and jump again over the patterns they jumped over before (_Known)
-    known = None if free else _Known()
+    known = None if free else _Known(chain)
     while True:
         i_before = st[0]
         if quiet and learner is not None:
@@ -588,7 +610,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             rec: Any = still
             still.legs, still.bounces = [], 0
         else:
-            rec = _LiveRecorder(walk)
+            rec = live_rec.reset()
         kind, stop, st = _step(walk, rec, st, True)
         counts["steps"] += 1
         counts["work"] += 1
@@ -768,39 +790,70 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
 class _Known:
     """The patterns jumped over so far (without a segment shift), to jump over them again.
 
-    A pattern is filed under the discrete part it starts at (the segment included) and
-    the record of the event before its first observed repetition (what led into it).
-    When the run comes back to that discrete part after the same record, the pattern is
-    tried at once instead of being observed twice more (:func:`_known_jump`).  Each
-    entry keeps the step per repetition of every event coordinate, so that the guess of
-    :meth:`_Pattern.predict` can be made from the new start without a replay.
+    A pattern is filed under the discrete part it starts at (without the segment), the
+    segment's parity (which of ``r``, ``1/r`` is the relative slope), the record of the
+    event before its first observed repetition (what led into it) and the geometry
+    window of its segments: what the engine reads of the segments ``i - span - 1 ..
+    i + span + 1`` around its start segment ``i``, ``span`` covering the segments its
+    events visit (:func:`_window_ids`).  When the run comes to that discrete part after
+    the same record, at a segment whose window is alike (the same segment, or one
+    further along a periodic chain), the pattern is tried at once instead of being
+    observed twice more (:func:`_known_jump`).  Each entry keeps the step per repetition
+    of every event coordinate, so that the guess of :meth:`_Pattern.predict` is made
+    from the new start without a replay.
     """
 
-    def __init__(self) -> None:
-        self.by: dict[tuple[Any, ...], tuple[_Pattern, list[Any]]] = {}
+    _PER_KEY = 4        # patterns kept per key (the most recent ones)
+
+    def __init__(self, chain: Chain) -> None:
+        self.chain = chain
+        self.by: dict[tuple[Any, ...], list[tuple[_Pattern, list[Any], int, Any]]] = {}
+        self._ids: dict[int, Any] = {}
+        self._windows: dict[tuple[int, int], Any] = {}
+
+    def window(self, span: int, i: int) -> Any:
+        got = self._windows.get((span, i))
+        if got is None:
+            ids = self._ids.get(span)
+            if ids is None:
+                ids = self._ids[span] = _window_ids(self.chain, span)
+            got = self._windows[(span, i)] = ids(i)
+        return got
 
     def register(self, pattern: _Pattern, before: list[Any], lead: Any) -> None:
-        key = (pattern.disc, lead)
-        if key not in self.by:
-            steps = [v - vb for (v, _), (vb, _) in zip(pattern.vals, before)]
-            self.by[key] = (pattern, steps)
+        i = pattern.disc[0]
+        span = max(-pattern.extent[0], pattern.extent[1], 0)
+        entries = self.by.setdefault((pattern.disc[1:], i % 2, lead), [])
+        wid = self.window(span, i)
+        if any(e[0] == pattern and e[3] == wid for e in entries):
+            return
+        steps = [v - vb for (v, _), (vb, _) in zip(pattern.vals, before)]
+        entries.insert(0, (pattern, steps, span, wid))
+        del entries[self._PER_KEY:]
 
     def find(self, disc: tuple[Any, ...], lead: Any) -> tuple[_Pattern, list[Any]] | None:
-        return self.by.get((disc, lead))
+        i = disc[0]
+        for pattern, steps, span, wid in self.by.get((disc[1:], i % 2, lead), ()):
+            if self.window(span, i) == wid:
+                return pattern, steps
+        return None
 
 
 def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int] | None,
                 cache: dict[int, tuple[int, ...]]) -> tuple[_Pattern, int, Any] | None:
     """A jump over a pattern jumped over before, from the last event's end state.
 
-    The argument.  The pattern ``Q`` (record ``R``, ``P`` events) was found from the
-    history at this very discrete part ``d`` (the segment included): there its map ``F``
-    on the set ``I`` of starts with record ``R`` is the translation by ``delta`` (module
-    docstring, "The jump").  ``I`` and ``F`` depend on ``d`` and ``R`` only, so at the
-    new start ``x`` the replay of repetition 0 (``x`` in ``I``) and the probe of
+    The argument.  The pattern ``Q`` (record ``R``, ``P`` events, relative to the start
+    segment) was found from the history at a discrete part ``d`` with a geometry window
+    ``W`` (:class:`_Known`): there its map ``F`` on the set ``I`` of starts with record
+    ``R`` is the translation by ``delta`` (module docstring, "The jump").  ``P`` events
+    with record ``R`` read the segments of ``W`` only, so ``I`` and ``F`` depend on ``d``
+    (up to the segment), the parity and ``W`` alone, and are the same at the new start
+    segment.  There the replay of repetition 0 (``x`` in ``I``) and the probe of
     repetition ``T`` (``x + T * delta`` in ``I``) show by convexity that every
     repetition ``0..T`` has the record ``R`` and is moved by ``delta``: the same jump
-    as from the history, with two replays instead of two observed repetitions.
+    as from the history, with two replays instead of two observed repetitions.  The
+    legs are the pattern's, moved by the difference of the start segments.
     """
     n = len(hist.states) - 1
     d, x = hist.discs[n], hist.xs[n]
@@ -808,14 +861,18 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     if hit is None:
         return None
     pattern, steps = hit
-    if not pattern.matches(walk, x, 0, stats, cache):
-        return None
+    here = pattern.placed(d[0])
     # the event coordinates of the repetition before x, where the pattern's are those of the
-    # repetition that ended at its x2 (each moves by its step per delta of x: a guess only)
+    # repetition that ended at its x (each moves by its step per delta of x: a guess only)
     off = (x - pattern.x) / pattern.delta
     vals = [(v + off * step, length) for (v, length), step in zip(pattern.vals, steps)]
     before = [(v - step, length) for (v, length), step in zip(vals, steps)]
-    here = pattern.moved(vals)
+    here.vals = vals
+    guess = here.predict(before)
+    if guess is not None and guess < _KNOWN_MIN:
+        return None         # two replays for a few repetitions: stepping costs no more
+    if not here.matches(walk, x, 0, stats, cache):
+        return None
     reps = _repetitions(walk, here, before, x, None, stats, cache)
     if reps <= 0:
         return None

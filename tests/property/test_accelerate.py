@@ -154,6 +154,15 @@ def test_known_patterns_are_jumped_again():
     assert stats["steps"] < got.crossings / 5
 
 
+def test_known_patterns_are_placed_along_a_staircase():
+    """Along a periodic staircase a pattern jumped over at one segment is tried again two
+    segments further on, where the geometry window is alike (legs moved along)."""
+    chain = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right" for j in range(99)],
+                        "end")
+    _got, stats = assert_same(chain, EntranceStart(mpq(1, 3), mpq(1, 1000), "up"))
+    assert stats.get("known", 0) >= 5
+
+
 @settings(max_examples=150, deadline=None)
 @given(st.permutations(CHAIN_A[0]), st.lists(st.sampled_from(["left", "right"]), min_size=4,
                                             max_size=4),
