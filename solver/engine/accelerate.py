@@ -76,6 +76,24 @@ partial quotients are small (``2**(1/3)`` on the k=8000 staircase, chain A at so
 ``1/q``) therefore compress little: that needs induction on the first-return map
 (Rauzy--Zorich), not observed repetitions.
 
+Known patterns.  Finding a pattern from the history costs two observed repetitions
+plus the steps that lead into it, at every boundary of the motion.  But the motion comes
+back to the same patterns: on chain A at ``1/10**9`` the robot crosses back and forth
+along segment 0 in two patterns of two crossings, 74 jumps over them alternating with
+a few steps at the boundaries; along a staircase the patterns of one pair of segments
+recur at the next.  Every jump over a pattern without a segment shift files it
+(:class:`_Known`) under its discrete part, the segment's parity, the record that led
+into it and the geometry window of its segments; where the run meets that discrete part
+after that record in an alike window, the pattern is tried at once: a replay of
+repetition 0 and the probe of the guessed last repetition show, by the convexity
+argument of the jump, that every repetition between has the pattern's record and is
+moved by its ``delta`` (:func:`_known_jump`).  Where the guess is fewer than
+``_KNOWN_MIN`` repetitions the try is not made (two replays would cost what stepping
+costs).  The step count along chain A depends on ``q = 10**e`` only through the motion's
+structure, not the size of ``q``: it is periodic in ``e`` with period 6 (10^3 and 10^9
+take the same exact steps, and the same time per step within the machine's noise: the
+big integers of ``q = 10**9`` cost nothing measurable).
+
 A segment shift with ``delta = 0`` (the same free coordinate two segments further on)
 is allowed: each repetition is the same motion over alike segments, so the chain's
 periodicity alone bounds it.  Without a shift ``delta = 0`` would be a cycle.
