@@ -386,6 +386,7 @@ class _Pattern:
         self.disc, self.delta, self.shift, self.vals = disc, delta, shift, vals
         self.extent = extent            # segments visited, relative to the start segment
         self.x = x
+        self.check_ends = False         # matches() also checks the end state (_known_jump)
         self.nested = any(_is_jump(r) for r in records)
         self.key = (tuple(records), shift, disc[1:])
         # records are compared often (the history's keys, nested records): the hash of
@@ -409,6 +410,7 @@ class _Pattern:
         if s:
             other.disc = (i, *self.disc[1:])
             other.ops = [_shifted_op(op, s) for op in self.ops]
+        other.check_ends = True
         return other
 
     def at(self, x: Any, t: int) -> State:
@@ -423,8 +425,12 @@ class _Pattern:
 
     def matches(self, walk: _Walk, x: Any, t: int, stats: dict[str, int] | None,
                 cache: dict[int, tuple[int, ...]]) -> bool:
-        """Whether the P events from repetition ``t`` have this pattern's records."""
-        return _replay(walk, self, self.at(x, t), stats, cache) is not None
+        """Whether the P events from repetition ``t`` have this pattern's records (and,
+        for a known pattern tried elsewhere, end where repetition ``t + 1`` starts)."""
+        end = _replay(walk, self, self.at(x, t), stats, cache)
+        if end is None:
+            return False
+        return not self.check_ends or end == self.at(x, t + 1)
 
     def predict(self, previous: list[tuple[Any, Any]]) -> int | None:
         """The last repetition ``t`` before an event coordinate would leave its interval.
@@ -477,7 +483,8 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
 
     A step is one real engine step whose record must be the stored one.  A jump
     ``(m, inner)`` is checked at its first and its last repetition (``inner`` replayed
-    from there); by convexity of the set of starts with the inner record (and, for a
+    from there, each ending ``inner.delta`` further on: the translation at two points);
+    by convexity of the set of starts with the inner record (and, for a
     segment shift, the chain alike over the segments all repetitions visit) every
     repetition between has it too.
     """
@@ -499,9 +506,11 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
                 if _periodic_room(walk.chain, inner.shift, i + lo - 1, i + hi + 1,
                                   cache) < m - 1:
                     return None
-            if _replay(walk, inner, st, stats, cache) is None:
+            # the first and the last repetition, each ending where the next one starts
+            if _replay(walk, inner, st, stats, cache) != inner.advance(st, 1):
                 return None
-            if m > 1 and _replay(walk, inner, inner.advance(st, m - 1), stats, cache) is None:
+            if m > 1 and _replay(walk, inner, inner.advance(st, m - 1), stats, cache) != \
+                    inner.advance(st, m):
                 return None
             st = inner.advance(st, m)
             continue
@@ -862,16 +871,19 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     """A jump over a pattern jumped over before, from the last event's end state.
 
     The argument.  The pattern ``Q`` (record ``R``, ``P`` events, relative to the start
-    segment) was found from the history at a discrete part ``d`` with a geometry window
-    ``W`` (:class:`_Known`): there its map ``F`` on the set ``I`` of starts with record
-    ``R`` is the translation by ``delta`` (module docstring, "The jump").  ``P`` events
-    with record ``R`` read the segments of ``W`` only, so ``I`` and ``F`` depend on ``d``
-    (up to the segment), the parity and ``W`` alone, and are the same at the new start
-    segment.  There the replay of repetition 0 (``x`` in ``I``) and the probe of
-    repetition ``T`` (``x + T * delta`` in ``I``) show by convexity that every
-    repetition ``0..T`` has the record ``R`` and is moved by ``delta``: the same jump
-    as from the history, with two replays instead of two observed repetitions.  The
-    legs are the pattern's, moved by the difference of the start segments.
+    segment) was found from the history elsewhere (:class:`_Known`), which only suggests
+    it here; what makes the jump exact is checked here.  At this discrete part the set
+    ``I`` of starts whose ``P`` events have the record ``R`` is convex and the map ``F``
+    of those events is affine on it (module docstring, "The crossing map").  The replay
+    of repetition 0 gives ``x`` in ``I`` with ``F(x) = x + delta``, the probe of the
+    guessed last repetition ``T`` gives ``x + T * delta`` in ``I`` with ``F`` moving it by
+    ``delta`` too (:meth:`_Pattern.matches` checks the end states of a placed pattern).
+    So ``[x, x + T * delta]`` lies in ``I``, ``F`` is the translation by ``delta`` there
+    (an affine map, two points), and every repetition ``0..T`` has the record ``R`` and
+    starts ``delta`` after the one before: the same jump as from the history, with two
+    replays instead of two observed repetitions.  A binary search after a failed guess
+    checks the same two things at its probes.  The legs are the pattern's, moved by the
+    difference of the start segments.
     """
     n = len(hist.states) - 1
     d, x = hist.discs[n], hist.xs[n]
