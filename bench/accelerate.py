@@ -17,7 +17,8 @@
   (what the time ratio measures, without the machine's noise).
 
 Times are CPU seconds (``time.process_time``): the machine is shared.  ``nested`` counts
-the jumps over patterns that themselves hold jumps.
+the jumps over patterns that themselves hold jumps, ``known`` the jumps over a pattern
+jumped over before, tried at once (``solver/engine/accelerate.py``, "Known patterns").
 
 ``python -m bench accelerate`` runs it; ``--reference`` also runs the references that take
 under a minute.
@@ -98,7 +99,8 @@ def _row(name: str, chain: Chain, start: EntranceStart, skip: float | None,
         "case": name, "outcome": d.outcome.value, "crossings": d.crossings,
         "bounces": d.bounces, "accelerated_s": acc_s,
         "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
-        "nested": stats.get("nested", 0), "answer_bytes": _size(d),
+        "nested": stats.get("nested", 0), "known": stats.get("known", 0),
+        "answer_bytes": _size(d),
     }
     if skip is not None and not (full and skip <= 60):
         row.update(reference_s=f"not run, > {skip:g} s", reference_bytes=None, speedup=None,
@@ -125,7 +127,8 @@ def _growth_rows() -> list[dict[str, Any]]:
         rows.append({"max(p,q)": f"10^{e}", "outcome": d.outcome.value,
                      "crossings": d.crossings, "accelerated_s": seconds,
                      "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
-                     "nested": stats.get("nested", 0), "answer_bytes": _size(d),
+                     "nested": stats.get("nested", 0), "known": stats.get("known", 0),
+                     "answer_bytes": _size(d),
                      "ratio": seconds / rows[e - 4]["accelerated_s"] if e > 3 else None,
                      "steps_ratio": stats.get("steps", 0) / rows[e - 4]["exact_steps"]
                      if e > 3 else None})
