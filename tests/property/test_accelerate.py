@@ -164,7 +164,7 @@ def test_known_patterns_are_placed_along_a_staircase():
     assert stats.get("known", 0) >= 5
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(st.permutations(CHAIN_A[0]), st.lists(st.sampled_from(["left", "right"]), min_size=4,
                                             max_size=4),
        st.integers(20, 2000), st.integers(1, 999), st.sampled_from(["up", "down"]),
