@@ -10,7 +10,7 @@ these hold, else it passes the request on, untouched, to FastAPI's route:
 * ``POST /v1/decide`` with no query string (so ``budget`` and ``trace`` are the defaults);
 * :func:`solver.query.parse_query` accepts the body (the one parser, with the server's
   bounds) within the event-loop clock, and so does the route's body model
-  (:class:`service.models.SpecIn`, the HTTP caps);
+  (:class:`service.models.SpecIn`, the HTTP caps: :func:`spec_accepted`);
 * the slope is rational and the decision ends within the event-loop clock
   (:func:`service.decisions.decide_on_loop`: ``loop_call_s``, checked by a timer).
 
@@ -30,18 +30,57 @@ from service.bodylimit import ASGIApp, Receive, Scope, Send
 from service.decisions import decide_on_loop
 from service.hygiene import PARSED_BODY
 from service.inline import NOT_ON_LOOP, InlineOverrun, on_loop
-from service.models import SpecIn
+from service.models import ChainIn, DecideStart, SpecIn
 from service.responses import dumps
 from solver.errors import PipeError
 from solver.query import DecideQuery, parse_query
+from solver.spec import ChainKey, chain_key
 
-__all__ = ["QUICK_COUNTS", "QuickDecide", "quick_decision"]
+__all__ = ["QUICK_COUNTS", "QuickDecide", "quick_decision", "spec_accepted"]
 
 QUICK_COUNTS = {"answered": 0}
 """Requests this process answered on the quick path (``/healthz``, under ``inline``)."""
 
 _SPEC: TypeAdapter[Any] = TypeAdapter(SpecIn)
+_CHAIN: TypeAdapter[Any] = TypeAdapter(ChainIn)
+_START: TypeAdapter[Any] = TypeAdapter(DecideStart)
+_SPEC_KEYS = frozenset({"chain", "start"})
 _PATH = "/v1/decide"
+
+
+@functools.lru_cache(maxsize=256)
+def _chain_accepted(key: ChainKey) -> bool:
+    """Whether :class:`ChainIn` accepts the plain chain object of ``key`` (its defaults
+    written out, which the model reads as when they are left out)."""
+    lengths, turns, exit_ = key
+    try:
+        _CHAIN.validate_python({"lengths": list(lengths), "turns": list(turns), "exit": exit_})
+    except ValidationError:
+        return False
+    return True
+
+
+def spec_accepted(body: object) -> bool:
+    """Whether the route's body model :class:`SpecIn` accepts ``body``.
+
+    ``SpecIn`` is an object of exactly ``chain`` (a :class:`ChainIn`) and ``start`` (a
+    ``DecideStart``), extra members forbidden and no check across the two; so it accepts
+    a JSON object with those two keys exactly when each model accepts its member.  A plain
+    chain (:func:`solver.spec.chain_key`) is checked once per key (the last 256 are
+    remembered), the start every time; any other body is checked whole.
+    """
+    key = chain_key(body.get("chain")) \
+        if type(body) is dict and body.keys() == _SPEC_KEYS else None
+    try:
+        if key is None:
+            _SPEC.validate_python(body)
+            return True
+        if not _chain_accepted(key):
+            return False
+        _START.validate_python(body["start"])  # type: ignore[index]
+    except ValidationError:
+        return False
+    return True
 
 
 def quick_decision(service: Any, body: object) -> dict[str, Any] | None:
@@ -54,9 +93,7 @@ def quick_decision(service: Any, body: object) -> dict[str, Any] | None:
         return None  # the route gives the error, or parses in its lane
     if query is NOT_ON_LOOP or not isinstance(query, DecideQuery):
         return None
-    try:
-        _SPEC.validate_python(body)
-    except ValidationError:
+    if not spec_accepted(body):
         return None
     return decide_on_loop(service, query)
 

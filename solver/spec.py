@@ -7,6 +7,7 @@ JSON back (exact number strings, sorted keys), which also keys the service's sto
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -30,7 +31,8 @@ from solver.numbers.surds import parse_surd
 if TYPE_CHECKING:
     import sympy
 
-__all__ = ["Spec", "json_object", "parse_chain", "parse_heading", "parse_slope", "parse_spec"]
+__all__ = ["Spec", "chain_key", "json_object", "parse_chain", "parse_heading", "parse_slope",
+           "parse_spec"]
 
 HEADINGS = ("up", "down")
 
@@ -96,13 +98,79 @@ CIRCULAR_ONLY_IN = ("circular joints are decided by 'decide' and drawn by 'rende
                     "y0 only (not yet by partitions, proofs, orbits, atlases or maps)")
 
 
+CHAIN_KEY_MAX_TEXT = 4096
+"""The most characters of number texts a chain may have to be remembered by
+:func:`parse_chain` (so its memo holds at most ``256 * 4096`` characters of keys)."""
+
+ChainKey = tuple[tuple[int | str, ...], tuple[str, ...], str]
+
+
+def chain_key(obj: object) -> ChainKey | None:
+    """A hashable key for a plain chain object, or None when it is not plain.
+
+    Plain: a ``dict`` with ``lengths`` (a list of ``str`` and ``int``, not ``bool``), and
+    optionally ``turns`` (a list of ``str``) and ``exit`` (a ``str``), no other member, the
+    texts at most :data:`CHAIN_KEY_MAX_TEXT` characters together.  Two plain objects with
+    the same key are the same JSON up to the defaults (``turns`` ``[]``, ``exit`` ``"end"``),
+    which :func:`parse_chain` and the HTTP model read the same way; so whatever either
+    concludes of one holds of the other.
+
+    >>> chain_key({"lengths": ["5/2", 3], "turns": ["left"]})
+    (('5/2', 3), ('left',), 'end')
+    >>> chain_key({"lengths": [True]}) is None, chain_key({"lengths": [], "joints": []}) is None
+    (True, True)
+    """
+    if type(obj) is not dict or not obj.keys() <= _PLAIN_CHAIN_KEYS:
+        return None
+    lengths, turns, exit_ = obj.get("lengths"), obj.get("turns", []), obj.get("exit", "end")
+    if type(lengths) is not list or type(turns) is not list or type(exit_) is not str:
+        return None
+    size = len(exit_)
+    for x in lengths:
+        kind = type(x)
+        if kind is str:
+            size += len(x)
+        elif kind is not int:
+            return None
+    for t in turns:
+        if type(t) is not str:
+            return None
+        size += len(t)
+    if size > CHAIN_KEY_MAX_TEXT:
+        return None
+    return tuple(lengths), tuple(turns), exit_
+
+
+_PLAIN_CHAIN_KEYS = frozenset({"lengths", "turns", "exit"})
+
+
+@functools.lru_cache(maxsize=256)
+def _remembered_chain(key: ChainKey) -> Chain:
+    """The chain of a plain chain object (:func:`chain_key`); an error is not remembered."""
+    lengths, turns, exit_ = key
+    return _read_chain({"lengths": list(lengths), "turns": list(turns), "exit": exit_},
+                       what=CIRCULAR_ONLY_IN)
+
+
 def parse_chain(obj: object, *, what: str = CIRCULAR_ONLY_IN) -> Chain:
     """Validate ``{"lengths": [...], "turns": [...], "exit": ...}`` into a :class:`Chain`.
 
     ``joints`` may be given, but only square ones (the square chain itself): a query that
     reads a chain this way cannot take a circular joint, and refuses one (``what`` says
     where they are taken) rather than ignore it.  :func:`parse_spec` reads circular joints.
+
+    A plain chain object (:func:`chain_key`, no joints) is read once: the chains of the
+    last 256 such keys are remembered (the parse is a function of the key, and a
+    :class:`Chain` is immutable but for its own caches), so a server deciding many
+    starts in one chain parses its lengths once.
     """
+    key = chain_key(obj)
+    if key is not None:
+        return _remembered_chain(key)
+    return _read_chain(obj, what=what)
+
+
+def _read_chain(obj: object, *, what: str) -> Chain:
     m = json_object(obj, "chain", {"lengths", "turns", "exit", "joints"}, null_is_absent=False)
     if "joints" in m:
         from solver.joints import JointChain, parse_joints
