@@ -81,44 +81,6 @@ from solver.budgets import DEFAULT_BUDGETS, MAX_BUDGETS, Bounds, Budgets
 
 __all__ = ["Settings", "load_settings"]
 
-_ENV: dict[str, str] = {
-    "data_dir": "PIPECHAIN_DATA",
-    "max_body_bytes": "PIPECHAIN_MAX_BODY_BYTES",
-    "workers": "PIPECHAIN_WORKERS",
-    "job_concurrency": "PIPECHAIN_JOB_CONCURRENCY",
-    "worker_tasks": "PIPECHAIN_WORKER_TASKS",
-    "worker_memory_mb": "PIPECHAIN_WORKER_MEMORY_MB",
-    "sync_wall_s": "PIPECHAIN_SYNC_WALL_S",
-    "job_wall_s": "PIPECHAIN_JOB_WALL_S",
-    "job_attempts": "PIPECHAIN_JOB_ATTEMPTS",
-    "decide_workers": "PIPECHAIN_DECIDE_WORKERS",
-    "inline_threads": "PIPECHAIN_INLINE_THREADS",
-    "inline_decide_s": "PIPECHAIN_INLINE_DECIDE_S",
-    "loop_call_s": "PIPECHAIN_LOOP_CALL_S",
-    "parse_wall_s": "PIPECHAIN_PARSE_WALL_S",
-    "decide_wall_s": "PIPECHAIN_DECIDE_WALL_S",
-    "max_itinerary": "PIPECHAIN_MAX_ITINERARY",
-    "max_answer_bytes": "PIPECHAIN_MAX_ANSWER_BYTES",
-    "max_batch_bytes": "PIPECHAIN_MAX_BATCH_BYTES",
-    "http_max_trace": "PIPECHAIN_HTTP_MAX_TRACE",
-    "max_connections": "PIPECHAIN_MAX_CONNECTIONS",
-    "keep_alive_s": "PIPECHAIN_KEEP_ALIVE_S",
-    "head_timeout_s": "PIPECHAIN_HEAD_TIMEOUT_S",
-    "body_timeout_s": "PIPECHAIN_BODY_TIMEOUT_S",
-    "grace_s": "PIPECHAIN_GRACE_S",
-    "retention_days": "PIPECHAIN_RETENTION_DAYS",
-    "client_jobs": "PIPECHAIN_CLIENT_JOBS",
-    "client_decides": "PIPECHAIN_CLIENT_DECIDES",
-    "client_queries": "PIPECHAIN_CLIENT_QUERIES",
-    "result_page_bytes": "PIPECHAIN_RESULT_PAGE_BYTES",
-    "max_job_answer_bytes": "PIPECHAIN_MAX_JOB_ANSWER_BYTES",
-    "store_max_bytes": "PIPECHAIN_STORE_MAX_BYTES",
-    "processes": "PIPECHAIN_PROCESSES",
-    "http": "PIPECHAIN_HTTP",
-    "loop": "PIPECHAIN_LOOP",
-}
-
-
 @dataclass(frozen=True)
 class Settings:
     """The server's configuration; every field has an embedded default.
@@ -171,19 +133,12 @@ class Settings:
     def __post_init__(self) -> None:
         if self.job_concurrency is None:
             object.__setattr__(self, "job_concurrency", self.workers)
-        for name in ("max_body_bytes", "workers", "job_concurrency", "worker_tasks",
-                     "worker_memory_mb", "timeout_ms", "max_timeout_ms", "rlimit",
-                     "max_rlimit", "job_attempts", "decide_workers", "inline_threads",
-                     "max_itinerary", "max_answer_bytes", "max_batch_bytes", "http_max_trace",
-                     "max_connections", "keep_alive_s", "grace_s", "client_jobs",
-                     "client_decides", "client_queries", "result_page_bytes",
-                     "max_job_answer_bytes", "store_max_bytes", "processes"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"setting {name} must be >= 1 (got {getattr(self, name)})")
-        for name in ("sync_wall_s", "job_wall_s", "inline_decide_s", "loop_call_s", "parse_wall_s",
-                     "decide_wall_s", "head_timeout_s", "body_timeout_s", "retention_days"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"setting {name} must be > 0 (got {getattr(self, name)})")
+        for f in dataclasses.fields(self):  # every count and clock is positive
+            value = getattr(self, f.name)
+            if isinstance(value, int) and not value >= 1:
+                raise ValueError(f"setting {f.name} must be >= 1 (got {value})")
+            if isinstance(value, float) and not value > 0:
+                raise ValueError(f"setting {f.name} must be > 0 (got {value})")
         if self.http not in ("h11", "httptools"):
             raise ValueError(f"setting http must be h11 or httptools (got {self.http!r})")
         if self.loop not in ("asyncio", "uvloop"):
@@ -214,6 +169,15 @@ def _installed(fast: str, fallback: str) -> str:
 
 
 _ENV_BOUNDS = Bounds.from_env()  # the engine limits of this process's environment
+
+_NOT_FROM_ENV = {"timeout_ms", "max_timeout_ms", "rlimit", "max_rlimit", "task_runner"}
+"""Fields not read here: the Z3 budgets are :mod:`solver.budgets`' (its variables), and the
+task runner is for tests."""
+_ENV: dict[str, str] = {f.name: "PIPECHAIN_DATA" if f.name == "data_dir"
+                        else f"PIPECHAIN_{f.name.upper()}"
+                        for f in dataclasses.fields(Settings) if f.name not in _NOT_FROM_ENV}
+"""Each setting's variable: ``PIPECHAIN_`` and its name in capitals (``PIPECHAIN_DATA``
+for ``data_dir``), as in the table of the module docstring."""
 
 
 def load_settings(env: Mapping[str, str] | None = None, **overrides: object) -> Settings:

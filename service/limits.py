@@ -15,18 +15,33 @@ quota (``PIPECHAIN_CLIENT_JOBS``, :mod:`service.jobs`).
 from __future__ import annotations
 
 from collections import Counter
+from typing import Any
 
 from service.bodylimit import ASGIApp, Receive, Scope, Send
-from service.errors import QuotaExceeded, error_body
+from service.errors import ErrorBody, QuotaExceeded, error_body
 from service.responses import dumps
 
-__all__ = ["RETRY_AFTER_S", "ClientLimits", "route_class"]
+__all__ = ["E429_DECIDES", "E429_QUERIES", "RETRY_AFTER_S", "ClientLimits", "route_class"]
 
 RETRY_AFTER_S = 1
 
 _DECIDES = {("POST", "/v1/decide"), ("POST", "/v1/decide:batch")}
 _QUERIES = {("POST", p) for p in ("/v1/partition", "/v1/prove", "/v1/orbits", "/v1/render",
                                   "/v1/atlas", "/v1/guarantee")}
+
+
+def _too_many_response(what: str, variable: str) -> dict[int | str, dict[str, Any]]:
+    """The 429 of a limited route, for its ``responses`` in the OpenAPI document."""
+    return {429: {"model": ErrorBody, "description": f"this client has as many {what} in "
+                  f"flight as it may ({variable}); retry after Retry-After seconds",
+                  "headers": {"Retry-After": {"description": "seconds to wait",
+                                              "schema": {"type": "integer"}}}}}
+
+
+E429_DECIDES = _too_many_response("decisions", "PIPECHAIN_CLIENT_DECIDES")
+"""The 429 of ``POST /v1/decide`` and ``/v1/decide:batch`` (route class ``decides``)."""
+E429_QUERIES = _too_many_response("calls that take a worker", "PIPECHAIN_CLIENT_QUERIES")
+"""The 429 of the routes of route class ``queries``."""
 
 
 def route_class(method: str, path: str) -> str | None:

@@ -62,6 +62,7 @@ from service.errors import (
 from service.exactjson import ExactRoute
 from service.facade import Service
 from service.inline import LOOP_COUNTS
+from service.limits import E429_DECIDES, E429_QUERIES
 from service.models import (
     FIVE_SEGMENTS,
     JOB_KINDS,
@@ -209,7 +210,8 @@ async def _parsed_job(request: Request) -> tuple[ParsedQuery, Any] | None:
 
 
 @router.post("/v1/decide", tags=["decide"], summary="Decide one spec",
-             responses={200: {"model": DecisionAnswer}, **ERROR_RESPONSES, **_E504})
+             responses={200: {"model": DecisionAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_DECIDES})
 async def decide_one(spec: Annotated[SpecIn, Body(examples=[FIVE_SEGMENTS])], request: Request,
                      parsed: Annotated[Any, _parsed("decide", ("budget", "trace"))],
                      budget: Budget = DEFAULT_BUDGET, trace: Trace = None) -> JSONResponse:
@@ -250,7 +252,7 @@ async def batch_item(service: Service, item: Any, *, kind: str, spec: TypeAdapte
 
 
 @router.post("/v1/decide:batch", tags=["decide"], summary=f"Decide up to {MAX_BATCH} specs",
-             responses={200: {"model": BatchAnswer}, **ERROR_RESPONSES})
+             responses={200: {"model": BatchAnswer}, **ERROR_RESPONSES, **E429_DECIDES})
 async def decide_batch(
     specs: Annotated[list[Any], Body(
         max_length=MAX_BATCH, description=f"a JSON array of at most {MAX_BATCH} specs (see "
@@ -283,7 +285,8 @@ async def _answer(request: Request, task: WorkerTask) -> JSONResponse:
 
 
 @router.post("/v1/partition", tags=["queries"], summary="Partition all entry heights by outcome",
-             responses={200: {"model": PartitionAnswer}, **ERROR_RESPONSES, **_E504})
+             responses={200: {"model": PartitionAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_QUERIES})
 async def partition_heights(
     spec: Annotated[HeightsSpecIn, Body(examples=[PARTITION_EXAMPLE])],
     request: Request, parsed: Annotated[Any, _parsed("partition", ("budget",))],
@@ -294,7 +297,8 @@ async def partition_heights(
 
 
 @router.post("/v1/prove", tags=["queries"], summary="Z3: for all / there exists an entry height",
-             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
+             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_QUERIES})
 async def prove_claim(req: ProveRequest, request: Request,
                       parsed: Annotated[Any, _parsed("prove")]) -> JSONResponse:
     """``proved`` / ``refuted`` with a replayed witness, or ``unknown`` with the reason."""
@@ -302,7 +306,8 @@ async def prove_claim(req: ProveRequest, request: Request,
 
 
 @router.post("/v1/orbits", tags=["queries"], summary="Z3: trapped periodic orbits",
-             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
+             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_QUERIES})
 async def find_orbits(req: OrbitsRequest, request: Request,
                       parsed: Annotated[Any, _parsed("orbits")]) -> JSONResponse:
     """Decides "no trapped orbit of period <= P": ``proved`` (none, by a complete search),
@@ -315,7 +320,7 @@ async def find_orbits(req: OrbitsRequest, request: Request,
              responses={200: {"content": {"image/svg+xml": {"schema": {"type": "string"}}},
                               "description": "the pipe and the trajectory (with y0), or the "
                                              "partition strip of all heights (without)"},
-                        **ERROR_RESPONSES, **_E504})
+                        **ERROR_RESPONSES, **_E504, **E429_QUERIES})
 async def render(spec: Annotated[RenderSpecIn, Body(examples=[SPEC_EXAMPLE, PARTITION_EXAMPLE])],
                  request: Request,
                  parsed: Annotated[Any, _parsed("render")]) -> Response:
@@ -502,7 +507,8 @@ async def list_claims(request: Request) -> JSONResponse:
             responses={200: {"content": {"application/json": {"schema": {"type": "object"}}},
                              "description": "the claim and its result (computed once, in a "
                                             "worker, then served from the store)"},
-                       **_E404, **_E422, 500: ERROR_RESPONSES[500], **_E504})
+                       **_E404, **_E422, 500: ERROR_RESPONSES[500], **_E504,
+                       **E429_QUERIES})
 async def get_claim(claim_id: Annotated[str, Path(
         min_length=1, max_length=200, examples=EXAMPLE_SLUGS,
         description="the claim's slug (as GET /v1/claims lists it), or its id")],

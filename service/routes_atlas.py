@@ -20,6 +20,7 @@ from fastapi.responses import JSONResponse, Response
 from service.decisions import until_disconnected
 from service.errors import ERROR_RESPONSES, ErrorBody
 from service.exactjson import ExactRoute
+from service.limits import E429_QUERIES
 from service.models_atlas import ATLAS_EXAMPLE, AtlasAnswer, AtlasRequest, GuaranteeAnswer
 from service.routes import _answer, _parsed, _service
 from service.tasks import atlas_task
@@ -35,7 +36,8 @@ _E504: dict[int | str, dict[str, Any]] = {
 
 @router.post("/v1/atlas", tags=["queries"],
              summary="The exact cells of (0,1) x [A,B] in (height, slope)",
-             responses={200: {"model": AtlasAnswer}, **ERROR_RESPONSES, **_E504})
+             responses={200: {"model": AtlasAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_QUERIES})
 async def atlas_of_range(req: Annotated[AtlasRequest, Body(examples=[ATLAS_EXAMPLE])],
                          request: Request,
                          parsed: Annotated[Any, _parsed("atlas")]) -> JSONResponse:
@@ -46,7 +48,8 @@ async def atlas_of_range(req: Annotated[AtlasRequest, Body(examples=[ATLAS_EXAMP
 
 @router.post("/v1/guarantee", tags=["queries"],
              summary="The slopes of [A,B] that guarantee escape",
-             responses={200: {"model": GuaranteeAnswer}, **ERROR_RESPONSES, **_E504})
+             responses={200: {"model": GuaranteeAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_QUERIES})
 async def guarantee_of_range(req: Annotated[AtlasRequest, Body(examples=[ATLAS_EXAMPLE])],
                              request: Request,
                              parsed: Annotated[Any, _parsed("guarantee")]) -> JSONResponse:

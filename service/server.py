@@ -50,11 +50,25 @@ def _head_timeout_s() -> float:
 
 
 class _HeadClock:
-    """The head clock, mixed into uvicorn's h11 and httptools protocols."""
+    """The head clock, mixed into uvicorn's h11 and httptools protocols (first in the bases,
+    so its hooks run around the protocol's own): armed when a connection opens and after
+    each response, disarmed when the connection is lost."""
 
     cycle: Any
     loop: asyncio.AbstractEventLoop
     transport: asyncio.Transport
+
+    def connection_made(self, transport: Any) -> None:  # an asyncio.Transport
+        super().connection_made(transport)  # type: ignore[misc]
+        self._arm_head_timer()
+
+    def on_response_complete(self) -> None:
+        super().on_response_complete()  # type: ignore[misc]
+        self._arm_head_timer()
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        self._disarm_head_timer()
+        super().connection_lost(exc)  # type: ignore[misc]
 
     def _arm_head_timer(self) -> None:
         timer = getattr(self, "_head_timer", None)
@@ -76,18 +90,6 @@ class _HeadClock:
 class HeadTimeoutProtocol(_HeadClock, H11Protocol):
     """uvicorn's h11 protocol, closing a connection whose request head is late."""
 
-    def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
-        super().connection_made(transport)
-        self._arm_head_timer()
-
-    def on_response_complete(self) -> None:
-        super().on_response_complete()
-        self._arm_head_timer()
-
-    def connection_lost(self, exc: Exception | None) -> None:
-        self._disarm_head_timer()
-        super().connection_lost(exc)
-
 
 try:  # the extra pipechain[fast]
     from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
@@ -97,18 +99,6 @@ except ImportError:  # pragma: no cover - without the extra, PIPECHAIN_HTTP=h11 
 if HttpToolsProtocol is not None:
     class HeadTimeoutHttpTools(_HeadClock, HttpToolsProtocol):  # type: ignore[misc,valid-type]
         """uvicorn's httptools protocol (``PIPECHAIN_HTTP=httptools``), with the head clock."""
-
-        def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
-            super().connection_made(transport)
-            self._arm_head_timer()
-
-        def on_response_complete(self) -> None:
-            super().on_response_complete()
-            self._arm_head_timer()
-
-        def connection_lost(self, exc: Exception | None) -> None:
-            self._disarm_head_timer()
-            super().connection_lost(exc)
 
 
 class OncePerInterval(logging.Filter):

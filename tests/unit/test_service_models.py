@@ -116,3 +116,26 @@ def test_settings_defaults_env_overlay_and_validation(tmp_path):
         Settings(workers=1, job_concurrency=2)
     with pytest.raises(ValueError, match=r"rlimit \(10\) is above max_rlimit \(5\)"):
         load_settings({"PIPECHAIN_RLIMIT": "10", "PIPECHAIN_MAX_RLIMIT": "5"})
+
+
+def test_every_documented_variable_sets_its_setting():
+    """The variables of service.config's table are the settings' names in capitals (and
+    PIPECHAIN_DATA); each sets its field, and a count or clock that is not positive is
+    refused, naming the setting."""
+    import re
+
+    import service.config
+
+    table = re.findall(r"``(PIPECHAIN_[A-Z_]+)``", service.config.__doc__ or "")
+    budgets = {"PIPECHAIN_TIMEOUT_MS", "PIPECHAIN_MAX_TIMEOUT_MS", "PIPECHAIN_RLIMIT",
+               "PIPECHAIN_MAX_RLIMIT", "PIPECHAIN_CROSSINGS"}  # solver.budgets' own
+    names = {var: var.removeprefix("PIPECHAIN_").lower() for var in table if var not in budgets}
+    names["PIPECHAIN_DATA"] = "data_dir"
+    defaults = Settings()
+    for var, name in names.items():
+        value = getattr(defaults, name)
+        if isinstance(value, (int, float)):
+            text = "7" if name not in ("job_concurrency", "workers") else "2"
+            assert getattr(load_settings({var: text}), name) == type(value)(text), var
+            with pytest.raises(ValueError, match=f"setting {name} must be"):
+                load_settings({var: "0"})

@@ -87,3 +87,25 @@ def test_the_start_is_a_one_of_of_disjoint_objects():
             schemas["HeightsSpecIn"]["properties"]["start"]["oneOf"]] == \
         ["HeightsSlope", "HeightsAngle"]
     assert len(schemas["ProveRequest"]["oneOf"]) == 2
+
+
+def test_every_limited_route_documents_its_429():
+    """ClientLimits answers 429 with Retry-After on the routes of a route class: each of
+    them says so in the served document (issue 11), and those that are not limited do not,
+    but for the job quota of POST /v1/jobs."""
+    from service.limits import route_class
+
+    limited = []
+    for path, item in app.openapi()["paths"].items():
+        for method, operation in item.items():
+            kind = route_class(method.upper(), path.replace("{claim_id}", "a-claim"))
+            responses = operation["responses"]
+            if kind is None:
+                assert "429" not in responses or (method, path) == ("post", "/v1/jobs")
+                continue
+            limited.append(path)
+            assert "Retry-After" in responses["429"]["headers"], (method, path)
+            assert responses["429"]["content"]["application/json"]["schema"] == \
+                {"$ref": "#/components/schemas/ErrorBody"}, (method, path)
+    assert "/v1/decide" in limited
+    assert "/v1/claims/{claim_id}" in limited
