@@ -59,10 +59,17 @@ def free_port() -> int:
 SERVED = (  # (name, server, --http, --loop, processes)
     ("uvicorn h11/asyncio, 1 process", "uvicorn", "h11", "asyncio", 1),
     ("uvicorn httptools/uvloop, 1 process", "uvicorn", "httptools", "uvloop", 1),
+    ("make serve (pipechain serve), 1 process", "pipechain", "httptools", "uvloop", 1),
     ("uvicorn httptools/uvloop, 2 processes", "uvicorn", "httptools", "uvloop", 2),
+    ("make serve (pipechain serve), 2 processes", "pipechain", "httptools", "uvloop", 2),
     ("gunicorn + uvicorn workers, 2 processes", "gunicorn", "httptools", "uvloop", 2),
     ("granian, 2 processes", "granian", "httptools", "uvloop", 2),
 )
+"""The ways of serving that :func:`compare` measures, those installed.  ``pipechain`` is
+what ``make serve`` runs (:func:`service.server.run`: uvicorn with the head clock and the
+connection bounds, ``PIPECHAIN_HTTP``, ``PIPECHAIN_LOOP``, ``PIPECHAIN_PROCESSES``); it
+serves only the service, so its bare endpoint is uvicorn's with the same protocol, loop
+and processes."""
 HEAVY_JOB = {"kind": "prove", "quantifier": "for-all", "outcomes": ["exit"], "steps": 400,
              "slope_range": ["1/3", "3"], "limits": {"timeout_ms": 600000},
              "spec": {"chain": {"lengths": ["7/3", "5/2", "11/4", "3"],
@@ -77,8 +84,12 @@ def start_server(port: int, data_dir: str, *, app: str = "service.app:app", http
                  loop: str = "asyncio", processes: int = 1, server: str = "uvicorn",
                  env: dict[str, str] | None = None) -> subprocess.Popen[bytes]:
     env = {**os.environ, "PIPECHAIN_DATA": data_dir, "PYTHONPATH": str(ROOT),
-           "PIPECHAIN_PROCESSES": str(processes), **(env or {})}
+           "PIPECHAIN_PROCESSES": str(processes), "PIPECHAIN_HTTP": http,
+           "PIPECHAIN_LOOP": loop, **(env or {})}
+    if server == "pipechain" and app != "service.app:app":
+        server = "uvicorn"  # make serve serves the service only: the yardstick under uvicorn
     commands = {
+        "pipechain": ["cli", "serve", "--host", HOST, "--port", str(port)],
         "uvicorn": ["uvicorn", app, "--host", HOST, "--port", str(port), "--log-level",
                     "warning", "--no-access-log", "--http", http, "--loop", loop,
                     "--workers", str(processes)],
@@ -164,7 +175,8 @@ def compare(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
 
     rows: list[dict[str, Any]] = []
     for name, server, http, loop, processes in SERVED:
-        needs = {server} | ({http} if http != "h11" else set()) | \
+        needs = {"uvicorn" if server == "pipechain" else server} | \
+            ({http} if http != "h11" else set()) | \
             ({loop} if loop != "asyncio" else set())
         if any(importlib.util.find_spec(n) is None for n in needs):
             continue

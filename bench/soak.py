@@ -17,7 +17,8 @@ a temporary data directory, ``PROCESSES`` server processes), under these loops a
 Every request has a client timeout (``TIMEOUT_S``): a request that times out or loses its
 connection counts as *unanswered*.  Every ``SAMPLE_S`` the resident memory (RSS) and the
 open file descriptors of all server processes (the server, its server processes and
-their workers, from ``/proc``) are summed.  The report gives the counts by kind and
+their workers, from ``/proc``) are summed, and the RSS of the server processes alone
+(without the workers) besides.  The report gives the counts by kind and
 status, and the samples' first, last and extreme values after a warm-up
 (``WARMUP_S``); memory is *flat* when the last fifth of the samples is within
 ``FLAT_RSS`` of the first fifth, file descriptors when within ``FLAT_FDS``.
@@ -69,8 +70,8 @@ BAD = [  # (what, method, path, body bytes or None, headers)
 ]
 
 
-def _tree(root: int) -> list[int]:
-    """``root`` and all its descendants (from /proc)."""
+def _tree(root: int) -> list[tuple[int, int]]:
+    """``root`` and all its descendants (from /proc), each with its depth below ``root``."""
     children: dict[int, list[int]] = collections.defaultdict(list)
     for entry in Path("/proc").iterdir():
         if entry.name.isdigit():
@@ -79,26 +80,33 @@ def _tree(root: int) -> list[int]:
             except OSError:
                 continue
             children[int(stat.rsplit(")", 1)[1].split()[1])].append(int(entry.name))
-    out, todo = [], [root]
+    out, todo = [], [(root, 0)]
     while todo:
-        pid = todo.pop()
-        out.append(pid)
-        todo.extend(children.get(pid, []))
+        pid, depth = todo.pop()
+        out.append((pid, depth))
+        todo.extend((child, depth + 1) for child in children.get(pid, []))
     return out
 
 
 def _sample(root: int) -> dict[str, int]:
-    """Summed RSS (KiB) and open descriptors of ``root``'s process tree."""
-    rss = fds = procs = 0
+    """Summed RSS (KiB) and open descriptors of ``root``'s process tree; the RSS also of
+    the server alone (the supervisor and its server processes, depth <= 1 with
+    ``PROCESSES`` > 1) apart from the worker processes below them, which are started,
+    recycled and killed (a cancelled job) and so come and go with their own sizes."""
+    rss = fds = procs = server = 0
     page_kib = os.sysconf("SC_PAGE_SIZE") // 1024
-    for pid in _tree(root):
+    for pid, depth in _tree(root):
         try:
-            rss += int(Path(f"/proc/{pid}/statm").read_text().split()[1]) * page_kib
+            kib = int(Path(f"/proc/{pid}/statm").read_text().split()[1]) * page_kib
             fds += len(os.listdir(f"/proc/{pid}/fd"))
-            procs += 1
         except OSError:
             continue  # it ended meanwhile
-    return {"rss_kib": rss, "fds": fds, "processes": procs}
+        rss += kib
+        procs += 1
+        if depth <= (1 if PROCESSES > 1 else 0):
+            server += kib
+    return {"rss_kib": rss, "server_rss_kib": server, "workers_rss_kib": rss - server,
+            "fds": fds, "processes": procs}
 
 
 class Tally:
@@ -192,10 +200,13 @@ def _flatness(samples: list[dict[str, Any]]) -> dict[str, Any]:
     fifth = max(1, len(steady) // 5)
     first, last = steady[:fifth], steady[-fifth:]
     rss0, rss1 = (statistics.mean(s["rss_kib"] for s in part) for part in (first, last))
+    srv0, srv1 = (statistics.mean(s["server_rss_kib"] for s in part) for part in (first, last))
     fds0, fds1 = (statistics.mean(s["fds"] for s in part) for part in (first, last))
     return {"samples": len(samples), "rss_first_mib": rss0 / 1024, "rss_last_mib": rss1 / 1024,
             "rss_max_mib": max(s["rss_kib"] for s in steady) / 1024,
             "rss_growth": rss1 / rss0 - 1, "rss_flat": rss1 <= rss0 * (1 + FLAT_RSS),
+            "server_rss_first_mib": srv0 / 1024, "server_rss_last_mib": srv1 / 1024,
+            "server_rss_growth": srv1 / srv0 - 1,
             "fds_first": fds0, "fds_last": fds1, "fds_max": max(s["fds"] for s in steady),
             "fds_flat": fds1 <= fds0 + FLAT_FDS,
             "processes_last": steady[-1]["processes"]}

@@ -13,6 +13,7 @@ the in-process lane (an irrational slope, or a rational one that overran
 from __future__ import annotations
 
 import asyncio
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,8 +47,9 @@ class Service:
     decide_pool: WorkerPool
     inline: InlineLane
 
-    @property
+    @functools.cached_property
     def caps(self) -> AnswerCaps:
+        """The caps of a decision's JSON, from the settings (fixed for the service's life)."""
         return AnswerCaps(max_itinerary=self.settings.max_itinerary,
                           max_answer_bytes=self.settings.max_answer_bytes)
 
