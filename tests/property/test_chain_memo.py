@@ -34,17 +34,10 @@ START = st.sampled_from([{"y0": "1/3", "slope": "3/7"}, {"y0": "1/3", "slope": "
                                                                "velocity": ["1", "2"]}])
 
 
-def _outcome(obj: object) -> tuple[str, Any]:
+def _outcome(read: Any, obj: object) -> tuple[str, Any]:
+    """What ``read(obj)`` concludes: the chain, or the error's type, field and text."""
     try:
-        chain = _read_chain(obj, what="")
-    except PipeError as exc:
-        return "error", (type(exc).__name__, exc.field, str(exc))
-    return "chain", chain
-
-
-def _memo_outcome(obj: object) -> tuple[str, Any]:
-    try:
-        chain = parse_chain(obj, what="")
+        chain = read(obj, what="")
     except PipeError as exc:
         return "error", (type(exc).__name__, exc.field, str(exc))
     return "chain", chain
@@ -62,7 +55,7 @@ def _model_accepts(body: object) -> bool:
 @given(st.lists(CHAIN, min_size=1, max_size=6))
 def test_parse_chain_remembers_nothing_it_should_not(chains):
     for obj in chains + chains:  # each chain twice: once cold, once remembered
-        assert _memo_outcome(obj) == _outcome(obj)
+        assert _outcome(parse_chain, obj) == _outcome(_read_chain, obj)
 
 
 @settings(max_examples=100, deadline=None)
