@@ -8,6 +8,7 @@ queue.  ``/`` serves the viewer page (static HTML and JS, no build step).
 
 from __future__ import annotations
 
+import gc
 import sys
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
@@ -31,7 +32,7 @@ from service.routes_atlas import router as atlas_router
 from service.routes_network import router as network_router
 from service.tasks import versions
 
-__all__ = ["app", "create_app"]
+__all__ = ["app", "create_app", "freeze_startup_objects"]
 
 DESCRIPTION = f"""\
 Exact decisions for a billiard robot in a chain of width-1 pipes (SPEC.md).
@@ -66,6 +67,22 @@ the GIL while they compute, and the event loop must get it back within a millise
 two, not Python's default five."""
 
 
+def freeze_startup_objects() -> int:
+    """Move every object alive after start-up out of the collector's reach; their count.
+
+    The imports (FastAPI, pydantic's schemas, Z3's bindings, the solver) leave some 70,000
+    objects that live as long as the process; a full collection walks them all, about
+    30 ms on the loaded 2-core machine, during which the event loop answers nothing (a
+    request's p99 at 32 connections).  ``gc.freeze()`` puts them in the permanent
+    generation: later collections walk only what was made since.  Nothing is leaked by it
+    (those objects were never going to be freed) and cycles made later are still
+    collected.
+    """
+    gc.collect()
+    gc.freeze()
+    return gc.get_freeze_count()
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """A new application; ``settings`` default to :func:`load_settings` (the environment)."""
     chosen = settings if settings is not None else load_settings()
@@ -75,6 +92,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         sys.setswitchinterval(SWITCH_INTERVAL_S)
         service = await Service.start(chosen)
         app.state.service = service
+        freeze_startup_objects()
         try:
             yield
         finally:
