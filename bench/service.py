@@ -17,6 +17,7 @@ import contextlib
 import json
 import os
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -122,7 +123,10 @@ async def _read_response(reader: asyncio.StreamReader) -> int:
     return status
 
 
-async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str, Any]:
+async def _burst(port: int, conns: int, total: int, seconds: float
+                 ) -> tuple[list[float], int, float]:
+    """``conns`` keep-alive clients until ``total`` requests or ``seconds``: the latencies,
+    the errors and the elapsed time."""
     bodies = _bodies()
     latencies: list[float] = []
     errors = 0
@@ -147,8 +151,12 @@ async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str,
 
     start = time.perf_counter()
     await asyncio.gather(*(client(n) for n in range(conns)))
-    elapsed = time.perf_counter() - start
-    latencies.sort()
+    return latencies, errors, time.perf_counter() - start
+
+
+def _summary(conns: int, latencies: list[float], errors: int, elapsed: float
+             ) -> dict[str, Any]:
+    latencies = sorted(latencies)
 
     def pct(p: float) -> float:
         return 1000 * latencies[min(len(latencies) - 1, int(p * len(latencies)))]
@@ -156,6 +164,10 @@ async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str,
     return {"connections": conns, "requests": len(latencies), "errors": errors,
             "seconds": elapsed, "req_per_s": len(latencies) / elapsed,
             "p50_ms": pct(0.50), "p99_ms": pct(0.99), "max_ms": 1000 * latencies[-1]}
+
+
+async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str, Any]:
+    return _summary(conns, *await _burst(port, conns, total, seconds))
 
 
 def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
@@ -166,11 +178,22 @@ def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
         return [asyncio.run(_level(port, c, total, seconds)) for c in levels]
 
 
-def compare(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
-            seconds: float = SECONDS, *, heavy: bool = True) -> list[dict[str, Any]]:
+BURSTS = 6
+BURST_S = 1.5
+
+
+def compare(levels: tuple[int, ...] = LEVELS, bursts: int = BURSTS, burst_s: float = BURST_S,
+            *, heavy: bool = True) -> list[dict[str, Any]]:
     """Decide beside the bare endpoint, for each way of serving (:data:`SERVED`) that the
     installed packages allow (httptools and uvloop are the ``[fast]`` extra), with a heavy
-    job running (:data:`HEAVY_JOB`) unless ``heavy`` is False."""
+    job running (:data:`HEAVY_JOB`) unless ``heavy`` is False.
+
+    The machine is shared, and its load changes within seconds: so both servers run at
+    once (the heavy job in the service's heavy pool weighs on both), and at each level
+    ``bursts`` bursts of ``burst_s`` seconds alternate between them.  A row's ``req_per_s``
+    is the median over its bursts (``min``/``max`` beside it), its latencies those of all
+    its requests, and ``of_bare`` the ratio of the two medians.
+    """
     import importlib.util
 
     rows: list[dict[str, Any]] = []
@@ -180,21 +203,42 @@ def compare(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
             ({loop} if loop != "asyncio" else set())
         if any(importlib.util.find_spec(n) is None for n in needs):
             continue
-        for app in ("service.app:app", "bench.bare:app"):
-            with serving(app=app, http=http, loop=loop, processes=processes,
-                         server=server) as (port, _data), \
-                    _heavy_work(port, app if heavy else None):
-                asyncio.run(_level(port, 4, WARMUP, seconds))
-                for c in levels:
-                    r = asyncio.run(_level(port, c, total, seconds))
-                    rows.append({"served": name, "app": "decide" if app.startswith("service")
-                                 else "bare", "heavy_job": heavy, **r})
-    by = {(r["served"], r["app"], r["connections"]): r for r in rows}
-    for r in rows:
-        bare = by.get((r["served"], "bare", r["connections"]))
-        if r["app"] == "decide" and bare:
-            r["of_bare"] = r["req_per_s"] / bare["req_per_s"]
+        kw = {"http": http, "loop": loop, "processes": processes, "server": server}
+        with serving(app="service.app:app", **kw) as (port, _), \
+                serving(app="bench.bare:app", **kw) as (bare, _), \
+                _heavy_work(port, "service.app:app" if heavy else None):
+            ports = {"decide": port, "bare": bare}
+            for p in ports.values():
+                asyncio.run(_level(p, 4, WARMUP, 30))
+            for c in levels:
+                got: dict[str, list[tuple[list[float], int, float]]] = {a: [] for a in ports}
+                for _ in range(bursts):
+                    for app, p in ports.items():
+                        got[app].append(asyncio.run(_burst(p, c, 10**9, burst_s)))
+                level = {}
+                for app, runs in got.items():
+                    rates = sorted(len(lat) / secs for lat, _, secs in runs)
+                    row = _summary(c, [x for lat, _, _ in runs for x in lat],
+                                   sum(e for _, e, _ in runs), sum(s for _, _, s in runs))
+                    row["req_per_s"] = statistics.median(rates)
+                    level[app] = {"served": name, "app": app, "heavy_job": heavy, **row,
+                                  "min_req_per_s": rates[0], "max_req_per_s": rates[-1]}
+                level["decide"]["of_bare"] = \
+                    level["decide"]["req_per_s"] / level["bare"]["req_per_s"]
+                rows += [level["decide"], level["bare"]]
+            rows[-2]["paths"] = _paths(port)
     return rows
+
+
+def _paths(port: int) -> str:
+    """Which way one server process answered its decides (``/healthz``'s ``inline``): on
+    the quick path, and how many event-loop calls overran their clock (each sends its
+    request the route's way, and the next ones to the lane for ``CALM_S``)."""
+    with urllib.request.urlopen(f"http://{HOST}:{port}/healthz", timeout=10) as r:
+        inline = json.load(r).get("inline", {})
+    loop, lane = inline.get("loop", {}), inline.get("lane", {})
+    return (f"quick {inline.get('quick', {}).get('answered')}, loop calls {loop.get('calls')} "
+            f"(overran {loop.get('overruns')}), lane calls {lane.get('calls')}")
 
 
 @contextlib.contextmanager

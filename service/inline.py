@@ -21,9 +21,10 @@ Cheaper still is no hop at all: :func:`on_loop` runs a call on the event loop's 
 thread under a clock of a millisecond or two, checked by the interval timer
 (``SIGALRM``, ``setitimer``): past it the signal handler raises :class:`Overrun` into
 the call, which unwinds, and the caller moves it to the lane (or a worker) from the
-start.  A thread hop costs a wake-up of the lane thread and of the loop (about half of a
-quick decision's time on the 2-core machine); a call that needs longer than the clock
-loses at most the clock.  Signals reach only the main thread, so :func:`on_loop` works
+start; the clock is of the call's CPU time, so that waiting for a core on a loaded machine
+does not count as its work (:data:`WAIT_ALLOWANCE_S`).  A thread hop costs a wake-up of
+the lane thread and of the loop (about half of a quick decision's time on the 2-core
+machine); a call that needs longer than the clock loses at most the clock.  Signals reach only the main thread, so :func:`on_loop` works
 where the loop runs there (uvicorn, each of its server processes) and answers
 :data:`NOT_ON_LOOP` elsewhere (a test client's thread), where the lane is used.
 """
@@ -178,7 +179,21 @@ CALM_S = 0.05
 overrun holds the loop for its clock and then until the interpreter gets back from C
 code (big-number arithmetic: measured up to 10 ms on the loaded 2-core machine), so a
 flood of heavy requests may cost the loop at most about a fifth of its time."""
-_alarm: dict[str, Any] = {"armed": False, "installed": False, "calm_until": 0.0}
+WAIT_ALLOWANCE_S = 0.05
+"""How much longer than its clock, in wall-clock time, a call on the loop may take when it
+has not yet had its clock's worth of CPU: it was waiting for a core.  On the shared
+2-core machine a process waits for milliseconds at a time: measured in-process at a load
+average of 6-8, 1.9-2.2 % of quick decides overran a 2 ms wall clock, every one having
+used about 0.15 ms of CPU and waited 2-12 ms; each such overrun sent its request the slow
+way and the next ``CALM_S`` of requests to the lane.  So the alarm, at the clock, raises
+only once the call has used its clock of this thread's CPU time (``time.thread_time``), or
+the allowance is spent as well; else it is set again for the CPU time still owed.  With
+4 ms of allowance 0.8-1.6 % still overran, with 50 ms none in 20,000; the CPU a call may
+take on the loop is its clock either way.  (A clock of CPU time alone, ``ITIMER_PROF``,
+made ``/healthz``'s p99 with ten heavy decides 113-192 ms instead of 10-38 ms: the kernel
+checks that timer at its ticks, so a heavy call held the loop milliseconds longer.)"""
+_alarm: dict[str, Any] = {"armed": False, "installed": False, "calm_until": 0.0,
+                          "seconds": 0.0, "cpu0": 0.0, "wall_cap": 0.0}
 LOOP_COUNTS = {"calls": 0, "overruns": 0}
 """This process's :func:`on_loop` calls, and those that overran their clock (``/healthz``)."""
 
@@ -198,8 +213,15 @@ def in_import(frame: Any) -> bool:
 
 
 def _on_alarm(signum: int, frame: Any) -> None:
-    if _alarm["armed"] and not in_import(frame):
-        raise Overrun
+    if not _alarm["armed"] or in_import(frame):
+        return
+    owed = _alarm["seconds"] - (time.thread_time() - _alarm["cpu0"])
+    left = _alarm["wall_cap"] - time.monotonic()
+    if owed > 0 and left > 0:  # it waited for a core: the rest of its clock, as CPU
+        signal.setitimer(signal.ITIMER_REAL, max(min(owed, left), _REPEAT_ALARM_S / 2),
+                         _REPEAT_ALARM_S)
+        return
+    raise Overrun
 
 
 def _disarm() -> None:
@@ -211,10 +233,12 @@ def on_loop(fn: Callable[..., T], *args: Any, seconds: float) -> T:
     """``fn(*args)`` on this thread within ``seconds``, or :class:`InlineOverrun`.
 
     Only in the main thread, and not within ``CALM_S`` of an overrun (else
-    :data:`NOT_ON_LOOP`, nothing run).  The timer repeats
-    every millisecond past the clock, in case an :class:`Overrun` lands where the
-    interpreter drops it (a ``__del__``), and is stopped before this returns; the handler
-    raises only while a call is armed, so a late signal does nothing.
+    :data:`NOT_ON_LOOP`, nothing run).  The clock is ``seconds`` of this thread's CPU
+    time, and at most ``seconds + WAIT_ALLOWANCE_S`` of wall-clock time (the allowance
+    for waiting for a core).  The timer repeats every millisecond past the clock, in case
+    an :class:`Overrun` lands where the interpreter drops it (a ``__del__``), and is
+    stopped before this returns; the handler raises only while a call is armed, so a late
+    signal does nothing.
     """
     if threading.current_thread() is not threading.main_thread() or \
             time.monotonic() < _alarm["calm_until"]:
@@ -227,7 +251,8 @@ def on_loop(fn: Callable[..., T], *args: Any, seconds: float) -> T:
     LOOP_COUNTS["calls"] += 1
     try:
         try:
-            _alarm["armed"] = True
+            _alarm.update(seconds=seconds, cpu0=time.thread_time(),
+                          wall_cap=time.monotonic() + seconds + WAIT_ALLOWANCE_S, armed=True)
             signal.setitimer(signal.ITIMER_REAL, seconds, _REPEAT_ALARM_S)
             return fn(*args)
         finally:

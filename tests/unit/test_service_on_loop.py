@@ -56,3 +56,17 @@ def test_a_frame_inside_an_import_is_recognized(tmp_path, monkeypatch):
         assert not inline.in_import(sys._getframe())
     finally:
         sys.modules.pop("pipechain_probe_module", None)
+
+
+def test_waiting_for_a_core_is_not_the_calls_work():
+    """The clock counts the call's CPU time, within a wall-clock allowance: a call that
+    waits longer than its clock (as a process waits for a core on a loaded machine) but
+    computes little is not stopped; one that waits past the allowance is."""
+    inline._alarm["calm_until"] = 0.0
+    assert on_loop(lambda: time.sleep(0.03) or "done", seconds=0.01) == "done"
+    t0 = time.monotonic()
+    with pytest.raises(InlineOverrun):
+        on_loop(time.sleep, 5.0, seconds=0.01)
+    assert time.monotonic() - t0 < 0.01 + inline.WAIT_ALLOWANCE_S + 0.5
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)  # disarmed
+    inline._alarm["calm_until"] = 0.0
