@@ -21,12 +21,13 @@ Cheaper still is no hop at all: :func:`on_loop` runs a call on the event loop's 
 thread under a clock of a millisecond or two, checked by the interval timer
 (``SIGALRM``, ``setitimer``): past it the signal handler raises :class:`Overrun` into
 the call, which unwinds, and the caller moves it to the lane (or a worker) from the
-start; the clock is of the call's CPU time, so that waiting for a core on a loaded machine
-does not count as its work (:data:`WAIT_ALLOWANCE_S`).  A thread hop costs a wake-up of
-the lane thread and of the loop (about half of a quick decision's time on the 2-core
-machine); a call that needs longer than the clock loses at most the clock.  Signals reach only the main thread, so :func:`on_loop` works
-where the loop runs there (uvicorn, each of its server processes) and answers
-:data:`NOT_ON_LOOP` elsewhere (a test client's thread), where the lane is used.
+start; the clock is of the call's CPU time, so that waiting for a core on a loaded
+machine does not count as its work (:data:`WAIT_ALLOWANCE_S`).  A thread hop costs a
+wake-up of the lane thread and of the loop (about half of a quick decision's time on the
+2-core machine); a call that needs longer than the clock loses at most the clock.
+Signals reach only the main thread, so :func:`on_loop` works where the loop runs there
+(uvicorn, each of its server processes) and answers :data:`NOT_ON_LOOP` elsewhere (a
+test client's thread), where the lane is used.
 """
 
 from __future__ import annotations
