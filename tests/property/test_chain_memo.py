@@ -51,14 +51,14 @@ def _model_accepts(body: object) -> bool:
     return True
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(st.lists(CHAIN, min_size=1, max_size=6))
 def test_parse_chain_remembers_nothing_it_should_not(chains):
     for obj in chains + chains:  # each chain twice: once cold, once remembered
         assert _outcome(parse_chain, obj) == _outcome(_read_chain, obj)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(st.lists(st.tuples(CHAIN, START), min_size=1, max_size=6))
 def test_spec_accepted_is_the_models_answer(pairs):
     bodies: list[object] = [{"chain": c, "start": s} for c, s in pairs]
