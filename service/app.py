@@ -74,9 +74,10 @@ def freeze_startup_objects() -> int:
     objects that live as long as the process; a full collection walks them all, about
     30 ms on the loaded 2-core machine, during which the event loop answers nothing (a
     request's p99 at 32 connections).  ``gc.freeze()`` puts them in the permanent
-    generation: later collections walk only what was made since.  Nothing is leaked by it
-    (those objects were never going to be freed) and cycles made later are still
-    collected.
+    generation: later collections walk only what was made since.  A server does it once,
+    after its start-up: those objects live as long as the process, and cycles made later
+    are still collected (a frozen object that became garbage in a cycle would not be, so
+    a process that starts many apps, a test run, freezes only at the first).
     """
     gc.collect()
     gc.freeze()
@@ -92,7 +93,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         sys.setswitchinterval(SWITCH_INTERVAL_S)
         service = await Service.start(chosen)
         app.state.service = service
-        freeze_startup_objects()
+        if gc.get_freeze_count() == 0:  # once a process (a test process starts many apps)
+            freeze_startup_objects()
         try:
             yield
         finally:
