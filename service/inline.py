@@ -190,9 +190,11 @@ way and the next ``CALM_S`` of requests to the lane.  So the alarm, at the clock
 only once the call has used its clock of this thread's CPU time (``time.thread_time``), or
 the allowance is spent as well; else it is set again for the CPU time still owed.  With
 4 ms of allowance 0.8-1.6 % still overran, with 50 ms none in 20,000; the CPU a call may
-take on the loop is its clock either way.  (A clock of CPU time alone, ``ITIMER_PROF``,
-made ``/healthz``'s p99 with ten heavy decides 113-192 ms instead of 10-38 ms: the kernel
-checks that timer at its ticks, so a heavy call held the loop milliseconds longer.)"""
+take on the loop is its clock either way.  ``/healthz``'s p99 with ten heavy decides
+(tests/integration/test_service_bounds.py), interleaved with the wall clock alone at a
+load average of 8-9: 68, 125, 35 ms against 103, 128, 35 ms, no worse.  (A clock of CPU
+time alone, ``ITIMER_PROF``, is checked by the kernel at its ticks; in two runs it gave
+113 and 192 ms, and was dropped.)"""
 _alarm: dict[str, Any] = {"armed": False, "installed": False, "calm_until": 0.0,
                           "seconds": 0.0, "cpu0": 0.0, "wall_cap": 0.0}
 LOOP_COUNTS = {"calls": 0, "overruns": 0}
