@@ -17,6 +17,7 @@ import contextlib
 import json
 import os
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -59,10 +60,17 @@ def free_port() -> int:
 SERVED = (  # (name, server, --http, --loop, processes)
     ("uvicorn h11/asyncio, 1 process", "uvicorn", "h11", "asyncio", 1),
     ("uvicorn httptools/uvloop, 1 process", "uvicorn", "httptools", "uvloop", 1),
+    ("make serve (pipechain serve), 1 process", "pipechain", "httptools", "uvloop", 1),
     ("uvicorn httptools/uvloop, 2 processes", "uvicorn", "httptools", "uvloop", 2),
+    ("make serve (pipechain serve), 2 processes", "pipechain", "httptools", "uvloop", 2),
     ("gunicorn + uvicorn workers, 2 processes", "gunicorn", "httptools", "uvloop", 2),
     ("granian, 2 processes", "granian", "httptools", "uvloop", 2),
 )
+"""The ways of serving that :func:`compare` measures, those installed.  ``pipechain`` is
+what ``make serve`` runs (:func:`service.server.run`: uvicorn with the head clock and the
+connection bounds, ``PIPECHAIN_HTTP``, ``PIPECHAIN_LOOP``, ``PIPECHAIN_PROCESSES``); it
+serves only the service, so its bare endpoint is uvicorn's with the same protocol, loop
+and processes."""
 HEAVY_JOB = {"kind": "prove", "quantifier": "for-all", "outcomes": ["exit"], "steps": 400,
              "slope_range": ["1/3", "3"], "limits": {"timeout_ms": 600000},
              "spec": {"chain": {"lengths": ["7/3", "5/2", "11/4", "3"],
@@ -77,8 +85,12 @@ def start_server(port: int, data_dir: str, *, app: str = "service.app:app", http
                  loop: str = "asyncio", processes: int = 1, server: str = "uvicorn",
                  env: dict[str, str] | None = None) -> subprocess.Popen[bytes]:
     env = {**os.environ, "PIPECHAIN_DATA": data_dir, "PYTHONPATH": str(ROOT),
-           "PIPECHAIN_PROCESSES": str(processes), **(env or {})}
+           "PIPECHAIN_PROCESSES": str(processes), "PIPECHAIN_HTTP": http,
+           "PIPECHAIN_LOOP": loop, **(env or {})}
+    if server == "pipechain" and app != "service.app:app":
+        server = "uvicorn"  # make serve serves the service only: the yardstick under uvicorn
     commands = {
+        "pipechain": ["cli", "serve", "--host", HOST, "--port", str(port)],
         "uvicorn": ["uvicorn", app, "--host", HOST, "--port", str(port), "--log-level",
                     "warning", "--no-access-log", "--http", http, "--loop", loop,
                     "--workers", str(processes)],
@@ -111,7 +123,10 @@ async def _read_response(reader: asyncio.StreamReader) -> int:
     return status
 
 
-async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str, Any]:
+async def _burst(port: int, conns: int, total: int, seconds: float
+                 ) -> tuple[list[float], int, float]:
+    """``conns`` keep-alive clients until ``total`` requests or ``seconds``: the latencies,
+    the errors and the elapsed time."""
     bodies = _bodies()
     latencies: list[float] = []
     errors = 0
@@ -136,8 +151,12 @@ async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str,
 
     start = time.perf_counter()
     await asyncio.gather(*(client(n) for n in range(conns)))
-    elapsed = time.perf_counter() - start
-    latencies.sort()
+    return latencies, errors, time.perf_counter() - start
+
+
+def _summary(conns: int, latencies: list[float], errors: int, elapsed: float
+             ) -> dict[str, Any]:
+    latencies = sorted(latencies)
 
     def pct(p: float) -> float:
         return 1000 * latencies[min(len(latencies) - 1, int(p * len(latencies)))]
@@ -145,6 +164,10 @@ async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str,
     return {"connections": conns, "requests": len(latencies), "errors": errors,
             "seconds": elapsed, "req_per_s": len(latencies) / elapsed,
             "p50_ms": pct(0.50), "p99_ms": pct(0.99), "max_ms": 1000 * latencies[-1]}
+
+
+async def _level(port: int, conns: int, total: int, seconds: float) -> dict[str, Any]:
+    return _summary(conns, *await _burst(port, conns, total, seconds))
 
 
 def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
@@ -155,34 +178,67 @@ def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
         return [asyncio.run(_level(port, c, total, seconds)) for c in levels]
 
 
-def compare(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
-            seconds: float = SECONDS, *, heavy: bool = True) -> list[dict[str, Any]]:
+BURSTS = 6
+BURST_S = 1.5
+
+
+def compare(levels: tuple[int, ...] = LEVELS, bursts: int = BURSTS, burst_s: float = BURST_S,
+            *, heavy: bool = True) -> list[dict[str, Any]]:
     """Decide beside the bare endpoint, for each way of serving (:data:`SERVED`) that the
     installed packages allow (httptools and uvloop are the ``[fast]`` extra), with a heavy
-    job running (:data:`HEAVY_JOB`) unless ``heavy`` is False."""
+    job running (:data:`HEAVY_JOB`) unless ``heavy`` is False.
+
+    The machine is shared, and its load changes within seconds: so both servers run at
+    once (the heavy job in the service's heavy pool weighs on both), and at each level
+    ``bursts`` bursts of ``burst_s`` seconds alternate between them.  A row's ``req_per_s``
+    is the median over its bursts (``min``/``max`` beside it), its latencies those of all
+    its requests, and ``of_bare`` the ratio of the two medians.
+    """
     import importlib.util
 
     rows: list[dict[str, Any]] = []
     for name, server, http, loop, processes in SERVED:
-        needs = {server} | ({http} if http != "h11" else set()) | \
+        needs = {"uvicorn" if server == "pipechain" else server} | \
+            ({http} if http != "h11" else set()) | \
             ({loop} if loop != "asyncio" else set())
         if any(importlib.util.find_spec(n) is None for n in needs):
             continue
-        for app in ("service.app:app", "bench.bare:app"):
-            with serving(app=app, http=http, loop=loop, processes=processes,
-                         server=server) as (port, _data), \
-                    _heavy_work(port, app if heavy else None):
-                asyncio.run(_level(port, 4, WARMUP, seconds))
-                for c in levels:
-                    r = asyncio.run(_level(port, c, total, seconds))
-                    rows.append({"served": name, "app": "decide" if app.startswith("service")
-                                 else "bare", "heavy_job": heavy, **r})
-    by = {(r["served"], r["app"], r["connections"]): r for r in rows}
-    for r in rows:
-        bare = by.get((r["served"], "bare", r["connections"]))
-        if r["app"] == "decide" and bare:
-            r["of_bare"] = r["req_per_s"] / bare["req_per_s"]
+        kw = {"http": http, "loop": loop, "processes": processes, "server": server}
+        with serving(app="service.app:app", **kw) as (port, _), \
+                serving(app="bench.bare:app", **kw) as (bare, _), \
+                _heavy_work(port, "service.app:app" if heavy else None):
+            ports = {"decide": port, "bare": bare}
+            for p in ports.values():
+                asyncio.run(_level(p, 4, WARMUP, 30))
+            for c in levels:
+                got: dict[str, list[tuple[list[float], int, float]]] = {a: [] for a in ports}
+                for _ in range(bursts):
+                    for app, p in ports.items():
+                        got[app].append(asyncio.run(_burst(p, c, 10**9, burst_s)))
+                level = {}
+                for app, runs in got.items():
+                    rates = sorted(len(lat) / secs for lat, _, secs in runs)
+                    row = _summary(c, [x for lat, _, _ in runs for x in lat],
+                                   sum(e for _, e, _ in runs), sum(s for _, _, s in runs))
+                    row["req_per_s"] = statistics.median(rates)
+                    level[app] = {"served": name, "app": app, "heavy_job": heavy, **row,
+                                  "min_req_per_s": rates[0], "max_req_per_s": rates[-1]}
+                level["decide"]["of_bare"] = \
+                    level["decide"]["req_per_s"] / level["bare"]["req_per_s"]
+                rows += [level["decide"], level["bare"]]
+            rows[-2]["paths"] = _paths(port)
     return rows
+
+
+def _paths(port: int) -> str:
+    """Which way one server process answered its decides (``/healthz``'s ``inline``): on
+    the quick path, and how many event-loop calls overran their clock (each sends its
+    request the route's way, and the next ones to the lane for ``CALM_S``)."""
+    with urllib.request.urlopen(f"http://{HOST}:{port}/healthz", timeout=10) as r:
+        inline = json.load(r).get("inline", {})
+    loop, lane = inline.get("loop", {}), inline.get("lane", {})
+    return (f"quick {inline.get('quick', {}).get('answered')}, loop calls {loop.get('calls')} "
+            f"(overran {loop.get('overruns')}), lane calls {lane.get('calls')}")
 
 
 @contextlib.contextmanager
