@@ -6,7 +6,8 @@
 * ``numbers_tiny_slope``: ``decide`` at slope ``sqrt(2)/10**30`` (a float guess is off
   by far more than one integer there), and ``[400,300,500] x 10**18`` at ``sqrt(2)``.
 * ``numbers_crossing``: microseconds per junction crossing on one staircase family, for a
-  rational slope and for ``sqrt(2)``, ``1+sqrt(2)``, ``2**(1/3)``, ``tan(pi/7)``;
+  rational slope and for ``sqrt(2)``, ``1+sqrt(2)``, ``2**(1/3)``, ``tan(pi/7)``
+  (degree 6), ``1+3**(1/4)`` (degree 4), ``2**(1/3)+sqrt(3)`` (degree 6);
   interleaved rounds, medians of ``ROUNDS``.
 * ``numbers_per_chain``: time of a 2-crossing decision on chains of k = 10 .. 10000
   segments (what a decision pays per chain rather than per crossing).
@@ -44,7 +45,9 @@ SLOPES: list[tuple[str, sympy.Expr]] = [
     ("sqrt(2)", sympy.sqrt(2)),
     ("1+sqrt(2)", 1 + sympy.sqrt(2)),
     ("2**(1/3)", 2 ** sympy.Rational(1, 3)),
-    ("tan(pi/7)", sympy.tan(sympy.pi / 7)),
+    ("tan(pi/7)", sympy.tan(sympy.pi / 7)),          # degree 6
+    ("1+3**(1/4)", 1 + 3 ** sympy.Rational(1, 4)),   # degree 4
+    ("2**(1/3)+sqrt(3)", 2 ** sympy.Rational(1, 3) + sympy.sqrt(3)),  # degree 6
 ]
 
 

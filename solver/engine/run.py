@@ -36,7 +36,7 @@ from typing import Any
 
 from gmpy2 import mpq
 
-from solver.engine import junction, scaled
+from solver.engine import junction, pairs, scaled
 from solver.engine.unfold import bounce_points, fold
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
@@ -176,9 +176,11 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     for a rational entrance start without drawing its transcription to scaled integers
     (:func:`~solver.engine.scaled.walk_scaled`, the same answer), which also takes the
     first ``SCALED_FIRST`` crossings of an accelerated run: a run decided by then is
-    answered without the accelerated engine's set-up (an irrational start likewise: a
-    quadratic slope by :func:`~solver.engine.scaled.walk_quadratic` on pairs of scaled
-    integers, another by :func:`step_by_step` for ``IRRATIONAL_FIRST`` crossings).
+    answered without the accelerated engine's set-up (an irrational start likewise: with
+    a rational height by :func:`~solver.engine.pairs.walk_pairs` on pairs of integers
+    ``(x + y*s)/G`` and ``(x + y/s)/G``, in any degree; a quadratic slope with a height in
+    its field by :func:`~solver.engine.scaled.walk_quadratic`, on pairs over
+    ``1, sqrt(d)``; any other by :func:`step_by_step` for ``IRRATIONAL_FIRST`` crossings).
     """
     if accelerate is None:
         accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
@@ -194,19 +196,23 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     elif (accelerate and trace_cap is None and isinstance(start, EntranceStart)
           and isinstance(start.slope, Algebraic) and isinstance(start.y0, _PLAIN)):
         # an irrational slope: the first crossings step by step (the accelerated engine
-        # records each step, which only pays on long runs), the same answer; a quadratic
-        # one in pairs of scaled integers.  Only a decided answer is taken from them: the
-        # accelerated engine's budget counts its exact steps, not crossings, so a budget
-        # that a crossing-by-crossing walk exhausts may still decide below
-        if scaled.quadratic_walkable(start.y0, start.slope):
+        # records each step, which only pays on long runs), the same answer; with a
+        # rational height in pairs over 1, s or 1, 1/s (solver/engine/pairs.py, any
+        # degree), with a height in a quadratic slope's field in pairs over 1, sqrt(d).
+        # Only a decided answer is taken from them: the accelerated engine's budget counts
+        # its exact steps, not crossings, so a budget that a crossing-by-crossing walk
+        # exhausts may still decide below
+        quick = None
+        if pairs.pair_walkable(start.y0, start.slope):
+            quick = pairs.walk_pairs(chain, start.y0, start.slope, start.heading,
+                                     budget=budget, limit=SCALED_FIRST)
+        elif scaled.quadratic_walkable(start.y0, start.slope):
             quick = scaled.walk_quadratic(chain, start.y0, start.slope, start.heading,
                                           budget=budget, limit=SCALED_FIRST)
-            if quick is not None and quick.outcome is not Outcome.UNDECIDED:
-                return quick  # type: ignore[no-any-return]
         else:
-            first = step_by_step(chain, start, budget=min(budget, IRRATIONAL_FIRST))
-            if first.outcome is not Outcome.UNDECIDED:
-                return first
+            quick = step_by_step(chain, start, budget=min(budget, IRRATIONAL_FIRST))
+        if quick is not None and quick.outcome is not Outcome.UNDECIDED:
+            return quick  # type: ignore[no-any-return]
     # [accelerate] the one hook into solver/engine/accelerate.py
     if accelerate:
         from solver.engine import accelerate as _accel
