@@ -1,6 +1,7 @@
 """The step-by-step walk for an irrational slope of any degree, on pairs of integers.
 
-For a rational entrance height ``y0`` and an irrational slope ``s > 0`` (``s`` is along per
+For an entrance height ``y0 = a + b/s`` (``a, b`` rational: a rational height, or a
+cut point of the partition) and an irrational slope ``s > 0`` (``s`` is along per
 unit across in a horizontal segment, ``1/s`` in a vertical one), every coordinate the
 walk computes is one of two kinds (``G`` the lcm of the lengths' and ``y0``'s
 denominators, ``x, y`` integers)::
@@ -8,18 +9,19 @@ denominators, ``x, y`` integers)::
     A = {(x + y*s) / G}        B = {(x + y/s) / G}
 
 with ``u`` of kind A and ``w`` of kind B in a horizontal segment, and the other way
-round in a vertical one.  By induction over the walk's steps: the start ``(0, y0)`` is
-rational, in both kinds; a rational offset (a length, a corridor end, ``0`` and ``1``)
-and a reflection ``w -> 2n - w`` keep a kind; the corridor step adds ``dist / r`` to
-``w`` (``dist`` a difference of ``u``'s), the junction compares ``across = (1 - w) * r``
-(or ``w * r``) with ``along`` and adds ``along / r`` to ``w``, and multiplying by ``s``
-or by ``1/s`` maps one kind onto the other: ``(x + y/s) * s = y + x*s`` and
-``(x + y*s) / s = y + x/s``; a junction crossing writes ``u`` of one segment into ``w``
-of the next (``w' = L - u``, ``u' = L - w``), and consecutive segments have opposite
-parities.  So a coordinate is the pair ``(x, y)``, a product by ``r`` or ``1/r`` swaps the
-pair, and the walk needs no field arithmetic at all (in any degree), nor any division.
-``1, s`` (and ``1, 1/s``) being linearly independent over Q, a pair is unique: equality
-is equality of pairs, and a pair with ``y = 0`` is the rational ``x / G``.
+round in a vertical one. By induction over the walk's steps: at the start ``u = 0`` is
+rational, in both kinds, and ``w = y0`` of kind B; a rational offset (a length, a
+corridor end, ``0`` and ``1``) and a reflection ``w -> 2n - w`` keep a kind; the
+corridor step adds ``dist / r`` to ``w`` (``dist`` a difference of ``u``'s), the
+junction compares ``across = (1 - w) * r`` (or ``w * r``) with ``along`` and adds
+``along / r`` to ``w``, and multiplying by ``s`` or by ``1/s`` maps one kind onto the
+other: ``(x + y/s) * s = y + x*s`` and ``(x + y*s) / s = y + x/s``; a junction crossing
+writes ``u`` of one segment into ``w`` of the next (``w' = L - u``, ``u' = L - w``), and
+consecutive segments have opposite parities. So a coordinate is the pair ``(x, y)``, a
+product by ``r`` or ``1/r`` swaps the pair, and the walk needs no field arithmetic at
+all (in any degree), nor any division. ``1, s`` (and ``1, 1/s``) being linearly
+independent over Q, a pair is unique: equality is equality of pairs, and a pair with
+``y = 0`` is the rational ``x / G``.
 
 What remains are signs (across against along, of one kind) and floors (of ``w``).
 They use a fixed-point approximation of ``k = s`` or ``k = 1/s``, made once per slope:
@@ -50,24 +52,38 @@ from solver.engine.scaled import chain_units
 from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, as_rational
 
-__all__ = ["PRECISION", "pair_walkable", "slope_constants", "walk_pairs"]
+__all__ = ["PRECISION", "height_pair", "pair_walkable", "slope_constants", "walk_pairs"]
 
 PRECISION = 64      # bits of the fixed-point approximations of s and 1/s
 _MPQ = type(mpq(0))
 
 
-def rational_height(y0: object) -> mpq | None:
-    """``y0`` as an ``mpq`` when it is rational (a plain one or a field's), else None."""
+def height_pair(y0: object, slope: Algebraic) -> tuple[mpq, mpq] | None:
+    """Rationals ``(a, b)`` with ``y0 = a + b/s``, or None when ``y0`` is not of that kind.
+
+    A rational height is ``(y0, 0)``; a height in the slope's field is solved for over the
+    power basis (``1/s`` has a nonzero coordinate ``j >= 1``: it is irrational) and kept
+    only when ``a + b/s`` is exactly ``y0`` (the field's equality): the partition's cut
+    points and samples are of this kind (the kind of ``w`` in the first segment).
+    """
     if type(y0) in (_MPQ, int):
-        return mpq(y0)  # type: ignore[arg-type]
-    if isinstance(y0, Algebraic):
-        return as_rational(y0)
-    return None
+        return mpq(y0), mpq(0)  # type: ignore[arg-type]
+    if not isinstance(y0, Algebraic) or y0.field is not slope.field:
+        return None
+    q = as_rational(y0)
+    if q is not None:
+        return q, mpq(0)
+    t = slope_constants(slope)[0]
+    tc, yc = t.coeffs, y0.coeffs
+    j = next(j for j in range(1, len(tc)) if tc[j])
+    b = yc[j] / tc[j]
+    a = yc[0] - b * tc[0]
+    return (a, b) if t * b + a == y0 else None
 
 
 def pair_walkable(y0: object, slope: object) -> bool:
-    """Whether an entrance start has an irrational slope and a rational height."""
-    return isinstance(slope, Algebraic) and rational_height(y0) is not None
+    """Whether an entrance start has an irrational slope and a height ``a + b/s``."""
+    return isinstance(slope, Algebraic) and height_pair(y0, slope) is not None
 
 
 _CONSTANTS: dict[int, tuple[Algebraic, Algebraic, int, int]] = {}
@@ -120,7 +136,7 @@ def _floor(x: int, y: int, m: int, big_k: int, k: Algebraic) -> int:
 
 def walk_pairs(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: int,
                limit: int | None) -> Any:
-    """The step-by-step engine's Decision for an irrational slope and a rational ``y0``.
+    """The step-by-step engine's Decision for an irrational slope and ``y0 = a + b/s``.
 
     The walk of :func:`~solver.engine.scaled.walk_quadratic` on the pairs of the module
     docstring (scaled by ``G``); it stops undecided at ``budget`` crossings like
@@ -128,12 +144,12 @@ def walk_pairs(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: int,
     """
     from solver.engine.run import Decision, Outcome
 
-    height = rational_height(y0)
+    height = height_pair(y0, slope)
     assert height is not None
     s = slope
     t, big_s, big_t = slope_constants(s)
     g_chain = chain.denominator_lcm
-    m_ = math.lcm(g_chain, int(height.denominator))
+    m_ = math.lcm(g_chain, int(height[0].denominator), int(height[1].denominator))
     f_ = m_ // g_chain
     lengths_g, ends_g, verts_g = chain_units(chain)
     # per parity: the constant of u's kind and of w's kind (A: s, B: 1/s)
@@ -157,7 +173,7 @@ def walk_pairs(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: int,
         return Decision(outcome, bounces, at, crossings, tuple(itinerary))
 
     i, sigma, tau = 0, 1, (1 if heading == "up" else -1)
-    ux, uy, wx, wy = 0, 0, int(height * m_), 0
+    ux, uy, wx, wy = 0, 0, int(height[0] * m_), int(height[1] * m_)
     corridor = True
     bounces = crossings = 0
     itinerary = [(1, "forward")]

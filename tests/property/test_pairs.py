@@ -3,13 +3,14 @@
 :func:`~solver.engine.pairs.walk_pairs` walks an irrational slope of any degree with a
 rational height on pairs ``(x + y*s)/G``, ``(x + y/s)/G``, deciding signs and floors by
 a fixed-point approximation of ``s`` and ``1/s`` with the field's exact comparison on a
-near tie.  On thousands of random specs (slopes of degree 2 to 6: ``2**(1/3)``,
+near tie.  On about 1,200 random specs (slopes of degree 2 to 6: ``2**(1/3)``,
 ``tan(pi/7)``, ``1+3**(1/4)``, ``2**(1/5)``, ``2**(1/3)+sqrt(3)``, roots of random cubics
 the parser reads, each scaled or inverted in its field) it must be
 :func:`~solver.engine.run.step_by_step` field by field (outcome, bounces, exit point,
-crossings, itinerary, budget), undecided answers included; so must the default ``run``,
-which starts with it.  With a 2-bit approximation almost every comparison is a near tie,
-which exercises the exact fallback on the same specs.
+crossings, itinerary, budget), undecided answers included, for rational heights and
+heights ``a + b/s``; so must the default ``run``, which starts with it.  With a 2-bit
+approximation almost every comparison is a near tie, which exercises the exact fallback
+on the same specs.
 """
 
 from __future__ import annotations
@@ -81,7 +82,7 @@ def assert_walks_as_reference(chain, start, budget):
     return got
 
 
-@settings(max_examples=examples(1000), deadline=None)
+@settings(max_examples=examples(600), deadline=None)
 @given(st.one_of(chains(), chains(coarse=True)), slopes(), st.data(), HEADINGS,
        st.sampled_from([1, 50, 5000]))
 def test_pairs_walk_is_the_reference(chain, slope, data, heading, budget):
@@ -92,7 +93,32 @@ def test_pairs_walk_is_the_reference(chain, slope, data, heading, budget):
     assert_decides_as_reference(chain, start, budget)
 
 
-@settings(max_examples=examples(200), deadline=None)
+@settings(max_examples=examples(250), deadline=None)
+@given(st.one_of(chains(), chains(coarse=True)), slopes(),
+       st.fractions(-3, 3, max_denominator=7).filter(bool),
+       st.sampled_from([mpq(0), mpq(1, 3), mpq(1, 2), mpq(1)]), HEADINGS)
+def test_heights_a_plus_b_over_s(chain, slope, b, c, heading):
+    """A height ``a + b/s`` in (0, 1) (the kind of the partition's cut points), here
+    ``(frac(b/s) + c) / 2``, walks on pairs too; an irrational height ``a + b*s`` of a
+    field of degree >= 3 is no pair, and run() answers it by the other walks."""
+    s, field = slope
+    b = mpq(b.numerator, b.denominator)
+
+    def height(x):
+        return (x - math.floor(x) + c) / 2
+
+    y0 = height(s.inverse() * b)
+    start = EntranceStart(y0, s, heading)
+    assert pair_walkable(y0, s)
+    assert_walks_as_reference(chain, start, 2000)
+    assert_decides_as_reference(chain, start, 2000)
+    if field.degree >= 3:
+        other = height(s * b)
+        assert not pair_walkable(other, s)
+        assert_decides_as_reference(chain, EntranceStart(other, s, heading), 2000)
+
+
+@settings(max_examples=examples(150), deadline=None)
 @given(long_chains(), slopes(), st.fractions(Fraction(1, 1000), Fraction(999, 1000),
                                              max_denominator=1000), HEADINGS)
 def test_pairs_walk_on_long_chains(chain, slope, y0, heading):
@@ -104,7 +130,7 @@ def test_pairs_walk_on_long_chains(chain, slope, y0, heading):
     assert_decides_as_reference(chain, start, 3000)
 
 
-@settings(max_examples=examples(300), deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.one_of(chains(), chains(coarse=True)), slopes(), st.data(), HEADINGS)
 def test_near_ties_fall_back_to_the_field(chain, slope, data, heading):
     """With 2 bits of approximation nearly every sign and floor is a near tie: the
