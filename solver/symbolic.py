@@ -226,6 +226,11 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
         return _run_scaled(chain, validity, slope, heading)
     if _quadratic_heights(slope, validity):
         return _run_quadratic(chain, validity, slope, heading, budget=budget)
+    if not rational:
+        from solver.symbolic_pairs import pair_heights, run_pairs
+
+        if pair_heights(slope, validity):   # degree >= 3, heights a + b/s: pairs of integers
+            return run_pairs(chain, validity, slope, heading, budget=budget)
     field_ = None if rational else slope.field  # type: ignore[union-attr]
     one = as_number(1, field_)
     if rational:

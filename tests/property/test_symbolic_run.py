@@ -73,3 +73,30 @@ def test_run_symbolic_at_irrational_heights(chain, surd, scale, invert, heading,
     sample = lo + (hi - lo) * frac
     engine, inlined = _both(chain, s, field, heading, lo, hi, sample)
     assert engine == inlined
+
+
+@settings(max_examples=examples(300), deadline=None)
+@given(chains(max_k=4), st.sampled_from(["2**(1/3)", "tan(pi/7)", "1+root(3, 4)",
+                                         "cbrt(2)+sqrt(3)", "cbrt(5+sqrt(17))+cbrt(5-sqrt(17))"]),
+       st.booleans(), st.sampled_from(["up", "down"]), st.integers(1, 63), st.integers(1, 63),
+       st.integers(1, 15), st.booleans())
+def test_run_symbolic_on_pairs_for_higher_degrees(chain, text, invert, heading, a, b, j,
+                                                  irrational):
+    """Slopes of degree 3 to 6 (solver/symbolic_pairs.py: pairs of integers over 1, s and
+    1, 1/s), rational representatives and ones of kind a + b/s (as the partition's,
+    between irrational piece ends): the engine on Affine heights, interval included."""
+    from solver.numbers.parse import parse_algebraic
+    from solver.symbolic_pairs import pair_heights
+
+    theta, field = from_sympy(parse_algebraic(text, field="slope"))
+    s = theta.inverse() if invert else theta
+    lo, hi = sorted((mpq(min(a, b) - 1, 64), mpq(max(a, b) + 1, 64)))
+    lo, hi = as_number(lo, field), as_number(hi, field)
+    if irrational:
+        t = s.inverse()
+        sample = lo + (hi - lo) * (t - math.floor(t))
+    else:
+        sample = lo + (hi - lo) * mpq(j, 16)
+    assert pair_heights(s, Validity(sample, lo, hi))
+    engine, inlined = _both(chain, s, field, heading, lo, hi, sample)
+    assert engine == inlined
