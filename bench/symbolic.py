@@ -8,8 +8,8 @@ trajectory, so the same crossings.  ``affine_us_per_crossing`` is the generic pa
 engine itself run on :class:`~solver.symbolic.Affine` heights (what the partition did
 before ``run_symbolic``).  Interleaved rounds, medians of
 ``ROUNDS``, CPU time (``time.process_time``).  The issue's goal: a ratio within 2.
-``default_us_per_crossing`` is ``run`` as served (for a quadratic slope the walk on
-pairs of integers, :func:`~solver.engine.scaled.walk_quadratic`), and
+``default_us_per_crossing`` is ``run`` as served (for an irrational slope the walks on
+pairs of integers of :mod:`solver.engine.pairs` and :mod:`solver.engine.scaled`), and
 ``ratio_to_default`` the symbolic run against it.
 """
 
@@ -34,6 +34,8 @@ CASES = [
     ("staircase(100, 2..6) 5/3", staircase(100, low=2, high=6, seed=3), sympy.Rational(5, 3)),
     ("staircase(200, 2..6) 3/7", staircase(200, low=2, high=6, seed=5), sympy.Rational(3, 7)),
     ("staircase(50, 2..6) sqrt(2)", staircase(50, low=2, high=6, seed=3), sympy.sqrt(2)),
+    ("staircase(50, 2..6) 2**(1/3)", staircase(50, low=2, high=6, seed=3),
+     2 ** sympy.Rational(1, 3)),
 ]
 
 
