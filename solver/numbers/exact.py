@@ -248,23 +248,6 @@ def _field_of(generator: sympy.Expr) -> NumberField:
     return field
 
 
-def ball_to_float(x: Algebraic) -> float:
-    """A float near ``x`` for reading (128-bit ball midpoint); it decides nothing."""
-    if isinstance(x, Quadratic):
-        from flint import arb, ctx, fmpq  # not certified.precision: that module loads sympy
-
-        a, b = mpq(x.a), mpq(x.b)
-        old = ctx.prec
-        ctx.prec = 128
-        try:
-            ball = (arb(fmpq(int(a.numerator), int(a.denominator)))
-                    + arb(fmpq(int(b.numerator), int(b.denominator))) * arb(int(x.field.d)).sqrt())
-        finally:
-            ctx.prec = old
-        return float(ball.mid())
-    return float(x)
-
-
 def is_positive(expr: sympy.Expr) -> bool:
     """Whether a real algebraic ``expr`` is > 0, exactly.
 

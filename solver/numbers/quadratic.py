@@ -172,9 +172,27 @@ class Quadratic(Algebraic):
         return int((big_a - root - 1) // den)
 
     def __float__(self) -> float:
-        from solver.numbers.exact import ball_to_float  # display only; decides nothing
+        """A float near the value, for reading only (it decides nothing), without FLINT.
 
-        return ball_to_float(self)
+        With ``x = (A + B*sqrt(d)) / C`` in integers, ``R = isqrt(B*B*d * 4**k)`` is
+        ``|B|*sqrt(d) * 2**k`` less a fraction in ``(0, 1)``, so ``N = A*2**k +- R``
+        is ``x * C * 2**k`` to within 1: a relative error of at most ``1/|N|``, which
+        ``k`` (doubled while ``|N| < 2**80``) makes far below a float's rounding.
+        """
+        a, b = mpq(self.a), mpq(self.b)
+        if not b:
+            return float(a)
+        den = gmpy2.lcm(a.denominator, b.denominator)
+        big_a = a.numerator * (den // a.denominator)
+        big_b = b.numerator * (den // b.denominator)
+        bb_d = big_b * big_b * self.field.d
+        k = 64
+        while True:
+            root = isqrt(bb_d << (2 * k))
+            n = (big_a << k) + (root if big_b > 0 else -root)
+            if abs(n) >= 1 << 80:
+                return float(mpq(n, den << k))
+            k *= 2
 
     # -- views -------------------------------------------------------------------------------
     @property

@@ -69,3 +69,41 @@ def test_a_rational_decide_loads_no_sympy(tmp_path):
                          text=True, check=False)
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["outcome"] == "corner"
+
+
+@pytest.mark.processes
+@pytest.mark.parametrize("slope", ["sqrt(2)", "1+sqrt(2)", "sqrt(2)/10**30"])
+def test_a_surd_decide_loads_no_flint(tmp_path, slope):
+    """A surd slope is read, walked (pairs of integers) and printed, ``at_float``
+    included (Quadratic.__float__ from integer square roots), without sympy or FLINT."""
+    path = tmp_path / "spec.json"
+    path.write_text(json.dumps({"chain": {"lengths": ["5", "3"], "turns": ["right"]},
+                                "start": {"y0": "1/3", "slope": slope}}))
+    probe = ("import sys; from cli.main import main; status = main(['decide', sys.argv[1]]);"
+             " assert 'sympy' not in sys.modules and 'flint' not in sys.modules, 'loaded';"
+             " sys.exit(status)")
+    out = subprocess.run([sys.executable, "-c", probe, str(path)], capture_output=True,
+                         text=True, check=False)
+    assert out.returncode == 0, out.stderr
+    answer = json.loads(out.stdout)
+    assert answer["outcome"] == "exit"
+    assert answer["at_float"][1] == -3.0
+
+
+@given(st.integers(-(10**40), 10**40), st.integers(-(10**40), 10**40).filter(bool),
+       st.integers(1, 10**30), st.sampled_from([2, 3, 5, 7, 1234567]))
+def test_a_surd_float_is_the_nearest_float(a, b, c, d):
+    """``float((a + b*sqrt(d))/c)`` is the float of a 300-bit rational approximation (by
+    the exact floor), and so is that of its fractional part (a near cancellation)."""
+    import math
+
+    from gmpy2 import mpq
+
+    from solver.numbers.exact import quadratic_number
+
+    theta, _field = quadratic_number(mpq(0), mpq(1), d)
+    x = (theta * b + a) / c
+    near = x - mpq(math.floor(x * c), c)   # in (0, 1/c): the integer part cancelled
+    for y in (x, near):
+        scale = 1 << (300 + abs(math.floor(y * 2**64)).bit_length())
+        assert float(y) == float(mpq(math.floor(y * scale), scale))
