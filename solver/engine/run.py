@@ -59,6 +59,7 @@ DEFAULT_BUDGET = 100_000
 # accelerated engine (which pays per-decision set-up and records per step) takes over
 SCALED_FIRST = 1024
 IRRATIONAL_FIRST = 256          # and an irrational one this many, on its field's numbers
+PAIRS_FIRST = 4096              # and one on pairs of integers (solver/engine/pairs.py) this many
 MAX_BUDGET = 10_000_000
 CORRIDOR, END = 0, 1
 _PLAIN = (Algebraic, type(mpq(0)), int)    # not the symbolic heights of solver.symbolic
@@ -177,10 +178,13 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     (:func:`~solver.engine.scaled.walk_scaled`, the same answer), which also takes the
     first ``SCALED_FIRST`` crossings of an accelerated run: a run decided by then is
     answered without the accelerated engine's set-up (an irrational start likewise: with
-    a rational height by :func:`~solver.engine.pairs.walk_pairs` on pairs of integers
-    ``(x + y*s)/G`` and ``(x + y/s)/G``, in any degree; a quadratic slope with a height in
-    its field by :func:`~solver.engine.scaled.walk_quadratic`, on pairs over
-    ``1, sqrt(d)``; any other by :func:`step_by_step` for ``IRRATIONAL_FIRST`` crossings).
+    a rational height or one ``a + b/s`` by :func:`~solver.engine.pairs.walk_pairs` on
+    pairs of integers ``(x + y*s)/G`` and ``(x + y/s)/G``, in any degree, for
+    ``PAIRS_FIRST`` crossings, since a crossing there costs a few microseconds against
+    the accelerated engine's hundreds per exact step on field numbers; a quadratic slope
+    with a height in its field by :func:`~solver.engine.scaled.walk_quadratic`, on pairs
+    over ``1, sqrt(d)``; any other by :func:`step_by_step` for ``IRRATIONAL_FIRST``
+    crossings).
     """
     if accelerate is None:
         accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
@@ -205,7 +209,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
         quick = None
         if pairs.pair_walkable(start.y0, start.slope):
             quick = pairs.walk_pairs(chain, start.y0, start.slope, start.heading,
-                                     budget=budget, limit=SCALED_FIRST)
+                                     budget=budget, limit=PAIRS_FIRST)
         elif scaled.quadratic_walkable(start.y0, start.slope):
             quick = scaled.walk_quadratic(chain, start.y0, start.slope, start.heading,
                                           budget=budget, limit=SCALED_FIRST)
