@@ -24,8 +24,10 @@ from service.models import (
     RATIONAL_PATTERN,
     Angle,
     ChainIn,
+    DecideJob,
     FreeStartIn,
     Heading,
+    PartitionJob,
     Slope,
     _number,
 )
@@ -38,6 +40,7 @@ __all__ = [
     "NetworkAnswer",
     "NetworkBatchAnswer",
     "NetworkHeightsSpecIn",
+    "NetworkJobRequest",
     "NetworkPartitionAnswer",
     "NetworkSpecIn",
 ]
@@ -367,3 +370,27 @@ class NetworkPartitionAnswer(BaseModel):
     pieces: int = Field(description="pieces before merging, a measure of the work")
     budget: dict[str, int] | None = Field(default=None, description="the events allowed to "
                                           "each piece (an irrational slope)")
+
+
+class NetworkPartitionJob(PartitionJob):
+    """A partition of an opening's offsets, run as a job (``budget``: events per piece,
+    for an irrational slope)."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"kind": "partition", "spec": NETWORK_PARTITION_EXAMPLE}]})
+
+    spec: NetworkHeightsSpecIn = Field(description="no start.offset")  # type: ignore[assignment]
+
+
+class NetworkDecideJob(DecideJob):
+    """A network decision run as a job: its whole answer, up to the jobs' cap (``budget``:
+    events, for an irrational slope)."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"kind": "decide", "spec": RING_EXAMPLE, "trace": 100}]})
+
+    spec: NetworkSpecIn  # type: ignore[assignment]
+
+
+NetworkJobRequest = Annotated[Union[NetworkPartitionJob, NetworkDecideJob],
+                              Field(discriminator="kind")]

@@ -18,6 +18,10 @@ with the CLI's field and message.  The limits are those of ``/v1/decide``:
 ``POST /v1/network/partition`` takes a network spec whose start has no ``offset`` (kind
 ``network_partition``) and answers :func:`solver.networks.partition.network_partition_json`,
 computed in a worker within the synchronous wall clock and cached, as ``/v1/partition``.
+
+``POST /v1/network/jobs`` stores and queues a network partition or decision as a job
+(``{"kind": "partition" | "decide", "spec", "budget", "trace"}``); it is then read,
+cancelled and paged by the routes of ``/v1/jobs/{id}`` like any job, with the same kind.
 """
 
 from __future__ import annotations
@@ -25,12 +29,13 @@ from __future__ import annotations
 import asyncio
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Query, Request
+from fastapi import APIRouter, Body, Depends, Query, Request
 from fastapi.responses import JSONResponse, Response
 from pydantic import TypeAdapter
 
+from service.answers import Job
 from service.caps import batch_overflow, cap_decision, json_size
-from service.decisions import clamp_trace, until_disconnected
+from service.decisions import clamp_trace, parse_bounded, until_disconnected
 from service.errors import ERROR_RESPONSES, ErrorBody
 from service.facade import Service
 from service.inline import InlineOverrun
@@ -42,17 +47,29 @@ from service.models_network import (
     NetworkAnswer,
     NetworkBatchAnswer,
     NetworkHeightsSpecIn,
+    NetworkJobRequest,
     NetworkPartitionAnswer,
     NetworkSpecIn,
 )
-from service.routes import DEFAULT_BUDGET, Budget, Trace, _answer, _parsed, batch_item
+from service.routes import (
+    _JOB_LINKS,
+    DEFAULT_BUDGET,
+    Budget,
+    Trace,
+    _answer,
+    _body,
+    _parsed,
+    batch_item,
+)
 from service.tasks import WorkerTask
 from solver.answer import answer_json
 from solver.budgets import MAX_LIMITS
+from solver.errors import InvalidInput
 from solver.networks.engine import OpeningStart
 from solver.networks.render import RENDER_TRACE
 from solver.numbers.algebraic import Algebraic
-from solver.query import NetworkDecideQuery
+from solver.query import NetworkDecideQuery, NetworkPartitionQuery
+from solver.spec import json_object
 
 __all__ = ["router"]
 
@@ -154,6 +171,54 @@ async def network_partition(
     params: dict[str, Any] = {"budget": query.events}
     task = WorkerTask("partition", {"spec": body, **params}, {"network_spec": body}, params)
     return await _answer(request, task)
+
+
+_JOB_KINDS = {"partition": ("network_partition", ("budget",)),
+              "decide": ("network", ("budget", "trace"))}
+
+
+async def _parsed_job(request: Request) -> WorkerTask | None:
+    """A network job's task, its spec parsed as ``pipechain partition`` / ``decide`` reads
+    it (fields under ``spec``); None for pydantic to report an unknown kind."""
+    body = await _body(request)
+    kind = body.get("kind") if isinstance(body, dict) else None
+    if not isinstance(kind, str) or kind not in _JOB_KINDS:
+        return None
+    parse_kind, names = _JOB_KINDS[kind]
+    m = json_object(body, "", {"kind", "spec", *names})
+    if "spec" not in m:
+        raise InvalidInput("is required", field="spec")
+    query = await parse_bounded(request.app.state.service, m["spec"], kind=parse_kind,
+                                options={n: m.get(n) for n in names}, where="spec")
+    if isinstance(query, NetworkDecideQuery):
+        return _task("decide", query, m["spec"])
+    assert isinstance(query, NetworkPartitionQuery)
+    params: dict[str, Any] = {"budget": query.events}
+    return WorkerTask("partition", {"spec": m["spec"], **params}, {"network_spec": m["spec"]},
+                      params)
+
+
+@router.post("/v1/network/jobs", tags=["jobs"], status_code=202,
+             summary="Run a network partition or decision as a job",
+             responses={202: {"model": Job, "description": "queued (or already running)",
+                              "links": _JOB_LINKS},
+                        200: {"model": Job, "description": "already done: served from the "
+                                                           "store", "links": _JOB_LINKS},
+                        **ERROR_RESPONSES})
+async def submit_network_job(job: Annotated[NetworkJobRequest, Body()], request: Request,
+                             task: Annotated[WorkerTask | None, Depends(_parsed_job)]
+                             ) -> JSONResponse:
+    """Stored and queued as ``POST /v1/jobs`` stores a chain's; the same spec and options
+    are the same job.  ``GET /v1/jobs/{id}`` gives its status and result."""
+    assert task is not None  # a body with an unknown kind fails the model first
+    service: Service = request.app.state.service
+    client = request.client.host if request.client is not None else ""
+    record, _ = await service.runner.submit(task, client=client)
+    answer = record.as_json()
+    if record.token is not None:  # only to the submitter that (re)queued it
+        answer["token"] = record.token
+    return JSONResponse(answer, status_code=200 if record.status == "done" else 202,
+                        headers={"Location": f"/v1/jobs/{record.id}"})
 
 
 RenderTrace = Annotated[int, Query(ge=0, le=MAX_LIMITS.trace,

@@ -215,3 +215,40 @@ def test_a_bad_network_partition_is_the_same_error_everywhere(client, cli):
     assert r.status_code == 422
     assert r.json()["error"]["field"] == "network"
     assert "POST /v1/network/partition" in r.json()["error"]["message"]
+
+
+def _finished(client, job: dict[str, Any]) -> dict[str, Any]:
+    import time
+
+    deadline = time.monotonic() + 60
+    while job["status"] in ("queued", "running"):
+        assert time.monotonic() < deadline, job
+        time.sleep(0.05)
+        job = client.get(job["links"]["self"]).json()
+    return job
+
+
+def test_a_network_partition_and_decision_run_as_jobs(client):
+    for kind, spec, route in (("partition", PARTITIONS["ring-angle"], "/v1/network/partition"),
+                              ("decide", GOOD["ring-trapped"], "/v1/network/decide")):
+        r = client.post("/v1/network/jobs", json={"kind": kind, "spec": spec})
+        assert r.status_code in (200, 202), r.text
+        assert r.headers["location"] == f"/v1/jobs/{r.json()['id']}"
+        job = _finished(client, r.json())
+        assert job["status"] == "done", job
+        assert job["kind"] == kind
+        assert job["result"] == client.post(route, json=spec).json()
+        again = client.post("/v1/network/jobs", json={"kind": kind, "spec": spec})
+        assert again.json()["id"] == job["id"]  # the same job
+
+
+def test_a_bad_network_job_names_the_field_under_spec(client):
+    spec = {"network": T, "start": {"opening": "west", "offset": "1/2", "slope": "1"}}
+    r = client.post("/v1/network/jobs", json={"kind": "partition", "spec": spec})
+    assert r.status_code == 422
+    assert r.json()["error"]["field"] == "spec.start.offset"
+    r = client.post("/v1/network/jobs", json={"kind": "decide", "spec": BAD["no-such-opening"]})
+    assert r.status_code == 422
+    assert r.json()["error"]["field"] == "spec.start.opening"
+    r = client.post("/v1/network/jobs", json={"kind": "prove", "spec": GOOD["t-junction"]})
+    assert r.status_code == 422
