@@ -30,8 +30,9 @@ from solver.geometry import Chain
 from solver.smt.check import Budgets, SolverAnswer, solve
 from solver.smt.encode import CORRIDOR, RUN, Encoding, State, model_fraction
 from solver.smt.solvers import Solvers
+from solver.smt.unfolded import UnfoldedEncoding
 
-__all__ = ["Exploration", "explore", "explore_orbits"]
+__all__ = ["Exploration", "explore", "explore_orbits", "explore_range"]
 
 MAX_LOG_LINES = 20_000
 
@@ -50,6 +51,7 @@ class Exploration:
     script: list[str] = field(default_factory=list)
     last: SolverAnswer | None = None
     solvers: dict[str, dict[str, Any]] = field(default_factory=dict)  # per solver: checks, s
+    running: dict[str, Any] | None = None    # a point still running at the cap, if one was
 
     def tally(self, ans: SolverAnswer) -> None:
         """Add one check's per-solver answers (a quorum's) to :attr:`solvers`."""
@@ -68,12 +70,17 @@ class _Search:
     return); ``prune(state)`` is asserted at every state (e.g. a bounce budget).
     """
 
-    def __init__(self, chain: Chain, slope: mpq, cap: int, limits: Budgets, deadline: float,
-                 *, prefix: str = "p", solvers: Solvers | None = None) -> None:
+    def __init__(self, enc: Encoding, cap: int, limits: Budgets, deadline: float,
+                 *, prefix: str = "p", solvers: Solvers | None = None,
+                 keep_going: bool = False) -> None:
         self.solvers = solvers
-        self.enc = Encoding(chain, slope, 0, prefix=prefix)
+        self.enc = enc
         self.prefix = prefix
-        self.chain, self.cap, self.limits, self.deadline = chain, cap, limits, deadline
+        self.chain, self.cap, self.limits, self.deadline = enc.chain, cap, limits, deadline
+        # keep_going: a path still running at the cap makes the search incomplete but the
+        # other paths are still searched for a deciding one (a slope range may hold a
+        # trapped slope, near which paths run arbitrarily long, beside a counterexample)
+        self.keep_going = keep_going
         self.solver = z3.Solver()
         self.y0 = z3.Real("y0")
         self.states: list[State] = [self.enc.states[0]]
@@ -126,6 +133,12 @@ class _Search:
             return "+".join(a["name"] for a in ans.answers)
         return f"z3 ({ans.kind})" if ans.kind else "z3"
 
+    def _incomplete(self, reason: str) -> None:
+        """The search is incomplete; the first reason is kept (later ones follow from it
+        when the search goes on, e.g. every check after the deadline is a timeout)."""
+        self.out.complete = False
+        self.out.reason = self.out.reason or reason
+
     # -- the search --------------------------------------------------------------------------
     def _state(self, j: int) -> State:
         while len(self.states) <= j:
@@ -151,8 +164,7 @@ class _Search:
             ans = self._check()
             self._pop()
             if ans.status == "unknown":
-                self.out.complete = False
-                self.out.reason = f"{self._who(ans)} unknown at depth {j + 1}: {ans.reason}"
+                self._incomplete(f"{self._who(ans)} unknown at depth {j + 1}: {ans.reason}")
                 return
             if ans.status == "unsat":
                 return
@@ -185,8 +197,7 @@ class _Search:
                 self.out.found = {"model": ans.model}
                 return True
             if ans.status == "unknown":
-                self.out.complete = False
-                self.out.reason = f"{self._who(ans)} unknown on an orbit check: {ans.reason}"
+                self._incomplete(f"{self._who(ans)} unknown on an orbit check: {ans.reason}")
                 return True
             return False
         finally:
@@ -195,14 +206,14 @@ class _Search:
     def _dfs(self, j: int, loc: tuple[int, int, int, int], stop: set[int]) -> bool:
         self.out.max_depth = max(self.out.max_depth, j)
         if j >= self.cap:
-            self.out.complete = False
-            self.out.reason = f"a path is still running after {self.cap} steps"
-            return True
+            self._incomplete(f"a path is still running after {self.cap} steps")
+            self.out.running = self.out.running or self._running_point()
+            return not self.keep_going
         self._push()
         self._assert(self._transition(j, loc))
         try:
             for nloc, status, here in list(self._next_locations(j)):
-                if not self.out.complete:
+                if not self.out.complete and not self.keep_going:
                     return True
                 self._push()
                 nxt = self._state(j + 1)
@@ -215,19 +226,29 @@ class _Search:
                         if status in stop:
                             ans = self._check()
                             if ans.status != "sat" or ans.model is None:
-                                self.out.complete = False
-                                self.out.reason = "z3 could not give the model of a path"
+                                self._incomplete("z3 could not give the model of a path")
                                 return True
-                            y = model_fraction(ans.model, self.y0)
-                            self.out.found = {"y0": y, "status": status}
+                            self.out.found = {**self._point(ans.model), "status": status}
                             return True
                     elif self._dfs(j + 1, nloc, stop):
                         return True
                 finally:
                     self._pop()
-            return not self.out.complete
+            return not self.out.complete and not self.keep_going
         finally:
             self._pop()
+
+    def _point(self, model: Any) -> dict[str, Any]:
+        """The model's height, and its slope when the slope is a variable (exact or None)."""
+        out = {"y0": model_fraction(model, self.y0)}
+        if isinstance(self.enc, UnfoldedEncoding):
+            out["slope"] = self.enc.slope_of(model)
+        return out
+
+    def _running_point(self) -> dict[str, Any] | None:
+        """A point of the path that is still running at the cap (to replay), or None."""
+        ans = self._check()
+        return self._point(ans.model) if ans.status == "sat" else None
 
 
 def _constants(expr: z3.ExprRef) -> Iterator[z3.ExprRef]:
@@ -250,8 +271,8 @@ def explore(chain: Chain, slope: mpq, heading: str, stop: set[int], *, cap: int,
     ``limits.timeout_ms`` bounds the whole search; each check gets what is left.
     """
     start = time.monotonic()
-    search = _Search(chain, mpq(slope), cap, limits, start + limits.timeout_ms / 1000,
-                     solvers=solvers)
+    search = _Search(Encoding(chain, mpq(slope), 0, prefix="p"), cap, limits,
+                     start + limits.timeout_ms / 1000, solvers=solvers)
     entrance = z3.And(search.y0 > 0, search.y0 < 1, search.enc.entrance(search.y0, heading))
     search.run(entrance, (0, CORRIDOR, 1, 1 if heading == "up" else -1), stop)
     search.out.seconds = time.monotonic() - start
@@ -265,8 +286,8 @@ def explore_orbits(chain: Chain, slope: mpq, period: int, starts: list[Any], *, 
     bounces.  Each start is ``(location, state0 -> constraint)``; ``found["model"]`` is
     Z3's model, and a complete search without one proves there is no such orbit."""
     start = time.monotonic()
-    search = _Search(chain, mpq(slope), cap, limits, start + limits.timeout_ms / 1000,
-                     prefix="o", solvers=solvers)
+    search = _Search(Encoding(chain, mpq(slope), 0, prefix="o"), cap, limits,
+                     start + limits.timeout_ms / 1000, prefix="o", solvers=solvers)
     s0 = search.states[0]
     search.goal = lambda st: z3.And(st.same(s0, bounces=False), st.b >= 1)
     search.prune = lambda st: st.b <= period
@@ -277,3 +298,22 @@ def explore_orbits(chain: Chain, slope: mpq, period: int, starts: list[Any], *, 
     search.out.seconds = time.monotonic() - start
     return search.out, s0
 
+
+
+def explore_range(chain: Chain, lo: mpq, hi: mpq, heading: str, stop: set[int], *, cap: int,
+                  limits: Budgets, solvers: Solvers | None = None) -> Exploration:
+    """:func:`explore` over every slope in ``[lo, hi]`` as well as every height: the same
+    search with the step formulas of :class:`~solver.smt.unfolded.UnfoldedEncoding`,
+    linear in ``(y0, u)`` with integer folds, so each check is QF_LIRA, which Z3 decides
+    completely, and every model is rational.  A path still running at ``cap`` makes the
+    search incomplete, but the other paths are still searched for one that decides;
+    ``running`` is a point of the first such path (for the caller to replay)."""
+    start = time.monotonic()
+    enc = UnfoldedEncoding(chain, lo, hi, 0, prefix="r")
+    search = _Search(enc, cap, limits, start + limits.timeout_ms / 1000, prefix="r",
+                     solvers=solvers, keep_going=True)
+    entrance = z3.And(search.y0 > 0, search.y0 < 1, *enc.constraints,
+                      enc.entrance(search.y0, heading))
+    search.run(entrance, (0, CORRIDOR, 1, 1 if heading == "up" else -1), stop)
+    search.out.seconds = time.monotonic() - start
+    return search.out

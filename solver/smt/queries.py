@@ -44,7 +44,6 @@ from solver.smt.encode import (
     RUN,
     Encoding,
     model_fraction,
-    real,
 )
 from solver.smt.paths import MAX_LOG_LINES, Exploration, explore, explore_orbits
 from solver.smt.solvers import Solvers
@@ -136,9 +135,12 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
     (:mod:`solver.smt.paths`), so ``proved`` means for all heights.  A slope range is
     decided by ``method``: ``"atlas"`` (the default, and complete: the exact cells of
     :mod:`solver.atlas.prove`, ``cells`` its cell budget) or ``"z3"`` (the default when
-    ``steps`` is given): a bounded unrolling of ``steps`` steps, stated in the answer,
-    ``unknown`` ("bound too small") when some trajectory of the range is still running at
-    that depth.  The answer's ``solver.method`` says which route gave the verdict.
+    ``steps`` is given), in the linear encoding of :mod:`solver.smt.unfolded`: without
+    ``steps`` every feasible path is followed to its end (complete; see
+    :mod:`solver.smt.slope_range`), with ``steps`` a bounded unrolling of that depth,
+    stated in the answer, ``unknown`` ("bound too small") when some trajectory of the range
+    is still running at that depth.  The answer's ``solver.method`` says which route gave
+    the verdict.
     ``solvers`` (default: Z3 alone, or what :func:`~solver.smt.solvers.using` set) decide
     each Z3 query; a quorum's disagreement is ``unknown``.
     """
@@ -170,72 +172,20 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
                                 slope_range=slope_range,
                                 cells=cells if cells is not None else DEFAULT_CELLS
                                 ).over(cases)
-    n = steps if steps is not None else STEPS_PER_CROSSING * 4 * chain.k
+    from solver.smt.slope_range import prove_bounded, prove_complete
+
     lo, hi = slope_range
+    if steps is None:
+        cases = (f"every y0 in (0, 1) and slope in [{to_text(lo)}, {to_text(hi)}], heading "
+                 f"{heading} (every feasible path of the linear encoding in (y0, 1/s) "
+                 "followed to its end)")
+        return prove_complete(chain, slope_range, heading, wanted, quantifier, limits,
+                              solvers).over(cases)
     cases = (f"every y0 in (0, 1) and slope in [{to_text(lo)}, {to_text(hi)}], heading "
-             f"{heading}: complete only within the unrolling bound of {n} steps (no "
+             f"{heading}: complete only within the unrolling bound of {steps} steps (no "
              "trajectory is still running at the bound)")
-    return _prove_over_range(chain, slope_range, heading, wanted, quantifier, n,
-                             limits, solvers).over(cases)
-
-
-def _prove_over_range(chain: Chain, slope_range: tuple[mpq, mpq], heading: str,
-                      wanted: list[int], quantifier: str, n: int, limits: Budgets,
-                      solvers: Solvers | None = None) -> ProofResult:
-    """A slope range by bounded unrolling of ``n`` steps, in two queries.
-
-    The first asks for a height and slope whose trajectory ends *within the bound* with an
-    outcome that decides the question (outside S for ``for-all``, inside S for ``exists``);
-    a model is replayed.  Only when there is none does the second ask whether some
-    trajectory is still running at the bound: then the bound was too small and the answer
-    is ``unknown``, never a refutation or a proof.
-    """
-    bound: dict[str, Any] = {"steps": n, "complete": False,
-                             "note": "bounded unrolling: a trajectory still running at the "
-                                     "bound makes the answer unknown"}
-    deciding = (sorted({EXIT, RETURNED, CORNER} - set(wanted)) if quantifier == "for-all"
-                else sorted(wanted))
-    lo, hi = slope_range
-    slope_term: Any = z3.Real("slope")
-    s, enc, y0 = _entrance_query(chain, slope_term, heading, n)
-    s.add(slope_term >= real(lo), slope_term <= real(hi))
-    final = enc.final().st
-    s.push()
-    s.add(z3.Or([final == v for v in deciding]) if deciding else z3.BoolVal(False))
-    text = smtlib(s, "QF_NIRA", limits)
-    ans = solve(s, limits, solvers=solvers)
-    info = {**ans.info(limits), "method": "z3"}
-    if ans.status == "unknown":
-        return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, n, bound)
-    if ans.status == "sat":
-        assert ans.model is not None
-        y = model_fraction(ans.model, y0)
-        sl = model_fraction(ans.model, slope_term)
-        if y is None or sl is None:
-            return ProofResult(Verdict.UNKNOWN, "the model is irrational and cannot be "
-                               "replayed exactly", None, text, info, n, bound)
-        st = ans.model.eval(final).as_long()
-        cex = _replay(chain, mpq(y), mpq(sl), heading, st)
-        verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
-        return ProofResult(verdict, "witness height found", cex, text, info, n, bound)
-    s.pop()
-    s.add(final == RUN)
-    running_text = smtlib(s, "QF_NIRA", limits)
-    running = solve(s, limits, solvers=solvers)
-    info = {**info, "running_check": running.info(limits)}
-    text = text + "\n; second query: is some trajectory still running at the bound?\n" + \
-        running_text
-    if running.status == "unknown":
-        return ProofResult(Verdict.UNKNOWN, running.reason, None, text, info, n, bound)
-    if running.status == "sat":
-        return ProofResult(Verdict.UNKNOWN, f"bound too small: some trajectory is still "
-                           f"running after {n} steps", None, text, info, n, bound)
-    bound = {**bound, "complete": True,
-             "note": "every trajectory in the range ends within the bound"}
-    if quantifier == "for-all":
-        return ProofResult(Verdict.PROVED, "no height violates it", None, text, info, n, bound)
-    return ProofResult(Verdict.REFUTED, "no height has such an outcome", None, text, info, n,
-                       bound)
+    return prove_bounded(chain, slope_range, heading, wanted, quantifier, steps,
+                         limits, solvers).over(cases)
 
 
 def _prove_by_paths(chain: Chain, slope: mpq, heading: str, wanted: list[int],

@@ -40,11 +40,16 @@ def test_the_tautology_is_proved_when_the_bound_covers_the_range():
               slope_range=(mpq(1, 2), mpq(1)), method="z3")
     assert r.verdict is Verdict.PROVED
     assert r.bound["complete"] is True
-    steps = r.bound["steps"]
-    assert r.scope == ("every y0 in (0, 1) and slope in [1/2, 1], heading up: complete only "
-                       f"within the unrolling bound of {steps} steps (no trajectory is still "
-                       "running at the bound)")
+    assert r.scope == ("every y0 in (0, 1) and slope in [1/2, 1], heading up (every feasible "
+                       "path of the linear encoding in (y0, 1/s) followed to its end)")
     assert r.as_json()["scope"] == r.scope
+    bounded = prove(parse_chain(STRAIGHT), None, "up", ALL, quantifier="for-all",
+                    slope_range=(mpq(1, 2), mpq(1)), method="z3", steps=4)
+    assert bounded.verdict is Verdict.PROVED
+    assert bounded.bound["complete"] is True
+    assert bounded.scope == ("every y0 in (0, 1) and slope in [1/2, 1], heading up: complete "
+                             "only within the unrolling bound of 4 steps (no trajectory is "
+                             "still running at the bound)")
 
 
 def test_a_refutation_replays_outside_the_claim():
@@ -66,4 +71,4 @@ def test_no_height_returns_through_a_straight_pipe():
         r = prove(parse_chain(STRAIGHT), None, "up", ["returned"], quantifier="exists",
                   slope_range=(mpq(1, 2), mpq(1)), method=method)
         assert r.verdict is Verdict.REFUTED, method
-    assert "within the unrolling bound" in r.scope
+    assert "followed to its end" in r.scope

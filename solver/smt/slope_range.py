@@ -1,0 +1,164 @@
+"""``for all`` / ``exists`` a height and a slope in ``[A, B]``: Z3 on the linear encoding.
+
+Both routes use :class:`~solver.smt.unfolded.UnfoldedEncoding`, in which every step is
+linear in ``(y0, u)``, ``u = 1/s``, with integer fold counts (QF_LIRA).  Z3 decides such
+queries completely, and its models are rational, so a witness is never refused for being
+irrational.
+
+* :func:`prove_complete` (no depth chosen): the path exploration of
+  :func:`~solver.smt.paths.explore_range` follows every feasible path (a sequence of
+  locations) until its status leaves RUN.  When every path ends, the search covers every
+  ``(y0, s)`` of the range: ``for-all`` is proved when no terminal path has an outcome
+  outside S, and refuted by the first that does; ``exists`` the other way round.  Where
+  the crossing count is unbounded on the range (near a slope with a trapped trajectory),
+  some path still runs at :data:`RANGE_CAP_STEPS` steps: the answer is ``unknown`` with
+  that reason and a point of such a path, replayed by the engine (which tells whether it is
+  trapped or just long), unless another path decides the claim first.
+* :func:`prove_bounded` (``steps`` given): one unrolling of that depth, in two queries;
+  ``unknown`` ("bound too small") when some trajectory is still running at the bound.
+
+Every counterexample and witness is replayed by the engine at its exact ``(y0, s)``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import z3
+from gmpy2 import mpq
+
+from solver.engine import EntranceStart, run
+from solver.geometry import Chain
+from solver.numbers.exact import to_text
+from solver.smt.check import Budgets, smtlib, solve
+from solver.smt.encode import CORNER, EXIT, RETURNED, RUN, model_fraction
+from solver.smt.paths import explore_range
+from solver.smt.solvers import Solvers
+from solver.smt.unfolded import UnfoldedEncoding
+from solver.verdicts import Verdict
+
+__all__ = ["RANGE_CAP_STEPS", "prove_bounded", "prove_complete"]
+
+# deepest path followed (the search recurses once a step; Python's stack allows ~1000)
+RANGE_CAP_STEPS = 600
+
+
+def _deciding(wanted: list[int], quantifier: str) -> list[int]:
+    """The terminal statuses that decide the claim: outside S for ``for-all``, inside S
+    for ``exists``."""
+    every = {EXIT, RETURNED, CORNER}
+    return sorted(every - set(wanted)) if quantifier == "for-all" else sorted(wanted)
+
+
+def prove_complete(chain: Chain, slope_range: tuple[Any, Any], heading: str,
+                   wanted: list[int], quantifier: str, limits: Budgets,
+                   solvers: Solvers | None = None) -> Any:
+    """Every feasible path of the range followed to its end (module docstring)."""
+    from solver.smt.queries import ProofResult, _replay, _script
+
+    lo, hi = mpq(slope_range[0]), mpq(slope_range[1])
+    search = explore_range(chain, lo, hi, heading, set(_deciding(wanted, quantifier)),
+                           cap=RANGE_CAP_STEPS, limits=limits, solvers=solvers)
+    text = _script(search.script, limits)
+    info = {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
+            "method": "z3", "encoding": "QF_LIRA in (y0, 1/s), path exploration",
+            "checks": search.checks, "paths": search.paths, "max_depth": search.max_depth,
+            "seconds": round(search.seconds, 4)}
+    bound: dict[str, Any] = {
+        "steps": search.max_depth, "cap_steps": RANGE_CAP_STEPS,
+        "complete": search.complete and search.found is None,
+        "note": "every feasible path was followed until its status left RUN; no depth is "
+                "chosen (the cap only guards against an unbounded crossing count)"}
+    if search.found is not None:
+        y, sl = search.found["y0"], search.found["slope"]
+        if y is None or sl is None:  # pragma: no cover - a linear model is rational
+            return ProofResult(Verdict.UNKNOWN, "the model is irrational", None, text, info,
+                               search.max_depth, bound)
+        cex = _replay(chain, mpq(y), mpq(sl), heading, search.found["status"])
+        verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
+        return ProofResult(verdict, "a height and slope found, replayed", cex, text, info,
+                           search.max_depth, bound)
+    if not search.complete:
+        reason = search.reason
+        if search.running is not None:
+            reason += _running_text(chain, heading, search.running)
+        return ProofResult(Verdict.UNKNOWN, reason, None, text, info, search.max_depth,
+                           bound)
+    if quantifier == "for-all":
+        return ProofResult(Verdict.PROVED, f"no height and slope violates it ({search.paths} "
+                           "terminal paths)", None, text, info, search.max_depth, bound)
+    return ProofResult(Verdict.REFUTED, f"no height and slope has such an outcome "
+                       f"({search.paths} terminal paths)", None, text, info,
+                       search.max_depth, bound)
+
+
+def _running_text(chain: Chain, heading: str, point: dict[str, Any]) -> str:
+    """Where a path ran past the cap, and what the engine says happens there."""
+    y, sl = point.get("y0"), point.get("slope")
+    if y is None or sl is None:  # pragma: no cover - a linear model is rational
+        return ""
+    d = run(chain, EntranceStart(mpq(y), mpq(sl), heading))
+    return (f" (the crossing count may be unbounded on the range: at y0={to_text(mpq(y))}, "
+            f"s={to_text(mpq(sl))} the engine says {d.outcome.value} after {d.bounces} "
+            "bounces)")
+
+
+def prove_bounded(chain: Chain, slope_range: tuple[Any, Any], heading: str,
+                  wanted: list[int], quantifier: str, n: int, limits: Budgets,
+                  solvers: Solvers | None = None) -> Any:
+    """A slope range by an unrolling of ``n`` steps, in two queries.
+
+    The first asks for a height and slope whose trajectory ends *within the bound* with an
+    outcome that decides the question; a model is replayed.  Only when there is none does
+    the second ask whether some trajectory is still running at the bound: then the bound
+    was too small and the answer is ``unknown``, never a refutation or a proof.
+    """
+    from solver.smt.queries import ProofResult, _replay
+
+    bound: dict[str, Any] = {"steps": n, "complete": False,
+                             "note": "bounded unrolling: a trajectory still running at the "
+                                     "bound makes the answer unknown"}
+    lo, hi = mpq(slope_range[0]), mpq(slope_range[1])
+    enc = UnfoldedEncoding(chain, lo, hi, n)
+    y0 = z3.Real("y0")
+    s = z3.Solver()
+    s.add(enc.constraints)
+    s.add(y0 > 0, y0 < 1, enc.entrance(y0, heading))
+    final = enc.final().st
+    deciding = _deciding(wanted, quantifier)
+    s.push()
+    s.add(z3.Or([final == v for v in deciding]) if deciding else z3.BoolVal(False))
+    text = smtlib(s, "QF_LIRA", limits)
+    ans = solve(s, limits, solvers=solvers)
+    info = {**ans.info(limits), "method": "z3", "encoding": "QF_LIRA in (y0, 1/s), unrolled"}
+    if ans.status == "unknown":
+        return ProofResult(Verdict.UNKNOWN, ans.reason, None, text, info, n, bound)
+    if ans.status == "sat":
+        assert ans.model is not None
+        y = model_fraction(ans.model, y0)
+        sl = enc.slope_of(ans.model)
+        if y is None or sl is None:  # pragma: no cover - a linear model is rational
+            return ProofResult(Verdict.UNKNOWN, "the model is irrational and cannot be "
+                               "replayed exactly", None, text, info, n, bound)
+        st = ans.model.eval(final).as_long()
+        cex = _replay(chain, mpq(y), mpq(sl), heading, st)
+        verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
+        return ProofResult(verdict, "witness height found", cex, text, info, n, bound)
+    s.pop()
+    s.add(final == RUN)
+    running_text = smtlib(s, "QF_LIRA", limits)
+    running = solve(s, limits, solvers=solvers)
+    info = {**info, "running_check": running.info(limits)}
+    text = text + "\n; second query: is some trajectory still running at the bound?\n" + \
+        running_text
+    if running.status == "unknown":
+        return ProofResult(Verdict.UNKNOWN, running.reason, None, text, info, n, bound)
+    if running.status == "sat":
+        return ProofResult(Verdict.UNKNOWN, f"bound too small: some trajectory is still "
+                           f"running after {n} steps", None, text, info, n, bound)
+    bound = {**bound, "complete": True,
+             "note": "every trajectory in the range ends within the bound"}
+    if quantifier == "for-all":
+        return ProofResult(Verdict.PROVED, "no height violates it", None, text, info, n, bound)
+    return ProofResult(Verdict.REFUTED, "no height has such an outcome", None, text, info, n,
+                       bound)
