@@ -1,21 +1,23 @@
-"""Z3's bounded slope-range route against the complete atlas, on random chains (k <= 8).
+"""Z3's slope-range route against the complete atlas, on random chains (k <= 8).
 
 For each random chain, heading, rational slope range, quantifier and outcome set, both
 routes of ``prove --slope-range`` answer.  Where Z3's answer is decisive (a replayed
-witness, or an unsat query whose bound covered every trajectory) the two verdicts must
+witness, or a search or unrolling that covered every trajectory) the two verdicts must
 agree; every refutation and witness of either route is replayed by the engine.  Writes
 ``bench/results/atlas_vs_z3.json``::
 
     python -m bench.atlas_vs_z3 [--cases N] [--seed S] [--timeout-ms T] [--min-k K]
-                                [--depth default|atlas]
+                                [--depth search|atlas]
 
-Z3's default unrolling depth (``5 * 4k`` steps) is too short for most chains with k >= 4:
-some trajectory is still running at the bound, so the answer is ``unknown`` and nothing is
-compared.  With ``--depth atlas`` Z3 is given the depth the atlas suggests (five steps per
-junction crossing of the longest itinerary of any cell, edge piece or vertex, plus
-slack); Z3 still checks for itself that no trajectory runs past it, so a wrong suggestion
-can only make its answer ``unknown``, never a verdict.  The summary counts agreement per
-k.
+Z3 decides the linear encoding in ``(y0, 1/s)`` (:mod:`solver.smt.unfolded`, QF_LIRA).
+By default (``--depth search``) it follows every feasible path to its end
+(:mod:`solver.smt.slope_range`), so no depth is chosen.  With ``--depth atlas`` it is a
+single unrolling of the depth the atlas suggests (five steps per junction crossing of the
+longest itinerary of any cell, edge piece or vertex, plus slack); Z3 still checks for
+itself that no trajectory runs past it, so a wrong suggestion can only make its answer
+``unknown``, never a verdict.  The summary counts decided cases, agreement and Z3's
+seconds per k, and Z3's ``unknown`` answers where the atlas is complete (there the
+crossing count is bounded, and the issue asks for none).
 """
 
 from __future__ import annotations
@@ -95,7 +97,7 @@ def atlas_depth(case: dict[str, Any], cells: int) -> int | None:
 
 
 def compare(case: dict[str, Any], limits: Budgets, cells: int = 400,
-            depth: str = "default") -> dict[str, Any]:
+            depth: str = "search") -> dict[str, Any]:
     args = (case["chain"], None, case["heading"], list(case["outcomes"]))
     kw = {"quantifier": case["quantifier"], "slope_range": case["range"]}
     t0 = time.perf_counter()
@@ -135,6 +137,13 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "by_k_both_decisive": {k: sum(r["k"] == k for r in both) for k in range(1, 9)},
             "by_k_agree": {k: sum(r["k"] == k and r["agree"] for r in both)
                            for k in range(1, 9)},
+            "z3_unknown_where_atlas_decided": sum(
+                1 for r in rows if r["z3"] == "unknown" and r["atlas"] != "unknown"),
+            "by_k_z3_decisive": {k: sum(r["k"] == k for r in dec) for k in range(1, 9)},
+            "by_k_z3_seconds": {k: round(sum(r["z3_s"] for r in rows if r["k"] == k), 2)
+                                for k in range(1, 9)},
+            "by_k_atlas_seconds": {k: round(sum(r["atlas_s"] for r in rows if r["k"] == k), 2)
+                                   for k in range(1, 9)},
             "atlas_seconds": round(sum(r["atlas_s"] for r in rows), 2),
             "z3_seconds": round(sum(r["z3_s"] for r in rows), 2)}
 
@@ -147,7 +156,7 @@ def main() -> None:
     ap.add_argument("--timeout-ms", type=int, default=5000)
     ap.add_argument("--min-k", type=int, default=1)
     ap.add_argument("--cells", type=int, default=400)
-    ap.add_argument("--depth", choices=["default", "atlas"], default="default")
+    ap.add_argument("--depth", choices=["search", "atlas"], default="search")
     ap.add_argument("--out", default="bench/results/atlas_vs_z3.json")
     a = ap.parse_args()
     rng = random.Random(a.seed)

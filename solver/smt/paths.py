@@ -72,7 +72,7 @@ class _Search:
 
     def __init__(self, enc: Encoding, cap: int, limits: Budgets, deadline: float,
                  *, prefix: str = "p", solvers: Solvers | None = None,
-                 keep_going: bool = False) -> None:
+                 keep_going: bool = False, branch_folds: bool = False) -> None:
         self.solvers = solvers
         self.enc = enc
         self.prefix = prefix
@@ -81,6 +81,10 @@ class _Search:
         # other paths are still searched for a deciding one (a slope range may hold a
         # trapped slope, near which paths run arbitrarily long, beside a counterexample)
         self.keep_going = keep_going
+        # branch_folds: a corridor step's fold count is part of the next location, so a
+        # path fixes every integer and each check is linear real arithmetic alone (with
+        # the slope a variable, Z3's integer search over the folds of a long path is slow)
+        self.branch_folds = branch_folds
         self.solver = z3.Solver()
         self.y0 = z3.Real("y0")
         self.states: list[State] = [self.enc.states[0]]
@@ -102,6 +106,8 @@ class _Search:
                 self._log(f"(declare-fun {name} () {const.sort().sexpr()})")
 
     def _assert(self, expr: z3.BoolRef) -> None:
+        if self.branch_folds:
+            expr = z3.simplify(expr)
         self._declare(expr)
         self._log(f"(assert {expr.sexpr()})")
         self.solver.add(expr)
@@ -145,17 +151,27 @@ class _Search:
             self.states.append(State.fresh(f"{self.prefix}{len(self.states)}"))
         return self.states[j]
 
-    def _transition(self, j: int, loc: tuple[int, int, int, int]) -> z3.BoolRef:
+    def _transition(self, j: int, loc: tuple[int, int, int, int], fold: int | None = None
+                    ) -> z3.BoolRef:
+        """Step ``j`` from ``loc``; ``fold`` fixes a corridor's fold count (``last``)."""
         cur, nxt = self._state(j), self._state(j + 1)
         i, part, sg, ta = loc
         if part == CORRIDOR:
-            last, m, p = (z3.Int(f"{self.prefix}last{j}"), z3.Int(f"{self.prefix}m{j}"),
+            if fold is not None:
+                return self.enc._corridor(cur, nxt, i, sg, ta, z3.IntVal(fold),
+                                          z3.IntVal(fold // 2), z3.IntVal(fold % 2))
+            last, m, p = (self._last(j), z3.Int(f"{self.prefix}m{j}"),
                           z3.Int(f"{self.prefix}par{j}"))
             return self.enc._corridor(cur, nxt, i, sg, ta, last, m, p)
         return self.enc._end(cur, nxt, i, sg, ta)
 
-    def _next_locations(self, j: int) -> Iterator[tuple[tuple[int, int, int, int], int, Any]]:
+    def _last(self, j: int) -> z3.ArithRef:
+        return z3.Int(f"{self.prefix}last{j}")
+
+    def _next_locations(self, j: int, part: int
+                        ) -> Iterator[tuple[tuple[int, int, int, int], int, Any, int | None]]:
         nxt = self._state(j + 1)
+        fold = self._last(j) if self.branch_folds and part == CORRIDOR else None
         blocked: list[z3.BoolRef] = []
         while True:
             self._push()
@@ -175,8 +191,13 @@ class _Search:
             status = mdl.eval(nxt.st, model_completion=True).as_long()
             here = z3.And(nxt.seg == loc[0], nxt.part == loc[1], nxt.sg == loc[2],
                           nxt.ta == loc[3], nxt.st == status)
-            blocked.append(z3.Not(here))
-            yield loc, status, here  # type: ignore[misc]
+            value = None
+            if fold is not None:
+                value = mdl.eval(fold, model_completion=True).as_long()
+                blocked.append(z3.Not(z3.And(here, fold == value)))
+            else:
+                blocked.append(z3.Not(here))
+            yield loc, status, here, value  # type: ignore[misc]
 
     def run(self, initial: z3.BoolRef, start: tuple[int, int, int, int], stop: set[int]
             ) -> None:
@@ -211,12 +232,20 @@ class _Search:
             return not self.keep_going
         self._push()
         self._assert(self._transition(j, loc))
+        options = list(self._next_locations(j, loc[1]))
+        if any(fold is not None for *_, fold in options):
+            # each option is followed with its fold count fixed in the step (no integer
+            # left in the path condition), so the step with the count symbolic goes
+            self._pop()
+            self._push()
         try:
-            for nloc, status, here in list(self._next_locations(j)):
+            for nloc, status, here, fold in options:
                 if not self.out.complete and not self.keep_going:
                     return True
                 self._push()
                 nxt = self._state(j + 1)
+                if fold is not None:
+                    here = z3.And(self._transition(j, loc, fold), here)
                 self._assert(here if self.prune is None else z3.And(here, self.prune(nxt)))
                 try:
                     if status == RUN and self.goal is not None and self._reaches_goal(nxt):
@@ -311,7 +340,7 @@ def explore_range(chain: Chain, lo: mpq, hi: mpq, heading: str, stop: set[int], 
     start = time.monotonic()
     enc = UnfoldedEncoding(chain, lo, hi, 0, prefix="r")
     search = _Search(enc, cap, limits, start + limits.timeout_ms / 1000, prefix="r",
-                     solvers=solvers, keep_going=True)
+                     solvers=solvers, keep_going=True, branch_folds=True)
     entrance = z3.And(search.y0 > 0, search.y0 < 1, *enc.constraints,
                       enc.entrance(search.y0, heading))
     search.run(entrance, (0, CORRIDOR, 1, 1 if heading == "up" else -1), stop)

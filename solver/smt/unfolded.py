@@ -57,7 +57,8 @@ def fold_bound(chain: Chain, lo: Any, hi: Any) -> int:
     """``N`` with ``|last| <= N`` for every corridor fold over slopes ``[lo, hi]``.
 
     A corridor step starts with the across coordinate in ``[0, 1]`` and moves it by
-    ``dist * r`` with ``0 < dist <= c`` (the corridor's along length) and ``r`` the
+    ``dist * r`` with ``0 < dist <= c`` (the corridor's along length, at most the longest
+    segment's length) and ``r`` the
     relative slope, ``s`` or ``1/s``, at most ``max(hi, 1/lo)``; so ``z`` lies in
     ``[-c r, 1 + c r]`` and ``last`` (``last < z <= last + 1`` or ``last <= z < last + 1``)
     in ``[-c r - 1, c r + 1]``.
@@ -103,6 +104,8 @@ class UnfoldedEncoding(Encoding):
         module docstring) across an ``X``-like one."""
         if i % 2 == 0:
             return z3.ToReal(last), z3.BoolVal(True)
+        if z3.is_int_value(last):  # a fold count the search has fixed
+            return last.as_long() * self.u, z3.BoolVal(True)
         key = str(last)
         bits = [z3.Bool(f"{key}_bit{b}") for b in range(self._bits)]
         n = self.n_fold
@@ -160,7 +163,10 @@ class UnfoldedEncoding(Encoding):
             go = self._set(nxt, i, CORRIDOR, 0, w_arr, sg, ta_after, RETURNED, b_after)
         else:
             go = self._back(nxt, i, w_arr, ta_after, b_after)
-        return z3.And(z3.Implies(moving, z3.And(bracket, parity)), z3.If(corner, stop, go))
+        # a step that does not move fixes last = 0 (it is used only when moving), so that a
+        # search branching on the fold counts meets each step's one value
+        return z3.And(z3.If(moving, z3.And(bracket, parity), last == 0),
+                      z3.If(corner, stop, go))
 
     def _end(self, cur: State, nxt: State, i: int, sg: int, ta: int) -> z3.BoolRef:
         k = self.chain.k

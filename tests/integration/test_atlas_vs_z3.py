@@ -1,7 +1,8 @@
-"""The two routes of prove --slope-range against each other: the complete atlas and Z3's
-bounded unrolling.  Where Z3 is decisive (a replayed witness, or an unsat query whose bound
-covered every trajectory) and the atlas is complete, the verdicts agree; every refutation
-and witness of either route replays in the engine.  (bench/atlas_vs_z3.py runs many more.)"""
+"""The two routes of prove --slope-range against each other: the complete atlas and Z3 on
+the linear encoding in (y0, 1/s) (its complete path search, or a bounded unrolling).  Where
+Z3 is decisive (a replayed witness, or a search or unrolling that covered every trajectory)
+and the atlas is complete, the verdicts agree; every refutation and witness of either route
+replays in the engine.  (bench/atlas_vs_z3.py runs many more.)"""
 
 from __future__ import annotations
 
@@ -55,14 +56,29 @@ def test_the_routes_agree_on_random_chains_up_to_k8():
     assert any(row["k"] > 1 for row in rows)
 
 
+@pytest.mark.slow
+def test_z3s_complete_search_decides_k4_chains_and_agrees():
+    """The nonlinear unrolling decided 1 of 10 such cases in 20 s each; the linear search
+    decides them (no depth chosen), agreeing with the atlas."""
+    rng = random.Random(13)
+    rows = [compare(random_case(rng, 8, 4), Budgets(timeout_ms=20_000, rlimit=10**9), 400)
+            for _ in range(2)]
+    for row in rows:
+        assert row["k"] >= 4
+        assert row["z3_decisive"], row
+        assert row["agree"], row
+        assert row["atlas_replays"], row
+        assert row["z3_replays"], row
+
+
 K4_CASE = ({"lengths": ["2", "4", "2", "5/2"], "turns": ["left", "right", "right"],
             "exit": "end"}, "down", ("3", "37/12"), "exists", ["corner"])
 
 
 @pytest.mark.slow
 def test_with_the_atlas_depth_z3_decides_a_k4_chain_and_agrees():
-    """Z3's default depth times out on k >= 4; given the depth the atlas suggests (Z3 checks
-    that no trajectory runs past it) it finds the witness, and the routes agree."""
+    """Given the depth the atlas suggests (Z3 checks that no trajectory runs past it), one
+    linear unrolling finds the witness, and the routes agree."""
     case = _case(*K4_CASE)
     row = compare(case, Budgets(timeout_ms=30_000, rlimit=500_000_000), 400, "atlas")
     assert row["z3_decisive"], row
