@@ -419,7 +419,7 @@ def _method(m: Mapping[str, Any]) -> tuple[str, int | None]:
                                field="steps")
         return method, _cells(m.get("budget"))
     if m.get("budget") is not None:
-        raise InvalidInput("applies only with method 'atlas' (Z3 is bounded by steps)",
+        raise InvalidInput("applies only with method 'atlas' (Z3's search has no cell budget)",
                            field="budget")
     return method, None
 

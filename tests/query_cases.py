@@ -220,7 +220,7 @@ CASES: tuple[Case, ...] = (
     Case("range-atlas-with-steps", "prove", _range({}, method="atlas", steps=3),
          error=("steps", "applies only with method 'z3' (the atlas needs no depth)")),
     Case("range-z3-with-budget", "prove", _range({}, steps=3, budget=5),
-         error=("budget", "applies only with method 'atlas' (Z3 is bounded by steps)")),
+         error=("budget", "applies only with method 'atlas' (Z3's search has no cell budget)")),
     Case("range-budget-zero", "prove", _range({}, budget=0),
          error=("budget", "must be an integer in [1, 100000] (got 0)")),
     Case("method-without-range", "prove", _prove(method="atlas"),

@@ -1,9 +1,10 @@
 """``pipechain prove`` and ``pipechain orbits``: Z3 queries on each spec of a file.
 
 Each spec and the flags make the body of ``POST /v1/prove`` (``/v1/orbits``):
-``{"spec": spec, "quantifier", "outcomes", "slope_range", "steps", "limits"}``, validated
-by :func:`solver.query.parse_query`.  ``--timeout-ms`` and ``--rlimit`` left out take the
-layered defaults of :mod:`solver.budgets`, so the CLI and the server spend the same budgets.
+``{"spec": spec, "quantifier", "outcomes", "slope_range", "method", "steps", "limits"}``,
+validated by :func:`solver.query.parse_query`.  ``--timeout-ms`` and ``--rlimit`` left out
+take the layered defaults of :mod:`solver.budgets`, so the CLI and the server spend the
+same budgets.
 """
 
 from __future__ import annotations
@@ -33,11 +34,15 @@ def _limits(timeout_ms: int | None, rlimit: int | None) -> dict[str, int | None]
 @click.option("--slope-range", type=RangeType(), default=None,
               help="every / some slope in [A, B] too (exact rationals, 0 < A < B); "
                    "start then has only heading")
+@click.option("--method", type=click.Choice(["atlas", "z3"]), default=None,
+              help="with --slope-range: the exact atlas (default) or Z3 on the linear "
+                   "encoding in (y0, 1/s), every feasible path followed to its end")
 @click.option("--steps", type=int, default=None,
-              help="unrolling depth, with --slope-range only")
+              help="unrolling depth, with --slope-range only (Z3 then unrolls once)")
 @solver_limits
 def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range | None,
-          steps: int | None, timeout_ms: int | None, rlimit: int | None) -> int:
+          method: str | None, steps: int | None, timeout_ms: int | None,
+          rlimit: int | None) -> int:
     """Z3 decides for all / there exists an entry height (one of --for-all, --exists).
 
     A counterexample or witness is replayed in the engine before it is printed.
@@ -48,7 +53,8 @@ def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range
     return answer_each(file, "prove", flags={
         "quantifier": "for-all" if for_all is not None else "exists",
         "outcomes": str(for_all if for_all is not None else exists).split(","),
-        "slope_range": rng, "steps": steps, "limits": _limits(timeout_ms, rlimit)})
+        "slope_range": rng, "method": method, "steps": steps,
+        "limits": _limits(timeout_ms, rlimit)})
 
 
 @click.command()
