@@ -496,11 +496,14 @@ class ProveRequest(BaseModel):
         default=None, min_length=2, max_length=2,
         description="[A, B] with 0 < A < B: every / some slope in it")
     steps: int | None = Field(default=None, ge=1, le=MAX_STEPS,
-                              description="unrolling depth, with slope_range and method z3")
+                              description="unrolling depth, with slope_range and method z3 "
+                                          "(without it Z3 follows every path to its end)")
     limits: BudgetsIn | None = None
     method: Literal["atlas", "z3"] | None = Field(
-        default=None, description="with slope_range: the complete atlas (default) or Z3's "
-                                  "bounded unrolling (the default when steps is given)")
+        default=None, description="with slope_range: the complete atlas (default) or Z3 on "
+                                  "the linear encoding in (y0, 1/s), every feasible path "
+                                  "followed to its end (a bounded unrolling when steps is "
+                                  "given, and then the default)")
     budget: int | None = Field(default=None, ge=1, le=MAX_ATLAS_CELLS,
                                description="the atlas's cell budget, with method atlas")
 
