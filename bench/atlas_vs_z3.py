@@ -18,6 +18,12 @@ itself that no trajectory runs past it, so a wrong suggestion can only make its 
 ``unknown``, never a verdict.  The summary counts decided cases, agreement and Z3's
 seconds per k, and Z3's ``unknown`` answers where the atlas is complete (there the
 crossing count is bounded, and the issue asks for none).
+
+Kept for comparison: ``bench/results/atlas_vs_z3_nonlinear.json`` (the first 20 of the
+default cases, 5 s a query) and ``atlas_vs_z3_k4_nonlinear.json`` (``--min-k 4 --depth
+atlas --timeout-ms 20000``, 10 cases) were answered by the former nonlinear unrolling in
+``(y0, s)`` (QF_NIRA, commit db77131); ``atlas_vs_z3_k4.json`` is the same 10 cases by
+the linear search.
 """
 
 from __future__ import annotations
