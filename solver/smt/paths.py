@@ -126,8 +126,16 @@ class _Search:
             return SolverAnswer("unknown", None, "timeout", 0.0)
         self._log("(check-sat)")
         self.out.checks += 1
-        ans = solve(self.solver, Budgets(min(remaining, self.limits.timeout_ms),
-                                        self.limits.rlimit), solvers=self.solvers)
+        target = self.solver
+        if self.branch_folds:
+            # over a slope range each check runs on a fresh solver that first eliminates
+            # the states' variables (every one is defined by an equation of the path):
+            # what is left is the path condition in (y0, u), which Z3 decides fast, where
+            # the incremental solver slowed down with the depth of the path
+            target = z3.Then("simplify", "solve-eqs", "smt").solver()
+            target.add(self.solver.assertions())
+        ans = solve(target, Budgets(min(remaining, self.limits.timeout_ms),
+                                   self.limits.rlimit), solvers=self.solvers)
         self.out.last = ans
         self.out.tally(ans)
         return ans
