@@ -87,3 +87,17 @@ def test_a_complete_search_proves_a_for_all_over_a_range():
     assert r.verdict is Verdict.PROVED
     assert r.bound["complete"] is True
     assert r.counterexample is None
+
+
+def test_a_path_still_running_at_the_cap_is_unknown_with_a_replayed_point(monkeypatch):
+    import solver.smt.slope_range as slope_range
+
+    monkeypatch.setattr(slope_range, "RANGE_CAP_STEPS", 3)
+    chain = parse_chain(CHAIN)
+    r = prove(chain, None, "up", ["exit", "returned", "corner"], quantifier="for-all",
+              slope_range=(mpq(3, 2), mpq(8, 5)), method="z3", limits=LIMITS)
+    assert r.verdict is Verdict.UNKNOWN
+    assert r.reason.startswith("a path is still running after 3 steps")
+    assert "the engine says" in r.reason
+    assert r.bound["complete"] is False
+    assert r.scope.startswith("unsettled: ")
