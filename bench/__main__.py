@@ -8,7 +8,7 @@ import sys
 MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic",
            "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
            "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
-           "bench.certificates", "bench.prove_fixed_slope", "bench.networks",
+           "bench.atlas_vs_z3", "bench.certificates", "bench.prove_fixed_slope", "bench.networks",
            "bench.schemathesis_strict", "bench.joints", "bench.soak"]
 
 if __name__ == "__main__":

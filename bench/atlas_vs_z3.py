@@ -154,17 +154,18 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "z3_seconds": round(sum(r["z3_s"] for r in rows), 2)}
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    """The benchmark; ``make bench`` runs it with the defaults (``argv`` empty)."""
     ap = argparse.ArgumentParser()
-    ap.add_argument("--cases", type=int, default=200)
+    ap.add_argument("--cases", type=int, default=40)
     ap.add_argument("--seed", type=int, default=13)
     ap.add_argument("--max-k", type=int, default=8)
-    ap.add_argument("--timeout-ms", type=int, default=5000)
+    ap.add_argument("--timeout-ms", type=int, default=20000)
     ap.add_argument("--min-k", type=int, default=1)
     ap.add_argument("--cells", type=int, default=400)
     ap.add_argument("--depth", choices=["search", "atlas"], default="search")
     ap.add_argument("--out", default="bench/results/atlas_vs_z3.json")
-    a = ap.parse_args()
+    a = ap.parse_args([] if argv is None else argv)
     rng = random.Random(a.seed)
     limits = Budgets(timeout_ms=a.timeout_ms, rlimit=50_000_000)
     rows = []
@@ -180,4 +181,6 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    main(sys.argv[1:])
