@@ -159,6 +159,9 @@ class Job(BaseModel):
     result: dict[str, Any] | None = Field(description="the answer, when done (without smtlib)")
     error: ErrorBody | None = Field(description="why it failed, when failed")
     links: dict[str, str]
+    token: str | None = Field(default=None, description="the job's cancel token (header "
+                              "X-Pipechain-Token of DELETE), only in the answer to the POST "
+                              "that queued it")
 
 
 class Health(BaseModel):

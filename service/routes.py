@@ -121,8 +121,10 @@ _E403: _Responses = {403: {"model": ErrorBody,
 _JOB = {"job_id": "$response.body#/id"}
 _JOB_LINKS = {"GetJob": {"operationId": "get_job", "parameters": _JOB,
                          "description": "the job's status and result"},
-              "CancelJob": {"operationId": "cancel_job", "parameters": _JOB,
-                            "description": "cancel the job"},
+              "CancelJob": {"operationId": "cancel_job",
+                            "parameters": {**_JOB,
+                                           "header.X-Pipechain-Token": "$response.body#/token"},
+                            "description": "cancel the job, with the token of its POST"},
               "GetJobQuery": {"operationId": "get_job_query", "parameters": _JOB,
                               "description": "the job's SMT-LIB2 query (404 for a partition, "
                                              "or before Z3 was given it)"}}

@@ -64,8 +64,12 @@ def test_links_lead_from_a_job_and_the_claim_list_to_their_readers():
         links = post[status]["links"]
         assert {link["operationId"] for link in links.values()} == \
             {"get_job", "cancel_job", "get_job_query"}
-        assert all(link["parameters"] == {"job_id": "$response.body#/id"}
+        assert all(link["parameters"]["job_id"] == "$response.body#/id"
                    for link in links.values())
+        # a cancel carries the token that the POST answered with
+        assert links["CancelJob"]["parameters"]["header.X-Pipechain-Token"] == \
+            "$response.body#/token"
+    assert "token" in doc["components"]["schemas"]["Job"]["properties"]
     claims = doc["paths"]["/v1/claims"]["get"]["responses"]["200"]["links"]
     assert claims["GetClaim"]["parameters"] == {"claim_id": "$response.body#/claims/0/slug"}
     assert {"get_job", "cancel_job", "get_job_query", "get_claim"} <= ids
