@@ -9,12 +9,13 @@ the OpenAPI document.  The answers are :func:`solver.atlas.atlas_json` and
 
 from __future__ import annotations
 
+import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, PlainValidator, WithJsonSchema
+from pydantic_core import PydanticCustomError
 
 from service.models import (
-    RATIONAL_PATTERN,
     SPEC_EXAMPLE,
     Bound,
     DecideJob,
@@ -22,7 +23,9 @@ from service.models import (
     PartitionJob,
     ProveJob,
     RangeSpecIn,
+    positive_guard,
 )
+from service.patterns import text
 from solver.atlas.atlas import DEFAULT_CELLS
 from solver.numbers.parse import MAX_TEXT_LENGTH
 from solver.query import MAX_ATLAS_CELLS
@@ -37,10 +40,27 @@ ATLAS_EXAMPLE: dict[str, Any] = {
 }
 
 
-_END = RATIONAL_PATTERN[1:-1]   # the characters of one rational end, unanchored
+# "A:B": two rationals, each not a lone zero or a lone negative literal, and not the same
+# text twice (0 < A < B; what else of it a pattern cannot see is the description's)
+_LOW = text(algebraic=False, guard=positive_guard(":"), stop=":")
+_HIGH = text(algebraic=False, guard=positive_guard("$"))
+SLOPE_TEXT_PATTERN = rf"^(?!([^:]*):\1$){_LOW}:{_HIGH}$"
 SlopePair = Annotated[list[Bound], Field(min_length=2, max_length=2)]
-SlopeText = Annotated[str, Field(max_length=2 * MAX_TEXT_LENGTH + 1,
-                                 pattern=f"^{_END}:{_END}$")]
+_SLOPE_TEXT = re.compile(SLOPE_TEXT_PATTERN)
+
+
+def _slope_text(value: object) -> str:
+    """The range text's check, by Python's re (the pattern looks ahead, which pydantic's
+    own regex engine does not)."""
+    if not isinstance(value, str) or len(value) > 2 * MAX_TEXT_LENGTH + 1 \
+            or not _SLOPE_TEXT.search(value):
+        raise PydanticCustomError("slope_range", "must be [A, B] or the text 'A:B' of two "
+                                                 "different exact rationals > 0")
+    return value
+
+
+SlopeText = Annotated[str, PlainValidator(_slope_text), WithJsonSchema(
+    {"type": "string", "maxLength": 2 * MAX_TEXT_LENGTH + 1, "pattern": SLOPE_TEXT_PATTERN})]
 
 
 class AtlasRequest(BaseModel):
