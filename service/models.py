@@ -76,7 +76,7 @@ RATIONAL_PATTERN = pattern(algebraic=False)
 ALGEBRAIC_PATTERN = pattern(algebraic=True)
 # an angle is c*pi or atan(x): it names pi or atan, and is not pi alone
 ANGLE_PATTERN = pattern(algebraic=True, angle=True,
-                        guard=rf"(?!{_END}pi{_END}$)(?=[\s\S]*(?:pi|atan))")
+                        guard=rf"(?!{_END}pi{_END}$)(?!(?:(?!pi|atan)[\s\S])*$)")
 # y0 is in (0, 1): a lone integer never is, nor a lone decimal without a nonzero fraction
 # digit before any exponent.  (A JSON integer never is either: y0 is a string.)
 HEIGHT_PATTERN = pattern(algebraic=False, guard=(

@@ -75,7 +75,7 @@ _ROOT = _one_to(MAX_ROOT)
 _FUNCTIONS = "sqrt|cbrt|tan|sin|cos"
 # the operators of an expression at each depth: bounded, so that a generator's texts
 # rarely break the units guard (which bounds them all together)
-_REPEAT = ("{0,7}", "{0,5}", "{0,3}")
+_REPEAT = ("{0,5}", "{0,3}", "{0,1}")
 
 
 def _exponent(algebraic: bool) -> str:
@@ -110,9 +110,13 @@ _UNIT = r"(?:[-+*/,]|[A-Za-z]+(?![A-Za-z]))"
 
 
 def units_guard(stop: str = "$") -> str:
-    """The look-ahead that bounds the units of the text before ``stop`` ("$" or ":")."""
+    """The look-ahead that bounds the units of the text before ``stop`` ("$" or ":").
+
+    It is negative (there are not MAX_UNITS + 1 units): a generator such as Hypothesis's
+    ``from_regex`` writes out the text of a positive look-ahead in front of the rest, but
+    reads a negative one as empty, so its texts still fit the pattern."""
     other = r"[^-+*/,A-Za-z]*" if stop == "$" else rf"[^-+*/,A-Za-z{stop}]*"
-    return rf"(?=(?:{other}{_UNIT}){{0,{MAX_UNITS}}}{other}{stop})"
+    return rf"(?!(?:{other}{_UNIT}){{{MAX_UNITS + 1}}})"
 
 
 def text(*, algebraic: bool, angle: bool = False, guard: str = "", stop: str = "$") -> str:

@@ -115,7 +115,7 @@ def _expression(depth: int, algebraic: bool) -> st.SearchStrategy[str]:
                        st.tuples(flat, st.integers(1, 12)).map(lambda p: f"root({p[0]}, {p[1]})")]
         atom = st.one_of(atom, *groups)
     operand = _operand(atom, algebraic)
-    most = (8, 6, 4)[depth]
+    most = (6, 4, 2)[depth]
     return st.lists(st.tuples(st.sampled_from(["+", "-", "*", "/", " + "]), operand),
                     max_size=most - 1).flatmap(
         lambda rest: operand.map(lambda first: first + "".join(o + t for o, t in rest)))
@@ -166,7 +166,7 @@ def test_the_examples_of_the_documentation_parse_and_match():
 
 
 def test_the_parser_reads_the_deepest_text_the_guard_allows():
-    text = "+".join(["sqrt(2)"] * 8)
+    text = "sqrt(2+pi/pi)+sqrt(2+pi/pi)+1-2*3/4"
     assert _units(text) == MAX_UNITS
     assert re.search(ALGEBRAIC_PATTERN, text)
     assert syntax_ok("algebraic", text)
