@@ -25,12 +25,13 @@ from pydantic import (
     ConfigDict,
     Discriminator,
     Field,
+    PlainValidator,
     Tag,
+    WithJsonSchema,
     model_validator,
 )
-from pydantic_core import PydanticCustomError, core_schema
+from pydantic_core import PydanticCustomError
 
-from service.patterns import END, pattern
 from solver.budgets import DEFAULT_LIMITS, MAX_BUDGETS, MAX_LIMITS
 from solver.jsonexact import json_integer
 from solver.numbers.parse import MAX_TEXT_LENGTH
@@ -61,41 +62,42 @@ __all__ = [
 MAX_BATCH = 256          # specs in one POST /v1/decide:batch
 MAX_SEGMENTS = 1000      # segments of a chain over HTTP (the solver allows more)
 
-# -- number patterns: a small exact part of the whitelist parser's grammar ----------------
+# -- number patterns: the whitelist parser's lexical grammar (solver.numbers.parse) ---------
 #
-# Each pattern is service.patterns's: every text it matches passes the parser's syntax
-# stage and its caps on literals, exponents, parts and depth (a property test checks it),
-# and the server checks the pattern itself, so that the schema says what the server reads.
-# A guard in front rejects what a regular expression can see of a value: a lone zero, a
-# lone negative literal, a lone integer as a height.  What a pattern does not say (a
-# value's range or sign, a division by zero, pi only where it cancels, the bits of a
-# value) is in each field's description, and answered with a 422 that names the field.
+# Each pattern accepts every text that the parser accepts for its field (a property test
+# checks it), and rejects what a simple regular expression can see the parser reject: a
+# character or a name outside the whitelist and, for a rational, two operands without an
+# operator ("1 2") or an operator without an operand ("1+", "*2").  The parser strips the
+# whitespace that Python's str.strip() strips; inside, only spaces and tabs.  What a pattern
+# does not say (balanced parentheses, the caps on digits and nodes, a value's range or sign,
+# a division by zero, a transcendental value) is in each field's description, and answered
+# with a 422 that names the field.  The patterns have no nested or alternative repetitions:
+# a generator such as schemathesis's coverage phase must be able to build the longest text.
 
-_END = END
-RATIONAL_PATTERN = pattern(algebraic=False)
-ALGEBRAIC_PATTERN = pattern(algebraic=True)
+_END = r"[\t\n\v\f\r \x1c-\x1f\x85\xa0\u1680\u2000-\u200a\u2028\u2029\u202f\u205f\u3000]*"
+_NUM = r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+_TERM = rf"[-+( \t]*{_NUM}[) \t]*"
+RATIONAL_PATTERN = rf"^{_END}{_TERM}(?:(?:\*\*|[-+*/]){_TERM})*{_END}$"
+_FUNCTIONS = "sqrt|cbrt|root|tan|sin|cos"
+# a literal does not run into a digit, a dot or a letter ("1.5.5", "2pi")
+_LITERAL = rf"{_NUM}(?![0-9.A-Za-z_])"
+# and it holds a literal or pi (operators and spaces alone are an empty number)
+ALGEBRAIC_PATTERN = (rf"^(?=[\s\S]*(?:[0-9]|pi))"
+                     rf"{_END}(?:{_LITERAL}|[-+*/(), \t]|pi|{_FUNCTIONS})+{_END}$")
 # an angle is c*pi or atan(x): it names pi or atan, and is not pi alone
-ANGLE_PATTERN = pattern(algebraic=True, angle=True,
-                        guard=rf"(?!{_END}pi{_END}$)(?!(?:(?!pi|atan)[\s\S])*$)")
+ANGLE_PATTERN = (rf"^(?!{_END}pi{_END}$)(?=[\s\S]*(?:pi|atan))"
+                 rf"{_END}(?:{_LITERAL}|[-+*/(), \t]|pi|atan|{_FUNCTIONS})+{_END}$")
 # y0 is in (0, 1): a lone integer never is, nor a lone decimal without a nonzero fraction
 # digit before any exponent.  (A JSON integer never is either: y0 is a string.)
-HEIGHT_PATTERN = pattern(algebraic=False, guard=(
-    rf"(?!{_END}(?:[0-9]+|[1-9][0-9]*\.[0-9]*|[0-9]*\.0*){_END}$)"))
+HEIGHT_PATTERN = (rf"^(?!{_END}(?:[0-9]+|[1-9][0-9]*\.[0-9]*|[0-9]*\.0*){_END}$)"
+                  + RATIONAL_PATTERN[1:])
 # a length and a slope are > 0, a velocity component is nonzero: a lone zero literal never
 # is, nor (for the positive ones) a lone literal with a minus sign
-_NUM = r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
 _ZERO = r"[+ \t]*(?:0+\.?0*|\.0+)(?:[eE][+-]?[0-9]+)?[ \t]*"
 _NEGATIVE = rf"[ \t]*-[ \t]*{_NUM}[ \t]*"
-
-
-def positive_guard(stop: str = "$") -> str:
-    """The look-ahead that refuses a lone zero or a lone negative literal before ``stop``."""
-    return rf"(?!{_END}(?:{_ZERO}|{_NEGATIVE}){_END}{stop})"
-
-
-LENGTH_PATTERN = pattern(algebraic=False, guard=positive_guard())
-SLOPE_PATTERN = pattern(algebraic=True, guard=positive_guard())
-NONZERO_PATTERN = pattern(algebraic=True, guard=rf"(?!{_END}(?:{_ZERO}){_END}$)")
+LENGTH_PATTERN = rf"^(?!{_END}(?:{_ZERO}|{_NEGATIVE}){_END}$)" + RATIONAL_PATTERN[1:]
+SLOPE_PATTERN = rf"^(?!{_END}(?:{_ZERO}|{_NEGATIVE}){_END}$)" + ALGEBRAIC_PATTERN[1:]
+NONZERO_PATTERN = rf"^(?!{_END}(?:{_ZERO}){_END}$)" + ALGEBRAIC_PATTERN[1:]
 
 
 def _integer_ok(value: int, bounds: dict[str, Any]) -> bool:
@@ -141,22 +143,8 @@ def _checker(kind: str, pattern: str, integer: dict[str, Any] | None) -> Any:
     return check
 
 
-class NumberText:
-    """The metadata of an exact number field's ``Annotated`` type: its check, and its schema
-    as one named component (``#/components/schemas/NAME``), so that a pattern of a few
-    kilobytes is written once in the document however many fields use it."""
-
-    def __init__(self, name: str, check: Any, schema: dict[str, Any]) -> None:
-        self.name, self.check, self.schema = name, check, schema
-
-    def __get_pydantic_core_schema__(self, source: Any, handler: Any) -> Any:
-        return core_schema.no_info_plain_validator_function(
-            self.check, ref=self.name,
-            metadata={"pydantic_js_functions": [lambda _core, _handler: dict(self.schema)]})
-
-
-def _number(name: str, kind: str, pattern: str, description: str, example: str | None,
-            integer: dict[str, Any] | None) -> NumberText:
+def _number(kind: str, pattern: str, description: str, example: str | None,
+            integer: dict[str, Any] | None) -> tuple[PlainValidator, WithJsonSchema]:
     """An exact number field's check and schema, the metadata of its ``Annotated`` type
     (``integer``: the JSON integers it may be, or None when none is valid).  A member of a
     pair has no example of its own: a generator would repeat it (a point [5/2, 5/2], a
@@ -167,7 +155,7 @@ def _number(name: str, kind: str, pattern: str, description: str, example: str |
     schema["description"] = description
     if example is not None:
         schema["examples"] = [example]
-    return NumberText(name, _checker(kind, pattern, integer), schema)
+    return PlainValidator(_checker(kind, pattern, integer)), WithJsonSchema(schema)
 
 
 _RATIONAL_TEXT = ("an integer, p/q, an exact decimal (0.1 is 1/10, 1e-3 is 1/1000), or "
@@ -183,42 +171,42 @@ _INT_RANGE: dict[str, Any] = {}
 _POSITIVE: dict[str, Any] = {"minimum": 1}
 _NONZERO: dict[str, Any] = {"not": {"const": 0}}
 
-_LENGTH = _number("LengthNumber", "an exact rational", LENGTH_PATTERN,
+_LENGTH = _number("an exact rational", LENGTH_PATTERN,
                  f"a segment length > 0, and >= 1 except for the last segment: "
                  f"{_RATIONAL_TEXT}", "5", _POSITIVE)
-_HEIGHT = _number("HeightNumber", "an exact rational", HEIGHT_PATTERN,
+_HEIGHT = _number("an exact rational", HEIGHT_PATTERN,
                  f"the entry height y0, 0 < y0 < 1 (checked exactly): {_RATIONAL_TEXT}",
                  "1/3", None)
-_COORDINATE = _number("CoordinateNumber", "an exact rational", RATIONAL_PATTERN,
+_COORDINATE = _number("an exact rational", RATIONAL_PATTERN,
                      f"a coordinate, the point strictly inside the pipe: {_RATIONAL_TEXT}",
                      None, _INT_RANGE)
-_BOUND = _number("BoundNumber", "an exact rational", RATIONAL_PATTERN,
+_BOUND = _number("an exact rational", RATIONAL_PATTERN,
                 f"a slope bound, 0 < A < B: {_RATIONAL_TEXT}", None, _POSITIVE)
-_SLOPE = _number("SlopeNumber", "an exact real algebraic number", SLOPE_PATTERN,
+_SLOPE = _number("an exact real algebraic number", SLOPE_PATTERN,
                 f"the slope s = tan(alpha) > 0 (checked exactly): {_ALGEBRAIC_TEXT}",
                 "3/2", _POSITIVE)
-_RATIONALSLOPE = _number("RationalSlopeNumber", "an exact real algebraic number", SLOPE_PATTERN,
+_RATIONALSLOPE = _number("an exact real algebraic number", SLOPE_PATTERN,
                         "the slope s = tan(alpha) > 0, and rational (Z3 queries at a fixed "
                         f"slope): {_ALGEBRAIC_TEXT}", "3/2", _POSITIVE)
-_VELOCITY = _number("VelocityNumber", "an exact real algebraic number", NONZERO_PATTERN,
+_VELOCITY = _number("an exact real algebraic number", NONZERO_PATTERN,
                    f"a velocity component, nonzero: {_ALGEBRAIC_TEXT}", None, _NONZERO)
-_ANGLE = _number("AngleNumber", "an angle", ANGLE_PATTERN,
+_ANGLE = _number("an angle", ANGLE_PATTERN,
                 "the angle alpha in radians, c*pi with c rational and 0 < c < 1/2 "
                 "(\"pi/4\", \"3*pi/8\"), or atan(x) for a real algebraic x > 0", "pi/4", None)
 
-_RADIUS = _number("RadiusNumber", "an exact rational", RATIONAL_PATTERN,
+_RADIUS = _number("an exact rational", RATIONAL_PATTERN,
                  f"the inner radius r >= 0 of a circular joint (outer radius r + 1): "
                  f"{_RATIONAL_TEXT}", "1/2", {"minimum": 0})
 
-Length = Annotated[int | str, _LENGTH]
-Radius = Annotated[int | str, _RADIUS]
-Height = Annotated[int | str, _HEIGHT]
-Coordinate = Annotated[int | str, _COORDINATE]
-Bound = Annotated[int | str, _BOUND]
-Slope = Annotated[int | str, _SLOPE]
-RationalSlope = Annotated[int | str, _RATIONALSLOPE]
-Velocity = Annotated[int | str, _VELOCITY]
-Angle = Annotated[int | str, _ANGLE]
+Length = Annotated[int | str, _LENGTH[0], _LENGTH[1]]
+Radius = Annotated[int | str, _RADIUS[0], _RADIUS[1]]
+Height = Annotated[int | str, _HEIGHT[0], _HEIGHT[1]]
+Coordinate = Annotated[int | str, _COORDINATE[0], _COORDINATE[1]]
+Bound = Annotated[int | str, _BOUND[0], _BOUND[1]]
+Slope = Annotated[int | str, _SLOPE[0], _SLOPE[1]]
+RationalSlope = Annotated[int | str, _RATIONALSLOPE[0], _RATIONALSLOPE[1]]
+Velocity = Annotated[int | str, _VELOCITY[0], _VELOCITY[1]]
+Angle = Annotated[int | str, _ANGLE[0], _ANGLE[1]]
 
 _FORBID = ConfigDict(extra="forbid")
 

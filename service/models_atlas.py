@@ -16,6 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, PlainValidator, WithJsonSchem
 from pydantic_core import PydanticCustomError
 
 from service.models import (
+    RATIONAL_PATTERN,
     SPEC_EXAMPLE,
     Bound,
     DecideJob,
@@ -23,9 +24,7 @@ from service.models import (
     PartitionJob,
     ProveJob,
     RangeSpecIn,
-    positive_guard,
 )
-from service.patterns import text
 from solver.atlas.atlas import DEFAULT_CELLS
 from solver.numbers.parse import MAX_TEXT_LENGTH
 from solver.query import MAX_ATLAS_CELLS
@@ -40,12 +39,12 @@ ATLAS_EXAMPLE: dict[str, Any] = {
 }
 
 
-# "A:B": two rationals, each not a lone zero or a lone negative literal, and not the same
-# text twice (0 < A < B; what else of it a pattern cannot see is the description's)
-_LOW = text(algebraic=False, guard=positive_guard(":"), stop=":")
-_HIGH = text(algebraic=False, guard=positive_guard("$"))
-SLOPE_TEXT_PATTERN = rf"^(?!([^:]*):\1$){_LOW}:{_HIGH}$"
+_END = RATIONAL_PATTERN[1:-1]   # the characters of one rational end, unanchored
 SlopePair = Annotated[list[Bound], Field(min_length=2, max_length=2)]
+# "A:B": not the same text twice, and neither end a lone zero or a lone negative literal
+# (0 < A < B; what else of it a pattern cannot see is the description's)
+_LONE = r"[ \t]*(?:[+ \t]*(?:0+\.?0*|\.0+)(?:[eE][+-]?[0-9]+)?|-[ \t]*[0-9.]+)[ \t]*"
+SLOPE_TEXT_PATTERN = rf"^(?!([^:]*):\1$)(?!{_LONE}:)(?![^:]*:{_LONE}$){_END}:{_END}$"
 _SLOPE_TEXT = re.compile(SLOPE_TEXT_PATTERN)
 
 

@@ -50,15 +50,14 @@ RING_EXAMPLE: dict[str, Any] = {
 
 _RATIONAL = ("an exact rational: an integer, p/q, an exact decimal, or + - * / and integer "
              "powers ** over those")
-_SIZE = _number("SizeNumber", "an exact rational", LENGTH_PATTERN, f"a size > 0: {_RATIONAL}", "2",
+_SIZE = _number("an exact rational", LENGTH_PATTERN, f"a size > 0: {_RATIONAL}", "2",
                 {"minimum": 1})
-_PLACE = _number("PlaceNumber", "an exact rational", RATIONAL_PATTERN,
-                 f"a coordinate: {_RATIONAL}", None, {})
-Size = Annotated[int | str, _SIZE]
-Place = Annotated[int | str, _PLACE]
+_PLACE = _number("an exact rational", RATIONAL_PATTERN, f"a coordinate: {_RATIONAL}", None, {})
+Size = Annotated[int | str, _SIZE[0], _SIZE[1]]
+Place = Annotated[int | str, _PLACE[0], _PLACE[1]]
 # absent means the constructor's default; null is refused, as by the parser
-OptionalSize = Annotated[int | str | None, _SIZE]
-OptionalPlace = Annotated[int | str | None, _PLACE]
+OptionalSize = Annotated[int | str | None, _SIZE[0], _SIZE[1]]
+OptionalPlace = Annotated[int | str | None, _PLACE[0], _PLACE[1]]
 Name = Annotated[str, Field(min_length=1, max_length=64, description="the opening's name")]
 _FORBID = ConfigDict(extra="forbid")
 

@@ -43,10 +43,7 @@ def test_the_schema_states_number_patterns_limits_and_the_error_shape():
             for v in node:
                 yield from strings(v)
 
-    # a number field refers to its one named schema, which holds the pattern
-    assert schemas["EntranceSlope"]["properties"]["y0"] == {
-        "$ref": "#/components/schemas/HeightNumber"}
-    text = next(strings(schemas["HeightNumber"]))
+    text = next(strings(schemas["EntranceSlope"]["properties"]["y0"]))
     assert text["maxLength"] == 256
     assert text["pattern"].startswith("^")
     assert schemas["SpecIn"]["examples"]
