@@ -56,6 +56,7 @@ __all__ = [
     "RationalSpecIn",
     "RenderSpecIn",
     "SpecIn",
+    "SquareChainIn",
 ]
 
 MAX_BATCH = 256          # specs in one POST /v1/decide:batch
@@ -239,7 +240,7 @@ Joint = Annotated[Union[Literal["square"], CircularJointIn],
                   Field(description="'square' or {\"inner_radius\": r}")]
 
 
-class ChainIn(BaseModel):
+class _Chain(BaseModel):
     """Segments R1..Rk of width 1: ``k`` exact lengths, ``k-1`` turns, and the exit.
 
     The pipe must be a simple polygon: a chain that overlaps or touches itself other than
@@ -258,6 +259,18 @@ class ChainIn(BaseModel):
                     "the pipe they make must not overlap or touch itself")
     exit: Literal["end", "left", "right"] = Field(
         default="end", description="the far end face of Rk, or a window in a side wall")
+
+
+class ChainIn(_Chain):
+    """Segments R1..Rk of width 1: ``k`` exact lengths, ``k-1`` turns, the exit, and the
+    joints.
+
+    The pipe must be a simple polygon: a chain that overlaps or touches itself other than
+    where neighbouring segments meet is rejected (422, naming the two segments)."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [SPEC_EXAMPLE["chain"]]})
+
     joints: list[Joint] = Field(
         default_factory=list, max_length=MAX_SEGMENTS - 1,
         description="optional (docs/joints.md): exactly k-1 joints, one per turn, each "
@@ -268,6 +281,19 @@ class ChainIn(BaseModel):
                     "joints; partitions, proofs, orbits and atlases refuse them with a 422 "
                     "naming chain.joints")
 
+
+
+class SquareChainIn(_Chain):
+    """A chain whose joints are all square: what partitions, proofs, orbits, atlases and
+    maps take (they refuse circular joints)."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [SPEC_EXAMPLE["chain"]]})
+
+    joints: list[Literal["square"]] = Field(
+        default_factory=list, max_length=MAX_SEGMENTS - 1,
+        description="optional: exactly k-1 joints, one per turn, each 'square' (circular "
+                    "joints are decided by decide and drawn by render with a y0 only)")
 
 Heading = Annotated[Literal["up", "down"], Field(description="up (the default) or down; "
                                                                  "not null")]
@@ -408,7 +434,7 @@ class HeightsSpecIn(_Spec):
     model_config = ConfigDict(extra="forbid", json_schema_extra={
         "examples": [PARTITION_EXAMPLE]})
 
-    chain: ChainIn
+    chain: SquareChainIn
     start: HeightsStart
 
 
@@ -419,7 +445,7 @@ class RationalSpecIn(_Spec):
     model_config = ConfigDict(extra="forbid", json_schema_extra={
         "examples": [{"chain": SPEC_EXAMPLE["chain"], "start": {"slope": "3/2"}}]})
 
-    chain: ChainIn
+    chain: SquareChainIn
     start: RationalStart
 
 
@@ -440,7 +466,7 @@ class RangeSpecIn(_Spec):
     model_config = ConfigDict(extra="forbid", json_schema_extra={
         "examples": [{"chain": SPEC_EXAMPLE["chain"], "start": {"heading": "up"}}]})
 
-    chain: ChainIn
+    chain: SquareChainIn
     start: RangeStart
 
 

@@ -83,3 +83,12 @@ def test_patterns_accept_and_reject(pattern, good, bad):
         assert re.search(pattern, text), text
     for text in bad:
         assert not re.search(pattern, text), text
+
+
+def test_the_range_text_refuses_what_a_pattern_can_see_is_not_0_lt_a_lt_b():
+    from service.models_atlas import SLOPE_TEXT_PATTERN
+
+    for text in ["1:2", "1/2 : 3", " 1:4", "(1):4"]:
+        assert re.search(SLOPE_TEXT_PATTERN, text), text
+    for text in ["0:0", "1:1", "-1:2", "1:0", "0.0:1", "2:-3", "1", ":"]:
+        assert not re.search(SLOPE_TEXT_PATTERN, text), text
