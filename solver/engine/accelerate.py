@@ -167,6 +167,7 @@ from solver.engine.run import (
     _Walk,
     crossing_bound,
 )
+from solver.engine.scaled import Handoff
 from solver.engine.unfold import fold
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
@@ -558,12 +559,20 @@ def _jump_op(pattern: _Pattern, reps: int) -> tuple[Any, ...]:
 
 
 def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: int,
-                    trace_cap: int | None, stats: dict[str, int] | None = None) -> Decision:
+                    trace_cap: int | None, stats: dict[str, int] | None = None,
+                    resume: Handoff | None = None) -> Decision:
     """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over.
 
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
     ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps) and
     the ``work`` that the budget counts (live steps, jumps and learnt-map steps).
+
+    ``resume`` (a rational entrance start without drawing only) continues the
+    step-by-step walk of :func:`~solver.engine.scaled.walk_scaled` where it stopped:
+    from its crossing state, with its bounces, crossings and legs.  The engine from a
+    crossing state depends on that state only (the history is empty at any start, and
+    an entrance start's first bounce point is needed for no answer), so the
+    continuation is the step-by-step engine's, and the answer too.
     """
     slope = start.slope
     rational = not isinstance(slope, Algebraic)
@@ -588,7 +597,15 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         limit = None if rational else budget
         if rational:
             guard = crossing_bound(chain, slope, int(start.y0.denominator))  # type: ignore[union-attr]
-    legs.visit((st[0] + 1, "forward" if st[4] > 0 else "backward"))
+    if resume is not None:
+        if free or not rational or trace_cap is not None:
+            raise EngineInvariant("resume: a rational entrance start without drawing only")
+        st = resume.state
+        walk.bounces, walk.crossings = resume.bounces, resume.crossings
+        for leg in resume.itinerary:
+            legs.visit(leg)
+    else:
+        legs.visit((st[0] + 1, "forward" if st[4] > 0 else "backward"))
     hist = _History()
     breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     counts: dict[str, int] = stats if stats is not None else {}
@@ -672,7 +689,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             continue
         hist.add(st, tuple(rec.rec), [("v", rec.legs)], rec.bounces, 1,
                  (min(i_before, i), max(i_before, i)), rec.vals)
-        if (walk.first_bounce is None
+        if (walk.bounces == 0       # the first bounce not yet known (no bounce yet)
                 or (trace_cap is not None and len(walk.points) < trace_cap)):
             hist.remember()
             continue

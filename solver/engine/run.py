@@ -194,7 +194,13 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
         # whole for the step-by-step engine, for its first crossings before acceleration
         guard = crossing_bound(chain, start.slope, int(start.y0.denominator))  # type: ignore[union-attr]
         done = scaled.walk_scaled(chain, start.y0, start.slope, start.heading,
-                                  limit=SCALED_FIRST if accelerate else None, guard=guard)
+                                  limit=SCALED_FIRST if accelerate else None, guard=guard,
+                                  handoff=accelerate)
+        if isinstance(done, scaled.Handoff):
+            # undecided by then: the accelerated engine goes on from where the walk stopped
+            from solver.engine import accelerate as _accel
+            return _accel.run_accelerated(chain, start, budget=budget, trace_cap=None,
+                                          resume=done)
         if done is not None:
             return done  # type: ignore[no-any-return]
     elif (accelerate and trace_cap is None and isinstance(start, EntranceStart)

@@ -26,14 +26,14 @@ per crossing).  No drawing (``trace_cap``) and no free start: those take the ``m
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, NamedTuple
 
 from gmpy2 import mpq
 
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
 
-__all__ = ["chain_units", "inexact", "scalable", "walk_scaled"]
+__all__ = ["Handoff", "chain_units", "inexact", "scalable", "walk_scaled"]
 
 _MPQ = type(mpq(0))
 _TABLES_KEY = "scaled.tables"   # in Chain.field_tables: the chain in units of 1/G
@@ -68,12 +68,14 @@ def inexact() -> EngineInvariant:
 
 
 def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int | None,
-                guard: int | None) -> Any:
+                guard: int | None, handoff: bool = False) -> Any:
     """The step-by-step engine's Decision for an entrance start, in scaled integers.
 
     ``limit`` stops the walk after that many junction crossings and returns ``None``
-    (the caller goes on another way); ``guard`` is the documented crossing bound
-    (:func:`~solver.engine.run.crossing_bound`), whose excess is an engine bug.
+    (the caller goes on another way), or with ``handoff`` the walk so far
+    (:class:`Handoff`: its crossing state in ``mpq``, bounces, crossings and
+    itinerary, which the accelerated engine resumes from); ``guard`` is the documented
+    crossing bound (:func:`~solver.engine.run.crossing_bound`), whose excess is an engine bug.
     """
     from solver.engine.run import Decision, Outcome
 
@@ -217,7 +219,22 @@ def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int |
         if guard is not None and crossings > guard:
             raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
         if limit is not None and crossings >= limit:
-            return None
+            if not handoff:
+                return None
+            # the state after a crossing, as the mpq engines hold it (0 = CORRIDOR, 1 = END)
+            state = (i, 0 if corridor else 1, mpq(u, n_), mpq(w, n_), sigma, tau)
+            return Handoff(state, bounces, crossings, itinerary)
+
+
+class Handoff(NamedTuple):
+    """Where :func:`walk_scaled` stopped at its ``limit``: the crossing state
+    ``(i, part, u, w, sigma, tau)`` in ``mpq``, the bounces and crossings so far and the
+    itinerary's legs (each differing from the one before)."""
+
+    state: tuple[int, int, Any, Any, int, int]
+    bounces: int
+    crossings: int
+    itinerary: list[tuple[int, str]]
 
 
 def quadratic_walkable(y0: Any, slope: Any) -> bool:

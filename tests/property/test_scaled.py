@@ -20,7 +20,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solver.engine import EntranceStart, Outcome, run
-from solver.engine.run import IRRATIONAL_FIRST, SCALED_FIRST, step_by_step
+from solver.engine.accelerate import run_accelerated
+from solver.engine.run import DEFAULT_BUDGET, IRRATIONAL_FIRST, SCALED_FIRST, step_by_step
+from solver.engine.scaled import Handoff, walk_scaled
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
@@ -117,6 +119,25 @@ def test_long_runs_hand_over_to_the_accelerated_engine():
     start = EntranceStart(mpq(1, 3), mpq(1, 2500), "up")
     d = assert_same(chain, start)
     assert d.crossings > SCALED_FIRST
+
+
+@settings(max_examples=examples(150), deadline=None)
+@given(long_chains(), rationals(Fraction(1, 60), Fraction(1, 2), 60),
+       rationals(Fraction(1, 1000), Fraction(999, 1000), 1000), HEADINGS,
+       st.sampled_from([1, 2, 7, 64, 300]))
+def test_accelerated_engine_resumes_the_walk(chain, slope, y0, heading, limit):
+    """The accelerated engine resumed where the scaled walk stopped (at any crossing):
+    the step-by-step engine's answer, field by field."""
+    if not 0 < y0 < 1:
+        return
+    start = EntranceStart(y0, slope, heading)
+    handoff = walk_scaled(chain, y0, slope, heading, limit=limit, guard=None, handoff=True)
+    want = step_by_step(chain, start)
+    if not isinstance(handoff, Handoff):
+        assert want.crossings < limit  # decided before the limit: the walk's own answer
+        return
+    got = run_accelerated(chain, start, budget=DEFAULT_BUDGET, trace_cap=None, resume=handoff)
+    assert fields(got) == fields(want)
 
 
 @settings(max_examples=examples(300), deadline=None)
