@@ -58,6 +58,11 @@ DEFAULT_BUDGET = 100_000
 # a rational entrance start walks this many crossings in scaled integers before the
 # accelerated engine (which pays per-decision set-up and records per step) takes over
 SCALED_FIRST = 1024
+# ... or this many when the run promises to be long: (k - 1) * max(p, q) at least
+# LONG_SCALE (a staircase of k segments takes about 0.67 * k * q crossings at slope 1/q:
+# bench/accelerate.py, the acceleration issue's measurement); the
+# accelerated engine resumes the walk exactly (scaled.Handoff), so this is cost only
+SCALED_SHORT, LONG_SCALE = 64, 1 << 14
 IRRATIONAL_FIRST = 256          # and an irrational one this many, on its field's numbers
 PAIRS_FIRST = 4096              # and one on pairs of integers (solver/engine/pairs.py) this many
 MAX_BUDGET = 10_000_000
@@ -176,8 +181,10 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     ``accelerate=False`` is the step-by-step reference engine: :func:`step_by_step`, or
     for a rational entrance start without drawing its transcription to scaled integers
     (:func:`~solver.engine.scaled.walk_scaled`, the same answer), which also takes the
-    first ``SCALED_FIRST`` crossings of an accelerated run: a run decided by then is
-    answered without the accelerated engine's set-up (an irrational start likewise: with
+    first ``SCALED_FIRST`` crossings of an accelerated run (``SCALED_SHORT`` where a long
+    run is predicted: :func:`_first_crossings`): a run decided by then is answered
+    without the accelerated engine's set-up, and one not decided is resumed by it from
+    where the walk stopped (an irrational start likewise, but restarted: with
     a rational height or one ``a + b/s`` by :func:`~solver.engine.pairs.walk_pairs` on
     pairs of integers ``(x + y*s)/G`` and ``(x + y/s)/G``, in any degree, for
     ``PAIRS_FIRST`` crossings, since a crossing there costs a few microseconds against
@@ -194,8 +201,8 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
         # whole for the step-by-step engine, for its first crossings before acceleration
         guard = crossing_bound(chain, start.slope, int(start.y0.denominator))  # type: ignore[union-attr]
         done = scaled.walk_scaled(chain, start.y0, start.slope, start.heading,
-                                  limit=SCALED_FIRST if accelerate else None, guard=guard,
-                                  handoff=accelerate)
+                                  limit=_first_crossings(chain, start.slope) if accelerate
+                                  else None, guard=guard, handoff=accelerate)
         if isinstance(done, scaled.Handoff):
             # undecided by then: the accelerated engine goes on from where the walk stopped
             from solver.engine import accelerate as _accel
@@ -230,6 +237,16 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             return _accel.run_accelerated(chain, start, budget=budget, trace_cap=trace_cap)
     # [/accelerate]
     return step_by_step(chain, start, budget=budget, trace_cap=trace_cap)
+
+
+def _first_crossings(chain: Chain, slope: Any) -> int:
+    """How many crossings a rational entrance start walks in scaled integers before the
+    accelerated engine resumes it: ``SCALED_FIRST``, or ``SCALED_SHORT`` where
+    ``(k - 1) * max(p, q) >= LONG_SCALE`` predicts a long run (a crossing there costs
+    about 1 us, an exact step of the accelerated engine about 20 us, which pays only
+    where it jumps).  A cost heuristic: the answer is the same at any limit."""
+    scale = (chain.k - 1) * max(int(slope.numerator), int(slope.denominator))
+    return SCALED_SHORT if scale >= LONG_SCALE else SCALED_FIRST
 
 
 def step_by_step(chain: Chain, start: EntranceStart | FreeStart, *,
