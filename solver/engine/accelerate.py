@@ -76,6 +76,24 @@ partial quotients are small (``2**(1/3)`` on the k=8000 staircase, chain A at so
 ``1/q``) therefore compress little: that needs induction on the first-return map
 (Rauzy--Zorich), not observed repetitions.
 
+Known patterns.  Finding a pattern from the history costs two observed repetitions
+plus the steps that lead into it, at every boundary of the motion.  But the motion comes
+back to the same patterns: on chain A at ``1/10**9`` the robot crosses back and forth
+along segment 0 in two patterns of two crossings, 74 jumps over them alternating with
+a few steps at the boundaries; along a staircase the patterns of one pair of segments
+recur at the next.  Every jump over a pattern without a segment shift files it
+(:class:`_Known`) under its discrete part, the segment's parity, the record that led
+into it and the geometry window of its segments; where the run meets that discrete part
+after that record in an alike window, the pattern is tried at once: a replay of
+repetition 0 and the probe of the guessed last repetition show, by the convexity
+argument of the jump, that every repetition between has the pattern's record and is
+moved by its ``delta`` (:func:`_known_jump`).  Where the guess is fewer than
+``_KNOWN_MIN`` repetitions the try is not made (two replays would cost what stepping
+costs).  The step count along chain A depends on ``q = 10**e`` only through the motion's
+structure, not the size of ``q``: it is periodic in ``e`` with period 6 (10^3 and 10^9
+take the same exact steps, and the same time per step within the machine's noise: the
+big integers of ``q = 10**9`` cost nothing measurable).
+
 A segment shift with ``delta = 0`` (the same free coordinate two segments further on)
 is allowed: each repetition is the same motion over alike segments, so the chain's
 periodicity alone bounds it.  Without a shift ``delta = 0`` would be a cycle.
@@ -165,6 +183,7 @@ _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
 _PROBE_ALLOWANCE, _PROBE_FLOOR = 4, 10_000     # all exact steps (probes too): 4 x budget + 10^4
 _MEMO_SPANS = (4, 16)           # crossings per learnt map in quiet stretches (memo.py)
+_KNOWN_MIN = 16                 # repetitions guessed below which a known pattern is not tried
 _CROSS, _STOP = "cross", "stop"
 _MPQ = type(mpq(0))
 
@@ -237,8 +256,17 @@ class _LiveRecorder(_Recorder):
         super().__init__(walk.lengths)
         self.walk = walk
 
+    def reset(self) -> _LiveRecorder:
+        """Empty for the next step (one recorder per run, fresh lists per step)."""
+        self.rec, self.legs, self.vals, self.bounces = [], [], [], 0
+        return self
+
     def bounce(self, i: int, u: Number, w: Number) -> None:
-        super().bounce(i, u, w)
+        length = self.lengths[i]
+        self.bounces += 1
+        self.rec.append(("b", u == length, u == length - 1, u == 0, w == 0, w == 1))
+        self.vals.append((u, length))
+        self.vals.append((w, None))
         self.walk.bounce(i, u, w)
 
 
@@ -250,14 +278,16 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
     It follows :func:`solver.engine.run.run` branch for branch; ``rec`` gets the record.
     """
     chain, lengths = walk.chain, walk.lengths
-    k = chain.k
+    k = len(lengths)
+    ends = _ends(walk)
+    exit_end = chain.exit == "end"
     i, part, u, w, sigma, tau = st
     i0 = rec.i0 = i
     recording = rec.recording
     while True:
         length = lengths[i]
-        last_end = i == k - 1 and chain.exit == "end"
-        c = length if last_end else length - 1
+        last_end = exit_end and i == k - 1
+        c = ends[i]
         vertices = walk.vertices[i]
         if part == CORRIDOR:
             target = c if sigma > 0 else walk.level[0]
@@ -313,6 +343,19 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
         return _CROSS, None, (i, part, u, w, sigma, tau)
 
 
+def _ends(walk: _Walk) -> Sequence[Number]:
+    """The corridor ends ``c`` of the walk's segments, in its number type (cached)."""
+    ends = walk.__dict__.get("_ends")
+    if ends is None:
+        chain = walk.chain
+        if walk.lengths is chain.lengths:
+            ends = chain.corridor_ends
+        else:
+            ends = _in_field(chain, walk.level[1].field)[1]  # type: ignore[union-attr]
+        walk.__dict__["_ends"] = ends
+    return ends  # type: ignore[no-any-return]
+
+
 def _split(st: State) -> tuple[tuple[Any, ...], Any]:
     """(discrete part, free coordinate) of a crossing state."""
     i, part, u, w, sigma, tau = st
@@ -337,20 +380,38 @@ class _Pattern:
 
     def __init__(self, records: list[Any], ops: list[Any], bounces: int, crossings: int,
                  disc: tuple[Any, ...], delta: Any, shift: int, vals: list[tuple[Any, Any]],
-                 extent: tuple[int, int]) -> None:
+                 extent: tuple[int, int], x: Any = None) -> None:
         self.records, self.ops, self.bounces = records, ops, bounces
         self.crossings = crossings
         self.disc, self.delta, self.shift, self.vals = disc, delta, shift, vals
         self.extent = extent            # segments visited, relative to the start segment
+        self.x = x
+        self.check_ends = False         # matches() also checks the end state (_known_jump)
         self.nested = any(_is_jump(r) for r in records)
         self.key = (tuple(records), shift, disc[1:])
+        # records are compared often (the history's keys, nested records): the hash of
+        # the key is computed once, and an unequal hash answers without the deep compare
+        self._hash = hash(self.key)
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, _Pattern) and self.key == other.key and \
-            self.delta == other.delta
+        if self is other:
+            return True
+        return isinstance(other, _Pattern) and self._hash == other._hash and \
+            self.key == other.key and self.delta == other.delta
 
     def __hash__(self) -> int:
-        return hash((len(self.records), self.shift))
+        return self._hash
+
+    def placed(self, i: int) -> _Pattern:
+        """The same pattern starting at segment ``i`` (its legs moved along; a copy)."""
+        other = object.__new__(_Pattern)
+        other.__dict__.update(self.__dict__)
+        s = i - self.disc[0]
+        if s:
+            other.disc = (i, *self.disc[1:])
+            other.ops = [_shifted_op(op, s) for op in self.ops]
+        other.check_ends = True
+        return other
 
     def at(self, x: Any, t: int) -> State:
         """The crossing state ``t`` repetitions after ``(disc, x)``."""
@@ -364,8 +425,12 @@ class _Pattern:
 
     def matches(self, walk: _Walk, x: Any, t: int, stats: dict[str, int] | None,
                 cache: dict[int, tuple[int, ...]]) -> bool:
-        """Whether the P events from repetition ``t`` have this pattern's records."""
-        return _replay(walk, self, self.at(x, t), stats, cache) is not None
+        """Whether the P events from repetition ``t`` have this pattern's records (and,
+        for a known pattern tried elsewhere, end where repetition ``t + 1`` starts)."""
+        end = _replay(walk, self, self.at(x, t), stats, cache)
+        if end is None:
+            return False
+        return not self.check_ends or end == self.at(x, t + 1)
 
     def predict(self, previous: list[tuple[Any, Any]]) -> int | None:
         """The last repetition ``t`` before an event coordinate would leave its interval.
@@ -418,7 +483,8 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
 
     A step is one real engine step whose record must be the stored one.  A jump
     ``(m, inner)`` is checked at its first and its last repetition (``inner`` replayed
-    from there); by convexity of the set of starts with the inner record (and, for a
+    from there, each ending ``inner.delta`` further on: the translation at two points);
+    by convexity of the set of starts with the inner record (and, for a
     segment shift, the chain alike over the segments all repetitions visit) every
     repetition between has it too.
     """
@@ -440,9 +506,11 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
                 if _periodic_room(walk.chain, inner.shift, i + lo - 1, i + hi + 1,
                                   cache) < m - 1:
                     return None
-            if _replay(walk, inner, st, stats, cache) is None:
+            # the first and the last repetition, each ending where the next one starts
+            if _replay(walk, inner, st, stats, cache) != inner.advance(st, 1):
                 return None
-            if m > 1 and _replay(walk, inner, inner.advance(st, m - 1), stats, cache) is None:
+            if m > 1 and _replay(walk, inner, inner.advance(st, m - 1), stats, cache) != \
+                    inner.advance(st, m):
                 return None
             st = inner.advance(st, m)
             continue
@@ -456,6 +524,14 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
     if d[1:] != pattern.disc[1:]:
         return None
     return st
+
+
+def _shifted_op(op: tuple[Any, ...], s: int) -> tuple[Any, ...]:
+    """A pattern's legs op (:func:`_apply_legs`) with ``s`` added to its segment numbers."""
+    if op[0] == "v":
+        return ("v", [(g + s, way) for g, way in op[1]])
+    _, items, m, shift = op
+    return ("t", shifted(items, s), m, shift)
 
 
 def _apply_legs(legs: ItineraryBuilder, ops: Sequence[Any]) -> None:
@@ -522,8 +598,11 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     quiet, backoff, window = 0, _BACKOFF, (0, walk.crossings, 0)
     counts["work"] = 0      # what the budget counts: live steps, jumps, learnt-map steps
     still = _QuietRecorder(walk)
+    live_rec = _LiveRecorder(walk)
     # quiet stretches of entrance starts learn maps of a few crossings (memo.py)
     learner = None if free else Learner(_MEMO_SPANS, lambda span: _window_ids(chain, span))
+    # and jump again over the patterns they jumped over before (_Known)
+    known = None if free else _Known(chain)
     while True:
         i_before = st[0]
         if quiet and learner is not None:
@@ -558,7 +637,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             rec: Any = still
             still.legs, still.bounces = [], 0
         else:
-            rec = _LiveRecorder(walk)
+            rec = live_rec.reset()
         kind, stop, st = _step(walk, rec, st, True)
         counts["steps"] += 1
         counts["work"] += 1
@@ -599,7 +678,9 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             continue
         # jump while a pattern ends here (a jump is an event too: patterns of jumps nest)
         while True:
-            found = _find_jump(walk, hist, free, first_key, breaks, counts)
+            found = _find_jump(walk, hist, free, first_key, breaks, counts, known)
+            if found is None and known is not None:
+                found = _known_jump(walk, hist, known, counts, breaks)
             if found is None:
                 hist.remember()
                 break
@@ -645,6 +726,8 @@ class _History:
 
     def clear(self) -> None:
         self.states: list[State] = []
+        self.discs: list[tuple[Any, ...]] = []      # the states split once (_split)
+        self.xs: list[Any] = []
         self.records: list[Any] = []
         self.ops: list[list[Any]] = []
         self.bounces: list[int] = []
@@ -657,6 +740,9 @@ class _History:
     def add(self, st: State, record: Any, ops: list[Any], bounces: int, crossings: int,
             extent: tuple[int, int], vals: list[Any]) -> None:
         self.states.append(st)
+        disc, x = _split(st)
+        self.discs.append(disc)
+        self.xs.append(x)
         self.records.append(record)
         self.ops.append(ops)
         self.bounces.append(bounces)
@@ -670,7 +756,7 @@ class _History:
         # (a rare record, such as a jump's, finds periods of many events)
         n = len(self.states)
         if self._last[0] != n:
-            disc, _x = _split(self.states[-1])
+            disc = self.discs[-1]
             self._last = (n, (disc[0] % 2, *disc[1:], self.records[-1]))
         return self._last[1]
 
@@ -686,7 +772,8 @@ class _History:
             del earlier[0]
         if n >= 4 * _WINDOW:
             keep = 2 * _WINDOW + 2
-            for name in ("states", "records", "ops", "bounces", "crossings", "extents", "vals"):
+            for name in ("states", "discs", "xs", "records", "ops", "bounces", "crossings",
+                         "extents", "vals"):
                 setattr(self, name, getattr(self, name)[-keep:])
             drop = n + 1 - len(self.states)
             self.seen = {d: [j - drop for j in js if j - drop >= 0]
@@ -695,14 +782,22 @@ class _History:
 
 def _find_jump(walk: _Walk, hist: _History, free: bool,
                first_key: tuple[Any, ...] | None, breaks: dict[int, tuple[int, ...]],
-               stats: dict[str, int] | None) -> tuple[_Pattern, int, Any] | None:
+               stats: dict[str, int] | None, known: _Known | None = None
+               ) -> tuple[_Pattern, int, Any] | None:
     """A pattern ending at the last event and how many repetitions of it to jump."""
     n = len(hist.states) - 1
-    _disc, x = _split(hist.states[-1])
+    discs, xs = hist.discs, hist.xs
+    x = xs[-1]
+    here = discs[n][1:]
     for m in reversed(hist.candidates()):
         p = n - m
         if p > _WINDOW or 2 * p > n + 1:
             break
+        # _pattern_at's first tests, inline (most candidates fail them): the state a
+        # period earlier has the same discrete part and the free coordinate the same step
+        a = m - p
+        if discs[a][1:] != here or x - xs[m] != xs[m] - xs[a]:
+            continue
         found = _pattern_at(walk.chain, hist, n, p, not free, breaks)
         if found is None:
             continue
@@ -711,8 +806,109 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
         if free:
             cap = _cap_first(pattern, hist.states, n, p, first_key, cap)
         reps = _repetitions(walk, pattern, before, x, cap, stats, breaks)
-        return (pattern, reps, x) if reps > 0 else None
+        if reps <= 0:
+            return None
+        if known is not None and not pattern.shift:
+            known.register(pattern, before, hist.records[a])
+        return pattern, reps, x
     return None
+
+
+class _Known:
+    """The patterns jumped over so far (without a segment shift), to jump over them again.
+
+    A pattern is filed under the discrete part it starts at (without the segment), the
+    segment's parity (which of ``r``, ``1/r`` is the relative slope), the record of the
+    event before its first observed repetition (what led into it) and the geometry
+    window of its segments: what the engine reads of the segments ``i - span - 1 ..
+    i + span + 1`` around its start segment ``i``, ``span`` covering the segments its
+    events visit (:func:`_window_ids`).  When the run comes to that discrete part after
+    the same record, at a segment whose window is alike (the same segment, or one
+    further along a periodic chain), the pattern is tried at once instead of being
+    observed twice more (:func:`_known_jump`).  Each entry keeps the step per repetition
+    of every event coordinate, so that the guess of :meth:`_Pattern.predict` is made
+    from the new start without a replay.
+    """
+
+    _PER_KEY = 4        # patterns kept per key (the most recent ones)
+
+    def __init__(self, chain: Chain) -> None:
+        self.chain = chain
+        self.by: dict[tuple[Any, ...], list[tuple[_Pattern, list[Any], int, Any]]] = {}
+        self._ids: dict[int, Any] = {}
+        self._windows: dict[tuple[int, int], Any] = {}
+
+    def window(self, span: int, i: int) -> Any:
+        got = self._windows.get((span, i))
+        if got is None:
+            ids = self._ids.get(span)
+            if ids is None:
+                ids = self._ids[span] = _window_ids(self.chain, span)
+            got = self._windows[(span, i)] = ids(i)
+        return got
+
+    def register(self, pattern: _Pattern, before: list[Any], lead: Any) -> None:
+        i = pattern.disc[0]
+        span = max(-pattern.extent[0], pattern.extent[1], 0)
+        entries = self.by.setdefault((pattern.disc[1:], i % 2, lead), [])
+        wid = self.window(span, i)
+        if any(e[0] == pattern and e[3] == wid for e in entries):
+            return
+        steps = [v - vb for (v, _), (vb, _) in zip(pattern.vals, before)]
+        entries.insert(0, (pattern, steps, span, wid))
+        del entries[self._PER_KEY:]
+
+    def find(self, disc: tuple[Any, ...], lead: Any) -> tuple[_Pattern, list[Any]] | None:
+        i = disc[0]
+        for pattern, steps, span, wid in self.by.get((disc[1:], i % 2, lead), ()):
+            if self.window(span, i) == wid:
+                return pattern, steps
+        return None
+
+
+def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int] | None,
+                cache: dict[int, tuple[int, ...]]) -> tuple[_Pattern, int, Any] | None:
+    """A jump over a pattern jumped over before, from the last event's end state.
+
+    The argument.  The pattern ``Q`` (record ``R``, ``P`` events, relative to the start
+    segment) was found from the history elsewhere (:class:`_Known`), which only suggests
+    it here; what makes the jump exact is checked here.  At this discrete part the set
+    ``I`` of starts whose ``P`` events have the record ``R`` is convex and the map ``F``
+    of those events is affine on it (module docstring, "The crossing map").  The replay
+    of repetition 0 gives ``x`` in ``I`` with ``F(x) = x + delta``, the probe of the
+    guessed last repetition ``T`` gives ``x + T * delta`` in ``I`` with ``F`` moving it by
+    ``delta`` too (:meth:`_Pattern.matches` checks the end states of a placed pattern).
+    So ``[x, x + T * delta]`` lies in ``I``, ``F`` is the translation by ``delta`` there
+    (an affine map, two points), and every repetition ``0..T`` has the record ``R`` and
+    starts ``delta`` after the one before: the same jump as from the history, with two
+    replays instead of two observed repetitions.  A binary search after a failed guess
+    checks the same two things at its probes.  The legs are the pattern's, moved by the
+    difference of the start segments.
+    """
+    n = len(hist.states) - 1
+    d, x = hist.discs[n], hist.xs[n]
+    hit = known.find(d, hist.records[n])
+    if hit is None:
+        return None
+    pattern, steps = hit
+    here = pattern.placed(d[0])
+    # the event coordinates of the repetition before x, where the pattern's are those of the
+    # repetition that ended at its x (each moves by its step per delta of x: a guess only)
+    off = (x - pattern.x) / pattern.delta
+    vals = [(v + off * step, length) for (v, length), step in zip(pattern.vals, steps)]
+    before = [(v - step, length) for (v, length), step in zip(vals, steps)]
+    here.vals = vals
+    guess = here.predict(before)
+    if guess is not None and guess < _KNOWN_MIN:
+        return None         # two replays for a few repetitions: stepping costs no more
+    if not here.matches(walk, x, 0, stats, cache):
+        return None
+    reps = _repetitions(walk, here, before, x, None, stats, cache)
+    if reps <= 0:
+        return None
+    if stats is not None:
+        stats["known"] = stats.get("known", 0) + 1
+    return here, reps, x
 
 
 def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
@@ -727,14 +923,13 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
     a, b = n - 2 * p, n - p
     if a < 0:
         return None
-    records, states = hist.records, hist.states
+    records, discs, xs = hist.records, hist.discs, hist.xs
     if records[n] != records[b]:
         return None                  # a cheap necessary condition first
-    d0, x0 = _split(states[a])
-    d1, x1 = _split(states[b])
-    d2, x2 = _split(states[n])
+    d0, d1, d2 = discs[a], discs[b], discs[n]
     if not (d0[1:] == d1[1:] == d2[1:]):
         return None
+    x0, x1, x2 = xs[a], xs[b], xs[n]
     shift = d2[0] - d1[0]
     if shift != d1[0] - d0[0] or (shift and not shifts):
         return None
@@ -760,7 +955,7 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
         before.extend(hist.vals[j - p])
     pattern = _Pattern(records[b + 1:n + 1], ops, sum(hist.bounces[b + 1:n + 1]),
                        sum(hist.crossings[b + 1:n + 1]), d2, delta, shift, vals,
-                       (lo - ib, hi - ib))
+                       (lo - ib, hi - ib), x2)
     return pattern, before, room
 
 

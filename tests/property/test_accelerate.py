@@ -20,8 +20,10 @@ from solver.answer import decision_json
 from solver.engine import EntranceStart, FreeStart, Outcome, run
 from solver.engine.accelerate import run_accelerated
 from solver.engine.itinerary import Itinerary, ItineraryBuilder, _drop_first
+from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
+from tests.budget import examples
 from tests.chains import SURDS, chains, surd_expr
 
 JUMPS = {"specs": 0, "jumps": 0, "rerun": 0, "both_undecided": 0}
@@ -88,7 +90,7 @@ def repeating_slopes(draw):
     return r if kind else 1 / r
 
 
-@settings(max_examples=1500, deadline=None)
+@settings(max_examples=examples(1500), deadline=None)
 @given(chains(), repeating_slopes(), st.fractions(0, 1, max_denominator=40),
        st.sampled_from(["up", "down"]), st.sampled_from([100_000, 50, 7]))
 def test_entrance_starts_agree(chain, slope_expr, y0, heading, budget):
@@ -98,7 +100,7 @@ def test_entrance_starts_agree(chain, slope_expr, y0, heading, budget):
     assert_same(chain, EntranceStart(as_number(mpq(y0), field), slope, heading), budget)
 
 
-@settings(max_examples=1000, deadline=None)
+@settings(max_examples=examples(1000), deadline=None)
 @given(chains(coarse=True), st.sampled_from([1, 2, 3, 5]), st.integers(1, 120),
        st.sampled_from([Fraction(1, 2), Fraction(1, 3), Fraction(2, 3), Fraction(1, 4),
                         Fraction(3, 4), Fraction(1, 6)]),
@@ -109,7 +111,7 @@ def test_corner_rich_chains_agree(chain, p, q, y0, heading, invert):
     assert_same(chain, EntranceStart(mpq(y0), slope, heading))
 
 
-@settings(max_examples=1000, deadline=None)
+@settings(max_examples=examples(1000), deadline=None)
 @given(chains(), st.integers(1, 200), st.integers(1, 3), st.booleans(),
        st.integers(1, 12), st.integers(1, 12),
        st.sampled_from([(1, 1), (1, -1), (-1, 1), (-1, -1)]))
@@ -122,7 +124,7 @@ def test_free_starts_agree(chain, q, p, invert, fu13, fw13, signs):
     assert_same(chain, FreeStart((x, y), (signs[0] * s, mpq(signs[1]))))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.integers(2, 12), st.sampled_from([(2,), (3, 2), (5, 2), (3, 4), (2, 5, 3)]),
        st.integers(20, 400), st.integers(1, 39), st.sampled_from(["up", "down"]))
 def test_staircases_agree(k, pattern, q, y40, heading):
@@ -139,6 +141,43 @@ def test_jumps_are_taken():
     got, stats = assert_same(chain, EntranceStart(mpq(1, 3), mpq(1, 500), "up"))
     assert stats["jumps"] >= 3
     assert stats["steps"] < got.crossings / 10
+
+
+CHAIN_A = ([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)], ["right", "right", "left", "right"])
+
+
+def test_known_patterns_are_jumped_again():
+    """Chain A at 1/1000 comes back to the same two patterns at segment 0 after every
+    boundary: the later jumps over them are tried at once (accelerate._known_jump)."""
+    chain = Chain.build(*CHAIN_A, "end")
+    got, stats = assert_same(chain, EntranceStart(mpq(63, 1000), mpq(1, 1000), "up"))
+    assert stats.get("known", 0) >= 10
+    assert stats["steps"] < got.crossings / 5
+
+
+def test_known_patterns_are_placed_along_a_staircase():
+    """Along a periodic staircase a pattern jumped over at one segment is tried again two
+    segments further on, where the geometry window is alike (legs moved along)."""
+    chain = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right" for j in range(99)],
+                        "end")
+    _got, stats = assert_same(chain, EntranceStart(mpq(1, 3), mpq(1, 1000), "up"))
+    assert stats.get("known", 0) >= 5
+
+
+@settings(max_examples=examples(150), deadline=None)
+@given(st.permutations(CHAIN_A[0]), st.lists(st.sampled_from(["left", "right"]), min_size=4,
+                                            max_size=4),
+       st.integers(20, 2000), st.integers(1, 999), st.sampled_from(["up", "down"]),
+       st.booleans())
+def test_known_jumps_agree(lengths, turns, q, y1000, heading, invert):
+    """Short chains of long segments at slopes 1/q and q: the robot crosses back and forth,
+    coming back to patterns jumped over before, so the known jumps are taken often."""
+    try:
+        chain = Chain.build(list(lengths), turns, "end")
+    except SelfIntersection:      # the chain meets itself
+        return
+    slope = mpq(q) if invert else mpq(1, q)
+    assert_same(chain, EntranceStart(mpq(y1000, 1000), slope, heading))
 
 
 def test_long_itinerary_is_run_length():
@@ -241,7 +280,7 @@ def test_nested_jumps_on_staircases():
         assert stats["steps"] < got.crossings / 100
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(st.integers(6, 40), st.sampled_from([(2,), (3, 2), (2, 2, 3, 3), (5, 2)]),
        st.integers(50, 600), st.integers(1, 39), st.sampled_from(["up", "down"]),
        st.booleans(), st.integers(0, 60), st.sampled_from([3, 5, 7]))
@@ -323,7 +362,7 @@ def _build(ops, b):
     return b
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.lists(legs_st, max_size=2), builder_ops(depth=3))
 def test_nested_itinerary_expands_like_the_engine(prefix, ops):
     """Nested runs (repeats of repeats, shifted) expand, index and serialise to the legs
@@ -343,7 +382,7 @@ def test_nested_itinerary_expands_like_the_engine(prefix, ops):
 
 
 @pytest.mark.slow
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=examples(12), deadline=None)
 @given(st.sampled_from(["2**(1/3)", "1+sqrt(2)", "1/(1+sqrt(2))", "tan(pi/7)",
                         "sqrt(2)/100"]),
        st.sampled_from([(mpq(5, 2), mpq(3, 2)), (mpq(3, 2), mpq(3)), (mpq(2),)]),
@@ -387,7 +426,7 @@ def test_the_budget_counts_exact_steps():
     assert got.crossings > 1000 > stats["work"]
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(st.integers(3, 40), st.sampled_from([(2,), (mpq(3, 2), 3), (mpq(5, 2), mpq(3, 2))]),
        st.sampled_from(["sqrt(2)/1000", "sqrt(2)/100", "(1+sqrt(5))/200", "1/(100*sqrt(3))"]),
        st.integers(1, 39), st.sampled_from(["up", "down"]), st.integers(5, 400))
