@@ -53,6 +53,8 @@ METHODS: dict[str, tuple[str, bool]] = {
     "engine-exhaustive": ("the exact engine over a finite class: every height at once by "
                           "the exact partition, or the class's grid of heights", False),
     "engine-search": ("the exact engine searching a finite class for a counterexample", False),
+    "atlas": ("the exact atlas over a finite class of chains: every height and every slope "
+              "of an interval at once, as cells, edges and vertices in (y0, 1/s)", False),
     "definition": ("the solver's geometry and traces compared with the definition on a "
                    "finite class", False),
     "outside-model": ("not computed: the claim lies outside SPEC's model", False),

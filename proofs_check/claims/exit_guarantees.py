@@ -26,6 +26,7 @@ from proofs_check.toolkit.classes import (
 )
 from proofs_check.toolkit.passes import eb_never_misses, fp_check, rem
 from proofs_check.toolkit.pieces import Piece, fail_json, pieces, replayed, sample_height, witness
+from proofs_check.toolkit.slope_atlas import RangeScan, range_scan, range_witness
 from proofs_check.toolkit.slope_sweeps import decidable, irr_checks
 from proofs_check.toolkit.trajectory import (
     crossings,
@@ -289,34 +290,85 @@ def _guaranteed_witness(c: Chain, s: Slope, p: Piece, bad: list[tuple[int, str]]
     )
 
 
+# Slope intervals the exact atlas covers for the guaranteed segments: (k, A, B).  Below
+# slope 1 the atlas of a k = 2 chain accumulates cells from about s = 5/6 down (slopes with
+# trapped trajectories), so the k = 2 interval stops at 9/10; every atlas here is complete.
+ODD_RANGES = ((1, "1/4", "1"), (2, "9/10", "1"))
+EVEN_RANGES = ((2, "1", "2"),)
+
+
+def _range_scans(ranges: tuple[tuple[int, str, str], ...], parity: str) -> list[RangeScan]:
+    return [range_scan((k,), HALVES, lo, hi, 1 if parity == "odd" else 0)
+            for k, lo, hi in ranges]
+
+
+def _range_text(scans: list[RangeScan]) -> str:
+    """What the atlas scans covered, for a reason: chains, slope intervals, elements."""
+    parts = [f"{r.chains} chains with k = {r.data['k'][0]} over every slope in "
+             f"[{r.data['slopes'][0]}, {r.data['slopes'][1]}] ({r.elements} atlas elements, "
+             f"{len(r.fails)} failing, {len(r.incomplete)} atlases incomplete)" for r in scans]
+    return "; ".join(parts)
+
+
 def _guaranteed_checks(
-    slopes: tuple[str, ...], ks: tuple[int, ...], parity: str
+    slopes: tuple[str, ...], ks: tuple[int, ...], parity: str,
+    ranges: tuple[tuple[int, str, str], ...] = (),
 ) -> dict[str, Check]:
+    """The grid of slopes by exact partitions, and the slope intervals by exact atlases.
+
+    The atlas scans cover every slope of their intervals (and every height) for their
+    chains; the grid adds slopes outside them.  Both are finite classes of chains.
+    """
     g = _guaranteed(slopes, ks)
+    scans = _range_scans(ranges, parity)
     eb = eb_never_misses("<=1")
     out: dict[str, Check] = {}
     fails = g["fails"]
+    rfails = [(c, el, bad) for r in scans for c, el, bad in r.fails]
+    covered = _range_text(scans)
     ev = {
         "class": g["class"],
         "pieces": g["pieces"],
         "failing_pieces": len(fails),
         "failing_examples": [fail_json(c, s, p, failures=bad) for c, s, p, bad in fails[:6]],
+        "slope_ranges": [r.as_json() for r in scans],
     }
+    why = f"R_j with j {parity} has relative slope <= 1 (a guaranteed segment)"
     if fails:
         out["main"] = Check(
             Verdict.REFUTED,
             "engine-search",
             f"{len(fails)} pieces of the class enter a guaranteed ({parity}) "
-            "segment forward and do not leave it forward",
+            "segment forward and do not leave it forward; over slope intervals by the "
+            f"exact atlas: {covered}",
             _guaranteed_witness(*fails[0]),
+            ev,
+        )
+    elif rfails:
+        out["main"] = Check(
+            Verdict.REFUTED,
+            "atlas",
+            f"{len(rfails)} atlas elements enter a guaranteed ({parity}) segment forward and "
+            f"do not leave it forward: {covered}",
+            range_witness(*rfails[0], why=why),
             ev,
         )
     else:
         out["main"] = Check(
-            Verdict.CHECKED, "engine-search", f"no counterexample in {g['class']}", None, ev
+            Verdict.CHECKED, "engine-search + atlas",
+            f"no counterexample in {g['class']}, nor over {covered}", None, ev
         )
     backs = [(c, s, p, bad) for c, s, p, bad in fails if any(h == "back" for _, h in bad)]
-    if backs:
+    rbacks = [f for f in rfails if any(h == "back" for _, h in f[2])]
+    if rbacks:
+        out["corner_ok"] = Check(
+            Verdict.REFUTED,
+            "atlas",
+            "a guaranteed segment is left backward (exact atlas)",
+            range_witness(*rbacks[0], why=why),
+            ev,
+        )
+    elif backs:
         out["corner_ok"] = Check(
             Verdict.REFUTED,
             "engine-exhaustive",
@@ -330,31 +382,43 @@ def _guaranteed_checks(
             "engine-exhaustive + endblock-z3",
             f"Z3 over every End Block path: with relative slope <= 1 no visit misses "
             f"({eb.verdict.value}); and over the class ({g['class']}) no forward entry into "
-            f"a guaranteed segment is followed by leaving it backward ({g['pieces']} pieces)",
+            f"a guaranteed segment is followed by leaving it backward ({g['pieces']} pieces); "
+            f"nor over whole slope intervals by the exact atlas: {covered}",
             None,
-            {"class": g["class"], "endblock_z3": eb.as_json()},
+            {"class": g["class"], "endblock_z3": eb.as_json(),
+             "slope_ranges": [r.as_json() for r in scans]},
         )
     intervals = [f for f in fails if f[2].bounds is not None]
-    out["no_corners"] = (
-        Check(
+    rintervals = [f for f in rfails if f[1].spread]
+    if intervals:
+        out["no_corners"] = Check(
             Verdict.REFUTED,
             "engine-exhaustive",
             "an interval of heights fails",
             _guaranteed_witness(*intervals[0]),
             ev,
         )
-        if intervals
-        else Check(
+    elif rintervals:
+        out["no_corners"] = Check(
+            Verdict.REFUTED,
+            "atlas",
+            "an interval of heights fails at one slope, or a cell of the atlas fails",
+            range_witness(*rintervals[0], why=why),
+            ev,
+        )
+    else:
+        out["no_corners"] = Check(
             Verdict.PROVED,
-            "engine-exhaustive",
+            "engine-exhaustive + atlas",
             f"checked over the class "
             f"({g['class']}): all {len(fails)} failures are single "
             "heights, every open interval leaves its guaranteed segments "
-            "forward",
+            f"forward; and over whole slope intervals by the exact atlas ({covered}): every "
+            "failing element is a single height at its slope (an edge across the slopes or "
+            "a vertex), no cell and no interval of heights at one slope fails",
             None,
-            {"class": g["class"]},
+            {"class": g["class"], "slope_ranges": [r.as_json() for r in scans]},
         )
-    )
     corners = [f for f in fails if any(h == "corner" for _, h in f[3])]
     out["opening"] = (
         Check(
@@ -372,12 +436,12 @@ def _guaranteed_checks(
 
 @lru_cache(maxsize=None)
 def odd_checks() -> dict[str, Check]:
-    return _guaranteed_checks(BELOW, (1, 2), "odd")
+    return _guaranteed_checks(BELOW, (1, 2), "odd", ODD_RANGES)
 
 
 @lru_cache(maxsize=None)
 def even_checks() -> dict[str, Check]:
-    return _guaranteed_checks(ABOVE, (2,), "even")
+    return _guaranteed_checks(ABOVE, (2,), "even", EVEN_RANGES)
 
 
 @lru_cache(maxsize=None)

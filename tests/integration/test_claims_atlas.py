@@ -40,3 +40,27 @@ def test_an_incomplete_atlas_is_not_certified():
     cert = certified_atlas(pipe(mpq(3)), "up", mpq(1, 8), mpq(1), budget=2)
     assert not cert.decided
     assert "incomplete" in cert.reason
+
+
+def test_guaranteed_segments_over_a_slope_interval_fail_only_at_single_heights():
+    from proofs_check.toolkit.classes import HALVES
+    from proofs_check.toolkit.slope_atlas import range_scan, range_witness
+
+    scan = range_scan((1,), HALVES, "1/4", "1", 1)   # odd segments, every s in [1/4, 1]
+    assert scan.complete and scan.chains == 15
+    assert scan.fails and not any(el.spread for _, el, _ in scan.fails)
+    assert all(how == "corner" for _, _, bad in scan.fails for _, how in bad)
+    c, el, bad = scan.fails[0]
+    cex = range_witness(c, el, bad, why="test")
+    assert cex["outcome"] == "corner" and cex["segment"] == 1
+
+
+def test_a_segment_steeper_than_one_fails_on_whole_cells_of_the_atlas():
+    from proofs_check.toolkit.classes import HALVES
+    from proofs_check.toolkit.slope_atlas import range_scan, range_witness
+
+    scan = range_scan((1,), HALVES, "2", "3", 1)     # relative slope s > 1: no guarantee
+    spread = [(c, el, bad) for c, el, bad in scan.fails if el.kind == "cell"]
+    assert spread
+    cex = range_witness(*spread[0], why="test")
+    assert cex["outcome"] == "returned"
