@@ -47,12 +47,15 @@ def test_guaranteed_segments_over_a_slope_interval_fail_only_at_single_heights()
     from proofs_check.toolkit.slope_atlas import range_scan, range_witness
 
     scan = range_scan((1,), HALVES, "1/4", "1", 1)   # odd segments, every s in [1/4, 1]
-    assert scan.complete and scan.chains == 15
-    assert scan.fails and not any(el.spread for _, el, _ in scan.fails)
+    assert scan.complete
+    assert scan.chains == 15
+    assert scan.fails
+    assert not any(el.spread for _, el, _ in scan.fails)
     assert all(how == "corner" for _, _, bad in scan.fails for _, how in bad)
     c, el, bad = scan.fails[0]
     cex = range_witness(c, el, bad, why="test")
-    assert cex["outcome"] == "corner" and cex["segment"] == 1
+    assert cex["outcome"] == "corner"
+    assert cex["segment"] == 1
 
 
 def test_a_segment_steeper_than_one_fails_on_whole_cells_of_the_atlas():
