@@ -30,6 +30,8 @@ from solver.atlas.edges import Edge, Vertex, skeleton
 from solver.atlas.polygon import Poly, area
 from solver.errors import InvalidInput
 from solver.geometry import Chain
+from solver.numbers import from_sympy, parse_algebraic
+from solver.numbers.exact import to_text
 
 __all__ = ["DEFAULT_CELLS", "DEFAULT_COMPARISONS", "MAX_CELLS", "Atlas", "atlas"]
 
@@ -81,9 +83,27 @@ def _rational(x: object, field: str) -> mpq:
     return q
 
 
+def _end(x: object, field: str) -> tuple[Any, Any]:
+    """A range end: a rational, or a real algebraic text such as ``"sqrt(2)"`` (read by the
+    whitelist parser, never sympify), as ``(number, its field or None)``.
+
+    An algebraic end is exact: the rectangle's side ``u = 1/B`` is then a line with
+    coefficients in that end's number field, cells' vertices on it lie in the field, and
+    the engine decides the side's starts (slope ``B`` itself) in the field.  Every inner
+    boundary is still a rational line (the branches' forms do not involve the ends).
+    """
+    try:
+        return _rational(x, field), None
+    except InvalidInput:
+        if not isinstance(x, str):
+            raise
+    return from_sympy(parse_algebraic(x, field=field), where=field)
+
+
 def atlas(chain: Chain, heading: str = "up", *, slopes: tuple[object, object],
           budget: int = DEFAULT_CELLS, comparisons: int = DEFAULT_COMPARISONS) -> Atlas:
-    """The exact atlas of ``(0, 1) x [A, B]`` for rational ``0 < A < B``.
+    """The exact atlas of ``(0, 1) x [A, B]`` for ``0 < A < B``, rational or real algebraic
+    (in one number field; see :func:`_end`).
 
     ``budget`` caps the number of cells (largest gaps are explored first), and
     ``comparisons`` the branches of one symbolic run; what they leave is ``undecided``.
@@ -94,9 +114,12 @@ def atlas(chain: Chain, heading: str = "up", *, slopes: tuple[object, object],
         raise InvalidInput(f"must be 'up' or 'down' (got {heading!r})", field="heading")
     if not isinstance(slopes, (tuple, list)) or len(slopes) != 2:
         raise InvalidInput("must be a pair (A, B)", field="slopes")
-    a, b = _rational(slopes[0], "slopes[0]"), _rational(slopes[1], "slopes[1]")
+    (a, fa), (b, fb) = _end(slopes[0], "slopes[0]"), _end(slopes[1], "slopes[1]")
+    if fa is not None and fb is not None and fa is not fb:
+        raise InvalidInput("algebraic ends must lie in one number field (give both in "
+                           "terms of the same generator, or one end rational)", field="slopes")
     if not 0 < a < b:
-        raise InvalidInput(f"needs 0 < A < B (got {a}, {b})", field="slopes")
+        raise InvalidInput(f"needs 0 < A < B (got {to_text(a)}, {to_text(b)})", field="slopes")
     for name, v, hi in (("budget", budget, MAX_CELLS), ("comparisons", comparisons, 10**9)):
         if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= hi:
             raise InvalidInput(f"must be an integer in [1, {hi}]", field=name)

@@ -28,6 +28,7 @@ from solver.atlas.polygon import line_through
 from solver.atlas.region import SegmentRegion
 from solver.engine import Decision, EntranceStart, Outcome, run
 from solver.geometry import Chain
+from solver.numbers import as_rational
 
 __all__ = ["Edge", "EdgePiece", "Skeleton", "Vertex", "skeleton"]
 
@@ -131,8 +132,13 @@ def skeleton(chain: Chain, heading: str, cells: Iterable[Cell], *, run_budget: i
 
 
 def decide_at(chain: Chain, heading: str, pt: Point) -> Decision:
-    """The concrete engine at the exact point ``(y0, u)``, slope ``s = 1/u``."""
-    return run(chain, EntranceStart(mpq(pt[0]), 1 / mpq(pt[1]), heading))
+    """The concrete engine at the exact point ``(y0, u)``, slope ``s = 1/u``.
+
+    A vertex on a side ``s = A`` or ``s = B`` with an algebraic end has coordinates in that
+    end's number field; the engine runs such a start exactly (field numbers, no floats).
+    """
+    y0, u = (x if q is None else q for x, q in ((x, as_rational(x)) for x in pt))
+    return run(chain, EntranceStart(y0, 1 / u, heading))
 
 
 def _along(chain: Chain, heading: str, p: Point, q: Point, run_budget: int

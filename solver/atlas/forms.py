@@ -27,6 +27,9 @@ from typing import Any
 
 from gmpy2 import mpq
 
+from solver.numbers import as_rational
+from solver.numbers.exact import to_text
+
 __all__ = ["Degenerate", "Form", "NonLinear", "RunBudget"]
 
 _ZERO = mpq(0)
@@ -220,7 +223,12 @@ def text(terms: dict[tuple[int, int], Any]) -> str:
     """
     out: list[tuple[int, str]] = []
     for (j, e), v in sorted(terms.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
-        q = mpq(v)
+        q = as_rational(v)        # a field element with a rational value (an algebraic end)
+        if q is None:             # an irrational coefficient: its exact text, in brackets
+            mono = "*".join(p for p in ("y0" if j else "", "" if e == 0 else
+                                        "s" if e == 1 else f"s**({e})") if p)
+            out.append((1, f"({to_text(v)})" + (f"*{mono}" if mono else "")))
+            continue
         if not q:
             continue
         sign, q = (-1 if q < 0 else 1), abs(q)
@@ -231,7 +239,7 @@ def text(terms: dict[tuple[int, int], Any]) -> str:
             if y and q != 1:
                 body = f"{num}*{y}"
         elif e > 0:
-            mono = "*".join(p for p in (y, "s" if e == 1 else f"s**{e}") if p)
+            mono = "*".join(p for p in (y, "s" if e == 1 else f"s**({e})") if p)
             body = mono if q == 1 else f"{num}*{mono}"
         else:
             den = "s" if e == -1 else f"s**{-e}"

@@ -27,6 +27,7 @@ from gmpy2 import mpq
 from solver.atlas.atlas import Atlas
 from solver.atlas.slices import Slice, slice_at
 from solver.engine import Outcome
+from solver.numbers import as_rational
 
 __all__ = ["PROPERTIES", "Guarantee", "SlopeInterval", "decided_slopes", "guarantee_of"]
 
@@ -84,7 +85,9 @@ def _events(at: Atlas) -> list[Any]:
             us |= {pc.p[1], pc.q[1]}
     for g in at.undecided:
         us |= {v[1] for v in g}
-    return sorted(u for u in us if at.u_lo <= u <= at.u_hi)
+    # an algebraic end's field holds rational values too: one number for one slope
+    exact = {q if (q := as_rational(u)) is not None else u for u in us}
+    return sorted(u for u in exact if at.u_lo <= u <= at.u_hi)
 
 
 def guarantee_of(at: Atlas) -> Guarantee:

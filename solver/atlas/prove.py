@@ -43,6 +43,7 @@ from solver.atlas.guarantee import SlopeInterval, decided_slopes
 from solver.engine import EntranceStart, Outcome, run
 from solver.errors import InvalidInput, ReplayMismatch
 from solver.geometry import Chain
+from solver.numbers import as_rational
 from solver.numbers.exact import to_text
 
 __all__ = ["Element", "elements", "prove_over_range"]
@@ -91,7 +92,9 @@ def elements(at: Atlas) -> Iterator[Element]:
 
 def replay(at: Atlas, el: Element) -> dict[str, Any]:
     """Run the engine at the element's exact point; it must agree with the atlas."""
-    y0, s = mpq(el.point[0]), 1 / mpq(el.point[1])
+    # a point on the side of an algebraic end stays in that end's field (exact, no float)
+    y0, u = (x if q is None else q for x, q in ((x, as_rational(x)) for x in el.point))
+    s = 1 / u
     d = run(at.chain, EntranceStart(y0, s, at.heading))
     if (d.outcome, d.bounces) != (el.outcome, el.bounces):
         raise ReplayMismatch(f"the atlas's {el.kind} {el.id} claims {el.outcome.value} after "

@@ -16,6 +16,7 @@ from gmpy2 import mpq
 
 from solver.atlas.atlas import Atlas
 from solver.engine import Outcome
+from solver.numbers import as_rational
 
 __all__ = ["Chord", "Slice", "chord_of", "slice_at"]
 
@@ -69,8 +70,9 @@ def chord_of(poly: Any, u: Any) -> tuple[Any, Any] | None:
 
 def slice_at(at: Atlas, u: Any) -> Slice:
     """The slice at ``u`` (``u_lo <= u <= u_hi``), sorted by height."""
-    u = mpq(u)
-    side = u in (at.u_lo, at.u_hi)
+    q = as_rational(u)             # u stays in its number field only when irrational
+    u = q if q is not None else u
+    side = u == at.u_lo or u == at.u_hi
     chords: list[Chord] = []
     points: list[SlicePoint] = []
     if not side:
