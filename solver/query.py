@@ -469,8 +469,10 @@ def _slope_pair(value: object) -> tuple[mpq, mpq]:
 
 
 def _algebraic_end(value: object, exc: InvalidNumber) -> None:
-    """An algebraic range end (``sqrt(2)``) gets its own message: the atlas's cells have
-    rational vertices only over a rational range, so it must be bracketed by rationals."""
+    """An algebraic range end (``sqrt(2)``) gets its own message.  ``solver.atlas.atlas``
+    itself takes such an end exactly (vertices on that side lie in its number field), but
+    the answers served here are certified by ``certcheck.atlas`` and drawn by the map, which
+    read rationals only, so at the edge it must be bracketed by rationals."""
     from solver.numbers.parse import parse_algebraic
 
     j = int(exc.field.rsplit("[", 1)[1].rstrip("]")) if exc.field.endswith("]") else 0
@@ -478,10 +480,10 @@ def _algebraic_end(value: object, exc: InvalidNumber) -> None:
         parse_algebraic(value[j], field=exc.field)  # type: ignore[index]
     except (PipeError, TypeError, IndexError, KeyError):
         return
-    raise InvalidNumber(f"{value[j]} is algebraic, not rational: an atlas is over a range "  # type: ignore[index]
-                        "with rational ends (its cells' vertices are rational); give "
-                        "rationals that bracket it (the answer then speaks of that range)",
-                        field=exc.field) from None
+    raise InvalidNumber(f"{value[j]} is algebraic, not rational: a served atlas is over a "  # type: ignore[index]
+                        "range with rational ends (its certificate checker and the map read "
+                        "rationals only); give rationals that bracket it (the answer then "
+                        "speaks of that range)", field=exc.field) from None
 
 
 def _atlas(obj: object, options: Mapping[str, object], bounds: Bounds) -> AtlasQuery:
