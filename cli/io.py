@@ -106,7 +106,8 @@ def each(path: str, answer: Answer, *, flags: Iterable[str] = ()) -> int:
 
 def answer_each(path: str, kind: str | Callable[[object], str], *,
                 options: Mapping[str, object] | None = None,
-                flags: Mapping[str, object] | None = None) -> int:
+                flags: Mapping[str, object] | Callable[[object], Mapping[str, object]]
+                | None = None) -> int:
     """Answer every spec of ``path`` as a query of ``kind``; the status.
 
     ``kind`` may be a function of the spec (``pipechain decide`` reads a network spec
@@ -114,7 +115,8 @@ def answer_each(path: str, kind: str | Callable[[object], str], *,
 
     ``options`` are the flags outside the body (``budget``, ``trace``); ``flags`` are the
     members a flag puts in the body beside the spec (``{"spec": spec, **flags}``, for
-    prove and orbits), or None when the body is the spec itself.
+    prove and orbits), or None when the body is the spec itself; they too may be a
+    function of the spec (``pipechain orbits`` on a network spec).
     """
     from solver.answer import answer_json
     from solver.budgets import Bounds
@@ -123,11 +125,13 @@ def answer_each(path: str, kind: str | Callable[[object], str], *,
     bounds = Bounds.from_env()
 
     def answer(spec: object) -> dict[str, Any]:
-        body = spec if flags is None else {"spec": spec, **flags}
+        given = flags(spec) if callable(flags) else flags
+        body = spec if given is None else {"spec": spec, **given}
         which = kind(spec) if callable(kind) else kind
         return answer_json(parse_query(body, kind=which, options=options, bounds=bounds))
 
-    return each(path, answer, flags=[*(options or {}), *(flags or {})])
+    names = ["budget", "limits", "period"] if callable(flags) else [*(flags or {})]
+    return each(path, answer, flags=[*(options or {}), *names])
 
 
 def first_spec(path: str) -> object:

@@ -28,19 +28,23 @@ from service.models import (
     FreeStartIn,
     Heading,
     PartitionJob,
+    RationalSlope,
     Slope,
     _number,
 )
 from solver.networks.model import MAX_OPENINGS, MAX_RECTANGLES
+from solver.query import MAX_ORBIT_RUNS, MAX_PERIOD
 
 __all__ = [
     "NETWORK_EXAMPLE",
+    "NETWORK_ORBITS_EXAMPLE",
     "NETWORK_PARTITION_EXAMPLE",
     "RING_EXAMPLE",
     "NetworkAnswer",
     "NetworkBatchAnswer",
     "NetworkHeightsSpecIn",
     "NetworkJobRequest",
+    "NetworkOrbitsRequest",
     "NetworkPartitionAnswer",
     "NetworkSpecIn",
 ]
@@ -53,6 +57,11 @@ RING_EXAMPLE: dict[str, Any] = {
         {"name": "in", "side": "south", "offset": "1", "size": "1"},
         {"name": "out", "side": "north", "offset": "4", "size": "1"}]}},
     "start": {"opening": "in", "offset": "1/3", "slope": "3/2"}}
+NETWORK_ORBITS_EXAMPLE: dict[str, Any] = {
+    "spec": {"network": {"ring": {"width": "5", "height": "4", "ports": [
+        {"name": "in", "side": "south", "offset": "1", "size": "1"}]}},
+             "start": {"slope": "3/2"}},
+    "period": 16}
 NETWORK_PARTITION_EXAMPLE: dict[str, Any] = {
     "network": {"t_junction": {"bar": "5", "stem": "2", "at": "2"}},
     "start": {"opening": "west", "slope": "3/2", "heading": "up"}}
@@ -394,3 +403,35 @@ class NetworkDecideJob(DecideJob):
 
 NetworkJobRequest = Annotated[Union[NetworkPartitionJob, NetworkDecideJob],
                               Field(discriminator="kind")]
+
+
+class DirectionIn(BaseModel):
+    """Every free start in one direction: ``slope`` is ``|vx| / |vy|`` (all four pairs of
+    signs are searched)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    slope: RationalSlope
+
+
+class NetworkDirectionSpecIn(BaseModel):
+    """A network and a rational slope: every free start in that direction."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    network: NetworkIn
+    start: DirectionIn
+
+
+class NetworkOrbitsRequest(BaseModel):
+    """Trapped periodic orbits of period <= ``period`` bounces in a network, by a complete
+    search over candidate starts (docs/networks.md, "Orbits"); ``budget`` caps the engine
+    runs."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [NETWORK_ORBITS_EXAMPLE]})
+
+    spec: NetworkDirectionSpecIn
+    period: int = Field(ge=1, le=MAX_PERIOD)
+    budget: int | None = Field(default=None, ge=1, le=MAX_ORBIT_RUNS,
+                               description="engine runs (default 10000)")

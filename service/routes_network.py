@@ -19,6 +19,10 @@ with the CLI's field and message.  The limits are those of ``/v1/decide``:
 ``network_partition``) and answers :func:`solver.networks.partition.network_partition_json`,
 computed in a worker within the synchronous wall clock and cached, as ``/v1/partition``.
 
+``POST /v1/network/orbits`` searches trapped periodic orbits at a rational slope (kind
+``network_orbits``, :mod:`solver.networks.orbits`), in a worker within the synchronous
+wall clock, as ``/v1/orbits``.
+
 ``POST /v1/network/jobs`` stores and queues a network partition or decision as a job
 (``{"kind": "partition" | "decide", "spec", "budget", "trace"}``); it is then read,
 cancelled and paged by the routes of ``/v1/jobs/{id}`` like any job, with the same kind.
@@ -33,7 +37,7 @@ from fastapi import APIRouter, Body, Depends, Query, Request
 from fastapi.responses import JSONResponse, Response
 from pydantic import TypeAdapter
 
-from service.answers import Job
+from service.answers import Job, ProofAnswer
 from service.caps import batch_overflow, cap_decision, json_size
 from service.decisions import clamp_trace, parse_bounded, until_disconnected
 from service.errors import ERROR_RESPONSES, ErrorBody
@@ -42,12 +46,14 @@ from service.inline import InlineOverrun
 from service.models import MAX_BATCH
 from service.models_network import (
     NETWORK_EXAMPLE,
+    NETWORK_ORBITS_EXAMPLE,
     NETWORK_PARTITION_EXAMPLE,
     RING_EXAMPLE,
     NetworkAnswer,
     NetworkBatchAnswer,
     NetworkHeightsSpecIn,
     NetworkJobRequest,
+    NetworkOrbitsRequest,
     NetworkPartitionAnswer,
     NetworkSpecIn,
 )
@@ -68,7 +74,7 @@ from solver.errors import InvalidInput
 from solver.networks.engine import OpeningStart
 from solver.networks.render import RENDER_TRACE
 from solver.numbers.algebraic import Algebraic
-from solver.query import NetworkDecideQuery, NetworkPartitionQuery
+from solver.query import NetworkDecideQuery, NetworkOrbitsQuery, NetworkPartitionQuery
 from solver.spec import json_object
 
 __all__ = ["router"]
@@ -170,6 +176,24 @@ async def network_partition(
     query, body, _ = parsed
     params: dict[str, Any] = {"budget": query.events}
     task = WorkerTask("partition", {"spec": body, **params}, {"network_spec": body}, params)
+    return await _answer(request, task)
+
+
+@router.post("/v1/network/orbits", tags=["queries"],
+             summary="Trapped periodic orbits of a network, by a complete search",
+             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
+async def network_orbits(
+    req: Annotated[NetworkOrbitsRequest, Body(examples=[NETWORK_ORBITS_EXAMPLE])],
+    request: Request, parsed: Annotated[Any, _parsed("network_orbits")],
+) -> JSONResponse:
+    """The same JSON as ``pipechain orbits`` on a network spec: ``proved`` (every
+    candidate start was run, none is trapped with period <= P), ``refuted`` (the shortest
+    replayed orbit under ``orbit``, and up to 20 under ``orbits``) or ``unknown`` (the
+    budget of engine runs ran out)."""
+    query, body, _ = parsed
+    assert isinstance(query, NetworkOrbitsQuery)
+    params: dict[str, Any] = {"period": query.period, "budget": query.runs}
+    task = WorkerTask("orbits", {"spec": body["spec"], **params}, query.canonical, params)
     return await _answer(request, task)
 
 

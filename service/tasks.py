@@ -171,6 +171,8 @@ def _query(task: WorkerTask) -> Query:
     if task.kind == "partition" and is_network_spec(req["spec"]):
         return parse_query(req["spec"], kind="network_partition",
                            options={"budget": req.get("budget")}, bounds=_bounds())
+    if task.kind == "orbits" and is_network_spec(req["spec"]):
+        return parse_query(req, kind="network_orbits", bounds=_bounds())
     if task.kind in ("decide", "partition"):
         options: dict[str, object] = {k: req[k] for k in ("budget", "trace") if k in req}
         return parse_query(req["spec"], kind=task.kind, options=options, bounds=_bounds())

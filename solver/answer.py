@@ -151,6 +151,12 @@ def answer_json(query: Query) -> dict[str, Any]:
 
         return network_decision_json(run_network(query.spec.network, query.spec.start,
                                                  budget=query.events, trace_cap=query.trace))
+    if isinstance(query, q.NetworkOrbitsQuery):
+        from solver.networks.orbits import network_orbits
+
+        return network_orbits(query.spec.network, query.spec.slope, query.period,
+                              budget=query.runs,
+                              spec_json=query.canonical["network"]).as_json()
     if isinstance(query, q.NetworkPartitionQuery):
         from solver.networks.partition import network_partition, network_partition_json
 

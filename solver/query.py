@@ -26,7 +26,9 @@ kind           body                                                options
 
 and ``network_partition``: a network spec whose start is ``{"opening", "slope" | "angle",
 "heading"}`` with no ``offset`` (the partition of that opening's offsets), option
-``budget``.
+``budget``; ``network_orbits``: ``{"spec", "period", "budget"}`` with a network spec whose
+start is ``{"slope"}`` (rational), the complete orbit search of
+:mod:`solver.networks.orbits`, ``budget`` its engine runs.
 
 A ``prove`` body over a ``slope_range`` may name its ``method``: ``"atlas"`` (the default:
 complete, :mod:`solver.atlas.prove`, with ``budget`` its cell budget) or ``"z3"`` (the
@@ -56,6 +58,7 @@ The CLI builds the same bodies from a spec file and its flags, with
                      "steps": N, "limits": {"timeout_ms": t, "rlimit": r}}, kind="prove")
     orbits FILE --period P [--timeout-ms --rlimit]
         parse_query({"spec": spec, "period": P, "limits": {...}}, kind="orbits")
+        (a spec with a ``network`` member: {"spec", "period", "budget"}, kind="network_orbits")
     render FILE                 parse_query(spec, kind="render")
     map FILE --slopes A:B:N     parse_query(spec, kind="map", options={"slopes": [A, B, N]})
     search --heading H          parse_query({"heading": H}, kind="search")
@@ -108,6 +111,7 @@ __all__ = [
     "GuaranteeQuery",
     "MapQuery",
     "NetworkDecideQuery",
+    "NetworkOrbitsQuery",
     "NetworkPartitionQuery",
     "OrbitsQuery",
     "PartitionQuery",
@@ -119,6 +123,8 @@ __all__ = [
 ]
 
 MAX_PERIOD = 64          # period bound of an orbit search
+DEFAULT_ORBIT_RUNS = 10_000   # engine runs of a network's orbit search
+MAX_ORBIT_RUNS = 100_000
 MAX_STEPS = 1000         # unrolling depth of a slope-range proof
 MAX_MAP_COLUMNS = 2000   # slopes of an escape map
 OUTCOMES = ("exit", "returned", "corner")   # what a proof may quantify over
@@ -153,6 +159,18 @@ class NetworkPartitionQuery:
 
     spec: Any            # a solver.networks.spec.NetworkHeightsSpec
     events: int
+
+
+@dataclass(frozen=True)
+class NetworkOrbitsQuery:
+    """Trapped periodic orbits of a network at a rational slope, by the complete search
+    of :mod:`solver.networks.orbits`: the spec (a network and ``start.slope``), the
+    period bound and the budget of engine runs."""
+
+    spec: Any            # a solver.networks.spec.NetworkDirectionSpec
+    period: int
+    runs: int
+    canonical: dict[str, Any]
 
 
 @dataclass(frozen=True)
@@ -234,18 +252,19 @@ class SearchQuery:
     headings: tuple[str, ...]
 
 
-Query = (DecideQuery | NetworkDecideQuery | NetworkPartitionQuery | PartitionQuery | RenderQuery
-         | MapQuery | ProveQuery | OrbitsQuery | SearchQuery | AtlasQuery | GuaranteeQuery)
+Query = (DecideQuery | NetworkDecideQuery | NetworkPartitionQuery | NetworkOrbitsQuery
+         | PartitionQuery | RenderQuery | MapQuery | ProveQuery | OrbitsQuery | SearchQuery
+         | AtlasQuery | GuaranteeQuery)
 
-KINDS = ("atlas", "decide", "guarantee", "map", "network", "network_partition", "orbits",
-         "partition", "prove", "render", "search")
+KINDS = ("atlas", "decide", "guarantee", "map", "network", "network_orbits",
+         "network_partition", "orbits", "partition", "prove", "render", "search")
 
 _OPTIONS: dict[str, frozenset[str]] = {
     "decide": frozenset({"budget", "trace"}), "partition": frozenset({"budget"}),
     "render": frozenset(), "map": frozenset({"slopes"}), "prove": frozenset(),
     "orbits": frozenset(), "search": frozenset(), "atlas": frozenset(),
     "guarantee": frozenset(), "network": frozenset({"budget", "trace"}),
-    "network_partition": frozenset({"budget"}),
+    "network_partition": frozenset({"budget"}), "network_orbits": frozenset(),
 }
 
 
@@ -295,6 +314,26 @@ def _network_partition(obj: object, options: Mapping[str, object], bounds: Bound
 
     return NetworkPartitionQuery(parse_network_heights_spec(obj),
                                  bounds.crossings(options.get("budget")))
+
+
+def _network_orbits(obj: object, options: Mapping[str, object], bounds: Bounds
+                    ) -> NetworkOrbitsQuery:
+    """An orbit search on a network: ``{"spec", "period", "budget"}``, ``budget`` the
+    engine runs (at most ``MAX_ORBIT_RUNS``)."""
+    from solver.networks.spec import parse_network_direction_spec
+
+    m = json_object(obj, "", {"spec", "period", "budget"})
+    spec_obj = _required(m, "spec")
+    period = bounded_int(_required(m, "period"), where="period", lo=1, hi=MAX_PERIOD)
+    runs = DEFAULT_ORBIT_RUNS
+    if m.get("budget") is not None:
+        runs = bounded_int(m["budget"], where="budget", lo=1, hi=MAX_ORBIT_RUNS)
+    try:
+        spec = parse_network_direction_spec(spec_obj)
+    except PipeError as exc:
+        raise exc.at("spec") from None
+    canonical = {"network": spec.network.as_json(), "start": {"slope": to_text(spec.slope)}}
+    return NetworkOrbitsQuery(spec, period, runs, canonical)
 
 
 def _over_heights(spec: Spec, what: str) -> Spec:
@@ -524,6 +563,7 @@ def _search(obj: object, options: Mapping[str, object], bounds: Bounds) -> Searc
 
 _PARSERS: dict[str, Any] = {
     "decide": _decide, "network": _network, "network_partition": _network_partition,
+    "network_orbits": _network_orbits,
     "partition": _partition, "render": _render,
     "map": _map, "prove": _prove, "orbits": _orbits, "search": _search, "atlas": _atlas,
     "guarantee": _guarantee,

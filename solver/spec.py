@@ -226,8 +226,10 @@ def parse_spec(obj: object, *, need_y0: bool = True, joints: bool = False) -> Sp
     if isinstance(obj, Mapping) and "network" in obj:
         raise InvalidInput("a network spec (docs/networks.md) is decided by pipechain decide "
                            "(POST /v1/network/decide), partitioned by pipechain partition (POST "
-                           "/v1/network/partition) and drawn by pipechain render (POST "
-                           "/v1/network/render); this query takes a chain", field="network")
+                           "/v1/network/partition), drawn by pipechain render (POST "
+                           "/v1/network/render) and searched for trapped orbits by pipechain "
+                           "orbits (POST /v1/network/orbits); this query takes a chain",
+                           field="network")
     m = json_object(obj, "", {"chain", "start"})
     if "chain" not in m:
         raise InvalidChain("is required", field="chain")

@@ -12,6 +12,7 @@ import click
 
 from cli.io import answer_each
 from cli.params import RangeType, file_argument, solver_limits
+from solver.networks.spec import is_network_spec
 from solver.numbers.exact import to_text
 from solver.numbers.ranges import Range
 
@@ -55,9 +56,23 @@ def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range
 @file_argument(what="specs without start.y0")
 @click.option("--period", type=int, required=True,
               help="search trapped periodic orbits up to this period")
+@click.option("--budget", type=int, default=None,
+              help="network specs: the engine runs of the search (default 10000)")
 @solver_limits
-def orbits(file: str, period: int, timeout_ms: int | None, rlimit: int | None) -> int:
+def orbits(file: str, period: int, budget: int | None, timeout_ms: int | None,
+           rlimit: int | None) -> int:
     """Z3 decides "no trapped periodic orbit of period <= P" for a robot started inside:
-    proved (the search was complete), refuted (an orbit, replayed), or unknown."""
-    return answer_each(file, "orbits",
-                       flags={"period": period, "limits": _limits(timeout_ms, rlimit)})
+    proved (the search was complete), refuted (an orbit, replayed), or unknown.
+
+    A network spec (a ``network`` member, start ``{"slope"}``) is searched without Z3,
+    over every candidate start (docs/networks.md, "Orbits"); ``--budget`` caps its runs.
+    """
+    def body(spec: object) -> dict[str, object]:
+        if is_network_spec(spec):
+            return {"period": period, "budget": budget}
+        if budget is not None:
+            raise click.UsageError("--budget applies to network specs only")
+        return {"period": period, "limits": _limits(timeout_ms, rlimit)}
+
+    return answer_each(file, lambda spec: "network_orbits" if is_network_spec(spec)
+                       else "orbits", flags=body)

@@ -14,7 +14,9 @@ free start ``{"point": [x, y], "velocity": [vx, vy]}``.  Numbers are read by
 :mod:`solver.numbers.parse` (exact text, never evaluated).
 
 A partition of an opening's offsets (:mod:`solver.networks.partition`) reads the same
-spec with an opening start without ``offset``: :func:`parse_network_heights_spec`.
+spec with an opening start without ``offset``: :func:`parse_network_heights_spec`; an
+orbit search (:mod:`solver.networks.orbits`) a start ``{"slope"}`` alone:
+:func:`parse_network_direction_spec`.
 """
 
 from __future__ import annotations
@@ -40,8 +42,8 @@ from solver.numbers.exact import as_number, from_sympy, is_positive, to_text
 from solver.numbers.parse import parse_algebraic, parse_rational
 from solver.spec import json_object, parse_chain, parse_heading, parse_slope
 
-__all__ = ["NetworkHeightsSpec", "NetworkSpec", "is_network_spec", "parse_network_heights_spec",
-           "parse_network_spec"]
+__all__ = ["NetworkDirectionSpec", "NetworkHeightsSpec", "NetworkSpec", "is_network_spec",
+           "parse_network_direction_spec", "parse_network_heights_spec", "parse_network_spec"]
 
 
 @dataclass(frozen=True)
@@ -85,6 +87,29 @@ def parse_network_heights_spec(obj: object) -> NetworkHeightsSpec:
     name = _opening_name(net, s.get("opening"))
     slope, heading = _direction(s)
     return NetworkHeightsSpec(net, name, slope, heading)
+
+
+@dataclass(frozen=True)
+class NetworkDirectionSpec:
+    """A validated network and a rational slope ``|vx| / |vy|``: every free start in
+    that direction (an orbit search, :mod:`solver.networks.orbits`)."""
+
+    network: Network
+    slope: mpq
+
+
+def parse_network_direction_spec(obj: object) -> NetworkDirectionSpec:
+    """A network spec whose start is only ``{"slope": s}``, a positive rational: the
+    horizontal travel per unit of vertical travel, as a chain's slope in its first
+    segment.  Every sign pair is searched, so there is no heading."""
+    net, start = _network_and_start(obj)
+    s = json_object(start, "start", {"slope"}, null_is_absent=False)
+    if "slope" not in s:
+        raise InvalidStart("is required", field="start.slope")
+    slope = _q(s["slope"], "start.slope")
+    if not slope > 0:
+        raise InvalidStart(f"must be > 0 (got {to_text(slope)})", field="start.slope")
+    return NetworkDirectionSpec(net, mpq(slope))
 
 
 def _network_and_start(obj: object) -> tuple[Network, object]:

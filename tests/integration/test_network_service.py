@@ -252,3 +252,28 @@ def test_a_bad_network_job_names_the_field_under_spec(client):
     assert r.json()["error"]["field"] == "spec.start.opening"
     r = client.post("/v1/network/jobs", json={"kind": "prove", "spec": GOOD["t-junction"]})
     assert r.status_code == 422
+
+
+ORBITS = {"spec": {"network": {"ring": {"width": "5", "height": "4", "ports": [
+    {"name": "in", "side": "south", "offset": "1", "size": "1"}]}}, "start": {"slope": "3/2"}},
+    "period": 16}
+
+
+def test_network_orbits_are_the_same_on_the_cli_and_over_http(client, cli):
+    status, out = cli(["orbits", "-", "--period", "16"], ORBITS["spec"])
+    assert status == 0, out
+    r = client.post("/v1/network/orbits", json=ORBITS)
+    assert r.status_code == 200, r.text
+    got = r.json()
+    assert got == json.loads(out)
+    assert got["verdict"] == "refuted"
+    assert got["orbit"]["period"] == 16
+    replay = client.post("/v1/network/decide", json=got["orbit"]["spec"]).json()
+    assert (replay["outcome"], replay["period"]) == ("trapped", 16)
+    bad = {**ORBITS, "spec": {**ORBITS["spec"], "start": {"slope": "sqrt(2)"}}}
+    r = client.post("/v1/network/orbits", json=bad)
+    assert r.status_code == 422
+    assert r.json()["error"]["field"] == "spec.start.slope"
+    r = client.post("/v1/orbits", json=ORBITS)
+    assert r.status_code == 422
+    assert "POST /v1/network/orbits" in r.json()["error"]["message"]
