@@ -284,6 +284,11 @@ class NetworkAnswer(BaseModel):
     budget: dict[str, int] | None = Field(default=None, description="the budget that ran out "
                                           "(undecided)")
     trace: list[list[str]] | None = Field(default=None, description="bounce points, with trace")
+    periodic: bool | None = Field(default=None, description="false: trapped forever without "
+                                  "a period (an irrational slope in a component with no "
+                                  "opening), with the argument under proof")
+    proof: str | None = Field(default=None, description="the argument the code checked for "
+                                                        "a trapped start without a period")
 
 
 class NetworkBatchAnswer(BaseModel):

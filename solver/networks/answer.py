@@ -17,7 +17,9 @@ def network_decision_json(d: NetworkDecision) -> dict[str, Any]:
     ``itinerary`` lists the cells visited (1-based, docs/networks.md).  A longer one
     than ``ITINERARY_CAP`` legs is null, with ``itinerary_length`` (``crossings + 1``)
     and ``itinerary_head``, its first legs.  ``period`` and ``budget`` are added as for
-    a chain, and ``trace`` (the first bounce points) when asked for.
+    a chain, and ``trace`` (the first bounce points) when asked for.  A start trapped
+    without a period (an irrational slope in a component with no opening) has
+    ``periodic: false`` and the checked argument under ``proof``.
     """
     out: dict[str, Any] = {
         "outcome": d.outcome.value,
@@ -36,6 +38,9 @@ def network_decision_json(d: NetworkDecision) -> dict[str, Any]:
         out["period"] = d.period
     if d.budget is not None:
         out["budget"] = d.budget
+    if d.proof is not None:
+        out["periodic"] = False
+        out["proof"] = d.proof
     if d.trace is not None:
         out["trace"] = [[to_text(c) for c in p] for p in d.trace]
     return out

@@ -43,7 +43,9 @@ sections, which is invertible.
   event state answers ``trapped``, with the bounces of one period.
 * An irrational ``a`` has no such bound; the loop stops at an event budget and answers
   ``undecided``, naming the budget (docs/networks.md states why, from an opening, the
-  true answer is never ``trapped``).
+  true answer is never ``trapped``).  A free start whose component of cells has no
+  opening is instead answered ``trapped`` at once, with no period and the argument
+  under ``proof`` (:func:`sealed_trap` checks its three conditions).
 """
 
 from __future__ import annotations
@@ -64,8 +66,8 @@ from solver.networks.model import Network
 from solver.numbers.exact import Algebraic, Number, as_rational
 from solver.symbolic import Affine
 
-__all__ = ["DEFAULT_BUDGET", "ITINERARY_CAP", "NetworkDecision", "OpeningStart", "event_bound",
-           "run_network"]
+__all__ = ["DEFAULT_BUDGET", "ITINERARY_CAP", "SEALED", "NetworkDecision", "OpeningStart",
+           "event_bound", "run_network", "sealed_trap"]
 
 DEFAULT_BUDGET = 100_000
 ITINERARY_CAP = 10_000   # legs kept: the first cell and the cells entered after it
@@ -101,6 +103,7 @@ class NetworkDecision:
     budget: dict[str, int] | None = None
     signs: tuple[int, int] | None = None   # the velocity's signs on leaving by an opening
     trace: tuple[tuple[Number, Number], ...] | None = None   # bounce points, with trace_cap
+    proof: str | None = None   # trapped without a period: the argument the code checked
 
 
 def event_bound(net: Network, cells: Sequence[Cell], a: mpq, *denominators: int) -> int:
@@ -174,6 +177,11 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
     cells = cells_of(net)
     c, x, y, sx, sy, a = _initial_state(net, cells, start)
     rational = not isinstance(a, Algebraic)
+    if isinstance(start, FreeStart) and not rational:
+        proof = sealed_trap(cells, c, x, y, a)
+        if proof is not None:
+            return NetworkDecision(Outcome.TRAPPED, 0, None, None, 0, (c + 1,), proof=proof,
+                                   trace=() if trace_cap is not None else None)
     symbolic = isinstance(start, OpeningStart) and type(start.offset) is Affine
     is_corner = (partial(_symbolic_corner, net.corners, *net.corner_lines) if symbolic
                  else partial(_is_corner, net.corners))
@@ -288,6 +296,46 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
             return NetworkDecision(Outcome.UNDECIDED, walk.bounces, None, None,
                                    walk.crossings, tuple(walk.itinerary),
                                    budget={"events": limit}, trace=walk.trace())
+
+
+SEALED = ("trapped forever, not periodic: the start's component of cells (joined by "
+          "portals) has no opening, so no opening is ever reached; the slope |vx|/|vy| is "
+          "irrational and the start point rational, so the unfolded path, which meets a "
+          "rational height only at rational vertical travel s and then has horizontal "
+          "travel a*s irrational unless s = 0, meets no corner (a rational point) and never "
+          "comes back to its start state")
+
+
+def sealed_trap(cells: Sequence[Cell], c: int, x: Number, y: Number, a: Number) -> str | None:
+    """The proof that a free start is trapped forever without a period, or None.
+
+    It holds when all three are checked: the component of cell ``c`` in the portal graph
+    holds no opening piece and no opening side (the robot moves continuously inside
+    ``P``, and from one cell to another only through a portal, since a cell's sides are
+    walls or openings and a pinch point is a corner); ``a`` is irrational; and the start
+    point is rational.  Then the unfolded position after vertical travel ``s`` is
+    ``(±(x + a s) + u, ±(y + s) + v)`` with ``u, v`` rational (reflections in rational
+    lines).  A corner is rational, so meeting one forces ``s`` rational and then
+    ``a s`` rational, so ``s = 0``: the start itself, which is interior.  The same
+    computation with the signs equal shows no state recurs: the orbit is not periodic.
+    """
+    if as_rational(a) is not None:
+        return None
+    if any(isinstance(v, Algebraic) and as_rational(v) is None for v in (x, y)):
+        return None
+    seen, stack = {c}, [c]
+    while stack:
+        cell = cells[stack.pop()]
+        if cell.left is not None or cell.right is not None:
+            return None
+        for edge in cell.edges:
+            for _, _, kind, target in edge:
+                if kind == OPENING:
+                    return None
+                if target not in seen:
+                    seen.add(target)  # type: ignore[arg-type]
+                    stack.append(target)  # type: ignore[arg-type]
+    return SEALED
 
 
 def _line_touches(cell: Cell, x: Number, sx: int, sy: int, d0: Number, ha: Number

@@ -105,3 +105,53 @@ def test_bad_orbit_queries_name_the_field(body, field):
     with pytest.raises(PipeError) as info:
         parse_query(body, kind="network_orbits")
     assert info.value.field == field
+
+
+def _decide(network, point, velocity):
+    from solver.answer import answer_json
+
+    return answer_json(parse_query({"network": network, "start": {"point": point,
+                                                                   "velocity": velocity}},
+                                   kind="network", options={"budget": 2000}))
+
+
+SEALED_OFF = {"rectangles": [["0", "0", "2", "1"], ["5", "0", "6", "1"]],
+              "openings": [{"name": "w", "from": ["0", "0"], "to": ["0", "1"]}]}
+
+
+def test_an_irrational_free_start_with_no_reachable_opening_is_trapped_by_proof():
+    sealed = _decide({"ring": {"width": "6", "height": "5"}}, ["1/4", "1/4"], ["sqrt(2)", 1])
+    assert sealed["outcome"] == "trapped"
+    assert sealed["periodic"] is False
+    assert "period" not in sealed
+    assert "no opening" in sealed["proof"]
+    # the component of the start decides, not the network: the far piece has an opening
+    far = _decide(SEALED_OFF, ["11/2", "1/2"], ["sqrt(3)", 1])
+    assert far["outcome"] == "trapped"
+    assert far["periodic"] is False
+    near = _decide(SEALED_OFF, ["1/2", "1/2"], ["sqrt(3)", 1])
+    assert (near["outcome"], near["opening"]) == ("exit", "w")
+    # with a port the same start leaves; at a rational slope the ring's orbit is periodic
+    port = {"ring": {"width": "6", "height": "5", "ports": [
+        {"name": "in", "side": "south", "offset": "1", "size": "1"}]}}
+    assert _decide(port, ["1/4", "1/4"], ["sqrt(2)", 1])["outcome"] == "exit"
+    periodic = _decide({"ring": {"width": "6", "height": "5"}}, ["1/4", "1/4"], [3, 2])
+    assert periodic["outcome"] == "trapped"
+    assert "proof" not in periodic
+    assert periodic["period"] > 0
+
+
+def test_the_sealed_argument_needs_an_irrational_slope():
+    """:func:`sealed_trap` proves nothing at a rational slope (there the orbit is
+    periodic and the engine finds its period)."""
+    from solver.networks.constructors import ring as make_ring
+    from solver.networks.engine import sealed_trap
+    from solver.numbers.exact import as_number, from_sympy
+    from solver.numbers.parse import parse_algebraic
+
+    net = make_ring(mpq(6), mpq(5))
+    a, field = from_sympy(parse_algebraic("sqrt(2)", field="a"), where="a")
+    cells = net.cells
+    assert sealed_trap(cells, 0, as_number(mpq(1, 4), field), as_number(mpq(1, 4), field),
+                       a) is not None
+    assert sealed_trap(cells, 0, mpq(1, 4), mpq(1, 4), mpq(3, 2)) is None
