@@ -87,8 +87,10 @@ def test_pipechain_decide_reads_networks(monkeypatch, capsys):
 
 
 def test_a_long_itinerary_keeps_its_head(monkeypatch):
-    """An irrational free start round a closed ring, with the cap lowered to 10 legs."""
+    """An irrational free start round a closed ring, with the cap lowered to 10 legs (and
+    the walk itself: the proof that a sealed component traps it is turned off)."""
     monkeypatch.setattr("solver.networks.engine.ITINERARY_CAP", 10)
+    monkeypatch.setattr("solver.networks.engine.sealed_trap", lambda *args: None)
     spec = {"network": {"ring": {"width": 5, "height": 4}},
             "start": {"point": ["1/2", "1/3"], "velocity": [1, "sqrt(2)"]}}
     got = answer_json(parse_query(spec, kind="network", options={"budget": 200}))
