@@ -155,3 +155,27 @@ def test_the_sealed_argument_needs_an_irrational_slope():
     assert sealed_trap(cells, 0, as_number(mpq(1, 4), field), as_number(mpq(1, 4), field),
                        a) is not None
     assert sealed_trap(cells, 0, mpq(1, 4), mpq(1, 4), mpq(3, 2)) is None
+
+
+@pytest.mark.parametrize("line", [27, 60])
+def test_a_chains_orbits_replay_in_the_chain_engine(line):
+    """Chains of tests/data/decide.jsonl built as networks: every orbit the search reports
+    is trapped with the same period in the chain engine, which shares no code with the
+    network engine's walk."""
+    import json
+    from pathlib import Path
+
+    from solver.engine import run
+    from solver.networks.constructors import from_chain
+    from solver.spec import parse_chain
+
+    text = (Path(__file__).parent.parent / "data" / "decide.jsonl").read_text()
+    spec = json.loads(text.splitlines()[line])["spec"]
+    chain = parse_chain(spec["chain"])
+    got = _search(from_chain(chain), spec["start"]["slope"])
+    assert got.verdict is Verdict.REFUTED
+    for orbit in got.orbits:
+        start = FreeStart(tuple(mpq(c) for c in orbit["point"]),
+                          tuple(mpq(c) for c in orbit["velocity"]))
+        d = run(chain, start)
+        assert (d.outcome, d.period) == (Outcome.TRAPPED, orbit["period"]), orbit
