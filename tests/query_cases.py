@@ -348,4 +348,14 @@ CASES: tuple[Case, ...] = (
          error=("start.opening", "must name an opening (one of: west, east, south)")),
     Case("unknown-option", "network_partition", {"network": {}, "start": {}}, {"trace": 3},
          error=("trace", "unknown option (allowed: budget)")),
+    # -- network_orbits (pipechain orbits on a network spec, docs/networks.md "Orbits") -----
+    Case("good", "network_orbits", {"spec": {"network": {"t_junction": {"bar": 5, "stem": 2}},
+                                             "start": {"slope": "3/2"}},
+                                    "period": 8, "budget": 50},
+         check=lambda q: q.period == 8 and q.runs == 50 and q.canonical["start"] == {
+             "slope": "3/2"}),
+    Case("period-zero", "network_orbits",
+         {"spec": {"network": {"t_junction": {"bar": 5, "stem": 2}}, "start": {"slope": "1"}},
+          "period": 0},
+         error=("period", "must be an integer in [1, 64] (got 0)")),
 )
