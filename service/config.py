@@ -24,7 +24,7 @@ variable                              meaning                             defaul
 ``PIPECHAIN_DECIDE_WORKERS``          worker processes for decisions      1
 ``PIPECHAIN_INLINE_THREADS``          server threads for quick calls      1
 ``PIPECHAIN_LOOP_CALL_S``             clock of a call on the event loop   0.002
-``PIPECHAIN_INLINE_DECIDE_S``         in-process clock of a decision      0.05
+``PIPECHAIN_INLINE_DECIDE_S``         in-process clock of a decision      0.002
 ``PIPECHAIN_PARSE_WALL_S``            in-process clock of a parse         2
 ``PIPECHAIN_DECIDE_WALL_S``           a decision's (a batch's) wall clock 10
 ``PIPECHAIN_MAX_ITINERARY``           itinerary legs in an HTTP answer    10000
@@ -56,7 +56,10 @@ Where a decision runs (:mod:`service.decisions`): parsed on the event loop withi
 the limit); then decided on the event loop within ``loop_call_s``, else in a server
 thread within ``inline_decide_s``; past that it moves to a decision worker (its own
 pool, so that Z3 and partitions never delay it) within ``decide_wall_s`` (504 past it).
-An irrational slope goes to the decision worker at once.
+An irrational slope goes to the decision worker at once.  Both in-process clocks of a
+decision are of CPU time and as short as a quick decision (2 ms): a thread of the server
+that computes holds the GIL, which the event loop then waits for (:mod:`service.inline`),
+so anything longer belongs in a worker process.
 
 The per-client limits (:mod:`service.limits`) count a client's synchronous requests in
 flight in one server process: decisions (``client_decides``) and calls that take a
@@ -105,7 +108,7 @@ class Settings:
     job_attempts: int = 3
     decide_workers: int = 1
     inline_threads: int = 1
-    inline_decide_s: float = 0.05
+    inline_decide_s: float = 0.002
     loop_call_s: float = 0.002
     parse_wall_s: float = 2.0
     decide_wall_s: float = 10.0

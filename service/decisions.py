@@ -6,9 +6,11 @@
   short one (``tan(pi/1000)``, twelve characters, takes minutes); past the clock the
   answer is a 422 :class:`~solver.errors.LimitReached` that names the limit.
 * :func:`decide_bounded`: a rational slope is decided on the event loop within
-  ``loop_call_s`` (:func:`decide_on_loop`, no thread hop: most decisions end there), else
-  in the in-process lane within ``inline_decide_s``; past it, and at once for an
-  irrational slope, in a decision worker within ``decide_wall_s`` (504 past it).  The
+  ``loop_call_s`` (:func:`loop_decision`, no thread hop: most decisions end there); one
+  that overran there, and at once an irrational slope, in a decision worker within
+  ``decide_wall_s`` (504 past it).  Only a decision that the loop did not take (it is
+  calm for a moment after an overrun) gets the in-process lane, within the same short
+  clock (``inline_decide_s``) of CPU time.  The
   answer is capped (:mod:`service.caps`), the caps named in it.
 * :func:`until_disconnected`: the work of a request is cancelled when its client goes
   away (the worker is killed, the inline thread interrupted).
@@ -32,7 +34,8 @@ from solver.answer import answer_json
 from solver.errors import LimitReached
 from solver.query import DecideQuery, Query, parse_query
 
-__all__ = ["ClientGone", "clamp_trace", "decide_bounded", "decide_on_loop", "parse_bounded",
+__all__ = ["OVERRAN", "ClientGone", "clamp_trace", "decide_bounded", "decide_on_loop",
+           "loop_decision", "parse_bounded",
            "until_disconnected"]
 
 T = TypeVar("T")
@@ -87,32 +90,52 @@ def clamp_trace(service: Service, options: dict[str, object]) -> int | None:
     return None
 
 
-def decide_on_loop(service: Service, query: DecideQuery, *, trace_asked: int | None = None
-                   ) -> dict[str, Any] | None:
+OVERRAN: Any = object()
+"""What :func:`loop_decision` answers when the decision overran the event loop's clock."""
+
+
+def loop_decision(service: Service, query: DecideQuery, *, trace_asked: int | None = None
+                  ) -> Any:
     """The capped decision of a rational ``query`` if it ends within ``loop_call_s`` on
-    the event loop's thread; else None (nothing is left running)."""
+    the event loop's thread; else :data:`OVERRAN` (it was tried: nothing is left
+    running), or :data:`~service.inline.NOT_ON_LOOP` (not tried: an irrational slope,
+    not the main thread, or the loop is calm after an overrun)."""
     if query.spec.field is not None:
-        return None
+        return NOT_ON_LOOP
     try:
         answer = on_loop(answer_json, query, seconds=service.settings.loop_call_s)
     except InlineOverrun:
-        return None
+        return OVERRAN
     if answer is NOT_ON_LOOP:
-        return None
+        return NOT_ON_LOOP
     return cap_decision(answer, service.caps, trace_asked=trace_asked,
                         trace_cap=service.settings.http_max_trace, whole=WHOLE)
 
 
+def decide_on_loop(service: Service, query: DecideQuery, *, trace_asked: int | None = None
+                   ) -> dict[str, Any] | None:
+    """:func:`loop_decision`'s answer, or None if there is none."""
+    answer = loop_decision(service, query, trace_asked=trace_asked)
+    return None if answer is OVERRAN or answer is NOT_ON_LOOP else answer  # type: ignore[no-any-return]
+
+
 async def decide_bounded(service: Service, query: DecideQuery, spec: object, *,
                          wall_s: float | None = None, trace_asked: int | None = None,
-                         loop_first: bool = True) -> dict[str, Any]:
-    """The capped decision of ``query``: in-process if quick, else in a decision worker
-    (``loop_first=False``: the caller has already tried :func:`decide_on_loop`)."""
-    quick = decide_on_loop(service, query, trace_asked=trace_asked) if loop_first else None
-    if quick is not None:
-        return quick
+                         on_loop_was: Any = None) -> dict[str, Any]:
+    """The capped decision of ``query``: in-process if quick, else in a decision worker.
+
+    ``on_loop_was``: what :func:`loop_decision` answered when the caller tried it (None:
+    not tried, so it is tried here).  A rational decision that overran the loop's clock
+    goes to the worker at once; one the loop did not take (it was calm) gets the same
+    clock in the lane (``inline_decide_s``, CPU time) first.  Nothing heavier runs in
+    the server process: its threads share the GIL with the event loop.
+    """
+    first = loop_decision(service, query, trace_asked=trace_asked) \
+        if on_loop_was is None else on_loop_was
+    if first is not OVERRAN and first is not NOT_ON_LOOP:
+        return first  # type: ignore[no-any-return]
     answer: dict[str, Any] | None = None
-    if query.spec.field is None:  # a rational slope: it always terminates, maybe late
+    if query.spec.field is None and first is NOT_ON_LOOP:  # rational: it terminates, maybe late
         with contextlib.suppress(InlineOverrun):
             answer = await service.inline.run(answer_json, query,
                                               seconds=service.settings.inline_decide_s)

@@ -13,9 +13,19 @@ thread is free again.  The caller sees :class:`InlineOverrun` and decides what f
 (the worker pool, or an error naming the limit).
 
 The lane has few threads on purpose (one by default): each holds the GIL while it
-computes, and the event loop (``/healthz`` and every quick request) must still get it
-every few milliseconds.  Measured with ten heavy decides at once on the shared 2-core
-machine: ``/healthz`` p99 was 159 ms with two lane threads and 13-33 ms with one.
+computes, and the event loop (``/healthz`` and every quick request) must get it back.
+A thread that wants the GIL waits for the holder for the switch interval (5 ms by
+default) each time, and the loop thread wants it again after every wait for I/O: a
+``/healthz`` request takes it several times, so a lane thread computing for 50 ms at a
+time (the earlier decision clock) put 10-30 ms on ``/healthz`` per request, and ten
+heavy decides, one after the other in the lane, half a second of that.  So (a) the
+clock of a call is of the lane thread's *CPU* time (``pthread_getcpuclockid``), like
+:func:`on_loop`'s, and a decision gets the loop's clock there too (``inline_decide_s``,
+2 ms): heavy work belongs in the worker processes, and the lane only catches the
+decisions that arrive while :func:`on_loop` is calm; (b) while a lane call runs, the
+switch interval is :data:`LANE_SWITCH_S` (0.5 ms), so the loop waits at most that for the
+GIL; the lane thread keeps about half of it, and a costly parse (``parse_wall_s``) is
+bounded by its own clock as before.
 
 Cheaper still is no hop at all: :func:`on_loop` runs a call on the event loop's own
 thread under a clock of a millisecond or two, checked by the interval timer
@@ -42,12 +52,16 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, TypeVar
 
-__all__ = ["NOT_ON_LOOP", "InlineLane", "InlineOverrun", "Overrun", "on_loop"]
+__all__ = ["LANE_SWITCH_S", "NOT_ON_LOOP", "InlineLane", "InlineOverrun", "Overrun", "on_loop"]
 
 T = TypeVar("T")
 
 _INTERRUPT_WAIT_S = 5.0  # how long a stop waits for the interrupted thread to unwind
 _REPEAT_S = 0.05  # how often the interrupt is raised again until the thread unwinds
+_MIN_WAIT_S = 0.0005  # the shortest wait of the watcher for CPU time still owed
+LANE_SWITCH_S = 0.0005
+"""The interpreter's switch interval while a lane call runs (``sys.setswitchinterval``): the
+longest the event loop's thread waits for the GIL that a lane thread holds."""
 
 
 class Overrun(BaseException):
@@ -69,8 +83,20 @@ class _Call:
         self.lock = threading.Lock()
         self.ident: int | None = None
         self.started: float | None = None
+        self.clock: int | None = None  # the lane thread's CPU clock
+        self.cpu0 = 0.0
+        self.cpu_s = 0.0  # CPU seconds the call took, once it has ended
         self.running = False
         self.interrupted = False
+
+    def cpu_used(self) -> float:
+        """CPU seconds of the call's thread since the call started (0 before)."""
+        if self.clock is None:
+            return 0.0
+        try:
+            return time.clock_gettime(self.clock) - self.cpu0
+        except OSError:  # the thread has ended
+            return self.cpu_s
 
     def interrupt(self) -> bool:
         """Raise :class:`Overrun` in the thread if the call still runs; True if raised.
@@ -94,6 +120,8 @@ def _body(call: _Call, fn: Callable[..., T], args: tuple[Any, ...]) -> tuple[boo
     try:
         with call.lock:
             call.ident = threading.get_ident()
+            call.clock = time.pthread_getcpuclockid(call.ident)
+            call.cpu0 = time.thread_time()
             call.started = time.monotonic()
             call.running = True
         try:
@@ -101,6 +129,7 @@ def _body(call: _Call, fn: Callable[..., T], args: tuple[Any, ...]) -> tuple[boo
         finally:
             with call.lock:
                 call.running = False
+                call.cpu_s = time.thread_time() - call.cpu0
         return True, result
     except Overrun:
         return False, None
@@ -128,25 +157,47 @@ class InlineLane:
         _quiet_overruns()
         self.threads = threads
         self._executor = ThreadPoolExecutor(max_workers=threads, thread_name_prefix=name)
-        self.counts = {"calls": 0, "overruns": 0}
+        self.counts: dict[str, float] = {"calls": 0, "overruns": 0, "cpu_ms": 0.0}
+        self._active = 0
+        self._switch = sys.getswitchinterval()
 
     async def run(self, fn: Callable[..., T], *args: Any, seconds: float) -> T:
-        """``fn(*args)`` in a lane thread within ``seconds`` of its start, or InlineOverrun.
+        """``fn(*args)`` in a lane thread within ``seconds`` of its CPU time, or InlineOverrun.
 
+        The clock counts from the call's start (waiting for a free thread is bounded by
+        the other calls' clocks); it is the lane thread's CPU time, and at most ``seconds
+        + WAIT_ALLOWANCE_S`` of wall-clock time (waiting for a core, or for the GIL).
         Exceptions of ``fn`` propagate.  Cancelling the awaiting coroutine interrupts the
         call too (and waits, briefly, for the thread to unwind).
         """
         loop = asyncio.get_running_loop()
         call = _Call()
         self.counts["calls"] += 1
-        fut = loop.run_in_executor(self._executor, _body, call, fn, args)
+        self._enter()
+        try:
+            fut = loop.run_in_executor(self._executor, _body, call, fn, args)
+            ok, result = await self._watch(call, fut, seconds)
+        finally:
+            self.counts["cpu_ms"] += round(1000 * call.cpu_s, 3)
+            self._leave()
+        if not ok:
+            raise InlineOverrun(seconds)
+        return result  # type: ignore[no-any-return]
+
+    async def _watch(self, call: _Call, fut: asyncio.Future[tuple[bool, Any]],
+                     seconds: float) -> tuple[bool, Any]:
+        """Wait for ``fut``; interrupt its call once it has had its clock (:meth:`run`)."""
         given_up = 0.0
         try:
             while True:
                 if call.started is None:
                     wait = seconds
                 else:
-                    wait = call.started + seconds - time.monotonic()
+                    now = time.monotonic()
+                    owed = seconds - call.cpu_used()
+                    left = call.started + seconds + WAIT_ALLOWANCE_S - now
+                    wait = max(call.started + seconds - now, min(owed, left))
+                    wait = max(wait, _MIN_WAIT_S) if wait > 0 else wait
                 if wait <= 0:
                     first = not call.interrupted
                     if call.interrupt() and first:
@@ -157,15 +208,24 @@ class InlineLane:
                     wait = _REPEAT_S
                 done, _ = await asyncio.wait({fut}, timeout=wait)
                 if done:
-                    break
+                    return fut.result()
         except asyncio.CancelledError:
             if not call.interrupt():
                 fut.cancel()  # not started yet: it never will
             raise
-        ok, result = fut.result()
-        if not ok:
-            raise InlineOverrun(seconds)
-        return result  # type: ignore[no-any-return]
+
+    def _enter(self) -> None:
+        """A call begins: the first lowers the switch interval to :data:`LANE_SWITCH_S`."""
+        self._active += 1
+        if self._active == 1:
+            self._switch = sys.getswitchinterval()
+            sys.setswitchinterval(min(self._switch, LANE_SWITCH_S))
+
+    def _leave(self) -> None:
+        """A call ends: the last puts the switch interval back."""
+        self._active -= 1
+        if self._active == 0:
+            sys.setswitchinterval(self._switch)
 
     def close(self) -> None:
         self._executor.shutdown(wait=False, cancel_futures=True)

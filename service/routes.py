@@ -8,9 +8,10 @@ Where each call runs:
 
 * every body is parsed in the server's in-process lane within ``parse_wall_s``
   (:func:`service.decisions.parse_bounded`; a 422 naming the limit past it);
-* ``/v1/decide`` and ``/v1/decide:batch``: a rational slope is decided in the in-process
-  lane within ``inline_decide_s``, then, if it needs longer, in a decision worker (its own
-  pool) within ``decide_wall_s``; an irrational slope goes to the decision worker at once.
+* ``/v1/decide`` and ``/v1/decide:batch``: a rational slope is decided on the event loop
+  within ``loop_call_s`` (or, the loop being calm, in the in-process lane within
+  ``inline_decide_s``), then, if it needs longer, in a decision worker (its own pool)
+  within ``decide_wall_s``; an irrational slope goes to the decision worker at once.
   Answers are capped (:mod:`service.caps`), and the work stops when the client goes away.
   A batch has one wall clock (``decide_wall_s``) and one size cap (``max_batch_bytes``):
   a spec past either gets an error in its place that names it.
@@ -45,9 +46,10 @@ from service.answers import (
 from service.caps import batch_overflow, json_size
 from service.claims import EXAMPLE_SLUGS, resolve, slug
 from service.decisions import (
+    OVERRAN,
     clamp_trace,
     decide_bounded,
-    decide_on_loop,
+    loop_decision,
     parse_bounded,
     until_disconnected,
 )
@@ -61,7 +63,7 @@ from service.errors import (
 )
 from service.exactjson import ExactRoute
 from service.facade import Service
-from service.inline import LOOP_COUNTS
+from service.inline import LOOP_COUNTS, NOT_ON_LOOP
 from service.limits import E429_DECIDES, E429_QUERIES
 from service.models import (
     FIVE_SEGMENTS,
@@ -218,10 +220,11 @@ async def decide_one(spec: Annotated[SpecIn, Body(examples=[FIVE_SEGMENTS])], re
     """The same JSON as ``pipechain decide``: outcome, bounces, the exact point ``at``."""
     query, body, asked = parsed
     service = _service(request)
-    answer = decide_on_loop(service, query, trace_asked=asked)  # no task, no thread hop
-    if answer is None:
-        answer = await until_disconnected(
-            request, decide_bounded(service, query, body, trace_asked=asked, loop_first=False))
+    first = loop_decision(service, query, trace_asked=asked)  # no task, no thread hop
+    if first is not OVERRAN and first is not NOT_ON_LOOP:
+        return JSONResponse(first)
+    answer = await until_disconnected(
+        request, decide_bounded(service, query, body, trace_asked=asked, on_loop_was=first))
     return JSONResponse(answer)
 
 

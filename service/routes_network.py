@@ -6,7 +6,7 @@ before the model, in the in-process lane within ``parse_wall_s``, so a fault is 
 with the CLI's field and message.  The limits are those of ``/v1/decide``:
 
 * a decision with a rational slope (always decided, docs/networks.md "The rational
-  bound") runs in the in-process lane within ``inline_decide_s``, then, if it needs
+  bound") runs in the in-process lane within ``inline_decide_s`` (2 ms of CPU), then, if it needs
   longer, in a decision worker within ``decide_wall_s`` (504 past it); an irrational
   slope, bounded by ``budget`` events, goes to the decision worker at once.  The answer
   is capped (:mod:`service.caps`) and the work stops when the client goes away;

@@ -425,7 +425,7 @@ class WorkerPool:
         self._background: set[asyncio.Future[Any]] = set()
         self._orphans: list[_Worker] = []
         self._closed = False
-        self.counts = {"spawned": 0, "recycled": 0, "killed": 0, "crashed": 0,
+        self.counts = {"tasks": 0, "spawned": 0, "recycled": 0, "killed": 0, "crashed": 0,
                        "cancelled": 0}
 
     async def start(self) -> None:
@@ -497,6 +497,7 @@ class WorkerPool:
                 finally:
                     self._warming -= 1
             self._busy.add(worker)
+            self.counts["tasks"] += 1
             fut = loop.run_in_executor(self._threads, worker.call, message,
                                        deadline - loop.time(), wall_s)
             try:

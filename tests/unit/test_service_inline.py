@@ -4,12 +4,13 @@ name their cap."""
 from __future__ import annotations
 
 import asyncio
+import sys
 import time
 
 import pytest
 
 from service.caps import AnswerCaps, cap_decision
-from service.inline import InlineLane, InlineOverrun
+from service.inline import LANE_SWITCH_S, WAIT_ALLOWANCE_S, InlineLane, InlineOverrun
 
 
 def _spin(seconds: float) -> str:
@@ -66,6 +67,43 @@ def test_cancelling_the_caller_interrupts_the_thread():
         lane.close()
     assert out == "done"
     assert waited < 2
+
+
+def test_the_clock_is_of_cpu_time_and_the_cpu_is_counted():
+    """A call that waits (here: sleeps) past its clock, within the allowance, is not its
+    work and ends; a call that computes past its clock is stopped, its CPU counted."""
+    lane = InlineLane(threads=1)
+
+    async def go():
+        slept = await lane.run(time.sleep, WAIT_ALLOWANCE_S / 5, seconds=0.002)
+        with pytest.raises(InlineOverrun):
+            await lane.run(_spin, 3600, seconds=0.02)
+        return slept
+
+    try:
+        assert asyncio.run(go()) is None
+    finally:
+        lane.close()
+    assert lane.counts["overruns"] == 1
+    assert 0 < lane.counts["cpu_ms"] < 2000  # at most its clock, less when it waited
+
+
+def test_a_lane_call_lowers_the_switch_interval_and_the_last_puts_it_back():
+    """The event loop waits at most LANE_SWITCH_S for the GIL that a lane thread holds."""
+    lane = InlineLane(threads=1)
+    before = sys.getswitchinterval()
+    seen = []
+
+    async def go():
+        await asyncio.gather(lane.run(lambda: seen.append(sys.getswitchinterval()), seconds=5),
+                             lane.run(_spin, 0.01, seconds=5))
+
+    try:
+        asyncio.run(go())
+    finally:
+        lane.close()
+    assert seen == [pytest.approx(min(before, LANE_SWITCH_S))]
+    assert sys.getswitchinterval() == pytest.approx(before)
 
 
 def test_a_long_itinerary_is_cut_and_names_its_cap():
