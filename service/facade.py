@@ -3,7 +3,8 @@
 Two pools, so that heavy work never delays a decision: ``pool`` runs Z3 queries,
 partitions, pictures, claims and jobs; ``decide_pool`` runs only the decisions that left
 the server process (an irrational slope, or a rational one that overran the event loop's
-clock, ``loop_call_s``, or the lane's, ``inline_decide_s``).  ``inline`` is the in-process lane itself (:mod:`service.inline`).
+clock, ``loop_call_s``, or the lane's, ``inline_decide_s``).  ``inline`` is the
+in-process lane itself (:mod:`service.inline`).
 
 :meth:`Service.answer` is the path of every synchronous pool-backed call: the store first
 (a repeated query is served from it), then a worker within the synchronous wall clock
