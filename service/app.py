@@ -25,7 +25,6 @@ from service.errors import install_handlers
 from service.facade import Service
 from service.hygiene import Hygiene, allowed_methods
 from service.limits import ClientLimits
-from service.malloc import limit_arenas
 from service.models import JOB_KINDS, MAX_BATCH
 from service.quick import QuickDecide
 from service.routes import router
@@ -92,7 +91,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         sys.setswitchinterval(SWITCH_INTERVAL_S)
-        limit_arenas()  # before the service starts its threads (service.malloc)
         service = await Service.start(chosen)
         app.state.service = service
         if gc.get_freeze_count() == 0:  # once a process (a test process starts many apps)
