@@ -14,11 +14,11 @@ thread is free again.  The caller sees :class:`InlineOverrun` and decides what f
 
 The lane has few threads on purpose (one by default): each holds the GIL while it
 computes, and the event loop (``/healthz`` and every quick request) must get it back.
-A thread that wants the GIL waits for the holder for the switch interval (5 ms by
-default) each time, and the loop thread wants it again after every wait for I/O: a
-``/healthz`` request takes it several times, so a lane thread computing for 50 ms at a
-time (the earlier decision clock) put 10-30 ms on ``/healthz`` per request, and ten
-heavy decides, one after the other in the lane, half a second of that.  So (a) the
+A thread that wants the GIL waits for the holder for the switch interval (Python's
+5 ms, a server's 1 ms: :data:`service.app.SWITCH_INTERVAL_S`) each time, and the loop
+thread wants it again after every wait for I/O, several times a request: a lane thread
+computing for tens of milliseconds (the earlier decision clock was 50 ms of wall clock)
+delays every request the loop handles meanwhile by a few switch intervals.  So (a) the
 clock of a call is of the lane thread's *CPU* time (``pthread_getcpuclockid``), like
 :func:`on_loop`'s, and a decision gets the loop's clock there too (``inline_decide_s``,
 2 ms): heavy work belongs in the worker processes, and the lane only catches the
