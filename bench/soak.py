@@ -22,6 +22,15 @@ their workers, from ``/proc``) are summed, and the RSS of the server processes a
 status, and the samples' first, last and extreme values after a warm-up
 (``WARMUP_S``); memory is *flat* when the last fifth of the samples is within
 ``FLAT_RSS`` of the first fifth, file descriptors when within ``FLAT_FDS``.
+
+Measured (issue 11, 10 minutes each, the shared 2-core machine at a load average of
+6-10): the server processes' RSS (supervisor and two server processes) rose by about
+2 MiB/min for the first six or seven minutes and then stayed level: 288, 298, 300, 300
+MiB at 1, 6, 8 and 10 minutes (+4 % last fifth over first fifth), no request unanswered;
+with glibc's arenas capped at two (``mallopt(M_ARENA_MAX, 2)`` at start-up) the same
+curve (287, 300, 298, 301 MiB; +4 %), so the cap was not kept.  The workers' RSS rose
+by 20-23 % over the run (Z3 and the solver's caches in the long-lived workers, recycled
+after ``PIPECHAIN_WORKER_TASKS``), which is what ``rss_flat`` reports false for.
 """
 
 from __future__ import annotations
