@@ -29,8 +29,8 @@ Measured (issue 11, 10 minutes each, the shared 2-core machine at a load average
 MiB at 1, 6, 8 and 10 minutes (+4 % last fifth over first fifth), no request unanswered;
 with glibc's arenas capped at two (``mallopt(M_ARENA_MAX, 2)`` at start-up) the same
 curve (287, 300, 298, 301 MiB; +4 %), so the cap was not kept.  The workers' RSS rose
-by 20-23 % over the run (Z3 and the solver's caches in the long-lived workers, recycled
-after ``PIPECHAIN_WORKER_TASKS``), which is what ``rss_flat`` reports false for.
+by 20-23 % over the run (185 to about 400 MiB, cause not investigated), which is what
+``rss_flat`` reports false for.
 """
 
 from __future__ import annotations
