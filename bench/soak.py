@@ -28,9 +28,11 @@ Measured (issue 11, 10 minutes each, the shared 2-core machine at a load average
 2 MiB/min for the first six or seven minutes and then stayed level: 288, 298, 300, 300
 MiB at 1, 6, 8 and 10 minutes (+4 % last fifth over first fifth), no request unanswered;
 with glibc's arenas capped at two (``mallopt(M_ARENA_MAX, 2)`` at start-up) the same
-curve (287, 300, 298, 301 MiB; +4 %), so the cap was not kept.  The workers' RSS rose
-by 20-23 % over the run (185 to about 400 MiB, cause not investigated), which is what
-``rss_flat`` reports false for.
+curve (287, 300, 298, 301 MiB; +4 %), so the cap was not kept.  The workers' summed RSS
+still rose at 10 minutes (278 to 403 MiB from 1 minute on, +41 % last fifth over first;
+cause not investigated), which is what ``rss_flat`` reports false for; in the run before
+decisions left the in-process lane it rose from 288 to 350 MiB in the first 200 s and
+then stayed level, until an unrelated OOM kill on the machine restarted a server process.
 """
 
 from __future__ import annotations
