@@ -25,9 +25,11 @@ __all__ = ["E429_DECIDES", "E429_QUERIES", "RETRY_AFTER_S", "ClientLimits", "rou
 
 RETRY_AFTER_S = 1
 
-_DECIDES = {("POST", "/v1/decide"), ("POST", "/v1/decide:batch")}
+_DECIDES = {("POST", p) for p in ("/v1/decide", "/v1/decide:batch", "/v1/network/decide",
+                                  "/v1/network/decide:batch")}
 _QUERIES = {("POST", p) for p in ("/v1/partition", "/v1/prove", "/v1/orbits", "/v1/render",
-                                  "/v1/atlas", "/v1/guarantee")}
+                                  "/v1/atlas", "/v1/guarantee", "/v1/network/partition",
+                                  "/v1/network/orbits", "/v1/network/render")}
 
 
 def _too_many_response(what: str, variable: str) -> dict[int | str, dict[str, Any]]:

@@ -43,6 +43,7 @@ from service.decisions import clamp_trace, parse_bounded, until_disconnected
 from service.errors import ERROR_RESPONSES, ErrorBody
 from service.facade import Service
 from service.inline import InlineOverrun
+from service.limits import E429_DECIDES, E429_QUERIES
 from service.models import MAX_BATCH
 from service.models_network import (
     NETWORK_EXAMPLE,
@@ -118,7 +119,8 @@ async def _decide(service: Service, query: NetworkDecideQuery, body: object, *,
 
 
 @router.post("/v1/network/decide", tags=["decide"], summary="Decide one start in a network",
-             responses={200: {"model": NetworkAnswer}, **ERROR_RESPONSES, **_E504})
+             responses={200: {"model": NetworkAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_DECIDES})
 async def network_decide(
     spec: Annotated[NetworkSpecIn, Body(examples=[NETWORK_EXAMPLE, RING_EXAMPLE])],
     request: Request, parsed: Annotated[Any, _parsed("network", ("budget", "trace"))],
@@ -134,7 +136,7 @@ async def network_decide(
 
 @router.post("/v1/network/decide:batch", tags=["decide"],
              summary=f"Decide up to {MAX_BATCH} network specs",
-             responses={200: {"model": NetworkBatchAnswer}, **ERROR_RESPONSES})
+             responses={200: {"model": NetworkBatchAnswer}, **ERROR_RESPONSES, **E429_DECIDES})
 async def network_decide_batch(
     specs: Annotated[list[Any], Body(
         max_length=MAX_BATCH, description=f"a JSON array of at most {MAX_BATCH} network "
@@ -164,7 +166,8 @@ async def network_decide_batch(
 
 @router.post("/v1/network/partition", tags=["queries"],
              summary="Partition the offsets of an opening by outcome and opening reached",
-             responses={200: {"model": NetworkPartitionAnswer}, **ERROR_RESPONSES, **_E504})
+             responses={200: {"model": NetworkPartitionAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_QUERIES})
 async def network_partition(
     spec: Annotated[NetworkHeightsSpecIn, Body(examples=[NETWORK_PARTITION_EXAMPLE])],
     request: Request, parsed: Annotated[Any, _parsed("network_partition", ("budget",))],
@@ -181,7 +184,8 @@ async def network_partition(
 
 @router.post("/v1/network/orbits", tags=["queries"],
              summary="Trapped periodic orbits of a network, by a complete search",
-             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504})
+             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_QUERIES})
 async def network_orbits(
     req: Annotated[NetworkOrbitsRequest, Body(examples=[NETWORK_ORBITS_EXAMPLE])],
     request: Request, parsed: Annotated[Any, _parsed("network_orbits")],
@@ -254,7 +258,7 @@ RenderTrace = Annotated[int, Query(ge=0, le=MAX_LIMITS.trace,
              responses={200: {"content": {"image/svg+xml": {"schema": {"type": "string"}}},
                               "description": "the network, its openings and corners, and the "
                                              "path from the start"},
-                        **ERROR_RESPONSES, **_E504})
+                        **ERROR_RESPONSES, **_E504, **E429_QUERIES})
 async def network_render(
     spec: Annotated[NetworkSpecIn, Body(examples=[NETWORK_EXAMPLE, RING_EXAMPLE])],
     request: Request, parsed: Annotated[Any, _parsed("network", ("budget", "trace"))],

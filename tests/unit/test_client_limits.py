@@ -60,3 +60,15 @@ def test_the_request_past_a_clients_limit_gets_429_with_retry_after():
         assert (await _call(app, _scope("/v1/decide", "10.0.0.1")))[0] == 200
 
     asyncio.run(main())
+
+
+def test_every_post_route_that_decides_or_takes_a_worker_is_limited():
+    """The network routes are limited like their chain counterparts (the jobs route has
+    its own quota, and GET routes other than claims are not limited)."""
+    from service.app import create_app
+    from service.limits import route_class
+
+    posts = {route.path for route in create_app().routes  # type: ignore[attr-defined]
+             if "POST" in getattr(route, "methods", ())}
+    unlimited = {p for p in posts if route_class("POST", p) is None}
+    assert unlimited == {p for p in posts if p.endswith("/jobs")}, unlimited
