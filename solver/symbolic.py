@@ -229,8 +229,9 @@ def run_symbolic(chain: Chain, validity: Validity, slope: Number, heading: str, 
     if not rational:
         from solver.symbolic_pairs import pair_heights, run_pairs
 
-        if pair_heights(slope, validity):   # degree >= 3, heights a + b/s: pairs of integers
-            return run_pairs(chain, validity, slope, heading, budget=budget)
+        heights = pair_heights(slope, validity)   # degree >= 3, heights a + b/s
+        if heights is not None:                   # pairs of integers
+            return run_pairs(chain, validity, slope, heading, budget=budget, heights=heights)
     field_ = None if rational else slope.field  # type: ignore[union-attr]
     one = as_number(1, field_)
     if rational:

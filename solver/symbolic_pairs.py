@@ -30,21 +30,26 @@ from solver.symbolic import Degenerate, Validity
 __all__ = ["pair_heights", "run_pairs"]
 
 
-def pair_heights(slope: Any, validity: Validity) -> bool:
-    """A slope of degree >= 3, and the representative and offsets of kind ``a + b/s``."""
-    return (isinstance(slope, Algebraic) and slope.field.degree >= 3
-            and all(height_pair(x, slope) is not None
-                    for x in (validity.sample, validity.dlo, validity.dhi)))
+def pair_heights(slope: Any, validity: Validity) -> list[tuple[Any, Any]] | None:
+    """For a slope of degree >= 3 whose representative and offsets are of kind ``a + b/s``,
+    their pairs ``(a, b)`` (for :func:`run_pairs`); else None."""
+    if not (isinstance(slope, Algebraic) and slope.field.degree >= 3):
+        return None
+    heights = [height_pair(x, slope) for x in (validity.sample, validity.dlo, validity.dhi)]
+    return None if None in heights else heights  # type: ignore[return-value]
 
 
 def run_pairs(chain: Chain, validity: Validity, slope: Any, heading: str, *,
-              budget: int) -> Decision:
+              budget: int, heights: list[tuple[Any, Any]] | None = None) -> Decision:
     """:func:`~solver.symbolic.run_symbolic` on pairs (module docstring): the same decision,
-    the same ``(lo, hi)``, the same :class:`~solver.symbolic.Degenerate`."""
+    the same ``(lo, hi)``, the same :class:`~solver.symbolic.Degenerate`; ``heights`` are
+    :func:`pair_heights`'s, when the caller has them."""
     s = slope
     t, big_s, big_t = slope_constants(s)
     kinds = ((big_t, t), (big_s, s))          # [unit_s]: B (unit 1) and A (unit s)
-    heights = [height_pair(x, s) for x in (validity.sample, validity.dlo, validity.dhi)]
+    if heights is None:
+        heights = pair_heights(s, validity)
+        assert heights is not None, "run_pairs needs heights a + b/s (pair_heights)"
     g_chain = chain.denominator_lcm
     m_ = math.lcm(g_chain, *(int(q.denominator) for h in heights for q in h))  # type: ignore[union-attr]
     f_ = m_ // g_chain

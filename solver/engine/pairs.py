@@ -73,12 +73,30 @@ def height_pair(y0: object, slope: Algebraic) -> tuple[mpq, mpq] | None:
     q = as_rational(y0)
     if q is not None:
         return q, mpq(0)
-    t = slope_constants(slope)[0]
-    tc, yc = t.coeffs, y0.coeffs
-    j = next(j for j in range(1, len(tc)) if tc[j])
+    tc, j = _inverse_coeffs(slope)
+    yc = y0.coeffs
     b = yc[j] / tc[j]
     a = yc[0] - b * tc[0]
-    return (a, b) if t * b + a == y0 else None
+    # y0 = a + b/s exactly when the power-basis coordinates agree (the basis is a basis)
+    if (len(yc) > len(tc) or any(y != b * c for y, c in zip(yc[1:], tc[1:]))
+            or any(b * c for c in tc[len(yc):])):
+        return None
+    return a, b
+
+
+_INVERSES: dict[int, tuple[Algebraic, list[mpq], int]] = {}
+
+
+def _inverse_coeffs(s: Algebraic) -> tuple[list[mpq], int]:
+    """The power-basis coordinates of ``1/s`` and the index ``j >= 1`` of its first
+    nonzero one, once per slope object (as :func:`slope_constants`)."""
+    hit = _INVERSES.get(id(s))
+    if hit is None or hit[0] is not s:
+        tc = list(slope_constants(s)[0].coeffs)
+        if len(_INVERSES) >= _MAX_CONSTANTS:
+            _INVERSES.clear()
+        hit = _INVERSES[id(s)] = (s, tc, next(j for j in range(1, len(tc)) if tc[j]))
+    return hit[1], hit[2]
 
 
 def pair_walkable(y0: object, slope: object) -> bool:
