@@ -137,6 +137,29 @@ class Encoding:
         last_end = i == self.chain.k - 1 and self.chain.exit == "end"
         return (CORRIDOR,) if last_end else (CORRIDOR, END)
 
+    def _landing(self, cur: State, nxt: State, i: int, sg: int, c: Any, w_arr: Any,
+                 ta_arr: Any, touched: Any, moving: Any, corner: Any, one: Any
+                 ) -> tuple[z3.BoolRef, z3.BoolRef]:
+        """The step's two endings at the corridor's end ``w_arr`` (``one`` is the width in
+        the encoding's units): ``stop`` at a corner, else ``go`` on (a wall bounce flips
+        the heading and counts one bounce) to the exit, the next junction, the entrance or
+        back through the previous junction."""
+        bounced = z3.And(moving, z3.Or(w_arr == 0, w_arr == one), z3.Not(corner))
+        ta_after = z3.If(bounced, -ta_arr, ta_arr)
+        b_after = cur.b + touched + z3.If(bounced, 1, 0)
+        u_t = c if sg > 0 else 0
+        stop = self._set(nxt, i, CORRIDOR, u_t, w_arr, sg, ta_arr, CORNER, cur.b + touched)
+        if sg > 0:
+            if i == self.chain.k - 1 and self.chain.exit == "end":
+                go = self._set(nxt, i, CORRIDOR, u_t, w_arr, sg, ta_after, EXIT, b_after)
+            else:
+                go = self._set(nxt, i, END, u_t, w_arr, sg, ta_after, RUN, b_after)
+        elif i == 0:
+            go = self._set(nxt, i, CORRIDOR, 0, w_arr, sg, ta_after, RETURNED, b_after)
+        else:
+            go = self._back(nxt, i, w_arr, ta_after, b_after)
+        return stop, go
+
     def _corridor(self, cur: State, nxt: State, i: int, sg: int, ta: int, last: Any, m: Any,
                   p: Any) -> z3.BoolRef:
         c = self._c(i)
@@ -156,20 +179,7 @@ class Encoding:
             if self._is_vertex(i, target, wv):
                 corner_here.append(w_arr == wv)
         corner = z3.And(moving, z3.Or(corner_here)) if corner_here else z3.BoolVal(False)
-        bounced = z3.And(moving, z3.Or(w_arr == 0, w_arr == 1), z3.Not(corner))
-        ta_after = z3.If(bounced, -ta_arr, ta_arr)
-        b_after = cur.b + touched + z3.If(bounced, 1, 0)
-        u_t = c if sg > 0 else 0
-        stop = self._set(nxt, i, CORRIDOR, u_t, w_arr, sg, ta_arr, CORNER, cur.b + touched)
-        if sg > 0:
-            if i == self.chain.k - 1 and self.chain.exit == "end":
-                go = self._set(nxt, i, CORRIDOR, u_t, w_arr, sg, ta_after, EXIT, b_after)
-            else:
-                go = self._set(nxt, i, END, u_t, w_arr, sg, ta_after, RUN, b_after)
-        elif i == 0:
-            go = self._set(nxt, i, CORRIDOR, 0, w_arr, sg, ta_after, RETURNED, b_after)
-        else:
-            go = self._back(nxt, i, w_arr, ta_after, b_after)
+        stop, go = self._landing(cur, nxt, i, sg, c, w_arr, ta_arr, touched, moving, corner, 1)
         return z3.And(z3.Implies(moving, z3.And(bracket, parity)), z3.If(corner, stop, go))
 
     def _end(self, cur: State, nxt: State, i: int, sg: int, ta: int) -> z3.BoolRef:

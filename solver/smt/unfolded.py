@@ -42,7 +42,6 @@ from solver.smt.encode import (
     CORRIDOR,
     END,
     EXIT,
-    RETURNED,
     RUN,
     Encoding,
     State,
@@ -149,20 +148,8 @@ class UnfoldedEncoding(Encoding):
         target = self._c_value(i) if sg > 0 else mpq(0)
         corner_here = [w_arr == wv * one for wv in (0, 1) if self._is_vertex(i, target, wv)]
         corner = z3.And(moving, z3.Or(corner_here)) if corner_here else z3.BoolVal(False)
-        bounced = z3.And(moving, z3.Or(w_arr == 0, w_arr == one), z3.Not(corner))
-        ta_after = z3.If(bounced, -ta_arr, ta_arr)
-        b_after = cur.b + touched + z3.If(bounced, 1, 0)
-        u_t = c if sg > 0 else 0
-        stop = self._set(nxt, i, CORRIDOR, u_t, w_arr, sg, ta_arr, CORNER, cur.b + touched)
-        if sg > 0:
-            if i == self.chain.k - 1 and self.chain.exit == "end":
-                go = self._set(nxt, i, CORRIDOR, u_t, w_arr, sg, ta_after, EXIT, b_after)
-            else:
-                go = self._set(nxt, i, END, u_t, w_arr, sg, ta_after, RUN, b_after)
-        elif i == 0:
-            go = self._set(nxt, i, CORRIDOR, 0, w_arr, sg, ta_after, RETURNED, b_after)
-        else:
-            go = self._back(nxt, i, w_arr, ta_after, b_after)
+        stop, go = self._landing(cur, nxt, i, sg, c, w_arr, ta_arr, touched, moving, corner,
+                                 one)
         # a step that does not move fixes last = 0 (it is used only when moving), so that a
         # search branching on the fold counts meets each step's one value
         return z3.And(z3.If(moving, z3.And(bracket, parity), last == 0),
