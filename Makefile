@@ -27,9 +27,11 @@ test: $(VENV_OK) browser
 # no processes spawned (service workers, CLI subprocesses, schemathesis, the viewer, Dask)
 # and nothing slow: the tests marked `processes` or `slow` are left to `make test`, and the
 # property tests draw a tenth of their examples (tests/budget.py); the schemathesis module
-# is left out whole, because collecting it (the schema's strategies) alone takes minutes
+# is left out whole, because collecting it (the schema's strategies) alone takes minutes;
+# two pytest-xdist workers share the modules out (a module stays on one worker, so its
+# module fixtures are built once)
 test-fast: $(VENV_OK)
-	PIPECHAIN_TEST_FAST=1 $(PY) -m pytest -m "not processes and not slow" \
+	PIPECHAIN_TEST_FAST=1 $(PY) -m pytest -m "not processes and not slow" -n 2 --dist loadscope \
 	  --ignore=tests/integration/test_service_schemathesis.py
 
 lint: $(VENV_OK)

@@ -3,6 +3,7 @@ and the guard of ``make test-fast`` against tests that start processes unmarked.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing.process
 import os
 import subprocess
@@ -17,6 +18,12 @@ settings.load_profile("ci" if os.environ.get("CI") else os.environ.get("HYPOTHES
 
 
 FORBID_PROCESSES = os.environ.get("PIPECHAIN_TEST_FAST") == "1"
+
+if FORBID_PROCESSES:
+    # matplotlib builds its font cache once per machine by running ``fc-list``; let that
+    # process start here, before any test, rather than inside the first test that draws
+    with contextlib.suppress(ImportError):
+        import matplotlib.font_manager  # noqa: F401
 
 
 class SpawnedAProcess(AssertionError):

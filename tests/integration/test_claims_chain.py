@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import itertools
 import random
-import time
 from fractions import Fraction
 
 import pytest
@@ -46,10 +45,7 @@ SAMPLE_Y0 = (*(mpq(n, 7) for n in range(1, 7)), mpq(2, 9), mpq(5, 11))
 
 @pytest.fixture(scope="module")
 def results():
-    start = time.perf_counter()
-    out = {i: run_claim(i) for i in IDS}
-    out["_seconds"] = time.perf_counter() - start
-    return out
+    return {i: run_claim(i) for i in IDS}
 
 
 def _checks(r):
@@ -103,7 +99,6 @@ def test_every_claim_is_registered_and_has_a_verdict(results):
         for c in _checks(r):
             assert c.verdict in tuple(Verdict)
             assert c.reason
-    assert results["_seconds"] < 60
 
 
 @pytest.mark.parametrize("claim_id", IDS)
