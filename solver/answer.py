@@ -23,6 +23,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from solver.engine import DEFAULT_BUDGET, Decision
+from solver.engine.blocks import itinerary_json
 from solver.engine.itinerary import Itinerary
 from solver.errors import PipeError
 from solver.numbers.exact import Number, to_text
@@ -50,7 +51,10 @@ def decision_json(d: Decision) -> dict[str, Any]:
     accelerated engine), ``itinerary`` is null and ``itinerary_runs``
     (``[[items, repetitions, shift], ...]``, an item a leg ``[segment, direction]`` or a
     nested run of the same shape; expanded and concatenated in order, docs/model.md)
-    with ``itinerary_length`` (the plain list's length) take its place.
+    with ``itinerary_length`` (the plain list's length) take its place, and with
+    ``itinerary_rules`` when shared blocks make it smaller (:mod:`solver.engine.blocks`:
+    a rule table, an item ``{"rule": i, "shift": s}`` standing for rule ``i``'s legs moved
+    by ``s``).
     A decision in a chain with circular joints has its own members (docs/joints.md).
     """
     if not isinstance(d, Decision):  # only then load the joints engine (balls, FLINT)
@@ -67,8 +71,7 @@ def decision_json(d: Decision) -> dict[str, Any]:
         else [[seg, way] for seg, way in d.itinerary],
     }
     if isinstance(d.itinerary, Itinerary):
-        out["itinerary_length"] = len(d.itinerary)
-        out["itinerary_runs"] = d.itinerary.runs_json()
+        out.update(itinerary_json(d.itinerary))
     if d.period is not None:
         out["period"] = d.period
     if d.budget is not None:

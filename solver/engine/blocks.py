@@ -1,0 +1,285 @@
+"""Shared blocks: a long itinerary as a straight-line program (a grammar of rules).
+
+The run form (:mod:`solver.engine.itinerary`) states a repeated *period* once; the
+itinerary of an irrational slope is quasi-periodic (Sturmian-like: no large powers),
+so runs barely compress it.  Here a repeated *sub-sequence* is stated once, as a rule,
+and referred to: ``{"rule": i, "shift": s}`` stands for rule ``i``'s legs with ``s``
+added to every segment number (a block of a staircase met again ``s`` pipes further on
+is the same rule).  Rule ``i``'s items are legs, runs and references to rules ``< i``
+only, so the expansion terminates (docs/model.md, "A long itinerary")::
+
+    def expand(items, rules, off=0):
+        for item in items:
+            if isinstance(item, dict):                       # {"rule": i, "shift": s}
+                yield from expand(rules[item["rule"]], rules, off + item["shift"])
+            elif isinstance(item[0], int):                   # a leg [segment, direction]
+                yield [item[0] + off, item[1]]
+            else:                                            # a run [items, m, shift]
+                for j in range(item[1]):
+                    yield from expand(item[0], rules, off + j * item[2])
+
+The construction (:func:`shared_blocks`) compresses after the fact, by
+*recompression* (Jeż, "Recompression: a simple and powerful technique for word
+equations", 2013; the grammar form in "Approximation of grammar-based compression via
+recompression", 2015), over the top-level items of the run form:
+
+1. **Relative symbols.**  Item ``t`` is written relative to the last segment of item
+   ``t - 1`` (``0`` before the first): its *shape* is the item with that segment
+   subtracted, and its *displacement* ``D`` is its own last segment in the shape.  The
+   expansion of the sequence is each shape expanded at the sum of the displacements
+   before it, so equal shapes are one symbol wherever they occur, whatever the shift.
+2. **Blocks.**  A maximal repetition ``a^k`` (``k >= 2``) of one symbol becomes the symbol
+   ``(a, k)``: the run ``[[a], k, D(a)]``, of displacement ``k * D(a)``.
+3. **Pairs.**  The symbols are split into a left set and a right set, greedily so that
+   at least half the adjacent pairs of distinct symbols counted so far fall from left to
+   right; every adjacent ``ab`` with ``a`` left and ``b`` right becomes the symbol
+   ``(a, b)``, of displacement ``D(a) + D(b)``.  Two such pairs never overlap (a symbol is
+   not both left and right), and whether ``ab`` is paired depends on ``a`` and ``b`` alone,
+   so equal sub-sequences are compressed alike except at their two ends: that local
+   consistency is what makes repeated sub-sequences share rules.
+4. Steps 2 and 3 repeat until one symbol is left.  Each round shortens the sequence by a
+   constant factor (a quarter of the pairs at least, by Jeż's argument), so there are
+   ``O(log n)`` rounds of ``O(n)`` work, and the grammar is within ``O(log n)`` of the
+   smallest one (Jeż 2015).  Sturmian and interval-exchange codings have grammars of
+   size ``O(log n)`` for bounded partial quotients (their substitutive structure).
+5. **Inlining.**  A symbol used once (counted through the symbols that are themselves
+   inlined) is written in place; only symbols used at least twice become rules.  Rules
+   are numbered in the order they were made, so a rule refers only to earlier ones.
+
+Exactness: every step replaces a sub-sequence of symbols by one symbol whose expansion
+(at the same offset) is that sub-sequence's, and inlining writes a symbol's expansion
+in place; the expansion of the answer is therefore the plain itinerary, always (checked
+against the reference engine in ``tests/property/test_blocks.py``).
+
+:func:`itinerary_json` chooses: the rule form only for an itinerary whose run form has
+more than ``SHARE_FROM`` items, and only when it is the smaller in compact JSON bytes
+(by a bound that spares writing the run form out).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator, Sequence
+from typing import Any
+
+from solver.engine.itinerary import Itinerary, Run
+
+__all__ = ["LEG_BYTES", "RUN_BYTES", "SHARE_FROM", "expand", "itinerary_json", "shared_blocks"]
+
+SHARE_FROM = 2_000
+"""Items (legs and runs, at every depth) of the run form up to which it is sent as it is."""
+
+LEG_BYTES, RUN_BYTES = 13, 7
+"""The fewest bytes of a leg and of a run's brackets and numbers in compact JSON."""
+
+_LEG, _RUN, _BLOCK, _PAIR = 0, 1, 2, 3
+
+
+class _Grammar:
+    """Symbols as integers; ``kind``, ``a``, ``b`` and ``disp`` per symbol.
+
+    A leg symbol has ``a`` the segment (relative) and ``b`` the direction; a run symbol
+    ``a`` its shape (a :class:`Run`); a block ``a`` the symbol and ``b`` the count; a
+    pair ``a`` and ``b`` its two symbols.
+    """
+
+    __slots__ = ("a", "b", "disp", "interned", "kind")
+
+    def __init__(self) -> None:
+        self.kind: list[int] = []
+        self.a: list[Any] = []
+        self.b: list[Any] = []
+        self.disp: list[int] = []
+        self.interned: dict[Any, int] = {}
+
+    def symbol(self, kind: int, a: Any, b: Any, disp: int, key: Any) -> int:
+        found = self.interned.get(key)
+        if found is not None:
+            return found
+        self.interned[key] = sym = len(self.kind)
+        self.kind.append(kind)
+        self.a.append(a)
+        self.b.append(b)
+        self.disp.append(disp)
+        return sym
+
+    def terminals(self, itinerary: Itinerary) -> list[int]:
+        """The top-level items as relative symbols (step 1)."""
+        seq: list[int] = []
+        prev = 0
+        for run in itinerary.runs:
+            items: Sequence[Any] = run.items if run.m == 1 else (run,)
+            for item in items:
+                if type(item) is tuple:
+                    seg, way = item
+                    seq.append(self.symbol(_LEG, seg - prev, way, seg - prev,
+                                           (seg - prev, way)))
+                    prev = seg
+                else:
+                    shape = item.shifted(-prev)
+                    key = ("run", json.dumps(shape.json(), separators=(",", ":")))
+                    seq.append(self.symbol(_RUN, shape, None, shape.last[0], key))
+                    prev = item.last[0]
+        return seq
+
+    def blocks(self, seq: list[int]) -> list[int]:
+        """Step 2: every maximal ``a^k``, ``k >= 2``, as the symbol ``(a, k)``."""
+        out: list[int] = []
+        n, i = len(seq), 0
+        while i < n:
+            a, j = seq[i], i + 1
+            while j < n and seq[j] == a:
+                j += 1
+            k = j - i
+            out.append(a if k == 1 else
+                       self.symbol(_BLOCK, a, k, k * self.disp[a], (_BLOCK, a, k)))
+            i = j
+        return out
+
+    def pairs(self, seq: list[int]) -> list[int]:
+        """Step 3: the pairs from the left set to the right set, each as one symbol."""
+        weight: dict[tuple[int, int], int] = {}
+        for ab in zip(seq, seq[1:]):
+            weight[ab] = weight.get(ab, 0) + 1
+        after: dict[int, list[tuple[int, int]]] = {}
+        before: dict[int, list[tuple[int, int]]] = {}
+        for (a, b), w in weight.items():
+            after.setdefault(a, []).append((b, w))
+            before.setdefault(b, []).append((a, w))
+        left: dict[int, bool] = {}          # symbol -> in the left set; in order of first use
+        for c in seq:
+            if c in left:
+                continue
+            gain_left = sum(w for x, w in after.get(c, ()) if left.get(x) is False)
+            gain_right = sum(w for x, w in before.get(c, ()) if left.get(x) is True)
+            left[c] = gain_left >= gain_right
+        forward = sum(w for (a, b), w in weight.items() if left[a] and not left[b])
+        backward = sum(w for (a, b), w in weight.items() if left[b] and not left[a])
+        if backward > forward:              # the other orientation pairs more
+            left = {c: not v for c, v in left.items()}
+        out: list[int] = []
+        n, i = len(seq), 0
+        while i < n:
+            a = seq[i]
+            if i + 1 < n and left[a] and not left[seq[i + 1]]:
+                b = seq[i + 1]
+                out.append(self.symbol(_PAIR, a, b, self.disp[a] + self.disp[b], (_PAIR, a, b)))
+                i += 2
+            else:
+                out.append(a)
+                i += 1
+        return out
+
+    def uses(self, top: Sequence[int]) -> list[int]:
+        """How many times each symbol is written: in ``top``, or in a rule (step 5).
+
+        A symbol is made after the symbols it holds, so going down the numbers meets a
+        symbol after every symbol that holds it.
+        """
+        count = [0] * len(self.kind)
+        for s in top:
+            count[s] += 1
+        for s in range(len(self.kind) - 1, -1, -1):
+            kind = self.kind[s]
+            if kind < _BLOCK:
+                continue
+            share = 1 if count[s] >= 2 else count[s]   # a rule is written once
+            count[self.a[s]] += share
+            if kind == _PAIR:
+                count[self.b[s]] += share
+        return count
+
+
+def shared_blocks(itinerary: Itinerary) -> tuple[list[list[Any]], list[list[Any]]]:
+    """``(runs, rules)``: the itinerary as one top-level run and its rule table.
+
+    ``runs`` is ``[[items, 1, 0]]``; an item is a leg, a run or ``{"rule": i, "shift": s}``
+    (module docstring); its expansion with ``rules`` is ``itinerary``'s legs.
+    """
+    g = _Grammar()
+    seq = g.terminals(itinerary)
+    while len(seq) > 1:
+        shorter = g.pairs(g.blocks(seq))
+        if len(shorter) == len(seq):        # not met (a round pairs a quarter at least)
+            break
+        seq = shorter
+    count = g.uses(seq)
+    index: dict[int, int] = {}
+    for s, c in enumerate(count):
+        if c >= 2 and g.kind[s] >= _BLOCK:
+            index[s] = len(index)
+    rules: list[list[Any]] = []
+
+    def write(s: int, off: int, out: list[Any], define: bool = False) -> None:
+        kind = g.kind[s]
+        if not define and s in index:
+            out.append({"rule": index[s], "shift": off})
+        elif kind == _LEG:
+            out.append([g.a[s] + off, g.b[s]])
+        elif kind == _RUN:
+            out.append(g.a[s].shifted(off).json())
+        elif kind == _BLOCK:
+            body: list[Any] = []
+            write(g.a[s], off, body)
+            out.append([body, g.b[s], g.disp[g.a[s]]])
+        else:
+            write(g.a[s], off, out)
+            write(g.b[s], off + g.disp[g.a[s]], out)
+
+    for s in index:                         # in the order made: a rule refers to earlier ones
+        body: list[Any] = []
+        write(s, 0, body, define=True)
+        rules.append(body)
+    items: list[Any] = []
+    off = 0
+    for s in seq:
+        write(s, off, items)
+        off += g.disp[s]
+    return [[items, 1, 0]], rules
+
+
+def expand(runs: Sequence[Any], rules: Sequence[Any] = (), off: int = 0
+           ) -> Iterator[tuple[int, str]]:
+    """The plain legs of ``runs`` (a list of items: legs, runs, rule references), lazily."""
+    for item in runs:
+        if isinstance(item, dict):
+            yield from expand(rules[item["rule"]], rules, off + item["shift"])
+        elif isinstance(item[0], int):
+            yield item[0] + off, item[1]
+        else:
+            for j in range(item[1]):
+                yield from expand(item[0], rules, off + j * item[2])
+
+
+def _counts(runs: Sequence[Run]) -> tuple[int, int]:
+    """``(legs, runs)``: the items of the run form, at every depth."""
+    legs = count = 0
+    for run in runs:
+        count += 1
+        for item in run.items:
+            if type(item) is tuple:
+                legs += 1
+            else:
+                more = _counts((item,))  # type: ignore[arg-type]
+                legs, count = legs + more[0], count + more[1]
+    return legs, count
+
+
+def itinerary_json(itinerary: Itinerary) -> dict[str, Any]:
+    """The answer's members for a long itinerary: ``itinerary_length``, ``itinerary_runs``
+    and, when shared blocks make it smaller, ``itinerary_rules`` (module docstring).
+
+    The rule form is taken for a run form of more than ``SHARE_FROM`` items (legs and
+    runs, at every depth) when its compact JSON is shorter than ``LEG_BYTES`` bytes per
+    leg and ``RUN_BYTES`` per run of the run form: each takes at least that many
+    (``[1,"forward"]``; ``[[`` and ``],2,0]`` around a run's items), so the rule form is
+    then the shorter, and the run form need not be written out to know it.
+    """
+    out: dict[str, Any] = {"itinerary_length": len(itinerary)}
+    legs, runs_count = _counts(itinerary.runs)
+    if legs + runs_count > SHARE_FROM:
+        runs, rules = shared_blocks(itinerary)
+        least = LEG_BYTES * legs + RUN_BYTES * runs_count
+        if len(json.dumps([runs, rules], separators=(",", ":"))) < least:
+            return {**out, "itinerary_runs": runs, "itinerary_rules": rules}
+    return {**out, "itinerary_runs": itinerary.runs_json()}
