@@ -68,8 +68,9 @@ def assert_same(chain, start, budget=100_000):
     assert tuple(got.itinerary) == ref.itinerary
     if isinstance(got.itinerary, Itinerary):
         # the served form: the nested runs of the JSON answer expand to the same legs
-        runs = decision_json(got)["itinerary_runs"]
-        assert [tuple(leg) for leg in expand_json(runs)] == list(ref.itinerary)
+        answer = decision_json(got)
+        runs, rules = answer["itinerary_runs"], answer.get("itinerary_rules", [])
+        assert [tuple(leg) for leg in expand_json(runs, rules=rules)] == list(ref.itinerary)
     return got, stats
 
 
@@ -196,16 +197,20 @@ def test_long_itinerary_is_run_length():
     assert list(itertools.islice(flat, 50)) == [list(leg) for leg in got.itinerary[:50]]
 
 
-def expand_json(runs, off=0):
-    """The plain legs of ``itinerary_runs`` as docs/model.md defines them (nested runs)."""
+def expand_json(runs, off=0, rules=()):
+    """The plain legs of ``itinerary_runs`` as docs/model.md defines them (nested runs,
+    and references ``{"rule": i, "shift": s}`` to ``itinerary_rules``)."""
     for items, m, shift in runs:
         for j in range(m):
             at = off + j * shift
             for item in items:
-                if isinstance(item[0], int):
+                if isinstance(item, dict):
+                    yield from expand_json([[rules[item["rule"]], 1, 0]],
+                                           at + item["shift"], rules)
+                elif isinstance(item[0], int):
                     yield [item[0] + at, item[1]]
                 else:
-                    yield from expand_json([item], at)
+                    yield from expand_json([item], at, rules)
 
 
 def test_nested_itinerary_stays_small():
