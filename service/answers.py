@@ -57,8 +57,14 @@ class DecisionAnswer(BaseModel):
                                          "(only when it is long)")
     itinerary_runs: list[list[Any]] | None = Field(
         default=None, description="the long itinerary as [[items...], repetitions, shift] "
-        "runs, an item a [segment, direction] leg or a nested run; repetition j adds "
-        "j * shift to the segments")
+        "runs, an item a [segment, direction] leg, a nested run or a reference "
+        '{"rule": i, "shift": s} to itinerary_rules; repetition j adds j * shift to the '
+        "segments (docs/model.md, \"A long itinerary\")")
+    itinerary_rules: list[list[Any]] | None = Field(
+        default=None, description="shared blocks of a long itinerary, when they make it "
+        'smaller: rule i is a list of items as in itinerary_runs; {"rule": i, "shift": s} '
+        "stands for rule i's legs with s added to every segment; a rule refers only to "
+        "rules before it")
     period: int | None = Field(default=None, description="bounces in one period (trapped)")
     budget: dict[str, int] | None = Field(default=None, description="the budget that ran out "
                                           "(undecided)")

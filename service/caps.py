@@ -9,6 +9,10 @@ cut is stated in the answer itself, naming the cap::
     "truncated": {"itinerary": {"kept": 10000, "total": 2041377,
                                 "limit": "PIPECHAIN_MAX_ITINERARY"}}
 
+A long itinerary comes in run or rule form (``itinerary_runs`` and ``itinerary_rules``,
+docs/model.md), whose size follows the repetitions, not the crossings; should even that
+not fit in ``max_answer_bytes``, both are null and the cut says so (``"kept": 0``, the
+``total`` being ``itinerary_length``, the limit ``PIPECHAIN_MAX_ANSWER_BYTES``).
 The outcome, ``bounces``, ``at`` and ``crossings`` are never cut: they are the decision.
 A batch answer stops at ``max_batch_bytes``: the specs after it get an error in their
 place that names the cap (:func:`batch_overflow`).
@@ -70,6 +74,12 @@ def cap_decision(answer: dict[str, Any], caps: AnswerCaps, *,
         out["itinerary"] = legs[:caps.max_itinerary]
         cut["itinerary"] = {"kept": caps.max_itinerary, "total": len(legs),
                             "limit": "PIPECHAIN_MAX_ITINERARY"}
+    if out.get("itinerary_runs") is not None and json_size(
+            {k: v for k, v in out.items() if k != "trace"}) > caps.max_answer_bytes:
+        out["itinerary_runs"] = None
+        out.pop("itinerary_rules", None)
+        cut["itinerary"] = {"kept": 0, "total": out.get("itinerary_length"),
+                            "limit": "PIPECHAIN_MAX_ANSWER_BYTES"}
     trace = out.get("trace")
     if isinstance(trace, list):
         rest = json_size({k: v for k, v in out.items() if k != "trace"}) + 64

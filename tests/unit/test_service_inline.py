@@ -116,6 +116,20 @@ def test_a_long_itinerary_is_cut_and_names_its_cap():
     assert (out["outcome"], out["bounces"], out["crossings"]) == ("exit", 9, 99)
 
 
+def test_a_compressed_itinerary_too_large_for_the_answer_bytes_is_cut():
+    rules = [[[j, "forward"], [j + 1, "backward"]] for j in range(5_000)]
+    answer = {"outcome": "exit", "bounces": 9, "at": ["1", "0"], "crossings": 99,
+              "itinerary": None, "itinerary_length": 123_456,
+              "itinerary_runs": [[[{"rule": 4_999, "shift": 1}], 1, 0]],
+              "itinerary_rules": rules}
+    assert cap_decision(answer, AnswerCaps(max_answer_bytes=1 << 20)) == answer
+    out = cap_decision(answer, AnswerCaps(max_answer_bytes=64 << 10))
+    assert out["itinerary_runs"] is None and "itinerary_rules" not in out
+    assert out["truncated"] == {"itinerary": {"kept": 0, "total": 123_456,
+                                              "limit": "PIPECHAIN_MAX_ANSWER_BYTES"}}
+    assert (out["outcome"], out["bounces"], out["crossings"]) == ("exit", 9, 99)
+
+
 def test_a_trace_is_cut_to_the_answer_bytes():
     answer = {"outcome": "exit", "bounces": 1, "at": ["1", "0"], "crossings": 0,
               "itinerary": [], "trace": [["1" * 60, "2" * 60]] * 10_000}
