@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic",
+MODULES = ["bench.engine", "bench.accelerate", "bench.answers", "bench.numbers", "bench.symbolic",
            "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
            "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
            "bench.atlas_vs_z3", "bench.certificates", "bench.prove_fixed_slope", "bench.networks",

@@ -58,6 +58,7 @@ more than ``SHARE_FROM`` items, and only when it is the smaller in compact JSON 
 
 from __future__ import annotations
 
+import itertools
 import json
 from collections.abc import Iterator, Sequence
 from typing import Any
@@ -139,7 +140,7 @@ class _Grammar:
     def pairs(self, seq: list[int]) -> list[int]:
         """Step 3: the pairs from the left set to the right set, each as one symbol."""
         weight: dict[tuple[int, int], int] = {}
-        for ab in zip(seq, seq[1:]):
+        for ab in itertools.pairwise(seq):
             weight[ab] = weight.get(ab, 0) + 1
         after: dict[int, list[tuple[int, int]]] = {}
         before: dict[int, list[tuple[int, int]]] = {}

@@ -50,7 +50,8 @@ def expand(items, rules, off=0):
 
 def assert_rules_expand(it: Itinerary, want) -> None:
     runs, rules = shared_blocks(it)
-    assert len(runs) == 1 and runs[0][1:] == [1, 0]
+    assert len(runs) == 1
+    assert runs[0][1:] == [1, 0]
     for i, rule in enumerate(rules):     # a rule refers to earlier rules only
         text = json.dumps(rule)
         assert all(f'"rule": {j},' not in text for j in range(i, len(rules)))
@@ -105,7 +106,7 @@ def test_rules_expand_to_the_reference_itinerary(chain, slope_expr, y0, heading)
 @settings(max_examples=examples(600), deadline=None)
 @given(st.integers(5, 400), st.sampled_from([(mpq(5, 2), mpq(3, 2)), (mpq(3, 2), mpq(3)),
                                               (mpq(2),), (mpq(2), mpq(3), mpq(5, 2))]),
-       st.sampled_from(SLOPES + ["1/7", "2/301", "13/5"]), st.booleans(),
+       st.sampled_from([*SLOPES, "1/7", "2/301", "13/5"]), st.booleans(),
        st.fractions(Fraction(1, 20), Fraction(19, 20), max_denominator=20),
        st.sampled_from(["up", "down"]))
 def test_long_staircases_expand(k, pattern, slope_text, zigzag, y0, heading):

@@ -60,9 +60,8 @@ def _fibonacci(n: int) -> str:
 def test_a_sturmian_word_has_a_logarithmic_grammar():
     """The Fibonacci word's letters as legs climbing a staircase (``a``: one pipe on, ``b``:
     one pipe on and back): 82,918 legs, 18 rules, the same legs."""
-    legs, seg = [], 0
-    for letter in _fibonacci(60_000):
-        seg += 1
+    legs = []
+    for seg, letter in enumerate(_fibonacci(60_000), start=1):
         legs.append((seg, F))
         if letter == "b":
             legs.append((seg, B))

@@ -124,7 +124,8 @@ def test_a_compressed_itinerary_too_large_for_the_answer_bytes_is_cut():
               "itinerary_rules": rules}
     assert cap_decision(answer, AnswerCaps(max_answer_bytes=1 << 20)) == answer
     out = cap_decision(answer, AnswerCaps(max_answer_bytes=64 << 10))
-    assert out["itinerary_runs"] is None and "itinerary_rules" not in out
+    assert out["itinerary_runs"] is None
+    assert "itinerary_rules" not in out
     assert out["truncated"] == {"itinerary": {"kept": 0, "total": 123_456,
                                               "limit": "PIPECHAIN_MAX_ANSWER_BYTES"}}
     assert (out["outcome"], out["bounces"], out["crossings"]) == ("exit", 9, 99)
