@@ -58,8 +58,10 @@ more than ``SHARE_FROM`` items, and only when it is the smaller in compact JSON 
 
 from __future__ import annotations
 
+import collections
 import itertools
 import json
+import operator
 from collections.abc import Iterator, Sequence
 from typing import Any
 
@@ -108,13 +110,16 @@ class _Grammar:
         """The top-level items as relative symbols (step 1)."""
         seq: list[int] = []
         prev = 0
+        interned = self.interned
         for run in itinerary.runs:
             items: Sequence[Any] = run.items if run.m == 1 else (run,)
             for item in items:
                 if type(item) is tuple:
                     seg, way = item
-                    seq.append(self.symbol(_LEG, seg - prev, way, seg - prev,
-                                           (seg - prev, way)))
+                    key = (seg - prev, way)
+                    sym = interned.get(key)
+                    seq.append(sym if sym is not None else
+                               self.symbol(_LEG, seg - prev, way, seg - prev, key))
                     prev = seg
                 else:
                     shape = item.shifted(-prev)
@@ -125,32 +130,27 @@ class _Grammar:
 
     def blocks(self, seq: list[int]) -> list[int]:
         """Step 2: every maximal ``a^k``, ``k >= 2``, as the symbol ``(a, k)``."""
-        out: list[int] = []
-        n, i = len(seq), 0
-        while i < n:
-            a, j = seq[i], i + 1
-            while j < n and seq[j] == a:
-                j += 1
-            k = j - i
-            out.append(a if k == 1 else
-                       self.symbol(_BLOCK, a, k, k * self.disp[a], (_BLOCK, a, k)))
-            i = j
-        return out
+        if not any(map(operator.eq, seq, seq[1:])):
+            return seq                      # no repetition (the common case, at C speed)
+        # the starts of the maximal repetitions, and the end
+        starts = [0, *(i for i, (x, y) in enumerate(itertools.pairwise(seq), 1) if x != y),
+                  len(seq)]
+        return [seq[i] if j - i == 1 else self.block(seq[i], j - i)
+                for i, j in itertools.pairwise(starts)]
+
+    def block(self, a: int, k: int) -> int:
+        return self.symbol(_BLOCK, a, k, k * self.disp[a], (_BLOCK, a, k))
 
     def pairs(self, seq: list[int]) -> list[int]:
         """Step 3: the pairs from the left set to the right set, each as one symbol."""
-        weight: dict[tuple[int, int], int] = {}
-        for ab in itertools.pairwise(seq):
-            weight[ab] = weight.get(ab, 0) + 1
+        weight = collections.Counter(itertools.pairwise(seq))
         after: dict[int, list[tuple[int, int]]] = {}
         before: dict[int, list[tuple[int, int]]] = {}
         for (a, b), w in weight.items():
             after.setdefault(a, []).append((b, w))
             before.setdefault(b, []).append((a, w))
         left: dict[int, bool] = {}          # symbol -> in the left set; in order of first use
-        for c in seq:
-            if c in left:
-                continue
+        for c in dict.fromkeys(seq):
             gain_left = sum(w for x, w in after.get(c, ()) if left.get(x) is False)
             gain_right = sum(w for x, w in before.get(c, ()) if left.get(x) is True)
             left[c] = gain_left >= gain_right
@@ -158,18 +158,16 @@ class _Grammar:
         backward = sum(w for (a, b), w in weight.items() if left[b] and not left[a])
         if backward > forward:              # the other orientation pairs more
             left = {c: not v for c, v in left.items()}
-        out: list[int] = []
-        n, i = len(seq), 0
-        while i < n:
-            a = seq[i]
-            if i + 1 < n and left[a] and not left[seq[i + 1]]:
-                b = seq[i + 1]
-                out.append(self.symbol(_PAIR, a, b, self.disp[a] + self.disp[b], (_PAIR, a, b)))
-                i += 2
-            else:
-                out.append(a)
-                i += 1
-        return out
+        disp = self.disp
+        made = {(a, b): self.symbol(_PAIR, a, b, disp[a] + disp[b], (_PAIR, a, b))
+                for a, b in weight if left[a] and not left[b]}
+        # pair[i]: the symbol of (seq[i], seq[i+1]) if it is paired; pairs never overlap,
+        # so item i is kept (as itself or as its pair) unless item i - 1 paired it
+        pair = [made.get(ab) for ab in itertools.pairwise(seq)]
+        pair.append(None)
+        return [a if p is None else p
+                for a, p, taken in zip(seq, pair, itertools.chain((None,), pair))
+                if taken is None]
 
     def uses(self, top: Sequence[int]) -> list[int]:
         """How many times each symbol is written: in ``top``, or in a rule (step 5).
