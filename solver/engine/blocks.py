@@ -6,17 +6,8 @@ so runs barely compress it.  Here a repeated *sub-sequence* is stated once, as a
 and referred to: ``{"rule": i, "shift": s}`` stands for rule ``i``'s legs with ``s``
 added to every segment number (a block of a staircase met again ``s`` pipes further on
 is the same rule).  Rule ``i``'s items are legs, runs and references to rules ``< i``
-only, so the expansion terminates (docs/model.md, "A long itinerary")::
-
-    def expand(items, rules, off=0):
-        for item in items:
-            if isinstance(item, dict):                       # {"rule": i, "shift": s}
-                yield from expand(rules[item["rule"]], rules, off + item["shift"])
-            elif isinstance(item[0], int):                   # a leg [segment, direction]
-                yield [item[0] + off, item[1]]
-            else:                                            # a run [items, m, shift]
-                for j in range(item[1]):
-                    yield from expand(item[0], rules, off + j * item[2])
+only, so the expansion terminates: :func:`expand` is the whole definition, in ten
+lines (docs/model.md, "A long itinerary", states it the same way).
 
 The construction (:func:`shared_blocks`) compresses after the fact, by
 *recompression* (Jeż, "Recompression: a simple and powerful technique for word
@@ -30,18 +21,21 @@ recompression", 2015), over the top-level items of the run form:
    before it, so equal shapes are one symbol wherever they occur, whatever the shift.
 2. **Blocks.**  A maximal repetition ``a^k`` (``k >= 2``) of one symbol becomes the symbol
    ``(a, k)``: the run ``[[a], k, D(a)]``, of displacement ``k * D(a)``.
-3. **Pairs.**  The symbols are split into a left set and a right set, greedily so that
-   at least half the adjacent pairs of distinct symbols counted so far fall from left to
-   right; every adjacent ``ab`` with ``a`` left and ``b`` right becomes the symbol
-   ``(a, b)``, of displacement ``D(a) + D(b)``.  Two such pairs never overlap (a symbol is
+3. **Pairs.**  The symbols are split into a left set and a right set, greedily (each,
+   in order of first use, opposite the heavier side among its neighbours already placed),
+   so that at least half the adjacent pairs are split, and oriented so that at least a
+   quarter of them fall from left to right; every adjacent ``ab`` with ``a`` left and
+   ``b`` right becomes the symbol ``(a, b)``, of displacement ``D(a) + D(b)``.  Two such pairs never overlap (a symbol is
    not both left and right), and whether ``ab`` is paired depends on ``a`` and ``b`` alone,
    so equal sub-sequences are compressed alike except at their two ends: that local
    consistency is what makes repeated sub-sequences share rules.
-4. Steps 2 and 3 repeat until one symbol is left.  Each round shortens the sequence by a
-   constant factor (a quarter of the pairs at least, by Jeż's argument), so there are
-   ``O(log n)`` rounds of ``O(n)`` work, and the grammar is within ``O(log n)`` of the
-   smallest one (Jeż 2015).  Sturmian and interval-exchange codings have grammars of
-   size ``O(log n)`` for bounded partial quotients (their substitutive structure).
+4. Steps 2 and 3 repeat until one symbol is left.  After step 2 no two neighbours are
+   equal, so each round shortens the sequence by a constant factor (an eighth at least:
+   a quarter of its pairs), hence ``O(log n)`` rounds of ``O(n)`` work; the grammar is
+   within a factor ``O(log n)`` of the smallest one (Jeż 2015).  Sturmian codings have
+   small grammars (about the logarithm of their length for bounded partial quotients:
+   their substitutive structure), so the rules stay few (``tests/unit/test_blocks.py``:
+   82,918 legs of the Fibonacci word, 18 rules).
 5. **Inlining.**  A symbol used once (counted through the symbols that are themselves
    inlined) is written in place; only symbols used at least twice become rules.  Rules
    are numbered in the order they were made, so a rule refers only to earlier ones.
@@ -144,16 +138,15 @@ class _Grammar:
     def pairs(self, seq: list[int]) -> list[int]:
         """Step 3: the pairs from the left set to the right set, each as one symbol."""
         weight = collections.Counter(itertools.pairwise(seq))
-        after: dict[int, list[tuple[int, int]]] = {}
-        before: dict[int, list[tuple[int, int]]] = {}
+        near: dict[int, list[tuple[int, int]]] = {}     # neighbours, either side
         for (a, b), w in weight.items():
-            after.setdefault(a, []).append((b, w))
-            before.setdefault(b, []).append((a, w))
+            near.setdefault(a, []).append((b, w))
+            near.setdefault(b, []).append((a, w))
         left: dict[int, bool] = {}          # symbol -> in the left set; in order of first use
-        for c in dict.fromkeys(seq):
-            gain_left = sum(w for x, w in after.get(c, ()) if left.get(x) is False)
-            gain_right = sum(w for x, w in before.get(c, ()) if left.get(x) is True)
-            left[c] = gain_left >= gain_right
+        for c in dict.fromkeys(seq):        # opposite the heavier side met so far: half of
+            to_left = sum(w for x, w in near.get(c, ()) if left.get(x) is True)  # all split
+            to_right = sum(w for x, w in near.get(c, ()) if left.get(x) is False)
+            left[c] = to_right >= to_left
         forward = sum(w for (a, b), w in weight.items() if left[a] and not left[b])
         backward = sum(w for (a, b), w in weight.items() if left[b] and not left[a])
         if backward > forward:              # the other orientation pairs more
