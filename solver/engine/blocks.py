@@ -22,16 +22,17 @@ recompression", 2015), over the top-level items of the run form:
 2. **Blocks.**  A maximal repetition ``a^k`` (``k >= 2``) of one symbol becomes the symbol
    ``(a, k)``: the run ``[[a], k, D(a)]``, of displacement ``k * D(a)``.
 3. **Pairs.**  The symbols are split into a left set and a right set, greedily (each,
-   in order of first use, opposite the heavier side among its neighbours already placed),
-   so that at least half the adjacent pairs are split, and oriented so that at least a
-   quarter of them fall from left to right; every adjacent ``ab`` with ``a`` left and
-   ``b`` right becomes the symbol ``(a, b)``, of displacement ``D(a) + D(b)``.  Two such pairs never overlap (a symbol is
-   not both left and right), and whether ``ab`` is paired depends on ``a`` and ``b`` alone,
-   so equal sub-sequences are compressed alike except at their two ends: that local
-   consistency is what makes repeated sub-sequences share rules.
+   in order of first use, opposite the heavier side among its neighbours already placed:
+   so at least half the adjacent pairs are split), and oriented so that at least a
+   quarter of the pairs fall from left to right; every adjacent ``ab`` with ``a`` left
+   and ``b`` right becomes the symbol ``(a, b)``, of displacement ``D(a) + D(b)``.  Two
+   such pairs never overlap (a symbol is not both left and right), and whether ``ab`` is
+   paired depends on ``a`` and ``b`` alone, so equal sub-sequences are compressed alike
+   except at their two ends: that local consistency is what makes repeated sub-sequences
+   share rules.
 4. Steps 2 and 3 repeat until one symbol is left.  After step 2 no two neighbours are
-   equal, so each round shortens the sequence by a constant factor (an eighth at least:
-   a quarter of its pairs), hence ``O(log n)`` rounds of ``O(n)`` work; the grammar is
+   equal, so each round replaces a quarter of the pairs at least and shortens the
+   sequence by about a quarter: ``O(log n)`` rounds of ``O(n)`` work; the grammar is
    within a factor ``O(log n)`` of the smallest one (Jeż 2015).  Sturmian codings have
    small grammars (about the logarithm of their length for bounded partial quotients:
    their substitutive structure), so the rules stay few (``tests/unit/test_blocks.py``:
