@@ -90,6 +90,22 @@ def test_decide_an_irrational_slope_in_a_worker_with_a_trace(client):
     assert r.json()["at"] == ["7*sqrt(2)/2", "0"]
 
 
+def test_a_long_irrational_itinerary_is_served_with_shared_blocks(client):
+    """A zigzag of 1,000 pipes at slope (1+sqrt(2))/100: 157,169 legs, 2.5 MB in run form,
+    about 11 KB with rules; the same answer as the CLI's, uncut."""
+    spec = {"chain": {"lengths": ["2"] * 1000,
+                      "turns": ["left" if j % 4 < 2 else "right" for j in range(999)]},
+            "start": {"y0": "1/2", "slope": "(1+sqrt(2))/100"}}
+    r = client.post("/v1/decide", json=spec)
+    assert r.status_code == 200
+    answer = r.json()
+    assert len(r.content) < 40_000
+    assert "truncated" not in answer
+    assert answer["itinerary"] is None
+    assert answer["itinerary_rules"]
+    assert answer == decision_json(decide(spec))
+
+
 def test_decide_options_are_validated(client):
     assert _error(client.post("/v1/decide", json=SPEC, params={"budget": 0}), 422)["field"] == \
         "budget"
