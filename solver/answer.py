@@ -23,8 +23,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from solver.engine import DEFAULT_BUDGET, Decision
-from solver.engine.blocks import itinerary_json
-from solver.engine.itinerary import Itinerary
+from solver.engine.blocks import itinerary_members
 from solver.errors import PipeError
 from solver.numbers.exact import Number, to_text
 from solver.partition import Partition, partition, partition_json
@@ -47,8 +46,8 @@ def decision_json(d: Decision) -> dict[str, Any]:
     """``{"outcome", "bounces", "at", "at_float", "crossings", "itinerary", ...}``.
 
     ``itinerary`` is the plain list of legs.  When it is long (more than
-    ``solver.engine.accelerate.FLAT_ITINERARY_MAX`` legs, only answers of the
-    accelerated engine), ``itinerary`` is null and ``itinerary_runs``
+    ``solver.engine.itinerary.FLAT_ITINERARY_MAX`` legs, from any engine: see
+    :func:`solver.engine.blocks.itinerary_members`), ``itinerary`` is null and ``itinerary_runs``
     (``[[items, repetitions, shift], ...]``, an item a leg ``[segment, direction]`` or a
     nested run of the same shape; expanded and concatenated in order, docs/model.md)
     with ``itinerary_length`` (the plain list's length) take its place, and with
@@ -67,11 +66,8 @@ def decision_json(d: Decision) -> dict[str, Any]:
         "at": point_json(d.at) if d.at is not None else None,
         "at_float": [float(d.at[0]), float(d.at[1])] if d.at is not None else None,
         "crossings": d.crossings,
-        "itinerary": None if isinstance(d.itinerary, Itinerary)
-        else [[seg, way] for seg, way in d.itinerary],
+        **itinerary_members(d.itinerary),
     }
-    if isinstance(d.itinerary, Itinerary):
-        out.update(itinerary_json(d.itinerary))
     if d.period is not None:
         out["period"] = d.period
     if d.budget is not None:

@@ -149,7 +149,7 @@ from typing import Any
 from gmpy2 import mpq
 
 from solver.engine import junction
-from solver.engine.itinerary import Itinerary, ItineraryBuilder, shifted
+from solver.engine.itinerary import FLAT_ITINERARY_MAX, Itinerary, ItineraryBuilder, shifted
 from solver.engine.memo import Learner
 from solver.engine.run import (
     CORRIDOR,
@@ -175,7 +175,6 @@ from solver.numbers.exact import Algebraic, Number, as_number
 
 __all__ = ["FLAT_ITINERARY_MAX", "accelerable", "run_accelerated"]
 
-FLAT_ITINERARY_MAX = 10_000     # longer itineraries stay in run-length form
 _WINDOW = 4096                  # the longest pattern (in crossings) looked for
 _CANDIDATES = 6                 # earlier occurrences of a discrete part tried as periods
 _WINDOW_STEPS = 256             # recorded steps between checks that the jumps pay

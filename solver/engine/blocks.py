@@ -60,9 +60,10 @@ import operator
 from collections.abc import Iterator, Sequence
 from typing import Any
 
-from solver.engine.itinerary import Itinerary, Run
+from solver.engine.itinerary import FLAT_ITINERARY_MAX, Itinerary, Leg, Run
 
-__all__ = ["LEG_BYTES", "RUN_BYTES", "SHARE_FROM", "expand", "itinerary_json", "shared_blocks"]
+__all__ = ["LEG_BYTES", "RUN_BYTES", "SHARE_FROM", "expand", "itinerary_json", "itinerary_members",
+           "shared_blocks"]
 
 SHARE_FROM = 2_000
 """Items (legs and runs, at every depth) of the run form up to which it is sent as it is."""
@@ -276,3 +277,18 @@ def itinerary_json(itinerary: Itinerary) -> dict[str, Any]:
         if len(json.dumps([runs, rules], separators=(",", ":"))) < least:
             return {**out, "itinerary_runs": runs, "itinerary_rules": rules}
     return {**out, "itinerary_runs": itinerary.runs_json()}
+
+
+def itinerary_members(legs: Sequence[Leg]) -> dict[str, Any]:
+    """The itinerary's members of a decision's JSON, from any engine.
+
+    ``{"itinerary": [[segment, direction], ...]}`` for at most ``FLAT_ITINERARY_MAX``
+    legs; a longer itinerary (the accelerated engine's :class:`Itinerary`, or a plain
+    tuple of the reference or joints engine) is ``{"itinerary": None}`` and the members
+    of :func:`itinerary_json`.
+    """
+    if not isinstance(legs, Itinerary):
+        if len(legs) <= FLAT_ITINERARY_MAX:
+            return {"itinerary": [[seg, way] for seg, way in legs]}
+        legs = Itinerary([Run(legs, 1, 0)])
+    return {"itinerary": None, **itinerary_json(legs)}

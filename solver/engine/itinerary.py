@@ -42,9 +42,13 @@ import bisect
 from collections.abc import Iterable, Iterator, Sequence
 from typing import Any, Union, overload
 
-__all__ = ["Itinerary", "ItineraryBuilder", "Leg", "Run", "shifted"]
+__all__ = ["FLAT_ITINERARY_MAX", "Itinerary", "ItineraryBuilder", "Leg", "Run", "shifted"]
 
 Leg = tuple[int, str]
+
+FLAT_ITINERARY_MAX = 10_000
+"""Legs of the longest itinerary sent as a plain list; a longer one is sent in run form
+(or rule form, :mod:`solver.engine.blocks`), whichever engine walked it."""
 
 
 class Run:

@@ -1,7 +1,9 @@
 """The JSON answer of a decision in a chain with joints.
 
 The members of a square chain's answer (``outcome``, ``bounces``, ``at``, ``at_float``,
-``crossings``, ``itinerary``), and: ``at_exact`` (true: ``at`` holds exact numbers;
+``crossings``, ``itinerary``, or for a long itinerary ``itinerary_length``,
+``itinerary_runs`` and ``itinerary_rules`` as :func:`solver.engine.blocks.itinerary_members`
+writes them), and: ``at_exact`` (true: ``at`` holds exact numbers;
 false: ``at`` holds the midpoints of certified balls, whose radii are in ``at_radius``),
 and ``precision`` (the bits of ball arithmetic that decided every comparison); with a
 trace, ``trace`` lists the bounce points, each printed as ``at`` is (exact text, or a
@@ -12,6 +14,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from solver.engine.blocks import itinerary_members
 from solver.joints.balls import ball, is_ball
 from solver.joints.engine import JointDecision
 from solver.numbers.exact import to_text
@@ -33,7 +36,7 @@ def joint_decision_json(d: JointDecision) -> dict[str, Any]:
         out["at_float"] = [float(b.mid()) for b in balls]
     out["at_exact"] = d.at_exact
     out["crossings"] = d.crossings
-    out["itinerary"] = [[seg, way] for seg, way in d.itinerary]
+    out.update(itinerary_members(d.itinerary))
     out["precision"] = d.precision
     if d.period is not None:
         out["period"] = d.period

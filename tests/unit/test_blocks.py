@@ -11,7 +11,7 @@ from gmpy2 import mpq
 
 from solver.answer import decision_json
 from solver.engine import EntranceStart, run
-from solver.engine.blocks import expand, itinerary_json, shared_blocks
+from solver.engine.blocks import expand, itinerary_json, itinerary_members, shared_blocks
 from solver.engine.itinerary import Itinerary, ItineraryBuilder, Run
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
@@ -102,3 +102,30 @@ def test_the_cube_root_staircase_answer_is_small():
     assert sum(1 for _ in legs) + 30 == answer["itinerary_length"] == len(got.itinerary)
     assert list(expand(answer["itinerary_runs"], answer["itinerary_rules"])) == \
         list(got.itinerary)
+
+
+def test_a_long_itinerary_of_the_reference_engine_is_sent_the_same_way():
+    """The step-by-step engine's plain tuple of 122,600 legs (the k=100 staircase at slope
+    1/1000) is not sent as a 1.7 MB list: the answer's shape does not depend on the engine."""
+    chain = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right" for j in range(99)],
+                        "end")
+    ref = run(chain, EntranceStart(mpq(1, 3), mpq(1, 1000), "up"), accelerate=False)
+    assert isinstance(ref.itinerary, tuple)
+    assert len(ref.itinerary) == 122_600
+    answer = decision_json(ref)
+    assert answer["itinerary"] is None
+    assert answer["itinerary_length"] == 122_600
+    assert len(json.dumps(answer)) < 20_000
+    assert list(expand(answer["itinerary_runs"], answer["itinerary_rules"])) == \
+        list(ref.itinerary)
+
+
+def test_itinerary_members_keep_short_lists_plain():
+    legs = tuple((j, F) for j in range(1, 10_001))
+    assert itinerary_members(legs) == {"itinerary": [[j, F] for j in range(1, 10_001)]}
+    longer = (*legs, (10_001, B))
+    out = itinerary_members(longer)
+    assert out["itinerary"] is None
+    assert out["itinerary_length"] == 10_001
+    assert list(expand(out["itinerary_runs"], out.get("itinerary_rules", []))) == \
+        list(longer)
