@@ -8,8 +8,10 @@
 ``runs_bytes`` is the decision's compact JSON with the itinerary in run form only (the
 answer before shared blocks), ``answer_bytes`` the answer as sent (``decision_json``:
 rules when they make it smaller, docs/model.md, "A long itinerary").  ``decide_s`` is the
-CPU time of the decision (``run``), ``blocks_s`` the time :func:`itinerary_json` adds (the
-compression and the choice, or the run form), and ``ratio`` the second over the first.
+CPU time of the decision (``run``), ``blocks_s`` the time :func:`itinerary_json` takes (the
+compression and the choice, or the run form), ``ratio`` the second over the first, and
+``runs_s`` the time the run form alone took to write (``runs_json``, what the answer cost
+before shared blocks, without dumping its bytes).
 A short itinerary (at most 10,000 legs) is sent as a plain list: both sizes are then equal.
 
 ``python -m bench answers`` runs it.
@@ -42,17 +44,20 @@ def _measure(chain: Chain, start: Any) -> dict[str, Any]:
     decide_s = time.process_time() - t0
     answer = decision_json(d)
     runs_bytes = answer_bytes = _compact(answer)
-    blocks_s = 0.0
+    blocks_s = runs_s = 0.0
     if isinstance(d.itinerary, Itinerary):
         t0 = time.process_time()
         itinerary_json(d.itinerary)
         blocks_s = time.process_time() - t0
-        plain = {**answer, "itinerary_runs": d.itinerary.runs_json()}
+        t0 = time.process_time()
+        runs = d.itinerary.runs_json()
+        runs_s = time.process_time() - t0
+        plain = {**answer, "itinerary_runs": runs}
         plain.pop("itinerary_rules", None)
         runs_bytes = _compact(plain)
     return {"outcome": d.outcome.value, "legs": len(d.itinerary), "runs_bytes": runs_bytes,
             "answer_bytes": answer_bytes, "rules": len(answer.get("itinerary_rules", ())),
-            "decide_s": decide_s, "blocks_s": blocks_s,
+            "decide_s": decide_s, "blocks_s": blocks_s, "runs_s": runs_s,
             "ratio": blocks_s / decide_s if decide_s else None}
 
 
@@ -82,6 +87,7 @@ def _algebraic_rows() -> list[dict[str, Any]]:
                              "runs_bytes": big["runs_bytes"],
                              "answer_bytes": big["answer_bytes"], "rules": big["rules"],
                              "decide_s": decide_s, "blocks_s": blocks_s,
+                             "runs_s": sum(r["runs_s"] for r in got),
                              "ratio": blocks_s / decide_s if decide_s else None})
     return rows
 
@@ -97,6 +103,7 @@ def main() -> None:
         "largest_answer_bytes": max(r["answer_bytes"] for r in rows),
         "decide_s": sum(r["decide_s"] for r in rows),
         "blocks_s": sum(r["blocks_s"] for r in rows),
+        "runs_s": sum(r["runs_s"] for r in rows),
         "worst_ratio": max((r["ratio"] or 0) for r in rows)}])
 
 
