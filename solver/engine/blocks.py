@@ -12,13 +12,17 @@ lines (docs/model.md, "A long itinerary", states it the same way).
 The construction (:func:`shared_blocks`) compresses after the fact, by
 *recompression* (Jeż, "Recompression: a simple and powerful technique for word
 equations", 2013; the grammar form in "Approximation of grammar-based compression via
-recompression", 2015), over the top-level items of the run form:
+recompression", 2015), over the items of the run form, at every depth:
 
 1. **Relative symbols.**  Item ``t`` is written relative to the last segment of item
    ``t - 1`` (``0`` before the first): its *shape* is the item with that segment
    subtracted, and its *displacement* ``D`` is its own last segment in the shape.  The
    expansion of the sequence is each shape expanded at the sum of the displacements
    before it, so equal shapes are one symbol wherever they occur, whatever the shift.
+   A run repeated ``m > 1`` times is one symbol ``(body, m, shift)``, its body (its
+   items, relative to the same segment) a sequence of its own: the top level and the
+   bodies are compressed together, one split of the symbols for all of them in step 3,
+   so that a block met in two runs (or in a run and outside) is one rule.
 2. **Blocks.**  A maximal repetition ``a^k`` (``k >= 2``) of one symbol becomes the symbol
    ``(a, k)``: the run ``[[a], k, D(a)]``, of displacement ``k * D(a)``.
 3. **Pairs.**  The symbols are split into a left set and a right set, greedily (each,
@@ -39,10 +43,12 @@ recompression", 2015), over the top-level items of the run form:
    82,918 legs of the Fibonacci word, 18 rules).
 5. **Inlining.**  A symbol used once (counted through the symbols that are themselves
    inlined) is written in place; only symbols used at least twice become rules.  Rules
-   are numbered in the order they were made, so a rule refers only to earlier ones.
+   are numbered in an order that puts a symbol after the symbols it holds (a depth-first
+   walk from the top level), so a rule refers only to earlier ones.
 
 Exactness: every step replaces a sub-sequence of symbols by one symbol whose expansion
-(at the same offset) is that sub-sequence's, and inlining writes a symbol's expansion
+(at the same offset) is that sub-sequence's (a run's body included, expanded at the
+run's offset plus ``j * shift`` in repetition ``j``), and inlining writes a symbol's expansion
 in place; the expansion of the answer is therefore the plain itinerary, always (checked
 against the reference engine in ``tests/property/test_blocks.py``).
 
@@ -78,11 +84,12 @@ class _Grammar:
     """Symbols as integers; ``kind``, ``a``, ``b`` and ``disp`` per symbol.
 
     A leg symbol has ``a`` the segment (relative) and ``b`` the direction; a run symbol
-    ``a`` its shape (a :class:`Run`); a block ``a`` the symbol and ``b`` the count; a
-    pair ``a`` and ``b`` its two symbols.
+    ``a`` the index of its body in ``bodies`` and ``b`` the pair ``(m, shift)``; a block
+    ``a`` the symbol and ``b`` the count; a pair ``a`` and ``b`` its two symbols.
+    ``bodies[0]`` is the itinerary's top level, the others the bodies of its runs.
     """
 
-    __slots__ = ("a", "b", "disp", "interned", "kind")
+    __slots__ = ("a", "b", "bodies", "disp", "interned", "kind")
 
     def __init__(self) -> None:
         self.kind: list[int] = []
@@ -90,6 +97,7 @@ class _Grammar:
         self.b: list[Any] = []
         self.disp: list[int] = []
         self.interned: dict[Any, int] = {}
+        self.bodies: list[list[int]] = [[]]
 
     def symbol(self, kind: int, a: Any, b: Any, disp: int, key: Any) -> int:
         found = self.interned.get(key)
@@ -102,27 +110,34 @@ class _Grammar:
         self.disp.append(disp)
         return sym
 
-    def terminals(self, itinerary: Itinerary) -> list[int]:
-        """The top-level items as relative symbols (step 1)."""
-        seq: list[int] = []
-        prev = 0
+    def terminals(self, items: Sequence[Any], prev: int, seq: list[int]) -> int:
+        """Append ``items`` to ``seq`` as relative symbols (step 1), the first relative to
+        segment ``prev``; return the last segment.  A run repeated once is its items; a
+        run repeated more is a symbol whose body (its items, relative to ``prev`` as
+        well) is a sequence of its own, compressed with the others."""
         interned = self.interned
-        for run in itinerary.runs:
-            items: Sequence[Any] = run.items if run.m == 1 else (run,)
-            for item in items:
-                if type(item) is tuple:
-                    seg, way = item
-                    key = (seg - prev, way)
-                    sym = interned.get(key)
-                    seq.append(sym if sym is not None else
-                               self.symbol(_LEG, seg - prev, way, seg - prev, key))
-                    prev = seg
-                else:
-                    shape = item.shifted(-prev)
-                    key = ("run", json.dumps(shape.json(), separators=(",", ":")))
-                    seq.append(self.symbol(_RUN, shape, None, shape.last[0], key))
-                    prev = item.last[0]
-        return seq
+        for item in items:
+            if type(item) is tuple:
+                seg, way = item
+                key = (seg - prev, way)
+                sym = interned.get(key)
+                seq.append(sym if sym is not None else
+                           self.symbol(_LEG, seg - prev, way, seg - prev, key))
+                prev = seg
+            elif item.m == 1:
+                prev = self.terminals(item.items, prev, seq)
+            else:
+                body: list[int] = []
+                self.terminals(item.items, prev, body)
+                shape = (_RUN, tuple(body), item.m, item.shift)
+                sym = interned.get(shape)
+                if sym is None:
+                    self.bodies.append(body)
+                    sym = self.symbol(_RUN, len(self.bodies) - 1, (item.m, item.shift),
+                                      item.last[0] - prev, shape)
+                seq.append(sym)
+                prev = item.last[0]
+        return prev
 
     def blocks(self, seq: list[int]) -> list[int]:
         """Step 2: every maximal ``a^k``, ``k >= 2``, as the symbol ``(a, k)``."""
@@ -137,16 +152,20 @@ class _Grammar:
     def block(self, a: int, k: int) -> int:
         return self.symbol(_BLOCK, a, k, k * self.disp[a], (_BLOCK, a, k))
 
-    def pairs(self, seq: list[int]) -> list[int]:
-        """Step 3: the pairs from the left set to the right set, each as one symbol."""
-        weight = collections.Counter(itertools.pairwise(seq))
+    def pairs(self, seqs: list[list[int]]) -> list[list[int]]:
+        """Step 3: the pairs from the left set to the right set, each as one symbol (one
+        split of the symbols for all the sequences, so that they share pairs)."""
+        weight: collections.Counter[tuple[int, int]] = collections.Counter()
+        for seq in seqs:
+            weight.update(itertools.pairwise(seq))
         near: dict[int, list[tuple[int, int]]] = {}     # neighbours, either side
         for (a, b), w in weight.items():
             near.setdefault(a, []).append((b, w))
             near.setdefault(b, []).append((a, w))
         left: dict[int, bool] = {}          # symbol -> in the left set; in order of first use
-        for c in dict.fromkeys(seq):        # opposite the heavier side met so far: half of
-            to_left = sum(w for x, w in near.get(c, ()) if left.get(x) is True)  # all split
+        for c in dict.fromkeys(itertools.chain.from_iterable(seqs)):
+            # opposite the heavier side met so far: half of all pairs are split
+            to_left = sum(w for x, w in near.get(c, ()) if left.get(x) is True)
             to_right = sum(w for x, w in near.get(c, ()) if left.get(x) is False)
             left[c] = to_right >= to_left
         forward = sum(w for (a, b), w in weight.items() if left[a] and not left[b])
@@ -156,31 +175,59 @@ class _Grammar:
         disp = self.disp
         made = {(a, b): self.symbol(_PAIR, a, b, disp[a] + disp[b], (_PAIR, a, b))
                 for a, b in weight if left[a] and not left[b]}
-        # pair[i]: the symbol of (seq[i], seq[i+1]) if it is paired; pairs never overlap,
-        # so item i is kept (as itself or as its pair) unless item i - 1 paired it
-        pair = [made.get(ab) for ab in itertools.pairwise(seq)]
-        pair.append(None)
-        return [a if p is None else p
-                for a, p, taken in zip(seq, pair, itertools.chain((None,), pair))
-                if taken is None]
+        out = []
+        for seq in seqs:
+            # pair[i]: the symbol of (seq[i], seq[i+1]) if it is paired; pairs never
+            # overlap, so item i is kept (as itself or its pair) unless item i - 1 paired it
+            pair = [made.get(ab) for ab in itertools.pairwise(seq)]
+            pair.append(None)
+            out.append([a if p is None else p
+                        for a, p, taken in zip(seq, pair, itertools.chain((None,), pair))
+                        if taken is None])
+        return out
 
-    def uses(self, top: Sequence[int]) -> list[int]:
-        """How many times each symbol is written: in ``top``, or in a rule (step 5).
+    def children(self, s: int) -> Sequence[int]:
+        kind = self.kind[s]
+        if kind == _LEG:
+            return ()
+        if kind == _RUN:
+            return self.bodies[self.a[s]]
+        if kind == _BLOCK:
+            return (self.a[s],)
+        return (self.a[s], self.b[s])
 
-        A symbol is made after the symbols it holds, so going down the numbers meets a
-        symbol after every symbol that holds it.
-        """
-        count = [0] * len(self.kind)
-        for s in top:
-            count[s] += 1
-        for s in range(len(self.kind) - 1, -1, -1):
-            kind = self.kind[s]
-            if kind < _BLOCK:
+    def order(self) -> list[int]:
+        """The symbols reached from the top level, each after the symbols it holds."""
+        done: set[int] = set()
+        out: list[int] = []
+        for root in self.bodies[0]:
+            if root in done:
                 continue
-            share = 1 if count[s] >= 2 else count[s]   # a rule is written once
-            count[self.a[s]] += share
-            if kind == _PAIR:
-                count[self.b[s]] += share
+            stack = [(root, iter(self.children(root)))]
+            done.add(root)
+            while stack:
+                s, rest = stack[-1]
+                for c in rest:
+                    if c not in done:
+                        done.add(c)
+                        stack.append((c, iter(self.children(c))))
+                        break
+                else:
+                    stack.pop()
+                    out.append(s)
+        return out
+
+    def uses(self, order: Sequence[int]) -> dict[int, int]:
+        """How many times each symbol is written: at the top level, or in a rule (step 5);
+        ``order`` puts a symbol after those it holds, so in reverse it meets a symbol
+        after every symbol that holds it."""
+        count: dict[int, int] = dict.fromkeys(order, 0)
+        for s in self.bodies[0]:
+            count[s] += 1
+        for s in reversed(order):
+            share = 1 if count[s] >= 2 and self.kind[s] != _LEG else count[s]
+            for c in self.children(s):          # a rule is written once
+                count[c] += share
         return count
 
 
@@ -191,16 +238,19 @@ def shared_blocks(itinerary: Itinerary) -> tuple[list[list[Any]], list[list[Any]
     (module docstring); its expansion with ``rules`` is ``itinerary``'s legs.
     """
     g = _Grammar()
-    seq = g.terminals(itinerary)
-    while len(seq) > 1:
-        shorter = g.pairs(g.blocks(seq))
-        if len(shorter) == len(seq):        # not met (a round pairs a quarter at least)
-            break
-        seq = shorter
-    count = g.uses(seq)
+    g.terminals(itinerary.runs, 0, g.bodies[0])
+    seqs = g.bodies
+    while any(len(seq) > 1 for seq in seqs):
+        shorter = g.pairs([g.blocks(seq) for seq in seqs])
+        if sum(map(len, shorter)) == sum(map(len, seqs)):   # not met: a round pairs a
+            break                                          # quarter of the pairs at least
+        seqs = shorter
+    g.bodies = seqs
+    order = g.order()
+    count = g.uses(order)
     index: dict[int, int] = {}
-    for s, c in enumerate(count):
-        if c >= 2 and g.kind[s] >= _BLOCK:
+    for s in order:                         # a rule refers only to rules before it
+        if count[s] >= 2 and g.kind[s] != _LEG:
             index[s] = len(index)
     rules: list[list[Any]] = []
 
@@ -211,25 +261,26 @@ def shared_blocks(itinerary: Itinerary) -> tuple[list[list[Any]], list[list[Any]
         elif kind == _LEG:
             out.append([g.a[s] + off, g.b[s]])
         elif kind == _RUN:
-            out.append(g.a[s].shifted(off).json())
+            m, shift = g.b[s]
+            out.append([write_all(g.bodies[g.a[s]], off), m, shift])
         elif kind == _BLOCK:
-            body: list[Any] = []
-            write(g.a[s], off, body)
-            out.append([body, g.b[s], g.disp[g.a[s]]])
+            out.append([write_all((g.a[s],), off), g.b[s], g.disp[g.a[s]]])
         else:
             write(g.a[s], off, out)
             write(g.b[s], off + g.disp[g.a[s]], out)
 
-    for s in index:                         # in the order made: a rule refers to earlier ones
+    def write_all(seq: Sequence[int], off: int) -> list[Any]:
+        out: list[Any] = []
+        for s in seq:
+            write(s, off, out)
+            off += g.disp[s]
+        return out
+
+    for s in index:                         # in order: a rule refers to earlier ones
         body: list[Any] = []
         write(s, 0, body, define=True)
         rules.append(body)
-    items: list[Any] = []
-    off = 0
-    for s in seq:
-        write(s, off, items)
-        off += g.disp[s]
-    return [[items, 1, 0]], rules
+    return [[write_all(g.bodies[0], 0), 1, 0]], rules
 
 
 def expand(runs: Sequence[Any], rules: Sequence[Any] = (), off: int = 0
