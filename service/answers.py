@@ -90,7 +90,12 @@ class IntervalOut(BaseModel):
     from_float: float
     to_float: float
     bounces: list[int] = Field(description="[least, most] bounces over the interval")
-    itinerary: list[Leg]
+    itinerary: list[Leg] | None = Field(description="the legs from one height of it; null "
+                                        "when long, see itinerary_runs")
+    itinerary_length: int | None = Field(default=None, description="legs in that itinerary "
+                                         "(only when it is long)")
+    itinerary_runs: list[list[Any]] | None = Field(default=None, description="as in a decision")
+    itinerary_rules: list[list[Any]] | None = Field(default=None, description="as in a decision")
     itineraries: int
 
 

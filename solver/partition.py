@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
+from solver.engine.blocks import itinerary_members
 from solver.errors import LimitReached
 from solver.geometry import Chain
 from solver.numbers.exact import Number, as_number, to_text
@@ -178,7 +179,7 @@ def partition_json(p: Partition, *, certificate: dict[str, Any] | None = None
         "intervals": [{"from": to_text(iv.lo), "to": to_text(iv.hi), "outcome": iv.outcome.value,
                        "from_float": float(iv.lo), "to_float": float(iv.hi),
                        "bounces": list(iv.bounces),
-                       "itinerary": next([list(s) for s in it] for it in iv.itineraries),
+                       **itinerary_members(iv.itineraries[0]),
                        "itineraries": len(iv.itineraries)}
                       for iv in p.intervals],
         "points": [{"y0": to_text(pt.y0), "y0_float": float(pt.y0),
