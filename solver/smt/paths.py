@@ -30,9 +30,8 @@ from solver.geometry import Chain
 from solver.smt.check import Budgets, SolverAnswer, solve
 from solver.smt.encode import CORRIDOR, RUN, Encoding, State, model_fraction
 from solver.smt.solvers import Solvers
-from solver.smt.unfolded import UnfoldedEncoding
 
-__all__ = ["Exploration", "explore", "explore_orbits", "explore_range"]
+__all__ = ["Exploration", "explore", "explore_orbits"]
 
 MAX_LOG_LINES = 20_000
 
@@ -71,20 +70,11 @@ class _Search:
     """
 
     def __init__(self, enc: Encoding, cap: int, limits: Budgets, deadline: float,
-                 *, prefix: str = "p", solvers: Solvers | None = None,
-                 keep_going: bool = False, branch_folds: bool = False) -> None:
+                 *, prefix: str = "p", solvers: Solvers | None = None) -> None:
         self.solvers = solvers
         self.enc = enc
         self.prefix = prefix
         self.chain, self.cap, self.limits, self.deadline = enc.chain, cap, limits, deadline
-        # keep_going: a path still running at the cap makes the search incomplete but the
-        # other paths are still searched for a deciding one (a slope range may hold a
-        # trapped slope, near which paths run arbitrarily long, beside a counterexample)
-        self.keep_going = keep_going
-        # branch_folds: a corridor step's fold count is part of the next location, so a
-        # path fixes every integer and each check is linear real arithmetic alone (with
-        # the slope a variable, Z3's integer search over the folds of a long path is slow)
-        self.branch_folds = branch_folds
         self.solver = z3.Solver()
         self.y0 = z3.Real("y0")
         self.states: list[State] = [self.enc.states[0]]
@@ -106,8 +96,6 @@ class _Search:
                 self._log(f"(declare-fun {name} () {const.sort().sexpr()})")
 
     def _assert(self, expr: z3.BoolRef) -> None:
-        if self.branch_folds:
-            expr = z3.simplify(expr)
         self._declare(expr)
         self._log(f"(assert {expr.sexpr()})")
         self.solver.add(expr)
@@ -126,15 +114,7 @@ class _Search:
             return SolverAnswer("unknown", None, "timeout", 0.0)
         self._log("(check-sat)")
         self.out.checks += 1
-        target = self.solver
-        if self.branch_folds:
-            # over a slope range each check runs on a fresh solver that first eliminates
-            # the states' variables (every one is defined by an equation of the path):
-            # what is left is the path condition in (y0, u), which Z3 decides fast, where
-            # the incremental solver slowed down with the depth of the path
-            target = z3.Then("simplify", "solve-eqs", "smt").solver()
-            target.add(self.solver.assertions())
-        ans = solve(target, Budgets(min(remaining, self.limits.timeout_ms),
+        ans = solve(self.solver, Budgets(min(remaining, self.limits.timeout_ms),
                                    self.limits.rlimit), solvers=self.solvers)
         self.out.last = ans
         self.out.tally(ans)
@@ -159,15 +139,11 @@ class _Search:
             self.states.append(State.fresh(f"{self.prefix}{len(self.states)}"))
         return self.states[j]
 
-    def _transition(self, j: int, loc: tuple[int, int, int, int], fold: int | None = None
-                    ) -> z3.BoolRef:
-        """Step ``j`` from ``loc``; ``fold`` fixes a corridor's fold count (``last``)."""
+    def _transition(self, j: int, loc: tuple[int, int, int, int]) -> z3.BoolRef:
+        """Step ``j`` from ``loc``."""
         cur, nxt = self._state(j), self._state(j + 1)
         i, part, sg, ta = loc
         if part == CORRIDOR:
-            if fold is not None:
-                return self.enc._corridor(cur, nxt, i, sg, ta, z3.IntVal(fold),
-                                          z3.IntVal(fold // 2), z3.IntVal(fold % 2))
             last, m, p = (self._last(j), z3.Int(f"{self.prefix}m{j}"),
                           z3.Int(f"{self.prefix}par{j}"))
             return self.enc._corridor(cur, nxt, i, sg, ta, last, m, p)
@@ -176,10 +152,8 @@ class _Search:
     def _last(self, j: int) -> z3.ArithRef:
         return z3.Int(f"{self.prefix}last{j}")
 
-    def _next_locations(self, j: int, part: int
-                        ) -> Iterator[tuple[tuple[int, int, int, int], int, Any, int | None]]:
+    def _next_locations(self, j: int) -> Iterator[tuple[tuple[int, int, int, int], int, Any]]:
         nxt = self._state(j + 1)
-        fold = self._last(j) if self.branch_folds and part == CORRIDOR else None
         blocked: list[z3.BoolRef] = []
         while True:
             self._push()
@@ -199,13 +173,8 @@ class _Search:
             status = mdl.eval(nxt.st, model_completion=True).as_long()
             here = z3.And(nxt.seg == loc[0], nxt.part == loc[1], nxt.sg == loc[2],
                           nxt.ta == loc[3], nxt.st == status)
-            value = None
-            if fold is not None:
-                value = mdl.eval(fold, model_completion=True).as_long()
-                blocked.append(z3.Not(z3.And(here, fold == value)))
-            else:
-                blocked.append(z3.Not(here))
-            yield loc, status, here, value  # type: ignore[misc]
+            blocked.append(z3.Not(here))
+            yield loc, status, here  # type: ignore[misc]
 
     def run(self, initial: z3.BoolRef, start: tuple[int, int, int, int], stop: set[int]
             ) -> None:
@@ -237,23 +206,16 @@ class _Search:
         if j >= self.cap:
             self._incomplete(f"a path is still running after {self.cap} steps")
             self.out.running = self.out.running or self._running_point()
-            return not self.keep_going
+            return True
         self._push()
         self._assert(self._transition(j, loc))
-        options = list(self._next_locations(j, loc[1]))
-        if any(fold is not None for *_, fold in options):
-            # each option is followed with its fold count fixed in the step (no integer
-            # left in the path condition), so the step with the count symbolic goes
-            self._pop()
-            self._push()
+        options = list(self._next_locations(j))
         try:
-            for nloc, status, here, fold in options:
-                if not self.out.complete and not self.keep_going:
+            for nloc, status, here in options:
+                if not self.out.complete:
                     return True
                 self._push()
                 nxt = self._state(j + 1)
-                if fold is not None:
-                    here = z3.And(self._transition(j, loc, fold), here)
                 self._assert(here if self.prune is None else z3.And(here, self.prune(nxt)))
                 try:
                     if status == RUN and self.goal is not None and self._reaches_goal(nxt):
@@ -271,16 +233,13 @@ class _Search:
                         return True
                 finally:
                     self._pop()
-            return not self.out.complete and not self.keep_going
+            return not self.out.complete
         finally:
             self._pop()
 
     def _point(self, model: Any) -> dict[str, Any]:
-        """The model's height, and its slope when the slope is a variable (exact or None)."""
-        out = {"y0": model_fraction(model, self.y0)}
-        if isinstance(self.enc, UnfoldedEncoding):
-            out["slope"] = self.enc.slope_of(model)
-        return out
+        """The model's height (exact, or None when irrational)."""
+        return {"y0": model_fraction(model, self.y0)}
 
     def _running_point(self) -> dict[str, Any] | None:
         """A point of the path that is still running at the cap (to replay), or None."""
@@ -334,23 +293,3 @@ def explore_orbits(chain: Chain, slope: mpq, period: int, starts: list[Any], *, 
             break
     search.out.seconds = time.monotonic() - start
     return search.out, s0
-
-
-
-def explore_range(chain: Chain, lo: mpq, hi: mpq, heading: str, stop: set[int], *, cap: int,
-                  limits: Budgets, solvers: Solvers | None = None) -> Exploration:
-    """:func:`explore` over every slope in ``[lo, hi]`` as well as every height: the same
-    search with the step formulas of :class:`~solver.smt.unfolded.UnfoldedEncoding`,
-    linear in ``(y0, u)`` with integer folds, so each check is QF_LIRA, which Z3 decides
-    completely, and every model is rational.  A path still running at ``cap`` makes the
-    search incomplete, but the other paths are still searched for one that decides;
-    ``running`` is a point of the first such path (for the caller to replay)."""
-    start = time.monotonic()
-    enc = UnfoldedEncoding(chain, lo, hi, 0, prefix="r")
-    search = _Search(enc, cap, limits, start + limits.timeout_ms / 1000, prefix="r",
-                     solvers=solvers, keep_going=True, branch_folds=True)
-    entrance = z3.And(search.y0 > 0, search.y0 < 1, *enc.constraints,
-                      enc.entrance(search.y0, heading))
-    search.run(entrance, (0, CORRIDOR, 1, 1 if heading == "up" else -1), stop)
-    search.out.seconds = time.monotonic() - start
-    return search.out

@@ -32,15 +32,40 @@ from solver.geometry import Chain
 from solver.numbers.exact import to_text
 from solver.smt.check import Budgets, smtlib, solve
 from solver.smt.encode import CORNER, EXIT, RETURNED, RUN, model_fraction
-from solver.smt.paths import explore_range
+from solver.smt.range_search import RangeExploration, explore_range
 from solver.smt.solvers import Solvers
 from solver.smt.unfolded import UnfoldedEncoding
 from solver.verdicts import Verdict
 
-__all__ = ["RANGE_CAP_STEPS", "prove_bounded", "prove_complete"]
+__all__ = ["RANGE_CAP_STEPS", "WITNESS_GRID", "prove_bounded", "prove_complete",
+           "witness_search"]
 
-# deepest path followed (the search recurses once a step; Python's stack allows ~1000)
+# the stated budget of a path's length, in steps (the search is a loop, not a recursion)
 RANGE_CAP_STEPS = 600
+# the witness search: the engine at WITNESS_GRID x WITNESS_GRID points of the range
+WITNESS_GRID = 12
+
+
+def witness_search(chain: Chain, lo: mpq, hi: mpq, heading: str, deciding: set[int],
+                   grid: int | None = None) -> dict[str, Any] | None:
+    """The refutation (or witness) looked for first, where it is cheapest: the engine run
+    at the ``grid x grid`` rational points ``y0 = (2i+1)/(2n)``, ``s = lo + (hi - lo)(2j+1)
+    /(2n)``.  A point whose outcome decides the claim is returned with
+    its status (the caller replays it); ``None`` when none does, and then only the
+    complete search can decide.  A point the engine leaves undecided is skipped."""
+    n = grid if grid is not None else WITNESS_GRID
+    status_of = {"exit": EXIT, "returned": RETURNED, "corner": CORNER}
+    runs = 0
+    for j in range(n):
+        s = lo + (hi - lo) * mpq(2 * j + 1, 2 * n)
+        for i in range(n):
+            y0 = mpq(2 * i + 1, 2 * n)
+            runs += 1
+            d = run(chain, EntranceStart(y0, s, heading))
+            status = status_of.get(d.outcome.value)
+            if status in deciding:
+                return {"y0": y0, "slope": s, "status": status, "runs": runs}
+    return None
 
 
 def _deciding(wanted: list[int], quantifier: str) -> list[int]:
@@ -57,7 +82,18 @@ def prove_complete(chain: Chain, slope_range: tuple[Any, Any], heading: str,
     from solver.smt.queries import ProofResult, _replay, _script
 
     lo, hi = mpq(slope_range[0]), mpq(slope_range[1])
-    search = explore_range(chain, lo, hi, heading, set(_deciding(wanted, quantifier)),
+    deciding = set(_deciding(wanted, quantifier))
+    seen = witness_search(chain, lo, hi, heading, deciding)
+    if seen is not None:
+        cex = _replay(chain, seen["y0"], seen["slope"], heading, seen["status"])
+        verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
+        by: dict[str, Any] = {"name": "pipechain engine", "method": "z3",
+                              "witness_search": {"grid": WITNESS_GRID, "runs": seen["runs"]}}
+        return ProofResult(verdict, f"a height and slope found by the witness search "
+                           f"(engine run {seen['runs']} of a {WITNESS_GRID}x{WITNESS_GRID} "
+                           "grid), replayed", cex, "", by, 0,
+                           {"complete": True, "note": "one replayed point decides the claim"})
+    search = explore_range(chain, lo, hi, heading, deciding,
                            cap=RANGE_CAP_STEPS, limits=limits, solvers=solvers)
     text = _script(search.script, limits)
     info = {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
@@ -79,9 +115,8 @@ def prove_complete(chain: Chain, slope_range: tuple[Any, Any], heading: str,
         return ProofResult(verdict, "a height and slope found, replayed", cex, text, info,
                            search.max_depth, bound)
     if not search.complete:
-        reason = search.reason
-        if search.running is not None:
-            reason += _running_text(chain, heading, search.running)
+        reason, decided = _unsettled(chain, heading, (lo, hi), quantifier, search)
+        bound = {**bound, **decided}
         return ProofResult(Verdict.UNKNOWN, reason, None, text, info, search.max_depth,
                            bound)
     if quantifier == "for-all":
@@ -90,6 +125,70 @@ def prove_complete(chain: Chain, slope_range: tuple[Any, Any], heading: str,
     return ProofResult(Verdict.REFUTED, f"no height and slope has such an outcome "
                        f"({search.paths} terminal paths)", None, text, info,
                        search.max_depth, bound)
+
+
+def _unsettled(chain: Chain, heading: str, slopes: tuple[mpq, mpq], quantifier: str,
+               search: RangeExploration) -> tuple[str, dict[str, Any]]:
+    """Why a search that decided nothing stopped, and the slopes it decided anyway.
+
+    Every point of the range lies on a finished path (none deciding, or the search would
+    have stopped with it) or on an unfinished one, whose slopes ``search.open_slopes``
+    bounds.  So on every slope of the range outside those closed intervals every height
+    is decided and the claim holds (``for-all``) or fails (``exists``).  The reason is
+    ``unbounded`` when paths ran to the step budget while every other path ended (the
+    crossing count is not bounded by the budget there: near a slope with a trapped
+    trajectory it grows without bound), ``timeout`` when time ran out first.
+    """
+    decided = _complement(slopes, search.open_slopes)
+    ivs = sorted(decided, key=lambda iv: (-(mpq(iv["to"]) - mpq(iv["from"])),
+                                          mpq(iv["from"])))
+    holds = "holds" if quantifier == "for-all" else "fails"
+    extra: dict[str, Any] = {
+        "decided": ivs, "largest_decided": ivs[0] if ivs else None,
+        "decided_means": f"on these slopes every height is decided and the claim {holds}",
+        "open_paths": search.open_paths,
+        "open_slopes": [[to_text(a), to_text(b)] for a, b in search.open_slopes or []]}
+    where = ", ".join(f"[{to_text(a)}, {to_text(b)}]" for a, b in search.open_slopes or [])
+    if search.stopped == "cap":
+        reason = (f"unbounded: {search.open_paths} path(s) still running after "
+                  f"{RANGE_CAP_STEPS} steps (the step budget), all other paths ended; "
+                  f"the unfinished ones have slopes in {where or 'the range'}")
+    elif search.stopped == "time":
+        reason = (f"timeout after {search.checks} checks at depth {search.max_depth}; "
+                  f"{search.open_paths} unfinished path(s) with slopes in "
+                  f"{where or 'the range'}")
+    else:
+        reason = search.reason
+    if search.running is not None:
+        reason += _running_text(chain, heading, search.running)
+    largest = ivs[0] if ivs else None
+    reason += "; decided on " + (_interval_text(largest) if largest else "no slope")
+    return reason, extra
+
+
+def _complement(slopes: tuple[mpq, mpq], open_slopes: list[tuple[mpq, mpq]] | None
+                ) -> list[dict[str, Any]]:
+    """The parts of ``[lo, hi]`` outside the merged closed intervals ``open_slopes``."""
+    if open_slopes is None:
+        return []
+    lo, hi = slopes
+    out: list[dict[str, Any]] = []
+    at, closed = lo, True          # the decided part starts at ``at`` (included if closed)
+    for a, b in open_slopes:
+        if a > at:
+            out.append({"from": to_text(at), "to": to_text(a), "from_included": closed,
+                        "to_included": False})
+        if b >= at:
+            at, closed = b, False
+    if at < hi:
+        out.append({"from": to_text(at), "to": to_text(hi), "from_included": closed,
+                    "to_included": True})
+    return out
+
+
+def _interval_text(iv: dict[str, Any]) -> str:
+    return (f"{'[' if iv['from_included'] else '('}{iv['from']}, {iv['to']}"
+            f"{']' if iv['to_included'] else ')'}")
 
 
 def _running_text(chain: Chain, heading: str, point: dict[str, Any]) -> str:

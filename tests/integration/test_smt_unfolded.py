@@ -97,7 +97,8 @@ def test_a_path_still_running_at_the_cap_is_unknown_with_a_replayed_point(monkey
     r = prove(chain, None, "up", ["exit", "returned", "corner"], quantifier="for-all",
               slope_range=(mpq(3, 2), mpq(8, 5)), method="z3", limits=LIMITS)
     assert r.verdict is Verdict.UNKNOWN
-    assert r.reason.startswith("a path is still running after 3 steps")
+    assert r.reason.startswith("unbounded: ")
+    assert "after 3 steps (the step budget)" in r.reason
     assert "the engine says" in r.reason
     assert r.bound["complete"] is False
     assert r.scope.startswith("unsettled: ")
