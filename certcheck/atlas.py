@@ -10,10 +10,14 @@ with *both* ``y0`` and ``s`` as variables.
 What is checked, and why it suffices for "every start of the domain has the claimed
 outcome":
 
-1. Tiling.  Every cell is a convex polygon, counter-clockwise, with rational vertices in
+1. Tiling.  Every cell is a convex polygon, counter-clockwise, with exact vertices in
    the closed rectangle ``[0, 1] x [1/B, 1/A]``; the cells (and the ``undecided``
    polygons) have pairwise disjoint interiors (a separating side, exactly), and their
-   areas add up to the rectangle's, ``1/A - 1/B``.  So the closed cells cover the closed
+   areas add up to the rectangle's, ``1/A - 1/B``.  A range end may be ``a + b*sqrt(d)``
+   (:func:`certcheck.numbers.parse_number`): the side ``u = 1/B`` (or ``1/A``) and the
+   vertices on it are then in ``Q(sqrt d)``, and every comparison above and below is
+   decided there exactly (:class:`certcheck.numbers.Num`, by squaring); the branch forms
+   stay rational, so each is still linear in ``(y0, u)``.  So the closed cells cover the closed
    rectangle, and a point of the domain not inside a cell is on a cell's side.
 2. Skeleton.  Every side of every cell, where it has ``0 < y0 < 1``, is covered by the
    listed edge pieces (open segments on it) and listed vertices (points): sorted along
@@ -36,14 +40,14 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from certcheck.numbers import parse_rational
+from certcheck.numbers import Num, parse_number, parse_rational
 from certcheck.replay import Aff, Chain, Reject, replay
 
 __all__ = ["ATLAS_FORMAT", "Laurent", "check_atlas"]
 
 ATLAS_FORMAT = "pipechain-atlas-cert/1"
 OUTCOMES = ("exit", "returned", "corner")
-Point = tuple[Fraction, Fraction]
+Point = tuple[Any, Any]   # Fraction, or Num (a + b*sqrt(d)) beside an algebraic range end
 
 
 class Laurent:
@@ -164,7 +168,7 @@ def _const_of(x: Any) -> Any:
 
 
 def _point(p: Any) -> Point:
-    return parse_rational(p[0]), parse_rational(p[1])
+    return parse_number(p[0]), parse_number(p[1])
 
 
 def _cross(o: Point, p: Point, q: Point) -> Fraction:
@@ -290,9 +294,12 @@ def _check(cert: dict[str, Any]) -> str:
     heading = cert["heading"]
     if heading not in ("up", "down"):
         raise Reject("heading must be up or down")
-    a, b = (parse_rational(x) for x in cert["slopes"])
+    a, b = (parse_number(x) for x in cert["slopes"])
     if not 0 < a < b:
         raise Reject("slopes must be 0 < A < B")
+    radicands = {x.d for x in (a, b) if isinstance(x, Num)}
+    if len(radicands) > 1:
+        raise Reject("the slope range's ends must lie in one field Q(sqrt d)")
     u_lo, u_hi = 1 / b, 1 / a
     cells = [[_point(v) for v in c["vertices"]] for c in cert["cells"]]
     undecided = [[_point(v) for v in g] for g in cert.get("undecided", [])]
@@ -323,6 +330,7 @@ def _check(cert: dict[str, Any]) -> str:
             raise Reject("claim: quantifier must be for-all or exists")
         if claim["verdict"] != verdict:
             raise Reject(f"claim: the checked outcomes give {verdict}, not {claim['verdict']}")
+    rng = f"[{cert['slopes'][0]}, {cert['slopes'][1]}]"
     return (f"{len(cells)} cells, {len(pieces)} edge pieces and {len(points)} vertices "
-            f"checked on (0,1) x [{a}, {b}]" + (f"; {len(undecided)} undecided polygons"
-                                                 if undecided else ""))
+            f"checked on (0,1) x {rng}" + (f"; {len(undecided)} undecided polygons"
+                                          if undecided else ""))

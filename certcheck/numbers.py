@@ -5,18 +5,21 @@ Plain :class:`fractions.Fraction` only.  An element is ``a + b*sqrt(D)`` with ra
 0).  Its sign is decided exactly: when ``a`` and ``b`` differ in sign, compare ``a*a``
 with ``b*b*D``.  Nothing here uses floats.
 
-Certificates write a rational as text ``"p/q"`` and a field element as the list of its
+Certificates write a rational as text ``"p/q"``, a number ``a + b*sqrt(d)`` (an atlas's
+algebraic range end and the vertices on its side) as the text of at most two terms
+(:func:`parse_number`), and a field element as the list of its
 coefficients over the basis ``(1, theta)``; the field is given by theta's monic minimal
 polynomial ``[c0, c1, 1]`` and a rational interval ``[lo, hi]`` isolating theta.
 """
 
 from __future__ import annotations
 
+import re
 from fractions import Fraction
 from math import isqrt
 from typing import Union
 
-__all__ = ["Field", "Num", "Number", "parse_rational", "sign"]
+__all__ = ["Field", "Num", "Number", "parse_number", "parse_rational", "sign"]
 
 
 def parse_rational(text: object) -> Fraction:
@@ -24,6 +27,49 @@ def parse_rational(text: object) -> Fraction:
     if isinstance(text, bool) or not isinstance(text, (int, str)):
         raise ValueError(f"not an exact rational: {text!r}")
     return Fraction(text)
+
+
+_RATIONAL = r"[0-9]+(?:/[0-9]+)?"
+_SURD = r"(?:([0-9]+(?:/[0-9]+)?)\*)?sqrt\(([0-9]+)\)(?:/([0-9]+))?"
+_TERM = re.compile(rf"(?:(?P<q>{_RATIONAL})|{_SURD})")
+_NUMBER = re.compile(r"(-?)([^ +-]+)(?: ([-+]) ([^ +-]+))?")   # each term: _TERM
+MAX_NUMBER_TEXT = 200
+
+
+def parse_number(text: object) -> Fraction | Num:
+    """A rational (:func:`parse_rational`), or the text of ``a + b*sqrt(d)``: at most one
+    rational term and one surd term ``[c*]sqrt(d)[/q]``, in either order, joined by
+    ``" + "`` or ``" - "``, the first possibly negative (``"2 - 5*sqrt(2)/4"``,
+    ``"sqrt(2)/2"``, ``"-sqrt(2) - 1"``).  ``d`` must be squarefree and more than 1, so that
+    equal numbers have equal coefficients.  Anything else raises ValueError."""
+    if isinstance(text, str) and "sqrt" in text:
+        m = _NUMBER.fullmatch(text) if len(text) <= MAX_NUMBER_TEXT else None
+        if m is None:
+            raise ValueError(f"not an exact number a + b*sqrt(d): {text!r}")
+        terms = [_term(m.group(2), -1 if m.group(1) else 1)]
+        if m.group(4) is not None:
+            terms.append(_term(m.group(4), -1 if m.group(3) == "-" else 1))
+        surds = [t for t in terms if isinstance(t, Num)]
+        if len(surds) != 1 or len(terms) - len(surds) > 1:
+            raise ValueError(f"not a + b*sqrt(d) with one rational and one surd: {text!r}")
+        return sum(terms, Num(Fraction(0), Fraction(0), surds[0].d))  # type: ignore[arg-type]
+    return parse_rational(text)
+
+
+def _term(text: str, sign_: int) -> Fraction | Num:
+    m = _TERM.fullmatch(text)
+    if m is None:
+        raise ValueError(f"not a rational or a surd [c*]sqrt(d)[/q]: {text!r}")
+    if m.group("q") is not None:
+        return sign_ * Fraction(m.group("q"))
+    c = Fraction(m.group(2)) if m.group(2) else Fraction(1)
+    d = int(m.group(3))
+    q = int(m.group(4)) if m.group(4) else 1
+    if q == 0:
+        raise ValueError(f"{text!r} divides by zero")
+    if d < 2 or any(d % (p * p) == 0 for p in range(2, isqrt(d) + 1)):
+        raise ValueError(f"sqrt({d}): the radicand must be squarefree and more than 1")
+    return Num(Fraction(0), sign_ * c / q, Fraction(d))
 
 
 def sign(x: Fraction | Num) -> int:
@@ -103,8 +149,8 @@ class Num:
     def __eq__(self, o: object) -> bool:
         return (self - o).sign() == 0
 
-    def __hash__(self) -> int:
-        return hash((self.a, self.b))
+    def __hash__(self) -> int:   # a rational one hashes as its Fraction (they compare equal)
+        return hash(self.a) if not self.b else hash((self.a, self.b))
 
     def __lt__(self, o: object) -> bool:
         return (self - o).sign() < 0

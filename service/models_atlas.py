@@ -16,14 +16,14 @@ from pydantic import BaseModel, ConfigDict, Field, PlainValidator, WithJsonSchem
 from pydantic_core import PydanticCustomError
 
 from service.models import (
-    RATIONAL_PATTERN,
+    ALGEBRAIC_PATTERN,
     SPEC_EXAMPLE,
-    Bound,
     DecideJob,
     OrbitsJob,
     PartitionJob,
     ProveJob,
     RangeSpecIn,
+    Slope,
 )
 from solver.atlas.atlas import DEFAULT_CELLS
 from solver.numbers.parse import MAX_TEXT_LENGTH
@@ -39,8 +39,12 @@ ATLAS_EXAMPLE: dict[str, Any] = {
 }
 
 
-_END = RATIONAL_PATTERN[1:-1]   # the characters of one rational end, unanchored
-SlopePair = Annotated[list[Bound], Field(min_length=2, max_length=2)]
+# one end of "A:B": the algebraic pattern's characters, unanchored (the lookahead that a
+# number holds a digit or pi is the whole text's, so it is left to the parser)
+_ALGEBRAIC_HEAD = r"^(?=[\s\S]*(?:[0-9]|pi))"
+assert ALGEBRAIC_PATTERN.startswith(_ALGEBRAIC_HEAD)
+_END = ALGEBRAIC_PATTERN[len(_ALGEBRAIC_HEAD):-1]
+SlopePair = Annotated[list[Slope], Field(min_length=2, max_length=2)]
 # "A:B": not the same text twice, and neither end a lone zero or a lone negative literal
 # (0 < A < B; what else of it a pattern cannot see is the description's)
 _LONE = r"[ \t]*(?:[+ \t]*(?:0+\.?0*|\.0+)(?:[eE][+-]?[0-9]+)?|-[ \t]*[0-9.]+)[ \t]*"
@@ -54,7 +58,8 @@ def _slope_text(value: object) -> str:
     if not isinstance(value, str) or len(value) > 2 * MAX_TEXT_LENGTH + 1 \
             or not _SLOPE_TEXT.search(value):
         raise PydanticCustomError("slope_range", "must be [A, B] or the text 'A:B' of two "
-                                                 "different exact rationals > 0")
+                                                 "different exact numbers > 0 (rationals, "
+                                                 "or a + b*sqrt(d) such as sqrt(2))")
     return value
 
 
@@ -63,7 +68,8 @@ SlopeText = Annotated[str, PlainValidator(_slope_text), WithJsonSchema(
 
 
 class AtlasRequest(BaseModel):
-    """A chain and a heading (``start`` has only ``heading``), and a rational slope range."""
+    """A chain and a heading (``start`` has only ``heading``), and a slope range whose ends
+    are rationals or numbers ``a + b*sqrt(d)`` of one field."""
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
         ATLAS_EXAMPLE, {"spec": {"chain": SPEC_EXAMPLE["chain"], "start": {}},
@@ -71,7 +77,8 @@ class AtlasRequest(BaseModel):
 
     spec: RangeSpecIn = Field(description="no start.y0, slope or angle: start has only heading")
     slopes: SlopePair | SlopeText = Field(
-        description="[A, B] with 0 < A < B, exact rationals (or the text 'A:B')")
+        description="[A, B] with 0 < A < B, exact rationals or numbers a + b*sqrt(d) of one "
+                    "field, such as \"sqrt(2)\" (or the text 'A:B')")
     budget: int = Field(default=DEFAULT_CELLS, ge=1, le=MAX_ATLAS_CELLS,
                         description="the most cells; what is left is reported undecided")
 

@@ -226,7 +226,7 @@ class AtlasQuery:
 
     chain: Chain
     heading: str
-    slopes: tuple[mpq, mpq]
+    slopes: tuple[Any, Any]       # rationals, or numbers a + b*sqrt(d) of one field
     budget: int
     canonical: dict[str, Any]
 
@@ -497,32 +497,47 @@ def _cells(value: object) -> int:
     return bounded_int(value, where="budget", lo=1, hi=MAX_ATLAS_CELLS)
 
 
-def _slope_pair(value: object) -> tuple[mpq, mpq]:
+def _slope_pair(value: object) -> tuple[Any, Any]:
+    """``[A, B]`` (or ``"A:B"``) of an atlas or a guarantee: each end a rational or a
+    number ``a + b*sqrt(d)``, both in one field, ``0 < A < B``.
+
+    An algebraic end is read by the whitelist parser (never sympify) and kept exact: the
+    atlas's side ``u = 1/B`` is then a line with coefficients in ``Q(sqrt d)``, and
+    ``certcheck.atlas`` compares such numbers exactly (by squaring), so a proof over the
+    range is still certified.  An end of higher degree (``cbrt(2)``) is refused, naming
+    the end: the checker knows quadratic numbers only.
+    """
     if isinstance(value, str):
         value = value.split(":")
+    if not (isinstance(value, list | tuple) and len(value) == 2):
+        raise InvalidInput("must be [A, B] (on the command line A:B)", field="slopes")
+    (lo, f_lo), (hi, f_hi) = (_slope_end(x, f"slopes[{j}]") for j, x in enumerate(value))
+    if f_lo is not None and f_hi is not None and f_lo is not f_hi:
+        raise InvalidInput("algebraic ends must lie in one field Q(sqrt d) (give both in "
+                           "terms of the same square root, or one end rational)",
+                           field="slopes")
+    if not 0 < lo < hi:
+        raise InvalidInput(f"must satisfy 0 < A < B (got {to_text(lo)}, {to_text(hi)})",
+                           field="slopes")
+    return lo, hi
+
+
+def _slope_end(x: object, field: str) -> tuple[Any, Any]:
+    """One range end and its number field (``None`` for a rational)."""
     try:
-        return _rational_pair(value, "slopes", "[A, B] (on the command line A:B)")
-    except InvalidNumber as exc:
-        _algebraic_end(value, exc)
-        raise
+        return mpq(parse_rational(x, field=field)), None
+    except InvalidNumber:
+        if not isinstance(x, str):
+            raise
+    from solver.numbers import from_sympy, parse_algebraic
+    from solver.numbers.quadratic import Quadratic
 
-
-def _algebraic_end(value: object, exc: InvalidNumber) -> None:
-    """An algebraic range end (``sqrt(2)``) gets its own message.  ``solver.atlas.atlas``
-    itself takes such an end exactly (vertices on that side lie in its number field), but
-    the answers served here are certified by ``certcheck.atlas`` and drawn by the map, which
-    read rationals only, so at the edge it must be bracketed by rationals."""
-    from solver.numbers.parse import parse_algebraic
-
-    j = int(exc.field.rsplit("[", 1)[1].rstrip("]")) if exc.field.endswith("]") else 0
-    try:
-        parse_algebraic(value[j], field=exc.field)  # type: ignore[index]
-    except (PipeError, TypeError, IndexError, KeyError):
-        return
-    raise InvalidNumber(f"{value[j]} is algebraic, not rational: a served atlas is over a "  # type: ignore[index]
-                        "range with rational ends (its certificate checker and the map read "
-                        "rationals only); give rationals that bracket it (the answer then "
-                        "speaks of that range)", field=exc.field) from None
+    number, number_field = from_sympy(parse_algebraic(x, field=field), where=field)
+    if number_field is not None and not isinstance(number, Quadratic):
+        raise InvalidNumber(f"{x} is algebraic of degree more than 2: a range end must be "
+                            "rational or a + b*sqrt(d) (what the certificate checker "
+                            "reads)", field=field)
+    return number, number_field
 
 
 def _atlas(obj: object, options: Mapping[str, object], bounds: Bounds) -> AtlasQuery:

@@ -25,6 +25,7 @@ to place ink.  What the picture holds, for a viewer to read back:
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 from html import escape
 from typing import Any
@@ -50,19 +51,17 @@ def itinerary_text(itinerary: Any, limit: int = MAX_ITINERARY_LEGS) -> str:
 
 
 def slope_ticks(lo: Any, hi: Any, most: int = 10) -> list[Any]:
-    """Exact slopes to label on the axis: the ends, and the simplest rationals between
-    (smallest denominators first) until ``most`` ticks."""
-    lo_f = Fraction(int(lo.numerator), int(lo.denominator))
-    hi_f = Fraction(int(hi.numerator), int(hi.denominator))
-    ticks = [lo_f, hi_f]
+    """Exact slopes to label on the axis: the ends (rational or algebraic, as given), and
+    the simplest rationals between (smallest denominators first) until ``most`` ticks."""
+    ticks = [lo, hi]
     # keep ticks apart: at least 1/(3*most) of the axis (in u) between two labels
-    gap = (1 / lo_f - 1 / hi_f) / (3 * most)
+    gap = (1 / lo - 1 / hi) / (3 * most)
     for q in range(1, 9):
-        for p in range(int(lo_f * q), int(hi_f * q) + 1):
-            x = Fraction(p, q)
-            if len(ticks) >= most or not lo_f < x < hi_f:
+        for p in range(math.floor(lo * q), math.floor(hi * q) + 1):
+            x = mpq(p, q)
+            if len(ticks) >= most or not lo < x < hi:
                 continue
-            if all(abs(1 / x - 1 / t) >= gap for t in ticks):
+            if all(1 / x - 1 / t >= gap or 1 / t - 1 / x >= gap for t in ticks):
                 ticks.append(x)
     return sorted(ticks)
 
@@ -117,11 +116,11 @@ def atlas_svg(at: Atlas, g: Guarantee | None = None, *, width: int = 720, height
     parts.append(f'<rect x="{_LEFT}" y="{_TOP}" width="{inner_w}" height="{inner_h}" '
                  f'fill="none" stroke="#212121" stroke-width="0.8"/>')
     for t in slope_ticks(*at.slopes):
-        tx = x(1 / mpq(t.numerator, t.denominator))
+        tx = x(1 / t)
         parts.append(f'<line x1="{tx:.3f}" y1="{base}" x2="{tx:.3f}" y2="{base + 5}" '
                      f'stroke="#212121"/>')
         parts.append(f'<text class="tick" x="{tx:.3f}" y="{base + 17}" text-anchor="middle">'
-                     f'{t}</text>')
+                     f'{escape(to_text(t))}</text>')
     parts.append(f'<text x="{_LEFT + inner_w / 2:.1f}" y="{base + 31}" text-anchor="middle">'
                  f'slope s (axis linear in u = 1/s)</text>')
     for label, v in (("1", 1), ("1/2", Fraction(1, 2)), ("0", 0)):

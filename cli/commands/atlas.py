@@ -18,7 +18,8 @@ from cli.params import file_argument
 
 __all__ = ["atlas", "guarantee"]
 
-SLOPES_HELP = "the slope range A:B (exact rationals, 0 < A < B)"
+SLOPES_HELP = ("the slope range A:B, 0 < A < B: exact rationals, or numbers a + b*sqrt(d) of "
+               "one field such as sqrt(2)")
 BUDGET_HELP = "the most cells (default: solver.atlas DEFAULT_CELLS); what is left is undecided"
 
 

@@ -30,7 +30,8 @@ from solver.atlas.edges import Edge, Vertex, skeleton
 from solver.atlas.polygon import Poly, area
 from solver.errors import InvalidInput
 from solver.geometry import Chain
-from solver.numbers import from_sympy, parse_algebraic
+from solver.numbers import as_rational, from_sympy, parse_algebraic
+from solver.numbers.algebraic import Algebraic
 from solver.numbers.exact import to_text
 
 __all__ = ["DEFAULT_CELLS", "DEFAULT_COMPARISONS", "MAX_CELLS", "Atlas", "atlas"]
@@ -92,6 +93,8 @@ def _end(x: object, field: str) -> tuple[Any, Any]:
     the engine decides the side's starts (slope ``B`` itself) in the field.  Every inner
     boundary is still a rational line (the branches' forms do not involve the ends).
     """
+    if isinstance(x, Algebraic):   # already exact (a parsed query's end)
+        return (x, x.field) if as_rational(x) is None else (as_rational(x), None)
     try:
         return _rational(x, field), None
     except InvalidInput:

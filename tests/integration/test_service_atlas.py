@@ -92,3 +92,29 @@ def test_the_exact_map_is_an_svg_of_the_cells(client):
     assert len(cells) == 50
     assert client.post("/v1/render/map", json={"spec": SPEC, "slopes": "1:x"}
                        ).json()["error"]["field"] == "slopes[1]"
+
+
+PIPE = {"chain": {"lengths": ["5/2"]}, "start": {"heading": "up"}}
+
+
+@pytest.mark.parametrize("slopes", ["1:sqrt(2)", ["1", "sqrt(2)"]])
+def test_a_range_may_end_at_a_square_root(client, slopes):
+    r = client.post("/v1/guarantee", json={"spec": PIPE, "slopes": slopes})
+    assert r.status_code == 200, r.text
+    (exit_,) = r.json()["slopes"]["exit"]
+    assert (exit_["from"], exit_["to"], exit_["to_included"]) == ("1", "sqrt(2)", True)
+    at = client.post("/v1/atlas", json={"spec": PIPE, "slopes": slopes})
+    assert at.status_code == 200, at.text
+    assert at.json()["area"]["total"] == "1 - sqrt(2)/2"
+    picture = client.post("/v1/render/map", json={"spec": PIPE, "slopes": slopes})
+    assert picture.status_code == 200, picture.text
+    assert ">sqrt(2)</text>" in picture.text   # the end is labelled exactly
+
+
+@pytest.mark.parametrize(("slopes", "field"), [("1:cbrt(2)", "slopes[1]"),
+                                               ("sqrt(2):sqrt(3)", "slopes"),
+                                               (["sqrt(2)", "1"], "slopes")])
+def test_an_end_the_checker_cannot_read_is_refused_naming_it(client, slopes, field):
+    r = client.post("/v1/atlas", json={"spec": PIPE, "slopes": slopes})
+    assert r.status_code == 422, r.text
+    assert r.json()["error"]["field"] == field

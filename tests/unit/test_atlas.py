@@ -123,13 +123,17 @@ def test_guarantee_with_a_budget_names_undecided_slopes():
     assert not undecided & {(iv.lo, iv.hi) for iv in g.sets["exit"]}
 
 
-def test_an_algebraic_range_end_is_named_and_explained():
+def test_an_algebraic_range_end_is_read_exactly_and_one_of_higher_degree_named():
     from solver.errors import InvalidNumber
+    from solver.numbers import as_rational
     from solver.query import parse_query
 
     spec = {"chain": {"lengths": ["5"]}, "start": {"heading": "up"}}
+    q = parse_query({"spec": spec, "slopes": "1:sqrt(2)"}, kind="guarantee")
+    assert q.slopes[0] == 1
+    assert as_rational(q.slopes[1]) is None
+    assert q.slopes[1] * q.slopes[1] == 2
     with pytest.raises(InvalidNumber) as exc:
-        parse_query({"spec": spec, "slopes": "1:sqrt(2)"}, kind="guarantee")
+        parse_query({"spec": spec, "slopes": "1:cbrt(2)"}, kind="guarantee")
     assert exc.value.field == "slopes[1]"
-    assert "algebraic" in str(exc.value)
-    assert "bracket" in str(exc.value)
+    assert "degree" in str(exc.value)

@@ -48,16 +48,16 @@ def test_the_guarantee_ends_at_the_algebraic_end_itself():
     assert iv.hi_closed
 
 
-def test_a_refutation_replays_and_a_proof_needs_the_rational_certificate():
+def test_a_refutation_replays_and_a_proof_is_certified_in_the_field():
     pipe = Chain.build([mpq(5, 2)], [], "end")
     r = prove_over_range(pipe, "up", ["exit"], quantifier="for-all", slope_range=("1", "sqrt(2)"))
     assert r.verdict.value == "refuted"
     assert r.counterexample["replayed"]
-    # the independent checker reads rationals only: no proof is claimed without it
+    # the independent checker reads a + b*sqrt(d) and accepts the atlas's certificate
     r = prove_over_range(pipe, "up", ["exit", "corner"], quantifier="for-all",
                          slope_range=("1", "sqrt(2)"))
-    assert r.verdict.value == "unknown"
-    assert "certificate" in r.reason
+    assert r.verdict.value == "proved"
+    assert r.bound["certificate"]["accepted"], r.bound["certificate"]
 
 
 @pytest.mark.parametrize(("slopes", "field"), [(("sqrt(2)", "sqrt(3)"), "slopes"),
