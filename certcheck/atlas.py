@@ -201,7 +201,7 @@ def _separated(p: list[Point], q: list[Point]) -> bool:
     return False
 
 
-def _tiling(polys: list[list[Point]], u_lo: Fraction, u_hi: Fraction) -> None:
+def _tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any) -> None:
     for j, poly in enumerate(polys):
         _convex(poly, f"polygon {j}")
         if any(not (0 <= y <= 1 and u_lo <= u <= u_hi) for y, u in poly):

@@ -13,16 +13,16 @@ Here a path carries what those formulas mean once its branches are chosen:
 * its **condition**: the list of linear comparisons in ``(y0, u)`` that chose each branch
   of each step (a convex polygon, possibly with some of its edges or points).
 
-One step of a path: the step formula of the encoding, with the path's state put in for the
-current one and the fold count symbolic, is asserted beside the condition; each model
-names the fold count ``L`` of one child, and the step formula with ``L`` fixed is *read
-under the model*: every ``If`` takes the side the model takes, and its condition (or its
-negation) joins the child's condition, every equation ``next.f == t`` gives the child's
-``f``.  The child's literals with ``last == L`` are then blocked, and the next model is a
-point of another child, until none is left.  A point of the range has one fold count and
-takes one side of every ``If``, so the children partition the path's polygon: when every
-path has ended the search has covered every ``(y0, s)`` of the range, each check on two
-variables only.
+One step of a path: Z3 is asked for a point of the path's polygon outside the children
+found so far (two variables, linear); at that point the corridor's fold count ``L`` is
+computed exactly, and the step formula of the encoding, with the path's state put in for
+the current one and ``L`` fixed, is *read under the point*: every ``If`` takes the side
+the point takes, and its condition (or its negation) joins the child's condition, every
+equation ``next.f == t`` gives the child's ``f``.  The child's literals (among them the
+fold's bracket, which pins ``L``) are then blocked, and the next point is one of another
+child, until none is left.  A point of the range has one fold count and takes one side of
+every ``If``, so the children partition the path's polygon: when every path has ended the
+search has covered every ``(y0, s)`` of the range, each check on two variables only.
 
 The search is a loop over a queue (no recursion), shortest paths first: a refutation at a
 shallow depth is found before a long path is followed, and near a slope where the crossing
@@ -33,6 +33,7 @@ the range that is not decided; the rest is, and :func:`explore_range` returns it
 
 from __future__ import annotations
 
+import math
 import time
 from collections import deque
 from dataclasses import dataclass
@@ -82,7 +83,6 @@ class _RangeSearch:
         self.cap, self.limits, self.deadline, self.solvers = cap, limits, deadline, solvers
         self.y0, self.u = z3.Real("y0"), self.enc.u
         self.nxt = State.fresh("n")
-        self.last, self.m, self.p = z3.Int("last"), z3.Int("m"), z3.Int("par")
         self.out = RangeExploration()
         self.out.script += ["(declare-fun y0 () Real)", f"(declare-fun {self.u} () Real)"]
         self._names = {f.get_id(): k for k, f in zip(_FIELDS, self.nxt.fields())}
@@ -115,25 +115,25 @@ class _RangeSearch:
     # -- one step ---------------------------------------------------------------------------
     def _step(self, path: _Path, fold: int | None) -> z3.BoolRef:
         i, part, sg, ta = path.loc
-        if part != CORRIDOR:
+        if part != CORRIDOR or fold is None:
             return self.enc._end(path.state, self.nxt, i, sg, ta)
-        if fold is None:
-            return self.enc._corridor(path.state, self.nxt, i, sg, ta, self.last, self.m,
-                                      self.p)
         return self.enc._corridor(path.state, self.nxt, i, sg, ta, z3.IntVal(fold),
                                   z3.IntVal(fold // 2), z3.IntVal(fold % 2))
 
     def children(self, path: _Path) -> list[tuple[_Path, int, z3.ModelRef]] | None:
-        """Every child of ``path`` with its status and a model of it; ``None`` when a check
-        was not decided (the search is then incomplete)."""
+        """Every child of ``path`` with its status and a point of it; ``None`` when a check
+        was not decided (the search is then incomplete).
+
+        Each check asks for a point of the path's polygon outside the children found so
+        far: two variables, linear.  At that point the corridor's fold count is computed
+        exactly (:meth:`~solver.smt.unfolded.UnfoldedEncoding.reach`), the step with that
+        count is read under the point, and the child's literals (which include the fold's
+        bracket, so they pin the count) are blocked."""
         solver = z3.Solver()
         solver.add(*path.condition)
-        symbolic = self._step(path, None)
-        solver.add(symbolic)
         self._log("(push 1)")
         for lit in path.condition:
             self._log(f"(assert {self._sexpr(lit)})")
-        self._log(f"(assert {symbolic.sexpr()})")
         out: list[tuple[_Path, int, z3.ModelRef]] = []
         while True:
             self._log("(check-sat)")
@@ -150,20 +150,36 @@ class _RangeSearch:
                 self._log("(pop 1)")
                 return out
             model = ans.model
-            corridor = path.loc[1] == CORRIDOR
-            fold = model.eval(self.last, model_completion=True).as_long() if corridor else None
+            fold = self._fold_at(path, model) if path.loc[1] == CORRIDOR else None
             literals: list[z3.BoolRef] = []
             defs: dict[str, z3.ArithRef] = {}
             self._read(z3.simplify(self._step(path, fold)), model, literals, defs)
-            literals = [lit for lit in literals if not z3.is_true(lit)]
+            known = {lit.get_id() for lit in path.condition}
+            fresh = []
+            for lit in literals:
+                if not z3.is_true(lit) and lit.get_id() not in known:
+                    known.add(lit.get_id())
+                    fresh.append(lit)
             state = State(*(defs[k] for k in _FIELDS))
             loc = tuple(_int(getattr(state, k)) for k in ("seg", "part", "sg", "ta"))
-            child = _Path(path.depth + 1, loc, state, path.condition + tuple(literals))  # type: ignore[arg-type]
+            child = _Path(path.depth + 1, loc, state, path.condition + tuple(fresh))  # type: ignore[arg-type]
             out.append((child, _int(state.st), model))
-            here = z3.And(literals) if literals else z3.BoolVal(True)
-            block = z3.Not(z3.And(self.last == fold, here) if corridor else here)
+            block = z3.Not(z3.And(fresh)) if fresh else z3.BoolVal(False)
             self._log(f"(assert {block.sexpr()})")
             solver.add(block)
+
+    def _fold_at(self, path: _Path, model: z3.ModelRef) -> int:
+        """The fold count of the corridor step from ``path`` at the model's point."""
+        i, _, sg, ta = path.loc
+        dist, z, one = (model_fraction(model, t + real(0))   # a constant too is a term
+                        for t in self.enc.reach(path.state, i, sg, ta))
+        assert dist is not None  # a linear term at a rational point is rational
+        assert z is not None
+        assert one is not None
+        if dist <= 0:
+            return 0
+        q = z / one
+        return int(math.ceil(q) - 1 if ta > 0 else math.floor(q))   # gmpy2 gives an mpz
 
     def _read(self, f: z3.ExprRef, model: z3.ModelRef, literals: list[z3.BoolRef],
               defs: dict[str, z3.ArithRef]) -> None:
@@ -192,6 +208,8 @@ class _RangeSearch:
               ) -> z3.ExprRef:
         """``t`` with every ``If`` in it replaced by the side the model takes (whose
         condition joins ``literals``), all of one nesting level at once."""
+        if "(ite " not in t.sexpr():   # most terms have none: their text says so cheaply
+            return t
         ites = _ites(t)
         while ites:
             pairs = []
@@ -234,6 +252,8 @@ class _RangeSearch:
             kids = self.children(path)
             if kids is None:
                 unfinished += [path, *queue]
+                if self.out.running is None:   # a point of the deepest unfinished path
+                    self.out.running = self._any_point(unfinished[-1])
                 break
             for child, status, model in kids:
                 if status == RUN:

@@ -5,15 +5,17 @@ linear in ``(y0, u)``, ``u = 1/s``, with integer fold counts (QF_LIRA).  Z3 deci
 queries completely, and its models are rational, so a witness is never refused for being
 irrational.
 
-* :func:`prove_complete` (no depth chosen): the path exploration of
-  :func:`~solver.smt.paths.explore_range` follows every feasible path (a sequence of
-  locations) until its status leaves RUN.  When every path ends, the search covers every
-  ``(y0, s)`` of the range: ``for-all`` is proved when no terminal path has an outcome
-  outside S, and refuted by the first that does; ``exists`` the other way round.  Where
-  the crossing count is unbounded on the range (near a slope with a trapped trajectory),
-  some path still runs at :data:`RANGE_CAP_STEPS` steps: the answer is ``unknown`` with
-  that reason and a point of such a path, replayed by the engine (which tells whether it is
-  trapped or just long), unless another path decides the claim first.
+* :func:`prove_complete` (no depth chosen): first :func:`witness_search`, the engine at
+  a grid of rational points (a refutation is cheapest found where it is, and replayed);
+  then the path exploration of :func:`~solver.smt.range_search.explore_range` follows
+  every feasible path (each a polygon in ``(y0, u)``) until its status leaves RUN.  When
+  every path ends, the search covers every ``(y0, s)`` of the range: ``for-all`` is
+  proved when no terminal path has an outcome outside S, and refuted by the first that
+  does; ``exists`` the other way round.  When the search stops early (its time, or the
+  step budget :data:`RANGE_CAP_STEPS`), the answer is ``unknown`` with the slopes it
+  decided anyway and a reason (:func:`_unsettled`): ``unbounded`` near a slope with a
+  trapped trajectory, where paths run arbitrarily long, with a point of such a path
+  replayed by the engine.
 * :func:`prove_bounded` (``steps`` given): one unrolling of that depth, in two queries;
   ``unknown`` ("bound too small") when some trajectory is still running at the bound.
 
@@ -134,10 +136,15 @@ def _unsettled(chain: Chain, heading: str, slopes: tuple[mpq, mpq], quantifier: 
     Every point of the range lies on a finished path (none deciding, or the search would
     have stopped with it) or on an unfinished one, whose slopes ``search.open_slopes``
     bounds.  So on every slope of the range outside those closed intervals every height
-    is decided and the claim holds (``for-all``) or fails (``exists``).  The reason is
-    ``unbounded`` when paths ran to the step budget while every other path ended (the
-    crossing count is not bounded by the budget there: near a slope with a trapped
-    trajectory it grows without bound), ``timeout`` when time ran out first.
+    is decided and the claim holds (``for-all``) or fails (``exists``).
+
+    The reason is ``unbounded`` when the unfinished paths are confined to part of the
+    range (some slope is decided) or ran to the step budget: the crossing count is not
+    bounded there within the budget, which is what happens near a slope with a trapped
+    trajectory, where it grows without bound (the engine's bounce count at a point of the
+    deepest unfinished path is given).  It is ``timeout`` when time ran out with
+    unfinished paths over every slope (nothing localises the difficulty), and Z3's own
+    reason when a check was not decided.  The verdict is ``unknown`` in every case.
     """
     decided = _complement(slopes, search.open_slopes)
     ivs = sorted(decided, key=lambda iv: (-(mpq(iv["to"]) - mpq(iv["from"])),
@@ -149,14 +156,15 @@ def _unsettled(chain: Chain, heading: str, slopes: tuple[mpq, mpq], quantifier: 
         "open_paths": search.open_paths,
         "open_slopes": [[to_text(a), to_text(b)] for a, b in search.open_slopes or []]}
     where = ", ".join(f"[{to_text(a)}, {to_text(b)}]" for a, b in search.open_slopes or [])
-    if search.stopped == "cap":
-        reason = (f"unbounded: {search.open_paths} path(s) still running after "
-                  f"{RANGE_CAP_STEPS} steps (the step budget), all other paths ended; "
-                  f"the unfinished ones have slopes in {where or 'the range'}")
+    where = where or "the range"
+    if search.stopped == "cap" or (search.stopped == "time" and ivs):
+        budget = (f"{RANGE_CAP_STEPS} steps (the step budget)" if search.stopped == "cap"
+                  else f"{search.max_depth} steps, when time ran out")
+        reason = (f"unbounded: {search.open_paths} path(s) still running after {budget}, "
+                  f"all with slopes in {where}; every other path ended")
     elif search.stopped == "time":
         reason = (f"timeout after {search.checks} checks at depth {search.max_depth}; "
-                  f"{search.open_paths} unfinished path(s) with slopes in "
-                  f"{where or 'the range'}")
+                  f"{search.open_paths} unfinished path(s) with slopes in {where}")
     else:
         reason = search.reason
     if search.running is not None:

@@ -131,12 +131,19 @@ class UnfoldedEncoding(Encoding):
         return self._set(nxt, i - 1, END, w + self._scale(i - 1, prev - 1, along=True), 0,
                          ta, 1, RUN, b)
 
+    def reach(self, cur: State, i: int, sg: int, ta: int) -> tuple[Any, Any, Any]:
+        """A corridor step of segment ``i`` from ``cur``, before folding: the (scaled)
+        distance ``dist`` to its end, the unfolded across coordinate ``z`` there, and the
+        width ``one``; the fold count is ``last`` with ``last*one < z <= (last+1)*one``
+        (heading up) or ``last*one <= z < (last+1)*one`` (down), and 0 when ``dist <= 0``."""
+        c = self._scale(i, self._c_value(i), along=True)
+        dist = c - cur.u if sg > 0 else cur.u
+        return dist, (cur.w + dist if ta > 0 else cur.w - dist), self._unit(i)
+
     def _corridor(self, cur: State, nxt: State, i: int, sg: int, ta: int, last: Any, m: Any,
                   p: Any) -> z3.BoolRef:
         c = self._scale(i, self._c_value(i), along=True)
-        one = self._unit(i)
-        dist = c - cur.u if sg > 0 else cur.u
-        z = cur.w + dist if ta > 0 else cur.w - dist
+        dist, z, one = self.reach(cur, i, sg, ta)
         lr, fold_defined = self._fold(i, last)
         bracket = z3.And(lr < z, z <= lr + one) if ta > 0 else z3.And(lr <= z, z < lr + one)
         parity = z3.And(last == 2 * m + p, p >= 0, p <= 1, fold_defined)

@@ -85,3 +85,39 @@ def test_with_the_atlas_depth_z3_decides_a_k4_chain_and_agrees():
     assert row["agree"], row
     assert row["atlas_replays"]
     assert row["z3_replays"]
+
+
+LEFT_LEFT = {"lengths": ["3", "2", "5", "4"], "turns": ["left", "left", "left"],
+             "exit": "end"}
+
+
+@pytest.mark.slow
+def test_near_an_accumulation_both_routes_say_unknown_and_decide_the_same_slopes(monkeypatch):
+    """[3, 2, 5, 4] accumulates cells at (y0, s) = (0, 2/3) (tests/unit/
+    test_atlas_accumulation.py).  With a small step budget Z3's search stops with paths
+    still running near 2/3 and every other path ended: ``unknown``, reason ``unbounded``,
+    and the slopes it decided.  The atlas route is ``unknown`` too (its cell budget), and
+    on Z3's largest decided subrange it proves the claim completely."""
+    import solver.smt.slope_range as slope_range
+    from solver.atlas.prove import prove_over_range
+    from solver.smt.queries import prove
+
+    monkeypatch.setattr(slope_range, "RANGE_CAP_STEPS", 20)
+    chain = parse_chain(LEFT_LEFT)
+    every = ["exit", "returned", "corner"]
+    rng = (mpq(2, 3), mpq(1))
+    z = prove(chain, None, "up", every, quantifier="for-all", slope_range=rng, method="z3",
+              limits=Budgets(timeout_ms=120_000, rlimit=50_000_000))
+    assert z.verdict.value == "unknown"
+    assert z.reason.startswith("unbounded: "), z.reason
+    assert "the engine says" in z.reason                 # a point of an open path, replayed
+    lo, hi = mpq(z.bound["largest_decided"]["from"]), mpq(z.bound["largest_decided"]["to"])
+    assert mpq(2, 3) < lo < hi == 1
+    assert all(mpq(a) <= mpq(2, 3) + mpq(1, 10) for a, _ in z.bound["open_slopes"][:1])
+    at = prove_over_range(chain, "up", every, quantifier="for-all", slope_range=rng, cells=60)
+    assert at.verdict.value == "unknown"
+    assert at.bound["largest_decided"] is not None
+    inner = prove_over_range(chain, "up", every, quantifier="for-all",
+                             slope_range=((lo + hi) / 2, hi), cells=400)
+    assert inner.verdict.value == "proved"
+    assert inner.bound["certificate"]["accepted"]
