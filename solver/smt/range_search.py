@@ -83,6 +83,9 @@ class _RangeSearch:
         self.cap, self.limits, self.deadline, self.solvers = cap, limits, deadline, solvers
         self.y0, self.u = z3.Real("y0"), self.enc.u
         self.nxt = State.fresh("n")
+        # the step formulas of each (location, fold count), over the current state's terms
+        self._cur = (z3.Real("c_u"), z3.Real("c_w"), z3.Int("c_b"))
+        self._steps: dict[tuple[Any, int | None], z3.BoolRef] = {}
         self.out = RangeExploration()
         self.out.script += ["(declare-fun y0 () Real)", f"(declare-fun {self.u} () Real)"]
         self._names = {f.get_id(): k for k, f in zip(_FIELDS, self.nxt.fields())}
@@ -114,11 +117,19 @@ class _RangeSearch:
 
     # -- one step ---------------------------------------------------------------------------
     def _step(self, path: _Path, fold: int | None) -> z3.BoolRef:
-        i, part, sg, ta = path.loc
-        if part != CORRIDOR or fold is None:
-            return self.enc._end(path.state, self.nxt, i, sg, ta)
-        return self.enc._corridor(path.state, self.nxt, i, sg, ta, z3.IntVal(fold),
-                                  z3.IntVal(fold // 2), z3.IntVal(fold % 2))
+        """The step formula from ``path`` (with the fold count ``fold`` in a corridor): the
+        encoding's, built once per location and count with the current state's three
+        terms as variables, which are then replaced by the path's terms."""
+        key = (path.loc, fold)
+        if key not in self._steps:
+            i, part, sg, ta = path.loc
+            cur = State(z3.IntVal(i), z3.IntVal(part), self._cur[0], self._cur[1],
+                        z3.IntVal(sg), z3.IntVal(ta), z3.IntVal(RUN), self._cur[2])
+            self._steps[key] = (self.enc._end(cur, self.nxt, i, sg, ta) if fold is None else
+                                self.enc._corridor(cur, self.nxt, i, sg, ta, z3.IntVal(fold),
+                                                   z3.IntVal(fold // 2), z3.IntVal(fold % 2)))
+        st = path.state
+        return z3.substitute(self._steps[key], *zip(self._cur, (st.u, st.w, st.b)))
 
     def children(self, path: _Path) -> list[tuple[_Path, int, z3.ModelRef]] | None:
         """Every child of ``path`` with its status and a point of it; ``None`` when a check
