@@ -41,6 +41,8 @@ from typing import Any
 
 import z3
 from gmpy2 import mpq
+from z3.z3 import _to_expr_ref
+from z3.z3core import Z3_substitute
 
 from solver.geometry import Chain
 from solver.smt.check import Budgets, SolverAnswer, solve
@@ -85,7 +87,8 @@ class _RangeSearch:
         self.nxt = State.fresh("n")
         # the step formulas of each (location, fold count), over the current state's terms
         self._cur = (z3.Real("c_u"), z3.Real("c_w"), z3.Int("c_b"))
-        self._steps: dict[tuple[Any, int | None], z3.BoolRef] = {}
+        self._steps: dict[tuple[Any, int | None], Any] = {}
+        self._conditions: dict[int, tuple[z3.BoolRef, ...]] = {}   # of every subterm seen
         self.out = RangeExploration()
         self.out.script += ["(declare-fun y0 () Real)", f"(declare-fun {self.u} () Real)"]
         self._names = {f.get_id(): k for k, f in zip(_FIELDS, self.nxt.fields())}
@@ -116,20 +119,39 @@ class _RangeSearch:
         return ans
 
     # -- one step ---------------------------------------------------------------------------
-    def _step(self, path: _Path, fold: int | None) -> z3.BoolRef:
-        """The step formula from ``path`` (with the fold count ``fold`` in a corridor): the
-        encoding's, built once per location and count with the current state's three
-        terms as variables, which are then replaced by the path's terms."""
+    def _step(self, path: _Path, fold: int | None) -> Any:
+        """The step from ``path`` (with the fold count ``fold`` in a corridor) as the tree
+        of :meth:`_tree`: the encoding's step formula, built and taken apart once per
+        location and count, over the current state's three terms as variables (``_cur``),
+        for which each reading puts in the path's terms."""
         key = (path.loc, fold)
         if key not in self._steps:
             i, part, sg, ta = path.loc
             cur = State(z3.IntVal(i), z3.IntVal(part), self._cur[0], self._cur[1],
                         z3.IntVal(sg), z3.IntVal(ta), z3.IntVal(RUN), self._cur[2])
-            self._steps[key] = (self.enc._end(cur, self.nxt, i, sg, ta) if fold is None else
-                                self.enc._corridor(cur, self.nxt, i, sg, ta, z3.IntVal(fold),
-                                                   z3.IntVal(fold // 2), z3.IntVal(fold % 2)))
-        st = path.state
-        return z3.substitute(self._steps[key], *zip(self._cur, (st.u, st.w, st.b)))
+            f = (self.enc._end(cur, self.nxt, i, sg, ta) if fold is None else
+                 self.enc._corridor(cur, self.nxt, i, sg, ta, z3.IntVal(fold),
+                                    z3.IntVal(fold // 2), z3.IntVal(fold % 2)))
+            # the formula is kept with its tree: its subterms, whose ids key the memo of
+            # conditions, then stay alive (a freed term's id could be given to another)
+            self._steps[key] = (f, self._tree(f, self._conditions))
+        return self._steps[key][1]
+
+    def _tree(self, e: z3.ExprRef, memo: dict[int, tuple[z3.BoolRef, ...]]) -> Any:
+        """``e`` as nested tuples: ``("and", parts)``, ``("if", c, conditions, then,
+        else)``, ``("def", field, term, conditions)``, ``("atom", e, conditions)``, where
+        ``conditions`` are those of the ``If`` terms inside (nested ones too); ``memo``
+        is :func:`_conditions`'s, and also tells which conditions have ``If`` terms."""
+        if z3.is_and(e):
+            return ("and", [self._tree(c, memo) for c in e.children()])
+        if z3.is_app_of(e, z3.Z3_OP_ITE):
+            c, a, b = e.children()
+            return ("if", c, _conditions(c, memo), self._tree(a, memo), self._tree(b, memo))
+        if z3.is_eq(e):
+            for lhs, rhs in ((e.arg(0), e.arg(1)), (e.arg(1), e.arg(0))):  # 1 == n_b too
+                if lhs.get_id() in self._names:
+                    return ("def", self._names[lhs.get_id()], rhs, _conditions(rhs, memo))
+        return ("atom", e, _conditions(e, memo))
 
     def children(self, path: _Path) -> list[tuple[_Path, int, z3.ModelRef]] | None:
         """Every child of ``path`` with its status and a point of it; ``None`` when a check
@@ -162,9 +184,7 @@ class _RangeSearch:
                 return out
             model = ans.model
             fold = self._fold_at(path, model) if path.loc[1] == CORRIDOR else None
-            literals: list[z3.BoolRef] = []
-            defs: dict[str, z3.ArithRef] = {}
-            self._read(z3.simplify(self._step(path, fold)), model, literals, defs)
+            literals, defs = self._read(self._step(path, fold), path.state, model)
             known = {lit.get_id() for lit in path.condition}
             fresh = []
             for lit in literals:
@@ -192,47 +212,53 @@ class _RangeSearch:
         q = z / one
         return int(math.ceil(q) - 1 if ta > 0 else math.floor(q))   # gmpy2 gives an mpz
 
-    def _read(self, f: z3.ExprRef, model: z3.ModelRef, literals: list[z3.BoolRef],
-              defs: dict[str, z3.ArithRef]) -> None:
-        """The side of ``f`` the model takes: literals and definitions (module docstring)."""
-        todo = [f]
-        while todo:
-            e = todo.pop()
-            if z3.is_and(e):
-                todo.extend(e.children())
-            elif z3.is_app_of(e, z3.Z3_OP_ITE):
-                c, a, b = e.children()
-                c = self._term(c, model, literals)
-                taken = z3.is_true(model.eval(c, model_completion=True))
-                literals.append(z3.simplify(c if taken else z3.Not(c)))
-                todo.append(a if taken else b)
-            elif z3.is_eq(e) and e.arg(0).get_id() in self._names:
-                defs[self._names[e.arg(0).get_id()]] = z3.simplify(
-                    self._term(e.arg(1), model, literals))
-            elif z3.is_eq(e) and e.arg(1).get_id() in self._names:  # z3 may write 1 == n_b
-                defs[self._names[e.arg(1).get_id()]] = z3.simplify(
-                    self._term(e.arg(0), model, literals))
-            elif not z3.is_true(e):
-                literals.append(z3.simplify(self._term(e, model, literals)))
+    def _read(self, tree: Any, state: State, model: z3.ModelRef
+              ) -> tuple[list[z3.BoolRef], dict[str, z3.ArithRef]]:
+        """The side of the step the model takes (module docstring): its literals and the
+        next state's terms.
 
-    def _term(self, t: z3.ExprRef, model: z3.ModelRef, literals: list[z3.BoolRef]
-              ) -> z3.ExprRef:
-        """``t`` with every ``If`` in it replaced by the side the model takes (whose
-        condition joins ``literals``), all of one nesting level at once."""
-        if "(ite " not in t.sexpr():   # most terms have none: their text says so cheaply
-            return t
-        ites = _ites(t)
-        while ites:
-            pairs = []
-            for ite in ites:
-                c, a, b = ite.children()
-                c = self._term(c, model, literals)
-                taken = z3.is_true(model.eval(c, model_completion=True))
-                literals.append(z3.simplify(c if taken else z3.Not(c)))
-                pairs.append((ite, a if taken else b))
-            t = z3.simplify(z3.substitute(t, *pairs))
-            ites = _ites(t)
-        return t
+        Every condition met on the way (of an ``If`` the model passes, or of an ``If`` term
+        inside what it keeps) is decided at the model's point; the literals are those
+        conditions, true or negated, and the atoms kept, and every kept term is the
+        template's with each decided condition replaced by its value and the current
+        state by the path's terms.  (A condition of an ``If`` term in a side not taken may
+        be decided too: the child is then a smaller piece of the branch, and the pieces
+        still partition it.)"""
+        cur = _Substitution(list(zip(self._cur, (state.u, state.w, state.b))))
+        truth: dict[int, tuple[z3.BoolRef, bool]] = {}
+
+        def decide(c: z3.BoolRef) -> bool:
+            if c.get_id() not in truth:
+                value = model.eval(cur(c), model_completion=True)
+                truth[c.get_id()] = (c, z3.is_true(value))
+            return truth[c.get_id()][1]
+
+        kept_defs: list[Any] = []
+        kept_atoms: list[Any] = []
+        todo = [tree]
+        while todo:
+            node = todo.pop()
+            if node[0] == "and":
+                todo.extend(node[1])
+            elif node[0] == "if":
+                for c in node[2]:
+                    decide(c)
+                todo.append(node[3] if decide(node[1]) else node[4])
+            else:
+                for c in node[-1]:
+                    decide(c)
+                (kept_defs if node[0] == "def" else kept_atoms).append(node)
+        put = _Substitution(cur.pairs + [(c, z3.BoolVal(v)) for c, v in truth.values()])
+
+        def inside(c: z3.BoolRef) -> z3.BoolRef:   # a condition with its insides decided
+            if not self._conditions[c.get_id()]:
+                return cur(c)
+            return c.decl()(*(put(x) for x in c.children()))
+
+        literals = [z3.simplify(inside(c) if v else z3.Not(inside(c)))
+                    for c, v in truth.values()]
+        literals += [z3.simplify(put(a[1])) for a in kept_atoms]
+        return literals, {d[1]: z3.simplify(put(d[2])) for d in kept_defs}
 
     def _incomplete(self, reason: str) -> None:
         self.out.complete = False
@@ -313,19 +339,38 @@ def _int(t: z3.ExprRef) -> int:
     return int(z3.simplify(t).as_long())
 
 
-def _ites(t: z3.ExprRef) -> list[z3.ExprRef]:
-    """The outermost ``If`` terms of ``t`` (each shared subterm visited once)."""
-    out, seen, todo = [], set(), [t]
-    while todo:
-        e = todo.pop()
-        if e.get_id() in seen:
-            continue
-        seen.add(e.get_id())
-        if z3.is_app_of(e, z3.Z3_OP_ITE) and not z3.is_bool(e):
-            out.append(e)
-        elif z3.is_app(e) and not z3.is_const(e):
-            todo.extend(e.children())
-    return out
+class _Substitution:
+    """``t -> t[a := b for (a, b) in pairs]``, simultaneous, by Z3's C call directly (the
+    Python ``z3.substitute`` checks every pair's sorts at each call, which cost more than
+    the substitution; the pairs here are well-sorted by construction)."""
+
+    def __init__(self, pairs: list[tuple[z3.ExprRef, z3.ExprRef]]) -> None:
+        self.pairs = pairs
+        n = len(pairs)
+        self._from, self._to = (z3.Ast * n)(), (z3.Ast * n)()
+        for j, (a, b) in enumerate(pairs):
+            self._from[j], self._to[j] = a.as_ast(), b.as_ast()
+
+    def __call__(self, t: z3.ExprRef) -> z3.ExprRef:
+        ctx = t.ctx
+        return _to_expr_ref(Z3_substitute(ctx.ref(), t.as_ast(), len(self.pairs), self._from,
+                                          self._to), ctx)
+
+
+def _conditions(t: z3.ExprRef, memo: dict[int, tuple[z3.BoolRef, ...]]
+                ) -> tuple[z3.BoolRef, ...]:
+    """The conditions of the ``If`` terms inside ``t``, nested ones too; ``memo`` holds
+    those of every subterm already seen (a step formula shares its subterms widely)."""
+    key = t.get_id()
+    if key not in memo:
+        found: dict[int, z3.BoolRef] = {}
+        if z3.is_app(t) and not z3.is_const(t):
+            for x in t.children():
+                found.update((c.get_id(), c) for c in _conditions(x, memo))
+            if z3.is_app_of(t, z3.Z3_OP_ITE):
+                found[t.arg(0).get_id()] = t.arg(0)
+        memo[key] = tuple(found.values())
+    return memo[key]
 
 
 def _optimum(region: z3.BoolRef, u: z3.ArithRef, lowest: bool) -> mpq | None:
