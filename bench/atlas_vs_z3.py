@@ -11,9 +11,12 @@ agree; every refutation and witness of either route is replayed by the engine.  
 
 Z3 decides the linear encoding in ``(y0, 1/s)`` (:mod:`solver.smt.unfolded`, QF_LIRA).
 By default (``--depth search``) it follows every feasible path to its end
-(:mod:`solver.smt.slope_range`), so no depth is chosen.  With ``--depth atlas`` it is a
-single unrolling of the depth the atlas suggests (five steps per junction crossing of the
-longest itinerary of any cell, edge piece or vertex, plus slack); Z3 still checks for
+(:mod:`solver.smt.slope_range`: first the engine at a grid of rational points, where a
+refutation is cheapest found, then the path search of :mod:`solver.smt.range_search`),
+so no depth is chosen; ``z3_by_witness_search`` counts the answers the grid gave.
+With ``--depth atlas`` it is a single unrolling of the depth the atlas suggests (five
+steps per junction crossing of the longest itinerary of any cell, edge piece or vertex,
+plus slack); Z3 still checks for
 itself that no trajectory runs past it, so a wrong suggestion can only make its answer
 ``unknown``, never a verdict.  The summary counts decided cases, agreement and Z3's
 seconds per k, and Z3's ``unknown`` answers where the atlas is complete (there the
@@ -45,6 +48,7 @@ from solver.query import MAX_STEPS
 from solver.smt.check import Budgets
 from solver.smt.queries import prove
 
+WITNESS_REASON = "a height and slope found by the witness search"   # solver.smt.slope_range
 OUTCOME_SETS = (["exit"], ["returned"], ["corner"], ["exit", "corner"], ["exit", "returned"],
                 ["returned", "corner"], ["exit", "returned", "corner"])
 
@@ -143,6 +147,8 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "by_k_both_decisive": {k: sum(r["k"] == k for r in both) for k in range(1, 9)},
             "by_k_agree": {k: sum(r["k"] == k and r["agree"] for r in both)
                            for k in range(1, 9)},
+            "z3_by_witness_search": sum(r["z3_reason"].startswith(WITNESS_REASON)
+                                        for r in rows),
             "z3_unknown_where_atlas_decided": sum(
                 1 for r in rows if r["z3"] == "unknown" and r["atlas"] != "unknown"),
             "by_k_z3_decisive": {k: sum(r["k"] == k for r in dec) for k in range(1, 9)},
