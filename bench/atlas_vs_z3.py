@@ -7,7 +7,7 @@ agree; every refutation and witness of either route is replayed by the engine.  
 ``bench/results/atlas_vs_z3.json``::
 
     python -m bench.atlas_vs_z3 [--cases N] [--seed S] [--timeout-ms T] [--min-k K]
-                                [--depth search|atlas]
+                                [--depth search|atlas] [--witness-grid N]
 
 Z3 decides the linear encoding in ``(y0, 1/s)`` (:mod:`solver.smt.unfolded`, QF_LIRA).
 By default (``--depth search``) it follows every feasible path to its end
@@ -170,8 +170,14 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--min-k", type=int, default=1)
     ap.add_argument("--cells", type=int, default=400)
     ap.add_argument("--depth", choices=["search", "atlas"], default="search")
+    ap.add_argument("--witness-grid", type=int, default=None,
+                    help="the witness search's grid (0: none, the path search alone)")
     ap.add_argument("--out", default="bench/results/atlas_vs_z3.json")
     a = ap.parse_args([] if argv is None else argv)
+    if a.witness_grid is not None:
+        import solver.smt.slope_range as slope_range
+
+        slope_range.WITNESS_GRID = a.witness_grid
     rng = random.Random(a.seed)
     limits = Budgets(timeout_ms=a.timeout_ms, rlimit=50_000_000)
     rows = []
