@@ -28,7 +28,7 @@ The search is a loop over a queue (no recursion), shortest paths first: a refuta
 shallow depth is found before a long path is followed, and near a slope where the crossing
 count is unbounded the paths still queued when the search stops lie close to it.  Their
 slopes (the projection of their polygons, exact by linear optimisation) bound the part of
-the range that is not decided; the rest is, and :func:`explore_range` returns it.
+the range that is not decided (:func:`explore_range` returns them); the rest is decided.
 """
 
 from __future__ import annotations
@@ -44,6 +44,7 @@ from gmpy2 import mpq
 from z3.z3 import _to_expr_ref
 from z3.z3core import Z3_substitute
 
+from solver.errors import SolverFailure
 from solver.geometry import Chain
 from solver.smt.check import Budgets, SolverAnswer, solve
 from solver.smt.encode import CORRIDOR, RUN, State, model_fraction, real
@@ -195,7 +196,12 @@ class _RangeSearch:
             loc = tuple(_int(getattr(state, k)) for k in ("seg", "part", "sg", "ta"))
             child = _Path(path.depth + 1, loc, state, path.condition + tuple(fresh))  # type: ignore[arg-type]
             out.append((child, _int(state.st), model))
-            block = z3.Not(z3.And(fresh)) if fresh else z3.BoolVal(False)
+            here = z3.And(fresh) if fresh else z3.BoolVal(True)
+            if not z3.is_true(model.eval(here, model_completion=True)):
+                # the point must lie in its own child, or blocking it would not move on
+                raise SolverFailure(f"the range search read a step at depth {path.depth} "
+                                    "whose literals the point does not satisfy")
+            block = z3.Not(here)
             self._log(f"(assert {block.sexpr()})")
             solver.add(block)
 
