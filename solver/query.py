@@ -526,13 +526,17 @@ def _slope_end(x: object, field: str) -> tuple[Any, Any]:
     """One range end and its number field (``None`` for a rational)."""
     try:
         return mpq(parse_rational(x, field=field)), None
-    except InvalidNumber:
+    except InvalidNumber as exc:
         if not isinstance(x, str):
             raise
+        not_rational = exc
     from solver.numbers import from_sympy, parse_algebraic
     from solver.numbers.quadratic import Quadratic
 
-    number, number_field = from_sympy(parse_algebraic(x, field=field), where=field)
+    try:
+        number, number_field = from_sympy(parse_algebraic(x, field=field), where=field)
+    except InvalidNumber:
+        raise not_rational from None   # not a number at all: the rational parser's words
     if number_field is not None and not isinstance(number, Quadratic):
         raise InvalidNumber(f"{x} is algebraic of degree more than 2: a range end must be "
                             "rational or a + b*sqrt(d) (what the certificate checker "

@@ -89,11 +89,13 @@ def prove_complete(chain: Chain, slope_range: tuple[Any, Any], heading: str,
     if seen is not None:
         cex = _replay(chain, seen["y0"], seen["slope"], heading, seen["status"])
         verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
-        by: dict[str, Any] = {"name": "pipechain engine", "method": "z3",
+        by: dict[str, Any] = {"name": "pipechain engine", "method": "z3", **limits.as_dict(),
                               "witness_search": {"grid": WITNESS_GRID, "runs": seen["runs"]}}
+        text = _script(["; no check: the witness search (the engine at a grid of rational "
+                        "points) found this point first"], limits)
         return ProofResult(verdict, f"a height and slope found by the witness search "
                            f"(engine run {seen['runs']} of a {WITNESS_GRID}x{WITNESS_GRID} "
-                           "grid), replayed", cex, "", by, 0,
+                           "grid), replayed", cex, text, by, 0,
                            {"complete": True, "note": "one replayed point decides the claim"})
     search = explore_range(chain, lo, hi, heading, deciding,
                            cap=RANGE_CAP_STEPS, limits=limits, solvers=solvers)
