@@ -50,11 +50,15 @@ WITNESS_GRID = 12
 
 def witness_search(chain: Chain, lo: mpq, hi: mpq, heading: str, deciding: set[int],
                    grid: int | None = None) -> dict[str, Any] | None:
-    """The refutation (or witness) looked for first, where it is cheapest: the engine run
-    at the ``grid x grid`` rational points ``y0 = (2i+1)/(2n)``, ``s = lo + (hi - lo)(2j+1)
-    /(2n)``.  A point whose outcome decides the claim is returned with
-    its status (the caller replays it); ``None`` when none does, and then only the
-    complete search can decide.  A point the engine leaves undecided is skipped."""
+    """The refutation (or witness) looked for first, where it is cheapest: the engine
+    run at the ``n x n`` rational points ``y0 = (2i+1)/(2n)``, ``s = lo + (hi - lo) *
+    (2j+1)/(2n)`` (``n = grid``, default :data:`WITNESS_GRID`; 0 skips it).
+
+    A point whose outcome decides the claim is returned with its status (the caller
+    replays it); ``None`` when none does, and then only the complete search can decide.
+    Each run is the engine's, within its own budget; a point it leaves undecided is
+    skipped.
+    """
     n = grid if grid is not None else WITNESS_GRID
     status_of = {"exit": EXIT, "returned": RETURNED, "corner": CORNER}
     runs = 0
