@@ -26,7 +26,8 @@ Kept for comparison: ``bench/results/atlas_vs_z3_nonlinear.json`` (the first 20 
 default cases, 5 s a query) and ``atlas_vs_z3_k4_nonlinear.json`` (``--min-k 4 --depth
 atlas --timeout-ms 20000``, 10 cases) were answered by the former nonlinear unrolling in
 ``(y0, s)`` (QF_NIRA, commit db77131); ``atlas_vs_z3_k4.json`` is the same 10 cases by
-the linear search.
+the linear search.  ``atlas_vs_z3_search_only.json`` is the default run with
+``--witness-grid 0``: Z3's path search alone, without the engine's grid.
 """
 
 from __future__ import annotations
