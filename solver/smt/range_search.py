@@ -55,6 +55,7 @@ from solver.smt.unfolded import UnfoldedEncoding
 __all__ = ["RangeExploration", "explore_range"]
 
 MAX_PROJECTED = 40   # queued paths whose slopes are bounded one by one (else their hull)
+PROJECTION_SECONDS = 5.0   # for bounding them all, after the search stopped
 
 
 @dataclass
@@ -318,13 +319,15 @@ class _RangeSearch:
 
     def _slopes(self, paths: list[_Path]) -> list[tuple[mpq, mpq]] | None:
         """The closed slope intervals holding the unfinished paths, merged (``None`` if a
-        bound could not be computed: then nothing of the range counts as decided)."""
+        bound could not be computed within :data:`PROJECTION_SECONDS`: then nothing of
+        the range counts as decided)."""
         groups = [[p.condition] for p in paths] if len(paths) <= MAX_PROJECTED else \
             [[p.condition for p in paths]]
+        until = time.monotonic() + PROJECTION_SECONDS
         ivs = []
         for group in groups:
             region = z3.Or([z3.And(c) for c in group])
-            us = [_optimum(region, self.u, lowest) for lowest in (True, False)]
+            us = [_optimum(region, self.u, lowest, until) for lowest in (True, False)]
             if us[0] is None or us[1] is None:
                 return None
             ivs.append((1 / us[1], 1 / us[0]))
@@ -379,11 +382,16 @@ def _conditions(t: z3.ExprRef, memo: dict[int, tuple[z3.BoolRef, ...]]
     return memo[key]
 
 
-def _optimum(region: z3.BoolRef, u: z3.ArithRef, lowest: bool) -> mpq | None:
+def _optimum(region: z3.BoolRef, u: z3.ArithRef, lowest: bool, until: float
+             ) -> mpq | None:
     """The exact infimum (``lowest``) or supremum of ``u`` over ``region`` (its standard
-    part: a bound that is approached but not attained has an infinitesimal as well)."""
+    part: a bound that is approached but not attained has an infinitesimal as well), or
+    None when it is not found by the monotonic time ``until``."""
+    remaining = int((until - time.monotonic()) * 1000)
+    if remaining <= 0:
+        return None
     opt = z3.Optimize()
-    opt.set("timeout", 5000)
+    opt.set("timeout", remaining)
     opt.add(region)
     h = opt.minimize(u) if lowest else opt.maximize(u)
     if opt.check() != z3.sat:
