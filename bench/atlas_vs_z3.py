@@ -7,13 +7,16 @@ agree; every refutation and witness of either route is replayed by the engine.  
 ``bench/results/atlas_vs_z3.json``::
 
     python -m bench.atlas_vs_z3 [--cases N] [--seed S] [--timeout-ms T] [--min-k K]
-                                [--depth search|atlas]
+                                [--depth search|atlas] [--witness-grid N]
 
 Z3 decides the linear encoding in ``(y0, 1/s)`` (:mod:`solver.smt.unfolded`, QF_LIRA).
 By default (``--depth search``) it follows every feasible path to its end
-(:mod:`solver.smt.slope_range`), so no depth is chosen.  With ``--depth atlas`` it is a
-single unrolling of the depth the atlas suggests (five steps per junction crossing of the
-longest itinerary of any cell, edge piece or vertex, plus slack); Z3 still checks for
+(:mod:`solver.smt.slope_range`: first the engine at a grid of rational points, where a
+refutation is cheapest found, then the path search of :mod:`solver.smt.range_search`),
+so no depth is chosen; ``z3_by_witness_search`` counts the answers the grid gave.
+With ``--depth atlas`` it is a single unrolling of the depth the atlas suggests (five
+steps per junction crossing of the longest itinerary of any cell, edge piece or vertex,
+plus slack); Z3 still checks for
 itself that no trajectory runs past it, so a wrong suggestion can only make its answer
 ``unknown``, never a verdict.  The summary counts decided cases, agreement and Z3's
 seconds per k, and Z3's ``unknown`` answers where the atlas is complete (there the
@@ -23,7 +26,8 @@ Kept for comparison: ``bench/results/atlas_vs_z3_nonlinear.json`` (the first 20 
 default cases, 5 s a query) and ``atlas_vs_z3_k4_nonlinear.json`` (``--min-k 4 --depth
 atlas --timeout-ms 20000``, 10 cases) were answered by the former nonlinear unrolling in
 ``(y0, s)`` (QF_NIRA, commit db77131); ``atlas_vs_z3_k4.json`` is the same 10 cases by
-the linear search.
+the linear search.  ``atlas_vs_z3_search_only.json`` is the default run with
+``--witness-grid 0``: Z3's path search alone, without the engine's grid.
 """
 
 from __future__ import annotations
@@ -45,6 +49,7 @@ from solver.query import MAX_STEPS
 from solver.smt.check import Budgets
 from solver.smt.queries import prove
 
+WITNESS_REASON = "a height and slope found by the witness search"   # solver.smt.slope_range
 OUTCOME_SETS = (["exit"], ["returned"], ["corner"], ["exit", "corner"], ["exit", "returned"],
                 ["returned", "corner"], ["exit", "returned", "corner"])
 
@@ -143,6 +148,8 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "by_k_both_decisive": {k: sum(r["k"] == k for r in both) for k in range(1, 9)},
             "by_k_agree": {k: sum(r["k"] == k and r["agree"] for r in both)
                            for k in range(1, 9)},
+            "z3_by_witness_search": sum(r["z3_reason"].startswith(WITNESS_REASON)
+                                        for r in rows),
             "z3_unknown_where_atlas_decided": sum(
                 1 for r in rows if r["z3"] == "unknown" and r["atlas"] != "unknown"),
             "by_k_z3_decisive": {k: sum(r["k"] == k for r in dec) for k in range(1, 9)},
@@ -164,8 +171,14 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--min-k", type=int, default=1)
     ap.add_argument("--cells", type=int, default=400)
     ap.add_argument("--depth", choices=["search", "atlas"], default="search")
+    ap.add_argument("--witness-grid", type=int, default=None,
+                    help="the witness search's grid (0: none, the path search alone)")
     ap.add_argument("--out", default="bench/results/atlas_vs_z3.json")
     a = ap.parse_args([] if argv is None else argv)
+    if a.witness_grid is not None:
+        import solver.smt.slope_range as slope_range
+
+        slope_range.WITNESS_GRID = a.witness_grid
     rng = random.Random(a.seed)
     limits = Budgets(timeout_ms=a.timeout_ms, rlimit=50_000_000)
     rows = []
