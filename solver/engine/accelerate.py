@@ -836,13 +836,14 @@ class _Known:
 
     A pattern is filed under the discrete part it starts at (without the segment), the
     segment's parity (which of ``r``, ``1/r`` is the relative slope), the record of the
-    event before its first observed repetition (what led into it) and the geometry
-    window of its segments: what the engine reads of the segments ``i - span - 1 ..
-    i + span + 1`` around its start segment ``i``, ``span`` covering the segments its
-    events visit (:func:`_window_ids`).  When the run comes to that discrete part after
-    the same record, at a segment whose window is alike (the same segment, or one
-    further along a periodic chain), the pattern is tried at once instead of being
-    observed twice more (:func:`_known_jump`).  Each entry keeps the step per repetition
+    event before its first observed repetition (what led into it) and the shape of the
+    segments its events visit (their lengths and turns, :func:`_shape`).  When the run
+    comes to that discrete part after the same record, where the segments the pattern
+    would visit have that shape (the same segments, or ones further along a periodic
+    chain, the first one included: its entrance is no part of a pattern that goes on),
+    the pattern is tried at once instead of being observed twice more
+    (:func:`_known_jump`).  The key only suggests: the replays decide, so a loose key
+    costs failed tries, never a wrong jump.  Each entry keeps the step per repetition
     of every event coordinate, so that the guess of :meth:`_Pattern.predict` is made
     from the new start without a replay.
     """
@@ -852,33 +853,32 @@ class _Known:
     def __init__(self, chain: Chain) -> None:
         self.chain = chain
         self.by: dict[tuple[Any, ...], list[tuple[_Pattern, list[Any], int, Any]]] = {}
-        self._ids: dict[int, Any] = {}
-        self._windows: dict[tuple[int, int], Any] = {}
+        self._ids: dict[object, int] = {}
+        self._windows: dict[tuple[tuple[int, int], int], Any] = {}
 
-    def window(self, span: int, i: int) -> Any:
-        got = self._windows.get((span, i))
+    def window(self, extent: tuple[int, int], i: int) -> Any:
+        got = self._windows.get((extent, i))
         if got is None:
-            ids = self._ids.get(span)
-            if ids is None:
-                ids = self._ids[span] = _window_ids(self.chain, span)
-            got = self._windows[(span, i)] = ids(i)
+            got = self._windows[(extent, i)] = tuple(
+                self._ids.setdefault(_shape(self.chain, j), len(self._ids))
+                for j in range(i + extent[0], i + extent[1] + 1))
         return got
 
     def register(self, pattern: _Pattern, before: list[Any], lead: Any) -> None:
         i = pattern.disc[0]
-        span = max(-pattern.extent[0], pattern.extent[1], 0)
+        extent = pattern.extent
         entries = self.by.setdefault((pattern.disc[1:], i % 2, lead), [])
-        wid = self.window(span, i)
+        wid = self.window(extent, i)
         if any(e[0] == pattern and e[3] == wid for e in entries):
             return
         steps = [v - vb for (v, _), (vb, _) in zip(pattern.vals, before)]
-        entries.insert(0, (pattern, steps, span, wid))
+        entries.insert(0, (pattern, steps, extent, wid))
         del entries[self._PER_KEY:]
 
     def find(self, disc: tuple[Any, ...], lead: Any) -> tuple[_Pattern, list[Any]] | None:
         i = disc[0]
-        for pattern, steps, span, wid in self.by.get((disc[1:], i % 2, lead), ()):
-            if self.window(span, i) == wid:
+        for pattern, steps, extent, wid in self.by.get((disc[1:], i % 2, lead), ()):
+            if self.window(extent, i) == wid:
                 return pattern, steps
         return None
 
@@ -1018,6 +1018,15 @@ def _geometry(chain: Chain, j: int) -> object:
         return ("outside", j)
     turn = chain.turns[j] if j < k - 1 else ("exit", chain.exit)
     return (chain.lengths[j], turn, j == 0, chain.local_vertices[j])
+
+
+def _shape(chain: Chain, j: int) -> object:
+    """Segment ``j``'s length and turn: what makes a known pattern worth a try there (a
+    key only; :func:`_known_jump`'s replays decide)."""
+    k = chain.k
+    if not 0 <= j < k:
+        return ("outside", j)
+    return (chain.lengths[j], chain.turns[j] if j < k - 1 else ("exit", chain.exit))
 
 
 def _window_ids(chain: Chain, span: int) -> Any:
