@@ -504,7 +504,7 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
             if inner.shift:
                 lo, hi = inner.extent
                 i = st[0]
-                if _periodic_room(walk.chain, inner.shift, i + lo - 1, i + hi + 1,
+                if _periodic_room(walk.chain, inner.shift, i + lo, i + hi,
                                   cache) < m - 1:
                     return None
             # the first and the last repetition, each ending where the next one starts
@@ -960,7 +960,7 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
     hi = max(ib, *(e[1] for e in hist.extents[b + 1:n + 1]))
     room = None
     if shift:
-        room = _periodic_room(chain, shift, lo - 1, hi + 1, cache)
+        room = _periodic_room(chain, shift, lo, hi, cache)
         if room < 1:
             return None
     ops: list[Any] = []
@@ -1052,6 +1052,10 @@ def _periodic_room(chain: Chain, shift: int, lo: int, hi: int,
 
     The repetitions before (``lo..hi`` and ``lo - shift..hi - shift``) must be alike too:
     no break may lie in ``[lo, hi + R * shift]`` (or ``[lo + R * shift, hi]`` backward).
+    ``lo..hi`` needs no margin: a step reads the geometry of the segments it starts and
+    ends in only (a corridor and its junction square, ``_back``'s landing segment,
+    ``_forward`` the segment it leaves), and :func:`_geometry` holds what makes the
+    first and the last segment special.
     """
     breaks = cache.get(shift)
     if breaks is None:
