@@ -441,28 +441,33 @@ class _Pattern:
         ``v + t * step`` stays in ``(lo, hi)`` for ``t`` up to a floor division.  This is
         only a guess that :meth:`matches` then checks, so it may err either way.
         """
-        best = None
-        for (v, length), (v_prev, _) in zip(self.vals, previous):
-            step = v - v_prev
-            if step == 0:
+        return _guess(self.vals, [v - v_prev for (v, _), (v_prev, _) in zip(self.vals, previous)])
+
+
+def _guess(vals: list[tuple[Any, Any]], steps: Sequence[Any]) -> int | None:
+    """:meth:`_Pattern.predict` from the coordinates and their steps per repetition."""
+    best = None
+    for (v, length), step in zip(vals, steps):
+        if not step:
+            continue
+        lo, hi = (0, 1) if length is None else (length - 1, length)
+        if type(step) is _MPQ:
+            room = (hi - v) / step if step > 0 else (v - lo) / -step
+            t = (room.numerator - 1) // room.denominator    # ceil(room) - 1, in integers
+        else:
+            # an Algebraic step, a guess only: floats filter here, the probe decides
+            fstep = _rough(step)
+            if fstep == 0:
                 continue
-            lo, hi = (0, 1) if length is None else (length - 1, length)
-            if isinstance(step, Algebraic):
-                # a guess only: floats filter here, the probe decides
-                fstep = _rough(step)
-                if fstep == 0:
-                    continue
-                froom = _rough(hi - v) / fstep if step > 0 else _rough(v - lo) / -fstep
-                if not math.isfinite(froom) or froom > 2.0 ** 62:
-                    continue
-                t = math.ceil(froom) - 1
-            else:
-                room = (hi - v) / step if step > 0 else (v - lo) / (-step)
-                t = -int(math.floor(-room)) - 1  # noqa: RUF046  (an mpz otherwise)
-            best = t if best is None or t < best else best
+            froom = _rough(hi - v) / fstep if step > 0 else _rough(v - lo) / -fstep
+            if not math.isfinite(froom) or froom > 2.0 ** 62:
+                continue
+            t = math.ceil(froom) - 1
+        if best is None or t < best:
+            best = t
             if best <= 0:
-                return best             # no room for a repetition: the rest cannot raise it
-        return best
+                return int(best)        # no room for a repetition: the rest cannot raise it
+    return None if best is None else int(best)
 
 
 def _rough(x: Any) -> float:
@@ -822,7 +827,7 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
         cap = room
         if free:
             cap = _cap_first(pattern, hist.states, n, p, first_key, cap)
-        reps = _repetitions(walk, pattern, before, x, cap, stats, breaks)
+        reps = _repetitions(walk, pattern, pattern.predict(before), x, cap, stats, breaks)
         if reps <= 0:
             return None
         if known is not None and not pattern.shift:
@@ -913,14 +918,13 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     # repetition that ended at its x (each moves by its step per delta of x: a guess only)
     off = (x - pattern.x) / pattern.delta
     vals = [(v + off * step, length) for (v, length), step in zip(pattern.vals, steps)]
-    before = [(v - step, length) for (v, length), step in zip(vals, steps)]
     here.vals = vals
-    guess = here.predict(before)
+    guess = _guess(vals, steps)
     if guess is not None and guess < _KNOWN_MIN:
         return None         # two replays for a few repetitions: stepping costs no more
     if not here.matches(walk, x, 0, stats, cache):
         return None
-    reps = _repetitions(walk, here, before, x, None, stats, cache)
+    reps = _repetitions(walk, here, guess, x, None, stats, cache)
     if reps <= 0:
         return None
     if stats is not None:
@@ -976,19 +980,18 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
     return pattern, before, room
 
 
-def _repetitions(walk: _Walk, pattern: _Pattern, before: list[Any], x: Any, cap: int | None,
+def _repetitions(walk: _Walk, pattern: _Pattern, guess: int | None, x: Any, cap: int | None,
                  stats: dict[str, int] | None, cache: dict[int, tuple[int, ...]]) -> int:
     """How many repetitions of the pattern from ``x`` to jump (at most ``cap``).
 
     Repetitions ``t = -2, -1`` (the history) have the pattern's records; by convexity
     of the set of starts with one record, so has every ``t`` in ``-1..T`` once ``T``
-    has.  ``T`` is the floor-division guess of :meth:`_Pattern.predict`, checked by one
+    has.  ``T`` is ``guess``, the floor division of :meth:`_Pattern.predict`, checked by one
     probe; when the check fails, a binary search between ``-1`` and the guess finds
     the last good ``t``.  The answer is ``T + 1`` (the repetitions ``0..T``).
     """
     if cap is not None and cap <= 0:
         return 0
-    guess = pattern.predict(before)
     top = (guess - 1) if guess is not None else 2 ** 62
     if cap is not None:
         top = min(top, cap - 1)
