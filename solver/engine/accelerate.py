@@ -897,7 +897,8 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     it here; what makes the jump exact is checked here.  At this discrete part the set
     ``I`` of starts whose ``P`` events have the record ``R`` is convex and the map ``F``
     of those events is affine on it (module docstring, "The crossing map").  The replay
-    of repetition 0 gives ``x`` in ``I`` with ``F(x) = x + delta``, the probe of the
+    of repetition 0 gives ``x`` in ``I`` with ``F(x) = x + delta`` (or, where the history
+    ends with one repetition already, its start ``x - delta``: :func:`_seen_once`), the probe of the
     guessed last repetition ``T`` gives ``x + T * delta`` in ``I`` with ``F`` moving it by
     ``delta`` too (:meth:`_Pattern.matches` checks the end states of a placed pattern).
     So ``[x, x + T * delta]`` lies in ``I``, ``F`` is the translation by ``delta`` there
@@ -922,7 +923,7 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     guess = _guess(vals, steps)
     if guess is not None and guess < _KNOWN_MIN:
         return None         # two replays for a few repetitions: stepping costs no more
-    if not here.matches(walk, x, 0, stats, cache):
+    if not _seen_once(hist, here) and not here.matches(walk, x, 0, stats, cache):
         return None
     reps = _repetitions(walk, here, guess, x, None, stats, cache)
     if reps <= 0:
@@ -930,6 +931,18 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     if stats is not None:
         stats["known"] = stats.get("known", 0) + 1
     return here, reps, x
+
+
+def _seen_once(hist: _History, pattern: _Pattern) -> bool:
+    """Whether the last events of the history are one repetition of the (placed) pattern:
+    its records, from its discrete part, ending ``delta`` further on.  That start is a
+    point of ``I`` that ``F`` moves by ``delta``, as the replay of repetition 0 would
+    show (:func:`_known_jump`)."""
+    n = len(hist.states) - 1
+    p = len(pattern.records)
+    a = n - p
+    return a >= 0 and hist.discs[a] == pattern.disc and \
+        hist.xs[n] - hist.xs[a] == pattern.delta and hist.records[a + 1:] == pattern.records
 
 
 def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
