@@ -225,8 +225,6 @@ class _Recorder:
         self.rec.append(("v", i - self.i0, sigma))
         self.legs.append((i + 1, "forward" if sigma > 0 else "backward"))
 
-    def corridor(self, n: int) -> None:
-        self.bounces += n
 
 
 class _QuietRecorder:
@@ -246,8 +244,6 @@ class _QuietRecorder:
     def visit(self, i: int, sigma: int) -> None:
         self.legs.append((i + 1, "forward" if sigma > 0 else "backward"))
 
-    def corridor(self, n: int) -> None:
-        self.bounces += n
 
 
 class _LiveRecorder(_Recorder):
@@ -280,37 +276,38 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
     """
     chain, lengths = walk.chain, walk.lengths
     k = len(lengths)
-    ends = _ends(walk)
+    ends = walk.__dict__.get("_ends") or _ends(walk)
     exit_end = chain.exit == "end"
     i, part, u, w, sigma, tau = st
     i0 = rec.i0 = i
     recording = rec.recording
+    if recording:
+        tokens, vals = rec.rec, rec.vals
+    inverses, level, vertex_sets = walk.inverses, walk.level, walk.vertices
     while True:
-        length = lengths[i]
-        last_end = exit_end and i == k - 1
         c = ends[i]
-        vertices = walk.vertices[i]
         if part == CORRIDOR:
-            target = c if sigma > 0 else walk.level[0]
+            target = c if sigma > 0 else level[0]
             dist = target - u if sigma > 0 else u - target
-            w0, tau0, u0 = w, tau, u
-            w, tau, n = fold(w, tau, dist * walk.inverses[i % 2])
-            if live:
-                walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
-            rec.corridor(n)
+            w0, tau0 = w, tau
+            w, tau, n = fold(w, tau, dist * inverses[i & 1])
+            if n:
+                if live:
+                    walk.corridor_bounces(i, u, w0, sigma, tau0, n)
+                rec.bounces += n
             if recording:
-                rec.vals.append((w0, None))
-                rec.vals.append((w, None))
-                rec.rec.append(("c", i - i0, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0,
-                                w == 1, not dist))
+                vals.append((w0, None))
+                vals.append((w, None))
+                tokens.append(("c", i - i0, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0,
+                               w == 1, not dist))
             u = target
             if dist and (w == 0 or w == 1):
-                if (u, 0 if w == 0 else 1) in vertices:
+                if (u, 0 if w == 0 else 1) in vertex_sets[i]:
                     return _STOP, (Outcome.CORNER, i, u, w), st
                 rec.bounce(i, u, w)
                 tau = -tau
             if sigma > 0:
-                if last_end:
+                if exit_end and i == k - 1:
                     return _STOP, (Outcome.EXIT, i, u, w), st
                 part = END
                 continue
@@ -319,12 +316,11 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
             i, u, w, sigma, tau = _back(walk, i, w, tau)
             part = END
         else:
-            r = walk.slopes[i % 2]
             event, u, w, sigma, tau = junction.traverse(
-                rec, i, u, w, sigma, tau, c, length, r, walk.inverses[i % 2], vertices,
-                chain.open_sides[i], walk.level)
+                rec, i, u, w, sigma, tau, c, lengths[i], walk.slopes[i & 1], inverses[i & 1],
+                vertex_sets[i], chain.open_sides[i], level)
             if recording:
-                rec.rec.append(("j", event, sigma, tau))
+                tokens.append(("j", event, sigma, tau))
             if event == junction.CORNER:
                 return _STOP, (Outcome.CORNER, i, u, w), st
             if event == junction.BACK:
@@ -335,12 +331,8 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
             i, u, w, sigma, tau = _forward(walk, i, u, sigma, tau)
             part = CORRIDOR
         rec.visit(i, sigma)
-        if not recording:
-            pass
-        elif part == CORRIDOR:
-            rec.vals.append((w, None))
-        else:
-            rec.vals.append((u, lengths[i]))
+        if recording:
+            vals.append((w, None) if part == CORRIDOR else (u, lengths[i]))
         return _CROSS, None, (i, part, u, w, sigma, tau)
 
 
@@ -388,6 +380,7 @@ class _Pattern:
         self.extent = extent            # segments visited, relative to the start segment
         self.x = x
         self.check_ends = False         # matches() also checks the end state (_known_jump)
+        self.one: list[Any] | None = None   # the legs of a jump's first repetition, once
         self.nested = any(_is_jump(r) for r in records)
         self.key = (tuple(records), shift, disc[1:])
         # records are compared often (the history's keys, nested records): the hash of
@@ -411,6 +404,7 @@ class _Pattern:
         if s:
             other.disc = (i, *self.disc[1:])
             other.ops = [_shifted_op(op, s) for op in self.ops]
+            other.one = None if self.one is None else shifted(self.one, s)
         other.check_ends = True
         return other
 
@@ -558,9 +552,12 @@ def _jump_op(pattern: _Pattern, reps: int) -> tuple[Any, ...]:
     of the jump's first repetition, built once from the pattern's events (so a nested jump
     costs the size of its pattern, never its repetitions).
     """
-    one = ItineraryBuilder()
-    _apply_legs(one, pattern.ops)
-    return ("t", shifted(one.items(), pattern.shift), reps, pattern.shift)
+    items = pattern.one
+    if items is None:
+        one = ItineraryBuilder()
+        _apply_legs(one, pattern.ops)
+        items = pattern.one = shifted(one.items(), pattern.shift)
+    return ("t", items, reps, pattern.shift)
 
 
 def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: int,
