@@ -381,7 +381,8 @@ class _Pattern:
         self.x = x
         self.check_ends = False         # matches() also checks the end state (_known_jump)
         self.one: list[Any] | None = None   # the legs of a jump's first repetition, once
-        self.nested = any(_is_jump(r) for r in records)
+        self.jumps = [_is_jump(r) for r in records]
+        self.nested = any(self.jumps)
         self.key = (tuple(records), shift, disc[1:])
         # records are compared often (the history's keys, nested records): the hash of
         # the key is computed once, and an unequal hash answers without the deep compare
@@ -494,8 +495,9 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
         return None
     if stats is not None:
         stats["probes"] = stats.get("probes", 0) + 1
-    for want in pattern.records:
-        if _is_jump(want):
+    rec = _Recorder(walk.lengths)
+    for want, jump in zip(pattern.records, pattern.jumps):
+        if jump:
             _, m, inner = want
             d, _x = _split(st)
             if d[1:] != inner.disc[1:]:
@@ -516,7 +518,7 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
             continue
         if stats is not None:
             stats["steps"] = stats.get("steps", 0) + 1
-        rec = _Recorder(walk.lengths)
+        rec.rec, rec.vals, rec.legs = [], [], []
         kind, _, st = _step(walk, rec, st, False)
         if kind != _CROSS or tuple(rec.rec) != want:
             return None

@@ -62,7 +62,7 @@ SCALED_FIRST = 1024
 # LONG_SCALE (a staircase of k segments takes about 0.67 * k * q crossings at slope 1/q:
 # bench/accelerate.py, the acceleration issue's measurement); the
 # accelerated engine resumes the walk exactly (scaled.Handoff), so this is cost only
-SCALED_SHORT, LONG_SCALE = 64, 1 << 14
+SCALED_SHORT, LONG_SCALE = 16, 1 << 14
 IRRATIONAL_FIRST = 256          # and an irrational one this many, on its field's numbers
 PAIRS_FIRST = 4096              # and one on pairs of integers (solver/engine/pairs.py) this many
 MAX_BUDGET = 10_000_000
