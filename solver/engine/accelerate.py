@@ -143,7 +143,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 from gmpy2 import mpq
@@ -428,19 +428,16 @@ class _Pattern:
             return False
         return not self.check_ends or end == self.at(x, t + 1)
 
-    def predict(self, previous: list[tuple[Any, Any]]) -> int | None:
-        """The last repetition ``t`` before an event coordinate would leave its interval.
 
-        ``previous`` holds the same coordinates one repetition earlier; each coordinate
-        moves by a constant step per repetition (the P-step map is a translation), so
-        ``v + t * step`` stays in ``(lo, hi)`` for ``t`` up to a floor division.  This is
-        only a guess that :meth:`matches` then checks, so it may err either way.
-        """
-        return _guess(self.vals, [v - v_prev for (v, _), (v_prev, _) in zip(self.vals, previous)])
+def _guess(vals: list[tuple[Any, Any]], steps: Iterable[Any]) -> int | None:
+    """The last repetition ``t`` before an event coordinate would leave its interval.
 
-
-def _guess(vals: list[tuple[Any, Any]], steps: Sequence[Any]) -> int | None:
-    """:meth:`_Pattern.predict` from the coordinates and their steps per repetition."""
+    ``vals`` holds a pattern's event coordinates (``(w, None)`` in ``(0, 1)``, ``(u, L)``
+    in ``(L - 1, L)``), ``steps`` what each moves per repetition (the P-step map is a
+    translation), so ``v + t * step`` stays in ``(lo, hi)`` for ``t`` up to a floor
+    division.  This is only a guess that :meth:`_Pattern.matches` then checks, so it may
+    err either way.  ``steps`` is read lazily: a coordinate without room ends it.
+    """
     best = None
     for (v, length), step in zip(vals, steps):
         if not step:
@@ -822,11 +819,13 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
         found = _pattern_at(walk.chain, hist, n, p, not free, breaks)
         if found is None:
             continue
-        pattern, before, room = found
+        pattern, before, guess, room = found
+        if pattern is None:
+            return None                 # no room for one repetition
         cap = room
         if free:
             cap = _cap_first(pattern, hist.states, n, p, first_key, cap)
-        reps = _repetitions(walk, pattern, pattern.predict(before), x, cap, stats, breaks)
+        reps = _repetitions(walk, pattern, guess, x, cap, stats, breaks)
         if reps <= 0:
             return None
         if known is not None and not pattern.shift:
@@ -848,7 +847,7 @@ class _Known:
     the pattern is tried at once instead of being observed twice more
     (:func:`_known_jump`).  The key only suggests: the replays decide, so a loose key
     costs failed tries, never a wrong jump.  Each entry keeps the step per repetition
-    of every event coordinate, so that the guess of :meth:`_Pattern.predict` is made
+    of every event coordinate, so that the guess of :func:`_guess` is made
     from the new start without a replay.
     """
 
@@ -856,7 +855,7 @@ class _Known:
 
     def __init__(self, chain: Chain) -> None:
         self.chain = chain
-        self.by: dict[tuple[Any, ...], list[tuple[_Pattern, list[Any], int, Any]]] = {}
+        self.by: dict[tuple[Any, ...], list[tuple[_Pattern, list[Any], tuple[int, int], Any]]] = {}
         self._ids: dict[object, int] = {}
         self._windows: dict[tuple[tuple[int, int], int], Any] = {}
 
@@ -945,13 +944,15 @@ def _seen_once(hist: _History, pattern: _Pattern) -> bool:
 
 
 def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
-                cache: dict[int, tuple[int, ...]]) -> tuple[_Pattern, list[Any], int | None] | None:
+                cache: dict[int, tuple[int, ...]]
+                ) -> tuple[_Pattern | None, list[Any], int | None, int | None] | None:
     """The pattern of the last ``p`` events, if the ``p`` events before were the same.
 
     The segments may move by a constant (even) ``shift`` per repetition where the chain
-    repeats itself (``shifts``).  Returns the pattern, the event coordinates of the
-    repetition before the last one, and (for a shift) how many more repetitions the
-    chain's periodicity allows.
+    repeats itself (``shifts``).  Returns the pattern (None where :func:`_guess` finds
+    no room for one more repetition), the event coordinates of the repetition before the
+    last one, the guess, and (for a shift) how many more repetitions the chain's
+    periodicity allows.
     """
     a, b = n - 2 * p, n - p
     if a < 0:
@@ -979,17 +980,19 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
         room = _periodic_room(chain, shift, lo, hi, cache)
         if room < 1:
             return None
-    ops: list[Any] = []
     vals: list[Any] = []
     before: list[Any] = []
     for j in range(b + 1, n + 1):
-        ops.extend(hist.ops[j])
         vals.extend(hist.vals[j])
         before.extend(hist.vals[j - p])
+    guess = _guess(vals, (v - vb for (v, _), (vb, _) in zip(vals, before)))
+    if guess is not None and guess <= 0:
+        return None, before, guess, room    # no repetition fits: no pattern to build
+    ops = [op for j in range(b + 1, n + 1) for op in hist.ops[j]]
     pattern = _Pattern(records[b + 1:n + 1], ops, sum(hist.bounces[b + 1:n + 1]),
                        sum(hist.crossings[b + 1:n + 1]), d2, delta, shift, vals,
                        (lo - ib, hi - ib), x2)
-    return pattern, before, room
+    return pattern, before, guess, room
 
 
 def _repetitions(walk: _Walk, pattern: _Pattern, guess: int | None, x: Any, cap: int | None,
@@ -998,7 +1001,7 @@ def _repetitions(walk: _Walk, pattern: _Pattern, guess: int | None, x: Any, cap:
 
     Repetitions ``t = -2, -1`` (the history) have the pattern's records; by convexity
     of the set of starts with one record, so has every ``t`` in ``-1..T`` once ``T``
-    has.  ``T`` is ``guess``, the floor division of :meth:`_Pattern.predict`, checked by one
+    has.  ``T`` is ``guess``, the floor division of :func:`_guess`, checked by one
     probe; when the check fails, a binary search between ``-1`` and the guess finds
     the last good ``t``.  The answer is ``T + 1`` (the repetitions ``0..T``).
     """
