@@ -167,7 +167,7 @@ from solver.engine.run import (
     _Walk,
     crossing_bound,
 )
-from solver.engine.scaled import Handoff
+from solver.engine.scaled import Handoff, walk_scaled
 from solver.engine.unfold import fold
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
@@ -565,8 +565,9 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over.
 
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
-    ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps) and
-    the ``work`` that the budget counts (live steps, jumps and learnt-map steps).
+    ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps),
+    the ``work`` that the budget counts (live steps, jumps and learnt-map steps) and
+    the stretches given back to the scaled walk (``rescaled``: :class:`_Rescale`).
 
     ``resume`` (a rational entrance start without drawing only) continues the
     step-by-step walk of :func:`~solver.engine.scaled.walk_scaled` where it stopped:
@@ -607,6 +608,9 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             legs.visit(leg)
     else:
         legs.visit((st[0] + 1, "forward" if st[4] > 0 else "backward"))
+    # a rational entrance start goes back to the scaled walk where jumps do not pay
+    rescale = _Rescale(chain, start, guard, walk.crossings) \
+        if resume is not None and isinstance(start, EntranceStart) else None
     hist = _History()
     breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     counts: dict[str, int] = stats if stats is not None else {}
@@ -724,6 +728,14 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             ext = (base + lo + min(0, span), base + hi + max(0, span))
             hist.add(st, ("J", reps, pattern), [op], reps * pattern.bounces,
                      reps * pattern.crossings, ext, [])
+        if rescale is not None and rescale.due(walk, counts):
+            counts["rescaled"] = counts.get("rescaled", 0) + 1
+            back = rescale.walk(walk, st, legs)
+            if isinstance(back, Decision):
+                return back
+            st = back
+            hist.clear()
+            continue
         recorded, at_crossings, at_steps = window
         recorded += 1
         window = (recorded, at_crossings, at_steps)
@@ -733,6 +745,59 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             else:
                 backoff = _BACKOFF
             window = (0, walk.crossings, counts["steps"])
+
+
+class _Rescale:
+    """Back to the scaled walk (:func:`~solver.engine.scaled.walk_scaled`) where jumps do
+    not pay, for a rational entrance start that the walk handed over.
+
+    A crossing of the scaled walk costs about 2 us, an exact step here (with the jump
+    search) about 25 us.  So every ``CHECK`` exact steps (probes too), where the run
+    crossed fewer than ``PAYS`` junctions per exact step since the last check, the scaled
+    walk takes the next ``span`` crossings (from ``SPAN``, doubling while that keeps
+    happening, up to ``SPAN_MAX``) and hands back its state.  The walk is the
+    step-by-step engine's, and the accelerated engine from a crossing state depends on
+    that state only (:func:`run_accelerated`, ``resume``), so this changes the cost only:
+    a run handed over too early (``run._first_crossings`` is a guess) costs at most about
+    ``CHECK`` exact steps more than the walk alone, per doubling.
+    """
+
+    CHECK, PAYS = 32, 16
+    SPAN, SPAN_MAX = 256, 1 << 16
+
+    def __init__(self, chain: Chain, start: EntranceStart, guard: int | None,
+                 crossings: int) -> None:
+        self.chain, self.start, self.guard = chain, start, guard
+        self.span = self.SPAN
+        self.mark = (0, crossings)
+
+    def due(self, walk: _Walk, counts: dict[str, int]) -> bool:
+        """Whether the last ``CHECK`` exact steps paid too little (a new check begins)."""
+        steps, crossings = self.mark
+        if counts["steps"] - steps < self.CHECK:
+            return False
+        self.mark = (counts["steps"], walk.crossings)
+        if walk.crossings - crossings >= self.PAYS * (counts["steps"] - steps):
+            self.span = self.SPAN
+            return False
+        return True
+
+    def walk(self, walk: _Walk, st: State, legs: ItineraryBuilder) -> Decision | State:
+        """The next ``span`` crossings in scaled integers: the decision, or the state."""
+        start = self.start
+        assert legs.last is not None, "an entrance start has visited its first segment"
+        done = walk_scaled(self.chain, start.y0, start.slope, start.heading,
+                           limit=walk.crossings + self.span, guard=self.guard, handoff=True,
+                           resume=Handoff(st, walk.bounces, walk.crossings, [legs.last]))
+        self.span = min(2 * self.span, self.SPAN_MAX)
+        back = done if isinstance(done, Handoff) else None
+        for leg in (back.itinerary if back is not None else done.itinerary)[1:]:
+            legs.visit(leg)
+        if back is None:
+            return Decision(done.outcome, done.bounces, done.at, done.crossings, _flat(legs))
+        walk.bounces, walk.crossings = back.bounces, back.crossings
+        self.mark = (self.mark[0], walk.crossings)
+        return back.state
 
 
 class _History:

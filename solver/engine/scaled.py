@@ -50,17 +50,19 @@ def chain_units(chain: Chain) -> tuple[list[int], list[int], list[frozenset[tupl
     hit = tables.get(_TABLES_KEY)
     if hit is None:
         g = chain.denominator_lcm
-
-        def units(x: Any) -> int:
-            scaled = mpq(x) * g
-            if scaled.denominator != 1:
-                raise inexact()
-            return int(scaled.numerator)
-
         hit = tables[_TABLES_KEY] = (
-            [units(x) for x in chain.lengths], [units(x) for x in chain.corridor_ends],
-            [frozenset((units(u), w) for u, w in vs) for vs in chain.local_vertices])
+            [_on_lattice(x, g) for x in chain.lengths],
+            [_on_lattice(x, g) for x in chain.corridor_ends],
+            [frozenset((_on_lattice(u, g), w) for u, w in vs) for vs in chain.local_vertices])
     return hit  # type: ignore[no-any-return]
+
+
+def _on_lattice(x: Any, n: int) -> int:
+    """``x * n`` for a coordinate or length ``x`` (an integer, by the lattice argument)."""
+    scaled = mpq(x) * n
+    if scaled.denominator != 1:
+        raise inexact()
+    return int(scaled.numerator)
 
 
 def inexact() -> EngineInvariant:
@@ -68,7 +70,8 @@ def inexact() -> EngineInvariant:
 
 
 def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int | None,
-                guard: int | None, handoff: bool = False) -> Any:
+                guard: int | None, handoff: bool = False, resume: Handoff | None = None
+                ) -> Any:
     """The step-by-step engine's Decision for an entrance start, in scaled integers.
 
     ``limit`` stops the walk after that many junction crossings and returns ``None``
@@ -76,6 +79,11 @@ def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int |
     (:class:`Handoff`: its crossing state in ``mpq``, bounces, crossings and
     itinerary, which the accelerated engine resumes from); ``guard`` is the documented
     crossing bound (:func:`~solver.engine.run.crossing_bound`), whose excess is an engine bug.
+
+    ``resume`` walks on from a crossing state of the same start (the accelerated
+    engine hands back where its jumps do not pay): its coordinates lie on the same
+    lattice (module docstring), the counts go on from its, and the itinerary holds the
+    legs from its last one on.
     """
     from solver.engine.run import Decision, Outcome
 
@@ -92,6 +100,12 @@ def walk_scaled(chain: Chain, y0: Any, slope: Any, heading: str, *, limit: int |
     corridor = True
     bounces = crossings = 0
     itinerary = [(1, "forward")]
+    if resume is not None:
+        i, part, u, w, sigma, tau = resume.state
+        u, w = _on_lattice(u, n_), _on_lattice(w, n_)
+        corridor = part == 0
+        bounces, crossings = resume.bounces, resume.crossings
+        itinerary = [resume.itinerary[-1]]
 
     def corner_at(i: int, u: int, side: int) -> bool:
         uu, r = divmod(u, f_)

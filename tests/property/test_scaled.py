@@ -140,6 +140,53 @@ def test_accelerated_engine_resumes_the_walk(chain, slope, y0, heading, limit):
     assert fields(got) == fields(want)
 
 
+@settings(max_examples=examples(150), deadline=None)
+@given(long_chains(), rationals(Fraction(1, 60), Fraction(1, 2), 60),
+       rationals(Fraction(1, 1000), Fraction(999, 1000), 1000), HEADINGS,
+       st.sampled_from([1, 2, 7, 64]), st.sampled_from([1, 5, 300]))
+def test_the_walk_resumes_from_its_handoff(chain, slope, y0, heading, limit, more):
+    """The scaled walk resumed from its own hand-over (as the accelerated engine gives a
+    stretch back, :class:`solver.engine.accelerate._Rescale`) goes on as the whole walk."""
+    if not 0 < y0 < 1:
+        return
+    whole = walk_scaled(chain, y0, slope, heading, limit=None, guard=None)
+    first = walk_scaled(chain, y0, slope, heading, limit=limit, guard=None, handoff=True)
+    if not isinstance(first, Handoff):
+        return
+    legs = list(first.itinerary)
+
+    def walk_on(resume, limit):
+        done = walk_scaled(chain, y0, slope, heading, limit=limit, guard=None,
+                           handoff=True, resume=resume)
+        assert done.itinerary[0] == legs[-1]     # each piece starts with the last leg
+        legs.extend(done.itinerary[1:])
+        return done
+
+    rest = walk_on(first, limit + more)
+    if isinstance(rest, Handoff):
+        assert rest.crossings == limit + more
+        rest = walk_on(rest, None)
+    assert (rest.outcome, rest.bounces, rest.at, rest.crossings) == \
+        (whole.outcome, whole.bounces, whole.at, whole.crossings)
+    assert tuple(legs) == whole.itinerary
+
+
+def test_jumps_that_do_not_pay_give_the_walk_back():
+    """A run handed over early (a long run predicted) whose jumps pay little: the scaled
+    walk takes stretches back (_Rescale), and the answer is the step-by-step engine's."""
+    chain = Chain.build([mpq(46), mpq(18), mpq(80, 11), mpq(37, 7), mpq(50, 7)],
+                        ["right", "right", "left", "right"], "end")
+    start = EntranceStart(mpq(31, 99), mpq(7, 4099), "up")
+    handoff = walk_scaled(chain, start.y0, start.slope, "up", limit=16, guard=None,
+                          handoff=True)
+    stats: dict[str, int] = {}
+    got = run_accelerated(chain, start, budget=DEFAULT_BUDGET, trace_cap=None,
+                          resume=handoff, stats=stats)
+    assert stats.get("rescaled", 0) >= 1
+    assert fields(got) == fields(step_by_step(chain, start))
+    assert fields(run(chain, start)) == fields(got)
+
+
 @settings(max_examples=examples(300), deadline=None)
 @given(long_chains(), st.sampled_from(SURDS), st.sampled_from([1, 10, 100]),
        st.sampled_from([mpq(1, 3), mpq(1, 2), mpq(5, 7)]), HEADINGS,
