@@ -16,7 +16,10 @@
 * ``growth`` rows also give ``steps_ratio``, the exact steps over those at ``q / 1000``
   (what the time ratio measures, without the machine's noise).
 
-Times are CPU seconds (``time.process_time``): the machine is shared.  ``nested`` counts
+Times are CPU seconds (``time.process_time``): the machine is shared.  The counts are
+those of the run timed (``run(..., stats=)``): a rational start's accelerated engine
+resumes the scaled walk's first crossings, which are no exact steps; ``rescaled``
+counts the stretches it gave back to that walk.  ``nested`` counts
 the jumps over patterns that themselves hold jumps, ``known`` the jumps over a pattern
 jumped over before, tried at once (``solver/engine/accelerate.py``, "Known patterns").
 
@@ -94,13 +97,13 @@ def _row(name: str, chain: Chain, start: EntranceStart, skip: float | None,
     chain.local_vertices  # noqa: B018  (geometry set-up, cached, not the engine's cost)
     stats: dict[str, int] = {}
     acc_s, _runs, d = timed(lambda: run(chain, start), min_seconds=0.3, max_runs=50)
-    run_accelerated(chain, start, budget=100_000, trace_cap=None, stats=stats)
+    run(chain, start, stats=stats)     # the counts of the run timed (resumed after the walk)
     row: dict[str, Any] = {
         "case": name, "outcome": d.outcome.value, "crossings": d.crossings,
         "bounces": d.bounces, "accelerated_s": acc_s,
         "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
         "nested": stats.get("nested", 0), "known": stats.get("known", 0),
-        "answer_bytes": _size(d),
+        "rescaled": stats.get("rescaled", 0), "answer_bytes": _size(d),
     }
     if skip is not None and not (full and skip <= 60):
         row.update(reference_s=f"not run, > {skip:g} s", reference_bytes=None, speedup=None,
@@ -123,7 +126,7 @@ def _growth_rows() -> list[dict[str, Any]]:
         stats: dict[str, int] = {}
         seconds, _runs, d = timed(lambda start=start: run(chain, start), min_seconds=0.2,
                                   max_runs=20)
-        run_accelerated(chain, start, budget=100_000, trace_cap=None, stats=stats)
+        run(chain, start, stats=stats)
         rows.append({"max(p,q)": f"10^{e}", "outcome": d.outcome.value,
                      "crossings": d.crossings, "accelerated_s": seconds,
                      "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),

@@ -171,7 +171,8 @@ class _Walk:
 
 
 def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT_BUDGET,
-        trace_cap: int | None = None, accelerate: bool | None = None) -> Decision:
+        trace_cap: int | None = None, accelerate: bool | None = None,
+        stats: dict[str, int] | None = None) -> Decision:
     """Decide the outcome of ``start`` in ``chain`` exactly (SPEC.md).
 
     ``budget`` caps junction crossings for irrational slopes only; rational slopes are
@@ -191,7 +192,8 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     the accelerated engine's hundreds per exact step on field numbers; a quadratic slope
     with a height in its field by :func:`~solver.engine.scaled.walk_quadratic`, on pairs
     over ``1, sqrt(d)``; any other by :func:`step_by_step` for ``IRRATIONAL_FIRST``
-    crossings).
+    crossings).  ``stats``, when given, receives the accelerated engine's counts
+    (:func:`~solver.engine.accelerate.run_accelerated`) where it ran.
     """
     if accelerate is None:
         accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
@@ -207,7 +209,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             # undecided by then: the accelerated engine goes on from where the walk stopped
             from solver.engine import accelerate as _accel
             return _accel.run_accelerated(chain, start, budget=budget, trace_cap=None,
-                                          resume=done)
+                                          resume=done, stats=stats)
         if done is not None:
             return done  # type: ignore[no-any-return]
     elif (accelerate and trace_cap is None and isinstance(start, EntranceStart)
@@ -234,7 +236,8 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     if accelerate:
         from solver.engine import accelerate as _accel
         if _accel.accelerable(start):
-            return _accel.run_accelerated(chain, start, budget=budget, trace_cap=trace_cap)
+            return _accel.run_accelerated(chain, start, budget=budget, trace_cap=trace_cap,
+                                          stats=stats)
     # [/accelerate]
     return step_by_step(chain, start, budget=budget, trace_cap=trace_cap)
 
