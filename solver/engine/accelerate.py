@@ -447,11 +447,13 @@ def _guess(vals: list[tuple[Any, Any]], steps: Iterable[Any]) -> int | None:
             room = (hi - v) / step if step > 0 else (v - lo) / -step
             t = (room.numerator - 1) // room.denominator    # ceil(room) - 1, in integers
         else:
-            # an Algebraic step, a guess only: floats filter here, the probe decides
+            # an Algebraic step, a guess only: floats all through (no exact sign), the
+            # probe decides
             fstep = _rough(step)
             if fstep == 0:
                 continue
-            froom = _rough(hi - v) / fstep if step > 0 else _rough(v - lo) / -fstep
+            fv = _rough(v)
+            froom = (float(hi) - fv) / fstep if fstep > 0 else (fv - float(lo)) / -fstep
             if not math.isfinite(froom) or froom > 2.0 ** 62:
                 continue
             t = math.ceil(froom) - 1
