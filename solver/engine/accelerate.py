@@ -108,6 +108,13 @@ of a few crossings (:mod:`solver.engine.memo`: observed runs with one record bra
 interval of starts on which the map is affine), and a start inside a bracket takes one
 exact affine step instead of the engine's steps.
 
+Giving back.  A rational entrance start comes here from the scaled walk
+(:func:`~solver.engine.scaled.walk_scaled`, a crossing for about 2 us against about 25 us
+for an exact step here), after a number of crossings that only guesses whether the run
+is long.  Where the jumps do not pay (fewer than 16 crossings per exact step over 32),
+the walk takes the next stretch back and hands its state over again (:class:`_Rescale`):
+the step-by-step engine's own crossings, so this changes the cost only.
+
 The budget.  An irrational slope has no crossing bound, so the run stops at a budget
 and answers ``undecided`` (never the true answer from the entrance: docs/model.md).
 The budget counts this engine's own exact work, not junction crossings: one unit per
