@@ -986,15 +986,15 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     if hit is None:
         return None
     pattern, steps = hit
-    here = pattern.placed(d[0])
     # the event coordinates of the repetition before x, where the pattern's are those of the
     # repetition that ended at its x (each moves by its step per delta of x: a guess only)
     off = (x - pattern.x) / pattern.delta
     vals = [(v + off * step, length) for (v, length), step in zip(pattern.vals, steps)]
-    here.vals = vals
     guess = _guess(vals, steps)
     if guess is not None and guess < _KNOWN_MIN:
         return None         # two replays for a few repetitions: stepping costs no more
+    here = pattern.placed(d[0])
+    here.vals = vals
     if not _seen_once(hist, here) and not here.matches(walk, x, 0, stats, cache):
         return None
     reps = _repetitions(walk, here, guess, x, None, stats, cache)
