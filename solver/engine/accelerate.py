@@ -233,7 +233,6 @@ class _Recorder:
         self.legs.append((i + 1, "forward" if sigma > 0 else "backward"))
 
 
-
 class _QuietRecorder:
     """The walk interface for a step that records nothing (the engine between patterns)."""
 
@@ -250,7 +249,6 @@ class _QuietRecorder:
 
     def visit(self, i: int, sigma: int) -> None:
         self.legs.append((i + 1, "forward" if sigma > 0 else "backward"))
-
 
 
 class _LiveRecorder(_Recorder):
