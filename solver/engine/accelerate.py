@@ -83,9 +83,10 @@ along segment 0 in two patterns of two crossings, 74 jumps over them alternating
 a few steps at the boundaries; along a staircase the patterns of one pair of segments
 recur at the next.  Every jump over a pattern without a segment shift files it
 (:class:`_Known`) under its discrete part, the segment's parity, the record that led
-into it and the geometry window of its segments; where the run meets that discrete part
-after that record in an alike window, the pattern is tried at once: a replay of
-repetition 0 and the probe of the guessed last repetition show, by the convexity
+into it and the shape (lengths and turns) of the segments it visits; where the run meets
+that discrete part after that record among segments of that shape, the pattern is tried
+at once: a replay of repetition 0 (none where the history ends with one repetition
+already) and the probe of the guessed last repetition show, by the convexity
 argument of the jump, that every repetition between has the pattern's record and is
 moved by its ``delta`` (:func:`_known_jump`).  Where the guess is fewer than
 ``_KNOWN_MIN`` repetitions the try is not made (two replays would cost what stepping
