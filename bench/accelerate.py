@@ -13,6 +13,9 @@
   the most exact ``steps`` (probes too) and the CPU time per decision.  ``work`` is at
   most the crossings, so ``reference_undecided`` (``--reference``: the step-by-step
   engine at the same budget, where a step is a crossing) is at least ``undecided``.
+* ``accelerate_handback``: four chains where the ``2**14`` rule hands a short run over
+  to the accelerated engine early: its time against the scaled walk alone (``ratio``),
+  and how often it gave a stretch back to the walk (``rescaled``).
 * ``growth`` rows also give ``steps_ratio``, the exact steps over those at ``q / 1000``
   (what the time ratio measures, without the machine's noise).
 
@@ -138,6 +141,38 @@ def _growth_rows() -> list[dict[str, Any]]:
     return rows
 
 
+# chains where the 2**14 rule (solver/engine/run.py, _first_crossings) predicts a long run
+# that is not: the accelerated engine gives stretches back to the scaled walk (_Rescale)
+HANDBACK = [
+    (["46", "18", "80/11", "37/7", "50/7"], ["right", "right", "left", "right"], "31/99",
+     "7/4099"),
+    (["49", "37", "67/11", "24/7", "24/11"], ["left"] * 4, "26/33", "3/4099"),
+    (["42/11", "58", "11", "5", "18"], ["right", "left", "right", "left"], "13/99", "2/4099"),
+    (["75", "17", "60/7", "60", "46/3", "60/11", "10", "74/3"],
+     ["left", "left", "right", "right", "right", "right", "left"], "7/11", "3/4099"),
+]
+
+
+def _handback_rows() -> list[dict[str, Any]]:
+    """The accelerated run against the scaled walk alone (``reference_s``) on HANDBACK."""
+    rows: list[dict[str, Any]] = []
+    for lengths, turns, y0, slope in HANDBACK:
+        chain = Chain.build([mpq(x) for x in lengths], turns, "end")
+        start = EntranceStart(mpq(y0), mpq(slope), "up")
+        chain.local_vertices  # noqa: B018  (geometry set-up, not the engine's cost)
+        stats: dict[str, int] = {}
+        run(chain, start, stats=stats)
+        acc_s, _runs, d = timed(lambda c=chain, s=start: run(c, s), min_seconds=0.2,
+                                max_runs=50)
+        ref_s, _runs, _ref = timed(lambda c=chain, s=start: run(c, s, accelerate=False),
+                                   min_seconds=0.2, max_runs=50)
+        rows.append({"chain": " ".join(lengths), "slope": slope, "crossings": d.crossings,
+                     "accelerated_s": acc_s, "reference_s": ref_s, "ratio": acc_s / ref_s,
+                     "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
+                     "rescaled": stats.get("rescaled", 0)})
+    return rows
+
+
 ALGEBRAIC = ["sqrt(2)", "1+sqrt(2)", "2**(1/3)", "tan(pi/7)"]
 
 
@@ -185,6 +220,7 @@ def main(full: bool = False) -> None:
     full = full or "--reference" in sys.argv
     report("accelerate_cases", [_row(*c, full) for c in _cases()])
     report("accelerate_growth", _growth_rows())
+    report("accelerate_handback", _handback_rows())
     report("accelerate_algebraic", _algebraic_rows(full))
 
 
