@@ -194,6 +194,7 @@ _PROBE_ALLOWANCE, _PROBE_FLOOR = 4, 10_000     # all exact steps (probes too): 4
 _MEMO_SPANS = (4, 16)           # crossings per learnt map in quiet stretches (memo.py)
 _KNOWN_MIN = 16                 # repetitions guessed below which a known pattern is not tried
 _CROSS, _STOP = "cross", "stop"
+_THETA: dict[Any, float] = {}   # a float near each field's theta, for guesses (_rough)
 _MPQ = type(mpq(0))
 
 State = tuple[int, int, Any, Any, int, int]       # (i, part, u, w, sigma, tau)
@@ -471,12 +472,22 @@ def _guess(vals: list[tuple[Any, Any]], steps: Iterable[Any]) -> int | None:
 
 
 def _rough(x: Any) -> float:
-    """A float near ``x``, for guesses only (a ``a + b*sqrt(d)`` without a certified ball)."""
+    """A float near ``x``, for guesses only: ``a + b*sqrt(d)``, or ``p(theta)`` by Horner's
+    rule in floats, without a certified ball."""
     a = getattr(x, "a", None)
     if a is not None and hasattr(x, "b"):
         d = x.field.d
         return float(a) + float(x.b) * math.sqrt(float(d))
-    return float(x)
+    p = getattr(x, "p", None)
+    if p is None:
+        return float(x)
+    theta = _THETA.get(x.field)
+    if theta is None:
+        theta = _THETA[x.field] = float(x.field.theta_ball(64).mid())
+    value = 0.0
+    for c in reversed(p.coeffs()):
+        value = value * theta + float(c)
+    return value
 
 
 def _is_jump(record: Any) -> bool:
