@@ -13,10 +13,16 @@
   the most exact ``steps`` (probes too) and the CPU time per decision.  ``work`` is at
   most the crossings, so ``reference_undecided`` (``--reference``: the step-by-step
   engine at the same budget, where a step is a crossing) is at least ``undecided``.
+* ``accelerate_handback``: four chains where the ``2**14`` rule hands a short run over
+  to the accelerated engine early: its time against the scaled walk alone (``ratio``),
+  and how often it gave a stretch back to the walk (``rescaled``).
 * ``growth`` rows also give ``steps_ratio``, the exact steps over those at ``q / 1000``
   (what the time ratio measures, without the machine's noise).
 
-Times are CPU seconds (``time.process_time``): the machine is shared.  ``nested`` counts
+Times are CPU seconds (``time.process_time``): the machine is shared.  The counts are
+those of the run timed (``run(..., stats=)``): a rational start's accelerated engine
+resumes the scaled walk's first crossings, which are no exact steps; ``rescaled``
+counts the stretches it gave back to that walk.  ``nested`` counts
 the jumps over patterns that themselves hold jumps, ``known`` the jumps over a pattern
 jumped over before, tried at once (``solver/engine/accelerate.py``, "Known patterns").
 
@@ -94,13 +100,13 @@ def _row(name: str, chain: Chain, start: EntranceStart, skip: float | None,
     chain.local_vertices  # noqa: B018  (geometry set-up, cached, not the engine's cost)
     stats: dict[str, int] = {}
     acc_s, _runs, d = timed(lambda: run(chain, start), min_seconds=0.3, max_runs=50)
-    run_accelerated(chain, start, budget=100_000, trace_cap=None, stats=stats)
+    run(chain, start, stats=stats)     # the counts of the run timed (resumed after the walk)
     row: dict[str, Any] = {
         "case": name, "outcome": d.outcome.value, "crossings": d.crossings,
         "bounces": d.bounces, "accelerated_s": acc_s,
         "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
         "nested": stats.get("nested", 0), "known": stats.get("known", 0),
-        "answer_bytes": _size(d),
+        "rescaled": stats.get("rescaled", 0), "answer_bytes": _size(d),
     }
     if skip is not None and not (full and skip <= 60):
         row.update(reference_s=f"not run, > {skip:g} s", reference_bytes=None, speedup=None,
@@ -123,7 +129,7 @@ def _growth_rows() -> list[dict[str, Any]]:
         stats: dict[str, int] = {}
         seconds, _runs, d = timed(lambda start=start: run(chain, start), min_seconds=0.2,
                                   max_runs=20)
-        run_accelerated(chain, start, budget=100_000, trace_cap=None, stats=stats)
+        run(chain, start, stats=stats)
         rows.append({"max(p,q)": f"10^{e}", "outcome": d.outcome.value,
                      "crossings": d.crossings, "accelerated_s": seconds,
                      "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
@@ -132,6 +138,38 @@ def _growth_rows() -> list[dict[str, Any]]:
                      "ratio": seconds / rows[e - 4]["accelerated_s"] if e > 3 else None,
                      "steps_ratio": stats.get("steps", 0) / rows[e - 4]["exact_steps"]
                      if e > 3 else None})
+    return rows
+
+
+# chains where the 2**14 rule (solver/engine/run.py, _first_crossings) predicts a long run
+# that is not: the accelerated engine gives stretches back to the scaled walk (_Rescale)
+HANDBACK = [
+    (["46", "18", "80/11", "37/7", "50/7"], ["right", "right", "left", "right"], "31/99",
+     "7/4099"),
+    (["49", "37", "67/11", "24/7", "24/11"], ["left"] * 4, "26/33", "3/4099"),
+    (["42/11", "58", "11", "5", "18"], ["right", "left", "right", "left"], "13/99", "2/4099"),
+    (["75", "17", "60/7", "60", "46/3", "60/11", "10", "74/3"],
+     ["left", "left", "right", "right", "right", "right", "left"], "7/11", "3/4099"),
+]
+
+
+def _handback_rows() -> list[dict[str, Any]]:
+    """The accelerated run against the scaled walk alone (``reference_s``) on HANDBACK."""
+    rows: list[dict[str, Any]] = []
+    for lengths, turns, y0, slope in HANDBACK:
+        chain = Chain.build([mpq(x) for x in lengths], turns, "end")
+        start = EntranceStart(mpq(y0), mpq(slope), "up")
+        chain.local_vertices  # noqa: B018  (geometry set-up, not the engine's cost)
+        stats: dict[str, int] = {}
+        run(chain, start, stats=stats)
+        acc_s, _runs, d = timed(lambda c=chain, s=start: run(c, s), min_seconds=0.2,
+                                max_runs=50)
+        ref_s, _runs, _ref = timed(lambda c=chain, s=start: run(c, s, accelerate=False),
+                                   min_seconds=0.2, max_runs=50)
+        rows.append({"chain": " ".join(lengths), "slope": slope, "crossings": d.crossings,
+                     "accelerated_s": acc_s, "reference_s": ref_s, "ratio": acc_s / ref_s,
+                     "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
+                     "rescaled": stats.get("rescaled", 0)})
     return rows
 
 
@@ -182,6 +220,7 @@ def main(full: bool = False) -> None:
     full = full or "--reference" in sys.argv
     report("accelerate_cases", [_row(*c, full) for c in _cases()])
     report("accelerate_growth", _growth_rows())
+    report("accelerate_handback", _handback_rows())
     report("accelerate_algebraic", _algebraic_rows(full))
 
 

@@ -83,9 +83,10 @@ along segment 0 in two patterns of two crossings, 74 jumps over them alternating
 a few steps at the boundaries; along a staircase the patterns of one pair of segments
 recur at the next.  Every jump over a pattern without a segment shift files it
 (:class:`_Known`) under its discrete part, the segment's parity, the record that led
-into it and the geometry window of its segments; where the run meets that discrete part
-after that record in an alike window, the pattern is tried at once: a replay of
-repetition 0 and the probe of the guessed last repetition show, by the convexity
+into it and the shape (lengths and turns) of the segments it visits; where the run meets
+that discrete part after that record among segments of that shape, the pattern is tried
+at once: a replay of repetition 0 (none where the history ends with one repetition
+already) and the probe of the guessed last repetition show, by the convexity
 argument of the jump, that every repetition between has the pattern's record and is
 moved by its ``delta`` (:func:`_known_jump`).  Where the guess is fewer than
 ``_KNOWN_MIN`` repetitions the try is not made (two replays would cost what stepping
@@ -107,6 +108,13 @@ changes the cost only.  In those quiet stretches an entrance start also learns t
 of a few crossings (:mod:`solver.engine.memo`: observed runs with one record bracket an
 interval of starts on which the map is affine), and a start inside a bracket takes one
 exact affine step instead of the engine's steps.
+
+Giving back.  A rational entrance start comes here from the scaled walk
+(:func:`~solver.engine.scaled.walk_scaled`, a crossing for about 2 us against about 25 us
+for an exact step here), after a number of crossings that only guesses whether the run
+is long.  Where the jumps do not pay (fewer than 16 crossings per exact step over 32),
+the walk takes the next stretch back and hands its state over again (:class:`_Rescale`):
+the step-by-step engine's own crossings, so this changes the cost only.
 
 The budget.  An irrational slope has no crossing bound, so the run stops at a budget
 and answers ``undecided`` (never the true answer from the entrance: docs/model.md).
@@ -143,7 +151,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 from gmpy2 import mpq
@@ -167,7 +175,7 @@ from solver.engine.run import (
     _Walk,
     crossing_bound,
 )
-from solver.engine.scaled import Handoff
+from solver.engine.scaled import Handoff, walk_scaled
 from solver.engine.unfold import fold
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
@@ -185,6 +193,7 @@ _PROBE_ALLOWANCE, _PROBE_FLOOR = 4, 10_000     # all exact steps (probes too): 4
 _MEMO_SPANS = (4, 16)           # crossings per learnt map in quiet stretches (memo.py)
 _KNOWN_MIN = 16                 # repetitions guessed below which a known pattern is not tried
 _CROSS, _STOP = "cross", "stop"
+_THETA: dict[Any, float] = {}   # a float near each field's theta, for guesses (_rough)
 _MPQ = type(mpq(0))
 
 State = tuple[int, int, Any, Any, int, int]       # (i, part, u, w, sigma, tau)
@@ -224,9 +233,6 @@ class _Recorder:
         self.rec.append(("v", i - self.i0, sigma))
         self.legs.append((i + 1, "forward" if sigma > 0 else "backward"))
 
-    def corridor(self, n: int) -> None:
-        self.bounces += n
-
 
 class _QuietRecorder:
     """The walk interface for a step that records nothing (the engine between patterns)."""
@@ -244,9 +250,6 @@ class _QuietRecorder:
 
     def visit(self, i: int, sigma: int) -> None:
         self.legs.append((i + 1, "forward" if sigma > 0 else "backward"))
-
-    def corridor(self, n: int) -> None:
-        self.bounces += n
 
 
 class _LiveRecorder(_Recorder):
@@ -279,37 +282,38 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
     """
     chain, lengths = walk.chain, walk.lengths
     k = len(lengths)
-    ends = _ends(walk)
+    ends = walk.__dict__.get("_ends") or _ends(walk)
     exit_end = chain.exit == "end"
     i, part, u, w, sigma, tau = st
     i0 = rec.i0 = i
     recording = rec.recording
+    if recording:
+        tokens, vals = rec.rec, rec.vals
+    inverses, level, vertex_sets = walk.inverses, walk.level, walk.vertices
     while True:
-        length = lengths[i]
-        last_end = exit_end and i == k - 1
         c = ends[i]
-        vertices = walk.vertices[i]
         if part == CORRIDOR:
-            target = c if sigma > 0 else walk.level[0]
+            target = c if sigma > 0 else level[0]
             dist = target - u if sigma > 0 else u - target
-            w0, tau0, u0 = w, tau, u
-            w, tau, n = fold(w, tau, dist * walk.inverses[i % 2])
-            if live:
-                walk.corridor_bounces(i, u0, w0, sigma, tau0, n)
-            rec.corridor(n)
+            w0, tau0 = w, tau
+            w, tau, n = fold(w, tau, dist * inverses[i & 1])
+            if n:
+                if live:
+                    walk.corridor_bounces(i, u, w0, sigma, tau0, n)
+                rec.bounces += n
             if recording:
-                rec.vals.append((w0, None))
-                rec.vals.append((w, None))
-                rec.rec.append(("c", i - i0, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0,
-                                w == 1, not dist))
+                vals.append((w0, None))
+                vals.append((w, None))
+                tokens.append(("c", i - i0, sigma, tau0, n, tau, w0 == 0, w0 == 1, w == 0,
+                               w == 1, not dist))
             u = target
             if dist and (w == 0 or w == 1):
-                if (u, 0 if w == 0 else 1) in vertices:
+                if (u, 0 if w == 0 else 1) in vertex_sets[i]:
                     return _STOP, (Outcome.CORNER, i, u, w), st
                 rec.bounce(i, u, w)
                 tau = -tau
             if sigma > 0:
-                if last_end:
+                if exit_end and i == k - 1:
                     return _STOP, (Outcome.EXIT, i, u, w), st
                 part = END
                 continue
@@ -318,12 +322,11 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
             i, u, w, sigma, tau = _back(walk, i, w, tau)
             part = END
         else:
-            r = walk.slopes[i % 2]
             event, u, w, sigma, tau = junction.traverse(
-                rec, i, u, w, sigma, tau, c, length, r, walk.inverses[i % 2], vertices,
-                chain.open_sides[i], walk.level)
+                rec, i, u, w, sigma, tau, c, lengths[i], walk.slopes[i & 1], inverses[i & 1],
+                vertex_sets[i], chain.open_sides[i], level)
             if recording:
-                rec.rec.append(("j", event, sigma, tau))
+                tokens.append(("j", event, sigma, tau))
             if event == junction.CORNER:
                 return _STOP, (Outcome.CORNER, i, u, w), st
             if event == junction.BACK:
@@ -334,12 +337,8 @@ def _step(walk: _Walk, rec: Any, st: State, live: bool
             i, u, w, sigma, tau = _forward(walk, i, u, sigma, tau)
             part = CORRIDOR
         rec.visit(i, sigma)
-        if not recording:
-            pass
-        elif part == CORRIDOR:
-            rec.vals.append((w, None))
-        else:
-            rec.vals.append((u, lengths[i]))
+        if recording:
+            vals.append((w, None) if part == CORRIDOR else (u, lengths[i]))
         return _CROSS, None, (i, part, u, w, sigma, tau)
 
 
@@ -387,7 +386,9 @@ class _Pattern:
         self.extent = extent            # segments visited, relative to the start segment
         self.x = x
         self.check_ends = False         # matches() also checks the end state (_known_jump)
-        self.nested = any(_is_jump(r) for r in records)
+        self.one: list[Any] | None = None   # the legs of a jump's first repetition, once
+        self.jumps = [_is_jump(r) for r in records]
+        self.nested = any(self.jumps)
         self.key = (tuple(records), shift, disc[1:])
         # records are compared often (the history's keys, nested records): the hash of
         # the key is computed once, and an unequal hash answers without the deep compare
@@ -410,6 +411,7 @@ class _Pattern:
         if s:
             other.disc = (i, *self.disc[1:])
             other.ops = [_shifted_op(op, s) for op in self.ops]
+            other.one = None if self.one is None else shifted(self.one, s)
         other.check_ends = True
         return other
 
@@ -432,45 +434,59 @@ class _Pattern:
             return False
         return not self.check_ends or end == self.at(x, t + 1)
 
-    def predict(self, previous: list[tuple[Any, Any]]) -> int | None:
-        """The last repetition ``t`` before an event coordinate would leave its interval.
 
-        ``previous`` holds the same coordinates one repetition earlier; each coordinate
-        moves by a constant step per repetition (the P-step map is a translation), so
-        ``v + t * step`` stays in ``(lo, hi)`` for ``t`` up to a floor division.  This is
-        only a guess that :meth:`matches` then checks, so it may err either way.
-        """
-        best = None
-        for (v, length), (v_prev, _) in zip(self.vals, previous):
-            step = v - v_prev
-            if step == 0:
+def _guess(vals: list[tuple[Any, Any]], steps: Iterable[Any]) -> int | None:
+    """The last repetition ``t`` before an event coordinate would leave its interval.
+
+    ``vals`` holds a pattern's event coordinates (``(w, None)`` in ``(0, 1)``, ``(u, L)``
+    in ``(L - 1, L)``), ``steps`` what each moves per repetition (the P-step map is a
+    translation), so ``v + t * step`` stays in ``(lo, hi)`` for ``t`` up to a floor
+    division.  This is only a guess that :meth:`_Pattern.matches` then checks, so it may
+    err either way.  ``steps`` is read lazily: a coordinate without room ends it.
+    """
+    best = None
+    for (v, length), step in zip(vals, steps):
+        if not step:
+            continue
+        lo, hi = (0, 1) if length is None else (length - 1, length)
+        if type(step) is _MPQ:
+            room = (hi - v) / step if step > 0 else (v - lo) / -step
+            t = (room.numerator - 1) // room.denominator    # ceil(room) - 1, in integers
+        else:
+            # an Algebraic step, a guess only: floats all through (no exact sign), the
+            # probe decides
+            fstep = _rough(step)
+            if fstep == 0:
                 continue
-            lo, hi = (0, 1) if length is None else (length - 1, length)
-            if isinstance(step, Algebraic):
-                # a guess only: floats filter here, the probe decides
-                fstep = _rough(step)
-                if fstep == 0:
-                    continue
-                froom = _rough(hi - v) / fstep if step > 0 else _rough(v - lo) / -fstep
-                if not math.isfinite(froom) or froom > 2.0 ** 62:
-                    continue
-                t = math.ceil(froom) - 1
-            else:
-                room = (hi - v) / step if step > 0 else (v - lo) / (-step)
-                t = -int(math.floor(-room)) - 1  # noqa: RUF046  (an mpz otherwise)
-            best = t if best is None or t < best else best
+            fv = _rough(v)
+            froom = (float(hi) - fv) / fstep if fstep > 0 else (fv - float(lo)) / -fstep
+            if not math.isfinite(froom) or froom > 2.0 ** 62:
+                continue
+            t = math.ceil(froom) - 1
+        if best is None or t < best:
+            best = t
             if best <= 0:
-                return best             # no room for a repetition: the rest cannot raise it
-        return best
+                return int(best)        # no room for a repetition: the rest cannot raise it
+    return None if best is None else int(best)
 
 
 def _rough(x: Any) -> float:
-    """A float near ``x``, for guesses only (a ``a + b*sqrt(d)`` without a certified ball)."""
+    """A float near ``x``, for guesses only: ``a + b*sqrt(d)``, or ``p(theta)`` by Horner's
+    rule in floats, without a certified ball."""
     a = getattr(x, "a", None)
     if a is not None and hasattr(x, "b"):
         d = x.field.d
         return float(a) + float(x.b) * math.sqrt(float(d))
-    return float(x)
+    p = getattr(x, "p", None)
+    if p is None:
+        return float(x)
+    theta = _THETA.get(x.field)
+    if theta is None:
+        theta = _THETA[x.field] = float(x.field.theta_ball(64).mid())
+    value = 0.0
+    for c in reversed(p.coeffs()):
+        value = value * theta + float(c)
+    return value
 
 
 def _is_jump(record: Any) -> bool:
@@ -494,8 +510,9 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
         return None
     if stats is not None:
         stats["probes"] = stats.get("probes", 0) + 1
-    for want in pattern.records:
-        if _is_jump(want):
+    rec = _Recorder(walk.lengths)
+    for want, jump in zip(pattern.records, pattern.jumps):
+        if jump:
             _, m, inner = want
             d, _x = _split(st)
             if d[1:] != inner.disc[1:]:
@@ -503,7 +520,7 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
             if inner.shift:
                 lo, hi = inner.extent
                 i = st[0]
-                if _periodic_room(walk.chain, inner.shift, i + lo - 1, i + hi + 1,
+                if _periodic_room(walk.chain, inner.shift, i + lo, i + hi,
                                   cache) < m - 1:
                     return None
             # the first and the last repetition, each ending where the next one starts
@@ -516,7 +533,7 @@ def _replay(walk: _Walk, pattern: _Pattern, st: State, stats: dict[str, int] | N
             continue
         if stats is not None:
             stats["steps"] = stats.get("steps", 0) + 1
-        rec = _Recorder(walk.lengths)
+        rec.rec, rec.vals, rec.legs = [], [], []
         kind, _, st = _step(walk, rec, st, False)
         if kind != _CROSS or tuple(rec.rec) != want:
             return None
@@ -552,9 +569,12 @@ def _jump_op(pattern: _Pattern, reps: int) -> tuple[Any, ...]:
     of the jump's first repetition, built once from the pattern's events (so a nested jump
     costs the size of its pattern, never its repetitions).
     """
-    one = ItineraryBuilder()
-    _apply_legs(one, pattern.ops)
-    return ("t", shifted(one.items(), pattern.shift), reps, pattern.shift)
+    items = pattern.one
+    if items is None:
+        one = ItineraryBuilder()
+        _apply_legs(one, pattern.ops)
+        items = pattern.one = shifted(one.items(), pattern.shift)
+    return ("t", items, reps, pattern.shift)
 
 
 def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: int,
@@ -563,8 +583,9 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over.
 
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
-    ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps) and
-    the ``work`` that the budget counts (live steps, jumps and learnt-map steps).
+    ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps),
+    the ``work`` that the budget counts (live steps, jumps and learnt-map steps) and
+    the stretches given back to the scaled walk (``rescaled``: :class:`_Rescale`).
 
     ``resume`` (a rational entrance start without drawing only) continues the
     step-by-step walk of :func:`~solver.engine.scaled.walk_scaled` where it stopped:
@@ -605,6 +626,9 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             legs.visit(leg)
     else:
         legs.visit((st[0] + 1, "forward" if st[4] > 0 else "backward"))
+    # a rational entrance start goes back to the scaled walk where jumps do not pay
+    rescale = _Rescale(chain, start, guard, walk.crossings) \
+        if resume is not None and isinstance(start, EntranceStart) else None
     hist = _History()
     breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     counts: dict[str, int] = stats if stats is not None else {}
@@ -722,6 +746,14 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             ext = (base + lo + min(0, span), base + hi + max(0, span))
             hist.add(st, ("J", reps, pattern), [op], reps * pattern.bounces,
                      reps * pattern.crossings, ext, [])
+        if rescale is not None and rescale.due(walk, counts):
+            counts["rescaled"] = counts.get("rescaled", 0) + 1
+            back = rescale.walk(walk, st, legs)
+            if isinstance(back, Decision):
+                return back
+            st = back
+            hist.clear()
+            continue
         recorded, at_crossings, at_steps = window
         recorded += 1
         window = (recorded, at_crossings, at_steps)
@@ -731,6 +763,59 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             else:
                 backoff = _BACKOFF
             window = (0, walk.crossings, counts["steps"])
+
+
+class _Rescale:
+    """Back to the scaled walk (:func:`~solver.engine.scaled.walk_scaled`) where jumps do
+    not pay, for a rational entrance start that the walk handed over.
+
+    A crossing of the scaled walk costs about 2 us, an exact step here (with the jump
+    search) about 25 us.  So every ``CHECK`` exact steps (probes too), where the run
+    crossed fewer than ``PAYS`` junctions per exact step since the last check, the scaled
+    walk takes the next ``span`` crossings (from ``SPAN``, doubling while that keeps
+    happening, up to ``SPAN_MAX``) and hands back its state.  The walk is the
+    step-by-step engine's, and the accelerated engine from a crossing state depends on
+    that state only (:func:`run_accelerated`, ``resume``), so this changes the cost only:
+    a run handed over too early (``run._first_crossings`` is a guess) costs at most about
+    ``CHECK`` exact steps more than the walk alone, per doubling.
+    """
+
+    CHECK, PAYS = 32, 16
+    SPAN, SPAN_MAX = 256, 1 << 16
+
+    def __init__(self, chain: Chain, start: EntranceStart, guard: int | None,
+                 crossings: int) -> None:
+        self.chain, self.start, self.guard = chain, start, guard
+        self.span = self.SPAN
+        self.mark = (0, crossings)
+
+    def due(self, walk: _Walk, counts: dict[str, int]) -> bool:
+        """Whether the last ``CHECK`` exact steps paid too little (a new check begins)."""
+        steps, crossings = self.mark
+        if counts["steps"] - steps < self.CHECK:
+            return False
+        self.mark = (counts["steps"], walk.crossings)
+        if walk.crossings - crossings >= self.PAYS * (counts["steps"] - steps):
+            self.span = self.SPAN
+            return False
+        return True
+
+    def walk(self, walk: _Walk, st: State, legs: ItineraryBuilder) -> Decision | State:
+        """The next ``span`` crossings in scaled integers: the decision, or the state."""
+        start = self.start
+        assert legs.last is not None, "an entrance start has visited its first segment"
+        done = walk_scaled(self.chain, start.y0, start.slope, start.heading,
+                           limit=walk.crossings + self.span, guard=self.guard, handoff=True,
+                           resume=Handoff(st, walk.bounces, walk.crossings, [legs.last]))
+        self.span = min(2 * self.span, self.SPAN_MAX)
+        back = done if isinstance(done, Handoff) else None
+        for leg in (back.itinerary if back is not None else done.itinerary)[1:]:
+            legs.visit(leg)
+        if back is None:
+            return Decision(done.outcome, done.bounces, done.at, done.crossings, _flat(legs))
+        walk.bounces, walk.crossings = back.bounces, back.crossings
+        self.mark = (self.mark[0], walk.crossings)
+        return back.state
 
 
 class _History:
@@ -817,11 +902,13 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
         found = _pattern_at(walk.chain, hist, n, p, not free, breaks)
         if found is None:
             continue
-        pattern, before, room = found
+        pattern, before, guess, room = found
+        if pattern is None:
+            return None                 # no room for one repetition
         cap = room
         if free:
             cap = _cap_first(pattern, hist.states, n, p, first_key, cap)
-        reps = _repetitions(walk, pattern, before, x, cap, stats, breaks)
+        reps = _repetitions(walk, pattern, guess, x, cap, stats, breaks)
         if reps <= 0:
             return None
         if known is not None and not pattern.shift:
@@ -835,14 +922,15 @@ class _Known:
 
     A pattern is filed under the discrete part it starts at (without the segment), the
     segment's parity (which of ``r``, ``1/r`` is the relative slope), the record of the
-    event before its first observed repetition (what led into it) and the geometry
-    window of its segments: what the engine reads of the segments ``i - span - 1 ..
-    i + span + 1`` around its start segment ``i``, ``span`` covering the segments its
-    events visit (:func:`_window_ids`).  When the run comes to that discrete part after
-    the same record, at a segment whose window is alike (the same segment, or one
-    further along a periodic chain), the pattern is tried at once instead of being
-    observed twice more (:func:`_known_jump`).  Each entry keeps the step per repetition
-    of every event coordinate, so that the guess of :meth:`_Pattern.predict` is made
+    event before its first observed repetition (what led into it) and the shape of the
+    segments its events visit (their lengths and turns, :func:`_shape`).  When the run
+    comes to that discrete part after the same record, where the segments the pattern
+    would visit have that shape (the same segments, or ones further along a periodic
+    chain, the first one included: its entrance is no part of a pattern that goes on),
+    the pattern is tried at once instead of being observed twice more
+    (:func:`_known_jump`).  The key only suggests: the replays decide, so a loose key
+    costs failed tries, never a wrong jump.  Each entry keeps the step per repetition
+    of every event coordinate, so that the guess of :func:`_guess` is made
     from the new start without a replay.
     """
 
@@ -850,34 +938,33 @@ class _Known:
 
     def __init__(self, chain: Chain) -> None:
         self.chain = chain
-        self.by: dict[tuple[Any, ...], list[tuple[_Pattern, list[Any], int, Any]]] = {}
-        self._ids: dict[int, Any] = {}
-        self._windows: dict[tuple[int, int], Any] = {}
+        self.by: dict[tuple[Any, ...], list[tuple[_Pattern, list[Any], tuple[int, int], Any]]] = {}
+        self._ids: dict[object, int] = {}
+        self._windows: dict[tuple[tuple[int, int], int], Any] = {}
 
-    def window(self, span: int, i: int) -> Any:
-        got = self._windows.get((span, i))
+    def window(self, extent: tuple[int, int], i: int) -> Any:
+        got = self._windows.get((extent, i))
         if got is None:
-            ids = self._ids.get(span)
-            if ids is None:
-                ids = self._ids[span] = _window_ids(self.chain, span)
-            got = self._windows[(span, i)] = ids(i)
+            got = self._windows[(extent, i)] = tuple(
+                self._ids.setdefault(_shape(self.chain, j), len(self._ids))
+                for j in range(i + extent[0], i + extent[1] + 1))
         return got
 
     def register(self, pattern: _Pattern, before: list[Any], lead: Any) -> None:
         i = pattern.disc[0]
-        span = max(-pattern.extent[0], pattern.extent[1], 0)
+        extent = pattern.extent
         entries = self.by.setdefault((pattern.disc[1:], i % 2, lead), [])
-        wid = self.window(span, i)
+        wid = self.window(extent, i)
         if any(e[0] == pattern and e[3] == wid for e in entries):
             return
         steps = [v - vb for (v, _), (vb, _) in zip(pattern.vals, before)]
-        entries.insert(0, (pattern, steps, span, wid))
+        entries.insert(0, (pattern, steps, extent, wid))
         del entries[self._PER_KEY:]
 
     def find(self, disc: tuple[Any, ...], lead: Any) -> tuple[_Pattern, list[Any]] | None:
         i = disc[0]
-        for pattern, steps, span, wid in self.by.get((disc[1:], i % 2, lead), ()):
-            if self.window(span, i) == wid:
+        for pattern, steps, extent, wid in self.by.get((disc[1:], i % 2, lead), ()):
+            if self.window(extent, i) == wid:
                 return pattern, steps
         return None
 
@@ -891,7 +978,8 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     it here; what makes the jump exact is checked here.  At this discrete part the set
     ``I`` of starts whose ``P`` events have the record ``R`` is convex and the map ``F``
     of those events is affine on it (module docstring, "The crossing map").  The replay
-    of repetition 0 gives ``x`` in ``I`` with ``F(x) = x + delta``, the probe of the
+    of repetition 0 gives ``x`` in ``I`` with ``F(x) = x + delta`` (or, where the history
+    ends with one repetition already, its start ``x - delta``: :func:`_seen_once`), the probe of the
     guessed last repetition ``T`` gives ``x + T * delta`` in ``I`` with ``F`` moving it by
     ``delta`` too (:meth:`_Pattern.matches` checks the end states of a placed pattern).
     So ``[x, x + T * delta]`` lies in ``I``, ``F`` is the translation by ``delta`` there
@@ -907,19 +995,18 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     if hit is None:
         return None
     pattern, steps = hit
-    here = pattern.placed(d[0])
     # the event coordinates of the repetition before x, where the pattern's are those of the
     # repetition that ended at its x (each moves by its step per delta of x: a guess only)
     off = (x - pattern.x) / pattern.delta
     vals = [(v + off * step, length) for (v, length), step in zip(pattern.vals, steps)]
-    before = [(v - step, length) for (v, length), step in zip(vals, steps)]
-    here.vals = vals
-    guess = here.predict(before)
+    guess = _guess(vals, steps)
     if guess is not None and guess < _KNOWN_MIN:
         return None         # two replays for a few repetitions: stepping costs no more
-    if not here.matches(walk, x, 0, stats, cache):
+    here = pattern.placed(d[0])
+    here.vals = vals
+    if not _seen_once(hist, here) and not here.matches(walk, x, 0, stats, cache):
         return None
-    reps = _repetitions(walk, here, before, x, None, stats, cache)
+    reps = _repetitions(walk, here, guess, x, None, stats, cache)
     if reps <= 0:
         return None
     if stats is not None:
@@ -927,14 +1014,28 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     return here, reps, x
 
 
+def _seen_once(hist: _History, pattern: _Pattern) -> bool:
+    """Whether the last events of the history are one repetition of the (placed) pattern:
+    its records, from its discrete part, ending ``delta`` further on.  That start is a
+    point of ``I`` that ``F`` moves by ``delta``, as the replay of repetition 0 would
+    show (:func:`_known_jump`)."""
+    n = len(hist.states) - 1
+    p = len(pattern.records)
+    a = n - p
+    return a >= 0 and hist.discs[a] == pattern.disc and \
+        hist.xs[n] - hist.xs[a] == pattern.delta and hist.records[a + 1:] == pattern.records
+
+
 def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
-                cache: dict[int, tuple[int, ...]]) -> tuple[_Pattern, list[Any], int | None] | None:
+                cache: dict[int, tuple[int, ...]]
+                ) -> tuple[_Pattern | None, list[Any], int | None, int | None] | None:
     """The pattern of the last ``p`` events, if the ``p`` events before were the same.
 
     The segments may move by a constant (even) ``shift`` per repetition where the chain
-    repeats itself (``shifts``).  Returns the pattern, the event coordinates of the
-    repetition before the last one, and (for a shift) how many more repetitions the
-    chain's periodicity allows.
+    repeats itself (``shifts``).  Returns the pattern (None where :func:`_guess` finds
+    no room for one more repetition), the event coordinates of the repetition before the
+    last one, the guess, and (for a shift) how many more repetitions the chain's
+    periodicity allows.
     """
     a, b = n - 2 * p, n - p
     if a < 0:
@@ -959,35 +1060,36 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
     hi = max(ib, *(e[1] for e in hist.extents[b + 1:n + 1]))
     room = None
     if shift:
-        room = _periodic_room(chain, shift, lo - 1, hi + 1, cache)
+        room = _periodic_room(chain, shift, lo, hi, cache)
         if room < 1:
             return None
-    ops: list[Any] = []
     vals: list[Any] = []
     before: list[Any] = []
     for j in range(b + 1, n + 1):
-        ops.extend(hist.ops[j])
         vals.extend(hist.vals[j])
         before.extend(hist.vals[j - p])
+    guess = _guess(vals, (v - vb for (v, _), (vb, _) in zip(vals, before)))
+    if guess is not None and guess <= 0:
+        return None, before, guess, room    # no repetition fits: no pattern to build
+    ops = [op for j in range(b + 1, n + 1) for op in hist.ops[j]]
     pattern = _Pattern(records[b + 1:n + 1], ops, sum(hist.bounces[b + 1:n + 1]),
                        sum(hist.crossings[b + 1:n + 1]), d2, delta, shift, vals,
                        (lo - ib, hi - ib), x2)
-    return pattern, before, room
+    return pattern, before, guess, room
 
 
-def _repetitions(walk: _Walk, pattern: _Pattern, before: list[Any], x: Any, cap: int | None,
+def _repetitions(walk: _Walk, pattern: _Pattern, guess: int | None, x: Any, cap: int | None,
                  stats: dict[str, int] | None, cache: dict[int, tuple[int, ...]]) -> int:
     """How many repetitions of the pattern from ``x`` to jump (at most ``cap``).
 
     Repetitions ``t = -2, -1`` (the history) have the pattern's records; by convexity
     of the set of starts with one record, so has every ``t`` in ``-1..T`` once ``T``
-    has.  ``T`` is the floor-division guess of :meth:`_Pattern.predict`, checked by one
+    has.  ``T`` is ``guess``, the floor division of :func:`_guess`, checked by one
     probe; when the check fails, a binary search between ``-1`` and the guess finds
     the last good ``t``.  The answer is ``T + 1`` (the repetitions ``0..T``).
     """
     if cap is not None and cap <= 0:
         return 0
-    guess = pattern.predict(before)
     top = (guess - 1) if guess is not None else 2 ** 62
     if cap is not None:
         top = min(top, cap - 1)
@@ -1019,6 +1121,15 @@ def _geometry(chain: Chain, j: int) -> object:
     return (chain.lengths[j], turn, j == 0, chain.local_vertices[j])
 
 
+def _shape(chain: Chain, j: int) -> object:
+    """Segment ``j``'s length and turn: what makes a known pattern worth a try there (a
+    key only; :func:`_known_jump`'s replays decide)."""
+    k = chain.k
+    if not 0 <= j < k:
+        return ("outside", j)
+    return (chain.lengths[j], chain.turns[j] if j < k - 1 else ("exit", chain.exit))
+
+
 def _window_ids(chain: Chain, span: int) -> Any:
     """Segment ``i`` -> a value equal for equal geometry windows ``i - span - 1 ..
     i + span + 1`` (:func:`_geometry`: a segment outside the chain is unlike any other)."""
@@ -1042,6 +1153,10 @@ def _periodic_room(chain: Chain, shift: int, lo: int, hi: int,
 
     The repetitions before (``lo..hi`` and ``lo - shift..hi - shift``) must be alike too:
     no break may lie in ``[lo, hi + R * shift]`` (or ``[lo + R * shift, hi]`` backward).
+    ``lo..hi`` needs no margin: a step reads the geometry of the segments it starts and
+    ends in only (a corridor and its junction square, ``_back``'s landing segment,
+    ``_forward`` the segment it leaves), and :func:`_geometry` holds what makes the
+    first and the last segment special.
     """
     breaks = cache.get(shift)
     if breaks is None:
