@@ -60,11 +60,12 @@ class Service:
         await asyncio.to_thread(store.open)
         pool = WorkerPool(size=settings.workers, max_tasks=settings.worker_tasks,
                           memory_mb=settings.worker_memory_mb, runner=settings.task_runner,
-                          nice=HEAVY_NICE, preload=HEAVY_PRELOAD)
+                          nice=HEAVY_NICE, preload=HEAVY_PRELOAD,
+                          recycle_mb=settings.worker_recycle_mb)
         await pool.start()
         decide_pool = WorkerPool(size=settings.decide_workers, max_tasks=settings.worker_tasks,
                                  memory_mb=settings.worker_memory_mb, runner=settings.task_runner,
-                                 nice=DECIDE_NICE)
+                                 nice=DECIDE_NICE, recycle_mb=settings.worker_recycle_mb)
         await decide_pool.start()
         runner = JobRunner(store, pool, settings)
         await runner.start()

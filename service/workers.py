@@ -12,7 +12,13 @@ Isolation, per task:
   passed in the task and give an honest ``unknown`` first, when Z3 honours them;
 * a worker that dies (a signal, the memory limit) gives :attr:`Ending.CRASHED`, which the
   callers turn into an error, never into a verdict;
-* a worker is recycled after ``max_tasks`` tasks, and a replacement is started at once;
+* a worker is recycled after ``max_tasks`` tasks, or after a task that left its resident
+  memory (RSS) at ``recycle_mb`` or more (as gunicorn's ``max_requests``, between tasks:
+  no task is lost), and a replacement is started at once.  Memory is what recycling
+  bounds: a Z3 worker's RSS rises by a few MiB with every proof and never comes down
+  (measured, issue 11: 97, 118, 123, 127, 131 MiB after five slope-range proofs run in
+  one process, with no Python object left over between them and Z3's own allocation
+  estimate back at zero, so it is native memory that the allocator keeps);
 * a pool of heavy work runs its workers at a lower CPU priority (``nice``), so that on a
   small machine they yield the cores to the server and to quick work.
 
@@ -215,10 +221,24 @@ def _fresh_z3() -> None:
         core._main_ctx = None  # type: ignore[attr-defined]
 
 
+def resident_mib() -> float:
+    """This process's resident memory (RSS) in MiB, from ``/proc`` (0 where there is none)."""
+    try:
+        with open("/proc/self/statm", "rb") as statm:
+            pages = int(statm.read().split()[1])
+    except (OSError, IndexError, ValueError):  # pragma: no cover - not Linux
+        return 0.0
+    return pages * os.sysconf("SC_PAGE_SIZE") / (1 << 20)
+
+
 def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int,
                 parent: int, nice: int = 0, cancels: Connection | None = None,
-                preload: tuple[str, ...] = ()) -> None:
-    """A worker process: run up to ``max_tasks`` tasks from ``conn``, then exit."""
+                preload: tuple[str, ...] = (), recycle_mb: int = 0) -> None:
+    """A worker process: run up to ``max_tasks`` tasks from ``conn``, then exit; or exit
+    after the first task that leaves its RSS at ``recycle_mb`` or more (0: never).
+
+    Each reply is ``(kind, payload, last)``: ``last`` says that this worker exits after
+    it, so that the server never sends a task to a worker that is gone."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _die_with_parent(parent)
     if nice:
@@ -231,7 +251,7 @@ def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int
         importlib.import_module(extra)
     canceller = _Canceller(cancels) if cancels is not None else None
     conn.send(("ready", os.getpid()))
-    for _ in range(max_tasks):
+    for done in range(1, max_tasks + 1):
         try:
             sent = conn.recv()
         except (EOFError, OSError):
@@ -243,11 +263,13 @@ def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int
             reply = _attempt(fn, message, memory_bytes)
         else:
             reply = _serve_one(fn, seq, message, canceller, memory_bytes)
+        last = reply[0] == "crashed" or done == max_tasks or (
+            recycle_mb > 0 and resident_mib() >= recycle_mb)
         try:
-            conn.send(reply)
+            conn.send((*reply, last))
         except (OSError, ValueError):
             return
-        if reply[0] == "crashed":
+        if last:
             return
 
 
@@ -284,12 +306,12 @@ class _Worker:
     """One spawned process and the server's end of its pipe."""
 
     def __init__(self, ctx: Any, runner: str, memory_bytes: int, max_tasks: int,
-                 nice: int = 0, preload: tuple[str, ...] = ()) -> None:
+                 nice: int = 0, preload: tuple[str, ...] = (), recycle_mb: int = 0) -> None:
         parent, child = ctx.Pipe(duplex=True)
         cancels, self._cancels = ctx.Pipe(duplex=False)
         self.process = ctx.Process(target=_child_main, name="pipechain-worker", daemon=True,
                                    args=(child, runner, memory_bytes, max_tasks, os.getpid(),
-                                         nice, cancels, preload))
+                                         nice, cancels, preload, recycle_mb))
         self.process.start()
         child.close()
         cancels.close()
@@ -300,11 +322,12 @@ class _Worker:
         self.cancel_pending = False  # cancelled before it was sent: it is not sent
         self.tasks = 0
         self.max_tasks = max_tasks
+        self.exiting = False  # its last reply said it exits (max_tasks, or its memory)
         self.ready = False
 
     @property
     def spent(self) -> bool:
-        return self.tasks >= self.max_tasks
+        return self.exiting or self.tasks >= self.max_tasks
 
     def _wait_ready(self) -> str | None:
         """Wait for the worker's imports to finish; the reason if it never got there."""
@@ -360,7 +383,7 @@ class _Worker:
                                reason=f"wall-clock limit of {wall_s:g} s exceeded; the "
                                       "worker was killed")
         try:
-            kind, payload = self.conn.recv()
+            kind, payload, self.exiting = self.conn.recv()
         except (EOFError, OSError):
             self.reap()
             return TaskOutcome(Ending.CRASHED, seconds=time.monotonic() - start,
@@ -408,8 +431,9 @@ class WorkerPool:
 
     def __init__(self, *, size: int, max_tasks: int, memory_mb: int,
                  runner: str = "service.tasks:run_worker_task", nice: int = 0,
-                 preload: tuple[str, ...] = ()) -> None:
+                 preload: tuple[str, ...] = (), recycle_mb: int = 0) -> None:
         self.size = size
+        self.recycle_mb = recycle_mb
         self.preload = preload
         self.nice = nice
         self.max_tasks = max_tasks
@@ -440,7 +464,7 @@ class WorkerPool:
     def _spawn(self) -> _Worker:
         self.counts["spawned"] += 1
         return _Worker(self._ctx, self.runner, self.memory_bytes, self.max_tasks, self.nice,
-                       self.preload)
+                       self.preload, self.recycle_mb)
 
     def _prewarm(self) -> None:
         if self._closed or len(self._idle) + len(self._busy) + self._warming >= self.size:

@@ -45,6 +45,20 @@ def hog(message: dict[str, Any]) -> dict[str, Any]:
     return {"allocated": len(blocks)}  # pragma: no cover
 
 
+_KEPT: list[bytearray] = []
+
+
+def keeper(message: dict[str, Any]) -> dict[str, Any]:
+    """Allocate ``message["mib"]`` MiB, touch it and keep it (a leak), then answer."""
+    block = bytearray(int(message.get("mib", 0)) << 20)
+    block[::4096] = b"x" * len(block[::4096])  # resident, not only reserved
+    _KEPT.append(block)
+    from service.workers import resident_mib
+
+    return {"pid": os.getpid(), "kept_mib": sum(len(b) for b in _KEPT) >> 20,
+            "rss_mib": resident_mib()}
+
+
 def misbehave(message: dict[str, Any]) -> dict[str, Any]:
     """prove: the worker dies; orbits: it hangs; anything else runs as usual."""
     if message.get("kind") == "prove":

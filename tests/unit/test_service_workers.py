@@ -111,6 +111,37 @@ def test_workers_are_recycled_after_n_tasks():
     assert stats["recycled"] == 2
 
 
+def test_a_worker_whose_memory_passes_the_limit_is_recycled_between_tasks():
+    """A task that leaves the worker's RSS at ``recycle_mb`` or more is its last (and only
+    such a task): every task is still answered, the next one by a fresh worker."""
+    limit = 160
+    pool = _pool("keeper", max_tasks=50, recycle_mb=limit)
+
+    async def go():
+        outcomes = [await pool.run({"mib": 40}, wall_s=60) for _ in range(8)]
+        return outcomes, pool.stats()
+
+    outcomes, stats = _run(pool, go)
+    assert all(o.ending is Ending.OK for o in outcomes), outcomes
+    replies = [o.result for o in outcomes]
+    for before, after in zip(replies, replies[1:], strict=False):
+        recycled = before["rss_mib"] >= limit
+        assert (after["pid"] != before["pid"]) is recycled, (before, after)
+        assert after["kept_mib"] == (40 if recycled else before["kept_mib"] + 40)
+    assert 1 <= stats["recycled"] <= 4 and stats["crashed"] == stats["killed"] == 0, stats
+
+
+def test_without_a_memory_limit_a_worker_keeps_serving():
+    pool = _pool("keeper", max_tasks=50)
+
+    async def go():
+        return [(await pool.run({"mib": 10}, wall_s=60)).result for _ in range(4)]
+
+    results = _run(pool, go)
+    assert len({r["pid"] for r in results}) == 1
+    assert [r["kept_mib"] for r in results] == [10, 20, 30, 40]
+
+
 def test_cancelling_the_caller_kills_the_worker():
     pool = _pool("sleepy")
 
