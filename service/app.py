@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import gc
 import sys
+from collections import Counter
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
@@ -23,6 +24,7 @@ from service.config import Settings, load_settings
 from service.decisions import ClientGone
 from service.errors import install_handlers
 from service.facade import Service
+from service.fastpath import PipechainAPI
 from service.hygiene import Hygiene, allowed_methods
 from service.limits import ClientLimits
 from service.models import JOB_KINDS, MAX_BATCH
@@ -100,8 +102,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         finally:
             await service.stop()
 
-    application = FastAPI(title="pipechain", version=versions()["pipechain"],
-                          description=DESCRIPTION, openapi_tags=TAGS, lifespan=lifespan)
+    application = PipechainAPI(title="pipechain", version=versions()["pipechain"],
+                               description=DESCRIPTION, openapi_tags=TAGS, lifespan=lifespan)
     application.state.settings = chosen
     install_handlers(application, union_tags=JOB_KINDS)
 
@@ -115,11 +117,14 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.include_router(network_router)
     # outermost last: BodyLimit > Hygiene > ClientLimits > QuickDecide > the routes
     application.add_middleware(QuickDecide)  # inside Hygiene: the body is checked first
+    decides: Counter[str] = Counter()  # in flight by client, with the fast path
     application.add_middleware(ClientLimits, decides=chosen.client_decides,
-                               queries=chosen.client_queries)
+                               queries=chosen.client_queries, decides_in_flight=decides)
     application.add_middleware(Hygiene, allowed=allowed_methods(application))
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,
                                timeout_s=chosen.body_timeout_s)
+    application.fast_path(in_flight=decides, limit=chosen.client_decides,
+                          timeout_s=chosen.body_timeout_s, max_bytes=chosen.max_body_bytes)
 
     @application.get("/", include_in_schema=False)
     async def viewer() -> FileResponse:

@@ -15,7 +15,8 @@ from typing import Any
 
 from service.errors import BodyTooLarge, error_body, status_of
 
-__all__ = ["ASGIApp", "BodyLimit", "Message", "Receive", "Scope", "Send", "send_error"]
+__all__ = ["ASGIApp", "BodyLimit", "Message", "Receive", "Scope", "Send", "content_length",
+           "send_error"]
 
 Scope = MutableMapping[str, Any]
 Message = MutableMapping[str, Any]
@@ -36,7 +37,7 @@ class BodyLimit:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        declared = _content_length(scope)
+        declared = content_length(scope)
         if declared is not None and declared > self.max_bytes:
             await self._reject(send, f"the body has {declared} bytes (Content-Length)")
             return
@@ -80,7 +81,8 @@ async def send_error(send: Send, status: int, body: dict[str, Any]) -> None:
     await send({"type": "http.response.body", "body": payload})
 
 
-def _content_length(scope: Scope) -> int | None:
+def content_length(scope: Scope) -> int | None:
+    """The request's ``Content-Length`` header, or None (absent or not a number)."""
     for name, value in scope.get("headers", ()):
         if name.lower() == b"content-length":
             try:

@@ -26,7 +26,8 @@ variable                              meaning                             defaul
 ``PIPECHAIN_INLINE_THREADS``          server threads for quick calls      1
 ``PIPECHAIN_LOOP_CALL_S``             clock of a call on the event loop   0.002
 ``PIPECHAIN_INLINE_DECIDE_S``         in-process clock of a decision      0.002
-``PIPECHAIN_PARSE_WALL_S``            in-process clock of a parse         2
+``PIPECHAIN_PARSE_WALL_S``            clock of a parse (server or worker) 2
+``PIPECHAIN_MAX_SLOPE_DEGREE``        a slope's degree bound (422 above)  1024
 ``PIPECHAIN_DECIDE_WALL_S``           a decision's (a batch's) wall clock 10
 ``PIPECHAIN_MAX_ITINERARY``           itinerary legs in an HTTP answer    10000
 ``PIPECHAIN_MAX_ANSWER_BYTES``        bytes of one decision (trace cut)   1 MiB
@@ -54,9 +55,12 @@ The connection settings are uvicorn's (:mod:`service.server`, ``pipechain serve`
 
 Where a decision runs (:mod:`service.decisions`): parsed on the event loop within
 ``loop_call_s``, else in a server thread within ``parse_wall_s`` (422 past it, naming
-the limit); then decided on the event loop within ``loop_call_s``, else in a server
-thread within ``inline_decide_s``; past that it moves to a decision worker (its own
-pool, so that Z3 and partitions never delay it) within ``decide_wall_s`` (504 past it).
+the limit), but a slope that is neither rational nor a quadratic surd in a decision
+worker within ``parse_wall_s``, and refused at once if the degree bound of its text is
+over ``max_slope_degree`` (``tan(pi/1000)``: 1600); then decided on the event loop
+within ``loop_call_s``, else in a server thread within ``inline_decide_s``; past that it
+moves to a decision worker (its own pool, so that Z3 and partitions never delay it)
+within ``decide_wall_s`` (504 past it).
 An irrational slope goes to the decision worker at once.  Both in-process clocks of a
 decision are of CPU time and as short as a quick decision (2 ms): a thread of the server
 that computes holds the GIL, which the event loop then waits for (:mod:`service.inline`),
@@ -113,6 +117,7 @@ class Settings:
     inline_decide_s: float = 0.002
     loop_call_s: float = 0.002
     parse_wall_s: float = 2.0
+    max_slope_degree: int = 1024
     decide_wall_s: float = 10.0
     max_itinerary: int = 10_000
     max_answer_bytes: int = 1 << 20

@@ -3,8 +3,12 @@
 * :func:`parse_bounded`: :func:`solver.query.parse_query` on the event loop within
   ``loop_call_s`` (:func:`service.inline.on_loop`), else in the in-process lane within
   ``parse_wall_s``.  The parser's caps bound the text, but not what sympy does with a
-  short one (``tan(pi/1000)``, twelve characters, takes minutes); past the clock the
-  answer is a 422 :class:`~solver.errors.LimitReached` that names the limit.
+  short one (``tan(pi/1000)``, twelve characters, takes minutes), so a slope, angle or
+  velocity that is not cheap (:func:`costly_number`: its degree bound, from the syntax
+  tree alone, is over :data:`CHEAP_DEGREE`) is parsed in a decision worker instead,
+  within ``parse_wall_s``, or refused at once when its bound is over
+  ``max_slope_degree``.  Past a clock, or over the bound, the answer is a 422
+  :class:`~solver.errors.LimitReached` that names the field and the limit.
 * :func:`decide_bounded`: a rational slope is decided on the event loop within
   ``loop_call_s`` (:func:`loop_decision`, no thread hop: most decisions end there); one
   that overran there, and at once an irrational slope, in a decision worker within
@@ -27,21 +31,119 @@ from typing import Any, TypeVar
 from starlette.requests import Request
 
 from service.caps import WHOLE, cap_decision
+from service.errors import error_from_dict
 from service.facade import Service
 from service.inline import NOT_ON_LOOP, InlineOverrun, on_loop
-from service.tasks import decide_task
+from service.runner import outcome_error
+from service.tasks import decide_task, parse_message
+from service.workers import Ending
 from solver.answer import answer_json
-from solver.errors import LimitReached
+from solver.errors import LimitReached, PipeError
+from solver.numbers.parse import degree_bound, plain_rational
 from solver.query import DecideQuery, Query, parse_query
 
-__all__ = ["OVERRAN", "ClientGone", "clamp_trace", "decide_bounded", "decide_on_loop",
-           "loop_decision", "parse_bounded",
+__all__ = ["CHEAP_DEGREE", "OVERRAN", "ClientGone", "clamp_trace", "costly_number",
+           "decide_bounded", "decide_on_loop", "loop_decision", "parse_bounded",
            "until_disconnected"]
 
 T = TypeVar("T")
 
 _POLL_S = 0.25  # how often a request's connection is checked while its work runs
 _COSTLY = ("slope", "angle", "velocity")
+CHEAP_DEGREE = 2
+"""A number text whose degree bound (:func:`solver.numbers.parse.degree_bound`) is at most
+this (a rational, a quadratic surd: read without sympy) is parsed in the server; any other
+in a decision worker, within ``parse_wall_s``, or refused past ``max_slope_degree``."""
+
+
+def costly_number(body: object, where: str = "") -> tuple[str, int] | None:
+    """The first slope, angle or velocity text of ``body`` (its spec under ``where``) that
+    is not cheap to parse: its field and degree bound, or None (any text that the parser
+    rejects is left to it, which names the fault).
+
+    The bound of a velocity ``[vx, vy]`` is the product of its components' (the slope is
+    their quotient).
+    """
+    spec = body.get(where) if where and isinstance(body, dict) else body
+    start = spec.get("start") if isinstance(spec, dict) else None
+    if not isinstance(start, dict):
+        return None
+    for name in _COSTLY:
+        value = start.get(name)
+        texts = value if isinstance(value, list) else [value]
+        if not any(isinstance(t, str) and plain_rational(t) is None for t in texts):
+            continue
+        field = f"{where}.start.{name}" if where else f"start.{name}"
+        bound = 1
+        try:
+            for text in texts:
+                bound *= degree_bound(text, field=field, angle=name == "angle")
+        except PipeError:
+            return None
+        if bound > CHEAP_DEGREE:
+            return field, bound
+    return None
+
+
+def _too_costly(message: str, field: str, limit: dict[str, int]) -> LimitReached:
+    exc = LimitReached(message, limit=limit)
+    exc.field = field
+    exc.args = (f"{field}: {message}" if field else message,)
+    return exc
+
+
+async def parse_bounded(service: Service, body: object, *, kind: str,
+                        options: dict[str, object] | None = None, where: str = "") -> Query:
+    """``parse_query(body, ...)``: on the event loop or in the in-process lane within
+    ``parse_wall_s``; a number that is not cheap (:func:`costly_number`) in a decision
+    worker within ``parse_wall_s``, or refused at once past ``max_slope_degree``."""
+    seconds = service.settings.parse_wall_s
+    costly = costly_number(body, where)
+    if costly is not None:
+        return await _parse_in_worker(service, body, kind=kind, options=options or {},
+                                      where=where, costly=costly)
+    call = functools.partial(parse_query, body, kind=kind, options=options or {},
+                             bounds=service.settings.bounds, where=where)
+    with contextlib.suppress(InlineOverrun):
+        query = on_loop(call, seconds=service.settings.loop_call_s)
+        if query is not NOT_ON_LOOP:
+            return query  # type: ignore[no-any-return]
+    try:
+        return await service.inline.run(call, seconds=seconds)
+    except InlineOverrun:
+        raise _too_costly(
+            f"parsing the request took more than {seconds:g} s (PIPECHAIN_PARSE_WALL_S): a "
+            "number such as tan(pi/1000) is too costly to represent exactly on this server",
+            _costly_field(body, where), {"parse_wall_ms": round(seconds * 1000)}) from None
+
+
+async def _parse_in_worker(service: Service, body: object, *, kind: str,
+                           options: dict[str, object], where: str,
+                           costly: tuple[str, int]) -> Query:
+    """Parse in a decision worker (the parsed query comes back pickled), within
+    ``parse_wall_s`` of its work; a number whose degree bound is over
+    ``max_slope_degree`` is refused before any work."""
+    field, bound = costly
+    cap, seconds = service.settings.max_slope_degree, service.settings.parse_wall_s
+    if bound > cap:
+        raise _too_costly(
+            f"the number's degree may be up to {bound}, over this server's limit of {cap} "
+            "(PIPECHAIN_MAX_SLOPE_DEGREE): building it exactly would take minutes (the "
+            "bound counts root indices and the conductors of tan/sin/cos at multiples of "
+            "pi, such as 4*1000 for tan(pi/1000))", field, {"max_slope_degree": cap})
+    message = parse_message(body, kind=kind, options=options, where=where,
+                            bounds=service.settings.bounds)
+    outcome = await service.decide_pool.run(message, wall_s=seconds)
+    if outcome.ending is Ending.OK and outcome.result is not None:
+        return outcome.result["query"]  # type: ignore[no-any-return]
+    if outcome.ending is Ending.ERROR:
+        raise error_from_dict(outcome.error or {})
+    if outcome.ending is Ending.TIMEOUT and not outcome.waited:
+        raise _too_costly(
+            f"parsing the request took more than {seconds:g} s in a worker "
+            f"(PIPECHAIN_PARSE_WALL_S): the number (degree up to {bound}) is too costly to "
+            "represent exactly on this server", field, {"parse_wall_ms": round(seconds * 1000)})
+    raise outcome_error("parse", outcome)
 
 
 def _costly_field(body: object, where: str) -> str:
@@ -56,28 +158,6 @@ def _costly_field(body: object, where: str) -> str:
             if any(isinstance(t, str) and any(c.isalpha() for c in t) for t in texts):
                 return f"{where}.start.{name}" if where else f"start.{name}"
     return where  # plain numbers: the chain as a whole was too costly
-
-
-async def parse_bounded(service: Service, body: object, *, kind: str,
-                        options: dict[str, object] | None = None, where: str = "") -> Query:
-    """``parse_query(body, ...)`` in the in-process lane within ``parse_wall_s``."""
-    seconds = service.settings.parse_wall_s
-    call = functools.partial(parse_query, body, kind=kind, options=options or {},
-                             bounds=service.settings.bounds, where=where)
-    with contextlib.suppress(InlineOverrun):
-        query = on_loop(call, seconds=service.settings.loop_call_s)
-        if query is not NOT_ON_LOOP:
-            return query  # type: ignore[no-any-return]
-    try:
-        return await service.inline.run(call, seconds=seconds)
-    except InlineOverrun:
-        exc = LimitReached(
-            f"parsing the request took more than {seconds:g} s (PIPECHAIN_PARSE_WALL_S): a "
-            "number such as tan(pi/1000) is too costly to represent exactly on this server",
-            limit={"parse_wall_ms": round(seconds * 1000)})
-        exc.field = _costly_field(body, where)
-        exc.args = (f"{exc.field}: {exc.message}" if exc.field else exc.message,)
-        raise exc from None
 
 
 def clamp_trace(service: Service, options: dict[str, object]) -> int | None:

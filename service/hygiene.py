@@ -19,7 +19,8 @@ from typing import Any
 
 from service.bodylimit import ASGIApp, Message, Receive, Scope, Send, send_error
 
-__all__ = ["MAX_DEPTH", "PARSED_BODY", "Hygiene", "allowed_methods", "json_fault", "strict_json"]
+__all__ = ["MAX_DEPTH", "PARSED_BODY", "Hygiene", "allowed_methods", "check_body", "json_fault",
+           "strict_json"]
 
 MAX_DEPTH = 64
 SECURITY_HEADERS = [(b"x-content-type-options", b"nosniff"), (b"x-frame-options", b"DENY"),
@@ -130,6 +131,20 @@ def _header(scope: Scope, name: bytes) -> bytes | None:
     return None
 
 
+def check_body(scope: Scope, body: bytes) -> tuple[tuple[int, str, str] | None, Any]:
+    """(the fault: status, type, message; None) or (None, the parsed body) of a request
+    with a body: its content type must be JSON and the body strict JSON."""
+    if not body:
+        return None, None
+    kind = (_header(scope, b"content-type") or b"").split(b";")[0].strip().lower()
+    if kind != b"application/json" and not kind.endswith(b"+json"):
+        shown = kind.decode("latin-1") or "none"
+        return (415, "UnsupportedMediaType",
+                f"the body must be Content-Type: application/json (got {shown})"), None
+    value, fault = strict_json(body)
+    return (None, value) if fault is None else ((400, "InvalidJSON", fault), None)
+
+
 class Hygiene:
     """Wrap ``app`` (see the module docstring); ``allowed(path)`` gives a path's methods."""
 
@@ -172,7 +187,7 @@ class Hygiene:
                 chunks.append(message.get("body", b""))
                 more = bool(message.get("more_body", False))
             body = b"".join(chunks)
-            fault, value = self._check(scope, body)
+            fault, value = check_body(scope, body)
             if fault is None and body:
                 scope[PARSED_BODY] = value  # for service.quick: no second parse
             if fault is not None:
@@ -192,19 +207,6 @@ class Hygiene:
             await self.app(scope, replay, secured)
             return
         await self.app(scope, receive, secured)
-
-    @staticmethod
-    def _check(scope: Scope, body: bytes) -> tuple[tuple[int, str, str] | None, Any]:
-        """(the fault, None) or (None, the parsed body)."""
-        if not body:
-            return None, None
-        kind = (_header(scope, b"content-type") or b"").split(b";")[0].strip().lower()
-        if kind != b"application/json" and not kind.endswith(b"+json"):
-            shown = kind.decode("latin-1") or "none"
-            return (415, "UnsupportedMediaType",
-                    f"the body must be Content-Type: application/json (got {shown})"), None
-        value, fault = strict_json(body)
-        return (None, value) if fault is None else ((400, "InvalidJSON", fault), None)
 
     async def _head(self, scope: Scope, receive: Receive, send: Send) -> None:
         async def no_body(message: Message) -> None:

@@ -64,11 +64,14 @@ def route_class(method: str, path: str) -> str | None:
 class ClientLimits:
     """Wrap ``app``: at most ``decides`` / ``queries`` requests of one client at once."""
 
-    def __init__(self, app: ASGIApp, *, decides: int, queries: int) -> None:
+    def __init__(self, app: ASGIApp, *, decides: int, queries: int,
+                 decides_in_flight: Counter[str] | None = None) -> None:
         self.app = app
         self.limits = {"decides": (decides, "PIPECHAIN_CLIENT_DECIDES"),
                        "queries": (queries, "PIPECHAIN_CLIENT_QUERIES")}
-        self.in_flight: dict[str, Counter[str]] = {"decides": Counter(), "queries": Counter()}
+        self.in_flight: dict[str, Counter[str]] = {  # the decisions' shared with the fast path
+            "decides": Counter() if decides_in_flight is None else decides_in_flight,
+            "queries": Counter()}
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         kind = route_class(scope.get("method", ""), scope.get("path", "")) \

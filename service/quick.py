@@ -27,7 +27,7 @@ from typing import Any
 from pydantic import TypeAdapter, ValidationError
 
 from service.bodylimit import ASGIApp, Receive, Scope, Send
-from service.decisions import decide_on_loop
+from service.decisions import costly_number, decide_on_loop
 from service.hygiene import PARSED_BODY
 from service.inline import NOT_ON_LOOP, InlineOverrun, on_loop
 from service.models import ChainIn, DecideStart, SpecIn
@@ -36,10 +36,13 @@ from solver.errors import PipeError
 from solver.query import DecideQuery, parse_query
 from solver.spec import ChainKey, chain_key
 
-__all__ = ["QUICK_COUNTS", "QuickDecide", "quick_decision", "spec_accepted"]
+__all__ = ["QUICK_COUNTS", "QUICK_TRIED", "QuickDecide", "quick_decision", "spec_accepted"]
 
 QUICK_COUNTS = {"answered": 0}
 """Requests this process answered on the quick path (``/healthz``, under ``inline``)."""
+
+QUICK_TRIED = "pipechain.quick_tried"
+"""A scope key: :mod:`service.fastpath` tried the quick path and it did not apply."""
 
 _SPEC: TypeAdapter[Any] = TypeAdapter(SpecIn)
 _CHAIN: TypeAdapter[Any] = TypeAdapter(ChainIn)
@@ -85,6 +88,8 @@ def spec_accepted(body: object) -> bool:
 
 def quick_decision(service: Any, body: object) -> dict[str, Any] | None:
     """The route's answer to ``body`` if it is quick to give (module docstring), else None."""
+    if costly_number(body) is not None:
+        return None  # the route parses it in a worker: not a moment of the loop's clock
     call = functools.partial(parse_query, body, kind="decide", options={},
                              bounds=service.settings.bounds)
     try:
@@ -106,7 +111,8 @@ class QuickDecide:
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] == "http" and scope["path"] == _PATH and scope["method"] == "POST" \
-                and not scope.get("query_string") and PARSED_BODY in scope:
+                and not scope.get("query_string") and PARSED_BODY in scope \
+                and not scope.get(QUICK_TRIED):
             service = getattr(scope["app"].state, "service", None)
             answer = None if service is None else quick_decision(service, scope[PARSED_BODY])
             if answer is not None:

@@ -44,7 +44,8 @@ from solver.query import (
 )
 
 __all__ = ["WorkerTask", "atlas_task", "claim_task", "decide_task", "orbits_task",
-           "partition_task", "prove_task", "render_task", "run_worker_task", "versions"]
+           "parse_message", "partition_task", "prove_task", "render_task", "run_worker_task",
+           "versions"]
 
 
 @cache
@@ -147,6 +148,16 @@ def claim_task(claim_id: str) -> WorkerTask:
     return WorkerTask("claim", request, request, {})
 
 
+def parse_message(body: object, *, kind: str, options: dict[str, object], where: str,
+                  bounds: Bounds) -> dict[str, Any]:
+    """A task that parses a request in a worker (:func:`parse_query` with the server's
+    ``bounds``) and answers ``{"query": the Query}``: the worker pool's pipe pickles it,
+    so this task is only for a pool's synchronous call, never a stored job."""
+    return {"kind": "parse", "request": {"body": body, "kind": kind, "options": options,
+                                         "where": where, "bounds": bounds},
+            "canonical": {}, "params": {}}
+
+
 def _claim(claim_id: str) -> dict[str, Any]:
     from proofs_check import api
     from service.errors import NotFound
@@ -197,6 +208,10 @@ def run_worker_task(message: dict[str, Any]) -> dict[str, Any]:
     This is what a worker process calls; it raises :class:`PipeError` for bad input.
     """
     task = WorkerTask.from_json(message)
+    if task.kind == "parse":
+        r = task.request
+        return {"query": parse_query(r["body"], kind=r["kind"], options=r["options"],
+                                     bounds=r["bounds"], where=r["where"])}
     if task.kind == "claim":
         return _claim(task.request["claim_id"])
     if task.kind not in ("decide", "partition", "render", "prove", "orbits", "atlas",

@@ -33,7 +33,12 @@ worker (:class:`_Canceller`) interrupts Z3 (``Z3_interrupt``, thread-safe) and r
 :class:`TaskCancelled` in the worker's main thread (``PyThreadState_SetAsyncExc``: the
 solver is plain Python between Z3 calls), again every ``_CANCEL_REPEAT_S`` until the
 task has unwound; the worker answers ``cancelled``.  The slot stays taken until then.
-Only a worker that has not answered within ``CANCEL_GRACE_S`` is killed (once).  No
+Only a worker that has not answered within ``CANCEL_GRACE_S`` is killed (once), and the
+grace counts the time the worker *could* run: the wall clock less the time its threads
+waited for a core (``/proc/<pid>/task/*/schedstat``), within ``CANCEL_WALL_S`` of wall
+clock in all.  On the loaded 2-core machine a ``nice`` worker may wait seconds for a core
+while it unwinds; counted in wall time, that wait killed two or three of twenty cancelled
+workers (``tests/integration/test_service_cancel.py``), each a respawn.  No
 cancel lands inside an import (importlib's locks would stay taken), so a pool imports
 its tasks' modules (``preload``: Z3 and the solver's queries for the heavy pool) before
 its workers say they are ready.
@@ -67,9 +72,11 @@ __all__ = ["Ending", "TaskOutcome", "WorkerPool"]
 log = logging.getLogger("service.workers")
 
 _REAP_S = 5.0
-_STARTUP_S = 120.0  # a worker's imports, on a loaded machine
+_STARTUP_S = 120.0  # a worker's imports, on a loaded machine (less its wait for a core)
+_STARTUP_WALL_S = 600.0  # ... and of wall clock in all
 _PR_SET_PDEATHSIG = 1
 CANCEL_GRACE_S = 3.0  # a cancelled task must unwind within this, or its worker is killed
+CANCEL_WALL_S = 30.0  # ... and within this of wall clock, however long it waited for a core
 _CANCEL_REPEAT_S = 0.05
 
 
@@ -92,6 +99,7 @@ class TaskOutcome:
     error: dict[str, Any] | None = None
     reason: str = ""
     seconds: float = 0.0
+    waited: bool = False  # TIMEOUT before any worker was free: the task never started
 
 
 def _die_with_parent(parent: int) -> None:
@@ -273,6 +281,25 @@ def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int
             return
 
 
+def waited_for_cpu_s(pid: int) -> float | None:
+    """The most seconds that any thread of process ``pid`` has waited for a core (runnable,
+    not running: the second figure of ``/proc/<pid>/task/<tid>/schedstat``), or None
+    where the kernel does not say."""
+    try:
+        threads = os.listdir(f"/proc/{pid}/task")
+    except OSError:
+        return None
+    most = None
+    for tid in threads:
+        try:
+            with open(f"/proc/{pid}/task/{tid}/schedstat", "rb") as stat:
+                waited = int(stat.read().split()[1]) / 1e9
+        except (OSError, IndexError, ValueError):
+            continue
+        most = waited if most is None else max(most, waited)
+    return most
+
+
 def _death(exitcode: int | None) -> str:
     if exitcode is None:
         return "the worker stopped answering"
@@ -333,14 +360,22 @@ class _Worker:
         """Wait for the worker's imports to finish; the reason if it never got there."""
         if self.ready:
             return None
-        if self.conn.poll(_STARTUP_S):
-            try:
-                kind, _ = self.conn.recv()
-            except (EOFError, OSError):
-                kind = ""
-            if kind == "ready":
-                self.ready = True
-                return None
+        start, waited0 = time.monotonic(), waited_for_cpu_s(self.process.pid) or 0.0
+        while True:  # _STARTUP_S of the time it could run (as a cancel's grace)
+            if self.conn.poll(1.0):
+                try:
+                    kind, _ = self.conn.recv()
+                except (EOFError, OSError):
+                    kind = ""
+                if kind == "ready":
+                    self.ready = True
+                    return None
+                break
+            elapsed = time.monotonic() - start
+            waited = (waited_for_cpu_s(self.process.pid) or waited0) - waited0
+            if elapsed - waited >= _STARTUP_S or elapsed >= _STARTUP_WALL_S or \
+                    not self.process.is_alive():
+                break
         self.kill()
         self.reap()
         return f"the worker did not start ({_death(self.process.exitcode)})"
@@ -507,7 +542,7 @@ class WorkerPool:
             self._slots = asyncio.Semaphore(self.size)
         deadline = loop.time() + wall_s
         if not await _acquire(self._slots, wall_s):
-            return TaskOutcome(Ending.TIMEOUT, seconds=wall_s,
+            return TaskOutcome(Ending.TIMEOUT, seconds=wall_s, waited=True,
                                reason=f"no worker became free within {wall_s:g} s")
         worker: _Worker | None = None
         handed_off = False  # a cancelled task: _settle releases the worker and the slot
@@ -556,7 +591,9 @@ class WorkerPool:
         loop = asyncio.get_running_loop()
         worker.cancel()
         timers: list[asyncio.TimerHandle] = []
-        timers.append(loop.call_later(CANCEL_GRACE_S, self._kill_late, worker, fut, timers))
+        since = (loop.time(), waited_for_cpu_s(worker.process.pid) or 0.0)
+        timers.append(loop.call_later(CANCEL_GRACE_S, self._kill_late, worker, fut, timers,
+                                      since))
 
         def settled(f: asyncio.Future[TaskOutcome]) -> None:
             timers[-1].cancel()
@@ -579,12 +616,21 @@ class WorkerPool:
         fut.add_done_callback(settled)
 
     def _kill_late(self, worker: _Worker, fut: asyncio.Future[TaskOutcome],
-                   timers: list[asyncio.TimerHandle]) -> None:
+                   timers: list[asyncio.TimerHandle], since: tuple[float, float]) -> None:
+        """Kill a cancelled worker that has had ``CANCEL_GRACE_S`` to unwind: of wall clock
+        less its wait for a core, or ``CANCEL_WALL_S`` of wall clock; else look again when
+        that may be so."""
         if fut.done():
             return
-        if worker.cancel_pending:  # still starting: its task will not be sent; no kill
-            timers.append(asyncio.get_running_loop().call_later(
-                CANCEL_GRACE_S, self._kill_late, worker, fut, timers))
+        loop = asyncio.get_running_loop()
+        elapsed = loop.time() - since[0]
+        waited = (waited_for_cpu_s(worker.process.pid) or since[1]) - since[1]
+        chance = elapsed - max(waited, 0.0)
+        if worker.cancel_pending or (chance < CANCEL_GRACE_S and elapsed < CANCEL_WALL_S):
+            # still starting (its task will not be sent), or starved of CPU: not stuck
+            later = CANCEL_GRACE_S if worker.cancel_pending else CANCEL_GRACE_S - chance
+            timers.append(loop.call_later(max(later, 0.05), self._kill_late, worker, fut,
+                                          timers, since))
             return
         self.counts["killed"] += 1
         worker.kill()  # the waiting thread sees the pipe close and reaps it

@@ -37,6 +37,12 @@ exactly for rationals and otherwise by certified ``arb`` ball arithmetic of boun
 precision (:mod:`solver.numbers.certified`); a value it cannot decide, such as a sum that
 is exactly zero without looking it, is rejected.  Rationals are gmpy2 ``mpq``.
 
+``degree_bound(value, field=...)`` is a cost estimate of an algebraic text, from its
+syntax tree alone (the lexer and the caps above, no sympy): an upper bound on the degree
+of the number it denotes.  The cost of building it (sympy's minimal polynomial and root
+isolation) grows with that degree: ``sqrt(2)`` is 2 and parsed at once, ``tan(pi/400)``
+is bounded by 640 and takes seconds, ``tan(pi/1000)`` by 1600 and takes minutes.
+
 ``plain_rational(value)`` is the common case alone: a plain literal (``"3"``, ``"-2/7"``,
 ``"0.25"``) as an ``mpq``, or None for anything else.  It reads what the full parser
 reads, with the same value, and it needs no sympy: sympy (and FLINT) are imported only
@@ -46,6 +52,7 @@ when an algebraic value is built, so a process that sees only rationals never lo
 from __future__ import annotations
 
 import ast
+import math
 import re
 from decimal import Decimal
 from functools import lru_cache
@@ -59,7 +66,8 @@ from solver.jsonexact import json_integer, shown
 if TYPE_CHECKING:
     import sympy
 
-__all__ = ["parse_algebraic", "parse_angle", "parse_rational", "plain_rational"]
+__all__ = ["degree_bound", "parse_algebraic", "parse_angle", "parse_rational",
+           "plain_rational"]
 
 MAX_TEXT_LENGTH = 256  # characters of input text; checked before anything is parsed
 MAX_LITERAL_DIGITS = 60  # digits in one numeric literal, and |e| of its exponent in "1e-3"
@@ -189,6 +197,64 @@ def _parse_algebraic_text(value: str, field: str) -> sympy.Expr:
 def _parse_algebraic(value: object, field: str) -> sympy.Expr:
     walker = _Walker(_text(value, field), field, _NEED_ALGEBRAIC)
     return walker.algebraic(walker.body)
+
+
+def degree_bound(value: object, *, field: str, angle: bool = False) -> int:
+    """An upper bound on the degree of the algebraic number that ``value`` denotes (as a
+    slope; with ``angle``, the slope ``tan`` of the angle it denotes), from its syntax tree
+    alone, or :class:`InvalidNumber` where the parser would reject its text or shape.
+
+    The bound is ``r * phi(C)``: every ``tan``, ``sin``, ``cos`` of ``(p/q)*pi`` lies in
+    the real subfield of the cyclotomic field of conductor ``4q`` (of degree at most
+    ``phi(4q)`` over Q), all of them together in that of the lcm ``C`` of their
+    conductors, and each root of index ``n`` (``sqrt``, ``cbrt``, ``root(x, n)``, a power
+    ``p/n``) multiplies the degree over that field by at most ``n``, even over a bigger base
+    field (so ``r`` is the product of all root indices).  Past ``limit`` the count stops:
+    ``phi(C) >= sqrt(C/2)``, so a conductor over ``2 * limit**2`` is over the limit.
+
+    >>> degree_bound("3/4", field="s"), degree_bound("sqrt(2)+cbrt(3)", field="s")
+    (1, 6)
+    >>> degree_bound("tan(pi/8)", field="s"), degree_bound("tan(pi/1000)", field="s")
+    (16, 1600)
+    >>> degree_bound("cos(pi/120)**2 + sin(pi/120)**2", field="s")
+    128
+    """
+    whole = json_integer(value)
+    if whole is not None or _plain(value) is not None:
+        return 1
+    walker = _Walker(_text(value, field), field, _NEED_ANGLE if angle else _NEED_ALGEBRAIC)
+    body = walker.body
+    if angle:
+        if isinstance(body, ast.Call) and _callee(body) == "atan":
+            body = body.args[0]
+        else:
+            try:
+                coefficient, _rest = walker.pi_linear(body)
+            except _NotPiMultiple:
+                return 1  # the parser explains why it is not an angle
+            return _totient(4 * int(coefficient.denominator))
+    radicals, conductor = walker.degree_parts(body)
+    return radicals * _totient(conductor)
+
+
+_TOTIENT_LIMIT = 1 << 17  # a conductor past this has phi > 256, counted as this bound
+
+
+def _totient(n: int) -> int:
+    """Euler's phi(n) by trial division, for n up to ``_TOTIENT_LIMIT``; past that a lower
+    bound over 256 (phi(n) >= sqrt(n/2)), which is all a cost estimate needs."""
+    if n > _TOTIENT_LIMIT:
+        return max(_TOTIENT_LIMIT, int((n // 2) ** 0.5))
+    result, m, p = n, n, 2
+    while p * p <= m:
+        if m % p == 0:
+            while m % p == 0:
+                m //= p
+            result -= result // p
+        p += 1
+    if m > 1:
+        result -= result // m
+    return result
 
 
 def parse_angle(value: object, *, field: str) -> sympy.Expr:
@@ -594,6 +660,30 @@ class _Walker:
                 self.check_algebraic(node.args[0])
                 if _callee(node) == "root":
                     self.degree(node)
+
+    def degree_parts(self, node: ast.expr) -> tuple[int, int]:
+        """``(r, C)`` of :func:`degree_bound` for a subtree: the product of its root
+        indices and the lcm of its trig conductors (1 where there is none)."""
+        if self.pi_constant(node) is not None or isinstance(node, ast.Constant | ast.Name):
+            return 1, 1
+        if isinstance(node, ast.UnaryOp):
+            return self.degree_parts(node.operand)
+        if isinstance(node, ast.BinOp):
+            r, c = self.degree_parts(node.left)
+            if isinstance(node.op, ast.Pow):
+                return r * int(self.exponent(node).denominator), c
+            r2, c2 = self.degree_parts(node.right)
+            return r * r2, min(math.lcm(c, c2), 2 * _TOTIENT_LIMIT)
+        if isinstance(node, ast.Call) and node.args:
+            name = _callee(node)
+            if name in _TRIG:
+                return 1, min(4 * int(self.trig_coefficient(node).denominator),
+                              2 * _TOTIENT_LIMIT)
+            r, c = self.degree_parts(node.args[0])
+            index = {"sqrt": 2, "cbrt": 3}.get(name) or (self.degree(node) if name == "root"
+                                                         else 1)
+            return r * index, c
+        return 1, 1  # the parser rejects what is left
 
     def exponent(self, node: ast.BinOp) -> mpq:
         """The rational exponent p/q of a power, with |p| <= MAX_POWER and q <= MAX_ROOT."""

@@ -142,21 +142,73 @@ def test_healthz_stays_quick_while_ten_heavy_decides_run(server):
     assert all(seconds < DECIDE_WALL_S + 10 for _, seconds in results), results
 
 
-def test_a_costly_twelve_character_slope_is_rejected_within_the_parse_limit(server):
-    t0 = time.monotonic()
+def test_a_costly_twelve_character_slope_is_refused_before_any_work(server):
+    """``tan(pi/1000)`` (sympy took minutes) is over the degree bound: refused at once,
+    naming the field, with no parse anywhere (the server's CPU stays at a request's)."""
     spec = {"chain": {"lengths": ["5"]}, "start": {"y0": "1/2", "slope": "tan(pi/1000)"}}
-    r = httpx.post(f"{server.url}/v1/decide", json=spec, timeout=60)
-    assert time.monotonic() - t0 < 5
-    assert r.status_code == 422, r.text
-    error = r.json()["error"]
-    assert error["type"] == "LimitReached"
-    assert error["field"] == "start.slope"
-    assert "PIPECHAIN_PARSE_WALL_S" in error["message"]
-    # the server is still responsive, and the same text in a partition is bounded too
-    spec = {"chain": {"lengths": ["5"]}, "start": {"slope": "tan(pi/1000)"}}
-    r = httpx.post(f"{server.url}/v1/partition", json=spec, timeout=60)
-    assert r.status_code == 422
-    assert r.json()["error"]["field"] == "start.slope"
+    with httpx.Client(base_url=server.url, timeout=60) as http:
+        http.get("/healthz")
+        cpu0 = _cpu_seconds(server.proc.pid)
+        t0 = time.monotonic()
+        r = http.post("/v1/decide", json=spec)
+        elapsed = time.monotonic() - t0
+        cpu = _cpu_seconds(server.proc.pid) - cpu0
+        assert r.status_code == 422, r.text
+        error = r.json()["error"]
+        assert error["type"] == "LimitReached"
+        assert error["field"] == "start.slope"
+        assert "PIPECHAIN_MAX_SLOPE_DEGREE" in error["message"]
+        assert "1600" in error["message"]
+        assert elapsed < 2, elapsed
+        assert cpu < 0.1, cpu
+        # the same text in a partition, an angle, and a job's spec are refused alike
+        r = http.post("/v1/partition", json={"chain": {"lengths": ["5"]},
+                                             "start": {"slope": "tan(pi/1000)"}})
+        assert r.status_code == 422
+        assert r.json()["error"]["field"] == "start.slope"
+        r = http.post("/v1/decide", json={"chain": {"lengths": ["5"]},
+                                          "start": {"y0": "1/2", "angle": "pi/1000"}})
+        assert r.status_code == 422
+        assert r.json()["error"]["field"] == "start.angle"
+
+
+def test_five_concurrent_costly_slopes_parse_in_the_worker_not_the_server(server):
+    """Five ``tan(pi/400)`` at once (42-54 s each, before, in server threads): each is
+    parsed in the decision worker within its clock, answered or refused naming the field,
+    while /healthz answers; the server process itself spends almost no CPU on them."""
+    _decide_worker_ready(server)
+    spec = {"chain": {"lengths": ["5"]}, "start": {"y0": "1/2", "slope": "tan(pi/400)"}}
+    results: list[tuple[int, dict, float]] = []
+
+    def costly():
+        t0 = time.monotonic()
+        r = httpx.post(f"{server.url}/v1/decide", json=spec, timeout=60)
+        results.append((r.status_code, r.json(), time.monotonic() - t0))
+
+    health0 = httpx.get(f"{server.url}/healthz", timeout=10).json()["decide_workers"]
+    threads = [threading.Thread(target=costly) for _ in range(5)]
+    cpu0 = _cpu_seconds(server.proc.pid)
+    for t in threads:
+        t.start()
+    latencies = []
+    with httpx.Client(base_url=server.url, timeout=10) as http:
+        while any(t.is_alive() for t in threads):
+            t0 = time.monotonic()
+            assert http.get("/healthz").status_code == 200
+            latencies.append(time.monotonic() - t0)
+            time.sleep(0.05)
+    cpu = _cpu_seconds(server.proc.pid) - cpu0
+    health = httpx.get(f"{server.url}/healthz", timeout=10).json()["decide_workers"]
+    print(f"five tan(pi/400): {[(s, round(t, 1)) for s, _, t in results]}; /healthz max "
+          f"{1000 * max(latencies):.0f} ms over {len(latencies)}; server CPU {cpu:.2f} s")
+    assert len(results) == 5
+    for status, body, seconds in results:
+        assert seconds < 1 + 5 + 10, seconds  # the parse clock (1 s) each, one worker
+        if status != 200:
+            assert status in (422, 504), body
+            assert body["error"]["field"] == "start.slope" or status == 504, body
+    assert health["tasks"] - health0["tasks"] >= 1, (health0, health)  # parsed there
+    assert cpu < 0.5, f"the server process spent {cpu:.2f} s of CPU on five costly parses"
 
 
 def test_the_amplification_batch_is_answered_under_the_cap(server):

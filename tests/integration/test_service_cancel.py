@@ -2,6 +2,14 @@
 
 A respawn costs seconds of CPU (a fresh interpreter imports Z3 and the solver): before,
 twenty submit+DELETE pairs cost twenty worker kills and twenty respawns.
+
+On the loaded machine this test counted 17-18 cancels of 20: the pool killed the other
+workers, because it gave a cancelled task ``CANCEL_GRACE_S`` of wall clock to unwind, and
+a ``nice`` worker on two busy cores can wait that long for a core.  The grace now counts
+the time the worker could run (wall clock less its threads' wait for a core), so only a
+worker that is stuck is killed; and the worker's start-up (its imports, seconds under
+load: "idle" counts a worker that is still starting) is done before the pairs, by a
+first job, so that no wait below races it.
 """
 
 from __future__ import annotations
@@ -19,12 +27,17 @@ pytestmark = [pytest.mark.processes, pytest.mark.slow]
 PAIRS = int(__import__("os").environ.get("PAIRS", 20))
 
 
+QUICK = {"kind": "orbits", "period": 1,
+         "spec": {"chain": {"lengths": ["5", "3"], "turns": ["right"]},
+                  "start": {"slope": "3/2"}}}
+
+
 def _slow(n: int) -> dict:
     """A slow proof, a different job for each ``n`` (its dedupe key differs)."""
     return {**SLOW, "steps": SLOW["steps"] + n}
 
 
-def _busy(client: TestClient, n: int, seconds: float = 30) -> None:
+def _busy(client: TestClient, n: int, seconds: float = 90) -> None:
     deadline = time.monotonic() + seconds
     while client.get("/healthz").json()["workers"]["busy"] != n:
         assert time.monotonic() < deadline, f"the pool never had {n} busy worker(s)"
@@ -34,10 +47,9 @@ def _busy(client: TestClient, n: int, seconds: float = 30) -> None:
 def test_twenty_submit_delete_pairs_respawn_no_worker(tmp_path):
     app = create_app(_settings(tmp_path, workers=1, job_concurrency=1))
     with TestClient(app) as client:
-        deadline = time.monotonic() + 120
-        while client.get("/healthz").json()["workers"]["idle"] < 1:
-            assert time.monotonic() < deadline, "the worker did not start"
-            time.sleep(0.1)
+        first = _wait(client, client.post("/v1/jobs", json=QUICK).headers["location"],
+                      seconds=300)  # the worker has started (imports done) and serves
+        assert first["status"] == "done", first["error"]
         before = client.get("/healthz").json()["workers"]
         for n in range(PAIRS):
             r = client.post("/v1/jobs", json=_slow(n))
@@ -50,13 +62,10 @@ def test_twenty_submit_delete_pairs_respawn_no_worker(tmp_path):
             _busy(client, 0)  # the worker answered the cancel and was taken back
         after = client.get("/healthz").json()["workers"]
         # the worker answered each cancel and was taken back
-        assert after["cancelled"] - before["cancelled"] == PAIRS, (before, after)
-        assert after["killed"] == before["killed"], (before, after)
-        assert after["spawned"] == before["spawned"], (before, after)
+        assert after["cancelled"] - before["cancelled"] == PAIRS, f"{before} -> {after}"
+        assert after["killed"] == before["killed"], f"{before} -> {after}"
+        assert after["spawned"] == before["spawned"], f"{before} -> {after}"
         # and it still serves: a quick job after the twenty cancels
-        quick = client.post("/v1/jobs", json={"kind": "orbits", "period": 1,
-                                              "spec": {"chain": {"lengths": ["5", "3"],
-                                                                 "turns": ["right"]},
-                                                       "start": {"slope": "3/2"}}})
+        quick = client.post("/v1/jobs", json={**QUICK, "period": 2})
         ended = _wait(client, quick.headers["location"])
         assert ended["status"] == "done", ended["error"]

@@ -16,6 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solver.errors import InvalidNumber
+from tests.budget import examples
 from solver.numbers import parse
 from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
 
@@ -467,3 +468,51 @@ def test_random_expressions_give_real_values_or_invalid_number(text: str) -> Non
         assert isinstance(algebraic, InvalidNumber)
     if isinstance(angle, sympy.Expr):
         assert angle.is_positive is not False
+
+
+# -- degree_bound: a cost estimate that is never below the true degree ----------------------
+
+_ATOMS = st.one_of(
+    st.integers(2, 7).map(lambda n: f"sqrt({n})"),
+    st.integers(2, 5).map(lambda n: f"cbrt({n})"),
+    st.tuples(st.sampled_from(["tan", "sin", "cos"]), st.integers(1, 5), st.integers(3, 13))
+    .filter(lambda t: t[0] != "tan" or 2 * t[1] != t[2])
+    .map(lambda t: f"{t[0]}({t[1]}*pi/{t[2]})"),
+    st.tuples(st.integers(2, 5), st.integers(2, 4)).map(lambda t: f"{t[0]}**(1/{t[1]})"),
+    st.fractions(min_value=1, max_value=9, max_denominator=9).map(str),
+)
+
+
+@settings(max_examples=examples(60), deadline=None)
+@given(st.lists(_ATOMS, min_size=1, max_size=2), st.sampled_from(["+", "*"]))
+def test_degree_bound_is_never_below_the_minimal_polynomials_degree(atoms, op) -> None:
+    text = op.join(atoms)
+    bound = parse.degree_bound(text, field=FIELD)
+    try:
+        value = parse_algebraic(text, field=FIELD)
+    except InvalidNumber:
+        return  # a zero sum or a negative radicand: nothing to bound
+    x = sympy.Symbol("x")
+    degree = sympy.degree(sympy.minimal_polynomial(value, x), x)
+    assert degree <= bound, (text, degree, bound)
+
+
+def test_degree_bound_of_the_costly_texts_and_the_cheap_ones() -> None:
+    bound = parse.degree_bound
+    assert bound("3/4", field=FIELD) == bound(7, field=FIELD) == 1
+    assert bound("(1+sqrt(5))/2", field=FIELD) == 2
+    assert bound("tan(pi/400)", field=FIELD) == 640  # phi(1600)
+    assert bound("tan(pi/1000)", field=FIELD) == 1600  # phi(4000)
+    assert bound("pi/1000", field=FIELD, angle=True) == 1600
+    assert bound("atan(sqrt(2))", field=FIELD, angle=True) == 2
+    # one conductor for all the trig terms: these five live in Q(zeta_60)
+    assert bound("tan(pi/15)*tan(2*pi/15)*tan(4*pi/15)*tan(7*pi/15)", field=FIELD) == 16
+    assert bound(f"tan(pi/{10**50})", field=FIELD) > 10**5  # no factoring of a huge q
+    assert "MAX_ROOT" in rejected(lambda v, field: bound(v, field=field), "root(2, 13)").message
+
+
+def test_degree_bound_is_quick_on_the_largest_texts() -> None:
+    text = "*".join(f"tan(pi/{q})" for q in (997, 991, 983, 977, 971, 967, 953, 947, 941))
+    start = time.perf_counter()
+    assert parse.degree_bound(text, field=FIELD) > 10**5  # a product of nine conductors
+    assert time.perf_counter() - start < 0.05

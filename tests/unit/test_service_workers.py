@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import itertools
 import time
 
 import pytest
@@ -124,11 +125,12 @@ def test_a_worker_whose_memory_passes_the_limit_is_recycled_between_tasks():
     outcomes, stats = _run(pool, go)
     assert all(o.ending is Ending.OK for o in outcomes), outcomes
     replies = [o.result for o in outcomes]
-    for before, after in zip(replies, replies[1:], strict=False):
+    for before, after in itertools.pairwise(replies):
         recycled = before["rss_mib"] >= limit
         assert (after["pid"] != before["pid"]) is recycled, (before, after)
         assert after["kept_mib"] == (40 if recycled else before["kept_mib"] + 40)
-    assert 1 <= stats["recycled"] <= 4 and stats["crashed"] == stats["killed"] == 0, stats
+    assert 1 <= stats["recycled"] <= 4, stats
+    assert stats["crashed"] == stats["killed"] == 0, stats
 
 
 def test_without_a_memory_limit_a_worker_keeps_serving():
