@@ -7,7 +7,10 @@ time in the server) sends a 5-segment chain at 1, 8 and 32 concurrent connection
 Each level is bounded: ``REQUESTS`` requests or ``SECONDS`` seconds, whichever is first,
 after ``WARMUP`` requests.  Only loopback is ever contacted.
 
-The heights ``y0`` cycle through 16 values, so no answer is a repeat of the last one.
+The heights ``y0`` cycle through 16 values, so no answer is a repeat of the last one;
+with ``PIPECHAIN_BENCH_CHAINS`` more than 1 the chains cycle too (:data:`CHAINS`).
+``PIPECHAIN_BENCH_SERVED`` (comma-separated parts of names in :data:`SERVED`) measures
+only those ways of serving in :func:`compare`.
 """
 
 from __future__ import annotations
@@ -40,10 +43,22 @@ CHAIN = {"lengths": ["35/11", "23/5", "73/10", "59/9", "7/5"],
          "turns": ["right", "left", "right", "right"], "exit": "end"}
 
 
-def _bodies() -> list[bytes]:
+CHAINS = int(os.environ.get("PIPECHAIN_BENCH_CHAINS", "1"))
+"""How many different chains the requests cycle through (``PIPECHAIN_BENCH_CHAINS``): 1,
+the 5-segment chain always (the server's chain cache always hits), or more, its first
+length varied (past 256, the cache's size, every chain misses it)."""
+
+
+def _chain(k: int) -> dict[str, Any]:
+    return CHAIN if k == 0 else {**CHAIN, "lengths": [f"{35 + k}/11", *CHAIN["lengths"][1:]]}
+
+
+def _bodies(chains: int | None = None) -> list[bytes]:
+    chains = CHAINS if chains is None else chains
     out = []
-    for j in range(1, 17):
-        spec = {"chain": CHAIN, "start": {"y0": f"{j}/17", "slope": "3/7", "heading": "up"}}
+    for j in range(1, 1 + max(16, chains)):
+        spec = {"chain": _chain(j % chains), "start": {"y0": f"{j % 16 + 1}/17", "slope": "3/7",
+                                                       "heading": "up"}}
         body = json.dumps(spec).encode()
         out.append(b"POST /v1/decide HTTP/1.1\r\nHost: bench\r\n"
                    b"Content-Type: application/json\r\n"
@@ -197,7 +212,10 @@ def compare(levels: tuple[int, ...] = LEVELS, bursts: int = BURSTS, burst_s: flo
     import importlib.util
 
     rows: list[dict[str, Any]] = []
+    only = os.environ.get("PIPECHAIN_BENCH_SERVED", "")
     for name, server, http, loop, processes in SERVED:
+        if only and not any(part and part in name for part in only.split(",")):
+            continue
         needs = {"uvicorn" if server == "pipechain" else server} | \
             ({http} if http != "h11" else set()) | \
             ({loop} if loop != "asyncio" else set())
@@ -363,13 +381,15 @@ def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
     async def measure() -> dict[str, float]:
         with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
             app = create_app(load_settings(data_dir=Path(data), workers=1))
-            best = {"service": 1e9, "fixed answer": 1e9, "bare": 1e9}
-            async with app.router.lifespan_context(app):
+            stack = create_app(load_settings(data_dir=Path(data) / "stack", workers=1))
+            stack.fast_path_off()  # type: ignore[attr-defined]
+            best = {"service": 1e9, "stack": 1e9, "fixed answer": 1e9, "bare": 1e9}
+            async with app.router.lifespan_context(app), stack.router.lifespan_context(stack):
                 for _ in range(rounds):
                     for name in best:
                         decisions.answer_json = (lambda q: answers[0]) \
                             if name == "fixed answer" else answer_json  # type: ignore[assignment]
-                        target = bare if name == "bare" else app
+                        target = {"bare": bare, "stack": stack}.get(name, app)
                         t0 = time.perf_counter()
                         for i in range(n):
                             await call(target, raw[i % len(raw)])
@@ -388,6 +408,7 @@ def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
 
     return [
         {"layer": "whole request, in-process (ASGI)", "us": 1e6 * best["service"]},
+        {"layer": "the same without the fast path (FastAPI's stack)", "us": 1e6 * best["stack"]},
         {"layer": "the same, decision replaced by a fixed answer",
          "us": 1e6 * best["fixed answer"]},
         {"layer": "bare FastAPI endpoint, in-process", "us": 1e6 * best["bare"]},

@@ -123,8 +123,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.add_middleware(Hygiene, allowed=allowed_methods(application))
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,
                                timeout_s=chosen.body_timeout_s)
-    application.fast_path(in_flight=decides, limit=chosen.client_decides,
-                          timeout_s=chosen.body_timeout_s, max_bytes=chosen.max_body_bytes)
+    if chosen.fast_path == "on":  # service.fastpath: the quick decide before the stack
+        application.fast_path(in_flight=decides, limit=chosen.client_decides,
+                              timeout_s=chosen.body_timeout_s, max_bytes=chosen.max_body_bytes)
 
     @application.get("/", include_in_schema=False)
     async def viewer() -> FileResponse:

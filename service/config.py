@@ -46,6 +46,7 @@ variable                              meaning                             defaul
 ``PIPECHAIN_MAX_JOB_ANSWER_BYTES``    bytes of a decide job's answer      256 MiB
 ``PIPECHAIN_STORE_MAX_BYTES``         job store size (507 beyond)         1 GiB
 ``PIPECHAIN_PROCESSES``               server processes (one store)        1
+``PIPECHAIN_FAST_PATH``               quick decide before FastAPI: on/off on
 ``PIPECHAIN_HTTP``                    h11 or httptools                    httptools if
                                                                           installed
 ``PIPECHAIN_LOOP``                    asyncio or uvloop                   uvloop if installed
@@ -136,6 +137,7 @@ class Settings:
     max_job_answer_bytes: int = 256 << 20
     store_max_bytes: int = 1 << 30
     processes: int = 1
+    fast_path: str = "on"
     http: str = dataclasses.field(default_factory=lambda: _installed("httptools", "h11"))
     loop: str = dataclasses.field(default_factory=lambda: _installed("uvloop", "asyncio"))
     task_runner: str = "service.caps:run_capped_task"
@@ -149,6 +151,8 @@ class Settings:
                 raise ValueError(f"setting {f.name} must be >= 1 (got {value})")
             if isinstance(value, float) and not value > 0:
                 raise ValueError(f"setting {f.name} must be > 0 (got {value})")
+        if self.fast_path not in ("on", "off"):
+            raise ValueError(f"setting fast_path must be on or off (got {self.fast_path!r})")
         if self.http not in ("h11", "httptools"):
             raise ValueError(f"setting http must be h11 or httptools (got {self.http!r})")
         if self.loop not in ("asyncio", "uvloop"):

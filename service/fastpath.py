@@ -37,11 +37,13 @@ from service.hygiene import SECURITY_HEADERS, check_body
 from service.quick import QUICK_COUNTS, QUICK_TRIED, quick_decision
 from service.responses import dumps
 
-__all__ = ["FAST_MAX_BYTES", "PipechainAPI"]
+__all__ = ["FAST_COUNTS", "FAST_MAX_BYTES", "PipechainAPI"]
 
 FAST_MAX_BYTES = 16 << 10
 """The largest body the fast path reads itself; a larger one is the stack's."""
 
+FAST_COUNTS = {"answered": 0}
+"""Requests this process answered on the fast path (also counted in ``QUICK_COUNTS``)."""
 _PATH = "/v1/decide"
 
 
@@ -61,6 +63,10 @@ class PipechainAPI(FastAPI):
         self._fast_counts, self._fast_limit = in_flight, limit
         self._fast_timeout_s = timeout_s
         self._fast_max_bytes = min(max_bytes, FAST_MAX_BYTES)
+
+    def fast_path_off(self) -> None:
+        """Every request to FastAPI's stack (the fast path's yardstick in the tests)."""
+        self._fast_counts = None
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] == "http" and scope["path"] == _PATH and scope["method"] == "POST" \
@@ -103,6 +109,7 @@ class PipechainAPI(FastAPI):
                 scope[QUICK_TRIED] = True
                 return handed_on
             QUICK_COUNTS["answered"] += 1
+            FAST_COUNTS["answered"] += 1
             payload = dumps(answer)
             await send({"type": "http.response.start", "status": 200,
                         "headers": [(b"content-length", str(len(payload)).encode()),

@@ -604,6 +604,7 @@ class WorkerPool:
                                                           Ending.ERROR):
                 self.counts["cancelled"] += 1
                 if self._closed or worker.spent:
+                    self.counts["recycled"] += not self._closed
                     self._discard(worker, kill=self._closed)
                     self._prewarm()
                 else:
@@ -633,6 +634,8 @@ class WorkerPool:
                                           timers, since))
             return
         self.counts["killed"] += 1
+        log.warning("a cancelled task did not unwind: its worker is killed after %.1f s "
+                    "(%.1f s of them waiting for a core)", elapsed, waited)
         worker.kill()  # the waiting thread sees the pipe close and reaps it
 
     async def close(self) -> None:

@@ -9,7 +9,9 @@ a ``nice`` worker on two busy cores can wait that long for a core.  The grace no
 the time the worker could run (wall clock less its threads' wait for a core), so only a
 worker that is stuck is killed; and the worker's start-up (its imports, seconds under
 load: "idle" counts a worker that is still starting) is done before the pairs, by a
-first job, so that no wait below races it.
+first job, so that no wait below races it.  A worker recycled for its memory
+(``PIPECHAIN_WORKER_RECYCLE_MB``) is a respawn too, but one per many proofs: it is
+counted apart, and bounded.
 """
 
 from __future__ import annotations
@@ -59,12 +61,16 @@ def test_twenty_submit_delete_pairs_respawn_no_worker(tmp_path):
             _busy(client, 1)  # the task is in the worker (its query's encoding)
             gone = client.delete(location, headers={"X-Pipechain-Token": token})
             assert gone.json()["status"] == "cancelled"
-            _busy(client, 0)  # the worker answered the cancel and was taken back
+            _busy(client, 0, 300)  # the worker answered the cancel and was taken back
         after = client.get("/healthz").json()["workers"]
         # the worker answered each cancel and was taken back
         assert after["cancelled"] - before["cancelled"] == PAIRS, f"{before} -> {after}"
         assert after["killed"] == before["killed"], f"{before} -> {after}"
-        assert after["spawned"] == before["spawned"], f"{before} -> {after}"
+        # no respawn but a recycle (PIPECHAIN_WORKER_RECYCLE_MB: a Z3 worker's memory
+        # grows with its proofs), a few at most
+        recycled = after["recycled"] - before["recycled"]
+        assert after["spawned"] - before["spawned"] == recycled, f"{before} -> {after}"
+        assert recycled <= PAIRS // 4, f"{before} -> {after}"
         # and it still serves: a quick job after the twenty cancels
         quick = client.post("/v1/jobs", json={**QUICK, "period": 2})
         ended = _wait(client, quick.headers["location"])
