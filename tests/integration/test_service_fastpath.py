@@ -68,7 +68,8 @@ def _cases() -> list[tuple[str, bytes, list, dict[str, Any]]]:
     good = [(f"quick {j}", json.dumps(_spec(j)).encode(), JSON, {})
             for j in range(examples(40))]
     spec = json.dumps(_spec(1)).encode()
-    return good + [
+    return [
+        *good,
         ("not JSON", b'{"chain": ', JSON, {}),
         ("wrong content type", spec, [(b"content-type", b"text/plain")], {}),
         ("JSON with a charset", spec, [(b"content-type", b"application/json; charset=utf-8")],
@@ -109,7 +110,7 @@ def test_the_fast_path_answers_as_the_stack_does(tmp_path):
                 limited.append(await _held(app, settings.client_decides))
             out.append(("at the client's limit", *limited))
         quick = examples(40) + 1  # the quick decisions, and the one with a charset
-        return out + [("fast answers", fast_answered, quick)]
+        return [*out, ("fast answers", fast_answered, quick)]
 
     results = asyncio.run(main())
     for name, a, b in results:
