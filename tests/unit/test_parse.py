@@ -16,9 +16,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solver.errors import InvalidNumber
-from tests.budget import examples
 from solver.numbers import parse
 from solver.numbers.parse import parse_algebraic, parse_angle, parse_rational
+from tests.budget import examples
 
 FIELD = "start.y0"
 SQRT2 = sympy.sqrt(2)
