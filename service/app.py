@@ -115,7 +115,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     application.include_router(certify_router)
     application.include_router(atlas_router)
     application.include_router(network_router)
-    # outermost last: BodyLimit > Hygiene > ClientLimits > QuickDecide > the routes
+    # outermost last: BodyLimit > Hygiene > ClientLimits > QuickDecide > the routes; and
+    # before them all the fast path of PipechainAPI (service.fastpath), which does their
+    # part for a quick decide
     application.add_middleware(QuickDecide)  # inside Hygiene: the body is checked first
     decides: Counter[str] = Counter()  # in flight by client, with the fast path
     application.add_middleware(ClientLimits, decides=chosen.client_decides,

@@ -16,7 +16,7 @@ from typing import Any
 from service.errors import BodyTooLarge, error_body, status_of
 
 __all__ = ["ASGIApp", "BodyLimit", "Message", "Receive", "Scope", "Send", "content_length",
-           "send_error"]
+           "send_body_timeout", "send_error"]
 
 Scope = MutableMapping[str, Any]
 Message = MutableMapping[str, Any]
@@ -49,10 +49,7 @@ class BodyLimit:
                 async with asyncio.timeout(self.timeout_s):  # no task per chunk (wait_for's)
                     message = await receive()
             except TimeoutError:
-                await send_error(send, 408, {"error": {
-                    "type": "RequestTimeout", "field": "",
-                    "message": f"no part of the body arrived within {self.timeout_s:g} s "
-                               "(PIPECHAIN_BODY_TIMEOUT_S)"}})
+                await send_body_timeout(send, self.timeout_s)
                 return
             if message["type"] != "http.request":  # the client went away
                 await self.app(scope, _replay([], message, receive), send)
@@ -79,6 +76,14 @@ async def send_error(send: Send, status: int, body: dict[str, Any]) -> None:
                             (b"content-length", str(len(payload)).encode()),
                             (b"connection", b"close")]})
     await send({"type": "http.response.body", "body": payload})
+
+
+async def send_body_timeout(send: Send, timeout_s: float) -> None:
+    """The 408 of a body that stopped arriving, and the connection closed."""
+    await send_error(send, 408, {"error": {
+        "type": "RequestTimeout", "field": "",
+        "message": f"no part of the body arrived within {timeout_s:g} s "
+                   "(PIPECHAIN_BODY_TIMEOUT_S)"}})
 
 
 def content_length(scope: Scope) -> int | None:

@@ -10,7 +10,7 @@ quick path, and does each layer's part in one place:
 
 * ``POST /v1/decide``, no query string, a ``Content-Length`` of at most
   :data:`FAST_MAX_BYTES` (and the server's body limit), the whole body in the first
-  message, which arrives within ``body_timeout_s`` (as ``BodyLimit`` waits for each);
+  message, which arrives within ``body_timeout_s`` (else ``BodyLimit``'s 408);
 * ``Content-Type`` JSON and a strict JSON body (``Hygiene``'s own check);
 * the client under its limit of decisions in flight, and counted in flight while it is
   answered (the same counters as ``ClientLimits``);
@@ -32,7 +32,7 @@ from typing import Any
 
 from fastapi import FastAPI
 
-from service.bodylimit import Message, Receive, Scope, Send, content_length
+from service.bodylimit import Message, Receive, Scope, Send, content_length, send_body_timeout
 from service.hygiene import SECURITY_HEADERS, check_body
 from service.quick import QUICK_COUNTS, QUICK_TRIED, quick_decision
 from service.responses import dumps
@@ -87,7 +87,8 @@ class PipechainAPI(FastAPI):
             async with asyncio.timeout(self._fast_timeout_s):
                 message = await receive()
         except TimeoutError:
-            return receive  # the stack waits for it again, and answers the 408 itself
+            await send_body_timeout(send, self._fast_timeout_s)  # as BodyLimit answers it
+            return None
         handed_on = _replay(message, receive)
         body = message.get("body", b"")
         if message["type"] != "http.request" or message.get("more_body") or \
@@ -104,7 +105,10 @@ class PipechainAPI(FastAPI):
             return handed_on  # the stack's 429
         counts[who] += 1
         try:
-            answer = quick_decision(service, value)
+            try:
+                answer = quick_decision(service, value)
+            except Exception:  # a bug: the stack gives its error (and logs it)
+                answer = None
             if answer is None:
                 scope[QUICK_TRIED] = True
                 return handed_on

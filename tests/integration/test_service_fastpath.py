@@ -36,7 +36,8 @@ def _spec(j: int) -> dict[str, Any]:
 
 
 async def _call(app: Any, body: bytes, headers: list[tuple[bytes, bytes]], *,
-                query: bytes = b"", chunks: int = 1) -> tuple[int, list, bytes]:
+                query: bytes = b"", chunks: int = 1, stall: bool = False
+                ) -> tuple[int, list, bytes]:
     if chunks == 1:
         headers = [*headers, (b"content-length", str(len(body)).encode())]
     scope = {"type": "http", "asgi": {"version": "3.0"}, "http_version": "1.1",
@@ -45,15 +46,16 @@ async def _call(app: Any, body: bytes, headers: list[tuple[bytes, bytes]], *,
              "headers": headers, "client": CLIENT, "server": ("127.0.0.1", 80), "state": {}}
     step = max(1, -(-len(body) // chunks))
     parts = [body[i:i + step] for i in range(0, len(body), step)] or [b""]
-    messages = [{"type": "http.request", "body": p, "more_body": k < len(parts) - 1}
-                for k, p in enumerate(parts)]
+    messages = [] if stall else [
+        {"type": "http.request", "body": p, "more_body": k < len(parts) - 1}
+        for k, p in enumerate(parts)]
     sent: list[dict[str, Any]] = []
 
     async def receive() -> dict[str, Any]:
         if messages:
             return messages.pop(0)
-        await asyncio.sleep(3600)  # pragma: no cover - nobody reads past the body
-        return {"type": "http.disconnect"}
+        await asyncio.sleep(3600)  # a stalled body: the body clock answers first
+        return {"type": "http.disconnect"}  # pragma: no cover
 
     async def send(message: dict[str, Any]) -> None:
         sent.append(message)
@@ -87,11 +89,13 @@ def _cases() -> list[tuple[str, bytes, list, dict[str, Any]]]:
         ("chunked", spec, JSON, {"chunks": 3}),
         ("a query string", spec, JSON, {"query": b"trace=3"}),
         ("empty", b"", JSON, {}),
+        ("a body that never comes", spec, JSON, {"stall": True}),
     ]
 
 
 def test_the_fast_path_answers_as_the_stack_does(tmp_path):
-    settings = Settings(data_dir=tmp_path, workers=1, decide_workers=1, max_body_bytes=4096)
+    settings = Settings(data_dir=tmp_path, workers=1, decide_workers=1, max_body_bytes=4096,
+                        body_timeout_s=0.3)
     fast, stack = create_app(settings), create_app(settings.replace(data_dir=tmp_path / "b"))
     stack.fast_path_off()
 
@@ -122,6 +126,7 @@ def test_the_fast_path_answers_as_the_stack_does(tmp_path):
     assert statuses["over the body limit"] == 413
     assert statuses["at the client's limit"] == 429
     assert statuses["a costly slope"] == 422
+    assert statuses["a body that never comes"] == 408
 
 
 async def _held(app: Any, limit: int) -> tuple[int, list, bytes]:
