@@ -36,9 +36,12 @@ task has unwound; the worker answers ``cancelled``.  The slot stays taken until 
 Only a worker that has not answered within ``CANCEL_GRACE_S`` is killed (once), and the
 grace counts the time the worker *could* run: the wall clock less the time its threads
 waited for a core (``/proc/<pid>/task/*/schedstat``), within ``CANCEL_WALL_S`` of wall
-clock in all.  On the loaded 2-core machine a ``nice`` worker may wait seconds for a core
-while it unwinds; counted in wall time, that wait killed two or three of twenty cancelled
-workers (``tests/integration/test_service_cancel.py``), each a respawn.  No
+clock in all.  On the loaded 2-core machine (a load average of 10-15) a ``nice`` worker
+waits for a core most of the time: measured, 30.0 s of 30.9 s, and 29.7 of 30.1, while it
+unwound a cancelled task.  Counted in wall time, that wait killed two or three of twenty
+cancelled workers (``tests/integration/test_service_cancel.py``), each a respawn, which
+costs the starved machine seconds of CPU more.  A stuck worker still runs out of its
+grace: one that computes and does not unwind, or one that sleeps, waits for no core.  No
 cancel lands inside an import (importlib's locks would stay taken), so a pool imports
 its tasks' modules (``preload``: Z3 and the solver's queries for the heavy pool) before
 its workers say they are ready.
@@ -76,7 +79,7 @@ _STARTUP_S = 120.0  # a worker's imports, on a loaded machine (less its wait for
 _STARTUP_WALL_S = 600.0  # ... and of wall clock in all
 _PR_SET_PDEATHSIG = 1
 CANCEL_GRACE_S = 3.0  # a cancelled task must unwind within this, or its worker is killed
-CANCEL_WALL_S = 30.0  # ... and within this of wall clock, however long it waited for a core
+CANCEL_WALL_S = 300.0  # ... and within this of wall clock, however long it waited for a core
 _CANCEL_REPEAT_S = 0.05
 
 
