@@ -9,7 +9,7 @@ after ``WARMUP`` requests.  Only loopback is ever contacted.
 
 The heights ``y0`` cycle through 16 values, so no answer is a repeat of the last one;
 with ``PIPECHAIN_BENCH_CHAINS`` more than 1 the chains cycle too (:data:`CHAINS`).
-``PIPECHAIN_BENCH_SERVED`` (comma-separated parts of names in :data:`SERVED`) measures
+``PIPECHAIN_BENCH_SERVED`` (parts of names in :data:`SERVED`, separated by ``;``) measures
 only those ways of serving in :func:`compare`.
 """
 
@@ -214,7 +214,7 @@ def compare(levels: tuple[int, ...] = LEVELS, bursts: int = BURSTS, burst_s: flo
     rows: list[dict[str, Any]] = []
     only = os.environ.get("PIPECHAIN_BENCH_SERVED", "")
     for name, server, http, loop, processes in SERVED:
-        if only and not any(part and part in name for part in only.split(",")):
+        if only and not any(part and part in name for part in only.split(";")):
             continue
         needs = {"uvicorn" if server == "pipechain" else server} | \
             ({http} if http != "h11" else set()) | \
