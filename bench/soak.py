@@ -29,8 +29,13 @@ Measured (issue 11, 10 minutes each, the shared 2-core machine at a load average
 MiB at 1, 6, 8 and 10 minutes (+4 % last fifth over first fifth), no request unanswered;
 with glibc's arenas capped at two (``mallopt(M_ARENA_MAX, 2)`` at start-up) the same
 curve (287, 300, 298, 301 MiB; +4 %), so the cap was not kept.  The workers' summed RSS
-still rose at 10 minutes (278 to 403 MiB from 1 minute on, +41 % last fifth over first;
-cause not investigated), which is what ``rss_flat`` reports false for; in the run before
+still rose at 10 minutes (278 to 403 MiB from 1 minute on, +41 % last fifth over first),
+which is what ``rss_flat`` reported false for.  The cause is the heavy pool's Z3 worker:
+its RSS rises by a few MiB with every proof and never comes down (native memory, no
+Python object left: ``bench/worker_memory.py``), and at a proof a minute it was never
+recycled (after 100 tasks).  A worker is now recycled after a task that leaves it at
+``PIPECHAIN_WORKER_RECYCLE_MB`` (128) or more, so each is bounded by that and one task's
+growth; in the run before
 decisions left the in-process lane it rose from 288 to 350 MiB in the first 200 s and
 then stayed level, until an unrelated OOM kill on the machine restarted a server process.
 """
