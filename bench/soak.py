@@ -34,7 +34,7 @@ which is what ``rss_flat`` reported false for.  The cause is the heavy pool's Z3
 its RSS rises by a few MiB with every proof and never comes down (native memory, no
 Python object left: ``bench/worker_memory.py``), and at a proof a minute it was never
 recycled (after 100 tasks).  A worker is now recycled after a task that leaves it at
-``PIPECHAIN_WORKER_RECYCLE_MB`` (128) or more, so each is bounded by that and one task's
+``PIPECHAIN_WORKER_RECYCLE_MB`` (192) or more, so each is bounded by that and one task's
 growth; in the run before
 decisions left the in-process lane it rose from 288 to 350 MiB in the first 200 s and
 then stayed level, until an unrelated OOM kill on the machine restarted a server process.

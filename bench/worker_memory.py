@@ -8,10 +8,14 @@ default ``PIPECHAIN_WORKER_RECYCLE_MB``.  After each task the RSS of the pool's 
 processes is read from ``/proc``; the report gives the series and, per run, the first,
 last and highest RSS and how many workers were recycled.
 
-Measured (issue 11, the shared 2-core machine): in one process, five such proofs leave
-97, 118, 123, 127, 131 MiB (no Python object is left over between them and Z3's own
-allocation estimate is back at zero: native memory the allocator keeps), so a worker
-that is never recycled grows for as long as it serves.
+Measured (issue 11, the shared 2-core machine at a load average of 8-14): in one
+process, five such proofs leave 97, 118, 123, 127, 131 MiB (no Python object is left over
+between them and Z3's own allocation estimate is back at zero: native memory the
+allocator keeps), so a worker that is never recycled grows for as long as it serves.  In
+the pool, without recycling, ten proofs left 131, 134, 135, 136, 137, 137, 145, 146,
+146, 154 MiB: the first proof's working set (about 130 MiB) and then 2-3 MiB more with
+each.  A limit of 128 MiB recycled the worker after every proof (a Z3 import each: too
+often); the default of 192 MiB recycles it after some 25.
 """
 
 from __future__ import annotations
@@ -71,9 +75,9 @@ async def _series(tasks: int, recycle_mb: int) -> list[dict[str, Any]]:
     return rows
 
 
-def main(tasks: int = TASKS) -> None:
+def main(tasks: int = TASKS, recycle_mb: int | None = None) -> None:
     series = []
-    for recycle_mb in (0, Settings().worker_recycle_mb):
+    for recycle_mb in (0, Settings().worker_recycle_mb if recycle_mb is None else recycle_mb):
         series += asyncio.run(_series(tasks, recycle_mb))
     summary = []
     for recycle_mb in sorted({r["recycle_mb"] for r in series}):
@@ -89,4 +93,7 @@ def main(tasks: int = TASKS) -> None:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--tasks", type=int, default=TASKS)
-    main(parser.parse_args().tasks)
+    parser.add_argument("--recycle-mb", type=int, default=None,
+                        help="the second run's limit (default PIPECHAIN_WORKER_RECYCLE_MB's)")
+    args = parser.parse_args()
+    main(args.tasks, args.recycle_mb)

@@ -14,7 +14,7 @@ variable                              meaning                             defaul
 ``PIPECHAIN_JOB_CONCURRENCY``         jobs run at once (<= workers)       workers
 ``PIPECHAIN_WORKER_TASKS``            tasks before a worker is recycled   100
 ``PIPECHAIN_WORKER_MEMORY_MB``        address-space limit of a worker     2048
-``PIPECHAIN_WORKER_RECYCLE_MB``       RSS after which a worker recycles   128
+``PIPECHAIN_WORKER_RECYCLE_MB``       RSS after which a worker recycles   192
 ``PIPECHAIN_SYNC_WALL_S``             wall clock of a synchronous call    30
 ``PIPECHAIN_JOB_WALL_S``              wall clock of a job                 600
 ``PIPECHAIN_TIMEOUT_MS``              Z3 timeout per check, default       (solver.budgets)
@@ -105,7 +105,7 @@ class Settings:
     job_concurrency: int | None = None  # None: as many as workers
     worker_tasks: int = 100
     worker_memory_mb: int = 2048
-    worker_recycle_mb: int = 128
+    worker_recycle_mb: int = 192
     sync_wall_s: float = 30.0
     job_wall_s: float = 600.0
     timeout_ms: int = DEFAULT_BUDGETS.timeout_ms
