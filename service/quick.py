@@ -17,6 +17,11 @@ these hold, else it passes the request on, untouched, to FastAPI's route:
 So the answer is the route's answer, capped the same way (:mod:`service.caps`); any
 fault, and any work past the clock, goes the route's way and gets the route's error or
 the route's lanes.  The served OpenAPI document is the route's: nothing here changes it.
+
+:class:`service.fastpath.PipechainAPI` calls :func:`quick_decision` before the whole
+middleware stack for a small body in one message; :class:`QuickDecide` answers the quick
+requests that reach it (a chunked body, a larger one, the fast path off), and does not try
+again one that the fast path tried (:data:`QUICK_TRIED`).
 """
 
 from __future__ import annotations
