@@ -43,7 +43,7 @@ from solver.numbers.parse import degree_bound, plain_rational
 from solver.query import DecideQuery, Query, parse_query
 
 __all__ = ["CHEAP_DEGREE", "OVERRAN", "ClientGone", "clamp_trace", "costly_number",
-           "decide_bounded", "decide_on_loop", "loop_decision", "parse_bounded",
+           "decide_bounded", "loop_decision", "parse_bounded",
            "until_disconnected"]
 
 T = TypeVar("T")
@@ -190,13 +190,6 @@ def loop_decision(service: Service, query: DecideQuery, *, trace_asked: int | No
         return NOT_ON_LOOP
     return cap_decision(answer, service.caps, trace_asked=trace_asked,
                         trace_cap=service.settings.http_max_trace, whole=WHOLE)
-
-
-def decide_on_loop(service: Service, query: DecideQuery, *, trace_asked: int | None = None
-                   ) -> dict[str, Any] | None:
-    """:func:`loop_decision`'s answer, or None if there is none."""
-    answer = loop_decision(service, query, trace_asked=trace_asked)
-    return None if answer is OVERRAN or answer is NOT_ON_LOOP else answer  # type: ignore[no-any-return]
 
 
 async def decide_bounded(service: Service, query: DecideQuery, spec: object, *,

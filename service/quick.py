@@ -8,11 +8,12 @@ has checked the body and left it parsed in the scope) and answers a request when
 these hold, else it passes the request on, untouched, to FastAPI's route:
 
 * ``POST /v1/decide`` with no query string (so ``budget`` and ``trace`` are the defaults);
+* no slope text is costly (:func:`service.decisions.costly_number`);
 * :func:`solver.query.parse_query` accepts the body (the one parser, with the server's
-  bounds) within the event-loop clock, and so does the route's body model
-  (:class:`service.models.SpecIn`, the HTTP caps: :func:`spec_accepted`);
-* the slope is rational and the decision ends within the event-loop clock
-  (:func:`service.decisions.decide_on_loop`: ``loop_call_s``, checked by a timer).
+  bounds), and so does the route's body model (:class:`service.models.SpecIn`, the HTTP
+  caps: :func:`spec_accepted`); the slope is rational, and the decision ends; all of it
+  within one event-loop clock (:func:`service.inline.on_loop`: ``loop_call_s``, checked by
+  a timer).
 
 So the answer is the route's answer, capped the same way (:mod:`service.caps`); any
 fault, and any work past the clock, goes the route's way and gets the route's error or
@@ -32,11 +33,13 @@ from typing import Any
 from pydantic import TypeAdapter, ValidationError
 
 from service.bodylimit import ASGIApp, Receive, Scope, Send
-from service.decisions import costly_number, decide_on_loop
+from service.caps import WHOLE, cap_decision
+from service.decisions import costly_number
 from service.hygiene import PARSED_BODY
 from service.inline import NOT_ON_LOOP, InlineOverrun, on_loop
 from service.models import ChainIn, DecideStart, SpecIn
 from service.responses import dumps
+from solver.answer import answer_json
 from solver.errors import PipeError
 from solver.query import DecideQuery, parse_query
 from solver.spec import ChainKey, chain_key
@@ -91,21 +94,35 @@ def spec_accepted(body: object) -> bool:
     return True
 
 
+def _decided(service: Any, body: object) -> dict[str, Any] | None:
+    """The decision of ``body``, uncapped, if it is a quick one: parsed, accepted by the
+    body model, its slope rational; else None."""
+    query = parse_query(body, kind="decide", options={}, bounds=service.settings.bounds)
+    if not isinstance(query, DecideQuery) or query.spec.field is not None or \
+            not spec_accepted(body):
+        return None
+    return answer_json(query)
+
+
 def quick_decision(service: Any, body: object) -> dict[str, Any] | None:
-    """The route's answer to ``body`` if it is quick to give (module docstring), else None."""
+    """The route's answer to ``body`` if it is quick to give (module docstring), else None.
+
+    The parse, the model check and the decision run under one clock of the event loop
+    (:func:`~service.inline.on_loop`, ``loop_call_s``): each arming of that clock costs
+    system calls (``setitimer`` twice, the thread's CPU clock once; a few microseconds
+    each on the 2-core machine, and a chance for the scheduler to take the core), and a
+    quick decision is far inside it.
+    """
     if costly_number(body) is not None:
         return None  # the route parses it in a worker: not a moment of the loop's clock
-    call = functools.partial(parse_query, body, kind="decide", options={},
-                             bounds=service.settings.bounds)
     try:
-        query = on_loop(call, seconds=service.settings.loop_call_s)
+        answer = on_loop(_decided, service, body, seconds=service.settings.loop_call_s)
     except (PipeError, InlineOverrun):
-        return None  # the route gives the error, or parses in its lane
-    if query is NOT_ON_LOOP or not isinstance(query, DecideQuery):
+        return None  # the route gives the error, or takes its lanes
+    if answer is None or answer is NOT_ON_LOOP:
         return None
-    if not spec_accepted(body):
-        return None
-    return decide_on_loop(service, query)
+    return cap_decision(answer, service.caps, trace_cap=service.settings.http_max_trace,
+                        whole=WHOLE)
 
 
 class QuickDecide:
