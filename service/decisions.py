@@ -121,8 +121,10 @@ async def _parse_in_worker(service: Service, body: object, *, kind: str,
                            options: dict[str, object], where: str,
                            costly: tuple[str, int]) -> Query:
     """Parse in a decision worker (the parsed query comes back pickled), within
-    ``parse_wall_s`` of its work; a number whose degree bound is over
-    ``max_slope_degree`` is refused before any work."""
+    ``parse_wall_s`` of the worker's CPU time (a 422 past it, naming the field) and
+    ``decide_wall_s`` of wall clock (a 504: the worker waited that long for a core, or for
+    the pool); a number whose degree bound is over ``max_slope_degree`` is refused
+    before any work."""
     field, bound = costly
     cap, seconds = service.settings.max_slope_degree, service.settings.parse_wall_s
     if bound > cap:
@@ -132,18 +134,13 @@ async def _parse_in_worker(service: Service, body: object, *, kind: str,
             "bound counts root indices and the conductors of tan/sin/cos at multiples of "
             "pi, such as 4*1000 for tan(pi/1000))", field, {"max_slope_degree": cap})
     message = parse_message(body, kind=kind, options=options, where=where,
-                            bounds=service.settings.bounds)
-    outcome = await service.decide_pool.run(message, wall_s=seconds)
+                            bounds=service.settings.bounds, cpu_s=seconds, field=field)
+    outcome = await service.decide_pool.run(message, wall_s=service.settings.decide_wall_s)
     if outcome.ending is Ending.OK and outcome.result is not None:
         return outcome.result["query"]  # type: ignore[no-any-return]
     if outcome.ending is Ending.ERROR:
         raise error_from_dict(outcome.error or {})
-    if outcome.ending is Ending.TIMEOUT and not outcome.waited:
-        raise _too_costly(
-            f"parsing the request took more than {seconds:g} s in a worker "
-            f"(PIPECHAIN_PARSE_WALL_S): the number (degree up to {bound}) is too costly to "
-            "represent exactly on this server", field, {"parse_wall_ms": round(seconds * 1000)})
-    raise outcome_error("parse", outcome)
+    raise outcome_error("parse", outcome)  # 504 past the wall clock: an overloaded server
 
 
 def _costly_field(body: object, where: str) -> str:

@@ -212,6 +212,8 @@ def error_from_dict(d: dict[str, Any]) -> PipeError:
     PipeError.__init__(exc, str(d.get("message", "")), field=str(d.get("field", "")))
     if isinstance(exc, SelfIntersection):
         exc.segments = tuple(d.get("segments") or (0, 0))  # type: ignore[assignment]
+    if isinstance(exc, solver_errors.LimitReached):
+        exc.limit = dict(d.get("limit") or {})
     return exc
 
 

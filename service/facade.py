@@ -27,7 +27,7 @@ from service.runner import JobRunner, outcome_error
 from service.tasks import WorkerTask
 from service.workers import Ending, WorkerPool
 
-__all__ = ["DECIDE_NICE", "HEAVY_NICE", "HEAVY_PRELOAD", "Service"]
+__all__ = ["DECIDE_NICE", "DECIDE_PRELOAD", "HEAVY_NICE", "HEAVY_PRELOAD", "Service"]
 
 HEAVY_NICE = 10
 """The CPU priority step of the heavy pool's workers: Z3 and partitions yield the cores to
@@ -37,6 +37,11 @@ HEAVY_PRELOAD = ("z3", "solver.smt", "solver.smt.queries", "solver.partition")
 inside an import (:mod:`service.workers`), and the first task does not pay for them."""
 DECIDE_NICE = 5
 """The decision workers' step: below the server's event loop, above Z3."""
+DECIDE_PRELOAD = ("sympy", "sympy.polys.numberfields.minpoly", "flint",
+                  "solver.numbers.certified")
+"""What a decision worker imports before it is ready: the parse of an algebraic slope
+(:func:`service.decisions.parse_bounded` sends it there) needs sympy and FLINT, seconds of
+imports that its clock must not pay."""
 
 
 @dataclass
@@ -65,7 +70,8 @@ class Service:
         await pool.start()
         decide_pool = WorkerPool(size=settings.decide_workers, max_tasks=settings.worker_tasks,
                                  memory_mb=settings.worker_memory_mb, runner=settings.task_runner,
-                                 nice=DECIDE_NICE, recycle_mb=settings.worker_recycle_mb)
+                                 nice=DECIDE_NICE, preload=DECIDE_PRELOAD,
+                                 recycle_mb=settings.worker_recycle_mb)
         await decide_pool.start()
         runner = JobRunner(store, pool, settings)
         await runner.start()

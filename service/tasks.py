@@ -17,16 +17,18 @@ too; there is no solver logic here.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
-from collections.abc import Mapping
+import signal
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cache
 from typing import Any
 
 from solver.answer import answer_json, atlas_map
 from solver.budgets import Bounds, Budgets
-from solver.errors import InvalidInput
+from solver.errors import InvalidInput, LimitReached
 from solver.networks.render import network_spec_svg
 from solver.networks.spec import is_network_spec
 from solver.numbers.exact import to_text
@@ -149,13 +151,45 @@ def claim_task(claim_id: str) -> WorkerTask:
 
 
 def parse_message(body: object, *, kind: str, options: dict[str, object], where: str,
-                  bounds: Bounds) -> dict[str, Any]:
+                  bounds: Bounds, cpu_s: float, field: str) -> dict[str, Any]:
     """A task that parses a request in a worker (:func:`parse_query` with the server's
-    ``bounds``) and answers ``{"query": the Query}``: the worker pool's pipe pickles it,
-    so this task is only for a pool's synchronous call, never a stored job."""
+    ``bounds``) within ``cpu_s`` of the worker's CPU time (past it, a
+    :class:`~solver.errors.LimitReached` naming ``field``) and answers ``{"query": the
+    Query}``: the worker pool's pipe pickles it, so this task is only for a pool's
+    synchronous call, never a stored job."""
     return {"kind": "parse", "request": {"body": body, "kind": kind, "options": options,
-                                         "where": where, "bounds": bounds},
+                                         "where": where, "bounds": bounds, "cpu_s": cpu_s,
+                                         "field": field},
             "canonical": {}, "params": {}}
+
+
+class _OutOfTime(BaseException):
+    """Raised by the CPU-time alarm into a parse (a BaseException: no ``except Exception``
+    of sympy's swallows it)."""
+
+
+def _cpu_bounded(call: Callable[[], Query], seconds: float, field: str) -> Query:
+    """``call()`` within ``seconds`` of this process's CPU time (``ITIMER_PROF``: time
+    waiting for a core on a loaded machine does not count), else ``LimitReached``."""
+    def out_of_time(signum: int, frame: object) -> None:
+        raise _OutOfTime
+
+    previous = signal.signal(signal.SIGPROF, out_of_time)
+    try:
+        try:
+            signal.setitimer(signal.ITIMER_PROF, seconds)
+            return call()
+        finally:
+            signal.setitimer(signal.ITIMER_PROF, 0)
+    except _OutOfTime:
+        exc = LimitReached(
+            f"parsing the number took more than {seconds:g} s of a worker's CPU time "
+            "(PIPECHAIN_PARSE_WALL_S): it is too costly to represent exactly on this "
+            "server", limit={"parse_wall_ms": round(seconds * 1000)})
+        exc.field = field
+        raise exc from None
+    finally:
+        signal.signal(signal.SIGPROF, previous)
 
 
 def _claim(claim_id: str) -> dict[str, Any]:
@@ -210,8 +244,9 @@ def run_worker_task(message: dict[str, Any]) -> dict[str, Any]:
     task = WorkerTask.from_json(message)
     if task.kind == "parse":
         r = task.request
-        return {"query": parse_query(r["body"], kind=r["kind"], options=r["options"],
-                                     bounds=r["bounds"], where=r["where"])}
+        return {"query": _cpu_bounded(functools.partial(
+            parse_query, r["body"], kind=r["kind"], options=r["options"], bounds=r["bounds"],
+            where=r["where"]), r["cpu_s"], r["field"])}
     if task.kind == "claim":
         return _claim(task.request["claim_id"])
     if task.kind not in ("decide", "partition", "render", "prove", "orbits", "atlas",

@@ -102,7 +102,6 @@ class TaskOutcome:
     error: dict[str, Any] | None = None
     reason: str = ""
     seconds: float = 0.0
-    waited: bool = False  # TIMEOUT before any worker was free: the task never started
 
 
 def _die_with_parent(parent: int) -> None:
@@ -545,7 +544,7 @@ class WorkerPool:
             self._slots = asyncio.Semaphore(self.size)
         deadline = loop.time() + wall_s
         if not await _acquire(self._slots, wall_s):
-            return TaskOutcome(Ending.TIMEOUT, seconds=wall_s, waited=True,
+            return TaskOutcome(Ending.TIMEOUT, seconds=wall_s,
                                reason=f"no worker became free within {wall_s:g} s")
         worker: _Worker | None = None
         handed_off = False  # a cancelled task: _settle releases the worker and the slot
