@@ -75,9 +75,9 @@ async def _series(tasks: int, recycle_mb: int) -> list[dict[str, Any]]:
     return rows
 
 
-def main(tasks: int = TASKS, recycle_mb: int | None = None) -> None:
+def main(tasks: int = TASKS, limits: tuple[int, ...] | None = None) -> None:
     series = []
-    for recycle_mb in (0, Settings().worker_recycle_mb if recycle_mb is None else recycle_mb):
+    for recycle_mb in (0, Settings().worker_recycle_mb) if limits is None else limits:
         series += asyncio.run(_series(tasks, recycle_mb))
     summary = []
     for recycle_mb in sorted({r["recycle_mb"] for r in series}):
@@ -93,7 +93,8 @@ def main(tasks: int = TASKS, recycle_mb: int | None = None) -> None:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--tasks", type=int, default=TASKS)
-    parser.add_argument("--recycle-mb", type=int, default=None,
-                        help="the second run's limit (default PIPECHAIN_WORKER_RECYCLE_MB's)")
+    parser.add_argument("--recycle-mb", type=int, action="append", default=None,
+                        help="a run's limit, 0 for none (default: 0, then "
+                             "PIPECHAIN_WORKER_RECYCLE_MB's)")
     args = parser.parse_args()
-    main(args.tasks, args.recycle_mb)
+    main(args.tasks, None if args.recycle_mb is None else tuple(args.recycle_mb))
