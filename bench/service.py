@@ -341,9 +341,12 @@ def breakdown(p50_ms: float) -> list[dict[str, Any]]:
 def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
     """Where a quick decision's time goes, in-process (no socket, no client): the ASGI app
     called directly on this thread's event loop, the best of ``rounds`` runs of ``n``
-    requests, beside the same app with the decision replaced by a fixed answer, and the
-    bare endpoint; then the pieces of the quick path, timed alone."""
+    requests in CPU time (the process's: on the shared machine, waiting for a core would
+    swamp the figures), beside the same app without its fast path (FastAPI's stack), the
+    app with the decision replaced by a fixed answer, and the bare endpoint; then the
+    pieces of the quick path, timed alone."""
     import service.decisions as decisions
+    import service.quick as quick
     from bench.bare import app as bare
     from bench.common import timed
     from service.app import create_app
@@ -387,14 +390,14 @@ def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
             async with app.router.lifespan_context(app), stack.router.lifespan_context(stack):
                 for _ in range(rounds):
                     for name in best:
-                        decisions.answer_json = (lambda q: answers[0]) \
-                            if name == "fixed answer" else answer_json  # type: ignore[assignment]
+                        fixed = (lambda q: answers[0]) if name == "fixed answer" else answer_json
+                        decisions.answer_json = quick.answer_json = fixed  # type: ignore[assignment]
                         target = {"bare": bare, "stack": stack}.get(name, app)
-                        t0 = time.perf_counter()
+                        t0 = time.process_time()  # CPU: a loaded machine's waits do not count
                         for i in range(n):
                             await call(target, raw[i % len(raw)])
-                        best[name] = min(best[name], (time.perf_counter() - t0) / n)
-            decisions.answer_json = answer_json  # type: ignore[assignment]
+                        best[name] = min(best[name], (time.process_time() - t0) / n)
+            decisions.answer_json = quick.answer_json = answer_json  # type: ignore[assignment]
             return best
 
     best = asyncio.run(measure())
