@@ -352,6 +352,7 @@ class _Worker:
         self.tasks = 0
         self.max_tasks = max_tasks
         self.exiting = False  # its last reply said it exits (max_tasks, or its memory)
+        self.killed = False  # killed for not unwinding a cancelled task (counted so)
         self.ready = False
 
     @property
@@ -612,6 +613,8 @@ class WorkerPool:
                 else:
                     self._idle.append(worker)
             else:
+                self.counts["crashed"] += outcome is not None and \
+                    outcome.ending is Ending.CRASHED and not worker.killed
                 self._prewarm()
             assert self._slots is not None
             self._slots.release()
@@ -636,6 +639,7 @@ class WorkerPool:
                                           timers, since))
             return
         self.counts["killed"] += 1
+        worker.killed = True
         log.warning("a cancelled task did not unwind: its worker is killed after %.1f s "
                     "(%.1f s of them waiting for a core)", elapsed, waited)
         worker.kill()  # the waiting thread sees the pipe close and reaps it
