@@ -7,11 +7,11 @@ On the loaded machine this test counted 17-18 cancels of 20: the pool killed the
 workers, because it gave a cancelled task ``CANCEL_GRACE_S`` of wall clock to unwind, and
 a ``nice`` worker on two busy cores can wait that long for a core.  The grace now counts
 the time the worker could run (wall clock less its threads' wait for a core: measured,
-a worker waited 30.0 s of 30.9 s), so a worker that is only starved is not killed; and the worker's start-up (its imports, seconds under
-load: "idle" counts a worker that is still starting) is done before the pairs, by a
-first job, so that no wait below races it.  A worker recycled for its memory
-(``PIPECHAIN_WORKER_RECYCLE_MB``) is a respawn too, but one per many proofs: it is
-counted apart, and bounded.
+a worker waited 30.0 s of 30.9 s), so a worker that is only starved is not killed; and
+the worker's start-up (its imports, seconds under load: "idle" counts a worker that is
+still starting) is done before the pairs, by a first job, so that no wait below races
+it.  A worker recycled for its memory (``PIPECHAIN_WORKER_RECYCLE_MB``) is a respawn too,
+but one per many proofs: it is counted apart, and bounded.
 """
 
 from __future__ import annotations
