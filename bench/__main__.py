@@ -10,7 +10,7 @@ MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic"
            "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
            "bench.atlas_vs_z3", "bench.certificates", "bench.prove_fixed_slope", "bench.networks",
            "bench.network_partition", "bench.schemathesis_strict", "bench.joints",
-           "bench.healthz_load", "bench.soak"]
+           "bench.healthz_load", "bench.soak", "bench.worker_memory"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]

@@ -15,7 +15,8 @@ allocator keeps), so a worker that is never recycled grows for as long as it ser
 the pool, without recycling, ten proofs left 131, 134, 135, 136, 137, 137, 145, 146,
 146, 154 MiB: the first proof's working set (about 130 MiB) and then 2-3 MiB more with
 each.  A limit of 128 MiB recycled the worker after every proof (a Z3 import each: too
-often); the default of 192 MiB recycles it after some 25.
+often); at 136 MiB six proofs left 121, 133, (recycled) 19, 125, 134, (recycled) 14 MiB,
+every one answered; the default of 192 MiB recycles it after some 25.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from service.facade import HEAVY_NICE, HEAVY_PRELOAD
 from service.tasks import prove_task
 from service.workers import WorkerPool
 from solver.budgets import Bounds
-from solver.query import parse_query
+from solver.query import ProveQuery, parse_query
 
 TASKS = 16
 TIMEOUT_MS = 8000
@@ -53,7 +54,9 @@ def _rss_mib(pool: WorkerPool) -> float:
 def _message(n: int) -> dict[str, Any]:
     body = {k: v for k, v in PROVE.items() if k != "kind"} | {
         "steps": 20 + n, "limits": {"timeout_ms": TIMEOUT_MS}}
-    return prove_task(parse_query(body, kind="prove", bounds=Bounds.from_env()), body).as_json()
+    query = parse_query(body, kind="prove", bounds=Bounds.from_env())
+    assert isinstance(query, ProveQuery)
+    return prove_task(query, body).as_json()
 
 
 async def _series(tasks: int, recycle_mb: int) -> list[dict[str, Any]]:
