@@ -385,7 +385,7 @@ def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
         with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
             app = create_app(load_settings(data_dir=Path(data), workers=1))
             stack = create_app(load_settings(data_dir=Path(data) / "stack", workers=1))
-            stack.fast_path_off()  # type: ignore[attr-defined]
+            stack.fast_path_off()
             best = {"service": 1e9, "stack": 1e9, "fixed answer": 1e9, "bare": 1e9}
             async with app.router.lifespan_context(app), stack.router.lifespan_context(stack):
                 for _ in range(rounds):

@@ -86,7 +86,7 @@ def freeze_startup_objects() -> int:
     return gc.get_freeze_count()
 
 
-def create_app(settings: Settings | None = None) -> FastAPI:
+def create_app(settings: Settings | None = None) -> PipechainAPI:
     """A new application; ``settings`` default to :func:`load_settings` (the environment)."""
     chosen = settings if settings is not None else load_settings()
 
