@@ -143,9 +143,13 @@ class NumberField:
     def __repr__(self) -> str:
         return f"NumberField({self.generator})"
 
-    def __reduce__(self) -> tuple[object, tuple[sympy.Expr]]:
-        # a field pickles as its generator and unpickles as that process's interned field
-        return _field_of, (self.generator,)
+    def __reduce__(self) -> tuple[object, tuple[object, ...]]:
+        # a field pickles as its generator (and, when it has them, its minimal polynomial
+        # and isolating interval) and unpickles as that process's interned field: the
+        # data spare that process sympy's minimal polynomial (a parse sent to a worker)
+        if self._lo is None or self._hi is None:
+            return _field_of, (self.generator,)
+        return _field_of, (self.generator, self.minpoly, self._lo, self._hi)
 
     def _init_quadratic(self, root: int) -> None:
         m0, m1 = self.minpoly[0], self.minpoly[1]
@@ -242,10 +246,24 @@ class NumberField:
 Number = Union[mpq, Algebraic]
 
 
-def _field_of(generator: sympy.Expr) -> NumberField:
-    field = from_sympy(generator)[1]
+def _field_of(generator: sympy.Expr, minpoly: Sequence[mpq] | None = None,
+              lo: mpq | None = None, hi: mpq | None = None) -> NumberField:
+    """The interned field of ``generator``; one with the data of a pickled field is built
+    from them, without sympy, if this process has none yet (:data:`_SEEDED`)."""
+    if minpoly is not None:
+        _SEEDED.setdefault(generator, (tuple(minpoly), lo, hi))
+    try:
+        field = from_sympy(generator)[1]
+    finally:
+        _SEEDED.pop(generator, None)
     assert field is not None
     return field
+
+
+_SEEDED: dict[Any, tuple[tuple[mpq, ...], mpq | None, mpq | None]] = {}
+"""Minimal polynomials and isolating intervals of fields being unpickled, by generator:
+:func:`_interned` takes one instead of asking sympy (the data come from this program's
+own worker processes, the only source of pickles it reads)."""
 
 
 def is_positive(expr: sympy.Expr) -> bool:
@@ -319,20 +337,24 @@ class _NoMinimalPolynomial(Exception):
 
 @lru_cache(maxsize=512)
 def _interned(expr: sympy.Expr) -> tuple[Number, NumberField | None]:
-    import sympy
+    seeded = _SEEDED.get(expr)
+    if seeded is not None:
+        field = NumberField(expr, *seeded)
+    else:
+        import sympy
 
-    x = sympy.Symbol("x")
-    try:
-        poly = sympy.Poly(sympy.minimal_polynomial(expr, x), x, domain="QQ")
-    except (NotImplementedError, ValueError) as exc:
-        raise _NoMinimalPolynomial from exc
-    if poly.degree() == 1:
-        root = -poly.all_coeffs()[1] / poly.all_coeffs()[0]
-        return mpq(int(root.p), int(root.q)), None
-    monic = poly.monic()
-    coeffs = [mpq(int(c.p), int(c.q)) for c in reversed(monic.all_coeffs())]
-    lo, hi = _isolating_interval(expr, monic)
-    field = NumberField(expr, coeffs, lo, hi)
+        x = sympy.Symbol("x")
+        try:
+            poly = sympy.Poly(sympy.minimal_polynomial(expr, x), x, domain="QQ")
+        except (NotImplementedError, ValueError) as exc:
+            raise _NoMinimalPolynomial from exc
+        if poly.degree() == 1:
+            root = -poly.all_coeffs()[1] / poly.all_coeffs()[0]
+            return mpq(int(root.p), int(root.q)), None
+        monic = poly.monic()
+        coeffs = [mpq(int(c.p), int(c.q)) for c in reversed(monic.all_coeffs())]
+        lo, hi = _isolating_interval(expr, monic)
+        field = NumberField(expr, coeffs, lo, hi)
     if field.degree == 2:
         field = _QUADRATIC_FIELDS.setdefault(_quadratic_key(field.t0, field.t1, field.d), field)
     return field.theta, field
