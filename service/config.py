@@ -14,6 +14,7 @@ variable                              meaning                             defaul
 ``PIPECHAIN_JOB_CONCURRENCY``         jobs run at once (<= workers)       workers
 ``PIPECHAIN_WORKER_TASKS``            tasks before a worker is recycled   100
 ``PIPECHAIN_WORKER_MEMORY_MB``        address-space limit of a worker     2048
+``PIPECHAIN_WORKER_RECYCLE_MB``       RSS after which a worker recycles   192
 ``PIPECHAIN_SYNC_WALL_S``             wall clock of a synchronous call    30
 ``PIPECHAIN_JOB_WALL_S``              wall clock of a job                 600
 ``PIPECHAIN_TIMEOUT_MS``              Z3 timeout per check, default       (solver.budgets)
@@ -25,7 +26,8 @@ variable                              meaning                             defaul
 ``PIPECHAIN_INLINE_THREADS``          server threads for quick calls      1
 ``PIPECHAIN_LOOP_CALL_S``             clock of a call on the event loop   0.002
 ``PIPECHAIN_INLINE_DECIDE_S``         in-process clock of a decision      0.002
-``PIPECHAIN_PARSE_WALL_S``            in-process clock of a parse         2
+``PIPECHAIN_PARSE_WALL_S``            clock of a parse (server or worker) 2
+``PIPECHAIN_MAX_SLOPE_DEGREE``        a slope's degree bound (422 above)  1024
 ``PIPECHAIN_DECIDE_WALL_S``           a decision's (a batch's) wall clock 10
 ``PIPECHAIN_MAX_ITINERARY``           itinerary legs in an HTTP answer    10000
 ``PIPECHAIN_MAX_ANSWER_BYTES``        bytes of one decision (trace cut)   1 MiB
@@ -44,6 +46,7 @@ variable                              meaning                             defaul
 ``PIPECHAIN_MAX_JOB_ANSWER_BYTES``    bytes of a decide job's answer      256 MiB
 ``PIPECHAIN_STORE_MAX_BYTES``         job store size (507 beyond)         1 GiB
 ``PIPECHAIN_PROCESSES``               server processes (one store)        1
+``PIPECHAIN_FAST_PATH``               quick decide before FastAPI: on/off on
 ``PIPECHAIN_HTTP``                    h11 or httptools                    httptools if
                                                                           installed
 ``PIPECHAIN_LOOP``                    asyncio or uvloop                   uvloop if installed
@@ -53,9 +56,12 @@ The connection settings are uvicorn's (:mod:`service.server`, ``pipechain serve`
 
 Where a decision runs (:mod:`service.decisions`): parsed on the event loop within
 ``loop_call_s``, else in a server thread within ``parse_wall_s`` (422 past it, naming
-the limit); then decided on the event loop within ``loop_call_s``, else in a server
-thread within ``inline_decide_s``; past that it moves to a decision worker (its own
-pool, so that Z3 and partitions never delay it) within ``decide_wall_s`` (504 past it).
+the limit), but a slope that is neither rational nor a quadratic surd in a decision
+worker within ``parse_wall_s``, and refused at once if the degree bound of its text is
+over ``max_slope_degree`` (``tan(pi/1000)``: 1600); then decided on the event loop
+within ``loop_call_s``, else in a server thread within ``inline_decide_s``; past that it
+moves to a decision worker (its own pool, so that Z3 and partitions never delay it)
+within ``decide_wall_s`` (504 past it).
 An irrational slope goes to the decision worker at once.  Both in-process clocks of a
 decision are of CPU time and as short as a quick decision (2 ms): a thread of the server
 that computes holds the GIL, which the event loop then waits for (:mod:`service.inline`),
@@ -99,6 +105,7 @@ class Settings:
     job_concurrency: int | None = None  # None: as many as workers
     worker_tasks: int = 100
     worker_memory_mb: int = 2048
+    worker_recycle_mb: int = 192
     sync_wall_s: float = 30.0
     job_wall_s: float = 600.0
     timeout_ms: int = DEFAULT_BUDGETS.timeout_ms
@@ -111,6 +118,7 @@ class Settings:
     inline_decide_s: float = 0.002
     loop_call_s: float = 0.002
     parse_wall_s: float = 2.0
+    max_slope_degree: int = 1024
     decide_wall_s: float = 10.0
     max_itinerary: int = 10_000
     max_answer_bytes: int = 1 << 20
@@ -129,6 +137,7 @@ class Settings:
     max_job_answer_bytes: int = 256 << 20
     store_max_bytes: int = 1 << 30
     processes: int = 1
+    fast_path: str = "on"
     http: str = dataclasses.field(default_factory=lambda: _installed("httptools", "h11"))
     loop: str = dataclasses.field(default_factory=lambda: _installed("uvloop", "asyncio"))
     task_runner: str = "service.caps:run_capped_task"
@@ -142,6 +151,8 @@ class Settings:
                 raise ValueError(f"setting {f.name} must be >= 1 (got {value})")
             if isinstance(value, float) and not value > 0:
                 raise ValueError(f"setting {f.name} must be > 0 (got {value})")
+        if self.fast_path not in ("on", "off"):
+            raise ValueError(f"setting fast_path must be on or off (got {self.fast_path!r})")
         if self.http not in ("h11", "httptools"):
             raise ValueError(f"setting http must be h11 or httptools (got {self.http!r})")
         if self.loop not in ("asyncio", "uvloop"):

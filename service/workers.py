@@ -12,7 +12,13 @@ Isolation, per task:
   passed in the task and give an honest ``unknown`` first, when Z3 honours them;
 * a worker that dies (a signal, the memory limit) gives :attr:`Ending.CRASHED`, which the
   callers turn into an error, never into a verdict;
-* a worker is recycled after ``max_tasks`` tasks, and a replacement is started at once;
+* a worker is recycled after ``max_tasks`` tasks, or after a task that left its resident
+  memory (RSS) at ``recycle_mb`` or more (as gunicorn's ``max_requests``, between tasks:
+  no task is lost), and a replacement is started at once.  Memory is what recycling
+  bounds: a Z3 worker's RSS rises by a few MiB with every proof and never comes down
+  (measured, issue 11: 97, 118, 123, 127, 131 MiB after five slope-range proofs run in
+  one process, with no Python object left over between them and Z3's own allocation
+  estimate back at zero, so it is native memory that the allocator keeps);
 * a pool of heavy work runs its workers at a lower CPU priority (``nice``), so that on a
   small machine they yield the cores to the server and to quick work.
 
@@ -27,7 +33,15 @@ worker (:class:`_Canceller`) interrupts Z3 (``Z3_interrupt``, thread-safe) and r
 :class:`TaskCancelled` in the worker's main thread (``PyThreadState_SetAsyncExc``: the
 solver is plain Python between Z3 calls), again every ``_CANCEL_REPEAT_S`` until the
 task has unwound; the worker answers ``cancelled``.  The slot stays taken until then.
-Only a worker that has not answered within ``CANCEL_GRACE_S`` is killed (once).  No
+Only a worker that has not answered within ``CANCEL_GRACE_S`` is killed (once), and the
+grace counts the time the worker *could* run: the wall clock less the time its threads
+waited for a core (``/proc/<pid>/task/*/schedstat``), within ``CANCEL_WALL_S`` of wall
+clock in all.  On the loaded 2-core machine (a load average of 10-15) a ``nice`` worker
+waits for a core most of the time: measured, 30.0 s of 30.9 s, and 29.7 of 30.1, while it
+unwound a cancelled task.  Counted in wall time, that wait killed two or three of twenty
+cancelled workers (``tests/integration/test_service_cancel.py``), each a respawn, which
+costs the starved machine seconds of CPU more.  A stuck worker still runs out of its
+grace: one that computes and does not unwind, or one that sleeps, waits for no core.  No
 cancel lands inside an import (importlib's locks would stay taken), so a pool imports
 its tasks' modules (``preload``: Z3 and the solver's queries for the heavy pool) before
 its workers say they are ready.
@@ -61,9 +75,11 @@ __all__ = ["Ending", "TaskOutcome", "WorkerPool"]
 log = logging.getLogger("service.workers")
 
 _REAP_S = 5.0
-_STARTUP_S = 120.0  # a worker's imports, on a loaded machine
+_STARTUP_S = 120.0  # a worker's imports, on a loaded machine (less its wait for a core)
+_STARTUP_WALL_S = 600.0  # ... and of wall clock in all
 _PR_SET_PDEATHSIG = 1
 CANCEL_GRACE_S = 3.0  # a cancelled task must unwind within this, or its worker is killed
+CANCEL_WALL_S = 300.0  # ... and within this of wall clock, however long it waited for a core
 _CANCEL_REPEAT_S = 0.05
 
 
@@ -215,10 +231,24 @@ def _fresh_z3() -> None:
         core._main_ctx = None  # type: ignore[attr-defined]
 
 
+def resident_mib() -> float:
+    """This process's resident memory (RSS) in MiB, from ``/proc`` (0 where there is none)."""
+    try:
+        with open("/proc/self/statm", "rb") as statm:
+            pages = int(statm.read().split()[1])
+    except (OSError, IndexError, ValueError):  # pragma: no cover - not Linux
+        return 0.0
+    return pages * os.sysconf("SC_PAGE_SIZE") / (1 << 20)
+
+
 def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int,
                 parent: int, nice: int = 0, cancels: Connection | None = None,
-                preload: tuple[str, ...] = ()) -> None:
-    """A worker process: run up to ``max_tasks`` tasks from ``conn``, then exit."""
+                preload: tuple[str, ...] = (), recycle_mb: int = 0) -> None:
+    """A worker process: run up to ``max_tasks`` tasks from ``conn``, then exit; or exit
+    after the first task that leaves its RSS at ``recycle_mb`` or more (0: never).
+
+    Each reply is ``(kind, payload, last)``: ``last`` says that this worker exits after
+    it, so that the server never sends a task to a worker that is gone."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _die_with_parent(parent)
     if nice:
@@ -231,7 +261,7 @@ def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int
         importlib.import_module(extra)
     canceller = _Canceller(cancels) if cancels is not None else None
     conn.send(("ready", os.getpid()))
-    for _ in range(max_tasks):
+    for done in range(1, max_tasks + 1):
         try:
             sent = conn.recv()
         except (EOFError, OSError):
@@ -243,12 +273,33 @@ def _child_main(conn: Connection, runner: str, memory_bytes: int, max_tasks: int
             reply = _attempt(fn, message, memory_bytes)
         else:
             reply = _serve_one(fn, seq, message, canceller, memory_bytes)
+        last = reply[0] == "crashed" or done == max_tasks or (
+            recycle_mb > 0 and resident_mib() >= recycle_mb)
         try:
-            conn.send(reply)
+            conn.send((*reply, last))
         except (OSError, ValueError):
             return
-        if reply[0] == "crashed":
+        if last:
             return
+
+
+def waited_for_cpu_s(pid: int) -> float | None:
+    """The most seconds that any thread of process ``pid`` has waited for a core (runnable,
+    not running: the second figure of ``/proc/<pid>/task/<tid>/schedstat``), or None
+    where the kernel does not say."""
+    try:
+        threads = os.listdir(f"/proc/{pid}/task")
+    except OSError:
+        return None
+    most = None
+    for tid in threads:
+        try:
+            with open(f"/proc/{pid}/task/{tid}/schedstat", "rb") as stat:
+                waited = int(stat.read().split()[1]) / 1e9
+        except (OSError, IndexError, ValueError):
+            continue
+        most = waited if most is None else max(most, waited)
+    return most
 
 
 def _death(exitcode: int | None) -> str:
@@ -284,12 +335,12 @@ class _Worker:
     """One spawned process and the server's end of its pipe."""
 
     def __init__(self, ctx: Any, runner: str, memory_bytes: int, max_tasks: int,
-                 nice: int = 0, preload: tuple[str, ...] = ()) -> None:
+                 nice: int = 0, preload: tuple[str, ...] = (), recycle_mb: int = 0) -> None:
         parent, child = ctx.Pipe(duplex=True)
         cancels, self._cancels = ctx.Pipe(duplex=False)
         self.process = ctx.Process(target=_child_main, name="pipechain-worker", daemon=True,
                                    args=(child, runner, memory_bytes, max_tasks, os.getpid(),
-                                         nice, cancels, preload))
+                                         nice, cancels, preload, recycle_mb))
         self.process.start()
         child.close()
         cancels.close()
@@ -300,24 +351,34 @@ class _Worker:
         self.cancel_pending = False  # cancelled before it was sent: it is not sent
         self.tasks = 0
         self.max_tasks = max_tasks
+        self.exiting = False  # its last reply said it exits (max_tasks, or its memory)
+        self.killed = False  # killed for not unwinding a cancelled task (counted so)
         self.ready = False
 
     @property
     def spent(self) -> bool:
-        return self.tasks >= self.max_tasks
+        return self.exiting or self.tasks >= self.max_tasks
 
     def _wait_ready(self) -> str | None:
         """Wait for the worker's imports to finish; the reason if it never got there."""
         if self.ready:
             return None
-        if self.conn.poll(_STARTUP_S):
-            try:
-                kind, _ = self.conn.recv()
-            except (EOFError, OSError):
-                kind = ""
-            if kind == "ready":
-                self.ready = True
-                return None
+        start, waited0 = time.monotonic(), waited_for_cpu_s(self.process.pid) or 0.0
+        while True:  # _STARTUP_S of the time it could run (as a cancel's grace)
+            if self.conn.poll(1.0):
+                try:
+                    kind, _ = self.conn.recv()
+                except (EOFError, OSError):
+                    kind = ""
+                if kind == "ready":
+                    self.ready = True
+                    return None
+                break
+            elapsed = time.monotonic() - start
+            waited = (waited_for_cpu_s(self.process.pid) or waited0) - waited0
+            if elapsed - waited >= _STARTUP_S or elapsed >= _STARTUP_WALL_S or \
+                    not self.process.is_alive():
+                break
         self.kill()
         self.reap()
         return f"the worker did not start ({_death(self.process.exitcode)})"
@@ -360,7 +421,7 @@ class _Worker:
                                reason=f"wall-clock limit of {wall_s:g} s exceeded; the "
                                       "worker was killed")
         try:
-            kind, payload = self.conn.recv()
+            kind, payload, self.exiting = self.conn.recv()
         except (EOFError, OSError):
             self.reap()
             return TaskOutcome(Ending.CRASHED, seconds=time.monotonic() - start,
@@ -408,8 +469,9 @@ class WorkerPool:
 
     def __init__(self, *, size: int, max_tasks: int, memory_mb: int,
                  runner: str = "service.tasks:run_worker_task", nice: int = 0,
-                 preload: tuple[str, ...] = ()) -> None:
+                 preload: tuple[str, ...] = (), recycle_mb: int = 0) -> None:
         self.size = size
+        self.recycle_mb = recycle_mb
         self.preload = preload
         self.nice = nice
         self.max_tasks = max_tasks
@@ -440,7 +502,7 @@ class WorkerPool:
     def _spawn(self) -> _Worker:
         self.counts["spawned"] += 1
         return _Worker(self._ctx, self.runner, self.memory_bytes, self.max_tasks, self.nice,
-                       self.preload)
+                       self.preload, self.recycle_mb)
 
     def _prewarm(self) -> None:
         if self._closed or len(self._idle) + len(self._busy) + self._warming >= self.size:
@@ -532,7 +594,9 @@ class WorkerPool:
         loop = asyncio.get_running_loop()
         worker.cancel()
         timers: list[asyncio.TimerHandle] = []
-        timers.append(loop.call_later(CANCEL_GRACE_S, self._kill_late, worker, fut, timers))
+        since = (loop.time(), waited_for_cpu_s(worker.process.pid) or 0.0)
+        timers.append(loop.call_later(CANCEL_GRACE_S, self._kill_late, worker, fut, timers,
+                                      since))
 
         def settled(f: asyncio.Future[TaskOutcome]) -> None:
             timers[-1].cancel()
@@ -543,11 +607,14 @@ class WorkerPool:
                                                           Ending.ERROR):
                 self.counts["cancelled"] += 1
                 if self._closed or worker.spent:
+                    self.counts["recycled"] += not self._closed
                     self._discard(worker, kill=self._closed)
                     self._prewarm()
                 else:
                     self._idle.append(worker)
             else:
+                self.counts["crashed"] += outcome is not None and \
+                    outcome.ending is Ending.CRASHED and not worker.killed
                 self._prewarm()
             assert self._slots is not None
             self._slots.release()
@@ -555,14 +622,26 @@ class WorkerPool:
         fut.add_done_callback(settled)
 
     def _kill_late(self, worker: _Worker, fut: asyncio.Future[TaskOutcome],
-                   timers: list[asyncio.TimerHandle]) -> None:
+                   timers: list[asyncio.TimerHandle], since: tuple[float, float]) -> None:
+        """Kill a cancelled worker that has had ``CANCEL_GRACE_S`` to unwind: of wall clock
+        less its wait for a core, or ``CANCEL_WALL_S`` of wall clock; else look again when
+        that may be so."""
         if fut.done():
             return
-        if worker.cancel_pending:  # still starting: its task will not be sent; no kill
-            timers.append(asyncio.get_running_loop().call_later(
-                CANCEL_GRACE_S, self._kill_late, worker, fut, timers))
+        loop = asyncio.get_running_loop()
+        elapsed = loop.time() - since[0]
+        waited = (waited_for_cpu_s(worker.process.pid) or since[1]) - since[1]
+        chance = elapsed - max(waited, 0.0)
+        if worker.cancel_pending or (chance < CANCEL_GRACE_S and elapsed < CANCEL_WALL_S):
+            # still starting (its task will not be sent), or starved of CPU: not stuck
+            later = CANCEL_GRACE_S if worker.cancel_pending else CANCEL_GRACE_S - chance
+            timers.append(loop.call_later(max(later, 0.05), self._kill_late, worker, fut,
+                                          timers, since))
             return
         self.counts["killed"] += 1
+        worker.killed = True
+        log.warning("a cancelled task did not unwind: its worker is killed after %.1f s "
+                    "(%.1f s of them waiting for a core)", elapsed, waited)
         worker.kill()  # the waiting thread sees the pipe close and reaps it
 
     async def close(self) -> None:
