@@ -1,4 +1,4 @@
-"""An independent checker for pipechain certificates (format ``pipechain-cert/1``).
+"""An independent checker for pipechain certificates (formats ``pipechain-cert/1`` and ``/2``).
 
 ``check(answer)`` reads an answer (a ``partition`` or fixed-slope ``prove`` answer) that
 holds the spec (``chain`` and ``start``, at the top level or under ``"spec"``) and a
@@ -25,8 +25,12 @@ What is checked, and why it suffices:
 5. A ``claim`` (a fixed-slope prove: for-all / exists over outcomes) has the verdict
    that the checked outcomes imply.
 
-An atlas certificate (format ``pipechain-atlas-cert/1``, the cells of a slope range) is
-checked by :func:`certcheck.atlas.check_atlas`.
+Format ``/2`` differs from ``/1`` only in that an entry's steps may be compressed (runs
+and rules, :mod:`certcheck.steps`): they are expanded lazily, within the length the
+entry claims, and replayed step by step as a plain list is.
+
+An atlas certificate (format ``pipechain-atlas-cert/1`` or ``/2``, the cells of a slope
+range) is checked by :func:`certcheck.atlas.check_atlas`.
 
 Not supported (``accepted: false``, reason ``unsupported: ...``): slopes of degree >= 3,
 slope expressions outside the grammar, free starts, undecided pieces.
@@ -39,13 +43,16 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from certcheck.atlas import ATLAS_FORMAT, check_atlas
+from certcheck.atlas import ATLAS_FORMATS, check_atlas
 from certcheck.numbers import Field, Num, parse_rational, sign
 from certcheck.replay import Chain, Domain, Reject, replay
+from certcheck.steps import steps_of
 
-__all__ = ["FORMAT", "Result", "check"]
+__all__ = ["FORMAT", "FORMATS", "Result", "check"]
 
-FORMAT = "pipechain-cert/1"
+FORMAT = "pipechain-cert/2"
+FORMATS = ("pipechain-cert/1", FORMAT)
+"""The formats read: ``/2`` may compress steps, ``/1`` may not."""
 OUTCOMES = ("exit", "returned", "corner")
 
 
@@ -80,13 +87,14 @@ def check(answer: dict[str, Any]) -> Result:
 def _check(answer: dict[str, Any]) -> str:
     spec = answer.get("spec", answer)
     cert = answer["certificate"]
-    if isinstance(cert, dict) and cert.get("format") == ATLAS_FORMAT:
+    if isinstance(cert, dict) and cert.get("format") in ATLAS_FORMATS:
         result = check_atlas(cert)   # an atlas's certificate holds its own chain
         if not result.accepted:
             raise Reject(result.reason.removeprefix("rejected: "))
         return result.reason
-    if not isinstance(cert, dict) or cert.get("format") != FORMAT:
-        raise Reject(f"format must be {FORMAT!r}")
+    if not isinstance(cert, dict) or cert.get("format") not in FORMATS:
+        raise Reject(f"format must be one of {FORMATS!r}")
+    compressed = cert["format"] != FORMATS[0]
     chain = spec["chain"]
     if any(j != "square" for j in chain.get("joints") or []):
         # a certificate covers the square chain only: never accept one for circular joints
@@ -122,7 +130,8 @@ def _check(answer: dict[str, Any]) -> str:
         if entry["outcome"] not in OUTCOMES:
             raise Unsupported(f"cover[{j}] has outcome {entry['outcome']!r}")
         try:
-            got = replay(ch, slope, heading, dom, list(entry["steps"]))
+            got = replay(ch, slope, heading, dom,
+                         steps_of(entry["steps"], compressed=compressed))
         except Reject as exc:
             raise Reject(f"cover[{j}]: {exc}") from None
         if got != (entry["outcome"], entry["bounces"]):

@@ -1,4 +1,4 @@
-"""An independent checker for atlas certificates (format ``pipechain-atlas-cert/1``).
+"""An independent checker for atlas certificates (formats ``pipechain-atlas-cert/1`` and ``/2``).
 
 ``check_atlas(cert)`` reads a certificate of the atlas of ``(0, 1) x [A, B]`` (heights
 ``y0``, slopes ``s``; the plane is ``(y0, u)`` with ``u = 1/s``) and returns
@@ -33,6 +33,9 @@ outcome":
    event, and its outcome and bounce count, derived from the geometry, are the claims.
 4. A ``claim`` (for-all / exists over outcomes) has the verdict the checked outcomes
    imply; ``proved`` for a for-all needs no undecided polygon.
+
+Format ``/2`` differs from ``/1`` only in that an element's steps may be compressed
+(:mod:`certcheck.steps`, expanded lazily and replayed step by step all the same).
 """
 
 from __future__ import annotations
@@ -42,10 +45,13 @@ from typing import Any
 
 from certcheck.numbers import Num, parse_number, parse_rational
 from certcheck.replay import Aff, Chain, Reject, replay
+from certcheck.steps import steps_of
 
-__all__ = ["ATLAS_FORMAT", "Laurent", "check_atlas"]
+__all__ = ["ATLAS_FORMAT", "ATLAS_FORMATS", "Laurent", "check_atlas"]
 
-ATLAS_FORMAT = "pipechain-atlas-cert/1"
+ATLAS_FORMAT = "pipechain-atlas-cert/2"
+ATLAS_FORMATS = ("pipechain-atlas-cert/1", ATLAS_FORMAT)
+"""The formats read: ``/2`` may compress steps, ``/1`` may not."""
 OUTCOMES = ("exit", "returned", "corner")
 Point = tuple[Any, Any]   # Fraction, or Num (a + b*sqrt(d)) beside an algebraic range end
 
@@ -258,13 +264,15 @@ def _skeleton(cells: list[list[Point]], pieces: list[tuple[Point, Point]],
                     raise Reject(f"cell {j}: its vertex {v} is not listed")
 
 
-def _replayed(ch: Chain, heading: str, entry: dict[str, Any], dom: Hull, what: str) -> str:
+def _replayed(ch: Chain, heading: str, entry: dict[str, Any], dom: Hull, what: str,
+              compressed: bool) -> str:
     outcome = entry["outcome"]
     if outcome not in OUTCOMES:
         raise Reject(f"{what}: outcome {outcome!r} cannot be checked")
     s = Laurent({1: Fraction(1)})
     try:
-        got = replay(ch, s, heading, dom, list(entry["steps"]))  # type: ignore[arg-type]
+        got = replay(ch, s, heading, dom,  # type: ignore[arg-type]
+                     steps_of(entry["steps"], compressed=compressed))
     except Reject as exc:
         raise Reject(f"{what}: {exc}") from None
     if got != (outcome, entry["bounces"]):
@@ -286,8 +294,9 @@ def check_atlas(cert: dict[str, Any]) -> Any:
 
 
 def _check(cert: dict[str, Any]) -> str:
-    if cert.get("format") != ATLAS_FORMAT:
-        raise Reject(f"format must be {ATLAS_FORMAT!r}")
+    if cert.get("format") not in ATLAS_FORMATS:
+        raise Reject(f"format must be one of {ATLAS_FORMATS!r}")
+    compressed = cert["format"] != ATLAS_FORMATS[0]
     chain = cert["chain"]
     ch = Chain([parse_rational(x) for x in chain["lengths"]], list(chain.get("turns", [])),
                chain.get("exit", "end"))
@@ -310,14 +319,14 @@ def _check(cert: dict[str, Any]) -> str:
         _skeleton(cells, pieces, points)
     seen: list[str] = []
     for j, (c, poly) in enumerate(zip(cert["cells"], cells, strict=True)):
-        seen.append(_replayed(ch, heading, c, Hull(poly), f"cell {j}"))
+        seen.append(_replayed(ch, heading, c, Hull(poly), f"cell {j}", compressed))
     for j, (e, seg) in enumerate(zip(cert["edges"], pieces, strict=True)):
-        seen.append(_replayed(ch, heading, e, Hull(list(seg)), f"edge piece {j}"))
+        seen.append(_replayed(ch, heading, e, Hull(list(seg)), f"edge piece {j}", compressed))
     for j, v in enumerate(cert["vertices"]):
         p = _point(v["point"])
         if not 0 < p[0] < 1 or not u_lo <= p[1] <= u_hi:
             raise Reject(f"vertex {j} is outside the domain")
-        seen.append(_replayed(ch, heading, v, Hull([p]), f"vertex {j}"))
+        seen.append(_replayed(ch, heading, v, Hull([p]), f"vertex {j}", compressed))
     if "claim" in cert:
         claim = cert["claim"]
         inside = [o in claim["outcomes"] for o in seen]

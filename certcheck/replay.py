@@ -29,6 +29,7 @@ is decided here from the geometry, never read from the certificate.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from fractions import Fraction
 from typing import Any
 
@@ -204,25 +205,33 @@ def _transfer(ch: Chain, i: int, j: int, u: Aff, w: Aff, sigma: int, tau: int): 
     return u2, w2, vx * eu[0] + vy * eu[1], vx * ew[0] + vy * ew[1]
 
 
-def replay(ch: Chain, slope: Number, heading: str, dom: Domain, steps: list[str]
+_END = object()
+
+
+def replay(ch: Chain, slope: Number, heading: str, dom: Domain, steps: Iterable[str]
            ) -> tuple[str, int]:
-    """Follow ``steps`` from the entrance; return the outcome and the bounce count."""
+    """Follow ``steps`` from the entrance; return the outcome and the bounce count.
+
+    ``steps`` is read one at a time (an iterator: :func:`certcheck.steps.steps_of`
+    expands a compressed list lazily), and must end with the outcome."""
     one: Any = Num(Fraction(1), Fraction(0), slope.d) if isinstance(slope, Num) else Fraction(1)
     rs: list[Any] = [slope if ch.frames[i][1][1] == 0 else one / slope for i in range(ch.k)]
     i, u, w, sigma, tau = 0, Aff(0), dom.y0(), 1, (1 if heading == "up" else -1)
-    corridor, bounces, todo = True, 0, list(reversed(steps))
+    corridor, bounces, todo, taken = True, 0, iter(steps), 0
 
     def take(kind: str) -> str:
-        if not todo:
+        nonlocal taken
+        step = next(todo, _END)
+        if step is _END:
             raise Reject("steps end before the outcome")
-        step = todo.pop()
+        taken += 1
         if not isinstance(step, str) or not step.startswith(kind):
-            raise Reject(f"step {len(steps) - len(todo)} {step!r}: expected {kind!r}")
+            raise Reject(f"step {taken} {step!r}: expected {kind!r}")
         return step
 
     def done(outcome: str) -> tuple[str, int]:
-        if todo:
-            raise Reject(f"{len(todo)} steps after the outcome {outcome}")
+        if next(todo, _END) is not _END:
+            raise Reject(f"steps after the outcome {outcome} (step {taken})")
         return outcome, bounces
 
     while True:

@@ -1,11 +1,11 @@
-"""Atlas certificates (format ``pipechain-atlas-cert/1``), checked by :mod:`certcheck.atlas`.
+"""Atlas certificates (format ``pipechain-atlas-cert/2``), checked by :mod:`certcheck.atlas`.
 
 A certificate lets the independent checker, which shares no code with ``solver``,
 re-derive the whole atlas of ``(0, 1) x [A, B]``: that the cells tile the rectangle, that
 the edge pieces and vertices cover every cell side inside the domain, and that every start
 of each element has the element's outcome.  It is a JSON object::
 
-    {"format": "pipechain-atlas-cert/1", "chain": {...}, "heading": "up",
+    {"format": "pipechain-atlas-cert/2", "chain": {...}, "heading": "up",
      "slopes": ["1", "4"],
      "cells":    [{"vertices": [[y0, u], ...], "outcome", "bounces", "steps"}, ...],
      "edges":    [{"from": [y0, u], "to": [y0, u], "outcome", "bounces", "steps"}, ...],
@@ -14,7 +14,8 @@ of each element has the element's outcome.  It is a JSON object::
      "claim": {"quantifier", "outcomes", "verdict"}}
 
 The steps are those of :func:`solver.certificate.steps_at` (the same hints as a
-partition certificate), walked at one exact point of the element: a cell's
+partition certificate, compressed as there by :func:`solver.certificate.steps_json`:
+the only difference from format ``/1``), walked at one exact point of the element: a cell's
 representative, an edge piece's midpoint, the vertex itself.  The atlas (a symbolic run
 per element) is what makes one point stand for the element; the checker verifies it on
 the whole element, with both the height and the slope as variables.
@@ -27,13 +28,13 @@ from typing import Any
 
 from solver.atlas.atlas import Atlas
 from solver.atlas.prove import OUTCOMES
-from solver.certificate import steps_at
+from solver.certificate import steps_at, steps_json
 from solver.engine import Outcome
 from solver.numbers.exact import to_text
 
 __all__ = ["ATLAS_FORMAT", "atlas_certificate"]
 
-ATLAS_FORMAT = "pipechain-atlas-cert/1"
+ATLAS_FORMAT = "pipechain-atlas-cert/2"
 
 
 def _pt(p: Any) -> list[str]:
@@ -41,7 +42,8 @@ def _pt(p: Any) -> list[str]:
 
 
 def _entry(at: Atlas, y0: Any, u: Any, outcome: Outcome, bounces: int) -> dict[str, Any]:
-    steps = None if outcome.value not in OUTCOMES else steps_at(at.chain, 1 / u, at.heading, y0)
+    steps = None if outcome.value not in OUTCOMES else steps_json(
+        steps_at(at.chain, 1 / u, at.heading, y0))
     return {"outcome": outcome.value, "bounces": bounces, "steps": steps}
 
 

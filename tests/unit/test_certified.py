@@ -56,7 +56,7 @@ def test_cli_partition_answers_carry_accepted_certificates(run):
     answers = [json.loads(line) for line in out]
     assert len(answers) == len(specs)
     for a in answers:
-        assert a["certificate"]["format"] == "pipechain-cert/1"
+        assert a["certificate"]["format"] == "pipechain-cert/2"
         assert certcheck.check(a).accepted, (a["spec"], certcheck.check(a))
     rc, lines = run("\n".join(out), "certify", "-")
     assert rc == 0
