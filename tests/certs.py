@@ -24,6 +24,9 @@ from solver.partition import partition, partition_json
 SURD_SLOPES = ["sqrt(2)", "-1 + sqrt(2)", "1 + sqrt(3)/2", "sqrt(5)", "2 - sqrt(3)",
                "2*sqrt(7)", "sqrt(2)/3", "(1 + sqrt(5))/2"]
 MUTATIONS = ["outcome", "endpoint", "drop", "step", "reorder", "folds", "bounces"]
+PACKED_MUTATIONS = ["step", "folds", "length", "count", "forward"]
+"""Corruptions of compressed steps (format /2): a step in a rule or at the top level, the
+claimed length, a run's count, a rule reference made forward (or to itself)."""
 
 
 def slope_of(text: str) -> Number:
@@ -54,6 +57,13 @@ def random_spec(rng: random.Random, *, max_k: int = 6, max_len: int = 5, max_den
             slope = str(Fraction(rng.randint(1, max_pq), rng.randint(1, max_pq)))
         return {"chain": {"lengths": [str(x) for x in lengths], "turns": turns, "exit": exit_},
                 "start": {"slope": slope, "heading": rng.choice(["up", "down"])}}
+
+
+def long_spec(rng: random.Random) -> dict[str, Any]:
+    """A random chain at a small slope ``1/q``: long step lists, sent compressed."""
+    spec = random_spec(rng, max_k=5, max_len=6, max_den=3, surd_rate=0.0)
+    spec["start"]["slope"] = str(Fraction(1, rng.randint(20, 300)))
+    return spec
 
 
 def answer_for(spec: dict[str, Any]) -> dict[str, Any]:
@@ -100,20 +110,61 @@ def mutate(answer: dict[str, Any], kind: str, rng: random.Random) -> dict[str, A
         j = 2 * rng.randrange(len(cover) // 2)
         cover[j], cover[j + 2] = cover[j + 2], cover[j]
     elif kind in ("step", "folds"):
-        pool = [e for e in decided if kind == "step" or any(s[0] == "f" for s in e["steps"])]
-        e = rng.choice(pool)
-        idx = [i for i, s in enumerate(e["steps"]) if kind == "step" or s[0] == "f"]
-        i = rng.choice(idx)
-        s = e["steps"][i]
-        if s[0] == "f":
-            n, wall = int(s[1:].rstrip("w")), s.endswith("w")
-            if kind == "folds" or rng.random() < 0.5:
-                n = max(0, n + rng.choice([-2, -1, 1, 2])) if n else rng.choice([1, 2])
-            else:
-                wall = not wall
-            e["steps"][i] = f"f{n}{'w' if wall else ''}"
-        else:
-            e["steps"][i] = rng.choice([t for t in "seb" if t != s])
+        sites = [(lst, i) for e in decided for lst, i in _sites(e["steps"], str)
+                 if kind == "step" or lst[i][0] == "f"]
+        lst, i = rng.choice(sites)
+        lst[i] = _changed(lst[i], kind, rng)
+    elif kind in ("length", "count", "forward"):
+        packed = [e["steps"] for e in decided if isinstance(e["steps"], dict)]
+        if not packed:
+            return None
+        steps = rng.choice(packed)
+        if kind == "length":
+            steps["length"] += rng.choice([-1, 1])
+            return a
+        runs = [(lst, i) for lst, i in _sites(steps, list) if lst[i][1] > 1]
+        refs = [(lst, i) for lst, i in _sites(steps, int)]
+        if not (runs if kind == "count" else refs):
+            return None
+        lst, i = rng.choice(runs if kind == "count" else refs)
+        if kind == "count":
+            lst[i][1] = rng.choice([lst[i][1] - 1, lst[i][1] + 1, 0, -1])
+        else:   # the rule itself, or one after it (at the top level: past the last rule)
+            owner = next((j for j, r in enumerate(steps["rules"]) if _holds(r, lst)),
+                         len(steps["rules"]))
+            lst[i] = owner + rng.randint(0, 1)
     else:
         raise ValueError(kind)
     return a
+
+
+def _changed(s: str, kind: str, rng: random.Random) -> str:
+    """Another step in place of ``s`` (for ``folds``: another fold count)."""
+    if s[0] != "f":
+        return rng.choice([t for t in "seb" if t != s])
+    n, wall = int(s[1:].rstrip("w")), s.endswith("w")
+    if kind == "folds" or rng.random() < 0.5:
+        n = max(0, n + rng.choice([-2, -1, 1, 2])) if n else rng.choice([1, 2])
+    else:
+        wall = not wall
+    return f"f{n}{'w' if wall else ''}"
+
+
+def _sites(steps: Any, kind: type) -> list[tuple[list[Any], int]]:
+    """Every ``(list, index)`` of a step (``str``), a run (``list``) or a rule reference
+    (``int``) in plain or compressed steps."""
+    lists = [steps] if isinstance(steps, list) else [steps["items"], *steps["rules"]]
+    out = []
+    while lists:
+        lst = lists.pop()
+        for i, item in enumerate(lst):
+            if isinstance(item, list):
+                lists.append(item[0])
+            if type(item) is kind:
+                out.append((lst, i))
+    return out
+
+
+def _holds(rule: list[Any], lst: list[Any]) -> bool:
+    """Whether ``lst`` is ``rule`` or a list of items nested in it."""
+    return rule is lst or any(isinstance(x, list) and _holds(x[0], lst) for x in rule)

@@ -3,6 +3,8 @@
 (1) every certificate of many random partitions is accepted; (2) each kind of
 corruption is rejected, every time; (3) the engine and the checker agree at random
 heights.  Seeded ``random`` keeps the run fixed; bench/certificates.py runs more.
+(1) and (2) also for answers at small slopes, whose long step lists are compressed
+(format /2), with the corruptions of the compressed form.
 """
 
 from __future__ import annotations
@@ -19,9 +21,12 @@ import certcheck
 from certcheck.numbers import Field
 from certcheck.replay import Chain as CheckChain
 from certcheck.replay import Domain, replay
+from certcheck.steps import steps_of
 from solver.engine import EntranceStart, run
 from solver.geometry import Chain
-from tests.certs import MUTATIONS, answer_for, mutate, random_spec, slope_of
+from tests.budget import examples
+from tests.certs import (MUTATIONS, PACKED_MUTATIONS, answer_for, long_spec, mutate,
+                         random_spec, slope_of)
 
 SMALL = {"max_len": 4, "max_den": 2, "max_pq": 4}
 
@@ -39,6 +44,45 @@ def rational_answers() -> list[dict]:
 @pytest.fixture(scope="module")
 def surd_answers() -> list[dict]:
     return _answers(2, 40, 1.0)
+
+
+@pytest.fixture(scope="module")
+def packed_answers() -> list[dict]:
+    """Answers at small slopes with at least one compressed step list."""
+    rng = random.Random(4)
+    out: list[dict] = []
+    while len(out) < examples(40):
+        a = answer_for(long_spec(rng))
+        if any(isinstance(e["steps"], dict) for e in a["certificate"]["cover"]):
+            out.append(a)
+    return out
+
+
+def test_accepts_every_compressed_certificate(packed_answers):
+    for a in packed_answers:
+        assert a["certificate"]["format"] == "pipechain-cert/2"
+        r = certcheck.check(a)
+        assert r.accepted, (a["spec"], r.reason)
+
+
+@pytest.mark.parametrize("kind", PACKED_MUTATIONS)
+def test_rejects_every_corruption_of_compressed_steps(kind, packed_answers):
+    rng = random.Random(kind)
+    tried = 0
+    for a in packed_answers:
+        bad = mutate(a, kind, rng)
+        if bad is None:
+            continue
+        tried += 1
+        r = certcheck.check(bad)
+        assert not r.accepted and r.reason.startswith("rejected: "), (kind, a["spec"])
+    assert tried >= len(packed_answers) // 4
+
+
+def test_compressed_steps_need_format_2(packed_answers):
+    a = {**packed_answers[0], "certificate": {**packed_answers[0]["certificate"],
+                                              "format": "pipechain-cert/1"}}
+    assert "steps must be a list (format /1)" in certcheck.check(a).reason
 
 
 @pytest.fixture(scope="module")
@@ -84,7 +128,8 @@ def test_engine_and_checker_agree_at_random_heights(rational_answers, surd_answe
                                          slope.field.element(mpq(y)), slope, heading))
             assert (d.outcome.value, d.bounces) == (entry["outcome"], entry["bounces"])
             dom = Domain(field.num(str(y)), field.num(str(y)), point=True)
-            assert replay(mine, field.num(cert["slope"]), heading, dom, entry["steps"]) == \
+            steps = steps_of(entry["steps"], compressed=True)
+            assert replay(mine, field.num(cert["slope"]), heading, dom, steps) == \
                 (entry["outcome"], entry["bounces"])
 
 
@@ -121,7 +166,7 @@ def test_no_phantom_bounce_on_a_wall_line_at_an_irrational_slope():
 
 
 def test_checker_surface_and_malformed_input():
-    assert certcheck.__all__ == ["FORMAT", "Result", "check"]
+    assert certcheck.__all__ == ["FORMAT", "FORMATS", "Result", "check"]
     assert not certcheck.check({}).accepted
     deep = {"chain": {"lengths": ["1"], "turns": [], "exit": "end"},
             "start": {"slope": "(" * 900 + "1" + ")" * 900},
