@@ -596,7 +596,7 @@ class DecideJob(BaseModel):
                               description="record up to this many bounce points")
 
 
-JobKind = Literal["prove", "orbits", "partition", "decide", "atlas", "guarantee"]
+JobKind = Literal["prove", "orbits", "partition", "decide", "atlas", "guarantee", "atlas_map"]
 """What runs as a job: the ``kind`` of a job's body and of its record."""
 JOB_KINDS = frozenset(get_args(JobKind))
 # JobRequest, the union of the job bodies, is in service.models_atlas (it adds the atlas's).

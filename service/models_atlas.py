@@ -29,8 +29,8 @@ from solver.atlas.atlas import DEFAULT_CELLS
 from solver.numbers.parse import MAX_TEXT_LENGTH
 from solver.query import MAX_ATLAS_CELLS
 
-__all__ = ["ATLAS_EXAMPLE", "AtlasAnswer", "AtlasJob", "AtlasRequest", "GuaranteeAnswer",
-           "GuaranteeJob", "JobRequest"]
+__all__ = ["ATLAS_EXAMPLE", "AtlasAnswer", "AtlasJob", "AtlasMapJob", "AtlasRequest",
+           "GuaranteeAnswer", "GuaranteeJob", "JobRequest"]
 
 ATLAS_EXAMPLE: dict[str, Any] = {
     "spec": {"chain": {"lengths": ["5", "3", "4"], "turns": ["right", "left"], "exit": "end"},
@@ -95,8 +95,15 @@ class GuaranteeJob(AtlasRequest):
     kind: Literal["guarantee"]
 
 
+class AtlasMapJob(AtlasRequest):
+    """The exact escape map (``/v1/render/map``), run as a job: its result is
+    ``{"svg", "cells", "complete", "area", "exit_slopes"}`` (the SVG and its summary)."""
+
+    kind: Literal["atlas_map"]
+
+
 JobRequest = Annotated[
-    ProveJob | OrbitsJob | PartitionJob | DecideJob | AtlasJob | GuaranteeJob,
+    ProveJob | OrbitsJob | PartitionJob | DecideJob | AtlasJob | GuaranteeJob | AtlasMapJob,
     Field(discriminator="kind"),
 ]
 """The body of ``POST /v1/jobs``: any query that runs as a job, told apart by ``kind``."""

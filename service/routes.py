@@ -202,8 +202,8 @@ async def _parsed_job(request: Request) -> tuple[ParsedQuery, Any] | None:
         return None
     service = _service(request)
     rest = {k: v for k, v in body.items() if k != "kind"}
-    if kind not in ("partition", "decide"):
-        return await parse_bounded(service, rest, kind=kind), rest
+    if kind not in ("partition", "decide"):   # an atlas_map job parses as its atlas
+        return await parse_bounded(service, rest, kind=kind.removesuffix("_map")), rest
     names = ("budget",) if kind == "partition" else ("budget", "trace")
     m = json_object(rest, "", {"spec", *names})
     if "spec" not in m:
@@ -335,11 +335,11 @@ async def render(spec: Annotated[RenderSpecIn, Body(examples=[SPEC_EXAMPLE, PART
     return Response(result["svg"], media_type="image/svg+xml")
 
 
-def _job_task(query: ParsedQuery, body: Any) -> WorkerTask:
+def _job_task(query: ParsedQuery, body: Any, *, picture: bool = False) -> WorkerTask:
     if isinstance(query, DecideQuery):
         return decide_task(query, body)
-    if isinstance(query, AtlasQuery):  # a GuaranteeQuery too
-        return atlas_task(query)
+    if isinstance(query, AtlasQuery):  # a GuaranteeQuery too; with picture, its map
+        return atlas_task(query, picture=picture)
     if isinstance(query, PartitionQuery):
         return partition_task(query, body)
     if isinstance(query, OrbitsQuery):
@@ -365,11 +365,11 @@ _LOCATION = {"Location": {"description": "the job's URL", "schema": {"type": "st
 async def submit_job(job: Annotated[JobRequest, Body()], request: Request,
                      parsed: Annotated[tuple[Any, Any] | None, Depends(_parsed_job)]
                      ) -> JSONResponse:
-    """Store and queue a prove, orbits, partition, atlas or guarantee query; the same query
-    is the same job."""
+    """Store and queue a prove, orbits, partition, atlas or guarantee query, or an exact
+    escape map (``atlas_map``); the same query is the same job."""
     service = _service(request)
     assert parsed is not None  # a body with an unknown kind fails the model first
-    task = _job_task(*parsed)
+    task = _job_task(*parsed, picture=job.kind == "atlas_map")
     client = request.client.host if request.client is not None else ""
     record, _ = await service.runner.submit(task, client=client)
     status = 200 if record.status == "done" else 202

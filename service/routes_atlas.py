@@ -6,8 +6,9 @@ Like ``/v1/partition``: the body is validated by :func:`solver.query.parse_query
 within the synchronous wall clock (504 past it), and the answer is stored, so a repeated
 query is served from the store (``X-Pipechain-Cache: hit``).  The picture, like
 ``/v1/render``, is drawn in a worker and not stored.  A range too large for the
-synchronous wall clock runs as a job: ``POST /v1/jobs`` with ``kind`` ``atlas`` or
-``guarantee`` and the same body.
+synchronous wall clock runs as a job: ``POST /v1/jobs`` with ``kind`` ``atlas``,
+``guarantee`` or ``atlas_map`` (the map: its result is ``{"svg", "cells", "complete",
+"area", "exit_slopes"}``, stored compressed like every job's) and the same body.
 """
 
 from __future__ import annotations
@@ -65,7 +66,10 @@ async def guarantee_of_range(req: Annotated[AtlasRequest, Body(examples=[ATLAS_E
                               "description": "one polygon per cell (slope across, on an axis "
                                              "linear in u = 1/s; y0 up), the guaranteed-escape "
                                              "slopes marked under the axis"},
-                        **ERROR_RESPONSES, **_E504})
+                        **ERROR_RESPONSES, 504: {
+                            "model": ErrorBody, "description": "the synchronous wall clock "
+                            "ran out (lower the budget, or run it as a job of kind "
+                            "atlas_map)"}})
 async def render_map(req: Annotated[AtlasRequest, Body(examples=[ATLAS_EXAMPLE])],
                      request: Request,
                      parsed: Annotated[Any, _parsed("atlas")]) -> Response:

@@ -74,10 +74,34 @@ def test_an_atlas_or_a_guarantee_runs_as_a_job_with_the_synchronous_answer(clien
     assert direct.json() == job["result"]
 
 
-def test_a_job_body_is_checked_like_the_route(client):
-    r = client.post("/v1/jobs", json={"kind": "atlas", "spec": SPEC, "slopes": ["2", "1"]})
+@pytest.mark.parametrize("kind", ["atlas", "atlas_map"])
+def test_a_job_body_is_checked_like_the_route(client, kind):
+    r = client.post("/v1/jobs", json={"kind": kind, "spec": SPEC, "slopes": ["2", "1"]})
     assert r.status_code == 422
     assert r.json()["error"]["field"] == "slopes"
+
+
+def test_the_exact_map_runs_as_a_job_with_the_synchronous_svg(client):
+    body = {"spec": SPEC, "slopes": ["1", "3"], "budget": 5000}
+    r = client.post("/v1/jobs", json={"kind": "atlas_map", **body})
+    assert r.status_code in (200, 202), r.text
+    job = _wait(client, r.headers["location"])
+    assert (job["status"], job["kind"]) == ("done", "atlas_map"), job
+    result = job["result"]
+    assert set(result) == {"svg", "cells", "complete", "area", "exit_slopes"}
+    direct = client.post("/v1/render/map", json=body)
+    assert direct.status_code == 200, direct.text
+    assert result["svg"] == direct.text
+    assert result["svg"].count("data-cell=") == result["cells"] > 1
+    atlas = client.post("/v1/atlas", json=body).json()
+    assert result["area"] == atlas["area"]
+    assert result["cells"] == len(atlas["cells"])
+    # the same body is the same job; an atlas job of that body is another one
+    again = client.post("/v1/jobs", json={"kind": "atlas_map", **body})
+    assert again.status_code == 200
+    assert again.headers["location"] == r.headers["location"]
+    other = client.post("/v1/jobs", json={"kind": "atlas", **body})
+    assert other.headers["location"] != r.headers["location"]
 
 
 def test_the_exact_map_is_an_svg_of_the_cells(client):

@@ -25,8 +25,15 @@ from certcheck.steps import steps_of
 from solver.engine import EntranceStart, run
 from solver.geometry import Chain
 from tests.budget import examples
-from tests.certs import (MUTATIONS, PACKED_MUTATIONS, answer_for, long_spec, mutate,
-                         random_spec, slope_of)
+from tests.certs import (
+    MUTATIONS,
+    PACKED_MUTATIONS,
+    answer_for,
+    long_spec,
+    mutate,
+    random_spec,
+    slope_of,
+)
 
 SMALL = {"max_len": 4, "max_den": 2, "max_pq": 4}
 

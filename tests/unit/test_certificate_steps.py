@@ -36,8 +36,8 @@ def _refused(packed: object) -> str:
 def test_refuses_malformed_forms():
     ok = {"length": 2, "items": ["s", "e"], "rules": []}
     assert list(steps_of(ok, compressed=True)) == ["s", "e"]
-    assert "format /1" in str(pytest.raises(Reject, lambda: list(steps_of(ok, compressed=False))
-                                            ).value)
+    with pytest.raises(Reject, match="format /1"):
+        list(steps_of(ok, compressed=False))
     assert "past their length" in _refused({**ok, "length": 1})
     assert "not their length" in _refused({**ok, "length": 3})
     assert "length must be" in _refused({**ok, "length": MAX_STEPS + 1})
@@ -68,7 +68,8 @@ def test_steps_json_round_trips_and_keeps_short_lists_plain():
     assert steps_json(short) is short
     long = ["f9", "s"] + ["f0", "e", "e", "f0", "s", "s"] * 500 + ["f2"]
     packed = steps_json(long)
-    assert isinstance(packed, dict) and packed["length"] == len(long)
+    assert isinstance(packed, dict)
+    assert packed["length"] == len(long)
     assert list(steps_of(json.loads(json.dumps(packed)), compressed=True)) == long
 
 
