@@ -82,7 +82,8 @@ def test_rejects_every_corruption_of_compressed_steps(kind, packed_answers):
             continue
         tried += 1
         r = certcheck.check(bad)
-        assert not r.accepted and r.reason.startswith("rejected: "), (kind, a["spec"])
+        assert not r.accepted, (kind, a["spec"])
+        assert r.reason.startswith("rejected: "), (kind, r.reason)
     assert tried >= len(packed_answers) // 4
 
 

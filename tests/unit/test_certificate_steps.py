@@ -50,9 +50,10 @@ def test_refuses_malformed_forms():
     assert "non-empty" in _refused({"length": 2, "items": [[[], 10**18]], "rules": []})
     assert "non-empty" in _refused({"length": 2, "items": [0], "rules": [[]]})
     deep: list = ["s"]
-    for _ in range(MAX_DEPTH + 1):
+    for _ in range(MAX_DEPTH):
         deep = [[deep, 1]]
-    assert "nested deeper" in _refused({"length": 1, "items": deep, "rules": []})
+    assert list(steps_of({"length": 1, "items": deep, "rules": []}, compressed=True)) == ["s"]
+    assert "nested deeper" in _refused({"length": 1, "items": [[deep, 1]], "rules": []})
     # length bombs: 2**150 steps in a few bytes (runs, or rules each twice the one
     # before), refused once past the claimed length
     bomb: list = ["s"]
