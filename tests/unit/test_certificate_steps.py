@@ -91,3 +91,22 @@ def test_chain_a_at_a_smaller_count_is_accepted():
     answer = json.loads(json.dumps({**partition_json(p, certificate=cert), "spec": {
         "chain": CHAIN_A, "start": {"slope": "1/301", "heading": "up"}}}))
     assert certcheck.check(answer).accepted
+
+
+def test_an_atlas_certificate_with_compressed_steps():
+    from solver.atlas import atlas
+    from solver.atlas.certificate import atlas_certificate
+
+    chain = Chain.build([mpq(3), mpq(2), mpq(3)], ["left", "right"], "end")
+    at = atlas(chain, "up", slopes=(mpq(1, 40), mpq(1, 39)), budget=12)
+    cert = json.loads(json.dumps(atlas_certificate(at)))
+    assert cert["format"] == "pipechain-atlas-cert/2"
+    packed = [e for k in ("cells", "edges", "vertices") for e in cert[k]
+              if isinstance(e["steps"], dict)]
+    assert len(packed) >= 5
+    assert certcheck.check({"certificate": cert}).accepted
+    packed[0]["steps"]["length"] += 1
+    assert "not their length" in certcheck.check({"certificate": cert}).reason
+    packed[0]["steps"]["length"] -= 1
+    assert "format /1" in certcheck.check(
+        {"certificate": {**cert, "format": "pipechain-atlas-cert/1"}}).reason
