@@ -55,6 +55,7 @@ from bisect import bisect_right
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import partial
+from typing import NamedTuple
 
 from gmpy2 import mpq
 
@@ -125,6 +126,7 @@ class _Walk:
     bounces: int = 0
     crossings: int = 0
     events: int = 0
+    work: int = 0            # exact steps: events stepped, probe events and jumps
     itinerary: list[int] = field(default_factory=list)
     first_bounce: tuple[Number, Number] | None = None
 
@@ -167,12 +169,15 @@ def cells_of(net: Network) -> tuple[Cell, ...]:
 
 
 def run_network(net: Network, start: OpeningStart | FreeStart, *,
-                budget: int = DEFAULT_BUDGET, trace_cap: int | None = None
-                ) -> NetworkDecision:
+                budget: int = DEFAULT_BUDGET, trace_cap: int | None = None,
+                accelerate: bool = True) -> NetworkDecision:
     """Decide the outcome of ``start`` in ``net`` exactly (module docstring).
 
-    ``budget`` caps events for an irrational ratio only; rational data is always decided.
-    With ``trace_cap``, the first that many bounce points are kept (``trace``).
+    ``budget`` caps the exact steps for an irrational ratio only (an event, or one jump
+    of :mod:`solver.networks.accelerate`); rational data is always decided.  With
+    ``trace_cap``, the first that many bounce points are kept (``trace``).  With
+    ``accelerate=False`` every event is stepped: the reference the jumps are tested
+    against, which gives the same answer (within the budget, which then counts events).
     """
     cells = cells_of(net)
     c, x, y, sx, sy, a = _initial_state(net, cells, start)
@@ -206,9 +211,68 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
         return NetworkDecision(outcome, walk.bounces, (px, py), name, walk.crossings,
                                tuple(walk.itinerary), signs=signs, trace=walk.trace())
 
-    tall: dict[int, bool] = {}
+    step = _Stepper(cells, a, is_corner)
+    jumps = None
+    if accelerate and not symbolic:
+        from solver.networks.accelerate import Accelerator
+
+        jumps = Accelerator(net, step, walk, isinstance(start, FreeStart))
     while True:
-        cell = cells[c]
+        nxt = step.event(walk, c, x, y, sx, sy)
+        if type(nxt) is _Stop:
+            return finish(*nxt)
+        c, x, y, sx, sy, axis = nxt
+        walk.events += 1
+        walk.work += 1
+        if seen is not None:
+            key = (c, x, y, sx, sy)
+            if key in seen:
+                period = walk.bounces - seen[key]
+                assert walk.first_bounce is not None, "a periodic orbit bounces"
+                return NetworkDecision(Outcome.TRAPPED, period, walk.first_bounce, None,
+                                       walk.crossings, tuple(walk.itinerary), period=period,
+                                       trace=walk.trace())
+            seen[key] = walk.bounces
+        if guard is not None and walk.events > guard:
+            raise EngineInvariant(f"event bound {guard} exceeded: an engine bug")
+        if limit is not None and walk.work >= limit:
+            return NetworkDecision(Outcome.UNDECIDED, walk.bounces, None, None,
+                                   walk.crossings, tuple(walk.itinerary),
+                                   budget={"events": limit}, trace=walk.trace())
+        if jumps is not None:
+            landed = jumps.after(c, x, y, sx, sy, axis)
+            if landed is not None:
+                c, x, y, sx, sy = landed
+
+
+class _Stop(NamedTuple):
+    """An event that ends the run: the outcome, the point, the opening and the signs."""
+
+    outcome: Outcome
+    px: Number
+    py: Number
+    name: str | None = None
+    signs: tuple[int, int] | None = None
+
+
+class _Stepper:
+    """One event of the walk (module docstring): :meth:`event` is the engine's loop body.
+
+    It returns the next event state ``(c, x, y, sx, sy, axis)`` (``axis`` 0 when the
+    state lies on a horizontal line, ``y`` fixed, and 1 on a side, ``x`` fixed) or a
+    :class:`_Stop`.  The plain loop and the jumps of :mod:`solver.networks.accelerate`
+    both take their events here, so a jump's probe takes exactly the engine's branches.
+    """
+
+    def __init__(self, cells: Sequence[Cell], a: Number, is_corner: Callable[..., bool]
+                 ) -> None:
+        self.cells, self.a, self.is_corner = cells, a, is_corner
+        self.tall: dict[int, bool] = {}
+
+    def event(self, walk: _Walk, c: int, x: Number, y: Number, sx: int, sy: int
+              ) -> tuple[int, Number, Number, int, int, int] | _Stop:
+        cell = self.cells[c]
+        a, is_corner, tall = self.a, self.is_corner, self.tall
         height = cell.yb - cell.ya
         ha = height * a
         side_x = cell.xb if sx > 0 else cell.xa
@@ -226,7 +290,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
             walk.touches(n, _side_touches(cell, x, y, sx, sy, a, run))
             px, py, sx = cell.xa + w * width, (cell.yb if sy > 0 else cell.ya), tau
             if is_corner(px, py):
-                return finish(Outcome.CORNER, px, py)
+                return _Stop(Outcome.CORNER, px, py)
             edge = TOP if sy > 0 else 0
             piece = _piece_at(cell, edge, px)
             if w == 0 or w == 1:
@@ -241,29 +305,31 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 sy = -sy
                 x, y = px, py
             elif piece[2] == OPENING:
-                return finish(Outcome.EXIT, px, py, piece[3], (sx, sy))  # type: ignore[arg-type]
+                return _Stop(Outcome.EXIT, px, py, piece[3], (sx, sy))  # type: ignore[arg-type]
             else:
                 c, x, y = piece[3], px, py  # type: ignore[assignment]
                 walk.enter(c)
+            return c, x, y, sx, sy, 0
         elif best is not None:
             d, j, edge, kind, target = best
             walk.touches(j, _line_touches(cell, x, sx, sy, d0, ha))
             px = x + d if sx > 0 else x - d
             py = cell.yb if edge == TOP else cell.ya
             if is_corner(px, py):
-                return finish(Outcome.CORNER, px, py)
+                return _Stop(Outcome.CORNER, px, py)
             sy = 1 if edge == TOP else -1
             if kind == OPENING:
-                return finish(Outcome.EXIT, px, py, target, (sx, sy))  # type: ignore[arg-type]
+                return _Stop(Outcome.EXIT, px, py, target, (sx, sy))  # type: ignore[arg-type]
             if d == run:
                 # a cell corner that is not a polygon corner: the side goes on past it
                 name = cell.right if sx > 0 else cell.left
                 if name is not None:
-                    return finish(Outcome.EXIT, px, py, name, (sx, sy))
+                    return _Stop(Outcome.EXIT, px, py, name, (sx, sy))
                 walk.bounce_at(px, py)
                 sx = -sx
             c, x, y = target, px, py  # type: ignore[assignment]
             walk.enter(c)
+            return c, x, y, sx, sy, 0
         else:
             # no open touch before the side: fold vertically over the run
             w, tau, n = fold((y - cell.ya) / height, sy, run / ha)
@@ -272,30 +338,15 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
             px = side_x
             if w == 0 or w == 1:
                 if is_corner(px, py):
-                    return finish(Outcome.CORNER, px, py)
+                    return _Stop(Outcome.CORNER, px, py)
                 raise EngineInvariant("a cell corner that is no polygon corner sits on a wall")
             name = cell.right if sx > 0 else cell.left
             if name is not None:
-                return finish(Outcome.EXIT, px, py, name, (sx, tau))
+                return _Stop(Outcome.EXIT, px, py, name, (sx, tau))
             walk.bounce_at(px, py)
             sx, sy = -sx, tau
             x, y = px, py
-        walk.events += 1
-        if seen is not None:
-            key = (c, x, y, sx, sy)
-            if key in seen:
-                period = walk.bounces - seen[key]
-                assert walk.first_bounce is not None, "a periodic orbit bounces"
-                return NetworkDecision(Outcome.TRAPPED, period, walk.first_bounce, None,
-                                       walk.crossings, tuple(walk.itinerary), period=period,
-                                       trace=walk.trace())
-            seen[key] = walk.bounces
-        if guard is not None and walk.events > guard:
-            raise EngineInvariant(f"event bound {guard} exceeded: an engine bug")
-        if limit is not None and walk.events >= limit:
-            return NetworkDecision(Outcome.UNDECIDED, walk.bounces, None, None,
-                                   walk.crossings, tuple(walk.itinerary),
-                                   budget={"events": limit}, trace=walk.trace())
+        return c, x, y, sx, sy, 1
 
 
 SEALED = ("trapped forever, not periodic: the start's component of cells (joined by "
@@ -368,40 +419,50 @@ def _first_open_touch(cell: Cell, x: Number, sx: int, sy: int, d0: Number, ha: N
 
     Returns ``(d, j, edge, kind, target)``: the distance, the number ``j`` of horizontal
     touches before it (all walls), the edge, and the piece's kind and target.  The pieces
-    of an edge are visited in the order the robot passes them, from the one at ``x``; the
-    first piece touched on an edge ends that edge's search, as does a piece beyond the
-    run or beyond the best touch so far.  So a long edge with many pieces costs only the
-    pieces the robot passes over without touching.
+    of both edges are visited in the order the robot passes them (the two edges merged
+    by the distance ``lo`` to a piece's near end), from the ones at ``x``; the first piece
+    touched on an edge ends that edge's search, and a piece beyond the run or beyond the
+    best touch so far ends the search.  So a long edge with many pieces costs only the
+    pieces the robot passes over without touching, and no touch count is computed for
+    a piece the robot never reaches (for a moving point, :mod:`solver.networks.partition`
+    and :mod:`solver.networks.accelerate`, such a count would cut the interval of starts
+    at every step of it: two ``lo`` of one point differ by a constant, so merging
+    records nothing).
     """
     best: tuple[Number, int, int, int, object] | None = None
     step = 2 * ha
+    heads: list[tuple[Number, int, int, Number, bool]] = []
     for edge in (0, 1):
         ahead = (edge == TOP) == (sy > 0)
         first = d0 if ahead else d0 + ha
-        if first > run:
+        if not cell.edges[edge] or first > run:
             continue
-        pieces = cell.edges[edge]
-        if not pieces:
-            continue
-        if sx > 0:
-            at = max(0, bisect_right(cell.starts[edge], x) - 1)
-            order = range(at, len(pieces))
-        else:
-            order = range(bisect_right(cell.starts[edge], x) - 1, -1, -1)
-        for n in order:
-            p1, p2, kind, target = pieces[n]
-            lo, hi = (p1 - x, p2 - x) if sx > 0 else (x - p2, x - p1)
-            if lo > run or (best is not None and lo > best[0]):
-                break
-            if hi < first:
-                continue
+        at = bisect_right(cell.starts[edge], x) - 1
+        _push(heads, cell, edge, max(0, at) if sx > 0 else at, x, sx, first, ahead)
+    while heads:
+        lo, edge, n, first, ahead = heads.pop(0 if len(heads) == 1 or
+                                              heads[0][0] <= heads[1][0] else 1)
+        if lo > run or (best is not None and lo > best[0]):
+            break
+        p1, p2, kind, target = cell.edges[edge][n]
+        if (p2 - x if sx > 0 else x - p1) >= first:
             m = 0 if lo <= first else -math.floor((first - lo) / step)
             d = first + m * step
-            if d <= hi:
+            if d <= (p2 - x if sx > 0 else x - p1):
                 if d <= run and (best is None or d < best[0]):
                     best = (d, 2 * int(m) + (0 if ahead else 1), edge, kind, target)
-                break
+                continue
+        _push(heads, cell, edge, n + sx, x, sx, first, ahead)
     return best
+
+
+def _push(heads: list[tuple[Number, int, int, Number, bool]], cell: Cell, edge: int, n: int,
+          x: Number, sx: int, first: Number, ahead: bool) -> None:
+    """Add piece ``n`` of ``edge`` (if it exists) to the heads, with its near end's ``lo``."""
+    pieces = cell.edges[edge]
+    if 0 <= n < len(pieces):
+        lo = pieces[n][0] - x if sx > 0 else x - pieces[n][1]
+        heads.append((lo, edge, n, first, ahead))
 
 
 def _piece_at(cell: Cell, edge: int, x: Number) -> tuple[mpq, mpq, int, object] | None:

@@ -1,0 +1,228 @@
+"""Jumping over repeated patterns of network events, exactly.
+
+The network engine (:func:`~solver.networks.engine.run_network`) pays one step per
+*event* (a portal crossing, a side reflection of a flat cell, a horizontal wall
+reflection of a tall cell).  At a small slope the robot repeats the same few events
+thousands or millions of times, each time a little further along the same lines: up
+and down a vertical pipe cut into slabs, in and out of a junction.  This module jumps
+over such repetitions in one exact step and returns the same
+:class:`~solver.networks.engine.NetworkDecision` as the step-by-step engine: outcome,
+bounces, point, opening, crossings, itinerary (its first
+:data:`~solver.networks.engine.ITINERARY_CAP` cells), period.
+
+**An event state** lies on a horizontal line of its cell (``y`` fixed, ``x`` free) or on
+a side (``x`` fixed, ``y`` free).  Its *discrete part* is ``(cell, sx, sy, axis, fixed
+coordinate)``; there are finitely many (four signs per cell edge), so the history kept
+per discrete part is bounded by the network, not the run.
+
+**The probe.**  When the last three visits to one discrete part are evenly spaced, ``P``
+events apart, with the free coordinate advanced by the same ``delta != 0`` twice, the
+next ``P`` events are run by the engine's own event function with the free coordinate
+replaced by the symbolic form ``t`` (:class:`~solver.symbolic.Affine` over a
+:class:`~solver.symbolic.Validity` whose representative is the present value ``t0``), and
+the corner test of the partition (strict for a moving point).  Every branch the engine
+takes is a comparison of affine forms in ``t``, decided at ``t0`` (so the probe's
+values at ``t0`` are the ``P`` events the engine would step) and recorded as a strict
+constraint: on the open interval ``(lo, hi)`` that results, every start takes the same
+branches, so the ``P``-event map ``F`` is one affine map there, with the same bounces,
+crossings and cells entered.  If the probe comes back to the same discrete part with
+the free coordinate ``t + delta`` (slope 1: a translation), then for every ``k`` with
+``t0 + k delta`` in ``(lo, hi)``, ``F(t0 + k delta) = t0 + (k + 1) delta``: by induction
+the engine goes through the repetitions ``k = 0, 1, ..., R - 1``, where ``R`` counts the
+``k >= 0`` in the interval (one ceiling division), with no outcome on the way (an
+outcome would be another branch).  The jump adds ``R`` times the pattern's bounces,
+crossings and events, appends its cells to the itinerary up to the cap, and continues
+from ``t0 + R delta``, exactly where the step-by-step engine would be.  A probe that
+meets an outcome, an equality at ``t0`` (:class:`~solver.symbolic.Degenerate`), another
+discrete part or a reflection (slope -1) is dropped; the engine steps on, and probes
+again after a back-off that doubles (up to ``_BACKOFF_MAX`` events).
+
+**Free starts.**  The step-by-step engine stops at the first repeated event state;
+the event map being invertible, that is the first event state ``s1``.  In a jump the
+``i``-th state of repetition ``k`` is ``v_i + b_i k delta`` in its free coordinate (its
+form's value and slope at ``t0``), so the repetition where it meets ``s1``, if any, is
+one division; the jump stops before it, and the engine steps onto ``s1`` itself.
+
+**What is not jumped:** a symbolic start (the partition's), a run whose first bounce
+or trace is not yet known (the trace keeps every bounce point up to its cap).
+
+**The budget** (irrational ratios) counts exact steps: one per event stepped, one per
+probe event and one per jump.  Each is at least one event, so the accelerated engine
+decides every start the stepping engine decides within the same budget, and more.
+Nothing here is a float.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import partial
+from typing import Any
+
+from solver.networks.engine import ITINERARY_CAP, _Stepper, _Stop, _symbolic_corner, _Walk
+from solver.networks.model import Network
+from solver.numbers.exact import Number
+from solver.symbolic import Affine, Degenerate, Validity
+
+__all__ = ["Accelerator"]
+
+_MAX_PERIOD = 2_000     # events in a pattern: a probe costs about three events each
+_KEEP = 5               # visits kept per discrete part (periods 1 and 2 visits apart)
+_BACKOFF_MIN, _BACKOFF_MAX = 4, 4_096
+_POOR = 3               # a jump of fewer repetitions than this lengthens the back-off
+
+State = tuple[int, Number, Number, int, int]
+
+
+class Accelerator:
+    """The jumps of one run (module docstring); :meth:`after` is called after each event."""
+
+    def __init__(self, net: Network, step: _Stepper, walk: _Walk, free: bool) -> None:
+        self.walk = walk
+        self.cells = step.cells
+        self.probe = _Stepper(step.cells, step.a,
+                              partial(_symbolic_corner, net.corners, *net.corner_lines))
+        self.visits: dict[tuple[Any, ...], list[tuple[int, Number]]] = {}
+        self.free = free
+        self.first: State | None = None
+        self.next_try = 0
+        self.backoff = _BACKOFF_MIN
+        self.stats = {"jumps": 0, "probes": 0, "jumped_events": 0}
+
+    def after(self, c: int, x: Number, y: Number, sx: int, sy: int, axis: int
+              ) -> State | None:
+        """File the event state; return the state after a jump, or None (step on)."""
+        walk = self.walk
+        n = walk.events
+        if self.free and self.first is None:
+            self.first = (c, x, y, sx, sy)
+        fixed, t0 = (y, x) if axis == 0 else (x, y)
+        key = (c, sx, sy, axis, fixed)
+        visits = self.visits.get(key)
+        if visits is None:
+            visits = self.visits[key] = []
+        visits.append((n, t0))
+        if len(visits) > _KEEP:
+            del visits[0]
+        if n < self.next_try or walk.first_bounce is None:
+            return None
+        if walk.trace_cap is not None and len(walk.points) < walk.trace_cap:
+            return None
+        period = _period(visits)
+        if period is None:
+            return None
+        landed = self._jump(c, x, y, sx, sy, axis, period)
+        if landed is None:
+            self.next_try = n + self.backoff
+            self.backoff = min(2 * self.backoff, _BACKOFF_MAX)
+        return landed
+
+    def _jump(self, c: int, x: Number, y: Number, sx: int, sy: int, axis: int, p: int
+              ) -> State | None:
+        """Probe ``p`` events from the state at a symbolic free coordinate; jump if they
+        translate it (module docstring)."""
+        walk, cell = self.walk, self.cells[c]
+        t0 = x if axis == 0 else y
+        lo, hi = (cell.xa, cell.xb) if axis == 0 else (cell.ya, cell.yb)
+        validity = Validity(t0, lo, hi)
+        t = Affine(0, 1, validity)
+        state: tuple[Any, ...] = (c, t, y, sx, sy) if axis == 0 else (c, x, t, sx, sy)
+        scratch = _Walk()
+        states: list[tuple[Any, ...]] = []
+        self.stats["probes"] += 1
+        walk.work += p
+        try:
+            for _ in range(p):
+                nxt = self.probe.event(scratch, *state)
+                if type(nxt) is _Stop:
+                    return None
+                state = nxt[:5]
+                states.append(state)
+        except Degenerate:
+            return None
+        c1, x1, y1, sx1, sy1 = state
+        free1, fixed1 = (x1, y1) if axis == 0 else (y1, x1)
+        if (c1, sx1, sy1, nxt[5]) != (c, sx, sy, axis) or type(free1) is not Affine:
+            return None
+        if _value(fixed1) != (y if axis == 0 else x) or free1.b != 1:
+            return None
+        delta = free1.v - t0
+        if not delta:
+            return None
+        end = validity.hi if delta > 0 else validity.lo
+        reps = -int(math.floor(-(end - t0) / delta))    # the k >= 0 with t0 + k delta inside
+        if self.first is not None:
+            reps = min(reps, _before(self.first, states, t0, delta, reps))
+        if reps <= 0:
+            return None
+        self._commit(scratch, p, reps)
+        self.backoff = _BACKOFF_MIN if reps >= _POOR else min(2 * self.backoff, _BACKOFF_MAX)
+        if reps < _POOR:
+            self.next_try = walk.events + self.backoff
+        self.visits.clear()
+        t_end = t0 + reps * delta
+        return (c, t_end, y, sx, sy) if axis == 0 else (c, x, t_end, sx, sy)
+
+    def _commit(self, pattern: _Walk, p: int, reps: int) -> None:
+        """Add ``reps`` repetitions of the probed pattern to the walk."""
+        walk = self.walk
+        walk.bounces += reps * pattern.bounces
+        walk.crossings += reps * pattern.crossings
+        walk.events += reps * p
+        walk.work += 1
+        cells = pattern.itinerary
+        if cells:
+            room = ITINERARY_CAP - len(walk.itinerary)
+            whole = min(reps, -(-room // len(cells)))
+            walk.itinerary.extend((cells * whole)[:room])
+        self.stats["jumps"] += 1
+        self.stats["jumped_events"] += reps * p
+
+
+def _period(visits: list[tuple[int, Number]]) -> int | None:
+    """The spacing ``P`` of the last visits if two equal gaps advanced by one ``delta``."""
+    n0, f0 = visits[-1]
+    for j in (1, 2):
+        if len(visits) < 2 * j + 1:
+            return None
+        n1, f1 = visits[-1 - j]
+        n2, f2 = visits[-1 - 2 * j]
+        gap = n0 - n1
+        if gap == n1 - n2 and gap <= _MAX_PERIOD:
+            d = f0 - f1
+            if d and d == f1 - f2:
+                return gap
+    return None
+
+
+def _value(c: Any) -> Any:
+    """A coordinate's value at the representative (its constant part for a fixed one)."""
+    return c.v if type(c) is Affine else c
+
+
+def _before(first: State, states: list[tuple[Any, ...]], t0: Number, delta: Number,
+            reps: int) -> int:
+    """The first repetition ``k < reps`` in which a state of the pattern is ``first``
+    (each coordinate is ``v + b k delta`` in repetition ``k``), or ``reps``."""
+    cf, xf, yf, sxf, syf = first
+    best = reps
+    for c, x, y, sx, sy in states:
+        if (c, sx, sy) != (cf, sxf, syf):
+            continue
+        k: Any = None
+        ok = True
+        for coord, target in ((x, xf), (y, yf)):
+            v, b = (coord.v, coord.b) if type(coord) is Affine else (coord, 0)
+            if not b:
+                ok = ok and v == target
+                continue
+            kk = (target - v) / (b * delta)
+            if k is None:
+                k = kk
+            ok = ok and kk == k
+        if not ok:
+            continue
+        if k is None:
+            return 0
+        if k >= 0 and k == math.floor(k):
+            best = min(best, int(k))
+    return best
