@@ -406,8 +406,6 @@ class NetworkDecideJob(DecideJob):
     spec: NetworkSpecIn  # type: ignore[assignment]
 
 
-NetworkJobRequest = Annotated[Union[NetworkPartitionJob, NetworkDecideJob],
-                              Field(discriminator="kind")]
 
 
 class DirectionIn(BaseModel):
@@ -440,3 +438,16 @@ class NetworkOrbitsRequest(BaseModel):
     period: int = Field(ge=1, le=MAX_PERIOD)
     budget: int | None = Field(default=None, ge=1, le=MAX_ORBIT_RUNS,
                                description="engine runs (default 10000)")
+
+
+class NetworkOrbitsJob(NetworkOrbitsRequest):
+    """An orbit search on a network, run as a job (the body of ``/v1/network/orbits``)."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"kind": "orbits", **NETWORK_ORBITS_EXAMPLE}]})
+
+    kind: Literal["orbits"]
+
+
+NetworkJobRequest = Annotated[Union[NetworkPartitionJob, NetworkDecideJob, NetworkOrbitsJob],
+                              Field(discriminator="kind")]

@@ -24,7 +24,8 @@ computed in a worker within the synchronous wall clock and cached, as ``/v1/part
 wall clock, as ``/v1/orbits``.
 
 ``POST /v1/network/jobs`` stores and queues a network partition or decision as a job
-(``{"kind": "partition" | "decide", "spec", "budget", "trace"}``); it is then read,
+(``{"kind": "partition" | "decide", "spec", "budget", "trace"}``), or an orbit search
+(``{"kind": "orbits"}`` with the body of ``/v1/network/orbits``); it is then read,
 cancelled and paged by the routes of ``/v1/jobs/{id}`` like any job, with the same kind.
 """
 
@@ -196,13 +197,19 @@ async def network_orbits(
     budget of engine runs ran out)."""
     query, body, _ = parsed
     assert isinstance(query, NetworkOrbitsQuery)
+    return await _answer(request, _orbits_task(query, body))
+
+
+def _orbits_task(query: NetworkOrbitsQuery, body: dict[str, Any]) -> WorkerTask:
+    """The worker task of an orbit search (the route's and the job's: the same search is
+    the same stored answer)."""
     params: dict[str, Any] = {"period": query.period, "budget": query.runs}
-    task = WorkerTask("orbits", {"spec": body["spec"], **params}, query.canonical, params)
-    return await _answer(request, task)
+    return WorkerTask("orbits", {"spec": body["spec"], **params}, query.canonical, params)
 
 
 _JOB_KINDS = {"partition": ("network_partition", ("budget",)),
-              "decide": ("network", ("budget", "trace"))}
+              "decide": ("network", ("budget", "trace")),
+              "orbits": ("network_orbits", ())}
 
 
 async def _parsed_job(request: Request) -> WorkerTask | None:
@@ -213,10 +220,17 @@ async def _parsed_job(request: Request) -> WorkerTask | None:
     if not isinstance(kind, str) or kind not in _JOB_KINDS:
         return None
     parse_kind, names = _JOB_KINDS[kind]
+    service = request.app.state.service
+    if kind == "orbits":
+        # the body is the orbits route's (spec, period, budget), as /v1/jobs takes a chain's
+        rest = {k: v for k, v in body.items() if k != "kind"}
+        orbits = await parse_bounded(service, rest, kind=parse_kind)
+        assert isinstance(orbits, NetworkOrbitsQuery)
+        return _orbits_task(orbits, rest)
     m = json_object(body, "", {"kind", "spec", *names})
     if "spec" not in m:
         raise InvalidInput("is required", field="spec")
-    query = await parse_bounded(request.app.state.service, m["spec"], kind=parse_kind,
+    query = await parse_bounded(service, m["spec"], kind=parse_kind,
                                 options={n: m.get(n) for n in names}, where="spec")
     if isinstance(query, NetworkDecideQuery):
         return _task("decide", query, m["spec"])
@@ -227,7 +241,7 @@ async def _parsed_job(request: Request) -> WorkerTask | None:
 
 
 @router.post("/v1/network/jobs", tags=["jobs"], status_code=202,
-             summary="Run a network partition or decision as a job",
+             summary="Run a network partition, decision or orbit search as a job",
              responses={202: {"model": Job, "description": "queued (or already running)",
                               "links": _JOB_LINKS},
                         200: {"model": Job, "description": "already done: served from the "

@@ -46,9 +46,12 @@ one division; the jump stops before it, and the engine steps onto ``s1`` itself.
 **What is not jumped:** a symbolic start (the partition's), a run whose first bounce
 or trace is not yet known (the trace keeps every bounce point up to its cap).
 
-**The budget** (irrational ratios) counts exact steps: one per event stepped, one per
-probe event and one per jump.  Each is at least one event, so the accelerated engine
-decides every start the stepping engine decides within the same budget, and more.
+**The budget** (irrational ratios) counts exact steps: one per event stepped and one
+per jump.  A jump is at least one event, so at every event the steps are at most the
+events, and the accelerated engine decides every start the stepping engine decides
+within the same budget, and more.  The probes' events are not counted there; they stop
+(the run goes on stepping) once they reach ``2 * budget + 10_000``
+(:func:`probe_allowance`), so the time stays bounded by the budget.
 Nothing here is a float.
 """
 
@@ -63,7 +66,7 @@ from solver.networks.model import Network
 from solver.numbers.exact import Number
 from solver.symbolic import Affine, Degenerate, Validity
 
-__all__ = ["Accelerator"]
+__all__ = ["Accelerator", "probe_allowance"]
 
 _MAX_PERIOD = 2_000     # events in a pattern: a probe costs about three events each
 _KEEP = 5               # visits kept per discrete part (periods 1 and 2 visits apart)
@@ -76,7 +79,8 @@ State = tuple[int, Number, Number, int, int]
 class Accelerator:
     """The jumps of one run (module docstring); :meth:`after` is called after each event."""
 
-    def __init__(self, net: Network, step: _Stepper, walk: _Walk, free: bool) -> None:
+    def __init__(self, net: Network, step: _Stepper, walk: _Walk, free: bool,
+                 probe_cap: int | None) -> None:
         self.walk = walk
         self.cells = step.cells
         self.probe = _Stepper(step.cells, step.a,
@@ -86,7 +90,8 @@ class Accelerator:
         self.first: State | None = None
         self.next_try = 0
         self.backoff = _BACKOFF_MIN
-        self.stats = {"jumps": 0, "probes": 0, "jumped_events": 0}
+        self.stats = {"jumps": 0, "probes": 0, "probe_events": 0, "jumped_events": 0}
+        self.probe_cap = probe_cap
 
     def after(self, c: int, x: Number, y: Number, sx: int, sy: int, axis: int
               ) -> State | None:
@@ -104,6 +109,8 @@ class Accelerator:
         if len(visits) > _KEEP:
             del visits[0]
         if n < self.next_try or walk.first_bounce is None:
+            return None
+        if self.probe_cap is not None and self.stats["probe_events"] >= self.probe_cap:
             return None
         if walk.trace_cap is not None and len(walk.points) < walk.trace_cap:
             return None
@@ -129,7 +136,7 @@ class Accelerator:
         scratch = _Walk()
         states: list[tuple[Any, ...]] = []
         self.stats["probes"] += 1
-        walk.work += p
+        self.stats["probe_events"] += p
         try:
             for _ in range(p):
                 nxt = self.probe.event(scratch, *state)
@@ -176,6 +183,12 @@ class Accelerator:
             walk.itinerary.extend((cells * whole)[:room])
         self.stats["jumps"] += 1
         self.stats["jumped_events"] += reps * p
+
+
+def probe_allowance(budget: int | None) -> int | None:
+    """The probe events a run may spend: ``2 * budget + 10_000`` (None: no budget, a
+    rational ratio, whose run the event bound ends)."""
+    return None if budget is None else 2 * budget + 10_000
 
 
 def _period(visits: list[tuple[int, Number]]) -> int | None:

@@ -105,6 +105,7 @@ class NetworkDecision:
     signs: tuple[int, int] | None = None   # the velocity's signs on leaving by an opening
     trace: tuple[tuple[Number, Number], ...] | None = None   # bounce points, with trace_cap
     proof: str | None = None   # trapped without a period: the argument the code checked
+    steps: int | None = None   # the exact steps taken (events stepped and jumps)
 
 
 def event_bound(net: Network, cells: Sequence[Cell], a: mpq, *denominators: int) -> int:
@@ -126,7 +127,7 @@ class _Walk:
     bounces: int = 0
     crossings: int = 0
     events: int = 0
-    work: int = 0            # exact steps: events stepped, probe events and jumps
+    work: int = 0            # exact steps: events stepped and jumps
     itinerary: list[int] = field(default_factory=list)
     first_bounce: tuple[Number, Number] | None = None
 
@@ -209,14 +210,16 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
         if outcome is Outcome.EXIT and name == came_in:
             outcome = Outcome.RETURNED
         return NetworkDecision(outcome, walk.bounces, (px, py), name, walk.crossings,
-                               tuple(walk.itinerary), signs=signs, trace=walk.trace())
+                               tuple(walk.itinerary), signs=signs, trace=walk.trace(),
+                               steps=walk.work)
 
     step = _Stepper(cells, a, is_corner)
     jumps = None
     if accelerate and not symbolic:
-        from solver.networks.accelerate import Accelerator
+        from solver.networks.accelerate import Accelerator, probe_allowance
 
-        jumps = Accelerator(net, step, walk, isinstance(start, FreeStart))
+        jumps = Accelerator(net, step, walk, isinstance(start, FreeStart),
+                            probe_allowance(limit))
     while True:
         nxt = step.event(walk, c, x, y, sx, sy)
         if type(nxt) is _Stop:
@@ -231,14 +234,15 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                 assert walk.first_bounce is not None, "a periodic orbit bounces"
                 return NetworkDecision(Outcome.TRAPPED, period, walk.first_bounce, None,
                                        walk.crossings, tuple(walk.itinerary), period=period,
-                                       trace=walk.trace())
+                                       trace=walk.trace(), steps=walk.work)
             seen[key] = walk.bounces
         if guard is not None and walk.events > guard:
             raise EngineInvariant(f"event bound {guard} exceeded: an engine bug")
         if limit is not None and walk.work >= limit:
             return NetworkDecision(Outcome.UNDECIDED, walk.bounces, None, None,
                                    walk.crossings, tuple(walk.itinerary),
-                                   budget={"events": limit}, trace=walk.trace())
+                                   budget={"events": limit}, trace=walk.trace(),
+                                   steps=walk.work)
         if jumps is not None:
             landed = jumps.after(c, x, y, sx, sy, axis)
             if landed is not None:

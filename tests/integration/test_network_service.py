@@ -277,3 +277,26 @@ def test_network_orbits_are_the_same_on_the_cli_and_over_http(client, cli):
     r = client.post("/v1/orbits", json=ORBITS)
     assert r.status_code == 422
     assert "POST /v1/network/orbits" in r.json()["error"]["message"]
+
+
+def test_a_network_orbit_search_runs_as_a_job(client):
+    """``{"kind": "orbits"}`` with the orbits route's body: the job's result is the route's
+    answer (the SMT-LIB of the orbit searches is empty: no solver), the same body is the
+    same job, and a bad slope is named under its field."""
+    r = client.post("/v1/network/jobs", json={"kind": "orbits", **ORBITS})
+    assert r.status_code in (200, 202), r.text
+    job = _finished(client, r.json())
+    assert job["status"] == "done", job
+    assert job["kind"] == "orbits"
+    want = client.post("/v1/network/orbits", json=ORBITS).json()
+    assert {k: v for k, v in job["result"].items() if k != "smtlib"} == \
+        {k: v for k, v in want.items() if k != "smtlib"}
+    assert job["result"]["verdict"] == "refuted"
+    again = client.post("/v1/network/jobs", json={"kind": "orbits", **ORBITS})
+    assert again.json()["id"] == job["id"]
+    bad = {"kind": "orbits", **ORBITS, "spec": {**ORBITS["spec"], "start": {"slope": "sqrt(2)"}}}
+    r = client.post("/v1/network/jobs", json=bad)
+    assert r.status_code == 422
+    assert r.json()["error"]["field"] == "spec.start.slope"
+    r = client.post("/v1/network/jobs", json={"kind": "orbits", **ORBITS, "period": 0})
+    assert r.status_code == 422
