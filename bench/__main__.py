@@ -9,7 +9,8 @@ MODULES = ["bench.engine", "bench.accelerate", "bench.numbers", "bench.symbolic"
            "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
            "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
            "bench.atlas_vs_z3", "bench.certificates", "bench.prove_fixed_slope", "bench.networks",
-           "bench.network_partition", "bench.network_accelerate", "bench.schemathesis_strict", "bench.joints",
+           "bench.network_partition", "bench.network_accelerate", "bench.schemathesis_strict",
+           "bench.joints",
            "bench.healthz_load", "bench.soak"]
 
 if __name__ == "__main__":

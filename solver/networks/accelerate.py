@@ -140,15 +140,15 @@ class Accelerator:
         try:
             for _ in range(p):
                 nxt = self.probe.event(scratch, *state)
-                if type(nxt) is _Stop:
+                if isinstance(nxt, _Stop):
                     return None
-                state = nxt[:5]
+                state, axis1 = nxt[:5], nxt[5]
                 states.append(state)
         except Degenerate:
             return None
         c1, x1, y1, sx1, sy1 = state
         free1, fixed1 = (x1, y1) if axis == 0 else (y1, x1)
-        if (c1, sx1, sy1, nxt[5]) != (c, sx, sy, axis) or type(free1) is not Affine:
+        if (c1, sx1, sy1, axis1) != (c, sx, sy, axis) or type(free1) is not Affine:
             return None
         if _value(fixed1) != (y if axis == 0 else x) or free1.b != 1:
             return None
@@ -156,7 +156,8 @@ class Accelerator:
         if not delta:
             return None
         end = validity.hi if delta > 0 else validity.lo
-        reps = -int(math.floor(-(end - t0) / delta))    # the k >= 0 with t0 + k delta inside
+        # the k >= 0 with t0 + k delta inside; int: floor of an mpq is an mpz
+        reps = -int(math.floor(-(end - t0) / delta))  # noqa: RUF046
         if self.first is not None:
             reps = min(reps, _before(self.first, states, t0, delta, reps))
         if reps <= 0:

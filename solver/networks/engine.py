@@ -222,7 +222,7 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
                             probe_allowance(limit))
     while True:
         nxt = step.event(walk, c, x, y, sx, sy)
-        if type(nxt) is _Stop:
+        if isinstance(nxt, _Stop):
             return finish(*nxt)
         c, x, y, sx, sy, axis = nxt
         walk.events += 1

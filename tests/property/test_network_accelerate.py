@@ -124,3 +124,25 @@ def _staircase():
     rng = random.Random(3)
     lengths = [mpq(rng.randint(2, 20)) for _ in range(30)]
     return Chain.build(lengths, ["left" if i % 2 == 0 else "right" for i in range(29)], "end")
+
+
+def test_irrational_free_starts_with_an_opening_are_decided():
+    """docs/networks.md: an irrational free start reaches an opening or a corner (the flow
+    is minimal), or is a sealed trap; with the jumps the default budget never runs out."""
+    rng = random.Random(2024)
+    fields = [from_sympy(sympy.sympify(t)) for t in ("sqrt(2)", "sqrt(3)/3", "1+sqrt(5)")]
+    n = 0
+    while n < examples(200):
+        kind, net, start = draw(rng)
+        if isinstance(start, OpeningStart):
+            continue
+        slope, field = rng.choice(fields)
+        if n % 2:
+            slope = slope / rng.randint(20, 2000)
+        vx, vy = start.velocity
+        start = FreeStart(start.point, (slope * (1 if vx > 0 else -1),
+                                        as_number(1 if vy > 0 else -1, field)))
+        got = run_network(net, start)
+        assert got.outcome is not Outcome.UNDECIDED, (n, kind, net.as_json(), start)
+        assert got.outcome is not Outcome.TRAPPED or got.proof is not None
+        n += 1
