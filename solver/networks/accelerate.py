@@ -15,8 +15,8 @@ a side (``x`` fixed, ``y`` free).  Its *discrete part* is ``(cell, sx, sy, axis,
 coordinate)``; there are finitely many (four signs per cell edge), so the history kept
 per discrete part is bounded by the network, not the run.
 
-**The probe.**  When the last three visits to one discrete part are evenly spaced, ``P``
-events apart, with the free coordinate advanced by the same ``delta != 0`` twice, the
+**The probe.**  When the last four visits to one discrete part are evenly spaced, ``P``
+events apart, with the free coordinate advanced by the same ``delta != 0`` each time, the
 next ``P`` events are run by the engine's own event function with the free coordinate
 replaced by the symbolic form ``t`` (:class:`~solver.symbolic.Affine` over a
 :class:`~solver.symbolic.Validity` whose representative is the present value ``t0``), and
@@ -69,7 +69,8 @@ from solver.symbolic import Affine, Degenerate, Validity
 __all__ = ["Accelerator", "probe_allowance"]
 
 _MAX_PERIOD = 2_000     # events in a pattern: a probe costs about three events each
-_KEEP = 5               # visits kept per discrete part (periods 1 and 2 visits apart)
+_REPEATS = 3            # equal gaps seen before a probe
+_KEEP = 2 * _REPEATS + 1  # visits kept per discrete part (periods 1 and 2 visits apart)
 _BACKOFF_MIN, _BACKOFF_MAX = 4, 4_096
 _POOR = 3               # a jump of fewer repetitions than this lengthens the back-off
 
@@ -193,18 +194,20 @@ def probe_allowance(budget: int | None) -> int | None:
 
 
 def _period(visits: list[tuple[int, Number]]) -> int | None:
-    """The spacing ``P`` of the last visits if two equal gaps advanced by one ``delta``."""
-    n0, f0 = visits[-1]
+    """The spacing ``P`` of the last visits (every ``j``-th, ``j`` = 1 or 2) if
+    ``_REPEATS`` equal gaps advanced by one ``delta``: a pattern seen that often is
+    likely to go on (a probe that fails costs about three events per event)."""
     for j in (1, 2):
-        if len(visits) < 2 * j + 1:
+        if len(visits) < _REPEATS * j + 1:
             return None
-        n1, f1 = visits[-1 - j]
-        n2, f2 = visits[-1 - 2 * j]
-        gap = n0 - n1
-        if gap == n1 - n2 and gap <= _MAX_PERIOD:
-            d = f0 - f1
-            if d and d == f1 - f2:
-                return gap
+        marks = visits[-1::-j][:_REPEATS + 1]
+        gap = marks[0][0] - marks[1][0]
+        d = marks[0][1] - marks[1][1]
+        if not d or gap > _MAX_PERIOD:
+            continue
+        if all(marks[i][0] - marks[i + 1][0] == gap and marks[i][1] - marks[i + 1][1] == d
+               for i in range(1, _REPEATS)):
+            return gap
     return None
 
 
