@@ -9,8 +9,8 @@ MODULES = ["bench.engine", "bench.accelerate", "bench.answers", "bench.numbers",
            "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
            "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
            "bench.atlas_vs_z3", "bench.certificates", "bench.certificate_size",
-           "bench.prove_fixed_slope", "bench.networks",
-           "bench.network_partition", "bench.schemathesis_strict", "bench.joints",
+           "bench.prove_fixed_slope", "bench.networks", "bench.network_partition",
+           "bench.network_accelerate", "bench.schemathesis_strict", "bench.joints",
            "bench.healthz_load", "bench.soak", "bench.worker_memory"]
 
 if __name__ == "__main__":
