@@ -96,6 +96,15 @@ class FreeStart:
     point: tuple[Number, Number]
     velocity: tuple[Number, Number]
 
+    def __post_init__(self) -> None:
+        # integers (int or mpz) become mpq, so that no division of two of them is ever a
+        # float (gmpy2's mpz / mpz is an mpfr)
+        def exact(pair: tuple[Number, Number]) -> tuple[Number, Number]:
+            return tuple(v if isinstance(v, Algebraic) else mpq(v) for v in pair)  # type: ignore[return-value]
+
+        object.__setattr__(self, "point", exact(self.point))
+        object.__setattr__(self, "velocity", exact(self.velocity))
+
     @property
     def slope(self) -> Number:
         vx, vy = self.velocity

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 import sympy
-from gmpy2 import mpq
+from gmpy2 import mpq, mpz
 
 from solver.engine import EntranceStart, FreeStart, Outcome, run
 from solver.errors import InvalidInput
@@ -100,6 +100,17 @@ def test_a_free_orbit_around_a_ring_is_trapped():
     r = ring(4, 4)
     got = run_network(r, FreeStart((Q(1, 2), Q(1, 2)), (Q(1), Q(-1))))
     assert (got.outcome, got.period, got.bounces, got.at) == (Outcome.TRAPPED, 12, 12, (1, 0))
+
+
+def test_integer_velocities_stay_exact():
+    """gmpy2's mpz / mpz is a float (mpfr): a free start turns integers into rationals, so
+    integer velocities give the same answer as rational ones, with an exact slope."""
+    r = ring(4, 4)
+    with_ints = FreeStart((Q(1, 2), Q(1, 3)), (mpz(3), mpz(-7)))
+    assert type(with_ints.slope) is type(Q(3, 7))
+    assert with_ints.slope == Q(3, 7)
+    assert run_network(r, with_ints) == run_network(r, FreeStart((Q(1, 2), Q(1, 3)),
+                                                                 (Q(3), Q(-7))))
 
 
 def test_ring_cells():
