@@ -45,7 +45,7 @@ def _answers(seed: int, n: int, surd_rate: float) -> list[dict]:
 
 @pytest.fixture(scope="module")
 def rational_answers() -> list[dict]:
-    return _answers(1, 1200, 0.0)
+    return _answers(1, max(200, examples(1200)), 0.0)  # the corruptions take the first 200
 
 
 @pytest.fixture(scope="module")
