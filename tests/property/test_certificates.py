@@ -72,11 +72,12 @@ def test_accepts_every_compressed_certificate(packed_answers):
         assert r.accepted, (a["spec"], r.reason)
 
 
-@pytest.mark.parametrize("kind", PACKED_MUTATIONS)
-def test_rejects_every_corruption_of_compressed_steps(kind, packed_answers):
+def _rejected(pool: list[dict], kind: str) -> int:
+    """How many answers of ``pool`` the corruption ``kind`` applies to; each corrupted
+    certificate must be rejected (with a reason), else the test fails."""
     rng = random.Random(kind)
     tried = 0
-    for a in packed_answers:
+    for a in pool:
         bad = mutate(a, kind, rng)
         if bad is None:
             continue
@@ -84,7 +85,12 @@ def test_rejects_every_corruption_of_compressed_steps(kind, packed_answers):
         r = certcheck.check(bad)
         assert not r.accepted, (kind, a["spec"])
         assert r.reason.startswith("rejected: "), (kind, r.reason)
-    assert tried >= len(packed_answers) // 4
+    return tried
+
+
+@pytest.mark.parametrize("kind", PACKED_MUTATIONS)
+def test_rejects_every_corruption_of_compressed_steps(kind, packed_answers):
+    assert _rejected(packed_answers, kind) >= len(packed_answers) // 4
 
 
 def test_compressed_steps_need_format_2(packed_answers):
@@ -105,17 +111,8 @@ def test_accepts_every_emitted_certificate(verdicts):
 
 @pytest.mark.parametrize("kind", MUTATIONS)
 def test_rejects_every_corruption(kind, verdicts):
-    rng = random.Random(kind)
     pool = [a for a, r in verdicts[:200] + verdicts[-15:] if r.accepted]
-    tried = 0
-    for a in pool:
-        bad = mutate(a, kind, rng)
-        if bad is None:
-            continue
-        tried += 1
-        r = certcheck.check(bad)
-        assert not r.accepted, (kind, a["spec"])
-    assert tried >= 100
+    assert _rejected(pool, kind) >= 100
 
 
 def test_engine_and_checker_agree_at_random_heights(rational_answers, surd_answers):
