@@ -34,6 +34,9 @@ _SURD = r"(?:([0-9]+(?:/[0-9]+)?)\*)?sqrt\(([0-9]+)\)(?:/([0-9]+))?"
 _TERM = re.compile(rf"(?:(?P<q>{_RATIONAL})|{_SURD})")
 _NUMBER = re.compile(r"(-?)([^ +-]+)(?: ([-+]) ([^ +-]+))?")   # each term: _TERM
 MAX_NUMBER_TEXT = 200
+MAX_RADICAND_DIGITS = 12
+"""Digits of ``d`` in ``sqrt(d)``: its squarefree test is trial division up to ``sqrt(d)``
+(at most 10^6 steps), so a certificate cannot make the checker run for ever."""
 
 
 def parse_number(text: object) -> Fraction | Num:
@@ -63,6 +66,8 @@ def _term(text: str, sign_: int) -> Fraction | Num:
     if m.group("q") is not None:
         return sign_ * Fraction(m.group("q"))
     c = Fraction(m.group(2)) if m.group(2) else Fraction(1)
+    if len(m.group(3)) > MAX_RADICAND_DIGITS:   # its squarefree test is trial division
+        raise ValueError(f"sqrt({m.group(3)}): at most {MAX_RADICAND_DIGITS} digits")
     d = int(m.group(3))
     q = int(m.group(4)) if m.group(4) else 1
     if q == 0:

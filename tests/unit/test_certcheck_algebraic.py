@@ -85,3 +85,11 @@ def test_tampering_with_algebraic_numbers_is_rejected(tamper):
     result = check_atlas(bad)
     assert not result.accepted
     assert result.reason.startswith("rejected: ")
+
+
+def test_a_huge_radicand_is_refused_before_its_squarefree_test():
+    """The squarefree test is trial division: a 40-digit radicand would hold the checker
+    for ever, so it is refused at once (12 digits at most)."""
+    with pytest.raises(ValueError, match="at most 12 digits"):
+        parse_number("sqrt(" + "7" * 40 + ")")
+    assert parse_number("sqrt(999999999989)/2").d == 999999999989
