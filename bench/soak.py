@@ -45,6 +45,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import collections
+import contextlib
 import os
 import statistics
 import subprocess
@@ -57,8 +58,13 @@ import httpx
 
 from bench.common import report
 from bench.service import CHAIN, free_port, start_server
+from service.facade import HEAVY_NICE
 
 MINUTES = 10.0
+RECYCLE_MB = int(os.environ.get("PIPECHAIN_SOAK_RECYCLE_MB", "128"))
+"""The server's ``PIPECHAIN_WORKER_RECYCLE_MB`` in the soak (``PIPECHAIN_SOAK_RECYCLE_MB``):
+lower than the default 192, so that the heavy pool's Z3 worker, which grows a few MiB
+with every proof (about one a minute here), is recycled within the ten minutes."""
 PROCESSES = 2
 QUICK_CONNECTIONS = 4
 TIMEOUT_S = 60.0
@@ -104,25 +110,53 @@ def _tree(root: int) -> list[tuple[int, int]]:
     return out
 
 
-def _sample(root: int) -> dict[str, int]:
+def _nice(pid: int) -> int:
+    """The nice value of ``pid`` (the 19th field of ``/proc/<pid>/stat``)."""
+    return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[16])
+
+
+def _sample(root: int, heavy: dict[int, list[float]] | None = None) -> dict[str, int]:
     """Summed RSS (KiB) and open descriptors of ``root``'s process tree; the RSS also of
     the server alone (the supervisor and its server processes, depth <= 1 with
     ``PROCESSES`` > 1) apart from the worker processes below them, which are started,
-    recycled and killed (a cancelled job) and so come and go with their own sizes."""
+    recycled and killed (a cancelled job) and so come and go with their own sizes.
+
+    ``heavy`` receives, for each worker of the heavy pool (the Z3 workers: ``nice`` 10
+    above the server, ``service.facade.HEAVY_NICE``), its RSS in MiB at each sample."""
     rss = fds = procs = server = 0
     page_kib = os.sysconf("SC_PAGE_SIZE") // 1024
+    base = _nice(root)
     for pid, depth in _tree(root):
         try:
             kib = int(Path(f"/proc/{pid}/statm").read_text().split()[1]) * page_kib
             fds += len(os.listdir(f"/proc/{pid}/fd"))
+            niced = _nice(pid) - base
         except OSError:
             continue  # it ended meanwhile
         rss += kib
         procs += 1
         if depth <= (1 if PROCESSES > 1 else 0):
             server += kib
+        elif heavy is not None and niced >= HEAVY_NICE:
+            heavy.setdefault(pid, []).append(kib / 1024)
     return {"rss_kib": rss, "server_rss_kib": server, "workers_rss_kib": rss - server,
             "fds": fds, "processes": procs}
+
+
+def _recycles(heavy: dict[int, list[float]], alive: set[int], samples: list[dict[str, Any]]
+              ) -> dict[str, Any]:
+    """What became of the heavy pool's workers: those that ended with their last sampled
+    RSS at ``RECYCLE_MB`` or more (recycled after the task that crossed it: the server
+    recycles exactly then, and kills only a cancelled or overdue task's worker), and the
+    others that ended (killed by a DELETE, or recycled after their 100th task); and the
+    most recycles one server process reported (``/healthz``)."""
+    ended = {pid: rss for pid, rss in heavy.items() if pid not in alive}
+    seen = [s.get("pool_recycled", 0) for s in samples]
+    recycled = [round(rss[-1]) for rss in ended.values() if rss[-1] >= RECYCLE_MB]
+    return {"recycle_mb": RECYCLE_MB, "heavy_workers_seen": len(heavy),
+            "heavy_recycled": len(recycled), "heavy_ended_below": len(ended) - len(recycled),
+            "recycled_last_rss_mib": recycled, "healthz_recycled_max": max(seen, default=0),
+            "heavy_rss_max_mib": round(max((max(r) for r in heavy.values()), default=0.0))}
 
 
 class Tally:
@@ -193,22 +227,34 @@ async def _bad(url: str, tally: Tally, stop: float) -> None:
             await asyncio.sleep(0.05)
 
 
-async def _sampler(root: int, stop: float, samples: list[dict[str, Any]]) -> None:
+async def _sampler(url: str, root: int, stop: float, samples: list[dict[str, Any]],
+                   heavy: dict[int, list[float]]) -> None:
+    """Every ``SAMPLE_S``: the process tree's figures, and the heavy pool's counts as one
+    server process reports them (``/healthz``'s ``workers``: whichever process answers)."""
     start = time.monotonic()
-    while time.monotonic() < stop:
-        samples.append({"t_s": round(time.monotonic() - start, 1), **_sample(root)})
-        await asyncio.sleep(SAMPLE_S)
-    samples.append({"t_s": round(time.monotonic() - start, 1), **_sample(root)})
+    async with httpx.AsyncClient(base_url=url, timeout=TIMEOUT_S) as http:
+        while True:
+            row: dict[str, Any] = {"t_s": round(time.monotonic() - start, 1),
+                                   **_sample(root, heavy)}
+            with contextlib.suppress(httpx.HTTPError, ValueError, KeyError):
+                pool = (await http.get("/healthz")).json()["workers"]
+                row.update({f"pool_{k}": pool[k] for k in ("spawned", "recycled", "killed")})
+            samples.append(row)
+            if time.monotonic() >= stop:
+                return
+            await asyncio.sleep(SAMPLE_S)
 
 
-async def _soak(url: str, root: int, seconds: float) -> tuple[Tally, list[dict[str, Any]]]:
+async def _soak(url: str, root: int, seconds: float
+                ) -> tuple[Tally, list[dict[str, Any]], dict[str, Any]]:
     tally = Tally()
     samples: list[dict[str, Any]] = []
+    heavy: dict[int, list[float]] = {}
     stop = time.monotonic() + seconds
     await asyncio.gather(*(_quick(url, tally, stop, n) for n in range(QUICK_CONNECTIONS)),
                          _heavy(url, tally, stop), _jobs(url, tally, stop),
-                         _bad(url, tally, stop), _sampler(root, stop, samples))
-    return tally, samples
+                         _bad(url, tally, stop), _sampler(url, root, stop, samples, heavy))
+    return tally, samples, _recycles(heavy, {pid for pid, _ in _tree(root)}, samples)
 
 
 def _flatness(samples: list[dict[str, Any]]) -> dict[str, Any]:
@@ -233,9 +279,10 @@ def run(minutes: float = MINUTES) -> dict[str, Any]:
     port = free_port()
     with tempfile.TemporaryDirectory(prefix="pipechain-soak-") as data:
         proc = start_server(port, data, http="httptools", loop="uvloop", processes=PROCESSES,
-                            env={"PIPECHAIN_DECIDE_WALL_S": "5"})
+                            env={"PIPECHAIN_DECIDE_WALL_S": "5",
+                                 "PIPECHAIN_WORKER_RECYCLE_MB": str(RECYCLE_MB)})
         try:
-            tally, samples = asyncio.run(_soak(f"http://127.0.0.1:{port}", proc.pid,
+            tally, samples, recycles = asyncio.run(_soak(f"http://127.0.0.1:{port}", proc.pid,
                                                60 * minutes))
         finally:
             proc.terminate()
@@ -248,7 +295,7 @@ def run(minutes: float = MINUTES) -> dict[str, Any]:
     return {"minutes": minutes, "requests": total, "unanswered": sum(tally.unanswered.values()),
             "unanswered_by_kind": dict(tally.unanswered),
             "by_kind": {f"{k} {s}": n for (k, s), n in sorted(tally.counts.items())},
-            **_flatness(samples), "series": samples}
+            **_flatness(samples), **recycles, "series": samples}
 
 
 def main(minutes: float | None = None) -> None:

@@ -18,6 +18,7 @@ from pathlib import Path
 from fastapi import FastAPI, Request
 from fastapi.responses import FileResponse, Response
 
+from service.answercache import AnswerCache
 from service.bodylimit import BodyLimit
 from service.certify import router as certify_router
 from service.config import Settings, load_settings
@@ -126,8 +127,12 @@ def create_app(settings: Settings | None = None) -> PipechainAPI:
     application.add_middleware(BodyLimit, max_bytes=chosen.max_body_bytes,
                                timeout_s=chosen.body_timeout_s)
     if chosen.fast_path == "on":  # service.fastpath: the quick decide before the stack
+        answers = AnswerCache(entries=chosen.answer_cache_entries,
+                              max_bytes=chosen.answer_cache_mb << 20) \
+            if chosen.answer_cache == "on" else None
         application.fast_path(in_flight=decides, limit=chosen.client_decides,
-                              timeout_s=chosen.body_timeout_s, max_bytes=chosen.max_body_bytes)
+                              timeout_s=chosen.body_timeout_s, max_bytes=chosen.max_body_bytes,
+                              answers=answers)
 
     @application.get("/", include_in_schema=False)
     async def viewer() -> FileResponse:

@@ -47,6 +47,9 @@ variable                              meaning                             defaul
 ``PIPECHAIN_STORE_MAX_BYTES``         job store size (507 beyond)         1 GiB
 ``PIPECHAIN_PROCESSES``               server processes (one store)        1
 ``PIPECHAIN_FAST_PATH``               quick decide before FastAPI: on/off on
+``PIPECHAIN_ANSWER_CACHE``            the fast path's answers by body     on
+``PIPECHAIN_ANSWER_CACHE_ENTRIES``    answers it holds at most            4096
+``PIPECHAIN_ANSWER_CACHE_MB``         bytes of bodies and answers in it   16 MiB
 ``PIPECHAIN_HTTP``                    h11 or httptools                    httptools if
                                                                           installed
 ``PIPECHAIN_LOOP``                    asyncio or uvloop                   uvloop if installed
@@ -138,6 +141,9 @@ class Settings:
     store_max_bytes: int = 1 << 30
     processes: int = 1
     fast_path: str = "on"
+    answer_cache: str = "on"
+    answer_cache_entries: int = 4096
+    answer_cache_mb: int = 16
     http: str = dataclasses.field(default_factory=lambda: _installed("httptools", "h11"))
     loop: str = dataclasses.field(default_factory=lambda: _installed("uvloop", "asyncio"))
     task_runner: str = "service.caps:run_capped_task"
@@ -151,8 +157,10 @@ class Settings:
                 raise ValueError(f"setting {f.name} must be >= 1 (got {value})")
             if isinstance(value, float) and not value > 0:
                 raise ValueError(f"setting {f.name} must be > 0 (got {value})")
-        if self.fast_path not in ("on", "off"):
-            raise ValueError(f"setting fast_path must be on or off (got {self.fast_path!r})")
+        for name in ("fast_path", "answer_cache"):
+            if getattr(self, name) not in ("on", "off"):
+                raise ValueError(f"setting {name} must be on or off (got "
+                                 f"{getattr(self, name)!r})")
         if self.http not in ("h11", "httptools"):
             raise ValueError(f"setting http must be h11 or httptools (got {self.http!r})")
         if self.loop not in ("asyncio", "uvloop"):

@@ -33,7 +33,8 @@ from typing import Any
 from fastapi import FastAPI
 
 from service.bodylimit import Message, Receive, Scope, Send, content_length, send_body_timeout
-from service.hygiene import SECURITY_HEADERS, check_body
+from service.answercache import AnswerCache
+from service.hygiene import SECURITY_HEADERS, content_type_fault, strict_json
 from service.quick import QUICK_COUNTS, QUICK_TRIED, quick_decision
 from service.responses import dumps
 
@@ -45,6 +46,7 @@ FAST_MAX_BYTES = 16 << 10
 FAST_COUNTS = {"answered": 0}
 """Requests this process answered on the fast path (also counted in ``QUICK_COUNTS``)."""
 _PATH = "/v1/decide"
+_ANSWER_HEADERS = ((b"content-type", b"application/json"), *SECURITY_HEADERS)
 
 
 class PipechainAPI(FastAPI):
@@ -54,15 +56,23 @@ class PipechainAPI(FastAPI):
     _fast_limit = 0
     _fast_timeout_s = 10.0
     _fast_max_bytes = FAST_MAX_BYTES
+    _answers: AnswerCache | None = None
 
     def fast_path(self, *, in_flight: Counter[str], limit: int, timeout_s: float,
-                  max_bytes: int) -> None:
+                  max_bytes: int, answers: AnswerCache | None = None) -> None:
         """Turn the fast path on: ``in_flight`` and ``limit`` are
         :class:`~service.limits.ClientLimits`' decisions in flight by client and its
-        limit, ``timeout_s`` and ``max_bytes`` :class:`~service.bodylimit.BodyLimit`'s."""
+        limit, ``timeout_s`` and ``max_bytes`` :class:`~service.bodylimit.BodyLimit`'s;
+        ``answers`` the cache of its answers by body (:mod:`service.answercache`), or None."""
         self._fast_counts, self._fast_limit = in_flight, limit
         self._fast_timeout_s = timeout_s
         self._fast_max_bytes = min(max_bytes, FAST_MAX_BYTES)
+        self._answers = answers
+
+    @property
+    def answer_cache(self) -> AnswerCache | None:
+        """The fast path's answers by body, when it has a cache (``/healthz``)."""
+        return self._answers if self._fast_counts is not None else None
 
     def fast_path_off(self) -> None:
         """Every request to FastAPI's stack (the fast path's yardstick in the tests)."""
@@ -89,42 +99,52 @@ class PipechainAPI(FastAPI):
         except TimeoutError:
             await send_body_timeout(send, self._fast_timeout_s)  # as BodyLimit answers it
             return None
-        handed_on = _replay(message, receive)
         body = message.get("body", b"")
         if message["type"] != "http.request" or message.get("more_body") or \
-                len(body) != length:
-            return handed_on
-        fault, value = check_body(scope, body)
-        if fault is not None:
-            return handed_on
+                len(body) != length or content_type_fault(scope) is not None:
+            return _replay(message, receive)
         counts = self._fast_counts
         assert counts is not None
         client = scope.get("client")
         who = str(client[0]) if client else ""
         if counts[who] >= self._fast_limit:
-            return handed_on  # the stack's 429
-        counts[who] += 1
+            return _replay(message, receive)  # the stack's 429
+        counts[who] += 1  # in flight while it is answered (the same counters)
         try:
+            return await self._answer(scope, message, receive, send, service)
+        finally:
+            counts[who] -= 1
+            if counts[who] <= 0:
+                del counts[who]
+
+    async def _answer(self, scope: Scope, message: Message, receive: Receive, send: Send,
+                      service: Any) -> Receive | None:
+        """The stored answer to the body, or the quick decision's (then stored); else the
+        ``receive`` that hands the request on to the stack."""
+        body = message["body"]
+        cache = self._answers
+        payload = cache.get(body) if cache is not None else None
+        if payload is None:
+            value, fault = strict_json(body)
+            if fault is not None:
+                return _replay(message, receive)  # Hygiene's 400
             try:
                 answer = quick_decision(service, value)
             except Exception:  # a bug: the stack gives its error (and logs it)
                 answer = None
             if answer is None:
                 scope[QUICK_TRIED] = True
-                return handed_on
-            QUICK_COUNTS["answered"] += 1
-            FAST_COUNTS["answered"] += 1
+                return _replay(message, receive)
             payload = dumps(answer)
-            await send({"type": "http.response.start", "status": 200,
-                        "headers": [(b"content-length", str(len(payload)).encode()),
-                                    (b"content-type", b"application/json"),
-                                    *SECURITY_HEADERS]})
-            await send({"type": "http.response.body", "body": payload})
-            return None
-        finally:
-            counts[who] -= 1
-            if counts[who] <= 0:
-                del counts[who]
+            if cache is not None:
+                cache.put(body, payload)
+        QUICK_COUNTS["answered"] += 1
+        FAST_COUNTS["answered"] += 1
+        await send({"type": "http.response.start", "status": 200,
+                    "headers": [(b"content-length", str(len(payload)).encode()),
+                                *_ANSWER_HEADERS]})
+        await send({"type": "http.response.body", "body": payload})
+        return None
 
 
 def _replay(first: Message, receive: Receive) -> Receive:

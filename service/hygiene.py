@@ -19,8 +19,8 @@ from typing import Any
 
 from service.bodylimit import ASGIApp, Message, Receive, Scope, Send, send_error
 
-__all__ = ["MAX_DEPTH", "PARSED_BODY", "Hygiene", "allowed_methods", "check_body", "json_fault",
-           "strict_json"]
+__all__ = ["MAX_DEPTH", "PARSED_BODY", "Hygiene", "allowed_methods", "check_body",
+           "content_type_fault", "json_fault", "strict_json"]
 
 MAX_DEPTH = 64
 SECURITY_HEADERS = [(b"x-content-type-options", b"nosniff"), (b"x-frame-options", b"DENY"),
@@ -131,16 +131,25 @@ def _header(scope: Scope, name: bytes) -> bytes | None:
     return None
 
 
+def content_type_fault(scope: Scope) -> tuple[int, str, str] | None:
+    """The 415 fault (status, type, message) of a request whose body is not said to be
+    JSON (``application/json`` or ``...+json``), or None."""
+    kind = (_header(scope, b"content-type") or b"").split(b";")[0].strip().lower()
+    if kind == b"application/json" or kind.endswith(b"+json"):
+        return None
+    shown = kind.decode("latin-1") or "none"
+    return (415, "UnsupportedMediaType",
+            f"the body must be Content-Type: application/json (got {shown})")
+
+
 def check_body(scope: Scope, body: bytes) -> tuple[tuple[int, str, str] | None, Any]:
     """(the fault: status, type, message; None) or (None, the parsed body) of a request
     with a body: its content type must be JSON and the body strict JSON."""
     if not body:
         return None, None
-    kind = (_header(scope, b"content-type") or b"").split(b";")[0].strip().lower()
-    if kind != b"application/json" and not kind.endswith(b"+json"):
-        shown = kind.decode("latin-1") or "none"
-        return (415, "UnsupportedMediaType",
-                f"the body must be Content-Type: application/json (got {shown})"), None
+    wrong = content_type_fault(scope)
+    if wrong is not None:
+        return wrong, None
     value, fault = strict_json(body)
     return (None, value) if fault is None else ((400, "InvalidJSON", fault), None)
 

@@ -541,10 +541,12 @@ async def healthz(request: Request, deep: Annotated[int, Query(
         if problems:
             raise StoreUnavailable(f"the job store fails PRAGMA quick_check: {problems}")
     counts = service.store.counts()  # one indexed query: no thread hop, which waits for the GIL
+    answers = getattr(request.app, "answer_cache", None)  # service.fastpath's
     v = versions()
     return JSONResponse({"status": "ok", "version": v["pipechain"], "z3": v["z3"],
                          "workers": service.pool.stats(),
                          "decide_workers": service.decide_pool.stats(),
                          "inline": {"loop": dict(LOOP_COUNTS), "lane": dict(service.inline.counts),
-                                    "quick": dict(QUICK_COUNTS)},
+                                    "quick": dict(QUICK_COUNTS),
+                                    "answer_cache": None if answers is None else answers.stats()},
                          "jobs": counts})
