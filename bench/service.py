@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import itertools
 import json
 import os
 import socket
@@ -53,11 +54,21 @@ def _chain(k: int) -> dict[str, Any]:
     return CHAIN if k == 0 else {**CHAIN, "lengths": [f"{35 + k}/11", *CHAIN["lengths"][1:]]}
 
 
-def _bodies(chains: int | None = None) -> list[bytes]:
+DISTINCT = 99_991
+"""How many different heights a run of all-distinct requests cycles through (``y0`` =
+``j/99992``): far more than the server's answer cache holds (4,096 by default), so every
+request is decided afresh."""
+
+
+def _bodies(chains: int | None = None, *, distinct: bool = False) -> list[bytes]:
+    """The requests, cycled through: 16 heights (so the fast path's answer cache hits
+    after the first round), or :data:`DISTINCT` heights when ``distinct``."""
     chains = CHAINS if chains is None else chains
+    heights = DISTINCT if distinct else 16
     out = []
-    for j in range(1, 1 + max(16, chains)):
-        spec = {"chain": _chain(j % chains), "start": {"y0": f"{j % 16 + 1}/17", "slope": "3/7",
+    for j in range(1, 1 + max(heights, chains)):
+        y0 = f"{j % heights + 1}/{heights + 1}" if distinct else f"{j % 16 + 1}/17"
+        spec = {"chain": _chain(j % chains), "start": {"y0": y0, "slope": "3/7",
                                                        "heading": "up"}}
         body = json.dumps(spec).encode()
         out.append(b"POST /v1/decide HTTP/1.1\r\nHost: bench\r\n"
@@ -138,11 +149,16 @@ async def _read_response(reader: asyncio.StreamReader) -> int:
     return status
 
 
-async def _burst(port: int, conns: int, total: int, seconds: float
+_NEXT = itertools.count()
+"""The next request's place in the cycle of bodies: it goes on from burst to burst, so
+that a run of all-distinct requests never repeats one within :data:`DISTINCT`."""
+
+
+async def _burst(port: int, conns: int, total: int, seconds: float, *, distinct: bool = False
                  ) -> tuple[list[float], int, float]:
     """``conns`` keep-alive clients until ``total`` requests or ``seconds``: the latencies,
-    the errors and the elapsed time."""
-    bodies = _bodies()
+    the errors and the elapsed time (the bodies of :func:`_bodies`)."""
+    bodies = _BODIES.get(distinct) or _BODIES.setdefault(distinct, _bodies(distinct=distinct))
     latencies: list[float] = []
     errors = 0
     sent = 0
@@ -153,7 +169,7 @@ async def _burst(port: int, conns: int, total: int, seconds: float
         reader, writer = await asyncio.open_connection(HOST, port)
         try:
             while sent < total and time.perf_counter() < stop_at:
-                req = bodies[(sent + n) % len(bodies)]
+                req = bodies[next(_NEXT) % len(bodies)]
                 sent += 1
                 t0 = time.perf_counter()
                 writer.write(req)
@@ -193,12 +209,13 @@ def run(levels: tuple[int, ...] = LEVELS, total: int = REQUESTS,
         return [asyncio.run(_level(port, c, total, seconds)) for c in levels]
 
 
+_BODIES: dict[bool, list[bytes]] = {}
 BURSTS = 6
 BURST_S = 1.5
 
 
 def compare(levels: tuple[int, ...] = LEVELS, bursts: int = BURSTS, burst_s: float = BURST_S,
-            *, heavy: bool = True) -> list[dict[str, Any]]:
+            *, heavy: bool = True, distinct: bool = False) -> list[dict[str, Any]]:
     """Decide beside the bare endpoint, for each way of serving (:data:`SERVED`) that the
     installed packages allow (httptools and uvloop are the ``[fast]`` extra), with a heavy
     job running (:data:`HEAVY_JOB`) unless ``heavy`` is False.
@@ -207,7 +224,9 @@ def compare(levels: tuple[int, ...] = LEVELS, bursts: int = BURSTS, burst_s: flo
     once (the heavy job in the service's heavy pool weighs on both), and at each level
     ``bursts`` bursts of ``burst_s`` seconds alternate between them.  A row's ``req_per_s``
     is the median over its bursts (``min``/``max`` beside it), its latencies those of all
-    its requests, and ``of_bare`` the ratio of the two medians.
+    its requests, and ``of_bare`` the ratio of the two medians.  With ``distinct`` every
+    request is one the server has not answered before (:data:`DISTINCT`): the answer
+    cache never hits; else 16 bodies cycle, and after the first round it always does.
     """
     import importlib.util
 
@@ -232,14 +251,16 @@ def compare(levels: tuple[int, ...] = LEVELS, bursts: int = BURSTS, burst_s: flo
                 got: dict[str, list[tuple[list[float], int, float]]] = {a: [] for a in ports}
                 for _ in range(bursts):
                     for app, p in ports.items():
-                        got[app].append(asyncio.run(_burst(p, c, 10**9, burst_s)))
+                        got[app].append(asyncio.run(_burst(p, c, 10**9, burst_s,
+                                                           distinct=distinct)))
                 level = {}
                 for app, runs in got.items():
                     rates = sorted(len(lat) / secs for lat, _, secs in runs)
                     row = _summary(c, [x for lat, _, _ in runs for x in lat],
                                    sum(e for _, e, _ in runs), sum(s for _, _, s in runs))
                     row["req_per_s"] = statistics.median(rates)
-                    level[app] = {"served": name, "app": app, "heavy_job": heavy, **row,
+                    level[app] = {"served": name, "app": app, "heavy_job": heavy,
+                                  "bodies": "distinct" if distinct else "16, repeated", **row,
                                   "min_req_per_s": rates[0], "max_req_per_s": rates[-1]}
                 level["decide"]["of_bare"] = \
                     level["decide"]["req_per_s"] / level["bare"]["req_per_s"]
@@ -255,8 +276,10 @@ def _paths(port: int) -> str:
     with urllib.request.urlopen(f"http://{HOST}:{port}/healthz", timeout=10) as r:
         inline = json.load(r).get("inline", {})
     loop, lane = inline.get("loop", {}), inline.get("lane", {})
+    cache = inline.get("answer_cache") or {}
     return (f"quick {inline.get('quick', {}).get('answered')}, loop calls {loop.get('calls')} "
-            f"(overran {loop.get('overruns')}), lane calls {lane.get('calls')}")
+            f"(overran {loop.get('overruns')}), lane calls {lane.get('calls')}, answer cache "
+            f"hits {cache.get('hits')} misses {cache.get('misses')}")
 
 
 @contextlib.contextmanager
@@ -358,6 +381,7 @@ def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
     from solver.query import parse_query
 
     raw = [b.split(b"\r\n\r\n", 1)[1] for b in _bodies()]
+    fresh = [b.split(b"\r\n\r\n", 1)[1] for b in _bodies(distinct=True)]
     specs = [json.loads(b) for b in raw]
     bounds = load_settings().bounds
     queries = [parse_query(s, kind="decide", bounds=bounds) for s in specs]
@@ -384,18 +408,27 @@ def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
     async def measure() -> dict[str, float]:
         with tempfile.TemporaryDirectory(prefix="pipechain-bench-") as data:
             app = create_app(load_settings(data_dir=Path(data), workers=1))
+            bare_path = create_app(load_settings(data_dir=Path(data) / "nocache", workers=1,
+                                                 answer_cache="off"))
             stack = create_app(load_settings(data_dir=Path(data) / "stack", workers=1))
             stack.fast_path_off()
-            best = {"service": 1e9, "stack": 1e9, "fixed answer": 1e9, "bare": 1e9}
-            async with app.router.lifespan_context(app), stack.router.lifespan_context(stack):
+            best = {"service": 1e9, "distinct": 1e9, "stack": 1e9, "fixed answer": 1e9,
+                    "bare": 1e9}
+            served = iter(itertools.cycle(fresh))
+            async with app.router.lifespan_context(app), \
+                    bare_path.router.lifespan_context(bare_path), \
+                    stack.router.lifespan_context(stack):
                 for _ in range(rounds):
                     for name in best:
                         fixed = (lambda q: answers[0]) if name == "fixed answer" else answer_json
                         decisions.answer_json = quick.answer_json = fixed  # type: ignore[assignment]
-                        target = {"bare": bare, "stack": stack}.get(name, app)
+                        target = {"bare": bare, "stack": stack,
+                                  "fixed answer": bare_path}.get(name, app)
+                        bodies = [next(served) for _ in range(n)] if name == "distinct" else \
+                            [raw[i % len(raw)] for i in range(n)]
                         t0 = time.process_time()  # CPU: a loaded machine's waits do not count
-                        for i in range(n):
-                            await call(target, raw[i % len(raw)])
+                        for body in bodies:
+                            await call(target, body)
                         best[name] = min(best[name], (time.process_time() - t0) / n)
             decisions.answer_json = quick.answer_json = answer_json  # type: ignore[assignment]
             return best
@@ -410,9 +443,12 @@ def layers(rounds: int = 5, n: int = 300) -> list[dict[str, Any]]:
         return 1e6 * timed(one, min_seconds=0.3)[0]
 
     return [
-        {"layer": "whole request, in-process (ASGI)", "us": 1e6 * best["service"]},
+        {"layer": "whole request, in-process (ASGI), 16 bodies repeated (answer cache hits)",
+         "us": 1e6 * best["service"]},
+        {"layer": "whole request, in-process (ASGI), all distinct (no cache hit)",
+         "us": 1e6 * best["distinct"]},
         {"layer": "the same without the fast path (FastAPI's stack)", "us": 1e6 * best["stack"]},
-        {"layer": "the same, decision replaced by a fixed answer",
+        {"layer": "the same, no answer cache, decision replaced by a fixed answer",
          "us": 1e6 * best["fixed answer"]},
         {"layer": "bare FastAPI endpoint, in-process", "us": 1e6 * best["bare"]},
         {"layer": "strict JSON parse (Hygiene)", "us": each(lambda i: strict_json(raw[i]))},

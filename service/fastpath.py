@@ -15,7 +15,10 @@ quick path, and does each layer's part in one place:
 * the client under its limit of decisions in flight, and counted in flight while it is
   answered (the same counters as ``ClientLimits``);
 * :func:`service.quick.quick_decision` answers it (the parse and the decision within the
-  event loop's clock).
+  event loop's clock); or the answer cache (:mod:`service.answercache`,
+  ``PIPECHAIN_ANSWER_CACHE``) holds the answer it gave to the same body bytes before,
+  which is then sent without parsing or deciding anything (a hit: about 23 us of CPU in
+  process against 220 us for a decision of the 5-segment chain of ``bench/service.py``).
 
 The answer is then what ``QuickDecide`` sends, with the security headers that ``Hygiene``
 adds, in the same order: the same status, headers and bytes (tested side by side in
@@ -32,8 +35,8 @@ from typing import Any
 
 from fastapi import FastAPI
 
-from service.bodylimit import Message, Receive, Scope, Send, content_length, send_body_timeout
 from service.answercache import AnswerCache
+from service.bodylimit import Message, Receive, Scope, Send, content_length, send_body_timeout
 from service.hygiene import SECURITY_HEADERS, content_type_fault, strict_json
 from service.quick import QUICK_COUNTS, QUICK_TRIED, quick_decision
 from service.responses import dumps

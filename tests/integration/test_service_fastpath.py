@@ -149,3 +149,33 @@ def _decides_in_flight(app: Any, kind: type) -> Any:
         node = getattr(node, "app", None)
     assert node is not None, "no ClientLimits in the stack"
     return node.in_flight["decides"]
+
+
+def test_a_repeated_body_is_answered_from_the_cache_with_the_same_bytes(tmp_path):
+    """The second round of the same bodies is answered from the answer cache (its hits
+    count them), byte for byte as the stack answers; a stored body under a wrong content
+    type, or from a client at its limit, still gets the stack's 415 and 429."""
+    settings = Settings(data_dir=tmp_path, workers=1, decide_workers=1)
+    fast, stack = create_app(settings), create_app(settings.replace(data_dir=tmp_path / "b"))
+    stack.fast_path_off()
+    bodies = [json.dumps(_spec(j)).encode() for j in range(examples(20))]
+
+    async def main() -> None:
+        async with fast.router.lifespan_context(fast), stack.router.lifespan_context(stack):
+            cache = fast.answer_cache
+            assert cache is not None
+            expected = [await _call(stack, b, JSON) for b in bodies]
+            first = [await _call(fast, b, JSON) for b in bodies]
+            hits = cache.counts["hits"]
+            again = [await _call(fast, b, JSON) for b in bodies]
+            assert cache.counts["hits"] - hits == len(bodies)
+            assert first == again == expected
+            assert all(status == 200 for status, _, _ in expected)
+            wrong = [(b"content-type", b"text/plain")]
+            assert await _call(fast, bodies[0], wrong) == await _call(stack, bodies[0], wrong)
+            assert (await _call(fast, bodies[0], wrong))[0] == 415
+            limited = [await _held(app, settings.client_decides) for app in (fast, stack)]
+            assert limited[0] == limited[1]
+            assert limited[0][0] == 429
+
+    asyncio.run(main())
