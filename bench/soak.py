@@ -4,8 +4,9 @@
 ``PIPECHAIN_SOAK_MINUTES``).  A server as ``bench/service.py`` starts it (loopback only,
 a temporary data directory, ``PROCESSES`` server processes), under these loops at once:
 
-* quick decides: ``QUICK_CONNECTIONS`` keep-alive clients, the 5-segment chain at 16
-  heights;
+* quick decides: ``QUICK_CONNECTIONS`` keep-alive clients, the 5-segment chain at
+  ``HEIGHTS`` heights (more than the answer cache holds: it fills to its bound, and
+  its evictions go on for the whole run);
 * heavy decides: one client, chain A of issue 11 at slope ``1/612028`` (seconds of work,
   answered or cut off at the server's decide wall clock);
 * prove jobs: a slope-range proof of a few seconds, a different one each time; every
@@ -61,11 +62,12 @@ from bench.service import CHAIN, free_port, start_server
 from service.facade import HEAVY_NICE
 
 MINUTES = 10.0
-RECYCLE_MB = int(os.environ.get("PIPECHAIN_SOAK_RECYCLE_MB", "128"))
+RECYCLE_MB = int(os.environ.get("PIPECHAIN_SOAK_RECYCLE_MB", "96"))
 """The server's ``PIPECHAIN_WORKER_RECYCLE_MB`` in the soak (``PIPECHAIN_SOAK_RECYCLE_MB``):
 lower than the default 192, so that the heavy pool's Z3 worker, which grows a few MiB
 with every proof (about one a minute here), is recycled within the ten minutes."""
 PROCESSES = 2
+HEIGHTS = 9973
 QUICK_CONNECTIONS = 4
 TIMEOUT_S = 60.0
 SAMPLE_S = 5.0
@@ -156,6 +158,8 @@ def _recycles(heavy: dict[int, list[float]], alive: set[int], samples: list[dict
     return {"recycle_mb": RECYCLE_MB, "heavy_workers_seen": len(heavy),
             "heavy_recycled": len(recycled), "heavy_ended_below": len(ended) - len(recycled),
             "recycled_last_rss_mib": recycled, "healthz_recycled_max": max(seen, default=0),
+            "heavy_rss_first_max_last_mib": [[round(r[0]), round(max(r)), round(r[-1])]
+                                             for r in heavy.values()],
             "heavy_rss_max_mib": round(max((max(r) for r in heavy.values()), default=0.0))}
 
 
@@ -182,7 +186,8 @@ async def _quick(url: str, tally: Tally, stop: float, n: int) -> None:
         j = n
         while time.monotonic() < stop:
             j += 1
-            spec = {"chain": CHAIN, "start": {"y0": f"{j % 16 + 1}/17", "slope": "3/7",
+            spec = {"chain": CHAIN, "start": {"y0": f"{j % HEIGHTS + 1}/{HEIGHTS + 1}",
+                                              "slope": "3/7",
                                               "heading": "up"}}
             await tally.call(http, "quick decide", "POST", "/v1/decide", json=spec)
 
@@ -199,7 +204,7 @@ async def _jobs(url: str, tally: Tally, stop: float) -> None:
         while time.monotonic() < stop:
             n += 1
             r = await tally.call(http, "prove job", "POST", "/v1/jobs",
-                                 json={**PROVE, "steps": 20 + n % 400})
+                                 json={**PROVE, "steps": 10 + n % 40})
             if r is None or r.status_code not in (200, 202):
                 await asyncio.sleep(1.0)
                 continue
@@ -237,8 +242,10 @@ async def _sampler(url: str, root: int, stop: float, samples: list[dict[str, Any
             row: dict[str, Any] = {"t_s": round(time.monotonic() - start, 1),
                                    **_sample(root, heavy)}
             with contextlib.suppress(httpx.HTTPError, ValueError, KeyError):
-                pool = (await http.get("/healthz")).json()["workers"]
+                health = (await http.get("/healthz")).json()
+                pool, cache = health["workers"], health["inline"]["answer_cache"] or {}
                 row.update({f"pool_{k}": pool[k] for k in ("spawned", "recycled", "killed")})
+                row.update({f"cache_{k}": cache.get(k) for k in ("entries", "bytes")})
             samples.append(row)
             if time.monotonic() >= stop:
                 return
