@@ -264,6 +264,8 @@ def compare(levels: tuple[int, ...] = LEVELS, bursts: int = BURSTS, burst_s: flo
                                   "min_req_per_s": rates[0], "max_req_per_s": rates[-1]}
                 level["decide"]["of_bare"] = \
                     level["decide"]["req_per_s"] / level["bare"]["req_per_s"]
+                for row in level.values():  # the shared machine's load, beside its figures
+                    row["load_1min"] = os.getloadavg()[0]
                 rows += [level["decide"], level["bare"]]
             rows[-2]["paths"] = _paths(port)
     return rows
@@ -505,6 +507,7 @@ def main() -> None:
         r["chain"] = "5 segments, slope 3/7"
     report("service_decide", rows)
     report("service_decide_vs_bare", compare())
+    report("service_decide_vs_bare_distinct", compare(distinct=True))
     report("service_decide_wrk", with_wrk())
     report("service_decide_breakdown", breakdown(rows[0]["p50_ms"]))
     report("service_decide_layers", layers())

@@ -39,6 +39,17 @@ recycled (after 100 tasks).  A worker is now recycled after a task that leaves i
 growth; in the run before
 decisions left the in-process lane it rose from 288 to 350 MiB in the first 200 s and
 then stayed level, until an unrelated OOM kill on the machine restarted a server process.
+
+Measured (issue 11, session 6, 10 minutes, load average 7-10): at the default
+``RECYCLE_MB`` of 128, five proofs ran and the Z3 worker reached 102 MiB, so nothing was
+recycled (33,889 requests, none unanswered; RSS 614 to 645 MiB, +5.1 %).  With the
+shorter proofs and ``RECYCLE_MB`` 96 (what the output's ``recycle_mb`` says): 44,992
+requests, none unanswered; eleven proofs, five of them cancelled by DELETE; two heavy
+workers recycled, after tasks that left them at 97 and 100 MiB (``/healthz``: recycled 2,
+killed 0), each replaced at once by one of about 30 MiB; total RSS 624 to 646 MiB
+(+3.4 %), the server processes 278 to 299 MiB (+7.5 %, level from about 340 s on; the
+answer cache of the process that served the quick decides full at 4,096 entries and
+2.1 MB from 340 s on); descriptors 151 to 150.
 """
 
 from __future__ import annotations
