@@ -7,10 +7,26 @@ time in the server) sends a 5-segment chain at 1, 8 and 32 concurrent connection
 Each level is bounded: ``REQUESTS`` requests or ``SECONDS`` seconds, whichever is first,
 after ``WARMUP`` requests.  Only loopback is ever contacted.
 
-The heights ``y0`` cycle through 16 values, so no answer is a repeat of the last one;
-with ``PIPECHAIN_BENCH_CHAINS`` more than 1 the chains cycle too (:data:`CHAINS`).
+The heights ``y0`` cycle through 16 values, so no answer is a repeat of the last one,
+but after the first round the fast path's answer cache (:mod:`service.answercache`)
+holds every answer; ``compare(distinct=True)`` (the table ``..._distinct``) sends
+:data:`DISTINCT` heights instead, so that every request is decided.  With
+``PIPECHAIN_BENCH_CHAINS`` more than 1 the chains cycle too (:data:`CHAINS`).
 ``PIPECHAIN_BENCH_SERVED`` (parts of names in :data:`SERVED`, separated by ``;``) measures
 only those ways of serving in :func:`compare`.
+
+Measured (issue 11, session 6, ``make serve``, a heavy job running, load average 7.5-11
+on the shared 2-core machine), decide/bare req/s at 1, 8 and 32 connections:
+
+* 16 bodies repeated (cache hits), 1 process: 735/474 (1.55), 1464/837 (1.75),
+  1805/912 (1.98); 2 processes: 845/734 (1.15), 1221/858 (1.42), 1705/1006 (1.69);
+* all distinct, 1 process: 415/718 (0.58), 557/833 (0.67), 442/880 (0.50); 2 processes
+  (load 10.5-10.9): 174/340 (0.51), 317/609 (0.52), 270/728 (0.37).
+
+In process (:func:`layers`, CPU per request): a cache hit 17 us, a decision afresh
+237 us, the bare endpoint 91 us; of the decision's, with the decision replaced by a fixed
+answer 127 us are left (the ASGI call, the strict JSON parse, ``parse_query``, the body
+model's check of the start, the event loop's clock and the encoding).
 """
 
 from __future__ import annotations
