@@ -180,8 +180,6 @@ _HEIGHT = _number("an exact rational", HEIGHT_PATTERN,
 _COORDINATE = _number("an exact rational", RATIONAL_PATTERN,
                      f"a coordinate, the point strictly inside the pipe: {_RATIONAL_TEXT}",
                      None, _INT_RANGE)
-_BOUND = _number("an exact rational", RATIONAL_PATTERN,
-                f"a slope bound, 0 < A < B: {_RATIONAL_TEXT}", None, _POSITIVE)
 _SLOPE = _number("an exact real algebraic number", SLOPE_PATTERN,
                 f"the slope s = tan(alpha) > 0 (checked exactly): {_ALGEBRAIC_TEXT}",
                 "3/2", _POSITIVE)
@@ -202,7 +200,6 @@ Length = Annotated[int | str, _LENGTH[0], _LENGTH[1]]
 Radius = Annotated[int | str, _RADIUS[0], _RADIUS[1]]
 Height = Annotated[int | str, _HEIGHT[0], _HEIGHT[1]]
 Coordinate = Annotated[int | str, _COORDINATE[0], _COORDINATE[1]]
-Bound = Annotated[int | str, _BOUND[0], _BOUND[1]]
 Slope = Annotated[int | str, _SLOPE[0], _SLOPE[1]]
 RationalSlope = Annotated[int | str, _RATIONALSLOPE[0], _RATIONALSLOPE[1]]
 Velocity = Annotated[int | str, _VELOCITY[0], _VELOCITY[1]]
@@ -519,9 +516,10 @@ class ProveRequest(BaseModel):
                     "start has only heading")
     quantifier: Literal["for-all", "exists"]
     outcomes: list[Literal["exit", "returned", "corner"]] = Field(min_length=1, max_length=3)
-    slope_range: list[Bound] | None = Field(
+    slope_range: list[Slope] | None = Field(
         default=None, min_length=2, max_length=2,
-        description="[A, B] with 0 < A < B: every / some slope in it")
+        description="[A, B] with 0 < A < B: every / some slope in it; each end a rational "
+                    "or a + b*sqrt(d), both of one field")
     steps: int | None = Field(default=None, ge=1, le=MAX_STEPS,
                               description="unrolling depth, with slope_range and method z3 "
                                           "(without it Z3 follows every path to its end)")

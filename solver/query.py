@@ -94,7 +94,7 @@ from solver.budgets import Bounds, Budgets, bounded_int
 from solver.engine import FreeStart
 from solver.errors import InvalidChain, InvalidInput, InvalidNumber, InvalidStart, PipeError
 from solver.geometry import Chain
-from solver.numbers.exact import to_text
+from solver.numbers.exact import is_rational, to_text
 from solver.numbers.parse import parse_rational
 from solver.spec import Spec, json_object, parse_chain, parse_heading, parse_spec
 
@@ -129,6 +129,9 @@ MAX_STEPS = 1000         # unrolling depth of a slope-range proof
 MAX_MAP_COLUMNS = 2000   # slopes of an escape map
 OUTCOMES = ("exit", "returned", "corner")   # what a proof may quantify over
 QUANTIFIERS = ("for-all", "exists")
+# a bounded unrolling is on the rational range itself (the complete search takes any ends)
+ALGEBRAIC_STEPS = ("a bounded unrolling needs rational range ends; leave steps out (the "
+                   "complete search and the atlas take ends a + b*sqrt(d))")
 METHODS = ("atlas", "z3")   # how a slope range is proved: complete atlas, bounded Z3
 MAX_ATLAS_CELLS = 100_000   # cells of one atlas (a request; the solver allows more)
 
@@ -211,7 +214,7 @@ class ProveQuery:
     slope: mpq | None
     quantifier: str
     outcomes: tuple[str, ...]
-    slope_range: tuple[mpq, mpq] | None
+    slope_range: tuple[Any, Any] | None   # rationals, or a + b*sqrt(d) of one field
     steps: int | None
     budgets: Budgets
     canonical: dict[str, Any]
@@ -447,10 +450,12 @@ def _prove(obj: object, options: Mapping[str, object], bounds: Bounds) -> ProveQ
     budgets = bounds.budgets_for(m.get("limits"), where="limits")
     steps = m.get("steps")
     if m.get("slope_range") is not None:
-        rng = _rational_pair(m["slope_range"], "slope_range", "[A, B]")
+        rng = _slope_pair(m["slope_range"], where="slope_range")
         method, cells = _method(m)
         if steps is not None:
             steps = bounded_int(steps, where="steps", lo=1, hi=MAX_STEPS)
+            if not all(is_rational(x) for x in rng):
+                raise InvalidInput(ALGEBRAIC_STEPS, field="steps")
         try:
             chain, heading = chain_and_heading(spec_obj, what="when slope_range is given")
         except PipeError as exc:
@@ -497,9 +502,10 @@ def _cells(value: object) -> int:
     return bounded_int(value, where="budget", lo=1, hi=MAX_ATLAS_CELLS)
 
 
-def _slope_pair(value: object) -> tuple[Any, Any]:
-    """``[A, B]`` (or ``"A:B"``) of an atlas or a guarantee: each end a rational or a
-    number ``a + b*sqrt(d)``, both in one field, ``0 < A < B``.
+def _slope_pair(value: object, where: str = "slopes") -> tuple[Any, Any]:
+    """``[A, B]`` (or ``"A:B"``) of an atlas, a guarantee or a proof over a slope range
+    (``where`` names the field): each end a rational or a number ``a + b*sqrt(d)``, both
+    in one field, ``0 < A < B``.
 
     An algebraic end is read by the whitelist parser (never sympify) and kept exact: the
     atlas's side ``u = 1/B`` is then a line with coefficients in ``Q(sqrt d)``, and
@@ -510,15 +516,21 @@ def _slope_pair(value: object) -> tuple[Any, Any]:
     if isinstance(value, str):
         value = value.split(":")
     if not (isinstance(value, list | tuple) and len(value) == 2):
-        raise InvalidInput("must be [A, B] (on the command line A:B)", field="slopes")
-    (lo, f_lo), (hi, f_hi) = (_slope_end(x, f"slopes[{j}]") for j, x in enumerate(value))
+        raise InvalidInput("must be [A, B] (on the command line A:B)", field=where)
+    (lo, f_lo), (hi, f_hi) = (_slope_end(x, f"{where}[{j}]") for j, x in enumerate(value))
+    if f_lo is not None and f_hi is not None and f_lo is not f_hi \
+            and getattr(f_lo, "d", None) is not None and f_lo.d == f_hi.d:
+        # two generators of one Q(sqrt d) (sqrt(2)/2 and sqrt(2)): B in A's
+        from solver.numbers.quadratic import Quadratic
+
+        hi, f_hi = Quadratic(f_lo, hi.a, hi.b), f_lo
     if f_lo is not None and f_hi is not None and f_lo is not f_hi:
         raise InvalidInput("algebraic ends must lie in one field Q(sqrt d) (give both in "
                            "terms of the same square root, or one end rational)",
-                           field="slopes")
+                           field=where)
     if not 0 < lo < hi:
         raise InvalidInput(f"must satisfy 0 < A < B (got {to_text(lo)}, {to_text(hi)})",
-                           field="slopes")
+                           field=where)
     return lo, hi
 
 

@@ -12,10 +12,8 @@ from __future__ import annotations
 import click
 
 from cli.io import answer_each
-from cli.params import RangeType, file_argument, solver_limits
+from cli.params import file_argument, solver_limits
 from solver.networks.spec import is_network_spec
-from solver.numbers.exact import to_text
-from solver.numbers.ranges import Range
 
 __all__ = ["orbits", "prove"]
 
@@ -32,16 +30,17 @@ def _limits(timeout_ms: int | None, rlimit: int | None) -> dict[str, int | None]
               help=f"every entry height has one of these outcomes ({OUTCOMES})")
 @click.option("--exists", metavar="OUTCOMES",
               help=f"some entry height has one of these outcomes ({OUTCOMES})")
-@click.option("--slope-range", type=RangeType(), default=None,
-              help="every / some slope in [A, B] too (exact rationals, 0 < A < B); "
-                   "start then has only heading")
+@click.option("--slope-range", metavar="A:B", default=None,
+              help="every / some slope in [A, B] too (0 < A < B: exact rationals, or "
+                   "numbers a + b*sqrt(d) of one field such as 1:sqrt(2)); start then has "
+                   "only heading")
 @click.option("--method", type=click.Choice(["atlas", "z3"]), default=None,
               help="with --slope-range: the exact atlas (default) or Z3 on the linear "
                    "encoding in (y0, 1/s), every feasible path followed to its end")
 @click.option("--steps", type=int, default=None,
               help="unrolling depth, with --slope-range only (Z3 then unrolls once)")
 @solver_limits
-def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range | None,
+def prove(file: str, for_all: str | None, exists: str | None, slope_range: str | None,
           method: str | None, steps: int | None, timeout_ms: int | None,
           rlimit: int | None) -> int:
     """Z3 decides for all / there exists an entry height (one of --for-all, --exists).
@@ -50,7 +49,8 @@ def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range
     """
     if (for_all is None) == (exists is None):
         raise click.UsageError("give exactly one of --for-all and --exists")
-    rng = None if slope_range is None else [to_text(slope_range.lo), to_text(slope_range.hi)]
+    # the ends are read by solver.query's whitelist parser, which names slope_range[j]
+    rng = None if slope_range is None else slope_range.split(":")
     return answer_each(file, "prove", flags={
         "quantifier": "for-all" if for_all is not None else "exists",
         "outcomes": str(for_all if for_all is not None else exists).split(","),

@@ -44,6 +44,7 @@ from solver.engine import EntranceStart, Outcome, run
 from solver.errors import InvalidInput, ReplayMismatch
 from solver.geometry import Chain
 from solver.numbers import as_rational
+from solver.numbers.simplest import simplest_between
 from solver.numbers.exact import to_text
 
 __all__ = ["Element", "elements", "prove_over_range"]
@@ -72,18 +73,54 @@ def _inside(poly: Sequence[tuple[Any, Any]], pt: tuple[Any, Any]) -> bool:
     return True
 
 
+def _rational(pt: tuple[Any, Any]) -> bool:
+    return as_rational(pt[0]) is not None and as_rational(pt[1]) is not None
+
+
+def _rational_inside(poly: Sequence[tuple[Any, Any]]) -> tuple[mpq, mpq]:
+    """A rational point strictly inside a convex polygon whose vertices may lie in
+    ``Q(sqrt d)`` (a cell on the side of an algebraic end): a rational level ``u`` strictly
+    inside the polygon's ``u``-extent, then a rational ``y0`` strictly inside the chord
+    there (the open chord at an inner level lies in the interior)."""
+    us = [v[1] for v in poly]
+    u = simplest_between(min(us), max(us))
+    ys = [y1 + (y2 - y1) * (u - u1) / (u2 - u1)
+          for (y1, u1), (y2, u2) in zip(poly, [*poly[1:], poly[0]])
+          if u1 != u2 and min(u1, u2) <= u <= max(u1, u2)]
+    return simplest_between(min(ys), max(ys)), u
+
+
+def _rational_on(p: tuple[Any, Any], q: tuple[Any, Any]) -> tuple[Any, Any] | None:
+    """A rational point strictly between ``p`` and ``q`` when the segment lies on a
+    rational line (an inner edge, ending on the side of an algebraic end); None when it
+    does not (an edge on that side itself, where ``u`` is irrational)."""
+    (y1, u1), (y2, u2) = p, q
+    if u1 == u2:
+        return None if as_rational(u1) is None else (
+            simplest_between(min(y1, y2), max(y1, y2)), as_rational(u1))
+    u = simplest_between(min(u1, u2), max(u1, u2))
+    y = as_rational(y1 + (y2 - y1) * (u - u1) / (u2 - u1))
+    return None if y is None else (y, u)
+
+
 def elements(at: Atlas) -> Iterator[Element]:
-    """Every element of the atlas: cells (largest first), edge pieces, vertices."""
+    """Every element of the atlas: cells (largest first), edge pieces, vertices.
+
+    Each point is rational where the element has a rational point (every cell does; an
+    edge piece does unless it lies on the side of an algebraic end): a counterexample or
+    witness is then a rational ``(y0, s)``, strictly inside the range at an algebraic end.
+    A vertex on that side, or an edge piece along it, keeps its point in the end's field
+    (exact; the range is closed)."""
     for c in sorted(at.cells, key=lambda c: (-c.area, c.id)):
         pt = c.sample
-        if not _inside(c.polygon, pt):  # pragma: no cover - the sample starts the cell's run
-            n = len(c.polygon)
-            pt = (sum((v[0] for v in c.polygon), mpq(0)) / n,
-                  sum((v[1] for v in c.polygon), mpq(0)) / n)
+        if not _inside(c.polygon, pt) or not _rational(pt):
+            pt = _rational_inside(c.polygon)
         yield Element("cell", c.id, c.outcome, c.bounces, pt)
     for e in at.edges:
         for pc in e.pieces:
             mid = ((pc.p[0] + pc.q[0]) / 2, (pc.p[1] + pc.q[1]) / 2)
+            if not _rational(mid):
+                mid = _rational_on(pc.p, pc.q) or mid
             if 0 < mid[0] < 1:
                 yield Element("edge", e.id, pc.outcome, pc.bounces, mid)
     for j, v in enumerate(at.vertices):

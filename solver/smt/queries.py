@@ -126,7 +126,7 @@ def _entrance_query(chain: Chain, slope: Any, heading: str, steps: int
 
 
 def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quantifier: str,
-          slope_range: tuple[mpq, mpq] | None = None, steps: int | None = None,
+          slope_range: tuple[Any, Any] | None = None, steps: int | None = None,
           limits: Budgets = DEFAULT_BUDGETS, solvers: Solvers | None = None,
           method: str | None = None, cells: int | None = None) -> ProofResult:
     """Decide ``for all`` / ``exists`` y0 in (0,1) (and slope in ``slope_range``): outcome in S.
@@ -181,6 +181,10 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
                  "followed to its end)")
         return prove_complete(chain, slope_range, heading, wanted, quantifier, limits,
                               solvers).over(cases)
+    if not (is_rational(lo) and is_rational(hi)):
+        from solver.query import ALGEBRAIC_STEPS
+
+        raise InvalidInput(ALGEBRAIC_STEPS, field="steps")
     cases = (f"every y0 in (0, 1) and slope in [{to_text(lo)}, {to_text(hi)}], heading "
              f"{heading}: complete only within the unrolling bound of {steps} steps (no "
              "trajectory is still running at the bound)")

@@ -49,6 +49,7 @@ from solver.geometry import Chain
 from solver.smt.check import Budgets, SolverAnswer, solve
 from solver.smt.encode import CORRIDOR, RUN, State, model_fraction, real
 from solver.smt.paths import Exploration
+from solver.smt.range_ends import RangeEnds
 from solver.smt.solvers import Solvers
 from solver.smt.unfolded import UnfoldedEncoding
 
@@ -81,9 +82,11 @@ class RangeExploration(Exploration):
 
 class _RangeSearch:
     def __init__(self, chain: Chain, lo: mpq, hi: mpq, cap: int, limits: Budgets,
-                 deadline: float, solvers: Solvers | None) -> None:
+                 deadline: float, solvers: Solvers | None, ends: RangeEnds | None) -> None:
         self.enc = UnfoldedEncoding(chain, lo, hi, 0, prefix="r")
         self.lo, self.hi = lo, hi
+        # the true ends when [lo, hi] is a rational outer range of them (range_ends)
+        self.ends = ends if ends is not None and not ends.rational else None
         self.cap, self.limits, self.deadline, self.solvers = cap, limits, deadline, solvers
         self.y0, self.u = z3.Real("y0"), self.enc.u
         self.nxt = State.fresh("n")
@@ -274,6 +277,28 @@ class _RangeSearch:
     def _point(self, model: z3.ModelRef) -> dict[str, Any]:
         return {"y0": model_fraction(model, self.y0), "slope": self.enc.slope_of(model)}
 
+    def _in_range(self, path: _Path, model: z3.ModelRef | None) -> z3.ModelRef | str:
+        """A model of the path's region with its slope in the true range (``model`` itself
+        when it is there), ``"outside"`` when the region misses the true range, or
+        ``"undecided"`` (:meth:`~solver.smt.range_ends.RangeEnds.place`); with rational
+        ends the search's range is the true one, and ``model`` stands."""
+        if self.ends is None:
+            assert model is not None
+            return model
+        if model is not None:
+            slope = self.enc.slope_of(model)
+            if slope is not None and self.ends.contains(slope):
+                return model
+
+        def check(extra: list[z3.BoolRef]) -> z3.ModelRef | str | None:
+            solver = z3.Solver()
+            solver.add(*path.condition, *extra)
+            ans = self._check(solver)
+            return ans.model if ans.status == "sat" else (
+                None if ans.status == "unsat" else ans.reason or "unknown")
+
+        return self.ends.place(path.condition, self.u, check)
+
     # -- the search ---------------------------------------------------------------------------
     def run(self, heading: str, stop: set[int]) -> None:
         ta = 1 if heading == "up" else -1
@@ -287,6 +312,8 @@ class _RangeSearch:
             path = queue.popleft()
             self.out.max_depth = max(self.out.max_depth, path.depth)
             if path.depth >= self.cap:
+                if self.ends is not None and self._in_range(path, None) == "outside":
+                    continue   # a path of the outer range's sliver only
                 self.out.stopped = self.out.stopped or "cap"
                 self._incomplete(f"a path is still running after {self.cap} steps")
                 if self.out.running is None:
@@ -305,7 +332,16 @@ class _RangeSearch:
                     continue
                 self.out.paths += 1
                 if status in stop:
-                    self.out.found = {**self._point(model), "status": status}
+                    placed = self._in_range(child, model)
+                    if placed == "outside":
+                        continue
+                    if isinstance(placed, str):
+                        self._incomplete(f"a deciding path at depth {child.depth} could not "
+                                         "be placed inside the range "
+                                         f"{self.ends.text() if self.ends else ''}")
+                        unfinished.append(child)
+                        continue
+                    self.out.found = {**self._point(placed), "status": status}
                     return
         if unfinished:
             self.out.open_paths = len(unfinished)
@@ -408,7 +444,8 @@ def _number(v: z3.ExprRef) -> mpq | None:
 
 
 def explore_range(chain: Chain, lo: mpq, hi: mpq, heading: str, stop: set[int], *, cap: int,
-                  limits: Budgets, solvers: Solvers | None = None) -> RangeExploration:
+                  limits: Budgets, solvers: Solvers | None = None,
+                  ends: RangeEnds | None = None) -> RangeExploration:
     """Every feasible path over heights ``(0, 1)`` and slopes ``[lo, hi]`` followed to its
     end, shortest first (module docstring), until one ends with a status in ``stop``.
 
@@ -416,10 +453,14 @@ def explore_range(chain: Chain, lo: mpq, hi: mpq, heading: str, stop: set[int], 
     (in steps) is the stated budget of a path's length.  A path still running at ``cap``
     makes the search incomplete, and ``running`` is a point of it (for the caller to
     replay); ``open_slopes`` bounds the slopes of every path not finished.
+
+    ``ends``: the true ends of the range when they are algebraic and ``[lo, hi]`` is a
+    rational outer range of them (:mod:`solver.smt.range_ends`); a deciding path then
+    counts only where it meets the true range, and ``found`` is a rational point there.
     """
     start = time.monotonic()
     search = _RangeSearch(chain, mpq(lo), mpq(hi), cap, limits,
-                          start + limits.timeout_ms / 1000, solvers)
+                          start + limits.timeout_ms / 1000, solvers, ends)
     search.run(heading, stop)
     search.out.seconds = time.monotonic() - start
     return search.out

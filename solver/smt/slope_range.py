@@ -30,10 +30,12 @@ import z3
 from gmpy2 import mpq
 
 from solver.engine import EntranceStart, run
+from solver.errors import SolverFailure
 from solver.geometry import Chain
 from solver.numbers.exact import to_text
 from solver.smt.check import Budgets, smtlib, solve
 from solver.smt.encode import CORNER, EXIT, RETURNED, RUN, model_fraction
+from solver.smt.range_ends import RangeEnds
 from solver.smt.range_search import RangeExploration, explore_range
 from solver.smt.solvers import Solvers
 from solver.smt.unfolded import UnfoldedEncoding
@@ -87,9 +89,10 @@ def prove_complete(chain: Chain, slope_range: tuple[Any, Any], heading: str,
     """Every feasible path of the range followed to its end (module docstring)."""
     from solver.smt.queries import ProofResult, _replay, _script
 
-    lo, hi = mpq(slope_range[0]), mpq(slope_range[1])
+    ends = RangeEnds(*slope_range)
+    inner, (lo, hi) = ends.inner(), ends.outer()
     deciding = set(_deciding(wanted, quantifier))
-    seen = witness_search(chain, lo, hi, heading, deciding)
+    seen = None if inner is None else witness_search(chain, *inner, heading, deciding)
     if seen is not None:
         cex = _replay(chain, seen["y0"], seen["slope"], heading, seen["status"])
         verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
@@ -101,8 +104,8 @@ def prove_complete(chain: Chain, slope_range: tuple[Any, Any], heading: str,
                            f"(engine run {seen['runs']} of a {WITNESS_GRID}x{WITNESS_GRID} "
                            "grid), replayed", cex, text, by, 0,
                            {"complete": True, "note": "one replayed point decides the claim"})
-    search = explore_range(chain, lo, hi, heading, deciding,
-                           cap=RANGE_CAP_STEPS, limits=limits, solvers=solvers)
+    search = explore_range(chain, lo, hi, heading, deciding, cap=RANGE_CAP_STEPS,
+                           limits=limits, solvers=solvers, ends=ends)
     text = _script(search.script, limits)
     info = {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
             "method": "z3", "encoding": "QF_LIRA in (y0, 1/s), path exploration",
@@ -113,17 +116,26 @@ def prove_complete(chain: Chain, slope_range: tuple[Any, Any], heading: str,
         "complete": search.complete and search.found is None,
         "note": "every feasible path was followed until its status left RUN; no depth is "
                 "chosen (the cap only guards against an unbounded crossing count)"}
+    if not ends.rational:
+        bound["searched"] = {
+            "slopes": [to_text(lo), to_text(hi)],
+            "note": f"a rational range holding {ends.text()}: a claim that holds on all of "
+                    "it holds on the range; a deciding path counts only where it meets the "
+                    "range, at a rational point strictly inside it"}
     if search.found is not None:
         y, sl = search.found["y0"], search.found["slope"]
         if y is None or sl is None:  # pragma: no cover - a linear model is rational
             return ProofResult(Verdict.UNKNOWN, "the model is irrational", None, text, info,
                                search.max_depth, bound)
+        if not ends.contains(sl):  # pragma: no cover - range_ends places it inside
+            raise SolverFailure(f"the search's point at slope {to_text(sl)} is outside the "
+                                f"range {ends.text()}")
         cex = _replay(chain, mpq(y), mpq(sl), heading, search.found["status"])
         verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
         return ProofResult(verdict, "a height and slope found, replayed", cex, text, info,
                            search.max_depth, bound)
     if not search.complete:
-        reason, decided = _unsettled(chain, heading, (lo, hi), quantifier, search)
+        reason, decided = _unsettled(chain, heading, (ends.lo, ends.hi), quantifier, search)
         bound = {**bound, **decided}
         return ProofResult(Verdict.UNKNOWN, reason, None, text, info, search.max_depth,
                            bound)
@@ -152,9 +164,10 @@ def _unsettled(chain: Chain, heading: str, slopes: tuple[mpq, mpq], quantifier: 
     unfinished paths over every slope (nothing localises the difficulty), and Z3's own
     reason when a check was not decided.  The verdict is ``unknown`` in every case.
     """
-    decided = _complement(slopes, search.open_slopes)
-    ivs = sorted(decided, key=lambda iv: (-(mpq(iv["to"]) - mpq(iv["from"])),
-                                          mpq(iv["from"])))
+    decided = sorted(_complement(slopes, search.open_slopes),
+                     key=lambda iv: (-(iv[1] - iv[0]), iv[0]))
+    ivs = [{"from": to_text(a), "to": to_text(b), "from_included": a_in, "to_included": b_in}
+           for a, b, a_in, b_in in decided]
     holds = "holds" if quantifier == "for-all" else "fails"
     extra: dict[str, Any] = {
         "decided": ivs, "largest_decided": ivs[0] if ivs else None,
@@ -180,23 +193,25 @@ def _unsettled(chain: Chain, heading: str, slopes: tuple[mpq, mpq], quantifier: 
     return reason, extra
 
 
-def _complement(slopes: tuple[mpq, mpq], open_slopes: list[tuple[mpq, mpq]] | None
-                ) -> list[dict[str, Any]]:
-    """The parts of ``[lo, hi]`` outside the merged closed intervals ``open_slopes``."""
+def _complement(slopes: tuple[Any, Any], open_slopes: list[tuple[mpq, mpq]] | None
+                ) -> list[tuple[Any, Any, bool, bool]]:
+    """The parts of ``[lo, hi]`` outside the merged closed intervals ``open_slopes``, as
+    ``(from, to, from included, to included)``; the intervals may reach past an algebraic
+    end (the search ran on a rational range holding it: :mod:`solver.smt.range_ends`)."""
     if open_slopes is None:
         return []
     lo, hi = slopes
-    out: list[dict[str, Any]] = []
+    out: list[tuple[Any, Any, bool, bool]] = []
     at, closed = lo, True          # the decided part starts at ``at`` (included if closed)
     for a, b in open_slopes:
+        if a >= hi:
+            break
         if a > at:
-            out.append({"from": to_text(at), "to": to_text(a), "from_included": closed,
-                        "to_included": False})
+            out.append((at, a, closed, False))
         if b >= at:
             at, closed = b, False
     if at < hi:
-        out.append({"from": to_text(at), "to": to_text(hi), "from_included": closed,
-                    "to_included": True})
+        out.append((at, hi, closed, True))
     return out
 
 

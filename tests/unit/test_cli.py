@@ -97,7 +97,12 @@ def test_version(run):
 
 
 @pytest.mark.parametrize(("argv", "field"), [
-    (["prove", "-", "--exists", "corner", "--slope-range", "1:x"], "slope_range"),
+    (["prove", "-", "--exists", "corner", "--slope-range", "1:x"], "slope_range[1]"),
+    (["prove", "-", "--exists", "corner", "--slope-range", "1:cbrt(2)"], "slope_range[1]"),
+    (["prove", "-", "--exists", "corner", "--slope-range", "sqrt(2):sqrt(3)"],
+     "slope_range"),
+    (["prove", "-", "--exists", "corner", "--slope-range", "1:sqrt(2)", "--steps", "4",
+      "--method", "z3"], "steps"),
     (["prove", "-", "--exists", "corner", "--slope-range", "2:1"], "slope_range"),
     (["prove", "-", "--exists", "corner", "--slope-range", "1:2:3"], "slope_range"),
     (["map", "-", "--slopes", "1:2:3:4", "-o", "-"], "slopes"),

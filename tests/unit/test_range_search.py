@@ -26,8 +26,7 @@ LIMITS = Budgets(timeout_ms=60_000, rlimit=50_000_000)
     ([(mpq(2), mpq(3))], [("1", "2", True, False)])])
 def test_the_decided_slopes_are_the_range_outside_the_closed_open_intervals(open_, decided):
     got = _complement((mpq(1), mpq(3)), open_)
-    assert [(iv["from"], iv["to"], iv["from_included"], iv["to_included"]) for iv in got] \
-        == decided
+    assert [(str(a), str(b), a_in, b_in) for a, b, a_in, b_in in got] == decided
 
 
 def test_nothing_is_decided_when_the_open_slopes_are_not_known():
