@@ -44,8 +44,8 @@ from solver.engine import EntranceStart, Outcome, run
 from solver.errors import InvalidInput, ReplayMismatch
 from solver.geometry import Chain
 from solver.numbers import as_rational
-from solver.numbers.simplest import simplest_between
 from solver.numbers.exact import to_text
+from solver.numbers.simplest import simplest_between
 
 __all__ = ["Element", "elements", "prove_over_range"]
 

@@ -51,12 +51,14 @@ def test_the_rational_roundings_hold_and_sit_inside_the_algebraic_ends():
     ends = _ends("sqrt(2) - 2/5", BELOW)
     for digits in (2, 8, 20, 60):
         (a, b), inner = ends.outer(digits), ends.inner(digits)
-        assert a < ends.lo and ends.hi < b
+        assert a < ends.lo
+        assert ends.hi < b
         if inner is not None:
             assert ends.lo < inner[0] < inner[1] < ends.hi
             assert inner[0] - a == b - inner[1] == mpq(1, 2 ** digits)
     rational = _ends("1", "3/2")
-    assert rational.rational and rational.outer() == rational.inner() == (1, mpq(3, 2))
+    assert rational.rational
+    assert rational.outer() == rational.inner() == (1, mpq(3, 2))
 
 
 def _check(base):
@@ -111,7 +113,8 @@ def test_a_refutation_replays_at_a_rational_slope_strictly_inside(wide, method):
               slope_range=(ends.lo, ends.hi), method=method, limits=LIMITS)
     assert r.verdict.value == "refuted"
     s, y0 = mpq(r.counterexample["slope"]), mpq(r.counterexample["y0"])
-    assert mpq(4, 3) < s < ends.hi and 0 < y0 < 1     # rational, below sqrt(2)
+    assert mpq(4, 3) < s < ends.hi
+    assert 0 < y0 < 1
     assert run(CHAIN, EntranceStart(y0, s, "up")).outcome.value == "returned"
 
 
