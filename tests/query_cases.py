@@ -16,6 +16,8 @@ from typing import Any
 
 from gmpy2 import mpq
 
+from solver.query import ALGEBRAIC_STEPS
+
 CHAIN = {"lengths": ["5", "3"], "turns": ["right"], "exit": "end"}
 ONE = {"lengths": ["5"], "turns": [], "exit": "right"}
 SPEC = {"chain": CHAIN, "start": {"y0": "1/3", "slope": "3/2", "heading": "up"}}
@@ -212,7 +214,9 @@ CASES: tuple[Case, ...] = (
     Case("range-lo-equals-hi", "prove", _range({}, ["1", "1"]),
          error=("slope_range", "must satisfy 0 < A < B (got 1, 1)")),
     Case("range-not-a-pair", "prove", _prove(slope_range=["1"]),
-         error=("slope_range", "must be [A, B]")),
+         error=("slope_range", "must be [A, B] (on the command line A:B)")),
+    Case("range-algebraic-steps", "prove", _range({}, ["1", "sqrt(2)"], steps=4),
+         error=("steps", ALGEBRAIC_STEPS)),
     Case("range-steps-zero", "prove", _range({}, steps=0),
          error=("steps", "must be an integer in [1, 1000] (got 0)")),
     Case("range-default-atlas", "prove", _range({}),

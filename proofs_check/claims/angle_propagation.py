@@ -114,14 +114,19 @@ def _trace_slopes() -> Check:
         return Check(
             Verdict.REFUTED, "engine-exhaustive", "a leg breaks the alternation", bad[0], ev
         )
+    # a finite class (three slopes, two heights): the slope quantifier itself is the frame
+    # algebra's (symbolic, every slope); these traces check the engine against it
     return Check(
-        Verdict.PROVED,
+        Verdict.CHECKED,
         "engine-exhaustive",
         f"engine traces: all {legs} legs of {runs} runs (chains k = 3, 4 with lengths "
         "{2, 3}, slopes {2/3, 3/2, 1/2}) have global |dx|/|dy| = s and relative "
-        "slope s in odd, 1/s in even segments",
+        "slope s in odd, 1/s in even segments (a finite class; every slope is the frame "
+        "algebra's)",
         None,
-        ev,
+        {**ev, "class": {"k": [3, 4], "lengths": ["2", "3"], "every": 3,
+                         "slopes": ["2/3", "3/2", "1/2"], "y0": ["1/3", "1/2"],
+                         "exit": "end"}},
     )
 
 

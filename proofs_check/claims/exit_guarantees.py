@@ -295,6 +295,14 @@ def _guaranteed_witness(c: Chain, s: Slope, p: Piece, bad: list[tuple[int, str]]
 # trapped trajectories), so the k = 2 interval stops at 9/10; every atlas here is complete.
 ODD_RANGES = ((1, "1/4", "1"), (2, "9/10", "1"))
 EVEN_RANGES = ((2, "1", "2"),)
+# Where the grid BELOW / ABOVE still reads slopes one by one (only those no interval covers)
+ODD_GRID_WHY = ("the claim is over every s < 1, down to 0, where crossing counts are "
+                "unbounded; for k = 2 below 9/10 the atlas does not complete within its cell "
+                "budget (cells accumulate near slopes with trapped trajectories, from about "
+                "5/6 down), so those slopes are exact partitions at single slopes")
+EVEN_GRID_WHY = ("the claim is over every s > 1, an unbounded range; the atlas covers [1, 2] "
+                 "(a k = 2 atlas of [2, 3] is complete too, but costs 64 s, about the whole "
+                 "claims run), so s = 3 is an exact partition at a single slope")
 
 
 def _range_scans(ranges: tuple[tuple[int, str, str], ...], parity: str) -> list[RangeScan]:
@@ -310,16 +318,36 @@ def _range_text(scans: list[RangeScan]) -> str:
     return "; ".join(parts)
 
 
+def _grid_rows(slopes: tuple[str, ...], ks: tuple[int, ...],
+               ranges: tuple[tuple[int, str, str], ...]) -> tuple[tuple[int, tuple[str, ...]], ...]:
+    """For each k, the slopes of ``slopes`` that no atlas interval of that k covers."""
+    def covered(k: int, text: str) -> bool:
+        return any(k == kk and mpq(lo) <= mpq(text) <= mpq(hi) for kk, lo, hi in ranges)
+
+    rows = ((k, tuple(t for t in slopes if not covered(k, t))) for k in ks)
+    return tuple((k, row) for k, row in rows if row)
+
+
+def _guaranteed_grid(rows: tuple[tuple[int, tuple[str, ...]], ...]) -> dict[str, Any]:
+    parts = [_guaranteed(row, (k,)) for k, row in rows]
+    return {"pieces": sum(g["pieces"] for g in parts),
+            "fails": [f for g in parts for f in g["fails"]],
+            "class": "; ".join(g["class"] for g in parts) or "no slope outside the atlas"}
+
+
 def _guaranteed_checks(
     slopes: tuple[str, ...], ks: tuple[int, ...], parity: str,
-    ranges: tuple[tuple[int, str, str], ...] = (),
+    ranges: tuple[tuple[int, str, str], ...], grid_why: str,
 ) -> dict[str, Check]:
-    """The grid of slopes by exact partitions, and the slope intervals by exact atlases.
+    """The slope intervals by exact atlases, and a grid of slopes by exact partitions
+    only where no interval reaches (``grid_why`` says why not).
 
     The atlas scans cover every slope of their intervals (and every height) for their
-    chains; the grid adds slopes outside them.  Both are finite classes of chains.
+    chains; the grid adds the slopes of ``slopes`` outside them, for each k.  Both are
+    finite classes of chains.
     """
-    g = _guaranteed(slopes, ks)
+    rows = _grid_rows(slopes, ks, ranges)
+    g = _guaranteed_grid(rows)
     scans = _range_scans(ranges, parity)
     eb = eb_never_misses("<=1")
     out: dict[str, Check] = {}
@@ -332,6 +360,7 @@ def _guaranteed_checks(
         "failing_pieces": len(fails),
         "failing_examples": [fail_json(c, s, p, failures=bad) for c, s, p, bad in fails[:6]],
         "slope_ranges": [r.as_json() for r in scans],
+        "grid": {"slopes_by_k": {str(k): list(row) for k, row in rows}, "why": grid_why},
     }
     why = f"R_j with j {parity} has relative slope <= 1 (a guaranteed segment)"
     if fails:
@@ -355,8 +384,9 @@ def _guaranteed_checks(
         )
     else:
         out["main"] = Check(
-            Verdict.CHECKED, "engine-search + atlas",
-            f"no counterexample in {g['class']}, nor over {covered}", None, ev
+            Verdict.CHECKED, "atlas + engine-search",
+            f"no counterexample over {covered}, nor in {g['class']} (the slopes no atlas "
+            f"interval reaches: {grid_why})", None, ev
         )
     backs = [(c, s, p, bad) for c, s, p, bad in fails if any(h == "back" for _, h in bad)]
     rbacks = [f for f in rfails if any(h == "back" for _, h in f[2])]
@@ -385,7 +415,7 @@ def _guaranteed_checks(
             f"a guaranteed segment is followed by leaving it backward ({g['pieces']} pieces); "
             f"nor over whole slope intervals by the exact atlas: {covered}",
             None,
-            {"class": g["class"], "endblock_z3": eb.as_json(),
+            {"class": g["class"], "grid": ev["grid"], "endblock_z3": eb.as_json(),
              "slope_ranges": [r.as_json() for r in scans]},
         )
     intervals = [f for f in fails if f[2].bounds is not None]
@@ -417,7 +447,7 @@ def _guaranteed_checks(
             "failing element is a single height at its slope (an edge across the slopes or "
             "a vertex), no cell and no interval of heights at one slope fails",
             None,
-            {"class": g["class"], "slope_ranges": [r.as_json() for r in scans]},
+            {"class": g["class"], "grid": ev["grid"], "slope_ranges": [r.as_json() for r in scans]},
         )
     corners = [f for f in fails if any(h == "corner" for _, h in f[3])]
     out["opening"] = (
@@ -436,12 +466,12 @@ def _guaranteed_checks(
 
 @lru_cache(maxsize=None)
 def odd_checks() -> dict[str, Check]:
-    return _guaranteed_checks(BELOW, (1, 2), "odd", ODD_RANGES)
+    return _guaranteed_checks(BELOW, (1, 2), "odd", ODD_RANGES, ODD_GRID_WHY)
 
 
 @lru_cache(maxsize=None)
 def even_checks() -> dict[str, Check]:
-    return _guaranteed_checks(ABOVE, (2,), "even", EVEN_RANGES)
+    return _guaranteed_checks(ABOVE, (2,), "even", EVEN_RANGES, EVEN_GRID_WHY)
 
 
 @lru_cache(maxsize=None)
