@@ -11,7 +11,7 @@ import sympy
 from gmpy2 import mpq
 
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import chains, rel_slope, slope
+from proofs_check.toolkit.classes import chains, klass, rel_slope, slope
 from proofs_check.toolkit.pieces import replayed
 from proofs_check.toolkit.trajectory import full_path
 from proofs_check.verdicts import Check, Reading
@@ -124,9 +124,8 @@ def _trace_slopes() -> Check:
         "slope s in odd, 1/s in even segments (a finite class; every slope is the frame "
         "algebra's)",
         None,
-        {**ev, "class": {"k": [3, 4], "lengths": ["2", "3"], "every": 3,
-                         "slopes": ["2/3", "3/2", "1/2"], "y0": ["1/3", "1/2"],
-                         "exit": "end"}},
+        {**ev, "class": klass((3, 4), (mpq(2), mpq(3)), ("2/3", "3/2", "1/2"), exits="end",
+                              heights="y0 in {1/3, 1/2}, every third chain")},
     )
 
 
