@@ -293,6 +293,12 @@ class _RangeSearch:
         def check(extra: list[z3.BoolRef]) -> z3.ModelRef | str | None:
             solver = z3.Solver()
             solver.add(*path.condition, *extra)
+            # in the script too: an unsat here is what discards a path outside the range
+            self._log("(push 1)")
+            for lit in (*path.condition, *extra):
+                self._log(f"(assert {self._sexpr(lit)})")
+            self._log("(check-sat)")
+            self._log("(pop 1)")
             ans = self._check(solver)
             return ans.model if ans.status == "sat" else (
                 None if ans.status == "unsat" else ans.reason or "unknown")
