@@ -67,3 +67,18 @@ def test_a_segment_steeper_than_one_fails_on_whole_cells_of_the_atlas():
     assert spread
     cex = range_witness(*spread[0], why="test")
     assert cex["outcome"] == "returned"
+
+
+def test_the_guaranteed_segment_grids_keep_only_the_slopes_no_atlas_interval_covers():
+    from proofs_check.claims.exit_guarantees import (
+        ABOVE,
+        BELOW,
+        EVEN_RANGES,
+        ODD_RANGES,
+        _grid_rows,
+    )
+
+    # k = 1 below pi/4 and k = 2 on [1, 2] are the atlas's alone
+    assert _grid_rows(BELOW, (1, 2), ODD_RANGES) == ((2, BELOW),)
+    assert _grid_rows(ABOVE, (2,), EVEN_RANGES) == ((2, ("3",)),)
+    assert _grid_rows(("1",), (1, 2), ODD_RANGES) == ()
