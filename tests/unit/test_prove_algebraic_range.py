@@ -155,3 +155,19 @@ def test_the_routes_agree_on_random_chains_with_algebraic_ends(wide):
             assert answers["z3"] == answers["atlas"], (chain.as_json(), heading, lo, hi,
                                                          quantifier, outcomes)
     assert decided >= len(range(examples(40) // 4)) // 2
+
+
+def test_http_takes_algebraic_ends_and_names_a_cubic_one():
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+
+    body = {"spec": {"chain": CHAIN.as_json(), "start": {"heading": "up"}},
+            "quantifier": "for-all", "outcomes": ["exit", "corner"]}
+    with TestClient(create_app()) as client:
+        r = client.post("/v1/prove", json={**body, "slope_range": ["1", BELOW]})
+        assert r.status_code == 200
+        assert r.json()["verdict"] == "proved"
+        r = client.post("/v1/prove", json={**body, "slope_range": ["1", "cbrt(2)"]})
+        assert r.status_code == 422
+        assert r.json()["error"]["field"] == "slope_range[1]"
