@@ -11,7 +11,7 @@ import sympy
 from gmpy2 import mpq
 
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import chains, rel_slope, slope
+from proofs_check.toolkit.classes import chains, klass, rel_slope, slope
 from proofs_check.toolkit.pieces import replayed
 from proofs_check.toolkit.trajectory import full_path
 from proofs_check.verdicts import Check, Reading
@@ -114,14 +114,18 @@ def _trace_slopes() -> Check:
         return Check(
             Verdict.REFUTED, "engine-exhaustive", "a leg breaks the alternation", bad[0], ev
         )
+    # a finite class (three slopes, two heights): the slope quantifier itself is the frame
+    # algebra's (symbolic, every slope); these traces check the engine against it
     return Check(
-        Verdict.PROVED,
+        Verdict.CHECKED,
         "engine-exhaustive",
         f"engine traces: all {legs} legs of {runs} runs (chains k = 3, 4 with lengths "
         "{2, 3}, slopes {2/3, 3/2, 1/2}) have global |dx|/|dy| = s and relative "
-        "slope s in odd, 1/s in even segments",
+        "slope s in odd, 1/s in even segments (a finite class; every slope is the frame "
+        "algebra's)",
         None,
-        ev,
+        {**ev, "class": klass((3, 4), (mpq(2), mpq(3)), ("2/3", "3/2", "1/2"), exits="end",
+                              heights="y0 in {1/3, 1/2}, every third chain")},
     )
 
 
