@@ -18,6 +18,7 @@ from __future__ import annotations
 import heapq
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,7 +30,11 @@ from solver.atlas.region import PolygonRegion, SegmentRegion
 from solver.engine import EntranceStart, Outcome, run
 from solver.geometry import Chain
 
-__all__ = ["Cell", "Discovery", "discover", "symbolic_start"]
+__all__ = ["Cell", "Discovery", "Runner", "chain_runner", "discover", "symbolic_start"]
+
+# One symbolic run over a region: a decision with ``outcome``, ``bounces``, ``itinerary``,
+# ``crossings`` and ``at`` (and ``opening`` for a network, :mod:`solver.networks.atlas`).
+Runner = Callable[["PolygonRegion | SegmentRegion"], Any]
 
 _GRID = 32
 
@@ -42,11 +47,12 @@ class Cell:
     polygon: Poly
     outcome: Outcome
     bounces: int
-    itinerary: tuple[tuple[int, str], ...]
+    itinerary: tuple[Any, ...]      # a chain's (segment, kind) legs, a network's cells
     crossings: int
     at: tuple[str, str]             # the final event's point as forms in y0 and s
     sample: tuple[Any, Any]         # the representative (y0, u) the run started from
     comparisons: int
+    opening: str | None = None      # a network's opening reached
 
     @property
     def area(self) -> Any:
@@ -131,6 +137,11 @@ def symbolic_start(region: PolygonRegion | SegmentRegion, heading: str) -> Entra
     return EntranceStart(y0, s, heading)  # type: ignore[arg-type]
 
 
+def chain_runner(chain: Chain, heading: str) -> Runner:
+    """The chain engine's symbolic run from the entrance."""
+    return lambda region: run(chain, symbolic_start(region, heading))
+
+
 def _candidates(poly: Poly) -> list[tuple[Any, Any]]:
     """Exact points strictly inside ``poly``: its centroid, then points toward each vertex."""
     c = centroid(poly)
@@ -141,9 +152,13 @@ def _candidates(poly: Poly) -> list[tuple[Any, Any]]:
     return out
 
 
-def discover(chain: Chain, heading: str, u_lo: Any, u_hi: Any, *, max_cells: int,
-             run_budget: int) -> Discovery:
-    """All cells of ``(0, 1) x (u_lo, u_hi)``, up to ``max_cells`` of them (module docstring)."""
+def discover(chain: Chain | None, heading: str, u_lo: Any, u_hi: Any, *, max_cells: int,
+             run_budget: int, runner: Runner | None = None) -> Discovery:
+    """All cells of ``(0, 1) x (u_lo, u_hi)``, up to ``max_cells`` of them (module docstring).
+
+    ``runner`` replaces the chain's symbolic run (a network's, with ``chain`` None).
+    """
+    go = runner if runner is not None else chain_runner(chain, heading)  # type: ignore[arg-type]
     rect: Poly = ((mpq(0), u_lo), (mpq(1), u_lo), (mpq(1), u_hi), (mpq(0), u_hi))
     gaps = _Gaps(u_lo, u_hi)
     gaps.add(rect)
@@ -163,7 +178,7 @@ def discover(chain: Chain, heading: str, u_lo: Any, u_hi: Any, *, max_cells: int
             region = PolygonRegion(rect, y0, u, run_budget)
             runs += 1
             try:
-                d = run(chain, symbolic_start(region, heading))
+                d = go(region)
             except Degenerate:
                 degenerate += 1
                 continue
@@ -173,7 +188,8 @@ def discover(chain: Chain, heading: str, u_lo: Any, u_hi: Any, *, max_cells: int
             at = ("", "") if d.at is None else tuple(
                 text(c.t) if isinstance(c, Form) else text({(0, 0): mpq(c)}) for c in d.at)
             found = Cell(len(cells), region.poly, d.outcome, d.bounces, tuple(d.itinerary),
-                         d.crossings, at, (y0, u), region.comparisons)  # type: ignore[arg-type]
+                         d.crossings, at, (y0, u), region.comparisons,  # type: ignore[arg-type]
+                         getattr(d, "opening", None))
             break
         if found is None:
             gaps.remove(gid)

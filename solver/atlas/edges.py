@@ -16,13 +16,13 @@ engine at its exact point.  Points with ``y0 = 0`` or ``y0 = 1`` are outside the
 from __future__ import annotations
 
 import bisect
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
 from gmpy2 import mpq
 
-from solver.atlas.cells import Cell, symbolic_start
+from solver.atlas.cells import Cell, Runner, chain_runner
 from solver.atlas.forms import Degenerate, RunBudget
 from solver.atlas.polygon import line_through
 from solver.atlas.region import SegmentRegion
@@ -44,7 +44,8 @@ class EdgePiece:
     q: Point
     outcome: Outcome
     bounces: int
-    itinerary: tuple[tuple[int, str], ...]
+    itinerary: tuple[Any, ...]
+    opening: str | None = None      # a network's opening reached
 
 
 @dataclass(frozen=True)
@@ -62,7 +63,7 @@ class Edge:
 @dataclass(frozen=True)
 class Vertex:
     point: Point
-    decision: Decision
+    decision: Decision              # a NetworkDecision in a network's atlas
 
 
 @dataclass(frozen=True)
@@ -94,8 +95,18 @@ def _outside(pt: Point) -> bool:
     return pt[0] <= 0 or pt[0] >= 1
 
 
-def skeleton(chain: Chain, heading: str, cells: Iterable[Cell], *, run_budget: int) -> Skeleton:
-    """Elementary edges with their one-parameter partitions, and all vertices decided."""
+def skeleton(chain: Chain | None, heading: str, cells: Iterable[Cell], *, run_budget: int,
+             runner: Runner | None = None,
+             decide: Callable[[Point], Decision] | None = None) -> Skeleton:
+    """Elementary edges with their one-parameter partitions, and all vertices decided.
+
+    ``runner`` and ``decide`` replace the chain's symbolic and concrete runs (a network's,
+    with ``chain`` None).
+    """
+    go = runner if runner is not None else chain_runner(chain, heading)  # type: ignore[arg-type]
+    if decide is None:
+        def decide(pt: Point) -> Decision:
+            return decide_at(chain, heading, pt)  # type: ignore[arg-type]
     per_line: dict[Line, list[tuple[Any, Any, int]]] = {}
     for cell in cells:
         n = len(cell.polygon)
@@ -122,12 +133,11 @@ def skeleton(chain: Chain, heading: str, cells: Iterable[Cell], *, run_budget: i
             p, q = _point(line, ts[j]), _point(line, ts[j + 1])
             points.add(p)
             points.add(q)
-            pieces, inner, r = _along(chain, heading, p, q, run_budget)
+            pieces, inner, r = _along(go, p, q, run_budget)
             runs += r
             points |= inner
             edges.append(Edge(len(edges), line, p, q, tuple(sorted(ids)), pieces))
-    vertices = tuple(Vertex(pt, decide_at(chain, heading, pt))
-                     for pt in sorted(points) if not _outside(pt))
+    vertices = tuple(Vertex(pt, decide(pt)) for pt in sorted(points) if not _outside(pt))
     return Skeleton(tuple(edges), vertices, runs)
 
 
@@ -141,7 +151,7 @@ def decide_at(chain: Chain, heading: str, pt: Point) -> Decision:
     return run(chain, EntranceStart(y0, 1 / u, heading))
 
 
-def _along(chain: Chain, heading: str, p: Point, q: Point, run_budget: int
+def _along(go: Runner, p: Point, q: Point, run_budget: int
            ) -> tuple[tuple[EdgePiece, ...], set[Point], int]:
     """The one-parameter partition of the open segment ``p -> q`` (module docstring)."""
     def at(t: Any) -> Point:
@@ -157,7 +167,7 @@ def _along(chain: Chain, heading: str, p: Point, q: Point, run_budget: int
         region = SegmentRegion(p, q, t, lo, hi, run_budget)
         runs += 1
         try:
-            d = run(chain, symbolic_start(region, heading))
+            d = go(region)
         except Degenerate:
             inner.add(at(t))
             gaps += [(lo, t), (t, hi)]
@@ -166,7 +176,8 @@ def _along(chain: Chain, heading: str, p: Point, q: Point, run_budget: int
             pieces.append((lo, EdgePiece(at(lo), at(hi), Outcome.UNDECIDED, 0, ())))
             continue
         pieces.append((region.lo, EdgePiece(at(region.lo), at(region.hi), d.outcome,
-                                            d.bounces, tuple(d.itinerary))))
+                                            d.bounces, tuple(d.itinerary),
+                                            getattr(d, "opening", None))))
         for end, gap in ((region.lo, (lo, region.lo)), (region.hi, (region.hi, hi))):
             if gap[0] < gap[1]:
                 inner.add(at(end))

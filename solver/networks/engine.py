@@ -59,6 +59,7 @@ from typing import NamedTuple
 
 from gmpy2 import mpq
 
+from solver.atlas.forms import Form
 from solver.engine import FreeStart, Outcome
 from solver.engine.unfold import fold
 from solver.errors import EngineInvariant, InvalidStart
@@ -188,7 +189,9 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
         if proof is not None:
             return NetworkDecision(Outcome.TRAPPED, 0, None, None, 0, (c + 1,), proof=proof,
                                    trace=() if trace_cap is not None else None)
-    symbolic = isinstance(start, OpeningStart) and type(start.offset) is Affine
+    # a symbolic offset: an Affine (solver.networks.partition) or, with the slope too,
+    # a Form in (offset, s) (solver.networks.atlas)
+    symbolic = isinstance(start, OpeningStart) and type(start.offset) in (Affine, Form)
     is_corner = (partial(_symbolic_corner, net.corners, *net.corner_lines) if symbolic
                  else partial(_is_corner, net.corners))
     walk = _Walk(itinerary=[c + 1], trace_cap=trace_cap)
@@ -199,11 +202,11 @@ def run_network(net: Network, start: OpeningStart | FreeStart, *,
     if isinstance(start, FreeStart):
         seen = {}
     elif rational:
-        # a symbolic offset (solver.networks.partition) takes the branches of its
-        # representative, so the representative's bound holds for its run
-        offset = start.offset.v if symbolic else start.offset  # type: ignore[union-attr]
+        # a symbolic start takes the branches of its representative, so the
+        # representative's bound holds for its run
+        offset = _representative(start.offset)
         dens = [int(offset.denominator)]  # type: ignore[union-attr]
-        guard = event_bound(net, cells, a, *dens)  # type: ignore[arg-type]
+        guard = event_bound(net, cells, _representative(a), *dens)  # type: ignore[arg-type]
 
     def finish(outcome: Outcome, px: Number, py: Number, name: str | None = None,
                signs: tuple[int, int] | None = None) -> NetworkDecision:
@@ -489,7 +492,9 @@ def _symbolic_corner(corners: frozenset[tuple[mpq, mpq]],
     which compares it with its two neighbours: :class:`~solver.symbolic.Validity` keeps
     each comparison strict on the whole interval (an equality at the representative
     raises :class:`~solver.symbolic.Degenerate`), so no offset of the interval meets a
-    corner there.
+    corner there.  The atlas's numbers (:mod:`solver.networks.atlas`) do the same over a
+    polygon; over a segment of its skeleton a comparison may be an equality all along
+    it, and then the point is a corner on the whole segment.
     """
     fx, vx = _fixed(x)
     fy, vy = _fixed(y)
@@ -497,20 +502,36 @@ def _symbolic_corner(corners: frozenset[tuple[mpq, mpq]],
         return _is_corner(corners, vx, vy)
     if not (fx or fy):
         raise EngineInvariant("an event point moves in both coordinates")
-    if fy:
-        bisect_right(rows.get(vy, ()) if vy is not None else (), x)  # type: ignore[arg-type]
-    else:
-        bisect_right(columns.get(vx, ()) if vx is not None else (), y)  # type: ignore[arg-type]
-    return False
+    line: Sequence[mpq] = ((rows.get(vy, ()) if vy is not None else ()) if fy
+                           else (columns.get(vx, ()) if vx is not None else ()))
+    moving = x if fy else y
+    k = bisect_right(line, moving)  # type: ignore[arg-type]
+    # on a segment of the atlas's skeleton a form may vanish all along it (sign 0): the
+    # point then sits on the corner for the whole segment
+    return k > 0 and bool(moving == line[k - 1])
 
 
-def _fixed(c: Number | Affine) -> tuple[bool, Number | None]:
-    """Whether ``c`` is constant over the interval, and then its rational value (None
-    for an irrational one: no corner has it)."""
+def _representative(v: object) -> Number:
+    """The value of a symbolic number at its representative (a number is itself)."""
+    if type(v) is Affine:
+        return v.v  # type: ignore[no-any-return]
+    if type(v) is Form:
+        return v.r.value(v)  # type: ignore[no-any-return]
+    return v  # type: ignore[return-value]
+
+
+def _fixed(c: Number | Affine | Form) -> tuple[bool, Number | None]:
+    """Whether ``c`` is constant over the interval (or the atlas's polygon), and then its
+    rational value (None for an irrational one: no corner has it)."""
     if type(c) is Affine:
         if c.b:
             return False, None
         c = c.v
+    elif type(c) is Form:
+        k = c.constant()
+        if k is None:
+            return False, None
+        c = k
     if isinstance(c, Algebraic):
         return True, as_rational(c)
     return True, c
@@ -549,7 +570,8 @@ def _initial_state(net: Network, cells: Sequence[Cell], start: OpeningStart | Fr
         x, y = start.point
         vx, vy = start.velocity
     sx, sy = (1 if vx > 0 else -1), (1 if vy > 0 else -1)  # type: ignore[operator]
-    a = abs(vx) / abs(vy)  # type: ignore[arg-type,operator]
+    # |vx| / |vy|, without abs (a Form has none)
+    a = (sx * vx) / (sy * vy)  # type: ignore[operator]
     candidates: Sequence[int] = range(len(cells))
     if isinstance(start, OpeningStart):
         candidates = net.opening_cells.get(start.opening, ())
