@@ -100,7 +100,7 @@ class NetworkAtlas:
 
 
 def _end(x: object, field: str) -> mpq:
-    if isinstance(x, bool) or not isinstance(x, (str, int)) and type(x) is not type(mpq(0)):
+    if isinstance(x, bool) or (not isinstance(x, (str, int)) and type(x) is not type(mpq(0))):
         raise InvalidInput(f"must be a rational number such as '3/2' (got {x!r})", field=field)
     if type(x) is type(mpq(0)):
         return x  # type: ignore[return-value]

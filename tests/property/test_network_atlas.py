@@ -53,7 +53,8 @@ def _check(at, rng: random.Random, *, reference: int = 1) -> tuple[int, int]:
     table = Table(net.rectangles, [(o.name, o.a, o.b) for o in net.openings])
     engine = ref = 0
     for c in at.cells:
-        assert c.area > 0 and c.outcome.value in ("exit", "returned")
+        assert c.area > 0
+        assert c.outcome.value in ("exit", "returned")
         for j in range(3):
             tau, u = interior_point(c.polygon, rng)
             start = OpeningStart(name, at.size * tau, 1 / u, heading)
@@ -105,9 +106,11 @@ def test_random_networks_agree_with_the_engine_and_reference(batch):
         e, r = _check(at, rng)
         points[0] += e
         points[1] += r
-    assert len(kinds) == min(len(KINDS), NETWORKS // 4) and complete >= NETWORKS // 8
+    assert len(kinds) == min(len(KINDS), NETWORKS // 4)
+    assert complete >= NETWORKS // 8
     assert {o for o, _ in outcomes} >= {"exit", "corner"}
-    assert points[0] > 10 * (NETWORKS // 4) and points[1] > 0
+    assert points[0] > 10 * (NETWORKS // 4)
+    assert points[1] > 0
 
 
 def _chain(rng: random.Random) -> Chain:
