@@ -29,7 +29,8 @@ _DECIDES = {("POST", p) for p in ("/v1/decide", "/v1/decide:batch", "/v1/network
                                   "/v1/network/decide:batch")}
 _QUERIES = {("POST", p) for p in ("/v1/partition", "/v1/prove", "/v1/orbits", "/v1/render",
                                   "/v1/atlas", "/v1/guarantee", "/v1/network/partition",
-                                  "/v1/network/orbits", "/v1/network/render")}
+                                  "/v1/network/orbits", "/v1/network/render",
+                                  "/v1/network/atlas", "/v1/network/prove")}
 
 
 def _too_many_response(what: str, variable: str) -> dict[int | str, dict[str, Any]]:

@@ -33,19 +33,24 @@ from service.models import (
     _number,
 )
 from solver.networks.model import MAX_OPENINGS, MAX_RECTANGLES
-from solver.query import MAX_ORBIT_RUNS, MAX_PERIOD
+from solver.query import MAX_ATLAS_CELLS, MAX_ORBIT_RUNS, MAX_PERIOD
 
 __all__ = [
+    "NETWORK_ATLAS_EXAMPLE",
     "NETWORK_EXAMPLE",
     "NETWORK_ORBITS_EXAMPLE",
     "NETWORK_PARTITION_EXAMPLE",
+    "NETWORK_PROVE_EXAMPLE",
     "RING_EXAMPLE",
     "NetworkAnswer",
+    "NetworkAtlasAnswer",
+    "NetworkAtlasRequest",
     "NetworkBatchAnswer",
     "NetworkHeightsSpecIn",
     "NetworkJobRequest",
     "NetworkOrbitsRequest",
     "NetworkPartitionAnswer",
+    "NetworkProveRequest",
     "NetworkSpecIn",
 ]
 
@@ -451,3 +456,84 @@ class NetworkOrbitsJob(NetworkOrbitsRequest):
 
 NetworkJobRequest = Annotated[Union[NetworkPartitionJob, NetworkDecideJob, NetworkOrbitsJob],
                               Field(discriminator="kind")]
+
+
+NETWORK_ATLAS_EXAMPLE: dict[str, Any] = {
+    "spec": {"network": {"t_junction": {"bar": "5", "stem": "3"}},
+             "start": {"opening": "west", "heading": "up"}},
+    "slopes": ["1/2", "2"]}
+NETWORK_PROVE_EXAMPLE: dict[str, Any] = {
+    "spec": NETWORK_ATLAS_EXAMPLE["spec"], "slope_range": ["1/2", "2"],
+    "quantifier": "for-all", "outcomes": ["exit", "corner"]}
+
+RationalPair = Annotated[list[RationalSlope], Field(min_length=2, max_length=2)]
+
+
+class OpeningHeadingIn(BaseModel):
+    """A start on an opening with a heading only: every offset and every slope of a range."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    opening: Name
+    heading: Heading = "up"
+
+
+class NetworkRangeSpecIn(BaseModel):
+    """A network and an opening with a heading (an atlas, or a proof over a slope range)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    network: NetworkIn
+    start: OpeningHeadingIn
+
+
+class NetworkAtlasRequest(BaseModel):
+    """The atlas of one opening over a rational slope range (docs/networks.md, "The
+    atlas"); ``budget`` caps the cells."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [NETWORK_ATLAS_EXAMPLE]})
+
+    spec: NetworkRangeSpecIn
+    slopes: RationalPair | str = Field(description="[A, B] (or 'A:B'), rational, 0 < A < B")
+    budget: int | None = Field(default=None, ge=1, le=MAX_ATLAS_CELLS,
+                               description="the most cells (default 20000)")
+
+
+class NetworkProveRequest(BaseModel):
+    """For all / some offsets of an opening (and slopes of ``slope_range``): outcome in S.
+
+    ``outcomes`` lists outcome words and opening names (reaching that opening); at one
+    slope the start has ``slope`` (the exact partition decides it), over a range only
+    ``opening`` and ``heading`` (the network atlas, ``budget`` its cells).  Z3 encodes
+    chains only: ``method`` may only be ``atlas``."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={
+        "examples": [NETWORK_PROVE_EXAMPLE]})
+
+    spec: NetworkHeightsSpecIn | NetworkRangeSpecIn
+    quantifier: Literal["for-all", "exists"]
+    outcomes: list[Name] = Field(min_length=1, max_length=MAX_OPENINGS + 3)
+    slope_range: RationalPair | None = None
+    method: Literal["atlas"] | None = None
+    budget: int | None = Field(default=None, ge=1, le=MAX_ATLAS_CELLS,
+                               description="with slope_range: the atlas's most cells")
+
+
+class NetworkAtlasAnswer(BaseModel):
+    """Cells (convex polygons in ``(offset, u)``, ``u = 1/s``, each with one outcome and
+    opening reached), edges and vertices; exact areas by outcome and by opening."""
+
+    model_config = ConfigDict(extra="allow")
+
+    opening: str
+    size: str
+    slopes: list[str]
+    area: dict[str, str] = Field(description="exact area by outcome, and the total")
+    area_by_opening: dict[str, str]
+    complete: bool
+    cells: list[dict[str, Any]]
+    edges: list[dict[str, Any]]
+    vertices: list[dict[str, Any]]
+    undecided: list[dict[str, Any]]
+    runs: int

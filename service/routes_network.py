@@ -23,6 +23,11 @@ computed in a worker within the synchronous wall clock and cached, as ``/v1/part
 ``network_orbits``, :mod:`solver.networks.orbits`), in a worker within the synchronous
 wall clock, as ``/v1/orbits``.
 
+``POST /v1/network/atlas`` (kind ``network_atlas``, :mod:`solver.networks.atlas`) and
+``POST /v1/network/prove`` (kind ``network_prove``, :mod:`solver.networks.prove`) answer
+as ``pipechain atlas`` and ``pipechain prove`` do on a network spec, in a worker within the
+synchronous wall clock, cached.
+
 ``POST /v1/network/jobs`` stores and queues a network partition or decision as a job
 (``{"kind": "partition" | "decide", "spec", "budget", "trace"}``), or an orbit search
 (``{"kind": "orbits"}`` with the body of ``/v1/network/orbits``); it is then read,
@@ -47,16 +52,21 @@ from service.inline import InlineOverrun
 from service.limits import E429_DECIDES, E429_QUERIES
 from service.models import MAX_BATCH
 from service.models_network import (
+    NETWORK_ATLAS_EXAMPLE,
     NETWORK_EXAMPLE,
     NETWORK_ORBITS_EXAMPLE,
     NETWORK_PARTITION_EXAMPLE,
+    NETWORK_PROVE_EXAMPLE,
     RING_EXAMPLE,
     NetworkAnswer,
+    NetworkAtlasAnswer,
+    NetworkAtlasRequest,
     NetworkBatchAnswer,
     NetworkHeightsSpecIn,
     NetworkJobRequest,
     NetworkOrbitsRequest,
     NetworkPartitionAnswer,
+    NetworkProveRequest,
     NetworkSpecIn,
 )
 from service.routes import (
@@ -76,7 +86,14 @@ from solver.errors import InvalidInput
 from solver.networks.engine import OpeningStart
 from solver.networks.render import RENDER_TRACE
 from solver.numbers.algebraic import Algebraic
-from solver.query import NetworkDecideQuery, NetworkOrbitsQuery, NetworkPartitionQuery
+from solver.numbers.exact import to_text
+from solver.query import (
+    NetworkAtlasQuery,
+    NetworkDecideQuery,
+    NetworkOrbitsQuery,
+    NetworkPartitionQuery,
+    NetworkProveQuery,
+)
 from solver.spec import json_object
 
 __all__ = ["router"]
@@ -205,6 +222,46 @@ def _orbits_task(query: NetworkOrbitsQuery, body: dict[str, Any]) -> WorkerTask:
     the same stored answer)."""
     params: dict[str, Any] = {"period": query.period, "budget": query.runs}
     return WorkerTask("orbits", {"spec": body["spec"], **params}, query.canonical, params)
+
+
+@router.post("/v1/network/atlas", tags=["queries"],
+             summary="The exact cells of (0, L) x [A, B] in (offset, slope) on an opening",
+             responses={200: {"model": NetworkAtlasAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_QUERIES})
+async def network_atlas(
+    req: Annotated[NetworkAtlasRequest, Body(examples=[NETWORK_ATLAS_EXAMPLE])],
+    request: Request, parsed: Annotated[Any, _parsed("network_atlas")],
+) -> JSONResponse:
+    """The same JSON as ``pipechain atlas`` on a network spec: convex cells in
+    ``(offset, u)``, ``u = 1/s``, each with its outcome and opening reached, edges and
+    vertices; exact areas; ``undecided`` regions past the budget.  In a worker within the
+    synchronous wall clock, and cached."""
+    query = parsed[0]
+    assert isinstance(query, NetworkAtlasQuery)
+    params: dict[str, Any] = {"slopes": [to_text(x) for x in query.slopes],
+                              "budget": query.budget}
+    return await _answer(request, WorkerTask("atlas", {"spec": query.canonical, **params},
+                                             query.canonical, params))
+
+
+@router.post("/v1/network/prove", tags=["queries"],
+             summary="For all / some offsets (and slopes) of an opening: outcome in S",
+             responses={200: {"model": ProofAnswer}, **ERROR_RESPONSES, **_E504,
+                        **E429_QUERIES})
+async def network_prove(
+    req: Annotated[NetworkProveRequest, Body(examples=[NETWORK_PROVE_EXAMPLE])],
+    request: Request, parsed: Annotated[Any, _parsed("network_prove")],
+) -> JSONResponse:
+    """The same JSON as ``pipechain prove`` on a network spec: read off the exact
+    partition (one slope) or the network atlas (a slope range), no Z3; ``refuted`` /
+    ``proved`` with a replayed counterexample or witness, or ``unknown`` naming the
+    budget that ran out."""
+    query, body, _ = parsed
+    assert isinstance(query, NetworkProveQuery)
+    params = {k: body[k] for k in ("quantifier", "outcomes", "slope_range", "method", "budget")
+              if isinstance(body, dict) and body.get(k) is not None}
+    return await _answer(request, WorkerTask("prove", {"spec": body["spec"], **params},
+                                             query.canonical, params))
 
 
 _JOB_KINDS = {"partition": ("network_partition", ("budget",)),

@@ -218,6 +218,8 @@ def _query(task: WorkerTask) -> Query:
                            options={"budget": req.get("budget")}, bounds=_bounds())
     if task.kind == "orbits" and is_network_spec(req["spec"]):
         return parse_query(req, kind="network_orbits", bounds=_bounds())
+    if task.kind in ("atlas", "prove") and is_network_spec(req["spec"]):
+        return parse_query(req, kind=f"network_{task.kind}", bounds=_bounds())
     if task.kind in ("decide", "partition"):
         options: dict[str, object] = {k: req[k] for k in ("budget", "trace") if k in req}
         return parse_query(req["spec"], kind=task.kind, options=options, bounds=_bounds())

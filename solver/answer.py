@@ -162,6 +162,19 @@ def answer_json(query: Query) -> dict[str, Any]:
         spec = query.spec
         return network_partition_json(network_partition(
             spec.network, spec.opening, spec.slope, spec.heading, budget=query.events))
+    if isinstance(query, q.NetworkAtlasQuery):
+        from solver.networks.atlas import network_atlas, network_atlas_json
+
+        spec = query.spec
+        return network_atlas_json(network_atlas(spec.network, spec.opening, spec.heading,
+                                                slopes=query.slopes, budget=query.budget))
+    if isinstance(query, q.NetworkProveQuery):
+        from solver.networks.prove import network_prove
+
+        return proof_json(network_prove(
+            query.network, query.opening, query.heading, list(query.outcomes),
+            quantifier=query.quantifier, slope=query.slope, slope_range=query.slope_range,
+            cells=query.cells, budget=query.events))
     if isinstance(query, q.PartitionQuery):
         from solver.certified import partition_answer
 

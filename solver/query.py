@@ -96,7 +96,7 @@ from solver.errors import InvalidChain, InvalidInput, InvalidNumber, InvalidStar
 from solver.geometry import Chain
 from solver.numbers.exact import to_text
 from solver.numbers.parse import parse_rational
-from solver.spec import Spec, json_object, parse_chain, parse_heading, parse_spec
+from solver.spec import Spec, json_object, parse_chain, parse_heading, parse_spec, refuse_network
 
 __all__ = [
     "KINDS",
@@ -110,9 +110,11 @@ __all__ = [
     "DecideQuery",
     "GuaranteeQuery",
     "MapQuery",
+    "NetworkAtlasQuery",
     "NetworkDecideQuery",
     "NetworkOrbitsQuery",
     "NetworkPartitionQuery",
+    "NetworkProveQuery",
     "OrbitsQuery",
     "PartitionQuery",
     "ProveQuery",
@@ -170,6 +172,36 @@ class NetworkOrbitsQuery:
     spec: Any            # a solver.networks.spec.NetworkDirectionSpec
     period: int
     runs: int
+    canonical: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class NetworkAtlasQuery:
+    """The atlas of one opening of a network over a rational slope range
+    (:mod:`solver.networks.atlas`): the spec, the range and the cell budget."""
+
+    spec: Any            # a solver.networks.spec.NetworkRangeSpec
+    slopes: tuple[mpq, mpq]
+    budget: int
+    canonical: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class NetworkProveQuery:
+    """For all / some offsets of an opening (and slopes of ``slope_range``), outcome or
+    opening reached in S (:mod:`solver.networks.prove`): at one slope from the network
+    partition (``events`` its budget per piece), over a range from the network atlas
+    (``cells`` its budget)."""
+
+    network: Any         # a solver.networks.model.Network
+    opening: str
+    heading: str
+    slope: Any           # a Number, or None over a range
+    quantifier: str
+    outcomes: tuple[str, ...]
+    slope_range: tuple[mpq, mpq] | None
+    cells: int
+    events: int
     canonical: dict[str, Any]
 
 
@@ -253,11 +285,12 @@ class SearchQuery:
 
 
 Query = (DecideQuery | NetworkDecideQuery | NetworkPartitionQuery | NetworkOrbitsQuery
-         | PartitionQuery | RenderQuery | MapQuery | ProveQuery | OrbitsQuery | SearchQuery
-         | AtlasQuery | GuaranteeQuery)
+         | NetworkAtlasQuery | NetworkProveQuery | PartitionQuery | RenderQuery | MapQuery
+         | ProveQuery | OrbitsQuery | SearchQuery | AtlasQuery | GuaranteeQuery)
 
-KINDS = ("atlas", "decide", "guarantee", "map", "network", "network_orbits",
-         "network_partition", "orbits", "partition", "prove", "render", "search")
+KINDS = ("atlas", "decide", "guarantee", "map", "network", "network_atlas", "network_orbits",
+         "network_partition", "network_prove", "orbits", "partition", "prove", "render",
+         "search")
 
 _OPTIONS: dict[str, frozenset[str]] = {
     "decide": frozenset({"budget", "trace"}), "partition": frozenset({"budget"}),
@@ -265,6 +298,7 @@ _OPTIONS: dict[str, frozenset[str]] = {
     "orbits": frozenset(), "search": frozenset(), "atlas": frozenset(),
     "guarantee": frozenset(), "network": frozenset({"budget", "trace"}),
     "network_partition": frozenset({"budget"}), "network_orbits": frozenset(),
+    "network_atlas": frozenset(), "network_prove": frozenset(),
 }
 
 
@@ -336,6 +370,81 @@ def _network_orbits(obj: object, options: Mapping[str, object], bounds: Bounds
     return NetworkOrbitsQuery(spec, period, runs, canonical)
 
 
+def _network_range(obj: object, what: str) -> Any:
+    """A network spec whose start is an opening and a heading (fields under ``spec``)."""
+    from solver.networks.spec import parse_network_range_spec
+
+    try:
+        return parse_network_range_spec(obj, what=what)
+    except PipeError as exc:
+        raise exc.at("spec") from None
+
+
+def _network_atlas(obj: object, options: Mapping[str, object], bounds: Bounds
+                   ) -> NetworkAtlasQuery:
+    """``{"spec", "slopes", "budget"}``: a network's atlas over a rational range."""
+    m = json_object(obj, "", {"spec", "slopes", "budget"})
+    spec_obj = _required(m, "spec")
+    value = _required(m, "slopes")
+    slopes = _rational_pair(value.split(":") if isinstance(value, str) else value, "slopes",
+                            "[A, B] of rationals (on the command line A:B)")
+    budget = _cells(m.get("budget"))
+    spec = _network_range(spec_obj, "for an atlas (it is over offsets and slopes)")
+    canonical = {"network": spec.network.as_json(),
+                 "start": {"opening": spec.opening, "heading": spec.heading}}
+    return NetworkAtlasQuery(spec, slopes, budget, canonical)
+
+
+def _network_prove(obj: object, options: Mapping[str, object], bounds: Bounds
+                   ) -> NetworkProveQuery:
+    """A ``prove`` body whose spec is a network (:mod:`solver.networks.prove`).
+
+    Without ``slope_range`` the start is ``{"opening", "slope" | "angle", "heading"}``
+    and the network partition decides it; with it, ``{"opening", "heading"}`` and the
+    network atlas (``budget`` its cells).  Z3 encodes chains only: ``method`` "z3",
+    ``steps`` and ``limits`` are refused, naming the field.
+    """
+    from solver.networks.prove import outcome_set
+    from solver.networks.spec import parse_network_heights_spec
+
+    m = json_object(obj, "", {"spec", "quantifier", "outcomes", "slope_range", "steps",
+                              "limits", "method", "budget"})
+    spec_obj = _required(m, "spec")
+    quantifier = _choices(_required(m, "quantifier"), "quantifier", QUANTIFIERS)
+    given = _required(m, "outcomes")
+    if not (isinstance(given, list) and all(isinstance(v, str) for v in given)):
+        raise InvalidInput("must be a list of outcomes and opening names", field="outcomes")
+    if m.get("method") not in (None, "atlas"):
+        raise InvalidInput("a network is proved by its exact partition or atlas; Z3 encodes "
+                           "chains only (method 'z3' is not available on networks)",
+                           field="method")
+    for name in ("steps", "limits"):
+        if m.get(name) is not None:
+            raise InvalidInput("does not apply to a network (no Z3 query: the exact "
+                               "partition or atlas decides it)", field=name)
+    if m.get("slope_range") is not None:
+        rng = _rational_pair(m["slope_range"], "slope_range", "[A, B] of rationals")
+        spec = _network_range(spec_obj, "when slope_range is given")
+        net, opening, heading, slope = spec.network, spec.opening, spec.heading, None
+        start: dict[str, Any] = {"opening": opening, "heading": heading}
+        cells = _cells(m.get("budget"))
+    else:
+        if m.get("budget") is not None:
+            raise InvalidInput("applies only with slope_range (the atlas's cells)",
+                               field="budget")
+        try:
+            hs = parse_network_heights_spec(spec_obj)
+        except PipeError as exc:
+            raise exc.at("spec") from None
+        net, opening, heading, slope, rng = hs.network, hs.opening, hs.heading, hs.slope, None
+        start = {"opening": opening, "slope": to_text(slope), "heading": heading}
+        cells = _cells(None)
+    outcomes = tuple(sorted(outcome_set(net, given)))
+    canonical = {"network": net.as_json(), "start": start}
+    return NetworkProveQuery(net, opening, heading, slope, quantifier, outcomes, rng, cells,
+                             bounds.crossings(None), canonical)
+
+
 def _over_heights(spec: Spec, what: str) -> Spec:
     """``spec`` must be an entrance start without ``y0`` (a query over all heights)."""
     if isinstance(spec.start, FreeStart):
@@ -366,6 +475,7 @@ def chain_and_heading(obj: object, *, what: str) -> tuple[Chain, str]:
 
     ``what`` ends the message for a start member that must be absent.
     """
+    refuse_network(obj)
     m = json_object(obj, "", {"chain", "start"})
     if "chain" not in m:
         raise InvalidChain("is required", field="chain")
@@ -584,7 +694,8 @@ def _search(obj: object, options: Mapping[str, object], bounds: Bounds) -> Searc
 
 _PARSERS: dict[str, Any] = {
     "decide": _decide, "network": _network, "network_partition": _network_partition,
-    "network_orbits": _network_orbits,
+    "network_orbits": _network_orbits, "network_atlas": _network_atlas,
+    "network_prove": _network_prove,
     "partition": _partition, "render": _render,
     "map": _map, "prove": _prove, "orbits": _orbits, "search": _search, "atlas": _atlas,
     "guarantee": _guarantee,

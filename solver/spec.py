@@ -32,7 +32,7 @@ if TYPE_CHECKING:
     import sympy
 
 __all__ = ["Spec", "chain_key", "json_object", "parse_chain", "parse_heading", "parse_slope",
-           "parse_spec"]
+           "parse_spec", "refuse_network"]
 
 HEADINGS = ("up", "down")
 
@@ -217,19 +217,25 @@ def parse_slope(start: Mapping[str, Any]) -> tuple[sympy.Expr | Number, str]:
     return expr, where
 
 
+def refuse_network(obj: object) -> None:
+    """A network spec given to a chain's query: the error names the network routes."""
+    if isinstance(obj, Mapping) and "network" in obj:
+        raise InvalidInput("a network spec (docs/networks.md) is decided by pipechain decide "
+                           "(POST /v1/network/decide), partitioned by pipechain partition (POST "
+                           "/v1/network/partition), drawn by pipechain render (POST "
+                           "/v1/network/render), searched for trapped orbits by pipechain "
+                           "orbits (POST /v1/network/orbits), mapped by pipechain atlas (POST "
+                           "/v1/network/atlas) and proved by pipechain prove (POST "
+                           "/v1/network/prove); this query takes a chain", field="network")
+
+
 def parse_spec(obj: object, *, need_y0: bool = True, joints: bool = False) -> Spec:
     """Validate a canonical spec (SPEC.md). Raises an :class:`InvalidInput` naming the field.
 
     ``chain.joints`` (docs/joints.md) may list ``"square"`` joints anywhere; circular ones
     only where the caller takes them (``joints=True``: a decision), else it is an error.
     """
-    if isinstance(obj, Mapping) and "network" in obj:
-        raise InvalidInput("a network spec (docs/networks.md) is decided by pipechain decide "
-                           "(POST /v1/network/decide), partitioned by pipechain partition (POST "
-                           "/v1/network/partition), drawn by pipechain render (POST "
-                           "/v1/network/render) and searched for trapped orbits by pipechain "
-                           "orbits (POST /v1/network/orbits); this query takes a chain",
-                           field="network")
+    refuse_network(obj)
     m = json_object(obj, "", {"chain", "start"})
     if "chain" not in m:
         raise InvalidChain("is required", field="chain")

@@ -15,6 +15,7 @@ import click
 
 from cli.io import each
 from cli.params import file_argument
+from solver.errors import InvalidInput
 
 __all__ = ["atlas", "guarantee"]
 
@@ -27,9 +28,17 @@ def _answer(kind: str, slopes: str, budget: int | None) -> Any:
     def answer(obj: object) -> dict[str, Any]:
         from solver.answer import answer_json
         from solver.budgets import Bounds
+        from solver.networks.spec import is_network_spec
         from solver.query import parse_query
 
-        query = parse_query({"spec": obj, "slopes": slopes, "budget": budget}, kind=kind,
+        which = kind
+        if is_network_spec(obj):
+            if kind != "atlas":
+                raise InvalidInput("a guarantee is read off a chain's atlas; for a network, "
+                                   "use pipechain atlas (areas by opening reached)",
+                                   field="network")
+            which = "network_atlas"
+        query = parse_query({"spec": obj, "slopes": slopes, "budget": budget}, kind=which,
                             bounds=Bounds.from_env())
         return answer_json(query)
 
@@ -45,6 +54,8 @@ def atlas(file: str, slopes: str, budget: int | None) -> int:
 
     Coordinates are (y0, u) with u = 1/slope, where every boundary is a straight line;
     areas are exact in dy0 du.  Regions left when the budget runs out are undecided.
+    A network spec (start {"opening", "heading"}) gives the atlas of that opening's
+    offsets, with rational ends (docs/networks.md, "The atlas").
     """
     return each(file, _answer("atlas", slopes, budget))
 

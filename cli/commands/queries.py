@@ -47,15 +47,27 @@ def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range
     """Z3 decides for all / there exists an entry height (one of --for-all, --exists).
 
     A counterexample or witness is replayed in the engine before it is printed.
+
+    A network spec (a ``network`` member, start ``{"opening", "slope", "heading"}``, or
+    ``{"opening", "heading"}`` with --slope-range) is decided without Z3, from the exact
+    partition of the opening's offsets or the network atlas (docs/networks.md, "Proofs");
+    OUTCOMES may also name openings (reaching that opening).
     """
     if (for_all is None) == (exists is None):
         raise click.UsageError("give exactly one of --for-all and --exists")
     rng = None if slope_range is None else [to_text(slope_range.lo), to_text(slope_range.hi)]
-    return answer_each(file, "prove", flags={
-        "quantifier": "for-all" if for_all is not None else "exists",
-        "outcomes": str(for_all if for_all is not None else exists).split(","),
-        "slope_range": rng, "method": method, "steps": steps,
-        "limits": _limits(timeout_ms, rlimit)})
+    claim = {"quantifier": "for-all" if for_all is not None else "exists",
+             "outcomes": str(for_all if for_all is not None else exists).split(","),
+             "slope_range": rng, "method": method, "steps": steps}
+
+    def body(spec: object) -> dict[str, object]:
+        if not is_network_spec(spec):
+            return {**claim, "limits": _limits(timeout_ms, rlimit)}
+        given = {k: v for k, v in _limits(timeout_ms, rlimit).items() if v is not None}
+        return {**claim, **({"limits": given} if given else {})}
+
+    return answer_each(file, lambda spec: "network_prove" if is_network_spec(spec)
+                       else "prove", flags=body)
 
 
 @click.command()

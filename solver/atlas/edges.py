@@ -97,7 +97,7 @@ def _outside(pt: Point) -> bool:
 
 def skeleton(chain: Chain | None, heading: str, cells: Iterable[Cell], *, run_budget: int,
              runner: Runner | None = None,
-             decide: Callable[[Point], Decision] | None = None) -> Skeleton:
+             decide: Callable[[Point], Any] | None = None) -> Skeleton:
     """Elementary edges with their one-parameter partitions, and all vertices decided.
 
     ``runner`` and ``decide`` replace the chain's symbolic and concrete runs (a network's,

@@ -57,7 +57,7 @@ from solver.networks.model import Network
 from solver.numbers.exact import to_text
 from solver.numbers.parse import parse_rational
 
-__all__ = ["NetworkAtlas", "network_atlas"]
+__all__ = ["NetworkAtlas", "network_atlas", "network_atlas_json", "outcome_label"]
 
 
 @dataclass(frozen=True)
@@ -162,3 +162,51 @@ def network_atlas(net: Network, opening: str, heading: str = "up", *,
 def outcome_label(outcome: Outcome, opening: str | None) -> str:
     """``exit:east``, ``returned:west``, ``corner``: an element's outcome with its opening."""
     return outcome.value if opening is None else f"{outcome.value}:{opening}"
+
+
+def network_atlas_json(at: NetworkAtlas) -> dict[str, Any]:
+    """The atlas as JSON, in ``(offset, u)`` (exact strings; floats beside for reading).
+
+    A cell is ``{"id", "outcome", "opening", "label", "bounces", "itinerary", "vertices",
+    "area", "sample"}`` (``itinerary``: the cells of the network visited, 1-based);
+    an edge ``{"id", "from", "to", "cells", "pieces"}``, each piece with its outcome and
+    opening; a vertex ``{"offset", "u", "s", "outcome", "opening", "bounces"}``.
+    ``area`` sums the cells by outcome (and ``undecided``), ``area_by_opening`` by the
+    opening reached; ``total`` is ``L * (1/A - 1/B)``.
+    """
+    def pt(p: tuple[Any, Any]) -> list[str]:
+        q = at.point(p)
+        return [to_text(q[0]), to_text(q[1])]
+
+    cells = [{"id": c.id, "outcome": c.outcome.value, "opening": c.opening,
+              "label": outcome_label(c.outcome, c.opening), "bounces": c.bounces,
+              "itinerary": list(c.itinerary), "vertices": [pt(v) for v in c.polygon],
+              "vertices_float": [[float(x) for x in at.point(v)] for v in c.polygon],
+              "area": to_text(at.area_of(c.polygon)),
+              "sample": {"offset": to_text(at.size * c.sample[0]),
+                         "slope": to_text(1 / c.sample[1])}}
+             for c in at.cells]
+    edges = [{"id": e.id, "from": pt(e.p), "to": pt(e.q), "cells": list(e.cells),
+              "pieces": [{"from": pt(pc.p), "to": pt(pc.q), "outcome": pc.outcome.value,
+                          "opening": pc.opening, "bounces": pc.bounces} for pc in e.pieces]}
+             for e in at.edges]
+    vertices = [{"offset": to_text(at.size * v.point[0]), "u": to_text(v.point[1]),
+                 "s": to_text(1 / v.point[1]), "outcome": v.decision.outcome.value,
+                 "opening": getattr(v.decision, "opening", None), "bounces": v.decision.bounces}
+                for v in at.vertices]
+    return {
+        "network": at.network.as_json(), "opening": at.opening, "heading": at.heading,
+        "size": to_text(at.size), "slopes": [to_text(at.slopes[0]), to_text(at.slopes[1])],
+        "coordinates": "(offset, u) with u = 1/s",
+        "measure": "Lebesgue d(offset) du on (0, L) x [1/B, 1/A]",
+        "area": {"total": to_text(at.total_area),
+                 **{k: to_text(v) for k, v in sorted(at.areas.items())}},
+        "area_float": {k: float(v) for k, v in sorted(at.areas.items())},
+        "area_by_opening": {k: to_text(v) for k, v in sorted(at.by_opening.items())},
+        "complete": at.complete,
+        "cells": cells, "edges": edges, "vertices": vertices,
+        "undecided": [{"vertices": [pt(v) for v in g], "area": to_text(at.area_of(g))}
+                      for g in at.undecided],
+        "budget": at.budget, **({"budget_hit": at.reason} if at.reason else {}),
+        "runs": at.runs,
+    }

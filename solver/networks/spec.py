@@ -42,8 +42,9 @@ from solver.numbers.exact import as_number, from_sympy, is_positive, to_text
 from solver.numbers.parse import parse_algebraic, parse_rational
 from solver.spec import json_object, parse_chain, parse_heading, parse_slope
 
-__all__ = ["NetworkDirectionSpec", "NetworkHeightsSpec", "NetworkSpec", "is_network_spec",
-           "parse_network_direction_spec", "parse_network_heights_spec", "parse_network_spec"]
+__all__ = ["NetworkDirectionSpec", "NetworkHeightsSpec", "NetworkRangeSpec", "NetworkSpec",
+           "is_network_spec", "parse_network_direction_spec", "parse_network_heights_spec",
+           "parse_network_range_spec", "parse_network_spec"]
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,29 @@ def parse_network_heights_spec(obj: object) -> NetworkHeightsSpec:
     name = _opening_name(net, s.get("opening"))
     slope, heading = _direction(s)
     return NetworkHeightsSpec(net, name, slope, heading)
+
+
+@dataclass(frozen=True)
+class NetworkRangeSpec:
+    """A validated network, an opening and a heading: every offset and every slope of a
+    range (an atlas, :mod:`solver.networks.atlas`, or a proof over it)."""
+
+    network: Network
+    opening: str
+    heading: str
+
+
+def parse_network_range_spec(obj: object, *, what: str) -> NetworkRangeSpec:
+    """A network spec whose start is ``{"opening", "heading"?}`` only; ``what`` ends the
+    message for a start member that must be absent."""
+    net, start = _network_and_start(obj)
+    s = json_object(start, "start", {"opening", "offset", "slope", "angle", "heading", "point",
+                                     "velocity"}, null_is_absent=False)
+    for name in ("offset", "slope", "angle", "point", "velocity"):
+        if name in s:
+            raise InvalidStart(f"must be absent {what}", field=f"start.{name}")
+    return NetworkRangeSpec(net, _opening_name(net, s.get("opening")),
+                            parse_heading(s.get("heading", "up"), where="start.heading"))
 
 
 @dataclass(frozen=True)

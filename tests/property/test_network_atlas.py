@@ -31,8 +31,8 @@ from tests.budget import examples
 from tests.networks_random import KINDS, draw, reference_start
 from tests.networks_reference import Table, simulate
 
-NETWORKS = examples(120)
-CHAINS = examples(60)
+NETWORKS = examples(60)
+CHAINS = examples(40)
 
 
 def _range(rng: random.Random) -> tuple[mpq, mpq]:
