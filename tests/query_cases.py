@@ -58,6 +58,8 @@ def _range(start: dict[str, Any], rng: list[str] | None = None, **members: Any
 
 
 ATLAS_SPEC = {"chain": ONE, "start": {"heading": "up"}}
+T_RANGE = {"network": {"t_junction": {"bar": 5, "stem": 2}},
+           "start": {"opening": "west", "heading": "up"}}
 
 
 def _atlas(**members: Any) -> dict[str, Any]:
@@ -358,4 +360,34 @@ CASES: tuple[Case, ...] = (
          {"spec": {"network": {"t_junction": {"bar": 5, "stem": 2}}, "start": {"slope": "1"}},
           "period": 0},
          error=("period", "must be an integer in [1, 64] (got 0)")),
+    # -- network_atlas, network_prove (docs/networks.md "The atlas", "Proofs") -------------
+    Case("good", "network_atlas", {"spec": T_RANGE, "slopes": "1/2:2", "budget": 9},
+         check=lambda q: q.slopes == (mpq(1, 2), mpq(2)) and q.budget == 9
+         and q.spec.opening == "west"),
+    Case("algebraic-end", "network_atlas", {"spec": T_RANGE, "slopes": ["1", "sqrt(2)"]},
+         error=("slopes[1]", "sqrt(2) is not allowed here; a rational number is required "
+                             "(an integer, p/q or an exact decimal)")),
+    Case("offset-given", "network_atlas",
+         {"spec": {**T_RANGE, "start": {"opening": "west", "offset": "1/2"}},
+          "slopes": "1:2"},
+         error=("spec.start.offset", "must be absent for an atlas (it is over offsets and "
+                                     "slopes)")),
+    Case("good-slope", "network_prove",
+         {"spec": {**T_RANGE, "start": {"opening": "west", "slope": "3/2"}},
+          "quantifier": "exists", "outcomes": ["south", "corner"]},
+         check=lambda q: q.slope == mpq(3, 2) and q.outcomes == ("corner", "south")),
+    Case("good-range", "network_prove",
+         {"spec": T_RANGE, "quantifier": "for-all", "outcomes": ["exit"],
+          "slope_range": ["1", "2"], "budget": 7},
+         check=lambda q: q.slope_range == (1, 2) and q.cells == 7),
+    Case("z3", "network_prove",
+         {"spec": T_RANGE, "quantifier": "for-all", "outcomes": ["exit"],
+          "slope_range": ["1", "2"], "method": "z3"},
+         error=("method", "a network is proved by its exact partition or atlas; Z3 encodes "
+                          "chains only (method 'z3' is not available on networks)")),
+    Case("no-such-outcome", "network_prove",
+         {"spec": T_RANGE, "quantifier": "for-all", "outcomes": ["north"],
+          "slope_range": ["1", "2"]},
+         error=("outcomes[0]", "must be one of exit, returned, corner or an opening's name "
+                               "(east, south, west); got 'north'")),
 )

@@ -5,7 +5,8 @@ offsets in ``(0, L)``, at one slope or for every slope of ``[A, B]`` too, the ou
 lies in ``S``.  An entry of ``S`` is an outcome word (``exit``, ``returned``,
 ``corner``), or the name of an opening, which stands for reaching it (``exit`` there,
 or ``returned`` for the start's own opening); an outcome word means that outcome at any
-opening, even in a network with an opening of that name.
+opening, even in a network with an opening of that name (such an opening cannot be
+named in ``S``: a chain's opening ``exit`` is reached exactly by the outcome ``exit``).
 
 No model is involved and no depth is chosen: the verdict is read off an exact
 decomposition in which every start lies in exactly one element with one outcome and
@@ -82,7 +83,8 @@ def outcome_set(net: Network, outcomes: Sequence[str]) -> frozenset[str]:
 
 
 def _in(el: Element, wanted: frozenset[str]) -> bool:
-    return el.outcome.value in wanted or (el.opening is not None and el.opening in wanted)
+    return el.outcome.value in wanted or (el.opening is not None and el.opening in wanted
+                                          and el.opening not in OUTCOMES)
 
 
 def _partition_elements(p: NetworkPartition, slope: Number) -> Iterator[Element]:

@@ -1,0 +1,90 @@
+"""``prove`` on networks (solver/networks/prove.py) against the engine, on random networks.
+
+At one slope and over a slope range, for the set ``F`` of (outcome, opening) pairs met
+by the decomposition: ``for-all`` over every outcome word met is ``proved``; leaving one
+out is ``refuted`` with a counterexample that the concrete engine replays and that lies
+outside the set; ``exists`` of a met opening is ``proved`` with a replayed witness
+reaching it; ``exists`` of an outcome never met is ``refuted``.  The verdict is derived
+from the decomposition the test computes on its own, never hard-coded.
+"""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from gmpy2 import mpq
+
+from solver.networks import OpeningStart, run_network
+from solver.networks.atlas import network_atlas
+from solver.networks.partition import network_partition
+from solver.networks.prove import OUTCOMES, network_prove
+from solver.numbers.parse import parse_rational
+from tests.budget import examples
+from tests.networks_random import KINDS, draw
+
+CASES = examples(30)
+
+
+def _met(net, name, heading, slope, rng_):
+    """The outcome words and openings the decomposition meets (all of its elements)."""
+    if slope is not None:
+        p = network_partition(net, name, slope, heading)
+        pairs = {(iv.outcome.value, iv.opening) for iv in p.intervals}
+        pairs |= {(d.outcome.value, d.opening) for _, d in p.points}
+        return pairs, True
+    at = network_atlas(net, name, heading, slopes=rng_, budget=40, comparisons=50_000)
+    pairs = {(c.outcome.value, c.opening) for c in at.cells}
+    pairs |= {(pc.outcome.value, pc.opening) for e in at.edges for pc in e.pieces}
+    pairs |= {(v.decision.outcome.value, v.decision.opening) for v in at.vertices}
+    return pairs, at.complete and all(o != "undecided" for o, _ in pairs)
+
+
+def _replayed(net, name, heading, ev):
+    d = run_network(net, OpeningStart(name, mpq(parse_rational(ev["offset"], field="offset")),
+                                      mpq(parse_rational(ev["slope"], field="slope")), heading))
+    assert ev["replayed"]
+    assert (d.outcome.value, d.opening, d.bounces) == (ev["outcome"], ev["opening"],
+                                                      ev["bounces"])
+    return d
+
+
+@pytest.mark.parametrize("batch", range(2))
+def test_verdicts_follow_the_decomposition(batch):
+    rng = random.Random(9300 + batch)
+    seen = {"proved": 0, "refuted": 0, "unknown": 0}
+    for n in range(CASES // 2):
+        while True:
+            _, net, _ = draw(rng, KINDS[n % len(KINDS)])
+            if net.openings:
+                break
+        name = rng.choice(net.openings).name
+        heading = rng.choice(("up", "down"))
+        a = mpq(rng.randint(2, 12), 4)
+        slope, rng_ = ((mpq(rng.randint(1, 5), rng.randint(1, 4)), None) if n % 2 else
+                       (None, (a, a + mpq(rng.randint(1, 4), 12))))
+        kw = {"slope": slope, "slope_range": rng_, "cells": 40, "comparisons": 50_000}
+        pairs, complete = _met(net, name, heading, slope, rng_)
+        words = sorted({o for o, _ in pairs} - {"undecided"})
+        r = network_prove(net, name, heading, words, quantifier="for-all", **kw)
+        assert r.verdict.value == ("proved" if complete else "unknown")
+        seen[r.verdict.value] += 1
+        if len(words) > 1:
+            left_out = words[0]
+            r = network_prove(net, name, heading, words[1:], quantifier="for-all", **kw)
+            assert r.verdict.value == "refuted"
+            d = _replayed(net, name, heading, r.counterexample)
+            assert d.outcome.value == left_out
+        # an opening named like an outcome word ("exit") means the outcome (module docstring)
+        reached = sorted({op for _, op in pairs if op is not None and op not in OUTCOMES})
+        if reached:
+            r = network_prove(net, name, heading, [reached[-1]], quantifier="exists", **kw)
+            assert r.verdict.value == "proved"
+            assert _replayed(net, name, heading, r.counterexample).opening == reached[-1]
+        never = [o for o in OUTCOMES if o not in words]
+        if never and complete:
+            r = network_prove(net, name, heading, never, quantifier="exists", **kw)
+            assert r.verdict.value == "refuted", (net.as_json(), name, heading, kw, never,
+                                                  pairs, r.counterexample)
+            assert r.counterexample is None
+    assert seen["proved"] >= CASES // 4
