@@ -3,9 +3,12 @@
 On a T-junction (from its west end and from its stem), a cross, a ring with two ports
 (a hole), a variable-width chain and small chains built as networks (beside the chain
 atlas of the same chain and range: the same areas by outcome when both are complete),
-over a slope range ``[A, B]`` with the default budgets (20,000 cells, 2,000,000
-comparisons per run).  ``same_areas`` compares the network atlas's areas by outcome
-with the chain atlas's (chains only).
+over a slope range ``[A, B]``, with a budget of ``BUDGET`` cells (2,000,000 comparisons
+per run).  Some ranges have infinitely many cells (they accumulate near a slope where
+escape takes unboundedly long, as for chains): those rows stop at the budget
+(``complete`` false) and show the cost of that many cells, whose vertices' rationals
+grow.  ``same_areas`` compares the network atlas's areas by outcome with the chain
+atlas's (chains only; both complete or both stopped at the same budget).
 """
 
 from __future__ import annotations
@@ -25,6 +28,8 @@ from solver.networks.constructors import (
     t_junction,
     variable_width_chain,
 )
+
+BUDGET = 200
 
 
 def _cpu(fn):  # type: ignore[no-untyped-def]
@@ -54,16 +59,18 @@ def _rows() -> list[dict[str, object]]:
     for name, net, opening, slopes, chain in cases:
         for heading in ("up", "down"):
             spent, at = _cpu(lambda net=net, opening=opening, slopes=slopes, heading=heading:
-                             network_atlas(net, opening, heading, slopes=slopes))
+                             network_atlas(net, opening, heading, slopes=slopes,
+                                           budget=BUDGET))
             row: dict[str, object] = {
                 "network": name, "heading": heading, "rectangles": len(net.rectangles),
                 "slopes": f"{slopes[0]}:{slopes[1]}", "cells": len(at.cells),
                 "edges": len(at.edges), "vertices": len(at.vertices), "runs": at.runs,
                 "complete": at.complete, "seconds": spent,
-                "openings": ",".join(sorted(at.by_opening))}
+                "openings": ",".join(sorted(at.by_opening)), "chain_cells": None,
+                "chain_seconds": None, "same_areas": None}
             if chain is not None:
                 chain_s, ca = _cpu(lambda chain=chain, slopes=slopes, heading=heading:
-                                   atlas(chain, heading, slopes=slopes))
+                                   atlas(chain, heading, slopes=slopes, budget=BUDGET))
                 row.update(chain_cells=len(ca.cells), chain_seconds=chain_s,
                            same_areas=ca.areas == at.areas)
             rows.append(row)
