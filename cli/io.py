@@ -107,7 +107,7 @@ def each(path: str, answer: Answer, *, flags: Iterable[str] = ()) -> int:
 def answer_each(path: str, kind: str | Callable[[object], str], *,
                 options: Mapping[str, object] | None = None,
                 flags: Mapping[str, object] | Callable[[object], Mapping[str, object]]
-                | None = None) -> int:
+                | None = None, flag_names: Iterable[str] | None = None) -> int:
     """Answer every spec of ``path`` as a query of ``kind``; the status.
 
     ``kind`` may be a function of the spec (``pipechain decide`` reads a network spec
@@ -116,7 +116,9 @@ def answer_each(path: str, kind: str | Callable[[object], str], *,
     ``options`` are the flags outside the body (``budget``, ``trace``); ``flags`` are the
     members a flag puts in the body beside the spec (``{"spec": spec, **flags}``, for
     prove and orbits), or None when the body is the spec itself; they too may be a
-    function of the spec (``pipechain orbits`` on a network spec).
+    function of the spec (``pipechain orbits`` on a network spec), and then
+    ``flag_names`` lists the members a bad flag names (an error there is raised, not
+    printed on the spec's line).
     """
     from solver.answer import answer_json
     from solver.budgets import Bounds
@@ -130,7 +132,8 @@ def answer_each(path: str, kind: str | Callable[[object], str], *,
         which = kind(spec) if callable(kind) else kind
         return answer_json(parse_query(body, kind=which, options=options, bounds=bounds))
 
-    names = ["budget", "limits", "period"] if callable(flags) else [*(flags or {})]
+    names = ([*flag_names] if flag_names is not None else ["budget", "limits", "period"]
+             if callable(flags) else [*(flags or {})])
     return each(path, answer, flags=[*(options or {}), *names])
 
 

@@ -67,7 +67,7 @@ def prove(file: str, for_all: str | None, exists: str | None, slope_range: Range
         return {**claim, **({"limits": given} if given else {})}
 
     return answer_each(file, lambda spec: "network_prove" if is_network_spec(spec)
-                       else "prove", flags=body)
+                       else "prove", flags=body, flag_names=[*claim, "limits"])
 
 
 @click.command()
