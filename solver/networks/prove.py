@@ -45,7 +45,8 @@ from solver.networks.atlas import NetworkAtlas, network_atlas
 from solver.networks.engine import DEFAULT_BUDGET, OpeningStart, run_network
 from solver.networks.model import Network
 from solver.networks.partition import NetworkPartition, network_partition
-from solver.numbers.exact import Number, to_text
+from solver.numbers.exact import Number, as_number, to_text
+from solver.numbers.simplest import simplest_between
 
 __all__ = ["OUTCOMES", "Element", "network_prove", "outcome_set"]
 
@@ -88,9 +89,13 @@ def _in(el: Element, wanted: frozenset[str]) -> bool:
 
 
 def _partition_elements(p: NetworkPartition, slope: Number) -> Iterator[Element]:
+    """The intervals, each with its simplest rational offset (a start a spec can give, at
+    an irrational slope too), then the points between them (at an irrational slope a
+    point may be irrational: then the evidence's offset is exact text, not a spec's)."""
+    field = getattr(slope, "field", None)
     for j, iv in enumerate(p.intervals):
         yield Element("interval", j, iv.outcome, iv.opening, iv.bounces[0],
-                      (iv.lo + iv.hi) / 2, slope)
+                      as_number(simplest_between(iv.lo, iv.hi), field), slope)
     for j, (t, d) in enumerate(p.points):
         yield Element("point", j, d.outcome, d.opening, d.bounces, t, slope)
 

@@ -69,6 +69,9 @@ def test_the_atlas_is_the_same_on_the_cli_and_over_http(client, cli):
                              "outcomes": ["exit"]}, "refuted"),
     (["--exists", "south"], {"spec": SLOPE_SPEC, "quantifier": "exists",
                              "outcomes": ["south"]}, "proved"),
+    (["--exists", "east"], {"spec": {**SLOPE_SPEC, "start": {
+        "opening": "west", "slope": "sqrt(2)", "heading": "up"}}, "quantifier": "exists",
+        "outcomes": ["east"]}, "proved"),   # a rational witness offset at an irrational slope
     (["--for-all", "exit,corner", "--slope-range", "1/2:2"],
      {"spec": RANGE_SPEC, "quantifier": "for-all", "outcomes": ["exit", "corner"],
       "slope_range": ["1/2", "2"]}, "proved"),
