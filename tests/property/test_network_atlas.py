@@ -33,6 +33,8 @@ from tests.networks_reference import Table, simulate
 
 NETWORKS = examples(60)
 CHAINS = examples(40)
+COMPARED = {"atlases": 0, "complete": 0, "cells": 0, "engine": 0, "reference": 0,
+            "chains_compared": 0}
 
 
 def _range(rng: random.Random) -> tuple[mpq, mpq]:
@@ -106,6 +108,11 @@ def test_random_networks_agree_with_the_engine_and_reference(batch):
         e, r = _check(at, rng)
         points[0] += e
         points[1] += r
+        COMPARED["atlases"] += 1
+        COMPARED["complete"] += at.complete
+        COMPARED["cells"] += len(at.cells)
+        COMPARED["engine"] += e
+        COMPARED["reference"] += r
     assert len(kinds) == min(len(KINDS), NETWORKS // 4)
     assert complete >= NETWORKS // 8
     assert {o for o, _ in outcomes} >= {"exit", "corner"}
@@ -143,6 +150,7 @@ def test_a_chain_as_a_network_has_the_chain_atlas(batch):
             d = run(chain, EntranceStart(y0, 1 / u, heading))
             assert (d.outcome, d.bounces) == (c.outcome, c.bounces)
         compared += 1
+    COMPARED["chains_compared"] += compared
     assert compared >= CHAINS // 4
 
 
@@ -167,3 +175,7 @@ def test_a_t_junction_atlas_is_complete_and_names_its_openings():
     assert set(at.by_opening) >= {"south", "east"}
     assert at.areas["exit"] == sum((v for k, v in at.by_opening.items() if k != "west"),
                                    mpq(0))
+
+
+def teardown_module(_module):
+    print(f"\nnetwork atlas checks: {COMPARED}")
