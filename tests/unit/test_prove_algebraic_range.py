@@ -157,14 +157,18 @@ def test_the_routes_agree_on_random_chains_with_algebraic_ends(wide):
     assert decided >= len(range(examples(40) // 4)) // 2
 
 
-def test_http_takes_algebraic_ends_and_names_a_cubic_one():
+@pytest.mark.processes  # the service's worker pools
+def test_http_takes_algebraic_ends_and_names_a_cubic_one(tmp_path):
     from fastapi.testclient import TestClient
 
     from service.app import create_app
+    from service.config import Settings
 
     body = {"spec": {"chain": CHAIN.as_json(), "start": {"heading": "up"}},
             "quantifier": "for-all", "outcomes": ["exit", "corner"]}
-    with TestClient(create_app()) as client:
+    # its own store (not ./data) and a clock that a loaded machine does not run out of
+    settings = Settings(data_dir=tmp_path, workers=1, decide_workers=1, sync_wall_s=120.0)
+    with TestClient(create_app(settings)) as client:
         r = client.post("/v1/prove", json={**body, "slope_range": ["1", BELOW]})
         assert r.status_code == 200
         assert r.json()["verdict"] == "proved"
