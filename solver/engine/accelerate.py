@@ -892,8 +892,16 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
     here = discs[n][1:]
     for m in reversed(hist.candidates()):
         p = n - m
-        if p > _WINDOW or 2 * p > n + 1:
+        if p > _WINDOW:
             break
+        if not free and xs[m] == x and discs[m][1:] == here and discs[m][0] != discs[n][0]:
+            moved = _moved_at(walk.chain, hist, m, n, breaks)
+            if moved is not None:
+                if stats is not None:
+                    stats["moved"] = stats.get("moved", 0) + 1
+                return moved
+        if 2 * p > n + 1:
+            continue
         # _pattern_at's first tests, inline (most candidates fail them): the state a
         # period earlier has the same discrete part and the free coordinate the same step
         a = m - p
@@ -1076,6 +1084,52 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
                        sum(hist.crossings[b + 1:n + 1]), d2, delta, shift, vals,
                        (lo - ib, hi - ib), x2)
     return pattern, before, guess, room
+
+
+def _moved_at(chain: Chain, hist: _History, m: int, n: int,
+              cache: dict[int, tuple[int, ...]]) -> tuple[_Pattern, int, Any] | None:
+    """The events ``m+1..n`` as a pattern moved along the chain with the state itself,
+    and how many repetitions of it the chain's periodicity allows.
+
+    The argument: the history's events ``m+1..n`` took the engine from a crossing state
+    to the same state ``shift`` segments further on (the same discrete part up to the
+    segment, the same free coordinate: ``delta = 0``).  The engine from a crossing state
+    reads that state and the geometry of the segments it visits (module docstring,
+    :func:`_periodic_room`).  Where the segments the repetitions visit are alike, shifted
+    (``R`` repetitions by :func:`_periodic_room`), repetition ``t`` starts in the state
+    of repetition ``t - 1`` moved by ``shift`` over alike segments, so it makes the same
+    steps (and the same inner jumps: they stand for the engine's own steps) and ends in
+    its end state moved by ``shift``: by induction every repetition ``0..R-1`` has the
+    events' records.  One observed repetition suffices and no probe is needed: a
+    translation by ``delta != 0`` needs two points for the convexity argument, a
+    move with ``delta = 0`` needs none (the motion is the same motion).
+    """
+    discs, xs = hist.discs, hist.xs
+    ib = discs[m][0]
+    shift = discs[n][0] - ib
+    if _moved_room(chain, shift, min(ib, ib + shift), max(ib, ib + shift), cache) < 1:
+        return None             # the chain does not repeat there (a cheap test first)
+    extents = hist.extents[m + 1:n + 1]
+    lo = min(ib, *(e[0] for e in extents))
+    hi = max(ib, *(e[1] for e in extents))
+    room = _moved_room(chain, shift, lo, hi, cache)
+    if room < 1:
+        return None
+    ops = [op for j in range(m + 1, n + 1) for op in hist.ops[j]]
+    pattern = _Pattern(hist.records[m + 1:n + 1], ops, sum(hist.bounces[m + 1:n + 1]),
+                       sum(hist.crossings[m + 1:n + 1]), discs[n], xs[n] - xs[m], shift, [],
+                       (lo - ib, hi - ib), xs[n])
+    return pattern, room, xs[n]
+
+
+def _moved_room(chain: Chain, shift: int, lo: int, hi: int,
+                cache: dict[int, tuple[int, ...]]) -> int:
+    """How many repetitions after an observed one on segments ``lo..hi`` visit segments
+    alike to those (each moved by ``shift`` from the one before).  Unlike a translation's
+    (:func:`_periodic_room`), the repetition before the observed one plays no part:
+    repetition ``t`` (``1..R``) must be alike to ``t - 1``, which is
+    :func:`_periodic_room` from the segments of repetition 1, plus that one."""
+    return _periodic_room(chain, shift, lo + shift, hi + shift, cache) + 1
 
 
 def _repetitions(walk: _Walk, pattern: _Pattern, guess: int | None, x: Any, cap: int | None,

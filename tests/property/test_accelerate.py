@@ -457,3 +457,41 @@ def test_algebraic_slopes_formerly_undecided_are_decided():
                               budget=100_000, trace_cap=None, stats=stats)
         assert got.outcome is not Outcome.UNDECIDED, text
         assert got.crossings > 100_000 > stats["work"], (text, got.crossings, stats)
+
+
+def test_moved_patterns_are_jumped_after_one_repetition():
+    """A pattern that brings the state back to itself a period further along a periodic
+    chain (``delta = 0``) is jumped after one observed repetition, with no probe, and the
+    answer is the reference's (accelerate.py, ``_moved_at``)."""
+    chain = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right" for j in range(99)],
+                        "end")
+    _got, stats = assert_same(chain, EntranceStart(mpq(1, 3), mpq(1, 1000), "up"))
+    assert stats.get("moved", 0) >= 1
+    assert stats["steps"] < 100         # 130 when a move needed two repetitions and a probe
+
+
+@settings(max_examples=examples(300), deadline=None)
+@given(st.integers(8, 160), st.sampled_from([(2,), (3, 2), (2, 2, 3, 3), (5, 2), (2, 3, 4)]),
+       st.integers(30, 900), st.integers(1, 39), st.sampled_from(["up", "down"]),
+       st.sampled_from(["stair", "zigzag", "left"]), st.integers(0, 200),
+       st.sampled_from([3, 5, 7]), st.booleans())
+def test_moved_jumps_agree(k, pattern, q, y40, heading, kind, defect, defect_len, invert):
+    """Periodic chains of periods 1 to 4 (staircases, zigzags, all-left spirals where they
+    do not cross themselves), a defect anywhere or nowhere: moved jumps stop where the
+    chain stops repeating, and the answer is the step-by-step engine's."""
+    lengths = [mpq(pattern[j % len(pattern)]) for j in range(k)]
+    if defect < k:
+        lengths[defect] = mpq(defect_len)
+    if kind == "stair":
+        turns = ["left" if j % 2 == 0 else "right" for j in range(k - 1)]
+    elif kind == "zigzag":
+        turns = ["left" if j % 4 < 2 else "right" for j in range(k - 1)]
+    else:
+        turns = ["left" if j % 8 < 4 else "right" for j in range(k - 1)]
+    try:
+        chain = Chain.build(lengths, turns, "end")
+    except (ValueError, SelfIntersection):
+        return
+    s = mpq(q) if invert else mpq(1, q)
+    _got, stats = assert_same(chain, EntranceStart(mpq(y40, 40), s, heading))
+    JUMPS["moved"] = JUMPS.get("moved", 0) + stats.get("moved", 0)
