@@ -24,7 +24,9 @@ those of the run timed (``run(..., stats=)``): a rational start's accelerated en
 resumes the scaled walk's first crossings, which are no exact steps; ``rescaled``
 counts the stretches it gave back to that walk.  ``nested`` counts
 the jumps over patterns that themselves hold jumps, ``known`` the jumps over a pattern
-jumped over before, tried at once (``solver/engine/accelerate.py``, "Known patterns").
+jumped over before, tried at once (``solver/engine/accelerate.py``, "Known patterns"),
+``moved`` the jumps over a pattern that brings the state back to itself further along a
+periodic chain, after one repetition ("Moved patterns").
 
 ``python -m bench accelerate`` runs it; ``--reference`` also runs the references that take
 under a minute.
@@ -106,7 +108,8 @@ def _row(name: str, chain: Chain, start: EntranceStart, skip: float | None,
         "bounces": d.bounces, "accelerated_s": acc_s,
         "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
         "nested": stats.get("nested", 0), "known": stats.get("known", 0),
-        "rescaled": stats.get("rescaled", 0), "answer_bytes": _size(d),
+        "moved": stats.get("moved", 0), "rescaled": stats.get("rescaled", 0),
+        "answer_bytes": _size(d),
     }
     if skip is not None and not (full and skip <= 60):
         row.update(reference_s=f"not run, > {skip:g} s", reference_bytes=None, speedup=None,

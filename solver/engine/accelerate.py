@@ -74,7 +74,15 @@ order, and a level whose counts follow each other in a fixed order repeats only 
 often as the next partial quotient of the motion's rotation number.  Slopes whose
 partial quotients are small (``2**(1/3)`` on the k=8000 staircase, chain A at some
 ``1/q``) therefore compress little: that needs induction on the first-return map
-(Rauzy--Zorich), not observed repetitions.
+(Rauzy--Zorich), not observed repetitions.  Measured on chain A at ``1/10**9``: the
+robot crosses segments 0-1 in units (a jump of ``m0`` repetitions, three steps, a jump
+of ``m1``, one step) with ``(m0, m1)`` among ``23809522``, ``23809523`` in a Sturmian
+order, and a stretch of such units lasts about four of them before a boundary: no
+fixed-count pattern of units repeats twice within it, so no observed nesting can apply
+(at ``1/10**6`` the counts are constant and one nested jump takes seven units).  A
+jump over units of varying counts needs the exact domain of each count (the induction's
+intervals), which the probes do not give: :mod:`solver.symbolic`'s validity intervals
+would (not done).
 
 Known patterns.  Finding a pattern from the history costs two observed repetitions
 plus the steps that lead into it, at every boundary of the motion.  But the motion comes
@@ -95,9 +103,19 @@ structure, not the size of ``q``: it is periodic in ``e`` with period 6 (10^3 an
 take the same exact steps, and the same time per step within the machine's noise: the
 big integers of ``q = 10**9`` cost nothing measurable).
 
-A segment shift with ``delta = 0`` (the same free coordinate two segments further on)
-is allowed: each repetition is the same motion over alike segments, so the chain's
-periodicity alone bounds it.  Without a shift ``delta = 0`` would be a cycle.
+Moved patterns.  A segment shift with ``delta = 0`` (the same crossing state two
+segments further on) is a *move*, not a translation, and needs neither the convexity
+argument nor a probe: the engine from a crossing state reads only that state and the
+segments it visits, so where those are alike, shifted, the repetition after an observed
+one starts in the same state over the same geometry and makes the same steps (and the
+same inner jumps, which stand for the engine's own steps); by induction so does every
+later one, as far as the chain's periodicity goes (:func:`_moved_room`).  So a move is
+jumped after *one* observed repetition (:func:`_moved_at`), where a translation needs
+two and a probe.  Along the periodic staircase of the issue (k=100, slope 1/1000) the
+motion settles after two segments into a 17-event pattern of jumps that climbs two
+segments with ``delta = 0``: one repetition observed, then one exact step to the top
+(130 exact steps before, 68 now; the zigzag k=1000 at 1/10^6 the same).  Without a
+shift ``delta = 0`` would be a cycle.
 
 Back-off.  Recording a step costs about twice a plain step.  Where jumps do not pay
 (fewer than ``_PAYS`` crossings per exact step over ``_WINDOW_STEPS`` recorded steps:
@@ -583,7 +601,8 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over.
 
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
-    ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps),
+    ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps,
+    ``moved`` over moved patterns: "Moved patterns"),
     the ``work`` that the budget counts (live steps, jumps and learnt-map steps) and
     the stretches given back to the scaled walk (``rescaled``: :class:`_Rescale`).
 
