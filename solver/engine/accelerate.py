@@ -98,10 +98,17 @@ already) and the probe of the guessed last repetition show, by the convexity
 argument of the jump, that every repetition between has the pattern's record and is
 moved by its ``delta`` (:func:`_known_jump`).  Where the guess is fewer than
 ``_KNOWN_MIN`` repetitions the try is not made (two replays would cost what stepping
-costs).  The step count along chain A depends on ``q = 10**e`` only through the motion's
-structure, not the size of ``q``: it is periodic in ``e`` with period 6 (10^3 and 10^9
-take the same exact steps, and the same time per step within the machine's noise: the
-big integers of ``q = 10**9`` cost nothing measurable).
+costs).  The replay of repetition 0 is skipped too where the start lies between two
+starts already shown to lie in the pattern's set ``I`` at that very discrete part
+(segment included): every jump there showed its repetitions ``0..T`` (and, found from
+the history, ``-2, -1``) in ``I``, so by convexity the interval they span lies in ``I``
+(:meth:`_Known.prove`, :meth:`_Known.proved`).  On chain A at ``1/10**9`` the robot
+starts 54 of its 61 known jumps inside such an interval: 467 exact steps before, 359 now.
+
+The step count along chain A depends on ``q = 10**e`` only through the motion's
+structure, not the size of ``q``: it is periodic in ``e`` with period 6 from 10^4 on
+(10^4 and 10^10 take the same exact steps, and the same time per step within the
+machine's noise: the big integers of ``q = 10**10`` cost nothing measurable).
 
 Moved patterns.  A segment shift with ``delta = 0`` (the same crossing state two
 segments further on) is a *move*, not a translation, and needs neither the convexity
@@ -940,6 +947,8 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
             return None
         if known is not None and not pattern.shift:
             known.register(pattern, before, hist.records[a])
+            # repetitions -2 .. reps - 1 start in I (the history's two and the jump's)
+            known.prove(pattern, x - 2 * pattern.delta, x + (reps - 1) * pattern.delta)
         return pattern, reps, x
     return None
 
@@ -962,12 +971,15 @@ class _Known:
     """
 
     _PER_KEY = 4        # patterns kept per key (the most recent ones)
+    _PROVEN_MAX = 4096  # proved intervals kept (a bound on memory; any may be dropped)
 
     def __init__(self, chain: Chain) -> None:
         self.chain = chain
         self.by: dict[tuple[Any, ...], list[tuple[_Pattern, list[Any], tuple[int, int], Any]]] = {}
         self._ids: dict[object, int] = {}
         self._windows: dict[tuple[tuple[int, int], int], Any] = {}
+        # (pattern key, discrete part with the segment) -> an interval of starts in I
+        self.proven: dict[tuple[Any, Any], tuple[Any, Any]] = {}
 
     def window(self, extent: tuple[int, int], i: int) -> Any:
         got = self._windows.get((extent, i))
@@ -987,6 +999,25 @@ class _Known:
         steps = [v - vb for (v, _), (vb, _) in zip(pattern.vals, before)]
         entries.insert(0, (pattern, steps, extent, wid))
         del entries[self._PER_KEY:]
+
+    def prove(self, pattern: _Pattern, a: Any, b: Any) -> None:
+        """Starts ``a`` and ``b`` of the pattern at its discrete part, and so (convexity)
+        every start between, are known to lie in its set ``I`` (module docstring, "The
+        jump"): kept, joined with an interval they overlap, for :meth:`proved`."""
+        lo, hi = (a, b) if a <= b else (b, a)
+        key = (pattern.key, pattern.disc)
+        old = self.proven.get(key)
+        if old is not None and not (hi < old[0] or old[1] < lo):
+            lo, hi = min(lo, old[0]), max(hi, old[1])
+        elif old is None and len(self.proven) >= self._PROVEN_MAX:
+            self.proven.clear()
+        self.proven[key] = (lo, hi)
+
+    def proved(self, pattern: _Pattern, x: Any) -> bool:
+        """Whether the start ``x`` of the pattern at its discrete part lies in an interval
+        known to lie in its set ``I``: then ``x`` is in ``I`` without a replay."""
+        span = self.proven.get((pattern.key, pattern.disc))
+        return span is not None and span[0] <= x <= span[1]
 
     def find(self, disc: tuple[Any, ...], lead: Any) -> tuple[_Pattern, list[Any]] | None:
         i = disc[0]
@@ -1009,6 +1040,8 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     ends with one repetition already, its start ``x - delta``: :func:`_seen_once`), the probe of the
     guessed last repetition ``T`` gives ``x + T * delta`` in ``I`` with ``F`` moving it by
     ``delta`` too (:meth:`_Pattern.matches` checks the end states of a placed pattern).
+    Where ``x`` lies in an interval of starts proved in ``I`` at this discrete part by
+    earlier jumps (:meth:`_Known.proved`), that replay is not needed: ``x`` is in ``I``.
     So ``[x, x + T * delta]`` lies in ``I``, ``F`` is the translation by ``delta`` there
     (an affine map, two points), and every repetition ``0..T`` has the record ``R`` and
     starts ``delta`` after the one before: the same jump as from the history, with two
@@ -1031,11 +1064,15 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
         return None         # two replays for a few repetitions: stepping costs no more
     here = pattern.placed(d[0])
     here.vals = vals
-    if not _seen_once(hist, here) and not here.matches(walk, x, 0, stats, cache):
+    if known.proved(here, x):
+        if stats is not None:
+            stats["proved"] = stats.get("proved", 0) + 1
+    elif not _seen_once(hist, here) and not here.matches(walk, x, 0, stats, cache):
         return None
     reps = _repetitions(walk, here, guess, x, None, stats, cache)
     if reps <= 0:
         return None
+    known.prove(here, x, x + (reps - 1) * here.delta)
     if stats is not None:
         stats["known"] = stats.get("known", 0) + 1
     return here, reps, x

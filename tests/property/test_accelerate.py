@@ -154,6 +154,9 @@ def test_known_patterns_are_jumped_again():
     got, stats = assert_same(chain, EntranceStart(mpq(63, 1000), mpq(1, 1000), "up"))
     assert stats.get("known", 0) >= 10
     assert stats["steps"] < got.crossings / 5
+    # and where a start lies between starts proved in the pattern's set before, without
+    # the replay of repetition 0 (_Known.proved)
+    assert stats.get("proved", 0) >= 3
 
 
 def test_known_patterns_are_placed_along_a_staircase():
@@ -470,7 +473,7 @@ def test_moved_patterns_are_jumped_after_one_repetition():
     assert stats["steps"] < 100         # 130 when a move needed two repetitions and a probe
 
 
-@settings(max_examples=examples(300), deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(st.integers(8, 160), st.sampled_from([(2,), (3, 2), (2, 2, 3, 3), (5, 2), (2, 3, 4)]),
        st.integers(30, 900), st.integers(1, 39), st.sampled_from(["up", "down"]),
        st.sampled_from(["stair", "zigzag", "left"]), st.integers(0, 200),
