@@ -103,7 +103,8 @@ starts already shown to lie in the pattern's set ``I`` at that very discrete par
 (segment included): every jump there showed its repetitions ``0..T`` (and, found from
 the history, ``-2, -1``) in ``I``, so by convexity the interval they span lies in ``I``
 (:meth:`_Known.prove`, :meth:`_Known.proved`).  On chain A at ``1/10**9`` the robot
-starts 54 of its 61 known jumps inside such an interval: 467 exact steps before, 359 now.
+starts 54 of its 61 known jumps inside such an interval, and where the guessed last
+repetition lies in one too, the probe is skipped as well: 467 exact steps before, 259 now.
 
 The step count along chain A depends on ``q = 10**e`` only through the motion's
 structure, not the size of ``q``: it is periodic in ``e`` with period 6 from 10^4 on
@@ -1041,7 +1042,9 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     guessed last repetition ``T`` gives ``x + T * delta`` in ``I`` with ``F`` moving it by
     ``delta`` too (:meth:`_Pattern.matches` checks the end states of a placed pattern).
     Where ``x`` lies in an interval of starts proved in ``I`` at this discrete part by
-    earlier jumps (:meth:`_Known.proved`), that replay is not needed: ``x`` is in ``I``.
+    earlier jumps (:meth:`_Known.proved`), that replay is not needed: ``x`` is in ``I``;
+    where ``x + T * delta`` does too, neither is the probe (the jump is then ``T + 1``
+    repetitions, all in ``I``: perhaps fewer than fit, never more).
     So ``[x, x + T * delta]`` lies in ``I``, ``F`` is the translation by ``delta`` there
     (an affine map, two points), and every repetition ``0..T`` has the record ``R`` and
     starts ``delta`` after the one before: the same jump as from the history, with two
@@ -1064,12 +1067,16 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
         return None         # two replays for a few repetitions: stepping costs no more
     here = pattern.placed(d[0])
     here.vals = vals
+    reps = 0
     if known.proved(here, x):
         if stats is not None:
             stats["proved"] = stats.get("proved", 0) + 1
+        if guess is not None and known.proved(here, x + (guess - 1) * here.delta):
+            reps = guess        # the last repetition guessed is proved in I too: no probe
     elif not _seen_once(hist, here) and not here.matches(walk, x, 0, stats, cache):
         return None
-    reps = _repetitions(walk, here, guess, x, None, stats, cache)
+    if not reps:
+        reps = _repetitions(walk, here, guess, x, None, stats, cache)
     if reps <= 0:
         return None
     known.prove(here, x, x + (reps - 1) * here.delta)

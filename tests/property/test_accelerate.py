@@ -184,6 +184,21 @@ def test_known_jumps_agree(lengths, turns, q, y1000, heading, invert):
     assert_same(chain, EntranceStart(mpq(y1000, 1000), slope, heading))
 
 
+@settings(max_examples=examples(25), deadline=None)
+@given(st.permutations(CHAIN_A[0]), st.lists(st.sampled_from(["left", "right"]), min_size=4,
+                                            max_size=4),
+       st.integers(2000, 20000), st.integers(1, 999), st.sampled_from(["up", "down"]))
+def test_proved_known_jumps_agree(lengths, turns, q, y1000, heading):
+    """Smaller slopes on the same chains: most known jumps start (and many end) inside
+    intervals proved in their pattern's set by earlier jumps, so they skip the replay of
+    repetition 0 and often the probe (accelerate._known_jump); the answer is the same."""
+    try:
+        chain = Chain.build(list(lengths), turns, "end")
+    except SelfIntersection:
+        return
+    assert_same(chain, EntranceStart(mpq(y1000, 1000), mpq(1, q), heading))
+
+
 def test_long_itinerary_is_run_length():
     chain = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right" for j in range(99)],
                         "end")
