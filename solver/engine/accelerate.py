@@ -133,7 +133,12 @@ records again from an empty history.  Plain steps are the engine's own steps, so
 changes the cost only.  In those quiet stretches an entrance start also learns the maps
 of a few crossings (:mod:`solver.engine.memo`: observed runs with one record bracket an
 interval of starts on which the map is affine), and a start inside a bracket takes one
-exact affine step instead of the engine's steps.
+exact affine step instead of the engine's steps.  The check comes every 32 recorded
+steps (it was 256): on the algebraic cases the learnt maps carry most of the motion,
+and a recording stretch that does not pay is cut sooner.  Exact steps on six k=1000..8000
+cases (2**(1/3) staircase, sqrt(2)/100 and tan(pi/7)/100 zigzags, (1+sqrt(2))/100,
+1/2**(1/3) and tan(pi/7)/100 staircases): 12035 -> 9726, 48060 -> 40976, 10160 -> 10160,
+97883 -> 31853, 2154 -> 1584, 9802 -> 9802; the rational cases are unchanged.
 
 Giving back.  A rational entrance start comes here from the scaled walk
 (:func:`~solver.engine.scaled.walk_scaled`, a crossing for about 2 us against about 25 us
@@ -211,7 +216,7 @@ __all__ = ["FLAT_ITINERARY_MAX", "accelerable", "run_accelerated"]
 
 _WINDOW = 4096                  # the longest pattern (in crossings) looked for
 _CANDIDATES = 6                 # earlier occurrences of a discrete part tried as periods
-_WINDOW_STEPS = 256             # recorded steps between checks that the jumps pay
+_WINDOW_STEPS = 32              # recorded steps between checks that the jumps pay
 _PAYS = 3                       # crossings per exact step below which recording stops
 _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating

@@ -290,7 +290,9 @@ def test_shifted_jumps_on_an_irrational_staircase():
     chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(120)],
                         ["left" if j % 2 == 0 else "right" for j in range(119)], "end")
     _got, stats = assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"))
-    assert stats["jumps"] >= 5
+    # 139 crossings: the back-off's check every 32 recorded steps (accelerate.py,
+    # "Back-off") goes quiet after 4 jumps here (9 with a check every 256)
+    assert stats["jumps"] >= 3
 
 
 def test_nested_jumps_on_staircases():
