@@ -160,7 +160,7 @@ and ``crossings`` reports the true crossing count.  The probes that size a jump 
 exact steps too, ``O(P log T)`` per jump and not counted as work; a safety net stops
 the run if all exact steps (probes with them) reach ``4 * budget + 10_000``, so time
 stays bounded by the budget (on the benchmark's 288 algebraic decisions all exact steps
-are at most 2.15 times the work).  The ``undecided`` answer names what ran out:
+are at most 2.93 times the work, 0 undecided).  The ``undecided`` answer names what ran out:
 ``{"steps": budget}``, or ``{"probe_steps": 4 * budget + 10_000}`` for the safety net
 (never seen in the tests or the benchmarks).
 
