@@ -74,7 +74,15 @@ order, and a level whose counts follow each other in a fixed order repeats only 
 often as the next partial quotient of the motion's rotation number.  Slopes whose
 partial quotients are small (``2**(1/3)`` on the k=8000 staircase, chain A at some
 ``1/q``) therefore compress little: that needs induction on the first-return map
-(Rauzy--Zorich), not observed repetitions.
+(Rauzy--Zorich), not observed repetitions.  Measured on chain A at ``1/10**9``: the
+robot crosses segments 0-1 in units (a jump of ``m0`` repetitions, three steps, a jump
+of ``m1``, one step) with ``(m0, m1)`` among ``23809522``, ``23809523`` in a Sturmian
+order, and a stretch of such units lasts about four of them before a boundary: no
+fixed-count pattern of units repeats twice within it, so no observed nesting can apply
+(at ``1/10**6`` the counts are constant and one nested jump takes seven units).  A
+jump over units of varying counts needs the exact domain of each count (the induction's
+intervals), which the probes do not give: :mod:`solver.symbolic`'s validity intervals
+would (not done).
 
 Known patterns.  Finding a pattern from the history costs two observed repetitions
 plus the steps that lead into it, at every boundary of the motion.  But the motion comes
@@ -90,14 +98,32 @@ already) and the probe of the guessed last repetition show, by the convexity
 argument of the jump, that every repetition between has the pattern's record and is
 moved by its ``delta`` (:func:`_known_jump`).  Where the guess is fewer than
 ``_KNOWN_MIN`` repetitions the try is not made (two replays would cost what stepping
-costs).  The step count along chain A depends on ``q = 10**e`` only through the motion's
-structure, not the size of ``q``: it is periodic in ``e`` with period 6 (10^3 and 10^9
-take the same exact steps, and the same time per step within the machine's noise: the
-big integers of ``q = 10**9`` cost nothing measurable).
+costs).  The replay of repetition 0 is skipped too where the start lies between two
+starts already shown to lie in the pattern's set ``I`` at that very discrete part
+(segment included): every jump there showed its repetitions ``0..T`` (and, found from
+the history, ``-2, -1``) in ``I``, so by convexity the interval they span lies in ``I``
+(:meth:`_Known.prove`, :meth:`_Known.proved`).  On chain A at ``1/10**9`` the robot
+starts 54 of its 61 known jumps inside such an interval, and where the guessed last
+repetition lies in one too, the probe is skipped as well: 467 exact steps before, 259 now.
 
-A segment shift with ``delta = 0`` (the same free coordinate two segments further on)
-is allowed: each repetition is the same motion over alike segments, so the chain's
-periodicity alone bounds it.  Without a shift ``delta = 0`` would be a cycle.
+The step count along chain A depends on ``q = 10**e`` only through the motion's
+structure, not the size of ``q``: it is periodic in ``e`` with period 6 from 10^4 on
+(10^4 and 10^10 take the same exact steps, and the same time per step within the
+machine's noise: the big integers of ``q = 10**10`` cost nothing measurable).
+
+Moved patterns.  A segment shift with ``delta = 0`` (the same crossing state two
+segments further on) is a *move*, not a translation, and needs neither the convexity
+argument nor a probe: the engine from a crossing state reads only that state and the
+segments it visits, so where those are alike, shifted, the repetition after an observed
+one starts in the same state over the same geometry and makes the same steps (and the
+same inner jumps, which stand for the engine's own steps); by induction so does every
+later one, as far as the chain's periodicity goes (:func:`_moved_room`).  So a move is
+jumped after *one* observed repetition (:func:`_moved_at`), where a translation needs
+two and a probe.  Along the periodic staircase of the issue (k=100, slope 1/1000) the
+motion settles after two segments into a 17-event pattern of jumps that climbs two
+segments with ``delta = 0``: one repetition observed, then one exact step to the top
+(130 exact steps before, 68 now; the zigzag k=1000 at 1/10^6 the same).  Without a
+shift ``delta = 0`` would be a cycle.
 
 Back-off.  Recording a step costs about twice a plain step.  Where jumps do not pay
 (fewer than ``_PAYS`` crossings per exact step over ``_WINDOW_STEPS`` recorded steps:
@@ -107,7 +133,12 @@ records again from an empty history.  Plain steps are the engine's own steps, so
 changes the cost only.  In those quiet stretches an entrance start also learns the maps
 of a few crossings (:mod:`solver.engine.memo`: observed runs with one record bracket an
 interval of starts on which the map is affine), and a start inside a bracket takes one
-exact affine step instead of the engine's steps.
+exact affine step instead of the engine's steps.  The check comes every 32 recorded
+steps (it was 256): on the algebraic cases the learnt maps carry most of the motion,
+and a recording stretch that does not pay is cut sooner.  Exact steps on six k=1000..8000
+cases (2**(1/3) staircase, sqrt(2)/100 and tan(pi/7)/100 zigzags, (1+sqrt(2))/100,
+1/2**(1/3) and tan(pi/7)/100 staircases): 12035 -> 9726, 48060 -> 40976, 10160 -> 10160,
+97883 -> 31853, 2154 -> 1584, 9802 -> 9802; the rational cases are unchanged.
 
 Giving back.  A rational entrance start comes here from the scaled walk
 (:func:`~solver.engine.scaled.walk_scaled`, a crossing for about 2 us against about 25 us
@@ -129,7 +160,7 @@ and ``crossings`` reports the true crossing count.  The probes that size a jump 
 exact steps too, ``O(P log T)`` per jump and not counted as work; a safety net stops
 the run if all exact steps (probes with them) reach ``4 * budget + 10_000``, so time
 stays bounded by the budget (on the benchmark's 288 algebraic decisions all exact steps
-are at most 2.15 times the work).  The ``undecided`` answer names what ran out:
+are at most 2.93 times the work, 0 undecided).  The ``undecided`` answer names what ran out:
 ``{"steps": budget}``, or ``{"probe_steps": 4 * budget + 10_000}`` for the safety net
 (never seen in the tests or the benchmarks).
 
@@ -185,7 +216,7 @@ __all__ = ["FLAT_ITINERARY_MAX", "accelerable", "run_accelerated"]
 
 _WINDOW = 4096                  # the longest pattern (in crossings) looked for
 _CANDIDATES = 6                 # earlier occurrences of a discrete part tried as periods
-_WINDOW_STEPS = 256             # recorded steps between checks that the jumps pay
+_WINDOW_STEPS = 32              # recorded steps between checks that the jumps pay
 _PAYS = 3                       # crossings per exact step below which recording stops
 _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
@@ -583,7 +614,8 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over.
 
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
-    ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps),
+    ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps,
+    ``moved`` over moved patterns: "Moved patterns"),
     the ``work`` that the budget counts (live steps, jumps and learnt-map steps) and
     the stretches given back to the scaled walk (``rescaled``: :class:`_Rescale`).
 
@@ -892,8 +924,16 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
     here = discs[n][1:]
     for m in reversed(hist.candidates()):
         p = n - m
-        if p > _WINDOW or 2 * p > n + 1:
+        if p > _WINDOW:
             break
+        if not free and xs[m] == x and discs[m][1:] == here and discs[m][0] != discs[n][0]:
+            moved = _moved_at(walk.chain, hist, m, n, breaks)
+            if moved is not None:
+                if stats is not None:
+                    stats["moved"] = stats.get("moved", 0) + 1
+                return moved
+        if 2 * p > n + 1:
+            continue
         # _pattern_at's first tests, inline (most candidates fail them): the state a
         # period earlier has the same discrete part and the free coordinate the same step
         a = m - p
@@ -913,6 +953,8 @@ def _find_jump(walk: _Walk, hist: _History, free: bool,
             return None
         if known is not None and not pattern.shift:
             known.register(pattern, before, hist.records[a])
+            # repetitions -2 .. reps - 1 start in I (the history's two and the jump's)
+            known.prove(pattern, x - 2 * pattern.delta, x + (reps - 1) * pattern.delta)
         return pattern, reps, x
     return None
 
@@ -935,12 +977,15 @@ class _Known:
     """
 
     _PER_KEY = 4        # patterns kept per key (the most recent ones)
+    _PROVEN_MAX = 4096  # proved intervals kept (a bound on memory; any may be dropped)
 
     def __init__(self, chain: Chain) -> None:
         self.chain = chain
         self.by: dict[tuple[Any, ...], list[tuple[_Pattern, list[Any], tuple[int, int], Any]]] = {}
         self._ids: dict[object, int] = {}
         self._windows: dict[tuple[tuple[int, int], int], Any] = {}
+        # (pattern key, discrete part with the segment) -> an interval of starts in I
+        self.proven: dict[tuple[Any, Any], tuple[Any, Any]] = {}
 
     def window(self, extent: tuple[int, int], i: int) -> Any:
         got = self._windows.get((extent, i))
@@ -960,6 +1005,25 @@ class _Known:
         steps = [v - vb for (v, _), (vb, _) in zip(pattern.vals, before)]
         entries.insert(0, (pattern, steps, extent, wid))
         del entries[self._PER_KEY:]
+
+    def prove(self, pattern: _Pattern, a: Any, b: Any) -> None:
+        """Starts ``a`` and ``b`` of the pattern at its discrete part, and so (convexity)
+        every start between, are known to lie in its set ``I`` (module docstring, "The
+        jump"): kept, joined with an interval they overlap, for :meth:`proved`."""
+        lo, hi = (a, b) if a <= b else (b, a)
+        key = (pattern.key, pattern.disc)
+        old = self.proven.get(key)
+        if old is not None and not (hi < old[0] or old[1] < lo):
+            lo, hi = min(lo, old[0]), max(hi, old[1])
+        elif old is None and len(self.proven) >= self._PROVEN_MAX:
+            self.proven.clear()
+        self.proven[key] = (lo, hi)
+
+    def proved(self, pattern: _Pattern, x: Any) -> bool:
+        """Whether the start ``x`` of the pattern at its discrete part lies in an interval
+        known to lie in its set ``I``: then ``x`` is in ``I`` without a replay."""
+        span = self.proven.get((pattern.key, pattern.disc))
+        return span is not None and span[0] <= x <= span[1]
 
     def find(self, disc: tuple[Any, ...], lead: Any) -> tuple[_Pattern, list[Any]] | None:
         i = disc[0]
@@ -982,6 +1046,10 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
     ends with one repetition already, its start ``x - delta``: :func:`_seen_once`), the probe of the
     guessed last repetition ``T`` gives ``x + T * delta`` in ``I`` with ``F`` moving it by
     ``delta`` too (:meth:`_Pattern.matches` checks the end states of a placed pattern).
+    Where ``x`` lies in an interval of starts proved in ``I`` at this discrete part by
+    earlier jumps (:meth:`_Known.proved`), that replay is not needed: ``x`` is in ``I``;
+    where ``x + T * delta`` does too, neither is the probe (the jump is then ``T + 1``
+    repetitions, all in ``I``: perhaps fewer than fit, never more).
     So ``[x, x + T * delta]`` lies in ``I``, ``F`` is the translation by ``delta`` there
     (an affine map, two points), and every repetition ``0..T`` has the record ``R`` and
     starts ``delta`` after the one before: the same jump as from the history, with two
@@ -1004,11 +1072,19 @@ def _known_jump(walk: _Walk, hist: _History, known: _Known, stats: dict[str, int
         return None         # two replays for a few repetitions: stepping costs no more
     here = pattern.placed(d[0])
     here.vals = vals
-    if not _seen_once(hist, here) and not here.matches(walk, x, 0, stats, cache):
+    reps = 0
+    if known.proved(here, x):
+        if stats is not None:
+            stats["proved"] = stats.get("proved", 0) + 1
+        if guess is not None and known.proved(here, x + (guess - 1) * here.delta):
+            reps = guess        # the last repetition guessed is proved in I too: no probe
+    elif not _seen_once(hist, here) and not here.matches(walk, x, 0, stats, cache):
         return None
-    reps = _repetitions(walk, here, guess, x, None, stats, cache)
+    if not reps:
+        reps = _repetitions(walk, here, guess, x, None, stats, cache)
     if reps <= 0:
         return None
+    known.prove(here, x, x + (reps - 1) * here.delta)
     if stats is not None:
         stats["known"] = stats.get("known", 0) + 1
     return here, reps, x
@@ -1076,6 +1152,52 @@ def _pattern_at(chain: Chain, hist: _History, n: int, p: int, shifts: bool,
                        sum(hist.crossings[b + 1:n + 1]), d2, delta, shift, vals,
                        (lo - ib, hi - ib), x2)
     return pattern, before, guess, room
+
+
+def _moved_at(chain: Chain, hist: _History, m: int, n: int,
+              cache: dict[int, tuple[int, ...]]) -> tuple[_Pattern, int, Any] | None:
+    """The events ``m+1..n`` as a pattern moved along the chain with the state itself,
+    and how many repetitions of it the chain's periodicity allows.
+
+    The argument: the history's events ``m+1..n`` took the engine from a crossing state
+    to the same state ``shift`` segments further on (the same discrete part up to the
+    segment, the same free coordinate: ``delta = 0``).  The engine from a crossing state
+    reads that state and the geometry of the segments it visits (module docstring,
+    :func:`_periodic_room`).  Where the segments the repetitions visit are alike, shifted
+    (``R`` repetitions by :func:`_periodic_room`), repetition ``t`` starts in the state
+    of repetition ``t - 1`` moved by ``shift`` over alike segments, so it makes the same
+    steps (and the same inner jumps: they stand for the engine's own steps) and ends in
+    its end state moved by ``shift``: by induction every repetition ``0..R-1`` has the
+    events' records.  One observed repetition suffices and no probe is needed: a
+    translation by ``delta != 0`` needs two points for the convexity argument, a
+    move with ``delta = 0`` needs none (the motion is the same motion).
+    """
+    discs, xs = hist.discs, hist.xs
+    ib = discs[m][0]
+    shift = discs[n][0] - ib
+    if _moved_room(chain, shift, min(ib, ib + shift), max(ib, ib + shift), cache) < 1:
+        return None             # the chain does not repeat there (a cheap test first)
+    extents = hist.extents[m + 1:n + 1]
+    lo = min(ib, *(e[0] for e in extents))
+    hi = max(ib, *(e[1] for e in extents))
+    room = _moved_room(chain, shift, lo, hi, cache)
+    if room < 1:
+        return None
+    ops = [op for j in range(m + 1, n + 1) for op in hist.ops[j]]
+    pattern = _Pattern(hist.records[m + 1:n + 1], ops, sum(hist.bounces[m + 1:n + 1]),
+                       sum(hist.crossings[m + 1:n + 1]), discs[n], xs[n] - xs[m], shift, [],
+                       (lo - ib, hi - ib), xs[n])
+    return pattern, room, xs[n]
+
+
+def _moved_room(chain: Chain, shift: int, lo: int, hi: int,
+                cache: dict[int, tuple[int, ...]]) -> int:
+    """How many repetitions after an observed one on segments ``lo..hi`` visit segments
+    alike to those (each moved by ``shift`` from the one before).  Unlike a translation's
+    (:func:`_periodic_room`), the repetition before the observed one plays no part:
+    repetition ``t`` (``1..R``) must be alike to ``t - 1``, which is
+    :func:`_periodic_room` from the segments of repetition 1, plus that one."""
+    return _periodic_room(chain, shift, lo + shift, hi + shift, cache) + 1
 
 
 def _repetitions(walk: _Walk, pattern: _Pattern, guess: int | None, x: Any, cap: int | None,

@@ -154,6 +154,9 @@ def test_known_patterns_are_jumped_again():
     got, stats = assert_same(chain, EntranceStart(mpq(63, 1000), mpq(1, 1000), "up"))
     assert stats.get("known", 0) >= 10
     assert stats["steps"] < got.crossings / 5
+    # and where a start lies between starts proved in the pattern's set before, without
+    # the replay of repetition 0 (_Known.proved)
+    assert stats.get("proved", 0) >= 3
 
 
 def test_known_patterns_are_placed_along_a_staircase():
@@ -179,6 +182,21 @@ def test_known_jumps_agree(lengths, turns, q, y1000, heading, invert):
         return
     slope = mpq(q) if invert else mpq(1, q)
     assert_same(chain, EntranceStart(mpq(y1000, 1000), slope, heading))
+
+
+@settings(max_examples=examples(25), deadline=None)
+@given(st.permutations(CHAIN_A[0]), st.lists(st.sampled_from(["left", "right"]), min_size=4,
+                                            max_size=4),
+       st.integers(2000, 20000), st.integers(1, 999), st.sampled_from(["up", "down"]))
+def test_proved_known_jumps_agree(lengths, turns, q, y1000, heading):
+    """Smaller slopes on the same chains: most known jumps start (and many end) inside
+    intervals proved in their pattern's set by earlier jumps, so they skip the replay of
+    repetition 0 and often the probe (accelerate._known_jump); the answer is the same."""
+    try:
+        chain = Chain.build(list(lengths), turns, "end")
+    except SelfIntersection:
+        return
+    assert_same(chain, EntranceStart(mpq(y1000, 1000), mpq(1, q), heading))
 
 
 def test_long_itinerary_is_run_length():
@@ -272,7 +290,9 @@ def test_shifted_jumps_on_an_irrational_staircase():
     chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(120)],
                         ["left" if j % 2 == 0 else "right" for j in range(119)], "end")
     _got, stats = assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"))
-    assert stats["jumps"] >= 5
+    # 139 crossings: the back-off's check every 32 recorded steps (accelerate.py,
+    # "Back-off") goes quiet after 4 jumps here (9 with a check every 256)
+    assert stats["jumps"] >= 3
 
 
 def test_nested_jumps_on_staircases():
@@ -457,3 +477,41 @@ def test_algebraic_slopes_formerly_undecided_are_decided():
                               budget=100_000, trace_cap=None, stats=stats)
         assert got.outcome is not Outcome.UNDECIDED, text
         assert got.crossings > 100_000 > stats["work"], (text, got.crossings, stats)
+
+
+def test_moved_patterns_are_jumped_after_one_repetition():
+    """A pattern that brings the state back to itself a period further along a periodic
+    chain (``delta = 0``) is jumped after one observed repetition, with no probe, and the
+    answer is the reference's (accelerate.py, ``_moved_at``)."""
+    chain = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right" for j in range(99)],
+                        "end")
+    _got, stats = assert_same(chain, EntranceStart(mpq(1, 3), mpq(1, 1000), "up"))
+    assert stats.get("moved", 0) >= 1
+    assert stats["steps"] < 100         # 130 when a move needed two repetitions and a probe
+
+
+@settings(max_examples=examples(100), deadline=None)
+@given(st.integers(8, 160), st.sampled_from([(2,), (3, 2), (2, 2, 3, 3), (5, 2), (2, 3, 4)]),
+       st.integers(30, 900), st.integers(1, 39), st.sampled_from(["up", "down"]),
+       st.sampled_from(["stair", "zigzag", "left"]), st.integers(0, 200),
+       st.sampled_from([3, 5, 7]), st.booleans())
+def test_moved_jumps_agree(k, pattern, q, y40, heading, kind, defect, defect_len, invert):
+    """Periodic chains of periods 1 to 4 (staircases, zigzags, all-left spirals where they
+    do not cross themselves), a defect anywhere or nowhere: moved jumps stop where the
+    chain stops repeating, and the answer is the step-by-step engine's."""
+    lengths = [mpq(pattern[j % len(pattern)]) for j in range(k)]
+    if defect < k:
+        lengths[defect] = mpq(defect_len)
+    if kind == "stair":
+        turns = ["left" if j % 2 == 0 else "right" for j in range(k - 1)]
+    elif kind == "zigzag":
+        turns = ["left" if j % 4 < 2 else "right" for j in range(k - 1)]
+    else:
+        turns = ["left" if j % 8 < 4 else "right" for j in range(k - 1)]
+    try:
+        chain = Chain.build(lengths, turns, "end")
+    except (ValueError, SelfIntersection):
+        return
+    s = mpq(q) if invert else mpq(1, q)
+    _got, stats = assert_same(chain, EntranceStart(mpq(y40, 40), s, heading))
+    JUMPS["moved"] = JUMPS.get("moved", 0) + stats.get("moved", 0)
