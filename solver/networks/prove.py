@@ -27,8 +27,10 @@ intervals are branch classes of the engine: the symbolic run records every branc
 takes, so each element is decided as a whole).  ``exists`` is the dual.  An incomplete
 decomposition (the cell budget, or an irrational slope's event budget) that decides
 nothing against the claim is ``unknown``, naming what ran out.  The certificate is the
-solver's own: no independent checker reads network atlases yet (``bound.certificate``
-says so).
+solver's own: no independent checker reads network atlases or partitions yet
+(``bound.certificate`` says so), so a verdict that rests on the whole decomposition
+(``for-all`` proved, ``exists`` refuted) is given as ``unknown``, with the finding in its
+reason; a replayed counterexample or witness is its own evidence.
 """
 
 from __future__ import annotations
@@ -196,11 +198,12 @@ def network_prove(net: Network, opening: str, heading: str, outcomes: Sequence[s
     if not complete:
         return ProofResult(Verdict.UNKNOWN, f"the decomposition is incomplete: {why}", None,
                            "", info, 0, bound, scope)
+    # A claim over every element rests on the decomposition as a whole: with no
+    # independent checker to read it, it stays below proved (a replayed point above does
+    # not need one: it is its own evidence).
     bound["certificate"] = {"accepted": None, "note": NO_CHECKER}
     n = len(els)
-    if quantifier == "for-all":
-        return ProofResult(Verdict.PROVED, f"each of the {n} elements of the exact "
-                           "decomposition has an outcome in S", None, "", info, 0, bound,
-                           scope)
-    return ProofResult(Verdict.REFUTED, f"none of the {n} elements of the exact "
-                       "decomposition has an outcome in S", None, "", info, 0, bound, scope)
+    what = ("has an outcome in S" if quantifier == "for-all" else "has no outcome in S")
+    return ProofResult(Verdict.UNKNOWN, f"each of the {n} elements of the exact "
+                       f"decomposition {what}, but {NO_CHECKER}: so it is not proved",
+                       None, "", info, 0, bound, scope)

@@ -74,10 +74,10 @@ def test_the_atlas_is_the_same_on_the_cli_and_over_http(client, cli):
         "outcomes": ["east"]}, "proved"),   # a rational witness offset at an irrational slope
     (["--for-all", "exit,corner", "--slope-range", "1/2:2"],
      {"spec": RANGE_SPEC, "quantifier": "for-all", "outcomes": ["exit", "corner"],
-      "slope_range": ["1/2", "2"]}, "proved"),
+      "slope_range": ["1/2", "2"]}, "unknown"),   # every cell: no checker reads it yet
     (["--exists", "returned", "--slope-range", "1/2:2"],
      {"spec": RANGE_SPEC, "quantifier": "exists", "outcomes": ["returned"],
-      "slope_range": ["1/2", "2"]}, "refuted"),
+      "slope_range": ["1/2", "2"]}, "unknown"),
 ])
 def test_proofs_are_the_same_on_the_cli_and_over_http(client, cli, argv, body, verdict):
     status, out = cli(["prove", "-", *argv], body["spec"])

@@ -1,10 +1,11 @@
 """``prove`` on networks (solver/networks/prove.py) against the engine, on random networks.
 
 At one slope and over a slope range, for the set ``F`` of (outcome, opening) pairs met
-by the decomposition: ``for-all`` over every outcome word met is ``proved``; leaving one
-out is ``refuted`` with a counterexample that the concrete engine replays and that lies
+by the decomposition: ``for-all`` over every outcome word met is ``unknown`` with the
+finding in its reason (no independent checker reads network decompositions yet, so it is
+not ``proved``); leaving one out is ``refuted`` with a counterexample that the concrete engine replays and that lies
 outside the set; ``exists`` of a met opening is ``proved`` with a replayed witness
-reaching it; ``exists`` of an outcome never met is ``refuted``.  The verdict is derived
+reaching it; ``exists`` of an outcome never met is ``unknown`` likewise.  The verdict is derived
 from the decomposition the test computes on its own, never hard-coded.
 """
 
@@ -52,7 +53,7 @@ def _replayed(net, name, heading, ev):
 @pytest.mark.parametrize("batch", range(2))
 def test_verdicts_follow_the_decomposition(batch):
     rng = random.Random(9300 + batch)
-    seen = {"proved": 0, "refuted": 0, "unknown": 0}
+    seen = {"complete": 0}
     for n in range(CASES // 2):
         while True:
             _, net, _ = draw(rng, KINDS[n % len(KINDS)])
@@ -67,8 +68,9 @@ def test_verdicts_follow_the_decomposition(batch):
         pairs, complete = _met(net, name, heading, slope, rng_)
         words = sorted({o for o, _ in pairs} - {"undecided"})
         r = network_prove(net, name, heading, words, quantifier="for-all", **kw)
-        assert r.verdict.value == ("proved" if complete else "unknown")
-        seen[r.verdict.value] += 1
+        assert r.verdict.value == "unknown"
+        assert ("not proved" in r.reason) == complete, r.reason
+        seen["complete"] += complete
         if len(words) > 1:
             left_out = words[0]
             r = network_prove(net, name, heading, words[1:], quantifier="for-all", **kw)
@@ -84,7 +86,8 @@ def test_verdicts_follow_the_decomposition(batch):
         never = [o for o in OUTCOMES if o not in words]
         if never and complete:
             r = network_prove(net, name, heading, never, quantifier="exists", **kw)
-            assert r.verdict.value == "refuted", (net.as_json(), name, heading, kw, never,
+            assert r.verdict.value == "unknown", (net.as_json(), name, heading, kw, never,
                                                   pairs, r.counterexample)
+            assert "has no outcome in S" in r.reason
             assert r.counterexample is None
-    assert seen["proved"] >= CASES // 4
+    assert seen["complete"] >= CASES // 4
