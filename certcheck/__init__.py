@@ -30,7 +30,9 @@ and rules, :mod:`certcheck.steps`): they are expanded lazily, within the length 
 entry claims, and replayed step by step as a plain list is.
 
 An atlas certificate (format ``pipechain-atlas-cert/1`` or ``/2``, the cells of a slope
-range) is checked by :func:`certcheck.atlas.check_atlas`.
+range) is checked by :func:`certcheck.atlas.check_atlas`; a network partition's
+(``pipechain-network-cert/1``, one opening's offsets at a rational slope) by
+:func:`certcheck.network.check_network`.
 
 Not supported (``accepted: false``, reason ``unsupported: ...``): slopes of degree >= 3,
 slope expressions outside the grammar, free starts, undecided pieces.
@@ -44,6 +46,7 @@ from fractions import Fraction
 from typing import Any
 
 from certcheck.atlas import ATLAS_FORMATS, check_atlas
+from certcheck.network import NETWORK_FORMAT, check_network
 from certcheck.numbers import Field, Num, parse_rational, sign
 from certcheck.replay import Chain, Domain, Reject, replay
 from certcheck.steps import steps_of
@@ -71,6 +74,9 @@ class Unsupported(Exception):
 
 def check(answer: dict[str, Any]) -> Result:
     """Accept the answer's certificate, or say why not (module docstring)."""
+    cert = answer.get("certificate") if isinstance(answer, dict) else None
+    if isinstance(cert, dict) and cert.get("format") == NETWORK_FORMAT:
+        return Result(*check_network(cert))   # it holds its own network
     try:
         return Result(True, _check(answer))
     except Unsupported as exc:

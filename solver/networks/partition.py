@@ -66,6 +66,12 @@ class NetworkPartition:
     by_opening: dict[str, Number]
     pieces: int
     budget: dict[str, int] | None = None
+    cover: tuple[tuple[Number, Number, NetworkDecision], ...] = ()
+    """The pieces before merging, sorted: each one branch class of the engine (the
+    certificate's cover, :mod:`solver.networks.certificate`, with ``points``' decisions
+    at its ends)."""
+    ends: tuple[tuple[Number, NetworkDecision], ...] = ()
+    """Every point between two pieces before merging, sorted."""
 
 
 def network_partition(net: Network, opening: str, slope: Number, heading: str = "up", *,
@@ -129,7 +135,8 @@ def _maximal(opening: str, size: Number, pieces: list[tuple[Number, Number, Netw
         if iv.opening is not None:
             by_opening[iv.opening] = by_opening.get(iv.opening, zero) + (iv.hi - iv.lo)
     return NetworkPartition(opening, size, tuple(intervals), tuple(kept), measure, by_opening,
-                            len(pieces), budget)
+                            len(pieces), budget, tuple(pieces),
+                            tuple(sorted(points.items(), key=lambda kv: kv[0])))
 
 
 def network_partition_json(p: NetworkPartition) -> dict[str, Any]:

@@ -1,0 +1,379 @@
+"""An independent checker for network partitions (format ``pipechain-network-cert/1``).
+
+``check_network(cert)`` reads the certificate of the partition of one opening's offsets
+``(0, L)`` at one rational slope, and returns ``Result(accepted, reason)``.  Like
+:mod:`certcheck` it imports nothing of the project: the region is rebuilt from the
+certificate's own ``network`` (rectangles and openings, exact rationals), numbers are
+``fractions.Fraction``, and every trajectory is replayed here, with no step read from
+the certificate.
+
+What is checked, and why it suffices for "every offset of the cover has its claimed
+outcome, opening and bounce count":
+
+1. Region.  The coordinates of every rectangle side and opening end cut the plane into a
+   grid; a grid cell is in ``P`` when a rectangle holds it.  A unit grid edge with ``P``
+   on exactly one side is boundary, with that side inward.  A grid point is a *corner*
+   when its four quadrants are neither all in ``P`` nor none nor a straight wall (a pinch
+   is one), and the ends of every opening are corners.  Each opening must be a run of
+   boundary unit edges with one inward side and no corner inside (the model's rule), and
+   no unit edge is in two openings.  Unit edges of one line, contiguous, with one inward
+   side and one label (a wall, or an opening's name) are merged into *pieces*; so a
+   piece's interior holds no corner and its ends are corners (checked).
+2. Cover.  The entries alternate open pieces and points,
+   ``(0, x1), x1, (x1, x2), ..., (xn, L)`` with ``0 < x1 < ... < xn < L``: every offset
+   lies in exactly one entry.
+3. Replay.  An entry is replayed from the start ``right_end + t*tangent`` with velocity
+   ``slope*inward + heading*tangent`` (``tangent`` the inward normal turned
+   counter-clockwise, ``right_end`` the opening's end least along it), with the offset
+   ``t`` ranging over the entry's closed ends ``[lo, hi]`` (a point: ``lo = hi``).  The
+   velocity is constant up to signs and never axis-parallel, so every coordinate of the
+   path is affine in ``t`` and is carried as its pair of values at ``lo`` and ``hi``
+   (:class:`Pair`; the value at the midpoint is their mean).  One flight: for each piece,
+   the time ``s`` the ray meets its line and the hit's position ``h`` along it are affine.
+   The midpoint chooses the piece hit first; then, on the whole entry, the chosen ``s``
+   is ``> 0`` and ``h`` strictly inside the piece (a sign condition on an affine form,
+   which holds on the open interval when it holds, ``>= 0``, at both closed ends and is
+   not ``= 0`` at both), and no offset of the entry meets another piece first: the
+   offsets where ``0 < s' < s`` and ``h'`` lies in that piece's closed extent are
+   where four affine forms have signs, an interval computed exactly, and it is
+   empty (:func:`_somewhere`).  So for
+   every offset of the entry the open flight meets no boundary and ends inside the same
+   piece: a wall reflects (one bounce, the normal component flips), an opening ends the
+   run (``returned`` for the start's own opening, else ``exit``).  At a point the hit
+   may be a piece's end: then it is a corner and the run stops there (``corner``).
+   The outcome, opening and bounce count so derived must be the entry's claims.
+4. A ``claim`` (for-all / exists over ``S``: outcome words or openings' names, an
+   opening standing for reaching it) has the verdict the checked entries imply.
+
+Bounded: at most :data:`MAX_RECTANGLES` rectangles, :data:`MAX_OPENINGS` openings and
+:data:`MAX_COVER` entries; a replay may not take more flights than its claimed bounces
+plus one, and the flights times the pieces may not exceed :data:`MAX_WORK`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+from certcheck.numbers import parse_rational
+from certcheck.replay import Reject
+
+__all__ = ["MAX_WORK", "NETWORK_FORMAT", "Region", "check_network"]
+
+NETWORK_FORMAT = "pipechain-network-cert/1"
+OUTCOMES = ("exit", "returned", "corner")
+MAX_RECTANGLES = 200
+MAX_OPENINGS = 100
+MAX_COVER = 20_001
+MAX_WORK = 20_000_000
+"""Flights times pieces, over the whole certificate."""
+
+
+class Unsupported(Exception):
+    pass
+
+
+@dataclass(frozen=True)
+class Pair:
+    """An affine form in the offset, by its values at the entry's two closed ends."""
+
+    lo: Fraction
+    hi: Fraction
+
+    def __add__(self, o: Pair) -> Pair:
+        return Pair(self.lo + o.lo, self.hi + o.hi)
+
+    def __sub__(self, o: Pair) -> Pair:
+        return Pair(self.lo - o.lo, self.hi - o.hi)
+
+    def times(self, k: Fraction) -> Pair:
+        return Pair(self.lo * k, self.hi * k)
+
+    def mid(self) -> Fraction:
+        return (self.lo + self.hi) / 2
+
+    def positive(self, what: str) -> None:
+        """``> 0`` on the open interval (at a point: there)."""
+        if self.lo < 0 or self.hi < 0 or (self.lo == 0 and self.hi == 0):
+            raise Reject(f"{what}: need > 0")
+
+    def nonnegative(self, what: str) -> None:
+        if self.lo < 0 or self.hi < 0:
+            raise Reject(f"{what}: need >= 0")
+
+
+def const(c: Fraction) -> Pair:
+    return Pair(c, c)
+
+
+@dataclass(frozen=True)
+class Piece:
+    """A maximal boundary segment on the line ``x = c`` (vertical) or ``y = c``, from
+    ``lo`` to ``hi`` along it, with its inward normal and its label (None: a wall)."""
+
+    vertical: bool
+    c: Fraction
+    lo: Fraction
+    hi: Fraction
+    label: str | None
+
+
+class Region:
+    """The union of the rectangles, its pieces, corners and openings (docstring, 1)."""
+
+    def __init__(self, network: dict[str, Any]) -> None:
+        rects = network["rectangles"]
+        openings = network.get("openings", [])
+        if not isinstance(rects, list) or not 0 < len(rects) <= MAX_RECTANGLES:
+            raise Unsupported(f"between 1 and {MAX_RECTANGLES} rectangles")
+        if not isinstance(openings, list) or len(openings) > MAX_OPENINGS:
+            raise Unsupported(f"at most {MAX_OPENINGS} openings")
+        boxes = [tuple(parse_rational(v) for v in r) for r in rects]
+        if any(len(b) != 4 or not (b[0] < b[2] and b[1] < b[3]) for b in boxes):
+            raise Reject("a rectangle must be [x0, y0, x1, y1] with x0 < x1, y0 < y1")
+        ends = [(o["name"], tuple(map(parse_rational, o["from"])),
+                 tuple(map(parse_rational, o["to"]))) for o in openings]
+        self.xs = sorted({b[0] for b in boxes} | {b[2] for b in boxes}
+                         | {p[0] for _, a, b in ends for p in (a, b)})
+        self.ys = sorted({b[1] for b in boxes} | {b[3] for b in boxes}
+                         | {p[1] for _, a, b in ends for p in (a, b)})
+        ix = {x: i for i, x in enumerate(self.xs)}
+        iy = {y: j for j, y in enumerate(self.ys)}
+        self.full: set[tuple[int, int]] = set()
+        for x0, y0, x1, y1 in boxes:
+            self.full.update((i, j) for i in range(ix[x0], ix[x1])
+                             for j in range(iy[y0], iy[y1]))
+        self.corners = {(x, y) for i, x in enumerate(self.xs) for j, y in enumerate(self.ys)
+                        if self._vertex(i, j)}
+        # unit boundary edges: (vertical, line index, index along) -> inward normal
+        self.inward: dict[tuple[bool, int, int], tuple[int, int]] = {}
+        for i in range(len(self.xs)):
+            for j in range(len(self.ys) - 1):
+                right, left = self._in(i, j), self._in(i - 1, j)
+                if right != left:
+                    self.inward[(True, i, j)] = (1, 0) if right else (-1, 0)
+        for j in range(len(self.ys)):
+            for i in range(len(self.xs) - 1):
+                up, down = self._in(i, j), self._in(i, j - 1)
+                if up != down:
+                    self.inward[(False, j, i)] = (0, 1) if up else (0, -1)
+        self.label: dict[tuple[bool, int, int], str] = {}
+        self.openings: dict[str, tuple[tuple[Fraction, Fraction], tuple[Fraction, Fraction],
+                                       tuple[int, int]]] = {}
+        for name, a, b in ends:
+            self._opening(name, a, b, ix, iy)
+        self.pieces = list(self._merge())
+
+    def _in(self, i: int, j: int) -> bool:
+        return (i, j) in self.full
+
+    def _vertex(self, i: int, j: int) -> bool:
+        ne, nw, sw, se = (self._in(i, j), self._in(i - 1, j), self._in(i - 1, j - 1),
+                          self._in(i, j - 1))
+        if ne == nw == sw == se:
+            return False
+        return not ((ne == nw and sw == se) or (ne == se and nw == sw))
+
+    def _opening(self, name: object, a: tuple[Fraction, ...], b: tuple[Fraction, ...],
+                 ix: dict[Fraction, int], iy: dict[Fraction, int]) -> None:
+        if not isinstance(name, str) or not name or name in self.openings or len(name) > 64:
+            raise Reject(f"opening name {name!r}: empty, too long or repeated")
+        if len(a) != 2 or len(b) != 2 or a == b or (a[0] != b[0] and a[1] != b[1]):
+            raise Reject(f"opening {name!r} is not an axis-parallel segment")
+        vertical = a[0] == b[0]
+        if vertical:
+            line, span = ix[a[0]], sorted((iy[a[1]], iy[b[1]]))
+            inner = [(a[0], self.ys[k]) for k in range(span[0] + 1, span[1])]
+        else:
+            line, span = iy[a[1]], sorted((ix[a[0]], ix[b[0]]))
+            inner = [(self.xs[k], a[1]) for k in range(span[0] + 1, span[1])]
+        keys = [(vertical, line, k) for k in range(span[0], span[1])]
+        sides = {self.inward.get(k) for k in keys}
+        if len(sides) != 1 or None in sides or any(p in self.corners for p in inner):
+            raise Reject(f"opening {name!r} is not one wall of the boundary")
+        for k in keys:
+            if k in self.label:
+                raise Reject(f"opening {name!r} overlaps opening {self.label[k]!r}")
+            self.label[k] = name
+        self.corners.update(((a[0], a[1]), (b[0], b[1])))
+        self.openings[name] = ((a[0], a[1]), (b[0], b[1]), sides.pop())  # type: ignore[misc]
+
+    def _merge(self) -> Iterator[Piece]:
+        """Contiguous unit edges of one line, inward side and label: one piece each."""
+        run: list[Any] = []   # [vertical, line, from, to, inward, label]
+        for key in sorted(self.inward):
+            vertical, line, k = key
+            tag = (self.inward[key], self.label.get(key))
+            if run and (run[0], run[1], run[3], run[4]) == (vertical, line, k, tag):
+                run[3] = k + 1
+                continue
+            if run:
+                yield self._piece(run)
+            run = [vertical, line, k, k + 1, tag]
+        if run:
+            yield self._piece(run)
+
+    def _piece(self, run: list[Any]) -> Piece:
+        vertical, line, k0, k1, (_, label) = run
+        c = (self.xs if vertical else self.ys)[line]
+        along = self.ys if vertical else self.xs
+        for k in (k0, k1):
+            if ((c, along[k]) if vertical else (along[k], c)) not in self.corners:
+                raise Reject("a boundary piece ends at a point that is not a corner")
+        return Piece(vertical, c, along[k0], along[k1], label)
+
+
+def check_network(cert: dict[str, Any]) -> tuple[bool, str]:
+    """``(accepted, reason)`` for the certificate (module docstring)."""
+    try:
+        return True, _check(cert)
+    except Unsupported as exc:
+        return False, f"unsupported: {exc}"
+    except Reject as exc:
+        return False, f"rejected: {exc}"
+    except (KeyError, IndexError, TypeError, ValueError, ZeroDivisionError,
+            AttributeError) as exc:
+        return False, f"rejected: malformed ({type(exc).__name__}: {exc})"
+
+
+def _check(cert: dict[str, Any]) -> str:
+    if cert.get("format") != NETWORK_FORMAT:
+        raise Reject(f"format must be {NETWORK_FORMAT!r}")
+    region = Region(cert["network"])
+    name, heading = cert["opening"], cert["heading"]
+    if name not in region.openings:
+        raise Reject(f"no opening named {name!r}")
+    if heading not in ("up", "down"):
+        raise Reject("heading must be up or down")
+    slope = parse_rational(cert["slope"])
+    if slope <= 0:
+        raise Reject("the slope must be positive")
+    a, b, (nx, ny) = region.openings[name]
+    tx, ty = -ny, nx
+    right = min((a, b), key=lambda p: p[0] * tx + p[1] * ty)
+    size = abs(b[0] - a[0]) + abs(b[1] - a[1])
+    h = 1 if heading == "up" else -1
+    velocity = (slope * nx + h * tx, slope * ny + h * ty)
+    cover = cert["cover"]
+    if not isinstance(cover, list) or len(cover) % 2 != 1 or len(cover) > MAX_COVER:
+        raise Reject(f"cover must alternate pieces and points (at most {MAX_COVER}), "
+                     "starting and ending with a piece")
+    budget = [MAX_WORK]
+    prev = Fraction(0)
+    reached: list[tuple[str, str | None]] = []
+    for j, entry in enumerate(cover):
+        if j % 2 == 0:
+            lo, hi = parse_rational(entry["from"]), parse_rational(entry["to"])
+            if lo != prev or not lo < hi:
+                raise Reject(f"cover[{j}]: piece ({lo}, {hi}) does not continue at {prev}")
+            prev = hi
+        else:
+            lo = hi = parse_rational(entry["offset"])
+            if lo != prev:
+                raise Reject(f"cover[{j}]: point {lo} is not the end {prev} of the piece "
+                             "before")
+        claimed = (entry["outcome"], entry.get("opening"), entry["bounces"])
+        if not isinstance(claimed[2], int) or claimed[2] < 0:
+            raise Reject(f"cover[{j}]: bounces must be a non-negative integer")
+        start = (const(right[0]) + Pair(lo * tx, hi * tx), const(right[1]) + Pair(lo * ty, hi * ty))
+        try:
+            got = _replay(region, name, start, velocity, lo == hi, claimed[2], budget)
+        except Reject as exc:
+            raise Reject(f"cover[{j}]: {exc}") from None
+        if got != claimed:
+            raise Reject(f"cover[{j}]: replay gives {got}, claimed {claimed}")
+        reached.append((entry["outcome"], entry.get("opening")))
+    if prev != size:
+        raise Reject(f"the last piece does not end at the opening's size {size}")
+    if "claim" in cert:
+        _claim(cert["claim"], reached, set(region.openings))
+    return f"{len(cover) // 2 + 1} pieces and {len(cover) // 2} points checked"
+
+
+def _replay(region: Region, came_in: str, start: tuple[Pair, Pair],
+            velocity: tuple[Fraction, Fraction], point: bool, claimed: int,
+            budget: list[int]) -> tuple[str, str | None, int]:
+    """Outcome, opening reached and bounces of every offset of the entry (docstring, 3)."""
+    (x, y), (vx, vy) = start, velocity
+    bounces = 0
+    while bounces <= claimed:
+        budget[0] -= len(region.pieces)
+        if budget[0] < 0:
+            raise Unsupported(f"more than {MAX_WORK} flight-piece checks")
+        hits = []
+        for p in region.pieces:
+            if p.vertical:
+                s = (const(p.c) - x).times(1 / vx)
+                along = y + s.times(vy)
+            else:
+                s = (const(p.c) - y).times(1 / vy)
+                along = x + s.times(vx)
+            hits.append((p, s, along))
+        first = min((hit for hit in hits if hit[1].mid() > 0
+                     and hit[0].lo <= hit[2].mid() <= hit[0].hi),
+                    key=lambda hit: hit[1].mid(), default=None)
+        if first is None:
+            raise Reject("the path leaves the region")
+        p, s, along = first
+        s.positive("the flight's time")
+        at_end = along.mid() in (p.lo, p.hi)
+        if at_end and not point:
+            raise Reject(f"the midpoint's path meets the corner at {along.mid()} of a piece")
+        for q, sq, aq in hits:
+            if q is not p and _somewhere(point, (sq, True), (s - sq, True),
+                                         (aq - const(q.lo), False), (const(q.hi) - aq, False)):
+                raise Reject("the flight meets another piece first, for some offset")
+        if at_end:
+            return "corner", None, bounces
+        (along - const(p.lo)).positive("the hit after the piece's start")
+        (const(p.hi) - along).positive("the hit before the piece's end")
+        if p.label is not None:
+            return ("returned" if p.label == came_in else "exit"), p.label, bounces
+        bounces += 1
+        if p.vertical:
+            x, y, vx = const(p.c), along, -vx
+        else:
+            x, y, vy = along, const(p.c), -vy
+    raise Reject(f"more than the claimed {claimed} bounces")
+
+
+def _somewhere(point: bool, *conditions: tuple[Pair, bool]) -> bool:
+    """Whether some offset of the entry meets every condition ``f > 0`` (strict) or
+    ``f >= 0``.  On the open interval, with ``t = lo + u (hi - lo)`` and ``0 < u < 1``,
+    each condition on the affine ``f`` is a half-line of ``u``: their meet is an interval,
+    empty or not, computed exactly."""
+    if point:
+        return all(f.lo > 0 or (f.lo == 0 and not strict) for f, strict in conditions)
+    low, low_open, high, high_open = Fraction(0), True, Fraction(1), True
+    for f, strict in conditions:
+        slope = f.hi - f.lo
+        if slope == 0:
+            if f.lo < 0 or (f.lo == 0 and strict):
+                return False
+            continue
+        root = -f.lo / slope   # f(u) = f.lo + u * slope vanishes at u = root
+        if slope > 0 and (root > low or (root == low and strict)):
+            low, low_open = root, strict
+        elif slope < 0 and (root < high or (root == high and strict)):
+            high, high_open = root, strict
+    return low < high or (low == high and not low_open and not high_open)
+
+
+def _claim(claim: dict[str, Any], reached: list[tuple[str, str | None]],
+           names: set[str]) -> None:
+    wanted = set(claim["outcomes"])
+    if not wanted or not wanted <= set(OUTCOMES) | names:
+        raise Reject("claim outcomes must be outcome words or openings' names")
+    inside = [o in wanted or (n is not None and n in wanted and n not in OUTCOMES)
+              for o, n in reached]
+    if claim["quantifier"] == "for-all":
+        holds = all(inside)
+    elif claim["quantifier"] == "exists":
+        holds = any(inside)
+    else:
+        raise Reject("claim quantifier must be for-all or exists")
+    if claim["verdict"] != ("proved" if holds else "refuted"):
+        raise Reject(f"claim verdict {claim['verdict']!r}, the cover shows "
+                     f"{'proved' if holds else 'refuted'}")
