@@ -99,10 +99,6 @@ class Pair:
         if self.lo < 0 or self.hi < 0 or (self.lo == 0 and self.hi == 0):
             raise Reject(f"{what}: need > 0")
 
-    def nonnegative(self, what: str) -> None:
-        if self.lo < 0 or self.hi < 0:
-            raise Reject(f"{what}: need >= 0")
-
 
 def const(c: Fraction) -> Pair:
     return Pair(c, c)
@@ -111,7 +107,7 @@ def const(c: Fraction) -> Pair:
 @dataclass(frozen=True)
 class Piece:
     """A maximal boundary segment on the line ``x = c`` (vertical) or ``y = c``, from
-    ``lo`` to ``hi`` along it, with its inward normal and its label (None: a wall)."""
+    ``lo`` to ``hi`` along it, with its label (an opening's name; None: a wall)."""
 
     vertical: bool
     c: Fraction
@@ -191,14 +187,15 @@ class Region:
             inner = [(self.xs[k], a[1]) for k in range(span[0] + 1, span[1])]
         keys = [(vertical, line, k) for k in range(span[0], span[1])]
         sides = {self.inward.get(k) for k in keys}
-        if len(sides) != 1 or None in sides or any(p in self.corners for p in inner):
+        inward = sides.pop() if len(sides) == 1 else None
+        if inward is None or any(p in self.corners for p in inner):
             raise Reject(f"opening {name!r} is not one wall of the boundary")
         for k in keys:
             if k in self.label:
                 raise Reject(f"opening {name!r} overlaps opening {self.label[k]!r}")
             self.label[k] = name
         self.corners.update(((a[0], a[1]), (b[0], b[1])))
-        self.openings[name] = ((a[0], a[1]), (b[0], b[1]), sides.pop())  # type: ignore[misc]
+        self.openings[name] = ((a[0], a[1]), (b[0], b[1]), inward)
 
     def _merge(self) -> Iterator[Piece]:
         """Contiguous unit edges of one line, inward side and label: one piece each."""

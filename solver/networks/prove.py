@@ -26,11 +26,17 @@ and nothing undecided proves it, with the decomposition as the certificate (its 
 intervals are branch classes of the engine: the symbolic run records every branch it
 takes, so each element is decided as a whole).  ``exists`` is the dual.  An incomplete
 decomposition (the cell budget, or an irrational slope's event budget) that decides
-nothing against the claim is ``unknown``, naming what ran out.  The certificate is the
-solver's own: no independent checker reads network atlases or partitions yet
-(``bound.certificate`` says so), so a verdict that rests on the whole decomposition
-(``for-all`` proved, ``exists`` refuted) is given as ``unknown``, with the finding in its
-reason; a replayed counterexample or witness is its own evidence.
+nothing against the claim is ``unknown``, naming what ran out.
+
+A verdict that rests on the whole decomposition (``for-all`` proved, ``exists`` refuted)
+stands only with a certificate the independent checker accepts.  At a rational slope the
+partition emits one (:mod:`solver.networks.certificate`, format
+``pipechain-network-cert/1``) and :mod:`certcheck.network`, which imports nothing of the
+solver, rebuilds the region and replays every piece and point itself
+(``bound.certificate`` gives its reason); if it does not accept, or at an irrational
+slope, or over a slope range (no checker reads network atlases yet), the verdict is
+``unknown`` with the finding in its reason.  A replayed counterexample or witness is its
+own evidence.
 """
 
 from __future__ import annotations
@@ -55,7 +61,7 @@ __all__ = ["OUTCOMES", "Element", "network_prove", "outcome_set"]
 OUTCOMES = ("exit", "returned", "corner")
 
 NO_CHECKER = ("the decomposition is the solver's own (branch classes of the network "
-              "engine); no independent checker reads network atlases or partitions yet")
+              "engine); no independent checker reads network atlases yet")
 
 
 @dataclass(frozen=True)
@@ -198,12 +204,41 @@ def network_prove(net: Network, opening: str, heading: str, outcomes: Sequence[s
     if not complete:
         return ProofResult(Verdict.UNKNOWN, f"the decomposition is incomplete: {why}", None,
                            "", info, 0, bound, scope)
-    # A claim over every element rests on the decomposition as a whole: with no
-    # independent checker to read it, it stays below proved (a replayed point above does
-    # not need one: it is its own evidence).
-    bound["certificate"] = {"accepted": None, "note": NO_CHECKER}
+    # A claim over every element rests on the decomposition as a whole: it stands only
+    # if the independent checker accepts the partition's certificate (a replayed point
+    # above does not need one: it is its own evidence).
     n = len(els)
     what = ("has an outcome in S" if quantifier == "for-all" else "has no outcome in S")
-    return ProofResult(Verdict.UNKNOWN, f"each of the {n} elements of the exact "
-                       f"decomposition {what}, but {NO_CHECKER}: so it is not proved",
+    found_all = f"each of the {n} elements of the exact decomposition {what}"
+    verdict = Verdict.PROVED if quantifier == "for-all" else Verdict.REFUTED
+    if slope is not None:
+        bound["certificate"] = _certified(net, p, heading, slope, quantifier, wanted,
+                                          verdict.value)
+        if bound["certificate"]["accepted"]:
+            return ProofResult(verdict, f"{found_all}; the independent checker (certcheck."
+                               f"network) accepts the partition's certificate: "
+                               f"{bound['certificate']['reason']}", None, "", info, 0,
+                               bound, scope)
+        note = f"the independent checker does not accept it ({bound['certificate']['reason']})"
+    else:
+        bound["certificate"] = {"accepted": None, "note": NO_CHECKER}
+        note = NO_CHECKER
+    return ProofResult(Verdict.UNKNOWN, f"{found_all}, but {note}: so it is not proved",
                        None, "", info, 0, bound, scope)
+
+
+def _certified(net: Network, p: NetworkPartition, heading: str, slope: Number,
+               quantifier: str, wanted: frozenset[str], verdict: str) -> dict[str, Any]:
+    """The partition's certificate with the claim, checked by :mod:`certcheck.network`
+    (which shares no code with the solver): ``{"format", "accepted", "reason", "claim"}``."""
+    from certcheck.network import check_network
+    from solver.networks.certificate import NETWORK_FORMAT, network_certificate
+
+    claim = {"quantifier": quantifier, "outcomes": sorted(wanted), "verdict": verdict}
+    cert = network_certificate(net, p, heading, slope, claim)
+    if cert is None:
+        return {"format": NETWORK_FORMAT, "accepted": False, "claim": claim,
+                "reason": "unsupported: an irrational slope (the checker reads rational "
+                          "slopes only)"}
+    accepted, reason = check_network(cert)
+    return {"format": NETWORK_FORMAT, "accepted": accepted, "reason": reason, "claim": claim}

@@ -69,6 +69,8 @@ def test_the_atlas_is_the_same_on_the_cli_and_over_http(client, cli):
                              "outcomes": ["exit"]}, "refuted"),
     (["--exists", "south"], {"spec": SLOPE_SPEC, "quantifier": "exists",
                              "outcomes": ["south"]}, "proved"),
+    (["--for-all", "exit,returned,corner"], {"spec": SLOPE_SPEC, "quantifier": "for-all",
+     "outcomes": ["exit", "returned", "corner"]}, "proved"),   # certcheck.network accepts
     (["--exists", "east"], {"spec": {**SLOPE_SPEC, "start": {
         "opening": "west", "slope": "sqrt(2)", "heading": "up"}}, "quantifier": "exists",
         "outcomes": ["east"]}, "proved"),   # a rational witness offset at an irrational slope
@@ -87,6 +89,8 @@ def test_proofs_are_the_same_on_the_cli_and_over_http(client, cli, argv, body, v
     got, want = r.json(), json.loads(out)
     _same(got, want)
     assert got["verdict"] == verdict
+    if "slope_range" not in body and verdict == "proved" and body["quantifier"] == "for-all":
+        assert got["bound"]["certificate"]["accepted"] is True, got["bound"]
     evidence = got.get("witness") or got.get("counterexample")
     if evidence is not None:   # replayed: the decision route says the same
         d = client.post("/v1/network/decide", json=evidence["spec"]).json()

@@ -1,11 +1,14 @@
 """``prove`` on networks (solver/networks/prove.py) against the engine, on random networks.
 
 At one slope and over a slope range, for the set ``F`` of (outcome, opening) pairs met
-by the decomposition: ``for-all`` over every outcome word met is ``unknown`` with the
-finding in its reason (no independent checker reads network decompositions yet, so it is
-not ``proved``); leaving one out is ``refuted`` with a counterexample that the concrete engine replays and that lies
-outside the set; ``exists`` of a met opening is ``proved`` with a replayed witness
-reaching it; ``exists`` of an outcome never met is ``unknown`` likewise.  The verdict is derived
+by the decomposition: ``for-all`` over every outcome word met is ``proved`` at a
+rational slope, with the partition's certificate accepted by :mod:`certcheck.network`,
+and ``unknown`` over a slope range, with the finding in its reason (no independent
+checker reads network atlases yet, so it is not ``proved``); leaving one out is
+``refuted`` with a counterexample that the concrete engine replays and that lies outside
+the set; ``exists`` of a met opening is ``proved`` with a replayed witness reaching it;
+``exists`` of an outcome never met is ``refuted`` (at a slope, certified) or ``unknown``
+(over a range) likewise.  The verdict is derived
 from the decomposition the test computes on its own, never hard-coded.
 """
 
@@ -68,8 +71,14 @@ def test_verdicts_follow_the_decomposition(batch):
         pairs, complete = _met(net, name, heading, slope, rng_)
         words = sorted({o for o, _ in pairs} - {"undecided"})
         r = network_prove(net, name, heading, words, quantifier="for-all", **kw)
-        assert r.verdict.value == "unknown"
-        assert ("not proved" in r.reason) == complete, r.reason
+        if slope is not None:
+            # a rational slope: the partition's certificate, accepted by certcheck.network
+            assert r.verdict.value == "proved", r.reason
+            assert r.bound["certificate"]["accepted"] is True, r.bound["certificate"]
+            assert r.bound["certificate"]["claim"]["verdict"] == "proved"
+        else:
+            assert r.verdict.value == "unknown"
+            assert ("not proved" in r.reason) == complete, r.reason
         seen["complete"] += complete
         if len(words) > 1:
             left_out = words[0]
@@ -86,8 +95,11 @@ def test_verdicts_follow_the_decomposition(batch):
         never = [o for o in OUTCOMES if o not in words]
         if never and complete:
             r = network_prove(net, name, heading, never, quantifier="exists", **kw)
-            assert r.verdict.value == "unknown", (net.as_json(), name, heading, kw, never,
-                                                  pairs, r.counterexample)
+            wanted = "refuted" if slope is not None else "unknown"
+            assert r.verdict.value == wanted, (net.as_json(), name, heading, kw, never,
+                                               pairs, r.counterexample, r.reason)
             assert "has no outcome in S" in r.reason
+            if slope is not None:
+                assert r.bound["certificate"]["accepted"] is True
             assert r.counterexample is None
     assert seen["complete"] >= CASES // 4
