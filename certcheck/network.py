@@ -67,15 +67,16 @@ OUTCOMES = ("exit", "returned", "corner")
 MAX_RECTANGLES = 200
 MAX_OPENINGS = 100
 MAX_COVER = 20_001
-MAX_WORK = 20_000_000
-"""Flights times pieces, over the whole certificate."""
+MAX_WORK = 500_000
+"""Flights times pieces, over the whole certificate (some 40 microseconds each: a
+certificate past it is unsupported, and its verdict stays unknown)."""
 
 
 class Unsupported(Exception):
     pass
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Pair:
     """An affine form in the offset, by its values at the entry's two closed ends."""
 
@@ -286,7 +287,8 @@ def _check(cert: dict[str, Any]) -> str:
         raise Reject(f"the last piece does not end at the opening's size {size}")
     if "claim" in cert:
         _claim(cert["claim"], reached, set(region.openings))
-    return f"{len(cover) // 2 + 1} pieces and {len(cover) // 2} points checked"
+    return (f"{len(cover) // 2 + 1} pieces and {len(cover) // 2} points checked "
+            f"({MAX_WORK - budget[0]} flight-piece checks)")
 
 
 def _replay(region: Region, came_in: str, start: tuple[Pair, Pair],
@@ -299,18 +301,10 @@ def _replay(region: Region, came_in: str, start: tuple[Pair, Pair],
         budget[0] -= len(region.pieces)
         if budget[0] < 0:
             raise Unsupported(f"more than {MAX_WORK} flight-piece checks")
-        hits = []
-        for p in region.pieces:
-            if p.vertical:
-                s = (const(p.c) - x).times(1 / vx)
-                along = y + s.times(vy)
-            else:
-                s = (const(p.c) - y).times(1 / vy)
-                along = x + s.times(vx)
-            hits.append((p, s, along))
-        first = min((hit for hit in hits if hit[1].mid() > 0
-                     and hit[0].lo <= hit[2].mid() <= hit[0].hi),
-                    key=lambda hit: hit[1].mid(), default=None)
+        hits = [_flight(p, x, y, vx, vy) for p in region.pieces]
+        first = min((hit for hit in hits if hit[1].lo + hit[1].hi > 0
+                     and 2 * hit[0].lo <= hit[2].lo + hit[2].hi <= 2 * hit[0].hi),
+                    key=lambda hit: hit[1].lo + hit[1].hi, default=None)
         if first is None:
             raise Reject("the path leaves the region")
         p, s, along = first
@@ -318,9 +312,14 @@ def _replay(region: Region, came_in: str, start: tuple[Pair, Pair],
         at_end = along.mid() in (p.lo, p.hi)
         if at_end and not point:
             raise Reject(f"the midpoint's path meets the corner at {along.mid()} of a piece")
+        latest = max(s.lo, s.hi)
         for q, sq, aq in hits:
-            if q is not p and _somewhere(point, (sq, True), (s - sq, True),
-                                         (aq - const(q.lo), False), (const(q.hi) - aq, False)):
+            # a cheap necessary condition first (each form lies between its end values)
+            if q is p or max(sq.lo, sq.hi) <= 0 or min(sq.lo, sq.hi) >= latest or \
+                    max(aq.lo, aq.hi) < q.lo or min(aq.lo, aq.hi) > q.hi:
+                continue
+            if _somewhere(point, (sq, True), (s - sq, True), (aq - const(q.lo), False),
+                          (const(q.hi) - aq, False)):
                 raise Reject("the flight meets another piece first, for some offset")
         if at_end:
             return "corner", None, bounces
@@ -334,6 +333,16 @@ def _replay(region: Region, came_in: str, start: tuple[Pair, Pair],
         else:
             x, y, vy = along, const(p.c), -vy
     raise Reject(f"more than the claimed {claimed} bounces")
+
+
+def _flight(p: Piece, x: Pair, y: Pair, vx: Fraction, vy: Fraction
+            ) -> tuple[Piece, Pair, Pair]:
+    """The time the ray from ``(x, y)`` meets the line of ``p``, and where along it."""
+    if p.vertical:
+        s0, s1 = (p.c - x.lo) / vx, (p.c - x.hi) / vx
+        return p, Pair(s0, s1), Pair(y.lo + s0 * vy, y.hi + s1 * vy)
+    s0, s1 = (p.c - y.lo) / vy, (p.c - y.hi) / vy
+    return p, Pair(s0, s1), Pair(x.lo + s0 * vx, x.hi + s1 * vx)
 
 
 def _somewhere(point: bool, *conditions: tuple[Pair, bool]) -> bool:

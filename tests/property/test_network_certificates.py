@@ -140,3 +140,20 @@ def test_the_region_is_rebuilt_from_the_certificate():
         accepted, reason = check_network(broken)
         assert not accepted
         assert reason.split(":")[0] in ("rejected", "unsupported"), reason
+
+
+def test_the_work_bound_leaves_the_verdict_unknown(monkeypatch):
+    """Past its bound the checker answers ``unsupported``, and the prove that needed it
+    stays ``unknown``, naming the checker's reason."""
+    import certcheck.network
+    from solver.networks.prove import network_prove
+
+    net = Network.build([(0, 0, 4, 1)], [("west", (0, 0), (0, 1)), ("east", (4, 0), (4, 1))])
+    words = ["exit", "returned", "corner"]
+    r = network_prove(net, "west", "up", words, quantifier="for-all", slope=_q(Fraction(1, 3)))
+    assert r.verdict.value == "proved", r.reason
+    monkeypatch.setattr(certcheck.network, "MAX_WORK", 5)
+    r = network_prove(net, "west", "up", words, quantifier="for-all", slope=_q(Fraction(1, 3)))
+    assert r.verdict.value == "unknown"
+    assert r.bound["certificate"]["accepted"] is False
+    assert "unsupported: more than 5 flight-piece checks" in r.reason
