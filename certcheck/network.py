@@ -45,9 +45,10 @@ outcome, opening and bounce count":
 4. A ``claim`` (for-all / exists over ``S``: outcome words or openings' names, an
    opening standing for reaching it) has the verdict the checked entries imply.
 
-Bounded: at most :data:`MAX_RECTANGLES` rectangles, :data:`MAX_OPENINGS` openings and
-:data:`MAX_COVER` entries; a replay may not take more flights than its claimed bounces
-plus one, and the flights times the pieces may not exceed :data:`MAX_WORK`.
+Bounded: at most :data:`MAX_RECTANGLES` rectangles, :data:`MAX_OPENINGS` openings, a
+grid of :data:`MAX_GRID` points and :data:`MAX_COVER` entries; a replay may not take
+more flights than its claimed bounces plus one, and the flights times the pieces may
+not exceed :data:`MAX_WORK`.
 """
 
 from __future__ import annotations
@@ -67,6 +68,7 @@ OUTCOMES = ("exit", "returned", "corner")
 MAX_RECTANGLES = 200
 MAX_OPENINGS = 100
 MAX_COVER = 20_001
+MAX_GRID = 250_000
 MAX_WORK = 500_000
 """Flights times pieces, over the whole certificate (some 40 microseconds each: a
 certificate past it is unsupported, and its verdict stays unknown)."""
@@ -138,10 +140,21 @@ class Region:
                          | {p[1] for _, a, b in ends for p in (a, b)})
         ix = {x: i for i, x in enumerate(self.xs)}
         iy = {y: j for j, y in enumerate(self.ys)}
-        self.full: set[tuple[int, int]] = set()
+        if len(self.xs) * len(self.ys) > MAX_GRID:
+            raise Unsupported(f"a grid of more than {MAX_GRID} points")
+        # per grid column, +1 where a rectangle starts and -1 where it ends, summed upwards
+        starts = [[0] * len(self.ys) for _ in self.xs]
         for x0, y0, x1, y1 in boxes:
-            self.full.update((i, j) for i in range(ix[x0], ix[x1])
-                             for j in range(iy[y0], iy[y1]))
+            for i in range(ix[x0], ix[x1]):
+                starts[i][iy[y0]] += 1
+                starts[i][iy[y1]] -= 1
+        self.full: set[tuple[int, int]] = set()
+        for i, column in enumerate(starts):
+            depth = 0
+            for j, step in enumerate(column):
+                depth += step
+                if depth:
+                    self.full.add((i, j))
         self.corners = {(x, y) for i, x in enumerate(self.xs) for j, y in enumerate(self.ys)
                         if self._vertex(i, j)}
         # unit boundary edges: (vertical, line index, index along) -> inward normal
@@ -273,7 +286,7 @@ def _check(cert: dict[str, Any]) -> str:
                 raise Reject(f"cover[{j}]: point {lo} is not the end {prev} of the piece "
                              "before")
         claimed = (entry["outcome"], entry.get("opening"), entry["bounces"])
-        if not isinstance(claimed[2], int) or claimed[2] < 0:
+        if not isinstance(claimed[2], int) or isinstance(claimed[2], bool) or claimed[2] < 0:
             raise Reject(f"cover[{j}]: bounces must be a non-negative integer")
         start = (const(right[0]) + Pair(lo * tx, hi * tx), const(right[1]) + Pair(lo * ty, hi * ty))
         try:

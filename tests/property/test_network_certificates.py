@@ -140,6 +140,10 @@ def test_the_region_is_rebuilt_from_the_certificate():
         accepted, reason = check_network(broken)
         assert not accepted
         assert reason.split(":")[0] in ("rejected", "unsupported"), reason
+    many = [[str(i), "0", str(i + 1), str(1 + i % 2)] for i in range(201)]
+    accepted, reason = check_network({**cert, "network": {"rectangles": many}})
+    assert not accepted
+    assert reason.startswith("unsupported: between 1 and 200 rectangles"), reason
 
 
 def test_the_work_bound_leaves_the_verdict_unknown(monkeypatch):
