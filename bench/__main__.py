@@ -10,8 +10,9 @@ MODULES = ["bench.engine", "bench.accelerate", "bench.answers", "bench.numbers",
            "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
            "bench.atlas_vs_z3", "bench.certificates", "bench.certificate_size",
            "bench.prove_fixed_slope", "bench.networks", "bench.network_partition",
-           "bench.network_accelerate", "bench.network_atlas", "bench.schemathesis_strict",
-           "bench.joints", "bench.healthz_load", "bench.soak", "bench.worker_memory"]
+           "bench.network_accelerate", "bench.network_atlas", "bench.network_certificate",
+           "bench.schemathesis_strict", "bench.joints", "bench.healthz_load", "bench.soak",
+           "bench.worker_memory"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]
