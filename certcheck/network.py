@@ -314,7 +314,7 @@ def _replay(region: Region, came_in: str, start: tuple[Pair, Pair],
         budget[0] -= len(region.pieces)
         if budget[0] < 0:
             raise Unsupported(f"more than {MAX_WORK} flight-piece checks")
-        hits = [_flight(p, x, y, vx, vy) for p in region.pieces]
+        hits = [hit for p in region.pieces if (hit := _flight(p, x, y, vx, vy))]
         first = min((hit for hit in hits if hit[1].lo + hit[1].hi > 0
                      and 2 * hit[0].lo <= hit[2].lo + hit[2].hi <= 2 * hit[0].hi),
                     key=lambda hit: hit[1].lo + hit[1].hi, default=None)
@@ -349,8 +349,13 @@ def _replay(region: Region, came_in: str, start: tuple[Pair, Pair],
 
 
 def _flight(p: Piece, x: Pair, y: Pair, vx: Fraction, vy: Fraction
-            ) -> tuple[Piece, Pair, Pair]:
-    """The time the ray from ``(x, y)`` meets the line of ``p``, and where along it."""
+            ) -> tuple[Piece, Pair, Pair] | None:
+    """The time the ray from ``(x, y)`` meets the line of ``p``, and where along it; None
+    when that time is ``<= 0`` at both ends (the line is behind: never hit, nor first)."""
+    across, v = (x, vx) if p.vertical else (y, vy)
+    if (p.c <= across.lo and p.c <= across.hi) if v > 0 else \
+            (p.c >= across.lo and p.c >= across.hi):
+        return None
     if p.vertical:
         s0, s1 = (p.c - x.lo) / vx, (p.c - x.hi) / vx
         return p, Pair(s0, s1), Pair(y.lo + s0 * vy, y.hi + s1 * vy)
