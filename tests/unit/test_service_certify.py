@@ -20,3 +20,25 @@ def test_certify_route():
     bad = client.post("/v1/certify", json=mutate(a, "outcome", random.Random(1))).json()
     assert bad["accepted"] is False
     assert bad["reason"].startswith("rejected:")
+
+
+def test_certify_route_reads_network_certificates():
+    """A network partition's certificate (``pipechain-network-cert/1``) goes to
+    certcheck.network through the same route."""
+    from gmpy2 import mpq
+
+    from solver.networks.certificate import network_certificate
+    from solver.networks.constructors import t_junction
+    from solver.networks.partition import network_partition
+
+    net = t_junction(5, 2, at=2)
+    p = network_partition(net, "west", mpq(7, 5), "up")
+    cert = network_certificate(net, p, "up", mpq(7, 5))
+    client = TestClient(create_app())
+    r = client.post("/v1/certify", json={"certificate": cert})
+    assert r.status_code == 200
+    assert r.json()["accepted"] is True, r.json()
+    cert["cover"][0]["bounces"] += 1
+    bad = client.post("/v1/certify", json={"certificate": cert}).json()
+    assert bad["accepted"] is False
+    assert bad["reason"].startswith("rejected: cover[0]")
