@@ -53,12 +53,12 @@ not exceed :data:`MAX_WORK`.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from certcheck.numbers import parse_rational
 from certcheck.replay import Reject
 
 __all__ = ["MAX_WORK", "NETWORK_FORMAT", "Region", "check_network"]
@@ -74,8 +74,24 @@ MAX_WORK = 500_000
 certificate past it is unsupported, and its verdict stays unknown)."""
 
 
+MAX_NUMBER_TEXT = 1_000
+_RATIONAL = re.compile(r"-?[0-9]+(?:/[0-9]+)?")
+
+
 class Unsupported(Exception):
     pass
+
+
+def _rational(text: object) -> Fraction:
+    """``"3"``, ``"-7/2"`` (the solver's exact text) or an int; no exponents, so a short
+    text is a small number."""
+    if isinstance(text, int) and not isinstance(text, bool):
+        return Fraction(text)
+    if not isinstance(text, str) or len(text) > MAX_NUMBER_TEXT or \
+            not _RATIONAL.fullmatch(text):
+        raise Reject(f"not an exact rational of at most {MAX_NUMBER_TEXT} characters: "
+                     f"{str(text)[:40]!r}")
+    return Fraction(text)
 
 
 @dataclass(slots=True)
@@ -129,11 +145,11 @@ class Region:
             raise Unsupported(f"between 1 and {MAX_RECTANGLES} rectangles")
         if not isinstance(openings, list) or len(openings) > MAX_OPENINGS:
             raise Unsupported(f"at most {MAX_OPENINGS} openings")
-        boxes = [tuple(parse_rational(v) for v in r) for r in rects]
+        boxes = [tuple(_rational(v) for v in r) for r in rects]
         if any(len(b) != 4 or not (b[0] < b[2] and b[1] < b[3]) for b in boxes):
             raise Reject("a rectangle must be [x0, y0, x1, y1] with x0 < x1, y0 < y1")
-        ends = [(o["name"], tuple(map(parse_rational, o["from"])),
-                 tuple(map(parse_rational, o["to"]))) for o in openings]
+        ends = [(o["name"], tuple(map(_rational, o["from"])),
+                 tuple(map(_rational, o["to"]))) for o in openings]
         self.xs = sorted({b[0] for b in boxes} | {b[2] for b in boxes}
                          | {p[0] for _, a, b in ends for p in (a, b)})
         self.ys = sorted({b[1] for b in boxes} | {b[3] for b in boxes}
@@ -258,7 +274,7 @@ def _check(cert: dict[str, Any]) -> str:
         raise Reject(f"no opening named {name!r}")
     if heading not in ("up", "down"):
         raise Reject("heading must be up or down")
-    slope = parse_rational(cert["slope"])
+    slope = _rational(cert["slope"])
     if slope <= 0:
         raise Reject("the slope must be positive")
     a, b, (nx, ny) = region.openings[name]
@@ -276,12 +292,12 @@ def _check(cert: dict[str, Any]) -> str:
     reached: list[tuple[str, str | None]] = []
     for j, entry in enumerate(cover):
         if j % 2 == 0:
-            lo, hi = parse_rational(entry["from"]), parse_rational(entry["to"])
+            lo, hi = _rational(entry["from"]), _rational(entry["to"])
             if lo != prev or not lo < hi:
                 raise Reject(f"cover[{j}]: piece ({lo}, {hi}) does not continue at {prev}")
             prev = hi
         else:
-            lo = hi = parse_rational(entry["offset"])
+            lo = hi = _rational(entry["offset"])
             if lo != prev:
                 raise Reject(f"cover[{j}]: point {lo} is not the end {prev} of the piece "
                              "before")

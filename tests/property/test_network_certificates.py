@@ -134,6 +134,7 @@ def test_the_region_is_rebuilt_from_the_certificate():
     for broken in ({**cert, "network": {"rectangles": []}},
                    {**cert, "network": {"rectangles": [["0", "0", "x", "1"]]}},
                    {**cert, "opening": "north"}, {**cert, "slope": "-1"},
+                   {**cert, "slope": "1e100000000"}, {**cert, "slope": True},
                    {**cert, "format": "pipechain-network-cert/9"},
                    {**cert, "network": {**cert["network"], "openings": [
                        {"name": "w", "from": ["1", "0"], "to": ["1", "1"]}]}}):
