@@ -162,3 +162,22 @@ def test_the_work_bound_leaves_the_verdict_unknown(monkeypatch):
     assert r.verdict.value == "unknown"
     assert r.bound["certificate"]["accepted"] is False
     assert "unsupported: more than 5 flight-piece checks" in r.reason
+
+
+def test_an_irrational_slope_stays_unknown():
+    """No certificate at an irrational slope: a complete partition's universal verdict
+    is ``unknown``, the reason naming why."""
+    import sympy
+
+    from solver.networks.constructors import t_junction
+    from solver.networks.prove import network_prove
+    from solver.numbers.exact import from_sympy
+
+    net = t_junction(5, 2, at=2)
+    slope = from_sympy(sympy.sqrt(2))[0]
+    r = network_prove(net, "west", "up", ["exit", "returned", "corner"],
+                      quantifier="for-all", slope=slope)
+    assert r.bound["complete"] is True
+    assert r.verdict.value == "unknown"
+    assert r.bound["certificate"]["accepted"] is False
+    assert "unsupported: an irrational slope" in r.reason
