@@ -44,3 +44,19 @@ def pytest_runtest_protocol(item, nextitem):
         mp.setattr(subprocess.Popen, "__init__", _refuse)
         mp.setattr(multiprocessing.process.BaseProcess, "start", _refuse)
         return (yield)
+
+
+def pytest_collection_modifyitems(items):
+    """Give each schemathesis test its operation in its node id.
+
+    schemathesis names its items ``test_x[POST /v1/decide]``, but under pytest 9 (node ids
+    built from the original name and the parametrisation, not the name) they all get the
+    id ``...::test_x``.  pytest-xdist schedules by node id, and with ``--dist loadscope``
+    it ran one of the 26 items and reported one pass: the 23 "missing" tests of the
+    fifth session.  The operation label is put back as the id's parameters.
+    """
+    for item in items:
+        node_id = getattr(item, "_id", None)
+        if (type(item).__name__ == "SchemathesisFunction" and node_id is not None
+                and node_id.params is None and item.name.startswith(f"{item.originalname}[")):
+            item._id = node_id.with_params(item.name[len(item.originalname) + 1:-1])

@@ -43,6 +43,12 @@ CONFIG = schemathesis.Config.from_dict({
         "not_a_server_error": {"expected-statuses": ["2xx", "3xx", "4xx", "504"]},
     },
     "generation": {"max-examples": 10, "deterministic": True, "database": "none"},
+    # the coverage phase keeps its negative cases (each constraint broken in turn) and
+    # leaves positive data to the fuzzing phase: its positive cases are strings that match
+    # the number-text patterns (lookaheads, lengths 1..256), which hypothesis can only
+    # draw by filtering, and building them took about 200 s of CPU at collection for
+    # one route (/v1/decide), most of the module's time (34 s with negatives only)
+    "phases": {"coverage": {"generation": {"mode": "negative"}}},
     # a Z3 query may run into the 1 s wall clock (then its worker is killed and started
     # again); the coverage phase aims at the largest steps and periods, which always do
     "operations": [{"include-path-regex": "^/v1/(prove|orbits)$",
