@@ -21,8 +21,10 @@ browser:
 	@command -v chromium >/dev/null 2>&1 || { apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; }
 
+# two pytest-xdist workers share the modules out (a module stays on one worker, so its
+# module fixtures and servers are built once); each worker collects every module
 test: $(VENV_OK) browser
-	$(PY) -m pytest
+	$(PY) -m pytest -n 2 --dist loadscope
 
 # no processes spawned (service workers, CLI subprocesses, schemathesis, the viewer, Dask)
 # and nothing slow: the tests marked `processes` or `slow` are left to `make test`, and the
