@@ -124,10 +124,15 @@ def klass(
     *,
     exits: str = "end/left/right",
     heights: str = "every y0 in (0,1) by the exact partition",
+    slope_range: tuple[str, str] | None = None,
 ) -> str:
+    """The class as text; ``slope_range`` names a whole interval of slopes instead of
+    the finite set ``slopes`` (``slope range [A, B]``)."""
+    where = (f"slope range [{slope_range[0]}, {slope_range[1]}]" if slope_range
+             else f"slope in {texts(slopes)}")
     return (
         f"chains with k in {texts(ks)}, lengths in {texts(values)}, every turn sequence, "
-        f"exit {exits}; slope in {texts(slopes)}; {heights}"
+        f"exit {exits}; {where}; {heights}"
     )
 
 
@@ -145,7 +150,8 @@ GRID_Y0 = [mpq(j, 12) for j in range(1, 12)]
 
 _KLASS = re.compile(
     r"chains with k in \{(?P<k>[^}]*)\}, lengths in \{(?P<lengths>[^}]*)\}, every turn "
-    r"sequence, exit (?P<exits>[^;]*); slope in \{(?P<slopes>[^}]*)\}; "
+    r"sequence, exit (?P<exits>[^;]*); (?:slope in \{(?P<slopes>[^}]*)\}|"
+    r"slope range \[(?P<lo>[^,\]]*), (?P<hi>[^\]]*)\]); "
     r"(?P<heights>(?:\(0,1\)|[^)])*)"
 )
 
@@ -161,15 +167,20 @@ def class_data(text: str) -> dict[str, Any]:
 
     >>> class_data(klass((1, 2), (mpq(2),), ("1",), exits="end"))["exits"]
     ['end']
+    >>> class_data(klass((1,), (mpq(2),), (), slope_range=("2", "7")))["slope_range"]
+    ['2', '7']
     """
     m = _KLASS.search(text)
     if m is None:
         return {}
+    slopes: dict[str, Any] = (
+        {"slopes": [x.strip() for x in m["slopes"].split(",")]} if m["slopes"] is not None
+        else {"slope_range": [m["lo"].strip(), m["hi"].strip()]})
     return {
         "k": [int(x) for x in m["k"].split(",")],
         "lengths": [x.strip() for x in m["lengths"].split(",")],
         "turns": list(TURNS),
         "exits": m["exits"].strip().split("/"),
-        "slopes": [x.strip() for x in m["slopes"].split(",")],
+        **slopes,
         "heights": m["heights"].strip(),
     }

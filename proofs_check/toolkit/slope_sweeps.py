@@ -20,6 +20,7 @@ from proofs_check.toolkit.classes import (
     texts,
 )
 from proofs_check.toolkit.pieces import Piece, pieces, replayed, witness
+from proofs_check.toolkit.slope_atlas import OpeningScan, opening_scan
 from proofs_check.toolkit.trajectory import (
     segments,
 )
@@ -36,6 +37,15 @@ SURDS = ("sqrt(6)", "sqrt(37)")  # the catalogue's irrational slopes
 # == irrational slopes: Theorems irrational_chain and eventual, Corollary, row 4 =========
 
 IRR_VALUES = (mpq(2), mpq(5, 2), mpq(3))
+IRR_RANGE = ("2", "7")   # the atlas's slope range: it holds both SURDS and every slope between
+
+IRR_GRID_WHY = (
+    "the counterexamples are exact runs at these irrational slopes in Q(sqrt d): a "
+    "refutation needs one replayed start at an irrational slope, and an atlas element's "
+    "replayable point has a rational slope; the positive reading ('leaves through an "
+    f"opening') is read off the atlas over every slope of [{IRR_RANGE[0]}, {IRR_RANGE[1]}], "
+    "these two included"
+)
 
 
 def _is_irrational(x: Number) -> bool:
@@ -174,34 +184,10 @@ def irr_checks() -> dict[str, Check]:
         out["not_returned"] = Check(
             Verdict.UNKNOWN, "engine-search", "no returned height found", None, ev
         )
-    if d["rational_corners"]:
-        c, s, p = d["rational_corners"][0]
-        out["opening"] = Check(
-            Verdict.REFUTED,
-            "engine-exhaustive",
-            "a rational height stops at a corner",
-            _irr_witness(c, s, p, "corner"),
-            ev,
-        )
-    elif d["undecided"]:
-        out["opening"] = Check(
-            Verdict.UNKNOWN,
-            "engine-exhaustive",
-            f"{len(d['undecided'])} pieces still running after {BUDGET} crossings",
-            None,
-            ev,
-        )
-    else:
-        out["opening"] = Check(
-            Verdict.PROVED,
-            "engine-exhaustive",
-            f"checked over the class ({d['class']}): every y0 in (0,1) is decided; every open "
-            "interval exits or returns, and the corner heights are irrational (no SPEC start "
-            "touches a corner, as the unfolding argument says: corner images are rational "
-            "points, and the line (s t, y0 + t) meets none for t > 0)",
-            None,
-            ev,
-        )
+    scan = opening_scan((1, 2), IRR_VALUES, *IRR_RANGE)
+    ev["slope_range"] = scan.as_json()
+    ev["grid"] = {"slopes": list(SURDS), "why": IRR_GRID_WHY}
+    out["opening"] = _opening(d, scan, ev)
     if d["no_exit"]:
         c, s = d["no_exit"][0]
         ps = pieces(c, s, budget=BUDGET)
@@ -231,9 +217,11 @@ def irr_checks() -> dict[str, Check]:
     both = bool(d["exits"]) and bool(d["returned"])
     out["repair"] = Check(
         Verdict.PROVED if out["opening"].verdict.holds and both else Verdict.UNKNOWN,
-        "engine-exhaustive",
+        out["opening"].method,
         out["opening"].reason + f"; both outcomes occur ({len(d['exits'])} exiting and "
-        f"{len(d['returned'])} returning pieces)",
+        f"{len(d['returned'])} returning pieces at sqrt(6) and sqrt(37); "
+        f"{scan.outcomes.get('exit', 0)} exiting and {scan.outcomes.get('returned', 0)} "
+        "returning atlas cells)",
         None,
         ev,
     )
@@ -250,6 +238,42 @@ def irr_checks() -> dict[str, Check]:
         {"s/L": to_text(rot)},
     )
     return out
+
+
+def _opening(d: dict[str, Any], scan: OpeningScan, ev: dict[str, Any]) -> Check:
+    """'Leaves through some opening' at rational heights: the runs at the two surds, then
+    every irrational slope of ``IRR_RANGE`` by the atlas (:class:`OpeningScan`)."""
+    if d["rational_corners"]:
+        c, s, p = d["rational_corners"][0]
+        return Check(Verdict.REFUTED, "engine-exhaustive", "a rational height stops at a corner",
+                     _irr_witness(c, s, p, "corner"), ev)
+    if d["undecided"]:
+        return Check(Verdict.UNKNOWN, "engine-exhaustive",
+                     f"{len(d['undecided'])} pieces still running after {BUDGET} crossings",
+                     None, ev)
+    if scan.fails:   # no replay at an irrational slope here: the elements are listed
+        return Check(Verdict.UNKNOWN, "atlas",
+                     f"{len(scan.fails)} atlas cells or one-height edges over slopes "
+                     f"[{IRR_RANGE[0]}, {IRR_RANGE[1]}] end neither exit nor returned (not "
+                     "replayed at an irrational slope)", None, ev)
+    if not scan.complete:
+        return Check(Verdict.UNKNOWN, "atlas",
+                     f"{len(scan.incomplete)} atlases over slopes [{IRR_RANGE[0]}, "
+                     f"{IRR_RANGE[1]}] ran out of budget or were rejected", None, ev)
+    return Check(
+        Verdict.PROVED,
+        "atlas + engine-exhaustive",
+        f"checked over the finite class ({scan.description}): every cell and every edge "
+        f"piece on a line y0 = const of the {scan.chains} certified atlases exits or "
+        "returns, and a rational y0 at an irrational slope lies in no vertex and on no other edge (there u "
+        "would be rational), so every rational y0 at every irrational slope of the range "
+        f"leaves through an opening; the exact runs at {', '.join(SURDS)} (every y0 in "
+        f"(0,1), {d['partitions']} partitions in Q(sqrt d)) agree, their corner heights "
+        "irrational (as the unfolding argument says: corner images are rational points, "
+        "and the line (s t, y0 + t) meets none for t > 0)",
+        None,
+        ev,
+    )
 
 
 DEC_VALUES = (mpq(2), mpq(5, 2))
