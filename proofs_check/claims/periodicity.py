@@ -37,6 +37,7 @@ from proofs_check.toolkit.rectangle import (
     small_rects,
 )
 from proofs_check.toolkit.replay import pipe_spec, replay
+from proofs_check.toolkit.slope_atlas import opening_scan
 from proofs_check.toolkit.z3query import proof_verdict
 from proofs_check.verdicts import Check, Reading, Repair
 from solver.engine import Outcome
@@ -407,6 +408,43 @@ def _surd(d: int) -> tuple[Number, str]:
     return from_sympy(sympy.sqrt(d))[0], f"sqrt({d})"
 
 
+DENSE_RANGE = ("1", "9/2")   # holds sqrt(2) .. sqrt(20) and every slope between
+
+
+def _dense_leaves(tried: int, corner_rational: list[dict[str, Any]]) -> Check:
+    """Every rational y0 leaves through an opening: the exact partitions at the surds, and
+    every irrational slope of ``DENSE_RANGE`` by certified atlases (:class:`OpeningScan`)."""
+    scan = opening_scan((1,), DENSE_L, *DENSE_RANGE)
+    ev = {
+        "pipes": tried,
+        "slope_range": scan.as_json(),
+        "grid": {"slopes": [f"sqrt({d})" for d in SURD_D],
+                 "why": "the counterexample searches (exit, return) need replayed starts at "
+                        "irrational slopes, which atlas points (rational slopes) are not; "
+                        f"the atlas over [{DENSE_RANGE[0]}, {DENSE_RANGE[1]}] holds them all"},
+        "general_argument_not_machine_checked": "all corners are rational points and the "
+        "unfolded ray through (0, y0) with irrational slope meets no rational point other "
+        "than on x = 0",
+    }
+    method = "atlas + engine-exhaustive: certified atlases and exact partitions over all y0"
+    if corner_rational:
+        return Check(Verdict.REFUTED, method, "a rational y0 hits a corner", corner_rational[0],
+                     ev)
+    if scan.fails or not scan.complete:
+        return Check(Verdict.UNKNOWN, method,
+                     f"{len(scan.fails)} atlas cells or one-height edges end neither exit nor "
+                     f"returned; {len(scan.incomplete)} atlases incomplete or rejected", None, ev)
+    return Check(
+        Verdict.PROVED, method,
+        f"checked over the finite class ({scan.description}): every cell and every edge piece "
+        f"on a line y0 = const of the {scan.chains} certified atlases exits or returns, and a "
+        "rational y0 at an irrational slope lies in no other element, so every rational y0 "
+        "exits or returns; the exact partitions at slopes sqrt(d), "
+        f"d in {SURD_D[0]}..{SURD_D[-1]} non-square ({tried} pipes with exit right, every y0 at "
+        "once) agree: their corner heights are irrational",
+        None, ev)
+
+
 def aperiodic_dense() -> Found:
     method = "engine-search: exact partition, irrational slopes in Q(sqrt d)"
     found, all_return, tried = None, None, 0
@@ -439,7 +477,11 @@ def aperiodic_dense() -> Found:
                 for pt in part.points
                 if pt.decision.outcome is Outcome.CORNER and is_rational(pt.y0)
             ]
-    ev = {"pipes": tried, "all_y0_fail": all_return}
+    ev = {"pipes": tried, "all_y0_fail": all_return,
+          "grid": {"slopes": [f"sqrt({d})" for d in SURD_D],
+                   "why": "a refutation needs one replayed start at an irrational slope; the "
+                          "positive reading (leaves through an opening) is read off the atlas "
+                          f"over every slope of [{DENSE_RANGE[0]}, {DENSE_RANGE[1]}]"}}
     main = (
         Check(
             Verdict.REFUTED,
@@ -476,23 +518,7 @@ def aperiodic_dense() -> Found:
         proof_evidence(proofs, ("period",)),
     )
     # leaving through some opening: corners only at irrational heights
-    leaves = Check(
-        Verdict.PROVED if not corner_rational else Verdict.REFUTED,
-        "engine-exhaustive: exact partition over all y0",
-        f"over the class lengths {[to_text(x) for x in DENSE_L]} x slopes sqrt(d), "
-        f"d in {SURD_D[0]}..{SURD_D[-1]} non-square ({tried} pipes, "
-        "every y0 at once): every rational y0 exits or returns; the corner heights are "
-        "irrational"
-        if not corner_rational
-        else "a rational y0 hits a corner",
-        corner_rational[0] if corner_rational else None,
-        {
-            "pipes": tried,
-            "general_argument_not_machine_checked": "all corners are rational points and the "
-            "unfolded ray through (0, y0) with "
-            "irrational slope meets no rational point other than on x = 0",
-        },
-    )
+    leaves = _dense_leaves(tried, corner_rational)
     reading4 = Check(
         Verdict.CHECKED if leaves.verdict.holds else Verdict.REFUTED,
         leaves.method,
@@ -505,8 +531,9 @@ def aperiodic_dense() -> Found:
     repair = Repair(
         f"In the paper's open single pipe an irrational slope only guarantees that "
         f"the robot leaves through an opening (exit or return, never a corner for "
-        f"rational y0), not that it exits: proved for the {tried} pipes with L in "
-        f"{[to_text(x) for x in DENSE_L]} and slopes sqrt(d), d <= {SURD_D[-1]}",
+        f"rational y0), not that it exits: checked for the single pipes with L in "
+        f"{[to_text(x) for x in DENSE_L]} and every irrational slope of "
+        f"[{DENSE_RANGE[0]}, {DENSE_RANGE[1]}]",
         leaves,
     )
     return Found(
