@@ -27,7 +27,18 @@ from proofs_check.claims.transition_maps import (
     second_step,
 )
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import GRID_Y0, Y0S, chains, height, klass, rats, slope, texts
+from proofs_check.toolkit.classes import (
+    GRID_PAIRS,
+    GRID_Y0,
+    Y0S,
+    chains,
+    grid,
+    height,
+    klass,
+    rats,
+    slope,
+    texts,
+)
 from proofs_check.toolkit.passes import fp_check
 from proofs_check.toolkit.pieces import replayed
 from proofs_check.toolkit.replay import pipe_spec, replay
@@ -166,7 +177,8 @@ def _state_json(state: Any) -> Any:
 
 def composite() -> Found:
     data = _composite()
-    ev = {"class": data["class"], "runs": data["runs"], "junction_states": data["states"]}
+    ev = {"class": data["class"], "runs": data["runs"], "junction_states": data["states"],
+          "grid": grid(COMP_SLOPES, GRID_PAIRS)}
     if data["conflict"] is not None:
         c, s, key, (nxt_a, ya, ta), (nxt_b, yb, tb) = data["conflict"]
         a = replayed(c, s, ya, successor=_state_json(nxt_a), heading_at_state=ta)

@@ -13,12 +13,14 @@ from gmpy2 import mpq
 from proofs_check.claims.angle_propagation import frame_algebra
 from proofs_check.registry import Found
 from proofs_check.toolkit.classes import (
+    GRID_SEARCH,
     HALVES,
     INTEGERS,
     Y0S,
     ChainClass,
     Slope,
     chains,
+    grid,
     klass,
     rel_slope,
     slope,
@@ -662,7 +664,8 @@ def _single_pass_table() -> Check:
                     continue
                 kind = ("8" if "8" in cases else "2") if d.outcome.value == "returned" else "corner"
                 found.setdefault(kind, (c, s, y0, cases, info))
-    ev: dict[str, Any] = {"searched": n, "class": described, "failing_kinds": sorted(found)}
+    ev: dict[str, Any] = {"searched": n, "class": described, "failing_kinds": sorted(found),
+                          "grid": grid(SP_SLOPES, GRID_SEARCH)}
     for kind in ("8", "2", "corner"):
         if kind not in found:
             continue

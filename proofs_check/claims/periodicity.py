@@ -15,6 +15,7 @@ from gmpy2 import mpq
 
 from proofs_check.registry import Found
 from proofs_check.toolkit.atlases import certified_atlas, elements_with_points
+from proofs_check.toolkit.classes import GRID_RECTANGLE, GRID_SEARCH, grid
 from proofs_check.toolkit.endblock import Path, check_implies, eb_events
 from proofs_check.toolkit.pipes import PIPE_L, first_bad, pipe, search_pipes, single_pipes
 from proofs_check.toolkit.rectangle import (
@@ -75,7 +76,8 @@ def _routes_agree() -> tuple[bool, dict[str, Any]]:
                     expect_ok = p.agree and p.state is None and len(set(p.contacts)) == CONTACTS
                 if not expect_ok:
                     bad.append(rect_json(r, p))
-    return not bad, {"rectangles": rows, "contacts_each": CONTACTS, "disagreements": bad[:3]}
+    return not bad, {"rectangles": rows, "contacts_each": CONTACTS, "disagreements": bad[:3],
+                     "grid": grid([*rationals(3), "sqrt(2)", "(1+sqrt(5))/2"], GRID_RECTANGLE)}
 
 
 def _irrational_length_cex() -> dict[str, Any] | None:
@@ -339,6 +341,7 @@ def period_b() -> Found:
     second = {
         "corner_free_rectangles": checked,
         "wrong": wrong[:3],
+        "grid": grid(rationals(4), GRID_RECTANGLE),
         "class": "H = 1, L in " + str([to_text(x) for x in SMALL_L]) + ", s = p/q with "
         "p, q <= 4, y0 in " + str([to_text(x) for x in SMALL_Y0]),
     }
@@ -683,7 +686,7 @@ def shallow() -> Found:
             method,
             "a shallow slope stops at a corner",
             found,
-            {"tried": tried, "also_alpha_below_pi_4": strict},
+            {"tried": tried, "also_alpha_below_pi_4": strict, "grid": grid(slopes, GRID_SEARCH)},
         )
         if found
         else Check(Verdict.UNKNOWN, method, f"every y0 exited in {tried} pipes")
@@ -698,7 +701,7 @@ def shallow() -> Found:
             method.replace("single pipes", "end-face pipes"),
             "with an end-face exit a corner still stops the robot",
             end_cex,
-            {"tried": end_tried},
+            {"tried": end_tried, "grid": grid(slopes, GRID_SEARCH)},
         )
         if end_cex
         else Check(Verdict.UNKNOWN, method, f"every y0 exited in {end_tried} pipes")
@@ -710,7 +713,7 @@ def shallow() -> Found:
             "engine-search: End Block bounces of replayed traces",
             "the proof's 'Case 1 or Case 9' fails for alpha < pi/4",
             step,
-            {"tried": step_tried},
+            {"tried": step_tried, "grid": grid(rationals(4, top=mpq(1)), GRID_SEARCH)},
         )
         if step
         else Check(Verdict.UNKNOWN, "engine-search", f"no Case 2 among {step_tried} runs")

@@ -18,11 +18,13 @@ from gmpy2 import mpq
 from proofs_check.claims.appendix_figures import UNFOLD_Y0
 from proofs_check.registry import Found
 from proofs_check.toolkit.classes import (
+    GRID_CROSSINGS,
     GRID_Y0,
     HALVES,
     Y0S,
     ChainClass,
     chains,
+    grid,
     klass,
     rel_slope,
     slope,
@@ -142,6 +144,7 @@ def _prop_check(reading: str) -> Check:
         "scanned": found["scanned"],
         "contradicting_every_reading": found["against_all"],
         "common_counterexample": found["common"],
+        "grid": grid(PROP_SLOPES, GRID_CROSSINGS),
         "class": klass(
             (2,),
             HALVES,
@@ -210,9 +213,10 @@ def second_step(composed: bool) -> Check:
                     "engine-search",
                     f"y_3 != {name} (tan reading)",
                     cex,
-                    {"scanned": scanned},
+                    {"scanned": scanned, "grid": grid(PROP_SLOPES, GRID_CROSSINGS)},
                 )
-    return Check(Verdict.CHECKED, "engine-search", f"no counterexample among {scanned} runs", None)
+    return Check(Verdict.CHECKED, "engine-search", f"no counterexample among {scanned} runs", None,
+                 {"scanned": scanned, "grid": grid(PROP_SLOPES, GRID_CROSSINGS)})
 
 
 def propagation() -> Found:
@@ -638,10 +642,12 @@ def transition() -> Found:
                     "engine-search: junction crossings",
                     "T_1(y0) differs from the entry position",
                     cex,
+                    {"grid": grid(PAIR_SLOPES, GRID_CROSSINGS)},
                 )
                 if cex
                 else Check(
-                    Verdict.CHECKED, "engine-search", f"no counterexample among {n} crossings"
+                    Verdict.CHECKED, "engine-search", f"no counterexample among {n} crossings",
+                    None, {"grid": grid(PAIR_SLOPES, GRID_CROSSINGS)},
                 ),
             )
         )

@@ -184,3 +184,25 @@ def class_data(text: str) -> dict[str, Any]:
         **slopes,
         "heights": m["heights"].strip(),
     }
+
+
+# -- slope grids that remain, and why ----------------------------------------------------
+
+GRID_SEARCH = ("a counterexample search: one replayed start refutes, so the grid only says "
+               "where the search looked; a verdict other than refuted speaks of these slopes "
+               "only")
+GRID_PAIRS = ("the property relates two starts at one slope (two heights meeting in one "
+              "state); an atlas element decides one start's outcome and itinerary, not pairs")
+GRID_CROSSINGS = ("the check compares crossing positions with a formula in the slope; an atlas "
+                  "element carries outcome and itinerary, not crossing positions, and a "
+                  "refutation needs one replayed start")
+GRID_BOUND = ("the claim is the crossing bound 4(k-1)N, N the start's denominator: a "
+              "per-start count against a per-start bound, which atlas elements (outcome and "
+              "itinerary over a region) do not carry")
+GRID_RECTANGLE = ("closed rectangles are not SPEC chains, so no atlas runs them; Z3 (QF_LIRA) "
+                  "decides the property for every real delta, the grid is the second route")
+
+
+def grid(slopes: Iterable[Any], why: str) -> dict[str, Any]:
+    """A finite set of slopes left in a claim's evidence, with the reason it is not a range."""
+    return {"slopes": [v if isinstance(v, str) else to_text(v) for v in slopes], "why": why}

@@ -13,8 +13,10 @@ from gmpy2 import mpq
 
 from proofs_check.toolkit.classes import (
     BUDGET,
+    GRID_BOUND,
     Slope,
     chains,
+    grid,
     klass,
     slope,
     texts,
@@ -265,12 +267,13 @@ def _opening(d: dict[str, Any], scan: OpeningScan, ev: dict[str, Any]) -> Check:
         "atlas + engine-exhaustive",
         f"checked over the finite class ({scan.description}): every cell and every edge "
         f"piece on a line y0 = const of the {scan.chains} certified atlases exits or "
-        "returns, and a rational y0 at an irrational slope lies in no vertex and on no other edge (there u "
-        "would be rational), so every rational y0 at every irrational slope of the range "
-        f"leaves through an opening; the exact runs at {', '.join(SURDS)} (every y0 in "
-        f"(0,1), {d['partitions']} partitions in Q(sqrt d)) agree, their corner heights "
-        "irrational (as the unfolding argument says: corner images are rational points, "
-        "and the line (s t, y0 + t) meets none for t > 0)",
+        "returns, and a rational y0 at an irrational slope lies in no vertex and on no "
+        "other edge (there u would be rational), so every rational y0 at every "
+        "irrational slope of the range leaves through an opening; the exact runs at "
+        f"{', '.join(SURDS)} (every y0 in (0,1), {d['partitions']} partitions in "
+        "Q(sqrt d)) agree, their corner heights irrational (as the unfolding argument "
+        "says: corner images are rational points, and the line (s t, y0 + t) meets none "
+        "for t > 0)",
         None,
         ev,
     )
@@ -339,6 +342,7 @@ def decidable() -> dict[str, Check]:
         "runs": runs,
         "outcomes": dict(outcomes),
         "largest_crossings_over_bound": worst[1],
+        "grid": grid(DEC_SLOPES, GRID_BOUND),
     }
     out: dict[str, Check] = {}
     if bad:

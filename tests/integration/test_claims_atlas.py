@@ -82,3 +82,79 @@ def test_the_guaranteed_segment_grids_keep_only_the_slopes_no_atlas_interval_cov
     assert _grid_rows(BELOW, (1, 2), ODD_RANGES) == ((2, BELOW),)
     assert _grid_rows(ABOVE, (2,), EVEN_RANGES) == ((2, ("3",)),)
     assert _grid_rows(("1",), (1, 2), ODD_RANGES) == ()
+
+
+# -- rational heights at irrational slopes: the opening scan ------------------------------
+
+
+def test_the_irrational_opening_reading_covers_a_whole_slope_range():
+    from proofs_check.toolkit.slope_sweeps import IRR_RANGE
+
+    check = irr_checks()["opening"]
+    assert check.verdict is Verdict.CHECKED
+    assert check.finite_class().data["slope_range"] == list(IRR_RANGE)
+    scan = check.evidence["slope_range"]
+    assert scan["chains"] == 63
+    assert scan["failing_elements"] == []
+    assert scan["incomplete_or_rejected_atlases"] == []
+    assert set(scan["outcomes_of_cells_and_one_height_edges"]) == {"exit", "returned"}
+    assert check.evidence["grid"]["why"]
+
+
+def test_atlas_cells_agree_with_exact_runs_at_irrational_slopes():
+    """Independent check: a rational height at a random surd slope of the range lies
+    strictly inside exactly one cell, whose outcome is the engine's (exact in Q(sqrt d))."""
+    import math
+    import random
+
+    from proofs_check.toolkit.classes import BUDGET, chains, slope
+    from proofs_check.toolkit.slope_sweeps import IRR_RANGE, IRR_VALUES
+    from solver.atlas.prove import _inside
+    from solver.engine import EntranceStart, run
+    from tests.budget import examples
+
+    lo, hi = (mpq(x) for x in IRR_RANGE)
+    surds = [d for d in range(math.ceil(lo * lo), math.floor(hi * hi) + 1)
+             if math.isqrt(d) ** 2 != d]
+    cls = chains((1, 2), IRR_VALUES)
+    rng = random.Random(13)
+    for _ in range(examples(60)):
+        c = rng.choice(cls)
+        d = rng.choice(surds)
+        s = slope(f"sqrt({d})")
+        q = rng.randint(2, 40)
+        y0 = mpq(rng.randint(1, q - 1), q)
+        at = certified_atlas(c, "up", lo, hi, budget=2_000)
+        assert at.decided
+        holding = [cell for cell in at.atlas.cells if _inside(cell.polygon, (y0, 1 / s.value))]
+        assert len(holding) == 1, (c.as_json(), d, y0)
+        got = run(c, EntranceStart(y0, s.value), budget=BUDGET)
+        assert got.outcome.value == holding[0].outcome.value, (c.as_json(), d, y0)
+        assert got.outcome.value in ("exit", "returned")
+
+
+def test_a_non_opening_outcome_in_a_cell_is_not_checked(monkeypatch):
+    import proofs_check.toolkit.slope_atlas as slope_atlas
+    import proofs_check.toolkit.slope_sweeps as slope_sweeps
+    from proofs_check.toolkit.slope_sweeps import IRR_VALUES
+
+    monkeypatch.setattr(slope_atlas, "OPENINGS", ("exit",))   # 'returned' no longer counts
+    slope_atlas.opening_scan.cache_clear()
+    try:
+        scan = slope_atlas.opening_scan((1,), IRR_VALUES, "2", "5/2")
+        assert scan.fails
+        assert all(el.outcome == "returned" for _, el in scan.fails)
+        check = slope_sweeps._opening({"rational_corners": [], "undecided": []}, scan, {})
+        assert check.verdict is Verdict.UNKNOWN
+    finally:
+        slope_atlas.opening_scan.cache_clear()
+
+
+def test_the_dense_pipes_leave_through_an_opening_on_a_slope_range():
+    from proofs_check.claims.periodicity import DENSE_RANGE, aperiodic_dense
+
+    found = aperiodic_dense()
+    check = found.repair.check
+    assert check.verdict is Verdict.CHECKED
+    assert check.finite_class().data["slope_range"] == list(DENSE_RANGE)
+    assert check.evidence["slope_range"]["failing_elements"] == []
