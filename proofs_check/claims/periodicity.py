@@ -655,7 +655,11 @@ def _shallow_second_route(slopes: list[mpq]) -> Check:
            f"({cells} cells, certificates checked by certcheck.atlas)")
     method = "engine-exhaustive: the exact atlas of each pipe over a slope range"
     ev = {"pipes": n, "cells": cells, "slopes": [to_text(lo), to_text(hi)],
-          "grid_slopes_inside": [to_text(s) for s in slopes if lo <= s <= hi]}
+          "grid_slopes_inside": [to_text(s) for s in slopes if lo <= s <= hi],
+          "below_the_range": "slopes in (0, 1/8) are not in the atlas: u = 1/s is unbounded "
+                             "as s -> 0 and the cells grow with the u range (144 cells on "
+                             "[1/8, 1], 564 on [1/32, 1], measured); the first route, Z3 over "
+                             "every End Block path, covers every s <= 1"}
     if wrong:
         first = wrong[0]
         corners = [[mpq(x) for x in p] for p in first["points_y0_u"]]
