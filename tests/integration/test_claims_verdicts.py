@@ -180,7 +180,7 @@ def test_cvc5_never_contradicts_a_z3_proof_of_the_catalogue(results):
 
 
 def test_every_checked_names_its_class(results):
-    n_data = 0
+    n_data = n_range = 0
     for where, c in _checks(results):
         if c.verdict is Verdict.CHECKED:
             cls = c.typed_evidence()
@@ -190,8 +190,11 @@ def test_every_checked_names_its_class(results):
             if cls.data:
                 assert cls.data["k"], where
                 assert cls.data["lengths"], where
-                assert cls.data["slopes"], where
+                # a finite set of slopes, or a whole interval [A, B] (the atlas)
+                assert cls.data.get("slopes") or len(cls.data["slope_range"]) == 2, where
+                n_range += "slope_range" in cls.data
     assert n_data >= 25
+    assert n_range >= 5   # the irrational-slope readings and rmk:aperiodic_dense
 
 
 def test_every_refuted_check_replays(results):
