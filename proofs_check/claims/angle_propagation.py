@@ -11,7 +11,7 @@ import sympy
 from gmpy2 import mpq
 
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import chains, klass, rel_slope, slope
+from proofs_check.toolkit.classes import GRID_TRACES, chains, grid, klass, rel_slope, slope
 from proofs_check.toolkit.pieces import replayed
 from proofs_check.toolkit.trajectory import full_path
 from proofs_check.verdicts import Check, Reading
@@ -109,7 +109,7 @@ def _trace_slopes() -> Check:
                             ):
                                 bad.append(replayed(c, s, y0, segment=i + 1))
                             break
-    ev = {"runs": runs, "legs": legs}
+    ev = {"runs": runs, "legs": legs, "grid": grid(("2/3", "3/2", "1/2"), GRID_TRACES)}
     if bad:
         return Check(
             Verdict.REFUTED, "engine-exhaustive", "a leg breaks the alternation", bad[0], ev

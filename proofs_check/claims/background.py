@@ -8,7 +8,7 @@ from typing import Any
 from gmpy2 import mpq
 
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import ChainClass, height, rats
+from proofs_check.toolkit.classes import GRID_TRACES, ChainClass, grid, height, rats
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import Point, Run, path, point_text, text_of
 from proofs_check.verdicts import Check, Reading, refuted_or_unknown
@@ -145,7 +145,8 @@ def symmetric_bounce() -> Found:
             "non-vertex wall point, flips the normal component only, with equal angles "
             "to the normal; every corner outcome is at a polygon vertex",
             None,
-            {"runs": n, "bounces": bounces},
+            {"runs": n, "bounces": bounces,
+             "grid": grid((mpq(1, 2), mpq(1), mpq(3, 2), mpq(5, 2)), GRID_TRACES)},
         )
         if bad is None
         else Check(Verdict.REFUTED, method, "a bounce is not symmetric", bad, {"runs": n})

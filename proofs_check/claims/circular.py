@@ -9,6 +9,7 @@ import z3
 from gmpy2 import mpq
 
 from proofs_check.registry import Found
+from proofs_check.toolkit.classes import GRID_JOINTS, grid
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import point_text, text_of
 from proofs_check.toolkit.z3query import proved_if_unsat, query_json
@@ -187,7 +188,7 @@ def _all_circular_class() -> Check:
     return Check(Verdict.CHECKED, "engine-exhaustive: the circular-joint engine (certified)",
                  f"checked over the class {what}: {runs} runs, every one exits or stops at a "
                  f"corner ({outcomes['exit']} exit, {outcomes['corner']} corner)",
-                 None, {"runs": runs, "outcomes": outcomes})
+                 None, {"runs": runs, "outcomes": outcomes, "grid": grid(slopes, GRID_JOINTS)})
 
 
 def circular() -> Found:

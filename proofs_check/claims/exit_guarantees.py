@@ -14,6 +14,7 @@ from proofs_check.claims.angle_propagation import frame_algebra
 from proofs_check.registry import Found
 from proofs_check.toolkit.classes import (
     GRID_SEARCH,
+    GRID_TRACES,
     HALVES,
     INTEGERS,
     Y0S,
@@ -849,7 +850,8 @@ def single_pass_definition() -> Found:
             "unit is not a re-entry) <=> k-1 crossings and exit; both kinds occur "
             f"({both} single-pass exits, {back} exits after backtracking)",
             None,
-            {"runs": n, "single_pass": both, "backtracking_exits": back},
+            {"runs": n, "single_pass": both, "backtracking_exits": back,
+             "grid": grid((mpq(1, 2), mpq(1), mpq(3, 2), mpq(5, 2)), GRID_TRACES)},
         )
         if bad is None and both and back
         else Check(

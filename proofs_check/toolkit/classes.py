@@ -206,3 +206,8 @@ GRID_RECTANGLE = ("closed rectangles are not SPEC chains, so no atlas runs them;
 def grid(slopes: Iterable[Any], why: str) -> dict[str, Any]:
     """A finite set of slopes left in a claim's evidence, with the reason it is not a range."""
     return {"slopes": [v if isinstance(v, str) else to_text(v) for v in slopes], "why": why}
+GRID_TRACES = ("the property is of every bounce or leg of a trace (its points, the reflection "
+               "law, the crossings it makes); an atlas element carries outcome and itinerary "
+               "over a region, not the trace's geometry, so the slopes and heights are a grid")
+GRID_JOINTS = ("circular joints are decided by the joints engine with certified ball "
+               "arithmetic; the atlas is built on straight junctions only")
