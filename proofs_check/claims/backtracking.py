@@ -27,6 +27,7 @@ from proofs_check.claims.transition_maps import (
     second_step,
 )
 from proofs_check.registry import Found
+from proofs_check.toolkit.atlases import certified_atlas
 from proofs_check.toolkit.classes import (
     GRID_PAIRS,
     GRID_Y0,
@@ -42,6 +43,7 @@ from proofs_check.toolkit.classes import (
 from proofs_check.toolkit.passes import fp_check
 from proofs_check.toolkit.pieces import replayed
 from proofs_check.toolkit.replay import pipe_spec, replay
+from proofs_check.toolkit.slope_atlas import range_elements
 from proofs_check.toolkit.slope_sweeps import decidable, irr_checks
 from proofs_check.toolkit.trajectory import (
     TRACE_CAP,
@@ -399,6 +401,53 @@ def _replays_from_state(
     return n, None
 
 
+RETURN_L = (mpq(2), mpq(5, 2), mpq(3), mpq(7, 2), mpq(5))
+RETURN_RANGE = ("1/4", "4")
+
+
+def _isolated_corners(pair: dict[str, Any] | None) -> Check:
+    """Corner stops only at finitely many heights per slope: over every slope of
+    ``RETURN_RANGE`` by certified atlases, both headings.  A corner on an interval of
+    heights at one slope would be a corner cell or a corner edge piece on a line of
+    constant ``u`` (``spread``); every other element meets each slope in one point.  The
+    exact partitions at the slopes p/q, p, q <= 4 are the second route."""
+    lo, hi = RETURN_RANGE
+    n, cells, spread, incomplete = 0, 0, [], []
+    for length in RETURN_L:
+        for heading in ("up", "down"):
+            n += 1
+            cert = certified_atlas(Chain.build([length], [], "right"), heading, mpq(lo), mpq(hi))
+            cells += len(cert.atlas.cells)
+            if not cert.decided:
+                incomplete.append({"lengths": [to_text(length)], "heading": heading})
+            spread += [{"lengths": [to_text(length)], "heading": heading, "element": el.kind,
+                        "point_y0_u": [to_text(x) for x in el.point]}
+                       for el in range_elements(cert.atlas) if el.outcome == "corner" and el.spread]
+    grid_intervals = [
+        (length, s)
+        for length in RETURN_L for s in rats(4) for heading in ("up", "down")
+        for iv in partition(Chain.build([length], [], "right"), s, heading).intervals
+        if iv.outcome is Outcome.CORNER]
+    ok = not spread and not incomplete and not grid_intervals and pair is not None
+    ev = {"pipes": n, "atlas_cells": cells, "slopes": [lo, hi], "heading_pair": pair,
+          "corner_intervals": spread[:5], "incomplete_atlases": incomplete,
+          "second_route": {"slopes": [to_text(s) for s in rats(4)],
+                           "corner_intervals": len(grid_intervals)}}
+    return Check(
+        Verdict.PROVED if ok else Verdict.UNKNOWN,
+        "atlas + engine-exhaustive: certified atlases and exact partitions",
+        f"checked over {n} single pipes with a heading (L in 2, 5/2, 3, 7/2, 5; every slope "
+        f"of [{lo}, {hi}] by certified atlases ({cells} cells), up and down), every y0: a "
+        "miss ends in a return except at finitely many heights per slope (no corner cell, "
+        "no corner edge along a slope); the exact partitions at slopes p/q, p, q <= 4 agree; "
+        "the heading dependence is the replayed pair of the reading"
+        if ok
+        else "a corner on an interval of heights, an incomplete atlas, or no heading pair",
+        None,
+        ev,
+    )
+
+
 def return_map() -> Found:
     corner, tried = _entrance_corner()
     method = "engine-search: exact partition of single pipes"
@@ -417,27 +466,7 @@ def return_map() -> Found:
         unknown="no such pair found",
         unknown_method="engine-search",
     )
-    # repair: corner stops happen only at isolated heights (partition points)
-    n, intervals = 0, []
-    for length in (mpq(2), mpq(5, 2), mpq(3), mpq(7, 2), mpq(5)):
-        for s in rats(4):
-            for heading in ("up", "down"):
-                n += 1
-                part = partition(Chain.build([length], [], "right"), s, heading)
-                intervals += [(length, s) for iv in part.intervals if iv.outcome is Outcome.CORNER]
-    ok = not intervals and pair is not None
-    rep = Check(
-        Verdict.PROVED if ok else Verdict.UNKNOWN,
-        "engine-exhaustive: exact partition",
-        f"checked over {n} single pipes with a heading (L in 2, 5/2, 3, 7/2, 5; slopes "
-        "p/q, p, q <= 4; up and down), every y0: a miss ends in a return except at "
-        "finitely many heights (corner outcomes occur only at partition points, never on "
-        "an interval); the heading dependence is the replayed pair of the reading"
-        if ok
-        else "a whole interval stops at a corner, or no heading pair was found",
-        None,
-        {"pipes": n, "heading_pair": pair},
-    )
+    rep = _isolated_corners(pair)
     return Found(
         main,
         Repair(

@@ -158,3 +158,14 @@ def test_the_dense_pipes_leave_through_an_opening_on_a_slope_range():
     assert check.verdict is Verdict.CHECKED
     assert check.finite_class().data["slope_range"] == list(DENSE_RANGE)
     assert check.evidence["slope_range"]["failing_elements"] == []
+
+
+def test_return_map_corners_are_isolated_on_every_slope_of_the_range():
+    from proofs_check.claims.backtracking import RETURN_RANGE, return_map
+
+    check = return_map().repair.check
+    assert check.verdict is Verdict.CHECKED
+    assert check.evidence["slopes"] == list(RETURN_RANGE)
+    assert check.evidence["corner_intervals"] == []
+    assert check.evidence["incomplete_atlases"] == []
+    assert check.evidence["second_route"]["corner_intervals"] == 0
