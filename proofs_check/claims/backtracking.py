@@ -30,6 +30,7 @@ from proofs_check.registry import Found
 from proofs_check.toolkit.atlases import certified_atlas
 from proofs_check.toolkit.classes import (
     GRID_PAIRS,
+    GRID_SEARCH,
     GRID_Y0,
     Y0S,
     chains,
@@ -456,7 +457,7 @@ def return_map() -> Found:
         method,
         "after a miss the robot can stop at a corner instead of returning through J_(i-1)",
         unknown=f"every miss returned in {tried} pipes",
-        evidence={"tried": tried},
+        evidence={"tried": tried, "grid": grid(rats(5), GRID_SEARCH)},
     )
     pair = _return_pair()
     alone = refuted_or_unknown(

@@ -14,7 +14,7 @@ from gmpy2 import mpq
 from proofs_check.claims.endblock_classification import Decided
 from proofs_check.claims.periodicity import EXIT_ENDS, ends_in
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import chains, rats
+from proofs_check.toolkit.classes import GRID_TRACES, chains, grid, rats
 from proofs_check.toolkit.endblock import check_implies
 from proofs_check.toolkit.pipes import chain_sweep, search_pipes
 from proofs_check.toolkit.rectangle import all_proved, floor_of
@@ -87,7 +87,7 @@ def endblock_setting() -> Found:
             method,
             f"checked over the class: {cls}",
             None,
-            {"runs": runs, "steps": steps},
+            {"runs": runs, "steps": steps, "grid": grid(rats(3), GRID_TRACES)},
         )
         if not wrong
         else Check(Verdict.REFUTED, method, "the solver's single pipe differs", wrong[0])

@@ -432,7 +432,7 @@ def _straight_translation() -> dict[str, Check]:
             "exiting runs the exit height is fold(y0 + L/s): the translation of a straight "
             "pass is delta = L_i/s_i = L_i cot(alpha_i)",
             None,
-            {"class": described},
+            {"class": described, "grid": grid(("1/2", "2/3", "3/2", "2", "3"), GRID_CROSSINGS)},
         )
         if not bad
         else Check(
