@@ -13,12 +13,15 @@ from gmpy2 import mpq
 from proofs_check.claims.angle_propagation import frame_algebra
 from proofs_check.registry import Found
 from proofs_check.toolkit.classes import (
+    GRID_SEARCH,
+    GRID_TRACES,
     HALVES,
     INTEGERS,
     Y0S,
     ChainClass,
     Slope,
     chains,
+    grid,
     klass,
     rel_slope,
     slope,
@@ -662,7 +665,8 @@ def _single_pass_table() -> Check:
                     continue
                 kind = ("8" if "8" in cases else "2") if d.outcome.value == "returned" else "corner"
                 found.setdefault(kind, (c, s, y0, cases, info))
-    ev: dict[str, Any] = {"searched": n, "class": described, "failing_kinds": sorted(found)}
+    ev: dict[str, Any] = {"searched": n, "class": described, "failing_kinds": sorted(found),
+                          "grid": grid(SP_SLOPES, GRID_SEARCH)}
     for kind in ("8", "2", "corner"):
         if kind not in found:
             continue
@@ -846,7 +850,8 @@ def single_pass_definition() -> Found:
             "unit is not a re-entry) <=> k-1 crossings and exit; both kinds occur "
             f"({both} single-pass exits, {back} exits after backtracking)",
             None,
-            {"runs": n, "single_pass": both, "backtracking_exits": back},
+            {"runs": n, "single_pass": both, "backtracking_exits": back,
+             "grid": grid((mpq(1, 2), mpq(1), mpq(3, 2), mpq(5, 2)), GRID_TRACES)},
         )
         if bad is None and both and back
         else Check(

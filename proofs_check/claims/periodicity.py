@@ -15,6 +15,7 @@ from gmpy2 import mpq
 
 from proofs_check.registry import Found
 from proofs_check.toolkit.atlases import certified_atlas, elements_with_points
+from proofs_check.toolkit.classes import GRID_RECTANGLE, GRID_SEARCH, grid
 from proofs_check.toolkit.endblock import Path, check_implies, eb_events
 from proofs_check.toolkit.pipes import PIPE_L, first_bad, pipe, search_pipes, single_pipes
 from proofs_check.toolkit.rectangle import (
@@ -37,6 +38,7 @@ from proofs_check.toolkit.rectangle import (
     small_rects,
 )
 from proofs_check.toolkit.replay import pipe_spec, replay
+from proofs_check.toolkit.slope_atlas import opening_scan
 from proofs_check.toolkit.z3query import proof_verdict
 from proofs_check.verdicts import Check, Reading, Repair
 from solver.engine import Outcome
@@ -74,7 +76,8 @@ def _routes_agree() -> tuple[bool, dict[str, Any]]:
                     expect_ok = p.agree and p.state is None and len(set(p.contacts)) == CONTACTS
                 if not expect_ok:
                     bad.append(rect_json(r, p))
-    return not bad, {"rectangles": rows, "contacts_each": CONTACTS, "disagreements": bad[:3]}
+    return not bad, {"rectangles": rows, "contacts_each": CONTACTS, "disagreements": bad[:3],
+                     "grid": grid([*rationals(3), "sqrt(2)", "(1+sqrt(5))/2"], GRID_RECTANGLE)}
 
 
 def _irrational_length_cex() -> dict[str, Any] | None:
@@ -338,6 +341,7 @@ def period_b() -> Found:
     second = {
         "corner_free_rectangles": checked,
         "wrong": wrong[:3],
+        "grid": grid(rationals(4), GRID_RECTANGLE),
         "class": "H = 1, L in " + str([to_text(x) for x in SMALL_L]) + ", s = p/q with "
         "p, q <= 4, y0 in " + str([to_text(x) for x in SMALL_Y0]),
     }
@@ -407,6 +411,43 @@ def _surd(d: int) -> tuple[Number, str]:
     return from_sympy(sympy.sqrt(d))[0], f"sqrt({d})"
 
 
+DENSE_RANGE = ("1", "9/2")   # holds sqrt(2) .. sqrt(20) and every slope between
+
+
+def _dense_leaves(tried: int, corner_rational: list[dict[str, Any]]) -> Check:
+    """Every rational y0 leaves through an opening: the exact partitions at the surds, and
+    every irrational slope of ``DENSE_RANGE`` by certified atlases (:class:`OpeningScan`)."""
+    scan = opening_scan((1,), DENSE_L, *DENSE_RANGE)
+    ev = {
+        "pipes": tried,
+        "slope_range": scan.as_json(),
+        "grid": {"slopes": [f"sqrt({d})" for d in SURD_D],
+                 "why": "the counterexample searches (exit, return) need replayed starts at "
+                        "irrational slopes, which atlas points (rational slopes) are not; "
+                        f"the atlas over [{DENSE_RANGE[0]}, {DENSE_RANGE[1]}] holds them all"},
+        "general_argument_not_machine_checked": "all corners are rational points and the "
+        "unfolded ray through (0, y0) with irrational slope meets no rational point other "
+        "than on x = 0",
+    }
+    method = "atlas + engine-exhaustive: certified atlases and exact partitions over all y0"
+    if corner_rational:
+        return Check(Verdict.REFUTED, method, "a rational y0 hits a corner", corner_rational[0],
+                     ev)
+    if scan.fails or not scan.complete:
+        return Check(Verdict.UNKNOWN, method,
+                     f"{len(scan.fails)} atlas cells or one-height edges end neither exit nor "
+                     f"returned; {len(scan.incomplete)} atlases incomplete or rejected", None, ev)
+    return Check(
+        Verdict.PROVED, method,
+        f"checked over the finite class ({scan.description}): every cell and every edge piece "
+        f"on a line y0 = const of the {scan.chains} certified atlases exits or returns, and a "
+        "rational y0 at an irrational slope lies in no other element, so every rational y0 "
+        "exits or returns; the exact partitions at slopes sqrt(d), "
+        f"d in {SURD_D[0]}..{SURD_D[-1]} non-square ({tried} pipes with exit right, every y0 at "
+        "once) agree: their corner heights are irrational",
+        None, ev)
+
+
 def aperiodic_dense() -> Found:
     method = "engine-search: exact partition, irrational slopes in Q(sqrt d)"
     found, all_return, tried = None, None, 0
@@ -439,7 +480,11 @@ def aperiodic_dense() -> Found:
                 for pt in part.points
                 if pt.decision.outcome is Outcome.CORNER and is_rational(pt.y0)
             ]
-    ev = {"pipes": tried, "all_y0_fail": all_return}
+    ev = {"pipes": tried, "all_y0_fail": all_return,
+          "grid": {"slopes": [f"sqrt({d})" for d in SURD_D],
+                   "why": "a refutation needs one replayed start at an irrational slope; the "
+                          "positive reading (leaves through an opening) is read off the atlas "
+                          f"over every slope of [{DENSE_RANGE[0]}, {DENSE_RANGE[1]}]"}}
     main = (
         Check(
             Verdict.REFUTED,
@@ -476,23 +521,7 @@ def aperiodic_dense() -> Found:
         proof_evidence(proofs, ("period",)),
     )
     # leaving through some opening: corners only at irrational heights
-    leaves = Check(
-        Verdict.PROVED if not corner_rational else Verdict.REFUTED,
-        "engine-exhaustive: exact partition over all y0",
-        f"over the class lengths {[to_text(x) for x in DENSE_L]} x slopes sqrt(d), "
-        f"d in {SURD_D[0]}..{SURD_D[-1]} non-square ({tried} pipes, "
-        "every y0 at once): every rational y0 exits or returns; the corner heights are "
-        "irrational"
-        if not corner_rational
-        else "a rational y0 hits a corner",
-        corner_rational[0] if corner_rational else None,
-        {
-            "pipes": tried,
-            "general_argument_not_machine_checked": "all corners are rational points and the "
-            "unfolded ray through (0, y0) with "
-            "irrational slope meets no rational point other than on x = 0",
-        },
-    )
+    leaves = _dense_leaves(tried, corner_rational)
     reading4 = Check(
         Verdict.CHECKED if leaves.verdict.holds else Verdict.REFUTED,
         leaves.method,
@@ -505,8 +534,9 @@ def aperiodic_dense() -> Found:
     repair = Repair(
         f"In the paper's open single pipe an irrational slope only guarantees that "
         f"the robot leaves through an opening (exit or return, never a corner for "
-        f"rational y0), not that it exits: proved for the {tried} pipes with L in "
-        f"{[to_text(x) for x in DENSE_L]} and slopes sqrt(d), d <= {SURD_D[-1]}",
+        f"rational y0), not that it exits: checked for the single pipes with L in "
+        f"{[to_text(x) for x in DENSE_L]} and every irrational slope of "
+        f"[{DENSE_RANGE[0]}, {DENSE_RANGE[1]}]",
         leaves,
     )
     return Found(
@@ -625,7 +655,11 @@ def _shallow_second_route(slopes: list[mpq]) -> Check:
            f"({cells} cells, certificates checked by certcheck.atlas)")
     method = "engine-exhaustive: the exact atlas of each pipe over a slope range"
     ev = {"pipes": n, "cells": cells, "slopes": [to_text(lo), to_text(hi)],
-          "grid_slopes_inside": [to_text(s) for s in slopes if lo <= s <= hi]}
+          "grid_slopes_inside": [to_text(s) for s in slopes if lo <= s <= hi],
+          "below_the_range": "slopes in (0, 1/8) are not in the atlas: u = 1/s is unbounded "
+                             "as s -> 0 and the cells grow with the u range (144 cells on "
+                             "[1/8, 1], 564 on [1/32, 1], measured); the first route, Z3 over "
+                             "every End Block path, covers every s <= 1"}
     if wrong:
         first = wrong[0]
         corners = [[mpq(x) for x in p] for p in first["points_y0_u"]]
@@ -656,7 +690,7 @@ def shallow() -> Found:
             method,
             "a shallow slope stops at a corner",
             found,
-            {"tried": tried, "also_alpha_below_pi_4": strict},
+            {"tried": tried, "also_alpha_below_pi_4": strict, "grid": grid(slopes, GRID_SEARCH)},
         )
         if found
         else Check(Verdict.UNKNOWN, method, f"every y0 exited in {tried} pipes")
@@ -671,7 +705,7 @@ def shallow() -> Found:
             method.replace("single pipes", "end-face pipes"),
             "with an end-face exit a corner still stops the robot",
             end_cex,
-            {"tried": end_tried},
+            {"tried": end_tried, "grid": grid(slopes, GRID_SEARCH)},
         )
         if end_cex
         else Check(Verdict.UNKNOWN, method, f"every y0 exited in {end_tried} pipes")
@@ -683,7 +717,7 @@ def shallow() -> Found:
             "engine-search: End Block bounces of replayed traces",
             "the proof's 'Case 1 or Case 9' fails for alpha < pi/4",
             step,
-            {"tried": step_tried},
+            {"tried": step_tried, "grid": grid(rationals(4, top=mpq(1)), GRID_SEARCH)},
         )
         if step
         else Check(Verdict.UNKNOWN, "engine-search", f"no Case 2 among {step_tried} runs")

@@ -124,10 +124,15 @@ def klass(
     *,
     exits: str = "end/left/right",
     heights: str = "every y0 in (0,1) by the exact partition",
+    slope_range: tuple[str, str] | None = None,
 ) -> str:
+    """The class as text; ``slope_range`` names a whole interval of slopes instead of
+    the finite set ``slopes`` (``slope range [A, B]``)."""
+    where = (f"slope range [{slope_range[0]}, {slope_range[1]}]" if slope_range
+             else f"slope in {texts(slopes)}")
     return (
         f"chains with k in {texts(ks)}, lengths in {texts(values)}, every turn sequence, "
-        f"exit {exits}; slope in {texts(slopes)}; {heights}"
+        f"exit {exits}; {where}; {heights}"
     )
 
 
@@ -145,7 +150,8 @@ GRID_Y0 = [mpq(j, 12) for j in range(1, 12)]
 
 _KLASS = re.compile(
     r"chains with k in \{(?P<k>[^}]*)\}, lengths in \{(?P<lengths>[^}]*)\}, every turn "
-    r"sequence, exit (?P<exits>[^;]*); slope in \{(?P<slopes>[^}]*)\}; "
+    r"sequence, exit (?P<exits>[^;]*); (?:slope in \{(?P<slopes>[^}]*)\}|"
+    r"slope range \[(?P<lo>[^,\]]*), (?P<hi>[^\]]*)\]); "
     r"(?P<heights>(?:\(0,1\)|[^)])*)"
 )
 
@@ -161,15 +167,47 @@ def class_data(text: str) -> dict[str, Any]:
 
     >>> class_data(klass((1, 2), (mpq(2),), ("1",), exits="end"))["exits"]
     ['end']
+    >>> class_data(klass((1,), (mpq(2),), (), slope_range=("2", "7")))["slope_range"]
+    ['2', '7']
     """
     m = _KLASS.search(text)
     if m is None:
         return {}
+    slopes: dict[str, Any] = (
+        {"slopes": [x.strip() for x in m["slopes"].split(",")]} if m["slopes"] is not None
+        else {"slope_range": [m["lo"].strip(), m["hi"].strip()]})
     return {
         "k": [int(x) for x in m["k"].split(",")],
         "lengths": [x.strip() for x in m["lengths"].split(",")],
         "turns": list(TURNS),
         "exits": m["exits"].strip().split("/"),
-        "slopes": [x.strip() for x in m["slopes"].split(",")],
+        **slopes,
         "heights": m["heights"].strip(),
     }
+
+
+# -- slope grids that remain, and why ----------------------------------------------------
+
+GRID_SEARCH = ("a counterexample search: one replayed start refutes, so the grid only says "
+               "where the search looked; a verdict other than refuted speaks of these slopes "
+               "only")
+GRID_PAIRS = ("the property relates two starts at one slope (two heights meeting in one "
+              "state); an atlas element decides one start's outcome and itinerary, not pairs")
+GRID_CROSSINGS = ("the check compares crossing positions with a formula in the slope; an atlas "
+                  "element carries outcome and itinerary, not crossing positions, and a "
+                  "refutation needs one replayed start")
+GRID_BOUND = ("the claim is the crossing bound 4(k-1)N, N the start's denominator: a "
+              "per-start count against a per-start bound, which atlas elements (outcome and "
+              "itinerary over a region) do not carry")
+GRID_RECTANGLE = ("closed rectangles are not SPEC chains, so no atlas runs them; Z3 (QF_LIRA) "
+                  "decides the property for every real delta, the grid is the second route")
+
+
+def grid(slopes: Iterable[Any], why: str) -> dict[str, Any]:
+    """A finite set of slopes left in a claim's evidence, with the reason it is not a range."""
+    return {"slopes": [v if isinstance(v, str) else to_text(v) for v in slopes], "why": why}
+GRID_TRACES = ("the property is of every bounce or leg of a trace (its points, the reflection "
+               "law, the crossings it makes); an atlas element carries outcome and itinerary "
+               "over a region, not the trace's geometry, so the slopes and heights are a grid")
+GRID_JOINTS = ("circular joints are decided by the joints engine with certified ball "
+               "arithmetic; the atlas is built on straight junctions only")
