@@ -48,7 +48,7 @@ from typing import Any
 from certcheck.atlas import ATLAS_FORMATS, check_atlas
 from certcheck.network import NETWORK_FORMAT, check_network
 from certcheck.numbers import Field, Num, parse_rational, sign
-from certcheck.replay import Chain, Domain, Reject, replay
+from certcheck.replay import Chain, Domain, Reject, check_verdict, replay
 from certcheck.steps import steps_of
 
 __all__ = ["FORMAT", "FORMATS", "Result", "check"]
@@ -186,15 +186,7 @@ def _claim(claim: dict[str, Any], outcomes: list[str]) -> None:
     if not wanted <= set(OUTCOMES) or not wanted:
         raise Reject("claim outcomes must be among exit, returned, corner")
     inside = [o in wanted for o in outcomes]
-    if claim["quantifier"] == "for-all":
-        holds = all(inside)
-    elif claim["quantifier"] == "exists":
-        holds = any(inside)
-    else:
-        raise Reject("claim quantifier must be for-all or exists")
-    if claim["verdict"] != ("proved" if holds else "refuted"):
-        raise Reject(f"claim verdict {claim['verdict']!r}, the cover shows "
-                     f"{'proved' if holds else 'refuted'}")
+    check_verdict(claim, inside)
 
 
 _TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d+)?)|(sqrt)|(.))")

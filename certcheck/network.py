@@ -59,7 +59,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from certcheck.replay import Reject
+from certcheck.replay import Reject, check_verdict
 
 __all__ = ["MAX_WORK", "NETWORK_FORMAT", "Region", "check_network"]
 
@@ -408,12 +408,4 @@ def _claim(claim: dict[str, Any], reached: list[tuple[str, str | None]],
         raise Reject("claim outcomes must be outcome words or openings' names")
     inside = [o in wanted or (n is not None and n in wanted and n not in OUTCOMES)
               for o, n in reached]
-    if claim["quantifier"] == "for-all":
-        holds = all(inside)
-    elif claim["quantifier"] == "exists":
-        holds = any(inside)
-    else:
-        raise Reject("claim quantifier must be for-all or exists")
-    if claim["verdict"] != ("proved" if holds else "refuted"):
-        raise Reject(f"claim verdict {claim['verdict']!r}, the cover shows "
-                     f"{'proved' if holds else 'refuted'}")
+    check_verdict(claim, inside)

@@ -35,11 +35,25 @@ from typing import Any
 
 from certcheck.numbers import Num, Number, sign
 
-__all__ = ["Aff", "Chain", "Domain", "Reject", "replay"]
+__all__ = ["Aff", "Chain", "Domain", "Reject", "check_verdict", "replay"]
 
 
 class Reject(Exception):
     """The certificate does not hold; the message says where."""
+
+
+def check_verdict(claim: dict[str, Any], inside: list[bool]) -> None:
+    """The claim's verdict is the one its quantifier gives over the checked entries
+    (``inside[i]``: entry i's outcome is in the claim's set), or :class:`Reject`."""
+    if claim["quantifier"] == "for-all":
+        holds = all(inside)
+    elif claim["quantifier"] == "exists":
+        holds = any(inside)
+    else:
+        raise Reject("claim quantifier must be for-all or exists")
+    if claim["verdict"] != ("proved" if holds else "refuted"):
+        raise Reject(f"claim verdict {claim['verdict']!r}, the cover shows "
+                     f"{'proved' if holds else 'refuted'}")
 
 
 class Aff:
