@@ -34,7 +34,8 @@ from solver.numbers import as_rational, from_sympy, parse_algebraic
 from solver.numbers.algebraic import Algebraic
 from solver.numbers.exact import to_text
 
-__all__ = ["DEFAULT_CELLS", "DEFAULT_COMPARISONS", "MAX_CELLS", "Atlas", "atlas"]
+__all__ = ["DEFAULT_CELLS", "DEFAULT_COMPARISONS", "MAX_CELLS", "Atlas", "atlas",
+           "incomplete_reason"]
 
 DEFAULT_CELLS = 20_000
 MAX_CELLS = 1_000_000
@@ -66,6 +67,15 @@ class Atlas:
     @property
     def complete(self) -> bool:
         return not self.undecided
+
+
+def incomplete_reason(reason: str | None, budget: dict[str, int]) -> str:
+    """Why an atlas (a chain's or a network's) left regions undecided, in words: its
+    ``reason`` ("cells", "comparisons", "degenerate") with its ``budget``."""
+    return {"cells": f"the cell budget ({budget['cells']}) ran out",
+            "comparisons": f"a run exceeded its comparison budget ({budget['comparisons']})",
+            "degenerate": "some gap had no point off every branch line"}.get(
+        reason or "", "some edge pieces are undecided")
 
 
 def _rational(x: object, field: str) -> mpq:

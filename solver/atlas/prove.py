@@ -38,7 +38,7 @@ from typing import Any
 from gmpy2 import mpq
 
 from solver.atlas.answers import slope_interval_json
-from solver.atlas.atlas import DEFAULT_CELLS, DEFAULT_COMPARISONS, Atlas, atlas
+from solver.atlas.atlas import DEFAULT_CELLS, DEFAULT_COMPARISONS, Atlas, atlas, incomplete_reason
 from solver.atlas.guarantee import SlopeInterval, decided_slopes
 from solver.engine import EntranceStart, Outcome, run
 from solver.errors import InvalidInput, ReplayMismatch
@@ -205,11 +205,7 @@ def prove_over_range(chain: Chain, heading: str, outcomes: Sequence[str], *, qua
            for iv in decided]
     bound = {**bound, "decided": ivs, "largest_decided": ivs[0] if ivs else None,
              "decided_means": f"on these slopes every height is decided and the claim {holds}"}
-    why = {"cells": f"the cell budget ({at.budget['cells']}) ran out",
-           "comparisons": f"a run exceeded its comparison budget "
-                          f"({at.budget['comparisons']})",
-           "degenerate": "some gap had no point off every branch line"}.get(
-        at.reason or "", "some edge pieces are undecided")
+    why = incomplete_reason(at.reason, at.budget)
     area = at.areas.get("undecided", mpq(0))
     reason = (f"the atlas is incomplete: {why}; undecided area {to_text(area)} of "
               f"{to_text(at.total_area)} in (y0, 1/s); decided on {_describe(decided)}")

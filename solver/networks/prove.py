@@ -46,7 +46,7 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from solver.atlas.atlas import DEFAULT_CELLS, DEFAULT_COMPARISONS
+from solver.atlas.atlas import DEFAULT_CELLS, DEFAULT_COMPARISONS, incomplete_reason
 from solver.engine import Outcome
 from solver.errors import InvalidInput, ReplayMismatch
 from solver.networks.atlas import NetworkAtlas, network_atlas
@@ -185,10 +185,7 @@ def network_prove(net: Network, opening: str, heading: str, outcomes: Sequence[s
                     area_total=to_text(at.total_area))
         scope = (f"every offset in (0, {to_text(at.size)}) and slope in "
                  f"[{to_text(at.slopes[0])}, {to_text(at.slopes[1])}]")
-        why = {"cells": f"the cell budget ({cells}) ran out",
-               "comparisons": f"a run exceeded its comparison budget ({comparisons})",
-               "degenerate": "some gap had no point off every branch line"}.get(
-            at.reason or "", "some edge pieces are undecided")
+        why = incomplete_reason(at.reason, at.budget)
         why += f"; undecided area {to_text(at.areas.get('undecided', 0))} of " \
                f"{to_text(at.total_area)} in (offset, 1/s)"
     info["seconds"] = round(time.perf_counter() - t0, 4)
