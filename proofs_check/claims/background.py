@@ -8,7 +8,7 @@ from typing import Any
 from gmpy2 import mpq
 
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import GRID_TRACES, ChainClass, grid, height, rats
+from proofs_check.toolkit.classes import GRID_SEARCH, GRID_TRACES, ChainClass, grid, height, rats
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import Point, Run, path, point_text, text_of
 from proofs_check.verdicts import Check, Reading, refuted_or_unknown
@@ -158,6 +158,7 @@ def symmetric_bounce() -> Found:
         "the paper's corner rule does not determine this trajectory",
         unknown="no trajectory reaching (l0, 0) found",
         unknown_method="engine-search",
+        evidence={"grid": grid(rats(3), GRID_SEARCH)},
     )
     return Found(
         main,

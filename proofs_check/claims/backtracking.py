@@ -31,6 +31,7 @@ from proofs_check.toolkit.atlases import certified_atlas
 from proofs_check.toolkit.classes import (
     GRID_PAIRS,
     GRID_SEARCH,
+    GRID_TRACES,
     GRID_Y0,
     Y0S,
     chains,
@@ -490,6 +491,7 @@ def global_state() -> Found:
         "two robots at the same (i, y, d) have different "
         "futures: the heading along the window is missing from the state",
         unknown="no such pair found",
+        evidence={"grid": grid(PAIR_SLOPES, GRID_PAIRS)},
     )
     n, bad = _replays_from_state(TWO_CHAINS)
     rep = (
@@ -501,7 +503,7 @@ def global_state() -> Found:
             "(i, y, d, h) and the slope alone repeats the rest of the run exactly (bounce "
             "points and end)",
             None,
-            {"crossings": n},
+            {"crossings": n, "grid": grid(PAIR_SLOPES[:3], GRID_TRACES)},
         )
         if bad is None and n
         else Check(

@@ -9,7 +9,7 @@ from gmpy2 import mpq
 from proofs_check.claims.backtracking import never_back
 from proofs_check.claims.exit_guarantees import even_checks
 from proofs_check.registry import Found
-from proofs_check.toolkit.classes import ChainClass, rats
+from proofs_check.toolkit.classes import GRID_SEARCH, ChainClass, grid, rats
 from proofs_check.toolkit.replay import pipe_spec, replay
 from proofs_check.toolkit.trajectory import text_of
 from proofs_check.verdicts import Check, Reading, Repair, refuted_or_unknown
@@ -140,6 +140,7 @@ def chain_definition() -> Found:
         "engine-search",
         "the two exits give different fates",
         unknown="no start separates the two exits",
+        evidence={"grid": grid(rats(3), GRID_SEARCH)},
     )
     return Found(
         main,

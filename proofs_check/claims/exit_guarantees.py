@@ -480,9 +480,9 @@ def even_checks() -> dict[str, Check]:
 @lru_cache(maxsize=None)
 def _no_dependence() -> Check:
     """Part (ii) as an existence claim: a conditional segment that no height exits."""
-    n = 0
+    n, tried = 0, ("2", "3", "4", "5", "6")
     for c in chains((1,), HALVES, exits=("right", "left")):
-        for text in ("2", "3", "4", "5", "6"):
+        for text in tried:
             s = slope(text)
             ps = pieces(c, s)
             n += 1
@@ -511,6 +511,7 @@ def _no_dependence() -> Check:
                     cex,
                     {
                         "searched": n,
+                        "grid": grid(tried, GRID_SEARCH),
                         "last_segment_end_exit": {
                             "chain": end.as_json(),
                             "slope": "2",
@@ -521,7 +522,8 @@ def _no_dependence() -> Check:
                         },
                     },
                 )
-    return Check(Verdict.CHECKED, "engine-search", f"no counterexample among {n} chains", None)
+    return Check(Verdict.CHECKED, "engine-search", f"no counterexample among {n} chains", None,
+                 {"grid": grid(tried, GRID_SEARCH)})
 
 
 DICHOTOMY_REPAIR = (

@@ -140,10 +140,14 @@ def _entry_at_l0(run: Run, l0: mpq) -> tuple[mpq, int] | None:
     return None
 
 
+EPS_SLOPES = (*rats(4), mpq(5), mpq(9, 2))
+"""The slopes of the traces that check the eps formulas a second time (Z3 is the first)."""
+
+
 def _eps_grid() -> Iterator[tuple[Run, mpq, mpq, mpq]]:
     for length in (mpq(2), mpq(5, 2), mpq(3), mpq(7, 2), mpq(5), mpq(11, 2)):
         chain = Chain.build([length], [], "right")
-        for s in (*rats(4), mpq(5), mpq(9, 2)):
+        for s in EPS_SLOPES:
             for y0 in (mpq(1, 4), mpq(1, 3), mpq(1, 2), mpq(3, 4)):
                 run = path(chain, y0, s)
                 if run is not None:
@@ -250,7 +254,7 @@ def eps_b() -> Found:
                 "why": f"no bottom bounce precedes x = l0 = {text_of(l0)}; eps_B = l0 + y0 s "
                 "is the distance to the virtual contact (-y0 s, 0)",
             }
-    second = {"runs": runs, "wrong": wrong[:3]}
+    second = {"runs": runs, "wrong": wrong[:3], "grid": grid(EPS_SLOPES, GRID_TRACES)}
     main = proved_if_unsat(
         queries,
         "endblock-z3: QF_NIRA with integer fold counts",
