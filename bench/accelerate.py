@@ -139,8 +139,9 @@ def _growth_rows() -> list[dict[str, Any]]:
                      "nested": stats.get("nested", 0), "known": stats.get("known", 0),
                      "answer_bytes": _size(d),
                      "ratio": seconds / rows[e - 4]["accelerated_s"] if e > 3 else None,
+                     # q = 10 is all scaled walk: no exact step, so no ratio
                      "steps_ratio": stats.get("steps", 0) / rows[e - 4]["exact_steps"]
-                     if e > 3 else None})
+                     if e > 3 and rows[e - 4]["exact_steps"] else None})
     return rows
 
 
