@@ -11,6 +11,7 @@ MODULES = ["bench.engine", "bench.accelerate", "bench.answers", "bench.numbers",
            "bench.atlas_vs_z3", "bench.certificates", "bench.certificate_size",
            "bench.prove_fixed_slope", "bench.networks", "bench.network_partition",
            "bench.network_accelerate", "bench.network_atlas", "bench.network_certificate",
+           "bench.network_atlas_certificate",
            "bench.schemathesis_strict", "bench.joints", "bench.healthz_load", "bench.soak",
            "bench.worker_memory"]
 

@@ -32,7 +32,9 @@ entry claims, and replayed step by step as a plain list is.
 An atlas certificate (format ``pipechain-atlas-cert/1`` or ``/2``, the cells of a slope
 range) is checked by :func:`certcheck.atlas.check_atlas`; a network partition's
 (``pipechain-network-cert/1``, one opening's offsets at a rational slope) by
-:func:`certcheck.network.check_network`.
+:func:`certcheck.network.check_network`; a network atlas's
+(``pipechain-network-atlas-cert/1``, one opening's offsets over a slope range) by
+:func:`certcheck.network_atlas.check_network_atlas`.
 
 Not supported (``accepted: false``, reason ``unsupported: ...``): slopes of degree >= 3,
 slope expressions outside the grammar, free starts, undecided pieces.
@@ -47,6 +49,7 @@ from typing import Any
 
 from certcheck.atlas import ATLAS_FORMATS, check_atlas
 from certcheck.network import NETWORK_FORMAT, check_network
+from certcheck.network_atlas import NETWORK_ATLAS_FORMAT, check_network_atlas
 from certcheck.numbers import Field, Num, parse_rational, sign
 from certcheck.replay import Chain, Domain, Reject, check_verdict, replay
 from certcheck.steps import steps_of
@@ -77,6 +80,8 @@ def check(answer: dict[str, Any]) -> Result:
     cert = answer.get("certificate") if isinstance(answer, dict) else None
     if isinstance(cert, dict) and cert.get("format") == NETWORK_FORMAT:
         return Result(*check_network(cert))   # it holds its own network
+    if isinstance(cert, dict) and cert.get("format") == NETWORK_ATLAS_FORMAT:
+        return Result(*check_network_atlas(cert))
     try:
         return Result(True, _check(answer))
     except Unsupported as exc:

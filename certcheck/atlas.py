@@ -47,7 +47,7 @@ from certcheck.numbers import Num, parse_number, parse_rational
 from certcheck.replay import Aff, Chain, Reject, replay
 from certcheck.steps import steps_of
 
-__all__ = ["ATLAS_FORMAT", "ATLAS_FORMATS", "Laurent", "check_atlas"]
+__all__ = ["ATLAS_FORMAT", "ATLAS_FORMATS", "Laurent", "check_atlas", "skeleton", "tiling"]
 
 ATLAS_FORMAT = "pipechain-atlas-cert/2"
 ATLAS_FORMATS = ("pipechain-atlas-cert/1", ATLAS_FORMAT)
@@ -207,14 +207,16 @@ def _separated(p: list[Point], q: list[Point]) -> bool:
     return False
 
 
-def _tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any) -> None:
+def tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any, width: Any = 1) -> None:
+    """Module docstring, 1, on ``[0, width] x [u_lo, u_hi]`` (a network atlas's first
+    coordinate is the offset on an opening of size ``width``)."""
     for j, poly in enumerate(polys):
         _convex(poly, f"polygon {j}")
-        if any(not (0 <= y <= 1 and u_lo <= u <= u_hi) for y, u in poly):
+        if any(not (0 <= y <= width and u_lo <= u <= u_hi) for y, u in poly):
             raise Reject(f"polygon {j} leaves the rectangle")
     total = sum((_area(p) for p in polys), Fraction(0))
-    if total != u_hi - u_lo:
-        raise Reject(f"the areas add up to {total}, not {u_hi - u_lo}")
+    if total != width * (u_hi - u_lo):
+        raise Reject(f"the areas add up to {total}, not {width * (u_hi - u_lo)}")
     boxes = [(min(y for y, _ in p), min(u for _, u in p), max(y for y, _ in p),
               max(u for _, u in p)) for p in polys]
     order = sorted(range(len(polys)), key=lambda j: boxes[j][0])
@@ -228,15 +230,15 @@ def _tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any) -> None:
                 raise Reject(f"polygons {i} and {j} overlap")
 
 
-def _skeleton(cells: list[list[Point]], pieces: list[tuple[Point, Point]],
-              points: set[Point]) -> None:
-    """Module docstring, 2: every cell side in ``0 < y0 < 1`` is pieces and points."""
+def skeleton(cells: list[list[Point]], pieces: list[tuple[Point, Point]],
+             points: set[Point], width: Any = 1) -> None:
+    """Module docstring, 2: every cell side in ``0 < y0 < width`` is pieces and points."""
     for j, poly in enumerate(cells):
         n = len(poly)
         for i in range(n):
             p, q = poly[i], poly[(i + 1) % n]
-            if p[0] == q[0] and p[0] in (0, 1):
-                continue   # a side on y0 = 0 or 1 is outside the domain
+            if p[0] == q[0] and p[0] in (0, width):
+                continue   # a side on y0 = 0 or width is outside the domain
 
             def t_of(v: Point, p: Point = p, q: Point = q) -> Fraction:
                 k = 0 if p[0] != q[0] else 1
@@ -254,13 +256,13 @@ def _skeleton(cells: list[list[Point]], pieces: list[tuple[Point, Point]],
                 if ta < at:
                     raise Reject(f"cell {j}: edge pieces overlap on a side")
                 v = (p[0] + ta * (q[0] - p[0]), p[1] + ta * (q[1] - p[1]))
-                if ta > at or (ta > 0 and v not in points and 0 < v[0] < 1):
+                if ta > at or (ta > 0 and v not in points and 0 < v[0] < width):
                     raise Reject(f"cell {j}: a side has a gap at {v}")
                 at = tb
             if at < 1:
                 raise Reject(f"cell {j}: a side is not covered by edge pieces")
             for v in (p, q):
-                if 0 < v[0] < 1 and v not in points:
+                if 0 < v[0] < width and v not in points:
                     raise Reject(f"cell {j}: its vertex {v} is not listed")
 
 
@@ -312,11 +314,11 @@ def _check(cert: dict[str, Any]) -> str:
     u_lo, u_hi = 1 / b, 1 / a
     cells = [[_point(v) for v in c["vertices"]] for c in cert["cells"]]
     undecided = [[_point(v) for v in g] for g in cert.get("undecided", [])]
-    _tiling(cells + undecided, u_lo, u_hi)
+    tiling(cells + undecided, u_lo, u_hi)
     pieces = [(_point(e["from"]), _point(e["to"])) for e in cert["edges"]]
     points = {_point(v["point"]) for v in cert["vertices"]}
     if not undecided:
-        _skeleton(cells, pieces, points)
+        skeleton(cells, pieces, points)
     seen: list[str] = []
     for j, (c, poly) in enumerate(zip(cert["cells"], cells, strict=True)):
         seen.append(_replayed(ch, heading, c, Hull(poly), f"cell {j}", compressed))

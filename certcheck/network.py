@@ -61,7 +61,8 @@ from typing import Any
 
 from certcheck.replay import Reject, check_verdict
 
-__all__ = ["MAX_WORK", "NETWORK_FORMAT", "Region", "check_network"]
+__all__ = ["MAX_WORK", "NETWORK_FORMAT", "OUTCOMES", "Piece", "Region", "Unsupported",
+           "check_claim", "check_network", "rational"]
 
 NETWORK_FORMAT = "pipechain-network-cert/1"
 OUTCOMES = ("exit", "returned", "corner")
@@ -82,7 +83,7 @@ class Unsupported(Exception):
     pass
 
 
-def _rational(text: object) -> Fraction:
+def rational(text: object) -> Fraction:
     """``"3"``, ``"-7/2"`` (the solver's exact text) or an int; no exponents, so a short
     text is a small number."""
     if isinstance(text, int) and not isinstance(text, bool):
@@ -145,7 +146,7 @@ class Region:
             raise Unsupported(f"between 1 and {MAX_RECTANGLES} rectangles")
         if not isinstance(openings, list) or len(openings) > MAX_OPENINGS:
             raise Unsupported(f"at most {MAX_OPENINGS} openings")
-        boxes = [tuple(_rational(v) for v in r) for r in rects]
+        boxes = [tuple(rational(v) for v in r) for r in rects]
         if any(len(b) != 4 or not (b[0] < b[2] and b[1] < b[3]) for b in boxes):
             raise Reject("a rectangle must be [x0, y0, x1, y1] with x0 < x1, y0 < y1")
         ends = [(o["name"], tuple(map(_rational, o["from"])),
@@ -191,6 +192,15 @@ class Region:
         for name, a, b in ends:
             self._opening(name, a, b, ix, iy)
         self.pieces = list(self._merge())
+
+    def frame(self, name: str) -> tuple[tuple[Fraction, Fraction], tuple[int, int],
+                                        tuple[int, int], Fraction]:
+        """The opening's start frame (docstring, 3): its right end, tangent, inward
+        normal and size; offset ``t`` starts at ``right_end + t*tangent``."""
+        a, b, (nx, ny) = self.openings[name]
+        tx, ty = -ny, nx
+        right = min((a, b), key=lambda p: p[0] * tx + p[1] * ty)
+        return right, (tx, ty), (nx, ny), abs(b[0] - a[0]) + abs(b[1] - a[1])
 
     def _in(self, i: int, j: int) -> bool:
         return (i, j) in self.full
@@ -274,13 +284,10 @@ def _check(cert: dict[str, Any]) -> str:
         raise Reject(f"no opening named {name!r}")
     if heading not in ("up", "down"):
         raise Reject("heading must be up or down")
-    slope = _rational(cert["slope"])
+    slope = rational(cert["slope"])
     if slope <= 0:
         raise Reject("the slope must be positive")
-    a, b, (nx, ny) = region.openings[name]
-    tx, ty = -ny, nx
-    right = min((a, b), key=lambda p: p[0] * tx + p[1] * ty)
-    size = abs(b[0] - a[0]) + abs(b[1] - a[1])
+    right, (tx, ty), (nx, ny), size = region.frame(name)
     h = 1 if heading == "up" else -1
     velocity = (slope * nx + h * tx, slope * ny + h * ty)
     cover = cert["cover"]
@@ -292,12 +299,12 @@ def _check(cert: dict[str, Any]) -> str:
     reached: list[tuple[str, str | None]] = []
     for j, entry in enumerate(cover):
         if j % 2 == 0:
-            lo, hi = _rational(entry["from"]), _rational(entry["to"])
+            lo, hi = rational(entry["from"]), rational(entry["to"])
             if lo != prev or not lo < hi:
                 raise Reject(f"cover[{j}]: piece ({lo}, {hi}) does not continue at {prev}")
             prev = hi
         else:
-            lo = hi = _rational(entry["offset"])
+            lo = hi = rational(entry["offset"])
             if lo != prev:
                 raise Reject(f"cover[{j}]: point {lo} is not the end {prev} of the piece "
                              "before")
@@ -315,7 +322,7 @@ def _check(cert: dict[str, Any]) -> str:
     if prev != size:
         raise Reject(f"the last piece does not end at the opening's size {size}")
     if "claim" in cert:
-        _claim(cert["claim"], reached, set(region.openings))
+        check_claim(cert["claim"], reached, set(region.openings))
     return (f"{len(cover) // 2 + 1} pieces and {len(cover) // 2} points checked "
             f"({MAX_WORK - budget[0]} flight-piece checks)")
 
@@ -401,11 +408,21 @@ def _somewhere(point: bool, *conditions: tuple[Pair, bool]) -> bool:
     return low < high or (low == high and not low_open and not high_open)
 
 
-def _claim(claim: dict[str, Any], reached: list[tuple[str, str | None]],
-           names: set[str]) -> None:
+def check_claim(claim: dict[str, Any], reached: list[tuple[str, str | None]],
+                names: set[str], undecided: bool = False) -> None:
+    """The claim's verdict is the one the checked ``(outcome, opening)`` pairs give (an
+    opening in ``S`` stands for reaching it); with ``undecided`` parts of the domain, a
+    verdict that needs all of it (for-all proved, exists refuted) must be ``unknown``."""
     wanted = set(claim["outcomes"])
+    if claim["quantifier"] not in ("for-all", "exists"):
+        raise Reject("claim quantifier must be for-all or exists")
     if not wanted or not wanted <= set(OUTCOMES) | names:
         raise Reject("claim outcomes must be outcome words or openings' names")
     inside = [o in wanted or (n is not None and n in wanted and n not in OUTCOMES)
               for o, n in reached]
+    if undecided and (all(inside) if claim["quantifier"] == "for-all" else not any(inside)):
+        if claim["verdict"] != "unknown":
+            raise Reject(f"claim verdict {claim['verdict']!r}, but part of the domain is "
+                         "undecided: unknown")
+        return
     check_verdict(claim, inside)

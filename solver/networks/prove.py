@@ -32,11 +32,13 @@ A verdict that rests on the whole decomposition (``for-all`` proved, ``exists`` 
 stands only with a certificate the independent checker accepts.  At a rational slope the
 partition emits one (:mod:`solver.networks.certificate`, format
 ``pipechain-network-cert/1``) and :mod:`certcheck.network`, which imports nothing of the
-solver, rebuilds the region and replays every piece and point itself
-(``bound.certificate`` gives its reason); if it does not accept, or at an irrational
-slope, or over a slope range (no checker reads network atlases yet), the verdict is
-``unknown`` with the finding in its reason.  A replayed counterexample or witness is its
-own evidence.
+solver, rebuilds the region and replays every piece and point itself; over a slope range
+the atlas emits one (:mod:`solver.networks.atlas_certificate`, format
+``pipechain-network-atlas-cert/1``) and :mod:`certcheck.network_atlas` checks the tiling
+and the skeleton and replays every cell, edge piece and vertex with the offset and
+``1/s`` both symbolic (``bound.certificate`` gives the checker's reason).  If it does
+not accept, or at an irrational slope (no certificate), the verdict is ``unknown`` with
+the finding in its reason.  A replayed counterexample or witness is its own evidence.
 """
 
 from __future__ import annotations
@@ -59,10 +61,6 @@ from solver.numbers.simplest import simplest_between
 __all__ = ["OUTCOMES", "Element", "network_prove", "outcome_set"]
 
 OUTCOMES = ("exit", "returned", "corner")
-
-NO_CHECKER = ("the decomposition is the solver's own (branch classes of the network "
-              "engine); no independent checker reads network atlases yet")
-
 
 @dataclass(frozen=True)
 class Element:
@@ -208,30 +206,30 @@ def network_prove(net: Network, opening: str, heading: str, outcomes: Sequence[s
     what = ("has an outcome in S" if quantifier == "for-all" else "has no outcome in S")
     found_all = f"each of the {n} elements of the exact decomposition {what}"
     verdict = Verdict.PROVED if quantifier == "for-all" else Verdict.REFUTED
+    claim = {"quantifier": quantifier, "outcomes": sorted(wanted), "verdict": verdict.value}
     if slope is not None:
-        bound["certificate"] = _certified(net, p, heading, slope, quantifier, wanted,
-                                          verdict.value)
-        if bound["certificate"]["accepted"]:
-            return ProofResult(verdict, f"{found_all}; the independent checker (certcheck."
-                               f"network) accepts the partition's certificate: "
-                               f"{bound['certificate']['reason']}", None, "", info, 0,
-                               bound, scope)
-        note = f"the independent checker does not accept it ({bound['certificate']['reason']})"
+        bound["certificate"] = _certified(net, p, heading, slope, claim)
+        checker, whose = "certcheck.network", "partition's"
     else:
-        bound["certificate"] = {"accepted": None, "note": NO_CHECKER}
-        note = NO_CHECKER
+        bound["certificate"] = _atlas_certified(at, claim)
+        checker, whose = "certcheck.network_atlas", "atlas's"
+    if bound["certificate"]["accepted"]:
+        return ProofResult(verdict, f"{found_all}; the independent checker ({checker}) "
+                           f"accepts the {whose} certificate: "
+                           f"{bound['certificate']['reason']}", None, "", info, 0,
+                           bound, scope)
+    note = f"the independent checker does not accept it ({bound['certificate']['reason']})"
     return ProofResult(Verdict.UNKNOWN, f"{found_all}, but {note}: so it is not proved",
                        None, "", info, 0, bound, scope)
 
 
 def _certified(net: Network, p: NetworkPartition, heading: str, slope: Number,
-               quantifier: str, wanted: frozenset[str], verdict: str) -> dict[str, Any]:
+               claim: dict[str, Any]) -> dict[str, Any]:
     """The partition's certificate with the claim, checked by :mod:`certcheck.network`
     (which shares no code with the solver): ``{"format", "accepted", "reason", "claim"}``."""
     from certcheck.network import check_network
     from solver.networks.certificate import NETWORK_FORMAT, network_certificate
 
-    claim = {"quantifier": quantifier, "outcomes": sorted(wanted), "verdict": verdict}
     cert = network_certificate(net, p, heading, slope, claim)
     if cert is None:
         return {"format": NETWORK_FORMAT, "accepted": False, "claim": claim,
@@ -239,3 +237,15 @@ def _certified(net: Network, p: NetworkPartition, heading: str, slope: Number,
                           "slopes only)"}
     accepted, reason = check_network(cert)
     return {"format": NETWORK_FORMAT, "accepted": accepted, "reason": reason, "claim": claim}
+
+
+def _atlas_certified(at: NetworkAtlas, claim: dict[str, Any]) -> dict[str, Any]:
+    """The atlas's certificate with the claim, checked by :mod:`certcheck.network_atlas`
+    (which shares no code with the solver), in the same shape as :func:`_certified`."""
+    from certcheck.network_atlas import check_network_atlas
+    from solver.networks.atlas_certificate import (NETWORK_ATLAS_FORMAT,
+                                                   network_atlas_certificate)
+
+    accepted, reason = check_network_atlas(network_atlas_certificate(at, claim))
+    return {"format": NETWORK_ATLAS_FORMAT, "accepted": accepted, "reason": reason,
+            "claim": claim}

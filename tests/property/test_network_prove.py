@@ -3,12 +3,12 @@
 At one slope and over a slope range, for the set ``F`` of (outcome, opening) pairs met
 by the decomposition: ``for-all`` over every outcome word met is ``proved`` at a
 rational slope, with the partition's certificate accepted by :mod:`certcheck.network`,
-and ``unknown`` over a slope range, with the finding in its reason (no independent
-checker reads network atlases yet, so it is not ``proved``); leaving one out is
+and over a slope range, when the atlas is complete, with the atlas's certificate
+accepted by :mod:`certcheck.network_atlas` (an incomplete atlas: ``unknown``, naming
+what ran out); leaving one out is
 ``refuted`` with a counterexample that the concrete engine replays and that lies outside
 the set; ``exists`` of a met opening is ``proved`` with a replayed witness reaching it;
-``exists`` of an outcome never met is ``refuted`` (at a slope, certified) or ``unknown``
-(over a range) likewise.  The verdict is derived
+``exists`` of an outcome never met is ``refuted``, certified likewise.  The verdict is derived
 from the decomposition the test computes on its own, never hard-coded.
 """
 
@@ -76,9 +76,15 @@ def test_verdicts_follow_the_decomposition(batch):
             assert r.verdict.value == "proved", r.reason
             assert r.bound["certificate"]["accepted"] is True, r.bound["certificate"]
             assert r.bound["certificate"]["claim"]["verdict"] == "proved"
+        elif complete:
+            # a complete atlas: its certificate, accepted by certcheck.network_atlas
+            assert r.verdict.value == "proved", r.reason
+            assert r.bound["certificate"]["accepted"] is True, r.bound["certificate"]
+            assert r.bound["certificate"]["format"] == "pipechain-network-atlas-cert/1"
+            assert "certcheck.network_atlas" in r.reason
         else:
             assert r.verdict.value == "unknown"
-            assert ("not proved" in r.reason) == complete, r.reason
+            assert "incomplete" in r.reason, r.reason
         seen["complete"] += complete
         if len(words) > 1:
             left_out = words[0]
@@ -95,11 +101,9 @@ def test_verdicts_follow_the_decomposition(batch):
         never = [o for o in OUTCOMES if o not in words]
         if never and complete:
             r = network_prove(net, name, heading, never, quantifier="exists", **kw)
-            wanted = "refuted" if slope is not None else "unknown"
-            assert r.verdict.value == wanted, (net.as_json(), name, heading, kw, never,
-                                               pairs, r.counterexample, r.reason)
+            assert r.verdict.value == "refuted", (net.as_json(), name, heading, kw, never,
+                                                  pairs, r.counterexample, r.reason)
             assert "has no outcome in S" in r.reason
-            if slope is not None:
-                assert r.bound["certificate"]["accepted"] is True
+            assert r.bound["certificate"]["accepted"] is True
             assert r.counterexample is None
     assert seen["complete"] >= CASES // 4
