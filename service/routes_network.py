@@ -254,10 +254,10 @@ async def network_prove(
 ) -> JSONResponse:
     """The same JSON as ``pipechain prove`` on a network spec: read off the exact
     partition (one slope) or the network atlas (a slope range), no Z3; ``refuted`` /
-    ``proved`` with a replayed counterexample or witness, or, at a rational slope, on
-    the whole partition with its certificate accepted by the independent checker
-    (``bound.certificate``); else ``unknown`` naming the budget that ran out or the
-    missing check."""
+    ``proved`` with a replayed counterexample or witness, or on the whole partition (a
+    rational slope) or atlas (a slope range) with its certificate accepted by the
+    independent checker (``bound.certificate``); else ``unknown`` naming the budget that
+    ran out or the missing check."""
     query, body, _ = parsed
     assert isinstance(query, NetworkProveQuery)
     params = {k: body[k] for k in ("quantifier", "outcomes", "slope_range", "method", "budget")
