@@ -149,8 +149,8 @@ class Region:
         boxes = [tuple(rational(v) for v in r) for r in rects]
         if any(len(b) != 4 or not (b[0] < b[2] and b[1] < b[3]) for b in boxes):
             raise Reject("a rectangle must be [x0, y0, x1, y1] with x0 < x1, y0 < y1")
-        ends = [(o["name"], tuple(map(_rational, o["from"])),
-                 tuple(map(_rational, o["to"]))) for o in openings]
+        ends = [(o["name"], tuple(map(rational, o["from"])),
+                 tuple(map(rational, o["to"]))) for o in openings]
         self.xs = sorted({b[0] for b in boxes} | {b[2] for b in boxes}
                          | {p[0] for _, a, b in ends for p in (a, b)})
         self.ys = sorted({b[1] for b in boxes} | {b[3] for b in boxes}

@@ -189,21 +189,62 @@ class Path:
         """A constant ``c`` on ``axis`` is ``c * unit``: ``s*(c*u)`` or ``c``."""
         return U if axis == self.scaled else ONE
 
-    def flight(self, p: Piece, hull: Hull) -> Hit | None:
-        """The flight to ``p``'s line, or None when its time is ``<= 0`` on the whole
-        element (the line is behind: never hit, nor first)."""
+    def value(self, axis: int, f: Lin, p: Point) -> Fraction:
+        """The coordinate on ``axis`` whose form is ``f``, at the start ``p``."""
+        return f.at(p) / p[1] if axis == self.scaled else f.at(p)
+
+    def nearest(self, pieces: list[Piece], p: Point) -> Piece | None:
+        """The piece the flight from the start ``p`` meets first (at a positive time, in
+        its closed extent), found by plain exact ray casting at ``p``."""
+        at = [self.value(i, self.pos[i], p) for i in (0, 1)]
+        v = [self.signs[i] / p[1] if i == self.scaled else Fraction(self.signs[i])
+             for i in (0, 1)]
+        best: tuple[Fraction, Piece] | None = None
+        for q in pieces:
+            k = 0 if q.vertical else 1
+            time = (q.c - at[k]) / v[k]
+            if time > 0 and (best is None or time < best[0]) and \
+                    q.lo <= at[1 - k] + v[1 - k] * time <= q.hi:
+                best = time, q
+        return None if best is None else best[1]
+
+    def flight(self, p: Piece) -> Hit:
+        """The flight to ``p``'s line as forms (module docstring, 4)."""
         k = 0 if p.vertical else 1
         time = (self.pos[k] - self.unit(k).times(p.c)).times(-self.signs[k])
-        if all(time.at(v) <= 0 for v in hull.pts):
-            return None
         along = self.pos[1 - k] + time.times(self.signs[1 - k])
         unit = self.unit(1 - k)
         return Hit(p, time, along, along - unit.times(p.lo), unit.times(p.hi) - along)
+
+    def swept(self, hit: Hit, hull: Hull) -> tuple[Fraction, Fraction, Fraction, Fraction]:
+        """A box ``(x0, y0, x1, y1)`` holding the flight of every start of the element up
+        to ``hit``: each coordinate at the start and at the hit is linear, or linear over
+        ``u > 0``, in the start, so its extremes over the element are at its vertices;
+        and each flight is a segment between two points of the box."""
+        k = 0 if hit.piece.vertical else 1
+        xs: list[Fraction] = []
+        ys: list[Fraction] = []
+        for v in hull.pts:
+            xs.append(self.value(0, self.pos[0], v))
+            ys.append(self.value(1, self.pos[1], v))
+            end = [Fraction(0), Fraction(0)]
+            end[k], end[1 - k] = hit.piece.c, self.value(1 - k, hit.along, v)
+            xs.append(end[0])
+            ys.append(end[1])
+        return min(xs), min(ys), max(xs), max(ys)
 
     def reflect(self, hit: Hit) -> None:
         k = 0 if hit.piece.vertical else 1
         self.pos[k], self.pos[1 - k] = self.unit(k).times(hit.piece.c), hit.along
         self.signs[k] = -self.signs[k]
+
+
+def _meets(q: Piece, box: tuple[Fraction, Fraction, Fraction, Fraction]) -> bool:
+    """Whether ``q``'s closed extent meets the closed box."""
+    x0, y0, x1, y1 = box
+    if q.vertical:
+        return x0 <= q.c <= x1 and q.lo <= y1 and q.hi >= y0
+    return y0 <= q.c <= y1 and q.lo <= x1 and q.hi >= x0
 
 
 def check_network_atlas(cert: dict[str, Any]) -> tuple[bool, str]:
@@ -291,7 +332,7 @@ def _check(cert: dict[str, Any]) -> str:
     if "claim" in cert:
         check_claim(cert["claim"], reached, set(region.openings), bool(undecided))
     return (f"{len(cells)} cells, {len(edges)} edge pieces and {len(vertices)} vertices "
-            f"checked on (0, {size}) x [1/{b}, 1/{a}]"
+            f"checked on (0, {size}) x [{u_lo}, {u_hi}] in (offset, 1/s)"
             + (f"; {len(undecided)} undecided polygons" if undecided else "")
             + f" ({MAX_WORK - budget[0]} flight-piece checks)")
 
@@ -304,32 +345,36 @@ def _polygon(vertices: object) -> list[Point]:
 
 def _replay(region: Region, came_in: str, path: Path, hull: Hull, claimed: int,
             budget: list[int]) -> tuple[str, str | None, int]:
-    """Outcome, opening reached and bounces of every start of the element (docstring, 4)."""
+    """Outcome, opening reached and bounces of every start of the element (docstring, 4):
+    the vertex mean's nearest piece, then its flight as forms on the whole element, and
+    no other piece first (only pieces meeting the flights' box can be)."""
     m = hull.mid
     bounces = 0
     while bounces <= claimed:
         budget[0] -= len(region.pieces)
         if budget[0] < 0:
             raise Unsupported(f"more than {MAX_WORK} flight-piece checks")
-        hits = [hit for p in region.pieces if (hit := path.flight(p, hull))]
-        first = min((hit for hit in hits if hit.time.at(m) > 0 and hit.lo.at(m) >= 0
-                     and hit.hi.at(m) >= 0), key=lambda hit: hit.time.at(m), default=None)
-        if first is None:
+        nearest = path.nearest(region.pieces, m)
+        if nearest is None:
             raise Reject("the path leaves the region")
+        first = path.flight(nearest)
         hull.positive(first.time, "the flight's time")
         at_end = [g for g in (first.lo, first.hi) if g.at(m) == 0]
         if at_end and not hull.zero(at_end[0]):
             raise Reject("the path meets a piece's end on part of the element only")
-        for other in hits:
-            if other is not first and hull.somewhere(
-                    [(other.time, True), (first.time - other.time, True), (other.lo, False),
-                     (other.hi, False)]) is not None:
+        box = path.swept(first, hull)
+        for q in region.pieces:
+            if q is nearest or not _meets(q, box):
+                continue
+            other = path.flight(q)
+            if hull.somewhere([(other.time, True), (first.time - other.time, True),
+                               (other.lo, False), (other.hi, False)]) is not None:
                 raise Reject("the flight meets another piece first, for some start")
         if at_end:
             return "corner", None, bounces
         hull.positive(first.lo, "the hit after the piece's start")
         hull.positive(first.hi, "the hit before the piece's end")
-        label = first.piece.label
+        label = nearest.label
         if label is not None:
             return ("returned" if label == came_in else "exit"), label, bounces
         bounces += 1

@@ -16,8 +16,10 @@ itself, in ``(offset, u = 1/s)``::
 ``network`` is ``Network.as_json()`` (rectangles and openings); the cells, the
 elementary edges' pieces inside ``0 < offset < L`` and the vertices are the atlas's
 (:func:`solver.networks.atlas.network_atlas`), each one branch class of the engine, so
-one outcome, opening reached and bounce count.  No step is given: the checker derives
-every flight from the geometry, with both the offset and ``u`` as variables.
+one outcome, opening reached and bounce count.  An edge piece or vertex left undecided
+by the run budget is left out: the skeleton then has a gap, and the checker does not
+accept a claim that needs it.  No step is given: the checker derives every flight from
+the geometry, with both the offset and ``u`` as variables.
 """
 
 from __future__ import annotations
@@ -46,11 +48,13 @@ def network_atlas_certificate(at: NetworkAtlas, claim: dict[str, Any] | None = N
     cells = [{"vertices": [pt(v) for v in c.polygon], **claims(c.outcome, c.opening, c.bounces)}
              for c in at.cells]
     edges = [{"from": pt(pc.p), "to": pt(pc.q), **claims(pc.outcome, pc.opening, pc.bounces)}
-             for e in at.edges for pc in e.pieces if 0 < pc.p[0] + pc.q[0] < 2]
+             for e in at.edges for pc in e.pieces
+             if 0 < pc.p[0] + pc.q[0] < 2 and pc.outcome is not Outcome.UNDECIDED]
     vertices = [{"point": pt(v.point), **claims(v.decision.outcome,
                                                 getattr(v.decision, "opening", None),
                                                 v.decision.bounces)}
-                for v in at.vertices if 0 < v.point[0] < 1]
+                for v in at.vertices
+                if 0 < v.point[0] < 1 and v.decision.outcome is not Outcome.UNDECIDED]
     cert: dict[str, Any] = {
         "format": NETWORK_ATLAS_FORMAT, "network": at.network.as_json(),
         "opening": at.opening, "heading": at.heading,

@@ -243,8 +243,7 @@ def _atlas_certified(at: NetworkAtlas, claim: dict[str, Any]) -> dict[str, Any]:
     """The atlas's certificate with the claim, checked by :mod:`certcheck.network_atlas`
     (which shares no code with the solver), in the same shape as :func:`_certified`."""
     from certcheck.network_atlas import check_network_atlas
-    from solver.networks.atlas_certificate import (NETWORK_ATLAS_FORMAT,
-                                                   network_atlas_certificate)
+    from solver.networks.atlas_certificate import NETWORK_ATLAS_FORMAT, network_atlas_certificate
 
     accepted, reason = check_network_atlas(network_atlas_certificate(at, claim))
     return {"format": NETWORK_ATLAS_FORMAT, "accepted": accepted, "reason": reason,

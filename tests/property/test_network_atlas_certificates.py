@@ -55,8 +55,9 @@ def _atlases(seed: int, n: int, *, complete: bool = True):
         at = network_atlas(net, name, rng.choice(("up", "down")),
                            slopes=(a, a + mpq(rng.randint(1, 6), 12)), budget=30,
                            comparisons=50_000)
-        if complete and not at.complete:
-            continue
+        decided = all(pc.outcome.value != "undecided" for e in at.edges for pc in e.pieces)
+        if (complete and not at.complete) or (at.complete and not decided):
+            continue   # (an undecided edge piece in a complete tiling: a skeleton's gap)
         made += 1
         verdict = "proved" if at.complete else "unknown"
         yield at, network_atlas_certificate(at, {"quantifier": "for-all", "outcomes": WORDS,

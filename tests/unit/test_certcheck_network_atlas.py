@@ -118,7 +118,8 @@ def test_somewhere_against_brute_force():
             for _ in range(30):
                 p = _inside(pts, rng)
                 assert not _meets(conditions, p), (pts, conditions, p)
-    assert found > 50 and empty > 50, (found, empty)
+    assert found > 50, (found, empty)
+    assert empty > 50, (found, empty)
 
 
 @pytest.fixture(scope="module")
@@ -126,6 +127,11 @@ def tee():
     net = t_junction(5, 2, at=2)
     at = network_atlas(net, "west", "up", slopes=("1/2", "2"))
     return net, network_atlas_certificate(at)
+
+
+def _first(cert, key, **change):
+    """``cert`` with its first ``key`` entry changed."""
+    return {**cert, key: [{**cert[key][0], **change}, *cert[key][1:]]}
 
 
 def test_malformed_and_oversized_certificates_are_refused(tee, monkeypatch):
@@ -136,16 +142,11 @@ def test_malformed_and_oversized_certificates_are_refused(tee, monkeypatch):
                    {**cert, "cells": {}}, {**cert, "opening": "nowhere"},
                    {**cert, "heading": "left"}, {**cert, "slopes": ["2", "1"]},
                    {**cert, "slopes": ["1/2", "1e9"]},
-                   {**cert, "edges": [{**cert["edges"][0], "to": cert["edges"][0]["from"]}]
-                    + cert["edges"][1:]},
-                   {**cert, "vertices": [{**cert["vertices"][0], "point": ["0", "1"]}]
-                    + cert["vertices"][1:]},
-                   {**cert, "cells": [{**cert["cells"][0], "vertices": [["0", "1"]]}]
-                    + cert["cells"][1:]},
-                   {**cert, "cells": [{**cert["cells"][0], "bounces": True}]
-                    + cert["cells"][1:]},
-                   {**cert, "cells": [{**cert["cells"][0], "outcome": "undecided"}]
-                    + cert["cells"][1:]},
+                   _first(cert, "edges", to=cert["edges"][0]["from"]),
+                   _first(cert, "vertices", point=["0", "1"]),
+                   _first(cert, "cells", vertices=[["0", "1"]]),
+                   _first(cert, "cells", bounces=True),
+                   _first(cert, "cells", outcome="undecided"),
                    {**cert, "network": {"rectangles": []}}):
         accepted, reason = check_network_atlas(broken)
         assert not accepted
