@@ -59,10 +59,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from math import gcd, lcm
+from typing import Any, NamedTuple
 
 from certcheck.atlas import skeleton, tiling
-from certcheck.network import OUTCOMES, Piece, Region, Unsupported, check_claim, rational
+from certcheck.network import OUTCOMES, Region, Unsupported, check_claim, rational
 from certcheck.replay import Reject
 
 __all__ = ["MAX_WORK", "NETWORK_ATLAS_FORMAT", "check_network_atlas"]
@@ -75,15 +76,38 @@ MAX_WORK = 1_000_000
 verdict that needed it stays unknown)."""
 
 Point = tuple[Fraction, Fraction]
+Hom = tuple[int, int, int]
+"""A point ``(T/D, V/D)`` of the ``(t, u)`` plane as integers ``(T, V, D)``, ``D > 0``,
+lowest terms: every number of the replay is then an integer (the geometry is scaled by
+the lcm of its denominators), which is what makes it fast."""
 
 
-@dataclass(frozen=True, slots=True)
+def hom(p: Point) -> Hom:
+    d = p[0].denominator * p[1].denominator // gcd(p[0].denominator, p[1].denominator)
+    return _lowest(p[0].numerator * (d // p[0].denominator),
+                   p[1].numerator * (d // p[1].denominator), d)
+
+
+def _lowest(t: int, v: int, d: int) -> Hom:
+    g = gcd(t, v, d)
+    return t // g, v // g, d // g
+
+
+def point_of(p: Hom) -> Point:
+    return Fraction(p[0], p[2]), Fraction(p[1], p[2])
+
+
 class Lin:
-    """The linear form ``c + a*t + b*u`` in the offset ``t`` and ``u = 1/s``."""
+    """The linear form ``c + a*t + b*u`` in the offset ``t`` and ``u = 1/s``, integer
+    coefficients (the geometry scaled by a positive integer: signs do not change)."""
 
-    c: Fraction
-    a: Fraction = Fraction(0)
-    b: Fraction = Fraction(0)
+    __slots__ = ("a", "b", "c")
+
+    def __init__(self, c: int, a: int = 0, b: int = 0) -> None:
+        self.c, self.a, self.b = c, a, b
+
+    def __repr__(self) -> str:
+        return f"Lin({self.c}, {self.a}, {self.b})"
 
     def __add__(self, o: Lin) -> Lin:
         return Lin(self.c + o.c, self.a + o.a, self.b + o.b)
@@ -91,23 +115,26 @@ class Lin:
     def __sub__(self, o: Lin) -> Lin:
         return Lin(self.c - o.c, self.a - o.a, self.b - o.b)
 
-    def times(self, k: Fraction | int) -> Lin:
+    def times(self, k: int) -> Lin:
         return Lin(self.c * k, self.a * k, self.b * k)
 
-    def at(self, p: Point) -> Fraction:
-        return self.c + self.a * p[0] + self.b * p[1]
+    def at(self, p: Hom) -> int:
+        """``D`` times the value at ``p``: its sign is the value's."""
+        return self.c * p[2] + self.a * p[0] + self.b * p[1]
 
 
-ONE, U = Lin(Fraction(1)), Lin(Fraction(0), b=Fraction(1))
+ONE, U = Lin(1), Lin(0, b=1)
 
 
 class Hull:
     """An element: the open convex hull of ``pts`` (a strictly convex polygon, a segment's
-    two ends or one point), on which linear forms are decided (module docstring, 4)."""
+    two ends or one point), on which linear forms are decided (module docstring, 4).
+    ``mid``, the sum of the vertices as integer triples, is a positive combination of
+    them, so a point inside."""
 
     def __init__(self, pts: list[Point]) -> None:
-        self.pts = pts
-        self.mid = _mean(pts)
+        self.pts = [hom(p) for p in pts]
+        self.mid = _lowest(*(sum(p[i] for p in self.pts) for i in range(3)))
 
     def positive(self, f: Lin, what: str) -> None:
         vals = [f.at(p) for p in self.pts]
@@ -123,47 +150,57 @@ class Hull:
         half-planes to ``C``; if that set ``S`` of the open element is not empty, it holds
         the relative interior of ``C`` (a form ``>= 0`` on ``C`` and ``0`` inside it is
         ``0`` on all of ``C``; a face of the hull meeting the inside of ``C`` holds all of
-        ``C``), so the mean of ``C``'s vertices decides it."""
+        ``C``), so one point inside ``C`` (the sum of its vertices) decides it."""
         poly = self.pts
         for f, strict in conditions:
             vals = [f.at(p) for p in poly]
             if max(vals) < 0 or (strict and max(vals) == 0):
                 return None
             poly = _clip(poly, vals)
-        m = _mean(poly)
+        m = _lowest(*(sum(p[i] for p in poly) for i in range(3)))
         ok = all(f.at(m) > 0 for f, strict in conditions if strict) and self._inside(m)
-        return m if ok else None
+        return point_of(m) if ok else None
 
-    def _inside(self, m: Point) -> bool:
+    def _inside(self, m: Hom) -> bool:
         """``m`` (a point of the closed hull) is in the open one."""
         pts, n = self.pts, len(self.pts)
         if n <= 2:
             return n == 1 or m not in pts
-        return all(_cross(pts[i], pts[(i + 1) % n], m) > 0 for i in range(n))
+        return all(_orientation(pts[i], pts[(i + 1) % n], m) > 0 for i in range(n))
 
 
-def _mean(pts: list[Point]) -> Point:
-    n = len(pts)
-    return sum((p[0] for p in pts), Fraction(0)) / n, sum((p[1] for p in pts), Fraction(0)) / n
+def _orientation(a: Hom, b: Hom, c: Hom) -> int:
+    """The sign of the turn ``a -> b -> c`` (the determinant of the three triples, whose
+    ``D``s are positive)."""
+    return (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+            + a[2] * (b[0] * c[1] - b[1] * c[0]))
 
 
-def _cross(o: Point, p: Point, q: Point) -> Fraction:
-    return (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0])
-
-
-def _clip(poly: list[Point], vals: list[Fraction]) -> list[Point]:
+def _clip(poly: list[Hom], vals: list[int]) -> list[Hom]:
     """The convex polygon ``poly`` (or segment, or point) where the form with these
-    vertex values is ``>= 0`` (Sutherland-Hodgman, exact); not empty when some value is."""
-    out: list[Point] = []
+    vertex values is ``>= 0`` (Sutherland-Hodgman, exact); not empty when some value is.
+    Where the values ``fp``, ``fq`` of an edge's ends have opposite signs, the form is
+    ``0`` at ``|fp|*q + |fq|*p`` (as triples)."""
+    out: list[Hom] = []
     n = len(poly)
     for i in range(n):
         p, q, fp, fq = poly[i], poly[(i + 1) % n], vals[i], vals[(i + 1) % n]
         if fp >= 0:
             out.append(p)
         if (fp < 0 < fq) or (fq < 0 < fp):
-            r = fp / (fp - fq)
-            out.append((p[0] + r * (q[0] - p[0]), p[1] + r * (q[1] - p[1])))
+            out.append(_lowest(*(abs(fp) * q[k] + abs(fq) * p[k] for k in range(3))))
     return list(dict.fromkeys(out))
+
+
+class Wall(NamedTuple):
+    """A boundary piece (:class:`certcheck.network.Piece`) with its numbers scaled to
+    integers."""
+
+    vertical: bool
+    c: int
+    lo: int
+    hi: int
+    label: str | None
 
 
 @dataclass(frozen=True, slots=True)
@@ -171,7 +208,7 @@ class Hit:
     """A flight to ``piece``'s line: its time, the hit's position along the line, and its
     gaps past the piece's low end and before its high end (module docstring, 4)."""
 
-    piece: Piece
+    piece: Wall
     time: Lin
     along: Lin
     lo: Lin
@@ -189,26 +226,23 @@ class Path:
         """A constant ``c`` on ``axis`` is ``c * unit``: ``s*(c*u)`` or ``c``."""
         return U if axis == self.scaled else ONE
 
-    def value(self, axis: int, f: Lin, p: Point) -> Fraction:
-        """The coordinate on ``axis`` whose form is ``f``, at the start ``p``."""
-        return f.at(p) / p[1] if axis == self.scaled else f.at(p)
-
-    def nearest(self, pieces: list[Piece], p: Point) -> Piece | None:
+    def nearest(self, walls: list[Wall], p: Hom) -> Wall | None:
         """The piece the flight from the start ``p`` meets first (at a positive time, in
-        its closed extent), found by plain exact ray casting at ``p``."""
-        at = [self.value(i, self.pos[i], p) for i in (0, 1)]
-        v = [self.signs[i] / p[1] if i == self.scaled else Fraction(self.signs[i])
-             for i in (0, 1)]
-        best: tuple[Fraction, Piece] | None = None
-        for q in pieces:
+        its closed extent), by exact ray casting at ``p``: the forms of :meth:`flight`
+        at ``p``, inlined (``w``: what a constant on an axis is at ``p``)."""
+        at = [self.pos[0].at(p), self.pos[1].at(p)]
+        w = [p[1] if i == self.scaled else p[2] for i in (0, 1)]
+        best: tuple[int, Wall] | None = None
+        for q in walls:
             k = 0 if q.vertical else 1
-            time = (q.c - at[k]) / v[k]
-            if time > 0 and (best is None or time < best[0]) and \
-                    q.lo <= at[1 - k] + v[1 - k] * time <= q.hi:
-                best = time, q
+            time = -self.signs[k] * (at[k] - q.c * w[k])
+            if time > 0 and (best is None or time < best[0]):
+                along = at[1 - k] + self.signs[1 - k] * time
+                if q.lo * w[1 - k] <= along <= q.hi * w[1 - k]:
+                    best = time, q
         return None if best is None else best[1]
 
-    def flight(self, p: Piece) -> Hit:
+    def flight(self, p: Wall) -> Hit:
         """The flight to ``p``'s line as forms (module docstring, 4)."""
         k = 0 if p.vertical else 1
         time = (self.pos[k] - self.unit(k).times(p.c)).times(-self.signs[k])
@@ -216,22 +250,20 @@ class Path:
         unit = self.unit(1 - k)
         return Hit(p, time, along, along - unit.times(p.lo), unit.times(p.hi) - along)
 
-    def swept(self, hit: Hit, hull: Hull) -> tuple[Fraction, Fraction, Fraction, Fraction]:
+    def swept(self, hit: Hit, hull: Hull) -> tuple[int, int, int, int]:
         """A box ``(x0, y0, x1, y1)`` holding the flight of every start of the element up
         to ``hit``: each coordinate at the start and at the hit is linear, or linear over
-        ``u > 0``, in the start, so its extremes over the element are at its vertices;
-        and each flight is a segment between two points of the box."""
+        ``u > 0``, in the start, so its extremes over the element are at its vertices
+        (rounded outwards to integers here); and each flight is a segment between two
+        points of the box."""
         k = 0 if hit.piece.vertical else 1
-        xs: list[Fraction] = []
-        ys: list[Fraction] = []
-        for v in hull.pts:
-            xs.append(self.value(0, self.pos[0], v))
-            ys.append(self.value(1, self.pos[1], v))
-            end = [Fraction(0), Fraction(0)]
-            end[k], end[1 - k] = hit.piece.c, self.value(1 - k, hit.along, v)
-            xs.append(end[0])
-            ys.append(end[1])
-        return min(xs), min(ys), max(xs), max(ys)
+        ends: list[list[int]] = [[], []]
+        ends[k].append(hit.piece.c)   # every hit is on the line
+        for axis, f in ((0, self.pos[0]), (1, self.pos[1]), (1 - k, hit.along)):
+            for p in hull.pts:
+                n, d = f.at(p), p[1] if axis == self.scaled else p[2]
+                ends[axis] += [n // d, -(-n // d)]
+        return min(ends[0]), min(ends[1]), max(ends[0]), max(ends[1])
 
     def reflect(self, hit: Hit) -> None:
         k = 0 if hit.piece.vertical else 1
@@ -239,7 +271,7 @@ class Path:
         self.signs[k] = -self.signs[k]
 
 
-def _meets(q: Piece, box: tuple[Fraction, Fraction, Fraction, Fraction]) -> bool:
+def _meets(q: Wall, box: tuple[int, int, int, int]) -> bool:
     """Whether ``q``'s closed extent meets the closed box."""
     x0, y0, x1, y1 = box
     if q.vertical:
@@ -299,13 +331,17 @@ def _check(cert: dict[str, Any]) -> str:
             raise Reject(f"vertex {j} is outside the domain")
     if not undecided:
         skeleton(polys, segments, set(points), size)
+    # every coordinate of the region times g is an integer: so are the forms' coefficients
+    g = lcm(*(x.denominator for x in (*region.xs, *region.ys)))
+    walls = [Wall(p.vertical, int(p.c * g), int(p.lo * g), int(p.hi * g), p.label)
+             for p in region.pieces]
     k = 0 if normal[0] else 1   # the normal's axis, whose coordinate is s * X
     h = 1 if heading == "up" else -1
 
     def start() -> Path:
         pos = [ONE, ONE]
-        pos[k] = U.times(right[k])
-        pos[1 - k] = Lin(right[1 - k], Fraction(tangent[1 - k]))
+        pos[k] = U.times(int(right[k] * g))
+        pos[1 - k] = Lin(int(right[1 - k] * g), tangent[1 - k] * g)
         signs = [0, 0]
         signs[k], signs[1 - k] = normal[k], h * tangent[1 - k]
         return Path(pos, signs, k)
@@ -323,7 +359,7 @@ def _check(cert: dict[str, Any]) -> str:
                     claimed[2] < 0:
                 raise Reject(f"{kind} {j}: bounces must be a non-negative integer")
             try:
-                got = _replay(region, name, start(), Hull(pts), claimed[2], budget)
+                got = _replay(walls, name, start(), Hull(pts), claimed[2], budget)
             except Reject as exc:
                 raise Reject(f"{kind} {j}: {exc}") from None
             if got != claimed:
@@ -343,27 +379,28 @@ def _polygon(vertices: object) -> list[Point]:
     return [_point(v) for v in vertices]
 
 
-def _replay(region: Region, came_in: str, path: Path, hull: Hull, claimed: int,
+def _replay(walls: list[Wall], came_in: str, path: Path, hull: Hull, claimed: int,
             budget: list[int]) -> tuple[str, str | None, int]:
     """Outcome, opening reached and bounces of every start of the element (docstring, 4):
-    the vertex mean's nearest piece, then its flight as forms on the whole element, and
-    no other piece first (only pieces meeting the flights' box can be)."""
+    the nearest piece from the element's inner point, then its flight as forms on the
+    whole element, and no other piece first (only pieces meeting the flights' box can
+    be)."""
     m = hull.mid
     bounces = 0
     while bounces <= claimed:
-        budget[0] -= len(region.pieces)
+        budget[0] -= len(walls)
         if budget[0] < 0:
             raise Unsupported(f"more than {MAX_WORK} flight-piece checks")
-        nearest = path.nearest(region.pieces, m)
+        nearest = path.nearest(walls, m)
         if nearest is None:
             raise Reject("the path leaves the region")
         first = path.flight(nearest)
         hull.positive(first.time, "the flight's time")
-        at_end = [g for g in (first.lo, first.hi) if g.at(m) == 0]
+        at_end = [f for f in (first.lo, first.hi) if f.at(m) == 0]
         if at_end and not hull.zero(at_end[0]):
             raise Reject("the path meets a piece's end on part of the element only")
         box = path.swept(first, hull)
-        for q in region.pieces:
+        for q in walls:
             if q is nearest or not _meets(q, box):
                 continue
             other = path.flight(q)

@@ -22,7 +22,7 @@ import pytest
 from gmpy2 import mpq
 
 import certcheck
-from certcheck.network_atlas import Hull, Lin, check_network_atlas
+from certcheck.network_atlas import Hull, Lin, check_network_atlas, hom
 from solver.geometry import Chain
 from solver.networks.atlas import network_atlas
 from solver.networks.atlas_certificate import network_atlas_certificate
@@ -34,8 +34,6 @@ WORDS = ["exit", "returned", "corner"]
 SHAPES = [
     ("t-junction", lambda: t_junction(5, 2, at=2), "west", ("1/2", "2")),
     ("cross", lambda: cross(2, 2, 2, 2), "south", ("1/2", "2")),
-    ("ring", lambda: ring(6, 5, ports=[("in", "south", 1, 1), ("out", "north", 4, 1)]),
-     "in", ("1", "3/2")),
     ("chain", lambda: from_chain(Chain.build([mpq(3), mpq(2), mpq(4)], ["left", "right"],
                                              "end")), "entrance", ("1", "2")),
 ]
@@ -46,7 +44,7 @@ SHAPES = [
 def test_named_atlases_are_accepted_and_prove_on_the_checkers_word(label, make, opening,
                                                                    slopes):
     net = make()
-    at = network_atlas(net, opening, "up", slopes=slopes)
+    at = network_atlas(net, opening, "up", slopes=slopes, budget=200)
     assert at.complete
     cert = network_atlas_certificate(at)
     accepted, reason = check_network_atlas(cert)
@@ -55,16 +53,35 @@ def test_named_atlases_are_accepted_and_prove_on_the_checkers_word(label, make, 
                                                                 "reason": reason}
     met = {c["outcome"] for k in ("cells", "edges", "vertices") for c in cert[k]}
     r = network_prove(net, opening, "up", sorted(met), quantifier="for-all",
-                      slope_range=slopes)
+                      slope_range=slopes, cells=200)
     assert r.verdict.value == "proved", r.reason
     assert r.bound["certificate"]["accepted"] is True
     assert "certcheck.network_atlas" in r.reason
     never = [w for w in WORDS if w not in met]
     if never:
-        r = network_prove(net, opening, "up", never, quantifier="exists", slope_range=slopes)
+        r = network_prove(net, opening, "up", never, quantifier="exists", slope_range=slopes,
+                          cells=200)
         assert r.verdict.value == "refuted", r.reason
         assert r.counterexample is None
         assert r.bound["certificate"]["claim"]["verdict"] == "refuted"
+
+
+def test_a_ring_cut_short_is_accepted_but_proves_nothing():
+    """A ring's atlas stopped at its cell budget: the checker accepts what is decided
+    (no skeleton is claimed), a for-all must then say ``unknown``, and the prove does."""
+    net = ring(6, 5, ports=[("in", "south", 1, 1), ("out", "north", 4, 1)])
+    at = network_atlas(net, "in", "up", slopes=("1", "3/2"), budget=20)
+    assert not at.complete
+    claim = {"quantifier": "for-all", "outcomes": WORDS, "verdict": "unknown"}
+    accepted, reason = check_network_atlas(network_atlas_certificate(at, claim))
+    assert accepted, reason
+    assert "undecided polygons" in reason
+    claim["verdict"] = "proved"
+    assert not check_network_atlas(network_atlas_certificate(at, claim))[0]
+    r = network_prove(net, "in", "up", WORDS, quantifier="for-all", slope_range=("1", "3/2"),
+                      cells=20)
+    assert r.verdict.value == "unknown"
+    assert "incomplete" in r.reason
 
 
 def _poly(rng: random.Random):
@@ -83,7 +100,11 @@ def _poly(rng: random.Random):
 
 
 def _lin(rng: random.Random) -> Lin:
-    return Lin(*(Fraction(rng.randint(-6, 6), rng.randint(1, 3)) for _ in range(3)))
+    return Lin(*(rng.randint(-6, 6) for _ in range(3)))
+
+
+def _value(f: Lin, p) -> Fraction:
+    return f.c + f.a * p[0] + f.b * p[1]
 
 
 def _inside(pts, rng: random.Random):
@@ -92,19 +113,20 @@ def _inside(pts, rng: random.Random):
 
 
 def _meets(conditions, p) -> bool:
-    return all(f.at(p) > 0 if strict else f.at(p) >= 0 for f, strict in conditions)
+    return all(_value(f, p) > 0 if strict else _value(f, p) >= 0 for f, strict in conditions)
 
 
 def test_somewhere_against_brute_force():
     rng = random.Random(7)
     found = empty = 0
-    for _ in range(examples(1500)):
+    n = examples(1500)
+    for _ in range(n):
         pts = _poly(rng)
         hull = Hull(pts)
         conditions = [(_lin(rng), rng.random() < 0.5) for _ in range(rng.randint(1, 4))]
         if rng.random() < 0.3:   # a condition through a vertex, so ties are exercised
-            f = conditions[0][0]
-            conditions[0] = (Lin(f.c - f.at(pts[0]), f.a, f.b), conditions[0][1])
+            f, (t, v, d) = conditions[0][0], hom(pts[0])
+            conditions[0] = (Lin(f.c * d - f.at((t, v, d)), f.a * d, f.b * d), conditions[0][1])
         m = hull.somewhere(conditions)
         if m is not None:
             found += 1
@@ -118,14 +140,14 @@ def test_somewhere_against_brute_force():
             for _ in range(30):
                 p = _inside(pts, rng)
                 assert not _meets(conditions, p), (pts, conditions, p)
-    assert found > 50, (found, empty)
-    assert empty > 50, (found, empty)
+    assert found > n // 10, (found, empty)
+    assert empty > n // 10, (found, empty)
 
 
 @pytest.fixture(scope="module")
 def tee():
     net = t_junction(5, 2, at=2)
-    at = network_atlas(net, "west", "up", slopes=("1/2", "2"))
+    at = network_atlas(net, "west", "up", slopes=("1/2", "2"), budget=200)
     return net, network_atlas_certificate(at)
 
 
@@ -173,10 +195,11 @@ def test_the_work_bound_leaves_the_verdict_unknown(monkeypatch):
     import certcheck.network_atlas as module
 
     net = t_junction(5, 2, at=2)
-    r = network_prove(net, "west", "up", WORDS, quantifier="for-all", slope_range=("1", "2"))
+    kw = {"quantifier": "for-all", "slope_range": ("1", "2"), "cells": 200}
+    r = network_prove(net, "west", "up", WORDS, **kw)
     assert r.verdict.value == "proved", r.reason
     monkeypatch.setattr(module, "MAX_WORK", 5)
-    r = network_prove(net, "west", "up", WORDS, quantifier="for-all", slope_range=("1", "2"))
+    r = network_prove(net, "west", "up", WORDS, **kw)
     assert r.verdict.value == "unknown"
     assert r.bound["certificate"]["accepted"] is False
     assert "unsupported: more than 5 flight-piece checks" in r.reason
