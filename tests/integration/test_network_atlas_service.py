@@ -76,10 +76,10 @@ def test_the_atlas_is_the_same_on_the_cli_and_over_http(client, cli):
         "outcomes": ["east"]}, "proved"),   # a rational witness offset at an irrational slope
     (["--for-all", "exit,corner", "--slope-range", "1/2:2"],
      {"spec": RANGE_SPEC, "quantifier": "for-all", "outcomes": ["exit", "corner"],
-      "slope_range": ["1/2", "2"]}, "unknown"),   # every cell: no checker reads it yet
+      "slope_range": ["1/2", "2"]}, "proved"),   # every element: certcheck.network_atlas
     (["--exists", "returned", "--slope-range", "1/2:2"],
      {"spec": RANGE_SPEC, "quantifier": "exists", "outcomes": ["returned"],
-      "slope_range": ["1/2", "2"]}, "unknown"),
+      "slope_range": ["1/2", "2"]}, "refuted"),   # no element, on the checker's word too
 ])
 def test_proofs_are_the_same_on_the_cli_and_over_http(client, cli, argv, body, verdict):
     status, out = cli(["prove", "-", *argv], body["spec"])
@@ -89,8 +89,11 @@ def test_proofs_are_the_same_on_the_cli_and_over_http(client, cli, argv, body, v
     got, want = r.json(), json.loads(out)
     _same(got, want)
     assert got["verdict"] == verdict
-    if "slope_range" not in body and verdict == "proved" and body["quantifier"] == "for-all":
+    if (verdict, body["quantifier"]) in (("proved", "for-all"), ("refuted", "exists")):
         assert got["bound"]["certificate"]["accepted"] is True, got["bound"]
+        assert got["bound"]["certificate"]["format"] == (
+            "pipechain-network-atlas-cert/1" if "slope_range" in body
+            else "pipechain-network-cert/1")
     evidence = got.get("witness") or got.get("counterexample")
     if evidence is not None:   # replayed: the decision route says the same
         d = client.post("/v1/network/decide", json=evidence["spec"]).json()
