@@ -35,19 +35,26 @@ outcome, opening and bounce count of the element it lies in":
    ``Y - e`` or ``s*(X - e*u)``, with the sign of a linear form.  So every branch is a
    sign of a linear form in ``(t, u)``; such a form is ``> 0`` on an open convex polygon
    (segment, point) iff it is ``>= 0`` at every vertex and not ``0`` at all of them,
-   ``= 0`` iff ``0`` at all (:class:`Hull`).  One flight: the element's vertex mean
-   (inside it) chooses the piece hit first; then, on the whole element, its time is
+   ``= 0`` iff ``0`` at all (:class:`Hull`).  One flight: a point inside the element
+   (a positive combination of its vertices) chooses the piece hit first; then, on the whole element, its time is
    positive and its hit strictly inside the piece, or on one of its ends everywhere (a
    corner: the run stops, ``corner``); and no start of the element meets another piece
    first: the starts with ``0 < time' < time`` and the hit in that piece's closed extent
    are where four linear forms have signs, and that set is empty
-   (:meth:`Hull.somewhere`, exact clipping).  So every start of the element follows
+   (:meth:`Hull.somewhere`, exact clipping; only pieces meeting a box that holds every
+   start's flight can be, :meth:`Path.swept`).  So every start of the element follows
    the same pieces: a wall reflects (one bounce), an opening ends the run (``returned``
    for the start's own opening, else ``exit``).  The derived outcome, opening and bounce
    count must be the element's claims.
 5. A ``claim`` (for-all / exists over ``S``: outcome words or openings' names) has the
    verdict the checked elements imply (:func:`certcheck.network.check_claim`); one that
    needs the whole domain (for-all proved, exists refuted) needs nothing undecided.
+
+The numbers are integers: the geometry is scaled by the lcm of its denominators (a
+positive factor, which keeps every sign) and a point ``(t, u)`` is a triple
+``(T, V, D)`` with ``t = T/D``, ``u = V/D`` (:data:`Hom`), so a form's value at it is an
+integer over ``D > 0``; the tiling and the skeleton are checked on the certificate's
+``Fraction`` points, as for a chain's atlas.
 
 Bounded: the region's bounds (:mod:`certcheck.network`), at most :data:`MAX_ELEMENTS`
 cells, edge pieces and vertices together, :data:`MAX_VERTICES` vertices a polygon, a

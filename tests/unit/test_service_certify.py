@@ -42,3 +42,22 @@ def test_certify_route_reads_network_certificates():
     bad = client.post("/v1/certify", json={"certificate": cert}).json()
     assert bad["accepted"] is False
     assert bad["reason"].startswith("rejected: cover[0]")
+
+
+def test_certify_route_reads_network_atlas_certificates():
+    """A network atlas's certificate (``pipechain-network-atlas-cert/1``) goes to
+    certcheck.network_atlas through the same route."""
+    from solver.networks.atlas import network_atlas
+    from solver.networks.atlas_certificate import network_atlas_certificate
+    from solver.networks.constructors import t_junction
+
+    at = network_atlas(t_junction(5, 2, at=2), "west", "up", slopes=("1", "2"), budget=200)
+    cert = network_atlas_certificate(at)
+    client = TestClient(create_app())
+    r = client.post("/v1/certify", json={"certificate": cert})
+    assert r.status_code == 200
+    assert r.json()["accepted"] is True, r.json()
+    cert["cells"][0]["bounces"] += 1
+    bad = client.post("/v1/certify", json={"certificate": cert}).json()
+    assert bad["accepted"] is False
+    assert bad["reason"].startswith("rejected: cell 0")
