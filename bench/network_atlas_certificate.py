@@ -6,7 +6,8 @@ elements and JSON size, the checker's seconds and flight-piece checks (its work 
 ``certcheck.network_atlas.MAX_WORK``), and whether it accepts.  The checker replays
 every cell, edge piece and vertex itself with the offset and ``1/s`` symbolic, in plain
 ``Fraction``s, clipping polygons for the "no other piece first" test: this says what
-that costs against the size of the atlas.
+that costs against the size of the atlas.  A ring's atlas has many cells: its rows stop
+at a small cell budget (``complete`` false; the checker then checks what is decided).
 """
 
 from __future__ import annotations
@@ -36,17 +37,19 @@ def _cpu(fn: Any) -> tuple[float, Any]:
 def main() -> None:
     q = mpq
     chain = Chain.build([q(3), q(2), q(4)], ["left", "right"], "end")
-    shapes = [("T west", t_junction(5, 2, at=2), "west", (q(1, 2), q(2))),
-              ("T west", t_junction(5, 2, at=2), "west", (q(1), q(4))),
-              ("cross", cross(2, 2, 2, 2), "south", (q(1, 2), q(2))),
-              ("ring(6, 5), 2 ports", ring(6, 5, ports=[("in", "south", 1, 1),
-                                                       ("out", "north", 4, 1)]), "in",
-               (q(1), q(3, 2))),
-              ("chain 3-2-4", from_chain(chain), "entrance", (q(1), q(2)))]
+    tee = t_junction(5, 2, at=2)
+    ringed = ring(6, 5, ports=[("in", "south", 1, 1), ("out", "north", 4, 1)])
+    shapes = [("T west", tee, "west", (q(1, 2), q(2)), BUDGET),
+              ("T west", tee, "west", (q(1), q(4)), BUDGET),
+              ("T west", tee, "west", (q(1, 4), q(4)), BUDGET),
+              ("cross", cross(2, 2, 2, 2), "south", (q(1, 2), q(2)), BUDGET),
+              ("chain 3-2-4", from_chain(chain), "entrance", (q(1), q(2)), BUDGET),
+              ("ring(6, 5), 2 ports", ringed, "in", (q(1), q(3, 2)), 25),
+              ("ring(6, 5), 2 ports", ringed, "in", (q(1), q(3, 2)), 50)]
     rows = []
-    for name, net, opening, slopes in shapes:
-        t_a, at = _cpu(lambda net=net, opening=opening, slopes=slopes:
-                       network_atlas(net, opening, "up", slopes=slopes, budget=BUDGET))
+    for name, net, opening, slopes, budget in shapes:
+        t_a, at = _cpu(lambda net=net, opening=opening, slopes=slopes, budget=budget:
+                       network_atlas(net, opening, "up", slopes=slopes, budget=budget))
         cert = network_atlas_certificate(at)
         t_c, (accepted, reason) = _cpu(lambda cert=cert: check_network_atlas(cert))
         work = reason.rsplit("(", 1)[-1].split(" ")[0] if accepted else reason

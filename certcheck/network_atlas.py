@@ -36,11 +36,12 @@ outcome, opening and bounce count of the element it lies in":
    sign of a linear form in ``(t, u)``; such a form is ``> 0`` on an open convex polygon
    (segment, point) iff it is ``>= 0`` at every vertex and not ``0`` at all of them,
    ``= 0`` iff ``0`` at all (:class:`Hull`).  One flight: a point inside the element
-   (a positive combination of its vertices) chooses the piece hit first; then, on the whole element, its time is
-   positive and its hit strictly inside the piece, or on one of its ends everywhere (a
-   corner: the run stops, ``corner``); and no start of the element meets another piece
-   first: the starts with ``0 < time' < time`` and the hit in that piece's closed extent
-   are where four linear forms have signs, and that set is empty
+   (a positive combination of its vertices) chooses the piece hit first; then, on the
+   whole element, its time is positive and its hit strictly inside the piece, or on one
+   of its ends everywhere (a corner: the run stops, ``corner``); and no start of the
+   element meets another piece first: the starts with ``0 < time' < time`` and the hit
+   in that piece's closed extent are where four linear forms have signs, and that set is
+   empty
    (:meth:`Hull.somewhere`, exact clipping; only pieces meeting a box that holds every
    start's flight can be, :meth:`Path.swept`).  So every start of the element follows
    the same pieces: a wall reflects (one bounce), an opening ends the run (``returned``
