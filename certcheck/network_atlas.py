@@ -382,7 +382,9 @@ def _check(cert: dict[str, Any]) -> str:
 
 
 def _polygon(vertices: object) -> list[Point]:
-    if not isinstance(vertices, list) or len(vertices) > MAX_VERTICES:
+    if not isinstance(vertices, list):
+        raise Reject("a polygon must be a list of points")
+    if len(vertices) > MAX_VERTICES:
         raise Unsupported(f"a polygon of at most {MAX_VERTICES} vertices")
     return [_point(v) for v in vertices]
 

@@ -200,7 +200,7 @@ def network_prove(net: Network, opening: str, heading: str, outcomes: Sequence[s
         return ProofResult(Verdict.UNKNOWN, f"the decomposition is incomplete: {why}", None,
                            "", info, 0, bound, scope)
     # A claim over every element rests on the decomposition as a whole: it stands only
-    # if the independent checker accepts the partition's certificate (a replayed point
+    # if the independent checker accepts its certificate (a replayed point
     # above does not need one: it is its own evidence).
     n = len(els)
     what = ("has an outcome in S" if quantifier == "for-all" else "has no outcome in S")
