@@ -25,6 +25,7 @@ from solver.geometry import Chain
 from solver.networks import Network, OpeningStart, run_network
 from solver.networks.constructors import chain_start, from_chain
 from solver.networks.engine import cells_of
+from solver.networks.model import MAX_OPENINGS
 from solver.numbers.exact import as_number, from_sympy
 
 SIZES = (10, 100, 1000)
@@ -33,10 +34,13 @@ SLOPES = (("3/7", sympy.Rational(3, 7)), ("sqrt(2)", sympy.sqrt(2)))
 
 
 def comb(k: int) -> Network:
-    """A bar ``[0, 2k] x [0, 1]`` with ``k - 1`` teeth of length 3 below it, each open."""
+    """A bar ``[0, 2k] x [0, 1]`` with ``k - 1`` teeth of length 3 below it, each open at
+    its end up to the network's bound on openings (:data:`MAX_OPENINGS`, the two ends of
+    the bar included); the teeth past it are closed."""
     rects = [(0, 0, 2 * k, 1)] + [(2 * j + 1, -3, 2 * j + 2, 0) for j in range(k - 1)]
     openings = [("west", (0, 0), (0, 1)), ("east", (2 * k, 0), (2 * k, 1))]
-    openings += [(f"tooth{j}", (2 * j + 1, -3), (2 * j + 2, -3)) for j in range(k - 1)]
+    openings += [(f"tooth{j}", (2 * j + 1, -3), (2 * j + 2, -3))
+                 for j in range(min(k - 1, MAX_OPENINGS - 2))]
     return Network.build(rects, openings)
 
 
