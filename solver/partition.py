@@ -1,11 +1,15 @@
 """The exact partition of entry heights ``y0 in (0, 1)`` by outcome.
 
 Method (no sampling of outcomes): an open gap of unknown heights is handed to the
-engine as one symbolic height (:mod:`solver.symbolic`; :func:`~solver.symbolic.run_symbolic`
-is the engine's step-by-step walk on it, inlined).  The run returns the outcome
+engine as one symbolic height (:mod:`solver.symbolic`).  The run returns the outcome
 together with the largest open interval around the representative on which the
 engine takes the same branches, so the whole interval has that outcome, bounce
-count and itinerary.  Its end points are where a corner or a fold boundary cuts it;
+count and itinerary.  By default the run is the accelerated engine's at the
+representative, replayed on the symbolic height
+(:func:`~solver.symbolic_replay.run_replayed`: its cost follows the events of the
+accelerated run, not the crossings); ``accelerate=False`` (or ``PIPECHAIN_ENGINE=reference``)
+takes the reference, :func:`~solver.symbolic.run_symbolic`, the engine's step-by-step
+walk on it, inlined.  Both give the same interval and decision, so the same partition.  Its end points are where a corner or a fold boundary cuts it;
 each is decided on its own by the concrete engine, and the gaps left on either side
 are treated the same way.  Adjacent pieces with the same outcome, and a point
 between them with that outcome too, merge into one maximal interval.
@@ -13,16 +17,19 @@ between them with that outcome too, merge into one maximal interval.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import os
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
 from solver.engine.blocks import itinerary_members
+from solver.engine.itinerary import Itinerary, same_legs
 from solver.errors import LimitReached
 from solver.geometry import Chain
 from solver.numbers.exact import Number, as_number, to_text
 from solver.symbolic import Affine, Degenerate, Validity, run_symbolic
+from solver.symbolic_replay import run_replayed
 
 __all__ = ["MAX_PIECES", "Interval", "Partition", "Point", "cover", "partition"]
 
@@ -37,7 +44,7 @@ class Interval:
     hi: Number
     outcome: Outcome
     bounces: tuple[int, int]
-    itineraries: tuple[tuple[tuple[int, str], ...], ...]
+    itineraries: tuple[Sequence[tuple[int, str]], ...]  # a tuple, or a long Itinerary
 
 
 @dataclass(frozen=True)
@@ -69,17 +76,23 @@ class _Piece:
 
 
 def partition(chain: Chain, slope: Number, heading: str = "up", *,
-              budget: int = DEFAULT_BUDGET) -> Partition:
+              budget: int = DEFAULT_BUDGET, accelerate: bool | None = None) -> Partition:
     """Split ``(0, 1)`` into maximal open intervals of constant outcome and the points between.
 
     Exact for rational slopes. For an irrational slope each piece's run stops after
     ``budget`` junction crossings, and a piece still running is ``undecided``.
+    ``accelerate`` (default: on, unless ``PIPECHAIN_ENGINE=reference``) runs each piece
+    on the accelerated engine replayed symbolically; ``False`` is the reference walk
+    (the module docstring): the same partition.
     """
     field = getattr(slope, "field", None)
     zero, one = as_number(0, field), as_number(1, field)
+    if accelerate is None:
+        accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
+    walk = run_replayed if accelerate else run_symbolic
 
     def symbolic(validity: Validity) -> Decision:
-        d = run_symbolic(chain, validity, slope, heading, budget=budget)
+        d = walk(chain, validity, slope, heading, budget=budget)
         return _concrete(d, validity.sample)
 
     def concrete(y0: Number) -> Decision:
@@ -135,6 +148,19 @@ def _concrete(d: Decision, t: Number) -> Decision:
                     d.period, d.budget)
 
 
+def _legs(itinerary: Sequence[tuple[int, str]]) -> Sequence[tuple[int, str]]:
+    """A decision's itinerary as an interval keeps it: a tuple, or the run form (never
+    expanded: it may stand for millions of legs)."""
+    return itinerary if isinstance(itinerary, Itinerary) else tuple(itinerary)
+
+
+def _joined(kept: tuple[Sequence[tuple[int, str]], ...], *more: Sequence[tuple[int, str]]
+            ) -> tuple[Sequence[tuple[int, str]], ...]:
+    """``kept`` and each of ``more`` whose legs are not among ``kept``."""
+    return kept + tuple(_legs(legs) for legs in more
+                        if not any(same_legs(legs, k) for k in kept))
+
+
 def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,
            budget: int | None) -> Partition:
     pieces.sort(key=lambda p: p.lo)
@@ -143,7 +169,7 @@ def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,
     for piece in pieces:
         d = piece.decision
         cur = Interval(piece.lo, piece.hi, d.outcome, (d.bounces, d.bounces),
-                       (tuple(d.itinerary),))
+                       (_legs(d.itinerary),))
         if intervals:
             last = intervals[-1]
             between = Point(last.hi, points[last.hi])
@@ -152,9 +178,7 @@ def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,
                 intervals[-1] = Interval(
                     last.lo, cur.hi, cur.outcome,
                     (min(last.bounces[0], b, d.bounces), max(last.bounces[1], b, d.bounces)),
-                    last.itineraries + tuple(
-                        tuple(i) for i in (between.decision.itinerary, d.itinerary)
-                        if tuple(i) not in last.itineraries))
+                    _joined(last.itineraries, between.decision.itinerary, d.itinerary))
                 continue
             kept.append(between)
         intervals.append(cur)

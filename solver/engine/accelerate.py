@@ -610,7 +610,8 @@ def _jump_op(pattern: _Pattern, reps: int) -> tuple[Any, ...]:
 
 def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: int,
                     trace_cap: int | None, stats: dict[str, int] | None = None,
-                    resume: Handoff | None = None) -> Decision:
+                    resume: Handoff | None = None, events: list[Any] | None = None
+                    ) -> Decision:
     """:func:`solver.engine.run.run`'s answer, with repeated patterns jumped over.
 
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
@@ -625,7 +626,17 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     crossing state depends on that state only (the history is empty at any start, and
     an entrance start's first bounce point is needed for no answer), so the
     continuation is the step-by-step engine's, and the answer too.
+
+    ``events``, when given (an entrance start from the beginning: no ``resume``), receives
+    the run's history as it happens, for a symbolic replay (:mod:`solver.symbolic_replay`):
+    ``("S", state)`` for an engine step that crossed (``state`` the crossing state after
+    it), ``("M", span, state)`` for a learnt map of ``span`` crossings, ``("J", pattern,
+    reps, state)`` for a jump over ``reps`` repetitions of ``pattern`` from the state
+    before it, and last ``("X", outcome)`` for the step that stopped the run (none when
+    the run ends ``undecided``).  Asking changes neither the answer nor the work.
     """
+    if events is not None and (resume is not None or isinstance(start, FreeStart)):
+        raise EngineInvariant("events: an entrance start from the entrance only")
     slope = start.slope
     rational = not isinstance(slope, Algebraic)
     field_ = None if rational else slope.field  # type: ignore[union-attr]
@@ -692,6 +703,8 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                 for g, way in piece.legs:
                     legs.visit((g + i0, way))
                 learner.feed(piece.record, piece.legs, i0, span, piece.bounces, end, x1, level)
+                if events is not None:
+                    events.append(("M", span, st))
                 counts["steps"] += 1
                 counts["memo"] = counts.get("memo", 0) + 1
                 counts["work"] += 1
@@ -718,8 +731,12 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                 legs.visit(leg)
         if kind == _STOP:
             outcome, i, u, w = stop
+            if events is not None:
+                events.append(("X", outcome))
             return _decision(walk, legs, outcome, _global(walk, i, u, w))
         walk.crossings += 1
+        if events is not None:
+            events.append(("S", st))
         i, _part, u, w, sigma, tau = st
         if free:
             key = (i, u, w, sigma, tau)
@@ -760,6 +777,8 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             counts["jumps"] = counts.get("jumps", 0) + 1
             counts["nested"] = counts.get("nested", 0) + pattern.nested
             i_before = hist.states[-1][0]
+            if events is not None:
+                events.append(("J", pattern, reps, st))
             st = pattern.at(x, reps)
             walk.crossings += reps * pattern.crossings
             walk.bounces += reps * pattern.bounces

@@ -42,7 +42,8 @@ import bisect
 from collections.abc import Iterable, Iterator, Sequence
 from typing import Any, Union, overload
 
-__all__ = ["FLAT_ITINERARY_MAX", "Itinerary", "ItineraryBuilder", "Leg", "Run", "shifted"]
+__all__ = ["FLAT_ITINERARY_MAX", "Itinerary", "ItineraryBuilder", "Leg", "Run", "same_legs",
+           "shifted"]
 
 Leg = tuple[int, str]
 
@@ -284,3 +285,121 @@ class ItineraryBuilder:
         if legs:
             runs.append(Run(legs, 1, 0))
         return Itinerary(runs)
+
+
+def same_legs(a: Sequence[Leg], b: Sequence[Leg]) -> bool:
+    """Whether two itineraries (tuples of legs or :class:`Itinerary`) have the same legs.
+
+    Exact, without expanding what the two share: both are walked item by item, at
+    every depth, with the segment offset of each item, and where both stand at the
+    start of a repetition of runs with the same items (at every depth) and the same
+    shift, at the same offset, as many repetitions as both still have are passed at
+    once; otherwise a run is opened into its items.  Legs are compared one by one, so
+    the cost is that of the structure where the two were built alike, and at most that
+    of the plain lists where they were not.
+    """
+    if a is b:
+        return True
+    if len(a) != len(b):
+        return False
+    x, y = _Cursor(a), _Cursor(b)
+    same: dict[tuple[int, int], bool] = {}
+    while True:
+        fx, fy = x.top(), y.top()
+        if fx is None or fy is None:
+            return fx is None and fy is None
+        ix, iy = fx.items[fx.pos], fy.items[fy.pos]
+        ox, oy = fx.offset(), fy.offset()
+        if fx.pos == 0 and fy.pos == 0 and fx.shift == fy.shift and ox == oy \
+                and _same_items(fx.items, fy.items, same):
+            k = min(fx.m - fx.rep, fy.m - fy.rep)
+            if k > 0:
+                x.skip(k)
+                y.skip(k)
+                continue
+        if type(ix) is tuple and type(iy) is tuple:
+            if (ix[0] + ox, ix[1]) != (iy[0] + oy, iy[1]):
+                return False
+            x.next()
+            y.next()
+        elif type(ix) is tuple:
+            y.open()
+        else:
+            x.open()
+
+
+class _Frame:
+    """A position in one run of a :func:`same_legs` walk: item ``pos`` of repetition
+    ``rep`` (of ``m``), at segment offset ``base + rep * shift``."""
+
+    __slots__ = ("base", "items", "m", "pos", "rep", "shift")
+
+    def __init__(self, items: Sequence[Item], m: int, shift: int, base: int) -> None:
+        self.items, self.m, self.shift, self.base = items, m, shift, base
+        self.pos = self.rep = 0
+
+    def offset(self) -> int:
+        return self.base + self.rep * self.shift
+
+
+class _Cursor:
+    """The stack of :class:`_Frame` of one itinerary in a :func:`same_legs` walk."""
+
+    def __init__(self, legs: Sequence[Leg]) -> None:
+        runs = legs.runs if isinstance(legs, Itinerary) else (Run(legs, 1, 0),) if legs else ()
+        self.stack = [_Frame(runs, 1, 0, 0)]     # the runs, as the items of one frame
+        self._settle()
+
+    def top(self) -> _Frame | None:
+        return self.stack[-1] if self.stack else None
+
+    def _settle(self) -> None:
+        # pop finished repetitions and frames: the top frame stands on an item
+        stack = self.stack
+        while stack:
+            f = stack[-1]
+            if f.pos < len(f.items):
+                return
+            f.rep += 1
+            f.pos = 0
+            if f.rep < f.m:
+                return
+            stack.pop()
+            if stack:
+                stack[-1].pos += 1
+
+    def next(self) -> None:
+        self.stack[-1].pos += 1
+        self._settle()
+
+    def skip(self, k: int) -> None:
+        """Pass ``k`` whole repetitions of the top frame (which stands at one's start)."""
+        f = self.stack[-1]
+        f.rep += k - 1
+        f.pos = len(f.items)
+        self._settle()
+
+    def open(self) -> None:
+        """Step into the run the top frame stands on."""
+        f = self.stack[-1]
+        run: Run = f.items[f.pos]  # type: ignore[assignment]
+        self.stack.append(_Frame(run.items, run.m, run.shift, f.offset()))
+
+
+def _same_items(a: Sequence[Item], b: Sequence[Item], memo: dict[tuple[int, int], bool]
+                ) -> bool:
+    """Whether two item lists are alike at every depth (the same legs, and runs of alike
+    items with the same repetitions and shift)."""
+    if a is b:
+        return True
+    key = (id(a), id(b))
+    hit = memo.get(key)
+    if hit is not None:
+        return hit
+    ok = len(a) == len(b) and all(
+        x == y if type(x) is tuple or type(y) is tuple else
+        (x is y or (x.m == y.m and x.shift == y.shift  # type: ignore[union-attr]
+                    and _same_items(x.items, y.items, memo)))  # type: ignore[union-attr]
+        for x, y in zip(a, b))
+    memo[key] = ok
+    return ok

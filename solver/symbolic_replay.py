@@ -1,0 +1,249 @@
+"""The accelerated engine's run, replayed on a symbolic height: a partition piece in
+O(events), not O(crossings).
+
+:func:`~solver.symbolic.run_symbolic` walks the symbolic height ``t`` (the entry height
+``y0`` as an affine form, :mod:`solver.symbolic`) crossing by crossing, each comparison
+shrinking the :class:`~solver.symbolic.Validity` interval around the representative
+``t*`` to where it keeps its sign.  The piece it returns is the set ``V`` of heights of
+``(lo, hi)`` that take the branches ``t*`` takes at every comparison of the run (an
+intersection of half-lines: the order of the cuts does not matter), with ``t*``'s
+decision.  Its cost is linear in the crossing count, about ``0.67 * k * q`` at slope
+``1/q``.  :func:`run_replayed` finds the same ``V`` from the accelerated engine's
+history at ``t*``, which jumps over repeated patterns of crossings
+(:mod:`solver.engine.accelerate`).
+
+The replay.  :func:`~solver.engine.accelerate.run_accelerated` decides ``t*`` and hands
+over its events: steps, learnt maps of a few steps, and jumps ``(m, Q)`` over ``m``
+repetitions of a pattern ``Q`` of events (which may hold jumps: nesting).  They are
+replayed on the symbolic state (coordinates :class:`~solver.symbolic.Affine` in ``t``),
+with the engine's own step (:func:`~solver.engine.accelerate._step`, which makes the
+step-by-step engine's comparisons, in its order, on any numbers: the reference's
+comparisons, so the reference's cuts):
+
+* a step is one symbolic step, and a learnt map of ``B`` crossings is ``B`` of them;
+* a jump over a *translation* (``delta != 0``) is the symbolic replay of its first
+  repetition, the state then moved by ``(m - 2) * delta`` (and ``(m - 2) * shift``
+  segments), and the symbolic replay of its last repetition;
+* a jump over a *moved* pattern (``delta = 0``, a segment shift) is the replay of its
+  first repetition, the state then moved by ``(m - 1) * shift`` segments (of its first
+  two, where the repetition's map reverses orientation);
+
+and after every event the symbolic state's values at ``t*`` must be the engine's
+crossing state there (else :class:`~solver.errors.EngineInvariant`: a bug).
+
+Why the interval is exactly ``V``.  Every cut the replay makes is a cut of the
+step-by-step walk (the same comparison of the same affine forms: both follow ``t*``'s
+branches), so the replay's interval ``J`` contains ``V``; it remains to show that every
+``t`` of ``J`` takes ``t*``'s branches in the repetitions that were not replayed.  Fix a
+jump over ``Q`` from the crossing state ``(d, x0(t))``, ``x0`` affine in ``t``.  Let
+``I`` be the set of free coordinates ``x`` at ``d`` whose events of ``Q`` take the
+branches that ``x0(t*)`` takes (expanded: those of every repetition of an inner jump).
+It is an intersection of half-lines in ``x`` (each branch fixes the affine maps the next
+comparisons are made of), so it is *convex*, and the map ``F`` of ``Q`` is affine on it,
+with slope ``+-1`` (the crossing map is a piecewise isometry: ``F`` moves ``x`` as the
+robot's path moves, parallel to itself).  The engine's jump says that at ``t*`` every
+repetition ``j = 0..m-1`` has ``Q``'s record, so takes the branches of repetition 0
+(the record of a step lists its decisions): ``x0(t*) + j * delta`` lies in ``I``.
+
+* Translation, ``m >= 2``: ``F`` moves the two points ``x0(t*)`` and
+  ``x0(t*) + (m - 1) * delta`` of ``I`` by ``delta`` (checked at ``t*``), so ``F`` is the
+  translation by ``delta`` on ``I`` (and the symbolic slope of ``x`` is unchanged after a
+  repetition: checked).  For ``t`` in ``J`` the replays put ``x0(t)`` and
+  ``x0(t) + (m - 1) * delta`` in ``I``, hence (convexity) every ``x0(t) + j * delta``; by
+  induction on ``j`` repetition ``j`` of ``t`` starts at ``x0(t) + j * delta``, takes the
+  branches of repetition 0, and ends ``delta`` further on.  (With a segment shift the
+  segments every repetition visits are alike, shifted: the engine checked the chain's
+  periodicity, so ``I`` and ``F`` are the same at every repetition.)
+* Moved pattern: ``F(x0(t*)) = x0(t*)`` one ``shift`` further along alike segments.  If
+  the repetition's map has slope ``+1`` (the symbolic slope of ``x`` unchanged: checked),
+  ``F(x0(t)) = x0(t)`` on ``J`` (two affine functions of ``t``, equal at ``t*``, of equal
+  slope), so every ``t`` of ``J`` starts repetition 1 in the state it started repetition 0,
+  over alike segments, and makes the same comparisons of the same forms: by induction
+  every repetition.  With slope ``-1`` (``F`` reflects ``I`` about ``x0(t*)``) repetition 1
+  starts elsewhere and is replayed too; it brings ``x`` back to ``x0(t)`` (checked), so the
+  repetitions alternate between the two replayed ones.
+
+A jump nested in ``Q`` is replayed by the same rule wherever ``Q`` is replayed, so the
+argument holds level by level (``I`` is then taken with the inner jumps expanded).  So
+``J = V``, and the branches are those of ``t*``: the piece's decision (outcome, bounces,
+crossings, itinerary, ``at``) is ``t*``'s, which the accelerated engine gives, exactly as
+the step-by-step engine's (its own invariant).  A comparison that is exactly zero at
+``t*`` with a varying form raises :class:`~solver.symbolic.Degenerate`, as in the
+reference: in a repetition that is not replayed it cannot happen (its branches are
+those of a replayed one, all strict where they vary).
+
+The budget.  For an irrational slope the reference stops after ``budget`` junction
+crossings (``undecided``, its interval cut by the comparisons made so far).  A run that
+the accelerated engine decides in fewer crossings is replayed; otherwise the reference
+walk itself gives the piece (its cost is bounded by the budget), so the partition is the
+reference's at every budget.
+
+Cost: the events of one run at ``t*`` (``O(P log m)`` steps per jump level) plus about two
+symbolic repetitions per jump, with no dependence on the number of repetitions jumped.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from solver.engine.accelerate import _CROSS, _ends, _split, _step, run_accelerated
+from solver.engine.run import CORRIDOR, Decision, EntranceStart, Outcome, _in_field, _Walk
+from solver.errors import EngineInvariant
+from solver.geometry import Chain
+from solver.numbers.exact import Algebraic, Number, as_number
+from solver.symbolic import Affine, Validity, run_symbolic
+
+__all__ = ["run_replayed"]
+
+State = tuple[int, int, Any, Any, int, int]
+
+
+class _Silent:
+    """The walk interface of the engine's step that counts nothing: the decision's bounces
+    and legs are ``t*``'s, from the accelerated run."""
+
+    recording = False
+    i0 = 0
+    bounces = 0
+
+    def bounce(self, i: int, u: Any, w: Any) -> None:
+        pass
+
+    def visit(self, i: int, sigma: int) -> None:
+        pass
+
+
+def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, *,
+                 budget: int) -> Decision:
+    """:func:`~solver.symbolic.run_symbolic`'s answer (the same decision, the same interval
+    in ``validity``, the same :class:`~solver.symbolic.Degenerate`), from the accelerated
+    run at the representative replayed on the symbolic height (module docstring)."""
+    rational = not isinstance(slope, Algebraic)
+    t = validity.sample
+    events: list[Any] = []
+    d = run_accelerated(chain, EntranceStart(t, slope, heading),
+                        budget=budget if rational else budget + 2, trace_cap=None,
+                        events=events)
+    if not rational and (d.outcome is Outcome.UNDECIDED or d.crossings >= budget):
+        # the reference stops at ``budget`` crossings: its walk is the piece
+        return run_symbolic(chain, validity, slope, heading, budget=budget)
+    _Replay(chain, validity, slope, heading).events(events)
+    return Decision(d.outcome, d.bounces, d.at, d.crossings, d.itinerary)
+
+
+def _value(x: Any) -> Any:
+    return x.v if type(x) is Affine else x
+
+
+def _slope(x: Any) -> Any:
+    return x.b if type(x) is Affine else 0
+
+
+def _at_sample(st: State) -> State:
+    """The crossing state at ``t*`` (each coordinate's value there)."""
+    i, part, u, w, sigma, tau = st
+    return (i, part, _value(u), _value(w), sigma, tau)
+
+
+def _moved(st: State, segments: int, dx: Any) -> State:
+    """The state ``segments`` further along the chain, its free coordinate moved by ``dx``."""
+    i, part, u, w, sigma, tau = st
+    if dx:
+        if part == CORRIDOR:
+            w = w + dx
+        else:
+            u = u + dx
+    return (i + segments, part, u, w, sigma, tau)
+
+
+class _Replay:
+    """The symbolic state walked through the events (module docstring)."""
+
+    def __init__(self, chain: Chain, validity: Validity, slope: Number, heading: str) -> None:
+        rational = not isinstance(slope, Algebraic)
+        field_ = None if rational else slope.field  # type: ignore[union-attr]
+        one = as_number(1, field_)
+        if rational:
+            lengths, vertex_sets = chain.lengths, chain.local_vertices
+        else:
+            lengths, _, vertex_sets = _in_field(chain, field_)  # type: ignore[arg-type]
+        inverse = one / slope
+        self.walk = _Walk(chain, lengths, vertex_sets, (slope, inverse), (inverse, slope),
+                          None, (0 * one, one))
+        _ends(self.walk)
+        self.rec = _Silent()
+        tau = 1 if heading == "up" else -1
+        self.state: State = (0, CORRIDOR, 0 * one, Affine(0 * one, one, validity), 1, tau)
+
+    def events(self, events: list[Any]) -> None:
+        for event in events:
+            kind = event[0]
+            if kind == "S":
+                self.state = self._step(self.state)
+                self._check(self.state, event[1])
+            elif kind == "J":
+                _, pattern, reps, before = event
+                self._check(self.state, before)
+                self.state = self._jump(pattern, reps, self.state)
+            elif kind == "M":
+                _, span, after = event
+                st = self.state
+                for _ in range(span):
+                    st = self._step(st)
+                self.state = st
+                self._check(st, after)
+            else:
+                got, stop, _ = _step(self.walk, self.rec, self.state, False)
+                if got == _CROSS or stop[0] is not event[1]:
+                    raise EngineInvariant("the symbolic replay does not stop where the "
+                                          "accelerated run does: an engine bug")
+
+    def _step(self, st: State) -> State:
+        kind, _, after = _step(self.walk, self.rec, st, False)
+        if kind != _CROSS:
+            raise EngineInvariant("the symbolic replay stops where the accelerated run "
+                                  "crosses: an engine bug")
+        return after
+
+    @staticmethod
+    def _check(st: State, want: State) -> None:
+        if _at_sample(st) != want:
+            raise EngineInvariant("the symbolic replay left the accelerated run's states "
+                                  "at the representative: an engine bug")
+
+    def _repetition(self, pattern: Any, st: State) -> State:
+        """One repetition of the pattern's events from ``st`` (inner jumps by the rule)."""
+        for record, jump in zip(pattern.records, pattern.jumps):
+            if jump:
+                _, m, inner = record
+                st = self._jump(inner, m, st)
+            else:
+                st = self._step(st)
+        return st
+
+    def _jump(self, pattern: Any, m: int, st: State) -> State:
+        """``m`` repetitions of the pattern from ``st``: the module docstring's rule."""
+        start = _at_sample(st)
+        x0 = _split(st)[1]
+        end = self._repetition(pattern, st)
+        self._check(end, pattern.advance(start, 1))
+        if m == 1:
+            return end
+        same = _slope(_split(end)[1]) == _slope(x0)
+        if not pattern.delta:
+            if same:
+                return _moved(end, (m - 1) * pattern.shift, 0)
+            back = self._repetition(pattern, end)      # the map reverses orientation
+            x2 = _split(back)[1]
+            if _value(x2) != _value(x0) or _slope(x2) != _slope(x0):
+                raise EngineInvariant("a moved pattern's second repetition does not come "
+                                      "back to the first one's start: an engine bug")
+            return _moved(end if m % 2 else back, (m - 1 if m % 2 else m - 2) * pattern.shift,
+                          0)
+        if not same:
+            raise EngineInvariant("a translation's repetition changes the symbolic slope: "
+                                  "an engine bug")
+        last = _moved(end, (m - 2) * pattern.shift, (m - 2) * pattern.delta)
+        end = self._repetition(pattern, last)
+        self._check(end, pattern.advance(start, m))
+        return end
