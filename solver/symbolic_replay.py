@@ -114,10 +114,14 @@ class _Silent:
 
 
 def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, *,
-                 budget: int) -> Decision:
+                 budget: int, stats: dict[str, int] | None = None) -> Decision:
     """:func:`~solver.symbolic.run_symbolic`'s answer (the same decision, the same interval
     in ``validity``, the same :class:`~solver.symbolic.Degenerate`), from the accelerated
-    run at the representative replayed on the symbolic height (module docstring)."""
+    run at the representative replayed on the symbolic height (module docstring).
+
+    ``stats``, when given, receives the replay's ``symbolic_steps``, the run's ``events``
+    and ``jumps`` (top-level ones), and ``reference`` (1 where the reference walk gave the
+    piece: an irrational slope's run past the budget)."""
     rational = not isinstance(slope, Algebraic)
     t = validity.sample
     events: list[Any] = []
@@ -126,8 +130,14 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
                         events=events)
     if not rational and (d.outcome is Outcome.UNDECIDED or d.crossings >= budget):
         # the reference stops at ``budget`` crossings: its walk is the piece
+        if stats is not None:
+            stats["reference"] = 1
         return run_symbolic(chain, validity, slope, heading, budget=budget)
-    _Replay(chain, validity, slope, heading).events(events)
+    replay = _Replay(chain, validity, slope, heading)
+    replay.events(events)
+    if stats is not None:
+        stats.update(symbolic_steps=replay.steps, events=len(events),
+                     jumps=sum(e[0] == "J" for e in events), reference=0)
     return Decision(d.outcome, d.bounces, d.at, d.crossings, d.itinerary)
 
 
@@ -172,6 +182,7 @@ class _Replay:
                           None, (0 * one, one))
         _ends(self.walk)
         self.rec = _Silent()
+        self.steps = 0
         tau = 1 if heading == "up" else -1
         self.state: State = (0, CORRIDOR, 0 * one, Affine(0 * one, one, validity), 1, tau)
 
@@ -199,6 +210,7 @@ class _Replay:
                                           "accelerated run does: an engine bug")
 
     def _step(self, st: State) -> State:
+        self.steps += 1
         kind, _, after = _step(self.walk, self.rec, st, False)
         if kind != _CROSS:
             raise EngineInvariant("the symbolic replay stops where the accelerated run "

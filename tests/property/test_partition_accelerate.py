@@ -1,0 +1,182 @@
+"""The partition on the accelerated engine (solver/symbolic_replay.py) is the reference's.
+
+The reference is the step-by-step symbolic walk (``partition(..., accelerate=False)``,
+:func:`solver.symbolic.run_symbolic`); the accelerated partition replays the
+accelerated engine's events on the symbolic height.  Both must give the same partition
+field by field: intervals (ends, outcome, bounces, itineraries), points, measure, the
+piece count and the certificate's fine cover; one symbolic run at a time, the same
+interval, decision and Degenerate.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+import sympy
+from gmpy2 import mpq
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+import certcheck
+from solver.certificate import certificate
+from solver.geometry import Chain
+from solver.numbers.exact import as_number, from_sympy
+from solver.partition import partition, partition_json
+from solver.symbolic import Degenerate, Validity, run_symbolic
+from solver.symbolic_replay import run_replayed
+from tests.budget import examples
+from tests.chains import chains
+
+CHAIN_A = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
+                      ["right", "right", "left", "right"], "end")
+ALGEBRAIC = ["sqrt(2)", "1 + sqrt(2)", "sqrt(3)/2", "2**(1/3)", "(1 + sqrt(5))/2"]
+
+
+@st.composite
+def small_slopes(draw, *, q_max=3000):
+    """``1/q``, ``p/q`` or ``q/p`` with ``q`` up to ``q_max``: long runs that jump."""
+    q = draw(st.integers(2, q_max))
+    kind = draw(st.sampled_from(["1/q", "p/q", "q/p"]))
+    if kind == "1/q":
+        return mpq(1, q)
+    p = draw(st.integers(1, q - 1))
+    assume(math.gcd(p, q) == 1)
+    return mpq(p, q) if kind == "p/q" else mpq(q, p)
+
+
+def _same(a, b):
+    assert a.intervals == b.intervals
+    assert a.points == b.points
+    assert a.measure == b.measure
+    assert a.pieces == b.pieces
+    assert a.budget == b.budget
+    assert a.fine == b.fine
+
+
+def _partitions(chain, slope, heading, budget=100_000):
+    fast = partition(chain, slope, heading, budget=budget)
+    ref = partition(chain, slope, heading, budget=budget, accelerate=False)
+    _same(fast, ref)
+    return fast
+
+
+@settings(max_examples=examples(120), deadline=None)
+@given(chains(max_k=5), small_slopes(), st.sampled_from(["up", "down"]))
+def test_partition_is_the_reference_at_small_slopes(chain, slope, heading):
+    assume(chain.k >= 2)
+    _partitions(chain, slope, heading)
+
+
+@settings(max_examples=examples(120), deadline=None)
+@given(chains(max_k=5, coarse=True), small_slopes(q_max=400), st.sampled_from(["up", "down"]))
+def test_partition_is_the_reference_on_corner_rich_chains(chain, slope, heading):
+    assume(chain.k >= 2)
+    _partitions(chain, slope, heading)
+
+
+@settings(max_examples=examples(40), deadline=None)
+@given(chains(max_k=4), st.sampled_from(ALGEBRAIC), st.integers(1, 40),
+       st.sampled_from(["up", "down"]))
+def test_partition_is_the_reference_at_algebraic_slopes(chain, text, scale, heading):
+    # budget 2000: pieces the reference leaves undecided come from its walk, the others
+    # from the replay
+    assume(chain.k >= 2)
+    slope = from_sympy(sympy.sympify(text) / scale)[0]
+    _partitions(chain, slope, heading, budget=2000)
+
+
+@settings(max_examples=examples(300), deadline=None)
+@given(chains(max_k=5, coarse=True), small_slopes(q_max=200), st.sampled_from(["up", "down"]),
+       st.integers(0, 63), st.integers(1, 64), st.data())
+def test_one_run_is_the_reference_run(chain, slope, heading, a, width, data):
+    # one symbolic run on a random interval: the same interval, decision or Degenerate
+    # (coarse chains put corners and fold boundaries on simple heights)
+    lo, hi = mpq(a, 64), min(mpq(1), mpq(a + width, 64))
+    assume(lo < hi)
+    sample = lo + (hi - lo) * mpq(data.draw(st.integers(1, 15)), 16)
+    results = []
+    for walk in (run_symbolic, run_replayed):
+        validity = Validity(sample, lo, hi)
+        try:
+            d = walk(chain, validity, slope, heading, budget=100_000)
+        except Degenerate:
+            results.append("degenerate")
+            continue
+        results.append((validity.lo, validity.hi, d))
+    assert results[0] == results[1]
+
+
+def test_chain_a_jumps():
+    # at 1/10^5 the reference walks about 2 * 10^5 symbolic crossings per piece; the
+    # replay takes a few hundred symbolic steps
+    slope = mpq(1, 10**5)
+    validity = Validity(mpq(1, 2), mpq(0), mpq(1))
+    stats: dict[str, int] = {}
+    d = run_replayed(CHAIN_A, validity, slope, "up", budget=100_000, stats=stats)
+    assert d.crossings > 10**5
+    assert stats["jumps"] >= 5
+    assert stats["symbolic_steps"] < d.crossings / 500
+    ref = Validity(mpq(1, 2), mpq(0), mpq(1))
+    assert run_symbolic(CHAIN_A, ref, slope, "up", budget=100_000) == d
+    assert (ref.lo, ref.hi) == (validity.lo, validity.hi)
+
+
+def test_chain_a_far_down():
+    # 1/10^9: the reference would walk about 10^10 crossings; the partition is three
+    # pieces, each with the concrete engine's decision at its own heights
+    from solver.engine import EntranceStart, run
+
+    slope = mpq(1, 10**9)
+    p = partition(CHAIN_A, slope)
+    assert sum(p.measure.values()) == 1
+    for iv in p.intervals:
+        for j in (1, 2):
+            y0 = iv.lo + (iv.hi - iv.lo) * mpq(j, 3)
+            d = run(CHAIN_A, EntranceStart(y0, slope, "up"))
+            assert d.outcome is iv.outcome
+            assert iv.bounces[0] <= d.bounces <= iv.bounces[1]
+            assert any(len(d.itinerary) == len(it) for it in iv.itineraries)
+    assert max(len(it) for iv in p.intervals for it in iv.itineraries) > 10**9
+
+
+@pytest.mark.parametrize("slope", [mpq(1, 301), mpq(3, 100), mpq(1000, 7)])
+def test_certificate_of_the_accelerated_partition_is_accepted(slope):
+    fast = _partitions(CHAIN_A, slope, "up")
+    cert = certificate(CHAIN_A, slope, "up", fast)
+    ref = partition(CHAIN_A, slope, "up", accelerate=False)
+    assert cert == certificate(CHAIN_A, slope, "up", ref)
+    answer = partition_json(fast, certificate=cert)
+    spec = {"chain": {"lengths": ["4", "20", "22/7", "5", "6"],
+                      "turns": ["right", "right", "left", "right"], "exit": "end"},
+            "start": {"slope": str(slope), "heading": "up"}}
+    verdict = certcheck.check(json.loads(json.dumps({**answer, "spec": spec})))
+    assert verdict.accepted, verdict.reason
+
+
+@pytest.mark.slow
+@settings(max_examples=examples(60), deadline=None)
+@given(chains(max_k=5), st.integers(3000, 20000), st.integers(1, 9),
+       st.sampled_from(["up", "down"]))
+def test_partition_is_the_reference_at_smaller_slopes(chain, q, p, heading):
+    assume(chain.k >= 2 and math.gcd(p, q) == 1)
+    _partitions(chain, mpq(p, q), heading)
+
+
+@pytest.mark.slow
+@settings(max_examples=examples(60), deadline=None)
+@given(chains(max_k=5), st.sampled_from(ALGEBRAIC), st.integers(1, 200),
+       st.sampled_from(["up", "down"]))
+def test_partition_is_the_reference_at_small_algebraic_slopes(chain, text, scale, heading):
+    assume(chain.k >= 2)
+    slope = from_sympy(sympy.sympify(text) / scale)[0]
+    _partitions(chain, slope, heading, budget=20_000)
+
+
+def test_zero_one_fields():
+    # the unit interval in the slope's field (a quadratic slope): as the reference
+    slope = from_sympy(sympy.sqrt(2) / 7)[0]
+    field = slope.field
+    p = _partitions(CHAIN_A, slope, "up", budget=3000)
+    assert p.intervals[0].lo == as_number(0, field)
