@@ -6,7 +6,8 @@ import importlib
 import sys
 
 MODULES = ["bench.engine", "bench.accelerate", "bench.answers", "bench.numbers", "bench.symbolic",
-           "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
+           "bench.startup", "bench.scaled", "bench.partition_smt", "bench.partition_accelerate",
+           "bench.quorum",
            "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
            "bench.atlas_vs_z3", "bench.certificates", "bench.certificate_size",
            "bench.prove_fixed_slope", "bench.networks", "bench.network_partition",

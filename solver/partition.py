@@ -4,15 +4,18 @@ Method (no sampling of outcomes): an open gap of unknown heights is handed to th
 engine as one symbolic height (:mod:`solver.symbolic`).  The run returns the outcome
 together with the largest open interval around the representative on which the
 engine takes the same branches, so the whole interval has that outcome, bounce
-count and itinerary.  By default the run is the accelerated engine's at the
-representative, replayed on the symbolic height
-(:func:`~solver.symbolic_replay.run_replayed`: its cost follows the events of the
-accelerated run, not the crossings); ``accelerate=False`` (or ``PIPECHAIN_ENGINE=reference``)
-takes the reference, :func:`~solver.symbolic.run_symbolic`, the engine's step-by-step
-walk on it, inlined.  Both give the same interval and decision, so the same partition.  Its end points are where a corner or a fold boundary cuts it;
+count and itinerary.  Its end points are where a corner or a fold boundary cuts it;
 each is decided on its own by the concrete engine, and the gaps left on either side
 are treated the same way.  Adjacent pieces with the same outcome, and a point
 between them with that outcome too, merge into one maximal interval.
+
+The run.  By default it is the accelerated engine's at the representative, replayed
+on the symbolic height (:func:`~solver.symbolic_replay.run_replayed`): its cost follows
+the accelerated run's events, not the crossings (chain A at ``1/10**6``: 44 s before, a
+tenth of a second now).  ``accelerate=False`` (or ``PIPECHAIN_ENGINE=reference``) takes
+the reference, :func:`~solver.symbolic.run_symbolic`, the engine's step-by-step walk on
+it, inlined.  Both give the same interval and decision, so the same partition.  A long
+itinerary stays in the accelerated engine's run form (:class:`Interval`).
 """
 
 from __future__ import annotations

@@ -78,6 +78,19 @@ the accelerated engine decides in fewer crossings is replayed; otherwise the ref
 walk itself gives the piece (its cost is bounded by the budget), so the partition is the
 reference's at every budget.
 
+Short runs.  Where the run at ``t*`` is short the reference walk costs less than the
+accelerated run and its replay (a few microseconds per crossing in scaled integers,
+against tens per exact step): a rational start is first walked concretely for
+``SHORT`` crossings (:func:`~solver.engine.scaled.walk_scaled`), and one decided by then
+takes the reference walk; an irrational one takes the reference walk with a budget of
+``SHORT`` crossings first, whose answer is the reference's wherever it decides (or the
+budget is no larger).  And where the accelerated run's events would take more symbolic
+steps (:func:`_replay_steps`, about 31 us each with :class:`~solver.symbolic.Affine`
+coordinates) than ``REFERENCE_PER_STEP`` times fewer than its crossings (the reference
+walk's cost, about 3.3 us each in scaled integers), the reference walk is taken too: on
+chain A at ``1/1000`` 3002 crossings against 338 replayed steps, about even.  Choices of
+cost only: both routes give the reference's piece.
+
 Cost: the events of one run at ``t*`` (``O(P log m)`` steps per jump level) plus about two
 symbolic repetitions per jump, with no dependence on the number of repetitions jumped.
 """
@@ -88,6 +101,7 @@ from typing import Any
 
 from solver.engine.accelerate import _CROSS, _ends, _split, _step, run_accelerated
 from solver.engine.run import CORRIDOR, Decision, EntranceStart, Outcome, _in_field, _Walk
+from solver.engine.scaled import walk_scaled
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, Number, as_number
@@ -96,6 +110,11 @@ from solver.symbolic import Affine, Validity, run_symbolic
 __all__ = ["run_replayed"]
 
 State = tuple[int, int, Any, Any, int, int]
+SHORT = 4096
+"""Crossings of a run at the representative below which the reference walk gives the
+piece (module docstring, "Short runs")."""
+REFERENCE_PER_STEP = 9
+"""Crossings of the reference walk that cost about one symbolic step of the replay."""
 
 
 class _Silent:
@@ -124,21 +143,57 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
     piece: an irrational slope's run past the budget)."""
     rational = not isinstance(slope, Algebraic)
     t = validity.sample
+    if rational:
+        if walk_scaled(chain, t, slope, heading, limit=SHORT, guard=None) is not None:
+            return _reference(chain, validity, slope, heading, budget, stats)
+    else:
+        trial = Validity(t, validity.lo, validity.hi)
+        d = run_symbolic(chain, trial, slope, heading, budget=min(budget, SHORT))
+        if d.outcome is not Outcome.UNDECIDED or budget <= SHORT:
+            validity.dlo, validity.dhi = trial.dlo, trial.dhi
+            if stats is not None:
+                stats["reference"] = 1
+            return d
     events: list[Any] = []
     d = run_accelerated(chain, EntranceStart(t, slope, heading),
                         budget=budget if rational else budget + 2, trace_cap=None,
                         events=events)
     if not rational and (d.outcome is Outcome.UNDECIDED or d.crossings >= budget):
         # the reference stops at ``budget`` crossings: its walk is the piece
-        if stats is not None:
-            stats["reference"] = 1
-        return run_symbolic(chain, validity, slope, heading, budget=budget)
+        return _reference(chain, validity, slope, heading, budget, stats)
+    if d.crossings < REFERENCE_PER_STEP * _replay_steps(events):
+        return _reference(chain, validity, slope, heading, budget, stats)
     replay = _Replay(chain, validity, slope, heading)
     replay.events(events)
     if stats is not None:
         stats.update(symbolic_steps=replay.steps, events=len(events),
                      jumps=sum(e[0] == "J" for e in events), reference=0)
     return Decision(d.outcome, d.bounces, d.at, d.crossings, d.itinerary)
+
+
+def _reference(chain: Chain, validity: Validity, slope: Number, heading: str, budget: int,
+               stats: dict[str, int] | None) -> Decision:
+    if stats is not None:
+        stats["reference"] = 1
+    return run_symbolic(chain, validity, slope, heading, budget=budget)
+
+
+def _replay_steps(events: list[Any]) -> int:
+    """About how many symbolic steps the replay of ``events`` takes (two repetitions per
+    jump, at every level)."""
+    memo: dict[tuple[int, bool], int] = {}
+
+    def jump(pattern: Any, m: int) -> int:
+        key = (id(pattern), m > 1)
+        got = memo.get(key)
+        if got is None:
+            one = sum(jump(r[2], r[1]) if j else 1
+                      for r, j in zip(pattern.records, pattern.jumps))
+            got = memo[key] = one if m == 1 else 2 * one
+        return got
+
+    return sum(1 if e[0] in "SX" else e[1] if e[0] == "M" else jump(e[1], e[2])
+               for e in events)
 
 
 def _value(x: Any) -> Any:
@@ -173,6 +228,8 @@ class _Replay:
         rational = not isinstance(slope, Algebraic)
         field_ = None if rational else slope.field  # type: ignore[union-attr]
         one = as_number(1, field_)
+        lengths: Any
+        vertex_sets: Any
         if rational:
             lengths, vertex_sets = chain.lengths, chain.local_vertices
         else:

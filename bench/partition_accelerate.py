@@ -1,0 +1,100 @@
+"""The partition on the accelerated engine against the step-by-step symbolic walk.
+
+``partition(chain, 1/q)`` for ``q = 10**3 .. 10**9`` on chain A (lengths 4, 20, 22/7, 5, 6;
+turns r, r, l, r) and two staircases (k = 100, lengths 2; k = 20, lengths 3/2, 3): the
+pieces, the CPU milliseconds of the accelerated partition (``after``: each piece the
+accelerated run at its representative replayed symbolically, solver/symbolic_replay.py)
+and of the reference (``before``: ``accelerate=False``, the step-by-step walk, linear in
+the crossings), whether the two partitions are equal (field by field, the fine cover
+too), and per piece the most crossings, symbolic steps and top-level jumps of a replayed
+run (``reference_pieces``: pieces given by the reference walk, runs too short to pay).
+
+The reference is run only where it takes under about a minute (chain A at ``1/10**6``
+took 44.4 s; ``--reference`` also runs that one); elsewhere the row says ``not run``.
+Times are CPU seconds (``time.process_time``), min of three runs for the accelerated
+partition: the machine is shared.  ``python -m bench partition_accelerate`` runs it.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any
+
+from gmpy2 import mpq
+
+from bench.common import report
+from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, run
+from solver.geometry import Chain
+from solver.partition import cover, partition
+from solver.symbolic import Validity
+from solver.symbolic_replay import run_replayed
+
+CHAIN_A = ([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)], ["right", "right", "left", "right"])
+REFERENCE_UP_TO = 10**5         # the largest q whose reference runs by default
+
+
+def _staircase(k: int, lengths: tuple[Any, ...]) -> Chain:
+    turns = ["left" if j % 2 == 0 else "right" for j in range(k - 1)]
+    return Chain.build([mpq(lengths[j % len(lengths)]) for j in range(k)], turns, "end")
+
+
+def _chains() -> list[tuple[str, Chain]]:
+    return [("chain A", Chain.build(*CHAIN_A, "end")),
+            ("staircase k=100 L=2", _staircase(100, (2,))),
+            ("staircase k=20 (3/2, 3)", _staircase(20, (mpq(3, 2), 3)))]
+
+
+def _pieces(chain: Chain, slope: mpq) -> dict[str, int]:
+    """The partition's cover once more, counting what each piece's run did."""
+    most = {"crossings": 0, "symbolic_steps": 0, "jumps": 0, "reference_pieces": 0}
+
+    def symbolic(validity: Validity) -> Decision:
+        stats: dict[str, int] = {}
+        d = run_replayed(chain, validity, slope, "up", budget=DEFAULT_BUDGET, stats=stats)
+        most["crossings"] = max(most["crossings"], d.crossings)
+        if stats["reference"]:
+            most["reference_pieces"] += 1
+        else:
+            most["symbolic_steps"] = max(most["symbolic_steps"], stats["symbolic_steps"])
+            most["jumps"] = max(most["jumps"], stats["jumps"])
+        return d
+
+    cover(mpq(0), mpq(1), symbolic, lambda y0: run(chain, EntranceStart(y0, slope, "up")))
+    return most
+
+
+def _rows(full: bool) -> list[dict[str, Any]]:
+    rows = []
+    for name, chain in _chains():
+        for e in (3, 4, 5, 6, 7, 8, 9):
+            slope = mpq(1, 10**e)
+            best = None
+            for _ in range(3):
+                t = time.process_time()
+                fast = partition(chain, slope)
+                spent = time.process_time() - t
+                best = spent if best is None else min(best, spent)
+            row: dict[str, Any] = {"chain": name, "slope": f"1/10^{e}", "pieces": fast.pieces,
+                                   "after_ms": round(1000 * best, 1)}
+            if 10**e <= REFERENCE_UP_TO or (full and 10**e <= 10**6):
+                t = time.process_time()
+                ref = partition(chain, slope, accelerate=False)
+                row["before_ms"] = round(1000 * (time.process_time() - t), 1)
+                row["equal"] = (ref.intervals, ref.points, ref.measure, ref.pieces,
+                                ref.fine) == (fast.intervals, fast.points, fast.measure,
+                                              fast.pieces, fast.fine)
+            else:
+                row["before_ms"] = "not run"
+                row["equal"] = "-"
+            row.update(_pieces(chain, slope))
+            rows.append(row)
+    return rows
+
+
+def main() -> None:
+    report("partition_accelerate", _rows("--reference" in sys.argv))
+
+
+if __name__ == "__main__":
+    main()
