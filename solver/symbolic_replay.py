@@ -76,7 +76,9 @@ The budget.  For an irrational slope the reference stops after ``budget`` juncti
 crossings (``undecided``, its interval cut by the comparisons made so far).  A run that
 the accelerated engine decides in fewer crossings is replayed; otherwise the reference
 walk itself gives the piece (its cost is bounded by the budget), so the partition is the
-reference's at every budget.
+reference's at every budget.  The accelerated run gets ``budget / REFERENCE_PER_STEP``
+exact steps of work (its own budget, "The budget" in :mod:`solver.engine.accelerate`):
+a run that needs more would cost more to replay than the reference walk to the budget.
 
 Short runs.  Where the run at ``t*`` is short the reference walk costs less than the
 accelerated run and its replay (a few microseconds per crossing in scaled integers,
@@ -156,8 +158,8 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
             return d
     events: list[Any] = []
     d = run_accelerated(chain, EntranceStart(t, slope, heading),
-                        budget=budget if rational else budget + 2, trace_cap=None,
-                        events=events)
+                        budget=budget if rational else budget // REFERENCE_PER_STEP + 2,
+                        trace_cap=None, events=events)
     if not rational and (d.outcome is Outcome.UNDECIDED or d.crossings >= budget):
         # the reference stops at ``budget`` crossings: its walk is the piece
         return _reference(chain, validity, slope, heading, budget, stats)
