@@ -82,15 +82,20 @@ a run that needs more would cost more to replay than the reference walk to the b
 
 Short runs.  Where the run at ``t*`` is short the reference walk costs less than the
 accelerated run and its replay (a few microseconds per crossing in scaled integers,
-against tens per exact step): a rational start is first walked concretely for
-``SHORT`` crossings (:func:`~solver.engine.scaled.walk_scaled`), and one decided by then
-takes the reference walk; an irrational one takes the reference walk with a budget of
+against tens per exact step).  A rational slope ``p/q`` takes the reference walk at
+once where ``(k - 1) * max(p, q)`` is below ``DIRECT_SCALE`` (a run crosses about
+``0.67 * k * max(p, q)`` junctions: chain A at ``1/1000``, 3002 to 4240); else its start
+is first walked concretely for ``SHORT`` crossings
+(:func:`~solver.engine.scaled.walk_scaled`, about 1.5 us each), or ``SHORT_LONG`` where
+the engine predicts a long run (``(k - 1) * max(p, q)`` at least
+:data:`~solver.engine.run.LONG_SCALE`), and one decided by then takes the reference
+walk; an irrational one takes the reference walk with a budget of
 ``SHORT`` crossings first, whose answer is the reference's wherever it decides (or the
 budget is no larger).  And where the accelerated run's events would take more symbolic
 steps (:func:`_replay_steps`, about 31 us each with :class:`~solver.symbolic.Affine`
 coordinates) than ``REFERENCE_PER_STEP`` times fewer than its crossings (the reference
 walk's cost, about 3.3 us each in scaled integers), the reference walk is taken too: on
-chain A at ``1/1000`` 3002 crossings against 338 replayed steps, about even.  Choices of
+chain A at ``1/1000`` one run of 3002 crossings against 338 replayed steps, about even.  Choices of
 cost only: both routes give the reference's piece.
 
 Cost: the events of one run at ``t*`` (``O(P log m)`` steps per jump level) plus about two
@@ -102,7 +107,15 @@ from __future__ import annotations
 from typing import Any
 
 from solver.engine.accelerate import _CROSS, _ends, _split, _step, run_accelerated
-from solver.engine.run import CORRIDOR, Decision, EntranceStart, Outcome, _in_field, _Walk
+from solver.engine.run import (
+    CORRIDOR,
+    LONG_SCALE,
+    Decision,
+    EntranceStart,
+    Outcome,
+    _in_field,
+    _Walk,
+)
 from solver.engine.scaled import walk_scaled
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
@@ -112,9 +125,10 @@ from solver.symbolic import Affine, Validity, run_symbolic
 __all__ = ["run_replayed"]
 
 State = tuple[int, int, Any, Any, int, int]
-SHORT = 4096
+DIRECT_SCALE = 1 << 12
+SHORT, SHORT_LONG = 8192, 256
 """Crossings of a run at the representative below which the reference walk gives the
-piece (module docstring, "Short runs")."""
+piece, where a short or a long run is predicted (module docstring, "Short runs")."""
 REFERENCE_PER_STEP = 9
 """Crossings of the reference walk that cost about one symbolic step of the replay."""
 
@@ -146,7 +160,10 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
     rational = not isinstance(slope, Algebraic)
     t = validity.sample
     if rational:
-        if walk_scaled(chain, t, slope, heading, limit=SHORT, guard=None) is not None:
+        scale = (chain.k - 1) * max(int(slope.numerator), int(slope.denominator))  # type: ignore[union-attr]
+        limit = SHORT if scale < LONG_SCALE else SHORT_LONG
+        if scale < DIRECT_SCALE or \
+                walk_scaled(chain, t, slope, heading, limit=limit, guard=None) is not None:
             return _reference(chain, validity, slope, heading, budget, stats)
     else:
         trial = Validity(t, validity.lo, validity.hi)
