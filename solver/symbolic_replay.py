@@ -175,7 +175,7 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
             return d
     events: list[Any] = []
     d = run_accelerated(chain, EntranceStart(t, slope, heading),
-                        budget=budget if rational else budget // REFERENCE_PER_STEP + 2,
+                        budget=budget if rational else budget // max(1, REFERENCE_PER_STEP) + 2,
                         trace_cap=None, events=events)
     if not rational and (d.outcome is Outcome.UNDECIDED or d.crossings >= budget):
         # the reference stops at ``budget`` crossings: its walk is the piece

@@ -10,6 +10,7 @@ interval, decision and Degenerate.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 
@@ -55,6 +56,22 @@ def _same(a, b):
     assert a.fine == b.fine
 
 
+@contextlib.contextmanager
+def replay_all():
+    """Every piece from the replay, however short its run (the cost rules off)."""
+    import solver.symbolic_replay as replay
+
+    names = ("DIRECT_SCALE", "SHORT", "SHORT_LONG", "REFERENCE_PER_STEP")
+    saved = {name: getattr(replay, name) for name in names}
+    try:
+        for name in names:
+            setattr(replay, name, 0)
+        yield
+    finally:
+        for name, value in saved.items():
+            setattr(replay, name, value)
+
+
 def _partitions(chain, slope, heading, budget=100_000):
     fast = partition(chain, slope, heading, budget=budget)
     ref = partition(chain, slope, heading, budget=budget, accelerate=False)
@@ -87,6 +104,25 @@ def test_partition_is_the_reference_at_algebraic_slopes(chain, text, scale, head
     _partitions(chain, slope, heading, budget=2000)
 
 
+@settings(max_examples=examples(150), deadline=None)
+@given(chains(max_k=5), st.one_of(small_slopes(q_max=300), st.sampled_from([mpq(1), mpq(2)])),
+       st.sampled_from(["up", "down"]))
+def test_replayed_partition_is_the_reference(chain, slope, heading):
+    # short runs replayed too: small chains and slopes meet corners, fold boundaries and
+    # Degenerate representatives often
+    with replay_all():
+        _partitions(chain, slope, heading)
+
+
+@settings(max_examples=examples(60), deadline=None)
+@given(chains(max_k=4), st.sampled_from(ALGEBRAIC), st.integers(1, 30),
+       st.sampled_from(["up", "down"]))
+def test_replayed_partition_is_the_reference_at_algebraic_slopes(chain, text, scale, heading):
+    slope = from_sympy(sympy.sympify(text) / scale)[0]
+    with replay_all():
+        _partitions(chain, slope, heading, budget=3000)
+
+
 @settings(max_examples=examples(300), deadline=None)
 @given(chains(max_k=5, coarse=True), small_slopes(q_max=200), st.sampled_from(["up", "down"]),
        st.integers(0, 63), st.integers(1, 64), st.data())
@@ -100,7 +136,8 @@ def test_one_run_is_the_reference_run(chain, slope, heading, a, width, data):
     for walk in (run_symbolic, run_replayed):
         validity = Validity(sample, lo, hi)
         try:
-            d = walk(chain, validity, slope, heading, budget=100_000)
+            with replay_all():
+                d = walk(chain, validity, slope, heading, budget=100_000)
         except Degenerate:
             results.append("degenerate")
             continue
