@@ -50,8 +50,10 @@ def test_same_legs_is_equality_of_the_plain_lists():
         spec = _spec(rng)
         a, b = _build(spec, None), _build(spec, rng)
         assert tuple(a) == tuple(b)
-        assert same_legs(a, b) and same_legs(b, a)
-        assert same_legs(a, tuple(a)) and same_legs(tuple(b), a)
+        assert same_legs(a, b)
+        assert same_legs(b, a)
+        assert same_legs(a, tuple(a))
+        assert same_legs(tuple(b), a)
         other = [list(x) for x in spec]
         j = rng.randrange(len(other))
         if other[j][0] == "r":
@@ -61,7 +63,8 @@ def test_same_legs_is_equality_of_the_plain_lists():
         c = _build([tuple(x) for x in other], rng)
         want = tuple(a) == tuple(c)
         equal += want
-        assert same_legs(a, c) is want and same_legs(c, a) is want
+        assert same_legs(a, c) is want
+        assert same_legs(c, a) is want
     assert equal < examples(4000)       # some mutations change the legs
 
 
@@ -83,4 +86,5 @@ def test_same_legs_does_not_expand_alike_runs():
     c.repeat([(1, "forward"), (2, "forward"), (3, "backward")], 1)
     z = c.build()
     assert len(z) == len(x)
-    assert not same_legs(x, z) and not same_legs(z, x)
+    assert not same_legs(x, z)
+    assert not same_legs(z, x)
