@@ -79,6 +79,12 @@ def _partitions(chain, slope, heading, budget=100_000):
     return fast
 
 
+def _at_algebraic(chain, text, scale, heading, budget):
+    assume(chain.k >= 2)
+    slope = from_sympy(sympy.sympify(text) / scale)[0]
+    _partitions(chain, slope, heading, budget=budget)
+
+
 @settings(max_examples=examples(120), deadline=None)
 @given(chains(max_k=5), small_slopes(), st.sampled_from(["up", "down"]))
 def test_partition_is_the_reference_at_small_slopes(chain, slope, heading):
@@ -99,13 +105,12 @@ def test_partition_is_the_reference_on_corner_rich_chains(chain, slope, heading)
 def test_partition_is_the_reference_at_algebraic_slopes(chain, text, scale, heading):
     # budget 2000: pieces the reference leaves undecided come from its walk, the others
     # from the replay
-    assume(chain.k >= 2)
-    slope = from_sympy(sympy.sympify(text) / scale)[0]
-    _partitions(chain, slope, heading, budget=2000)
+    _at_algebraic(chain, text, scale, heading, 2000)
 
 
 @settings(max_examples=examples(150), deadline=None)
-@given(chains(max_k=5), st.one_of(small_slopes(q_max=300), st.sampled_from([mpq(1), mpq(2)])),
+@given(st.one_of(chains(max_k=5), chains(max_k=5, coarse=True)),
+       st.one_of(small_slopes(q_max=300), st.sampled_from([mpq(1), mpq(2), mpq(3, 2)])),
        st.sampled_from(["up", "down"]))
 def test_replayed_partition_is_the_reference(chain, slope, heading):
     # short runs replayed too: small chains and slopes meet corners, fold boundaries and
@@ -118,9 +123,8 @@ def test_replayed_partition_is_the_reference(chain, slope, heading):
 @given(chains(max_k=4), st.sampled_from(ALGEBRAIC), st.integers(1, 30),
        st.sampled_from(["up", "down"]))
 def test_replayed_partition_is_the_reference_at_algebraic_slopes(chain, text, scale, heading):
-    slope = from_sympy(sympy.sympify(text) / scale)[0]
     with replay_all():
-        _partitions(chain, slope, heading, budget=3000)
+        _at_algebraic(chain, text, scale, heading, 3000)
 
 
 @settings(max_examples=examples(300), deadline=None)
@@ -206,9 +210,7 @@ def test_partition_is_the_reference_at_smaller_slopes(chain, q, p, heading):
 @given(chains(max_k=5), st.sampled_from(ALGEBRAIC), st.integers(1, 200),
        st.sampled_from(["up", "down"]))
 def test_partition_is_the_reference_at_small_algebraic_slopes(chain, text, scale, heading):
-    assume(chain.k >= 2)
-    slope = from_sympy(sympy.sympify(text) / scale)[0]
-    _partitions(chain, slope, heading, budget=20_000)
+    _at_algebraic(chain, text, scale, heading, 20_000)
 
 
 def test_zero_one_fields():
