@@ -9,8 +9,9 @@ the crossings), whether the two partitions are equal (field by field, the fine c
 too), and per piece the most crossings, symbolic steps and top-level jumps of a replayed
 run (``reference_pieces``: pieces given by the reference walk, runs too short to pay).
 
-The reference is run only where it takes under about a minute (chain A at ``1/10**6``
-took 44.4 s; ``--reference`` also runs that one); elsewhere the row says ``not run``.
+The reference (linear in ``q``) is run while ten times its time at ``q / 10`` stays under
+a minute (``--reference``: ten minutes; chain A at ``1/10**6`` took 44.4 s); elsewhere
+the row says ``not run``.
 Times are CPU seconds (``time.process_time``), min of three runs for the accelerated
 partition: the machine is shared.  ``python -m bench partition_accelerate`` runs it.
 """
@@ -31,7 +32,6 @@ from solver.symbolic import Validity
 from solver.symbolic_replay import run_replayed
 
 CHAIN_A = ([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)], ["right", "right", "left", "right"])
-REFERENCE_UP_TO = 10**5         # the largest q whose reference runs by default
 
 
 def _staircase(k: int, lengths: tuple[Any, ...]) -> Chain:
@@ -66,7 +66,9 @@ def _pieces(chain: Chain, slope: mpq) -> dict[str, int]:
 
 def _rows(full: bool) -> list[dict[str, Any]]:
     rows = []
+    limit = 600.0 if full else 60.0      # seconds the reference may be predicted to take
     for name, chain in _chains():
+        predicted = 0.0
         for e in (3, 4, 5, 6, 7, 8, 9):
             slope = mpq(1, 10**e)
             best = None
@@ -77,16 +79,19 @@ def _rows(full: bool) -> list[dict[str, Any]]:
                 best = spent if best is None else min(best, spent)
             row: dict[str, Any] = {"chain": name, "slope": f"1/10^{e}", "pieces": fast.pieces,
                                    "after_ms": round(1000 * best, 1)}
-            if 10**e <= REFERENCE_UP_TO or (full and 10**e <= 10**6):
+            if predicted < limit:
                 t = time.process_time()
                 ref = partition(chain, slope, accelerate=False)
-                row["before_ms"] = round(1000 * (time.process_time() - t), 1)
+                spent = time.process_time() - t
+                predicted = 10 * spent
+                row["before_ms"] = round(1000 * spent, 1)
                 row["equal"] = (ref.intervals, ref.points, ref.measure, ref.pieces,
                                 ref.fine) == (fast.intervals, fast.points, fast.measure,
                                               fast.pieces, fast.fine)
             else:
-                row["before_ms"] = "not run"
+                row["before_ms"] = f"not run (about {predicted:.0f} s)"
                 row["equal"] = "-"
+                predicted *= 10
             row.update(_pieces(chain, slope))
             rows.append(row)
     return rows
