@@ -4,7 +4,7 @@ counterexamples.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -29,7 +29,7 @@ class Piece:
     y0: Number
     outcome: str
     bounces: tuple[int, int]
-    itineraries: tuple[tuple[tuple[int, str], ...], ...]
+    itineraries: tuple[Sequence[tuple[int, str]], ...]   # a long one in run form
     bounds: tuple[Number, Number] | None  # the interval; None for a single height
 
     @property
