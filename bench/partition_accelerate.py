@@ -18,6 +18,7 @@ partition: the machine is shared.  ``python -m bench partition_accelerate`` runs
 
 from __future__ import annotations
 
+import gc
 import sys
 import time
 from typing import Any
@@ -88,6 +89,8 @@ def _rows(full: bool) -> list[dict[str, Any]]:
                 row["equal"] = (ref.intervals, ref.points, ref.measure, ref.pieces,
                                 ref.fine) == (fast.intervals, fast.points, fast.measure,
                                               fast.pieces, fast.fine)
+                del ref     # its flat itineraries are freed here, not in the next timing
+                gc.collect()
             else:
                 row["before_ms"] = f"not run (about {predicted:.0f} s)"
                 row["equal"] = "-"
