@@ -175,7 +175,10 @@ What is capped so that the answer stays that of the step-by-step engine:
 
 Only ``mpq`` and :class:`~solver.numbers.exact.Algebraic` coordinates are accelerated:
 the symbolic coordinates of :mod:`solver.symbolic` (which record the comparisons they
-meet) go to the step-by-step engine.  No float decides anything here.
+meet) go to the step-by-step engine.  The partition instead runs this engine at a
+piece's representative and replays its events (``run_accelerated(..., events=)``) on
+the symbolic height (:mod:`solver.symbolic_replay`, which states why that gives the
+step-by-step walk's interval).  No float decides anything here.
 """
 
 from __future__ import annotations
