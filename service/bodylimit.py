@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import asyncio
 import json
-from collections.abc import Awaitable, Callable, MutableMapping
+import types
+from collections.abc import Awaitable, Callable, Generator, MutableMapping
 from typing import Any
 
 from service.errors import BodyTooLarge, error_body, status_of
 
 __all__ = ["ASGIApp", "BodyLimit", "Message", "Receive", "Scope", "Send", "content_length",
-           "send_body_timeout", "send_error"]
+           "receive_within", "send_body_timeout", "send_error"]
 
 Scope = MutableMapping[str, Any]
 Message = MutableMapping[str, Any]
@@ -46,8 +47,7 @@ class BodyLimit:
         more = True
         while more:
             try:
-                async with asyncio.timeout(self.timeout_s):  # no task per chunk (wait_for's)
-                    message = await receive()
+                message = await receive_within(receive, self.timeout_s)
             except TimeoutError:
                 await send_body_timeout(send, self.timeout_s)
                 return
@@ -66,6 +66,47 @@ class BodyLimit:
     async def _reject(self, send: Send, what: str) -> None:
         exc = BodyTooLarge(f"{what}; the limit is {self.max_bytes} bytes")
         await send_error(send, status_of(exc), error_body(exc))
+
+
+async def receive_within(receive: Receive, seconds: float) -> Message:
+    """``await receive()`` within ``seconds`` (else :class:`TimeoutError`); the clock is
+    set only when the message has not arrived yet.
+
+    A server hands out a message it holds without waiting: the first step of the
+    ``receive()`` coroutine then returns it, and no timer is needed (``asyncio.timeout``
+    puts a handle in the loop's timer heap and cancels it: a few microseconds of a quick
+    decision).  Otherwise the call goes on, from where it waits, under the clock
+    (``asyncio.timeout``: no task per chunk, as ``wait_for`` would make).
+    """
+    call = receive()
+    if not isinstance(call, types.CoroutineType):
+        async with asyncio.timeout(seconds):
+            return await call
+    try:
+        waiting = call.send(None)
+    except StopIteration as done:
+        return done.value  # type: ignore[no-any-return]
+    async with asyncio.timeout(seconds):
+        return await _resumed(call, waiting)  # type: ignore[no-any-return]
+
+
+@types.coroutine
+def _resumed(call: Any, waiting: Any) -> Generator[Any, Any, Any]:
+    """The rest of the coroutine ``call``, which has yielded ``waiting`` to its task: what
+    the task sends or throws (a cancellation, the clock's included) goes on into it."""
+    while True:
+        try:
+            sent = yield waiting
+        except BaseException as exc:
+            try:
+                waiting = call.throw(exc)
+            except StopIteration as done:
+                return done.value
+        else:
+            try:
+                waiting = call.send(sent)
+            except StopIteration as done:
+                return done.value
 
 
 async def send_error(send: Send, status: int, body: dict[str, Any]) -> None:

@@ -70,6 +70,8 @@ def costly_number(body: object, where: str = "") -> tuple[str, int] | None:
         return None
     for name in _COSTLY:
         value = start.get(name)
+        if value is None:
+            continue  # absent: nothing to parse
         texts = value if isinstance(value, list) else [value]
         if not any(isinstance(t, str) and plain_rational(t) is None for t in texts):
             continue

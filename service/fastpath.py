@@ -29,14 +29,21 @@ untouched, with the body replayed (the stack then gives its own answer or error,
 
 from __future__ import annotations
 
-import asyncio
 from collections import Counter
 from typing import Any
 
 from fastapi import FastAPI
 
 from service.answercache import AnswerCache
-from service.bodylimit import Message, Receive, Scope, Send, content_length, send_body_timeout
+from service.bodylimit import (
+    Message,
+    Receive,
+    Scope,
+    Send,
+    content_length,
+    receive_within,
+    send_body_timeout,
+)
 from service.hygiene import SECURITY_HEADERS, content_type_fault, strict_json
 from service.quick import QUICK_COUNTS, QUICK_TRIED, quick_decision
 from service.responses import dumps
@@ -97,8 +104,7 @@ class PipechainAPI(FastAPI):
         if service is None or length is None or not 0 < length <= self._fast_max_bytes:
             return receive
         try:
-            async with asyncio.timeout(self._fast_timeout_s):
-                message = await receive()
+            message = await receive_within(receive, self._fast_timeout_s)
         except TimeoutError:
             await send_body_timeout(send, self._fast_timeout_s)  # as BodyLimit answers it
             return None

@@ -32,16 +32,24 @@ PARSED_BODY = "pipechain.body"
 
 
 def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for key, value in pairs:
-        if key in out:
+    out = dict(pairs)
+    if len(out) == len(pairs):
+        return out
+    seen: set[str] = set()
+    for key, _ in pairs:  # the first key that comes again names the fault
+        if key in seen:
             raise ValueError(f"the key {key!r} appears twice in one object")
-        out[key] = value
-    return out
+        seen.add(key)
+    raise AssertionError("unreachable: fewer keys than pairs means a repeat")  # pragma: no cover
 
 
 def _no_constant(name: str) -> Any:
     raise ValueError(f"{name} is not JSON (exact numbers only)")
+
+
+_DECODER = json.JSONDecoder(object_pairs_hook=_no_duplicates, parse_constant=_no_constant)
+"""One decoder for every body: ``json.loads`` with these hooks builds a decoder and its
+scanner on each call (a few microseconds of a quick decision)."""
 
 
 def _depth(body: bytes) -> int:
@@ -87,7 +95,9 @@ def strict_json(body: bytes) -> tuple[Any, str | None]:
     if body.count(b"[") + body.count(b"{") > MAX_DEPTH and _depth(body) > MAX_DEPTH:
         return None, f"the body is nested more than {MAX_DEPTH} deep"  # the count bounds it
     try:
-        value = json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_no_constant)
+        if text.startswith("\ufeff"):  # what json.loads says of it
+            raise json.JSONDecodeError("Unexpected UTF-8 BOM (decode using utf-8-sig)", text, 0)
+        value = _DECODER.decode(text)
     except RecursionError:  # pragma: no cover - the depth scan comes first
         return None, f"the body is nested more than {MAX_DEPTH} deep"
     except json.JSONDecodeError as exc:

@@ -57,6 +57,7 @@ __all__ = [
     "RenderSpecIn",
     "SpecIn",
     "SquareChainIn",
+    "entrance_slope_accepted",
 ]
 
 MAX_BATCH = 256          # specs in one POST /v1/decide:batch
@@ -382,6 +383,36 @@ def _start_tag(value: Any) -> str:
     if "slope" in value or "angle" in value:
         return f"{base}-slope"
     return "heading-only"
+
+
+_ENTRANCE_KEYS = frozenset({"y0", "slope", "heading"})
+_HEIGHT_CHECK = _HEIGHT[0].func
+_SLOPE_CHECK = _SLOPE[0].func
+
+
+def entrance_slope_accepted(start: object) -> bool:
+    """True when the body model of a decision's start (:data:`DecideStart`) certainly
+    accepts ``start`` as an :class:`EntranceSlope`; False when not known (ask the model).
+
+    The model's own steps, without pydantic's machinery: a ``dict`` with ``y0`` and
+    ``slope``, besides them at most ``heading`` (extra members are forbidden), which
+    :func:`_start_tag` tags ``entrance-slope``; the two numbers pass their fields' checks
+    (the same functions the model's ``PlainValidator`` calls), and the heading, when
+    given, is the string ``"up"`` or ``"down"`` (its ``Literal``).  Compared with the
+    model on random starts in ``tests/unit/test_service_models.py``.
+    """
+    if type(start) is not dict or not start.keys() <= _ENTRANCE_KEYS or \
+            "y0" not in start or "slope" not in start:
+        return False
+    heading = start.get("heading", "up")
+    if type(heading) is not str or heading not in ("up", "down"):
+        return False
+    try:
+        _HEIGHT_CHECK(start["y0"])
+        _SLOPE_CHECK(start["slope"])
+    except PydanticCustomError:
+        return False
+    return True
 
 
 DecideStart = Annotated[Union[Annotated[EntranceSlope, Tag("entrance-slope")],

@@ -37,7 +37,7 @@ from service.caps import WHOLE, cap_decision
 from service.decisions import costly_number
 from service.hygiene import PARSED_BODY
 from service.inline import NOT_ON_LOOP, InlineOverrun, on_loop
-from service.models import ChainIn, DecideStart, SpecIn
+from service.models import ChainIn, DecideStart, SpecIn, entrance_slope_accepted
 from service.responses import dumps
 from solver.answer import answer_json
 from solver.errors import PipeError
@@ -78,7 +78,9 @@ def spec_accepted(body: object) -> bool:
     ``DecideStart``), extra members forbidden and no check across the two; so it accepts
     a JSON object with those two keys exactly when each model accepts its member.  A plain
     chain (:func:`solver.spec.chain_key`) is checked once per key (the last 256 are
-    remembered), the start every time; any other body is checked whole.
+    remembered), the start every time (an entrance start with a slope by the model's own
+    field checks, :func:`~service.models.entrance_slope_accepted`, else by the model);
+    any other body is checked whole.
     """
     key = chain_key(body.get("chain")) \
         if type(body) is dict and body.keys() == _SPEC_KEYS else None
@@ -88,7 +90,9 @@ def spec_accepted(body: object) -> bool:
             return True
         if not _chain_accepted(key):
             return False
-        _START.validate_python(body["start"])  # type: ignore[index]
+        start = body["start"]  # type: ignore[index]
+        if not entrance_slope_accepted(start):  # the common start, checked without pydantic
+            _START.validate_python(start)
     except ValidationError:
         return False
     return True

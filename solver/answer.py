@@ -22,11 +22,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from solver.engine import DEFAULT_BUDGET, Decision
+from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, pieces, run
 from solver.engine.blocks import itinerary_members
+from solver.engine.scaled import scalable
 from solver.errors import PipeError
 from solver.numbers.exact import Number, to_text
 from solver.partition import Partition, partition, partition_json
+from solver.query import DecideQuery
 
 if TYPE_CHECKING:
     from gmpy2 import mpq
@@ -131,19 +133,23 @@ def atlas_map(query: AtlasQuery) -> dict[str, Any]:
 
 def answer_json(query: Query) -> dict[str, Any]:
     """Run a parsed query and return its JSON answer (a render is ``{"svg": text}``)."""
-    from solver import query as q
-
-    if isinstance(query, q.DecideQuery):
-        from solver.engine import run
-
+    if type(query) is DecideQuery:
         assert query.spec.start is not None
         if query.spec.joints is not None:
             from solver.decide import decide
 
             return decision_json(decide(query.spec, budget=query.crossings,
                                         trace=query.trace))
-        return decision_json(run(query.spec.chain, query.spec.start, budget=query.crossings,
+        start = query.spec.start
+        if query.trace is None and type(start) is EntranceStart and \
+                scalable(start.y0, start.slope):
+            # a rational entrance start: read off a piece of heights already walked
+            return decision_json(pieces.decide(query.spec.chain, start,
+                                               budget=query.crossings))
+        return decision_json(run(query.spec.chain, start, budget=query.crossings,
                                  trace_cap=query.trace))
+    from solver import query as q
+
     if isinstance(query, q.NetworkDecideQuery):
         from solver.networks import run_network
         from solver.networks.answer import network_decision_json

@@ -91,12 +91,19 @@ from typing import Any
 from gmpy2 import mpq
 
 from solver.budgets import Bounds, Budgets, bounded_int
-from solver.engine import FreeStart
+from solver.engine import EntranceStart, FreeStart
 from solver.errors import InvalidChain, InvalidInput, InvalidNumber, InvalidStart, PipeError
 from solver.geometry import Chain
 from solver.numbers.exact import is_rational, to_text
-from solver.numbers.parse import parse_rational
-from solver.spec import Spec, json_object, parse_chain, parse_heading, parse_spec, refuse_network
+from solver.numbers.parse import parse_rational, plain_rational
+from solver.spec import (
+    Spec,
+    json_object,
+    parse_chain,
+    parse_heading,
+    parse_spec,
+    refuse_network,
+)
 
 __all__ = [
     "KINDS",
@@ -332,7 +339,49 @@ def parse_query(obj: object, *, kind: str, options: Mapping[str, object] | None 
 def _decide(obj: object, options: Mapping[str, object], bounds: Bounds) -> DecideQuery:
     crossings = bounds.crossings(options.get("budget"))
     trace = bounds.trace(options.get("trace"))
-    return DecideQuery(parse_spec(obj, joints=True), crossings, trace)
+    spec = plain_entrance_spec(obj)
+    return DecideQuery(spec if spec is not None else parse_spec(obj, joints=True), crossings,
+                       trace)
+
+
+_ENTRANCE_KEYS = frozenset({"y0", "slope", "heading"})
+_SPEC_KEYS = frozenset({"chain", "start"})
+
+
+def plain_entrance_spec(obj: object) -> Spec | None:
+    """:func:`~solver.spec.parse_spec`'s spec of a plain entrance decision, read directly;
+    None for any other body (the caller then asks ``parse_spec``, which names the fault).
+
+    Plain: a ``dict`` of exactly ``chain`` (a ``dict`` without ``joints``, or with them
+    ``null``) and ``start``, a ``dict`` of ``y0`` and ``slope``, each
+    a plain literal string (:func:`~solver.numbers.parse.plain_rational`: ``p``, ``p/q``,
+    ``p.d``), ``0 < y0 < 1`` and ``slope > 0``, and optionally ``heading``, ``"up"`` or
+    ``"down"``.  ``parse_spec`` reads such a body the same way, step for step: no network,
+    no joints, the chain from the same memo (:func:`~solver.spec.parse_chain`, whose error
+    comes first there too, as here), the slope and the height by ``plain_rational`` (its
+    rational parser gives the same value for a plain literal), no field, the same
+    ``start_json``; only the questions whose answers are known here are skipped (the
+    sympy-free number readers' fallbacks, the positivity test's dispatch, the key checks).
+    ``tests/property/test_plain_spec.py`` compares the two on random bodies.
+    """
+    if type(obj) is not dict or obj.keys() != _SPEC_KEYS:
+        return None
+    start = obj["start"]
+    if type(start) is not dict or not start.keys() <= _ENTRANCE_KEYS or \
+            "y0" not in start or "slope" not in start:
+        return None
+    heading = start.get("heading", "up")
+    if type(heading) is not str or heading not in ("up", "down"):
+        return None
+    chain_obj = obj["chain"]
+    if type(chain_obj) is not dict or chain_obj.get("joints") is not None:
+        return None  # parse_spec reads the joints first
+    chain = parse_chain(chain_obj)
+    slope, y0 = plain_rational(start["slope"]), plain_rational(start["y0"])
+    if slope is None or y0 is None or not slope > 0 or not 0 < y0 < 1:
+        return None
+    return Spec(chain, slope, None, EntranceStart(y0, slope, heading), heading,
+                (("heading", heading), ("slope", to_text(slope))), None)
 
 
 def _network(obj: object, options: Mapping[str, object], bounds: Bounds

@@ -51,6 +51,7 @@ __all__ = [
     "Outcome",
     "crossing_bound",
     "run",
+    "scaled_limit",
     "step_by_step",
 ]
 
@@ -249,6 +250,15 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
                                           stats=stats)
     # [/accelerate]
     return step_by_step(chain, start, budget=budget, trace_cap=trace_cap)
+
+
+def scaled_limit(chain: Chain, slope: Any) -> int:
+    """Below how many crossings :func:`run` (no trace) answers a rational entrance start in
+    ``chain`` at ``slope`` with its scaled walk alone, accelerated or not: its decision is
+    then the step-by-step engine's, the itinerary a plain tuple of legs
+    (:mod:`solver.engine.pieces` relies on it).  The walk hands a run over to the
+    accelerated engine at ``_first_crossings``; the reference engine walks on to the end."""
+    return _first_crossings(chain, slope)
 
 
 def _first_crossings(chain: Chain, slope: Any) -> int:

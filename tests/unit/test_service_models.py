@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from pydantic import TypeAdapter, ValidationError
 
 import service
@@ -18,9 +20,10 @@ from service.errors import (
     from_validation,
     status_of,
 )
-from service.models import ALGEBRAIC_PATTERN, RATIONAL_PATTERN
+from service.models import ALGEBRAIC_PATTERN, RATIONAL_PATTERN, DecideStart, entrance_slope_accepted
 from service.models import SpecIn as Spec
 from solver.errors import InvalidChain, ReplayMismatch, SelfIntersection, SolverFailure
+from tests.budget import examples
 
 SPEC = {"chain": {"lengths": ["5", "3"], "turns": ["right"], "exit": "end"},
         "start": {"y0": "1/3", "slope": "3/2", "heading": "up"}}
@@ -139,3 +142,42 @@ def test_every_documented_variable_sets_its_setting():
             assert getattr(load_settings({var: text}), name) == type(value)(text), var
             with pytest.raises(ValueError, match=f"setting {name} must be"):
                 load_settings({var: "0"})
+
+
+_START = TypeAdapter(DecideStart)
+_TEXTS = st.one_of(
+    st.sampled_from(["1/3", "0.5", "1", "0", "-1/3", "3/7", "1e-3", " 1/4 ", "", "1/0",
+                     "sqrt(2)", "tan(pi/8)", "pi", "1 2", "1+", "x", "1" * 300, "2**-3"]),
+    st.fractions(-2, 3, max_denominator=10**6).map(str), st.integers(-3, 3), st.none(),
+    st.floats(0, 2), st.booleans(), st.text(max_size=8))
+
+
+@settings(max_examples=examples(2000), deadline=None)
+@given(st.dictionaries(st.sampled_from(["y0", "slope", "heading", "angle", "point"]),
+                       st.one_of(_TEXTS, st.sampled_from(["up", "down", "left", "UP"])),
+                       max_size=4))
+def test_the_entrance_start_check_accepts_only_what_the_model_accepts(start):
+    """``entrance_slope_accepted`` (the quick path's check of a start without pydantic)
+    never accepts what the body model refuses, and accepts the common starts."""
+    try:
+        _START.validate_python(start)
+        accepted = True
+    except ValidationError:
+        accepted = False
+    if entrance_slope_accepted(start):
+        assert accepted
+    if accepted and start.keys() <= {"y0", "slope", "heading"} and \
+            isinstance(start.get("slope"), str) and isinstance(start.get("y0"), str):
+        assert entrance_slope_accepted(start)
+
+
+def test_the_common_starts_are_accepted_without_the_model():
+    for start in ({"y0": "1/3", "slope": "3/7"}, {"y0": "17/99992", "slope": "3/7",
+                                                  "heading": "down"},
+                  {"y0": "1/3", "slope": 2, "heading": "up"}):
+        assert entrance_slope_accepted(start)
+        _START.validate_python(start)
+    for start in ({"y0": "1/3", "slope": "3/7", "heading": None}, {"y0": 1, "slope": "1"},
+                  {"y0": "1/3", "slope": "0"}, {"y0": "1/3"}, {"y0": "1/3", "slope": "1",
+                                                                "angle": "pi/4"}):
+        assert not entrance_slope_accepted(start)
