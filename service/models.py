@@ -18,6 +18,7 @@ a slope or velocity an algebraic expression such as ``"sqrt(2)"`` or ``"tan(pi/8
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from typing import Annotated, Any, Literal, Union, get_args
 
 from pydantic import (
@@ -386,8 +387,8 @@ def _start_tag(value: Any) -> str:
 
 
 _ENTRANCE_KEYS = frozenset({"y0", "slope", "heading"})
-_HEIGHT_CHECK = _HEIGHT[0].func
-_SLOPE_CHECK = _SLOPE[0].func
+_HEIGHT_CHECK: Callable[[object], object] = _HEIGHT[0].func  # type: ignore[assignment]
+_SLOPE_CHECK: Callable[[object], object] = _SLOPE[0].func  # type: ignore[assignment]
 
 
 def entrance_slope_accepted(start: object) -> bool:
