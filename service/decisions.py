@@ -56,14 +56,28 @@ this (a rational, a quadratic surd: read without sympy) is parsed in the server;
 in a decision worker, within ``parse_wall_s``, or refused past ``max_slope_degree``."""
 
 
+_RATIONAL_CHARS = frozenset("0123456789/.-+ \t")
+"""The characters of a text that can only be a rational, or no number at all (no name,
+no power, no parenthesis)."""
+
+
 def costly_number(body: object, where: str = "") -> tuple[str, int] | None:
     """The first slope, angle or velocity text of ``body`` (its spec under ``where``) that
     is not cheap to parse: its field and degree bound, or None (any text that the parser
     rejects is left to it, which names the fault).
 
     The bound of a velocity ``[vx, vy]`` is the product of its components' (the slope is
-    their quotient).
+    their quotient).  A slope or velocity whose texts are plain literals, or made of the
+    characters of a rational only (:data:`_RATIONAL_CHARS`), is passed over at first: its
+    bound is 1, or its text is no number, which makes the answer None; so where that pass
+    finds nothing the answer is None, and where it finds a field the texts are read again
+    in full (``tests/unit/test_service_costly.py``).
     """
+    found = _costly(body, where, quick=True)
+    return None if found is None else _costly(body, where, quick=False)
+
+
+def _costly(body: object, where: str, *, quick: bool) -> tuple[str, int] | None:
     spec = body.get(where) if where and isinstance(body, dict) else body
     start = spec.get("start") if isinstance(spec, dict) else None
     if not isinstance(start, dict):
@@ -73,7 +87,9 @@ def costly_number(body: object, where: str = "") -> tuple[str, int] | None:
         if value is None:
             continue  # absent: nothing to parse
         texts = value if isinstance(value, list) else [value]
-        if not any(isinstance(t, str) and plain_rational(t) is None for t in texts):
+        skim = quick and name != "angle"  # an angle's text is read as a multiple of pi
+        if not any(isinstance(t, str) and not (skim and _RATIONAL_CHARS.issuperset(t))
+                   and plain_rational(t) is None for t in texts):
             continue
         field = f"{where}.start.{name}" if where else f"start.{name}"
         bound = 1

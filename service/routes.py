@@ -93,6 +93,7 @@ from service.tasks import (
 )
 from solver.answer import error_json
 from solver.budgets import DEFAULT_LIMITS, MAX_LIMITS
+from solver.engine import pieces
 from solver.errors import InvalidInput, PipeError
 from solver.jsonexact import exact_number
 from solver.query import (
@@ -548,5 +549,6 @@ async def healthz(request: Request, deep: Annotated[int, Query(
                          "decide_workers": service.decide_pool.stats(),
                          "inline": {"loop": dict(LOOP_COUNTS), "lane": dict(service.inline.counts),
                                     "quick": dict(QUICK_COUNTS),
+                                    "pieces": dict(pieces.COUNTS),
                                     "answer_cache": None if answers is None else answers.stats()},
                          "jobs": counts})

@@ -21,9 +21,12 @@ answers with ``run`` on random chains, slopes and heights.
 
 :func:`decide` answers from a piece when the height lies in one, else by ``run``, and
 learns the piece of a decided height once its (chain, slope, heading) has been asked
-before (a one-off decision pays nothing more).  Bounded: the last :data:`KEYS` keys,
-at most :data:`PIECES` pieces each, only decisions of at most :data:`CROSSINGS`
-crossings (so learning costs a few such walks: a symbolic one, a concrete one).  The
+before (a one-off decision pays nothing more), and only while the key's pieces have
+answered at least one decision fewer than it has learnt: learning costs about two walks,
+so a key whose heights never fall in a learnt piece stops after two.  Bounded: the last
+:data:`KEYS` keys, at most :data:`PIECES` pieces each, only decisions of at most
+:data:`CROSSINGS` crossings (a learnt piece costs two such walks: a symbolic one and a
+concrete one, on the caller's clock: :mod:`service.inline`'s, in the service).  The
 pieces of a key are replaced whole (copy on write), so a reader in another thread, or a
 call interrupted part way (:mod:`service.inline`), sees the old list or the new one.
 """
@@ -57,12 +60,13 @@ class _Pieces:
     ``entries[j] = (lo, hi, y0, at0, rate, decision)`` with
     ``at(t) = at0 + (t - y0) * rate`` (both pairs of ``mpq``); replaced whole."""
 
-    __slots__ = ("chain", "limit", "state")
+    __slots__ = ("chain", "hits", "learnt", "limit", "state")
 
     def __init__(self, chain: Chain, limit: int) -> None:
         self.chain = chain      # held, so that the key's id(chain) stays this chain's
         self.limit = limit
         self.state: tuple[tuple[Any, ...], tuple[tuple[Any, ...], ...]] = ((), ())
+        self.hits = self.learnt = 0
 
 
 _table: dict[tuple[int, Any, str], _Pieces] = {}
@@ -87,13 +91,14 @@ def decide(chain: Chain, start: EntranceStart, *, budget: int = DEFAULT_BUDGET) 
         hit = _read(pieces, start.y0)
         if hit is not None:
             COUNTS["hits"] += 1
+            pieces.hits += 1
             return hit
     decision = run(chain, start, budget=budget)
     if pieces is None:
         while len(_table) >= KEYS:
             _table.pop(next(iter(_table)), None)
         _table[key] = _Pieces(chain, scaled_limit(chain, start.slope))  # seen once: no walk
-    else:
+    elif pieces.learnt <= pieces.hits + 1:  # learning pays for itself, or stops
         _learn(pieces, start, decision)
     return decision
 
@@ -147,4 +152,5 @@ def _learn(pieces: _Pieces, start: EntranceStart, d: Decision) -> None:
     j = bisect.bisect_right(los, lo)
     now = (*entries[:j], (lo, hi, y0, at0, rate, kept), *entries[j:])
     pieces.state = (tuple(e[0] for e in now), now)
+    pieces.learnt += 1
     COUNTS["learnt"] += 1
