@@ -96,7 +96,10 @@ def decide(chain: Chain, start: EntranceStart, *, budget: int = DEFAULT_BUDGET) 
     decision = run(chain, start, budget=budget)
     if pieces is None:
         while len(_table) >= KEYS:
-            _table.pop(next(iter(_table)), None)
+            try:
+                _table.pop(next(iter(_table)), None)   # the least recently used
+            except (RuntimeError, StopIteration):   # another thread changed the table
+                break
         _table[key] = _Pieces(chain, scaled_limit(chain, start.slope))  # seen once: no walk
     elif pieces.learnt <= pieces.hits + 1:  # learning pays for itself, or stops
         _learn(pieces, start, decision)
