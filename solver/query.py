@@ -84,6 +84,7 @@ solver.errors.InvalidStart: start.heading: must be 'up' or 'down' (got 'sideways
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -321,8 +322,8 @@ def parse_query(obj: object, *, kind: str, options: Mapping[str, object] | None 
     if kind not in _OPTIONS:
         raise InvalidInput(f"unknown kind {kind!r} (allowed: {', '.join(KINDS)})",
                            field="kind")
-    given = {k: v for k, v in (options or {}).items() if v is not None}
-    unknown = sorted(set(given) - _OPTIONS[kind])
+    given = {k: v for k, v in options.items() if v is not None} if options else {}
+    unknown = sorted(set(given) - _OPTIONS[kind]) if given else []
     if unknown:
         allowed = ", ".join(sorted(_OPTIONS[kind])) or "none"
         raise InvalidInput(f"unknown option (allowed: {allowed})", field=unknown[0])
@@ -342,6 +343,14 @@ def _decide(obj: object, options: Mapping[str, object], bounds: Bounds) -> Decid
     spec = plain_entrance_spec(obj)
     return DecideQuery(spec if spec is not None else parse_spec(obj, joints=True), crossings,
                        trace)
+
+
+@functools.lru_cache(maxsize=256)
+def _slope_literal(text: str) -> mpq | None:
+    """:func:`~solver.numbers.parse.plain_rational` of a slope text of at most 64
+    characters, the last 256 remembered: a server's requests repeat a few slopes at many
+    heights."""
+    return plain_rational(text)
 
 
 _ENTRANCE_KEYS = frozenset({"y0", "slope", "heading"})
@@ -377,7 +386,10 @@ def plain_entrance_spec(obj: object) -> Spec | None:
     if type(chain_obj) is not dict or chain_obj.get("joints") is not None:
         return None  # parse_spec reads the joints first
     chain = parse_chain(chain_obj)
-    slope, y0 = plain_rational(start["slope"]), plain_rational(start["y0"])
+    text = start["slope"]
+    slope = _slope_literal(text) if type(text) is str and len(text) <= 64 else \
+        plain_rational(text)
+    y0 = plain_rational(start["y0"])
     if slope is None or y0 is None or not slope > 0 or not 0 < y0 < 1:
         return None
     return Spec(chain, slope, None, EntranceStart(y0, slope, heading), heading,
