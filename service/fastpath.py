@@ -17,8 +17,9 @@ quick path, and does each layer's part in one place:
 * :func:`service.quick.quick_decision` answers it (the parse and the decision within the
   event loop's clock); or the answer cache (:mod:`service.answercache`,
   ``PIPECHAIN_ANSWER_CACHE``) holds the answer it gave to the same body bytes before,
-  which is then sent without parsing or deciding anything (a hit: about 23 us of CPU in
-  process against 220 us for a decision of the 5-segment chain of ``bench/service.py``).
+  which is then sent without parsing or deciding anything (a hit: about 10 us of CPU in
+  process against 140-165 us for a new height in the 5-segment chain of
+  ``bench/service.py``, on the loaded 2-core machine).
 
 The answer is then what ``QuickDecide`` sends, with the security headers that ``Hygiene``
 adds, in the same order: the same status, headers and bytes (tested side by side in

@@ -7,7 +7,9 @@ the same JSON for the OpenAPI schema and adds no member.  So ``pipechain decide`
 * :func:`answer_json`: the JSON answer to a parsed query (:func:`solver.query.parse_query`)
   of kind decide, partition, render, prove, orbits, atlas or guarantee: it runs the solver
   and builds the JSON (an atlas is :func:`solver.atlas.atlas_json`, a guarantee
-  :func:`solver.atlas.guarantee_json`);
+  :func:`solver.atlas.guarantee_json`; a rational entrance decision without a trace is
+  :func:`solver.engine.pieces.decide`'s, the engine's answer read off a piece of heights
+  already walked where it can be);
 * :func:`decision_json`, :func:`partition_json`, :func:`proof_json`: one result each;
 * :func:`escape_map` and :func:`map_json`: the columns of a sampled escape map and its
   summary; :func:`atlas_map`: the exact escape map of an atlas query, drawn from its cells
