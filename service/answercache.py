@@ -16,6 +16,14 @@ side-by-side test of ``tests/integration/test_service_fastpath.py``).
 Bounded: at most ``entries`` answers and ``max_bytes`` bytes of keys and answers together;
 an entry of more than a sixteenth of ``max_bytes`` is not stored; the least recently used
 go first.  ``/healthz`` shows the counts (``inline.answer_cache``).
+
+Admitted on the second offer (``second_offer``, the service's choice): the first answer
+to a body only notes the body's hash (at most ``4 * entries`` hashes, forgotten all at
+once when full), and the answer is stored when the same body is answered again.  So a
+stream of bodies that never repeat stores nothing and evicts nothing: storing and
+evicting each one cost a new decision about 20-30 us of CPU on the loaded 2-core
+machine (the churn of 4,096 entries of a few hundred bytes), where a repeated body pays
+one decision more.  A hash shared by two bodies only admits the second one earlier.
 """
 
 from __future__ import annotations
@@ -26,13 +34,16 @@ __all__ = ["AnswerCache"]
 class AnswerCache:
     """Body bytes to answer bytes, least recently used first out (module docstring)."""
 
-    def __init__(self, *, entries: int, max_bytes: int) -> None:
+    def __init__(self, *, entries: int, max_bytes: int, second_offer: bool = False) -> None:
         self.entries = entries
         self.max_bytes = max_bytes
         self._entry_max = max_bytes // 16
         self._answers: dict[bytes, bytes] = {}
+        self._offered: set[int] | None = set() if second_offer else None
         self.bytes = 0
         self.counts = {"hits": 0, "misses": 0, "stored": 0, "evicted": 0}
+        if second_offer:
+            self.counts["first_offers"] = 0
 
     def get(self, body: bytes) -> bytes | None:
         """The answer stored for ``body`` (now the most recently used), or None."""
@@ -46,10 +57,21 @@ class AnswerCache:
 
     def put(self, body: bytes, answer: bytes) -> None:
         """Store ``answer`` for ``body``, first dropping the least recently used entries
-        that the bounds require; an entry over a sixteenth of the bytes is not stored."""
+        that the bounds require; an entry over a sixteenth of the bytes is not stored, nor
+        (``second_offer``) a body offered for the first time."""
         size = len(body) + len(answer)
         if size > self._entry_max or body in self._answers:
             return
+        offered = self._offered
+        if offered is not None:
+            key = hash(body)
+            if key not in offered:  # the first offer: noted, not stored
+                if len(offered) >= 4 * self.entries:
+                    offered.clear()
+                offered.add(key)
+                self.counts["first_offers"] += 1
+                return
+            offered.discard(key)
         answers = self._answers
         while answers and (len(answers) >= self.entries or self.bytes + size > self.max_bytes):
             oldest = next(iter(answers))

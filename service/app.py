@@ -128,7 +128,7 @@ def create_app(settings: Settings | None = None) -> PipechainAPI:
                                timeout_s=chosen.body_timeout_s)
     if chosen.fast_path == "on":  # service.fastpath: the quick decide before the stack
         answers = AnswerCache(entries=chosen.answer_cache_entries,
-                              max_bytes=chosen.answer_cache_mb << 20) \
+                              max_bytes=chosen.answer_cache_mb << 20, second_offer=True) \
             if chosen.answer_cache == "on" else None
         application.fast_path(in_flight=decides, limit=chosen.client_decides,
                               timeout_s=chosen.body_timeout_s, max_bytes=chosen.max_body_bytes,

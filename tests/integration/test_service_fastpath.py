@@ -152,8 +152,9 @@ def _decides_in_flight(app: Any, kind: type) -> Any:
 
 
 def test_a_repeated_body_is_answered_from_the_cache_with_the_same_bytes(tmp_path):
-    """The second round of the same bodies is answered from the answer cache (its hits
-    count them), byte for byte as the stack answers; a stored body under a wrong content
+    """The third round of the same bodies is answered from the answer cache (its hits
+    count them: a body is stored when it is answered the second time), byte for byte as
+    the stack answers; a stored body under a wrong content
     type, or from a client at its limit, still gets the stack's 415 and 429."""
     settings = Settings(data_dir=tmp_path, workers=1, decide_workers=1)
     fast, stack = create_app(settings), create_app(settings.replace(data_dir=tmp_path / "b"))
@@ -165,11 +166,12 @@ def test_a_repeated_body_is_answered_from_the_cache_with_the_same_bytes(tmp_path
             cache = fast.answer_cache
             assert cache is not None
             expected = [await _call(stack, b, JSON) for b in bodies]
-            first = [await _call(fast, b, JSON) for b in bodies]
-            hits = cache.counts["hits"]
+            first = [await _call(fast, b, JSON) for b in bodies]  # noted (a first offer)
+            second = [await _call(fast, b, JSON) for b in bodies]  # stored
+            assert cache.counts["hits"] == 0
             again = [await _call(fast, b, JSON) for b in bodies]
-            assert cache.counts["hits"] - hits == len(bodies)
-            assert first == again == expected
+            assert cache.counts["hits"] == len(bodies)
+            assert first == second == again == expected
             assert all(status == 200 for status, _, _ in expected)
             wrong = [(b"content-type", b"text/plain")]
             assert await _call(fast, bodies[0], wrong) == await _call(stack, bodies[0], wrong)
