@@ -27,6 +27,24 @@ In process (:func:`layers`, CPU per request): a cache hit 17 us, a decision afre
 237 us, the bare endpoint 91 us; of the decision's, with the decision replaced by a fixed
 answer 127 us are left (the ASGI call, the strict JSON parse, ``parse_query``, the body
 model's check of the start, the event loop's clock and the encoding).
+
+Session 7 (a new height in the 5-segment chain read off a piece of heights already
+walked, :mod:`solver.engine.pieces`; the plain spec read directly; the start's model
+checked without pydantic; one JSON decoder; no body timer for a body that is there; the
+answer cache admitting a body on its second answer), all distinct, decide/bare req/s:
+
+* before (68c835a), load 8.6-10.0: 1 process 269/463 (0.58), 422/814 (0.52), 434/875
+  (0.50); 2 processes 507/703 (0.72), 356/679 (0.52), 307/664 (0.46);
+* after, load 8.3-10.9: 1 process 589/622 (0.95), 787/987 (0.80), 881/1147 (0.77);
+  2 processes 534/619 (0.86), 654/803 (0.81), 731/975 (0.75).
+
+In process then (load about 7, before/after): a cache hit 18/9 us, a new height 285/134,
+FastAPI's stack 285/150, the decision replaced by a fixed answer 142/88, the bare
+endpoint 96/99.  Of a new height's 134 us, timed alone (warm, so about half of what each
+costs inside a request): the strict JSON parse 5, ``costly_number`` 1.6, the event
+loop's clock 7 (``setitimer`` twice, the thread's CPU clock), ``parse_query`` 16, the body
+model 6, ``answer_json`` 13 (the piece read and the decision's JSON; walking the chain
+afresh is about 45), the caps and orjson 2, the ASGI call with the answer cache about 10.
 """
 
 from __future__ import annotations
