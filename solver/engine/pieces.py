@@ -52,6 +52,7 @@ CROSSINGS = 256
 
 COUNTS = {"hits": 0, "learnt": 0}
 """Decisions read off a piece, and pieces learnt, in this process (``/healthz``)."""
+_MPQ = type(mpq(0))
 _LEARNT = (Outcome.EXIT, Outcome.RETURNED)  # a corner or a boundary is a point, not a piece
 
 
@@ -130,7 +131,8 @@ def _learn(pieces: _Pieces, start: EntranceStart, d: Decision) -> None:
     los, entries = pieces.state
     if d.outcome not in _LEARNT or d.crossings > CROSSINGS or d.at is None or \
             d.crossings >= limit or type(d.itinerary) is not tuple \
-            or len(entries) >= PIECES:
+            or len(entries) >= PIECES or type(start.y0) is not _MPQ \
+            or type(start.slope) is not _MPQ:  # (the symbolic walk in scaled integers)
         return
     from solver.symbolic import Degenerate, Validity, run_symbolic
 
