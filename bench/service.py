@@ -38,9 +38,9 @@ answer cache admitting a body on its second answer), all distinct, decide/bare r
 * after, load 8.3-10.9: 1 process 589/622 (0.95), 787/987 (0.80), 881/1147 (0.77);
   2 processes 534/619 (0.86), 654/803 (0.81), 731/975 (0.75).
 
-In process then (load about 7, before/after): a cache hit 18/9 us, a new height 285/134,
-FastAPI's stack 285/150, the decision replaced by a fixed answer 142/88, the bare
-endpoint 96/99.  Of a new height's 134 us, timed alone (warm, so about half of what each
+In process then (load about 5.5, before/after): a cache hit 19/9 us, a new height
+299/125, FastAPI's stack 313/151, the decision replaced by a fixed answer 150/87, the bare
+endpoint 97/96.  Of a new height's 125 us, timed alone (warm, so about half of what each
 costs inside a request): the strict JSON parse 5, ``costly_number`` 1.6, the event
 loop's clock 7 (``setitimer`` twice, the thread's CPU clock), ``parse_query`` 16, the body
 model 6, ``answer_json`` 13 (the piece read and the decision's JSON; walking the chain
