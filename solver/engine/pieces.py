@@ -25,8 +25,9 @@ before (a one-off decision pays nothing more), and only while the key's pieces h
 answered at least one decision fewer than it has learnt: learning costs about two walks,
 so a key whose heights never fall in a learnt piece stops after two.  Bounded: the last
 :data:`KEYS` keys, at most :data:`PIECES` pieces each, only decisions of at most
-:data:`CROSSINGS` crossings (a learnt piece costs two such walks: a symbolic one and a
-concrete one, on the caller's clock: :mod:`service.inline`'s, in the service).  The
+:data:`CROSSINGS` crossings on integers of at most about :data:`BITS` bits (a learnt
+piece costs two such walks, a symbolic one and a concrete one, on the caller's clock:
+:mod:`service.inline`'s, in the service).  The
 pieces of a key are replaced whole (copy on write), so a reader in another thread, or a
 call interrupted part way (:mod:`service.inline`), sees the old list or the new one.
 """
@@ -41,14 +42,18 @@ from gmpy2 import mpq
 from solver.engine.run import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run, scaled_limit
 from solver.geometry import Chain
 
-__all__ = ["COUNTS", "CROSSINGS", "KEYS", "PIECES", "decide", "forget"]
+__all__ = ["BITS", "COUNTS", "CROSSINGS", "KEYS", "PIECES", "decide", "forget"]
 
 KEYS = 32
 """The (chain, slope, heading) keys whose pieces are kept, the most recently used."""
 PIECES = 128
 """The most pieces kept for one key."""
-CROSSINGS = 256
+CROSSINGS = 128
 """The most crossings of a decision whose piece is learnt."""
+BITS = 160
+"""The most bits of the walk's unit (the lcm of the lengths' denominators, the height's
+denominator, the slope's numerator and denominator twice: the symbolic walk's scale) for
+which a piece is learnt: learning stays a small part of the event loop's clock."""
 
 COUNTS = {"hits": 0, "learnt": 0}
 """Decisions read off a piece, and pieces learnt, in this process (``/healthz``)."""
@@ -134,9 +139,15 @@ def _learn(pieces: _Pieces, start: EntranceStart, d: Decision) -> None:
             or len(entries) >= PIECES or type(start.y0) is not _MPQ \
             or type(start.slope) is not _MPQ:  # (the symbolic walk in scaled integers)
         return
+    slope: Any = start.slope
+    y0: Any = start.y0
+    scale = pieces.chain.denominator_lcm.bit_length() + int(y0.denominator).bit_length() + \
+        2 * (int(slope.numerator).bit_length() + int(slope.denominator).bit_length())
+    if scale > BITS:
+        return
     from solver.symbolic import Degenerate, Validity, run_symbolic
 
-    chain, y0, slope, heading = pieces.chain, start.y0, start.slope, start.heading
+    chain, heading = pieces.chain, start.heading
     validity = Validity(y0, mpq(0), mpq(1))
     try:
         symbolic = run_symbolic(chain, validity, slope, heading, budget=DEFAULT_BUDGET)

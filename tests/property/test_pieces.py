@@ -71,3 +71,16 @@ def test_long_runs_and_other_keys_are_walked():
         start = EntranceStart(mpq(j, 41), mpq(1, 2500), "up")
         assert fields(pieces.decide(chain, start)) == fields(run(chain, start))
     assert pieces.COUNTS["learnt"] == learnt
+
+
+def test_walks_on_big_integers_are_not_learnt():
+    """A chain whose unit has more than BITS bits: walked every time (learning would cost
+    the event loop's clock more than the walk)."""
+    pieces.forget()
+    big = 10**60 + 1
+    chain = Chain.build([mpq(5 * big + 1, big), mpq(3)], ["left"], "end")
+    learnt = pieces.COUNTS["learnt"]
+    for j in range(1, 30):
+        start = EntranceStart(mpq(j, 31), mpq(3, 7), "up")
+        assert fields(pieces.decide(chain, start)) == fields(run(chain, start))
+    assert pieces.COUNTS["learnt"] == learnt
