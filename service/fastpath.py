@@ -17,8 +17,9 @@ quick path, and does each layer's part in one place:
 * :func:`service.quick.quick_decision` answers it (the parse and the decision within the
   event loop's clock); or the answer cache (:mod:`service.answercache`,
   ``PIPECHAIN_ANSWER_CACHE``) holds the answer it gave to the same body bytes before,
-  which is then sent without parsing or deciding anything (a hit: about 23 us of CPU in
-  process against 220 us for a decision of the 5-segment chain of ``bench/service.py``).
+  which is then sent without parsing or deciding anything (a hit: about 10 us of CPU in
+  process against 140-165 us for a new height in the 5-segment chain of
+  ``bench/service.py``, on the loaded 2-core machine).
 
 The answer is then what ``QuickDecide`` sends, with the security headers that ``Hygiene``
 adds, in the same order: the same status, headers and bytes (tested side by side in
@@ -29,14 +30,21 @@ untouched, with the body replayed (the stack then gives its own answer or error,
 
 from __future__ import annotations
 
-import asyncio
 from collections import Counter
 from typing import Any
 
 from fastapi import FastAPI
 
 from service.answercache import AnswerCache
-from service.bodylimit import Message, Receive, Scope, Send, content_length, send_body_timeout
+from service.bodylimit import (
+    Message,
+    Receive,
+    Scope,
+    Send,
+    content_length,
+    receive_within,
+    send_body_timeout,
+)
 from service.hygiene import SECURITY_HEADERS, content_type_fault, strict_json
 from service.quick import QUICK_COUNTS, QUICK_TRIED, quick_decision
 from service.responses import dumps
@@ -97,8 +105,7 @@ class PipechainAPI(FastAPI):
         if service is None or length is None or not 0 < length <= self._fast_max_bytes:
             return receive
         try:
-            async with asyncio.timeout(self._fast_timeout_s):
-                message = await receive()
+            message = await receive_within(receive, self._fast_timeout_s)
         except TimeoutError:
             await send_body_timeout(send, self._fast_timeout_s)  # as BodyLimit answers it
             return None
