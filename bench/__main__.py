@@ -6,10 +6,10 @@ import importlib
 import sys
 
 MODULES = ["bench.engine", "bench.accelerate", "bench.answers", "bench.numbers", "bench.symbolic",
-           "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum",
-           "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
-           "bench.atlas_vs_z3", "bench.certificates", "bench.certificate_size",
-           "bench.prove_fixed_slope", "bench.networks", "bench.network_partition",
+           "bench.startup", "bench.scaled", "bench.partition_smt", "bench.quorum", "bench.service",
+           "bench.search", "bench.atlas", "bench.atlas_map", "bench.atlas_vs_z3",
+           "bench.certificates", "bench.certificate_size", "bench.prove_fixed_slope",
+           "bench.paths_accelerate", "bench.networks", "bench.network_partition",
            "bench.network_accelerate", "bench.network_atlas", "bench.network_certificate",
            "bench.schemathesis_strict", "bench.joints", "bench.healthz_load", "bench.soak",
            "bench.worker_memory"]

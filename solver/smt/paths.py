@@ -14,10 +14,66 @@ Depth is capped by the documented crossing bound (in steps); a path still runnin
 would contradict it and makes the answer ``unknown``.  The SMT-LIB2 text records the
 whole search as one incremental script (push, assert, check-sat, pop), so another solver
 can replay it.
+
+Following a repeated pattern symbolically (``accelerate=True``, the default of
+:func:`explore`).  At a small slope ``1/q`` the robot goes back and forth through a
+junction about ``q`` times, each time a little further along it, so one check per step
+makes the search hopeless beyond small ``q``.  The search jumps over such repetitions
+with the argument of :mod:`solver.engine.accelerate` ("The crossing map", "The jump"),
+made symbolic:
+
+* *The record* of a step is what fixes every branch of its formula: its location, the
+  next location and status (asserted by the path), and the comparisons that these leave
+  open (:meth:`~solver.smt.encode.Encoding.branches`: whether a corridor step moves and
+  starts on the wall it heads for, and its fold count ``last``; which line of an end
+  square comes first).  With the record fixed, every ``If`` of the step formula is
+  decided, so the step is one affine map of the state ``x = (u, w, b)`` on the set of
+  states with that record, a set cut out by linear conditions on the map's images:
+  *convex*.  The same holds for ``P`` steps.
+* *The pattern.*  At depth ``j`` of a path whose last ``2P`` plain steps visit the same
+  locations twice in a row (``P <= MAX_PERIOD``), Z3 is asked for a height of the path
+  condition whose record of steps ``j-2P .. j-P-1`` equals that of ``j-P .. j-1``; its
+  model gives the record ``R``, which is then asserted on both copies, and ``delta = x_j -
+  x_{j-P}`` read off the model is checked *constant*: ``x_j - x_{j-P} = x_{j-P} - x_{j-2P}
+  = delta`` holds for every height of the path condition (an unsat check of its
+  negation), with ``delta != 0``.  For each such height the ``P``-step map ``F`` of ``R``
+  is affine, ``F(x_{j-2P}) = x_{j-P}`` and ``F(x_{j-P}) = x_j``, so its linear part fixes
+  ``delta`` and ``F(x_j + t delta) = x_j + (t + 1) delta`` wherever ``x_j + t delta`` has
+  the record ``R``.
+* *The jump.*  A fresh integer ``n >= 0`` and the state ``x' = x_j + n delta`` (linear:
+  ``delta`` is a constant), with the record ``R`` asserted of the ``P`` steps from ``x_j +
+  (n - 1) delta`` when ``n >= 1``, and *not* ``R`` of the ``P`` steps from ``x'`` (the
+  step formulas of those steps are asserted only while the record still matches; the
+  step relation is a function of the state, so "some step differs" is exactly "the
+  record from ``x'`` is not ``R``").  The ``t`` with ``x_j + t delta`` of record ``R``
+  form a convex set (the line meets a convex set) containing ``-2`` and ``-1``; so ``n -
+  1`` in it and ``n`` not means every ``t`` in ``0 .. n - 1`` is in it and none above: ``n``
+  is *the* number of repetitions the engine makes from ``x_j``, unique (the set is
+  bounded: ``delta != 0`` and the states lie in a bounded square), and ``x'`` is the
+  engine's state ``n P`` steps after ``x_j``.  ``n = 0`` is the heights that leave the
+  pattern at once.  The ordinary search goes on from ``x'``, and a new pattern is looked
+  for only among the plain steps after the jump.
+* *Exactly once.*  Every height of the path condition with the record ``R`` repeated is
+  followed through the jump, and the search at depth ``j`` goes on, plainly, under the
+  negation of ``R`` on the two copies (the next record that repeats, if any, is jumped
+  in its turn): every height is followed exactly once, as in the plain search, and each
+  is at the engine's true state.  So completeness and soundness are those of the plain
+  search: a for-all proved means no height has an outcome outside S, and a found path's
+  model is a height whose run the engine replays.
+* *The cap.*  A jump counts as one step of depth, though it stands for ``n P`` engine
+  steps (``n`` may be 0).  A jump needs ``2P >= 2`` plain steps since the last one, so at
+  depth ``d`` a path has made at least ``2d / 3`` engine steps, and the cap in depth is
+  ``3/2`` of the crossing bound in steps: a path still running there has a height whose
+  run exceeds the crossing bound, which cannot be, and makes the answer ``unknown`` as
+  before.  The cap proves termination; the jumps shorten the search well below it.
+
+Orbit searches (:func:`explore_orbits`) do not jump: their goal is a return to the
+first state, which could lie inside a jump.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -28,12 +84,17 @@ from gmpy2 import mpq
 
 from solver.geometry import Chain
 from solver.smt.check import Budgets, SolverAnswer, solve
-from solver.smt.encode import CORRIDOR, RUN, Encoding, State, model_fraction
+from solver.smt.encode import CORRIDOR, RUN, Encoding, State, model_fraction, real
 from solver.smt.solvers import Solvers
 
 __all__ = ["Exploration", "explore", "explore_orbits"]
 
 MAX_LOG_LINES = 20_000
+MAX_PERIOD = 12          # the longest pattern (in steps) a jump follows
+MAX_RECORDS = 4          # records tried per period and depth before going on plainly
+
+Loc = tuple[int, int, int, int]
+Record = tuple[bool, bool, "int | None"]   # a step's two branches and fold count
 
 
 @dataclass
@@ -51,6 +112,8 @@ class Exploration:
     last: SolverAnswer | None = None
     solvers: dict[str, dict[str, Any]] = field(default_factory=dict)  # per solver: checks, s
     running: dict[str, Any] | None = None    # a point still running at the cap, if one was
+    jumps: int = 0                           # jumps over a repeated pattern followed
+    answers: list[str] = field(default_factory=list)  # each check's status, as the script's
 
     def tally(self, ans: SolverAnswer) -> None:
         """Add one check's per-solver answers (a quorum's) to :attr:`solvers`."""
@@ -62,16 +125,55 @@ class Exploration:
             t["unknown"] += a["status"] == "unknown"
 
 
+@dataclass(frozen=True)
+class _Step:
+    """One step of the current path: the location it leaves, and the terms of its record
+    (:meth:`~solver.smt.encode.Encoding.branches` and the fold variables ``last = 2m + p``,
+    None in an end square); a jump has no terms.  Fixing ``last`` fixes ``m`` and ``p``;
+    the record asserts all three, so that no integer is left to search for."""
+
+    loc: Loc
+    branches: tuple[z3.BoolRef, z3.BoolRef] = (z3.BoolVal(True), z3.BoolVal(True))
+    folds: tuple[z3.ArithRef, z3.ArithRef, z3.ArithRef] | None = None   # last, m, parity
+    jump: bool = False
+    value: Record | None = None      # the record this path takes (accelerated search)
+
+    def read(self, model: z3.ModelRef) -> Record:
+        """This step's record in ``model``: the two branches and the fold count (None when
+        the step does not move or lies in an end square)."""
+        a, b = (z3.is_true(model.eval(t, model_completion=True)) for t in self.branches)
+        moving = self.folds is not None and a
+        fold = (model.eval(self.folds[0], model_completion=True).as_long()
+                if self.folds is not None and moving else None)
+        return a, b, fold  # type: ignore[return-value]
+
+    def has(self, record: Record) -> z3.BoolRef:
+        """This step has ``record`` (as :meth:`read` gives it)."""
+        a, b, fold = record
+        if self.folds is not None and not a:
+            return z3.Not(self.branches[0])
+        both = [t if v else z3.Not(t) for t, v in zip(self.branches, (a, b))]
+        if self.folds is None or fold is None:
+            return z3.And(*both)
+        last, m, p = self.folds
+        return z3.And(*both, last == fold, m == fold // 2, p == fold % 2)
+
+
 class _Search:
     """Depth-first search over feasible paths from ``initial`` at one of ``starts``.
 
     ``goal(state)``, when given, is checked at every running state (a trapped orbit's
     return); ``prune(state)`` is asserted at every state (e.g. a bounce budget).
+    ``accelerate`` jumps over repeated patterns (module docstring); ``path`` holds the
+    steps of the current path, one per depth.
     """
 
     def __init__(self, enc: Encoding, cap: int, limits: Budgets, deadline: float,
-                 *, prefix: str = "p", solvers: Solvers | None = None) -> None:
+                 *, prefix: str = "p", solvers: Solvers | None = None,
+                 accelerate: bool = False) -> None:
         self.solvers = solvers
+        self.accelerate = accelerate
+        self.path: list[_Step] = []
         self.enc = enc
         self.prefix = prefix
         self.chain, self.cap, self.limits, self.deadline = enc.chain, cap, limits, deadline
@@ -118,6 +220,8 @@ class _Search:
                                    self.limits.rlimit), solvers=self.solvers)
         self.out.last = ans
         self.out.tally(ans)
+        if len(self.out.answers) < MAX_LOG_LINES:
+            self.out.answers.append(ans.status)
         return ans
 
     @staticmethod
@@ -139,20 +243,24 @@ class _Search:
             self.states.append(State.fresh(f"{self.prefix}{len(self.states)}"))
         return self.states[j]
 
-    def _transition(self, j: int, loc: tuple[int, int, int, int]) -> z3.BoolRef:
-        """Step ``j`` from ``loc``."""
-        cur, nxt = self._state(j), self._state(j + 1)
+    def _transition(self, cur: State, nxt: State, loc: Loc, tag: str
+                    ) -> tuple[z3.BoolRef, _Step]:
+        """The step from ``cur`` at ``loc`` to ``nxt`` (its fold variables named by
+        ``tag``), and the step's record terms."""
         i, part, sg, ta = loc
+        branches = (self.enc.branches(cur, i, part, sg, ta) if self.accelerate
+                    else _Step.branches)
         if part == CORRIDOR:
-            last, m, p = (self._last(j), z3.Int(f"{self.prefix}m{j}"),
-                          z3.Int(f"{self.prefix}par{j}"))
-            return self.enc._corridor(cur, nxt, i, sg, ta, last, m, p)
-        return self.enc._end(cur, nxt, i, sg, ta)
+            last, m, p = (z3.Int(f"{self.prefix}last{tag}"), z3.Int(f"{self.prefix}m{tag}"),
+                          z3.Int(f"{self.prefix}par{tag}"))
+            return (self.enc._corridor(cur, nxt, i, sg, ta, last, m, p),
+                    _Step(loc, branches, (last, m, p)))
+        return self.enc._end(cur, nxt, i, sg, ta), _Step(loc, branches)
 
-    def _last(self, j: int) -> z3.ArithRef:
-        return z3.Int(f"{self.prefix}last{j}")
-
-    def _next_locations(self, j: int) -> Iterator[tuple[tuple[int, int, int, int], int, Any]]:
+    def _next_locations(self, j: int, step: _Step
+                        ) -> Iterator[tuple[Loc, int, Any, Record | None]]:
+        """ALL-SAT over the next location and status of step ``j``, and, in the accelerated
+        search, over the record of a step that goes on running (module docstring)."""
         nxt = self._state(j + 1)
         blocked: list[z3.BoolRef] = []
         while True:
@@ -173,8 +281,11 @@ class _Search:
             status = mdl.eval(nxt.st, model_completion=True).as_long()
             here = z3.And(nxt.seg == loc[0], nxt.part == loc[1], nxt.sg == loc[2],
                           nxt.ta == loc[3], nxt.st == status)
+            record = step.read(mdl) if self.accelerate and status == RUN else None
+            if record is not None:
+                here = z3.And(here, step.has(record))
             blocked.append(z3.Not(here))
-            yield loc, status, here  # type: ignore[misc]
+            yield loc, status, here, record  # type: ignore[misc]
 
     def run(self, initial: z3.BoolRef, start: tuple[int, int, int, int], stop: set[int]
             ) -> None:
@@ -201,19 +312,27 @@ class _Search:
         finally:
             self._pop()
 
-    def _dfs(self, j: int, loc: tuple[int, int, int, int], stop: set[int]) -> bool:
+    def _dfs(self, j: int, loc: Loc, stop: set[int]) -> bool:
         self.out.max_depth = max(self.out.max_depth, j)
-        if j >= self.cap:
+        depth_cap = self.cap + self.cap // 2 if self.accelerate else self.cap
+        if j >= depth_cap:
             self._incomplete(f"a path is still running after {self.cap} steps")
             self.out.running = self.out.running or self._running_point()
             return True
         self._push()
-        self._assert(self._transition(j, loc))
-        options = list(self._next_locations(j))
+        jumped = self._jumps(j, loc, stop) if self.accelerate else None
+        if jumped is not None:
+            self._pop()
+            return jumped
+        formula, step = self._transition(self._state(j), self._state(j + 1), loc, str(j))
+        self._assert(formula)
+        self.path.append(step)
+        options = list(self._next_locations(j, step))
         try:
-            for nloc, status, here in options:
+            for nloc, status, here, record in options:
                 if not self.out.complete:
                     return True
+                self.path[j] = dataclasses.replace(step, value=record)
                 self._push()
                 nxt = self._state(j + 1)
                 self._assert(here if self.prune is None else z3.And(here, self.prune(nxt)))
@@ -235,7 +354,96 @@ class _Search:
                     self._pop()
             return not self.out.complete
         finally:
+            self.path.pop()
             self._pop()
+
+    # -- jumps over a repeated pattern (module docstring) -------------------------------
+    def _periods(self, j: int, loc: Loc) -> Iterator[int]:
+        """The periods ``P`` whose last ``2P`` steps are plain and visit the same locations
+        twice in a row, ending at ``loc`` (the location of state ``j``)."""
+        for period in range(1, MAX_PERIOD + 1):
+            window = self.path[j - 2 * period:j] if 2 * period <= j else None
+            if window is None or any(step.jump for step in window):
+                return
+            seq = [step.loc for step in window] + [loc]
+            if all(seq[t] == seq[t + period] for t in range(period + 1)):
+                yield period
+
+    def _jumps(self, j: int, loc: Loc, stop: set[int]) -> bool | None:
+        """Jump, if the last two ``P``-step records of the path are one record and move
+        the state by a constant ``delta``: then every height of the path condition goes
+        through the jump, and its result is returned (True: decided).  None: no jump."""
+        for period in self._periods(j, loc):
+            first, second = self.path[j - 2 * period:j - period], self.path[j - period:j]
+            record = [step.value for step in second]
+            if [step.value for step in first] != record:
+                continue
+            ans = self._check()
+            if ans.status != "sat" or ans.model is None:
+                return None          # the plain step meets the same answer and says so
+            delta = self._delta(j, period, ans.model)
+            if delta is not None and self._constant(j, period, delta):
+                return self._jump(j, loc, period, record, delta, stop)
+        return None
+
+    def _delta(self, j: int, period: int, model: z3.ModelRef
+               ) -> tuple[mpq, mpq, mpq] | None:
+        """``x_j - x_{j-P}`` in ``model`` (u, w, bounces), or None if it does not move."""
+        a, b = self._state(j - period), self._state(j)
+        d = [model_fraction(model, y - x) for x, y in ((a.u, b.u), (a.w, b.w), (a.b, b.b))]
+        if any(v is None for v in d) or d[0] == d[1] == 0:
+            return None
+        return d[0], d[1], d[2]  # type: ignore[return-value]
+
+    def _constant(self, j: int, period: int, delta: tuple[mpq, mpq, mpq]) -> bool:
+        """``x_j - x_{j-P} = x_{j-P} - x_{j-2P} = delta`` for every height of the path
+        condition: its negation is unsat."""
+        s0, s1, s2 = (self._state(j - k * period) for k in (2, 1, 0))
+        same = z3.And([_moved_by(y, x, 1, delta) for x, y in ((s0, s1), (s1, s2))])
+        self._push()
+        self._assert(z3.Not(same))
+        ans = self._check()
+        self._pop()
+        return ans.status == "unsat"
+
+    def _jump(self, j: int, loc: Loc, period: int, record: list[Any],
+              delta: tuple[mpq, mpq, mpq], stop: set[int]) -> bool:
+        """Go on from ``x' = x_j + n delta`` as state ``j + 1``, where ``n >= 0`` is the
+        number of repetitions of ``record`` from ``x_j`` (module docstring)."""
+        x, moved = self._state(j), self._state(j + 1)
+        n = z3.Int(f"{self.prefix}n{j}")
+        locs = [step.loc for step in self.path[j - period:j]] + [loc]
+        back = State.fresh(f"{self.prefix}j{j}y0")
+        self._push()
+        self.path.append(_Step(loc, jump=True))
+        try:
+            self._assert(z3.And(n >= 0, _at(moved, loc), _moved_by(moved, x, n, delta)))
+            self._assert(z3.And(_at(back, loc), _moved_by(back, x, n - 1, delta)))
+            steps, matches = self._unroll(back, locs, record, f"j{j}y")
+            self._assert(z3.Implies(n >= 1, z3.And(*steps, *matches)))
+            steps, matches = self._unroll(moved, locs, record, f"j{j}z")
+            guarded = [step if t == 0 else z3.Implies(z3.And(matches[:t]), step)
+                       for t, step in enumerate(steps)]
+            self._assert(z3.And(*guarded, z3.Not(z3.And(matches))))
+            self.out.jumps += 1
+            return self._dfs(j + 1, loc, stop)
+        finally:
+            self.path.pop()
+            self._pop()
+
+    def _unroll(self, start: State, locs: list[Loc], record: list[Any], tag: str
+                ) -> tuple[list[z3.BoolRef], list[z3.BoolRef]]:
+        """The ``P`` step formulas from ``start`` along ``locs`` (fresh states), and for each
+        step the condition that it has its part of ``record`` and lands at its location."""
+        steps, matches = [], []
+        cur = start
+        for t, r in enumerate(record):
+            nxt = State.fresh(f"{self.prefix}{tag}{t + 1}")
+            formula, step = self._transition(cur, nxt, locs[t], f"{tag}{t}")
+            steps.append(formula)
+            matches.append(z3.And(_at(nxt, locs[t + 1]), step.has(r)))
+            cur = nxt
+        return steps, matches
 
     def _point(self, model: Any) -> dict[str, Any]:
         """The model's height (exact, or None when irrational)."""
@@ -245,6 +453,20 @@ class _Search:
         """A point of the path that is still running at the cap (to replay), or None."""
         ans = self._check()
         return self._point(ans.model) if ans.status == "sat" else None
+
+
+def _at(state: State, loc: Loc) -> z3.BoolRef:
+    """``state`` is running at location ``loc``."""
+    return z3.And(state.seg == loc[0], state.part == loc[1], state.sg == loc[2],
+                  state.ta == loc[3], state.st == RUN)
+
+
+def _moved_by(new: State, old: State, times: Any, delta: tuple[mpq, mpq, mpq]
+              ) -> z3.BoolRef:
+    """``new = old + times * delta`` in ``(u, w, b)`` (``times`` an integer or a term)."""
+    du, dw, db = delta
+    return z3.And(new.u == old.u + times * real(du), new.w == old.w + times * real(dw),
+                  new.b == old.b + times * int(db))
 
 
 def _constants(expr: z3.ExprRef) -> Iterator[z3.ExprRef]:
@@ -261,14 +483,17 @@ def _constants(expr: z3.ExprRef) -> Iterator[z3.ExprRef]:
 
 
 def explore(chain: Chain, slope: mpq, heading: str, stop: set[int], *, cap: int,
-            limits: Budgets, solvers: Solvers | None = None) -> Exploration:
+            limits: Budgets, solvers: Solvers | None = None, accelerate: bool = True
+            ) -> Exploration:
     """Search the feasible paths for a terminal status in ``stop`` (see module docstring).
 
     ``limits.timeout_ms`` bounds the whole search; each check gets what is left.
+    ``accelerate=False`` is the plain search, one check per step (the reference).
     """
     start = time.monotonic()
     search = _Search(Encoding(chain, mpq(slope), 0, prefix="p"), cap, limits,
-                     start + limits.timeout_ms / 1000, solvers=solvers)
+                     start + limits.timeout_ms / 1000, solvers=solvers,
+                     accelerate=accelerate)
     entrance = z3.And(search.y0 > 0, search.y0 < 1, search.enc.entrance(search.y0, heading))
     search.run(entrance, (0, CORRIDOR, 1, 1 if heading == "up" else -1), stop)
     search.out.seconds = time.monotonic() - start

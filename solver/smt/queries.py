@@ -128,7 +128,8 @@ def _entrance_query(chain: Chain, slope: Any, heading: str, steps: int
 def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quantifier: str,
           slope_range: tuple[Any, Any] | None = None, steps: int | None = None,
           limits: Budgets = DEFAULT_BUDGETS, solvers: Solvers | None = None,
-          method: str | None = None, cells: int | None = None) -> ProofResult:
+          method: str | None = None, cells: int | None = None,
+          accelerate: bool = True) -> ProofResult:
     """Decide ``for all`` / ``exists`` y0 in (0,1) (and slope in ``slope_range``): outcome in S.
 
     For a fixed rational slope every feasible path is followed to its end
@@ -142,7 +143,9 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
     is still running at that depth.  The answer's ``solver.method`` says which route gave
     the verdict.
     ``solvers`` (default: Z3 alone, or what :func:`~solver.smt.solvers.using` set) decide
-    each Z3 query; a quorum's disagreement is ``unknown``.
+    each Z3 query; a quorum's disagreement is ``unknown``.  ``accelerate`` (fixed slope):
+    the path search jumps over repeated patterns (:mod:`solver.smt.paths`); ``False`` is
+    the plain search, one check per step, kept as the reference.
     """
     wanted = _outcomes(outcomes)
     if quantifier not in ("for-all", "exists"):
@@ -154,7 +157,7 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
         cases = (f"every y0 in (0, 1) at slope {to_text(mpq(slope))}, heading {heading} "
                  "(every feasible path followed to its end)")
         return _prove_by_paths(chain, mpq(slope), heading, wanted, quantifier,
-                               limits, solvers).over(cases)
+                               limits, solvers, accelerate).over(cases)
     route = method if method is not None else ("z3" if steps is not None else "atlas")
     if route not in ("atlas", "z3"):
         raise InvalidInput(f"must be 'atlas' or 'z3' (got {route!r})", field="method")
@@ -193,16 +196,19 @@ def prove(chain: Chain, slope: Any, heading: str, outcomes: list[str], *, quanti
 
 
 def _prove_by_paths(chain: Chain, slope: mpq, heading: str, wanted: list[int],
-                    quantifier: str, limits: Budgets, solvers: Solvers | None) -> ProofResult:
+                    quantifier: str, limits: Budgets, solvers: Solvers | None,
+                    accelerate: bool = True) -> ProofResult:
     """A fixed rational slope: every feasible path followed to its end (solver.smt.paths)."""
     cap = _step_cap(chain, slope)
     every = {EXIT, RETURNED, CORNER}
     stop = every - set(wanted) if quantifier == "for-all" else set(wanted)
-    search = explore(chain, slope, heading, stop, cap=cap, limits=limits, solvers=solvers)
+    search = explore(chain, slope, heading, stop, cap=cap, limits=limits, solvers=solvers,
+                     accelerate=accelerate)
     text = _script(search.script, limits)
     info = {"name": "z3", "version": z3.get_version_string(), **limits.as_dict(),
             "method": "path exploration", "checks": search.checks, "paths": search.paths,
-            "max_depth": search.max_depth, "seconds": round(search.seconds, 4),
+            "max_depth": search.max_depth, "jumps": search.jumps,
+            "seconds": round(search.seconds, 4),
             "statistics": search.last.statistics if search.last else {}, **_quorum(search)}
     bound = {"steps": search.max_depth, "cap_steps": cap, "complete": search.complete,
              "note": "every feasible path was followed until its status left RUN; the cap "
