@@ -164,26 +164,9 @@ class Encoding:
         """How far a corridor step from ``cur`` travels along segment ``i``."""
         return self._c(i) - cur.u if sg > 0 else cur.u
 
-    def _race(self, cur: State, i: int, sg: int, ta: int) -> tuple[Any, Any]:
-        """An end-square step's two distances, in along units: to the far or back line,
-        and to the side line the robot heads for (the smaller is reached first)."""
-        along = self.lengths[i] - cur.u if sg > 0 else cur.u - (self.lengths[i] - 1)
-        r = self.r[i % 2]
-        across = ((1 - cur.w) * r) if ta > 0 else cur.w * r
-        return along, across
-
-    def branches(self, cur: State, i: int, part: int, sg: int, ta: int
-                 ) -> tuple[z3.BoolRef, z3.BoolRef]:
-        """The comparisons of one step from ``cur`` at ``(i, part, sg, ta)`` that its next
-        location, status and fold count leave open.  A corridor step: whether it moves,
-        and whether it starts on the wall it heads for (a touch not counted as a
-        bounce); an end step: which of its two lines comes first (both false: the
-        square's corner).  With these and the fold count fixed, every ``If`` of the step
-        is decided, and the step is one affine map of ``(u, w, b)``."""
-        if part == CORRIDOR:
-            return self._dist(cur, i, sg) > 0, cur.w == (1 if ta > 0 else 0)
-        along, across = self._race(cur, i, sg, ta)
-        return across < along, along < across
+    def moving(self, cur: State, i: int, sg: int) -> z3.BoolRef:
+        """A corridor step from ``cur`` moves (its condition in :meth:`_corridor`)."""
+        return self._dist(cur, i, sg) > 0
 
     def _corridor(self, cur: State, nxt: State, i: int, sg: int, ta: int, last: Any, m: Any,
                   p: Any) -> z3.BoolRef:
@@ -211,9 +194,10 @@ class Encoding:
         length, k = self.lengths[i], self.chain.k
         c = length - 1
         o = side_of(self.chain.turns[i]) if i < k - 1 else side_of(self.chain.exit)
-        rinv = self.rinv[i % 2]
-        along, across = self._race(cur, i, sg, ta)
+        r, rinv = self.r[i % 2], self.rinv[i % 2]
+        along = length - cur.u if sg > 0 else cur.u - c
         wt = 1 if ta > 0 else 0
+        across = (wt - cur.w) * r if ta > 0 else cur.w * r
         u_end = length if sg > 0 else c
         u_end_value = self.chain.lengths[i] - (0 if sg > 0 else 1)
         b1 = cur.b + 1

@@ -85,6 +85,7 @@ from gmpy2 import mpq
 from solver.geometry import Chain
 from solver.smt.check import Budgets, SolverAnswer, solve
 from solver.smt.encode import CORRIDOR, RUN, Encoding, State, model_fraction, real
+from solver.smt.record import Record, Resolved, resolve
 from solver.smt.solvers import Solvers
 
 __all__ = ["Exploration", "explore", "explore_orbits"]
@@ -94,7 +95,6 @@ MAX_PERIOD = 12          # the longest pattern (in steps) a jump follows
 MAX_RECORDS = 4          # records tried per period and depth before going on plainly
 
 Loc = tuple[int, int, int, int]
-Record = tuple[bool, bool, "int | None"]   # a step's two branches and fold count
 
 
 @dataclass
@@ -127,36 +127,27 @@ class Exploration:
 
 @dataclass(frozen=True)
 class _Step:
-    """One step of the current path: the location it leaves, and the terms of its record
-    (:meth:`~solver.smt.encode.Encoding.branches` and the fold variables ``last = 2m + p``,
-    None in an end square); a jump has no terms.  Fixing ``last`` fixes ``m`` and ``p``;
-    the record asserts all three, so that no integer is left to search for."""
+    """One step of the current path: the location it leaves, its formula to ``nxt`` (with
+    a corridor's ``moving`` condition and fold variables ``(last, m, p)``), and the record
+    the path takes there (:mod:`solver.smt.record`; accelerated search).  A jump has no
+    formula."""
 
     loc: Loc
-    branches: tuple[z3.BoolRef, z3.BoolRef] = (z3.BoolVal(True), z3.BoolVal(True))
-    folds: tuple[z3.ArithRef, z3.ArithRef, z3.ArithRef] | None = None   # last, m, parity
-    jump: bool = False
-    value: Record | None = None      # the record this path takes (accelerated search)
+    formula: z3.BoolRef | None = None
+    nxt: State | None = None
+    moving: z3.BoolRef | None = None
+    folds: tuple[z3.ArithRef, z3.ArithRef, z3.ArithRef] | None = None
+    value: Record | None = None
 
-    def read(self, model: z3.ModelRef) -> Record:
-        """This step's record in ``model``: the two branches and the fold count (None when
-        the step does not move or lies in an end square)."""
-        a, b = (z3.is_true(model.eval(t, model_completion=True)) for t in self.branches)
-        moving = self.folds is not None and a
-        fold = (model.eval(self.folds[0], model_completion=True).as_long()
-                if self.folds is not None and moving else None)
-        return a, b, fold  # type: ignore[return-value]
+    @property
+    def jump(self) -> bool:
+        return self.formula is None
 
-    def has(self, record: Record) -> z3.BoolRef:
-        """This step has ``record`` (as :meth:`read` gives it)."""
-        a, b, fold = record
-        if self.folds is not None and not a:
-            return z3.Not(self.branches[0])
-        both = [t if v else z3.Not(t) for t, v in zip(self.branches, (a, b))]
-        if self.folds is None or fold is None:
-            return z3.And(*both)
-        last, m, p = self.folds
-        return z3.And(*both, last == fold, m == fold // 2, p == fold % 2)
+    def resolve(self, source: z3.ModelRef | Record) -> Resolved:
+        """This step with the record of ``source`` (a model, or a record to replay)."""
+        assert self.formula is not None
+        assert self.nxt is not None
+        return resolve(self.formula, self.nxt, source, moving=self.moving, folds=self.folds)
 
 
 class _Search:
@@ -246,21 +237,22 @@ class _Search:
     def _transition(self, cur: State, nxt: State, loc: Loc, tag: str
                     ) -> tuple[z3.BoolRef, _Step]:
         """The step from ``cur`` at ``loc`` to ``nxt`` (its fold variables named by
-        ``tag``), and the step's record terms."""
+        ``tag``), as a formula and as a :class:`_Step`."""
         i, part, sg, ta = loc
-        branches = (self.enc.branches(cur, i, part, sg, ta) if self.accelerate
-                    else _Step.branches)
         if part == CORRIDOR:
             last, m, p = (z3.Int(f"{self.prefix}last{tag}"), z3.Int(f"{self.prefix}m{tag}"),
                           z3.Int(f"{self.prefix}par{tag}"))
-            return (self.enc._corridor(cur, nxt, i, sg, ta, last, m, p),
-                    _Step(loc, branches, (last, m, p)))
-        return self.enc._end(cur, nxt, i, sg, ta), _Step(loc, branches)
+            formula = self.enc._corridor(cur, nxt, i, sg, ta, last, m, p)
+            moving = self.enc.moving(cur, i, sg) if self.accelerate else None
+            return formula, _Step(loc, formula, nxt, moving, (last, m, p))
+        formula = self.enc._end(cur, nxt, i, sg, ta)
+        return formula, _Step(loc, formula, nxt)
 
     def _next_locations(self, j: int, step: _Step
-                        ) -> Iterator[tuple[Loc, int, Any, Record | None]]:
-        """ALL-SAT over the next location and status of step ``j``, and, in the accelerated
-        search, over the record of a step that goes on running (module docstring)."""
+                        ) -> Iterator[tuple[Loc, int, Any, Resolved | None]]:
+        """ALL-SAT over the next location and status of step ``j``; in the accelerated
+        search also over the record of a step that goes on running, given resolved
+        (module docstring)."""
         nxt = self._state(j + 1)
         blocked: list[z3.BoolRef] = []
         while True:
@@ -281,11 +273,11 @@ class _Search:
             status = mdl.eval(nxt.st, model_completion=True).as_long()
             here = z3.And(nxt.seg == loc[0], nxt.part == loc[1], nxt.sg == loc[2],
                           nxt.ta == loc[3], nxt.st == status)
-            record = step.read(mdl) if self.accelerate and status == RUN else None
-            if record is not None:
-                here = z3.And(here, step.has(record))
+            resolved = step.resolve(mdl) if self.accelerate and status == RUN else None
+            if resolved is not None:
+                here = z3.And(here, *resolved.blocking())
             blocked.append(z3.Not(here))
-            yield loc, status, here, record  # type: ignore[misc]
+            yield loc, status, here, resolved  # type: ignore[misc]
 
     def run(self, initial: z3.BoolRef, start: tuple[int, int, int, int], stop: set[int]
             ) -> None:
@@ -325,14 +317,21 @@ class _Search:
             self._pop()
             return jumped
         formula, step = self._transition(self._state(j), self._state(j + 1), loc, str(j))
+        if self.accelerate:      # the formula only to enumerate; a path asserts it resolved
+            self._push()
         self._assert(formula)
         self.path.append(step)
         options = list(self._next_locations(j, step))
+        if self.accelerate:
+            self._pop()
         try:
-            for nloc, status, here, record in options:
+            for nloc, status, here, resolved in options:
                 if not self.out.complete:
                     return True
-                self.path[j] = dataclasses.replace(step, value=record)
+                self.path[j] = dataclasses.replace(
+                    step, value=resolved.record if resolved is not None else None)
+                if self.accelerate:
+                    here = z3.And(here, resolved.step() if resolved is not None else formula)
                 self._push()
                 nxt = self._state(j + 1)
                 self._assert(here if self.prune is None else z3.And(here, self.prune(nxt)))
@@ -415,35 +414,38 @@ class _Search:
         locs = [step.loc for step in self.path[j - period:j]] + [loc]
         back = State.fresh(f"{self.prefix}j{j}y0")
         self._push()
-        self.path.append(_Step(loc, jump=True))
+        self.path.append(_Step(loc))
         try:
             self._assert(z3.And(n >= 0, _at(moved, loc), _moved_by(moved, x, n, delta)))
             self._assert(z3.And(_at(back, loc), _moved_by(back, x, n - 1, delta)))
-            steps, matches = self._unroll(back, locs, record, f"j{j}y")
-            self._assert(z3.Implies(n >= 1, z3.And(*steps, *matches)))
-            steps, matches = self._unroll(moved, locs, record, f"j{j}z")
-            guarded = [step if t == 0 else z3.Implies(z3.And(matches[:t]), step)
-                       for t, step in enumerate(steps)]
-            self._assert(z3.And(*guarded, z3.Not(z3.And(matches))))
+            holds, images = self._unroll(back, locs, record, f"j{j}y")
+            self._assert(z3.And(*images, z3.Implies(n >= 1, z3.And(holds))))
+            holds, images = self._unroll(moved, locs, record, f"j{j}z")
+            self._assert(z3.And(*images, z3.Not(z3.And(holds))))
             self.out.jumps += 1
             return self._dfs(j + 1, loc, stop)
         finally:
             self.path.pop()
             self._pop()
 
-    def _unroll(self, start: State, locs: list[Loc], record: list[Any], tag: str
+    def _unroll(self, start: State, locs: list[Loc], record: list[Record], tag: str
                 ) -> tuple[list[z3.BoolRef], list[z3.BoolRef]]:
-        """The ``P`` step formulas from ``start`` along ``locs`` (fresh states), and for each
-        step the condition that it has its part of ``record`` and lands at its location."""
-        steps, matches = [], []
+        """The ``P`` steps of ``record`` from ``start`` along ``locs``, resolved on fresh
+        states: for each step, the condition that its state has its part of the record,
+        and the equalities that give the next state as the record's affine image (true
+        or not the condition: an image is only a definition).  The conditions all hold
+        exactly when the engine's ``P`` steps from ``start`` have the record: each state
+        is then the engine's, and at the first one that fails the engine's step differs."""
+        holds, images = [], []
         cur = start
         for t, r in enumerate(record):
             nxt = State.fresh(f"{self.prefix}{tag}{t + 1}")
-            formula, step = self._transition(cur, nxt, locs[t], f"{tag}{t}")
-            steps.append(formula)
-            matches.append(z3.And(_at(nxt, locs[t + 1]), step.has(r)))
+            _, step = self._transition(cur, nxt, locs[t], f"{tag}{t}")
+            resolved = step.resolve(r)
+            holds.append(resolved.holds())
+            images.append(z3.And(*resolved.image))
             cur = nxt
-        return steps, matches
+        return holds, images
 
     def _point(self, model: Any) -> dict[str, Any]:
         """The model's height (exact, or None when irrational)."""
