@@ -18,54 +18,56 @@ can replay it.
 Following a repeated pattern symbolically (``accelerate=True``, the default of
 :func:`explore`).  At a small slope ``1/q`` the robot goes back and forth through a
 junction about ``q`` times, each time a little further along it, so one check per step
-makes the search hopeless beyond small ``q``.  The search jumps over such repetitions
-with the argument of :mod:`solver.engine.accelerate` ("The crossing map", "The jump"),
-made symbolic:
+makes the plain search hopeless beyond small ``q`` (and its checks slow down with the
+depth: every step's formula, a tree of ``If``s with integer fold variables, stays
+asserted).  The accelerated search changes two things, with the argument of
+:mod:`solver.engine.accelerate` ("The crossing map", "The jump") made symbolic:
 
-* *The record* of a step is what fixes every branch of its formula: its location, the
-  next location and status (asserted by the path), and the comparisons that these leave
-  open (:meth:`~solver.smt.encode.Encoding.branches`: whether a corridor step moves and
-  starts on the wall it heads for, and its fold count ``last``; which line of an end
-  square comes first).  With the record fixed, every ``If`` of the step formula is
-  decided, so the step is one affine map of the state ``x = (u, w, b)`` on the set of
-  states with that record, a set cut out by linear conditions on the map's images:
-  *convex*.  The same holds for ``P`` steps.
-* *The pattern.*  At depth ``j`` of a path whose last ``2P`` plain steps visit the same
-  locations twice in a row (``P <= MAX_PERIOD``), Z3 is asked for a height of the path
-  condition whose record of steps ``j-2P .. j-P-1`` equals that of ``j-P .. j-1``; its
-  model gives the record ``R``, which is then asserted on both copies, and ``delta = x_j -
-  x_{j-P}`` read off the model is checked *constant*: ``x_j - x_{j-P} = x_{j-P} - x_{j-2P}
-  = delta`` holds for every height of the path condition (an unsat check of its
-  negation), with ``delta != 0``.  For each such height the ``P``-step map ``F`` of ``R``
-  is affine, ``F(x_{j-2P}) = x_{j-P}`` and ``F(x_{j-P}) = x_j``, so its linear part fixes
-  ``delta`` and ``F(x_j + t delta) = x_j + (t + 1) delta`` wherever ``x_j + t delta`` has
-  the record ``R``.
+* *Resolved steps.*  The ALL-SAT at each step enumerates, besides the next location and
+  status, the step's *record* (:mod:`solver.smt.record`: whether a corridor step moves,
+  its fold count, and the sign of every comparison its ``If``s meet).  Each record is
+  one class of the path condition (the records of a formula's decision tree partition
+  its states), and on it the step formula is equivalent to its *resolved* form: linear
+  constraints on the state and the next state as an affine image.  A path asserts the
+  resolved form, so its condition is linear, with no ``If`` and no free integer but the
+  jumps' ``n``; the unresolved formula is asserted only while the next step is
+  enumerated.  Every height is still followed exactly once, so the search is the plain
+  one, cut along records.
+* *The pattern.*  At depth ``j`` of a path whose last ``2P`` plain steps
+  (``P <= MAX_PERIOD``) visit the same locations twice in a row with the same records,
+  ``delta = x_j - x_{j-P}`` (``x = (u, w, b)``) is read off a model and checked
+  *constant*: ``x_j - x_{j-P} = x_{j-P} - x_{j-2P} = delta`` for every height of the path
+  condition (an unsat check of its negation), with ``delta != 0`` in ``(u, w)``.  The set
+  ``I`` of states with the pattern's ``P``-step record ``R`` is convex and the ``P``-step
+  map ``F`` is affine on it (the record's literals are half-spaces and hyperplanes of
+  the affine images of the state).  For each height ``F(x_{j-2P}) = x_{j-P}`` and
+  ``F(x_{j-P}) = x_j``, so the linear part of ``F`` fixes ``delta``, and ``F(x_j + t
+  delta) = x_j + (t + 1) delta`` wherever ``x_j + t delta`` lies in ``I``.
 * *The jump.*  A fresh integer ``n >= 0`` and the state ``x' = x_j + n delta`` (linear:
-  ``delta`` is a constant), with the record ``R`` asserted of the ``P`` steps from ``x_j +
-  (n - 1) delta`` when ``n >= 1``, and *not* ``R`` of the ``P`` steps from ``x'`` (the
-  step formulas of those steps are asserted only while the record still matches; the
-  step relation is a function of the state, so "some step differs" is exactly "the
-  record from ``x'`` is not ``R``").  The ``t`` with ``x_j + t delta`` of record ``R``
-  form a convex set (the line meets a convex set) containing ``-2`` and ``-1``; so ``n -
-  1`` in it and ``n`` not means every ``t`` in ``0 .. n - 1`` is in it and none above: ``n``
-  is *the* number of repetitions the engine makes from ``x_j``, unique (the set is
-  bounded: ``delta != 0`` and the states lie in a bounded square), and ``x'`` is the
-  engine's state ``n P`` steps after ``x_j``.  ``n = 0`` is the heights that leave the
-  pattern at once.  The ordinary search goes on from ``x'``, and a new pattern is looked
-  for only among the plain steps after the jump.
-* *Exactly once.*  Every height of the path condition with the record ``R`` repeated is
-  followed through the jump, and the search at depth ``j`` goes on, plainly, under the
-  negation of ``R`` on the two copies (the next record that repeats, if any, is jumped
-  in its turn): every height is followed exactly once, as in the plain search, and each
-  is at the engine's true state.  So completeness and soundness are those of the plain
-  search: a for-all proved means no height has an outcome outside S, and a found path's
-  model is a height whose run the engine replays.
+  ``delta`` is a constant), with ``R`` asserted of the ``P`` steps from ``x_j + (n - 1)
+  delta`` when ``n >= 1``, and *not* ``R`` of the ``P`` steps from ``x'``: both as
+  resolved unrollings on fresh states, the images asserted as definitions and the
+  records' conditions (literals and constraints) as ``R`` or its negation.  The
+  conditions all hold exactly when the engine's ``P`` steps from that state have the
+  record ``R`` (at the first one that fails, the engine's step differs).  The ``t`` with
+  ``x_j + t delta`` in ``I`` form a convex set (a line meets a convex set) holding ``-2``
+  and ``-1``; so ``n - 1`` in it and ``n`` not means every ``t`` in ``0 .. n - 1`` is in it
+  and none above: ``n`` is *the* number of repetitions the engine makes from ``x_j``
+  (the set is bounded: ``delta != 0`` and the states lie in bounded squares), and ``x'``
+  is the engine's state ``n P`` steps after ``x_j``.  ``n = 0`` is the heights that
+  leave the pattern at once.  Every height of the path condition goes through the jump
+  (all of them have the record ``R`` twice), the search goes on from ``x'``, and a new
+  pattern is looked for only among the plain steps after the jump.
+* *Sound and complete.*  Each height is followed exactly once, at the engine's true
+  state, through every step or jump, as in the plain search: a for-all proved means no
+  height has an outcome outside S, and a found path's model is a height whose run the
+  engine replays (:mod:`solver.smt.queries` replays it).
 * *The cap.*  A jump counts as one step of depth, though it stands for ``n P`` engine
   steps (``n`` may be 0).  A jump needs ``2P >= 2`` plain steps since the last one, so at
   depth ``d`` a path has made at least ``2d / 3`` engine steps, and the cap in depth is
   ``3/2`` of the crossing bound in steps: a path still running there has a height whose
   run exceeds the crossing bound, which cannot be, and makes the answer ``unknown`` as
-  before.  The cap proves termination; the jumps shorten the search well below it.
+  before.  The cap proves termination; the jumps keep the search well below it.
 
 Orbit searches (:func:`explore_orbits`) do not jump: their goal is a return to the
 first state, which could lie inside a jump.
@@ -92,7 +94,6 @@ __all__ = ["Exploration", "explore", "explore_orbits"]
 
 MAX_LOG_LINES = 20_000
 MAX_PERIOD = 12          # the longest pattern (in steps) a jump follows
-MAX_RECORDS = 4          # records tried per period and depth before going on plainly
 
 Loc = tuple[int, int, int, int]
 
@@ -173,6 +174,7 @@ class _Search:
         self.states: list[State] = [self.enc.states[0]]
         self.out = Exploration()
         self._declared: set[str] = set()
+        self.declarations: list[str] = []
         self.goal: Any = None
         self.prune: Any = None
 
@@ -182,11 +184,19 @@ class _Search:
             self.out.script.append(line)
 
     def _declare(self, expr: z3.ExprRef) -> None:
+        """Declare the new constants of ``expr``, at the top of the script (see
+        :meth:`script`: a declaration inside a push would be popped with it)."""
         for const in _constants(expr):
             name = const.decl().name()
             if name not in self._declared:
                 self._declared.add(name)
-                self._log(f"(declare-fun {name} () {const.sort().sexpr()})")
+                self.declarations.append(f"(declare-fun {name} () {const.sort().sexpr()})")
+
+    def finish(self, start: float) -> Exploration:
+        """The search's result: its time, and its script with every declaration first."""
+        self.out.seconds = time.monotonic() - start
+        self.out.script[:0] = self.declarations[:MAX_LOG_LINES]
+        return self.out
 
     def _assert(self, expr: z3.BoolRef) -> None:
         self._declare(expr)
@@ -498,8 +508,7 @@ def explore(chain: Chain, slope: mpq, heading: str, stop: set[int], *, cap: int,
                      accelerate=accelerate)
     entrance = z3.And(search.y0 > 0, search.y0 < 1, search.enc.entrance(search.y0, heading))
     search.run(entrance, (0, CORRIDOR, 1, 1 if heading == "up" else -1), stop)
-    search.out.seconds = time.monotonic() - start
-    return search.out
+    return search.finish(start)
 
 
 def explore_orbits(chain: Chain, slope: mpq, period: int, starts: list[Any], *, cap: int,
@@ -518,5 +527,4 @@ def explore_orbits(chain: Chain, slope: mpq, period: int, starts: list[Any], *, 
         search.run(constraint(s0), loc, set())
         if search.out.found is not None or not search.out.complete:
             break
-    search.out.seconds = time.monotonic() - start
-    return search.out, s0
+    return search.finish(start), s0

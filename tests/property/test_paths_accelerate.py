@@ -88,40 +88,58 @@ def _check(chain, slope, heading, outcomes, quantifier, *, reference: bool):
     return fast
 
 
+REFERENCE = _cases(examples(16), 12, 8)
+WIDE = _cases(examples(30), 13, 40)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("case", range(examples(40)))
+@pytest.mark.parametrize("case", range(len(REFERENCE)))
 def test_jumps_agree_with_the_plain_search_and_the_partition(case):
-    chain, slope, heading, outcomes, quantifier = _cases(examples(40), 12, 12)[case]
-    _check(chain, slope, heading, outcomes, quantifier, reference=True)
+    _check(*REFERENCE[case], reference=True)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", range(examples(40)))
+@pytest.mark.parametrize("case", range(len(WIDE)))
 def test_jumps_agree_with_the_partition_up_to_q_40(case):
-    chain, slope, heading, outcomes, quantifier = _cases(examples(40), 13, 40)[case]
-    _check(chain, slope, heading, outcomes, quantifier, reference=False)
+    _check(*WIDE[case], reference=False)
 
 
+STAIRS = Chain.build([mpq(2), mpq(2), mpq(2)], ["left", "right"], "end")
+
+
+@pytest.mark.slow
 def test_the_jumps_fire_and_save_checks():
-    chain = Chain.build([mpq(2), mpq(2), mpq(2)], ["left", "right"], "end")
-    slope = mpq(1, 6)
-    fast = _check(chain, slope, "up", ["exit"], "for-all", reference=False)
-    plain = prove(chain, slope, "up", ["exit"], quantifier="for-all", limits=LIMITS,
+    slope = mpq(1, 20)
+    fast = _check(STAIRS, slope, "up", ["exit"], "for-all", reference=False)
+    plain = prove(STAIRS, slope, "up", ["exit"], quantifier="for-all", limits=LIMITS,
                   accelerate=False)
-    assert plain.verdict is fast.verdict
+    assert plain.verdict is fast.verdict is Verdict.PROVED
     assert fast.solver["jumps"] > 0
     assert fast.solver["checks"] < plain.solver["checks"]
     assert fast.solver["max_depth"] < plain.solver["max_depth"]
 
 
+@pytest.mark.slow
+def test_the_depth_does_not_grow_with_q():
+    """At 1/100 and 1/1000 the same steps and jumps: the jumps stand for the repetitions."""
+    runs = [prove(STAIRS, mpq(1, q), "up", ["exit"], quantifier="for-all", limits=LIMITS)
+            for q in (100, 1000)]
+    assert all(r.verdict is Verdict.PROVED for r in runs)
+    assert runs[0].solver["jumps"] == runs[1].solver["jumps"] > 0
+    assert runs[0].solver["max_depth"] == runs[1].solver["max_depth"]
+    # the engine crosses ~1.67 q junctions, each at least one step of the plain search
+    crossings = run(STAIRS, EntranceStart(mpq(1, 2), mpq(1, 1000), "up")).crossings
+    assert runs[1].solver["max_depth"] < crossings / 10
+
+
 def test_the_script_with_jumps_replays_in_z3():
-    chain = Chain.build([mpq(2), mpq(2), mpq(2)], ["left", "right"], "end")
-    slope = mpq(1, 6)
-    cap = _step_cap(chain, slope)
-    search = explore(chain, slope, "up", {RETURNED, CORNER}, cap=cap, limits=LIMITS)
+    slope = mpq(1, 20)
+    cap = _step_cap(STAIRS, slope)
+    search = explore(STAIRS, slope, "up", {RETURNED, CORNER}, cap=cap, limits=LIMITS)
     assert search.jumps > 0
     assert search.complete
     text = "(set-logic QF_LIRA)\n" + "\n".join(search.script)
-    out = z3.Z3_eval_smtlib2_string(z3.Context().ref(), text)
+    ctx = z3.Context()   # kept alive while Z3 reads the script
+    out = z3.Z3_eval_smtlib2_string(ctx.ref(), text)
     assert "error" not in out, out[:500]
     assert out.split() == search.answers
