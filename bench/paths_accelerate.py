@@ -26,8 +26,8 @@ from solver.geometry import Chain
 from solver.partition import partition
 from solver.smt import prove
 
-PLAIN_MS = int(os.environ.get("PIPECHAIN_BENCH_PLAIN_MS", "60000"))
-FAST_MS = int(os.environ.get("PIPECHAIN_BENCH_FAST_MS", "120000"))
+PLAIN_MS = int(os.environ.get("PIPECHAIN_BENCH_PLAIN_MS", "30000"))
+FAST_MS = int(os.environ.get("PIPECHAIN_BENCH_FAST_MS", "60000"))
 CHAINS = [("[2,2,2] l,r", [2, 2, 2], ["left", "right"], "end"),
           ("[3,2,3] l,l", [3, 2, 3], ["left", "left"], "end"),
           ("[2,3,2,3] l,r,l", [2, 3, 2, 3], ["left", "right", "left"], "end")]

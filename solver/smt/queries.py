@@ -212,7 +212,9 @@ def _prove_by_paths(chain: Chain, slope: mpq, heading: str, wanted: list[int],
             "statistics": search.last.statistics if search.last else {}, **_quorum(search)}
     bound = {"steps": search.max_depth, "cap_steps": cap, "complete": search.complete,
              "note": "every feasible path was followed until its status left RUN; the cap "
-                     "is the documented crossing bound in steps"}
+                     "is the documented crossing bound in steps"
+                     + ("; a jump over a repeated pattern is one step of depth, and the "
+                        "depth cap 3/2 of it (solver.smt.paths)" if accelerate else "")}
     if search.found is None:
         if not search.complete:
             return ProofResult(Verdict.UNKNOWN, search.reason, None, text, info,
