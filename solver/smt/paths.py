@@ -144,7 +144,7 @@ class _Step:
     def jump(self) -> bool:
         return self.formula is None
 
-    def resolve(self, source: z3.ModelRef | Record) -> Resolved:
+    def resolve(self, source: Any) -> Resolved:
         """This step with the record of ``source`` (a model, or a record to replay)."""
         assert self.formula is not None
         assert self.nxt is not None

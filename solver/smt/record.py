@@ -70,9 +70,10 @@ class Resolved:
 class _Values:
     """Where a record's values come from: a model (read) or a record (replayed)."""
 
-    def __init__(self, source: z3.ModelRef | Record) -> None:
-        self.model = source if isinstance(source, z3.ModelRef) else None
-        self.given = None if self.model is not None else tuple(source)  # type: ignore[arg-type]
+    def __init__(self, source: Any) -> None:
+        """``source``: a record (a tuple) or a model (Z3's, or any with Z3's ``eval``)."""
+        self.given = source if isinstance(source, tuple) else None
+        self.model = None if self.given is not None else source
         self.values: list[Any] = []
         self.literals: list[z3.BoolRef] = []
 
@@ -111,7 +112,7 @@ class _Values:
         return self.model.eval(e, model_completion=True)
 
 
-def resolve(formula: z3.BoolRef, nxt: State, source: z3.ModelRef | Record, *,
+def resolve(formula: z3.BoolRef, nxt: State, source: Any, *,
             moving: z3.BoolRef | None = None,
             folds: Sequence[z3.ArithRef] | None = None) -> Resolved:
     """``formula`` (a step to ``nxt``) with every branch fixed by ``source``: a model of
