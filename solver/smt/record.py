@@ -5,8 +5,9 @@ current state.  Its *record* fixes every branch:
 
 * a corridor step: whether it moves (``dist > 0``) and, if it does, its fold count
   ``last`` (with ``m`` and ``p``, ``last = 2m + p``, so no integer is left to search for);
-* then every ``If`` met, from the root down (the ``If``s inside a condition first): each
-  comparison in its condition, by sign.  An equality ``a == b`` is recorded as ``a < b``,
+* then every ``If`` met, from the root down (the ``If``s inside a condition first): the
+  comparisons its condition needs, left to right (an ``And`` stops at a false part, an
+  ``Or`` at a true one), each by sign.  An equality ``a == b`` is recorded as ``a < b``,
   ``a == b`` or ``a > b``, an inequality as itself or its negation, so that every literal
   of a record is a half-space or a hyperplane of the state.
 
@@ -162,11 +163,24 @@ class _Resolver:
         return out
 
     def _value(self, cond: z3.ExprRef) -> bool:
-        pairs = [(atom, z3.BoolVal(self._atom(atom))) for atom in _atoms(cond)]
-        v = z3.simplify(z3.substitute(cond, *pairs) if pairs else cond)
-        if not (z3.is_true(v) or z3.is_false(v)):
-            raise EngineInvariant(f"a condition left open by its comparisons: {cond}")
-        return z3.is_true(v)
+        """The condition's truth, reading only the comparisons it needs, left to right
+        (``And`` stops at a false part, ``Or`` at a true one)."""
+        if z3.is_true(cond) or z3.is_false(cond):
+            return z3.is_true(cond)
+        if z3.is_not(cond):
+            return not self._value(cond.arg(0))
+        if z3.is_and(cond):
+            return all(self._value(k) for k in cond.children())
+        if z3.is_or(cond):
+            return any(self._value(k) for k in cond.children())
+        if z3.is_implies(cond):
+            return not self._value(cond.arg(0)) or self._value(cond.arg(1))
+        if z3.is_eq(cond) and z3.is_bool(cond.arg(0)):
+            return self._value(cond.arg(0)) == self._value(cond.arg(1))
+        if (z3.is_eq(cond) and z3.is_arith(cond.arg(0))) or any(
+                z3.is_app_of(cond, op) for op in _COMPARISONS):
+            return self._atom(cond)  # type: ignore[arg-type]
+        raise EngineInvariant(f"a condition of an unexpected shape: {cond}")
 
     def _atom(self, atom: z3.BoolRef) -> bool:
         key = atom.get_id()
@@ -179,24 +193,6 @@ class _Resolver:
 
 
 _COMPARISONS = (z3.Z3_OP_LE, z3.Z3_OP_LT, z3.Z3_OP_GE, z3.Z3_OP_GT)
-
-
-def _atoms(cond: z3.ExprRef) -> list[z3.BoolRef]:
-    """The arithmetic comparisons in a Boolean condition, in order, each once."""
-    out: list[z3.BoolRef] = []
-    seen: set[int] = set()
-    todo = [cond]
-    while todo:
-        e = todo.pop(0)
-        if e.get_id() in seen:
-            continue
-        seen.add(e.get_id())
-        arith_eq = z3.is_eq(e) and z3.is_arith(e.arg(0))
-        if arith_eq or any(z3.is_app_of(e, op) for op in _COMPARISONS):
-            out.append(e)  # type: ignore[arg-type]
-        elif z3.is_app(e):
-            todo = list(e.children()) + todo
-    return out
 
 
 def _conjuncts(e: z3.ExprRef) -> list[z3.BoolRef]:
