@@ -25,7 +25,7 @@ asserted).  The accelerated search changes two things, with the argument of
 
 * *Resolved steps.*  The ALL-SAT at each step enumerates, besides the next location and
   status, the step's *record* (:mod:`solver.smt.record`: whether a corridor step moves,
-  its fold count, and the sign of every comparison its ``If``s meet).  Each record is
+  its fold count, and the sign of each comparison its ``If``s need).  Each record is
   one class of the path condition (the records of a formula's decision tree partition
   its states), and on it the step formula is equivalent to its *resolved* form: linear
   constraints on the state and the next state as an affine image.  A path asserts the
