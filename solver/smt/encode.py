@@ -160,10 +160,18 @@ class Encoding:
             go = self._back(nxt, i, w_arr, ta_after, b_after)
         return stop, go
 
+    def _dist(self, cur: State, i: int, sg: int) -> z3.ArithRef:
+        """How far a corridor step from ``cur`` travels along segment ``i``."""
+        return self._c(i) - cur.u if sg > 0 else cur.u
+
+    def moving(self, cur: State, i: int, sg: int) -> z3.BoolRef:
+        """A corridor step from ``cur`` moves (its condition in :meth:`_corridor`)."""
+        return self._dist(cur, i, sg) > 0
+
     def _corridor(self, cur: State, nxt: State, i: int, sg: int, ta: int, last: Any, m: Any,
                   p: Any) -> z3.BoolRef:
         c = self._c(i)
-        dist = c - cur.u if sg > 0 else cur.u
+        dist = self._dist(cur, i, sg)
         z = cur.w + dist * self.rinv[i % 2] if ta > 0 else cur.w - dist * self.rinv[i % 2]
         lr = z3.ToReal(last)
         bracket = z3.And(lr < z, z <= lr + 1) if ta > 0 else z3.And(lr <= z, z < lr + 1)
