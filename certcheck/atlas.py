@@ -41,6 +41,7 @@ Format ``/2`` differs from ``/1`` only in that an element's steps may be compres
 from __future__ import annotations
 
 from fractions import Fraction
+from math import lcm
 from typing import Any
 
 from certcheck.numbers import Num, parse_number, parse_rational
@@ -137,6 +138,7 @@ class Hull:
     def __init__(self, pts: list[Point]) -> None:
         self.pts = pts
         self.point = False
+        self.ints = _on_one_denominator(pts)
 
     def y0(self) -> Aff:
         return Aff(Laurent({}), Laurent({0: Fraction(1)}))
@@ -155,7 +157,8 @@ class Hull:
 
     def sign(self, f: Aff, want: str, what: str) -> None:
         a, b, c = self.linear(f, what)
-        vals = [a + b * y + c * u for y, u in self.pts]
+        vals = _values(a, b, c, self.ints) if self.ints is not None and all(
+            type(x) is Fraction for x in (a, b, c)) else [a + b * y + c * u for y, u in self.pts]
         if want == "=":
             ok = all(v == 0 for v in vals)
         elif want == ">=":
@@ -164,6 +167,32 @@ class Hull:
             ok = all(v >= 0 for v in vals) and any(v > 0 for v in vals)
         if not ok:
             raise Reject(f"{what}: need {want} 0")
+
+
+def _on_one_denominator(pts: list[Point]) -> tuple[int, list[tuple[int, int]]] | None:
+    """Rational points as ``(D, [(Y, U), ...])`` with ``(y0, u) = (Y/D, U/D)``, ``D > 0``;
+    None when a coordinate is not a Fraction (a vertex on an algebraic range end)."""
+    if not all(type(x) is Fraction for p in pts for x in p):
+        return None
+    d = 1
+    for p in pts:
+        for x in p:
+            d = lcm(d, x.denominator)
+    return d, [(y.numerator * (d // y.denominator), u.numerator * (d // u.denominator))
+               for y, u in pts]
+
+
+def _values(a: Fraction, b: Fraction, c: Fraction,
+            ints: tuple[int, list[tuple[int, int]]]) -> list[int]:
+    """``a + b*y0 + c*u`` at each point, times one positive integer: the same signs.
+
+    With ``(y0, u) = (Y/D, U/D)`` and ``m`` the lcm of the denominators of ``a, b, c``,
+    ``m*D*(a + b*y0 + c*u) = (m*a)*D + (m*b)*Y + (m*c)*U``, all integers."""
+    d, pts = ints
+    m = lcm(a.denominator, b.denominator, c.denominator)
+    ka = a.numerator * (m // a.denominator) * d
+    kb, kc = b.numerator * (m // b.denominator), c.numerator * (m // c.denominator)
+    return [ka + kb * y + kc * u for y, u in pts]
 
 
 def _const_of(x: Any) -> Any:
@@ -228,9 +257,29 @@ def _tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any) -> None:
                 raise Reject(f"polygons {i} and {j} overlap")
 
 
+def _line(p: Point, q: Point) -> tuple[Any, Any, Any]:
+    """The line through ``p != q`` as ``(A, B, C)``, ``A*y0 + B*u + C = 0``, scaled so that
+    its first non-zero coefficient of ``(A, B)`` is 1: equal lines, equal triples."""
+    a, b = q[1] - p[1], p[0] - q[0]
+    c = -(a * p[0] + b * p[1])
+    return (Fraction(1), b / a, c / a) if a != 0 else (Fraction(0), Fraction(1), c / b)
+
+
 def _skeleton(cells: list[list[Point]], pieces: list[tuple[Point, Point]],
               points: set[Point]) -> None:
-    """Module docstring, 2: every cell side in ``0 < y0 < 1`` is pieces and points."""
+    """Module docstring, 2: every cell side in ``0 < y0 < 1`` is pieces and points.
+
+    The pieces on a side's line are looked up by the line (:func:`_line`): a piece with
+    two distinct ends lies on the line of ``p, q`` exactly when its own line is that line;
+    a piece whose ends coincide lies on every line through its point, so those are tested
+    against every side, by the cross products, as before."""
+    by_line: dict[tuple[Any, Any, Any], list[tuple[Point, Point]]] = {}
+    dots = []
+    for a, b in pieces:
+        if a == b:
+            dots.append((a, b))
+        else:
+            by_line.setdefault(_line(a, b), []).append((a, b))
     for j, poly in enumerate(cells):
         n = len(poly)
         for i in range(n):
@@ -243,11 +292,11 @@ def _skeleton(cells: list[list[Point]], pieces: list[tuple[Point, Point]],
                 return (v[k] - p[k]) / (q[k] - p[k])
 
             on = []
-            for a, b in pieces:
-                if _cross(p, q, a) == 0 and _cross(p, q, b) == 0:
-                    ta, tb = sorted((t_of(a), t_of(b)))
-                    if ta < 1 and tb > 0:
-                        on.append((ta, tb))
+            for a, b in by_line.get(_line(p, q), []) + [
+                    d for d in dots if _cross(p, q, d[0]) == 0]:
+                ta, tb = sorted((t_of(a), t_of(b)))
+                if ta < 1 and tb > 0:
+                    on.append((ta, tb))
             on.sort()
             at = Fraction(0)
             for ta, tb in on:
