@@ -1,5 +1,6 @@
 """Test configuration: deterministic hypothesis profiles (``ci`` when CI is set, else ``dev``),
-and the guard of ``make test-fast`` against tests that start processes unmarked."""
+the guard of ``make test-fast`` against tests that start processes unmarked, and how
+pytest-xdist shares the modules out (the claims catalogue's modules together, first)."""
 
 from __future__ import annotations
 
@@ -60,3 +61,37 @@ def pytest_collection_modifyitems(items):
         if (type(item).__name__ == "SchemathesisFunction" and node_id is not None
                 and node_id.params is None and item.name.startswith(f"{item.originalname}[")):
             item._id = node_id.with_params(item.name[len(item.originalname) + 1:-1])
+
+
+# The modules that run the claims catalogue (:func:`proofs_check.catalogue.run_claim`, whose
+# checks keep their results in per-process caches): one pytest-xdist scope, so that the
+# catalogue is computed once, on one worker, and not once per module on either worker.
+CATALOGUE_MODULES = "tests/integration/test_claims_"
+CATALOGUE_SCOPE = "the claims catalogue"
+# What costs most starts first (longest first), so that no worker is left with a tail:
+# the catalogue, then the costliest modules (ordering only; every module still runs).
+FIRST = (CATALOGUE_SCOPE, "tests/property/test_certificates.py",
+         "tests/property/test_network_prove.py")
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_make_scheduler(config, log):
+    """Under ``--dist loadscope``: a module is a scope, as there, except that the catalogue's
+    modules are one scope; the scopes of ``FIRST`` are handed out before the others."""
+    if config.getvalue("dist") != "loadscope":
+        return None
+    from xdist.scheduler import LoadScopeScheduling
+
+    class CatalogueTogether(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            if nodeid.startswith(CATALOGUE_MODULES):
+                return CATALOGUE_SCOPE
+            return super()._split_scope(nodeid)
+
+        def _assign_work_unit(self, node) -> None:
+            for scope in reversed(FIRST):
+                if scope in self.workqueue:
+                    self.workqueue.move_to_end(scope, last=False)
+            super()._assign_work_unit(node)
+
+    return CatalogueTogether(config, log)
