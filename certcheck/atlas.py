@@ -58,7 +58,10 @@ Point = tuple[Any, Any]   # Fraction, or Num (a + b*sqrt(d)) beside an algebraic
 
 
 class Laurent:
-    """A Laurent polynomial in the slope ``s``: ``{exponent: coefficient}``."""
+    """A Laurent polynomial in the slope ``s``: ``{exponent: coefficient}``.
+
+    No coefficient is zero (``__init__`` drops them), so ``{}`` is 0; the operations keep
+    that without filtering again, and never change a polynomial once built."""
 
     __slots__ = ("t",)
 
@@ -66,20 +69,37 @@ class Laurent:
         self.t = {e: c for e, c in t.items() if c}
 
     @staticmethod
+    def _kept(t: dict[int, Fraction]) -> Laurent:
+        """``t`` itself, which has no zero coefficient."""
+        out = Laurent.__new__(Laurent)
+        out.t = t
+        return out
+
+    @staticmethod
     def of(x: Any) -> Laurent:
         return x if isinstance(x, Laurent) else Laurent({0: Fraction(x)})
 
     def __add__(self, o: Any) -> Laurent:
         o = Laurent.of(o)
+        if not o.t:
+            return self
+        if not self.t:
+            return o
         t = dict(self.t)
         for e, c in o.t.items():
-            t[e] = t.get(e, Fraction(0)) + c
-        return Laurent(t)
+            v = t.get(e)
+            if v is None:
+                t[e] = c
+            elif v + c:
+                t[e] = v + c
+            else:
+                del t[e]
+        return Laurent._kept(t)
 
     __radd__ = __add__
 
     def __neg__(self) -> Laurent:
-        return Laurent({e: -c for e, c in self.t.items()})
+        return Laurent._kept({e: -c for e, c in self.t.items()})
 
     def __sub__(self, o: Any) -> Laurent:
         return self + (-Laurent.of(o))
@@ -89,6 +109,12 @@ class Laurent:
 
     def __mul__(self, o: Any) -> Laurent:
         o = Laurent.of(o)
+        if len(o.t) == 1 or len(self.t) == 1:   # a product of non-zero terms is non-zero
+            one, other = (o, self) if len(o.t) == 1 else (self, o)
+            [(e, c)] = one.t.items()
+            if e == 0 and c == 1:
+                return other
+            return Laurent._kept({e1 + e: c1 * c for e1, c1 in other.t.items()})
         t: dict[int, Fraction] = {}
         for e1, c1 in self.t.items():
             for e2, c2 in o.t.items():
