@@ -262,6 +262,23 @@ def _separated(p: list[Point], q: list[Point]) -> bool:
     return False
 
 
+def _separated_on_integers(p: tuple[int, list[tuple[int, int]]],
+                           q: tuple[int, list[tuple[int, int]]]) -> bool:
+    """:func:`_separated` for polygons on one denominator each (:func:`_on_one_denominator`).
+
+    For a side ``o, d`` of a polygon on ``Da`` and a vertex ``v`` of one on ``Db``,
+    ``Da*Da*Db * _cross(o, d, v) = Dx*(vY*Da - oY*Db) - Dy*(vX*Da - oX*Db)`` with
+    ``(Dx, Dy) = (dX - oX, dY - oY)``: the same sign, on integers."""
+    for (da, a), (db, b) in ((p, q), (q, p)):
+        n = len(a)
+        for i in range(n):
+            (ox, oy), (dx, dy) = a[i], a[(i + 1) % n]
+            dx, dy, ox, oy = dx - ox, dy - oy, ox * db, oy * db
+            if all(dx * (vy * da - oy) - dy * (vx * da - ox) <= 0 for vx, vy in b):
+                return True
+    return False
+
+
 def _tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any) -> None:
     for j, poly in enumerate(polys):
         _convex(poly, f"polygon {j}")
@@ -272,6 +289,7 @@ def _tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any) -> None:
         raise Reject(f"the areas add up to {total}, not {u_hi - u_lo}")
     boxes = [(min(y for y, _ in p), min(u for _, u in p), max(y for y, _ in p),
               max(u for _, u in p)) for p in polys]
+    ints = [_on_one_denominator(p) for p in polys]
     order = sorted(range(len(polys)), key=lambda j: boxes[j][0])
     for x, i in enumerate(order):   # sweep over y0: only overlapping boxes are tested
         for j in order[x + 1:]:
@@ -279,7 +297,10 @@ def _tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any) -> None:
                 break
             if boxes[j][1] >= boxes[i][3] or boxes[i][1] >= boxes[j][3]:
                 continue
-            if not _separated(polys[i], polys[j]):
+            pi, pj = ints[i], ints[j]
+            apart = (_separated_on_integers(pi, pj) if pi is not None and pj is not None
+                     else _separated(polys[i], polys[j]))
+            if not apart:
                 raise Reject(f"polygons {i} and {j} overlap")
 
 
