@@ -22,7 +22,8 @@ browser:
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; }
 
 # two pytest-xdist workers share the modules out (a module stays on one worker, so its
-# module fixtures and servers are built once); each worker collects every module
+# module fixtures and servers are built once; the modules that run the claims catalogue
+# are one scope, handed out first: tests/conftest.py); each worker collects every module
 test: $(VENV_OK) browser
 	$(PY) -m pytest -n 2 --dist loadscope
 
@@ -31,7 +32,8 @@ test: $(VENV_OK) browser
 # property tests draw a tenth of their examples (tests/budget.py); the schemathesis module
 # is left out whole, because collecting it (the schema's strategies) alone takes minutes;
 # two pytest-xdist workers share the modules out (a module stays on one worker, so its
-# module fixtures are built once)
+# module fixtures are built once; the claims catalogue's modules are one scope, handed
+# out first, so the catalogue is computed once: tests/conftest.py)
 test-fast: $(VENV_OK)
 	PIPECHAIN_TEST_FAST=1 $(PY) -m pytest -m "not processes and not slow" -n 2 --dist loadscope \
 	  --ignore=tests/integration/test_service_schemathesis.py

@@ -53,7 +53,32 @@ def _replayed(net, name, heading, ev):
     return d
 
 
+@pytest.fixture
+def decomposed_once(monkeypatch):
+    """The prove's own partition and atlas computed once per case, not once per call.
+
+    Each case asks up to four proves of one network, opening, heading and slope (or
+    range); each would build the same decomposition again (deterministic: the same
+    arguments give the same partition or atlas).  The test's own decomposition
+    (:func:`_met`) is not shared with the prove's: it stays an independent computation."""
+    import solver.networks.prove as prove_module
+
+    def once(build):
+        kept: dict = {}
+
+        def built(net, *args, **kw):
+            key = (id(net), args, tuple(sorted(kw.items())))
+            if key not in kept:
+                kept[key] = (net, build(net, *args, **kw))
+            return kept[key][1]
+        return built
+
+    monkeypatch.setattr(prove_module, "network_atlas", once(network_atlas))
+    monkeypatch.setattr(prove_module, "network_partition", once(network_partition))
+
+
 @pytest.mark.parametrize("batch", range(2))
+@pytest.mark.usefixtures("decomposed_once")
 def test_verdicts_follow_the_decomposition(batch):
     rng = random.Random(9300 + batch)
     seen = {"complete": 0}
