@@ -55,13 +55,14 @@ def test_cli_partition_answers_carry_accepted_certificates(run):
     assert rc == 0
     answers = [json.loads(line) for line in out]
     assert len(answers) == len(specs)
-    for a in answers:
-        assert a["certificate"]["format"] == "pipechain-cert/2"
-        assert certcheck.check(a).accepted, (a["spec"], certcheck.check(a))
+    assert all(a["certificate"]["format"] == "pipechain-cert/2" for a in answers)
+    # ``pipechain certify`` runs certcheck on each answer (checking them here first as well
+    # would only run the same checker twice)
     rc, lines = run("\n".join(out), "certify", "-")
     assert rc == 0
-    assert all(json.loads(x)["accepted"] for x in lines)
     assert len(lines) == len(specs)
+    for a, line in zip(answers, lines, strict=True):
+        assert json.loads(line)["accepted"], (a["spec"], line)
 
 
 def test_certify_exits_non_zero_on_a_corrupted_certificate(run, tmp_path):

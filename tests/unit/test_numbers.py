@@ -20,6 +20,7 @@ from solver.numbers.exact import is_positive, to_text
 from solver.numbers.polynomial import Polynomial
 from solver.numbers.quadratic import Quadratic
 from tests import old_exact
+from tests.budget import examples
 
 QUADRATIC = [sympy.sqrt(2), 1 + sympy.sqrt(2), sympy.tan(sympy.pi / 8), sympy.sqrt(3) / 2,
              (1 + sympy.sqrt(5)) / 2]
@@ -158,7 +159,7 @@ def _poly(cs):
 @pytest.mark.parametrize("expr", QUADRATIC, ids=str)
 def test_quadratic_agrees_with_generic(expr):
     rng = random.Random(str(expr))
-    items = list(_pairs(expr, rng, 2000))
+    items = list(_pairs(expr, rng, examples(2000)))
     for j, ((a, a_old), (b, b_old)) in enumerate(zip(items, items[1:] + items[:1])):
         assert isinstance(a, Quadratic)
         assert a.coeffs == a_old.coeffs
@@ -167,7 +168,7 @@ def test_quadratic_agrees_with_generic(expr):
         assert (a * b).coeffs == (a_old * b_old).coeffs
         assert (a - b).sign() == (a_old - b_old).sign()
         assert (a < b) == (a_old < b_old)
-        if j < 300:  # the old inverse and text go through sympy: slow
+        if j < examples(300):  # the old inverse and text go through sympy: slow
             if a_old.sign():
                 assert a.inverse().coeffs == a_old.inverse().coeffs
             assert to_text(a) == old_exact.to_text(a_old)
@@ -176,7 +177,7 @@ def test_quadratic_agrees_with_generic(expr):
 @pytest.mark.parametrize("expr", HIGHER, ids=str)
 def test_flint_fields_agree_with_generic(expr):
     rng = random.Random(str(expr))
-    items = list(_pairs(expr, rng, 1000))
+    items = list(_pairs(expr, rng, examples(1000)))
     for j, ((a, a_old), (b, b_old)) in enumerate(zip(items, items[1:] + items[:1])):
         assert isinstance(a, Polynomial)
         assert a.coeffs == a_old.coeffs
@@ -184,7 +185,7 @@ def test_flint_fields_agree_with_generic(expr):
         assert math.floor(a) == math.floor(a_old)
         assert (a * b).coeffs == (a_old * b_old).coeffs
         assert (a - b).sign() == (a_old - b_old).sign()
-        if j < 150 and a_old.sign():  # the old inverse goes through sympy: slow
+        if j < examples(150) and a_old.sign():  # the old inverse goes through sympy: slow
             assert a.inverse().coeffs == a_old.inverse().coeffs
             assert a * a.inverse() == 1
 
