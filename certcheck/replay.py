@@ -115,7 +115,7 @@ class Domain:
         An affine form is > 0 on the open interval iff it is >= 0 at both ends and not
         0 at both; it is >= 0 there iff it is >= 0 at both ends (closed ends suffice).
         """
-        a, b = sign(f.at(self.lo)), sign(f.at(self.hi))
+        a, b = _sign_at(f, self.lo), _sign_at(f, self.hi)
         if want == "=":
             ok = a == 0 and b == 0
         elif want == ">=":
@@ -124,6 +124,20 @@ class Domain:
             ok = a >= 0 and b >= 0 and (a > 0 or b > 0)
         if not ok:
             raise Reject(f"{what}: need {want} 0")
+
+
+def _sign_at(f: Aff, t: Number) -> int:
+    """The sign of ``f`` at ``y0 = t``; for rationals on integers: with ``m = a/b``,
+    ``n = c/d``, ``t = p/q`` (``b, d, q > 0``), ``b*d*q*(m + n*t) = a*d*q + c*p*b``."""
+    m, n = f.m, f.n
+    if type(m) in _RATIONAL and type(n) in _RATIONAL and isinstance(t, _RATIONAL):
+        v = (m.numerator * n.denominator * t.denominator
+             + n.numerator * t.numerator * m.denominator)
+        return (v > 0) - (v < 0)
+    return sign(f.at(t))
+
+
+_RATIONAL = (int, Fraction)
 
 
 def _add(p: tuple[Any, Any], q: tuple[Any, Any], k: Any = 1) -> tuple[Any, Any]:

@@ -215,3 +215,18 @@ def test_laurent_arithmetic_is_the_polynomials():
         assert (lx * k).t == (k * lx).t == clean({e: c * k for e, c in x.items()})
         assert (lx + k).t == clean({**x, 0: x.get(0, 0) + k})
         assert (-lx).t == clean({e: -c for e, c in x.items()})
+
+
+def test_the_sign_of_a_form_at_a_rational_height_is_the_fraction_sign():
+    """certcheck.replay's integer sign of ``m + n*t`` (partition pieces' ends)."""
+    import random
+
+    from certcheck.replay import Aff, _sign_at
+    from tests.budget import examples
+
+    rng = random.Random(9)
+    for _ in range(examples(5000)):
+        m, n = (rng.choice([0, rng.randint(-5, 5), _q(rng)]) for _ in range(2))
+        t = _q(rng)
+        v = Fraction(m) + Fraction(n) * t
+        assert _sign_at(Aff(m, n), t) == (v > 0) - (v < 0)
