@@ -425,13 +425,13 @@ def outcomes(text: str) -> list[object]:
     return results
 
 
-@settings(max_examples=300, deadline=1000)
+@settings(max_examples=examples(300), deadline=1000)
 @given(st.text(max_size=300))
 def test_random_text_raises_only_invalid_number(text: str) -> None:
     outcomes(text)
 
 
-@settings(max_examples=500, deadline=1000)
+@settings(max_examples=examples(500), deadline=1000)
 @given(st.text(alphabet="0123456789.+-*/() ,eEjpisqrtancobx_", max_size=40))
 def test_random_characters_raise_only_invalid_number(text: str) -> None:
     outcomes(text)
@@ -454,7 +454,7 @@ def calls(inner: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
     )
 
 
-@settings(max_examples=300, deadline=2000)
+@settings(max_examples=examples(300), deadline=2000)
 @given(st.recursive(ATOMS, calls, max_leaves=8))
 def test_random_expressions_give_real_values_or_invalid_number(text: str) -> None:
     rational, algebraic, angle = outcomes(text)
