@@ -69,9 +69,10 @@ def pytest_collection_modifyitems(items):
 CATALOGUE_MODULES = "tests/integration/test_claims_"
 CATALOGUE_SCOPE = "the claims catalogue"
 # What costs most starts first (longest first), so that no worker is left with a tail:
-# the catalogue, then the costliest modules (ordering only; every module still runs).
-FIRST = (CATALOGUE_SCOPE, "tests/property/test_certificates.py",
-         "tests/property/test_network_prove.py")
+# the catalogue, then the costliest modules (ordering only; every module still runs; the
+# schemathesis module, minutes under ``make test``, is not collected by ``make test-fast``).
+FIRST = (CATALOGUE_SCOPE, "tests/integration/test_service_schemathesis.py",
+         "tests/property/test_certificates.py", "tests/property/test_network_prove.py")
 
 
 @pytest.hookimpl(optionalhook=True)
