@@ -41,6 +41,7 @@ Format ``/2`` differs from ``/1`` only in that an element's steps may be compres
 from __future__ import annotations
 
 from fractions import Fraction
+from math import lcm
 from typing import Any
 
 from certcheck.numbers import Num, parse_number, parse_rational
@@ -57,7 +58,10 @@ Point = tuple[Any, Any]   # Fraction, or Num (a + b*sqrt(d)) beside an algebraic
 
 
 class Laurent:
-    """A Laurent polynomial in the slope ``s``: ``{exponent: coefficient}``."""
+    """A Laurent polynomial in the slope ``s``: ``{exponent: coefficient}``.
+
+    No coefficient is zero (``__init__`` drops them), so ``{}`` is 0; the operations keep
+    that without filtering again, and never change a polynomial once built."""
 
     __slots__ = ("t",)
 
@@ -65,20 +69,37 @@ class Laurent:
         self.t = {e: c for e, c in t.items() if c}
 
     @staticmethod
+    def _kept(t: dict[int, Fraction]) -> Laurent:
+        """``t`` itself, which has no zero coefficient."""
+        out = Laurent.__new__(Laurent)
+        out.t = t
+        return out
+
+    @staticmethod
     def of(x: Any) -> Laurent:
         return x if isinstance(x, Laurent) else Laurent({0: Fraction(x)})
 
     def __add__(self, o: Any) -> Laurent:
         o = Laurent.of(o)
+        if not o.t:
+            return self
+        if not self.t:
+            return o
         t = dict(self.t)
         for e, c in o.t.items():
-            t[e] = t.get(e, Fraction(0)) + c
-        return Laurent(t)
+            v = t.get(e)
+            if v is None:
+                t[e] = c
+            elif v + c:
+                t[e] = v + c
+            else:
+                del t[e]
+        return Laurent._kept(t)
 
     __radd__ = __add__
 
     def __neg__(self) -> Laurent:
-        return Laurent({e: -c for e, c in self.t.items()})
+        return Laurent._kept({e: -c for e, c in self.t.items()})
 
     def __sub__(self, o: Any) -> Laurent:
         return self + (-Laurent.of(o))
@@ -88,6 +109,12 @@ class Laurent:
 
     def __mul__(self, o: Any) -> Laurent:
         o = Laurent.of(o)
+        if len(o.t) == 1 or len(self.t) == 1:   # a product of non-zero terms is non-zero
+            one, other = (o, self) if len(o.t) == 1 else (self, o)
+            [(e, c)] = one.t.items()
+            if e == 0 and c == 1:
+                return other
+            return Laurent._kept({e1 + e: c1 * c for e1, c1 in other.t.items()})
         t: dict[int, Fraction] = {}
         for e1, c1 in self.t.items():
             for e2, c2 in o.t.items():
@@ -137,6 +164,7 @@ class Hull:
     def __init__(self, pts: list[Point]) -> None:
         self.pts = pts
         self.point = False
+        self.ints = _on_one_denominator(pts)
 
     def y0(self) -> Aff:
         return Aff(Laurent({}), Laurent({0: Fraction(1)}))
@@ -155,7 +183,8 @@ class Hull:
 
     def sign(self, f: Aff, want: str, what: str) -> None:
         a, b, c = self.linear(f, what)
-        vals = [a + b * y + c * u for y, u in self.pts]
+        vals = _values(a, b, c, self.ints) if self.ints is not None and all(
+            type(x) is Fraction for x in (a, b, c)) else [a + b * y + c * u for y, u in self.pts]
         if want == "=":
             ok = all(v == 0 for v in vals)
         elif want == ">=":
@@ -164,6 +193,32 @@ class Hull:
             ok = all(v >= 0 for v in vals) and any(v > 0 for v in vals)
         if not ok:
             raise Reject(f"{what}: need {want} 0")
+
+
+def _on_one_denominator(pts: list[Point]) -> tuple[int, list[tuple[int, int]]] | None:
+    """Rational points as ``(D, [(Y, U), ...])`` with ``(y0, u) = (Y/D, U/D)``, ``D > 0``;
+    None when a coordinate is not a Fraction (a vertex on an algebraic range end)."""
+    if not all(type(x) is Fraction for p in pts for x in p):
+        return None
+    d = 1
+    for p in pts:
+        for x in p:
+            d = lcm(d, x.denominator)
+    return d, [(y.numerator * (d // y.denominator), u.numerator * (d // u.denominator))
+               for y, u in pts]
+
+
+def _values(a: Fraction, b: Fraction, c: Fraction,
+            ints: tuple[int, list[tuple[int, int]]]) -> list[int]:
+    """``a + b*y0 + c*u`` at each point, times one positive integer: the same signs.
+
+    With ``(y0, u) = (Y/D, U/D)`` and ``m`` the lcm of the denominators of ``a, b, c``,
+    ``m*D*(a + b*y0 + c*u) = (m*a)*D + (m*b)*Y + (m*c)*U``, all integers."""
+    d, pts = ints
+    m = lcm(a.denominator, b.denominator, c.denominator)
+    ka = a.numerator * (m // a.denominator) * d
+    kb, kc = b.numerator * (m // b.denominator), c.numerator * (m // c.denominator)
+    return [ka + kb * y + kc * u for y, u in pts]
 
 
 def _const_of(x: Any) -> Any:
@@ -207,6 +262,23 @@ def _separated(p: list[Point], q: list[Point]) -> bool:
     return False
 
 
+def _separated_on_integers(p: tuple[int, list[tuple[int, int]]],
+                           q: tuple[int, list[tuple[int, int]]]) -> bool:
+    """:func:`_separated` for polygons on one denominator each (:func:`_on_one_denominator`).
+
+    For a side ``o, d`` of a polygon on ``Da`` and a vertex ``v`` of one on ``Db``,
+    ``Da*Da*Db * _cross(o, d, v) = Dx*(vY*Da - oY*Db) - Dy*(vX*Da - oX*Db)`` with
+    ``(Dx, Dy) = (dX - oX, dY - oY)``: the same sign, on integers."""
+    for (da, a), (db, b) in ((p, q), (q, p)):
+        n = len(a)
+        for i in range(n):
+            (ox, oy), (dx, dy) = a[i], a[(i + 1) % n]
+            dx, dy, ox, oy = dx - ox, dy - oy, ox * db, oy * db
+            if all(dx * (vy * da - oy) - dy * (vx * da - ox) <= 0 for vx, vy in b):
+                return True
+    return False
+
+
 def tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any, width: Any = 1) -> None:
     """Module docstring, 1, on ``[0, width] x [u_lo, u_hi]`` (a network atlas's first
     coordinate is the offset on an opening of size ``width``)."""
@@ -219,6 +291,7 @@ def tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any, width: Any = 1) -> No
         raise Reject(f"the areas add up to {total}, not {width * (u_hi - u_lo)}")
     boxes = [(min(y for y, _ in p), min(u for _, u in p), max(y for y, _ in p),
               max(u for _, u in p)) for p in polys]
+    ints = [_on_one_denominator(p) for p in polys]
     order = sorted(range(len(polys)), key=lambda j: boxes[j][0])
     for x, i in enumerate(order):   # sweep over y0: only overlapping boxes are tested
         for j in order[x + 1:]:
@@ -226,13 +299,36 @@ def tiling(polys: list[list[Point]], u_lo: Any, u_hi: Any, width: Any = 1) -> No
                 break
             if boxes[j][1] >= boxes[i][3] or boxes[i][1] >= boxes[j][3]:
                 continue
-            if not _separated(polys[i], polys[j]):
+            pi, pj = ints[i], ints[j]
+            apart = (_separated_on_integers(pi, pj) if pi is not None and pj is not None
+                     else _separated(polys[i], polys[j]))
+            if not apart:
                 raise Reject(f"polygons {i} and {j} overlap")
+
+
+def _line(p: Point, q: Point) -> tuple[Any, Any, Any]:
+    """The line through ``p != q`` as ``(A, B, C)``, ``A*y0 + B*u + C = 0``, scaled so that
+    its first non-zero coefficient of ``(A, B)`` is 1: equal lines, equal triples."""
+    a, b = q[1] - p[1], p[0] - q[0]
+    c = -(a * p[0] + b * p[1])
+    return (Fraction(1), b / a, c / a) if a != 0 else (Fraction(0), Fraction(1), c / b)
 
 
 def skeleton(cells: list[list[Point]], pieces: list[tuple[Point, Point]],
              points: set[Point], width: Any = 1) -> None:
-    """Module docstring, 2: every cell side in ``0 < y0 < width`` is pieces and points."""
+    """Module docstring, 2: every cell side in ``0 < y0 < width`` is pieces and points.
+
+    The pieces on a side's line are looked up by the line (:func:`_line`): a piece with
+    two distinct ends lies on the line of ``p, q`` exactly when its own line is that line;
+    a piece whose ends coincide lies on every line through its point, so those are tested
+    against every side, by the cross products, as before."""
+    by_line: dict[tuple[Any, Any, Any], list[tuple[Point, Point]]] = {}
+    dots = []
+    for a, b in pieces:
+        if a == b:
+            dots.append((a, b))
+        else:
+            by_line.setdefault(_line(a, b), []).append((a, b))
     for j, poly in enumerate(cells):
         n = len(poly)
         for i in range(n):
@@ -245,11 +341,11 @@ def skeleton(cells: list[list[Point]], pieces: list[tuple[Point, Point]],
                 return (v[k] - p[k]) / (q[k] - p[k])
 
             on = []
-            for a, b in pieces:
-                if _cross(p, q, a) == 0 and _cross(p, q, b) == 0:
-                    ta, tb = sorted((t_of(a), t_of(b)))
-                    if ta < 1 and tb > 0:
-                        on.append((ta, tb))
+            for a, b in by_line.get(_line(p, q), []) + [
+                    d for d in dots if _cross(p, q, d[0]) == 0]:
+                ta, tb = sorted((t_of(a), t_of(b)))
+                if ta < 1 and tb > 0:
+                    on.append((ta, tb))
             on.sort()
             at = Fraction(0)
             for ta, tb in on:
