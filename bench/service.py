@@ -159,7 +159,8 @@ def start_server(port: int, data_dir: str, *, app: str = "service.app:app", http
         "granian": ["granian", "--interface", "asgi", "--host", HOST, "--port", str(port),
                     "--workers", str(processes), "--loop", loop, "--log-level", "warning",
                     app]}
-    proc = subprocess.Popen([sys.executable, "-m", *commands[server]], cwd=ROOT, env=env)
+    proc = subprocess.Popen([sys.executable, "-m", *commands[server]], cwd=ROOT, env=env,
+                            preexec_fn=_dies_with_the_bench)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
         try:
@@ -170,6 +171,16 @@ def start_server(port: int, data_dir: str, *, app: str = "service.app:app", http
             time.sleep(0.2)
     proc.kill()
     raise RuntimeError("the server did not start within 60 s")
+
+
+def _dies_with_the_bench() -> None:
+    """Linux: SIGTERM the server when the benchmark dies, even where its ``finally`` does not
+    run (a ``timeout`` or a kill), so that no server outlives the run."""
+    import ctypes
+    import signal
+
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
 
 
 async def _read_response(reader: asyncio.StreamReader) -> int:

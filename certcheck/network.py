@@ -54,7 +54,7 @@ not exceed :data:`MAX_WORK`.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -264,8 +264,14 @@ class Region:
 
 def check_network(cert: dict[str, Any]) -> tuple[bool, str]:
     """``(accepted, reason)`` for the certificate (module docstring)."""
+    return answer(_check, cert)
+
+
+def answer(check: Callable[[dict[str, Any]], str], cert: dict[str, Any]) -> tuple[bool, str]:
+    """``(accepted, reason)``: ``check``'s reason, or why it rejected (or could not read)
+    the certificate; shared by the network checkers."""
     try:
-        return True, _check(cert)
+        return True, check(cert)
     except Unsupported as exc:
         return False, f"unsupported: {exc}"
     except Reject as exc:
@@ -275,15 +281,22 @@ def check_network(cert: dict[str, Any]) -> tuple[bool, str]:
         return False, f"rejected: malformed ({type(exc).__name__}: {exc})"
 
 
-def _check(cert: dict[str, Any]) -> str:
-    if cert.get("format") != NETWORK_FORMAT:
-        raise Reject(f"format must be {NETWORK_FORMAT!r}")
+def read_start(cert: dict[str, Any], fmt: str) -> tuple[Region, str, str]:
+    """The certificate's format checked, its region rebuilt, its opening and heading read;
+    shared by the network checkers."""
+    if cert.get("format") != fmt:
+        raise Reject(f"format must be {fmt!r}")
     region = Region(cert["network"])
     name, heading = cert["opening"], cert["heading"]
     if name not in region.openings:
         raise Reject(f"no opening named {name!r}")
     if heading not in ("up", "down"):
         raise Reject("heading must be up or down")
+    return region, name, heading
+
+
+def _check(cert: dict[str, Any]) -> str:
+    region, name, heading = read_start(cert, NETWORK_FORMAT)
     slope = rational(cert["slope"])
     if slope <= 0:
         raise Reject("the slope must be positive")

@@ -71,7 +71,14 @@ from math import gcd, lcm
 from typing import Any, NamedTuple
 
 from certcheck.atlas import skeleton, tiling
-from certcheck.network import OUTCOMES, Region, Unsupported, check_claim, rational
+from certcheck.network import (
+    OUTCOMES,
+    Unsupported,
+    answer,
+    check_claim,
+    rational,
+    read_start,
+)
 from certcheck.replay import Reject
 
 __all__ = ["MAX_WORK", "NETWORK_ATLAS_FORMAT", "check_network_atlas"]
@@ -289,15 +296,7 @@ def _meets(q: Wall, box: tuple[int, int, int, int]) -> bool:
 
 def check_network_atlas(cert: dict[str, Any]) -> tuple[bool, str]:
     """``(accepted, reason)`` for the certificate (module docstring)."""
-    try:
-        return True, _check(cert)
-    except Unsupported as exc:
-        return False, f"unsupported: {exc}"
-    except Reject as exc:
-        return False, f"rejected: {exc}"
-    except (KeyError, IndexError, TypeError, ValueError, ZeroDivisionError,
-            AttributeError) as exc:
-        return False, f"rejected: malformed ({type(exc).__name__}: {exc})"
+    return answer(_check, cert)
 
 
 def _point(v: object) -> Point:
@@ -307,14 +306,7 @@ def _point(v: object) -> Point:
 
 
 def _check(cert: dict[str, Any]) -> str:
-    if cert.get("format") != NETWORK_ATLAS_FORMAT:
-        raise Reject(f"format must be {NETWORK_ATLAS_FORMAT!r}")
-    region = Region(cert["network"])
-    name, heading = cert["opening"], cert["heading"]
-    if name not in region.openings:
-        raise Reject(f"no opening named {name!r}")
-    if heading not in ("up", "down"):
-        raise Reject("heading must be up or down")
+    region, name, heading = read_start(cert, NETWORK_ATLAS_FORMAT)
     a, b = (rational(x) for x in cert["slopes"])
     if not 0 < a < b:
         raise Reject("slopes must be 0 < A < B")
