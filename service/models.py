@@ -36,7 +36,7 @@ from pydantic_core import PydanticCustomError
 from solver.budgets import DEFAULT_LIMITS, MAX_BUDGETS, MAX_LIMITS
 from solver.jsonexact import json_integer
 from solver.numbers.parse import MAX_TEXT_LENGTH
-from solver.query import MAX_ATLAS_CELLS, MAX_PERIOD, MAX_STEPS
+from solver.query import MAX_ATLAS_CELLS, MAX_PERIOD, MAX_STEPS, is_plain_entrance
 
 __all__ = [
     "JOB_KINDS",
@@ -386,7 +386,6 @@ def _start_tag(value: Any) -> str:
     return "heading-only"
 
 
-_ENTRANCE_KEYS = frozenset({"y0", "slope", "heading"})
 _HEIGHT_CHECK: Callable[[object], object] = _HEIGHT[0].func  # type: ignore[assignment]
 _SLOPE_CHECK: Callable[[object], object] = _SLOPE[0].func  # type: ignore[assignment]
 
@@ -402,11 +401,7 @@ def entrance_slope_accepted(start: object) -> bool:
     given, is the string ``"up"`` or ``"down"`` (its ``Literal``).  Compared with the
     model on random starts in ``tests/unit/test_service_models.py``.
     """
-    if type(start) is not dict or not start.keys() <= _ENTRANCE_KEYS or \
-            "y0" not in start or "slope" not in start:
-        return False
-    heading = start.get("heading", "up")
-    if type(heading) is not str or heading not in ("up", "down"):
+    if not is_plain_entrance(start):
         return False
     try:
         _HEIGHT_CHECK(start["y0"])

@@ -87,7 +87,7 @@ from __future__ import annotations
 import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeGuard
 
 from gmpy2 import mpq
 
@@ -354,6 +354,17 @@ def _slope_literal(text: str) -> mpq | None:
 
 
 _ENTRANCE_KEYS = frozenset({"y0", "slope", "heading"})
+
+
+def is_plain_entrance(start: Any) -> TypeGuard[dict[str, Any]]:
+    """Whether ``start`` has the shape of an entrance start by slope: a ``dict`` with
+    ``y0`` and ``slope``, besides them at most ``heading``, which is ``"up"`` or ``"down"``
+    (the numbers themselves are not read here)."""
+    if type(start) is not dict or not start.keys() <= _ENTRANCE_KEYS or \
+            "y0" not in start or "slope" not in start:
+        return False
+    heading = start.get("heading", "up")
+    return type(heading) is str and heading in ("up", "down")
 _SPEC_KEYS = frozenset({"chain", "start"})
 
 
@@ -376,12 +387,9 @@ def plain_entrance_spec(obj: object) -> Spec | None:
     if type(obj) is not dict or obj.keys() != _SPEC_KEYS:
         return None
     start = obj["start"]
-    if type(start) is not dict or not start.keys() <= _ENTRANCE_KEYS or \
-            "y0" not in start or "slope" not in start:
+    if not is_plain_entrance(start):
         return None
     heading = start.get("heading", "up")
-    if type(heading) is not str or heading not in ("up", "down"):
-        return None
     chain_obj = obj["chain"]
     if type(chain_obj) is not dict or chain_obj.get("joints") is not None:
         return None  # parse_spec reads the joints first
