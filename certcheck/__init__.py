@@ -51,14 +51,16 @@ from certcheck.atlas import ATLAS_FORMATS, check_atlas
 from certcheck.network import NETWORK_FORMAT, check_network
 from certcheck.network_atlas import NETWORK_ATLAS_FORMAT, check_network_atlas
 from certcheck.numbers import Field, Num, parse_rational, sign
-from certcheck.replay import Chain, Domain, Reject, check_verdict, replay
+from certcheck.jumps import Jumps
+from certcheck.replay import Chain, Domain, Reject, Walk, check_verdict, replay
 from certcheck.steps import steps_of
 
 __all__ = ["FORMAT", "FORMATS", "Result", "check"]
 
-FORMAT = "pipechain-cert/2"
-FORMATS = ("pipechain-cert/1", FORMAT)
-"""The formats read: ``/2`` may compress steps, ``/1`` may not."""
+FORMAT = "pipechain-cert/3"
+FORMATS = ("pipechain-cert/1", "pipechain-cert/2", FORMAT)
+"""The formats read: ``/3`` may jump (:mod:`certcheck.jumps`), ``/2`` may compress steps,
+``/1`` may not."""
 OUTCOMES = ("exit", "returned", "corner")
 
 
@@ -106,6 +108,7 @@ def _check(answer: dict[str, Any]) -> str:
     if not isinstance(cert, dict) or cert.get("format") not in FORMATS:
         raise Reject(f"format must be one of {FORMATS!r}")
     compressed = cert["format"] != FORMATS[0]
+    jumps = Jumps() if cert["format"] == FORMAT else None
     chain = spec["chain"]
     if any(j != "square" for j in chain.get("joints") or []):
         # a certificate covers the square chain only: never accept one for circular joints
@@ -142,7 +145,8 @@ def _check(answer: dict[str, Any]) -> str:
             raise Unsupported(f"cover[{j}] has outcome {entry['outcome']!r}")
         try:
             got = replay(ch, slope, heading, dom,
-                         steps_of(entry["steps"], compressed=compressed))
+                         steps_of(entry["steps"], compressed=compressed)) if jumps is None \
+                else jumps.replay(Walk(ch, slope, heading, dom), entry["steps"])
         except Reject as exc:
             raise Reject(f"cover[{j}]: {exc}") from None
         if got != (entry["outcome"], entry["bounces"]):

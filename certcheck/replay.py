@@ -35,7 +35,7 @@ from typing import Any
 
 from certcheck.numbers import Num, Number, sign
 
-__all__ = ["Aff", "Chain", "Domain", "Reject", "check_verdict", "replay"]
+__all__ = ["Aff", "Chain", "Domain", "Reject", "State", "Walk", "check_verdict", "replay"]
 
 
 class Reject(Exception):
@@ -57,20 +57,25 @@ def check_verdict(claim: dict[str, Any], inside: list[bool]) -> None:
 
 
 class Aff:
-    """``m + n*y0`` with ``m, n`` in the slope's field."""
+    """``m + n*y0 + ts[0]*t0 + ts[1]*t1 + ...`` with ``m, n`` in the slope's field.
 
-    __slots__ = ("m", "n")
+    The ``t``'s are the repetition indices of the jumps being checked
+    (:mod:`certcheck.jumps`, one per level of nesting); outside a jump ``ts`` is empty."""
 
-    def __init__(self, m: Any, n: Any = 0) -> None:
-        self.m, self.n = m, n
+    __slots__ = ("m", "n", "ts")
+
+    def __init__(self, m: Any, n: Any = 0, ts: tuple[Any, ...] = ()) -> None:
+        self.m, self.n, self.ts = m, n, ts
 
     def __add__(self, o: Any) -> Aff:
-        return Aff(self.m + o.m, self.n + o.n) if isinstance(o, Aff) else Aff(self.m + o, self.n)
+        if isinstance(o, Aff):
+            return Aff(self.m + o.m, self.n + o.n, _plus(self.ts, o.ts) if o.ts else self.ts)
+        return Aff(self.m + o, self.n, self.ts)
 
     __radd__ = __add__
 
     def __neg__(self) -> Aff:
-        return Aff(-self.m, -self.n)
+        return Aff(-self.m, -self.n, tuple(-c for c in self.ts) if self.ts else ())
 
     def __sub__(self, o: Any) -> Aff:
         return self + (-o)
@@ -79,7 +84,7 @@ class Aff:
         return (-self) + o
 
     def scale(self, k: Any) -> Aff:
-        return Aff(self.m * k, self.n * k)
+        return Aff(self.m * k, self.n * k, tuple(c * k for c in self.ts) if self.ts else ())
 
     __mul__ = __rmul__ = scale
 
@@ -87,10 +92,21 @@ class Aff:
         return self.m + self.n * t
 
     def const(self) -> Any:
-        """The value, if the form depends on no variable of the piece (``y0``; in an
-        atlas's cell, whose coefficients are forms in the slope, the slope neither)."""
+        """The value, if the form depends on no variable of the piece (``y0``, the jumps'
+        ``t``'s; in an atlas's cell, whose coefficients are forms in the slope, the slope
+        neither)."""
+        if any(sign(c) for c in self.ts):
+            return None
         n = _constant(self.n)
         return _constant(self.m) if n is not None and sign(n) == 0 else None
+
+
+def _plus(a: tuple[Any, ...], b: tuple[Any, ...]) -> tuple[Any, ...]:
+    if not a:
+        return b
+    if len(a) < len(b):
+        a, b = b, a
+    return tuple(x + y for x, y in zip(a, b)) + a[len(b):]
 
 
 def _constant(x: Any) -> Any:
@@ -101,10 +117,12 @@ def _constant(x: Any) -> Any:
 
 
 class Domain:
-    """A piece: the open interval ``(lo, hi)``, or the single point ``lo == hi``."""
+    """A piece: the open interval ``(lo, hi)``, or the single point ``lo == hi``; and, inside
+    the jumps being checked, the ranges ``0..levels[j]`` of their repetition indices."""
 
     def __init__(self, lo: Number, hi: Number, *, point: bool) -> None:
         self.lo, self.hi, self.point = lo, hi, point
+        self.levels: list[int] = []
 
     def y0(self) -> Aff:
         return Aff(self.lo) if self.point else Aff(0, 1)
@@ -114,16 +132,34 @@ class Domain:
 
         An affine form is > 0 on the open interval iff it is >= 0 at both ends and not
         0 at both; it is >= 0 there iff it is >= 0 at both ends (closed ends suffice).
+        With repetition indices, the form is affine in ``(y0, t0, t1, ...)``: for each
+        corner ``t`` of the box of indices (each ``t_j`` at 0 or its last value) its ends
+        in ``y0`` are checked so, which covers every ``t`` of the box: ``f(lo, t)``,
+        ``f(hi, t)`` and their sum are affine in ``t``, so their least values on the box
+        are at corners.
         """
-        a, b = _sign_at(f, self.lo), _sign_at(f, self.hi)
-        if want == "=":
-            ok = a == 0 and b == 0
-        elif want == ">=":
-            ok = a >= 0 and b >= 0
-        else:
-            ok = a >= 0 and b >= 0 and (a > 0 or b > 0)
-        if not ok:
-            raise Reject(f"{what}: need {want} 0")
+        for m in self._corners(f, what):
+            g = Aff(m, f.n)
+            a, b = _sign_at(g, self.lo), _sign_at(g, self.hi)
+            if want == "=":
+                ok = a == 0 and b == 0
+            elif want == ">=":
+                ok = a >= 0 and b >= 0
+            else:
+                ok = a >= 0 and b >= 0 and (a > 0 or b > 0)
+            if not ok:
+                raise Reject(f"{what}: need {want} 0")
+
+    def _corners(self, f: Aff, what: str) -> list[Any]:
+        """The constant term of ``f`` at each corner of the box of indices it varies on."""
+        ms = [f.m]
+        for j, c in enumerate(f.ts):
+            if sign(c):
+                if j >= len(self.levels):
+                    raise Reject(f"{what}: a form in the index of a jump already left")
+                top = c * self.levels[j]
+                ms += [m + top for m in ms]
+        return ms
 
 
 def _sign_at(f: Aff, t: Number) -> int:
@@ -233,93 +269,126 @@ def _transfer(ch: Chain, i: int, j: int, u: Aff, w: Aff, sigma: int, tau: int): 
     return u2, w2, vx * eu[0] + vy * eu[1], vx * ew[0] + vy * ew[1]
 
 
-_END = object()
-
-
 def replay(ch: Chain, slope: Number, heading: str, dom: Domain, steps: Iterable[str]
            ) -> tuple[str, int]:
     """Follow ``steps`` from the entrance; return the outcome and the bounce count.
 
     ``steps`` is read one at a time (an iterator: :func:`certcheck.steps.steps_of`
     expands a compressed list lazily), and must end with the outcome."""
-    one: Any = Num(Fraction(1), Fraction(0), slope.d) if isinstance(slope, Num) else Fraction(1)
-    rs: list[Any] = [slope if ch.frames[i][1][1] == 0 else one / slope for i in range(ch.k)]
-    i, u, w, sigma, tau = 0, Aff(0), dom.y0(), 1, (1 if heading == "up" else -1)
-    corridor, bounces, todo, taken = True, 0, iter(steps), 0
+    walk = Walk(ch, slope, heading, dom)
+    for step in steps:
+        walk.step(step)
+    return walk.result()
 
-    def take(kind: str) -> str:
-        nonlocal taken
-        step = next(todo, _END)
-        if step is _END:
+
+State = tuple[int, Aff, Aff, int, int, bool]
+"""``(segment, u, w, sigma, tau, in the corridor)`` between two steps."""
+
+
+class Walk:
+    """One trajectory replayed step by step on a piece (the module docstring): the state
+    between two steps, the bounces so far, and the outcome once it is reached."""
+
+    def __init__(self, ch: Chain, slope: Number, heading: str, dom: Domain) -> None:
+        self.ch, self.dom = ch, dom
+        self.one: Any = Num(Fraction(1), Fraction(0), slope.d) if isinstance(slope, Num) \
+            else Fraction(1)
+        self.rs: list[Any] = [slope if ch.frames[i][1][1] == 0 else self.one / slope
+                              for i in range(ch.k)]
+        self.i, self.u, self.w, self.sigma, self.tau = \
+            0, Aff(0), dom.y0(), 1, (1 if heading == "up" else -1)
+        self.corridor, self.bounces, self.taken = True, 0, 0
+        self.outcome: str | None = None
+
+    def state(self) -> State:
+        return self.i, self.u, self.w, self.sigma, self.tau, self.corridor
+
+    def restore(self, st: State) -> None:
+        self.i, self.u, self.w, self.sigma, self.tau, self.corridor = st
+
+    def result(self) -> tuple[str, int]:
+        if self.outcome is None:
             raise Reject("steps end before the outcome")
-        taken += 1
+        return self.outcome, self.bounces
+
+    def step(self, step: Any) -> None:
+        """Take one step: a corridor crossing or a square's first line (module docstring)."""
+        if self.outcome is not None:
+            raise Reject(f"steps after the outcome {self.outcome} (step {self.taken})")
+        self.taken += 1
+        kind = "f" if self.corridor else ""
         if not isinstance(step, str) or not step.startswith(kind):
-            raise Reject(f"step {taken} {step!r}: expected {kind!r}")
-        return step
+            raise Reject(f"step {self.taken} {step!r}: expected {kind!r}")
+        if self.corridor:
+            self._fold(step[1:])
+        else:
+            self._square(step)
 
-    def done(outcome: str) -> tuple[str, int]:
-        if next(todo, _END) is not _END:
-            raise Reject(f"steps after the outcome {outcome} (step {taken})")
-        return outcome, bounces
-
-    while True:
-        length, r = ch.lengths[i], rs[i]
+    def _fold(self, arg: str) -> None:
+        ch, dom, one, i = self.ch, self.dom, self.one, self.i
+        length, r, sigma, tau, w = ch.lengths[i], self.rs[i], self.sigma, self.tau, self.w
         last = i == ch.k - 1
         c = length if last and ch.exit == "end" else length - 1
-        o = ch.sides[i]
-        if corridor:
-            arg = take("f")[1:]
-            wall = arg.endswith("w")
-            digits = arg[:-1] if wall else arg
-            if not digits.isdigit():
-                raise Reject(f"bad fold step f{arg}")
-            n = int(digits)
-            start = 0 if sigma > 0 else c
-            if _const(u, "corridor start") != start:
-                raise Reject("a corridor crossing must start at its end")
-            a = w if tau > 0 else 1 - w
-            dom.sign(a, ">=", "across position")
-            dom.sign(1 - a, ">", "across position")
-            if c == 0:
-                if n or wall:
-                    raise Reject("an empty corridor has no walls to touch")
-                z = a
-            else:
-                z = a + Aff(one / r).scale(c)
-                dom.sign(z - n, ">", f"fold count {n} too large")
-                if wall:
-                    dom.sign(z - (n + 1), "=", f"fold count {n}: arrival on a wall")
-                else:
-                    dom.sign((n + 1) - z, ">", f"fold count {n} too small")
-            bounces += n
-            a2 = z - n if n % 2 == 0 else (n + 1) - z
-            if wall:   # z = n + 1 on the whole piece (checked above): a2 is 1 or 0 there
-                a2 = Aff(Fraction(1) if n % 2 == 0 else Fraction(0))
-            w = a2 if tau > 0 else 1 - a2      # in the frame of the direction before
-            tau = tau if n % 2 == 0 else -tau
-            u = Aff(c if sigma > 0 else 0)
+        wall = arg.endswith("w")
+        digits = arg[:-1] if wall else arg
+        if not digits.isdigit():
+            raise Reject(f"bad fold step f{arg}")
+        n = int(digits)
+        start = 0 if sigma > 0 else c
+        if _const(self.u, "corridor start") != start:
+            raise Reject("a corridor crossing must start at its end")
+        a = w if tau > 0 else 1 - w
+        dom.sign(a, ">=", "across position")
+        dom.sign(1 - a, ">", "across position")
+        if c == 0:
+            if n or wall:
+                raise Reject("an empty corridor has no walls to touch")
+            z = a
+        else:
+            z = a + Aff(one / r).scale(c)
+            dom.sign(z - n, ">", f"fold count {n} too large")
             if wall:
-                wc = _const(w, "wall arrival")
-                if ch.is_corner(i, u.m, wc):
-                    return done("corner")
-                bounces += 1
-                tau = -tau
-            if sigma > 0:
-                if last and ch.exit == "end":
-                    return done("exit")
-                corridor = False
-                continue
-            if i == 0:
-                return done("returned")
-            u, w, s2, t2 = _transfer(ch, i, i - 1, u, w, sigma, tau)
-            i -= 1
-            if _const(w, "portal") != ch.sides[i] or t2 != (-1 if ch.sides[i] else 1):
-                raise Reject("backward portal inconsistent with the geometry")
-            dom.sign(u - (ch.lengths[i] - 1), ">=", "portal")
-            dom.sign(ch.lengths[i] - u, ">=", "portal")
-            sigma, tau, corridor = s2, t2, False
-            continue
-        kind = take("")
+                dom.sign(z - (n + 1), "=", f"fold count {n}: arrival on a wall")
+            else:
+                dom.sign((n + 1) - z, ">", f"fold count {n} too small")
+        self.bounces += n
+        a2 = z - n if n % 2 == 0 else (n + 1) - z
+        if wall:   # z = n + 1 on the whole piece (checked above): a2 is 1 or 0 there
+            a2 = Aff(Fraction(1) if n % 2 == 0 else Fraction(0))
+        w = a2 if tau > 0 else 1 - a2      # in the frame of the direction before
+        tau = tau if n % 2 == 0 else -tau
+        u = Aff(c if sigma > 0 else 0)
+        if wall:
+            wc = _const(w, "wall arrival")
+            if ch.is_corner(i, u.m, wc):
+                self.outcome = "corner"
+                return
+            self.bounces += 1
+            tau = -tau
+        self.u, self.w, self.tau = u, w, tau
+        if sigma > 0:
+            if last and ch.exit == "end":
+                self.outcome = "exit"
+                return
+            self.corridor = False
+            return
+        if i == 0:
+            self.outcome = "returned"
+            return
+        u, w, s2, t2 = _transfer(ch, i, i - 1, u, w, sigma, tau)
+        i -= 1
+        if _const(w, "portal") != ch.sides[i] or t2 != (-1 if ch.sides[i] else 1):
+            raise Reject("backward portal inconsistent with the geometry")
+        dom.sign(u - (ch.lengths[i] - 1), ">=", "portal")
+        dom.sign(ch.lengths[i] - u, ">=", "portal")
+        self.i, self.u, self.w, self.sigma, self.tau, self.corridor = i, u, w, s2, t2, False
+
+    def _square(self, kind: str) -> None:
+        ch, dom, i = self.ch, self.dom, self.i
+        length, r, sigma, tau, u, w = ch.lengths[i], self.rs[i], self.sigma, self.tau, \
+            self.u, self.w
+        c = length if i == ch.k - 1 and ch.exit == "end" else length - 1
+        o = ch.sides[i]
         along = (length - u) if sigma > 0 else (u - c)
         wt = 1 if tau > 0 else 0
         across = (wt - w if tau > 0 else w).scale(r)
@@ -329,14 +398,21 @@ def replay(ch: Chain, slope: Number, heading: str, dom: Domain, steps: Iterable[
             u, w = (u + across if sigma > 0 else u - across), Aff(wt)
         elif kind == "e":
             dom.sign(gap, ">", "square: the end line first")
-            step = along.scale(one / r)
-            u, w = Aff(length if sigma > 0 else c), (w + step if tau > 0 else w - step)
+            step = along.scale(self.one / r)
+            self.u, self.w = Aff(length if sigma > 0 else c), (w + step if tau > 0 else w - step)
+            if sigma > 0:
+                self.bounces += 1
+                self.sigma = -1
+            else:
+                self.corridor = True
+            return
         elif kind == "b":
             dom.sign(gap, "=", "square: both lines at once")
             u, w = Aff(length if sigma > 0 else c), Aff(wt)
             if ch.is_corner(i, u.m, w.m):
-                return done("corner")
-            bounces += 1
+                self.outcome = "corner"
+                return
+            self.bounces += 1
             if sigma > 0:
                 if wt != o:
                     raise Reject("the far corner of the square is no corner")
@@ -344,28 +420,20 @@ def replay(ch: Chain, slope: Number, heading: str, dom: Domain, steps: Iterable[
             else:
                 if wt == o:
                     raise Reject("the reflex corner is no corner")
-                tau = -tau
-                corridor = True
-                continue
+                self.u, self.w, self.tau, self.corridor = u, w, -tau, True
+                return
         else:
             raise Reject(f"bad square step {kind!r}")
-        if kind == "e":
-            if sigma > 0:
-                bounces += 1
-                sigma = -1
-            else:
-                corridor = True
-            continue
         if wt != o:
-            bounces += 1
-            tau = -tau
-            continue
-        if last:
-            return done("exit")
+            self.bounces += 1
+            self.u, self.w, self.sigma, self.tau = u, w, sigma, -tau
+            return
+        if i == ch.k - 1:
+            self.outcome = "exit"
+            return
         u, w, s2, t2 = _transfer(ch, i, i + 1, u, w, sigma, tau)
-        i += 1
         if _const(u, "portal") != 0 or s2 != 1:
             raise Reject("forward portal inconsistent with the geometry")
         dom.sign(w, ">=", "portal")
         dom.sign(1 - w, ">=", "portal")
-        sigma, tau, corridor = s2, t2, True
+        self.i, self.u, self.w, self.sigma, self.tau, self.corridor = i + 1, u, w, s2, t2, True

@@ -54,21 +54,31 @@ import json
 import math
 from typing import Any
 
-from solver.engine import Decision, Outcome
+from solver.engine import Decision, EntranceStart, Outcome
+from solver.engine.accelerate import run_accelerated
 from solver.engine.blocks import shared_blocks
 from solver.engine.itinerary import Itinerary, Run
+from solver.engine.run import CORRIDOR
 from solver.errors import LimitReached
 from solver.geometry import Chain, side_of
 from solver.numbers.exact import Algebraic, Number, as_number, to_text
 from solver.partition import Partition
 
-__all__ = ["FLAT_STEPS_MAX", "FORMAT", "MAX_STEPS", "certificate", "prove_certificate",
-           "steps_at", "steps_json"]
+__all__ = ["FLAT_STEPS_MAX", "FORMAT", "MAX_STEPS", "PLAIN_FORMAT", "certificate",
+           "jumped_steps", "prove_certificate", "steps_at", "steps_json"]
 
-FORMAT = "pipechain-cert/2"
+FORMAT = "pipechain-cert/3"
+PLAIN_FORMAT = "pipechain-cert/2"
+"""The format of a certificate with no jump (every ``/2`` certificate is read as ever)."""
 MAX_STEPS = 2_000_000
+"""Steps the producer walks for one certificate (a jump's repetitions are not walked)."""
 FLAT_STEPS_MAX = 200
 """Steps of the longest list always sent plain (a short list compresses little)."""
+PLAIN_CROSSINGS = 4096
+"""Junction crossings of an entry's run up to which its steps are walked plainly (no
+jumps: the ``/2`` form), without asking the accelerated engine."""
+MAX_JUMP_LEVELS = 4
+"""Jumps nested in jumps that a certificate may hold (``certcheck.jumps.MAX_LEVELS``)."""
 
 
 def _num(x: Number) -> Any:
@@ -95,8 +105,13 @@ def certificate(chain: Chain, slope: Number, heading: str, p: Partition) -> dict
             cover.append({"y0": _num(y), **_entry(chain, slope, heading, y, points[y], budget)})
         cover.append({"from": _num(lo), "to": _num(hi),
                       **_entry(chain, slope, heading, (lo + hi) / 2, d, budget)})
-    return {"format": FORMAT, "heading": heading, "field": _field_json(slope),
-            "slope": _num(slope), "cover": cover}
+    jumps = any(isinstance(e["steps"], dict) and _jumps(e["steps"]["items"]) for e in cover)
+    return {"format": FORMAT if jumps else PLAIN_FORMAT, "heading": heading,
+            "field": _field_json(slope), "slope": _num(slope), "cover": cover}
+
+
+def _jumps(items: list[Any]) -> bool:
+    return any(isinstance(x, dict) and "repeat" in x for x in items)
 
 
 def prove_certificate(chain: Chain, slope: Number, heading: str, p: Partition,
@@ -116,9 +131,67 @@ def _entry(chain: Chain, slope: Number, heading: str, y: Number, d: Decision,
            budget: list[int]) -> dict[str, Any]:
     if d.outcome in (Outcome.UNDECIDED, Outcome.TRAPPED):
         return {"outcome": d.outcome.value, "bounces": d.bounces, "steps": None}
-    steps = steps_at(chain, slope, heading, y, cap=budget[0])
-    budget[0] -= len(steps)
-    return {"outcome": d.outcome.value, "bounces": d.bounces, "steps": steps_json(steps)}
+    steps: list[str] | dict[str, Any] | None = None
+    if d.crossings > PLAIN_CROSSINGS:
+        jumped = jumped_steps(chain, slope, heading, y, cap=budget[0])
+        if jumped is not None:
+            steps, walked = jumped
+            budget[0] -= walked
+    if steps is None:
+        plain = steps_at(chain, slope, heading, y, cap=budget[0])
+        budget[0] -= len(plain)
+        steps = steps_json(plain)
+    return {"outcome": d.outcome.value, "bounces": d.bounces, "steps": steps}
+
+
+def jumped_steps(chain: Chain, slope: Number, heading: str, y0: Number, *,
+                 cap: int = MAX_STEPS) -> tuple[dict[str, Any], int] | None:
+    """The steps from ``y0`` with jumps (module docstring), and the steps walked; None
+    where the accelerated engine jumps over nothing that the walk can jump over too.
+
+    The engine's run at ``y0`` (``run_accelerated(..., events=)``) says where it jumped:
+    its events are followed by the certificate's own walk, a step event to the next
+    junction crossing, a jump over ``m`` repetitions of a pattern by walking one
+    repetition (its inner jumps by the same rule) and, where that repetition came back
+    to its segment, direction and part moved by a constant ``delta``, by moving the walk
+    on by ``(m - 1) * delta`` and writing the block as a jump ``{"repeat": block, "times":
+    m}``; other patterns (moved along the chain) are walked repetition by repetition.
+    After every event the walk must be in the engine's crossing state, else None.  The
+    engine only hints: the checker verifies every jump on the whole piece.
+    """
+    field = getattr(slope, "field", None)
+    y = as_number(y0, field)
+    events: list[Any] = []
+    run_accelerated(chain, EntranceStart(y, slope, heading), budget=MAX_STEPS,
+                    trace_cap=None, events=events)
+    if not any(e[0] == "J" for e in events) or events[-1][0] != "X":
+        return None
+    walk = _Stepper(chain, slope, heading, y, cap)
+    items: list[Any] = []
+    for event in events:
+        kind = event[0]
+        if kind == "J":
+            _, pattern, reps, before = event
+            if not walk.at(before):
+                return None
+            items += walk.jump(pattern, reps, 0)
+            continue
+        if kind == "X":
+            while not walk.done:
+                items.append(walk.step()[0])
+            continue
+        for _ in range(1 if kind == "S" else event[1]):
+            walk.to_crossing(items)
+        if not walk.at(event[-1]):
+            return None
+    if not walk.done or not walk.jumped:
+        return None
+    return {"length": _length(items), "items": items, "rules": []}, walk.walked
+
+
+def _length(items: list[Any]) -> int:
+    """The steps that jumped items stand for."""
+    return sum(1 if isinstance(x, str) else x["times"] * _length(x["repeat"]) for x in items)
 
 
 def steps_json(steps: list[str]) -> list[str] | dict[str, Any]:
@@ -154,19 +227,46 @@ def _unshifted(items: list[Any]) -> list[Any]:
 def steps_at(chain: Chain, slope: Number, heading: str, y0: Number, *,
              cap: int = MAX_STEPS) -> list[str]:
     """The steps of the trajectory from height ``y0``, walked one contact at a time."""
-    field = getattr(slope, "field", None)
-    one = as_number(1, field)
-    lengths = [as_number(x, field) for x in chain.lengths]
-    verts = [frozenset((as_number(u, field), w) for u, w in vs) for vs in chain.local_vertices]
-    rs = [slope if f.e_u[1] == 0 else one / slope for f in chain.frames]
-    sides = [side_of(t) for t in chain.turns] + [side_of(chain.exit)]
-    k = chain.k
-    i, u, w, sigma, tau = 0, 0 * one, y0 * one, 1, (1 if heading == "up" else -1)
-    corridor = True
+    walk = _Stepper(chain, slope, heading, y0, cap)
     steps: list[str] = []
-    while len(steps) < cap:
-        length, r, o = lengths[i], rs[i], sides[i]
-        last = i == k - 1
+    while not walk.done:
+        steps.append(walk.step()[0])
+    return steps
+
+
+class _Stepper:
+    """The certificate's walk: one step (module docstring) at a time, from height ``y0``.
+
+    ``state`` is ``(segment, u, w, sigma, tau, in the corridor)`` between two steps;
+    ``done`` is set once the trajectory has ended.  At most ``cap`` steps are walked
+    (:class:`~solver.errors.LimitReached` past that)."""
+
+    def __init__(self, chain: Chain, slope: Number, heading: str, y0: Number, cap: int
+                 ) -> None:
+        field = getattr(slope, "field", None)
+        self.chain, self.one, self.cap = chain, as_number(1, field), cap
+        self.lengths = [as_number(x, field) for x in chain.lengths]
+        self.verts = [frozenset((as_number(u, field), w) for u, w in vs)
+                      for vs in chain.local_vertices]
+        self.rs = [slope if f.e_u[1] == 0 else self.one / slope for f in chain.frames]
+        self.sides = [side_of(t) for t in chain.turns] + [side_of(chain.exit)]
+        self.state: tuple[int, Any, Any, int, int, bool] = \
+            (0, 0 * self.one, y0 * self.one, 1, (1 if heading == "up" else -1), True)
+        self.done = False
+        self.walked = 0
+        self.jumped = False
+
+    def step(self) -> tuple[str, bool]:
+        """Walk one step: the step, and whether it crossed a junction portal."""
+        if self.walked >= self.cap:
+            # the cap keeps an answer's size bounded; the answer then says which cap it was
+            raise LimitReached(f"a certificate needs more than {MAX_STEPS} steps",
+                               limit={"certificate_steps": MAX_STEPS})
+        self.walked += 1
+        chain, one = self.chain, self.one
+        i, u, w, sigma, tau, corridor = self.state
+        length, r, o = self.lengths[i], self.rs[i], self.sides[i]
+        last = i == chain.k - 1
         c = length if last and chain.exit == "end" else length - 1
         if corridor:
             a = w if tau > 0 else 1 - w
@@ -175,7 +275,7 @@ def steps_at(chain: Chain, slope: Number, heading: str, y0: Number, *,
             wall = c != 0 and z == n
             if wall:
                 n -= 1
-            steps.append(f"f{n}{'w' if wall else ''}")
+            step = f"f{n}{'w' if wall else ''}"
             a2 = z - n if n % 2 == 0 else (n + 1) - z
             w = a2 if tau > 0 else 1 - a2
             tau = tau if n % 2 == 0 else -tau
@@ -183,53 +283,96 @@ def steps_at(chain: Chain, slope: Number, heading: str, y0: Number, *,
             if wall:
                 wi = 1 if w == 1 else 0
                 w = wi * one
-                if (u, wi) in verts[i]:
-                    return steps
+                if (u, wi) in self.verts[i]:
+                    return self._end(step)
                 tau = -tau
             if sigma > 0:
                 if last and chain.exit == "end":
-                    return steps
-                corridor = False
-                continue
+                    return self._end(step)
+                self.state = (i, u, w, sigma, tau, False)
+                return step, False
             if i == 0:
-                return steps
-            i, u, w, sigma, tau = _move(chain, i, i - 1, u, w, sigma, tau)
-            corridor = False
-            continue
+                return self._end(step)
+            return self._cross(step, i - 1, u, w, sigma, tau, False)
         along = (length - u) if sigma > 0 else (u - c)
         wt = 1 if tau > 0 else 0
         across = (wt - w if tau > 0 else w) * r
         if across < along:
-            steps.append("s")
             u, w = (u + across if sigma > 0 else u - across), wt * one
             if wt != o:
-                tau = -tau
-                continue
+                self.state = (i, u, w, sigma, -tau, False)
+                return "s", False
+            step = "s"
         elif along < across:
-            steps.append("e")
             dw = along / r
             u, w = (length if sigma > 0 else c), (w + dw if tau > 0 else w - dw)
-            if sigma > 0:
-                sigma = -1
-            else:
-                corridor = True
-            continue
+            self.state = (i, u, w, -1, tau, False) if sigma > 0 else (i, u, w, sigma, tau, True)
+            return "e", False
         else:
-            steps.append("b")
+            step = "b"
             u, w = (length if sigma > 0 else c), wt * one
-            if (u, wt) in verts[i]:
-                return steps
+            if (u, wt) in self.verts[i]:
+                return self._end(step)
             if sigma < 0:
-                tau, corridor = -tau, True
-                continue
+                self.state = (i, u, w, sigma, -tau, True)
+                return step, False
             sigma = -1
         if last:
-            return steps
-        i, u, w, sigma, tau = _move(chain, i, i + 1, u, w, sigma, tau)
-        corridor = True
-    # the cap keeps an answer's size bounded; the answer then says which cap it was
-    raise LimitReached(f"a certificate needs more than {MAX_STEPS} steps",
-                       limit={"certificate_steps": MAX_STEPS})
+            return self._end(step)
+        return self._cross(step, i + 1, u, w, sigma, tau, True)
+
+    def _end(self, step: str) -> tuple[str, bool]:
+        self.done = True
+        return step, False
+
+    def _cross(self, step: str, j: int, u: Number, w: Number, sigma: int, tau: int,
+               corridor: bool) -> tuple[str, bool]:
+        i = self.state[0]
+        j, u, w, sigma, tau = _move(self.chain, i, j, u, w, sigma, tau)
+        self.state = (j, u, w, sigma, tau, corridor)
+        return step, True
+
+    def to_crossing(self, out: list[Any]) -> None:
+        """Walk to the next junction crossing (or the end), the steps into ``out``."""
+        while not self.done:
+            step, crossed = self.step()
+            out.append(step)
+            if crossed:
+                return
+
+    def at(self, engine: Any) -> bool:
+        """Whether the walk is in the engine's crossing state ``engine``."""
+        i, u, w, sigma, tau, corridor = self.state
+        return (i, u, w, sigma, tau) == (engine[0], engine[2], engine[3], engine[4],
+                                         engine[5]) and corridor == (engine[1] == CORRIDOR)
+
+    def jump(self, pattern: Any, m: int, level: int) -> list[Any]:
+        """The items of ``m`` repetitions of the engine's ``pattern``, ``level`` jumps deep
+        (:func:`jumped_steps`)."""
+        start = self.state
+        block = self.repetition(pattern, level + 1)
+        if m == 1:
+            return block
+        i, u, w, sigma, tau, corridor = self.state
+        if (i, sigma, tau, corridor) != (start[0], *start[3:]) or level >= MAX_JUMP_LEVELS:
+            for _ in range(m - 1):
+                block += self.repetition(pattern, level)
+            return block
+        k = m - 1
+        self.state = (i, u + k * (u - start[1]), w + k * (w - start[2]), sigma, tau, corridor)
+        self.jumped = True
+        return [{"repeat": block, "times": m}]
+
+    def repetition(self, pattern: Any, level: int) -> list[Any]:
+        """The items of one repetition of the engine's ``pattern``: its steps walked, its
+        inner jumps by :meth:`jump`."""
+        out: list[Any] = []
+        for record, is_jump in zip(pattern.records, pattern.jumps):
+            if is_jump:
+                out += self.jump(record[2], record[1], level)
+            else:
+                self.to_crossing(out)
+        return out
 
 
 def _move(chain: Chain, i: int, j: int, u: Number, w: Number, sigma: int, tau: int

@@ -1,0 +1,147 @@
+"""Steps that jump (format ``/3``): a block of steps checked once for all its repetitions.
+
+A ``/3`` entry's compressed steps are those of ``/2`` (:mod:`certcheck.steps`: steps,
+runs ``[items, m]``, rule references) plus one more item, the *jump*
+``{"repeat": items, "times": m}``: the block ``items`` followed ``m >= 1`` times, each
+repetition starting where the one before ended, moved by a constant.  Runs and rule
+references are replayed as they read (every step is walked); a jump is checked without
+walking its repetitions:
+
+1. The block is replayed once from the state ``S`` before the jump.  It must not reach
+   an outcome, and it must end in the segment, direction and part (corridor or square)
+   it started in, with ``u`` and ``w`` moved by constants ``delta = (du, dw)`` (forms with
+   no ``y0`` and no index of an enclosing jump), else :class:`Reject`.
+2. The block is replayed again from ``S + t*delta``, with the repetition index ``t`` a
+   new variable of the forms (:class:`certcheck.replay.Aff`) ranging over ``0..m-1``:
+   every sign condition of the replay is checked at ``t = 0`` and ``t = m-1`` (for each
+   end of the piece in ``y0``, open or a point as ever).  An affine function of ``t``
+   that has a sign at both ends has it between, so for every height of the piece and
+   every ``t`` in ``0..m-1`` the block takes the same branches from ``S + t*delta``, with
+   the same bounces ``b``.  Its end must be ``S + (t+1)*delta`` (the same discrete part,
+   ``u`` and ``w`` exactly ``delta`` further, as forms).
+3. By induction on ``t``, repetition ``t`` starts at ``S + t*delta`` and takes the
+   block's branches: after the jump the state is ``S + m*delta`` and the bounces went up
+   by ``m*b``.  The replay goes on from there.
+
+A jump inside a jumped block is checked by the same rule with one more index (the
+block's forms carry the outer indices; the inner ``delta`` must not depend on them):
+at most ``MAX_LEVELS`` levels, so a sign check looks at ``2**MAX_LEVELS`` corners at most
+and a block at depth ``d`` is replayed ``2**d`` times.  The checker's work is the steps it
+replays, capped at ``MAX_WORK`` per certificate; the claimed ``length`` is the number of
+steps the items stand for (a jump's block times ``m``), counted, not walked.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from certcheck.replay import Aff, Reject, State, Walk
+from certcheck.steps import MAX_DEPTH
+
+__all__ = ["MAX_LEVELS", "MAX_WORK", "Jumps"]
+
+MAX_LEVELS = 4
+"""Jumps nested in jumps (each level is one more repetition index)."""
+
+MAX_WORK = 10_000_000
+"""Steps the checker replays for one certificate (runs expanded, jumps' blocks twice)."""
+
+
+class Jumps:
+    """Replays entries' items (module docstring) on a :class:`Walk`; ``work`` is what is
+    left of the certificate's ``MAX_WORK``."""
+
+    def __init__(self) -> None:
+        self.work = MAX_WORK
+
+    def replay(self, walk: Walk, steps: Any) -> tuple[str, int]:
+        """The outcome and bounces of an entry's steps (a plain list or compressed)."""
+        if isinstance(steps, list):
+            self._items(walk, steps, [], 0, 0)
+            return walk.result()
+        if not isinstance(steps, dict) or not isinstance(steps.get("rules"), list):
+            raise Reject("steps must be a list or {length, items, rules}")
+        length, rules = steps["length"], steps["rules"]
+        if type(length) is not int or length < 1:
+            raise Reject("compressed steps: length must be an integer >= 1")
+        n = self._items(walk, steps["items"], rules, len(rules), 0)
+        if n != length:
+            raise Reject(f"compressed steps stand for {n} steps, not their length {length}")
+        return walk.result()
+
+    def _items(self, walk: Walk, items: Any, rules: list[Any], below: int, depth: int) -> int:
+        """Replay ``items`` (rule references ``< below``); the steps they stand for."""
+        if depth > MAX_DEPTH:
+            raise Reject(f"steps nested deeper than {MAX_DEPTH}")
+        if not isinstance(items, list) or not items:
+            raise Reject("a list of steps must be a non-empty list")
+        n = 0
+        for item in items:
+            if isinstance(item, str):
+                self.work -= 1
+                if self.work < 0:
+                    raise Reject(f"the check replays more than {MAX_WORK} steps")
+                walk.step(item)
+                n += 1
+            elif type(item) is int:
+                if not 0 <= item < below:
+                    raise Reject(f"rule {item} is not an earlier rule (below {below})")
+                n += self._items(walk, rules[item], rules, item, depth + 1)
+            elif isinstance(item, list) and len(item) == 2 and type(item[1]) is int \
+                    and item[1] >= 1:
+                for _ in range(item[1]):
+                    n += self._items(walk, item[0], rules, below, depth + 1)
+            elif isinstance(item, dict) and set(item) == {"repeat", "times"}:
+                n += self._jump(walk, item["repeat"], item["times"], rules, below, depth + 1)
+            else:
+                raise Reject(f"bad step item {item!r:.60}")
+        return n
+
+    def _jump(self, walk: Walk, block: Any, m: Any, rules: list[Any], below: int,
+              depth: int) -> int:
+        """``m`` repetitions of ``block`` from the walk's state (module docstring, 1-3)."""
+        if type(m) is not int or m < 1:
+            raise Reject(f"a jump's times must be an integer >= 1, not {m!r:.20}")
+        levels = walk.dom.levels
+        if len(levels) >= MAX_LEVELS:
+            raise Reject(f"jumps nested deeper than {MAX_LEVELS}")
+        start, before = walk.state(), walk.bounces
+        n = self._items(walk, block, rules, below, depth)
+        _open(walk)
+        if m == 1:
+            return n
+        du, dw = _moved_by(start, walk.state(), "a jump's block")
+        t = Aff(0, 0, (0,) * len(levels) + (1,))
+        levels.append(m - 1)
+        first = _moved(start, t.scale(du), t.scale(dw))
+        walk.restore(first)
+        walk.bounces = 0
+        self._items(walk, block, rules, below, depth)
+        _open(walk)
+        if _moved_by(first, walk.state(), "a jump's repetition") != (du, dw):
+            raise Reject("a jump's repetition is not moved by its first one's delta")
+        levels.pop()
+        each = walk.bounces
+        walk.restore(_moved(start, du * m, dw * m))
+        walk.bounces = before + m * each
+        return n * m
+
+
+def _open(walk: Walk) -> None:
+    if walk.outcome is not None:
+        raise Reject(f"a jump's block reaches the outcome {walk.outcome}")
+
+
+def _moved_by(a: State, b: State, what: str) -> tuple[Any, Any]:
+    """``(du, dw)`` with ``b = a + (du, dw)``, both constants, the discrete part kept."""
+    if (a[0], a[3], a[4], a[5]) != (b[0], b[3], b[4], b[5]):
+        raise Reject(f"{what} does not come back to its segment, direction and part")
+    du, dw = (b[1] - a[1]).const(), (b[2] - a[2]).const()
+    if du is None or dw is None:
+        raise Reject(f"{what} is not moved by a constant")
+    return du, dw
+
+
+def _moved(st: State, du: Any, dw: Any) -> State:
+    i, u, w, sigma, tau, corridor = st
+    return i, u + du, w + dw, sigma, tau, corridor
