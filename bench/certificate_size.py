@@ -37,7 +37,7 @@ def _row(q: int) -> dict[str, object]:
     p = partition(chain, mpq(1, q), "up")
     cert = certificate(chain, mpq(1, q), "up", p)
     emit_s = time.perf_counter() - t
-    plain = {**cert, "cover": [{**e, "steps": list(steps_of(e["steps"], compressed=True))}
+    plain = {**cert, "cover": [{**e, "steps": list(steps_of(e["steps"], compressed=True, jumps=True))}
                                for e in cert["cover"]]}
     answer = json.loads(json.dumps({**partition_json(p, certificate=cert), "spec": {
         "chain": CHAIN_A, "start": {"slope": f"1/{q}", "heading": "up"}}}))

@@ -27,8 +27,11 @@ MAX_STEPS = 10_000_000
 """Steps a compressed list may claim (the replay reads every one)."""
 
 
-def expand(items: Any, rules: list[Any], below: int, depth: int = 0) -> Iterator[str]:
-    """The steps of ``items``, whose rule references must be ``< below``."""
+def expand(items: Any, rules: list[Any], below: int, depth: int = 0, *, jumps: bool = False
+           ) -> Iterator[str]:
+    """The steps of ``items``, whose rule references must be ``< below``; with ``jumps``,
+    a jump ``{"repeat": items, "times": m}`` (format ``/3``, :mod:`certcheck.jumps`) as
+    the items ``m`` times over: the steps it stands for, walked."""
     if depth > MAX_DEPTH:
         raise Reject(f"steps nested deeper than {MAX_DEPTH}")
     if not isinstance(items, list) or not items:
@@ -39,17 +42,22 @@ def expand(items: Any, rules: list[Any], below: int, depth: int = 0) -> Iterator
         elif type(item) is int:
             if not 0 <= item < below:
                 raise Reject(f"rule {item} is not an earlier rule (below {below})")
-            yield from expand(rules[item], rules, item, depth + 1)
+            yield from expand(rules[item], rules, item, depth + 1, jumps=jumps)
         elif isinstance(item, list) and len(item) == 2 and type(item[1]) is int and item[1] >= 1:
             for _ in range(item[1]):
-                yield from expand(item[0], rules, below, depth + 1)
+                yield from expand(item[0], rules, below, depth + 1, jumps=jumps)
+        elif jumps and isinstance(item, dict) and set(item) == {"repeat", "times"} and \
+                type(item["times"]) is int and item["times"] >= 1:
+            for _ in range(item["times"]):
+                yield from expand(item["repeat"], rules, below, depth + 1, jumps=True)
         else:
             raise Reject(f"bad step item {item!r:.60}")
 
 
-def steps_of(steps: Any, *, compressed: bool) -> Iterator[str]:
+def steps_of(steps: Any, *, compressed: bool, jumps: bool = False) -> Iterator[str]:
     """The steps of an entry, one at a time: a plain list, or (when ``compressed`` is
-    allowed) the expansion of a compressed one, exactly as long as it claims."""
+    allowed) the expansion of a compressed one, exactly as long as it claims (with
+    ``jumps``, a ``/3`` list's jumps walked: the steps a ``/2`` list would list)."""
     if isinstance(steps, list):
         yield from steps
         return
@@ -59,7 +67,7 @@ def steps_of(steps: Any, *, compressed: bool) -> Iterator[str]:
     if type(length) is not int or not 1 <= length <= MAX_STEPS or not isinstance(rules, list):
         raise Reject(f"compressed steps: length must be 1..{MAX_STEPS}, rules a list")
     count = 0
-    for step in expand(steps["items"], rules, len(rules)):
+    for step in expand(steps["items"], rules, len(rules), jumps=jumps):
         count += 1
         if count > length:
             raise Reject(f"compressed steps expand past their length {length}")

@@ -105,13 +105,15 @@ def certificate(chain: Chain, slope: Number, heading: str, p: Partition) -> dict
             cover.append({"y0": _num(y), **_entry(chain, slope, heading, y, points[y], budget)})
         cover.append({"from": _num(lo), "to": _num(hi),
                       **_entry(chain, slope, heading, (lo + hi) / 2, d, budget)})
-    jumps = any(isinstance(e["steps"], dict) and _jumps(e["steps"]["items"]) for e in cover)
+    jumps = any(isinstance(e["steps"], dict) and _jumps([e["steps"]["items"], e["steps"]["rules"]])
+                for e in cover)
     return {"format": FORMAT if jumps else PLAIN_FORMAT, "heading": heading,
             "field": _field_json(slope), "slope": _num(slope), "cover": cover}
 
 
-def _jumps(items: list[Any]) -> bool:
-    return any(isinstance(x, dict) and "repeat" in x for x in items)
+def _jumps(x: Any) -> bool:
+    """Whether step items (or lists of them, at any depth) hold a jump."""
+    return isinstance(x, dict) or (isinstance(x, list) and any(_jumps(y) for y in x))
 
 
 def prove_certificate(chain: Chain, slope: Number, heading: str, p: Partition,
@@ -186,7 +188,7 @@ def jumped_steps(chain: Chain, slope: Number, heading: str, y0: Number, *,
             return None
     if not walk.done or not walk.jumped:
         return None
-    return {"length": _length(items), "items": items, "rules": []}, walk.walked
+    return _jumps_json(items), walk.walked
 
 
 def _length(items: list[Any]) -> int:
@@ -211,17 +213,51 @@ def steps_json(steps: list[str]) -> list[str] | dict[str, Any]:
     return packed if len(json.dumps(packed, separators=(",", ":"))) < 4 * len(steps) else steps
 
 
-def _unshifted(items: list[Any]) -> list[Any]:
-    """Shared-block items whose shifts are all 0, as step items (:func:`steps_json`)."""
+def _unshifted(items: list[Any], off: int = 0, tokens: dict[str, Any] | None = None
+               ) -> list[Any]:
+    """Shared-block items whose shifts are all 0, as step items (:func:`steps_json`): rule
+    references moved up by ``off``, a label of ``tokens`` written as its item."""
     out: list[Any] = []
     for item in items:
         if isinstance(item, dict):
-            out.append(item["rule"])
+            out.append(item["rule"] + off)
         elif isinstance(item[0], int):
-            out.append(item[1])
+            out.append(item[1] if tokens is None else tokens.get(item[1], item[1]))
         else:
-            out.append([_unshifted(item[0]), item[1]])
+            out.append([_unshifted(item[0], off, tokens), item[1]])
     return out
+
+
+def _jumps_json(items: list[Any]) -> dict[str, Any]:
+    """Jumped items as sent: their stretches of steps as shared blocks, where smaller."""
+    rules: list[Any] = []
+    packed = {"length": _length(items), "items": _packed(items, rules, {}), "rules": rules}
+    raw = {"length": packed["length"], "items": items, "rules": []}
+    return min(packed, raw, key=lambda x: len(json.dumps(x, separators=(",", ":"))))
+
+
+def _packed(items: list[Any], rules: list[Any], seen: dict[str, Any]) -> list[Any]:
+    """``items`` as shared blocks (:func:`steps_json`), the new rules appended to
+    ``rules``.  A jump is one symbol (a label no step has), its block packed first (its
+    rules come before, so every rule still names earlier ones only); equal jumps are
+    one symbol, and one packed block (``seen``, by their JSON)."""
+    tokens: dict[str, Any] = {}
+    labels: list[str] = []
+    for x in items:
+        if isinstance(x, str):
+            labels.append(x)
+            continue
+        key = "J" + json.dumps(x, separators=(",", ":"))
+        if key not in seen:
+            seen[key] = {"repeat": _packed(x["repeat"], rules, seen), "times": x["times"]}
+        tokens[key] = seen[key]
+        labels.append(key)
+    if len(labels) < 8:
+        return [tokens.get(x, x) for x in labels]
+    [[top, _, _]], local = shared_blocks(Itinerary([Run([(0, x) for x in labels], 1, 0)]))
+    off = len(rules)
+    rules.extend(_unshifted(r, off, tokens) for r in local)
+    return _unshifted(top, off, tokens)
 
 
 def steps_at(chain: Chain, slope: Number, heading: str, y0: Number, *,

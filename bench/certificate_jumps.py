@@ -1,0 +1,88 @@
+"""Certificates that jump (format /3) against the plain walk (format /2).
+
+``python -m bench certificate_jumps [--plain-up-to Q]``: chain A (lengths 4, 20, 22/7,
+5, 6; turns r, r, l, r) at slopes ``1/10**3 .. 1/10**9`` and the k=100 staircase of
+unit-width segments of length 2 at ``1/10**4 .. 1/10**6``.  Per case: the partition's
+CPU time, the certificate's build time (CPU), its compact JSON size, the checker's CPU
+time and verdict, for the certificate as emitted (/3 where a run jumps) and for the
+plain walk (/2, every step walked: ``solver.certificate.PLAIN_CROSSINGS`` lifted),
+which is built and checked only for ``q <= --plain-up-to`` (default 10**4: its check
+replays every step, about ``0.67 * k * q`` crossings' worth).  Writes
+bench/results/certificate_jumps.json.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from typing import Any
+
+from gmpy2 import mpq
+
+import certcheck
+import solver.certificate
+from bench.common import report
+from solver.certificate import certificate
+from solver.certified import spec_json
+from solver.errors import LimitReached
+from solver.geometry import Chain
+from solver.partition import Partition, partition, partition_json
+
+
+def _cases() -> list[tuple[str, Chain, int]]:
+    chain_a = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
+                          ["right", "right", "left", "right"], "end")
+    stairs = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right"
+                                          for j in range(99)], "end")
+    return [("chain A", chain_a, e) for e in range(3, 10)] + \
+        [("staircase k=100 L=2", stairs, e) for e in range(4, 7)]
+
+
+def _built(chain: Chain, slope: mpq, p: Partition, plain: bool) -> dict[str, Any]:
+    """Build and check one certificate: CPU seconds, bytes, format, the checker's word."""
+    saved = solver.certificate.PLAIN_CROSSINGS
+    if plain:
+        solver.certificate.PLAIN_CROSSINGS = 1 << 62
+    t = time.process_time()
+    try:
+        cert = certificate(chain, slope, "up", p)
+    except LimitReached as exc:
+        return {"format": None, "limit": str(exc)}
+    finally:
+        solver.certificate.PLAIN_CROSSINGS = saved
+    build = time.process_time() - t
+    answer = json.loads(json.dumps({**partition_json(p, certificate=cert),
+                                    "spec": spec_json(chain, slope, "up")}))
+    t = time.process_time()
+    result = certcheck.check(answer)
+    return {"format": cert["format"], "build_s": round(build, 3),
+            "bytes": len(json.dumps(cert, separators=(",", ":"))),
+            "check_s": round(time.process_time() - t, 3), "accepted": result.accepted}
+
+
+def _rows(plain_up_to: int) -> list[dict[str, Any]]:
+    rows = []
+    for name, chain, e in _cases():
+        slope = mpq(1, 10**e)
+        t = time.process_time()
+        p = partition(chain, slope, "up")
+        row: dict[str, Any] = {"chain": name, "slope": f"1/10^{e}",
+                               "pieces": len(p.fine[0]),
+                               "partition_s": round(time.process_time() - t, 3)}
+        row.update({f"sent_{k}": v for k, v in _built(chain, slope, p, False).items()})
+        if 10**e <= plain_up_to:
+            row.update({f"plain_{k}": v for k, v in _built(chain, slope, p, True).items()})
+        rows.append(row)
+    return rows
+
+
+def main() -> None:
+    args = sys.argv[2:]
+    plain_up_to = int(args[args.index("--plain-up-to") + 1]) if "--plain-up-to" in args \
+        else 10**4
+    report("certificate_jumps", _rows(plain_up_to))
+
+
+if __name__ == "__main__":
+    main()
