@@ -162,7 +162,7 @@ def jumped_steps(chain: Chain, slope: Number, heading: str, y0: Number, *,
     engine only hints: the checker verifies every jump on the whole piece.
     """
     field = getattr(slope, "field", None)
-    y = as_number(y0, field)
+    y = y0 if isinstance(y0, Algebraic) else as_number(y0, field)
     events: list[Any] = []
     run_accelerated(chain, EntranceStart(y, slope, heading), budget=MAX_STEPS,
                     trace_cap=None, events=events)

@@ -171,3 +171,23 @@ def test_a_certificate_over_its_cap_is_left_out_and_z3_decides_alone(monkeypatch
     assert p["routes"]["partition+certificate"]["verdict"] == "unknown"
     assert "certificate" not in p
     assert (p["verdict"], p["method"], p["agree"]) == ("refuted", "z3 path exploration", None)
+
+
+@pytest.mark.parametrize("q", [10**6, 10**9])
+def test_the_partition_route_decides_chain_a_at_small_slopes_with_a_jumped_certificate(q):
+    """Chain A at 1/10^6 and 1/10^9: the plain walk's certificate would need millions of
+    steps (over ``MAX_STEPS``); with jumps (format /3) it is small, the checker accepts
+    it, and the partition route's verdict stands (a returned height refutes for-all exit;
+    exists returned is proved)."""
+    chain = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
+                        ["right", "right", "left", "right"], "end")
+    for outcomes, quantifier, verdict in ((["exit"], "for-all", "refuted"),
+                                          (["returned"], "exists", "proved")):
+        a = fixed_slope_prove_answer(chain, mpq(1, q), "up", outcomes, quantifier=quantifier,
+                                     budgets=Budgets(timeout_ms=500), crossings=100_000)
+        route = a["routes"]["partition+certificate"]
+        assert route["verdict"] == verdict, route
+        assert route["checker"]["accepted"], route
+        assert (a["verdict"], a["method"]) == (verdict, "partition+certificate")
+        assert a["certificate"]["format"] == "pipechain-cert/3"
+        assert certcheck.check(json.loads(json.dumps(a))).accepted

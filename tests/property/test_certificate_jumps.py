@@ -1,0 +1,252 @@
+"""Certificates that jump (format /3) against the plain walk's (format /2).
+
+Random chains at small slopes (rational ``1/q`` and ``sqrt(d)/q``, small ``q`` so that
+the plain walk runs too), their certificates built twice: with jumps wherever the
+accelerated engine jumps (``PLAIN_CROSSINGS = 0``) and with every step walked.  The two
+are accepted alike, state the same pieces, and stand for the same steps.  Every
+corruption of a jump is rejected: its count one more or one less (the length fixed up,
+so that only the jump's own check can catch it), a step of its block, the bounces, and a
+block that repeats as steps but does not come back moved by a constant (a true list of
+steps, accepted plainly, whose jump is not a translation).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import random
+from collections.abc import Iterator
+from fractions import Fraction
+from typing import Any
+
+import pytest
+from gmpy2 import mpq
+
+import certcheck
+import certcheck.jumps
+import solver.certificate
+from certcheck.numbers import Field
+from certcheck.replay import Chain as CheckChain
+from certcheck.replay import Domain, Walk
+from certcheck.steps import expand, steps_of
+from solver.certificate import certificate
+from solver.certified import spec_json
+from solver.geometry import Chain
+from solver.partition import partition, partition_json
+from tests.budget import examples
+from tests.certs import random_spec, slope_of
+
+SURDS = ["sqrt(2)/{q}", "sqrt(3)/{q}", "(1 + sqrt(5))/{q}", "{q}*sqrt(2)"]
+SURD_PAIRS = 8
+
+
+def _answer(chain: Chain, spec: dict[str, Any], plain: bool) -> dict[str, Any]:
+    slope, heading = slope_of(spec["start"]["slope"]), spec["start"]["heading"]
+    p = partition(chain, slope, heading)
+    saved = solver.certificate.PLAIN_CROSSINGS
+    solver.certificate.PLAIN_CROSSINGS = 1 << 62 if plain else 0
+    try:
+        cert = certificate(chain, slope, heading, p)
+    finally:
+        solver.certificate.PLAIN_CROSSINGS = saved
+    return json.loads(json.dumps({**partition_json(p, certificate=cert), "spec": spec}))
+
+
+def _pairs(seed: int, n: int, surd_rate: float) -> list[tuple[dict, dict]]:
+    """``n`` pairs (jumped answer, plain answer) whose jumped certificate has a jump."""
+    rng = random.Random(seed)
+    out: list[tuple[dict, dict]] = []
+    while len(out) < n:
+        spec = random_spec(rng, max_k=5, max_len=6, max_den=3, surd_rate=0.0)
+        q = rng.randint(30, 80 if surd_rate else 200)   # a surd's check costs more
+        spec["start"]["slope"] = rng.choice(SURDS).format(q=q) if rng.random() < surd_rate \
+            else str(Fraction(rng.choice([1, 1, 2, 3]), q))
+        c = spec["chain"]
+        chain = Chain.build([mpq(x) for x in c["lengths"]], c["turns"], c["exit"])
+        jumped = _answer(chain, spec, plain=False)
+        if jumped["certificate"]["format"] == "pipechain-cert/3":
+            out.append((jumped, _answer(chain, spec, plain=True)))
+    return out
+
+
+@pytest.fixture(scope="module")
+def pairs() -> list[tuple[dict, dict]]:
+    return _pairs(11, examples(40), 0.0) + _pairs(12, SURD_PAIRS, 1.0)
+
+
+def _steps(entry: dict[str, Any]) -> list[str]:
+    return list(steps_of(entry["steps"], compressed=True, jumps=True))
+
+
+def test_jumped_and_plain_certificates_agree(pairs):
+    surds = 0
+    for jumped, plain in pairs:
+        assert plain["certificate"]["format"] == "pipechain-cert/2"
+        r3, r2 = certcheck.check(jumped), certcheck.check(plain)
+        assert r3.accepted == r2.accepted, (jumped["spec"], r3.reason, r2.reason)
+        assert r3.accepted, (jumped["spec"], r3.reason)
+        c3, c2 = jumped["certificate"]["cover"], plain["certificate"]["cover"]
+        assert len(c3) == len(c2)
+        for e3, e2 in zip(c3, c2):
+            assert {k: v for k, v in e3.items() if k != "steps"} == \
+                {k: v for k, v in e2.items() if k != "steps"}
+            assert _steps(e3) == _steps(e2)     # a jump stands for the steps it jumps
+        surds += jumped["certificate"]["field"] is not None
+    assert surds >= SURD_PAIRS
+
+
+def _jumps(x: Any) -> Iterator[dict[str, Any]]:
+    """Every jump in step items (or lists of them), at any depth."""
+    if isinstance(x, dict):
+        yield x
+        yield from _jumps(x["repeat"])
+    elif isinstance(x, list):
+        for y in x:
+            yield from _jumps(y)
+
+
+def _jumped_entries(answer: dict[str, Any]) -> list[dict[str, Any]]:
+    return [e for e in answer["certificate"]["cover"] if isinstance(e["steps"], dict)
+            and any(True for _ in _jumps([e["steps"]["items"], e["steps"]["rules"]]))]
+
+
+def _fix_length(steps: dict[str, Any]) -> None:
+    steps["length"] = sum(1 for _ in expand(steps["items"], steps["rules"],
+                                            len(steps["rules"]), jumps=True))
+
+
+def _corrupt(answer: dict[str, Any], kind: str, rng: random.Random) -> dict[str, Any] | None:
+    a = copy.deepcopy(answer)
+    entry = rng.choice(_jumped_entries(a))
+    steps = entry["steps"]
+    jumps = [j for j in _jumps([steps["items"], steps["rules"]]) if j["times"] > 1]
+    if not jumps:
+        return None
+    jump = rng.choice(jumps)
+    if kind in ("more", "fewer"):
+        jump["times"] += 1 if kind == "more" else -1
+        _fix_length(steps)
+    elif kind == "bounces":
+        entry["bounces"] += rng.choice([-1, 1, jump["times"]])
+    else:   # a step of the block
+        sites = [i for i, s in enumerate(jump["repeat"]) if isinstance(s, str)]
+        if not sites:
+            return None
+        i = rng.choice(sites)
+        s = jump["repeat"][i]
+        jump["repeat"][i] = rng.choice([t for t in "seb" if t != s]) if s[0] != "f" else \
+            f"f{int(s[1:].rstrip('w')) + 1}"
+    return a
+
+
+@pytest.mark.parametrize("kind", ["more", "fewer", "bounces", "block step"])
+def test_rejects_every_corruption_of_a_jump(kind, pairs):
+    rng = random.Random(kind)
+    reasons = []
+    for jumped, _ in pairs[:examples(40) + 3]:
+        bad = _corrupt(jumped, kind, rng)
+        if bad is None:
+            continue
+        r = certcheck.check(bad)
+        assert not r.accepted, (kind, jumped["spec"])
+        assert r.reason.startswith("rejected: "), (kind, r.reason)
+        reasons.append(r.reason)
+    assert len(reasons) >= examples(40) // 2
+    if kind == "more":   # the extra repetition leaves the block's branches: a sign check
+        assert sum("need" in r for r in reasons) >= len(reasons) // 2, reasons
+
+
+def _states(ch: CheckChain, slope: Any, heading: str, dom: Domain, steps: list[str]
+            ) -> list[Any]:
+    walk = Walk(ch, slope, heading, dom)
+    out = [walk.state()]
+    for s in steps:
+        walk.step(s)
+        out.append(walk.state())
+    return out
+
+
+def _unclosed(answer: dict[str, Any]) -> dict[str, Any] | None:
+    """The answer with one true repetition of steps written as a jump whose block does not
+    come back moved by a constant (``w`` or ``u`` moved by a form in ``y0``), or None."""
+    cert, spec = answer["certificate"], answer["spec"]
+    c = spec["chain"]
+    ch = CheckChain([Fraction(x) for x in c["lengths"]], c["turns"], c["exit"])
+    field = Field(cert["field"])
+    slope = field.num(cert["slope"])
+    for j in range(0, len(cert["cover"]), 2):
+        entry = cert["cover"][j]
+        if not entry["steps"]:
+            continue
+        steps = list(steps_of(entry["steps"], compressed=True, jumps=True))
+        dom = Domain(field.num(entry["from"]), field.num(entry["to"]), point=False)
+        states = _states(ch, slope, cert["heading"], dom, steps)
+        for a in range(len(steps)):
+            for p in range(1, 17):
+                b = a + p
+                if steps[a:b] != steps[b:b + p] or b + p > len(steps):
+                    continue
+                x, y = states[a], states[b]
+                if (x[0], x[3], x[4], x[5]) != (y[0], y[3], y[4], y[5]):
+                    continue
+                if (y[1] - x[1]).const() is not None and (y[2] - x[2]).const() is not None:
+                    continue
+                bad = copy.deepcopy(answer)
+                items = steps[:a] + [{"repeat": steps[a:b], "times": 2}] + steps[b + p:]
+                bad["certificate"]["format"] = "pipechain-cert/3"
+                bad["certificate"]["cover"][j]["steps"] = {"length": len(steps),
+                                                           "items": items, "rules": []}
+                return bad
+    return None
+
+
+def test_rejects_a_block_that_does_not_close(pairs):
+    """The steps are right (the /2 answer is accepted), but a jump over them is not."""
+    found = 0
+    for _, plain in pairs[:12]:
+        bad = _unclosed(plain)
+        if bad is None:
+            continue
+        found += 1
+        r = certcheck.check(bad)
+        assert not r.accepted and "is not moved by a constant" in r.reason, r.reason
+    assert found >= 3
+
+
+def test_the_checkers_bounds(pairs, monkeypatch):
+    jumped = pairs[0][0]
+    assert certcheck.check(jumped).accepted
+    monkeypatch.setattr(certcheck.jumps, "MAX_LEVELS", 0)
+    assert "jumps nested deeper than 0" in certcheck.check(jumped).reason
+    monkeypatch.setattr(certcheck.jumps, "MAX_LEVELS", 4)
+    monkeypatch.setattr(certcheck.jumps, "MAX_WORK", 10)
+    assert "the check replays more than 10 steps" in certcheck.check(jumped).reason
+    monkeypatch.undo()
+    as2 = {**jumped, "certificate": {**jumped["certificate"], "format": "pipechain-cert/2"}}
+    assert "bad step item" in certcheck.check(as2).reason
+    for times in (0, -1, "2", 2.0, True):
+        bad = copy.deepcopy(jumped)
+        entry = _jumped_entries(bad)[0]
+        next(_jumps([entry["steps"]["items"], entry["steps"]["rules"]]))["times"] = times
+        assert not certcheck.check(bad).accepted, times
+    # a jump's block must not end the trajectory
+    bad = copy.deepcopy(pairs[0][1])
+    entry = bad["certificate"]["cover"][0]
+    steps = list(steps_of(entry["steps"], compressed=True))
+    entry["steps"] = {"length": len(steps),
+                      "items": steps[:-1] + [{"repeat": steps[-1:], "times": 1}], "rules": []}
+    bad["certificate"]["format"] = "pipechain-cert/3"
+    assert "a jump's block reaches the outcome" in certcheck.check(bad).reason
+
+
+def test_chain_a_at_small_slopes_is_certified():
+    chain = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
+                        ["right", "right", "left", "right"], "end")
+    for q in (10**6, 10**9):
+        p = partition(chain, mpq(1, q), "up")
+        cert = certificate(chain, mpq(1, q), "up", p)
+        assert cert["format"] == "pipechain-cert/3"
+        a = json.loads(json.dumps({**partition_json(p, certificate=cert),
+                                   "spec": spec_json(chain, mpq(1, q), "up")}))
+        assert certcheck.check(a).accepted
+        assert len(json.dumps(cert)) < 20_000
