@@ -2,7 +2,8 @@
 
 ``python -m bench certificate_size [Q ...]`` (default 301 3001 30001).  Per slope: the
 steps of the certificate's entries (they grow like ``q``), its compact JSON bytes with
-the steps plain (format /1) and as sent (format /2: compressed), the time to emit it
+the steps plain (format /1) and as sent (format /2: compressed; /3 where a run jumps,
+its jumps walked for the plain count), the time to emit it
 (partition and certificate) and the independent check's time.  Writes
 bench/results/certificate_size.json.
 """
@@ -37,8 +38,9 @@ def _row(q: int) -> dict[str, object]:
     p = partition(chain, mpq(1, q), "up")
     cert = certificate(chain, mpq(1, q), "up", p)
     emit_s = time.perf_counter() - t
-    plain = {**cert, "cover": [{**e, "steps": list(steps_of(e["steps"], compressed=True, jumps=True))}
-                               for e in cert["cover"]]}
+    plain = {**cert, "cover": [
+        {**e, "steps": list(steps_of(e["steps"], compressed=True, jumps=True))}
+        for e in cert["cover"]]}
     answer = json.loads(json.dumps({**partition_json(p, certificate=cert), "spec": {
         "chain": CHAIN_A, "start": {"slope": f"1/{q}", "heading": "up"}}}))
     t = time.perf_counter()

@@ -1,4 +1,4 @@
-"""An independent checker for pipechain certificates (formats ``pipechain-cert/1`` and ``/2``).
+"""An independent checker for pipechain certificates (formats ``pipechain-cert/1``, ``/2``, ``/3``).
 
 ``check(answer)`` reads an answer (a ``partition`` or fixed-slope ``prove`` answer) that
 holds the spec (``chain`` and ``start``, at the top level or under ``"spec"``) and a
@@ -27,7 +27,13 @@ What is checked, and why it suffices:
 
 Format ``/2`` differs from ``/1`` only in that an entry's steps may be compressed (runs
 and rules, :mod:`certcheck.steps`): they are expanded lazily, within the length the
-entry claims, and replayed step by step as a plain list is.
+entry claims, and replayed step by step as a plain list is.  Format ``/3`` adds jumps,
+``{"repeat": items, "times": m}``: a block checked once for all its ``m`` repetitions,
+with the repetition index a variable of the affine forms beside ``y0``
+(:mod:`certcheck.jumps` states why that suffices: every sign condition affine in the
+index, checked at its two ends; the block's end its start moved by a constant, so by
+induction every repetition follows it).  The work is bounded per certificate
+(``certcheck.jumps.MAX_WORK`` steps replayed).
 
 An atlas certificate (format ``pipechain-atlas-cert/1`` or ``/2``, the cells of a slope
 range) is checked by :func:`certcheck.atlas.check_atlas`; a network partition's
@@ -48,10 +54,10 @@ from fractions import Fraction
 from typing import Any
 
 from certcheck.atlas import ATLAS_FORMATS, check_atlas
+from certcheck.jumps import Jumps
 from certcheck.network import NETWORK_FORMAT, check_network
 from certcheck.network_atlas import NETWORK_ATLAS_FORMAT, check_network_atlas
 from certcheck.numbers import Field, Num, parse_rational, sign
-from certcheck.jumps import Jumps
 from certcheck.replay import Chain, Domain, Reject, Walk, check_verdict, replay
 from certcheck.steps import steps_of
 

@@ -1,10 +1,10 @@
-"""Certificates for partitions and fixed-slope proofs (format ``pipechain-cert/2``).
+"""Certificates for partitions and fixed-slope proofs (formats ``pipechain-cert/3``, ``/2``).
 
 A certificate lets the independent checker (``certcheck``, which shares no code with
 ``solver``) re-derive every piece of a partition from the chain's walls alone.  It is a
 JSON object (docs/certificates.md)::
 
-    {"format": "pipechain-cert/2",
+    {"format": "pipechain-cert/3" | "pipechain-cert/2",
      "heading": "up",
      "field": null | {"minpoly": ["-2", "0", "1"], "interval": ["1", "2"]},
      "slope": "3/2" | ["0", "1"],
@@ -41,11 +41,20 @@ the itinerary's shared blocks (:func:`solver.engine.blocks.shared_blocks`, over 
 with no segment shift), so a certificate no longer grows with the crossing count: chain
 A at slope 1/3001 took 257 KB, 1.4 KB now.
 
+Jumps (format ``/3``; a certificate without one is ``/2``).  An item may also be
+``{"repeat": items, "times": m}``: the block ``items`` followed ``m`` times, each
+repetition starting where the one before ended, moved by a constant (the checker
+verifies it once for all repetitions: :mod:`certcheck.jumps`).  An entry whose run
+crosses more than ``PLAIN_CROSSINGS`` junctions is walked along the accelerated engine's
+jumps (:func:`jumped_steps`), so ``MAX_STEPS`` caps the steps walked, not the steps
+stood for: chain A at slope 1/10**9 (4.2e9 crossings) takes 6 KB.
+
 What each contact means (bounce, portal, corner, exit, return) is not written down:
-the checker derives it from the geometry.  The steps are produced here by a plain
-step-by-step walk at one height inside each piece; the engine's symbolic run
-(:mod:`solver.symbolic`) is what guarantees that one height stands for the piece, and
-the checker verifies that on the whole piece.  ``claim`` is present for a prove answer.
+the checker derives it from the geometry.  The steps are produced here by a
+step-by-step walk at one height inside each piece (along the engine's jumps where the
+run is long); the engine's symbolic run (:mod:`solver.symbolic`) is what guarantees
+that one height stands for the piece, and the checker verifies that on the whole piece.
+``claim`` is present for a prove answer.
 """
 
 from __future__ import annotations

@@ -192,7 +192,7 @@ def _unclosed(answer: dict[str, Any]) -> dict[str, Any] | None:
                 if (y[1] - x[1]).const() is not None and (y[2] - x[2]).const() is not None:
                     continue
                 bad = copy.deepcopy(answer)
-                items = steps[:a] + [{"repeat": steps[a:b], "times": 2}] + steps[b + p:]
+                items = [*steps[:a], {"repeat": steps[a:b], "times": 2}, *steps[b + p:]]
                 bad["certificate"]["format"] = "pipechain-cert/3"
                 bad["certificate"]["cover"][j]["steps"] = {"length": len(steps),
                                                            "items": items, "rules": []}
@@ -209,7 +209,8 @@ def test_rejects_a_block_that_does_not_close(pairs):
             continue
         found += 1
         r = certcheck.check(bad)
-        assert not r.accepted and "is not moved by a constant" in r.reason, r.reason
+        assert not r.accepted
+        assert "is not moved by a constant" in r.reason, r.reason
     assert found >= 3
 
 
@@ -234,7 +235,7 @@ def test_the_checkers_bounds(pairs, monkeypatch):
     entry = bad["certificate"]["cover"][0]
     steps = list(steps_of(entry["steps"], compressed=True))
     entry["steps"] = {"length": len(steps),
-                      "items": steps[:-1] + [{"repeat": steps[-1:], "times": 1}], "rules": []}
+                      "items": [*steps[:-1], {"repeat": steps[-1:], "times": 1}], "rules": []}
     bad["certificate"]["format"] = "pipechain-cert/3"
     assert "a jump's block reaches the outcome" in certcheck.check(bad).reason
 
