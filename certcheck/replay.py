@@ -15,7 +15,8 @@ A trajectory is replayed with ``y0`` as a variable: every coordinate is an affin
 ``m + n*y0`` (``Aff``), and every branch is a sign condition on one such form, which
 :class:`Domain` checks on the whole piece.  :class:`Walk` holds the state between two
 steps; inside a jump (:mod:`certcheck.jumps`) the forms also carry the repetition
-indices, and :class:`Domain` checks a sign at the corners of their ranges too.  Steps (the certificate's hints):
+indices, and :class:`Domain` checks a sign at the corners of their ranges too.
+Steps (the certificate's hints):
 
 * ``"f<n>"`` / ``"f<n>w"``: cross the corridor ``[0, c]`` to its other end, touching the
   long walls ``n`` times on the way; ``w``: arrive exactly on a wall line.
