@@ -114,8 +114,8 @@ def certificate(chain: Chain, slope: Number, heading: str, p: Partition) -> dict
             cover.append({"y0": _num(y), **_entry(chain, slope, heading, y, points[y], budget)})
         cover.append({"from": _num(lo), "to": _num(hi),
                       **_entry(chain, slope, heading, (lo + hi) / 2, d, budget)})
-    jumps = any(isinstance(e["steps"], dict) and _jumps([e["steps"]["items"], e["steps"]["rules"]])
-                for e in cover)
+    jumps = any(isinstance(e["steps"], dict) and
+                _jumps([e["steps"]["items"], e["steps"]["rules"]]) for e in cover)
     return {"format": FORMAT if jumps else PLAIN_FORMAT, "heading": heading,
             "field": _field_json(slope), "slope": _num(slope), "cover": cover}
 
@@ -175,7 +175,7 @@ def jumped_steps(chain: Chain, slope: Number, heading: str, y0: Number, *,
     events: list[Any] = []
     run_accelerated(chain, EntranceStart(y, slope, heading), budget=MAX_STEPS,
                     trace_cap=None, events=events)
-    if not any(e[0] == "J" for e in events) or events[-1][0] != "X":
+    if not events or events[-1][0] != "X" or not any(e[0] == "J" for e in events):
         return None
     walk = _Stepper(chain, slope, heading, y, cap)
     items: list[Any] = []

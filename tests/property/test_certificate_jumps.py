@@ -240,14 +240,31 @@ def test_the_checkers_bounds(pairs, monkeypatch):
     assert "a jump's block reaches the outcome" in certcheck.check(bad).reason
 
 
-def test_chain_a_at_small_slopes_is_certified():
+def test_the_producer_nests_no_deeper_than_the_checker_reads():
+    assert 1 <= solver.certificate.MAX_JUMP_LEVELS <= certcheck.jumps.MAX_LEVELS
+
+
+def _depth(x: Any) -> int:
+    if isinstance(x, dict):
+        return 1 + _depth(x["repeat"])
+    return max([_depth(y) for y in x] + [0]) if isinstance(x, list) else 0
+
+
+def test_chain_a_at_small_slopes_is_certified(monkeypatch):
+    """At 1/10^6 the jumps nest (a jump over blocks that hold jumps: two indices)."""
     chain = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                         ["right", "right", "left", "right"], "end")
-    for q in (10**6, 10**9):
+    for q, nested in ((10**6, 2), (10**9, 1)):
         p = partition(chain, mpq(1, q), "up")
         cert = certificate(chain, mpq(1, q), "up", p)
         assert cert["format"] == "pipechain-cert/3"
+        assert max(_depth([e["steps"]["items"], e["steps"]["rules"]])
+                   for e in cert["cover"]) == nested
         a = json.loads(json.dumps({**partition_json(p, certificate=cert),
                                    "spec": spec_json(chain, mpq(1, q), "up")}))
         assert certcheck.check(a).accepted
         assert len(json.dumps(cert)) < 20_000
+        if nested > 1:
+            monkeypatch.setattr(certcheck.jumps, "MAX_LEVELS", nested - 1)
+            assert f"jumps nested deeper than {nested - 1}" in certcheck.check(a).reason
+            monkeypatch.undo()
