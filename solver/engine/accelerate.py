@@ -185,6 +185,7 @@ from __future__ import annotations
 
 import bisect
 import math
+from collections import deque
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -193,6 +194,7 @@ from gmpy2 import mpq
 from solver.engine import junction
 from solver.engine.itinerary import FLAT_ITINERARY_MAX, Itinerary, ItineraryBuilder, shifted
 from solver.engine.memo import Learner
+from solver.engine.pairs import pair_walkable, walk_pairs
 from solver.engine.run import (
     CORRIDOR,
     END,
@@ -214,6 +216,7 @@ from solver.engine.unfold import fold
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, Number, as_number
+from solver.numbers.quadratic import Quadratic
 
 __all__ = ["FLAT_ITINERARY_MAX", "accelerable", "run_accelerated"]
 
@@ -663,26 +666,32 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         limit = None if rational else budget
         if rational:
             guard = crossing_bound(chain, slope, int(start.y0.denominator))  # type: ignore[union-attr]
+    paired = not free and not rational and trace_cap is None and events is None and \
+        pair_walkable(start.y0, slope)  # type: ignore[union-attr]
     if resume is not None:
-        if free or not rational or trace_cap is not None:
-            raise EngineInvariant("resume: a rational entrance start without drawing only")
+        if free or trace_cap is not None or not (rational or paired):
+            raise EngineInvariant("resume: a rational entrance start, or one on pairs "
+                                  "(solver/engine/pairs.py), without drawing only")
         st = resume.state
         walk.bounces, walk.crossings = resume.bounces, resume.crossings
         for leg in resume.itinerary:
             legs.visit(leg)
     else:
         legs.visit((st[0] + 1, "forward" if st[4] > 0 else "backward"))
-    # a rational entrance start goes back to the scaled walk where jumps do not pay
-    rescale = _Rescale(chain, start, guard, walk.crossings) \
-        if resume is not None and isinstance(start, EntranceStart) else None
-    hist = _History()
-    breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     counts: dict[str, int] = stats if stats is not None else {}
     counts.setdefault("steps", 0)
+    # what the budget counts: live steps, jumps, learnt-map steps, and a unit per
+    # _Rescale.UNIT crossings walked on pairs (those the run resumes from included)
+    counts["work"] = _Rescale.units(walk.crossings) if paired else 0
+    # a rational entrance start goes back to the scaled walk where jumps do not pay, an
+    # irrational one with a height a + b/s to the walk on pairs of integers
+    rescale = _Rescale(chain, start, guard, walk.crossings, paired) \
+        if (resume is not None and rational) or paired else None
+    hist = _History()
+    breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     # the back-off: while jumps do not pay (fewer than _PAYS crossings per exact step),
     # step without records for ``backoff`` steps, doubling; records cost ~2x a step
     quiet, backoff, window = 0, _BACKOFF, (0, walk.crossings, 0)
-    counts["work"] = 0      # what the budget counts: live steps, jumps, learnt-map steps
     still = _QuietRecorder(walk)
     live_rec = _LiveRecorder(walk)
     # quiet stretches of entrance starts learn maps of a few crossings (memo.py)
@@ -802,11 +811,13 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                      reps * pattern.crossings, ext, [])
         if rescale is not None and rescale.due(walk, counts):
             counts["rescaled"] = counts.get("rescaled", 0) + 1
-            back = rescale.walk(walk, st, legs)
+            back = rescale.walk(walk, st, legs, counts)
             if isinstance(back, Decision):
                 return back
             st = back
             hist.clear()
+            if limit is not None and _spent(counts, limit):
+                return _undecided(walk, legs, counts, limit)
             continue
         recorded, at_crossings, at_steps = window
         recorded += 1
@@ -820,28 +831,48 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
 
 
 class _Rescale:
-    """Back to the scaled walk (:func:`~solver.engine.scaled.walk_scaled`) where jumps do
-    not pay, for a rational entrance start that the walk handed over.
+    """Back to a walk in integers where jumps do not pay: the scaled walk
+    (:func:`~solver.engine.scaled.walk_scaled`) for a rational entrance start that the
+    walk handed over, the walk on pairs (:func:`~solver.engine.pairs.walk_pairs`) for an
+    irrational slope from a height ``a + b/s`` (``paired``).
 
     A crossing of the scaled walk costs about 2 us, an exact step here (with the jump
-    search) about 25 us.  So every ``CHECK`` exact steps (probes too), where the run
-    crossed fewer than ``PAYS`` junctions per exact step since the last check, the scaled
-    walk takes the next ``span`` crossings (from ``SPAN``, doubling while that keeps
-    happening, up to ``SPAN_MAX``) and hands back its state.  The walk is the
-    step-by-step engine's, and the accelerated engine from a crossing state depends on
-    that state only (:func:`run_accelerated`, ``resume``), so this changes the cost only:
-    a run handed over too early (``run._first_crossings`` is a guess) costs at most about
-    ``CHECK`` exact steps more than the walk alone, per doubling.
+    search) about 25 us; a crossing on pairs about 3.5 us, an exact step on field numbers
+    about 200 us (``tan(pi/7)/100``).  So every ``CHECK`` exact steps (probes too), where
+    the run crossed fewer than ``PAYS`` (``PAIR_PAYS`` on pairs) junctions per exact step
+    since the last check, the walk takes the next ``span`` crossings (from ``SPAN``,
+    doubling while that keeps happening, up to ``SPAN_MAX``) and hands back its state.
+    The walk is the step-by-step engine's, and the accelerated engine from a crossing
+    state depends on that state only (:func:`run_accelerated`, ``resume``), so this
+    changes the cost only: a run handed over too early (``run._first_crossings`` is a
+    guess) costs at most about ``CHECK`` exact steps more than the walk alone, per
+    doubling.
+
+    The budget (module docstring) counts a stretch on pairs as one unit per ``UNIT``
+    crossings, rounded up: each unit is still at least one crossing (so ``work`` stays at
+    most the crossings), and costs about what an exact step costs.
     """
 
     CHECK, PAYS = 32, 16
+    PAIR_PAYS, QUADRATIC_PAYS, PAIR_WINDOWS = 48, 16, 16
     SPAN, SPAN_MAX = 256, 1 << 16
+    UNIT = 64
 
     def __init__(self, chain: Chain, start: EntranceStart, guard: int | None,
-                 crossings: int) -> None:
-        self.chain, self.start, self.guard = chain, start, guard
+                 crossings: int, paired: bool = False) -> None:
+        self.chain, self.start, self.guard, self.paired = chain, start, guard, paired
+        self.pays = self.PAYS
+        if paired:
+            self.pays = self.QUADRATIC_PAYS if isinstance(start.slope, Quadratic) else \
+                self.PAIR_PAYS
+        self.recent: deque[tuple[int, int]] = deque(maxlen=self.PAIR_WINDOWS if paired else 1)
         self.span = self.SPAN
         self.mark = (0, crossings)
+
+    @classmethod
+    def units(cls, crossings: int) -> int:
+        """The budget's units for ``crossings`` walked on pairs."""
+        return -(-crossings // cls.UNIT)
 
     def due(self, walk: _Walk, counts: dict[str, int]) -> bool:
         """Whether the last ``CHECK`` exact steps paid too little (a new check begins)."""
@@ -849,22 +880,36 @@ class _Rescale:
         if counts["steps"] - steps < self.CHECK:
             return False
         self.mark = (counts["steps"], walk.crossings)
-        if walk.crossings - crossings >= self.PAYS * (counts["steps"] - steps):
+        recent = self.recent
+        recent.append((counts["steps"] - steps, walk.crossings - crossings))
+        if len(recent) < (recent.maxlen or 1):
+            return False
+        if sum(c for _, c in recent) >= self.pays * sum(s for s, _ in recent):
             self.span = self.SPAN
             return False
         return True
 
-    def walk(self, walk: _Walk, st: State, legs: ItineraryBuilder) -> Decision | State:
-        """The next ``span`` crossings in scaled integers: the decision, or the state."""
+    def walk(self, walk: _Walk, st: State, legs: ItineraryBuilder, counts: dict[str, int]
+             ) -> Decision | State:
+        """The next ``span`` crossings in integers: the decision, or the state."""
         start = self.start
         assert legs.last is not None, "an entrance start has visited its first segment"
-        done = walk_scaled(self.chain, start.y0, start.slope, start.heading,
-                           limit=walk.crossings + self.span, guard=self.guard, handoff=True,
-                           resume=Handoff(st, walk.bounces, walk.crossings, [legs.last]))
+        here = Handoff(st, walk.bounces, walk.crossings, [legs.last])
+        if self.paired:
+            done = walk_pairs(self.chain, start.y0, start.slope, start.heading, budget=None,
+                              limit=walk.crossings + self.span, handoff=True, resume=here)
+        else:
+            done = walk_scaled(self.chain, start.y0, start.slope, start.heading,
+                               limit=walk.crossings + self.span, guard=self.guard,
+                               handoff=True, resume=here)
         self.span = min(2 * self.span, self.SPAN_MAX)
         back = done if isinstance(done, Handoff) else None
         for leg in (back.itinerary if back is not None else done.itinerary)[1:]:
             legs.visit(leg)
+        if self.paired:
+            walked = (back or done).crossings - walk.crossings
+            counts["paired"] = counts.get("paired", 0) + walked
+            counts["work"] += self.units(walked)
         if back is None:
             return Decision(done.outcome, done.bounces, done.at, done.crossings, _flat(legs))
         walk.bounces, walk.crossings = back.bounces, back.crossings

@@ -48,7 +48,8 @@ from typing import Any
 
 from gmpy2 import mpq
 
-from solver.engine.scaled import chain_units
+from solver.engine.scaled import Handoff, chain_units
+from solver.errors import EngineInvariant
 from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, as_rational
 
@@ -152,13 +153,23 @@ def _floor(x: int, y: int, m: int, big_k: int, k: Algebraic) -> int:
     return math.floor((k * y + x) / m)   # a near tie: the field decides
 
 
-def walk_pairs(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: int,
-               limit: int | None) -> Any:
+def walk_pairs(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: int | None,
+               limit: int | None, handoff: bool = False, resume: Handoff | None = None
+               ) -> Any:
     """The step-by-step engine's Decision for an irrational slope and ``y0 = a + b/s``.
 
     The walk of :func:`~solver.engine.scaled.walk_quadratic` on the pairs of the module
-    docstring (scaled by ``G``); it stops undecided at ``budget`` crossings like
-    :func:`~solver.engine.run.step_by_step`, or returns ``None`` at ``limit``.
+    docstring (scaled by ``G``); it stops undecided at ``budget`` crossings (None: no
+    budget, the caller counts) like :func:`~solver.engine.run.step_by_step`, or returns
+    ``None`` at ``limit`` (with ``handoff``, the walk so far: a
+    :class:`~solver.engine.scaled.Handoff` whose state is in the slope's field).
+
+    ``resume`` walks on from a crossing state of the same start, in the slope's field
+    (the accelerated engine hands a stretch over where its jumps do not pay): its
+    coordinates are of the kinds of the module docstring (:func:`_to_pair`: a coordinate
+    of another kind, or off the ``1/G`` grid, raises
+    :class:`~solver.errors.EngineInvariant`), the counts go on from its, and the
+    itinerary holds the legs from its last one on.
     """
     from solver.engine.run import Decision, Outcome
 
@@ -195,6 +206,17 @@ def walk_pairs(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: int,
     corridor = True
     bounces = crossings = 0
     itinerary = [(1, "forward")]
+    if resume is not None:
+        i, part, u, w, sigma, tau = resume.state
+        (ux, uy), (wx, wy) = _to_pair(u, (s, t)[i & 1], m_), _to_pair(w, (t, s)[i & 1], m_)
+        corridor = part == 0
+        bounces, crossings = resume.bounces, resume.crossings
+        itinerary = [resume.itinerary[-1]]
+
+    def state() -> tuple[int, int, Any, Any, int, int]:
+        """The crossing state in the slope's field (``u`` of kind A in an even segment)."""
+        cu, cw = (s, t) if i & 1 == 0 else (t, s)
+        return (i, 0 if corridor else 1, (cu * uy + ux) / m_, (cw * wy + wx) / m_, sigma, tau)
     while True:
         length, c = lengths_g[i] * f_, ends_g[i] * f_
         if corridor:
@@ -307,8 +329,34 @@ def walk_pairs(chain: Chain, y0: Any, slope: Any, heading: str, *, budget: int,
         step_ = (i + 1, "forward" if sigma > 0 else "backward")
         if itinerary[-1] != step_:
             itinerary.append(step_)
-        if crossings >= budget:
+        if budget is not None and crossings >= budget:
             return Decision(Outcome.UNDECIDED, bounces, None, crossings, tuple(itinerary),
                             budget={"crossings": budget})
         if limit is not None and crossings >= limit:
-            return None
+            return Handoff(state(), bounces, crossings, itinerary) if handoff else None
+
+
+def _to_pair(v: Any, c: Algebraic, m: int) -> tuple[int, int]:
+    """Integers ``(x, y)`` with ``v = (x + y*c) / m`` (``c`` is ``s`` or ``1/s``).
+
+    Over the power basis, ``c`` has a nonzero coordinate ``j >= 1`` (it is irrational),
+    so ``y`` is read off there and ``x`` off the rational coordinate; the pair is kept
+    only when it gives ``v`` back in every coordinate and both are integers (module
+    docstring: every coordinate of the walk is of that kind, so anything else is an
+    engine bug, never a rounding).
+    """
+    q = as_rational(v)
+    if q is not None:
+        y, xq = mpq(0), q
+    else:
+        vc, cc = v.coeffs, c.coeffs
+        j = next(j for j in range(1, len(cc)) if cc[j])
+        y = vc[j] / cc[j] if j < len(vc) else mpq(0)
+        xq = vc[0] - y * cc[0]
+        if len(vc) > len(cc) or any(a != y * b for a, b in zip(vc[1:], cc[1:])) or \
+                any(y * b for b in cc[len(vc):]):
+            raise EngineInvariant(f"{v} is not of the kind x + y*{c}: an engine bug")
+    x, y = xq * m, y * m
+    if x.denominator != 1 or y.denominator != 1:
+        raise EngineInvariant(f"{v} is off the 1/{m} grid: an engine bug")
+    return int(x), int(y)

@@ -230,11 +230,16 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
         # degree), with a height in a quadratic slope's field in pairs over 1, sqrt(d).
         # Only a decided answer is taken from them: the accelerated engine's budget counts
         # its exact steps, not crossings, so a budget that a crossing-by-crossing walk
-        # exhausts may still decide below
+        # exhausts may still decide below.  A walk on pairs that reaches its limit hands
+        # its state over, and the accelerated engine resumes it (the others restart)
         quick = None
         if pairs.pair_walkable(start.y0, start.slope):
             quick = pairs.walk_pairs(chain, start.y0, start.slope, start.heading,
-                                     budget=budget, limit=PAIRS_FIRST)
+                                     budget=budget, limit=PAIRS_FIRST, handoff=True)
+            if isinstance(quick, scaled.Handoff):
+                from solver.engine import accelerate as _accel
+                return _accel.run_accelerated(chain, start, budget=budget, trace_cap=None,
+                                              resume=quick, stats=stats)
         elif scaled.quadratic_walkable(start.y0, start.slope):
             quick = scaled.walk_quadratic(chain, start.y0, start.slope, start.heading,
                                           budget=budget, limit=SCALED_FIRST)
