@@ -26,7 +26,9 @@ counts the stretches it gave back to that walk.  ``nested`` counts
 the jumps over patterns that themselves hold jumps, ``known`` the jumps over a pattern
 jumped over before, tried at once (``solver/engine/accelerate.py``, "Known patterns"),
 ``moved`` the jumps over a pattern that brings the state back to itself further along a
-periodic chain, after one repetition ("Moved patterns").
+periodic chain, after one repetition ("Moved patterns"), ``paired`` (``max_paired``) the
+crossings walked on pairs of integers where an irrational run's jumps did not pay
+("Giving back").
 
 ``python -m bench accelerate`` runs it; ``--reference`` also runs the references that take
 under a minute.
@@ -109,6 +111,7 @@ def _row(name: str, chain: Chain, start: EntranceStart, skip: float | None,
         "exact_steps": stats.get("steps", 0), "jumps": stats.get("jumps", 0),
         "nested": stats.get("nested", 0), "known": stats.get("known", 0),
         "moved": stats.get("moved", 0), "rescaled": stats.get("rescaled", 0),
+        "paired": stats.get("paired", 0),
         "answer_bytes": _size(d),
     }
     if skip is not None and not (full and skip <= 60):
@@ -197,6 +200,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
                 chain = build(k)
                 chain.local_vertices  # noqa: B018  (geometry set-up, not the engine's cost)
                 undecided, ref_undecided, seconds, crossings, work, steps = 0, 0, [], 0, 0, 0
+                paired = 0
                 for y0 in (mpq(1, 2), mpq(1, 3)):
                     start = _start(y0, text)
                     stats: dict[str, int] = {}
@@ -208,6 +212,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
                     crossings = max(crossings, d.crossings)
                     work = max(work, stats["work"])
                     steps = max(steps, stats["steps"])
+                    paired = max(paired, stats.get("paired", 0))
                     if full:
                         ref = run(chain, start, accelerate=False)
                         ref_undecided += ref.outcome.value == "undecided"
@@ -215,7 +220,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
                              "undecided": undecided,
                              "reference_undecided": ref_undecided if full else "not run",
                              "max_crossings": crossings, "max_work": work,
-                             "max_steps": steps,
+                             "max_steps": steps, "max_paired": paired,
                              "mean_s": sum(seconds) / len(seconds), "max_s": max(seconds)})
     return rows
 

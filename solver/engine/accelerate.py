@@ -147,22 +147,46 @@ is long.  Where the jumps do not pay (fewer than 16 crossings per exact step ove
 the walk takes the next stretch back and hands its state over again (:class:`_Rescale`):
 the step-by-step engine's own crossings, so this changes the cost only.
 
-The budget.  An irrational slope has no crossing bound, so the run stops at a budget
-and answers ``undecided`` (never the true answer from the entrance: docs/model.md).
-The budget counts this engine's own exact work, not junction crossings: one unit per
-live engine step, per jump and per learnt-map step.  Each unit is at least one crossing
-(a step is one, a jump at least one repetition of a pattern of at least one, a learnt
-map ``B >= 4``), so ``work <= crossings + 1`` (the last step may end without crossing)
-and the engine decides every start that the step-by-step engine decides at the same
-budget (there a unit is one crossing), and many more.  Jumps are not cut at the budget:
-every decision is the one the step-by-step engine would reach with an unbounded budget,
-and ``crossings`` reports the true crossing count.  The probes that size a jump are
-exact steps too, ``O(P log T)`` per jump and not counted as work; a safety net stops
-the run if all exact steps (probes with them) reach ``4 * budget + 10_000``, so time
-stays bounded by the budget (on the benchmark's 288 algebraic decisions all exact steps
-are at most 2.93 times the work, 0 undecided).  The ``undecided`` answer names what ran out:
-``{"steps": budget}``, or ``{"probe_steps": 4 * budget + 10_000}`` for the safety net
-(never seen in the tests or the benchmarks).
+An irrational entrance start from a height ``a + b/s`` (a rational one, or a cut point
+of the partition) gives back the same way to the walk on pairs of integers
+(:func:`~solver.engine.pairs.walk_pairs`: a crossing for about 3.5 us, against 50 to
+210 us for an exact step here on field numbers, ``sqrt(2)`` to ``tan(pi/7)``).  Every
+coordinate of the run is of the kinds ``(x + y*s)/G``, ``(x + y/s)/G`` that walk uses
+(its docstring's induction; a jump adds a multiple of a difference of two such
+coordinates, a learnt map is ``x -> c +- x``), so a crossing state converts exactly both
+ways (:func:`~solver.engine.pairs._to_pair`; anything else is an engine bug), and the
+stretch is the step-by-step engine's own crossings.  The rule looks further back than
+the rational one: the last 24 windows of 32 exact steps (recorded or quiet) must have
+made fewer than 32 crossings per step, since a nested jump needs the history of many
+poor windows before it pays (the ``tan(pi/7)/100`` zigzag: 13 windows of about 12
+crossings per step, then one nested jump over about 60,000 crossings).  A quadratic
+field never gives back: its exact steps cost about 45 us, so at its usual 10 to 15
+crossings per step the engine costs what the walk on pairs costs per crossing
+(measured, CPU s without and with: the ``sqrt(2)/100`` zigzag of 8000 segments 1.8-2.1
+against 2.1-2.7, the ``(1+sqrt(2))/100`` staircase 1.3-1.4 against 1.6-2.3); it still
+resumes from :func:`~solver.engine.run.run`'s first walk on pairs.  The budget counts a
+stretch of ``N`` crossings on pairs as ``ceil(N / 64)`` units, each at least one
+crossing and about an exact step's time ("The budget").  A run asked for its ``events``
+(the partition's replay, :mod:`solver.symbolic_replay`) never gives back: its history
+must be complete.  Measured: MEASURED.
+
+The budget.  An irrational slope has no crossing bound, so the run stops at a budget and
+answers ``undecided`` (never the true answer from the entrance: docs/model.md).  The
+budget counts this engine's own exact work, not junction crossings: one unit per live
+engine step, per jump, per learnt-map step and per 64 crossings walked on pairs ("Giving
+back").  Each unit is at least one crossing (a step is one, a jump at least one
+repetition of a pattern of at least one, a learnt map ``B >= 4``, a stretch on pairs at
+least as many crossings as units), so ``work <= crossings + 1`` (the last step may end
+without crossing) and the engine decides every start that the step-by-step engine
+decides at the same budget (there a unit is one crossing), and many more.  Jumps are not
+cut at the budget: every decision is the one the step-by-step engine would reach with an
+unbounded budget, and ``crossings`` reports the true crossing count.  The probes that
+size a jump are exact steps too, ``O(P log T)`` per jump and not counted as work; a
+safety net stops the run if all exact steps (probes with them) reach ``4 * budget +
+10_000``, so time stays bounded by the budget (on the benchmark's 288 algebraic
+decisions all exact steps are at most 2.93 times the work, 0 undecided).  The
+``undecided`` answer names what ran out: ``{"steps": budget}``, or ``{"probe_steps": 4 *
+budget + 10_000}`` for the safety net (never seen in the tests or the benchmarks).
 
 What is capped so that the answer stays that of the step-by-step engine:
 
@@ -623,12 +647,16 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
     ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps,
     ``moved`` over moved patterns: "Moved patterns"),
-    the ``work`` that the budget counts (live steps, jumps and learnt-map steps) and
-    the stretches given back to the scaled walk (``rescaled``: :class:`_Rescale`).
+    the ``work`` that the budget counts (live steps, jumps, learnt-map steps and the
+    units of the crossings on pairs), the stretches given back to the scaled walk or
+    the walk on pairs (``rescaled``: :class:`_Rescale`) and the crossings walked on
+    pairs (``paired``).
 
-    ``resume`` (a rational entrance start without drawing only) continues the
-    step-by-step walk of :func:`~solver.engine.scaled.walk_scaled` where it stopped:
-    from its crossing state, with its bounces, crossings and legs.  The engine from a
+    ``resume`` (a rational entrance start without drawing, or an irrational one from a
+    height ``a + b/s``) continues the step-by-step walk of
+    :func:`~solver.engine.scaled.walk_scaled` (or :func:`~solver.engine.pairs.walk_pairs`)
+    where it stopped: from its crossing state, with its bounces, crossings and legs
+    (crossings on pairs count toward the budget: "The budget").  The engine from a
     crossing state depends on that state only (the history is empty at any start, and
     an entrance start's first bounce point is needed for no answer), so the
     continuation is the step-by-step engine's, and the answer too.
@@ -686,7 +714,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     # a rational entrance start goes back to the scaled walk where jumps do not pay, an
     # irrational one with a height a + b/s to the walk on pairs of integers
     rescale = _Rescale(chain, start, guard, walk.crossings, paired) \
-        if (resume is not None and rational) or paired else None
+        if isinstance(start, EntranceStart) and (resume is not None or paired) else None
     hist = _History()
     breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     # the back-off: while jumps do not pay (fewer than _PAYS crossings per exact step),
@@ -700,6 +728,17 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     known = None if free else _Known(chain)
     while True:
         i_before = st[0]
+        if quiet and paired and rescale is not None and rescale.due(walk, counts):
+            # a quiet stretch on field numbers that does not pay: on pairs instead
+            back = _give_back(rescale, walk, st, legs, counts, limit)
+            if isinstance(back, Decision):
+                return back
+            st, quiet = back, 0
+            if learner is not None:
+                learner.drop()
+            hist.clear()
+            window = (0, walk.crossings, counts["steps"])
+            continue
         if quiet and learner is not None:
             d0, x0 = _split(st)
             learnt = learner.lookup(d0, x0, None)
@@ -810,14 +849,11 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             hist.add(st, ("J", reps, pattern), [op], reps * pattern.bounces,
                      reps * pattern.crossings, ext, [])
         if rescale is not None and rescale.due(walk, counts):
-            counts["rescaled"] = counts.get("rescaled", 0) + 1
-            back = rescale.walk(walk, st, legs, counts)
+            back = _give_back(rescale, walk, st, legs, counts, limit)
             if isinstance(back, Decision):
                 return back
             st = back
             hist.clear()
-            if limit is not None and _spent(counts, limit):
-                return _undecided(walk, legs, counts, limit)
             continue
         recorded, at_crossings, at_steps = window
         recorded += 1
@@ -830,6 +866,17 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             window = (0, walk.crossings, counts["steps"])
 
 
+def _give_back(rescale: _Rescale, walk: _Walk, st: State, legs: ItineraryBuilder,
+               counts: dict[str, int], limit: int | None) -> Decision | State:
+    """A stretch walked in integers (:class:`_Rescale`): the decision, ``undecided`` where
+    its crossings on pairs spend the budget, or the crossing state to go on from."""
+    counts["rescaled"] = counts.get("rescaled", 0) + 1
+    back = rescale.walk(walk, st, legs, counts)
+    if not isinstance(back, Decision) and limit is not None and _spent(counts, limit):
+        return _undecided(walk, legs, counts, limit)
+    return back
+
+
 class _Rescale:
     """Back to a walk in integers where jumps do not pay: the scaled walk
     (:func:`~solver.engine.scaled.walk_scaled`) for a rational entrance start that the
@@ -839,8 +886,10 @@ class _Rescale:
     A crossing of the scaled walk costs about 2 us, an exact step here (with the jump
     search) about 25 us; a crossing on pairs about 3.5 us, an exact step on field numbers
     about 200 us (``tan(pi/7)/100``).  So every ``CHECK`` exact steps (probes too), where
-    the run crossed fewer than ``PAYS`` (``PAIR_PAYS`` on pairs) junctions per exact step
-    since the last check, the walk takes the next ``span`` crossings (from ``SPAN``,
+    the run crossed fewer than ``PAYS`` junctions per exact step since the last check
+    (on pairs: fewer than ``PAIR_PAYS`` over the last ``PAIR_WINDOWS`` checks, and never
+    in a quadratic field: the module docstring, "Giving back"), the walk takes the next
+    ``span`` crossings (from ``SPAN``,
     doubling while that keeps happening, up to ``SPAN_MAX``) and hands back its state.
     The walk is the step-by-step engine's, and the accelerated engine from a crossing
     state depends on that state only (:func:`run_accelerated`, ``resume``), so this
@@ -854,7 +903,7 @@ class _Rescale:
     """
 
     CHECK, PAYS = 32, 16
-    PAIR_PAYS, QUADRATIC_PAYS, PAIR_WINDOWS = 48, 16, 16
+    PAIR_PAYS, QUADRATIC_PAYS, PAIR_WINDOWS = 32, 0, 24     # 0: never (the docstring)
     SPAN, SPAN_MAX = 256, 1 << 16
     UNIT = 64
 

@@ -137,7 +137,7 @@ def test_forced_stretches_agree(chain, text, invert, y0, heading, budget):
         s = s.inverse()
     start = EntranceStart(as_number(mpq(y0.numerator, y0.denominator), field), s, heading)
     with forced_stretches():
-        got, stats = assert_same(chain, start, budget)
+        _got, stats = assert_same(chain, start, budget)
     PAIRED["specs"] += 1
     PAIRED["stretches"] += stats.get("rescaled", 0)
 
@@ -149,7 +149,8 @@ def test_forced_stretches_are_taken():
     start = EntranceStart(as_number(mpq(1, 2), field), s, "up")
     with forced_stretches():
         got, stats = assert_same(chain, start)
-    assert stats["rescaled"] >= 5 and stats["paired"] > got.crossings / 2
+    assert stats["rescaled"] >= 5
+    assert stats["paired"] > got.crossings / 2
     assert stats["work"] <= got.crossings + 1
 
 
@@ -176,12 +177,14 @@ def test_a_long_staircase_is_walked_on_pairs():
     stats: dict[str, int] = {}
     got = run_accelerated(chain, start, budget=100_000, trace_cap=None, stats=stats)
     assert got.outcome is not Outcome.UNDECIDED
-    assert fields(got)[:6] == fields(want)[:6] and tuple(got.itinerary) == want.itinerary
+    assert fields(got)[:6] == fields(want)[:6]
+    assert tuple(got.itinerary) == want.itinerary
     assert stats["paired"] > got.crossings / 2 > 10 * stats["steps"]
     assert stats["work"] <= got.crossings + 1
     resumed: dict[str, int] = {}
     again = run(chain, start, stats=resumed)
-    assert fields(again)[:6] == fields(want)[:6] and tuple(again.itinerary) == want.itinerary
+    assert fields(again)[:6] == fields(want)[:6]
+    assert tuple(again.itinerary) == want.itinerary
     assert resumed["work"] >= _Rescale.units(4096)     # the first walk's crossings, counted
 
 
@@ -193,5 +196,6 @@ def test_a_stretch_on_pairs_counts_toward_the_budget():
     start = EntranceStart(as_number(mpq(1, 2), field), s, "up")
     with forced_stretches():
         got, stats = assert_same(chain, start, budget=40)
-    assert got.outcome is Outcome.UNDECIDED and got.budget == {"steps": 40}
+    assert got.outcome is Outcome.UNDECIDED
+    assert got.budget == {"steps": 40}
     assert stats["paired"] > 0
