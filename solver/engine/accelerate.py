@@ -168,7 +168,13 @@ resumes from :func:`~solver.engine.run.run`'s first walk on pairs.  The budget c
 stretch of ``N`` crossings on pairs as ``ceil(N / 64)`` units, each at least one
 crossing and about an exact step's time ("The budget").  A run asked for its ``events``
 (the partition's replay, :mod:`solver.symbolic_replay`) never gives back: its history
-must be complete.  Measured: MEASURED.
+must be complete.  Measured (``bench/accelerate.py``'s 144 algebraic rows, the larger of
+two heights, exact steps and CPU s before and after, on a shared machine): the
+``tan(pi/7)/100`` staircase (5/2, 3/2) of 8000 segments, 729,784 crossings, 35,721 ->
+1,444 steps, 8.4 -> 2.3 s; of 1000 segments 9,802 -> 1,157, 2.8 -> 0.7 s; the
+``tan(pi/7)/100`` zigzag of 8000 segments 10,160 -> 4,727, 2.2 -> 1.8 s; the ``2**(1/3)``
+staircase (5/2, 3/2) 9,726 -> 1,030, 0.87 -> 0.41 s; the mean times of the 144 rows add
+up to 17.1 s before, 9.8 s after; none undecided, before or after.
 
 The budget.  An irrational slope has no crossing bound, so the run stops at a budget and
 answers ``undecided`` (never the true answer from the entrance: docs/model.md).  The
