@@ -19,6 +19,7 @@ of starting again.  Both only change the cost, so:
 from __future__ import annotations
 
 import contextlib
+import math
 from collections.abc import Iterator
 
 import pytest
@@ -140,6 +141,20 @@ def test_forced_stretches_agree(chain, text, invert, y0, heading, budget):
         _got, stats = assert_same(chain, start, budget)
     PAIRED["specs"] += 1
     PAIRED["stretches"] += stats.get("rescaled", 0)
+
+
+@settings(max_examples=examples(150), deadline=None)
+@given(periodic_chains(), st.sampled_from(BENCH_SLOPES),
+       st.fractions(-3, 3, max_denominator=7).filter(bool),
+       st.sampled_from([mpq(0), mpq(1, 3), mpq(1, 2), mpq(1)]), HEADINGS)
+def test_forced_stretches_from_heights_a_plus_b_over_s(chain, text, b, c, heading):
+    """A height ``a + b/s`` (the partition's cut points), here ``(frac(b/s) + c) / 2``:
+    its coordinates lie on a finer grid, which the hand-over keeps."""
+    s, _field = bench_slope(text)
+    x = s.inverse() * mpq(b.numerator, b.denominator)
+    y0 = (x - math.floor(x) + c) / 2
+    with forced_stretches():
+        assert_same(chain, EntranceStart(y0, s, heading))
 
 
 def test_forced_stretches_are_taken():
