@@ -176,6 +176,23 @@ two heights, exact steps and CPU s before and after, on a shared machine): the
 staircase (5/2, 3/2) 9,726 -> 1,030, 0.87 -> 0.41 s; the mean times of the 144 rows add
 up to 17.1 s before, 9.8 s after; none undecided, before or after.
 
+Window maps (measured, not built).  On a chain that repeats with period ``pi``, the
+pipe between the portal into ``R_j`` and the portal into ``R_{j+pi}`` is itself a chain
+(with a side exit), and its exact partition of heights would be the complete map of one
+pass across that window: one lookup per pass instead of the pass's crossings.  A pass
+runs from one crossing of such a portal to the next, so a run needs as many passes as it
+crosses the portals of one residue of ``j`` (the best one), counted with the reference
+on the six slowest algebraic rows (crossings, passes forward + backward, exact steps
+before pairs): ``tan(pi/7)/100`` staircase (5/2, 3/2) k=8000 729,784, 1,750 + 1,750,
+35,721; the same k=1000 170,181, 659 + 160, 9,802; ``sqrt(2)/100`` zigzag k=8000
+496,205, 2,710 + 710, 40,976; ``tan(pi/7)/100`` zigzag k=8000 745,192, 811 + 811, 10,160;
+``(1+sqrt(2))/100`` staircase (3/2, 3) k=8000 334,087, 5,831 + 1,832, 31,853; but
+``2**(1/3)`` staircase (5/2, 3/2) k=8000 81,004, 17,921 + 17,921, 9,726 (about two
+crossings per pass: windows cannot pay there).  The windows' partitions are small
+(``tan(pi/7)/100`` on lengths 5/2, 3/2: 3 and 7 pieces, 10 and 80 ms).  Returned runs
+cross backward as often as forward, so a window needs its reversed form too, and the
+sub-chain's corners that the pipe lacks (the portal ends) must be stepped through.
+
 The budget.  An irrational slope has no crossing bound, so the run stops at a budget and
 answers ``undecided`` (never the true answer from the entrance: docs/model.md).  The
 budget counts this engine's own exact work, not junction crossings: one unit per live
