@@ -24,7 +24,7 @@ those of the run timed (``run(..., stats=)``): a rational start's accelerated en
 resumes the scaled walk's first crossings, which are no exact steps; ``rescaled``
 counts the stretches it gave back to that walk.  ``nested`` counts
 the jumps over patterns that themselves hold jumps, ``known`` the jumps over a pattern
-jumped over before, tried at once (``solver/engine/accelerate.py``, "Known patterns"),
+jumped over before, tried at once (``solver/engine/accelerate/known.py``, "Known patterns"),
 ``moved`` the jumps over a pattern that brings the state back to itself further along a
 periodic chain, after one repetition ("Moved patterns"), ``paired`` (``max_paired``) the
 crossings walked on pairs of integers where an irrational run's jumps did not pay

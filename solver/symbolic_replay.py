@@ -16,7 +16,7 @@ The replay.  :func:`~solver.engine.accelerate.run_accelerated` decides ``t*`` an
 over its events: steps, learnt maps of a few steps, and jumps ``(m, Q)`` over ``m``
 repetitions of a pattern ``Q`` of events (which may hold jumps: nesting).  They are
 replayed on the symbolic state (coordinates :class:`~solver.symbolic.Affine` in ``t``),
-with the engine's own step (:func:`~solver.engine.accelerate._step`, which makes the
+with the engine's own step (:func:`~solver.engine.accelerate.step._step`, which makes the
 step-by-step engine's comparisons, in its order, on any numbers: the reference's
 comparisons, so the reference's cuts):
 
@@ -77,7 +77,7 @@ crossings (``undecided``, its interval cut by the comparisons made so far).  A r
 the accelerated engine decides in fewer crossings is replayed; otherwise the reference
 walk itself gives the piece (its cost is bounded by the budget), so the partition is the
 reference's at every budget.  The accelerated run gets ``budget / REFERENCE_PER_STEP``
-exact steps of work (its own budget, "The budget" in :mod:`solver.engine.accelerate`):
+exact steps of work (its own budget, :mod:`solver.engine.accelerate.budget`):
 a run that needs more would cost more to replay than the reference walk to the budget.
 
 Short runs.  Where the run at ``t*`` is short the reference walk costs less than the
@@ -106,7 +106,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from solver.engine.accelerate import _CROSS, _ends, _split, _step, run_accelerated
+from solver.engine.accelerate import run_accelerated
+from solver.engine.accelerate.step import _CROSS, _ends, _split, _step
 from solver.engine.run import (
     CORRIDOR,
     LONG_SCALE,

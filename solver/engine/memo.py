@@ -13,7 +13,7 @@ vertices, whether a segment is the first or the last; a segment outside the chai
 unlike every other).  ``B`` crossings from ``(d, x)`` stay within the window, so they
 depend on ``x``, on the window and on ``d`` only, and a window that looks the same
 elsewhere gives the same map.  Runs from ``x`` with one *record* (the tokens of
-:func:`solver.engine.accelerate._step`, relative to their segment) form a convex set,
+:func:`solver.engine.accelerate.step._step`, relative to their segment) form a convex set,
 on which the map is affine (:mod:`solver.engine.accelerate`, "The crossing map").
 
 The bracket.  Every run of ``B`` crossings from a state with key ``(d[1:], window)``
@@ -28,7 +28,7 @@ that of the step-by-step engine.  A miss runs the ``B`` steps and is observed.
 
 Only the caller's quiet stretches use it (no trace being drawn, the first bounce
 known, entrance starts: a free start checks every crossing against its first).  The
-budget counts a hit as one exact step (:mod:`solver.engine.accelerate`, "The budget").
+budget counts a hit as one exact step (:mod:`solver.engine.accelerate.budget`).
 No float decides anything.
 """
 

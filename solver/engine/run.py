@@ -247,7 +247,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
             quick = step_by_step(chain, start, budget=min(budget, IRRATIONAL_FIRST))
         if quick is not None and quick.outcome is not Outcome.UNDECIDED:
             return quick  # type: ignore[no-any-return]
-    # [accelerate] the one hook into solver/engine/accelerate.py
+    # [accelerate] the one hook into solver/engine/accelerate/
     if accelerate:
         from solver.engine import accelerate as _accel
         if _accel.accelerable(start):

@@ -149,7 +149,7 @@ CHAIN_A = ([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)], ["right", "right", "le
 
 def test_known_patterns_are_jumped_again():
     """Chain A at 1/1000 comes back to the same two patterns at segment 0 after every
-    boundary: the later jumps over them are tried at once (accelerate._known_jump)."""
+    boundary: the later jumps over them are tried at once (accelerate.known._known_jump)."""
     chain = Chain.build(*CHAIN_A, "end")
     got, stats = assert_same(chain, EntranceStart(mpq(63, 1000), mpq(1, 1000), "up"))
     assert stats.get("known", 0) >= 10
@@ -191,7 +191,7 @@ def test_known_jumps_agree(lengths, turns, q, y1000, heading, invert):
 def test_proved_known_jumps_agree(lengths, turns, q, y1000, heading):
     """Smaller slopes on the same chains: most known jumps start (and many end) inside
     intervals proved in their pattern's set by earlier jumps, so they skip the replay of
-    repetition 0 and often the probe (accelerate._known_jump); the answer is the same."""
+    repetition 0 and often the probe (accelerate.known._known_jump); the answer is the same."""
     try:
         chain = Chain.build(list(lengths), turns, "end")
     except SelfIntersection:
@@ -290,7 +290,7 @@ def test_shifted_jumps_on_an_irrational_staircase():
     chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(120)],
                         ["left" if j % 2 == 0 else "right" for j in range(119)], "end")
     _got, stats = assert_same(chain, EntranceStart(as_number(mpq(1, 2), field), s, "up"))
-    # 139 crossings: the back-off's check every 32 recorded steps (accelerate.py,
+    # 139 crossings: the back-off's check every 32 recorded steps (accelerate/loop.py,
     # "Back-off") goes quiet after 4 jumps here (9 with a check every 256)
     assert stats["jumps"] >= 3
 
@@ -482,7 +482,7 @@ def test_algebraic_slopes_formerly_undecided_are_decided():
 def test_moved_patterns_are_jumped_after_one_repetition():
     """A pattern that brings the state back to itself a period further along a periodic
     chain (``delta = 0``) is jumped after one observed repetition, with no probe, and the
-    answer is the reference's (accelerate.py, ``_moved_at``)."""
+    answer is the reference's (accelerate/moves.py, ``_moved_at``)."""
     chain = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right" for j in range(99)],
                         "end")
     _got, stats = assert_same(chain, EntranceStart(mpq(1, 3), mpq(1, 1000), "up"))

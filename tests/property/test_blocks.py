@@ -19,8 +19,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solver.answer import decision_json
-from solver.engine import EntranceStart, Outcome, accelerate, blocks, run
-from solver.engine.accelerate import run_accelerated
+from solver.engine import EntranceStart, Outcome, blocks, run
+from solver.engine.accelerate import answers, run_accelerated
 from solver.engine.blocks import shared_blocks
 from solver.engine.itinerary import Itinerary, ItineraryBuilder
 from solver.geometry import Chain
@@ -60,7 +60,7 @@ def assert_rules_expand(it: Itinerary, want) -> None:
 
 def decide_both(chain, start, budget):
     ref = run(chain, start, budget=budget, accelerate=False)
-    with mock.patch.object(accelerate, "FLAT_ITINERARY_MAX", 0):
+    with mock.patch.object(answers, "FLAT_ITINERARY_MAX", 0):
         got = run_accelerated(chain, start, budget=budget, trace_cap=None)
     return ref, got
 

@@ -2,7 +2,7 @@
 
 Where its jumps do not pay, the accelerated engine hands an irrational entrance start with
 a height ``a + b/s`` to :func:`~solver.engine.pairs.walk_pairs` for a stretch and takes
-its crossing state back (:class:`solver.engine.accelerate._Rescale`, ``paired``); and
+its crossing state back (:class:`solver.engine.accelerate.rescale._Rescale`, ``paired``); and
 :func:`~solver.engine.run.run` resumes the engine from the walk's first crossings instead
 of starting again.  Both only change the cost, so:
 
@@ -29,7 +29,8 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from solver.engine import EntranceStart, Outcome, run
-from solver.engine.accelerate import _Rescale, run_accelerated
+from solver.engine.accelerate import run_accelerated
+from solver.engine.accelerate.rescale import _Rescale
 from solver.engine.pairs import _to_pair, walk_pairs
 from solver.engine.scaled import Handoff
 from solver.errors import EngineInvariant, SelfIntersection

@@ -146,7 +146,7 @@ def test_accelerated_engine_resumes_the_walk(chain, slope, y0, heading, limit):
        st.sampled_from([1, 2, 7, 64]), st.sampled_from([1, 5, 300]))
 def test_the_walk_resumes_from_its_handoff(chain, slope, y0, heading, limit, more):
     """The scaled walk resumed from its own hand-over (as the accelerated engine gives a
-    stretch back, :class:`solver.engine.accelerate._Rescale`) goes on as the whole walk."""
+    stretch back, :class:`solver.engine.accelerate.rescale._Rescale`) goes on as the whole walk."""
     if not 0 < y0 < 1:
         return
     whole = walk_scaled(chain, y0, slope, heading, limit=None, guard=None)

@@ -84,12 +84,12 @@ def test_a_broken_crossing_bound_is_an_engine_bug_not_a_limit(monkeypatch):
     """The bound is proved, so exceeding it raises EngineInvariant, which no sweep catches."""
     import sys
 
-    import solver.engine.accelerate  # noqa: F401  (loaded lazily by run; patched below)
+    import solver.engine.accelerate.loop  # noqa: F401  (loaded lazily by run; patched below)
     from solver.errors import EngineInvariant, LimitReached
     from solver.spec import parse_chain
 
     chain = parse_chain({"lengths": ["5", "3", "4"], "turns": ["right", "left"]})
-    for engine in ("solver.engine.run", "solver.engine.accelerate"):
+    for engine in ("solver.engine.run", "solver.engine.accelerate.loop"):
         monkeypatch.setattr(sys.modules[engine], "crossing_bound", lambda *args: 0)
     for accelerate in (False, True):
         with pytest.raises(EngineInvariant) as info:
@@ -117,16 +117,17 @@ def test_the_probe_allowance_is_a_named_safety_net(monkeypatch):
     """All exact steps (the jumps' probes too) are capped; when that cap fires, the
     undecided answer names it, not the step budget (docs/model.md, "The budget")."""
     from solver.engine import accelerate
+    from solver.engine.accelerate import budget
 
     # the accelerated engine itself: run() would answer this short run by its first,
     # crossing-by-crossing walk on pairs of integers, before the accelerated engine starts
     spec = parse_spec(_spec(["5", "3"], ["right"], "end", "1/3", "sqrt(2)"))
     chain, start = spec.chain, spec.start
-    monkeypatch.setattr(accelerate, "_PROBE_ALLOWANCE", 0)
-    monkeypatch.setattr(accelerate, "_PROBE_FLOOR", 1)
+    monkeypatch.setattr(budget, "_PROBE_ALLOWANCE", 0)
+    monkeypatch.setattr(budget, "_PROBE_FLOOR", 1)
     cut = accelerate.run_accelerated(chain, start, budget=100, trace_cap=None)
     assert cut.outcome is Outcome.UNDECIDED
     assert cut.budget == {"probe_steps": 1}
-    monkeypatch.setattr(accelerate, "_PROBE_FLOOR", 2)
+    monkeypatch.setattr(budget, "_PROBE_FLOOR", 2)
     assert accelerate.run_accelerated(chain, start, budget=100, trace_cap=None).outcome \
         is Outcome.EXIT

@@ -1,0 +1,115 @@
+"""Jumping over repeated patterns of junction crossings, exactly.
+
+The step-by-step engine (:func:`solver.engine.run.run` with ``accelerate=False``) pays
+one loop iteration per junction crossing.  For a small slope the robot repeats the
+same few crossings thousands or millions of times, each time a little further along a
+junction portal.  This package finds such repetitions and jumps over them in
+O(log m) exact steps; it returns the same :class:`~solver.engine.run.Decision` as
+the step-by-step engine (outcome, bounces, ``at``, crossings, itinerary, period).
+
+The crossing map.  A crossing state (what the engine holds just after a junction
+crossing) is a discrete part ``d = (segment, part, sigma, tau, fixed coordinate)``
+and one free coordinate ``x`` (``w`` just after crossing forward, where ``u = 0``;
+``u`` just after crossing back into a junction, where ``w`` is 0 or 1).  One *step*
+runs the engine from a crossing state to the next one.  Every decision it makes (how
+many walls a fold touches, which boundary line of a junction square comes first,
+whether a point lands exactly on a wall or a corner) is a comparison between numbers
+that, once the earlier decisions are fixed, are affine functions of ``x`` with slope
+``+-1`` or ``+-r``: the step is a piecewise isometry, and so is a run of ``P`` steps.
+
+The *record* of a step lists those decisions (the tokens of
+:func:`~solver.engine.accelerate.step._step`: the fold count and the sides reached, every
+reflection and where on the square's boundary it happened, every change of direction).  Two
+starts with the same discrete part and the same record took the same branch at every
+comparison, so they are mapped by the same affine map.  The set ``I`` of ``x`` whose
+``P``-step record equals a given record is an intersection of preimages of intervals (and
+of points, for the equality branches) under affine maps, hence *convex*: an interval,
+possibly a single point.
+
+The jump.  Suppose the last ``2P`` steps were two copies of one record ``R`` with
+the same discrete part at crossings ``n - 2P``, ``n - P``, ``n`` and the free
+coordinate advanced by the same ``delta != 0`` twice.  Then the ``P``-step map ``F``
+on the piece of ``R`` satisfies ``F(x - delta) = x`` and ``F(x) = x + delta`` for
+two distinct points, so ``F`` is the translation by ``delta`` there.  Let
+``T`` be the largest ``t`` such that the step-by-step engine, started at
+``x + t * delta``, produces the record ``R`` again (found by exponential and binary
+search; each probe is ``P`` real engine steps in exact arithmetic).  By convexity
+every ``t`` in ``0..T`` produces ``R``, so the engine goes through
+``x, x + delta, ..., x + (T + 1) * delta`` with ``P`` crossings, the same bounces
+and the same legs between consecutive ones, and no outcome on the way (an outcome
+would change the record).  We add ``(T + 1)`` times the pattern's crossings, bounces
+and legs and continue step by step from ``x + (T + 1) * delta``, which is exactly
+where the step-by-step engine would be after the same number of crossings.
+
+Nesting.  The run is kept as a history of *events*: a step (its record), or a jump
+``("J", m, Q)`` over ``m`` repetitions of a pattern ``Q``.  Patterns are looked for
+among events, so a pattern may hold jumps, and the jumps over it are nested (along a
+periodic staircase the same few jumps recur two segments further on; the jumps over
+them are one exact step for the whole climb).  The argument is the one above, applied
+to the *expanded* record: the sequence of step records that the events stand for.
+The history events are ones the run went through, each verified, so repetitions
+``t = -2, -1`` have the expanded record; the set of ``x`` with one expanded record is
+convex (the same intersection of preimages, only longer); the pattern's map is the
+translation by ``delta`` (two points, slope ``+-1``).  A probe at repetition ``T``
+*replays* the events (:func:`~solver.engine.accelerate.pattern._replay`): a step is one
+real engine step whose record must be the stored one; an inner jump ``(m, Q)`` is checked
+by replaying ``Q`` at its first and its last repetition, which by the same convexity (and,
+when ``Q`` moves along the chain, the chain being alike over every segment its repetitions
+visit, checked by :func:`~solver.engine.accelerate.periodic._periodic_room`) covers every
+repetition between.  So a successful replay means the step-by-step engine produces exactly
+the expanded record, and the nested jump is exact.  A replay that fails only makes the jump
+shorter.
+
+The step count along chain A depends on ``q = 10**e`` only through the motion's
+structure, not the size of ``q``: it is periodic in ``e`` with period 6 from 10^4 on
+(10^4 and 10^10 take the same exact steps, and the same time per step within the
+machine's noise: the big integers of ``q = 10**10`` cost nothing measurable).
+
+Window maps (measured, not built).  On a chain that repeats with period ``pi``, the
+pipe between the portal into ``R_j`` and the portal into ``R_{j+pi}`` is itself a chain
+(with a side exit), and its exact partition of heights would be the complete map of one
+pass across that window: one lookup per pass instead of the pass's crossings.  A pass
+runs from one crossing of such a portal to the next, so a run needs as many passes as it
+crosses the portals of one residue of ``j`` (the best one), counted with the reference
+on the six slowest algebraic rows (crossings, passes forward + backward, exact steps
+before pairs): ``tan(pi/7)/100`` staircase (5/2, 3/2) k=8000 729,784, 1,750 + 1,750,
+35,721; the same k=1000 170,181, 659 + 160, 9,802; ``sqrt(2)/100`` zigzag k=8000
+496,205, 2,710 + 710, 40,976; ``tan(pi/7)/100`` zigzag k=8000 745,192, 811 + 811, 10,160;
+``(1+sqrt(2))/100`` staircase (3/2, 3) k=8000 334,087, 5,831 + 1,832, 31,853; but
+``2**(1/3)`` staircase (5/2, 3/2) k=8000 81,004, 17,921 + 17,921, 9,726 (about two
+crossings per pass: windows cannot pay there).  The windows' partitions are small
+(``tan(pi/7)/100`` on lengths 5/2, 3/2: 3 and 7 pieces, 10 and 80 ms).  Returned runs
+cross backward as often as forward, so a window needs its reversed form too, and the
+sub-chain's corners that the pipe lacks (the portal ends) must be stepped through.
+
+The modules.  Each holds one part of the engine, with the part of the argument that is
+its own:
+
+* :mod:`~solver.engine.accelerate.step`: one engine step from a crossing state, and its
+  record (the recorders; a state split into discrete part and free coordinate);
+* :mod:`~solver.engine.accelerate.pattern`: a pattern of events, its replay, the
+  repetitions a jump takes (the guess and its probes) and its legs ("The legs");
+* :mod:`~solver.engine.accelerate.history`: the run's events, looked up as starts of
+  periods ("Finding periods");
+* :mod:`~solver.engine.accelerate.periods`: a pattern ending at the last event, found
+  from the history, and a free start's cap ("Where nesting stops");
+* :mod:`~solver.engine.accelerate.known`: patterns jumped over before, tried at once
+  ("Known patterns");
+* :mod:`~solver.engine.accelerate.moves`: the same crossing state further along a
+  periodic chain ("Moved patterns");
+* :mod:`~solver.engine.accelerate.periodic`: where the chain repeats itself (the
+  segments' geometry compared along a shift);
+* :mod:`~solver.engine.accelerate.rescale`: stretches given back to the scaled walk and
+  to the walk on pairs ("Giving back");
+* :mod:`~solver.engine.accelerate.budget`: what the budget counts, and its safety net
+  ("The budget");
+* :mod:`~solver.engine.accelerate.answers`: the decision, from the walk and its legs;
+* :mod:`~solver.engine.accelerate.loop`: :func:`run_accelerated`, the loop that ties
+  them together ("Back-off", what is capped so that the answer stays the step-by-step
+  engine's, and which coordinates are accelerated: :func:`accelerable`).
+"""
+
+from solver.engine.accelerate.loop import accelerable, run_accelerated
+from solver.engine.itinerary import FLAT_ITINERARY_MAX
+
+__all__ = ["FLAT_ITINERARY_MAX", "accelerable", "run_accelerated"]

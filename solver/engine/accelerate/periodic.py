@@ -1,0 +1,74 @@
+"""Where the chain repeats itself: the segments' geometry, compared along a shift.
+"""
+
+from __future__ import annotations
+
+import bisect
+from typing import Any
+
+from solver.geometry import Chain
+
+_BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
+
+
+def _geometry(chain: Chain, j: int) -> object:
+    """What the engine reads of segment ``j`` (out of range: a value equal to no other)."""
+    k = chain.k
+    if not 0 <= j < k:
+        return ("outside", j)
+    turn = chain.turns[j] if j < k - 1 else ("exit", chain.exit)
+    return (chain.lengths[j], turn, j == 0, chain.local_vertices[j])
+
+
+def _shape(chain: Chain, j: int) -> object:
+    """Segment ``j``'s length and turn: what makes a known pattern worth a try there (a
+    key only; :func:`_known_jump`'s replays decide)."""
+    k = chain.k
+    if not 0 <= j < k:
+        return ("outside", j)
+    return (chain.lengths[j], chain.turns[j] if j < k - 1 else ("exit", chain.exit))
+
+
+def _window_ids(chain: Chain, span: int) -> Any:
+    """Segment ``i`` -> a value equal for equal geometry windows ``i - span - 1 ..
+    i + span + 1`` (:func:`_geometry`: a segment outside the chain is unlike any other)."""
+    ids: dict[object, int] = {}
+
+    def window(i: int) -> tuple[int, ...]:
+        return tuple(ids.setdefault(_geometry(chain, j), len(ids))
+                     for j in range(i - span - 1, i + span + 2))
+    return window
+
+
+def _breaks(chain: Chain, shift: int) -> tuple[int, ...]:
+    """The ``j`` in ``-3 .. k + 2`` where segment ``j`` differs from segment ``j - shift``."""
+    return tuple(j for j in range(-3, chain.k + 3)
+                 if _geometry(chain, j) != _geometry(chain, j - shift))
+
+
+def _periodic_room(chain: Chain, shift: int, lo: int, hi: int,
+                   cache: dict[int, tuple[int, ...]]) -> int:
+    """How many repetitions ``R`` keep the segments ``lo..hi`` (moved by ``shift`` each) alike.
+
+    The repetitions before (``lo..hi`` and ``lo - shift..hi - shift``) must be alike too:
+    no break may lie in ``[lo, hi + R * shift]`` (or ``[lo + R * shift, hi]`` backward).
+    ``lo..hi`` needs no margin: a step reads the geometry of the segments it starts and
+    ends in only (a corridor and its junction square, ``_back``'s landing segment,
+    ``_forward`` the segment it leaves), and :func:`_geometry` holds what makes the
+    first and the last segment special.
+    """
+    breaks = cache.get(shift)
+    if breaks is None:
+        # O(k) once per chain and shift: kept with the chain's other engine tables
+        tables: Any = chain.field_tables.setdefault(_BREAKS_KEY, {})
+        breaks = tables.get(shift)
+        if breaks is None:
+            breaks = tables[shift] = _breaks(chain, shift)
+        cache[shift] = breaks
+    if shift > 0:
+        at = bisect.bisect_left(breaks, lo)
+        first = breaks[at] if at < len(breaks) else chain.k + 3
+        return (first - 1 - hi) // shift
+    at = bisect.bisect_right(breaks, hi)
+    last = breaks[at - 1] if at else -4
+    return (lo - last - 1) // (-shift)
