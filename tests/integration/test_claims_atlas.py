@@ -1,7 +1,14 @@
-"""Claims over slope ranges read the certified atlas, not a grid of slopes."""
+"""Claims over slope ranges read the certified atlas, not a grid of slopes.
+
+The two tests of ``irr_checks`` (the opening scan of 63 chains over the whole irrational
+range, 5 s) are ``slow``: :mod:`tests.catalogue`.  ``make test-fast`` still reads the same
+atlases (certified_atlas of those chains over that range) against exact runs at irrational
+slopes, and the opening scan with its verdict on a smaller class.
+"""
 
 from __future__ import annotations
 
+import pytest
 from gmpy2 import mpq
 
 import proofs_check.claims.periodicity as periodicity
@@ -27,6 +34,7 @@ def test_a_wrong_corner_line_is_refuted_with_a_replayed_start(monkeypatch):
     assert cex["expected"] == "exit"
 
 
+@pytest.mark.slow
 def test_the_irrational_counterexample_holds_on_a_slope_interval():
     around = irr_checks()["not_returned"].evidence["atlas_around_the_counterexample"]
     assert around["cell_outcome"] == "returned"
@@ -87,6 +95,7 @@ def test_the_guaranteed_segment_grids_keep_only_the_slopes_no_atlas_interval_cov
 # -- rational heights at irrational slopes: the opening scan ------------------------------
 
 
+@pytest.mark.slow
 def test_the_irrational_opening_reading_covers_a_whole_slope_range():
     from proofs_check.toolkit.slope_sweeps import IRR_RANGE
 

@@ -15,7 +15,6 @@ import pytest
 import sympy
 from gmpy2 import mpq
 
-from proofs_check.catalogue import run_claim
 from proofs_check.claims import checkers
 from proofs_check.claims.angle_propagation import frame_algebra
 from proofs_check.claims.appendix_figures import extent
@@ -33,6 +32,7 @@ from solver.numbers.exact import to_text
 from solver.smt import prove
 from solver.spec import parse_spec
 from solver.verdicts import Verdict
+from tests.catalogue import RESULTS, claim_params
 from tests.reference import Surd, simulate
 
 IDS = ["thm:pi4_chain", "lem:dichotomy", "thm:irrational_chain", "cor:irrational_chain",
@@ -45,7 +45,7 @@ SAMPLE_Y0 = (*(mpq(n, 7) for n in range(1, 7)), mpq(2, 9), mpq(5, 11))
 
 @pytest.fixture(scope="module")
 def results():
-    return {i: run_claim(i) for i in IDS}
+    return RESULTS
 
 
 def _checks(r):
@@ -65,11 +65,9 @@ def _trajectories(obj):
             yield from _trajectories(v)
 
 
-def _all_trajectories(results):
-    for claim_id in IDS:
-        for c in _checks(results[claim_id]):
-            for t in _trajectories([c.counterexample, c.evidence]):
-                yield claim_id, t
+def _claim_trajectories(results, claim_id):
+    for c in _checks(results[claim_id]):
+        yield from _trajectories([c.counterexample, c.evidence])
 
 
 def _frac(x):
@@ -92,16 +90,15 @@ def _reference(chain, y0, slope_text, heading="up"):
     return simulate(ring, entrance, exit_, (Fraction(0), Fraction(y0)), (s, Fraction(dy)))
 
 
-def test_every_claim_is_registered_and_has_a_verdict(results):
-    for claim_id in IDS:
-        assert claim_id in checkers()
-        r = results[claim_id]
-        for c in _checks(r):
-            assert c.verdict in tuple(Verdict)
-            assert c.reason
+@pytest.mark.parametrize("claim_id", claim_params(IDS))
+def test_every_claim_is_registered_and_has_a_verdict(results, claim_id):
+    assert claim_id in checkers()
+    for c in _checks(results[claim_id]):
+        assert c.verdict in tuple(Verdict)
+        assert c.reason
 
 
-@pytest.mark.parametrize("claim_id", IDS)
+@pytest.mark.parametrize("claim_id", claim_params(IDS))
 def test_refuted_checks_carry_counterexamples_that_replay(results, claim_id):
     for c in _checks(results[claim_id]):
         if c.verdict is Verdict.REFUTED:
@@ -113,44 +110,52 @@ def test_refuted_checks_carry_counterexamples_that_replay(results, claim_id):
             assert [to_text(x) for x in d.at] == t["at"]
 
 
-def test_counterexamples_agree_with_the_reference_simulator(results):
-    seen = 0
-    for claim_id, t in _all_trajectories(results):
+@pytest.mark.parametrize("claim_id", claim_params(IDS))
+def test_counterexamples_agree_with_the_reference_simulator(results, claim_id):
+    for t in _claim_trajectories(results, claim_id):
         spec = parse_spec(t["spec"])
         start = t["spec"]["start"]
         want = _reference(spec.chain, Fraction(start["y0"]), start["slope"], start["heading"])
         assert want.outcome == t["outcome"], (claim_id, t["spec"])
         assert want.bounces == t["bounces"], (claim_id, t["spec"])
-        seen += 1
-    assert seen >= 20
 
 
-def test_refuted_claims_have_repairs(results):
-    for claim_id in IDS:
-        r = results[claim_id]
-        if r.verdict is Verdict.REFUTED:
-            assert r.repair is not None, claim_id
-            assert r.repair.check.verdict is not Verdict.REFUTED, claim_id
+@pytest.mark.parametrize("claim_id", claim_params(IDS))
+def test_refuted_claims_have_repairs(results, claim_id):
+    r = results[claim_id]
+    if r.verdict is Verdict.REFUTED:
+        assert r.repair is not None, claim_id
+        assert r.repair.check.verdict is not Verdict.REFUTED, claim_id
 
 
-def test_reported_crossings_are_the_window_crossings_of_the_reference(results):
+def _first_crossings(results, claim_id):
+    """The trajectories of the claim whose first crossing is forward through J_1."""
+    for t in _claim_trajectories(results, claim_id):
+        first = t.get("crossing") or (t.get("crossings") or [None])[0]
+        if first and first["d"] == "+" and first["junction"] == 1:
+            yield t, first
+
+
+@pytest.mark.parametrize("claim_id", claim_params(IDS))
+def test_reported_crossings_are_the_window_crossings_of_the_reference(results, claim_id):
     """A first-pass crossing of J_1 is the exit point of R_1 alone, opened on the turn side.
 
     The truncated pipe [L_1] with exit = turns[0] has J_1's window as its exit; up to the
     crossing the two polygons agree, so the reference's exit point is the crossing point.
     """
-    checked = 0
-    for _, t in _all_trajectories(results):
-        first = t.get("crossing") or (t.get("crossings") or [None])[0]
-        if not first or first["d"] != "+" or first["junction"] != 1:
-            continue
+    for t, first in _first_crossings(results, claim_id):
         chain = parse_spec(t["spec"]).chain
         alone = Chain.build([chain.lengths[0]], [], chain.turns[0])
         want = _reference(alone, Fraction(t["spec"]["start"]["y0"]), t["spec"]["start"]["slope"])
         assert want.outcome == "exit"
         assert [str(c) for c in want.at] == first["point"]
-        checked += 1
-    assert checked >= 2
+
+
+@pytest.mark.slow
+def test_the_claims_carry_enough_trajectories_and_crossings(results):
+    """The two tests above compare at least 20 trajectories and 2 crossings in all."""
+    assert sum(1 for i in IDS for _ in _claim_trajectories(results, i)) >= 20
+    assert sum(1 for i in IDS for _ in _first_crossings(results, i)) >= 2
 
 
 def test_first_pass_formula_agrees_with_the_reference_on_fresh_chains():

@@ -6,7 +6,6 @@ from fractions import Fraction
 
 import pytest
 
-from proofs_check.catalogue import run_claim
 from proofs_check.claims import checkers
 from proofs_check.toolkit.endblock import concrete, observed_path
 from solver.decide import decide
@@ -31,21 +30,30 @@ GRID = list(_grid())
 
 
 @pytest.fixture(scope="module")
-def results():
-    return {i: run_claim(i) for i in IDS}
+def found():
+    """What each check found, with the End Block implications it decided on the way (the
+    catalogue's own runs, :func:`proofs_check.catalogue.run_claim`, are tested by
+    test_claims_verdicts)."""
+    table = checkers()
+    return {i: table[i]() for i in IDS}
 
 
 @pytest.fixture(scope="module")
-def implications():
+def implications(found):
     """Every End Block implication the checks decided: ``(claim id, order) -> (imp, check)``."""
-    table = checkers()
-    return {(i, n): pair for i in IDS for n, pair in enumerate(table[i]().implications)}
+    return {(i, n): pair for i in IDS for n, pair in enumerate(found[i].implications)}
+
+
+@pytest.fixture(scope="module")
+def observed():
+    """The End Block path the engine shows at every grid point: ``(s, eps_B, path)``."""
+    return [(s, e, observed_path(concrete(s, e), s, e)) for s, e in GRID]
 
 
 @pytest.mark.parametrize("claim_id", IDS)
-def test_counterexamples_replay(results, claim_id):
-    r = results[claim_id]
-    assert r.verdict in tuple(Verdict)
+def test_counterexamples_replay(found, claim_id):
+    r = found[claim_id]
+    assert r.check.verdict in tuple(Verdict)
     checks = [r.check] + [rd.check for rd in r.readings] + ([r.repair.check] if r.repair else [])
     for c in checks:
         if c.verdict is Verdict.REFUTED:
@@ -54,30 +62,28 @@ def test_counterexamples_replay(results, claim_id):
             assert decide(cex["spec"]).outcome.value == cex["outcome"]
 
 
-def test_proved_implications_survive_an_exact_sweep(implications):
+def test_proved_implications_survive_an_exact_sweep(implications, observed):
     """Each implication Z3 proved holds at every grid point, as the engine observes it."""
     proved = [(k, imp) for k, (imp, chk) in implications.items()
               if chk.verdict is Verdict.PROVED]
     assert len(proved) >= 12
-    observed = [(s, e, observed_path(concrete(s, e), s, e)) for s, e in GRID]
     for key, imp in proved:
         for s, e, path in observed:
             assert imp.holds(s, e, path), (key, s, e, path.name)
 
 
-def test_refuted_rows_have_repairs_that_are_proved(results):
+def test_refuted_rows_have_repairs_that_are_proved(found):
     for claim_id in IDS:
-        r = results[claim_id]
-        if r.verdict is Verdict.REFUTED:
+        r = found[claim_id]
+        if r.check.verdict is Verdict.REFUTED:
             assert r.repair is not None, claim_id
             assert r.repair.check.verdict is Verdict.PROVED, claim_id
 
 
-def test_refuted_implications_are_violated_on_the_grid(implications):
+def test_refuted_implications_are_violated_on_the_grid(implications, observed):
     """The second route agrees the other way too: Z3's refutations show up in the sweep."""
     refuted = [(k, imp) for k, (imp, chk) in implications.items()
                if chk.verdict is Verdict.REFUTED]
     assert refuted
-    observed = [(s, e, observed_path(concrete(s, e), s, e)) for s, e in GRID]
     for key, imp in refuted:
         assert any(not imp.holds(s, e, p) for s, e, p in observed), key

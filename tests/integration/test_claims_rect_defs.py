@@ -16,7 +16,6 @@ from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from proofs_check.catalogue import run_claim
 from proofs_check.toolkit.rectangle import Rect, bounced, unfolded
 from proofs_check.toolkit.trajectory import crossings, path
 from proofs_check.verdicts import ClaimResult
@@ -29,6 +28,7 @@ from solver.numbers.exact import as_number, from_sympy
 from solver.smt import prove
 from solver.spec import parse_spec
 from solver.verdicts import Verdict
+from tests.catalogue import RESULTS
 from tests.reference import simulate
 
 RECT_IDS = ["lem:periodic", "sec:rect/remark", "rmk:aperiodic_dense", "lemma:shallow",
@@ -42,7 +42,7 @@ IDS = RECT_IDS + DEF_IDS
 
 @pytest.fixture(scope="module")
 def results() -> dict[str, ClaimResult]:
-    return {cid: run_claim(cid) for cid in IDS}
+    return RESULTS
 
 
 def _checks(r: ClaimResult) -> list[tuple[str, Any]]:
@@ -314,4 +314,4 @@ def test_circular_is_outside_the_model(results):
 
 
 def test_total_time_is_small(results):
-    assert sum(r.seconds for r in results.values()) < 60
+    assert sum(results[cid].seconds for cid in IDS) < 60

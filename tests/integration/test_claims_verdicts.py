@@ -1,5 +1,8 @@
 """Every verdict of the catalogue, pinned; and the vocabulary's rules, each a check that can fail.
 
+Each claim is its own test (the costly ones marked ``slow``, :mod:`tests.catalogue`); the
+totals over the whole catalogue are tests of their own.
+
 proved: a universal method, evidence that re-derives (each saved SMT-LIB query is rerun by a
 fresh Z3 and must answer unsat); checked: a finite class named as data; refuted: a replayed
 counterexample; unknown: a reason from the list.
@@ -12,7 +15,7 @@ from typing import Any
 import pytest
 import z3
 
-from proofs_check.catalogue import run_all
+from proofs_check.catalogue import ids, missing
 from proofs_check.report import counts
 from proofs_check.verdicts import (
     UNKNOWN_KINDS,
@@ -27,6 +30,7 @@ from proofs_check.verdicts import (
 )
 from solver.decide import decide
 from solver.verdicts import Verdict
+from tests.catalogue import RESULTS, claim_params
 
 # claim id: (main verdict, readings' verdicts, repair's verdict)
 EXPECTED: dict[str, tuple[str, tuple[str, ...], str | None]] = {
@@ -81,29 +85,39 @@ EXPECTED: dict[str, tuple[str, tuple[str, ...], str | None]] = {
 }
 
 
+# every claim of the catalogue that has a check, in the catalogue's order
+CLAIMS = [i for i in ids() if i not in missing()]
+EACH = claim_params(CLAIMS)
+
+
 @pytest.fixture(scope="module")
 def results() -> dict[str, ClaimResult]:
-    return {r.id: r for r in run_all()}
+    return RESULTS
 
 
-def _checks(results: dict[str, ClaimResult]) -> list[tuple[str, Check]]:
-    out = []
-    for r in results.values():
-        out.append((r.id, r.check))
-        out += [(f"{r.id} / {rd.reading}", rd.check) for rd in r.readings]
-        if r.repair:
-            out.append((f"{r.id} / repair", r.repair.check))
+def _checks(r: ClaimResult) -> list[tuple[str, Check]]:
+    out = [(r.id, r.check)]
+    out += [(f"{r.id} / {rd.reading}", rd.check) for rd in r.readings]
+    if r.repair:
+        out.append((f"{r.id} / repair", r.repair.check))
     return out
 
 
-def test_every_verdict_is_pinned(results):
-    got = {i: (r.verdict.value, tuple(rd.check.verdict.value for rd in r.readings),
-               r.repair.check.verdict.value if r.repair else None) for i, r in results.items()}
-    assert got == EXPECTED
+def test_every_claim_of_the_catalogue_is_pinned():
+    assert sorted(CLAIMS) == sorted(EXPECTED)
 
 
+@pytest.mark.parametrize("claim_id", EACH)
+def test_every_verdict_is_pinned(results, claim_id):
+    r = results[claim_id]
+    got = (r.verdict.value, tuple(rd.check.verdict.value for rd in r.readings),
+           r.repair.check.verdict.value if r.repair else None)
+    assert got == EXPECTED[claim_id]
+
+
+@pytest.mark.slow
 def test_the_counts(results):
-    assert counts(list(results.values())) == {
+    assert counts([results[i] for i in CLAIMS]) == {
         "claims": {"proved": 9, "refuted": 32, "checked": 6, "unknown": 1},
         "readings": {"proved": 9, "refuted": 46, "checked": 21, "unknown": 3},
         "repairs": {"proved": 17, "refuted": 0, "checked": 22, "unknown": 0},
@@ -119,8 +133,9 @@ def _smtlib(ev: Any) -> list[str]:
     return []
 
 
-def test_no_proved_rests_on_a_finite_class(results):
-    for where, c in _checks(results):
+@pytest.mark.parametrize("claim_id", EACH)
+def test_no_proved_rests_on_a_finite_class(results, claim_id):
+    for where, c in _checks(results[claim_id]):
         if c.verdict is Verdict.PROVED:
             assert is_universal(c.method), where
             assert c.scope == "every case", where
@@ -128,10 +143,10 @@ def test_no_proved_rests_on_a_finite_class(results):
             assert isinstance(c.typed_evidence(), Proof)
 
 
-def test_every_proved_z3_certificate_is_rederived_by_a_fresh_solver(results):
-    """Each SMT-LIB text kept as a proof's certificate is rerun and must be unsat."""
+def _proved_texts(r: ClaimResult) -> list[tuple[str, str]]:
+    """The SMT-LIB texts the proofs of the claim keep, each a Z3 proof's certificate."""
     texts: list[tuple[str, str]] = []
-    for where, c in _checks(results):
+    for where, c in _checks(r):
         if c.verdict is Verdict.PROVED:
             found = _smtlib(c.evidence)
             z3_family = any(f.endswith("z3") for f in families(c.method))
@@ -140,9 +155,14 @@ def test_every_proved_z3_certificate_is_rederived_by_a_fresh_solver(results):
             assert found or vacuous or not z3_family, f"{where}: a Z3 proof without SMT-LIB"
             assert c.evidence, f"{where}: a proof without evidence"
             texts += [(where, t) for t in found]
-    assert len(texts) >= 20
+    return texts
+
+
+@pytest.mark.parametrize("claim_id", EACH)
+def test_every_proved_z3_certificate_is_rederived_by_a_fresh_solver(results, claim_id):
+    """Each SMT-LIB text kept as a proof's certificate is rerun and must be unsat."""
     seen = set()
-    for where, text in texts:
+    for where, text in _proved_texts(results[claim_id]):
         if text in seen:
             continue
         seen.add(text)
@@ -152,9 +172,14 @@ def test_every_proved_z3_certificate_is_rederived_by_a_fresh_solver(results):
         assert solver.check() == z3.unsat, where
 
 
+@pytest.mark.slow
+def test_the_proofs_keep_at_least_20_smtlib_texts(results):
+    assert sum(len(_proved_texts(results[i])) for i in CLAIMS) >= 20
+
+
 def _proof_texts(results: dict[str, ClaimResult]) -> list[tuple[str, str]]:
     seen: dict[str, str] = {}
-    for where, c in _checks(results):
+    for where, c in (wc for i in CLAIMS for wc in _checks(results[i])):
         if c.verdict is Verdict.PROVED:
             for text in _smtlib(c.evidence):
                 seen.setdefault(text, where)
@@ -179,9 +204,11 @@ def test_cvc5_never_contradicts_a_z3_proof_of_the_catalogue(results):
     assert answers.get("unsat", 0) >= 2 * answers.get("unknown", 0)
 
 
-def test_every_checked_names_its_class(results):
+def _named_classes(r: ClaimResult) -> tuple[int, int]:
+    """Each checked verdict of the claim names its class; how many classes are data, and
+    how many of those are a whole slope interval."""
     n_data = n_range = 0
-    for where, c in _checks(results):
+    for where, c in _checks(r):
         if c.verdict is Verdict.CHECKED:
             cls = c.typed_evidence()
             assert isinstance(cls, FiniteClass)
@@ -193,12 +220,25 @@ def test_every_checked_names_its_class(results):
                 # a finite set of slopes, or a whole interval [A, B] (the atlas)
                 assert cls.data.get("slopes") or len(cls.data["slope_range"]) == 2, where
                 n_range += "slope_range" in cls.data
-    assert n_data >= 25
-    assert n_range >= 5   # the irrational-slope readings and rmk:aperiodic_dense
+    return n_data, n_range
 
 
-def test_every_refuted_check_replays(results):
-    for where, c in _checks(results):
+@pytest.mark.parametrize("claim_id", EACH)
+def test_every_checked_names_its_class(results, claim_id):
+    _named_classes(results[claim_id])
+
+
+@pytest.mark.slow
+def test_the_checked_classes_are_data_and_slope_intervals(results):
+    named = [_named_classes(results[i]) for i in CLAIMS]
+    assert sum(n_data for n_data, _ in named) >= 25
+    # whole slope intervals: the irrational-slope readings and rmk:aperiodic_dense
+    assert sum(n_range for _, n_range in named) >= 5
+
+
+@pytest.mark.parametrize("claim_id", EACH)
+def test_every_refuted_check_replays(results, claim_id):
+    for where, c in _checks(results[claim_id]):
         if c.verdict is Verdict.REFUTED:
             cex = c.typed_evidence()
             assert isinstance(cex, Counterexample)
@@ -207,9 +247,10 @@ def test_every_refuted_check_replays(results):
                 assert decide(spec).outcome.value == cex.case["outcome"], where
 
 
-def test_every_unknown_says_why(results):
+@pytest.mark.parametrize("claim_id", EACH)
+def test_every_unknown_says_why(results, claim_id):
     kinds = set()
-    for where, c in _checks(results):
+    for where, c in _checks(results[claim_id]):
         if c.verdict is Verdict.UNKNOWN:
             why = c.typed_evidence()
             assert isinstance(why, Unresolved)
