@@ -36,6 +36,10 @@ from tests.certs import (
 )
 
 SMALL = {"max_len": 4, "max_den": 2, "max_pq": 4}
+# each corruption is applied to the first rational answers and the last surd ones (a surd
+# certificate takes the checker about 50 times as long as a rational one)
+CORRUPTED = examples(200, fast=40)
+SURDS_CORRUPTED = examples(15, fast=2)
 
 
 def _answers(seed: int, n: int, surd_rate: float) -> list[dict]:
@@ -45,12 +49,12 @@ def _answers(seed: int, n: int, surd_rate: float) -> list[dict]:
 
 @pytest.fixture(scope="module")
 def rational_answers() -> list[dict]:
-    return _answers(1, max(200, examples(1200)), 0.0)  # the corruptions take the first 200
+    return _answers(1, examples(1200, fast=60), 0.0)  # the corruptions take the first ones
 
 
 @pytest.fixture(scope="module")
 def surd_answers() -> list[dict]:
-    return _answers(2, 40, 1.0)
+    return _answers(2, examples(40, fast=5), 1.0)
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +62,7 @@ def packed_answers() -> list[dict]:
     """Answers at small slopes with at least one compressed step list."""
     rng = random.Random(4)
     out: list[dict] = []
-    while len(out) < examples(40):
+    while len(out) < examples(40, fast=4):
         a = answer_for(long_spec(rng))
         if any(isinstance(e["steps"], dict) for e in a["certificate"]["cover"]):
             out.append(a)
@@ -111,8 +115,8 @@ def test_accepts_every_emitted_certificate(verdicts):
 
 @pytest.mark.parametrize("kind", MUTATIONS)
 def test_rejects_every_corruption(kind, verdicts):
-    pool = [a for a, r in verdicts[:200] + verdicts[-15:] if r.accepted]
-    assert _rejected(pool, kind) >= 100
+    pool = [a for a, r in verdicts[:CORRUPTED] + verdicts[-SURDS_CORRUPTED:] if r.accepted]
+    assert _rejected(pool, kind) >= CORRUPTED // 2
 
 
 def test_engine_and_checker_agree_at_random_heights(rational_answers, surd_answers):

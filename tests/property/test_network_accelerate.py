@@ -132,7 +132,7 @@ def test_irrational_free_starts_with_an_opening_are_decided():
     rng = random.Random(2024)
     fields = [from_sympy(sympy.sympify(t)) for t in ("sqrt(2)", "sqrt(3)/3", "1+sqrt(5)")]
     n = 0
-    while n < examples(200):
+    while n < examples(200, fast=6):
         kind, net, start = draw(rng)
         if isinstance(start, OpeningStart):
             continue

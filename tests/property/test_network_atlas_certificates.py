@@ -28,7 +28,7 @@ from solver.networks.atlas_certificate import network_atlas_certificate
 from tests.budget import examples
 from tests.networks_random import KINDS, draw
 
-CASES = examples(40)
+CASES = examples(40, fast=5)
 WORDS = ["corner", "exit", "returned"]
 
 
