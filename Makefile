@@ -2,6 +2,11 @@
 PY      := .venv/bin/python
 VENV_OK := .venv/.installed
 export PYTHONHASHSEED := 0
+# the tests' bytecode, and pytest's rewritten test modules, kept between runs in one
+# directory of the checkout: where the environment sets PYTHONDONTWRITEBYTECODE, every run
+# (every xdist worker) compiled and rewrote every module again, about 4 s of each
+# worker's collection
+KEEP_BYTECODE := PYTHONDONTWRITEBYTECODE= PYTHONPYCACHEPREFIX=$(CURDIR)/.pycache
 
 .PHONY: setup serve test test-fast check lint types imports bench openapi docs lock clean browser
 
@@ -25,18 +30,19 @@ browser:
 # module fixtures and servers are built once; the modules that run the claims catalogue
 # are one scope, handed out first: tests/conftest.py); each worker collects every module
 test: $(VENV_OK) browser
-	$(PY) -m pytest -n 2 --dist loadscope
+	$(KEEP_BYTECODE) $(PY) -m pytest -n 2 --dist loadscope
 
 # no processes spawned (service workers, CLI subprocesses, schemathesis, the viewer, Dask)
 # and nothing slow: the tests marked `processes` or `slow` are left to `make test`, and the
 # property tests draw a tenth of their examples (tests/budget.py); the schemathesis module
-# is left out whole, because collecting it (the schema's strategies) alone takes minutes;
+# is left out whole, because collecting it (the schema's strategies) alone takes minutes,
+# and so is the schemathesis pytest plugin (importing it is 0.4 s of each worker's start);
 # two pytest-xdist workers share the modules out (a module stays on one worker, so its
 # module fixtures are built once; the claims catalogue's modules are one scope, handed
 # out first, so the catalogue is computed once: tests/conftest.py)
 test-fast: $(VENV_OK)
-	PIPECHAIN_TEST_FAST=1 $(PY) -m pytest -m "not processes and not slow" -n 2 --dist loadscope \
-	  --ignore=tests/integration/test_service_schemathesis.py
+	PIPECHAIN_TEST_FAST=1 $(KEEP_BYTECODE) $(PY) -m pytest -m "not processes and not slow" \
+	  -n 2 --dist loadscope -p no:schemathesis --ignore=tests/integration/test_service_schemathesis.py
 
 lint: $(VENV_OK)
 	$(PY) -m ruff check cli solver sweeps service proofs_check certcheck tests bench
@@ -69,4 +75,4 @@ lock:
 	rm -rf .venv-lock
 
 clean:
-	rm -rf .venv .pytest_cache .mypy_cache .ruff_cache .hypothesis
+	rm -rf .venv .pytest_cache .pycache .mypy_cache .ruff_cache .hypothesis
