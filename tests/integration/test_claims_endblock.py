@@ -10,6 +10,7 @@ from proofs_check.claims import checkers
 from proofs_check.toolkit.endblock import concrete, observed_path
 from solver.decide import decide
 from solver.verdicts import Verdict
+from tests.budget import examples
 
 IDS = [f"tab:robot_cases_final#case{n}" for n in range(1, 10)] + [
     "thm:classification", "lemma:first_collision", "lemma:top_sequences",
@@ -17,12 +18,15 @@ IDS = [f"tab:robot_cases_final#case{n}" for n in range(1, 10)] + [
 
 # the sampling grid: slopes p/q and eps_B = Rem(l0 + y0 s, 2s) for y0 = 1/2, many l0
 SLOPES = sorted({Fraction(p, q) for p in range(1, 13) for q in range(1, 5)})
+# eps_B in steps of 2s/16 (make test-fast: of 2s/8, half of the same grid; Z3 evaluates
+# each proved implication's premise at each point)
+STEPS = examples(16, fast=8)
 
 
 def _grid():
     for s in SLOPES:
-        for j in range(16):
-            e = 2 * s * Fraction(j, 16)
+        for j in range(STEPS):
+            e = 2 * s * Fraction(j, STEPS)
             yield s, e
 
 

@@ -91,7 +91,7 @@ def repeating_slopes(draw):
     return r if kind else 1 / r
 
 
-@settings(max_examples=examples(1500), deadline=None)
+@settings(max_examples=examples(1500, fast=50), deadline=None)
 @given(chains(), repeating_slopes(), st.fractions(0, 1, max_denominator=40),
        st.sampled_from(["up", "down"]), st.sampled_from([100_000, 50, 7]))
 def test_entrance_starts_agree(chain, slope_expr, y0, heading, budget):

@@ -67,7 +67,7 @@ def rationals(draw, lo, hi, den):
     return mpq(q.numerator, q.denominator)
 
 
-@settings(max_examples=examples(1200), deadline=None)
+@settings(max_examples=examples(1200, fast=50), deadline=None)
 @given(chains(), rationals(Fraction(1, 9), 9, 9), st.fractions(0, 1, max_denominator=30),
        HEADINGS)
 def test_random_rational_specs(chain, slope, y0, heading):

@@ -74,7 +74,8 @@ def test_steps_json_round_trips_and_keeps_short_lists_plain():
     assert list(steps_of(json.loads(json.dumps(packed)), compressed=True)) == long
 
 
-@pytest.mark.parametrize("q", [3001, 30001])
+# the longer one is slow (make test only): the shorter one takes the same path
+@pytest.mark.parametrize("q", [3001, pytest.param(30001, marks=pytest.mark.slow)])
 def test_chain_a_certificate_does_not_grow_with_the_crossing_count(q):
     chain = Chain.build([mpq(x) for x in CHAIN_A["lengths"]], CHAIN_A["turns"], "end")
     p = partition(chain, mpq(1, q), "up")

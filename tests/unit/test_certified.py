@@ -20,6 +20,7 @@ from cli.main import main
 from solver.budgets import Budgets
 from solver.certified import fixed_slope_prove_answer
 from solver.geometry import Chain
+from tests.budget import examples
 from tests.certs import mutate, random_spec
 
 ONE = {"chain": {"lengths": ["5"], "turns": [], "exit": "right"}, "start": {"slope": "1"}}
@@ -50,7 +51,7 @@ def _chain(spec):
 
 def test_cli_partition_answers_carry_accepted_certificates(run):
     rng = random.Random(5)
-    specs = [random_spec(rng, surd_rate=0.3) for _ in range(25)]
+    specs = [random_spec(rng, surd_rate=0.3) for _ in range(examples(25, fast=10))]
     rc, out = run("\n".join(json.dumps(s) for s in specs), "partition", "-")
     assert rc == 0
     answers = [json.loads(line) for line in out]
@@ -139,7 +140,8 @@ def test_an_unsupported_certificate_is_unknown_not_rounded_up(monkeypatch):
 
 
 def test_partition_route_and_z3_agree_on_random_fixed_slope_queries():
-    specs, rng = _rational_specs(23, 20, max_k=3, max_len=3, max_den=2, max_pq=4)
+    specs, rng = _rational_specs(23, examples(20, fast=8), max_k=3, max_len=3, max_den=2,
+                                 max_pq=4)
     counts = {"agree": 0, "z3 unknown": 0}
     for spec in specs:
         outcomes = sorted(set(rng.sample(["exit", "returned", "corner"], rng.randint(1, 2))))
