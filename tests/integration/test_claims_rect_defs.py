@@ -28,6 +28,7 @@ from solver.numbers.exact import as_number, from_sympy
 from solver.smt import prove
 from solver.spec import parse_spec
 from solver.verdicts import Verdict
+from tests.budget import examples
 from tests.catalogue import RESULTS
 from tests.reference import simulate
 
@@ -137,7 +138,7 @@ def test_counterexamples_agree_with_the_reference(results, cid):
 fracs = st.fractions(Fraction(1, 3), 5, max_denominator=7)
 
 
-@settings(max_examples=150)
+@settings(max_examples=examples(150))
 @given(L=fracs.filter(lambda x: x >= 1), s=fracs, y0=st.fractions(0, 1, max_denominator=9)
        .filter(lambda y: 0 < y < 1))
 def test_closed_rectangle_routes_and_periods(L, s, y0):
@@ -253,7 +254,7 @@ def test_aperiodic_witness_by_sampling(results):
 
 # -- eps_B / eps_T, definitions ----------------------------------------------------------------
 
-@settings(max_examples=80)
+@settings(max_examples=examples(80))
 @given(L=st.fractions(2, 7, max_denominator=4), s=st.fractions(Fraction(1, 4), 6,
        max_denominator=5), y0=st.fractions(0, 1, max_denominator=8).filter(lambda y: 0 < y < 1))
 def test_eps_b_is_the_distance_to_the_last_bottom_contact(L, s, y0):
@@ -286,7 +287,7 @@ def test_global_state_pair_shares_the_state(results):
     assert cex["outcome"] != cex["partner"]["outcome"]
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(seed=st.integers(0, 10_000))
 def test_single_pass_formulations_agree(seed):
     rng = random.Random(seed)

@@ -86,9 +86,14 @@ def test_rules_are_taken_only_when_smaller():
     assert list(expand(answer["itinerary_runs"], answer["itinerary_rules"])) == legs
 
 
+@pytest.mark.slow
 def test_the_cube_root_staircase_answer_is_small():
     """The 2**(1/3) staircase of issue 12 (k = 8000, lengths 5/2, 3/2): 121,516 legs, and
-    an answer of about 12 KB (2.2 MB in the run form alone)."""
+    an answer of about 12 KB (2.2 MB in the run form alone).
+
+    Slow (2.5 s): ``make test-fast`` has the same staircase at k = 300 in the accelerated
+    engine (tests/property/test_accelerate.py), and the long answers' compression on the
+    122,600 legs below and on the Fibonacci word above."""
     s, field = from_sympy(sympy.sympify("2**(1/3)"))
     chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(8000)],
                         ["left" if j % 2 == 0 else "right" for j in range(7999)], "end")
