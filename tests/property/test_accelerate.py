@@ -101,7 +101,7 @@ def test_entrance_starts_agree(chain, slope_expr, y0, heading, budget):
     assert_same(chain, EntranceStart(as_number(mpq(y0), field), slope, heading), budget)
 
 
-@settings(max_examples=examples(1000), deadline=None)
+@settings(max_examples=examples(1000, fast=40), deadline=None)
 @given(chains(coarse=True), st.sampled_from([1, 2, 3, 5]), st.integers(1, 120),
        st.sampled_from([Fraction(1, 2), Fraction(1, 3), Fraction(2, 3), Fraction(1, 4),
                         Fraction(3, 4), Fraction(1, 6)]),
@@ -112,7 +112,7 @@ def test_corner_rich_chains_agree(chain, p, q, y0, heading, invert):
     assert_same(chain, EntranceStart(mpq(y0), slope, heading))
 
 
-@settings(max_examples=examples(1000), deadline=None)
+@settings(max_examples=examples(1000, fast=40), deadline=None)
 @given(chains(), st.integers(1, 200), st.integers(1, 3), st.booleans(),
        st.integers(1, 12), st.integers(1, 12),
        st.sampled_from([(1, 1), (1, -1), (-1, 1), (-1, -1)]))

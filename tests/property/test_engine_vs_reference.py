@@ -50,14 +50,14 @@ def test_random_chains_agree(chain, slope, y0, heading):
     check_agrees(chain, slope[0], slope[1], y0, heading)
 
 
-@settings(max_examples=examples(1500), deadline=None)
+@settings(max_examples=examples(1500, fast=60), deadline=None)
 @given(chains(coarse=True), slopes(coarse=True), st.sampled_from([Fraction(1, 2), Fraction(1, 3),
        Fraction(2, 3), Fraction(1, 4), Fraction(3, 4)]), st.sampled_from(["up", "down"]))
 def test_corner_rich_chains_agree(chain, slope, y0, heading):
     check_agrees(chain, slope[0], slope[1], y0, heading)
 
 
-@settings(max_examples=examples(400), deadline=None)
+@settings(max_examples=examples(400, fast=20), deadline=None)
 @given(chains(), st.fractions(Fraction(1, 5), 5, max_denominator=5),
        st.fractions(0, 1, max_denominator=7), st.fractions(0, 1, max_denominator=7),
        st.sampled_from([(1, 1), (1, -1), (-1, 1), (-1, -1)]))

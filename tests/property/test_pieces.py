@@ -38,7 +38,7 @@ def heights(draw):
     return [mpq(h.numerator, h.denominator) for h in base + near if 0 < h < 1]
 
 
-@settings(max_examples=examples(600), deadline=None)
+@settings(max_examples=examples(600, fast=25), deadline=None)
 @given(chains(), st.fractions(Fraction(1, 9), 9, max_denominator=9), HEADINGS, heights())
 def test_pieces_answer_as_run(chain, slope, heading, ys):
     pieces.forget()

@@ -67,7 +67,7 @@ def outcome(fn, *args, **kw):
         return "error", (type(exc).__name__, exc.as_dict())
 
 
-@settings(max_examples=examples(3000), deadline=None)
+@settings(max_examples=examples(3000, fast=100), deadline=None)
 @given(bodies())
 def test_the_direct_reader_is_parse_specs(body):
     got = outcome(plain_entrance_spec, body)

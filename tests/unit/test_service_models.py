@@ -152,7 +152,7 @@ _TEXTS = st.one_of(
     st.floats(0, 2), st.booleans(), st.text(max_size=8))
 
 
-@settings(max_examples=examples(2000), deadline=None)
+@settings(max_examples=examples(2000, fast=80), deadline=None)
 @given(st.dictionaries(st.sampled_from(["y0", "slope", "heading", "angle", "point"]),
                        st.one_of(_TEXTS, st.sampled_from(["up", "down", "left", "UP"])),
                        max_size=4))
