@@ -20,11 +20,17 @@ settings.load_profile("ci" if os.environ.get("CI") else os.environ.get("HYPOTHES
 
 FORBID_PROCESSES = os.environ.get("PIPECHAIN_TEST_FAST") == "1"
 
-if FORBID_PROCESSES:
-    # matplotlib builds its font cache once per machine by running ``fc-list``; let that
-    # process start here, before any test, rather than inside the first test that draws
-    with contextlib.suppress(ImportError):
-        import matplotlib.font_manager  # noqa: F401
+
+def pytest_configure(config):
+    """matplotlib builds its font cache once per machine by running ``fc-list``: under
+    ``make test-fast`` that process starts here, before any test, rather than inside the
+    first test that draws; not in pytest-xdist's controller, which runs no test (the
+    import alone is 0.2-0.4 s)."""
+    workers = config.getoption("numprocesses", None)
+    controller = bool(workers) and not hasattr(config, "workerinput")
+    if FORBID_PROCESSES and not controller:
+        with contextlib.suppress(ImportError):
+            import matplotlib.font_manager  # noqa: F401
 
 
 class SpawnedAProcess(AssertionError):
