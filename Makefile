@@ -2,11 +2,12 @@
 PY      := .venv/bin/python
 VENV_OK := .venv/.installed
 export PYTHONHASHSEED := 0
-# the tests' bytecode, and pytest's rewritten test modules, kept between runs in one
-# directory of the checkout: where the environment sets PYTHONDONTWRITEBYTECODE, every run
-# (every xdist worker) compiled and rewrote every module again, about 4 s of each
-# worker's collection
-KEEP_BYTECODE := PYTHONDONTWRITEBYTECODE= PYTHONPYCACHEPREFIX=$(CURDIR)/.pycache
+# the bytecode of the project's modules and pytest's rewritten test modules are kept
+# between runs (in __pycache__, ignored by git): where the environment sets
+# PYTHONDONTWRITEBYTECODE, every run, every xdist worker and every process a test starts
+# compiled them again (pytest's assertion rewriting of every test module: about 3 s of
+# each worker's collection)
+KEEP_BYTECODE := PYTHONDONTWRITEBYTECODE=
 
 .PHONY: setup serve test test-fast check lint types imports bench openapi docs lock clean browser
 
@@ -75,4 +76,4 @@ lock:
 	rm -rf .venv-lock
 
 clean:
-	rm -rf .venv .pytest_cache .pycache .mypy_cache .ruff_cache .hypothesis
+	rm -rf .venv .pytest_cache .mypy_cache .ruff_cache .hypothesis
