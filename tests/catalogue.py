@@ -22,6 +22,8 @@ from typing import Any
 import pytest
 
 from proofs_check.catalogue import run_claim
+from proofs_check.claims.exit_guarantees import even_checks, odd_checks
+from proofs_check.toolkit.slope_sweeps import irr_checks
 from proofs_check.verdicts import ClaimResult
 
 __all__ = ["COSTLY", "RESULTS", "Results", "claim_params"]
@@ -34,12 +36,23 @@ COSTLY = frozenset({
 })
 
 
+SCANS = (odd_checks, even_checks, irr_checks)
+
+
+def _scans_done() -> int:
+    return sum(scan.cache_info().currsize for scan in SCANS)
+
+
 class Results(dict[str, ClaimResult]):
     """Claim id -> its result, computed (:func:`run_claim`) when first read, so that a test
-    of one claim computes that claim alone."""
+    of one claim computes that claim alone.  A claim outside ``COSTLY`` that computes one
+    of the scans fails here (it belongs in ``COSTLY``)."""
 
     def __missing__(self, claim_id: str) -> ClaimResult:
+        before = _scans_done()
         result = self[claim_id] = run_claim(claim_id)
+        assert claim_id in COSTLY or _scans_done() == before, (
+            f"{claim_id} computes a whole-range atlas scan: add it to tests/catalogue.py COSTLY")
         return result
 
 
