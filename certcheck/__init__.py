@@ -1,4 +1,4 @@
-"""An independent checker for pipechain certificates (formats ``pipechain-cert/1`` and ``/2``).
+"""An independent checker for pipechain certificates (formats ``pipechain-cert/1``, ``/2``, ``/3``).
 
 ``check(answer)`` reads an answer (a ``partition`` or fixed-slope ``prove`` answer) that
 holds the spec (``chain`` and ``start``, at the top level or under ``"spec"``) and a
@@ -27,7 +27,13 @@ What is checked, and why it suffices:
 
 Format ``/2`` differs from ``/1`` only in that an entry's steps may be compressed (runs
 and rules, :mod:`certcheck.steps`): they are expanded lazily, within the length the
-entry claims, and replayed step by step as a plain list is.
+entry claims, and replayed step by step as a plain list is.  Format ``/3`` adds jumps,
+``{"repeat": items, "times": m}``: a block checked once for all its ``m`` repetitions,
+with the repetition index a variable of the affine forms beside ``y0``
+(:mod:`certcheck.jumps` states why that suffices: every sign condition affine in the
+index, checked at its two ends; the block's end its start moved by a constant, so by
+induction every repetition follows it).  The work is bounded per certificate
+(``certcheck.jumps.MAX_WORK`` steps replayed).
 
 An atlas certificate (format ``pipechain-atlas-cert/1`` or ``/2``, the cells of a slope
 range) is checked by :func:`certcheck.atlas.check_atlas`; a network partition's
@@ -48,17 +54,19 @@ from fractions import Fraction
 from typing import Any
 
 from certcheck.atlas import ATLAS_FORMATS, check_atlas
+from certcheck.jumps import Jumps
 from certcheck.network import NETWORK_FORMAT, check_network
 from certcheck.network_atlas import NETWORK_ATLAS_FORMAT, check_network_atlas
 from certcheck.numbers import Field, Num, parse_rational, sign
-from certcheck.replay import Chain, Domain, Reject, check_verdict, replay
+from certcheck.replay import Chain, Domain, Reject, Walk, check_verdict, replay
 from certcheck.steps import steps_of
 
 __all__ = ["FORMAT", "FORMATS", "Result", "check"]
 
-FORMAT = "pipechain-cert/2"
-FORMATS = ("pipechain-cert/1", FORMAT)
-"""The formats read: ``/2`` may compress steps, ``/1`` may not."""
+FORMAT = "pipechain-cert/3"
+FORMATS = ("pipechain-cert/1", "pipechain-cert/2", FORMAT)
+"""The formats read: ``/3`` may jump (:mod:`certcheck.jumps`), ``/2`` may compress steps,
+``/1`` may not."""
 OUTCOMES = ("exit", "returned", "corner")
 
 
@@ -106,6 +114,7 @@ def _check(answer: dict[str, Any]) -> str:
     if not isinstance(cert, dict) or cert.get("format") not in FORMATS:
         raise Reject(f"format must be one of {FORMATS!r}")
     compressed = cert["format"] != FORMATS[0]
+    jumps = Jumps() if cert["format"] == FORMAT else None
     chain = spec["chain"]
     if any(j != "square" for j in chain.get("joints") or []):
         # a certificate covers the square chain only: never accept one for circular joints
@@ -142,7 +151,8 @@ def _check(answer: dict[str, Any]) -> str:
             raise Unsupported(f"cover[{j}] has outcome {entry['outcome']!r}")
         try:
             got = replay(ch, slope, heading, dom,
-                         steps_of(entry["steps"], compressed=compressed))
+                         steps_of(entry["steps"], compressed=compressed)) if jumps is None \
+                else jumps.replay(Walk(ch, slope, heading, dom), entry["steps"])
         except Reject as exc:
             raise Reject(f"cover[{j}]: {exc}") from None
         if got != (entry["outcome"], entry["bounces"]):

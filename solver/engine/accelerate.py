@@ -147,22 +147,69 @@ is long.  Where the jumps do not pay (fewer than 16 crossings per exact step ove
 the walk takes the next stretch back and hands its state over again (:class:`_Rescale`):
 the step-by-step engine's own crossings, so this changes the cost only.
 
-The budget.  An irrational slope has no crossing bound, so the run stops at a budget
-and answers ``undecided`` (never the true answer from the entrance: docs/model.md).
-The budget counts this engine's own exact work, not junction crossings: one unit per
-live engine step, per jump and per learnt-map step.  Each unit is at least one crossing
-(a step is one, a jump at least one repetition of a pattern of at least one, a learnt
-map ``B >= 4``), so ``work <= crossings + 1`` (the last step may end without crossing)
-and the engine decides every start that the step-by-step engine decides at the same
-budget (there a unit is one crossing), and many more.  Jumps are not cut at the budget:
-every decision is the one the step-by-step engine would reach with an unbounded budget,
-and ``crossings`` reports the true crossing count.  The probes that size a jump are
-exact steps too, ``O(P log T)`` per jump and not counted as work; a safety net stops
-the run if all exact steps (probes with them) reach ``4 * budget + 10_000``, so time
-stays bounded by the budget (on the benchmark's 288 algebraic decisions all exact steps
-are at most 2.93 times the work, 0 undecided).  The ``undecided`` answer names what ran out:
-``{"steps": budget}``, or ``{"probe_steps": 4 * budget + 10_000}`` for the safety net
-(never seen in the tests or the benchmarks).
+An irrational entrance start from a height ``a + b/s`` (a rational one, or a cut point
+of the partition) gives back the same way to the walk on pairs of integers
+(:func:`~solver.engine.pairs.walk_pairs`: a crossing for about 3.5 us, against 50 to
+210 us for an exact step here on field numbers, ``sqrt(2)`` to ``tan(pi/7)``).  Every
+coordinate of the run is of the kinds ``(x + y*s)/G``, ``(x + y/s)/G`` that walk uses
+(its docstring's induction; a jump adds a multiple of a difference of two such
+coordinates, a learnt map is ``x -> c +- x``), so a crossing state converts exactly both
+ways (:func:`~solver.engine.pairs._to_pair`; anything else is an engine bug), and the
+stretch is the step-by-step engine's own crossings.  The rule looks further back than
+the rational one: the last 24 windows of 32 exact steps (recorded or quiet) must have
+made fewer than 32 crossings per step, since a nested jump needs the history of many
+poor windows before it pays (the ``tan(pi/7)/100`` zigzag: 13 windows of about 12
+crossings per step, then one nested jump over about 60,000 crossings).  A quadratic
+field never gives back: its exact steps cost about 45 us, so at its usual 10 to 15
+crossings per step the engine costs what the walk on pairs costs per crossing
+(measured, CPU s without and with: the ``sqrt(2)/100`` zigzag of 8000 segments 1.8-2.1
+against 2.1-2.7, the ``(1+sqrt(2))/100`` staircase 1.3-1.4 against 1.6-2.3); it still
+resumes from :func:`~solver.engine.run.run`'s first walk on pairs.  The budget counts a
+stretch of ``N`` crossings on pairs as ``ceil(N / 64)`` units, each at least one
+crossing and about an exact step's time ("The budget").  A run asked for its ``events``
+(the partition's replay, :mod:`solver.symbolic_replay`) never gives back: its history
+must be complete.  Measured (``bench/accelerate.py``'s 144 algebraic rows, the larger of
+two heights, exact steps and CPU s before and after, on a shared machine): the
+``tan(pi/7)/100`` staircase (5/2, 3/2) of 8000 segments, 729,784 crossings, 35,721 ->
+1,444 steps, 8.4 -> 2.3 s; of 1000 segments 9,802 -> 1,157, 2.8 -> 0.7 s; the
+``tan(pi/7)/100`` zigzag of 8000 segments 10,160 -> 4,727, 2.2 -> 1.8 s; the ``2**(1/3)``
+staircase (5/2, 3/2) 9,726 -> 1,030, 0.87 -> 0.41 s; the mean times of the 144 rows add
+up to 17.1 s before, 9.8 s after; none undecided, before or after.
+
+Window maps (measured, not built).  On a chain that repeats with period ``pi``, the
+pipe between the portal into ``R_j`` and the portal into ``R_{j+pi}`` is itself a chain
+(with a side exit), and its exact partition of heights would be the complete map of one
+pass across that window: one lookup per pass instead of the pass's crossings.  A pass
+runs from one crossing of such a portal to the next, so a run needs as many passes as it
+crosses the portals of one residue of ``j`` (the best one), counted with the reference
+on the six slowest algebraic rows (crossings, passes forward + backward, exact steps
+before pairs): ``tan(pi/7)/100`` staircase (5/2, 3/2) k=8000 729,784, 1,750 + 1,750,
+35,721; the same k=1000 170,181, 659 + 160, 9,802; ``sqrt(2)/100`` zigzag k=8000
+496,205, 2,710 + 710, 40,976; ``tan(pi/7)/100`` zigzag k=8000 745,192, 811 + 811, 10,160;
+``(1+sqrt(2))/100`` staircase (3/2, 3) k=8000 334,087, 5,831 + 1,832, 31,853; but
+``2**(1/3)`` staircase (5/2, 3/2) k=8000 81,004, 17,921 + 17,921, 9,726 (about two
+crossings per pass: windows cannot pay there).  The windows' partitions are small
+(``tan(pi/7)/100`` on lengths 5/2, 3/2: 3 and 7 pieces, 10 and 80 ms).  Returned runs
+cross backward as often as forward, so a window needs its reversed form too, and the
+sub-chain's corners that the pipe lacks (the portal ends) must be stepped through.
+
+The budget.  An irrational slope has no crossing bound, so the run stops at a budget and
+answers ``undecided`` (never the true answer from the entrance: docs/model.md).  The
+budget counts this engine's own exact work, not junction crossings: one unit per live
+engine step, per jump, per learnt-map step and per 64 crossings walked on pairs ("Giving
+back").  Each unit is at least one crossing (a step is one, a jump at least one
+repetition of a pattern of at least one, a learnt map ``B >= 4``, a stretch on pairs at
+least as many crossings as units), so ``work <= crossings + 1`` (the last step may end
+without crossing) and the engine decides every start that the step-by-step engine
+decides at the same budget (there a unit is one crossing), and many more.  Jumps are not
+cut at the budget: every decision is the one the step-by-step engine would reach with an
+unbounded budget, and ``crossings`` reports the true crossing count.  The probes that
+size a jump are exact steps too, ``O(P log T)`` per jump and not counted as work; a
+safety net stops the run if all exact steps (probes with them) reach ``4 * budget +
+10_000``, so time stays bounded by the budget (on the benchmark's 288 algebraic
+decisions all exact steps are at most 2.93 times the work, 0 undecided).  The
+``undecided`` answer names what ran out: ``{"steps": budget}``, or ``{"probe_steps": 4 *
+budget + 10_000}`` for the safety net (never seen in the tests or the benchmarks).
 
 What is capped so that the answer stays that of the step-by-step engine:
 
@@ -185,6 +232,7 @@ from __future__ import annotations
 
 import bisect
 import math
+from collections import deque
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -193,6 +241,7 @@ from gmpy2 import mpq
 from solver.engine import junction
 from solver.engine.itinerary import FLAT_ITINERARY_MAX, Itinerary, ItineraryBuilder, shifted
 from solver.engine.memo import Learner
+from solver.engine.pairs import pair_walkable, walk_pairs
 from solver.engine.run import (
     CORRIDOR,
     END,
@@ -214,6 +263,7 @@ from solver.engine.unfold import fold
 from solver.errors import EngineInvariant
 from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, Number, as_number
+from solver.numbers.quadratic import Quadratic
 
 __all__ = ["FLAT_ITINERARY_MAX", "accelerable", "run_accelerated"]
 
@@ -620,12 +670,16 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
     ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps,
     ``moved`` over moved patterns: "Moved patterns"),
-    the ``work`` that the budget counts (live steps, jumps and learnt-map steps) and
-    the stretches given back to the scaled walk (``rescaled``: :class:`_Rescale`).
+    the ``work`` that the budget counts (live steps, jumps, learnt-map steps and the
+    units of the crossings on pairs), the stretches given back to the scaled walk or
+    the walk on pairs (``rescaled``: :class:`_Rescale`) and the crossings walked on
+    pairs (``paired``).
 
-    ``resume`` (a rational entrance start without drawing only) continues the
-    step-by-step walk of :func:`~solver.engine.scaled.walk_scaled` where it stopped:
-    from its crossing state, with its bounces, crossings and legs.  The engine from a
+    ``resume`` (a rational entrance start without drawing, or an irrational one from a
+    height ``a + b/s``) continues the step-by-step walk of
+    :func:`~solver.engine.scaled.walk_scaled` (or :func:`~solver.engine.pairs.walk_pairs`)
+    where it stopped: from its crossing state, with its bounces, crossings and legs
+    (crossings on pairs count toward the budget: "The budget").  The engine from a
     crossing state depends on that state only (the history is empty at any start, and
     an entrance start's first bounce point is needed for no answer), so the
     continuation is the step-by-step engine's, and the answer too.
@@ -663,26 +717,32 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         limit = None if rational else budget
         if rational:
             guard = crossing_bound(chain, slope, int(start.y0.denominator))  # type: ignore[union-attr]
+    paired = not free and not rational and trace_cap is None and events is None and \
+        pair_walkable(start.y0, slope)  # type: ignore[union-attr]
     if resume is not None:
-        if free or not rational or trace_cap is not None:
-            raise EngineInvariant("resume: a rational entrance start without drawing only")
+        if free or trace_cap is not None or not (rational or paired):
+            raise EngineInvariant("resume: a rational entrance start, or one on pairs "
+                                  "(solver/engine/pairs.py), without drawing only")
         st = resume.state
         walk.bounces, walk.crossings = resume.bounces, resume.crossings
         for leg in resume.itinerary:
             legs.visit(leg)
     else:
         legs.visit((st[0] + 1, "forward" if st[4] > 0 else "backward"))
-    # a rational entrance start goes back to the scaled walk where jumps do not pay
-    rescale = _Rescale(chain, start, guard, walk.crossings) \
-        if resume is not None and isinstance(start, EntranceStart) else None
-    hist = _History()
-    breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     counts: dict[str, int] = stats if stats is not None else {}
     counts.setdefault("steps", 0)
+    # what the budget counts: live steps, jumps, learnt-map steps, and a unit per
+    # _Rescale.UNIT crossings walked on pairs (those the run resumes from included)
+    counts["work"] = _Rescale.units(walk.crossings) if paired else 0
+    # a rational entrance start goes back to the scaled walk where jumps do not pay, an
+    # irrational one with a height a + b/s to the walk on pairs of integers
+    rescale = _Rescale(chain, start, guard, walk.crossings, paired) \
+        if isinstance(start, EntranceStart) and (resume is not None or paired) else None
+    hist = _History()
+    breaks: dict[int, tuple[int, ...]] = {}     # where the chain stops repeating, per shift
     # the back-off: while jumps do not pay (fewer than _PAYS crossings per exact step),
     # step without records for ``backoff`` steps, doubling; records cost ~2x a step
     quiet, backoff, window = 0, _BACKOFF, (0, walk.crossings, 0)
-    counts["work"] = 0      # what the budget counts: live steps, jumps, learnt-map steps
     still = _QuietRecorder(walk)
     live_rec = _LiveRecorder(walk)
     # quiet stretches of entrance starts learn maps of a few crossings (memo.py)
@@ -691,6 +751,17 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     known = None if free else _Known(chain)
     while True:
         i_before = st[0]
+        if quiet and paired and rescale is not None and rescale.due(walk, counts):
+            # a quiet stretch on field numbers that does not pay: on pairs instead
+            back = _give_back(rescale, walk, st, legs, counts, limit)
+            if isinstance(back, Decision):
+                return back
+            st, quiet = back, 0
+            if learner is not None:
+                learner.drop()
+            hist.clear()
+            window = (0, walk.crossings, counts["steps"])
+            continue
         if quiet and learner is not None:
             d0, x0 = _split(st)
             learnt = learner.lookup(d0, x0, None)
@@ -801,8 +872,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             hist.add(st, ("J", reps, pattern), [op], reps * pattern.bounces,
                      reps * pattern.crossings, ext, [])
         if rescale is not None and rescale.due(walk, counts):
-            counts["rescaled"] = counts.get("rescaled", 0) + 1
-            back = rescale.walk(walk, st, legs)
+            back = _give_back(rescale, walk, st, legs, counts, limit)
             if isinstance(back, Decision):
                 return back
             st = back
@@ -819,29 +889,62 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             window = (0, walk.crossings, counts["steps"])
 
 
+def _give_back(rescale: _Rescale, walk: _Walk, st: State, legs: ItineraryBuilder,
+               counts: dict[str, int], limit: int | None) -> Decision | State:
+    """A stretch walked in integers (:class:`_Rescale`): the decision, ``undecided`` where
+    its crossings on pairs spend the budget, or the crossing state to go on from."""
+    counts["rescaled"] = counts.get("rescaled", 0) + 1
+    back = rescale.walk(walk, st, legs, counts)
+    if not isinstance(back, Decision) and limit is not None and _spent(counts, limit):
+        return _undecided(walk, legs, counts, limit)
+    return back
+
+
 class _Rescale:
-    """Back to the scaled walk (:func:`~solver.engine.scaled.walk_scaled`) where jumps do
-    not pay, for a rational entrance start that the walk handed over.
+    """Back to a walk in integers where jumps do not pay: the scaled walk
+    (:func:`~solver.engine.scaled.walk_scaled`) for a rational entrance start that the
+    walk handed over, the walk on pairs (:func:`~solver.engine.pairs.walk_pairs`) for an
+    irrational slope from a height ``a + b/s`` (``paired``).
 
     A crossing of the scaled walk costs about 2 us, an exact step here (with the jump
-    search) about 25 us.  So every ``CHECK`` exact steps (probes too), where the run
-    crossed fewer than ``PAYS`` junctions per exact step since the last check, the scaled
-    walk takes the next ``span`` crossings (from ``SPAN``, doubling while that keeps
-    happening, up to ``SPAN_MAX``) and hands back its state.  The walk is the
-    step-by-step engine's, and the accelerated engine from a crossing state depends on
-    that state only (:func:`run_accelerated`, ``resume``), so this changes the cost only:
-    a run handed over too early (``run._first_crossings`` is a guess) costs at most about
-    ``CHECK`` exact steps more than the walk alone, per doubling.
+    search) about 25 us; a crossing on pairs about 3.5 us, an exact step on field numbers
+    about 200 us (``tan(pi/7)/100``).  So every ``CHECK`` exact steps (probes too), where
+    the run crossed fewer than ``PAYS`` junctions per exact step since the last check
+    (on pairs: fewer than ``PAIR_PAYS`` over the last ``PAIR_WINDOWS`` checks, and never
+    in a quadratic field: the module docstring, "Giving back"), the walk takes the next
+    ``span`` crossings (from ``SPAN``,
+    doubling while that keeps happening, up to ``SPAN_MAX``) and hands back its state.
+    The walk is the step-by-step engine's, and the accelerated engine from a crossing
+    state depends on that state only (:func:`run_accelerated`, ``resume``), so this
+    changes the cost only: a run handed over too early (``run._first_crossings`` is a
+    guess) costs at most about ``CHECK`` exact steps more than the walk alone, per
+    doubling.
+
+    The budget (module docstring) counts a stretch on pairs as one unit per ``UNIT``
+    crossings, rounded up: each unit is still at least one crossing (so ``work`` stays at
+    most the crossings), and costs about what an exact step costs.
     """
 
     CHECK, PAYS = 32, 16
+    PAIR_PAYS, QUADRATIC_PAYS, PAIR_WINDOWS = 32, 0, 24     # 0: never (the docstring)
     SPAN, SPAN_MAX = 256, 1 << 16
+    UNIT = 64
 
     def __init__(self, chain: Chain, start: EntranceStart, guard: int | None,
-                 crossings: int) -> None:
-        self.chain, self.start, self.guard = chain, start, guard
+                 crossings: int, paired: bool = False) -> None:
+        self.chain, self.start, self.guard, self.paired = chain, start, guard, paired
+        self.pays = self.PAYS
+        if paired:
+            self.pays = self.QUADRATIC_PAYS if isinstance(start.slope, Quadratic) else \
+                self.PAIR_PAYS
+        self.recent: deque[tuple[int, int]] = deque(maxlen=self.PAIR_WINDOWS if paired else 1)
         self.span = self.SPAN
         self.mark = (0, crossings)
+
+    @classmethod
+    def units(cls, crossings: int) -> int:
+        """The budget's units for ``crossings`` walked on pairs."""
+        return -(-crossings // cls.UNIT)
 
     def due(self, walk: _Walk, counts: dict[str, int]) -> bool:
         """Whether the last ``CHECK`` exact steps paid too little (a new check begins)."""
@@ -849,22 +952,36 @@ class _Rescale:
         if counts["steps"] - steps < self.CHECK:
             return False
         self.mark = (counts["steps"], walk.crossings)
-        if walk.crossings - crossings >= self.PAYS * (counts["steps"] - steps):
+        recent = self.recent
+        recent.append((counts["steps"] - steps, walk.crossings - crossings))
+        if len(recent) < (recent.maxlen or 1):
+            return False
+        if sum(c for _, c in recent) >= self.pays * sum(s for s, _ in recent):
             self.span = self.SPAN
             return False
         return True
 
-    def walk(self, walk: _Walk, st: State, legs: ItineraryBuilder) -> Decision | State:
-        """The next ``span`` crossings in scaled integers: the decision, or the state."""
+    def walk(self, walk: _Walk, st: State, legs: ItineraryBuilder, counts: dict[str, int]
+             ) -> Decision | State:
+        """The next ``span`` crossings in integers: the decision, or the state."""
         start = self.start
         assert legs.last is not None, "an entrance start has visited its first segment"
-        done = walk_scaled(self.chain, start.y0, start.slope, start.heading,
-                           limit=walk.crossings + self.span, guard=self.guard, handoff=True,
-                           resume=Handoff(st, walk.bounces, walk.crossings, [legs.last]))
+        here = Handoff(st, walk.bounces, walk.crossings, [legs.last])
+        if self.paired:
+            done = walk_pairs(self.chain, start.y0, start.slope, start.heading, budget=None,
+                              limit=walk.crossings + self.span, handoff=True, resume=here)
+        else:
+            done = walk_scaled(self.chain, start.y0, start.slope, start.heading,
+                               limit=walk.crossings + self.span, guard=self.guard,
+                               handoff=True, resume=here)
         self.span = min(2 * self.span, self.SPAN_MAX)
         back = done if isinstance(done, Handoff) else None
         for leg in (back.itinerary if back is not None else done.itinerary)[1:]:
             legs.visit(leg)
+        if self.paired:
+            walked = (back or done).crossings - walk.crossings
+            counts["paired"] = counts.get("paired", 0) + walked
+            counts["work"] += self.units(walked)
         if back is None:
             return Decision(done.outcome, done.bounces, done.at, done.crossings, _flat(legs))
         walk.bounces, walk.crossings = back.bounces, back.crossings
