@@ -33,11 +33,12 @@ from solver.certificate import certificate
 from solver.certified import spec_json
 from solver.geometry import Chain
 from solver.partition import partition, partition_json
-from tests.budget import FAST, examples
+from tests.budget import examples
 from tests.certs import random_spec, slope_of
 
 SURDS = ["sqrt(2)/{q}", "sqrt(3)/{q}", "(1 + sqrt(5))/{q}", "{q}*sqrt(2)"]
-SURD_PAIRS = 2 if FAST else 6   # a surd certificate takes about a second to check
+RATIONAL_PAIRS = examples(30, fast=6)
+SURD_PAIRS = examples(6, fast=1)   # a surd certificate takes about a second to check
 
 
 def _answer(chain: Chain, spec: dict[str, Any], plain: bool) -> dict[str, Any]:
@@ -71,7 +72,7 @@ def _pairs(seed: int, n: int, surd_rate: float) -> list[tuple[dict, dict]]:
 
 @pytest.fixture(scope="module")
 def pairs() -> list[tuple[dict, dict]]:
-    return _pairs(11, examples(30), 0.0) + _pairs(12, SURD_PAIRS, 1.0)
+    return _pairs(11, RATIONAL_PAIRS, 0.0) + _pairs(12, SURD_PAIRS, 1.0)
 
 
 def _steps(entry: dict[str, Any]) -> list[str]:
@@ -143,7 +144,7 @@ def _corrupt(answer: dict[str, Any], kind: str, rng: random.Random) -> dict[str,
 def test_rejects_every_corruption_of_a_jump(kind, pairs):
     rng = random.Random(kind)
     reasons = []
-    for jumped, _ in pairs[:examples(30) + 3]:
+    for jumped, _ in pairs[:RATIONAL_PAIRS + 3]:
         bad = _corrupt(jumped, kind, rng)
         if bad is None:
             continue
@@ -151,7 +152,7 @@ def test_rejects_every_corruption_of_a_jump(kind, pairs):
         assert not r.accepted, (kind, jumped["spec"])
         assert r.reason.startswith("rejected: "), (kind, r.reason)
         reasons.append(r.reason)
-    assert len(reasons) >= examples(30) // 2
+    assert len(reasons) >= RATIONAL_PAIRS // 2
     if kind == "more":   # the extra repetition leaves the block's branches: a sign check
         assert sum("need" in r for r in reasons) >= len(reasons) // 2, reasons
 
