@@ -1,8 +1,10 @@
 """Certificates that jump (format /3) against the plain walk (format /2).
 
-``python -m bench certificate_jumps [--plain-up-to Q]``: chain A (lengths 4, 20, 22/7,
-5, 6; turns r, r, l, r) at slopes ``1/10**3 .. 1/10**9`` and the k=100 staircase of
-unit-width segments of length 2 at ``1/10**4 .. 1/10**6``.  Per case: the partition's
+``python -m bench certificate_jumps [--plain-up-to Q] [--only NAME]``: chain A (lengths 4,
+20, 22/7, 5, 6; turns r, r, l, r) at slopes ``1/10**3 .. 1/10**9``; the staircases of
+k = 100, 1000, 8000 segments of length 2 (turns l, r, l, r, ...) and the zigzag of 1000
+(turns l, l, r, r, ...) at ``1/10**4 .. 1/10**6`` (``--only``: the cases whose name
+starts so).  Per case: the partition's
 CPU time, the certificate's build time (CPU), its compact JSON size, the checker's CPU
 time and verdict, for the certificate as emitted (/3 where a run jumps) and for the
 plain walk (/2, every step walked: ``solver.certificate.PLAIN_CROSSINGS`` lifted),
@@ -30,13 +32,18 @@ from solver.geometry import Chain
 from solver.partition import Partition, partition, partition_json
 
 
+def _periodic(k: int, motif: tuple[str, ...]) -> Chain:
+    """``k`` segments of length 2 turning by ``motif`` over and over."""
+    return Chain.build([mpq(2)] * k, [motif[j % len(motif)] for j in range(k - 1)], "end")
+
+
 def _cases() -> list[tuple[str, Chain, int]]:
     chain_a = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                           ["right", "right", "left", "right"], "end")
-    stairs = Chain.build([mpq(2)] * 100, ["left" if j % 2 == 0 else "right"
-                                          for j in range(99)], "end")
+    long = [(f"staircase k={k} L=2", _periodic(k, ("left", "right"))) for k in (100, 1000, 8000)]
+    long.append(("zigzag llrr k=1000 L=2", _periodic(1000, ("left", "left", "right", "right"))))
     return [("chain A", chain_a, e) for e in range(3, 10)] + \
-        [("staircase k=100 L=2", stairs, e) for e in range(4, 7)]
+        [(name, chain, e) for name, chain in long for e in range(4, 7)]
 
 
 def _built(chain: Chain, slope: mpq, p: Partition, plain: bool) -> dict[str, Any]:
@@ -61,9 +68,11 @@ def _built(chain: Chain, slope: mpq, p: Partition, plain: bool) -> dict[str, Any
             "check_s": round(time.process_time() - t, 3), "accepted": result.accepted}
 
 
-def _rows(plain_up_to: int) -> list[dict[str, Any]]:
+def _rows(plain_up_to: int, only: str) -> list[dict[str, Any]]:
     rows = []
     for name, chain, e in _cases():
+        if not name.startswith(only):
+            continue
         slope = mpq(1, 10**e)
         t = time.process_time()
         p = partition(chain, slope, "up")
@@ -81,7 +90,8 @@ def main() -> None:
     args = sys.argv[2:]
     plain_up_to = int(args[args.index("--plain-up-to") + 1]) if "--plain-up-to" in args \
         else 10**4
-    report("certificate_jumps", _rows(plain_up_to))
+    only = args[args.index("--only") + 1] if "--only" in args else ""
+    report("certificate_jumps", _rows(plain_up_to, only))
 
 
 if __name__ == "__main__":

@@ -53,6 +53,7 @@ class Jumps:
 
     def __init__(self) -> None:
         self.work = MAX_WORK
+        self.seen: list[int] | None = None     # segments stepped in, inside a shifted jump
 
     def replay(self, walk: Walk, steps: Any) -> tuple[str, int]:
         """The outcome and bounces of an entry's steps (a plain list or compressed)."""
@@ -78,9 +79,10 @@ class Jumps:
         n = 0
         for item in items:
             if isinstance(item, str):
-                self.work -= 1
-                if self.work < 0:
-                    raise Reject(f"the check replays more than {MAX_WORK} steps")
+                self._spend(1)
+                seen = self.seen
+                if seen is not None:
+                    seen[0], seen[1] = min(seen[0], walk.i), max(seen[1], walk.i)
                 walk.step(item)
                 n += 1
             elif type(item) is int:
@@ -93,6 +95,9 @@ class Jumps:
                     n += self._items(walk, item[0], rules, below, depth + 1)
             elif isinstance(item, dict) and set(item) == {"repeat", "times"}:
                 n += self._jump(walk, item["repeat"], item["times"], rules, below, depth + 1)
+            elif isinstance(item, dict) and set(item) == {"repeat", "times", "shift"}:
+                n += self._shifted(walk, item["repeat"], item["times"], item["shift"], rules,
+                                   below, depth + 1)
             else:
                 raise Reject(f"bad step item {item!r:.60}")
         return n
@@ -125,6 +130,58 @@ class Jumps:
         walk.restore(_moved(start, du * m, dw * m))
         walk.bounces = before + m * each
         return n * m
+
+
+    def _shifted(self, walk: Walk, block: Any, m: Any, p: Any, rules: list[Any], below: int,
+                 depth: int) -> int:
+        """``m`` repetitions of ``block``, each ``p`` segments on (module docstring, 4-6)."""
+        if type(m) is not int or m < 1:
+            raise Reject(f"a jump's times must be an integer >= 1, not {m!r:.20}")
+        if type(p) is not int or p == 0:
+            raise Reject(f"a jump's shift must be a non-zero integer, not {p!r:.20}")
+        start, before, outer = walk.state(), walk.bounces, self.seen
+        self.seen = [start[0], start[0]]
+        n = self._items(walk, block, rules, below, depth)
+        _open(walk)
+        end, (lo, hi) = walk.state(), self.seen
+        if end[0] != start[0] + p or _moved_by(start, (start[0], *end[1:]),
+                                                "a shifted jump's block") != (0, 0):
+            raise Reject(f"a shifted jump's block does not end {p} segments on in the "
+                         "state it started in")
+        reach = (m - 1) * p
+        lo, hi = min(lo, lo + reach), max(hi, hi + reach)
+        if m > 1:
+            self._periodic(walk, lo - 2, hi + 2, abs(p))
+            walk.restore((end[0] + reach, *end[1:]))
+            walk.bounces = before + m * (walk.bounces - before)
+        if outer is not None:
+            lo, hi = min(lo, outer[0]), max(hi, outer[1])
+        self.seen = None if outer is None else [lo, hi]
+        return n * m
+
+    def _periodic(self, walk: Walk, a: int, b: int, p: int) -> None:
+        """Segments ``a..b`` alike to those ``p`` on, as far as both lie in ``a..b``
+        (:func:`_segment`), else :class:`Reject`."""
+        self._spend(max(0, b - a + 1 - p))
+        for y in range(a, b - p + 1):
+            if _segment(walk, y) != _segment(walk, y + p):
+                raise Reject(f"a shifted jump: segment {y + 1} is not alike to segment "
+                             f"{y + p + 1} (the chain is not periodic over {a + 1}..{b + 1})")
+
+    def _spend(self, work: int) -> None:
+        self.work -= work
+        if self.work < 0:
+            raise Reject(f"the check replays more than {MAX_WORK} steps and segments")
+
+
+def _segment(walk: Walk, j: int) -> Any:
+    """What a step reads of segment ``j`` (None outside the chain): its length, its turn's
+    side (the exit's for the last one), whether it is the first or the last, and the
+    ratio of the slope in its frame (``s`` or ``1/s``, by its orientation)."""
+    ch = walk.ch
+    if not 0 <= j < ch.k:
+        return None
+    return ch.lengths[j], ch.sides[j], j == 0, j == ch.k - 1, walk.rs[j]
 
 
 def _open(walk: Walk) -> None:

@@ -32,6 +32,7 @@ is decided here from the geometry, never read from the certificate.
 
 from __future__ import annotations
 
+import heapq
 from collections.abc import Iterable
 from fractions import Fraction
 from typing import Any
@@ -210,14 +211,22 @@ class Chain:
             pts = [self.point(i, u, w) for u in (0, lengths[i]) for w in (0, 1)]
             boxes.append((min(p[0] for p in pts), max(p[0] for p in pts),
                           min(p[1] for p in pts), max(p[1] for p in pts)))
-        for i in range(k):
-            for j in range(i + 2, k):
-                a, b = boxes[i], boxes[j]
+        # a sweep: only boxes whose ranges meet on both axes (dx, dy >= 0 below) can touch,
+        # so each box is compared with the earlier ones (by their low end on the axis with
+        # fewer meeting pairs) whose range is still open at its own low end
+        x = 0 if _meeting(boxes, 0) <= _meeting(boxes, 2) else 2
+        active: list[int] = []
+        for j in sorted(range(k), key=lambda j: boxes[j][x]):
+            active = [i for i in active if boxes[i][x + 1] >= boxes[j][x]]
+            for i in active:
+                lo, hi = min(i, j), max(i, j)
+                a, b = boxes[lo], boxes[hi]
                 dx, dy = min(a[1], b[1]) - max(a[0], b[0]), min(a[3], b[3]) - max(a[2], b[2])
                 # closed boxes meeting in a point are allowed only around a unit square
                 # between them (a staircase: the point is that square's reflex corner)
-                if dx >= 0 and dy >= 0 and (dx > 0 or dy > 0 or j > i + 2):
-                    raise Reject(f"chain: segments {i + 1} and {j + 1} touch")
+                if hi >= lo + 2 and dx >= 0 and dy >= 0 and (dx > 0 or dy > 0 or hi > lo + 2):
+                    raise Reject(f"chain: segments {lo + 1} and {hi + 1} touch")
+            active.append(j)
         corners = [self.point(0, 0, 0), self.point(0, 0, 1)]
         for i in range(k - 1):
             s = self.sides[i]
@@ -246,6 +255,18 @@ class Chain:
     def is_corner(self, i: int, u: Number, w: Number) -> bool:
         x, y = self.point(i, u, w)
         return (_rational(x), _rational(y)) in self.corners
+
+
+def _meeting(boxes: list[tuple[Any, Any, Any, Any]], x: int) -> int:
+    """How many pairs of boxes have closed ranges ``[b[x], b[x + 1]]`` that meet."""
+    open_ends: list[Any] = []
+    n = 0
+    for b in sorted(boxes, key=lambda b: b[x]):
+        while open_ends and open_ends[0] < b[x]:
+            heapq.heappop(open_ends)
+        n += len(open_ends)
+        heapq.heappush(open_ends, b[x + 1])
+    return n
 
 
 def _rational(x: Any) -> Fraction:

@@ -27,11 +27,14 @@ MAX_STEPS = 10_000_000
 """Steps a compressed list may claim (the replay reads every one)."""
 
 
+_JUMP_KEYS = ({"repeat", "times"}, {"repeat", "times", "shift"})
+
+
 def expand(items: Any, rules: list[Any], below: int, depth: int = 0, *, jumps: bool = False
            ) -> Iterator[str]:
     """The steps of ``items``, whose rule references must be ``< below``; with ``jumps``,
-    a jump ``{"repeat": items, "times": m}`` (format ``/3``, :mod:`certcheck.jumps`) as
-    the items ``m`` times over: the steps it stands for, walked."""
+    a jump ``{"repeat": items, "times": m}`` or ``{"repeat": items, "times": m, "shift":
+    p}`` (format ``/3``, :mod:`certcheck.jumps`) as the items ``m`` times over: the steps it stands for, walked."""
     if depth > MAX_DEPTH:
         raise Reject(f"steps nested deeper than {MAX_DEPTH}")
     if not isinstance(items, list) or not items:
@@ -46,7 +49,7 @@ def expand(items: Any, rules: list[Any], below: int, depth: int = 0, *, jumps: b
         elif isinstance(item, list) and len(item) == 2 and type(item[1]) is int and item[1] >= 1:
             for _ in range(item[1]):
                 yield from expand(item[0], rules, below, depth + 1, jumps=jumps)
-        elif jumps and isinstance(item, dict) and set(item) == {"repeat", "times"} and \
+        elif jumps and isinstance(item, dict) and set(item) in _JUMP_KEYS and \
                 type(item["times"]) is int and item["times"] >= 1:
             for _ in range(item["times"]):
                 yield from expand(item["repeat"], rules, below, depth + 1, jumps=True)

@@ -258,7 +258,7 @@ def _packed(items: list[Any], rules: list[Any], seen: dict[str, Any]) -> list[An
             continue
         key = "J" + json.dumps(x, separators=(",", ":"))
         if key not in seen:
-            seen[key] = {"repeat": _packed(x["repeat"], rules, seen), "times": x["times"]}
+            seen[key] = {**x, "repeat": _packed(x["repeat"], rules, seen)}
         tokens[key] = seen[key]
         labels.append(key)
     if len(labels) < 8:
@@ -300,6 +300,7 @@ class _Stepper:
         self.done = False
         self.walked = 0
         self.jumped = False
+        self.seen: list[int] | None = None     # segments stepped in, inside a jump
 
     def step(self) -> tuple[str, bool]:
         """Walk one step: the step, and whether it crossed a junction portal."""
@@ -310,6 +311,9 @@ class _Stepper:
         self.walked += 1
         chain, one = self.chain, self.one
         i, u, w, sigma, tau, corridor = self.state
+        seen = self.seen
+        if seen is not None:
+            seen[0], seen[1] = min(seen[0], i), max(seen[1], i)
         length, r, o = self.lengths[i], self.rs[i], self.sides[i]
         last = i == chain.k - 1
         c = length if last and chain.exit == "end" else length - 1
@@ -393,20 +397,82 @@ class _Stepper:
 
     def jump(self, pattern: Any, m: int, level: int) -> list[Any]:
         """The items of ``m`` repetitions of the engine's ``pattern``, ``level`` jumps deep
-        (:func:`jumped_steps`)."""
+        (:func:`jumped_steps`); the segments they step in are added to an enclosing
+        jump's (``seen``)."""
+        outer, self.seen = self.seen, [self.state[0], self.state[0]]
+        try:
+            return self._jump(pattern, m, level)
+        finally:
+            if outer is not None:
+                outer[0], outer[1] = min(outer[0], self.seen[0]), max(outer[1], self.seen[1])
+            self.seen = outer
+
+    def _jump(self, pattern: Any, m: int, level: int) -> list[Any]:
         start = self.state
         block = self.repetition(pattern, level + 1)
         if m == 1:
             return block
         i, u, w, sigma, tau, corridor = self.state
-        if (i, sigma, tau, corridor) != (start[0], *start[3:]) or level >= MAX_JUMP_LEVELS:
-            for _ in range(m - 1):
+        same = (sigma, tau, corridor) == start[3:]
+        if same and i == start[0] and level < MAX_JUMP_LEVELS:
+            k = m - 1
+            self.state = (i, u + k * (u - start[1]), w + k * (w - start[2]), sigma, tau,
+                          corridor)
+            self.jumped = True
+            return [{"repeat": block, "times": m}]
+        if same and i != start[0] and (u, w) == start[1:3] and m >= 4:
+            return self._moved(pattern, m, level, block, start)
+        for _ in range(m - 1):
+            block += self.repetition(pattern, level)
+        return block
+
+    def _moved(self, pattern: Any, m: int, level: int, block: list[Any],
+               start: tuple[int, Any, Any, int, int, bool]) -> list[Any]:
+        """The items of ``m`` repetitions of a pattern whose first one (``block``, walked)
+        came back to its state ``p`` segments on: two repetitions (the second walked too)
+        as the block of a shifted jump ``{"repeat": block, "times": g, "shift": 2p}``
+        (two, so that the block's map of the free coordinate has slope +1 even where one
+        repetition's reverses it: the checker needs the same forms, not only the same
+        values), for as many ``g`` as the chain's periodicity allows (:meth:`_room`);
+        the repetitions left over are walked."""
+        block = block + self.repetition(pattern, level + 1)
+        i, u, w, sigma, tau, corridor = self.state
+        shift = i - start[0]
+        groups = self._room(self.seen[0], self.seen[1], shift, m // 2) \
+            if (u, w) == start[1:3] else 0
+        if groups < 2:
+            for _ in range(m - 2):
                 block += self.repetition(pattern, level)
             return block
-        k = m - 1
-        self.state = (i, u + k * (u - start[1]), w + k * (w - start[2]), sigma, tau, corridor)
+        reach = (groups - 1) * shift
+        self.state = (i + reach, u, w, sigma, tau, corridor)
+        self.seen = [min(self.seen[0], self.seen[0] + reach),
+                     max(self.seen[1], self.seen[1] + reach)]
         self.jumped = True
-        return [{"repeat": block, "times": m}]
+        out: list[Any] = [{"repeat": block, "times": groups, "shift": shift}]
+        for _ in range(m - 2 * groups):
+            out += self.repetition(pattern, level)
+        return out
+
+    def _segment(self, j: int) -> Any:
+        """What a step reads of segment ``j`` (``certcheck.jumps._segment``)."""
+        if not 0 <= j < self.chain.k:
+            return None
+        return self.lengths[j], self.sides[j], j == 0, j == self.chain.k - 1, self.rs[j]
+
+    def _room(self, lo: int, hi: int, p: int, want: int) -> int:
+        """How many repetitions (at most ``want``) of a block that steps in segments
+        ``lo..hi`` and moves ``p`` segments on the chain allows: the checker's test,
+        segments ``lo - 2 .. hi + 2`` of every repetition alike to those ``|p|`` on
+        (:mod:`certcheck.jumps`)."""
+        step, reach = abs(p), (want - 1) * p
+        first, last = lo - 2 + min(0, reach), hi + 2 + max(0, reach)
+        ys = range(first, last - step + 1) if p > 0 else range(last - step, first - 1, -1)
+        for y in ys:
+            if self._segment(y) != self._segment(y + step):
+                return min(want, (y - hi - 3) // step + 2 if p > 0 else
+                           (lo - 3 - y) // step + 1)
+        return want
 
     def repetition(self, pattern: Any, level: int) -> list[Any]:
         """The items of one repetition of the engine's ``pattern``: its steps walked, its
