@@ -1,4 +1,5 @@
-"""Steps that jump (format ``/3``): a block of steps checked once for all its repetitions.
+"""Steps that jump (format ``/3``): a block of steps checked once for all its repetitions,
+moved by a constant in its segment or moved along a periodic chain.
 
 A ``/3`` entry's compressed steps are those of ``/2`` (:mod:`certcheck.steps`: steps,
 runs ``[items, m]``, rule references) plus one more item, the *jump*
@@ -26,9 +27,45 @@ walking its repetitions:
 A jump inside a jumped block is checked by the same rule with one more index (the
 block's forms carry the outer indices; the inner ``delta`` must not depend on them):
 at most ``MAX_LEVELS`` levels, so a sign check looks at ``2**MAX_LEVELS`` corners at most
-and a block at depth ``d`` is replayed ``2**d`` times.  The checker's work is the steps it
-replays, capped at ``MAX_WORK`` per certificate; the claimed ``length`` is the number of
-steps the items stand for (a jump's block times ``m``), counted, not walked.
+and a block at depth ``d`` is replayed ``2**d`` times.
+
+A *shifted jump* ``{"repeat": items, "times": m, "shift": p}`` (``p`` a non-zero integer)
+is the block followed ``m`` times, each repetition starting where the one before ended,
+``p`` segments further along the chain, in the same local state:
+
+4. The block is replayed once from the state ``S`` before the jump (segment ``i``).  It
+   must not reach an outcome, and must end in segment ``i + p`` with the same ``u``,
+   ``w`` (the same forms, in ``y0`` and any enclosing jump's indices), ``sigma``, ``tau``
+   and part.  Let ``lo..hi`` be the segments it took steps in (a shifted jump inside it
+   counts with all its repetitions).
+5. What a step taken in segment ``j`` reads of the chain is the data of segments
+   ``j-2 .. j+2`` (:func:`_segment`: length, turn side, first, last, the slope's ratio in
+   the segment's frame): its own length, ratio, side and end, the frames of ``j +- 1``
+   (its portals: their lengths and turns), and the corners in the closed segment ``j``,
+   which belong to segments that touch it, ``j-2 .. j+2`` (the chain is rebuilt so:
+   others may not touch).  Each segment's corners in its own frame are fixed by its
+   data, and the frames of ``j-2 .. j+2`` relative to ``j``'s by their lengths and turns.
+   So where segments ``j-2 .. j+2`` are alike to ``j+q-2 .. j+q+2``, a rigid motion maps
+   the one window onto the other, walls, portals and corners, and a step from a local
+   state in ``j`` makes the same comparisons of the same forms as the step from that
+   state in ``j+q``, with the same result moved by ``q``.  The checker verifies that
+   every segment of ``lo-2 .. hi+2`` and its images under the ``m-1`` shifts (the union
+   ``[min(lo, lo+(m-1)p) - 2, max(hi, hi+(m-1)p) + 2]``) is alike to the one ``|p|`` on,
+   wherever both lie in that range (outside the chain nothing is alike to a segment):
+   ``O(hi - lo + m*|p|)`` comparisons of rationals and sides, no step walked.
+6. By induction on ``t``: repetition ``t`` starts in ``S`` moved ``t*p`` segments on,
+   over segments alike to repetition 0's, so it takes the block's steps with the same
+   branches (the inner jumps' checks read the same forms and, through 5, the same
+   chain data), reaches no outcome, and ends in ``S`` moved ``(t+1)*p``.  After the jump
+   the state is the block's end moved ``(m-1)*p`` segments, the bounces ``m*b`` more.
+
+No index is added: a shifted jump may sit in any block (a translation's, whose indices
+its forms then carry pointwise, or another shifted one's, whose range then holds its
+own whole range), and any jump may sit in its block; the translation levels are capped
+as above, and every block is replayed once per replay of the block around it.  The
+checker's work is the steps it replays and the segments it compares, capped at
+``MAX_WORK`` per certificate; the claimed ``length`` is the number of steps the items
+stand for (a jump's block times ``m``), counted, not walked.
 """
 
 from __future__ import annotations
@@ -44,7 +81,8 @@ MAX_LEVELS = 4
 """Jumps nested in jumps (each level is one more repetition index)."""
 
 MAX_WORK = 10_000_000
-"""Steps the checker replays for one certificate (runs expanded, jumps' blocks twice)."""
+"""Steps the checker replays for one certificate (runs expanded, translations' blocks
+twice), plus the segments it compares for the shifted jumps."""
 
 
 class Jumps:

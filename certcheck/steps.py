@@ -34,7 +34,8 @@ def expand(items: Any, rules: list[Any], below: int, depth: int = 0, *, jumps: b
            ) -> Iterator[str]:
     """The steps of ``items``, whose rule references must be ``< below``; with ``jumps``,
     a jump ``{"repeat": items, "times": m}`` or ``{"repeat": items, "times": m, "shift":
-    p}`` (format ``/3``, :mod:`certcheck.jumps`) as the items ``m`` times over: the steps it stands for, walked."""
+    p}`` (format ``/3``, :mod:`certcheck.jumps`) as the items ``m`` times over: the steps
+    it stands for, walked."""
     if depth > MAX_DEPTH:
         raise Reject(f"steps nested deeper than {MAX_DEPTH}")
     if not isinstance(items, list) or not items:

@@ -44,7 +44,10 @@ A at slope 1/3001 took 257 KB, 1.4 KB now.
 Jumps (format ``/3``; a certificate without one is ``/2``).  An item may also be
 ``{"repeat": items, "times": m}``: the block ``items`` followed ``m`` times, each
 repetition starting where the one before ended, moved by a constant (the checker
-verifies it once for all repetitions: :mod:`certcheck.jumps`).  An entry whose run
+verifies it once for all repetitions: :mod:`certcheck.jumps`), and ``{"repeat": items,
+"times": m, "shift": p}``: each repetition ``p`` segments further along the chain in the
+same local state (a staircase's climb; the checker verifies the chain's periodicity over
+the segments the repetitions read).  An entry whose run
 crosses more than ``PLAIN_CROSSINGS`` junctions is walked along the accelerated engine's
 jumps (:func:`jumped_steps`), so ``MAX_STEPS`` caps the steps walked, not the steps
 stood for: chain A at slope 1/10**9 (4.2e9 crossings) takes 6 KB.
@@ -166,9 +169,12 @@ def jumped_steps(chain: Chain, slope: Number, heading: str, y0: Number, *,
     repetition (its inner jumps by the same rule) and, where that repetition came back
     to its segment, direction and part moved by a constant ``delta``, by moving the walk
     on by ``(m - 1) * delta`` and writing the block as a jump ``{"repeat": block, "times":
-    m}``; other patterns (moved along the chain) are walked repetition by repetition.
-    After every event the walk must be in the engine's crossing state, else None.  The
-    engine only hints: the checker verifies every jump on the whole piece.
+    m}``.  A pattern moved along the chain (the engine's *moved* pattern: the same local
+    state ``p`` segments on) is written as a shifted jump over pairs of repetitions
+    (:meth:`_Stepper._moved`) as far as the checker's periodicity test allows, the rest
+    walked; other patterns are walked repetition by repetition.  After every event the
+    walk must be in the engine's crossing state, else None.  The engine only hints: the
+    checker verifies every jump on the whole piece.
     """
     field = getattr(slope, "field", None)
     y = y0 if isinstance(y0, Algebraic) else as_number(y0, field)
@@ -399,15 +405,16 @@ class _Stepper:
         """The items of ``m`` repetitions of the engine's ``pattern``, ``level`` jumps deep
         (:func:`jumped_steps`); the segments they step in are added to an enclosing
         jump's (``seen``)."""
-        outer, self.seen = self.seen, [self.state[0], self.state[0]]
+        outer, seen = self.seen, [self.state[0], self.state[0]]
+        self.seen = seen
         try:
-            return self._jump(pattern, m, level)
+            return self._jump(pattern, m, level, seen)
         finally:
             if outer is not None:
-                outer[0], outer[1] = min(outer[0], self.seen[0]), max(outer[1], self.seen[1])
+                outer[:] = min(outer[0], seen[0]), max(outer[1], seen[1])
             self.seen = outer
 
-    def _jump(self, pattern: Any, m: int, level: int) -> list[Any]:
+    def _jump(self, pattern: Any, m: int, level: int, seen: list[int]) -> list[Any]:
         start = self.state
         block = self.repetition(pattern, level + 1)
         if m == 1:
@@ -421,33 +428,31 @@ class _Stepper:
             self.jumped = True
             return [{"repeat": block, "times": m}]
         if same and i != start[0] and (u, w) == start[1:3] and m >= 4:
-            return self._moved(pattern, m, level, block, start)
+            return self._moved(pattern, m, level, block, start, seen)
         for _ in range(m - 1):
             block += self.repetition(pattern, level)
         return block
 
     def _moved(self, pattern: Any, m: int, level: int, block: list[Any],
-               start: tuple[int, Any, Any, int, int, bool]) -> list[Any]:
+               start: tuple[int, Any, Any, int, int, bool], seen: list[int]) -> list[Any]:
         """The items of ``m`` repetitions of a pattern whose first one (``block``, walked)
         came back to its state ``p`` segments on: two repetitions (the second walked too)
         as the block of a shifted jump ``{"repeat": block, "times": g, "shift": 2p}``
         (two, so that the block's map of the free coordinate has slope +1 even where one
         repetition's reverses it: the checker needs the same forms, not only the same
         values), for as many ``g`` as the chain's periodicity allows (:meth:`_room`);
-        the repetitions left over are walked."""
+        the repetitions left over are walked.  ``seen``: the segments stepped in."""
         block = block + self.repetition(pattern, level + 1)
         i, u, w, sigma, tau, corridor = self.state
         shift = i - start[0]
-        groups = self._room(self.seen[0], self.seen[1], shift, m // 2) \
-            if (u, w) == start[1:3] else 0
+        groups = self._room(seen[0], seen[1], shift, m // 2) if (u, w) == start[1:3] else 0
         if groups < 2:
             for _ in range(m - 2):
                 block += self.repetition(pattern, level)
             return block
         reach = (groups - 1) * shift
         self.state = (i + reach, u, w, sigma, tau, corridor)
-        self.seen = [min(self.seen[0], self.seen[0] + reach),
-                     max(self.seen[1], self.seen[1] + reach)]
+        seen[:] = min(seen[0], seen[0] + reach), max(seen[1], seen[1] + reach)
         self.jumped = True
         out: list[Any] = [{"repeat": block, "times": groups, "shift": shift}]
         for _ in range(m - 2 * groups):

@@ -185,7 +185,8 @@ def test_the_last_repetition_must_stay_clear_of_the_end(stairs):
     jump["times"] += 1
     _fix_length(entry["steps"])
     r = certcheck.check(bad)
-    assert not r.accepted and "not alike" in r.reason, r.reason
+    assert not r.accepted
+    assert "not alike" in r.reason, r.reason
 
 
 def test_a_shifted_block_must_end_where_it_says(stairs):
@@ -205,7 +206,8 @@ def test_a_shifted_block_must_end_where_it_says(stairs):
     items, i = _a_fold(jump["repeat"])
     items[i] = f"f{int(items[i][1:]) + 1}"
     r = certcheck.check(bad)
-    assert not r.accepted and "fold count" in r.reason, r.reason
+    assert not r.accepted
+    assert "fold count" in r.reason, r.reason
 
 
 def _a_fold(items: list[Any]) -> tuple[list[Any], int]:
