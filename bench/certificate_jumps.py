@@ -3,10 +3,11 @@
 ``python -m bench certificate_jumps [--plain-up-to Q] [--only NAME]``: chain A (lengths 4,
 20, 22/7, 5, 6; turns r, r, l, r) at slopes ``1/10**3 .. 1/10**9``; the staircases of
 k = 100, 1000, 8000 segments of length 2 (turns l, r, l, r, ...) and the zigzag of 1000
-(turns l, l, r, r, ...) at ``1/10**4 .. 1/10**6`` (``--only``: the cases whose name
-starts so).  Per case: the partition's
-CPU time, the certificate's build time (CPU), its compact JSON size, the checker's CPU
-time and verdict, for the certificate as emitted (/3 where a run jumps) and for the
+(turns l, l, r, r, ...) at ``1/10**4 .. 1/10**6``, which climb in shifted jumps
+(``--only``: the cases whose name starts so; ``bench/__main__`` also reads the words
+as module names, so give ``staircase`` or ``zigzag``, not a letter).  Per case: the
+partition's CPU time, the certificate's build time (CPU), its compact JSON size, the
+checker's CPU time and verdict, for the certificate as emitted (/3 where a run jumps) and for the
 plain walk (/2, every step walked: ``solver.certificate.PLAIN_CROSSINGS`` lifted),
 which is built and checked only for ``q <= --plain-up-to`` (default 10**4: its check
 replays every step, about ``0.67 * k * q`` crossings' worth).  Writes
