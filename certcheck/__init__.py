@@ -32,8 +32,11 @@ entry claims, and replayed step by step as a plain list is.  Format ``/3`` adds 
 with the repetition index a variable of the affine forms beside ``y0``
 (:mod:`certcheck.jumps` states why that suffices: every sign condition affine in the
 index, checked at its two ends; the block's end its start moved by a constant, so by
-induction every repetition follows it).  The work is bounded per certificate
-(``certcheck.jumps.MAX_WORK`` steps replayed).
+induction every repetition follows it), and shifted jumps ``{"repeat": items, "times":
+m, "shift": p}``: each repetition ``p`` segments further on in the same local state,
+checked by one replay and a comparison of the chain's segments over the range the
+repetitions read (alike segments, alike steps).  The work is bounded per certificate
+(``certcheck.jumps.MAX_WORK`` steps replayed and segments compared).
 
 An atlas certificate (format ``pipechain-atlas-cert/1`` or ``/2``, the cells of a slope
 range) is checked by :func:`certcheck.atlas.check_atlas`; a network partition's
