@@ -249,3 +249,27 @@ def test_long_periodic_chains_at_tiny_slopes():
         finally:
             certcheck.jumps.MAX_WORK = saved
         assert r.accepted, r.reason
+
+
+def test_a_shifted_jump_inside_a_shifted_block(stairs):
+    """The climb rewritten as pairs of pairs (a shifted jump in a shifted block) plus the
+    odd one: the same steps, accepted; one pair of pairs more reaches the end, rejected."""
+    [(entry, jump)] = _entry_shifts(stairs)
+    m, p = jump["times"], jump["shift"]
+    inner = {"repeat": jump["repeat"], "times": 2, "shift": p}
+    nested = copy.deepcopy(stairs)
+    [(entry2, jump2)] = _entry_shifts(nested)
+    # the outer jump: m // 2 pairs of two repetitions, then the odd one
+    jump2.update({"repeat": [inner], "times": m // 2, "shift": 2 * p})
+    if m % 2:
+        items = entry2["steps"]["items"]
+        at = next(i for i, x in enumerate(items) if x is jump2)
+        items.insert(at + 1, {"repeat": jump["repeat"], "times": 1, "shift": p})
+    assert _steps(entry2) == _steps(entry)
+    r = certcheck.check(nested)
+    assert r.accepted, r.reason
+    jump2["times"] += 1
+    _fix_length(entry2["steps"])
+    r = certcheck.check(nested)
+    assert not r.accepted
+    assert "not alike" in r.reason, r.reason
