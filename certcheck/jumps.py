@@ -1,4 +1,5 @@
-"""Steps that jump (format ``/3``): a block of steps checked once for all its repetitions.
+"""Steps that jump (format ``/3``): a block of steps checked once for all its repetitions,
+moved by a constant in its segment or moved along a periodic chain.
 
 A ``/3`` entry's compressed steps are those of ``/2`` (:mod:`certcheck.steps`: steps,
 runs ``[items, m]``, rule references) plus one more item, the *jump*
@@ -26,9 +27,45 @@ walking its repetitions:
 A jump inside a jumped block is checked by the same rule with one more index (the
 block's forms carry the outer indices; the inner ``delta`` must not depend on them):
 at most ``MAX_LEVELS`` levels, so a sign check looks at ``2**MAX_LEVELS`` corners at most
-and a block at depth ``d`` is replayed ``2**d`` times.  The checker's work is the steps it
-replays, capped at ``MAX_WORK`` per certificate; the claimed ``length`` is the number of
-steps the items stand for (a jump's block times ``m``), counted, not walked.
+and a block at depth ``d`` is replayed ``2**d`` times.
+
+A *shifted jump* ``{"repeat": items, "times": m, "shift": p}`` (``p`` a non-zero integer)
+is the block followed ``m`` times, each repetition starting where the one before ended,
+``p`` segments further along the chain, in the same local state:
+
+4. The block is replayed once from the state ``S`` before the jump (segment ``i``).  It
+   must not reach an outcome, and must end in segment ``i + p`` with the same ``u``,
+   ``w`` (the same forms, in ``y0`` and any enclosing jump's indices), ``sigma``, ``tau``
+   and part.  Let ``lo..hi`` be the segments it took steps in (a shifted jump inside it
+   counts with all its repetitions).
+5. What a step taken in segment ``j`` reads of the chain is the data of segments
+   ``j-2 .. j+2`` (:func:`_segment`: length, turn side, first, last, the slope's ratio in
+   the segment's frame): its own length, ratio, side and end, the frames of ``j +- 1``
+   (its portals: their lengths and turns), and the corners in the closed segment ``j``,
+   which belong to segments that touch it, ``j-2 .. j+2`` (the chain is rebuilt so:
+   others may not touch).  Each segment's corners in its own frame are fixed by its
+   data, and the frames of ``j-2 .. j+2`` relative to ``j``'s by their lengths and turns.
+   So where segments ``j-2 .. j+2`` are alike to ``j+q-2 .. j+q+2``, a rigid motion maps
+   the one window onto the other, walls, portals and corners, and a step from a local
+   state in ``j`` makes the same comparisons of the same forms as the step from that
+   state in ``j+q``, with the same result moved by ``q``.  The checker verifies that
+   every segment of ``lo-2 .. hi+2`` and its images under the ``m-1`` shifts (the union
+   ``[min(lo, lo+(m-1)p) - 2, max(hi, hi+(m-1)p) + 2]``) is alike to the one ``|p|`` on,
+   wherever both lie in that range (outside the chain nothing is alike to a segment):
+   ``O(hi - lo + m*|p|)`` comparisons of rationals and sides, no step walked.
+6. By induction on ``t``: repetition ``t`` starts in ``S`` moved ``t*p`` segments on,
+   over segments alike to repetition 0's, so it takes the block's steps with the same
+   branches (the inner jumps' checks read the same forms and, through 5, the same
+   chain data), reaches no outcome, and ends in ``S`` moved ``(t+1)*p``.  After the jump
+   the state is the block's end moved ``(m-1)*p`` segments, the bounces ``m*b`` more.
+
+No index is added: a shifted jump may sit in any block (a translation's, whose indices
+its forms then carry pointwise, or another shifted one's, whose range then holds its
+own whole range), and any jump may sit in its block; the translation levels are capped
+as above, and every block is replayed once per replay of the block around it.  The
+checker's work is the steps it replays and the segments it compares, capped at
+``MAX_WORK`` per certificate; the claimed ``length`` is the number of steps the items
+stand for (a jump's block times ``m``), counted, not walked.
 """
 
 from __future__ import annotations
@@ -44,7 +81,8 @@ MAX_LEVELS = 4
 """Jumps nested in jumps (each level is one more repetition index)."""
 
 MAX_WORK = 10_000_000
-"""Steps the checker replays for one certificate (runs expanded, jumps' blocks twice)."""
+"""Steps the checker replays for one certificate (runs expanded, translations' blocks
+twice), plus the segments it compares for the shifted jumps."""
 
 
 class Jumps:
@@ -53,6 +91,7 @@ class Jumps:
 
     def __init__(self) -> None:
         self.work = MAX_WORK
+        self.seen: list[int] | None = None     # segments stepped in, inside a shifted jump
 
     def replay(self, walk: Walk, steps: Any) -> tuple[str, int]:
         """The outcome and bounces of an entry's steps (a plain list or compressed)."""
@@ -78,9 +117,10 @@ class Jumps:
         n = 0
         for item in items:
             if isinstance(item, str):
-                self.work -= 1
-                if self.work < 0:
-                    raise Reject(f"the check replays more than {MAX_WORK} steps")
+                self._spend(1)
+                seen = self.seen
+                if seen is not None:
+                    seen[0], seen[1] = min(seen[0], walk.i), max(seen[1], walk.i)
                 walk.step(item)
                 n += 1
             elif type(item) is int:
@@ -93,6 +133,9 @@ class Jumps:
                     n += self._items(walk, item[0], rules, below, depth + 1)
             elif isinstance(item, dict) and set(item) == {"repeat", "times"}:
                 n += self._jump(walk, item["repeat"], item["times"], rules, below, depth + 1)
+            elif isinstance(item, dict) and set(item) == {"repeat", "times", "shift"}:
+                n += self._shifted(walk, item["repeat"], item["times"], item["shift"], rules,
+                                   below, depth + 1)
             else:
                 raise Reject(f"bad step item {item!r:.60}")
         return n
@@ -125,6 +168,58 @@ class Jumps:
         walk.restore(_moved(start, du * m, dw * m))
         walk.bounces = before + m * each
         return n * m
+
+
+    def _shifted(self, walk: Walk, block: Any, m: Any, p: Any, rules: list[Any], below: int,
+                 depth: int) -> int:
+        """``m`` repetitions of ``block``, each ``p`` segments on (module docstring, 4-6)."""
+        if type(m) is not int or m < 1:
+            raise Reject(f"a jump's times must be an integer >= 1, not {m!r:.20}")
+        if type(p) is not int or p == 0:
+            raise Reject(f"a jump's shift must be a non-zero integer, not {p!r:.20}")
+        start, before, outer = walk.state(), walk.bounces, self.seen
+        self.seen = [start[0], start[0]]
+        n = self._items(walk, block, rules, below, depth)
+        _open(walk)
+        end, (lo, hi) = walk.state(), self.seen
+        if end[0] != start[0] + p or _moved_by(start, (start[0], *end[1:]),
+                                                "a shifted jump's block") != (0, 0):
+            raise Reject(f"a shifted jump's block does not end {p} segments on in the "
+                         "state it started in")
+        reach = (m - 1) * p
+        lo, hi = min(lo, lo + reach), max(hi, hi + reach)
+        if m > 1:
+            self._periodic(walk, lo - 2, hi + 2, abs(p))
+            walk.restore((end[0] + reach, *end[1:]))
+            walk.bounces = before + m * (walk.bounces - before)
+        if outer is not None:
+            lo, hi = min(lo, outer[0]), max(hi, outer[1])
+        self.seen = None if outer is None else [lo, hi]
+        return n * m
+
+    def _periodic(self, walk: Walk, a: int, b: int, p: int) -> None:
+        """Segments ``a..b`` alike to those ``p`` on, as far as both lie in ``a..b``
+        (:func:`_segment`), else :class:`Reject`."""
+        self._spend(max(0, b - a + 1 - p))
+        for y in range(a, b - p + 1):
+            if _segment(walk, y) != _segment(walk, y + p):
+                raise Reject(f"a shifted jump: segment {y + 1} is not alike to segment "
+                             f"{y + p + 1} (the chain is not periodic over {a + 1}..{b + 1})")
+
+    def _spend(self, work: int) -> None:
+        self.work -= work
+        if self.work < 0:
+            raise Reject(f"the check replays more than {MAX_WORK} steps and segments")
+
+
+def _segment(walk: Walk, j: int) -> Any:
+    """What a step reads of segment ``j`` (None outside the chain): its length, its turn's
+    side (the exit's for the last one), whether it is the first or the last, and the
+    ratio of the slope in its frame (``s`` or ``1/s``, by its orientation)."""
+    ch = walk.ch
+    if not 0 <= j < ch.k:
+        return None
+    return ch.lengths[j], ch.sides[j], j == 0, j == ch.k - 1, walk.rs[j]
 
 
 def _open(walk: Walk) -> None:
