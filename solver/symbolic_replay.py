@@ -183,7 +183,7 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
         return _reference(chain, validity, slope, heading, budget, stats)
     if d.crossings < REFERENCE_PER_STEP * _replay_steps(events):
         return _reference(chain, validity, slope, heading, budget, stats)
-    replay = _Replay(chain, validity, slope, heading)
+    replay = _Replay.on_height(chain, validity, slope, heading)
     replay.events(events)
     if stats is not None:
         stats.update(symbolic_steps=replay.steps, events=len(events),
@@ -216,24 +216,10 @@ def _replay_steps(events: list[Any]) -> int:
                for e in events)
 
 
-def _value(x: Any) -> Any:
-    return x.v if type(x) is Affine else x
-
-
-def _slope(x: Any) -> Any:
-    return x.b if type(x) is Affine else 0
-
-
-def _at_sample(st: State) -> State:
-    """The crossing state at ``t*`` (each coordinate's value there)."""
-    i, part, u, w, sigma, tau = st
-    return (i, part, _value(u), _value(w), sigma, tau)
-
-
-def _moved(st: State, segments: int, dx: Any) -> State:
+def _moved(st: State, segments: int, dx: Any = None) -> State:
     """The state ``segments`` further along the chain, its free coordinate moved by ``dx``."""
     i, part, u, w, sigma, tau = st
-    if dx:
+    if dx is not None:
         if part == CORRIDOR:
             w = w + dx
         else:
@@ -242,9 +228,24 @@ def _moved(st: State, segments: int, dx: Any) -> State:
 
 
 class _Replay:
-    """The symbolic state walked through the events (module docstring)."""
+    """The symbolic state walked through the events (module docstring).
 
-    def __init__(self, chain: Chain, validity: Validity, slope: Number, heading: str) -> None:
+    The symbolic numbers enter through four methods, here for :class:`~solver.symbolic.Affine`
+    heights; :mod:`solver.atlas.replay` overrides them for the atlas's forms in ``(y0, s)``.
+    """
+
+    def __init__(self, walk: _Walk, state: State) -> None:
+        self.walk = walk
+        _ends(walk)
+        self.rec = _Silent()
+        self.steps = 0
+        self.state = state
+        self.stop: Any = None           # the stopping step's (outcome, i, u, w), symbolic
+
+    @classmethod
+    def on_height(cls, chain: Chain, validity: Validity, slope: Number, heading: str
+                  ) -> _Replay:
+        """The replay from the entrance with the symbolic height of ``validity``."""
         rational = not isinstance(slope, Algebraic)
         field_ = None if rational else slope.field  # type: ignore[union-attr]
         one = as_number(1, field_)
@@ -255,14 +256,35 @@ class _Replay:
         else:
             lengths, _, vertex_sets = _in_field(chain, field_)  # type: ignore[arg-type]
         inverse = one / slope
-        self.walk = _Walk(chain, lengths, vertex_sets, (slope, inverse), (inverse, slope),
-                          None, (0 * one, one))
-        _ends(self.walk)
-        self.rec = _Silent()
-        self.steps = 0
+        walk = _Walk(chain, lengths, vertex_sets, (slope, inverse), (inverse, slope), None,
+                     (0 * one, one))
         tau = 1 if heading == "up" else -1
-        self.state: State = (0, CORRIDOR, 0 * one, Affine(0 * one, one, validity), 1, tau)
+        return cls(walk, (0, CORRIDOR, 0 * one, Affine(0 * one, one, validity), 1, tau))
 
+    # -- the symbolic numbers -----------------------------------------------------------
+    def value(self, x: Any) -> Any:
+        """The value of a coordinate at the representative."""
+        return x.v if type(x) is Affine else x
+
+    def slope(self, x: Any) -> Any:
+        """The part of a coordinate that varies with the height (its coefficient)."""
+        return x.b if type(x) is Affine else 0
+
+    def delta(self, x1: Any, x0: Any, delta: Any) -> Any:
+        """The translation ``x1 - x0`` of a repetition whose slope is unchanged, as a
+        symbolic number, or None where it is zero: at one slope the engine's ``delta``."""
+        return delta if delta else None
+
+    def same(self, x1: Any, x0: Any) -> bool:
+        """Whether two coordinates are one symbolic number."""
+        return bool(self.value(x1) == self.value(x0) and self.slope(x1) == self.slope(x0))
+
+    def at_sample(self, st: State) -> State:
+        """The crossing state at the representative (each coordinate's value there)."""
+        i, part, u, w, sigma, tau = st
+        return (i, part, self.value(u), self.value(w), sigma, tau)
+
+    # -- the events ---------------------------------------------------------------------
     def events(self, events: list[Any]) -> None:
         for event in events:
             kind = event[0]
@@ -285,6 +307,7 @@ class _Replay:
                 if got == _CROSS or stop[0] is not event[1]:
                     raise EngineInvariant("the symbolic replay does not stop where the "
                                           "accelerated run does: an engine bug")
+                self.stop = stop
 
     def _step(self, st: State) -> State:
         self.steps += 1
@@ -294,9 +317,8 @@ class _Replay:
                                   "crosses: an engine bug")
         return after
 
-    @staticmethod
-    def _check(st: State, want: State) -> None:
-        if _at_sample(st) != want:
+    def _check(self, st: State, want: State) -> None:
+        if self.at_sample(st) != want:
             raise EngineInvariant("the symbolic replay left the accelerated run's states "
                                   "at the representative: an engine bug")
 
@@ -312,27 +334,26 @@ class _Replay:
 
     def _jump(self, pattern: Any, m: int, st: State) -> State:
         """``m`` repetitions of the pattern from ``st``: the module docstring's rule."""
-        start = _at_sample(st)
+        start = self.at_sample(st)
         x0 = _split(st)[1]
         end = self._repetition(pattern, st)
         self._check(end, pattern.advance(start, 1))
         if m == 1:
             return end
-        same = _slope(_split(end)[1]) == _slope(x0)
-        if not pattern.delta:
-            if same:
-                return _moved(end, (m - 1) * pattern.shift, 0)
+        x1 = _split(end)[1]
+        if self.slope(x1) != self.slope(x0):
+            if pattern.delta:
+                raise EngineInvariant("a translation's repetition changes the symbolic "
+                                      "slope: an engine bug")
             back = self._repetition(pattern, end)      # the map reverses orientation
-            x2 = _split(back)[1]
-            if _value(x2) != _value(x0) or _slope(x2) != _slope(x0):
+            if not self.same(_split(back)[1], x0):
                 raise EngineInvariant("a moved pattern's second repetition does not come "
                                       "back to the first one's start: an engine bug")
-            return _moved(end if m % 2 else back, (m - 1 if m % 2 else m - 2) * pattern.shift,
-                          0)
-        if not same:
-            raise EngineInvariant("a translation's repetition changes the symbolic slope: "
-                                  "an engine bug")
-        last = _moved(end, (m - 2) * pattern.shift, (m - 2) * pattern.delta)
+            return _moved(end if m % 2 else back, (m - 1 if m % 2 else m - 2) * pattern.shift)
+        delta = self.delta(x1, x0, pattern.delta)
+        if delta is None:
+            return _moved(end, (m - 1) * pattern.shift)
+        last = _moved(end, (m - 2) * pattern.shift, (m - 2) * delta)
         end = self._repetition(pattern, last)
         self._check(end, pattern.advance(start, m))
         return end

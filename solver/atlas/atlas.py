@@ -114,12 +114,16 @@ def _end(x: object, field: str) -> tuple[Any, Any]:
 
 
 def atlas(chain: Chain, heading: str = "up", *, slopes: tuple[object, object],
-          budget: int = DEFAULT_CELLS, comparisons: int = DEFAULT_COMPARISONS) -> Atlas:
+          budget: int = DEFAULT_CELLS, comparisons: int = DEFAULT_COMPARISONS,
+          accelerate: bool | None = None) -> Atlas:
     """The exact atlas of ``(0, 1) x [A, B]`` for ``0 < A < B``, rational or real algebraic
     (in one number field; see :func:`_end`).
 
     ``budget`` caps the number of cells (largest gaps are explored first), and
     ``comparisons`` the branches of one symbolic run; what they leave is ``undecided``.
+    ``accelerate`` (default: on, unless ``PIPECHAIN_ENGINE=reference``) finds each cell
+    from the accelerated engine's run at its representative (:mod:`solver.atlas.replay`):
+    the same atlas, below the comparison budget.
     """
     if not isinstance(chain, Chain):
         raise InvalidInput("must be a Chain", field="chain")
@@ -137,7 +141,8 @@ def atlas(chain: Chain, heading: str = "up", *, slopes: tuple[object, object],
         if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= hi:
             raise InvalidInput(f"must be an integer in [1, {hi}]", field=name)
     u_lo, u_hi = 1 / b, 1 / a
-    found = discover(chain, heading, u_lo, u_hi, max_cells=budget, run_budget=comparisons)
+    found = discover(chain, heading, u_lo, u_hi, max_cells=budget, run_budget=comparisons,
+                     accelerate=accelerate)
     skel = skeleton(chain, heading, found.cells, run_budget=comparisons)
     areas: dict[str, Any] = {}
     for c in found.cells:

@@ -27,6 +27,7 @@ from gmpy2 import mpq
 from solver.atlas.forms import Degenerate, Form, RunBudget, text
 from solver.atlas.polygon import Poly, area, bbox, centroid, subtract
 from solver.atlas.region import PolygonRegion, SegmentRegion
+from solver.atlas.replay import accelerated, run_region
 from solver.engine import EntranceStart, Outcome, run
 from solver.geometry import Chain
 
@@ -137,8 +138,13 @@ def symbolic_start(region: PolygonRegion | SegmentRegion, heading: str) -> Entra
     return EntranceStart(y0, s, heading)  # type: ignore[arg-type]
 
 
-def chain_runner(chain: Chain, heading: str) -> Runner:
-    """The chain engine's symbolic run from the entrance."""
+def chain_runner(chain: Chain, heading: str, *, accelerate: bool | None = None) -> Runner:
+    """The chain engine's symbolic run from the entrance: with ``accelerate`` (default:
+    on, unless ``PIPECHAIN_ENGINE=reference``) the accelerated run at the representative
+    replayed on the forms where that pays (:func:`~solver.atlas.replay.run_region`, the
+    same cells), else the step-by-step run."""
+    if accelerated(accelerate):
+        return lambda region: run_region(chain, region, heading)
     return lambda region: run(chain, symbolic_start(region, heading))
 
 
@@ -153,12 +159,15 @@ def _candidates(poly: Poly) -> list[tuple[Any, Any]]:
 
 
 def discover(chain: Chain | None, heading: str, u_lo: Any, u_hi: Any, *, max_cells: int,
-             run_budget: int, runner: Runner | None = None) -> Discovery:
+             run_budget: int, runner: Runner | None = None,
+             accelerate: bool | None = None) -> Discovery:
     """All cells of ``(0, 1) x (u_lo, u_hi)``, up to ``max_cells`` of them (module docstring).
 
-    ``runner`` replaces the chain's symbolic run (a network's, with ``chain`` None).
+    ``runner`` replaces the chain's symbolic run (a network's, with ``chain`` None);
+    ``accelerate`` chooses the chain's (:func:`chain_runner`).
     """
-    go = runner if runner is not None else chain_runner(chain, heading)  # type: ignore[arg-type]
+    go = runner if runner is not None else chain_runner(
+        chain, heading, accelerate=accelerate)  # type: ignore[arg-type]
     rect: Poly = ((mpq(0), u_lo), (mpq(1), u_lo), (mpq(1), u_hi), (mpq(0), u_hi))
     gaps = _Gaps(u_lo, u_hi)
     gaps.add(rect)

@@ -1,0 +1,121 @@
+"""The atlas from the accelerated engine's replay (solver/atlas/replay.py) is the atlas of
+the step-by-step symbolic run: the same cells (polygons, outcomes, bounces, itineraries,
+crossings, final points), gaps, edges, vertices and areas, on random chains and narrow
+ranges of small slopes (long runs, with jumps).  The replay's thresholds are cost choices
+only, so the tests set them to zero (every rational cell replayed, however short) as well
+as leaving them at their values, and count the cells replayed so the comparison cannot
+pass by falling back everywhere."""
+
+from __future__ import annotations
+
+from contextlib import contextmanager
+from dataclasses import replace
+from fractions import Fraction
+
+import pytest
+from gmpy2 import mpq
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from solver.atlas import atlas
+from solver.atlas import cells as cells_module
+from solver.atlas import replay as replay_module
+from solver.atlas.cells import chain_runner, discover
+from solver.atlas.region import PolygonRegion
+from solver.geometry import Chain
+from tests.budget import examples
+from tests.chains import chains
+
+CHAIN_A = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
+                      ["right", "right", "left", "right"], "end")
+REPLAYED = {"cells": 0, "replayed": 0}
+
+
+@st.composite
+def small_ranges(draw, *, u_max=300):
+    """``u = 1/s`` in a narrow range ``[u, u + w]``: runs of hundreds of crossings."""
+    u = draw(st.fractions(Fraction(20), u_max, max_denominator=4))
+    w = draw(st.fractions(Fraction(1, 50), Fraction(1, 2), max_denominator=50))
+    return mpq(u), mpq(u + w)
+
+
+def _cells(found):
+    return ([(c.polygon, c.outcome, c.bounces, tuple(c.itinerary), c.crossings, c.at,
+              c.sample) for c in found.cells],
+            sorted(found.undecided), found.runs, found.degenerate, found.reason)
+
+
+def _counting(chain, heading):
+    """The accelerated runner, counting the cells the replay gave."""
+    def go(region):
+        stats: dict[str, int] = {}
+        d = replay_module.run_region(chain, region, heading, stats=stats)
+        REPLAYED["cells"] += 1
+        REPLAYED["replayed"] += not stats["reference"]
+        return d
+    return go
+
+
+@contextmanager
+def _replaying_everything():
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(replay_module, "SHORT", 0)
+        mp.setattr(replay_module, "REGION_PER_STEP", 0)
+        yield
+
+
+@pytest.mark.slow
+@settings(max_examples=examples(40, fast=4), deadline=None)
+@given(chains(max_k=5), small_ranges(), st.sampled_from(["up", "down"]))
+def test_cells_are_the_reference_cells(chain, rng, heading):
+    u_lo, u_hi = rng
+    with _replaying_everything():
+        runs = {acc: discover(chain, heading, u_lo, u_hi, max_cells=12, run_budget=10**6,
+                              runner=_counting(chain, heading) if acc else
+                              chain_runner(chain, heading, accelerate=False))
+                for acc in (True, False)}
+    assert _cells(runs[True]) == _cells(runs[False])
+
+
+@pytest.mark.slow
+@settings(max_examples=examples(15, fast=2), deadline=None)
+@given(chains(max_k=4, coarse=True), small_ranges(u_max=50), st.sampled_from(["up", "down"]))
+def test_atlas_is_the_reference_atlas(chain, rng, heading):
+    u_lo, u_hi = rng
+    a, b = 1 / u_hi, 1 / u_lo
+    with _replaying_everything():
+        fast, ref = (atlas(chain, heading, slopes=(a, b), budget=5, comparisons=10**6,
+                           accelerate=acc) for acc in (True, False))
+    # a cell's ``comparisons`` is its run's cost, the one field that differs
+    assert [replace(c, comparisons=0) for c in fast.cells] == \
+        [replace(c, comparisons=0) for c in ref.cells]
+    assert (fast.edges, fast.vertices, fast.undecided, fast.areas, fast.reason, fast.runs) == \
+        (ref.edges, ref.vertices, ref.undecided, ref.areas, ref.reason, ref.runs)
+
+
+def test_chain_a_at_slope_about_1_over_1000():
+    """Chain A over ``u`` in ``[1000, 1001]`` at the default thresholds: replayed cells."""
+    before = REPLAYED["replayed"]
+    fast = discover(CHAIN_A, "up", mpq(1000), mpq(1001), max_cells=6, run_budget=10**6,
+                    runner=_counting(CHAIN_A, "up"))
+    ref = discover(CHAIN_A, "up", mpq(1000), mpq(1001), max_cells=6, run_budget=10**6,
+                   accelerate=False)
+    assert _cells(fast) == _cells(ref)
+    assert REPLAYED["replayed"] > before
+
+
+def test_environment_selects_the_reference(monkeypatch):
+    calls = []
+    monkeypatch.setattr(cells_module, "run_region",
+                        lambda *a, **k: calls.append(a) or pytest.fail("replayed"))
+    monkeypatch.setenv("PIPECHAIN_ENGINE", "reference")
+    region = PolygonRegion(((mpq(0), mpq(10)), (mpq(1), mpq(10)), (mpq(1), mpq(11)),
+                            (mpq(0), mpq(11))), mpq(1, 3), mpq(21, 2), 10**5)
+    assert chain_runner(CHAIN_A, "up")(region).crossings > 0
+    assert not calls
+
+
+def teardown_module(_module):
+    print(f"\natlas replay: {REPLAYED}")
+    if REPLAYED["cells"]:
+        assert REPLAYED["replayed"] > 0, "no cell was replayed: the comparison is vacuous"
