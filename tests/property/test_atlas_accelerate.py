@@ -65,7 +65,7 @@ def _replaying_everything():
 
 
 @pytest.mark.slow
-@settings(max_examples=examples(40, fast=4), deadline=None)
+@settings(max_examples=examples(80, fast=8), deadline=None)
 @given(chains(max_k=5), small_ranges(), st.sampled_from(["up", "down"]))
 def test_cells_are_the_reference_cells(chain, rng, heading):
     u_lo, u_hi = rng
@@ -78,8 +78,8 @@ def test_cells_are_the_reference_cells(chain, rng, heading):
 
 
 @pytest.mark.slow
-@settings(max_examples=examples(15, fast=2), deadline=None)
-@given(chains(max_k=4, coarse=True), small_ranges(u_max=50), st.sampled_from(["up", "down"]))
+@settings(max_examples=examples(20, fast=2), deadline=None)
+@given(chains(max_k=4, coarse=True), small_ranges(u_max=100), st.sampled_from(["up", "down"]))
 def test_atlas_is_the_reference_atlas(chain, rng, heading):
     u_lo, u_hi = rng
     a, b = 1 / u_hi, 1 / u_lo
