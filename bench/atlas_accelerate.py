@@ -10,6 +10,11 @@ whether the two discoveries are equal (polygons, outcomes, bounces, itineraries,
 crossings, final points, gaps), how many cells the replay gave (the rest were short
 runs, given by the step-by-step run), and the most symbolic steps of a replayed cell.
 
+``atlas_accelerate_whole``: the whole atlas (cells, then the edges' one-parameter runs
+along the cells' sides, also replayed, and the vertices) of chain A and the staircase over
+``u`` in ``[1000, 1001]``, 10 cells, before and after, and whether the two are equal
+(cells but for their comparison counts, edges, vertices, areas).
+
 The reference runs where its predicted time stays under two minutes (``--reference``:
 always); elsewhere the row says ``not run``.  Times are CPU seconds
 (``time.process_time``): the machine is shared.  ``python -m bench atlas_accelerate``.
@@ -19,12 +24,13 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import replace
 from typing import Any
 
 from gmpy2 import mpq
 
 from bench.common import report
-from solver.atlas import replay
+from solver.atlas import atlas, replay
 from solver.atlas.cells import Discovery, chain_runner, discover
 from solver.geometry import Chain
 
@@ -84,8 +90,30 @@ def _rows(full: bool) -> list[dict[str, Any]]:
     return rows
 
 
+def _whole() -> list[dict[str, Any]]:
+    rows = []
+    for name, chain in (("chain A", CHAIN_A), ("staircase k=20 L=2", STAIRCASE)):
+        got: dict[bool, Any] = {}
+        row: dict[str, Any] = {"chain": name, "u": "[1000, 1001]", "cells": 10}
+        for accelerate, label in ((True, "after_s"), (False, "before_s")):
+            t = time.process_time()
+            got[accelerate] = atlas(chain, "up", slopes=(mpq(1, 1001), mpq(1, 1000)),
+                                    budget=10, accelerate=accelerate)
+            row[label] = round(time.process_time() - t, 3)
+        fast, ref = got[True], got[False]
+        row.update(edges=len(fast.edges), vertices=len(fast.vertices),
+                   speedup=round(row["before_s"] / row["after_s"], 1),
+                   equal=[replace(c, comparisons=0) for c in fast.cells]
+                   == [replace(c, comparisons=0) for c in ref.cells]
+                   and (fast.edges, fast.vertices, fast.areas) == (ref.edges, ref.vertices,
+                                                                   ref.areas))
+        rows.append(row)
+    return rows
+
+
 def main() -> None:
     report("atlas_accelerate", _rows("--reference" in sys.argv))
+    report("atlas_accelerate_whole", _whole())
 
 
 if __name__ == "__main__":

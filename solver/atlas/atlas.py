@@ -143,7 +143,7 @@ def atlas(chain: Chain, heading: str = "up", *, slopes: tuple[object, object],
     u_lo, u_hi = 1 / b, 1 / a
     found = discover(chain, heading, u_lo, u_hi, max_cells=budget, run_budget=comparisons,
                      accelerate=accelerate)
-    skel = skeleton(chain, heading, found.cells, run_budget=comparisons)
+    skel = skeleton(chain, heading, found.cells, run_budget=comparisons, accelerate=accelerate)
     areas: dict[str, Any] = {}
     for c in found.cells:
         areas[c.outcome.value] = areas.get(c.outcome.value, mpq(0)) + c.area

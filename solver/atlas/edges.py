@@ -97,13 +97,16 @@ def _outside(pt: Point) -> bool:
 
 def skeleton(chain: Chain | None, heading: str, cells: Iterable[Cell], *, run_budget: int,
              runner: Runner | None = None,
-             decide: Callable[[Point], Any] | None = None) -> Skeleton:
+             decide: Callable[[Point], Any] | None = None,
+             accelerate: bool | None = None) -> Skeleton:
     """Elementary edges with their one-parameter partitions, and all vertices decided.
 
     ``runner`` and ``decide`` replace the chain's symbolic and concrete runs (a network's,
-    with ``chain`` None).
+    with ``chain`` None); ``accelerate`` chooses the chain's symbolic run
+    (:func:`~solver.atlas.cells.chain_runner`).
     """
-    go = runner if runner is not None else chain_runner(chain, heading)  # type: ignore[arg-type]
+    go = runner if runner is not None else chain_runner(
+        chain, heading, accelerate=accelerate)  # type: ignore[arg-type]
     if decide is None:
         def decide(pt: Point) -> Decision:
             return decide_at(chain, heading, pt)  # type: ignore[arg-type]

@@ -42,10 +42,22 @@ zero at the representative with a varying form raises
 the comparisons of a replayed one at ``x`` moved along ``delta(s)``, which leaves the
 ``y0`` terms of each form unchanged, so it cannot vanish there either.
 
+Along an edge (a :class:`~solver.atlas.region.SegmentRegion`, :mod:`solver.atlas.edges`)
+the step-by-step run gives sign 0 to a form that vanishes on the whole segment (the
+engine takes its equality branch all along) and cuts the interval by the others.  The
+argument is the same: at a fixed slope an equality branch is a point or all of the line,
+so ``I_s`` is still convex; a point of the replay's interval takes the replayed
+repetitions' branches, equalities included, so every repetition's.  A form of a repetition
+not replayed that vanishes at the representative is the form of a replayed one (which
+vanishes there too, so on the whole segment, else the replay raised
+:class:`~solver.atlas.forms.Degenerate`) at ``x`` moved along ``delta(s)``; it vanishes at
+every point of the interval (those take the replayed branches), hence on the whole
+segment: the step-by-step run does not raise there either.
+
 Where it is not used (the step-by-step run gives the cell, with the same answer):
 
 * a representative off the rationals (an algebraic end of the range: the centroid lies in
-  its field), and the one-parameter runs along edges (:mod:`solver.atlas.edges`);
+  its field, as do points of the sides ``u = 1/A``, ``u = 1/B``);
 * a short run: one decided within ``SHORT`` crossings (walked first in scaled integers,
   about 1.5 us each), or whose replay would take more than ``1 / REGION_PER_STEP`` of its
   crossings in symbolic steps (a replayed step and a crossing of the step-by-step run cost
@@ -53,7 +65,8 @@ Where it is not used (the step-by-step run gives the cell, with the same answer)
 
 The comparison budget counts the comparisons made, so the replay's (about two
 repetitions per jump): a run the step-by-step walk gives up on (``comparisons``) may be
-decided here.  Below the budget the atlas is the step-by-step one, cell for cell.
+decided here.  Below the budget the atlas is the step-by-step one, cell for cell and edge
+for edge (``tests/property/test_atlas_accelerate.py``).
 """
 
 from __future__ import annotations
@@ -93,7 +106,8 @@ def accelerated(accelerate: bool | None) -> bool:
 class _FormReplay(_Replay):
     """The replay on forms in ``(y0, s)`` over a region (module docstring)."""
 
-    def __init__(self, walk: _Walk, state: State, region: PolygonRegion) -> None:
+    def __init__(self, walk: _Walk, state: State, region: PolygonRegion | SegmentRegion
+                 ) -> None:
         super().__init__(walk, state)
         self.region = region
 
@@ -127,7 +141,7 @@ def run_region(chain: Chain, region: PolygonRegion | SegmentRegion, heading: str
     y0, s = region.y0, region.s
     y0_form, s_form = region.forms()
     start = EntranceStart(y0_form, s_form, heading)  # type: ignore[arg-type]
-    if (not isinstance(region, PolygonRegion) or type(y0) is not _MPQ or type(s) is not _MPQ
+    if (type(y0) is not _MPQ or type(s) is not _MPQ
             or walk_scaled(chain, y0, s, heading, limit=SHORT, guard=None) is not None):
         return _reference(chain, start, stats)
     events: list[Any] = []

@@ -28,7 +28,7 @@ from tests.chains import chains
 
 CHAIN_A = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                       ["right", "right", "left", "right"], "end")
-REPLAYED = {"cells": 0, "replayed": 0}
+REPLAYED = {"cells": 0, "replayed": 0, "edge_runs": 0, "edges_replayed": 0}
 
 
 @st.composite
@@ -50,17 +50,30 @@ def _counting(chain, heading):
     def go(region):
         stats: dict[str, int] = {}
         d = replay_module.run_region(chain, region, heading, stats=stats)
-        REPLAYED["cells"] += 1
-        REPLAYED["replayed"] += not stats["reference"]
+        _counted(region, stats)
         return d
     return go
 
 
+def _counted(region, stats):
+    REPLAYED["cells" if isinstance(region, PolygonRegion) else "edge_runs"] += 1
+    if not stats["reference"]:
+        REPLAYED["replayed" if isinstance(region, PolygonRegion) else "edges_replayed"] += 1
+
+
 @contextmanager
 def _replaying_everything():
+    """Every rational run replayed, and counted (cells and the runs along edges)."""
+    def counting(chain, region, heading):
+        stats: dict[str, int] = {}
+        d = replay_module.run_region(chain, region, heading, stats=stats)
+        _counted(region, stats)
+        return d
+
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(replay_module, "SHORT", 0)
         mp.setattr(replay_module, "REGION_PER_STEP", 0)
+        mp.setattr(cells_module, "run_region", counting)
         yield
 
 
@@ -78,8 +91,8 @@ def test_cells_are_the_reference_cells(chain, rng, heading):
 
 
 @pytest.mark.slow
-@settings(max_examples=examples(20, fast=2), deadline=None)
-@given(chains(max_k=4, coarse=True), small_ranges(u_max=100), st.sampled_from(["up", "down"]))
+@settings(max_examples=examples(60, fast=4), deadline=None)
+@given(chains(max_k=4, coarse=True), small_ranges(u_max=200), st.sampled_from(["up", "down"]))
 def test_atlas_is_the_reference_atlas(chain, rng, heading):
     u_lo, u_hi = rng
     a, b = 1 / u_hi, 1 / u_lo
@@ -94,7 +107,8 @@ def test_atlas_is_the_reference_atlas(chain, rng, heading):
 
 
 def test_chain_a_at_slope_about_1_over_1000():
-    """Chain A over ``u`` in ``[1000, 1001]`` at the default thresholds: replayed cells."""
+    """Chain A over ``u`` in ``[1000, 1001]`` at the default thresholds: replayed cells
+(the first six, those found first whatever the route)."""
     before = REPLAYED["replayed"]
     fast = discover(CHAIN_A, "up", mpq(1000), mpq(1001), max_cells=6, run_budget=10**6,
                     runner=_counting(CHAIN_A, "up"))
@@ -119,3 +133,5 @@ def teardown_module(_module):
     print(f"\natlas replay: {REPLAYED}")
     if REPLAYED["cells"]:
         assert REPLAYED["replayed"] > 0, "no cell was replayed: the comparison is vacuous"
+    if REPLAYED["edge_runs"]:
+        assert REPLAYED["edges_replayed"] > 0, "no edge run was replayed"
