@@ -98,7 +98,7 @@ def pairs() -> list[tuple[dict[str, Any], dict[str, Any]]]:
     """(jumped, plain) answers of random periodic chains whose certificate shifts."""
     rng = random.Random(8)
     out: list[tuple[dict[str, Any], dict[str, Any]]] = []
-    while len(out) < examples(20):
+    while len(out) < examples(20, fast=4):
         chain = _periodic(rng)
         slope = mpq(1, rng.randint(20, 150))
         jumped = _answer(chain, slope, plain=False)
