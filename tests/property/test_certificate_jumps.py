@@ -34,6 +34,7 @@ from solver.certified import spec_json
 from solver.geometry import Chain
 from solver.partition import partition, partition_json
 from tests.budget import examples
+from tests.certificate_pairs import assert_alike
 from tests.certs import random_spec, slope_of
 
 SURDS = ["sqrt(2)/{q}", "sqrt(3)/{q}", "(1 + sqrt(5))/{q}", "{q}*sqrt(2)"]
@@ -75,23 +76,11 @@ def pairs() -> list[tuple[dict, dict]]:
     return _pairs(11, RATIONAL_PAIRS, 0.0) + _pairs(12, SURD_PAIRS, 1.0)
 
 
-def _steps(entry: dict[str, Any]) -> list[str]:
-    return list(steps_of(entry["steps"], compressed=True, jumps=True))
-
-
 def test_jumped_and_plain_certificates_agree(pairs):
     surds = 0
     for jumped, plain in pairs:
         assert plain["certificate"]["format"] == "pipechain-cert/2"
-        r3, r2 = certcheck.check(jumped), certcheck.check(plain)
-        assert r3.accepted == r2.accepted, (jumped["spec"], r3.reason, r2.reason)
-        assert r3.accepted, (jumped["spec"], r3.reason)
-        c3, c2 = jumped["certificate"]["cover"], plain["certificate"]["cover"]
-        assert len(c3) == len(c2)
-        for e3, e2 in zip(c3, c2):
-            assert {k: v for k, v in e3.items() if k != "steps"} == \
-                {k: v for k, v in e2.items() if k != "steps"}
-            assert _steps(e3) == _steps(e2)     # a jump stands for the steps it jumps
+        assert_alike(jumped, plain)
         surds += jumped["certificate"]["field"] is not None
     assert surds >= SURD_PAIRS
 

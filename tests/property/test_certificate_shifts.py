@@ -25,13 +25,14 @@ from gmpy2 import mpq
 import certcheck
 import certcheck.jumps
 import solver.certificate
-from certcheck.steps import expand, steps_of
+from certcheck.steps import expand
 from solver.certificate import certificate
 from solver.certified import spec_json
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.partition import partition, partition_json
 from tests.budget import examples
+from tests.certificate_pairs import assert_alike, expanded_steps
 
 
 def _periodic(rng: random.Random) -> Chain:
@@ -89,10 +90,6 @@ def _entry_shifts(answer: dict[str, Any]) -> list[tuple[dict[str, Any], dict[str
             for j in _shifts([e["steps"]["items"], e["steps"]["rules"]])]
 
 
-def _steps(entry: dict[str, Any]) -> list[str]:
-    return list(steps_of(entry["steps"], compressed=True, jumps=True))
-
-
 @pytest.fixture(scope="module")
 def pairs() -> list[tuple[dict[str, Any], dict[str, Any]]]:
     """(jumped, plain) answers of random periodic chains whose certificate shifts."""
@@ -111,15 +108,7 @@ def test_shifted_and_plain_certificates_agree(pairs):
     for jumped, plain in pairs:
         assert jumped["certificate"]["format"] == "pipechain-cert/3"
         assert plain["certificate"]["format"] == "pipechain-cert/2"
-        r3, r2 = certcheck.check(jumped), certcheck.check(plain)
-        assert r3.accepted == r2.accepted, (jumped["spec"], r3.reason, r2.reason)
-        assert r3.accepted, (jumped["spec"], r3.reason)
-        c3, c2 = jumped["certificate"]["cover"], plain["certificate"]["cover"]
-        assert len(c3) == len(c2)
-        for e3, e2 in zip(c3, c2):
-            assert {k: v for k, v in e3.items() if k != "steps"} == \
-                {k: v for k, v in e2.items() if k != "steps"}
-            assert _steps(e3) == _steps(e2)
+        assert_alike(jumped, plain)
 
 
 def _fix_length(steps: dict[str, Any]) -> None:
@@ -265,7 +254,7 @@ def test_a_shifted_jump_inside_a_shifted_block(stairs):
         items = entry2["steps"]["items"]
         at = next(i for i, x in enumerate(items) if x is jump2)
         items.insert(at + 1, {"repeat": jump["repeat"], "times": 1, "shift": p})
-    assert _steps(entry2) == _steps(entry)
+    assert expanded_steps(entry2) == expanded_steps(entry)
     r = certcheck.check(nested)
     assert r.accepted, r.reason
     jump2["times"] += 1

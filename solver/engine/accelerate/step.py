@@ -76,11 +76,7 @@ class _LiveRecorder(_Recorder):
         return self
 
     def bounce(self, i: int, u: Number, w: Number) -> None:
-        length = self.lengths[i]
-        self.bounces += 1
-        self.rec.append(("b", u == length, u == length - 1, u == 0, w == 0, w == 1))
-        self.vals.append((u, length))
-        self.vals.append((w, None))
+        super().bounce(i, u, w)
         self.walk.bounce(i, u, w)
 
 
