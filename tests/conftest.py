@@ -77,7 +77,13 @@ CATALOGUE_SCOPE = "the claims catalogue"
 # What costs most starts first (longest first), so that no worker is left with a tail:
 # the catalogue, then the costliest modules (ordering only; every module still runs; the
 # schemathesis module, minutes under ``make test``, is not collected by ``make test-fast``).
-FIRST = (CATALOGUE_SCOPE, "tests/integration/test_service_schemathesis.py",
+# (measured under ``make test``: the quorum about 155 s, schemathesis about 150 s, the
+# jumping path search about 130 s, the random atlases about 70 s, the atlas replay and
+# the 2,000 mixed-joint chains about 50 s each)
+FIRST = (CATALOGUE_SCOPE, "tests/integration/test_quorum_agreement.py",
+         "tests/integration/test_service_schemathesis.py",
+         "tests/property/test_paths_accelerate.py", "tests/property/test_atlas_random.py",
+         "tests/property/test_atlas_accelerate.py", "tests/property/test_joints_reference.py",
          "tests/property/test_certificates.py", "tests/property/test_network_prove.py")
 
 

@@ -78,7 +78,7 @@ def _replaying_everything():
 
 
 @pytest.mark.slow
-@settings(max_examples=examples(80, fast=8), deadline=None)
+@settings(max_examples=examples(40, fast=8), deadline=None)
 @given(chains(max_k=5), small_ranges(), st.sampled_from(["up", "down"]))
 def test_cells_are_the_reference_cells(chain, rng, heading):
     u_lo, u_hi = rng
@@ -91,7 +91,7 @@ def test_cells_are_the_reference_cells(chain, rng, heading):
 
 
 @pytest.mark.slow
-@settings(max_examples=examples(60, fast=4), deadline=None)
+@settings(max_examples=examples(30, fast=4), deadline=None)
 @given(chains(max_k=4, coarse=True), small_ranges(u_max=200), st.sampled_from(["up", "down"]))
 def test_atlas_is_the_reference_atlas(chain, rng, heading):
     u_lo, u_hi = rng

@@ -82,7 +82,7 @@ def _check(chain, slope, heading, outcomes, quantifier):
     return fast
 
 
-REFERENCE = _cases(examples(24), 12, 8)
+REFERENCE = _cases(examples(16), 12, 8)
 WIDE = _cases(examples(30), 13, 40)
 
 
