@@ -20,7 +20,6 @@ itinerary stays in the accelerated engine's run form (:class:`Interval`).
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
@@ -28,6 +27,7 @@ from typing import Any, TypeVar
 from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
 from solver.engine.blocks import itinerary_members
 from solver.engine.itinerary import Itinerary, same_legs
+from solver.engine.run import accelerated
 from solver.errors import LimitReached
 from solver.geometry import Chain
 from solver.numbers.exact import Number, as_number, to_text
@@ -90,9 +90,7 @@ def partition(chain: Chain, slope: Number, heading: str = "up", *,
     """
     field = getattr(slope, "field", None)
     zero, one = as_number(0, field), as_number(1, field)
-    if accelerate is None:
-        accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
-    walk = run_replayed if accelerate else run_symbolic
+    walk = run_replayed if accelerated(accelerate) else run_symbolic
 
     def symbolic(validity: Validity) -> Decision:
         d = walk(chain, validity, slope, heading, budget=budget)

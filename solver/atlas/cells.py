@@ -27,8 +27,9 @@ from gmpy2 import mpq
 from solver.atlas.forms import Degenerate, Form, RunBudget, text
 from solver.atlas.polygon import Poly, area, bbox, centroid, subtract
 from solver.atlas.region import PolygonRegion, SegmentRegion
-from solver.atlas.replay import accelerated, run_region
+from solver.atlas.replay import run_region
 from solver.engine import EntranceStart, Outcome, run
+from solver.engine.run import accelerated
 from solver.geometry import Chain
 
 __all__ = ["Cell", "Discovery", "Runner", "chain_runner", "discover", "symbolic_start"]

@@ -71,7 +71,6 @@ for edge (``tests/property/test_atlas_accelerate.py``).
 
 from __future__ import annotations
 
-import os
 from typing import Any
 
 from gmpy2 import mpq
@@ -85,7 +84,7 @@ from solver.engine.scaled import walk_scaled
 from solver.geometry import Chain
 from solver.symbolic_replay import State, _Replay, _replay_steps
 
-__all__ = ["REGION_PER_STEP", "SHORT", "accelerated", "run_region"]
+__all__ = ["REGION_PER_STEP", "SHORT", "run_region"]
 
 SHORT = 256
 """Crossings at the representative below which the step-by-step run gives the cell."""
@@ -94,13 +93,6 @@ REGION_PER_STEP = 2
 the accelerated run (measured: bench/atlas_accelerate.py)."""
 
 _MPQ = type(mpq(0))
-
-
-def accelerated(accelerate: bool | None) -> bool:
-    """The switch: ``accelerate``, by default on unless ``PIPECHAIN_ENGINE=reference``."""
-    if accelerate is None:
-        return os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
-    return accelerate
 
 
 class _FormReplay(_Replay):

@@ -49,6 +49,7 @@ __all__ = [
     "EntranceStart",
     "FreeStart",
     "Outcome",
+    "accelerated",
     "crossing_bound",
     "run",
     "scaled_limit",
@@ -69,6 +70,15 @@ PAIRS_FIRST = 4096              # and one on pairs of integers (solver/engine/pa
 MAX_BUDGET = 10_000_000
 CORRIDOR, END = 0, 1
 _PLAIN = (Algebraic, type(mpq(0)), int)    # not the symbolic heights of solver.symbolic
+
+
+def accelerated(accelerate: bool | None) -> bool:
+    """The engine switch: ``accelerate`` itself, or by default on unless the environment
+    says ``PIPECHAIN_ENGINE=reference`` (the step-by-step engine, everywhere it is asked:
+    the run, the partition, the atlas)."""
+    if accelerate is None:
+        return os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
+    return accelerate
 
 
 class Outcome(str, Enum):
@@ -205,8 +215,7 @@ def run(chain: Chain, start: EntranceStart | FreeStart, *, budget: int = DEFAULT
     crossings).  ``stats``, when given, receives the accelerated engine's counts
     (:func:`~solver.engine.accelerate.run_accelerated`) where it ran.
     """
-    if accelerate is None:
-        accelerate = os.environ.get("PIPECHAIN_ENGINE", "") != "reference"
+    accelerate = accelerated(accelerate)
     if (trace_cap is None and isinstance(start, EntranceStart)
             and scaled.scalable(start.y0, start.slope)):
         # a rational entrance start: the same walk in scaled integers (solver/engine/scaled.py),

@@ -39,9 +39,8 @@ def test_a_late_message_is_awaited_under_the_clock():
     assert asyncio.run(main()) == MESSAGE
 
 
-def test_a_message_that_never_comes_times_out_and_the_receive_is_cancelled():
-    cancelled = []
-
+def _never(cancelled: list[bool]):
+    """A receive whose message never comes; its cancellation is noted in ``cancelled``."""
     async def never():
         try:
             await asyncio.sleep(3600)
@@ -49,6 +48,13 @@ def test_a_message_that_never_comes_times_out_and_the_receive_is_cancelled():
             cancelled.append(True)
             raise
         return MESSAGE  # pragma: no cover
+
+    return never
+
+
+def test_a_message_that_never_comes_times_out_and_the_receive_is_cancelled():
+    cancelled: list[bool] = []
+    never = _never(cancelled)
 
     async def main():
         with pytest.raises(TimeoutError):
@@ -59,15 +65,8 @@ def test_a_message_that_never_comes_times_out_and_the_receive_is_cancelled():
 
 
 def test_cancelling_the_caller_cancels_the_receive():
-    cancelled = []
-
-    async def never():
-        try:
-            await asyncio.sleep(3600)
-        except asyncio.CancelledError:
-            cancelled.append(True)
-            raise
-        return MESSAGE  # pragma: no cover
+    cancelled: list[bool] = []
+    never = _never(cancelled)
 
     async def main():
         task = asyncio.ensure_future(receive_within(never, 60))
