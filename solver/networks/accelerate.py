@@ -37,6 +37,32 @@ meets an outcome, an equality at ``t0`` (:class:`~solver.symbolic.Degenerate`), 
 discrete part or a reflection (slope -1) is dropped; the engine steps on, and probes
 again after a back-off that doubles (up to ``_BACKOFF_MAX`` events).
 
+**The tail.**  The repetition after the last one, ``t_R = t0 + R delta``, leaves the
+interval at some event ``j`` of the pattern; its first ``j - 1`` events are still the
+probe's.  The probe keeps its interval after each event ``i`` (constraints are only
+added, so these intervals shrink with ``i``); the largest ``i < P`` whose interval
+holds ``t_R`` gives the state after ``i`` events in one more exact step (the probe's
+forms at ``t_R``, its bounces, crossings and cells up to there), by the same argument
+with ``i`` events instead of ``P``.  The engine steps on from there, onto the event
+that leaves the pattern.
+
+**Known patterns.**  A jump proves more than it uses: from every free coordinate in
+``(lo, hi)`` at that discrete part, the next ``P`` events are the pattern translated.
+So does each rotation: from the pattern's ``i``-th state, the ``P`` events are the rest
+of repetition ``k`` (start ``t``) and the first ``i`` of repetition ``k + 1`` (start
+``t + delta``), the pattern's for every ``t`` with ``t`` and ``t + delta`` in
+``(lo, hi)``; in the ``i``-th state's free coordinate (an affine image of ``t``) that is
+an interval too.  Each jump files its ``P`` rotations, with these intervals, under their
+discrete parts (the last ``_KNOWN`` per part).  An event state whose free coordinate
+lies in a filed interval is probed at once, with no waiting for equal gaps nor the
+back-off (the probe still decides, so a filing only chooses when to probe).  In the
+first ``_AFTER`` events after a jump, a discrete part with a filed pattern but not in its
+interval is probed once too (the motion, turned by a side, often takes up a pattern
+seen before, from outside the part of it proved), except the parts of the pattern just
+left.  Along a ring or a long network the robot crosses each arm again and again in the
+same few patterns, so each crossing costs the events between two patterns (a turn at a
+side, the tail) and two exact steps, not three repetitions of its pattern.
+
 **Free starts.**  The step-by-step engine stops at the first repeated event state;
 the event map being invertible, that is the first event state ``s1``.  In a jump the
 ``i``-th state of repetition ``k`` is ``v_i + b_i k delta`` in its free coordinate (its
@@ -49,7 +75,7 @@ or trace is not yet known (the trace keeps every bounce point up to its cap).
 **The budget** (irrational ratios) counts exact steps: one per event stepped and one
 per jump.  A jump is at least one event, so at every event the steps are at most the
 events, and the accelerated engine decides every start the stepping engine decides
-within the same budget, and more.  The probes' events are not counted there; they stop
+within the same budget, and more (a tail, like a jump, is at least one event).  The probes' events are not counted there; they stop
 (the run goes on stepping) once they reach ``2 * budget + 10_000``
 (:func:`probe_allowance`), so the time stays bounded by the budget.
 Nothing here is a float.
@@ -72,6 +98,8 @@ _MAX_PERIOD = 2_000     # events in a pattern: a probe costs about three events 
 _REPEATS = 3            # equal gaps seen before a probe
 _KEEP = 2 * _REPEATS + 1  # visits kept per discrete part (periods 1 and 2 visits apart)
 _BACKOFF_MIN, _BACKOFF_MAX = 4, 4_096
+_AFTER = 16             # events after a jump in which a known discrete part is probed
+_KNOWN = 8              # known patterns kept per discrete part
 _POOR = 3               # a jump of fewer repetitions than this lengthens the back-off
 
 State = tuple[int, Number, Number, int, int]
@@ -87,11 +115,15 @@ class Accelerator:
         self.probe = _Stepper(step.cells, step.a,
                               partial(_symbolic_corner, net.corners, *net.corner_lines))
         self.visits: dict[tuple[Any, ...], list[tuple[int, Number]]] = {}
+        self.known: dict[tuple[Any, ...], list[tuple[Number, Number, int]]] = {}
+        self.tried: set[tuple[Any, ...]] = set()
+        self.landed = 0
         self.free = free
         self.first: State | None = None
         self.next_try = 0
         self.backoff = _BACKOFF_MIN
-        self.stats = {"jumps": 0, "probes": 0, "probe_events": 0, "jumped_events": 0}
+        self.stats = {"jumps": 0, "probes": 0, "probe_events": 0, "jumped_events": 0,
+                      "tails": 0}
         self.probe_cap = probe_cap
 
     def after(self, c: int, x: Number, y: Number, sx: int, sy: int, axis: int
@@ -109,13 +141,23 @@ class Accelerator:
         visits.append((n, t0))
         if len(visits) > _KEEP:
             del visits[0]
-        if n < self.next_try or walk.first_bounce is None:
+        if walk.first_bounce is None:
             return None
         if self.probe_cap is not None and self.stats["probe_events"] >= self.probe_cap:
             return None
         if walk.trace_cap is not None and len(walk.points) < walk.trace_cap:
             return None
-        period = _period(visits)
+        entries = self.known.get(key)
+        period = _known(entries, t0)
+        if period is None and entries and key not in self.tried and n <= self.landed + _AFTER:
+            # just after a jump: the motion often turns into a pattern seen at this
+            # discrete part before, from outside the interval it was proved on
+            self.tried.add(key)
+            period = entries[-1][2]
+        if period is None:
+            if n < self.next_try:
+                return None
+            period = _period(visits)
         if period is None:
             return None
         landed = self._jump(c, x, y, sx, sy, axis, period)
@@ -136,6 +178,8 @@ class Accelerator:
         state: tuple[Any, ...] = (c, t, y, sx, sy) if axis == 0 else (c, x, t, sx, sy)
         scratch = _Walk()
         states: list[tuple[Any, ...]] = []
+        axes: list[int] = []
+        marks: list[tuple[Number, Number, int, int, int]] = []
         self.stats["probes"] += 1
         self.stats["probe_events"] += p
         try:
@@ -145,6 +189,9 @@ class Accelerator:
                     return None
                 state, axis1 = nxt[:5], nxt[5]
                 states.append(state)
+                axes.append(axis1)
+                marks.append((validity.dlo, validity.dhi, scratch.bounces, scratch.crossings,
+                              len(scratch.itinerary)))
         except Degenerate:
             return None
         c1, x1, y1, sx1, sy1 = state
@@ -168,8 +215,65 @@ class Accelerator:
         if reps < _POOR:
             self.next_try = walk.events + self.backoff
         self.visits.clear()
+        self.landed = walk.events
+        # the pattern just left is not probed again from outside its interval
+        self.tried = self._learn(states, axes, validity.lo, validity.hi, t0, delta, p)
         t_end = t0 + reps * delta
+        if self.first is None:
+            tail = self._tail(scratch, states, marks, reps * delta)
+            if tail is not None:
+                return tail
         return (c, t_end, y, sx, sy) if axis == 0 else (c, x, t_end, sx, sy)
+
+    def _tail(self, pattern: _Walk, states: list[tuple[Any, ...]],
+              marks: list[tuple[Number, Number, int, int, int]], shift: Number
+              ) -> State | None:
+        """After the jump, the first events of the repetition that leaves the interval, in
+        one more exact step ("The tail"): the last state ``i < P`` whose interval (the
+        probe's after ``i`` events) holds ``t0 + shift``, at that start, or None."""
+        for i in range(len(states) - 2, -1, -1):
+            dlo, dhi, bounces, crossings, legs = marks[i]
+            if dlo < shift < dhi:
+                break
+        else:
+            return None
+        walk = self.walk
+        walk.bounces += bounces
+        walk.crossings += crossings
+        walk.events += i + 1
+        walk.work += 1
+        room = ITINERARY_CAP - len(walk.itinerary)
+        walk.itinerary.extend(pattern.itinerary[:min(legs, room)])
+        self.stats["tails"] += 1
+        c, x, y, sx, sy = states[i]
+        return (c, _at(x, shift), _at(y, shift), sx, sy)
+
+    def _learn(self, states: list[tuple[Any, ...]], axes: list[int], lo: Number, hi: Number,
+               t0: Number, delta: Number, p: int) -> set[tuple[Any, ...]]:
+        """File the pattern's rotations as known ("Known patterns"); return their
+        discrete parts."""
+        keys = set()
+        for i, (state, axis) in enumerate(zip(states, axes, strict=True)):
+            key = _key(state, axis)
+            keys.add(key)
+            free = state[1] if axis == 0 else state[2]
+            if type(free) is not Affine or not free.b:
+                continue
+            # the P events from state i: the rest of repetition k (start t) and the first
+            # i + 1 events of repetition k + 1 (start t + delta); the last state is the
+            # start of repetition k + 1 itself
+            a, b = lo - delta, hi - delta
+            if i < p - 1:
+                a, b = max(a, lo), min(b, hi)
+            if not a < b:
+                continue
+            ends = sorted((free.v + free.b * (a - t0), free.v + free.b * (b - t0)))
+            entries = self.known.setdefault(key, [])
+            entry = (ends[0], ends[1], p)
+            if entry not in entries:
+                entries.append(entry)
+                del entries[:-_KNOWN]
+        return keys
 
     def _commit(self, pattern: _Walk, p: int, reps: int) -> None:
         """Add ``reps`` repetitions of the probed pattern to the walk."""
@@ -209,6 +313,25 @@ def _period(visits: list[tuple[int, Number]]) -> int | None:
                for i in range(1, _REPEATS)):
             return gap
     return None
+
+
+def _known(entries: list[tuple[Number, Number, int]] | None, t0: Number) -> int | None:
+    """The period of a known pattern whose interval holds ``t0``, or None."""
+    for lo, hi, p in entries or ():
+        if lo < t0 < hi:
+            return p
+    return None
+
+
+def _key(state: tuple[Any, ...], axis: int) -> tuple[Any, ...]:
+    """A probed state's discrete part: cell, signs, axis and fixed coordinate."""
+    c, x, y, sx, sy = state
+    return (c, sx, sy, axis, _value(y if axis == 0 else x))
+
+
+def _at(c: Any, shift: Number) -> Any:
+    """A probed coordinate at the start ``t0 + shift`` (a fixed one is itself)."""
+    return c.v + c.b * shift if type(c) is Affine else c
 
 
 def _value(c: Any) -> Any:
