@@ -75,9 +75,10 @@ or trace is not yet known (the trace keeps every bounce point up to its cap).
 **The budget** (irrational ratios) counts exact steps: one per event stepped and one
 per jump.  A jump is at least one event, so at every event the steps are at most the
 events, and the accelerated engine decides every start the stepping engine decides
-within the same budget, and more (a tail, like a jump, is at least one event).  The probes' events are not counted there; they stop
-(the run goes on stepping) once they reach ``2 * budget + 10_000``
-(:func:`probe_allowance`), so the time stays bounded by the budget.
+within the same budget, and more (a tail, like a jump, is at least one event).  The
+probes' events are not counted there; they stop (the run goes on stepping) once they
+reach ``2 * budget + 10_000`` (:func:`probe_allowance`), so the time stays bounded by
+the budget.
 Nothing here is a float.
 """
 
@@ -117,6 +118,7 @@ class Accelerator:
         self.visits: dict[tuple[Any, ...], list[tuple[int, Number]]] = {}
         self.known: dict[tuple[Any, ...], list[tuple[Number, Number, int]]] = {}
         self.tried: set[tuple[Any, ...]] = set()
+        self.failed: set[tuple[Any, ...]] = set()
         self.landed = 0
         self.free = free
         self.first: State | None = None
@@ -147,13 +149,7 @@ class Accelerator:
             return None
         if walk.trace_cap is not None and len(walk.points) < walk.trace_cap:
             return None
-        entries = self.known.get(key)
-        period = _known(entries, t0)
-        if period is None and entries and key not in self.tried and n <= self.landed + _AFTER:
-            # just after a jump: the motion often turns into a pattern seen at this
-            # discrete part before, from outside the interval it was proved on
-            self.tried.add(key)
-            period = entries[-1][2]
+        period = self._known(key, t0, n)
         if period is None:
             if n < self.next_try:
                 return None
@@ -162,9 +158,28 @@ class Accelerator:
             return None
         landed = self._jump(c, x, y, sx, sy, axis, period)
         if landed is None:
+            self.failed.add(key)
             self.next_try = n + self.backoff
             self.backoff = min(2 * self.backoff, _BACKOFF_MAX)
         return landed
+
+    def _known(self, key: tuple[Any, ...], t0: Number, n: int) -> int | None:
+        """The period of a filed pattern to probe at once ("Known patterns"), or None.
+
+        Not at a discrete part whose probe failed since the last jump (a free start's
+        jump may stop short of its first state, again and again)."""
+        entries = self.known.get(key)
+        if not entries or key in self.failed:
+            return None
+        for lo, hi, p in entries:
+            if lo < t0 < hi:
+                return p
+        if key not in self.tried and n <= self.landed + _AFTER:
+            # just after a jump: the motion often turns into a pattern seen at this
+            # discrete part before, from outside the interval it was proved on
+            self.tried.add(key)
+            return entries[-1][2]
+        return None
 
     def _jump(self, c: int, x: Number, y: Number, sx: int, sy: int, axis: int, p: int
               ) -> State | None:
@@ -216,6 +231,7 @@ class Accelerator:
             self.next_try = walk.events + self.backoff
         self.visits.clear()
         self.landed = walk.events
+        self.failed.clear()
         # the pattern just left is not probed again from outside its interval
         self.tried = self._learn(states, axes, validity.lo, validity.hi, t0, delta, p)
         t_end = t0 + reps * delta
@@ -312,14 +328,6 @@ def _period(visits: list[tuple[int, Number]]) -> int | None:
         if all(marks[i][0] - marks[i + 1][0] == gap and marks[i][1] - marks[i + 1][1] == d
                for i in range(1, _REPEATS)):
             return gap
-    return None
-
-
-def _known(entries: list[tuple[Number, Number, int]] | None, t0: Number) -> int | None:
-    """The period of a known pattern whose interval holds ``t0``, or None."""
-    for lo, hi, p in entries or ():
-        if lo < t0 < hi:
-            return p
     return None
 
 

@@ -146,3 +146,48 @@ def test_irrational_free_starts_with_an_opening_are_decided():
         assert got.outcome is not Outcome.UNDECIDED, (n, kind, net.as_json(), start)
         assert got.outcome is not Outcome.TRAPPED or got.proof is not None
         n += 1
+
+
+ALGEBRAIC = ("sqrt(2)", "1+sqrt(2)", "2**(1/3)")
+
+
+@pytest.mark.parametrize("kind", ["ring", "grid", None])
+def test_known_patterns_and_tails_at_small_irrational_slopes(kind):
+    """At ``s/q`` for an algebraic ``s`` and ``q`` up to a few hundred, from an opening:
+    the robot crosses the same arms many times in the same few patterns, so the jumps
+    filed as known, their rotations and the tails all fire; with a budget the stepping
+    engine never meets, every field equals its answer (rings with holes, grids, all
+    kinds)."""
+    rng = random.Random(9100 + KINDS_SEED.get(kind, 0))
+    fields = [from_sympy(sympy.sympify(t)) for t in ALGEBRAIC]
+    n = events = steps = 0
+    while n < examples(30, fast=8):
+        _, net, start = draw(rng, kind)
+        if not isinstance(start, OpeningStart):
+            continue
+        slope, field = rng.choice(fields)
+        start = OpeningStart(start.opening, as_number(start.offset, field),
+                             slope / rng.randint(20, 300), start.heading)
+        want = run_network(net, start, budget=400_000, accelerate=False)
+        if want.outcome is Outcome.UNDECIDED:
+            continue
+        got = run_network(net, start, budget=400_000)
+        assert _fields(got) == _fields(want), (n, net.as_json(), start)
+        events += want.steps
+        steps += got.steps
+        n += 1
+    assert steps < events // 3, (steps, events)
+
+
+KINDS_SEED = {"ring": 1, "grid": 2}
+
+
+def test_the_ring_at_sqrt2_over_q_pays_per_crossing_not_per_repetition():
+    """The bench's ring from ``p`` at ``sqrt(2)/10^9`` crosses its arms 24 times (24
+    jumps); before known patterns and tails it paid 659 exact steps (three repetitions
+    of each crossing's pattern before each probe), now 183."""
+    root2, field = from_sympy(sympy.sqrt(2))
+    net = ring(6, 5, ports=[("p", "west", 1, 1), ("q", "east", 2, 1)])
+    got = run_network(net, OpeningStart("p", as_number(mpq(1, 3), field), root2 / 10**9))
+    assert got.outcome is Outcome.RETURNED
+    assert got.steps <= 200, got.steps
