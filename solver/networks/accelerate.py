@@ -23,51 +23,44 @@ replaced by the symbolic form ``t`` (:class:`~solver.symbolic.Affine` over a
 the corner test of the partition (strict for a moving point).  Every branch the engine
 takes is a comparison of affine forms in ``t``, decided at ``t0`` (so the probe's
 values at ``t0`` are the ``P`` events the engine would step) and recorded as a strict
-constraint: on the open interval ``(lo, hi)`` that results, every start takes the same
-branches, so the ``P``-event map ``F`` is one affine map there, with the same bounces,
-crossings and cells entered.  If the probe comes back to the same discrete part with
-the free coordinate ``t + delta`` (slope 1: a translation), then for every ``k`` with
-``t0 + k delta`` in ``(lo, hi)``, ``F(t0 + k delta) = t0 + (k + 1) delta``: by induction
-the engine goes through the repetitions ``k = 0, 1, ..., R - 1``, where ``R`` counts the
-``k >= 0`` in the interval (one ceiling division), with no outcome on the way (an
-outcome would be another branch).  The jump adds ``R`` times the pattern's bounces,
-crossings and events, appends its cells to the itinerary up to the cap, and continues
-from ``t0 + R delta``, exactly where the step-by-step engine would be.  A probe that
-meets an outcome, an equality at ``t0`` (:class:`~solver.symbolic.Degenerate`), another
-discrete part or a reflection (slope -1) is dropped; the engine steps on, and probes
-again after a back-off that doubles (up to ``_BACKOFF_MAX`` events).
+constraint; the probe keeps, per event, the open interval on which that event's
+constraints hold (:mod:`solver.networks.patterns`).  On the intersection ``(lo, hi)`` of
+the ``P`` intervals every start takes the same branches, so the ``P``-event map ``F`` is
+one affine map there, with the same bounces, crossings and cells entered.  If the probe
+comes back to the same discrete part with the free coordinate ``t + delta`` (slope 1: a
+translation), then for every ``k`` with ``t0 + k delta`` in ``(lo, hi)``,
+``F(t0 + k delta) = t0 + (k + 1) delta``: by induction the engine goes through the
+repetitions ``k = 0, 1, ..., R - 1``, where ``R`` counts the ``k >= 0`` in the interval
+(one ceiling division), with no outcome on the way (an outcome would be another
+branch).  The repetition ``R`` then goes on as far as its events' intervals hold
+``t0 + R delta`` (the *tail*).  The jump adds the counts of the whole run (``R`` times the
+pattern's, and the tail's), appends its cells to the itinerary up to the cap, and
+continues from the state there, exactly where the step-by-step engine would be.  A probe
+that meets an outcome, an equality at ``t0`` (:class:`~solver.symbolic.Degenerate`),
+another discrete part or a reflection (slope -1) is dropped; the engine steps on, and
+probes again after a back-off that doubles (up to ``_BACKOFF_MAX`` events).
 
-**The tail.**  The repetition after the last one, ``t_R = t0 + R delta``, leaves the
-interval at some event ``j`` of the pattern; its first ``j - 1`` events are still the
-probe's.  The probe keeps its interval after each event ``i`` (constraints are only
-added, so these intervals shrink with ``i``); the largest ``i < P`` whose interval
-holds ``t_R`` gives the state after ``i`` events in one more exact step (the probe's
-forms at ``t_R``, its bounces, crossings and cells up to there), by the same argument
-with ``i`` events instead of ``P``.  The engine steps on from there, onto the event
-that leaves the pattern.
-
-**Known patterns.**  A jump proves more than it uses: from every free coordinate in
-``(lo, hi)`` at that discrete part, the next ``P`` events are the pattern translated.
-So does each rotation: from the pattern's ``i``-th state, the ``P`` events are the rest
-of repetition ``k`` (start ``t``) and the first ``i`` of repetition ``k + 1`` (start
-``t + delta``), the pattern's for every ``t`` with ``t`` and ``t + delta`` in
-``(lo, hi)``; in the ``i``-th state's free coordinate (an affine image of ``t``) that is
-an interval too.  Each jump files its ``P`` rotations, with these intervals, under their
-discrete parts (the last ``_KNOWN`` per part).  An event state whose free coordinate
-lies in a filed interval is probed at once, with no waiting for equal gaps nor the
-back-off (the probe still decides, so a filing only chooses when to probe).  In the
-first ``_AFTER`` events after a jump, a discrete part with a filed pattern but not in its
-interval is probed once too (the motion, turned by a side, often takes up a pattern
-seen before, from outside the part of it proved), except the parts of the pattern just
-left.  Along a ring or a long network the robot crosses each arm again and again in the
-same few patterns, so each crossing costs the events between two patterns (a turn at a
-side, the tail) and two exact steps, not three repetitions of its pattern.
+**Known patterns.**  A jump proves more than it uses: the ``P`` intervals say, for every
+state of the pattern at every start offset, how far the pattern carries it
+(:mod:`solver.networks.patterns`, "Positions").  So each jump files the pattern's ``P``
+rotations under their discrete parts (the last ``_KNOWN`` per part), each with its
+*window*: the free coordinates at that state from which at least one whole rotation
+follows.  An event state whose free coordinate lies in a filed window jumps at once,
+with no probe and no waiting for equal gaps (the window is part of what the probe
+proved).  In the first ``_AFTER`` events after a jump, a discrete part with a filed
+pattern but outside its windows is probed once with the pattern's period (the motion,
+turned by a side, often takes up a pattern seen before), except the parts of the
+pattern just left.  Along a ring or a long network the robot crosses each arm again and
+again in the same few patterns: a crossing seen before costs the events of the turn
+between two patterns and one exact step, not three repetitions of its pattern and a
+probe.
 
 **Free starts.**  The step-by-step engine stops at the first repeated event state;
 the event map being invertible, that is the first event state ``s1``.  In a jump the
 ``i``-th state of repetition ``k`` is ``v_i + b_i k delta`` in its free coordinate (its
 form's value and slope at ``t0``), so the repetition where it meets ``s1``, if any, is
-one division; the jump stops before it, and the engine steps onto ``s1`` itself.
+one division; the jump stops before it (whole repetitions only, from a probe only: a
+filed window is probed again), and the engine steps onto ``s1`` itself.
 
 **What is not jumped:** a symbolic start (the partition's), a run whose first bounce
 or trace is not yet known (the trace keeps every bounce point up to its cap).
@@ -75,7 +68,7 @@ or trace is not yet known (the trace keeps every bounce point up to its cap).
 **The budget** (irrational ratios) counts exact steps: one per event stepped and one
 per jump.  A jump is at least one event, so at every event the steps are at most the
 events, and the accelerated engine decides every start the stepping engine decides
-within the same budget, and more (a tail, like a jump, is at least one event).  The
+within the same budget, and more.  The
 probes' events are not counted there; they stop (the run goes on stepping) once they
 reach ``2 * budget + 10_000`` (:func:`probe_allowance`), so the time stays bounded by
 the budget.
@@ -90,6 +83,7 @@ from typing import Any
 
 from solver.networks.engine import ITINERARY_CAP, _Stepper, _Stop, _symbolic_corner, _Walk
 from solver.networks.model import Network
+from solver.networks.patterns import Pattern
 from solver.numbers.exact import Number
 from solver.symbolic import Affine, Degenerate, Validity
 
@@ -116,7 +110,8 @@ class Accelerator:
         self.probe = _Stepper(step.cells, step.a,
                               partial(_symbolic_corner, net.corners, *net.corner_lines))
         self.visits: dict[tuple[Any, ...], list[tuple[int, Number]]] = {}
-        self.known: dict[tuple[Any, ...], list[tuple[Number, Number, int]]] = {}
+        # filed patterns: per discrete part, (window, pattern, rotation)
+        self.known: dict[tuple[Any, ...], list[tuple[Number, Number, Pattern, int]]] = {}
         self.tried: set[tuple[Any, ...]] = set()
         self.failed: set[tuple[Any, ...]] = set()
         self.landed = 0
@@ -125,8 +120,14 @@ class Accelerator:
         self.next_try = 0
         self.backoff = _BACKOFF_MIN
         self.stats = {"jumps": 0, "probes": 0, "probe_events": 0, "jumped_events": 0,
-                      "tails": 0}
+                      "filed": 0}
         self.probe_cap = probe_cap
+        # wider than any start offset a pattern is used at: each event's interval is
+        # found from this one (solver.networks.patterns)
+        cells, a = step.cells, step.a
+        span = (max(max(cell.xb, cell.yb) for cell in cells)
+                - min(min(cell.xa, cell.ya) for cell in cells))
+        self.wide = 4 * span * (1 + a + 1 / a)
 
     def after(self, c: int, x: Number, y: Number, sx: int, sy: int, axis: int
               ) -> State | None:
@@ -145,11 +146,20 @@ class Accelerator:
             del visits[0]
         if walk.first_bounce is None:
             return None
-        if self.probe_cap is not None and self.stats["probe_events"] >= self.probe_cap:
-            return None
         if walk.trace_cap is not None and len(walk.points) < walk.trace_cap:
             return None
-        period = self._known(key, t0, n)
+        filed = self._filed(key, t0)
+        if filed is not None:
+            pattern, r = filed
+            if not self.free:
+                s = pattern.shift(r, t0)
+                end = pattern.advance(r, s)
+                if end is not None:
+                    self.stats["filed"] += 1
+                    return self._land(pattern, r, s, end)
+        if self.probe_cap is not None and self.stats["probe_events"] >= self.probe_cap:
+            return None
+        period = filed[0].p if filed is not None else self._guess(key, n)
         if period is None:
             if n < self.next_try:
                 return None
@@ -163,50 +173,54 @@ class Accelerator:
             self.backoff = min(2 * self.backoff, _BACKOFF_MAX)
         return landed
 
-    def _known(self, key: tuple[Any, ...], t0: Number, n: int) -> int | None:
-        """The period of a filed pattern to probe at once ("Known patterns"), or None.
-
-        Not at a discrete part whose probe failed since the last jump (a free start's
-        jump may stop short of its first state, again and again)."""
-        entries = self.known.get(key)
-        if not entries or key in self.failed:
+    def _filed(self, key: tuple[Any, ...], u: Number) -> tuple[Pattern, int] | None:
+        """A filed rotation whose window holds ``u`` ("Known patterns"), or None; not at a
+        discrete part whose probe failed since the last jump (a free start's jump may
+        stop short of its first state, again and again)."""
+        if key in self.failed:
             return None
-        for lo, hi, p in entries:
-            if lo < t0 < hi:
-                return p
-        if key not in self.tried and n <= self.landed + _AFTER:
-            # just after a jump: the motion often turns into a pattern seen at this
-            # discrete part before, from outside the interval it was proved on
-            self.tried.add(key)
-            return entries[-1][2]
+        for lo, hi, pattern, r in self.known.get(key, ()):
+            if lo < u < hi:
+                return pattern, r
         return None
+
+    def _guess(self, key: tuple[Any, ...], n: int) -> int | None:
+        """Just after a jump, the period of a pattern filed at this discrete part, to probe
+        once from outside its windows: the motion, turned by a side, often takes up a
+        pattern seen before."""
+        entries = self.known.get(key)
+        if not entries or key in self.tried or key in self.failed or n > self.landed + _AFTER:
+            return None
+        self.tried.add(key)
+        return entries[-1][2].p
 
     def _jump(self, c: int, x: Number, y: Number, sx: int, sy: int, axis: int, p: int
               ) -> State | None:
         """Probe ``p`` events from the state at a symbolic free coordinate; jump if they
         translate it (module docstring)."""
-        walk, cell = self.walk, self.cells[c]
         t0 = x if axis == 0 else y
-        lo, hi = (cell.xa, cell.xb) if axis == 0 else (cell.ya, cell.yb)
-        validity = Validity(t0, lo, hi)
+        wide = self.wide
+        validity = Validity(t0, t0 - wide, t0 + wide)
         t = Affine(0, 1, validity)
         state: tuple[Any, ...] = (c, t, y, sx, sy) if axis == 0 else (c, x, t, sx, sy)
         scratch = _Walk()
         states: list[tuple[Any, ...]] = []
         axes: list[int] = []
-        marks: list[tuple[Number, Number, int, int, int]] = []
+        bounds: list[tuple[Number, Number]] = []
+        counts: list[tuple[int, int, int]] = []
         self.stats["probes"] += 1
         self.stats["probe_events"] += p
         try:
             for _ in range(p):
+                validity.dlo, validity.dhi = -wide, wide
                 nxt = self.probe.event(scratch, *state)
                 if isinstance(nxt, _Stop):
                     return None
                 state, axis1 = nxt[:5], nxt[5]
                 states.append(state)
                 axes.append(axis1)
-                marks.append((validity.dlo, validity.dhi, scratch.bounces, scratch.crossings,
-                              len(scratch.itinerary)))
+                bounds.append((validity.dlo, validity.dhi))
+                counts.append((scratch.bounces, scratch.crossings, len(scratch.itinerary)))
         except Degenerate:
             return None
         c1, x1, y1, sx1, sy1 = state
@@ -218,93 +232,62 @@ class Accelerator:
         delta = free1.v - t0
         if not delta:
             return None
-        end = validity.hi if delta > 0 else validity.lo
-        # the k >= 0 with t0 + k delta inside; int: floor of an mpq is an mpz
-        reps = -int(math.floor(-(end - t0) / delta))  # noqa: RUF046
-        if self.first is not None:
-            reps = min(reps, _before(self.first, states, t0, delta, reps))
-        if reps <= 0:
+        pattern = Pattern.of(t0, delta, bounds, counts, states, axes, (c, x, y, sx, sy), axis,
+                             scratch.itinerary)
+        end = pattern.advance(0, 0) if self.first is None else self._free_end(pattern)
+        if end is None:
             return None
-        self._commit(scratch, p, reps)
+        self._file(pattern)
+        return self._land(pattern, 0, 0, end)
+
+    def _free_end(self, pattern: Pattern) -> tuple[int, int] | None:
+        """A free start's jump: whole repetitions only, stopping before the one in which
+        a state of the pattern is the first state ("Free starts")."""
+        assert self.first is not None
+        whole = pattern.rotations(0, 0)
+        reps = min(whole, _before(self.first, list(pattern.states), pattern.t0,
+                                  pattern.delta, whole))
+        return (reps, 0) if reps > 0 else None
+
+    def _land(self, pattern: Pattern, r: int, s: Number, end: tuple[int, int]) -> State:
+        """Add the run from position ``(0, r)`` to ``end`` to the walk, in one exact step,
+        and return the state there."""
+        walk = self.walk
+        k, e = end
+        events0, bounces0, crossings0, legs0 = pattern.total(0, r)
+        events, bounces, crossings, legs = pattern.total(k, e)
+        walk.bounces += bounces - bounces0
+        walk.crossings += crossings - crossings0
+        walk.events += events - events0
+        walk.work += 1
+        cells = pattern.cells
+        room = ITINERARY_CAP - len(walk.itinerary)
+        if cells and room > 0:
+            walk.itinerary.extend(cells[i % len(cells)]
+                                  for i in range(legs0, min(legs, legs0 + room)))
+        self.stats["jumps"] += 1
+        self.stats["jumped_events"] += events - events0
+        reps = k - (1 if e < r else 0)
         self.backoff = _BACKOFF_MIN if reps >= _POOR else min(2 * self.backoff, _BACKOFF_MAX)
         if reps < _POOR:
             self.next_try = walk.events + self.backoff
         self.visits.clear()
         self.landed = walk.events
         self.failed.clear()
-        # the pattern just left is not probed again from outside its interval
-        self.tried = self._learn(states, axes, validity.lo, validity.hi, t0, delta, p)
-        t_end = t0 + reps * delta
-        if self.first is None:
-            tail = self._tail(scratch, states, marks, reps * delta)
-            if tail is not None:
-                return tail
-        return (c, t_end, y, sx, sy) if axis == 0 else (c, x, t_end, sx, sy)
+        # the pattern just left is not probed again from outside its windows
+        self.tried = {pattern.key(i) for i in range(pattern.p)}
+        return pattern.state(k, e, s)
 
-    def _tail(self, pattern: _Walk, states: list[tuple[Any, ...]],
-              marks: list[tuple[Number, Number, int, int, int]], shift: Number
-              ) -> State | None:
-        """After the jump, the first events of the repetition that leaves the interval, in
-        one more exact step ("The tail"): the last state ``i < P`` whose interval (the
-        probe's after ``i`` events) holds ``t0 + shift``, at that start, or None."""
-        for i in range(len(states) - 2, -1, -1):
-            dlo, dhi, bounces, crossings, legs = marks[i]
-            if dlo < shift < dhi:
-                break
-        else:
-            return None
-        walk = self.walk
-        walk.bounces += bounces
-        walk.crossings += crossings
-        walk.events += i + 1
-        walk.work += 1
-        room = ITINERARY_CAP - len(walk.itinerary)
-        walk.itinerary.extend(pattern.itinerary[:min(legs, room)])
-        self.stats["tails"] += 1
-        c, x, y, sx, sy = states[i]
-        return (c, _at(x, shift), _at(y, shift), sx, sy)
-
-    def _learn(self, states: list[tuple[Any, ...]], axes: list[int], lo: Number, hi: Number,
-               t0: Number, delta: Number, p: int) -> set[tuple[Any, ...]]:
-        """File the pattern's rotations as known ("Known patterns"); return their
-        discrete parts."""
-        keys = set()
-        for i, (state, axis) in enumerate(zip(states, axes, strict=True)):
-            key = _key(state, axis)
-            keys.add(key)
-            free = state[1] if axis == 0 else state[2]
-            if type(free) is not Affine or not free.b:
+    def _file(self, pattern: Pattern) -> None:
+        """File the pattern's rotations under their discrete parts, with their windows
+        ("Known patterns")."""
+        for r in range(pattern.p):
+            window = pattern.window(r)
+            if window is None:
                 continue
-            # the P events from state i: the rest of repetition k (start t) and the first
-            # i + 1 events of repetition k + 1 (start t + delta); the last state is the
-            # start of repetition k + 1 itself
-            a, b = lo - delta, hi - delta
-            if i < p - 1:
-                a, b = max(a, lo), min(b, hi)
-            if not a < b:
-                continue
-            ends = sorted((free.v + free.b * (a - t0), free.v + free.b * (b - t0)))
-            entries = self.known.setdefault(key, [])
-            entry = (ends[0], ends[1], p)
-            if entry not in entries:
-                entries.append(entry)
-                del entries[:-_KNOWN]
-        return keys
-
-    def _commit(self, pattern: _Walk, p: int, reps: int) -> None:
-        """Add ``reps`` repetitions of the probed pattern to the walk."""
-        walk = self.walk
-        walk.bounces += reps * pattern.bounces
-        walk.crossings += reps * pattern.crossings
-        walk.events += reps * p
-        walk.work += 1
-        cells = pattern.itinerary
-        if cells:
-            room = ITINERARY_CAP - len(walk.itinerary)
-            whole = min(reps, -(-room // len(cells)))
-            walk.itinerary.extend((cells * whole)[:room])
-        self.stats["jumps"] += 1
-        self.stats["jumped_events"] += reps * p
+            entries = self.known.setdefault(pattern.key(r), [])
+            entries.append((*window, pattern, r))
+            del entries[:-_KNOWN]
 
 
 def probe_allowance(budget: int | None) -> int | None:
@@ -329,17 +312,6 @@ def _period(visits: list[tuple[int, Number]]) -> int | None:
                for i in range(1, _REPEATS)):
             return gap
     return None
-
-
-def _key(state: tuple[Any, ...], axis: int) -> tuple[Any, ...]:
-    """A probed state's discrete part: cell, signs, axis and fixed coordinate."""
-    c, x, y, sx, sy = state
-    return (c, sx, sy, axis, _value(y if axis == 0 else x))
-
-
-def _at(c: Any, shift: Number) -> Any:
-    """A probed coordinate at the start ``t0 + shift`` (a fixed one is itself)."""
-    return c.v + c.b * shift if type(c) is Affine else c
 
 
 def _value(c: Any) -> Any:

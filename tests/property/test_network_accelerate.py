@@ -149,15 +149,16 @@ def test_irrational_free_starts_with_an_opening_are_decided():
 
 
 ALGEBRAIC = ("sqrt(2)", "1+sqrt(2)", "2**(1/3)")
+KINDS_SEED = {"ring": 1, "grid": 2}
 
 
 @pytest.mark.parametrize("kind", ["ring", "grid", None])
 def test_known_patterns_and_tails_at_small_irrational_slopes(kind):
     """At ``s/q`` for an algebraic ``s`` and ``q`` up to a few hundred, from an opening:
-    the robot crosses the same arms many times in the same few patterns, so the jumps
-    filed as known, their rotations and the tails all fire; with a budget the stepping
-    engine never meets, every field equals its answer (rings with holes, grids, all
-    kinds)."""
+    the robot crosses the same arms many times in the same few patterns, so the filed
+    patterns (entered in their middle, after a turn), the guesses after a jump and the
+    tails all fire; with a budget the stepping engine never meets, every field equals its
+    answer (rings with holes, grids, all kinds)."""
     rng = random.Random(9100 + KINDS_SEED.get(kind, 0))
     fields = [from_sympy(sympy.sympify(t)) for t in ALGEBRAIC]
     n = events = steps = 0
@@ -178,16 +179,12 @@ def test_known_patterns_and_tails_at_small_irrational_slopes(kind):
         n += 1
     assert steps < events // 3, (steps, events)
 
-
-KINDS_SEED = {"ring": 1, "grid": 2}
-
-
 def test_the_ring_at_sqrt2_over_q_pays_per_crossing_not_per_repetition():
     """The bench's ring from ``p`` at ``sqrt(2)/10^9`` crosses its arms 24 times (24
-    jumps); before known patterns and tails it paid 659 exact steps (three repetitions
-    of each crossing's pattern before each probe), now 183."""
+    jumps); before filed patterns and tails it paid 659 exact steps (three repetitions
+    of each crossing's pattern before each probe), now 164."""
     root2, field = from_sympy(sympy.sqrt(2))
     net = ring(6, 5, ports=[("p", "west", 1, 1), ("q", "east", 2, 1)])
     got = run_network(net, OpeningStart("p", as_number(mpq(1, 3), field), root2 / 10**9))
     assert got.outcome is Outcome.RETURNED
-    assert got.steps <= 200, got.steps
+    assert got.steps <= 180, got.steps
