@@ -67,6 +67,11 @@ def _slope(text: str) -> tuple[Any, Any]:
     return (mpq(1), None) if text == "1" else from_sympy(sympy.sympify(text))
 
 
+def _over(text: str, q: object) -> str:
+    """``s/q`` as text, ``s`` in parentheses when it is a sum."""
+    return f"({text})/{q}" if "+" in text else f"{text}/{q}"
+
+
 def _rows() -> list[dict[str, object]]:
     rows: list[dict[str, object]] = []
     for name, net, opening in _networks():
@@ -81,7 +86,7 @@ def _rows() -> list[dict[str, object]]:
                                         run_network(net, start, accelerate=False))
                     same = _fields(got) == _fields(want)
                     events = want.steps
-                rows.append({"network": name, "slope": f"{text}/{q}", "cells": len(net.cells),
+                rows.append({"network": name, "slope": _over(text, q), "cells": len(net.cells),
                              "outcome": got.outcome.value, "crossings": int(got.crossings),
                              "bounces": int(got.bounces), "events": events,
                              "steps": got.steps, "accelerated_ms": 1e3 * fast_s,
@@ -92,19 +97,19 @@ def _rows() -> list[dict[str, object]]:
 
 def _spread() -> list[dict[str, object]]:
     """Median and largest steps, jumps and CPU over ``SPREAD`` slopes ``s/q``, ``q`` in
-    ``[10^e, 2 * 10^e)`` (module docstring); the jumps are counted at the accelerator's
-    commit, patched for the measurement."""
+    ``[10^e, 2 * 10^e)`` (module docstring); the jumps are counted where the accelerator
+    lands one, patched for the measurement."""
     import solver.networks.accelerate as accelerate
 
     jumps = [0]
-    real_commit = accelerate.Accelerator._commit
+    real_land = accelerate.Accelerator._land
 
     def counting(self, *args):  # type: ignore[no-untyped-def]
         jumps[0] += 1
-        real_commit(self, *args)
+        return real_land(self, *args)
 
     rows: list[dict[str, object]] = []
-    accelerate.Accelerator._commit = counting  # type: ignore[method-assign]
+    accelerate.Accelerator._land = counting  # type: ignore[method-assign]
     try:
         for name, net, opening in _networks()[1:]:
             for text in SLOPES[1:]:
@@ -121,7 +126,7 @@ def _spread() -> list[dict[str, object]]:
                         cpu.append(time.process_time() - t0)
                         steps.append(int(got.steps or 0))
                         n_jumps.append(jumps[0])
-                    rows.append({"network": name, "slope": f"{text}/q", "q": f"[1e{e}, 2e{e})",
+                    rows.append({"network": name, "slope": _over(text, "q"), "q": f"[1e{e}, 2e{e})",
                                  "steps_median": statistics.median(steps),
                                  "steps_max": max(steps),
                                  "jumps_median": statistics.median(n_jumps),
@@ -129,7 +134,7 @@ def _spread() -> list[dict[str, object]]:
                                  "ms_median": 1e3 * statistics.median(cpu),
                                  "ms_max": 1e3 * max(cpu)})
     finally:
-        accelerate.Accelerator._commit = real_commit  # type: ignore[method-assign]
+        accelerate.Accelerator._land = real_land  # type: ignore[method-assign]
     return rows
 
 

@@ -262,9 +262,12 @@ class Accelerator:
         walk.work += 1
         cells = pattern.cells
         room = ITINERARY_CAP - len(walk.itinerary)
-        if cells and room > 0:
-            walk.itinerary.extend(cells[i % len(cells)]
-                                  for i in range(legs0, min(legs, legs0 + room)))
+        n = min(legs - legs0, room)
+        if cells and n > 0:
+            # the cells from the legs0-th on, of the pattern's cells repeated
+            cut = legs0 % len(cells)
+            turned = cells[cut:] + cells[:cut]
+            walk.itinerary.extend((turned * -(-n // len(cells)))[:n])
         self.stats["jumps"] += 1
         self.stats["jumped_events"] += events - events0
         reps = k - (1 if e < r else 0)
