@@ -50,10 +50,12 @@ with no probe and no waiting for equal gaps (the window is part of what the prob
 proved).  In the first ``_AFTER`` events after a jump, a discrete part with a filed
 pattern but outside its windows is probed once with the pattern's period (the motion,
 turned by a side, often takes up a pattern seen before), except the parts of the
-pattern just left.  Along a ring or a long network the robot crosses each arm again and
-again in the same few patterns: a crossing seen before costs the events of the turn
-between two patterns and one exact step, not three repetitions of its pattern and a
-probe.
+pattern just left; a part with none is probed (``_SPARE`` times in all) with the period
+of the pattern just left, if its line is of a kind that pattern's states lie on (turned
+back by a side, the robot crosses the same pipes the other way, in as many events).
+Along a ring or a long network the robot crosses each arm again and again in the same
+few patterns: a crossing seen before costs the events of the turn between two patterns
+and one exact step, not three repetitions of its pattern and a probe.
 
 **Free starts.**  The step-by-step engine stops at the first repeated event state;
 the event map being invertible, that is the first event state ``s1``.  In a jump the
@@ -94,6 +96,7 @@ _REPEATS = 3            # equal gaps seen before a probe
 _KEEP = 2 * _REPEATS + 1  # visits kept per discrete part (periods 1 and 2 visits apart)
 _BACKOFF_MIN, _BACKOFF_MAX = 4, 4_096
 _AFTER = 16             # events after a jump in which a known discrete part is probed
+_SPARE = 2              # probes after a jump with the period of the pattern left
 _KNOWN = 8              # known patterns kept per discrete part
 _POOR = 3               # a jump of fewer repetitions than this lengthens the back-off
 
@@ -115,6 +118,9 @@ class Accelerator:
         self.tried: set[tuple[Any, ...]] = set()
         self.failed: set[tuple[Any, ...]] = set()
         self.landed = 0
+        self.left = 0                   # the period of the pattern last jumped
+        self.left_axes: set[int] = set()  # and the axes of its states
+        self.spare = 0
         self.free = free
         self.first: State | None = None
         self.next_try = 0
@@ -185,14 +191,22 @@ class Accelerator:
         return None
 
     def _guess(self, key: tuple[Any, ...], n: int) -> int | None:
-        """Just after a jump, the period of a pattern filed at this discrete part, to probe
-        once from outside its windows: the motion, turned by a side, often takes up a
-        pattern seen before."""
-        entries = self.known.get(key)
-        if not entries or key in self.tried or key in self.failed or n > self.landed + _AFTER:
+        """Just after a jump, a period to probe once at this discrete part: that of a
+        pattern filed here (from outside its windows: the motion, turned by a side, often
+        takes up a pattern seen before), or else, ``_SPARE`` times, that of the pattern
+        just left, at a state on a line of the kind its states lie on (turned back by a
+        side, the robot crosses the same pipes the other way, in as many events)."""
+        if key in self.tried or key in self.failed or n > self.landed + _AFTER:
             return None
-        self.tried.add(key)
-        return entries[-1][2].p
+        entries = self.known.get(key)
+        if entries:
+            self.tried.add(key)
+            return entries[-1][2].p
+        if self.spare and key[3] in self.left_axes:
+            self.spare -= 1
+            self.tried.add(key)
+            return self.left
+        return None
 
     def _jump(self, c: int, x: Number, y: Number, sx: int, sy: int, axis: int, p: int
               ) -> State | None:
@@ -279,6 +293,8 @@ class Accelerator:
         self.failed.clear()
         # the pattern just left is not probed again from outside its windows
         self.tried = {pattern.key(i) for i in range(pattern.p)}
+        self.left, self.spare = pattern.p, _SPARE
+        self.left_axes = set(pattern.axes)
         return pattern.state(k, e, s)
 
     def _file(self, pattern: Pattern) -> None:

@@ -182,9 +182,9 @@ def test_known_patterns_and_tails_at_small_irrational_slopes(kind):
 def test_the_ring_at_sqrt2_over_q_pays_per_crossing_not_per_repetition():
     """The bench's ring from ``p`` at ``sqrt(2)/10^9`` crosses its arms 24 times (24
     jumps); before filed patterns and tails it paid 659 exact steps (three repetitions
-    of each crossing's pattern before each probe), now 164."""
+    of each crossing's pattern before each probe), now 122."""
     root2, field = from_sympy(sympy.sqrt(2))
     net = ring(6, 5, ports=[("p", "west", 1, 1), ("q", "east", 2, 1)])
     got = run_network(net, OpeningStart("p", as_number(mpq(1, 3), field), root2 / 10**9))
     assert got.outcome is Outcome.RETURNED
-    assert got.steps <= 180, got.steps
+    assert got.steps <= 140, got.steps
