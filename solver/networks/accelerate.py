@@ -133,7 +133,8 @@ class Accelerator:
         cells, a = step.cells, step.a
         span = (max(max(cell.xb, cell.yb) for cell in cells)
                 - min(min(cell.xa, cell.ya) for cell in cells))
-        self.wide = 4 * span * (1 + a + 1 / a)
+        # (a velocity component 0 is refused by the specs; run_network itself divides by a)
+        self.wide = 4 * span * (1 + a + (1 / a if a else 0))
 
     def after(self, c: int, x: Number, y: Number, sx: int, sy: int, axis: int
               ) -> State | None:
