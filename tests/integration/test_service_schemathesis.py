@@ -14,18 +14,27 @@ expectations are widened, each for a stated reason:
 * ``positive_data_acceptance`` and ``not_a_server_error`` also accept 504: a synchronous
   call that runs out of its wall clock answers 504 on purpose (documented on those
   routes).  It is never a 500.
+
+Each operation's test is built when it first runs, not at collection (:func:`_built_when_run`):
+building it draws the coverage phase's cases, about 45 s of CPU for the 26 operations, and
+every pytest-xdist worker collects every module, so each paid it though one runs the module.
 """
 
 from __future__ import annotations
 
+import functools
 import os
 import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import pytest
 import schemathesis
 from hypothesis import HealthCheck, settings
+from schemathesis.core.marks import METADATA_ATTR
+from schemathesis.pytest import _test_builder
 from schemathesis.python import asgi
 
 from service.app import create_app
@@ -67,6 +76,33 @@ APP = create_app(Settings(data_dir=DATA, workers=2, job_concurrency=1, sync_wall
                           client_jobs=1_000_000))  # one client sends every request here
 SCHEMA = schemathesis.openapi.from_path(OPENAPI, config=CONFIG)
 SCHEMA.app = APP
+
+
+def _built_when_run(build: Callable[..., Callable[[], None]]) -> Callable[..., Callable[[], None]]:
+    """schemathesis's per-operation test builder, deferred: the item's function builds the
+    operation's hypothesis test (and its coverage cases) on its first call, and takes the
+    built test's schemathesis marks (the operation, for schemathesis's error reports) before
+    running it.  The items, their ids and what each runs are the same as with ``build``; the
+    item asks for no fixture, as the built test (``case`` is drawn) asks for none."""
+
+    @functools.wraps(build)
+    def deferred(**kwargs: Any) -> Callable[[], None]:
+        @functools.cache
+        def built() -> Callable[[], None]:
+            test = build(**kwargs)
+            setattr(run, METADATA_ATTR, getattr(test, METADATA_ATTR, None))
+            return test
+
+        def run() -> None:
+            built()()
+
+        return run
+
+    return deferred
+
+
+# schemathesis's collector looks the builder up on each call (4.32.5)
+_test_builder.build_operation_test = _built_when_run(_test_builder.build_operation_test)
 
 
 @pytest.fixture(scope="module", autouse=True)
