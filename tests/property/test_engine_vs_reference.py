@@ -42,7 +42,7 @@ def check_agrees(chain, slope_expr, ref_slope, y0, heading):
     return got
 
 
-@settings(max_examples=examples(1500, fast=60), deadline=None)
+@settings(max_examples=examples(1500, fast=30), deadline=None)
 @given(chains(), slopes(), st.fractions(0, 1, max_denominator=12), st.sampled_from(["up", "down"]))
 def test_random_chains_agree(chain, slope, y0, heading):
     if not 0 < y0 < 1:

@@ -25,7 +25,7 @@ from tests.budget import examples
 from tests.networks_random import draw
 
 BATCHES = 4
-PER_BATCH = examples(2000) // BATCHES
+PER_BATCH = examples(2000, fast=120) // BATCHES
 
 
 def _fields(d):

@@ -27,7 +27,7 @@ from solver.numbers.parse import parse_rational
 from tests.budget import examples
 from tests.networks_random import KINDS, draw
 
-CASES = examples(30, fast=6)
+CASES = examples(30, fast=4)
 
 
 def _met(net, name, heading, slope, rng_):

@@ -92,7 +92,7 @@ def bench_slope(text):
     return s, field
 
 
-@settings(max_examples=examples(300), deadline=None)
+@settings(max_examples=examples(300, fast=15), deadline=None)
 @given(st.one_of(chains(), chains(coarse=True)), slopes(), st.data(), HEADINGS,
        st.integers(1, 300), st.integers(1, 300))
 def test_a_resumed_walk_is_the_whole_walk(chain, slope, data, heading, first, second):
@@ -128,7 +128,7 @@ def test_a_coordinate_of_another_kind_is_an_engine_bug():
         _to_pair(s / 8, s, 4)
 
 
-@settings(max_examples=examples(400), deadline=None)
+@settings(max_examples=examples(400, fast=20), deadline=None)
 @given(periodic_chains(), st.sampled_from(BENCH_SLOPES), st.booleans(),
        st.fractions(0, 1, max_denominator=40).filter(lambda y: 0 < y < 1), HEADINGS,
        st.sampled_from([100_000, 300, 20]))
@@ -144,7 +144,7 @@ def test_forced_stretches_agree(chain, text, invert, y0, heading, budget):
     PAIRED["stretches"] += stats.get("rescaled", 0)
 
 
-@settings(max_examples=examples(150), deadline=None)
+@settings(max_examples=examples(150, fast=8), deadline=None)
 @given(periodic_chains(), st.sampled_from(BENCH_SLOPES),
        st.fractions(-3, 3, max_denominator=7).filter(bool),
        st.sampled_from([mpq(0), mpq(1, 3), mpq(1, 2), mpq(1)]), HEADINGS)

@@ -199,7 +199,7 @@ def test_irrational_first_crossings(chain, surd, scale, y0, heading, budget):
     assert_decides_as_reference(chain, start, budget)
 
 
-@settings(max_examples=examples(600), deadline=None)
+@settings(max_examples=examples(600, fast=30), deadline=None)
 @given(st.one_of(chains(), chains(coarse=True)), st.sampled_from(SURDS),
        st.sampled_from([1, 3, 10]), st.booleans(),
        st.fractions(0, 1, max_denominator=12), st.booleans(), HEADINGS)

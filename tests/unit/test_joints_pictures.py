@@ -71,7 +71,7 @@ def _on_wall(p: tuple[float, float], bd) -> bool:
 
 def test_every_traced_bounce_lies_on_a_wall_of_the_reference():
     rng = random.Random(7)
-    n, checked = examples(300), 0
+    n, checked = examples(300, fast=15), 0
     while checked < n:
         spec = random_spec(rng)
         if spec is None:

@@ -60,7 +60,7 @@ def _nonzero(text: str, field: str):
     (parse_rational, RATIONAL_PATTERN), (parse_algebraic, ALGEBRAIC_PATTERN),
     (parse_angle, ANGLE_PATTERN), (_height, HEIGHT_PATTERN), (_length, LENGTH_PATTERN),
     (_slope, SLOPE_PATTERN), (_nonzero, NONZERO_PATTERN)])
-@settings(max_examples=examples(3000), deadline=None)
+@settings(max_examples=examples(3000, fast=100), deadline=None)
 @given(text=texts)
 def test_a_pattern_never_rejects_what_the_parser_accepts(parse, pattern, text):
     if _accepts(parse, text):

@@ -58,7 +58,7 @@ def _has_ite(e: z3.ExprRef) -> bool:
     return z3.is_app_of(e, z3.Z3_OP_ITE) or any(_has_ite(k) for k in e.children())
 
 
-@pytest.mark.parametrize(("chain", "slope", "loc"), _cases(examples(24), 3))
+@pytest.mark.parametrize(("chain", "slope", "loc"), _cases(examples(24, fast=5), 3))
 def test_every_record_resolves_to_the_same_step(chain, slope, loc):
     enc = Encoding(chain, slope, 0, prefix="t")
     at, formula, nxt, moving, folds, names = _step(enc, "a", loc)
