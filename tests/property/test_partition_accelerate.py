@@ -99,7 +99,7 @@ def test_partition_is_the_reference_on_corner_rich_chains(chain, slope, heading)
     _partitions(chain, slope, heading)
 
 
-@settings(max_examples=examples(40), deadline=None)
+@settings(max_examples=examples(40, fast=5), deadline=None)
 @given(chains(max_k=4), st.sampled_from(ALGEBRAIC), st.integers(1, 40),
        st.sampled_from(["up", "down"]))
 def test_partition_is_the_reference_at_algebraic_slopes(chain, text, scale, heading):
@@ -119,7 +119,7 @@ def test_replayed_partition_is_the_reference(chain, slope, heading):
         _partitions(chain, slope, heading)
 
 
-@settings(max_examples=examples(60), deadline=None)
+@settings(max_examples=examples(60, fast=5), deadline=None)
 @given(chains(max_k=4), st.sampled_from(ALGEBRAIC), st.integers(1, 30),
        st.sampled_from(["up", "down"]))
 def test_replayed_partition_is_the_reference_at_algebraic_slopes(chain, text, scale, heading):

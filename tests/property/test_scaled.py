@@ -67,7 +67,7 @@ def rationals(draw, lo, hi, den):
     return mpq(q.numerator, q.denominator)
 
 
-@settings(max_examples=examples(1200, fast=50), deadline=None)
+@settings(max_examples=examples(1200, fast=25), deadline=None)
 @given(chains(), rationals(Fraction(1, 9), 9, 9), st.fractions(0, 1, max_denominator=30),
        HEADINGS)
 def test_random_rational_specs(chain, slope, y0, heading):
@@ -103,7 +103,7 @@ def long_chains(draw):
                            "end")
 
 
-@settings(max_examples=examples(400), deadline=None)
+@settings(max_examples=examples(400, fast=20), deadline=None)
 @given(long_chains(), st.one_of(rationals(Fraction(1, 60), Fraction(1, 2), 60),
                                 rationals(2, 60, 5), rationals(Fraction(1, 2), 2, 13)),
        rationals(Fraction(1, 1000), Fraction(999, 1000), 1000), HEADINGS)
@@ -187,7 +187,7 @@ def test_jumps_that_do_not_pay_give_the_walk_back():
     assert fields(run(chain, start)) == fields(got)
 
 
-@settings(max_examples=examples(300), deadline=None)
+@settings(max_examples=examples(300, fast=15), deadline=None)
 @given(long_chains(), st.sampled_from(SURDS), st.sampled_from([1, 10, 100]),
        st.sampled_from([mpq(1, 3), mpq(1, 2), mpq(5, 7)]), HEADINGS,
        st.sampled_from([1, 40, IRRATIONAL_FIRST, IRRATIONAL_FIRST + 1, 2000]))

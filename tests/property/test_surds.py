@@ -32,6 +32,7 @@ from solver.numbers.exact import (
 from solver.numbers.parse import parse_algebraic
 from solver.numbers.surds import parse_surd
 from solver.spec import parse_spec
+from tests.budget import examples
 
 RADICANDS = [2, 3, 5, 6, 7, 10, 13, 30, 1009 * 2, 4093 * 4099]
 
@@ -125,7 +126,7 @@ def test_random_quadratic_texts_agree_with_the_sympy_path():
     assert seen["error"] > 10, seen
 
 
-@pytest.mark.parametrize("text", _texts(150, seed=7))
+@pytest.mark.parametrize("text", _texts(examples(150, fast=50), seed=7))
 def test_a_sample_agrees_with_the_sympy_path(text):
     _compare(text)
 
