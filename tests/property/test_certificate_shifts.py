@@ -25,14 +25,13 @@ from gmpy2 import mpq
 import certcheck
 import certcheck.jumps
 import solver.certificate
-from certcheck.steps import expand
 from solver.certificate import certificate
 from solver.certified import spec_json
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.partition import partition, partition_json
 from tests.budget import examples
-from tests.certificate_pairs import assert_alike, expanded_steps
+from tests.certificate_pairs import assert_alike, expanded_steps, steps_length
 
 
 def _periodic(rng: random.Random) -> Chain:
@@ -112,8 +111,7 @@ def test_shifted_and_plain_certificates_agree(pairs):
 
 
 def _fix_length(steps: dict[str, Any]) -> None:
-    steps["length"] = sum(1 for _ in expand(steps["items"], steps["rules"],
-                                            len(steps["rules"]), jumps=True))
+    steps["length"] = steps_length(steps)
 
 
 def _corrupted(jumped: dict[str, Any], kind: str, rng: random.Random) -> dict[str, Any]:
