@@ -30,14 +30,15 @@ browser:
 # two pytest-xdist workers share the modules out (a module stays on one worker, so its
 # module fixtures and servers are built once; the modules that run the claims catalogue
 # are one scope, handed out first: tests/conftest.py); each worker collects every module
+# (the schemathesis module builds an operation's test when it runs, not at collection)
 test: $(VENV_OK) browser
 	$(KEEP_BYTECODE) $(PY) -m pytest -n 2 --dist loadscope
 
 # no processes spawned (service workers, CLI subprocesses, schemathesis, the viewer, Dask)
 # and nothing slow: the tests marked `processes` or `slow` are left to `make test`, and the
 # property tests draw a tenth of their examples (tests/budget.py); the schemathesis module
-# is left out whole, because collecting it (the schema's strategies) alone takes minutes,
-# and so is the schemathesis pytest plugin (importing it is 0.4 s of each worker's start);
+# (all of it starts service workers) is left out whole, and so is the schemathesis pytest
+# plugin (importing both is about 1.5 s of each worker's start);
 # two pytest-xdist workers share the modules out (a module stays on one worker, so its
 # module fixtures are built once; the claims catalogue's modules are one scope, handed
 # out first, so the catalogue is computed once: tests/conftest.py)

@@ -1,6 +1,7 @@
 """Test configuration: deterministic hypothesis profiles (``ci`` when CI is set, else ``dev``),
-the guard of ``make test-fast`` against tests that start processes unmarked, and how
-pytest-xdist shares the modules out (the claims catalogue's modules together, first)."""
+the guard of ``make test-fast`` against tests that start processes unmarked, how
+pytest-xdist shares the modules out (the claims catalogue's modules together, first), and
+CPU seconds per test when ``PIPECHAIN_TEST_CPU`` asks (:mod:`tests.cpu_time`)."""
 
 from __future__ import annotations
 
@@ -19,15 +20,21 @@ settings.load_profile("ci" if os.environ.get("CI") else os.environ.get("HYPOTHES
 
 
 FORBID_PROCESSES = os.environ.get("PIPECHAIN_TEST_FAST") == "1"
+CPU_TOP = os.environ.get("PIPECHAIN_TEST_CPU", "")
 
 
 def pytest_configure(config):
     """matplotlib builds its font cache once per machine by running ``fc-list``: under
     ``make test-fast`` that process starts here, before any test, rather than inside the
     first test that draws; not in pytest-xdist's controller, which runs no test (the
-    import alone is 0.2-0.4 s)."""
+    import alone is 0.2-0.4 s).  ``PIPECHAIN_TEST_CPU=N``: the CPU time plugin, in the
+    controller and in each worker."""
     workers = config.getoption("numprocesses", None)
     controller = bool(workers) and not hasattr(config, "workerinput")
+    if CPU_TOP:
+        from tests.cpu_time import CpuTime
+
+        config.pluginmanager.register(CpuTime(int(CPU_TOP)), "pipechain-cpu-time")
     if FORBID_PROCESSES and not controller:
         with contextlib.suppress(ImportError):
             import matplotlib.font_manager  # noqa: F401
@@ -77,9 +84,10 @@ CATALOGUE_SCOPE = "the claims catalogue"
 # What costs most starts first (longest first), so that no worker is left with a tail:
 # the catalogue, then the costliest modules (ordering only; every module still runs; the
 # schemathesis module, minutes under ``make test``, is not collected by ``make test-fast``).
-# (measured under ``make test``: the quorum about 155 s, schemathesis about 150 s, the
-# jumping path search about 130 s, the random atlases about 70 s, the atlas replay and
-# the 2,000 mixed-joint chains about 50 s each)
+# (measured under ``make test``: the quorum about 155 s, schemathesis about 150 s and
+# since the ninth session about 45 s more, its tests built when they run rather than at
+# every worker's collection, the jumping path search about 130 s, the random atlases about
+# 70 s, the atlas replay and the 2,000 mixed-joint chains about 50 s each)
 FIRST = (CATALOGUE_SCOPE, "tests/integration/test_quorum_agreement.py",
          "tests/integration/test_service_schemathesis.py",
          "tests/property/test_paths_accelerate.py", "tests/property/test_atlas_random.py",
