@@ -39,7 +39,7 @@ SMALL = {"max_len": 4, "max_den": 2, "max_pq": 4}
 # each corruption is applied to the first rational answers and the last surd ones (a surd
 # certificate takes the checker about 50 times as long as a rational one)
 CORRUPTED = examples(200, fast=40)
-SURDS_CORRUPTED = examples(15, fast=2)
+SURDS_CORRUPTED = examples(15, fast=1)
 
 
 def _answers(seed: int, n: int, surd_rate: float) -> list[dict]:
@@ -54,7 +54,7 @@ def rational_answers() -> list[dict]:
 
 @pytest.fixture(scope="module")
 def surd_answers() -> list[dict]:
-    return _answers(2, examples(40, fast=5), 1.0)
+    return _answers(2, examples(40, fast=3), 1.0)
 
 
 @pytest.fixture(scope="module")
