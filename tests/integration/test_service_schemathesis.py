@@ -18,6 +18,10 @@ expectations are widened, each for a stated reason:
 Each operation's test is built when it first runs, not at collection (:func:`_built_when_run`):
 building it draws the coverage phase's cases, about 45 s of CPU for the 26 operations, and
 every pytest-xdist worker collects every module, so each paid it though one runs the module.
+(The public lazy form, ``schemathesis.pytest.from_fixture``, runs every operation inside one
+test, and under pytest 9 it fails: schemathesis 4.32.5 sets ``Node._nodeid``, which pytest 9
+no longer has.)  A definition schemathesis cannot build a test for is then an error of that
+operation's test when it runs, rather than an error item at collection.
 """
 
 from __future__ import annotations
