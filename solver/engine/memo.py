@@ -38,20 +38,28 @@ import bisect
 from collections.abc import Callable, Hashable
 from typing import Any
 
-__all__ = ["Learner", "StepMemo"]
+__all__ = ["Learner", "PassMemo", "StepMemo", "portal"]
 
 
 class _Piece:
     """The ``B``-crossing map on one bracket: ``x -> ylo + (x - lo) * slope``."""
 
-    __slots__ = ("bounces", "end", "hi", "legs", "lo", "record", "slope", "yhi", "ylo")
+    __slots__ = ("bounces", "end", "hi", "legs", "lo", "portals", "record", "slope", "yhi",
+                 "ylo")
 
     def __init__(self, x: Any, y: Any, record: tuple[Any, ...], end: tuple[Any, ...],
-                 bounces: int, legs: tuple[tuple[int, str], ...]) -> None:
+                 bounces: int, legs: tuple[tuple[int, str], ...], portals: tuple[int, ...]
+                 ) -> None:
         self.lo = self.hi = x
         self.ylo = self.yhi = y
         self.slope: Any = None
         self.record, self.end, self.bounces, self.legs = record, end, bounces, legs
+        self.portals = portals          # the portal of each crossing, relative to the start
+
+    @property
+    def crossings(self) -> int:
+        """The map's crossings: its record holds one entry per crossing."""
+        return len(self.record)
 
     def image(self, x: Any) -> Any:
         if self.slope is None:
@@ -101,15 +109,17 @@ class StepMemo:
         return piece if not piece.hi < x else None
 
     def observe(self, key: Hashable, x: Any, record: tuple[Any, ...], y: Any,
-                end: tuple[Any, ...], bounces: int, legs: tuple[tuple[int, str], ...]) -> None:
+                end: tuple[Any, ...], bounces: int, legs: tuple[tuple[int, str], ...],
+                portals: tuple[int, ...]) -> None:
         """Register the run of ``span`` crossings from ``x`` (record, end coordinate ``y``,
-        end discrete part relative to the start segment, bounces, legs relative too)."""
+        end discrete part relative to the start segment, bounces, legs and portals
+        relative too)."""
         by_record = self._by_record.setdefault(key, {})
         los = self._los.setdefault(key, [])
         pieces = self._pieces.setdefault(key, [])
         piece = by_record.get((record, end))
         if piece is None:
-            piece = by_record[(record, end)] = _Piece(x, y, record, end, bounces, legs)
+            piece = by_record[(record, end)] = _Piece(x, y, record, end, bounces, legs, portals)
             at = bisect.bisect_right(los, x)
             los.insert(at, x)
             pieces.insert(at, piece)
@@ -138,7 +148,7 @@ class Learner:
                                                                                  Hashable]]):
         self.memos = [StepMemo(span, window_ids(span)) for span in sorted(spans, reverse=True)]
         # per memo, an observation under way: [key, x, segment, crossings, bounces,
-        # records, legs]
+        # records, legs, portals]
         self.open: list[list[Any] | None] = [None] * len(self.memos)
 
     def observing(self) -> bool:
@@ -147,10 +157,11 @@ class Learner:
     def drop(self) -> None:
         self.open = [None] * len(self.memos)
 
-    def lookup(self, disc: tuple[Any, ...], x: Any, room: int | None
-               ) -> tuple[_Piece, int] | None:
-        """A learnt map from ``(disc, x)`` of at most ``room`` crossings, with its span;
-        observations begin for the memos that miss."""
+    def lookup(self, disc: tuple[Any, ...], x: Any, room: int | None,
+               accept: Callable[[_Piece], bool] | None = None) -> tuple[_Piece, int] | None:
+        """A learnt map from ``(disc, x)`` of at most ``room`` crossings (and that
+        ``accept`` takes, if given), with its span; observations begin for the memos that
+        miss (not for one whose map was refused)."""
         if self.open[-1] is not None:
             return None                       # inside the shortest unit: step
         for level, memo in enumerate(self.memos):
@@ -159,14 +170,18 @@ class Learner:
             key = memo.key(disc)
             piece = memo.find(key, x)
             if piece is not None and (room is None or memo.span <= room):
-                return piece, level
-            self.open[level] = [key, x, disc[0], 0, 0, [], []]
+                if accept is None or accept(piece):
+                    return piece, level
+                continue
+            self.open[level] = [key, x, disc[0], 0, 0, [], [], []]
         return None
 
-    def feed(self, records: tuple[Any, ...], legs: Any, at: int, crossings: int,
-             bounces: int, disc: tuple[Any, ...], x: Any, below: int | None = None) -> None:
-        """What the run just did (``crossings`` from segment ``at``, ending at ``(disc, x)``):
-        into the observations under way (of the memos longer than ``below``'s, if given)."""
+    def feed(self, records: tuple[Any, ...], legs: Any, portals: tuple[int, ...], at: int,
+             crossings: int, bounces: int, disc: tuple[Any, ...], x: Any,
+             below: int | None = None) -> None:
+        """What the run just did (``crossings`` from segment ``at``, ending at ``(disc, x)``;
+        legs and portals relative to ``at``): into the observations under way (of the
+        memos longer than ``below``'s, if given)."""
         for level, o in enumerate(self.open):
             if o is None or (below is not None and level >= below):
                 continue
@@ -174,9 +189,84 @@ class Learner:
             o[4] += bounces
             o[5].extend(records)
             o[6].extend((g + at - o[2], way) for g, way in legs)
+            o[7].extend(p + at - o[2] for p in portals)
             if o[3] >= self.memos[level].span:
-                key, x0, i0, _c, b, recs, raw = o
+                key, x0, i0, _c, b, recs, raw, ports = o
                 self.open[level] = None
                 if o[3] == self.memos[level].span:
                     self.memos[level].observe(key, x0, tuple(recs), x, (disc[0] - i0, *disc[1:]),
-                                              b, tuple(raw))
+                                              b, tuple(raw), tuple(ports))
+
+
+
+def portal(disc: tuple[Any, ...]) -> int:
+    """The portal just crossed, from a crossing state's discrete part: portal ``j`` joins
+    junction ``J(j-1)`` and corridor ``R(j)``; a forward crossing lands in ``R(j)`` at
+    ``u = 0`` (part 0), a backward one in ``J(j-1)`` (part 1)."""
+    return disc[0] + disc[1]
+
+
+class PassMemo:
+    """Learnt maps of whole passes along a chain of period ``pi``: from a crossing of a
+    portal ``p`` to the next crossing of a portal ``p' = p`` modulo ``pi`` (module
+    docstring, "Passes").  One observation at a time, its units (engine steps, learnt
+    maps of :class:`Learner` that :meth:`inside` takes) fed in as the run makes them."""
+
+    def __init__(self, period: int, window_id: Callable[[int], Hashable], longest: int
+                 ) -> None:
+        self.period, self.longest = period, longest
+        self.store = StepMemo(0, window_id)
+        # the observation under way: [key, x, segment, portal, crossings, bounces,
+        # records, legs, portals]
+        self.open: list[Any] | None = None
+        # per residue of the start portal: passes observed whole, and their crossings
+        self.observed, self.crossed = [0] * period, [0] * period
+
+    def pays(self, disc: tuple[Any, ...], shortest: int) -> bool:
+        """Whether passes from ``disc``'s portal are worth learning: the first 8 observed
+        from its residue are, and then while they average ``shortest`` crossings."""
+        r = portal(disc) % self.period
+        return self.observed[r] < 8 or self.crossed[r] >= shortest * self.observed[r]
+
+    def lookup(self, disc: tuple[Any, ...], x: Any) -> _Piece | None:
+        """The learnt pass from ``(disc, x)``, or None and an observation begun."""
+        key = self.store.key(disc)
+        piece = self.store.find(key, x)
+        if piece is None:
+            self.open = [key, x, disc[0], portal(disc), 0, 0, [], [], []]
+        return piece
+
+    def inside(self, at: int) -> Callable[[_Piece], bool]:
+        """Whether a learnt map from segment ``at`` stays inside the pass under way: none of
+        its crossings but the last crosses a portal of the pass's residue."""
+        o = self.open
+        assert o is not None
+        shift, period = at - o[3], self.period
+
+        def accept(piece: _Piece) -> bool:
+            return all((p + shift) % period for p in piece.portals[:-1])
+        return accept
+
+    def feed(self, records: tuple[Any, ...], legs: Any, portals: tuple[int, ...], at: int,
+             bounces: int, disc: tuple[Any, ...], x: Any) -> None:
+        """A unit of the observation under way: its records and portals (one per crossing,
+        none but the last at the pass's residue), its legs (segments relative to ``at``, as
+        the portals), its bounces, and the state ``(disc, x)`` it ended in.  A pass longer
+        than ``longest`` crossings is given up."""
+        o = self.open
+        assert o is not None
+        i0 = o[2]
+        o[4] += len(records)
+        o[5] += bounces
+        o[6].extend(records)
+        o[7].extend((g + at - i0, way) for g, way in legs)
+        o[8].extend(p + at - i0 for p in portals)
+        if (portal(disc) - o[3]) % self.period == 0:
+            key, x0, _i, p0, crossings, b, recs, raw, ports = o
+            self.open = None
+            self.observed[p0 % self.period] += 1
+            self.crossed[p0 % self.period] += crossings
+            self.store.observe(key, x0, tuple(recs), x, (disc[0] - i0, *disc[1:]), b,
+                               tuple(raw), tuple(ports))
+        elif o[4] > self.longest:
+            self.open = None

@@ -42,7 +42,7 @@ from solver.engine.accelerate.budget import _spent, _undecided
 from solver.engine.accelerate.history import _History
 from solver.engine.accelerate.known import _Known, _known_jump
 from solver.engine.accelerate.pattern import _MPQ, _apply_legs, _jump_op
-from solver.engine.accelerate.periodic import _window_ids
+from solver.engine.accelerate.periodic import _period, _window_ids
 from solver.engine.accelerate.periods import _find_jump
 from solver.engine.accelerate.rescale import _give_back, _Rescale
 from solver.engine.accelerate.step import (
@@ -55,7 +55,7 @@ from solver.engine.accelerate.step import (
     _step,
 )
 from solver.engine.itinerary import ItineraryBuilder
-from solver.engine.memo import Learner
+from solver.engine.memo import Learner, PassMemo, _Piece, portal
 from solver.engine.pairs import pair_walkable
 from solver.engine.run import (
     Decision,
@@ -76,6 +76,8 @@ _WINDOW_STEPS = 32              # recorded steps between checks that the jumps p
 _PAYS = 3                       # crossings per exact step below which recording stops
 _BACKOFF, _BACKOFF_MAX = 256, 1 << 16
 _MEMO_SPANS = (4, 16)           # crossings per learnt map in quiet stretches (memo.py)
+_PASS_PAYS = 2 * max(_MEMO_SPANS)   # crossings per pass below which passes are not learnt
+_PASS_LONGEST = 1 << 12         # crossings after which an observed pass is given up
 
 
 def accelerable(start: EntranceStart | FreeStart) -> bool:
@@ -176,6 +178,10 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     learner = None if free else Learner(_MEMO_SPANS, lambda span: _window_ids(chain, span))
     # and jump again over the patterns they jumped over before (_Known)
     known = None if free else _Known(chain)
+    # and maps of whole passes along a periodic chain (memo.py, "Passes")
+    period = 0 if free else _period(chain)
+    passes = PassMemo(period, _window_ids(chain, period + 1), _PASS_LONGEST) if period \
+        else None
     while True:
         i_before = st[0]
         if quiet and paired and rescale is not None and rescale.due(walk, counts):
@@ -186,40 +192,55 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             st, quiet = back, 0
             if learner is not None:
                 learner.drop()
+            if passes is not None:
+                passes.open = None
             hist.clear()
             window = (0, walk.crossings, counts["steps"])
             continue
-        if quiet and learner is not None:
+        hit: tuple[_Piece, tuple[Any, ...], Any, int | None] | None = None
+        if quiet and passes is not None and passes.open is None:
             d0, x0 = _split(st)
-            learnt = learner.lookup(d0, x0, None)
+            if passes.pays(d0, _PASS_PAYS):
+                piece = passes.lookup(d0, x0)
+                if piece is not None:
+                    hit = piece, d0, x0, None
+        if hit is None and quiet and learner is not None:
+            d0, x0 = _split(st)
+            learnt = learner.lookup(d0, x0, None, None if passes is None or passes.open is None
+                                    else passes.inside(d0[0]))
             if learnt is not None:
-                piece, level = learnt
-                span = learner.memos[level].span
-                i0 = d0[0]
-                end = (i0 + piece.end[0], *piece.end[1:])
-                x1 = piece.image(x0)
-                st = _join(end, x1)
-                walk.crossings += span
-                walk.bounces += piece.bounces
-                for g, way in piece.legs:
-                    legs.visit((g + i0, way))
-                learner.feed(piece.record, piece.legs, i0, span, piece.bounces, end, x1, level)
-                if events is not None:
-                    events.append(("M", span, st))
-                counts["steps"] += 1
+                hit = learnt[0], d0, x0, learnt[1]
+        if hit is not None:
+            piece, d0, x0, level = hit
+            st = _take(piece, d0, x0, walk, legs)
+            span, i0 = piece.crossings, d0[0]
+            if level is None:                       # a whole pass
+                learner.drop()  # type: ignore[union-attr]
+                counts["passes"] = counts.get("passes", 0) + 1
+            else:
+                d1, x1 = _split(st)
+                learner.feed(piece.record, piece.legs, piece.portals, i0, span,  # type: ignore[union-attr]
+                             piece.bounces, d1, x1, level)
+                if passes is not None and passes.open is not None:
+                    passes.feed(piece.record, piece.legs, piece.portals, i0, piece.bounces,
+                                d1, x1)
                 counts["memo"] = counts.get("memo", 0) + 1
-                counts["work"] += 1
-                if guard is not None and walk.crossings > guard:
-                    raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
-                if limit is not None and _spent(counts, limit):
-                    return _undecided(walk, legs, counts, limit)
-                quiet = max(0, quiet - span)
-                if not quiet:
-                    learner.drop()
-                    hist.clear()
-                    window = (0, walk.crossings, counts["steps"])
-                continue
-        if quiet and (learner is None or not learner.observing()):
+            if events is not None:
+                events.append(("M", span, st))
+            counts["steps"] += 1
+            counts["work"] += 1
+            if guard is not None and walk.crossings > guard:
+                raise EngineInvariant(f"crossing bound {guard} exceeded: an engine bug")
+            if limit is not None and _spent(counts, limit):
+                return _undecided(walk, legs, counts, limit)
+            quiet = max(0, quiet - span)
+            if not quiet:
+                learner.drop()  # type: ignore[union-attr]
+                hist.clear()
+                window = (0, walk.crossings, counts["steps"])
+            continue
+        if quiet and (learner is None or not learner.observing()) and \
+                (passes is None or passes.open is None):  # nothing to observe
             rec: Any = still
             still.legs, still.bounces = [], 0
         else:
@@ -250,13 +271,18 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
         if limit is not None and _spent(counts, limit):
             return _undecided(walk, legs, counts, limit)
         if quiet:
+            d1, x1 = _split(st)
+            ports = (portal(d1),)
             if learner is not None and learner.observing():
-                d1, x1 = _split(st)
-                learner.feed((tuple(rec.rec),), rec.legs, 0, 1, rec.bounces, d1, x1)
+                learner.feed((tuple(rec.rec),), rec.legs, ports, 0, 1, rec.bounces, d1, x1)
+            if passes is not None and passes.open is not None:
+                passes.feed((tuple(rec.rec),), rec.legs, ports, 0, rec.bounces, d1, x1)
             quiet -= 1
             if not quiet:
                 if learner is not None:
                     learner.drop()
+                if passes is not None:
+                    passes.open = None
                 hist.clear()
                 window = (0, walk.crossings, counts["steps"])
             continue
@@ -314,3 +340,16 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             else:
                 backoff = _BACKOFF
             window = (0, walk.crossings, counts["steps"])
+
+
+def _take(piece: _Piece, disc: tuple[Any, ...], x: Any, walk: _Walk, legs: ItineraryBuilder
+          ) -> State:
+    """A learnt map from ``(disc, x)`` (``x`` in its bracket): the state it ends in, its
+    crossings, bounces and legs added to the walk's (:mod:`solver.engine.memo`)."""
+    i0 = disc[0]
+    end = (i0 + piece.end[0], *piece.end[1:])
+    walk.crossings += piece.crossings
+    walk.bounces += piece.bounces
+    for g, way in piece.legs:
+        legs.visit((g + i0, way))
+    return _join(end, piece.image(x))

@@ -9,6 +9,8 @@ from typing import Any
 from solver.geometry import Chain
 
 _BREAKS_KEY = "accelerate.breaks"  # in Chain.field_tables: where the chain stops repeating
+_PERIOD_KEY = "accelerate.period"  # in Chain.field_tables: the chain's period, or 0
+_PERIOD_MAX = 16                   # the longest period looked for
 
 
 def _geometry(chain: Chain, j: int) -> object:
@@ -33,10 +35,18 @@ def _window_ids(chain: Chain, span: int) -> Any:
     """Segment ``i`` -> a value equal for equal geometry windows ``i - span - 1 ..
     i + span + 1`` (:func:`_geometry`: a segment outside the chain is unlike any other)."""
     ids: dict[object, int] = {}
+    seen: dict[int, int] = {}
+    windows: dict[tuple[int, ...], int] = {}
 
-    def window(i: int) -> tuple[int, ...]:
-        return tuple(ids.setdefault(_geometry(chain, j), len(ids))
-                     for j in range(i - span - 1, i + span + 2))
+    def segment(j: int) -> int:
+        got = seen.get(j)
+        if got is None:
+            got = seen[j] = ids.setdefault(_geometry(chain, j), len(ids))
+        return got
+
+    def window(i: int) -> int:
+        w = tuple(segment(j) for j in range(i - span - 1, i + span + 2))
+        return windows.setdefault(w, len(windows))
     return window
 
 
@@ -44,6 +54,21 @@ def _breaks(chain: Chain, shift: int) -> tuple[int, ...]:
     """The ``j`` in ``-3 .. k + 2`` where segment ``j`` differs from segment ``j - shift``."""
     return tuple(j for j in range(-3, chain.k + 3)
                  if _geometry(chain, j) != _geometry(chain, j - shift))
+
+
+def _period(chain: Chain) -> int:
+    """The smallest shift ``s <= 16`` along which at most a quarter of the chain differs
+    from itself (:func:`_breaks`), or 0.  It only chooses the portals that the learnt maps
+    of passes (:mod:`solver.engine.memo`) run between: their windows decide where a map
+    is reused, so a wrong choice costs time, never an answer."""
+    tables: Any = chain.field_tables
+    got = tables.get(_PERIOD_KEY)
+    if got is None:
+        k = chain.k
+        got = next((s for s in range(1, min(_PERIOD_MAX, k // 4) + 1)
+                    if 4 * len(_breaks(chain, s)) <= k), 0)
+        tables[_PERIOD_KEY] = got
+    return got  # type: ignore[no-any-return]
 
 
 def _periodic_room(chain: Chain, shift: int, lo: int, hi: int,
