@@ -190,10 +190,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             if isinstance(back, Decision):
                 return back
             st, quiet = back, 0
-            if learner is not None:
-                learner.drop()
-            if passes is not None:
-                passes.open = None
+            _drop(learner, passes)
             hist.clear()
             window = (0, walk.crossings, counts["steps"])
             continue
@@ -235,7 +232,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                 return _undecided(walk, legs, counts, limit)
             quiet = max(0, quiet - span)
             if not quiet:
-                learner.drop()  # type: ignore[union-attr]
+                _drop(learner, passes)
                 hist.clear()
                 window = (0, walk.crossings, counts["steps"])
             continue
@@ -279,10 +276,7 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
                 passes.feed((tuple(rec.rec),), rec.legs, ports, 0, rec.bounces, d1, x1)
             quiet -= 1
             if not quiet:
-                if learner is not None:
-                    learner.drop()
-                if passes is not None:
-                    passes.open = None
+                _drop(learner, passes)
                 hist.clear()
                 window = (0, walk.crossings, counts["steps"])
             continue
@@ -353,3 +347,12 @@ def _take(piece: _Piece, disc: tuple[Any, ...], x: Any, walk: _Walk, legs: Itine
     for g, way in piece.legs:
         legs.visit((g + i0, way))
     return _join(end, piece.image(x))
+
+
+def _drop(learner: Learner | None, passes: PassMemo | None) -> None:
+    """The observations under way end with the quiet stretch (the steps between quiet
+    stretches are not fed to them)."""
+    if learner is not None:
+        learner.drop()
+    if passes is not None:
+        passes.open = None

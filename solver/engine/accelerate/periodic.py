@@ -57,16 +57,17 @@ def _breaks(chain: Chain, shift: int) -> tuple[int, ...]:
 
 
 def _period(chain: Chain) -> int:
-    """The smallest shift ``s <= 16`` along which at most a quarter of the chain differs
-    from itself (:func:`_breaks`), or 0.  It only chooses the portals that the learnt maps
-    of passes (:mod:`solver.engine.memo`) run between: their windows decide where a map
-    is reused, so a wrong choice costs time, never an answer."""
+    """The smallest shift ``s <= min(16, (k - 2) // 3)`` along which at most a quarter of
+    the chain's inner segments (those ``j`` with ``s < j < k - 1``) differ from segment
+    ``j - s`` (:func:`_breaks`), or 0.  It only chooses the portals that the learnt maps of passes
+    (:mod:`solver.engine.memo`) run between: their windows decide where a map is reused,
+    so a poor choice costs time, never an answer."""
     tables: Any = chain.field_tables
     got = tables.get(_PERIOD_KEY)
     if got is None:
         k = chain.k
-        got = next((s for s in range(1, min(_PERIOD_MAX, k // 4) + 1)
-                    if 4 * len(_breaks(chain, s)) <= k), 0)
+        got = next((s for s in range(1, min(_PERIOD_MAX, (k - 2) // 3) + 1)
+                    if 4 * sum(s < j < k - 1 for j in _breaks(chain, s)) <= k - s - 2), 0)
         tables[_PERIOD_KEY] = got
     return got  # type: ignore[no-any-return]
 
