@@ -30,6 +30,34 @@ Only the caller's quiet stretches use it (no trace being drawn, the first bounce
 known, entrance starts: a free start checks every crossing against its first).  The
 budget counts a hit as one exact step (:mod:`solver.engine.accelerate.budget`).
 No float decides anything.
+
+Passes.  Along a chain of period ``pi`` (:func:`~solver.engine.accelerate.periodic._period`)
+a *pass* runs from a crossing of a portal ``p`` (portal ``j`` joins ``J(j-1)`` and
+``R(j)``: :func:`portal`) to the next crossing of a portal ``p'`` with ``p' = p`` modulo
+``pi``: ``p`` again, or ``p +- pi``.  Consecutive crossings are at the same or adjacent
+portals, so every crossing in between lies at a portal strictly between ``p - pi`` and
+``p + pi``, and the pass reads the segments ``p - pi - 1 .. p + pi`` only (a step reads
+the segments it starts and ends in, and ``_back``'s landing segment).  So the map of a
+pass depends on ``x``, the discrete part and that window, which the key holds with a
+margin (``i - pi - 2 .. i + pi + 2`` around the start's segment ``i``), and the bracket
+argument above applies with a variable span: the observations with one record (the
+records of the pass's crossings, so also its length and its end) bracket an interval on
+which the pass's map is affine.  A pass's record determines where it ends (at its first
+crossing of the residue), so no record of a pass is a prefix of another's, and the
+brackets of one key are disjoint.  A hit replaces the whole pass by one exact affine map
+with its crossings, bounces and legs (:class:`PassMemo`), so the answer is still the
+step-by-step engine's; a pass that ends in an outcome (exit, return, corner) never
+completes an observation, and an observation longer than ``longest`` crossings is given
+up.  The engine steps of an observed pass may be the learnt maps of a few crossings
+above, when none of their crossings but the last crosses a portal of the pass's residue
+(each piece keeps the portals of its crossings): they are the engine's own crossings, so
+the record is the same whichever way the pass was run, and the pass still ends at its
+first crossing of the residue.  The residue is the start's: after a hit or an observation
+the run stands at a portal of the same residue again, so one residue carries on; a
+residue whose first 8 passes average fewer than 32 crossings (twice the longest learnt
+map: ``2**(1/3)``'s passes are about two crossings) is not learnt further.  Measured
+(exact steps, deterministic, the larger of two heights; CPU s on a shared machine):
+see :mod:`solver.engine.accelerate.loop` ("Back-off").
 """
 
 from __future__ import annotations
@@ -212,6 +240,8 @@ class PassMemo:
     docstring, "Passes").  One observation at a time, its units (engine steps, learnt
     maps of :class:`Learner` that :meth:`inside` takes) fed in as the run makes them."""
 
+    TRIAL = 8           # passes observed from a residue before :meth:`pays` judges it
+
     def __init__(self, period: int, window_id: Callable[[int], Hashable], longest: int
                  ) -> None:
         self.period, self.longest = period, longest
@@ -226,7 +256,7 @@ class PassMemo:
         """Whether passes from ``disc``'s portal are worth learning: the first 8 observed
         from its residue are, and then while they average ``shortest`` crossings."""
         r = portal(disc) % self.period
-        return self.observed[r] < 8 or self.crossed[r] >= shortest * self.observed[r]
+        return self.observed[r] < self.TRIAL or self.crossed[r] >= shortest * self.observed[r]
 
     def lookup(self, disc: tuple[Any, ...], x: Any) -> _Piece | None:
         """The learnt pass from ``(disc, x)``, or None and an observation begun."""

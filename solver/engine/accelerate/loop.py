@@ -178,10 +178,10 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
     learner = None if free else Learner(_MEMO_SPANS, lambda span: _window_ids(chain, span))
     # and jump again over the patterns they jumped over before (_Known)
     known = None if free else _Known(chain)
-    # and maps of whole passes along a periodic chain (memo.py, "Passes")
-    period = 0 if free else _period(chain)
-    passes = PassMemo(period, _window_ids(chain, period + 1), _PASS_LONGEST) if period \
-        else None
+    # and maps of whole passes along a periodic chain (memo.py, "Passes"), from the first
+    # quiet stretch on (the chain's period costs O(k) per shift tried)
+    passes: PassMemo | None = None
+    passes_due = not free
     while True:
         i_before = st[0]
         if quiet and paired and rescale is not None and rescale.due(walk, counts):
@@ -194,6 +194,10 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
             hist.clear()
             window = (0, walk.crossings, counts["steps"])
             continue
+        if quiet and passes_due:
+            passes_due, period = False, _period(chain)
+            if period:
+                passes = PassMemo(period, _window_ids(chain, period + 1), _PASS_LONGEST)
         hit: tuple[_Piece, tuple[Any, ...], Any, int | None] | None = None
         if quiet and passes is not None and passes.open is None:
             d0, x0 = _split(st)
