@@ -17,6 +17,7 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Iterator
 
+import pytest
 import sympy
 from gmpy2 import mpq
 from hypothesis import given, settings
@@ -25,13 +26,14 @@ from hypothesis import strategies as st
 import solver.engine.accelerate.loop as loop
 from solver.engine import EntranceStart
 from solver.engine.accelerate.periodic import _period
-from solver.engine.memo import portal
+from solver.engine.memo import PassMemo, portal
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
 from tests.budget import examples
 from tests.property.test_accelerate import assert_same
 from tests.property.test_pair_stretches import BENCH_SLOPES, periodic_chains
 from tests.property.test_pairs import HEADINGS
+from tests.property.test_partition_accelerate import _partitions, replay_all
 
 USED = {"specs": 0, "passes": 0}
 
@@ -105,3 +107,26 @@ def test_the_period_and_the_portals():
     # a forward crossing lands in R(j) (part 0): portal j; a backward one in J(j-1): j
     assert portal((5, 0, 1, 1, 0)) == 5
     assert portal((4, 1, -1, 1, 1)) == 5
+
+
+@pytest.mark.parametrize(("lengths", "zigzag", "slope"), [
+    ((mpq(3, 2), mpq(3)), False, mpq(2, 53)), ((mpq(2),), True, mpq(3, 41))])
+def test_the_partition_replays_passes(monkeypatch, lengths, zigzag, slope):
+    """The partition replays the accelerated run's events on the symbolic height; a learnt
+    pass is an ``("M", crossings, state)`` event that the replay steps through: the
+    reference's partition, with passes taken."""
+    k = 40
+    turns = ["left" if (j % 2 == 0) != (zigzag and j % 4 >= 2) else "right"
+             for j in range(k - 1)]
+    chain = Chain.build([lengths[j % len(lengths)] for j in range(k)], turns, "end")
+    hits = []
+    lookup = PassMemo.lookup
+
+    def counted(self, disc, x):
+        piece = lookup(self, disc, x)
+        hits.extend([piece] if piece is not None else [])
+        return piece
+    monkeypatch.setattr(PassMemo, "lookup", counted)
+    with forced_passes(4096), replay_all():
+        _partitions(chain, slope, "up")
+    assert len(hits) > 10
