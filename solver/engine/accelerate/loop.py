@@ -15,6 +15,26 @@ cases (2**(1/3) staircase, sqrt(2)/100 and tan(pi/7)/100 zigzags, (1+sqrt(2))/10
 1/2**(1/3) and tan(pi/7)/100 staircases): 12035 -> 9726, 48060 -> 40976, 10160 -> 10160,
 97883 -> 31853, 2154 -> 1584, 9802 -> 9802; the rational cases are unchanged.
 
+Passes.  Along a periodic chain the quiet stretches also learn the maps of whole passes
+(:class:`~solver.engine.memo.PassMemo`, memo.py's "Passes": from a crossing of a portal to
+the next crossing of a portal of its residue modulo the period), tried before the maps of
+a few crossings, which still run the passes being observed.  A hit is one exact affine
+step for the pass (a hundred to a few hundred crossings on the cases below).  What is left
+is the misses: each observed pass widens a bracket, and the uncovered part of a piece
+shrinks like one over its observations, so the misses grow like the pieces (tens) times
+the logarithm of the passes.  Exact steps (deterministic), the larger of two heights
+(1/2, 1/3), before -> after: ``sqrt(2)/100`` zigzag (lengths 2, l,l,r,r) k=8000 40976 ->
+20140 (y0 1/2: 2943 passes taken, 11476 maps of a few crossings); ``(1+sqrt(2))/100``
+staircase (3/2, 3) k=8000 31853 -> 13876 (7328 passes taken); the same k=1000 6955 ->
+5660; ``(1+sqrt(2))/100`` zigzag k=1000 15302 -> 10106; ``(1+sqrt(2))/100`` staircase
+(5/2, 3/2) k=1000 7640 -> 5193.  Over the 144 ``accelerate_algebraic`` rows the exact
+steps add up to 188771 -> 132468 (0 undecided, before and after).  Where passes do not
+pay they cost a little: a few runs of 100 segments take 5-12 % more steps (passes
+learnt but too few repeated), and ``tan(pi/7)/100`` and ``2**(1/3)`` are unchanged: their
+quiet stretches go to the walk on pairs (:mod:`~solver.engine.accelerate.rescale`), about
+3.5 us a crossing, which a pass map's misses (some 30 exact steps of about 200 us each)
+do not beat; the ``tan(pi/7)/10**4`` runs are never quiet (their jumps pay).
+
 What is capped so that the answer stays that of the step-by-step engine:
 
 * free starts jump over single-level patterns only (the history is cleared after a
@@ -97,7 +117,9 @@ def run_accelerated(chain: Chain, start: EntranceStart | FreeStart, *, budget: i
 
     ``stats``, when given, receives counts of exact engine steps (``steps``, with the
     ``probes`` among them), of ``jumps`` (``nested`` of them over patterns of jumps,
-    ``moved`` over moved patterns: :mod:`~solver.engine.accelerate.moves`),
+    ``moved`` over moved patterns: :mod:`~solver.engine.accelerate.moves`), of the
+    learnt maps taken (``memo`` of a few crossings, ``passes`` of whole passes:
+    :mod:`solver.engine.memo`),
     the ``work`` that the budget counts (live steps, jumps, learnt-map steps and the
     units of the crossings on pairs), the stretches given back to the scaled walk or
     the walk on pairs (``rescaled``: :class:`_Rescale`) and the crossings walked on
