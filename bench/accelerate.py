@@ -28,7 +28,8 @@ jumped over before, tried at once (``solver/engine/accelerate/known.py``, "Known
 ``moved`` the jumps over a pattern that brings the state back to itself further along a
 periodic chain, after one repetition ("Moved patterns"), ``paired`` (``max_paired``) the
 crossings walked on pairs of integers where an irrational run's jumps did not pay
-("Giving back").
+("Giving back"), ``max_passes`` the learnt maps of whole passes taken along a periodic
+chain (``solver/engine/memo.py``, "Passes").
 
 ``python -m bench accelerate`` runs it; ``--reference`` also runs the references that take
 under a minute.
@@ -200,7 +201,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
                 chain = build(k)
                 chain.local_vertices  # noqa: B018  (geometry set-up, not the engine's cost)
                 undecided, ref_undecided, seconds, crossings, work, steps = 0, 0, [], 0, 0, 0
-                paired = 0
+                paired = passes = 0
                 for y0 in (mpq(1, 2), mpq(1, 3)):
                     start = _start(y0, text)
                     stats: dict[str, int] = {}
@@ -213,6 +214,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
                     work = max(work, stats["work"])
                     steps = max(steps, stats["steps"])
                     paired = max(paired, stats.get("paired", 0))
+                    passes = max(passes, stats.get("passes", 0))
                     if full:
                         ref = run(chain, start, accelerate=False)
                         ref_undecided += ref.outcome.value == "undecided"
@@ -220,7 +222,7 @@ def _algebraic_rows(full: bool) -> list[dict[str, Any]]:
                              "undecided": undecided,
                              "reference_undecided": ref_undecided if full else "not run",
                              "max_crossings": crossings, "max_work": work,
-                             "max_steps": steps, "max_paired": paired,
+                             "max_steps": steps, "max_paired": paired, "max_passes": passes,
                              "mean_s": sum(seconds) / len(seconds), "max_s": max(seconds)})
     return rows
 
