@@ -53,9 +53,13 @@ above, when none of their crossings but the last crosses a portal of the pass's 
 (each piece keeps the portals of its crossings): they are the engine's own crossings, so
 the record is the same whichever way the pass was run, and the pass still ends at its
 first crossing of the residue.  The residue is the start's: after a hit or an observation
-the run stands at a portal of the same residue again, so one residue carries on; a
-residue whose first 8 passes average fewer than 32 crossings (twice the longest learnt
-map: ``2**(1/3)``'s passes are about two crossings) is not learnt further.  Measured
+the run stands at a portal of the same residue again, so one residue carries on.  After
+a trial of 8 passes from each residue, only the residue whose passes are the longest on
+average is learnt, and only if they average 32 crossings (twice the longest learnt map:
+``2**(1/3)``'s passes are about two crossings, and a pass that comes straight back
+through its portal one): each residue has pieces of its own, and the misses grow with the
+pieces (on the ``sqrt(2)/100`` zigzag of 8000 segments, residues 0 and 2 both learnt
+took 20140 exact steps, one of them 17562).  Measured
 (exact steps, deterministic, the larger of two heights; CPU s on a shared machine):
 see :mod:`solver.engine.accelerate.loop` ("Back-off").
 """
@@ -253,10 +257,19 @@ class PassMemo:
         self.observed, self.crossed = [0] * period, [0] * period
 
     def pays(self, disc: tuple[Any, ...], shortest: int) -> bool:
-        """Whether passes from ``disc``'s portal are worth learning: the first 8 observed
-        from its residue are, and then while they average ``shortest`` crossings."""
+        """Whether passes from ``disc``'s portal are learnt: the first ``TRIAL`` from each
+        residue are; then those of the residue whose passes are the longest on average,
+        if they average ``shortest`` crossings.  One residue, not all: each has pieces
+        of its own, and the misses grow with the pieces (module docstring, "Passes")."""
         r = portal(disc) % self.period
-        return self.observed[r] < self.TRIAL or self.crossed[r] >= shortest * self.observed[r]
+        if self.observed[r] < self.TRIAL:
+            return True
+        return r == self._best() and self.crossed[r] >= shortest * self.observed[r]
+
+    def _best(self) -> int:
+        """The residue tried whose passes are the longest on average (the first of equals)."""
+        tried = [j for j in range(self.period) if self.observed[j] >= self.TRIAL]
+        return max(tried, key=lambda j: self.crossed[j] // self.observed[j])
 
     def lookup(self, disc: tuple[Any, ...], x: Any) -> _Piece | None:
         """The learnt pass from ``(disc, x)``, or None and an observation begun."""
