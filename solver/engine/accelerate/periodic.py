@@ -58,16 +58,23 @@ def _breaks(chain: Chain, shift: int) -> tuple[int, ...]:
 
 def _period(chain: Chain) -> int:
     """The smallest shift ``s <= min(16, (k - 2) // 3)`` along which at most a quarter of
-    the chain's inner segments (those ``j`` with ``s < j < k - 1``) differ from segment
-    ``j - s`` (:func:`_breaks`), or 0.  It only chooses the portals that the learnt maps of passes
-    (:mod:`solver.engine.memo`) run between: their windows decide where a map is reused,
-    so a poor choice costs time, never an answer."""
+    the chain's middle segments (up to 64 inner ones ``j``, ``s < j < k - 1``) differ from
+    segment ``j - s`` (:func:`_geometry`), or 0.  It only chooses the portals that the
+    learnt maps of passes (:mod:`solver.engine.memo`) run between: their windows decide
+    where a map is reused, so a poor choice costs time, never an answer (and a sample of
+    the chain suffices: O(1) per shift, where :func:`_breaks` is O(k))."""
     tables: Any = chain.field_tables
     got = tables.get(_PERIOD_KEY)
     if got is None:
         k = chain.k
-        got = next((s for s in range(1, min(_PERIOD_MAX, (k - 2) // 3) + 1)
-                    if 4 * sum(s < j < k - 1 for j in _breaks(chain, s)) <= k - s - 2), 0)
+        got = 0
+        for s in range(1, min(_PERIOD_MAX, (k - 2) // 3) + 1):
+            lo = max(s + 1, k // 2 - 32)
+            middle = range(lo, min(k - 1, lo + 64))
+            if 4 * sum(_geometry(chain, j) != _geometry(chain, j - s) for j in middle) \
+                    <= len(middle):
+                got = s
+                break
         tables[_PERIOD_KEY] = got
     return got  # type: ignore[no-any-return]
 
