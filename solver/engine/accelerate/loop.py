@@ -24,14 +24,16 @@ is the misses: each observed pass widens a bracket, and the uncovered part of a 
 shrinks like one over its observations, so the misses grow like the pieces (tens) times
 the logarithm of the passes.  Exact steps (deterministic), the larger of two heights
 (1/2, 1/3), before -> after: ``sqrt(2)/100`` zigzag (lengths 2, l,l,r,r) k=8000 40976 ->
-20140 (y0 1/2: 2943 passes taken, 11476 maps of a few crossings); ``(1+sqrt(2))/100``
-staircase (3/2, 3) k=8000 31853 -> 13876 (7328 passes taken); the same k=1000 6955 ->
-5660; ``(1+sqrt(2))/100`` zigzag k=1000 15302 -> 10106; ``(1+sqrt(2))/100`` staircase
-(5/2, 3/2) k=1000 7640 -> 5193.  Over the 144 ``accelerate_algebraic`` rows the exact
-steps add up to 188771 -> 132468 (0 undecided, before and after).  Where passes do not
-pay they cost a little: a few runs of 100 segments take 5-12 % more steps (passes
-learnt but too few repeated), and ``tan(pi/7)/100`` and ``2**(1/3)`` are unchanged: their
-quiet stretches go to the walk on pairs (:mod:`~solver.engine.accelerate.rescale`), about
+17562; ``(1+sqrt(2))/100`` staircase (3/2, 3) k=8000 31853 -> 13876 (7328 passes taken);
+the same k=1000 6955 -> 5660; ``(1+sqrt(2))/100`` zigzag k=1000 and 8000 15302 -> 9645;
+``(1+sqrt(2))/100`` staircase (5/2, 3/2) k=1000 and 8000 7640 -> 5193; ``sqrt(2)/100``
+staircase (3/2, 3) k=1000 and 8000 2863 -> 2404.  Over the 144 ``accelerate_algebraic``
+rows the exact steps add up to 188771 -> 127828, the mean times to 13.7 -> 12.2 CPU s (a
+loaded machine), 0 undecided before and after; the seven cases and the growth rows take
+the same steps.  Where passes do not pay they cost a little: six rows take 3-10 % more
+steps (runs of 100 segments, and ``tan(pi/7)`` zigzags 804 -> 832: passes learnt, too
+few repeated), and ``tan(pi/7)/100`` and ``2**(1/3)`` are unchanged: their quiet
+stretches go to the walk on pairs (:mod:`~solver.engine.accelerate.rescale`), about
 3.5 us a crossing, which a pass map's misses (some 30 exact steps of about 200 us each)
 do not beat; the ``tan(pi/7)/10**4`` runs are never quiet (their jumps pay).
 
