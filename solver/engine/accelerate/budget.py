@@ -3,10 +3,11 @@
 The budget.  An irrational slope has no crossing bound, so the run stops at a budget and
 answers ``undecided`` (never the true answer from the entrance: docs/model.md).  The
 budget counts this engine's own exact work, not junction crossings: one unit per live
-engine step, per jump, per learnt-map step and per 64 crossings walked on pairs
-(:mod:`~solver.engine.accelerate.rescale`).  Each unit is at least one crossing (a step is
-one, a jump at least one repetition of a pattern of at least one, a learnt map ``B >= 4``,
-a stretch on pairs at least as many crossings as units), so ``work <= crossings + 1`` (the
+engine step, per jump, per learnt-map step (a few crossings or a whole pass) and per 64
+crossings walked on pairs (:mod:`~solver.engine.accelerate.rescale`).  Each unit is at
+least one crossing (a step is one, a jump at least one repetition of a pattern of at least
+one, a learnt map ``B >= 4``, a learnt pass at least one, a stretch on pairs at least as
+many crossings as units), so ``work <= crossings + 1`` (the
 last step may end without crossing) and the engine decides every start that the
 step-by-step engine decides at the same budget (there a unit is one crossing), and many
 more.  Jumps are not cut at the budget: every decision is the one the step-by-step engine
