@@ -5,7 +5,8 @@ from __future__ import annotations
 import importlib
 import sys
 
-MODULES = ["bench.engine", "bench.accelerate", "bench.step_growth", "bench.answers", "bench.numbers", "bench.symbolic",
+MODULES = ["bench.engine", "bench.accelerate", "bench.step_growth", "bench.answers",
+           "bench.numbers", "bench.symbolic",
            "bench.startup", "bench.scaled", "bench.partition_smt", "bench.partition_accelerate",
            "bench.quorum", "bench.service", "bench.search", "bench.atlas", "bench.atlas_map",
            "bench.atlas_accelerate", "bench.atlas_vs_z3", "bench.certificates",

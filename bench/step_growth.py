@@ -82,9 +82,9 @@ ALGEBRAIC = ["sqrt(2)", "1+sqrt(2)", "2**(1/3)", "tan(pi/7)"]
 
 def random_chain(k: int, seed: int) -> Spec:
     """A seeded random chain that never heads down: lengths ``a/b`` in [1, 12] (vertical
-    ones in [2, 12]) with ``b`` in 1, 2, 3, 5, 7; a horizontal segment turns up, a vertical one left or right at
-    random (so staircases and zigzags mixed), a length drawn again where the pipe would
-    touch itself."""
+    ones in [2, 12]) with ``b`` in 1, 2, 3, 5, 7; a horizontal segment turns up, a
+    vertical one left or right at random (so staircases and zigzags mixed), a length
+    drawn again where the pipe would touch itself."""
     rng = random.Random(seed)
     lengths: list[str] = []
     turns: list[str] = []
@@ -97,7 +97,7 @@ def random_chain(k: int, seed: int) -> Spec:
             low = 2 * b if heading == "N" else b     # a U-turn needs 2 between its arms
             length = str(Fraction(rng.randint(low, 12 * b), b))
             try:
-                Chain.build([mpq(x) for x in lengths + [length]], turns, "end")
+                Chain.build([mpq(x) for x in [*lengths, length]], turns, "end")
             except InvalidChain:
                 continue
             break
