@@ -57,7 +57,7 @@ from typing import Any
 import sympy
 from gmpy2 import mpq
 
-from bench.common import report
+from bench.common import RESULTS, report
 from solver.answer import decision_json
 from solver.engine import DEFAULT_BUDGET, EntranceStart, run
 from solver.engine.accelerate import run_accelerated
@@ -78,6 +78,7 @@ STAIR = {"lengths": ["3/2", "3"], "turns": ["left", "right"], "y0": "1/2"}
 STAIR2 = {"lengths": ["2"], "turns": ["left", "right"], "y0": "1/3"}
 ZIGZAG = {"lengths": ["2"], "turns": ["left", "left", "right", "right"], "y0": "1/2"}
 ALGEBRAIC = ["sqrt(2)", "1+sqrt(2)", "2**(1/3)", "tan(pi/7)"]
+GOLDEN = "(sqrt(5)-1)/2"     # all partial quotients 1: the Sturmian worst case
 
 
 def random_chain(k: int, seed: int) -> Spec:
@@ -351,7 +352,7 @@ def algebraic_rows(full: bool) -> list[dict[str, Any]]:
                  ("random k=100 seed 2", random_chain(100, 2))]
     rows: list[dict[str, Any]] = []
     for name, spec in fams:
-        for g in ALGEBRAIC:
+        for g in [*ALGEBRAIC, GOLDEN]:
             slopes = [(f"{g}/10^{e}", f"({g})/10**{e}") for e in range(1, 10 if full else 6)]
             rows += _rows(name, spec, slopes, 60.0 if full else 6.0, served=full)
     return rows
@@ -407,15 +408,23 @@ def worst_rows(full: bool) -> list[dict[str, Any]]:
 
 
 def _random_spec(rng: random.Random) -> Spec:
+    """A random chain (3 to 20 segments) and start; the slope ``1/q``, ``[0; a1, a2, ..]``
+    with a large first quotient and a tail of small ones (the Sturmian motions where
+    observed repetitions nest least), a random ``p/q``, or an algebraic ``g/10**e``."""
     k = rng.choice((3, 4, 5, 6, 8, 12, 20))
     spec = random_chain(k, rng.randrange(10 ** 9))
     spec["y0"] = str(Fraction(rng.randint(1, 999), 1000))
-    if rng.random() < 0.6:
-        q = rng.randint(10 ** 3, 10 ** 5)
-        p = rng.choice((1, 1, rng.randint(1, q)))
-        spec["slope"] = str(Fraction(p, q))
+    kind = rng.randrange(4)
+    if kind == 0:
+        spec["slope"] = f"1/{rng.randint(10 ** 3, 10 ** 6)}"
+    elif kind == 1:
+        quotients = [rng.randint(10, 3000)] + [rng.randint(1, 3) for _ in range(rng.randint(2, 14))]
+        spec["slope"] = str(_cf_value(quotients))
+    elif kind == 2:
+        q = rng.randint(10 ** 3, 10 ** 6)
+        spec["slope"] = str(Fraction(rng.randint(1, q), q))
     else:
-        spec["slope"] = f"({rng.choice(ALGEBRAIC)})/10**{rng.randint(2, 4)}"
+        spec["slope"] = f"({rng.choice([*ALGEBRAIC, GOLDEN])})/10**{rng.randint(1, 4)}"
     return spec
 
 
@@ -450,32 +459,43 @@ def _score(row: dict[str, Any]) -> float:
 
 
 def hunt(seconds: float, seed: int = 12) -> dict[str, Any]:
-    """Random specs for a third of ``seconds``, then hill climbing from the best ones."""
+    """Random specs for a third of ``seconds`` of CPU, then hill climbing from the four
+    best; each spec's run is cut at 3 s of CPU.  Written to ``step_growth_hunt.json``
+    after each phase (and printed as it goes)."""
     rng = random.Random(seed)
     found: list[tuple[float, Spec, dict[str, Any]]] = []
     end = time.process_time() + seconds / 3
     tried = 0
+
+    def save(climbed: list[tuple[float, Spec, dict[str, Any]]]) -> dict[str, Any]:
+        got = {"tried": tried,
+               "random_best": [{"score": s, "spec": sp, "row": r} for s, sp, r in found[:8]],
+               "climbed": [{"score": s, "spec": sp, "row": r} for s, sp, r in climbed]}
+        RESULTS.mkdir(exist_ok=True)
+        (RESULTS / "step_growth_hunt.json").write_text(json.dumps(got, indent=2, default=str))
+        return got
+
     while time.process_time() < end:
         spec = _random_spec(rng)
         try:
-            row = measure(spec, served=False, seconds=5.0)
+            row = measure(spec, served=False, seconds=3.0)
         except Exception as exc:            # an invalid random chain: say so, go on
-            print("skip", spec, exc, flush=True)
+            print("skip", exc, flush=True)
             continue
         tried += 1
         found.append((_score(row), spec, row))
+        print("try", round(_score(row), 3), json.dumps(spec), flush=True)
     found.sort(key=lambda f: -f[0])
-    climbed = []
+    save([])
+    climbed: list[tuple[float, Spec, dict[str, Any]]] = []
     end = time.process_time() + 2 * seconds / 3
-    seeds = found[:4]
-    while time.process_time() < end and seeds:
-        score, spec, row = seeds.pop(0)
-        for _ in range(40):
+    for score, spec, row in found[:4]:
+        for _ in range(30):
             if time.process_time() >= end:
                 break
             cand = _mutate(spec, rng)
             try:
-                crow = measure(cand, served=False, seconds=5.0)
+                crow = measure(cand, served=False, seconds=3.0)
             except Exception:
                 continue
             tried += 1
@@ -483,10 +503,9 @@ def hunt(seconds: float, seed: int = 12) -> dict[str, Any]:
                 score, spec, row = _score(crow), cand, crow
                 print("up", round(score, 3), json.dumps(spec), flush=True)
         climbed.append((score, spec, row))
-    climbed.sort(key=lambda f: -f[0])
-    return {"tried": tried, "random_best": [{"score": s, "spec": sp, "row": r}
-                                            for s, sp, r in found[:8]],
-            "climbed": [{"score": s, "spec": sp, "row": r} for s, sp, r in climbed]}
+        climbed.sort(key=lambda f: -f[0])
+        save(climbed)
+    return save(climbed)
 
 
 # --- the diagnosis ------------------------------------------------------------------------
@@ -512,27 +531,14 @@ def _segment(ev: tuple[Any, ...]) -> int | None:
     return None if st is None else int(ev[st][0])
 
 
-def diagnose(events: list[Any]) -> dict[str, Any]:
-    """What the events look like, and what nesting over varying counts could save.
-
-    Tokens are the events with the repetition counts left out (:func:`_token`).  A
-    stretch where the tokens repeat with period ``P`` at least twice is one that a jump
-    over *varying* counts could take: the engine's own jumps need the counts to repeat
-    too.  Greedily, at each event the period ``P <= 64`` with the longest such stretch
-    is taken; the estimate charges ``P + ceil(log2(repetitions))`` exact steps for it
-    (one observed block, then a nested jump as cheap as a jump over constant counts) and
-    one step for an event in no stretch.  ``sturmian`` counts the stretches where every
-    jump position of the block takes at most two counts, ``m`` and ``m + 1``.
-    """
-    tokens, before = [], 0
-    for ev in events:
-        tokens.append(_token(ev, before))
-        seg = _segment(ev)
-        if seg is not None:
-            before = seg
-    counts = [ev[2] if ev[0] == "J" else None for ev in events]
+def _cover(tokens: list[Any], costs: list[int]) -> tuple[list[Any], list[int], int, int]:
+    """One level of the estimate (:func:`diagnose`): greedily, at each token the period
+    ``P <= 64`` with the longest stretch of tokens repeating with period ``P`` (at least
+    twice) becomes one token ``("R", block)`` (its count left out), costing one block's
+    costs plus ``ceil(log2(repetitions))``.  Returns the new tokens, their costs, and how
+    many stretches and tokens in stretches there were."""
     n = len(tokens)
-    i, estimate, stretches, sturmian, covered = 0, 0, 0, 0, 0
+    out, out_costs, i, stretches, covered = [], [], 0, 0, 0
     while i < n:
         best_p, best_len = 0, 0
         for p in range(1, 65):
@@ -546,20 +552,60 @@ def diagnose(events: list[Any]) -> dict[str, Any]:
             reps = best_len // best_p
             stretches += 1
             covered += reps * best_p
-            estimate += best_p + math.ceil(math.log2(reps))
-            if all(len({c for c in counts[i + off:i + reps * best_p:best_p]}) <= 2
-                   and _adjacent(counts[i + off:i + reps * best_p:best_p])
-                   for off in range(best_p) if counts[i + off] is not None):
-                sturmian += 1
+            out.append(("R", tuple(tokens[i:i + best_p])))
+            out_costs.append(sum(costs[i:i + best_p]) + math.ceil(math.log2(reps)))
             i += reps * best_p
         else:
-            estimate += 1
+            out.append(tokens[i])
+            out_costs.append(costs[i])
             i += 1
-    reps_seen = Counter(c for c in counts if c is not None)
-    return {"events": n, "kinds": dict(Counter(ev[0] for ev in events)),
-            "distinct_tokens": len(set(tokens)), "stretches": stretches,
-            "sturmian_stretches": sturmian, "events_in_stretches": covered,
-            "estimate_steps": estimate, "top_counts": reps_seen.most_common(4)}
+    return out, out_costs, stretches, covered
+
+
+def diagnose(events: list[Any]) -> dict[str, Any]:
+    """What the events look like, and what nesting over varying counts could save.
+
+    Tokens are the events with the repetition counts left out (:func:`_token`): a step's
+    discrete part, a jump's pattern, each with its segment relative to the event before.
+    A stretch of tokens that repeats with a period ``P`` is one that a jump over *varying*
+    counts could take (the engine's own jumps need the counts to repeat too).  The
+    estimate (:func:`_cover`) charges such a stretch one observed block plus
+    ``ceil(log2(repetitions))`` exact steps, and applies itself again to the covered
+    sequence (a stretch is a token, its count left out: the next level of the induction)
+    until nothing repeats: ``estimate_steps`` is the sum, ``levels`` the stretches found
+    per level.  It is optimistic (a jump over varying counts is charged as a jump over
+    constant ones) and counts events, not probes.  ``sturmian`` is the share of the
+    jumps' counts that are one of two neighbours ``m``, ``m + 1`` within each pattern.
+    """
+    tokens, before = [], 0
+    for ev in events:
+        tokens.append(_token(ev, before))
+        seg = _segment(ev)
+        if seg is not None:
+            before = seg
+    distinct = len(set(tokens))
+    costs = [1] * len(tokens)
+    levels = []
+    while True:
+        new, new_costs, stretches, covered = _cover(tokens, costs)
+        if not stretches:
+            break
+        levels.append([stretches, covered])
+        tokens, costs = new, new_costs
+        if len(levels) >= 12:
+            break
+    by_pattern: dict[Any, list[int]] = {}
+    for ev, tok in zip(events, (_token(e, 0) for e in events)):
+        if ev[0] == "J":
+            by_pattern.setdefault(tok[1:], []).append(int(ev[2]))
+    jumps = sum(len(v) for v in by_pattern.values())
+    paired = sum(len(v) for v in by_pattern.values() if _adjacent(v))
+    counts = Counter(int(ev[2]) for ev in events if ev[0] == "J")
+    return {"events": len(events), "kinds": dict(Counter(ev[0] for ev in events)),
+            "distinct_tokens": distinct,
+            "sturmian": round(paired / jumps, 3) if jumps else None,
+            "levels": levels, "estimate_steps": sum(costs),
+            "top_counts": counts.most_common(3)}
 
 
 def _adjacent(values: list[Any]) -> bool:
@@ -568,6 +614,7 @@ def _adjacent(values: list[Any]) -> bool:
 
 
 DIAGNOSED: list[tuple[str, Spec]] = [
+    ("staircase 3/2,3 k=1000 (sqrt(5)-1)/200", _with(STAIR, k=1000, slope="(sqrt(5)-1)/200")),
     ("staircase 3/2,3 k=1000 tan(pi/7)/10^4", _with(STAIR, k=1000, slope="tan(pi/7)/10**4")),
     ("zigzag llrr k=8000 tan(pi/7)/10^4", _with(ZIGZAG, k=8000, slope="tan(pi/7)/10**4")),
     ("chain A 1/10^9", _with(CHAIN_A, slope="1/1000000000")),
@@ -595,9 +642,7 @@ def main(full: bool = False) -> None:
         at = sys.argv.index("--hunt")
         seconds = float(sys.argv[at + 1]) if len(sys.argv) > at + 1 else 600.0
         got = hunt(seconds)
-        report("step_growth_hunt", [{"tried": got["tried"]}])
-        from bench.common import RESULTS
-        (RESULTS / "step_growth_hunt.json").write_text(json.dumps(got, indent=2, default=str))
+        print(json.dumps(got["climbed"], default=str))
         return
     report("step_growth_answer", answer_rows())
     report("step_growth_rational", rational_rows(full))
