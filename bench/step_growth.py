@@ -29,8 +29,9 @@ Sections (``bench/results/step_growth_*.json``):
   ..]`` (growing partial quotients);
 * ``algebraic``: ``g/10**e`` for ``g`` in ``sqrt(2)``, ``1+sqrt(2)``, ``2**(1/3)``,
   ``tan(pi/7)`` on staircases and zigzags;
-* ``answer``: chain A at ``1/10**e``, the answer's JSON size and its number of runs per
-  ``q`` (issue 12's 3x growth criterion at low ``q``);
+* ``answer``: chain A at ``1/10**e``, the answer's JSON size, its legs and runs, and the
+  CPU time of writing it (``json_s``: ``json.dumps(decision_json(d))``) per ``q``, against
+  the decision's time (``served_s``): issue 12's 3x growth criterion at low ``q``;
 * ``worst``: the worst specs of the hunt (``WORST``, found by ``--hunt``), re-run at
   ``q`` times 10, 100 and 1000;
 * ``diagnosis``: the events of the worst families (:func:`diagnose`).
@@ -373,8 +374,12 @@ def answer_rows() -> list[dict[str, Any]]:
         seconds = (time.process_time() - t0) / runs
         run(chain, start, stats=st)
         size = len(json.dumps(decision_json(d)))
+        t0 = time.process_time()
+        for _ in range(50):
+            json.dumps(decision_json(d))
+        json_s = (time.process_time() - t0) / 50
         rows.append({"q": f"10^{e}", "crossings": d.crossings, "steps": st.get("steps", 0),
-                     "served_s": seconds, "answer_bytes": size,
+                     "served_s": seconds, "json_s": json_s, "answer_bytes": size,
                      "answer_items": answer_items(d.itinerary),
                      "bytes_ratio": size / rows[e - 4]["answer_bytes"] if e > 3 else None,
                      "time_ratio": seconds / rows[e - 4]["served_s"] if e > 3 else None})

@@ -65,6 +65,48 @@ structure, not the size of ``q``: it is periodic in ``e`` with period 6 from 10^
 (10^4 and 10^10 take the same exact steps, and the same time per step within the
 machine's noise: the big integers of ``q = 10**10`` cost nothing measurable).
 
+The step count (what is proved, what is only measured).  Proved: every jump is exact
+(above), and the work is at most the crossings plus one
+(:mod:`~solver.engine.accelerate.budget`), so a rational run's work is at most the
+crossing bound ``4 (k - 1) (max(p, q) G + 1)``, with ``O(P log T)`` probe steps per jump
+besides: linear in ``q``.  Nothing better is proved: no ``O(k log(max(p, q) G))`` bound,
+nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact steps of
+:func:`run_accelerated` alone from the entrance, against ``k_visited * log2(H)``, where
+``k_visited`` is the segments the run visits and ``H = max(p, q) G``, or ``ceil(max(s,
+1/s)) G`` for an algebraic ``s``):
+
+* ``1/10**e``, ``e = 1..9``, on chain A, staircases, a zigzag and random chains: the steps
+  do not grow with ``e`` (chain A 157 to 269, periodic in ``e``; the staircases 17 or 68
+  from ``10**3`` on, the zigzag 46); steps over ``k_visited * log2(H)`` at most 3.9.
+* Rational slopes that follow an irrational one (its convergents ``p/q``, ``q = 10**4 ..
+  10**11``; ``F_n / (100 F_{n+1})``; ``[0; 100, 1, 2, 3, ..]``; ``[0; 100, 2, 2, ..]``):
+  the steps grow with ``q`` only until the motion is the limit's, then stay: the
+  convergents of ``tan(pi/7)/10**4`` on the staircase (3/2, 3) of 1000 segments reach
+  7,955 steps at ``q`` about ``8 * 10**7`` and stay there to ``10**11`` (the irrational
+  run itself: 17,640,898 crossings over 62 segments, 7,955 steps); the zigzag 5,905;
+  ``F_n / (100 F_{n+1})`` 11,205 from ``F`` about ``10**5`` on.  The steps follow the
+  motion's structure, not the size of ``q``: no family here grows like a power of ``q``.
+* The worst ratio measured: ``(sqrt(5)-1)/200`` on that staircase, 11,205 steps for
+  118,682 crossings over 30 segments (``H = 324``, ratio 45, 10.6 crossings per step).
+  HUNT
+* Why there: the jumps' counts are Sturmian, two neighbours ``m, m + 1`` within a pattern
+  for 87 % of the jumps (19 and 20; 2,594 and 2,595 for ``tan(pi/7)/10**4``, 96 %), and
+  the robot's walk along the segments between jumps does not repeat either ("Where nesting
+  stops").  An optimistic estimate of nesting over *varying* counts from observed blocks
+  (the events with their counts left out, repeated blocks taken as one token at every
+  level, each charged one block plus ``log2`` of its repetitions: the bench's
+  ``diagnose``) takes the 4,501 events of the golden case to 3,703 and the 6,932 of the
+  ``tan(pi/7)/10**4`` one to 4,423: 1.2x to 1.6x (2x on the zigzag).  So the
+  ``O(k log(H))`` goal needs the induction on the first-return map itself
+  (Rauzy--Zorich on the interval exchange of a portal), whose steps are exact operations on
+  intervals, not replays of observed patterns; observed nesting over varying counts would
+  not get there.
+* The answer's size grows at low ``q``: chain A's answer (run-length itinerary) is 829
+  bytes, 41 legs and runs at ``q = 10``, and 7,890 bytes, 492 at ``10**4`` (12x), then
+  within 2.2x per factor 1,000 up to ``10**12``.  An engine whose time is at least
+  proportional to the answer it writes cannot be within 3x from ``q = 10`` to ``10**4``
+  there; from ``10**4`` on the answers allow it.
+
 Window maps (measured, not built).  On a chain that repeats with period ``pi``, the
 pipe between the portal into ``R_j`` and the portal into ``R_{j+pi}`` is itself a chain
 (with a side exit), and its exact partition of heights would be the complete map of one
