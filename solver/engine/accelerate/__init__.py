@@ -76,8 +76,9 @@ nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact ste
 1/s)) G`` for an algebraic ``s``):
 
 * ``1/10**e``, ``e = 1..9``, on chain A, staircases, a zigzag and random chains: the steps
-  do not grow with ``e`` (chain A 157 to 269, periodic in ``e``; the staircases 17 or 68
-  from ``10**3`` on, the zigzag 46); steps over ``k_visited * log2(H)`` at most 3.9.
+  do not grow with ``e`` (chain A 23 at ``q = 10``, then 157 to 269, periodic in ``e``;
+  the staircases 17 or 68 from ``10**3`` on, the zigzag 46); steps over ``k_visited *
+  log2(H)`` at most 3.9.
 * Rational slopes that follow an irrational one (its convergents ``p/q``, ``q = 10**4 ..
   10**11``; ``F_n / (100 F_{n+1})``; ``[0; 100, 1, 2, 3, ..]``; ``[0; 100, 2, 2, ..]``):
   the steps grow with ``q`` only until the motion is the limit's, then stay: the
@@ -103,9 +104,16 @@ nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact ste
   not get there.
 * The answer's size grows at low ``q``: chain A's answer (run-length itinerary) is 829
   bytes, 41 legs and runs at ``q = 10``, and 7,890 bytes, 492 at ``10**4`` (12x), then
-  within 2.2x per factor 1,000 up to ``10**12``.  An engine whose time is at least
-  proportional to the answer it writes cannot be within 3x from ``q = 10`` to ``10**4``
-  there; from ``10**4`` on the answers allow it.
+  within 2.2x per factor 1,000 up to ``10**12`` (at ``10**3`` the 6,364 legs are sent as
+  a plain list: 105,147 bytes).  Writing the answer (``json.dumps`` of
+  :func:`~solver.answer.decision_json`) takes about 0.05 ms of CPU at ``q = 10`` and 0.3 ms
+  at ``10**4`` (6x); the whole decision at ``q = 10`` is about 0.1 ms (26 crossings of the
+  scaled walk).  So the 3x criterion from ``10`` to ``10**4`` leaves the ``10**4``
+  decision about 0.3 ms (0.45 ms with both answers' JSON counted, 0.3 of it writing its
+  own): 0.15 to 0.3 ms to find 492 legs and runs, under a microsecond each, where this
+  engine's 167 exact steps take about 7 ms (tens of microseconds a step).  The answer does
+  not rule the criterion out, but no engine paying tens of microseconds per exact step
+  meets it there; from ``10**4`` on the answers' sizes allow it.
 
 Window maps (measured, not built).  On a chain that repeats with period ``pi``, the
 pipe between the portal into ``R_j`` and the portal into ``R_{j+pi}`` is itself a chain
