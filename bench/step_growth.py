@@ -388,9 +388,28 @@ def answer_rows() -> list[dict[str, Any]]:
 
 # --- the hunt -----------------------------------------------------------------------------
 
-WORST: list[Spec] = []
-"""The worst specs the hunt found (``--hunt``), re-run by ``worst_rows`` at ``q`` times
-10, 100 and 1000."""
+WORST: list[Spec] = [
+    # the worst of the sweep: a golden-tailed small slope on the staircase (3/2, 3)
+    {"lengths": ["3/2", "3"], "turns": ["left", "right"], "k": 1000, "y0": "1/2",
+     "slope": "(sqrt(5)-1)/200"},
+    # the hunt's (``--hunt 600``, seed 12: 13,842 specs), exactly as it found them
+    {"lengths": ["7", "22/5", "6", "10", "26/7", "28/5", "2", "67/7", "13/3", "4", "11/7",
+                 "10", "19/3", "43/5", "29/3", "7/2", "7", "10/3", "61/7", "11"],
+     "turns": ["left", "left", "right", "left", "right", "right", "left", "right", "left",
+               "right", "left", "right", "left", "right", "left", "left", "right", "left",
+               "right"], "k": 20, "y0": "531/1000", "slope": "(tan(pi/7))/10**2"},
+    {"lengths": ["3/2", "24/5", "15/2", "11", "45/7", "39/5", "38/7", "13/2", "11", "80/7",
+                 "7/3", "15/2"],
+     "turns": ["left", "left", "right", "left", "right", "right", "left", "right", "left",
+               "left", "right"], "k": 12, "y0": "151/200", "slope": "(2**(1/3))/10**2"},
+    {"lengths": ["14/3", "55/7", "11", "57/7", "4", "11/3", "9", "13/2", "6", "24/5", "18/5",
+                 "10", "5/3", "50/7", "9/2", "32/7", "32/3", "10", "68/7", "29/7"],
+     "turns": ["left", "right", "left", "left", "right", "left", "right", "left", "right",
+               "right", "left", "right", "left", "right", "left", "left", "right", "right",
+               "left"], "k": 20, "y0": "917/1000", "slope": "((sqrt(5)-1)/2)/10**2"},
+]
+"""The worst specs found (the sweep's, then the hunt's ``--hunt``), re-run by
+``worst_rows`` at ``q`` times 10, 100 and 1000 and diagnosed."""
 
 
 def scaled(spec: Spec, factor: int) -> Spec:
@@ -449,6 +468,9 @@ def _mutate(spec: Spec, rng: random.Random) -> Spec:
         q = Fraction(spec["slope"])
         spec["slope"] = str(Fraction(q.numerator + rng.randint(-3, 3) or 1,
                                      q.denominator + rng.randint(-50, 50)))
+    elif what == 3:
+        g = rng.choice([*ALGEBRAIC, GOLDEN])
+        spec["slope"] = f"({g})/10**{rng.randint(1, 4)}"
     else:
         k = max(2, spec["k"] + rng.choice((-1, 1)))
         spec["k"] = k
@@ -464,12 +486,12 @@ def _score(row: dict[str, Any]) -> float:
 
 
 def hunt(seconds: float, seed: int = 12) -> dict[str, Any]:
-    """Random specs for a third of ``seconds`` of CPU, then hill climbing from the four
-    best; each spec's run is cut at 3 s of CPU.  Written to ``step_growth_hunt.json``
-    after each phase (and printed as it goes)."""
+    """Random specs for a quarter of ``seconds`` of CPU, then hill climbing from the four
+    best, each for an equal share of the rest; each spec's run is cut at 3 s of CPU.
+    Written to ``step_growth_hunt.json`` after each phase (and printed as it goes)."""
     rng = random.Random(seed)
     found: list[tuple[float, Spec, dict[str, Any]]] = []
-    end = time.process_time() + seconds / 3
+    end = time.process_time() + seconds / 4
     tried = 0
 
     def save(climbed: list[tuple[float, Spec, dict[str, Any]]]) -> dict[str, Any]:
@@ -493,11 +515,9 @@ def hunt(seconds: float, seed: int = 12) -> dict[str, Any]:
     found.sort(key=lambda f: -f[0])
     save([])
     climbed: list[tuple[float, Spec, dict[str, Any]]] = []
-    end = time.process_time() + 2 * seconds / 3
     for score, spec, row in found[:4]:
-        for _ in range(30):
-            if time.process_time() >= end:
-                break
+        end = time.process_time() + 3 * seconds / 16
+        while time.process_time() < end:
             cand = _mutate(spec, rng)
             try:
                 crow = measure(cand, served=False, seconds=3.0)
@@ -646,7 +666,8 @@ def main(full: bool = False) -> None:
     if "--hunt" in sys.argv:
         at = sys.argv.index("--hunt")
         seconds = float(sys.argv[at + 1]) if len(sys.argv) > at + 1 else 600.0
-        got = hunt(seconds)
+        seed = int(sys.argv[at + 2]) if len(sys.argv) > at + 2 else 12
+        got = hunt(seconds, seed)
         print(json.dumps(got["climbed"], default=str))
         return
     report("step_growth_answer", answer_rows())

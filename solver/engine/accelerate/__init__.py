@@ -89,7 +89,14 @@ nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact ste
   motion's structure, not the size of ``q``: no family here grows like a power of ``q``.
 * The worst ratio measured: ``(sqrt(5)-1)/200`` on that staircase, 11,205 steps for
   118,682 crossings over 30 segments (``H = 324``, ratio 45, 10.6 crossings per step).
-  HUNT
+  The hunt (``--hunt``: 13,842 random specs of 3 to 20 segments, then hill climbing) found
+  none worse by the ratio (its ``G``, the lengths' denominators times ``y0``'s, is large)
+  but some worse per visited segment: a 20-segment chain at ``tan(pi/7)/100``, 5,373
+  steps for 18,966 crossings over 10 segments (537 a segment, 3.5 crossings per step).
+  The worst specs re-run with ``q`` times 10, 100 and 1000 take fewer steps, not more
+  (11,205 -> 31, 1,021, 9,795; 5,373 -> 167, 63, 17; 1,962 -> 251, 77, 407; 6,015 -> 45,
+  515, 109): the costly runs are long motions at one scale, where the slope is too steep
+  for long jumps (19 or 20 repetitions of a two-crossing pattern) and the motion lasts.
 * Why there: the jumps' counts are Sturmian, two neighbours ``m, m + 1`` within a pattern
   for 87 % of the jumps (19 and 20; 2,594 and 2,595 for ``tan(pi/7)/10**4``, 96 %), and
   the robot's walk along the segments between jumps does not repeat either ("Where nesting
