@@ -113,11 +113,11 @@ nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact ste
   bytes, 41 legs and runs at ``q = 10``, and 7,890 bytes, 492 at ``10**4`` (12x), then
   within 2.2x per factor 1,000 up to ``10**12`` (at ``10**3`` the 6,364 legs are sent as
   a plain list: 105,147 bytes).  Writing the answer (``json.dumps`` of
-  :func:`~solver.answer.decision_json`) takes about 0.05 ms of CPU at ``q = 10`` and 0.3 ms
-  at ``10**4`` (6x); the whole decision at ``q = 10`` is about 0.1 ms (26 crossings of the
+  :func:`~solver.answer.decision_json`) takes about 0.04 ms of CPU at ``q = 10`` and 0.3 ms
+  at ``10**4`` (9x); the whole decision at ``q = 10`` is about 0.13 ms (26 crossings of the
   scaled walk).  So the 3x criterion from ``10`` to ``10**4`` leaves the ``10**4``
-  decision about 0.3 ms (0.45 ms with both answers' JSON counted, 0.3 of it writing its
-  own): 0.15 to 0.3 ms to find 492 legs and runs, under a microsecond each, where this
+  decision about 0.4 ms (0.5 ms with both answers' JSON counted, 0.3 of it writing its
+  own): 0.2 to 0.4 ms to find 492 legs and runs, under a microsecond each, where this
   engine's 167 exact steps take about 7 ms (tens of microseconds a step).  The answer does
   not rule the criterion out, but no engine paying tens of microseconds per exact step
   meets it there; from ``10**4`` on the answers' sizes allow it.
