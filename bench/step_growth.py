@@ -407,6 +407,12 @@ WORST: list[Spec] = [
      "turns": ["left", "right", "left", "left", "right", "left", "right", "left", "right",
                "right", "left", "right", "left", "right", "left", "left", "right", "right",
                "left"], "k": 20, "y0": "917/1000", "slope": "((sqrt(5)-1)/2)/10**2"},
+    # the hunt's (``--hunt 600 13``: 12,120 specs)
+    {"lengths": ["31/3", "4", "35/3", "17/2", "72/7", "27/5", "4", "6", "9", "5/2", "31/3",
+                 "11", "8", "4", "69/7", "18/5", "5", "5", "39/5", "5"],
+     "turns": ["left", "right", "left", "left", "right", "right", "left", "right", "left",
+               "left", "right", "left", "right", "left", "right", "right", "left", "right",
+               "left"], "k": 20, "y0": "199/250", "slope": "(sqrt(2))/10**3"},
 ]
 """The worst specs found (the sweep's, then the hunt's ``--hunt``), re-run by
 ``worst_rows`` at ``q`` times 10, 100 and 1000 and diagnosed."""

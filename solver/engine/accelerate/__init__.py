@@ -89,14 +89,17 @@ nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact ste
   motion's structure, not the size of ``q``: no family here grows like a power of ``q``.
 * The worst ratio measured: ``(sqrt(5)-1)/200`` on that staircase, 11,205 steps for
   118,682 crossings over 30 segments (``H = 324``, ratio 45, 10.6 crossings per step).
-  The hunt (``--hunt``: 13,842 random specs of 3 to 20 segments, then hill climbing) found
-  none worse by the ratio (its ``G``, the lengths' denominators times ``y0``'s, is large)
-  but some worse per visited segment: a 20-segment chain at ``tan(pi/7)/100``, 5,373
-  steps for 18,966 crossings over 10 segments (537 a segment, 3.5 crossings per step).
-  The worst specs re-run with ``q`` times 10, 100 and 1000 take fewer steps, not more
-  (11,205 -> 31, 1,021, 9,795; 5,373 -> 167, 63, 17; 1,962 -> 251, 77, 407; 6,015 -> 45,
-  515, 109): the costly runs are long motions at one scale, where the slope is too steep
-  for long jumps (19 or 20 repetitions of a two-crossing pattern) and the motion lasts.
+  The hunt (``--hunt``, two seeds: about 26,000 random specs of 3 to 20 segments, then hill
+  climbing) found none worse by the ratio (its chains' ``G``, the lengths' denominators
+  times ``y0``'s, is large) but some worse per visited segment: a 20-segment chain at
+  ``sqrt(2)/1000``, 7,345 steps for 183,792 crossings over 10 segments (734 a segment,
+  ratio 34); one at ``tan(pi/7)/100``, 5,373 steps for 18,966 crossings over 10 segments
+  (3.5 crossings per step, its events mostly steps and learnt maps).  The worst specs
+  re-run with ``q`` times 10, 100 and 1000 take fewer steps, not more (11,205 -> 31,
+  1,021, 9,795; 7,345 -> 1,745, 17, 45; 5,373 -> 167, 63, 17; 1,962 -> 251, 77, 407;
+  6,015 -> 45, 515, 109): the costly runs are long motions at one scale, where the slope
+  is too steep for long jumps (19 or 20 repetitions of a two-crossing pattern on the
+  staircase, 4 to 55 on the hunt's chains) and the motion lasts.
 * Why there: the jumps' counts are Sturmian, two neighbours ``m, m + 1`` within a pattern
   for 87 % of the jumps (19 and 20; 2,594 and 2,595 for ``tan(pi/7)/10**4``, 96 %), and
   the robot's walk along the segments between jumps does not repeat either ("Where nesting
@@ -104,7 +107,9 @@ nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact ste
   (the events with their counts left out, repeated blocks taken as one token at every
   level, each charged one block plus ``log2`` of its repetitions: the bench's
   ``diagnose``) takes the 4,501 events of the golden case to 3,703 and the 6,932 of the
-  ``tan(pi/7)/10**4`` one to 4,423: 1.2x to 1.6x (2x on the zigzag).  So the
+  ``tan(pi/7)/10**4`` one to 4,423, the 3,191 of the hunt's ``sqrt(2)/1000`` chain (whose
+  counts, 54, 55 and 36, are neighbours within a pattern for only 4 % of its jumps) to
+  2,081: 1.2x to 1.6x (2x on the zigzag).  So the
   ``O(k log(H))`` goal needs the induction on the first-return map itself
   (Rauzy--Zorich on the interval exchange of a portal), whose steps are exact operations on
   intervals, not replays of observed patterns; observed nesting over varying counts would
