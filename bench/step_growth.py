@@ -36,7 +36,10 @@ Sections (``bench/results/step_growth_*.json``):
   ``q`` times 10, 100 and 1000;
 * ``diagnosis``: the events of the worst families (:func:`diagnose`).
 
-``python -m bench step_growth`` runs the bounded sweep (about three minutes); ``--full``
+The findings (and what is proved) are stated in :mod:`solver.engine.accelerate`'s
+docstring, "The step count".
+
+``python -m bench step_growth`` runs the bounded sweep (about two minutes of CPU); ``--full``
 the big one; ``--hunt [SECONDS]`` the adversarial search (random specs, then hill
 climbing on ``pure / log2(H)`` and ``pure / (k_visited * log2(H))``), written to
 ``step_growth_hunt.json``.  Times are CPU seconds (``time.process_time``).
@@ -407,7 +410,7 @@ WORST: list[Spec] = [
      "turns": ["left", "right", "left", "left", "right", "left", "right", "left", "right",
                "right", "left", "right", "left", "right", "left", "left", "right", "right",
                "left"], "k": 20, "y0": "917/1000", "slope": "((sqrt(5)-1)/2)/10**2"},
-    # the hunt's (``--hunt 600 13``: 12,120 specs)
+    # the hunt's (``--hunt 600 13``: 16,553 specs)
     {"lengths": ["31/3", "4", "35/3", "17/2", "72/7", "27/5", "4", "6", "9", "5/2", "31/3",
                  "11", "8", "4", "69/7", "18/5", "5", "5", "39/5", "5"],
      "turns": ["left", "right", "left", "left", "right", "right", "left", "right", "left",

@@ -89,7 +89,7 @@ nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact ste
   motion's structure, not the size of ``q``: no family here grows like a power of ``q``.
 * The worst ratio measured: ``(sqrt(5)-1)/200`` on that staircase, 11,205 steps for
   118,682 crossings over 30 segments (``H = 324``, ratio 45, 10.6 crossings per step).
-  The hunt (``--hunt``, two seeds: about 26,000 random specs of 3 to 20 segments, then hill
+  The hunt (``--hunt``, two seeds: 30,395 chains of 3 to 20 segments, random, then hill
   climbing) found none worse by the ratio (its chains' ``G``, the lengths' denominators
   times ``y0``'s, is large) but some worse per visited segment: a 20-segment chain at
   ``sqrt(2)/1000``, 7,345 steps for 183,792 crossings over 10 segments (734 a segment,
