@@ -65,6 +65,68 @@ structure, not the size of ``q``: it is periodic in ``e`` with period 6 from 10^
 (10^4 and 10^10 take the same exact steps, and the same time per step within the
 machine's noise: the big integers of ``q = 10**10`` cost nothing measurable).
 
+The step count (what is proved, what is only measured).  Proved: every jump is exact
+(above), and the work is at most the crossings plus one
+(:mod:`~solver.engine.accelerate.budget`), so a rational run's work is at most the
+crossing bound ``4 (k - 1) (max(p, q) G + 1)``, with ``O(P log T)`` probe steps per jump
+besides: linear in ``q``.  Nothing better is proved: no ``O(k log(max(p, q) G))`` bound,
+nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact steps of
+:func:`run_accelerated` alone from the entrance, against ``k_visited * log2(H)``, where
+``k_visited`` is the segments the run visits and ``H = max(p, q) G``, or ``ceil(max(s,
+1/s)) G`` for an algebraic ``s``):
+
+* ``1/10**e``, ``e = 1..9``, on chain A, staircases, a zigzag and random chains: the steps
+  do not grow with ``e`` (chain A 23 at ``q = 10``, then 157 to 269, periodic in ``e``;
+  the staircases 17 or 68 from ``10**3`` on, the zigzag 46); steps over ``k_visited *
+  log2(H)`` at most 3.9.
+* Rational slopes that follow an irrational one (its convergents ``p/q``, ``q = 10**4 ..
+  10**11``; ``F_n / (100 F_{n+1})``; ``[0; 100, 1, 2, 3, ..]``; ``[0; 100, 2, 2, ..]``):
+  the steps grow with ``q`` only until the motion is the limit's, then stay: the
+  convergents of ``tan(pi/7)/10**4`` on the staircase (3/2, 3) of 1000 segments reach
+  7,955 steps at ``q`` about ``8 * 10**7`` and stay there to ``10**11`` (the irrational
+  run itself: 17,640,898 crossings over 62 segments, 7,955 steps); the zigzag 5,905;
+  ``F_n / (100 F_{n+1})`` 11,205 from ``F`` about ``10**5`` on.  The steps follow the
+  motion's structure, not the size of ``q``: no family here grows like a power of ``q``.
+* The worst ratio measured: ``(sqrt(5)-1)/200`` on that staircase, 11,205 steps for
+  118,682 crossings over 30 segments (``H = 324``, ratio 45, 10.6 crossings per step).
+  The hunt (``--hunt``, two seeds: 30,395 chains of 3 to 20 segments, random, then hill
+  climbing) found none worse by the ratio (its chains' ``G``, the lengths' denominators
+  times ``y0``'s, is large) but some worse per visited segment: a 20-segment chain at
+  ``sqrt(2)/1000``, 7,345 steps for 183,792 crossings over 10 segments (734 a segment,
+  ratio 34); one at ``tan(pi/7)/100``, 5,373 steps for 18,966 crossings over 10 segments
+  (3.5 crossings per step, its events mostly steps and learnt maps).  The worst specs
+  re-run with ``q`` times 10, 100 and 1000 take fewer steps, not more (11,205 -> 31,
+  1,021, 9,795; 7,345 -> 1,745, 17, 45; 5,373 -> 167, 63, 17; 1,962 -> 251, 77, 407;
+  6,015 -> 45, 515, 109): the costly runs are long motions at one scale, where the slope
+  is too steep for long jumps (19 or 20 repetitions of a two-crossing pattern on the
+  staircase, 4 to 55 on the hunt's chains) and the motion lasts.
+* Why there: the jumps' counts are Sturmian, two neighbours ``m, m + 1`` within a pattern
+  for 87 % of the jumps (19 and 20; 2,594 and 2,595 for ``tan(pi/7)/10**4``, 96 %), and
+  the robot's walk along the segments between jumps does not repeat either ("Where nesting
+  stops").  An optimistic estimate of nesting over *varying* counts from observed blocks
+  (the events with their counts left out, repeated blocks taken as one token at every
+  level, each charged one block plus ``log2`` of its repetitions: the bench's
+  ``diagnose``) takes the 4,501 events of the golden case to 3,703 and the 6,932 of the
+  ``tan(pi/7)/10**4`` one to 4,423, the 3,191 of the hunt's ``sqrt(2)/1000`` chain (whose
+  counts, 54, 55 and 36, are neighbours within a pattern for only 4 % of its jumps) to
+  2,081: 1.2x to 1.6x (2x on the zigzag).  So the
+  ``O(k log(H))`` goal needs the induction on the first-return map itself
+  (Rauzy--Zorich on the interval exchange of a portal), whose steps are exact operations on
+  intervals, not replays of observed patterns; observed nesting over varying counts would
+  not get there.
+* The answer's size grows at low ``q``: chain A's answer (run-length itinerary) is 829
+  bytes, 41 legs and runs at ``q = 10``, and 7,890 bytes, 492 at ``10**4`` (12x), then
+  within 2.2x per factor 1,000 up to ``10**12`` (at ``10**3`` the 6,364 legs are sent as
+  a plain list: 105,147 bytes).  Writing the answer (``json.dumps`` of
+  :func:`~solver.answer.decision_json`) takes about 0.04 ms of CPU at ``q = 10`` and 0.3 ms
+  at ``10**4`` (9x); the whole decision at ``q = 10`` is about 0.13 ms (26 crossings of the
+  scaled walk).  So the 3x criterion from ``10`` to ``10**4`` leaves the ``10**4``
+  decision about 0.4 ms (0.5 ms with both answers' JSON counted, 0.3 of it writing its
+  own): 0.2 to 0.4 ms to find 492 legs and runs, under a microsecond each, where this
+  engine's 167 exact steps take about 7 ms (tens of microseconds a step).  The answer does
+  not rule the criterion out, but no engine paying tens of microseconds per exact step
+  meets it there; from ``10**4`` on the answers' sizes allow it.
+
 Window maps (measured, not built).  On a chain that repeats with period ``pi``, the
 pipe between the portal into ``R_j`` and the portal into ``R_{j+pi}`` is itself a chain
 (with a side exit), and its exact partition of heights would be the complete map of one
