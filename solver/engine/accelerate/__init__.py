@@ -127,22 +127,21 @@ nor any bound sublinear in ``q``.  Measured (``bench/step_growth.py``: exact ste
   not rule the criterion out, but no engine paying tens of microseconds per exact step
   meets it there; from ``10**4`` on the answers' sizes allow it.
 
-Window maps (measured, not built).  On a chain that repeats with period ``pi``, the
-pipe between the portal into ``R_j`` and the portal into ``R_{j+pi}`` is itself a chain
-(with a side exit), and its exact partition of heights would be the complete map of one
-pass across that window: one lookup per pass instead of the pass's crossings.  A pass
-runs from one crossing of such a portal to the next, so a run needs as many passes as it
-crosses the portals of one residue of ``j`` (the best one), counted with the reference
-on the six slowest algebraic rows (crossings, passes forward + backward, exact steps
-before pairs): ``tan(pi/7)/100`` staircase (5/2, 3/2) k=8000 729,784, 1,750 + 1,750,
-35,721; the same k=1000 170,181, 659 + 160, 9,802; ``sqrt(2)/100`` zigzag k=8000
-496,205, 2,710 + 710, 40,976; ``tan(pi/7)/100`` zigzag k=8000 745,192, 811 + 811, 10,160;
-``(1+sqrt(2))/100`` staircase (3/2, 3) k=8000 334,087, 5,831 + 1,832, 31,853; but
+Window maps.  On a chain that repeats with period ``pi``, a run needs few *passes*
+(from one crossing of a portal of one residue of ``j`` mod ``pi`` to the next), counted
+with the reference on the slowest algebraic rows (crossings, passes forward + backward,
+exact steps before pairs): ``sqrt(2)/100`` zigzag k=8000 496,205, 2,710 + 710, 40,976;
+``(1+sqrt(2))/100`` staircase (3/2, 3) k=8000 334,087, 5,831 + 1,832, 31,853;
+``tan(pi/7)/100`` staircase (5/2, 3/2) k=8000 729,784, 1,750 + 1,750, 35,721; but
 ``2**(1/3)`` staircase (5/2, 3/2) k=8000 81,004, 17,921 + 17,921, 9,726 (about two
-crossings per pass: windows cannot pay there).  The windows' partitions are small
-(``tan(pi/7)/100`` on lengths 5/2, 3/2: 3 and 7 pieces, 10 and 80 ms).  Returned runs
-cross backward as often as forward, so a window needs its reversed form too, and the
-sub-chain's corners that the pipe lacks (the portal ends) must be stepped through.
+crossings per pass).  The exact partition of a window (a sub-chain) was not built: a
+returned run needs the reversed window too, and the sub-chain has corners the pipe lacks.
+Instead the quiet stretches learn the maps of whole passes from the pipe's own steps, as
+they learn short spans (:mod:`solver.engine.memo`, "Passes"): ``sqrt(2)/100`` zigzag
+k=8000 40,976 -> 17,562 steps, ``(1+sqrt(2))/100`` staircase 31,853 -> 13,876, all 144
+algebraic rows 188,771 -> 127,828.  The misses (tens of pieces per residue, each learnt
+once) keep the gain near 2x, not the 4-12x the pass counts suggested; ``tan(pi/7)`` and
+``2**(1/3)`` runs go to the walk on pairs, which is cheaper there, and are unchanged.
 
 The modules.  Each holds one part of the engine, with the part of the argument that is
 its own:
