@@ -117,7 +117,6 @@ def _check(answer: dict[str, Any]) -> str:
     if not isinstance(cert, dict) or cert.get("format") not in FORMATS:
         raise Reject(f"format must be one of {FORMATS!r}")
     compressed = cert["format"] != FORMATS[0]
-    jumps = Jumps() if cert["format"] == FORMAT else None
     chain = spec["chain"]
     if any(j != "square" for j in chain.get("joints") or []):
         # a certificate covers the square chain only: never accept one for circular joints
@@ -131,6 +130,7 @@ def _check(answer: dict[str, Any]) -> str:
     if heading not in ("up", "down") or cert["heading"] != heading:
         raise Reject("heading differs from the spec")
     field = Field(cert["field"])
+    jumps = Jumps(field) if cert["format"] == FORMAT else None
     slope = field.num(cert["slope"])
     if sign(slope) <= 0 or _expression(str(start["slope"]), field) != slope:
         raise Reject("slope differs from the spec")

@@ -72,6 +72,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from certcheck.numbers import Field
 from certcheck.replay import Aff, Reject, State, Walk
 from certcheck.steps import MAX_DEPTH
 
@@ -79,6 +80,8 @@ __all__ = ["MAX_LEVELS", "MAX_WORK", "Jumps"]
 
 MAX_LEVELS = 4
 """Jumps nested in jumps (each level is one more repetition index)."""
+
+_TRANSLATIONS = ({"repeat", "times"}, {"repeat", "times", "by"})
 
 MAX_WORK = 10_000_000
 """Steps the checker replays for one certificate (runs expanded, translations' blocks
@@ -89,7 +92,8 @@ class Jumps:
     """Replays entries' items (module docstring) on a :class:`Walk`; ``work`` is what is
     left of the certificate's ``MAX_WORK``."""
 
-    def __init__(self) -> None:
+    def __init__(self, field: Field | None = None) -> None:
+        self.field = field
         self.work = MAX_WORK
         self.seen: list[int] | None = None     # segments stepped in, inside a shifted jump
 
@@ -131,8 +135,9 @@ class Jumps:
                     and item[1] >= 1:
                 for _ in range(item[1]):
                     n += self._items(walk, item[0], rules, below, depth + 1)
-            elif isinstance(item, dict) and set(item) == {"repeat", "times"}:
-                n += self._jump(walk, item["repeat"], item["times"], rules, below, depth + 1)
+            elif isinstance(item, dict) and set(item) in _TRANSLATIONS:
+                n += self._jump(walk, item["repeat"], item["times"], item.get("by"), rules,
+                                below, depth + 1)
             elif isinstance(item, dict) and set(item) == {"repeat", "times", "shift"}:
                 n += self._shifted(walk, item["repeat"], item["times"], item["shift"], rules,
                                    below, depth + 1)
@@ -140,26 +145,31 @@ class Jumps:
                 raise Reject(f"bad step item {item!r:.60}")
         return n
 
-    def _jump(self, walk: Walk, block: Any, m: Any, rules: list[Any], below: int,
+    def _jump(self, walk: Walk, block: Any, m: Any, by: Any, rules: list[Any], below: int,
               depth: int) -> int:
-        """``m`` repetitions of ``block`` from the walk's state (module docstring, 1-3)."""
+        """``m`` repetitions of ``block`` from the walk's state, each moved by ``by`` (or, with
+        no ``by``, by the constant that one replay of the block finds) (module docstring,
+        1-3)."""
         if type(m) is not int or m < 1:
             raise Reject(f"a jump's times must be an integer >= 1, not {m!r:.20}")
         levels = walk.dom.levels
         if len(levels) >= MAX_LEVELS:
             raise Reject(f"jumps nested deeper than {MAX_LEVELS}")
         start, before = walk.state(), walk.bounces
-        n = self._items(walk, block, rules, below, depth)
-        _open(walk)
-        if m == 1:
-            return n
-        du, dw = _moved_by(start, walk.state(), "a jump's block")
+        if by is None or m == 1:
+            n = self._items(walk, block, rules, below, depth)
+            _open(walk)
+            if m == 1:
+                return n
+            du, dw = _moved_by(start, walk.state(), "a jump's block")
+        else:
+            du, dw = self._delta(by)
         t = Aff(0, 0, (0,) * len(levels) + (1,))
         levels.append(m - 1)
         first = _moved(start, t.scale(du), t.scale(dw))
         walk.restore(first)
         walk.bounces = 0
-        self._items(walk, block, rules, below, depth)
+        n = self._items(walk, block, rules, below, depth)
         _open(walk)
         if _moved_by(first, walk.state(), "a jump's repetition") != (du, dw):
             raise Reject("a jump's repetition is not moved by its first one's delta")
@@ -169,6 +179,15 @@ class Jumps:
         walk.bounces = before + m * each
         return n * m
 
+    def _delta(self, by: Any) -> tuple[Any, Any]:
+        """A jump's ``by``: two numbers of the certificate's field (``du``, ``dw``)."""
+        if self.field is None or not isinstance(by, list) or len(by) != 2:
+            raise Reject(f"a jump's by must be two numbers, not {by!r:.40}")
+        try:
+            du, dw = (self.field.num(x) for x in by)
+        except (ValueError, TypeError) as exc:
+            raise Reject(f"a jump's by: {exc}") from None
+        return du, dw
 
     def _shifted(self, walk: Walk, block: Any, m: Any, p: Any, rules: list[Any], below: int,
                  depth: int) -> int:

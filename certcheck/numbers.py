@@ -1,9 +1,10 @@
 """Exact numbers for the checker: rationals and one quadratic field Q(sqrt D).
 
-Plain :class:`fractions.Fraction` only.  An element is ``a + b*sqrt(D)`` with rational
-``a, b`` and a fixed non-square ``D > 0`` (``D = 0`` for rational data, where ``b`` stays
-0).  Its sign is decided exactly: when ``a`` and ``b`` differ in sign, compare ``a*a``
-with ``b*b*D``.  Nothing here uses floats.
+Plain integers and :class:`fractions.Fraction` only.  An element is ``a + b*sqrt(D)``
+with rational ``a, b`` and a fixed non-square integer ``D > 0`` (``D = 0`` for rational
+data, where ``b`` stays 0), held as integers on one denominator (:class:`Num`).  Its sign
+is decided exactly: when ``a`` and ``b`` differ in sign, compare ``a*a`` with ``b*b*D``.
+Nothing here uses floats.
 
 Certificates write a rational as text ``"p/q"``, a number ``a + b*sqrt(d)`` (an atlas's
 algebraic range end and the vertices on its side) as the text of at most two terms
@@ -16,10 +17,10 @@ from __future__ import annotations
 
 import re
 from fractions import Fraction
-from math import isqrt
+from math import gcd, isqrt
 from typing import Union
 
-__all__ = ["Field", "Num", "Number", "parse_number", "parse_rational", "sign"]
+__all__ = ["Field", "Num", "Number", "parse_number", "parse_rational", "sign", "sign_at"]
 
 
 def parse_rational(text: object) -> Fraction:
@@ -85,77 +86,122 @@ def sign(x: Fraction | Num) -> int:
 
 
 class Num:
-    """``a + b*sqrt(d)``; ``d`` is shared by all operands (checked)."""
+    """``a + b*sqrt(d)``, held on one denominator: ``(p + r*sqrt(d)) / q`` with integers
+    ``p, r, q``, ``q > 0``, ``gcd(p, r, q) = 1`` and ``r = 0`` when ``d = 0``, so that
+    equal numbers have equal integers (``sqrt(d)`` is irrational for every ``d`` the
+    checker reads: a squarefree radicand, or a field's non-square discriminant), and an
+    integer ``d >= 0`` shared by all operands (checked).  A sum or product is a few
+    integer products and one gcd; the same on two :class:`~fractions.Fraction`
+    coefficients was a dozen gcds and objects, where the replay at a quadratic slope
+    spent most of its time.  ``a`` and ``b`` read the coefficients as Fractions."""
 
-    __slots__ = ("a", "b", "d")
+    __slots__ = ("d", "p", "q", "r")
 
-    def __init__(self, a: Fraction, b: Fraction = Fraction(0), d: Fraction = Fraction(0)) -> None:
-        self.a, self.b, self.d = a, b, d
+    def __init__(self, a: Fraction | int, b: Fraction | int = 0, d: Fraction | int = 0
+                 ) -> None:
+        a, b, d = Fraction(a), Fraction(b), Fraction(d)
+        if d.denominator != 1 or d < 0:
+            raise ValueError(f"sqrt({d}): the radicand must be an integer >= 0")
+        q = a.denominator * b.denominator // gcd(a.denominator, b.denominator)
+        self.p, self.r = a.numerator * (q // a.denominator), b.numerator * (q // b.denominator)
+        self.q, self.d = q, int(d.numerator)
+        if self.r and not self.d:
+            raise ValueError("a multiple of sqrt(0)")
 
-    def _o(self, o: object) -> Num:
-        if isinstance(o, Num):
-            if o.b and self.b and o.d != self.d:
-                raise ValueError("numbers from two different fields")
-            return o
-        return Num(Fraction(o), Fraction(0), self.d)  # type: ignore[call-overload]
+    @property
+    def a(self) -> Fraction:
+        return Fraction(self.p, self.q)
 
-    def _d(self, o: Num) -> Fraction:
-        return self.d if self.b else o.d
+    @property
+    def b(self) -> Fraction:
+        return Fraction(self.r, self.q)
+
+    def _d(self, o: Num) -> int:
+        if o.r and self.r and o.d != self.d:
+            raise ValueError("numbers from two different fields")
+        return self.d if self.r else o.d
 
     def __add__(self, o: object) -> Num:
-        if isinstance(o, (int, Fraction)):
-            return Num(self.a + o, self.b, self.d)
-        o = self._o(o)
-        return Num(self.a + o.a, self.b + o.b, self._d(o))
+        q = self.q
+        if type(o) is Num:
+            oq = o.q
+            return _num(self.p * oq + o.p * q, self.r * oq + o.r * q, q * oq, self._d(o))
+        if type(o) is int:
+            return _num(self.p + o * q, self.r, q, self.d)
+        if isinstance(o, Fraction):
+            n, m = o.numerator, o.denominator
+            return _num(self.p * m + n * q, self.r * m, q * m, self.d)
+        return NotImplemented
 
     __radd__ = __add__
 
     def __neg__(self) -> Num:
-        return Num(-self.a, -self.b, self.d)
+        return _num(-self.p, -self.r, self.q, self.d, reduced=True)
 
     def __sub__(self, o: object) -> Num:
-        if isinstance(o, (int, Fraction)):
-            return Num(self.a - o, self.b, self.d)
-        return self + (-self._o(o))
+        if isinstance(o, (int, Fraction, Num)):
+            return self + (-o)
+        return NotImplemented
 
     def __rsub__(self, o: object) -> Num:
-        return self._o(o) - self
+        return (-self) + o
 
     def __mul__(self, o: object) -> Num:
-        if isinstance(o, (int, Fraction)):
-            return Num(self.a * o, self.b * o, self.d)
-        o = self._o(o)
-        d = self._d(o)
-        return Num(self.a * o.a + self.b * o.b * d, self.a * o.b + self.b * o.a, d)
+        if type(o) is Num:
+            d = self._d(o)
+            return _num(self.p * o.p + self.r * o.r * d, self.p * o.r + self.r * o.p,
+                        self.q * o.q, d)
+        if type(o) is int:
+            return _num(self.p * o, self.r * o, self.q, self.d)
+        if isinstance(o, Fraction):
+            n, m = o.numerator, o.denominator
+            return _num(self.p * n, self.r * n, self.q * m, self.d)
+        return NotImplemented
 
     __rmul__ = __mul__
 
     def inverse(self) -> Num:
-        n = self.a * self.a - self.b * self.b * self.d
+        """``q / (p + r*sqrt(d)) = q*(p - r*sqrt(d)) / (p*p - r*r*d)``."""
+        p, r, q = self.p, self.r, self.q
+        n = p * p - r * r * self.d
         if n == 0:
             raise ZeroDivisionError("division by zero")
-        return Num(self.a / n, -self.b / n, self.d)
+        if n < 0:
+            p, r, n = -p, -r, -n
+        return _num(q * p, -q * r, n, self.d)
 
     def __truediv__(self, o: object) -> Num:
-        return self * self._o(o).inverse()
+        if isinstance(o, (int, Fraction)):
+            return self * (1 / Fraction(o))
+        if type(o) is Num:
+            return self * o.inverse()
+        return NotImplemented
 
     def __rtruediv__(self, o: object) -> Num:
-        return self._o(o) * self.inverse()
+        return self.inverse() * o
 
     def sign(self) -> int:
-        sa = (self.a > 0) - (self.a < 0)
-        sb = (self.b > 0) - (self.b < 0)
-        if sb == 0 or sa == sb:
-            return sa if sa else sb
-        if sa == 0:
-            return sb
-        return sa if self.a * self.a > self.b * self.b * self.d else sb
+        """The sign of ``p + r*sqrt(d)`` (``q > 0``): when ``p`` and ``r`` differ in sign,
+        the one of larger square wins (``p*p`` against ``r*r*d``, never equal)."""
+        p, r = self.p, self.r
+        sp = (p > 0) - (p < 0)
+        sr = (r > 0) - (r < 0)
+        if sr == 0 or sp == sr:
+            return sp if sp else sr
+        if sp == 0:
+            return sr
+        return sp if p * p > r * r * self.d else sr
 
     def __eq__(self, o: object) -> bool:
-        return (self - o).sign() == 0
+        if type(o) is Num:
+            return self.p == o.p and self.q == o.q and self.r == o.r and \
+                (not self.r or self.d == o.d)
+        if isinstance(o, (int, Fraction)):
+            return not self.r and self.p * Fraction(o).denominator == Fraction(o).numerator * self.q
+        return NotImplemented
 
     def __hash__(self) -> int:   # a rational one hashes as its Fraction (they compare equal)
-        return hash(self.a) if not self.b else hash((self.a, self.b))
+        return hash(Fraction(self.p, self.q)) if not self.r else hash((self.p, self.r, self.q))
 
     def __lt__(self, o: object) -> bool:
         return (self - o).sign() < 0
@@ -170,7 +216,52 @@ class Num:
         return (self - o).sign() >= 0
 
     def __repr__(self) -> str:
-        return f"{self.a}" if not self.b else f"{self.a} + {self.b}*sqrt({self.d})"
+        return f"{self.a}" if not self.r else f"{self.a} + {self.b}*sqrt({self.d})"
+
+
+def sign_at(m: Number | int, n: Number | int, t: Number | int) -> int:
+    """The sign of ``m + n*t``, on integers alone: with each number ``(p + r*sqrt(d))/q``,
+    ``q_m*q_n*q_t*(m + n*t) = A + B*sqrt(d)``, where ``A = p_m*q_n*q_t + q_m*(p_n*p_t +
+    r_n*r_t*d)`` and ``B = r_m*q_n*q_t + q_m*(p_n*r_t + r_n*p_t)`` (the replay's branch
+    test at a piece's end; no number is built)."""
+    mp, mr, mq, d1 = _parts(m)
+    np_, nr, nq, d2 = _parts(n)
+    tp, tr, tq, d3 = _parts(t)
+    d = d1 or d2 or d3
+    if (d1 and d1 != d) or (d2 and d2 != d) or (d3 and d3 != d):
+        raise ValueError("numbers from two different fields")
+    s = nq * tq
+    a = mp * s + mq * (np_ * tp + nr * tr * d)
+    b = mr * s + mq * (np_ * tr + nr * tp)
+    sa = (a > 0) - (a < 0)
+    sb = (b > 0) - (b < 0)
+    if sb == 0 or sa == sb:
+        return sa if sa else sb
+    if sa == 0:
+        return sb
+    return sa if a * a > b * b * d else sb
+
+
+def _parts(x: Number | int) -> tuple[int, int, int, int]:
+    """``(p, r, q, d)`` of ``x = (p + r*sqrt(d))/q`` (``d = 0`` where ``r = 0``)."""
+    if type(x) is Num:
+        return (x.p, x.r, x.q, x.d) if x.r else (x.p, 0, x.q, 0)
+    if type(x) is int:
+        return x, 0, 1, 0
+    if isinstance(x, Fraction):
+        return x.numerator, 0, x.denominator, 0
+    raise TypeError(f"not a number of the field: {x!r:.40}")
+
+
+def _num(p: int, r: int, q: int, d: int, *, reduced: bool = False) -> Num:
+    """``(p + r*sqrt(d)) / q`` (``q > 0``) with the common factor taken out."""
+    x = object.__new__(Num)
+    if not reduced:
+        g = gcd(p, r, q)
+        if g != 1:
+            p, r, q = p // g, r // g, q // g
+    x.p, x.r, x.q, x.d = p, r, q, d
+    return x
 
 
 def _is_square(q: Fraction) -> bool:
@@ -185,7 +276,7 @@ class Field:
     """Q, or Q(theta) for a quadratic theta; reads the certificate's numbers into :class:`Num`."""
 
     def __init__(self, spec: object) -> None:
-        self.d = Fraction(0)
+        self.d = 0
         self.theta = Num(Fraction(0))
         if spec is None:
             self.degree = 1
@@ -203,8 +294,9 @@ class Field:
         disc = c1 * c1 - 4 * c0
         if disc <= 0 or _is_square(disc):
             raise ValueError("minpoly is not irreducible with real roots")
-        self.d = disc
-        roots = [Num(-c1 / 2, Fraction(e, 2), disc) for e in (1, -1)]
+        # sqrt(n/m) = sqrt(n*m)/m: the radicand an integer (Num's), still no square
+        self.d = disc.numerator * disc.denominator
+        roots = [Num(-c1 / 2, Fraction(e, 2 * disc.denominator), self.d) for e in (1, -1)]
         inside = [t for t in roots if lo <= t <= hi]
         if len(inside) != 1:
             raise ValueError("interval does not isolate one root")

@@ -37,7 +37,7 @@ from collections.abc import Iterable
 from fractions import Fraction
 from typing import Any
 
-from certcheck.numbers import Num, Number, sign
+from certcheck.numbers import Num, Number, sign, sign_at
 
 __all__ = ["Aff", "Chain", "Domain", "Reject", "State", "Walk", "check_verdict", "replay"]
 
@@ -144,7 +144,8 @@ class Domain:
         """
         for m in self._corners(f, what):
             g = Aff(m, f.n)
-            a, b = _sign_at(g, self.lo), _sign_at(g, self.hi)
+            a = _sign_at(g, self.lo)
+            b = a if self.point else _sign_at(g, self.hi)
             if want == "=":
                 ok = a == 0 and b == 0
             elif want == ">=":
@@ -174,10 +175,13 @@ def _sign_at(f: Aff, t: Number) -> int:
         v = (m.numerator * n.denominator * t.denominator
              + n.numerator * t.numerator * m.denominator)
         return (v > 0) - (v < 0)
+    if type(m) in _FIELD and type(n) in _FIELD and type(t) in _FIELD:
+        return sign_at(m, n, t)
     return sign(f.at(t))
 
 
 _RATIONAL = (int, Fraction)
+_FIELD = (int, Fraction, Num)
 
 
 def _add(p: tuple[Any, Any], q: tuple[Any, Any], k: Any = 1) -> tuple[Any, Any]:
@@ -238,6 +242,7 @@ class Chain:
             corners += [self.point(k - 1, last - 1, s), self.point(k - 1, last, s),
                         self.point(k - 1, last, 1 - s)]
         self.corners = set(corners)
+        self._carriers: dict[tuple[int, int], Any] = {}
 
     def point(self, i: int, u: Any, w: Any) -> tuple[Any, Any]:
         o, eu, ew = self.frames[i]
@@ -247,6 +252,19 @@ class Chain:
         o, eu, ew = self.frames[i]
         d = (p[0] - o[0], p[1] - o[1])
         return d[0] * eu[0] + d[1] * eu[1], d[0] * ew[0] + d[1] * ew[1]
+
+    def carrier(self, i: int, j: int) -> tuple[tuple[Any, int, int], tuple[Any, int, int]]:
+        """Segment ``j``'s coordinates of a point of segment ``i``'s frame, ``(c, a, b)``
+        per coordinate for ``c + a*u + b*w``: the point ``O_i + u*e_u + w*e_w`` read
+        against ``O_j``, ``e_u'``, ``e_w'`` (:meth:`point`, :meth:`local`)."""
+        rows = self._carriers.get((i, j))
+        if rows is None:
+            (o, eu, ew), (o2, eu2, ew2) = self.frames[i], self.frames[j]
+            d = (o[0] - o2[0], o[1] - o2[1])
+            rows = tuple((d[0] * e[0] + d[1] * e[1], eu[0] * e[0] + eu[1] * e[1],
+                          ew[0] * e[0] + ew[1] * e[1]) for e in (eu2, ew2))
+            self._carriers[(i, j)] = rows
+        return rows  # type: ignore[return-value]
 
     def velocity(self, i: int, sigma: int, tau: int) -> tuple[int, int]:
         _, eu, ew = self.frames[i]
@@ -285,12 +303,18 @@ def _const(x: Aff, what: str) -> Number:
 
 
 def _transfer(ch: Chain, i: int, j: int, u: Aff, w: Aff, sigma: int, tau: int):  # type: ignore[no-untyped-def]
-    """Carry a point and direction from segment ``i``'s frame into segment ``j``'s."""
-    p = ch.point(i, u, w)
-    u2, w2 = ch.local(j, p)
-    vx, vy = ch.velocity(i, sigma, tau)
-    _, eu, ew = ch.frames[j]
-    return u2, w2, vx * eu[0] + vy * eu[1], vx * ew[0] + vy * ew[1]
+    """Carry a point and direction from segment ``i``'s frame into segment ``j``'s
+    (:meth:`Chain.carrier`: the frames differ by a quarter turn, so each new coordinate
+    is a constant plus or minus one old coordinate)."""
+    (cu, uu, uw), (cw, wu, ww) = ch.carrier(i, j)
+    return (_plus_one(cu, uu, u, uw, w), _plus_one(cw, wu, u, ww, w),
+            sigma * uu + tau * uw, sigma * wu + tau * ww)
+
+
+def _plus_one(c: Any, a: int, x: Aff, b: int, y: Aff) -> Aff:
+    """``c + a*x + b*y`` where one of ``a, b`` is 0 and the other is 1 or -1."""
+    x, a = (x, a) if a else (y, b)
+    return x + c if a > 0 else c - x
 
 
 def replay(ch: Chain, slope: Number, heading: str, dom: Domain, steps: Iterable[str]
@@ -319,6 +343,12 @@ class Walk:
             else Fraction(1)
         self.rs: list[Any] = [slope if ch.frames[i][1][1] == 0 else self.one / slope
                               for i in range(ch.k)]
+        # per segment, in the slope's field: its length, ``1/r`` and the corridor's
+        # length in the unfolded direction (``c/r``: ``Z = a + c/r``, module docstring)
+        self.lengths: list[Any] = [x * self.one for x in ch.lengths]
+        self.inverses = [self.one / r for r in self.rs]
+        self.spans = [(x if i == ch.k - 1 and ch.exit == "end" else x - 1) * v
+                      for i, (x, v) in enumerate(zip(self.lengths, self.inverses))]
         self.i, self.u, self.w, self.sigma, self.tau = \
             0, Aff(0), dom.y0(), 1, (1 if heading == "up" else -1)
         self.corridor, self.bounces, self.taken = True, 0, 0
@@ -349,8 +379,8 @@ class Walk:
             self._square(step)
 
     def _fold(self, arg: str) -> None:
-        ch, dom, one, i = self.ch, self.dom, self.one, self.i
-        length, r, sigma, tau, w = ch.lengths[i], self.rs[i], self.sigma, self.tau, self.w
+        ch, dom, i = self.ch, self.dom, self.i
+        length, sigma, tau, w = self.lengths[i], self.sigma, self.tau, self.w
         last = i == ch.k - 1
         c = length if last and ch.exit == "end" else length - 1
         wall = arg.endswith("w")
@@ -369,7 +399,7 @@ class Walk:
                 raise Reject("an empty corridor has no walls to touch")
             z = a
         else:
-            z = a + Aff(one / r).scale(c)
+            z = a + self.spans[i]
             dom.sign(z - n, ">", f"fold count {n} too large")
             if wall:
                 dom.sign(z - (n + 1), "=", f"fold count {n}: arrival on a wall")
@@ -409,7 +439,7 @@ class Walk:
 
     def _square(self, kind: str) -> None:
         ch, dom, i = self.ch, self.dom, self.i
-        length, r, sigma, tau, u, w = ch.lengths[i], self.rs[i], self.sigma, self.tau, \
+        length, r, sigma, tau, u, w = self.lengths[i], self.rs[i], self.sigma, self.tau, \
             self.u, self.w
         c = length if i == ch.k - 1 and ch.exit == "end" else length - 1
         o = ch.sides[i]
@@ -422,7 +452,7 @@ class Walk:
             u, w = (u + across if sigma > 0 else u - across), Aff(wt)
         elif kind == "e":
             dom.sign(gap, ">", "square: the end line first")
-            step = along.scale(self.one / r)
+            step = along.scale(self.inverses[i])
             self.u, self.w = Aff(length if sigma > 0 else c), (w + step if tau > 0 else w - step)
             if sigma > 0:
                 self.bounces += 1

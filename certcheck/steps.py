@@ -27,7 +27,7 @@ MAX_STEPS = 10_000_000
 """Steps a compressed list may claim (the replay reads every one)."""
 
 
-_JUMP_KEYS = ({"repeat", "times"}, {"repeat", "times", "shift"})
+_JUMP_KEYS = ({"repeat", "times"}, {"repeat", "times", "by"}, {"repeat", "times", "shift"})
 
 
 def expand(items: Any, rules: list[Any], below: int, depth: int = 0, *, jumps: bool = False

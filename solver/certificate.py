@@ -422,11 +422,12 @@ class _Stepper:
         i, u, w, sigma, tau, corridor = self.state
         same = (sigma, tau, corridor) == start[3:]
         if same and i == start[0] and level < MAX_JUMP_LEVELS:
-            k = m - 1
-            self.state = (i, u + k * (u - start[1]), w + k * (w - start[2]), sigma, tau,
-                          corridor)
+            du, dw = u - start[1], w - start[2]
+            self.state = (i, u + (m - 1) * du, w + (m - 1) * dw, sigma, tau, corridor)
             self.jumped = True
-            return [{"repeat": block, "times": m}]
+            if not isinstance(self.one, Algebraic):   # a rational replay is cheap
+                return [{"repeat": block, "times": m}]
+            return [{"repeat": block, "times": m, "by": [_num(du), _num(dw)]}]
         if same and i != start[0] and (u, w) == start[1:3] and m >= 4:
             return self._moved(pattern, m, level, block, start, seen)
         for _ in range(m - 1):
