@@ -3,15 +3,18 @@
 ``python -m bench certificate_jumps [--plain-up-to Q] [--only NAME]``: chain A (lengths 4,
 20, 22/7, 5, 6; turns r, r, l, r) at slopes ``1/10**3 .. 1/10**9``; the staircases of
 k = 100, 1000, 8000 segments of length 2 (turns l, r, l, r, ...) and the zigzag of 1000
-(turns l, l, r, r, ...) at ``1/10**4 .. 1/10**6``, which climb in shifted jumps
-(``--only``: the cases whose name starts so; ``bench/__main__`` also reads the words
-as module names, so give ``staircase`` or ``zigzag``, not a letter).  Per case: the
-partition's CPU time, the certificate's build time (CPU), its compact JSON size, the
-checker's CPU time and verdict, for the certificate as emitted (/3 where a run jumps) and for the
-plain walk (/2, every step walked: ``solver.certificate.PLAIN_CROSSINGS`` lifted),
-which is built and checked only for ``q <= --plain-up-to`` (default 10**4: its check
-replays every step, about ``0.67 * k * q`` crossings' worth).  Writes
-bench/results/certificate_jumps.json.
+(turns l, l, r, r, ...) at ``1/10**4 .. 1/10**6``, which climb in shifted jumps; and the
+irrational slopes (``--only surd``): chain A at ``sqrt(2)/10**4 .. /10**9``,
+``(1+sqrt(2))/10**4`` and ``2**(1/3)/10**4`` (degree 3: the checker answers
+``unsupported``), and the staircases of lengths 3/2, 3 with k = 100 and 1000 at
+``sqrt(2)/10**3`` (``--only``: the cases whose name starts so; ``bench/__main__`` also
+reads the words as module names, so give ``staircase``, ``zigzag`` or ``surd``, not a
+letter).  Per case: the partition's CPU time, the certificate's build time (CPU), its
+compact JSON size, the checker's CPU time and verdict, for the certificate as emitted (/3
+where a run jumps) and for the plain walk (/2, every step walked:
+``solver.certificate.PLAIN_CROSSINGS`` lifted), which is built and checked only for a
+rational slope ``1/q`` with ``q <= --plain-up-to`` (default 10**4: its check replays every
+step, about ``0.67 * k * q`` crossings' worth).  Writes bench/results/certificate_jumps.json.
 """
 
 from __future__ import annotations
@@ -30,7 +33,9 @@ from solver.certificate import certificate
 from solver.certified import spec_json
 from solver.errors import LimitReached
 from solver.geometry import Chain
+from solver.numbers.exact import Algebraic, Number, from_sympy
 from solver.partition import Partition, partition, partition_json
+from solver.spec import parse_slope
 
 
 def _periodic(k: int, motif: tuple[str, ...]) -> Chain:
@@ -38,16 +43,32 @@ def _periodic(k: int, motif: tuple[str, ...]) -> Chain:
     return Chain.build([mpq(2)] * k, [motif[j % len(motif)] for j in range(k - 1)], "end")
 
 
-def _cases() -> list[tuple[str, Chain, int]]:
+def _cases() -> list[tuple[str, Chain, str]]:
     chain_a = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                           ["right", "right", "left", "right"], "end")
     long = [(f"staircase k={k} L=2", _periodic(k, ("left", "right"))) for k in (100, 1000, 8000)]
     long.append(("zigzag llrr k=1000 L=2", _periodic(1000, ("left", "left", "right", "right"))))
-    return [("chain A", chain_a, e) for e in range(3, 10)] + \
-        [(name, chain, e) for name, chain in long for e in range(4, 7)]
+    surd = [("surd chain A", chain_a, f"sqrt(2)/10**{e}") for e in (4, 6, 9)] + \
+        [("surd chain A", chain_a, f"{s}/10**4") for s in ("(1+sqrt(2))", "2**(1/3)")] + \
+        [(f"surd staircase k={k} L=3/2,3", _staircase(k), "sqrt(2)/10**3") for k in (100, 1000)]
+    return [("chain A", chain_a, f"1/10**{e}") for e in range(3, 10)] + \
+        [(name, chain, f"1/10**{e}") for name, chain in long for e in range(4, 7)] + surd
 
 
-def _built(chain: Chain, slope: mpq, p: Partition, plain: bool) -> dict[str, Any]:
+def _staircase(k: int) -> Chain:
+    """``k`` segments of lengths 3/2, 3, 3/2, ... turning left, right, left, ..."""
+    return Chain.build([mpq(3, 2) if j % 2 == 0 else mpq(3) for j in range(k)],
+                       ["left" if j % 2 == 0 else "right" for j in range(k - 1)], "end")
+
+
+def _slope(text: str) -> Number:
+    """The slope ``text`` as the solver reads a spec's (a rational, a surd, or an
+    algebraic number by its minimal polynomial)."""
+    slope, _ = parse_slope({"slope": text})
+    return slope if isinstance(slope, (type(mpq(1)), Algebraic)) else from_sympy(slope)[0]
+
+
+def _built(chain: Chain, slope: Number, p: Partition, plain: bool) -> dict[str, Any]:
     """Build and check one certificate: CPU seconds, bytes, format, the checker's word."""
     saved = solver.certificate.PLAIN_CROSSINGS
     if plain:
@@ -71,17 +92,17 @@ def _built(chain: Chain, slope: mpq, p: Partition, plain: bool) -> dict[str, Any
 
 def _rows(plain_up_to: int, only: str) -> list[dict[str, Any]]:
     rows = []
-    for name, chain, e in _cases():
+    for name, chain, text in _cases():
         if not name.startswith(only):
             continue
-        slope = mpq(1, 10**e)
+        slope = _slope(text)
         t = time.process_time()
         p = partition(chain, slope, "up")
-        row: dict[str, Any] = {"chain": name, "slope": f"1/10^{e}",
+        row: dict[str, Any] = {"chain": name, "slope": text.replace("**", "^"),
                                "pieces": len(p.fine[0]),
                                "partition_s": round(time.process_time() - t, 3)}
         row.update({f"sent_{k}": v for k, v in _built(chain, slope, p, False).items()})
-        if 10**e <= plain_up_to:
+        if isinstance(slope, type(mpq(1))) and slope.denominator <= plain_up_to:
             row.update({f"plain_{k}": v for k, v in _built(chain, slope, p, True).items()})
         rows.append(row)
     return rows

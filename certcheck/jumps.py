@@ -24,6 +24,16 @@ walking its repetitions:
    block's branches: after the jump the state is ``S + m*delta`` and the bounces went up
    by ``m*b``.  The replay goes on from there.
 
+A jump may give its delta, ``{"repeat": items, "times": m, "by": [du, dw]}`` (two numbers
+of the certificate's field, written as its slope is).  Then step 1 is not replayed: step
+2 replays the block from ``S + t*delta`` with that delta, and its checks at ``t = 0``
+are step 1's (``S + 0*delta`` is ``S``), its end test ``S + (t+1)*delta`` is the one
+step 1's delta would have to pass.  A wrong ``by`` fails that test (the end, less the
+start, is a form whose constant is the block's true delta), so nothing is taken on
+trust, and step 3 follows as before.  The block is replayed once instead of twice: a
+nest of ``d`` jumps that all give ``by`` replays its innermost block once, not ``2**d``
+times.  (The producer gives ``by`` at irrational slopes, where a replay costs most.)
+
 A jump inside a jumped block is checked by the same rule with one more index (the
 block's forms carry the outer indices; the inner ``delta`` must not depend on them):
 at most ``MAX_LEVELS`` levels, so a sign check looks at ``2**MAX_LEVELS`` corners at most
@@ -85,7 +95,7 @@ _TRANSLATIONS = ({"repeat", "times"}, {"repeat", "times", "by"})
 
 MAX_WORK = 10_000_000
 """Steps the checker replays for one certificate (runs expanded, translations' blocks
-twice), plus the segments it compares for the shifted jumps."""
+twice, or once with ``by``), plus the segments it compares for the shifted jumps."""
 
 
 class Jumps:
@@ -136,8 +146,9 @@ class Jumps:
                 for _ in range(item[1]):
                     n += self._items(walk, item[0], rules, below, depth + 1)
             elif isinstance(item, dict) and set(item) in _TRANSLATIONS:
-                n += self._jump(walk, item["repeat"], item["times"], item.get("by"), rules,
-                                below, depth + 1)
+                by = self._delta(item["by"]) if "by" in item else None
+                n += self._jump(walk, item["repeat"], item["times"], by, rules, below,
+                                depth + 1)
             elif isinstance(item, dict) and set(item) == {"repeat", "times", "shift"}:
                 n += self._shifted(walk, item["repeat"], item["times"], item["shift"], rules,
                                    below, depth + 1)
@@ -145,8 +156,8 @@ class Jumps:
                 raise Reject(f"bad step item {item!r:.60}")
         return n
 
-    def _jump(self, walk: Walk, block: Any, m: Any, by: Any, rules: list[Any], below: int,
-              depth: int) -> int:
+    def _jump(self, walk: Walk, block: Any, m: Any, by: tuple[Any, Any] | None,
+              rules: list[Any], below: int, depth: int) -> int:
         """``m`` repetitions of ``block`` from the walk's state, each moved by ``by`` (or, with
         no ``by``, by the constant that one replay of the block finds) (module docstring,
         1-3)."""
@@ -156,14 +167,14 @@ class Jumps:
         if len(levels) >= MAX_LEVELS:
             raise Reject(f"jumps nested deeper than {MAX_LEVELS}")
         start, before = walk.state(), walk.bounces
-        if by is None or m == 1:
+        if by is None:
             n = self._items(walk, block, rules, below, depth)
             _open(walk)
             if m == 1:
                 return n
             du, dw = _moved_by(start, walk.state(), "a jump's block")
         else:
-            du, dw = self._delta(by)
+            du, dw = by
         t = Aff(0, 0, (0,) * len(levels) + (1,))
         levels.append(m - 1)
         first = _moved(start, t.scale(du), t.scale(dw))

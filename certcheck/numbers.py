@@ -200,6 +200,9 @@ class Num:
             return not self.r and self.p * Fraction(o).denominator == Fraction(o).numerator * self.q
         return NotImplemented
 
+    def __bool__(self) -> bool:
+        return bool(self.p or self.r)
+
     def __hash__(self) -> int:   # a rational one hashes as its Fraction (they compare equal)
         return hash(Fraction(self.p, self.q)) if not self.r else hash((self.p, self.r, self.q))
 

@@ -72,14 +72,14 @@ class Aff:
         self.m, self.n, self.ts = m, n, ts
 
     def __add__(self, o: Any) -> Aff:
-        if isinstance(o, Aff):
+        if type(o) is Aff:
             return Aff(self.m + o.m, self.n + o.n, _plus(self.ts, o.ts) if o.ts else self.ts)
         return Aff(self.m + o, self.n, self.ts)
 
     __radd__ = __add__
 
     def __neg__(self) -> Aff:
-        return Aff(-self.m, -self.n, tuple(-c for c in self.ts) if self.ts else ())
+        return Aff(-self.m, -self.n, tuple([-c for c in self.ts]) if self.ts else ())
 
     def __sub__(self, o: Any) -> Aff:
         return self + (-o)
@@ -88,7 +88,7 @@ class Aff:
         return (-self) + o
 
     def scale(self, k: Any) -> Aff:
-        return Aff(self.m * k, self.n * k, tuple(c * k for c in self.ts) if self.ts else ())
+        return Aff(self.m * k, self.n * k, tuple([c * k for c in self.ts]) if self.ts else ())
 
     __mul__ = __rmul__ = scale
 
@@ -110,7 +110,7 @@ def _plus(a: tuple[Any, ...], b: tuple[Any, ...]) -> tuple[Any, ...]:
         return b
     if len(a) < len(b):
         a, b = b, a
-    return tuple(x + y for x, y in zip(a, b)) + a[len(b):]
+    return tuple([x + y for x, y in zip(a, b)]) + a[len(b):]
 
 
 def _constant(x: Any) -> Any:
@@ -142,10 +142,10 @@ class Domain:
         ``f(hi, t)`` and their sum are affine in ``t``, so their least values on the box
         are at corners.
         """
-        for m in self._corners(f, what):
-            g = Aff(m, f.n)
-            a = _sign_at(g, self.lo)
-            b = a if self.point else _sign_at(g, self.hi)
+        n = f.n
+        for m in self._corners(f, what) if f.ts else (f.m,):
+            a = _sign_at(Aff(m, n), self.lo)
+            b = a if self.point or not n else _sign_at(Aff(m, n), self.hi)
             if want == "=":
                 ok = a == 0 and b == 0
             elif want == ">=":

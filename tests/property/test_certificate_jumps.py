@@ -39,7 +39,7 @@ from tests.certs import random_spec, slope_of
 
 SURDS = ["sqrt(2)/{q}", "sqrt(3)/{q}", "(1 + sqrt(5))/{q}", "{q}*sqrt(2)"]
 RATIONAL_PAIRS = examples(30, fast=6)
-SURD_PAIRS = examples(6, fast=1)   # a surd certificate takes about a second to check
+SURD_PAIRS = examples(12, fast=3)   # a surd certificate takes about 0.1 s to check
 
 
 def _answer(chain: Chain, spec: dict[str, Any], plain: bool) -> dict[str, Any]:
@@ -258,3 +258,65 @@ def test_chain_a_at_small_slopes_is_certified(monkeypatch):
             monkeypatch.setattr(certcheck.jumps, "MAX_LEVELS", nested - 1)
             assert f"jumps nested deeper than {nested - 1}" in certcheck.check(a).reason
             monkeypatch.undo()
+
+
+def _translations(answer: dict[str, Any]) -> list[dict[str, Any]]:
+    """Every translation jump (no shift) of the answer's certificate."""
+    return [j for e in _jumped_entries(answer)
+            for j in _jumps([e["steps"]["items"], e["steps"]["rules"]]) if "shift" not in j]
+
+
+def test_surd_jumps_give_their_delta(pairs):
+    """At an irrational slope every translation jump says its delta (``by``: the checker
+    replays its block once); at a rational one none does (the ``/3`` of before)."""
+    surd = [a for a, _ in pairs if a["certificate"]["field"] is not None]
+    assert len(surd) >= SURD_PAIRS
+    for jumped, _ in pairs:
+        moves = _translations(jumped)
+        gives = [("by" in j) for j in moves]
+        assert all(gives) if jumped["certificate"]["field"] else not any(gives), jumped["spec"]
+    assert sum(len(_translations(a)) for a in surd) >= SURD_PAIRS
+
+
+def test_a_surd_jump_without_its_delta_is_read_as_before(pairs):
+    for jumped, _ in pairs[RATIONAL_PAIRS:]:
+        bare = copy.deepcopy(jumped)
+        for j in _translations(bare):
+            j.pop("by")
+        assert certcheck.check(bare).accepted, jumped["spec"]
+
+
+def _bump(x: Any, k: int, by: Fraction) -> Any:
+    """The certificate's number ``x`` (a rational text or field coefficients) with
+    coefficient ``k`` moved by ``by``."""
+    cs = [Fraction(c) for c in (x if isinstance(x, list) else [x, "0"])]
+    cs[k] += by
+    return [str(c) for c in cs]
+
+
+def test_rejects_a_wrong_delta(pairs):
+    """A ``by`` off by a rational or an irrational amount, in ``u`` or in ``w``, or not two
+    numbers of the field, is rejected: the block's end tells its true delta."""
+    rng = random.Random(5)
+    surd = [a for a, _ in pairs[RATIONAL_PAIRS:]]
+    tried = 0
+    for jumped in surd:
+        for _ in range(4):
+            bad = copy.deepcopy(jumped)
+            jump = rng.choice([j for j in _translations(bad) if j["times"] > 1])
+            which, k = rng.randint(0, 1), rng.randint(0, 1)
+            jump["by"][which] = _bump(jump["by"][which], k,
+                                      Fraction(rng.choice([-1, 1]), rng.choice([7, 1000, 10**9])))
+            r = certcheck.check(bad)
+            assert not r.accepted, (jumped["spec"], which, k)
+            assert r.reason.startswith("rejected: "), r.reason
+            tried += 1
+    assert tried >= 4 * SURD_PAIRS
+    jumped = surd[0]
+    for by in (None, [], ["0"], ["0", "0", "0"], "0", [["1", "2", "3"], "0"], ["x", "0"],
+               [True, "0"], [["1"], "0"]):
+        bad = copy.deepcopy(jumped)
+        _translations(bad)[0]["by"] = by
+        r = certcheck.check(bad)
+        assert not r.accepted, by
+        assert r.reason.startswith("rejected: "), (by, r.reason)
