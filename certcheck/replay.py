@@ -144,8 +144,8 @@ class Domain:
         """
         n = f.n
         for m in self._corners(f, what) if f.ts else (f.m,):
-            a = _sign_at(Aff(m, n), self.lo)
-            b = a if self.point or not n else _sign_at(Aff(m, n), self.hi)
+            a = _sign_of(m, n, self.lo)
+            b = a if self.point or not n else _sign_of(m, n, self.hi)
             if want == "=":
                 ok = a == 0 and b == 0
             elif want == ">=":
@@ -170,14 +170,18 @@ class Domain:
 def _sign_at(f: Aff, t: Number) -> int:
     """The sign of ``f`` at ``y0 = t``; for rationals on integers: with ``m = a/b``,
     ``n = c/d``, ``t = p/q`` (``b, d, q > 0``), ``b*d*q*(m + n*t) = a*d*q + c*p*b``."""
-    m, n = f.m, f.n
+    return _sign_of(f.m, f.n, t)
+
+
+def _sign_of(m: Any, n: Any, t: Number) -> int:
+    """The sign of ``m + n*t`` (:func:`_sign_at`)."""
     if type(m) in _RATIONAL and type(n) in _RATIONAL and isinstance(t, _RATIONAL):
         v = (m.numerator * n.denominator * t.denominator
              + n.numerator * t.numerator * m.denominator)
         return (v > 0) - (v < 0)
     if type(m) in _FIELD and type(n) in _FIELD and type(t) in _FIELD:
         return sign_at(m, n, t)
-    return sign(f.at(t))
+    return sign(m + n * t)
 
 
 _RATIONAL = (int, Fraction)
