@@ -122,29 +122,32 @@ class Num:
         return self.d if self.r else o.d
 
     def __add__(self, o: object) -> Num:
-        q = self.q
-        if type(o) is Num:
-            oq = o.q
-            return _num(self.p * oq + o.p * q, self.r * oq + o.r * q, q * oq, self._d(o))
-        if type(o) is int:
-            return _num(self.p + o * q, self.r, q, self.d)
-        if isinstance(o, Fraction):
-            n, m = o.numerator, o.denominator
-            return _num(self.p * m + n * q, self.r * m, q * m, self.d)
-        return NotImplemented
+        return self._plus(o, 1)
 
     __radd__ = __add__
 
-    def __neg__(self) -> Num:
-        return _num(-self.p, -self.r, self.q, self.d, reduced=True)
-
     def __sub__(self, o: object) -> Num:
-        if isinstance(o, (int, Fraction, Num)):
-            return self + (-o)
-        return NotImplemented
+        return self._plus(o, -1)
 
     def __rsub__(self, o: object) -> Num:
-        return (-self) + o
+        return (-self)._plus(o, 1)
+
+    def _plus(self, o: object, k: int) -> Num:
+        """``self + k*o`` (``k`` is 1 or -1)."""
+        q = self.q
+        if type(o) is Num:
+            oq = o.q
+            return _num(self.p * oq + k * o.p * q, self.r * oq + k * o.r * q, q * oq,
+                        self._d(o))
+        if type(o) is int:
+            return _num(self.p + k * o * q, self.r, q, self.d)
+        if isinstance(o, Fraction):
+            n, m = o.numerator, o.denominator
+            return _num(self.p * m + k * n * q, self.r * m, q * m, self.d)
+        return NotImplemented
+
+    def __neg__(self) -> Num:
+        return _num(-self.p, -self.r, self.q, self.d, reduced=True)
 
     def __mul__(self, o: object) -> Num:
         if type(o) is Num:
@@ -227,9 +230,9 @@ def sign_at(m: Number | int, n: Number | int, t: Number | int) -> int:
     ``q_m*q_n*q_t*(m + n*t) = A + B*sqrt(d)``, where ``A = p_m*q_n*q_t + q_m*(p_n*p_t +
     r_n*r_t*d)`` and ``B = r_m*q_n*q_t + q_m*(p_n*r_t + r_n*p_t)`` (the replay's branch
     test at a piece's end; no number is built)."""
-    mp, mr, mq, d1 = _parts(m)
-    np_, nr, nq, d2 = _parts(n)
-    tp, tr, tq, d3 = _parts(t)
+    mp, mr, mq, d1 = (m.p, m.r, m.q, m.d if m.r else 0) if type(m) is Num else _parts(m)
+    np_, nr, nq, d2 = (n.p, n.r, n.q, n.d if n.r else 0) if type(n) is Num else _parts(n)
+    tp, tr, tq, d3 = (t.p, t.r, t.q, t.d if t.r else 0) if type(t) is Num else _parts(t)
     d = d1 or d2 or d3
     if (d1 and d1 != d) or (d2 and d2 != d) or (d3 and d3 != d):
         raise ValueError("numbers from two different fields")

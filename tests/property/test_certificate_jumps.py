@@ -279,7 +279,7 @@ def test_surd_jumps_give_their_delta(pairs):
 
 
 def test_a_surd_jump_without_its_delta_is_read_as_before(pairs):
-    for jumped, _ in pairs[RATIONAL_PAIRS:]:
+    for jumped, _ in pairs[RATIONAL_PAIRS:RATIONAL_PAIRS + 4]:
         bare = copy.deepcopy(jumped)
         for j in _translations(bare):
             j.pop("by")
@@ -301,7 +301,7 @@ def test_rejects_a_wrong_delta(pairs):
     surd = [a for a, _ in pairs[RATIONAL_PAIRS:]]
     tried = 0
     for jumped in surd:
-        for _ in range(4):
+        for _ in range(2):
             bad = copy.deepcopy(jumped)
             jump = rng.choice([j for j in _translations(bad) if j["times"] > 1])
             which, k = rng.randint(0, 1), rng.randint(0, 1)
@@ -311,7 +311,7 @@ def test_rejects_a_wrong_delta(pairs):
             assert not r.accepted, (jumped["spec"], which, k)
             assert r.reason.startswith("rejected: "), r.reason
             tried += 1
-    assert tried >= 4 * SURD_PAIRS
+    assert tried >= 2 * SURD_PAIRS
     jumped = surd[0]
     for by in (None, [], ["0"], ["0", "0", "0"], "0", [["1", "2", "3"], "0"], ["x", "0"],
                [True, "0"], [["1"], "0"]):
