@@ -316,9 +316,11 @@ def _transfer(ch: Chain, i: int, j: int, u: Aff, w: Aff, sigma: int, tau: int): 
 
 
 def _plus_one(c: Any, a: int, x: Aff, b: int, y: Aff) -> Aff:
-    """``c + a*x + b*y`` where one of ``a, b`` is 0 and the other is 1 or -1."""
+    """``c + a*x + b*y``: between neighbours one of ``a, b`` is 0 and the other 1 or -1."""
+    if a and b:
+        return x.scale(a) + y.scale(b) + c
     x, a = (x, a) if a else (y, b)
-    return x + c if a > 0 else c - x
+    return x + c if a == 1 else c - x if a == -1 else x.scale(a) + c
 
 
 def replay(ch: Chain, slope: Number, heading: str, dom: Domain, steps: Iterable[str]
