@@ -31,6 +31,7 @@ import solver.certificate
 from bench.common import report
 from solver.certificate import certificate
 from solver.certified import spec_json
+from solver.engine import DEFAULT_BUDGET
 from solver.errors import LimitReached
 from solver.geometry import Chain
 from solver.numbers.exact import Algebraic, Number, from_sympy
@@ -43,12 +44,19 @@ def _periodic(k: int, motif: tuple[str, ...]) -> Chain:
     return Chain.build([mpq(2)] * k, [motif[j % len(motif)] for j in range(k - 1)], "end")
 
 
+SURD_BUDGET = 10**8
+"""The partition's budget in the row that raises it: at ``sqrt(2)/10**6`` chain A's pieces
+need more engine work than the default 100,000 (``solver.engine.DEFAULT_BUDGET``), and
+an undecided piece has no certificate."""
+
+
 def _cases() -> list[tuple[str, Chain, str]]:
     chain_a = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                           ["right", "right", "left", "right"], "end")
     long = [(f"staircase k={k} L=2", _periodic(k, ("left", "right"))) for k in (100, 1000, 8000)]
     long.append(("zigzag llrr k=1000 L=2", _periodic(1000, ("left", "left", "right", "right"))))
     surd = [("surd chain A", chain_a, f"sqrt(2)/10**{e}") for e in (4, 6, 9)] + \
+        [(f"surd chain A budget={SURD_BUDGET:.0e}", chain_a, "sqrt(2)/10**6")] + \
         [("surd chain A", chain_a, f"{s}/10**4") for s in ("(1+sqrt(2))", "2**(1/3)")] + \
         [(f"surd staircase k={k} L=3/2,3", _staircase(k), "sqrt(2)/10**3") for k in (100, 1000)]
     return [("chain A", chain_a, f"1/10**{e}") for e in range(3, 10)] + \
@@ -97,7 +105,8 @@ def _rows(plain_up_to: int, only: str) -> list[dict[str, Any]]:
             continue
         slope = _slope(text)
         t = time.process_time()
-        p = partition(chain, slope, "up")
+        p = partition(chain, slope, "up",
+                      budget=SURD_BUDGET if "budget=" in name else DEFAULT_BUDGET)
         row: dict[str, Any] = {"chain": name, "slope": text.replace("**", "^"),
                                "pieces": len(p.fine[0]),
                                "partition_s": round(time.process_time() - t, 3)}
