@@ -44,13 +44,16 @@ A at slope 1/3001 took 257 KB, 1.4 KB now.
 Jumps (format ``/3``; a certificate without one is ``/2``).  An item may also be
 ``{"repeat": items, "times": m}``: the block ``items`` followed ``m`` times, each
 repetition starting where the one before ended, moved by a constant (the checker
-verifies it once for all repetitions: :mod:`certcheck.jumps`), and ``{"repeat": items,
-"times": m, "shift": p}``: each repetition ``p`` segments further along the chain in the
-same local state (a staircase's climb; the checker verifies the chain's periodicity over
-the segments the repetitions read).  An entry whose run
-crosses more than ``PLAIN_CROSSINGS`` junctions is walked along the accelerated engine's
-jumps (:func:`jumped_steps`), so ``MAX_STEPS`` caps the steps walked, not the steps
-stood for: chain A at slope 1/10**9 (4.2e9 crossings) takes 6 KB.
+verifies it once for all repetitions: :mod:`certcheck.jumps`), written ``{"repeat":
+items, "times": m, "by": [du, dw]}`` with that constant at an irrational slope (the
+checker then replays the block once, not twice: chain A at ``sqrt(2)/10**4`` is checked
+in about 2 s instead of 3.3), and ``{"repeat": items, "times": m, "shift": p}``: each
+repetition ``p`` segments further along the chain in the same local state (a staircase's
+climb; the checker verifies the chain's periodicity over the segments the repetitions
+read).  An entry whose run crosses more than ``PLAIN_CROSSINGS`` junctions is walked
+along the accelerated engine's jumps (:func:`jumped_steps`), so ``MAX_STEPS`` caps the
+steps walked, not the steps stood for: chain A at slope 1/10**9 (4.2e9 crossings) takes
+6 KB.
 
 What each contact means (bounce, portal, corner, exit, return) is not written down:
 the checker derives it from the geometry.  The steps are produced here by a
@@ -168,13 +171,14 @@ def jumped_steps(chain: Chain, slope: Number, heading: str, y0: Number, *,
     junction crossing, a jump over ``m`` repetitions of a pattern by walking one
     repetition (its inner jumps by the same rule) and, where that repetition came back
     to its segment, direction and part moved by a constant ``delta``, by moving the walk
-    on by ``(m - 1) * delta`` and writing the block as a jump ``{"repeat": block, "times":
-    m}``.  A pattern moved along the chain (the engine's *moved* pattern: the same local
-    state ``p`` segments on) is written as a shifted jump over pairs of repetitions
-    (:meth:`_Stepper._moved`) as far as the checker's periodicity test allows, the rest
-    walked; other patterns are walked repetition by repetition.  After every event the
-    walk must be in the engine's crossing state, else None.  The engine only hints: the
-    checker verifies every jump on the whole piece.
+    on by ``(m - 1) * delta`` and writing the block as a jump ``{"repeat": block,
+    "times": m}`` (``"by": delta`` too at an irrational slope).  A pattern moved along
+    the chain (the engine's *moved* pattern: the same local state ``p`` segments on) is
+    written as a shifted jump over pairs of repetitions (:meth:`_Stepper._moved`) as far
+    as the checker's periodicity test allows, the rest walked; other patterns are walked
+    repetition by repetition.  After every event the walk must be in the engine's
+    crossing state, else None.  The engine only hints: the checker verifies every jump
+    on the whole piece.
     """
     field = getattr(slope, "field", None)
     y = y0 if isinstance(y0, Algebraic) else as_number(y0, field)
