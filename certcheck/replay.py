@@ -82,10 +82,13 @@ class Aff:
         return Aff(-self.m, -self.n, tuple([-c for c in self.ts]) if self.ts else ())
 
     def __sub__(self, o: Any) -> Aff:
-        return self + (-o)
+        if type(o) is Aff:
+            ts = self.ts if not o.ts else _plus(self.ts, tuple([-c for c in o.ts]))
+            return Aff(self.m - o.m, self.n - o.n, ts)
+        return Aff(self.m - o, self.n, self.ts)
 
     def __rsub__(self, o: Any) -> Aff:
-        return (-self) + o
+        return Aff(o - self.m, -self.n, tuple([-c for c in self.ts]) if self.ts else ())
 
     def scale(self, k: Any) -> Aff:
         return Aff(self.m * k, self.n * k, tuple([c * k for c in self.ts]) if self.ts else ())
