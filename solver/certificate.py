@@ -50,10 +50,10 @@ checker then replays the block once, not twice: chain A at ``sqrt(2)/10**4`` is 
 in about 2 s instead of 3.3), and ``{"repeat": items, "times": m, "shift": p}``: each
 repetition ``p`` segments further along the chain in the same local state (a staircase's
 climb; the checker verifies the chain's periodicity over the segments the repetitions
-read).  An entry whose run crosses more than ``PLAIN_CROSSINGS`` junctions is walked
-along the accelerated engine's jumps (:func:`jumped_steps`), so ``MAX_STEPS`` caps the
-steps walked, not the steps stood for: chain A at slope 1/10**9 (4.2e9 crossings) takes
-6 KB.
+read).  An entry whose run crosses more than ``PLAIN_CROSSINGS`` junctions (a sixteenth
+of it at an irrational slope) is walked along the accelerated engine's jumps
+(:func:`jumped_steps`), so ``MAX_STEPS`` caps the steps walked, not the steps stood for:
+chain A at slope 1/10**9 (4.2e9 crossings) takes 6 KB.
 
 What each contact means (bounce, portal, corner, exit, return) is not written down:
 the checker derives it from the geometry.  The steps are produced here by a
@@ -149,7 +149,7 @@ def _entry(chain: Chain, slope: Number, heading: str, y: Number, d: Decision,
     if d.outcome in (Outcome.UNDECIDED, Outcome.TRAPPED):
         return {"outcome": d.outcome.value, "bounces": d.bounces, "steps": None}
     steps: list[str] | dict[str, Any] | None = None
-    if d.crossings > PLAIN_CROSSINGS:
+    if d.crossings > _plain_up_to(slope):
         jumped = jumped_steps(chain, slope, heading, y, cap=budget[0])
         if jumped is not None:
             steps, walked = jumped
@@ -159,6 +159,15 @@ def _entry(chain: Chain, slope: Number, heading: str, y: Number, d: Decision,
         budget[0] -= len(plain)
         steps = steps_json(plain)
     return {"outcome": d.outcome.value, "bounces": d.bounces, "steps": steps}
+
+
+def _plain_up_to(slope: Number) -> int:
+    """The crossings up to which an entry's steps are walked plainly: ``PLAIN_CROSSINGS``,
+    a sixteenth of it at an irrational slope, where a step costs the producer's walk and
+    the checker's replay several times a rational one (the staircase of lengths 3/2, 3,
+    k = 10, at ``sqrt(2)/10**3``: entries of about 3,500 crossings, built in 3.1 s and
+    checked in 6.6 s walked, 0.6 s and 0.8 s jumped)."""
+    return PLAIN_CROSSINGS // 16 if isinstance(slope, Algebraic) else PLAIN_CROSSINGS
 
 
 def jumped_steps(chain: Chain, slope: Number, heading: str, y0: Number, *,
