@@ -6,8 +6,10 @@ k = 100, 1000, 8000 segments of length 2 (turns l, r, l, r, ...) and the zigzag 
 (turns l, l, r, r, ...) at ``1/10**4 .. 1/10**6``, which climb in shifted jumps; and the
 irrational slopes (``--only surd``): chain A at ``sqrt(2)/10**4 .. /10**9``,
 ``(1+sqrt(2))/10**4`` and ``2**(1/3)/10**4`` (degree 3: the checker answers
-``unsupported``), and the staircases of lengths 3/2, 3 with k = 100 and 1000 at
-``sqrt(2)/10**3`` (``--only``: the cases whose name starts so; ``bench/__main__`` also
+``unsupported``), and the staircases of lengths 3/2, 3 with k = 10 and 30 at
+``sqrt(2)/10**3`` (at k = 30 the partition already leaves pieces undecided at its default
+budget, so the certificate is ``unsupported``; k = 100 did not finish its partition in 4
+minutes of CPU) (``--only``: the cases whose name starts so; ``bench/__main__`` also
 reads the words as module names, so give ``staircase``, ``zigzag`` or ``surd``, not a
 letter).  Per case: the partition's CPU time, the certificate's build time (CPU), its
 compact JSON size, the checker's CPU time and verdict, for the certificate as emitted (/3
@@ -58,7 +60,7 @@ def _cases() -> list[tuple[str, Chain, str]]:
     surd = [("surd chain A", chain_a, f"sqrt(2)/10**{e}") for e in (4, 6, 9)] + \
         [(f"surd chain A budget={SURD_BUDGET:.0e}", chain_a, "sqrt(2)/10**6")] + \
         [("surd chain A", chain_a, f"{s}/10**4") for s in ("(1+sqrt(2))", "2**(1/3)")] + \
-        [(f"surd staircase k={k} L=3/2,3", _staircase(k), "sqrt(2)/10**3") for k in (100, 1000)]
+        [(f"surd staircase k={k} L=3/2,3", _staircase(k), "sqrt(2)/10**3") for k in (10, 30)]
     return [("chain A", chain_a, f"1/10**{e}") for e in range(3, 10)] + \
         [(name, chain, f"1/10**{e}") for name, chain in long for e in range(4, 7)] + surd
 
