@@ -137,6 +137,9 @@ def _check(answer: dict[str, Any]) -> str:
     cover = cert["cover"]
     if not isinstance(cover, list) or len(cover) % 2 != 1:
         raise Reject("cover must alternate pieces and points, starting and ending with a piece")
+    for j, entry in enumerate(cover):   # before any replay: an undecided piece is no proof
+        if isinstance(entry, dict) and entry.get("outcome", OUTCOMES[0]) not in OUTCOMES:
+            raise Unsupported(f"cover[{j}] has outcome {entry['outcome']!r}")
     prev: Fraction | Num = Fraction(0)
     outcomes = []
     for j, entry in enumerate(cover):
@@ -150,8 +153,6 @@ def _check(answer: dict[str, Any]) -> str:
             if y != prev:
                 raise Reject(f"cover[{j}]: point {y} is not the end {prev} of the piece before")
             dom = Domain(y, y, point=True)
-        if entry["outcome"] not in OUTCOMES:
-            raise Unsupported(f"cover[{j}] has outcome {entry['outcome']!r}")
         try:
             got = replay(ch, slope, heading, dom,
                          steps_of(entry["steps"], compressed=compressed)) if jumps is None \
