@@ -17,6 +17,28 @@ where a run jumps) and for the plain walk (/2, every step walked:
 ``solver.certificate.PLAIN_CROSSINGS`` lifted), which is built and checked only for a
 rational slope ``1/q`` with ``q <= --plain-up-to`` (default 10**4: its check replays every
 step, about ``0.67 * k * q`` crossings' worth).  Writes bench/results/certificate_jumps.json.
+
+The irrational rows, before (main at 8ada86c: a ``Num`` on two Fractions, every jump's
+block replayed twice, walked entries up to 4,096 crossings) and after (``Num`` on
+integers, ``by``, 256 crossings at an irrational slope); CPU seconds on a machine loaded
+6-11 on 2 cores, the two runs interleaved:
+
+| case (CPU s)                 | pieces | before: build, bytes, check | after           |
+|------------------------------|--------|-----------------------------|-----------------|
+| chain A, sqrt(2)/10^4        | 21     | 2.34, 58,878, 24.2    | 2.14, 81,862, 2.1-2.5 |
+| chain A, sqrt(2)/10^6 (b)    | 11     | 0.95, 27,664, 12.8    | 1.43, 47,597, 1.46    |
+| chain A, (1+sqrt(2))/10^4    | 13     | 1.48, 21,243, 15.2    | 0.67, 37,039, 0.83    |
+| chain A, 2**(1/3)/10^4       | 8      | 0.39, 7,695, unsupp.  | 0.28, 14,137, unsupp. |
+| stair 3/2,3 k=10 sqrt(2)/10^3 | 20    | 3.11, 18,806, 51.7    | 0.51, 46,868, 0.46    |
+| stair 3/2,3 k=30 sqrt(2)/10^3 | 56    | 9.45, 111,727, 107 (a) | 7.81, 201,742, 0 (a) |
+
+(b) The partition's budget raised to 10^8.
+(a) Undecided pieces at the default budget: ``unsupported``, found after 102 entries'
+replays before, before any replay after.  Chain A at ``sqrt(2)/10^6`` and ``/10^9`` at the
+default budget: undecided pieces too, before and after.  The ``by`` deltas cost 40-150 %
+more bytes; the check at ``sqrt(2)/10^4`` replays 41,509 steps instead of 59,485.
+Rational rows: chain A at 1/10^4 is checked in 0.21 s (0.31 before), at 1/10^9 in
+0.34-0.38 s (0.46-0.80), the certificates byte for byte the same.
 """
 
 from __future__ import annotations
