@@ -119,7 +119,8 @@ def _built(chain: Chain, slope: Number, p: Partition, plain: bool) -> dict[str, 
     result = certcheck.check(answer)
     return {"format": cert["format"], "build_s": round(build, 3),
             "bytes": len(json.dumps(cert, separators=(",", ":"))),
-            "check_s": round(time.process_time() - t, 3), "accepted": result.accepted}
+            "check_s": round(time.process_time() - t, 3), "accepted": result.accepted,
+            **({} if result.accepted else {"reason": result.reason[:44]})}
 
 
 def _rows(plain_up_to: int, only: str) -> list[dict[str, Any]]:
