@@ -117,7 +117,6 @@ def _check(answer: dict[str, Any]) -> str:
     if not isinstance(cert, dict) or cert.get("format") not in FORMATS:
         raise Reject(f"format must be one of {FORMATS!r}")
     compressed = cert["format"] != FORMATS[0]
-    jumps = Jumps() if cert["format"] == FORMAT else None
     chain = spec["chain"]
     if any(j != "square" for j in chain.get("joints") or []):
         # a certificate covers the square chain only: never accept one for circular joints
@@ -131,12 +130,16 @@ def _check(answer: dict[str, Any]) -> str:
     if heading not in ("up", "down") or cert["heading"] != heading:
         raise Reject("heading differs from the spec")
     field = Field(cert["field"])
+    jumps = Jumps(field) if cert["format"] == FORMAT else None
     slope = field.num(cert["slope"])
     if sign(slope) <= 0 or _expression(str(start["slope"]), field) != slope:
         raise Reject("slope differs from the spec")
     cover = cert["cover"]
     if not isinstance(cover, list) or len(cover) % 2 != 1:
         raise Reject("cover must alternate pieces and points, starting and ending with a piece")
+    for j, entry in enumerate(cover):   # before any replay: an undecided piece is no proof
+        if isinstance(entry, dict) and entry.get("outcome", OUTCOMES[0]) not in OUTCOMES:
+            raise Unsupported(f"cover[{j}] has outcome {entry['outcome']!r}")
     prev: Fraction | Num = Fraction(0)
     outcomes = []
     for j, entry in enumerate(cover):
@@ -150,8 +153,6 @@ def _check(answer: dict[str, Any]) -> str:
             if y != prev:
                 raise Reject(f"cover[{j}]: point {y} is not the end {prev} of the piece before")
             dom = Domain(y, y, point=True)
-        if entry["outcome"] not in OUTCOMES:
-            raise Unsupported(f"cover[{j}] has outcome {entry['outcome']!r}")
         try:
             got = replay(ch, slope, heading, dom,
                          steps_of(entry["steps"], compressed=compressed)) if jumps is None \

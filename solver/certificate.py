@@ -44,13 +44,16 @@ A at slope 1/3001 took 257 KB, 1.4 KB now.
 Jumps (format ``/3``; a certificate without one is ``/2``).  An item may also be
 ``{"repeat": items, "times": m}``: the block ``items`` followed ``m`` times, each
 repetition starting where the one before ended, moved by a constant (the checker
-verifies it once for all repetitions: :mod:`certcheck.jumps`), and ``{"repeat": items,
-"times": m, "shift": p}``: each repetition ``p`` segments further along the chain in the
-same local state (a staircase's climb; the checker verifies the chain's periodicity over
-the segments the repetitions read).  An entry whose run
-crosses more than ``PLAIN_CROSSINGS`` junctions is walked along the accelerated engine's
-jumps (:func:`jumped_steps`), so ``MAX_STEPS`` caps the steps walked, not the steps
-stood for: chain A at slope 1/10**9 (4.2e9 crossings) takes 6 KB.
+verifies it once for all repetitions: :mod:`certcheck.jumps`), written ``{"repeat":
+items, "times": m, "by": [du, dw]}`` with that constant at an irrational slope (the
+checker then replays the block once, not twice: chain A at ``sqrt(2)/10**4`` is checked
+in about 2 s instead of 3.3), and ``{"repeat": items, "times": m, "shift": p}``: each
+repetition ``p`` segments further along the chain in the same local state (a staircase's
+climb; the checker verifies the chain's periodicity over the segments the repetitions
+read).  An entry whose run crosses more than ``PLAIN_CROSSINGS`` junctions (a sixteenth
+of it at an irrational slope) is walked along the accelerated engine's jumps
+(:func:`jumped_steps`), so ``MAX_STEPS`` caps the steps walked, not the steps stood for:
+chain A at slope 1/10**9 (4.2e9 crossings) takes 6 KB.
 
 What each contact means (bounce, portal, corner, exit, return) is not written down:
 the checker derives it from the geometry.  The steps are produced here by a
@@ -146,7 +149,7 @@ def _entry(chain: Chain, slope: Number, heading: str, y: Number, d: Decision,
     if d.outcome in (Outcome.UNDECIDED, Outcome.TRAPPED):
         return {"outcome": d.outcome.value, "bounces": d.bounces, "steps": None}
     steps: list[str] | dict[str, Any] | None = None
-    if d.crossings > PLAIN_CROSSINGS:
+    if d.crossings > _plain_up_to(slope):
         jumped = jumped_steps(chain, slope, heading, y, cap=budget[0])
         if jumped is not None:
             steps, walked = jumped
@@ -156,6 +159,15 @@ def _entry(chain: Chain, slope: Number, heading: str, y: Number, d: Decision,
         budget[0] -= len(plain)
         steps = steps_json(plain)
     return {"outcome": d.outcome.value, "bounces": d.bounces, "steps": steps}
+
+
+def _plain_up_to(slope: Number) -> int:
+    """The crossings up to which an entry's steps are walked plainly: ``PLAIN_CROSSINGS``,
+    a sixteenth of it at an irrational slope, where a step costs the producer's walk and
+    the checker's replay several times a rational one (the staircase of lengths 3/2, 3,
+    k = 10, at ``sqrt(2)/10**3``: entries of about 3,500 crossings, built in 3.1 s and
+    checked in 6.6 s walked, 0.6 s and 0.8 s jumped)."""
+    return PLAIN_CROSSINGS // 16 if isinstance(slope, Algebraic) else PLAIN_CROSSINGS
 
 
 def jumped_steps(chain: Chain, slope: Number, heading: str, y0: Number, *,
@@ -168,13 +180,14 @@ def jumped_steps(chain: Chain, slope: Number, heading: str, y0: Number, *,
     junction crossing, a jump over ``m`` repetitions of a pattern by walking one
     repetition (its inner jumps by the same rule) and, where that repetition came back
     to its segment, direction and part moved by a constant ``delta``, by moving the walk
-    on by ``(m - 1) * delta`` and writing the block as a jump ``{"repeat": block, "times":
-    m}``.  A pattern moved along the chain (the engine's *moved* pattern: the same local
-    state ``p`` segments on) is written as a shifted jump over pairs of repetitions
-    (:meth:`_Stepper._moved`) as far as the checker's periodicity test allows, the rest
-    walked; other patterns are walked repetition by repetition.  After every event the
-    walk must be in the engine's crossing state, else None.  The engine only hints: the
-    checker verifies every jump on the whole piece.
+    on by ``(m - 1) * delta`` and writing the block as a jump ``{"repeat": block,
+    "times": m}`` (``"by": delta`` too at an irrational slope).  A pattern moved along
+    the chain (the engine's *moved* pattern: the same local state ``p`` segments on) is
+    written as a shifted jump over pairs of repetitions (:meth:`_Stepper._moved`) as far
+    as the checker's periodicity test allows, the rest walked; other patterns are walked
+    repetition by repetition.  After every event the walk must be in the engine's
+    crossing state, else None.  The engine only hints: the checker verifies every jump
+    on the whole piece.
     """
     field = getattr(slope, "field", None)
     y = y0 if isinstance(y0, Algebraic) else as_number(y0, field)
@@ -422,11 +435,12 @@ class _Stepper:
         i, u, w, sigma, tau, corridor = self.state
         same = (sigma, tau, corridor) == start[3:]
         if same and i == start[0] and level < MAX_JUMP_LEVELS:
-            k = m - 1
-            self.state = (i, u + k * (u - start[1]), w + k * (w - start[2]), sigma, tau,
-                          corridor)
+            du, dw = u - start[1], w - start[2]
+            self.state = (i, u + (m - 1) * du, w + (m - 1) * dw, sigma, tau, corridor)
             self.jumped = True
-            return [{"repeat": block, "times": m}]
+            if not isinstance(self.one, Algebraic):   # a rational replay is cheap
+                return [{"repeat": block, "times": m}]
+            return [{"repeat": block, "times": m, "by": [_num(du), _num(dw)]}]
         if same and i != start[0] and (u, w) == start[1:3] and m >= 4:
             return self._moved(pattern, m, level, block, start, seen)
         for _ in range(m - 1):
