@@ -184,16 +184,8 @@ class Num:
         return self.inverse() * o
 
     def sign(self) -> int:
-        """The sign of ``p + r*sqrt(d)`` (``q > 0``): when ``p`` and ``r`` differ in sign,
-        the one of larger square wins (``p*p`` against ``r*r*d``, never equal)."""
-        p, r = self.p, self.r
-        sp = (p > 0) - (p < 0)
-        sr = (r > 0) - (r < 0)
-        if sr == 0 or sp == sr:
-            return sp if sp else sr
-        if sp == 0:
-            return sr
-        return sp if p * p > r * r * self.d else sr
+        """The sign of ``p + r*sqrt(d)`` (``q > 0``)."""
+        return _surd_sign(self.p, self.r, self.d)
 
     def __eq__(self, o: object) -> bool:
         if type(o) is Num:
@@ -239,6 +231,13 @@ def sign_at(m: Number | int, n: Number | int, t: Number | int) -> int:
     s = nq * tq
     a = mp * s + mq * (np_ * tp + nr * tr * d)
     b = mr * s + mq * (np_ * tr + nr * tp)
+    return _surd_sign(a, b, d)
+
+
+def _surd_sign(a: int, b: int, d: int) -> int:
+    """The sign of ``a + b*sqrt(d)`` for integers, ``d`` not a square: when ``a`` and
+    ``b`` differ in sign, the one of larger square wins (``a*a`` against ``b*b*d``, never
+    equal)."""
     sa = (a > 0) - (a < 0)
     sb = (b > 0) - (b < 0)
     if sb == 0 or sa == sb:
