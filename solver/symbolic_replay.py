@@ -168,27 +168,38 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
             return _reference(chain, validity, slope, heading, budget, stats)
     else:
         trial = Validity(t, validity.lo, validity.hi)
-        d = run_symbolic(chain, trial, slope, heading, budget=min(budget, SHORT))
-        if d.outcome is not Outcome.UNDECIDED or budget <= SHORT:
-            validity.dlo, validity.dhi = trial.dlo, trial.dhi
-            if stats is not None:
-                stats["reference"] = 1
-            return d
+        short = run_symbolic(chain, trial, slope, heading, budget=min(budget, SHORT))
+        if short.outcome is not Outcome.UNDECIDED:
+            return _adopt(validity, trial, short, stats)
     events: list[Any] = []
-    d = run_accelerated(chain, EntranceStart(t, slope, heading),
-                        budget=budget if rational else budget // max(1, REFERENCE_PER_STEP) + 2,
+    d = run_accelerated(chain, EntranceStart(t, slope, heading), budget=budget,
                         trace_cap=None, events=events)
-    if not rational and (d.outcome is Outcome.UNDECIDED or d.crossings >= budget):
-        # the reference stops at ``budget`` crossings: its walk is the piece
+    if not rational and d.outcome is Outcome.UNDECIDED:
+        # the engine's budget ran out at ``t*`` too: the piece is the reference walk's to
+        # ``budget`` crossings (the short walk's, where that was the budget)
+        if budget <= SHORT:
+            return _adopt(validity, trial, short, stats)
         return _reference(chain, validity, slope, heading, budget, stats)
     if d.crossings < REFERENCE_PER_STEP * _replay_steps(events):
-        return _reference(chain, validity, slope, heading, budget, stats)
+        # the walk costs less than the replay: with a budget past the run's crossings it
+        # decides as the engine did (at an irrational slope, maybe past ``budget``)
+        return _reference(chain, validity, slope, heading, max(budget, d.crossings + 1),
+                          stats)
     replay = _Replay.on_height(chain, validity, slope, heading)
     replay.events(events)
     if stats is not None:
         stats.update(symbolic_steps=replay.steps, events=len(events),
                      jumps=sum(e[0] == "J" for e in events), reference=0)
     return Decision(d.outcome, d.bounces, d.at, d.crossings, d.itinerary)
+
+
+def _adopt(validity: Validity, trial: Validity, d: Decision, stats: dict[str, int] | None
+           ) -> Decision:
+    """The reference walk's piece, found on ``trial``."""
+    validity.dlo, validity.dhi = trial.dlo, trial.dhi
+    if stats is not None:
+        stats["reference"] = 1
+    return d
 
 
 def _reference(chain: Chain, validity: Validity, slope: Number, heading: str, budget: int,
