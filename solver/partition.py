@@ -37,6 +37,9 @@ from solver.symbolic_replay import run_replayed
 __all__ = ["MAX_PIECES", "Interval", "Partition", "Point", "cover", "partition"]
 
 MAX_PIECES = 200_000
+SAME_STEPS = 20_000
+"""Moves of :func:`~solver.engine.itinerary.same_legs` a merge spends on telling two
+itineraries apart (about 8 us each)."""
 
 
 @dataclass(frozen=True)
@@ -157,9 +160,11 @@ def _legs(itinerary: Sequence[tuple[int, str]]) -> Sequence[tuple[int, str]]:
 
 def _joined(kept: tuple[Sequence[tuple[int, str]], ...], *more: Sequence[tuple[int, str]]
             ) -> tuple[Sequence[tuple[int, str]], ...]:
-    """``kept`` and each of ``more`` whose legs are not among ``kept``."""
+    """``kept`` and each of ``more`` whose legs are not among ``kept`` (or not found
+    among them in ``SAME_STEPS`` moves of :func:`same_legs`: long itineraries built apart
+    may then be kept twice)."""
     return kept + tuple(_legs(legs) for legs in more
-                        if not any(same_legs(legs, k) for k in kept))
+                        if not any(same_legs(legs, k, steps=SAME_STEPS) for k in kept))
 
 
 def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,

@@ -287,7 +287,7 @@ class ItineraryBuilder:
         return Itinerary(runs)
 
 
-def same_legs(a: Sequence[Leg], b: Sequence[Leg]) -> bool:
+def same_legs(a: Sequence[Leg], b: Sequence[Leg], *, steps: int | None = None) -> bool | None:
     """Whether two itineraries (tuples of legs or :class:`Itinerary`) have the same legs.
 
     Exact, without expanding what the two share: both are walked item by item, at
@@ -296,15 +296,23 @@ def same_legs(a: Sequence[Leg], b: Sequence[Leg]) -> bool:
     shift, at the same offset, as many repetitions as both still have are passed at
     once; otherwise a run is opened into its items.  Legs are compared one by one, so
     the cost is that of the structure where the two were built alike, and at most that
-    of the plain lists where they were not.
+    of the plain lists where they were not.  With ``steps``, the walk gives up after that
+    many moves and answers None (not settled): two runs of millions of legs built apart
+    (the pieces of a partition at an irrational slope) would take seconds.
     """
     if a is b:
         return True
     if len(a) != len(b):
         return False
+    if type(a) is tuple and type(b) is tuple:
+        return a == b
     x, y = _Cursor(a), _Cursor(b)
     same: dict[tuple[int, int], bool] = {}
+    moves = 0
     while True:
+        moves += 1
+        if steps is not None and moves > steps:
+            return None
         fx, fy = x.top(), y.top()
         if fx is None or fy is None:
             return fx is None and fy is None
