@@ -72,13 +72,18 @@ the step-by-step engine's (its own invariant).  A comparison that is exactly zer
 reference: in a repetition that is not replayed it cannot happen (its branches are
 those of a replayed one, all strict where they vary).
 
-The budget.  For an irrational slope the reference stops after ``budget`` junction
-crossings (``undecided``, its interval cut by the comparisons made so far).  A run that
-the accelerated engine decides in fewer crossings is replayed; otherwise the reference
-walk itself gives the piece (its cost is bounded by the budget), so the partition is the
-reference's at every budget.  The accelerated run gets ``budget / REFERENCE_PER_STEP``
-exact steps of work (its own budget, :mod:`solver.engine.accelerate.budget`):
-a run that needs more would cost more to replay than the reference walk to the budget.
+The budget.  For an irrational slope a piece gets the decision engine's budget: the
+accelerated run at ``t*`` stops after ``budget`` units of its own work
+(:mod:`solver.engine.accelerate.budget`, each unit at least one crossing), not after
+``budget`` crossings as the reference does.  A run it decides is replayed, the piece
+exact by the argument above whatever its crossing count; a run it leaves ``undecided``
+gives the reference walk's piece to ``budget`` crossings (``undecided`` too: the engine
+decides every start the reference decides at the same budget).  So the rule: wherever the
+reference decides a height, the partition decides it the same (a decision is the
+unbounded walk's, from either); where the reference stops undecided the partition may
+decide, and every piece it decides is exact; it has no more undecided pieces than the
+reference, and at a small enough budget (no run reaching it) the two partitions are the
+same.  A rational slope has no budget: the two are always the same.
 
 Short runs.  Where the run at ``t*`` is short the reference walk costs less than the
 accelerated run and its replay (a few microseconds per crossing in scaled integers,
@@ -89,14 +94,16 @@ is first walked concretely for ``SHORT`` crossings
 (:func:`~solver.engine.scaled.walk_scaled`, about 1.5 us each), or ``SHORT_LONG`` where
 the engine predicts a long run (``(k - 1) * max(p, q)`` at least
 :data:`~solver.engine.run.LONG_SCALE`), and one decided by then takes the reference
-walk; an irrational one takes the reference walk with a budget of
-``SHORT`` crossings first, whose answer is the reference's wherever it decides (or the
-budget is no larger).  And where the accelerated run's events would take more symbolic
-steps (:func:`_replay_steps`, about 31 us each with :class:`~solver.symbolic.Affine`
-coordinates) than ``REFERENCE_PER_STEP`` times fewer than its crossings (the reference
-walk's cost, about 3.3 us each in scaled integers), the reference walk is taken too: on
-chain A at ``1/1000`` one run of 3002 crossings against 338 replayed steps, about even.  Choices of
-cost only: both routes give the reference's piece.
+walk; an irrational one takes the reference walk with a budget of ``SHORT_SURD``
+crossings first (on field numbers, about 10 us each: a longer trial costs more than the
+engine's run; chain A at ``sqrt(2)/10**6``: 3.2 s with 8192, 1.8 s with 1024), whose
+answer is the reference's wherever it decides.  And where the accelerated run's events
+would take more symbolic steps (:func:`_replay_steps`, about 31 us each with
+:class:`~solver.symbolic.Affine` coordinates) than ``REFERENCE_PER_STEP`` times fewer
+than its crossings (the reference walk's cost, about 3.3 us each in scaled integers),
+the reference walk is taken too, with a budget past the run's crossings (so that it
+decides as the engine did): on chain A at ``1/1000`` one run of 3002 crossings against
+338 replayed steps, about even.  Choices of cost only: both routes give the same piece.
 
 Cost: the events of one run at ``t*`` (``O(P log m)`` steps per jump level) plus about two
 symbolic repetitions per jump, with no dependence on the number of repetitions jumped.
@@ -127,9 +134,10 @@ __all__ = ["run_replayed"]
 
 State = tuple[int, int, Any, Any, int, int]
 DIRECT_SCALE = 1 << 12
-SHORT, SHORT_LONG = 8192, 256
+SHORT, SHORT_LONG, SHORT_SURD = 8192, 256, 1024
 """Crossings of a run at the representative below which the reference walk gives the
-piece, where a short or a long run is predicted (module docstring, "Short runs")."""
+piece, where a short or a long run is predicted, and at an irrational slope (module
+docstring, "Short runs")."""
 REFERENCE_PER_STEP = 9
 """Crossings of the reference walk that cost about one symbolic step of the replay."""
 
@@ -157,7 +165,7 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
 
     ``stats``, when given, receives the replay's ``symbolic_steps``, the run's ``events``
     and ``jumps`` (top-level ones), and ``reference`` (1 where the reference walk gave the
-    piece: an irrational slope's run past the budget)."""
+    piece: a short run, or an irrational slope's run past the engine's budget)."""
     rational = not isinstance(slope, Algebraic)
     t = validity.sample
     if rational:
@@ -168,7 +176,7 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
             return _reference(chain, validity, slope, heading, budget, stats)
     else:
         trial = Validity(t, validity.lo, validity.hi)
-        short = run_symbolic(chain, trial, slope, heading, budget=min(budget, SHORT))
+        short = run_symbolic(chain, trial, slope, heading, budget=min(budget, SHORT_SURD))
         if short.outcome is not Outcome.UNDECIDED:
             return _adopt(validity, trial, short, stats)
     events: list[Any] = []
@@ -177,7 +185,7 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
     if not rational and d.outcome is Outcome.UNDECIDED:
         # the engine's budget ran out at ``t*`` too: the piece is the reference walk's to
         # ``budget`` crossings (the short walk's, where that was the budget)
-        if budget <= SHORT:
+        if budget <= SHORT_SURD:
             return _adopt(validity, trial, short, stats)
         return _reference(chain, validity, slope, heading, budget, stats)
     if d.crossings < REFERENCE_PER_STEP * _replay_steps(events):
