@@ -5,7 +5,11 @@ The reference is the step-by-step symbolic walk (``partition(..., accelerate=Fal
 accelerated engine's events on the symbolic height.  Both must give the same partition
 field by field: intervals (ends, outcome, bounces, itineraries), points, measure, the
 piece count and the certificate's fine cover; one symbolic run at a time, the same
-interval, decision and Degenerate.
+interval, decision and Degenerate.  At an irrational slope the accelerated partition
+has the engine's budget of work, not the reference's crossings: where the reference
+decides every piece the two are the same; where it leaves pieces undecided, the
+accelerated partition decides every height the reference decides, the same way, and
+each of its other decisions is the reference's with a budget past the crossings.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from hypothesis import strategies as st
 
 import certcheck
 from solver.certificate import certificate
+from solver.engine import EntranceStart, Outcome, run
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
 from solver.partition import partition, partition_json
@@ -61,7 +66,7 @@ def replay_all():
     """Every piece from the replay, however short its run (the cost rules off)."""
     import solver.symbolic_replay as replay
 
-    names = ("DIRECT_SCALE", "SHORT", "SHORT_LONG", "REFERENCE_PER_STEP")
+    names = ("DIRECT_SCALE", "SHORT", "SHORT_LONG", "SHORT_SURD", "REFERENCE_PER_STEP")
     saved = {name: getattr(replay, name) for name in names}
     try:
         for name in names:
@@ -82,7 +87,52 @@ def _partitions(chain, slope, heading, budget=100_000):
 def _at_algebraic(chain, text, scale, heading, budget):
     assume(chain.k >= 2)
     slope = from_sympy(sympy.sympify(text) / scale)[0]
-    _partitions(chain, slope, heading, budget=budget)
+    _agrees(chain, slope, heading, budget)
+
+
+def _undecided(p):
+    return [d for d in [x[2] for x in p.fine[0]] + list(p.fine[1].values())
+            if d.outcome is Outcome.UNDECIDED]
+
+
+def _decision_at(p, y0):
+    """The decision the partition ``p`` gives the height ``y0`` (a piece's or a point's)."""
+    if y0 in p.fine[1]:
+        return p.fine[1][y0]
+    (d,) = [d for lo, hi, d in p.fine[0] if lo < y0 < hi]
+    return d
+
+
+def _same_decision(a, b):
+    assert (a.outcome, a.bounces, a.crossings) == (b.outcome, b.bounces, b.crossings)
+
+
+def _agrees(chain, slope, heading, budget):
+    """The accelerated partition at an irrational slope against the reference's (module
+    docstring): the same where the reference decides every piece; else the same decision
+    at every height of a decided reference piece sampled, undecided heights only where the
+    reference has them, and the reference's decision, with a budget past the crossings, at
+    heights of every decided accelerated piece and at its ends."""
+    fast = partition(chain, slope, heading, budget=budget)
+    ref = partition(chain, slope, heading, budget=budget, accelerate=False)
+    if not _undecided(ref):
+        _same(fast, ref)
+        return fast, ref
+    assert fast.measure.get("undecided", 0) <= ref.measure["undecided"]
+    thirds = [mpq(1, 3), mpq(1, 2), mpq(2, 3)]
+    for lo, hi, d in ref.fine[0]:
+        if d.outcome is not Outcome.UNDECIDED:
+            for j in thirds:
+                _same_decision(_decision_at(fast, lo + (hi - lo) * j), d)
+    for lo, hi, d in fast.fine[0]:
+        if d.outcome is Outcome.UNDECIDED:
+            continue
+        for y0 in [lo + (hi - lo) * j for j in thirds] + [y for y in (lo, hi) if 0 < y < 1]:
+            got = _decision_at(fast, y0)
+            want = run(chain, EntranceStart(y0, slope, heading), accelerate=False,
+                       budget=got.crossings + 2)
+            _same_decision(got, want)
+    return fast, ref
 
 
 @settings(max_examples=examples(120), deadline=None)
@@ -97,6 +147,33 @@ def test_partition_is_the_reference_at_small_slopes(chain, slope, heading):
 def test_partition_is_the_reference_on_corner_rich_chains(chain, slope, heading):
     assume(chain.k >= 2)
     _partitions(chain, slope, heading)
+
+
+@settings(max_examples=examples(20, fast=5), deadline=None)
+@given(chains(max_k=4), st.sampled_from(ALGEBRAIC), st.integers(20, 400),
+       st.sampled_from(["up", "down"]), st.sampled_from([300, 1000]))
+def test_partition_decides_what_the_reference_decides(chain, text, scale, heading, budget):
+    # slopes small enough, and budgets too, for the reference to leave pieces undecided
+    # (about one example in four)
+    _at_algebraic(chain, text, scale, heading, budget)
+
+
+def test_partition_decides_past_the_reference_budget():
+    # a budget of 300: the reference leaves 5 pieces undecided, the engine's work decides
+    # them all
+    slope = from_sympy(sympy.sqrt(2) / 300)[0]
+    fast, ref = _agrees(CHAIN_A, slope, "up", 300)
+    assert _undecided(ref) and not _undecided(fast)
+
+
+def test_chain_a_at_sqrt2_over_a_million_is_decided():
+    # the reference's pieces stop undecided at 10^5 crossings; the engine's runs decide in
+    # a few hundred exact steps (252,540 to 12,795,270 crossings)
+    slope = from_sympy(sympy.sqrt(2) / 10**6)[0]
+    p = partition(CHAIN_A, slope)
+    assert not _undecided(p)
+    assert sum(p.measure.values()) == 1
+    assert max(d.crossings for _, _, d in p.fine[0]) > 10**6
 
 
 @settings(max_examples=examples(40, fast=5), deadline=None)
@@ -167,8 +244,6 @@ def test_chain_a_jumps():
 def test_chain_a_far_down():
     # 1/10^9: the reference would walk about 10^10 crossings; the partition is three
     # pieces, each with the concrete engine's decision at its own heights
-    from solver.engine import EntranceStart, run
-
     slope = mpq(1, 10**9)
     p = partition(CHAIN_A, slope)
     assert sum(p.measure.values()) == 1
