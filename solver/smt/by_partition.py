@@ -74,9 +74,12 @@ def prove_by_partition(chain: Chain, slope: mpq, heading: str, outcomes: list[st
         return PartitionProof(ProofResult(verdict, f"{reason} ({len(pieces)} pieces, "
                                           f"{len(pieces) - 1} points)", None, "", info, 0,
                                           bound), cert)
-    lo, hi, d = deciding[0]
+    # a rational witness where there is one: an open piece's simplest rational, or a
+    # rational point; at an irrational slope a corner may be hit at irrational heights
+    # only, and its exact height is the witness
+    lo, hi, d = min(deciding, key=lambda e: (e[0] == e[1] and not isinstance(e[0], mpq)))
     y = lo if lo == hi else simplest_between(lo, hi)
-    evidence = _replay(chain, mpq(y), slope, heading, STATUS_OF[d.outcome.value])
+    evidence = _replay(chain, y, slope, heading, STATUS_OF[d.outcome.value])
     verdict = Verdict.REFUTED if quantifier == "for-all" else Verdict.PROVED
     where = "a point of the partition" if lo == hi else "inside an open piece"
     return PartitionProof(ProofResult(verdict, f"witness height found ({where})", evidence,
