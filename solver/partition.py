@@ -14,8 +14,14 @@ on the symbolic height (:func:`~solver.symbolic_replay.run_replayed`): its cost 
 the accelerated run's events, not the crossings (chain A at ``1/10**6``: 44 s before, a
 tenth of a second now).  ``accelerate=False`` (or ``PIPECHAIN_ENGINE=reference``) takes
 the reference, :func:`~solver.symbolic.run_symbolic`, the engine's step-by-step walk on
-it, inlined.  Both give the same interval and decision, so the same partition.  A long
-itinerary stays in the accelerated engine's run form (:class:`Interval`).
+it, inlined.  Both give the same interval and decision, so the same partition, except
+at an irrational slope where a run reaches the budget: the accelerated run's budget is
+the decision engine's, exact work (each unit at least one crossing), the reference's is
+crossings, so the accelerated partition decides where the reference decides, the same
+way, and may decide where the reference stops ``undecided``
+(:mod:`solver.symbolic_replay`, "The budget"; chain A at ``sqrt(2)/10**6``: 2 undecided
+pieces before, 11 decided pieces now).  A long itinerary stays in the accelerated
+engine's run form (:class:`Interval`).
 """
 
 from __future__ import annotations
@@ -85,11 +91,15 @@ def partition(chain: Chain, slope: Number, heading: str = "up", *,
               budget: int = DEFAULT_BUDGET, accelerate: bool | None = None) -> Partition:
     """Split ``(0, 1)`` into maximal open intervals of constant outcome and the points between.
 
-    Exact for rational slopes. For an irrational slope each piece's run stops after
-    ``budget`` junction crossings, and a piece still running is ``undecided``.
+    Exact for rational slopes.  For an irrational slope each piece's run stops after
+    ``budget`` units of the engine's work, and a piece still running is ``undecided``.
     ``accelerate`` (default: on, unless ``PIPECHAIN_ENGINE=reference``) runs each piece
-    on the accelerated engine replayed symbolically; ``False`` is the reference walk
-    (the module docstring): the same partition.
+    on the accelerated engine replayed symbolically; ``False`` is the reference walk,
+    whose budget counts crossings (the module docstring).  The two give the same
+    partition at rational slopes, and at irrational ones wherever no piece reaches the
+    budget; otherwise the accelerated one decides every height the reference decides,
+    the same way, and may decide heights the reference leaves undecided, each decided
+    piece still exact.
     """
     field = getattr(slope, "field", None)
     zero, one = as_number(0, field), as_number(1, field)
