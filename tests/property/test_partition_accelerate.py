@@ -163,7 +163,8 @@ def test_partition_decides_past_the_reference_budget():
     # them all
     slope = from_sympy(sympy.sqrt(2) / 300)[0]
     fast, ref = _agrees(CHAIN_A, slope, "up", 300)
-    assert _undecided(ref) and not _undecided(fast)
+    assert _undecided(ref)
+    assert not _undecided(fast)
 
 
 def test_chain_a_at_sqrt2_over_a_million_is_decided():
