@@ -14,6 +14,13 @@ a minute (``--reference``: ten minutes; chain A at ``1/10**6`` took 44.4 s); els
 the row says ``not run``.
 Times are CPU seconds (``time.process_time``), min of three runs for the accelerated
 partition: the machine is shared.  ``python -m bench partition_accelerate`` runs it.
+
+The irrational rows (chain A at ``sqrt(2)/10**e``, ``e = 4..9``, ``(1+sqrt(2))/10**5``,
+``2**(1/3)/10**5``; the staircase k=30, lengths 3/2, 3, at ``sqrt(2)/10**3``) give the
+accelerated partition's pieces, undecided pieces and CPU milliseconds, and the
+reference's (``accelerate=False``, whose budget counts crossings: its pieces stop
+``undecided`` at 10^5 crossings where the accelerated run's budget of exact steps
+decides them), each once, at the default budget.
 """
 
 from __future__ import annotations
@@ -23,11 +30,13 @@ import sys
 import time
 from typing import Any
 
+import sympy
 from gmpy2 import mpq
 
 from bench.common import report
-from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, run
+from solver.engine import DEFAULT_BUDGET, Decision, EntranceStart, Outcome, run
 from solver.geometry import Chain
+from solver.numbers.exact import Number, from_sympy
 from solver.partition import cover, partition
 from solver.symbolic import Validity
 from solver.symbolic_replay import run_replayed
@@ -100,8 +109,40 @@ def _rows(full: bool) -> list[dict[str, Any]]:
     return rows
 
 
+def _surds() -> list[tuple[str, Chain, str, Number]]:
+    a = Chain.build(*CHAIN_A, "end")
+    two = sympy.sqrt(2)
+    cases: list[tuple[str, Chain, str, Any]] = [
+        ("chain A", a, f"sqrt(2)/10^{e}", two / 10**e) for e in range(4, 10)]
+    cases += [("chain A", a, "(1+sqrt(2))/10^5", (1 + two) / 10**5),
+              ("chain A", a, "2**(1/3)/10^5", sympy.cbrt(2) / 10**5),
+              ("staircase k=30 (3/2, 3)", _staircase(30, (mpq(3, 2), 3)), "sqrt(2)/10^3",
+               two / 10**3)]
+    return [(name, chain, label, from_sympy(s)[0]) for name, chain, label, s in cases]
+
+
+def _undecided(p: Any) -> int:
+    return sum(d.outcome is Outcome.UNDECIDED for _, _, d in p.fine[0])
+
+
+def _surd_rows() -> list[dict[str, Any]]:
+    rows = []
+    for name, chain, label, slope in _surds():
+        row: dict[str, Any] = {"chain": name, "slope": label}
+        for key, accelerate in (("after", True), ("reference", False)):
+            t = time.process_time()
+            p = partition(chain, slope, accelerate=accelerate)
+            row.update({f"{key}_pieces": p.pieces, f"{key}_undecided": _undecided(p),
+                        f"{key}_ms": round(1000 * (time.process_time() - t), 1)})
+            del p
+            gc.collect()
+        rows.append(row)
+    return rows
+
+
 def main() -> None:
     report("partition_accelerate", _rows("--reference" in sys.argv))
+    report("partition_accelerate_algebraic", _surd_rows())
 
 
 if __name__ == "__main__":
