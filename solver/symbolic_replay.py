@@ -161,7 +161,9 @@ def run_replayed(chain: Chain, validity: Validity, slope: Number, heading: str, 
                  budget: int, stats: dict[str, int] | None = None) -> Decision:
     """:func:`~solver.symbolic.run_symbolic`'s answer (the same decision, the same interval
     in ``validity``, the same :class:`~solver.symbolic.Degenerate`), from the accelerated
-    run at the representative replayed on the symbolic height (module docstring).
+    run at the representative replayed on the symbolic height (module docstring); at an
+    irrational slope with the engine's budget of work, so also a decided piece where the
+    reference's run stops ``undecided`` at ``budget`` crossings ("The budget").
 
     ``stats``, when given, receives the replay's ``symbolic_steps``, the run's ``events``
     and ``jumps`` (top-level ones), and ``reference`` (1 where the reference walk gave the
