@@ -168,17 +168,21 @@ def _legs(itinerary: Sequence[tuple[int, str]]) -> Sequence[tuple[int, str]]:
     return itinerary if isinstance(itinerary, Itinerary) else tuple(itinerary)
 
 
-def _joined(kept: tuple[Sequence[tuple[int, str]], ...], *more: Sequence[tuple[int, str]]
-            ) -> tuple[Sequence[tuple[int, str]], ...]:
-    """``kept`` and each of ``more`` whose legs are not among ``kept`` (or not found
-    among them in ``SAME_STEPS`` moves of :func:`same_legs`: long itineraries built apart
-    may then be kept twice)."""
+def _joined(kept: tuple[Sequence[tuple[int, str]], ...], *more: Sequence[tuple[int, str]],
+            steps: int | None) -> tuple[Sequence[tuple[int, str]], ...]:
+    """``kept`` and each of ``more`` whose legs are not among ``kept`` (or, with
+    ``steps``, not found among them in that many moves of :func:`same_legs`: long
+    itineraries built apart may then be kept twice)."""
     return kept + tuple(_legs(legs) for legs in more
-                        if not any(same_legs(legs, k, steps=SAME_STEPS) for k in kept))
+                        if not any(same_legs(legs, k, steps=steps) for k in kept))
 
 
 def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,
            budget: int | None) -> Partition:
+    """The pieces joined into maximal intervals.  At an irrational slope (``budget``
+    given) a comparison of itineraries stops after ``SAME_STEPS`` moves; at a rational one
+    it is exact, so the partition is the reference's, itineraries included."""
+    steps = SAME_STEPS if budget is not None else None
     pieces.sort(key=lambda p: p.lo)
     intervals: list[Interval] = []
     kept: list[Point] = []
@@ -194,7 +198,8 @@ def _merge(pieces: list[_Piece], points: dict[Any, Decision], zero: Number,
                 intervals[-1] = Interval(
                     last.lo, cur.hi, cur.outcome,
                     (min(last.bounces[0], b, d.bounces), max(last.bounces[1], b, d.bounces)),
-                    _joined(last.itineraries, between.decision.itinerary, d.itinerary))
+                    _joined(last.itineraries, between.decision.itinerary, d.itinerary,
+                            steps=steps))
                 continue
             kept.append(between)
         intervals.append(cur)
