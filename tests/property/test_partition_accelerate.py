@@ -167,6 +167,15 @@ def test_partition_decides_past_the_reference_budget():
     assert not _undecided(fast)
 
 
+def test_a_rational_merge_compares_long_itineraries_exactly():
+    """Two segments turning left at 1/8024: the merged interval's pieces have long
+    itineraries built apart, which a capped comparison could not tell equal (the merge
+    then kept one twice); at a rational slope the merge compares exactly (found by
+    ``test_partition_is_the_reference_at_smaller_slopes``)."""
+    chain = Chain.build([mpq(11, 6), mpq(13, 5)], ["left"], "left")
+    _partitions(chain, mpq(1, 8024), "up")
+
+
 def test_chain_a_at_sqrt2_over_a_million_is_decided():
     # the reference's pieces stop undecided at 10^5 crossings; the engine's runs decide in
     # a few hundred exact steps (252,540 to 12,795,270 crossings)

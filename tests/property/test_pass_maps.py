@@ -16,11 +16,12 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Iterator
+from fractions import Fraction
 
 import pytest
 import sympy
 from gmpy2 import mpq
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import solver.engine.accelerate.loop as loop
@@ -36,6 +37,10 @@ from tests.property.test_pairs import HEADINGS
 from tests.property.test_partition_accelerate import _partitions, replay_all
 
 USED = {"specs": 0, "passes": 0}
+ZIGZAG_48 = Chain.build([mpq(2)] * 48, ["left" if j % 4 < 2 else "right" for j in range(47)],
+                        "end")
+"""A periodic chain on which the forced passes are taken (742 of them from 1/2 at
+(1+sqrt(2))/100), an example every run draws: random draws may take few."""
 
 
 @contextlib.contextmanager
@@ -64,6 +69,7 @@ def _slope(text: str, invert: bool):
 @given(periodic_chains(max_k=48), st.sampled_from([*BENCH_SLOPES, "1/7", "3/11", "2/53"]),
        st.booleans(), st.fractions(0, 1, max_denominator=40).filter(lambda y: 0 < y < 1),
        HEADINGS, st.sampled_from([100_000, 300, 40]), st.sampled_from([4096, 6]))
+@example(ZIGZAG_48, "(1+sqrt(2))/100", False, Fraction(1, 2), "up", 100_000, 4096)
 def test_forced_passes_agree(chain, text, invert, y0, heading, budget, longest):
     """Every quiet stretch learning passes: the reference's answer, field by field."""
     s, field = _slope(text, invert)
@@ -76,7 +82,8 @@ def test_forced_passes_agree(chain, text, invert, y0, heading, budget, longest):
 
 def test_forced_passes_are_used():
     """The examples above did take learnt passes (run after them: pytest keeps the file's
-    order), so they test the pass maps and not only the engine without them."""
+    order), so they test the pass maps and not only the engine without them (the
+    explicit ``ZIGZAG_48`` example alone takes more passes than there are examples)."""
     if USED["specs"] >= 10:
         assert USED["passes"] > USED["specs"]
 
