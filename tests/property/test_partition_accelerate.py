@@ -176,6 +176,9 @@ def test_a_rational_merge_compares_long_itineraries_exactly():
     _partitions(chain, mpq(1, 8024), "up")
 
 
+# slow (make test only, 2 s): in make test-fast the same rule is held by
+# test_partition_decides_past_the_reference_budget (chain A at sqrt(2)/300, budget 300)
+@pytest.mark.slow
 def test_chain_a_at_sqrt2_over_a_million_is_decided():
     # the reference's pieces stop undecided at 10^5 crossings; the engine's runs decide in
     # a few hundred exact steps (252,540 to 12,795,270 crossings)
