@@ -230,7 +230,6 @@ class Learner:
                                               b, tuple(raw), tuple(ports))
 
 
-
 def portal(disc: tuple[Any, ...]) -> int:
     """The portal just crossed, from a crossing state's discrete part: portal ``j`` joins
     junction ``J(j-1)`` and corridor ``R(j)``; a forward crossing lands in ``R(j)`` at
