@@ -55,17 +55,16 @@ Not supported (``accepted: false``, reason ``unsupported: ...``): slopes of degr
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
 from certcheck.atlas import ATLAS_FORMATS, check_atlas
-from certcheck.expression import Embedding, UnsupportedText
+from certcheck.expression import Reader, UnsupportedText
 from certcheck.jumps import Jumps
 from certcheck.network import NETWORK_FORMAT, check_network
 from certcheck.network_atlas import NETWORK_ATLAS_FORMAT, check_network_atlas
-from certcheck.numbers import Field, Num, Number, parse_rational, sign
+from certcheck.numbers import Field, Number, parse_rational, sign
 from certcheck.replay import Chain, Domain, Reject, Walk, check_verdict, replay
 from certcheck.steps import steps_of
 
@@ -139,13 +138,10 @@ def _check(answer: dict[str, Any]) -> str:
     slope = field.num(cert["slope"])
     if sign(slope) <= 0:
         raise Reject("slope differs from the spec")
-    if field.alg is not None:   # degree >= 3: the spec's text in its own field
-        try:
-            field.embedding = Embedding(field.alg, slope, str(start["slope"]))
-        except ValueError as exc:
-            raise Reject(f"slope differs from the spec ({exc})") from None
-    elif _expression(str(start["slope"]), field) != slope:
-        raise Reject("slope differs from the spec")
+    try:   # the spec's text read for the certificate's field (certcheck.expression)
+        reader = Reader(field, slope, str(start["slope"]))
+    except ValueError as exc:
+        raise Reject(f"slope differs from the spec ({exc})") from None
     cover = cert["cover"]
     if not isinstance(cover, list) or len(cover) % 2 != 1:
         raise Reject("cover must alternate pieces and points, starting and ending with a piece")
@@ -178,7 +174,7 @@ def _check(answer: dict[str, Any]) -> str:
     if prev != 1:
         raise Reject("the last piece does not end at 1")
     if "intervals" in answer:
-        _summary(answer, cover, field)
+        _summary(answer, cover, field, reader)
     if "claim" in cert:
         _claim(cert["claim"], outcomes)
         if answer.get("verdict", cert["claim"]["verdict"]) != cert["claim"]["verdict"]:
@@ -188,7 +184,8 @@ def _check(answer: dict[str, Any]) -> str:
     return f"{len(cover) // 2 + 1} pieces and {len(cover) // 2} points checked"
 
 
-def _summary(answer: dict[str, Any], cover: list[dict[str, Any]], field: Field) -> None:
+def _summary(answer: dict[str, Any], cover: list[dict[str, Any]], field: Field,
+             reader: Reader) -> None:
     """The answer's maximal intervals and points are the cover, merged."""
     merged: list[list[Any]] = []   # [from, to, outcome]
     points: list[list[Any]] = []   # [y0, outcome]
@@ -204,11 +201,11 @@ def _summary(answer: dict[str, Any], cover: list[dict[str, Any]], field: Field) 
     if len(claimed) != len(merged) or len(answer.get("points", [])) != len(points):
         raise Reject("the summary's intervals or points differ from the cover")
     for (a, b, out), (ca, cb, cout) in zip(merged, claimed):
-        if out != cout or not _is(ca, field.num(a), field) or \
-                not _is(cb, field.num(b), field):
+        if out != cout or not reader.same(ca, field.num(a)) or \
+                not reader.same(cb, field.num(b)):
             raise Reject(f"summary interval ({ca}, {cb}) {cout} differs from the cover")
     for (y, out), pt in zip(points, answer.get("points", [])):
-        if pt["outcome"] != out or not _is(pt["y0"], field.num(y), field):
+        if pt["outcome"] != out or not reader.same(pt["y0"], field.num(y)):
             raise Reject(f"summary point {pt['y0']} differs from the cover")
 
 
@@ -220,99 +217,4 @@ def _claim(claim: dict[str, Any], outcomes: list[str]) -> None:
     check_verdict(claim, inside)
 
 
-def _is(text: str, x: Any, field: Field) -> bool:
-    """Whether the number ``text`` (a summary's) is ``x``, a number of the field."""
-    if field.embedding is not None:
-        return field.embedding.same(text, x)
-    return bool(_expression(text, field) == x)
 
-
-_TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d+)?)|(sqrt)|(.))")
-
-
-def _expression(text: str, field: Field) -> Num:
-    """Rationals, ``sqrt(q)``, ``+ - * /`` and brackets, evaluated in ``field``."""
-    if not isinstance(text, str) or len(text) > 2000:
-        raise Unsupported("slope expression")
-    tokens = [m.groups() for m in _TOKEN.finditer(text) if m.group(0).strip()]
-    depth = 0
-    for t in tokens:
-        depth += (t[2] == "(") - (t[2] == ")")
-        if depth > 50:
-            raise Unsupported("slope expression nested too deeply")
-    pos = 0
-
-    def peek() -> str:
-        return "" if pos >= len(tokens) else (tokens[pos][0] or tokens[pos][1] or tokens[pos][2])
-
-    def eat(t: str) -> None:
-        nonlocal pos
-        if peek() != t:
-            raise Unsupported(f"expression {text!r}")
-        pos += 1
-
-    def expr() -> Num:
-        v = term()
-        while peek() in ("+", "-"):
-            op = peek()
-            eat(op)
-            v = v + term() if op == "+" else v - term()
-        return v
-
-    def term() -> Num:
-        v = factor()
-        while peek() in ("*", "/") and not (peek() == "*" and pos + 1 < len(tokens)
-                                             and tokens[pos + 1][2] == "*"):
-            op = peek()
-            eat(op)
-            v = v * factor() if op == "*" else v / factor()
-        return v
-
-    def factor() -> Num:
-        nonlocal pos
-        t = peek()
-        if t in ("-", "+"):
-            eat(t)
-            return -factor() if t == "-" else factor()
-        if t == "(":
-            eat("(")
-            v = expr()
-            eat(")")
-            return v
-        if t == "sqrt":
-            eat("sqrt")
-            eat("(")
-            v = expr()
-            eat(")")
-            return _sqrt(v, field)
-        if pos < len(tokens) and tokens[pos][0]:
-            pos += 1
-            return Num(Fraction(t), Fraction(0), field.d)
-        raise Unsupported(f"expression {text!r}")
-
-    value = expr()
-    if pos != len(tokens):
-        raise Unsupported(f"expression {text!r}")
-    return value
-
-
-def _sqrt(v: Num, field: Field) -> Num:
-    if v.b or v.a < 0:
-        raise Unsupported("sqrt of an irrational or negative number")
-    q = v.a
-    for d, scale in ((Fraction(1), False), (field.d, True)):
-        if d == 0:
-            continue
-        ratio = q / d
-        n, m = ratio.numerator, ratio.denominator
-        rn, rm = _isqrt(n), _isqrt(m)
-        if rn is not None and rm is not None:
-            root = Fraction(rn, rm)
-            return Num(Fraction(0), root, field.d) if scale else Num(root, Fraction(0), field.d)
-    raise Unsupported(f"sqrt({q}) outside the field")
-
-
-def _isqrt(n: int) -> int | None:
-    from math import isqrt
-    r = isqrt(n)
-    return r if r * r == n else None

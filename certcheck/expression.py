@@ -1,34 +1,52 @@
-"""A spec's number text at a slope of degree >= 3, and its equality with field elements.
+"""The spec's number text, read for a certificate's field: the checker's one reader of text.
 
-At a quadratic slope the checker evaluates the spec's text in the certificate's field
-(:func:`certcheck._expression`).  At degree >= 3 it cannot find the text's radicals in
-the certificate's field Q(theta) (that is factoring over a number field), so it builds
-its own field K = Q(alpha) from the text and maps theta into K:
+A certificate's numbers are exact data of its field (:mod:`certcheck.numbers`: Q, Q(sqrt
+d), or Q(theta) of degree 3 to 32 by :mod:`certcheck.fields`); the spec's slope and an
+answer's summary are text, as the engine prints them.  :class:`Reader` decides whether a
+text is a given number of the certificate's field, never by ``eval``:
 
-1. The text is parsed (rationals, ``+ - * /``, ``**`` with a rational exponent,
-   brackets, ``sqrt``, ``cbrt``, ``root(x, n)``, ``tan``, ``sin``, ``cos`` of a rational
-   multiple of ``pi``) into a tree, and its irrational atoms are collected: roots
-   ``r**(p/q)`` of rational bases ``r > 0``, or tangents, sines and cosines of
-   rational multiples of ``pi``.  Atoms of two kinds are unsupported, and so are roots of
-   two bases whose orders are not coprime (``sqrt(2)*sqrt(3)``).
-2. K: for roots, each base ``b`` (no perfect power) with ``q_b`` the least common
-   denominator of its exponents, alpha = ``prod b**(1/q_b)``, the positive root of
-   ``X**L - prod b**(L/q_b)`` (``L = prod q_b``), and each ``b**(1/q_b)`` a power of
-   alpha over a rational (:meth:`_Ring._generator`).  For angles,
-   alpha = ``tan(pi/L)``, the least positive root of ``Im((1 + iX)**L) / X`` (its roots
-   are ``tan(k*pi/L)``, ``0 < |k| < L/2``, increasing in ``k``), with ``tan(k*pi/L) =
-   Im((1 + i*alpha)**k) / Re((1 + i*alpha)**k)`` and sine and cosine by the half angle
-   (``cos x = (1 - t^2)/(1 + t^2)``, ``sin x = 2t/(1 + t^2)``, ``t = tan(x/2)``).  The
-   polynomial and an isolating interval are the checker's own (Sturm bisection,
-   :func:`certcheck.fields.isolate_root`); K's signs are :mod:`certcheck.fields`'s,
-   sound whether or not the polynomial is irreducible.
-3. The slope ``s = c0 + c1*theta`` (``c1 != 0``; a slope of another shape is
-   unsupported) equals the spec's value ``v`` iff ``w = (v - c0)/c1`` is theta.  The
+1. The text is parsed (:func:`parse`: rationals, ``+ - * /``, ``**`` with a rational
+   exponent, brackets, ``sqrt``, ``cbrt``, ``root(x, n)``, ``tan``, ``sin``, ``cos`` of a
+   rational multiple of ``pi``) into a tree, and its irrational atoms are collected:
+   tangents of rational multiples of ``pi`` (a sine or cosine of ``c*pi`` counts as the
+   tangent of ``c*pi/2``), and roots ``x**(p/q)``, of a rational ``x > 0`` (per base ``b``,
+   no perfect power, ``q_b`` the least common denominator of its exponents) or of an
+   irrational radicand ``x`` (a nested radical, ``sqrt(5 - 2*sqrt(5))``).
+2. In Q or Q(sqrt d), when every atom lies in the certificate's field (a square root of
+   a rational ``r`` with ``r`` or ``r/d`` a rational square, a tangent 0 or 1), the text is
+   evaluated there (:class:`_InField`), the engine's quadratic texts and the fast case.
+3. Otherwise the checker builds its own field K = Q(alpha) from the atoms
+   (:class:`_Ring`): K0 = Q, or Q(tan(pi/L)) for angles (the least positive root of
+   ``Im((1 + iX)**L) / X``, whose roots are ``tan(k*pi/L)``, ``0 < |k| < L/2``, increasing
+   in ``k``; ``tan(k*pi/L) = Im((1 + i*t)**k) / Re((1 + i*t)**k)``, sine and cosine by the
+   half angle, ``cos x = (1 - t^2)/(1 + t^2)``, ``sin x = 2t/(1 + t^2)``, ``t = tan(x/2)``),
+   then each root adjoined in turn, rational bases first, then radicands by size (an inner
+   radical before one that holds it), the radicand evaluated in the field so far
+   (:meth:`_Ring._adjoin`, the tower step):
+
+   K = Q[Y]/(m) for the field's modulus ``m`` (``m(alpha) = 0``), ``a`` in K with
+   ``a > 0`` (a negative radicand is unsupported, 0 has root 0).  The ring R = K[Z]/(Z^q -
+   a), of dimension ``N = q*deg m`` over Q, has the evaluation ``Y -> alpha``, ``Z ->
+   a**(1/q)`` (the positive real root): a ring homomorphism to the reals, whether or not
+   ``m`` or ``Z^q - a`` is irreducible.  For ``gamma = Z + c*Y``, the first ``c`` in
+   0, 1, -1, 2, ... whose powers ``1, ..., gamma^(N-1)`` are a basis of R (exact Gauss
+   elimination), ``gamma^N``, ``Y`` and ``Z`` are exact combinations of those powers:
+   ``P0(gamma) = 0`` (``P0`` monic of degree ``N``), ``Y = s(gamma)``, ``Z = t(gamma)``.
+   Through the homomorphism the real ``gamma* = a**(1/q) + c*alpha`` is a root of ``P0``,
+   so of its squarefree part ``P``; an enclosure of ``gamma*`` (from enclosures of alpha
+   and ``a``, refined) in which Sturm counts one root of ``P`` isolates it.  The new K is
+   Q(gamma*) (:class:`certcheck.fields.AlgField`, sound whether or not ``P`` is
+   irreducible), with ``alpha = s(gamma*)`` and ``a**(1/q) = t(gamma*)``.  A field of
+   degree over 32 is unsupported.
+4. The certificate's slope ``s = c0 + c1*theta`` (``c1 != 0``; a slope of another shape
+   is unsupported) equals the spec's value ``v`` iff ``w = (v - c0)/c1`` is theta: the
    checker verifies that ``w`` is a root of the certificate's polynomial ``A`` and lies
-   in its interval ``(lo, hi)``: ``A`` has exactly one root there (checked by
-   :class:`certcheck.fields.AlgField`), theta, so ``w = theta`` and ``v = s``.
-4. Then theta -> w embeds Q(theta) in K, and any element ``x(theta)`` of the
-   certificate (a summary's interval end) is compared with a text as ``x(w)`` in K.
+   in its interval ``(lo, hi)``, where ``A`` has exactly one root, theta (checked by
+   :class:`certcheck.fields.AlgField`); so ``w = theta`` and ``v = s``.  Then theta -> w
+   embeds Q(theta) in K, and any element ``x(theta)`` of the certificate (a summary's
+   interval end) is compared with a text as ``x(w)`` in K (:class:`Embedding`).  A
+   quadratic field is read as Q(theta) for this; at a rational slope, the text's value
+   in K is compared with the rational.
 """
 
 from __future__ import annotations
@@ -36,11 +54,12 @@ from __future__ import annotations
 import re
 from fractions import Fraction
 from math import floor, gcd, lcm
-from typing import Any
+from typing import Any, Union
 
-from certcheck.fields import MAX_DEGREE, Alg, AlgField, isolate_root
+from certcheck.fields import MAX_DEGREE, Alg, AlgField, isolate_root, squarefree, sturm_counter
+from certcheck.numbers import Field, Num, Number, sign
 
-__all__ = ["Embedding", "UnsupportedText", "parse"]
+__all__ = ["Embedding", "Reader", "UnsupportedText", "parse"]
 
 MAX_TEXT = 2000
 MAX_NODES = 400
@@ -48,13 +67,18 @@ MAX_POWER = 64
 
 
 class UnsupportedText(Exception):
-    """A text outside the grammar (module docstring, 1)."""
+    """A text outside the grammar or the field's degree (module docstring, 1 and 3)."""
+
+
+class _Outside(Exception):
+    """An atom not in the certificate's Q(sqrt d) (module docstring, 2)."""
 
 
 _TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d+)?)|([a-z]+)|(\*\*)|(.))")
 _NAMES = {"sqrt": 1, "cbrt": 1, "root": 2, "tan": 1, "sin": 1, "cos": 1, "pi": 0}
 
 Node = tuple[Any, ...]
+Value = Union[Fraction, Num, Alg]
 
 
 def parse(text: object) -> Node:
@@ -142,7 +166,7 @@ def parse(text: object) -> Node:
 
 
 def _rational(node: Node) -> Fraction:
-    """The value of a tree with no atom (a root's base, an exponent)."""
+    """The value of a tree with no atom (an exponent, a rational radicand)."""
     op = node[0]
     if op == "q":
         return node[1]
@@ -157,7 +181,15 @@ def _rational(node: Node) -> Fraction:
         base, e = _rational(node[1]), _rational(node[2])
         if e.denominator == 1 and abs(e) <= MAX_POWER and (base or e >= 0):
             return base ** int(e)
-    raise UnsupportedText("a root's base or an exponent must be rational")
+    raise UnsupportedText("an exponent must be rational")
+
+
+def _rational_or_none(node: Node) -> Fraction | None:
+    """The value of a tree with no atom, or None for a tree with one."""
+    try:
+        return _rational(node)
+    except UnsupportedText:
+        return None
 
 
 def _pi_multiple(node: Node) -> Fraction:
@@ -185,34 +217,40 @@ def _has_pi(node: Node) -> bool:
     return node[0] == "pi" or any(isinstance(x, tuple) and _has_pi(x) for x in node[1:])
 
 
-def _root_atom(node: Node) -> tuple[Fraction, Fraction] | None:
-    """``(r, e)`` for a root ``r**e`` (``e`` not an integer), else None."""
+def _root_atom(node: Node) -> tuple[Node, Fraction] | None:
+    """``(x, e)`` for a root ``x**e`` (``e`` not an integer), else None."""
     op = node[0]
     if op == "sqrt" or op == "cbrt":
-        return _rational(node[1]), Fraction(1, 2 if op == "sqrt" else 3)
+        return node[1], Fraction(1, 2 if op == "sqrt" else 3)
     if op == "root":
         n = _rational(node[2])
         if n.denominator != 1 or n < 2:
             raise UnsupportedText("root(x, n) needs an integer n >= 2")
-        return _rational(node[1]), Fraction(1, n.numerator)
+        return node[1], Fraction(1, n.numerator)
     if op == "**":
         e = _rational(node[2])
-        return None if e.denominator == 1 else (_rational(node[1]), e)
+        return None if e.denominator == 1 else (node[1], e)
     return None
 
 
 def _atoms(node: Node, out: set[tuple[Any, ...]]) -> None:
-    """Collect the atoms: ``("root", r, q)`` for ``r**(p/q)``, ``("angle", c)`` for a
-    tangent of ``c*pi`` (a sine or cosine of ``c*pi`` counts as the tangent of half)."""
+    """Collect the atoms (module docstring, 1): ``("root", b, q)`` for ``r**(p/q)`` with
+    ``r = b**k`` rational (``q`` the denominator of ``k*p/q``), ``("root", x, q)`` for an
+    irrational radicand's tree ``x`` (its own atoms first), ``("angle", c)`` for a
+    tangent of ``c*pi``."""
     op = node[0]
     if op == "pi":
         raise UnsupportedText("pi is not algebraic")
     root = _root_atom(node)
     if root is not None:
-        r, e = root
-        if r < 0:
+        x, e = root
+        r = _rational_or_none(x)
+        if r is None:
+            _atoms(x, out)
+            out.add(("root", x, e.denominator))
+        elif r < 0:
             raise UnsupportedText("a root of a negative number")
-        if r not in (0, 1):
+        elif r not in (0, 1):
             b, k = _perfect_power(r)
             if (e * k).denominator != 1:   # else r**e is rational: no atom
                 out.add(("root", b, (e * k).denominator))
@@ -226,52 +264,11 @@ def _atoms(node: Node, out: set[tuple[Any, ...]]) -> None:
             _atoms(x, out)
 
 
-class _Ring:
-    """K = Q(alpha) for a set of atoms (module docstring, 2), or Q when there are none."""
+class _Values:
+    """A tree's value, its atoms' values given by the subclass (:meth:`_root`,
+    :meth:`_tangent`)."""
 
-    def __init__(self, atoms: set[tuple[Any, ...]]) -> None:
-        kinds = {a[0] for a in atoms}
-        self.field: AlgField | None = None
-        self.kind = kinds.pop() if len(kinds) == 1 else None
-        if len(kinds) > 0:
-            raise UnsupportedText("roots and angles together")
-        if self.kind == "root":
-            # per base b (no perfect power) the least common q of its roots b**(p/q)
-            self.qs: dict[Fraction, int] = {}
-            for _, b, q in atoms:
-                self.qs[b] = lcm(self.qs.get(b, 1), q)
-            qs = list(self.qs.values())
-            if any(gcd(x, y) != 1 for i, x in enumerate(qs) for y in qs[i + 1:]):
-                raise UnsupportedText("roots of two different numbers of orders not coprime")
-            self.L = 1
-            for q in qs:
-                self.L *= q
-            if self.L > MAX_DEGREE:
-                raise UnsupportedText(f"a root of degree over {MAX_DEGREE}")
-            big = Fraction(1)   # alpha = prod b**(1/q_b), a root of X**L - prod b**(L/q_b)
-            for b, q in self.qs.items():
-                big *= b ** (self.L // q)
-            poly = [-big] + [Fraction(0)] * (self.L - 1) + [Fraction(1)]
-        elif self.kind == "angle":
-            self.L = lcm(*(Fraction(a[1]).denominator for a in atoms))
-            if self.L <= 2:   # every tangent is 0 or a pole
-                self.kind = None
-                return
-            if self.L > MAX_DEGREE + 2:
-                raise UnsupportedText(f"an angle pi/{self.L}: degree over {MAX_DEGREE}")
-            poly = _tan_poly(self.L)
-        else:
-            return
-        try:
-            lo, hi = isolate_root(poly, 1)
-            self.field = AlgField(poly, lo, hi)
-        except ValueError as exc:
-            raise UnsupportedText(f"the text's field: {exc}") from None
-        self.alpha = self.field.theta()
-        if self.kind == "root":
-            self.roots = {b: self._generator(b, q) for b, q in self.qs.items()}
-
-    def value(self, node: Node) -> Fraction | Alg:
+    def value(self, node: Node) -> Value:
         op = node[0]
         if op == "q":
             return node[1]
@@ -279,7 +276,20 @@ class _Ring:
             return -self.value(node[1])
         root = _root_atom(node)
         if root is not None:
-            return self._root(*root)
+            x, e = root
+            r = _rational_or_none(x)
+            if r is None:
+                return self._root(x, e)
+            if r < 0:
+                raise UnsupportedText("a root of a negative number")
+            if r in (0, 1):
+                if r == 0 and e < 0:
+                    raise ZeroDivisionError("division by zero in the spec's number")
+                return r
+            base, j = _perfect_power(r)   # r**e = base**(j*e)
+            if (j * e).denominator == 1:
+                return _power(base, j * e)
+            return self._root(base, j * e)
         if op in ("+", "-", "*", "/"):
             a, b = self.value(node[1]), self.value(node[2])
             if op == "/" and not b:
@@ -298,42 +308,228 @@ class _Ring:
             return (2 * t if op == "sin" else 1 - t * t) / (1 + t * t)
         raise UnsupportedText(f"{op}")
 
-    def _root(self, r: Fraction, e: Fraction) -> Fraction | Alg:
-        if r in (0, 1):
-            if r == 0 and e < 0:
-                raise ZeroDivisionError("division by zero in the spec's number")
-            return r
-        b, j = _perfect_power(r)   # r**e = b**(j*e) = (b**(1/q_b))**(j*e*q_b), an integer power
-        if (j * e).denominator == 1:
-            return _power(b, j * e)
-        return _power(self.roots[b], j * e * self.qs[b])
-
-    def _generator(self, b: Fraction, q: int) -> Fraction | Alg:
-        """``b**(1/q)`` as a power of alpha over a rational: with ``k = 1`` modulo ``q``
-        and 0 modulo every other base's ``q_c`` (the orders are coprime),
-        ``alpha**k = b**(k/q) * prod c**(k/q_c) = b**(1/q) * b**((k-1)/q) * prod
-        c**(k/q_c)``, the last two rational."""
-        rest = self.L // q
-        k = rest * pow(rest, -1, q) if q > 1 else 0
-        other = b ** ((k - 1) // q)
-        for c, qc in self.qs.items():
-            if c != b:
-                other *= c ** (k // qc)
-        return _power(self.alpha, Fraction(k)) / other
-
-    def _tan(self, c: Fraction) -> Fraction | Alg:
-        """``tan(c*pi)``: ``c`` reduced to ``(-1/2, 1/2]``, then ``k/L``."""
+    def _tan(self, c: Fraction) -> Value:
+        """``tan(c*pi)``: ``c`` reduced to ``(-1/2, 1/2]``."""
         c = c - floor(c + Fraction(1, 2))
-        if c == Fraction(1, 2) or c == Fraction(-1, 2):
+        if c == Fraction(1, 2):
             raise ZeroDivisionError("tan of an odd multiple of pi/2")
-        if c == 0:
-            return Fraction(0)
+        return Fraction(0) if c == 0 else self._tangent(c)
+
+    def _root(self, base: Fraction | Node, e: Fraction) -> Value:
+        """``base**e``: ``base`` a rational (no perfect power) or an irrational
+        radicand's tree, ``e`` not an integer."""
+        raise NotImplementedError
+
+    def _tangent(self, c: Fraction) -> Value:
+        """``tan(c*pi)`` for ``0 < |c| < 1/2``."""
+        raise NotImplementedError
+
+
+class _InField(_Values):
+    """The text in the certificate's Q(sqrt d) (``d = 0``: Q), or :class:`_Outside`."""
+
+    def __init__(self, d: int) -> None:
+        self.d = d
+
+    def _root(self, base: Fraction | Node, e: Fraction) -> Value:
+        if isinstance(base, Fraction) and e.denominator == 2 and self.d:
+            ratio = base / self.d   # sqrt(base) = sqrt(ratio)*sqrt(d)
+            n, m = _kth_root(ratio.numerator, 2), _kth_root(ratio.denominator, 2)
+            if n is not None and m is not None:
+                return _power(Num(Fraction(0), Fraction(n, m), self.d), 2 * e)
+        raise _Outside
+
+    def _tangent(self, c: Fraction) -> Value:
+        if abs(c) == Fraction(1, 4):
+            return Fraction(4 * c)
+        raise _Outside
+
+
+_SHIFTS = (0, 1, -1, 2, -2, 3, -3, 5)
+"""The ``c`` tried for a primitive element ``Z + c*Y`` (module docstring, 3)."""
+_PRECISION = (8, 16, 32, 64, 128, 256, 400)
+"""Bits of the enclosures tried when isolating a primitive element."""
+
+
+class _Ring(_Values):
+    """K for a set of atoms (module docstring, 3): ``self.field`` (None for Q), the
+    values of ``tan(pi/L)`` and of each base's ``b**(1/q_b)`` in it."""
+
+    def __init__(self, atoms: set[tuple[Any, ...]]) -> None:
+        self.field: AlgField | None = None
+        self.tan1: Fraction | Alg = Fraction(0)
+        self.L = lcm(*(Fraction(a[1]).denominator for a in atoms if a[0] == "angle"))
+        if self.L > MAX_DEGREE + 2:
+            raise UnsupportedText(f"an angle pi/{self.L}: degree over {MAX_DEGREE}")
+        if self.L > 2:   # else every tangent is 0 or a pole
+            poly = _tan_poly(self.L)
+            self.field = _field(poly, *isolate_root(poly, 1))
+            self.tan1 = self.field.theta()
+        self.qs: dict[Any, int] = {}   # per base (a rational or a tree) its q_b
+        for a in atoms:
+            if a[0] == "root":
+                self.qs[a[1]] = lcm(self.qs.get(a[1], 1), a[2])
+        rational = sorted(b for b in self.qs if isinstance(b, Fraction))
+        nested = sorted((b for b in self.qs if not isinstance(b, Fraction)),
+                        key=lambda x: (_size(x), repr(x)))
+        self.roots: dict[Any, Fraction | Alg] = {}
+        for b in rational + nested:
+            radicand = b if isinstance(b, Fraction) else self.value(b)
+            self.roots[b] = self._adjoin(radicand, self.qs[b])
+
+    def _root(self, base: Fraction | Node, e: Fraction) -> Value:
+        return _power(self.roots[base], e * self.qs[base])
+
+    def _tangent(self, c: Fraction) -> Value:
         k = int(c * self.L)
-        re: Any = Fraction(1)   # re + i*imv = (1 + i*alpha)**|k|
+        re: Any = Fraction(1)   # re + i*imv = (1 + i*t)**|k|, t = tan(pi/L)
         imv: Any = Fraction(0)
         for _ in range(abs(k)):
-            re, imv = re - imv * self.alpha, imv + re * self.alpha
+            re, imv = re - imv * self.tan1, imv + re * self.tan1
         return imv / re if k > 0 else -(imv / re)
+
+    def _adjoin(self, a: Value, q: int) -> Fraction | Alg:
+        """``a**(1/q)``, K replaced by K(a**(1/q)) (module docstring, 3)."""
+        if sign(a) < 0:
+            raise UnsupportedText("a root of a negative number")
+        if sign(a) == 0:
+            return Fraction(0)
+        f = self.field
+        m = f.modulus if f is not None else [Fraction(0), Fraction(1)]   # K = Q[Y]/(m)
+        n = len(m) - 1
+        size = n * q
+        if size > MAX_DEGREE:
+            raise UnsupportedText(f"a field of degree {size}, over {MAX_DEGREE}")
+        av = _coordinates(a, n)
+        unit = [Fraction(0)] * size
+        targets = [list(unit), list(unit)]   # Y and Z in the basis Y^i Z^j (index j*n + i)
+        if n > 1:
+            targets[0][1] = Fraction(1)
+        else:
+            targets[0][0] = -m[0]   # Y = -m[0] in Q[Y]/(Y + m[0])
+        targets[1][n] = Fraction(1)
+        for c in _SHIFTS if n > 1 else (0,):
+            powers = [[Fraction(1), *unit[1:]]]
+            for _ in range(size):
+                powers.append(_times_gamma(powers[-1], av, m, q, c))
+            solved = _solve(powers[:size], [powers[size], *targets])
+            if solved is not None:
+                break
+        else:
+            raise UnsupportedText("no primitive element for a nested radical")
+        relation, s, t = solved
+        poly = squarefree([-x for x in relation] + [Fraction(1)])
+        if len(poly) < 3:
+            raise UnsupportedText("a nested radical's field collapsed to Q")
+        new = _field(poly, *self._isolate(poly, a, q, c))
+        image = new.element(s)
+        self.field = new
+        self.tan1 = _image(self.tan1, image)
+        self.roots = {b: _image(v, image) for b, v in self.roots.items()}
+        return new.element(t)
+
+    def _isolate(self, poly: list[Fraction], a: Value, q: int, c: int
+                 ) -> tuple[Fraction, Fraction]:
+        """An interval isolating ``gamma* = a**(1/q) + c*alpha`` among ``poly``'s roots."""
+        f, count = self.field, sturm_counter(poly)
+        for bits in _PRECISION:
+            width = Fraction(1, 1 << bits)
+            if f is not None and isinstance(a, Alg):
+                alo, ahi = f.enclose(a, width)
+            else:   # K = Q: a is rational
+                alo = ahi = a   # type: ignore[assignment]
+            if alo <= 0:
+                continue
+            scale = 1 << (bits * q)
+            lo = Fraction(_floor_root(floor(alo * scale), q), 1 << bits)
+            hi = Fraction(_floor_root(-floor(-ahi * scale), q) + 1, 1 << bits)
+            if f is not None and c:
+                ylo, yhi = f.enclose(f.theta(), width)
+                lo, hi = (lo + c * ylo, hi + c * yhi) if c > 0 else (lo + c * yhi, hi + c * ylo)
+            if _at(poly, lo) and _at(poly, hi) and count(lo, hi) == 1:
+                return lo, hi
+        raise UnsupportedText("a nested radical's root was not isolated")
+
+
+def _field(poly: list[Fraction], lo: Fraction, hi: Fraction) -> AlgField:
+    try:
+        return AlgField(poly, lo, hi)
+    except ValueError as exc:
+        raise UnsupportedText(f"the text's field: {exc}") from None
+
+
+def _size(node: Node) -> int:
+    return 1 + sum(_size(x) for x in node[1:] if isinstance(x, tuple))
+
+
+def _at(p: list[Fraction], x: Any) -> Any:
+    """``p(x)`` (Horner), ``x`` a rational or a field element."""
+    v: Any = Fraction(0)
+    for c in reversed(p):
+        v = v * x + c
+    return v
+
+
+def _image(x: Fraction | Alg, image: Value) -> Any:
+    """``x = p(alpha)`` as ``p(image)``."""
+    return _at(x.coefficients, image) if isinstance(x, Alg) else x
+
+
+def _coordinates(a: Value, n: int) -> list[Fraction]:
+    """``a`` (in K: a rational or an Alg) in K's basis ``1, Y, ..., Y^(n-1)``."""
+    cs: list[Any] = a.field.element(a.coefficients).coefficients if isinstance(a, Alg) \
+        else [a]
+    return cs + [Fraction(0)] * (n - len(cs))
+
+
+def _reduce(p: list[Fraction], m: list[Fraction]) -> list[Fraction]:
+    """``p`` modulo the monic ``m``, as ``deg m`` coefficients."""
+    n, p = len(m) - 1, list(p)
+    for i in range(len(p) - 1, n - 1, -1):
+        c = p[i]
+        if c:
+            for j in range(n):
+                p[i - n + j] -= c * m[j]
+    return (p + [Fraction(0)] * n)[:n]
+
+
+def _times_gamma(v: list[Fraction], a: list[Fraction], m: list[Fraction], q: int, c: int
+                 ) -> list[Fraction]:
+    """``(Z + c*Y) * v`` in R = K[Z]/(Z^q - a), K = Q[Y]/(m), on coordinates (index
+    ``j*n + i`` for ``Y^i Z^j``)."""
+    n = len(m) - 1
+    blocks = [v[j * n:(j + 1) * n] for j in range(q)]
+    product = [Fraction(0)] * (2 * n - 1)   # Z^q = a: the top block times a
+    for i, x in enumerate(blocks[-1]):
+        if x:
+            for k, y in enumerate(a):
+                product[i + k] += x * y
+    out = [_reduce(product, m), *blocks[:-1]]   # Z * v
+    if c:
+        for j in range(q):
+            shifted = _reduce([Fraction(0), *blocks[j]], m)
+            out[j] = [x + c * y for x, y in zip(out[j], shifted)]
+    return [x for block in out for x in block]
+
+
+def _solve(columns: list[list[Fraction]], rights: list[list[Fraction]]
+           ) -> list[list[Fraction]] | None:
+    """The coordinates of each of ``rights`` over the basis ``columns`` (exact Gauss
+    elimination), or None when the columns are not a basis."""
+    size = len(columns)
+    rows = [[columns[k][r] for k in range(size)] + [b[r] for b in rights] for r in range(size)]
+    for k in range(size):
+        pivot = next((r for r in range(k, size) if rows[r][k]), None)
+        if pivot is None:
+            return None
+        rows[k], rows[pivot] = rows[pivot], rows[k]
+        inv = 1 / rows[k][k]
+        rows[k] = [x * inv for x in rows[k]]
+        for r in range(size):
+            if r != k and rows[r][k]:
+                f = rows[r][k]
+                rows[r] = [x - f * y for x, y in zip(rows[r], rows[k])]
+    return [[rows[r][size + j] for r in range(size)] for j in range(len(rights))]
 
 
 def _perfect_power(r: Fraction) -> tuple[Fraction, int]:
@@ -347,27 +543,39 @@ def _perfect_power(r: Fraction) -> tuple[Fraction, int]:
     return r, 1
 
 
-def _kth_root(n: int, k: int) -> int | None:
-    """The integer ``a`` with ``a**k == n``, or None (bisection on integers)."""
+def _floor_root(n: int, k: int) -> int:
+    """The largest integer ``a >= 0`` with ``a**k <= n`` (``n >= 0``; bisection)."""
     lo, hi = 0, 1 << (n.bit_length() // k + 1)
     while lo < hi:
-        mid = (lo + hi) // 2
-        if mid ** k < n:
-            lo = mid + 1
+        mid = (lo + hi + 1) // 2
+        if mid ** k <= n:
+            lo = mid
         else:
-            hi = mid
-    return lo if lo ** k == n else None
+            hi = mid - 1
+    return lo
 
 
-def _power(x: Fraction | Alg, e: Fraction) -> Fraction | Alg:
+def _kth_root(n: int, k: int) -> int | None:
+    """The integer ``a`` with ``a**k == n``, or None."""
+    a = _floor_root(n, k)
+    return a if a ** k == n else None
+
+
+def _power(x: Value, e: Fraction) -> Value:
+    """``x**e`` for an integer ``e`` (square and multiply)."""
     if e.denominator != 1 or abs(e) > MAX_POWER * MAX_DEGREE:
         raise UnsupportedText("a power of an irrational number must be an integer")
     k = int(e)
     if k < 0:
         if not x:
             raise ZeroDivisionError("division by zero in the spec's number")
-        return 1 / (x ** (-k))
-    return x ** k
+        x, k = 1 / x, -k
+    out: Value = Fraction(1)
+    while k:
+        if k & 1:
+            out = out * x
+        x, k = x * x, k >> 1
+    return out
 
 
 def _tan_poly(n: int) -> list[Fraction]:
@@ -386,39 +594,41 @@ def _tan_poly(n: int) -> list[Fraction]:
 
 
 class Embedding:
-    """The certificate's field Q(theta) mapped into the spec's K (module docstring, 3-4),
-    one K per set of atoms (the slope's with a text's)."""
+    """The certificate's field Q(theta) mapped into the text's K (module docstring, 4),
+    one K per set of atoms (the slope's with a text's); ``field`` None: Q."""
 
-    def __init__(self, field: AlgField, slope: object, slope_text: str) -> None:
+    def __init__(self, field: AlgField | None, slope: object, slope_text: object) -> None:
         self.field, self.slope_tree = field, parse(slope_text)
         if not isinstance(slope, (Alg, Fraction)):
             raise ValueError("the slope is not a number of the certificate's field")
         cs = slope.coefficients if isinstance(slope, Alg) else [slope]
-        if len(cs) == 1:
-            raise ValueError("a rational slope in a field of degree >= 3")
-        if len(cs) != 2:
+        if field is not None and len(cs) == 1:
+            raise ValueError("a rational slope in a field of degree >= 2")
+        if len(cs) > 2:
             raise UnsupportedText("a slope of degree >= 3 must be c0 + c1*theta in its field")
-        self.c0, self.c1 = cs
+        self.slope = slope
         self.slope_atoms: set[tuple[Any, ...]] = set()
         _atoms(self.slope_tree, self.slope_atoms)
-        self._rings: dict[frozenset[tuple[Any, ...]], tuple[_Ring, Alg]] = {}
+        self._rings: dict[frozenset[tuple[Any, ...]], tuple[_Ring, Value]] = {}
         self._ring(self.slope_atoms)
 
-    def _ring(self, atoms: set[tuple[Any, ...]]) -> tuple[_Ring, Alg]:
+    def _ring(self, atoms: set[tuple[Any, ...]]) -> tuple[_Ring, Value]:
         key = frozenset(atoms | self.slope_atoms)
         got = self._rings.get(key)
         if got is None:
             ring = _Ring(set(key))
             v = ring.value(self.slope_tree)
-            if not isinstance(v, Alg):
-                raise ValueError("the spec's slope is rational, the certificate's field "
-                                 "of degree >= 3")
-            w = (v - self.c0) / self.c1
-            poly, (lo, hi) = self.field.poly, self.field.initial
-            at: Any = Fraction(0)
-            for c in reversed(poly):
-                at = at * w + c
-            if at or not lo < w < hi:
+            w: Value = v   # a rational certificate: theta unused, the slope is v
+            if self.field is not None:
+                if not isinstance(v, Alg):
+                    raise ValueError("the spec's slope is rational, the certificate's "
+                                     "field of degree >= 2")
+                c0, c1 = self.slope.coefficients   # type: ignore[union-attr]
+                w = (v - c0) / c1
+                lo, hi = self.field.initial
+                if _at(self.field.poly, w) or not lo < w < hi:
+                    raise ValueError("the spec's slope is not the certificate's")
+            elif v != self.slope:
                 raise ValueError("the spec's slope is not the certificate's")
             got = self._rings[key] = (ring, w)
         return got
@@ -429,10 +639,47 @@ class Embedding:
         atoms: set[tuple[Any, ...]] = set()
         _atoms(tree, atoms)
         ring, w = self._ring(atoms)
-        v = ring.value(tree)
-        image: Any = x
-        if isinstance(x, Alg):
-            image = Fraction(0)
-            for c in reversed(x.coefficients):
-                image = image * w + c
-        return not (v - image)
+        return not (ring.value(tree) - (x if self.field is None else _image(x, w)))
+
+
+class Reader:
+    """The spec's number texts for one certificate's field (module docstring): built on
+    the spec's slope text, which must be the certificate's slope (else ValueError)."""
+
+    def __init__(self, field: Field, slope: Number, slope_text: object) -> None:
+        self.field, self.slope, self.slope_text = field, slope, slope_text
+        self._alg: AlgField | None = field.alg   # a quadratic field's: built when needed
+        self._embedding: Embedding | None = None
+        if field.alg is not None:
+            self._embedding = Embedding(field.alg, slope, slope_text)
+        elif not self.same(slope_text, slope):
+            raise ValueError("the spec's slope is not the certificate's")
+
+    def same(self, text: object, x: Number) -> bool:
+        """Whether the number ``text`` is ``x``, a number of the certificate's field."""
+        if self.field.alg is None:
+            try:
+                return bool(_InField(self.field.d).value(parse(text)) == x)
+            except _Outside:
+                pass
+        return self._own().same(text, self._over_theta(x))
+
+    def _own(self) -> Embedding:
+        """The text's own field (module docstring, 3-4); for Q or Q(sqrt d), built the
+        first time a text leaves it."""
+        if self._embedding is None:
+            if self.field.degree == 2:
+                self._alg = _field(self.field.minpoly, *self.field.interval)
+            self._embedding = Embedding(self._alg, self._over_theta(self.slope),
+                                        self.slope_text)
+        return self._embedding
+
+    def _over_theta(self, x: Number) -> Fraction | Alg:
+        """``x`` of Q(sqrt d), ``a + b*sqrt(d)``, as ``c0 + c1*theta`` in Q(theta)."""
+        if not isinstance(x, Num):
+            return x
+        theta = self.field.theta   # a Num: t0 + t1*sqrt(d), t1 != 0
+        if not x.b or self._alg is None or not isinstance(theta, Num):
+            return x.a if not x.b else x   # type: ignore[return-value]   # refused
+        c1 = x.b / theta.b
+        return self._alg.element([x.a - c1 * theta.a, c1])

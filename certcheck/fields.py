@@ -29,6 +29,7 @@ Plain integers and :class:`fractions.Fraction` only; no floats.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from fractions import Fraction
 from itertools import pairwise
 from math import gcd
@@ -36,7 +37,8 @@ from typing import Any
 
 from certcheck.ordered import Ordered
 
-__all__ = ["MAX_BITS", "MAX_DEGREE", "MAX_REFINE", "Alg", "AlgField", "isolate_root", "sturm_count"]
+__all__ = ["MAX_BITS", "MAX_DEGREE", "MAX_REFINE", "Alg", "AlgField", "isolate_root", "squarefree",
+           "sturm_count", "sturm_counter"]
 
 MAX_DEGREE = 32
 MAX_BITS = 512
@@ -145,10 +147,20 @@ def _variations(seq: list[Poly], x: Fraction) -> int:
 def sturm_count(p: Poly, lo: Fraction, hi: Fraction) -> int:
     """The number of distinct real roots of ``p`` in ``(lo, hi]`` (Sturm's theorem), or
     -1 when ``p`` is not squarefree (its Sturm sequence ends in a non-constant)."""
+    return sturm_counter(p)(lo, hi)
+
+
+def sturm_counter(p: Poly) -> Callable[[Fraction, Fraction], int]:
+    """:func:`sturm_count` for one ``p`` on many intervals: its Sturm sequence built once."""
     seq = _sturm(p)
     if len(seq[-1]) > 1:
-        return -1
-    return _variations(seq, lo) - _variations(seq, hi)
+        return lambda lo, hi: -1
+    return lambda lo, hi: _variations(seq, lo) - _variations(seq, hi)
+
+
+def squarefree(p: Poly) -> Poly:
+    """``p / gcd(p, p')``: the same roots, each simple (``p`` not constant)."""
+    return _divmod(p, _gcd(p, _derivative(p)))[0]
 
 
 def isolate_root(p: Poly, k: int) -> tuple[Fraction, Fraction]:
@@ -245,8 +257,14 @@ class AlgField:
 
     # -- signs ---------------------------------------------------------------------
     def _interval(self, cs: list[int]) -> int:
-        """The sign of ``sum cs[i] x^i`` on the whole current interval, or 0 if unknown
-        (homogeneous interval Horner on integers: ``x = t/D`` with ``t`` in ``[a, b]``)."""
+        """The sign of ``sum cs[i] x^i`` on the whole current interval, or 0 if unknown."""
+        lo, hi, _ = self._horner(cs)
+        return 1 if lo > 0 else -1 if hi < 0 else 0
+
+    def _horner(self, cs: list[int]) -> tuple[int, int, int]:
+        """``(lo, hi, s)``: ``sum cs[i] x^i`` lies in ``[lo/s, hi/s]`` on the current
+        interval (homogeneous interval Horner on integers: ``x = t/D`` with ``t`` in
+        ``[a, b]``, ``s = D^k``)."""
         a, b, d = self._lo, self._hi, self._den
         k = len(cs) - 1
         lo = hi = cs[k]
@@ -256,7 +274,20 @@ class AlgField:
             ps = (lo * a, lo * b, hi * a, hi * b)
             c = cs[i] * scale
             lo, hi = min(ps) + c, max(ps) + c
-        return 1 if lo > 0 else -1 if hi < 0 else 0
+        return lo, hi, scale
+
+    def enclose(self, x: Alg, width: Fraction) -> tuple[Fraction, Fraction]:
+        """Rational bounds on ``x``, at most ``width`` apart: the interval evaluation on
+        the field's interval, bisected until it is that narrow (within ``MAX_REFINE``)."""
+        while True:
+            if len(x.cs) > self.n:   # the modulus shrank
+                x = self._reduced(x.cs, x.den)
+            if not x.cs:
+                return Fraction(0), Fraction(0)
+            lo, hi, scale = self._horner(x.cs)
+            if Fraction(hi - lo, scale * x.den) <= width:
+                return Fraction(lo, scale * x.den), Fraction(hi, scale * x.den)
+            self._bisect()
 
     def _bisect(self) -> None:
         self.refined += 1

@@ -21,7 +21,7 @@ from __future__ import annotations
 import re
 from fractions import Fraction
 from math import gcd, isqrt
-from typing import Any, Union
+from typing import Union
 
 from certcheck.fields import MAX_DEGREE, Alg, AlgField
 from certcheck.ordered import Ordered
@@ -280,7 +280,6 @@ class Field:
         self.d = 0
         self.theta = Num(Fraction(0))
         self.alg: AlgField | None = None
-        self.embedding: Any = None   # degree >= 3: certcheck.expression.Embedding
         if spec is None:
             self.degree = 1
             return
@@ -289,6 +288,7 @@ class Field:
         poly = [parse_rational(c) for c in spec["minpoly"]]
         lo, hi = (parse_rational(c) for c in spec["interval"])
         self.degree = len(poly) - 1
+        self.minpoly, self.interval = poly, (lo, hi)
         if self.degree >= 3:   # any degree: certcheck.fields (its own sign argument)
             if len(poly) > MAX_DEGREE + 1:
                 raise NotImplementedError(f"unsupported: slope of degree {self.degree} "
