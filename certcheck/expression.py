@@ -59,7 +59,7 @@ from typing import Any, Union
 from certcheck.fields import MAX_DEGREE, Alg, AlgField, isolate_root, squarefree, sturm_counter
 from certcheck.numbers import Field, Num, Number, sign
 
-__all__ = ["Embedding", "Reader", "UnsupportedText", "parse"]
+__all__ = ["Embedding", "Reader", "UnsupportedText", "own_value", "parse"]
 
 MAX_TEXT = 2000
 MAX_NODES = 400
@@ -394,6 +394,11 @@ class _Ring(_Values):
             raise UnsupportedText("a root of a negative number")
         if sign(a) == 0:
             return Fraction(0)
+        r = a.rational() if isinstance(a, Alg) else a
+        if isinstance(r, Fraction):   # a rational radicand: its root may be rational
+            n, d = _kth_root(r.numerator, q), _kth_root(r.denominator, q)
+            if n is not None and d is not None:
+                return Fraction(n, d)
         f = self.field
         m = f.modulus if f is not None else [Fraction(0), Fraction(1)]   # K = Q[Y]/(m)
         n = len(m) - 1
@@ -441,7 +446,7 @@ class _Ring(_Values):
             if alo <= 0:
                 continue
             scale = 1 << (bits * q)
-            lo = Fraction(_floor_root(floor(alo * scale), q), 1 << bits)
+            lo = Fraction(_floor_root(floor(alo * scale), q) - 1, 1 << bits)
             hi = Fraction(_floor_root(-floor(-ahi * scale), q) + 1, 1 << bits)
             if f is not None and c:
                 ylo, yhi = f.enclose(f.theta(), width)
@@ -591,6 +596,17 @@ def _tan_poly(n: int) -> list[Fraction]:
     for c in out:
         g = gcd(g, int(c))
     return [c / g for c in out]
+
+
+def own_value(text: object) -> Fraction | Alg:
+    """The text's value in its own field K (module docstring, 3): a rational, or an
+    element of K (``value.field``)."""
+    tree = parse(text)
+    atoms: set[tuple[Any, ...]] = set()
+    _atoms(tree, atoms)
+    v = _Ring(atoms).value(tree)
+    assert not isinstance(v, Num)
+    return v
 
 
 class Embedding:

@@ -172,9 +172,13 @@ def test_texts_are_read_in_the_checkers_own_field(slope, texts):
 @pytest.mark.parametrize(("slope", "error"), [
     ("2**(1/3)/10 + 1/10**9", ValueError), ("2**(1/3)/11", ValueError),
     ("-2**(1/3)/10", ValueError), ("3**(1/3)/10", ValueError),
-    ("sqrt(2)*sqrt(3)/10", UnsupportedText), ("pi/10", UnsupportedText),
-    ("sqrt(5)*cbrt(2)/10", ValueError), ("2**(1/3) + 3**(1/3)", UnsupportedText),
-    ("exp(2)", UnsupportedText), ("2**(1/3) + tan(pi/7)", UnsupportedText),
+    # read in towers since the eleventh session, and not the slope
+    ("sqrt(2)*sqrt(3)/10", ValueError), ("2**(1/3) + 3**(1/3)", ValueError),
+    ("2**(1/3) + tan(pi/7)", ValueError), ("sqrt(2 + sqrt(2))/10", ValueError),
+    ("pi/10", UnsupportedText), ("sqrt(5)*cbrt(2)/10", ValueError),
+    ("exp(2)", UnsupportedText), ("sqrt(1 - sqrt(2))", UnsupportedText),
+    ("2**(1/33)", UnsupportedText), ("sqrt(2)*sqrt(3)*sqrt(5)*sqrt(7)*sqrt(11)*sqrt(13)",
+                                     UnsupportedText),
     ("1/10", ValueError)])
 def test_a_text_that_is_not_the_slope_is_refused(slope, error):
     _, f = from_sympy(sympy.sympify("2**(1/3)/10"))
