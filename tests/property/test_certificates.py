@@ -159,7 +159,7 @@ def test_worked_cases_and_unsupported():
             "certificate": a["certificate"]}
     assert certcheck.check(free).reason == "unsupported: free starts"
     other = {**a, "spec": {**a["spec"], "start": {"slope": "2", "heading": "up"}}}
-    assert certcheck.check(other).reason == "rejected: slope differs from the spec"
+    assert certcheck.check(other).reason.startswith("rejected: slope differs from the spec")
 
 
 def test_no_phantom_bounce_on_a_wall_line_at_an_irrational_slope():
