@@ -4,8 +4,10 @@
 holds the spec (``chain`` and ``start``, at the top level or under ``"spec"``) and a
 ``certificate``, and returns ``Result(accepted, reason)``.  It imports nothing from
 ``solver``: it rebuilds the chain from ``lengths``/``turns``/``exit`` (certcheck.replay),
-reads exact numbers itself (certcheck.numbers, plain ``fractions.Fraction``) and parses
-the spec's slope with a small grammar of rationals, ``sqrt``, ``+ - * /`` and brackets.
+reads exact numbers itself (certcheck.numbers, plain ``fractions.Fraction``) and reads
+the spec's number text (its slope, a summary's ends) with its one reader of text,
+:mod:`certcheck.expression` (rationals, ``+ - * /``, ``**``, roots, nested radicals,
+``tan``/``sin``/``cos`` of rational multiples of ``pi``; never ``eval``).
 
 What is checked, and why it suffices:
 
@@ -13,7 +15,8 @@ What is checked, and why it suffices:
    quadratic field given by an irreducible minimal polynomial and an isolating interval,
    or Q(theta) for theta of degree 3 to 32, given by a squarefree polynomial with one
    root in the interval (:mod:`certcheck.fields`: exact signs without an irreducibility
-   test); there the spec's text is read in the checker's own field and theta mapped into
+   test).  The spec's text is evaluated in Q or Q(sqrt d) when its roots lie there, else
+   in the checker's own field built from the text, the certificate's theta mapped into
    it (:mod:`certcheck.expression`).
 2. ``cover`` alternates open pieces and points, ``(0, x1), x1, (x1, x2), ..., (xn, 1)``,
    with ``0 < x1 < ... < xn < 1``: every height in (0, 1) lies in exactly one entry.
