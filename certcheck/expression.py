@@ -64,6 +64,8 @@ __all__ = ["Embedding", "Reader", "UnsupportedText", "own_value", "parse"]
 MAX_TEXT = 2000
 MAX_NODES = 400
 MAX_POWER = 64
+MAX_FIELDS = 16
+"""Fields K a reader builds, one per set of atoms (a summary's texts may add atoms)."""
 
 
 class UnsupportedText(Exception):
@@ -394,17 +396,17 @@ class _Ring(_Values):
             raise UnsupportedText("a root of a negative number")
         if sign(a) == 0:
             return Fraction(0)
-        r = a.rational() if isinstance(a, Alg) else a
-        if isinstance(r, Fraction):   # a rational radicand: its root may be rational
-            n, d = _kth_root(r.numerator, q), _kth_root(r.denominator, q)
-            if n is not None and d is not None:
-                return Fraction(n, d)
         f = self.field
         m = f.modulus if f is not None else [Fraction(0), Fraction(1)]   # K = Q[Y]/(m)
         n = len(m) - 1
         size = n * q
         if size > MAX_DEGREE:
             raise UnsupportedText(f"a field of degree {size}, over {MAX_DEGREE}")
+        r = a.rational() if isinstance(a, Alg) else a
+        if isinstance(r, Fraction):   # a rational radicand: its root may be rational
+            num, den = _kth_root(r.numerator, q), _kth_root(r.denominator, q)
+            if num is not None and den is not None:
+                return Fraction(num, den)
         av = _coordinates(a, n)
         unit = [Fraction(0)] * size
         targets = [list(unit), list(unit)]   # Y and Z in the basis Y^i Z^j (index j*n + i)
@@ -569,7 +571,7 @@ def _kth_root(n: int, k: int) -> int | None:
 def _power(x: Value, e: Fraction) -> Value:
     """``x**e`` for an integer ``e`` (square and multiply)."""
     if e.denominator != 1 or abs(e) > MAX_POWER * MAX_DEGREE:
-        raise UnsupportedText("a power of an irrational number must be an integer")
+        raise UnsupportedText(f"a power must be an integer of at most {MAX_POWER * MAX_DEGREE}")
     k = int(e)
     if k < 0:
         if not x:
@@ -632,6 +634,8 @@ class Embedding:
         key = frozenset(atoms | self.slope_atoms)
         got = self._rings.get(key)
         if got is None:
+            if len(self._rings) >= MAX_FIELDS:
+                raise UnsupportedText(f"texts of more than {MAX_FIELDS} fields")
             ring = _Ring(set(key))
             v = ring.value(self.slope_tree)
             w: Value = v   # a rational certificate: theta unused, the slope is v

@@ -278,6 +278,9 @@ def test_random_nested_radicals_against_sympy():
     ("sqrt(1 - sqrt(2))", "negative"), ("cbrt(-2 + sqrt(2))", "negative"),
     ("2**(1/33)", "degree"), ("root(2 + sqrt(2), 17)", "degree"),
     ("sqrt(2)*sqrt(3)*sqrt(5)*sqrt(7)*sqrt(11)*sqrt(13)", "degree"),
+    ("root(4, 1267650600228229401496703205376)", "degree"),
+    ("root(2 + sqrt(2), 1267650600228229401496703205376)", "degree"),
+    ("sqrt(2)**5000", "power"),
     ("sqrt(2 + pi)", "pi"), ("exp(2)", "expression"), ("sqrt(2)**sqrt(2)", "rational")])
 def test_unreadable_texts_are_refused_with_a_reason(text, reason):
     with pytest.raises(UnsupportedText, match=reason):
@@ -367,3 +370,14 @@ def test_a_field_over_degree_32_is_unsupported(nested):
     r = certcheck.check(a)
     assert r.reason.startswith("unsupported: "), r.reason
     assert "degree" in r.reason, r.reason
+
+
+def test_a_reader_builds_a_bounded_number_of_fields():
+    """Each summary text may bring atoms of its own, so a field of its own: at most
+    MAX_FIELDS of them per certificate."""
+    from certcheck.expression import MAX_FIELDS
+    reader = _reader("sqrt2/10")
+    for k in range(MAX_FIELDS - 1):
+        assert not reader.same(f"sqrt({k + 2} + sqrt(3))", Fraction(1))
+    with pytest.raises(UnsupportedText, match="fields"):
+        reader.same("sqrt(100 + sqrt(3))", Fraction(1))
