@@ -2,7 +2,9 @@
 
 ``python -m bench certificate_cubic`` writes bench/results/certificate_cubic.json.  Per
 case (chain A and a staircase of 7 unit-free pipes, at ``2**(1/3)/q``, ``tan(pi/7)/q``,
-``cos(2*pi/7)/q``): the field's degree, the pieces, the certificate's format and
+``cos(2*pi/7)/q``, and nested radicals: ``tan(pi/5)/100`` printed ``sqrt(5 -
+2*sqrt(5))/100``, ``sqrt(2 + sqrt(2))/10``, ``sin(pi/5)/10``, ``(1 + sqrt(3 +
+sqrt(2)))/7``): the field's degree, the pieces, the certificate's format and
 compact bytes, the producer's CPU seconds (partition and certificate), the checker's
 verdict and CPU seconds (``time.process_time``).  Before ``certcheck.fields`` every one
 of them was ``unsupported: slope of degree n`` at once.
@@ -32,7 +34,10 @@ CASES = [("chain A", CHAIN_A, "2**(1/3)/10"), ("chain A", CHAIN_A, "2**(1/3)/100
          ("chain A", CHAIN_A, "2**(1/3)/10**6"), ("chain A", CHAIN_A, "2**(1/3)/10**9"),
          ("chain A", CHAIN_A, "tan(pi/7)/100"), ("chain A", CHAIN_A, "cos(2*pi/7)/10"),
          ("stairs 7", STAIRS, "2**(1/3)/10"), ("stairs 7", STAIRS, "cos(2*pi/7)/10"),
-         ("stairs 7", STAIRS, "tan(pi/7)/30")]
+         ("stairs 7", STAIRS, "tan(pi/7)/30"),
+         # nested radicals (the spec's text as sympy prints it), read since the eleventh session
+         ("chain A", CHAIN_A, "tan(pi/5)/100"), ("chain A", CHAIN_A, "sqrt(2 + sqrt(2))/10"),
+         ("chain A", CHAIN_A, "sin(pi/5)/10"), ("stairs 7", STAIRS, "(1 + sqrt(3 + sqrt(2)))/7")]
 
 
 def _row(name: str, chain: Chain, text: str) -> dict[str, object]:
