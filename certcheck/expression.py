@@ -698,8 +698,10 @@ class Reader:
         """``x`` of Q(sqrt d), ``a + b*sqrt(d)``, as ``c0 + c1*theta`` in Q(theta)."""
         if not isinstance(x, Num):
             return x
-        theta = self.field.theta   # a Num: t0 + t1*sqrt(d), t1 != 0
-        if not x.b or self._alg is None or not isinstance(theta, Num):
-            return x.a if not x.b else x   # type: ignore[return-value]   # refused
+        if not x.b:
+            return x.a
+        theta, alg = self.field.theta, self._alg   # theta = t0 + t1*sqrt(d), t1 != 0
+        if alg is None or not isinstance(theta, Num):
+            raise ValueError("a number a + b*sqrt(d) outside a quadratic field")
         c1 = x.b / theta.b
-        return self._alg.element([x.a - c1 * theta.a, c1])
+        return alg.element([x.a - c1 * theta.a, c1])
