@@ -142,12 +142,25 @@ def test_an_interval_isolating_another_root_is_rejected():
 def test_random_degree_three_specs_against_the_engine():
     """Random chains at degree-3 slopes: accepted; at random heights inside each piece
     the engine's outcome and bounces are the checker's replay of the entry's steps."""
-    rng = random.Random(5)
-    for _ in range(examples(12, fast=2)):
+    _against_the_engine(CUBICS, random.Random(5), examples(12, fast=2))
+
+
+NESTED = ["sqrt(2 + sqrt(2))/3", "tan(pi/5)", "sqrt(5 - 2*sqrt(5))/2", "(1 + sqrt(3 + sqrt(2)))/7",
+          "sin(pi/5)", "sqrt(3 - sqrt(3))/2"]
+
+
+def test_random_specs_at_nested_radicals_against_the_engine():
+    """The same at slopes the spec writes as nested radicals (degree 4, read by the
+    checker's tower step, :mod:`certcheck.expression`)."""
+    _against_the_engine(NESTED, random.Random(6), examples(8, fast=2))
+
+
+def _against_the_engine(texts: list[str], rng: random.Random, n: int) -> None:
+    for _ in range(n):
         spec = random_spec(rng, max_k=4, max_len=4, max_den=2, surd_rate=0.0)
         c = spec["chain"]
         chain = Chain.build([mpq(x) for x in c["lengths"]], c["turns"], c["exit"])
-        text, heading = rng.choice(CUBICS), spec["start"]["heading"]
+        text, heading = rng.choice(texts), spec["start"]["heading"]
         a = answer(chain, text, heading)
         r = certcheck.check(a)
         assert r.accepted, (spec, text, r.reason)
