@@ -13,7 +13,7 @@ text is a given number of the certificate's field, never by ``eval``:
    no perfect power, ``q_b`` the least common denominator of its exponents) or of an
    irrational radicand ``x`` (a nested radical, ``sqrt(5 - 2*sqrt(5))``).
 2. In Q or Q(sqrt d), when every atom lies in the certificate's field (a square root of
-   a rational ``r`` with ``r`` or ``r/d`` a rational square, a tangent 0 or 1), the text is
+   a rational ``r`` with ``r`` or ``r/d`` a rational square, a tangent 0 or +-1), the text is
    evaluated there (:class:`_InField`), the engine's quadratic texts and the fast case.
 3. Otherwise the checker builds its own field K = Q(alpha) from the atoms
    (:class:`_Ring`): K0 = Q, or Q(tan(pi/L)) for angles (the least positive root of
@@ -347,8 +347,10 @@ class _InField(_Values):
         raise _Outside
 
 
-_SHIFTS = (0, 1, -1, 2, -2, 3, -3, 5)
-"""The ``c`` tried for a primitive element ``Z + c*Y`` (module docstring, 3)."""
+_SHIFTS = (0, *(s * k for k in range(1, 9) for s in (1, -1)))
+"""The ``c`` tried for a primitive element ``Z + c*Y`` (module docstring, 3): 0, 1, -1,
+..., 8, -8.  In a product of fields only finitely many ``c`` fail (those where two
+conjugates of ``gamma`` meet), and the first few rarely do."""
 _PRECISION = (8, 16, 32, 64, 128, 256, 400)
 """Bits of the enclosures tried when isolating a primitive element."""
 

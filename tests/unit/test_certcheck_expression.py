@@ -257,6 +257,20 @@ def test_texts_read_in_their_own_field_are_sympys_numbers(text):
     _exactly(v, text, exact=True)
 
 
+@pytest.mark.parametrize(("text", "value"), [
+    ("sqrt(3 + 2*sqrt(2)) - 1 - sqrt(2)", 0),
+    ("sqrt(5 + 2*sqrt(5))*sqrt(5 - 2*sqrt(5)) - sqrt(5)", 0),
+    ("cbrt(sqrt(5) + 2) - cbrt(sqrt(5) - 2)", 1),   # Cardano's
+    ("sqrt(2 - sqrt(3)) - (sqrt(6) - sqrt(2))/2", 0), ("tan(pi/5) - sqrt(5 - 2*sqrt(5))", 0),
+    ("sqrt(1 + tan(pi/5)**2)*cos(pi/5)", 1), ("(sqrt(2 + sqrt(2))*sqrt(2 - sqrt(2)))**2", 2)])
+def test_identities_of_nested_radicals_hold_exactly(text, value):
+    """Denestings and identities between radicals and angles: the difference is exactly
+    0 in the text's own field (a reducible tower: ``Z^2 - (3 + 2*sqrt(2))`` has the root
+    ``1 + sqrt(2)`` in Q(sqrt 2)), and a perturbation is not."""
+    assert not own_value(text) - value
+    assert own_value(f"{text} + 1/10**30") - value
+
+
 def test_random_nested_radicals_against_sympy():
     """``sqrt(a + b*sqrt(c))``, ``cbrt`` of it, sums and products of two (one ``c``): read,
     within 10^-50 of sympy's value, and (one radical) exactly a root of sympy's minimal
