@@ -130,15 +130,7 @@ def main(argv: list[str] | None = None) -> None:
     args = sys.argv[1:] if argv is None else argv
     seconds = float(args[0]) if args else 60.0
     rows = []
-    for name, spec in EXACT_LEGS = 1_000_000
-"""The longest itineraries compared leg by leg (:func:`agree`)."""
-
-SAMPLES = 300
-"""Random indices compared on a longer pair (besides 50 legs at each end)."""
-
-Leg = tuple[int, str]
-
-ROWS:
+    for name, spec in ROWS:
         rows.append(row(name, spec, seconds))
         print(rows[-1], flush=True)
     report("induction_partition", rows)
