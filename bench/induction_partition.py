@@ -13,11 +13,13 @@ Each row (heading up):
   of the merged answer;
 * ``windows``, ``batches``, ``window``: the induced maps built, their Zorich batches
   summed (the induction's exact steps) and the last window's segments;
+* ``induced``: ``yes``, or ``declined`` and why (``limit``, ``window`` or ``items``:
+  :func:`~solver.engine.induction.partition.induced_partition`); ``induced_s`` is then the
+  time it took to decline;
 * ``equal``: the same intervals (ends, outcome, bounces, and the same itineraries),
   points and measure (:func:`agree`: ``sampled`` where an itinerary was too long to
-  compare leg by leg); None when a side did not run or the induction declined
-  (``induced_s`` then says ``declined``), ``not settled`` when the comparison passed the
-  alarm.
+  compare leg by leg); None when a side did not run or the induction declined, ``not
+  settled`` when the comparison passed the alarm.
 
 ``python -m bench.induction_partition [seconds]`` (the alarm per side, default 60).
 """
@@ -109,8 +111,9 @@ def row(name: str, spec: sg.Spec, seconds: float) -> dict[str, Any]:
     out: dict[str, Any] = {
         "case": name,
         "partition_s": "not run" if partition_s is None else partition_s,
-        "induced_s": "not run" if induced_s is None else
-        "declined" if got is None else induced_s,
+        "induced_s": "not run" if induced_s is None else induced_s,
+        "induced": None if induced_s is None else
+        f"declined ({stats.get('declined')})" if got is None else "yes",
         "pieces": ref.pieces if ref is not None else None,
         "induced_pieces": got.pieces if got is not None else None,
         "intervals": len((ref or got).intervals) if (ref or got) is not None else None,

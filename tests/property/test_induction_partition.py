@@ -170,9 +170,24 @@ def test_windows_double_while_heights_leave_them():
 def test_declines_at_the_window_cap_and_the_batch_limit():
     chain = Chain.build([mpq(2)] * 40, ["left" if j % 2 == 0 else "right" for j in range(39)],
                         "end")
-    assert induced_partition(chain, mpq(1, 97), window=4, max_window=16) is None
-    assert induced_partition(CHAIN_A, mpq(1, 1000), limit=1) is None
+    stats: dict[str, int] = {}
+    assert induced_partition(chain, mpq(1, 97), window=4, max_window=16, stats=stats) is None
+    assert (stats["declined"], stats["window"]) == ("window", 16)
+    stats.clear()
+    assert induced_partition(CHAIN_A, mpq(1, 1000), limit=1, stats=stats) is None
+    assert stats["declined"] == "limit"
     assert induced_partition(CHAIN_A, mpq(1, 1000)) is not None
+
+
+def test_declines_a_word_too_long_to_write(monkeypatch):
+    """Past :data:`~solver.engine.induction.decide.ITEMS` itinerary items a word is not
+    written: the whole partition is declined (chain A's words at 1/1000 need more than 5)."""
+    import solver.engine.induction.decide as decide_module
+
+    monkeypatch.setattr(decide_module, "ITEMS", 5)
+    stats: dict[str, int] = {}
+    assert induced_partition(CHAIN_A, mpq(1, 1000), stats=stats) is None
+    assert stats["declined"] == "items"
 
 
 def test_a_bad_heading_is_refused_by_name():

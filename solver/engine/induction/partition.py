@@ -63,14 +63,15 @@ Span = tuple[Number, Number]
 def induced_partition(chain: Chain, slope: Number, heading: str = "up", *,
                       budget: int = DEFAULT_BUDGET, limit: int = BATCHES,
                       window: int = WINDOW_FIRST, max_window: int | None = None,
-                      stats: dict[str, int] | None = None) -> Partition | None:
+                      stats: dict[str, Any] | None = None) -> Partition | None:
     """:func:`solver.partition.partition`'s intervals, points and measure, or None.
 
     The first window has ``window`` segments, doubled while heights leave it, up to
     ``max_window`` (default: the whole chain); ``limit`` bounds the batches of one
     window's induction; ``budget`` is the engine's for each point between pieces (module
     docstring).  ``stats``, when given, receives the ``windows`` induced, their
-    ``batches`` summed, the last ``window`` and the ``points`` decided by the engine.
+    ``batches`` summed, the last ``window``, and the ``points`` decided by the engine or,
+    on a decline, why: ``declined`` is ``"limit"``, ``"window"`` or ``"items"``.
     """
     if heading not in ("up", "down"):
         raise InvalidInput(f"must be 'up' or 'down' (got {heading!r})", field="heading")
@@ -81,12 +82,14 @@ def induced_partition(chain: Chain, slope: Number, heading: str = "up", *,
     pieces: list[_Piece] = []
     held: list[Span] = [(zero, one)]        # heights whose runs leave every window so far
     windows = batches = 0
+    counts: dict[str, Any] = {} if stats is None else stats
     while True:
         got = _induced(chain, slope, window, limit)
         if got is None:
-            return None
+            return _declined(counts, "limit")
         cm, induced = got
         windows, batches = windows + 1, batches + induced.steps
+        counts.update(windows=windows, batches=batches, window=window)
         labels = _entrance(cm, induced, heading, zero, one)
         left: list[Span] = []
         for lo, hi, label in _cut(held, labels):
@@ -100,21 +103,25 @@ def induced_partition(chain: Chain, slope: Number, heading: str = "up", *,
             start = EntranceStart(mid, slope, heading)
             d = _decision(chain, start, cm, word, cm.position(mid, heading))
             if d is None:
-                return None
+                return _declined(counts, "items")
             pieces.append(_Piece(lo, hi, d))
         if not left:
             break
         if window == chain.k:
             raise EngineInvariant("a hole past the last segment")
         if window == top:
-            return None
+            return _declined(counts, "window")
         held, window = left, min(top, 2 * window)
     ends = {end for p in pieces for end in (p.lo, p.hi)} - {zero, one}
     points = {y: run(chain, EntranceStart(y, slope, heading), budget=budget)
               for y in sorted(ends)}
-    if stats is not None:
-        stats.update(windows=windows, batches=batches, window=window, points=len(points))
+    counts["points"] = len(points)
     return _merge(pieces, points, zero, budget if field is not None else None)
+
+
+def _declined(stats: dict[str, Any], why: str) -> None:
+    stats["declined"] = why
+    return None
 
 
 def _entrance(cm: CrossingMap, induced: Induced, heading: str, zero: Number, one: Number
