@@ -58,7 +58,8 @@ ROWS: list[tuple[str, sg.Spec]] = [
 
 
 def agree(a: Partition, b: Partition) -> bool | str:
-    """The same intervals (ends, outcome, bounces, itineraries as sets), points, measure.
+    """The same intervals (ends, outcome, bounces, itineraries as sets), points (height,
+    outcome, bounces, ``at``, crossings, itinerary) and measure.
 
     The itineraries are compared as sets: at an irrational slope
     :func:`solver.partition._merge` may keep one twice (its comparison is bounded), and
@@ -68,9 +69,18 @@ def agree(a: Partition, b: Partition) -> bool | str:
     would be walked leg by leg, so they are compared by length, both ends and
     :data:`SAMPLES` indices, and a match is ``"sampled"``, not True.
     """
-    if len(a.intervals) != len(b.intervals) or a.points != b.points or a.measure != b.measure:
+    if len(a.intervals) != len(b.intervals) or len(a.points) != len(b.points) or \
+            a.measure != b.measure:
         return False
     sampled = False
+    for p, q in zip(a.points, b.points):
+        x, y = p.decision, q.decision
+        if (p.y0, x.outcome, x.bounces, x.at, x.crossings) != \
+                (q.y0, y.outcome, y.bounces, y.at, y.crossings):
+            return False
+        sampled = sampled or len(x.itinerary) > EXACT_LEGS
+        if not _same(x.itinerary, y.itinerary):
+            return False
     for x, y in zip(a.intervals, b.intervals):
         if (x.lo, x.hi, x.outcome, x.bounces) != (y.lo, y.hi, y.outcome, y.bounces):
             return False

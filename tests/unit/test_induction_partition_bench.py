@@ -14,22 +14,19 @@ from solver.engine.induction.partition import induced_partition
 from solver.partition import partition
 
 
-def _chain_a(slope):
-    return sg.chain_of(sg.CHAIN_A), mpq(slope)
-
-
 def test_a_row_holds_both_sides_and_agrees() -> None:
     spec = sg._with(sg.CHAIN_A, slope="1/1000")
     row = ipb.row("chain A 1/10^3", spec, 30.0)
     assert row["induced"] == "yes"
     assert row["equal"] is True
     assert (row["pieces"], row["induced_pieces"], row["intervals"], row["points"]) == (3, 3, 3, 2)
-    assert row["windows"] == 1 and row["batches"] > 0
+    assert row["windows"] == 1
+    assert row["batches"] > 0
     assert all(isinstance(row[k], float) for k in ("partition_s", "induced_s"))
 
 
 def test_agree_catches_a_changed_interval_point_or_itinerary() -> None:
-    chain, slope = _chain_a("1/97")
+    chain, slope = sg.chain_of(sg.CHAIN_A), mpq(1, 97)
     ref, got = partition(chain, slope), induced_partition(chain, slope)
     assert got is not None
     assert ipb.agree(ref, got) is True
@@ -45,13 +42,9 @@ def test_agree_catches_a_changed_interval_point_or_itinerary() -> None:
     assert ipb.agree(ref, dataclasses.replace(got, points=got.points[1:])) is False
 
 
-def test_long_itineraries_are_sampled() -> None:
+def test_long_itineraries_are_sampled(monkeypatch) -> None:
     legs = tuple((1 + j % 3, "forward") for j in range(300))
     assert ipb._same(legs, legs)
-    saved = ipb.EXACT_LEGS
-    try:
-        ipb.EXACT_LEGS = 10
-        assert ipb._same(legs, tuple(legs))
-        assert not ipb._same(legs, legs[:-1] + ((9, "forward"),))   # the last 50 are read
-    finally:
-        ipb.EXACT_LEGS = saved
+    monkeypatch.setattr(ipb, "EXACT_LEGS", 10)
+    assert ipb._same(legs, tuple(legs))
+    assert not ipb._same(legs, (*legs[:-1], (9, "forward")))   # the last 50 are read

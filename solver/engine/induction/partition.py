@@ -86,7 +86,8 @@ def induced_partition(chain: Chain, slope: Number, heading: str = "up", *,
     while True:
         got = _induced(chain, slope, window, limit)
         if got is None:
-            return _declined(counts, "limit")
+            counts["declined"] = "limit"
+            return None
         cm, induced = got
         windows, batches = windows + 1, batches + induced.steps
         counts.update(windows=windows, batches=batches, window=window)
@@ -103,25 +104,22 @@ def induced_partition(chain: Chain, slope: Number, heading: str = "up", *,
             start = EntranceStart(mid, slope, heading)
             d = _decision(chain, start, cm, word, cm.position(mid, heading))
             if d is None:
-                return _declined(counts, "items")
+                counts["declined"] = "items"
+                return None
             pieces.append(_Piece(lo, hi, d))
         if not left:
             break
         if window == chain.k:
             raise EngineInvariant("a hole past the last segment")
         if window == top:
-            return _declined(counts, "window")
+            counts["declined"] = "window"
+            return None
         held, window = left, min(top, 2 * window)
     ends = {end for p in pieces for end in (p.lo, p.hi)} - {zero, one}
     points = {y: run(chain, EntranceStart(y, slope, heading), budget=budget)
               for y in sorted(ends)}
     counts["points"] = len(points)
     return _merge(pieces, points, zero, budget if field is not None else None)
-
-
-def _declined(stats: dict[str, Any], why: str) -> None:
-    stats["declined"] = why
-    return None
 
 
 def _entrance(cm: CrossingMap, induced: Induced, heading: str, zero: Number, one: Number
