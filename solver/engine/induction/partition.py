@@ -15,14 +15,18 @@ inside it has the label's return word: its orbit stays strictly inside the same 
 of the crossing map up to the first hole, where the engine takes each piece's branches
 (the package docstring, "Exactness").  So on the open interval of heights ``(s, s + l)``
 (reversed, ``2 - x``, heading down) the run is one word: one outcome, one bounce count,
-one crossing count, one itinerary, read off the word as :func:`decide` reads it
-(:func:`~solver.engine.induction.decide._decision`, at the interval's midpoint).  The
-labels' ends in ``(0, 1)`` are the only other heights; there the orbit may meet a corner
-or an end of a piece, and each is decided on its own by the engine
-(:func:`solver.engine.run`), as :func:`solver.partition.cover` decides its points.
-Pieces and points then join into maximal intervals exactly as in
-:func:`solver.partition.partition` (:func:`solver.partition._merge`), so the intervals,
-points and measure are the same; only ``pieces`` (the work) and the fine cover differ.
+one crossing count, one itinerary (``at`` moves with the height), read off the word as
+:func:`decide` reads it (:func:`~solver.engine.induction.decide._decision`, at the
+interval's midpoint).  The labels tile the entrance, so their ends in ``(0, 1)`` are the
+only other heights; there the orbit may meet a corner or an end of a piece, and each is
+decided on its own by the engine (:func:`solver.engine.run`), as
+:func:`solver.partition.cover` decides its points.  Both covers describe the same exact
+map from heights to runs, and the pieces and points join into maximal intervals exactly
+as in :func:`solver.partition.partition` (:func:`solver.partition._merge`), so the
+intervals, points and measure are the same.  What may differ: ``pieces`` (the work), the
+fine cover (its ``at`` is taken at each piece's midpoint), and at an irrational slope how
+often one long itinerary is kept twice in an interval (the merge compares itineraries
+with a bound on its steps), not the set of itineraries.
 
 Windows.  A label whose word ends in a ``window`` hole leaves the first ``window``
 segments: its heights are held back, adjacent ones joined, and redone on the doubled
