@@ -51,6 +51,8 @@ ROWS: list[tuple[str, sg.Spec]] = [
     *((f"chain A 1/10^{e}", sg._with(sg.CHAIN_A, slope=f"1/{10 ** e}")) for e in range(3, 10)),
     ("chain A sqrt(2)/10^3", sg._with(sg.CHAIN_A, slope="sqrt(2)/10**3")),
     ("chain A sqrt(2)/10^6", sg._with(sg.CHAIN_A, slope="sqrt(2)/10**6")),
+    ("golden staircase k=10", sg._with(sg.STAIR, k=10, slope="(sqrt(5)-1)/200")),
+    ("golden staircase k=20", sg._with(sg.STAIR, k=20, slope="(sqrt(5)-1)/200")),
     ("golden staircase k=100", sg._with(sg.STAIR, k=100, slope="(sqrt(5)-1)/200")),
     ("golden staircase k=1000", sg._with(sg.STAIR, k=1000, slope="(sqrt(5)-1)/200")),
     ("staircase 2 k=100 1/10^4", sg._with(sg.STAIR2, k=100, slope="1/10000")),
