@@ -119,7 +119,8 @@ def row(name: str, spec: sg.Spec, seconds: float) -> dict[str, Any]:
     ib.clear()
     induced_s, got = _timed(seconds, lambda: induced_partition(
         chain, start.slope, start.heading, stats=stats))
-    partition_s, ref = _timed(seconds, lambda: partition(chain, start.slope, start.heading))
+    partition_s, ref = _timed(seconds, lambda: partition(
+        chain, start.slope, start.heading, induction=False))
     out: dict[str, Any] = {
         "case": name,
         "partition_s": "not run" if partition_s is None else partition_s,

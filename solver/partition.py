@@ -22,6 +22,20 @@ way, and may decide where the reference stops ``undecided``
 (:mod:`solver.symbolic_replay`, "The budget"; chain A at ``sqrt(2)/10**6``: 2 undecided
 pieces before, 11 decided pieces now).  A long itinerary stays in the accelerated
 engine's run form (:class:`Interval`).
+
+The induction.  At an irrational slope the accelerated partition first reads all heights
+off the first return of the crossing map
+(:func:`~solver.engine.induction.partition.induced_partition`): its induced labels in the
+entrance are the pieces, their ends the points, joined by the same merge, so the
+intervals, points and measure are the ones the cover gives; ``pieces`` (the work) and the
+fine cover's pieces differ (each an open interval with one run, so a certificate is built
+from it the same way).  Its pieces are decided without a budget (the induction is exact
+on each, with its own limit on batches), its points with ``budget``.  Where it declines
+(too many batches, a window cap, an itinerary too large to write: the golden staircase
+of k = 100 at ``(sqrt(5)-1)/200``), the cover does the work.  Chain A at ``sqrt(2)/10**3``:
+0.48 s by the cover, 0.06 s by the induction (``bench/induction_partition.py``).  At a
+rational slope the cover stays: its replays are cheap there (the staircase k = 100 of
+lengths 2 at ``1/10**4``: 8 ms, against 63 ms induced).
 """
 
 from __future__ import annotations
@@ -88,7 +102,8 @@ class _Piece:
 
 
 def partition(chain: Chain, slope: Number, heading: str = "up", *,
-              budget: int = DEFAULT_BUDGET, accelerate: bool | None = None) -> Partition:
+              budget: int = DEFAULT_BUDGET, accelerate: bool | None = None,
+              induction: bool = True) -> Partition:
     """Split ``(0, 1)`` into maximal open intervals of constant outcome and the points between.
 
     Exact for rational slopes.  For an irrational slope each piece's run stops after
@@ -99,10 +114,20 @@ def partition(chain: Chain, slope: Number, heading: str = "up", *,
     partition at rational slopes, and at irrational ones wherever no piece reaches the
     budget; otherwise the accelerated one decides every height the reference decides,
     the same way, and may decide heights the reference leaves undecided, each decided
-    piece still exact.
+    piece still exact.  At an irrational slope the accelerated partition is first asked of
+    the induction (:func:`~solver.engine.induction.partition.induced_partition`: one
+    induced map for all heights, the same intervals, points and measure), and made piece
+    by piece only where it declines, or with ``induction=False`` (the module docstring, "The
+    induction").
     """
     field = getattr(slope, "field", None)
     zero, one = as_number(0, field), as_number(1, field)
+    if induction and field is not None and accelerated(accelerate):
+        from solver.engine.induction.partition import induced_partition
+
+        induced = induced_partition(chain, slope, heading, budget=budget)
+        if induced is not None:
+            return induced
     walk = run_replayed if accelerated(accelerate) else run_symbolic
 
     def symbolic(validity: Validity) -> Decision:

@@ -59,7 +59,7 @@ def assert_same_partition(got, ref):
 
 def compare(chain, slope, heading, **kw):
     """Both partitions; the induction's is checked against the reference's (or counted)."""
-    ref = partition(chain, slope, heading)
+    ref = partition(chain, slope, heading, induction=False)
     COUNTS["draws"] += 1
     if any(iv.outcome is Outcome.UNDECIDED for iv in ref.intervals) or \
             any(p.decision.outcome is Outcome.UNDECIDED for p in ref.points):

@@ -10,6 +10,9 @@ has the engine's budget of work, not the reference's crossings: where the refere
 decides every piece the two are the same; where it leaves pieces undecided, the
 accelerated partition decides every height the reference decides, the same way, and
 each of its other decisions is the reference's with a budget past the crossings.
+At an irrational slope the accelerated partition is the induction's first
+(:mod:`solver.engine.induction.partition`): it is checked the same way except for the
+piece count and the fine cover, and the cover's (``induction=False``) field by field.
 """
 
 from __future__ import annotations
@@ -52,13 +55,26 @@ def small_slopes(draw, *, q_max=3000):
     return mpq(p, q) if kind == "p/q" else mpq(q, p)
 
 
-def _same(a, b):
+def _same(a, b, *, work=True):
+    """Field by field; ``work=False`` leaves out the piece count and the fine cover, which
+    the induction's partition (an irrational slope's first try) does not share."""
     assert a.intervals == b.intervals
     assert a.points == b.points
     assert a.measure == b.measure
-    assert a.pieces == b.pieces
     assert a.budget == b.budget
-    assert a.fine == b.fine
+    if work:
+        assert a.pieces == b.pieces
+        assert a.fine == b.fine
+
+
+def _accelerated(chain, slope, heading, budget):
+    """The accelerated partitions: ``[(partition, work)]``, the default one and, at an
+    irrational slope (where the default is the induction's), the cover's too."""
+    fast = partition(chain, slope, heading, budget=budget)
+    if getattr(slope, "field", None) is None:
+        return [(fast, True)]
+    return [(fast, False), (partition(chain, slope, heading, budget=budget, induction=False),
+                            True)]
 
 
 @contextlib.contextmanager
@@ -78,10 +94,11 @@ def replay_all():
 
 
 def _partitions(chain, slope, heading, budget=100_000):
-    fast = partition(chain, slope, heading, budget=budget)
     ref = partition(chain, slope, heading, budget=budget, accelerate=False)
-    _same(fast, ref)
-    return fast
+    tried = _accelerated(chain, slope, heading, budget)
+    for fast, work in tried:
+        _same(fast, ref, work=work)
+    return tried[0][0]
 
 
 def _at_algebraic(chain, text, scale, heading, budget):
@@ -113,11 +130,17 @@ def _agrees(chain, slope, heading, budget):
     at every height of a decided reference piece sampled, undecided heights only where the
     reference has them, and the reference's decision, with a budget past the crossings, at
     heights of every decided accelerated piece and at its ends."""
-    fast = partition(chain, slope, heading, budget=budget)
     ref = partition(chain, slope, heading, budget=budget, accelerate=False)
+    tried = _accelerated(chain, slope, heading, budget)
+    for fast, work in tried:
+        _agrees_with(chain, slope, heading, fast, ref, work)
+    return tried[0][0], ref
+
+
+def _agrees_with(chain, slope, heading, fast, ref, work):
     if not _undecided(ref):
-        _same(fast, ref)
-        return fast, ref
+        _same(fast, ref, work=work)
+        return
     assert fast.measure.get("undecided", 0) <= ref.measure["undecided"]
     thirds = [mpq(1, 3), mpq(1, 2), mpq(2, 3)]
     for lo, hi, d in ref.fine[0]:
@@ -129,10 +152,11 @@ def _agrees(chain, slope, heading, budget):
             continue
         for y0 in [lo + (hi - lo) * j for j in thirds] + [y for y in (lo, hi) if 0 < y < 1]:
             got = _decision_at(fast, y0)
+            if got.outcome is Outcome.UNDECIDED:
+                continue    # an end of a piece whose run outlasts the budget: no claim
             want = run(chain, EntranceStart(y0, slope, heading), accelerate=False,
                        budget=got.crossings + 2)
             _same_decision(got, want)
-    return fast, ref
 
 
 @settings(max_examples=examples(120), deadline=None)

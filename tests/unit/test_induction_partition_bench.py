@@ -27,7 +27,7 @@ def test_a_row_holds_both_sides_and_agrees() -> None:
 
 def test_agree_catches_a_changed_interval_point_or_itinerary() -> None:
     chain, slope = sg.chain_of(sg.CHAIN_A), mpq(1, 97)
-    ref, got = partition(chain, slope), induced_partition(chain, slope)
+    ref, got = partition(chain, slope, induction=False), induced_partition(chain, slope)
     assert got is not None
     assert ipb.agree(ref, got) is True
     first = got.intervals[0]
