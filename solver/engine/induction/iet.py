@@ -120,6 +120,7 @@ from functools import cached_property
 from typing import Any
 
 from solver.engine.induction.coordinates import Frame
+from solver.engine.induction.rows import Rows
 from solver.engine.induction.words import Word
 from solver.errors import InvalidInput, LimitReached
 
@@ -221,113 +222,6 @@ def _sum(values: Any) -> Number:
     return total
 
 
-class _Rows:
-    """The two rows as doubly linked lists over label ids, with lengths and words."""
-
-    def __init__(self, iet: IET, frame: Frame) -> None:
-        n = len(iet.lengths)
-        self.frame = frame
-        self.lam: list[Any] = [frame.enter(x) for x in iet.lengths]
-        self.word: list[Word] = [Word.letter(a) for a in range(n)]
-        # next/prev by row: 0 is top, 1 is bottom; -1 ends a row
-        self.nxt: tuple[list[int], list[int]] = ([-1] * n, [-1] * n)
-        self.prv: tuple[list[int], list[int]] = ([-1] * n, [-1] * n)
-        self.head = [iet.top[0], iet.bottom[0]]
-        self.tail = [iet.top[-1], iet.bottom[-1]]
-        for r, row in enumerate((iet.top, iet.bottom)):
-            for i in range(1, n):
-                self.nxt[r][row[i - 1]] = row[i]
-                self.prv[r][row[i]] = row[i - 1]
-
-    def new_label(self, length: Any, word: Word) -> int:
-        self.lam.append(length)
-        self.word.append(word)
-        for r in (0, 1):
-            self.nxt[r].append(-1)
-            self.prv[r].append(-1)
-        return len(self.lam) - 1
-
-    def remove(self, r: int, x: int) -> None:
-        nxt, prv = self.nxt[r], self.prv[r]
-        p, q = prv[x], nxt[x]
-        if p == -1:
-            self.head[r] = q
-        else:
-            nxt[p] = q
-        if q == -1:
-            self.tail[r] = p
-        else:
-            prv[q] = p
-        nxt[x] = prv[x] = -1
-
-    def insert_after(self, r: int, x: int, y: int) -> None:
-        """Put ``x`` (not in row ``r``) just after ``y`` in row ``r``."""
-        nxt, prv = self.nxt[r], self.prv[r]
-        q = nxt[y]
-        nxt[y], prv[x], nxt[x] = x, y, q
-        if q == -1:
-            self.tail[r] = x
-        else:
-            prv[q] = x
-
-    def move_suffix_after(self, r: int, x: int, y: int) -> None:
-        """Move row ``r``'s end from ``x`` on (in its order) to just after ``y``, which
-        lies before ``x``."""
-        nxt, prv = self.nxt[r], self.prv[r]
-        p = prv[x]
-        if p == y:
-            return
-        last, q = self.tail[r], nxt[y]
-        nxt[p] = -1
-        self.tail[r] = p
-        nxt[y], prv[x] = x, y
-        nxt[last], prv[q] = q, last
-
-    def replace(self, r: int, old: int, new: int) -> None:
-        """``new`` (not in row ``r``) takes ``old``'s place in row ``r``."""
-        p = self.prv[r][old]
-        self.remove(r, old)
-        if p == -1:
-            q = self.head[r]
-            self.head[r] = new
-            self.prv[r][new], self.nxt[r][new] = -1, q
-            if q == -1:
-                self.tail[r] = new
-            else:
-                self.prv[r][q] = new
-        else:
-            self.insert_after(r, new, p)
-
-    def row(self, r: int) -> list[int]:
-        out: list[int] = []
-        x = self.head[r]
-        while x != -1:
-            out.append(x)
-            x = self.nxt[r][x]
-        return out
-
-    def invariant_suffix(self) -> tuple[list[int], Any] | None:
-        """The shortest proper invariant suffix (its labels and total length), if any."""
-        seen: tuple[set[int], set[int]] = (set(), set())
-        unmatched = 0
-        labels: list[int] = []
-        x, y = self.tail
-        length = self.frame.zero
-        while x != -1:
-            for r, z in ((0, x), (1, y)):
-                if z in seen[1 - r]:
-                    unmatched -= 1
-                else:
-                    seen[r].add(z)
-                    unmatched += 1
-            labels.append(x)
-            length = length + self.lam[x]
-            x, y = self.prv[0][x], self.prv[1][y]
-            if unmatched == 0:
-                return (labels, length) if x != -1 else None
-        return None  # pragma: no cover - the whole row is always an invariant suffix
-
-
 def _whole_cycles(budget: Any, strict: Any, cycle: Any) -> int:
     """The largest ``m >= 0`` with ``m * cycle < strict`` and ``m * cycle <= budget``."""
     m1 = strict // cycle
@@ -375,8 +269,9 @@ def _collector_paused() -> Iterator[None]:
 
 def _induce(iet: IET, length: Number, limit: int) -> Induced:
     frame = Frame([*iet.lengths, length])
-    rows = _Rows(iet, frame)
-    lam, word = rows.lam, rows.word
+    lam = [frame.enter(x) for x in iet.lengths]
+    rows = Rows(iet.top, iet.bottom, lam, frame.zero)
+    top, bottom = rows.trees
     rest = frame.zero
     for x in lam:
         rest = rest + x
@@ -391,10 +286,8 @@ def _induce(iet: IET, length: Number, limit: int) -> Induced:
             suffix = rows.invariant_suffix()
             if suffix is None or suffix[1] > rest:
                 return
-            for x in suffix[0]:
-                rows.remove(0, x)
-                rows.remove(1, x)
-            live -= len(suffix[0])
+            rows.drop_suffix(suffix[0])
+            live -= suffix[0]
             rest -= suffix[1]
             steps += 1
 
@@ -405,81 +298,42 @@ def _induce(iet: IET, length: Number, limit: int) -> Induced:
                                limit={"batches": limit})
         steps += 1
         unexamined += unexamined >= 0
-        a, b = rows.tail
+        a, b = top.last(), bottom.last()
         la, lb = lam[a], lam[b]
         if a == b and la <= rest:  # a fixed last label out of the prefix
-            rows.remove(0, a)
-            rows.remove(1, a)
+            rows.drop_suffix(1)
             live -= 1
             rest -= la
         elif a == b:
-            lam[a] = la - rest
+            rows.set_length(a, la - rest)
             rest = 0
         elif rest < la and rest < lb:
-            g = rows.new_label(rest, word[b] + word[a])
-            lam[a], lam[b] = la - rest, lb - rest
-            rows.insert_after(0, g, b)
-            rows.insert_after(1, g, a)
+            g = rows.new_label(rest, rows.word_of(b) + rows.word_of(a))
+            rows.set_length(a, la - rest)
+            rows.set_length(b, lb - rest)
+            top.insert_after(g, b)
+            bottom.insert_after(g, a)
             rest = 0
         elif la == lb:
-            word[b] = word[b] + word[a]
-            rows.remove(1, b)
-            rows.replace(1, a, b)
-            rows.remove(0, a)
+            rows.set_word(b, rows.word_of(b) + rows.word_of(a))
+            bottom.remove(b)
+            bottom.insert_after(b, a)
+            bottom.remove(a)
+            top.remove(a)
             live -= 1
             rest -= la
             rauzy += 1
             unexamined = max(unexamined, 0)
         elif lb < la:
-            rest, r = _batch(rows, a, 1, rest)
+            rest, r = rows.batch(a, 1, rest, _bound, _whole_cycles)
             rauzy += r
         else:
-            rest, r = _batch(rows, b, 0, rest)
+            rest, r = rows.batch(b, 0, rest, _bound, _whole_cycles)
             rauzy += r
         if unexamined >= live // 4:
             drop_invariant()
             unexamined = -1
-    return _result(rows, steps, rauzy)
-
-
-def _batch(rows: _Rows, winner: int, r: int, rest: Any) -> tuple[Any, int]:
-    """One batch: ``winner`` ends the other row and wins against the last labels of row
-    ``r`` (``r = 1``: top wins, ``r = 0``: bottom wins) until it no longer does.
-
-    The cycle (row ``r`` after ``winner``) is walked from the end only as long as a whole
-    cycle could still fit, so a batch without a whole cycle costs its elementary steps,
-    not the cycle's length.  Returns what is left to cut and the elementary steps done.
-    """
-    lam, word = rows.lam, rows.word
-    cycle: list[int] = []
-    total = before = rows.frame.zero
-    x = rows.tail[r]
-    strict, bound = _bound(lam[winner], rest)
-    while x != winner and (total < bound if strict else total <= bound):
-        cycle.append(x)
-        before, total = total, total + lam[x]
-        x = rows.prv[r][x]
-    count = 0
-    m = _whole_cycles(rest, lam[winner], total) if x == winner else 0
-    if m:
-        cut = m * total
-        power = word[winner] * m
-        for y in cycle:
-            word[y] = word[y] + power if r else power + word[y]
-        lam[winner] -= cut
-        rest -= cut
-        count = m * len(cycle)
-        cycle, before = _fitting(rows, winner, r, rest)
-    else:  # the walk's prefix sums fit up to its last label, which does not
-        cycle.pop()
-    if cycle:  # the elementary steps of the partial cycle, as one move of the row's end
-        rows.move_suffix_after(r, cycle[-1], winner)
-        w = word[winner]
-        for y in cycle:
-            word[y] = word[y] + w if r else w + word[y]
-        lam[winner] -= before
-        rest -= before
-    return rest, count + len(cycle)
+    return _result(rows, frame, steps, rauzy)
 
 
 def _bound(strict: Any, budget: Any) -> tuple[bool, Any]:
@@ -488,32 +342,10 @@ def _bound(strict: Any, budget: Any) -> tuple[bool, Any]:
     return (True, strict) if strict <= budget else (False, budget)
 
 
-def _fitting(rows: _Rows, winner: int, r: int, rest: Any) -> tuple[list[int], Any]:
-    """The last labels of row ``r`` (from the end) that ``winner`` still wins against one
-    by one: while their sum ``S`` keeps ``S < λ(winner)`` and ``S <= rest``; and ``S``.
-
-    Taking them one by one (the last first, each put just after ``winner``) leaves them
-    in their order just after ``winner``: one move of the row's end."""
-    lam, prv = rows.lam, rows.prv[r]
-    labels: list[int] = []
-    total = rows.frame.zero
-    y = rows.tail[r]
-    strict, bound = _bound(lam[winner], rest)
-    while y != winner:
-        after = total + lam[y]
-        if not (after < bound if strict else after <= bound):
-            break
-        labels.append(y)
-        total = after
-        y = prv[y]
-    return labels, total
-
-
-def _result(rows: _Rows, steps: int, rauzy: int) -> Induced:
+def _result(rows: Rows, frame: Frame, steps: int, rauzy: int) -> Induced:
     """Renumber the surviving labels by their domain order."""
-    top = rows.row(0)
+    top, bottom = rows.result()
     index = {x: i for i, x in enumerate(top)}
-    leave = rows.frame.leave
-    induced = IET(tuple(leave(rows.lam[x]) for x in top), tuple(range(len(top))),
-                  tuple(index[x] for x in rows.row(1)))
+    induced = IET(tuple(frame.leave(rows.lam[x]) for x in top), tuple(range(len(top))),
+                  tuple(index[x] for x in bottom))
     return Induced(induced, tuple(rows.word[x] for x in top), steps, rauzy)

@@ -1,0 +1,404 @@
+"""The two rows of an interval exchange under induction, as balanced trees with sums.
+
+A Zorich batch (:mod:`~solver.engine.induction.iet`, "Zorich acceleration") needs, of the
+row ``r`` that its winner ``w`` does not end: the sum ``C`` and the number ``k`` of the
+labels after ``w`` (the cycle), the longest suffix whose sum stays under a bound, a move
+of that suffix to just after ``w``, and one word more for every label of the cycle (a
+power) and of the suffix.  On a linked list the first two walk the cycle: ``O(k)`` per
+batch, and the cycles of a long window hold thousands of labels, one batch after the
+other.  Here each row is a *treap* (a binary search tree over the row's order, heap
+ordered by a random priority per label, so its depth is ``O(log n)`` in expectation),
+whose nodes keep their subtree's size and length sum:
+
+* the sum and count after a label: one walk from its node to the root;
+* the longest suffix under a bound: one walk from the root down (the suffix sums grow
+  along the row, the lengths being positive);
+* moving a row's part: two splits and two merges.
+
+Words come as *tags*.  In a batch every label of one part gains the same word, on the
+right (top wins: the cycle is in the bottom row) or on the left (bottom wins: in the top
+row).  So a node of the bottom tree holds a word that is still to be appended to every
+label of its subtree, and a node of the top tree a word still to be prepended.  A tag is
+pushed to a node's children (and into the node's own word) before the node's children
+change, so a node's tag is newer than every tag below it: a label's word is the top
+tags of its ancestors (the highest first), its own word, then the bottom tags of its
+ancestors (the lowest first).  Prepending and appending commute, so the two trees' tags
+never need to be ordered against each other.  A batch then makes ``O(log n)`` word
+nodes, not ``O(k)``.
+
+Every length comparison is the caller's exact one (:class:`~solver.engine.induction.
+coordinates.Frame` values); the priorities only shape the trees, from a seeded generator,
+so the induction is deterministic.  The arrays hold ints and words only (no objects that
+refer to each other), so the cyclic collector has little to traverse.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from random import Random
+from typing import Any
+
+from solver.engine.induction.words import Word
+
+__all__ = ["Rows"]
+
+_SEED = 0x1DE7
+"""The priorities' seed: any fixed value (they shape the trees, not the result)."""
+
+
+class _Tree:
+    """One row as a treap over label ids (module docstring); ``prepend`` says on which
+    side its tags go."""
+
+    def __init__(self, order: Sequence[int], rows: Rows, prepend: bool) -> None:
+        self.rows = rows
+        self.prepend = prepend
+        n = len(rows.lam)
+        self.lc = [-1] * n
+        self.rc = [-1] * n
+        self.par = [-1] * n
+        self.cnt = [1] * n
+        self.sm: list[Any] = list(rows.lam)
+        self.tag: list[Word | None] = [None] * n
+        self.root = self._build(order)
+
+    def _build(self, order: Sequence[int]) -> int:
+        """The Cartesian tree of ``order`` by priority (a stack of the right spine), then
+        its sizes and sums bottom-up."""
+        prio, lc, rc = self.rows.prio, self.lc, self.rc
+        stack: list[int] = []
+        for x in order:
+            last = -1
+            while stack and prio[stack[-1]] < prio[x]:
+                last = stack.pop()
+            lc[x] = last
+            if stack:
+                rc[stack[-1]] = x
+            stack.append(x)
+        root = stack[0] if stack else -1
+        post: list[int] = []
+        todo = [root] if root >= 0 else []
+        while todo:
+            x = todo.pop()
+            post.append(x)
+            todo += [c for c in (lc[x], rc[x]) if c >= 0]
+        for x in reversed(post):
+            self._pull(x)
+        return root
+
+    def grow(self, x: int) -> None:
+        """Room for the new label ``x`` (not yet in the row)."""
+        self.lc.append(-1)
+        self.rc.append(-1)
+        self.par.append(-1)
+        self.cnt.append(1)
+        self.sm.append(self.rows.lam[x])
+        self.tag.append(None)
+
+    def _pull(self, x: int) -> None:
+        lc, rc, par, cnt, sm = self.lc, self.rc, self.par, self.cnt, self.sm
+        left, right = lc[x], rc[x]
+        c, s = 1, self.rows.lam[x]
+        if left >= 0:
+            c += cnt[left]
+            s = sm[left] + s
+            par[left] = x
+        if right >= 0:
+            c += cnt[right]
+            s = s + sm[right]
+            par[right] = x
+        cnt[x], sm[x] = c, s
+
+    def _push(self, x: int) -> None:
+        t = self.tag[x]
+        if t is None:
+            return
+        self.tag[x] = None
+        word = self.rows.word
+        word[x] = t + word[x] if self.prepend else word[x] + t
+        for c in (self.lc[x], self.rc[x]):
+            if c >= 0:
+                self.mark(c, t)
+
+    def mark(self, x: int, t: Word) -> None:
+        """Give every label of ``x``'s subtree the word ``t`` (on the tree's side)."""
+        old = self.tag[x]
+        if old is None:
+            self.tag[x] = t
+        else:
+            self.tag[x] = t + old if self.prepend else old + t
+
+    def _split(self, x: int, k: int) -> tuple[int, int]:
+        """``x``'s subtree cut after its first ``k`` labels (roots; parents not reset)."""
+        if x < 0:
+            return -1, -1
+        self._push(x)
+        left = self.lc[x]
+        below = self.cnt[left] if left >= 0 else 0
+        if k <= below:
+            a, b = self._split(left, k)
+            self.lc[x] = b
+            self._pull(x)
+            return a, x
+        a, b = self._split(self.rc[x], k - below - 1)
+        self.rc[x] = a
+        self._pull(x)
+        return x, b
+
+    def split(self, x: int, k: int) -> tuple[int, int]:
+        a, b = self._split(x, k)
+        for y in (a, b):
+            if y >= 0:
+                self.par[y] = -1
+        return a, b
+
+    def _merge(self, a: int, b: int) -> int:
+        if a < 0:
+            return b
+        if b < 0:
+            return a
+        if self.rows.prio[a] > self.rows.prio[b]:
+            self._push(a)
+            self.rc[a] = self._merge(self.rc[a], b)
+            self._pull(a)
+            return a
+        self._push(b)
+        self.lc[b] = self._merge(a, self.lc[b])
+        self._pull(b)
+        return b
+
+    def merge(self, *parts: int) -> int:
+        root = -1
+        for p in parts:
+            root = self._merge(root, p)
+        if root >= 0:
+            self.par[root] = -1
+        return root
+
+    def size(self) -> int:
+        return self.cnt[self.root] if self.root >= 0 else 0
+
+    def last(self) -> int:
+        x, rc = self.root, self.rc
+        while rc[x] >= 0:
+            x = rc[x]
+        return x
+
+    def after(self, x: int) -> tuple[int, Any]:
+        """The number and the length sum of the labels after ``x`` in the row."""
+        lc, rc, par, cnt, sm, lam = self.lc, self.rc, self.par, self.cnt, self.sm, self.rows.lam
+        right = rc[x]
+        k, s = (cnt[right], sm[right]) if right >= 0 else (0, self.rows.zero)
+        p = par[x]
+        while p >= 0:
+            if lc[p] == x:
+                right = rc[p]
+                k += 1
+                s = s + lam[p]
+                if right >= 0:
+                    k += cnt[right]
+                    s = s + sm[right]
+            x, p = p, par[p]
+        return k, s
+
+    def fitting(self, fits: Callable[[Any], bool]) -> tuple[int, Any]:
+        """The longest suffix of the row whose sum ``S`` ``fits``, given that the property
+        holds of every smaller sum: its number of labels and ``S``."""
+        lc, rc, cnt, sm, lam = self.lc, self.rc, self.cnt, self.sm, self.rows.lam
+        j, acc = 0, self.rows.zero
+        y = self.root
+        while y >= 0:
+            right = rc[y]
+            if right >= 0:
+                t = acc + sm[right]
+                if not fits(t):
+                    y = right
+                    continue
+                j, acc = j + cnt[right], t
+            t = acc + lam[y]
+            if not fits(t):
+                break
+            j, acc = j + 1, t
+            y = lc[y]
+        return j, acc
+
+    def shifted(self, x: int, delta: Any) -> None:
+        """``x``'s length has changed by ``delta``: the sums above it follow."""
+        sm, par = self.sm, self.par
+        while x >= 0:
+            sm[x] = sm[x] + delta
+            x = par[x]
+
+    def rank(self, x: int) -> int:
+        """``x``'s place in the row, from 1."""
+        return self.size() - self.after(x)[0]
+
+    def remove(self, x: int) -> None:
+        a, b = self.split(self.root, self.rank(x) - 1)
+        _, c = self.split(b, 1)
+        self.root = self.merge(a, c)
+
+    def insert_after(self, x: int, y: int) -> None:
+        """Put the new label ``x`` just after ``y`` (``y = -1``: first)."""
+        a, b = self.split(self.root, 0 if y < 0 else self.rank(y))
+        self.root = self.merge(a, x, b)
+
+    def pending(self, x: int) -> Word | None:
+        """The tags of ``x``'s ancestors (and its own) that its word has not taken yet."""
+        out: Word | None = None
+        tag, par = self.tag, self.par
+        while x >= 0:
+            t = tag[x]
+            if t is not None:
+                out = t if out is None else (t + out if self.prepend else out + t)
+            x = par[x]
+        return out
+
+    def settle(self, x: int) -> None:
+        """Push the tags above ``x`` down to it and into its word."""
+        path = []
+        while x >= 0:
+            path.append(x)
+            x = self.par[x]
+        for y in reversed(path):
+            self._push(y)
+
+    def before(self, x: int) -> int:
+        """The label before ``x`` in the row, or -1."""
+        lc, rc, par = self.lc, self.rc, self.par
+        if lc[x] >= 0:
+            x = lc[x]
+            while rc[x] >= 0:
+                x = rc[x]
+            return x
+        p = par[x]
+        while p >= 0 and lc[p] == x:
+            x, p = p, par[p]
+        return p
+
+    def order(self) -> list[int]:
+        """The row, in order, every tag pushed into the words."""
+        out: list[int] = []
+        stack: list[int] = []
+        x = self.root
+        while stack or x >= 0:
+            while x >= 0:
+                self._push(x)
+                stack.append(x)
+                x = self.lc[x]
+            x = stack.pop()
+            out.append(x)
+            x = self.rc[x]
+        return out
+
+
+class Rows:
+    """The top (domain) and bottom (image) rows of an exchange under induction: labels'
+    lengths ``lam`` (in a frame's working values), their words, and the two trees."""
+
+    def __init__(self, top: Sequence[int], bottom: Sequence[int], lam: list[Any],
+                 zero: Any) -> None:
+        self.lam = lam
+        self.zero = zero
+        self.word: list[Word] = [Word.letter(a) for a in range(len(lam))]
+        self._random = Random(_SEED)
+        self.prio = [self._random.getrandbits(32) for _ in lam]
+        self.trees = (_Tree(top, self, True), _Tree(bottom, self, False))
+
+    def tail(self, r: int) -> int:
+        return self.trees[r].last()
+
+    def word_of(self, x: int) -> Word:
+        """``x``'s word, its pending tags included (``O(log n)`` nodes at most)."""
+        w = self.word[x]
+        p, s = self.trees[0].pending(x), self.trees[1].pending(x)
+        if p is not None:
+            w = p + w
+        if s is not None:
+            w = w + s
+        return w
+
+    def set_word(self, x: int, w: Word) -> None:
+        for tree in self.trees:
+            tree.settle(x)
+        self.word[x] = w
+
+    def set_length(self, x: int, length: Any) -> None:
+        delta = length - self.lam[x]
+        self.lam[x] = length
+        for tree in self.trees:
+            tree.shifted(x, delta)
+
+    def new_label(self, length: Any, word: Word) -> int:
+        x = len(self.lam)
+        self.lam.append(length)
+        self.word.append(word)
+        self.prio.append(self._random.getrandbits(32))
+        for tree in self.trees:
+            tree.grow(x)
+        return x
+
+    def drop_suffix(self, n: int) -> None:
+        """Drop the last ``n`` labels of both rows (the same labels: an invariant suffix)."""
+        for tree in self.trees:
+            tree.root = tree.split(tree.root, tree.size() - n)[0]
+
+    def invariant_suffix(self) -> tuple[int, Any] | None:
+        """The shortest proper invariant suffix (its number of labels and total length),
+        if any: ``top[k:]`` and ``bottom[k:]`` hold the same labels."""
+        seen: tuple[set[int], set[int]] = (set(), set())
+        unmatched = 0
+        count = 0
+        top, bottom = self.trees
+        x, y = top.last(), bottom.last()
+        length = self.zero
+        while x != -1:
+            for r, z in ((0, x), (1, y)):
+                if z in seen[1 - r]:
+                    unmatched -= 1
+                else:
+                    seen[r].add(z)
+                    unmatched += 1
+            count += 1
+            length = length + self.lam[x]
+            x, y = top.before(x), bottom.before(y)
+            if unmatched == 0:
+                return (count, length) if x != -1 else None
+        return None  # pragma: no cover - the whole row is always an invariant suffix
+
+    def batch(self, winner: int, r: int, rest: Any, strict_bound: Callable[[Any, Any],
+              tuple[bool, Any]], whole: Callable[[Any, Any, Any], int]) -> tuple[Any, int]:
+        """One Zorich batch of ``winner`` against row ``r``'s labels after it (the iet
+        module's ``_batch`` gives the argument); returns what is left to cut and the
+        elementary steps done."""
+        tree = self.trees[r]
+        k, cycle = tree.after(winner)
+        strict, bound = strict_bound(self.lam[winner], rest)
+        fits = bound.__gt__ if strict else bound.__ge__
+        w = self.word_of(winner)
+        m = whole(rest, self.lam[winner], cycle) if fits(cycle) else 0
+        count = 0
+        if m:
+            cut = cycle * m
+            self.set_length(winner, self.lam[winner] - cut)
+            rest = rest - cut
+            count = m * k
+            strict, bound = strict_bound(self.lam[winner], rest)
+            fits = bound.__gt__ if strict else bound.__ge__
+        j, moved = tree.fitting(fits)
+        head, tail = tree.split(tree.root, tree.size() - k)
+        if m:
+            tree.mark(tail, w * m)
+        if j:
+            stay, move = tree.split(tail, k - j)
+            tree.mark(move, w)
+            tree.root = tree.merge(head, move, stay)
+            self.set_length(winner, self.lam[winner] - moved)
+            rest = rest - moved
+        else:
+            tree.root = tree.merge(head, tail)
+        return rest, count + j
+
+    def result(self) -> tuple[list[int], list[int]]:
+        """The two rows in order, every word settled."""
+        return self.trees[0].order(), self.trees[1].order()
