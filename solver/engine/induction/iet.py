@@ -120,7 +120,7 @@ from functools import cached_property
 from typing import Any
 
 from solver.engine.induction.coordinates import Frame
-from solver.engine.induction.rows import Rows
+from solver.engine.induction.rows import SWITCH, ListRows, TreeRows
 from solver.engine.induction.words import Word
 from solver.errors import InvalidInput, LimitReached
 
@@ -222,14 +222,6 @@ def _sum(values: Any) -> Number:
     return total
 
 
-def _whole_cycles(budget: Any, strict: Any, cycle: Any) -> int:
-    """The largest ``m >= 0`` with ``m * cycle < strict`` and ``m * cycle <= budget``."""
-    m1 = strict // cycle
-    if m1 * cycle == strict:
-        m1 -= 1
-    return max(0, min(m1, budget // cycle))
-
-
 def induce(iet: IET, length: Number, *, limit: int = 10**6) -> Induced:
     """The first return of ``iet`` to ``[0, length)``, ``0 < length <= iet.total``.
 
@@ -270,8 +262,7 @@ def _collector_paused() -> Iterator[None]:
 def _induce(iet: IET, length: Number, limit: int) -> Induced:
     frame = Frame([*iet.lengths, length])
     lam = [frame.enter(x) for x in iet.lengths]
-    rows = Rows(iet.top, iet.bottom, lam, frame.zero)
-    top, bottom = rows.trees
+    rows: ListRows | TreeRows = ListRows(iet.top, iet.bottom, lam, frame.zero)
     rest = frame.zero
     for x in lam:
         rest = rest + x
@@ -298,7 +289,7 @@ def _induce(iet: IET, length: Number, limit: int) -> Induced:
                                limit={"batches": limit})
         steps += 1
         unexamined += unexamined >= 0
-        a, b = top.last(), bottom.last()
+        a, b = rows.tails()
         la, lb = lam[a], lam[b]
         if a == b and la <= rest:  # a fixed last label out of the prefix
             rows.drop_suffix(1)
@@ -308,44 +299,30 @@ def _induce(iet: IET, length: Number, limit: int) -> Induced:
             rows.set_length(a, la - rest)
             rest = 0
         elif rest < la and rest < lb:
-            g = rows.new_label(rest, rows.word_of(b) + rows.word_of(a))
-            rows.set_length(a, la - rest)
-            rows.set_length(b, lb - rest)
-            top.insert_after(g, b)
-            bottom.insert_after(g, a)
+            rows.final_cut(a, b, rest)
             rest = 0
         elif la == lb:
-            rows.set_word(b, rows.word_of(b) + rows.word_of(a))
-            bottom.remove(b)
-            bottom.insert_after(b, a)
-            bottom.remove(a)
-            top.remove(a)
+            rows.connect(a, b)
             live -= 1
             rest -= la
             rauzy += 1
             unexamined = max(unexamined, 0)
-        elif lb < la:
-            rest, r = rows.batch(a, 1, rest, _bound, _whole_cycles)
-            rauzy += r
         else:
-            rest, r = rows.batch(b, 0, rest, _bound, _whole_cycles)
+            rest, r = rows.batch(a, 1, rest) if lb < la else rows.batch(b, 0, rest)
             rauzy += r
+            if type(rows) is ListRows and rows.walked > SWITCH * steps + 2 * live:
+                rows = rows.trees()
         if unexamined >= live // 4:
             drop_invariant()
             unexamined = -1
-    return _result(rows, frame, steps, rauzy)
+    return _result(rows.result(), lam, frame, steps, rauzy)
 
 
-def _bound(strict: Any, budget: Any) -> tuple[bool, Any]:
-    """``S < strict and S <= budget`` as one comparison: ``(True, strict)`` (``S <
-    strict``) when ``strict <= budget``, else ``(False, budget)`` (``S <= budget``)."""
-    return (True, strict) if strict <= budget else (False, budget)
-
-
-def _result(rows: Rows, frame: Frame, steps: int, rauzy: int) -> Induced:
+def _result(rows: tuple[list[int], list[int], list[Word]], lam: list[Any], frame: Frame,
+            steps: int, rauzy: int) -> Induced:
     """Renumber the surviving labels by their domain order."""
-    top, bottom = rows.result()
+    top, bottom, word = rows
     index = {x: i for i, x in enumerate(top)}
-    induced = IET(tuple(frame.leave(rows.lam[x]) for x in top), tuple(range(len(top))),
+    induced = IET(tuple(frame.leave(lam[x]) for x in top), tuple(range(len(top))),
                   tuple(index[x] for x in bottom))
-    return Induced(induced, tuple(rows.word[x] for x in top), steps, rauzy)
+    return Induced(induced, tuple(word[x] for x in top), steps, rauzy)

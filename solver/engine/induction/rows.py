@@ -40,7 +40,7 @@ from typing import Any
 
 from solver.engine.induction.words import Word
 
-__all__ = ["Rows"]
+__all__ = ["ListRows", "TreeRows", "whole_cycles"]
 
 _SEED = 0x1DE7
 """The priorities' seed: any fixed value (they shape the trees, not the result)."""
@@ -50,10 +50,11 @@ class _Tree:
     """One row as a treap over label ids (module docstring); ``prepend`` says on which
     side its tags go."""
 
-    def __init__(self, order: Sequence[int], rows: Rows, prepend: bool) -> None:
+    def __init__(self, order: Sequence[int], rows: TreeRows, prepend: bool) -> None:
         self.rows = rows
         self.prepend = prepend
         n = len(rows.lam)
+        self.prio = [rows.random.getrandbits(32) for _ in range(n)]
         self.lc = [-1] * n
         self.rc = [-1] * n
         self.par = [-1] * n
@@ -65,7 +66,7 @@ class _Tree:
     def _build(self, order: Sequence[int]) -> int:
         """The Cartesian tree of ``order`` by priority (a stack of the right spine), then
         its sizes and sums bottom-up."""
-        prio, lc, rc = self.rows.prio, self.lc, self.rc
+        prio, lc, rc = self.prio, self.lc, self.rc
         stack: list[int] = []
         for x in order:
             last = -1
@@ -94,6 +95,7 @@ class _Tree:
         self.cnt.append(1)
         self.sm.append(self.rows.lam[x])
         self.tag.append(None)
+        self.prio.append(self.rows.random.getrandbits(32))
 
     def _pull(self, x: int) -> None:
         lc, rc, par, cnt, sm = self.lc, self.rc, self.par, self.cnt, self.sm
@@ -157,7 +159,7 @@ class _Tree:
             return b
         if b < 0:
             return a
-        if self.rows.prio[a] > self.rows.prio[b]:
+        if self.prio[a] > self.prio[b]:
             self._push(a)
             self.rc[a] = self._merge(self.rc[a], b)
             self._pull(a)
@@ -233,15 +235,66 @@ class _Tree:
         """``x``'s place in the row, from 1."""
         return self.size() - self.after(x)[0]
 
-    def remove(self, x: int) -> None:
-        a, b = self.split(self.root, self.rank(x) - 1)
-        _, c = self.split(b, 1)
-        self.root = self.merge(a, c)
-
     def insert_after(self, x: int, y: int) -> None:
         """Put the new label ``x`` just after ``y`` (``y = -1``: first)."""
         a, b = self.split(self.root, 0 if y < 0 else self.rank(y))
         self.root = self.merge(a, x, b)
+
+    def drop_last(self) -> int:
+        """Take the row's last label out; returns it.  Its own tag goes to the subtree
+        that takes its place, and into its word (which lacks its ancestors' tags: a
+        caller that keeps the label has read its word before)."""
+        x = self.last()
+        self._push(x)
+        left, p = self.lc[x], self.par[x]
+        if p < 0:
+            self.root = left
+        else:
+            self.rc[p] = left
+        if left >= 0:
+            self.par[left] = p
+        lost = self.rows.lam[x]
+        cnt, sm, par = self.cnt, self.sm, self.par
+        while p >= 0:
+            cnt[p] -= 1
+            sm[p] = sm[p] - lost
+            p = par[p]
+        return x
+
+    def take_place(self, new: int, old: int) -> None:
+        """``new`` (not in the row, of ``old``'s length) takes ``old``'s place, with no
+        pending tag; ``old`` leaves the row."""
+        self.settle(old)
+        lc, rc, par = self.lc, self.rc, self.par
+        for table in (lc, rc, par, self.cnt, self.sm, self.prio):
+            table[new] = table[old]
+        self.tag[new] = None
+        p = par[old]
+        if p < 0:
+            self.root = new
+        elif lc[p] == old:
+            lc[p] = new
+        else:
+            rc[p] = new
+        for c in (lc[old], rc[old]):
+            if c >= 0:
+                par[c] = new
+
+    def mark_after(self, x: int, t: Word) -> None:
+        """Give every label after ``x`` the word ``t``, the tree unchanged: the path to
+        ``x`` settled, ``t`` goes to the right subtrees along it and into the words of the
+        ancestors that ``x`` lies left of."""
+        self.settle(x)
+        lc, rc, par, word = self.lc, self.rc, self.par, self.rows.word
+        if rc[x] >= 0:
+            self.mark(rc[x], t)
+        p = par[x]
+        while p >= 0:
+            if lc[p] == x:
+                word[p] = t + word[p] if self.prepend else word[p] + t
+                if rc[p] >= 0:
+                    self.mark(rc[p], t)
+            x, p = p, par[p]
 
     def pending(self, x: int) -> Word | None:
         """The tags of ``x``'s ancestors (and its own) that its word has not taken yet."""
@@ -292,21 +345,29 @@ class _Tree:
         return out
 
 
-class Rows:
+class TreeRows:
     """The top (domain) and bottom (image) rows of an exchange under induction: labels'
     lengths ``lam`` (in a frame's working values), their words, and the two trees."""
 
     def __init__(self, top: Sequence[int], bottom: Sequence[int], lam: list[Any],
-                 zero: Any) -> None:
+                 zero: Any, word: list[Word]) -> None:
         self.lam = lam
         self.zero = zero
-        self.word: list[Word] = [Word.letter(a) for a in range(len(lam))]
-        self._random = Random(_SEED)
-        self.prio = [self._random.getrandbits(32) for _ in lam]
+        self.word = word
+        self.random = Random(_SEED)
         self.trees = (_Tree(top, self, True), _Tree(bottom, self, False))
 
-    def tail(self, r: int) -> int:
-        return self.trees[r].last()
+    def tails(self) -> tuple[int, int]:
+        return self.trees[0].last(), self.trees[1].last()
+
+    def final_cut(self, a: int, b: int, rest: Any) -> None:
+        """The top-last ``a`` and the bottom-last ``b`` both longer than ``rest``: their
+        last ``rest`` becomes a new label (the iet module's "final cut")."""
+        g = self.new_label(rest, self.word_of(b) + self.word_of(a))
+        self.set_length(a, self.lam[a] - rest)
+        self.set_length(b, self.lam[b] - rest)
+        self.trees[0].insert_after(g, b)
+        self.trees[1].insert_after(g, a)
 
     def word_of(self, x: int) -> Word:
         """``x``'s word, its pending tags included (``O(log n)`` nodes at most)."""
@@ -318,11 +379,6 @@ class Rows:
             w = w + s
         return w
 
-    def set_word(self, x: int, w: Word) -> None:
-        for tree in self.trees:
-            tree.settle(x)
-        self.word[x] = w
-
     def set_length(self, x: int, length: Any) -> None:
         delta = length - self.lam[x]
         self.lam[x] = length
@@ -333,7 +389,6 @@ class Rows:
         x = len(self.lam)
         self.lam.append(length)
         self.word.append(word)
-        self.prio.append(self._random.getrandbits(32))
         for tree in self.trees:
             tree.grow(x)
         return x
@@ -341,7 +396,21 @@ class Rows:
     def drop_suffix(self, n: int) -> None:
         """Drop the last ``n`` labels of both rows (the same labels: an invariant suffix)."""
         for tree in self.trees:
-            tree.root = tree.split(tree.root, tree.size() - n)[0]
+            if n == 1:
+                tree.drop_last()
+            else:
+                tree.root = tree.split(tree.root, tree.size() - n)[0]
+
+    def connect(self, a: int, b: int) -> None:
+        """A connection of the top-last ``a`` and the bottom-last ``b`` (``λa = λb``):
+        ``b`` gains ``a``'s word and takes ``a``'s image slot; ``a`` is gone."""
+        w = self.word_of(b) + self.word_of(a)
+        top, bottom = self.trees
+        bottom.drop_last()
+        top.settle(b)
+        self.word[b] = w
+        bottom.take_place(b, a)
+        top.drop_last()
 
     def invariant_suffix(self) -> tuple[int, Any] | None:
         """The shortest proper invariant suffix (its number of labels and total length),
@@ -366,39 +435,265 @@ class Rows:
                 return (count, length) if x != -1 else None
         return None  # pragma: no cover - the whole row is always an invariant suffix
 
-    def batch(self, winner: int, r: int, rest: Any, strict_bound: Callable[[Any, Any],
-              tuple[bool, Any]], whole: Callable[[Any, Any, Any], int]) -> tuple[Any, int]:
+    def batch(self, winner: int, r: int, rest: Any) -> tuple[Any, int]:
         """One Zorich batch of ``winner`` against row ``r``'s labels after it (the iet
         module's ``_batch`` gives the argument); returns what is left to cut and the
         elementary steps done."""
         tree = self.trees[r]
         k, cycle = tree.after(winner)
-        strict, bound = strict_bound(self.lam[winner], rest)
+        strict, bound = _bound(self.lam[winner], rest)
         fits = bound.__gt__ if strict else bound.__ge__
         w = self.word_of(winner)
-        m = whole(rest, self.lam[winner], cycle) if fits(cycle) else 0
+        m = whole_cycles(rest, self.lam[winner], cycle) if fits(cycle) else 0
         count = 0
         if m:
             cut = cycle * m
             self.set_length(winner, self.lam[winner] - cut)
             rest = rest - cut
             count = m * k
-            strict, bound = strict_bound(self.lam[winner], rest)
+            strict, bound = _bound(self.lam[winner], rest)
             fits = bound.__gt__ if strict else bound.__ge__
         j, moved = tree.fitting(fits)
+        if not j:
+            tree.mark_after(winner, w * m)
+            return rest, count
         head, tail = tree.split(tree.root, tree.size() - k)
         if m:
             tree.mark(tail, w * m)
-        if j:
-            stay, move = tree.split(tail, k - j)
-            tree.mark(move, w)
-            tree.root = tree.merge(head, move, stay)
-            self.set_length(winner, self.lam[winner] - moved)
-            rest = rest - moved
-        else:
-            tree.root = tree.merge(head, tail)
-        return rest, count + j
+        stay, move = tree.split(tail, k - j)
+        tree.mark(move, w)
+        tree.root = tree.merge(head, move, stay)
+        self.set_length(winner, self.lam[winner] - moved)
+        return rest - moved, count + j
 
-    def result(self) -> tuple[list[int], list[int]]:
-        """The two rows in order, every word settled."""
-        return self.trees[0].order(), self.trees[1].order()
+    def result(self) -> tuple[list[int], list[int], list[Word]]:
+        """The two rows in order, and the words (every tag settled)."""
+        top, bottom = self.trees[0].order(), self.trees[1].order()
+        return top, bottom, self.word
+
+
+def whole_cycles(budget: Any, strict: Any, cycle: Any) -> int:
+    """The largest ``m >= 0`` with ``m * cycle < strict`` and ``m * cycle <= budget``."""
+    m1 = strict // cycle
+    if m1 * cycle == strict:
+        m1 -= 1
+    return max(0, min(m1, budget // cycle))
+
+
+def _bound(strict: Any, budget: Any) -> tuple[bool, Any]:
+    """``S < strict and S <= budget`` as one comparison: ``(True, strict)`` (``S <
+    strict``) when ``strict <= budget``, else ``(False, budget)`` (``S <= budget``)."""
+    return (True, strict) if strict <= budget else (False, budget)
+
+
+SWITCH = 48
+"""Labels walked per batch, on average, past which :class:`ListRows` hands over to
+:class:`TreeRows` (a tree batch costs about as much as a walk of that many labels)."""
+
+
+class ListRows:
+    """The two rows as doubly linked lists over label ids, with lengths and words.
+
+    A batch walks its cycle from the end while a whole cycle could still fit (the iet
+    module's "Zorich acceleration"): cheap when cycles are short, ``O(k)`` when they are
+    long.  :attr:`walked` counts the labels walked, so the induction can move to
+    :class:`TreeRows` (:meth:`trees`) when the walks grow long.
+    """
+
+    def __init__(self, top: Sequence[int], bottom: Sequence[int], lam: list[Any],
+                 zero: Any) -> None:
+        n = len(lam)
+        self.lam = lam
+        self.zero = zero
+        self.walked = 0
+        self.word: list[Word] = [Word.letter(a) for a in range(n)]
+        # next/prev by row: 0 is top, 1 is bottom; -1 ends a row
+        self.nxt: tuple[list[int], list[int]] = ([-1] * n, [-1] * n)
+        self.prv: tuple[list[int], list[int]] = ([-1] * n, [-1] * n)
+        self.head = [top[0], bottom[0]]
+        self.tail = [top[-1], bottom[-1]]
+        for r, row in enumerate((top, bottom)):
+            for i in range(1, n):
+                self.nxt[r][row[i - 1]] = row[i]
+                self.prv[r][row[i]] = row[i - 1]
+
+    def trees(self) -> TreeRows:
+        """The same rows, lengths and words as :class:`TreeRows`."""
+        return TreeRows(self.row(0), self.row(1), self.lam, self.zero, self.word)
+
+    def tails(self) -> tuple[int, int]:
+        return self.tail[0], self.tail[1]
+
+    def set_length(self, x: int, length: Any) -> None:
+        self.lam[x] = length
+
+    def final_cut(self, a: int, b: int, rest: Any) -> None:
+        """:meth:`TreeRows.final_cut`."""
+        g = len(self.lam)
+        self.lam.append(rest)
+        self.word.append(self.word[b] + self.word[a])
+        for r in (0, 1):
+            self.nxt[r].append(-1)
+            self.prv[r].append(-1)
+        self.lam[a], self.lam[b] = self.lam[a] - rest, self.lam[b] - rest
+        self._insert_after(0, g, b)
+        self._insert_after(1, g, a)
+
+    def connect(self, a: int, b: int) -> None:
+        """:meth:`TreeRows.connect`."""
+        self.word[b] = self.word[b] + self.word[a]
+        self._remove(1, b)
+        self._replace(1, a, b)
+        self._remove(0, a)
+
+    def drop_suffix(self, n: int) -> None:
+        """:meth:`TreeRows.drop_suffix`."""
+        for r in (0, 1):
+            for _ in range(n):
+                self._remove(r, self.tail[r])
+
+    def _remove(self, r: int, x: int) -> None:
+        nxt, prv = self.nxt[r], self.prv[r]
+        p, q = prv[x], nxt[x]
+        if p == -1:
+            self.head[r] = q
+        else:
+            nxt[p] = q
+        if q == -1:
+            self.tail[r] = p
+        else:
+            prv[q] = p
+        nxt[x] = prv[x] = -1
+
+    def _insert_after(self, r: int, x: int, y: int) -> None:
+        """Put ``x`` (not in row ``r``) just after ``y`` in row ``r``."""
+        nxt, prv = self.nxt[r], self.prv[r]
+        q = nxt[y]
+        nxt[y], prv[x], nxt[x] = x, y, q
+        if q == -1:
+            self.tail[r] = x
+        else:
+            prv[q] = x
+
+    def _move_suffix_after(self, r: int, x: int, y: int) -> None:
+        """Move row ``r``'s end from ``x`` on (in its order) to just after ``y``, which
+        lies before ``x``."""
+        nxt, prv = self.nxt[r], self.prv[r]
+        p = prv[x]
+        if p == y:
+            return
+        last, q = self.tail[r], nxt[y]
+        nxt[p] = -1
+        self.tail[r] = p
+        nxt[y], prv[x] = x, y
+        nxt[last], prv[q] = q, last
+
+    def _replace(self, r: int, old: int, new: int) -> None:
+        """``new`` (not in row ``r``) takes ``old``'s place in row ``r``."""
+        p = self.prv[r][old]
+        self._remove(r, old)
+        if p == -1:
+            q = self.head[r]
+            self.head[r] = new
+            self.prv[r][new], self.nxt[r][new] = -1, q
+            if q == -1:
+                self.tail[r] = new
+            else:
+                self.prv[r][q] = new
+        else:
+            self._insert_after(r, new, p)
+
+    def row(self, r: int) -> list[int]:
+        out: list[int] = []
+        x = self.head[r]
+        while x != -1:
+            out.append(x)
+            x = self.nxt[r][x]
+        return out
+
+    def result(self) -> tuple[list[int], list[int], list[Word]]:
+        """:meth:`TreeRows.result`."""
+        return self.row(0), self.row(1), self.word
+
+    def invariant_suffix(self) -> tuple[int, Any] | None:
+        """:meth:`TreeRows.invariant_suffix`."""
+        seen: tuple[set[int], set[int]] = (set(), set())
+        unmatched = count = 0
+        x, y = self.tail
+        length = self.zero
+        while x != -1:
+            for r, z in ((0, x), (1, y)):
+                if z in seen[1 - r]:
+                    unmatched -= 1
+                else:
+                    seen[r].add(z)
+                    unmatched += 1
+            count += 1
+            length = length + self.lam[x]
+            x, y = self.prv[0][x], self.prv[1][y]
+            if unmatched == 0:
+                return (count, length) if x != -1 else None
+        return None  # pragma: no cover - the whole row is always an invariant suffix
+
+    def batch(self, winner: int, r: int, rest: Any) -> tuple[Any, int]:
+        """One batch: ``winner`` ends the other row and wins against the last labels of
+        row ``r`` (``r = 1``: top wins, ``r = 0``: bottom wins) until it no longer does.
+
+        The cycle (row ``r`` after ``winner``) is walked from the end only as long as a
+        whole cycle could still fit, so a batch without a whole cycle costs its elementary
+        steps, not the cycle's length.  Returns what is left to cut and the elementary
+        steps done.
+        """
+        lam, word = self.lam, self.word
+        cycle: list[int] = []
+        total = before = self.zero
+        x = self.tail[r]
+        strict, bound = _bound(lam[winner], rest)
+        while x != winner and (total < bound if strict else total <= bound):
+            cycle.append(x)
+            before, total = total, total + lam[x]
+            x = self.prv[r][x]
+        self.walked += len(cycle)
+        count = 0
+        m = whole_cycles(rest, lam[winner], total) if x == winner else 0
+        if m:
+            cut = m * total
+            power = word[winner] * m
+            for y in cycle:
+                word[y] = word[y] + power if r else power + word[y]
+            lam[winner] -= cut
+            rest -= cut
+            count = m * len(cycle)
+            cycle, before = self._fitting(winner, r, rest)
+        else:  # the walk's prefix sums fit up to its last label, which does not
+            cycle.pop()
+        if cycle:  # the elementary steps of the partial cycle, as one move of the row's end
+            self._move_suffix_after(r, cycle[-1], winner)
+            w = word[winner]
+            for y in cycle:
+                word[y] = word[y] + w if r else w + word[y]
+            lam[winner] -= before
+            rest -= before
+        return rest, count + len(cycle)
+
+    def _fitting(self, winner: int, r: int, rest: Any) -> tuple[list[int], Any]:
+        """The last labels of row ``r`` (from the end) that ``winner`` still wins against
+        one by one: while their sum ``S`` keeps ``S < λ(winner)`` and ``S <= rest``; and
+        ``S``.
+
+        Taking them one by one (the last first, each put just after ``winner``) leaves
+        them in their order just after ``winner``: one move of the row's end."""
+        lam, prv = self.lam, self.prv[r]
+        labels: list[int] = []
+        total = self.zero
+        y = self.tail[r]
+        strict, bound = _bound(lam[winner], rest)
+        while y != winner:
+            after = total + lam[y]
+            if not (after < bound if strict else after <= bound):
+                break
+            labels.append(y)
+            total = after
+            y = prv[y]
+        self.walked += len(labels)
+        return labels, total
