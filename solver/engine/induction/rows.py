@@ -59,7 +59,7 @@ class _Tree:
         self.rc = [-1] * n
         self.par = [-1] * n
         self.cnt = [1] * n
-        self.sm: list[Any] = list(rows.lam)
+        self.sm: list[Any] = [None] * n     # subtree sums, None where not yet computed
         self.tag: list[Word | None] = [None] * n
         self.root = self._build(order)
 
@@ -93,23 +93,48 @@ class _Tree:
         self.rc.append(-1)
         self.par.append(-1)
         self.cnt.append(1)
-        self.sm.append(self.rows.lam[x])
+        self.sm.append(None)
         self.tag.append(None)
         self.prio.append(self.rows.random.getrandbits(32))
 
     def _pull(self, x: int) -> None:
-        lc, rc, par, cnt, sm = self.lc, self.rc, self.par, self.cnt, self.sm
+        """``x``'s children have changed: its size follows, its sum is left to
+        :meth:`_total` (a node without a sum has none above it either)."""
+        lc, rc, par, cnt = self.lc, self.rc, self.par, self.cnt
         left, right = lc[x], rc[x]
-        c, s = 1, self.rows.lam[x]
+        c = 1
         if left >= 0:
             c += cnt[left]
-            s = sm[left] + s
             par[left] = x
         if right >= 0:
             c += cnt[right]
-            s = s + sm[right]
             par[right] = x
-        cnt[x], sm[x] = c, s
+        cnt[x] = c
+        self.sm[x] = None
+
+    def _total(self, x: int) -> Any:
+        """The length sum of ``x``'s subtree, computed where :meth:`_pull` left it out."""
+        sm = self.sm
+        if sm[x] is not None:
+            return sm[x]
+        lc, rc, lam = self.lc, self.rc, self.rows.lam
+        stack = [x]
+        while stack:
+            y = stack[-1]
+            left, right = lc[y], rc[y]
+            if left >= 0 and sm[left] is None:
+                stack.append(left)
+            elif right >= 0 and sm[right] is None:
+                stack.append(right)
+            else:
+                stack.pop()
+                t = lam[y]
+                if left >= 0:
+                    t = sm[left] + t
+                if right >= 0:
+                    t = t + sm[right]
+                sm[y] = t
+        return sm[x]
 
     def _push(self, x: int) -> None:
         t = self.tag[x]
@@ -188,9 +213,10 @@ class _Tree:
 
     def after(self, x: int) -> tuple[int, Any]:
         """The number and the length sum of the labels after ``x`` in the row."""
-        lc, rc, par, cnt, sm, lam = self.lc, self.rc, self.par, self.cnt, self.sm, self.rows.lam
+        lc, rc, par, cnt, lam = self.lc, self.rc, self.par, self.cnt, self.rows.lam
+        total = self._total
         right = rc[x]
-        k, s = (cnt[right], sm[right]) if right >= 0 else (0, self.rows.zero)
+        k, s = (cnt[right], total(right)) if right >= 0 else (0, self.rows.zero)
         p = par[x]
         while p >= 0:
             if lc[p] == x:
@@ -199,20 +225,20 @@ class _Tree:
                 s = s + lam[p]
                 if right >= 0:
                     k += cnt[right]
-                    s = s + sm[right]
+                    s = s + total(right)
             x, p = p, par[p]
         return k, s
 
     def fitting(self, fits: Callable[[Any], bool]) -> tuple[int, Any]:
         """The longest suffix of the row whose sum ``S`` ``fits``, given that the property
         holds of every smaller sum: its number of labels and ``S``."""
-        lc, rc, cnt, sm, lam = self.lc, self.rc, self.cnt, self.sm, self.rows.lam
+        lc, rc, cnt, lam, total = self.lc, self.rc, self.cnt, self.rows.lam, self._total
         j, acc = 0, self.rows.zero
         y = self.root
         while y >= 0:
             right = rc[y]
             if right >= 0:
-                t = acc + sm[right]
+                t = acc + total(right)
                 if not fits(t):
                     y = right
                     continue
@@ -227,7 +253,7 @@ class _Tree:
     def shifted(self, x: int, delta: Any) -> None:
         """``x``'s length has changed by ``delta``: the sums above it follow."""
         sm, par = self.sm, self.par
-        while x >= 0:
+        while x >= 0 and sm[x] is not None:
             sm[x] = sm[x] + delta
             x = par[x]
 
@@ -257,7 +283,8 @@ class _Tree:
         cnt, sm, par = self.cnt, self.sm, self.par
         while p >= 0:
             cnt[p] -= 1
-            sm[p] = sm[p] - lost
+            if sm[p] is not None:
+                sm[p] = sm[p] - lost
             p = par[p]
         return x
 
@@ -486,7 +513,7 @@ def _bound(strict: Any, budget: Any) -> tuple[bool, Any]:
     return (True, strict) if strict <= budget else (False, budget)
 
 
-SWITCH = 48
+SWITCH = 16
 """Labels walked per batch, on average, past which :class:`ListRows` hands over to
 :class:`TreeRows` (a tree batch costs about as much as a walk of that many labels)."""
 
