@@ -21,12 +21,14 @@ from __future__ import annotations
 
 from fractions import Fraction
 from typing import Any
+from unittest.mock import patch
 
 import sympy
 from gmpy2 import mpq
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from solver.engine.induction import iet as iet_module
 from solver.engine.induction.iet import IET, Induced, induce
 from solver.numbers.exact import from_sympy, quadratic_number
 from tests.budget import examples
@@ -163,6 +165,31 @@ def test_quadratic_lengths(case: tuple[IET, Any, list[Any]]) -> None:
 @given(cases("cubic", 12))
 def test_cubic_lengths(case: tuple[IET, Any, list[Any]]) -> None:
     _check(case)
+
+
+def _same_word(u: Any, v: Any, t: IET) -> None:
+    assert (u.length, u.first, u.last) == (v.length, v.first, v.last)
+    assert u.fold(t.shift) == v.fold(t.shift)
+    assert u.fold(lambda a: 3 ** a) == v.fold(lambda a: 3 ** a)
+    if u.length <= 2000:
+        assert list(u.letters()) == list(v.letters())
+
+
+@settings(max_examples=examples(300, fast=30), deadline=None)
+@given(st.sampled_from(["tiny", "small", "large", "sqrt2", "cubic"])
+       .flatmap(lambda kind: cases(kind, 40 if kind in ("small", "large") else 12)))
+def test_the_trees_induce_what_the_lists_do(case: tuple[IET, Any, list[Any]]) -> None:
+    """The rows as trees (rows.TreeRows, here from the first batch on: the switch made
+    unconditional) give the lists' induced map, batches, Rauzy steps and words, and the
+    brute force agrees with them."""
+    t, ell, fractions = case
+    lists = induce(t, ell)
+    with patch.object(iet_module, "SWITCH", -10**9):
+        trees = induce(t, ell)
+    assert (trees.iet, trees.steps, trees.rauzy) == (lists.iet, lists.steps, lists.rauzy)
+    for u, v in zip(trees.words, lists.words):
+        _same_word(u, v, t)
+    check_induced(t, ell, trees, fractions)
 
 
 def test_fraction_helper_is_exact() -> None:
