@@ -67,7 +67,7 @@ def check_induced(t: IET, ell: Any, ind: Induced, fractions: list[Any]) -> None:
     start = 0 * t.total
     for a in u.top:
         word = ind.words[a]
-        assert u.shift(a) == word.fold(t.shift)
+        assert u.shift(a) == word.fold(t.shift) == t.translation(word)
         for f in fractions:
             x = start + u.lengths[a] * f
             assert u.locate(x) == (a, x - start, True)

@@ -134,6 +134,7 @@ class _Block:
     lo: Number
     hi: Number
     whole: bool = False     # the whole transversal (no gap in it)
+    rank: int = 0           # its place along the transversal (blocks sort by it, not lo)
 
 
 @dataclass(frozen=True)
@@ -205,7 +206,8 @@ class CrossingMap:
         got = self.__dict__.get("_by_t_cache")
         if got is None:
             got = [([], []) for _ in self.transversals]
-            order = sorted(enumerate(self.blocks), key=lambda nb: (nb[1].transversal, nb[1].lo))
+            order = sorted(enumerate(self.blocks),
+                           key=lambda nb: (nb[1].transversal, nb[1].rank))
             for n, b in order:
                 got[b.transversal][0].append(b.lo)
                 got[b.transversal][1].append(n)
@@ -491,19 +493,22 @@ def _complement(images: list[tuple[Number, Number]], size: Number, zero: Number
 def _layout(transversals: Sequence[_Transversal], gaps: Sequence[list[tuple[Number, Number]]],
             zero: Number) -> list[_Block]:
     """The line: the gaps (the entrance's first), then the rest of every transversal."""
-    spans = [(t, a, b, False) for t, g in enumerate(gaps) for a, b in g]
+    # a transversal's gap i is its block 2i + 1 along it, the rest before it 2i, the
+    # rest after the last gap 2 len(gaps): ranks that sort its blocks without comparing
+    spans = [(t, a, b, False, 2 * i + 1) for t, g in enumerate(gaps)
+             for i, (a, b) in enumerate(g)]
     for t, (g, tr) in enumerate(zip(gaps, transversals)):
         if not g:
-            spans.append((t, zero, tr.size, True))
+            spans.append((t, zero, tr.size, True, 0))
             continue
         at = zero
-        for a, b in [*g, (tr.size, tr.size)]:
+        for i, (a, b) in enumerate([*g, (tr.size, tr.size)]):
             if a > at:
-                spans.append((t, at, a, False))
+                spans.append((t, at, a, False, 2 * i))
             at = b
     blocks, start = [], zero
-    for t, a, b, whole in spans:
-        blocks.append(_Block(start, t, a, b, whole))
+    for t, a, b, whole, rank in spans:
+        blocks.append(_Block(start, t, a, b, whole, rank))
         start = start + (b - a)
     return blocks
 
@@ -516,7 +521,7 @@ def _exchange(chain: Chain, pieces: Sequence[_Piece], blocks: Sequence[_Block],
     for b in blocks:
         per_t[b.transversal].append(b)
     for bs in per_t:
-        bs.sort(key=lambda b: b.lo)
+        bs.sort(key=lambda b: b.rank)
     los = [[b.lo for b in bs] for bs in per_t]
 
     def locate(t: int, m: Number) -> _Block:

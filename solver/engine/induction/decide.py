@@ -104,7 +104,7 @@ def _decision(chain: Chain, start: EntranceStart, cm: CrossingMap, word: Word, x
     if items is None:
         return None
     before = word.without_last()
-    last = x if before is None else x + before.fold(cm.iet.shift)
+    last = x if before is None else x + cm.iet.translation(before)
     walk = _Walk.at_slope(cm.chain, start.slope)  # the window's chain (window_chain)
     rec = _QuietRecorder(walk)
     kind, stop, _ = _step(walk, rec, cm.state(last), False)

@@ -185,6 +185,33 @@ class IET:
         _ordered, domain, image = self._starts
         return image[a] - domain[a]
 
+    def translation(self, word: Word) -> Number:
+        """``word.fold(self.shift)``, the sum of its letters' translations, summed in
+        integer coordinates (:class:`~solver.engine.induction.coordinates.Frame`: the
+        shifts are integer combinations of the lengths) and turned into a number once."""
+        frame, shifts = self._shifts
+        return frame.leave(word.fold(shifts.__getitem__))
+
+    def entered(self, length: Number) -> tuple[Frame, list[Any]]:
+        """A frame of the lengths and ``length`` (:func:`induce`'s prefix), and the
+        lengths in it; the last one made is kept for :meth:`translation`."""
+        frame = Frame([*self.lengths, length])
+        got = frame, [frame.enter(x) for x in self.lengths]
+        self.__dict__["_entered"] = got
+        return got
+
+    @cached_property
+    def _shifts(self) -> tuple[Frame, list[Any]]:
+        """A frame of the lengths, and every label's shift in it."""
+        frame, lam = self.__dict__.get("_entered") or self.entered(self.lengths[0])
+        starts: tuple[list[Any], list[Any]] = ([frame.zero] * len(lam), [frame.zero] * len(lam))
+        for row, at in zip((self.top, self.bottom), starts):
+            total = frame.zero
+            for a in row:
+                at[a] = total
+                total = total + lam[a]
+        return frame, [image - domain for domain, image in zip(*starts)]
+
     def locate(self, x: Number) -> tuple[int, Number, bool]:
         """``(label, offset, inside)`` for ``x`` in ``[0, total)``; ``inside`` is False when
         ``x`` is an endpoint (the start) of a label's domain."""
@@ -260,8 +287,8 @@ def _collector_paused() -> Iterator[None]:
 
 
 def _induce(iet: IET, length: Number, limit: int) -> Induced:
-    frame = Frame([*iet.lengths, length])
-    lam = [frame.enter(x) for x in iet.lengths]
+    frame, entered = iet.entered(length)
+    lam = list(entered)
     rows: ListRows | TreeRows = ListRows(iet.top, iet.bottom, lam, frame.zero)
     rest = frame.zero
     for x in lam:
