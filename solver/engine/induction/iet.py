@@ -67,11 +67,19 @@ changes or the cut ends within the cycle) take the last ``j`` labels while their
 end up just after ``α`` in their order, so they are one move of the row's end, ``λα -=
 S``, ``R -= S`` and one ``word(α)`` more for each.  Bottom wins is the mirror image: the
 top labels after ``β`` cycle, ``λβ -= m C`` and ``word(a_i) = word(β) * m + word(a_i)``.
-Such a maximal run of one winner is one *batch* (:func:`_batch`).  The rows are linked
-lists, so moving a row's end is ``O(1)``; the cycle is walked from the end only while a
-whole cycle could still fit, so a batch costs ``O(k)`` when it divides (and stands for at
-least ``k`` steps) and its elementary steps otherwise (one addition, two comparisons and
-one word node each).
+Such a maximal run of one winner is one *batch*
+(:meth:`~solver.engine.induction.rows.ListRows.batch`).  The rows start as linked lists
+(:class:`~solver.engine.induction.rows.ListRows`), so moving a row's end is ``O(1)``; the
+cycle is walked from the end only while a whole cycle could still fit, so a batch costs
+``O(k)`` when it divides (and stands for at least ``k`` steps) and its elementary steps
+otherwise (one addition, two comparisons and one word node each).  On a long window the
+cycles hold thousands of labels, batch after batch (the ``tan(pi/7)/100`` staircase at
+``k = 1000``: 50 million Rauzy steps in 35,471 batches, each walked), so once the walks
+average more than :data:`~solver.engine.induction.rows.SWITCH` labels a batch, the rows
+become balanced trees with length sums and word tags
+(:class:`~solver.engine.induction.rows.TreeRows`): a batch is then ``O(log n)`` operations
+and word nodes whatever its cycle.  Both do the same steps in the same order, so the
+batches, the induced map and the words' expansions do not depend on the switch.
 
 The arithmetic.  Every length is a sum, difference or integer multiple of the others, so
 :func:`induce` works in a :class:`~solver.engine.induction.coordinates.Frame`: integers
@@ -272,11 +280,17 @@ def induce(iet: IET, length: Number, *, limit: int = 10**6) -> Induced:
 def _collector_paused() -> Iterator[None]:
     """Python's cyclic garbage collector paused (and restored as it was).
 
-    The induction allocates a word node per elementary step, and its only reference
-    cycle is its frame's (:class:`Frame` and its values), collected later: words are a
-    DAG, the rows plain lists.  So the collector would find nothing during the run,
-    but it would traverse every live object each time allocations pass its thresholds,
-    which doubled the induction's time next to a large heap (the cached maps' words)."""
+    The induction allocates word nodes and frame values (gc-tracked objects) by the
+    million, and its only reference cycle is its frame's (:class:`Frame` and its
+    values), collected later: words are a DAG, the rows lists of ints.  So the collector
+    would find nothing during the run, but it would traverse every live object each time
+    allocations pass its thresholds.  Measured with the trees (CPU, induce alone): the
+    ``tan(pi/7)/100`` staircase at ``k = 1000`` 10.2 s paused, 15.0 s not; the zigzag at
+    ``1/10**6`` 0.23 s and 0.31 s.  No local way keeps that gain: the objects are
+    tracked because they are Python objects, and ``gc.freeze`` is process-wide too.  So
+    the pause stays, as short as the induction: each caller restores what it saw, so the
+    collector is enabled again when the induction that paused it ends (one that overlaps
+    it, in another thread, may finish with the collector on)."""
     was = gc.isenabled()
     gc.disable()
     try:
