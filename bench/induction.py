@@ -34,6 +34,12 @@ Reports (``bench/results/induction_*.json``):
   ``tan(pi/7)``; two staircases and a zigzag; ``y0`` 1/2 and 1/3): how many starts the
   induction ``decided``, ``declined`` (None) or ran ``late`` (past the row's CPU alarm),
   the most batches, the times;
+* ``induction_rows``: the induction of one long window's crossing map with the rows as
+  linked lists throughout (``lists_s``, :data:`~solver.engine.induction.rows.SWITCH`
+  out of reach) and as served (``served_s``: lists, then trees once the batches' walks
+  grow long), with the batches (equal on both, checked) and the labels: the zigzag
+  ``k = 1000`` at ``1/10**6`` (short cycles: no switch) and the ``tan(pi/7)/100``
+  staircase ``(5/2, 3/2)`` (cycles of thousands of labels) on windows of 256 and 1000;
 * ``induction_disagreements``: every row whose decided answer is not ``run()``'s.
 
 ``python -m bench induction`` runs the bounded sweep (about six minutes of CPU, 4.5 GB; CPU alarms
@@ -50,6 +56,7 @@ import sys
 import time
 from collections.abc import Callable
 from typing import Any
+from unittest.mock import patch
 
 from gmpy2 import mpq
 
@@ -60,6 +67,7 @@ from solver.engine import DEFAULT_BUDGET, EntranceStart, run
 from solver.engine.accelerate import run_accelerated
 from solver.engine.induction import crossing_map as cm_module
 from solver.engine.induction import decide as decide_module
+from solver.engine.induction import iet as iet_module
 from solver.engine.run import Decision
 from solver.geometry import Chain
 
@@ -330,6 +338,33 @@ def algebraic_rows(full: bool) -> list[dict[str, Any]]:
     return rows
 
 
+def rows_rows(full: bool) -> list[dict[str, Any]]:
+    """``induction_rows`` (module docstring): one induction, lists against served."""
+    stair = acc._staircase(1000, (mpq(5, 2), mpq(3, 2)))
+    cases = [("zigzag k=1000 L=2, 1/10^6, window 1000", acc._staircase(1000, (2,)),
+              "1/1000000", 1000),
+             ("tan(pi/7)/100 staircase 5/2,3/2, window 256", stair, "tan(pi/7)/100", 256),
+             ("tan(pi/7)/100 staircase 5/2,3/2, window 1000", stair, "tan(pi/7)/100", 1000)]
+    rows = []
+    for name, chain, slope, window in cases:
+        cm = cm_module.crossing_map(chain, acc._start(mpq(1, 2), slope).slope, window)
+        row: dict[str, Any] = {"case": name, "labels": len(cm.letters)}
+        got = {}
+        for key, switch in (("lists", 10**9), ("served", iet_module.SWITCH)):
+            with patch.object(iet_module, "SWITCH", switch):
+                t0 = time.process_time()
+                got[key] = iet_module.induce(cm.iet, cm.prefix)
+                row[f"{key}_s"] = time.process_time() - t0
+        if (got["lists"].steps, got["lists"].iet) != (got["served"].steps, got["served"].iet):
+            raise AssertionError(f"{name}: the trees and the lists induce different maps")
+        row.update(batches=got["served"].steps, rauzy=got["served"].rauzy)
+        row["speedup"] = row["lists_s"] / row["served_s"]
+        rows.append(row)
+        print(json.dumps(row, default=str), flush=True)
+        clear()
+    return rows
+
+
 def main(full: bool = False) -> None:
     full = full or "--full" in sys.argv
     DISAGREEMENTS.clear()
@@ -337,6 +372,7 @@ def main(full: bool = False) -> None:
     report("induction_cases", case_rows(full))
     report("induction_worst", worst_rows(full))
     report("induction_algebraic", algebraic_rows(full))
+    report("induction_rows", rows_rows(full))
     report("induction_disagreements", DISAGREEMENTS)
     if DISAGREEMENTS:
         print(f"!!! {len(DISAGREEMENTS)} DISAGREEMENTS with run(): see "
