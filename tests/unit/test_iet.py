@@ -12,9 +12,13 @@ import pytest
 import sympy
 from gmpy2 import mpq
 
+from solver.engine.induction import iet as iet_module
+from solver.engine.induction import rows
+from solver.engine.induction.crossing_map import crossing_map
 from solver.engine.induction.iet import IET, induce
 from solver.engine.induction.words import Word
 from solver.errors import InvalidInput, LimitReached
+from solver.geometry import Chain
 from solver.numbers.exact import from_sympy, quadratic_number
 from tests.budget import examples
 from tests.property.test_iet import check_induced
@@ -285,3 +289,34 @@ def test_the_docstring_examples() -> None:
         result = doctest.testmod(module)
         assert result.attempted > 0
         assert result.failed == 0
+
+
+# -- the rows: lists, then trees -----------------------------------------------------------
+
+def test_long_cycles_switch_to_trees_and_induce_the_same(monkeypatch) -> None:
+    """The crossing map of 64 segments of the tan(pi/7)/100 staircase (768 labels): its
+    batches walk cycles of hundreds of labels, so the rows become trees mid-run; the
+    induced map, batches and words are those of the lists kept throughout."""
+    chain = Chain.build([mpq(5, 2) if j % 2 == 0 else mpq(3, 2) for j in range(100)],
+                        ["left" if j % 2 == 0 else "right" for j in range(99)], "end")
+    slope = from_sympy(sympy.tan(sympy.pi / 7) / 100)[0]
+    cm = crossing_map(chain, slope, 64)
+    switched: list[int] = []
+    trees = rows.ListRows.trees
+
+    def recorded(self: rows.ListRows) -> rows.TreeRows:
+        switched.append(self.walked)
+        return trees(self)
+
+    monkeypatch.setattr(rows.ListRows, "trees", recorded)
+    served = induce(cm.iet, cm.prefix)
+    assert len(switched) == 1
+    monkeypatch.setattr(iet_module, "SWITCH", 10**9)
+    lists = induce(cm.iet, cm.prefix)
+    assert len(switched) == 1
+    assert (served.iet, served.steps, served.rauzy) == (lists.iet, lists.steps, lists.rauzy)
+    for n, (u, v) in enumerate(zip(served.words, lists.words)):
+        assert (u.length, u.first, u.last) == (v.length, v.first, v.last)
+        if n % 50 == 0:   # a fold walks the word's whole DAG: a sample
+            assert cm.iet.translation(u) == v.fold(cm.iet.shift)
+            assert u.fold(lambda a: 7 ** (a % 50)) == v.fold(lambda a: 7 ** (a % 50))
