@@ -1,4 +1,11 @@
-"""The two rows of an interval exchange under induction, as balanced trees with sums.
+"""The two rows of an interval exchange under induction: linked lists, or balanced trees.
+
+:class:`ListRows` keeps each row as a doubly linked list and walks a batch's cycle;
+:class:`TreeRows` keeps it as a tree with sums, for long cycles.  Both have one interface
+(``tails``, ``batch``, ``connect``, ``final_cut``, ``drop_suffix``, ``invariant_suffix``,
+``result``) and do the same steps, so :func:`~solver.engine.induction.iet.induce` starts
+on lists and moves to trees (:meth:`ListRows.trees`, ``O(n)``) once the walks average
+:data:`SWITCH` labels a batch.
 
 A Zorich batch (:mod:`~solver.engine.induction.iet`, "Zorich acceleration") needs, of the
 row ``r`` that its winner ``w`` does not end: the sum ``C`` and the number ``k`` of the
@@ -28,8 +35,9 @@ nodes, not ``O(k)``.
 
 Every length comparison is the caller's exact one (:class:`~solver.engine.induction.
 coordinates.Frame` values); the priorities only shape the trees, from a seeded generator,
-so the induction is deterministic.  The arrays hold ints and words only (no objects that
-refer to each other), so the cyclic collector has little to traverse.
+so the induction is deterministic.  The arrays hold ints, words and lengths: the rows add no
+reference cycles.  A node's sum is computed when a query reads it (:meth:`_Tree._total`),
+so the splits and merges of one batch add each sum once.
 """
 
 from __future__ import annotations
@@ -323,17 +331,6 @@ class _Tree:
                     self.mark(rc[p], t)
             x, p = p, par[p]
 
-    def pending(self, x: int) -> Word | None:
-        """The tags of ``x``'s ancestors (and its own) that its word has not taken yet."""
-        out: Word | None = None
-        tag, par = self.tag, self.par
-        while x >= 0:
-            t = tag[x]
-            if t is not None:
-                out = t if out is None else (t + out if self.prepend else out + t)
-            x = par[x]
-        return out
-
     def settle(self, x: int) -> None:
         """Push the tags above ``x`` down to it and into its word."""
         path = []
@@ -397,14 +394,13 @@ class TreeRows:
         self.trees[1].insert_after(g, a)
 
     def word_of(self, x: int) -> Word:
-        """``x``'s word, its pending tags included (``O(log n)`` nodes at most)."""
-        w = self.word[x]
-        p, s = self.trees[0].pending(x), self.trees[1].pending(x)
-        if p is not None:
-            w = p + w
-        if s is not None:
-            w = w + s
-        return w
+        """``x``'s word: the tags above it pushed down into it first, so that, until a new
+        tag reaches ``x``, its word stays one node (as the lists' ``word[x]`` does: the
+        powers of later batches then share their base, which :mod:`~solver.engine.
+        induction.decide` writes out once per base)."""
+        for tree in self.trees:
+            tree.settle(x)
+        return self.word[x]
 
     def set_length(self, x: int, length: Any) -> None:
         delta = length - self.lam[x]
@@ -431,10 +427,9 @@ class TreeRows:
     def connect(self, a: int, b: int) -> None:
         """A connection of the top-last ``a`` and the bottom-last ``b`` (``λa = λb``):
         ``b`` gains ``a``'s word and takes ``a``'s image slot; ``a`` is gone."""
-        w = self.word_of(b) + self.word_of(a)
+        w = self.word_of(b) + self.word_of(a)   # b settled in both trees
         top, bottom = self.trees
         bottom.drop_last()
-        top.settle(b)
         self.word[b] = w
         bottom.take_place(b, a)
         top.drop_last()
@@ -481,8 +476,9 @@ class TreeRows:
             strict, bound = _bound(self.lam[winner], rest)
             fits = bound.__gt__ if strict else bound.__ge__
         j, moved = tree.fitting(fits)
-        if not j:
-            tree.mark_after(winner, w * m)
+        if not j:   # whole cycles only (m >= 1: a batch takes at least one step)
+            if m:
+                tree.mark_after(winner, w * m)
             return rest, count
         head, tail = tree.split(tree.root, tree.size() - k)
         if m:
