@@ -458,8 +458,10 @@ class TreeRows:
         return None  # pragma: no cover - the whole row is always an invariant suffix
 
     def batch(self, winner: int, r: int, rest: Any) -> tuple[Any, int]:
-        """One Zorich batch of ``winner`` against row ``r``'s labels after it (the iet
-        module's ``_batch`` gives the argument); returns what is left to cut and the
+        """One Zorich batch of ``winner`` against row ``r``'s labels after it, as
+        :meth:`ListRows.batch` (the iet module's "Zorich acceleration" gives the argument):
+        ``m`` whole cycles when the cycle's sum fits, then the longest suffix that still
+        fits, moved to just after ``winner``.  Returns what is left to cut and the
         elementary steps done."""
         tree = self.trees[r]
         k, cycle = tree.after(winner)
