@@ -17,7 +17,7 @@ MODULES = ["bench.engine", "bench.accelerate", "bench.step_growth", "bench.answe
            "bench.network_accelerate", "bench.network_atlas", "bench.network_certificate",
            "bench.network_atlas_certificate",
            "bench.schemathesis_strict", "bench.joints", "bench.healthz_load", "bench.soak",
-           "bench.worker_memory", "bench.iet", "bench.induction"]
+           "bench.worker_memory", "bench.iet", "bench.induction", "bench.induction_partition"]
 
 if __name__ == "__main__":
     only = sys.argv[1:]

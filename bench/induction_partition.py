@@ -143,7 +143,7 @@ def row(name: str, spec: sg.Spec, seconds: float) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    args = sys.argv[1:] if argv is None else argv
+    args = argv or []      # python -m bench passes none: its argv names the benches
     seconds = float(args[0]) if args else 60.0
     rows = []
     for name, spec in ROWS:
@@ -153,4 +153,4 @@ def main(argv: list[str] | None = None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])
