@@ -6,6 +6,7 @@ CPU seconds per test when ``PIPECHAIN_TEST_CPU`` asks (:mod:`tests.cpu_time`).""
 from __future__ import annotations
 
 import contextlib
+import gc
 import multiprocessing.process
 import os
 import re
@@ -40,6 +41,25 @@ def pytest_configure(config):
     if FORBID_PROCESSES and not controller:
         with contextlib.suppress(ImportError):
             import matplotlib.font_manager  # noqa: F401
+
+
+# the collector's first threshold during the tests (Python's default is 700 allocations)
+YOUNG_THRESHOLD = 20_000
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """What the imports and the collection made (the project's modules, sympy's, Z3's, the
+    test modules and their items: some 250,000 objects) lives until the process ends, so it
+    is frozen out of the cyclic collector's reach, as a server does after its start-up
+    (:func:`service.app.freeze_startup_objects`), and the youngest generation is collected
+    every 20,000 allocations rather than 700.  The tests allocate sympy and exact numbers
+    by the million: a worker of ``make test-fast`` spent about 3 s of its 55 s of CPU in
+    the collector, 1.8 s of it in some twenty full collections over 400,000 objects.
+    Cycles made later are still collected; no test's outcome depends on when."""
+    gc.collect()
+    gc.freeze()
+    _, middle, old = gc.get_threshold()
+    gc.set_threshold(YOUNG_THRESHOLD, middle, old)
 
 
 # make test-fast's marker expression (the Makefile), and a module mark that it deselects

@@ -305,7 +305,7 @@ def test_nested_jumps_on_staircases():
         assert stats["steps"] < got.crossings / 100
 
 
-@settings(max_examples=examples(150), deadline=None)
+@settings(max_examples=examples(150, fast=8), deadline=None)
 @given(st.integers(6, 40), st.sampled_from([(2,), (3, 2), (2, 2, 3, 3), (5, 2)]),
        st.integers(50, 600), st.integers(1, 39), st.sampled_from(["up", "down"]),
        st.booleans(), st.integers(0, 60), st.sampled_from([3, 5, 7]))
@@ -324,6 +324,7 @@ def test_long_staircases_agree(k, pattern, q, y40, heading, zigzag, defect, defe
     assert_same(chain, EntranceStart(mpq(y40, 40), mpq(1, q), heading))
 
 
+@pytest.mark.slow
 def test_back_off_keeps_the_answer():
     """An irrational staircase where jumps rarely pay: quiet stretches, the same answer."""
     s, field = from_sympy(sympy.sympify("2**(1/3)"))

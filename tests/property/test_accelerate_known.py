@@ -31,7 +31,7 @@ def coordinates(draw):
     return vals, steps
 
 
-@settings(max_examples=examples(2000), deadline=None)
+@settings(max_examples=examples(2000, fast=60), deadline=None)
 @given(coordinates(), fractions)
 def test_the_filed_room_gives_the_guess(coords, off):
     """``ceil(room - off) - 1`` is :func:`_guess` of the coordinates moved ``off``

@@ -23,7 +23,7 @@ from solver.atlas import replay as replay_module
 from solver.atlas.cells import chain_runner, discover
 from solver.atlas.region import PolygonRegion
 from solver.geometry import Chain
-from tests.budget import FAST, examples
+from tests.budget import examples
 from tests.chains import chains
 
 CHAIN_A = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
@@ -114,11 +114,12 @@ def _same_atlas(chain, rng, heading):
         (ref.edges, ref.vertices, ref.undecided, ref.areas, ref.reason, ref.runs)
 
 
+@pytest.mark.slow
 def test_chain_a_at_slope_about_1_over_1000():
     """Chain A over ``u`` in ``[1000, 1001]`` at the default thresholds: replayed cells
-(the first six, those found first whatever the route; three under make test-fast, all
-replayed too)."""
-    before, most = REPLAYED["replayed"], 3 if FAST else 6
+(the first six, those found first whatever the route; make test only: make test-fast
+replays chain A's cells and edges in test_chain_a_atlas_replays_its_cells_and_edges)."""
+    before, most = REPLAYED["replayed"], 6
     fast = discover(CHAIN_A, "up", mpq(1000), mpq(1001), max_cells=most, run_budget=10**6,
                     runner=_counting(CHAIN_A, "up"))
     ref = discover(CHAIN_A, "up", mpq(1000), mpq(1001), max_cells=most, run_budget=10**6,

@@ -56,7 +56,8 @@ SLOW = [(CHAIN_A, "2**(1/3)/1000"), (STAIRS, "tan(pi/7)/30")]
 
 @pytest.fixture(scope="module")
 def answers() -> list[dict[str, Any]]:
-    return [answer(c, t) for c, t in CASES + (SLOW if examples(2, fast=0) else [])]
+    cases = CASES[:examples(len(CASES), fast=2)] + (SLOW if examples(2, fast=0) else [])
+    return [answer(c, t) for c, t in cases]
 
 
 def test_the_engines_certificates_are_accepted(answers):

@@ -39,7 +39,7 @@ from tests.certs import random_spec, slope_of
 
 SURDS = ["sqrt(2)/{q}", "sqrt(3)/{q}", "(1 + sqrt(5))/{q}", "{q}*sqrt(2)"]
 RATIONAL_PAIRS = examples(30, fast=6)
-SURD_PAIRS = examples(12, fast=2)   # a surd certificate takes about 0.1 s to check (and
+SURD_PAIRS = examples(12, fast=1)   # a surd certificate takes about 0.1 s to check (and
 # finding one about 0.3 s: most surd draws give no jump)
 
 

@@ -94,7 +94,7 @@ def pairs() -> list[tuple[dict[str, Any], dict[str, Any]]]:
     """(jumped, plain) answers of random periodic chains whose certificate shifts."""
     rng = random.Random(8)
     out: list[tuple[dict[str, Any], dict[str, Any]]] = []
-    while len(out) < examples(20, fast=4):
+    while len(out) < examples(20, fast=2):
         chain = _periodic(rng)
         slope = mpq(1, rng.randint(20, 150))
         jumped = _answer(chain, slope, plain=False)

@@ -44,7 +44,7 @@ def _agree(chain, start, stats):
     same_itinerary(got.itinerary, ref.itinerary)
 
 
-@settings(max_examples=examples(150, fast=20), deadline=None)
+@settings(max_examples=examples(150, fast=10), deadline=None)
 @given(st.integers(2, 30), st.sampled_from([(2,), (mpq(3, 2), 3), (mpq(5, 2), mpq(3, 2))]),
        st.sampled_from(["1/97", "3/400", "sqrt(2)/100", "(1+sqrt(2))/10", "2**(1/3)/10",
                         "(sqrt(5)-1)/20"]),

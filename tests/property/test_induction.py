@@ -69,7 +69,7 @@ def repeating_slopes(draw):
     return r if draw(st.booleans()) else 1 / r
 
 
-@settings(max_examples=examples(400, fast=40), deadline=None)
+@settings(max_examples=examples(400, fast=20), deadline=None)
 @given(chains(), repeating_slopes(), st.fractions(0, 1, max_denominator=40),
        st.sampled_from(["up", "down"]))
 def test_entrance_starts_agree(chain, slope_expr, y0, heading):
@@ -87,7 +87,7 @@ def test_entrance_starts_agree(chain, slope_expr, y0, heading):
         assert got is None
 
 
-@settings(max_examples=examples(150, fast=20), deadline=None)
+@settings(max_examples=examples(150, fast=10), deadline=None)
 @given(st.integers(2, 40), st.sampled_from([(2,), (mpq(3, 2), 3), (mpq(5, 2), mpq(3, 2)),
                                             (3, 4)]),
        st.sampled_from(["1/97", "1/300", "sqrt(2)/100", "(1+sqrt(2))/10", "2**(1/3)/10"]),

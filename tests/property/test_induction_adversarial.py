@@ -87,7 +87,7 @@ def same_decision(got, ref):
     same_itinerary(got.itinerary, ref.itinerary)
 
 
-@settings(max_examples=examples(300, fast=15), deadline=None)
+@settings(max_examples=examples(300, fast=8), deadline=None)
 @given(st.one_of(chains(coarse=True), chains()), starts())
 def test_decide_is_none_or_the_reference(chain, start):
     ref = run(chain, start, budget=BUDGET, accelerate=False)
@@ -167,7 +167,7 @@ def near_ties(draw):
     return out
 
 
-@settings(max_examples=examples(150, fast=15), deadline=None)
+@settings(max_examples=examples(150, fast=8), deadline=None)
 @given(near_ties(), st.data())
 def test_coordinates_near_ties_are_the_field(values, data):
     frame = Frame(values)

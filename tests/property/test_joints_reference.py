@@ -26,7 +26,7 @@ def test_agrees_on_2000_random_mixed_chains():
     """2,000 random mixed chains under ``make test`` (25 under ``make test-fast``): every
     one the reference decides agrees, the engine decides all, and the reference leaves
     at most 2% undecided (docs/joints.md has the counts)."""
-    counts = compare(examples(2000, fast=25), 2026)
+    counts = compare(examples(2000, fast=12), 2026)
     print(counts)
     assert counts["engine_undecided"] == 0, counts
     assert counts["agree"] >= 0.98 * counts["specs"], counts

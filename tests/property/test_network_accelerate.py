@@ -162,7 +162,7 @@ def test_known_patterns_and_tails_at_small_irrational_slopes(kind):
     rng = random.Random(9100 + KINDS_SEED.get(kind, 0))
     fields = [from_sympy(sympy.sympify(t)) for t in ALGEBRAIC]
     n = events = steps = 0
-    while n < examples(30, fast=8):
+    while n < examples(30, fast=4):
         _, net, start = draw(rng, kind)
         if not isinstance(start, OpeningStart):
             continue

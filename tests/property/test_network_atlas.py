@@ -32,9 +32,9 @@ from tests.networks_random import KINDS, draw, reference_start
 from tests.networks_reference import Table, simulate
 
 NETWORKS = examples(60)
-CELLS = 20 if FAST else 40
+CELLS = 10 if FAST else 40
 """The cells a random network's atlas may find: rings and grids stop there (incomplete);
-under make test-fast 20, which halves their cost (batch 3's grid: 3 s of CPU to 1.1 s)."""
+under make test-fast 10, which cuts their cost (batch 3's grid: 3 s of CPU to 1.1 s at 20)."""
 CHAINS = examples(40)
 COMPARED = {"atlases": 0, "complete": 0, "cells": 0, "engine": 0, "reference": 0,
             "chains_compared": 0}

@@ -29,9 +29,9 @@ from tests.budget import FAST, examples
 from tests.networks_random import KINDS, draw
 
 CASES = examples(40, fast=5)
-CELLS = 15 if FAST else 30
+CELLS = 8 if FAST else 30
 """The cells an atlas may find; an atlas that stops there is incomplete (built, then
-skipped where complete ones are wanted): 15 under make test-fast, a third of the cost."""
+skipped where complete ones are wanted): 8 under make test-fast."""
 WORDS = ["corner", "exit", "returned"]
 
 

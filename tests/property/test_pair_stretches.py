@@ -128,7 +128,7 @@ def test_a_coordinate_of_another_kind_is_an_engine_bug():
         _to_pair(s / 8, s, 4)
 
 
-@settings(max_examples=examples(400, fast=20), deadline=None)
+@settings(max_examples=examples(400, fast=10), deadline=None)
 @given(periodic_chains(), st.sampled_from(BENCH_SLOPES), st.booleans(),
        st.fractions(0, 1, max_denominator=40).filter(lambda y: 0 < y < 1), HEADINGS,
        st.sampled_from([100_000, 300, 20]))
@@ -181,6 +181,7 @@ def test_forced_stretches_agree_on_long_chains(chain, text, y0, heading):
         assert_same(chain, start)
 
 
+@pytest.mark.slow
 def test_a_long_staircase_is_walked_on_pairs():
     """tan(pi/7)/100 on a 5/2, 3/2 staircase of 300 segments, with the default policy:
     most crossings on pairs, few exact steps, and the whole walk's answer (the walk on

@@ -82,7 +82,7 @@ def assert_walks_as_reference(chain, start, budget):
     return got
 
 
-@settings(max_examples=examples(600, fast=30), deadline=None)
+@settings(max_examples=examples(600, fast=15), deadline=None)
 @given(st.one_of(chains(), chains(coarse=True)), slopes(), st.data(), HEADINGS,
        st.sampled_from([1, 50, 5000]))
 def test_pairs_walk_is_the_reference(chain, slope, data, heading, budget):

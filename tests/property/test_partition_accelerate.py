@@ -149,7 +149,7 @@ def test_partition_is_the_reference_on_corner_rich_chains(chain, slope, heading)
     _partitions(chain, slope, heading)
 
 
-@settings(max_examples=examples(20, fast=4), deadline=None)
+@settings(max_examples=examples(20, fast=2), deadline=None)
 @given(chains(max_k=4), st.sampled_from(ALGEBRAIC), st.integers(20, 400),
        st.sampled_from(["up", "down"]), st.sampled_from([300, 1000]))
 def test_partition_decides_what_the_reference_decides(chain, text, scale, heading, budget):
@@ -190,7 +190,7 @@ def test_chain_a_at_sqrt2_over_a_million_is_decided():
     assert max(d.crossings for _, _, d in p.fine[0]) > 10**6
 
 
-@settings(max_examples=examples(40, fast=5), deadline=None)
+@settings(max_examples=examples(40, fast=2), deadline=None)
 @given(chains(max_k=4), st.sampled_from(ALGEBRAIC), st.integers(1, 40),
        st.sampled_from(["up", "down"]))
 def test_partition_is_the_reference_at_algebraic_slopes(chain, text, scale, heading):
@@ -210,7 +210,7 @@ def test_replayed_partition_is_the_reference(chain, slope, heading):
         _partitions(chain, slope, heading)
 
 
-@settings(max_examples=examples(60, fast=5), deadline=None)
+@settings(max_examples=examples(60, fast=2), deadline=None)
 @given(chains(max_k=4), st.sampled_from(ALGEBRAIC), st.integers(1, 30),
        st.sampled_from(["up", "down"]))
 def test_replayed_partition_is_the_reference_at_algebraic_slopes(chain, text, scale, heading):
@@ -240,6 +240,7 @@ def test_one_run_is_the_reference_run(chain, slope, heading, a, width, data):
     assert results[0] == results[1]
 
 
+@pytest.mark.slow
 def test_chain_a_jumps():
     # at 1/10^5 the reference walks about 2 * 10^5 symbolic crossings per piece; the
     # replay takes a few hundred symbolic steps

@@ -31,7 +31,7 @@ from solver.engine.accelerate.periodic import _period
 from solver.engine.memo import PassMemo, portal
 from solver.geometry import Chain
 from solver.numbers.exact import as_number, from_sympy
-from tests.budget import FAST, examples
+from tests.budget import examples
 from tests.property.test_accelerate import assert_same
 from tests.property.test_pair_stretches import BENCH_SLOPES, periodic_chains
 from tests.property.test_pairs import HEADINGS
@@ -90,13 +90,15 @@ def test_forced_passes_are_used():
         assert USED["passes"] > USED["specs"]
 
 
+@pytest.mark.slow
 def test_passes_carry_a_long_zigzag(monkeypatch):
-    """The sqrt(2)/100 llrr zigzag of 1200 segments (600 in make test-fast: 71 passes, a
-    third of the cost) at the default thresholds: the reference's answer, with passes
-    taken, and fewer exact steps than without them (the same answer: the reference is
-    run once)."""
+    """The sqrt(2)/100 llrr zigzag of 1200 segments at the default thresholds: the
+    reference's answer, with passes taken, and fewer exact steps than without them (the
+    same answer: the reference is run once).  make test only (1.4 s of CPU at 600
+    segments): under make test-fast, test_forced_passes_are_used checks that passes are
+    taken."""
     s, field = from_sympy(sympy.sympify("sqrt(2)/100"))
-    k = 600 if FAST else 1200
+    k = 1200
     chain = Chain.build([mpq(2)] * k, ["left" if j % 4 < 2 else "right" for j in range(k - 1)],
                         "end")
     start = EntranceStart(as_number(mpq(1, 2), field), s, "up")

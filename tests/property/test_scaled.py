@@ -76,7 +76,7 @@ def test_random_rational_specs(chain, slope, y0, heading):
     assert_same(chain, EntranceStart(mpq(y0.numerator, y0.denominator), slope, heading))
 
 
-@settings(max_examples=examples(1000), deadline=None)
+@settings(max_examples=examples(1000, fast=40), deadline=None)
 @given(chains(coarse=True), st.sampled_from([mpq(1), mpq(2), mpq(1, 2), mpq(3, 2), mpq(2, 3),
                                              mpq(1, 3), mpq(3)]),
        st.sampled_from([mpq(1, 2), mpq(1, 3), mpq(2, 3), mpq(1, 4), mpq(3, 4)]), HEADINGS)

@@ -73,10 +73,10 @@ class _Untested(Chain):
 
 
 def test_long_periodic_chains_are_rebuilt():
-    """A staircase and a zigzag of 4,000 segments (1,000 under make test-fast; their boxes
+    """A staircase and a zigzag of 4,000 segments (500 under make test-fast; their boxes
     meet along one axis, not both; every pair compared would be 8 million), and a zigzag
     whose tail turns back into it."""
-    k = 1000 if FAST else 4000
+    k = 500 if FAST else 4000
     for motif in (["left", "right"], ["left", "left", "right", "right"]):
         turns = [motif[j % len(motif)] for j in range(k - 1)]
         assert _rebuilt([Fraction(2)] * k, turns)

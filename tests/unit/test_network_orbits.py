@@ -65,9 +65,9 @@ def test_a_t_junction_traps_nothing():
         assert got.runs == len(candidates(net, mpq(slope)))
 
 
-# seed 0: 15 networks in make test, the first 7 under make test-fast (the 4th traps)
+# seed 0: 15 networks in make test, the first 4 under make test-fast (the 4th traps)
 @pytest.mark.parametrize(("seed", "draws"), [
-    (0, 7 if FAST else 15), pytest.param(1, 80, marks=pytest.mark.slow),
+    (0, 4 if FAST else 15), pytest.param(1, 80, marks=pytest.mark.slow),
     pytest.param(2, 80, marks=pytest.mark.slow)])
 def test_every_trapped_random_start_has_a_period_the_search_found(seed, draws):
     """Free starts drawn at random (not on the candidates' lattice): when the engine

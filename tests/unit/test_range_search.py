@@ -43,6 +43,7 @@ def test_the_witness_search_finds_a_returning_start_and_none_where_there_is_none
     assert witness_search(pipe, mpq(1), mpq(2), "up", {RETURNED}) is None
 
 
+@pytest.mark.slow
 def test_a_complete_search_ends_every_path_and_finds_what_the_atlas_finds():
     from solver.atlas import atlas
 
