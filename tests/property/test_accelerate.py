@@ -91,7 +91,7 @@ def repeating_slopes(draw):
     return r if kind else 1 / r
 
 
-@settings(max_examples=examples(1500, fast=50), deadline=None)
+@settings(max_examples=examples(1500, fast=25), deadline=None)
 @given(chains(), repeating_slopes(), st.fractions(0, 1, max_denominator=40),
        st.sampled_from(["up", "down"]), st.sampled_from([100_000, 50, 7]))
 def test_entrance_starts_agree(chain, slope_expr, y0, heading, budget):
@@ -112,7 +112,7 @@ def test_corner_rich_chains_agree(chain, p, q, y0, heading, invert):
     assert_same(chain, EntranceStart(mpq(y0), slope, heading))
 
 
-@settings(max_examples=examples(1000, fast=40), deadline=None)
+@settings(max_examples=examples(1000, fast=20), deadline=None)
 @given(chains(), st.integers(1, 200), st.integers(1, 3), st.booleans(),
        st.integers(1, 12), st.integers(1, 12),
        st.sampled_from([(1, 1), (1, -1), (-1, 1), (-1, -1)]))

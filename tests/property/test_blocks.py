@@ -93,7 +93,7 @@ def any_slope(draw):
     return sympy.nsimplify(expr) if expr.is_Rational else expr
 
 
-@settings(max_examples=examples(1500, fast=25), deadline=None)
+@settings(max_examples=examples(1500, fast=12), deadline=None)
 @given(chains(), any_slope(), st.fractions(0, 1, max_denominator=40),
        st.sampled_from(["up", "down"]))
 def test_rules_expand_to_the_reference_itinerary(chain, slope_expr, y0, heading):
@@ -103,7 +103,7 @@ def test_rules_expand_to_the_reference_itinerary(chain, slope_expr, y0, heading)
     check(chain, EntranceStart(as_number(mpq(y0), field), slope, heading))
 
 
-@settings(max_examples=examples(600, fast=12), deadline=None)
+@settings(max_examples=examples(600, fast=6), deadline=None)
 @given(st.integers(5, 400), st.sampled_from([(mpq(5, 2), mpq(3, 2)), (mpq(3, 2), mpq(3)),
                                               (mpq(2),), (mpq(2), mpq(3), mpq(5, 2))]),
        st.sampled_from([*SLOPES, "1/7", "2/301", "13/5"]), st.booleans(),
@@ -118,7 +118,7 @@ def test_long_staircases_expand(k, pattern, slope_text, zigzag, y0, heading):
     check(chain, EntranceStart(as_number(mpq(y0), field), slope, heading))
 
 
-@settings(max_examples=examples(1500, fast=25), deadline=None)
+@settings(max_examples=examples(1500, fast=12), deadline=None)
 @given(st.lists(legs_st, max_size=3), builder_ops(depth=3), st.integers(1, 6))
 def test_rules_expand_built_itineraries(prefix, ops, times):
     """Random nested runs and visits, as the engine builds them, repeated and shifted."""

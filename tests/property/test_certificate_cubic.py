@@ -119,7 +119,7 @@ KINDS = ["end", "piece end", "slope", "theta coefficient", "count", "outcome", "
 @pytest.mark.parametrize("kind", KINDS)
 def test_tampered_certificates_are_rejected(answers, kind):
     rng = random.Random(kind)
-    for a in answers[:examples(len(CASES), fast=2)]:
+    for a in answers[:examples(len(CASES), fast=1)]:
         r = certcheck.check(_tampered(a, kind, rng))
         assert not r.accepted, (kind, a["spec"]["start"])
         assert r.reason.startswith("rejected: "), (kind, r.reason)

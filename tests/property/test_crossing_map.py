@@ -119,7 +119,7 @@ def _check_label(cm: CrossingMap, walk, a, x):
         assert stop[0].value in HOLES
 
 
-@settings(max_examples=examples(300), deadline=None)
+@settings(max_examples=examples(300, fast=15), deadline=None)
 @given(maps(), st.data())
 def test_a_label_is_one_engine_step(spec, data):
     chain, slope, window = spec
@@ -196,7 +196,7 @@ def _first_hole(cm: CrossingMap, x):
     return None, edge
 
 
-@settings(max_examples=examples(400), deadline=None)
+@settings(max_examples=examples(400, fast=20), deadline=None)
 @given(maps(), st.data())
 def test_the_first_hole_is_the_run(spec, data):
     chain, slope, window = spec

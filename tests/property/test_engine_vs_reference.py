@@ -42,7 +42,7 @@ def check_agrees(chain, slope_expr, ref_slope, y0, heading):
     return got
 
 
-@settings(max_examples=examples(1500, fast=30), deadline=None)
+@settings(max_examples=examples(1500, fast=15), deadline=None)
 @given(chains(), slopes(), st.fractions(0, 1, max_denominator=12), st.sampled_from(["up", "down"]))
 def test_random_chains_agree(chain, slope, y0, heading):
     if not 0 < y0 < 1:
@@ -50,7 +50,7 @@ def test_random_chains_agree(chain, slope, y0, heading):
     check_agrees(chain, slope[0], slope[1], y0, heading)
 
 
-@settings(max_examples=examples(1500, fast=60), deadline=None)
+@settings(max_examples=examples(1500, fast=30), deadline=None)
 @given(chains(coarse=True), slopes(coarse=True), st.sampled_from([Fraction(1, 2), Fraction(1, 3),
        Fraction(2, 3), Fraction(1, 4), Fraction(3, 4)]), st.sampled_from(["up", "down"]))
 def test_corner_rich_chains_agree(chain, slope, y0, heading):

@@ -134,13 +134,13 @@ def _check(case: tuple[IET, Any, list[Any]]) -> None:
     check_induced(t, ell, induce(t, ell), fractions)
 
 
-@settings(max_examples=examples(600, fast=40), deadline=None)
+@settings(max_examples=examples(600, fast=20), deadline=None)
 @given(cases("small"))
 def test_small_denominators(case: tuple[IET, Any, list[Any]]) -> None:
     _check(case)
 
 
-@settings(max_examples=examples(800, fast=60), deadline=None)
+@settings(max_examples=examples(800, fast=30), deadline=None)
 @given(cases("tiny", 8))
 def test_tiny_exchanges(case: tuple[IET, Any, list[Any]]) -> None:
     """Few labels of lengths 1/2 .. 3: connections, fixed labels and invariant parts."""

@@ -93,7 +93,7 @@ def test_pairs_walk_is_the_reference(chain, slope, data, heading, budget):
     assert_decides_as_reference(chain, start, budget)
 
 
-@settings(max_examples=examples(250, fast=12), deadline=None)
+@settings(max_examples=examples(250, fast=6), deadline=None)
 @given(st.one_of(chains(), chains(coarse=True)), slopes(),
        st.fractions(-3, 3, max_denominator=7).filter(bool),
        st.sampled_from([mpq(0), mpq(1, 3), mpq(1, 2), mpq(1)]), HEADINGS)
@@ -118,7 +118,7 @@ def test_heights_a_plus_b_over_s(chain, slope, b, c, heading):
         assert_decides_as_reference(chain, EntranceStart(other, s, heading), 2000)
 
 
-@settings(max_examples=examples(150), deadline=None)
+@settings(max_examples=examples(150, fast=8), deadline=None)
 @given(long_chains(), slopes(), st.fractions(Fraction(1, 1000), Fraction(999, 1000),
                                              max_denominator=1000), HEADINGS)
 def test_pairs_walk_on_long_chains(chain, slope, y0, heading):
@@ -130,7 +130,7 @@ def test_pairs_walk_on_long_chains(chain, slope, y0, heading):
     assert_decides_as_reference(chain, start, 3000)
 
 
-@settings(max_examples=examples(200, fast=10), deadline=None)
+@settings(max_examples=examples(200, fast=5), deadline=None)
 @given(st.one_of(chains(), chains(coarse=True)), slopes(), st.data(), HEADINGS)
 def test_near_ties_fall_back_to_the_field(chain, slope, data, heading):
     """With 2 bits of approximation nearly every sign and floor is a near tie: the

@@ -67,7 +67,7 @@ def test_long_runs_and_other_keys_are_walked():
     pieces.forget()
     chain = Chain.build([mpq(400), mpq(300), mpq(500)], ["right", "left"], "end")
     learnt = pieces.COUNTS["learnt"]
-    for j in range(1, 40, 3 if FAST else 1):      # 13 heights under make test-fast, 39
+    for j in range(1, 40, 6 if FAST else 1):      # 7 heights under make test-fast, 39
         start = EntranceStart(mpq(j, 41), mpq(1, 2500), "up")
         assert fields(pieces.decide(chain, start)) == fields(run(chain, start))
     assert pieces.COUNTS["learnt"] == learnt

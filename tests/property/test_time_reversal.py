@@ -12,7 +12,7 @@ from tests.budget import examples
 from tests.chains import chains, slopes
 
 
-@settings(max_examples=examples(600, fast=25), deadline=None)
+@settings(max_examples=examples(600, fast=12), deadline=None)
 @given(chains(), slopes(), st.fractions(0, 1, max_denominator=12), st.sampled_from(["up", "down"]))
 def test_reversed_trajectory_returns_to_the_start(chain, slope, y0, heading):
     if not 0 < y0 < 1:

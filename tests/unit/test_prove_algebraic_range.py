@@ -90,7 +90,7 @@ def test_a_region_is_placed_inside_the_range_or_found_outside_it():
     assert mpq(model.eval(u).as_fraction()) == mpq(3, 4)
 
 
-@pytest.mark.parametrize("method", ["z3", "atlas"])
+@pytest.mark.parametrize("method", [pytest.param("z3", marks=pytest.mark.slow), "atlas"])
 def test_a_proof_stands_though_the_outer_range_holds_counterexamples(wide, method):
     ends = _ends("1", BELOW)
     assert ends.outer()[1] == mpq(3, 2)     # the sliver (1.329.., 3/2] returns
