@@ -1,7 +1,8 @@
 """Test configuration: deterministic hypothesis profiles (``ci`` when CI is set, else ``dev``),
-the guard of ``make test-fast`` against tests that start processes unmarked, how
-pytest-xdist shares the modules out (the claims catalogue's modules together, first), and
-CPU seconds per test when ``PIPECHAIN_TEST_CPU`` asks (:mod:`tests.cpu_time`)."""
+the cyclic collector kept off what the collection made, the guard of ``make test-fast``
+against tests that start processes unmarked, how pytest-xdist shares the modules out (the
+claims catalogue's modules together, first), and CPU seconds per test when
+``PIPECHAIN_TEST_CPU`` asks (:mod:`tests.cpu_time`)."""
 
 from __future__ import annotations
 
