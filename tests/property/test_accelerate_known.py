@@ -63,7 +63,7 @@ def test_patterns_are_tried_after_another_lead():
     assert stats["steps"] <= 125
 
 
-@settings(max_examples=examples(60), deadline=None)
+@settings(max_examples=examples(60, fast=5), deadline=None)
 @given(st.permutations(CHAIN_A[0]), st.lists(st.sampled_from(["left", "right"]), min_size=4,
                                             max_size=4),
        st.integers(3000, 30000), st.integers(1, 999), st.sampled_from(["up", "down"]))

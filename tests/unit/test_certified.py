@@ -140,7 +140,7 @@ def test_an_unsupported_certificate_is_unknown_not_rounded_up(monkeypatch):
 
 
 def test_partition_route_and_z3_agree_on_random_fixed_slope_queries():
-    specs, rng = _rational_specs(23, examples(20, fast=4), max_k=3, max_len=3, max_den=2,
+    specs, rng = _rational_specs(23, examples(20, fast=2), max_k=3, max_len=3, max_den=2,
                                  max_pq=4)
     counts = {"agree": 0, "z3 unknown": 0}
     for spec in specs:
