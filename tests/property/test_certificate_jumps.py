@@ -245,7 +245,7 @@ def test_chain_a_at_small_slopes_is_certified(monkeypatch):
     """At 1/10^6 the jumps nest (a jump over blocks that hold jumps: two indices)."""
     chain = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                         ["right", "right", "left", "right"], "end")
-    for q, nested in ((10**6, 2), (10**9, 1)):
+    for q, nested in ((10**6, 2), (10**9, 1))[:examples(2, fast=1)]:
         p = partition(chain, mpq(1, q), "up")
         cert = certificate(chain, mpq(1, q), "up", p)
         assert cert["format"] == "pipechain-cert/3"

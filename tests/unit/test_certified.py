@@ -175,8 +175,11 @@ def test_a_certificate_over_its_cap_is_left_out_and_z3_decides_alone(monkeypatch
     assert (p["verdict"], p["method"], p["agree"]) == ("refuted", "z3 path exploration", None)
 
 
-# 1/10^9 is slow (make test only): 1/10^6 takes the same route, jumps nested the same way
-@pytest.mark.parametrize("q", [10**6, pytest.param(10**9, marks=pytest.mark.slow)])
+# make test only: make test-fast checks chain A's jumped certificate at 1/10^6
+# (tests/property/test_certificate_jumps.py) and the prove route's certificates (the CLI
+# test above); 1/10^9 takes the same route as 1/10^6, jumps nested the same way
+@pytest.mark.slow
+@pytest.mark.parametrize("q", [10**6, 10**9])
 def test_the_partition_route_decides_chain_a_at_small_slopes_with_a_jumped_certificate(q):
     """Chain A at 1/10^6 and 1/10^9: the plain walk's certificate would need millions of
     steps (over ``MAX_STEPS``); with jumps (format /3) it is small, the checker accepts
