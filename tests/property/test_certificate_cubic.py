@@ -56,7 +56,8 @@ SLOW = [(CHAIN_A, "2**(1/3)/1000"), (STAIRS, "tan(pi/7)/30")]
 
 @pytest.fixture(scope="module")
 def answers() -> list[dict[str, Any]]:
-    return [answer(c, t) for c, t in CASES + (SLOW if examples(2, fast=0) else [])]
+    cases = CASES[:examples(len(CASES), fast=2)] + (SLOW if examples(2, fast=0) else [])
+    return [answer(c, t) for c, t in cases]
 
 
 def test_the_engines_certificates_are_accepted(answers):
@@ -118,7 +119,7 @@ KINDS = ["end", "piece end", "slope", "theta coefficient", "count", "outcome", "
 @pytest.mark.parametrize("kind", KINDS)
 def test_tampered_certificates_are_rejected(answers, kind):
     rng = random.Random(kind)
-    for a in answers[:examples(len(CASES), fast=2)]:
+    for a in answers[:examples(len(CASES), fast=1)]:
         r = certcheck.check(_tampered(a, kind, rng))
         assert not r.accepted, (kind, a["spec"]["start"])
         assert r.reason.startswith("rejected: "), (kind, r.reason)
