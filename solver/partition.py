@@ -29,8 +29,9 @@ off the first return of the crossing map
 entrance are the pieces, their ends the points, joined by the same merge, so the
 intervals, points and measure are the ones the cover gives; ``pieces`` (the work) and the
 fine cover's pieces differ (each an open interval with one run, so a certificate is built
-from it the same way).  Its pieces are decided without a budget (the induction is exact
-on each, with its own limit on batches), its points with ``budget``.  Where it declines
+from it the same way).  The budget bounds its batches (its exact steps) on each window,
+as it bounds the cover's runs: a window that needs more declines.  Its pieces are then
+exact, and its points are decided with ``budget``.  Where it declines
 (too many batches, a window cap, an itinerary too large to write: the golden staircase
 of k = 100 at ``(sqrt(5)-1)/200``), the cover does the work.  Chain A at ``sqrt(2)/10**3``:
 0.48 s by the cover, 0.06 s by the induction (``bench/induction_partition.py``).  At a
@@ -125,7 +126,7 @@ def partition(chain: Chain, slope: Number, heading: str = "up", *,
     if induction and field is not None and accelerated(accelerate):
         from solver.engine.induction.partition import induced_partition
 
-        induced = induced_partition(chain, slope, heading, budget=budget)
+        induced = induced_partition(chain, slope, heading, budget=budget, limit=budget)
         if induced is not None:
             return induced
     walk = run_replayed if accelerated(accelerate) else run_symbolic
