@@ -437,25 +437,9 @@ class TreeRows:
     def invariant_suffix(self) -> tuple[int, Any] | None:
         """The shortest proper invariant suffix (its number of labels and total length),
         if any: ``top[k:]`` and ``bottom[k:]`` hold the same labels."""
-        seen: tuple[set[int], set[int]] = (set(), set())
-        unmatched = 0
-        count = 0
         top, bottom = self.trees
-        x, y = top.last(), bottom.last()
-        length = self.zero
-        while x != -1:
-            for r, z in ((0, x), (1, y)):
-                if z in seen[1 - r]:
-                    unmatched -= 1
-                else:
-                    seen[r].add(z)
-                    unmatched += 1
-            count += 1
-            length = length + self.lam[x]
-            x, y = top.before(x), bottom.before(y)
-            if unmatched == 0:
-                return (count, length) if x != -1 else None
-        return None  # pragma: no cover - the whole row is always an invariant suffix
+        return _invariant_suffix((top.last(), bottom.last()),
+                                 lambda r, z: self.trees[r].before(z), self.lam, self.zero)
 
     def batch(self, winner: int, r: int, rest: Any) -> tuple[Any, int]:
         """One Zorich batch of ``winner`` against row ``r``'s labels after it, as
@@ -642,23 +626,7 @@ class ListRows:
 
     def invariant_suffix(self) -> tuple[int, Any] | None:
         """:meth:`TreeRows.invariant_suffix`."""
-        seen: tuple[set[int], set[int]] = (set(), set())
-        unmatched = count = 0
-        x, y = self.tail
-        length = self.zero
-        while x != -1:
-            for r, z in ((0, x), (1, y)):
-                if z in seen[1 - r]:
-                    unmatched -= 1
-                else:
-                    seen[r].add(z)
-                    unmatched += 1
-            count += 1
-            length = length + self.lam[x]
-            x, y = self.prv[0][x], self.prv[1][y]
-            if unmatched == 0:
-                return (count, length) if x != -1 else None
-        return None  # pragma: no cover - the whole row is always an invariant suffix
+        return _invariant_suffix(self.tail, lambda r, z: self.prv[r][z], self.lam, self.zero)
 
     def batch(self, winner: int, r: int, rest: Any) -> tuple[Any, int]:
         """One batch: ``winner`` ends the other row and wins against the last labels of
@@ -722,3 +690,27 @@ class ListRows:
             y = prv[y]
         self.walked += len(labels)
         return labels, total
+
+
+def _invariant_suffix(tails: Sequence[int], before: Any, lam: Any, zero: Any
+                      ) -> tuple[int, Any] | None:
+    """The shortest proper invariant suffix of two rows, walked from their ends ``tails``
+    (``before(r, z)``: the label before ``z`` in row ``r``, -1 at the start): its number
+    of labels and total length, or None."""
+    seen: tuple[set[int], set[int]] = (set(), set())
+    unmatched = count = 0
+    x, y = tails
+    length = zero
+    while x != -1:
+        for r, z in ((0, x), (1, y)):
+            if z in seen[1 - r]:
+                unmatched -= 1
+            else:
+                seen[r].add(z)
+                unmatched += 1
+        count += 1
+        length = length + lam[x]
+        x, y = before(0, x), before(1, y)
+        if unmatched == 0:
+            return (count, length) if x != -1 else None
+    return None  # pragma: no cover - the whole row is always an invariant suffix
