@@ -311,9 +311,10 @@ class _Values:
         raise UnsupportedText(f"{op}")
 
     def _tan(self, c: Fraction) -> Value:
-        """``tan(c*pi)``: ``c`` reduced to ``(-1/2, 1/2]``."""
+        """``tan(c*pi)``: ``c`` reduced to ``[-1/2, 1/2)``, ``-1/2`` a pole (so is every
+        odd multiple of ``pi/2``: ``tan(pi/2)`` is no number)."""
         c = c - floor(c + Fraction(1, 2))
-        if c == Fraction(1, 2):
+        if c == Fraction(-1, 2):
             raise ZeroDivisionError("tan of an odd multiple of pi/2")
         return Fraction(0) if c == 0 else self._tangent(c)
 
