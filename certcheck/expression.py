@@ -53,7 +53,8 @@ from __future__ import annotations
 
 import re
 from fractions import Fraction
-from math import floor, gcd, lcm
+from functools import lru_cache
+from math import floor, gcd, isqrt, lcm
 from typing import Any, Union
 
 from certcheck.fields import MAX_DEGREE, Alg, AlgField, isolate_root, squarefree, sturm_counter
@@ -64,6 +65,17 @@ __all__ = ["Embedding", "Reader", "UnsupportedText", "own_value", "parse"]
 MAX_TEXT = 2000
 MAX_NODES = 400
 MAX_POWER = 64
+MAX_RADICAND_BITS = 4096
+"""The bits of a rational under a root (a 4,096-bit one is split into its perfect power
+in about 0.07 s; a 500-digit number has 1,661 bits)."""
+MAX_BITS = 1 << 13
+"""The bits of any number a text's evaluation makes (a rational's numerator and
+denominator, a field element's integers): ``(((9**64)**64)**64)**64`` or a root of a
+100,000-bit integer would otherwise take minutes."""
+MAX_TEXT_REFINE = 1500
+"""Bisections of a text's field's interval in all (a sign to 1,500 bits): each costs up to
+about 10 ms in degree 32 with numbers of ``MAX_BITS`` (``(root(2, 32) - 1)**2048``,
+nonzero but below 2**-11000, took minutes to sign with the fields' 20,000)."""
 MAX_FIELDS = 16
 """Fields K a reader builds, one per set of atoms (a summary's texts may add atoms)."""
 
@@ -178,11 +190,13 @@ def _rational(node: Node) -> Fraction:
         a, b = _rational(node[1]), _rational(node[2])
         if op == "/" and b == 0:
             raise ZeroDivisionError("division by zero in the spec's number")
-        return a + b if op == "+" else a - b if op == "-" else a * b if op == "*" else a / b
+        return _checked(a + b if op == "+" else a - b if op == "-" else a * b if op == "*"
+                        else a / b)
     if op == "**":
         base, e = _rational(node[1]), _rational(node[2])
         if e.denominator == 1 and abs(e) <= MAX_POWER and (base or e >= 0):
-            return base ** int(e)
+            _bounded(_bits(base) * abs(int(e)))
+            return _checked(base ** int(e))
     raise UnsupportedText("an exponent must be rational")
 
 
@@ -296,8 +310,8 @@ class _Values:
             a, b = self.value(node[1]), self.value(node[2])
             if op == "/" and not b:
                 raise ZeroDivisionError("division by zero in the spec's number")
-            return a + b if op == "+" else a - b if op == "-" else a * b if op == "*" \
-                else a / b
+            return _checked(a + b if op == "+" else a - b if op == "-" else a * b if op == "*"
+                            else a / b)
         if op == "**":
             return _power(self.value(node[1]), _rational(node[2]))
         if op == "tan":
@@ -462,10 +476,13 @@ class _Ring(_Values):
 
 
 def _field(poly: list[Fraction], lo: Fraction, hi: Fraction) -> AlgField:
+    """A text's field: its bisections bounded by ``MAX_TEXT_REFINE``."""
     try:
-        return AlgField(poly, lo, hi)
+        field = AlgField(poly, lo, hi)
     except ValueError as exc:
         raise UnsupportedText(f"the text's field: {exc}") from None
+    field.max_refine = MAX_TEXT_REFINE
+    return field
 
 
 def _size(node: Node) -> int:
@@ -542,27 +559,46 @@ def _solve(columns: list[list[Fraction]], rights: list[list[Fraction]]
     return [[rows[r][size + j] for r in range(size)] for j in range(len(rights))]
 
 
+@lru_cache(maxsize=256)
 def _perfect_power(r: Fraction) -> tuple[Fraction, int]:
     """``(b, k)`` with ``r = b**k`` and ``k`` the largest such (``r > 0``, ``r != 1``),
-    so that roots of ``16`` and ``2`` share the base 2."""
-    n, m = r.numerator, r.denominator
-    for k in range(max(n.bit_length(), m.bit_length()), 1, -1):
-        a, b = _kth_root(n, k), _kth_root(m, k)
+    so that roots of ``16`` and ``2`` share the base 2.  With ``r = b**K``, ``b`` no
+    perfect power, ``r`` is a ``p``-th power exactly when ``p`` divides ``K``: so ``b`` is
+    reached by taking prime roots while they exist, ``p`` at most the bits of ``r``'s
+    numerator and denominator other than 1 (a ``p``-th power of an integer ``>= 2`` has
+    at least ``p`` bits)."""
+    n, m, k = r.numerator, r.denominator, 1
+    if _bits(r) > MAX_RADICAND_BITS:   # a 32,000-bit radicand took 36 s
+        raise UnsupportedText(f"a root of a number of more than {MAX_RADICAND_BITS} bits")
+    p = 2
+    while p <= min(x.bit_length() for x in (n, m) if x > 1):
+        a, b = _kth_root(n, p), _kth_root(m, p)
         if a is not None and b is not None:
-            return Fraction(a, b), k
-    return r, 1
+            n, m, k = a, b, k * p
+        else:
+            p = _next_prime(p)
+    return Fraction(n, m), k
+
+
+def _next_prime(p: int) -> int:
+    p += 1
+    while any(p % d == 0 for d in range(2, isqrt(p) + 1)):
+        p += 1
+    return p
 
 
 def _floor_root(n: int, k: int) -> int:
-    """The largest integer ``a >= 0`` with ``a**k <= n`` (``n >= 0``; bisection)."""
-    lo, hi = 0, 1 << (n.bit_length() // k + 1)
-    while lo < hi:
-        mid = (lo + hi + 1) // 2
-        if mid ** k <= n:
-            lo = mid
-        else:
-            hi = mid - 1
-    return lo
+    """The largest integer ``a >= 0`` with ``a**k <= n`` (``n >= 0``): Newton's
+    iteration on integers from ``2**ceil(bits/k) > a``, which decreases while above the
+    root (the arithmetic-geometric mean inequality) and stops at it."""
+    if n < 2:
+        return n
+    x = 1 << -(-n.bit_length() // k)
+    while True:
+        y = ((k - 1) * x + n // x ** (k - 1)) // k
+        if y >= x:
+            return x
+        x = y
 
 
 def _kth_root(n: int, k: int) -> int | None:
@@ -580,12 +616,35 @@ def _power(x: Value, e: Fraction) -> Value:
         if not x:
             raise ZeroDivisionError("division by zero in the spec's number")
         x, k = 1 / x, -k
+    _bounded(_bits(x) * k)
     out: Value = Fraction(1)
     while k:
         if k & 1:
-            out = out * x
-        x, k = x * x, k >> 1
+            out = _checked(out * x)
+        k >>= 1
+        if k:
+            x = _checked(x * x)
     return out
+
+
+def _bits(x: Value) -> int:
+    """The most bits of the integers that hold ``x``."""
+    if isinstance(x, Alg):
+        return max([abs(c).bit_length() for c in x.cs] + [x.den.bit_length()])
+    if isinstance(x, Num):
+        return max(abs(x.p).bit_length(), abs(x.r).bit_length(), x.q.bit_length())
+    return max(abs(x.numerator).bit_length(), x.denominator.bit_length())
+
+
+def _bounded(bits: int) -> None:
+    if bits > MAX_BITS:
+        raise UnsupportedText(f"a number of more than {MAX_BITS} bits")
+
+
+def _checked(x: Any) -> Any:
+    """``x``, a value of at most ``MAX_BITS`` bits (else UnsupportedText)."""
+    _bounded(_bits(x))
+    return x
 
 
 def _tan_poly(n: int) -> list[Fraction]:

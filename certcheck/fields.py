@@ -92,7 +92,7 @@ def _integers(p: Poly) -> list[int]:
 
 def _primitive(p: Poly | list[int]) -> list[int]:
     """``p`` times a positive rational: integers with no common factor."""
-    q = _trim(_integers([Fraction(c) for c in p]))
+    q = _trim(list(p) if all(type(c) is int for c in p) else _integers([Fraction(c) for c in p]))
     g = 0
     for c in q:
         g = gcd(g, c)
@@ -123,6 +123,16 @@ def _value(p: Poly, x: Fraction) -> Fraction:
     v = Fraction(0)
     for c in reversed(p):
         v = v * x + c
+    return v
+
+
+def _homogeneous(cs: list[int], t: int, d: int) -> int:
+    """``d**n * p(t/d)`` for ``p = sum cs[i] x^i`` of degree ``n`` (integers, no
+    fraction: its sign is ``p(t/d)``'s for ``d > 0``)."""
+    v, power = cs[-1], 1
+    for c in reversed(cs[:-1]):
+        power *= d
+        v = v * t + c * power
     return v
 
 
@@ -208,6 +218,7 @@ class AlgField:
         self.degree = len(poly) - 1   # the announced degree: coefficient lists' length
         self.poly, self.initial = poly, (lo, hi)   # as given: theta its one root in (lo, hi)
         self.refined = 0
+        self.max_refine = MAX_REFINE   # a text's own field sets a lower one (expression)
         self._set_modulus([c / poly[-1] for c in poly])
         den = lo.denominator * hi.denominator
         self._lo, self._hi, self._den = lo.numerator * hi.denominator, \
@@ -291,11 +302,11 @@ class AlgField:
 
     def _bisect(self) -> None:
         self.refined += 1
-        if self.refined > MAX_REFINE:
-            raise ValueError(f"a sign needs more than {MAX_REFINE} bisections")
+        if self.refined > self.max_refine:
+            raise ValueError(f"a sign needs more than {self.max_refine} bisections")
         a, b, d = 2 * self._lo, 2 * self._hi, 2 * self._den
         mid = (a + b) // 2
-        s = _sign(_value(self.modulus, Fraction(mid, d)))
+        s = _sign(_homogeneous(self._mod_int, mid, d))
         if s == 0:   # theta is rational: the modulus shrinks to x - mid/d
             self._set_modulus([Fraction(-mid, d), Fraction(1)])
             self._lo, self._hi, self._den = 2 * mid - 1, 2 * mid + 1, 2 * d
@@ -322,7 +333,8 @@ class AlgField:
                 return s
             if tries == _TRY and self._is_zero([Fraction(c) for c in cs]):
                 return 0
-            self._bisect()
+            for _ in range(1 + max(0, tries - _TRY)):   # a small value: bisect on
+                self._bisect()
         raise ValueError("sign undecided")
 
     def _is_zero(self, p: Poly) -> bool:

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import copy
 import json
-from fractions import Fraction
 from typing import Any
 
 import pytest
@@ -96,3 +95,41 @@ def test_a_summary_end_with_a_pole_is_rejected(answers):
     a = copy.deepcopy(answers["rational"])
     a["intervals"][0]["to"] += " + tan(pi/2)"
     assert "pi/2" in _rejected(a)
+
+
+# -- the slope text: conjugates, a sign, a hair's breadth --------------------------------
+SLOPES = {
+    "quadratic": ("sqrt(2)/10", ["-sqrt(2)/10", "(0 - sqrt(2))/10", "sqrt(2)/10 + 1/10**30",
+                                 "sqrt(2 + 1/10**30)/10", "sqrt(2)/10 - 1/10**30"],
+                  ["sqrt(8)/20", "sqrt(200)/100", "1/sqrt(50)", "2**(1/2)/10",
+                   "4**(1/4)/10", "2**(2/4)/10", "sqrt(sqrt(4))/10", "root(4, 4)/10"]),
+    "nested": (f"{TAN5}/100", ["sqrt(5 + 2*sqrt(5))/100", f"-{TAN5}/100",
+                               "sqrt(5 - 2*(0 - sqrt(5)))/100", f"{TAN5}/100 + 1/10**30",
+                               "tan(2*pi/5)/100", "tan(-pi/5)/100", "tan(pi/5 + pi/10**3)/100"],
+               ["tan(pi/5)/100", "tan(6*pi/5)/100", "sin(pi/5)/cos(pi/5)/100",
+                "sqrt(125 - 50*sqrt(5))/500", f"({TAN5})**3/({TAN5})**2/100",
+                "sqrt(5 - sqrt(20))/100"]),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(SLOPES))
+def test_a_slope_text_of_another_real_is_rejected(answers, kind):
+    a = answers[kind]
+    text, others, _ = SLOPES[kind]
+    assert certcheck.check(_with_slope(a, text)).accepted
+    for other in others:
+        if "pi/10**3" in other:   # an angle of a degree over 32: unsupported
+            assert certcheck.check(_with_slope(a, other)).reason.startswith("unsupported: ")
+            continue
+        assert _differs(other, text), other
+        assert "slope differs" in _rejected(_with_slope(a, other)), other
+
+
+@pytest.mark.parametrize("kind", sorted(SLOPES))
+def test_a_slope_text_of_the_same_real_is_accepted(answers, kind):
+    a = answers[kind]
+    text, _, same = SLOPES[kind]
+    for other in same:
+        assert not _differs(other, text), other
+        r = certcheck.check(_with_slope(a, other))
+        assert r.accepted, (other, r.reason)
