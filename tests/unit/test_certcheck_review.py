@@ -15,6 +15,7 @@ slope was ``3/7 + tan(pi/2)`` was accepted for a certificate at 3/7.
 from __future__ import annotations
 
 import copy
+import inspect
 import json
 from typing import Any
 
@@ -133,3 +134,104 @@ def test_a_slope_text_of_the_same_real_is_accepted(answers, kind):
         assert not _differs(other, text), other
         r = certcheck.check(_with_slope(a, other))
         assert r.accepted, (other, r.reason)
+
+
+# -- a summary's ends and points ---------------------------------------------------------
+OTHER = {   # a summary text's rewriting to another real (checked by sympy first)
+    "inner conjugate": lambda t: t.replace(TAN5, "sqrt(5 + 2*sqrt(5))"),
+    "Galois conjugate": lambda t: t.replace("sqrt(5)", "(0 - sqrt(5))").replace(
+        "sqrt(2)", "(0 - sqrt(2))"),
+    "negated root": lambda t: t.replace(TAN5, f"(-{TAN5})").replace("sqrt(2)", "(-sqrt(2))"),
+    "10^-30 away": lambda t: f"({t}) + 1/10**30",
+    "10^-30 inside a root": lambda t: t.replace("sqrt(5)", "sqrt(5 + 1/10**30)").replace(
+        "sqrt(2)", "sqrt(2 - 1/10**30)"),
+}
+SAME = {   # a rewriting to the same real
+    "tangent": lambda t: t.replace(TAN5, "tan(pi/5)"),
+    "one radical": lambda t: t.replace(f"sqrt(5)*{TAN5}", "sqrt(25 - 10*sqrt(5))").replace(
+        "50*sqrt(2)", "sqrt(5000)"),
+    "powers": lambda t: t.replace(TAN5, f"({TAN5})**3/({TAN5})**2").replace(
+        "sqrt(2)", "sqrt(2)**3/2"),
+}
+
+
+def _summary_texts(a: dict[str, Any]) -> list[tuple[str, int, str]]:
+    """Where the summary holds an irrational text: (list, index, key)."""
+    out = [("intervals", j, k) for j, iv in enumerate(a["intervals"]) for k in ("from", "to")
+           if "sqrt" in iv[k]]
+    return out + [("points", j, "y0") for j, pt in enumerate(a["points"]) if "sqrt" in pt["y0"]]
+
+
+def _kinds(hows: dict[str, Any]) -> list[tuple[str, str]]:
+    """(kind, how) for the rewritings that touch a kind's texts (the quadratic one has no
+    ``tan(pi/5)``)."""
+    return [(k, h) for k in ("quadratic", "nested") for h in sorted(hows)
+            if k == "nested" or "sqrt(2)" in inspect.getsource(hows[h])]
+
+
+@pytest.mark.parametrize(("kind", "how"), _kinds(OTHER))
+def test_a_summary_text_of_another_real_is_rejected(answers, kind, how):
+    a = answers[kind]
+    places = _summary_texts(a)
+    assert len(places) >= 3
+    tried = 0
+    for where, j, key in places[:4]:
+        text = a[where][j][key]
+        other = OTHER[how](text)
+        if other == text:
+            continue
+        assert _differs(other, text), (text, other)
+        b = copy.deepcopy(a)
+        b[where][j][key] = other
+        r = certcheck.check(b)   # rejected, or a field too large: unsupported
+        assert not r.accepted, (where, j, key, other)
+        assert "summary" in r.reason or r.reason.startswith("unsupported: "), r.reason
+        tried += 1
+    assert tried
+
+
+@pytest.mark.parametrize(("kind", "how"), _kinds(SAME))
+def test_a_summary_text_of_the_same_real_is_accepted(answers, kind, how):
+    a = answers[kind]
+    b = copy.deepcopy(a)
+    changed = 0
+    for where, j, key in _summary_texts(a)[:4]:
+        text = a[where][j][key]
+        b[where][j][key] = SAME[how](text)
+        changed += b[where][j][key] != text
+        assert not _differs(b[where][j][key], text), (text, b[where][j][key])
+    assert changed
+    r = certcheck.check(b)
+    assert r.accepted, r.reason
+
+
+@pytest.mark.parametrize("kind", ["rational", "quadratic", "nested"])
+def test_swapped_summary_ends_are_rejected(answers, kind):
+    a = answers[kind]
+    for j in range(len(a["intervals"])):
+        b = copy.deepcopy(a)
+        iv = b["intervals"][j]
+        iv["from"], iv["to"] = iv["to"], iv["from"]
+        _rejected(b)
+    if len(a["points"]) >= 2:
+        b = copy.deepcopy(a)
+        b["points"][0]["y0"], b["points"][1]["y0"] = a["points"][1]["y0"], a["points"][0]["y0"]
+        _rejected(b)
+
+
+# -- the certificate's field: its interval ------------------------------------------------
+def test_an_interval_swapped_or_moved_to_a_conjugate_is_rejected(answers):
+    for kind in ("quadratic", "nested"):
+        a = answers[kind]
+        lo, hi = a["certificate"]["field"]["interval"]
+        b = copy.deepcopy(a)
+        b["certificate"]["field"]["interval"] = [hi, lo]
+        _rejected(b)
+        b["certificate"]["field"]["interval"] = [f"-{hi}", f"-{lo}" if lo != "0" else "-1/10**9"]
+        _rejected(b)   # the negative conjugate: a negative slope
+    a = answers["nested"]   # roots +-tan(pi/5)/100 = 0.0073, +-tan(2*pi/5)/100 = 0.0308
+    for interval, slope in ((["0", "1/10"], TAN5), (["1/33", "1/10"], TAN5),
+                            (["1/33", "1/10"], "sqrt(5 + 2*sqrt(5))")):
+        b = _with_slope(a, f"{slope}/100")
+        b["certificate"]["field"]["interval"] = interval
+        _rejected(b)
