@@ -72,10 +72,15 @@ MAX_BITS = 1 << 13
 """The bits of any number a text's evaluation makes (a rational's numerator and
 denominator, a field element's integers): ``(((9**64)**64)**64)**64`` or a root of a
 100,000-bit integer would otherwise take minutes."""
-MAX_TEXT_REFINE = 1500
-"""Bisections of a text's field's interval in all (a sign to 1,500 bits): each costs up to
-about 10 ms in degree 32 with numbers of ``MAX_BITS`` (``(root(2, 32) - 1)**2048``,
-nonzero but below 2**-11000, took minutes to sign with the fields' 20,000)."""
+MAX_ELEMENT_BITS = 1024
+"""The bits of an element of a text's field K: a zero test or an inverse (a gcd with
+K's polynomial, degree up to 32) of a 2,000-bit element took about 2 s, of a 1,000-bit
+one about 0.4 s."""
+MAX_TEXT_REFINE = 800
+"""Bisections of a text's field's interval in all (a sign to about 800 bits, twice the
+enclosures' 400 bits): each costs up to a few ms in degree 32 with numbers of
+``MAX_BITS`` (``(root(2, 32) - 1)**2048``, nonzero but below 2**-11000, took minutes to
+sign with the fields' 20,000)."""
 MAX_FIELDS = 16
 """Fields K a reader builds, one per set of atoms (a summary's texts may add atoms)."""
 
@@ -195,7 +200,7 @@ def _rational(node: Node) -> Fraction:
     if op == "**":
         base, e = _rational(node[1]), _rational(node[2])
         if e.denominator == 1 and abs(e) <= MAX_POWER and (base or e >= 0):
-            _bounded(_bits(base) * abs(int(e)))
+            _bounded(_bits(base) * abs(int(e)), base)
             return _checked(base ** int(e))
     raise UnsupportedText("an exponent must be rational")
 
@@ -616,7 +621,7 @@ def _power(x: Value, e: Fraction) -> Value:
         if not x:
             raise ZeroDivisionError("division by zero in the spec's number")
         x, k = 1 / x, -k
-    _bounded(_bits(x) * k)
+    _bounded(_bits(x) * k, x)
     out: Value = Fraction(1)
     while k:
         if k & 1:
@@ -636,14 +641,17 @@ def _bits(x: Value) -> int:
     return max(abs(x.numerator).bit_length(), x.denominator.bit_length())
 
 
-def _bounded(bits: int) -> None:
-    if bits > MAX_BITS:
-        raise UnsupportedText(f"a number of more than {MAX_BITS} bits")
+def _bounded(bits: int, x: Value) -> None:
+    """UnsupportedText if ``bits`` is over the bound for ``x``'s kind."""
+    bound = MAX_ELEMENT_BITS if isinstance(x, Alg) else MAX_BITS
+    if bits > bound:
+        raise UnsupportedText(f"a number of more than {bound} bits")
 
 
 def _checked(x: Any) -> Any:
-    """``x``, a value of at most ``MAX_BITS`` bits (else UnsupportedText)."""
-    _bounded(_bits(x))
+    """``x``, a value of at most ``MAX_BITS`` bits, ``MAX_ELEMENT_BITS`` in a field (else
+    UnsupportedText)."""
+    _bounded(_bits(x), x)
     return x
 
 

@@ -17,6 +17,8 @@ from __future__ import annotations
 import copy
 import inspect
 import json
+import time
+from fractions import Fraction
 from typing import Any
 
 import pytest
@@ -24,7 +26,7 @@ import sympy
 from gmpy2 import mpq
 
 import certcheck
-from certcheck.expression import own_value
+from certcheck.expression import UnsupportedText, own_value
 from solver.certificate import certificate
 from solver.certified import spec_json
 from solver.geometry import Chain
@@ -235,3 +237,56 @@ def test_an_interval_swapped_or_moved_to_a_conjugate_is_rejected(answers):
         b = _with_slope(a, f"{slope}/100")
         b["certificate"]["field"]["interval"] = interval
         _rejected(b)
+
+
+# -- bounded work ------------------------------------------------------------------------
+_NEST = "(" * 60 + "1" + ")" * 60
+HEAVY = [
+    "(((9**64)**64)**64)**64",            # a 16-million-digit integer: hung
+    "sqrt(((3**64)**64)**4 + 1)",         # a root of a 26,000-bit integer: hung
+    "sqrt((7**64)**16 + 1) + sqrt((7**64)**16 + 2) + sqrt((7**64)**16 + 3)",
+    "((1 + sqrt(2))**2048)**2048",        # a field element of 5 million bits
+    "((root(2, 32) - 1)**2048)**8",
+    "(root(2, 32) - 1)**2048",            # nonzero, below 2**-11000: hung signing it
+    "1/(root(2, 32) - 1)**1000 - 1/(root(2, 32) - 1)**999",
+    "(tan(pi/33) - tan(pi/33)**2)**256",
+    "sqrt(2)**(10**9)", "10**100000", "root(2, 10**60)", "tan(pi/10**9)", "cos(pi/35)",
+    "sqrt(1 + sqrt(1 + sqrt(1 + sqrt(1 + sqrt(1 + sqrt(2))))))",   # degree 64
+    "root(2, 32) + root(3, 2)", _NEST, "sqrt(" * 45 + "2" + ")" * 45,
+    "1" + "0" * 1900, "sqrt(" + "7" * 1500 + ")", "+".join(["sqrt(2)"] * 70),
+    "(root(2, 32) - 1)**1000",            # within the bounds, nonzero, below 2**-5000
+]
+READ = ("1" + "0" * 1900, "+".join(["sqrt(2)"] * 70), "(root(2, 32) - 1)**1000")
+"""Large texts within the bounds: ``sqrt(2)/10 + 0*(text)`` is the slope."""
+
+
+@pytest.mark.parametrize("text", HEAVY)
+def test_texts_that_blow_up_work_are_refused_fast(answers, text):
+    """Each text, as the slope or as ``0*text`` added to it: not accepted, within 5 s of
+    CPU (about 3 s at most on this machine, niced, where some took minutes before)."""
+
+    for b in (_with_slope(answers["quadratic"], text),
+              _with_slope(answers["quadratic"], f"sqrt(2)/10 + 0*({text})")):
+        start = time.process_time()
+        r = certcheck.check(b)
+        spent = time.process_time() - start
+        assert spent < 5, (text, spent, r.reason)
+        if text in READ and "0*" in b["spec"]["start"]["slope"]:
+            assert r.accepted, r.reason   # large, but within the bounds: read
+        else:
+            assert not r.accepted, (text, r.reason)
+
+
+def test_500_digit_numbers_are_read_and_their_roots_refused():
+    """A 500-digit rational is read exactly; a root of a 150-digit one (under the fields'
+    512 bits) is a number of its field; a root of a 500-digit one is unsupported (the
+    fields' bound, certcheck.fields.MAX_BITS)."""
+    big = "7" * 500
+    assert own_value(f"{big}/{big}1") == Fraction(int(big), int(big + "1"))
+    assert own_value(f"({big})**2 - {big}*{big}") == 0
+    small = "7" * 150
+    assert own_value(f"sqrt({small})**2") == int(small)
+    pair = "7" * 70   # two roots: a field of degree 4, within 512 bits
+    assert own_value(f"sqrt({pair}) - sqrt({pair}1)").sign() < 0
+    with pytest.raises(UnsupportedText, match="512 bits"):
+        own_value(f"sqrt({big})")
