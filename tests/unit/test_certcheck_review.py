@@ -17,6 +17,7 @@ from __future__ import annotations
 import copy
 import inspect
 import json
+import random
 import time
 from fractions import Fraction
 from typing import Any
@@ -32,6 +33,7 @@ from solver.certified import spec_json
 from solver.geometry import Chain
 from solver.numbers.exact import from_sympy
 from solver.partition import partition, partition_json
+from tests.budget import examples
 
 CHAIN_A = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                       ["right", "right", "left", "right"], "end")
@@ -290,3 +292,49 @@ def test_500_digit_numbers_are_read_and_their_roots_refused():
     assert own_value(f"sqrt({pair}) - sqrt({pair}1)").sign() < 0
     with pytest.raises(UnsupportedText, match="512 bits"):
         own_value(f"sqrt({big})")
+
+
+# -- random identities and near-identities of nested radicals ---------------------------
+def _nested(rng: random.Random) -> str:
+    """``sqrt(a + b*sqrt(c))`` with ``a + b*sqrt(c) > 0``, or a denesting ``sqrt(x) +- sqrt(y)``
+    (``(sqrt(x) +- sqrt(y))**2 = x + y +- 2*sqrt(x*y)``), or a tangent."""
+    x, y = rng.randint(1, 9), rng.randint(1, 9)
+    kind = rng.randrange(3)
+    if kind == 0:
+        s = rng.choice("+-")
+        if s == "-" and x <= y:
+            x, y = y + 1, x
+        return f"sqrt({x + y} {s} 2*sqrt({x * y}))" if rng.random() < 0.5 else \
+            f"(sqrt({x}) {s} sqrt({y}))"
+    if kind == 1:
+        return f"tan({rng.choice([1, 2, 3])}*pi/{rng.choice([5, 8, 10, 12])})"
+    c = rng.choice([2, 3, 5, 7])
+    b = rng.randint(1, 3)
+    return f"sqrt({b * b * c + rng.randint(1, 5)} - {b}*sqrt({c}))"
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_random_nested_differences_are_zero_exactly_when_sympy_says_so(seed):
+    """``u - v`` for random nested radicals ``u``, ``v``, and ``u - (v + 10^-30)``,
+    ``u + v`` conjugate-like variants: the reader's sign agrees with sympy's to 60 digits
+    (a zero in sympy's minimal polynomial sense where the numbers agree to 10^-50)."""
+    rng = random.Random(seed)
+    checked = zeros = 0
+    for _ in range(examples(12, 4)):
+        u, v = _nested(rng), _nested(rng)
+        for text in (f"{u} - {v}", f"{u} - {u.replace('- 2*', '+ 2*')}", f"{u} - ({u})",
+                     f"{u} - ({u} + 1/10**30)", f"({u})**2 - ({v})**2"):
+            try:
+                got = own_value(text)
+            except UnsupportedText:
+                continue
+            want = _real(text)
+            s = (got > 0) - (got < 0)
+            if abs(want) < sympy.Rational(1, 10**50):
+                assert s == 0, text
+                zeros += 1
+            else:
+                assert s == (1 if want > 0 else -1), text
+            checked += 1
+    assert checked >= examples(12, 4) * 3
+    assert zeros >= examples(12, 4)
