@@ -47,6 +47,12 @@ text is a given number of the certificate's field, never by ``eval``:
    interval end) is compared with a text as ``x(w)`` in K (:class:`Embedding`).  A
    quadratic field is read as Q(theta) for this; at a rational slope, the text's value
    in K is compared with the rational.
+
+The work a text may cause is bounded, each bound an ``unsupported`` (or, for a sign that
+needs more bisections, a rejection): the text's length and nodes, its powers, the bits of
+every number it makes (``MAX_BITS``, ``MAX_ELEMENT_BITS`` in K, ``MAX_RADICAND_BITS``
+under a root), K's degree and the bisections of K's interval (``MAX_TEXT_REFINE``).
+``tan`` at an odd multiple of ``pi/2`` is no number (a division by zero).
 """
 
 from __future__ import annotations

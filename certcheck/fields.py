@@ -23,7 +23,9 @@ A nonzero value's sign comes from a rational interval evaluation (Horner on inte
 :meth:`AlgField._interval`) of ``p`` on the field's isolating interval, which is
 bisected (the sign of ``A`` at the midpoint) until the evaluation excludes 0.  The
 refined interval is kept by the field, so later signs start from it.  The gcd is
-computed only when a few bisections have not excluded 0 (a value that may be zero).
+computed only when a few bisections have not excluded 0 (a value that may be zero); after
+it, a small nonzero value is bisected on in growing groups (one interval evaluation per
+group), each midpoint's sign computed on integers.
 Plain integers and :class:`fractions.Fraction` only; no floats.
 """
 

@@ -15,7 +15,6 @@ slope was ``3/7 + tan(pi/2)`` was accepted for a certificate at 3/7.
 from __future__ import annotations
 
 import copy
-import inspect
 import json
 import random
 import time
@@ -166,11 +165,14 @@ def _summary_texts(a: dict[str, Any]) -> list[tuple[str, int, str]]:
     return out + [("points", j, "y0") for j, pt in enumerate(a["points"]) if "sqrt" in pt["y0"]]
 
 
+NESTED_ONLY = {"inner conjugate", "tangent"}
+"""The rewritings of ``tan(pi/5)`` alone, which the quadratic answer's texts do not hold."""
+
+
 def _kinds(hows: dict[str, Any]) -> list[tuple[str, str]]:
-    """(kind, how) for the rewritings that touch a kind's texts (the quadratic one has no
-    ``tan(pi/5)``)."""
+    """(kind, how) for the rewritings that touch a kind's texts."""
     return [(k, h) for k in ("quadratic", "nested") for h in sorted(hows)
-            if k == "nested" or "sqrt(2)" in inspect.getsource(hows[h])]
+            if k == "nested" or h not in NESTED_ONLY]
 
 
 @pytest.mark.parametrize(("kind", "how"), _kinds(OTHER))
