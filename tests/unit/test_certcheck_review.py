@@ -101,6 +101,15 @@ def test_a_summary_end_with_a_pole_is_rejected(answers):
     assert "pi/2" in _rejected(a)
 
 
+def _slow_unless(params, fast):
+    """``params`` for parametrize, those not in ``fast`` marked ``slow``: make test runs
+    them all, make test-fast the few named (the nested-radical checks cost 1.5-4.5 s
+    each)."""
+    return [p if p in fast else pytest.param(*(p if isinstance(p, tuple) else (p,)),
+                                             marks=pytest.mark.slow)
+            for p in params]
+
+
 # -- the slope text: conjugates, a sign, a hair's breadth --------------------------------
 SLOPES = {
     "quadratic": ("sqrt(2)/10", ["-sqrt(2)/10", "(0 - sqrt(2))/10", "sqrt(2)/10 + 1/10**30",
@@ -129,7 +138,7 @@ def test_a_slope_text_of_another_real_is_rejected(answers, kind):
         assert "slope differs" in _rejected(_with_slope(a, other)), other
 
 
-@pytest.mark.parametrize("kind", sorted(SLOPES))
+@pytest.mark.parametrize("kind", _slow_unless(sorted(SLOPES), {"quadratic"}))
 def test_a_slope_text_of_the_same_real_is_accepted(answers, kind):
     a = answers[kind]
     text, _, same = SLOPES[kind]
@@ -175,7 +184,9 @@ def _kinds(hows: dict[str, Any]) -> list[tuple[str, str]]:
             if k == "nested" or h not in NESTED_ONLY]
 
 
-@pytest.mark.parametrize(("kind", "how"), _kinds(OTHER))
+@pytest.mark.parametrize(("kind", "how"), _slow_unless(
+    _kinds(OTHER), {(k, h) for k, h in _kinds(OTHER) if k == "quadratic"}
+    | {("nested", "Galois conjugate")}))
 def test_a_summary_text_of_another_real_is_rejected(answers, kind, how):
     a = answers[kind]
     places = _summary_texts(a)
@@ -211,7 +222,8 @@ def test_a_summary_text_of_the_same_real_is_accepted(answers, kind, how):
     assert r.accepted, r.reason
 
 
-@pytest.mark.parametrize("kind", ["rational", "quadratic", "nested"])
+@pytest.mark.parametrize("kind", _slow_unless(["rational", "quadratic", "nested"],
+                                              {"rational", "quadratic"}))
 def test_swapped_summary_ends_are_rejected(answers, kind):
     a = answers[kind]
     for j in range(len(a["intervals"])):
@@ -264,7 +276,9 @@ READ = ("1" + "0" * 1900, "+".join(["sqrt(2)"] * 70), "(root(2, 32) - 1)**1000")
 """Large texts within the bounds: ``sqrt(2)/10 + 0*(text)`` is the slope."""
 
 
-@pytest.mark.parametrize("text", HEAVY)
+@pytest.mark.parametrize("text", _slow_unless(HEAVY, set(HEAVY) - {
+    "(root(2, 32) - 1)**1000", "1/(root(2, 32) - 1)**1000 - 1/(root(2, 32) - 1)**999",
+    "(tan(pi/33) - tan(pi/33)**2)**256"}))
 def test_texts_that_blow_up_work_are_refused_fast(answers, text):
     """Each text, as the slope or as ``0*text`` added to it: not accepted, within 5 s of
     CPU (about 3 s at most on this machine, niced, where some took minutes before)."""
@@ -315,7 +329,7 @@ def _nested(rng: random.Random) -> str:
     return f"sqrt({b * b * c + rng.randint(1, 5)} - {b}*sqrt({c}))"
 
 
-@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("seed", _slow_unless(list(range(3)), {0}))
 def test_random_nested_differences_are_zero_exactly_when_sympy_says_so(seed):
     """``u - v`` for random nested radicals ``u``, ``v``, and ``u - (v + 10^-30)``,
     ``u + v`` conjugate-like variants: the reader's sign agrees with sympy's to 60 digits
