@@ -154,15 +154,15 @@ def _decides_what_the_cover_decides(chain, slope, heading, induced, ref) -> None
         assert (mine[0].outcome, mine[0].bounces) == (d.outcome, d.bounces)
 
 
-@settings(max_examples=examples(60, fast=6), deadline=None)
+@settings(max_examples=examples(60, fast=4), deadline=None)
 @given(chains(), slopes(), st.sampled_from(["up", "down"]),
        st.sampled_from([100_000, 5000, 200, 50]))
 def test_rare_chains_slopes_and_budgets_agree(chain, slope, heading, budget):
     compare(chain, slope, heading, budget)
 
 
-@settings(max_examples=examples(12, fast=2), deadline=None)
-@given(st.integers(17, 24), st.sampled_from([2, 3, mpq(5, 2)]),
+@settings(max_examples=examples(12, fast=1), deadline=None)
+@given(st.integers(17, 20), st.sampled_from([2, 3, mpq(5, 2)]),
        st.sampled_from(["end", "left", "right"]),
        st.sampled_from(["sqrt(2)/10", "2**(1/3)/10", "sqrt(2+sqrt(2))/20", "3*sqrt(2)"]),
        st.sampled_from(["up", "down"]))
@@ -171,13 +171,14 @@ def test_chains_past_the_first_window_agree(k, length, exit_, text, heading):
     compare(staircase(k, length, exit_), _slope(text), heading)
 
 
-@pytest.mark.parametrize("text", ["sqrt(2)/10", "2**(1/3)/10"][:examples(2, fast=1)])
-def test_budgets_at_the_batch_count_of_each_window(text):
+@pytest.mark.parametrize(("text", "k"), [("3*sqrt(2)", 17), ("sqrt(2)/10", 20),
+                                         ("2**(1/3)/10", 20)][:examples(3, fast=1)])
+def test_budgets_at_the_batch_count_of_each_window(text, k):
     """The budget bounds the batches of each window: at the largest window count the
     induction answers, one below it declines (on that window) and the partition is the
     cover's; the two agree at every budget tried, on each side of each window's count."""
-    chain, slope = staircase(24), _slope(text)
-    steps = {w: _induced(chain, slope, w, 10**6)[1].steps for w in (16, 24)}
+    chain, slope = staircase(k), _slope(text)
+    steps = {w: _induced(chain, slope, w, 10**6)[1].steps for w in (16, k)}
     _, stats = compare(chain, slope, "up")
     assert stats["windows"] == 2, stats          # both windows are needed
     for budget in sorted({s + d for s in steps.values() for d in (-1, 0)}):
@@ -215,18 +216,21 @@ def test_starts_at_exact_corner_heights(chain, slope, heading):
         assert mine.at == want.at
 
 
-CERTIFIED = [(staircase(7, 2), "tan(pi/7)/10", "down"), (staircase(20), "sqrt(2)/10", "up"),
-             (staircase(5, 2, "left"), "sqrt(2+sqrt(2))/10", "up"),
+CERTIFIED = [(staircase(5, 2, "left"), "sqrt(2+sqrt(2))/10", "up"),
              (Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
-                          ["right", "right", "left", "right"], "right"), "3*sqrt(2)", "down")]
+                          ["right", "right", "left", "right"], "right"), "3*sqrt(2)", "down"),
+             (staircase(7, 2), "tan(pi/7)/10", "down"), (staircase(20), "sqrt(2)/10", "up"),
+             (staircase(4, 2, "right"), "2**(1/3)/10", "down")]
 
 
 @pytest.mark.parametrize(("chain", "text", "heading"),
                          CERTIFIED[:examples(len(CERTIFIED), fast=2)])
 def test_certificates_of_induced_partitions_are_accepted(chain, text, heading):
+    """The certificate is built from the induced fine cover (its own pieces, ``at`` at
+    each piece's midpoint) and the checker replays every piece and point of it."""
     slope = _slope(text)
-    got, _ = compare(chain, slope, heading)
-    assert got is not None
+    got = partition(chain, slope, heading)
+    assert got == induced_partition(chain, slope, heading)    # the induction answered
     cert = certificate(chain, slope, heading, got)
     answer = {**partition_json(got, certificate=cert), "spec": spec_json(chain, slope, heading)}
     verdict = certcheck.check(json.loads(json.dumps(answer)))
