@@ -171,13 +171,14 @@ def test_chains_past_the_first_window_agree(k, length, exit_, text, heading):
     compare(staircase(k, length, exit_), _slope(text), heading)
 
 
-@pytest.mark.parametrize(("text", "k"), [("3*sqrt(2)", 17), ("sqrt(2)/10", 20),
-                                         ("2**(1/3)/10", 20)][:examples(3, fast=1)])
-def test_budgets_at_the_batch_count_of_each_window(text, k):
+@pytest.mark.parametrize(("text", "k", "length"),
+                         [("3*sqrt(2)", 17, 3), ("sqrt(2)/10", 20, 3), ("2**(1/3)/10", 17, 2),
+                          ("tan(pi/7)/10", 17, 2)][:examples(4, fast=1)])
+def test_budgets_at_the_batch_count_of_each_window(text, k, length):
     """The budget bounds the batches of each window: at the largest window count the
     induction answers, one below it declines (on that window) and the partition is the
     cover's; the two agree at every budget tried, on each side of each window's count."""
-    chain, slope = staircase(k), _slope(text)
+    chain, slope = staircase(k, length), _slope(text)
     steps = {w: _induced(chain, slope, w, 10**6)[1].steps for w in (16, k)}
     _, stats = compare(chain, slope, "up")
     assert stats["windows"] == 2, stats          # both windows are needed
