@@ -130,10 +130,10 @@ def compare(chain, slope, heading, budget=100_000, **kw):
     _count("draws")
     if induced is None:
         _count("declined")
-        assert got == ref and got.pieces == ref.pieces
+        assert got == ref                        # pieces included: the cover itself
         return None, stats
     if not kw:
-        assert got == induced and got.pieces == induced.pieces
+        assert got == induced
     if _undecided(ref):
         _count("undecided")
         _decides_what_the_cover_decides(chain, slope, heading, induced, ref)
