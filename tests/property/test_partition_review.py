@@ -237,6 +237,24 @@ def test_certificates_of_induced_partitions_are_accepted(chain, text, heading):
     verdict = certcheck.check(json.loads(json.dumps(answer)))
     assert verdict.accepted, verdict.reason
 
+@settings(max_examples=examples(40, fast=4), deadline=None)
+@given(chains(), slopes(), st.sampled_from(["up", "down"]))
+def test_each_induced_piece_is_the_reference_walk_at_its_midpoint(chain, slope, heading):
+    """The fine cover a certificate is built from: each piece's decision (``at`` taken at
+    its midpoint) and each point's is the step-by-step walk's there, field by field."""
+    got = induced_partition(chain, slope, heading)
+    assume(got is not None)
+    pieces, points = got.fine
+    for y0, d in [((lo + hi) / 2, d) for lo, hi, d in pieces] + list(points.items()):
+        want = run(chain, EntranceStart(y0, slope, heading), accelerate=False)
+        if want.outcome is Outcome.UNDECIDED:
+            continue
+        _count("walked")
+        assert (d.outcome, d.bounces, d.crossings, d.at) == \
+            (want.outcome, want.bounces, want.crossings, want.at)
+        assert same_legs(d.itinerary, want.itinerary)
+
+
 
 def test_the_draws_were_worth_something():
     """The comparisons above count only if the induction answers most of them."""
