@@ -158,7 +158,12 @@ def _decides_what_the_cover_decides(chain, slope, heading, induced, ref) -> None
 @given(chains(), slopes(), st.sampled_from(["up", "down"]),
        st.sampled_from([100_000, 5000, 200, 50]))
 def test_rare_chains_slopes_and_budgets_agree(chain, slope, heading, budget):
-    compare(chain, slope, heading, budget)
+    got, _ = compare(chain, slope, heading, budget)
+    if got is not None and budget == 100_000:
+        ref = partition(chain, slope, heading, budget=budget, accelerate=False)
+        if not _undecided(ref):
+            _count("reference")
+            assert_same(got, ref)
 
 
 @settings(max_examples=examples(12, fast=1), deadline=None)
