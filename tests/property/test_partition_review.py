@@ -260,6 +260,30 @@ def test_each_induced_piece_is_the_reference_walk_at_its_midpoint(chain, slope, 
         assert same_legs(d.itinerary, want.itinerary)
 
 
+CHAIN_A = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
+                      ["right", "right", "left", "right"], "end")
+
+
+@pytest.mark.parametrize("text", ["sqrt(2)/10**3", "(1+sqrt(5))/10**4", "sqrt(2)/10**4"]
+                         [:examples(3, fast=1)])
+def test_a_budget_the_cover_runs_out_of(text):
+    """At a budget of exactly the induction's batches chain A's cover leaves pieces
+    ``undecided`` (its runs need more steps) while the induction answers: every height
+    the cover decides is decided the same way, and the rest are decided too."""
+    slope = _slope(text)
+    batches = _induced(CHAIN_A, slope, CHAIN_A.k, 10**6)[1].steps
+    got, _ = compare(CHAIN_A, slope, "up", batches)
+    assert got is not None
+    cover = partition(CHAIN_A, slope, "up", budget=batches, induction=False)
+    assert _undecided(cover)
+    assert "undecided" not in got.measure
+    for lo, hi, d in got.fine[0]:       # the engine, with budget to spare, agrees
+        y0 = (lo + hi) / 2
+        want = run(CHAIN_A, EntranceStart(y0, slope, "up"), budget=10**6)
+        assert (d.outcome, d.bounces, d.crossings) == \
+            (want.outcome, want.bounces, want.crossings)
+
+
 
 def test_the_draws_were_worth_something():
     """The comparisons above count only if the induction answers most of them."""
