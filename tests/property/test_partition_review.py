@@ -10,9 +10,13 @@ the induction's batch count on one window and another, and starts at exact corne
 heights.  Each draw compares the default partition with the cover's
 (``induction=False``): intervals (ends, outcome, bounces), points (whole decisions),
 measure, budget, each interval's *set* of itineraries, and ``partition_json`` apart from
-``pieces``; where the cover leaves a height ``undecided`` (an irrational slope past the
-budget) the induced partition must decide every height the cover decides, the same way.
-Certificates of induced partitions are built and must be accepted by :mod:`certcheck`.
+``pieces`` and a long itinerary's run form (``itinerary_runs``/``itinerary_rules``: each
+engine groups the legs its own way, docs/model.md; the legs are compared instead), and
+where it decides, with the reference walk's partition (``accelerate=False``).  Where the
+cover leaves a height ``undecided`` (an irrational slope past the budget) the induced
+partition must decide every height the cover decides, the same way.  The induced fine
+cover is the step-by-step walk at each piece's midpoint and at each point, and
+certificates built from it must be accepted by :mod:`certcheck`.
 """
 
 from __future__ import annotations
