@@ -258,7 +258,7 @@ def test_each_induced_piece_is_the_reference_walk_at_its_midpoint(chain, slope, 
         want = run(chain, EntranceStart(y0, slope, heading), accelerate=False)
         if want.outcome is Outcome.UNDECIDED:
             continue
-        _count("walked")
+        _count("corner points" if d.outcome is Outcome.CORNER and y0 in points else "walked")
         assert (d.outcome, d.bounces, d.crossings, d.at) == \
             (want.outcome, want.bounces, want.crossings, want.at)
         assert same_legs(d.itinerary, want.itinerary)
