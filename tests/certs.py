@@ -16,6 +16,7 @@ import sympy
 from gmpy2 import mpq
 
 from solver.certificate import certificate
+from solver.certified import spec_json
 from solver.errors import SelfIntersection
 from solver.geometry import Chain
 from solver.numbers.exact import Number, from_sympy
@@ -168,3 +169,13 @@ def _sites(steps: Any, kind: type) -> list[tuple[list[Any], int]]:
 def _holds(rule: list[Any], lst: list[Any]) -> bool:
     """Whether ``lst`` is ``rule`` or a list of items nested in it."""
     return rule is lst or any(isinstance(x, list) and _holds(x[0], lst) for x in rule)
+
+
+def certified_answer(chain: Chain, text: str) -> dict[str, Any]:
+    """The partition answer at the slope ``text`` (heading up) with its certificate and
+    spec, through JSON, as ``certcheck.check`` reads it."""
+    slope = from_sympy(sympy.sympify(text))[0]
+    p = partition(chain, slope, "up")
+    cert = certificate(chain, slope, "up", p)
+    out = {**partition_json(p, certificate=cert), "spec": spec_json(chain, slope, "up")}
+    return json.loads(json.dumps(out))

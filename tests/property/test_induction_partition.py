@@ -19,42 +19,19 @@ from hypothesis import strategies as st
 
 from solver.engine import Outcome
 from solver.engine.induction.partition import induced_partition
-from solver.engine.itinerary import same_legs
 from solver.errors import InvalidInput
 from solver.geometry import Chain
 from solver.numbers.exact import from_sympy
 from solver.partition import partition
 from tests.budget import examples
 from tests.chains import chains
+from tests.partitions import assert_same_partition
 
 CHAIN_A = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                       ["right", "right", "left", "right"], "end")
 QUADRATIC = ["sqrt(2)/7", "(1+sqrt(5))/13", "sqrt(3)/10", "(1+sqrt(2))/10", "sqrt(5)/3",
              "(sqrt(5)-1)/2", "2*sqrt(7)"]
 COUNTS = {"draws": 0, "declined": 0, "undecided": 0}
-
-
-def _written(legs):
-    return tuple(legs) if len(legs) <= 20_000 else None
-
-
-def assert_same_partition(got, ref):
-    """Intervals, points, measure, and each interval's itineraries as a set."""
-    assert len(got.intervals) == len(ref.intervals)
-    for g, r in zip(got.intervals, ref.intervals):
-        assert (g.lo, g.hi, g.outcome, g.bounces) == (r.lo, r.hi, r.outcome, r.bounces)
-        for mine, theirs in ((g.itineraries, r.itineraries), (r.itineraries, g.itineraries)):
-            for legs in mine:
-                assert any(same_legs(legs, other) for other in theirs)
-        short = [{_written(x) for x in its} for its in (g.itineraries, r.itineraries)]
-        if None not in short[0] | short[1]:
-            assert short[0] == short[1]
-    assert [(p.y0, p.decision.outcome, p.decision.bounces, p.decision.at)
-            for p in got.points] == \
-        [(p.y0, p.decision.outcome, p.decision.bounces, p.decision.at) for p in ref.points]
-    assert got.points == ref.points
-    assert got.measure == ref.measure
-    assert got.budget == ref.budget
 
 
 def compare(chain, slope, heading, **kw):

@@ -42,6 +42,7 @@ from solver.geometry import Chain
 from solver.numbers.exact import from_sympy
 from solver.partition import partition, partition_json
 from tests.budget import examples
+from tests.partitions import assert_same_partition
 
 SLOPES = ["2**(1/3)/{q}", "tan(pi/7)/{q}", "sqrt(2+sqrt(2))/{q}", "{q}*sqrt(2)",
           "cbrt(3)/{q}", "(1+sqrt(5))/{q}", "{q}/(1+sqrt(3))"]
@@ -110,16 +111,9 @@ def _expanded_json(p) -> dict:
 
 def assert_same(got, ref) -> None:
     """The induced partition against the cover's: everything but the work."""
-    assert len(got.intervals) == len(ref.intervals)
+    assert_same_partition(got, ref)
     for g, r in zip(got.intervals, ref.intervals):
-        assert (g.lo, g.hi, g.outcome, g.bounces) == (r.lo, r.hi, r.outcome, r.bounces)
-        for mine, theirs in ((g.itineraries, r.itineraries), (r.itineraries, g.itineraries)):
-            for legs in mine:
-                assert any(same_legs(legs, other) for other in theirs)
         assert same_legs(g.itineraries[0], r.itineraries[0])
-    assert got.points == ref.points
-    assert got.measure == ref.measure
-    assert got.budget == ref.budget
     assert _expanded_json(got) == _expanded_json(ref)
 
 

@@ -16,7 +16,6 @@
 from __future__ import annotations
 
 import copy
-import json
 import random
 import re
 from fractions import Fraction
@@ -30,12 +29,9 @@ import certcheck
 from certcheck.expression import Reader, UnsupportedText, own_value, parse
 from certcheck.fields import Alg
 from certcheck.numbers import Field, Num
-from solver.certificate import certificate
-from solver.certified import spec_json
 from solver.geometry import Chain
-from solver.numbers.exact import from_sympy
-from solver.partition import partition, partition_json
 from tests.budget import examples
+from tests.certs import certified_answer
 
 CHAIN_A = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                       ["right", "right", "left", "right"], "end")
@@ -302,12 +298,7 @@ def test_unreadable_texts_are_refused_with_a_reason(text, reason):
 
 
 # -- end to end -------------------------------------------------------------------------
-def answer(chain: Chain, text: str) -> dict[str, Any]:
-    slope = from_sympy(sympy.sympify(text))[0]
-    p = partition(chain, slope, "up")
-    cert = certificate(chain, slope, "up", p)
-    out = {**partition_json(p, certificate=cert), "spec": spec_json(chain, slope, "up")}
-    return json.loads(json.dumps(out))
+answer = certified_answer
 
 
 NESTED = [(CHAIN_A, "tan(pi/5)/100"), (CHAIN_A, "sqrt(2 + sqrt(2))/10"),

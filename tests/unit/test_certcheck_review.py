@@ -15,7 +15,6 @@ slope was ``3/7 + tan(pi/2)`` was accepted for a certificate at 3/7.
 from __future__ import annotations
 
 import copy
-import json
 import random
 import time
 from fractions import Fraction
@@ -27,12 +26,9 @@ from gmpy2 import mpq
 
 import certcheck
 from certcheck.expression import UnsupportedText, own_value
-from solver.certificate import certificate
-from solver.certified import spec_json
 from solver.geometry import Chain
-from solver.numbers.exact import from_sympy
-from solver.partition import partition, partition_json
 from tests.budget import examples
+from tests.certs import certified_answer
 
 CHAIN_A = Chain.build([mpq(4), mpq(20), mpq(22, 7), mpq(5), mpq(6)],
                       ["right", "right", "left", "right"], "end")
@@ -41,12 +37,7 @@ TAN5 = "sqrt(5 - 2*sqrt(5))"
 """tan(pi/5); its conjugates are -tan(pi/5) and +-tan(2*pi/5) = +-sqrt(5 + 2*sqrt(5))."""
 
 
-def answer(chain: Chain, text: str) -> dict[str, Any]:
-    slope = from_sympy(sympy.sympify(text))[0]
-    p = partition(chain, slope, "up")
-    cert = certificate(chain, slope, "up", p)
-    out = {**partition_json(p, certificate=cert), "spec": spec_json(chain, slope, "up")}
-    return json.loads(json.dumps(out))
+answer = certified_answer
 
 
 @pytest.fixture(scope="module")
