@@ -34,7 +34,7 @@ as it bounds the cover's runs: a window that needs more declines.  Its pieces ar
 exact, and its points are decided with ``budget``.  Where it declines
 (too many batches, a window cap, an itinerary too large to write: the golden staircase
 of k = 100 at ``(sqrt(5)-1)/200``), the cover does the work.  Chain A at ``sqrt(2)/10**3``:
-0.48 s by the cover, 0.06 s by the induction (``bench/induction_partition.py``).  At a
+0.32 s by the cover, 0.06 s by the induction (``bench/induction_partition.py``).  At a
 rational slope the cover stays: its replays are cheap there (the staircase k = 100 of
 lengths 2 at ``1/10**4``: 8 ms, against 63 ms induced).
 """
